@@ -42,3 +42,4 @@
   ros__parameters:
     bag_path: bags/latest
     include_clock: true
+    wake_interval_s: 0.05  # [s] take what arrived at most this often (0: wake per message)

@@ -53,3 +53,7 @@ class DamperControllerNodeParams(DamperControllerParams):
 class RecorderParams(Params):
     bag_path: str = param("bags/latest", unit="", source="user choice: output directory, must not exist")
     include_clock: bool = param(True, unit="", source="record /clock as well (sim time runs)")
+    wake_interval_s: float = param(
+        0.05, unit="s", lo=0.0, hi=0.5,
+        source="assumption: the recorder takes what arrived at most this often (every topic's history holds "
+               "100 messages, 1 s at 100 Hz); one wake-up per batch instead of one per message; 0 = per message")

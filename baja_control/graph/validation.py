@@ -9,6 +9,7 @@ fail-safe current when no new demand arrives.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -26,25 +27,35 @@ class SensorLimits(Params):
     max_abs_angle_rad: float = param(3.2, unit="rad", lo=0.1, hi=7.0, source="Euler angles within +-pi")
 
 
+#: The checked channels, in order, and the SensorLimits field that bounds each.
+_CHANNELS: tuple[tuple[str, str], ...] = (
+    ("body_accel_mps2", "max_abs_accel_mps2"), ("wheel_accel_mps2", "max_abs_accel_mps2"),
+    ("imu_accel_mps2", "max_abs_accel_mps2"), ("damper_pot_m", "max_abs_stroke_m"),
+    ("rack_pot_m", "max_abs_rack_m"), ("gyro_radps", "max_abs_rate_radps"),
+    ("imu_rate_radps", "max_abs_rate_radps"), ("imu_euler_rad", "max_abs_angle_rad"),
+)
+
+
+@lru_cache(maxsize=16)
+def _bounds(limits: SensorLimits, sizes: tuple[int, ...]) -> np.ndarray:
+    """The per-value bound of the concatenated channels (built once per limits and layout)."""
+    return np.concatenate([np.full(n, getattr(limits, field)) for n, (_, field) in zip(sizes, _CHANNELS)])
+
+
 def frame_problem(frame, limits: SensorLimits) -> str | None:  # noqa: ANN001 - SensorFrame
     """None if every channel is finite and within its limit, else what is wrong.
 
     One vectorised check on the hot path (every 100 Hz sample); the per-channel
     search for the message runs only when something is wrong.
     """
-    channels = (
-        ("body_accel_mps2", limits.max_abs_accel_mps2), ("wheel_accel_mps2", limits.max_abs_accel_mps2),
-        ("imu_accel_mps2", limits.max_abs_accel_mps2), ("damper_pot_m", limits.max_abs_stroke_m),
-        ("rack_pot_m", limits.max_abs_rack_m), ("gyro_radps", limits.max_abs_rate_radps),
-        ("imu_rate_radps", limits.max_abs_rate_radps), ("imu_euler_rad", limits.max_abs_angle_rad),
-    )
-    values = [np.ravel(np.asarray(getattr(frame, name), dtype=float)) for name, _ in channels]
+    values = [np.ravel(np.asarray(getattr(frame, name), dtype=float)) for name, _ in _CHANNELS]
     flat = np.concatenate(values)
-    bound = np.concatenate([np.full(v.size, lim) for v, (_, lim) in zip(values, channels)])
+    bound = _bounds(limits, tuple(v.size for v in values))
     with np.errstate(invalid="ignore"):
-        if np.all(np.abs(flat) <= bound):  # False for NaN too
+        if bool((np.abs(flat) <= bound).all()):  # False for NaN too
             return None
-    for (name, limit), arr in zip(channels, values):
+    for (name, field), arr in zip(_CHANNELS, values):
+        limit = getattr(limits, field)
         if not np.all(np.isfinite(arr)):
             return f"channel '{name}': non-finite value {arr.tolist()!r}"
         if np.any(np.abs(arr) > limit):

@@ -210,8 +210,9 @@ def demand_to_msg(cmd: Any, est: Any, stamp_s: "float | Time", control_mode: int
     msg.axial_force_n = np.asarray(axial_demand_n, dtype=float)
     msg.mr_axial_force_n = np.asarray(cmd.mr_force_axial_n, dtype=float)
     msg.damper_velocity_mps = np.asarray(est.damper_velocity_mps, dtype=float)
-    msg.damper_stroke_m = np.asarray(getattr(est, "damper_stroke_m", np.zeros(4)), dtype=float)
-    msg.damper_accel_mps2 = np.asarray(getattr(est, "damper_accel_mps2", np.zeros(4)), dtype=float)
+    stroke, accel = getattr(est, "damper_stroke_m", None), getattr(est, "damper_accel_mps2", None)
+    msg.damper_stroke_m = np.zeros(4) if stroke is None else np.asarray(stroke, dtype=float)
+    msg.damper_accel_mps2 = np.zeros(4) if accel is None else np.asarray(accel, dtype=float)
     msg.control_mode = int(control_mode)
     msg.strategy_state = int(strategy_state)
     msg.gain_nspm = float(cmd.gain_nspm)
@@ -221,18 +222,21 @@ def demand_to_msg(cmd: Any, est: Any, stamp_s: "float | Time", control_mode: int
 def command_to_msg(cmd: Any, stamp_s: "float | Time", max_current_a: float, failsafe_state: int) -> DamperCurrentCommand:
     """A DamperCommand -> DamperCurrentCommand; NaN can never leave here."""
     current = np.asarray(cmd.current_a, dtype=float)
-    if not np.all(np.isfinite(current)) or np.any(current < 0.0) or np.any(current > max_current_a):
+    # One comparison catches NaN as well (it is neither >= 0 nor <= the limit).
+    if not bool(np.all((current >= 0.0) & (current <= max_current_a))):
         raise DataError(f"damper current {current.tolist()!r} A; expected finite values in [0, {max_current_a}] A")
     msg = DamperCurrentCommand()
     msg.header.stamp, msg.header.frame_id = as_time(stamp_s), BASE_FRAME
     msg.current_a = current
-    msg.deliverable_force_n = np.nan_to_num(np.asarray(cmd.expected_force_n, dtype=float))
+    force = np.asarray(cmd.expected_force_n, dtype=float)
+    msg.deliverable_force_n = force if bool(np.isfinite(force).all()) else np.nan_to_num(force)
     req = np.asarray(cmd.requested_current_a, dtype=float)
     sat = np.asarray(cmd.saturated, dtype=bool)
-    msg.saturated_high = [bool(s and r >= max_current_a - 1e-9) for s, r in zip(sat, req)]
-    msg.saturated_low = [bool(s and r <= 1e-9) for s, r in zip(sat, req)]
-    msg.limited = [bool(a or b) for a, b in zip(cmd.thermal_limited, cmd.supply_limited)]
-    msg.current_limit_a = np.asarray(getattr(cmd, "current_limit_a", np.full(4, max_current_a)), dtype=float)
+    msg.saturated_high = (sat & (req >= max_current_a - 1e-9)).tolist()
+    msg.saturated_low = (sat & (req <= 1e-9)).tolist()
+    msg.limited = (np.asarray(cmd.thermal_limited, dtype=bool) | np.asarray(cmd.supply_limited, dtype=bool)).tolist()
+    limit = getattr(cmd, "current_limit_a", None)
+    msg.current_limit_a = (np.full(4, max_current_a) if limit is None else np.asarray(limit, dtype=float))
     msg.failsafe_state = int(failsafe_state)
     return msg
 

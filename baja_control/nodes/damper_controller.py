@@ -9,13 +9,14 @@ control stack) is stepped at once (lowest latency) and the current published on
 Freshness is judged on this node's clock as well as on the stamp: in real time a demand
 counts as sampled at ``min(stamp, receive time)``, so a sensor host whose clock runs ahead
 cannot delay the fail-safe (on sim time the stamp alone: it is the simulator's clock), and a demand stamped more than ``graph.max_future_stamp_s`` ahead of
-now is rejected and counted (diagnostics WARN, then ERROR while they go on). A deadline
+now is rejected and counted (diagnostics WARN, then ERROR while they go on). One deadline
 timer, re-armed by every accepted demand, fires when the newest demand becomes
 ``watchdog.stale_timeout_s`` old (35 ms in ``config/control.yaml``) — the age test the core
 applies: it is then stepped with the last, now stale, demand, which yields the configured
 fail-safe current; the event is logged, counted and published on ``/diagnostics``. While
-stale, a timer at the control period keeps publishing the fail-safe current; a fresh demand
-returns the controller to nominal. Before the first demand nothing is published (nothing
+stale the same timer fires at the control period and keeps publishing the fail-safe
+current; a fresh demand returns the controller to nominal. While demands arrive on time
+the timer never fires, so the nominal path costs no timer wake-up. Before the first demand nothing is published (nothing
 is lost yet; the driver holds its power-on safe current). On SIGINT/SIGTERM the fail-safe
 current is published (state FAILSAFE_SHUTDOWN) before the node exits. A current outside [0, I_max] or a NaN can never be published.
 """
@@ -68,17 +69,16 @@ class DamperControllerNode(ParamsNode[DamperControllerNodeParams]):
             self.create_subscription(DamperForceDemand, FORCE_DEMAND.name, self.on_demand, qos_for(FORCE_DEMAND),
                                      qos_overriding_options=overriding())
         self._last: DamperDemand | None = None
-        self._last_step_s: float | None = None
         self.state = STALE  # nothing received yet: fail-safe until the first demand
         self.failsafe_entries = 0
         self.future_stamps = 0
         self._future_in_a_row = 0
         self.last_event = "waiting for the first demand"
-        # Fires when the newest demand turns stale (re-armed in on_demand).
-        self._timeout_ns = int(self._timeout_s * 1e9)
+        # Fires when the newest demand turns stale (re-armed in on_demand), then at the control
+        # period while stale (the fail-safe current held). Idle until the first demand.
+        self._hold_ns = int(p.period_s * 1e9)
         self._deadline = self.create_timer(self._timeout_s, self._watch)
-        # Keeps the fail-safe current published at the control rate once stale.
-        self.create_timer(p.period_s, self._hold_failsafe)
+        self._deadline.cancel()  # the first demand's reset() starts it
         self.create_timer(1.0 / self.params.graph.status_rate_hz, self._publish_status)
         self._warm_up_messages(chain)
 
@@ -136,12 +136,8 @@ class DamperControllerNode(ParamsNode[DamperControllerNodeParams]):
         self._deadline.timer_period_ns = int(remaining * 1e9)  # rcl: the period first, then
         self._deadline.reset()  # the reset sets the next call to now + period
 
-    def _hold_failsafe(self) -> None:
-        if self.state == STALE and self._last is not None and (
-                self._last_step_s is None or self._now_s() - self._last_step_s >= 0.5 * self.core.params.period_s):
-            self._watch()
-
     def _watch(self) -> None:
+        """The deadline timer: the newest demand turned stale (or is still stale)."""
         if self._last is None:
             # Nothing was ever commanded, so nothing is lost: the topic stays silent and the
             # driver (or the simulated plant) holds its own power-on safe current. The
@@ -151,15 +147,14 @@ class DamperControllerNode(ParamsNode[DamperControllerNodeParams]):
         if now - self._last.stamp_s <= self._timeout_s:
             self._arm_deadline(self._last.stamp_s, now)  # not stale yet (a timer may fire on the dot)
             return
-        if self._deadline.timer_period_ns != self._timeout_ns:  # while stale, fire at the timeout
-            self._deadline.timer_period_ns = self._timeout_ns
+        if self._deadline.timer_period_ns != self._hold_ns:  # while stale, fire at the control period
+            self._deadline.timer_period_ns = self._hold_ns
             self._deadline.reset()
         d = self._last
         self._step(DamperDemand(now, d.stamp_s, d.force_n, d.velocity_mps, d.selector), now)
 
     def _step(self, demand: DamperDemand, stamp, forced_state: int | None = None) -> None:  # noqa: ANN001
         cmd = self.core.step(demand)
-        self._last_step_s = self._now_s()
         stale = not (demand.time_s - demand.stamp_s <= self._timeout_s)
         if forced_state is not None:
             state = forced_state

@@ -45,7 +45,9 @@ class LeanExecutor:
         self._sigint = SignalHandlerGuardCondition(self._context)
         self._context.on_shutdown(self._on_context_shutdown)
         self._stopped = False
-        self._signature: tuple[int, ...] = ()
+        # Set when an entity is added or removed (rclpy calls wake() then): the wait set is
+        # rebuilt before the next wait, not checked on every wake-up.
+        self._dirty = True
         self._wait_set: Any = None
         self._entities: dict[str, list[Any]] = {}
         self._by_pointer: dict[str, dict[int, Any]] = {}
@@ -56,6 +58,11 @@ class LeanExecutor:
     def context(self) -> Any:
         return self._context
 
+    @property
+    def stopped(self) -> bool:
+        """True once :meth:`shutdown` was called."""
+        return self._stopped
+
     def add_node(self, node: Node) -> None:
         if list(node.clients):
             raise ExecutorError(f"node '{node.get_name()}' has service clients; the lean executor serves "
@@ -63,7 +70,7 @@ class LeanExecutor:
         if node not in self._nodes:
             self._nodes.append(node)
             node.executor = self  # type: ignore[assignment] - rclpy only calls wake() on it
-            self._signature = ()
+            self._dirty = True
 
     def _on_context_shutdown(self) -> None:
         try:
@@ -72,8 +79,8 @@ class LeanExecutor:
             pass
 
     def wake(self) -> None:
-        """Called by rclpy when a node gains an entity (and by :meth:`shutdown`)."""
-        self._signature = ()
+        """Called by rclpy when a node gains or loses an entity (and on a signal)."""
+        self._dirty = True
         try:
             self._wake.trigger()
         except InvalidHandle:
@@ -102,7 +109,7 @@ class LeanExecutor:
     def spin_once(self, timeout_sec: float = -1.0) -> int:
         """Wait up to ``timeout_sec`` (negative: until something is ready); run everything
         that is ready. Returns the number of callbacks run."""
-        if self._signature != self._current_signature():
+        if self._dirty:
             self._rebuild()
         ws = self._wait_set
         ent = self._entities
@@ -175,14 +182,8 @@ class LeanExecutor:
                 ran += 1
         return ran
 
-    def _current_signature(self) -> tuple[int, ...]:
-        sig: list[int] = []
-        for node in self._nodes:
-            sig += [len(list(node.subscriptions)), len(list(node.timers)), len(list(node.services)),
-                    len(list(node.waitables)), len(list(node.clients))]
-        return tuple(sig)
-
     def _rebuild(self) -> None:
+        self._dirty = False  # first: an entity added while this runs marks it dirty again
         ent: dict[str, list[Any]] = {"subscription": [], "timer": [], "service": [], "waitable": []}
         for node in self._nodes:
             if list(node.clients):
@@ -204,7 +205,6 @@ class LeanExecutor:
         self._entities = ent
         self._by_pointer = {kind: {e.handle.pointer: e for e in items}
                             for kind, items in ent.items() if kind != "waitable"}
-        self._signature = self._current_signature()
 
 
 def _run(coro: Any) -> None:
@@ -222,7 +222,7 @@ def spin_nodes(nodes: "list[Node]", stop: Callable[[], bool] = lambda: False) ->
     for node in nodes:
         ex.add_node(node)
     try:
-        while not stop() and ex.context.ok() and not ex._stopped:
+        while not stop() and ex.context.ok() and not ex.stopped:
             ex.spin_once(0.1)
     finally:
         ex.destroy()

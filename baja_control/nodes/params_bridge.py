@@ -12,6 +12,7 @@ from __future__ import annotations
 import gc
 import signal
 import sys
+import time
 from typing import Any, Callable, Generic, TypeVar
 
 import rclpy
@@ -231,9 +232,14 @@ def run_nodes(factories: "list[Callable[..., Node]]", args: list[str] | None = N
         if stop["signals"]:
             executor.shutdown()
         waker = SignalWaker(executor)
+        # A node that need not answer at once (the recorder) asks to be woken at most every
+        # `wake_interval_s`: everything that arrived meanwhile is taken in one pass.
+        interval = max(float(getattr(node, "wake_interval_s", 0.0)) for node in nodes)
         try:
-            while not executor._stopped and executor.context.ok():
+            while not executor.stopped and executor.context.ok():
                 executor.spin_once(-1.0)
+                if interval > 0.0 and not executor.stopped:
+                    time.sleep(interval)
         except KeyboardInterrupt:
             pass
         except Exception:

@@ -1,9 +1,10 @@
 """recorder node: every graph topic -> a rosbag2 bag (MCAP), written from the serialized bytes.
 
 Each topic of ``ALL_TOPICS`` (under the node's namespace) is subscribed with
-``raw=True``: the callback appends ``(topic index, receive time [ns] on the
-node's clock, CDR bytes, publication sequence number)`` to a deque and
-returns; nothing is deserialised.
+``raw=True``: the callback appends ``(topic index, receive time [ns], CDR bytes,
+publication sequence number)`` to a deque and returns; nothing is deserialised. The
+receive time is the middleware's reception time on the system clock in real time, the
+node's clock at the callback on sim time.
 A writer thread takes the deque's contents every ``WRITER_PERIOD_S`` and hands
 them to :class:`~baja_control.recording.mcap_bag.BagWriter`, which writes
 chunks (CRCs on) when its buffer is big or old enough.
@@ -18,7 +19,10 @@ publisher); logged as an ERROR at close and written to ``recorder_report.yaml``
 beside metadata.yaml (format and why two witnesses in
 :mod:`baja_control.recording.report`). On SIGINT/SIGTERM ``close()`` drains the
 queue, closes the bag (metadata.yaml last) and writes the report.
-Parameters: ``bag_path`` (must not exist yet), ``include_clock``.
+Parameters: ``bag_path`` (must not exist yet), ``include_clock``, ``wake_interval_s``: in
+real time the executor is woken at most this often and takes every message that arrived
+meanwhile (each topic's history holds 100 messages), so the recorder pays one wake-up per
+batch, not one per message (on sim time it takes each message as it comes).
 """
 
 from __future__ import annotations
@@ -65,6 +69,12 @@ def offered_qos_dict(qos: Any) -> dict[str, Any]:
 class Recorder(ParamsNode[RecorderParams]):
     def __init__(self) -> None:
         super().__init__("recorder", RecorderParams)
+        # On sim time a message's receive time is the node's (simulated) clock at the callback,
+        # so the recorder takes each message as it comes; in real time the middleware's own
+        # reception time is exact whenever the message is taken, so it can be taken in batches.
+        self._sim_time = bool(self.get_parameter("use_sim_time").value)
+        #: run_nodes wakes this node at most this often [s]: one wait per batch of messages.
+        self.wake_interval_s = 0.0 if self._sim_time else self.params.wake_interval_s
         path = Path(self.params.bag_path)
         self._bag: BagWriter | None = BagWriter(path, max_buffer_bytes=BAG_BUFFER_BYTES,
                                                  max_buffer_age_s=BAG_BUFFER_AGE_S)  # refuses an existing path
@@ -102,7 +112,11 @@ class Recorder(ParamsNode[RecorderParams]):
     def _fast_callback(self, i: int) -> Callable[[bytes, dict], None]:
         append = self._queue.append
         get_now = self.get_clock().handle.get_now
-        return lambda data, info: append((i, get_now().nanoseconds, data, info["publication_sequence_number"]))
+        if self._sim_time:
+            return lambda data, info: append((i, get_now().nanoseconds, data, info["publication_sequence_number"]))
+        # System clock: the middleware's reception time (0 if the rmw does not give one).
+        return lambda data, info: append((i, info["received_timestamp"] or get_now().nanoseconds, data,
+                                          info["publication_sequence_number"]))
 
     def _first_callback(self, i: int) -> Callable[[bytes, dict], None]:
         """Takes the publishers' offered QoS once, then swaps in the fast callback."""

@@ -58,6 +58,7 @@ def test_recorder_writes_what_was_published_byte_for_byte(processes: ProcessGrou
         store = typestore()
         type_of = {susp_pub: SUSPENSION.msgtype, cur_pub: DAMPER_CURRENT.msgtype}
         sent: dict[str, list[bytes]] = {resolve(SUSPENSION, NS): [], resolve(DAMPER_CURRENT, NS): []}
+        published_ns: dict[str, list[int]] = {name: [] for name in sent}  # system clock just before publish
         n = int(SECONDS * RATE_HZ)
         t0 = time.monotonic()
         for k in range(n):
@@ -74,6 +75,7 @@ def test_recorder_writes_what_was_published_byte_for_byte(processes: ProcessGrou
             for pub, msg in ((susp_pub, s), (cur_pub, c)):
                 raw = bytes(store.serialize_cdr(store.deserialize_cdr(serialize_message(msg), type_of[pub]), type_of[pub]))
                 raw += b"\0" * (-len(raw) % 4)
+                published_ns[pub.topic_name].append(time.time_ns())
                 pub.publish(raw)
                 sent[pub.topic_name].append(raw)
             time.sleep(max(0.0, t0 + (k + 1) / RATE_HZ - time.monotonic()))
@@ -87,8 +89,10 @@ def test_recorder_writes_what_was_published_byte_for_byte(processes: ProcessGrou
 
     with Reader(bag) as reader:
         got: dict[str, list[bytes]] = {}
-        for conn, _t, raw in reader.messages():
+        log_ns: dict[str, list[int]] = {}
+        for conn, t, raw in reader.messages():
             got.setdefault(conn.topic, []).append(bytes(raw))
+            log_ns.setdefault(conn.topic, []).append(t)
         qos = {c.topic: c.ext.offered_qos_profiles for c in reader.connections}
     assert got == sent
     assert qos[resolve(SUSPENSION, NS)][0].durability == QosDurability.TRANSIENT_LOCAL
@@ -103,6 +107,16 @@ def test_recorder_writes_what_was_published_byte_for_byte(processes: ProcessGrou
         span_s = (topics[name]["last_receive_ns"] - topics[name]["first_receive_ns"]) * 1e-9
         assert 0.5 * SECONDS < span_s < 3 * SECONDS  # receive times on the recorder's (system) clock
     assert all(v["messages"] == 0 for k, v in topics.items() if k not in sent)
+    # Real time: each message's log time is its reception by the middleware, not the moment the
+    # recorder's batch took it (it wakes every wake_interval_s, 50 ms): never before its
+    # publication, and spaced as the messages were published (batch times would be spaced
+    # ~0 within a batch and 50 ms between batches).
+    import numpy as np
+
+    for name in sent:
+        logged, pub_ns = np.array(log_ns[name]), np.array(published_ns[name])
+        assert np.all(logged >= pub_ns), name
+        assert np.median(np.diff(logged)) == pytest.approx(1e9 / RATE_HZ, rel=0.3), name
     assert report["flushes"] >= 2  # the age limit wrote chunks during the run, not only at close
 
 

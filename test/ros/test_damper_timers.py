@@ -1,0 +1,48 @@
+"""The damper controller's watchdog timer: silent while demands come on time, the
+fail-safe held at the control rate once they stop. A real node in a child process."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from baja_sim.testing.processes import ProcessGroup
+
+HERE = Path(__file__).resolve().parent
+REPO = HERE.parents[1]
+SCRIPT = str(HERE / "damper_timing_process.py")
+
+
+@pytest.mark.ros
+@pytest.mark.timeout(90)
+def test_on_time_demands_wake_only_the_status_timer_and_a_stale_demand_is_held_at_the_control_rate(
+        processes: ProcessGroup, tmp_path: Path) -> None:
+    out = tmp_path / "timing.json"
+    proc = processes.python("damper", [SCRIPT, str(out), "--ros-args", "--params-file",
+                                       str(REPO / "config" / "control.yaml")])
+    assert proc.wait(timeout=60) == 0, processes.log("damper")
+    r = json.loads(out.read_text())
+    # Nominal: 200 demands, and no timer but the status timer fired (a deadline re-armed by
+    # each demand never expires; a hold timer at the control period would add ~200).
+    status_calls = r["nominal_s"] * r["status_rate_hz"]
+    assert r["timers_nominal"] <= status_calls + 2, r["timers_nominal"]
+    sent = r["sent"]
+    nominal = [s for s in sent if s[0] <= r["t_last_demand"]]
+    assert len(nominal) == round(r["nominal_s"] / r["period_s"]) and all(s[1] == 0 for s in nominal)
+    # Stale: the first fail-safe within the watchdog (+ one period of scheduling), then one
+    # command per control period, every one the fail-safe (0 A, soft), none nominal.
+    stale = [s for s in sent if s[0] > r["t_last_demand"]]
+    assert stale and all(s[1] == 1 for s in stale), stale[:3]
+    first_delay = stale[0][0] - r["t_last_demand"]
+    assert r["timeout_s"] - r["period_s"] <= first_delay <= r["timeout_s"] + 2 * r["period_s"], first_delay
+    gaps = np.diff([s[0] for s in stale])
+    assert np.median(gaps) == pytest.approx(r["period_s"], rel=0.2), gaps
+    assert gaps.min() > 0.5 * r["period_s"]  # never two in one period
+    expected = (r["stale_s"] - first_delay) / r["period_s"]
+    assert 0.6 * expected <= len(stale) <= expected + 2, (len(stale), expected)
+    assert all(s[2] == [0.0, 0.0, 0.0, 0.0] for s in stale)
+    # And the timers that did fire while stale were the hold (one per period) plus status.
+    assert r["timers_stale"] <= len(stale) + r["stale_s"] * r["status_rate_hz"] + 3
