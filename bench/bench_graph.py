@@ -115,6 +115,71 @@ def _cpu_sampler(graph, handles: dict):  # noqa: ANN001
     return cpu
 
 
+def _steal_jiffies() -> int:
+    """The machine's CPU steal time so far (/proc/stat, all CPUs): time the hypervisor gave
+    this VM's virtual CPUs to someone else."""
+    try:
+        fields = Path("/proc/stat").read_text().splitlines()[0].split()
+        return int(fields[8])
+    except (OSError, IndexError, ValueError):
+        return 0
+
+
+def _bag_receipts(bag: Path) -> dict[str, dict[int, int]]:
+    """Per topic: header stamp [ns] -> the recorder's receipt [ns] (the middleware's reception
+    time) of the first message with that stamp; damper_current: nominal commands only.
+    Read from the raw CDR (every graph message starts with a std_msgs/Header)."""
+    import struct
+
+    from mcap.reader import make_reader
+
+    want = {"/sim/truth_block": "truth_block", "/sensors/daq": "daq", "/control/damper_current": "current"}
+    out: dict[str, dict[int, int]] = {v: {} for v in want.values()}
+    cur_schema = None
+    for path in sorted(bag.glob("*.mcap")):
+        with open(path, "rb") as fh:
+            for _schema, channel, message in make_reader(fh).iter_messages():
+                key = want.get(channel.topic)
+                if key is None:
+                    continue
+                if key == "current":
+                    if cur_schema is None:
+                        from baja_control.recording.typestore import typestore
+                        cur_schema = typestore()
+                    msg = cur_schema.deserialize_cdr(message.data, "baja_msgs/msg/DamperCurrentCommand")
+                    if int(msg.failsafe_state) != 0:
+                        continue
+                sec, nsec = struct.unpack_from("<iI", message.data, 4)
+                out[key].setdefault(sec * 10**9 + nsec, message.log_time)
+    return out
+
+
+def late_breakdown(bag: Path, late_stamps_s: list[float], watchdog_s: float) -> dict[str, object]:
+    """Where each late sample lost its time, from the bag: 'sensor sample already stale' if
+    sensors/daq reached the recorder more than the watchdog after its stamp (the simulator
+    or the sensor emulator paused: desk side), else 'control path' (the sample was in time,
+    its nominal answer was not)."""
+    rec = _bag_receipts(bag)
+    wd_ns = int(watchdog_s * 1e9)
+    upstream, control, rows = 0, 0, []
+    keys = np.array(sorted(rec["daq"]), dtype=np.int64)
+    for s in late_stamps_s:
+        st = int(round(s * 1e9))
+        # the monitor's float stamp is within 1 us of the header's
+        j = int(np.searchsorted(keys, st))
+        near = [int(keys[i]) for i in (j - 1, j) if 0 <= i < len(keys)]
+        key = min(near, key=lambda k: abs(k - st)) if near else None
+        if key is None or abs(key - st) > 1000:
+            rows.append({"stamp_s": s, "where": "not in the bag"})
+            continue
+        ages = {k: (rec[k][key] - key) * 1e-6 if key in rec[k] else None for k in rec}
+        where = "sensor sample already stale" if ages["daq"] > wd_ns * 1e-6 else "control path"
+        upstream += where != "control path"
+        control += where == "control path"
+        rows.append({"stamp_s": s, "where": where, "age_at_receipt_ms": ages})
+    return {"sensor_sample_already_stale": upstream, "control_path": control, "samples": rows[:20]}
+
+
 def graph_latency(seconds: float, work: Path, watchdog_s: float = 0.035, rt_priority: int = 0) -> dict[str, float]:
     import psutil
 
@@ -129,6 +194,7 @@ def graph_latency(seconds: float, work: Path, watchdog_s: float = 0.035, rt_prio
                    rt_priority=rt_priority, extra_params=(req,))
     cpu: dict[str, float] = {}
     base: dict[str, float] | None = None
+    steal = [0, 0]
     with GraphProcesses(run, work / f"rt_run{rt_priority}") as graph:
         graph.group.python("monitor", ["-m", "baja_sim.nodes.monitor", str(mon), str(seconds + 200)])
         graph.start()
@@ -139,8 +205,10 @@ def graph_latency(seconds: float, work: Path, watchdog_s: float = 0.035, rt_prio
             cpu.update(_cpu_sampler(graph, handles))
             if base is None and "running ride" in graph.log("vehicle_simulator"):
                 base, t_run = dict(cpu), time.monotonic()  # start-up (imports, discovery) is not a cycle cost
+                steal[0] = _steal_jiffies()
             time.sleep(0.2)
         t_end = time.monotonic()
+        steal[1] = _steal_jiffies()
         time.sleep(0.5)
         graph.stop_all()
     from baja_sim.nodes.monitor import read_log
@@ -159,11 +227,14 @@ def graph_latency(seconds: float, work: Path, watchdog_s: float = 0.035, rt_prio
     last = max(sample) if sample else 0.0
     failsafe = sum(1 for s_ in failsafe_stamps if s_ <= last)
     lat = np.array([cur[s] - sample[s] for s in sample if s in cur])
-    late = sum(1 for s in sample if s not in cur or cur[s] - sample[s] > watchdog_s)
+    late_stamps = [s for s in sample if s not in cur or cur[s] - sample[s] > watchdog_s]
+    late = len(late_stamps)
+    breakdown = late_breakdown(run.bag, late_stamps, watchdog_s) if late_stamps else {}
     periods = max((t_end - (t_run or t_end)) / 0.01, 1.0)
     base = base or {}
     per_period = {n: 1e3 * (c - base.get(n, 0.0)) / periods for n, c in cpu.items()}
-    return {**stats_ms(lat), "samples": len(sample), "late": late, "failsafe_commands": failsafe,
+    return {**stats_ms(lat), "samples": len(sample), "late": late, "late_breakdown": breakdown,
+            "steal_s": (steal[1] - steal[0]) / os.sysconf("SC_CLK_TCK"), "failsafe_commands": failsafe,
             "duration_s": (max(sample) - min(sample)) if sample else 0.0, "cpu_ms_per_period": per_period,
             "car_side_cpu_ms_per_period": per_period.get("control_stack", 0.0) + per_period.get("recorder", 0.0)}
 
@@ -217,6 +288,11 @@ def main() -> int:
     print(f"graph sensor -> current ({gr['samples']} samples over {gr['duration_s']:.0f} s): p50 {gr['p50_ms']:.2f} ms, "
           f"p99 {gr['p99_ms']:.2f} ms, max {gr['max_ms']:.2f} ms, late (after the watchdog) {gr['late']}, "
           f"fail-safe commands {gr['failsafe_commands']}")
+    if gr["late"]:
+        b = gr["late_breakdown"]
+        print(f"  late samples: {b.get('sensor_sample_already_stale', 0)} reached the controller already older than "
+              f"the watchdog (simulator/emulator pause), {b.get('control_path', 0)} lost their time in the "
+              f"control path; CPU steal during the run {gr['steal_s']:.2f} s")
     print(f"ratio graph/floor: p50 {gr['p50_ms'] / fl['p50_ms']:.2f}x, p99 {gr['p99_ms'] / fl['p99_ms']:.2f}x "
           "(target p99 <= 2x)")
     print("real-time CPU per 10 ms period: " + ", ".join(f"{n} {ms:.2f} ms" for n, ms in gr["cpu_ms_per_period"].items())

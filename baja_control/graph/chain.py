@@ -42,10 +42,12 @@ class ControlChain:
         self.system.reset()
         self.damper.reset()
 
-    def warm_up(self) -> None:
+    def warm_up(self) -> "WarmUp":
         """Run every core once on a car at rest, then reset: numba kernels are compiled (or
         loaded from their cache) now, not in the first control cycle, where a 1-3 s load
-        would overflow a sensor queue. The cores' state after this equals a fresh chain's."""
+        would overflow a sensor queue. The cores' state after this equals a fresh chain's.
+        Returns what the cores produced, so a node can build and serialise its first
+        messages from them without stepping the cores again."""
         import numpy as np
 
         from baja_control.damper_controller import DamperDemand
@@ -56,14 +58,27 @@ class ControlChain:
                             wheel_accel_mps2=np.full(4, g), damper_pot_m=np.zeros(4), rack_pot_m=0.0,
                             gyro_radps=np.zeros(3), imu_euler_rad=np.zeros(3), imu_rate_radps=np.zeros(3),
                             imu_accel_mps2=np.array([0.0, 0.0, g]))
+        est = cmd = None
         if isinstance(self.estimator, StateEstimator):
             for k in range(3):
                 est = self.estimator.step(frame)
             cmd = self.system.step(est)
-            self.damper.step(DamperDemand(0.0, 0.0, cmd.mr_force_axial_n + 100.0, np.full(4, 0.1), np.zeros(4)))
+            force = cmd.mr_force_axial_n + 100.0
         else:
-            self.damper.step(DamperDemand(0.0, 0.0, np.full(4, 100.0), np.full(4, 0.1), np.zeros(4)))
+            force = np.full(4, 100.0)
+        damper_cmd = self.damper.step(DamperDemand(0.0, 0.0, force, np.full(4, 0.1), np.zeros(4)))
         self.reset()
+        return WarmUp(estimate=est, command=cmd, damper_command=damper_cmd)
+
+
+@dataclass(frozen=True)
+class WarmUp:
+    """What :meth:`ControlChain.warm_up` computed on the car at rest (``estimate`` and
+    ``command`` are None with the truth estimator, which needs the simulator's state)."""
+
+    estimate: object | None
+    command: object | None
+    damper_command: object
 
 
 def build_chain(vehicle: VehicleDescription, control: SystemControllerParams | None = None,

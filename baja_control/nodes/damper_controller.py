@@ -54,7 +54,7 @@ class DamperControllerNode(ParamsNode[DamperControllerNodeParams]):
         damper = self.params.narrow(DamperControllerParams)
         vehicle = load_vehicle(self.params.graph.vehicle_file, self.get_namespace())
         chain = build_chain(vehicle, damper=damper)
-        chain.warm_up()  # no compilation in the first control cycle
+        warm = chain.warm_up()  # no compilation in the first control cycle
         self.core = chain.damper
         p = self.core.params
         self.max_current_a = self.core.rating.max_current_a
@@ -80,20 +80,17 @@ class DamperControllerNode(ParamsNode[DamperControllerNodeParams]):
         self._deadline = self.create_timer(self._timeout_s, self._watch)
         self._deadline.cancel()  # the first demand's reset() starts it
         self.create_timer(1.0 / self.params.graph.status_rate_hz, self._publish_status)
-        self._warm_up_messages(chain)
+        self._warm_up_messages(warm.damper_command)
 
-    def _warm_up_messages(self, chain) -> None:  # noqa: ANN001 - ControlChain
+    def _warm_up_messages(self, cmd) -> None:  # noqa: ANN001 - the warm-up's DamperCommand
         """First-use costs (type support, serialisers, the diagnostics' formatting) paid now,
-        not in the first control cycle: one command and one diagnostics message built and
-        serialised, nothing published; the core is reset afterwards."""
+        not in the first control cycle: one command (from the chain's warm-up, the core is not
+        stepped again) and one diagnostics message built and serialised, nothing published."""
         from rclpy.serialization import serialize_message
 
-        zeros = np.zeros(4)
-        cmd = self.core.step(DamperDemand(0.0, 0.0, np.full(4, 100.0), np.full(4, 0.1), zeros))
         serialize_message(command_to_msg(cmd, 0.0, self.max_current_a, NOMINAL))
         serialize_message(self._diagnostics_message())
         serialize_message(ControllerStatus())
-        chain.reset()
         # the first log record (its /rosout publisher) costs tens of ms: pay it at start-up
         self.get_logger().info(f"ready: coil limit {self.max_current_a} A, watchdog {self._timeout_s} s, "
                                f"fail-safe {self.core.params.watchdog.fail_safe_mode}")

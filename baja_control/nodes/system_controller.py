@@ -54,7 +54,7 @@ class SystemControllerNode(ParamsNode[SystemControllerNodeParams]):
         links = self.params.graph
         vehicle = load_vehicle(links.vehicle_file, self.get_namespace())
         chain = build_chain(vehicle, control=control, estimator=links.estimator)
-        chain.warm_up()  # no compilation in the first control cycle
+        warm = chain.warm_up()  # no compilation in the first control cycle
         self.estimator, self.system = chain.estimator, chain.system
         #: Called with every published demand (the composed stack's in-process hand-over).
         self.demand_sink = demand_sink
@@ -85,25 +85,22 @@ class SystemControllerNode(ParamsNode[SystemControllerNodeParams]):
         self.max_cycle_s = 0.0
         self.last_problem = ""
         self.create_timer(1.0 / links.status_rate_hz, self._publish_status)
-        self._warm_up_messages(chain)
+        self._warm_up_messages(warm)
 
-    def _warm_up_messages(self, chain: Any) -> None:
+    def _warm_up_messages(self, warm: Any) -> None:
         """The first cycle must not pay for first-use costs (message type support, serialisers,
-        numpy paths of the checks): build, check and serialise one of each message here, on a
-        car at rest, without publishing anything; the cores are reset afterwards."""
+        numpy paths of the checks): build, check and serialise one of each message here, from
+        the chain's warm-up on a car at rest (the cores are not stepped again), publishing nothing."""
         from rclpy.serialization import serialize_message
 
         sample = DaqSample()
         sample.body_accel_mps2[2::3] = 9.80665
         sample.wheel_accel_mps2[:] = 9.80665
         sample.imu_accel_mps2[2] = 9.80665
-        frame = daq_to_frame(sample)
-        frame_problem(frame, self.params.graph.limits)
-        est = self.estimator.step(frame) if not self.truth else None
-        if est is not None:
-            cmd = self.system.step(est)
+        frame_problem(daq_to_frame(sample), self.params.graph.limits)
+        if warm.command is not None:
+            cmd, est = warm.command, warm.estimate
             serialize_message(demand_to_msg(cmd, est, sample.header.stamp, 0, 0, cmd.mr_force_axial_n))
-            chain.reset()
         serialize_message(ControllerStatus())
         # the first log record (its /rosout publisher) costs tens of ms: pay it at start-up
         self.get_logger().info(f"ready: law {self.params.law.law}, input {self.params.graph.sensor_input}, "
