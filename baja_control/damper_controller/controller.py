@@ -71,6 +71,7 @@ class DamperCommand:
     fail_safe: np.ndarray  # bool: watchdog fault, fail-safe current applied
     coil_temperature_c: np.ndarray  # modelled coil temperature [degC]
     events: tuple[WatchdogEvent, ...]
+    current_limit_a: np.ndarray  # current allowed now: min(I_max, V / R(T), I^2t budget) [A]
 
 
 class DamperController:
@@ -117,7 +118,7 @@ class DamperController:
             i_inv, f_inv = self.model.current_for_force(force, vel, sel), None
         i_inv = np.asarray(i_inv, dtype=float)
         n = self.n
-        current, requested, temperature = np.empty(n), np.empty(n), np.empty(n)
+        current, requested, temperature, limit = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
         saturated, thermal_limited, supply_limited = (np.empty(n, dtype=np.bool_) for _ in range(3))
         c = self.rating
         b = self.budget
@@ -125,7 +126,7 @@ class DamperController:
                                  b.mean_square_a2, b.alpha, c.continuous_current_a ** 2, c.coil_resistance_cold_ohm,
                                  c.coil_resistance_hot_ohm, c.supply_voltage_v, c.ambient_temperature_c,
                                  c.hot_temperature_c, current, requested, saturated, thermal_limited,
-                                 supply_limited, temperature)
+                                 supply_limited, temperature, limit)
         if f_inv is not None and not changed:
             expected = np.asarray(f_inv, dtype=float)  # no clamp or limit changed the inverse's current
         else:
@@ -138,7 +139,8 @@ class DamperController:
         return DamperCommand(
             time_s=float(sample.time_s), current_a=current, requested_current_a=requested,
             expected_force_n=expected, saturated=saturated, thermal_limited=thermal_limited,
-            supply_limited=supply_limited, fail_safe=fault, coil_temperature_c=temperature, events=tuple(events))
+            supply_limited=supply_limited, fail_safe=fault, coil_temperature_c=temperature, events=tuple(events),
+            current_limit_a=limit)
 
     @property
     def mean_current_a(self) -> np.ndarray:

@@ -16,9 +16,11 @@ from numba import njit
 @njit(cache=True)
 def limit_currents(force, i_inverse, fault, fail_safe_a, zero_n, i_max, mean_sq, alpha, cont2,
                    r_cold, r_hot, v_supply, t_amb, t_hot,
-                   current, requested, saturated, thermal_lim, supply_lim, temperature):
-    """Fill the output arrays; advance ``mean_sq`` in place. Returns True if any corner's
-    commanded current differs from the inverse's (its force must be recomputed)."""
+                   current, requested, saturated, thermal_lim, supply_lim, temperature, limit):
+    """Fill the output arrays; advance ``mean_sq`` in place. ``limit``: the current each
+    corner may carry now [A] (the least of I_max, the supply's V / R(T) and the I^2t
+    budget's). Returns True if any corner's commanded current differs from the inverse's
+    (its force must be recomputed)."""
     changed = False
     for i in range(force.shape[0]):
         if fault[i]:
@@ -39,6 +41,7 @@ def limit_currents(force, i_inverse, fault, fail_safe_a, zero_n, i_max, mean_sq,
         supply_lim[i] = req > supply + 1e-12 and supply <= thermal
         thermal_lim[i] = req > thermal + 1e-12 and thermal < supply
         temperature[i] = t_amb + (t_hot - t_amb) * heat
+        limit[i] = min(i_max, supply, thermal)
         mean_sq[i] = m + alpha * (cur * cur - m)
         requested[i] = req
         saturated[i] = sat

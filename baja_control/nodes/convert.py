@@ -235,8 +235,7 @@ def command_to_msg(cmd: Any, stamp_s: "float | Time", max_current_a: float, fail
     msg.saturated_high = (sat & (req >= max_current_a - 1e-9)).tolist()
     msg.saturated_low = (sat & (req <= 1e-9)).tolist()
     msg.limited = (np.asarray(cmd.thermal_limited, dtype=bool) | np.asarray(cmd.supply_limited, dtype=bool)).tolist()
-    limit = getattr(cmd, "current_limit_a", None)
-    msg.current_limit_a = (np.full(4, max_current_a) if limit is None else np.asarray(limit, dtype=float))
+    msg.current_limit_a = np.asarray(cmd.current_limit_a, dtype=float)
     msg.failsafe_state = int(failsafe_state)
     return msg
 

@@ -28,7 +28,8 @@ bool[4] saturated_low
 # True where the thermal / I^2 t budget or the coil supply (12 V over 5-7 ohm) lowered the
 # current below the one the inverse model asked for.
 bool[4] limited
-# Current allowed now by the thermal budget [A] per corner.
+# Current each coil may carry now [A]: the least of the rated maximum, the supply V / R(T)
+# and the I^2 t budget.
 float64[4] current_limit_a
 
 # STATE_* of the damper controller.

@@ -50,11 +50,16 @@ def test_i2t_budget_allows_2a_briefly_then_holds_rms_at_1a(linear_damper):
     big = 5000.0  # asks for the 2 A clamp continuously
     n = int(60.0 / DT)
     cur = np.empty(n)
+    allowed = np.empty(n)
     limited = np.empty(n, dtype=bool)
     for k in range(n):
         cmd = ctl.step(_demand(k * DT, big))
-        cur[k], limited[k] = cmd.current_a[0], cmd.thermal_limited[0]
+        cur[k], limited[k], allowed[k] = cmd.current_a[0], cmd.thermal_limited[0], cmd.current_limit_a[0]
     burst = np.argmax(cur < 2.0 - 1e-9) * DT
+    # the reported limit is what was allowed: I_max while the burst lasts, then the budget's,
+    # which the commanded current (asking for more) then equals
+    assert np.all(allowed[: int(burst / DT) - 1] == pytest.approx(2.0))
+    np.testing.assert_allclose(allowed[int(burst / DT) + 1:], cur[int(burst / DT) + 1:], rtol=1e-12)
     # 2 A allowed at first, for tau ln(4/3) (budget of the exponential mean square)
     assert cur[0] == pytest.approx(2.0)
     assert burst == pytest.approx(5.0 * math.log(4.0 / 3.0), abs=0.05)
@@ -81,9 +86,11 @@ def test_hot_coil_supply_limits_reachable_current(linear_damper):
     cmd = ctl.step(_demand(0.0, 5000.0))
     r = 5.0 + 2.0 * 0.999
     np.testing.assert_allclose(cmd.current_a, 12.0 / r)
+    np.testing.assert_allclose(cmd.current_limit_a, 12.0 / r)  # V / R(T) is the limit in force
     assert cmd.supply_limited.all() and not cmd.thermal_limited.any()
     cold = DamperController(DamperControllerParams(), linear_damper).step(_demand(0.0, 5000.0))
     assert not cold.supply_limited.any()  # 12 V / 5 ohm = 2.4 A > 2 A
+    np.testing.assert_allclose(cold.current_limit_a, 2.0)  # so I_max is
 
 
 @pytest.mark.parametrize("mode,expected", [("soft", 0.0), ("handling", 0.8)])

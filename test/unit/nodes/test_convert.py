@@ -81,9 +81,11 @@ def test_command_with_nan_or_out_of_range_current_never_becomes_a_message() -> N
         z = np.zeros(4)
         return SimpleNamespace(current_a=np.array(current), expected_force_n=z, requested_current_a=z,
                                saturated=np.zeros(4, bool), thermal_limited=np.zeros(4, bool),
-                               supply_limited=np.zeros(4, bool))
+                               supply_limited=np.zeros(4, bool), current_limit_a=np.array([2.0, 2.0, 2.0, 1.7]))
 
-    assert list(convert.command_to_msg(cmd([0.0, 1.0, 2.0, 0.5]), 1.0, 2.0, 0).current_a) == [0.0, 1.0, 2.0, 0.5]
-    for bad in ([np.nan, 0, 0, 0], [0, 2.5, 0, 0], [-0.1, 0, 0, 0]):
+    msg = convert.command_to_msg(cmd([0.0, 1.0, 2.0, 0.5]), 1.0, 2.0, 0)
+    assert list(msg.current_a) == [0.0, 1.0, 2.0, 0.5]
+    assert list(msg.current_limit_a) == [2.0, 2.0, 2.0, 1.7]
+    for bad in ([np.nan, 0, 0, 0], [0, 2.5, 0, 0], [-0.1, 0, 0, 0], [np.inf, 0, 0, 0]):
         with pytest.raises(DataError, match="damper current"):
             convert.command_to_msg(cmd(bad), 1.0, 2.0, 0)
