@@ -180,7 +180,8 @@ def late_breakdown(bag: Path, late_stamps_s: list[float], watchdog_s: float) -> 
     return {"sensor_sample_already_stale": upstream, "control_path": control, "samples": rows[:20]}
 
 
-def graph_latency(seconds: float, work: Path, watchdog_s: float = 0.035, rt_priority: int = 0) -> dict[str, float]:
+def graph_latency(seconds: float, work: Path, watchdog_s: float = 0.035, rt_priority: int = 0,
+                  source_rt_priority: int = 0) -> dict[str, float]:
     import psutil
 
     mon = work / "monitor.jsonl"
@@ -191,7 +192,7 @@ def graph_latency(seconds: float, work: Path, watchdog_s: float = 0.035, rt_prio
                    "['sim/truth_block:2', 'sim/state:1', 'sensors/daq:3', 'control/force_demand:3', "
                    "'control/damper_current:3']\n")
     run = GraphRun(bag=work / f"rt_bag{rt_priority}", scenario="ride", mode="realtime", duration_s=seconds + 5.0,
-                   rt_priority=rt_priority, extra_params=(req,))
+                   rt_priority=rt_priority, source_rt_priority=source_rt_priority, extra_params=(req,))
     cpu: dict[str, float] = {}
     base: dict[str, float] | None = None
     steal = [0, 0]
@@ -272,6 +273,9 @@ def main() -> int:
     ap.add_argument("--lockstep-only", action="store_true", help="skip the floor and the real-time run")
     ap.add_argument("--rt-priority", type=int, default=0,
                     help="also run the real-time graph with the control stack at this SCHED_FIFO priority")
+    ap.add_argument("--source-rt-priority", type=int, default=0,
+                    help="... and, in that run, the simulator and sensor emulator (the sensors' stand-ins) at this "
+                         "one (a hardware-in-the-loop rig)")
     args = ap.parse_args()
     with tempfile.TemporaryDirectory(prefix="baja-bench-graph-") as tmp:
         work = Path(tmp)
@@ -282,7 +286,8 @@ def main() -> int:
             return 0
         fl = floor(args.seconds, work)
         gr = graph_latency(args.seconds, work)
-        grt = graph_latency(args.seconds, work, rt_priority=args.rt_priority) if args.rt_priority else None
+        grt = (graph_latency(args.seconds, work, rt_priority=args.rt_priority,
+                             source_rt_priority=args.source_rt_priority) if args.rt_priority else None)
     print(f"floor (bare 2-hop rclpy relay, 100 Hz, {fl['samples']} msgs): p50 {fl['p50_ms']:.2f} ms, "
           f"p99 {fl['p99_ms']:.2f} ms, max {fl['max_ms']:.2f} ms, lost {fl['lost']}")
     print(f"graph sensor -> current ({gr['samples']} samples over {gr['duration_s']:.0f} s): p50 {gr['p50_ms']:.2f} ms, "
@@ -298,10 +303,15 @@ def main() -> int:
     print("real-time CPU per 10 ms period: " + ", ".join(f"{n} {ms:.2f} ms" for n, ms in gr["cpu_ms_per_period"].items())
           + f"; car side (control stack + recorder) {gr['car_side_cpu_ms_per_period']:.2f} ms (target <= 2 ms)")
     if grt is not None:
-        print(f"graph, control stack at SCHED_FIFO {args.rt_priority}: p50 {grt['p50_ms']:.2f} ms, p99 "
+        sources = f", simulator and emulator at {args.source_rt_priority}" if args.source_rt_priority else ""
+        print(f"graph, control stack at SCHED_FIFO {args.rt_priority}{sources}: p50 {grt['p50_ms']:.2f} ms, p99 "
               f"{grt['p99_ms']:.2f} ms ({grt['p99_ms'] / fl['p99_ms']:.2f}x the floor), max {grt['max_ms']:.2f} ms, "
               f"late {grt['late']} of {grt['samples']}, fail-safe commands {grt['failsafe_commands']}, car side "
               f"{grt['car_side_cpu_ms_per_period']:.2f} ms CPU per period")
+        if grt["late"]:
+            b = grt["late_breakdown"]
+            print(f"  late samples: {b.get('sensor_sample_already_stale', 0)} already stale on arrival, "
+                  f"{b.get('control_path', 0)} in the control path")
     print(f"lockstep speed: {speed:.2f}x real time (target >= 3x)")
     print("lockstep CPU per 10 ms control period (start-up excluded): "
           + ", ".join(f"{n} {ms:.2f} ms" for n, ms in cpu.items()) + f"; total {sum(cpu.values()):.2f} ms")

@@ -36,6 +36,9 @@ def register(sub: Any) -> None:
     run.add_argument("--rt-priority", type=int, default=0, metavar="N",
                      help="run the controllers at SCHED_FIFO priority N (1..98, as on the car; needs the "
                           "right to: root or CAP_SYS_NICE); default 0: normal scheduling")
+    run.add_argument("--source-rt-priority", type=int, default=0, metavar="M",
+                     help="run the simulator and the sensor emulator (the stand-ins for the car's sensors) at "
+                          "SCHED_FIFO priority M, as on a hardware-in-the-loop rig; default 0: normal scheduling")
     run.add_argument("--sensor-input", default="daq", choices=("daq", "per_sensor"),
                      help="daq: one sensors/daq message per sample (default); per_sensor: the four sensor topics")
     add_json_flag(run)
@@ -52,6 +55,7 @@ def run_cmd(args: argparse.Namespace) -> int:
         bias=args.bias, damper=args.damper, estimator=args.estimator, c_fac=args.c_fac,
         namespace=args.namespace, extra_params=tuple(Path(p) for p in args.params_file),
         composed=not args.standalone, sensor_input=args.sensor_input, rt_priority=args.rt_priority,
+        source_rt_priority=args.source_rt_priority,
     )
     result = run_graph(spec, progress=lambda s: print(f"[graph] {s}", file=sys.stderr))
     summary = summarize(result.bag, args.scenario, args.namespace)

@@ -76,6 +76,10 @@ class GraphRun:
     sensor_input: str = "daq"  # sensors/daq, or the four per-sensor topics ("per_sensor")
     #: SCHED_FIFO priority of the controller process(es) (chrt -f), as on the car; 0 = normal
     rt_priority: int = 0
+    #: SCHED_FIFO priority of the simulator and the sensor emulator, the stand-ins for the car's
+    #: sensors (which do not pause when the computer is busy), as on a hardware-in-the-loop
+    #: rig; below rt_priority, so the controllers still come first; 0 = normal
+    source_rt_priority: int = 0
     python: str = field(default_factory=lambda: sys.executable)
 
     @property
@@ -90,8 +94,10 @@ class GraphRun:
             raise ConfigError(f"mode: value {self.mode!r}; expected 'lockstep' or 'realtime'")
         if self.damper not in PLANT_OF_DAMPER:
             raise ConfigError(f"damper: value {self.damper!r}; expected 'ideal' or 'model'")
-        if not (isinstance(self.rt_priority, int) and 0 <= self.rt_priority <= 98):
-            raise ConfigError(f"rt_priority: value {self.rt_priority!r}; expected an integer 0 (normal) .. 98")
+        for name in ("rt_priority", "source_rt_priority"):
+            value = getattr(self, name)
+            if not (isinstance(value, int) and 0 <= value <= 98):
+                raise ConfigError(f"{name}: value {value!r}; expected an integer 0 (normal) .. 98")
         if self.sensor_input not in ("daq", "per_sensor"):
             raise ConfigError(f"sensor_input: value {self.sensor_input!r}; expected 'daq' or 'per_sensor'")
         if Path(self.bag).exists():
@@ -223,10 +229,13 @@ def _namespaced_copy(path: Path, prefix: str, run_dir: Path) -> Path:
 
 #: Processes that run the control path (real-time priority when asked).
 CONTROL_PROCESSES = ("control_stack", "system_controller", "damper_controller")
+SOURCE_PROCESSES = ("vehicle_simulator", "sensor_emulator")
 
 
 def node_command(run: GraphRun, node: str, files: list[Path]) -> list[str]:
-    prefix = ["chrt", "-f", str(run.rt_priority)] if run.rt_priority and node in CONTROL_PROCESSES else []
+    priority = (run.rt_priority if node in CONTROL_PROCESSES
+                else run.source_rt_priority if node in SOURCE_PROCESSES else 0)
+    prefix = ["chrt", "-f", str(priority)] if priority else []
     cmd = [*prefix, run.python, "-m", NODE_MODULES[node], "--ros-args"]
     if run.namespace.strip("/"):
         cmd += ["-r", f"__ns:=/{run.namespace.strip('/')}"]
