@@ -8,17 +8,19 @@ control stack) is stepped at once (lowest latency) and the current published on
 
 Freshness is judged on this node's clock as well as on the stamp: in real time a demand
 counts as sampled at ``min(stamp, receive time)``, so a sensor host whose clock runs ahead
-cannot delay the fail-safe (on sim time the stamp alone: it is the simulator's clock), and a demand stamped more than ``graph.max_future_stamp_s`` ahead of
-now is rejected and counted (diagnostics WARN, then ERROR while they go on). One deadline
-timer, re-armed by every accepted demand, fires when the newest demand becomes
-``watchdog.stale_timeout_s`` old (35 ms in ``config/control.yaml``) — the age test the core
-applies: it is then stepped with the last, now stale, demand, which yields the configured
-fail-safe current; the event is logged, counted and published on ``/diagnostics``. While
-stale the same timer fires at the control period and keeps publishing the fail-safe
-current; a fresh demand returns the controller to nominal. While demands arrive on time
-the timer never fires, so the nominal path costs no timer wake-up. Before the first demand nothing is published (nothing
-is lost yet; the driver holds its power-on safe current). On SIGINT/SIGTERM the fail-safe
-current is published (state FAILSAFE_SHUTDOWN) before the node exits. A current outside [0, I_max] or a NaN can never be published.
+cannot delay the fail-safe (on sim time the stamp alone: it is the simulator's clock), and a
+demand stamped more than ``graph.max_future_stamp_s`` ahead of now is rejected and counted
+(diagnostics WARN, then ERROR while they go on). One deadline timer, re-armed by every
+accepted demand, fires when the newest demand becomes ``watchdog.stale_timeout_s`` old (35
+ms in ``config/control.yaml``) — the age test the core applies: it is then stepped with the
+last, now stale, demand, which yields the configured fail-safe current; the event is logged,
+counted and published on ``/diagnostics``. While stale the same timer fires at the control
+period and keeps publishing the fail-safe current; a fresh demand returns the controller to
+nominal. While demands arrive on time the timer never fires, so the nominal path costs no
+timer wake-up. Before the first demand nothing is published (nothing is lost yet; the driver
+holds its power-on safe current). On SIGINT/SIGTERM the fail-safe current is published
+(state FAILSAFE_SHUTDOWN) before the node exits. A current outside [0, I_max] or a NaN can
+never be published.
 """
 
 from __future__ import annotations
