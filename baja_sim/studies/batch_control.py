@@ -135,8 +135,24 @@ def control_kinematics(x, P, A, aux):
 @njit(cache=True)
 def integrate_controlled(x, mr, n_steps, h, out_every, P, dv, dfc, tyre, road, road_s0, road_ds,
                          bw_levels, bw_table, rack, spin, steer_mode, path_y, path_x0, path_dx,
-                         lookahead, ctl, substeps, latency_steps, out_t, out_x, out_aux):
-    """One closed-loop run from t = 0 over ``n_steps`` steps; returns samples written."""
+                         lookahead, ctl, substeps, latency_steps, x_cols, aux_cols, out_t, out_x, out_aux):
+    """One closed-loop run from t = 0 over ``n_steps`` steps; returns samples written.
+
+    Per step it does what :func:`baja_sim.vehicle.kernel.integrate` does (same inputs, same
+    RK4 stage order, so the same bits), in one loop over the whole run instead of one call
+    per command change. A sample row holds the state columns ``x_cols`` and the aux columns
+    ``aux_cols`` (all of them, or only what the caller's metrics read: a 20 s ride at 1 kHz
+    is 15 MB of aux rows per run, and writing them was a third of the run's time).
+    """
+    veh = K.Vehicle(P, dv, dfc, tyre, bw_levels, bw_table)
+    rd = K.Road(road, road_s0, road_ds)
+    k1 = np.empty(K.N_STATE)
+    k2 = np.empty(K.N_STATE)
+    k3 = np.empty(K.N_STATE)
+    k4 = np.empty(K.N_STATE)
+    xt = np.empty(K.N_STATE)
+    aux = np.zeros(K.N_AUX)
+    work = K.new_work()
     cap = latency_steps // substeps + 2
     due = np.zeros(cap, dtype=np.int64)
     pend = np.zeros((cap, 4))
@@ -146,21 +162,16 @@ def integrate_controlled(x, mr, n_steps, h, out_every, P, dv, dfc, tyre, road, r
     c = np.zeros(4)
     u = np.zeros(K.N_INPUT)
     A = np.empty((3, 3))
-    aux = np.zeros(K.N_AUX)
-    step = 0
+    caux = np.zeros(K.N_AUX)
+    nmax = out_t.shape[0]
+    nx = x_cols.shape[0]
+    na = aux_cols.shape[0]
+    bouc_wen = P[K.P_MRMODE] > 0.5
     written = 0
-    while step < n_steps:
-        if step % substeps == 0:
-            kp = min(step, rack.shape[0] - 1)
-            if steer_mode == 1:
-                u[0] = K.pure_pursuit_rack(x, P, path_y, path_x0, path_dx, lookahead)
-            else:
-                u[0] = rack[kp]
-            u[1] = spin[kp]
-            for i in range(4):
-                u[2 + i] = cmd[i]
-            control_kinematics(x, P, A, aux)
-            control_law(ctl, aux, P, dv, dfc, c)
+    for step in range(n_steps):
+        if step % substeps == 0:  # controller sample: the command is due latency_steps later
+            control_kinematics(x, P, A, caux)
+            control_law(ctl, caux, P, dv, dfc, c)
             slot = (head + count) % cap
             due[slot] = step + latency_steps
             for i in range(4):
@@ -171,37 +182,135 @@ def integrate_controlled(x, mr, n_steps, h, out_every, P, dv, dfc, tyre, road, r
                 cmd[i] = pend[head, i]
             head = (head + 1) % cap
             count -= 1
-        nxt = (step // substeps + 1) * substeps
-        if count > 0 and due[head] < nxt:
-            nxt = due[head]
-        if nxt > n_steps:
-            nxt = n_steps
-        written += K.integrate(x, mr, step * h, nxt - step, h, out_every, P, dv, dfc, tyre, road,
-                               road_s0, road_ds, bw_levels, bw_table, rack, spin, cmd, steer_mode,
-                               path_y, path_x0, path_dx, lookahead, out_t, out_x, out_aux, written)
-        step = nxt
+        t = step * h
+        kp = min(step, rack.shape[0] - 1)
+        if steer_mode == 1:
+            u[0] = K.pure_pursuit_rack(x, P, path_y, path_x0, path_dx, lookahead)
+        else:
+            u[0] = rack[kp]
+        u[1] = spin[kp]
+        for i in range(4):
+            u[2 + i] = cmd[i]
+        sample = step % out_every == 0 and written < nmax
+        if sample:
+            out_t[written] = t
+            for m in range(nx):
+                out_x[written, m] = x[x_cols[m]]
+        # the first RK4 stage is evaluated at (t, x): it also gives the output sample
+        K.rk4_step(t, x, u, h, veh, rd, mr, k1, k2, k3, k4, xt, aux, work, sample)
+        if sample:
+            for m in range(na):
+                out_aux[written, m] = aux[aux_cols[m]]
+            written += 1
+        if bouc_wen:
+            K._advance_mr(x, mr, cmd, h, veh)
     return written
 
 
 @njit(cache=True, parallel=True, nogil=True)
 def integrate_controlled_batch(X, MR, n_steps, h, out_every, PB, dv, DFC, tyre, road, road_s0, road_ds,
                                bw_levels, bw_table, rack, spin, steer_mode, path_y, path_x0, path_dx,
-                               lookahead, CTL, substeps, latency_steps, out_t, out_x, out_aux):
+                               lookahead, CTL, substeps, latency_steps, x_cols, aux_cols, out_t, out_x, out_aux):
     """Parallel over runs b: parameters PB[b], damper tables DFC[b], control row CTL[b].
     Releases the GIL, so a sweep computes the metrics of one chunk while the next runs."""
     for bi in prange(X.shape[0]):
         integrate_controlled(X[bi], MR[bi], n_steps, h, out_every, PB[bi], dv, DFC[bi], tyre, road,
                              road_s0, road_ds, bw_levels, bw_table, rack, spin, steer_mode, path_y,
-                             path_x0, path_dx, lookahead, CTL[bi], substeps, latency_steps,
+                             path_x0, path_dx, lookahead, CTL[bi], substeps, latency_steps, x_cols, aux_cols,
                              out_t[bi], out_x[bi], out_aux[bi])
 
 
+#: VehicleTrace fields as kernel sample columns: (row 'x' or 'aux', first column, width), as
+#: :func:`baja_sim.vehicle.runner.trace_fields` maps them (test/unit/studies checks the two agree).
+TRACE_COLUMNS = {
+    "position_m": ("x", 0, 3),
+    "euler_rad": ("x", 3, 3),
+    "velocity_body_mps": ("x", 6, 3),
+    "angular_velocity_body_radps": ("x", 9, 3),
+    "distance_m": ("x", 22, 1),
+    "accel_body_mps2": ("aux", K.A_ACC, 3),
+    "angular_accel_body_radps2": ("aux", K.A_ALPHA, 3),
+    "wheel_travel_m": ("aux", K.A_TRAVEL, 4),
+    "wheel_vertical_velocity_mps": ("aux", K.A_WVEL, 4),
+    "wheel_vertical_accel_mps2": ("aux", K.A_WACC, 4),
+    "damper_stroke_m": ("aux", K.A_STROKE, 4),
+    "damper_velocity_mps": ("aux", K.A_SVEL, 4),
+    "mr_damper_force_n": ("aux", K.A_FMR, 4),
+    "passive_damper_force_n": ("aux", K.A_FPASS, 4),
+    "spring_force_n": ("aux", K.A_FSPR, 4),
+    "tyre_vertical_force_n": ("aux", K.A_FZ, 4),
+    "tyre_lateral_force_n": ("aux", K.A_FY, 4),
+    "tyre_longitudinal_force_n": ("aux", K.A_FX, 4),
+    "in_contact": ("aux", K.A_CONTACT, 4),
+    "road_height_m": ("aux", K.A_ZROAD, 4),
+    "steering_rack_m": ("aux", K.A_RACK, 1),
+    "road_wheel_angle_rad": ("aux", K.A_DELTA, 4),
+    "wheel_spin_radps": ("aux", K.A_SPIN, 4),
+}
+#: Fields that are one column (a (N,) array, not (N, 1)).
+_SCALAR_FIELDS = ("distance_m", "steering_rack_m")
+
+#: What :func:`baja_sim.evaluation.ride_summary` reads from a trace.
+RIDE_SUMMARY_FIELDS = ("position_m", "euler_rad", "velocity_body_mps", "angular_velocity_body_radps",
+                       "accel_body_mps2", "wheel_vertical_accel_mps2", "tyre_vertical_force_n", "in_contact",
+                       "wheel_travel_m", "damper_stroke_m")
+
+
+class ChannelTrace:
+    """Some fields of a :class:`baja_sim.state.VehicleTrace` (``time_s`` and the named ones),
+    as arrays of the same shapes and values; any other field is an AttributeError naming it."""
+
+    def __init__(self, time_s: np.ndarray, fields: dict[str, np.ndarray]) -> None:
+        self.time_s = time_s
+        self.fields = tuple(fields)
+        self.__dict__.update(fields)
+
+    def __getattr__(self, name: str):  # only called for attributes that are not there
+        if name in TRACE_COLUMNS:
+            raise AttributeError(f"ChannelTrace: field {name!r} was not kept (kept: {', '.join(self.fields)})")
+        raise AttributeError(name)
+
+    def __len__(self) -> int:
+        return int(self.time_s.shape[-1])
+
+
+def _columns(fields: Sequence[str]) -> tuple[np.ndarray, np.ndarray, dict[str, tuple[str, int, int]]]:
+    """State and aux columns to write for ``fields``, and where each field sits in the rows."""
+    xc: list[int] = []
+    ac: list[int] = []
+    where: dict[str, tuple[str, int, int]] = {}
+    for f in fields:
+        if f not in TRACE_COLUMNS:
+            raise ConfigError(f"batch control: trace field {f!r}; expected one of {list(TRACE_COLUMNS)}")
+        row, first, width = TRACE_COLUMNS[f]
+        cols = xc if row == "x" else ac
+        where[f] = (row, len(cols), width)
+        cols.extend(range(first, first + width))
+    return np.array(xc, dtype=np.int64), np.array(ac, dtype=np.int64), where
+
+
+def _channel_traces(out_t, out_x, out_aux, where) -> list[ChannelTrace]:
+    out = []
+    for b in range(out_t.shape[0]):
+        d = {}
+        for f, (row, first, width) in where.items():
+            src = out_x[b] if row == "x" else out_aux[b]
+            v = src[:, first] if f in _SCALAR_FIELDS else src[:, first:first + width]
+            d[f] = v > 0.5 if f == "in_contact" else v
+        out.append(ChannelTrace(out_t[b], d))
+    return out
+
+
 def simulate_controlled_batch(scenario, params_list: Sequence, controls: Sequence[BatchControl],
-                              control_period_s: float = 0.01, latency_s: float | None = None):
+                              control_period_s: float = 0.01, latency_s: float | None = None,
+                              fields: Sequence[str] | None = None):
     """Closed-loop runs (ideal plant, true states) of ``scenario``, one per (params, control).
 
-    Returns a list of :class:`baja_sim.state.VehicleTrace`. All parameter sets must share
-    the integration step, the damper-curve breakpoints and the tyre file.
+    Returns a list of :class:`baja_sim.state.VehicleTrace`, or with ``fields`` (names of
+    VehicleTrace fields, e.g. :data:`RIDE_SUMMARY_FIELDS`) a list of :class:`ChannelTrace`
+    holding ``time_s`` and those fields only (the same values; the kernel writes only their
+    columns). All parameter sets must share the integration step, the damper-curve
+    breakpoints and the tyre file.
     """
     from baja_sim.vehicle.model import build_model
     from baja_sim.vehicle.runner import batch_arrays
@@ -222,8 +331,15 @@ def simulate_controlled_batch(scenario, params_list: Sequence, controls: Sequenc
             f"batch control: control period {control_period_s} s is not a multiple of the step {a.h} s")
     latency_steps = int(round((control_period_s if latency_s is None else latency_s) / a.h))
     CTL = np.ascontiguousarray(np.stack([c.row() for c in controls]))
+    if fields is None:
+        x_cols, aux_cols, where = np.arange(K.N_STATE), np.arange(K.N_AUX), None
+    else:
+        x_cols, aux_cols, where = _columns(fields)
+        nb, n_out = a.out_t.shape
+        a.out_x = np.zeros((nb, n_out, x_cols.size))
+        a.out_aux = np.zeros((nb, n_out, aux_cols.size))
     m0, road = a.m0, a.road
     integrate_controlled_batch(a.X, a.MR, a.n_steps + 1, a.h, a.out_every, a.PB, m0.damper_v, a.DFC, m0.tyre,
                                road.z, road.s0, road.ds, m0.bw_levels, m0.bw_table, a.rack, a.spin, *a.path,
-                               CTL, substeps, latency_steps, a.out_t, a.out_x, a.out_aux)
-    return a.traces()
+                               CTL, substeps, latency_steps, x_cols, aux_cols, a.out_t, a.out_x, a.out_aux)
+    return a.traces() if where is None else _channel_traces(a.out_t, a.out_x, a.out_aux, where)

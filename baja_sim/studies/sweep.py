@@ -240,7 +240,17 @@ class _KernelChunk:
     scenario: Any
 
 
-def _simulate_kernel(spec: SweepSpec, points: Sequence[SweepPoint], ctx: KernelContext | None = None) -> _KernelChunk:
+def kernel_fields(spec: SweepSpec, keep: bool) -> tuple[str, ...] | None:
+    """The trace fields a kernel chunk must keep: those the ride summary reads when no trace
+    is kept (ride tests), else None (every field: handling metrics and compact traces)."""
+    from baja_sim.studies.batch_control import RIDE_SUMMARY_FIELDS
+
+    return RIDE_SUMMARY_FIELDS if spec.test == "ride" and not keep else None
+
+
+def _simulate_kernel(spec: SweepSpec, points: Sequence[SweepPoint], ctx: KernelContext | None = None,
+                     fields: Sequence[str] | None = None) -> _KernelChunk:
+    """Run ``points`` in one kernel call; ``fields``: trace fields to keep (None: all)."""
     from baja_sim.studies.batch_control import BatchControl, simulate_controlled_batch
 
     if ctx is None or ctx.spec != spec:
@@ -253,7 +263,7 @@ def _simulate_kernel(spec: SweepSpec, points: Sequence[SweepPoint], ctx: KernelC
         controls.append(BatchControl.from_settings(st, params[-1].mr_damper.force_limits_n))
         argss.append(a)
     traces = simulate_controlled_batch(ctx.scenario, params, controls, control_period_s=settings[0].control.period_s,
-                                       latency_s=settings[0].latency_s)
+                                       latency_s=settings[0].latency_s, fields=fields)
     return _KernelChunk(points, argss, params, controls, traces, ctx.scenario)
 
 
@@ -270,7 +280,7 @@ def _kernel_records(spec: SweepSpec, ch: _KernelChunk, keep: bool) -> list[dict]
 
 def _evaluate_kernel(spec: SweepSpec, points: Sequence[SweepPoint], keep: bool,
                      ctx: KernelContext | None = None) -> list[dict]:
-    return _kernel_records(spec, _simulate_kernel(spec, points, ctx), keep)
+    return _kernel_records(spec, _simulate_kernel(spec, points, ctx, kernel_fields(spec, keep)), keep)
 
 
 def evaluate_chunks(spec: SweepSpec, chunks: Sequence[Sequence[SweepPoint]], keep_traces: bool | None = None):
@@ -292,12 +302,13 @@ def evaluate_chunks(spec: SweepSpec, chunks: Sequence[Sequence[SweepPoint]], kee
     from concurrent.futures import ThreadPoolExecutor
 
     ctx = KernelContext(spec)
+    fields = kernel_fields(spec, keep)
     with ThreadPoolExecutor(max_workers=1, thread_name_prefix="sweep-kernel") as pool:
-        fut = pool.submit(_simulate_kernel, spec, chunks[0], ctx)
+        fut = pool.submit(_simulate_kernel, spec, chunks[0], ctx, fields)
         for i, c in enumerate(chunks):
             sim = fut.result()
             if i + 1 < len(chunks):
-                fut = pool.submit(_simulate_kernel, spec, chunks[i + 1], ctx)
+                fut = pool.submit(_simulate_kernel, spec, chunks[i + 1], ctx, fields)
             try:
                 recs = _kernel_records(spec, sim, keep)
             except BaseException:
