@@ -19,15 +19,15 @@ G = GRAVITY_MPS2
 SEED_LOWPASS_HZ = 20.0
 
 
-def seed_lowpass(x: np.ndarray, fs_hz: float, cutoff_hz: float = SEED_LOWPASS_HZ) -> np.ndarray:
-    """Zero-phase 4th-order Butterworth low-pass along axis 0 (the seed's 20 Hz filtering;
-    its filter order is not stated: assumption)."""
+def seed_lowpass(x: np.ndarray, fs_hz: float, cutoff_hz: float = SEED_LOWPASS_HZ, axis: int = 0) -> np.ndarray:
+    """Zero-phase 4th-order Butterworth low-pass along ``axis`` (time; the seed's 20 Hz
+    filtering; its filter order is not stated: assumption)."""
     from scipy import signal
 
     if cutoff_hz >= 0.5 * fs_hz:
         return np.asarray(x, float)
     sos = _lowpass_sos(float(fs_hz), float(cutoff_hz)).copy()  # sosfiltfilt wants a writable array
-    return signal.sosfiltfilt(sos, np.asarray(x, float), axis=0)
+    return signal.sosfiltfilt(sos, np.asarray(x, float), axis=axis)
 
 
 @lru_cache(maxsize=8)
@@ -78,37 +78,56 @@ def stop_contacts(unit_compression_m: np.ndarray, onset_m: float) -> dict[str, l
     return {"bump_stop_contacts": count(bump), "rebound_stop_contacts": count(reb)}
 
 
+def _kept(time_s: np.ndarray, skip_s: float):
+    """The samples at or after ``time_s[0] + skip_s``: a slice when they are the tail of the
+    record (time increasing: views instead of copies), else the boolean mask."""
+    sel = time_s >= time_s[0] + skip_s
+    i0 = int(np.argmax(sel))
+    return slice(i0, None) if sel[i0:].all() else sel
+
+
+def _rows(x: np.ndarray, sel) -> np.ndarray:
+    """(4, n) C-contiguous copy of the kept samples of a (N, 4) channel: one copy per channel,
+    each corner's statistics then run on a contiguous row (the bits of a per-corner copy)."""
+    return np.ascontiguousarray(np.asarray(x)[sel].T)
+
+
 def ride_summary(trace: VehicleTrace, skip_s: float = 1.0, bump_stop_onset_m: float = 0.16,
                  unit_ratio: tuple[float, float, float, float] | None = None) -> dict[str, Any]:
     fs = _rate(trace)
-    sel = trace.time_s >= trace.time_s[0] + skip_s
-    az = trace.accel_body_mps2[sel, 2]
+    sel = _kept(trace.time_s, skip_s)
+    col = lambda a, j: np.ascontiguousarray(a[sel, j])  # noqa: E731
+    az = col(trace.accel_body_mps2, 2)
     wb, _ = apply_weighting(az, "Wb", fs_hz=fs)  # once for the RMS, the VDV and the crest factor
     wb_rms = rms(wb)
+    wheel_acc = _rows(trace.wheel_vertical_accel_mps2, sel)
+    fz = _rows(trace.tyre_vertical_force_n, sel)
+    travel = _rows(trace.wheel_travel_m, sel)
+    t = trace.time_s[sel]
     out: dict[str, Any] = {
         "weighted_rms_wb": float(wb_rms),
         "weighted_rms_wk": float(weighted_rms(az, "Wk", fs_hz=fs)),
         "vdv_wb": float(vdv_of_weighted(wb, fs)),
         "crest_factor_wb": float(np.max(np.abs(wb)) / wb_rms),
         "unweighted_rms": float(rms(az)),
-        "wheel_rms": [float(rms(trace.wheel_vertical_accel_mps2[sel, i])) for i in range(4)],
+        "wheel_rms": [float(rms(w)) for w in wheel_acc],
         # as the seed processed its measurements (20 Hz low-pass): comparable to 18.7-27.9 m/s^2
-        "wheel_rms_lp20hz": [float(np.std(w)) for w in seed_lowpass(trace.wheel_vertical_accel_mps2[sel], fs).T],
+        "wheel_rms_lp20hz": [float(np.std(w)) for w in seed_lowpass(wheel_acc, fs, axis=-1)],
         "weighted_rms_wb_lp20hz": float(weighted_rms(seed_lowpass(az, fs), "Wb", fs_hz=fs)),
         **contact_figures(trace, sel),
-        "tyre_force_min_n": [float(np.min(trace.tyre_vertical_force_n[sel, i])) for i in range(4)],
-        "tyre_force_max_n": [float(np.max(trace.tyre_vertical_force_n[sel, i])) for i in range(4)],
-        "suspension_travel_rms_m": [float(np.std(trace.wheel_travel_m[sel, i])) for i in range(4)],
-        "suspension_travel_min_m": [float(np.min(trace.wheel_travel_m[sel, i])) for i in range(4)],
-        "suspension_travel_max_m": [float(np.max(trace.wheel_travel_m[sel, i])) for i in range(4)],
-        "damper_stroke_rms_m": [float(np.std(trace.damper_stroke_m[sel, i])) for i in range(4)],
-        "pitch_rms_deg": float(np.degrees(np.std(trace.euler_rad[sel, 1]))),
-        "roll_rms_deg": float(np.degrees(np.std(trace.euler_rad[sel, 0]))),
-        "pitch_rate_rms_deg_s": float(np.degrees(rms(trace.angular_velocity_body_radps[sel, 1]))),
-        "roll_rate_rms_deg_s": float(np.degrees(rms(trace.angular_velocity_body_radps[sel, 0]))),
-        "mean_speed_kmh": float(3.6 * np.mean(trace.velocity_body_mps[sel, 0])),
+        "tyre_force_min_n": [float(np.min(f)) for f in fz],
+        "tyre_force_max_n": [float(np.max(f)) for f in fz],
+        "suspension_travel_rms_m": [float(np.std(s)) for s in travel],
+        "suspension_travel_min_m": [float(np.min(s)) for s in travel],
+        "suspension_travel_max_m": [float(np.max(s)) for s in travel],
+        "damper_stroke_rms_m": [float(np.std(s)) for s in _rows(trace.damper_stroke_m, sel)],
+        "pitch_rms_deg": float(np.degrees(np.std(col(trace.euler_rad, 1)))),
+        "roll_rms_deg": float(np.degrees(np.std(col(trace.euler_rad, 0)))),
+        "pitch_rate_rms_deg_s": float(np.degrees(rms(col(trace.angular_velocity_body_radps, 1)))),
+        "roll_rate_rms_deg_s": float(np.degrees(rms(col(trace.angular_velocity_body_radps, 0)))),
+        "mean_speed_kmh": float(3.6 * np.mean(col(trace.velocity_body_mps, 0))),
         "lateral_drift_m": float(trace.position_m[-1, 1] - trace.position_m[0, 1]),
-        "duration_s": float(trace.time_s[sel][-1] - trace.time_s[sel][0]),
+        "duration_s": float(t[-1] - t[0]),
         "sample_rate_hz": fs,
     }
     return out

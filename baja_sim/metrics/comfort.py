@@ -44,7 +44,8 @@ def weighted_rms(accel, weighting: str, fs_hz: float | None = None, time_s=None,
 def vdv_of_weighted(weighted, fs_hz: float, axis: int = -1):
     """Vibration dose value of an already weighted signal [m/s^1.75]."""
     y = np.asarray(weighted, dtype=np.float64)
-    return (np.sum(y**4, axis=axis) / fs_hz) ** 0.25
+    y2 = y * y  # y**4 as two squares: the general power is 100x slower (same value to an ulp)
+    return (np.sum(y2 * y2, axis=axis) / fs_hz) ** 0.25
 
 
 def vdv(accel, weighting: str, fs_hz: float | None = None, time_s=None,
