@@ -8,13 +8,17 @@ run, back to back:
 - the Python closed loop (baja_sim.closed_loop via ``baja ride``'s functions: what a per-step
   controller hook costs) on a few points, extrapolated.
 
-Target (issue 8, "Scale"): <= 60 s wall for the 441 points on this 2-core machine. Each sweep
+Target (issue 13, part 6): <= 30 s wall for the 441 points on this 2-core machine (issue 8
+asked for 60 s). Each sweep
 runs in its own process (cold numba dispatch after a warm-up run, as the CLI does) on the
 first ``--rows`` c_fac rows of 21 points (21 = the full grid); the figure for 441 points is
 projected linearly. Wall and CPU seconds (all threads) are printed: other processes on the
 machine slow the wall figures, so the load average is printed around every measurement, and
 CPU / 2 is the wall time the same work would take on two otherwise idle cores. The records of
 the two trees are compared (largest relative difference of every metric).
+
+The kernel runs on numba's thread count (NUMBA_NUM_THREADS, default: the cores); each
+line says how many threads it had.
 
 Run: .venv/bin/python bench/bench_sweep.py [--rows K] [--baseline-tree DIR] [--baseline-runs N]
      [--split]
@@ -32,6 +36,7 @@ import time
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parents[1]
+TARGET_S = 30.0  # issue 13 part 6: the 441-point sweep on the 2 cores
 
 # runs inside the tree under test (cwd and sys.path[0] = that tree); prints one JSON line
 CHILD = r"""
@@ -49,8 +54,9 @@ load0 = os.getloadavg()[0]
 w0, c0 = time.perf_counter(), time.process_time()
 recs = run_sweep(spec, out, progress=False)
 w1, c1 = time.perf_counter(), time.process_time()
+import numba
 print(json.dumps({"points": len(recs), "wall_s": w1 - w0, "cpu_s": c1 - c0, "load0": load0,
-                  "load1": os.getloadavg()[0]}))
+                  "load1": os.getloadavg()[0], "threads": numba.get_num_threads()}))
 """
 
 
@@ -89,7 +95,7 @@ def split(duration: float) -> None:
     """Kernel vs metrics per run on one 16-point chunk, in this process (this tree)."""
     import numpy as np
 
-    from baja_sim.studies.sweep import SweepSpec, _kernel_records, _simulate_kernel, evaluate_points
+    from baja_sim.studies.sweep import SweepSpec, _kernel_records, _simulate_kernel, evaluate_points, kernel_fields
 
     gains = tuple(float(g) for g in np.linspace(0.0, 4000.0, 21))
     spec = SweepSpec("ride", "skyhook", gains, (0.5,), duration_s=duration)
@@ -97,7 +103,7 @@ def split(duration: float) -> None:
     evaluate_points(warm, warm.points())
     pts = spec.points()[:16]
     w0, c0 = time.perf_counter(), time.process_time()
-    ch = _simulate_kernel(spec, pts)
+    ch = _simulate_kernel(spec, pts, fields=kernel_fields(spec, False))  # as the sweep runs it
     w1, c1 = time.perf_counter(), time.process_time()
     _kernel_records(spec, ch, False)
     w2, c2 = time.perf_counter(), time.process_time()
@@ -132,17 +138,18 @@ def main() -> None:
             r = res[name] = run_tree(tree, args.rows, args.duration, Path(d) / name.replace(" ", "_"))
             print(f"{name:>10} ({tree}): {r['points']} points in {r['wall_s']:.1f} s wall, {r['cpu_s']:.1f} s CPU "
                   f"-> 441 points: {r['wall_s'] * scale:.1f} s wall, CPU/2 {r['cpu_s'] * scale / 2:.1f} s "
-                  f"(load {r['load0']:.2f} -> {r['load1']:.2f})")
+                  f"({r['threads']} kernel thread{'s' * (r['threads'] != 1)}; load {r['load0']:.2f} -> {r['load1']:.2f})")
         new = res["this tree"]
         if "baseline" in res:
             old = res["baseline"]
             diff, key = max_rel_diff(new["records"], old["records"])
             print(f"ratio baseline / this tree: wall {old['wall_s'] / new['wall_s']:.2f}x, "
                   f"CPU {old['cpu_s'] / new['cpu_s']:.2f}x; records differ by at most {diff:.3g} (relative, {key or '-'})")
-        ok = new["wall_s"] * scale <= 60.0
-        print(f"target 60 s for 441 points: {'met' if ok else 'NOT met'} in this run "
-              f"(projected {new['wall_s'] * scale:.1f} s wall at load {new['load0']:.2f}; "
-              f"CPU/2 {new['cpu_s'] * scale / 2:.1f} s)")
+        ok = new["wall_s"] * scale <= TARGET_S
+        what = "441 points" if n == 441 else f"441 points (projected from {n})"
+        print(f"target {TARGET_S:g} s wall for {what}: {'met' if ok else 'NOT met'} in this run: "
+              f"{new['wall_s'] * scale:.1f} s wall on {new['threads']} kernel thread{'s' * (new['threads'] != 1)} "
+              f"at load {new['load0']:.2f} (CPU/2 {new['cpu_s'] * scale / 2:.1f} s)")
 
     if args.baseline_runs > 0:
         import numpy as np
