@@ -91,7 +91,8 @@ def quick_studies(vehicles: Sequence, duration_s: float = 20.0, chunk: int = 16,
     dict per vehicle, keyed as :func:`baja_sim.studies.seed_report.run_studies` keys them."""
     from baja_sim.calibrate.experiments import fixed_road_scenario, with_c_fac
     from baja_sim.studies.batch_control import BatchControl, simulate_controlled_batch
-    from baja_sim.studies.sweep import KernelContext, _kernel_records, _KernelChunk, point_args, point_settings
+    from baja_sim.studies.sweep import (KernelContext, _kernel_records, _KernelChunk, kernel_fields, point_args,
+                                        point_settings)
 
     out: list[dict[str, list[dict]]] = [{name: [] for name in QUICK_GRID} for _ in vehicles]
     cfac_cache: dict[tuple[int, float], Any] = {}
@@ -117,7 +118,8 @@ def quick_studies(vehicles: Sequence, duration_s: float = 20.0, chunk: int = 16,
                 controls = [BatchControl.from_settings(st) for st in settings]
                 traces = simulate_controlled_batch(ctx.scenario, params, controls,
                                                    control_period_s=settings[0].control.period_s,
-                                                   latency_s=settings[0].latency_s)
+                                                   latency_s=settings[0].latency_s,
+                                                   fields=kernel_fields(spec, keep=False))
                 recs = _kernel_records(spec, _KernelChunk(points, [point_args(spec, p) for p in points], params,
                                                           controls, traces, ctx.scenario), keep=False)
                 for (m, _), r in zip(part, recs):
