@@ -15,8 +15,11 @@ minute. Per corner, every control period (seed 100 Hz):
 - the command takes effect ``latency_steps`` integration steps later (default one
   control period) and is held.
 
-The vehicle itself is advanced with :func:`baja_sim.vehicle.kernel.integrate` between
-events, exactly as :func:`baja_sim.vehicle.runner.simulate` does with a controller.
+The vehicle is advanced step by step as :func:`baja_sim.vehicle.kernel.integrate` advances
+it (same RK4 stages, so the same bits as :func:`baja_sim.vehicle.runner.simulate` with a
+controller), in one loop per run. ``fields`` keeps only some trace fields
+(:class:`ChannelTrace`): a sweep's ride summary reads 10 of the 23, and the kernel then
+writes 35 of the 119 columns per 1 kHz sample.
 The decision strategy and the sensor/estimator chain are NOT in this kernel (use the
 Python closed loop for those).
 """

@@ -8,7 +8,8 @@ settings plus every metric key of ``baja ride --json`` / ``baja handling --json`
 Two paths, same numbers (test/unit/studies proves it):
 
 - ideal damper + true states (the seed's Ch. 5.2.2 / 5.3.2 "ideal forces"): all points of a
-  chunk in one numba kernel (:mod:`baja_sim.studies.batch_control`);
+  chunk in one numba kernel (:mod:`baja_sim.studies.batch_control`); a ride chunk whose
+  traces are not kept writes only the channels the ride summary reads;
 - anything else (``--damper model``, ``estimator='sensors'``): the Python closed loop of
   ``baja ride``/``baja handling`` per point (the CLI's own functions).
 
@@ -289,7 +290,9 @@ def evaluate_chunks(spec: SweepSpec, chunks: Sequence[Sequence[SweepPoint]], kee
     Kernel path: the parameter files are read once (:class:`KernelContext`) and the next
     chunk's kernel (GIL released, both cores) runs in a worker thread while this thread
     computes the metrics of the current chunk, so the metrics no longer leave a core idle.
-    Two chunks of 1 kHz traces are alive at a time (about 0.3 GB each for 16 x 20 s).
+    Two chunks of 1 kHz traces are alive at a time: for a ride (only the fields the ride
+    summary reads, :func:`kernel_fields`) about 90 MB each for 16 x 20 s, with full traces
+    (handling tests) about 0.3 GB.
     """
     keep = spec.handling if keep_traces is None else keep_traces
     chunks = [c for c in chunks if c]
