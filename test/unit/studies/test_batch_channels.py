@@ -12,7 +12,7 @@ import pytest
 
 from baja_sim.cli import control_options, ride_cmd
 from baja_sim.evaluation import ride_summary
-from baja_sim.maneuvers import ride
+from baja_sim.maneuvers import ride, slalom
 from baja_sim.state import VehicleTrace
 from baja_sim.studies import batch_control as B
 from baja_sim.studies.sweep import SweepSpec, _evaluate_kernel, kernel_fields
@@ -59,14 +59,20 @@ def _event_loop_reference(sc, vp, bc, period_s: float, latency_s: float):
     return VehicleTrace(**trace_fields(out_t[:written], out_x[:written], out_aux[:written]))
 
 
-@pytest.mark.parametrize("control,gain,c_fac,latency", [("skyhook", 2500.0, 0.3, None), ("hybrid", 1500.0, 0.0, 0.025)])
-def test_one_loop_equals_the_event_chain_of_integrate_calls(control, gain, c_fac, latency):
+@pytest.mark.parametrize("control,gain,c_fac,latency,test", [
+    ("skyhook", 2500.0, 0.3, None, "ride"),
+    ("hybrid", 1500.0, 0.0, 0.025, "ride"),
+    ("skyhook", 6000.0, 0.5, None, "slalom"),  # the path-following driver (pure pursuit per step)
+])
+def test_one_loop_equals_the_event_chain_of_integrate_calls(control, gain, c_fac, latency, test):
     vp, st, bc = _setting(control, gain, c_fac, latency)
-    sc = ride("belgian_block", 25.0, 1.2)
+    sc = ride("belgian_block", 25.0, 1.2) if test == "ride" else dataclasses.replace(slalom(), duration_s=2.5)
     period = st.control.period_s
     ref = _event_loop_reference(sc, vp, bc, period, period if latency is None else latency)
     got = B.simulate_controlled_batch(sc, [vp], [bc], control_period_s=period, latency_s=latency)[0]
     assert np.max(np.abs(got.mr_damper_force_n)) > 100.0  # the law did act
+    if test == "slalom":
+        assert np.max(np.abs(got.steering_rack_m)) > 1e-3  # and the driver steered
     for f in dataclasses.fields(VehicleTrace):
         np.testing.assert_array_equal(getattr(got, f.name), getattr(ref, f.name), err_msg=f.name)
 
