@@ -338,9 +338,11 @@ def simulate_controlled_batch(scenario, params_list: Sequence, controls: Sequenc
         x_cols, aux_cols, where = np.arange(K.N_STATE), np.arange(K.N_AUX), None
     else:
         x_cols, aux_cols, where = _columns(fields)
+        # channel-major rows (each column contiguous in time, seen through a transposed view):
+        # the summaries then read every channel without a strided gather
         nb, n_out = a.out_t.shape
-        a.out_x = np.zeros((nb, n_out, x_cols.size))
-        a.out_aux = np.zeros((nb, n_out, aux_cols.size))
+        a.out_x = np.zeros((nb, x_cols.size, n_out)).transpose(0, 2, 1)
+        a.out_aux = np.zeros((nb, aux_cols.size, n_out)).transpose(0, 2, 1)
     m0, road = a.m0, a.road
     integrate_controlled_batch(a.X, a.MR, a.n_steps + 1, a.h, a.out_every, a.PB, m0.damper_v, a.DFC, m0.tyre,
                                road.z, road.s0, road.ds, m0.bw_levels, m0.bw_table, a.rack, a.spin, *a.path,
