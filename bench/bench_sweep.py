@@ -43,12 +43,13 @@ CHILD = r"""
 import json, os, sys, time
 import numpy as np
 from baja_sim.studies.runner import run_sweep
-from baja_sim.studies.sweep import SweepSpec, evaluate_points
+from baja_sim.studies.sweep import SweepSpec, evaluate_chunks, evaluate_points
 rows, duration, out = int(sys.argv[1]), float(sys.argv[2]), sys.argv[3]
 gains = tuple(float(g) for g in np.linspace(0.0, 4000.0, 21))
 cfacs = tuple(float(f"{c:.3g}") for c in np.linspace(0.0, 1.0, 21))[:rows]
 warm = SweepSpec("ride", "skyhook", (0.0,), (0.5,), duration_s=1.5)
 evaluate_points(warm, warm.points())  # numba cache load / compile, not timed
+list(evaluate_chunks(warm, [warm.points()]))  # the sweep's own kernel path, likewise
 spec = SweepSpec("ride", "skyhook", gains, cfacs, duration_s=duration)
 load0 = os.getloadavg()[0]
 w0, c0 = time.perf_counter(), time.process_time()

@@ -304,6 +304,75 @@ def _channel_traces(out_t, out_x, out_aux, where) -> list[ChannelTrace]:
     return out
 
 
+@njit(cache=True, nogil=True)
+def integrate_controlled_run(bi, X, MR, n_steps, h, out_every, PB, dv, DFC, tyre, road, road_s0, road_ds,
+                             bw_levels, bw_table, rack, spin, steer_mode, path_y, path_x0, path_dx,
+                             lookahead, CTL, substeps, latency_steps, x_cols, aux_cols, out_t, out_x, out_aux):
+    """Run ``bi`` of a batch, as :func:`integrate_controlled_batch` runs it, without the GIL:
+    Python worker threads can then take the runs one at a time (no idle thread at the end
+    of a chunk while another still has its static share to run)."""
+    return integrate_controlled(X[bi], MR[bi], n_steps, h, out_every, PB[bi], dv, DFC[bi], tyre, road,
+                                road_s0, road_ds, bw_levels, bw_table, rack, spin, steer_mode, path_y,
+                                path_x0, path_dx, lookahead, CTL[bi], substeps, latency_steps, x_cols, aux_cols,
+                                out_t[bi], out_x[bi], out_aux[bi])
+
+
+class ControlledBatch:
+    """The arrays of a batch of closed-loop runs (see :func:`simulate_controlled_batch`), to
+    run all at once (:meth:`run_all`, numba threads) or run by run (:meth:`run`, any thread);
+    :meth:`traces` once every run is done."""
+
+    def __init__(self, scenario, params_list: Sequence, controls: Sequence[BatchControl],
+                 control_period_s: float = 0.01, latency_s: float | None = None,
+                 fields: Sequence[str] | None = None) -> None:
+        from baja_sim.vehicle.model import build_model
+        from baja_sim.vehicle.runner import batch_arrays
+
+        if len(params_list) == 0 or len(params_list) != len(controls):
+            raise ModelInputError(
+                f"simulate_controlled_batch: {len(params_list)} parameter sets and {len(controls)} controls; "
+                "expected the same number >= 1")
+        cache: dict[int, object] = {}  # one model per distinct parameter object
+        for p in params_list:
+            if id(p) not in cache:
+                cache[id(p)] = build_model(p, plant="ideal")
+        models = [cache[id(p)] for p in params_list]
+        a = batch_arrays(scenario, params_list, models, who="simulate_controlled_batch")
+        substeps = int(round(control_period_s / a.h))
+        if substeps < 1 or abs(substeps * a.h - control_period_s) > 1e-9:
+            raise ConfigError(
+                f"batch control: control period {control_period_s} s is not a multiple of the step {a.h} s")
+        latency_steps = int(round((control_period_s if latency_s is None else latency_s) / a.h))
+        CTL = np.ascontiguousarray(np.stack([c.row() for c in controls]))
+        if fields is None:
+            x_cols, aux_cols, self._where = np.arange(K.N_STATE), np.arange(K.N_AUX), None
+        else:
+            x_cols, aux_cols, self._where = _columns(fields)
+            # channel-major rows (each column contiguous in time, seen through a transposed view):
+            # the summaries then read every channel without a strided gather
+            nb, n_out = a.out_t.shape
+            a.out_x = np.zeros((nb, x_cols.size, n_out)).transpose(0, 2, 1)
+            a.out_aux = np.zeros((nb, aux_cols.size, n_out)).transpose(0, 2, 1)
+        self._a = a
+        m0, road = a.m0, a.road
+        self._args = (a.X, a.MR, a.n_steps + 1, a.h, a.out_every, a.PB, m0.damper_v, a.DFC, m0.tyre, road.z,
+                      road.s0, road.ds, m0.bw_levels, m0.bw_table, a.rack, a.spin, *a.path, CTL, substeps,
+                      latency_steps, x_cols, aux_cols, a.out_t, a.out_x, a.out_aux)
+
+    def __len__(self) -> int:
+        return int(self._a.X.shape[0])
+
+    def run_all(self) -> None:
+        integrate_controlled_batch(*self._args)
+
+    def run(self, b: int) -> None:
+        integrate_controlled_run(b, *self._args)
+
+    def traces(self) -> list:
+        a = self._a
+        return a.traces() if self._where is None else _channel_traces(a.out_t, a.out_x, a.out_aux, self._where)
+
+
 def simulate_controlled_batch(scenario, params_list: Sequence, controls: Sequence[BatchControl],
                               control_period_s: float = 0.01, latency_s: float | None = None,
                               fields: Sequence[str] | None = None):
@@ -315,36 +384,6 @@ def simulate_controlled_batch(scenario, params_list: Sequence, controls: Sequenc
     columns). All parameter sets must share the integration step, the damper-curve
     breakpoints and the tyre file.
     """
-    from baja_sim.vehicle.model import build_model
-    from baja_sim.vehicle.runner import batch_arrays
-
-    if len(params_list) == 0 or len(params_list) != len(controls):
-        raise ModelInputError(
-            f"simulate_controlled_batch: {len(params_list)} parameter sets and {len(controls)} controls; "
-            "expected the same number >= 1")
-    cache: dict[int, object] = {}  # one model per distinct parameter object
-    for p in params_list:
-        if id(p) not in cache:
-            cache[id(p)] = build_model(p, plant="ideal")
-    models = [cache[id(p)] for p in params_list]
-    a = batch_arrays(scenario, params_list, models, who="simulate_controlled_batch")
-    substeps = int(round(control_period_s / a.h))
-    if substeps < 1 or abs(substeps * a.h - control_period_s) > 1e-9:
-        raise ConfigError(
-            f"batch control: control period {control_period_s} s is not a multiple of the step {a.h} s")
-    latency_steps = int(round((control_period_s if latency_s is None else latency_s) / a.h))
-    CTL = np.ascontiguousarray(np.stack([c.row() for c in controls]))
-    if fields is None:
-        x_cols, aux_cols, where = np.arange(K.N_STATE), np.arange(K.N_AUX), None
-    else:
-        x_cols, aux_cols, where = _columns(fields)
-        # channel-major rows (each column contiguous in time, seen through a transposed view):
-        # the summaries then read every channel without a strided gather
-        nb, n_out = a.out_t.shape
-        a.out_x = np.zeros((nb, x_cols.size, n_out)).transpose(0, 2, 1)
-        a.out_aux = np.zeros((nb, aux_cols.size, n_out)).transpose(0, 2, 1)
-    m0, road = a.m0, a.road
-    integrate_controlled_batch(a.X, a.MR, a.n_steps + 1, a.h, a.out_every, a.PB, m0.damper_v, a.DFC, m0.tyre,
-                               road.z, road.s0, road.ds, m0.bw_levels, m0.bw_table, a.rack, a.spin, *a.path,
-                               CTL, substeps, latency_steps, x_cols, aux_cols, a.out_t, a.out_x, a.out_aux)
-    return a.traces() if where is None else _channel_traces(a.out_t, a.out_x, a.out_aux, where)
+    batch = ControlledBatch(scenario, params_list, controls, control_period_s, latency_s, fields)
+    batch.run_all()
+    return batch.traces()

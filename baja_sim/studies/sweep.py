@@ -249,13 +249,11 @@ def kernel_fields(spec: SweepSpec, keep: bool) -> tuple[str, ...] | None:
     return RIDE_SUMMARY_FIELDS if spec.test == "ride" and not keep else None
 
 
-def _simulate_kernel(spec: SweepSpec, points: Sequence[SweepPoint], ctx: KernelContext | None = None,
-                     fields: Sequence[str] | None = None) -> _KernelChunk:
-    """Run ``points`` in one kernel call; ``fields``: trace fields to keep (None: all)."""
-    from baja_sim.studies.batch_control import BatchControl, simulate_controlled_batch
+def _prepare_kernel(spec: SweepSpec, points: Sequence[SweepPoint], ctx: KernelContext,
+                    fields: Sequence[str] | None):
+    """(chunk without traces, ControlledBatch) of ``points``; ``fields``: trace fields to keep."""
+    from baja_sim.studies.batch_control import BatchControl, ControlledBatch
 
-    if ctx is None or ctx.spec != spec:
-        ctx = KernelContext(spec)
     settings = point_settings(spec, points, base=ctx.base)
     params, controls, argss = [], [], []
     for p, st in zip(points, settings):
@@ -263,9 +261,20 @@ def _simulate_kernel(spec: SweepSpec, points: Sequence[SweepPoint], ctx: KernelC
         params.append(ctx.vehicle_params(p, a))
         controls.append(BatchControl.from_settings(st, params[-1].mr_damper.force_limits_n))
         argss.append(a)
-    traces = simulate_controlled_batch(ctx.scenario, params, controls, control_period_s=settings[0].control.period_s,
-                                       latency_s=settings[0].latency_s, fields=fields)
-    return _KernelChunk(points, argss, params, controls, traces, ctx.scenario)
+    batch = ControlledBatch(ctx.scenario, params, controls, control_period_s=settings[0].control.period_s,
+                            latency_s=settings[0].latency_s, fields=fields)
+    return _KernelChunk(points, argss, params, controls, [], ctx.scenario), batch
+
+
+def _simulate_kernel(spec: SweepSpec, points: Sequence[SweepPoint], ctx: KernelContext | None = None,
+                     fields: Sequence[str] | None = None) -> _KernelChunk:
+    """Run ``points`` in one kernel call (numba threads); ``fields``: trace fields to keep (None: all)."""
+    if ctx is None or ctx.spec != spec:
+        ctx = KernelContext(spec)
+    ch, batch = _prepare_kernel(spec, points, ctx, fields)
+    batch.run_all()
+    ch.traces = batch.traces()
+    return ch
 
 
 def _kernel_records(spec: SweepSpec, ch: _KernelChunk, keep: bool) -> list[dict]:
@@ -284,12 +293,15 @@ def _evaluate_kernel(spec: SweepSpec, points: Sequence[SweepPoint], keep: bool,
     return _kernel_records(spec, _simulate_kernel(spec, points, ctx, kernel_fields(spec, keep)), keep)
 
 
-def evaluate_chunks(spec: SweepSpec, chunks: Sequence[Sequence[SweepPoint]], keep_traces: bool | None = None):
+def evaluate_chunks(spec: SweepSpec, chunks: Sequence[Sequence[SweepPoint]], keep_traces: bool | None = None,
+                    workers: int | None = None):
     """Yield ``(chunk, records)`` in order, as :func:`evaluate_points` would give them.
+    ``workers``: kernel worker threads (None: numba's thread count, NUMBA_NUM_THREADS).
 
-    Kernel path: the parameter files are read once (:class:`KernelContext`) and the next
-    chunk's kernel (GIL released, both cores) runs in a worker thread while this thread
-    computes the metrics of the current chunk, so the metrics no longer leave a core idle.
+    Kernel path: the parameter files are read once (:class:`KernelContext`); the runs of the
+    next chunk (GIL released) are taken one at a time by one worker thread per numba thread
+    while this thread computes the metrics of the current chunk, so the metrics leave no core
+    idle and no worker waits at a chunk's end for another one's share of the runs.
     Two chunks of 1 kHz traces are alive at a time: for a ride (only the fields the ride
     summary reads, :func:`kernel_fields`) about 90 MB each for 16 x 20 s, with full traces
     (handling tests) about 0.3 GB.
@@ -302,20 +314,37 @@ def evaluate_chunks(spec: SweepSpec, chunks: Sequence[Sequence[SweepPoint]], kee
         return
     if not chunks:
         return
+    from collections import deque
     from concurrent.futures import ThreadPoolExecutor
+
+    import numba
 
     ctx = KernelContext(spec)
     fields = kernel_fields(spec, keep)
-    with ThreadPoolExecutor(max_workers=1, thread_name_prefix="sweep-kernel") as pool:
-        fut = pool.submit(_simulate_kernel, spec, chunks[0], ctx, fields)
-        for i, c in enumerate(chunks):
-            sim = fut.result()
-            if i + 1 < len(chunks):
-                fut = pool.submit(_simulate_kernel, spec, chunks[i + 1], ctx, fields)
-            try:
-                recs = _kernel_records(spec, sim, keep)
-            except BaseException:
-                fut.cancel()
-                raise
-            del sim
-            yield c, recs
+    queued: deque = deque()  # (chunk, prepared chunk, batch, futures of its runs), in order
+
+    def launch(pool, c) -> None:
+        ch, batch = _prepare_kernel(spec, c, ctx, fields)
+        queued.append((c, ch, batch, [pool.submit(batch.run, b) for b in range(len(batch))]))
+
+    # one worker per numba thread takes the runs one at a time, in order: the next chunk's runs
+    # are queued behind the current one's, so no worker waits for another at a chunk's end
+    n_workers = numba.get_num_threads() if workers is None else max(1, int(workers))
+    with ThreadPoolExecutor(max_workers=n_workers, thread_name_prefix="sweep-kernel") as pool:
+        try:
+            for c in chunks[:2]:
+                launch(pool, c)
+            for i in range(len(chunks)):
+                c, ch, batch, futs = queued.popleft()
+                for f in futs:
+                    f.result()
+                ch.traces = batch.traces()
+                recs = _kernel_records(spec, ch, keep)
+                del ch, batch, futs
+                if i + 2 < len(chunks):
+                    launch(pool, chunks[i + 2])
+                yield c, recs
+        finally:
+            for _, _, _, futs in queued:
+                for f in futs:
+                    f.cancel()

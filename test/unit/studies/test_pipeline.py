@@ -1,5 +1,6 @@
-"""The pipelined kernel path (evaluate_chunks: parameter files read once, next chunk's kernel in a
-worker thread) gives the records of evaluate_points chunk by chunk, in order; the point store
+"""The pipelined kernel path (evaluate_chunks: parameter files read once, the runs taken one at a
+time by worker threads while the metrics of the previous chunk are computed) gives the records
+of evaluate_points (one numba-parallel kernel call) chunk by chunk, in order; the point store
 writes one line per point of a chunk."""
 
 import json
@@ -19,6 +20,15 @@ def test_chunks_equal_evaluate_points_in_order():
     assert len(flat) == len(ref) == 6
     assert flat == ref  # bit-equal records (different chunking, threads, cached parameters)
     assert len({r["weighted_rms_wb"] for r in flat}) == 6  # the points differ
+
+
+def test_two_kernel_workers_give_the_same_records():
+    """Runs taken one at a time by two worker threads at once (GIL released): same records."""
+    spec = SweepSpec("ride", "hybrid", (500.0, 2500.0, 4000.0), (0.0, 0.4), duration_s=1.2)
+    pts = spec.points()
+    chunks = [pts[0:4], pts[4:6]]
+    got = [r for _, recs in evaluate_chunks(spec, chunks, workers=2) for r in recs]
+    assert got == evaluate_points(spec, pts)
 
 
 def test_handling_chunks_keep_traces_like_evaluate_points():
