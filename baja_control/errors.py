@@ -55,3 +55,15 @@ def brief(value: object, limit: int = BRIEF_CHARS) -> str:
     r.maxstring, r.maxother, r.maxlong = limit, limit, 40
     text = r.repr(value)
     return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+class CanFrameError(DataError):
+    """A CAN frame cannot be used: wrong length, checksum, counter or a value out of range.
+
+    ``kind`` says which check failed (``"length"``, ``"checksum"``, ``"counter"``,
+    ``"range"``) so a receiver can count each kind.
+    """
+
+    def __init__(self, message: str, kind: str) -> None:
+        super().__init__(message)
+        self.kind = kind

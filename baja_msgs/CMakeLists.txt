@@ -15,6 +15,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/VehicleState.msg"
   "msg/TruthBlock.msg"
   "msg/DaqSample.msg"
+  "msg/DamperFeedback.msg"
   DEPENDENCIES std_msgs geometry_msgs
 )
 
