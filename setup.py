@@ -18,6 +18,8 @@ NODES: dict[str, str] = {
     "damper_controller": "baja_control.nodes.damper_controller:main",
     "control_stack": "baja_control.nodes.control_stack:main",
     "recorder": "baja_control.nodes.recorder:main",
+    "damper_driver": "baja_control.nodes.damper_driver:main",
+    "damper_driver_sim": "baja_sim.nodes.damper_driver_sim:main",
 }
 
 setup(
@@ -32,10 +34,11 @@ setup(
         (f"share/{PACKAGE}/config/channels", glob("config/channels/*")),
         (f"share/{PACKAGE}/config/calibration", glob("config/calibration/*")),
         (f"share/{PACKAGE}/config/dds", glob("config/dds/*")),
+        (f"share/{PACKAGE}/config/can", glob("config/can/*")),
         (f"share/{PACKAGE}/launch", glob("launch/*.py")),
     ],
     package_data={"baja_control": ["py.typed"], "baja_sim": ["py.typed"]},
-    install_requires=["numpy", "scipy", "pyyaml", "setuptools", "numba", "mcap", "rosbags"],
+    install_requires=["numpy", "scipy", "pyyaml", "setuptools", "numba", "mcap", "rosbags", "python-can", "cantools"],
     extras_require={
         "test": ["pytest", "pytest-timeout", "hypothesis", "import-linter", "grimp"],
         "tools": ["matplotlib", "psutil", "tqdm", "mcap", "rosbags", "pycrg", "numba", "dask", "distributed",

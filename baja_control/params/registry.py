@@ -22,6 +22,7 @@ NODE_PARAMS: dict[str, str] = {
     "system_controller": "baja_control.graph.node_params:SystemControllerNodeParams",
     "damper_controller": "baja_control.graph.node_params:DamperControllerNodeParams",
     "recorder": "baja_control.graph.node_params:RecorderParams",
+    "damper_driver": "baja_control.drivers.params:DamperDriverNodeParams",
 }
 
 

@@ -1,0 +1,21 @@
+"""Open the CAN bus the driver parameters name (python-can), with a one-line error."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from baja_control.drivers.params import CanBusParams
+from baja_control.errors import ConfigError
+
+
+def open_bus(params: CanBusParams) -> Any:
+    """``can.Bus`` on ``params.interface`` / ``params.channel``; ConfigError naming both if it
+    cannot be opened (no such interface, SocketCAN link down, no permission)."""
+    import can
+
+    try:
+        return can.Bus(interface=params.interface, channel=params.channel, receive_own_messages=False)
+    except (can.CanError, OSError, ValueError, ImportError) as exc:
+        first = (str(exc).strip().splitlines() or [type(exc).__name__])[0]
+        raise ConfigError(f"parameters 'bus.interface' = {params.interface!r}, 'bus.channel' = {params.channel!r}: "
+                          f"cannot open the CAN bus: {first}") from None

@@ -1,0 +1,365 @@
+"""The damper driver over CAN: current commands -> command frames, status frames -> board state.
+
+Pure core (no rclpy, no clock reads: every call takes ``now_s``, a monotonic time [s]); the
+python-can ``Bus`` is injected (SocketCAN on the car, ``can.Bus(interface="virtual")`` in
+tests). Frames are those of :class:`~baja_control.drivers.damper_frames.DamperDbc`.
+
+Commands: :meth:`DamperCanDriver.request` clamps the four currents to [0, I_max] (the
+vehicle file's rating; the damper controller already did, this is the last line before the
+coils), refuses NaN/Inf with :class:`ModelInputError`, and sends one command frame with the
+next rolling counter and the CRC. :meth:`tick` reads every waiting frame, updates the state
+and re-sends the command as a heartbeat when none was sent for ``heartbeat_period_s``.
+
+Status: each board frame is checked (length, checksum, counter: a repeated counter is
+rejected, a jump counts lost frames) and counted by kind; frames with another id are
+counted as unknown, error frames as error frames (a bus-off error frame sets BUS_OFF).
+
+State, the first cause that holds (ranked):
+
+- ``BUS_OFF``: the last send failed, or a bus-off error frame came after the last good send;
+- ``BOARD_MISSING``: no frame at all from the board for ``board_timeout_s`` (or none yet);
+- ``FEEDBACK_STALE``: frames arrive, but no valid frame of each status message for
+  ``feedback_timeout_s`` (bad checksums, a frozen counter);
+- ``BOARD_FAULT``: a fault bit in the newest valid status (open coil, short,
+  over-temperature, undervoltage, the board's command timeout or rejected commands);
+- ``COMMAND_STALE``: no current command for ``command_timeout_s`` (or none yet);
+- ``OK``: none of them.
+
+In every state but OK the frames carry ``fail_safe_current_a`` on all four channels (mode
+SAFE before the first command: the board's own safe current). The board-side causes clear
+only after ``recovery_hold_s`` without any of them (an intermittent fault cannot toggle the
+dampers); a fresh command clears COMMAND_STALE at once.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from dataclasses import dataclass, field
+from enum import IntEnum
+from typing import Any, Sequence
+
+import numpy as np
+
+from baja_control.drivers.checksum import counter_step, next_counter
+from baja_control.drivers.damper_frames import (CORNERS, MODE_CURRENT, MODE_SAFE, CoilStatus, CurrentStatus,
+                                                DamperDbc)
+from baja_control.drivers.params import DamperDriverParams
+from baja_control.errors import CanFrameError, ConfigError, ModelInputError, brief
+from baja_control.vehicle import MrDamperLimits
+
+#: Linux SocketCAN error-frame classes (linux/can/error.h), in the error frame's id.
+CAN_ERR_BUSOFF = 0x040
+CAN_ERR_RESTARTED = 0x100
+#: Longest a send may block when the controller's transmit queue is full [s].
+SEND_TIMEOUT_S = 0.002
+#: Most frames taken from the bus in one poll (a flooded bus cannot hold the caller).
+MAX_FRAMES_PER_POLL = 256
+
+
+class DriverState(IntEnum):
+    """Driver states; the values are baja_msgs/DamperFeedback's STATE_*."""
+
+    OK = 0
+    BOARD_MISSING = 1
+    BUS_OFF = 2
+    FEEDBACK_STALE = 3
+    BOARD_FAULT = 4
+    COMMAND_STALE = 5
+
+
+#: Causes on the board's side of the link: they clear only after the recovery hold.
+BOARD_CAUSES = (DriverState.BUS_OFF, DriverState.BOARD_MISSING, DriverState.FEEDBACK_STALE, DriverState.BOARD_FAULT)
+
+
+@dataclass
+class DriverCounters:
+    """Counts since start [1]."""
+
+    bad_checksum_frames: int = 0
+    repeated_counter_frames: int = 0
+    lost_frames: int = 0
+    malformed_frames: int = 0
+    unknown_frames: int = 0
+    error_frames: int = 0
+    frames_sent: int = 0
+    send_errors: int = 0
+    failsafe_entries: int = 0
+    refused_commands: int = 0
+
+
+@dataclass(frozen=True)
+class Transition:
+    """One state change: when [s, driver clock], from, to, why."""
+
+    time_s: float
+    old: DriverState
+    new: DriverState
+    reason: str
+
+
+@dataclass
+class _Stream:
+    """One status message's reception: newest valid frame, its time, its counter."""
+
+    status: Any = None
+    time_s: float = -math.inf
+    counter: int | None = None
+
+
+def coil_temperature_c(resistance_ohm: np.ndarray | float, rating: MrDamperLimits) -> np.ndarray:
+    """Coil temperature [degC] from its resistance on the rating's line (5 -> 7 ohm for
+    25 -> 71 degC), extended linearly beyond both ends."""
+    r = np.asarray(resistance_ohm, dtype=float)
+    span_r = rating.coil_resistance_hot_ohm - rating.coil_resistance_cold_ohm
+    span_t = rating.hot_temperature_c - rating.ambient_temperature_c
+    if span_r <= 0.0:
+        return np.full_like(r, rating.ambient_temperature_c)
+    return rating.ambient_temperature_c + (r - rating.coil_resistance_cold_ohm) * (span_t / span_r)
+
+
+def board_faults(current: CurrentStatus | None, coil: CoilStatus | None) -> list[str]:
+    """The fault bits of the newest status frames, in words (empty: none)."""
+    out: list[str] = []
+    if coil is not None:
+        for name, bits in (("open coil", coil.open_coil), ("short circuit", coil.short_circuit),
+                           ("over-temperature", coil.over_temperature)):
+            corners = [c for c, b in zip(CORNERS, bits) if b]
+            if corners:
+                out.append(f"{name} {'+'.join(corners)}")
+    if current is not None:
+        if current.undervoltage:
+            volts = f" ({coil.supply_voltage_v:.1f} V)" if coil is not None else ""
+            out.append(f"undervoltage{volts}")
+        if current.command_timeout:
+            out.append("board command timeout (board at its safe current)")
+        if current.command_checksum_error:
+            out.append("board rejected command frames (checksum, mode or range)")
+        if current.command_counter_error:
+            out.append("board rejected command frames (repeated counter)")
+    return out
+
+
+class DamperCanDriver:
+    """Commands the 4-channel current-driver board and watches its status (see the module doc)."""
+
+    def __init__(self, params: DamperDriverParams, rating: MrDamperLimits, dbc: DamperDbc, bus: Any) -> None:
+        if rating.max_current_a > dbc.max_command_current_a + 1e-12:
+            raise ConfigError(f"mr_damper.max_current_a: value {rating.max_current_a!r} exceeds the DBC's command "
+                              f"range {dbc.max_command_current_a} A ({dbc.path}); expected <= the DBC's maximum")
+        if params.fail_safe_current_a > rating.max_current_a:
+            raise ConfigError(f"key 'fail_safe_current_a': value {params.fail_safe_current_a!r} exceeds "
+                              f"mr_damper.max_current_a = {rating.max_current_a!r}; expected <= the coil's maximum [A]")
+        self.params = params
+        self.rating = rating
+        self.dbc = dbc
+        self.bus = bus
+        self.max_current_a = float(rating.max_current_a)
+        self.fail_safe_a = np.full(4, float(params.fail_safe_current_a))
+        self.counters = DriverCounters()
+        self.state = DriverState.BOARD_MISSING
+        self.reason = "no frame from the board yet"
+        self.transitions: deque[Transition] = deque(maxlen=256)
+        self.commanded_a = np.zeros(4)  # currents of the newest frame sent [A]
+        self.commanded_mode = MODE_SAFE
+        self._counter = 15  # the first frame carries 0
+        self._requested: np.ndarray | None = None
+        self._t_request = -math.inf
+        self._t_sent = -math.inf
+        self._t_board = -math.inf  # newest frame of any kind from the board
+        self._current = _Stream()
+        self._coil = _Stream()
+        self._bus_off: str | None = None
+        self._board_bad = DriverState.BOARD_MISSING  # the board-side cause being recovered from
+        self._clear_since: float | None = None
+        self._ids = {dbc.current_status_id: self._current, dbc.coil_status_id: self._coil}
+
+    # -- commands -----------------------------------------------------------------------
+    def request(self, current_a: Sequence[float] | np.ndarray, now_s: float) -> np.ndarray:
+        """A new command from the damper controller: clamp, send at once. Returns the currents
+        sent [A] (the fail-safe while the state is not OK). NaN/Inf or a wrong length raises
+        ModelInputError and sends nothing (the previous command ages into COMMAND_STALE)."""
+        arr = np.asarray(current_a, dtype=float)
+        if arr.shape != (4,):
+            self.counters.refused_commands += 1
+            raise ModelInputError(f"damper current command: shape {arr.shape}; expected 4 currents [FL, FR, RL, RR] [A]")
+        if not np.all(np.isfinite(arr)):
+            self.counters.refused_commands += 1
+            raise ModelInputError(f"damper current command: {brief(arr.tolist())} is not finite; expected "
+                                  f"0 <= I <= {self.max_current_a} A per corner")
+        self._requested = np.clip(arr, 0.0, self.max_current_a)
+        self._t_request = now_s
+        self.update(now_s)
+        return self._send(now_s)
+
+    def tick(self, now_s: float) -> int:
+        """Read the bus, update the state, send the heartbeat if due. Returns the number of
+        valid status frames taken."""
+        taken = self.poll(now_s)
+        self.update(now_s)
+        if now_s - self._t_sent >= self.params.heartbeat_period_s:
+            self._send(now_s)
+        return taken
+
+    def close(self, now_s: float) -> None:
+        """On the way out: one frame in mode SAFE (the board's own safe current at once,
+        rather than after its timeout)."""
+        self._emit(np.zeros(4), MODE_SAFE, now_s)
+
+    def _send(self, now_s: float) -> np.ndarray:
+        if self.state == DriverState.OK and self._requested is not None:
+            return self._emit(self._requested, MODE_CURRENT, now_s)
+        if self._requested is None:  # nothing commanded yet: the board's own safe current
+            return self._emit(np.zeros(4), MODE_SAFE, now_s)
+        return self._emit(self.fail_safe_a, MODE_CURRENT, now_s)
+
+    def _emit(self, current_a: np.ndarray, mode: int, now_s: float) -> np.ndarray:
+        import can
+
+        counter = next_counter(self._counter)
+        data = self.dbc.encode_command(current_a, mode, counter)
+        self._counter = counter
+        self._t_sent = now_s
+        self.commanded_a = np.asarray(current_a, dtype=float).copy()
+        self.commanded_mode = mode
+        try:
+            self.bus.send(can.Message(arbitration_id=self.dbc.command_id, data=data, is_extended_id=False),
+                          timeout=SEND_TIMEOUT_S)
+        except (can.CanError, OSError) as exc:
+            self.counters.send_errors += 1
+            self._bus_off = f"send failed: {(str(exc).splitlines() or [type(exc).__name__])[0]}"
+        else:
+            self.counters.frames_sent += 1
+            self._bus_off = None
+        return self.commanded_a
+
+    # -- status -------------------------------------------------------------------------
+    def poll(self, now_s: float) -> int:
+        """Take every frame waiting on the bus (at most MAX_FRAMES_PER_POLL); return the valid
+        status frames among them."""
+        import can
+
+        taken = 0
+        for _ in range(MAX_FRAMES_PER_POLL):
+            try:
+                msg = self.bus.recv(timeout=0.0)
+            except (can.CanError, OSError) as exc:
+                self._bus_off = f"receive failed: {(str(exc).splitlines() or [type(exc).__name__])[0]}"
+                break
+            if msg is None:
+                break
+            taken += self.receive(msg, now_s)
+        return taken
+
+    def receive(self, msg: Any, now_s: float) -> int:
+        """One received frame (a ``can.Message``); 1 if it was a valid status frame."""
+        if msg.is_error_frame:
+            self.counters.error_frames += 1
+            if msg.arbitration_id & CAN_ERR_BUSOFF:
+                self._bus_off = "bus-off error frame from the CAN controller"
+            elif msg.arbitration_id & CAN_ERR_RESTARTED:
+                self._bus_off = None
+            return 0
+        stream = self._ids.get(msg.arbitration_id) if not msg.is_extended_id else None
+        if stream is None or msg.is_remote_frame:
+            self.counters.unknown_frames += 1
+            return 0
+        if now_s - self._t_board > self.params.board_timeout_s:
+            # the board was gone: its counters restart from here (a jump is no frame loss)
+            self._current.counter = self._coil.counter = None
+        self._t_board = now_s
+        try:
+            if stream is self._current:
+                status: Any = self.dbc.decode_current_status(msg.data)
+            else:
+                status = self.dbc.decode_coil_status(msg.data)
+        except CanFrameError as exc:
+            if exc.kind == "checksum":
+                self.counters.bad_checksum_frames += 1
+            else:
+                self.counters.malformed_frames += 1
+            return 0
+        if stream.counter is not None:
+            step = counter_step(stream.counter, status.counter)
+            if step == 0:
+                self.counters.repeated_counter_frames += 1
+                return 0
+            self.counters.lost_frames += step - 1
+        stream.counter = status.counter
+        stream.status = status
+        stream.time_s = now_s
+        return 1
+
+    # -- state --------------------------------------------------------------------------
+    def _board_cause(self, now_s: float) -> tuple[DriverState, str] | None:
+        p = self.params
+        if self._bus_off is not None:
+            return DriverState.BUS_OFF, f"bus-off: {self._bus_off}"
+        if now_s - self._t_board > p.board_timeout_s:
+            if math.isinf(self._t_board):
+                return DriverState.BOARD_MISSING, "board missing: no frame from the board yet"
+            return DriverState.BOARD_MISSING, (f"board missing: no frame from the board for "
+                                               f"{(now_s - self._t_board) * 1e3:.0f} ms")
+        for name, stream in (("DamperStatusCurrent", self._current), ("DamperStatusCoil", self._coil)):
+            if now_s - stream.time_s > p.feedback_timeout_s:
+                age = "none yet" if math.isinf(stream.time_s) else f"none for {(now_s - stream.time_s) * 1e3:.0f} ms"
+                c = self.counters
+                return DriverState.FEEDBACK_STALE, (
+                    f"feedback stale: frames arrive but no valid {name} ({age}; {c.bad_checksum_frames} bad "
+                    f"checksums, {c.repeated_counter_frames} repeated counters so far)")
+        faults = board_faults(self._current.status, self._coil.status)
+        if faults:
+            return DriverState.BOARD_FAULT, "board fault: " + ", ".join(faults)
+        return None
+
+    def update(self, now_s: float) -> DriverState:
+        """The state at ``now_s`` (see the module doc); records each change."""
+        cause = self._board_cause(now_s)
+        if cause is not None:
+            state, reason = cause
+            self._board_bad = state
+            self._clear_since = None
+        else:
+            if self._clear_since is None:
+                self._clear_since = now_s
+            held = now_s - self._clear_since
+            if self._board_bad != DriverState.OK and held < self.params.recovery_hold_s:
+                state = self._board_bad
+                reason = (f"recovering from {self._board_bad.name}: clear for {held * 1e3:.0f} ms of "
+                          f"{self.params.recovery_hold_s * 1e3:.0f} ms")
+            else:
+                self._board_bad = DriverState.OK
+                if self._requested is None:
+                    state, reason = DriverState.COMMAND_STALE, "waiting for the first current command"
+                elif now_s - self._t_request > self.params.command_timeout_s:
+                    state, reason = DriverState.COMMAND_STALE, (
+                        f"command stale: no control/damper_current for {(now_s - self._t_request) * 1e3:.0f} ms")
+                else:
+                    state, reason = DriverState.OK, ""
+        if state != self.state:
+            if self.state == DriverState.OK:
+                self.counters.failsafe_entries += 1
+            self.transitions.append(Transition(now_s, self.state, state, reason))
+            self.state = state
+        self.reason = reason
+        return state
+
+    # -- feedback -----------------------------------------------------------------------
+    @property
+    def current_status(self) -> CurrentStatus | None:
+        """Newest valid DamperStatusCurrent (None before the first)."""
+        return self._current.status
+
+    @property
+    def coil_status(self) -> CoilStatus | None:
+        """Newest valid DamperStatusCoil (None before the first)."""
+        return self._coil.status
+
+    @property
+    def status_time_s(self) -> float:
+        """When the newest valid status frame was received [s] (-inf before the first)."""
+        return max(self._current.time_s, self._coil.time_s)
+
+    @property
+    def has_commanded(self) -> bool:
+        return self._requested is not None

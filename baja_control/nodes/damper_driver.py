@@ -1,0 +1,192 @@
+"""damper_driver node: control/damper_current -> CAN command frames; board status -> damper/feedback.
+
+A thin adapter over :class:`~baja_control.drivers.damper_can.DamperCanDriver` (frames of
+``config/can/damper_driver.dbc``, the vehicle file's MR damper ratings): each
+``DamperCurrentCommand`` is clamped and sent at once; a timer every ``graph.poll_period_s``
+reads the bus, updates the driver state and sends the heartbeat when no command came for
+``heartbeat_period_s``. The board's feedback is published on ``damper/feedback``
+(``baja_msgs/DamperFeedback``) whenever new valid status frames arrived, and
+``/diagnostics`` at ``graph.status_rate_hz`` and at every state change: ERROR naming the
+cause (board missing, bus-off, stale feedback, a fault bit, commands stopped) while the
+driver commands the fail-safe current. The bus is ``bus.interface`` / ``bus.channel``
+(``socketcan`` / ``can0`` on the car; ``virtual`` in tests, in-process: the simulated board,
+``damper_driver_sim``, shares this process). On SIGINT/SIGTERM a last frame in mode SAFE
+puts the board at its own safe current at once.
+
+The driver runs on the monotonic clock (CAN runs in real time, also under sim time).
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+import numpy as np
+from baja_msgs.msg import DamperCurrentCommand, DamperFeedback
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rclpy.duration import Duration
+
+from baja_control.drivers.bus import open_bus
+from baja_control.drivers.damper_can import DamperCanDriver, DriverState, coil_temperature_c
+from baja_control.drivers.damper_frames import DamperDbc
+from baja_control.drivers.params import DamperDriverNodeParams, DamperDriverParams
+from baja_control.drivers.topics import DAMPER_FEEDBACK
+from baja_control.errors import ModelInputError
+from baja_control.graph.topics import DAMPER_CURRENT, DIAGNOSTICS
+from baja_control.nodes.params_bridge import ParamsNode, run_node
+from baja_control.nodes.qos import overriding, qos_for, subscription_qos
+from baja_control.params.paths import resolve_config
+from baja_control.vehicle import load_vehicle_description
+
+
+class DamperDriverNode(ParamsNode[DamperDriverNodeParams]):
+    def __init__(self, bus: Any = None) -> None:
+        super().__init__("damper_driver", DamperDriverNodeParams)
+        p = self.params
+        vehicle = load_vehicle_description(resolve_config(p.graph.vehicle_file, "graph.vehicle_file"),
+                                           self.get_namespace())
+        dbc = DamperDbc(resolve_config(p.dbc_file, "dbc_file"))
+        self.bus = bus if bus is not None else open_bus(p.bus)
+        self._own_bus = bus is None
+        self.driver = DamperCanDriver(p.narrow(DamperDriverParams), vehicle.mr_damper, dbc, self.bus)
+        self._rating = vehicle.mr_damper
+        self._feedback_pub = self.create_publisher(DamperFeedback, DAMPER_FEEDBACK.name, qos_for(DAMPER_FEEDBACK))
+        self._diag_pub = self.create_publisher(DiagnosticArray, DIAGNOSTICS.name, qos_for(DIAGNOSTICS))
+        self.create_subscription(DamperCurrentCommand, DAMPER_CURRENT.name, self.on_command,
+                                 subscription_qos(DAMPER_CURRENT), qos_overriding_options=overriding())
+        self._state = self.driver.state
+        self._feedback = DamperFeedback()
+        self.create_timer(p.graph.poll_period_s, self._poll)
+        self.create_timer(1.0 / p.graph.status_rate_hz, self._publish_diagnostics)
+        self._warm_up()
+
+    def _warm_up(self) -> None:
+        """First-use costs (type support, serialisers, the first log record) paid at start-up."""
+        from rclpy.serialization import serialize_message
+
+        serialize_message(self._feedback_message())
+        serialize_message(self._diagnostics_message())
+        self.get_logger().info(
+            f"ready: {self.params.bus.interface}/{self.params.bus.channel}, DBC {self.driver.dbc.path}, "
+            f"coil limit {self.driver.max_current_a} A, fail-safe {self.params.fail_safe_current_a} A")
+
+    @staticmethod
+    def _now() -> float:
+        return time.monotonic()
+
+    def on_command(self, msg: DamperCurrentCommand) -> None:
+        now = self._now()
+        try:
+            self.driver.request(msg.current_a, now)
+        except ModelInputError as exc:
+            self.get_logger().error(f"refused: {exc}", throttle_duration_sec=1.0)
+        self._after(now)
+
+    def _poll(self) -> None:
+        now = self._now()
+        taken = self.driver.tick(now)
+        if taken:
+            self._feedback_pub.publish(self._feedback_message(now))
+        self._after(now)
+
+    def _after(self, now: float) -> None:
+        if self.driver.state != self._state:
+            old, self._state = self._state, self.driver.state
+            text = f"{old.name} -> {self._state.name}" + (f": {self.driver.reason}" if self.driver.reason else "")
+            if self._state == DriverState.OK:
+                self.get_logger().info(text)
+            else:
+                self.get_logger().warning(text)
+            self._feedback_pub.publish(self._feedback_message(now))
+            self._publish_diagnostics()
+
+    def close(self) -> None:
+        """On the way out: the board to its own safe current now, then release the bus."""
+        try:
+            self.driver.close(self._now())
+        except Exception as exc:  # noqa: BLE001 - report; the board's own timeout remains
+            print(f"damper_driver: could not send the safe frame on exit: {exc}", flush=True)
+        if self.context.ok():
+            try:
+                self._publish_diagnostics()
+                self._diag_pub.wait_for_all_acked(Duration(seconds=0.2))
+            except Exception:  # noqa: BLE001 - best effort on the way out
+                pass
+        if self._own_bus:
+            self.bus.shutdown()
+
+    # -- messages ------------------------------------------------------------------------
+    def _feedback_message(self, now: float | None = None) -> DamperFeedback:
+        d = self.driver
+        msg = self._feedback
+        clock_ns = self.get_clock().now().nanoseconds
+        if now is not None and d.status_time_s > -1e300:
+            clock_ns -= int((now - d.status_time_s) * 1e9)  # the frame's reception on this node's clock
+        msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(max(clock_ns, 0), 1_000_000_000)
+        cur, coil = d.current_status, d.coil_status
+        if cur is not None:
+            msg.measured_current_a = np.asarray(cur.current_a, dtype=float)
+            msg.undervoltage = cur.undervoltage
+            msg.command_timeout = cur.command_timeout
+            msg.command_checksum_error = cur.command_checksum_error
+            msg.command_counter_error = cur.command_counter_error
+            msg.board_output_mode = cur.output_mode
+        if coil is not None:
+            r = np.asarray(coil.resistance_ohm, dtype=float)
+            valid = np.asarray(coil.resistance_valid, dtype=bool)
+            msg.coil_resistance_ohm = r
+            msg.resistance_valid = valid.tolist()
+            msg.coil_temperature_c = np.where(valid, coil_temperature_c(r, self._rating), 0.0)
+            msg.supply_voltage_v = coil.supply_voltage_v
+            msg.open_coil = list(coil.open_coil)
+            msg.short_circuit = list(coil.short_circuit)
+            msg.over_temperature = list(coil.over_temperature)
+        msg.commanded_current_a = d.commanded_a
+        msg.state = int(d.state)
+        msg.reason = d.reason
+        c = d.counters
+        msg.bad_checksum_frames = c.bad_checksum_frames
+        msg.repeated_counter_frames = c.repeated_counter_frames
+        msg.lost_frames = c.lost_frames
+        msg.malformed_frames = c.malformed_frames
+        msg.unknown_frames = c.unknown_frames
+        msg.frames_sent = c.frames_sent
+        msg.send_errors = c.send_errors
+        msg.failsafe_entries = c.failsafe_entries
+        return msg
+
+    def _publish_diagnostics(self) -> None:
+        self._diag_pub.publish(self._diagnostics_message())
+
+    def _diagnostics_message(self) -> DiagnosticArray:
+        d = self.driver
+        status = DiagnosticStatus()
+        status.name = f"{self.get_name()}: CAN board"
+        status.hardware_id = f"damper driver board on {self.params.bus.interface}/{self.params.bus.channel}"
+        if d.state == DriverState.OK:
+            status.level, status.message = DiagnosticStatus.OK, "OK: commanding the board"
+        elif d.state == DriverState.COMMAND_STALE and not d.has_commanded:
+            status.level, status.message = DiagnosticStatus.WARN, d.reason  # nothing commanded, nothing lost
+        else:
+            status.level = DiagnosticStatus.ERROR
+            status.message = f"{d.state.name}: {d.reason}; fail-safe {self.params.fail_safe_current_a} A commanded"
+        values: dict[str, Any] = {"state": d.state.name, "commanded_current_a": np.round(d.commanded_a, 4).tolist()}
+        if d.current_status is not None:
+            values["measured_current_a"] = list(d.current_status.current_a)
+        if d.coil_status is not None:
+            values["coil_resistance_ohm"] = list(d.coil_status.resistance_ohm)
+            values["supply_voltage_v"] = d.coil_status.supply_voltage_v
+        values.update(vars(d.counters))
+        status.values = [KeyValue(key=k, value=str(v)) for k, v in values.items()]
+        arr = DiagnosticArray()
+        arr.header.stamp = self.get_clock().now().to_msg()
+        arr.status = [status]
+        return arr
+
+
+def main(args: list[str] | None = None) -> int:
+    return run_node(DamperDriverNode, args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,197 @@
+"""The simulated current-driver board against closed forms: the first-order step response
+(time constant 15 ms within 10 %), the supply limit I = V / R, the coil resistance line,
+its own command timeout, and its refusal of bad command frames. Everything is read back
+from the board's status frames on a virtual bus (what the car would see)."""
+
+from __future__ import annotations
+
+import math
+
+import can
+import numpy as np
+import pytest
+
+from baja_control.drivers.checksum import next_counter
+from baja_control.drivers.damper_frames import MODE_CURRENT, MODE_SAFE, DamperDbc
+from baja_control.errors import CanFrameError
+from baja_sim.hardware.sim_board import SimBoard, SimBoardParams
+
+DT = 0.0005  # stepping of the tests [s]
+
+
+class Bench:
+    """A board and a tester's bus: send commands, collect decoded status frames with times."""
+
+    def __init__(self, dbc: DamperDbc, rating, buses, **board_params) -> None:
+        self.dbc = dbc
+        self.tester = buses.new()
+        self.board = SimBoard(dbc, rating, buses.new(), SimBoardParams(**board_params), start_s=0.0)
+        self.t = 0.0
+        self.counter = 15
+        self.current: list[tuple[float, object]] = []
+        self.coil: list[tuple[float, object]] = []
+        self.bad: list[str] = []
+
+    def command(self, currents, mode: int = MODE_CURRENT, counter: int | None = None, corrupt: bool = False) -> None:
+        if counter is None:
+            self.counter = next_counter(self.counter)
+            counter = self.counter
+        data = bytearray(self.dbc.encode_command(currents, mode, counter))
+        if corrupt:
+            data[0] ^= 0x5A
+        self.tester.send(can.Message(arbitration_id=self.dbc.command_id, data=bytes(data), is_extended_id=False))
+
+    def run(self, until_s: float, command=None, every_s: float = 0.01) -> None:
+        """Step the board to ``until_s``, sending ``command`` every ``every_s`` if given."""
+        next_cmd = self.t
+        while self.t < until_s - 1e-12:
+            if command is not None and self.t >= next_cmd - 1e-12:
+                self.command(command)
+                next_cmd += every_s
+            self.board.step(self.t)
+            self._collect()
+            self.t = round(self.t + DT, 9)
+        self.board.step(self.t)
+        self._collect()
+
+    def _collect(self) -> None:
+        while (msg := self.tester.recv(timeout=0.0)) is not None:
+            try:
+                if msg.arbitration_id == self.dbc.current_status_id:
+                    self.current.append((self.t, self.dbc.decode_current_status(msg.data)))
+                elif msg.arbitration_id == self.dbc.coil_status_id:
+                    self.coil.append((self.t, self.dbc.decode_coil_status(msg.data)))
+            except CanFrameError as exc:
+                self.bad.append(exc.kind)
+
+
+def _slow_thermal(rating):
+    """The rating with a thermal constant so long the coil's resistance stays put in a test."""
+    return rating.replace(thermal_time_constant_s=3600.0)
+
+
+def test_step_response_has_the_ratings_time_constant_within_10_percent(dbc, rating, buses):
+    b = Bench(dbc, _slow_thermal(rating), buses, status_period_s=0.0005)
+    b.run(0.05, command=[0.0, 0.0, 0.0, 0.0])  # link up, coils at 0 A
+    t0 = b.t
+    b.command([1.0, 0.5, 1.5, 0.0])
+    b.run(t0 + 0.15, command=[1.0, 0.5, 1.5, 0.0])
+    t = np.array([s[0] for s in b.current if s[0] >= t0]) - t0
+    i = np.array([s[1].current_a for s in b.current if s[0] >= t0])
+    for ch, final in ((0, 1.0), (1, 0.5), (2, 1.5)):
+        level = (1.0 - math.exp(-1.0)) * final  # 63.2 %
+        k = int(np.argmax(i[:, ch] >= level))
+        assert k > 0
+        tau = t[k - 1] + (level - i[k - 1, ch]) * (t[k] - t[k - 1]) / (i[k, ch] - i[k - 1, ch])
+        assert tau == pytest.approx(rating.response_time_s, rel=0.10), (ch, tau)
+        assert i[-1, ch] == pytest.approx(final, abs=0.0011)  # settled (1 mA resolution)
+        # and the whole curve follows 1 - exp(-t / tau) within the 1 mA quantisation (+ one step)
+        ideal = final * (1.0 - np.exp(-t / rating.response_time_s))
+        ideal_late = final * (1.0 - np.exp(-np.maximum(t - DT, 0.0) / rating.response_time_s))
+        assert np.all((i[:, ch] <= np.maximum(ideal, ideal_late) + 0.0011) & (i[:, ch] >= np.minimum(ideal, ideal_late) - 0.0011))
+    assert np.all(i[:, 3] == 0.0)
+
+
+@pytest.mark.parametrize("temperature_c, supply_v", [(71.0, 12.0), (25.0, 12.0), (25.0, 8.0), (48.0, 10.0)])
+def test_current_is_limited_to_supply_over_resistance(dbc, rating, buses, temperature_c, supply_v):
+    slow = _slow_thermal(rating)
+    b = Bench(dbc, slow, buses)
+    b.board.supply_voltage_v = supply_v
+    for ch in range(4):
+        b.board.set_coil_temperature(ch, temperature_c)
+    b.run(0.3, command=[2.0, 2.0, 1.0, 0.0])
+    # closed form: R on the 5 -> 7 ohm line for 25 -> 71 degC; I = min(I_cmd, V / R)
+    r = 5.0 + 2.0 * (temperature_c - 25.0) / 46.0
+    expected = np.minimum([2.0, 2.0, 1.0, 0.0], supply_v / r)
+    _, last = b.current[-1]
+    assert np.allclose(last.current_a, expected, atol=0.0011), (last.current_a, expected)
+    _, coil = b.coil[-1]
+    assert np.allclose(coil.resistance_ohm, r, atol=0.026)  # 0.05 ohm resolution
+    assert coil.supply_voltage_v == pytest.approx(supply_v, abs=0.051)
+    assert last.undervoltage == (supply_v < 9.0)
+
+
+def test_a_hot_coil_reads_hot_and_flags_over_temperature(dbc, rating, buses):
+    b = Bench(dbc, _slow_thermal(rating), buses)
+    b.board.set_coil_temperature(1, 85.0)
+    b.run(0.05, command=[0.5] * 4)
+    _, coil = b.coil[-1]
+    assert coil.over_temperature == (False, True, False, False)
+    assert coil.resistance_ohm[1] == pytest.approx(5.0 + 2.0 * 60.0 / 46.0, abs=0.026)
+
+
+def test_coil_heats_on_the_budgets_line(dbc, rating, buses):
+    """At a constant 1 A (the continuous rating) the coil approaches 71 degC with the thermal
+    time constant: after one tau it is 63 % of the way (closed form of dm/dt = (i^2 - m)/tau)."""
+    fast = rating.replace(thermal_time_constant_s=0.5)
+    b = Bench(dbc, fast, buses)
+    b.run(0.5, command=[1.0, 0.0, 0.0, 0.0])
+    # the current reaches 1 A within a few 15 ms; heat ~ 1 - exp(-(t - lag)/tau); lag ~ tau_i
+    heat = 1.0 - math.exp(-(0.5 - rating.response_time_s) / 0.5)
+    expected_r = 5.0 + 2.0 * heat
+    assert b.board.resistance_ohm[0] == pytest.approx(expected_r, abs=0.02)
+    assert b.board.resistance_ohm[1] == pytest.approx(5.0)
+
+
+def test_board_times_out_to_its_safe_current_after_100_ms(dbc, rating, buses):
+    b = Bench(dbc, _slow_thermal(rating), buses, status_period_s=0.001)
+    b.run(0.2, command=[1.0, 1.0, 1.0, 1.0])
+    last_cmd = max(t for t in np.arange(0.0, 0.2, 0.01) if t < 0.2 - 1e-9)
+    b.run(0.5)  # no more commands
+    timeout = SimBoardParams().command_timeout_s
+    before = [s for t, s in b.current if last_cmd + 0.005 <= t < last_cmd + timeout - 0.001]
+    after = [(t, s) for t, s in b.current if t >= last_cmd + timeout + 0.001]
+    assert before and all(s.output_mode == MODE_CURRENT and not s.command_timeout for s in before)
+    assert all(abs(c - 1.0) <= 0.0011 for s in before for c in s.current_a)
+    assert after and all(s.output_mode == MODE_SAFE and s.command_timeout for _, s in after)
+    # from the timeout instant the current decays to the safe 0 A with the coil's time constant
+    t_late, late = after[-1]
+    expected = math.exp(-(t_late - last_cmd - timeout) / rating.response_time_s)
+    assert max(late.current_a) == pytest.approx(expected, abs=0.0011)
+    first_t = min(t for t, s in b.current if s.command_timeout and t > last_cmd)
+    assert last_cmd + timeout <= first_t <= last_cmd + timeout + 0.0011 + DT
+
+
+def test_board_rejects_bad_commands_and_says_so(dbc, rating, buses):
+    b = Bench(dbc, _slow_thermal(rating), buses)
+    b.run(0.1, command=[0.5] * 4)
+    b.command([1.5] * 4, counter=next_counter(b.counter), corrupt=True)  # not accepted: the counter stays
+    b.run(0.12)
+    assert b.board.stats["checksum"] == 1
+    assert np.allclose(b.board.command_a, 0.5)
+    _, s = b.current[-1]
+    assert s.command_checksum_error and not s.command_counter_error
+    b.command([1.5] * 4, counter=b.counter)  # the previous counter again: a frozen sender
+    b.run(0.14)
+    assert b.board.stats["counter"] == 1 and np.allclose(b.board.command_a, 0.5)
+    assert b.current[-1][1].command_counter_error
+    b.run(0.4, command=[1.5] * 4)  # good frames again; the flags clear after their 100 ms
+    _, s = b.current[-1]
+    assert not s.command_checksum_error and not s.command_counter_error
+    assert np.allclose(s.current_a, 1.5, atol=0.0011)
+
+
+def test_faults_injected_into_the_board(dbc, rating, buses):
+    b = Bench(dbc, _slow_thermal(rating), buses)
+    b.run(0.1, command=[1.0] * 4)
+    b.board.open_coil[0] = True
+    b.board.short_circuit[3] = True
+    b.run(0.3, command=[1.0] * 4)
+    _, s = b.current[-1]
+    _, c = b.coil[-1]
+    assert s.current_a[0] == 0.0 and s.current_a[3] == 0.0 and s.current_a[1] == pytest.approx(1.0, abs=0.0011)
+    assert c.open_coil == (True, False, False, False) and c.short_circuit == (False, False, False, True)
+    assert c.resistance_valid == (False, True, True, True)
+    n = len(b.current)
+    b.board.silent = True
+    b.run(0.4, command=[1.0] * 4)
+    assert len(b.current) == n
+    b.board.silent = False
+    b.board.corrupt_checksum = True
+    b.run(0.45, command=[1.0] * 4)
+    assert len(b.current) == n and b.bad and set(b.bad) == {"checksum"}
+    b.board.corrupt_checksum = False
+    b.board.freeze_counter = True
+    b.run(0.5, command=[1.0] * 4)
+    frozen = [s.counter for t, s in b.current if t > 0.45]
+    assert len(frozen) >= 4 and len(set(frozen)) == 1
