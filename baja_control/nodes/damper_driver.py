@@ -6,6 +6,7 @@ A thin adapter over :class:`~baja_control.drivers.damper_can.DamperCanDriver` (f
 reads the bus, updates the driver state and sends the heartbeat when no command came for
 ``heartbeat_period_s``. The board's feedback is published on ``damper/feedback``
 (``baja_msgs/DamperFeedback``) whenever new valid status frames arrived, and
+at least at ``graph.status_rate_hz`` (a missing board still has a state to report), and
 ``/diagnostics`` at ``graph.status_rate_hz`` and at every state change: ERROR naming the
 cause (board missing, bus-off, stale feedback, a fault bit, commands stopped) while the
 driver commands the fail-safe current. The bus is ``bus.interface`` / ``bus.channel``
@@ -57,7 +58,8 @@ class DamperDriverNode(ParamsNode[DamperDriverNodeParams]):
         self._state = self.driver.state
         self._feedback = DamperFeedback()
         self.create_timer(p.graph.poll_period_s, self._poll)
-        self.create_timer(1.0 / p.graph.status_rate_hz, self._publish_diagnostics)
+        self._fed = False
+        self.create_timer(1.0 / p.graph.status_rate_hz, self._on_status_timer)
         self._warm_up()
 
     def _warm_up(self) -> None:
@@ -86,8 +88,12 @@ class DamperDriverNode(ParamsNode[DamperDriverNodeParams]):
         now = self._now()
         taken = self.driver.tick(now)
         if taken:
-            self._feedback_pub.publish(self._feedback_message(now))
+            self._publish_feedback(now)
         self._after(now)
+
+    def _publish_feedback(self, now: float) -> None:
+        self._feedback_pub.publish(self._feedback_message(now))
+        self._fed = True
 
     def _after(self, now: float) -> None:
         if self.driver.state != self._state:
@@ -97,8 +103,16 @@ class DamperDriverNode(ParamsNode[DamperDriverNodeParams]):
                 self.get_logger().info(text)
             else:
                 self.get_logger().warning(text)
-            self._feedback_pub.publish(self._feedback_message(now))
+            self._publish_feedback(now)
             self._publish_diagnostics()
+
+    def _on_status_timer(self) -> None:
+        """/diagnostics; and the feedback too if no status frame made one since the last tick
+        (a missing board still has a state to report)."""
+        if not self._fed:
+            self._publish_feedback(self._now())
+        self._fed = False
+        self._publish_diagnostics()
 
     def close(self) -> None:
         """On the way out: the board to its own safe current now, then release the bus."""

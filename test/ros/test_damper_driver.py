@@ -1,0 +1,127 @@
+"""The damper_driver node as a process, on python-can's in-process virtual bus: against the
+simulated board in the same process (damper_driver_sim: commands reach the coils, a stop of
+the commands gives the fail-safe with a /diagnostics ERROR naming the cause, commands
+again recover), and with no board at all (BOARD_MISSING reported). Bounded in time, every
+process stopped by PID (ProcessGroup)."""
+
+from __future__ import annotations
+
+import json
+import uuid
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from baja_control.drivers.damper_can import DriverState
+from baja_sim.testing.processes import ProcessGroup
+
+HERE = Path(__file__).resolve().parent
+REPO = HERE.parents[1]
+PROBE = str(HERE / "damper_driver_probe.py")
+CAN_YAML = str(REPO / "config" / "can.yaml")
+ERROR = 2
+COMMAND = [1.2, 0.4, 2.0, 0.0]
+AGAIN = [0.5, 0.5, 0.5, 0.5]
+
+
+def _node_args(module: str, channel: str) -> list[str]:
+    return ["-m", module, "--ros-args", "--params-file", CAN_YAML,
+            "-p", "bus.interface:=virtual", "-p", f"bus.channel:={channel}"]
+
+
+def _phase_rows(r: dict, k: int, rows: str = "feedback") -> list[dict]:
+    start = r["phases"][k]["t"]
+    end = r["phases"][k + 1]["t"] if k + 1 < len(r["phases"]) else float("inf")
+    return [x for x in r[rows] if start <= x["t"] < end]
+
+
+def test_driver_states_are_the_messages_constants():
+    from baja_msgs.msg import DamperFeedback
+
+    for state in DriverState:
+        assert getattr(DamperFeedback, f"STATE_{state.name}") == int(state)
+
+
+@pytest.mark.ros
+@pytest.mark.timeout(120)
+def test_commands_reach_the_simulated_board_a_stop_gives_the_failsafe_and_commands_recover(
+        processes: ProcessGroup, tmp_path: Path) -> None:
+    channel = f"ros-{uuid.uuid4().hex[:8]}"
+    node = processes.python("driver", _node_args("baja_sim.nodes.damper_driver_sim", channel))
+    out = tmp_path / "probe.json"
+    plan = f"{'/'.join(map(str, COMMAND))}:1.0,none:0.6,{'/'.join(map(str, AGAIN))}:0.8"
+    probe = processes.python("probe", [PROBE, str(out), plan, "40"])
+    assert probe.wait(timeout=90) == 0, processes.log("probe") + processes.log("driver")
+    assert ProcessGroup.stop(node) == 0, processes.log("driver")
+    r = json.loads(out.read_text())
+    log = processes.log("driver")
+    assert "ready: virtual/" in log and "simulated board on virtual/" in log
+
+    # 1. commanding: the board follows, the driver is OK (the last feedback of the phase)
+    nominal = _phase_rows(r, 0)
+    assert nominal, "no feedback while commanding"
+    last = nominal[-1]
+    assert last["state"] == DriverState.OK, last
+    assert np.allclose(last["commanded"], COMMAND, atol=0.0005)
+    assert np.allclose(last["measured"], COMMAND, atol=0.0021), last["measured"]
+    # the coils heat with their current (I^2, 30 s thermal constant): 0 A stays at 5 ohm, 2 A is warmest
+    r_fl, _, r_rl, r_rr = last["resistance"]
+    assert r_rr == pytest.approx(5.0, abs=0.026) and r_rl > r_fl > r_rr and r_rl < 5.5
+    assert np.allclose(last["temperature"], 25.0 + (np.array(last["resistance"]) - 5.0) * 46.0 / 2.0)
+    assert last["supply"] == pytest.approx(12.0, abs=0.05)
+    assert last["bad"] == 0
+
+    # 2. no commands: COMMAND_STALE, the fail-safe (0 A) commanded and reached, ERROR naming it
+    stopped = _phase_rows(r, 1)
+    stale = [x for x in stopped if x["state"] == DriverState.COMMAND_STALE]
+    assert stale, [x["state"] for x in stopped]
+    assert "command stale" in stale[0]["reason"]
+    t_last_cmd = r["phases"][0]["published"][-1]
+    first_stale_s = stale[0]["t"] - t_last_cmd
+    assert 0.0 < first_stale_s < 0.5, first_stale_s  # 50 ms timeout; generous for a loaded machine
+    assert stopped[-1]["state"] == DriverState.COMMAND_STALE
+    assert np.allclose(stopped[-1]["commanded"], 0.0) and max(stopped[-1]["measured"]) <= 0.002
+    errors = [d for d in _phase_rows(r, 1, "diagnostics") if d["level"] == ERROR]
+    assert errors and "COMMAND_STALE" in errors[-1]["message"] and "fail-safe 0.0 A" in errors[-1]["message"]
+
+    # 3. commands again: OK at once (no hold for a fresh command), the board follows
+    again = _phase_rows(r, 2)
+    assert again and again[-1]["state"] == DriverState.OK, again[-1] if again else None
+    assert np.allclose(again[-1]["measured"], AGAIN, atol=0.0021)
+    assert _phase_rows(r, 2, "diagnostics")[-1]["level"] == 0
+
+
+@pytest.mark.ros
+@pytest.mark.timeout(90)
+def test_no_board_on_the_bus_is_reported_as_board_missing(processes: ProcessGroup, tmp_path: Path) -> None:
+    channel = f"ros-{uuid.uuid4().hex[:8]}"
+    node = processes.python("driver", _node_args("baja_control.nodes.damper_driver", channel))
+    out = tmp_path / "probe.json"
+    probe = processes.python("probe", [PROBE, str(out), f"{'/'.join(map(str, COMMAND))}:0.6", "40"])
+    assert probe.wait(timeout=70) == 0, processes.log("probe") + processes.log("driver")
+    assert ProcessGroup.stop(node) == 0, processes.log("driver")
+    r = json.loads(out.read_text())
+    rows = _phase_rows(r, 0)
+    assert rows and all(x["state"] == DriverState.BOARD_MISSING for x in rows), {x["state"] for x in rows}
+    assert "board missing: no frame from the board yet" in rows[-1]["reason"]
+    assert np.allclose(rows[-1]["commanded"], 0.0)  # the fail-safe, although 1.2/0.4/2.0/0 A is asked for
+    diags = _phase_rows(r, 0, "diagnostics")
+    assert diags and all(d["level"] == ERROR for d in diags)
+    assert "BOARD_MISSING: board missing" in diags[-1]["message"]
+
+
+@pytest.mark.ros
+@pytest.mark.timeout(60)
+@pytest.mark.parametrize("args, expected", [
+    (["-p", "bus.interface:=socketcan", "-p", "bus.channel:=nosuchcan0"],
+     "parameters 'bus.interface' = 'socketcan', 'bus.channel' = 'nosuchcan0': cannot open the CAN bus"),
+    (["-p", "bus.interface:=virtual", "-p", "dbc_file:=nosuch.dbc"], "parameter 'dbc_file': value 'nosuch.dbc' not found"),
+])
+def test_a_bus_that_cannot_be_opened_or_a_missing_dbc_is_one_line_and_exit_2(
+        processes: ProcessGroup, args: list[str], expected: str) -> None:
+    proc = processes.python("driver", ["-m", "baja_control.nodes.damper_driver", "--ros-args", "--params-file",
+                                       CAN_YAML, *args])
+    assert proc.wait(timeout=40) == 2, processes.log("driver")
+    log = processes.log("driver")
+    assert expected in log and "Traceback" not in log, log
