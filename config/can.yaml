@@ -20,3 +20,4 @@
       vehicle_file: vehicle.yaml      # the MR damper's ratings (mr_damper: 2 A, 5 -> 7 ohm, 12 V)
       poll_period_s: 0.005            # s, assumption: the bus is read every 5 ms (half the status period)
       status_rate_hz: 10.0            # Hz, assumption: /diagnostics rate
+      bus_retry_period_s: 1.0         # s, assumption: a bus that cannot be opened is tried again this often (BUS_OFF meanwhile)

@@ -8,14 +8,15 @@ from baja_control.drivers.params import CanBusParams
 from baja_control.errors import ConfigError
 
 
-def open_bus(params: CanBusParams) -> Any:
-    """``can.Bus`` on ``params.interface`` / ``params.channel``; ConfigError naming both if it
-    cannot be opened (no such interface, SocketCAN link down, no permission)."""
+def open_bus(params: CanBusParams, interface: str | None = None) -> Any:
+    """``can.Bus`` on ``params.interface`` (or ``interface``) / ``params.channel``; ConfigError
+    naming both if it cannot be opened (no such interface, SocketCAN link down, no permission)."""
     import can
 
+    interface = interface or params.interface
     try:
-        return can.Bus(interface=params.interface, channel=params.channel, receive_own_messages=False)
+        return can.Bus(interface=interface, channel=params.channel, receive_own_messages=False)
     except (can.CanError, OSError, ValueError, ImportError) as exc:
         first = (str(exc).strip().splitlines() or [type(exc).__name__])[0]
-        raise ConfigError(f"parameters 'bus.interface' = {params.interface!r}, 'bus.channel' = {params.channel!r}: "
+        raise ConfigError(f"parameters 'bus.interface' = {interface!r}, 'bus.channel' = {params.channel!r}: "
                           f"cannot open the CAN bus: {first}") from None

@@ -153,7 +153,7 @@ class DamperCanDriver:
         self.params = params
         self.rating = rating
         self.dbc = dbc
-        self.bus = bus
+        self.bus = bus  # None: not open (see set_bus)
         self.max_current_a = float(rating.max_current_a)
         self.fail_safe_a = np.full(4, float(params.fail_safe_current_a))
         self.counters = DriverCounters()
@@ -173,6 +173,8 @@ class DamperCanDriver:
         self._board_bad = DriverState.BOARD_MISSING  # the board-side cause being recovered from
         self._clear_since: float | None = None
         self._ids = {dbc.current_status_id: self._current, dbc.coil_status_id: self._coil}
+        if bus is None:
+            self.set_bus(None)
 
     # -- commands -----------------------------------------------------------------------
     def request(self, current_a: Sequence[float] | np.ndarray, now_s: float) -> np.ndarray:
@@ -213,6 +215,12 @@ class DamperCanDriver:
             return self._emit(np.zeros(4), MODE_SAFE, now_s)
         return self._emit(self.fail_safe_a, MODE_CURRENT, now_s)
 
+    def set_bus(self, bus: Any, reason: str = "") -> None:
+        """Use ``bus`` from now on; ``None`` = no bus (it could not be opened: ``reason``), which
+        holds BUS_OFF until a bus is given."""
+        self.bus = bus
+        self._bus_off = None if bus is not None else (reason or "no CAN bus")
+
     def _emit(self, current_a: np.ndarray, mode: int, now_s: float) -> np.ndarray:
         import can
 
@@ -222,6 +230,8 @@ class DamperCanDriver:
         self._t_sent = now_s
         self.commanded_a = np.asarray(current_a, dtype=float).copy()
         self.commanded_mode = mode
+        if self.bus is None:
+            return self.commanded_a
         try:
             self.bus.send(can.Message(arbitration_id=self.dbc.command_id, data=data, is_extended_id=False),
                           timeout=SEND_TIMEOUT_S)
@@ -240,6 +250,8 @@ class DamperCanDriver:
         import can
 
         taken = 0
+        if self.bus is None:
+            return 0
         for _ in range(MAX_FRAMES_PER_POLL):
             try:
                 msg = self.bus.recv(timeout=0.0)

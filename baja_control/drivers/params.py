@@ -78,6 +78,10 @@ class DriverLinks(Params):
         source="assumption: the bus is read this often (half the 10 ms status period, DBC), so feedback is "
                "at most 5 ms old when published and a timeout is seen within 5 ms")
     status_rate_hz: float = param(10.0, unit="Hz", lo=0.1, hi=1000.0, source="assumption: /diagnostics rate")
+    bus_retry_period_s: float = param(
+        1.0, unit="s", lo=0.1, hi=60.0,
+        source="assumption: a CAN bus that cannot be opened (link not up yet at boot) is tried again this often; "
+               "meanwhile the driver reports BUS_OFF")
 
 
 @dataclass(frozen=True)

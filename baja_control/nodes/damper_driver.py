@@ -11,7 +11,9 @@ at least at ``graph.status_rate_hz`` (a missing board still has a state to repor
 cause (board missing, bus-off, stale feedback, a fault bit, commands stopped) while the
 driver commands the fail-safe current. The bus is ``bus.interface`` / ``bus.channel``
 (``socketcan`` / ``can0`` on the car; ``virtual`` in tests, in-process: the simulated board,
-``damper_driver_sim``, shares this process). On SIGINT/SIGTERM a last frame in mode SAFE
+``damper_driver_sim``, shares this process). A bus that cannot be opened (the SocketCAN
+link not up yet at boot) is tried again every ``graph.bus_retry_period_s``; meanwhile the
+state is BUS_OFF with the reason. On SIGINT/SIGTERM a last frame in mode SAFE
 puts the board at its own safe current at once.
 
 The driver runs on the monotonic clock (CAN runs in real time, also under sim time).
@@ -32,7 +34,7 @@ from baja_control.drivers.damper_can import DamperCanDriver, DriverState, coil_t
 from baja_control.drivers.damper_frames import DamperDbc
 from baja_control.drivers.params import DamperDriverNodeParams, DamperDriverParams
 from baja_control.drivers.topics import DAMPER_FEEDBACK
-from baja_control.errors import ModelInputError
+from baja_control.errors import ConfigError, ModelInputError
 from baja_control.graph.topics import DAMPER_CURRENT, DIAGNOSTICS
 from baja_control.nodes.params_bridge import ParamsNode, run_node
 from baja_control.nodes.qos import overriding, qos_for, subscription_qos
@@ -41,16 +43,26 @@ from baja_control.vehicle import load_vehicle_description
 
 
 class DamperDriverNode(ParamsNode[DamperDriverNodeParams]):
-    def __init__(self, bus: Any = None) -> None:
+    #: The python-can interface used whatever ``bus.interface`` says (the simulated board's
+    #: variant needs the in-process ``virtual`` one); None: the parameter's.
+    bus_interface: str | None = None
+
+    def __init__(self) -> None:
         super().__init__("damper_driver", DamperDriverNodeParams)
         p = self.params
         vehicle = load_vehicle_description(resolve_config(p.graph.vehicle_file, "graph.vehicle_file"),
                                            self.get_namespace())
         dbc = DamperDbc(resolve_config(p.dbc_file, "dbc_file"))
-        self.bus = bus if bus is not None else open_bus(p.bus)
-        self._own_bus = bus is None
-        self.driver = DamperCanDriver(p.narrow(DamperDriverParams), vehicle.mr_damper, dbc, self.bus)
+        self.interface = self.bus_interface or p.bus.interface
+        self.bus_label = f"{self.interface}/{p.bus.channel}"
+        self.driver = DamperCanDriver(p.narrow(DamperDriverParams), vehicle.mr_damper, dbc, None)
         self._rating = vehicle.mr_damper
+        self.bus: Any = None
+        self._open_bus()
+        # a bus that cannot be opened (SocketCAN link not up yet) is retried: BUS_OFF meanwhile
+        self._retry = self.create_timer(p.graph.bus_retry_period_s, self._open_bus)
+        if self.bus is not None:
+            self._retry.cancel()
         self._feedback_pub = self.create_publisher(DamperFeedback, DAMPER_FEEDBACK.name, qos_for(DAMPER_FEEDBACK))
         self._diag_pub = self.create_publisher(DiagnosticArray, DIAGNOSTICS.name, qos_for(DIAGNOSTICS))
         self.create_subscription(DamperCurrentCommand, DAMPER_CURRENT.name, self.on_command,
@@ -69,8 +81,23 @@ class DamperDriverNode(ParamsNode[DamperDriverNodeParams]):
         serialize_message(self._feedback_message())
         serialize_message(self._diagnostics_message())
         self.get_logger().info(
-            f"ready: {self.params.bus.interface}/{self.params.bus.channel}, DBC {self.driver.dbc.path}, "
+            f"ready: {self.bus_label}, DBC {self.driver.dbc.path}, "
             f"coil limit {self.driver.max_current_a} A, fail-safe {self.params.fail_safe_current_a} A")
+
+    def _open_bus(self) -> None:
+        if self.bus is not None:
+            return
+        try:
+            self.bus = open_bus(self.params.bus, self.interface)
+        except ConfigError as exc:
+            self.driver.set_bus(None, str(exc))
+            self.get_logger().error(f"{exc}; retrying every {self.params.graph.bus_retry_period_s} s",
+                                    throttle_duration_sec=10.0)
+            return
+        self.driver.set_bus(self.bus)
+        if hasattr(self, "_retry"):
+            self._retry.cancel()
+            self.get_logger().info(f"CAN bus {self.bus_label} open")
 
     @staticmethod
     def _now() -> float:
@@ -126,7 +153,7 @@ class DamperDriverNode(ParamsNode[DamperDriverNodeParams]):
                 self._diag_pub.wait_for_all_acked(Duration(seconds=0.2))
             except Exception:  # noqa: BLE001 - best effort on the way out
                 pass
-        if self._own_bus:
+        if self.bus is not None:
             self.bus.shutdown()
 
     # -- messages ------------------------------------------------------------------------
@@ -176,7 +203,7 @@ class DamperDriverNode(ParamsNode[DamperDriverNodeParams]):
         d = self.driver
         status = DiagnosticStatus()
         status.name = f"{self.get_name()}: CAN board"
-        status.hardware_id = f"damper driver board on {self.params.bus.interface}/{self.params.bus.channel}"
+        status.hardware_id = f"damper driver board on {self.bus_label}"
         if d.state == DriverState.OK:
             status.level, status.message = DiagnosticStatus.OK, "OK: commanding the board"
         elif d.state == DriverState.COMMAND_STALE and not d.has_commanded:

@@ -2,18 +2,17 @@
 
 python-can's ``virtual`` bus connects only buses of one process, so the simulated
 current-driver board (:class:`baja_sim.hardware.sim_board.SimBoard`, same DBC) runs here in
-a thread on the node's virtual channel; the node itself is the car's, unchanged (the car
-side never imports the desk side). Requires ``bus.interface: virtual``::
+a thread on the node's channel; the node itself is the car's, unchanged (the car side
+never imports the desk side). The bus is always python-can's ``virtual`` one (in-process,
+nothing leaves it), on ``bus.channel``; ``bus.interface`` is not used::
 
-    python -m baja_sim.nodes.damper_driver_sim --ros-args --params-file config/can.yaml \\
-        -p bus.interface:=virtual -p bus.channel:=sim_board
+    python -m baja_sim.nodes.damper_driver_sim --ros-args --params-file config/can.yaml
 """
 
 from __future__ import annotations
 
 import time
 
-from baja_control.errors import ConfigError
 from baja_control.nodes.damper_driver import DamperDriverNode
 from baja_control.nodes.params_bridge import run_node
 from baja_sim.hardware.sim_board import BoardThread, SimBoard
@@ -22,18 +21,16 @@ from baja_sim.hardware.sim_board import BoardThread, SimBoard
 class SimulatedBoardDriverNode(DamperDriverNode):
     """The damper driver node and a simulated board on its virtual CAN channel."""
 
+    bus_interface = "virtual"
+
     def __init__(self) -> None:
         super().__init__()
-        if self.params.bus.interface != "virtual":
-            self.bus.shutdown()
-            raise ConfigError(f"parameter 'bus.interface': value {self.params.bus.interface!r}; the simulated "
-                              "board needs 'virtual' (pass -p bus.interface:=virtual)")
         import can
 
         self._board_bus = can.Bus(interface="virtual", channel=self.params.bus.channel, receive_own_messages=False)
         self.board = SimBoard(self.driver.dbc, self.driver.rating, self._board_bus, start_s=time.monotonic())
         self.board_thread = BoardThread(self.board).start()
-        self.get_logger().info(f"simulated board on virtual/{self.params.bus.channel}")
+        self.get_logger().info(f"simulated board on virtual/{self.params.bus.channel} (in-process)")
 
     def close(self) -> None:
         super().close()

@@ -26,8 +26,8 @@ AGAIN = [0.5, 0.5, 0.5, 0.5]
 
 
 def _node_args(module: str, channel: str) -> list[str]:
-    return ["-m", module, "--ros-args", "--params-file", CAN_YAML,
-            "-p", "bus.interface:=virtual", "-p", f"bus.channel:={channel}"]
+    # bus.interface stays config/can.yaml's socketcan: the simulated board's variant is always in-process
+    return ["-m", module, "--ros-args", "--params-file", CAN_YAML, "-p", f"bus.channel:={channel}"]
 
 
 def _phase_rows(r: dict, k: int, rows: str = "feedback") -> list[dict]:
@@ -94,34 +94,39 @@ def test_commands_reach_the_simulated_board_a_stop_gives_the_failsafe_and_comman
 
 @pytest.mark.ros
 @pytest.mark.timeout(90)
-def test_no_board_on_the_bus_is_reported_as_board_missing(processes: ProcessGroup, tmp_path: Path) -> None:
+@pytest.mark.parametrize("bus_args, state, reason, message", [
+    (["-p", "bus.interface:=virtual"], DriverState.BOARD_MISSING, "board missing: no frame from the board yet",
+     "BOARD_MISSING: board missing"),
+    # a SocketCAN link that is not there (not up yet at boot): the node stays up, retries, reports it
+    (["-p", "bus.interface:=socketcan", "-p", "bus.channel:=nosuchcan0"], DriverState.BUS_OFF,
+     "bus-off: parameters 'bus.interface' = 'socketcan', 'bus.channel' = 'nosuchcan0': cannot open the CAN bus",
+     "BUS_OFF: bus-off: parameters"),
+])
+def test_no_board_or_no_bus_is_reported_and_the_failsafe_commanded(
+        processes: ProcessGroup, tmp_path: Path, bus_args, state, reason, message) -> None:
     channel = f"ros-{uuid.uuid4().hex[:8]}"
-    node = processes.python("driver", _node_args("baja_control.nodes.damper_driver", channel))
+    node = processes.python("driver", ["-m", "baja_control.nodes.damper_driver", "--ros-args", "--params-file",
+                                       CAN_YAML, "-p", f"bus.channel:={channel}", *bus_args])
     out = tmp_path / "probe.json"
     probe = processes.python("probe", [PROBE, str(out), f"{'/'.join(map(str, COMMAND))}:0.6", "40"])
     assert probe.wait(timeout=70) == 0, processes.log("probe") + processes.log("driver")
+    assert node.poll() is None, processes.log("driver")  # still running
     assert ProcessGroup.stop(node) == 0, processes.log("driver")
     r = json.loads(out.read_text())
     rows = _phase_rows(r, 0)
-    assert rows and all(x["state"] == DriverState.BOARD_MISSING for x in rows), {x["state"] for x in rows}
-    assert "board missing: no frame from the board yet" in rows[-1]["reason"]
+    assert rows and all(x["state"] == state for x in rows), {x["state"] for x in rows}
+    assert reason in rows[-1]["reason"], rows[-1]["reason"]
     assert np.allclose(rows[-1]["commanded"], 0.0)  # the fail-safe, although 1.2/0.4/2.0/0 A is asked for
     diags = _phase_rows(r, 0, "diagnostics")
     assert diags and all(d["level"] == ERROR for d in diags)
-    assert "BOARD_MISSING: board missing" in diags[-1]["message"]
+    assert message in diags[-1]["message"], diags[-1]["message"]
 
 
 @pytest.mark.ros
 @pytest.mark.timeout(60)
-@pytest.mark.parametrize("args, expected", [
-    (["-p", "bus.interface:=socketcan", "-p", "bus.channel:=nosuchcan0"],
-     "parameters 'bus.interface' = 'socketcan', 'bus.channel' = 'nosuchcan0': cannot open the CAN bus"),
-    (["-p", "bus.interface:=virtual", "-p", "dbc_file:=nosuch.dbc"], "parameter 'dbc_file': value 'nosuch.dbc' not found"),
-])
-def test_a_bus_that_cannot_be_opened_or_a_missing_dbc_is_one_line_and_exit_2(
-        processes: ProcessGroup, args: list[str], expected: str) -> None:
+def test_a_missing_dbc_is_one_line_and_exit_2(processes: ProcessGroup) -> None:
     proc = processes.python("driver", ["-m", "baja_control.nodes.damper_driver", "--ros-args", "--params-file",
-                                       CAN_YAML, *args])
+                                       CAN_YAML, "-p", "bus.interface:=virtual", "-p", "dbc_file:=nosuch.dbc"])
     assert proc.wait(timeout=40) == 2, processes.log("driver")
     log = processes.log("driver")
-    assert expected in log and "Traceback" not in log, log
+    assert "error: parameter 'dbc_file': value 'nosuch.dbc' not found" in log and "Traceback" not in log, log

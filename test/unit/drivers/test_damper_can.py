@@ -244,6 +244,18 @@ def test_bus_off_error_frame_and_restart(rig: Rig, buses):
     assert rig.driver.state == DriverState.OK
 
 
+def test_no_bus_is_bus_off_until_one_is_given(dbc, rating, buses):
+    r = Rig(dbc, rating, buses)
+    r.driver.set_bus(None, "cannot open the CAN bus: link down")
+    r.run(0.2)
+    assert r.driver.state == DriverState.BUS_OFF and r.driver.reason == "bus-off: cannot open the CAN bus: link down"
+    assert not r.sent and np.array_equal(r.driver.commanded_a, np.full(4, FAIL_SAFE_A))
+    t = r.t
+    r.driver.set_bus(r.driver_bus)
+    r.run(t + 0.4)
+    assert r.left_to_ok(t) - t >= r.params.recovery_hold_s and r.driver.state == DriverState.OK
+
+
 def test_command_stale_and_fresh_command_recovers_at_once(rig: Rig):
     t_stop = rig.t
     rig.commanding = False
