@@ -25,9 +25,17 @@ COMMAND = [1.2, 0.4, 2.0, 0.0]
 AGAIN = [0.5, 0.5, 0.5, 0.5]
 
 
+#: The timeouts' values are tested on a stepped clock (test/unit/drivers). Here, on a loaded
+#: 2-core machine, a process can pause for tens of ms (the simulated board's thread with the
+#: driver, or the probe publishing the commands), which must not read as a fault: longer
+#: timeouts for this test.
+RELAXED = ["-p", "board_timeout_s:=0.5", "-p", "feedback_timeout_s:=0.5", "-p", "command_timeout_s:=0.2"]
+COMMAND_TIMEOUT_S = 0.2
+
+
 def _node_args(module: str, channel: str) -> list[str]:
     # bus.interface stays config/can.yaml's socketcan: the simulated board's variant is always in-process
-    return ["-m", module, "--ros-args", "--params-file", CAN_YAML, "-p", f"bus.channel:={channel}"]
+    return ["-m", module, "--ros-args", "--params-file", CAN_YAML, "-p", f"bus.channel:={channel}", *RELAXED]
 
 
 def _phase_rows(r: dict, k: int, rows: str = "feedback") -> list[dict]:
@@ -50,7 +58,7 @@ def test_commands_reach_the_simulated_board_a_stop_gives_the_failsafe_and_comman
     channel = f"ros-{uuid.uuid4().hex[:8]}"
     node = processes.python("driver", _node_args("baja_sim.nodes.damper_driver_sim", channel))
     out = tmp_path / "probe.json"
-    plan = f"{'/'.join(map(str, COMMAND))}:1.0,none:0.6,{'/'.join(map(str, AGAIN))}:0.8"
+    plan = f"{'/'.join(map(str, COMMAND))}:1.0,none:0.8,{'/'.join(map(str, AGAIN))}:0.8"
     probe = processes.python("probe", [PROBE, str(out), plan, "40"])
     assert probe.wait(timeout=90) == 0, processes.log("probe") + processes.log("driver")
     assert ProcessGroup.stop(node) == 0, processes.log("driver")
@@ -62,7 +70,8 @@ def test_commands_reach_the_simulated_board_a_stop_gives_the_failsafe_and_comman
     nominal = _phase_rows(r, 0)
     assert nominal, "no feedback while commanding"
     last = nominal[-1]
-    assert last["state"] == DriverState.OK, last
+    assert last["state"] == DriverState.OK, [(round(x["t"] - nominal[0]["t"], 3), x["state"], x["reason"])
+                                             for x in nominal if x["state"] != DriverState.OK]
     assert np.allclose(last["commanded"], COMMAND, atol=0.0005)
     assert np.allclose(last["measured"], COMMAND, atol=0.0021), last["measured"]
     # the coils heat with their current (I^2, 30 s thermal constant): 0 A stays at 5 ohm, 2 A is warmest
@@ -75,19 +84,19 @@ def test_commands_reach_the_simulated_board_a_stop_gives_the_failsafe_and_comman
     # 2. no commands: COMMAND_STALE, the fail-safe (0 A) commanded and reached, ERROR naming it
     stopped = _phase_rows(r, 1)
     stale = [x for x in stopped if x["state"] == DriverState.COMMAND_STALE]
-    assert stale, [x["state"] for x in stopped]
+    assert stale, [(x["state"], x["reason"]) for x in stopped]
     assert "command stale" in stale[0]["reason"]
     t_last_cmd = r["phases"][0]["published"][-1]
     first_stale_s = stale[0]["t"] - t_last_cmd
-    assert 0.0 < first_stale_s < 0.5, first_stale_s  # 50 ms timeout; generous for a loaded machine
-    assert stopped[-1]["state"] == DriverState.COMMAND_STALE
+    assert COMMAND_TIMEOUT_S - 0.02 < first_stale_s < COMMAND_TIMEOUT_S + 0.3, first_stale_s
+    assert stopped[-1]["state"] == DriverState.COMMAND_STALE, stopped[-1]
     assert np.allclose(stopped[-1]["commanded"], 0.0) and max(stopped[-1]["measured"]) <= 0.002
     errors = [d for d in _phase_rows(r, 1, "diagnostics") if d["level"] == ERROR]
     assert errors and "COMMAND_STALE" in errors[-1]["message"] and "fail-safe 0.0 A" in errors[-1]["message"]
 
     # 3. commands again: OK at once (no hold for a fresh command), the board follows
     again = _phase_rows(r, 2)
-    assert again and again[-1]["state"] == DriverState.OK, again[-1] if again else None
+    assert again and again[-1]["state"] == DriverState.OK, [(x["state"], x["reason"]) for x in again[-5:]]
     assert np.allclose(again[-1]["measured"], AGAIN, atol=0.0021)
     assert _phase_rows(r, 2, "diagnostics")[-1]["level"] == 0
 
