@@ -121,7 +121,12 @@ class DamperDbc:
         coil = self._messages[STATUS_COIL]
         #: A resistance at this value (the signal's maximum) means "not measurable".
         self.resistance_unavailable_ohm: float = float(coil.get_signal_by_name("DS2_Resistance_FL").maximum)
-        self.status_period_s: float = (self._messages[STATUS_CURRENT].cycle_time or 10) * 1e-3
+        periods = {self._messages[n].cycle_time for n in (STATUS_CURRENT, STATUS_COIL)}
+        if len(periods) != 1 or not all(periods):
+            raise FileFormatError(f"{self.path}: the status messages' GenMsgCycleTime are {sorted(map(str, periods))}; "
+                                  "expected one cycle time [ms] for both")
+        #: The board's status period (GenMsgCycleTime of the status messages) [s].
+        self.status_period_s: float = periods.pop() * 1e-3
         self._command_names = tuple(f"DC_Current_{c}" for c in CORNERS)
 
     def _check_layout(self, msg: Any, prefix: str) -> None:

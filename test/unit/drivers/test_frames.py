@@ -40,6 +40,10 @@ def test_counter_wraps_at_16_and_steps_count_lost_frames():
     assert COUNTER_MODULO == 16
 
 
+def test_the_status_period_is_the_dbcs_cycle_time(dbc: DamperDbc):
+    assert dbc.status_period_s == pytest.approx(0.010)
+
+
 def test_command_round_trip_against_cantools_and_the_checksum_byte(dbc: DamperDbc):
     raw_db = cantools.database.load_file(str(DBC_PATH))
     msg = raw_db.get_message_by_name("DamperCommand")
@@ -146,6 +150,8 @@ def test_a_dbc_that_does_not_match_is_refused_naming_file_and_what(tmp_path):
         DamperDbc(_edit(tmp_path, "DS1_CmdTimeout", "DS1_Whatever"))
     with pytest.raises(FileFormatError, match="DC_Checksum' at bit 56"):
         DamperDbc(_moved_checksum(tmp_path))
+    with pytest.raises(FileFormatError, match="GenMsgCycleTime"):
+        DamperDbc(_edit(tmp_path, 'BA_ "GenMsgCycleTime" BO_ 529 10;', 'BA_ "GenMsgCycleTime" BO_ 529 20;'))
     garbage = tmp_path / "garbage.dbc"
     garbage.write_text("BO_ this is not a DBC\n SG_ \x00\n")
     with pytest.raises(FileFormatError, match="garbage.dbc: not a readable DBC file"):

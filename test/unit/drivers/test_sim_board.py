@@ -126,10 +126,11 @@ def test_coil_heats_on_the_budgets_line(dbc, rating, buses):
     fast = rating.replace(thermal_time_constant_s=0.5)
     b = Bench(dbc, fast, buses)
     b.run(0.5, command=[1.0, 0.0, 0.0, 0.0])
-    # the current reaches 1 A within a few 15 ms; heat ~ 1 - exp(-(t - lag)/tau); lag ~ tau_i
-    heat = 1.0 - math.exp(-(0.5 - rating.response_time_s) / 0.5)
+    # i(t) = 1 - exp(-t/tau_i) lags i^2 behind a step by the integral of (1 - i^2) = 1.5 tau_i, so
+    # long after it the heat is 1 - exp(-(t - 1.5 tau_i) / tau_thermal) (to first order in tau_i/tau_th)
+    heat = 1.0 - math.exp(-(0.5 - 1.5 * rating.response_time_s) / 0.5)
     expected_r = 5.0 + 2.0 * heat
-    assert b.board.resistance_ohm[0] == pytest.approx(expected_r, abs=0.02)
+    assert b.board.resistance_ohm[0] == pytest.approx(expected_r, abs=0.004)
     assert b.board.resistance_ohm[1] == pytest.approx(5.0)
 
 
