@@ -40,7 +40,7 @@ setup(
     package_data={"baja_control": ["py.typed"], "baja_sim": ["py.typed"]},
     install_requires=["numpy", "scipy", "pyyaml", "setuptools", "numba", "mcap", "rosbags", "python-can", "cantools"],
     extras_require={
-        "test": ["pytest", "pytest-timeout", "hypothesis", "import-linter", "grimp"],
+        "test": ["pytest", "pytest-timeout", "hypothesis", "import-linter", "grimp", "crccheck"],
         "tools": ["matplotlib", "psutil", "tqdm", "mcap", "rosbags", "pycrg", "numba", "dask", "distributed",
                   "zstandard", "lz4"],
     },
