@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import numpy as np
 from baja_msgs.msg import ControllerStatus, DamperCurrentCommand, DamperForceDemand
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rclpy.duration import Duration
 
 from baja_control.damper_controller import DamperControllerParams, DamperDemand
@@ -35,6 +35,7 @@ from baja_control.graph.chain import build_chain, load_vehicle
 from baja_control.graph.node_params import DamperControllerNodeParams
 from baja_control.graph.topics import DAMPER_CURRENT, DAMPER_STATUS, DIAGNOSTICS, FORCE_DEMAND
 from baja_control.nodes.convert import command_to_msg, to_seconds
+from baja_control.nodes.diagnostics import diagnostic_array
 from baja_control.nodes.params_bridge import ParamsNode, run_node
 from baja_control.nodes.qos import overriding, qos_for
 
@@ -218,16 +219,13 @@ class DamperControllerNode(ParamsNode[DamperControllerNodeParams]):
 
     def _diagnostics_message(self) -> DiagnosticArray:
         c = self.core
-        status = DiagnosticStatus()
-        status.name = f"{self.get_name()}: dampers"
-        status.hardware_id = "LORD RD-8041-1 x4"
         if self.state != NOMINAL or self._future_in_a_row >= ERROR_AFTER_REJECTIONS:
-            status.level = DiagnosticStatus.ERROR
+            level = DiagnosticStatus.ERROR
         elif self.future_stamps:
-            status.level = DiagnosticStatus.WARN
+            level = DiagnosticStatus.WARN
         else:
-            status.level = DiagnosticStatus.OK
-        status.message = STATE_NAMES[self.state] + (
+            level = DiagnosticStatus.OK
+        message = STATE_NAMES[self.state] + (
             f"; {self.future_stamps} future-stamped demands rejected" if self.future_stamps else "")
         counters = c.watchdog.counters
         values = {
@@ -241,11 +239,8 @@ class DamperControllerNode(ParamsNode[DamperControllerNodeParams]):
             "coil_temperature_c": np.round(c.budget.temperature_c, 2).tolist(),
             "last_event": self.last_event,
         }
-        status.values = [KeyValue(key=k, value=str(v)) for k, v in values.items()]
-        arr = DiagnosticArray()
-        arr.header.stamp = self.get_clock().now().to_msg()
-        arr.status = [status]
-        return arr
+        return diagnostic_array(self.get_clock().now().to_msg(), f"{self.get_name()}: dampers", "LORD RD-8041-1 x4",
+                                level, message, values)
 
 
 def main(args: list[str] | None = None) -> int:

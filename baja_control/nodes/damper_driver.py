@@ -26,7 +26,7 @@ from typing import Any
 
 import numpy as np
 from baja_msgs.msg import DamperCurrentCommand, DamperFeedback
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rclpy.duration import Duration
 
 from baja_control.drivers.bus import open_bus
@@ -36,6 +36,7 @@ from baja_control.drivers.params import DamperDriverNodeParams, DamperDriverPara
 from baja_control.drivers.topics import DAMPER_FEEDBACK
 from baja_control.errors import ConfigError, ModelInputError
 from baja_control.graph.topics import DAMPER_CURRENT, DIAGNOSTICS
+from baja_control.nodes.diagnostics import diagnostic_array
 from baja_control.nodes.params_bridge import ParamsNode, run_node
 from baja_control.nodes.qos import overriding, qos_for, subscription_qos
 from baja_control.params.paths import resolve_config
@@ -201,16 +202,13 @@ class DamperDriverNode(ParamsNode[DamperDriverNodeParams]):
 
     def _diagnostics_message(self) -> DiagnosticArray:
         d = self.driver
-        status = DiagnosticStatus()
-        status.name = f"{self.get_name()}: CAN board"
-        status.hardware_id = f"damper driver board on {self.bus_label}"
         if d.state == DriverState.OK:
-            status.level, status.message = DiagnosticStatus.OK, "OK: commanding the board"
+            level, message = DiagnosticStatus.OK, "OK: commanding the board"
         elif d.state == DriverState.COMMAND_STALE and not d.has_commanded:
-            status.level, status.message = DiagnosticStatus.WARN, d.reason  # nothing commanded, nothing lost
+            level, message = DiagnosticStatus.WARN, d.reason  # nothing commanded, nothing lost
         else:
-            status.level = DiagnosticStatus.ERROR
-            status.message = f"{d.state.name}: {d.reason}; fail-safe {self.params.fail_safe_current_a} A commanded"
+            level = DiagnosticStatus.ERROR
+            message = f"{d.state.name}: {d.reason}; fail-safe {self.params.fail_safe_current_a} A commanded"
         values: dict[str, Any] = {"state": d.state.name, "commanded_current_a": np.round(d.commanded_a, 4).tolist()}
         if d.current_status is not None:
             values["measured_current_a"] = list(d.current_status.current_a)
@@ -218,11 +216,8 @@ class DamperDriverNode(ParamsNode[DamperDriverNodeParams]):
             values["coil_resistance_ohm"] = list(d.coil_status.resistance_ohm)
             values["supply_voltage_v"] = d.coil_status.supply_voltage_v
         values.update(vars(d.counters))
-        status.values = [KeyValue(key=k, value=str(v)) for k, v in values.items()]
-        arr = DiagnosticArray()
-        arr.header.stamp = self.get_clock().now().to_msg()
-        arr.status = [status]
-        return arr
+        return diagnostic_array(self.get_clock().now().to_msg(), f"{self.get_name()}: CAN board",
+                                f"damper driver board on {self.bus_label}", level, message, values)
 
 
 def main(args: list[str] | None = None) -> int:
