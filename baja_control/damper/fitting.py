@@ -103,8 +103,9 @@ def prepare(time_s, displacement_m, current_a, force_n, *, velocity: str = "cent
             lines=None, period_tolerance: float = PERIOD_TOLERANCE) -> Series:
     """Validate the channels, fit the time base and derive velocity/acceleration (module
     docstring). The returned time is the regular grid fitted to the stamps
-    (:func:`timebase.regular_grid`: periods within ``period_tolerance`` of the mean are
-    accepted as rounding jitter); ``lines``: file line number of each sample, for messages."""
+    (:func:`timebase.regular_grid`: stamps within ``period_tolerance`` of a period from the grid,
+    and periods within twice that of the mean, are accepted as rounding jitter); ``lines``: file
+    line number of each sample, for messages."""
     t = _channel("time_s", time_s, None, name, lines)
     if t.size < MIN_SAMPLES:
         raise DataError(f"{name}: {t.size} samples; expected at least {MIN_SAMPLES}")

@@ -6,9 +6,10 @@ although the sampling is regular. The models integrate on a fixed step and the v
 difference quotient, so rounded stamps would only add noise: the time base is the least-squares
 line t_k = t_0 + k T through the stamps, once the stamps are shown to be a jittered regular
 grid. Refused (DataError naming the file and line): time that does not increase, a period
-further than ``tolerance`` T from the mean period T (a lost or repeated sample changes a period
-by 100 %), and a stamp further than ``tolerance`` T from the fitted grid (a clock that drifts
-or a rate that changes part-way).
+further than 2 ``tolerance`` T from the mean period T (a period is the difference of two
+stamps, each allowed ``tolerance`` T of jitter; a lost or repeated sample changes a period by
+100 %, more than 2 ``tolerance`` < 1), and a stamp further than ``tolerance`` T from the fitted
+grid (a clock that drifts or a rate that changes part-way).
 """
 
 from __future__ import annotations
@@ -19,11 +20,11 @@ import numpy as np
 
 from baja_control.errors import DataError
 
-#: Accepted deviation of a period from the mean period, and of a stamp from the fitted grid,
-#: as a fraction of the mean period. Rounding stamps to a step q moves each period by less
-#: than q and each stamp by q/2; 0.2 accepts rounding up to a fifth of a period (6 significant
-#: digits at 500 Hz up to t = 100 s) and still refuses a single lost or repeated sample (100 %)
-#: with a 5x margin.
+#: Accepted deviation of a stamp from the fitted grid as a fraction of the mean period (a
+#: period may deviate by twice this). Rounding stamps to a step q moves each stamp by q/2 and
+#: each period by less than q; 0.2 accepts rounding up to 0.4 of a period (6 significant
+#: digits up to t = 100 s at 500 Hz, where 0.1 ms is 0.05 T, and at 3 kHz, where it is 0.30 T) and
+#: still refuses a single lost or repeated sample (a period 100 % off) with a 2.5x margin.
 PERIOD_TOLERANCE = 0.2
 
 
@@ -57,11 +58,11 @@ def regular_grid(time_s: np.ndarray, *, name: str = "data", lines=None,
                         "expected strictly increasing time")
     period = (t[-1] - t[0]) / (t.size - 1)
     dev = np.abs(d - period)
-    if dev.max() > tolerance * period:
+    if dev.max() > 2.0 * tolerance * period:
         k = int(np.argmax(dev)) + 1
         raise DataError(f"{where(name, lines, k)}: sample period {d[k - 1]:.6g} s ({float(t[k - 1])!r} -> {float(t[k])!r} s) is "
-                        f"{dev[k - 1] / period:.0%} off the mean {period:.6g} s; expected within {tolerance:.0%} "
-                        "(a gap, a lost or repeated sample, or non-uniform sampling)")
+                        f"{dev[k - 1] / period:.1%} off the mean {period:.6g} s; expected within {2.0 * tolerance:.1%} "
+                        f"(two stamps of {tolerance:.1%} jitter each; a gap, a lost or repeated sample, or non-uniform sampling)")
     k_idx = np.arange(t.size, dtype=float)
     slope, intercept = np.polyfit(k_idx, t, 1)
     grid = intercept + slope * k_idx
@@ -69,6 +70,6 @@ def regular_grid(time_s: np.ndarray, *, name: str = "data", lines=None,
     if off.max() > tolerance * slope:
         k = int(np.argmax(off))
         raise DataError(f"{where(name, lines, k)}: time stamp {float(t[k])!r} s is {off[k] / slope:.0%} of a period off the "
-                        f"regular {1.0 / slope:.6g} Hz grid through the stamps; expected within {tolerance:.0%} "
+                        f"regular {1.0 / slope:.6g} Hz grid through the stamps; expected within {tolerance:.1%} "
                         "(the sampling rate changes part-way)")
     return TimeBase(grid, float(slope), float(off.max()))

@@ -30,7 +30,8 @@ def register(subparsers: Any) -> None:
     f.add_argument("--velocity-method", choices=("central", "backward"), default="central",
                    help="velocity from displacement (default central; the seed used backward)")
     f.add_argument("--period-tolerance", type=float, default=None, metavar="FRACTION",
-                   help="accepted jitter of the time stamps as a fraction of the mean period (default 0.2: "
+                   help="accepted jitter of a time stamp about the fitted grid as a fraction of the mean period, "
+                        "a period may deviate by twice this (default 0.2: "
                         "rounded logger stamps pass, a lost sample does not); the fit uses the regular grid "
                         "fitted to the stamps")
     f.add_argument("--seed", type=int, default=0, help="seed of the random starts of the Bouc-Wen search (default 0)")

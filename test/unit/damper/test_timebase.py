@@ -75,7 +75,7 @@ def test_lost_sample_is_refused_naming_file_and_line(tmp_path, logger_run, capsy
     _write(p, [f"{s:.6g}" for s in t_true[keep]], rec.displacement_m[keep], rec.current_a[keep], rec.force_n[keep])
     err = _cli_error(capsys, p)
     # file lines: 1 comment, 2 header, data row k on line k + 3; the long period ends at row 700
-    assert f"{p} line 703: sample period" in err and "expected within 20%" in err
+    assert f"{p} line 703: sample period" in err and "expected within 40.0%" in err
 
 
 def test_reversed_time_is_refused_naming_file_and_line(tmp_path, logger_run, capsys):
@@ -99,7 +99,7 @@ def test_rate_change_part_way_is_refused(logger_run):
 def test_tolerance_is_a_parameter_with_a_sane_range(logger_run):
     t_true, _ = logger_run
     stamps = np.array([float(f"{s:.6g}") for s in t_true])
-    with pytest.raises(DataError, match="sample period .* expected within 2%"):
+    with pytest.raises(DataError, match=r"sample period .* expected within 4\.0%"):
         regular_grid(stamps, tolerance=0.02)  # 5 % rounding jitter is more than 2 %
     with pytest.raises(DataError, match="expected 0 < tolerance < 0.5"):
         regular_grid(stamps, tolerance=0.6)
@@ -116,3 +116,20 @@ def test_prepare_uses_the_fitted_grid(logger_run):
     v_stamps = np.gradient(rec.displacement_m, stamps)
     v_true = np.gradient(rec.displacement_m, t_true)
     assert np.std(s.velocity_mps - v_true) < 0.01 * np.std(v_stamps - v_true)
+
+
+def test_coarse_rounding_at_3_khz_passes_and_a_lost_sample_still_does_not():
+    """A 3004.8 Hz file with 6 significant digits from t = 10 s (the rounding step 0.1 ms is
+    0.30 T): periods read 0.0003 or 0.0004 s (up to 20.2 % off T) while every stamp is within
+    0.15 T of the regular grid. Such stamps are a regular grid; one lost sample is not."""
+    rate = 3004.8
+    t_true = 10.0 + np.arange(6000) / rate
+    stamps = np.array([float(f"{s:.6g}") for s in t_true])
+    dev = np.abs(np.diff(stamps) - 1.0 / rate) * rate
+    assert dev.max() > PERIOD_TOLERANCE  # what defeats a period test at the stamp tolerance
+    tb = regular_grid(stamps)
+    assert tb.period_s == pytest.approx(1.0 / rate, rel=1e-6)
+    assert np.max(np.abs(tb.time_s - t_true)) < 0.05e-4
+    assert tb.max_stamp_deviation_s * rate == pytest.approx(0.15, abs=0.01)
+    with pytest.raises(DataError, match=r"sample 2999: sample period .* is 1[01]\d\.\d% off"):
+        regular_grid(np.delete(stamps, 2999))
