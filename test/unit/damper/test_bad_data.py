@@ -27,8 +27,8 @@ def test_non_increasing_time(good):
 
 def test_non_uniform_time(good):
     t, x, i, f = good
-    t[40:] += 0.0005
-    with pytest.raises(DataError, match=r"sample 40: sample period 0.0025 s .* expected within 20%"):
+    t[40:] += 0.001  # half a period: more than two stamps of the 20 % accepted jitter
+    with pytest.raises(DataError, match=r"sample 40: sample period 0.003 s .* expected within 40.0%"):
         F.prepare(t, x, i, f)
 
 
