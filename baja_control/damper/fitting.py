@@ -338,24 +338,29 @@ def bouc_wen_invariants(model: BoucWenModel, level: int = 0) -> dict[str, float]
 #: Bouc-Wen shape search box, z normalised to |z| <= 1 (A = 1/x_y, beta + gamma = A, see
 #: fit_bouc_wen): log10 of the yield displacement x_y [m] from 0.02 mm (a 30th of the 0.6 mm a
 #: sample travels at 0.3 m/s and 500 Hz: sharper loops are steps to the data) to 50 mm (beyond
-#: the stroke: no yield), the exponent n up to 20, and r = beta/(beta + gamma) in [-1, 0.99]:
-#: gamma = (1 - r) A stays > 0 (gamma = 0 is the marginal case of BoucWenModel.z_bound) and
-#: beta down to -gamma/2 (a loading branch that stiffens towards yield) is allowed besides the
-#: seed's beta > 0; |z| stays <= 1 for every r in the box (loading: dz/dx = A (1 - |z|^n);
+#: the stroke: no yield), the exponent n up to 20, and r = beta/(beta + gamma) searched as
+#: u = log10(1 - r) in [-2, 2], i.e. r in [-99, 0.99]: gamma = (1 - r) A stays > 0 (gamma = 0
+#: is the marginal case of BoucWenModel.z_bound) and beta < 0 is allowed besides the seed's
+#: beta > 0, down to beta = -0.99 gamma, where the unloading branch starts 2 (1 - r) = 200x
+#: steeper than the loading one (a real damper test fits r = -8, beta = -0.89 gamma, best:
+#: bench/real_damper_check.md); the log scale gives the steep shapes the same search
+#: resolution as the seed's. |z| stays <= 1 for every r < 1 (loading: dz/dx = A (1 - |z|^n);
 #: unloading: dz/dx = A + (gamma - beta) |z|^n >= A (1 - |z|^n) >= 0 as gamma >= 0)
 BOUC_WEN_LOG10_XY_M = (np.log10(2e-5), np.log10(0.05))
 BOUC_WEN_N = (1.0, 20.0)
-BOUC_WEN_R = (-1.0, 0.99)
+BOUC_WEN_LOG10_1_MINUS_R = (-2.0, 2.0)
 #: linear parameters (c, k, alpha, F0): c, alpha >= 0 (the seed's bounds), k and F0 free
 _BW_LIN_LO = (0.0, -np.inf, 0.0, -np.inf)
 _LEVEL0 = np.array([0.0])
 
 
 def bouc_wen_shape_z(series: Series, q) -> np.ndarray:
-    """z along the series (z0 = 0) for the normalised shape q = (log10 x_y [m], n, r):
-    A = 1/x_y [1/m], beta = r A, gamma = (1 - r) A, so |z| settles at 1 after yield."""
+    """z along the series (z0 = 0) for the normalised shape q = (log10 x_y [m], n,
+    log10(1 - r)): A = 1/x_y [1/m], beta = r A, gamma = (1 - r) A, so |z| settles at 1 after
+    yield."""
     a = 10.0 ** -float(q[0])
-    row = np.array([[0.0, 0.0, 1.0, a, float(q[2]) * a, (1.0 - float(q[2])) * a, float(q[1]), 0.0]])
+    one_minus_r = 10.0 ** float(q[2])
+    row = np.array([[0.0, 0.0, 1.0, a, (1.0 - one_minus_r) * a, one_minus_r * a, float(q[1]), 0.0]])
     return kernels.bw_simulate(series.displacement_m, series.velocity_mps, np.zeros_like(series.velocity_mps),
                                series.dt_s, _LEVEL0, row, 0.0)[0]
 
@@ -367,20 +372,21 @@ def bouc_wen_regressor(series: Series, q) -> np.ndarray:
 
 
 def _bouc_wen_shape_of(p_seed) -> np.ndarray:
-    """Seed-unit 8-vector (SEED_BOUC_WEN_COLUMNS) -> normalised shape (log10 x_y, n, r)."""
+    """Seed-unit 8-vector (SEED_BOUC_WEN_COLUMNS) -> normalised shape (log10 x_y, n, log10(1 - r))."""
     c, k, al, g, b, n, a, f0 = np.asarray(p_seed, float)
     zmax = (a / (b + g)) ** (1.0 / n)
-    return np.array([np.log10(zmax / (a * 1e3)), n, b / (b + g)])
+    return np.array([np.log10(zmax / (a * 1e3)), n, np.log10(g / (b + g))])
 
 
 def bouc_wen_candidates(n_random: int, seed: int) -> np.ndarray:
-    """Screening candidates (log10 x_y, n, r): a 5 x 4 x 4 grid (x_y 0.05..5 mm, n 1..8,
-    r -0.5..0.9) and ``n_random`` uniform draws in the search box (numpy Generator ``seed``)."""
-    grid = [(lx, n, r) for lx in np.linspace(np.log10(5e-5), np.log10(5e-3), 5)
-            for n in (1.0, 2.0, 4.0, 8.0) for r in (-0.5, 0.1, 0.5, 0.9)]
+    """Screening candidates (log10 x_y, n, log10(1 - r)): a 5 x 4 x 4 grid (x_y 0.05..5 mm,
+    n 1..8, r -9, -0.5, 0.5, 0.9) and ``n_random`` uniform draws in the search box (numpy
+    Generator ``seed``)."""
+    grid = [(lx, n, np.log10(1.0 - r)) for lx in np.linspace(np.log10(5e-5), np.log10(5e-3), 5)
+            for n in (1.0, 2.0, 4.0, 8.0) for r in (-9.0, -0.5, 0.5, 0.9)]
     rng = np.random.default_rng(seed)
-    lo = np.array([BOUC_WEN_LOG10_XY_M[0], BOUC_WEN_N[0], BOUC_WEN_R[0]])
-    hi = np.array([BOUC_WEN_LOG10_XY_M[1], 10.0, BOUC_WEN_R[1]])  # random n <= 10: larger is rare and costly
+    lo = np.array([BOUC_WEN_LOG10_XY_M[0], BOUC_WEN_N[0], BOUC_WEN_LOG10_1_MINUS_R[0]])
+    hi = np.array([BOUC_WEN_LOG10_XY_M[1], 10.0, BOUC_WEN_LOG10_1_MINUS_R[1]])  # random n <= 10: larger is rare and costly
     rand = lo + (hi - lo) * rng.random((int(n_random), 3))
     return np.vstack([np.array(grid), rand]) if n_random else np.array(grid)
 
@@ -390,7 +396,7 @@ def fit_bouc_wen(series: Series, x0=None, progress: bool = False, max_nfev: int 
     """Eq. 10-11 on one current level by variable projection: F is linear in (c, k, alpha, F0)
     given z, and z depends only on the shape (A, beta, gamma, n). Because of the z-scaling
     redundancy (:func:`bouc_wen_invariants`) the search normalises |z| <= 1 and varies
-    q = (log10 x_y, n, r) (:func:`bouc_wen_shape_z`); (c, k, alpha, F0) are exact for each q
+    q = (log10 x_y, n, log10(1 - r)) (:func:`bouc_wen_shape_z`); (c, k, alpha, F0) are exact for each q
     (c, alpha >= 0). Candidates (:func:`bouc_wen_candidates`, plus ``x0`` if given: a full
     8-vector in SEED_BOUC_WEN_COLUMNS order) are screened and bounded least squares ('trf')
     runs from the ``n_starts`` best. The result is reported with A fixed at ``a_per_mm``
@@ -412,15 +418,15 @@ def fit_bouc_wen(series: Series, x0=None, progress: bool = False, max_nfev: int 
     cands = bouc_wen_candidates(n_random, seed)
     if x0 is not None:
         cands = np.vstack([_bouc_wen_shape_of(x0), cands])
-    lo = np.array([BOUC_WEN_LOG10_XY_M[0], BOUC_WEN_N[0], BOUC_WEN_R[0]])
-    hi = np.array([BOUC_WEN_LOG10_XY_M[1], BOUC_WEN_N[1], BOUC_WEN_R[1]])
+    lo = np.array([BOUC_WEN_LOG10_XY_M[0], BOUC_WEN_N[0], BOUC_WEN_LOG10_1_MINUS_R[0]])
+    hi = np.array([BOUC_WEN_LOG10_XY_M[1], BOUC_WEN_N[1], BOUC_WEN_LOG10_1_MINUS_R[1]])
     sr = solvers.multistart(resid, cands, lo, hi, f, n_starts=n_starts, max_nfev=max_nfev, x_scale=[0.2, 0.5, 0.1],
-                            method_name="variable projection on the normalised shape (log10 x_y, n, r)",
+                            method_name="variable projection on the normalised shape (log10 x_y, n, log10(1 - r))",
                             seed=seed if n_random else None)
     if bar is not None:
         bar.close()
     c, k, alpha, f0 = solvers.linear_lsq(bouc_wen_regressor(series, sr.q), f, lo=_BW_LIN_LO)
-    xy, n, r = 10.0 ** float(sr.q[0]), float(sr.q[1]), float(sr.q[2])
+    xy, n, r = 10.0 ** float(sr.q[0]), float(sr.q[1]), 1.0 - 10.0 ** float(sr.q[2])
     a_si = a_per_mm * 1e3
     s = a_si * xy  # z_reported = s z_normalised
     bg = a_si / s**n

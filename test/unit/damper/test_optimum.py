@@ -208,3 +208,18 @@ def test_bouc_wen_with_negative_beta_reaches_the_noise_floor(rand10, rng):
     res = F.fit_bouc_wen(s)
     assert res.nrms_pct <= _nrms_of(true, s) * (1 + 1e-3)
     assert F.bouc_wen_invariants(res.model)["beta_over_gamma"] == pytest.approx(-1.0 / 3.0, abs=0.03)
+
+
+def test_bouc_wen_with_a_steep_unloading_branch_reaches_the_noise_floor(rand10, rng):
+    """beta = -0.89 gamma (r = -8, n = 1): unloading dz/dx = A (1 + (1 - 2 r) |z|^n) is 17x
+    steeper than the loading start. The shape a real MR damper test (Dyke's 1996 prototype at
+    2.25 V) fits best; it must lie inside the search box."""
+    t, x, v = rand10
+    true = _bouc_wen_truth(1.0, 0.5, -8.0)
+    assert true.beta_per_m[0] / true.gamma_per_m[0] == pytest.approx(-8.0 / 9.0)
+    s = _series(t, x, true.simulate(t, x, v, 1.0)[0] + rng.normal(0, NOISE_N, t.size))
+    res = F.fit_bouc_wen(s)
+    assert res.nrms_pct <= _nrms_of(true, s) * (1 + 1e-3)
+    got, want = F.bouc_wen_invariants(res.model), F.bouc_wen_invariants(true)
+    assert got["beta_over_gamma"] == pytest.approx(-8.0 / 9.0, abs=0.02)
+    assert got["alpha_zmax_n"] == pytest.approx(want["alpha_zmax_n"], rel=0.05)
