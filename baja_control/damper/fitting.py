@@ -343,7 +343,7 @@ def bouc_wen_invariants(model: BoucWenModel, level: int = 0) -> dict[str, float]
 #: is the marginal case of BoucWenModel.z_bound) and beta < 0 is allowed besides the seed's
 #: beta > 0, down to beta = -0.99 gamma, where the unloading branch starts 2 (1 - r) = 200x
 #: steeper than the loading one (a real damper test fits r = -8, beta = -0.89 gamma, best:
-#: bench/real_damper_check.md); the log scale gives the steep shapes the same search
+#: docs/real_damper_check.md); the log scale gives the steep shapes the same search
 #: resolution as the seed's. |z| stays <= 1 for every r < 1 (loading: dz/dx = A (1 - |z|^n);
 #: unloading: dz/dx = A + (gamma - beta) |z|^n >= A (1 - |z|^n) >= 0 as gamma >= 0)
 BOUC_WEN_LOG10_XY_M = (np.log10(2e-5), np.log10(0.05))
@@ -380,13 +380,14 @@ def _bouc_wen_shape_of(p_seed) -> np.ndarray:
 
 def bouc_wen_candidates(n_random: int, seed: int) -> np.ndarray:
     """Screening candidates (log10 x_y, n, log10(1 - r)): a 5 x 4 x 4 grid (x_y 0.05..5 mm,
-    n 1..8, r -9, -0.5, 0.5, 0.9) and ``n_random`` uniform draws in the search box (numpy
-    Generator ``seed``)."""
+    n 1..8, r -4, -0.5, 0.5, 0.9) and ``n_random`` uniform draws in the search box with n <= 10
+    and r >= -9 (numpy Generator ``seed``); the local searches may leave those limits."""
     grid = [(lx, n, np.log10(1.0 - r)) for lx in np.linspace(np.log10(5e-5), np.log10(5e-3), 5)
-            for n in (1.0, 2.0, 4.0, 8.0) for r in (-9.0, -0.5, 0.5, 0.9)]
+            for n in (1.0, 2.0, 4.0, 8.0) for r in (-4.0, -0.5, 0.5, 0.9)]
     rng = np.random.default_rng(seed)
     lo = np.array([BOUC_WEN_LOG10_XY_M[0], BOUC_WEN_N[0], BOUC_WEN_LOG10_1_MINUS_R[0]])
-    hi = np.array([BOUC_WEN_LOG10_XY_M[1], 10.0, BOUC_WEN_LOG10_1_MINUS_R[1]])  # random n <= 10: larger is rare and costly
+    # random n <= 10 and r >= -9: steeper shapes are rare and costly (substeps grow with 1 - 2 r)
+    hi = np.array([BOUC_WEN_LOG10_XY_M[1], 10.0, 1.0])
     rand = lo + (hi - lo) * rng.random((int(n_random), 3))
     return np.vstack([np.array(grid), rand]) if n_random else np.array(grid)
 
