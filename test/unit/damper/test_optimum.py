@@ -211,7 +211,7 @@ def test_bouc_wen_with_negative_beta_reaches_the_noise_floor(rand10, rng):
 
 
 def test_bouc_wen_with_a_steep_unloading_branch_reaches_the_noise_floor(rand10, rng):
-    """beta = -0.89 gamma (r = -8, n = 1): unloading dz/dx = A (1 + (1 - 2 r) |z|^n) is 17x
+    """beta = -0.89 gamma (r = -8, n = 1): unloading dz/dx = A (1 + (1 - 2 r) |z|^n) is 18x
     steeper than the loading start. The shape a real MR damper test (Dyke's 1996 prototype at
     2.25 V) fits best; it must lie inside the search box."""
     t, x, v = rand10
