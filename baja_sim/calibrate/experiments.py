@@ -5,7 +5,9 @@
   Ch. 5.2.1: 23-26 km/h), summarised as the seed processed its measurements (20 Hz
   low-pass, :func:`baja_sim.evaluation.summaries.seed_lowpass`);
 - ``slalom``: 5 cones 7.5 m apart with the path-following driver at the seed's 27 rad/s
-  rear wheel speed (Ch. 4.5.2, Simulation 2), :func:`baja_sim.evaluation.handling_summary`;
+  rear wheel speed (Ch. 4.5.2, Simulation 2), :func:`baja_sim.evaluation.handling_summary`
+  with ``rebound_stop_pct`` (the units at their rebound stops: the seed's measured
+  "contact loss");
 - ``static``: figures of the static equilibrium (no simulation): the MR damper droop from
   rest to the rebound stop per corner, the total mass.
 
@@ -28,7 +30,8 @@ EXPERIMENTS = ("ride", "slalom", "static")
 
 #: Ride-summary keys computed by the lean summary (the same functions as ride_summary);
 #: any other ride key makes the evaluation use the full :func:`ride_summary`.
-LEAN_RIDE_KEYS = ("weighted_rms_wb", "weighted_rms_wb_lp20hz", "wheel_rms_lp20hz", "contact_loss_pct", "separation_pct")
+LEAN_RIDE_KEYS = ("weighted_rms_wb", "weighted_rms_wb_lp20hz", "wheel_rms_lp20hz", "wheel_rms_lp20hz_axle",
+                  "contact_loss_pct", "separation_pct")
 
 
 @dataclass(frozen=True)
@@ -68,7 +71,7 @@ def _road_name(spec: str) -> str:
 
 def lean_ride_summary(trace, skip_s: float) -> dict[str, Any]:
     """The ride figures the measured targets need, computed as :func:`ride_summary` does."""
-    from baja_sim.evaluation.summaries import _rate, contact_figures, seed_lowpass
+    from baja_sim.evaluation.summaries import _rate, axle_means, contact_figures, seed_lowpass
     from baja_sim.metrics.comfort import rms, weighted_rms
     from baja_sim.metrics.weighting import apply_weighting
 
@@ -76,10 +79,12 @@ def lean_ride_summary(trace, skip_s: float) -> dict[str, Any]:
     sel = trace.time_s >= trace.time_s[0] + skip_s
     az = trace.accel_body_mps2[sel, 2]
     wb, _ = apply_weighting(az, "Wb", fs_hz=fs)
+    wheels = [float(np.std(w)) for w in seed_lowpass(trace.wheel_vertical_accel_mps2[sel], fs).T]
     return {
         "weighted_rms_wb": float(rms(wb)),
         "weighted_rms_wb_lp20hz": float(weighted_rms(seed_lowpass(az, fs), "Wb", fs_hz=fs)),
-        "wheel_rms_lp20hz": [float(np.std(w)) for w in seed_lowpass(trace.wheel_vertical_accel_mps2[sel], fs).T],
+        "wheel_rms_lp20hz": wheels,
+        "wheel_rms_lp20hz_axle": axle_means(wheels),
         **contact_figures(trace, sel),
     }
 
@@ -148,8 +153,10 @@ class Experiments:
                         for t, p in zip(traces, params)]
             return [lean_ride_summary(t, self.settings.ride_skip_s) for t in traces]
         from baja_sim.evaluation import handling_summary
+        from baja_sim.vehicle.model import build_model
 
-        return [handling_summary(t) for t in traces]
+        # the static travel per corner tells when a unit rests on its rebound stop
+        return [handling_summary(t, build_model(p).static_travel_m) for t, p in zip(traces, params)]
 
     def evaluate(self, params_list: Sequence[VehicleParams | None]) -> list[dict[str, dict] | None]:
         """Per candidate: {experiment: summary}, or None where the model cannot be built/run."""

@@ -70,6 +70,36 @@ def contact_figures(trace: VehicleTrace, sel=slice(None)) -> dict[str, Any]:
     }
 
 
+def rebound_stop_pct(trace: VehicleTrace, static_travel_m, sel=slice(None)) -> list[float]:
+    """Percentage of samples each corner's spring-damper unit rests on its rebound stop [%]:
+    the wheel travel from full droop (``trace.wheel_travel_m`` + ``static_travel_m``, the
+    model's static travel per corner [m]) is <= 0, i.e. the unit is fully extended and the
+    wheel hangs from the body.
+
+    This is what the seed measured as "contact loss" in the slalom (Ch. 5.3.1, 4.5.2): the
+    MR damper extension staying at its maximum (about 0.024 m rear) while the wheel is
+    off-loaded. With the gas springs' preload the unit tops out as soon as the corner's
+    sprung load falls below the preload at the wheel (rear: about 340 of 470 N), well
+    before the tyre leaves the road (``separation_pct``)."""
+    s_stat = np.asarray(static_travel_m, dtype=float).reshape(-1)
+    if s_stat.shape != (4,) or not np.all(np.isfinite(s_stat)):
+        raise DataError(f"rebound_stop_pct: static_travel_m = {static_travel_m!r}; expected 4 finite travels [m]")
+    droop = np.asarray(trace.wheel_travel_m)[sel] + s_stat
+    return contact_loss_pct(droop > 0.0)
+
+
+def axle_means(per_wheel) -> list[float]:
+    """[front, rear] means of a per-wheel [FL, FR, RL, RR] figure.
+
+    The ride targets compare wheel figures per axle: the measured road under the model (the
+    ASAM Belgian block) is not the seed's Gerotek track, so which side of it is rougher says
+    nothing about the seed's left/right difference (measured FL 18.7, FR 25.4 m/s^2)."""
+    w = [float(v) for v in per_wheel]
+    if len(w) != 4:
+        raise DataError(f"axle_means: {len(w)} values; expected 4 (FL, FR, RL, RR)")
+    return [0.5 * (w[0] + w[1]), 0.5 * (w[2] + w[3])]
+
+
 def stop_contacts(unit_compression_m: np.ndarray, onset_m: float) -> dict[str, list[int]]:
     """Number of entries into the bump stop (> onset) and rebound stop (< 0) per corner."""
     bump = unit_compression_m > onset_m
@@ -111,10 +141,13 @@ def ride_summary(trace: VehicleTrace, skip_s: float = 1.0, bump_stop_onset_m: fl
         "duration_s": float(trace.time_s[sel][-1] - trace.time_s[sel][0]),
         "sample_rate_hz": fs,
     }
+    out["wheel_rms_lp20hz_axle"] = axle_means(out["wheel_rms_lp20hz"])
     return out
 
 
-def handling_summary(trace: VehicleTrace) -> dict[str, Any]:
+def handling_summary(trace: VehicleTrace, static_travel_m=None) -> dict[str, Any]:
+    """Peak rates, angles and accelerations of a manoeuvre, the contact figures and, with
+    the model's ``static_travel_m`` (4,) [m], ``rebound_stop_pct`` (:func:`rebound_stop_pct`)."""
     _rate(trace)
     w = trace.angular_velocity_body_radps
     e = trace.euler_rad
@@ -131,6 +164,7 @@ def handling_summary(trace: VehicleTrace) -> dict[str, Any]:
         "lateral_accel_max_g": float(np.max(np.abs(a[:, 1])) / G),
         "longitudinal_accel_max_g": float(np.max(np.abs(a[:, 0])) / G),
         **contact_figures(trace),
+        **({} if static_travel_m is None else {"rebound_stop_pct": rebound_stop_pct(trace, static_travel_m)}),
         "lateral_offset_max_m": float(np.max(np.abs(y))),
         "lateral_offset_final_m": float(y[-1]),
         "tyre_force_min_n": [float(np.min(trace.tyre_vertical_force_n[:, i])) for i in range(4)],
