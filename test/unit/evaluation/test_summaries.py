@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from baja_sim.evaluation import handling_summary, ride_summary
-from baja_sim.evaluation.summaries import contact_loss_pct, stop_contacts
+from baja_control.errors import DataError
+from baja_sim.evaluation.summaries import axle_means, contact_loss_pct, rebound_stop_pct, stop_contacts
 from baja_sim.metrics.weighting import weighting_gain
 from baja_sim.state import VehicleTrace
 
@@ -83,3 +84,29 @@ def test_contact_loss_and_stop_counting() -> None:
     st = stop_contacts(x, 0.16)
     assert st["bump_stop_contacts"] == [2, 0, 0, 0]
     assert st["rebound_stop_contacts"] == [0, 0, 1, 0]
+
+
+def test_rebound_stop_share_counts_the_samples_at_or_beyond_full_droop():
+    tr = synthetic_trace(n=1000)
+    s_stat = np.array([0.09, 0.09, 0.13, 0.13])
+    travel = np.zeros((1000, 4))
+    travel[:230, 2] = -0.13  # RL exactly at full extension for 23 % of the run
+    travel[230:330, 2] = -0.1299  # just above the stop: not counted
+    travel[:100, 3] = -0.14  # RR beyond it (rebound stop compressed) for 10 %
+    travel[:, 0] = -0.05  # FL extended but far from its stop
+    tr = dataclasses.replace(tr, wheel_travel_m=travel)
+    assert rebound_stop_pct(tr, s_stat) == pytest.approx([0.0, 0.0, 23.0, 10.0])
+    assert rebound_stop_pct(tr, s_stat, slice(100, None))[3] == 0.0
+    hs = handling_summary(tr, static_travel_m=s_stat)
+    assert hs["rebound_stop_pct"] == pytest.approx([0.0, 0.0, 23.0, 10.0])
+    assert "rebound_stop_pct" not in handling_summary(tr)  # without the static travel it is not known
+    with pytest.raises(DataError, match="static_travel_m"):
+        rebound_stop_pct(tr, [0.1, 0.1, 0.1])
+
+
+def test_axle_means_of_wheel_figures():
+    assert axle_means([18.7, 25.4, 27.9, 27.6]) == pytest.approx([22.05, 27.75])
+    with pytest.raises(DataError, match="expected 4"):
+        axle_means([1.0, 2.0])
+    s = ride_summary(synthetic_trace(), skip_s=0.0)
+    assert s["wheel_rms_lp20hz_axle"] == pytest.approx(axle_means(s["wheel_rms_lp20hz"]))

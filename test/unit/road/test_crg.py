@@ -74,3 +74,45 @@ def test_malformed_crg_files(tmp_path):
         belgian_block(path=tmp_path / "none.crg")
     with pytest.raises(FileFormatError, match="does not contain the tracks"):
         belgian_block(path=DEFAULT_CRG_PATH, track_width_m=4.0)
+
+
+def _raw_long_sections(path):
+    """(v [m], u [m], z (n_u, n_v) [m]) read from the file itself, without pycrg: the OpenCRG
+    header's v_right..v_left grid and the 'KRBI' block (big-endian float32 records, per u
+    the reference-line heading then one value per long section, v_right first)."""
+    data = path.read_bytes()
+    head = data[:data.index(b"$KD_DEFINITION")].decode("latin-1")
+
+    def value(key):
+        line = next(ln for ln in head.splitlines() if ln.strip().startswith(key))
+        return float(line.split("=")[1])
+
+    v = np.arange(value("long_section_v_right"), value("long_section_v_left") + 1e-9,
+                  value("long_section_v_increment"))
+    u = np.arange(value("reference_line_start_u"), value("reference_line_end_u") + 1e-9,
+                  value("reference_line_increment"))
+    marker = b"$" * 72
+    start = data.index(marker) + len(marker)
+    while data[start:start + 1] in (b"\n", b"\r"):
+        start += 1
+    n = u.size * (v.size + 1)
+    z = np.frombuffer(data[start:start + 4 * n], dtype=">f4").reshape(u.size, v.size + 1)[:, 1:]
+    return v, u, z.astype(np.float64)
+
+
+def test_left_track_is_the_files_positive_v_side(raw):
+    """OpenCRG's v is positive to the left of the reference line (REP-103 y left): the left
+    track must be the file's long sections at v = +0.675 m, independently of pycrg."""
+    v, u, z = _raw_long_sections(DEFAULT_CRG_PATH)
+    assert v[0] < 0 < v[-1] and u.size == raw.n_samples
+
+    def at(v_m):
+        return np.array([np.interp(v_m, v, row) for row in z])
+
+    for track, v_m in ((LEFT, 0.675), (RIGHT, -0.675)):
+        mine, file_side, other_side = raw.track(track), at(v_m), at(-v_m)
+        ok = np.isfinite(file_side) & np.isfinite(other_side)
+        assert ok.mean() > 0.9
+        d = mine[ok] - file_side[ok]  # pycrg may shift z by a constant (its reference height)
+        assert np.std(d) < 1e-9
+        assert np.std(mine[ok] - other_side[ok]) > 0.01  # and not the mirrored side (40 mm apart)
