@@ -95,8 +95,14 @@ def _apply_gas_exponent(m: dict, value: float) -> None:
     sp["polytropic_exponent"] = value
     area = math.pi * (sp["piston_diameter_m"] / 2.0) ** 2
     l0 = gas_column_for_static_point(sp["precharge_rear_pa"] * area, value)
+    front_over_rear = sp["gas_column_front_m"] / sp["gas_column_rear_m"]  # kept (front_gas_column_ratio)
     sp["gas_column_rear_m"] = l0
-    sp["gas_column_front_m"] = l0  # the front is assumed as the rear (config/vehicle.yaml)
+    sp["gas_column_front_m"] = l0 * front_over_rear
+
+
+def _apply_front_gas_column_ratio(m: dict, value: float) -> None:
+    sp = m["spring"]
+    sp["gas_column_front_m"] = value * sp["gas_column_rear_m"]
 
 
 @dataclass(frozen=True)
@@ -121,7 +127,11 @@ DERIVED: dict[str, Derived] = {
         "1", "rear passive curve / front passive curve", _apply_rear_scale, (0.2, 5.0)),
     "spring.polytropic_exponent": Derived(
         "1", "gas exponent n; both gas columns re-derived so the rear unit keeps the measured "
-             "1330 N at 0.08 m (seed Ch. 4.2.3.3)", _apply_gas_exponent, (1.0, 1.67)),
+             "1330 N at 0.08 m (seed Ch. 4.2.3.3), their ratio kept", _apply_gas_exponent, (1.0, 1.67)),
+    "spring.front_gas_column_ratio": Derived(
+        "1", "front gas column / rear gas column (the front unit's gas volume is not measured; "
+             "seed Ch. 4.2.3.2: front and rear differ in oil and gas volume)", _apply_front_gas_column_ratio,
+        (0.5, 4.0)),
 }
 
 
@@ -237,6 +247,9 @@ class ParameterSpace:
                 out.append(_curve_ratio(pd["velocities_mps"], pd["forces_front_n"], SHAPE_PIVOT_MPS))
             elif p.key == "passive_damper.digressivity":
                 out.append(0.0)
+            elif p.key == "spring.front_gas_column_ratio":
+                out.append(float(self._base_map["spring"]["gas_column_front_m"]
+                                 / self._base_map["spring"]["gas_column_rear_m"]))
             elif p.key == "passive_damper.rear_scale":
                 out.append(float(np.interp(SHAPE_PIVOT_MPS, pd["velocities_mps"], pd["forces_rear_n"])
                                  / np.interp(SHAPE_PIVOT_MPS, pd["velocities_mps"], pd["forces_front_n"])))

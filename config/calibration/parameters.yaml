@@ -19,6 +19,7 @@ parameters:
   - {key: passive_damper.rebound_ratio, lo: 1.0, hi: 4.0, source: "assumption: off-road dampers rebound 1-4 x compression at 0.25 m/s"}
   - {key: passive_damper.digressivity, lo: -0.5, hi: 0.5, source: "assumption: from markedly digressive to progressive around 0.25 m/s"}
   - {key: spring.polytropic_exponent, lo: 1.0, hi: 1.4, source: "seed Ch. 4.2.3.2: isothermal (measured at 0.01 Hz) to adiabatic nitrogen"}
+  - {key: spring.front_gas_column_ratio, lo: 0.8, hi: 2.5, source: "seed Ch. 4.2.3.2: front and rear units differ in oil and gas volume, only the rear's 1330 N at 0.08 m is given; 0.8 (front column still 0.16 m, past the bump-stop onset) to 2.5 x the rear's: front wheel rate 1.25 to 0.4 x the equal-column value"}
   - {key: steering.steering_arm_m, lo: 0.045, hi: 0.10, source: "assumption: Baja steering arms 50-100 mm"}
   - {key: suspension.roll_centre_height_front_m, lo: 0.0, hi: 0.30, source: "assumption: SAE Baja double wishbones, static roll centre 0-300 mm above the ground (0: prismatic)"}
   - {key: suspension.roll_centre_height_rear_m, lo: 0.0, hi: 0.30, source: "assumption: as the front"}

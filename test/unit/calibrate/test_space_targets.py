@@ -152,3 +152,22 @@ def test_static_droop_is_the_mr_stroke_to_full_droop():
         rm = base.installation.ratios()[3]
         expect = rm * s - 0.5 * (g if hasattr(base, "suspension") else 0.0) * s * s
         assert static_summary(p)["mr_droop_m"][2] == pytest.approx(expect, rel=1e-12)
+
+
+@pytest.mark.parametrize("order", [("spring.polytropic_exponent", "spring.front_gas_column_ratio"),
+                                   ("spring.front_gas_column_ratio", "spring.polytropic_exponent")])
+def test_front_gas_column_ratio_sets_the_front_column_whatever_the_exponent(order):
+    from baja_sim.vehicle.load_transfer import steady_load_transfer
+
+    base = VehicleParams()
+    ranges = {"spring.polytropic_exponent": (1.0, 1.4), "spring.front_gas_column_ratio": (0.8, 2.5)}
+    table = parse_parameters({"parameters": [{"key": k, "lo": ranges[k][0], "hi": ranges[k][1], "source": "test"}
+                                             for k in order]}, "t")
+    values = {"spring.polytropic_exponent": 1.0, "spring.front_gas_column_ratio": 2.0}
+    p = ParameterSpace(table, base).params([values[k] for k in order])
+    assert p.spring.gas_column_front_m == pytest.approx(2.0 * p.spring.gas_column_rear_m, rel=1e-12)
+    assert p.spring.gas_column_rear_m == pytest.approx(base.spring.gas_column_rear_m, rel=1e-3)  # rear point kept
+    # isothermal gas: wheel rate at rest = sprung load^2 / (preload x column), so the front rate halves
+    # (the static load is the same) and the rear's is untouched
+    k0, k1 = steady_load_transfer(base).wheel_rate_npm, steady_load_transfer(p).wheel_rate_npm
+    assert k1[0] == pytest.approx(k0[0] / 2.0, rel=2e-3) and k1[1] == pytest.approx(k0[1], rel=2e-3)
