@@ -23,7 +23,8 @@ def ensemble_path_for(out: Path) -> Path:
 def run_calibration(out: str | Path, parameters: str | Path | None = None, targets: str | Path | None = None,
                     vehicle: str | Path | None = None, ensemble_out: str | Path | None = None, force: bool = False,
                     quick: bool = False, popsize: int | None = None, maxiter: int | None = None, seed: int = 0,
-                    ride_duration_s: float | None = None, progress: bool = True, command: str = "baja calibrate") -> dict[str, Any]:
+                    ride_duration_s: float | None = None, progress: bool = True, command: str = "baja calibrate",
+                    polish_nfev: int | None = None) -> dict[str, Any]:
     from baja_control.params import load_params
     from baja_sim.vehicle_params import VehicleParams
 
@@ -48,7 +49,8 @@ def run_calibration(out: str | Path, parameters: str | Path | None = None, targe
         settings = replace(settings, ride_duration_s=float(ride_duration_s))
     opts = FitOptions.quick() if quick else FitOptions()
     opts = replace(opts, seed=int(seed), **({"popsize": int(popsize)} if popsize else {}),
-                   **({"maxiter": int(maxiter)} if maxiter is not None else {}))
+                   **({"maxiter": int(maxiter)} if maxiter is not None else {}),
+                   **({"polish_nfev": int(polish_nfev)} if polish_nfev is not None else {}))
     say = (lambda s: print(s, file=sys.stderr, flush=True)) if progress else None
     result = calibrate(space, tgts, settings, opts, progress=say)
     write_fragment(result, out, base_path, command, force=force)

@@ -22,6 +22,8 @@ def register(sub: Any) -> None:
     p.add_argument("--config", default=None, metavar="FILE", help="base vehicle file (default config/vehicle.yaml)")
     p.add_argument("--popsize", type=int, default=None, help="differential-evolution population multiplier (default 4)")
     p.add_argument("--maxiter", type=int, default=None, help="differential-evolution generations (default 12)")
+    p.add_argument("--polish-nfev", type=int, default=None,
+                   help="local least-squares evaluations after the global search (default 8)")
     p.add_argument("--seed", type=int, default=0, help="optimiser seed (results are repeatable)")
     p.add_argument("--ride-duration", type=float, default=None, help="ride run length [s] (default 20; --quick 3)")
     p.add_argument("--quick", action="store_true", help="few evaluations, short runs (tests)")
@@ -34,15 +36,15 @@ def register(sub: Any) -> None:
 def main_calibrate(args: argparse.Namespace) -> int:
     from baja_sim.calibrate.run import run_calibration, text_report
 
-    for name in ("popsize", "maxiter"):
+    for name in ("popsize", "maxiter", "polish_nfev"):
         v = getattr(args, name)
         if v is not None and v < 1:
             from baja_control.errors import ConfigError
 
-            raise ConfigError(f"--{name}: value {v!r}; expected >= 1")
+            raise ConfigError(f"--{name.replace('_', '-')}: value {v!r}; expected >= 1")
     summary = run_calibration(args.out, args.parameters, args.targets, args.config, args.ensemble_out, args.force,
                               args.quick, args.popsize, args.maxiter, args.seed, args.ride_duration,
-                              progress=not args.quiet)
+                              progress=not args.quiet, polish_nfev=args.polish_nfev)
     if args.json:
         emit(summary, True)
     else:

@@ -99,3 +99,15 @@ def test_atomic_write_mode_follows_the_umask(tmp_path):
         os.umask(old)
     assert (tmp_path / "f.txt").stat().st_mode & 0o777 == 0o644
     assert [p.name for p in tmp_path.iterdir()] == ["f.txt"]  # no temporary file left
+
+
+def test_polish_budget_option(files, capsys):
+    d, p, t = files
+    out = d / "fit.yaml"
+    code, _, err = _run(["--out", str(out), "--parameters", str(p), "--targets", str(t), "--quick", "--quiet",
+                         "--polish-nfev", "0"], capsys)
+    assert code == 2 and "--polish-nfev: value 0" in err and err.count("\n") == 1 and not out.exists()
+    code, stdout, _ = _run(["--out", str(out), "--parameters", str(p), "--targets", str(t), "--quick", "--quiet",
+                            "--polish-nfev", "1", "--json"], capsys)
+    assert code == 0
+    assert json.loads(stdout)["optimiser"]["local"]["nfev"] == 1
