@@ -3,10 +3,14 @@
 The car's drivers (or the desk's sensor emulation) deliver these channels at 100 Hz; the
 estimator steps once per frame. Units SI, frames per REP-103 (base_link x forward, y left,
 z up); corner order [FL, FR, RL, RR].
+
+The two speed channels (VBox, CVT secondary) are recorded for validation and may be
+absent (NaN); the controllers do not use them.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -25,3 +29,5 @@ class SensorFrame:
     imu_euler_rad: np.ndarray  # (3,) IMU roll, pitch, yaw (ZYX) [rad]
     imu_rate_radps: np.ndarray  # (3,) IMU angular rate [rad/s]
     imu_accel_mps2: np.ndarray  # (3,) IMU specific force [m/s^2]
+    vbox_speed_mps: float = math.nan  # VBox speed over ground, horizontal [m/s]; NaN = not measured
+    cvt_secondary_speed_radps: float = math.nan  # CVT secondary shaft speed, forward + [rad/s]; NaN = not measured

@@ -163,3 +163,23 @@
       quantum: 0.0025
       # [1] assumption: same-sample acquisition; set > 0 to study latency
       latency_samples: 0
+    vbox:
+      # [m/s] assumption: GPS speed over ground of the 0.1 km/h accuracy class, unbiased
+      noise_std: 0.03
+      # [m/s] assumption: GPS speed over ground of the 0.1 km/h accuracy class, unbiased
+      bias_std: 0.0
+      # [m/s] assumption: the VBox's 0.01 km/h speed resolution
+      quantum: 0.002777777777777778
+      # [1] assumption: same-sample acquisition; set > 0 to study latency
+      latency_samples: 0
+    cvt_speed:
+      # [rad/s] assumption: optical pulse pick-up, ~5 rpm rms noise, no offset
+      noise_std: 0.5
+      # [rad/s] assumption: optical pulse pick-up, ~5 rpm rms noise, no offset
+      bias_std: 0.0
+      # [rad/s] assumption: 1 rpm resolution of the logged speed
+      quantum: 0.10471975511965977
+      # [1] assumption: same-sample acquisition; set > 0 to study latency
+      latency_samples: 0
+      # [1] assumption: the hub-reduction gearbox's fixed ratio, CVT secondary / rear axle speed (seed Ch. 4.5 uses it, gives no value; Baja gearboxes 7-10:1)
+      reduction_ratio: 8.0

@@ -37,6 +37,9 @@ ACCELEROMETERS = Topic("sensors/accelerometers", "baja_msgs/msg/Accelerometers",
 IMU = Topic("imu/data", "sensor_msgs/msg/Imu", "sensor", "IMU in imu_link (REP-145): angles, rates, accelerations")
 GYRO = Topic("gyro/data", "sensor_msgs/msg/Imu", "sensor",
              "roof gyroscope (Table 4-2) as Imu with only angular_velocity valid (covariance[0] = -1 elsewhere)")
+EXTRA = Topic("sensors/extra", "sensor_msgs/msg/JointState", "sensor",
+              "logger channels without a sensor topic (VBox and CVT secondary speed): name[i] the channel, "
+              "position[i] its SI value; published with the per-sensor topics")
 FORCE_DEMAND = Topic("control/force_demand", "baja_msgs/msg/DamperForceDemand", "command", "system controller output")
 DAMPER_CURRENT = Topic("control/damper_current", "baja_msgs/msg/DamperCurrentCommand", "command", "damper controller output")
 SYSTEM_STATUS = Topic("control/system_status", "baja_msgs/msg/ControllerStatus", "status", "system controller health")
@@ -46,7 +49,7 @@ CLOCK = Topic("/clock", "rosgraph_msgs/msg/Clock", "clock", "sim time in lockste
 
 ALL_TOPICS: tuple[Topic, ...] = (
     SIM_STATE, TRUTH_BLOCK, DAQ, SUSPENSION, ACCELEROMETERS, IMU, GYRO, FORCE_DEMAND, DAMPER_CURRENT,
-    SYSTEM_STATUS, DAMPER_STATUS, DIAGNOSTICS, CLOCK,
+    SYSTEM_STATUS, DAMPER_STATUS, DIAGNOSTICS, CLOCK, EXTRA,
 )
 
 

@@ -14,7 +14,7 @@ from baja_msgs.msg import (Accelerometers, DamperCurrentCommand, DamperForceDema
                            VehicleState)
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import Vector3
-from sensor_msgs.msg import Imu
+from sensor_msgs.msg import Imu, JointState
 
 from baja_control.errors import DataError
 
@@ -158,6 +158,8 @@ def frame_to_daq(frame: Any, stamp_s: "float | Time") -> DaqSample:
     msg.imu_euler_rad = np.asarray(frame.imu_euler_rad, dtype=np.float64)
     msg.imu_rate_radps = np.asarray(frame.imu_rate_radps, dtype=np.float64)
     msg.imu_accel_mps2 = np.asarray(frame.imu_accel_mps2, dtype=np.float64)
+    msg.vbox_speed_mps = float(getattr(frame, "vbox_speed_mps", math.nan))
+    msg.cvt_secondary_speed_radps = float(getattr(frame, "cvt_secondary_speed_radps", math.nan))
     return msg
 
 
@@ -169,11 +171,43 @@ def daq_to_frame(msg: DaqSample):
         time_s=to_seconds(msg.header.stamp), body_accel_mps2=msg.body_accel_mps2.reshape(3, 3),
         wheel_accel_mps2=msg.wheel_accel_mps2, damper_pot_m=msg.damper_stroke_m, rack_pot_m=float(msg.steering_rack_m),
         gyro_radps=msg.gyro_radps, imu_euler_rad=msg.imu_euler_rad, imu_rate_radps=msg.imu_rate_radps,
-        imu_accel_mps2=msg.imu_accel_mps2)
+        imu_accel_mps2=msg.imu_accel_mps2, vbox_speed_mps=float(msg.vbox_speed_mps),
+        cvt_secondary_speed_radps=float(msg.cvt_secondary_speed_radps))
 
 
-def msgs_to_frame(susp: SuspensionSensors, acc: Accelerometers, imu: Imu, gyro: Imu):
-    """The four sensor messages of one stamp -> a SensorFrame (inverse of frame_to_msgs)."""
+#: Names in ``sensors/extra`` (JointState ``name[i]``, SI value in ``position[i]``) of the
+#: speed channels, the channel names of baja_sim.bag.channel_map.
+SPEED_NAMES = ("vbox_speed", "cvt_secondary_speed")
+#: SensorFrame field of each name of SPEED_NAMES.
+SPEED_FIELDS = {"vbox_speed": "vbox_speed_mps", "cvt_secondary_speed": "cvt_secondary_speed_radps"}
+
+
+def frame_to_extra(frame: Any, stamp_s: "float | Time") -> JointState:
+    """The speed channels of a SensorFrame -> sensors/extra (sensor_msgs/JointState, as in
+    an imported bag: ``name`` the channel names, ``position`` the SI values, velocity and
+    effort empty). A channel the frame does not measure (NaN) is left out."""
+    msg = JointState()
+    msg.header.stamp, msg.header.frame_id = as_time(stamp_s), BASE_FRAME
+    pairs = [(n, float(getattr(frame, SPEED_FIELDS[n], math.nan))) for n in SPEED_NAMES]
+    pairs = [(n, v) for n, v in pairs if not math.isnan(v)]
+    msg.name = [n for n, _ in pairs]
+    msg.position = [v for _, v in pairs]
+    return msg
+
+
+def extra_speeds(msg: "JointState | None") -> dict[str, float]:
+    """sensors/extra -> the SensorFrame speed fields it carries (the others are not measured)."""
+    if msg is None:
+        return {}
+    if len(msg.name) != len(msg.position):
+        raise DataError(f"sensors/extra: {len(msg.name)} names and {len(msg.position)} positions; expected one value "
+                        f"per name")
+    return {SPEED_FIELDS[n]: float(v) for n, v in zip(msg.name, msg.position) if n in SPEED_FIELDS}
+
+
+def msgs_to_frame(susp: SuspensionSensors, acc: Accelerometers, imu: Imu, gyro: Imu, extra: "JointState | None" = None):
+    """The four sensor messages of one stamp (and its sensors/extra, if any) -> a SensorFrame
+    (inverse of frame_to_msgs and frame_to_extra)."""
     from baja_control.sensing import SensorFrame
 
     return SensorFrame(
@@ -186,6 +220,7 @@ def msgs_to_frame(susp: SuspensionSensors, acc: Accelerometers, imu: Imu, gyro: 
         imu_euler_rad=euler_from_quaternion(imu.orientation.x, imu.orientation.y, imu.orientation.z, imu.orientation.w),
         imu_rate_radps=_arr(imu.angular_velocity),
         imu_accel_mps2=_arr(imu.linear_acceleration),
+        **extra_speeds(extra),
     )
 
 
@@ -246,7 +281,7 @@ def command_to_msg(cmd: Any, stamp_s: "float | Time", max_current_a: float, fail
 BLOCK_FIELDS: tuple[tuple[str, int], ...] = (
     ("time_s", 0), ("accel_body_mps2", 3), ("angular_velocity_body_radps", 3),
     ("angular_accel_body_radps2", 3), ("euler_rad", 3), ("wheel_vertical_accel_mps2", 4),
-    ("damper_stroke_m", 4), ("steering_rack_m", 0),
+    ("damper_stroke_m", 4), ("steering_rack_m", 0), ("velocity_body_mps", 3), ("wheel_spin_radps", 4),
 )
 
 

@@ -16,6 +16,8 @@ uint16 STATUS_BODY_ACCEL_INVALID=4
 uint16 STATUS_WHEEL_ACCEL_INVALID=8
 uint16 STATUS_GYRO_INVALID=16
 uint16 STATUS_IMU_INVALID=32
+uint16 STATUS_VBOX_INVALID=64
+uint16 STATUS_CVT_SPEED_INVALID=128
 
 # header.stamp: sample time (the logger's clock); header.frame_id: "base_link".
 std_msgs/Header header
@@ -37,6 +39,12 @@ float64[3] imu_euler_rad
 float64[3] imu_rate_radps
 # IMU specific force in imu_link [m/s^2].
 float64[3] imu_accel_mps2
+# VBox: vehicle speed over ground, horizontal, at the VBox (body middle) [m/s], >= 0.
+# NaN when the logger has no VBox channel.
+float64 vbox_speed_mps
+# Optical sensor at the CVT secondary shaft: its speed [rad/s], positive driving forward
+# (rear axle spin x the fixed reduction ratio). NaN when the logger has no such channel.
+float64 cvt_secondary_speed_radps
 
 # Bitmask of STATUS_* flags; 0 when every channel is valid.
 uint16 channel_status

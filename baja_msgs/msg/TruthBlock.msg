@@ -26,3 +26,7 @@ float64[] wheel_vertical_accel_mps2
 float64[] damper_stroke_m
 # Steering rack displacement [m], positive left, N values.
 float64[] steering_rack_m
+# CoM velocity in base_link [m/s], N x 3.
+float64[] velocity_body_mps
+# Wheel spin rate, forward rolling positive [rad/s], N x 4.
+float64[] wheel_spin_radps

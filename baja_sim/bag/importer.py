@@ -52,9 +52,10 @@ import yaml
 from baja_sim.bag.channel_map import (CHANNELS, EXTRA_CHANNELS, PLAUSIBLE_ABS, TOPIC_FIELDS, ChannelMap,
                                           load_channel_map)
 from baja_control.errors import ConfigError, DataError, FileFormatError
+from baja_control.graph.topics import EXTRA
 
-EXTRA_TOPIC = "sensors/extra"
-EXTRA_TYPE = "sensor_msgs/msg/JointState"
+EXTRA_TOPIC = EXTRA.name  # the sensor emulator's per-sensor output uses the same topic and type
+EXTRA_TYPE = EXTRA.msgtype
 SENSOR_TYPES = {
     "sensors/suspension": "baja_msgs/msg/SuspensionSensors",
     "sensors/accelerometers": "baja_msgs/msg/Accelerometers",

@@ -106,7 +106,9 @@ def sensor_topics(connections, namespace: str = "") -> dict[str, str]:
 def load_measured(bag: str | Path, namespace: str = "", max_step_factor: float = 1.5, max_jump_periods: float = 10.0,
                   start_ns: int | None = None, allow_incomplete: bool = False, fast: bool = True) -> MeasuredDrive:
     """The bag's sensor samples (``sensors/daq``, or the four per-sensor topics; and
-    ``sensors/extra`` if present) as arrays.
+    ``sensors/extra`` if present) as arrays. The speed channels (``vbox_speed``,
+    ``cvt_secondary_speed``) are in ``extras``, from ``sensors/extra`` or from the
+    DaqSample fields (left out when the logger did not measure them: all NaN).
 
     ``allow_incomplete``: leave out samples that lack a sensor topic (e.g. a message
     the recorder lost) instead of failing; they are listed in ``skipped_ns``.
@@ -212,7 +214,17 @@ def load_measured(bag: str | Path, namespace: str = "", max_step_factor: float =
             if all(r is not None for r in ex):
                 for j, name in enumerate(ex[0].name):
                     extras[name] = np.array([r.position[j] for r in ex], dtype=float)
-    _check_plausible(bag, namespace, t, frames, extras)
+    # The speed channels (VBox, CVT secondary) are extras, as in an imported bag: taken from
+    # the DaqSample fields when the logger measured them (a column all NaN: not measured).
+    from baja_control.nodes.convert import SPEED_FIELDS
+
+    extra_sources = {n: (EXTRA_TOPIC, f"position[{n!r}]") for n in extras}
+    for name, fld in SPEED_FIELDS.items():
+        values = frames.pop(fld, None)
+        if daq and values is not None and name not in extras and not np.all(np.isnan(values)):
+            extras[name] = np.asarray(values, dtype=float)
+            extra_sources[name] = (DAQ_TOPIC, fld)
+    _check_plausible(bag, namespace, t, frames, extras, extra_sources)
     return MeasuredDrive(bag, t, stamps, frames, extras, tuple(incomplete) if allow_incomplete else (),
                          tuple(missing))
 
@@ -231,13 +243,13 @@ _SOURCES = {
 
 
 def _check_plausible(bag: Path, namespace: str, t: np.ndarray, frames: dict[str, np.ndarray],
-                     extras: dict[str, np.ndarray]) -> None:
+                     extras: dict[str, np.ndarray], extra_sources: dict[str, tuple[str, str]]) -> None:
     """Every sample finite and within PLAUSIBLE_BY_FIELD (baja_sim.bag.channel_map); else a
     DataError naming topic, field and stamp (NaN or 1e300 would give NaN metrics, not an answer)."""
     from baja_sim.bag.channel_map import PLAUSIBLE_BY_FIELD
 
     items = [(f, frames[f], *_SOURCES[f]) for f in _SOURCES if f in frames]
-    items += [(n, v, EXTRA_TOPIC, f"position[{n!r}]") for n, v in extras.items() if n in PLAUSIBLE_BY_FIELD]
+    items += [(n, v, *extra_sources[n]) for n, v in extras.items() if n in PLAUSIBLE_BY_FIELD]
     for key, values, topic, fld in items:
         limit, why = PLAUSIBLE_BY_FIELD[key]
         flat = np.asarray(values, dtype=float).reshape(len(t), -1)
@@ -295,6 +307,8 @@ def _frames_from_daq(decoded, by_stamp, stamps, topic: str) -> dict[str, np.ndar
         "imu_euler_rad": d["imu_euler_rad"],
         "imu_rate_radps": d["imu_rate_radps"],
         "imu_accel_mps2": d["imu_accel_mps2"],
+        "vbox_speed_mps": d["vbox_speed_mps"],
+        "cvt_secondary_speed_radps": d["cvt_secondary_speed_radps"],
     }
 
 

@@ -7,9 +7,10 @@ SI units, sampled at the sensor rate from t = 0.
 
 Extra channels as the model defines them (the same definition on both sides):
 ``body_height`` = CoM height above the mean road height under the four wheels [m]
-(the laser's mount offset is the channel map's business), ``vbox_speed`` = horizontal
-speed of the CoM [m/s], ``cvt_secondary_speed`` = rear axle spin x CVT reduction
-ratio [rad/s].
+(the laser's mount offset is the channel map's business); ``vbox_speed`` [m/s] and
+``cvt_secondary_speed`` [rad/s] are the sensor emulation's speed channels
+(baja_sim.sensors.model: horizontal speed of the CoM; rear axle spin x the CVT
+reduction ratio), low-passed like every other channel.
 """
 
 from __future__ import annotations
@@ -42,7 +43,8 @@ def ideal_frames(trace, sensor_params, geometry, g: float | None = None) -> dict
     t = np.asarray(trace.time_s, dtype=float)
     rate = 1.0 / float(np.median(np.diff(t)))
     dec = int(round(rate / sensor_params.sample_rate_hz))
-    flat = true_channels_rows({k: getattr(trace, k) for k in TRUE_STATE_KEYS}, geometry, g)
+    flat = true_channels_rows({k: getattr(trace, k) for k in TRUE_STATE_KEYS}, geometry, g,
+                              sensor_params.cvt_speed.reduction_ratio)
     if sensor_params.lowpass_order > 0 and sensor_params.lowpass_hz < rate / 2:
         sos = signal.butter(sensor_params.lowpass_order, sensor_params.lowpass_hz, fs=rate, output="sos")
         zi = signal.sosfilt_zi(sos)[:, :, None] * flat[0][None, None, :]
@@ -59,12 +61,19 @@ def ideal_frames(trace, sensor_params, geometry, g: float | None = None) -> dict
 
 def model_channels(scenario, params, sensor_params, cvt_reduction_ratio: float | None = None, model=None
                    ) -> tuple[np.ndarray, dict[str, np.ndarray]]:
-    """Simulate ``scenario`` (1 kHz output) with ``params``; (time [s], channels) at the sensor rate."""
+    """Simulate ``scenario`` (1 kHz output) with ``params``; (time [s], channels) at the sensor rate.
+
+    ``cvt_reduction_ratio`` [1] replaces the sensor parameters' ratio; None leaves the
+    CVT secondary speed out (a drive whose ratio is unknown cannot be compared on it).
+    """
     from baja_sim.closed_loop.plant_info import geometry_from_model
     from baja_sim.sensors.model import emulate, stack_frames
     from baja_sim.vehicle import simulate
     from baja_sim.vehicle.model import build_model
 
+    if cvt_reduction_ratio is not None:
+        sensor_params = sensor_params.replace(
+            cvt_speed=sensor_params.cvt_speed.replace(reduction_ratio=float(cvt_reduction_ratio)))
     model = model if model is not None else build_model(params)
     trace = simulate(scenario, params, model=model)
     geometry = geometry_from_model(model, params)
@@ -77,11 +86,10 @@ def model_channels(scenario, params, sensor_params, cvt_reduction_ratio: float |
     idx = np.searchsorted(np.asarray(trace.time_s), t - 1e-9)
     pos = np.asarray(trace.position_m)[idx]
     road = np.asarray(trace.road_height_m)[idx]
-    vel = np.asarray(trace.velocity_body_mps)[idx]
     ch["body_height"] = pos[:, 2] - road.mean(axis=1)
-    ch["vbox_speed"] = np.hypot(vel[:, 0], vel[:, 1])
+    ch["vbox_speed"] = np.asarray(frames["vbox_speed_mps"], dtype=float)
     if cvt_reduction_ratio is not None:
-        ch["cvt_secondary_speed"] = np.asarray(trace.wheel_spin_radps)[idx, 2] * cvt_reduction_ratio
+        ch["cvt_secondary_speed"] = np.asarray(frames["cvt_secondary_speed_radps"], dtype=float)
     return t, ch
 
 

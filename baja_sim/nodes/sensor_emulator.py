@@ -7,17 +7,18 @@ sample, as the offline loop does); the frame sampled at the control instant is p
 with the block's stamp: on ``sensors/daq`` (every channel in one DaqSample, as the eDAQ
 logs it; ``output.publish: daq``, the default), and/or on the four per-sensor topics
 ``sensors/suspension``, ``sensors/accelerometers``, ``imu/data`` (REP-145, imu_link) and
-``gyro/data`` (``per_sensor`` / ``both``). On the car this node is not started: the
-drivers publish the same topics.
+``gyro/data``, with the speed channels (VBox, CVT secondary) on ``sensors/extra``
+(sensor_msgs/JointState, as in an imported bag) (``per_sensor`` / ``both``). On the car
+this node is not started: the drivers publish the same topics.
 """
 
 from __future__ import annotations
 
 from baja_msgs.msg import Accelerometers, DaqSample, SuspensionSensors, TruthBlock
-from sensor_msgs.msg import Imu
+from sensor_msgs.msg import Imu, JointState
 
-from baja_control.graph.topics import ACCELEROMETERS, DAQ, GYRO, IMU, SUSPENSION, TRUTH_BLOCK
-from baja_control.nodes.convert import frame_to_daq, frame_to_msgs, msg_to_block_arrays
+from baja_control.graph.topics import ACCELEROMETERS, DAQ, EXTRA, GYRO, IMU, SUSPENSION, TRUTH_BLOCK
+from baja_control.nodes.convert import frame_to_daq, frame_to_extra, frame_to_msgs, msg_to_block_arrays
 from baja_control.nodes.params_bridge import ParamsNode, run_node
 from baja_control.nodes.qos import qos_for
 from baja_sim.graph.node_params import SensorEmulatorParams
@@ -41,6 +42,7 @@ class SensorEmulator(ParamsNode[SensorEmulatorParams]):
             self.create_publisher(Accelerometers, ACCELEROMETERS.name, qos_for(ACCELEROMETERS)),
             self.create_publisher(Imu, IMU.name, qos_for(IMU)),
             self.create_publisher(Imu, GYRO.name, qos_for(GYRO)),
+            self.create_publisher(JointState, EXTRA.name, qos_for(EXTRA)),
         ) if publish in ("per_sensor", "both") else ()
         self.create_subscription(TruthBlock, TRUTH_BLOCK.name, self._on_block, qos_for(TRUTH_BLOCK))
         self.frames = 0
@@ -54,7 +56,8 @@ class SensorEmulator(ParamsNode[SensorEmulatorParams]):
         if self._daq is not None:
             self._daq.publish(frame_to_daq(frame, msg.header.stamp))
         if self._pubs:
-            for pub, out in zip(self._pubs, frame_to_msgs(frame, msg.header.stamp, self._cov)):
+            outs = (*frame_to_msgs(frame, msg.header.stamp, self._cov), frame_to_extra(frame, msg.header.stamp))
+            for pub, out in zip(self._pubs, outs):
                 pub.publish(out)
         self.frames += 1
 

@@ -11,7 +11,14 @@ Channels (seed Ch. 4.4.1, Table 4-2):
 - ``rack_pot_m`` (): steering-rack string pot, positive left;
 - ``gyro_radps`` (3,): roll, pitch, yaw rate (roof);
 - ``imu_euler_rad`` (3,), ``imu_rate_radps`` (3,), ``imu_accel_mps2`` (3,):
-  the IMU (accelerations as specific force at the IMU location).
+  the IMU (accelerations as specific force at the IMU location);
+- ``vbox_speed_mps`` (): the VBox, speed over ground: the horizontal (world x-y) part
+  of the CoM velocity, ``|(R v_body)_xy|`` (the VBox sits at the body middle, taken at
+  the CoM: the rotational part omega x r is neglected);
+- ``cvt_secondary_speed_radps`` (): the optical sensor at the CVT secondary, rear axle
+  spin (mean of RL, RR: no differential, both turn together) x ``cvt_speed.reduction_ratio``.
+  The true state's ``velocity_body_mps`` and ``wheel_spin_radps`` are optional: without
+  them both speed channels read NaN (not measured).
 
 Each channel: the truth passes the seed's 20 Hz low-pass (Butterworth,
 streaming, started at steady state) at the INPUT rate -- feed the simulator's
@@ -26,6 +33,7 @@ keys), no clock is read.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, fields
 
 import numpy as np
@@ -45,7 +53,12 @@ CHANNEL_LAYOUT: tuple[tuple[str, str, tuple[int, ...]], ...] = (
     ("imu_angle", "imu_euler_rad", (3,)),
     ("imu_rate", "imu_rate_radps", (3,)),
     ("imu_accel", "imu_accel_mps2", (3,)),
+    ("vbox", "vbox_speed_mps", ()),
+    ("cvt_speed", "cvt_secondary_speed_radps", ()),
 )
+#: Groups whose noise and bias come from a second random stream (seeded from the same
+#: ``SensorParams.seed``): the channels before them keep the draws they had without them.
+SPEED_GROUPS = ("vbox", "cvt_speed")
 
 
 def gravity_in_body(euler_rad: np.ndarray, g: float = GRAVITY_MPS2) -> np.ndarray:
@@ -68,8 +81,30 @@ def specific_force(accel: np.ndarray, omega: np.ndarray, alpha: np.ndarray, eule
     return accel + rot + gravity_in_body(euler, g)
 
 
-def true_channels(sample: dict[str, np.ndarray], geometry: SensorGeometry, g: float = GRAVITY_MPS2) -> np.ndarray:
-    """Flat vector of the noiseless, unfiltered channels for one true-state sample."""
+def speed_channels_rows(euler_rad: np.ndarray, velocity_body_mps: np.ndarray | None,
+                        wheel_spin_radps: np.ndarray | None, cvt_reduction_ratio: float) -> np.ndarray:
+    """(N, 2): VBox speed [m/s] and CVT secondary speed [rad/s] of N true-state samples
+    (see the module docstring); NaN columns when the velocity or the wheel spin is absent."""
+    eu = np.asarray(euler_rad, dtype=float).reshape(-1, 3)
+    out = np.full((len(eu), 2), np.nan)
+    if velocity_body_mps is not None:
+        v = np.asarray(velocity_body_mps, dtype=float).reshape(-1, 3)
+        cr, sr = np.cos(eu[:, 0]), np.sin(eu[:, 0])
+        cp, sp = np.cos(eu[:, 1]), np.sin(eu[:, 1])
+        # world velocity = Rz(yaw) Ry(pitch) Rx(roll) v; yaw does not change its horizontal length
+        vx = cp * v[:, 0] + sp * (sr * v[:, 1] + cr * v[:, 2])
+        vy = cr * v[:, 1] - sr * v[:, 2]
+        out[:, 0] = np.hypot(vx, vy)
+    if wheel_spin_radps is not None:
+        spin = np.asarray(wheel_spin_radps, dtype=float).reshape(-1, 4)
+        out[:, 1] = 0.5 * (spin[:, 2] + spin[:, 3]) * cvt_reduction_ratio
+    return out
+
+
+def true_channels(sample: dict[str, np.ndarray], geometry: SensorGeometry, g: float = GRAVITY_MPS2,
+                  cvt_reduction_ratio: float = math.nan) -> np.ndarray:
+    """Flat vector of the noiseless, unfiltered channels for one true-state sample
+    (``cvt_reduction_ratio``: ``SensorParams.cvt_speed.reduction_ratio``; NaN: CVT speed not emulated)."""
     try:
         acc = np.asarray(sample["accel_body_mps2"], dtype=float)
         om = np.asarray(sample["angular_velocity_body_radps"], dtype=float)
@@ -82,15 +117,19 @@ def true_channels(sample: dict[str, np.ndarray], geometry: SensorGeometry, g: fl
         raise DataError(f"sensor emulation: state sample lacks key {exc}; expected the VehicleTrace.sample keys") from None
     body = specific_force(acc, om, al, eu, geometry.body_accel_positions_m, g)
     imu = specific_force(acc, om, al, eu, geometry.imu_position_m, g)
-    return np.concatenate([body.ravel(), wheel, pots, [rack], om, eu, om, imu])
+    speeds = speed_channels_rows(eu, sample.get("velocity_body_mps"), sample.get("wheel_spin_radps"),
+                                 cvt_reduction_ratio)[0]
+    return np.concatenate([body.ravel(), wheel, pots, [rack], om, eu, om, imu, speeds])
 
 
 #: The true-state keys the sensors read (VehicleTrace field names).
 TRUE_STATE_KEYS = ("time_s", "accel_body_mps2", "angular_velocity_body_radps", "angular_accel_body_radps2",
-                    "euler_rad", "wheel_vertical_accel_mps2", "damper_stroke_m", "steering_rack_m")
+                    "euler_rad", "wheel_vertical_accel_mps2", "damper_stroke_m", "steering_rack_m",
+                    "velocity_body_mps", "wheel_spin_radps")
 
 
-def true_channels_rows(block: dict[str, np.ndarray], geometry: SensorGeometry, g: float = GRAVITY_MPS2) -> np.ndarray:
+def true_channels_rows(block: dict[str, np.ndarray], geometry: SensorGeometry, g: float = GRAVITY_MPS2,
+                       cvt_reduction_ratio: float = math.nan) -> np.ndarray:
     """:func:`true_channels` for N samples at once: (N, n_channels).
 
     ``block`` holds the same keys with a leading sample axis (``accel_body_mps2``
@@ -115,7 +154,9 @@ def true_channels_rows(block: dict[str, np.ndarray], geometry: SensorGeometry, g
     rot = _cross_rows(al_b, r[None]) + _cross_rows(om_b, _cross_rows(om_b, r[None]))
     f = acc[:, None, :] + rot + grav[:, None, :]  # (N, P, 3)
     n_body = r.shape[0] - 1
-    return np.concatenate([f[:, :n_body].reshape(len(acc), -1), wheel, pots, rack, om, eu, om, f[:, n_body]], axis=1)
+    speeds = speed_channels_rows(eu, block.get("velocity_body_mps"), block.get("wheel_spin_radps"), cvt_reduction_ratio)
+    return np.concatenate([f[:, :n_body].reshape(len(acc), -1), wheel, pots, rack, om, eu, om, f[:, n_body], speeds],
+                          axis=1)
 
 
 def _cross_rows(w: np.ndarray, r: np.ndarray) -> np.ndarray:
@@ -148,6 +189,9 @@ class SensorModel:
         self._quantum = np.concatenate([np.full(s, getattr(params, grp).quantum) for (grp, _, _), s in zip(CHANNEL_LAYOUT, sizes)])
         self._latency = np.concatenate([np.full(s, getattr(params, grp).latency_samples) for (grp, _, _), s in zip(CHANNEL_LAYOUT, sizes)]).astype(int)
         self.n_channels = n
+        #: channels drawn from the main random stream (the speed channels follow them)
+        self._n_main = int(sum(sz for (grp, _, _), sz in zip(CHANNEL_LAYOUT, sizes) if grp not in SPEED_GROUPS))
+        self.cvt_reduction_ratio = float(params.cvt_speed.reduction_ratio)
         nyq = self.input_rate_hz / 2.0
         if params.lowpass_order > 0 and params.lowpass_hz < nyq:
             from scipy import signal  # here, not at import: scipy.signal takes 1-3 s to import
@@ -159,7 +203,10 @@ class SensorModel:
 
     def reset(self) -> None:
         self._rng = np.random.default_rng(self.params.seed)
-        self.bias = self._rng.normal(0.0, 1.0, self.n_channels) * self._bias_std
+        self._rng_speed = np.random.default_rng([self.params.seed, 1])
+        m = self._n_main
+        self.bias = np.concatenate([self._rng.normal(0.0, 1.0, m),
+                                    self._rng_speed.normal(0.0, 1.0, self.n_channels - m)]) * self._bias_std
         self._zi: np.ndarray | None = None
         depth = int(self._latency.max()) + 1
         self._history = np.zeros((depth, self.n_channels))
@@ -185,7 +232,7 @@ class SensorModel:
     def step(self, sample: dict[str, np.ndarray]) -> SensorFrame | None:
         """Filter one input sample; return the sampled frame on output instants
         (every ``decimation``-th input, starting with the first), else None."""
-        y = self._lowpass(true_channels(sample, self.geometry, self.g))
+        y = self._lowpass(true_channels(sample, self.geometry, self.g, self.cvt_reduction_ratio))
         k = self._inputs
         self._inputs += 1
         if k % self.decimation:
@@ -196,7 +243,7 @@ class SensorModel:
         """:meth:`step` for N consecutive input samples at once (arrays with a leading
         sample axis, see :func:`true_channels_rows`); the frames of the output instants
         among them, in order. Same results as N calls of :meth:`step`, vectorised."""
-        x = true_channels_rows(block, self.geometry, self.g)
+        x = true_channels_rows(block, self.geometry, self.g, self.cvt_reduction_ratio)
         if len(self._sos):
             from scipy import signal
 
@@ -216,7 +263,9 @@ class SensorModel:
 
     def _sample(self, y: np.ndarray, time_s: float) -> SensorFrame:
         """Bias, noise, quantisation and latency of one output instant's filtered channels."""
-        y = y + self.bias + self._rng.standard_normal(self.n_channels) * self._noise
+        m = self._n_main
+        white = np.concatenate([self._rng.standard_normal(m), self._rng_speed.standard_normal(self.n_channels - m)])
+        y = y + self.bias + white * self._noise
         q = self._quantum
         y = np.where(q > 0.0, np.round(y / np.where(q > 0.0, q, 1.0)) * q, y)
         depth = self._history.shape[0]
