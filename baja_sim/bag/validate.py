@@ -3,7 +3,8 @@
 As the seed's Ch. 4.5: the measured speed (VBox, or the CVT secondary speed through
 the fixed reduction ratio) is the rear-axle speed program, the rack pot is the
 steering program, the road is the drive's road when known (flat otherwise); the
-model's sensors (20 Hz low-pass, no noise) are compared with the measured channels.
+model's sensors (20 Hz low-pass, no noise) are compared with the measured channels. A
+``baja graph run`` bag is replayed on the run's own car, road and sensor settings.
 
 Figures per channel (measured m, simulated s on the measured time stamps):
 
@@ -109,20 +110,36 @@ def speed_program(t: np.ndarray, measured: dict[str, np.ndarray], source: str, c
 
 def validate_drive(bag: str | Path, params=None, road: str | None = None, speed_source: str = "auto",
                    cvt_ratio: float | None = None, namespace: str = "") -> ValidationResult:
-    """Load ``bag`` (see baja_sim.bag.measured), simulate with its inputs, compare."""
+    """Load ``bag`` (see baja_sim.bag.measured), simulate with its inputs, compare.
+
+    The road, the CVT ratio and (unless ``params`` is given) the car come from the bag's
+    record: ``import/info.yaml`` of an imported bag, ``run/`` of a ``baja graph run`` bag
+    (baja_sim.graph.recorded; there also the sensor emulation's rate and low-pass). An
+    explicit ``road`` / ``cvt_ratio`` / ``params`` replaces the recorded one."""
     import time as _time
 
     from baja_sim.bag.importer import import_info
     from baja_sim.bag.make_samples import nominal_vehicle
     from baja_sim.bag.measured import load_measured
     from baja_sim.bag.model_channels import frame_channels, model_channels
+    from baja_sim.graph.recorded import recorded_run
     from baja_sim.maneuvers import Scenario
     from baja_sim.road import road_from_spec
     from baja_sim.sensors import SensorParams
     from baja_sim.vehicle.model import build_model, rear_effective_radius
 
-    drive = load_measured(bag, namespace)
     info = import_info(bag)
+    # A `baja graph run` bag documents its run (run/param_files.yaml): its car, its road
+    # (the very profile, rebuilt from spec and seed) and its sensor emulation are used.
+    run = recorded_run(bag) if not info else None
+    profile = None
+    if run is not None:
+        info = run.info()
+        namespace = namespace or run.namespace
+        if road is None:
+            profile = run.road()
+        params = params if params is not None else run.vehicle()
+    drive = load_measured(bag, namespace)
     road = road if road is not None else info.get("road")
     cvt_ratio = cvt_ratio if cvt_ratio is not None else info.get("cvt_reduction_ratio")
     params = params if params is not None else nominal_vehicle()
@@ -135,11 +152,12 @@ def validate_drive(bag: str | Path, params=None, road: str | None = None, speed_
     rack = measured["steering_rack"]
     duration = float(t[-1])
     length = float(np.trapezoid(v, t)) + 15.0
-    profile = road_from_spec(road, length) if road else None
+    if profile is None and road:
+        profile = road_from_spec(road, length, seed=info.get("road_seed", 0))
     scenario = Scenario(name=f"replay:{Path(bag).name}", duration_s=duration,
                         speed_mps=lambda x: np.interp(x, t, v), rack_m=lambda x: np.interp(x, t, rack),
                         road=profile, output_rate_hz=1000.0)
-    sens = SensorParams(sample_rate_hz=1.0 / dt).ideal()
+    sens = (run.sensor_params() if run is not None else SensorParams()).replace(sample_rate_hz=1.0 / dt).ideal()
     t0 = _time.perf_counter()
     ts, sim = model_channels(scenario, params, sens, cvt_reduction_ratio=cvt_ratio, model=model)
     wall = _time.perf_counter() - t0
@@ -151,7 +169,9 @@ def validate_drive(bag: str | Path, params=None, road: str | None = None, speed_
         if bad or not np.all(np.isfinite(simulated[n])):
             raise DataError(f"{bag}: channel {n}: the simulation gives non-finite values or figures {bad}; "
                             f"no metrics are reported (check the vehicle parameters and the drive's inputs)")
-    inputs = {"bag": str(bag), "speed_from": v_name, "steering_from": "steering_rack", "road": road or "flat",
+    made_by = "baja graph run" if run is not None else "baja bag import" if info else "unknown"
+    inputs = {"bag": str(bag), "made_by": made_by,
+              "speed_from": v_name, "steering_from": "steering_rack", "road": road or "flat",
               "cvt_reduction_ratio": cvt_ratio, "samples": int(t.size), "period_s": dt}
     return ValidationResult(t, {n: measured[n] for n in names}, simulated, metrics, inputs, wall)
 

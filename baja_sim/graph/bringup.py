@@ -157,7 +157,7 @@ def overrides(run: GraphRun, vehicle_file: Path) -> dict[str, dict[str, Any]]:
     if run.sensor_input == "per_sensor":
         sim["sim"]["required_subscribers"] = [
             "sim/truth_block:2", "sim/state:1", "sensors/suspension:2", "sensors/accelerometers:2", "imu/data:2",
-            "gyro/data:2", "control/force_demand:2", "control/damper_current:2"]
+            "gyro/data:2", "sensors/extra:1", "control/force_demand:2", "control/damper_current:2"]
     return {
         "vehicle_simulator": sim,
         "sensor_emulator": {"graph": dict(links), "output": {"publish": run.sensor_input}},
@@ -198,7 +198,26 @@ def write_run_files(run: GraphRun, run_dir: Path) -> dict[str, list[Path]]:
         vehicle_file = _namespaced_copy(vehicle_file, prefix, run_dir)
     files = {node: [*extra, over_file] for node in NODE_MODULES if node not in NODES_OF_PROCESS}
     files["vehicle_simulator"] = [vehicle_file, *files["vehicle_simulator"]]
+    write_param_files(run_dir, files, run.namespace)
     return files
+
+
+#: Each node's parameter files, in the order it reads them (names in the run folder), and
+#: the namespace: what a replay of the bag needs to rebuild the run (baja_sim.graph.recorded).
+PARAM_FILES = "param_files.yaml"
+
+
+def write_param_files(run_dir: Path, files: dict[str, list[Path]], namespace: str) -> Path:
+    """Write ``run_dir/PARAM_FILES`` (every file must be inside ``run_dir``)."""
+    from baja_control.atomic import write_text_atomic
+
+    outside = sorted({str(f) for fs in files.values() for f in fs if Path(f).parent != run_dir})
+    if outside:
+        raise ConfigError(f"run files {outside} are outside the run folder {run_dir}; expected copies inside it")
+    body = {"namespace": namespace.strip("/"),
+            "nodes": {node: [Path(f).name for f in fs] for node, fs in files.items()}}
+    # the run folder is the bringup's own (made afresh for each run), as are the files beside it
+    return write_text_atomic(run_dir / PARAM_FILES, yaml.safe_dump(body, sort_keys=False), force=True)
 
 
 #: The simulator's counters of a run (written by the simulator, copied into the bag's run/).
