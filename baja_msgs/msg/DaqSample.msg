@@ -1,7 +1,8 @@
 # One sample of every channel of the car's data logger (seed Table 4-2, Ch. 4.4.1), as the
 # eDAQ delivers it: all channels of one 100 Hz sample in one message, with one stamp.
-# The same channels as sensors/suspension + sensors/accelerometers + imu/data + gyro/data,
-# in one message (one publish, one callback per sample instead of four).
+# The same channels as sensors/suspension + sensors/accelerometers + imu/data + gyro/data
+# + sensors/extra (the speeds), in one message (one publish, one callback per sample
+# instead of five).
 #
 # Corner order for every float64[4]: [FL, FR, RL, RR]. Frames per REP-103: base_link x
 # forward, y left, z up, origin at the sprung-mass CoM. Accelerations are SPECIFIC FORCE as

@@ -20,6 +20,9 @@ from baja_control.graph.topics import ALL_TOPICS
 
 DURATION_S = 3.0
 SAMPLES = int(round(DURATION_S / 0.01)) + 1  # 100 Hz control instants, both ends included
+#: The per-sensor form of the samples (with the speeds on sensors/extra): silent when
+#: sensors/daq carries them.
+PER_SENSOR_TOPICS = ("/sensors/suspension", "/sensors/accelerometers", "/imu/data", "/gyro/data", "/sensors/extra")
 
 
 @pytest.fixture(scope="module")
@@ -34,7 +37,7 @@ def test_bag_holds_every_topic_at_the_configured_rates(ride) -> None:
     counts = {t: v["count"] for t, v in topic_summary(ride.bag).items()}
     # every topic that carried a message (a channel is registered at its first message, as
     # rosbag2 does; the per-sensor topics are silent when sensors/daq carries the samples)
-    silent = {"/sensors/suspension", "/sensors/accelerometers", "/imu/data", "/gyro/data"}
+    silent = set(PER_SENSOR_TOPICS)
     expected = {t.name if t.name.startswith("/") else "/" + t.name for t in ALL_TOPICS} - silent
     assert set(counts) == expected
     per_sample = ("/sim/state", "/sim/truth_block", "/sensors/daq", "/control/force_demand")
@@ -93,7 +96,7 @@ def test_bag_reads_with_mcap_and_rclpy_deserialisation(ride) -> None:
                 assert np.all(np.abs(z - 9.80665) < 30.0), z
     assert seen == {"/control/damper_current": SAMPLES + 1, "/sensors/daq": SAMPLES}
     assert {s.name for s in schemas.values()} >= {"baja_msgs/msg/VehicleState", "baja_msgs/msg/DaqSample"}
-    assert len(channels) == len(ALL_TOPICS) - 4  # the four silent per-sensor topics have no channel
+    assert len(channels) == len(ALL_TOPICS) - len(PER_SENSOR_TOPICS)  # the silent per-sensor topics have no channel
 
 
 @pytest.mark.ros
