@@ -15,9 +15,13 @@ def register(sub: Any) -> None:
     p.add_argument("bag", metavar="BAG")
     p.add_argument("--mode", required=True, choices=("controller", "validate"))
     p.add_argument("--plot", default=None, metavar="DIR", help="validate: write overlay plots (PNG) to DIR")
-    p.add_argument("--vehicle", default=None, help="validate: vehicle parameter file (default: config vehicle.yaml)")
-    p.add_argument("--road", default=None, help="validate: road of the drive (default: the bag's import info, else flat)")
-    p.add_argument("--speed", default="auto", choices=("auto", "vbox", "cvt"), help="validate: speed input source")
+    p.add_argument("--vehicle", default=None,
+                   help="validate: vehicle parameter file (default: a graph run's own car, else the nominal car)")
+    p.add_argument("--road", default=None,
+                   help="validate: road of the drive (default: the bag's record: import info or graph run; else flat)")
+    p.add_argument("--speed", default="auto", choices=("auto", "vbox", "cvt"),
+                   help="validate: speed input source (auto: VBox if recorded, else CVT; the CVT speed is the "
+                        "model's own input, the rear axle spin, when the ratio is right)")
     p.add_argument("--cvt-ratio", type=float, default=None, help="validate: CVT secondary / axle speed ratio [1]")
     p.add_argument("--params-file", action="append", default=[], help="controller: extra ROS parameter file")
     p.add_argument("--work", default=None, help="controller: work directory (default: .<BAG>.replay beside the bag); "
