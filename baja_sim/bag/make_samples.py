@@ -83,6 +83,8 @@ def synthetic_channels(params, sensor_seed: int = SENSOR_SEED, noisy: bool = Tru
     from baja_sim.sensors import SensorParams
 
     sens = SensorParams(seed=sensor_seed)
+    # the speeds get the noise of this module's description below, not the emulation's as well
+    sens = sens.replace(vbox=sens.ideal().vbox, cvt_speed=sens.ideal().cvt_speed)
     t, ch = model_channels(scenario(duration_s), params, sens if noisy else sens.ideal(), cvt_reduction_ratio=8.0)
     if noisy:
         rng = np.random.default_rng(EXTRA_SEED)
