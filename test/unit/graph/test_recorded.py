@@ -59,3 +59,10 @@ def test_a_record_naming_a_file_not_in_the_run_folder_is_refused(tmp_path: Path,
     manifest.write_text(yaml.safe_dump(doc))
     with pytest.raises(FileFormatError, match=r"nodes\.sensor_emulator: files \[.*\] are not in"):
         recorded_run(bag)
+
+
+def test_a_namespaced_run_is_read_under_its_namespace(tmp_path: Path) -> None:
+    bag = _recorded_bag(tmp_path, scenario="bump", speed_kmh=12.0, namespace="car2")
+    run = recorded_run(bag)
+    assert run is not None and run.namespace == "car2"
+    assert (run.info()["maneuver"], run.info()["road"], run.info()["speed_kmh"]) == ("bump", "bump", 12.0)
