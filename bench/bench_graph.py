@@ -11,6 +11,10 @@
    did not arrive within the 35 ms watchdog (answered by a fail-safe, or not at all).
    CPU per 10 ms period of each process over the run (psutil), the car-side ones
    (control stack + recorder) summed.
+   Beside the graph, one witness thread per CPU (pinned, SCHED_FIFO 99, 1 ms sleeps)
+   records every wake-up more than 5 ms late: a pause of the machine itself (the virtual
+   CPU not run by the hypervisor), which no process of the graph could have ridden out;
+   late samples are matched against those pauses. The witnesses cost about 1 % of a CPU.
 3. Lockstep speed: simulated seconds per wall second of a lockstep ride (the
    simulator's own figure), as a multiple of real time, and CPU per period.
 
@@ -71,6 +75,52 @@ else:
     finally:
         out.close()
 '''
+
+
+# Machine-pause witness: one thread per CPU, pinned, at SCHED_FIFO 99, sleeping 1 ms at a
+# time; a wake-up more than 5 ms late means that CPU ran nothing of ours for that long
+# (the hypervisor did not run the virtual CPU, or the kernel held it): no process of the
+# graph, whatever its priority, could have run then. Each such gap: wall time at its end
+# [s], length [s], CPU.
+PAUSE_WITNESS = r'''
+import os, sys, time
+cpu, out_path, seconds = int(sys.argv[1]), sys.argv[2], float(sys.argv[3])
+os.sched_setaffinity(0, {cpu})
+try:
+    os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(99))
+except PermissionError:
+    pass
+out = open(out_path, "w")
+end = time.monotonic() + seconds
+prev = time.monotonic()
+while prev < end:
+    time.sleep(0.001)
+    now = time.monotonic()
+    if now - prev > 0.005:
+        out.write(f"{time.time():.6f} {now - prev:.6f} {cpu}\n")
+        out.flush()
+    prev = now
+'''
+
+
+def start_pause_witnesses(group, work: Path, seconds: float) -> list[Path]:  # noqa: ANN001 - ProcessGroup
+    script = work / "pause_witness.py"
+    script.write_text(PAUSE_WITNESS)
+    outs = []
+    for cpu in sorted(os.sched_getaffinity(0)):
+        outs.append(work / f"pauses_cpu{cpu}.txt")
+        group.python(f"pause_witness_{cpu}", [str(script), str(cpu), str(outs[-1]), str(seconds)])
+    return outs
+
+
+def read_pauses(paths: list[Path]) -> list[tuple[float, float, int]]:
+    rows = []
+    for p in paths:
+        if p.exists():
+            for line in p.read_text().splitlines():
+                t, gap, cpu = line.split()
+                rows.append((float(t), float(gap), int(cpu)))
+    return sorted(rows)
 
 
 def stats_ms(lat: np.ndarray) -> dict[str, float]:
@@ -198,6 +248,7 @@ def graph_latency(seconds: float, work: Path, watchdog_s: float = 0.035, rt_prio
     steal = [0, 0]
     with GraphProcesses(run, work / f"rt_run{rt_priority}") as graph:
         graph.group.python("monitor", ["-m", "baja_sim.nodes.monitor", str(mon), str(seconds + 200)])
+        witness_files = start_pause_witnesses(graph.group, work / f"rt_run{rt_priority}", seconds + 120)
         graph.start()
         handles = {n: psutil.Process(p.pid) for n, p in graph.procs.items()}
         sim = graph.procs["vehicle_simulator"]
@@ -231,10 +282,18 @@ def graph_latency(seconds: float, work: Path, watchdog_s: float = 0.035, rt_prio
     late_stamps = [s for s in sample if s not in cur or cur[s] - sample[s] > watchdog_s]
     late = len(late_stamps)
     breakdown = late_breakdown(run.bag, late_stamps, watchdog_s) if late_stamps else {}
+    pauses = [p for p in read_pauses(witness_files) if sample and min(sample) <= p[0] <= max(sample) + 1.0]
+    # a late sample is "during a machine pause" if a witnessed pause of >= 10 ms ended
+    # between its stamp and its stamp + 2 watchdog periods (the pause held up its answer)
+    big = [p for p in pauses if p[1] >= 0.010]
+    during = sum(1 for s_ in late_stamps if any(s_ - 0.010 <= t <= s_ + 2 * watchdog_s for t, _g, _c in big))
     periods = max((t_end - (t_run or t_end)) / 0.01, 1.0)
     base = base or {}
     per_period = {n: 1e3 * (c - base.get(n, 0.0)) / periods for n, c in cpu.items()}
     return {**stats_ms(lat), "samples": len(sample), "late": late, "late_breakdown": breakdown,
+            "machine_pauses": {"over_5ms": len(pauses), "over_10ms": len(big),
+                               "longest_ms": 1e3 * max((g for _t, g, _c in pauses), default=0.0),
+                               "late_samples_during_a_pause": during, "pauses_over_10ms": big[:20]},
             "steal_s": (steal[1] - steal[0]) / os.sysconf("SC_CLK_TCK"), "failsafe_commands": failsafe,
             "duration_s": (max(sample) - min(sample)) if sample else 0.0, "cpu_ms_per_period": per_period,
             "car_side_cpu_ms_per_period": per_period.get("control_stack", 0.0) + per_period.get("recorder", 0.0)}
@@ -298,6 +357,10 @@ def main() -> int:
         print(f"  late samples: {b.get('sensor_sample_already_stale', 0)} reached the controller already older than "
               f"the watchdog (simulator/emulator pause), {b.get('control_path', 0)} lost their time in the "
               f"control path; CPU steal during the run {gr['steal_s']:.2f} s")
+    mp = gr["machine_pauses"]
+    print(f"  machine pauses seen by a SCHED_FIFO 99 witness per CPU: {mp['over_5ms']} over 5 ms, {mp['over_10ms']} "
+          f"over 10 ms, longest {mp['longest_ms']:.1f} ms; late samples during such a pause: "
+          f"{mp['late_samples_during_a_pause']} of {gr['late']}")
     print(f"ratio graph/floor: p50 {gr['p50_ms'] / fl['p50_ms']:.2f}x, p99 {gr['p99_ms'] / fl['p99_ms']:.2f}x "
           "(target p99 <= 2x)")
     print("real-time CPU per 10 ms period: " + ", ".join(f"{n} {ms:.2f} ms" for n, ms in gr["cpu_ms_per_period"].items())
@@ -312,6 +375,9 @@ def main() -> int:
             b = grt["late_breakdown"]
             print(f"  late samples: {b.get('sensor_sample_already_stale', 0)} already stale on arrival, "
                   f"{b.get('control_path', 0)} in the control path")
+        mp = grt["machine_pauses"]
+        print(f"  machine pauses: {mp['over_10ms']} over 10 ms (longest {mp['longest_ms']:.1f} ms); late samples "
+              f"during one: {mp['late_samples_during_a_pause']} of {grt['late']}")
     print(f"lockstep speed: {speed:.2f}x real time (target >= 3x)")
     print("lockstep CPU per 10 ms control period (start-up excluded): "
           + ", ".join(f"{n} {ms:.2f} ms" for n, ms in cpu.items()) + f"; total {sum(cpu.values()):.2f} ms")
