@@ -82,17 +82,27 @@ def slice_trace(trace, sel: np.ndarray):
 
 
 def combined_metrics(cs: CombinedScenario, trace, bump_stop_onset_m: float = 0.16) -> dict:
-    """Ride metrics on the rough section, handling metrics over the manoeuvre window."""
+    """Ride metrics on the rough section, handling metrics over the manoeuvre window; a car
+    that spins out of the lane change and never covers 2 s of the rough section is reported
+    as ``left_course`` (how far it got, its peak yaw angle and lateral offset) instead."""
     from baja_sim.evaluation import handling_summary, ride_summary
 
     x = trace.position_m[:, 0]
     t = trace.time_s
     on_rough = (x >= cs.rough_x_m[0]) & (x <= cs.rough_x_m[1])
-    ride = ride_summary(slice_trace(trace, on_rough), skip_s=1.0, bump_stop_onset_m=bump_stop_onset_m)
     t0, t1 = cs.rack_window_s
     hsel = (t >= t0 - 0.2) & (t <= t1 + 2.5)
     hand = handling_summary(slice_trace(trace, hsel))
+    fs = 1.0 / float(np.median(np.diff(t)))
+    if np.count_nonzero(on_rough) < 2.0 * fs:  # under 2 s on the rough section: the car left the course
+        return {"left_course": True, "x_max_m": float(np.max(x)),
+                "lateral_offset_m": float(np.max(np.abs(trace.position_m[:, 1]))),
+                "yaw_max_deg": float(np.degrees(np.max(np.abs(trace.euler_rad[:, 2])))),
+                "yaw_rate_max_deg_s": hand["yaw_rate_max_deg_s"], "roll_max_deg": hand["roll_max_deg"],
+                "lateral_accel_max_g": hand["lateral_accel_max_g"]}
+    ride = ride_summary(slice_trace(trace, on_rough), skip_s=1.0, bump_stop_onset_m=bump_stop_onset_m)
     return {
+        "left_course": False,
         "weighted_rms_wb": ride["weighted_rms_wb"],
         "wheel_rms_rr": ride["wheel_rms_lp20hz"][3],
         "ride_contact_loss_pct": ride["contact_loss_pct"],

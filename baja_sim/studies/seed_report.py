@@ -136,7 +136,9 @@ def run_studies(out: Path, progress: bool = True, duration_s: float = 20.0, exec
             done[name] = rows
             cache.write_text(json.dumps(done, indent=1))
         done[name] = rows
-    res["combined"] = done
+    # A setting whose car spun out of the lane change has no ride figures: listed apart.
+    res["combined"] = {k: [r for r in rows if not r.get("left_course")] for k, rows in done.items()}
+    res["combined_left_course"] = {k: [r for r in rows if r.get("left_course")] for k, rows in done.items()}
     return res
 
 
@@ -464,6 +466,11 @@ def render_markdown(res: dict, checks: list[Check], figures: dict[str, list[str]
                 tags = "/".join("x" if r["label"] in fr[k] else "-" for k in ("ride_vs_roll", "ride_vs_yaw_rate", "ride_vs_contact_loss"))
                 L.append(f"| {r['label']} | {r['weighted_rms_wb']:.3f} | {r['roll_max_deg']:.2f} | {r['yaw_rate_max_deg_s']:.1f} | "
                          f"{r['handling_contact_loss_total_pct']:.1f} | {r['lateral_accel_max_g']:.2f} | {r['mode_switches']} | {tags} |")
+            for r in res.get("combined_left_course", {}).get(name, []):
+                L.append(f"| {r['label']} | left the course: spun out of the lane change (peak yaw "
+                         f"{r['yaw_max_deg']:.0f} deg, {r['lateral_offset_m']:.1f} m off the line, stopped short of "
+                         f"the rough section at x = {r['x_max_m']:.1f} m) | {r['roll_max_deg']:.2f} | "
+                         f"{r['yaw_rate_max_deg_s']:.1f} | - | {r['lateral_accel_max_g']:.2f} | - | - |")
             L.append("")
         L += ["### Answer", "", answer(comb), ""]
     L += ["## Figures", ""]

@@ -39,3 +39,24 @@ def test_combined_scenarios_layout():
             assert t0 * v > x1  # the manoeuvre is on the flat
         else:
             assert t1 * v < x0
+
+
+def test_a_car_that_never_reaches_the_rough_section_is_reported_as_left_course():
+    from dataclasses import replace
+
+    from baja_sim.studies.combined import combined_metrics
+    from baja_sim.vehicle import simulate
+    from baja_sim.vehicle_params import VehicleParams
+
+    cs = combined_scenario("lane_change_then_ride", rough_s=3.0)
+    trace = simulate(cs.scenario, VehicleParams())
+    on = combined_metrics(cs, trace)
+    assert on["left_course"] is False and on["weighted_rms_wb"] > 0.0
+    # the same run, but the car stops 1 m short of the rough section (as a car that spun out)
+    x0 = cs.rough_x_m[0]
+    pos = trace.position_m.copy()
+    pos[:, 0] = np.minimum(pos[:, 0], x0 - 1.0)
+    off = combined_metrics(cs, replace(trace, position_m=pos))
+    assert off["left_course"] is True and "weighted_rms_wb" not in off
+    assert off["x_max_m"] == x0 - 1.0
+    assert off["roll_max_deg"] == on["roll_max_deg"]  # the manoeuvre window's figures are still given
