@@ -28,6 +28,7 @@ import numpy as np
 
 from baja_control.errors import ConfigError
 from baja_control.params import read_yaml
+from baja_sim.calibrate.tables import finite_number, table_entries
 from baja_sim.vehicle_params import VehicleParams
 
 #: Velocity at which the passive curve's shape parameters pivot [m/s] (a typical ride
@@ -160,36 +161,18 @@ class FittedParameter:
 _ENTRY_KEYS = ("key", "lo", "hi", "source")
 
 
-def _number(v: Any, where: str, name: str) -> float:
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(float(v)):
-        raise ConfigError(f"{where}: '{name}' = {v!r}; expected a finite number")
-    return float(v)
-
-
 def parse_parameters(data: Any, origin: str) -> tuple[FittedParameter, ...]:
     """Validate the ``parameters:`` table (see module doc); errors name origin and entry."""
-    if not isinstance(data, Mapping) or "parameters" not in data:
-        raise ConfigError(f"{origin}: expected a mapping with a 'parameters' list at the top level")
-    rows = data["parameters"]
-    if not isinstance(rows, list) or not rows:
-        raise ConfigError(f"{origin}: 'parameters' = {rows!r}; expected a non-empty list of entries")
     leaves = _leaf_specs()
     out: list[FittedParameter] = []
     seen: set[str] = set()
-    for i, row in enumerate(rows):
+    for i, row in table_entries(data, origin, "parameters", _ENTRY_KEYS):
         where = f"{origin}: parameters[{i}]"
-        if not isinstance(row, Mapping):
-            raise ConfigError(f"{where}: value {row!r}; expected a mapping with keys {list(_ENTRY_KEYS)}")
-        extra = sorted(set(row) - set(_ENTRY_KEYS))
-        missing = [k for k in _ENTRY_KEYS if k not in row]
-        if extra or missing:
-            raise ConfigError(f"{where}: {'unknown key ' + repr(extra[0]) if extra else 'missing key ' + repr(missing[0])}; "
-                              f"expected keys {list(_ENTRY_KEYS)}")
         key = row["key"]
         if not isinstance(key, str):
             raise ConfigError(f"{where}: key {key!r}; expected a dotted parameter name")
         where = f"{origin}: parameters[{i}] (key '{key}')"
-        lo, hi = _number(row["lo"], where, "lo"), _number(row["hi"], where, "hi")
+        lo, hi = finite_number(row["lo"], where, "lo"), finite_number(row["hi"], where, "hi")
         if not lo < hi:
             raise ConfigError(f"{where}: lo = {lo!r}, hi = {hi!r}; expected lo < hi")
         source = row["source"]

@@ -14,7 +14,6 @@ by (the normalised residual is (model - value) / sigma).
 
 from __future__ import annotations
 
-import math
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -22,6 +21,7 @@ from typing import Any, Mapping
 
 from baja_control.errors import ConfigError
 from baja_control.params import read_yaml
+from baja_sim.calibrate.tables import finite_number, table_entries
 
 _METRIC = re.compile(r"^([A-Za-z_][A-Za-z0-9_]*)(?:\[(\d+)\])?$")
 _KEYS = ("name", "experiment", "metric", "value", "sigma", "unit", "source")
@@ -55,22 +55,10 @@ class Target:
 
 
 def parse_targets(data: Any, origin: str, experiments: tuple[str, ...]) -> tuple[Target, ...]:
-    if not isinstance(data, Mapping) or "targets" not in data:
-        raise ConfigError(f"{origin}: expected a mapping with a 'targets' list at the top level")
-    rows = data["targets"]
-    if not isinstance(rows, list) or not rows:
-        raise ConfigError(f"{origin}: 'targets' = {rows!r}; expected a non-empty list of entries")
     out: list[Target] = []
     names: set[str] = set()
-    for i, row in enumerate(rows):
+    for i, row in table_entries(data, origin, "targets", _KEYS):
         where = f"{origin}: targets[{i}]"
-        if not isinstance(row, Mapping):
-            raise ConfigError(f"{where}: value {row!r}; expected a mapping with keys {list(_KEYS)}")
-        extra = sorted(set(row) - set(_KEYS))
-        missing = [k for k in _KEYS if k not in row]
-        if extra or missing:
-            raise ConfigError(f"{where}: {'unknown key ' + repr(extra[0]) if extra else 'missing key ' + repr(missing[0])}; "
-                              f"expected keys {list(_KEYS)}")
         name = row["name"]
         if not isinstance(name, str) or not name:
             raise ConfigError(f"{where}: name {name!r}; expected a non-empty text")
@@ -82,12 +70,7 @@ def parse_targets(data: Any, origin: str, experiments: tuple[str, ...]) -> tuple
             raise ConfigError(f"{where}: experiment {row['experiment']!r}; expected one of {list(experiments)}")
         if not isinstance(row["metric"], str) or not _METRIC.match(row["metric"]):
             raise ConfigError(f"{where}: metric {row['metric']!r}; expected a summary key, optionally with [index]")
-        nums = {}
-        for k in ("value", "sigma"):
-            v = row[k]
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(float(v)):
-                raise ConfigError(f"{where}: '{k}' = {v!r}; expected a finite number")
-            nums[k] = float(v)
+        nums = {k: finite_number(row[k], where, k) for k in ("value", "sigma")}
         if not nums["sigma"] > 0:
             raise ConfigError(f"{where}: sigma = {nums['sigma']!r}; expected > 0 (the tolerance in {row['unit']})")
         for k in ("unit", "source"):
