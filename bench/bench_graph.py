@@ -325,6 +325,19 @@ def lockstep_speed(seconds: float, work: Path) -> tuple[float, dict[str, float]]
     return (float(m.group(1)) if m else float("nan")), {n: 1e3 * (c - base.get(n, 0.0)) / periods for n, c in cpu.items()}
 
 
+def print_late(g: dict) -> None:
+    """Where a real-time run's late samples lost their time, and the machine's own pauses."""
+    if g["late"]:
+        b = g["late_breakdown"]
+        print(f"  late samples: {b.get('sensor_sample_already_stale', 0)} reached the controller already older than "
+              f"the watchdog (simulator/emulator pause), {b.get('control_path', 0)} lost their time in the "
+              f"control path; CPU steal during the run {g['steal_s']:.2f} s")
+    mp = g["machine_pauses"]
+    print(f"  machine pauses seen by a SCHED_FIFO 99 witness per CPU: {mp['over_5ms']} over 5 ms, {mp['over_10ms']} "
+          f"over 10 ms, longest {mp['longest_ms']:.1f} ms; late samples during such a pause: "
+          f"{mp['late_samples_during_a_pause']} of {g['late']}")
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seconds", type=float, default=60.0, help="real-time measurement length [s]")
@@ -352,15 +365,7 @@ def main() -> int:
     print(f"graph sensor -> current ({gr['samples']} samples over {gr['duration_s']:.0f} s): p50 {gr['p50_ms']:.2f} ms, "
           f"p99 {gr['p99_ms']:.2f} ms, max {gr['max_ms']:.2f} ms, late (after the watchdog) {gr['late']}, "
           f"fail-safe commands {gr['failsafe_commands']}")
-    if gr["late"]:
-        b = gr["late_breakdown"]
-        print(f"  late samples: {b.get('sensor_sample_already_stale', 0)} reached the controller already older than "
-              f"the watchdog (simulator/emulator pause), {b.get('control_path', 0)} lost their time in the "
-              f"control path; CPU steal during the run {gr['steal_s']:.2f} s")
-    mp = gr["machine_pauses"]
-    print(f"  machine pauses seen by a SCHED_FIFO 99 witness per CPU: {mp['over_5ms']} over 5 ms, {mp['over_10ms']} "
-          f"over 10 ms, longest {mp['longest_ms']:.1f} ms; late samples during such a pause: "
-          f"{mp['late_samples_during_a_pause']} of {gr['late']}")
+    print_late(gr)
     print(f"ratio graph/floor: p50 {gr['p50_ms'] / fl['p50_ms']:.2f}x, p99 {gr['p99_ms'] / fl['p99_ms']:.2f}x "
           "(target p99 <= 2x)")
     print("real-time CPU per 10 ms period: " + ", ".join(f"{n} {ms:.2f} ms" for n, ms in gr["cpu_ms_per_period"].items())
@@ -371,13 +376,7 @@ def main() -> int:
               f"{grt['p99_ms']:.2f} ms ({grt['p99_ms'] / fl['p99_ms']:.2f}x the floor), max {grt['max_ms']:.2f} ms, "
               f"late {grt['late']} of {grt['samples']}, fail-safe commands {grt['failsafe_commands']}, car side "
               f"{grt['car_side_cpu_ms_per_period']:.2f} ms CPU per period")
-        if grt["late"]:
-            b = grt["late_breakdown"]
-            print(f"  late samples: {b.get('sensor_sample_already_stale', 0)} already stale on arrival, "
-                  f"{b.get('control_path', 0)} in the control path")
-        mp = grt["machine_pauses"]
-        print(f"  machine pauses: {mp['over_10ms']} over 10 ms (longest {mp['longest_ms']:.1f} ms); late samples "
-              f"during one: {mp['late_samples_during_a_pause']} of {grt['late']}")
+        print_late(grt)
     print(f"lockstep speed: {speed:.2f}x real time (target >= 3x)")
     print("lockstep CPU per 10 ms control period (start-up excluded): "
           + ", ".join(f"{n} {ms:.2f} ms" for n, ms in cpu.items()) + f"; total {sum(cpu.values()):.2f} ms")
