@@ -175,10 +175,8 @@ def daq_to_frame(msg: DaqSample):
         cvt_secondary_speed_radps=float(msg.cvt_secondary_speed_radps))
 
 
-#: Names in ``sensors/extra`` (JointState ``name[i]``, SI value in ``position[i]``) of the
-#: speed channels, the channel names of baja_sim.bag.channel_map.
-SPEED_NAMES = ("vbox_speed", "cvt_secondary_speed")
-#: SensorFrame field of each name of SPEED_NAMES.
+#: Name in ``sensors/extra`` (JointState ``name[i]``, SI value in ``position[i]``; the channel
+#: names of baja_sim.bag.channel_map) -> SensorFrame field, of each speed channel, in order.
 SPEED_FIELDS = {"vbox_speed": "vbox_speed_mps", "cvt_secondary_speed": "cvt_secondary_speed_radps"}
 
 
@@ -188,7 +186,7 @@ def frame_to_extra(frame: Any, stamp_s: "float | Time") -> JointState:
     effort empty). A channel the frame does not measure (NaN) is left out."""
     msg = JointState()
     msg.header.stamp, msg.header.frame_id = as_time(stamp_s), BASE_FRAME
-    pairs = [(n, float(getattr(frame, SPEED_FIELDS[n], math.nan))) for n in SPEED_NAMES]
+    pairs = [(n, float(getattr(frame, f, math.nan))) for n, f in SPEED_FIELDS.items()]
     pairs = [(n, v) for n, v in pairs if not math.isnan(v)]
     msg.name = [n for n, _ in pairs]
     msg.position = [v for _, v in pairs]
