@@ -20,6 +20,7 @@ NODES: dict[str, str] = {
     "recorder": "baja_control.nodes.recorder:main",
     "damper_driver": "baja_control.nodes.damper_driver:main",
     "damper_driver_sim": "baja_sim.nodes.damper_driver_sim:main",
+    "live_view": "baja_control.nodes.live_view:main",
 }
 
 setup(
@@ -35,10 +36,12 @@ setup(
         (f"share/{PACKAGE}/config/calibration", glob("config/calibration/*")),
         (f"share/{PACKAGE}/config/dds", glob("config/dds/*")),
         (f"share/{PACKAGE}/config/can", glob("config/can/*")),
+        (f"share/{PACKAGE}/config/foxglove", glob("config/foxglove/*")),
         (f"share/{PACKAGE}/launch", glob("launch/*.py")),
     ],
     package_data={"baja_control": ["py.typed"], "baja_sim": ["py.typed"]},
-    install_requires=["numpy", "scipy", "pyyaml", "setuptools", "numba", "mcap", "rosbags", "python-can", "cantools"],
+    install_requires=["numpy", "scipy", "pyyaml", "setuptools", "numba", "mcap", "rosbags", "python-can", "cantools",
+                      "foxglove-sdk"],
     extras_require={
         "test": ["pytest", "pytest-timeout", "hypothesis", "import-linter", "grimp", "crccheck"],
         "tools": ["matplotlib", "psutil", "tqdm", "mcap", "rosbags", "pycrg", "numba", "dask", "distributed",

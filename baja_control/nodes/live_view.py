@@ -1,0 +1,202 @@
+"""live_view node: the graph's topics, live, to Foxglove over its WebSocket protocol (foxglove-sdk).
+
+A thin adapter over :mod:`baja_control.live`: one Foxglove channel per topic of
+:func:`~baja_control.live.channels.channel_specs` (schema: the ROS 2 ``.msg`` definition,
+messages: the CDR bytes as received), served by ``foxglove.start_server`` on ``host:port``
+(127.0.0.1:8765 by default; any other address logs a warning that the view is reachable from
+the network). Nothing is deserialised in Python.
+
+Cost: a topic is subscribed (``raw=True``, best effort, the history depth of its kind) only
+while at least one Foxglove client subscribes to its channel, so with no client the node
+takes no message at all. The server's thread reports (un)subscriptions; they are applied in
+the executor's thread (a guard condition wakes it). While subscribed, the executor is woken
+at most once per period of the fastest channel (``wake_interval_s``, as the recorder is) and
+takes everything that arrived; each channel's :class:`~baja_control.live.throttle.Throttle`
+drops what exceeds its rate (by the middleware's reception time); the rest goes to the
+server, which drops a slow client's oldest messages beyond ``message_backlog``. Nothing is
+queued in Python.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from collections import deque
+from typing import Any, Callable
+
+from rclpy.event_handler import SubscriptionEventCallbacks
+from rclpy.guard_condition import GuardCondition
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.waitable import NumberOfEntities, Waitable
+
+from baja_control.errors import ConfigError
+from baja_control.live.channels import MESSAGE_ENCODING, SCHEMA_ENCODING, ChannelSpec, channel_specs, wake_interval_s
+from baja_control.live.host import is_loopback_host, network_warning
+from baja_control.live.params import LiveViewParams
+from baja_control.live.throttle import Throttle
+from baja_control.nodes.msg_types import ros_class
+from baja_control.nodes.params_bridge import ParamsNode, run_node
+
+
+class _Wakeup(Waitable):  # type: ignore[misc] - rclpy is untyped
+    """A guard condition another thread triggers; ``on_ready`` then runs in the executor's thread."""
+
+    def __init__(self, node: Any, on_ready: Callable[[], None]) -> None:
+        super().__init__(node.default_callback_group)
+        self._gc = GuardCondition(None, None, context=node.context)
+        self._on_ready = on_ready
+
+    def trigger(self) -> None:
+        self._gc.trigger()
+
+    def add_to_wait_set(self, wait_set: Any) -> None:
+        wait_set.add_guard_condition(self._gc.handle)
+
+    def is_ready(self, wait_set: Any) -> bool:
+        return bool(self._gc.handle.pointer in wait_set.get_ready_entities("guard_condition"))
+
+    def take_data(self) -> bool:
+        return True
+
+    async def execute(self, taken_data: Any) -> None:  # noqa: ARG002 - rclpy's signature
+        self._on_ready()
+
+    def get_num_entities(self) -> NumberOfEntities:
+        return NumberOfEntities(num_gcs=1)
+
+    def destroy(self) -> None:
+        self._gc.destroy()
+
+
+class _Listener:
+    """foxglove-sdk's server listener: (un)subscriptions, reported from the server's thread."""
+
+    def __init__(self, requests: "deque[tuple[int, int]]", wake: Callable[[], None]) -> None:
+        self._requests = requests
+        self._wake = wake
+
+    def on_subscribe(self, client: Any, channel: Any) -> None:  # noqa: ARG002 - the protocol's signature
+        self._requests.append((int(channel.id), +1))
+        self._wake()
+
+    def on_unsubscribe(self, client: Any, channel: Any) -> None:  # noqa: ARG002
+        self._requests.append((int(channel.id), -1))
+        self._wake()
+
+
+def _qos(spec: ChannelSpec) -> QoSProfile:
+    """Best effort (never holds up a publisher), volatile, the newest ``history_depth`` messages."""
+    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=spec.history_depth,
+                      reliability=ReliabilityPolicy.BEST_EFFORT, durability=DurabilityPolicy.VOLATILE)
+
+
+class LiveView(ParamsNode[LiveViewParams]):
+    def __init__(self) -> None:
+        import foxglove
+
+        super().__init__("live_view", LiveViewParams)
+        p = self.params
+        self.specs = channel_specs(self.get_namespace(), p.max_rate_hz, p.topic_rates, p.include_clock)
+        #: run_nodes wakes this node at most this often [s] (one pass takes every topic's newest).
+        self.wake_interval_s = wake_interval_s(self.specs)
+        self._ctx = foxglove.Context()
+        self._channels = [
+            foxglove.Channel(s.topic, schema=foxglove.Schema(name=s.msgtype, encoding=SCHEMA_ENCODING, data=s.schema),
+                             message_encoding=MESSAGE_ENCODING, context=self._ctx)
+            for s in self.specs
+        ]
+        self._index = {ch.id(): i for i, ch in enumerate(self._channels)}
+        self._client_counts = [0] * len(self.specs)  # subscribed Foxglove clients per channel (executor thread)
+        self._subs: list[Any] = [None] * len(self.specs)
+        self.forwarded = [0] * len(self.specs)
+        self.dropped = [0] * len(self.specs)
+        self._requests: deque[tuple[int, int]] = deque()
+        self._wakeup = _Wakeup(self, self._apply_requests)
+        self.add_waitable(self._wakeup)
+        loopback = is_loopback_host(p.host, "host")
+        try:
+            self._server: Any = foxglove.start_server(
+                name=f"baja {self.get_fully_qualified_name()}", host=p.host, port=p.port, context=self._ctx,
+                server_listener=_Listener(self._requests, self._wakeup.trigger),
+                message_backlog_size=p.message_backlog)
+        except RuntimeError as exc:
+            raise ConfigError(f"live view cannot listen on {p.host}:{p.port} (parameters 'host', 'port'): "
+                              f"{str(exc).removeprefix('FoxgloveError: ')}") from None
+        self.port = int(self._server.port)
+        log = self.get_logger()
+        if not loopback:
+            log.warning(network_warning(p.host, self.port))
+        log.info(f"live view on ws://{p.host}:{self.port}: {len(self.specs)} channels, "
+                 f"at most {p.max_rate_hz:g} Hz each unless set in topic_rates")
+
+    # -- executor thread ------------------------------------------------------------------------
+    def _apply_requests(self) -> None:
+        """Subscribe a topic when its channel gains its first client, unsubscribe at its last."""
+        while self._requests:
+            cid, delta = self._requests.popleft()
+            i = self._index.get(cid)
+            if i is None:
+                continue
+            before = self._client_counts[i]
+            self._client_counts[i] = after = max(0, before + delta)
+            if before == 0 and after > 0:
+                self._subscribe(i)
+            elif before > 0 and after == 0:
+                self._unsubscribe(i)
+
+    def _subscribe(self, i: int) -> None:
+        spec = self.specs[i]
+        self._subs[i] = self.create_subscription(
+            ros_class(spec.msgtype), spec.topic, self._callback(i), _qos(spec), raw=True,
+            # no QoS event handlers: a best-effort, volatile reader matches every publisher, and
+            # each handler would cost the executor a Python call per wake-up
+            event_callbacks=SubscriptionEventCallbacks(use_default_callbacks=False))
+        self.get_logger().info(f"client subscribed: {spec.topic}")
+
+    def _unsubscribe(self, i: int) -> None:
+        sub, self._subs[i] = self._subs[i], None
+        if sub is not None:
+            self.destroy_subscription(sub)
+            self.get_logger().info(f"no client left: {self.specs[i].topic} unsubscribed")
+
+    def _callback(self, i: int) -> Callable[[bytes, dict[str, Any]], None]:
+        admit = Throttle(self.specs[i].max_rate_hz).admit
+        log = self._channels[i].base.log
+        forwarded, dropped = self.forwarded, self.dropped
+        time_ns = time.time_ns
+
+        def forward(data: bytes, info: dict[str, Any]) -> None:
+            t = info["received_timestamp"] or time_ns()  # the middleware's reception time (system clock)
+            if admit(t):
+                log(data, t)
+                forwarded[i] += 1
+            else:
+                dropped[i] += 1
+
+        return forward
+
+    def close(self) -> None:
+        server, self._server = getattr(self, "_server", None), None
+        if server is None:
+            return
+        server.stop()
+        for i, sub in enumerate(self._subs):
+            if sub is not None:
+                self.destroy_subscription(sub)
+                self._subs[i] = None
+        self.remove_waitable(self._wakeup)
+        self._wakeup.destroy()
+        self.get_logger().info(f"live view closed: {sum(self.forwarded)} messages forwarded, "
+                               f"{sum(self.dropped)} dropped by the rate caps")
+
+    def destroy_node(self) -> None:
+        self.close()
+        super().destroy_node()
+
+
+def main(args: list[str] | None = None) -> int:
+    return run_node(LiveView, args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
