@@ -11,6 +11,7 @@ import base64
 import hashlib
 import json
 import os
+import select
 import socket
 import struct
 import time
@@ -145,6 +146,18 @@ class FoxgloveClient:
             sub, t = struct.unpack_from("<IQ", data, 1)
             return MessageData(sub, t, data[13:])
         return None
+
+    def collect(self, seconds: float) -> list[MessageData]:
+        """Every message data frame that arrives within ``seconds`` (other messages are handled as by poll)."""
+        out: list[MessageData] = []
+        deadline = time.monotonic() + seconds
+        while (left := deadline - time.monotonic()) > 0:
+            if not self._buf and not select.select([self.sock], [], [], min(left, 0.1))[0]:
+                continue
+            m = self.poll()  # a frame started: the rest follows at once (blocking, with the timeout)
+            if isinstance(m, MessageData):
+                out.append(m)
+        return out
 
     def wait_channels(self, topics: set[str], timeout_s: float) -> dict[str, dict[str, Any]]:
         """Read until every topic of ``topics`` is advertised; {topic: channel}."""
