@@ -16,8 +16,8 @@ status topics keep 10 (every report of several publishers is a separate event).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 from baja_control.drivers.topics import DAMPER_FEEDBACK
 from baja_control.errors import ConfigError
@@ -72,8 +72,10 @@ def parse_topic_rates(text: str, topics: tuple[Topic, ...], where: str = "topic_
         except ValueError:
             rate = float("nan")
         if not 0.0 <= rate <= MAX_RATE_HZ:
-            raise ConfigError(f"parameter '{where}': entry {entry!r} has rate {value!r}; expected a number of Hz "
-                              f"in [0, {MAX_RATE_HZ:g}] (0 leaves the topic out)")
+            raise ConfigError(
+                f"parameter '{where}': entry {entry!r} has rate {value!r}; expected a number of Hz "
+                f"in [0, {MAX_RATE_HZ:g}] (0 leaves the topic out)"
+            )
         if names[name] in out:
             raise ConfigError(f"parameter '{where}': topic '{names[name]}' is given twice; expected one rate per topic")
         out[names[name]] = rate
@@ -91,8 +93,13 @@ def ros2msg_schema(msgtype: str) -> str:
         raise ConfigError(f"message type '{msgtype}' is not in the type store ({exc})") from None
 
 
-def channel_specs(namespace: str, max_rate_hz: float, topic_rates: str = "", include_clock: bool = False,
-                  schema_of: Callable[[str], str] = ros2msg_schema) -> list[ChannelSpec]:
+def channel_specs(
+    namespace: str,
+    max_rate_hz: float,
+    topic_rates: str = "",
+    include_clock: bool = False,
+    schema_of: Callable[[str], str] = ros2msg_schema,
+) -> list[ChannelSpec]:
     """The channels of the live view under ``namespace``, in the order of :func:`live_topics`
     (topics given a rate of 0 are left out). ``schema_of(msgtype)`` gives the schema text."""
     if not 0.0 < max_rate_hz <= MAX_RATE_HZ:
@@ -107,9 +114,16 @@ def channel_specs(namespace: str, max_rate_hz: float, topic_rates: str = "", inc
             continue
         if topic.msgtype not in schemas:
             schemas[topic.msgtype] = schema_of(topic.msgtype).encode("utf-8")
-        out.append(ChannelSpec(topic=resolve(topic, namespace), msgtype=topic.msgtype, kind=topic.qos,
-                               schema=schemas[topic.msgtype], max_rate_hz=rate,
-                               history_depth=HISTORY_DEPTH[topic.qos]))
+        out.append(
+            ChannelSpec(
+                topic=resolve(topic, namespace),
+                msgtype=topic.msgtype,
+                kind=topic.qos,
+                schema=schemas[topic.msgtype],
+                max_rate_hz=rate,
+                history_depth=HISTORY_DEPTH[topic.qos],
+            )
+        )
     return out
 
 

@@ -11,21 +11,42 @@ from baja_control.params import Params, param
 
 @dataclass(frozen=True)
 class LiveViewParams(Params):
-    host: str = param("127.0.0.1", unit="",
-                      source="assumption: loopback only, the pit connects through an SSH tunnel (docs/live_view.md); "
-                             "any other address is reachable from the car's network and logs a warning")
-    port: int = param(8765, unit="", lo=0, hi=65535,
-                      source="Foxglove's default WebSocket port (foxglove-sdk); 0 = any free port (tests)")
-    max_rate_hz: float = param(25.0, unit="Hz", lo=0.1, hi=MAX_RATE_HZ,
-                               source="assumption: a quarter of the 100 Hz sample rate (seed Ch. 4.4.1) is smooth "
-                                      "on a plot and keeps the view's cost far below the controller's")
-    topic_rates: str = param("", unit="",
-                             source="user choice: per-topic rates overriding max_rate_hz, 'topic=Hz,topic=Hz' "
-                                    "(e.g. 'sim/truth_block=5'); 0 leaves a topic out")
+    host: str = param(
+        "127.0.0.1",
+        unit="",
+        source="assumption: loopback only, the pit connects through an SSH tunnel (docs/live_view.md); "
+        "any other address is reachable from the car's network and logs a warning",
+    )
+    port: int = param(
+        8765,
+        unit="",
+        lo=0,
+        hi=65535,
+        source="Foxglove's default WebSocket port (foxglove-sdk); 0 = any free port (tests)",
+    )
+    max_rate_hz: float = param(
+        25.0,
+        unit="Hz",
+        lo=0.1,
+        hi=MAX_RATE_HZ,
+        source="assumption: a quarter of the 100 Hz sample rate (seed Ch. 4.4.1) is smooth "
+        "on a plot and keeps the view's cost far below the controller's",
+    )
+    topic_rates: str = param(
+        "",
+        unit="",
+        source="user choice: per-topic rates overriding max_rate_hz, 'topic=Hz,topic=Hz' "
+        "(e.g. 'sim/truth_block=5'); 0 leaves a topic out",
+    )
     include_clock: bool = param(False, unit="", source="assumption: /clock (sim time only) is not worth a channel")
-    message_backlog: int = param(64, unit="1", lo=1, hi=4096,
-                                 source="assumption: messages buffered per client before the oldest is dropped "
-                                        "(2.5 s of one 25 Hz channel): a slow pit link loses samples, never memory")
+    message_backlog: int = param(
+        64,
+        unit="1",
+        lo=1,
+        hi=4096,
+        source="assumption: messages buffered per client before the oldest is dropped "
+        "(2.5 s of one 25 Hz channel): a slow pit link loses samples, never memory",
+    )
 
     def validate(self) -> None:
         is_loopback_host(self.host, "host")

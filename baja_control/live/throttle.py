@@ -27,7 +27,7 @@ class Throttle:
     clock (the middleware's reception time on the car): no clock is read here.
     """
 
-    __slots__ = ("period_ns", "_early_ns", "_next_ns")
+    __slots__ = ("_early_ns", "_next_ns", "period_ns")
 
     def __init__(self, max_rate_hz: float) -> None:
         if not 0.0 < max_rate_hz < float("inf"):

@@ -22,8 +22,10 @@ from __future__ import annotations
 import sys
 import time
 from collections import deque
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any, cast
 
+from foxglove.websocket import ServerListener
 from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.guard_condition import GuardCondition
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -38,7 +40,7 @@ from baja_control.nodes.msg_types import ros_class
 from baja_control.nodes.params_bridge import ParamsNode, run_node
 
 
-class _Wakeup(Waitable):  # type: ignore[misc] - rclpy is untyped
+class _Wakeup(Waitable):
     """A guard condition another thread triggers; ``on_ready`` then runs in the executor's thread."""
 
     def __init__(self, node: Any, on_ready: Callable[[], None]) -> None:
@@ -58,7 +60,7 @@ class _Wakeup(Waitable):  # type: ignore[misc] - rclpy is untyped
     def take_data(self) -> bool:
         return True
 
-    async def execute(self, taken_data: Any) -> None:  # noqa: ARG002 - rclpy's signature
+    async def execute(self, taken_data: Any) -> None:
         self._on_ready()
 
     def get_num_entities(self) -> NumberOfEntities:
@@ -68,26 +70,30 @@ class _Wakeup(Waitable):  # type: ignore[misc] - rclpy is untyped
         self._gc.destroy()
 
 
-class _Listener:
+class _Listener(ServerListener):
     """foxglove-sdk's server listener: (un)subscriptions, reported from the server's thread."""
 
-    def __init__(self, requests: "deque[tuple[int, int]]", wake: Callable[[], None]) -> None:
+    def __init__(self, requests: deque[tuple[int, int]], wake: Callable[[], None]) -> None:
         self._requests = requests
         self._wake = wake
 
-    def on_subscribe(self, client: Any, channel: Any) -> None:  # noqa: ARG002 - the protocol's signature
+    def on_subscribe(self, client: Any, channel: Any) -> None:
         self._requests.append((int(channel.id), +1))
         self._wake()
 
-    def on_unsubscribe(self, client: Any, channel: Any) -> None:  # noqa: ARG002
+    def on_unsubscribe(self, client: Any, channel: Any) -> None:
         self._requests.append((int(channel.id), -1))
         self._wake()
 
 
 def _qos(spec: ChannelSpec) -> QoSProfile:
     """Best effort (never holds up a publisher), volatile, the newest ``history_depth`` messages."""
-    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=spec.history_depth,
-                      reliability=ReliabilityPolicy.BEST_EFFORT, durability=DurabilityPolicy.VOLATILE)
+    return QoSProfile(
+        history=HistoryPolicy.KEEP_LAST,
+        depth=spec.history_depth,
+        reliability=ReliabilityPolicy.BEST_EFFORT,
+        durability=DurabilityPolicy.VOLATILE,
+    )
 
 
 class LiveView(ParamsNode[LiveViewParams]):
@@ -101,8 +107,12 @@ class LiveView(ParamsNode[LiveViewParams]):
         self.wake_interval_s = wake_interval_s(self.specs)
         self._ctx = foxglove.Context()
         self._channels = [
-            foxglove.Channel(s.topic, schema=foxglove.Schema(name=s.msgtype, encoding=SCHEMA_ENCODING, data=s.schema),
-                             message_encoding=MESSAGE_ENCODING, context=self._ctx)
+            foxglove.Channel(
+                s.topic,
+                schema=foxglove.Schema(name=s.msgtype, encoding=SCHEMA_ENCODING, data=s.schema),
+                message_encoding=MESSAGE_ENCODING,
+                context=self._ctx,
+            )
             for s in self.specs
         ]
         self._index = {ch.id(): i for i, ch in enumerate(self._channels)}
@@ -116,18 +126,26 @@ class LiveView(ParamsNode[LiveViewParams]):
         loopback = is_loopback_host(p.host, "host")
         try:
             self._server: Any = foxglove.start_server(
-                name=f"baja {self.get_fully_qualified_name()}", host=p.host, port=p.port, context=self._ctx,
+                name=f"baja {self.get_fully_qualified_name()}",
+                host=p.host,
+                port=p.port,
+                context=self._ctx,
                 server_listener=_Listener(self._requests, self._wakeup.trigger),
-                message_backlog_size=p.message_backlog)
+                message_backlog_size=p.message_backlog,
+            )
         except RuntimeError as exc:
-            raise ConfigError(f"live view cannot listen on {p.host}:{p.port} (parameters 'host', 'port'): "
-                              f"{str(exc).removeprefix('FoxgloveError: ')}") from None
+            raise ConfigError(
+                f"live view cannot listen on {p.host}:{p.port} (parameters 'host', 'port'): "
+                f"{str(exc).removeprefix('FoxgloveError: ')}"
+            ) from None
         self.port = int(self._server.port)
         log = self.get_logger()
         if not loopback:
             log.warning(network_warning(p.host, self.port))
-        log.info(f"live view on ws://{p.host}:{self.port}: {len(self.specs)} channels, "
-                 f"at most {p.max_rate_hz:g} Hz each unless set in topic_rates")
+        log.info(
+            f"live view on ws://{p.host}:{self.port}: {len(self.specs)} channels, "
+            f"at most {p.max_rate_hz:g} Hz each unless set in topic_rates"
+        )
 
     # -- executor thread ------------------------------------------------------------------------
     def _apply_requests(self) -> None:
@@ -147,10 +165,15 @@ class LiveView(ParamsNode[LiveViewParams]):
     def _subscribe(self, i: int) -> None:
         spec = self.specs[i]
         self._subs[i] = self.create_subscription(
-            ros_class(spec.msgtype), spec.topic, self._callback(i), _qos(spec), raw=True,
+            ros_class(spec.msgtype),
+            spec.topic,
+            cast(Any, self._callback(i)),
+            _qos(spec),
+            raw=True,
             # no QoS event handlers: a best-effort, volatile reader matches every publisher, and
             # each handler would cost the executor a Python call per wake-up
-            event_callbacks=SubscriptionEventCallbacks(use_default_callbacks=False))
+            event_callbacks=SubscriptionEventCallbacks(use_default_callbacks=False),
+        )
         self.get_logger().info(f"client subscribed: {spec.topic}")
 
     def _unsubscribe(self, i: int) -> None:
@@ -186,8 +209,9 @@ class LiveView(ParamsNode[LiveViewParams]):
                 self._subs[i] = None
         self.remove_waitable(self._wakeup)
         self._wakeup.destroy()
-        self.get_logger().info(f"live view closed: {sum(self.forwarded)} messages forwarded, "
-                               f"{sum(self.dropped)} dropped by the rate caps")
+        self.get_logger().info(
+            f"live view closed: {sum(self.forwarded)} messages forwarded, {sum(self.dropped)} dropped by the rate caps"
+        )
 
     def destroy_node(self) -> None:
         self.close()

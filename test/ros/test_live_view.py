@@ -9,9 +9,10 @@ import importlib.util
 import re
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
 from types import ModuleType
-from typing import Any, Callable
+from typing import Any
 
 import pytest
 
@@ -67,10 +68,22 @@ def test_a_client_gets_the_channels_and_the_published_cdr_at_the_capped_rate(pro
     from baja_msgs.msg import DamperCurrentCommand, DaqSample, SuspensionSensors
 
     fx = _client_module()
-    proc = processes.python("live_view", [
-        "-m", "baja_control.nodes.live_view", "--ros-args", "-r", f"__ns:={NS}",
-        "-p", "host:=127.0.0.1", "-p", "port:=0", "-p", f"topic_rates:=control/damper_current={CURRENT_RATE_HZ:g}",
-    ])
+    proc = processes.python(
+        "live_view",
+        [
+            "-m",
+            "baja_control.nodes.live_view",
+            "--ros-args",
+            "-r",
+            f"__ns:={NS}",
+            "-p",
+            "host:=127.0.0.1",
+            "-p",
+            "port:=0",
+            "-p",
+            f"topic_rates:=control/damper_current={CURRENT_RATE_HZ:g}",
+        ],
+    )
     port = _port(processes, proc)
     specs = {s.topic: s for s in channel_specs(NS, 25.0, f"control/damper_current={CURRENT_RATE_HZ:g}")}
     daq_name, cur_name, susp_name = resolve(DAQ, NS), resolve(DAMPER_CURRENT, NS), resolve(SUSPENSION, NS)
@@ -97,8 +110,11 @@ def test_a_client_gets_the_channels_and_the_published_cdr_at_the_capped_rate(pro
 
         client.subscribe(1, channels[daq_name]["id"])
         client.subscribe(2, channels[cur_name]["id"])
-        _wait(lambda: daq_pub.get_subscription_count() == 1 and cur_pub.get_subscription_count() == 1, 30.0,
-              "the live view to subscribe the two topics its client subscribed")
+        _wait(
+            lambda: daq_pub.get_subscription_count() == 1 and cur_pub.get_subscription_count() == 1,
+            30.0,
+            "the live view to subscribe the two topics its client subscribed",
+        )
         assert susp_pub.get_subscription_count() == 0  # a channel nobody subscribed stays unsubscribed
         time.sleep(0.5)
 
@@ -145,7 +161,9 @@ def test_a_client_gets_the_channels_and_the_published_cdr_at_the_capped_rate(pro
         _wait(lambda: daq_pub.get_subscription_count() == 0, 30.0, "the live view to drop the unsubscribed topic")
         assert cur_pub.get_subscription_count() == 1
         client.close()
-        _wait(lambda: cur_pub.get_subscription_count() == 0, 30.0, "the live view to drop a disconnected client's topic")
+        _wait(
+            lambda: cur_pub.get_subscription_count() == 0, 30.0, "the live view to drop a disconnected client's topic"
+        )
         node.destroy_node()
     finally:
         client.close()

@@ -11,7 +11,12 @@ from baja_control.drivers.topics import DAMPER_FEEDBACK
 from baja_control.errors import ConfigError
 from baja_control.graph.topics import ALL_TOPICS, CLOCK, DAQ, DIAGNOSTICS, TRUTH_BLOCK
 from baja_control.live.channels import (
-    HISTORY_DEPTH, MESSAGE_ENCODING, SCHEMA_ENCODING, channel_specs, live_topics, parse_topic_rates,
+    HISTORY_DEPTH,
+    MESSAGE_ENCODING,
+    SCHEMA_ENCODING,
+    channel_specs,
+    live_topics,
+    parse_topic_rates,
     wake_interval_s,
 )
 from baja_control.live.params import LiveViewParams
@@ -41,7 +46,7 @@ def test_history_depth_per_kind_and_encodings() -> None:
     assert (SCHEMA_ENCODING, MESSAGE_ENCODING) == ("ros2msg", "cdr")
 
 
-def _store_from_schema(name: str, text: str):  # noqa: ANN202 - a rosbags Typestore
+def _store_from_schema(name: str, text: str):
     """A rosbags type store built from the schema text alone, as Foxglove parses it: the first
     section is ``name``, each later one starts with 'MSG: pkg/Name'."""
     from rosbags.typesys import Stores, get_types_from_msg, get_typestore
@@ -58,11 +63,22 @@ def _store_from_schema(name: str, text: str):  # noqa: ANN202 - a rosbags Typest
     return store
 
 
-_SCALARS = {"double": 0.25, "float": 0.5, "boolean": True, "octet": b"\x02", "string": "abc", "uint8": 7,
-            "uint16": 513, "uint32": 70_000, "uint64": 2**40 + 3, "int32": -12, "int64": -(2**40)}
+_SCALARS = {
+    "double": 0.25,
+    "float": 0.5,
+    "boolean": True,
+    "octet": b"\x02",
+    "string": "abc",
+    "uint8": 7,
+    "uint16": 513,
+    "uint32": 70_000,
+    "uint64": 2**40 + 3,
+    "int32": -12,
+    "int64": -(2**40),
+}
 
 
-def _filled(cls: type, k: int = 0):  # noqa: ANN202 - an rclpy message
+def _filled(cls: type, k: int = 0):
     """An instance of ``cls`` with every field set to a non-default value (depending on its
     position ``k``, so equal types get different values), arrays and sequences non-empty."""
     from baja_control.nodes.msg_types import ros_class
@@ -91,7 +107,7 @@ def _filled(cls: type, k: int = 0):  # noqa: ANN202 - an rclpy message
     return msg
 
 
-def _same(ros_msg, decoded, where: str) -> None:  # noqa: ANN001
+def _same(ros_msg, decoded, where: str) -> None:
     """Every field of the rclpy message equals the decoded one's, recursively."""
     for name in ros_msg.get_fields_and_field_types():
         a, b = getattr(ros_msg, name), getattr(decoded, name)
@@ -136,17 +152,20 @@ def test_topic_rates_override_the_default_and_zero_leaves_a_topic_out() -> None:
     assert wake_interval_s([]) == 0.0
 
 
-@pytest.mark.parametrize("text, fragment", [
-    ("sensors/daq", "is not 'topic=Hz'"),
-    ("sensors/daq=", "is not 'topic=Hz'"),
-    ("=5", "is not 'topic=Hz'"),
-    ("sensors/dac=5", "names no live topic"),
-    ("sensors/daq=fast", "has rate 'fast'"),
-    ("sensors/daq=-1", "has rate '-1'"),
-    ("sensors/daq=nan", "has rate 'nan'"),
-    ("sensors/daq=5000", "has rate '5000'"),
-    ("sensors/daq=5,/sensors/daq=6", "is given twice"),
-])
+@pytest.mark.parametrize(
+    "text, fragment",
+    [
+        ("sensors/daq", "is not 'topic=Hz'"),
+        ("sensors/daq=", "is not 'topic=Hz'"),
+        ("=5", "is not 'topic=Hz'"),
+        ("sensors/dac=5", "names no live topic"),
+        ("sensors/daq=fast", "has rate 'fast'"),
+        ("sensors/daq=-1", "has rate '-1'"),
+        ("sensors/daq=nan", "has rate 'nan'"),
+        ("sensors/daq=5000", "has rate '5000'"),
+        ("sensors/daq=5,/sensors/daq=6", "is given twice"),
+    ],
+)
 def test_a_bad_topic_rates_entry_is_one_line_naming_the_parameter_and_entry(text: str, fragment: str) -> None:
     with pytest.raises(ConfigError) as err:
         parse_topic_rates(text, live_topics())
@@ -158,9 +177,13 @@ def test_the_node_parameters_check_host_and_rates_at_load() -> None:
     ok = LiveViewParams.from_mapping({"host": "0.0.0.0", "port": 0, "topic_rates": "sim/truth_block=5"})
     assert (ok.host, ok.port) == ("0.0.0.0", 0)
     assert LiveViewParams().host == "127.0.0.1" and LiveViewParams().port == 8765
-    for bad, fragment in (({"host": "my host"}, "parameter 'host'"), ({"port": 70000}, "port"),
-                          ({"topic_rates": "x=1"}, "topic_rates"), ({"max_rate_hz": 0.0}, "max_rate_hz"),
-                          ({"port": "8765"}, "port")):
+    for bad, fragment in (
+        ({"host": "my host"}, "parameter 'host'"),
+        ({"port": 70000}, "port"),
+        ({"topic_rates": "x=1"}, "topic_rates"),
+        ({"max_rate_hz": 0.0}, "max_rate_hz"),
+        ({"port": "8765"}, "port"),
+    ):
         with pytest.raises(ConfigError) as err:
             LiveViewParams.from_mapping(bad, origin="live_view parameters")
         assert fragment in str(err.value) and "\n" not in str(err.value)

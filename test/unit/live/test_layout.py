@@ -6,8 +6,9 @@ from __future__ import annotations
 
 import json
 import re
+from collections.abc import Iterator
 from pathlib import Path
-from typing import Any, Iterator
+from typing import Any
 
 import pytest
 
@@ -48,7 +49,7 @@ def _check_path(path: str, channels: dict[str, str]) -> None:
     topic = max((t for t in channels if path == t or path.startswith(t + ".")), key=len, default=None)
     assert topic is not None, f"'{path}' names no channel the live view advertises ({sorted(channels)})"
     cls: Any = ros_class(channels[topic])
-    for part in path[len(topic) + 1:].split(".") if path != topic else []:
+    for part in path[len(topic) + 1 :].split(".") if path != topic else []:
         assert cls is not None, f"'{path}': '{part}' follows a field that is not a message"
         m = _PART.match(part)
         assert m, f"'{path}': '{part}' is not a field[index]"
@@ -80,8 +81,13 @@ def test_every_topic_and_field_the_layout_names_is_advertised() -> None:
 
 def test_the_path_check_catches_a_wrong_topic_field_or_index() -> None:
     channels = _advertised()
-    for bad in ("/sensors/dac.damper_stroke_m[0]", "/sensors/daq.damper_strokes[0]", "/sensors/daq.damper_stroke_m[4]",
-                "/control/damper_current.current_a[1].x", "/car2/sensors/daq.damper_stroke_m[0]"):
+    for bad in (
+        "/sensors/dac.damper_stroke_m[0]",
+        "/sensors/daq.damper_strokes[0]",
+        "/sensors/daq.damper_stroke_m[4]",
+        "/control/damper_current.current_a[1].x",
+        "/car2/sensors/daq.damper_stroke_m[0]",
+    ):
         with pytest.raises(AssertionError):
             _check_path(bad, channels)
 

@@ -3,6 +3,7 @@ starvation after a gap, jitter not lowering the rate, bad rates refused."""
 
 from __future__ import annotations
 
+import itertools
 import random
 
 import pytest
@@ -54,7 +55,7 @@ def test_the_newest_sample_of_each_40_ms_take_is_forwarded() -> None:
             j += 1
         if not newest or arrivals[j] != newest[-1]:
             newest.append(arrivals[j])
-    assert min(b - a for a, b in zip(newest, newest[1:])) < 40 * MS  # the case the early slots are for
+    assert min(b - a for a, b in itertools.pairwise(newest)) < 40 * MS  # the case the early slots are for
     kept = _admitted(25.0, newest)
     assert len(kept) == len(newest)
 
@@ -65,8 +66,10 @@ def test_after_a_gap_the_next_message_passes_and_the_grid_restarts() -> None:
 
 
 @settings(max_examples=200, deadline=None)
-@given(rate=st.sampled_from([1.0, 10.0, 25.0, 60.0]),
-       gaps_us=st.lists(st.integers(min_value=0, max_value=60_000), min_size=1, max_size=400))
+@given(
+    rate=st.sampled_from([1.0, 10.0, 25.0, 60.0]),
+    gaps_us=st.lists(st.integers(min_value=0, max_value=60_000), min_size=1, max_size=400),
+)
 def test_no_window_holds_more_than_rate_times_length_plus_two_and_a_half(rate: float, gaps_us: list[int]) -> None:
     times, t = [], 0
     for g in gaps_us:
