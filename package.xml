@@ -7,6 +7,8 @@
   <maintainer email="baja@example.org">baja developers</maintainer>
   <license>Apache-2.0</license>
 
+  <!-- Every key below is what the code imports at run time (test/unit/packaging checks it).
+       ROS packages of the Jazzy distribution: -->
   <depend>baja_msgs</depend>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>std_msgs</exec_depend>
@@ -14,9 +16,34 @@
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
+  <exec_depend>builtin_interfaces</exec_depend>
+  <exec_depend>rcl_interfaces</exec_depend>
+  <exec_depend>lifecycle_msgs</exec_depend>
+  <exec_depend>ament_index_python</exec_depend>
+  <exec_depend>launch</exec_depend>
+  <exec_depend>launch_ros</exec_depend>
+  <exec_depend>ros2launch</exec_depend>
+
+  <!-- Python libraries with a key (an apt package) in the ROS rosdep database: -->
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-numba</exec_depend>
+  <exec_depend>python3-can</exec_depend>
+  <exec_depend>python3-setuptools</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>python3-tqdm</exec_depend>
+  <!-- No apt key: pip keys of the ROS rosdep database (rosdistro's python3-<name>-pip convention): -->
+  <exec_depend>python3-rosbags-pip</exec_depend>
+  <exec_depend>python3-cantools-pip</exec_depend>
+  <!-- No key in the ROS database: pip keys defined in config/rosdep/baja.yaml (register it
+       with rosdep first, see README.md). zstandard, lz4, dask and pycrg are desk-side options
+       (compressed bags, parallel sweeps, OpenCRG roads), imported only when used. -->
+  <exec_depend>python3-mcap-pip</exec_depend>
+  <exec_depend>python3-zstandard-pip</exec_depend>
+  <exec_depend>python3-lz4-pip</exec_depend>
+  <exec_depend>python3-dask-distributed-pip</exec_depend>
+  <exec_depend>python3-pycrg-pip</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

@@ -35,12 +35,21 @@ setup(
         (f"share/{PACKAGE}/config/calibration", glob("config/calibration/*")),
         (f"share/{PACKAGE}/config/dds", glob("config/dds/*")),
         (f"share/{PACKAGE}/config/can", glob("config/can/*")),
+        (f"share/{PACKAGE}/config/rosdep", glob("config/rosdep/*")),
+        (f"share/{PACKAGE}/config/systemd", glob("config/systemd/*")),
         (f"share/{PACKAGE}/launch", glob("launch/*.py")),
     ],
     package_data={"baja_control": ["py.typed"], "baja_sim": ["py.typed"]},
+    # What the code imports at module level (test/unit/packaging checks it against the imports
+    # and package.xml). ROS packages (rclpy, launch_ros, the message packages, ...) are declared
+    # in package.xml only: they come from the ROS install (or tools/requirements-ros.txt in the
+    # venv) and an apt-installed ROS package has no Python distribution metadata to satisfy a
+    # requirement here.
     install_requires=["numpy", "scipy", "pyyaml", "setuptools", "numba", "mcap", "rosbags", "python-can", "cantools"],
     extras_require={
-        "test": ["pytest", "pytest-timeout", "hypothesis", "import-linter", "grimp", "crccheck"],
+        "test": ["pytest", "pytest-timeout", "hypothesis", "import-linter", "grimp", "crccheck", "rosdep"],
+        # Imported only inside the functions that use them (plots, progress bars, parallel
+        # sweeps, OpenCRG roads, compressed MCAP chunks).
         "tools": ["matplotlib", "psutil", "tqdm", "mcap", "rosbags", "pycrg", "numba", "dask", "distributed",
                   "zstandard", "lz4"],
     },
@@ -50,7 +59,7 @@ setup(
     description="Semi-active MR suspension control for a Baja vehicle (ROS 2 Jazzy).",
     license="Apache-2.0",
     entry_points={
-        "console_scripts": ["baja = baja_sim.cli.main:main"]
+        "console_scripts": ["baja = baja_sim.cli.main:main", "baja-deploy = baja_control.deploy.cli:main"]
         + [f"{name} = {target}" for name, target in NODES.items()],
     },
 )
