@@ -1,0 +1,33 @@
+# Settings of the car's systemd units (`baja-deploy systemd --config config/systemd/deploy.yaml`).
+# Plain mapping (not a ROS parameter file); every key is declared with unit, range and source
+# in baja_control/deploy/params.py.
+
+# [1] the car's ROS domain; assumption: one car per network, the ROS default domain 0
+ros_domain_id: 0
+# [-] LOCALHOST: every node on the vehicle computer; SUBNET when a logger runs on a second computer
+discovery_range: LOCALHOST
+# [1] SCHED_FIFO priority of the control stack (chrt -f), the priority of the measured budget
+# in docs/hardware.md (bench/bench_graph.py --rt-priority 50)
+rt_priority: 50
+# [-] CPUs of every process of the unit (CPUAffinity=); empty = all
+cpu_affinity: [0]
+# [-] CPUs of the control stack alone (taskset in its launch prefix); empty = cpu_affinity
+control_cpus: [1]
+# [-] the state directory: numba cache, bags (must be writable by `user`)
+state_dir: /var/lib/baja
+# [-] the ROS log directory (rotated by baja-rotate.timer)
+log_dir: /var/log/baja
+# [-] DDS profile, relative to the installed share/baja
+dds_profile: config/dds/fastdds_shm.xml
+# [-] SocketCAN interface brought up before the stack; empty = none
+can_interface: can0
+# [bit/s] CAN bit rate (docs/hardware.md: 500 kbit/s)
+can_bitrate: 500000
+# [B] bags kept: the oldest recorder-made bags go first beyond this total
+bag_budget_bytes: 20000000000
+# [1] bags kept at most
+bag_budget_count: 200
+# [B] ROS logs kept: the oldest go first beyond this total
+log_budget_bytes: 500000000
+# [s] ROS logs older than this are removed (30 days)
+log_max_age_s: 2592000.0
