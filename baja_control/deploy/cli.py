@@ -3,6 +3,7 @@
     baja-deploy systemd --config /etc/baja/deploy.yaml --prefix ~/baja_ws/install --user baja [--dry-run]
     baja-deploy prewarm --cache-dir /var/lib/baja/numba
     baja-deploy rotate --config /etc/baja/deploy.yaml [--dry-run]
+    baja-deploy can-table config/can/damper_driver.dbc      # or --update docs/hardware.md
 
 Thin: parsing and printing; the work is in the modules of :mod:`baja_control.deploy`.
 """
@@ -101,6 +102,30 @@ def _rotate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _can_table(args: argparse.Namespace) -> int:
+    from baja_control.atomic import write_text_atomic
+    from baja_control.deploy.wiring import blocks, dbc_table, update_document
+
+    if args.update:
+        doc = Path(args.update)
+        try:
+            text = doc.read_text(encoding="utf-8")
+        except OSError as exc:
+            raise ConfigError(f"--update: cannot read '{doc}': {exc.strerror or exc}") from None
+        if not blocks(text):
+            raise ConfigError(f"--update: '{doc}' has no <!-- dbc-table PATH --> block; expected at least one")
+        root = Path(args.root) if args.root else doc.resolve().parents[1]
+        new = update_document(text, root)
+        if new != text:
+            write_text_atomic(doc, new, force=True, option="--update")
+        print(f"{doc}: {'updated' if new != text else 'unchanged'} ({len(blocks(text))} tables)")
+        return 0
+    if not args.dbc:
+        raise ConfigError("can-table: expected a DBC file or --update DOC")
+    print(dbc_table(Path(args.dbc)), end="")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="baja-deploy", description=__doc__.split("\n\n")[0])
     sub = ap.add_subparsers(dest="command", required=True)
@@ -123,6 +148,13 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--dry-run", action="store_true", help="print what would be removed, remove nothing")
     r.add_argument("--json", action="store_true")
     r.set_defaults(func=_rotate)
+    c = sub.add_parser("can-table", help="the wiring table (frames, signals, scaling, periods) of a DBC file")
+    c.add_argument("dbc", nargs="?", default="", help="DBC file to print as a Markdown table")
+    c.add_argument("--update", default="", metavar="DOC",
+                   help="rewrite every <!-- dbc-table PATH --> block of DOC from its DBC instead")
+    c.add_argument("--root", default="", help="directory the blocks' DBC paths are relative to "
+                                              "(default: the document's parent's parent, the repository)")
+    c.set_defaults(func=_can_table)
     return ap
 
 
