@@ -56,8 +56,9 @@ def _prewarm(args: argparse.Namespace) -> int:
     if "numba" in sys.modules:
         from numba.core import config as numba_config
 
-        if Path(numba_config.CACHE_DIR or "").absolute() != cache:
-            raise ConfigError(f"--cache-dir: numba is already loaded with cache '{numba_config.CACHE_DIR}'; "
+        loaded = str(getattr(numba_config, "CACHE_DIR", "") or "")
+        if Path(loaded).absolute() != cache:
+            raise ConfigError(f"--cache-dir: numba is already loaded with cache '{loaded}'; "
                               "expected a fresh process")
     os.environ["NUMBA_CACHE_DIR"] = str(cache)
     cache.mkdir(parents=True, exist_ok=True)

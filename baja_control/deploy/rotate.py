@@ -149,5 +149,3 @@ def rotate(params: DeployParams, dry_run: bool = False, now: float | None = None
     out = rotate_bags(params.bag_dir, params.bag_budget_bytes, params.bag_budget_count, now, dry_run)
     return rotate_logs(params.ros_log_dir, params.log_budget_bytes, params.log_max_age_s, now, dry_run, out)
 
-
-__all__ = ["Rotation", "rotate", "rotate_bags", "rotate_logs", "recorder_bag_problem", "mcap_library"]

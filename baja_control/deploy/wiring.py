@@ -16,7 +16,7 @@ from typing import Any
 
 from baja_control.errors import ConfigError, FileFormatError
 
-BLOCK = re.compile(r"(<!-- dbc-table (?P<path>\S+) -->\n)(?P<body>.*?)(<!-- /dbc-table -->)", re.S)
+BLOCK = re.compile(r"(<!-- dbc-table (?P<path>\S+) -->\n)(?P<body>.*?)(<!-- /dbc-table -->)", re.DOTALL)
 HEADER = ("| id | frame | from | period | bits | signal | byte order | scale, offset | range | unit | values |\n"
           "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n")
 
@@ -30,12 +30,13 @@ def _num(x: Any) -> str:
 
 def load_dbc(path: Path) -> Any:
     import cantools
+    from cantools.database.errors import UnsupportedDatabaseFormatError
 
     try:
         return cantools.database.load_file(str(path), database_format="dbc")
     except FileNotFoundError:
         raise ConfigError(f"'{path}': no such DBC file") from None
-    except Exception as exc:  # cantools raises its own parse errors of several types
+    except (UnsupportedDatabaseFormatError, OSError, UnicodeDecodeError, ValueError) as exc:
         raise FileFormatError(f"'{path}': not a readable DBC file: {str(exc).splitlines()[0]}") from None
 
 

@@ -38,7 +38,7 @@ VENV_BIN = Path(sys.executable).parent
 COLCON = VENV_BIN / "colcon"
 ROSDEP = VENV_BIN / "rosdep"
 DOCS = (REPO / "README.md", REPO / "docs" / "hardware.md")
-BLOCK = re.compile(r"<!-- install-commands.*?-->\s*```sh\n(.*?)```\s*<!-- /install-commands -->", re.S)
+BLOCK = re.compile(r"<!-- install-commands.*?-->\s*```sh\n(.*?)```\s*<!-- /install-commands -->", re.DOTALL)
 #: Build options of this machine only (ROS from the venv's wheels), appended to the doc's line.
 LOCAL_CMAKE_ARGS = ["--cmake-args", f"-DPython3_EXECUTABLE={sys.executable}", "-DBUILD_TESTING=OFF"]
 

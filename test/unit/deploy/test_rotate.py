@@ -23,7 +23,7 @@ def recorder_bag(path: Path, mtime: float, close: bool = True, payload: int = 10
         bag.close()
     else:  # a killed recording: no metadata.yaml, the MCAP header written
         bag.flush()
-        bag._fh.close()  # noqa: SLF001 - simulate the process dying
+        bag._fh.close()  # the process dies here
     for p in [*path.rglob("*"), path]:
         os.utime(p, (mtime, mtime))
     return path
