@@ -126,7 +126,8 @@ def test_without_pinning_or_can_the_lines_are_left_out(tmp_path: Path, prefix: P
 @pytest.mark.skipif(shutil.which("systemd-analyze") is None, reason="systemd-analyze not installed")
 def test_systemd_analyze_verify_accepts_the_units(tmp_path: Path, prefix: Path) -> None:
     path = tmp_path / "d.yaml"
-    path.write_text("can_interface: ''\n")
+    # verify checks that every ExecStartPre program exists: keep the CAN lines where ip is
+    path.write_text("{}\n" if Path("/sbin/ip").exists() else "can_interface: ''\n")
     units = render_units(load_deploy_params(path), Install(prefix, "root", "root", path))
     for name, text in units.items():
         (tmp_path / name).write_text(owned.marked(text))
