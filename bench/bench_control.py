@@ -1,6 +1,6 @@
 """Benchmark: one 4-corner control step (estimator + law + MR share + damper controller).
 
-Target (issue 5): <= 200 us in Python, i.e. <= 2 % of the 10 ms period. Prints the
+Target: <= 200 us in Python, i.e. <= 2 % of the 10 ms period. Prints the
 per-step time of each stage, the total, and ratios against a baseline measured in
 the same run (one small numpy call per step).
 """

@@ -5,12 +5,11 @@ run, back to back:
 
 - the sweep code of a baseline checkout (``--baseline-tree``, e.g. made with
   ``git worktree add --detach /tmp/sweep_old <commit>``), same grid, same machine;
-- the Python closed loop (baja_sim.closed_loop via ``baja ride``'s functions: what a per-step
-  controller hook costs) on a few points, extrapolated.
+- the Python closed loop (baja_sim.closed_loop via :func:`baja_sim.studies.sweep.run_point`, the
+  single run of :mod:`baja_sim.api`: what a per-step controller hook costs) on a few points,
+  extrapolated.
 
-Target (issue 13, part 6): <= 30 s wall for the 441 points on this 2-core machine (issue 8
-asked for 60 s). Each sweep
-runs in its own process (cold numba dispatch after a warm-up run, as the CLI does) on the
+Target: <= 30 s wall for the 441 points on this 2-core machine. Each sweep runs in its own process (cold numba dispatch after a warm-up run, as the CLI does) on the
 first ``--rows`` c_fac rows of 21 points (21 = the full grid); the figure for 441 points is
 projected linearly. Wall and CPU seconds (all threads) are printed: other processes on the
 machine slow the wall figures, so the load average is printed around every measurement, and
@@ -36,7 +35,7 @@ import time
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parents[1]
-TARGET_S = 30.0  # issue 13 part 6: the 441-point sweep on the 2 cores
+TARGET_S = 30.0  # the 441-point sweep on the 2 cores [s wall]
 
 # runs inside the tree under test (cwd and sys.path[0] = that tree); prints one JSON line
 CHILD = r"""
@@ -96,7 +95,7 @@ def split(duration: float) -> None:
     """Kernel vs metrics per run on one 16-point chunk, in this process (this tree)."""
     import numpy as np
 
-    from baja_sim.studies.sweep import SweepSpec, _kernel_records, _simulate_kernel, evaluate_points, kernel_fields
+    from baja_sim.studies.sweep import SweepSpec, evaluate_points, kernel_fields, kernel_records, simulate_kernel
 
     gains = tuple(float(g) for g in np.linspace(0.0, 4000.0, 21))
     spec = SweepSpec("ride", "skyhook", gains, (0.5,), duration_s=duration)
@@ -104,9 +103,9 @@ def split(duration: float) -> None:
     evaluate_points(warm, warm.points())
     pts = spec.points()[:16]
     w0, c0 = time.perf_counter(), time.process_time()
-    ch = _simulate_kernel(spec, pts, fields=kernel_fields(spec, False))  # as the sweep runs it
+    ch = simulate_kernel(spec, pts, fields=kernel_fields(spec, False))  # as the sweep runs it
     w1, c1 = time.perf_counter(), time.process_time()
-    _kernel_records(spec, ch, False)
+    kernel_records(spec, ch, False)
     w2, c2 = time.perf_counter(), time.process_time()
     n = len(pts)
     print(f"split (16-point chunk, this tree): setup + kernel {(w1 - w0) / n:.3f} s wall / {(c1 - c0) / n:.3f} s CPU "
@@ -155,13 +154,13 @@ def main() -> None:
     if args.baseline_runs > 0:
         import numpy as np
 
-        from baja_sim.studies.sweep import SweepSpec, _run_python_point
+        from baja_sim.studies.sweep import SweepSpec, run_point
 
         gains = tuple(float(g) for g in np.linspace(0.0, 4000.0, 21))
         spec = SweepSpec("ride", "skyhook", gains, (0.5,), duration_s=args.duration)
         w0 = time.perf_counter()
         for p in spec.points()[1:1 + args.baseline_runs]:
-            _run_python_point(spec, p)
+            run_point(spec, p)
         per = (time.perf_counter() - w0) / args.baseline_runs
         print(f"Python closed loop: {per:.2f} s per run -> {per * 441:.0f} s for 441 on one core "
               f"({per * 441 / 2:.0f} s on 2); ratio to this tree's sweep: {per * 441 / (new['wall_s'] * scale):.1f}x "

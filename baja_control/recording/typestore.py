@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import os
 from functools import lru_cache
 from pathlib import Path
 
@@ -10,26 +9,29 @@ from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 from rosbags.typesys.store import Typestore
 
 from baja_control.errors import FileFormatError
-
-_REPO_MSG_DIR = Path(__file__).resolve().parents[2] / "baja_msgs" / "msg"
+from baja_control.params.paths import package_share, source_checkout
 
 
 def baja_msg_dir() -> Path:
-    """Where the baja_msgs ``.msg`` files are: an ament prefix first, else the source tree."""
-    for prefix in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep) + [os.sys.prefix]:  # type: ignore[attr-defined]
-        candidate = Path(prefix) / "share" / "baja_msgs" / "msg"
-        if prefix and candidate.is_dir():
-            return candidate
-    if _REPO_MSG_DIR.is_dir():
-        return _REPO_MSG_DIR
-    raise FileFormatError("baja_msgs message definitions not found (no share/baja_msgs/msg in any prefix)")
+    """Where the baja_msgs ``.msg`` files are: the installed share of ``baja_msgs`` (the
+    definitions the built message types come from), else the source checkout's
+    ``baja_msgs/msg``; FileFormatError if neither has them."""
+    share = package_share("baja_msgs")
+    if share is not None and (share / "msg").is_dir():
+        return share / "msg"
+    tree = source_checkout()
+    if tree is not None and (tree / "baja_msgs" / "msg").is_dir():
+        return tree / "baja_msgs" / "msg"
+    raise FileFormatError("baja_msgs message definitions not found: package 'baja_msgs' is not installed "
+                          "(no share/baja_msgs/msg in the ament index or sys.prefix) and this is not a source "
+                          "checkout; expected a ROS install or a checkout with baja_msgs/msg")
 
 
 @lru_cache(maxsize=1)
 def typestore() -> Typestore:
     """Jazzy standard types plus every baja_msgs message."""
     store = get_typestore(Stores.ROS2_JAZZY)
-    types: dict = {}
+    types: dict[str, object] = {}
     for path in sorted(baja_msg_dir().glob("*.msg")):
         types.update(get_types_from_msg(path.read_text(encoding="utf-8"), f"baja_msgs/msg/{path.stem}"))
     store.register(types)

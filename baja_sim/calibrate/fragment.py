@@ -130,7 +130,7 @@ def ensemble_document(result, settings_desc: dict, base_config: Path | None) -> 
 
 
 def write_ensemble(doc: dict[str, Any], path: Path, force: bool = False) -> None:
-    from baja_sim.cli.output import to_jsonable
+    from baja_sim.json_data import to_jsonable
 
     def check(tmp: Path) -> None:
         json.loads(tmp.read_text())

@@ -23,7 +23,7 @@ from typing import Any, Callable, Sequence
 
 import numpy as np
 
-from baja_sim.studies.sweep import SweepSpec
+from baja_sim.api import SweepSpec
 
 #: The coarse study grid: name -> list of (test, law, gains, c_facs) sub-grids.
 QUICK_GRID: dict[str, list[tuple[str, str, tuple[float, ...], tuple[float, ...]]]] = {
@@ -91,8 +91,7 @@ def quick_studies(vehicles: Sequence, duration_s: float = 20.0, chunk: int = 16,
     dict per vehicle, keyed as :func:`baja_sim.studies.seed_report.run_studies` keys them."""
     from baja_sim.calibrate.experiments import fixed_road_scenario, with_c_fac
     from baja_sim.studies.batch_control import BatchControl, simulate_controlled_batch
-    from baja_sim.studies.sweep import (KernelContext, _kernel_records, _KernelChunk, kernel_fields, point_args,
-                                        point_settings)
+    from baja_sim.studies.sweep import KernelChunk, KernelContext, kernel_fields, kernel_records, point_settings
 
     out: list[dict[str, list[dict]]] = [{name: [] for name in QUICK_GRID} for _ in vehicles]
     cfac_cache: dict[tuple[int, float], Any] = {}
@@ -120,8 +119,7 @@ def quick_studies(vehicles: Sequence, duration_s: float = 20.0, chunk: int = 16,
                                                    control_period_s=settings[0].control.period_s,
                                                    latency_s=settings[0].latency_s,
                                                    fields=kernel_fields(spec, keep=False))
-                recs = _kernel_records(spec, _KernelChunk(points, [point_args(spec, p) for p in points], params,
-                                                          controls, traces, ctx.scenario), keep=False)
+                recs = kernel_records(spec, KernelChunk(points, params, controls, traces, ctx.scenario), keep=False)
                 for (m, _), r in zip(part, recs):
                     out[m][name].append(r)
                 del traces

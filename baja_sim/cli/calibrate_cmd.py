@@ -34,6 +34,7 @@ def register(sub: Any) -> None:
 
 
 def main_calibrate(args: argparse.Namespace) -> int:
+    from baja_sim.calibrate import config_file
     from baja_sim.calibrate.run import run_calibration, text_report
 
     for name in ("popsize", "maxiter", "polish_nfev"):
@@ -45,8 +46,12 @@ def main_calibrate(args: argparse.Namespace) -> int:
     summary = run_calibration(args.out, args.parameters, args.targets, args.config, args.ensemble_out, args.force,
                               args.quick, args.popsize, args.maxiter, args.seed, args.ride_duration,
                               progress=not args.quiet, polish_nfev=args.polish_nfev)
+    files = [str(config_file(name)) for name in (args.parameters or "calibration/parameters.yaml",
+                                                 args.targets or "calibration/targets.yaml",
+                                                 args.config or "vehicle.yaml")]  # the files it read
     if args.json:
-        emit(summary, True)
+        emit({**summary, "config": files}, True)
     else:
         print(text_report(summary))
+        print("config: " + ", ".join(files))
     return 0

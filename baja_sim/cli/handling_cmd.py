@@ -1,7 +1,7 @@
 """``baja handling``: single lane change, slalom, double lane change with the 12-DOF model.
 
-Extension points as in :mod:`baja_sim.cli.ride_cmd`: ``build_handling_scenario(args)``,
-``run_handling(args, controller=None, plant='ideal')`` -> (summary, trace), ``main_handling``.
+Parses into :class:`baja_sim.api.HandlingSpec`, the vehicle file and the control settings
+(handling conditions, seed eq. 60), runs :func:`baja_sim.api.run_handling` and prints.
 """
 
 from __future__ import annotations
@@ -11,7 +11,7 @@ from typing import Any
 
 from baja_sim.cli.control_options import add_control_arguments
 from baja_sim.cli.output import add_json_flag, emit
-from baja_sim.cli.ride_cmd import add_vehicle_arguments, build_vehicle_params, plot_trace
+from baja_sim.cli.ride_cmd import add_vehicle_arguments, control_from_args, run_summary, vehicle_from_args
 
 
 def register(sub: Any) -> None:
@@ -26,35 +26,11 @@ def register(sub: Any) -> None:
     p.set_defaults(func=main_handling)
 
 
-def build_handling_scenario(args: argparse.Namespace):
-    from baja_sim.maneuvers import handling
-
-    return handling(args.maneuver, args.speed_kmh)
-
-
-def run_handling(args: argparse.Namespace, controller: Any = None, plant: str = "ideal"):
-    from baja_sim.evaluation import handling_summary
-    from baja_sim.vehicle import simulate
-
-    params = build_vehicle_params(args)
-    scenario = build_handling_scenario(args)
-    trace = simulate(scenario, params, controller=controller, plant=plant)
-    summary = {"maneuver": args.maneuver, "c_fac": params.passive_damper.c_fac, **handling_summary(trace)}
-    if scenario.path is not None:
-        import numpy as np
-
-        err = trace.position_m[:, 1] - scenario.path.y_at(trace.position_m[:, 0])
-        summary["path_error_max_m"] = float(np.max(np.abs(err)))
-    return summary, trace
-
-
 def main_handling(args: argparse.Namespace) -> int:
-    from baja_sim.cli.control_options import control_summary, controller_from_args
+    from baja_sim.api import HandlingSpec, run_handling
 
-    controller, plant = controller_from_args(args, build_vehicle_params(args), handling=True)
-    summary, trace = run_handling(args, controller, plant)
-    summary.update(control_summary(controller))
-    if args.plot:
-        summary["plots"] = plot_trace(trace, args.plot, f"handling {args.maneuver}")
-    emit(summary, args.json)
+    spec = HandlingSpec(args.maneuver, args.speed_kmh)
+    (vehicle, vehicle_path), (control, control_path) = vehicle_from_args(args), control_from_args(args, True)
+    result = run_handling(spec, vehicle, control)
+    emit(run_summary(result, [vehicle_path, control_path], args, f"handling {args.maneuver}"), args.json)
     return 0

@@ -3,26 +3,10 @@
 from __future__ import annotations
 
 import json
-import math
 import sys
 from typing import Any, Mapping, Sequence, TextIO
 
-import numpy as np
-
-
-def to_jsonable(value: Any) -> Any:
-    """Convert numpy scalars/arrays and tuples to plain JSON data; NaN -> None."""
-    if isinstance(value, Mapping):
-        return {str(k): to_jsonable(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [to_jsonable(v) for v in value]
-    if isinstance(value, np.ndarray):
-        return [to_jsonable(v) for v in value.tolist()]
-    if isinstance(value, np.generic):
-        value = value.item()
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
+from baja_sim.json_data import to_jsonable
 
 
 def emit(result: Mapping[str, Any] | Sequence[Any], as_json: bool, out: TextIO | None = None) -> None:

@@ -1,7 +1,7 @@
 """``baja quarter-car``: the 2-DOF quarter car over a road track at constant speed.
 
-Extension points: ``build_quarter_car(args)`` -> (params, road), ``run_quarter_car(args,
-controller=None)`` -> (summary, result), ``main_quarter_car``.
+Parses into :class:`baja_sim.api.QuarterCarSpec` and the quarter car's parameters, runs
+:func:`baja_sim.api.run_quarter_car` and prints (and plots).
 """
 
 from __future__ import annotations
@@ -30,32 +30,17 @@ def register(sub: Any) -> None:
     p.set_defaults(func=main_quarter_car)
 
 
-def build_quarter_car(args: argparse.Namespace):
+def main_quarter_car(args: argparse.Namespace) -> int:
+    from baja_sim.api import QuarterCarSpec, run_quarter_car
+    from baja_sim.cli.control_options import choice_from_args
     from baja_sim.quarter_car import QuarterCarParams
-    from baja_sim.road import road_from_spec
 
     params = QuarterCarParams(sprung_mass_kg=float(args.ms), unsprung_mass_kg=float(args.mu),
                               spring_stiffness_npm=float(args.ks), tyre_stiffness_npm=float(args.kt),
                               damping_nspm=float(args.cs))
-    road = road_from_spec(args.road, args.speed_ms * args.duration + 10.0, seed=args.seed)
-    return params, road
-
-
-def run_quarter_car(args: argparse.Namespace, controller: Any = None):
-    from baja_sim.evaluation import quarter_car_summary
-    from baja_sim.quarter_car import simulate_quarter_car
-
-    params, road = build_quarter_car(args)
-    res = simulate_quarter_car(params, road.z_left_m, road.ds_m, args.speed_ms, args.duration, controller)
-    return {"road": args.road, "speed_ms": args.speed_ms, **quarter_car_summary(res)}, res
-
-
-def main_quarter_car(args: argparse.Namespace) -> int:
-    from baja_sim.cli.control_options import control_summary, quarter_car_controller_from_args
-
-    controller = quarter_car_controller_from_args(args)
-    summary, res = run_quarter_car(args, controller)
-    summary.update(control_summary(controller))
+    run = run_quarter_car(QuarterCarSpec(args.road, args.speed_ms, args.duration, args.seed), params,
+                          choice_from_args(args))
+    summary, res = dict(run.summary), run.result
     if args.plot:
         from pathlib import Path
 

@@ -36,9 +36,9 @@ def register(sub: Any) -> None:
 def main_report(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from baja_sim.studies.seed_report import run_report
-
     from baja_control.errors import ConfigError
+    from baja_sim.api import control_file, vehicle_file
+    from baja_sim.studies.seed_report import run_report
 
     if not args.validation_duration > 1.0:
         raise ConfigError(f"--validation-duration: value {args.validation_duration!r}; expected > 1 s")
@@ -46,11 +46,13 @@ def main_report(args: argparse.Namespace) -> int:
         f = getattr(args, name)
         if f is not None and not Path(f).is_file():
             raise ConfigError(f"--{name}: {f} does not exist; expected a file written by baja calibrate")
+    files = [str(f) for f in (vehicle_file(), args.vehicle, control_file()) if f is not None]
     summary = run_report(Path(args.out), progress=not args.quiet, duration_s=args.duration, executor=args.executor,
                          vehicle=Path(args.vehicle) if args.vehicle else None,
                          ensemble=Path(args.ensemble) if args.ensemble else None, studies=args.studies,
                          validation_duration_s=args.validation_duration, sensitivity=not args.no_sensitivity)
+    summary["config"] = files
     if not args.json:
-        summary = {k: v for k, v in summary.items() if k in ("report", "vehicle", "checks_hold", "checks")}
+        summary = {k: v for k, v in summary.items() if k in ("report", "vehicle", "config", "checks_hold", "checks")}
     emit(summary, args.json)
     return 0

@@ -1,9 +1,8 @@
 """``baja ride``: the 12-DOF model driven straight over a road; BS 6841 / ISO 2631 summary.
 
-Split for extension (control options can be added later without touching the core):
-``add_vehicle_arguments(parser)`` (c_fac, config), ``build_ride_scenario(args)``,
-``build_vehicle_params(args)``, ``run_ride(args, controller=None, plant='ideal')`` -> (summary,
-trace), and ``main_ride(args)`` which prints.
+Parses into :class:`baja_sim.api.RideSpec`, the vehicle file and the control settings, runs
+:func:`baja_sim.api.run_ride` and prints its summary. ``add_vehicle_arguments`` and
+``vehicle_from_args`` are shared with ``baja handling``.
 """
 
 from __future__ import annotations
@@ -19,7 +18,7 @@ def add_vehicle_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--c-fac", type=float, default=None,
                         help="passive damping factor 0..1 (seed Ch. 5.1; default from config: 1.0)")
     parser.add_argument("--config", default=None,
-                        help="vehicle parameter file (default: config/vehicle.yaml)")
+                        help="vehicle parameter file (default: vehicle.yaml of the configuration directory)")
     parser.add_argument("--plot", default=None, metavar="DIR", help="write PNG plots into DIR")
 
 
@@ -35,40 +34,30 @@ def register(sub: Any) -> None:
     p.set_defaults(func=main_ride)
 
 
-def build_vehicle_params(args: argparse.Namespace):
-    from dataclasses import replace
-    from pathlib import Path
+def vehicle_from_args(args: argparse.Namespace):
+    """(vehicle parameters, the file read): ``--config`` with ``--c-fac`` applied."""
+    from baja_sim.api import load_vehicle, vehicle_file, with_c_fac
 
-    from baja_control.errors import ConfigError
-    from baja_control.params import load_params
-    from baja_sim.vehicle_params import VehicleParams
-
-    path = Path(args.config) if getattr(args, "config", None) else Path(__file__).resolve().parents[2] / "config" / "vehicle.yaml"
-    params = load_params(path, VehicleParams, "vehicle_simulator") if path.exists() else VehicleParams()
-    c_fac = getattr(args, "c_fac", None)
-    if c_fac is not None:
-        if not (0.0 <= c_fac <= 1.0):
-            raise ConfigError(f"--c-fac: value {c_fac!r} is out of range; expected 0 <= c_fac <= 1")
-        params = replace(params, passive_damper=replace(params.passive_damper, c_fac=float(c_fac)))
-    return params
+    path = vehicle_file(args.config, key="--config")
+    params = load_vehicle(path)
+    return (params if args.c_fac is None else with_c_fac(params, args.c_fac, key="--c-fac")), path
 
 
-def build_ride_scenario(args: argparse.Namespace):
-    from baja_sim.maneuvers import ride
+def control_from_args(args: argparse.Namespace, handling: bool):
+    """(closed-loop settings, the file read); (None, None) without ``--control``."""
+    from baja_sim.cli.control_options import control_path, settings_from_args
 
-    return ride(args.road, args.speed_kmh, args.duration, seed=args.seed)
+    if args.control is None:
+        return None, None
+    return settings_from_args(args, handling=handling), control_path(args)
 
 
-def run_ride(args: argparse.Namespace, controller: Any = None, plant: str = "ideal"):
-    from baja_sim.evaluation import ride_summary
-    from baja_sim.vehicle import simulate
-
-    params = build_vehicle_params(args)
-    scenario = build_ride_scenario(args)
-    trace = simulate(scenario, params, controller=controller, plant=plant)
-    summary = {"road": args.road, "speed_kmh": args.speed_kmh, "c_fac": params.passive_damper.c_fac,
-               **ride_summary(trace, bump_stop_onset_m=params.spring.bump_stop_onset_m)}
-    return summary, trace
+def run_summary(result: Any, files: list[Any], args: argparse.Namespace, title: str) -> dict[str, Any]:
+    """The printed summary: the run's figures, the parameter files read, the plots."""
+    summary = {**result.summary, "config": [str(f) for f in files if f is not None]}
+    if args.plot:
+        summary["plots"] = plot_trace(result.trace, args.plot, title)
+    return summary
 
 
 def plot_trace(trace: Any, directory: str, title: str) -> list[str]:
@@ -108,12 +97,10 @@ def plot_trace(trace: Any, directory: str, title: str) -> list[str]:
 
 
 def main_ride(args: argparse.Namespace) -> int:
-    from baja_sim.cli.control_options import control_summary, controller_from_args
+    from baja_sim.api import RideSpec, run_ride
 
-    controller, plant = controller_from_args(args, build_vehicle_params(args))
-    summary, trace = run_ride(args, controller, plant)
-    summary.update(control_summary(controller))
-    if args.plot:
-        summary["plots"] = plot_trace(trace, args.plot, f"ride {args.road} {args.speed_kmh:g} km/h")
-    emit(summary, args.json)
+    spec = RideSpec(args.road, args.speed_kmh, args.duration, args.seed)
+    (vehicle, vehicle_path), (control, control_path) = vehicle_from_args(args), control_from_args(args, False)
+    result = run_ride(spec, vehicle, control)
+    emit(run_summary(result, [vehicle_path, control_path], args, f"ride {args.road} {args.speed_kmh:g} km/h"), args.json)
     return 0

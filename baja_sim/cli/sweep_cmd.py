@@ -51,8 +51,8 @@ def register(sub: Any) -> None:
 
 
 def spec_from_args(args: argparse.Namespace):
+    from baja_sim.api import SweepSpec
     from baja_sim.studies.grid import parse_range
-    from baja_sim.studies.sweep import SweepSpec
 
     return SweepSpec(test=args.test, control=args.control, gains=tuple(parse_range(args.gains, "--gains")),
                      c_facs=tuple(parse_range(args.c_fac, "--c-fac")), bias=args.bias, damper=args.damper,
@@ -64,16 +64,18 @@ def main_sweep(args: argparse.Namespace) -> int:
     import time
     from pathlib import Path
 
-    from baja_sim.studies.runner import grid_table, run_sweep
+    from baja_sim.api import control_file, run_sweep, vehicle_file
+    from baja_sim.studies.runner import grid_table
 
     spec = spec_from_args(args)
+    files = [vehicle_file(spec.config, key="--config"), control_file(spec.control_config, key="--control-config")]
     t0 = time.perf_counter()
     records = run_sweep(spec, args.out, executor=args.executor, batch_size=args.batch_size, workers=args.workers,
                         scheduler=args.scheduler, progress=not args.quiet, force=args.force)
     wall = time.perf_counter() - t0
     out = Path(args.out)
     summary: dict[str, Any] = {"points": len(records), "wall_s": wall, "csv": str(out / "sweep.csv"),
-                               "json": str(out / "sweep.json")}
+                               "json": str(out / "sweep.json"), "config": [str(f) for f in files]}
     if spec.test == "ride":
         cf, gs, Z = grid_table(records, "weighted_rms_wb")
         import numpy as np

@@ -38,8 +38,9 @@ from typing import Any, Callable, Iterable, Sequence
 import numpy as np
 
 from baja_control.errors import ConfigError, DataError
+from baja_sim.api import SweepSpec
 from baja_sim.studies.grid import SweepPoint
-from baja_sim.studies.sweep import SweepSpec, evaluate_chunks, evaluate_points, uses_kernel
+from baja_sim.studies.sweep import evaluate_chunks, evaluate_points, uses_kernel
 
 CORNERS = ("FL", "FR", "RL", "RR")
 LEADING = ("control", "gain", "c_fac", "bias", "damper")

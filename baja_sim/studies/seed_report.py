@@ -19,7 +19,7 @@ from typing import Any, Callable
 
 import numpy as np
 
-from baja_sim.studies.sweep import SweepSpec
+from baja_sim.api import SweepSpec
 
 #: c_fac axis of the ride grids: 2.5 % steps up to 20 % (the seed's optimum is 7.5 %), then 5 %.
 RIDE_C_FACS = tuple(float(f"{v:.4g}") for v in list(np.arange(0.0, 0.2001, 0.025)) + list(np.arange(0.25, 1.0001, 0.05)))
@@ -88,7 +88,7 @@ def run_studies(out: Path, progress: bool = True, duration_s: float = 20.0, exec
     ``config``: the vehicle parameter file (default config/vehicle.yaml); the sweeps are
     keyed by it, the combined-scenario cache is one file per vehicle file.
     """
-    from baja_sim.cli import control_options, ride_cmd
+    from baja_sim.api import ControlChoice, control_settings, load_vehicle
     from baja_sim.studies import combined as C
     from baja_sim.studies.runner import run_sweep
 
@@ -117,12 +117,8 @@ def run_studies(out: Path, progress: bool = True, duration_s: float = 20.0, exec
     cands = C.default_candidates(best_passive, (best_sky["c_fac"], best_sky["gain"]))
     cache = out / ("combined.json" if config is None else f"combined-{Path(config).stem}.json")
     done = json.loads(cache.read_text()) if cache.exists() else {}
-    import argparse
-
-    ns = argparse.Namespace(c_fac=None, config=config, control="skyhook", gain=None, bias=None, damper="ideal",
-                            estimator="truth", control_config=None)
-    vp = ride_cmd.build_vehicle_params(ns)
-    settings = control_options.settings_from_args(ns)
+    vp = load_vehicle(config)
+    settings = control_settings(ControlChoice("skyhook", damper="ideal", estimator="truth"))
     for name in C.SCENARIOS:
         cs = C.combined_scenario(name)
         rows = done.get(name, [])

@@ -1,12 +1,14 @@
-"""Command-line control options (baja_sim.cli.control_options) and the quarter-car controller."""
+"""Command-line control options (baja_sim.cli.control_options), the closed-loop controller of
+baja_sim.api and the quarter-car controller."""
 
 import argparse
 
 import numpy as np
 import pytest
 
-from baja_sim.cli.control_options import (add_control_arguments, control_summary, controller_from_args,
-                                              quarter_car_controller_from_args, settings_from_args)
+from baja_sim.api import closed_loop_controller, control_summary, law_params
+from baja_sim.cli.control_options import add_control_arguments, choice_from_args, settings_from_args
+from baja_sim.vehicle_params import VehicleParams
 from baja_control.errors import ConfigError
 from baja_sim.closed_loop.quarter_car import QuarterCarController
 from baja_control.control.params import LawParams
@@ -21,7 +23,8 @@ def _parse(argv, quarter_car=False):
 
 
 def test_no_control_means_no_controller():
-    assert controller_from_args(_parse([])) == (None, "ideal")
+    assert settings_from_args(_parse([])) is None
+    assert closed_loop_controller(None, VehicleParams()) == (None, "ideal")
     assert control_summary(None) == {}
 
 
@@ -42,7 +45,8 @@ def test_bad_bias_is_a_config_error():
 
 
 def test_controller_and_summary_fields():
-    ctl, plant = controller_from_args(_parse(["--control", "skyhook", "--damper", "model"]))
+    ctl, plant = closed_loop_controller(settings_from_args(_parse(["--control", "skyhook", "--damper", "model"])),
+                                        VehicleParams())
     assert plant == "bouc_wen" and ctl.period_s > 0
     s = control_summary(ctl)
     assert len(s["mean_current_a"]) == 4 and len(s["saturation_pct"]) == 4 and s["mode_switches"] == 0
@@ -53,9 +57,9 @@ def test_quarter_car_controller_eq59_with_its_viscous_damper():
     f = ctl.step({"sprung_velocity_mps": 0.5, "unsprung_velocity_mps": 0.1, "stroke_velocity_mps": 0.4})
     assert f == pytest.approx(1200 * 0.5 - 500 * 0.4)
     assert ctl.step({"sprung_velocity_mps": 0.1, "unsprung_velocity_mps": 0.0, "stroke_velocity_mps": 0.4}) == 0.0
-    assert quarter_car_controller_from_args(_parse([], quarter_car=True)) is None
-    qc = quarter_car_controller_from_args(_parse(["--control", "groundhook", "--gain", "400"], quarter_car=True))
-    assert qc.law.law == "groundhook" and qc.cs == 1000.0
+    assert choice_from_args(_parse([], quarter_car=True)) is None
+    law = law_params(choice_from_args(_parse(["--control", "groundhook", "--gain", "400"], quarter_car=True)))
+    assert (law.law, law.gain_nspm) == ("groundhook", 400.0)
 
 
 def test_quarter_car_skyhook_lowers_body_acceleration():

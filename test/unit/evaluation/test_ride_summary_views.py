@@ -5,13 +5,12 @@ when the kept samples are not a tail of the record."""
 
 from __future__ import annotations
 
-import argparse
 from dataclasses import replace
 
 import numpy as np
 import pytest
 
-from baja_sim.cli import control_options, ride_cmd
+from baja_sim.api import ControlChoice, control_settings, load_vehicle
 from baja_sim.evaluation import ride_summary
 from baja_sim.evaluation.summaries import contact_figures, seed_lowpass
 from baja_sim.maneuvers import ride
@@ -57,10 +56,8 @@ def per_corner_summary(trace, skip_s: float = 1.0) -> dict:
 
 @pytest.fixture(scope="module")
 def runs():
-    ns = argparse.Namespace(c_fac=0.2, config=None, control="skyhook", gain=2500.0, bias=None, damper="ideal",
-                            estimator="truth", control_config=None)
-    vp = ride_cmd.build_vehicle_params(ns)
-    bc = BatchControl.from_settings(control_options.settings_from_args(ns))
+    vp = load_vehicle(c_fac=0.2)
+    bc = BatchControl.from_settings(control_settings(ControlChoice("skyhook", 2500.0, estimator="truth")))
     sc = ride("belgian_block", 25.0, 3.0)
     full = simulate_controlled_batch(sc, [vp], [bc])[0]
     part = simulate_controlled_batch(sc, [vp], [bc], fields=RIDE_SUMMARY_FIELDS)[0]

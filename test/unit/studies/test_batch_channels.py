@@ -4,13 +4,12 @@ ride summary reads) gives the same values and the same ride summary as the full 
 
 from __future__ import annotations
 
-import argparse
 import dataclasses
 
 import numpy as np
 import pytest
 
-from baja_sim.cli import control_options, ride_cmd
+from baja_sim.api import ControlChoice, control_settings, load_vehicle
 from baja_sim.evaluation import ride_summary
 from baja_sim.maneuvers import ride, slalom
 from baja_sim.state import VehicleTrace
@@ -22,10 +21,8 @@ from baja_sim.vehicle.runner import batch_arrays, trace_fields
 
 
 def _setting(control: str, gain: float, c_fac: float, latency_s: float | None = None):
-    ns = argparse.Namespace(c_fac=c_fac, config=None, control=control, gain=gain, bias=None, damper="ideal",
-                            estimator="truth", control_config=None)
-    vp = ride_cmd.build_vehicle_params(ns)
-    st = dataclasses.replace(control_options.settings_from_args(ns), latency_s=latency_s)
+    vp = load_vehicle(c_fac=c_fac)
+    st = dataclasses.replace(control_settings(ControlChoice(control, gain, estimator="truth")), latency_s=latency_s)
     return vp, st, B.BatchControl.from_settings(st, vp.mr_damper.force_limits_n)
 
 

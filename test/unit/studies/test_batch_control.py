@@ -1,20 +1,18 @@
 """The batched closed-loop kernel reproduces the Python closed loop (truth estimator, ideal plant)."""
 
-import argparse
 from dataclasses import replace
 
 import numpy as np
 import pytest
 
-from baja_sim.cli import control_options, ride_cmd
+from baja_sim.api import ControlChoice, control_settings, load_vehicle
 from baja_sim.closed_loop import run_closed_loop
 from baja_sim.maneuvers import ride, single_lane_change
 from baja_sim.studies.batch_control import BatchControl, simulate_controlled_batch
 
 
-def _ns(control, gain, bias, c_fac):
-    return argparse.Namespace(c_fac=c_fac, config=None, control=control, gain=gain, bias=bias, damper="ideal",
-                              estimator="truth", control_config=None)
+def _choice(control, gain, bias, estimator="truth"):
+    return ControlChoice(control, gain, bias, damper="ideal", estimator=estimator)
 
 
 FIELDS = ("accel_body_mps2", "mr_damper_force_n", "wheel_travel_m", "euler_rad", "tyre_vertical_force_n")
@@ -34,9 +32,8 @@ def _compare(a, b):
     ("groundhook", 3000.0, None, 1.0, 0.02),
 ])
 def test_ride_matches_python_closed_loop(control, gain, bias, c_fac, latency):
-    ns = _ns(control, gain, bias, c_fac)
-    vp = ride_cmd.build_vehicle_params(ns)
-    settings = replace(control_options.settings_from_args(ns), latency_s=latency)
+    vp = load_vehicle(c_fac=c_fac)
+    settings = replace(control_settings(_choice(control, gain, bias)), latency_s=latency)
     sc = ride("belgian_block", 25.0, 1.5)
     ref = run_closed_loop(sc, vp, settings).trace
     got = simulate_controlled_batch(sc, [vp], [BatchControl.from_settings(settings)],
@@ -46,13 +43,12 @@ def test_ride_matches_python_closed_loop(control, gain, bias, c_fac, latency):
 
 
 def test_handling_eq60_matches_and_batch_is_independent():
-    ns = _ns("skyhook", 8000.0, None, 0.5)
-    vp = ride_cmd.build_vehicle_params(ns)
-    settings = control_options.settings_from_args(ns, handling=True)
+    vp = load_vehicle(c_fac=0.5)
+    settings = control_settings(_choice("skyhook", 8000.0, None), handling=True)
     assert settings.control.law.use_damper_velocity
     sc = single_lane_change(duration_s=2.5)
     ref = run_closed_loop(sc, vp, settings).trace
-    vp2 = ride_cmd.build_vehicle_params(_ns("skyhook", 0.0, None, 1.0))
+    vp2 = load_vehicle(c_fac=1.0)
     other = BatchControl("passive", 0.0)
     got = simulate_controlled_batch(sc, [vp2, vp], [other, BatchControl.from_settings(settings)])
     _compare(ref, got[1])
@@ -62,7 +58,5 @@ def test_handling_eq60_matches_and_batch_is_independent():
 def test_rejects_sensor_estimator():
     from baja_control.errors import ConfigError
 
-    ns = _ns("skyhook", 1.0, None, 0.0)
-    ns.estimator = "sensors"
     with pytest.raises(ConfigError):
-        BatchControl.from_settings(control_options.settings_from_args(ns))
+        BatchControl.from_settings(control_settings(_choice("skyhook", 1.0, None, estimator="sensors")))

@@ -2,13 +2,12 @@
 for RMS, VDV and crest factor; weighting responses and the 20 Hz low-pass designed once per
 rate and length) gives the very bits of the generic metric functions."""
 
-import argparse
 from dataclasses import replace
 
 import numpy as np
 import pytest
 
-from baja_sim.cli import control_options, ride_cmd
+from baja_sim.api import ControlChoice, control_settings, load_vehicle
 from baja_control.errors import DataError
 from baja_sim.evaluation import ride_summary
 from baja_sim.evaluation.summaries import seed_lowpass
@@ -23,10 +22,8 @@ def traces():
     out = []
     sc = ride("belgian_block", 25.0, 2.5)
     for control, gain, c_fac in (("skyhook", 2000.0, 0.3), ("groundhook", 1000.0, 1.0)):
-        ns = argparse.Namespace(c_fac=c_fac, config=None, control=control, gain=gain, bias=None, damper="ideal",
-                                estimator="truth", control_config=None)
-        vp = ride_cmd.build_vehicle_params(ns)
-        bc = BatchControl.from_settings(control_options.settings_from_args(ns))
+        vp = load_vehicle(c_fac=c_fac)
+        bc = BatchControl.from_settings(control_settings(ControlChoice(control, gain, estimator="truth")))
         out.append(simulate_controlled_batch(sc, [vp], [bc])[0])
     return out
 

@@ -1,27 +1,22 @@
-"""A small sweep's points equal single ride/handling runs with the same settings (the CLI's own
-functions: build_vehicle_params, controller_from_args, run_ride / run_handling)."""
+"""A small sweep's points equal single ride/handling runs with the same settings (the API's
+single runs, which ``baja ride`` / ``baja handling`` print: load_vehicle, control_settings,
+run_ride / run_handling)."""
 
-import argparse
 import csv
 import json
 
 import numpy as np
 import pytest
 
-from baja_sim.cli import control_options, handling_cmd, ride_cmd
+from baja_sim.api import ControlChoice, HandlingSpec, RideSpec, control_settings, load_vehicle, run_handling, run_ride
 from baja_sim.cli.main import main
 from baja_sim.studies.grid import SweepPoint
 from baja_sim.studies.sweep import SweepSpec, evaluate_points
 
 
 def _single_ride(control, gain, c_fac, damper, duration):
-    ns = argparse.Namespace(road="belgian_block", speed_kmh=25.0, duration=duration, seed=0, c_fac=c_fac, config=None,
-                            plot=None, control=control, gain=gain, bias=None, damper=damper, estimator="truth",
-                            control_config=None)
-    vp = ride_cmd.build_vehicle_params(ns)
-    ctl, plant = control_options.controller_from_args(ns, vp)
-    summary, _ = ride_cmd.run_ride(ns, controller=ctl, plant=plant)
-    return {**summary, **control_options.control_summary(ctl)}  # what `baja ride --control ... --json` reports
+    settings = control_settings(ControlChoice(control, gain, None, damper, "truth"))
+    return run_ride(RideSpec(duration_s=duration), load_vehicle(c_fac=c_fac), settings).summary
 
 
 def _close(a, b, rtol=1e-7):
@@ -65,12 +60,8 @@ def test_model_damper_point_equals_single_run():
 def test_handling_points_equal_single_handling_run():
     spec = SweepSpec("single_lane_change", "groundhook", (4000.0,), (0.5,))
     rec = evaluate_points(spec, spec.points())[0]
-    ns = argparse.Namespace(maneuver="single_lane_change", speed_kmh=None, c_fac=0.5, config=None, plot=None,
-                            control="groundhook", gain=4000.0, bias=None, damper="ideal", estimator="truth",
-                            control_config=None)
-    vp = ride_cmd.build_vehicle_params(ns)
-    ctl, plant = control_options.controller_from_args(ns, vp, handling=True)
-    single, _ = handling_cmd.run_handling(ns, controller=ctl, plant=plant)
+    settings = control_settings(ControlChoice("groundhook", 4000.0, None, "ideal", "truth"), handling=True)
+    single = run_handling(HandlingSpec("single_lane_change"), load_vehicle(c_fac=0.5), settings).summary
     for k in ("yaw_rate_max_deg_s", "roll_max_deg", "lateral_accel_max_g", "contact_loss_pct", "tyre_force_min_n"):
         _close(rec[k], single[k])
     assert rec["trace"]["time_s"].size == 601  # 6 s at 100 Hz
@@ -97,10 +88,10 @@ def test_cli_grid_error_is_reported(capsys, tmp_path):
 
 @pytest.mark.parametrize("test,control,bias", [("ride", "hybrid", 0.3), ("single_lane_change", "skyhook", None),
                                                ("ride", "groundhook", None)])
-def test_point_settings_equal_settings_from_args(test, control, bias):
-    from baja_sim.studies.sweep import point_args, point_settings
+def test_point_settings_equal_control_settings(test, control, bias):
+    from baja_sim.studies.sweep import point_settings
 
     spec = SweepSpec(test, control, (0.0, 1200.0, 8000.0), (0.0, 0.5), bias=bias)
     pts = spec.points()
     for p, st in zip(pts, point_settings(spec, pts)):
-        assert st == control_options.settings_from_args(point_args(spec, p), handling=spec.handling)
+        assert st == control_settings(ControlChoice(p.control, p.gain, p.bias, p.damper, p.estimator), spec.handling)

@@ -1,0 +1,412 @@
+"""Runs of the vehicle models as a Python API: one ride, one handling manoeuvre, one quarter
+car, a sweep.
+
+The command line, the studies, the seed report, the calibration's validation and the
+benchmarks all run through these functions, so a run from Python and the same run from
+``baja ride`` / ``baja handling`` / ``baja sweep`` give the same numbers.
+
+- Specs (frozen): :class:`RideSpec` (road, speed, duration, road seed), :class:`HandlingSpec`
+  (manoeuvre, speed), :class:`QuarterCarSpec`, :class:`ControlChoice` (law, gain, bias,
+  damper mode, estimator), :class:`SweepSpec` (a passive factor x gain grid).
+- Parameters from files: :func:`vehicle_file` / :func:`load_vehicle` (``config/vehicle.yaml``
+  unless named), :func:`control_file` / :func:`control_settings` (``config/control.yaml``);
+  the files are found by :func:`baja_control.params.paths.resolve_config` (source tree or
+  installed share) and a missing file is a ConfigError, never a silent default.
+- Runs: :func:`run_ride`, :func:`run_handling` -> :class:`RunResult` (summary and trace);
+  ``control=None`` is the passive car (no controller, MR dampers off);
+  :func:`run_quarter_car`; :func:`run_sweep` -> one record per grid point.
+
+Units: speeds [km/h] as the seed states them (quarter car [m/s]), durations [s], gains
+[N s/m], c_fac and bias dimensionless 0..1.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from baja_control.errors import ConfigError
+from baja_sim.studies.grid import SweepPoint
+
+if TYPE_CHECKING:
+    import os
+
+    from baja_control.control.params import LawParams
+    from baja_sim.closed_loop import ClosedLoopController, ClosedLoopSettings
+    from baja_sim.closed_loop.quarter_car import QuarterCarController
+    from baja_sim.maneuvers.scenario import Scenario
+    from baja_sim.quarter_car import QuarterCarParams
+    from baja_sim.state import VehicleTrace
+    from baja_sim.vehicle_params import VehicleParams
+
+#: Tests a sweep can run: the ride, or one of the handling manoeuvres.
+TESTS = ("ride", "single_lane_change", "slalom", "double_lane_change")
+#: Laws a sweep can run (a gain axis makes sense for them).
+SWEEP_CONTROLS = ("skyhook", "groundhook", "hybrid")
+
+
+# ----------------------------------------------------------------------------- specs
+
+
+@dataclass(frozen=True)
+class RideSpec:
+    """A straight run over a road at constant speed, the steering fixed.
+
+    ``road``: a road spec as :func:`baja_sim.road.road_from_spec` reads it
+    (``belgian_block[:psd|mirror][,tandem_cam|rigid_disc]``, ``iso8608:C``, ``bump``, ``flat``);
+    ``speed_kmh`` [km/h] (the seed drove 23-26); ``duration_s`` [s]; ``seed``: random road
+    seed (ISO 8608 synthesis, Belgian block continuation).
+    """
+
+    road: str = "belgian_block"
+    speed_kmh: float = 25.0
+    duration_s: float = 20.0
+    seed: int = 0
+
+    def scenario(self) -> Scenario:
+        from baja_sim.maneuvers import ride
+
+        return ride(self.road, self.speed_kmh, self.duration_s, seed=self.seed)
+
+
+@dataclass(frozen=True)
+class HandlingSpec:
+    """A handling manoeuvre (``single_lane_change``, ``slalom``, ``double_lane_change``).
+
+    ``speed_kmh`` [km/h]; None: the manoeuvre's own (25 km/h; the slalom: 27 rad/s at the
+    rear wheels, as the seed).
+    """
+
+    maneuver: str = "single_lane_change"
+    speed_kmh: float | None = None
+
+    def scenario(self) -> Scenario:
+        from baja_sim.maneuvers import handling
+
+        return handling(self.maneuver, self.speed_kmh)
+
+
+@dataclass(frozen=True)
+class QuarterCarSpec:
+    """The 2-DOF quarter car over a road track: ``road`` spec (a contact option is ignored:
+    point follower), ``speed_mps`` [m/s], ``duration_s`` [s], random road ``seed``."""
+
+    road: str = "iso8608:C"
+    speed_mps: float = 20.0
+    duration_s: float = 200.0
+    seed: int = 0
+
+
+@dataclass(frozen=True)
+class ControlChoice:
+    """What the semi-active control runs; everything else comes from the control file.
+
+    ``law``: passive, skyhook, groundhook, hybrid, skyhook_2state, groundhook_2state or
+    decision; ``gain_nspm`` G [N s/m] (None: the file's; handling runs take the file's
+    handling gain); ``bias`` a of eq. 8, 0..1 (1 = skyhook; None: the file's); ``damper``:
+    ``ideal`` (demanded MR forces delivered) or ``model`` (Bouc-Wen plant, polynomial
+    inverse, seed Ch. 5.2.3); ``estimator``: ``truth`` (true states) or ``sensors`` (the
+    emulated Table 4-2 sensors and the estimator).
+    """
+
+    law: str
+    gain_nspm: float | None = None
+    bias: float | None = None
+    damper: str = "ideal"
+    estimator: str = "sensors"
+
+
+@dataclass(frozen=True)
+class SweepSpec:
+    """A passive factor x gain grid of one test and one law.
+
+    ``test``: ``ride`` (run as :class:`RideSpec` of ``road``, ``speed_kmh`` (None: 25 km/h),
+    ``duration_s``, ``seed``) or a handling manoeuvre (:class:`HandlingSpec` at
+    ``speed_kmh``); ``control``: one of :data:`SWEEP_CONTROLS`; ``gains`` [N s/m] and
+    ``c_facs`` (0..1) the axes; ``bias`` None: the control file's; ``config`` /
+    ``control_config``: the vehicle and control files as named (None: the defaults).
+    """
+
+    test: str
+    control: str
+    gains: tuple[float, ...]
+    c_facs: tuple[float, ...]
+    bias: float | None = None
+    damper: str = "ideal"
+    estimator: str = "truth"
+    road: str = "belgian_block"
+    speed_kmh: float | None = None
+    duration_s: float = 20.0
+    seed: int = 0
+    config: str | None = None
+    control_config: str | None = None
+
+    def __post_init__(self) -> None:
+        if self.test not in TESTS:
+            raise ConfigError(f"sweep: test = {self.test!r}; expected one of {list(TESTS)}")
+        if self.control not in SWEEP_CONTROLS:
+            raise ConfigError(f"sweep: control = {self.control!r}; expected one of {list(SWEEP_CONTROLS)}")
+        if self.damper not in ("ideal", "model"):
+            raise ConfigError(f"sweep: damper = {self.damper!r}; expected 'ideal' or 'model'")
+        if self.estimator not in ("truth", "sensors"):
+            raise ConfigError(f"sweep: estimator = {self.estimator!r}; expected 'truth' or 'sensors'")
+        for c in self.c_facs:
+            if not 0.0 <= c <= 1.0:
+                raise ConfigError(f"sweep: c_fac {c!r}; expected 0 <= c_fac <= 1")
+        for g in self.gains:
+            if not g >= 0.0:
+                raise ConfigError(f"sweep: gain {g!r}; expected >= 0 N s/m")
+        if self.bias is not None and not 0.0 <= self.bias <= 1.0:
+            raise ConfigError(f"sweep: bias {self.bias!r}; expected 0 <= a <= 1")
+
+    @property
+    def handling(self) -> bool:
+        return self.test != "ride"
+
+    def ride_spec(self) -> RideSpec:
+        return RideSpec(self.road, 25.0 if self.speed_kmh is None else self.speed_kmh, self.duration_s, self.seed)
+
+    def handling_spec(self) -> HandlingSpec:
+        return HandlingSpec(self.test, self.speed_kmh)
+
+    def scenario(self) -> Scenario:
+        return self.handling_spec().scenario() if self.handling else self.ride_spec().scenario()
+
+    def choice(self, point: SweepPoint) -> ControlChoice:
+        """The control of ``point`` (its law, gain, bias, damper mode and estimator)."""
+        return ControlChoice(point.control, point.gain, point.bias, point.damper, point.estimator)
+
+    def points(self) -> list[SweepPoint]:
+        """The grid, c_fac outer and gain inner; the bias is the spec's or the control file's."""
+        bias = self.bias
+        if bias is None:
+            choice = ControlChoice(self.control, 0.0, None, self.damper, self.estimator)
+            bias = control_settings(choice, self.handling, self.control_config).control.law.bias
+        return [SweepPoint(self.test, self.control, float(g), float(c), float(bias), self.damper, self.estimator)
+                for c in self.c_facs for g in self.gains]
+
+    def scenario_key(self) -> dict[str, Any]:
+        """The settings shared by every point (a changed one is a different sweep)."""
+        from baja_sim.road.spec import canonical_road_spec
+
+        # the road with its defaults spelled out: a changed default is a different scenario
+        return {"road": canonical_road_spec(self.road), "speed_kmh": self.speed_kmh, "duration_s": self.duration_s,
+                "seed": self.seed, "config": self.config, "control_config": self.control_config}
+
+
+# ----------------------------------------------------------------------------- parameters
+
+
+def vehicle_file(name: str | os.PathLike[str] | None = None, key: str = "vehicle file") -> Path:
+    """The vehicle parameter file: ``name`` as given or on the config search path, else
+    ``vehicle.yaml`` of the configuration directory; ConfigError (naming ``key``) if absent."""
+    from baja_control.params.paths import resolve_config
+
+    return resolve_config(name or "vehicle.yaml", key=key)
+
+
+def control_file(name: str | os.PathLike[str] | None = None, key: str = "control file") -> Path:
+    """The control parameter file (``control.yaml`` unless named), found as :func:`vehicle_file`."""
+    from baja_control.params.paths import resolve_config
+
+    return resolve_config(name or "control.yaml", key=key)
+
+
+def with_c_fac(params: VehicleParams, c_fac: float, key: str = "c_fac") -> VehicleParams:
+    """``params`` with the passive damping factor ``c_fac`` (0..1, seed Ch. 5.1)."""
+    if not (0.0 <= c_fac <= 1.0):
+        raise ConfigError(f"{key}: value {c_fac!r} is out of range; expected 0 <= c_fac <= 1")
+    return replace(params, passive_damper=replace(params.passive_damper, c_fac=float(c_fac)))
+
+
+def load_vehicle(path: str | os.PathLike[str] | None = None, c_fac: float | None = None) -> VehicleParams:
+    """The plant's parameters from the vehicle file (:func:`vehicle_file` of ``path``),
+    with ``c_fac`` applied when given."""
+    from baja_control.params import load_params
+    from baja_sim.vehicle_params import VehicleParams
+
+    params = load_params(vehicle_file(path), VehicleParams, "vehicle_simulator")
+    return params if c_fac is None else with_c_fac(params, c_fac)
+
+
+def law_params(choice: ControlChoice, base: LawParams | None = None) -> LawParams:
+    """``base`` (default: the declared defaults) with the choice's law, gain and bias (validated)."""
+    from baja_control.control.params import LawParams
+
+    law = base or LawParams()
+    changes: dict[str, Any] = {"law": choice.law}
+    if choice.gain_nspm is not None:
+        changes["gain_nspm"] = float(choice.gain_nspm)
+    if choice.bias is not None:
+        changes["bias"] = float(choice.bias)
+    return law.replace(**changes)
+
+
+def control_settings(choice: ControlChoice, handling: bool = False,
+                     path: str | os.PathLike[str] | None = None) -> ClosedLoopSettings:
+    """The closed loop's settings: the control file (:func:`control_file` of ``path``) with
+    ``choice`` applied. ``handling``: the settings of a handling run (the file's handling
+    gain unless ``choice`` names one; the laws condition on the damper's own velocity,
+    seed eq. 60; ``decision`` takes the choice's gain as its handling gain)."""
+    from baja_control.control.params import SystemControllerParams
+    from baja_control.damper_controller.params import DamperControllerParams
+    from baja_control.params import load_params
+    from baja_sim.closed_loop import ClosedLoopSettings
+    from baja_sim.sensors.params import SensorParams
+
+    f = control_file(path)
+    control = load_params(f, SystemControllerParams, "system_controller")
+    damper = load_params(f, DamperControllerParams, "damper_controller")
+    sensors = load_params(f, SensorParams, "sensor_emulator")
+    law = law_params(choice, control.law)
+    if handling and choice.gain_nspm is None and choice.law in ("skyhook", "groundhook", "hybrid"):
+        law = law.replace(gain_nspm=control.decision.handling_gain_nspm)
+    if handling:
+        law = law.replace(use_damper_velocity=True)
+    if choice.law == "decision" and choice.gain_nspm is not None:
+        control = control.replace(decision=control.decision.replace(handling_gain_nspm=float(choice.gain_nspm)))
+    control = control.replace(law=law)
+    return ClosedLoopSettings(control=control, damper=damper, sensors=sensors, damper_mode=choice.damper,
+                              estimator=choice.estimator)
+
+
+# ----------------------------------------------------------------------------- single runs
+
+
+@dataclass(frozen=True)
+class RunResult:
+    """A run's ``summary`` (the figures ``baja ride|handling --json`` prints: SI units as the
+    key names say) and its ``trace`` (:class:`baja_sim.state.VehicleTrace`, 1 kHz)."""
+
+    summary: dict[str, Any]
+    trace: VehicleTrace
+
+
+def closed_loop_controller(control: ClosedLoopSettings | None,
+                           vehicle: VehicleParams) -> tuple[ClosedLoopController | None, str]:
+    """(controller hook, plant name) for :func:`baja_sim.vehicle.simulate`; (None, 'ideal')
+    for the passive car."""
+    if control is None:
+        return None, "ideal"
+    from baja_control.damper import seed_polynomial_model
+    from baja_sim.closed_loop import ClosedLoopController
+    from baja_sim.closed_loop.loop import PLANT_OF_MODE
+    from baja_sim.vehicle.model import build_model
+
+    plant = PLANT_OF_MODE[control.damper_mode]
+    return ClosedLoopController(control, build_model(vehicle, plant=plant), vehicle, seed_polynomial_model()), plant
+
+
+def control_summary(controller: ClosedLoopController | QuarterCarController | None) -> dict[str, Any]:
+    """The control figures of a run: law, gain [N s/m], bias; for the 12-DOF closed loop also
+    the damper mode, estimator, ``mean_current_a`` (4) [A], ``saturation_pct`` (4) [%],
+    ``mode_switches`` and ``watchdog_events``. Empty without a controller."""
+    if controller is None:
+        return {}
+    if not hasattr(controller, "damper"):  # quarter car: true states, ideal force, no currents
+        law = controller.law
+        return {"control": law.law, "gain_nspm": law.gain_nspm, "bias": law.bias}
+    law = controller.settings.control.law
+    return {
+        "control": law.law,
+        "gain_nspm": law.gain_nspm,
+        "bias": law.bias,
+        "damper": controller.settings.damper_mode,
+        "estimator": controller.settings.estimator,
+        "mean_current_a": [float(x) for x in controller.damper.mean_current_a],
+        "saturation_pct": [float(x) for x in controller.damper.saturation_pct],
+        "mode_switches": int(controller.system.mode_switches),
+        "watchdog_events": int(controller.damper.watchdog.counters.events),
+    }
+
+
+def ride_summary(spec: RideSpec, vehicle: VehicleParams, trace: VehicleTrace) -> dict[str, Any]:
+    """The ride figures of ``trace`` (BS 6841 / ISO 2631, wheel and contact figures) with the
+    spec's road and speed and the car's c_fac."""
+    from baja_sim.evaluation import ride_summary as figures
+
+    return {"road": spec.road, "speed_kmh": spec.speed_kmh, "c_fac": vehicle.passive_damper.c_fac,
+            **figures(trace, bump_stop_onset_m=vehicle.spring.bump_stop_onset_m)}
+
+
+def handling_summary(spec: HandlingSpec, vehicle: VehicleParams, scenario: Scenario,
+                     trace: VehicleTrace) -> dict[str, Any]:
+    """The handling figures of ``trace`` and, for a path-following manoeuvre,
+    ``path_error_max_m`` [m] (largest lateral distance from the path)."""
+    from baja_sim.evaluation import handling_summary as figures
+
+    out = {"maneuver": spec.maneuver, "c_fac": vehicle.passive_damper.c_fac, **figures(trace)}
+    if scenario.path is not None:
+        err = trace.position_m[:, 1] - scenario.path.y_at(trace.position_m[:, 0])
+        out["path_error_max_m"] = float(np.max(np.abs(err)))
+    return out
+
+
+def run_ride(spec: RideSpec, vehicle: VehicleParams, control: ClosedLoopSettings | None = None) -> RunResult:
+    """Drive ``spec`` with ``vehicle``; ``control`` None: the passive car (no controller)."""
+    from baja_sim.vehicle import simulate
+
+    controller, plant = closed_loop_controller(control, vehicle)
+    trace = simulate(spec.scenario(), vehicle, controller=controller, plant=plant)
+    return RunResult({**ride_summary(spec, vehicle, trace), **control_summary(controller)}, trace)
+
+
+def run_handling(spec: HandlingSpec, vehicle: VehicleParams,
+                 control: ClosedLoopSettings | None = None) -> RunResult:
+    """Drive the manoeuvre ``spec``; ``control`` as :func:`run_ride` (build it with
+    ``control_settings(choice, handling=True)`` for the handling conditions)."""
+    from baja_sim.vehicle import simulate
+
+    controller, plant = closed_loop_controller(control, vehicle)
+    scenario = spec.scenario()
+    trace = simulate(scenario, vehicle, controller=controller, plant=plant)
+    return RunResult({**handling_summary(spec, vehicle, scenario, trace), **control_summary(controller)}, trace)
+
+
+@dataclass(frozen=True)
+class QuarterCarResult:
+    """The quarter car's ``summary`` and its time histories (``result``)."""
+
+    summary: dict[str, Any]
+    result: Any
+
+
+def run_quarter_car(spec: QuarterCarSpec, params: QuarterCarParams,
+                    control: ControlChoice | None = None) -> QuarterCarResult:
+    """The quarter car over ``spec``'s road; ``control``: a law on true states with ideal force
+    (the declared law defaults with the choice applied; its damper and estimator are not used)."""
+    from baja_sim.closed_loop.quarter_car import QuarterCarController
+    from baja_sim.evaluation import quarter_car_summary
+    from baja_sim.quarter_car import simulate_quarter_car
+    from baja_sim.road import road_from_spec
+
+    controller = None if control is None else QuarterCarController(law_params(control),
+                                                                   passive_damping_nspm=params.damping_nspm)
+    road = road_from_spec(spec.road, spec.speed_mps * spec.duration_s + 10.0, seed=spec.seed)
+    res = simulate_quarter_car(params, road.z_left_m, road.ds_m, spec.speed_mps, spec.duration_s, controller)
+    summary = {"road": spec.road, "speed_ms": spec.speed_mps, **quarter_car_summary(res), **control_summary(controller)}
+    return QuarterCarResult(summary, res)
+
+
+# ----------------------------------------------------------------------------- sweeps
+
+
+def run_sweep(spec: SweepSpec, out_dir: str | os.PathLike[str] | None = None, **options: Any) -> list[dict[str, Any]]:
+    """One record per grid point (the point's settings and every figure of the single run).
+
+    ``out_dir`` None: computed in memory (:func:`baja_sim.studies.sweep.evaluate_points`);
+    else resumable into that directory (:func:`baja_sim.studies.runner.run_sweep`, which
+    takes ``options``: executor, batch_size, workers, scheduler, progress, force).
+    """
+    if out_dir is None:
+        if options:
+            raise ConfigError(f"run_sweep: options {sorted(options)} need out_dir; expected none without it")
+        from baja_sim.studies.sweep import evaluate_points
+
+        return evaluate_points(spec, spec.points())
+    from baja_sim.studies import runner
+
+    return runner.run_sweep(spec, out_dir, **options)
