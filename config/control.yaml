@@ -69,7 +69,7 @@
     # [s] seed Ch. 4.4.1: 100 Hz
     period_s: 0.01
     watchdog:
-      # [-] issue 5: 0 A = soft (the 0 A passive force, seed Ch. 5.4 ride mode) or a fixed 'handling' current (seed Ch. 5.4: constant current for handling)
+      # [-] assumption: 0 A = soft (the 0 A passive force, seed Ch. 5.4 ride mode) or a fixed 'handling' current (seed Ch. 5.4: constant current for handling)
       fail_safe_mode: soft
       # [A] assumption: a constant current giving about the seed's 20 % passive-equivalent handling damping (Ch. 5.4); within the 1 A continuous rating
       handling_current_a: 0.5

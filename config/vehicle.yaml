@@ -68,19 +68,18 @@
       velocities_mps: [-1.0, -0.5, -0.25, -0.1, -0.02, 0.0, 0.02, 0.1, 0.25, 0.5, 1.0]
       forces_front_n: [-1000.0, -650.0, -420.0, -250.0, -60.0, 0.0, 60.0, 400.0, 750.0, 1250.0, 2000.0]
       forces_rear_n: [-1000.0, -650.0, -420.0, -250.0, -60.0, 0.0, 60.0, 400.0, 750.0, 1250.0, 2000.0]
-      # CALIBRATION (issue 4 item 8): the curve shape is assumed (Fig. 4-19 missing), its scale is
+      # CALIBRATION: the curve shape is assumed (Fig. 4-19 is not in the text), its scale is
       # the one free number, set so the passive baseline (c_fac = 1) on the measured Belgian
       # block at 25 km/h gives the seed's BS 6841 Wb RMS at the CoM (measured 2.1, seed sim
       # 2.047 m/s^2). Sweep (20 s, 25 km/h): scale 1.0 -> 1.80, 1.25 -> ~2.1, 1.5 -> 2.38 m/s^2.
       # That sweep, and the figures below, are on the road spec belgian_block:mirror,rigid_disc
       # (mirror-repeated patch, rigid-disc contact); the default road (PSD continuation,
-      # tandem-cam contact) gives lower figures at the same scale (before the tyre fixes below:
-      # 1.25 -> Wb 1.92, 1.5 -> 2.19, 1.75 -> 2.43). Not re-fitted here: `baja calibrate`.
+      # tandem-cam contact) gives lower figures at the same scale. `baja calibrate` fits the
+      # scale with the other unknown parameters (config/calibration/parameters.yaml).
       # Result with 1.25 (front wheels spinning on their axles by Kane, rolling resistance on
-      # the wheel, tyre damping ramped in over 4 mm): Wb = 2.19 m/s^2 at 25 km/h (2.14 before
-      # these fixes; 2.145 with the spin fix alone). Lowering c_fac lowers Wb to a minimum near
-      # 0.05-0.075 and it rises again at 0 (the seed's trend, Ch. 5.2.2.1), but the minimum is
-      # 0.36-0.39 m/s^2, not the seed's 0.95.
+      # the wheel, tyre damping ramped in over 4 mm): Wb = 2.19 m/s^2 at 25 km/h. Lowering
+      # c_fac lowers Wb to a minimum near 0.05-0.075 and it rises again at 0 (the seed's trend,
+      # Ch. 5.2.2.1), but the minimum is 0.36-0.39 m/s^2, not the seed's 0.95.
       # Wheel RMS after the seed's 20 Hz low-pass of measured data (Ch. 4.5), key
       # wheel_rms_lp20hz: 27.1 / 28.0 / 31.1 / 31.1 at 25 km/h (seed measured 18.7 / 25.4 /
       # 27.9 / 27.6, seed sim RR 31.25).

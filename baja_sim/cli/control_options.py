@@ -34,7 +34,7 @@ def add_control_arguments(parser: argparse.ArgumentParser, quarter_car: bool = F
     g.add_argument("--estimator", default="sensors", choices=("truth", "sensors"),
                    help="controller inputs: true states or the emulated Table 4-2 sensors + estimator")
     g.add_argument("--control-config", default=None,
-                   help="control parameter file (default: config/control.yaml)")
+                   help="control parameter file (default: control.yaml of the configuration directory)")
 
 
 def choice_from_args(args: argparse.Namespace) -> ControlChoice | None:
