@@ -36,7 +36,6 @@ if TYPE_CHECKING:
 
     from baja_control.control.params import LawParams
     from baja_sim.closed_loop import ClosedLoopController, ClosedLoopSettings
-    from baja_sim.closed_loop.quarter_car import QuarterCarController
     from baja_sim.maneuvers.scenario import Scenario
     from baja_sim.quarter_car import QuarterCarParams
     from baja_sim.state import VehicleTrace
@@ -185,16 +184,25 @@ class SweepSpec:
         if bias is None:
             choice = ControlChoice(self.control, 0.0, None, self.damper, self.estimator)
             bias = control_settings(choice, self.handling, self.control_config).control.law.bias
-        return [SweepPoint(self.test, self.control, float(g), float(c), float(bias), self.damper, self.estimator)
-                for c in self.c_facs for g in self.gains]
+        return [
+            SweepPoint(self.test, self.control, float(g), float(c), float(bias), self.damper, self.estimator)
+            for c in self.c_facs
+            for g in self.gains
+        ]
 
     def scenario_key(self) -> dict[str, Any]:
         """The settings shared by every point (a changed one is a different sweep)."""
         from baja_sim.road.spec import canonical_road_spec
 
         # the road with its defaults spelled out: a changed default is a different scenario
-        return {"road": canonical_road_spec(self.road), "speed_kmh": self.speed_kmh, "duration_s": self.duration_s,
-                "seed": self.seed, "config": self.config, "control_config": self.control_config}
+        return {
+            "road": canonical_road_spec(self.road),
+            "speed_kmh": self.speed_kmh,
+            "duration_s": self.duration_s,
+            "seed": self.seed,
+            "config": self.config,
+            "control_config": self.control_config,
+        }
 
 
 # ----------------------------------------------------------------------------- parameters
@@ -245,8 +253,9 @@ def law_params(choice: ControlChoice, base: LawParams | None = None) -> LawParam
     return law.replace(**changes)
 
 
-def control_settings(choice: ControlChoice, handling: bool = False,
-                     path: str | os.PathLike[str] | None = None) -> ClosedLoopSettings:
+def control_settings(
+    choice: ControlChoice, handling: bool = False, path: str | os.PathLike[str] | None = None
+) -> ClosedLoopSettings:
     """The closed loop's settings: the control file (:func:`control_file` of ``path``) with
     ``choice`` applied. ``handling``: the settings of a handling run (the file's handling
     gain unless ``choice`` names one; the laws condition on the damper's own velocity,
@@ -269,8 +278,9 @@ def control_settings(choice: ControlChoice, handling: bool = False,
     if choice.law == "decision" and choice.gain_nspm is not None:
         control = control.replace(decision=control.decision.replace(handling_gain_nspm=float(choice.gain_nspm)))
     control = control.replace(law=law)
-    return ClosedLoopSettings(control=control, damper=damper, sensors=sensors, damper_mode=choice.damper,
-                              estimator=choice.estimator)
+    return ClosedLoopSettings(
+        control=control, damper=damper, sensors=sensors, damper_mode=choice.damper, estimator=choice.estimator
+    )
 
 
 # ----------------------------------------------------------------------------- single runs
@@ -285,8 +295,9 @@ class RunResult:
     trace: VehicleTrace
 
 
-def closed_loop_controller(control: ClosedLoopSettings | None,
-                           vehicle: VehicleParams) -> tuple[ClosedLoopController | None, str]:
+def closed_loop_controller(
+    control: ClosedLoopSettings | None, vehicle: VehicleParams
+) -> tuple[ClosedLoopController | None, str]:
     """(controller hook, plant name) for :func:`baja_sim.vehicle.simulate`; (None, 'ideal')
     for the passive car."""
     if control is None:
@@ -300,20 +311,19 @@ def closed_loop_controller(control: ClosedLoopSettings | None,
     return ClosedLoopController(control, build_model(vehicle, plant=plant), vehicle, seed_polynomial_model()), plant
 
 
-def control_summary(controller: ClosedLoopController | QuarterCarController | None) -> dict[str, Any]:
-    """The control figures of a run: law, gain [N s/m], bias; for the 12-DOF closed loop also
-    the damper mode, estimator, ``mean_current_a`` (4) [A], ``saturation_pct`` (4) [%],
-    ``mode_switches`` and ``watchdog_events``. Empty without a controller."""
+def law_summary(law: LawParams) -> dict[str, Any]:
+    """The law's figures a controlled run reports: law, gain [N s/m], bias."""
+    return {"control": law.law, "gain_nspm": law.gain_nspm, "bias": law.bias}
+
+
+def control_summary(controller: ClosedLoopController | None) -> dict[str, Any]:
+    """The control figures of a 12-DOF run: :func:`law_summary`, the damper mode, estimator,
+    ``mean_current_a`` (4) [A], ``saturation_pct`` (4) [%], ``mode_switches`` and
+    ``watchdog_events``. Empty without a controller."""
     if controller is None:
         return {}
-    if not hasattr(controller, "damper"):  # quarter car: true states, ideal force, no currents
-        law = controller.law
-        return {"control": law.law, "gain_nspm": law.gain_nspm, "bias": law.bias}
-    law = controller.settings.control.law
     return {
-        "control": law.law,
-        "gain_nspm": law.gain_nspm,
-        "bias": law.bias,
+        **law_summary(controller.settings.control.law),
         "damper": controller.settings.damper_mode,
         "estimator": controller.settings.estimator,
         "mean_current_a": [float(x) for x in controller.damper.mean_current_a],
@@ -328,12 +338,17 @@ def ride_summary(spec: RideSpec, vehicle: VehicleParams, trace: VehicleTrace) ->
     spec's road and speed and the car's c_fac."""
     from baja_sim.evaluation import ride_summary as figures
 
-    return {"road": spec.road, "speed_kmh": spec.speed_kmh, "c_fac": vehicle.passive_damper.c_fac,
-            **figures(trace, bump_stop_onset_m=vehicle.spring.bump_stop_onset_m)}
+    return {
+        "road": spec.road,
+        "speed_kmh": spec.speed_kmh,
+        "c_fac": vehicle.passive_damper.c_fac,
+        **figures(trace, bump_stop_onset_m=vehicle.spring.bump_stop_onset_m),
+    }
 
 
-def handling_summary(spec: HandlingSpec, vehicle: VehicleParams, scenario: Scenario,
-                     trace: VehicleTrace) -> dict[str, Any]:
+def handling_summary(
+    spec: HandlingSpec, vehicle: VehicleParams, scenario: Scenario, trace: VehicleTrace
+) -> dict[str, Any]:
     """The handling figures of ``trace`` and, for a path-following manoeuvre,
     ``path_error_max_m`` [m] (largest lateral distance from the path)."""
     from baja_sim.evaluation import handling_summary as figures
@@ -354,8 +369,7 @@ def run_ride(spec: RideSpec, vehicle: VehicleParams, control: ClosedLoopSettings
     return RunResult({**ride_summary(spec, vehicle, trace), **control_summary(controller)}, trace)
 
 
-def run_handling(spec: HandlingSpec, vehicle: VehicleParams,
-                 control: ClosedLoopSettings | None = None) -> RunResult:
+def run_handling(spec: HandlingSpec, vehicle: VehicleParams, control: ClosedLoopSettings | None = None) -> RunResult:
     """Drive the manoeuvre ``spec``; ``control`` as :func:`run_ride` (build it with
     ``control_settings(choice, handling=True)`` for the handling conditions)."""
     from baja_sim.vehicle import simulate
@@ -374,8 +388,9 @@ class QuarterCarResult:
     result: Any
 
 
-def run_quarter_car(spec: QuarterCarSpec, params: QuarterCarParams,
-                    control: ControlChoice | None = None) -> QuarterCarResult:
+def run_quarter_car(
+    spec: QuarterCarSpec, params: QuarterCarParams, control: ControlChoice | None = None
+) -> QuarterCarResult:
     """The quarter car over ``spec``'s road; ``control``: a law on true states with ideal force
     (the declared law defaults with the choice applied; its damper and estimator are not used)."""
     from baja_sim.closed_loop.quarter_car import QuarterCarController
@@ -383,11 +398,16 @@ def run_quarter_car(spec: QuarterCarSpec, params: QuarterCarParams,
     from baja_sim.quarter_car import simulate_quarter_car
     from baja_sim.road import road_from_spec
 
-    controller = None if control is None else QuarterCarController(law_params(control),
-                                                                   passive_damping_nspm=params.damping_nspm)
+    law = None if control is None else law_params(control)
+    controller = None if law is None else QuarterCarController(law, passive_damping_nspm=params.damping_nspm)
     road = road_from_spec(spec.road, spec.speed_mps * spec.duration_s + 10.0, seed=spec.seed)
     res = simulate_quarter_car(params, road.z_left_m, road.ds_m, spec.speed_mps, spec.duration_s, controller)
-    summary = {"road": spec.road, "speed_ms": spec.speed_mps, **quarter_car_summary(res), **control_summary(controller)}
+    summary = {
+        "road": spec.road,
+        "speed_ms": spec.speed_mps,
+        **quarter_car_summary(res),
+        **({} if law is None else law_summary(law)),
+    }
     return QuarterCarResult(summary, res)
 
 

@@ -265,7 +265,7 @@ class Params:
         names = {f.name for f in dataclasses.fields(cls)}  # type: ignore[arg-type]
         return cls.from_mapping({k: v for k, v in self.to_mapping().items() if k in names})  # type: ignore[return-value]
 
-    def replace(self, **changes: Any) -> "Params":
+    def replace(self: "P_", **changes: Any) -> "P_":
         """Copy with some fields changed (validated again)."""
         return dataclasses.replace(self, **changes)  # type: ignore[type-var]
 

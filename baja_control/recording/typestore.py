@@ -4,12 +4,16 @@ from __future__ import annotations
 
 from functools import lru_cache
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 from rosbags.typesys.store import Typestore
 
 from baja_control.errors import FileFormatError
 from baja_control.params.paths import package_share, source_checkout
+
+if TYPE_CHECKING:
+    from rosbags.interfaces.typing import Typesdict
 
 
 def baja_msg_dir() -> Path:
@@ -31,7 +35,7 @@ def baja_msg_dir() -> Path:
 def typestore() -> Typestore:
     """Jazzy standard types plus every baja_msgs message."""
     store = get_typestore(Stores.ROS2_JAZZY)
-    types: dict[str, object] = {}
+    types: Typesdict = {}
     for path in sorted(baja_msg_dir().glob("*.msg")):
         types.update(get_types_from_msg(path.read_text(encoding="utf-8"), f"baja_msgs/msg/{path.stem}"))
     store.register(types)

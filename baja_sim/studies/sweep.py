@@ -29,7 +29,7 @@ from baja_sim.api import (SWEEP_CONTROLS, TESTS, RunResult, SweepSpec, control_s
                           ride_summary, run_handling, run_ride, with_c_fac)
 from baja_sim.studies.grid import SweepPoint
 
-__all__ = ["SWEEP_CONTROLS", "TESTS", "SweepSpec", "evaluate_points", "evaluate_chunks", "run_point", "uses_kernel"]
+__all__ = ["SWEEP_CONTROLS", "TESTS", "SweepSpec", "evaluate_chunks", "evaluate_points", "run_point", "uses_kernel"]
 
 #: Trace channels kept per handling point for the time-trace figures (Fig. 5-18 to 5-22).
 TRACE_RATE_HZ = 100.0

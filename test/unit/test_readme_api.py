@@ -16,7 +16,7 @@ README = Path(__file__).resolve().parents[2] / "README.md"
 def _example() -> str:
     text = README.read_text(encoding="utf-8")
     section = text.split("## Python API", 1)[1].split("\n## ", 1)[0]
-    blocks = re.findall(r"```python\n(.*?)```", section, flags=re.S)
+    blocks = re.findall(r"```python\n(.*?)```", section, flags=re.DOTALL)
     assert len(blocks) == 1, "the Python API section has one python example"
     return blocks[0]
 

@@ -89,8 +89,12 @@ def test_ride_names_the_files_it_read(capsys, tmp_path):
 
     vehicle = tmp_path / "car.yaml"
     vehicle.write_text((REPO / "config" / "vehicle.yaml").read_text())
-    assert main(["ride", "--road", "flat", "--duration", "1.5", "--config", str(vehicle), "--control", "skyhook",
-                 "--json"]) == 0
+    assert (
+        main(
+            ["ride", "--road", "flat", "--duration", "1.5", "--config", str(vehicle), "--control", "skyhook", "--json"]
+        )
+        == 0
+    )
     out = json.loads(capsys.readouterr().out)
     assert out["config"] == [str(vehicle), str(REPO / "config" / "control.yaml")]
     assert main(["ride", "--road", "flat", "--duration", "1.5", "--json"]) == 0
