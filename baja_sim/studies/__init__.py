@@ -2,8 +2,8 @@
 the combined ride-and-handling decision-strategy study.
 
 - :mod:`.grid`: ``START:STOP:STEP`` axes (STOP inclusive), :class:`~.grid.SweepPoint`;
-- :mod:`.sweep`: :class:`~.sweep.SweepSpec`, :func:`~.sweep.evaluate_points` (batched kernel
-  for ideal forces on true states, else the single-run closed loop per point);
+- :mod:`.sweep`: :func:`~.sweep.evaluate_points` of a :class:`baja_sim.api.SweepSpec` (batched
+  kernel for ideal forces on true states, else the single run of :mod:`baja_sim.api` per point);
 - :mod:`.batch_control`: the jitted hybrid law + ideal MR plant in a numba ``prange`` batch;
 - :mod:`.runner`: resumable :func:`~.runner.run_sweep` (local or Dask), CSV/JSON output;
 - :mod:`.figures`: Fig. 5-6..5-9 style surfaces, Fig. 5-18..5-22 style time traces;
