@@ -53,14 +53,14 @@ def import_cmd(args: argparse.Namespace) -> int:
 
     previous = signal.signal(signal.SIGTERM, terminate)
     bar, update = _progress_bar()
+    channels = resolve_config(args.channels, key="--channels")
     try:
-        report = import_csv(args.csv, resolve_config(args.channels, key="--channels"), args.out, road=args.road,
-                            progress=update)
+        report = import_csv(args.csv, channels, args.out, road=args.road, progress=update)
     finally:
         signal.signal(signal.SIGTERM, previous)
         if bar is not None:
             bar.close()
-    emit(report, args.json)
+    emit({**report, "config": [str(channels)]}, args.json)
     return 0
 
 

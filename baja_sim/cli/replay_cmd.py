@@ -50,22 +50,26 @@ def run(args: argparse.Namespace) -> int:
         return 0 if reg is None or reg["reproduced"] or args.allow_incomplete else 1
     from baja_sim.bag.validate import plot_overlays, report_rows, validate_drive
 
-    params = None
+    params, vehicle = None, None
     if args.vehicle:
         from baja_sim.bag.make_samples import load_vehicle
         from baja_control.params.paths import resolve_config
 
-        params = load_vehicle(resolve_config(args.vehicle, key="--vehicle"))
+        vehicle = resolve_config(args.vehicle, key="--vehicle")
+        params = load_vehicle(vehicle)
     result = validate_drive(args.bag, params=params, road=args.road, speed_source=args.speed,
                             cvt_ratio=args.cvt_ratio, namespace=args.namespace)
     report = result.report()
+    if vehicle is not None:
+        report["config"] = [str(vehicle)]
     if args.plot:
         report["plots"] = [str(p) for p in plot_overlays(result, args.plot)]
     if args.json:
         emit(report, True)
     else:
-        for key in ("inputs", "duration_s", "sim_wall_s", "realtime_factor"):
-            print(f"{key}: {report[key]}")
+        for key in ("inputs", "duration_s", "sim_wall_s", "realtime_factor", "config"):
+            if key in report:
+                print(f"{key}: {report[key]}")
         print("\n".join(report_rows(result.metrics)))
         for p in report.get("plots", []):
             print(f"plot: {p}", file=sys.stderr)

@@ -14,6 +14,7 @@ def test_bag_import_json(tmp_path, capsys, sample_csv):
                  "--road", "bump", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["rows"] == 601 and out["topics"]["gyro/data"] == 601 and out["road"] == "bump"
+    assert out["config"] == [str(SEED_MAP)]  # the command names the channel map it read
     assert (tmp_path / "b" / "import" / "channel_map.yaml").read_text() == SEED_MAP.read_text()
 
 
@@ -59,6 +60,8 @@ def test_replay_validate_with_the_true_vehicle_file(capsys, sample_bag):
     assert main(["replay", str(sample_bag), "--mode", "validate", "--json"]) == 0
     nominal = json.loads(capsys.readouterr().out)["channels"]
     assert main(["replay", str(sample_bag), "--mode", "validate", "--vehicle", str(truth), "--json"]) == 0
-    fitted = json.loads(capsys.readouterr().out)["channels"]
+    out = json.loads(capsys.readouterr().out)
+    fitted = out["channels"]
+    assert out["config"] == [str(truth)]  # the vehicle file it read
     for ch in ("damper_stroke_rl", "damper_stroke_rr"):
         assert fitted[ch]["rms_error"] < nominal[ch]["rms_error"]
