@@ -42,6 +42,7 @@ def test_writes_a_fragment_that_loads_over_the_base(files, capsys):
     assert code == 0
     s = json.loads(stdout)
     assert s["fragment"] == str(out) and (d / "fit.ensemble.json").exists()
+    assert s["config"] == [str(p), str(t), str(DEFAULT_VEHICLE)]  # the files it read
     assert {r["name"] for r in s["targets"]} == {"mass", "droop"}
     vp = load_params_files([DEFAULT_VEHICLE, out], VehicleParams, "vehicle_simulator")
     ident = {r["key"]: r["identified"] for r in s["parameters"]}
