@@ -4,6 +4,7 @@ run_ride / run_handling)."""
 
 import csv
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -30,6 +31,7 @@ def test_cli_sweep_points_equal_single_ride_runs(tmp_path, capsys):
     assert rc == 0
     summary = json.loads(capsys.readouterr().out)
     assert summary["points"] == 2
+    assert [Path(f).name for f in summary["config"]] == ["vehicle.yaml", "control.yaml"]  # the files it read
     rows = list(csv.DictReader(open(out / "sweep.csv")))
     assert list(rows[0])[:5] == ["control", "gain", "c_fac", "bias", "damper"]
     recs = json.loads((out / "sweep.json").read_text())
