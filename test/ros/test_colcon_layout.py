@@ -8,6 +8,7 @@ colcon stops descending at the root package.xml, hence --base-paths . baja_msgs)
 from __future__ import annotations
 
 import configparser
+import json
 import os
 import shutil
 import subprocess
@@ -107,3 +108,22 @@ def test_every_declared_executable_starts_from_the_install(workspace: Path, tmp_
     )
     assert probe.returncode == 0, probe.stderr
     assert str(workspace) in probe.stdout, probe.stdout
+
+
+@pytest.mark.ros
+@pytest.mark.slow
+@pytest.mark.timeout(900)
+def test_the_installed_command_reads_the_installed_config(workspace: Path, tmp_path: Path) -> None:
+    """Outside a checkout, `baja ride` reads share/baja/config of the install (found through the
+    ament index) and says so; it does not run on the parameters' code defaults."""
+    lib = workspace / "install" / "baja" / "lib" / "baja"
+    share = workspace / "install" / "baja" / "share" / "baja" / "config"
+    vehicle = share / "vehicle.yaml"
+    # an edited installed file must be what the command runs on
+    vehicle.write_text(vehicle.read_text().replace("      c_fac: 1.0 ", "      c_fac: 0.5 ", 1))
+    out = subprocess.run(sourced(workspace, f"{lib}/baja ride --road flat --duration 1.5 --json"),
+                         capture_output=True, text=True, timeout=600, cwd=tmp_path,
+                         env=dict(ros_env(), NUMBA_CACHE_DIR=str(tmp_path / "numba")))
+    assert out.returncode == 0, out.stderr[-2000:]
+    summary = json.loads(out.stdout)
+    assert summary["config"] == [str(vehicle)] and summary["c_fac"] == 0.5
