@@ -4,4 +4,5 @@ import sys
 
 from baja_control.deploy.cli import main
 
-sys.exit(main())
+if __name__ == "__main__":  # importing the module (e.g. a walk of the package) runs nothing
+    sys.exit(main())
