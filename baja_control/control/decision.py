@@ -21,8 +21,9 @@ from dataclasses import dataclass
 
 from baja_control.control.params import DecisionParams
 from baja_control.errors import DataError
+from baja_control.names import DecisionMode
 
-RIDE, HANDLING = "ride", "handling"
+RIDE, HANDLING = DecisionMode.RIDE.value, DecisionMode.HANDLING.value
 
 
 @dataclass(frozen=True)

@@ -11,18 +11,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from baja_control.errors import ConfigError
+from baja_control.names import LAWS
 from baja_control.params import Params, group, param
 
-#: Control laws the system controller can run (see baja_control.control.laws).
-LAWS: tuple[str, ...] = (
-    "passive",
-    "skyhook",
-    "groundhook",
-    "hybrid",
-    "skyhook_2state",
-    "groundhook_2state",
-    "decision",
-)
 
 
 @dataclass(frozen=True)

@@ -20,11 +20,10 @@ from baja_control.damper_controller import DamperController, DamperControllerPar
 from baja_control.damper_controller.controller import InverseModel
 from baja_control.errors import ConfigError
 from baja_control.estimation import StateEstimator, TruthEstimator
+from baja_control.names import ESTIMATORS, Estimator
 from baja_control.params.paths import resolve_config
 from baja_control.vehicle import (ControlGeometry, PassiveDamperModel, VehicleDescription, control_geometry,
                                   load_vehicle_description)
-
-ESTIMATORS = ("sensors", "truth")
 
 
 @dataclass
@@ -82,7 +81,7 @@ class WarmUp:
 
 
 def build_chain(vehicle: VehicleDescription, control: SystemControllerParams | None = None,
-                damper: DamperControllerParams | None = None, estimator: str = "sensors",
+                damper: DamperControllerParams | None = None, estimator: str = Estimator.SENSORS.value,
                 inverse_model: InverseModel | None = None) -> ControlChain:
     """The control chain for ``vehicle``.
 
@@ -104,7 +103,7 @@ def build_chain(vehicle: VehicleDescription, control: SystemControllerParams | N
         inverse_model = seed_polynomial_model()
     geo = control_geometry(vehicle)
     period = control.period_s
-    est = (StateEstimator(control.estimator, geo, period) if estimator == "sensors" else TruthEstimator(period))
+    est = (StateEstimator(control.estimator, geo, period) if estimator == Estimator.SENSORS else TruthEstimator(period))
     passive = PassiveDamperModel(vehicle)
     system = SystemController(control, geo.damper_ratio, passive)
     dc = DamperController(damper, inverse_model, rating=vehicle.mr_damper)

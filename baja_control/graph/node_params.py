@@ -14,6 +14,7 @@ from baja_control.control.params import SystemControllerParams
 from baja_control.damper_controller import DamperControllerParams
 from baja_control.graph.validation import SensorLimits
 from baja_control.errors import ConfigError
+from baja_control.names import ESTIMATORS
 from baja_control.params import Params, group, param
 
 
@@ -23,7 +24,7 @@ class GraphLinks(Params):
 
     vehicle_file: str = param("vehicle.yaml", unit="", source="config/vehicle.yaml: geometry, passive damper, ratios",
                               description="vehicle parameter file (section /vehicle_simulator)")
-    estimator: str = param("sensors", unit="", choices=("sensors", "truth"),
+    estimator: str = param("sensors", unit="", choices=ESTIMATORS,
                            source="sensors: Table 4-2 channels; truth: simulator state (sim/state)")
     sensor_input: str = param("daq", unit="", choices=("daq", "per_sensor"),
                               source="daq: one sensors/daq message per sample (as the eDAQ logs it); per_sensor: "

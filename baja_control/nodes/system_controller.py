@@ -34,13 +34,11 @@ from baja_control.graph.sync import StampSynchronizer
 from baja_control.graph.topics import (ACCELEROMETERS, DAQ, FORCE_DEMAND, GYRO, IMU, SIM_STATE, SUSPENSION,
                                        SYSTEM_STATUS)
 from baja_control.graph.validation import frame_problem
+from baja_control.names import MODE_CODES
 from baja_control.nodes.convert import daq_to_frame, demand_to_msg, msg_to_state, msgs_to_frame, to_nanoseconds
 from baja_control.nodes.params_bridge import ParamsNode, run_node
 from baja_control.nodes.qos import overriding, qos_for, subscription_qos
 
-#: DamperForceDemand.MODE_* per law name.
-MODE_CODES = {"passive": 0, "skyhook": 1, "groundhook": 2, "hybrid": 3, "skyhook_2state": 4,
-              "groundhook_2state": 5, "decision": 1}
 #: DamperForceDemand.STRATEGY_* per decision mode.
 STRATEGY_CODES = {"ride": 1, "handling": 2}
 #: Rejections in a row after which the status turns from WARN to ERROR.

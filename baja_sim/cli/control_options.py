@@ -12,12 +12,14 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-CONTROLS = ("passive", "skyhook", "groundhook", "hybrid", "skyhook_2state", "groundhook_2state", "decision")
+from baja_control.names import DAMPER_MODES, ESTIMATORS, FIXED_LAWS, LAWS
+
+CONTROLS = LAWS
 
 
 def add_control_arguments(parser: argparse.ArgumentParser, quarter_car: bool = False) -> None:
     g = parser.add_argument_group("semi-active control (issue 5)")
-    choices = tuple(c for c in CONTROLS if not (quarter_car and c == "decision"))
+    choices = FIXED_LAWS if quarter_car else CONTROLS
     g.add_argument("--control", default=None, choices=choices,
                    help="control law; default: no controller (the plain passive run)")
     g.add_argument("--gain", type=float, default=None,
@@ -25,9 +27,9 @@ def add_control_arguments(parser: argparse.ArgumentParser, quarter_car: bool = F
     g.add_argument("--bias", type=float, default=None, help="hybrid bias a, 0..1 (eq. 8; 1 = skyhook)")
     if quarter_car:
         return
-    g.add_argument("--damper", default="ideal", choices=("ideal", "model"),
+    g.add_argument("--damper", default="ideal", choices=DAMPER_MODES,
                    help="ideal: demanded MR forces delivered; model: Bouc-Wen plant, polynomial inverse (seed Ch. 5.2.3)")
-    g.add_argument("--estimator", default="sensors", choices=("truth", "sensors"),
+    g.add_argument("--estimator", default="sensors", choices=ESTIMATORS,
                    help="controller inputs: true states or the emulated Table 4-2 sensors + estimator")
     g.add_argument("--control-config", default=None,
                    help="control parameter file (default: config/control.yaml)")
@@ -93,13 +95,13 @@ def controller_from_args(args: argparse.Namespace, vehicle_params: Any = None, h
         return None, "ideal"
     from baja_control.damper import seed_polynomial_model
     from baja_sim.closed_loop import ClosedLoopController
-    from baja_sim.closed_loop.loop import PLANT_OF_MODE
+    from baja_control.names import PLANT_OF_DAMPER
     from baja_sim.vehicle.model import build_model
     from baja_sim.vehicle_params import VehicleParams
 
     vp = vehicle_params or VehicleParams()
     settings = settings_from_args(args, handling=handling)
-    plant = PLANT_OF_MODE[settings.damper_mode]
+    plant = PLANT_OF_DAMPER[settings.damper_mode]
     model = build_model(vp, plant=plant)
     return ClosedLoopController(settings, model, vp, seed_polynomial_model()), plant
 

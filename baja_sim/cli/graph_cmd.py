@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from baja_control.names import DAMPER_MODES, ESTIMATORS, LAWS, SCENARIOS
 from baja_sim.cli.output import add_json_flag, emit
 
 
@@ -14,16 +15,14 @@ def register(sub: Any) -> None:
     parser = sub.add_parser("graph", help="run the ROS 2 node graph (simulator, sensors, controllers, recorder)")
     cmds = parser.add_subparsers(dest="graph_command", metavar="ACTION", required=True)
     run = cmds.add_parser("run", help="run one scenario through the graph and record it to an MCAP bag")
-    run.add_argument("--scenario", default="ride",
-                     choices=("ride", "single_lane_change", "slalom", "double_lane_change", "bump"))
+    run.add_argument("--scenario", default="ride", choices=SCENARIOS)
     run.add_argument("--duration", type=float, default=None, help="scenario duration [s] (default: config)")
     run.add_argument("--mode", default="lockstep", choices=("lockstep", "realtime"))
-    run.add_argument("--control", default=None,
-                     choices=("passive", "skyhook", "groundhook", "hybrid", "skyhook_2state", "groundhook_2state", "decision"))
+    run.add_argument("--control", default=None, choices=LAWS)
     run.add_argument("--gain", type=float, default=None, help="control gain G [N s/m]")
     run.add_argument("--bias", type=float, default=None, help="hybrid bias a [1]")
-    run.add_argument("--damper", default="ideal", choices=("ideal", "model"))
-    run.add_argument("--estimator", default=None, choices=("sensors", "truth"))
+    run.add_argument("--damper", default="ideal", choices=DAMPER_MODES)
+    run.add_argument("--estimator", default=None, choices=ESTIMATORS)
     run.add_argument("--c-fac", type=float, default=None, help="passive damping factor [0..1]")
     run.add_argument("--speed-kmh", type=float, default=None)
     run.add_argument("--road", default=None, help="belgian_block[:psd|mirror][,tandem_cam|rigid_disc] | iso8608:C | bump | flat")

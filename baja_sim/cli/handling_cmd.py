@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
+from baja_control.names import HANDLING_MANEUVERS
 from baja_sim.cli.control_options import add_control_arguments
 from baja_sim.cli.output import add_json_flag, emit
 from baja_sim.cli.ride_cmd import add_vehicle_arguments, build_vehicle_params, plot_trace
@@ -16,8 +17,7 @@ from baja_sim.cli.ride_cmd import add_vehicle_arguments, build_vehicle_params, p
 
 def register(sub: Any) -> None:
     p = sub.add_parser("handling", help="handling manoeuvre of the 12-DOF model")
-    p.add_argument("--maneuver", default="single_lane_change",
-                   choices=("single_lane_change", "slalom", "double_lane_change"))
+    p.add_argument("--maneuver", default="single_lane_change", choices=HANDLING_MANEUVERS)
     p.add_argument("--speed-kmh", type=float, default=None,
                    help="prescribed speed [km/h] (default 25; slalom: 27 rad/s rear wheels, seed)")
     add_vehicle_arguments(p)

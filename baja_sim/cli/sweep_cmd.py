@@ -16,18 +16,19 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
+from baja_control.names import DAMPER_MODES, ESTIMATORS, SWEEP_LAWS, SWEEP_TESTS
 from baja_sim.cli.output import add_json_flag, emit
 
 
 def register(sub: Any) -> None:
     p = sub.add_parser("sweep", help="passive factor x control gain sweep (ride or handling), resumable")
-    p.add_argument("--test", required=True, choices=("ride", "single_lane_change", "slalom", "double_lane_change"))
-    p.add_argument("--control", required=True, choices=("skyhook", "groundhook", "hybrid"))
+    p.add_argument("--test", required=True, choices=SWEEP_TESTS)
+    p.add_argument("--control", required=True, choices=SWEEP_LAWS)
     p.add_argument("--gains", required=True, metavar="START:STOP:STEP", help="control gains G [N s/m], STOP inclusive")
     p.add_argument("--c-fac", required=True, metavar="START:STOP:STEP", help="passive damping factors 0..1, STOP inclusive")
-    p.add_argument("--damper", default="ideal", choices=("ideal", "model"),
+    p.add_argument("--damper", default="ideal", choices=DAMPER_MODES,
                    help="ideal forces (seed Ch. 5.2.2) or the Bouc-Wen plant with the polynomial inverse (Ch. 5.2.3)")
-    p.add_argument("--estimator", default="truth", choices=("truth", "sensors"),
+    p.add_argument("--estimator", default="truth", choices=ESTIMATORS,
                    help="controller inputs (default truth: the seed's ADAMS states)")
     p.add_argument("--bias", type=float, default=None, help="hybrid bias a (eq. 8; default from config/control.yaml)")
     p.add_argument("--out", required=True, metavar="DIR",

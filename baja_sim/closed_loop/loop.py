@@ -28,14 +28,13 @@ import numpy as np
 from baja_control.control.params import SystemControllerParams
 from baja_control.damper_controller import DamperControllerParams, DamperDemand, InverseModel
 from baja_control.errors import ConfigError
-from baja_control.graph.chain import ESTIMATORS, build_chain
+from baja_control.graph.chain import build_chain
+from baja_control.names import DAMPER_MODES, ESTIMATORS, PLANT_OF_DAMPER, DamperMode, DecisionMode, Estimator
 from baja_sim.closed_loop.plant_info import geometry_from_model
 from baja_sim.sensors import SensorModel, SensorParams
 from baja_sim.state import VehicleTrace
 from baja_sim.vehicle_params import VehicleParams
 
-DAMPER_MODES = ("ideal", "model")
-PLANT_OF_MODE = {"ideal": "ideal", "model": "bouc_wen"}
 
 
 @dataclass(frozen=True)
@@ -45,8 +44,8 @@ class ClosedLoopSettings:
     control: SystemControllerParams = field(default_factory=SystemControllerParams)
     damper: DamperControllerParams = field(default_factory=DamperControllerParams)
     sensors: SensorParams = field(default_factory=SensorParams)
-    damper_mode: str = "ideal"
-    estimator: str = "sensors"
+    damper_mode: str = DamperMode.IDEAL.value
+    estimator: str = Estimator.SENSORS.value
     latency_s: float | None = None  # None: one control period
 
     def __post_init__(self) -> None:
@@ -130,7 +129,7 @@ class ClosedLoopController:
     def step(self, sample: dict[str, np.ndarray]) -> np.ndarray:
         k = self._calls
         self._calls += 1
-        frame = self.sensors.step(sample) if self.settings.estimator == "sensors" else None
+        frame = self.sensors.step(sample) if self.settings.estimator == Estimator.SENSORS else None
         if k % self.substeps == 0:
             self._pending.append((k + self.latency_steps, self._control(sample, frame)))
         while self._pending and self._pending[0][0] <= k:
@@ -143,11 +142,11 @@ class ClosedLoopController:
         t = float(np.asarray(sample["time_s"]))
         dcmd = self.damper.step(DamperDemand(t, t, cmd.mr_force_axial_n, est.damper_velocity_mps, est.damper_accel_mps2))
         self._rows.append((t, dcmd.current_a, cmd.mr_force_axial_n, cmd.demand_vertical_n, dcmd.saturated,
-                           cmd.mode == "handling", est.body_vertical_velocity_mps, est.wheel_vertical_velocity_mps,
+                           cmd.mode == DecisionMode.HANDLING, est.body_vertical_velocity_mps, est.wheel_vertical_velocity_mps,
                            est.damper_velocity_mps, np.asarray(sample["body_vertical_velocity_corner_mps"]).copy(),
                            np.asarray(sample["wheel_vertical_velocity_mps"]).copy(),
                            np.asarray(sample["damper_velocity_mps"]).copy()))
-        if self.settings.damper_mode == "ideal":
+        if self.settings.damper_mode == DamperMode.IDEAL:
             lo, hi = self.force_limits_n
             return np.clip(cmd.mr_force_axial_n, lo, hi)
         return dcmd.current_a
@@ -167,7 +166,7 @@ def run_closed_loop(scenario, vehicle_params: VehicleParams, settings: ClosedLoo
         from baja_control.damper import seed_polynomial_model
 
         inverse_model = seed_polynomial_model()
-    plant = PLANT_OF_MODE[settings.damper_mode]
+    plant = PLANT_OF_DAMPER[settings.damper_mode]
     model = build_model(vehicle_params, plant=plant)
     ctl = ClosedLoopController(settings, model, vehicle_params, inverse_model)
     trace = simulate(scenario, vehicle_params, controller=ctl, plant=plant, model=model)
@@ -176,8 +175,8 @@ def run_closed_loop(scenario, vehicle_params: VehicleParams, settings: ClosedLoo
                             watchdog_events=ctl.damper.watchdog.counters.events)
 
 
-def run_passive(scenario, vehicle_params: VehicleParams, damper_mode: str = "ideal") -> VehicleTrace:
+def run_passive(scenario, vehicle_params: VehicleParams, damper_mode: str = DamperMode.IDEAL.value) -> VehicleTrace:
     """No controller: the ideal plant has no MR force; the model plant runs at 0 A."""
     from baja_sim.vehicle import simulate
 
-    return simulate(scenario, vehicle_params, controller=None, plant=PLANT_OF_MODE[damper_mode])
+    return simulate(scenario, vehicle_params, controller=None, plant=PLANT_OF_DAMPER[damper_mode])

@@ -25,6 +25,7 @@ from typing import Any, Callable
 import yaml
 
 from baja_control.errors import BajaError, ConfigError
+from baja_control.names import PLANT_OF_DAMPER, SCENARIOS
 from baja_control.params import dump_params, load_params
 from baja_control.params.paths import resolve_config
 from baja_sim.testing.processes import ProcessGroup, ros_env
@@ -45,8 +46,6 @@ STANDALONE_ORDER = ("recorder", "damper_controller", "system_controller", "senso
 START_ORDER = COMPOSED_ORDER
 #: The parameter sections (ROS node names) each process reads.
 NODES_OF_PROCESS = {"control_stack": ("system_controller", "damper_controller")}
-SCENARIOS = ("ride", "single_lane_change", "slalom", "double_lane_change", "bump")
-PLANT_OF_DAMPER = {"ideal": "ideal", "model": "bouc_wen"}
 #: Lockstep: how far a stamp may run ahead of a controller's (sim) clock [s].
 LOCKSTEP_FUTURE_TOLERANCE_S = 1.0
 

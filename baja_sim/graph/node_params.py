@@ -10,6 +10,7 @@ from dataclasses import dataclass
 
 from baja_control.errors import ConfigError
 from baja_control.graph.node_params import GraphLinks
+from baja_control.names import PLANTS, SCENARIOS
 from baja_control.params import Params, group, param
 from baja_sim.sensors import SensorParams
 from baja_sim.vehicle_params import VehicleParams
@@ -19,7 +20,7 @@ from baja_sim.vehicle_params import VehicleParams
 class ScenarioParams(Params):
     """Which run the simulator performs (the CLI's `baja ride` / `baja handling` inputs)."""
 
-    maneuver: str = param("ride", unit="", choices=("ride", "single_lane_change", "slalom", "double_lane_change", "bump"),
+    maneuver: str = param("ride", unit="", choices=SCENARIOS,
                           source="seed Ch. 4.4, 5.2.2, 5.3.2")
     road: str = param("belgian_block", unit="", source="seed Ch. 5.2.2: Belgian paving; or iso8608:A..H, bump, flat; options as baja_sim.road.spec (e.g. belgian_block:mirror,rigid_disc)")
     speed_kmh: float = param(25.0, unit="km/h", lo=0.5, hi=100.0, source="seed Ch. 5.2.2: 23-26 km/h")
@@ -34,7 +35,7 @@ class SimRunParams(Params):
 
     mode: str = param("lockstep", unit="", choices=("lockstep", "realtime"),
                       source="lockstep: repeatable, faster than real time; realtime: paced to the wall clock")
-    plant: str = param("ideal", unit="", choices=("ideal", "bouc_wen"),
+    plant: str = param("ideal", unit="", choices=PLANTS,
                        source="seed Ch. 5.2.3: ideal forces, or the damper model in the loop")
     state_period_s: float = param(0.001, unit="s", lo=1.0e-4, hi=1.0,
                                   source="sim/state period: every integration step, so the sensor emulator "

@@ -20,6 +20,7 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 from baja_control.errors import ModelInputError
+from baja_control.names import ROADS
 from baja_sim.road.profile import CONTACTS, DEFAULT_CONTACT, RoadProfile, flat_road
 
 ROAD_SPECS = ("flat", "belgian_block[:mirror|psd][,rigid_disc|tandem_cam]",
@@ -51,7 +52,7 @@ def parse_road_spec(spec: str) -> RoadSpec:
         if not opts or len(opts[0]) != 1 or opts[0].upper() not in "ABCDEFGH":
             raise ModelInputError(f"road spec {spec!r}: ISO 8608 class missing or unknown; expected iso8608:A..H")
         out = replace(out, road_class=opts.pop(0).upper())
-    elif out.name not in ("flat", "belgian_block", "bump"):
+    elif out.name not in ROADS:
         raise ModelInputError(f"road spec {spec!r}; expected one of {list(ROAD_SPECS)}")
     if out.name == "belgian_block":
         out = replace(out, extension=DEFAULT_EXTENSION)
