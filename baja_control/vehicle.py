@@ -20,7 +20,8 @@ from typing import Any
 
 import numpy as np
 
-from baja_control.errors import ConfigError
+from baja_control.control.passive import vertical_forces
+from baja_control.errors import ConfigError, DataError
 from baja_control.params import Params, group, param
 
 GRAVITY_MPS2 = 9.80665
@@ -326,17 +327,6 @@ def control_geometry(vehicle: VehicleDescription) -> ControlGeometry:
     )
 
 
-def passive_curve(v: float, dv: np.ndarray, df: np.ndarray) -> float:
-    """Piecewise-linear passive damper curve at stroke velocity ``v`` [m/s] -> axial force [N],
-    linearly extrapolated beyond the first and last breakpoints (the simulator's kernel
-    evaluates the same curve)."""
-    if v <= dv[0]:
-        return float(df[0] + (df[1] - df[0]) / (dv[1] - dv[0]) * (v - dv[0]))
-    if v >= dv[-1]:
-        return float(df[-1] + (df[-1] - df[-2]) / (dv[-1] - dv[-2]) * (v - dv[-1]))
-    return float(np.interp(v, dv, df))
-
-
 class PassiveDamperModel:
     """Vertical passive damper force [N] (tension +) at vertical relative velocities zsu [m/s]
     (extension +), per corner: ``F_d,z = k_u * scale * curve(k_u * zsu)`` with the unit's
@@ -351,6 +341,9 @@ class PassiveDamperModel:
         self.df = np.array([pd.forces_front_n] * 2 + [pd.forces_rear_n] * 2, dtype=float)
 
     def __call__(self, zsu_mps: np.ndarray) -> np.ndarray:
-        v = self.ru * np.asarray(zsu_mps, dtype=float)
-        out = np.array([passive_curve(float(v[i]), self.dv, self.df[i]) for i in range(v.shape[0])])
-        return self.ru * self.scale * out
+        zsu = np.ascontiguousarray(zsu_mps, dtype=float)
+        if zsu.shape != self.ru.shape:
+            raise DataError(f"PassiveDamperModel: zsu shape {zsu.shape}; expected {self.ru.shape}")
+        out = np.empty(self.ru.shape[0])
+        vertical_forces(zsu, self.ru, self.scale, self.dv, self.df, out)
+        return out

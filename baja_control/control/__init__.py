@@ -2,8 +2,9 @@
 the ride/handling decision strategy (Ch. 5.4). Pure numpy; no rclpy, no clock.
 
 See :mod:`baja_control.control.laws` for the sign convention,
-:mod:`baja_control.control.system` for the step-wise system controller and
-:mod:`baja_control.control.core` for the node core (estimator + controller)::
+:mod:`baja_control.control.kernel` for the per-corner arithmetic (one numba definition,
+also run by the batched sweeps) and :mod:`baja_control.control.system` for the step-wise
+system controller::
 
     from baja_control.control import SystemController, SystemControllerParams
     ctl = SystemController(SystemControllerParams(), mr_ratio, passive_vertical_force)

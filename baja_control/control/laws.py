@@ -1,4 +1,6 @@
-"""Semi-active control laws per corner (seed Ch. 2.4.1, eq. 1-8 and eq. 60).
+"""Semi-active control laws per corner (seed Ch. 2.4.1, eq. 1-8 and eq. 60): the one
+definition, a numba kernel that the system controller, the quarter-car hook and the batched
+sweep kernel all call.
 
 Sign convention (stated once, used by every law here):
 
@@ -10,86 +12,45 @@ Sign convention (stated once, used by every law here):
 - the returned demand ``F_SA`` [N] is positive in TENSION (it pulls the masses
   together, resisting extension), the sign of F_SA in eq. 1-8 and of the axial
   damper force in baja_sim.state. A dissipative damper can only deliver
-  ``F_SA * zsu >= 0``; every law here respects that by construction.
+  ``F_SA * rel >= 0``; every law here respects that by construction.
 
-Every function works elementwise on arrays of any shape (typically ``(4,)``
-for [FL, FR, RL, RR]). Conditions use strict inequalities as in the seed:
-a product exactly zero gives zero force.
+``rel`` is the relative velocity the conditions use: ``zsu`` (eq. 7) or ``xmr`` (eq. 60).
+Conditions use strict inequalities as in the seed: a product exactly zero gives zero force.
+The law is chosen by its code (:data:`baja_control.names.LAW_CODES`); gains are validated
+by :class:`baja_control.control.params.LawParams` (finite, >= 0; bias in [0, 1]).
 """
 
 from __future__ import annotations
 
-import numpy as np
+from numba import njit
 
-from baja_control.errors import ModelInputError
+# The codes of baja_control.names.LAW_CODES, as constants numba folds into the branches.
+PASSIVE, SKYHOOK, GROUNDHOOK, HYBRID, SKYHOOK_2STATE, GROUNDHOOK_2STATE = 0, 1, 2, 3, 4, 5
 
-ArrayLike = np.ndarray | float
 
+@njit(cache=True)
+def law_demand(code: int, zs: float, zu: float, rel: float, gain_nspm: float, bias: float,
+               c_on_nspm: float, c_off_nspm: float) -> float:
+    """Semi-active demand F_SA [N] (tension +) of law ``code`` at one corner.
 
-def sigma_sky(zs: ArrayLike, rel: ArrayLike) -> np.ndarray:
-    """Skyhook contribution (eq. 7, upper rows): ``zs`` where ``zs*rel > 0`` else 0 [m/s].
-
-    ``rel`` is ``zsu`` (eq. 7) or the damper velocity ``xmr`` (eq. 60).
+    - passive (0): 0, the MR damper off;
+    - skyhook (1, eq. 1 and 3): ``G zs`` where ``zs rel > 0``, else 0;
+    - groundhook (2, eq. 4 and 6): ``-G zu`` where ``zu rel < 0``, else 0;
+    - hybrid (3, eq. 7-8): ``G (a sigma_sky + (1 - a) sigma_gnd)``, ``a = bias`` (1 skyhook,
+      0 groundhook); with ``rel = xmr`` the seed's handling variant (eq. 60);
+    - 2-state skyhook (4, Ch. 2.4.1.3): damping ``c_on`` where ``zs rel > 0`` else ``c_off``,
+      times ``rel``; 2-state groundhook (5): ``c_on`` where ``zu rel < 0`` else ``c_off``.
     """
-    zs = np.asarray(zs, dtype=float)
-    return np.where(zs * np.asarray(rel, dtype=float) > 0.0, zs, 0.0)
-
-
-def sigma_gnd(zu: ArrayLike, rel: ArrayLike) -> np.ndarray:
-    """Groundhook contribution (eq. 7, lower rows): ``-zu`` where ``zu*rel < 0`` else 0 [m/s]."""
-    zu = np.asarray(zu, dtype=float)
-    return np.where(zu * np.asarray(rel, dtype=float) < 0.0, -zu, 0.0)
-
-
-def skyhook(zs: ArrayLike, rel: ArrayLike, gain_nspm: float) -> np.ndarray:
-    """Skyhook demand (eq. 1 and 3): ``c_sky*zs`` if ``zs*rel > 0`` else 0 [N]."""
-    _check_gain(gain_nspm)
-    return gain_nspm * sigma_sky(zs, rel)
-
-
-def groundhook(zu: ArrayLike, rel: ArrayLike, gain_nspm: float) -> np.ndarray:
-    """Groundhook demand (eq. 4 and 6): ``-c_gnd*zu`` if ``zu*rel < 0`` else 0 [N]."""
-    _check_gain(gain_nspm)
-    return gain_nspm * sigma_gnd(zu, rel)
-
-
-def hybrid(zs: ArrayLike, zu: ArrayLike, rel: ArrayLike, gain_nspm: float, bias: float) -> np.ndarray:
-    """Hybrid demand (eq. 8): ``G*(a*sigma_sky + (1-a)*sigma_gnd)`` [N].
-
-    ``bias`` a = 1 is skyhook, a = 0 groundhook. With ``rel = xmr`` this is the
-    seed's handling variant (eq. 60).
-    """
-    _check_gain(gain_nspm)
-    if not (0.0 <= bias <= 1.0):
-        raise ModelInputError(f"hybrid: bias a = {bias!r}; expected 0 <= a <= 1")
-    return gain_nspm * (bias * sigma_sky(zs, rel) + (1.0 - bias) * sigma_gnd(zu, rel))
-
-
-def skyhook_two_state(zs: ArrayLike, rel: ArrayLike, c_on_nspm: float, c_off_nspm: float) -> np.ndarray:
-    """2-state (on/off) skyhook (Ch. 2.4.1.3): damping ``c_on`` where ``zs*rel > 0`` else ``c_off``.
-
-    The force is that damping times the relative velocity ``rel`` [N], so it is
-    always dissipative.
-    """
-    _check_gain(c_on_nspm)
-    _check_gain(c_off_nspm)
-    zs, rel = np.asarray(zs, dtype=float), np.asarray(rel, dtype=float)
-    return np.where(zs * rel > 0.0, c_on_nspm, c_off_nspm) * rel
-
-
-def groundhook_two_state(zu: ArrayLike, rel: ArrayLike, c_on_nspm: float, c_off_nspm: float) -> np.ndarray:
-    """2-state (on/off) groundhook: damping ``c_on`` where ``zu*rel < 0`` else ``c_off``, times ``rel`` [N]."""
-    _check_gain(c_on_nspm)
-    _check_gain(c_off_nspm)
-    zu, rel = np.asarray(zu, dtype=float), np.asarray(rel, dtype=float)
-    return np.where(zu * rel < 0.0, c_on_nspm, c_off_nspm) * rel
-
-
-def passive_only(zs: ArrayLike) -> np.ndarray:
-    """No semi-active demand: the passive damper alone, the MR damper off [N]."""
-    return np.zeros_like(np.asarray(zs, dtype=float))
-
-
-def _check_gain(gain: float) -> None:
-    if not (np.isfinite(gain) and gain >= 0.0):
-        raise ModelInputError(f"control law: gain {gain!r} N s/m; expected a finite value >= 0")
+    sky_on = zs * rel > 0.0
+    gnd_on = zu * rel < 0.0
+    if code == PASSIVE:
+        return 0.0
+    if code == SKYHOOK:
+        return gain_nspm * (zs if sky_on else 0.0)
+    if code == GROUNDHOOK:
+        return gain_nspm * (-zu if gnd_on else 0.0)
+    if code == HYBRID:
+        return gain_nspm * (bias * (zs if sky_on else 0.0) + (1.0 - bias) * (-zu if gnd_on else 0.0))
+    if code == SKYHOOK_2STATE:
+        return (c_on_nspm if sky_on else c_off_nspm) * rel
+    return (c_on_nspm if gnd_on else c_off_nspm) * rel  # GROUNDHOOK_2STATE

@@ -10,15 +10,15 @@ wraps it without adding logic.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable
+from typing import Any, Callable
 
 import numpy as np
 
-from baja_control.control import laws
 from baja_control.control.decision import RIDE, DecisionStrategy
-from baja_control.control.mr_share import axial_from_vertical, mr_share_vertical
+from baja_control.control.kernel import corner_commands
 from baja_control.control.params import SystemControllerParams
 from baja_control.errors import ConfigError
+from baja_control.names import LAW_CODES, Law
 
 #: Vertical passive damper force [N] (tension +) at the vertical relative velocities [m/s].
 PassiveForceFn = Callable[[np.ndarray], np.ndarray]
@@ -52,7 +52,9 @@ class SystemController:
             raise ConfigError(f"SystemController: mr_ratio {self.mr_ratio!r}; expected 4 values > 0")
         self.passive_vertical_force = passive_vertical_force
         self.period_s = params.period_s
-        self.decision = DecisionStrategy(params.decision, params.period_s) if params.law.law == "decision" else None
+        decides = params.law.law == Law.DECISION
+        self.decision = DecisionStrategy(params.decision, params.period_s) if decides else None
+        self._code = LAW_CODES[Law.SKYHOOK] if decides else LAW_CODES[params.law.law]
 
     def reset(self) -> None:
         if self.decision is not None:
@@ -62,39 +64,22 @@ class SystemController:
     def mode_switches(self) -> int:
         return 0 if self.decision is None else self.decision.switch_count
 
-    def step(self, est) -> SystemCommand:
+    def step(self, est: Any) -> SystemCommand:
+        """One period on the estimate ``est`` (a :class:`baja_control.estimation.StateEstimate`)."""
         p = self.params
         lp = p.law
-        zs, zu = est.body_vertical_velocity_mps, est.wheel_vertical_velocity_mps
-        zsu, xmr = est.relative_vertical_velocity_mps, est.damper_velocity_mps
-        rel = xmr if lp.use_damper_velocity else zsu
-        law, gain, mode = lp.law, lp.gain_nspm, lp.law
+        code, gain, mode, use_dv = self._code, lp.gain_nspm, lp.law, lp.use_damper_velocity
         if self.decision is not None:
             d = self.decision.step(est.time_s, est.lateral_accel_mps2, est.yaw_rate_radps, est.rack_rate_mps)
-            law, gain, mode = "skyhook", d.gain_nspm, d.mode
-            rel = xmr if d.use_damper_velocity else zsu
-            if d.mode == RIDE and gain == 0.0:
-                law = "passive"
-
-        if law == "passive":
-            demand = laws.passive_only(zs)
-        elif law == "skyhook":
-            demand = laws.skyhook(zs, rel, gain)
-        elif law == "groundhook":
-            demand = laws.groundhook(zu, rel, gain)
-        elif law == "hybrid":
-            demand = laws.hybrid(zs, zu, rel, gain, lp.bias)
-        elif law == "skyhook_2state":
-            demand = laws.skyhook_two_state(zs, rel, lp.on_damping_nspm, lp.off_damping_nspm)
-        else:  # groundhook_2state (choices are validated by the params)
-            demand = laws.groundhook_two_state(zu, rel, lp.on_damping_nspm, lp.off_damping_nspm)
-
+            gain, mode, use_dv = d.gain_nspm, d.mode, d.use_damper_velocity
+            code = LAW_CODES[Law.PASSIVE] if d.mode == RIDE and gain == 0.0 else LAW_CODES[Law.SKYHOOK]
+        zsu = est.relative_vertical_velocity_mps
         if p.share.subtract_passive and self.passive_vertical_force is not None:
             passive = np.asarray(self.passive_vertical_force(zsu), dtype=float)
         else:
             passive = np.zeros(4)
-        share_z = mr_share_vertical(demand, passive)
-        axial = axial_from_vertical(share_z, self.mr_ratio)
-        if p.share.dissipative_only:
-            axial = np.where(axial * xmr < 0.0, 0.0, axial)
+        demand, axial = np.empty(4), np.empty(4)
+        corner_commands(code, gain, lp.bias, lp.on_damping_nspm, lp.off_damping_nspm, use_dv,
+                        p.share.dissipative_only, est.body_vertical_velocity_mps, est.wheel_vertical_velocity_mps,
+                        zsu, est.damper_velocity_mps, passive, self.mr_ratio, demand, axial)
         return SystemCommand(float(est.time_s), demand, passive, axial, mode, float(gain))

@@ -187,6 +187,7 @@ def baja_corner(vehicle, axle: str = "rear") -> QuarterCarParams:
     k_s = ratio^2 dF/dx of the gas spring at the static compression (wheel rate); c_s =
     ratio^2 x the passive curve's secant slope over +-0.25 m/s x curve_scale x c_fac.
     """
+    from baja_control.control.passive import curve_row
     from baja_sim.vehicle import kernel as K
     from baja_sim.vehicle.model import build_model
 
@@ -199,7 +200,7 @@ def baja_corner(vehicle, axle: str = "rear") -> QuarterCarParams:
     x = ru * m.static_travel_m[i]
     args = (P[K.P_FPRE + i], P[K.P_L0 + i], P[K.P_NPOLY], P[K.P_KRB], P[K.P_KBS], P[K.P_XON], P[K.P_STROKE])
     dfdx = (K.gas_spring_force(x + 1e-5, *args) - K.gas_spring_force(x - 1e-5, *args)) / 2e-5
-    slope = (K.damper_curve(0.25, m.damper_v, m.damper_f[i]) - K.damper_curve(-0.25, m.damper_v, m.damper_f[i])) / 0.5
+    slope = (curve_row(0.25, m.damper_v, m.damper_f, i) - curve_row(-0.25, m.damper_v, m.damper_f, i)) / 0.5
     mu = float(P[K.P_MU + i])
     return QuarterCarParams(
         sprung_mass_kg=float(m.static_corner_load_n[i] / GRAVITY_MPS2 - mu),

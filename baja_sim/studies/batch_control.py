@@ -1,4 +1,4 @@
-"""Batched closed loop for sweeps: the hybrid law on TRUE states with the ideal MR plant,
+"""Batched closed loop for sweeps: the fixed laws on TRUE states with the ideal MR plant,
 many parameter/gain sets in one numba ``prange`` kernel.
 
 It is the Python chain of :func:`baja_sim.closed_loop.run_closed_loop` with
@@ -8,10 +8,12 @@ minute. Per corner, every control period (seed 100 Hz):
 
 - zs = body vertical velocity above the wheel, zu = wheel vertical velocity,
   zsu = zs - zu, xmr = MR stroke velocity (all true, from the model's aux outputs);
-- demand F_SA,z (eq. 1-8; ``rel`` = xmr for eq. 60, else zsu);
-- passive F_d,z = k_u * scale * curve(k_u * zsu) (PassiveDamperModel);
-- eq. 59 share, floored at 0, converted to the MR axis (/ k_mr), set to 0 where it would
-  be active (dissipative_only), clipped to the ideal limits [lo, hi] N;
+- the car side's corner arithmetic (:func:`baja_control.control.kernel.corner_command`,
+  the function the SystemController runs): demand F_SA,z (eq. 1-8; ``rel`` = xmr for
+  eq. 60, else zsu), the passive F_d,z = k_u * scale * curve(k_u * zsu)
+  (:func:`baja_control.control.passive.vertical_force`, as PassiveDamperModel), the
+  eq. 59 share, floored at 0, converted to the MR axis (/ k_mr), set to 0 where it would
+  be active (dissipative_only); then clipped to the ideal limits [lo, hi] N;
 - the command takes effect ``latency_steps`` integration steps later (default one
   control period) and is held.
 
@@ -32,14 +34,15 @@ from typing import Sequence
 import numpy as np
 from numba import njit, prange
 
+from baja_control.control.kernel import corner_command
+from baja_control.control.passive import vertical_force
 from baja_control.errors import ConfigError, ModelInputError
+from baja_control.names import LAW_CODES, DamperMode, Estimator, Plant
 from baja_sim.vehicle import kernel as K
 
-LAW_CODES = {"passive": 0, "skyhook": 1, "groundhook": 2, "hybrid": 3}
-
 # columns of the per-run control row
-C_LAW, C_GAIN, C_BIAS, C_USE_DV, C_SUB_PASSIVE, C_DISSIPATIVE, C_LO, C_HI = range(8)
-N_CTL = 8
+C_LAW, C_GAIN, C_BIAS, C_USE_DV, C_SUB_PASSIVE, C_DISSIPATIVE, C_LO, C_HI, C_CON, C_COFF = range(10)
+N_CTL = 10
 
 
 @dataclass(frozen=True)
@@ -53,59 +56,48 @@ class BatchControl:
     subtract_passive: bool = True
     dissipative_only: bool = True
     force_limits_n: tuple[float, float] = (-2600.0, 2300.0)
+    on_damping_nspm: float = 0.0  # the 2-state laws' damping
+    off_damping_nspm: float = 0.0
 
     def row(self) -> np.ndarray:
         if self.law not in LAW_CODES:
             raise ConfigError(f"batch control: law = {self.law!r}; expected one of {list(LAW_CODES)}")
         return np.array([LAW_CODES[self.law], self.gain_nspm, self.bias, float(self.use_damper_velocity),
-                         float(self.subtract_passive), float(self.dissipative_only), *self.force_limits_n])
+                         float(self.subtract_passive), float(self.dissipative_only), *self.force_limits_n,
+                         self.on_damping_nspm, self.off_damping_nspm])
 
     @classmethod
     def from_settings(cls, settings, force_limits_n: tuple[float, float] = (-2600.0, 2300.0)) -> "BatchControl":
         """From a :class:`baja_sim.closed_loop.ClosedLoopSettings` (truth estimator, ideal damper) and
         the vehicle's ``mr_damper.force_limits_n`` [N]."""
-        if settings.estimator != "truth" or settings.damper_mode != "ideal":
+        if settings.estimator != Estimator.TRUTH or settings.damper_mode != DamperMode.IDEAL:
             raise ConfigError(
                 f"batch control: estimator={settings.estimator!r}, damper_mode={settings.damper_mode!r}; "
                 "the batched kernel supports only estimator='truth', damper_mode='ideal'")
         lp = settings.control.law
         sh = settings.control.share
         return cls(lp.law, float(lp.gain_nspm), float(lp.bias), bool(lp.use_damper_velocity),
-                   bool(sh.subtract_passive), bool(sh.dissipative_only), tuple(force_limits_n))
+                   bool(sh.subtract_passive), bool(sh.dissipative_only), tuple(force_limits_n),
+                   float(lp.on_damping_nspm), float(lp.off_damping_nspm))
 
 
 @njit(cache=True)
 def control_law(ctl, aux, P, dv, dfc, out):
-    """Axial MR force command (4,) from one sample's aux row (see module doc)."""
-    law = int(ctl[C_LAW])
-    gain = ctl[C_GAIN]
-    a = ctl[C_BIAS]
+    """Axial MR force command (4,) from one sample's aux row: the car-side corner arithmetic
+    (:func:`baja_control.control.kernel.corner_command`, the passive force of
+    :func:`baja_control.control.passive.vertical_force`) on the true states, clipped to the
+    ideal limits."""
+    code = int(ctl[C_LAW])
+    use_dv = ctl[C_USE_DV] > 0.5
+    dissipative = ctl[C_DISSIPATIVE] > 0.5
     scale = P[K.P_DSCALE]
     for i in range(4):
         zs = aux[K.A_BODYVZ + i]
         zu = aux[K.A_WVEL + i]
-        xmr = aux[K.A_SVEL + i]
         zsu = zs - zu
-        rel = xmr if ctl[C_USE_DV] > 0.5 else zsu
-        sky = zs if zs * rel > 0.0 else 0.0
-        gnd = -zu if zu * rel < 0.0 else 0.0
-        if law == 0:
-            demand = 0.0
-        elif law == 1:
-            demand = gain * sky
-        elif law == 2:
-            demand = gain * gnd
-        else:
-            demand = gain * (a * sky + (1.0 - a) * gnd)
-        passive = 0.0
-        if ctl[C_SUB_PASSIVE] > 0.5:
-            ru = P[K.P_RU + i]
-            passive = ru * scale * K.damper_curve(ru * zsu, dv, dfc[i])
-        residual = demand - passive
-        share = residual if residual * demand > 0.0 else 0.0
-        axial = share / P[K.P_RM + i]
-        if ctl[C_DISSIPATIVE] > 0.5 and axial * xmr < 0.0:
-            axial = 0.0
+        passive = vertical_force(zsu, P[K.P_RU + i], scale, dv, dfc, i) if ctl[C_SUB_PASSIVE] > 0.5 else 0.0
+        _demand, axial = corner_command(code, ctl[C_GAIN], ctl[C_BIAS], ctl[C_CON], ctl[C_COFF], use_dv,
+                                        dissipative, zs, zu, zsu, aux[K.A_SVEL + i], passive, P[K.P_RM + i])
         out[i] = min(max(axial, ctl[C_LO]), ctl[C_HI])
 
 
@@ -335,7 +327,7 @@ class ControlledBatch:
         cache: dict[int, object] = {}  # one model per distinct parameter object
         for p in params_list:
             if id(p) not in cache:
-                cache[id(p)] = build_model(p, plant="ideal")
+                cache[id(p)] = build_model(p, plant=Plant.IDEAL.value)
         models = [cache[id(p)] for p in params_list]
         a = batch_arrays(scenario, params_list, models, who="simulate_controlled_batch")
         substeps = int(round(control_period_s / a.h))

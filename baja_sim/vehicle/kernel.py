@@ -43,6 +43,7 @@ from collections import namedtuple
 import numpy as np
 from numba import njit, prange
 
+from baja_control.control.passive import curve_row
 from baja_control.damper.kernels import bw_force, bw_z_step
 from baja_sim.road.kernels import height_kernel
 from baja_sim.tyre.pac89 import pac89_kernel_offsets, rolling_resistance_kernel
@@ -207,38 +208,6 @@ def gas_spring_force(x, fpre, l0, npoly, krb, kbs, xon, stroke):
         ds = stroke - xon
         f += kbs * d * (1.0 + (d / ds) ** 2)
     return f
-
-
-@njit(cache=True)
-def damper_curve(v, dv, df):
-    """Piecewise-linear passive damper force [N] at stroke velocity v [m/s] (tension +),
-    linear extrapolation beyond the table ends."""
-    n = dv.shape[0]
-    if v <= dv[0]:
-        return df[0] + (df[1] - df[0]) / (dv[1] - dv[0]) * (v - dv[0])
-    if v >= dv[n - 1]:
-        return df[n - 1] + (df[n - 1] - df[n - 2]) / (dv[n - 1] - dv[n - 2]) * (v - dv[n - 1])
-    i = 0
-    while dv[i + 1] < v:
-        i += 1
-    w = (v - dv[i]) / (dv[i + 1] - dv[i])
-    return df[i] + w * (df[i + 1] - df[i])
-
-
-@njit(cache=True)
-def damper_curve_row(v, dv, dfc, row):
-    """:func:`damper_curve` of table row ``row`` of ``dfc`` (4, n), read in place (a row view
-    would cost reference-count updates in the hot loop)."""
-    n = dv.shape[0]
-    if v <= dv[0]:
-        return dfc[row, 0] + (dfc[row, 1] - dfc[row, 0]) / (dv[1] - dv[0]) * (v - dv[0])
-    if v >= dv[n - 1]:
-        return dfc[row, n - 1] + (dfc[row, n - 1] - dfc[row, n - 2]) / (dv[n - 1] - dv[n - 2]) * (v - dv[n - 1])
-    i = 0
-    while dv[i + 1] < v:
-        i += 1
-    w = (v - dv[i]) / (dv[i + 1] - dv[i])
-    return dfc[row, i] + w * (dfc[row, i + 1] - dfc[row, i])
 
 
 @njit(cache=True, inline="always")
@@ -448,7 +417,7 @@ def _suspension(i, si, sd, u, P, dv, dfc, mr, bw_levels, bw_table):
     fsp = gas_spring_force(xu, P[P_FPRE + i], P[P_L0 + i], P[P_NPOLY], P[P_KRB], P[P_KBS],
                            P[P_XON], P[P_STROKE])
     vext_u = -ru * sd
-    fpass = P[P_DSCALE] * damper_curve_row(vext_u, dv, dfc, i)
+    fpass = P[P_DSCALE] * curve_row(vext_u, dv, dfc, i)
     vext_m = -rm * sd
     if P[P_MRMODE] < 0.5:
         fmr = u[2 + i]

@@ -67,21 +67,23 @@ def test_bad_ratio_and_bad_law_rejected():
         LawParams(law="lqr")
 
 
-def test_core_runs_estimator_and_controller_on_sensor_frames():
-    from baja_control.control.core import SystemControllerCore
+def test_estimator_and_controller_on_sensor_frames():
+    from baja_control.estimation import StateEstimator
     from baja_sim.sensors import SensorModel, SensorParams, default_geometry
 
     geo = default_geometry()
-    core = SystemControllerCore(SystemControllerParams(law=LawParams(law="skyhook", gain_nspm=1000.0)), geo)
+    params = SystemControllerParams(law=LawParams(law="skyhook", gain_nspm=1000.0))
+    estimator = StateEstimator(params.estimator, geo, params.period_s)
+    controller = SystemController(params, geo.damper_ratio)
     sens = SensorModel(SensorParams().ideal(), geo)
     t = np.arange(300) * 0.01
-    out = None
     for k, tk in enumerate(t):  # body heaving at 1.5 Hz, wheels following: zsu = 0, no demand expected
         zdd = -(2 * np.pi * 1.5) ** 2 * 0.02 * np.sin(2 * np.pi * 1.5 * tk)
         s = dict(time_s=np.array(tk), accel_body_mps2=np.array([0, 0, zdd]), angular_velocity_body_radps=np.zeros(3),
                  angular_accel_body_radps2=np.zeros(3), euler_rad=np.zeros(3), wheel_vertical_accel_mps2=np.full(4, zdd),
                  damper_stroke_m=np.zeros(4), steering_rack_m=np.array(0.0))
-        out = core.step(sens.step(s))
+        est = estimator.step(sens.step(s))
+        cmd = controller.step(est)
     v_true = 2 * np.pi * 1.5 * 0.02 * np.cos(2 * np.pi * 1.5 * t[-1])
-    assert np.allclose(out.estimate.body_vertical_velocity_mps, v_true, atol=0.03)
-    assert np.all(out.command.mr_force_axial_n == 0.0)  # no stroke velocity: nothing deliverable
+    assert np.allclose(est.body_vertical_velocity_mps, v_true, atol=0.03)
+    assert np.all(cmd.mr_force_axial_n == 0.0)  # no stroke velocity: nothing deliverable

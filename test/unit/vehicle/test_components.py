@@ -8,6 +8,7 @@ import math
 import numpy as np
 import pytest
 
+from baja_control.control.passive import curve_row
 from baja_sim import maneuvers as M
 from baja_sim.vehicle import kernel as K
 from baja_sim.vehicle import simulate
@@ -39,10 +40,10 @@ def test_gas_spring_reproduces_seed_preloads_and_rear_half_stroke_force() -> Non
 
 def test_damper_curve_interpolates_and_extrapolates_linearly() -> None:
     dv = np.array([-1.0, 0.0, 1.0])
-    df = np.array([-500.0, 0.0, 1000.0])
-    assert K.damper_curve(0.5, dv, df) == pytest.approx(500.0)
-    assert K.damper_curve(2.0, dv, df) == pytest.approx(2000.0)
-    assert K.damper_curve(-3.0, dv, df) == pytest.approx(-1500.0)
+    df = np.array([[0.0, 0.0, 0.0], [-500.0, 0.0, 1000.0]])  # row 1 is the curve
+    assert curve_row(0.5, dv, df, 1) == pytest.approx(500.0)
+    assert curve_row(2.0, dv, df, 1) == pytest.approx(2000.0)
+    assert curve_row(-3.0, dv, df, 1) == pytest.approx(-1500.0)
 
 
 def test_passive_force_scales_with_c_fac() -> None:
@@ -55,7 +56,7 @@ def test_passive_force_scales_with_c_fac() -> None:
     assert m2.P[K.P_DSCALE] == pytest.approx(0.5 * m1.P[K.P_DSCALE])
     tr = simulate(sc, p2)
     v = tr.damper_velocity_mps[:, 0] / m1.P[K.P_RM] * m1.P[K.P_RU]  # MR stroke -> unit stroke velocity
-    expect = [m2.P[K.P_DSCALE] * K.damper_curve(x, m2.damper_v, m2.damper_f[0]) for x in v]
+    expect = [m2.P[K.P_DSCALE] * curve_row(x, m2.damper_v, m2.damper_f, 0) for x in v]
     assert np.allclose(tr.passive_damper_force_n[:, 0], expect, rtol=1e-9, atol=1e-9)
 
 
