@@ -104,27 +104,23 @@ def control_law(ctl, aux, P, dv, dfc, out):
 @njit(cache=True)
 def control_kinematics(x, P, A, aux):
     """The aux entries :func:`control_law` reads (A_WVEL, A_SVEL, A_BODYVZ), from the state
-    alone, with the same operations as :func:`baja_sim.vehicle.kernel.derivatives` (so the
-    same bits) but without the forces, the mass matrix and the tyres: a full derivative
-    evaluation per control period was 1 in 41 of the kernel's work. ``A``: (3, 3) work array.
+    alone, with the plant's kinematic functions (:func:`baja_sim.vehicle.kernel.wheel_point`,
+    ``installation``, ``wheel_centre_velocity_body``, ``body_point_vertical_velocity``: the
+    same bits as :func:`baja_sim.vehicle.kernel.derivatives`) but without the forces, the mass
+    matrix and the tyres: a full derivative evaluation per control period was 1 in 41 of the
+    kernel's work. ``A``: (3, 3) work array.
     """
     K._rot(x[3], x[4], x[5], A)
-    uu, vv, ww = x[6], x[7], x[8]
     p, q, r = x[9], x[10], x[11]
     for i in range(4):
-        rx = P[K.P_HX + i]
         ry, rz, ey, ez, _cy, _cz, _th = K.wheel_point(i, x[12 + i], P)
         rm = K.installation(i, x[12 + i], P)[2]
         sd = x[16 + i]
-        wrx, wry, wrz = K._cross(p, q, r, rx, ry, rz)
-        vcx_b = uu + wrx
-        vcy_b = vv + wry + sd * ey
-        vcz_b = ww + wrz + sd * ez
+        wrx, wry, wrz = K._cross(p, q, r, P[K.P_HX + i], ry, rz)
+        vcx_b, vcy_b, vcz_b = K.wheel_centre_velocity_body(x[6], x[7], x[8], wrx, wry, wrz, sd, ey, ez)
         aux[K.A_WVEL + i] = A[2, 0] * vcx_b + A[2, 1] * vcy_b + A[2, 2] * vcz_b
         aux[K.A_SVEL + i] = -rm * sd
-        zs = P[K.P_HZ + i] + P[K.P_SSTAT + i]
-        bwx, bwy, bwz = K._cross(p, q, r, rx, P[K.P_HY + i], zs)
-        aux[K.A_BODYVZ + i] = A[2, 0] * (uu + bwx) + A[2, 1] * (vv + bwy) + A[2, 2] * (ww + bwz)
+        aux[K.A_BODYVZ + i] = K.body_point_vertical_velocity(i, x, P, A)
 
 
 @njit(cache=True)

@@ -175,6 +175,22 @@ def installation(i, si, P):
 
 
 @njit(cache=True, inline="always")
+def wheel_centre_velocity_body(uu, vv, ww, wrx, wry, wrz, sd, ey, ez):
+    """Wheel-centre velocity in body axes [m/s]: the body's velocity at the centre (``w x rho``
+    = (wrx, wry, wrz)) plus the travel rate ``sd`` along the path tangent (0, ey, ez)."""
+    return uu + wrx, vv + wry + sd * ey, ww + wrz + sd * ez
+
+
+@njit(cache=True, inline="always")
+def body_point_vertical_velocity(i, x, P, A):
+    """World-vertical velocity [m/s] of the body point above corner ``i``'s wheel at its static
+    height (what the controllers call the body velocity zs at the corner)."""
+    zs = P[P_HZ + i] + P[P_SSTAT + i]
+    bwx, bwy, bwz = _cross(x[9], x[10], x[11], P[P_HX + i], P[P_HY + i], zs)
+    return A[2, 0] * (x[6] + bwx) + A[2, 1] * (x[7] + bwy) + A[2, 2] * (x[8] + bwz)
+
+
+@njit(cache=True, inline="always")
 def cubic_step(x, x1):
     """0 for x <= 0, 1 for x >= x1, 3 u^2 - 2 u^3 (u = x / x1) between: the smooth ramp of
     MSC Adams' STEP function (also inside its IMPACT contact damping). x1 <= 0: 1."""
@@ -661,9 +677,7 @@ def eval_derivatives(t, x, u, veh, road, mr, dx, aux, want_aux, work):
         # ---- tyre: wheel centre and its velocity in world
         pcx = x[0] + A[0, 0] * rx + A[0, 1] * ry + A[0, 2] * rz
         pcz = x[2] + A[2, 0] * rx + A[2, 1] * ry + A[2, 2] * rz
-        vcx_b = uu + wrx
-        vcy_b = vv + wry + sd * ey
-        vcz_b = ww + wrz + sd * ez
+        vcx_b, vcy_b, vcz_b = wheel_centre_velocity_body(uu, vv, ww, wrx, wry, wrz, sd, ey, ez)
         vcx = A[0, 0] * vcx_b + A[0, 1] * vcy_b + A[0, 2] * vcz_b
         vcy = A[1, 0] * vcx_b + A[1, 1] * vcy_b + A[1, 2] * vcz_b
         vcz = A[2, 0] * vcx_b + A[2, 1] * vcy_b + A[2, 2] * vcz_b
@@ -732,10 +746,7 @@ def eval_derivatives(t, x, u, veh, road, mr, dx, aux, want_aux, work):
             aux[A_SPIN + i] = spin
             aux[A_TRAVEL + i] = si - P[P_SSTAT + i]
             aux[A_UNIT_STROKE + i] = xu
-            # body point above the wheel at its static height
-            zs = P[P_HZ + i] + P[P_SSTAT + i]
-            bwx, bwy, bwz = _cross(p, q, r, rx, P[P_HY + i], zs)
-            aux[A_BODYVZ + i] = A[2, 0] * (uu + bwx) + A[2, 1] * (vv + bwy) + A[2, 2] * (ww + bwz)
+            aux[A_BODYVZ + i] = body_point_vertical_velocity(i, x, P, A)
 
     acc = _solve_accelerations(M, b)
     _kinematics(x, A, sf, cf, ct_, acc, spin_fl_dot, spin_fr_dot, dx)
