@@ -1,9 +1,10 @@
 """Numba kernel of the damper controller's per-period limits (4 corners, no allocations).
 
-Same equations as :mod:`baja_control.damper_controller.thermal` and the controller's
-docstring: zero demand -> 0 A, fault -> fail-safe current, inverse current clamped to
-[0, I_max] (saturation flag), then min(supply V/R(T), I^2t thermal limit), then the
-thermal state advanced by one period. Pure numpy would cost ~60 small-array calls.
+The coil model of :mod:`baja_control.damper_controller.thermal` (:func:`coil_state`, its one
+definition) and the controller's docstring: zero demand -> 0 A, fault -> fail-safe current,
+inverse current clamped to [0, I_max] (saturation flag), then min(supply V/R(T), I^2t
+thermal limit), then the thermal state advanced by one period. Pure numpy would cost ~60
+small-array calls.
 """
 
 from __future__ import annotations
@@ -11,6 +12,31 @@ from __future__ import annotations
 import math
 
 from numba import njit
+
+
+@njit(cache=True)
+def coil_state(m: float, alpha: float, cont2: float, r_cold: float, r_hot: float, v_supply: float,
+               t_amb: float, t_hot: float) -> tuple[float, float, float]:
+    """(supply limit V / R(T) [A], thermal limit [A], temperature [degC]) of a coil whose
+    thermal state (exponentially weighted mean square current) is ``m`` [A^2].
+
+    The heat fraction m / I_cont^2 (``cont2``; 1 if the rating is 0) sets the temperature
+    linearly between ambient and hot and the resistance between cold and hot (capped at
+    hot); the thermal limit is the current that keeps the next state at I_cont^2:
+    ``sqrt(m + (I_cont^2 - m) / alpha)``, alpha = 1 - exp(-dt / tau).
+    """
+    heat = m / cont2 if cont2 > 0.0 else 1.0
+    r = r_cold + (r_hot - r_cold) * min(heat, 1.0)
+    thermal = math.sqrt(max(m + (cont2 - m) / alpha, 0.0))
+    return v_supply / r, thermal, t_amb + (t_hot - t_amb) * heat
+
+
+@njit(cache=True)
+def coil_states(mean_sq, alpha, cont2, r_cold, r_hot, v_supply, t_amb, t_hot, supply, thermal, temperature):
+    """:func:`coil_state` of every corner into the three output arrays."""
+    for i in range(mean_sq.shape[0]):
+        supply[i], thermal[i], temperature[i] = coil_state(mean_sq[i], alpha, cont2, r_cold, r_hot, v_supply,
+                                                           t_amb, t_hot)
 
 
 @njit(cache=True)
@@ -33,14 +59,10 @@ def limit_currents(force, i_inverse, fault, fail_safe_a, zero_n, i_max, mean_sq,
             req = 0.0
             sat = False
         m = mean_sq[i]
-        heat = m / cont2 if cont2 > 0.0 else 1.0
-        r = r_cold + (r_hot - r_cold) * min(heat, 1.0)
-        supply = v_supply / r
-        thermal = math.sqrt(max(m + (cont2 - m) / alpha, 0.0))
+        supply, thermal, temperature[i] = coil_state(m, alpha, cont2, r_cold, r_hot, v_supply, t_amb, t_hot)
         cur = min(req, supply, thermal)
         supply_lim[i] = req > supply + 1e-12 and supply <= thermal
         thermal_lim[i] = req > thermal + 1e-12 and thermal < supply
-        temperature[i] = t_amb + (t_hot - t_amb) * heat
         limit[i] = min(i_max, supply, thermal)
         mean_sq[i] = m + alpha * (cur * cur - m)
         requested[i] = req

@@ -20,12 +20,17 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import numpy.typing as npt
 
+from baja_control.damper_controller.kernel import coil_states
 from baja_control.vehicle import MrDamperLimits
 
 
 class CoilBudget:
-    """Per-corner thermal state; ``limit`` then ``commit`` once per period."""
+    """Per-corner thermal state (the mean square ``m`` [A^2] and the period's ``alpha``); the
+    damper controller's kernel (:func:`baja_control.damper_controller.kernel.limit_currents`)
+    limits the current and advances ``m`` once per period, with
+    :func:`baja_control.damper_controller.kernel.coil_state`."""
 
     def __init__(self, params: MrDamperLimits, period_s: float, n: int = 4) -> None:
         self.params = params
@@ -37,45 +42,24 @@ class CoilBudget:
     def reset(self, mean_square_a2: float = 0.0) -> None:
         self.mean_square_a2 = np.full(self.n, float(mean_square_a2))
 
-    @property
-    def heat_fraction(self) -> np.ndarray:
-        """m / I_cont^2: 0 cold, 1 at the maximum operating temperature [1]."""
-        cont2 = self.params.continuous_current_a ** 2
-        return self.mean_square_a2 / cont2 if cont2 > 0.0 else np.ones(self.n)
-
-    @property
-    def temperature_c(self) -> np.ndarray:
+    def limits(self) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+        """(supply limit [A], thermal limit [A], temperature [degC]) per corner, now."""
         p = self.params
-        return p.ambient_temperature_c + (p.hot_temperature_c - p.ambient_temperature_c) * self.heat_fraction
+        supply, thermal, temperature = np.empty(self.n), np.empty(self.n), np.empty(self.n)
+        coil_states(self.mean_square_a2, self.alpha, p.continuous_current_a ** 2, p.coil_resistance_cold_ohm,
+                    p.coil_resistance_hot_ohm, p.supply_voltage_v, p.ambient_temperature_c, p.hot_temperature_c,
+                    supply, thermal, temperature)
+        return supply, thermal, temperature
 
     @property
-    def resistance_ohm(self) -> np.ndarray:
-        p = self.params
-        return p.coil_resistance_cold_ohm + (p.coil_resistance_hot_ohm - p.coil_resistance_cold_ohm) * np.minimum(self.heat_fraction, 1.0)
+    def temperature_c(self) -> npt.NDArray[np.float64]:
+        """Modelled coil temperature [degC]."""
+        return self.limits()[2]
 
-    def supply_limit_a(self) -> np.ndarray:
+    def supply_limit_a(self) -> npt.NDArray[np.float64]:
         """Highest current the supply can drive through the coil now [A]."""
-        return self.params.supply_voltage_v / self.resistance_ohm
+        return self.limits()[0]
 
-    def thermal_limit_a(self) -> np.ndarray:
+    def thermal_limit_a(self) -> npt.NDArray[np.float64]:
         """Highest current that keeps m[k+1] <= I_cont^2 [A]."""
-        cont2 = self.params.continuous_current_a ** 2
-        m = self.mean_square_a2
-        allowed2 = m + (cont2 - m) / self.alpha
-        return np.sqrt(np.maximum(allowed2, 0.0))
-
-    def limits(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(supply limit [A], thermal limit [A], temperature [degC]) in one pass."""
-        p = self.params
-        cont2 = p.continuous_current_a ** 2
-        m = self.mean_square_a2
-        heat = m / cont2 if cont2 > 0.0 else np.ones(self.n)
-        r = p.coil_resistance_cold_ohm + (p.coil_resistance_hot_ohm - p.coil_resistance_cold_ohm) * np.minimum(heat, 1.0)
-        thermal = np.sqrt(np.maximum(m + (cont2 - m) / self.alpha, 0.0))
-        temp = p.ambient_temperature_c + (p.hot_temperature_c - p.ambient_temperature_c) * heat
-        return p.supply_voltage_v / r, thermal, temp
-
-    def commit(self, current_a: np.ndarray) -> None:
-        """Advance the thermal state by one period at ``current_a``."""
-        i = np.asarray(current_a, dtype=float)
-        self.mean_square_a2 = self.mean_square_a2 + self.alpha * (i * i - self.mean_square_a2)
+        return self.limits()[1]

@@ -4,8 +4,11 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
-from baja_control.damper_controller import DamperController, DamperControllerParams, DamperDemand, WatchdogParams
+from baja_control.damper_controller import (CoilBudget, DamperController, DamperControllerParams, DamperDemand,
+                                            WatchdogParams)
 from baja_control.errors import ConfigError, DataError
 from baja_control.vehicle import MrDamperLimits
 
@@ -144,3 +147,21 @@ def test_bad_shapes_and_params_rejected(linear_damper):
     with pytest.raises(ConfigError):
         DamperController(DamperControllerParams(watchdog=WatchdogParams(handling_current_a=1.9)), linear_damper,
                          rating=MrDamperLimits(max_current_a=1.5))
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.floats(0.0, 4.0), st.floats(0.1, 100.0))
+def test_coil_budget_limits_follow_the_thermal_model(m, tau):
+    """Supply limit V / R(T), thermal limit and temperature of the budget (the kernel's
+    coil_state) against the model written out (thermal.py's docstring)."""
+    rating = MrDamperLimits(thermal_time_constant_s=tau)
+    budget = CoilBudget(rating, DT)
+    budget.reset(mean_square_a2=m)
+    alpha = 1.0 - math.exp(-DT / tau)
+    heat = m / rating.continuous_current_a ** 2
+    r = rating.coil_resistance_cold_ohm + (rating.coil_resistance_hot_ohm - rating.coil_resistance_cold_ohm) * min(heat, 1.0)
+    np.testing.assert_allclose(budget.supply_limit_a(), rating.supply_voltage_v / r, rtol=1e-12)
+    np.testing.assert_allclose(budget.thermal_limit_a(),
+                               math.sqrt(max(m + (rating.continuous_current_a ** 2 - m) / alpha, 0.0)), rtol=1e-12)
+    t = rating.ambient_temperature_c + (rating.hot_temperature_c - rating.ambient_temperature_c) * heat
+    np.testing.assert_allclose(budget.temperature_c, t, rtol=1e-12)
