@@ -1,5 +1,5 @@
 """State estimation from the Baja's 100 Hz sensors (seed Table 4-2): corner body and
-wheel vertical velocities, damper velocities, decision indicators. Pure numpy.
+wheel vertical velocities, damper velocities, decision indicators (numba kernel).
 
 ::
 
@@ -9,8 +9,6 @@ wheel vertical velocities, damper velocities, decision indicators. Pure numpy.
 """
 
 from baja_control.estimation.estimator import StateEstimate, StateEstimator, TruthEstimator
-from baja_control.estimation.filters import DriftFreeIntegrator, FilteredDerivative, LowPass
 from baja_control.estimation.rigid_body import AccelerometerArray, world_z_row
 
-__all__ = ["AccelerometerArray", "DriftFreeIntegrator", "FilteredDerivative", "LowPass", "StateEstimate",
-           "StateEstimator", "TruthEstimator", "world_z_row"]
+__all__ = ["AccelerometerArray", "StateEstimate", "StateEstimator", "TruthEstimator", "world_z_row"]

@@ -1,14 +1,14 @@
-"""Small discrete filters for the 100 Hz estimator (vectorised over channels).
+"""The estimator's discrete filter sections, one sample at a time (numba; the estimator's
+kernel :mod:`baja_control.estimation.kernel` runs them for every corner).
 
-All are exact-in-structure first-order sections with ``lam = exp(-2 pi fc dt)``;
-each ``step`` takes one sample of an array and returns the filtered array.
+All are first-order sections with the pole ``lam = exp(-2 pi fc dt)``.
 """
 
 from __future__ import annotations
 
 import math
 
-import numpy as np
+from numba import njit
 
 from baja_control.errors import ConfigError
 
@@ -20,72 +20,30 @@ def pole(cutoff_hz: float, dt_s: float) -> float:
     return math.exp(-2.0 * math.pi * cutoff_hz * dt_s)
 
 
-class LowPass:
-    """First-order low-pass ``y += (1 - lam) (x - y)``; starts at the first input."""
-
-    def __init__(self, cutoff_hz: float, dt_s: float) -> None:
-        self.alpha = 1.0 - pole(cutoff_hz, dt_s)
-        self.y: np.ndarray | None = None
-
-    def reset(self) -> None:
-        self.y = None
-
-    def step(self, x: np.ndarray) -> np.ndarray:
-        x = np.asarray(x, dtype=float)
-        self.y = x.copy() if self.y is None else self.y + self.alpha * (x - self.y)
-        return self.y
+@njit(cache=True, inline="always")
+def filtered_derivative(y_prev: float, x: float, x_prev: float, dt: float, alpha: float) -> float:
+    """Backward difference ``(x - x_prev) / dt`` through the low-pass ``y += alpha (raw - y)``,
+    ``alpha = 1 - lam`` (1: no filtering) [unit/s]. Low-frequency delay about
+    ``dt/2 + dt lam/(1 - lam)`` (5 ms + 4 ms at 100 Hz and 20 Hz cut-off)."""
+    return y_prev + alpha * ((x - x_prev) / dt - y_prev)
 
 
-class FilteredDerivative:
-    """Backward difference followed by a first-order low-pass [unit/s].
+@njit(cache=True, inline="always")
+def drift_free_integral(a: float, a_prev: float, hp_prev: float, v_prev: float, lam: float,
+                        dt: float) -> tuple[float, float]:
+    """One step of velocity from acceleration without drift: the first-order high-pass
+    ``hp = lam (hp_prev + a - a_prev)`` (removes bias and gravity residue), then the leaky
+    trapezoidal integrator ``v = lam v_prev + dt/2 (hp + hp_prev)``; returns (hp, v).
 
-    Delay at low frequency about ``dt/2 + dt*lam/(1-lam)`` (5 ms + 4 ms at
-    100 Hz and 20 Hz cut-off). The first sample gives 0.
-    """
-
-    def __init__(self, cutoff_hz: float, dt_s: float) -> None:
-        self.dt = dt_s
-        # at or above Nyquist: no extra filtering (the sensor already low-passes)
-        self.lp = LowPass(cutoff_hz, dt_s) if cutoff_hz < 0.5 / dt_s else None
-        self.prev: np.ndarray | None = None
-
-    def reset(self) -> None:
-        if self.lp is not None:
-            self.lp.reset()
-        self.prev = None
-
-    def step(self, x: np.ndarray) -> np.ndarray:
-        x = np.asarray(x, dtype=float)
-        raw = np.zeros_like(x) if self.prev is None else (x - self.prev) / self.dt
-        self.prev = x.copy()
-        return raw if self.lp is None else self.lp.step(raw)
+    Transfer function ~ ``s / (s + w)^2`` against ``1/s``: exact above about 3 fc, a
+    constant input gives zero output in steady state, phase lead ``2 atan(fc / f)`` at
+    frequency f. Start with ``a_prev`` = the first input, ``hp_prev = v_prev = 0``."""
+    hp = lam * (hp_prev + a - a_prev)
+    return hp, lam * v_prev + 0.5 * dt * (hp + hp_prev)
 
 
-class DriftFreeIntegrator:
-    """Velocity from acceleration without drift: a first-order high-pass on the
-    input (removes bias and gravity residue), then a leaky trapezoidal integrator.
-
-    Transfer function ~ ``s / (s + w)^2`` against ``1/s``: exact above about 3 fc,
-    a constant input gives zero output in steady state, phase lead
-    ``2 atan(fc / f)`` at frequency f.
-    """
-
-    def __init__(self, cutoff_hz: float, dt_s: float) -> None:
-        self.lam = pole(cutoff_hz, dt_s)
-        self.dt = dt_s
-        self.reset()
-
-    def reset(self) -> None:
-        self.x_prev: np.ndarray | None = None
-        self.hp = None
-        self.v = None
-
-    def step(self, a: np.ndarray) -> np.ndarray:
-        a = np.asarray(a, dtype=float)
-        if self.x_prev is None:  # treat the first value as the steady level: it is removed
-            self.x_prev, self.hp, self.v = a.copy(), np.zeros_like(a), np.zeros_like(a)
-        hp_prev = self.hp
-        self.hp = self.lam * (self.hp + a - self.x_prev)
-        self.x_prev = a.copy()
-        self.v = self.lam * self.v + 0.5 * self.dt * (self.hp + hp_prev)
-        return self.v
+@njit(cache=True, inline="always")
+def complementary_velocity(v_prev: float, a: float, a_prev: float, low: float, lam: float, dt: float) -> float:
+    """Complementary filter: the trapezoidal integral of ``a`` above the crossover
+    (``lam`` its pole), the velocity ``low`` below it [m/s]."""
+    return lam * (v_prev + 0.5 * dt * (a + a_prev)) + (1.0 - lam) * low

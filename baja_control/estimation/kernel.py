@@ -1,5 +1,6 @@
 """Numba kernel of one StateEstimator period (the equations of
-:mod:`baja_control.estimation.estimator`, written out for 4 corners without allocations).
+:mod:`baja_control.estimation.estimator`, for 4 corners without allocations; the filter
+sections are :mod:`baja_control.estimation.filters`).
 
 State vector ``s`` (float64, length ``STATE_SIZE``), zero = not started:
 [0] started flag, [1:4] heave (last accel, high-passed accel, velocity), [4:8] last pot,
@@ -13,6 +14,8 @@ import math
 
 import numpy as np
 from numba import njit
+
+from baja_control.estimation.filters import complementary_velocity, drift_free_integral, filtered_derivative
 
 STATE_SIZE = 30
 
@@ -41,8 +44,7 @@ def estimator_step(body_accel, gyro, euler, wheel_accel, pots, rack, pinv, posit
         s[1], s[2], s[3] = heave_a, 0.0, 0.0
         heave_v = 0.0
     else:
-        hp = lam_heave * (s[2] + heave_a - s[1])
-        heave_v = lam_heave * s[3] + 0.5 * dt * (hp + s[2])
+        hp, heave_v = drift_free_integral(heave_a, s[1], s[2], s[3], lam_heave, dt)
         s[1], s[2], s[3] = heave_a, hp, heave_v
     ax, ay, az = sol[3], sol[4], sol[5]
     tau_pot = tau + (0.5 * dt if tau > 0.0 else 0.0)
@@ -62,15 +64,15 @@ def estimator_step(body_accel, gyro, euler, wheel_accel, pots, rack, pinv, posit
             rate = 0.0
             acc = 0.0
         else:
-            rate = s[8 + c] + alpha_d * ((pots[c] - s[4 + c]) / dt - s[8 + c])
-            acc = s[16 + c] + alpha_d * ((rate - s[12 + c]) / dt - s[16 + c])
+            rate = filtered_derivative(s[8 + c], pots[c], s[4 + c], dt, alpha_d)
+            acc = filtered_derivative(s[16 + c], rate, s[12 + c], dt, alpha_d)
         s[4 + c], s[8 + c], s[12 + c], s[16 + c] = pots[c], rate, rate, acc
         # wheel: complementary filter, integrated accelerometer above the crossover
         aw = wheel_accel[c] - g
         low = zs - rate / ratio[c]
         if first:
             s[20 + c], s[24 + c] = low, aw
-        zu = lam_wheel * (s[20 + c] + 0.5 * dt * (aw + s[24 + c])) + (1.0 - lam_wheel) * low
+        zu = complementary_velocity(s[20 + c], aw, s[24 + c], low, lam_wheel, dt)
         s[20 + c], s[24 + c] = zu, aw
         # delay compensation with the measured accelerations
         xmr_out[c] = rate + tau_pot * ratio[c] * (a_s - aw)
@@ -80,6 +82,6 @@ def estimator_step(body_accel, gyro, euler, wheel_accel, pots, rack, pinv, posit
     if first:
         s[28], s[29] = rack, 0.0
     else:
-        s[29] = s[29] + alpha_d * ((rack - s[28]) / dt - s[29])
+        s[29] = filtered_derivative(s[29], rack, s[28], dt, alpha_d)
         s[28] = rack
     return sol[1], s[29]

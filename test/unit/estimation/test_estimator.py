@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from baja_control.control.params import EstimatorParams
-from baja_control.estimation import AccelerometerArray, DriftFreeIntegrator, FilteredDerivative, StateEstimator
+from baja_control.estimation import AccelerometerArray, StateEstimator
+from baja_control.estimation.filters import drift_free_integral, filtered_derivative, pole
 from baja_sim.sensors import SensorModel, SensorParams, default_geometry, specific_force
 
 GEO = default_geometry()
@@ -25,10 +26,14 @@ def test_accelerometer_array_recovers_com_force_and_angular_acceleration():
 
 
 def test_drift_free_integrator_rejects_bias_and_integrates_in_band():
-    integ = DriftFreeIntegrator(0.3, DT)
+    lam = pole(0.3, DT)
     t = np.arange(0, 30, DT)
     a = 0.5 + 2 * math.pi * 3.0 * np.cos(2 * math.pi * 3.0 * t)  # bias + derivative of sin(3 Hz)
-    v = np.array([integ.step(np.array([x]))[0] for x in a])
+    v = np.empty_like(a)
+    a_prev, hp, vk = a[0], 0.0, 0.0  # the first value is taken as the steady level
+    for k, x in enumerate(a):
+        hp, vk = drift_free_integral(x, a_prev, hp, vk, lam, DT)
+        a_prev, v[k] = x, vk
     tail = slice(int(20 / DT), None)
     # in-band: amplitude within 2 %, the 0.5 m/s^2 bias leaves < 1 mm/s
     assert np.sqrt(2) * np.std(v[tail]) == pytest.approx(1.0, rel=0.02)
@@ -39,8 +44,13 @@ def test_drift_free_integrator_rejects_bias_and_integrates_in_band():
 
 
 def test_filtered_derivative_of_a_ramp_and_its_delay():
-    d = FilteredDerivative(20.0, DT)
-    out = [d.step(np.array([0.3 * k * DT]))[0] for k in range(100)]
+    alpha = 1.0 - pole(20.0, DT)
+    y, x_prev, out = 0.0, 0.0, []
+    for k in range(100):
+        x = 0.3 * k * DT
+        y = filtered_derivative(y, x, x_prev, DT, alpha)
+        x_prev = x
+        out.append(y)
     assert out[-1] == pytest.approx(0.3, rel=1e-6)
 
 
