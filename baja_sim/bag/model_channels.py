@@ -34,9 +34,7 @@ def ideal_frames(trace, sensor_params, geometry, g: float | None = None) -> dict
     baja_sim.sensors.emulate with ``sensor_params.ideal()`` and zero latency: the
     specific-force formulas of baja_sim.sensors.model, the Butterworth low-pass at the
     trace's rate started at steady state, every decimation-th sample from the first)."""
-    from scipy import signal
-
-    from baja_sim.sensors.model import CHANNEL_LAYOUT, TRUE_STATE_KEYS, true_channels_rows
+    from baja_sim.sensors.model import TRUE_STATE_KEYS, anti_alias_block, anti_alias_sos, split_channels, true_channels_rows
     from baja_sim.vehicle_params import GRAVITY_MPS2
 
     g = GRAVITY_MPS2 if g is None else g
@@ -45,18 +43,8 @@ def ideal_frames(trace, sensor_params, geometry, g: float | None = None) -> dict
     dec = int(round(rate / sensor_params.sample_rate_hz))
     flat = true_channels_rows({k: getattr(trace, k) for k in TRUE_STATE_KEYS}, geometry, g,
                               sensor_params.cvt_speed.reduction_ratio)
-    if sensor_params.lowpass_order > 0 and sensor_params.lowpass_hz < rate / 2:
-        sos = signal.butter(sensor_params.lowpass_order, sensor_params.lowpass_hz, fs=rate, output="sos")
-        zi = signal.sosfilt_zi(sos)[:, :, None] * flat[0][None, None, :]
-        flat, _ = signal.sosfilt(sos, flat, axis=0, zi=zi)
-    flat = flat[::dec]
-    out, lo = {"time_s": t[::dec]}, 0
-    for _group, name, shape in CHANNEL_LAYOUT:
-        width = int(np.prod(shape))
-        part = flat[:, lo:lo + width]
-        out[name] = part.reshape(-1, *shape) if shape else part[:, 0]
-        lo += width
-    return out
+    flat, _ = anti_alias_block(anti_alias_sos(sensor_params, rate), flat)
+    return {"time_s": t[::dec], **split_channels(flat[::dec])}
 
 
 def model_channels(scenario, params, sensor_params, cvt_reduction_ratio: float | None = None, model=None

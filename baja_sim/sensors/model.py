@@ -37,6 +37,8 @@ import math
 from dataclasses import dataclass, fields
 
 import numpy as np
+import numpy.typing as npt
+
 from baja_control.errors import DataError
 from baja_control.sensing import SensorFrame
 from baja_sim.sensors.geometry import SensorGeometry
@@ -192,13 +194,7 @@ class SensorModel:
         #: channels drawn from the main random stream (the speed channels follow them)
         self._n_main = int(sum(sz for (grp, _, _), sz in zip(CHANNEL_LAYOUT, sizes) if grp not in SPEED_GROUPS))
         self.cvt_reduction_ratio = float(params.cvt_speed.reduction_ratio)
-        nyq = self.input_rate_hz / 2.0
-        if params.lowpass_order > 0 and params.lowpass_hz < nyq:
-            from scipy import signal  # here, not at import: scipy.signal takes 1-3 s to import
-
-            self._sos = signal.butter(params.lowpass_order, params.lowpass_hz, fs=self.input_rate_hz, output="sos")
-        else:
-            self._sos = np.zeros((0, 6))
+        self._sos = anti_alias_sos(params, self.input_rate_hz)
         self.reset()
 
     def reset(self) -> None:
@@ -216,11 +212,9 @@ class SensorModel:
     def _lowpass(self, x: np.ndarray) -> np.ndarray:
         if len(self._sos) == 0:
             return x
-        if self._zi is None:  # start at steady state for the first value (no start-up transient)
-            from scipy import signal
-
-            self._zi = signal.sosfilt_zi(self._sos)[:, :, None] * x[None, None, :]
-        y = x
+        if self._zi is None:
+            self._zi = _steady_state(self._sos, x)
+        y = x  # the sections of anti_alias_block, one sample at a time (direct form II transposed)
         for k, (b0, b1, b2, _a0, a1, a2) in enumerate(self._sos):
             z = self._zi[k]
             out = b0 * y + z[0]
@@ -243,13 +237,8 @@ class SensorModel:
         """:meth:`step` for N consecutive input samples at once (arrays with a leading
         sample axis, see :func:`true_channels_rows`); the frames of the output instants
         among them, in order. Same results as N calls of :meth:`step`, vectorised."""
-        x = true_channels_rows(block, self.geometry, self.g, self.cvt_reduction_ratio)
-        if len(self._sos):
-            from scipy import signal
-
-            if self._zi is None:
-                self._zi = signal.sosfilt_zi(self._sos)[:, :, None] * x[0][None, None, :]
-            x, self._zi = signal.sosfilt(self._sos, x, axis=0, zi=self._zi)
+        x, self._zi = anti_alias_block(self._sos, true_channels_rows(block, self.geometry, self.g,
+                                                                     self.cvt_reduction_ratio), self._zi)
         t = np.asarray(block["time_s"], dtype=float).reshape(-1)
         k0 = self._inputs
         self._inputs += len(x)
@@ -283,6 +272,49 @@ class SensorModel:
             chunk = flat[lo:hi]
             parts[name] = float(chunk[0]) if shape == () else chunk.reshape(shape).copy()
         return SensorFrame(time_s=time_s, **parts)
+
+
+def anti_alias_sos(params: SensorParams, input_rate_hz: float) -> npt.NDArray[np.float64]:
+    """Second-order sections (k, 6) of the acquisition low-pass (``lowpass_order``-th order
+    Butterworth at ``lowpass_hz``, seed Ch. 4.4.1) at the input rate; none (0, 6) when the
+    order is 0 or the cut-off is not below the input's Nyquist frequency."""
+    if params.lowpass_order > 0 and params.lowpass_hz < input_rate_hz / 2.0:
+        from scipy import signal  # here, not at import: scipy.signal takes 1-3 s to import
+
+        return np.asarray(signal.butter(params.lowpass_order, params.lowpass_hz, fs=input_rate_hz, output="sos"))
+    return np.zeros((0, 6))
+
+
+def _steady_state(sos: npt.NDArray[np.float64], x0: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+    """Filter state (k, 2, channels) at rest on ``x0``: the filter starts without a transient."""
+    from scipy import signal
+
+    return np.asarray(signal.sosfilt_zi(sos)[:, :, None] * np.asarray(x0)[None, None, :])
+
+
+def anti_alias_block(sos: npt.NDArray[np.float64], x: npt.NDArray[np.float64],
+                     zi: npt.NDArray[np.float64] | None = None
+                     ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64] | None]:
+    """Low-pass the rows ``x`` (samples, channels) through ``sos``, from the state ``zi``
+    (None: at rest on the first row); returns (filtered rows, state after the last row)."""
+    if len(sos) == 0:
+        return x, zi
+    from scipy import signal
+
+    y, zf = signal.sosfilt(sos, x, axis=0, zi=_steady_state(sos, x[0]) if zi is None else zi)
+    return y, zf
+
+
+def split_channels(rows: npt.NDArray[np.float64]) -> dict[str, npt.NDArray[np.float64]]:
+    """Channel rows (samples, channels) in :data:`CHANNEL_LAYOUT` order -> SensorFrame field
+    name -> array with a leading sample axis."""
+    out, lo = {}, 0
+    for _group, name, shape in CHANNEL_LAYOUT:
+        width = int(np.prod(shape))
+        part = rows[:, lo:lo + width]
+        out[name] = part.reshape(-1, *shape) if shape else part[:, 0]
+        lo += width
+    return out
 
 
 def emulate(trace, params: SensorParams, geometry: SensorGeometry) -> list[SensorFrame]:
