@@ -18,14 +18,14 @@ def curve_row(v: float, dv: npt.NDArray[np.float64], dfc: npt.NDArray[np.float64
     read in place (a row view would cost reference-count updates in the plant's hot loop)."""
     n = dv.shape[0]
     if v <= dv[0]:
-        return dfc[row, 0] + (dfc[row, 1] - dfc[row, 0]) / (dv[1] - dv[0]) * (v - dv[0])
+        return float(dfc[row, 0] + (dfc[row, 1] - dfc[row, 0]) / (dv[1] - dv[0]) * (v - dv[0]))
     if v >= dv[n - 1]:
-        return dfc[row, n - 1] + (dfc[row, n - 1] - dfc[row, n - 2]) / (dv[n - 1] - dv[n - 2]) * (v - dv[n - 1])
+        return float(dfc[row, n - 1] + (dfc[row, n - 1] - dfc[row, n - 2]) / (dv[n - 1] - dv[n - 2]) * (v - dv[n - 1]))
     i = 0
     while dv[i + 1] < v:
         i += 1
     w = (v - dv[i]) / (dv[i + 1] - dv[i])
-    return dfc[row, i] + w * (dfc[row, i + 1] - dfc[row, i])
+    return float(dfc[row, i] + w * (dfc[row, i + 1] - dfc[row, i]))
 
 
 @njit(cache=True)

@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+import numpy.typing as npt
 from numba import njit
 
 
@@ -32,7 +34,9 @@ def coil_state(m: float, alpha: float, cont2: float, r_cold: float, r_hot: float
 
 
 @njit(cache=True)
-def coil_states(mean_sq, alpha, cont2, r_cold, r_hot, v_supply, t_amb, t_hot, supply, thermal, temperature):
+def coil_states(mean_sq: npt.NDArray[np.float64], alpha: float, cont2: float, r_cold: float, r_hot: float, v_supply: float,
+                t_amb: float, t_hot: float, supply: npt.NDArray[np.float64], thermal: npt.NDArray[np.float64],
+                temperature: npt.NDArray[np.float64]) -> None:
     """:func:`coil_state` of every corner into the three output arrays."""
     for i in range(mean_sq.shape[0]):
         supply[i], thermal[i], temperature[i] = coil_state(mean_sq[i], alpha, cont2, r_cold, r_hot, v_supply,
@@ -40,9 +44,12 @@ def coil_states(mean_sq, alpha, cont2, r_cold, r_hot, v_supply, t_amb, t_hot, su
 
 
 @njit(cache=True)
-def limit_currents(force, i_inverse, fault, fail_safe_a, zero_n, i_max, mean_sq, alpha, cont2,
-                   r_cold, r_hot, v_supply, t_amb, t_hot,
-                   current, requested, saturated, thermal_lim, supply_lim, temperature, limit):
+def limit_currents(force: npt.NDArray[np.float64], i_inverse: npt.NDArray[np.float64], fault: npt.NDArray[np.bool_], fail_safe_a: float,
+                   zero_n: float, i_max: float, mean_sq: npt.NDArray[np.float64], alpha: float, cont2: float,
+                   r_cold: float, r_hot: float, v_supply: float, t_amb: float, t_hot: float,
+                   current: npt.NDArray[np.float64], requested: npt.NDArray[np.float64], saturated: npt.NDArray[np.bool_],
+                   thermal_lim: npt.NDArray[np.bool_], supply_lim: npt.NDArray[np.bool_], temperature: npt.NDArray[np.float64],
+                   limit: npt.NDArray[np.float64]) -> bool:
     """Fill the output arrays; advance ``mean_sq`` in place. ``limit``: the current each
     corner may carry now [A] (the least of I_max, the supply's V / R(T) and the I^2t
     budget's). Returns True if any corner's commanded current differs from the inverse's
@@ -74,7 +81,8 @@ def limit_currents(force, i_inverse, fault, fail_safe_a, zero_n, i_max, mean_sq,
 
 
 @njit(cache=True)
-def inputs_ok(force, velocity, selector, max_force, max_velocity):
+def inputs_ok(force: npt.NDArray[np.float64], velocity: npt.NDArray[np.float64], selector: npt.NDArray[np.float64], max_force: float,
+              max_velocity: float) -> bool:
     """True if every value is finite and within the force/velocity ranges (watchdog fast path)."""
     for i in range(force.shape[0]):
         f, v, s = force[i], velocity[i], selector[i]
@@ -86,7 +94,8 @@ def inputs_ok(force, velocity, selector, max_force, max_velocity):
 
 
 @njit(cache=True)
-def accumulate(saturated, thermal_lim, supply_lim, current, sat_steps, lim_steps, current_sum):
+def accumulate(saturated: npt.NDArray[np.bool_], thermal_lim: npt.NDArray[np.bool_], supply_lim: npt.NDArray[np.bool_], current: npt.NDArray[np.float64],
+               sat_steps: npt.NDArray[np.int64], lim_steps: npt.NDArray[np.int64], current_sum: npt.NDArray[np.float64]) -> None:
     """Running counters of the controller (saturation %, limiting, mean current)."""
     for i in range(current.shape[0]):
         if saturated[i]:

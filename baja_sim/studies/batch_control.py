@@ -77,7 +77,8 @@ class BatchControl:
         lp = settings.control.law
         sh = settings.control.share
         return cls(lp.law, float(lp.gain_nspm), float(lp.bias), bool(lp.use_damper_velocity),
-                   bool(sh.subtract_passive), bool(sh.dissipative_only), tuple(force_limits_n),
+                   bool(sh.subtract_passive), bool(sh.dissipative_only),
+                   (float(force_limits_n[0]), float(force_limits_n[1])),
                    float(lp.on_damping_nspm), float(lp.off_damping_nspm))
 
 
