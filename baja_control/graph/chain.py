@@ -19,7 +19,7 @@ from baja_control.control.system import SystemController
 from baja_control.damper_controller import DamperController, DamperControllerParams
 from baja_control.damper_controller.controller import InverseModel
 from baja_control.errors import ConfigError
-from baja_control.estimation import StateEstimator, TruthEstimator
+from baja_control.estimation import StateEstimate, StateEstimator, TruthEstimator
 from baja_control.names import ESTIMATORS, Estimator
 from baja_control.params.paths import resolve_config
 from baja_control.vehicle import (ControlGeometry, PassiveDamperModel, VehicleDescription, control_geometry,
@@ -63,7 +63,9 @@ class ControlChain:
                 est = self.estimator.step(frame)
             cmd = self.system.step(est)
             force = cmd.mr_force_axial_n + 100.0
-        else:
+        else:  # no frame to estimate from: the controller's kernel is loaded on a car at rest
+            z = np.zeros(4)
+            self.system.step(StateEstimate(0.0, z, z, z, z, z, 0.0, 0.0, 0.0))
             force = np.full(4, 100.0)
         damper_cmd = self.damper.step(DamperDemand(0.0, 0.0, force, np.full(4, 0.1), np.zeros(4)))
         self.reset()
