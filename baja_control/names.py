@@ -71,8 +71,10 @@ class Plant(StrEnum):
 
 PLANTS: tuple[str, ...] = tuple(m.value for m in Plant)
 #: The plant that simulates each damper mode.
-PLANT_OF_DAMPER: dict[str, str] = {DamperMode.IDEAL.value: Plant.IDEAL.value,
-                                    DamperMode.MODEL.value: Plant.BOUC_WEN.value}
+PLANT_OF_DAMPER: dict[str, str] = {
+    DamperMode.IDEAL.value: Plant.IDEAL.value,
+    DamperMode.MODEL.value: Plant.BOUC_WEN.value,
+}
 
 
 class Estimator(StrEnum):
@@ -97,8 +99,11 @@ class Scenario(StrEnum):
 
 SCENARIOS: tuple[str, ...] = tuple(m.value for m in Scenario)
 #: The handling manoeuvres (a steering input on flat ground).
-HANDLING_MANEUVERS: tuple[str, ...] = (Scenario.SINGLE_LANE_CHANGE.value, Scenario.SLALOM.value,
-                                       Scenario.DOUBLE_LANE_CHANGE.value)
+HANDLING_MANEUVERS: tuple[str, ...] = (
+    Scenario.SINGLE_LANE_CHANGE.value,
+    Scenario.SLALOM.value,
+    Scenario.DOUBLE_LANE_CHANGE.value,
+)
 #: What a gain sweep can run: the ride and the handling manoeuvres.
 SWEEP_TESTS: tuple[str, ...] = (Scenario.RIDE.value, *HANDLING_MANEUVERS)
 

@@ -29,8 +29,9 @@ def curve_row(v: float, dv: npt.NDArray[np.float64], dfc: npt.NDArray[np.float64
 
 
 @njit(cache=True)
-def vertical_force(zsu: float, ru: float, scale: float, dv: npt.NDArray[np.float64],
-                   dfc: npt.NDArray[np.float64], row: int) -> float:
+def vertical_force(
+    zsu: float, ru: float, scale: float, dv: npt.NDArray[np.float64], dfc: npt.NDArray[np.float64], row: int
+) -> float:
     """Vertical passive force [N] (tension +) at the vertical relative velocity ``zsu`` [m/s]
     (extension +): ``k_u * scale * curve(k_u * zsu)`` with the unit's installation ratio
     ``ru`` = k_u [1] and ``scale`` = curve_scale x c_fac [1] (seed eq. 59 subtracts it)."""
@@ -38,9 +39,14 @@ def vertical_force(zsu: float, ru: float, scale: float, dv: npt.NDArray[np.float
 
 
 @njit(cache=True)
-def vertical_forces(zsu: npt.NDArray[np.float64], ru: npt.NDArray[np.float64], scale: float,
-                    dv: npt.NDArray[np.float64], dfc: npt.NDArray[np.float64],
-                    out: npt.NDArray[np.float64]) -> None:
+def vertical_forces(
+    zsu: npt.NDArray[np.float64],
+    ru: npt.NDArray[np.float64],
+    scale: float,
+    dv: npt.NDArray[np.float64],
+    dfc: npt.NDArray[np.float64],
+    out: npt.NDArray[np.float64],
+) -> None:
     """:func:`vertical_force` of every corner into ``out``."""
     for i in range(zsu.shape[0]):
         out[i] = vertical_force(zsu[i], ru[i], scale, dv, dfc, i)

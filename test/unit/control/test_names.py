@@ -33,10 +33,15 @@ def test_every_fixed_law_has_a_code_and_an_expected_force():
 def test_law_codes_are_the_message_mode_codes():
     from baja_msgs.msg import DamperForceDemand as M
 
-    assert names.MODE_CODES == {"passive": M.MODE_PASSIVE, "skyhook": M.MODE_SKYHOOK,
-                                "groundhook": M.MODE_GROUNDHOOK, "hybrid": M.MODE_HYBRID,
-                                "skyhook_2state": M.MODE_SKYHOOK_ON_OFF,
-                                "groundhook_2state": M.MODE_GROUNDHOOK_ON_OFF, "decision": M.MODE_SKYHOOK}
+    assert names.MODE_CODES == {
+        "passive": M.MODE_PASSIVE,
+        "skyhook": M.MODE_SKYHOOK,
+        "groundhook": M.MODE_GROUNDHOOK,
+        "hybrid": M.MODE_HYBRID,
+        "skyhook_2state": M.MODE_SKYHOOK_ON_OFF,
+        "groundhook_2state": M.MODE_GROUNDHOOK_ON_OFF,
+        "decision": M.MODE_SKYHOOK,
+    }
 
 
 def _law(name):
@@ -62,21 +67,23 @@ def test_batch_kernel_gives_each_laws_force(name):
     m = build_model(VehicleParams(), plant="ideal")
     ctl = B.BatchControl.from_settings(_settings(name), force_limits_n=(-1e9, 1e9)).row()
     aux = np.zeros(K.N_AUX)
-    aux[K.A_BODYVZ:K.A_BODYVZ + 4] = ZS
-    aux[K.A_WVEL:K.A_WVEL + 4] = ZU
+    aux[K.A_BODYVZ : K.A_BODYVZ + 4] = ZS
+    aux[K.A_WVEL : K.A_WVEL + 4] = ZU
     zsu = ZS - ZU
-    aux[K.A_SVEL:K.A_SVEL + 4] = zsu  # rel = xmr (eq. 60) = zs - zu here, so both conditions agree
+    aux[K.A_SVEL : K.A_SVEL + 4] = zsu  # rel = xmr (eq. 60) = zs - zu here, so both conditions agree
     out = np.zeros(4)
     B.control_law(ctl, aux, m.P, m.damper_v, m.damper_f, out)
     expected = {**EXPECTED, "skyhook_2state": C_ON * zsu, "groundhook_2state": C_ON * zsu}[name]
-    np.testing.assert_allclose(out * m.P[K.P_RM:K.P_RM + 4], expected, rtol=1e-12)
+    np.testing.assert_allclose(out * m.P[K.P_RM : K.P_RM + 4], expected, rtol=1e-12)
 
 
 def _settings(name):
     from baja_sim.closed_loop import ClosedLoopSettings
 
-    p = SystemControllerParams(law=_law(name).replace(use_damper_velocity=True),
-                               share=MrShareParams(subtract_passive=False, dissipative_only=False))
+    p = SystemControllerParams(
+        law=_law(name).replace(use_damper_velocity=True),
+        share=MrShareParams(subtract_passive=False, dissipative_only=False),
+    )
     return ClosedLoopSettings(control=p, estimator="truth", damper_mode="ideal")
 
 
