@@ -24,8 +24,14 @@ from __future__ import annotations
 
 from numba import njit
 
-# The codes of baja_control.names.LAW_CODES, as constants numba folds into the branches.
-PASSIVE, SKYHOOK, GROUNDHOOK, HYBRID, SKYHOOK_2STATE, GROUNDHOOK_2STATE = 0, 1, 2, 3, 4, 5
+from baja_control.names import LAW_CODES, Law
+
+# The codes of baja_control.names.LAW_CODES as module constants: numba folds them into the branches.
+PASSIVE = LAW_CODES[Law.PASSIVE]
+SKYHOOK = LAW_CODES[Law.SKYHOOK]
+GROUNDHOOK = LAW_CODES[Law.GROUNDHOOK]
+HYBRID = LAW_CODES[Law.HYBRID]
+SKYHOOK_2STATE = LAW_CODES[Law.SKYHOOK_2STATE]
 
 
 @njit(cache=True)
@@ -53,4 +59,4 @@ def law_demand(code: int, zs: float, zu: float, rel: float, gain_nspm: float, bi
         return gain_nspm * (bias * (zs if sky_on else 0.0) + (1.0 - bias) * (-zu if gnd_on else 0.0))
     if code == SKYHOOK_2STATE:
         return (c_on_nspm if sky_on else c_off_nspm) * rel
-    return (c_on_nspm if gnd_on else c_off_nspm) * rel  # GROUNDHOOK_2STATE
+    return (c_on_nspm if gnd_on else c_off_nspm) * rel  # groundhook_2state
