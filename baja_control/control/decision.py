@@ -21,6 +21,7 @@ from dataclasses import dataclass
 
 from baja_control.control.params import DecisionParams
 from baja_control.errors import DataError
+from baja_control.estimation.filters import pole
 from baja_control.names import DecisionMode
 
 RIDE, HANDLING = DecisionMode.RIDE.value, DecisionMode.HANDLING.value
@@ -46,7 +47,7 @@ class DecisionStrategy:
         self.params = params
         self.period_s = period_s
         # First-order low-pass, discretised exactly for a held input.
-        self._alpha = 1.0 - math.exp(-2.0 * math.pi * params.indicator_cutoff_hz * period_s)
+        self._alpha = 1.0 - pole(params.indicator_cutoff_hz, period_s)
         self.reset()
 
     def reset(self) -> None:
