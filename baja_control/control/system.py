@@ -16,13 +16,14 @@ from typing import Any
 import numpy as np
 
 from baja_control.control.decision import RIDE, DecisionStrategy
-from baja_control.control.kernel import corner_commands
+from baja_control.control.kernel import R_GAIN, R_LAW, R_USE_DV, corner_commands, law_row
 from baja_control.control.params import SystemControllerParams
 from baja_control.errors import ConfigError
 from baja_control.names import LAW_CODES, Law
 
 #: Vertical passive damper force [N] (tension +) at the vertical relative velocities [m/s].
 PassiveForceFn = Callable[[np.ndarray], np.ndarray]
+_PASSIVE, _SKYHOOK = float(LAW_CODES[Law.PASSIVE]), float(LAW_CODES[Law.SKYHOOK])
 
 
 @dataclass(frozen=True)
@@ -55,7 +56,10 @@ class SystemController:
         self.period_s = params.period_s
         decides = params.law.law == Law.DECISION
         self.decision = DecisionStrategy(params.decision, params.period_s) if decides else None
-        self._code = LAW_CODES[Law.SKYHOOK] if decides else LAW_CODES[params.law.law]
+        lp = params.law
+        self._row = law_row(LAW_CODES[Law.SKYHOOK] if decides else LAW_CODES[lp.law], lp.gain_nspm, lp.bias,
+                            lp.on_damping_nspm, lp.off_damping_nspm, lp.use_damper_velocity,
+                            params.share.dissipative_only)
 
     def reset(self) -> None:
         if self.decision is not None:
@@ -68,19 +72,20 @@ class SystemController:
     def step(self, est: Any) -> SystemCommand:
         """One period on the estimate ``est`` (a :class:`baja_control.estimation.StateEstimate`)."""
         p = self.params
-        lp = p.law
-        code, gain, mode, use_dv = self._code, lp.gain_nspm, lp.law, lp.use_damper_velocity
-        if self.decision is not None:
+        row = self._row
+        gain, mode = p.law.gain_nspm, p.law.law
+        if self.decision is not None:  # the mode's gain and conditions on skyhook (passive: MR off)
             d = self.decision.step(est.time_s, est.lateral_accel_mps2, est.yaw_rate_radps, est.rack_rate_mps)
-            gain, mode, use_dv = d.gain_nspm, d.mode, d.use_damper_velocity
-            code = LAW_CODES[Law.PASSIVE] if d.mode == RIDE and gain == 0.0 else LAW_CODES[Law.SKYHOOK]
+            gain, mode = d.gain_nspm, d.mode
+            row[R_LAW] = _PASSIVE if d.mode == RIDE and gain == 0.0 else _SKYHOOK
+            row[R_GAIN] = gain
+            row[R_USE_DV] = float(d.use_damper_velocity)
         zsu = est.relative_vertical_velocity_mps
         if p.share.subtract_passive and self.passive_vertical_force is not None:
             passive = np.asarray(self.passive_vertical_force(zsu), dtype=float)
         else:
             passive = np.zeros(4)
         demand, axial = np.empty(4), np.empty(4)
-        corner_commands(code, gain, lp.bias, lp.on_damping_nspm, lp.off_damping_nspm, use_dv,
-                        p.share.dissipative_only, est.body_vertical_velocity_mps, est.wheel_vertical_velocity_mps,
-                        zsu, est.damper_velocity_mps, passive, self.mr_ratio, demand, axial)
+        corner_commands(row, est.body_vertical_velocity_mps, est.wheel_vertical_velocity_mps, zsu,
+                        est.damper_velocity_mps, passive, self.mr_ratio, demand, axial)
         return SystemCommand(float(est.time_s), demand, passive, axial, mode, float(gain))

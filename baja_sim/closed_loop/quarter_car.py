@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from baja_control.control.kernel import corner_command
+from baja_control.control.kernel import corner_command, law_row
 from baja_control.control.params import LawParams
 from baja_control.errors import ConfigError
 from baja_control.names import FIXED_LAWS, LAW_CODES, Law
@@ -23,7 +23,8 @@ class QuarterCarController:
             raise ConfigError(f"quarter car: --control decision needs lateral signals; expected "
                               f"{'|'.join(FIXED_LAWS)}")
         self.law = law
-        self.code = LAW_CODES[law.law]
+        self._row = law_row(LAW_CODES[law.law], law.gain_nspm, law.bias, law.on_damping_nspm, law.off_damping_nspm,
+                            False, False)
         self.cs = float(passive_damping_nspm)
         self.period_s = period_s
 
@@ -31,7 +32,5 @@ class QuarterCarController:
         zs = float(sample["sprung_velocity_mps"])
         zu = float(sample["unsprung_velocity_mps"])
         zsu = float(sample["stroke_velocity_mps"])
-        lp = self.law
-        _demand, share = corner_command(self.code, lp.gain_nspm, lp.bias, lp.on_damping_nspm, lp.off_damping_nspm,
-                                        False, False, zs, zu, zsu, zsu, self.cs * zsu, 1.0)
+        _demand, share = corner_command(self._row, zs, zu, zsu, zsu, self.cs * zsu, 1.0)
         return share

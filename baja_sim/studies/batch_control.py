@@ -34,15 +34,15 @@ from typing import Sequence
 import numpy as np
 from numba import njit, prange
 
-from baja_control.control.kernel import corner_command
+from baja_control.control.kernel import N_LAW, corner_command, law_row
 from baja_control.control.passive import vertical_force
 from baja_control.errors import ConfigError, ModelInputError
 from baja_control.names import LAW_CODES, DamperMode, Estimator, Plant
 from baja_sim.vehicle import kernel as K
 
-# columns of the per-run control row
-C_LAW, C_GAIN, C_BIAS, C_USE_DV, C_SUB_PASSIVE, C_DISSIPATIVE, C_LO, C_HI, C_CON, C_COFF = range(10)
-N_CTL = 10
+# columns of the per-run control row: the car side's law row, then the passive subtraction and the limits
+C_SUB_PASSIVE, C_LO, C_HI = range(N_LAW, N_LAW + 3)
+N_CTL = N_LAW + 3
 
 
 @dataclass(frozen=True)
@@ -62,9 +62,9 @@ class BatchControl:
     def row(self) -> np.ndarray:
         if self.law not in LAW_CODES:
             raise ConfigError(f"batch control: law = {self.law!r}; expected one of {list(LAW_CODES)}")
-        return np.array([LAW_CODES[self.law], self.gain_nspm, self.bias, float(self.use_damper_velocity),
-                         float(self.subtract_passive), float(self.dissipative_only), *self.force_limits_n,
-                         self.on_damping_nspm, self.off_damping_nspm])
+        law = law_row(LAW_CODES[self.law], self.gain_nspm, self.bias, self.on_damping_nspm, self.off_damping_nspm,
+                      self.use_damper_velocity, self.dissipative_only)
+        return np.concatenate([law, [float(self.subtract_passive), *self.force_limits_n]])
 
     @classmethod
     def from_settings(cls, settings, force_limits_n: tuple[float, float] = (-2600.0, 2300.0)) -> "BatchControl":
@@ -88,17 +88,13 @@ def control_law(ctl, aux, P, dv, dfc, out):
     (:func:`baja_control.control.kernel.corner_command`, the passive force of
     :func:`baja_control.control.passive.vertical_force`) on the true states, clipped to the
     ideal limits."""
-    code = int(ctl[C_LAW])
-    use_dv = ctl[C_USE_DV] > 0.5
-    dissipative = ctl[C_DISSIPATIVE] > 0.5
     scale = P[K.P_DSCALE]
     for i in range(4):
         zs = aux[K.A_BODYVZ + i]
         zu = aux[K.A_WVEL + i]
         zsu = zs - zu
         passive = vertical_force(zsu, P[K.P_RU + i], scale, dv, dfc, i) if ctl[C_SUB_PASSIVE] > 0.5 else 0.0
-        _demand, axial = corner_command(code, ctl[C_GAIN], ctl[C_BIAS], ctl[C_CON], ctl[C_COFF], use_dv,
-                                        dissipative, zs, zu, zsu, aux[K.A_SVEL + i], passive, P[K.P_RM + i])
+        _demand, axial = corner_command(ctl, zs, zu, zsu, aux[K.A_SVEL + i], passive, P[K.P_RM + i])
         out[i] = min(max(axial, ctl[C_LO]), ctl[C_HI])
 
 
