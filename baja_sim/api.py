@@ -29,6 +29,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from baja_control.errors import ConfigError
+from baja_control.names import DAMPER_MODES, ESTIMATORS, SWEEP_LAWS, SWEEP_TESTS
 from baja_sim.studies.grid import SweepPoint
 
 if TYPE_CHECKING:
@@ -42,9 +43,9 @@ if TYPE_CHECKING:
     from baja_sim.vehicle_params import VehicleParams
 
 #: Tests a sweep can run: the ride, or one of the handling manoeuvres.
-TESTS = ("ride", "single_lane_change", "slalom", "double_lane_change")
+TESTS = SWEEP_TESTS
 #: Laws a sweep can run (a gain axis makes sense for them).
-SWEEP_CONTROLS = ("skyhook", "groundhook", "hybrid")
+SWEEP_CONTROLS = SWEEP_LAWS
 
 
 # ----------------------------------------------------------------------------- specs
@@ -148,10 +149,10 @@ class SweepSpec:
             raise ConfigError(f"sweep: test = {self.test!r}; expected one of {list(TESTS)}")
         if self.control not in SWEEP_CONTROLS:
             raise ConfigError(f"sweep: control = {self.control!r}; expected one of {list(SWEEP_CONTROLS)}")
-        if self.damper not in ("ideal", "model"):
-            raise ConfigError(f"sweep: damper = {self.damper!r}; expected 'ideal' or 'model'")
-        if self.estimator not in ("truth", "sensors"):
-            raise ConfigError(f"sweep: estimator = {self.estimator!r}; expected 'truth' or 'sensors'")
+        if self.damper not in DAMPER_MODES:
+            raise ConfigError(f"sweep: damper = {self.damper!r}; expected one of {list(DAMPER_MODES)}")
+        if self.estimator not in ESTIMATORS:
+            raise ConfigError(f"sweep: estimator = {self.estimator!r}; expected one of {list(ESTIMATORS)}")
         for c in self.c_facs:
             if not 0.0 <= c <= 1.0:
                 raise ConfigError(f"sweep: c_fac {c!r}; expected 0 <= c_fac <= 1")
@@ -271,7 +272,7 @@ def control_settings(
     damper = load_params(f, DamperControllerParams, "damper_controller")
     sensors = load_params(f, SensorParams, "sensor_emulator")
     law = law_params(choice, control.law)
-    if handling and choice.gain_nspm is None and choice.law in ("skyhook", "groundhook", "hybrid"):
+    if handling and choice.gain_nspm is None and choice.law in SWEEP_LAWS:
         law = law.replace(gain_nspm=control.decision.handling_gain_nspm)
     if handling:
         law = law.replace(use_damper_velocity=True)
@@ -304,10 +305,10 @@ def closed_loop_controller(
         return None, "ideal"
     from baja_control.damper import seed_polynomial_model
     from baja_sim.closed_loop import ClosedLoopController
-    from baja_sim.closed_loop.loop import PLANT_OF_MODE
+    from baja_control.names import PLANT_OF_DAMPER
     from baja_sim.vehicle.model import build_model
 
-    plant = PLANT_OF_MODE[control.damper_mode]
+    plant = PLANT_OF_DAMPER[control.damper_mode]
     return ClosedLoopController(control, build_model(vehicle, plant=plant), vehicle, seed_polynomial_model()), plant
 
 

@@ -19,12 +19,11 @@ from baja_control.control.system import SystemController
 from baja_control.damper_controller import DamperController, DamperControllerParams
 from baja_control.damper_controller.controller import InverseModel
 from baja_control.errors import ConfigError
-from baja_control.estimation import StateEstimator, TruthEstimator
+from baja_control.estimation import StateEstimate, StateEstimator, TruthEstimator
+from baja_control.names import ESTIMATORS, Estimator
 from baja_control.params.paths import resolve_config
 from baja_control.vehicle import (ControlGeometry, PassiveDamperModel, VehicleDescription, control_geometry,
                                   load_vehicle_description)
-
-ESTIMATORS = ("sensors", "truth")
 
 
 @dataclass
@@ -64,7 +63,9 @@ class ControlChain:
                 est = self.estimator.step(frame)
             cmd = self.system.step(est)
             force = cmd.mr_force_axial_n + 100.0
-        else:
+        else:  # no frame to estimate from: the controller's kernel is loaded on a car at rest
+            z = np.zeros(4)
+            self.system.step(StateEstimate(0.0, z, z, z, z, z, 0.0, 0.0, 0.0))
             force = np.full(4, 100.0)
         damper_cmd = self.damper.step(DamperDemand(0.0, 0.0, force, np.full(4, 0.1), np.zeros(4)))
         self.reset()
@@ -82,7 +83,7 @@ class WarmUp:
 
 
 def build_chain(vehicle: VehicleDescription, control: SystemControllerParams | None = None,
-                damper: DamperControllerParams | None = None, estimator: str = "sensors",
+                damper: DamperControllerParams | None = None, estimator: str = Estimator.SENSORS.value,
                 inverse_model: InverseModel | None = None) -> ControlChain:
     """The control chain for ``vehicle``.
 
@@ -104,7 +105,7 @@ def build_chain(vehicle: VehicleDescription, control: SystemControllerParams | N
         inverse_model = seed_polynomial_model()
     geo = control_geometry(vehicle)
     period = control.period_s
-    est = (StateEstimator(control.estimator, geo, period) if estimator == "sensors" else TruthEstimator(period))
+    est = (StateEstimator(control.estimator, geo, period) if estimator == Estimator.SENSORS else TruthEstimator(period))
     passive = PassiveDamperModel(vehicle)
     system = SystemController(control, geo.damper_ratio, passive)
     dc = DamperController(damper, inverse_model, rating=vehicle.mr_damper)

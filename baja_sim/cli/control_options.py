@@ -16,12 +16,14 @@ if TYPE_CHECKING:
     from baja_sim.api import ControlChoice
     from baja_sim.closed_loop import ClosedLoopSettings
 
-CONTROLS = ("passive", "skyhook", "groundhook", "hybrid", "skyhook_2state", "groundhook_2state", "decision")
+from baja_control.names import DAMPER_MODES, ESTIMATORS, FIXED_LAWS, LAWS
+
+CONTROLS = LAWS
 
 
 def add_control_arguments(parser: argparse.ArgumentParser, quarter_car: bool = False) -> None:
     g = parser.add_argument_group("semi-active control")
-    choices = tuple(c for c in CONTROLS if not (quarter_car and c == "decision"))
+    choices = FIXED_LAWS if quarter_car else CONTROLS
     g.add_argument("--control", default=None, choices=choices,
                    help="control law; default: no controller (the passive car, MR dampers off)")
     g.add_argument("--gain", type=float, default=None,
@@ -29,9 +31,9 @@ def add_control_arguments(parser: argparse.ArgumentParser, quarter_car: bool = F
     g.add_argument("--bias", type=float, default=None, help="hybrid bias a, 0..1 (eq. 8; 1 = skyhook)")
     if quarter_car:
         return
-    g.add_argument("--damper", default="ideal", choices=("ideal", "model"),
+    g.add_argument("--damper", default="ideal", choices=DAMPER_MODES,
                    help="ideal: demanded MR forces delivered; model: Bouc-Wen plant, polynomial inverse (seed Ch. 5.2.3)")
-    g.add_argument("--estimator", default="sensors", choices=("truth", "sensors"),
+    g.add_argument("--estimator", default="sensors", choices=ESTIMATORS,
                    help="controller inputs: true states or the emulated Table 4-2 sensors + estimator")
     g.add_argument("--control-config", default=None,
                    help="control parameter file (default: control.yaml of the configuration directory)")

@@ -25,6 +25,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
+from baja_control.names import DamperMode, Estimator
 from baja_sim.api import (SWEEP_CONTROLS, TESTS, RunResult, SweepSpec, control_settings, handling_summary, load_vehicle,
                           ride_summary, run_handling, run_ride, with_c_fac)
 from baja_sim.studies.grid import SweepPoint
@@ -60,7 +61,7 @@ def run_point(spec: SweepSpec, point: SweepPoint) -> RunResult:
 
 
 def uses_kernel(spec: SweepSpec) -> bool:
-    return spec.damper == "ideal" and spec.estimator == "truth"
+    return spec.damper == DamperMode.IDEAL and spec.estimator == Estimator.TRUTH
 
 
 def evaluate_points(spec: SweepSpec, points: Sequence[SweepPoint], keep_traces: bool | None = None) -> list[dict]:
