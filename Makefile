@@ -73,7 +73,8 @@ test: setup $(STATE) lint
 	$(PY) -m pytest test $(PYTEST_ARGS); rc=$$?; \
 	  if [ $$rc -eq 5 ]; then echo "pytest collected no tests: failing" >&2; exit 1; fi; exit $$rc
 
-# Static checks: the architecture contracts (.importlinter: baja_control never imports baja_sim).
+# Static checks: the architecture contracts (.importlinter: baja_control never imports baja_sim;
+# nothing outside baja_sim.cli imports the command line).
 lint: setup
 	$(VENV)/bin/lint-imports --no-cache
 

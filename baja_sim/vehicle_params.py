@@ -165,8 +165,8 @@ class IntegrationParams(Params):
     step_s: float = param(
         0.001, unit="s", lo=1.0e-5, hi=0.001,
         source="assumption: RK4 with 1 ms is within 0.1 % of 0.5 ms on the Belgian-block ride "
-               "metrics and stable for the front-wheel slip dynamics at the slip speed floor; "
-               "issue 4 requires <= 1 ms (seed ADAMS used 2 ms)")
+               "metrics and stable for the front-wheel slip dynamics at the slip speed floor "
+               "(seed ADAMS used 2 ms)")
     slip_speed_floor_mps: float = param(
         3.0, unit="m/s", lo=0.1, hi=10.0,
         source="assumption: lower bound of the speed in the slip definitions (keeps slip finite "

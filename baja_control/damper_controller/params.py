@@ -21,7 +21,7 @@ class WatchdogParams(Params):
 
     fail_safe_mode: str = param(
         "soft", unit="", choices=FAIL_SAFE_MODES,
-        source="issue 5: 0 A = soft (the 0 A passive force, seed Ch. 5.4 ride mode) or a "
+        source="assumption: 0 A = soft (the 0 A passive force, seed Ch. 5.4 ride mode) or a "
                "fixed 'handling' current (seed Ch. 5.4: constant current for handling)")
     handling_current_a: float = param(
         0.5, unit="A", lo=0.0, hi=2.0,

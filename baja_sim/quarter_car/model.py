@@ -18,11 +18,11 @@ from baja_sim.vehicle_params import GRAVITY_MPS2
 class QuarterCarParams(Params):
     """Quarter-car parameters; defaults are the CLI's (a generic passenger-car corner)."""
 
-    sprung_mass_kg: float = param(250.0, unit="kg", lo=1.0, hi=5000.0, source="issue 4 CLI default (quarter of a car body)")
-    unsprung_mass_kg: float = param(35.0, unit="kg", lo=0.1, hi=1000.0, source="issue 4 CLI default")
-    spring_stiffness_npm: float = param(16000.0, unit="N/m", lo=0.0, hi=1e7, source="issue 4 CLI default")
-    tyre_stiffness_npm: float = param(160000.0, unit="N/m", lo=1.0, hi=1e8, source="issue 4 CLI default")
-    damping_nspm: float = param(1000.0, unit="N s/m", lo=0.0, hi=1e6, source="issue 4 CLI default")
+    sprung_mass_kg: float = param(250.0, unit="kg", lo=1.0, hi=5000.0, source="assumption: a quarter of a generic passenger-car body (CLI default)")
+    unsprung_mass_kg: float = param(35.0, unit="kg", lo=0.1, hi=1000.0, source="assumption: a generic passenger-car corner (CLI default)")
+    spring_stiffness_npm: float = param(16000.0, unit="N/m", lo=0.0, hi=1e7, source="assumption: a generic passenger-car corner (CLI default)")
+    tyre_stiffness_npm: float = param(160000.0, unit="N/m", lo=1.0, hi=1e8, source="assumption: a generic passenger-car corner (CLI default)")
+    damping_nspm: float = param(1000.0, unit="N s/m", lo=0.0, hi=1e6, source="assumption: a generic passenger-car corner (CLI default)")
     tyre_damping_nspm: float = param(0.0, unit="N s/m", lo=0.0, hi=1e6, source="assumption: tyre damping neglected (seed Fig. 2-2 shows c_t; 0 by default)")
     step_s: float = param(0.001, unit="s", lo=1e-5, hi=0.01, source="assumption: RK4, 1 ms (wheel hop ~11 Hz)")
 

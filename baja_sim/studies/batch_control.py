@@ -104,8 +104,8 @@ def control_kinematics(x, P, A, aux):
     alone, with the plant's kinematic functions (:func:`baja_sim.vehicle.kernel.wheel_point`,
     ``installation``, ``wheel_centre_velocity_body``, ``body_point_vertical_velocity``: the
     same bits as :func:`baja_sim.vehicle.kernel.derivatives`) but without the forces, the mass
-    matrix and the tyres: a full derivative evaluation per control period was 1 in 41 of the
-    kernel's work. ``A``: (3, 3) work array.
+    matrix and the tyres (a full derivative evaluation per control period would cost about 1/40
+    of the kernel's work). ``A``: (3, 3) work array.
     """
     K._rot(x[3], x[4], x[5], A)
     p, q, r = x[9], x[10], x[11]

@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 from scipy.optimize import brentq
@@ -20,8 +19,6 @@ from scipy.optimize import brentq
 from baja_control.errors import ModelInputError
 from baja_sim.vehicle import kernel as K
 from baja_sim.vehicle_params import GRAVITY_MPS2, VehicleParams
-
-CONFIG_DIR = Path(__file__).resolve().parents[2] / "config"
 
 
 @dataclass(frozen=True)
