@@ -94,7 +94,7 @@ class DaqDbc:
 
         self.path = str(path)
         try:
-            db = cantools.database.load_file(self.path, database_format="dbc", strict=True)
+            db: Any = cantools.database.load_file(self.path, database_format="dbc", strict=True)
         except FileNotFoundError:
             raise ConfigError(f"{self.path}: DBC file not found") from None
         except Exception as exc:  # noqa: BLE001 - cantools raises several parser errors
@@ -194,7 +194,8 @@ class DaqDbc:
         for fld, specs in self.signals.items():
             if fld not in values:
                 raise ModelInputError(f"logger cycle: field '{fld}' missing; expected all of {list(self.signals)}")
-            vals = [values[fld]] if isinstance(values[fld], (int, float)) else list(values[fld])  # type: ignore[arg-type]
+            given: Any = values[fld]
+            vals: list[Any] = [given] if isinstance(given, (int, float)) else list(given)
             if len(vals) != len(specs):
                 raise ModelInputError(f"logger cycle: field '{fld}' has {len(vals)} values; expected {len(specs)}")
             for spec, v in zip(specs, vals):

@@ -1,0 +1,236 @@
+"""daq_bridge node: CAN logger frames -> sensors/daq (DaqSample), or the per-sensor topics.
+
+A thin adapter over :class:`~baja_control.drivers.daq_decoder.DaqDecoder` (frames of
+``config/can/daq_logger.dbc``): one reader thread blocks on the CAN bus and hands every
+frame to the core with its reception time on this node's clock; each sample the core
+completes (the 13 frames of one logger cycle, checked) is published at once from that
+thread, stamped with the logger's sample time mapped onto this node's clock (the offset
+rule in :mod:`baja_control.drivers.daq_decoder`). ``graph.output``: ``daq`` — one
+``sensors/daq`` message per sample (the controllers' default input); ``per_sensor`` —
+``sensors/suspension``, ``sensors/accelerometers``, ``imu/data``, ``gyro/data`` and
+``sensors/extra`` (the speeds), one stamp.
+
+Every bad frame or cycle is counted by kind; each kind logs one line (the first at once,
+then at most one a second with the number since). ``/diagnostics`` at
+``graph.status_rate_hz``: OK while samples arrive and nothing went wrong in the last
+period, WARN with what went wrong (or before the first sample), ERROR while stale (no
+complete sample for ``stale_timeout_s``: the damper controller's watchdog is then
+commanding its fail-safe). A bus that cannot be opened is tried again every
+``graph.bus_retry_period_s`` (ERROR meanwhile).
+
+Publishers offer reliable QoS (the recorder keeps everything); the controllers subscribe
+best effort.
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from typing import Any, Callable
+
+from baja_msgs.msg import Accelerometers, DaqSample, SuspensionSensors
+from builtin_interfaces.msg import Time
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from sensor_msgs.msg import Imu, JointState
+
+from baja_control.drivers.bus import open_bus
+from baja_control.drivers.daq_decoder import DaqDecoder, DaqSampleData
+from baja_control.drivers.daq_frames import DaqDbc
+from baja_control.drivers.daq_params import DaqBridgeNodeParams, DaqBridgeParams
+from baja_control.errors import ConfigError
+from baja_control.graph.topics import ACCELEROMETERS, DAQ, DIAGNOSTICS, EXTRA, GYRO, IMU, SUSPENSION
+from baja_control.nodes.convert import frame_to_daq, frame_to_extra, frame_to_msgs
+from baja_control.nodes.diagnostics import diagnostic_array
+from baja_control.nodes.params_bridge import ParamsNode, run_node
+from baja_control.nodes.qos import qos_for
+from baja_control.params.paths import resolve_config
+from baja_control.sensing import SensorFrame
+
+#: Longest the reader blocks on the bus when nothing is due [s] (how soon it sees a stop).
+IDLE_WAIT_S = 0.1
+#: Least time between two log lines of one problem kind [s].
+LOG_INTERVAL_S = 1.0
+
+
+def sample_frame(sample: DaqSampleData) -> SensorFrame:
+    """The decoded sample as the controllers' SensorFrame (time = the stamp [s])."""
+    v = sample.values
+    return SensorFrame(
+        time_s=sample.stamp_ns * 1e-9, body_accel_mps2=v["body_accel_mps2"], wheel_accel_mps2=v["wheel_accel_mps2"],
+        damper_pot_m=v["damper_pot_m"], rack_pot_m=float(v["rack_pot_m"]), gyro_radps=v["gyro_radps"],
+        imu_euler_rad=v["imu_euler_rad"], imu_rate_radps=v["imu_rate_radps"], imu_accel_mps2=v["imu_accel_mps2"],
+        vbox_speed_mps=float(v["vbox_speed_mps"]), cvt_secondary_speed_radps=float(v["cvt_secondary_speed_radps"]))
+
+
+def stamp_of(ns: int) -> Time:
+    """Nanoseconds -> builtin_interfaces/Time, exact."""
+    sec, nanosec = divmod(max(int(ns), 0), 1_000_000_000)
+    return Time(sec=sec, nanosec=nanosec)
+
+
+class DaqBridgeNode(ParamsNode[DaqBridgeNodeParams]):
+    #: The python-can interface used whatever ``bus.interface`` says (the HIL rig needs the
+    #: in-process ``virtual`` one); None: the parameter's.
+    bus_interface: str | None = None
+
+    def __init__(self, sample_sink: Callable[[DaqSample, DaqSampleData], None] | None = None) -> None:
+        super().__init__("daq_bridge", DaqBridgeNodeParams)
+        p = self.params
+        dbc = DaqDbc(resolve_config(p.dbc_file, "dbc_file"))
+        self.decoder = DaqDecoder(p.narrow(DaqBridgeParams), dbc)
+        #: Called with every published sample (the HIL rig records them); None: nothing.
+        self.sample_sink = sample_sink
+        self.interface = self.bus_interface or p.bus.interface
+        self.bus_label = f"{self.interface}/{p.bus.channel}"
+        self.per_sensor = p.graph.output == "per_sensor"
+        self._lock = threading.Lock()  # the core: the reader thread and the status timer
+        if self.per_sensor:
+            self._pubs: dict[str, Any] = {
+                t.name: self.create_publisher(cls, t.name, qos_for(t))
+                for t, cls in ((SUSPENSION, SuspensionSensors), (ACCELEROMETERS, Accelerometers), (IMU, Imu),
+                               (GYRO, Imu), (EXTRA, JointState))}
+        else:
+            self._daq_pub = self.create_publisher(DaqSample, DAQ.name, qos_for(DAQ))
+        self._diag_pub = self.create_publisher(DiagnosticArray, DIAGNOSTICS.name, qos_for(DIAGNOSTICS))
+        self._logged: dict[str, tuple[float, int]] = {}  # kind -> (last log time, lines held back since)
+        self._reported_bad = 0
+        self.bus: Any = None
+        self._bus_error = ""
+        self._stop = threading.Event()
+        self._thread: threading.Thread | None = None
+        self._open_bus()
+        self._retry = self.create_timer(p.graph.bus_retry_period_s, self._open_bus)
+        if self.bus is not None:
+            self._retry.cancel()
+        self.create_timer(1.0 / p.graph.status_rate_hz, self._publish_diagnostics)
+        self._warm_up()
+
+    def _warm_up(self) -> None:
+        """First-use costs (message type support, serialisers, the first log record) paid now."""
+        from rclpy.serialization import serialize_message
+
+        serialize_message(DaqSample())
+        serialize_message(self._diagnostics_message())
+        self.get_logger().info(f"ready: {self.bus_label}, DBC {self.decoder.dbc.path}, output {self.params.graph.output}, "
+                               f"logger period {self.decoder.dbc.period_s * 1e3:g} ms")
+
+    def _open_bus(self) -> None:
+        if self.bus is not None:
+            return
+        try:
+            self.bus = open_bus(self.params.bus, self.interface)
+        except ConfigError as exc:
+            self._bus_error = str(exc)
+            self.get_logger().error(f"{exc}; retrying every {self.params.graph.bus_retry_period_s} s",
+                                    throttle_duration_sec=10.0)
+            return
+        self._bus_error = ""
+        if hasattr(self, "_retry"):
+            self._retry.cancel()
+            self.get_logger().info(f"CAN bus {self.bus_label} open")
+        self._thread = threading.Thread(target=self._read, name="daq_bridge_reader", daemon=True)
+        self._thread.start()
+
+    def _now_ns(self) -> int:
+        return int(self.get_clock().now().nanoseconds)
+
+    # -- the reader thread -------------------------------------------------------------
+    def _read(self) -> None:
+        import can
+
+        bus, dec = self.bus, self.decoder
+        while not self._stop.is_set():
+            deadline = dec.next_deadline_ns()
+            wait = IDLE_WAIT_S if deadline is None else min(max((deadline - self._now_ns()) * 1e-9, 0.0), IDLE_WAIT_S)
+            try:
+                msg = bus.recv(timeout=wait)
+            except (can.CanError, OSError) as exc:
+                self._bus_error = f"receive failed: {(str(exc).splitlines() or [type(exc).__name__])[0]}"
+                time.sleep(IDLE_WAIT_S)
+                continue
+            now = self._now_ns()
+            with self._lock:
+                if msg is None:
+                    dec.tick(now)
+                    sample = None
+                else:
+                    sample = dec.receive(msg.arbitration_id, msg.data, now, is_extended=msg.is_extended_id,
+                                         is_remote=msg.is_remote_frame, is_error=msg.is_error_frame)
+            if sample is not None:
+                self._publish(sample)
+            if dec.problems:
+                self._log_problems()
+
+    def _publish(self, sample: DaqSampleData) -> None:
+        frame = sample_frame(sample)
+        stamp = stamp_of(sample.stamp_ns)
+        msg = frame_to_daq(frame, stamp)
+        msg.channel_status = int(sample.channel_status)
+        if self.per_sensor:
+            susp, acc, imu, gyro = frame_to_msgs(frame, stamp)
+            for name, m in ((SUSPENSION.name, susp), (ACCELEROMETERS.name, acc), (IMU.name, imu), (GYRO.name, gyro),
+                            (EXTRA.name, frame_to_extra(frame, stamp))):
+                self._pubs[name].publish(m)
+        else:
+            self._daq_pub.publish(msg)
+        if self.sample_sink is not None:
+            self.sample_sink(msg, sample)
+
+    def _log_problems(self) -> None:
+        """One line per problem kind: the first at once, then at most one per LOG_INTERVAL_S."""
+        now = time.monotonic()
+        while True:
+            with self._lock:
+                if not self.decoder.problems:
+                    return
+                problem = self.decoder.problems.popleft()
+            last, held = self._logged.get(problem.kind, (-1e9, 0))
+            if now - last < LOG_INTERVAL_S:
+                self._logged[problem.kind] = (last, held + 1)
+                continue
+            more = f" (+{held} more since)" if held else ""
+            self._logged[problem.kind] = (now, 0)
+            self.get_logger().warning(f"{problem.text}{more}")
+
+    # -- status -----------------------------------------------------------------------
+    def _publish_diagnostics(self) -> None:
+        self._diag_pub.publish(self._diagnostics_message())
+
+    def _diagnostics_message(self) -> DiagnosticArray:
+        with self._lock:
+            c = self.decoder.counters
+            values: dict[str, Any] = dict(vars(c))
+            stale, started = self.decoder.stale, self.decoder.has_samples
+            offset = self.decoder.mapper.offset_ns
+        bad = c.bad()
+        if self._bus_error:
+            level, message = DiagnosticStatus.ERROR, f"CAN bus: {self._bus_error}"
+        elif stale:
+            level, message = DiagnosticStatus.ERROR, (f"stale: no complete logger sample for more than "
+                                                      f"{self.params.stale_timeout_s * 1e3:.0f} ms")
+        elif not started:
+            level, message = DiagnosticStatus.WARN, "waiting for the first complete logger sample"
+        elif bad > self._reported_bad:
+            new = {k: v for k, v in values.items() if k not in ("frames", "samples") and v}
+            level, message = DiagnosticStatus.WARN, f"bad frames or cycles since start: {new}"
+        else:
+            level, message = DiagnosticStatus.OK, "OK: logger samples arriving"
+        self._reported_bad = bad
+        values["offset_s"] = None if offset is None else offset * 1e-9
+        return diagnostic_array(self.get_clock().now().to_msg(), f"{self.get_name()}: CAN logger",
+                                f"data logger on {self.bus_label}", level, message, values)
+
+    def close(self) -> None:
+        self._stop.set()
+        if self._thread is not None:
+            self._thread.join(timeout=1.0)
+        if self.bus is not None:
+            self.bus.shutdown()
+
+
+def main(args: list[str] | None = None) -> int:
+    return run_node(DaqBridgeNode, args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
