@@ -23,6 +23,7 @@ NODE_PARAMS: dict[str, str] = {
     "damper_controller": "baja_control.graph.node_params:DamperControllerNodeParams",
     "recorder": "baja_control.graph.node_params:RecorderParams",
     "damper_driver": "baja_control.drivers.params:DamperDriverNodeParams",
+    "daq_bridge": "baja_control.drivers.daq_params:DaqBridgeNodeParams",
 }
 
 
