@@ -48,8 +48,14 @@ import numpy as np
 import numpy.typing as npt
 
 from baja_control.drivers.checksum import counter_step
-from baja_control.drivers.daq_frames import (CONTROL_FIELDS, STATUS_BITS, STATUS_SIGNAL, TIME_MESSAGE, DaqDbc,
-                                             DecodedFrame)
+from baja_control.drivers.daq_frames import (
+    CONTROL_FIELDS,
+    STATUS_BITS,
+    STATUS_SIGNAL,
+    TIME_MESSAGE,
+    DaqDbc,
+    DecodedFrame,
+)
 from baja_control.drivers.daq_params import DaqBridgeParams
 from baja_control.errors import CanFrameError
 
@@ -177,7 +183,7 @@ class DaqDecoder:
         self.stale = False
         self._cycle_timeout_ns = int(params.cycle_timeout_s * 1e9)
         self._stale_ns = int(params.stale_timeout_s * 1e9)
-        self._period_ns = int(round(dbc.period_s * 1e9))
+        self._period_ns = round(dbc.period_s * 1e9)
         self._tol_ns = int(params.rate_tolerance_s * 1e9)
 
     # -- input ------------------------------------------------------------------------
@@ -274,7 +280,7 @@ class DaqDecoder:
         c = self.counters
         time_frame = cycle.frames[TIME_MESSAGE]
         ticks = self.dbc.timestamp_ticks(time_frame)
-        logger_ns = int(round(self._unwrap(ticks) * self.dbc.timestamp_tick_s * 1e9))
+        logger_ns = round(self._unwrap(ticks) * self.dbc.timestamp_tick_s * 1e9)
         resets = self.mapper.resets
         stamp = self.mapper.map(logger_ns, cycle.time_rx_ns if cycle.time_rx_ns is not None else rx_ns)
         if self.mapper.resets != resets:

@@ -16,9 +16,10 @@ NOT_MEASURED code (the speeds), which is sent as that code.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Mapping, Sequence
+from typing import Any
 
 from baja_control.drivers.checksum import frame_crc
 from baja_control.errors import CanFrameError, ConfigError, FileFormatError, ModelInputError, brief
@@ -239,4 +240,4 @@ class DaqDbc:
 
     def timestamp_ticks(self, frame: DecodedFrame) -> int:
         """The DaqTime frame's timestamp in ticks (exact integer)."""
-        return int(round(frame.values[TIMESTAMP_SIGNAL] / self.timestamp_tick_s))
+        return round(frame.values[TIMESTAMP_SIGNAL] / self.timestamp_tick_s)

@@ -28,9 +28,11 @@ class DaqBridgeParams(Params):
     dbc_file: str = param("can/daq_logger.dbc", unit="",
                           source="config/can/daq_logger.dbc: the logger's frames (the project's design)")
     cycle_timeout_s: float = param(
-        0.005, unit="s", lo=0.0005, hi=0.05,
-        source="assumption: the 13 frames of a cycle take ~1.7 ms at 1 Mbit/s; a cycle still missing frames "
-               "half a period (10 ms, DBC) after its first frame is incomplete")
+        0.02, unit="s", lo=0.0005, hi=0.1,
+        source="assumption: a cycle still missing frames 2 logger periods (10 ms, DBC) after its first frame is "
+               "incomplete (a logger that stopped mid-cycle); the 13 frames take ~1.7 ms at 1 Mbit/s, and the next "
+               "cycle's first frame closes an incomplete cycle sooner. Longer than a period, so a sender's pause "
+               "between the frames of one cycle does not split it")
     stale_timeout_s: float = param(
         0.05, unit="s", lo=0.005, hi=5.0,
         source="assumption: 5 logger periods without a complete sample = the logger's data are stale "

@@ -2,7 +2,7 @@
 
 A thin adapter over :class:`~baja_control.drivers.daq_decoder.DaqDecoder` (frames of
 ``config/can/daq_logger.dbc``): one reader thread blocks on the CAN bus and hands every
-frame to the core with its reception time on this node's clock; each sample the core
+frame to the core with its reception time on this node's clock (:func:`reception_ns`); each sample the core
 completes (the 13 frames of one logger cycle, checked) is published at once from that
 thread, stamped with the logger's sample time mapped onto this node's clock (the offset
 rule in :mod:`baja_control.drivers.daq_decoder`). ``graph.output``: ``daq`` — one
@@ -26,9 +26,9 @@ from __future__ import annotations
 
 import threading
 import time
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
-from baja_msgs.msg import Accelerometers, DaqSample, SuspensionSensors
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from sensor_msgs.msg import Imu, JointState
@@ -45,6 +45,7 @@ from baja_control.nodes.params_bridge import ParamsNode, run_node
 from baja_control.nodes.qos import qos_for
 from baja_control.params.paths import resolve_config
 from baja_control.sensing import SensorFrame
+from baja_msgs.msg import Accelerometers, DaqSample, SuspensionSensors
 
 #: Longest the reader blocks on the bus when nothing is due [s] (how soon it sees a stop).
 IDLE_WAIT_S = 0.1
@@ -66,6 +67,19 @@ def stamp_of(ns: int) -> Time:
     """Nanoseconds -> builtin_interfaces/Time, exact."""
     sec, nanosec = divmod(max(int(ns), 0), 1_000_000_000)
     return Time(sec=sec, nanosec=nanosec)
+
+
+def reception_ns(msg: Any, now_ns: int) -> int:
+    """When ``msg`` was received [ns]: the interface's own timestamp (SocketCAN: the kernel's
+    reception time; python-can's virtual bus: the sending time), both on the system clock, when
+    it is plausible (within the last second); else ``now_ns``, the time it was read. So a pause of
+    this thread between the frames of one cycle neither splits the cycle nor delays its stamp."""
+    ts = getattr(msg, "timestamp", None)
+    if isinstance(ts, float) and ts > 0.0:
+        rx = int(ts * 1e9)
+        if 0 <= now_ns - rx < 1_000_000_000:
+            return rx
+    return now_ns
 
 
 class DaqBridgeNode(ParamsNode[DaqBridgeNodeParams]):
@@ -154,7 +168,8 @@ class DaqBridgeNode(ParamsNode[DaqBridgeNodeParams]):
                     dec.tick(now)
                     sample = None
                 else:
-                    sample = dec.receive(msg.arbitration_id, msg.data, now, is_extended=msg.is_extended_id,
+                    sample = dec.receive(msg.arbitration_id, msg.data, reception_ns(msg, now),
+                                         is_extended=msg.is_extended_id,
                                          is_remote=msg.is_remote_frame, is_error=msg.is_error_frame)
             if sample is not None:
                 self._publish(sample)

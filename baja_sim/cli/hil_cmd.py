@@ -25,6 +25,8 @@ def register(sub: Any) -> None:
                                                         "is deleted)")
     p.add_argument("--startup-timeout", type=float, default=120.0, metavar="S",
                    help="longest wait for the controllers to start [s]")
+    p.add_argument("--params-file", action="append", default=[],
+                   help="extra ROS parameter file for every process and the offline chain (e.g. other timeouts)")
     p.add_argument("--namespace", default="")
     add_json_flag(p)
     p.set_defaults(func=run)
@@ -34,7 +36,8 @@ def run(args: argparse.Namespace) -> int:
     from baja_sim.hardware.hil import run_hil
 
     result = run_hil(args.bag, work=args.work, stop_after_s=args.stop_after, tail_s=args.tail,
-                     startup_timeout_s=args.startup_timeout, namespace=args.namespace, force=args.force)
+                     startup_timeout_s=args.startup_timeout, namespace=args.namespace, force=args.force,
+                     params_files=tuple(args.params_file))
     ordered = {k: result[k] for k in HEADLINE}
     ordered.update({k: v for k, v in result.items() if k not in ordered})
     emit(ordered, args.json)

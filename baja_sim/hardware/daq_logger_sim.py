@@ -19,8 +19,9 @@ from __future__ import annotations
 import math
 import threading
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 
@@ -109,7 +110,7 @@ class LoggerPlayer:
         return [can.Message(arbitration_id=fid, data=data, is_extended_id=False)
                 for fid, data in self.dbc.encode_cycle(v.cycle(k), int(v.ticks[k]), k % 16)]
 
-    def start(self) -> "LoggerPlayer":
+    def start(self) -> LoggerPlayer:
         self._thread.start()
         return self
 

@@ -67,6 +67,7 @@ def offline_currents(published: list[dict[str, Any]], files: dict[str, list[Path
     (``frame_problem``) gets no current, as on the car."""
     from baja_control.control.params import SystemControllerParams
     from baja_control.damper_controller import DamperControllerParams, DamperDemand
+    from baja_control.estimation import StateEstimator
     from baja_control.graph.chain import build_chain, load_vehicle
     from baja_control.graph.node_params import DamperControllerNodeParams, SystemControllerNodeParams
     from baja_control.graph.validation import frame_problem
@@ -79,6 +80,8 @@ def offline_currents(published: list[dict[str, Any]], files: dict[str, list[Path
                                estimator="sensors")
     damper = build_chain(load_vehicle(dp.graph.vehicle_file), damper=dp.narrow(DamperControllerParams)).damper
     est_core, system = system_chain.estimator, system_chain.system
+    if not isinstance(est_core, StateEstimator):  # build_chain(estimator="sensors") gives one
+        raise BajaError("hil: the offline chain has no sensor estimator")
     out: dict[int, np.ndarray] = {}
     for row in published:
         v = row["values"]
@@ -115,18 +118,20 @@ def evaluate(record: dict[str, Any], files: dict[str, list[Path]], damper_dbc: A
     in_of_stamp = {int(r["stamp_ns"]): last_in.get(int(r["ticks"])) for r in record["published"]}
     t_stop = played["last_s"][-1] if played["last_s"] else None
     answered: dict[int, tuple[float, np.ndarray]] = {}
-    failsafe_during, after_stop = 0, []
+    during = {"damper_controller": 0, "damper_driver": 0}
+    after_stop = []
     for t, stamp, state, driver_state, data in record["frames"]:
         cmd = damper_dbc.decode_command(bytes.fromhex(data))
         driver_failsafe = driver_state != DRIVER_OK and stamp is not None
         if (state not in (None, NOMINAL)) or driver_failsafe:
             if t_stop is not None and t <= t_stop:
-                failsafe_during += 1
+                during["damper_driver" if driver_failsafe else "damper_controller"] += 1
             elif state not in (None, NOMINAL):
                 after_stop.append((t, cmd.current_a))
             continue
         if stamp is not None and stamp not in answered:
             answered[stamp] = (t, np.asarray(cmd.current_a, dtype=float))
+    last_stamp = int(record["published"][-1]["stamp_ns"]) if record["published"] else None
     diffs, latencies = [], []
     for stamp, (t, current) in answered.items():
         want = expected.get(stamp)
@@ -153,13 +158,17 @@ def evaluate(record: dict[str, Any], files: dict[str, list[Path]], damper_dbc: A
         "max_current_diff_a": max(diffs) if diffs else None,
         "latency_p50_ms": _percentile_ms(latencies, 50),
         "latency_p99_ms": _percentile_ms(latencies, 99),
-        "failsafe_commands": failsafe_during,
+        "failsafe_commands": sum(during.values()),
+        "failsafe_commands_by_source": during,
         "current_tolerance_a": current_tolerance_a(damper_dbc),
         "cycles_played": record["cycles_played"], "samples_in_drive": record["samples_in_drive"],
         "samples_published": len(record["published"]), "samples_expected": len(expected),
         "samples_unanswered": len([s for s in expected if s not in answered]),
         "latency_max_ms": max(latencies) * 1e3 if latencies else None,
         "failsafe_after_stop_ms": (after_stop[0][0] - t_stop) * 1e3 if after_stop and t_stop is not None else None,
+        "failsafe_after_last_stamp_ms": (
+            (after_stop[0][0] - (last_stamp - record["clock_offset_ns"]) * 1e-9) * 1e3
+            if after_stop and last_stamp is not None and "clock_offset_ns" in record else None),
         "failsafe_current_a": list(after_stop[0][1]) if after_stop else None,
         "failsafe_frames_after_stop": len(after_stop),
         "cpu_ms_per_period": {"rig": rig_ms, "control_stack": stack_ms, "period_ms": period_ms},
@@ -167,6 +176,7 @@ def evaluate(record: dict[str, Any], files: dict[str, list[Path]], damper_dbc: A
                                   "control_stack": None if stack_ms is None else 100.0 * stack_ms / period_ms},
         "play_wall_s": wall,
         "bridge_counters": record["bridge"], "driver_counters": record["driver"], "board": record["board"],
+        "driver_transitions": record.get("driver_transitions", []),
         "saturated_values": record["saturated_values"],
     }
     return out
@@ -174,10 +184,11 @@ def evaluate(record: dict[str, Any], files: dict[str, list[Path]], damper_dbc: A
 
 def run_hil(bag: str | Path, work: str | Path | None = None, stop_after_s: float | None = None, tail_s: float = 0.5,
             startup_timeout_s: float = 120.0, namespace: str = "", force: bool = False,
-            python: str = sys.executable) -> dict[str, Any]:
+            params_files: tuple[str | Path, ...] = (), python: str = sys.executable) -> dict[str, Any]:
     """Play ``bag`` through the car's CAN nodes and controllers; the figures (see the module
     doc). ``work`` (default ``.<bag>.hil`` beside the bag) holds the run files, the logs and
-    the rig's record; only what an earlier HIL run wrote there is cleared."""
+    the rig's record; only what an earlier HIL run wrote there is cleared. ``params_files``
+    go last to every process (and to the offline chain): e.g. other timeouts."""
     from baja_control.drivers.damper_frames import DamperDbc
     from baja_control.params.paths import resolve_config
     from baja_sim.bag.measured import load_measured
@@ -193,7 +204,11 @@ def run_hil(bag: str | Path, work: str | Path | None = None, stop_after_s: float
         raise DataError(f"--stop-after: value {stop_after_s!r} s; expected > 0")
     work = prepare_work_dir(work if work is not None else bag.parent / f".{bag.name}.hil", WORK_ENTRIES,
                             protected=[bag], force=force, own_default=work is None)
-    files = _param_files(bag, work, ())
+    extra = tuple(Path(p).resolve() for p in params_files)
+    for p in extra:
+        if not p.is_file():
+            raise DataError(f"--params-file: '{p}' not found; expected a ROS parameter file")
+    files = _param_files(bag, work, extra)
     tag = uuid.uuid4().hex[:8]
     hil_params = work / "hil_params.yaml"
     hil_params.write_text(yaml.safe_dump({
@@ -220,6 +235,8 @@ def run_hil(bag: str | Path, work: str | Path | None = None, stop_after_s: float
             rig_cmd += ["--stop-after-s", str(stop_after_s)]
         rig_cmd += ["--ros-args", *ns_args, "--params-file", str(resolve_config("can.yaml")),
                     "--params-file", str(hil_params)]
+        for p in extra:
+            rig_cmd += ["--params-file", str(p)]
         rig = group.start("hil_rig", rig_cmd, env=ros_env())
         budget = startup_timeout_s + float(drive.time_s[-1] - drive.time_s[0]) + tail_s + 30.0
         while rig.poll() is None and time.monotonic() - t0 < budget:

@@ -134,7 +134,7 @@ class HilRigNode(Node):
         dbc = bridge.decoder.dbc
         self.values = logger_values(drive, dbc)
         period = dbc.period_s
-        stop = None if args.stop_after_s is None else int(round(args.stop_after_s / period))
+        stop = None if args.stop_after_s is None else round(args.stop_after_s / period)
         self._logger_bus = can.Bus(interface="virtual", channel=bridge.params.bus.channel, receive_own_messages=False)
         self.player = LoggerPlayer(dbc, self._logger_bus, self.values, stop_after_cycles=stop)
         self._board_bus = can.Bus(interface="virtual", channel=driver.params.bus.channel, receive_own_messages=False)
@@ -165,7 +165,7 @@ class HilRigNode(Node):
     def _check(self) -> None:
         now = time.monotonic()
         if self.phase == "waiting":
-            ready = (self.bridge._daq_pub.get_subscription_count() > 0  # noqa: SLF001 - the rig's own bridge
+            ready = (self.bridge._daq_pub.get_subscription_count() > 0
                      and self.driver.count_publishers(self.current_topic) > 0)
             if ready and self._t_ready is None:
                 self._t_ready = now
@@ -206,6 +206,8 @@ class HilRigNode(Node):
             "driver_transitions": [(t.time_s, t.old.name, t.new.name, t.reason) for t in self.driver.driver.transitions],
             "board": board, "board_error": repr(self.board_thread.error) if self.board_thread.error else None,
             "cpu": self._cpu,
+            # the stamps are on the ROS clock (system time), the rig's times monotonic: their difference
+            "clock_offset_ns": time.time_ns() - time.monotonic_ns(),
         }
         write_text_atomic(Path(self.args.out), json.dumps(rec))
 

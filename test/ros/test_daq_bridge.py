@@ -40,7 +40,6 @@ def probe(out: str, ros_args: list[str]) -> int:
     """The bridge node, a sender on its virtual channel and a listener, in one process."""
     import can
     import rclpy
-    from baja_msgs.msg import SuspensionSensors
     from diagnostic_msgs.msg import DiagnosticArray
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.node import Node
@@ -48,8 +47,9 @@ def probe(out: str, ros_args: list[str]) -> int:
 
     from baja_control.nodes import params_bridge
     from baja_control.nodes.daq_bridge import DaqBridgeNode
+    from baja_msgs.msg import SuspensionSensors
 
-    params_bridge._INIT_ARGS = ros_args  # noqa: SLF001 - as run_nodes sets it
+    params_bridge._INIT_ARGS = ros_args
     rclpy.init(args=ros_args)
     bridge = DaqBridgeNode()
     listen = Node("probe_listener")
