@@ -145,6 +145,13 @@ class DaqBridgeNode(ParamsNode[DaqBridgeNodeParams]):
         self._thread = threading.Thread(target=self._read, name="daq_bridge_reader", daemon=True)
         self._thread.start()
 
+    def subscriber_count(self) -> int:
+        """Subscriptions matched to the sample topic (``sensors/daq``, or the fewest of the
+        per-sensor topics): whether the controllers listen yet."""
+        if self.per_sensor:
+            return min(int(pub.get_subscription_count()) for pub in self._pubs.values())
+        return int(self._daq_pub.get_subscription_count())
+
     def _now_ns(self) -> int:
         return int(self.get_clock().now().nanoseconds)
 

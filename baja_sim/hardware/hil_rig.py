@@ -165,8 +165,7 @@ class HilRigNode(Node):
     def _check(self) -> None:
         now = time.monotonic()
         if self.phase == "waiting":
-            ready = (self.bridge._daq_pub.get_subscription_count() > 0
-                     and self.driver.count_publishers(self.current_topic) > 0)
+            ready = self.bridge.subscriber_count() > 0 and self.driver.count_publishers(self.current_topic) > 0
             if ready and self._t_ready is None:
                 self._t_ready = now
             if self._t_ready is not None and now - self._t_ready >= self.args.settle_s:

@@ -11,10 +11,10 @@ from typing import Any
 import numpy as np
 import pytest
 
+from baja_control.drivers.damper_frames import DamperDbc
 from baja_control.drivers.daq_decoder import DaqDecoder
 from baja_control.drivers.daq_frames import DaqDbc
 from baja_control.drivers.daq_params import DaqBridgeParams
-from baja_control.drivers.damper_frames import DamperDbc
 from baja_control.params.paths import resolve_config
 from baja_sim.hardware import hil
 from baja_sim.hardware.daq_logger_sim import DEFAULT_START_TICKS, LoggerPlayer, logger_values
