@@ -21,6 +21,7 @@ NODES: dict[str, str] = {
     "damper_driver": "baja_control.nodes.damper_driver:main",
     "damper_driver_sim": "baja_sim.nodes.damper_driver_sim:main",
     "live_view": "baja_control.nodes.live_view:main",
+    "daq_bridge": "baja_control.nodes.daq_bridge:main",
 }
 
 setup(

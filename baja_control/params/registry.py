@@ -24,6 +24,7 @@ NODE_PARAMS: dict[str, str] = {
     "recorder": "baja_control.graph.node_params:RecorderParams",
     "damper_driver": "baja_control.drivers.params:DamperDriverNodeParams",
     "live_view": "baja_control.live.params:LiveViewParams",
+    "daq_bridge": "baja_control.drivers.daq_params:DaqBridgeNodeParams",
 }
 
 

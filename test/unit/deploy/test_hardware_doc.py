@@ -13,6 +13,7 @@ REPO = Path(__file__).resolve().parents[3]
 DOC = REPO / "docs" / "hardware.md"
 NODES = REPO / "baja_control" / "nodes"
 DRIVER_CORE = REPO / "baja_control" / "drivers" / "damper_can.py"
+DAQ_CORE = REPO / "baja_control" / "drivers" / "daq_decoder.py"
 
 
 def doc_text() -> str:
@@ -76,10 +77,12 @@ def diagnostic_value_keys() -> set[str]:
                     if isinstance(n, ast.Subscript) and isinstance(n.ctx, ast.Store) \
                             and isinstance(n.slice, ast.Constant):
                         keys.add(n.slice.value)
-    # the driver adds its counters (values.update(vars(d.counters)))
-    for cls in ast.walk(_tree(DRIVER_CORE)):
-        if isinstance(cls, ast.ClassDef) and cls.name == "DriverCounters":
-            keys |= {s.target.id for s in cls.body if isinstance(s, ast.AnnAssign) and isinstance(s.target, ast.Name)}
+    # the driver and the sensor bridge add their counters (vars(counters))
+    for core, name in ((DRIVER_CORE, "DriverCounters"), (DAQ_CORE, "DaqCounters")):
+        for cls in ast.walk(_tree(core)):
+            if isinstance(cls, ast.ClassDef) and cls.name == name:
+                keys |= {s.target.id for s in cls.body
+                         if isinstance(s, ast.AnnAssign) and isinstance(s.target, ast.Name)}
     return keys
 
 
@@ -91,7 +94,7 @@ def test_the_scan_finds_the_known_diagnostics() -> None:
 def test_every_status_name_and_value_is_explained() -> None:
     text = doc_text()
     for part in status_names():
-        assert f"`damper_controller{part}`" in text or f"`damper_driver{part}`" in text, part
+        assert any(f"`{node}{part}`" in text for node in ("damper_controller", "damper_driver", "daq_bridge")), part
     missing = sorted(k for k in diagnostic_value_keys() if f"`{k}`" not in text)
     assert not missing, f"docs/hardware.md section 4 does not explain the diagnostic values {missing}"
 

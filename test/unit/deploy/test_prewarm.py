@@ -18,6 +18,10 @@ from pathlib import Path
 import pytest
 
 REPO = Path(__file__).resolve().parents[3]
+#: The stack's path: estimator, inverse (seed polynomial), damper controller kernels.
+TOP_LEVEL = {"baja_control.estimation.kernel.estimator_step",
+             "baja_control.damper.models.polynomial.poly_command_kernel",
+             "baja_control.damper_controller.kernel.limit_currents"}
 
 
 def prewarm(cache: Path) -> dict[str, dict[str, int]]:
@@ -33,17 +37,19 @@ def test_a_second_process_compiles_nothing(tmp_path: Path) -> None:
     cache = tmp_path / "numba"
     first = prewarm(cache)
     used = {name for name, k in first.items() if k["signatures"]}
-    # the stack's path: estimator, inverse (seed polynomial), damper controller kernels
-    assert {"baja_control.estimation.kernel.estimator_step",
-            "baja_control.damper.models.polynomial.poly_command_kernel",
-            "baja_control.damper_controller.kernel.limit_currents"} <= used
+    assert TOP_LEVEL <= used
     for name in used:
         assert first[name]["cache_misses"] >= 1 and first[name]["cache_files"] >= 1, first[name]
     second = prewarm(cache)
-    assert {name for name, k in second.items() if k["signatures"]} == used
-    for name in used:
-        assert second[name]["cache_misses"] == 0, f"{name} compiled again: {second[name]}"
+    # A kernel called only from another kernel is compiled into its caller: the process that
+    # loads the caller from the cache never needs the callee's own dispatcher. So the second
+    # run uses the top-level kernels (a subset of the first's), loads each, compiles nothing.
+    used_again = {name for name, k in second.items() if k["signatures"]}
+    assert TOP_LEVEL <= used_again <= used
+    for name in used_again:
         assert second[name]["cache_hits"] >= 1, second[name]
+    for name, k in second.items():
+        assert k["cache_misses"] == 0, f"{name} compiled again: {k}"
 
 
 def test_an_unwritable_cache_is_refused(tmp_path: Path) -> None:
