@@ -73,9 +73,18 @@ test: setup $(STATE) lint
 	$(PY) -m pytest test $(PYTEST_ARGS); rc=$$?; \
 	  if [ $$rc -eq 5 ]; then echo "pytest collected no tests: failing" >&2; exit 1; fi; exit $$rc
 
-# Static checks: the architecture contracts (.importlinter: baja_control never imports baja_sim).
+# Static checks (settings in pyproject.toml and .importlinter): the architecture contract
+# (baja_control never imports baja_sim), ruff lint and format check, mypy (strict on
+# baja_control, the default level on baja_sim). Every check runs; the target fails if any did.
+LINT_PATHS := baja_control baja_sim test bench tools launch setup.py
+
 lint: setup
-	$(VENV)/bin/lint-imports --no-cache
+	@rc=0; \
+	  $(VENV)/bin/lint-imports --no-cache || rc=1; \
+	  $(VENV)/bin/ruff check $(LINT_PATHS) || rc=1; \
+	  $(VENV)/bin/ruff format --check $(LINT_PATHS) || rc=1; \
+	  $(VENV)/bin/mypy || rc=1; \
+	  exit $$rc
 
 test-unit: setup $(STATE)
 	$(PY) -m pytest test/unit $(PYTEST_ARGS)

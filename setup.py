@@ -40,7 +40,8 @@ setup(
     package_data={"baja_control": ["py.typed"], "baja_sim": ["py.typed"]},
     install_requires=["numpy", "scipy", "pyyaml", "setuptools", "numba", "mcap", "rosbags", "python-can", "cantools"],
     extras_require={
-        "test": ["pytest", "pytest-timeout", "hypothesis", "import-linter", "grimp", "crccheck"],
+        "test": ["pytest", "pytest-timeout", "hypothesis", "import-linter", "grimp", "crccheck",
+                 "ruff==0.17.7", "mypy==2.4.1", "types-PyYAML", "types-psutil", "types-tqdm", "scipy-stubs"],
         "tools": ["matplotlib", "psutil", "tqdm", "mcap", "rosbags", "pycrg", "numba", "dask", "distributed",
                   "zstandard", "lz4"],
     },
