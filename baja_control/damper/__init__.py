@@ -59,7 +59,7 @@ __all__ = [
 ]
 
 
-def __getattr__(name: str):  # lazy: keep ``import baja_control.damper.kernels`` light
+def __getattr__(name: str) -> object:  # lazy: keep ``import baja_control.damper.kernels`` light
     if name in ("seed_polynomial_model", "seed_off_state_model"):
         from baja_control.damper import presets
 

@@ -76,7 +76,7 @@ def time_vector(duration_s: float, sample_rate_hz: float = SAMPLE_RATE_HZ) -> np
 
 
 def sinusoid(amplitude_m: float, frequency_hz: float, duration_s: float,
-             sample_rate_hz: float = SAMPLE_RATE_HZ):
+             sample_rate_hz: float = SAMPLE_RATE_HZ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(t [s], x [m], v [m/s]) of x = a sin(2 pi f t); v analytic (the rig's true velocity)."""
     t = time_vector(duration_s, sample_rate_hz)
     w = 2 * np.pi * frequency_hz
@@ -85,7 +85,7 @@ def sinusoid(amplitude_m: float, frequency_hz: float, duration_s: float,
 
 def random_displacement(name: str = "random1", duration_s: float = 20.0, peak_velocity_mps: float = 0.37,
                         band_hz: tuple[float, float] = (1.0, 15.0), max_displacement_m: float = 0.030,
-                        sample_rate_hz: float = SAMPLE_RATE_HZ, seed: int | None = None):
+                        sample_rate_hz: float = SAMPLE_RATE_HZ, seed: int | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(t, x, v) of a synthetic random displacement (see module docstring). ``name`` random1 or
     random2 selects the default seed (1 or 2). Built in the frequency domain so v is exact."""
     if seed is None:

@@ -6,19 +6,20 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+import numpy.typing as npt
 
 from baja_control.errors import FileFormatError
 
 COLUMNS = ("time_s", "displacement_m", "current_a", "force_n")
 
 
-def write_csv(path, time_s, displacement_m, current_a, force_n, comment: str = "") -> None:
+def write_csv(path: str | Path, time_s: npt.ArrayLike, displacement_m: npt.ArrayLike, current_a: npt.ArrayLike, force_n: npt.ArrayLike, comment: str = "") -> None:
     data = np.column_stack([np.asarray(a, float) for a in (time_s, displacement_m, current_a, force_n)])
     header = "".join(f"# {line}\n" for line in comment.splitlines()) + ",".join(COLUMNS)
     np.savetxt(path, data, delimiter=",", header=header, comments="", fmt="%.9g")
 
 
-def read_csv(path) -> dict[str, np.ndarray]:
+def read_csv(path: str | Path) -> dict[str, np.ndarray]:
     """Columns by name, plus ``line``: the 1-based file line of each row (for messages that
     name the line). FileFormatError for a missing file, a wrong header or unparsable rows
     (value checks such as NaN or non-increasing time are left to fitting.prepare)."""

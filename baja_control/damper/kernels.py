@@ -40,7 +40,13 @@ Numpy twins (vectorised over any broadcast shape, e.g. (4,) corners): ``bw_param
 from __future__ import annotations
 
 import numpy as np
+import numpy.typing as npt
 from numba import njit
+
+#: float64 array (a table, levels or a signal).
+FloatArray = npt.NDArray[np.float64]
+#: The 8 interpolated Bouc-Wen columns (see TABLE_COLUMNS).
+BwParams = tuple[float, float, float, float, float, float, float, float]
 
 TABLE_COLUMNS: tuple[str, ...] = (
     "c_ns_per_m",
@@ -59,7 +65,7 @@ _MAX_SUBSTEPS = 2000
 
 
 @njit(cache=True)
-def _interp_index(current, levels):
+def _interp_index(current: float, levels: FloatArray) -> tuple[int, float]:
     n = levels.shape[0]
     if n == 1 or current <= levels[0]:
         return 0, 0.0
@@ -73,7 +79,7 @@ def _interp_index(current, levels):
 
 
 @njit(cache=True)
-def bw_params(current, levels, table):
+def bw_params(current: float, levels: FloatArray, table: FloatArray) -> BwParams:
     i, w = _interp_index(current, levels)
     if levels.shape[0] == 1:
         r = table[0]
@@ -93,26 +99,26 @@ def bw_params(current, levels, table):
 
 
 @njit(cache=True)
-def _zdot(v, z, A, beta, gamma, n):
-    zn = abs(z) ** n
+def _zdot(v: float, z: float, A: float, beta: float, gamma: float, n: float) -> float:
+    zn: float = abs(z) ** n  # float ** float is typed Any (it may be complex); z, n are real
     sz = 1.0 if z > 0.0 else (-1.0 if z < 0.0 else 0.0)
     return A * v - beta * v * zn - gamma * abs(v) * sz * zn
 
 
 @njit(cache=True)
-def bw_zdot(v, z, current, levels, table):
+def bw_zdot(v: float, z: float, current: float, levels: FloatArray, table: FloatArray) -> float:
     c, k, alpha, A, beta, gamma, n, f0 = bw_params(current, levels, table)
     return _zdot(v, z, A, beta, gamma, n)
 
 
 @njit(cache=True)
-def bw_force(x, v, z, current, levels, table):
+def bw_force(x: float, v: float, z: float, current: float, levels: FloatArray, table: FloatArray) -> float:
     c, k, alpha, A, beta, gamma, n, f0 = bw_params(current, levels, table)
     return k * x + c * v + alpha * z + f0
 
 
 @njit(cache=True)
-def _substeps(v, z, dt, A, beta, gamma, n):
+def _substeps(v: float, z: float, dt: float, A: float, beta: float, gamma: float, n: float) -> int:
     # Bound of |d zdot/dz| along the path: |v| n (|beta|+|gamma|) zb^(n-1), zb >= |z| and the
     # steady-state amplitude (A/(beta+gamma))^(1/n).
     s = beta + gamma
@@ -131,7 +137,7 @@ def _substeps(v, z, dt, A, beta, gamma, n):
 
 
 @njit(cache=True)
-def _rk4(v, z, dt, A, beta, gamma, n):
+def _rk4(v: float, z: float, dt: float, A: float, beta: float, gamma: float, n: float) -> float:
     m = _substeps(v, z, dt, A, beta, gamma, n)
     h = dt / m
     for _ in range(m):
@@ -144,13 +150,15 @@ def _rk4(v, z, dt, A, beta, gamma, n):
 
 
 @njit(cache=True)
-def bw_z_step(v, z, current, dt, levels, table):
+def bw_z_step(v: float, z: float, current: float, dt: float, levels: FloatArray, table: FloatArray) -> float:
     c, k, alpha, A, beta, gamma, n, f0 = bw_params(current, levels, table)
     return _rk4(v, z, dt, A, beta, gamma, n)
 
 
 @njit(cache=True)
-def bw_simulate(x, v, current, dt, levels, table, z0):
+def bw_simulate(
+    x: FloatArray, v: FloatArray, current: FloatArray, dt: float, levels: FloatArray, table: FloatArray, z0: float
+) -> tuple[FloatArray, FloatArray]:
     N = x.shape[0]
     force = np.empty(N)
     zs = np.empty(N)
@@ -166,7 +174,7 @@ def bw_simulate(x, v, current, dt, levels, table, z0):
 # ---------------------------------------------------------------- numpy twins (same equations)
 
 
-def bw_params_np(current, levels, table):
+def bw_params_np(current: npt.ArrayLike, levels: npt.ArrayLike, table: npt.ArrayLike) -> tuple[FloatArray, ...]:
     """Interpolated parameter columns, each broadcast to ``np.shape(current)``."""
     cur = np.asarray(current, dtype=float)
     levels = np.asarray(levels, dtype=float)
@@ -176,22 +184,40 @@ def bw_params_np(current, levels, table):
     return tuple(np.interp(cur, levels, table[:, j]) for j in range(8))
 
 
-def _zdot_np(v, z, A, beta, gamma, n):
-    zn = np.abs(z) ** n
+def _zdot_np(
+    v: FloatArray, z: FloatArray, A: FloatArray, beta: FloatArray, gamma: FloatArray, n: FloatArray
+) -> FloatArray:
+    zn: FloatArray = np.abs(z) ** n
     return A * v - beta * v * zn - gamma * np.abs(v) * np.sign(z) * zn
 
 
-def bw_zdot_np(v, z, current, levels, table):
+def bw_zdot_np(
+    v: npt.ArrayLike, z: npt.ArrayLike, current: npt.ArrayLike, levels: npt.ArrayLike, table: npt.ArrayLike
+) -> FloatArray:
     _c, _k, _al, A, beta, gamma, n, _f0 = bw_params_np(current, levels, table)
     return _zdot_np(np.asarray(v, float), np.asarray(z, float), A, beta, gamma, n)
 
 
-def bw_force_np(x, v, z, current, levels, table):
+def bw_force_np(
+    x: npt.ArrayLike,
+    v: npt.ArrayLike,
+    z: npt.ArrayLike,
+    current: npt.ArrayLike,
+    levels: npt.ArrayLike,
+    table: npt.ArrayLike,
+) -> FloatArray:
     c, k, alpha, _A, _b, _g, _n, f0 = bw_params_np(current, levels, table)
-    return k * np.asarray(x, float) + c * np.asarray(v, float) + alpha * np.asarray(z, float) + f0
+    return k * np.asarray(x, np.float64) + c * np.asarray(v, np.float64) + alpha * np.asarray(z, np.float64) + f0
 
 
-def bw_z_step_np(v, z, current, dt, levels, table):
+def bw_z_step_np(
+    v: npt.ArrayLike,
+    z: npt.ArrayLike,
+    current: npt.ArrayLike,
+    dt: float,
+    levels: npt.ArrayLike,
+    table: npt.ArrayLike,
+) -> FloatArray:
     """RK4 step of z over ``dt`` for arrays, with the same per-element sub-step count as the
     numba kernel (so both paths do the same arithmetic)."""
     _c, _k, _al, A, beta, gamma, n, _f0 = bw_params_np(current, levels, table)
@@ -213,7 +239,15 @@ def bw_z_step_np(v, z, current, dt, levels, table):
     return z
 
 
-def bw_simulate_np(x, v, current, dt, levels, table, z0=0.0):
+def bw_simulate_np(
+    x: npt.ArrayLike,
+    v: npt.ArrayLike,
+    current: npt.ArrayLike,
+    dt: float,
+    levels: npt.ArrayLike,
+    table: npt.ArrayLike,
+    z0: npt.ArrayLike = 0.0,
+) -> tuple[FloatArray, FloatArray]:
     """Numpy path of :func:`bw_simulate`; time on axis 0, trailing axes (corners) broadcast."""
     x = np.asarray(x, float)
     v = np.asarray(v, float)

@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 import numpy as np
+import numpy.typing as npt
 
 from baja_control.errors import DataError
 
 
-def rms_error(predicted_n, measured_n) -> float:
+def rms_error(predicted_n: npt.ArrayLike, measured_n: npt.ArrayLike) -> float:
     """sqrt(mean((F_hat - F)^2)) [N] over all elements (eq. 34)."""
     p, m = np.asarray(predicted_n, float), np.asarray(measured_n, float)
     if p.shape != m.shape or p.size == 0:
@@ -15,7 +16,7 @@ def rms_error(predicted_n, measured_n) -> float:
     return float(np.sqrt(np.mean((p - m) ** 2)))
 
 
-def nrms_error_pct(predicted_n, measured_n) -> float:
+def nrms_error_pct(predicted_n: npt.ArrayLike, measured_n: npt.ArrayLike) -> float:
     """RMS / |F_max| x 100 [%] with F_max the measured force of largest magnitude (eq. 35)."""
     fmax = float(np.max(np.abs(np.asarray(measured_n, float))))
     if fmax == 0.0:

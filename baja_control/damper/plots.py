@@ -12,7 +12,7 @@ from baja_control.damper.reference_damper import ReferenceDamper
 from baja_control.damper.study import SIX_CURRENTS
 
 
-def make_plots(out_dir, quick: bool = False) -> list[str]:
+def make_plots(out_dir: str | Path, quick: bool = False) -> list[str]:
     import matplotlib
 
     matplotlib.use("Agg")

@@ -23,6 +23,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 from baja_control.damper import kernels
 from baja_control.damper.presets import bouc_wen_table_si
@@ -71,7 +72,7 @@ class ReferenceDamper:
         self.rng = np.random.default_rng(seed)
         self.temperature_c = self.params.t_ambient_c if temperature_c is None else float(temperature_c)
 
-    def resistance(self, temperature_c):
+    def resistance(self, temperature_c: npt.ArrayLike) -> np.ndarray:
         p = self.params
         frac = (np.asarray(temperature_c) - p.t_ambient_c) / (p.t_hot_c - p.t_ambient_c)
         return p.r_cold_ohm + (p.r_hot_ohm - p.r_cold_ohm) * frac
@@ -82,7 +83,7 @@ class ReferenceDamper:
         tau = p.heat_capacity_j_per_k * p.thermal_resistance_k_per_w
         self.temperature_c = p.t_ambient_c + (self.temperature_c - p.t_ambient_c) * np.exp(-duration_s / tau)
 
-    def run(self, time_s, displacement_m, velocity_mps, nominal_current_a: float) -> LabRecord:
+    def run(self, time_s: npt.ArrayLike, displacement_m: npt.ArrayLike, velocity_mps: npt.ArrayLike, nominal_current_a: float) -> LabRecord:
         """Drive with x(t), v(t) (true, analytic) at a nominal current; returns the record."""
         p = self.params
         t = np.asarray(time_s, float)

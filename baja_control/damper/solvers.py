@@ -20,6 +20,7 @@ from dataclasses import asdict, dataclass
 from typing import Callable, Sequence
 
 import numpy as np
+import numpy.typing as npt
 from scipy.optimize import least_squares, lsq_linear
 
 from baja_control.errors import DataError
@@ -47,7 +48,7 @@ class OptimiserStatus:
     worst_nrms_pct: float
     seed: int | None = None
 
-    def to_mapping(self) -> dict:
+    def to_mapping(self) -> dict[str, object]:
         return asdict(self)
 
 
@@ -70,11 +71,12 @@ def linear_lsq(phi: np.ndarray, f: np.ndarray, lo: Sequence[float] | None = None
     scale = np.linalg.norm(phi, axis=0)
     scale = np.where(scale > 0.0, scale, 1.0)
     ps = phi / scale
-    theta = np.linalg.lstsq(ps, f, rcond=None)[0] / scale
+    theta: np.ndarray = np.linalg.lstsq(ps, f, rcond=None)[0] / scale
     if np.all(theta >= lo_a) and np.all(theta <= hi_a):
         return theta
     res = lsq_linear(ps, f, bounds=(lo_a * scale, hi_a * scale), method="bvls")
-    return res.x / scale
+    theta_b: np.ndarray = res.x / scale
+    return theta_b
 
 
 def closed_form_status(residual: np.ndarray, f: np.ndarray, method: str) -> OptimiserStatus:
@@ -90,18 +92,18 @@ class SearchResult:
     status: OptimiserStatus
 
 
-def multistart(residual: Callable[[np.ndarray], np.ndarray], candidates: np.ndarray, lo: np.ndarray,
-               hi: np.ndarray, f: np.ndarray, *, n_starts: int = 4, max_nfev: int = 200,
-               x_scale=None, method_name: str = "", seed: int | None = None) -> SearchResult:
+def multistart(residual: Callable[[np.ndarray], np.ndarray], candidates: npt.ArrayLike, lo: npt.ArrayLike,
+               hi: npt.ArrayLike, f: np.ndarray, *, n_starts: int = 4, max_nfev: int = 200,
+               x_scale: Sequence[float] | None = None, method_name: str = "", seed: int | None = None) -> SearchResult:
     """Screen every candidate q (rows of ``candidates``) by its residual, then run a bounded
     trust-region least squares ('trf') from the ``n_starts`` best; the lowest cost wins.
 
     ``residual(q)`` returns the (projected) residual vector; ``f`` is the measured force (for
     the NRMS figures). Candidates outside [lo, hi] are clipped inside."""
-    lo = np.asarray(lo, float)
-    hi = np.asarray(hi, float)
-    span = hi - lo
-    cands = np.clip(np.atleast_2d(np.asarray(candidates, float)), lo + 1e-9 * span, hi - 1e-9 * span)
+    lo_a = np.asarray(lo, np.float64)
+    hi_a = np.asarray(hi, np.float64)
+    span = hi_a - lo_a
+    cands = np.clip(np.atleast_2d(np.asarray(candidates, float)), lo_a + 1e-9 * span, hi_a - 1e-9 * span)
     evals = 0
     costs = []
     for q in cands:
@@ -114,7 +116,7 @@ def multistart(residual: Callable[[np.ndarray], np.ndarray], candidates: np.ndar
                         "candidate parameter sets; expected finite data within the damper models' range")
     runs = []
     for j in order:
-        res = least_squares(residual, cands[j], bounds=(lo, hi), method="trf", max_nfev=max_nfev,
+        res = least_squares(residual, cands[j], bounds=(lo_a, hi_a), method="trf", max_nfev=max_nfev,
                             x_scale=x_scale if x_scale is not None else 1.0)
         evals += res.nfev + res.njev * cands.shape[1]
         runs.append(res)

@@ -17,6 +17,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 from baja_control.errors import DataError
 
@@ -38,12 +39,12 @@ class TimeBase:
     max_stamp_deviation_s: float
 
 
-def where(name: str, lines, k: int) -> str:
+def where(name: str, lines: npt.ArrayLike | None, k: int) -> str:
     """'<name> line <L>' for sample k when file line numbers are known, else '<name> sample k'."""
-    return f"{name} line {int(lines[k])}" if lines is not None else f"{name} sample {k}"
+    return f"{name} line {int(np.asarray(lines)[k])}" if lines is not None else f"{name} sample {k}"
 
 
-def regular_grid(time_s: np.ndarray, *, name: str = "data", lines=None,
+def regular_grid(time_s: np.ndarray, *, name: str = "data", lines: npt.ArrayLike | None = None,
                  tolerance: float = PERIOD_TOLERANCE) -> TimeBase:
     """Fit and check the grid (module docstring). ``lines``: file line number of each sample
     (for the error messages), or None."""

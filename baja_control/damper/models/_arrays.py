@@ -3,20 +3,21 @@
 from __future__ import annotations
 
 import numpy as np
+import numpy.typing as npt
 
 from baja_control.errors import ModelInputError
 
 
-def finite(name: str, value) -> np.ndarray:
+def finite(name: str, value: npt.ArrayLike) -> npt.NDArray[np.float64]:
     """``value`` as a float array; raise if any element is NaN or infinite."""
-    arr = np.asarray(value, dtype=float)
+    arr = np.asarray(value, dtype=np.float64)
     if not np.all(np.isfinite(arr)):
         bad = int(np.flatnonzero(~np.isfinite(arr.ravel()))[0])
         raise ModelInputError(f"{name}: element {bad} is {float(arr.ravel()[bad])!r}; expected finite numbers")
     return arr
 
 
-def time_step(name: str, time_s) -> float:
+def time_step(name: str, time_s: npt.ArrayLike) -> float:
     """Uniform sample period of a strictly increasing 1-D time vector [s]."""
     t = finite(name, time_s)
     if t.ndim != 1 or t.size < 2:

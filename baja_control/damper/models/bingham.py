@@ -6,6 +6,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 from baja_control.damper.models._arrays import finite, time_step
 from baja_control.params import Params, param
@@ -19,7 +20,7 @@ class BinghamModel(Params):
     c_ns_per_m: float = param(2000.0, unit="N s/m", lo=0.0, source="seed eq. 9 (viscous coefficient)")
     f0_n: float = param(-140.0, unit="N", source="seed eq. 9 (accumulator offset; negative = pushes out)")
 
-    def force(self, velocity_mps) -> np.ndarray:
+    def force(self, velocity_mps: npt.ArrayLike) -> np.ndarray:
         v = finite("velocity_mps", velocity_mps)
         return self.fc_n * np.sign(v) + self.c_ns_per_m * v + self.f0_n
 
@@ -34,12 +35,12 @@ class ModifiedBinghamModel(Params):
     f0_n: float = param(-140.0, unit="N", source="seed eq. 36 (accumulator offset)")
     delay_s: float = param(0.0, unit="s", lo=0.0, hi=0.1, source="seed Ch. 3.2.1 (velocity delay, Tables 3-3/3-4)")
 
-    def force(self, velocity_mps) -> np.ndarray:
+    def force(self, velocity_mps: npt.ArrayLike) -> np.ndarray:
         """Force for an already delayed velocity [m/s]."""
         v = finite("velocity_mps", velocity_mps)
         return self.fc_n * (2.0 / np.pi) * np.arctan(self.b_s_per_m * v) + self.c_ns_per_m * v + self.f0_n
 
-    def simulate(self, time_s, velocity_mps) -> np.ndarray:
+    def simulate(self, time_s: npt.ArrayLike, velocity_mps: npt.ArrayLike) -> np.ndarray:
         """Force along a series (time on axis 0): the velocity is delayed by ``delay_s``
         (linear interpolation; the first sample is held before the series starts)."""
         dt = time_step("time_s", time_s)
@@ -56,4 +57,5 @@ def delay_series(values: np.ndarray, samples: float) -> np.ndarray:
     i1 = np.clip(i0 + 1, 0, values.shape[0] - 1)
     w = np.clip(idx - np.floor(idx), 0.0, 1.0)
     w = np.where(idx < 0, 0.0, w).reshape((-1,) + (1,) * (values.ndim - 1))
-    return (1.0 - w) * values[i0] + w * values[i1]
+    delayed: np.ndarray = (1.0 - w) * values[i0] + w * values[i1]
+    return delayed

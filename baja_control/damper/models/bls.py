@@ -6,6 +6,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 from baja_control.damper.models._arrays import finite
 from baja_control.params import Params, param
@@ -26,7 +27,7 @@ def _lag(a: np.ndarray, k: int) -> np.ndarray:
     return np.concatenate([np.repeat(a[:1], k, axis=0), a[:-k]], axis=0)
 
 
-def bls_regressor(displacement_m, velocity_mps, current_a) -> np.ndarray:
+def bls_regressor(displacement_m: npt.ArrayLike, velocity_mps: npt.ArrayLike, current_a: npt.ArrayLike) -> np.ndarray:
     """Rows phi_t of eq. 37 for a series (time axis 0): shape (N, ..., 15).
     The first two rows use the first sample for the missing history."""
     x = finite("displacement_m", displacement_m)
@@ -46,12 +47,13 @@ class BLSModel(Params):
     )
     i_max_a: float = param(2.0, unit="A", lo=0.0, source="seed Ch. 3.1")
 
-    def force(self, displacement_m, velocity_mps, current_a) -> np.ndarray:
+    def force(self, displacement_m: npt.ArrayLike, velocity_mps: npt.ArrayLike, current_a: npt.ArrayLike) -> np.ndarray:
         """Eq. 27 force along a series (history from the series itself)."""
-        return bls_regressor(displacement_m, velocity_mps, current_a) @ np.asarray(self.theta)
+        force: np.ndarray = bls_regressor(displacement_m, velocity_mps, current_a) @ np.asarray(self.theta)
+        return force
 
-    def current_for_force(self, force_n, displacement_m, velocity_mps, velocity_prev_mps,
-                          velocity_prev2_mps, current_prev_a, current_prev2_a) -> np.ndarray:
+    def current_for_force(self, force_n: npt.ArrayLike, displacement_m: npt.ArrayLike, velocity_mps: npt.ArrayLike, velocity_prev_mps: npt.ArrayLike,
+                          velocity_prev2_mps: npt.ArrayLike, current_prev_a: npt.ArrayLike, current_prev2_a: npt.ArrayLike) -> np.ndarray:
         """Eq. 41: I_t = (F - A)/B with A (eq. 39) from the present state and history, B (eq. 40);
         clamped to [0, i_max_a]; 0 A where B == 0. Arguments broadcast (e.g. 4 corners)."""
         th = np.asarray(self.theta)

@@ -6,10 +6,13 @@ seed-unit conversion in :mod:`baja_control.damper.presets`). One level = a per-l
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
+import numpy.typing as npt
 
 from baja_control.damper import kernels
+from baja_control.damper.kernels import FloatArray
 from baja_control.damper.models._arrays import finite, time_step
 from baja_control.errors import ConfigError
 from baja_control.params import Params, param
@@ -39,14 +42,22 @@ class BoucWenModel(Params):
         bg = np.add(self.beta_per_m, self.gamma_per_m)
         if np.any(bg <= 0):
             raise ConfigError(f"BoucWenModel: beta + gamma = {bg.tolist()}; expected > 0 (bounded z)")
-        object.__setattr__(self, "_levels", np.asarray(self.levels_a, float))
-        object.__setattr__(self, "_table", np.array(cols, dtype=float).T.copy())
 
-    def _columns(self):
+    # Kernel arrays, computed once per instance on first use (cached_property writes the
+    # instance __dict__, which a frozen dataclass allows; they are not parameters).
+    @cached_property
+    def _levels(self) -> FloatArray:
+        return np.asarray(self.levels_a, np.float64)
+
+    @cached_property
+    def _table(self) -> FloatArray:
+        return np.array(self._columns(), dtype=np.float64).T.copy()
+
+    def _columns(self) -> tuple[tuple[float, ...], ...]:
         return (self.c_ns_per_m, self.k_n_per_m, self.alpha_n, self.a_per_m,
                 self.beta_per_m, self.gamma_per_m, self.n, self.f0_n)
 
-    def table(self) -> tuple[np.ndarray, np.ndarray]:
+    def table(self) -> tuple[FloatArray, FloatArray]:
         """(levels (n_levels,), table (n_levels, 8)) for :mod:`kernels` (columns TABLE_COLUMNS)."""
         return self._levels.copy(), self._table.copy()
 
@@ -55,9 +66,17 @@ class BoucWenModel(Params):
         max(|z0|, this) for A > 0, beta + gamma > 0, gamma > 0 (gamma = 0 is marginal: round-off
         above the bound then grows without limit on the unloading branch)."""
         _c, _k, _al, a, b, g, n, _f = kernels.bw_params(float(current_a), self._levels, self._table)
-        return (a / (b + g)) ** (1.0 / n)
+        bound: float = (a / (b + g)) ** (1.0 / n)  # float ** float is typed Any (may be complex); a/(b+g) > 0
+        return bound
 
-    def simulate(self, time_s, displacement_m, velocity_mps, current_a, z0=0.0):
+    def simulate(
+        self,
+        time_s: npt.ArrayLike,
+        displacement_m: npt.ArrayLike,
+        velocity_mps: npt.ArrayLike,
+        current_a: npt.ArrayLike,
+        z0: npt.ArrayLike = 0.0,
+    ) -> tuple[FloatArray, FloatArray]:
         """Force [N] and z along a series; time axis 0, trailing axes (corners) loop.
         Returns (force, z) with the shape of ``displacement_m``."""
         dt = time_step("time_s", time_s)

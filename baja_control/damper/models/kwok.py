@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 from baja_control.damper.models._arrays import finite
 from baja_control.params import Params, param
@@ -21,7 +22,7 @@ class KwokModel(Params):
     delta: float = param(0.5, unit="1", source="seed eq. 15")
     f0_n: float = param(-140.0, unit="N", source="seed eq. 14 (accumulator offset)")
 
-    def force(self, displacement_m, velocity_mps) -> np.ndarray:
+    def force(self, displacement_m: npt.ArrayLike, velocity_mps: npt.ArrayLike) -> np.ndarray:
         x = finite("displacement_m", displacement_m)
         v = finite("velocity_mps", velocity_mps)
         z = np.tanh(self.beta_s_per_m * v + self.delta * np.sign(x))

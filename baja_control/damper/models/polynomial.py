@@ -8,10 +8,13 @@ loop) or the displacement (Table 3-13). ``selector >= 0`` picks the positive set
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
-
+import numpy.typing as npt
 from numba import njit
+
+from baja_control.damper.kernels import FloatArray
 
 from baja_control.errors import ModelInputError
 from baja_control.params import Params, param
@@ -20,7 +23,18 @@ SPLITS = ("none", "acceleration", "displacement")
 
 
 @njit(cache=True)
-def poly_command_kernel(force, v, sel, x, coeffs, i_max, zero_band, off, out_i, out_f):
+def poly_command_kernel(
+    force: FloatArray,
+    v: FloatArray,
+    sel: FloatArray,
+    x: FloatArray,
+    coeffs: FloatArray,
+    i_max: float,
+    zero_band: float,
+    off: FloatArray,
+    out_i: FloatArray,
+    out_f: FloatArray,
+) -> None:
     """Eq. 21 + clamp + deliverable force per element (1-D float64 arrays of equal length).
     ``coeffs`` (n+1, 4) columns b_pos, c_pos, b_neg, c_neg; ``sel`` >= 0 picks the positive set.
     ``off`` (6,) Kwok c, k, alpha, beta, delta, F0: where |force| <= zero_band the current is 0
@@ -75,20 +89,28 @@ class PolynomialModel(Params):
                 f"PolynomialModel: split={self.split!r} needs b_neg/c_neg of length {n}; "
                 f"got {len(self.b_neg)}/{len(self.c_neg)}"
             )
+
+    # Derived arrays, computed once per instance on first use (cached_property writes the
+    # instance __dict__, which a frozen dataclass allows; they are not parameters).
+    @cached_property
+    def _coeffs(self) -> FloatArray:
+        """(n+1, 4) columns b_pos, c_pos, b_neg, c_neg: one matmul gives all four sums."""
         neg_b = self.b_neg or self.b_pos
         neg_c = self.c_neg or self.c_pos
-        # columns: b_pos, c_pos, b_neg, c_neg -> one matmul gives all four sums
-        coeffs = np.array([self.b_pos, self.c_pos, neg_b, neg_c], dtype=float).T.copy()
-        object.__setattr__(self, "_coeffs", coeffs)
-        object.__setattr__(self, "_powers", np.arange(n, dtype=float))
+        return np.array([self.b_pos, self.c_pos, neg_b, neg_c], dtype=np.float64).T.copy()
+
+    @cached_property
+    def _powers(self) -> FloatArray:
+        """Exponents 0..n of the velocity."""
+        return np.arange(len(self.b_pos), dtype=np.float64)
 
     @property
     def order(self) -> int:
         return len(self.b_pos) - 1
 
-    def _sums(self, velocity_mps, selector):
+    def _sums(self, velocity_mps: npt.ArrayLike, selector: npt.ArrayLike | None) -> tuple[FloatArray, FloatArray]:
         v = np.asarray(velocity_mps, dtype=float)
-        s = v[..., None] ** self._powers @ self._coeffs  # (..., 4)
+        s: FloatArray = v[..., None] ** self._powers @ self._coeffs  # (..., 4)
         if self.split == "none":
             return s[..., 0], s[..., 1]
         if selector is None:
@@ -96,23 +118,29 @@ class PolynomialModel(Params):
         pos = np.asarray(selector) >= 0
         return np.where(pos, s[..., 0], s[..., 2]), np.where(pos, s[..., 1], s[..., 3])
 
-    def authority(self, velocity_mps, selector=None) -> np.ndarray:
+    def authority(self, velocity_mps: npt.ArrayLike, selector: npt.ArrayLike | None = None) -> FloatArray:
         """dF/dI = sum_i c_i v^i [N/A] at the state. A physical damper has dF/dI > 0 in
         extension and < 0 in compression; see presets.POLYNOMIAL_VALIDITY for where the seed's
         Table 3-14 violates this."""
         return self._sums(velocity_mps, selector)[1]
 
-    def force(self, velocity_mps, current_a, selector=None) -> np.ndarray:
+    def force(
+        self, velocity_mps: npt.ArrayLike, current_a: npt.ArrayLike, selector: npt.ArrayLike | None = None
+    ) -> FloatArray:
         """Eq. 20 force [N] at velocity [m/s] and current [A] (not clamped)."""
         sb, sc = self._sums(velocity_mps, selector)
-        return sb + sc * np.asarray(current_a, dtype=float)
+        return sb + sc * np.asarray(current_a, dtype=np.float64)
 
-    def current_for_force(self, force_n, velocity_mps, selector=None) -> np.ndarray:
+    def current_for_force(
+        self, force_n: npt.ArrayLike, velocity_mps: npt.ArrayLike, selector: npt.ArrayLike | None = None
+    ) -> FloatArray:
         """Eq. 21 current [A] for the desired force [N], clamped to [0, i_max_a]
         (0 A where sum c_i v^i is zero)."""
         return self.current_and_force(force_n, velocity_mps, selector)[0]
 
-    def current_and_force(self, force_n, velocity_mps, selector=None):
+    def current_and_force(
+        self, force_n: npt.ArrayLike, velocity_mps: npt.ArrayLike, selector: npt.ArrayLike | None = None
+    ) -> tuple[FloatArray, FloatArray]:
         """(clamped current [A], deliverable force [N] at that current): one evaluation.
         1-D float64 arrays of equal length (e.g. 4 corners) take a numba fast path."""
         f = force_n
@@ -126,5 +154,5 @@ class PolynomialModel(Params):
                 return out_i, out_f
         sb, sc = self._sums(velocity_mps, selector)
         safe = np.where(sc == 0.0, np.inf, sc)  # (F - sb)/inf = 0 A where there is no authority
-        i = np.minimum(np.maximum((np.asarray(force_n, dtype=float) - sb) / safe, 0.0), self.i_max_a)
+        i = np.minimum(np.maximum((np.asarray(force_n, dtype=np.float64) - sb) / safe, 0.0), self.i_max_a)
         return i, sb + sc * i

@@ -14,25 +14,31 @@ is the prediction before the update (eq. 29).
 from __future__ import annotations
 
 import numpy as np
+import numpy.typing as npt
 from numba import njit
+
+from baja_control.damper.kernels import FloatArray
 
 from baja_control.errors import ModelInputError
 
 
-def _check(phi, theta0, force=None):
-    phi = np.ascontiguousarray(phi, dtype=float)
-    th = np.ascontiguousarray(theta0, dtype=float).copy()
-    if phi.ndim != 2 or th.shape != (phi.shape[1],):
-        raise ModelInputError(f"phi shape {phi.shape} and theta0 shape {th.shape}; expected (N, m) and (m,)")
-    if force is not None:
-        force = np.ascontiguousarray(force, dtype=float)
-        if force.shape != (phi.shape[0],):
-            raise ModelInputError(f"force_n shape {force.shape}; expected ({phi.shape[0]},)")
-    return phi, th, force
+def _check(phi: npt.ArrayLike, theta0: npt.ArrayLike) -> tuple[FloatArray, FloatArray]:
+    phi_a = np.ascontiguousarray(phi, dtype=np.float64)
+    th = np.ascontiguousarray(theta0, dtype=np.float64).copy()
+    if phi_a.ndim != 2 or th.shape != (phi_a.shape[1],):
+        raise ModelInputError(f"phi shape {phi_a.shape} and theta0 shape {th.shape}; expected (N, m) and (m,)")
+    return phi_a, th
+
+
+def _check_force(force: npt.ArrayLike, phi: FloatArray) -> FloatArray:
+    force_a = np.ascontiguousarray(force, dtype=np.float64)
+    if force_a.shape != (phi.shape[0],):
+        raise ModelInputError(f"force_n shape {force_a.shape}; expected ({phi.shape[0]},)")
+    return force_a
 
 
 @njit(cache=True)
-def _lms(phi, f, th, g):
+def _lms(phi: FloatArray, f: FloatArray, th: FloatArray, g: float) -> tuple[FloatArray, FloatArray]:
     n = phi.shape[0]
     out = np.empty(n)
     for t in range(n):
@@ -44,7 +50,7 @@ def _lms(phi, f, th, g):
 
 
 @njit(cache=True)
-def _lms_calc(phi, th, g):
+def _lms_calc(phi: FloatArray, th: FloatArray, g: float) -> tuple[FloatArray, FloatArray]:
     n = phi.shape[0]
     out = np.empty(n)
     prev = phi[0] @ th
@@ -58,7 +64,7 @@ def _lms_calc(phi, th, g):
 
 
 @njit(cache=True)
-def _proj(phi, f, th, g, rho):
+def _proj(phi: FloatArray, f: FloatArray, th: FloatArray, g: float, rho: float) -> tuple[FloatArray, FloatArray]:
     n = phi.shape[0]
     out = np.empty(n)
     for t in range(n):
@@ -70,7 +76,9 @@ def _proj(phi, f, th, g, rho):
 
 
 @njit(cache=True)
-def _rls(phi, f, th, lam, P, trace_max):
+def _rls(
+    phi: FloatArray, f: FloatArray, th: FloatArray, lam: float, P: FloatArray, trace_max: float
+) -> tuple[FloatArray, FloatArray]:
     n = phi.shape[0]
     out = np.empty(n)
     for t in range(n):
@@ -87,33 +95,40 @@ def _rls(phi, f, th, lam, P, trace_max):
     return out, th
 
 
-def lms(phi, force_n, theta0, gamma: float = 0.2):
+def lms(phi: npt.ArrayLike, force_n: npt.ArrayLike, theta0: npt.ArrayLike, gamma: float = 0.2) -> tuple[FloatArray, FloatArray]:
     if not 0.0 < gamma <= 1.0:
         raise ModelInputError(f"lms: gamma {gamma}; expected 0 < gamma <= 1 (eq. 28)")
-    phi, th, f = _check(phi, theta0, force_n)
-    return _lms(phi, f, th, float(gamma))
+    phi_a, th = _check(phi, theta0)
+    f = _check_force(force_n, phi_a)
+    return _lms(phi_a, f, th, float(gamma))
 
 
-def lms_calculated(phi, theta0, gamma: float = 0.02):
+def lms_calculated(phi: npt.ArrayLike, theta0: npt.ArrayLike, gamma: float = 0.02) -> tuple[FloatArray, FloatArray]:
     if not 0.0 < gamma <= 1.0:
         raise ModelInputError(f"lms_calculated: gamma {gamma}; expected 0 < gamma <= 1")
-    phi, th, _ = _check(phi, theta0)
-    return _lms_calc(phi, th, float(gamma))
+    phi_a, th = _check(phi, theta0)
+    return _lms_calc(phi_a, th, float(gamma))
 
 
-def projection(phi, force_n, theta0, gamma: float = 1.0, rho: float = 1e-3):
+def projection(
+    phi: npt.ArrayLike, force_n: npt.ArrayLike, theta0: npt.ArrayLike, gamma: float = 1.0, rho: float = 1e-3
+) -> tuple[FloatArray, FloatArray]:
     if not (0.0 < gamma < 2.0 and rho > 0.0):
         raise ModelInputError(f"projection: gamma {gamma}, rho {rho}; expected 0 < gamma < 2, rho > 0 (eq. 30)")
-    phi, th, f = _check(phi, theta0, force_n)
-    return _proj(phi, f, th, float(gamma), float(rho))
+    phi_a, th = _check(phi, theta0)
+    f = _check_force(force_n, phi_a)
+    return _proj(phi_a, f, th, float(gamma), float(rho))
 
 
-def rls(phi, force_n, theta0, lam: float = 0.999, p0: float = 1e6):
+def rls(
+    phi: npt.ArrayLike, force_n: npt.ArrayLike, theta0: npt.ArrayLike, lam: float = 0.999, p0: float = 1e6
+) -> tuple[FloatArray, FloatArray]:
     """RLS (eq. 31-33) with P_0 = p0 I. With lam < 1, P is rescaled whenever its trace exceeds
     that of P_0 (covariance windup guard, not in the seed: the eq. 37 regressor has nearly
     collinear v_t, v_t-1, v_t-2, and without the guard P grows until the estimate diverges)."""
     if not (0.0 < lam <= 1.0 and p0 > 0.0):
         raise ModelInputError(f"rls: lam {lam}, p0 {p0}; expected 0 < lam <= 1, p0 > 0 (eq. 32-33)")
-    phi, th, f = _check(phi, theta0, force_n)
-    m = phi.shape[1]
-    return _rls(phi, f, th, float(lam), np.eye(m) * float(p0), float(p0) * m)
+    phi_a, th = _check(phi, theta0)
+    f = _check_force(force_n, phi_a)
+    m = phi_a.shape[1]
+    return _rls(phi_a, f, th, float(lam), np.eye(m) * float(p0), float(p0) * m)

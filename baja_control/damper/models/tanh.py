@@ -6,6 +6,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 from baja_control.damper.models._arrays import finite
 from baja_control.params import Params, param
@@ -22,15 +23,16 @@ class TanhModel(Params):
     delta5: float = param(-0.1, unit="1", source="seed eq. 16")
     i_max_a: float = param(2.0, unit="A", lo=0.0, source="seed Ch. 3.1 (2 A intermittent)")
 
-    def shape(self, velocity_mps) -> np.ndarray:
+    def shape(self, velocity_mps: npt.ArrayLike) -> np.ndarray:
         v = finite("velocity_mps", velocity_mps)
         return np.tanh(self.delta3_s_per_m * v) + self.delta4_s_per_m * v + self.delta5
 
-    def force(self, velocity_mps, current_a) -> np.ndarray:
+    def force(self, velocity_mps: npt.ArrayLike, current_a: npt.ArrayLike) -> np.ndarray:
         i = finite("current_a", current_a)
-        return (self.delta1_n_per_a * i + self.delta2_n) * self.shape(velocity_mps)
+        force: np.ndarray = (self.delta1_n_per_a * i + self.delta2_n) * self.shape(velocity_mps)
+        return force
 
-    def current_for_force(self, force_n, velocity_mps) -> np.ndarray:
+    def current_for_force(self, force_n: npt.ArrayLike, velocity_mps: npt.ArrayLike) -> np.ndarray:
         """Eq. 17, clamped to [0, i_max_a]; 0 A where the velocity shape term is zero."""
         f = finite("force_n", force_n)
         s = self.shape(velocity_mps)
