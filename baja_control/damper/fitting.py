@@ -30,14 +30,15 @@ from __future__ import annotations
 
 import sys
 from dataclasses import dataclass, replace
-from typing import Sequence
+from typing import Any, Sequence
 
 import numpy as np
+import numpy.typing as npt
 
 from baja_control.damper import kernels, solvers
 from baja_control.damper.metrics import nrms_error_pct, rms_error
 from baja_control.damper.models import (
-    BinghamModel, BLSModel, BoucWenModel, KwokModel, ModifiedBinghamModel, PolynomialModel, TanhModel,
+    BinghamModel, BLSModel, BoucWenModel, DamperModel, KwokModel, ModifiedBinghamModel, PolynomialModel, TanhModel,
     bls_regressor,
 )
 from baja_control.damper.models.bingham import delay_series
@@ -54,6 +55,9 @@ LEVEL_RESOLUTION_A = 0.05  # currents closer than this count as one level
 PER_LEVEL_MODELS = ("bingham", "modified_bingham", "bouc_wen", "kwok")
 CURRENT_DEPENDENT_MODELS = ("tanh", "polynomial", "polynomial_split", "bls")
 MODEL_NAMES = PER_LEVEL_MODELS + CURRENT_DEPENDENT_MODELS
+
+#: File line number of each sample (for messages), or None when unknown.
+Lines = np.ndarray | Sequence[int] | None
 
 
 @dataclass(frozen=True)
@@ -73,7 +77,7 @@ class Series:
     max_stamp_deviation_s: float = 0.0
 
 
-def _channel(name: str, value, n: int | None, label: str, lines=None) -> np.ndarray:
+def _channel(name: str, value: npt.ArrayLike, n: int | None, label: str, lines: Lines = None) -> np.ndarray:
     a = np.asarray(value, dtype=float)
     if a.ndim != 1:
         raise DataError(f"{label}: {name} has shape {a.shape}; expected 1-D")
@@ -90,7 +94,8 @@ def _channel(name: str, value, n: int | None, label: str, lines=None) -> np.ndar
 
 def differentiate(t: np.ndarray, y: np.ndarray, method: str = "central") -> np.ndarray:
     if method == "central":
-        return np.gradient(y, t)
+        dy: np.ndarray = np.gradient(y, t)
+        return dy
     if method == "backward":
         d = np.empty_like(y)
         d[1:] = np.diff(y) / np.diff(t)
@@ -99,8 +104,8 @@ def differentiate(t: np.ndarray, y: np.ndarray, method: str = "central") -> np.n
     raise DataError(f"velocity method {method!r}; expected 'central' or 'backward'")
 
 
-def prepare(time_s, displacement_m, current_a, force_n, *, velocity: str = "central", name: str = "data",
-            lines=None, period_tolerance: float = PERIOD_TOLERANCE) -> Series:
+def prepare(time_s: npt.ArrayLike, displacement_m: npt.ArrayLike, current_a: npt.ArrayLike, force_n: npt.ArrayLike,
+            *, velocity: str = "central", name: str = "data", lines: Lines = None, period_tolerance: float = PERIOD_TOLERANCE) -> Series:
     """Validate the channels, fit the time base and derive velocity/acceleration (module
     docstring). The returned time is the regular grid fitted to the stamps
     (:func:`timebase.regular_grid`: stamps within ``period_tolerance`` of a period from the grid,
@@ -155,15 +160,15 @@ def require_several_currents(series_list: Sequence[Series], model: str) -> None:
 
 @dataclass(frozen=True)
 class FitResult:
-    model: object
-    parameters: dict
+    model: DamperModel
+    parameters: dict[str, Any]
     rms_n: float
     nrms_pct: float
     predicted_n: np.ndarray
     optimiser: solvers.OptimiserStatus | None = None
 
 
-def selector_of(model: PolynomialModel, s: Series):
+def selector_of(model: PolynomialModel, s: Series) -> np.ndarray | None:
     if model.split == "acceleration":
         return s.acceleration_mps2
     if model.split == "displacement":
@@ -171,7 +176,7 @@ def selector_of(model: PolynomialModel, s: Series):
     return None
 
 
-def predict(model, series: Series | Sequence[Series]) -> np.ndarray:
+def predict(model: DamperModel, series: Series | Sequence[Series]) -> np.ndarray:
     """Model force along one series or a concatenation (history restarts per series)."""
     if not isinstance(series, Series):
         return np.concatenate([predict(model, s) for s in series])
@@ -193,19 +198,21 @@ def predict(model, series: Series | Sequence[Series]) -> np.ndarray:
     raise DataError(f"predict: unknown model type {type(model).__name__}")
 
 
-def evaluate(model, series) -> tuple[float, float, np.ndarray]:
+def evaluate(model: DamperModel, series: Series | Sequence[Series]) -> tuple[float, float, np.ndarray]:
     """(RMS [N], NRMS [%], predicted force) of ``model`` on one series or a list."""
     pred = predict(model, series)
     meas = series.force_n if isinstance(series, Series) else np.concatenate([s.force_n for s in series])
     return rms_error(pred, meas), nrms_error_pct(pred, meas), pred
 
 
-def rms_error_vs(model, series, reference_n) -> float:
+def rms_error_vs(model: DamperModel, series: Series | Sequence[Series], reference_n: npt.ArrayLike) -> float:
     """RMS [N] of the model force against another reference (e.g. the noise-free truth)."""
     return rms_error(predict(model, series), np.asarray(reference_n, float))
 
 
-def _result(model, series, status: solvers.OptimiserStatus | None = None) -> FitResult:
+def _result(
+    model: DamperModel, series: Series | Sequence[Series], status: solvers.OptimiserStatus | None = None
+) -> FitResult:
     rms, nrms, pred = evaluate(model, series)
     return FitResult(model, model.to_mapping(), rms, nrms, pred, status)
 
@@ -214,7 +221,7 @@ def _concat(series_list: Sequence[Series], attr: str) -> np.ndarray:
     return np.concatenate([getattr(s, attr) for s in series_list])
 
 
-def _as_list(series) -> list[Series]:
+def _as_list(series: Series | Sequence[Series]) -> list[Series]:
     return [series] if isinstance(series, Series) else list(series)
 
 
@@ -255,25 +262,29 @@ def fit_modified_bingham(series: Series, max_delay_s: float = 0.02) -> FitResult
     """Eq. 36 for each whole-sample delay 0..max_delay_s; the best RMS wins (Ch. 3.2.1).
     Per delay, variable projection: (Fc, c, F0) exact for every b (Fc, c >= 0), log10 b screened
     on 25 points of MOD_BINGHAM_B_RANGE and refined by bounded least squares from the best 2."""
+    if not max_delay_s >= 0.0:
+        raise DataError(f"fit_modified_bingham: max_delay_s {max_delay_s!r}; expected a delay >= 0 s")
     require_constant_current(series, "modified_bingham")
     f = series.force_n
     lo, hi = np.log10(MOD_BINGHAM_B_RANGE[0]), np.log10(MOD_BINGHAM_B_RANGE[1])
     grid = np.linspace(lo, hi, 25)[:, None]
-    best = None
+    best: tuple[float, int, solvers.SearchResult] | None = None
     evaluations = 0
     n_delays = int(round(max_delay_s / series.dt_s)) + 1
     for k in range(n_delays):
         vd = delay_series(series.velocity_mps, float(k))
 
-        def resid(q, vd=vd):
+        def resid(q: np.ndarray, vd: np.ndarray = vd) -> np.ndarray:
             phi = modified_bingham_regressor(vd, 10.0 ** q[0])
-            return phi @ solvers.linear_lsq(phi, f, lo=(0.0, 0.0, _NO_BOUND)) - f
+            r: np.ndarray = phi @ solvers.linear_lsq(phi, f, lo=(0.0, 0.0, _NO_BOUND)) - f
+            return r
 
         sr = solvers.multistart(resid, grid, [lo], [hi], f, n_starts=2, method_name="variable projection on log10 b")
         evaluations += sr.status.evaluations
         cost = float(np.sum(resid(sr.q) ** 2))
         if best is None or cost < best[0]:
             best = (cost, k, sr)
+    assert best is not None  # invariant: max_delay_s >= 0 was checked, so the loop ran at least once
     _, k, sr = best
     b = 10.0 ** float(sr.q[0])
     vd = delay_series(series.velocity_mps, float(k))
@@ -304,9 +315,10 @@ def fit_kwok(series: Series, n_starts: int = 3) -> FitResult:
     x, v, f = series.displacement_m, series.velocity_mps, series.force_n
     lin_lo = (0.0, _NO_BOUND, 0.0, _NO_BOUND)
 
-    def resid(q):
+    def resid(q: np.ndarray) -> np.ndarray:
         phi = kwok_regressor(x, v, 10.0 ** q[0], q[1])
-        return phi @ solvers.linear_lsq(phi, f, lo=lin_lo) - f
+        r: np.ndarray = phi @ solvers.linear_lsq(phi, f, lo=lin_lo) - f
+        return r
 
     lb, db = np.linspace(*KWOK_LOG10_BETA, 16), np.linspace(-1.0, 1.0, 11)
     grid = np.array([(a, b) for a in lb for b in db])
@@ -320,7 +332,7 @@ def fit_kwok(series: Series, n_starts: int = 3) -> FitResult:
     return _result(model, series, sr.status)
 
 
-def bouc_wen_from_seed_units(p, current_a: float) -> BoucWenModel:
+def bouc_wen_from_seed_units(p: npt.ArrayLike, current_a: float) -> BoucWenModel:
     t = seed_bouc_wen_to_si(np.asarray(p, float)[None, :])[0]
     names = ("c_ns_per_m", "k_n_per_m", "alpha_n", "a_per_m", "beta_per_m", "gamma_per_m", "n", "f0_n")
     return BoucWenModel(levels_a=(float(current_a),), **{nm: (float(t[j]),) for j, nm in enumerate(names)})
@@ -354,10 +366,11 @@ _BW_LIN_LO = (0.0, -np.inf, 0.0, -np.inf)
 _LEVEL0 = np.array([0.0])
 
 
-def bouc_wen_shape_z(series: Series, q) -> np.ndarray:
+def bouc_wen_shape_z(series: Series, q: npt.ArrayLike) -> np.ndarray:
     """z along the series (z0 = 0) for the normalised shape q = (log10 x_y [m], n,
     log10(1 - r)): A = 1/x_y [1/m], beta = r A, gamma = (1 - r) A, so |z| settles at 1 after
     yield."""
+    q = np.asarray(q, np.float64)
     a = 10.0 ** -float(q[0])
     one_minus_r = 10.0 ** float(q[2])
     row = np.array([[0.0, 0.0, 1.0, a, (1.0 - one_minus_r) * a, one_minus_r * a, float(q[1]), 0.0]])
@@ -365,13 +378,13 @@ def bouc_wen_shape_z(series: Series, q) -> np.ndarray:
                                series.dt_s, _LEVEL0, row, 0.0)[0]
 
 
-def bouc_wen_regressor(series: Series, q) -> np.ndarray:
+def bouc_wen_regressor(series: Series, q: npt.ArrayLike) -> np.ndarray:
     """Columns of eq. 10 for (c, k, alpha, F0) at shape q (:func:`bouc_wen_shape_z`)."""
     v, x = series.velocity_mps, series.displacement_m
     return np.column_stack([v, x, bouc_wen_shape_z(series, q), np.ones_like(v)])
 
 
-def _bouc_wen_shape_of(p_seed) -> np.ndarray:
+def _bouc_wen_shape_of(p_seed: npt.ArrayLike) -> np.ndarray:
     """Seed-unit 8-vector (SEED_BOUC_WEN_COLUMNS) -> normalised shape (log10 x_y, n, log10(1 - r))."""
     c, k, al, g, b, n, a, f0 = np.asarray(p_seed, float)
     zmax = (a / (b + g)) ** (1.0 / n)
@@ -392,7 +405,7 @@ def bouc_wen_candidates(n_random: int, seed: int) -> np.ndarray:
     return np.vstack([np.array(grid), rand]) if n_random else np.array(grid)
 
 
-def fit_bouc_wen(series: Series, x0=None, progress: bool = False, max_nfev: int = 200,
+def fit_bouc_wen(series: Series, x0: npt.ArrayLike | None = None, progress: bool = False, max_nfev: int = 200,
                  a_per_mm: float = 10.0, n_starts: int = 4, n_random: int = 20, seed: int = 0) -> FitResult:
     """Eq. 10-11 on one current level by variable projection: F is linear in (c, k, alpha, F0)
     given z, and z depends only on the shape (A, beta, gamma, n). Because of the z-scaling
@@ -410,11 +423,12 @@ def fit_bouc_wen(series: Series, x0=None, progress: bool = False, max_nfev: int 
 
         bar = tqdm(desc=f"bouc_wen fit {series.name}", unit="sim", file=sys.stderr, leave=False)
 
-    def resid(q):
+    def resid(q: np.ndarray) -> np.ndarray:
         if bar is not None:
             bar.update(1)
         phi = bouc_wen_regressor(series, q)
-        return phi @ solvers.linear_lsq(phi, f, lo=_BW_LIN_LO) - f
+        r: np.ndarray = phi @ solvers.linear_lsq(phi, f, lo=_BW_LIN_LO) - f
+        return r
 
     cands = bouc_wen_candidates(n_random, seed)
     if x0 is not None:
@@ -446,13 +460,13 @@ TANH_D4 = (-100.0, 100.0)
 TANH_D5 = (-5.0, 5.0)
 
 
-def tanh_regressor(v: np.ndarray, i: np.ndarray, q) -> np.ndarray:
+def tanh_regressor(v: np.ndarray, i: np.ndarray, q: np.ndarray) -> np.ndarray:
     """Columns of eq. 16 for (delta1, delta2) at shape q = (log10 delta3, delta4, delta5)."""
     s = np.tanh(10.0 ** q[0] * v) + q[1] * v + q[2]
     return np.column_stack([i * s, s])
 
 
-def _tanh_candidates(v, i, f) -> np.ndarray:
+def _tanh_candidates(v: np.ndarray, i: np.ndarray, f: np.ndarray) -> np.ndarray:
     """For each delta3 of a 16-point log grid: (delta4, delta5) from the best rank-1 factor of
     the unconstrained linear fit F ~ (a1 I + b1) tanh + (a2 I + b2) v + (a3 I + b3), whose
     coefficient matrix is [delta1; delta2] [1, delta4, delta5] for an exact tanh model."""
@@ -467,7 +481,7 @@ def _tanh_candidates(v, i, f) -> np.ndarray:
     return np.array(out)
 
 
-def fit_tanh(series, n_starts: int = 4) -> FitResult:
+def fit_tanh(series: Series | Sequence[Series], n_starts: int = 4) -> FitResult:
     """Eq. 16 on concatenated runs by variable projection: linear in (delta1, delta2) given the
     shape (delta3, delta4, delta5); candidates from :func:`_tanh_candidates`, bounded least
     squares from the ``n_starts`` best."""
@@ -475,9 +489,10 @@ def fit_tanh(series, n_starts: int = 4) -> FitResult:
     require_several_currents(sl, "tanh")
     v, i, f = _concat(sl, "velocity_mps"), _concat(sl, "current_a"), _concat(sl, "force_n")
 
-    def resid(q):
+    def resid(q: np.ndarray) -> np.ndarray:
         phi = tanh_regressor(v, i, q)
-        return phi @ solvers.linear_lsq(phi, f) - f
+        r: np.ndarray = phi @ solvers.linear_lsq(phi, f) - f
+        return r
 
     lo = np.array([TANH_LOG10_D3[0], TANH_D4[0], TANH_D5[0]])
     hi = np.array([TANH_LOG10_D3[1], TANH_D4[1], TANH_D5[1]])
@@ -489,12 +504,12 @@ def fit_tanh(series, n_starts: int = 4) -> FitResult:
     return _result(model, sl, sr.status)
 
 
-def _poly_design(v, i, order):
+def _poly_design(v: np.ndarray, i: np.ndarray, order: int) -> np.ndarray:
     pw = v[:, None] ** np.arange(order + 1)
     return np.hstack([pw, pw * i[:, None]])
 
 
-def fit_polynomial(series, order: int = 7, split: str = "none") -> FitResult:
+def fit_polynomial(series: Series | Sequence[Series], order: int = 7, split: str = "none") -> FitResult:
     """Eq. 20 by linear least squares on concatenated runs; ``split`` 'acceleration' or
     'displacement' fits one set per sign (selector >= 0: positive set)."""
     sl = _as_list(series)
@@ -524,7 +539,7 @@ def fit_polynomial(series, order: int = 7, split: str = "none") -> FitResult:
     return _result(model, sl, status)
 
 
-def fit_missing_coefficient(model: PolynomialModel, series, set_name: str, kind: str, index: int) -> float:
+def fit_missing_coefficient(model: PolynomialModel, series: Series | Sequence[Series], set_name: str, kind: str, index: int) -> float:
     """Least-squares value of ONE coefficient of a split polynomial with all others fixed, e.g.
     the c_3 of Table 3-13's negative-displacement set that the seed does not print. Returns the
     value FITTED BY US to ``series`` (label it so); ``set_name`` 'pos'|'neg', ``kind`` 'b'|'c'."""
@@ -556,7 +571,7 @@ def bls_rows(series_list: Sequence[Series]) -> tuple[np.ndarray, np.ndarray]:
     return np.vstack(phis), np.concatenate(fs)
 
 
-def fit_bls(series) -> FitResult:
+def fit_bls(series: Series | Sequence[Series]) -> FitResult:
     sl = _as_list(series)
     require_several_currents(sl, "bls")
     phi, f = bls_rows(sl)
@@ -565,7 +580,7 @@ def fit_bls(series) -> FitResult:
     return _result(BLSModel(theta=tuple(float(t) for t in theta)), sl, status)
 
 
-def fit_model(name: str, series, progress: bool = False, **kw) -> FitResult:
+def fit_model(name: str, series: Series | Sequence[Series], progress: bool = False, **kw: Any) -> FitResult:
     """Fit model ``name`` (MODEL_NAMES) to one series or, for current-dependent models, a list."""
     sl = _as_list(series)
     if name in PER_LEVEL_MODELS:

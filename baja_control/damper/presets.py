@@ -18,7 +18,7 @@ from typing import Mapping
 import numpy as np
 
 from baja_control.damper.models import (
-    BinghamModel, BLSModel, BoucWenModel, KwokModel, ModifiedBinghamModel, PolynomialModel,
+    BinghamModel, BLSModel, BoucWenModel, DamperModel, KwokModel, ModifiedBinghamModel, PolynomialModel,
 )
 from baja_control.errors import ConfigError
 
@@ -43,7 +43,7 @@ class Preset:
     name: str
     table: str
     signal: str
-    models: Mapping[float, object]  # current [A] -> model; key -1.0 for current-dependent models
+    models: Mapping[float, DamperModel]  # current [A] -> model; key -1.0 for current-dependent models
     errors: Mapping[str, Mapping[float, SeedError]] = field(default_factory=dict)  # test signal -> current -> error
     resolution: str = ""
     units: str = "SI"

@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import sys
 from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Sequence
 
 import numpy as np
 
@@ -86,15 +88,13 @@ def measure(cfg: StudyConfig) -> dict[str, dict[float, fitting.Series]]:
     return out
 
 
-def _row(model, dev, test, rms, nrms):
+def _row(model: str, dev: str, test: str, rms: float, nrms: float) -> dict[str, Any]:
     return {"model": model, "development_signal": dev, "test_signal": test, "rms_n": float(rms),
             "nrms_pct": float(nrms), "seed_nrms_pct": SEED_NRMS.get((model, dev, test))}
 
 
-def save_data(data: dict[str, dict[float, fitting.Series]], out_dir) -> list[str]:
+def save_data(data: dict[str, dict[float, fitting.Series]], out_dir: str | Path) -> list[str]:
     """Write each synthetic run as ``<signal>_<current>A.csv`` (labelled SYNTHETIC)."""
-    from pathlib import Path
-
     from baja_control.damper import io
     from baja_control.damper.reference_damper import SYNTHETIC_LABEL
 
@@ -110,7 +110,9 @@ def save_data(data: dict[str, dict[float, fitting.Series]], out_dir) -> list[str
     return files
 
 
-def run_table(cfg: StudyConfig | None = None, progress: bool = True, save_dir=None) -> tuple[list[dict], dict]:
+def run_table(
+    cfg: StudyConfig | None = None, progress: bool = True, save_dir: str | Path | None = None
+) -> tuple[list[dict[str, Any]], dict[tuple[Any, ...], Any]]:
     """Rows of the comparison table and a dict of fitted models (for plots / the off state)."""
     from tqdm import tqdm
 
@@ -118,8 +120,8 @@ def run_table(cfg: StudyConfig | None = None, progress: bool = True, save_dir=No
     data = measure(cfg)
     if save_dir is not None:
         save_data(data, save_dir)
-    rows: list[dict] = []
-    fitted: dict = {}
+    rows: list[dict[str, Any]] = []
+    fitted: dict[tuple[Any, ...], Any] = {}  # (model, signal[, current]) -> fitted model
     per_level = [("bingham", ["sinusoid"]), ("modified_bingham", ["sinusoid", "random1"]),
                  ("kwok", ["sinusoid", "random1"]), ("bouc_wen", ["sinusoid", "random1"])]
     jobs = sum(len(SIN_LEVEL_CURRENTS if d == "sinusoid" else cfg.random_currents) for _, ds in per_level for d in ds)
@@ -128,7 +130,7 @@ def run_table(cfg: StudyConfig | None = None, progress: bool = True, save_dir=No
         for dev in devs:
             levels = SIN_LEVEL_CURRENTS if dev == "sinusoid" else cfg.random_currents
             tests = ["sinusoid"] if dev == "sinusoid" else ["random1", "random2"]
-            errs = {t: [] for t in tests}
+            errs: dict[str, list[tuple[float, float]]] = {t: [] for t in tests}
             for i in levels:
                 res = fitting.fit_model(model, data[dev][i])
                 fitted[(model, dev, i)] = res.model
@@ -144,7 +146,8 @@ def run_table(cfg: StudyConfig | None = None, progress: bool = True, save_dir=No
                 rows.append(_row(model, dev, t, e[:, 0].max(), e[:, 1].max()))
     # current-dependent models on the six concatenated levels
     six = {s: [data[s][i] for i in SIX_CURRENTS] for s in data}
-    cd = [("tanh", {}, ["sinusoid", "random1"]),
+    cd: list[tuple[str, dict[str, Any], list[str]]] = [
+          ("tanh", {}, ["sinusoid", "random1"]),
           ("polynomial", {"order": 7}, ["sinusoid", "random1"]),
           ("polynomial_split", {"order": 8, "split": "displacement"}, ["sinusoid"]),
           ("polynomial_split", {"order": 8, "split": "acceleration"}, ["random1"]),
@@ -177,15 +180,17 @@ def run_table(cfg: StudyConfig | None = None, progress: bool = True, save_dir=No
     return rows, fitted
 
 
-def seed_preset_rows(data, random_currents) -> list[dict]:
+def seed_preset_rows(
+    data: dict[str, dict[float, fitting.Series]], random_currents: Sequence[float]
+) -> list[dict[str, Any]]:
     """The seed's own parameter sets evaluated on our SYNTHETIC data (development_signal
     'seed'): a check of the reference damper against the real one. Per-level presets report
     the maximum over their levels present in the data."""
     from baja_control.damper import presets as P
 
-    rows = []
+    rows: list[dict[str, Any]] = []
 
-    def per_level(name, preset, test, seed_nrms):
+    def per_level(name: str, preset: P.Preset, test: str, seed_nrms: float) -> None:
         errs = []
         for i, m in preset.models.items():
             if i in data[test] and (test == "sinusoid" or i in random_currents):
@@ -216,7 +221,7 @@ def seed_preset_rows(data, random_currents) -> list[dict]:
     return rows
 
 
-def fit_off_state(cfg: StudyConfig | None = None):
+def fit_off_state(cfg: StudyConfig | None = None) -> fitting.FitResult:
     """The 0 A Kwok off-state model fitted to the synthetic Random #1 at 0 A (FITTED BY US)."""
     cfg = cfg or StudyConfig()
     damper = ReferenceDamper(seed=cfg.seed)

@@ -25,7 +25,7 @@ import dataclasses
 import math
 import typing
 from dataclasses import dataclass, field
-from typing import Any, ClassVar, Iterator, Mapping, TypeVar
+from typing import Any, ClassVar, Iterator, Mapping, Self, TypeVar
 
 from baja_control.errors import ConfigError, ConfigTypeError, brief
 
@@ -265,7 +265,7 @@ class Params:
         names = {f.name for f in dataclasses.fields(cls)}  # type: ignore[arg-type]
         return cls.from_mapping({k: v for k, v in self.to_mapping().items() if k in names})  # type: ignore[return-value]
 
-    def replace(self, **changes: Any) -> "Params":
+    def replace(self, **changes: Any) -> Self:
         """Copy with some fields changed (validated again)."""
         return dataclasses.replace(self, **changes)  # type: ignore[type-var]
 

@@ -7,10 +7,16 @@ from baja_control.damper.models.kwok import KwokModel
 from baja_control.damper.models.polynomial import PolynomialModel
 from baja_control.damper.models.tanh import TanhModel
 
+#: Any of the damper models (a fitted or preset model).
+DamperModel = (
+    BinghamModel | ModifiedBinghamModel | BoucWenModel | KwokModel | TanhModel | PolynomialModel | BLSModel
+)
+
 __all__ = [
     "BLSModel",
     "BinghamModel",
     "BoucWenModel",
+    "DamperModel",
     "KwokModel",
     "ModifiedBinghamModel",
     "PolynomialModel",
