@@ -34,7 +34,8 @@ import yaml
 from baja_control.errors import BajaError, ConfigError, brief
 from baja_control.numbers import FLOAT_RE, INT_RE
 
-_BASE_LOADER: type = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml when built with it: ~10x faster
+# libyaml when built with it (~10x faster); Any: the base class is chosen at import time
+_BASE_LOADER: Any = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 _INT_TAG = "tag:yaml.org,2002:int"
 _FLOAT_TAG = "tag:yaml.org,2002:float"
@@ -55,7 +56,7 @@ class YamlLimits:
 DEFAULT_LIMITS = YamlLimits()
 
 
-class StrictLoader(_BASE_LOADER):  # type: ignore[misc, valid-type]
+class StrictLoader(_BASE_LOADER):  # type: ignore[misc]  # subclass of a base chosen at import time (Any)
     """Safe loader with the strict ASCII number grammar and no implicit timestamps."""
 
     yaml_implicit_resolvers = {
@@ -103,7 +104,7 @@ def _scan(text: str, origin: str, limits: YamlLimits, error: type[BajaError]) ->
             if any(event.anchor == a for a, _ in open_):
                 raise error(f"{_where(origin, event.start_mark)}: alias *{brief(event.anchor, 40)} refers to a "
                             "node that contains it; expected a document without cycles")
-            total += sizes.get(event.anchor, 1)  # an unknown anchor is the composer's error
+            total += sizes.get(event.anchor or "", 1)  # an unknown anchor is the composer's error
         elif isinstance(event, (yaml.ScalarEvent, yaml.SequenceStartEvent, yaml.MappingStartEvent)):
             total += 1
             if isinstance(event, yaml.ScalarEvent):
@@ -134,11 +135,12 @@ def load_text(text: str | bytes, origin: str, limits: YamlLimits = DEFAULT_LIMIT
     if isinstance(text, (bytes, bytearray)):
         if len(text) > limits.max_bytes:
             raise error(f"{origin}: {len(text)} bytes; expected a YAML file of at most {limits.max_bytes} bytes")
+        raw = bytes(text)
         try:
-            text = bytes(text).decode("utf-8")
+            text = raw.decode("utf-8")
         except UnicodeDecodeError as exc:
-            line = bytes(text[: exc.start]).count(b"\n") + 1
-            raise error(f"{origin}: line {line}: byte {exc.start} (0x{text[exc.start]:02x}) is not UTF-8; "
+            line = raw[: exc.start].count(b"\n") + 1
+            raise error(f"{origin}: line {line}: byte {exc.start} (0x{raw[exc.start]:02x}) is not UTF-8; "
                         "expected a UTF-8 text file") from None
     elif len(text) > limits.max_bytes:
         raise error(f"{origin}: {len(text)} characters; expected a YAML text of at most {limits.max_bytes}")

@@ -353,4 +353,5 @@ class PassiveDamperModel:
     def __call__(self, zsu_mps: np.ndarray) -> np.ndarray:
         v = self.ru * np.asarray(zsu_mps, dtype=float)
         out = np.array([passive_curve(float(v[i]), self.dv, self.df[i]) for i in range(v.shape[0])])
-        return self.ru * self.scale * out
+        force: np.ndarray = self.ru * self.scale * out
+        return force

@@ -52,6 +52,8 @@ Bouc-Wen for jitted simulators in ``kernels``.
 
 from __future__ import annotations
 
+from typing import Any
+
 __all__ = [
     "CurrentCommand",
     "seed_off_state_model",
@@ -59,7 +61,7 @@ __all__ = [
 ]
 
 
-def __getattr__(name: str) -> object:  # lazy: keep ``import baja_control.damper.kernels`` light
+def __getattr__(name: str) -> Any:  # lazy: keep ``import baja_control.damper.kernels`` light
     if name in ("seed_polynomial_model", "seed_off_state_model"):
         from baja_control.damper import presets
 

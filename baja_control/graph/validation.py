@@ -10,10 +10,14 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from baja_control.params import Params, param
+
+if TYPE_CHECKING:
+    from baja_control.sensing import SensorFrame
 
 
 @dataclass(frozen=True)
@@ -42,7 +46,7 @@ def _bounds(limits: SensorLimits, sizes: tuple[int, ...]) -> np.ndarray:
     return np.concatenate([np.full(n, getattr(limits, field)) for n, (_, field) in zip(sizes, _CHANNELS)])
 
 
-def frame_problem(frame, limits: SensorLimits) -> str | None:  # noqa: ANN001 - SensorFrame
+def frame_problem(frame: SensorFrame, limits: SensorLimits) -> str | None:
     """None if every channel is finite and within its limit, else what is wrong.
 
     One vectorised check on the hot path (every 100 Hz sample); the per-channel

@@ -7,7 +7,7 @@ Imports message classes only (no rclpy), so it is tested without ROS.
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from baja_msgs.msg import (Accelerometers, DamperCurrentCommand, DamperForceDemand, DaqSample, SuspensionSensors,
@@ -17,6 +17,9 @@ from geometry_msgs.msg import Vector3
 from sensor_msgs.msg import Imu, JointState
 
 from baja_control.errors import DataError
+
+if TYPE_CHECKING:
+    from baja_control.sensing import SensorFrame
 
 BASE_FRAME = "base_link"
 IMU_FRAME = "imu_link"
@@ -39,11 +42,11 @@ def as_time(stamp: "float | Time") -> Time:
 
 
 def to_seconds(stamp: Time) -> float:
-    return stamp.sec + stamp.nanosec * 1e-9
+    return float(stamp.sec + stamp.nanosec * 1e-9)
 
 
 def to_nanoseconds(stamp: Time) -> int:
-    return stamp.sec * 1_000_000_000 + stamp.nanosec
+    return int(stamp.sec * 1_000_000_000 + stamp.nanosec)
 
 
 # --- ground truth -------------------------------------------------------------------
@@ -163,7 +166,7 @@ def frame_to_daq(frame: Any, stamp_s: "float | Time") -> DaqSample:
     return msg
 
 
-def daq_to_frame(msg: DaqSample):
+def daq_to_frame(msg: DaqSample) -> SensorFrame:
     """A DaqSample -> SensorFrame (the message's numpy arrays are used as they are)."""
     from baja_control.sensing import SensorFrame
 
@@ -203,7 +206,9 @@ def extra_speeds(msg: "JointState | None") -> dict[str, float]:
     return {SPEED_FIELDS[n]: float(v) for n, v in zip(msg.name, msg.position) if n in SPEED_FIELDS}
 
 
-def msgs_to_frame(susp: SuspensionSensors, acc: Accelerometers, imu: Imu, gyro: Imu, extra: "JointState | None" = None):
+def msgs_to_frame(
+    susp: SuspensionSensors, acc: Accelerometers, imu: Imu, gyro: Imu, extra: JointState | None = None
+) -> SensorFrame:
     """The four sensor messages of one stamp (and its sensors/extra, if any) -> a SensorFrame
     (inverse of frame_to_msgs and frame_to_extra)."""
     from baja_control.sensing import SensorFrame

@@ -7,4 +7,5 @@ import importlib
 
 def ros_class(msgtype: str) -> type:
     pkg, _, name = msgtype.split("/")
-    return getattr(importlib.import_module(f"{pkg}.msg"), name)
+    cls: type = getattr(importlib.import_module(f"{pkg}.msg"), name)
+    return cls

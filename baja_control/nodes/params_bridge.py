@@ -44,11 +44,11 @@ def descriptor_for(leaf: LeafInfo) -> ParameterDescriptor:
     return desc
 
 
-_SCALAR_TYPES = {
+_SCALAR_TYPES: dict[Any, int] = {
     float: ParameterType.PARAMETER_DOUBLE, int: ParameterType.PARAMETER_INTEGER,
     bool: ParameterType.PARAMETER_BOOL, str: ParameterType.PARAMETER_STRING,
 }
-_ARRAY_TYPES = {
+_ARRAY_TYPES: dict[Any, int] = {
     float: ParameterType.PARAMETER_DOUBLE_ARRAY, int: ParameterType.PARAMETER_INTEGER_ARRAY,
     bool: ParameterType.PARAMETER_BOOL_ARRAY, str: ParameterType.PARAMETER_STRING_ARRAY,
 }
@@ -93,7 +93,7 @@ class ParamsNode(Node, Generic[P]):
         }
         self._warn_foreign_files()
         origin = f"node '{self.get_fully_qualified_name()}' parameters"
-        self.params: P = params_cls.from_mapping(_nest(given), origin=origin)  # type: ignore[assignment]
+        self.params: P = params_cls.from_mapping(_nest(given), origin=origin)
         for leaf in params_cls.leaves():
             value = _ros_value(_lookup(self.params, leaf.name))
             if self.has_parameter(leaf.name):
@@ -140,8 +140,8 @@ class ParamsNode(Node, Generic[P]):
                       "restart the node with the new value")
             self.get_logger().info(f"parameter update not applied: {reason}")
             return SetParametersResult(successful=False, reason=reason)
-        self.params = new  # type: ignore[assignment]
-        self.on_params_changed(new)  # type: ignore[arg-type]
+        self.params = new
+        self.on_params_changed(new)
         return SetParametersResult(successful=True)
 
 

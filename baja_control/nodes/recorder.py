@@ -30,10 +30,12 @@ from __future__ import annotations
 import sys
 import threading
 from collections import deque
+from functools import partial
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any, Callable, cast
 
-from rclpy.event_handler import SubscriptionEventCallbacks
+from rclpy.event_handler import EventHandler, SubscriptionEventCallbacks
+from rclpy.subscription import Subscription
 
 from baja_control.graph.node_params import RecorderParams
 from baja_control.graph.topics import ALL_TOPICS, Topic, resolve
@@ -91,17 +93,22 @@ class Recorder(ParamsNode[RecorderParams]):
         self._account = RecorderAccount(topics={name: TopicAccount(kind=t.qos) for t, name in self._topics})
         self._queue: deque[tuple[int, int, bytes, int | None]] = deque()
         self._stop = threading.Event()
-        self._subs = []
+        self._subs: list[Subscription] = []
         self._events: list[tuple[int, Any]] = []  # (topic index, rclpy EventHandler), polled by the writer
         for i, (topic, name) in enumerate(self._topics):
-            events = SubscriptionEventCallbacks(message_lost=lambda info, i=i: self._on_lost(i, info))
-            sub = self.create_subscription(ros_class(topic.msgtype), name, self._first_callback(i), qos_for(topic),
-                                           raw=True, event_callbacks=events)
+            events = SubscriptionEventCallbacks(message_lost=partial(self._on_lost, i))
+            # rclpy annotates the callback as message-only; it also calls a (message, MessageInfo)
+            # callback (Subscription.CallbackType.WithMessageInfo), which this one is.
+            callback = self._first_callback(i)
+            sub = self.create_subscription(ros_class(topic.msgtype), name, callback,  # type: ignore[arg-type]
+                                           qos_for(topic), raw=True, event_callbacks=events)
             self._subs.append(sub)
             # The QoS event handlers (message lost, and rclpy's default incompatible-QoS/-type
             # warnings) are polled by the writer thread instead of waited on by the executor:
             # in the executor each costs Python calls on every wake-up, i.e. per message.
-            for handler in sub.event_handlers:
+            # rclpy annotates Subscription.event_handlers as one EventHandler; it is the list
+            # SubscriptionEventCallbacks.create_event_handlers returns.
+            for handler in cast("list[EventHandler]", sub.event_handlers):
                 self.remove_waitable(handler)
                 self._events.append((i, handler))
         self._thread = threading.Thread(target=self._writer_loop, name="bag_writer", daemon=True)
@@ -109,7 +116,7 @@ class Recorder(ParamsNode[RecorderParams]):
         self.get_logger().info(f"recording {len(self._topics)} topics to {path}")
 
     # -- executor side: as little as possible ------------------------------------------------
-    def _fast_callback(self, i: int) -> Callable[[bytes, dict], None]:
+    def _fast_callback(self, i: int) -> Callable[[bytes, dict[str, Any]], None]:
         append = self._queue.append
         get_now = self.get_clock().handle.get_now
         if self._sim_time:
@@ -118,11 +125,11 @@ class Recorder(ParamsNode[RecorderParams]):
         return lambda data, info: append((i, info["received_timestamp"] or get_now().nanoseconds, data,
                                           info["publication_sequence_number"]))
 
-    def _first_callback(self, i: int) -> Callable[[bytes, dict], None]:
+    def _first_callback(self, i: int) -> Callable[[bytes, dict[str, Any]], None]:
         """Takes the publishers' offered QoS once, then swaps in the fast callback."""
         fast = self._fast_callback(i)
 
-        def first(data: bytes, info: dict) -> None:
+        def first(data: bytes, info: dict[str, Any]) -> None:
             if i not in self._offered:
                 name = self._topics[i][1]
                 self._offered[i] = [offered_qos_dict(p.qos_profile) for p in self.get_publishers_info_by_topic(name)]
@@ -149,12 +156,13 @@ class Recorder(ParamsNode[RecorderParams]):
         for _i, handler in self._events:
             handler.destroy()
         for sub in self._subs:
-            sub.event_handlers = []
+            sub.event_handlers = []  # type: ignore[assignment]  # a list in rclpy (see __init__)
         self._events = []
 
     def destroy_node(self) -> None:
         self.close()
-        super().destroy_node()
+        # rclpy's Node.destroy_node is unannotated, and a super() call escapes untyped_calls_exclude
+        super().destroy_node()  # type: ignore[no-untyped-call]
 
     def _on_lost(self, i: int, info: Any) -> None:
         self._lost[i] = int(info.total_count)  # cumulative for this subscription
@@ -174,6 +182,8 @@ class Recorder(ParamsNode[RecorderParams]):
 
     def _drain(self) -> None:
         bag, q, chans, acc = self._bag, self._queue, self._channels, self._account
+        if bag is None:  # closed (close() joins this thread before it lets the bag go)
+            return
         last_seq, counting = self._last_seq, self._seq_counting
         n = len(q)
         if n > acc.max_queue_length:
@@ -218,11 +228,11 @@ class Recorder(ParamsNode[RecorderParams]):
         write_report(self._path, acc)
         log = self.get_logger()
         log.info(f"bag closed with {acc.messages_total} messages")
-        lost = ", ".join(f"{name} {t.lost}" for name, t in acc.topics.items() if t.lost)
+        lost_text = ", ".join(f"{name} {t.lost}" for name, t in acc.topics.items() if t.lost)
         if acc.lost_total:
-            log.error(f"the bag misses {acc.lost_total} message(s) lost on the way: {lost}")
+            log.error(f"the bag misses {acc.lost_total} message(s) lost on the way: {lost_text}")
         elif acc.lost_clock:
-            log.warning(f"{acc.lost_clock} best-effort clock message(s) lost: {lost}")
+            log.warning(f"{acc.lost_clock} best-effort clock message(s) lost: {lost_text}")
 
 
 def main(args: list[str] | None = None) -> int:

@@ -115,7 +115,7 @@ def load_params(path: str | Path, cls: type[P], node: str, namespace: str = "") 
     """Build a validated ``cls`` from the section of ``node`` in ``path``."""
     origin = str(path)
     section = node_section(read_yaml(path), node, origin, namespace)
-    return cls.from_mapping(section, origin=f"{origin}: /{node}")  # type: ignore[return-value]
+    return cls.from_mapping(section, origin=f"{origin}: /{node}")
 
 
 def dump_params(params: Params, node: str) -> str:
@@ -143,4 +143,4 @@ def load_params_files(paths: "list[str | Path]", cls: type[P], node: str, namesp
         _deep_merge(merged, section)
     if not found:
         raise ConfigError(f"{[str(p) for p in paths]}: no section for node '{node}' in any file")
-    return cls.from_mapping(merged, origin=f"{', '.join(map(str, paths))}: /{node}")  # type: ignore[return-value]
+    return cls.from_mapping(merged, origin=f"{', '.join(map(str, paths))}: /{node}")

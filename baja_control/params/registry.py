@@ -33,7 +33,8 @@ def params_class(node: str) -> type[Params]:
     except KeyError:
         raise ConfigError(f"node '{node}' has no parameter class; expected one of {sorted(NODE_PARAMS)}") from None
     module, _, name = target.partition(":")
-    return getattr(importlib.import_module(module), name)
+    cls: type[Params] = getattr(importlib.import_module(module), name)
+    return cls
 
 
 def unknown_sections(document: Any) -> list[str]:

@@ -200,7 +200,7 @@ class Params:
     @classmethod
     def from_mapping(
         cls, mapping: Mapping[str, Any] | None, origin: str = "<mapping>", prefix: str = ""
-    ) -> "Params":
+    ) -> Self:
         """Build from a nested mapping; missing keys take their defaults.
 
         Dotted keys (``"spring.preload_n"``) are accepted like nested ones, as
@@ -263,7 +263,7 @@ class Params:
         (``graph``, ``scenario``, ...); this gives the core its own object.
         """
         names = {f.name for f in dataclasses.fields(cls)}  # type: ignore[arg-type]
-        return cls.from_mapping({k: v for k, v in self.to_mapping().items() if k in names})  # type: ignore[return-value]
+        return cls.from_mapping({k: v for k, v in self.to_mapping().items() if k in names})
 
     def replace(self, **changes: Any) -> Self:
         """Copy with some fields changed (validated again)."""
