@@ -9,7 +9,7 @@ and every key in them must be known to the parameter class.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any, Mapping, TypeVar
+from typing import Any, Mapping, Sequence, TypeVar
 
 import yaml
 
@@ -124,7 +124,7 @@ def dump_params(params: Params, node: str) -> str:
     return yaml.safe_dump({f"/**/{node}": {"ros__parameters": params.to_mapping()}}, sort_keys=False)
 
 
-def load_params_files(paths: "list[str | Path]", cls: type[P], node: str, namespace: str = "") -> P:
+def load_params_files(paths: "Sequence[str | Path]", cls: type[P], node: str, namespace: str = "") -> P:
     """Like ROS with several ``--params-file``: later files override earlier ones.
 
     Files without a section for ``node`` are skipped; at least one must have one.

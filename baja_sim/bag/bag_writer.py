@@ -22,6 +22,7 @@ import struct
 import zlib
 from dataclasses import dataclass
 from pathlib import Path
+from typing import cast
 
 import numpy as np
 import yaml
@@ -60,10 +61,12 @@ class _McapFile:
         self._channels: list[bytes] = []
         self._chunk_indexes: list[bytes] = []
         self._counts: dict[int, int] = {}
-        self._t0, self._t1 = None, None
+        self._t0: int | None = None
+        self._t1: int | None = None
         self._open = bytearray()  # records of the open chunk
-        self._open_index: dict[int, list[tuple[int, int]]] = {}
-        self._open_t = [None, None]
+        # channel -> (log time, offset) pairs of add_message, or the (log times, offsets) arrays of add_rows
+        self._open_index: dict[int, list[tuple[int, int]] | tuple[np.ndarray, np.ndarray]] = {}
+        self._open_t: list[int | None] = [None, None]
         self._emit(MAGIC + _record(0x01, _s("ros2") + _s(library)))
 
     def _emit(self, data: bytes) -> None:
@@ -91,7 +94,9 @@ class _McapFile:
         o[1] = t1 if o[1] is None else max(o[1], t1)
 
     def add_message(self, cid: int, log_time: int, data: bytes) -> None:
-        self._open_index.setdefault(cid, []).append((log_time, len(self._open)))
+        # a chunk of add_message holds lists (add_rows closes the open chunk and writes chunks of its own)
+        entries = cast("list[tuple[int, int]]", self._open_index.setdefault(cid, []))
+        entries.append((log_time, len(self._open)))
         self._open += struct.pack("<BQHIQQ", 0x05, 22 + len(data), cid, 0, log_time, log_time)
         self._open += data
         self._counts[cid] += 1
@@ -161,7 +166,7 @@ class _McapFile:
         self._emit(_record(0x0F, struct.pack("<I", self._crc)))  # the CRC of everything before this record
         self._crc = 0  # from here: the summary CRC (summary start .. the footer's fields before its CRC)
         summary_start = self._pos
-        groups = []
+        groups: list[tuple[int, ...]] = []  # (op, start) while a group is written, then (op, start, length)
         for op, recs in ((0x03, self._schemas), (0x04, self._channels)):
             if recs:
                 groups.append((op, self._pos))
@@ -215,7 +220,8 @@ class BagWriter:
         self._mcap = _McapFile(self._fh, chunk_size, library)
         self._schemas: dict[tuple[str, str, bytes], int] = {}
         self._topics: dict[int, _Topic] = {}
-        self._t0, self._t1 = None, None
+        self._t0: int | None = None
+        self._t1: int | None = None
         self._done = False
 
     # --- connections -----------------------------------------------------------------

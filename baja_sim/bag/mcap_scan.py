@@ -321,14 +321,15 @@ def scan_mcap_buffer(buf, keep_messages: bool = True, parse_chunks: bool = True)
             pos = nxt
             continue
         if op == OP_CHUNK:
-            why, nxt = _check_chunk(buf, pos, end, scan, keep_messages, parse_chunks)
-            if why is None:
+            chunk_why, nxt = _check_chunk(buf, pos, end, scan, keep_messages, parse_chunks)
+            if chunk_why is None:
+                assert nxt is not None  # invariant of _check_chunk: an undamaged chunk ends at its record end
                 scan.good_chunks.append(pos)
                 scan.order.append(("chunk", pos))
                 last_bad = None
                 pos = nxt
                 continue
-            last_bad = Damage(pos, why, chunk=True)
+            last_bad = Damage(pos, chunk_why, chunk=True)
             scan.damage.append(last_bad)
             if nxt is None:
                 nxt = _resync(buf, pos + 1, end)

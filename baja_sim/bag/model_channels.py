@@ -15,6 +15,8 @@ reduction ratio), low-passed like every other channel.
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from baja_sim.bag.channel_map import CHANNELS
@@ -25,7 +27,8 @@ def frame_channels(frames: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
     out = {}
     for name, ch in CHANNELS.items():
         if ch.field != "extra" and ch.field in frames:
-            out[name] = np.asarray(frames[ch.field])[(slice(None), *ch.index)].astype(float)
+            index: tuple[Any, ...] = (slice(None), *ch.index)
+            out[name] = np.asarray(frames[ch.field])[index].astype(float)
     return out
 
 

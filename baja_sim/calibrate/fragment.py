@@ -97,11 +97,11 @@ def fragment_text(result, command: str) -> str:
     for g, items in groups.items():
         lines.append(f"    {g}:")
         for name, v in items:
-            note = by_leaf.get(f"{g}.{name}")
-            if note is None:
-                note = "follows from: " + ", ".join(sorted(k for k in derived if k.split(".")[0] == g)) if any(
+            leaf_note = by_leaf.get(f"{g}.{name}")
+            if leaf_note is None:
+                leaf_note = "follows from: " + ", ".join(sorted(k for k in derived if k.split(".")[0] == g)) if any(
                     k.split(".")[0] == g for k in derived) else "follows from the fitted keys"
-            lines.append(f"      {name}: {_literal(v)}  # {note}")
+            lines.append(f"      {name}: {_literal(v)}  # {leaf_note}")
     return "\n".join(lines) + "\n"
 
 

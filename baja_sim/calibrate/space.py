@@ -240,7 +240,7 @@ class ParameterSpace:
                 out.append(float(_get(self._base_map, p.key)))
         return np.array(out)
 
-    def mapping(self, values: Sequence[float]) -> dict:
+    def mapping(self, values: Sequence[float] | np.ndarray) -> dict[str, Any]:
         """The full parameter mapping with the fitted ``values`` (physical units) applied."""
         m = copy.deepcopy(self._base_map)
         for p, v in zip(self.parameters, values):
@@ -251,9 +251,9 @@ class ParameterSpace:
                 DERIVED[p.key].apply(m, float(v))
         return m
 
-    def params(self, values: Sequence[float]) -> VehicleParams:
+    def params(self, values: Sequence[float] | np.ndarray) -> VehicleParams:
         """Validated VehicleParams for physical ``values`` (ConfigError if a leaf leaves its limits)."""
-        return VehicleParams.from_mapping(self.mapping(values), origin="calibration candidate")  # type: ignore[return-value]
+        return VehicleParams.from_mapping(self.mapping(values), origin="calibration candidate")
 
     def params_unit(self, u: Sequence[float]) -> VehicleParams:
         return self.params(self.values(u))

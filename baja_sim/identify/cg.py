@@ -23,6 +23,7 @@ reported, not required.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -167,7 +168,7 @@ def identify_cg(
     )
 
 
-def identify_cg_table(table: BenchTable, **kwargs: float) -> CgResult:
+def identify_cg_table(table: BenchTable, **kwargs: Any) -> CgResult:
     """Tilt test from a bench CSV (columns angle_deg, force_n; metadata see docs)."""
     geom = TiltGeometry(
         lift_arm_m=table.number("lift_arm_m"),

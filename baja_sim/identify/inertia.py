@@ -225,8 +225,8 @@ def fit_oscillation(t: np.ndarray, y: np.ndarray, source: str = "<trace>") -> Os
         )
     omega0 = TWO_PI / float(np.median(periods))
     # Decay guess from the first and last cycle peaks (eq. 50 over many cycles).
-    peaks = [np.max(yc[(t >= a) & (t < b)]) for a, b in zip(ups[:-1], ups[1:])]
-    peaks = np.array([p for p in peaks if p > 0.0])
+    cycle_peaks = [np.max(yc[(t >= a) & (t < b)]) for a, b in zip(ups[:-1], ups[1:])]
+    peaks = np.array([p for p in cycle_peaks if p > 0.0])
     sigma0 = 0.0
     if peaks.size >= 2:
         sigma0 = max(math.log(peaks[0] / peaks[-1]) / ((peaks.size - 1) * TWO_PI / omega0), 0.0)

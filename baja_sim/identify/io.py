@@ -130,15 +130,15 @@ def read_bench_csv(path: str | Path, required: Iterable[str] = ()) -> BenchTable
             raise FileFormatError(
                 f"{path}:{number}: {len(cells)} values; expected {len(names)} for columns {names}"
             )
-        row = []
+        row: list[float] = []
         for name, cell in zip(names, cells):
             try:
-                value = _number(cell)
+                number_value = _number(cell)
             except ValueError:
                 raise DataError(f"{path}:{number}: column '{name}' value {brief(cell)} is not a number") from None
-            if not math.isfinite(value):
+            if not math.isfinite(number_value):
                 raise DataError(f"{path}:{number}: column '{name}' value {brief(cell)} is not finite (NaN/inf)")
-            row.append(value)
+            row.append(number_value)
         rows.append(row)
     if not rows:
         raise DataError(f"{path}: header but no data rows")

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import dataclasses
 from pathlib import Path
-from typing import Iterable, Sequence
+from typing import Any, Iterable, Sequence
 
 import numpy as np
 
@@ -93,7 +93,7 @@ def default_damper_breakpoints() -> tuple[float, ...] | None:
     """passive_damper.velocities_mps of the schema defaults, or None if the schema has none."""
     if not _schema_has("passive_damper", "velocities_mps"):
         return None
-    return tuple(VehicleParams().passive_damper.velocities_mps)  # type: ignore[attr-defined]
+    return tuple(VehicleParams().passive_damper.velocities_mps)
 
 
 def unit_yaml(res: UnitResult, damper_breakpoints_mps: Sequence[float] | None = None) -> str:
@@ -155,7 +155,7 @@ def write_text(path: str | Path, text: str, force: bool = False) -> Path:
     return write_text_atomic(path, text, force=force, option="--out")
 
 
-def _figure(nrows: int = 1, ncols: int = 1, size: tuple[float, float] = (8.0, 5.0)):  # type: ignore[no-untyped-def]
+def _figure(nrows: int = 1, ncols: int = 1, size: tuple[float, float] = (8.0, 5.0)) -> tuple[Any, Any, Any]:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -224,7 +224,7 @@ def plot_unit(res: UnitResult, out_dir: str | Path) -> Path:
         ax[0][1].plot(tr.v, tr.f - s(tr.x), lw=0.3, color="0.8")
     meas = ~d.extrapolated
     ax[0][1].plot(d.velocity_mps[meas], d.force_n[meas], "ko-", label="peak-velocity points")
-    label = "extrapolated (beyond measured)"
+    label: str | None = "extrapolated (beyond measured)"
     for end, inner in ((0, 1), (-1, -2)):
         if d.extrapolated[end]:
             ax[0][1].plot(d.velocity_mps[[end, inner]], d.force_n[[end, inner]], "r--", label=label)
@@ -236,7 +236,7 @@ def plot_unit(res: UnitResult, out_dir: str | Path) -> Path:
     return _save(plt, fig, Path(out_dir) / f"identify_unit_{res.corner}.png")
 
 
-def _save(plt, fig, path: Path) -> Path:  # type: ignore[no-untyped-def]
+def _save(plt: Any, fig: Any, path: Path) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.tight_layout()
     fig.savefig(path, dpi=110)

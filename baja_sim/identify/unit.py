@@ -302,7 +302,7 @@ def damper_curve(
             merged.append((v, f, src))
     vel = [p[0] for p in merged]
     frc = [p[1] for p in merged]
-    src = [p[2] for p in merged]
+    sources = [p[2] for p in merged]
     extra = [False] * len(vel)
     vmax_meas = max(abs(vel[0]), abs(vel[-1]))
     if extrapolate_to_mps > 0.0:
@@ -322,13 +322,13 @@ def damper_curve(
             at = len(vel) if side > 0 else 0
             vel.insert(at, v_new)
             frc.insert(at, f_new)
-            src.insert(at, "")
+            sources.insert(at, "")
             extra.insert(at, True)
     return DamperCurve(
         velocity_mps=np.array(vel),
         force_n=np.array(frc),
         extrapolated=np.array(extra, dtype=bool),
-        sources=tuple(src),
+        sources=tuple(sources),
         friction_extension_n=fric_ext,
         friction_compression_n=fric_comp,
         max_measured_speed_mps=vmax_meas,

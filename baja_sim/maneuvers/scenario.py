@@ -9,11 +9,14 @@ follow with the pure-pursuit driver of :func:`baja_sim.vehicle.kernel.pure_pursu
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable
+from typing import TYPE_CHECKING, Callable
 
 import numpy as np
 
 from baja_control.errors import ModelInputError
+
+if TYPE_CHECKING:
+    from baja_sim.road.profile import RoadProfile
 
 TimeFunction = Callable[[np.ndarray], np.ndarray]
 
@@ -62,7 +65,7 @@ class Scenario:
     duration_s: float
     speed_mps: TimeFunction
     rack_m: TimeFunction = constant(0.0)
-    road: object | None = None
+    road: RoadProfile | None = None
     path: Path | None = None
     output_rate_hz: float = 1000.0
     seed: int = 0

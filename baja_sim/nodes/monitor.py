@@ -15,6 +15,7 @@ from __future__ import annotations
 import json
 import sys
 import time
+from typing import Any, Callable
 
 import numpy as np
 import rclpy
@@ -68,26 +69,36 @@ def main() -> int:
     node = rclpy.create_node("graph_monitor")
     out = open(out_path, "w", encoding="utf-8")
 
-    def write(topic: str, stamp, **fields) -> None:  # noqa: ANN001
+    def write(topic: str, stamp: Any, **fields: Any) -> None:
         row = {"topic": topic, "recv": time.time(), "stamp": stamp.sec + stamp.nanosec * 1e-9, **fields}
         out.write(json.dumps(row) + "\n")
         out.flush()
 
-    node.create_subscription(DamperCurrentCommand, DAMPER_CURRENT.name, lambda m: write(
-        "current", m.header.stamp, current=np.asarray(m.current_a).tolist(), state=int(m.failsafe_state)),
-        qos_for(DAMPER_CURRENT))
-    node.create_subscription(SuspensionSensors, SUSPENSION.name, lambda m: write("suspension", m.header.stamp),
-                             qos_for(SUSPENSION))
-    node.create_subscription(DaqSample, DAQ.name, lambda m: write("sample", m.header.stamp), qos_for(DAQ))
-    node.create_subscription(DamperForceDemand, FORCE_DEMAND.name, lambda m: write(
-        "demand", m.header.stamp, force=[float(x) if np.isfinite(x) else None for x in m.mr_axial_force_n]),
-        qos_for(FORCE_DEMAND))
-    node.create_subscription(ControllerStatus, SYSTEM_STATUS.name, lambda m: write(
-        "system_status", m.header.stamp, rejected=int(m.rejected_samples), cycles=int(m.cycles)),
-        qos_for(SYSTEM_STATUS))
-    node.create_subscription(DiagnosticArray, DIAGNOSTICS.name, lambda m: [write(
-        "diagnostics", m.header.stamp, level=int.from_bytes(s.level, "little") if isinstance(s.level, bytes) else int(s.level),
-        message=s.message, values={kv.key: kv.value for kv in s.values}) for s in m.status], qos_for(DIAGNOSTICS))
+    # Message classes are untyped (generated code): the callbacks take Any.
+    def on_current(m: Any) -> None:
+        write("current", m.header.stamp, current=np.asarray(m.current_a).tolist(), state=int(m.failsafe_state))
+
+    def on_demand(m: Any) -> None:
+        write("demand", m.header.stamp, force=[float(x) if np.isfinite(x) else None for x in m.mr_axial_force_n])
+
+    def on_status(m: Any) -> None:
+        write("system_status", m.header.stamp, rejected=int(m.rejected_samples), cycles=int(m.cycles))
+
+    def on_diagnostics(m: Any) -> None:
+        for s in m.status:
+            level = int.from_bytes(s.level, "little") if isinstance(s.level, bytes) else int(s.level)
+            write("diagnostics", m.header.stamp, level=level, message=s.message,
+                  values={kv.key: kv.value for kv in s.values})
+
+    def on_stamped(topic: str) -> Callable[[Any], None]:
+        return lambda m: write(topic, m.header.stamp)
+
+    node.create_subscription(DamperCurrentCommand, DAMPER_CURRENT.name, on_current, qos_for(DAMPER_CURRENT))
+    node.create_subscription(SuspensionSensors, SUSPENSION.name, on_stamped("suspension"), qos_for(SUSPENSION))
+    node.create_subscription(DaqSample, DAQ.name, on_stamped("sample"), qos_for(DAQ))
+    node.create_subscription(DamperForceDemand, FORCE_DEMAND.name, on_demand, qos_for(FORCE_DEMAND))
+    node.create_subscription(ControllerStatus, SYSTEM_STATUS.name, on_status, qos_for(SYSTEM_STATUS))
+    node.create_subscription(DiagnosticArray, DIAGNOSTICS.name, on_diagnostics, qos_for(DIAGNOSTICS))
     end = time.monotonic() + deadline_s
     executor = LeanExecutor(node.context)  # the monitor must load the machine it measures as little as it can
     executor.add_node(node)

@@ -138,8 +138,11 @@ def band_spectrum(z_left: np.ndarray, z_right: np.ndarray, ds_m: float,
         if not sel.any():
             continue
         sl, sr = float(np.sum(gl[sel])), float(np.sum(gr[sel]))
-        keep_c.append(cc), keep_lo.append(a), keep_hi.append(b)
-        lev_l.append(sl / sel.sum()), lev_r.append(sr / sel.sum())
+        keep_c.append(cc)
+        keep_lo.append(a)
+        keep_hi.append(b)
+        lev_l.append(sl / sel.sum())
+        lev_r.append(sr / sel.sum())
         coh.append(float(np.real(np.sum(plr[sel]))) / math.sqrt(sl * sr) if sl > 0 and sr > 0 else 0.0)
         cnt.append(int(sel.sum()))
     if not keep_c:

@@ -13,7 +13,7 @@ import subprocess
 import sys
 import time
 from pathlib import Path
-from typing import Mapping, Sequence
+from typing import IO, Mapping, Sequence
 
 
 def ros_env(extra: Mapping[str, str] | None = None) -> dict[str, str]:
@@ -36,7 +36,7 @@ class ProcessGroup:
     """A set of child processes that are stopped, by PID, when the group closes."""
 
     def __init__(self, log_dir: Path | None = None) -> None:
-        self._procs: list[tuple[str, subprocess.Popen[bytes], object]] = []
+        self._procs: list[tuple[str, subprocess.Popen[bytes], int | IO[bytes]]] = []
         self._log_dir = log_dir
 
     def start(
@@ -44,12 +44,12 @@ class ProcessGroup:
         cwd: str | Path | None = None,
     ) -> subprocess.Popen[bytes]:
         """Start ``argv`` in its own session; output goes to ``<log_dir>/<name>.log``."""
-        out: object = subprocess.DEVNULL
+        out: int | IO[bytes] = subprocess.DEVNULL
         if self._log_dir is not None:
             self._log_dir.mkdir(parents=True, exist_ok=True)
             out = open(self._log_dir / f"{name}.log", "wb")  # noqa: SIM115 - closed in close()
         proc = subprocess.Popen(
-            list(argv), env=dict(env or ros_env()), cwd=cwd, stdout=out,  # type: ignore[arg-type]
+            list(argv), env=dict(env or ros_env()), cwd=cwd, stdout=out,
             stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, start_new_session=True,
         )
         self._procs.append((name, proc, out))
@@ -87,8 +87,8 @@ class ProcessGroup:
     def close(self) -> None:
         for _name, proc, out in reversed(self._procs):
             self.stop(proc)
-            if hasattr(out, "close"):
-                out.close()  # type: ignore[union-attr]
+            if not isinstance(out, int):  # a log file (DEVNULL is an int)
+                out.close()
         self._procs.clear()
 
     def __enter__(self) -> "ProcessGroup":
