@@ -44,7 +44,7 @@ import re
 import shutil
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable, Iterator
+from typing import Any, Callable, Iterator
 
 import numpy as np
 import yaml
@@ -279,7 +279,7 @@ def _block(path, buf, header, use, mapped, cmap, found, state) -> MeasuredTable 
     if bad.any():
         found.add("non_finite", larr[bad.any(axis=1)].tolist())
         found.items.setdefault("non_finite_cols", [])
-        for j in np.nonzero(bad.any(axis=0))[0]:
+        for j in np.nonzero(bad.any(axis=0))[0].tolist():
             if mapped[j].column not in found.items["non_finite_cols"]:
                 found.items["non_finite_cols"].append(mapped[j].column)
         return None
@@ -376,7 +376,8 @@ def table_frames(table: MeasuredTable) -> dict[str, np.ndarray]:
     for name, values in table.channels.items():
         ch = CHANNELS[name]
         if ch.field != "extra":
-            out[ch.field][(slice(None), *ch.index)] = values
+            index: tuple[Any, ...] = (slice(None), *ch.index)
+            out[ch.field][index] = values
     out["time_s"] = table.time_s
     return out
 
@@ -438,7 +439,8 @@ class _Encoder:
         from baja_sim.sensors.model import SensorFrame
 
         store = typestore()
-        zero = SensorFrame(**{k: (0.0 if v.ndim == 1 else v[0]) for k, v in _zero_frames(1).items()})
+        fields: dict[str, Any] = {k: (0.0 if v.ndim == 1 else v[0]) for k, v in _zero_frames(1).items()}
+        zero = SensorFrame(**fields)
         msgs = dict(zip(TOPIC_FIELDS, frame_to_msgs(zero, 0.0)))
         self.layouts = {}
         for t in topics:

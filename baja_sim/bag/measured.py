@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -125,7 +126,11 @@ def load_measured(bag: str | Path, namespace: str = "", max_step_factor: float =
     fast_bag = open_fast(bag)  # checks the bag (baja_sim.bag.integrity); a plain MCAP bag, else None
     reader = open_reader(bag, check=False) if fast_bag is None else None  # once: opening parses metadata.yaml (slow)
     try:
-        connections = fast_bag.connections if fast_bag is not None else reader.connections
+        if fast_bag is not None:
+            connections = fast_bag.connections
+        else:
+            assert reader is not None  # exactly one of the two is open
+            connections = reader.connections
         full = sensor_topics(connections, namespace)
         _check_connections(bag, connections, full)
         has_extra = any(c.topic == extra_name and c.msgtype == EXTRA_TYPE for c in connections)
@@ -133,6 +138,7 @@ def load_measured(bag: str | Path, namespace: str = "", max_step_factor: float =
         if fast_bag is not None:
             rows = fast_bag.rows(names)
         else:
+            assert reader is not None  # exactly one of the two is open
             check_layouts(bag, [c for c in reader.connections if c.topic in names])
             rows = _read_open(bag, reader, names)
     finally:
@@ -156,7 +162,7 @@ def load_measured(bag: str | Path, namespace: str = "", max_step_factor: float =
 
         for topic, ts, raw, msgtype in rows:
             try:
-                msg = store.deserialize_cdr(raw, msgtype)
+                msg: Any = store.deserialize_cdr(raw, msgtype)
             except Exception as exc:  # noqa: BLE001 - rosbags' SerdeError and what a damaged buffer raises
                 raise FileFormatError(f"{bag}: topic {topic}: the message logged at {ts * 1e-9:.6f} s cannot be "
                                       f"decoded as {msgtype} ({type(exc).__name__}); the bag is corrupt "
@@ -210,7 +216,7 @@ def load_measured(bag: str | Path, namespace: str = "", max_step_factor: float =
         frames = stack_frames([daq_to_frame(by_stamp[s][next(iter(full))]) if daq
                                else msgs_to_frame(*(by_stamp[s][n] for n in full)) for s in stamps])
         if has_extra:
-            ex = [by_stamp[s].get(extra_name) for s in stamps]
+            ex: list[Any] = [by_stamp[s].get(extra_name) for s in stamps]
             if all(r is not None for r in ex):
                 for j, name in enumerate(ex[0].name):
                     extras[name] = np.array([r.position[j] for r in ex], dtype=float)
@@ -275,8 +281,10 @@ def _decode_all(rows, names: list[str], store) -> dict[str, dict] | None:
     out = {}
     for topic in names:
         raws = [r[2] for r in rows if r[0] == topic]
-        msgtype = next(r[3] for r in rows if r[0] == topic) if raws else None
-        dec = decode_fixed(raws, msgtype, store) if raws else None
+        if not raws:
+            return None
+        msgtype = next(r[3] for r in rows if r[0] == topic)
+        dec: dict[str, Any] | None = decode_fixed(raws, msgtype, store)
         if dec is None:
             return None
         if msgtype == EXTRA_TYPE:

@@ -83,7 +83,7 @@ def compare_commands(recorded_bag: str | Path, replayed_bag: str | Path, namespa
         b = np.array([getattr(rep[s], field) for s in common], dtype=float)
         diff = np.abs(a - b)
         worst = int(np.argmax(diff.max(axis=1)))
-        entry = {"recorded": len(rec), "replayed": len(rep), "common": len(common),
+        entry: dict[str, Any] = {"recorded": len(rec), "replayed": len(rep), "common": len(common),
                  "only_recorded": len(set(rec) - set(rep)), "only_replayed": len(set(rep) - set(rec)),
                  "max_abs_diff": float(diff.max()), "rms_diff": float(np.sqrt(np.mean(diff ** 2))),
                  "worst_stamp_s": common[worst] * 1e-9, "within_tolerance": bool(diff.max() <= tol)}

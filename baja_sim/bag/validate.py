@@ -207,11 +207,11 @@ def plot_overlays(result: ValidationResult, out_dir: str | Path, groups: tuple[s
     for group, names in GROUPS.items():
         if groups is not None and group not in groups:
             continue
-        names = [n for n in names if n in result.metrics]
-        if not names:
+        shown = [n for n in names if n in result.metrics]
+        if not shown:
             continue
-        fig, axes = plt.subplots(len(names), 1, figsize=(8, 1.8 * len(names) + 0.6), sharex=True, squeeze=False)
-        for ax, n in zip(axes[:, 0], names):
+        fig, axes = plt.subplots(len(shown), 1, figsize=(8, 1.8 * len(shown) + 0.6), sharex=True, squeeze=False)
+        for ax, n in zip(axes[:, 0], shown):
             ax.plot(result.time_s, result.measured[n], lw=0.8, label="measured")
             ax.plot(result.time_s, result.simulated[n], lw=0.8, label="simulated")
             m = result.metrics[n]

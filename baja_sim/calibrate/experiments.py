@@ -19,7 +19,7 @@ candidate, or None for a candidate the model cannot build (no static position, .
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
-from typing import Any, Sequence
+from typing import Any, Collection, Sequence
 
 import numpy as np
 
@@ -130,7 +130,7 @@ def static_summary(params: VehicleParams) -> dict[str, Any]:
 class Experiments:
     """Builds the scenarios once; :meth:`evaluate` runs candidates through them."""
 
-    def __init__(self, needed: Sequence[str], settings: ExperimentSettings, ride_keys: Sequence[str] = (),
+    def __init__(self, needed: Collection[str], settings: ExperimentSettings, ride_keys: Sequence[str] = (),
                  base: VehicleParams | None = None) -> None:
         from baja_sim.maneuvers import ride, slalom
 

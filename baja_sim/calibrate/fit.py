@@ -34,7 +34,7 @@ build or run (no static position, non-finite results) scores :data:`PENALTY`.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any, Callable, Sequence
+from typing import TYPE_CHECKING, Any, Callable, Sequence
 
 import numpy as np
 
@@ -42,6 +42,9 @@ from baja_control.errors import BajaError, ConfigError
 from baja_sim.calibrate.experiments import Experiments, ExperimentSettings
 from baja_sim.calibrate.space import ParameterSpace
 from baja_sim.calibrate.targets import Target
+
+if TYPE_CHECKING:
+    from baja_sim.vehicle_params import VehicleParams
 
 PENALTY = 1.0e6
 #: Normalised residual given to each target of a candidate that cannot be run.
@@ -92,7 +95,7 @@ class Problem:
 
     def evaluate(self, U: np.ndarray) -> list[Evaluation]:
         U = np.clip(np.atleast_2d(np.asarray(U, float)), 0.0, 1.0)
-        params = []
+        params: list[VehicleParams | None] = []
         for u in U:
             try:
                 params.append(self.space.params_unit(u))
@@ -132,8 +135,11 @@ class Problem:
             self.progress(f"calibrate: batch {gen[0]}: {X.shape[1]} candidates, best chi^2 so far {best:.3f}")
             return np.array([e.chi2 for e in ev])
 
+        # scipy-stubs type the objective and the bounds narrower than scipy accepts: a vectorised
+        # objective (X: (n, S) -> (S,)) and a list of (lo, hi) pairs are documented inputs.
         return differential_evolution(
-            fun, [(0.0, 1.0)] * n, popsize=opts.popsize, maxiter=opts.maxiter, tol=opts.tol, seed=opts.seed,
+            fun, [(0.0, 1.0)] * n,  # type: ignore[arg-type]
+            popsize=opts.popsize, maxiter=opts.maxiter, tol=opts.tol, seed=opts.seed,
             init="sobol" if opts.popsize * n >= 4 else "latinhypercube", x0=np.clip(u0, 0, 1), polish=False,
             vectorized=True, updating="deferred")
 

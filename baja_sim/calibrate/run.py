@@ -40,9 +40,9 @@ def run_calibration(out: str | Path, parameters: str | Path | None = None, targe
     table = load_parameters(parameters or config_file("calibration/parameters.yaml"))
     tgts = load_targets(targets or config_file("calibration/targets.yaml"), EXPERIMENTS)
     space = ParameterSpace(table, base)
-    for p, v in zip(table, space.base_values()):
-        if not p.lo <= v <= p.hi:
-            print(f"calibrate: note: base value of {p.key} = {v:g} is outside its range [{p.lo:g}, {p.hi:g}]; "
+    for fp, v in zip(table, space.base_values()):
+        if not fp.lo <= v <= fp.hi:
+            print(f"calibrate: note: base value of {fp.key} = {v:g} is outside its range [{fp.lo:g}, {fp.hi:g}]; "
                   "the search starts from the nearest bound", file=sys.stderr)
     settings = ExperimentSettings.quick() if quick else ExperimentSettings()
     if ride_duration_s is not None:

@@ -218,7 +218,7 @@ class ParameterSpace:
     def __len__(self) -> int:
         return len(self.parameters)
 
-    def values(self, u: Sequence[float]) -> np.ndarray:
+    def values(self, u: Sequence[float] | np.ndarray) -> np.ndarray:
         return np.array([p.value(x) for p, x in zip(self.parameters, u)])
 
     def base_values(self) -> np.ndarray:
@@ -255,7 +255,7 @@ class ParameterSpace:
         """Validated VehicleParams for physical ``values`` (ConfigError if a leaf leaves its limits)."""
         return VehicleParams.from_mapping(self.mapping(values), origin="calibration candidate")
 
-    def params_unit(self, u: Sequence[float]) -> VehicleParams:
+    def params_unit(self, u: Sequence[float] | np.ndarray) -> VehicleParams:
         return self.params(self.values(u))
 
     def changed_leaves(self, values: Sequence[float]) -> dict[str, Any]:

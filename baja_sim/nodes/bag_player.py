@@ -21,6 +21,8 @@ import json
 import sys
 import threading
 import time
+from functools import partial
+from typing import Any
 from pathlib import Path
 
 import rclpy
@@ -59,7 +61,8 @@ def load_samples(bag: Path, namespace: str, start_ns: int | None, allow_incomple
     names = {t: t[len(prefix):] for t in full}
     by_stamp: dict[int, dict[str, bytes]] = {}
     for topic, _ts, raw, msgtype in read_raw(bag, list(names)):
-        ns = to_nanoseconds(store.deserialize_cdr(raw, msgtype).header.stamp)
+        msg: Any = store.deserialize_cdr(raw, msgtype)
+        ns = to_nanoseconds(msg.header.stamp)
         if ns in wanted:
             by_stamp.setdefault(ns, {})[names[topic]] = raw
     order = list(names.values())
@@ -75,15 +78,14 @@ class BagPlayer(Node):
         self._clock_pub = self.create_publisher(Clock, CLOCK.name, qos_for(CLOCK))
         self._pubs = {name: self.create_publisher(ros_class(_TOPICS[name].msgtype), name, qos_for(_TOPICS[name]))
                       for name in sensor_names}
-        self._writer = Writer(out, version=9, storage_plugin=StoragePlugin.MCAP)
+        self._writer: Writer | None = Writer(out, version=9, storage_plugin=StoragePlugin.MCAP)
         self._writer.open()
         store = typestore()
         ns = self.get_namespace().rstrip("/")
         for topic in _OUTPUTS:
             conn = self._writer.add_connection(f"{ns}/{topic.name}", topic.msgtype, typestore=store)
             cls = ros_class(topic.msgtype)
-            self.create_subscription(cls, topic.name, lambda raw, c=conn, k=cls, n=topic.name: self._on_output(c, k, n, raw),
-                                     qos_for(topic), raw=True)
+            self.create_subscription(cls, topic.name, partial(self._on_output, conn, cls, topic.name), qos_for(topic), raw=True)
         self.written = 0
         self.sim_now_ns = 0
 
@@ -143,7 +145,7 @@ def main(argv: list[str] | None = None) -> int:
     executor.add_node(node)
     spinner = threading.Thread(target=executor.spin, daemon=True)
     spinner.start()
-    summary = {"samples": len(samples), "timeouts": 0, "timeout_stamps_s": []}
+    summary: dict[str, Any] = {"samples": len(samples), "timeouts": 0, "timeout_stamps_s": []}
     try:
         t0 = time.monotonic()
         while not node.chain_ready():

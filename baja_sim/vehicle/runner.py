@@ -52,7 +52,15 @@ def _road_arrays(scenario: Scenario, model: ModelArrays, params: VehicleParams |
     return RoadArrays.from_profile(profile)
 
 
-def _path_arrays(scenario: Scenario):
+#: steer_mode, path_y, path_x0, path_dx, lookahead of the kernels.
+PathArrays = tuple[int, np.ndarray, float, float, float]
+#: K.integrate's arguments P .. spin_prog (before cmd) and steer_mode .. out_aux (after it), as
+#: fixed-length tuples so that a type checker can count the kernel's parameters.
+KernelArgs = tuple[Any, Any, Any, Any, Any, Any, Any, Any, Any, Any, Any]
+KernelTail = tuple[Any, Any, Any, Any, Any, Any, Any, Any]
+
+
+def _path_arrays(scenario: Scenario) -> PathArrays:
     if scenario.path is None:
         return 0, np.zeros(2), 0.0, 1.0, 1.0
     p = scenario.path
@@ -133,9 +141,9 @@ def simulate(scenario: Scenario, params: VehicleParams | None = None, controller
     out_t = np.zeros(n_out)
     out_x = np.zeros((n_out, K.N_STATE))
     out_aux = np.zeros((n_out, K.N_AUX))
-    args = (model.P, model.damper_v, model.damper_f, model.tyre, road.z, road.s0, road.ds,
+    args: KernelArgs = (model.P, model.damper_v, model.damper_f, model.tyre, road.z, road.s0, road.ds,
             model.bw_levels, model.bw_table, rack, spin)
-    tail = (steer_mode, path_y, path_x0, path_dx, lookahead, out_t, out_x, out_aux)
+    tail: KernelTail = (steer_mode, path_y, path_x0, path_dx, lookahead, out_t, out_x, out_aux)
 
     written = 0
     if controller is None:
@@ -147,7 +155,7 @@ def simulate(scenario: Scenario, params: VehicleParams | None = None, controller
     return VehicleTrace(**fields)
 
 
-def _closed_loop(controller, x, mr, h, n_steps, out_every, args, tail, model, road, rack, spin,
+def _closed_loop(controller, x, mr, h, n_steps, out_every, args: KernelArgs, tail: KernelTail, model, road, rack, spin,
                  steer_mode, path_y, path_x0, path_dx, lookahead, plant) -> int:
     period = float(getattr(controller, "period_s"))
     latency = float(getattr(controller, "latency_s", period))
@@ -202,7 +210,7 @@ class BatchArrays:
     road: RoadArrays
     rack: np.ndarray
     spin: np.ndarray
-    path: tuple  # steer_mode, path_y, path_x0, path_dx, lookahead
+    path: PathArrays
     X: np.ndarray  # (B, N_STATE) initial states
     MR: np.ndarray  # (B, 8) MR plant states
     PB: np.ndarray  # (B, N_P) packed parameters
