@@ -17,6 +17,7 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
+from itertools import pairwise
 
 import numpy as np
 
@@ -201,7 +202,7 @@ class PassiveDamperParams(Params):
 
     def validate(self) -> None:
         v = self.velocities_mps
-        if any(b <= a for a, b in zip(v, v[1:])):
+        if any(b <= a for a, b in pairwise(v)):
             raise ConfigError(
                 f"key 'velocities_mps': value {list(v)!r} is not strictly increasing; "
                 "expected increasing velocities [m/s]")

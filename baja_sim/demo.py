@@ -84,7 +84,8 @@ def main() -> int:
     if "separation_pct" in fig:
         print("  separation (deflection <= 0)       : " + " / ".join(f"{v:.1f}" for v in fig["separation_pct"]) + " %")
     print("  mean MR current FL/FR/RL/RR        : " + " / ".join(f"{v:.2f}" for v in cmd["mean_current_a"]) + " A")
-    print(f"  fail-safe commands                 : {cmd['failsafe_commands']}   non-finite currents: {cmd['non_finite_currents']}")
+    print(f"  fail-safe commands                 : {cmd['failsafe_commands']}   "
+          f"non-finite currents: {cmd['non_finite_currents']}")
     print("\nThe seed's figures for orientation (m/s^2):")
     for k, v in SEED.items():
         print(f"  {k:<46} {v}")

@@ -386,7 +386,7 @@ def bouc_wen_regressor(series: Series, q: npt.ArrayLike) -> np.ndarray:
 
 def _bouc_wen_shape_of(p_seed: npt.ArrayLike) -> np.ndarray:
     """Seed-unit 8-vector (SEED_BOUC_WEN_COLUMNS) -> normalised shape (log10 x_y, n, log10(1 - r))."""
-    c, k, al, g, b, n, a, f0 = np.asarray(p_seed, float)
+    _c, _k, _al, g, b, n, a, _f0 = np.asarray(p_seed, float)
     zmax = (a / (b + g)) ** (1.0 / n)
     return np.array([np.log10(zmax / (a * 1e3)), n, np.log10(g / (b + g))])
 

@@ -107,13 +107,13 @@ def _zdot(v: float, z: float, A: float, beta: float, gamma: float, n: float) -> 
 
 @njit(cache=True)
 def bw_zdot(v: float, z: float, current: float, levels: FloatArray, table: FloatArray) -> float:
-    c, k, alpha, A, beta, gamma, n, f0 = bw_params(current, levels, table)
+    _c, _k, _alpha, A, beta, gamma, n, _f0 = bw_params(current, levels, table)
     return _zdot(v, z, A, beta, gamma, n)
 
 
 @njit(cache=True)
 def bw_force(x: float, v: float, z: float, current: float, levels: FloatArray, table: FloatArray) -> float:
-    c, k, alpha, A, beta, gamma, n, f0 = bw_params(current, levels, table)
+    c, k, alpha, _A, _beta, _gamma, _n, f0 = bw_params(current, levels, table)
     return k * x + c * v + alpha * z + f0
 
 
@@ -151,7 +151,7 @@ def _rk4(v: float, z: float, dt: float, A: float, beta: float, gamma: float, n: 
 
 @njit(cache=True)
 def bw_z_step(v: float, z: float, current: float, dt: float, levels: FloatArray, table: FloatArray) -> float:
-    c, k, alpha, A, beta, gamma, n, f0 = bw_params(current, levels, table)
+    _c, _k, _alpha, A, beta, gamma, n, _f0 = bw_params(current, levels, table)
     return _rk4(v, z, dt, A, beta, gamma, n)
 
 

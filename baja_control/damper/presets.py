@@ -231,7 +231,7 @@ def bouc_wen_model(table: str = "table_3_7") -> BoucWenModel:
 
 
 def bouc_wen_preset(table: str = "table_3_7") -> Preset:
-    levels, t = bouc_wen_table_si(table)
+    levels, _t = bouc_wen_table_si(table)
     full = bouc_wen_model(table)
     models = {float(i): BoucWenModel(levels_a=(float(i),), **{k: (v[j],) for k, v in full.to_mapping().items()
                                                           if k != "levels_a"}) for j, i in enumerate(levels)}

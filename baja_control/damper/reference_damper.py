@@ -95,7 +95,6 @@ class ReferenceDamper:
         cur = np.empty(n)
         force = np.empty(n)
         temp = np.empty(n)
-        i_now = 0.0 if n else 0.0
         r0 = float(self.resistance(self.temperature_c))
         i_now = volt / r0  # the supply was on before logging started
         z = 0.0

@@ -124,7 +124,8 @@ def multistart(residual: Callable[[np.ndarray], np.ndarray], candidates: npt.Arr
     nrms = [nrms_pct_of(r.fun, f) for r in runs]
     name = method_name or "variable projection"
     status = OptimiserStatus(
-        method=f"{name}: {len(cands)} screened candidates, bounded trust-region least squares (trf) from the best {len(runs)}",
+        method=(f"{name}: {len(cands)} screened candidates, "
+                f"bounded trust-region least squares (trf) from the best {len(runs)}"),
         converged=bool(best.status > 0), iterations=int(best.njev or 0), evaluations=int(evals),
         message=str(best.message), n_starts=len(runs), best_nrms_pct=min(nrms), worst_nrms_pct=max(nrms), seed=seed)
     return SearchResult(q=np.asarray(best.x, float), status=status)

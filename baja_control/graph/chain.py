@@ -60,7 +60,7 @@ class ControlChain:
                             imu_accel_mps2=np.array([0.0, 0.0, g]))
         est = cmd = None
         if isinstance(self.estimator, StateEstimator):
-            for k in range(3):
+            for _ in range(3):
                 est = self.estimator.step(frame)
             cmd = self.system.step(est)
             force = cmd.mr_force_axial_n + 100.0

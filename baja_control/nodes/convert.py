@@ -294,7 +294,7 @@ def block_to_msg(samples: list[dict[str, Any]], stamp: "float | Time") -> Any:
 
     msg = TruthBlock()
     msg.header.stamp, msg.header.frame_id = as_time(stamp), BASE_FRAME
-    for name, width in BLOCK_FIELDS:
+    for name, _width in BLOCK_FIELDS:
         values = np.array([np.asarray(s[name], dtype=float) for s in samples], dtype=float)
         setattr(msg, name, values.reshape(-1))
     return msg

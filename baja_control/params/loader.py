@@ -32,7 +32,8 @@ def node_section(document: Any, node: str, origin: str, namespace: str = "") -> 
     """The merged ``ros__parameters`` of ``/**`` and ``node`` in a parsed file.
 
     ``node`` is the node name without slash; the keys ``node``, ``/node``,
-    ``/**/node`` (any namespace, as rcl reads it) and ``/<namespace>/node`` match it. Raises if the file has no section for it.
+    ``/**/node`` (any namespace, as rcl reads it) and ``/<namespace>/node`` match it. Raises if
+    the file has no section for it.
     """
     if not isinstance(document, Mapping):
         raise ConfigError(

@@ -176,7 +176,8 @@ def _column(where: str, raw: Any, time: bool = False) -> ColumnSpec:
         raise ConfigError(f"{where}: key 'column': value {brief(column)}; expected a non-empty column name")
     channel = "time" if time else raw.get("channel")
     if not isinstance(channel, str) or (not time and channel not in CHANNELS):
-        raise ConfigError(f"{where} (column {brief(column)}): key 'channel': value {brief(channel)}; expected one of {sorted(CHANNELS)}")
+        raise ConfigError(f"{where} (column {brief(column)}): key 'channel': value {brief(channel)}; "
+                          f"expected one of {sorted(CHANNELS)}")
     unit = raw.get("unit")
     if not isinstance(unit, str) or unit not in UNITS:
         raise ConfigError(f"{where} (column {brief(column)}): key 'unit': value {brief(unit)}; expected one of {sorted(UNITS)}")

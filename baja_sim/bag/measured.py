@@ -184,7 +184,8 @@ def load_measured(bag: str | Path, namespace: str = "", max_step_factor: float =
     elif incomplete:
         shown = ", ".join(f"{s * 1e-9:.3f}" for s in incomplete[:10])
         raise DataError(f"{bag}: {len(incomplete)} sample stamps lack one of the sensor topics {list(full)} "
-                        f"(at {shown} s); every sample needs all four (allow_incomplete / --allow-incomplete leaves them out, listed)")
+                        f"(at {shown} s); every sample needs all four "
+                        "(allow_incomplete / --allow-incomplete leaves them out, listed)")
     t = stamps * 1e-9
     dt = np.diff(t)
     period = float(np.median(dt))

@@ -10,7 +10,8 @@ Parameters: a bag recorded by ``baja graph run`` carries ``run/overrides.yaml`` 
 ``run/vehicle.yaml``; they are used (the vehicle file path rewritten to the bag's copy)
 on top of the bag's own copies of control.yaml / sensors.yaml / graph.yaml
 (``run/NN-*.yaml``, written by ``baja graph run``) or, for bags without them, those of
-the config search path (then a changed config changes the replay). Other bags (imports) use the configuration files as ``baja graph run`` would.
+the config search path (then a changed config changes the replay). Other bags (imports) use
+the configuration files as ``baja graph run`` would.
 Extra ``params_files`` go last (e.g. another control law: "what would it command").
 
 The controllers are deterministic functions of their inputs and parameters, so a
@@ -29,6 +30,7 @@ import sys
 import time
 from pathlib import Path
 from typing import Any
+from itertools import pairwise
 
 import numpy as np
 import yaml
@@ -108,7 +110,7 @@ def commanded(replayed_bag: str | Path, stamps_ns: set[int], namespace: str = ""
     lo = np.array([cur[s].saturated_low for s in keys], dtype=bool)
     dkeys = sorted(s for s in dem if s in stamps_ns)
     modes = [(dem[s].control_mode, dem[s].strategy_state) for s in dkeys]
-    switches = sum(1 for a, b in zip(modes, modes[1:]) if a != b)
+    switches = sum(1 for a, b in pairwise(modes) if a != b)
     return {"commands": len(keys), "mean_current_a": c.mean(axis=0), "max_current_a": c.max(axis=0),
             "rms_current_a": np.sqrt(np.mean(c ** 2, axis=0)),
             "saturated_high_pct": 100.0 * hi.mean(axis=0), "saturated_low_pct": 100.0 * lo.mean(axis=0),
@@ -214,7 +216,7 @@ def replay_controller(bag: str | Path, work: str | Path | None = None, params_fi
                               "missing_sample_holes_s": list(drive.holes_s),
                               "wall_s": time.monotonic() - t0,
                               "parameter_files": {n: [str(f) for f in fs] for n, fs in files.items() if n in CONTROLLERS}}
-    stamps = set(int(s) for s in drive.stamps_ns)
+    stamps = {int(s) for s in drive.stamps_ns}
     result["commanded"] = commanded(out_bag, stamps, namespace)
     if start is not None:
         result["regression"] = compare_commands(bag, out_bag, namespace, tolerance_a, tolerance_n)

@@ -184,7 +184,7 @@ def report_rows(metrics: dict[str, dict[str, Any]]) -> list[str]:
     def f(v, fmt):
         return f"{v:{fmt}}" if v is not None else "-"
 
-    for group, names in GROUPS.items():
+    for names in GROUPS.values():
         for n in names:
             if n in metrics:
                 m = metrics[n]

@@ -337,7 +337,7 @@ def calibrate(space: ParameterSpace, targets: Sequence[Target], settings: Experi
     best = min(prob.history, key=lambda e: e.chi2)
     ls = prob.polish(best.u, opts)
     best = min(prob.history, key=lambda e: e.chi2)
-    J, centre = prob.jacobian(best.u, opts.jac_step, central=True)
+    J, _centre = prob.jacobian(best.u, opts.jac_step, central=True)
     best = min(prob.history, key=lambda e: e.chi2)
     delta = float(chi2_dist.ppf(0.68, df=len(space)))
     ensemble = [e for e in prob.history if e.feasible and e.chi2 <= best.chi2 + delta]

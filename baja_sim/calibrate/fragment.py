@@ -82,8 +82,8 @@ def fragment_text(result, command: str) -> str:
         by_leaf[key] = note
     derived = {p.key for p in space.parameters if p.derived}
     lines = [
-        f"# Identified by `{command}` against the seed's measured figures (chi^2 {result.best.chi2:.3f} over "
-        f"{len(result.targets)} targets; base {result.base.chi2:.3f}).",
+        (f"# Identified by `{command}` against the seed's measured figures (chi^2 {result.best.chi2:.3f} over "
+        f"{len(result.targets)} targets; base {result.base.chi2:.3f})."),
         "# Load after config/vehicle.yaml (later files win), or: baja report seed --vehicle THIS_FILE.",
         "# 'undetermined' = the measured figures do not fix the value (it stays a stated assumption).",
     ]

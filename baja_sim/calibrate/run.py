@@ -63,14 +63,16 @@ def run_calibration(out: str | Path, parameters: str | Path | None = None, targe
 
 def text_report(summary: dict[str, Any]) -> str:
     """Human-readable tables of a calibration summary."""
-    L = [f"chi^2 {summary['chi2']:.3f} (base {summary['chi2_base']:.3f}) over {summary['n_targets']} targets, "
+    L = [(f"chi^2 {summary['chi2']:.3f} (base {summary['chi2_base']:.3f}) over {summary['n_targets']} targets, "
          f"{summary['n_parameters']} parameters, {summary['n_evaluations']} evaluations; "
-         f"{summary['ensemble_size']} good fits (delta chi^2 <= {summary['ensemble_delta_chi2']:.2f})",
+         f"{summary['ensemble_size']} good fits (delta chi^2 <= {summary['ensemble_delta_chi2']:.2f})"),
          "", "target                     measured     base    model  residual  (/sigma)  good-fit range"]
     for t in summary["targets"]:
         L.append(f"{t['name']:<24} {t['measured']:>10.4g} {t['base_model']:>8.4g} {t['model']:>8.4g} "
-                 f"{t['residual']:>+9.3g} {t['normalised']:>+8.2f}   {t['ensemble_min']:.4g}..{t['ensemble_max']:.4g} {t['unit']}")
-    L += ["", "parameter                                  base  identified   1-sigma  sd/prior  flat   good-fit range        verdict"]
+                 f"{t['residual']:>+9.3g} {t['normalised']:>+8.2f}   "
+                 f"{t['ensemble_min']:.4g}..{t['ensemble_max']:.4g} {t['unit']}")
+    L += ["", ("parameter                                  base  identified   1-sigma  sd/prior  flat   "
+               "good-fit range        verdict")]
     for p in summary["parameters"]:
         L.append(f"{p['key']:<40} {p['base']:>7.4g} {p['identified']:>10.4g} {p['sd']:>9.3g} "
                  f"{p['sd_over_prior']:>8.2f} {p['flat_share']:>5.2f} "

@@ -104,7 +104,10 @@ def stop_contacts(unit_compression_m: np.ndarray, onset_m: float) -> dict[str, l
     """Number of entries into the bump stop (> onset) and rebound stop (< 0) per corner."""
     bump = unit_compression_m > onset_m
     reb = unit_compression_m < 0.0
-    count = lambda m: [int(np.sum(np.diff(m[:, i].astype(int)) == 1) + int(m[0, i])) for i in range(4)]
+
+    def count(m: np.ndarray) -> list[int]:
+        return [int(np.sum(np.diff(m[:, i].astype(int)) == 1) + int(m[0, i])) for i in range(4)]
+
     return {"bump_stop_contacts": count(bump), "rebound_stop_contacts": count(reb)}
 
 

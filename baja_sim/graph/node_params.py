@@ -21,7 +21,8 @@ class ScenarioParams(Params):
 
     maneuver: str = param("ride", unit="", choices=("ride", "single_lane_change", "slalom", "double_lane_change", "bump"),
                           source="seed Ch. 4.4, 5.2.2, 5.3.2")
-    road: str = param("belgian_block", unit="", source="seed Ch. 5.2.2: Belgian paving; or iso8608:A..H, bump, flat; options as baja_sim.road.spec (e.g. belgian_block:mirror,rigid_disc)")
+    road: str = param("belgian_block", unit="", source="seed Ch. 5.2.2: Belgian paving; or iso8608:A..H, bump, flat; options as "
+                             "baja_sim.road.spec (e.g. belgian_block:mirror,rigid_disc)")
     speed_kmh: float = param(25.0, unit="km/h", lo=0.5, hi=100.0, source="seed Ch. 5.2.2: 23-26 km/h")
     duration_s: float = param(0.0, unit="s", lo=0.0, hi=3600.0,
                               source="user choice; 0 = the manoeuvre's own length (ride and bump: 15 s)")

@@ -25,6 +25,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from typing import Sequence
+from itertools import pairwise
 
 import numpy as np
 from scipy.optimize import least_squares
@@ -225,7 +226,7 @@ def fit_oscillation(t: np.ndarray, y: np.ndarray, source: str = "<trace>") -> Os
         )
     omega0 = TWO_PI / float(np.median(periods))
     # Decay guess from the first and last cycle peaks (eq. 50 over many cycles).
-    cycle_peaks = [np.max(yc[(t >= a) & (t < b)]) for a, b in zip(ups[:-1], ups[1:])]
+    cycle_peaks = [np.max(yc[(t >= a) & (t < b)]) for a, b in pairwise(ups)]
     peaks = np.array([p for p in cycle_peaks if p > 0.0])
     sigma0 = 0.0
     if peaks.size >= 2:

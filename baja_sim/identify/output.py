@@ -59,8 +59,8 @@ def cg_yaml(res: CgResult) -> str:
         "    mass:",
         f"      sprung_mass_kg: {yaml_float(res.mass_kg)}  # kg, tilted mass stated in {src}",
         f"      cg_from_front_pivot_m: {yaml_float(res.b_m, 5)}  # m, {src}, eq. 43 at theta = 0",
-        f"      cg_height_m: {yaml_float(res.h_m, 5)}  # m, {src}, +-{res.h_uncertainty_m * 1e3:.1f} mm "
-        f"(half range over {res.angles_deg.size} angles; converged: {str(res.converged).lower()})",
+        (f"      cg_height_m: {yaml_float(res.h_m, 5)}  # m, {src}, +-{res.h_uncertainty_m * 1e3:.1f} mm "
+        f"(half range over {res.angles_deg.size} angles; converged: {str(res.converged).lower()})"),
     ]
     if res.pivot_height_m == 0.0:
         lines.append("      # cg_height_m is above the PIVOT AXIS (no pivot_height_m in the data); "
@@ -75,8 +75,8 @@ def inertia_yaml(res: InertiaResult) -> str:
         f"/{NODE}:",
         "  ros__parameters:",
         "    mass:",
-        f"      {res.axis}_inertia_kgm2: {yaml_float(res.inertia_kgm2, 5)}  # kg m^2, mean of "
-        f"{len(res.runs)} runs (std {res.inertia_std_kgm2:.2f}) from the files above",
+        (f"      {res.axis}_inertia_kgm2: {yaml_float(res.inertia_kgm2, 5)}  # kg m^2, mean of "
+        f"{len(res.runs)} runs (std {res.inertia_std_kgm2:.2f}) from the files above"),
     ]
     return "\n".join(lines) + "\n"
 
@@ -108,9 +108,9 @@ def unit_yaml(res: UnitResult, damper_breakpoints_mps: Sequence[float] | None = 
         f"/{NODE}:",
         "  ros__parameters:",
         "    spring:",
-        f"      precharge_{c}_pa: {yaml_float(p.effective_precharge_pa, 5)}  # Pa, effective: "
+        (f"      precharge_{c}_pa: {yaml_float(p.effective_precharge_pa, 5)}  # Pa, effective: "
         f"preload {p.measured_n:.1f} N at full extension / piston area (from {s.source}); "
-        f"P*A check {p.expected_n:.1f} N, {100 * p.relative_error:+.1f} %",
+        f"P*A check {p.expected_n:.1f} N, {100 * p.relative_error:+.1f} %"),
     ]
     if _schema_has("spring", f"gas_column_{c}_m"):
         lines.append(
@@ -138,8 +138,8 @@ def unit_yaml(res: UnitResult, damper_breakpoints_mps: Sequence[float] | None = 
         f"      spring_displacement_m: {_yaml_list(s.displacement_m, 5)}",
         f"      spring_force_n: {_yaml_list(s.force_n)}",
         "      # damper: force at peak velocities of each file (velocity positive in extension),",
-        f"      # friction {d.friction_extension_n:.1f} / {d.friction_compression_n:.1f} N near 0; points with "
-        f"extrapolated = true lie beyond the measured {d.max_measured_speed_mps:.3f} m/s",
+        (f"      # friction {d.friction_extension_n:.1f} / {d.friction_compression_n:.1f} N near 0; points with "
+        f"extrapolated = true lie beyond the measured {d.max_measured_speed_mps:.3f} m/s"),
         f"      damper_velocity_mps: {_yaml_list(d.velocity_mps, 5)}",
         f"      damper_force_n: {_yaml_list(d.force_n)}",
         f"      damper_extrapolated: {_bool_list(d.extrapolated)}",
@@ -184,7 +184,7 @@ def plot_cg(res: CgResult, out_dir: str | Path) -> Path:
 def plot_inertia(res: InertiaResult, tables_t_y: Sequence[tuple[str, np.ndarray, np.ndarray]], out_dir: str | Path) -> Path:
     """Each run's trace with its fitted decay envelope, and the per-run inertia."""
     plt, fig, ax = _figure(1, 2, (12.0, 5.0))
-    for (src, t, y), run in zip(tables_t_y, res.runs):
+    for (src, t, y), _run in zip(tables_t_y, res.runs):
         osc = fit_oscillation(t, y, src)
         tt = t - t[0]
         env = osc.amplitude * np.exp(-osc.log_decrement / osc.damped_period_s * tt)

@@ -31,6 +31,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from typing import Sequence
+from itertools import pairwise
 
 import numpy as np
 from scipy.signal import savgol_filter
@@ -197,7 +198,7 @@ def spring_curve(trace: RigTrace, bins: int = 40) -> SpringCurve:
     moving = np.abs(trace.v) > 0.2 * vmax  # turning points belong to neither branch
     edges = np.linspace(trace.x.min(), trace.x.max(), bins + 1)
     centres, comp, reb = [], [], []
-    for lo, hi in zip(edges[:-1], edges[1:]):
+    for lo, hi in pairwise(edges):
         inside = (trace.x >= lo) & (trace.x <= hi) & moving
         c, r = inside & (trace.v < 0.0), inside & (trace.v > 0.0)
         if c.sum() >= 3 and r.sum() >= 3:
@@ -348,8 +349,8 @@ def identify_unit(
     """All rig files of one unit -> spring curve, preload check, damper curve.
 
     The slowest file (lowest peak speed) gives the spring curve and the gas
-    column fit (exponent ``polytropic_n``); every file gives damper points. At least two files are needed (slow stroke plus one
-    faster sinusoid).
+    column fit (exponent ``polytropic_n``); every file gives damper points. At least two files
+    are needed (slow stroke plus one faster sinusoid).
     """
     if corner not in ("front", "rear"):
         raise DataError(f"unit: corner = {corner!r}; expected 'front' or 'rear'")

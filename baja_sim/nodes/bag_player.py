@@ -4,10 +4,10 @@
         [--sample-timeout 2.0] [--startup-timeout 30] [--ros-args ...]
 
 For each sample (its sensor messages — one ``sensors/daq`` message, or the four
-per-sensor messages of one stamp — as recorded, published as the recorded serialized bytes): publish ``/clock`` = the stamp, then the four
-messages, then wait until ``control/force_demand`` and ``control/damper_current`` with
-that stamp have both come back (or the sample times
-out, which is counted), and go on with the next sample. The controllers'
+per-sensor messages of one stamp — as recorded, published as the recorded serialized bytes):
+publish ``/clock`` = the stamp, then the four messages, then wait until
+``control/force_demand`` and ``control/damper_current`` with that stamp have both come back
+(or the sample times out, which is counted), and go on with the next sample. The controllers'
 outputs (force demand, current command, both status topics) are written, with
 their receive sim time, to OUT_BAG. Samples are those of
 :func:`baja_sim.bag.measured.load_measured` (checked: complete, no clock
@@ -50,7 +50,7 @@ def load_samples(bag: Path, namespace: str, start_ns: int | None, allow_incomple
     from baja_sim.bag.measured import load_measured
 
     drive = load_measured(bag, namespace, start_ns=start_ns, allow_incomplete=allow_incomplete)
-    wanted = set(int(s) for s in drive.stamps_ns)
+    wanted = {int(s) for s in drive.stamps_ns}
     store = typestore()
     reader = open_reader(bag)
     try:

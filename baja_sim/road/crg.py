@@ -168,7 +168,7 @@ def belgian_block(
             f"belgian_block: lead_in_m = {lead_in_m!r}, fade_in_m = {fade_in_m!r}; expected >= 0 [m]")
     if extension not in EXTENSIONS:
         raise ModelInputError(f"belgian_block: extension = {extension!r}; expected one of {list(EXTENSIONS)}")
-    z_left, z_right, u0, desc = read_crg_tracks(path, track_width_m, ds_m)
+    z_left, z_right, _u0, desc = read_crg_tracks(path, track_width_m, ds_m)
     if detrend:
         z_left, z_right = _detrend(z_left), _detrend(z_right)
     measured_m = (z_left.size - 1) * ds_m

@@ -117,16 +117,19 @@ def describe(lt: LoadTransfer, ay_g: float = 0.85) -> str:
     """A few lines of the figures (for reports and the command line)."""
     f = lt
     return "\n".join([
-        f"static loads FL/FR/RL/RR {np.round(f.static_load_n).astype(int).tolist()} N, sprung "
+        (f"static loads FL/FR/RL/RR {np.round(f.static_load_n).astype(int).tolist()} N, sprung "
         f"{np.round(f.sprung_load_n).astype(int).tolist()} N, preload at the wheel "
-        f"{np.round(f.wheel_preload_n).astype(int).tolist()} N",
-        f"wheel rates front/rear {f.wheel_rate_npm[0] / 1e3:.2f}/{f.wheel_rate_npm[1] / 1e3:.2f} N/mm, roll stiffness "
+        f"{np.round(f.wheel_preload_n).astype(int).tolist()} N"),
+        (f"wheel rates front/rear {f.wheel_rate_npm[0] / 1e3:.2f}/{f.wheel_rate_npm[1] / 1e3:.2f} N/mm, "
+        "roll stiffness "
         f"{f.roll_stiffness_nm_per_rad[0]:.0f}/{f.roll_stiffness_nm_per_rad[1]:.0f} N m/rad (rear share of the "
         f"transfer {f.rear_share:.2f}), roll axis {f.roll_axis_height_m:.3f} m, roll "
-        f"{math.degrees(f.roll_gradient_rad_per_g):.1f} deg/g",
-        f"transfer per wheel front/rear {f.transfer_n_per_g[0]:.0f}/{f.transfer_n_per_g[1]:.0f} N/g; at {ay_g:g} g "
-        f"{ay_g * f.transfer_n_per_g[0]:.0f}/{ay_g * f.transfer_n_per_g[1]:.0f} N",
-        f"inner unit tops out at {f.top_out_g[0]:.2f}/{f.top_out_g[1]:.2f} g, inner tyre lifts (linear) at "
-        f"{f.lift_off_g[0]:.2f}/{f.lift_off_g[1]:.2f} g; the rear lifts at {ay_g:g} g only with a rear share of "
-        f"{f.static_load_n[2] / (ay_g * f.total_transfer_n_per_g):.2f}",
+        f"{math.degrees(f.roll_gradient_rad_per_g):.1f} deg/g"),
+        (f"transfer per wheel front/rear {f.transfer_n_per_g[0]:.0f}/{f.transfer_n_per_g[1]:.0f} N/g; "
+        f"at {ay_g:g} g "
+        f"{ay_g * f.transfer_n_per_g[0]:.0f}/{ay_g * f.transfer_n_per_g[1]:.0f} N"),
+        (f"inner unit tops out at {f.top_out_g[0]:.2f}/{f.top_out_g[1]:.2f} g, inner tyre lifts (linear) at "
+        f"{f.lift_off_g[0]:.2f}/{f.lift_off_g[1]:.2f} g; the rear lifts at {ay_g:g} g "
+        "only with a rear share of "
+        f"{f.static_load_n[2] / (ay_g * f.total_transfer_n_per_g):.2f}"),
     ])
