@@ -56,21 +56,21 @@ def test_current_step_for_per_level_models(good):
     i[500:] = 1.5
     s = F.prepare(t, x, i, f)
     for name in F.PER_LEVEL_MODELS:
-        with pytest.raises(DataError, match="current steps from 1 A to 1.5 A"):
+        with pytest.raises(DataError, match=r"current steps from 1 A to 1\.5 A"):
             F.fit_model(name, s)
 
 
 def test_displacement_step_the_model_cannot_follow(good):
     t, x, i, f = good
     x[300:] += 0.02  # 20 mm in 2 ms = 10 m/s
-    with pytest.raises(DataError, match="displacement steps by 0.02.* m .* cannot follow"):
+    with pytest.raises(DataError, match=r"displacement steps by 0\.02.* m .* cannot follow"):
         F.prepare(t, x, i, f)
 
 
 def test_force_step_the_model_cannot_follow(good):
     t, x, i, f = good
     f[300:] += 3000.0
-    with pytest.raises(DataError, match="force steps by .* cannot follow"):
+    with pytest.raises(DataError, match=r"force steps by .* cannot follow"):
         F.prepare(t, x, i, f)
 
 

@@ -23,7 +23,7 @@ def test_modified_bingham_tends_to_bingham_for_large_b():
 
 
 def test_modified_bingham_delay_shifts_the_velocity(sin2s):
-    t, x, v = sin2s
+    t, _x, v = sin2s
     m0 = ModifiedBinghamModel(delay_s=0.0)
     m6 = ModifiedBinghamModel(delay_s=0.006)
     f6 = m6.simulate(t, v)

@@ -25,13 +25,13 @@ def test_z_never_exceeds_the_analytic_bound(A, beta, gamma_ratio, n, seed):
 
 def test_model_z_bound_matches_formula():
     m = bouc_wen_model("table_3_7")
-    c, k, al, a, b, g, n, f0 = m.table()[1][4]
+    _c, _k, _al, a, b, g, n, _f0 = m.table()[1][4]
     assert m.z_bound(1.0) == (a / (b + g)) ** (1 / n)
 
 
 def test_z_scaling_redundancy_leaves_force_unchanged(sin2s):
     """(alpha, A, beta, gamma) -> (alpha/s, sA, s^(1-n) beta, s^(1-n) gamma): same force."""
-    t, x, v = sin2s
+    _t, x, v = sin2s
     lv, rows = bouc_wen_seed_rows("table_3_6")
     tb = seed_bouc_wen_to_si(rows)[:1]
     c, k, al, A, b, g, n, f0 = tb[0]
@@ -47,7 +47,7 @@ def test_model_simulates_corners_independently(sin2s):
     m = bouc_wen_model("table_3_7")
     X, V = np.stack([x] * 4, 1), np.stack([v] * 4, 1)
     cur = np.array([0.0, 0.5, 1.0, 2.0])
-    F, Z = m.simulate(t, X, V, cur)
+    F, _Z = m.simulate(t, X, V, cur)
     assert F.shape == (t.size, 4)
     for j in range(4):
         f1, _ = m.simulate(t, x, v, cur[j])

@@ -19,7 +19,7 @@ def test_table_3_1_program():
 
 def test_random_signals_are_bounded_distinct_and_consistent():
     t, x1, v1 = excitation.random_displacement("random1", 8.0)
-    _, x2, v2 = excitation.random_displacement("random2", 8.0)
+    _, x2, _v2 = excitation.random_displacement("random2", 8.0)
     assert np.max(np.abs(v1)) == pytest.approx(0.37) and np.max(np.abs(x1)) <= 0.030
     assert np.corrcoef(x1, x2)[0, 1] < 0.3
     np.testing.assert_allclose(np.gradient(x1, t), v1, atol=1e-12)

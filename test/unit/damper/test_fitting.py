@@ -11,7 +11,7 @@ def _series(t, x, f, current=1.0):
 
 
 def test_bingham_recovered_exactly(rand4s):
-    t, x, v = rand4s
+    t, x, _v = rand4s
     true = BinghamModel(fc_n=700.0, c_ns_per_m=1500.0, f0_n=-140.0)
     s = _series(t, x, true.force(np.gradient(x, t)))
     res = F.fit_bingham(s)
@@ -21,7 +21,7 @@ def test_bingham_recovered_exactly(rand4s):
 
 
 def test_modified_bingham_finds_delay(rand4s):
-    t, x, v = rand4s
+    t, x, _v = rand4s
     true = ModifiedBinghamModel(fc_n=1200.0, b_s_per_m=20.0, c_ns_per_m=600.0, f0_n=-150.0, delay_s=0.006)
     s = _series(t, x, true.simulate(t, np.gradient(x, t)))
     res = F.fit_modified_bingham(s)
@@ -31,7 +31,7 @@ def test_modified_bingham_finds_delay(rand4s):
 
 
 def test_kwok_recovered(sin2s):
-    t, x, v = sin2s
+    t, x, _v = sin2s
     true = P.kwok_table_3_9().models[0.5]
     s = _series(t, x, true.force(x, np.gradient(x, t)), 0.5)
     res = F.fit_kwok(s)

@@ -32,7 +32,7 @@ def test_scalar_kernels_agree_with_numpy(tab, rng):
 def test_zdot_matches_eq11_form(tab):
     """dz/dt = -gamma z |v| |z|^(n-1) - beta v |z|^n + A v (eq. 11), written out here."""
     lv, tb = tab
-    c, k, al, A, b, g, n, f0 = tb[5]
+    _c, _k, _al, A, b, g, n, _f0 = tb[5]
     for v, z in [(0.2, 0.7), (-0.3, 1.5), (0.1, -0.4), (-0.05, -2.0)]:
         ref = -g * z * abs(v) * abs(z) ** (n - 1) - b * v * abs(z) ** n + A * v
         assert K.bw_zdot(v, z, float(lv[5]), lv, tb) == pytest.approx(ref, rel=1e-12)
@@ -40,7 +40,7 @@ def test_zdot_matches_eq11_form(tab):
 
 def test_simulation_numba_and_numpy_agree_over_four_corners(tab, rand4s):
     lv, tb = tab
-    t, x, v = rand4s
+    _t, x, v = rand4s
     n = 800
     cur = np.array([0.0, 0.6, 1.3, 2.0])
     X = np.stack([x[:n] * s for s in (1.0, 0.8, 1.2, 0.5)], axis=1)

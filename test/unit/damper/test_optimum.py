@@ -51,7 +51,7 @@ def test_bingham_is_the_lstsq_solution(current):
 
 def test_bingham_of_a_stiff_damper_has_no_ceiling():
     """A slow test of a stiff damper: c = 3e5 N s/m is recovered exactly (no upper bound)."""
-    t, x, v = excitation.sinusoid(0.01, 0.1, 20.0)
+    t, x, _v = excitation.sinusoid(0.01, 0.1, 20.0)
     vs = _series(t, x, np.zeros_like(t)).velocity_mps  # the fit's own velocity (sgn at v ~ 0 included)
     s = _series(t, x, 400.0 * np.sign(vs) + 3e5 * vs - 140.0)
     res = F.fit_bingham(s)
@@ -113,7 +113,7 @@ def test_polynomial_and_bls_are_the_lstsq_solutions():
 
 # -------------------------------------------------------------------------- nonlinear models
 def test_modified_bingham_reaches_the_noise_floor_for_a_sharp_knee(rand10, rng):
-    t, x, v = rand10
+    t, x, _v = rand10
     true = ModifiedBinghamModel(fc_n=600.0, b_s_per_m=3000.0, c_ns_per_m=1500.0, f0_n=-140.0, delay_s=0.004)
     s = _series(t, x, true.simulate(t, np.gradient(x, t)) + rng.normal(0, NOISE_N, t.size))
     res = F.fit_modified_bingham(s)
@@ -125,7 +125,7 @@ def test_modified_bingham_reaches_the_noise_floor_for_a_sharp_knee(rand10, rng):
 
 
 def test_kwok_reaches_the_noise_floor(rand10, rng):
-    t, x, v = rand10
+    t, x, _v = rand10
     true = KwokModel(c_ns_per_m=1500.0, k_n_per_m=500.0, alpha_n=400.0, beta_s_per_m=300.0, delta=0.3, f0_n=-140.0)
     s = _series(t, x, true.force(x, np.gradient(x, t)) + rng.normal(0, NOISE_N, t.size))
     res = F.fit_kwok(s)
@@ -135,7 +135,7 @@ def test_kwok_reaches_the_noise_floor(rand10, rng):
 
 
 def test_tanh_reaches_the_noise_floor(rand10, rng):
-    t, x, v = rand10
+    t, x, _v = rand10
     true = TanhModel(delta1_n_per_a=250.0, delta2_n=80.0, delta3_s_per_m=60.0, delta4_s_per_m=5.0, delta5=-0.3)
     vg = np.gradient(x, t)
     six = [_series(t, x, true.force(vg, np.full(t.size, i)) + rng.normal(0, NOISE_N, t.size), i)

@@ -116,7 +116,7 @@ def test_table_3_7_implies_consistent_random_peak_velocity():
     levels, rows = P.bouc_wen_seed_rows("table_3_7")
     errs = P.bouc_wen_preset("table_3_7").errors["random1"]
     for i, r in zip(levels[1:], rows[1:]):
-        c, k, al, g, b, n, A, f0 = r
+        c, _k, al, g, b, n, A, f0 = r
         zmax = (A / (b + g)) ** (1 / n)
         v = (errs[i].implied_fmax_n - al * zmax + f0) / (c * 1e3)
         assert 0.33 < v < 0.40, (i, v)

@@ -101,7 +101,7 @@ def test_tolerance_is_a_parameter_with_a_sane_range(logger_run):
     stamps = np.array([float(f"{s:.6g}") for s in t_true])
     with pytest.raises(DataError, match=r"sample period .* expected within 4\.0%"):
         regular_grid(stamps, tolerance=0.02)  # 5 % rounding jitter is more than 2 %
-    with pytest.raises(DataError, match="expected 0 < tolerance < 0.5"):
+    with pytest.raises(DataError, match=r"expected 0 < tolerance < 0\.5"):
         regular_grid(stamps, tolerance=0.6)
     assert PERIOD_TOLERANCE == 0.2
 
