@@ -77,3 +77,10 @@ def test_force_step_the_model_cannot_follow(good):
 def test_unknown_model(good):
     with pytest.raises(DataError, match="expected one of"):
         F.fit_model("spencer", F.prepare(*good))
+
+
+@pytest.mark.parametrize("max_delay_s", [-0.01, float("nan")])
+def test_modified_bingham_rejects_a_delay_range_below_zero(good, max_delay_s):
+    s = F.prepare(*good)
+    with pytest.raises(DataError, match=r"max_delay_s .*; expected a delay >= 0 s"):
+        F.fit_modified_bingham(s, max_delay_s=max_delay_s)
