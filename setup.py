@@ -51,7 +51,8 @@ setup(
     install_requires=["numpy", "scipy", "pyyaml", "setuptools", "numba", "mcap", "rosbags", "python-can", "cantools",
                       "foxglove-sdk"],
     extras_require={
-        "test": ["pytest", "pytest-timeout", "hypothesis", "import-linter", "grimp", "crccheck", "rosdep"],
+        "test": ["pytest", "pytest-timeout", "hypothesis", "import-linter", "grimp", "crccheck", "rosdep",
+                 "ruff==0.17.7", "mypy==2.4.1", "types-PyYAML", "types-psutil", "types-tqdm", "scipy-stubs"],
         # Imported only inside the functions that use them (plots, progress bars, parallel
         # sweeps, OpenCRG roads, compressed MCAP chunks).
         "tools": ["matplotlib", "psutil", "tqdm", "mcap", "rosbags", "pycrg", "numba", "dask", "distributed",

@@ -9,7 +9,7 @@ and every key in them must be known to the parameter class.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any, Mapping, TypeVar
+from typing import Any, Mapping, Sequence, TypeVar
 
 import yaml
 
@@ -32,7 +32,8 @@ def node_section(document: Any, node: str, origin: str, namespace: str = "") -> 
     """The merged ``ros__parameters`` of ``/**`` and ``node`` in a parsed file.
 
     ``node`` is the node name without slash; the keys ``node``, ``/node``,
-    ``/**/node`` (any namespace, as rcl reads it) and ``/<namespace>/node`` match it. Raises if the file has no section for it.
+    ``/**/node`` (any namespace, as rcl reads it) and ``/<namespace>/node`` match it. Raises if
+    the file has no section for it.
     """
     if not isinstance(document, Mapping):
         raise ConfigError(
@@ -115,7 +116,7 @@ def load_params(path: str | Path, cls: type[P], node: str, namespace: str = "") 
     """Build a validated ``cls`` from the section of ``node`` in ``path``."""
     origin = str(path)
     section = node_section(read_yaml(path), node, origin, namespace)
-    return cls.from_mapping(section, origin=f"{origin}: /{node}")  # type: ignore[return-value]
+    return cls.from_mapping(section, origin=f"{origin}: /{node}")
 
 
 def dump_params(params: Params, node: str) -> str:
@@ -124,7 +125,7 @@ def dump_params(params: Params, node: str) -> str:
     return yaml.safe_dump({f"/**/{node}": {"ros__parameters": params.to_mapping()}}, sort_keys=False)
 
 
-def load_params_files(paths: "list[str | Path]", cls: type[P], node: str, namespace: str = "") -> P:
+def load_params_files(paths: "Sequence[str | Path]", cls: type[P], node: str, namespace: str = "") -> P:
     """Like ROS with several ``--params-file``: later files override earlier ones.
 
     Files without a section for ``node`` are skipped; at least one must have one.
@@ -143,4 +144,4 @@ def load_params_files(paths: "list[str | Path]", cls: type[P], node: str, namesp
         _deep_merge(merged, section)
     if not found:
         raise ConfigError(f"{[str(p) for p in paths]}: no section for node '{node}' in any file")
-    return cls.from_mapping(merged, origin=f"{', '.join(map(str, paths))}: /{node}")  # type: ignore[return-value]
+    return cls.from_mapping(merged, origin=f"{', '.join(map(str, paths))}: /{node}")

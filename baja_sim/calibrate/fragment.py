@@ -82,8 +82,8 @@ def fragment_text(result, command: str) -> str:
         by_leaf[key] = note
     derived = {p.key for p in space.parameters if p.derived}
     lines = [
-        f"# Identified by `{command}` against the seed's measured figures (chi^2 {result.best.chi2:.3f} over "
-        f"{len(result.targets)} targets; base {result.base.chi2:.3f}).",
+        (f"# Identified by `{command}` against the seed's measured figures (chi^2 {result.best.chi2:.3f} over "
+        f"{len(result.targets)} targets; base {result.base.chi2:.3f})."),
         "# Load after config/vehicle.yaml (later files win), or: baja report seed --vehicle THIS_FILE.",
         "# 'undetermined' = the measured figures do not fix the value (it stays a stated assumption).",
     ]
@@ -97,11 +97,11 @@ def fragment_text(result, command: str) -> str:
     for g, items in groups.items():
         lines.append(f"    {g}:")
         for name, v in items:
-            note = by_leaf.get(f"{g}.{name}")
-            if note is None:
-                note = "follows from: " + ", ".join(sorted(k for k in derived if k.split(".")[0] == g)) if any(
+            leaf_note = by_leaf.get(f"{g}.{name}")
+            if leaf_note is None:
+                leaf_note = "follows from: " + ", ".join(sorted(k for k in derived if k.split(".")[0] == g)) if any(
                     k.split(".")[0] == g for k in derived) else "follows from the fitted keys"
-            lines.append(f"      {name}: {_literal(v)}  # {note}")
+            lines.append(f"      {name}: {_literal(v)}  # {leaf_note}")
     return "\n".join(lines) + "\n"
 
 

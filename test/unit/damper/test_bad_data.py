@@ -56,24 +56,31 @@ def test_current_step_for_per_level_models(good):
     i[500:] = 1.5
     s = F.prepare(t, x, i, f)
     for name in F.PER_LEVEL_MODELS:
-        with pytest.raises(DataError, match="current steps from 1 A to 1.5 A"):
+        with pytest.raises(DataError, match=r"current steps from 1 A to 1\.5 A"):
             F.fit_model(name, s)
 
 
 def test_displacement_step_the_model_cannot_follow(good):
     t, x, i, f = good
     x[300:] += 0.02  # 20 mm in 2 ms = 10 m/s
-    with pytest.raises(DataError, match="displacement steps by 0.02.* m .* cannot follow"):
+    with pytest.raises(DataError, match=r"displacement steps by 0\.02.* m .* cannot follow"):
         F.prepare(t, x, i, f)
 
 
 def test_force_step_the_model_cannot_follow(good):
     t, x, i, f = good
     f[300:] += 3000.0
-    with pytest.raises(DataError, match="force steps by .* cannot follow"):
+    with pytest.raises(DataError, match=r"force steps by .* cannot follow"):
         F.prepare(t, x, i, f)
 
 
 def test_unknown_model(good):
     with pytest.raises(DataError, match="expected one of"):
         F.fit_model("spencer", F.prepare(*good))
+
+
+@pytest.mark.parametrize("max_delay_s", [-0.01, float("nan")])
+def test_modified_bingham_rejects_a_delay_range_below_zero(good, max_delay_s):
+    s = F.prepare(*good)
+    with pytest.raises(DataError, match=r"max_delay_s .*; expected a delay >= 0 s"):
+        F.fit_modified_bingham(s, max_delay_s=max_delay_s)
