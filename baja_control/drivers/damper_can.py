@@ -37,7 +37,7 @@ import math
 from collections import deque
 from dataclasses import dataclass, field
 from enum import IntEnum
-from typing import Any, Sequence
+from typing import Any, Generic, Sequence, TypeVar
 
 import numpy as np
 
@@ -98,11 +98,14 @@ class Transition:
     reason: str
 
 
+_Status = TypeVar("_Status", CurrentStatus, CoilStatus)
+
+
 @dataclass
-class _Stream:
+class _Stream(Generic[_Status]):
     """One status message's reception: newest valid frame, its time, its counter."""
 
-    status: Any = None
+    status: _Status | None = None
     time_s: float = -math.inf
     counter: int | None = None
 
@@ -167,12 +170,12 @@ class DamperCanDriver:
         self._t_request = -math.inf
         self._t_sent = -math.inf
         self._t_board = -math.inf  # newest frame of any kind from the board
-        self._current = _Stream()
-        self._coil = _Stream()
+        self._current: _Stream[CurrentStatus] = _Stream()
+        self._coil: _Stream[CoilStatus] = _Stream()
         self._bus_off: str | None = None
         self._board_bad = DriverState.BOARD_MISSING  # the board-side cause being recovered from
         self._clear_since: float | None = None
-        self._ids = {dbc.current_status_id: self._current, dbc.coil_status_id: self._coil}
+        self._ids: dict[int, _Stream[Any]] = {dbc.current_status_id: self._current, dbc.coil_status_id: self._coil}
         if bus is None:
             self.set_bus(None)
 

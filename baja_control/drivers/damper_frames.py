@@ -18,6 +18,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Sequence
 
+import numpy as np
+import numpy.typing as npt
+
 from baja_control.drivers.checksum import frame_crc
 from baja_control.errors import CanFrameError, ConfigError, FileFormatError, ModelInputError, brief
 
@@ -42,6 +45,10 @@ _REQUIRED: dict[str, tuple[str, ...]] = {
     + tuple(f"DS2_{kind}_{c}" for kind in ("Resistance", "OpenCoil", "Short", "OverTemp") for c in CORNERS),
 }
 _PREFIX = {COMMAND: "DC", STATUS_CURRENT: "DS1", STATUS_COIL: "DS2"}
+
+#: Per-corner values [FL, FR, RL, RR] as the encoders take them: a sequence or an array.
+_Floats = Sequence[float] | npt.NDArray[np.float64]
+_Flags = Sequence[bool] | npt.NDArray[np.bool_]
 
 
 @dataclass(frozen=True)
@@ -93,6 +100,8 @@ class DamperDbc:
         except Exception as exc:  # noqa: BLE001 - cantools raises several parser errors
             first = (str(exc).strip().splitlines() or [type(exc).__name__])[0]
             raise FileFormatError(f"{self.path}: not a readable DBC file: {first}") from None
+        if not isinstance(db, cantools.database.can.Database):  # database_format="dbc" gives a CAN database
+            raise FileFormatError(f"{self.path}: not a CAN database; expected a DBC file")
         self._messages: dict[str, Any] = {}
         for name, signals in _REQUIRED.items():
             try:
@@ -152,10 +161,11 @@ class DamperDbc:
         if data[0] != crc:
             raise CanFrameError(f"{name} frame 0x{frame_id:03X}: checksum 0x{data[0]:02X}; expected 0x{crc:02X}",
                                 "checksum")
-        return self._messages[name].decode(bytes(data), decode_choices=False, scaling=True)
+        decoded: dict[str, Any] = self._messages[name].decode(bytes(data), decode_choices=False, scaling=True)
+        return decoded
 
     # -- command (car -> board) ------------------------------------------------------------
-    def encode_command(self, current_a: Sequence[float], mode: int, counter: int) -> bytes:
+    def encode_command(self, current_a: _Floats, mode: int, counter: int) -> bytes:
         """The command frame's 8 bytes. ``current_a`` must be finite and within the DBC's range
         (the driver clamps before); a NaN, Inf or out-of-range value raises ModelInputError."""
         if len(current_a) != len(CORNERS):
@@ -184,7 +194,7 @@ class DamperDbc:
         return CommandFrame(int(d["DC_Counter"]), mode, currents)
 
     # -- status (board -> car) -------------------------------------------------------------
-    def encode_current_status(self, counter: int, output_mode: int, current_a: Sequence[float], *,
+    def encode_current_status(self, counter: int, output_mode: int, current_a: _Floats, *,
                               undervoltage: bool = False, command_timeout: bool = False,
                               command_checksum_error: bool = False, command_counter_error: bool = False) -> bytes:
         msg = self._messages[STATUS_CURRENT]
@@ -209,9 +219,9 @@ class DamperDbc:
             current_a=tuple(float(d[f"DS1_Current_{c}"]) for c in CORNERS),
         )
 
-    def encode_coil_status(self, counter: int, supply_voltage_v: float, resistance_ohm: Sequence[float], *,
-                           open_coil: Sequence[bool] = (False,) * 4, short_circuit: Sequence[bool] = (False,) * 4,
-                           over_temperature: Sequence[bool] = (False,) * 4) -> bytes:
+    def encode_coil_status(self, counter: int, supply_voltage_v: float, resistance_ohm: _Floats, *,
+                           open_coil: _Flags = (False,) * 4, short_circuit: _Flags = (False,) * 4,
+                           over_temperature: _Flags = (False,) * 4) -> bytes:
         """A resistance that is not finite or beyond the signal's range is sent as 'not measurable'."""
         msg = self._messages[STATUS_COIL]
         v_hi = float(msg.get_signal_by_name("DS2_SupplyVoltage").maximum)

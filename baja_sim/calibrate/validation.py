@@ -37,9 +37,10 @@ QUICK_GRID: dict[str, list[tuple[str, str, tuple[float, ...], tuple[float, ...]]
 
 #: Table 5-1 figures: name -> (seed value, extractor of our value from a results dict).
 def _fig_defs() -> dict[str, tuple[float, Callable[[dict], float]]]:
-    from baja_sim.studies.seed_report import SEED, _at, _best
+    from baja_sim.studies.seed_report import SEED, SEED_PER_WHEEL, _at, _best
 
     S = {k: v[0] for k, v in SEED.items()}
+    W = {k: v[0] for k, v in SEED_PER_WHEEL.items()}
     passive = lambda r: [x for x in r["ride_skyhook"] if x["gain"] == 0.0]
     sky = lambda r: _best(r["ride_skyhook"], where=lambda x: x["gain"] > 0.0)
     gnd0 = lambda r: _best(r["ride_groundhook"], where=lambda x: x["gain"] > 0.0 and x["c_fac"] == 0.0)
@@ -63,12 +64,12 @@ def _fig_defs() -> dict[str, tuple[float, Callable[[dict], float]]]:
                                        lambda r: _at(r["ride_skyhook"], 0.075, 0.0)["wheel_rms_lp20hz"][3]),
         "SLC baseline yaw rate [deg/s]": (S["slc_baseline_yaw_rate"], lambda r: slc(r, 1.0, 0.0)["yaw_rate_max_deg_s"]),
         "SLC baseline a_y [g]": (S["slc_baseline_ay_g"], lambda r: slc(r, 1.0, 0.0)["lateral_accel_max_g"]),
-        "SLC baseline contact loss, sum of 4 [%]": (float(sum(S["slc_baseline_contact_loss"])),
+        "SLC baseline contact loss, sum of 4 [%]": (float(sum(W["slc_baseline_contact_loss"])),
                                                      lambda r: float(sum(slc(r, 1.0, 0.0)["contact_loss_pct"]))),
-        "SLC baseline separation, sum of 4 [%]": (float(sum(S["slc_baseline_contact_loss"])),
+        "SLC baseline separation, sum of 4 [%]": (float(sum(W["slc_baseline_contact_loss"])),
                                                    lambda r: float(sum(slc(r, 1.0, 0.0).get("separation_pct", [np.nan])))),
         "SLC 20 % yaw rate [deg/s]": (S["slc_20_yaw_rate"], lambda r: slc(r, 0.2, 0.0)["yaw_rate_max_deg_s"]),
-        "SLC 50 % + 8000 contact loss, sum of 4 [%]": (float(sum(S["slc_50_8000_contact_loss"])),
+        "SLC 50 % + 8000 contact loss, sum of 4 [%]": (float(sum(W["slc_50_8000_contact_loss"])),
                                                         lambda r: float(sum(slc(r, 0.5, 8000.0)["contact_loss_pct"]))),
     }
 

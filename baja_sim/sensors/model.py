@@ -35,6 +35,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, fields
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -267,7 +268,7 @@ class SensorModel:
         return self._frame(time_s, out)
 
     def _frame(self, time_s: float, flat: np.ndarray) -> SensorFrame:
-        parts = {}
+        parts: dict[str, Any] = {}  # a float or an array per SensorFrame field, by CHANNEL_LAYOUT's shape
         for (_grp, name, shape), lo, hi in zip(CHANNEL_LAYOUT, self._slices[:-1], self._slices[1:]):
             chunk = flat[lo:hi]
             parts[name] = float(chunk[0]) if shape == () else chunk.reshape(shape).copy()

@@ -29,8 +29,8 @@ SLC_C_FACS = (0.2, 0.5, 1.0)
 SLC_GAINS = (0.0, 4000.0, 8000.0)
 SLC_PASSIVE_C_FACS = tuple(float(f"{v:.3g}") for v in np.arange(0.1, 1.0001, 0.1))
 
-#: The seed's numbers (Ch. 5.2-5.4, Table 5-1), with where they stand.
-SEED = {
+#: The seed's numbers (Ch. 5.2-5.4, Table 5-1): name -> (value, where it stands).
+SEED: dict[str, tuple[float, str]] = {
     "ride_baseline_measured": (2.1, "Ch. 5.2.1 measured Wb"),
     "ride_baseline_sim": (2.047, "Ch. 5.2.2.1 simulated baseline Wb"),
     "passive_opt_c_fac": (0.075, "Ch. 5.2.2.1"),
@@ -51,12 +51,16 @@ SEED = {
     "slc_baseline_yaw": (35.0, "Ch. 5.3.2.1"),
     "slc_baseline_ax_g": (0.60, "Ch. 5.3.2.1"),
     "slc_baseline_ay_g": (0.91, "Ch. 5.3.2.1"),
-    "slc_baseline_contact_loss": ([0.0, 6.0, 6.0, 12.0], "Ch. 5.3.3.1 (FL, FR, RL, RR)"),
     "slc_20_yaw_rate": (88.0, "Ch. 5.3.2.1"),
     "slc_20_yaw": (50.0, "Ch. 5.3.2.1"),
     "slc_20_ay_g": (1.0, "Ch. 5.3.2.1 (> 1 g)"),
-    "slc_50_8000_contact_loss": ([0.0, 0.0, 6.0, 0.0], "Ch. 5.3.3.1"),
     "slc_model_roll": (30.0, "Ch. 5.3.3.2 (second roll almost -30 deg)"),
+}
+
+#: The seed's per-wheel numbers: name -> ((FL, FR, RL, RR), where it stands).
+SEED_PER_WHEEL: dict[str, tuple[tuple[float, float, float, float], str]] = {
+    "slc_baseline_contact_loss": ((0.0, 6.0, 6.0, 12.0), "Ch. 5.3.3.1 (FL, FR, RL, RR)"),
+    "slc_50_8000_contact_loss": ((0.0, 0.0, 6.0, 0.0), "Ch. 5.3.3.1"),
 }
 
 
