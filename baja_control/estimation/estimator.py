@@ -39,13 +39,19 @@ The per-period arithmetic is the numba kernel :mod:`baja_control.estimation.kern
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
+import numpy.typing as npt
 
 from baja_control.control.params import EstimatorParams
 from baja_control.estimation.filters import pole
 from baja_control.estimation.kernel import STATE_SIZE, estimator_step
 from baja_control.estimation.rigid_body import AccelerometerArray
+
+if TYPE_CHECKING:
+    from baja_control.sensing import SensorFrame
+    from baja_control.vehicle import ControlGeometry
 
 
 @dataclass(frozen=True)
@@ -66,7 +72,7 @@ class StateEstimate:
 class StateEstimator:
     """Sensor-based estimator; ``step(frame) -> StateEstimate`` once per period."""
 
-    def __init__(self, params: EstimatorParams, geometry, period_s: float) -> None:
+    def __init__(self, params: EstimatorParams, geometry: ControlGeometry, period_s: float) -> None:
         self.params = params
         self.dt = period_s
         self.array = AccelerometerArray(geometry.body_accel_positions_m)
@@ -84,7 +90,7 @@ class StateEstimator:
     def reset(self) -> None:
         self._state = np.zeros(STATE_SIZE)
 
-    def step(self, frame) -> StateEstimate:
+    def step(self, frame: SensorFrame) -> StateEstimate:
         p = self.params
         zs, zu, xmr, xacc = np.empty(4), np.empty(4), np.empty(4), np.empty(4)
         gyro = _f64(frame.gyro_radps)
@@ -99,7 +105,7 @@ class StateEstimator:
             lateral_accel_mps2=float(lateral), yaw_rate_radps=float(gyro[2]), rack_rate_mps=float(rack_rate))
 
 
-def _f64(x) -> np.ndarray:
+def _f64(x: npt.ArrayLike) -> npt.NDArray[np.float64]:
     a = np.asarray(x, dtype=np.float64)
     return a if a.flags.c_contiguous else np.ascontiguousarray(a)
 

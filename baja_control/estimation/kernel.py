@@ -13,16 +13,21 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import numpy.typing as npt
 from numba import njit
 
 from baja_control.estimation.filters import complementary_velocity, drift_free_integral, filtered_derivative
 
 STATE_SIZE = 30
 
+_F64 = npt.NDArray[np.float64]
+
 
 @njit(cache=True)
-def estimator_step(body_accel, gyro, euler, wheel_accel, pots, rack, pinv, positions, s_corners, ratio,
-                   lam_heave, alpha_d, lam_wheel, tau, dt, g, s, zs_out, zu_out, xmr_out, xacc_out):
+def estimator_step(body_accel: _F64, gyro: _F64, euler: _F64, wheel_accel: _F64, pots: _F64, rack: float,
+                   pinv: _F64, positions: _F64, s_corners: _F64, ratio: _F64, lam_heave: float, alpha_d: float,
+                   lam_wheel: float, tau: float, dt: float, g: float, s: _F64, zs_out: _F64, zu_out: _F64,
+                   xmr_out: _F64, xacc_out: _F64) -> tuple[float, float]:
     """Advance ``s`` by one period; fill the (4,) outputs; return (lateral specific force, rack rate)."""
     wx, wy, wz = gyro[0], gyro[1], gyro[2]
     w2 = wx * wx + wy * wy + wz * wz

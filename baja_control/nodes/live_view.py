@@ -44,7 +44,8 @@ class _Wakeup(Waitable):
     """A guard condition another thread triggers; ``on_ready`` then runs in the executor's thread."""
 
     def __init__(self, node: Any, on_ready: Callable[[], None]) -> None:
-        super().__init__(node.default_callback_group)
+        # rclpy's Waitable.__init__ is unannotated; untyped_calls_exclude does not match a super() call
+        super().__init__(node.default_callback_group)  # type: ignore[no-untyped-call]
         self._gc = GuardCondition(None, None, context=node.context)
         self._on_ready = on_ready
 
@@ -215,7 +216,7 @@ class LiveView(ParamsNode[LiveViewParams]):
 
     def destroy_node(self) -> None:
         self.close()
-        super().destroy_node()
+        super().destroy_node()  # type: ignore[no-untyped-call]  # rclpy's Node.destroy_node: unannotated, via super()
 
 
 def main(args: list[str] | None = None) -> int:

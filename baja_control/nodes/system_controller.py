@@ -21,6 +21,7 @@ same process. Status on ``control/system_status`` at ``graph.status_rate_hz``.
 from __future__ import annotations
 
 import time
+from functools import partial
 from typing import Any, Callable
 
 from baja_msgs.msg import (Accelerometers, ControllerStatus, DamperForceDemand, DaqSample, SuspensionSensors,
@@ -28,6 +29,7 @@ from baja_msgs.msg import (Accelerometers, ControllerStatus, DamperForceDemand, 
 from sensor_msgs.msg import Imu
 
 from baja_control.control.params import SystemControllerParams
+from baja_control.estimation.estimator import TruthEstimator
 from baja_control.graph.chain import build_chain, load_vehicle
 from baja_control.graph.node_params import SystemControllerNodeParams
 from baja_control.graph.sync import StampSynchronizer
@@ -73,7 +75,7 @@ class SystemControllerNode(ParamsNode[SystemControllerNodeParams]):
             for slot, topic, cls in (("suspension", SUSPENSION, SuspensionSensors),
                                      ("accelerometers", ACCELEROMETERS, Accelerometers),
                                      ("imu", IMU, Imu), ("gyro", GYRO, Imu)):
-                self.create_subscription(cls, topic.name, lambda m, s=slot: self._on_sensor(s, m),
+                self.create_subscription(cls, topic.name, partial(self._on_sensor, slot),
                                          subscription_qos(topic), qos_overriding_options=overriding())
         self.cycles = 0
         self.rejected = 0
@@ -122,6 +124,8 @@ class SystemControllerNode(ParamsNode[SystemControllerNodeParams]):
     def _on_state(self, msg: VehicleState) -> None:
         if self._stamp_in_future(msg.header.stamp):
             return
+        # SIM_STATE is subscribed only with graph.estimator: truth, which builds the truth estimator
+        assert isinstance(self.estimator, TruthEstimator)
         self._cycle(self.estimator.step(msg_to_state(msg)), msg.header.stamp)
 
     def _stamp_in_future(self, stamp: Any) -> bool:

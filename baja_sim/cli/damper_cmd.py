@@ -79,9 +79,10 @@ def _table(args: argparse.Namespace) -> int:
 
 def _load(path: str, args: argparse.Namespace):
     from baja_control.damper import fitting, io
+    from baja_control.damper.timebase import PERIOD_TOLERANCE
 
     d = io.read_csv(path)
-    tol = fitting.PERIOD_TOLERANCE if args.period_tolerance is None else args.period_tolerance
+    tol = PERIOD_TOLERANCE if args.period_tolerance is None else args.period_tolerance
     return fitting.prepare(d["time_s"], d["displacement_m"], d["current_a"], d["force_n"],
                            velocity=args.velocity_method, name=path, lines=d["line"], period_tolerance=tol)
 
@@ -108,7 +109,7 @@ def _fit(args: argparse.Namespace) -> int:
             kw["split"] = args.split
     res = fitting.fit_model(args.model, series, progress=not args.json, **kw)
     out: dict[str, Any] = {"model": args.model, "parameters": res.parameters, "rms_n": res.rms_n,
-                           "nrms_pct": res.nrms_pct, "optimiser": res.optimiser.to_mapping(), "time_base": time_base}
+                           "nrms_pct": res.nrms_pct, "optimiser": res.optimiser.to_mapping() if res.optimiser is not None else None, "time_base": time_base}
     if args.test:
         test = _load(args.test, args)
         out["test_time_base"] = _time_base(test)
@@ -123,11 +124,14 @@ def _fit(args: argparse.Namespace) -> int:
 def _inverse(args: argparse.Namespace) -> int:
     from baja_control.damper import presets
     from baja_control.damper.inverse import CurrentCommand
+    from baja_control.damper.models import PolynomialModel
 
     if args.model == "polynomial":
         model, src = presets.seed_polynomial_model(), "seed Table 3-14 (split by acceleration sign)"
     else:
-        model, src = presets.polynomial_table_3_12().models[presets.ALL_CURRENTS], "seed Table 3-12"
+        table = presets.polynomial_table_3_12().models[presets.ALL_CURRENTS]
+        assert isinstance(table, PolynomialModel)  # Table 3-12 is one polynomial for all currents
+        model, src = table, "seed Table 3-12"
     cmd = CurrentCommand(model, presets.seed_off_state_model())
     sel = args.acceleration if model.split == "acceleration" else args.displacement
     current, force = cmd(args.force, args.velocity, sel, args.displacement)

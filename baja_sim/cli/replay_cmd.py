@@ -57,20 +57,20 @@ def run(args: argparse.Namespace) -> int:
 
         vehicle = resolve_config(args.vehicle, key="--vehicle")
         params = load_vehicle(vehicle)
-    result = validate_drive(args.bag, params=params, road=args.road, speed_source=args.speed,
-                            cvt_ratio=args.cvt_ratio, namespace=args.namespace)
-    report = result.report()
+    drive = validate_drive(args.bag, params=params, road=args.road, speed_source=args.speed,
+                           cvt_ratio=args.cvt_ratio, namespace=args.namespace)
+    report = drive.report()
     if vehicle is not None:
         report["config"] = [str(vehicle)]
     if args.plot:
-        report["plots"] = [str(p) for p in plot_overlays(result, args.plot)]
+        report["plots"] = [str(p) for p in plot_overlays(drive, args.plot)]
     if args.json:
         emit(report, True)
     else:
         for key in ("inputs", "duration_s", "sim_wall_s", "realtime_factor", "config"):
             if key in report:
                 print(f"{key}: {report[key]}")
-        print("\n".join(report_rows(result.metrics)))
+        print("\n".join(report_rows(drive.metrics)))
         for p in report.get("plots", []):
             print(f"plot: {p}", file=sys.stderr)
     return 0

@@ -28,6 +28,7 @@ import numpy as np
 from baja_control.control.params import SystemControllerParams
 from baja_control.damper_controller import DamperControllerParams, DamperDemand, InverseModel
 from baja_control.errors import ConfigError
+from baja_control.estimation.estimator import TruthEstimator
 from baja_control.graph.chain import build_chain
 from baja_control.names import DAMPER_MODES, ESTIMATORS, PLANT_OF_DAMPER, DamperMode, DecisionMode, Estimator
 from baja_sim.closed_loop.plant_info import geometry_from_model
@@ -137,7 +138,11 @@ class ClosedLoopController:
         return self._output
 
     def _control(self, sample: dict[str, np.ndarray], frame) -> np.ndarray:
-        est = self.estimator.step(frame) if frame is not None else self.estimator.step(sample)
+        if frame is not None:
+            est = self.estimator.step(frame)
+        else:  # no sensor model: build_chain gave the truth estimator
+            assert isinstance(self.estimator, TruthEstimator)
+            est = self.estimator.step(sample)
         cmd = self.system.step(est)
         t = float(np.asarray(sample["time_s"]))
         dcmd = self.damper.step(DamperDemand(t, t, cmd.mr_force_axial_n, est.damper_velocity_mps, est.damper_accel_mps2))
@@ -152,7 +157,7 @@ class ClosedLoopController:
         return dcmd.current_a
 
     def log(self) -> ControlLog:
-        cols = list(zip(*self._rows)) if self._rows else [[]] * 12
+        cols = list(zip(*self._rows)) if self._rows else [()] * 12
         return ControlLog(*[np.asarray(c) for c in cols])
 
 

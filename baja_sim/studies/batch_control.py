@@ -310,14 +310,14 @@ class ControlledBatch:
     def __init__(self, scenario, params_list: Sequence, controls: Sequence[BatchControl],
                  control_period_s: float = 0.01, latency_s: float | None = None,
                  fields: Sequence[str] | None = None) -> None:
-        from baja_sim.vehicle.model import build_model
+        from baja_sim.vehicle.model import ModelArrays, build_model
         from baja_sim.vehicle.runner import batch_arrays
 
         if len(params_list) == 0 or len(params_list) != len(controls):
             raise ModelInputError(
                 f"simulate_controlled_batch: {len(params_list)} parameter sets and {len(controls)} controls; "
                 "expected the same number >= 1")
-        cache: dict[int, object] = {}  # one model per distinct parameter object
+        cache: dict[int, ModelArrays] = {}  # one model per distinct parameter object
         for p in params_list:
             if id(p) not in cache:
                 cache[id(p)] = build_model(p, plant=Plant.IDEAL.value)

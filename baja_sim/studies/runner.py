@@ -153,14 +153,15 @@ def check_out_dir(spec: SweepSpec, out_dir: Path, keys: Sequence[str], force: bo
             raise ConfigError(f"sweep: {spec_path} is unreadable; expected the record of the sweep there "
                               "(use another --out)") from None
     elif json_path.is_file():  # a sweep written before sweep.spec.json existed
+        found: set[str] | None
         try:
-            old_keys = {r["key"] for r in json.loads(json_path.read_text(encoding="utf-8"))}
+            found = {r["key"] for r in json.loads(json_path.read_text(encoding="utf-8"))}
         except (OSError, ValueError, KeyError, TypeError):
-            old_keys = None
-        if old_keys is None and not force:
+            found = None
+        if found is None and not force:
             raise ConfigError(f"sweep: --out '{out_dir}' holds a sweep.json that is not a sweep's "
                               "(not a sweep directory); expected another --out, or --force to replace it")
-        old_keys = old_keys or set()
+        old_keys = found or set()
     elif names - {"points.jsonl", "traces"} and not force:
         raise ConfigError(f"sweep: --out '{out_dir}' is not empty and is not a sweep directory (it holds "
                           f"{sorted(names)[:5]}); expected a new or a sweep directory, or --force "

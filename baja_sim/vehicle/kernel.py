@@ -640,7 +640,7 @@ def _aux_accelerations(x, P, A, acc, wvx, wvy, wvz, aux):
 # arrays handed between the helpers taking 26-40 % of the kernel's time. These functions
 # allocate nothing and every array they touch is owned by the caller for the whole call, so
 # the counts are not needed. The allocating wrappers (derivatives, integrate) keep the runtime.
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False)  # type: ignore[call-overload]  # _nrt is private: numba's stubs lack it
 def eval_derivatives(t, x, u, veh, road, mr, dx, aux, want_aux, work):
     """dx/dt of the 12-DOF model (writes ``dx``); fills ``aux`` if ``want_aux``.
 
@@ -777,7 +777,7 @@ def pure_pursuit_rack(x, P, path_y, path_x0, path_dx, lookahead):
     return delta * P[P_ARM]
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False)  # type: ignore[call-overload]  # _nrt is private: numba's stubs lack it
 def rk4_step(t, x, u, h, veh, road, mr, k1, k2, k3, k4, xt, aux, work, want_aux=False):
     """One classic RK4 step of ``h`` (inputs held), work arrays passed in; with ``want_aux``
     the first stage (at t, x) also fills ``aux``."""
