@@ -71,9 +71,9 @@ def main(argv: list[str] | None = None) -> int:
     tmp.mkdir(parents=True, exist_ok=True)
     csv, bag = tmp / "long.csv", tmp / "long_bag"
     write_csv(csv, args.rows)
-    parse = [sys.executable, "-c", "import sys; from baja_sim.bag.channel_map import load_channel_map; "
+    parse = [sys.executable, "-c", ("import sys; from baja_sim.bag.channel_map import load_channel_map; "
              "from baja_sim.bag.importer import iter_csv; "
-             f"print(sum(len(b) for b in iter_csv({str(csv)!r}, load_channel_map({str(SEED_MAP)!r}))))"]
+             f"print(sum(len(b) for b in iter_csv({str(csv)!r}, load_channel_map({str(SEED_MAP)!r}))))")]
     t_parse, rss_parse, _ = run(parse)
     imp = [sys.executable, "-m", "baja_sim.cli.main", "bag", "import", str(csv), "--channels", str(SEED_MAP),
            "--out", str(bag), "--json"]

@@ -41,10 +41,14 @@ def _fig_defs() -> dict[str, tuple[float, Callable[[dict], float]]]:
 
     S = {k: v[0] for k, v in SEED.items()}
     W = {k: v[0] for k, v in SEED_PER_WHEEL.items()}
-    passive = lambda r: [x for x in r["ride_skyhook"] if x["gain"] == 0.0]
-    sky = lambda r: _best(r["ride_skyhook"], where=lambda x: x["gain"] > 0.0)
-    gnd0 = lambda r: _best(r["ride_groundhook"], where=lambda x: x["gain"] > 0.0 and x["c_fac"] == 0.0)
-    slc = lambda r, c, g: _at(r["slc_skyhook"], c, g)
+    def passive(r):
+        return [x for x in r["ride_skyhook"] if x["gain"] == 0.0]
+    def sky(r):
+        return _best(r["ride_skyhook"], where=lambda x: x["gain"] > 0.0)
+    def gnd0(r):
+        return _best(r["ride_groundhook"], where=lambda x: x["gain"] > 0.0 and x["c_fac"] == 0.0)
+    def slc(r, c, g):
+        return _at(r["slc_skyhook"], c, g)
     return {
         "ride baseline Wb [m/s^2]": (S["ride_baseline_sim"], lambda r: _at(r["ride_skyhook"], 1.0, 0.0)["weighted_rms_wb"]),
         "passive optimum c_fac [%]": (100 * S["passive_opt_c_fac"], lambda r: 100 * _best(passive(r))["c_fac"]),
@@ -159,13 +163,13 @@ class Validation:
         idx_ens = [i for i, lab in enumerate(self.labels) if lab == "after" or lab.startswith("member")]
         out = []
         for j, n in enumerate(names):
-            get = lambda i: self.checks[i][j].holds
+            holds = [vehicle_checks[j].holds for vehicle_checks in self.checks]  # per vehicle
             row = {"trend": n, "seed": self.checks[0][j].seed}
             for lab in ("before", "after"):
                 if lab in self.labels:
-                    row[lab] = get(self.labels.index(lab))
+                    row[lab] = holds[self.labels.index(lab)]
                     row[f"{lab}_ours"] = self.checks[self.labels.index(lab)][j].ours
-            row["ensemble_holds"] = sum(get(i) for i in idx_ens)
+            row["ensemble_holds"] = sum(holds[i] for i in idx_ens)
             row["ensemble_size"] = len(idx_ens)
             out.append(row)
         return out
@@ -213,21 +217,22 @@ def validate(space, best_u: np.ndarray, sd_unit: np.ndarray, members_u: Sequence
 
 def markdown(v: Validation, duration_s: float) -> list[str]:
     """Report sections: Table 5-1 seed / before / after / ensemble, sensitivity, conclusions."""
-    fmt = lambda x: "-" if x is None else (f"{x:.4g}" if abs(x) < 1000 else f"{x:.0f}")
+    def fmt(x):
+        return "-" if x is None else (f"{x:.4g}" if abs(x) < 1000 else f"{x:.0f}")
     n_ens = sum(1 for lab in v.labels if lab == "after" or lab.startswith("member"))
     L = ["## Validation against the seed's simulated results (identified vehicle)", "",
-         f"Coarse grid of the same studies on the batch kernel (ride {duration_s:g} s, ideal forces, true states; "
+         (f"Coarse grid of the same studies on the batch kernel (ride {duration_s:g} s, ideal forces, true states; "
          "grid in baja_sim/calibrate/validation.py QUICK_GRID; every vehicle on the effective road of the 'before' car's mean corner load). 'before' = config/vehicle.yaml, 'after' = the identified "
-         f"set, ensemble = the identified set and {n_ens - 1} other good fits of the calibration.", "",
+         f"set, ensemble = the identified set and {n_ens - 1} other good fits of the calibration."), "",
          "| Table 5-1 figure | seed (ADAMS) | before | after | ensemble range |", "|---|---|---|---|---|"]
     for r in v.table_rows():
         L.append(f"| {r['figure']} | {fmt(r['seed'])} | {fmt(r['before'])} | {fmt(r['after'])} | "
                  f"{fmt(r['ensemble_min'])} .. {fmt(r['ensemble_max'])} |")
     if v.sensitivity:
         L += ["", "### Sensitivity: which assumed parameter moves which result", "",
-              f"Forward differences of +{100 * v.step_fraction:g} % of each parameter's plausible range around the "
+              (f"Forward differences of +{100 * v.step_fraction:g} % of each parameter's plausible range around the "
               "identified set; shown per posterior 1-sigma of the parameter (what its remaining uncertainty can move), "
-              "the three largest per figure (all in the JSON summary). Optimum locations move in grid steps.", "",
+              "the three largest per figure (all in the JSON summary). Optimum locations move in grid steps."), "",
               "| figure | identified | largest effects (per 1-sigma of the parameter) |", "|---|---|---|"]
         for r in v.sensitivity:
             top = "; ".join(f"{e['parameter']} {e['per_sigma']:+.3g}" for e in r["effects"][:3])
@@ -235,7 +240,8 @@ def markdown(v: Validation, duration_s: float) -> list[str]:
     L += ["", "### Which of the seed's conclusions hold across the ensemble", "",
           "| trend | seed | before | after | holds in ensemble |", "|---|---|---|---|---|"]
     for c in v.conclusions():
-        yn = lambda b: "-" if b is None else ("yes" if b else "**no**")
+        def yn(b):
+            return "-" if b is None else ("yes" if b else "**no**")
         L.append(f"| {c['trend']} | {c['seed']} | {yn(c.get('before'))} | {yn(c.get('after'))} | "
                  f"{c['ensemble_holds']} of {c['ensemble_size']} |")
     return L

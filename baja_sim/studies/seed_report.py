@@ -201,7 +201,8 @@ def trend_checks(res: dict) -> list[Check]:
         f"at c_fac = {best_sky['c_fac']*100:g} %: optimum G = {g_arr[j]:g}, Wb at G = {g_arr[-1]:g} is "
         f"{_fmt(w_arr[-1])} ({100*(w_arr[-1]/w_arr[j]-1):+.1f} %)",
         bool(j < len(g_arr) - 1 and w_arr[-1] > w_arr[j] and w_arr[-1] < 1.5 * w_arr[j])))
-    w_rr = lambda r: r["wheel_rms_lp20hz"][3]
+    def w_rr(r):
+        return r["wheel_rms_lp20hz"][3]
     p_opt = passive[i]
     rel = w_rr(best_sky) / w_rr(_at(sky, best_sky["c_fac"], 0.0)) - 1.0
     checks.append(Check(
@@ -225,7 +226,7 @@ def trend_checks(res: dict) -> list[Check]:
     g0 = sorted([r for r in gnd if r["c_fac"] == min(x["c_fac"] for x in gnd)], key=lambda r: r["gain"])
     gw = [r["weighted_rms_wb"] for r in g0]
     k = int(np.argmin(gw))
-    g_opt_pos = [r for r in g0[k:]]
+    g_opt_pos = g0[k:]
     rho_g = _spearman([r["gain"] for r in g_opt_pos], [r["weighted_rms_wb"] for r in g_opt_pos]) if len(g_opt_pos) > 2 else 0.0
     checks.append(Check(
         "pure groundhook: more gain, worse ride (beyond its optimum)",
@@ -278,7 +279,8 @@ def trend_checks(res: dict) -> list[Check]:
         f"{_fmt(y20['lateral_accel_max_g'])} g at 20 % vs {_fmt(yb['lateral_accel_max_g'])} g baseline",
         bool(y20["lateral_accel_max_g"] > yb["lateral_accel_max_g"])))
     h8 = _at(ss, 0.5, 8000.0)
-    cl = lambda r: r["contact_loss_pct"]
+    def cl(r):
+        return r["contact_loss_pct"]
     nwb, nw8 = sum(c > 0 for c in cl(yb)), sum(c > 0 for c in cl(h8))
     checks.append(Check(
         "50 % + skyhook 8000 keeps the wheels on the ground",
@@ -374,7 +376,8 @@ def table_rows(res: dict) -> list[tuple[str, str, str, str]]:
     s_opt = _best(sky, where=lambda r: r["gain"] > 0.0)
     g_opt = _best(gnd, where=lambda r: r["gain"] > 0.0 and r["c_fac"] == 0.0)
     base = _at(sky, 1.0, 0.0)
-    wrr = lambda r: r["wheel_rms_lp20hz"][3]
+    def wrr(r):
+        return r["wheel_rms_lp20hz"][3]
     rows = []
     ROAD = "road: 10 m measured CRG mirror-repeated vs the seed's full profilometer track, constant 25 km/h vs its filtered 23-26 km/h"
     CURVE = ("passive damper curves (Fig. 4-19 not in the text) are assumed and scaled to the 2.1 m/s^2 baseline; "
@@ -396,8 +399,8 @@ def table_rows(res: dict) -> list[tuple[str, str, str, str]]:
     try:
         rows.append(("skyhook 1200 @ 0 %: ideal / damper model Wb", f"{S['skyhook_opt_wb']} / {S['skyhook_model_wb']}",
                      f"{_fmt(_at(sky, 0.0, 1200.0)['weighted_rms_wb'], 4)} / {_fmt(_at(res['ride_model'], 0.0, 1200.0)['weighted_rms_wb'], 4)}",
-                     "our plant is the current-interpolated Bouc-Wen with a coil lag, inverted by the Table 3-14 polynomial; "
-                     "the seed's plant was the polynomial itself with the 0 A Kwok model"))
+                     ("our plant is the current-interpolated Bouc-Wen with a coil lag, inverted by the Table 3-14 polynomial; "
+                     "the seed's plant was the polynomial itself with the 0 A Kwok model")))
     except KeyError:
         pass
     rows.append(("optimal groundhook @ 0 %: G / Wb", f"400 / {S['groundhook_opt_wb']}",
@@ -412,15 +415,16 @@ def table_rows(res: dict) -> list[tuple[str, str, str, str]]:
                  f"{_fmt(wrr(r75), 4)} / {_fmt(wrr(s_opt), 4)} / {_fmt(wrr(base), 4)}",
                  f"unsprung masses and tyre damping are assumptions; {ROAD}"))
     yb, y20, h8 = _at(ss, 1.0, 0.0), _at(ss, 0.2, 0.0), _at(ss, 0.5, 8000.0)
-    cl = lambda r: "/".join(f"{c:.0f}" for c in r["contact_loss_pct"])
+    def cl(r):
+        return "/".join(f"{c:.0f}" for c in r["contact_loss_pct"])
     rows.append(("SLC baseline: yaw rate [deg/s] / yaw [deg] / a_x / a_y [g]",
                  f"{S['slc_baseline_yaw_rate']} / {S['slc_baseline_yaw']} / {S['slc_baseline_ax_g']} / {S['slc_baseline_ay_g']}",
                  f"{_fmt(yb['yaw_rate_max_deg_s'])} / {_fmt(yb['yaw_max_deg'])} / {_fmt(yb['longitudinal_accel_max_g'])} / {_fmt(yb['lateral_accel_max_g'])}",
-                 "steering ratio (rack mm to road-wheel angle) is an assumption; Ackermann kinematic steering, no compliance; "
-                 "open-loop rack sine as the seed"))
+                 ("steering ratio (rack mm to road-wheel angle) is an assumption; Ackermann kinematic steering, no compliance; "
+                 "open-loop rack sine as the seed")))
     rows.append(("SLC baseline contact loss (Fz < 10 N) FL/FR/RL/RR [%]", "0/6/6/12", cl(yb),
-                 "our stiff baseline rolls less (prismatic wheel guidance puts the roll centre at the ground, the anti-roll "
-                 "geometry and roll stiffness are assumptions), so no wheel unloads fully; Fz = 0 samples over the 6 s run"))
+                 ("our stiff baseline rolls less (prismatic wheel guidance puts the roll centre at the ground, the anti-roll "
+                 "geometry and roll stiffness are assumptions), so no wheel unloads fully; Fz = 0 samples over the 6 s run")))
     rows.append(("SLC 20 % passive: yaw rate / yaw / a_y", f"{S['slc_20_yaw_rate']} / {S['slc_20_yaw']} / > 1 g",
                  f"{_fmt(y20['yaw_rate_max_deg_s'])} / {_fmt(y20['yaw_max_deg'])} / {_fmt(y20['lateral_accel_max_g'])}",
                  "locked rear axle modelled (no differential); roll stiffness and CoM height drive the rear lift-off"))
@@ -437,8 +441,8 @@ def render_markdown(res: dict, checks: list[Check], figures: dict[str, list[str]
     from baja_sim.studies.combined import fronts
 
     L = ["# Seed Ch. 5 reproduction: passive factor x gain sweeps, Table 5-1, and the open question", ""]
-    L += ["All results computed by `baja report seed` (this file is generated; the trend verdicts below are evaluated "
-          "from the results, not written by hand).", ""]
+    L += [("All results computed by `baja report seed` (this file is generated; the trend verdicts below are evaluated "
+          "from the results, not written by hand)."), ""]
     L += ["## Table 5-1, the seed's numbers beside ours", "", "| quantity | seed | ours | why they differ |", "|---|---|---|---|"]
     for q, s, o, why in table_rows(res):
         L.append(f"| {q} | {s} | {o} | {why} |")
@@ -453,14 +457,14 @@ def render_markdown(res: dict, checks: list[Check], figures: dict[str, list[str]
     comb = res.get("combined", {})
     if comb:
         L += ["", "## The open question: decision strategy on combined scenarios", ""]
-        L += ["Candidates: passive levels, the ride optimum of our skyhook grid, fixed skyhook gains at the proposed 7.5 %, "
+        L += [("Candidates: passive levels, the ride optimum of our skyhook grid, fixed skyhook gains at the proposed 7.5 %, "
               "the seed's handling optimum (50 % + 8000), and the decision strategy (7.5 % passive, MR off in ride mode, "
               "skyhook with eq. 60 in handling mode, switched on lateral acceleration / yaw rate / rack rate; "
-              "config/control.yaml). Ideal forces; true states unless marked 'sensors + estimator'.", ""]
+              "config/control.yaml). Ideal forces; true states unless marked 'sensors + estimator'."), ""]
         for name, rows in comb.items():
             fr = fronts(rows)
-            L += [f"### {name}", "", "| setting | Wb on rough [m/s^2] | peak roll [deg] | peak yaw rate [deg/s] | "
-                  "contact loss sum [%] | a_y max [g] | mode switches | Pareto (roll / yaw / contact) |",
+            L += [f"### {name}", "", ("| setting | Wb on rough [m/s^2] | peak roll [deg] | peak yaw rate [deg/s] | "
+                  "contact loss sum [%] | a_y max [g] | mode switches | Pareto (roll / yaw / contact) |"),
                   "|---|---|---|---|---|---|---|---|"]
             for r in rows:
                 tags = "/".join("x" if r["label"] in fr[k] else "-" for k in ("ride_vs_roll", "ride_vs_yaw_rate", "ride_vs_contact_loss"))
@@ -592,7 +596,8 @@ def run_validation(vehicle: Path, ensemble: Path | None, duration_s: float = 20.
     from baja_sim.calibrate.fit import PRIOR_PRECISION
 
     try:
-        unit = lambda vals: np.array([p.unit_coordinate(float(vals[p.key])) for p in table])
+        def unit(vals):
+            return np.array([p.unit_coordinate(float(vals[p.key])) for p in table])
         best = unit(doc["best"])
         members = [unit(m["values"]) for m in doc["members"][1:]]
         sd = {r["key"]: (r["sd"] / (r["hi"] - r["lo"]) if r.get("sd") is not None else PRIOR_PRECISION ** -0.5)
@@ -654,8 +659,8 @@ def run_report(out: Path, progress: bool = True, duration_s: float = 20.0, execu
         from baja_sim.calibrate.validation import markdown
 
         v = run_validation(vehicle, Path(ensemble) if ensemble else None, validation_duration_s, sensitivity, progress)
-        md_parts.append("\n".join(["", f"Vehicle: {vehicle} over config/vehicle.yaml (merged: {config}); ensemble: "
-                                     f"{ensemble or 'none'}.", ""] + markdown(v, validation_duration_s)) + "\n")
+        md_parts.append("\n".join(["", (f"Vehicle: {vehicle} over config/vehicle.yaml (merged: {config}); ensemble: "
+                                     f"{ensemble or 'none'}."), ""] + markdown(v, validation_duration_s)) + "\n")
         summary["validation"] = {"table": v.table_rows(), "conclusions": v.conclusions(), "sensitivity": v.sensitivity,
                                  "labels": v.labels}
     from baja_sim.calibrate.fragment import atomic_write

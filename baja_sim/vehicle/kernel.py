@@ -620,7 +620,7 @@ def _aux_accelerations(x, P, A, acc, wvx, wvy, wvz, aux):
     aux[A_ALPHA + 2] = acc[5]
     for i in range(4):
         rx = P[P_HX + i]
-        ry, rz, ey, ez, cy, cz, theta = wheel_point(i, x[12 + i], P)
+        ry, rz, ey, ez, cy, cz, _theta = wheel_point(i, x[12 + i], P)
         sd = x[16 + i]
         ax = acc[0] + wvx
         ay = acc[1] + wvy

@@ -10,6 +10,7 @@ import signal
 import sys
 import time
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pytest
@@ -21,6 +22,9 @@ from baja_sim.testing.processes import ProcessGroup, ros_env
 HERE = Path(__file__).resolve().parent
 MONITOR = ["-m", "baja_sim.nodes.monitor"]
 INJECTOR = str(HERE / "sensor_injector.py")
+
+if TYPE_CHECKING:
+    from baja_sim.nodes.monitor import LogTail
 
 
 _TAILS: dict[Path, "LogTail"] = {}

@@ -45,7 +45,7 @@ def test_malformed_column_names_the_problem(tmp_path, column, expect):
 
 def test_partly_mapped_topic_is_rejected(tmp_path):
     path = write_map(tmp_path / "m.yaml", [{"column": "g", "channel": "gyro_roll_rate", "unit": "rad/s"}])
-    with pytest.raises(ConfigError, match="gyro/data.*partly mapped"):
+    with pytest.raises(ConfigError, match=r"gyro/data.*partly mapped"):
         load_channel_map(path)
 
 

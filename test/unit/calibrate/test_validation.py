@@ -61,8 +61,8 @@ def test_report_refuses_a_missing_vehicle(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("text, needle", [("{", "not JSON"), ('{"parameters": []}', "no 'best' entry"),
-                                          ('{"parameters": [{"key": "steering.steering_arm_m", "lo": 0.045, "hi": 0.1, '
-                                           '"source": "x"}], "best": {}, "members": [], "summary": {}}', "malformed")])
+                                          (('{"parameters": [{"key": "steering.steering_arm_m", "lo": 0.045, "hi": 0.1, '
+                                           '"source": "x"}], "best": {}, "members": [], "summary": {}}'), "malformed")])
 def test_report_bad_ensemble_file_gives_one_line_error(tmp_path, capsys, text, needle):
     frag = tmp_path / "fit.yaml"
     frag.write_text("/vehicle_simulator:\n  ros__parameters:\n    steering:\n      steering_arm_m: 0.06\n")

@@ -72,7 +72,8 @@ def test_quarter_car_skyhook_lowers_body_acceleration():
     base = simulate_quarter_car(p, road.z_left_m, road.ds_m, 20.0, 12.0)
     sky = simulate_quarter_car(p, road.z_left_m, road.ds_m, 20.0, 12.0,
                                QuarterCarController(LawParams(law="skyhook", gain_nspm=3000.0), 300.0, period_s=0.002))
-    rms = lambda r: float(np.sqrt(np.mean(r.body_accel_mps2[1000:] ** 2)))
+    def rms(r):
+        return float(np.sqrt(np.mean(r.body_accel_mps2[1000:] ** 2)))
     assert rms(sky) < rms(base)
 
 

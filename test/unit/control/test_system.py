@@ -77,7 +77,7 @@ def test_estimator_and_controller_on_sensor_frames():
     controller = SystemController(params, geo.damper_ratio)
     sens = SensorModel(SensorParams().ideal(), geo)
     t = np.arange(300) * 0.01
-    for k, tk in enumerate(t):  # body heaving at 1.5 Hz, wheels following: zsu = 0, no demand expected
+    for tk in t:  # body heaving at 1.5 Hz, wheels following: zsu = 0, no demand expected
         zdd = -(2 * np.pi * 1.5) ** 2 * 0.02 * np.sin(2 * np.pi * 1.5 * tk)
         s = dict(time_s=np.array(tk), accel_body_mps2=np.array([0, 0, zdd]), angular_velocity_body_radps=np.zeros(3),
                  angular_accel_body_radps2=np.zeros(3), euler_rad=np.zeros(3), wheel_vertical_accel_mps2=np.full(4, zdd),

@@ -5,6 +5,7 @@ recovery after the hold, the frame counters, and the parameters."""
 from __future__ import annotations
 
 import math
+from itertools import pairwise
 
 import can
 import numpy as np
@@ -116,7 +117,7 @@ def test_nan_inf_or_a_wrong_count_is_refused_and_nothing_is_sent(rig: Rig, bad):
 def test_counter_advances_by_one_per_frame(rig: Rig):
     counters = [f.counter for _, f in rig.sent]
     assert len(counters) > 20
-    assert all((b - a) % 16 == 1 for a, b in zip(counters, counters[1:]))
+    assert all((b - a) % 16 == 1 for a, b in pairwise(counters))
     assert rig.board.stats["counter"] == 0 and rig.board.stats["checksum"] == 0
 
 
@@ -318,11 +319,11 @@ def test_parameters_from_the_config_file_and_their_checks(rating, dbc, buses):
     p = load_params(resolve_config("can.yaml"), DamperDriverNodeParams, "damper_driver")
     assert p.bus.interface == "socketcan" and p.bus.channel == "can0"
     assert p.fail_safe_current_a == 0.0 and p.heartbeat_period_s < p.command_timeout_s
-    with pytest.raises(ConfigError, match="heartbeat_period_s.*command_timeout_s"):
+    with pytest.raises(ConfigError, match=r"heartbeat_period_s.*command_timeout_s"):
         DamperDriverParams(heartbeat_period_s=0.05, command_timeout_s=0.04)
-    with pytest.raises(ConfigError, match="bus.interface.*'can'.*one of"):
+    with pytest.raises(ConfigError, match=r"bus\.interface.*'can'.*one of"):
         DamperDriverNodeParams.from_mapping({"bus": {"interface": "can"}}, origin="x.yaml")
-    with pytest.raises(ConfigError, match="fail_safe_current_a.*1.5.*exceeds mr_damper.max_current_a = 1.0"):
+    with pytest.raises(ConfigError, match=r"fail_safe_current_a.*1\.5.*exceeds mr_damper\.max_current_a = 1\.0"):
         DamperCanDriver(DamperDriverParams(fail_safe_current_a=1.5), rating.replace(max_current_a=1.0,
                         continuous_current_a=1.0), dbc, buses.new())
     with pytest.raises(ConfigError, match="exceeds the DBC's command range"):

@@ -4,6 +4,7 @@ every bad-frame kind counted, the stamp mapping, range checks, a DBC that does n
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -314,7 +315,7 @@ def test_a_dbc_with_the_counter_elsewhere_or_unreadable_is_refused(tmp_path: Pat
         DaqDbc(_edited(tmp_path, "DSB_Counter : 8|4", "DSB_Counter : 12|4"))
     bad = tmp_path / "garbage.dbc"
     bad.write_text("BO_ this is not a dbc\n")
-    with pytest.raises(FileFormatError, match="garbage.dbc: not a readable DBC file"):
+    with pytest.raises(FileFormatError, match=re.escape("garbage.dbc: not a readable DBC file")):
         DaqDbc(bad)
 
 

@@ -5,6 +5,7 @@ crccheck's CRC-8/SAE-J1850 checks the project's CRC."""
 from __future__ import annotations
 
 import math
+import re
 
 import cantools
 import numpy as np
@@ -154,7 +155,7 @@ def test_a_dbc_that_does_not_match_is_refused_naming_file_and_what(tmp_path):
         DamperDbc(_edit(tmp_path, 'BA_ "GenMsgCycleTime" BO_ 529 10;', 'BA_ "GenMsgCycleTime" BO_ 529 20;'))
     garbage = tmp_path / "garbage.dbc"
     garbage.write_text("BO_ this is not a DBC\n SG_ \x00\n")
-    with pytest.raises(FileFormatError, match="garbage.dbc: not a readable DBC file"):
+    with pytest.raises(FileFormatError, match=re.escape("garbage.dbc: not a readable DBC file")):
         DamperDbc(garbage)
     with pytest.raises(ConfigError, match="not found"):
         DamperDbc(tmp_path / "absent.dbc")

@@ -68,9 +68,9 @@ def small_chunk_bag(dst: Path, chunk_size: int = 32 * 1024, src: Path = SAMPLE_B
     with open(path, "wb") as out:
         w = Writer(out, chunk_size=chunk_size, compression=CompressionType.NONE, enable_crcs=True)
         w.start(profile="ros2", library="test")
-        for sid, s in summary.schemas.items():
+        for s in summary.schemas.values():
             w.register_schema(s.name, s.encoding, s.data)  # ids 1.. in the same order
-        for cid, c in summary.channels.items():
+        for c in summary.channels.values():
             w.register_channel(c.topic, c.message_encoding, c.schema_id, c.metadata)
         for cid, lt, pt, seq, data in msgs:
             w.add_message(cid, lt, data, pt, seq)

@@ -25,7 +25,7 @@ def test_the_importer_writes_chunk_and_data_crcs(tmp_path):
         records = list(StreamReader(fh, emit_chunks=True).records)
     chunks = [r for r in records if isinstance(r, Chunk)]
     assert chunks and all(c.uncompressed_crc != 0 for c in chunks)
-    assert [r for r in records if isinstance(r, DataEnd)][0].data_section_crc != 0
+    assert next(r for r in records if isinstance(r, DataEnd)).data_section_crc != 0
 
 
 def _first_chunk(data: bytearray) -> tuple[int, int, int]:

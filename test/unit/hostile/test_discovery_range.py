@@ -35,7 +35,7 @@ def test_conftest_treats_empty_as_unset() -> None:
     env[KEY] = ""
     env["PYTHONPATH"] = str(REPO)
     code = ("import importlib.util, os; s = importlib.util.spec_from_file_location('c', 'test/conftest.py'); "
-            "m = importlib.util.module_from_spec(s); s.loader.exec_module(m); print(os.environ['%s'])" % KEY)
+            f"m = importlib.util.module_from_spec(s); s.loader.exec_module(m); print(os.environ['{KEY}'])")
     out = subprocess.run([sys.executable, "-c", code], cwd=REPO, env=env, capture_output=True, text=True, timeout=60)
     assert out.stdout.strip() == "LOCALHOST", out.stderr
 

@@ -60,5 +60,5 @@ def test_bench_csv_not_utf8_gives_a_message(tmp_path: Path) -> None:
 
     path = tmp_path / "bench.csv"
     path.write_bytes(b"# operator: Jos\xe9\ntime_s,force_n\n0.0,1.0\n")
-    with pytest.raises(BajaError, match="bench.csv.*UTF-8"):
+    with pytest.raises(BajaError, match=r"bench\.csv.*UTF-8"):
         read_bench_csv(path)

@@ -63,7 +63,7 @@ def test_self_referencing_alias_is_refused(tmp_path: Path) -> None:
     from baja_control.params import load_params
 
     path = _file(tmp_path, "/ctrl: &a\n  ros__parameters:\n    inner: *a\n")
-    with pytest.raises(ConfigError, match="params.yaml"):
+    with pytest.raises(ConfigError, match=re.escape("params.yaml")):
         load_params(path, Outer, "ctrl")
 
 

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import pytest
 
@@ -66,7 +68,7 @@ def test_too_few_angles_is_a_clear_error():
 
 
 def test_small_angles_do_not_count():
-    with pytest.raises(DataError, match=">= 3.0 deg"):
+    with pytest.raises(DataError, match=re.escape(">= 3.0 deg")):
         identify_cg(np.array([0.0, 1.0, 2.0, 10.0, 15.0]), np.full(5, 900.0), TILT_GEOM)
 
 

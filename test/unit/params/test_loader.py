@@ -3,6 +3,7 @@ file, key, value and expectation; good files round-trip."""
 
 from __future__ import annotations
 
+import re
 from dataclasses import FrozenInstanceError, dataclass
 from pathlib import Path
 
@@ -112,7 +113,7 @@ def test_each_bad_value_is_rejected_naming_file_key_value(
 )
 def test_malformed_files_are_rejected(tmp_path: Path, text: str, fragment: str) -> None:
     path = write(tmp_path, text)
-    with pytest.raises(ConfigError, match="params.yaml") as info:
+    with pytest.raises(ConfigError, match=re.escape("params.yaml")) as info:
         load_params(path, Outer, "ctrl")
     assert fragment in str(info.value)
 

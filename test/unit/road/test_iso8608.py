@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from itertools import pairwise
 
 import numpy as np
 import pytest
@@ -33,7 +34,7 @@ def test_psd_matches_class_within_tolerance(road_class):
     r = iso8608_road(road_class, LENGTH, seed=10 + ord(road_class), ds_m=DS)
     for z in (r.z_left_m, r.z_right_m):
         f, p = welch(z, fs=1 / DS, nperseg=4096)
-        for lo, hi in zip(BANDS[:-1], BANDS[1:]):
+        for lo, hi in pairwise(BANDS):
             m = (f >= lo) & (f < hi)
             ratio = p[m].mean() / psd_gd(f[m], road_class).mean()
             assert abs(ratio - 1) < 0.15, (road_class, lo, hi, ratio)
@@ -92,7 +93,7 @@ def test_generated_tracks_have_the_designed_coherence():
     f, pl = welch(r.z_left_m, fs=1 / DS, nperseg=4096)
     _, pr = welch(r.z_right_m, fs=1 / DS, nperseg=4096)
     _, c = csd(r.z_left_m, r.z_right_m, fs=1 / DS, nperseg=4096)
-    for lo, hi in zip(BANDS[:-1], BANDS[1:]):
+    for lo, hi in pairwise(BANDS):
         m = (f >= lo) & (f < hi)
         measured = c[m].real.mean() / math.sqrt(pl[m].mean() * pr[m].mean())
         designed = float(track_coherence(math.sqrt(lo * hi), r.track_width_m))

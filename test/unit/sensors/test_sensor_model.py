@@ -72,7 +72,7 @@ def test_lowpass_is_20hz_butterworth_at_100hz():
         assert amp == pytest.approx(gain, rel=0.03)
     # independent: the design equals scipy's Butterworth
     b, a = signal.butter(2, 20.0, fs=100.0)
-    w, h = signal.freqz(b, a, worN=[20.0], fs=100.0)
+    _w, h = signal.freqz(b, a, worN=[20.0], fs=100.0)
     assert abs(h[0]) == pytest.approx(1 / math.sqrt(2), rel=1e-6)
 
 

@@ -89,7 +89,7 @@ def test_trace_columns_map_the_fields_as_trace_fields_does():
 
 
 def test_ride_fields_give_the_full_trace_values_and_summary():
-    vp, st, bc = _setting("skyhook", 2000.0, 0.5)
+    vp, _st, bc = _setting("skyhook", 2000.0, 0.5)
     vp2, _, bc2 = _setting("skyhook", 0.0, 1.0)
     sc = ride("belgian_block", 25.0, 2.0)
     full = B.simulate_controlled_batch(sc, [vp, vp2], [bc, bc2])
@@ -101,7 +101,7 @@ def test_ride_fields_give_the_full_trace_values_and_summary():
         assert ride_summary(p) == ride_summary(f)
     assert ride_summary(part[0])["weighted_rms_wb"] != ride_summary(part[1])["weighted_rms_wb"]
     with pytest.raises(AttributeError, match="mr_damper_force_n"):
-        part[0].mr_damper_force_n
+        _ = part[0].mr_damper_force_n
 
 
 def test_sweep_records_equal_with_and_without_the_field_selection():

@@ -98,7 +98,7 @@ def test_table_shows_computed_values_beside_seed(tmp_path):
     best = min((r for r in res["ride_skyhook"] if r["gain"] == 0.0), key=lambda r: r["weighted_rms_wb"])
     assert ours == f"{best['c_fac']*100:g} % / {best['weighted_rms_wb']:.4g}"
     res["ride_skyhook"] = [dict(r, weighted_rms_wb=r["weighted_rms_wb"] + 1.0) for r in res["ride_skyhook"]]
-    assert dict((q, o) for q, _, o, _ in R.table_rows(res))["optimal passive: c_fac / Wb"] != ours
+    assert {q: o for q, _, o, _ in R.table_rows(res)}["optimal passive: c_fac / Wb"] != ours
 
 
 def test_answer_reflects_dominance():

@@ -117,7 +117,7 @@ def test_odd_symmetry_without_shifts(combined):
         assert fy2 == pytest.approx(-fy, abs=1e-9)
         assert mz2 == pytest.approx(-mz, abs=1e-9)
         # a mirrored (left/right) tyre: lateral quantities flip, longitudinal stays
-        fx3, fy3, mz3 = pac89_kernel(co, fz, k, -al, -g)
+        fx3, fy3, _mz3 = pac89_kernel(co, fz, k, -al, -g)
         assert fx3 == pytest.approx(fx, abs=1e-9)
         assert fy3 == pytest.approx(-fy, abs=1e-9)
 

@@ -39,7 +39,7 @@ def test_swing_arm_geometry_matches_roll_centre_and_camber_gain() -> None:
         side = 1.0 if i % 2 == 0 else -1.0
         t2 = abs(P[K.P_HY + i])
         s0 = P[K.P_SSTAT + i]
-        ry, rz, ey, ez, cy, cz, th = K.wheel_point(i, s0, P)
+        ry, rz, ey, ez, _cy, _cz, th = K.wheel_point(i, s0, P)
         # at rest: the static position of the prismatic model, vertical rate 1, no rotation
         assert (ry, rz, th) == pytest.approx((P[K.P_HY + i], P[K.P_HZ + i] + s0, 0.0), abs=1e-12)
         assert ez == pytest.approx(1.0, rel=1e-12)

@@ -164,7 +164,7 @@ def test_free_vibration_conserves_energy_without_damping() -> None:
     x[3] += 0.01  # roll
     x[4] -= 0.008  # pitch
     x[12] += 0.005
-    t, X, _ = _run(m, x, 3.0)
+    _t, X, _ = _run(m, x, 3.0)
     E = _energy(m, p, X[::20])
     swing = 0.5 * 3000.0 * 0.01  # order of the oscillation energy [J]
     assert np.ptp(E) < 1e-3 * swing
@@ -275,7 +275,7 @@ def test_batch_equals_single_runs() -> None:
 def test_bouc_wen_plant_at_rest_gives_the_accumulator_force() -> None:
     from baja_control.damper.presets import bouc_wen_table_si
 
-    levels, table = bouc_wen_table_si("table_3_7")
+    _levels, table = bouc_wen_table_si("table_3_7")
     sc = M.ride("flat", 20.0, 0.2, output_rate_hz=1000.0)
     tr = simulate(sc, plant="bouc_wen")
     # at t = 0: x = 0, v = 0, z = 0, I = 0 -> F = F0 of the 0 A row (seed about -140 N)
