@@ -85,7 +85,8 @@ def main() -> None:
         dt = time.perf_counter() - t0
         st = res.optimiser
         print(f"   {name:<17} {dt:7.3f} s = {dt / t_sim:7.0f} simulations; NRMS {res.nrms_pct:.3f} %; "
-              f"{st.evaluations} evaluations, {st.n_starts} starts (NRMS {st.best_nrms_pct:.3f}..{st.worst_nrms_pct:.3f} %), "
+              f"{st.evaluations} evaluations, {st.n_starts} starts (NRMS "
+               f"{st.best_nrms_pct:.3f}..{st.worst_nrms_pct:.3f} %), "
               f"converged {st.converged}")
 
     kernels.bw_simulate(xs, vs, cur, 0.002, lv, tb, 0.0)

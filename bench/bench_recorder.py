@@ -39,7 +39,8 @@ from baja_control.nodes.msg_types import ros_class
 seconds, rate, want, IDLE_S = float(sys.argv[1]), float(sys.argv[2]), int(sys.argv[3]), float(sys.argv[4])
 rclpy.init(); n = rclpy.create_node("bench_recorder_pub")
 topics = (SUSPENSION, ACCELEROMETERS, IMU, DAMPER_CURRENT)
-pubs = [(n.create_publisher(ros_class(t.msgtype), resolve(t, "/bench"), qos_for(t)), ros_class(t.msgtype)) for t in topics]
+pubs = [(n.create_publisher(ros_class(t.msgtype), resolve(t, "/bench"), qos_for(t)), ros_class(t.msgtype))
+        for t in topics]
 while min(p.get_subscription_count() for p, _ in pubs) < want: time.sleep(0.05)
 time.sleep(1.0)  # both recorders matched
 print("IDLE", flush=True)
@@ -217,7 +218,8 @@ def main(argv: list[str] | None = None) -> int:
         writer = bench_writer(args.writer_repeats, work)
         print(f"writer alone, CPU per message: none {writer['writer_none_us_per_msg']:.2f} us "
               f"({writer['writer_none_bytes']} B), zstd {writer['writer_zstd_us_per_msg']:.2f} us "
-              f"({writer['writer_zstd_bytes']} B); zstd/none {writer['writer_zstd_us_per_msg'] / writer['writer_none_us_per_msg']:.2f}")
+              f"({writer['writer_zstd_bytes']} B); zstd/none "
+               f"{writer['writer_zstd_us_per_msg'] / writer['writer_none_us_per_msg']:.2f}")
         executors = ("rclpy", "lean") if args.executor == "both" else (args.executor,)
         if "lean" in executors and not (args.baseline / "baja_control" / "nodes" / "executor.py").is_file():
             print(f"note: {args.baseline} has no LeanExecutor; rclpy's executor only")

@@ -9,12 +9,13 @@ run, back to back:
   single run of :mod:`baja_sim.api`: what a per-step controller hook costs) on a few points,
   extrapolated.
 
-Target: <= 30 s wall for the 441 points on this 2-core machine. Each sweep runs in its own process (cold numba dispatch after a warm-up run, as the CLI does) on the
-first ``--rows`` c_fac rows of 21 points (21 = the full grid); the figure for 441 points is
-projected linearly. Wall and CPU seconds (all threads) are printed: other processes on the
-machine slow the wall figures, so the load average is printed around every measurement, and
-CPU / 2 is the wall time the same work would take on two otherwise idle cores. The records of
-the two trees are compared (largest relative difference of every metric).
+Target: <= 30 s wall for the 441 points on this 2-core machine. Each sweep runs in its own
+process (cold numba dispatch after a warm-up run, as the CLI does) on the first ``--rows`` c_fac
+rows of 21 points (21 = the full grid); the figure for 441 points is projected linearly. Wall
+and CPU seconds (all threads) are printed: other processes on the machine slow the wall figures,
+so the load average is printed around every measurement, and CPU / 2 is the wall time the same
+work would take on two otherwise idle cores. The records of the two trees are compared (largest
+relative difference of every metric).
 
 The kernel runs on numba's thread count (NUMBA_NUM_THREADS, default: the cores); each
 line says how many threads it had.

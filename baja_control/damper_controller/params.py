@@ -34,7 +34,11 @@ class WatchdogParams(Params):
                "plus the sensor-to-demand latency")
     max_abs_force_n: float = param(
         1.0e5, unit="N", lo=1.0, hi=1.0e7,
-        source="assumption: plausibility bound, not a capacity: the laws' axial demand legitimately exceeds the damper's 2.65 kN (seed Ch. 3.1; the current then saturates at I_max) because the MR installation ratio is small (0.17 rear: a 1.4 kN vertical skyhook demand is 8.2 kN axial); 8000 N s/m (the highest gain studied, seed Ch. 5.3.2) x 2 m/s / 0.17 is 94 kN, so a larger demand means a fault upstream")
+        source=("assumption: plausibility bound, not a capacity: the laws' axial demand legitimately "
+                "exceeds the damper's 2.65 kN (seed Ch. 3.1; the current then saturates at I_max) "
+                "because the MR installation ratio is small (0.17 rear: a 1.4 kN vertical skyhook "
+                "demand is 8.2 kN axial); 8000 N s/m (the highest gain studied, seed Ch. 5.3.2) x 2 "
+                "m/s / 0.17 is 94 kN, so a larger demand means a fault upstream"))
     max_abs_velocity_mps: float = param(
         5.0, unit="m/s", lo=0.01, hi=100.0,
         source="assumption: far beyond the 1.005 m/s peak of the seed's damper tests (Ch. 4.2.3.3)")

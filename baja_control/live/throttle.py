@@ -21,9 +21,10 @@ class Throttle:
     jitter does not lower the delivered rate: a 100 Hz stream taken every 40 ms with its
     newest sample (whose reception time is up to 10 ms before the take) delivers 25 Hz under
     a 25 Hz cap, not every other slot. The grid starts at the first message, and again at the
-    first after a gap longer than a period (so its second message may come P/2 after it). In any window of T seconds fewer than ``T * max_rate_hz + 2.5``
-    messages are admitted (each admitted message lies after the previous one's next slot
-    minus P/2, and slots are at least P apart). Times are integers [ns] of the caller's
+    first after a gap longer than a period (so its second message may come P/2 after it). In
+    any window of T seconds fewer than ``T * max_rate_hz + 2.5`` messages are admitted (each
+    admitted message lies after the previous one's next slot minus P/2, and slots are at least
+    P apart). Times are integers [ns] of the caller's
     clock (the middleware's reception time on the car): no clock is read here.
     """
 

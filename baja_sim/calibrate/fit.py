@@ -138,7 +138,8 @@ class Problem:
         # scipy-stubs type the objective and the bounds narrower than scipy accepts: a vectorised
         # objective (X: (n, S) -> (S,)) and a list of (lo, hi) pairs are documented inputs.
         return differential_evolution(
-            fun, [(0.0, 1.0)] * n,  # type: ignore[arg-type]
+            fun,  # type: ignore[arg-type]
+            [(0.0, 1.0)] * n,  # type: ignore[arg-type]
             popsize=opts.popsize, maxiter=opts.maxiter, tol=opts.tol, seed=opts.seed,
             init="sobol" if opts.popsize * n >= 4 else "latinhypercube", x0=np.clip(u0, 0, 1), polish=False,
             vectorized=True, updating="deferred")

@@ -222,7 +222,9 @@ def markdown(v: Validation, duration_s: float) -> list[str]:
     n_ens = sum(1 for lab in v.labels if lab == "after" or lab.startswith("member"))
     L = ["## Validation against the seed's simulated results (identified vehicle)", "",
          (f"Coarse grid of the same studies on the batch kernel (ride {duration_s:g} s, ideal forces, true states; "
-         "grid in baja_sim/calibrate/validation.py QUICK_GRID; every vehicle on the effective road of the 'before' car's mean corner load). 'before' = config/vehicle.yaml, 'after' = the identified "
+         "grid in baja_sim/calibrate/validation.py QUICK_GRID; every vehicle on the effective "
+          "road of the 'before' car's mean corner load). 'before' = config/vehicle.yaml, "
+          "'after' = the identified "
          f"set, ensemble = the identified set and {n_ens - 1} other good fits of the calibration."), "",
          "| Table 5-1 figure | seed (ADAMS) | before | after | ensemble range |", "|---|---|---|---|---|"]
     for r in v.table_rows():
@@ -231,7 +233,8 @@ def markdown(v: Validation, duration_s: float) -> list[str]:
     if v.sensitivity:
         L += ["", "### Sensitivity: which assumed parameter moves which result", "",
               (f"Forward differences of +{100 * v.step_fraction:g} % of each parameter's plausible range around the "
-              "identified set; shown per posterior 1-sigma of the parameter (what its remaining uncertainty can move), "
+              "identified set; shown per posterior 1-sigma of the parameter (what its remaining "
+               "uncertainty can move), "
               "the three largest per figure (all in the JSON summary). Optimum locations move in grid steps."), "",
               "| figure | identified | largest effects (per 1-sigma of the parameter) |", "|---|---|---|"]
         for r in v.sensitivity:

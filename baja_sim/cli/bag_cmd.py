@@ -17,7 +17,8 @@ def register(sub: Any) -> None:
     imp.add_argument("--channels", required=True, metavar="MAP.yaml",
                      help="channel map (e.g. config/channels/seed_edaq.yaml)")
     imp.add_argument("--out", required=True, metavar="BAG", help="new bag directory (must not exist)")
-    imp.add_argument("--road", default=None, help="road of the drive when known (flat | bump | belgian_block[:psd|mirror][,tandem_cam|rigid_disc] | iso8608:C)")
+    imp.add_argument("--road", default=None, help=("road of the drive when known (flat | bump | "
+                                                   "belgian_block[:psd|mirror][,tandem_cam|rigid_disc] | iso8608:C)"))
     add_json_flag(imp)
     imp.set_defaults(func=import_cmd)
     rec = cmds.add_parser("recover", help="rebuild a bag without footer/metadata from its complete chunks")

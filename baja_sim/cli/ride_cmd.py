@@ -24,7 +24,8 @@ def add_vehicle_arguments(parser: argparse.ArgumentParser) -> None:
 
 def register(sub: Any) -> None:
     p = sub.add_parser("ride", help="ride comfort run of the 12-DOF model (Belgian block by default)")
-    p.add_argument("--road", default="belgian_block", help="belgian_block[:psd|mirror][,tandem_cam|rigid_disc] | iso8608:C[,contact] | bump | flat (default belgian_block = psd continuation, tandem-cam contact)")
+    p.add_argument("--road", default="belgian_block", help=("belgian_block[:psd|mirror][,tandem_cam|rigid_disc] | iso8608:C[,contact] | bump | "
+                                                            "flat (default belgian_block = psd continuation, tandem-cam contact)"))
     p.add_argument("--speed-kmh", type=float, default=25.0, help="prescribed speed [km/h] (seed 23-26)")
     p.add_argument("--duration", type=float, default=20.0, help="simulated time [s]")
     p.add_argument("--seed", type=int, default=0, help="random road seed (iso8608 synthesis, Belgian block continuation)")

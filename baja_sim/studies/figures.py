@@ -82,7 +82,7 @@ def handling_figures(records: Sequence[dict], sweep_dir: Path, out_dir: Path, ti
           ("roll rate", lambda t: deg(t["angular_velocity_body_radps"][:, 0])),
           ("yaw rate", lambda t: deg(t["angular_velocity_body_radps"][:, 2]))]),
         ("tyre_forces", "Fig. 5-20: vertical tyre forces [N]",
-         [(c, lambda t, k=i: t["tyre_vertical_force_n"][:, k]) for i, c in enumerate(("FL", "FR", "RL", "RR"))]),
+         [(c, (lambda k: lambda t: t["tyre_vertical_force_n"][:, k])(i)) for i, c in enumerate(("FL", "FR", "RL", "RR"))]),
         ("accel", "Fig. 5-22: accelerations at the CoM [g]",
          [("a_x", lambda t: t["accel_body_mps2"][:, 0] / 9.80665), ("a_y", lambda t: t["accel_body_mps2"][:, 1] / 9.80665)]),
     ]

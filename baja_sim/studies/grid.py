@@ -52,7 +52,8 @@ class SweepPoint:
     estimator: str
 
     def key(self) -> str:
-        return f"{self.test}|{self.control}|{self.gain:.9g}|{self.c_fac:.9g}|{self.bias:.9g}|{self.damper}|{self.estimator}"
+        return (f"{self.test}|{self.control}|{self.gain:.9g}|{self.c_fac:.9g}|{self.bias:.9g}|"
+                f"{self.damper}|{self.estimator}")
 
     def as_dict(self) -> dict:
         return asdict(self)

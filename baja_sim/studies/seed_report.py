@@ -169,14 +169,16 @@ def trend_checks(res: dict) -> list[Check]:
     checks.append(Check(
         "passive optimum at low damping",
         "Wb falls as passive damping is reduced, to an optimum at about 7.5 % (0.9533 vs 2.047 m/s^2)",
-        f"optimum at c_fac = {cf[i]*100:g} % with Wb = {_fmt(wb[i])} m/s^2 (baseline {_fmt(base['weighted_rms_wb'])})",
+        (f"optimum at c_fac = {cf[i]*100:g} % with Wb = {_fmt(wb[i])} m/s^2 "
+         f"(baseline {_fmt(base['weighted_rms_wb'])})"),
         bool(cf[i] <= 0.2 and wb[i] < base["weighted_rms_wb"])))
     interior = 0 < i
     checks.append(Check(
         "below the passive optimum ride deteriorates (wheel hop)",
         "lowering passive damping beyond the optimum makes ride worse",
         (f"Wb at c_fac = 0: {_fmt(wb[0])} vs {_fmt(wb[i])} at the optimum" if interior
-         else f"no interior optimum: the lowest c_fac on the grid ({cf[0]*100:g} %) is the best, Wb = {_fmt(wb[0])}"),
+         else f"no interior optimum: the lowest c_fac on the grid ({cf[0]*100:g} %) is the best, "
+              f"Wb = {_fmt(wb[0])}"),
         bool(interior and wb[0] > wb[i])))
     best_sky = _best(sky, where=lambda r: r["gain"] > 0.0)
     gain_pct = 100.0 * (1.0 - best_sky["weighted_rms_wb"] / wb[i])
@@ -184,7 +186,8 @@ def trend_checks(res: dict) -> list[Check]:
         "skyhook beats the best passive, by a small margin",
         "best skyhook (G 1200, c_fac 0) 0.8827 vs best passive 0.9533: 7.4 % better",
         f"best skyhook G = {best_sky['gain']:g} N s/m at c_fac = {best_sky['c_fac']*100:g} %: "
-        f"Wb = {_fmt(best_sky['weighted_rms_wb'])}, {abs(gain_pct):.1f} % {'better' if gain_pct >= 0 else 'worse'} than the best passive",
+        f"Wb = {_fmt(best_sky['weighted_rms_wb'])}, {abs(gain_pct):.1f} % "
+         f"{'better' if gain_pct >= 0 else 'worse'} than the best passive",
         bool(best_sky["weighted_rms_wb"] < wb[i])))
     checks.append(Check(
         "skyhook optimum with passive damping removed",
@@ -208,7 +211,8 @@ def trend_checks(res: dict) -> list[Check]:
     checks.append(Check(
         "skyhook barely changes wheel acceleration",
         "RR wheel 38.73 (7.5 % passive) vs 39.06 (skyhook 1200): skyhook's effect on the wheels is negligible",
-        f"RR wheel {_fmt(w_rr(_at(sky, best_sky['c_fac'], 0.0)))} at G = 0 vs {_fmt(w_rr(best_sky))} at the skyhook optimum "
+        f"RR wheel {_fmt(w_rr(_at(sky, best_sky['c_fac'], 0.0)))} at G = 0 vs "
+         f"{_fmt(w_rr(best_sky))} at the skyhook optimum "
         f"({100*rel:+.1f} %)",
         bool(abs(rel) < 0.10)))
     checks.append(Check(
@@ -220,7 +224,8 @@ def trend_checks(res: dict) -> list[Check]:
     checks.append(Check(
         "groundhook does not beat the passive optimum on ride",
         "best pure groundhook 1.094 (G 400, c_fac 0) > best passive 0.9533",
-        f"best groundhook at c_fac = 0: G = {best_gnd['gain']:g}, Wb = {_fmt(best_gnd['weighted_rms_wb'])} vs passive "
+        f"best groundhook at c_fac = 0: G = {best_gnd['gain']:g}, Wb = "
+         f"{_fmt(best_gnd['weighted_rms_wb'])} vs passive "
         f"{_fmt(wb[i])}",
         bool(best_gnd["weighted_rms_wb"] > wb[i])))
     g0 = sorted([r for r in gnd if r["c_fac"] == min(x["c_fac"] for x in gnd)], key=lambda r: r["gain"])
@@ -239,7 +244,8 @@ def trend_checks(res: dict) -> list[Check]:
     fewer = [w_rr(_at(gnd, c, gmax)) < w_rr(_at(gnd, c, 0.0)) for c in cfs]
     checks.append(Check(
         "groundhook reduces wheel acceleration at every passive level",
-        "for all passive levels, adding groundhook gives less wheel motion; lowest RR wheel (29) at full passive + 4000",
+        ("for all passive levels, adding groundhook gives less wheel motion; lowest RR wheel "
+         "(29) at full passive + 4000"),
         f"RR wheel lower at G = {gmax:g} than at G = 0 for {sum(fewer)} of {len(cfs)} passive levels",
         bool(all(fewer))))
     full = _at(gnd, 1.0, gmax)
@@ -254,7 +260,8 @@ def trend_checks(res: dict) -> list[Check]:
         checks.append(Check(
             "damper model in the loop costs ride comfort",
             "skyhook 1200 at c_fac 0: 0.8827 ideal -> 1.02 with the damper models (0 A force when the demand is 0)",
-            f"{_fmt(ii['weighted_rms_wb'])} ideal -> {_fmt(mi['weighted_rms_wb'])} with the Bouc-Wen plant and the polynomial inverse",
+            (f"{_fmt(ii['weighted_rms_wb'])} ideal -> {_fmt(mi['weighted_rms_wb'])} with the "
+             "Bouc-Wen plant and the polynomial inverse"),
             bool(mi["weighted_rms_wb"] > ii["weighted_rms_wb"])))
     except KeyError:
         pass
@@ -306,7 +313,8 @@ def trend_checks(res: dict) -> list[Check]:
         "skyhook lowers the yaw response (bad for a car without differential)",
         "the controlled component keeps the wheels on the ground, which reduces the directional response",
         f"peak yaw rate lower with G = 8000 than passive at {sum(yaw_red)} of {len(yaw_red)} passive levels ("
-        + ", ".join(f"{c*100:g} %: {_at(ss, c, 0.0)['yaw_rate_max_deg_s']:.1f} -> {_at(ss, c, 8000.0)['yaw_rate_max_deg_s']:.1f}"
+        + ", ".join(f"{c*100:g} %: {_at(ss, c, 0.0)['yaw_rate_max_deg_s']:.1f} -> "
+                    f"{_at(ss, c, 8000.0)['yaw_rate_max_deg_s']:.1f}"
                     for c in levels) + " deg/s)",
         bool(yaw_red and all(yaw_red))))
     gl = [sum(cl(_at(sg, c, 8000.0))) <= sum(cl(_at(sg, c, 0.0))) - 1.0 for c in SLC_C_FACS if any(r["c_fac"] == c for r in sg)]
@@ -357,9 +365,11 @@ def combined_checks(comb: dict) -> list[Check]:
             out.append(Check(
                 f"{name}: '{d['label']}' not dominated by a fixed setting (ride vs roll)",
                 "Table 5-1 last row: 'to be investigated'",
-                f"dominated by: {', '.join(dom) or 'none'}; on fronts: {', '.join(on) or 'none'}; Wb {_fmt(d['weighted_rms_wb'])} "
+                f"dominated by: {', '.join(dom) or 'none'}; on fronts: {', '.join(on) or 'none'}; Wb "
+                 f"{_fmt(d['weighted_rms_wb'])} "
                 f"vs best fixed ride {_fmt(best_ride['weighted_rms_wb'])} ({best_ride['label']}); peak roll "
-                f"{_fmt(d['roll_max_deg'])} deg vs least roll {_fmt(best_roll['roll_max_deg'])} deg ({best_roll['label']})",
+                f"{_fmt(d['roll_max_deg'])} deg vs least roll {_fmt(best_roll['roll_max_deg'])} deg "
+                 f"({best_roll['label']})",
                 bool(not dom)))
     return out
 
@@ -379,12 +389,14 @@ def table_rows(res: dict) -> list[tuple[str, str, str, str]]:
     def wrr(r):
         return r["wheel_rms_lp20hz"][3]
     rows = []
-    ROAD = "road: 10 m measured CRG mirror-repeated vs the seed's full profilometer track, constant 25 km/h vs its filtered 23-26 km/h"
+    ROAD = ("road: 10 m measured CRG mirror-repeated vs the seed's full profilometer track, "
+            "constant 25 km/h vs its filtered 23-26 km/h")
     CURVE = ("passive damper curves (Fig. 4-19 not in the text) are assumed and scaled to the 2.1 m/s^2 baseline; "
              "at low c_fac our model keeps only the tyre damping, while the seed's ADAMS model keeps joint friction and "
              "bush hysteresis (Ch. 5.1 says such passive damping is always present) and the gas-spring seal friction, "
              "so its ride at 0-20 % cannot fall as far as ours")
-    GEOM = "geometry: prismatic wheel guidance, constant installation ratios, assumed wheelbase/unsprung masses; PAC89 point-contact tyre"
+    GEOM = ("geometry: prismatic wheel guidance, constant installation ratios, assumed "
+            "wheelbase/unsprung masses; PAC89 point-contact tyre")
     rows.append(("ride baseline Wb (c_fac 1, G 0) [m/s^2]", f"{S['ride_baseline_sim']} (measured {S['ride_baseline_measured']})",
                  _fmt(base["weighted_rms_wb"], 4), "calibrated to the measured 2.1 (config/vehicle.yaml)"))
     rows.append(("optimal passive: c_fac / Wb", f"7.5 % / {S['passive_opt_wb']}",
@@ -395,11 +407,15 @@ def table_rows(res: dict) -> list[tuple[str, str, str, str]]:
                  f"{_fmt(r75['weighted_rms_wb'], 4)} / {_fmt(_at(sky, 0.2, 0.0)['weighted_rms_wb'], 4)}", CURVE))
     rows.append(("optimal skyhook (ideal forces): c_fac / G / Wb", f"0 % / 1200 / {S['skyhook_opt_wb']}",
                  f"{s_opt['c_fac']*100:g} % / {s_opt['gain']:g} / {_fmt(s_opt['weighted_rms_wb'], 4)}",
-                 f"same causes: with less residual damping our optimum needs less gain; skyhook on true states at 100 Hz with one period latency (the seed's co-simulation step is not given); {GEOM}"))
+                 ("same causes: with less residual damping our optimum needs less gain; skyhook on "
+                  "true states at 100 Hz with one period latency (the seed's co-simulation step is not "
+                  f"given); {GEOM}")))
     try:
         rows.append(("skyhook 1200 @ 0 %: ideal / damper model Wb", f"{S['skyhook_opt_wb']} / {S['skyhook_model_wb']}",
-                     f"{_fmt(_at(sky, 0.0, 1200.0)['weighted_rms_wb'], 4)} / {_fmt(_at(res['ride_model'], 0.0, 1200.0)['weighted_rms_wb'], 4)}",
-                     ("our plant is the current-interpolated Bouc-Wen with a coil lag, inverted by the Table 3-14 polynomial; "
+                     (f"{_fmt(_at(sky, 0.0, 1200.0)['weighted_rms_wb'], 4)} / "
+                      f"{_fmt(_at(res['ride_model'], 0.0, 1200.0)['weighted_rms_wb'], 4)}"),
+                     ("our plant is the current-interpolated Bouc-Wen with a coil lag, inverted by the "
+                       "Table 3-14 polynomial; "
                      "the seed's plant was the polynomial itself with the 0 A Kwok model")))
     except KeyError:
         pass
@@ -418,13 +434,18 @@ def table_rows(res: dict) -> list[tuple[str, str, str, str]]:
     def cl(r):
         return "/".join(f"{c:.0f}" for c in r["contact_loss_pct"])
     rows.append(("SLC baseline: yaw rate [deg/s] / yaw [deg] / a_x / a_y [g]",
-                 f"{S['slc_baseline_yaw_rate']} / {S['slc_baseline_yaw']} / {S['slc_baseline_ax_g']} / {S['slc_baseline_ay_g']}",
-                 f"{_fmt(yb['yaw_rate_max_deg_s'])} / {_fmt(yb['yaw_max_deg'])} / {_fmt(yb['longitudinal_accel_max_g'])} / {_fmt(yb['lateral_accel_max_g'])}",
-                 ("steering ratio (rack mm to road-wheel angle) is an assumption; Ackermann kinematic steering, no compliance; "
+                 (f"{S['slc_baseline_yaw_rate']} / {S['slc_baseline_yaw']} / {S['slc_baseline_ax_g']} / "
+                  f"{S['slc_baseline_ay_g']}"),
+                 (f"{_fmt(yb['yaw_rate_max_deg_s'])} / {_fmt(yb['yaw_max_deg'])} / "
+                  f"{_fmt(yb['longitudinal_accel_max_g'])} / {_fmt(yb['lateral_accel_max_g'])}"),
+                 ("steering ratio (rack mm to road-wheel angle) is an assumption; Ackermann kinematic "
+                   "steering, no compliance; "
                  "open-loop rack sine as the seed")))
     rows.append(("SLC baseline contact loss (Fz < 10 N) FL/FR/RL/RR [%]", "0/6/6/12", cl(yb),
-                 ("our stiff baseline rolls less (prismatic wheel guidance puts the roll centre at the ground, the anti-roll "
-                 "geometry and roll stiffness are assumptions), so no wheel unloads fully; Fz = 0 samples over the 6 s run")))
+                 ("our stiff baseline rolls less (prismatic wheel guidance puts the roll centre at the "
+                   "ground, the anti-roll "
+                 "geometry and roll stiffness are assumptions), so no wheel unloads fully; Fz = 0 "
+                  "samples over the 6 s run")))
     rows.append(("SLC 20 % passive: yaw rate / yaw / a_y", f"{S['slc_20_yaw_rate']} / {S['slc_20_yaw']} / > 1 g",
                  f"{_fmt(y20['yaw_rate_max_deg_s'])} / {_fmt(y20['yaw_max_deg'])} / {_fmt(y20['lateral_accel_max_g'])}",
                  "locked rear axle modelled (no differential); roll stiffness and CoM height drive the rear lift-off"))
@@ -441,7 +462,8 @@ def render_markdown(res: dict, checks: list[Check], figures: dict[str, list[str]
     from baja_sim.studies.combined import fronts
 
     L = ["# Seed Ch. 5 reproduction: passive factor x gain sweeps, Table 5-1, and the open question", ""]
-    L += [("All results computed by `baja report seed` (this file is generated; the trend verdicts below are evaluated "
+    L += [("All results computed by `baja report seed` (this file is generated; the trend "
+            "verdicts below are evaluated "
           "from the results, not written by hand)."), ""]
     L += ["## Table 5-1, the seed's numbers beside ours", "", "| quantity | seed | ours | why they differ |", "|---|---|---|---|"]
     for q, s, o, why in table_rows(res):
@@ -457,8 +479,10 @@ def render_markdown(res: dict, checks: list[Check], figures: dict[str, list[str]
     comb = res.get("combined", {})
     if comb:
         L += ["", "## The open question: decision strategy on combined scenarios", ""]
-        L += [("Candidates: passive levels, the ride optimum of our skyhook grid, fixed skyhook gains at the proposed 7.5 %, "
-              "the seed's handling optimum (50 % + 8000), and the decision strategy (7.5 % passive, MR off in ride mode, "
+        L += [("Candidates: passive levels, the ride optimum of our skyhook grid, fixed skyhook "
+                "gains at the proposed 7.5 %, "
+              "the seed's handling optimum (50 % + 8000), and the decision strategy (7.5 % "
+               "passive, MR off in ride mode, "
               "skyhook with eq. 60 in handling mode, switched on lateral acceleration / yaw rate / rack rate; "
               "config/control.yaml). Ideal forces; true states unless marked 'sensors + estimator'."), ""]
         for name, rows in comb.items():
@@ -468,8 +492,10 @@ def render_markdown(res: dict, checks: list[Check], figures: dict[str, list[str]
                   "|---|---|---|---|---|---|---|---|"]
             for r in rows:
                 tags = "/".join("x" if r["label"] in fr[k] else "-" for k in ("ride_vs_roll", "ride_vs_yaw_rate", "ride_vs_contact_loss"))
-                L.append(f"| {r['label']} | {r['weighted_rms_wb']:.3f} | {r['roll_max_deg']:.2f} | {r['yaw_rate_max_deg_s']:.1f} | "
-                         f"{r['handling_contact_loss_total_pct']:.1f} | {r['lateral_accel_max_g']:.2f} | {r['mode_switches']} | {tags} |")
+                L.append(f"| {r['label']} | {r['weighted_rms_wb']:.3f} | {r['roll_max_deg']:.2f} | "
+                          f"{r['yaw_rate_max_deg_s']:.1f} | "
+                         f"{r['handling_contact_loss_total_pct']:.1f} | {r['lateral_accel_max_g']:.2f} | "
+                          f"{r['mode_switches']} | {tags} |")
             for r in res.get("combined_left_course", {}).get(name, []):
                 L.append(f"| {r['label']} | left the course: spun out of the lane change (peak yaw "
                          f"{r['yaw_max_deg']:.0f} deg, {r['lateral_offset_m']:.1f} m off the line, stopped short of "
@@ -485,8 +511,10 @@ def render_markdown(res: dict, checks: list[Check], figures: dict[str, list[str]
           "- Ride grids: c_fac " + ", ".join(f"{c*100:g}" for c in RIDE_C_FACS) + " %; skyhook G 0..4000 step 200, "
           "groundhook 0..4000 step 400 N s/m; 20 s on the Belgian block at 25 km/h (defaults of `baja ride`), "
           "Wb after 1 s settling; ideal MR forces on true states clipped to -2.6/+2.3 kN, 100 Hz, one period latency, "
-          "in the batched kernel (baja_sim/studies/batch_control.py, proven equal to the Python closed loop in test/unit/studies).",
-          "- Lane change: the seed's rack sine (20 mm, 1.80 s) at 25 km/h on a flat road; handling runs use the eq. 60 conditions.",
+          "in the batched kernel (baja_sim/studies/batch_control.py, proven equal to the "
+           "Python closed loop in test/unit/studies).",
+          ("- Lane change: the seed's rack sine (20 mm, 1.80 s) at 25 km/h on a flat road; "
+           "handling runs use the eq. 60 conditions."),
           "- Damper model runs: the Python closed loop with the Bouc-Wen plant and the Table 3-14 polynomial inverse.",
           ""]
     return "\n".join(L)
@@ -515,7 +543,8 @@ def answer(comb: dict) -> str:
                                                                           or o["roll_max_deg"] < d["roll_max_deg"])]
             n_undominated += proposal and not dominated_by
             txt = (f"{name}, {d['label']}: Wb {d['weighted_rms_wb']:.3f} m/s^2, peak roll {d['roll_max_deg']:.2f} deg, "
-                   f"contact loss {d['handling_contact_loss_total_pct']:.1f} %, yaw rate {d['yaw_rate_max_deg_s']:.1f} deg/s, "
+                   f"contact loss {d['handling_contact_loss_total_pct']:.1f} %, yaw rate "
+                    f"{d['yaw_rate_max_deg_s']:.1f} deg/s, "
                    f"{d.get('mode_switches', 0)} mode switches")
             if p75:
                 dwb = 100.0 * (d["weighted_rms_wb"] / p75["weighted_rms_wb"] - 1.0)
@@ -537,11 +566,14 @@ def answer(comb: dict) -> str:
     head = (f"**Answer:** the decision strategy (7.5 % passive, gain switched) is on the ride-vs-roll Pareto front in "
             f"{n_front} of {n_total} (scenario, handling gain) cases and undominated by every fixed setting in "
             f"{n_undominated} of {n_total}. "
-            + ("So the seed's proposal works in this model: one suspension gives the soft-passive ride on the rough road and "
+            + ("So the seed's proposal works in this model: one suspension gives the soft-passive "
+                "ride on the rough road and "
                "the high-gain roll control in the manoeuvre, which no fixed setting does. " if n_total and n_undominated == n_total
                else "So the seed's proposal does not beat every fixed setting in this model. ")
-            + (f"The same strategy with our own ride optimum as its ride mode ({variant[0][1]['c_fac']*100:g} % passive, "
-               f"ride gain {variant[0][1]['ride_gain_nspm']:g} N s/m) is on the ride-vs-roll front in {v_front} of {len(variant)} "
+            + (f"The same strategy with our own ride optimum as its ride mode "
+               f"({variant[0][1]['c_fac']*100:g} % passive, "
+               f"ride gain {variant[0][1]['ride_gain_nspm']:g} N s/m) is on the ride-vs-roll front "
+                f"in {v_front} of {len(variant)} "
                "scenarios: in this model the strategy is right, the 7.5 % is not its best passive level. " if variant else "")
             + "Whether it is the right choice for the test car without a differential depends on the handling goal: the "
               "yaw-rate figures below show what it gives up against the softest passive settings.")

@@ -488,8 +488,9 @@ def _tyre_forces(side, defl, ddefl, vlong, vlat, spin, a20, a21, a22, cd, sdl, c
     """Tyre forces at one contact: (Fz, Fx, Fy, Mz, F_rr) [N, N m], horizontal forces
     scaled by P_TYREH. ``defl`` deflection [m] (> 0 in contact), ``ddefl`` its rate [m/s];
     contact-point velocities along the wheel heading and lateral [m/s]; a20..a22 (rotation
-    entries), cd, sdl (cos, sin of steer), cth, sth (of the kinematic rotation) the camber. F_rr: rolling resistance as the
-    equivalent force at the contact [N] (its moment about the axle is F_rr R_loaded)."""
+    entries), cd, sdl (cos, sin of steer), cth, sth (of the kinematic rotation) the camber.
+    F_rr: rolling resistance as the equivalent force at the contact [N] (its moment about the
+    axle is F_rr R_loaded)."""
     fz = tyre_normal_force(defl, ddefl, kt, ct, ramp)
     fx = 0.0
     fy = 0.0

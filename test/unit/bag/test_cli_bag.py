@@ -20,7 +20,8 @@ def test_bag_import_json(tmp_path, capsys, sample_csv):
 
 def test_bag_import_bad_map_is_an_error(tmp_path, capsys, sample_csv):
     bad = tmp_path / "m.yaml"
-    bad.write_text("channel_map: {sample_rate_hz: 100, time: {column: Time, unit: s}, columns: [{column: X, channel: nope, unit: m}]}")
+    bad.write_text(("channel_map: {sample_rate_hz: 100, time: {column: Time, unit: s}, columns: "
+                    "[{column: X, channel: nope, unit: m}]}"))
     assert main(["bag", "import", str(sample_csv), "--channels", str(bad), "--out", str(tmp_path / "b")]) == 2
     assert "nope" in capsys.readouterr().err and not (tmp_path / "b").exists()
 
@@ -55,7 +56,8 @@ def test_replay_of_a_truncated_bag_fails_clearly(tmp_path, capsys, sample_bag):
 
 
 def test_replay_validate_with_the_true_vehicle_file(capsys, sample_bag):
-    # the sample was made with the rear dampers x1.6 (synthetic_bump.vehicle.yaml): that file fits the rear strokes better
+    # the sample was made with the rear dampers x1.6 (synthetic_bump.vehicle.yaml): that file
+    # fits the rear strokes better
     truth = sample_bag.parent / "synthetic_bump.vehicle.yaml"
     assert main(["replay", str(sample_bag), "--mode", "validate", "--json"]) == 0
     nominal = json.loads(capsys.readouterr().out)["channels"]

@@ -74,9 +74,11 @@ def test_refuses_to_overwrite(files, capsys):
 @pytest.mark.parametrize("which, text, needle", [
     ("p", "parameters:\n  - {key: mass.nope_kg, lo: 1.0, hi: 2.0, source: x}\n", "unknown parameter"),
     ("p", "parameters: [\n", "is not valid YAML"),
-    ("t", "targets:\n  - {name: a, experiment: static, metric: total_mass_kg, value: 1.0, sigma: -1.0, unit: kg, source: x}\n",
+    ("t", ("targets:\n  - {name: a, experiment: static, metric: total_mass_kg, value: 1.0, "
+           "sigma: -1.0, unit: kg, source: x}\n"),
      "sigma = -1.0"),
-    ("t", "targets:\n  - {name: a, experiment: static, metric: no_such_metric, value: 1.0, sigma: 1.0, unit: kg, source: x}\n",
+    ("t", ("targets:\n  - {name: a, experiment: static, metric: no_such_metric, value: 1.0, "
+           "sigma: 1.0, unit: kg, source: x}\n"),
      "no_such_metric"),
 ])
 def test_bad_files_give_one_line_errors(files, capsys, which, text, needle):
