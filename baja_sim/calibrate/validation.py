@@ -37,13 +37,18 @@ QUICK_GRID: dict[str, list[tuple[str, str, tuple[float, ...], tuple[float, ...]]
 
 #: Table 5-1 figures: name -> (seed value, extractor of our value from a results dict).
 def _fig_defs() -> dict[str, tuple[float, Callable[[dict], float]]]:
-    from baja_sim.studies.seed_report import SEED, _at, _best
+    from baja_sim.studies.seed_report import SEED, SEED_PER_WHEEL, _at, _best
 
     S = {k: v[0] for k, v in SEED.items()}
-    passive = lambda r: [x for x in r["ride_skyhook"] if x["gain"] == 0.0]
-    sky = lambda r: _best(r["ride_skyhook"], where=lambda x: x["gain"] > 0.0)
-    gnd0 = lambda r: _best(r["ride_groundhook"], where=lambda x: x["gain"] > 0.0 and x["c_fac"] == 0.0)
-    slc = lambda r, c, g: _at(r["slc_skyhook"], c, g)
+    W = {k: v[0] for k, v in SEED_PER_WHEEL.items()}
+    def passive(r):
+        return [x for x in r["ride_skyhook"] if x["gain"] == 0.0]
+    def sky(r):
+        return _best(r["ride_skyhook"], where=lambda x: x["gain"] > 0.0)
+    def gnd0(r):
+        return _best(r["ride_groundhook"], where=lambda x: x["gain"] > 0.0 and x["c_fac"] == 0.0)
+    def slc(r, c, g):
+        return _at(r["slc_skyhook"], c, g)
     return {
         "ride baseline Wb [m/s^2]": (S["ride_baseline_sim"], lambda r: _at(r["ride_skyhook"], 1.0, 0.0)["weighted_rms_wb"]),
         "passive optimum c_fac [%]": (100 * S["passive_opt_c_fac"], lambda r: 100 * _best(passive(r))["c_fac"]),
@@ -63,12 +68,12 @@ def _fig_defs() -> dict[str, tuple[float, Callable[[dict], float]]]:
                                        lambda r: _at(r["ride_skyhook"], 0.075, 0.0)["wheel_rms_lp20hz"][3]),
         "SLC baseline yaw rate [deg/s]": (S["slc_baseline_yaw_rate"], lambda r: slc(r, 1.0, 0.0)["yaw_rate_max_deg_s"]),
         "SLC baseline a_y [g]": (S["slc_baseline_ay_g"], lambda r: slc(r, 1.0, 0.0)["lateral_accel_max_g"]),
-        "SLC baseline contact loss, sum of 4 [%]": (float(sum(S["slc_baseline_contact_loss"])),
+        "SLC baseline contact loss, sum of 4 [%]": (float(sum(W["slc_baseline_contact_loss"])),
                                                      lambda r: float(sum(slc(r, 1.0, 0.0)["contact_loss_pct"]))),
-        "SLC baseline separation, sum of 4 [%]": (float(sum(S["slc_baseline_contact_loss"])),
+        "SLC baseline separation, sum of 4 [%]": (float(sum(W["slc_baseline_contact_loss"])),
                                                    lambda r: float(sum(slc(r, 1.0, 0.0).get("separation_pct", [np.nan])))),
         "SLC 20 % yaw rate [deg/s]": (S["slc_20_yaw_rate"], lambda r: slc(r, 0.2, 0.0)["yaw_rate_max_deg_s"]),
-        "SLC 50 % + 8000 contact loss, sum of 4 [%]": (float(sum(S["slc_50_8000_contact_loss"])),
+        "SLC 50 % + 8000 contact loss, sum of 4 [%]": (float(sum(W["slc_50_8000_contact_loss"])),
                                                         lambda r: float(sum(slc(r, 0.5, 8000.0)["contact_loss_pct"]))),
     }
 
@@ -158,13 +163,13 @@ class Validation:
         idx_ens = [i for i, lab in enumerate(self.labels) if lab == "after" or lab.startswith("member")]
         out = []
         for j, n in enumerate(names):
-            get = lambda i: self.checks[i][j].holds
+            holds = [vehicle_checks[j].holds for vehicle_checks in self.checks]  # per vehicle
             row = {"trend": n, "seed": self.checks[0][j].seed}
             for lab in ("before", "after"):
                 if lab in self.labels:
-                    row[lab] = get(self.labels.index(lab))
+                    row[lab] = holds[self.labels.index(lab)]
                     row[f"{lab}_ours"] = self.checks[self.labels.index(lab)][j].ours
-            row["ensemble_holds"] = sum(get(i) for i in idx_ens)
+            row["ensemble_holds"] = sum(holds[i] for i in idx_ens)
             row["ensemble_size"] = len(idx_ens)
             out.append(row)
         return out
@@ -212,21 +217,25 @@ def validate(space, best_u: np.ndarray, sd_unit: np.ndarray, members_u: Sequence
 
 def markdown(v: Validation, duration_s: float) -> list[str]:
     """Report sections: Table 5-1 seed / before / after / ensemble, sensitivity, conclusions."""
-    fmt = lambda x: "-" if x is None else (f"{x:.4g}" if abs(x) < 1000 else f"{x:.0f}")
+    def fmt(x):
+        return "-" if x is None else (f"{x:.4g}" if abs(x) < 1000 else f"{x:.0f}")
     n_ens = sum(1 for lab in v.labels if lab == "after" or lab.startswith("member"))
     L = ["## Validation against the seed's simulated results (identified vehicle)", "",
-         f"Coarse grid of the same studies on the batch kernel (ride {duration_s:g} s, ideal forces, true states; "
-         "grid in baja_sim/calibrate/validation.py QUICK_GRID; every vehicle on the effective road of the 'before' car's mean corner load). 'before' = config/vehicle.yaml, 'after' = the identified "
-         f"set, ensemble = the identified set and {n_ens - 1} other good fits of the calibration.", "",
+         (f"Coarse grid of the same studies on the batch kernel (ride {duration_s:g} s, ideal forces, true states; "
+         "grid in baja_sim/calibrate/validation.py QUICK_GRID; every vehicle on the effective "
+          "road of the 'before' car's mean corner load). 'before' = config/vehicle.yaml, "
+          "'after' = the identified "
+         f"set, ensemble = the identified set and {n_ens - 1} other good fits of the calibration."), "",
          "| Table 5-1 figure | seed (ADAMS) | before | after | ensemble range |", "|---|---|---|---|---|"]
     for r in v.table_rows():
         L.append(f"| {r['figure']} | {fmt(r['seed'])} | {fmt(r['before'])} | {fmt(r['after'])} | "
                  f"{fmt(r['ensemble_min'])} .. {fmt(r['ensemble_max'])} |")
     if v.sensitivity:
         L += ["", "### Sensitivity: which assumed parameter moves which result", "",
-              f"Forward differences of +{100 * v.step_fraction:g} % of each parameter's plausible range around the "
-              "identified set; shown per posterior 1-sigma of the parameter (what its remaining uncertainty can move), "
-              "the three largest per figure (all in the JSON summary). Optimum locations move in grid steps.", "",
+              (f"Forward differences of +{100 * v.step_fraction:g} % of each parameter's plausible range around the "
+              "identified set; shown per posterior 1-sigma of the parameter (what its remaining "
+               "uncertainty can move), "
+              "the three largest per figure (all in the JSON summary). Optimum locations move in grid steps."), "",
               "| figure | identified | largest effects (per 1-sigma of the parameter) |", "|---|---|---|"]
         for r in v.sensitivity:
             top = "; ".join(f"{e['parameter']} {e['per_sigma']:+.3g}" for e in r["effects"][:3])
@@ -234,7 +243,8 @@ def markdown(v: Validation, duration_s: float) -> list[str]:
     L += ["", "### Which of the seed's conclusions hold across the ensemble", "",
           "| trend | seed | before | after | holds in ensemble |", "|---|---|---|---|---|"]
     for c in v.conclusions():
-        yn = lambda b: "-" if b is None else ("yes" if b else "**no**")
+        def yn(b):
+            return "-" if b is None else ("yes" if b else "**no**")
         L.append(f"| {c['trend']} | {c['seed']} | {yn(c.get('before'))} | {yn(c.get('after'))} | "
                  f"{c['ensemble_holds']} of {c['ensemble_size']} |")
     return L

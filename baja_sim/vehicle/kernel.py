@@ -488,8 +488,9 @@ def _tyre_forces(side, defl, ddefl, vlong, vlat, spin, a20, a21, a22, cd, sdl, c
     """Tyre forces at one contact: (Fz, Fx, Fy, Mz, F_rr) [N, N m], horizontal forces
     scaled by P_TYREH. ``defl`` deflection [m] (> 0 in contact), ``ddefl`` its rate [m/s];
     contact-point velocities along the wheel heading and lateral [m/s]; a20..a22 (rotation
-    entries), cd, sdl (cos, sin of steer), cth, sth (of the kinematic rotation) the camber. F_rr: rolling resistance as the
-    equivalent force at the contact [N] (its moment about the axle is F_rr R_loaded)."""
+    entries), cd, sdl (cos, sin of steer), cth, sth (of the kinematic rotation) the camber.
+    F_rr: rolling resistance as the equivalent force at the contact [N] (its moment about the
+    axle is F_rr R_loaded)."""
     fz = tyre_normal_force(defl, ddefl, kt, ct, ramp)
     fx = 0.0
     fy = 0.0
@@ -620,7 +621,7 @@ def _aux_accelerations(x, P, A, acc, wvx, wvy, wvz, aux):
     aux[A_ALPHA + 2] = acc[5]
     for i in range(4):
         rx = P[P_HX + i]
-        ry, rz, ey, ez, cy, cz, theta = wheel_point(i, x[12 + i], P)
+        ry, rz, ey, ez, cy, cz, _theta = wheel_point(i, x[12 + i], P)
         sd = x[16 + i]
         ax = acc[0] + wvx
         ay = acc[1] + wvy
@@ -640,7 +641,7 @@ def _aux_accelerations(x, P, A, acc, wvx, wvy, wvz, aux):
 # arrays handed between the helpers taking 26-40 % of the kernel's time. These functions
 # allocate nothing and every array they touch is owned by the caller for the whole call, so
 # the counts are not needed. The allocating wrappers (derivatives, integrate) keep the runtime.
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False)  # type: ignore[call-overload]  # _nrt is private: numba's stubs lack it
 def eval_derivatives(t, x, u, veh, road, mr, dx, aux, want_aux, work):
     """dx/dt of the 12-DOF model (writes ``dx``); fills ``aux`` if ``want_aux``.
 
@@ -777,7 +778,7 @@ def pure_pursuit_rack(x, P, path_y, path_x0, path_dx, lookahead):
     return delta * P[P_ARM]
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False)  # type: ignore[call-overload]  # _nrt is private: numba's stubs lack it
 def rk4_step(t, x, u, h, veh, road, mr, k1, k2, k3, k4, xt, aux, work, want_aux=False):
     """One classic RK4 step of ``h`` (inputs held), work arrays passed in; with ``want_aux``
     the first stage (at t, x) also fills ``aux``."""
