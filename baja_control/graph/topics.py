@@ -10,7 +10,8 @@ QoS kinds (see :mod:`baja_control.nodes.qos` for the profiles):
   act on each in order (the recorder must see every one); a command carries the stamp
   of the sample that caused it, so a late one is recognised.
 - ``state``: simulator ground truth (sim/state at 100 Hz, sim/truth_block with the
-  1 kHz samples of each control period) — reliable, keep last 100.
+  1 kHz samples of each control period) and the damper driver's board feedback
+  (damper/feedback) — reliable, keep last 100.
 - ``status``: controller status and /diagnostics — reliable, keep last 100.
 """
 
@@ -44,12 +45,15 @@ FORCE_DEMAND = Topic("control/force_demand", "baja_msgs/msg/DamperForceDemand", 
 DAMPER_CURRENT = Topic("control/damper_current", "baja_msgs/msg/DamperCurrentCommand", "command", "damper controller output")
 SYSTEM_STATUS = Topic("control/system_status", "baja_msgs/msg/ControllerStatus", "status", "system controller health")
 DAMPER_STATUS = Topic("control/damper_status", "baja_msgs/msg/ControllerStatus", "status", "damper controller health")
+DAMPER_FEEDBACK = Topic("damper/feedback", "baja_msgs/msg/DamperFeedback", "state",
+                        "the current-driver board's feedback over CAN (damper_driver): measured currents, coils, "
+                        "faults, driver state")
 DIAGNOSTICS = Topic("/diagnostics", "diagnostic_msgs/msg/DiagnosticArray", "status", "ROS diagnostics (absolute by convention)")
 CLOCK = Topic("/clock", "rosgraph_msgs/msg/Clock", "clock", "sim time in lockstep mode")
 
 ALL_TOPICS: tuple[Topic, ...] = (
     SIM_STATE, TRUTH_BLOCK, DAQ, SUSPENSION, ACCELEROMETERS, IMU, GYRO, FORCE_DEMAND, DAMPER_CURRENT,
-    SYSTEM_STATUS, DAMPER_STATUS, DIAGNOSTICS, CLOCK, EXTRA,
+    SYSTEM_STATUS, DAMPER_STATUS, DIAGNOSTICS, CLOCK, EXTRA, DAMPER_FEEDBACK,
 )
 
 

@@ -25,18 +25,27 @@ never be published.
 
 from __future__ import annotations
 
+from dataclasses import replace
+from typing import Any
+
 import numpy as np
-from baja_msgs.msg import ControllerStatus, DamperCurrentCommand, DamperForceDemand
+import numpy.typing as npt
+from baja_msgs.msg import ControllerStatus, DamperCurrentCommand, DamperFeedback, DamperForceDemand
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rclpy.duration import Duration
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rclpy.subscription import Subscription
+from rclpy.timer import Timer
 
 from baja_control.damper_controller import DamperControllerParams, DamperDemand
+from baja_control.damper_controller.controller import DamperCommand, DamperController
+from baja_control.nodes.managed import ACTIVE, INACTIVE, ManagedParamsNode
 from baja_control.graph.chain import build_chain, load_vehicle
 from baja_control.graph.node_params import DamperControllerNodeParams
-from baja_control.graph.topics import DAMPER_CURRENT, DAMPER_STATUS, DIAGNOSTICS, FORCE_DEMAND
+from baja_control.graph.topics import DAMPER_CURRENT, DAMPER_FEEDBACK, DAMPER_STATUS, DIAGNOSTICS, FORCE_DEMAND
 from baja_control.nodes.convert import command_to_msg, to_seconds
 from baja_control.nodes.diagnostics import diagnostic_array
-from baja_control.nodes.params_bridge import ParamsNode, run_node
+from baja_control.nodes.params_bridge import run_node
 from baja_control.nodes.qos import overriding, qos_for
 
 NOMINAL = DamperCurrentCommand.STATE_NOMINAL
@@ -49,11 +58,35 @@ STATE_NAMES = {NOMINAL: "nominal", STALE: "fail-safe: stale demand", INVALID: "f
 EXIT_ACK_TIMEOUT_S = 0.5
 #: Future-stamped demands in a row after which the diagnostics turn from WARN to ERROR.
 ERROR_AFTER_REJECTIONS = 3
+#: How often the newest damper/feedback is taken [s] (the coils' resistance changes over
+#: seconds: 30 s thermal constant) and how old it may be to replace the coil model [s]
+#: (assumption: the driver publishes at least at 10 Hz; two periods).
+FEEDBACK_TAKE_PERIOD_S = 0.05
+FEEDBACK_MAX_AGE_S = 0.2
 
 
-class DamperControllerNode(ParamsNode[DamperControllerNodeParams]):
+class DamperControllerNode(ManagedParamsNode[DamperControllerNodeParams]):
     def __init__(self, subscribe_demand: bool = True) -> None:
         super().__init__("damper_controller", DamperControllerNodeParams)
+        self._subscribe_demand = subscribe_demand
+        self.core: DamperController | None = None
+        self._pub: Any = None
+        self.state = STALE  # nothing received yet: fail-safe until the first demand
+        self.failsafe_entries = 0
+        self.future_stamps = 0
+        self._future_in_a_row = 0
+        self.last_event = "unconfigured"
+        self._entities: list[Any] = []
+        # The measured coils (damper/feedback): taken at most every FEEDBACK_TAKE_PERIOD_S
+        # from a subscription outside the executor's wait set (no wake-up of its own).
+        self._feedback_sub: Any = None
+        self._next_feedback_take = 0.0
+        self._coil_resistance_ohm = np.full(4, np.nan)
+        self._coil_stamp_s = -np.inf
+        self._coil_supply_v = 0.0
+
+    # -- lifecycle ---------------------------------------------------------------------------
+    def _configure(self) -> None:
         damper = self.params.narrow(DamperControllerParams)
         vehicle = load_vehicle(self.params.graph.vehicle_file, self.get_namespace())
         chain = build_chain(vehicle, damper=damper)
@@ -64,26 +97,58 @@ class DamperControllerNode(ParamsNode[DamperControllerNodeParams]):
         self._timeout_s = p.watchdog.stale_timeout_s
         self._future_s = self.params.graph.max_future_stamp_s
         self._sim_time = bool(self.get_parameter("use_sim_time").value)
+        # A plain publisher, not a lifecycle one: the inactive node must still command the
+        # fail-safe (a lifecycle publisher would drop it).
         self._pub = self.create_publisher(DamperCurrentCommand, DAMPER_CURRENT.name, qos_for(DAMPER_CURRENT),
                                           qos_overriding_options=overriding())
         self._status_pub = self.create_publisher(ControllerStatus, DAMPER_STATUS.name, qos_for(DAMPER_STATUS))
         self._diag_pub = self.create_publisher(DiagnosticArray, DIAGNOSTICS.name, qos_for(DIAGNOSTICS))
-        if subscribe_demand:
-            self.create_subscription(DamperForceDemand, FORCE_DEMAND.name, self.on_demand, qos_for(FORCE_DEMAND),
-                                     qos_overriding_options=overriding())
+        self._entities = [self._pub, self._status_pub, self._diag_pub]
+        if self._subscribe_demand:
+            self._entities.append(self.create_subscription(
+                DamperForceDemand, FORCE_DEMAND.name, self.on_demand, qos_for(FORCE_DEMAND),
+                qos_overriding_options=overriding()))
+        self._feedback_sub = self.create_subscription(DamperFeedback, DAMPER_FEEDBACK.name, _ignore,
+                                                      QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT))
+        self._feedback_sub.polled = True  # the lean executor leaves it out of its wait set
+        self._entities.append(self._feedback_sub)
         self._last: DamperDemand | None = None
-        self.state = STALE  # nothing received yet: fail-safe until the first demand
-        self.failsafe_entries = 0
-        self.future_stamps = 0
-        self._future_in_a_row = 0
-        self.last_event = "waiting for the first demand"
+        self.state = STALE
+        self.last_event = "inactive: fail-safe until activated"
         # Fires when the newest demand turns stale (re-armed in on_demand), then at the control
         # period while stale (the fail-safe current held). Idle until the first demand.
         self._hold_ns = int(p.period_s * 1e9)
         self._deadline = self.create_timer(self._timeout_s, self._watch)
         self._deadline.cancel()  # the first demand's reset() starts it
-        self.create_timer(1.0 / self.params.graph.status_rate_hz, self._publish_status)
+        self._status_timer = self.create_timer(1.0 / self.params.graph.status_rate_hz, self._publish_status)
+        self._entities += [self._deadline, self._status_timer]
         self._warm_up_messages(warm.damper_command)
+
+    def _activate(self) -> None:
+        self._last = None  # the watchdog is armed by the first demand after activation
+        self.last_event = "active: waiting for the first demand"
+        self._publish_diagnostics()
+
+    def _deactivate(self, reason: str) -> None:
+        self._deadline.cancel()  # inactive: each demand is answered with the fail-safe, no timer
+        self._last = None
+        self.command_failsafe(f"damper controller {reason}")
+
+    def _cleanup(self) -> None:
+        if self._pub is not None and self.context.ok():
+            # the last (fail-safe) command must reach every subscriber before its writer goes
+            self._pub.wait_for_all_acked(Duration(seconds=EXIT_ACK_TIMEOUT_S))
+        for entity in reversed(self._entities):
+            if isinstance(entity, Timer):
+                self.destroy_timer(entity)
+            elif isinstance(entity, Subscription):
+                self.destroy_subscription(entity)
+            else:
+                self.destroy_publisher(entity)
+        self._entities = []
+        self._pub = None
+        self._feedback_sub = None
+        self.core = None
 
     def _warm_up_messages(self, cmd) -> None:  # noqa: ANN001 - the warm-up's DamperCommand
         """First-use costs (type support, serialisers, the diagnostics' formatting) paid now,
@@ -102,7 +167,12 @@ class DamperControllerNode(ParamsNode[DamperControllerNodeParams]):
         return self.get_clock().now().nanoseconds * 1e-9
 
     def on_demand(self, msg: DamperForceDemand) -> None:
-        """One demand (from the topic, or handed over in-process): step at once."""
+        """One demand (from the topic, or handed over in-process): step at once (active), the
+        fail-safe (inactive), nothing (unconfigured: the driver holds its power-on safe current)."""
+        if self.lifecycle_state != ACTIVE:
+            if self.lifecycle_state == INACTIVE:
+                self._step_failsafe(msg.header.stamp)
+            return
         stamp = to_seconds(msg.header.stamp)
         now = self._now_s()
         if stamp - now > self._future_s:
@@ -155,6 +225,11 @@ class DamperControllerNode(ParamsNode[DamperControllerNodeParams]):
 
     def _step(self, demand: DamperDemand, stamp, forced_state: int | None = None) -> None:  # noqa: ANN001
         cmd = self.core.step(demand)
+        if demand.time_s >= self._next_feedback_take:
+            self._take_feedback(demand.time_s)
+        if demand.time_s - self._coil_stamp_s <= FEEDBACK_MAX_AGE_S:
+            cmd = measured_coil_limit(cmd, self._coil_resistance_ohm, self._coil_supply_v or self.core.rating.supply_voltage_v,
+                                      self.core.model, demand)
         stale = not (demand.time_s - demand.stamp_s <= self._timeout_s)
         if forced_state is not None:
             state = forced_state
@@ -162,8 +237,9 @@ class DamperControllerNode(ParamsNode[DamperControllerNodeParams]):
             state = STALE if stale else (INVALID if bool(np.any(cmd.fail_safe)) else NOMINAL)
         # The command first: logging (a /rosout publish) and diagnostics can wait, the current cannot.
         self._pub.publish(command_to_msg(cmd, stamp, self.max_current_a, state))
-        for event in cmd.events:
-            self.get_logger().warning(f"watchdog: {event}")
+        if forced_state is None:  # a forced fail-safe is no watchdog finding
+            for event in cmd.events:
+                self.get_logger().warning(f"watchdog: {event}")
         if state != self.state:
             if state != NOMINAL:
                 self.failsafe_entries += 1
@@ -175,17 +251,34 @@ class DamperControllerNode(ParamsNode[DamperControllerNodeParams]):
             self.state = state
             self._publish_diagnostics()
 
-    def command_failsafe(self, reason: str) -> None:
-        """Publish the fail-safe current now (a demand that cannot be fresh), state SHUTDOWN."""
+    def _step_failsafe(self, stamp) -> None:  # noqa: ANN001 - a Time message or seconds
+        """The fail-safe current (a demand that cannot be fresh), state SHUTDOWN."""
         now = self._now_s()
         zeros = np.zeros(4)
-        self._step(DamperDemand(now, -1.0e9, zeros, zeros, zeros), now, forced_state=SHUTDOWN)
+        self._step(DamperDemand(now, -1.0e9, zeros, zeros, zeros), stamp, forced_state=SHUTDOWN)
+
+    def command_failsafe(self, reason: str) -> None:
+        """Publish the fail-safe current now, state SHUTDOWN."""
+        now = self._now_s()
+        self._step_failsafe(now)
         self.last_event = f"{reason}: fail-safe current commanded at {now:.3f} s"
         self._publish_diagnostics()
 
+    def _take_feedback(self, now_s: float) -> None:
+        """The newest damper/feedback, if one arrived: the coils' measured resistance."""
+        self._next_feedback_take = now_s + FEEDBACK_TAKE_PERIOD_S
+        got = self._feedback_sub.handle.take_message(DamperFeedback, False)
+        if got is None:
+            return
+        msg = got[0]
+        valid = np.asarray(msg.resistance_valid, dtype=bool)
+        self._coil_resistance_ohm = np.where(valid, np.asarray(msg.coil_resistance_ohm, dtype=float), np.nan)
+        self._coil_supply_v = float(msg.supply_voltage_v) if msg.supply_voltage_v > 0.0 else 0.0
+        self._coil_stamp_s = to_seconds(msg.header.stamp) if bool(valid.any()) else -np.inf
+
     def close(self) -> None:
         """On the way out (SIGINT/SIGTERM, shutdown): the driver must not hold the last current."""
-        if self.context.ok():
+        if self._pub is not None and self.context.ok():
             try:
                 self.command_failsafe("damper controller stopping")
                 # A reliable sample not yet acknowledged is discarded with its writer: wait
@@ -241,6 +334,31 @@ class DamperControllerNode(ParamsNode[DamperControllerNodeParams]):
         }
         return diagnostic_array(self.get_clock().now().to_msg(), f"{self.get_name()}: dampers", "LORD RD-8041-1 x4",
                                 level, message, values)
+
+
+def _ignore(msg: DamperFeedback) -> None:  # noqa: ARG001 - the polled subscription's callback (never run)
+    return None
+
+
+def measured_coil_limit(cmd: DamperCommand, resistance_ohm: npt.NDArray[np.float64], supply_v: float, model: Any,
+                        demand: DamperDemand) -> DamperCommand:
+    """``cmd`` with each coil's current limited to the supply over its *measured* resistance
+    (V / R; corners with NaN keep the model's limit). The force the damper delivers is
+    recomputed where the current was lowered."""
+    measured = supply_v / resistance_ohm  # NaN where not measured
+    limit = np.where(np.isfinite(measured), np.minimum(cmd.current_limit_a, measured), cmd.current_limit_a)
+    current = np.minimum(cmd.current_a, limit)
+    if np.array_equal(limit, cmd.current_limit_a) and np.array_equal(current, cmd.current_a):
+        return cmd
+    lowered = current < cmd.current_a
+    force = cmd.expected_force_n
+    if bool(lowered.any()):
+        clean = ~np.asarray(cmd.fail_safe, dtype=bool)
+        vel = np.where(clean, demand.velocity_mps, 0.0)
+        sel = np.where(clean, demand.selector, 0.0)
+        force = np.where(lowered & clean, np.asarray(model.force(vel, current, sel), dtype=float), force)
+    return replace(cmd, current_a=current, current_limit_a=limit, expected_force_n=force,
+                   supply_limited=np.asarray(cmd.supply_limited, dtype=bool) | lowered)
 
 
 def main(args: list[str] | None = None) -> int:

@@ -16,6 +16,13 @@ link not up yet at boot) is tried again every ``graph.bus_retry_period_s``; mean
 state is BUS_OFF with the reason. On SIGINT/SIGTERM a last frame in mode SAFE
 puts the board at its own safe current at once.
 
+A managed (lifecycle) node (:mod:`baja_control.nodes.managed`): unconfigured it has no bus
+and sends nothing (the board times out to its own safe current); configure validates the
+parameters, reads the DBC and opens the bus; inactive, every command is answered with the
+configured fail-safe current (``fail_safe_current_a``, sent at once on deactivation);
+active, the commands go to the board; cleanup and shutdown send a frame in mode SAFE and
+release the bus.
+
 The driver runs on the monotonic clock (CAN runs in real time, also under sim time).
 """
 
@@ -28,6 +35,8 @@ import numpy as np
 from baja_msgs.msg import DamperCurrentCommand, DamperFeedback
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rclpy.duration import Duration
+from rclpy.subscription import Subscription
+from rclpy.timer import Timer
 
 from baja_control.drivers.bus import open_bus
 from baja_control.drivers.damper_can import DamperCanDriver, DriverState, coil_temperature_c
@@ -37,19 +46,26 @@ from baja_control.drivers.topics import DAMPER_FEEDBACK
 from baja_control.errors import ConfigError, ModelInputError
 from baja_control.graph.topics import DAMPER_CURRENT, DIAGNOSTICS
 from baja_control.nodes.diagnostics import diagnostic_array
-from baja_control.nodes.params_bridge import ParamsNode, run_node
+from baja_control.nodes.managed import ACTIVE, ManagedParamsNode
+from baja_control.nodes.params_bridge import run_node
 from baja_control.nodes.qos import overriding, qos_for, subscription_qos
 from baja_control.params.paths import resolve_config
 from baja_control.vehicle import load_vehicle_description
 
 
-class DamperDriverNode(ParamsNode[DamperDriverNodeParams]):
+class DamperDriverNode(ManagedParamsNode[DamperDriverNodeParams]):
     #: The python-can interface used whatever ``bus.interface`` says (the simulated board's
     #: variant needs the in-process ``virtual`` one); None: the parameter's.
     bus_interface: str | None = None
 
     def __init__(self) -> None:
         super().__init__("damper_driver", DamperDriverNodeParams)
+        self.bus: Any = None
+        self.driver: DamperCanDriver | None = None
+        self._entities: list[Any] = []
+
+    # -- lifecycle ---------------------------------------------------------------------------
+    def _configure(self) -> None:
         p = self.params
         vehicle = load_vehicle_description(resolve_config(p.graph.vehicle_file, "graph.vehicle_file"),
                                            self.get_namespace())
@@ -58,7 +74,7 @@ class DamperDriverNode(ParamsNode[DamperDriverNodeParams]):
         self.bus_label = f"{self.interface}/{p.bus.channel}"
         self.driver = DamperCanDriver(p.narrow(DamperDriverParams), vehicle.mr_damper, dbc, None)
         self._rating = vehicle.mr_damper
-        self.bus: Any = None
+        self._retry: Any = None
         self._open_bus()
         # a bus that cannot be opened (SocketCAN link not up yet) is retried: BUS_OFF meanwhile
         self._retry = self.create_timer(p.graph.bus_retry_period_s, self._open_bus)
@@ -66,14 +82,44 @@ class DamperDriverNode(ParamsNode[DamperDriverNodeParams]):
             self._retry.cancel()
         self._feedback_pub = self.create_publisher(DamperFeedback, DAMPER_FEEDBACK.name, qos_for(DAMPER_FEEDBACK))
         self._diag_pub = self.create_publisher(DiagnosticArray, DIAGNOSTICS.name, qos_for(DIAGNOSTICS))
-        self.create_subscription(DamperCurrentCommand, DAMPER_CURRENT.name, self.on_command,
-                                 subscription_qos(DAMPER_CURRENT), qos_overriding_options=overriding())
+        sub = self.create_subscription(DamperCurrentCommand, DAMPER_CURRENT.name, self.on_command,
+                                       subscription_qos(DAMPER_CURRENT), qos_overriding_options=overriding())
         self._state = self.driver.state
         self._feedback = DamperFeedback()
-        self.create_timer(p.graph.poll_period_s, self._poll)
+        poll = self.create_timer(p.graph.poll_period_s, self._poll)
         self._fed = False
-        self.create_timer(1.0 / p.graph.status_rate_hz, self._on_status_timer)
+        status = self.create_timer(1.0 / p.graph.status_rate_hz, self._on_status_timer)
+        self._entities = [self._retry, self._feedback_pub, self._diag_pub, sub, poll, status]
         self._warm_up()
+
+    def _deactivate(self, reason: str) -> None:
+        """The board to the configured fail-safe current at once (inactive: every command is
+        answered with it, so the board and the diagnostics see a driver in control)."""
+        if self.driver is None:
+            return
+        now = self._now()
+        self.driver.request(self.driver.fail_safe_a, now)
+        self.get_logger().info(f"{reason}: fail-safe {self.params.fail_safe_current_a} A sent")
+        self._after(now)
+
+    def _cleanup(self) -> None:
+        if self.driver is not None:
+            try:
+                self.driver.close(self._now())  # mode SAFE: the board's own safe current at once
+            except Exception as exc:  # noqa: BLE001 - report; the board's own timeout remains
+                self.get_logger().error(f"could not send the safe frame: {exc}")
+        for entity in reversed(self._entities):
+            if isinstance(entity, Timer):
+                self.destroy_timer(entity)
+            elif isinstance(entity, Subscription):
+                self.destroy_subscription(entity)
+            else:
+                self.destroy_publisher(entity)
+        self._entities = []
+        if self.bus is not None:
+            self.bus.shutdown()
+            self.bus = None
+        self.driver = None
 
     def _warm_up(self) -> None:
         """First-use costs (type support, serialisers, the first log record) paid at start-up."""
@@ -96,7 +142,7 @@ class DamperDriverNode(ParamsNode[DamperDriverNodeParams]):
                                     throttle_duration_sec=10.0)
             return
         self.driver.set_bus(self.bus)
-        if hasattr(self, "_retry"):
+        if self._retry is not None:
             self._retry.cancel()
             self.get_logger().info(f"CAN bus {self.bus_label} open")
 
@@ -107,7 +153,8 @@ class DamperDriverNode(ParamsNode[DamperDriverNodeParams]):
     def on_command(self, msg: DamperCurrentCommand) -> None:
         now = self._now()
         try:
-            self.driver.request(msg.current_a, now)
+            # inactive: the configured fail-safe instead of the command
+            self.driver.request(msg.current_a if self.lifecycle_state == ACTIVE else self.driver.fail_safe_a, now)
         except ModelInputError as exc:
             self.get_logger().error(f"refused: {exc}", throttle_duration_sec=1.0)
         self._after(now)
@@ -144,6 +191,8 @@ class DamperDriverNode(ParamsNode[DamperDriverNodeParams]):
 
     def close(self) -> None:
         """On the way out: the board to its own safe current now, then release the bus."""
+        if self.driver is None:
+            return
         try:
             self.driver.close(self._now())
         except Exception as exc:  # noqa: BLE001 - report; the board's own timeout remains
@@ -156,6 +205,7 @@ class DamperDriverNode(ParamsNode[DamperDriverNodeParams]):
                 pass
         if self.bus is not None:
             self.bus.shutdown()
+            self.bus = None
 
     # -- messages ------------------------------------------------------------------------
     def _feedback_message(self, now: float | None = None) -> DamperFeedback:

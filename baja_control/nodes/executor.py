@@ -5,7 +5,12 @@ runs (an ExitStack over every handle, generators, a Task and a coroutine per mes
 120-300 us of CPU per message on the vehicle computer, more than the control law itself.
 This executor keeps one ``rcl`` wait set, refills it with the same handles (cheap C calls),
 waits once, and then runs EVERY ready entity of that wait: all queued messages of each
-ready subscription, the ready timers, service requests and waitables (QoS events). Measured
+ready subscription, the ready timers, service requests and waitables (QoS events).
+Services (the parameter services, a lifecycle node's ``~/change_state``, ``~/get_state``,
+...) are handles in the same wait set: a request wakes it like a message, and an idle
+service costs one ``add_service`` call per wait, no wake-up. A subscription with the
+attribute ``polled = True`` is left out of the wait set: its node takes from it when it
+needs to (no wake-up per message). Measured
 on the development machine: 30-50 us per message (bench/bench_executor.py).
 
 Scope: plain (non-async) callbacks of subscriptions, timers and services, and rclpy
@@ -188,7 +193,9 @@ class LeanExecutor:
         for node in self._nodes:
             if list(node.clients):
                 raise ExecutorError(f"node '{node.get_name()}' has service clients; not supported here")
-            ent["subscription"] += list(node.subscriptions)
+            # A subscription marked ``polled`` is read by its node when it needs it (the damper
+            # controller's damper/feedback): it never wakes the wait.
+            ent["subscription"] += [s for s in node.subscriptions if not getattr(s, "polled", False)]
             ent["timer"] += list(node.timers)
             ent["service"] += list(node.services)
             ent["waitable"] += list(node.waitables)

@@ -78,7 +78,7 @@ class ParamsNode(Node, Generic[P]):
     accepted runtime update.
     """
 
-    def __init__(self, node_name: str, params_cls: type[P], **kwargs: Any) -> None:
+    def __init__(self, node_name: str, params_cls: type[P], defer_errors: bool = False, **kwargs: Any) -> None:
         super().__init__(
             node_name,
             allow_undeclared_parameters=True,
@@ -87,20 +87,39 @@ class ParamsNode(Node, Generic[P]):
         )
         self._params_cls = params_cls
         self.on_params_changed: Callable[[P], None] | None = None
+        self._validating = False
+        #: Why the parameters are not valid (``defer_errors``: kept for a lifecycle node's
+        #: configure, which reports it); None when ``self.params`` is loaded.
+        self.params_error: str | None = None
+        self._warn_foreign_files()
+        try:
+            self.load_params()
+        except ConfigError as exc:
+            if not defer_errors:
+                raise
+            self.params_error = str(exc)
+
+    def load_params(self) -> P:
+        """Validate the node's current parameter values into ``self.params`` (ConfigError
+        naming the key otherwise), declare every leaf with its descriptor, and from then on
+        check every update."""
         given = {
             name: p.value for name, p in self._parameters.items()
             if name.split(".")[0] not in ROS_BUILTIN_KEYS
         }
-        self._warn_foreign_files()
         origin = f"node '{self.get_fully_qualified_name()}' parameters"
-        self.params: P = params_cls.from_mapping(_nest(given), origin=origin)  # type: ignore[assignment]
-        for leaf in params_cls.leaves():
+        self.params: P = self._params_cls.from_mapping(_nest(given), origin=origin)  # type: ignore[assignment]
+        for leaf in self._params_cls.leaves():
             value = _ros_value(_lookup(self.params, leaf.name))
             if self.has_parameter(leaf.name):
                 self.set_descriptor(leaf.name, descriptor_for(leaf))
             else:
                 self.declare_parameter(leaf.name, value, descriptor_for(leaf))
-        self.add_on_set_parameters_callback(self._validate_update)
+        if not self._validating:
+            self.add_on_set_parameters_callback(self._validate_update)
+            self._validating = True
+        self.params_error = None
+        return self.params
 
     def _warn_foreign_files(self) -> None:
         """Warn when the ``--params-file`` files would leave this node on its defaults

@@ -3,7 +3,9 @@
 :func:`run_graph` writes the run's parameter overrides (from the command line)
 and a derived vehicle file, starts recorder, damper controller, system
 controller, sensor emulator and finally the simulator (each with
-``--ros-args --params-file ...``), waits for the simulator to finish its
+``--ros-args --params-file ...``), configures and activates the managed
+(lifecycle) nodes with ``lifecycle_manager`` before the simulator starts (a node
+that fails to configure ends the run with its one-line reason), waits for the simulator to finish its
 scenario, stops the others with SIGINT (then SIGTERM, SIGKILL, each bounded),
 and checks that the bag is closed and readable. The run's parameter files and
 node logs are copied into ``<bag>/run/`` so a bag documents how it was made.
@@ -38,6 +40,10 @@ NODE_MODULES: dict[str, str] = {
     "sensor_emulator": "baja_sim.nodes.sensor_emulator",
     "vehicle_simulator": "baja_sim.nodes.vehicle_simulator",
 }
+#: The module that drives managed nodes through their transitions (``lifecycle_manager``).
+LIFECYCLE_MANAGER = "baja_control.nodes.lifecycle_manager"
+#: The managed (lifecycle) nodes each process runs: configured and activated after start.
+MANAGED_NODES = {"control_stack": ("damper_controller",), "damper_controller": ("damper_controller",)}
 #: Start order (consumers first, the simulator, which paces everything, last), with the
 #: controllers composed in one process (the default) or each in its own.
 COMPOSED_ORDER = ("recorder", "control_stack", "sensor_emulator", "vehicle_simulator")
@@ -290,16 +296,49 @@ class GraphProcesses:
         self.group = ProcessGroup(run_dir / "logs")
         self.procs: dict[str, Any] = {}
 
-    def start_node(self, node: str, log_name: str | None = None):  # -> subprocess.Popen
+    def start_node(self, node: str, log_name: str | None = None, activate: bool = True):  # -> subprocess.Popen
+        """Start one process; its managed nodes are configured and activated unless not ``activate``."""
         proc = self.group.start(log_name or node, node_command(self.run, node, process_files(self.files, node)),
                                 env=ros_env())
         self.procs[node] = proc
+        if activate and node in MANAGED_NODES:
+            self.activate(MANAGED_NODES[node])
         return proc
 
+    def activate(self, managed: tuple[str, ...], progress: Callable[[str], None] = lambda s: None) -> None:
+        """Configure, then activate the managed nodes (lifecycle_manager); BajaError with the
+        manager's one-line reason if one fails (e.g. the parameter that failed validation)."""
+        import subprocess
+
+        cmd = [self.run.python, "-m", LIFECYCLE_MANAGER, *managed, "--timeout", f"{self.run.startup_timeout_s:g}",
+               "--ros-args", "--log-level", "warn"]
+        if self.run.namespace.strip("/"):
+            cmd += ["-r", f"__ns:=/{self.run.namespace.strip('/')}"]
+        try:
+            done = subprocess.run(cmd, env=ros_env(), capture_output=True, text=True, stdin=subprocess.DEVNULL,
+                                  timeout=2.0 * self.run.startup_timeout_s + 30.0)
+        except subprocess.TimeoutExpired as exc:
+            raise BajaError(f"graph: the lifecycle transitions of {list(managed)} did not finish within "
+                            f"{exc.timeout:.0f} s") from None
+        if done.returncode != 0:
+            lines = [ln for ln in done.stderr.splitlines() if ln.startswith("error:")] or done.stderr.splitlines()
+            reason = lines[-1].removeprefix("error: ") if lines else f"lifecycle_manager exit code {done.returncode}"
+            raise BajaError(f"graph: {reason}")
+        progress(f"configured and activated {', '.join(managed)}")
+
     def start(self, nodes: tuple[str, ...] | None = None, progress: Callable[[str], None] = lambda s: None) -> None:
+        """Start ``nodes`` (default: the run's processes) in order; the managed nodes among them
+        are configured and activated before the simulator starts (or after the last node)."""
+        managed: list[str] = []
         for node in (self.run.processes if nodes is None else nodes):
-            proc = self.start_node(node)
+            if node == "vehicle_simulator" and managed:
+                self.activate(tuple(managed), progress)
+                managed = []
+            proc = self.start_node(node, activate=False)
+            managed += [m for m in MANAGED_NODES.get(node, ()) if m not in managed]
             progress(f"started {node} (pid {proc.pid})")
+        if managed:
+            self.activate(tuple(managed), progress)
 
     def log(self, node: str) -> str:
         return self.group.log(node)

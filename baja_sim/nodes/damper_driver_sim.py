@@ -4,7 +4,9 @@ python-can's ``virtual`` bus connects only buses of one process, so the simulate
 current-driver board (:class:`baja_sim.hardware.sim_board.SimBoard`, same DBC) runs here in
 a thread on the node's channel; the node itself is the car's, unchanged (the car side
 never imports the desk side). The bus is always python-can's ``virtual`` one (in-process,
-nothing leaves it), on ``bus.channel``; ``bus.interface`` is not used::
+nothing leaves it), on ``bus.channel``; ``bus.interface`` is not used. The board is made
+at configure (its channel is a parameter) and removed at cleanup. A managed node like the
+car's: configure and activate it (``baja_control.nodes.lifecycle_manager``)::
 
     python -m baja_sim.nodes.damper_driver_sim --ros-args --params-file config/can.yaml
 """
@@ -25,18 +27,35 @@ class SimulatedBoardDriverNode(DamperDriverNode):
 
     def __init__(self) -> None:
         super().__init__()
+        self.board: SimBoard | None = None
+
+    def _configure(self) -> None:
+        """The driver's configure, then the board on its channel (the bus it opens)."""
+        super()._configure()
         import can
 
+        if self.driver is None:  # the driver's configure sets it or raises
+            return
         self._board_bus = can.Bus(interface="virtual", channel=self.params.bus.channel, receive_own_messages=False)
         self.board = SimBoard(self.driver.dbc, self.driver.rating, self._board_bus, start_s=time.monotonic())
         self.board_thread = BoardThread(self.board).start()
         self.get_logger().info(f"simulated board on virtual/{self.params.bus.channel} (in-process)")
 
+    def _cleanup(self) -> None:
+        super()._cleanup()
+        self._close_board()
+
     def close(self) -> None:
         super().close()
+        self._close_board()
+
+    def _close_board(self) -> None:
+        if self.board is None:
+            return
         time.sleep(0.02)  # the board takes the last (SAFE) frame
         self.board_thread.close()
         self._board_bus.shutdown()
+        self.board = None
 
 
 def main(args: list[str] | None = None) -> int:

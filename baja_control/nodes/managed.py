@@ -1,0 +1,120 @@
+"""Managed (lifecycle) nodes with validated parameters: the car's command path.
+
+A :class:`ManagedParamsNode` is an ``rclpy.lifecycle`` node (services ``~/change_state``,
+``~/get_state``, ...; events on ``~/transition_event``) whose parameters are one validated
+``Params`` object. It starts *unconfigured* and commands nothing; the transitions do the
+work, each in one hook of the subclass:
+
+- configure: read and validate the parameters (a bad one: FAILURE, one log line naming it;
+  the node stays unconfigured and can be configured again once fixed), then
+  ``_configure()`` builds the core (inverse, bus, publishers); -> inactive.
+- activate: ``_activate()`` starts commanding; -> active.
+- deactivate: ``_deactivate()`` commands the configured fail-safe; -> inactive.
+- cleanup: ``_cleanup()`` releases what configure built; -> unconfigured.
+- shutdown (from any state): the fail-safe if configured, then the release; -> finalized.
+- error (an exception in a transition): the fail-safe if possible, the release; ->
+  unconfigured.
+
+The transitions are driven from outside: ``baja_control.nodes.lifecycle_manager`` (the
+launch files and ``baja graph run`` run it), ``ros2 lifecycle set``, or any client of
+``~/change_state``. The lean executor serves the lifecycle services like the parameter
+services (one more handle each in its wait set, no timer, no wake-up of their own).
+"""
+
+from __future__ import annotations
+
+from typing import Any, TypeVar
+
+from rclpy.lifecycle import LifecycleNodeMixin, LifecycleState, TransitionCallbackReturn
+
+from baja_control.errors import BajaError
+from baja_control.params import Params
+from baja_control.nodes.params_bridge import ParamsNode
+
+P = TypeVar("P", bound=Params)
+
+UNCONFIGURED, INACTIVE, ACTIVE, FINALIZED = "unconfigured", "inactive", "active", "finalized"
+
+
+class ManagedParamsNode(LifecycleNodeMixin, ParamsNode[P]):
+    """A lifecycle node whose parameters are validated at configure (see the module doc)."""
+
+    def __init__(self, node_name: str, params_cls: type[P], **kwargs: Any) -> None:
+        ParamsNode.__init__(self, node_name, params_cls, defer_errors=True, **kwargs)
+        LifecycleNodeMixin.__init__(self)
+        #: The lifecycle state as the hot path reads it (a plain attribute, no rcl call).
+        self.lifecycle_state = UNCONFIGURED
+        self.configured = False
+        if self.params_error is not None:
+            self.get_logger().error(f"parameters invalid: {self.params_error}; configure fails until fixed")
+
+    # -- hooks of the subclass -------------------------------------------------------------
+    def _configure(self) -> None:
+        """Build the core from ``self.params``; raise BajaError naming the bad value."""
+
+    def _activate(self) -> None:
+        """Start commanding."""
+
+    def _deactivate(self, reason: str) -> None:
+        """Command the configured fail-safe (``reason`` for the log and the diagnostics)."""
+
+    def _cleanup(self) -> None:
+        """Release everything ``_configure`` built (it may have stopped half-way)."""
+
+    # -- the transitions -------------------------------------------------------------------
+    def on_configure(self, state: LifecycleState) -> TransitionCallbackReturn:
+        try:
+            self.load_params()
+            self._configure()
+        except BajaError as exc:
+            self.get_logger().error(f"configure failed: {exc}")
+            self._release()
+            return TransitionCallbackReturn.FAILURE
+        except Exception as exc:  # noqa: BLE001 - reported; the error transition releases
+            self.get_logger().error(f"configure failed: {type(exc).__name__}: {exc}")
+            return TransitionCallbackReturn.ERROR
+        self.configured = True
+        self.lifecycle_state = INACTIVE
+        self.get_logger().info("configured (inactive: fail-safe commanded until activated)")
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_activate(self, state: LifecycleState) -> TransitionCallbackReturn:
+        self._activate()
+        self.lifecycle_state = ACTIVE
+        self.get_logger().info("active: commanding")
+        return super().on_activate(state)
+
+    def on_deactivate(self, state: LifecycleState) -> TransitionCallbackReturn:
+        self.lifecycle_state = INACTIVE
+        self._deactivate("deactivated")
+        self.get_logger().info("inactive: fail-safe commanded")
+        return super().on_deactivate(state)
+
+    def on_cleanup(self, state: LifecycleState) -> TransitionCallbackReturn:
+        self._release()
+        self.get_logger().info("cleaned up (unconfigured)")
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_shutdown(self, state: LifecycleState) -> TransitionCallbackReturn:
+        if self.configured:
+            self.lifecycle_state = INACTIVE
+            self._deactivate("shutting down")
+        self._release()
+        self.lifecycle_state = FINALIZED
+        self.get_logger().info("shut down (finalized)")
+        return TransitionCallbackReturn.SUCCESS
+
+    def on_error(self, state: LifecycleState) -> TransitionCallbackReturn:
+        try:
+            if self.configured:
+                self.lifecycle_state = INACTIVE
+                self._deactivate("error")
+        finally:
+            self._release()
+        self.get_logger().error("error: fail-safe commanded, released (unconfigured)")
+        return TransitionCallbackReturn.SUCCESS
+
+    def _release(self) -> None:
+        self._cleanup()
+        self.configured = False
+        self.lifecycle_state = UNCONFIGURED
