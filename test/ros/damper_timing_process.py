@@ -36,6 +36,10 @@ def main() -> int:
     out = sys.argv[1]
     rclpy.init(args=sys.argv, signal_handler_options=SignalHandlerOptions.NO)
     node = DamperControllerNode(subscribe_demand=False)
+    # a managed node: configure (parameters, inverse, publishers) and activate, as the
+    # lifecycle manager does over the services
+    node.trigger_configure()
+    node.trigger_activate()
     sent: list[tuple[float, int, list[float]]] = []
     publish = node._pub.publish
 

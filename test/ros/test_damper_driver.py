@@ -38,6 +38,12 @@ def _node_args(module: str, channel: str) -> list[str]:
     return ["-m", module, "--ros-args", "--params-file", CAN_YAML, "-p", f"bus.channel:={channel}", *RELAXED]
 
 
+def _bring_up(processes: ProcessGroup, node: str = "damper_driver") -> None:
+    """Configure and activate the managed driver node, as the launch files do."""
+    manager = processes.python("lifecycle", ["-m", "baja_control.nodes.lifecycle_manager", node, "--timeout", "40"])
+    assert manager.wait(timeout=60) == 0, processes.log("lifecycle") + processes.log("driver")
+
+
 def _phase_rows(r: dict, k: int, rows: str = "feedback") -> list[dict]:
     start = r["phases"][k]["t"]
     end = r["phases"][k + 1]["t"] if k + 1 < len(r["phases"]) else float("inf")
@@ -57,6 +63,7 @@ def test_commands_reach_the_simulated_board_a_stop_gives_the_failsafe_and_comman
         processes: ProcessGroup, tmp_path: Path) -> None:
     channel = f"ros-{uuid.uuid4().hex[:8]}"
     node = processes.python("driver", _node_args("baja_sim.nodes.damper_driver_sim", channel))
+    _bring_up(processes)
     out = tmp_path / "probe.json"
     plan = f"{'/'.join(map(str, COMMAND))}:1.0,none:0.8,{'/'.join(map(str, AGAIN))}:0.8"
     probe = processes.python("probe", [PROBE, str(out), plan, "40"])
@@ -116,6 +123,7 @@ def test_no_board_or_no_bus_is_reported_and_the_failsafe_commanded(
     channel = f"ros-{uuid.uuid4().hex[:8]}"
     node = processes.python("driver", ["-m", "baja_control.nodes.damper_driver", "--ros-args", "--params-file",
                                        CAN_YAML, "-p", f"bus.channel:={channel}", *bus_args])
+    _bring_up(processes)
     out = tmp_path / "probe.json"
     probe = processes.python("probe", [PROBE, str(out), f"{'/'.join(map(str, COMMAND))}:0.6", "40"])
     assert probe.wait(timeout=70) == 0, processes.log("probe") + processes.log("driver")
@@ -132,10 +140,20 @@ def test_no_board_or_no_bus_is_reported_and_the_failsafe_commanded(
 
 
 @pytest.mark.ros
-@pytest.mark.timeout(60)
-def test_a_missing_dbc_is_one_line_and_exit_2(processes: ProcessGroup) -> None:
+@pytest.mark.timeout(90)
+def test_a_missing_dbc_fails_the_configure_in_one_line(processes: ProcessGroup) -> None:
+    """A managed node: the missing DBC is found at configure, which fails with one line naming
+    the parameter (the lifecycle manager's exit 1 and its stderr); the node stays up,
+    unconfigured, and sends nothing."""
     proc = processes.python("driver", ["-m", "baja_control.nodes.damper_driver", "--ros-args", "--params-file",
                                        CAN_YAML, "-p", "bus.interface:=virtual", "-p", "dbc_file:=nosuch.dbc"])
-    assert proc.wait(timeout=40) == 2, processes.log("driver")
+    manager = processes.python("lifecycle", ["-m", "baja_control.nodes.lifecycle_manager", "damper_driver",
+                                             "--timeout", "40"])
+    assert manager.wait(timeout=60) == 1, processes.log("lifecycle")
+    lines = processes.log("lifecycle").strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: /damper_driver: configure failed: "), lines
+    assert "parameter 'dbc_file': value 'nosuch.dbc' not found" in lines[0], lines
+    assert proc.poll() is None, processes.log("driver")  # still up, unconfigured
+    assert ProcessGroup.stop(proc) == 0, processes.log("driver")
     log = processes.log("driver")
-    assert "error: parameter 'dbc_file': value 'nosuch.dbc' not found" in log and "Traceback" not in log, log
+    assert "configure failed: parameter 'dbc_file': value 'nosuch.dbc' not found" in log and "Traceback" not in log, log

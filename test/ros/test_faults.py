@@ -137,17 +137,28 @@ def test_nan_inf_and_out_of_range_sensor_values_never_reach_a_command(tmp_path: 
         ("    watchdog:\n      stale_timeout: 0.05\n", ["unknown key 'watchdog.stale_timeout'"]),
     ],
 )
-def test_bad_parameter_file_makes_the_node_exit_naming_the_key(tmp_path: Path, body: str, fragments: list[str]) -> None:
+def test_bad_parameter_file_fails_the_configure_naming_the_key(tmp_path: Path, body: str, fragments: list[str]) -> None:
+    """A managed node: the bad value is found at configure, which fails with one line naming
+    the key (the lifecycle manager's exit 1 and stderr, the node's log); the node stays up,
+    unconfigured."""
     bad = tmp_path / "bad.yaml"
     bad.write_text("/damper_controller:\n  ros__parameters:\n" + body)
     with ProcessGroup(tmp_path / "logs") as group:
         proc = group.python("damper_controller", ["-m", "baja_control.nodes.damper_controller",
                                                   "--ros-args", "--params-file", str(bad)], env=ros_env())
-        code = proc.wait(timeout=90)
+        manager = group.python("lifecycle", ["-m", "baja_control.nodes.lifecycle_manager", "damper_controller",
+                                             "--timeout", "60"], env=ros_env())
+        code = manager.wait(timeout=90)
+        alive = proc.poll() is None
+        reply = group.log("lifecycle").strip().splitlines()
+        ProcessGroup.stop(proc)
         text = group.log("damper_controller")
-    assert code == 2, text
+    assert code == 1 and alive, (reply, text)
+    assert len(reply) == 1 and reply[0].startswith("error: /damper_controller: configure failed: "), reply
     for fragment in fragments:
+        assert fragment in reply[0], reply
         assert fragment in text, text
+    assert "Traceback" not in text
 
 
 @pytest.mark.ros

@@ -23,6 +23,8 @@ SAMPLES = int(round(DURATION_S / 0.01)) + 1  # 100 Hz control instants, both end
 #: The per-sensor form of the samples (with the speeds on sensors/extra): silent when
 #: sensors/daq carries them.
 PER_SENSOR_TOPICS = ("/sensors/suspension", "/sensors/accelerometers", "/imu/data", "/gyro/data", "/sensors/extra")
+#: The damper driver's board feedback: recorded when a driver runs; the simulated graph has none.
+DRIVER_TOPICS = ("/damper/feedback",)
 
 
 @pytest.fixture(scope="module")
@@ -37,7 +39,7 @@ def test_bag_holds_every_topic_at_the_configured_rates(ride) -> None:
     counts = {t: v["count"] for t, v in topic_summary(ride.bag).items()}
     # every topic that carried a message (a channel is registered at its first message, as
     # rosbag2 does; the per-sensor topics are silent when sensors/daq carries the samples)
-    silent = set(PER_SENSOR_TOPICS)
+    silent = set(PER_SENSOR_TOPICS) | set(DRIVER_TOPICS)
     expected = {t.name if t.name.startswith("/") else "/" + t.name for t in ALL_TOPICS} - silent
     assert set(counts) == expected
     per_sample = ("/sim/state", "/sim/truth_block", "/sensors/daq", "/control/force_demand")
@@ -96,7 +98,8 @@ def test_bag_reads_with_mcap_and_rclpy_deserialisation(ride) -> None:
                 assert np.all(np.abs(z - 9.80665) < 30.0), z
     assert seen == {"/control/damper_current": SAMPLES + 1, "/sensors/daq": SAMPLES}
     assert {s.name for s in schemas.values()} >= {"baja_msgs/msg/VehicleState", "baja_msgs/msg/DaqSample"}
-    assert len(channels) == len(ALL_TOPICS) - len(PER_SENSOR_TOPICS)  # the silent per-sensor topics have no channel
+    # the silent per-sensor and driver topics have no channel
+    assert len(channels) == len(ALL_TOPICS) - len(PER_SENSOR_TOPICS) - len(DRIVER_TOPICS)
 
 
 @pytest.mark.ros
