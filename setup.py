@@ -20,6 +20,7 @@ NODES: dict[str, str] = {
     "recorder": "baja_control.nodes.recorder:main",
     "damper_driver": "baja_control.nodes.damper_driver:main",
     "damper_driver_sim": "baja_sim.nodes.damper_driver_sim:main",
+    "lifecycle_manager": "baja_control.nodes.lifecycle_manager:main",
 }
 
 setup(

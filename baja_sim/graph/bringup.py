@@ -408,6 +408,30 @@ def run_graph(run: GraphRun, progress: Callable[[str], None] = lambda s: None) -
                        report=report)
 
 
+#: The recorder subscribes once to each of these topics (its ``required_subscribers`` count).
+RECORDED_SIM_TOPICS = ("sim/truth_block", "sim/state", "sensors/daq", "sensors/suspension", "sensors/accelerometers",
+                       "imu/data", "gyro/data", "sensors/extra", "control/force_demand", "control/damper_current")
+
+
+def required_subscribers(sim_files: list[Path], record: bool, namespace: str = "") -> list[str]:
+    """The simulator's ``required_subscribers`` of a run with or without the recorder.
+
+    The parameter files' list counts the recorder among the subscribers of every recorded
+    topic; without a recorder the simulator would wait its whole ``startup_timeout_s`` for a
+    subscriber that never comes (and then start anyway). Without it each count is one less,
+    and a topic only the recorder takes is not waited for."""
+    from baja_sim.graph.node_params import VehicleSimulatorParams
+    from baja_control.params.loader import load_params_files
+
+    params = load_params_files(sim_files, VehicleSimulatorParams, "vehicle_simulator", namespace.strip("/"))
+    out = []
+    for topic, count in params.sim.required():
+        count -= 0 if record or topic not in RECORDED_SIM_TOPICS else 1
+        if count > 0:
+            out.append(f"{topic}:{count}")
+    return out
+
+
 def _scenario_duration(sim_files: list[Path], namespace: str = "") -> float:
     from baja_sim.graph.node_params import VehicleSimulatorParams
     from baja_control.params.loader import load_params_files

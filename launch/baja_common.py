@@ -1,0 +1,63 @@
+"""Pieces shared by the launch files (imported by them; not a launch file itself).
+
+- ``LAUNCH_ARGUMENTS``: ``namespace`` (the whole graph under it; topics are relative),
+  ``log_level`` (every node's, e.g. ``debug``, ``info``, ``warn``), ``record`` (``false``:
+  no recorder).
+- :func:`managed`: the lifecycle manager (``baja_control.nodes.lifecycle_manager``) started
+  at every start of a process with managed nodes (the first start and each respawn): it
+  configures and activates them; if it fails (e.g. a parameter that fails validation), the
+  launch ends with its one-line reason.
+
+A required node (the simulator in the simulated graph, the control stack on the car) is
+given ``on_exit=required_exit(...)``: its exit ends the launch.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from launch.actions import DeclareLaunchArgument, RegisterEventHandler, Shutdown
+from launch.event_handlers import OnProcessExit, OnProcessStart
+from launch.substitutions import LaunchConfiguration
+from launch_ros.actions import Node
+
+#: How long a respawned driver waits before it starts again [s] (assumption: long enough for
+#: a SocketCAN link or a USB adapter to come back, short against a run).
+RESPAWN_DELAY_S = 2.0
+#: How long the lifecycle manager waits for a node's services [s] (start-up: imports, numba cache).
+MANAGER_TIMEOUT_S = 60.0
+
+LAUNCH_ARGUMENTS = [
+    DeclareLaunchArgument("namespace", default_value="", description="run the graph under this namespace"),
+    DeclareLaunchArgument("log_level", default_value="info", description="every node's log level"),
+    DeclareLaunchArgument("record", default_value="true", description="false: no recorder (no bag)"),
+]
+
+
+def ros_arguments() -> list[Any]:
+    return ["--log-level", LaunchConfiguration("log_level")]
+
+
+def required_exit(what: str) -> list[Any]:
+    """``on_exit`` of a node the graph makes no sense without: its exit ends the launch."""
+    return [Shutdown(reason=f"{what} exited")]
+
+
+def managed(process: Node, nodes: list[str]) -> RegisterEventHandler:
+    """At every start of ``process``: configure and activate its managed ``nodes``."""
+
+    def on_start(event: Any, context: Any) -> list[Any]:  # noqa: ARG001
+        # The namespace explicitly: this runs after the group that pushed it has ended.
+        manager = Node(package="baja", executable="lifecycle_manager", output="screen",
+                       name=f"lifecycle_manager_{'_'.join(nodes)}", namespace=LaunchConfiguration("namespace"),
+                       arguments=[*nodes, "--timeout", str(MANAGER_TIMEOUT_S)], ros_arguments=ros_arguments())
+
+        def on_exit(exit_event: Any, exit_context: Any) -> list[Any]:  # noqa: ARG001
+            if exit_event.returncode != 0:
+                return [Shutdown(reason=f"{', '.join(nodes)} could not be configured and activated "
+                                        "(the lifecycle manager's error above)")]
+            return []
+
+        return [RegisterEventHandler(OnProcessExit(target_action=manager, on_exit=on_exit)), manager]
+
+    return RegisterEventHandler(OnProcessStart(target_action=process, on_start=on_start))
