@@ -8,6 +8,12 @@ for the bag and for tools. Both nodes keep their names, parameters (``/system_co
 diagnostics, and each still runs alone (``ros2 run baja system_controller`` /
 ``damper_controller``): the currents are the same either way (test/ros/test_control_stack.py
 checks them cycle by cycle). One lean executor serves both nodes.
+
+The damper controller is a managed (lifecycle) node: the process starts with it
+unconfigured (a demand handed over then is not answered); ``lifecycle_manager`` (the launch
+files, ``baja graph run``) configures and activates it over its ``~/change_state``
+service, which the lean executor serves in the same wait set as the messages (no timer, no
+extra wake-up per control period). The system controller is a plain node.
 """
 
 from __future__ import annotations

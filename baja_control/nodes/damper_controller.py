@@ -21,6 +21,24 @@ timer wake-up. Before the first demand nothing is published (nothing is lost yet
 holds its power-on safe current). On SIGINT/SIGTERM the fail-safe current is published
 (state FAILSAFE_SHUTDOWN) before the node exits. A current outside [0, I_max] or a NaN can
 never be published.
+
+A managed (lifecycle) node (:mod:`baja_control.nodes.managed`): it starts *unconfigured*
+and publishes nothing. configure validates the parameters (a bad one: the transition
+fails, one log line naming it), loads the vehicle file and builds the inverse and the
+publishers; *inactive*, every demand is answered with the configured fail-safe current
+(``watchdog.fail_safe_mode``: 0 A soft or the handling current; state FAILSAFE_SHUTDOWN),
+as on deactivation and on the error transition, so the driver is never left on the last
+nominal current; *active*, demands are stepped as above; cleanup and shutdown command the
+fail-safe (if configured) and release the publishers, timers and the core. The command
+publisher is a plain one, not a lifecycle publisher: an inactive node must still be able to
+command the fail-safe.
+
+The measured coils: the newest ``damper/feedback`` (DamperFeedback of the damper driver) is
+taken at most every ``FEEDBACK_TAKE_PERIOD_S`` from a subscription outside the executor's
+wait set (no wake-up of its own); while it is younger than ``FEEDBACK_MAX_AGE_S`` (its
+stamp, on this node's clock), each coil with a valid measured resistance R is limited to
+the measured supply voltage (the rated one when the board reports none) over R, below the
+model's V / R(T) and I^2t limits; without fresh feedback the model's limits alone.
 """
 
 from __future__ import annotations
@@ -66,10 +84,12 @@ FEEDBACK_MAX_AGE_S = 0.2
 
 
 class DamperControllerNode(ManagedParamsNode[DamperControllerNodeParams]):
+    #: The core, built at configure (kept after a cleanup until the next configure replaces it).
+    core: DamperController
+
     def __init__(self, subscribe_demand: bool = True) -> None:
         super().__init__("damper_controller", DamperControllerNodeParams)
         self._subscribe_demand = subscribe_demand
-        self.core: DamperController | None = None
         self._pub: Any = None
         self.state = STALE  # nothing received yet: fail-safe until the first demand
         self.failsafe_entries = 0
@@ -148,7 +168,6 @@ class DamperControllerNode(ManagedParamsNode[DamperControllerNodeParams]):
         self._entities = []
         self._pub = None
         self._feedback_sub = None
-        self.core = None
 
     def _warm_up_messages(self, cmd) -> None:  # noqa: ANN001 - the warm-up's DamperCommand
         """First-use costs (type support, serialisers, the diagnostics' formatting) paid now,
@@ -251,7 +270,7 @@ class DamperControllerNode(ManagedParamsNode[DamperControllerNodeParams]):
             self.state = state
             self._publish_diagnostics()
 
-    def _step_failsafe(self, stamp) -> None:  # noqa: ANN001 - a Time message or seconds
+    def _step_failsafe(self, stamp: Any) -> None:  # a Time message or seconds
         """The fail-safe current (a demand that cannot be fresh), state SHUTDOWN."""
         now = self._now_s()
         zeros = np.zeros(4)

@@ -57,11 +57,12 @@ class DamperDriverNode(ManagedParamsNode[DamperDriverNodeParams]):
     #: The python-can interface used whatever ``bus.interface`` says (the simulated board's
     #: variant needs the in-process ``virtual`` one); None: the parameter's.
     bus_interface: str | None = None
+    #: The driver core, built at configure (kept after a cleanup, without its bus).
+    driver: DamperCanDriver
 
     def __init__(self) -> None:
         super().__init__("damper_driver", DamperDriverNodeParams)
         self.bus: Any = None
-        self.driver: DamperCanDriver | None = None
         self._entities: list[Any] = []
 
     # -- lifecycle ---------------------------------------------------------------------------
@@ -95,15 +96,13 @@ class DamperDriverNode(ManagedParamsNode[DamperDriverNodeParams]):
     def _deactivate(self, reason: str) -> None:
         """The board to the configured fail-safe current at once (inactive: every command is
         answered with it, so the board and the diagnostics see a driver in control)."""
-        if self.driver is None:
-            return
         now = self._now()
         self.driver.request(self.driver.fail_safe_a, now)
         self.get_logger().info(f"{reason}: fail-safe {self.params.fail_safe_current_a} A sent")
         self._after(now)
 
     def _cleanup(self) -> None:
-        if self.driver is not None:
+        if self.bus is not None:
             try:
                 self.driver.close(self._now())  # mode SAFE: the board's own safe current at once
             except Exception as exc:  # noqa: BLE001 - report; the board's own timeout remains
@@ -119,7 +118,7 @@ class DamperDriverNode(ManagedParamsNode[DamperDriverNodeParams]):
         if self.bus is not None:
             self.bus.shutdown()
             self.bus = None
-        self.driver = None
+            self.driver.set_bus(None, "released (unconfigured)")
 
     def _warm_up(self) -> None:
         """First-use costs (type support, serialisers, the first log record) paid at start-up."""
@@ -191,7 +190,7 @@ class DamperDriverNode(ManagedParamsNode[DamperDriverNodeParams]):
 
     def close(self) -> None:
         """On the way out: the board to its own safe current now, then release the bus."""
-        if self.driver is None:
+        if not self.configured:
             return
         try:
             self.driver.close(self._now())

@@ -423,7 +423,8 @@ def required_subscribers(sim_files: list[Path], record: bool, namespace: str = "
     from baja_sim.graph.node_params import VehicleSimulatorParams
     from baja_control.params.loader import load_params_files
 
-    params = load_params_files(sim_files, VehicleSimulatorParams, "vehicle_simulator", namespace.strip("/"))
+    files: list[str | Path] = list(sim_files)
+    params = load_params_files(files, VehicleSimulatorParams, "vehicle_simulator", namespace.strip("/"))
     out = []
     for topic, count in params.sim.required():
         count -= 0 if record or topic not in RECORDED_SIM_TOPICS else 1

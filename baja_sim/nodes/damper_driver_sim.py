@@ -34,8 +34,6 @@ class SimulatedBoardDriverNode(DamperDriverNode):
         super()._configure()
         import can
 
-        if self.driver is None:  # the driver's configure sets it or raises
-            return
         self._board_bus = can.Bus(interface="virtual", channel=self.params.bus.channel, receive_own_messages=False)
         self.board = SimBoard(self.driver.dbc, self.driver.rating, self._board_bus, start_s=time.monotonic())
         self.board_thread = BoardThread(self.board).start()

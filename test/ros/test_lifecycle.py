@@ -159,3 +159,22 @@ def test_a_bad_parameter_fails_the_configure_and_the_node_stays_unconfigured(
     assert ProcessGroup.stop(node) == 0
     errors = [ln for ln in processes.log("node").splitlines() if "configure failed" in ln]
     assert len(errors) == 1 and "watchdog.stale_timeout_s" in errors[0] and "-0.5" in errors[0], errors
+
+
+@pytest.mark.ros
+@pytest.mark.timeout(180)
+def test_baja_graph_run_ends_with_one_line_when_the_damper_controller_fails_to_configure(tmp_path: Path) -> None:
+    import subprocess
+
+    from baja_sim.testing.processes import ros_env
+
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("/**/damper_controller:\n  ros__parameters:\n    watchdog:\n      stale_timeout_s: 500.0\n")
+    out = subprocess.run([sys.executable, "-m", "baja_sim.cli.main", "graph", "run", "--duration", "1",
+                          "--bag", str(tmp_path / "bag"), "--params-file", str(bad)],
+                         capture_output=True, text=True, timeout=150, env=ros_env())
+    errors = [ln for ln in out.stderr.splitlines() if "error" in ln]
+    assert out.returncode != 0 and len(errors) == 1, out.stderr[-3000:]
+    assert errors[0].startswith("baja graph: error: graph: /damper_controller: configure failed: "), errors
+    assert "watchdog.stale_timeout_s" in errors[0] and "500.0" in errors[0] and "out of range" in errors[0], errors
+    assert "Traceback" not in out.stderr
