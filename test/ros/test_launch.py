@@ -192,15 +192,18 @@ def test_namespace_and_log_level_reach_every_node(launches, tmp_path: Path) -> N
     proc, log = launches(VEHICLE_LAUNCH, "record:=false", f"can_params:={can}", "namespace:=car7", "log_level:=warn")
     wait_for(log, "lifecycle_manager: /car7/damper_driver active", 120, proc)
     text = wait_for(log, "lifecycle_manager: /car7/damper_controller active", 120, proc)
+    topics = ("control/damper_current", "control/force_demand", "damper/feedback", "control/damper_status")
     lister = subprocess.run([sys.executable, "-c", (
-        "import json, time, rclpy\n"
-        "rclpy.init(); n = rclpy.create_node('topic_lister'); end = time.monotonic() + 20\n"
+        "import json, sys, time, rclpy\n"
+        "want = set(sys.argv[1:])\n"
+        "rclpy.init(); n = rclpy.create_node('topic_lister'); end = time.monotonic() + 30\n"
         "while time.monotonic() < end:\n"
         "    rclpy.spin_once(n, timeout_sec=0.2); names = [t for t, _ in n.get_topic_names_and_types()]\n"
-        "    if '/car7/damper/feedback' in names and '/car7/control/damper_current' in names: break\n"
-        "print(json.dumps(sorted(names)))\n")], capture_output=True, text=True, timeout=60, env=ros_env())
+        "    if want <= set(names): break\n"
+        "print(json.dumps(sorted(names)))\n"), *(f"/car7/{t}" for t in topics)],
+        capture_output=True, text=True, timeout=60, env=ros_env())
     names = json.loads(lister.stdout.strip().splitlines()[-1])
-    for topic in ("control/damper_current", "control/force_demand", "damper/feedback", "control/damper_status"):
+    for topic in topics:
         assert f"/car7/{topic}" in names and f"/{topic}" not in names, (topic, names)
     # log_level:=warn: the nodes' INFO lines (their "ready" and "configured") are not printed
     assert "[INFO] [" not in "".join(ln for ln in text.splitlines() if "car7.damper" in ln), text[-3000:]
