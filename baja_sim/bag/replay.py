@@ -154,7 +154,7 @@ def replay_controller(bag: str | Path, work: str | Path | None = None, params_fi
     cleared (:mod:`baja_sim.bag.workdir`): an existing directory of the user's is
     refused unless ``force`` (then nothing in it is deleted), and never one overlapping the bag."""
     from baja_sim.bag.workdir import prepare_work_dir
-    from baja_sim.graph.bringup import NODE_MODULES
+    from baja_sim.graph.bringup import NODE_MODULES, activate_managed
     from baja_sim.testing.processes import ProcessGroup, ros_env
 
     bag = Path(bag).resolve()
@@ -185,6 +185,7 @@ def replay_controller(bag: str | Path, work: str | Path | None = None, params_fi
                 for rel in ("sensors/daq", "sensors/suspension", "sensors/accelerometers", "imu/data", "gyro/data"):
                     extra += ["-p", f"qos_overrides.{_full(rel, namespace)}.subscription.reliability:=reliable"]
             group.start(node, [*cmd, "-p", "use_sim_time:=true", *extra], env=ros_env())
+        activate_managed(("damper_controller",), python, namespace, startup_timeout_s)  # a managed node
         player_cmd = [python, "-m", "baja_sim.nodes.bag_player", "--bag", str(bag), "--out", str(out_bag),
                       "--namespace", namespace, "--sample-timeout", str(sample_timeout_s),
                       "--startup-timeout", str(startup_timeout_s)]

@@ -271,6 +271,28 @@ def node_command(run: GraphRun, node: str, files: list[Path]) -> list[str]:
     return cmd
 
 
+def activate_managed(managed: tuple[str, ...], python: str = sys.executable, namespace: str = "",
+                     timeout_s: float = 60.0) -> None:
+    """Configure, then activate the managed (lifecycle) nodes ``managed`` with
+    ``lifecycle_manager``; BajaError with the manager's one-line reason if one fails (e.g.
+    the parameter that failed validation)."""
+    import subprocess
+
+    cmd = [python, "-m", LIFECYCLE_MANAGER, *managed, "--timeout", f"{timeout_s:g}", "--ros-args", "--log-level", "warn"]
+    if namespace.strip("/"):
+        cmd += ["-r", f"__ns:=/{namespace.strip('/')}"]
+    try:
+        done = subprocess.run(cmd, env=ros_env(), capture_output=True, text=True, stdin=subprocess.DEVNULL,
+                              timeout=2.0 * timeout_s + 30.0)
+    except subprocess.TimeoutExpired as exc:
+        raise BajaError(f"graph: the lifecycle transitions of {list(managed)} did not finish within "
+                        f"{exc.timeout:.0f} s") from None
+    if done.returncode != 0:
+        lines = [ln for ln in done.stderr.splitlines() if ln.startswith("error:")] or done.stderr.splitlines()
+        reason = lines[-1].removeprefix("error: ") if lines else f"lifecycle_manager exit code {done.returncode}"
+        raise BajaError(f"graph: {reason}")
+
+
 def process_files(files: dict[str, list[Path]], process: str) -> list[Path]:
     """The parameter files of ``process`` (a composed process reads those of its nodes)."""
     if process in files:
@@ -306,24 +328,8 @@ class GraphProcesses:
         return proc
 
     def activate(self, managed: tuple[str, ...], progress: Callable[[str], None] = lambda s: None) -> None:
-        """Configure, then activate the managed nodes (lifecycle_manager); BajaError with the
-        manager's one-line reason if one fails (e.g. the parameter that failed validation)."""
-        import subprocess
-
-        cmd = [self.run.python, "-m", LIFECYCLE_MANAGER, *managed, "--timeout", f"{self.run.startup_timeout_s:g}",
-               "--ros-args", "--log-level", "warn"]
-        if self.run.namespace.strip("/"):
-            cmd += ["-r", f"__ns:=/{self.run.namespace.strip('/')}"]
-        try:
-            done = subprocess.run(cmd, env=ros_env(), capture_output=True, text=True, stdin=subprocess.DEVNULL,
-                                  timeout=2.0 * self.run.startup_timeout_s + 30.0)
-        except subprocess.TimeoutExpired as exc:
-            raise BajaError(f"graph: the lifecycle transitions of {list(managed)} did not finish within "
-                            f"{exc.timeout:.0f} s") from None
-        if done.returncode != 0:
-            lines = [ln for ln in done.stderr.splitlines() if ln.startswith("error:")] or done.stderr.splitlines()
-            reason = lines[-1].removeprefix("error: ") if lines else f"lifecycle_manager exit code {done.returncode}"
-            raise BajaError(f"graph: {reason}")
+        """Configure, then activate the managed nodes (see :func:`activate_managed`)."""
+        activate_managed(managed, self.run.python, self.run.namespace, self.run.startup_timeout_s)
         progress(f"configured and activated {', '.join(managed)}")
 
     def start(self, nodes: tuple[str, ...] | None = None, progress: Callable[[str], None] = lambda s: None) -> None:

@@ -67,33 +67,56 @@ class _Action:
         self.args, self.kwargs = args, kwargs
 
 
+class _Configuration(_Action):
+    def perform(self, context):  # noqa: ANN001, ANN201 - a dict of the launch arguments here
+        return context[self.args[0]]
+
+
 def _load_launch(monkeypatch, name: str):
-    """Import a launch file with stand-ins for launch / launch_ros (not installed here)
-    that record what the file builds."""
+    """Import a launch file with stand-ins for launch / launch_ros that record what the file
+    builds (the real runs: test/ros/test_launch.py, where launch_ros is installed)."""
     launch = types.ModuleType("launch")
     launch.LaunchDescription = lambda actions: list(actions)
     actions = types.ModuleType("launch.actions")
-    actions.DeclareLaunchArgument = type("DeclareLaunchArgument", (_Action,), {})
-    actions.SetEnvironmentVariable = type("SetEnvironmentVariable", (_Action,), {})
+    for kind in ("DeclareLaunchArgument", "SetEnvironmentVariable", "GroupAction", "OpaqueFunction",
+                 "RegisterEventHandler", "Shutdown"):
+        setattr(actions, kind, type(kind, (_Action,), {}))
+    events = types.ModuleType("launch.event_handlers")
+    events.OnProcessExit = type("OnProcessExit", (_Action,), {})
+    events.OnProcessStart = type("OnProcessStart", (_Action,), {})
     conditions = types.ModuleType("launch.conditions")
     conditions.IfCondition = type("IfCondition", (_Action,), {})
     conditions.UnlessCondition = type("UnlessCondition", (_Action,), {})
     subs = types.ModuleType("launch.substitutions")
-    subs.LaunchConfiguration = type("LaunchConfiguration", (_Action,), {})
+    subs.LaunchConfiguration = type("LaunchConfiguration", (_Configuration,), {})
     subs.PythonExpression = type("PythonExpression", (_Action,), {})
     subs.EnvironmentVariable = type("EnvironmentVariable", (_Action,), {})
     ros = types.ModuleType("launch_ros")
     ros_actions = types.ModuleType("launch_ros.actions")
     ros_actions.Node = type("Node", (_Action,), {})
+    ros_actions.PushRosNamespace = type("PushRosNamespace", (_Action,), {})
     ament = types.ModuleType("ament_index_python")
     ament_pk = types.ModuleType("ament_index_python.packages")
     ament_pk.get_package_share_directory = lambda pkg: str(REPO)
-    for mod in (launch, actions, conditions, subs, ros, ros_actions, ament, ament_pk):
+    for mod in (launch, actions, events, conditions, subs, ros, ros_actions, ament, ament_pk):
         monkeypatch.setitem(sys.modules, mod.__name__, mod)
+    monkeypatch.delitem(sys.modules, "baja_common", raising=False)  # the launch files' shared part, on the stand-ins
     spec = importlib.util.spec_from_file_location(f"_launch_{name}", REPO / "launch" / name)
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module.generate_launch_description()
+
+
+def _flat(actions: list, arguments: dict[str, str] | None = None) -> list:
+    """Every action, the groups' and (evaluated with ``arguments``) the opaque functions' too."""
+    out = []
+    for a in actions:
+        out.append(a)
+        if type(a).__name__ == "GroupAction":
+            out += _flat(a.args[0], arguments)
+        elif type(a).__name__ == "OpaqueFunction" and arguments is not None:
+            out += _flat(a.kwargs["function"](arguments, *a.kwargs.get("args", [])), arguments)
+    return out
 
 
 @pytest.mark.parametrize("name", ["baja_sim.launch.py", "baja_vehicle.launch.py"])
@@ -107,22 +130,23 @@ def test_launch_files_set_localhost_unless_a_range_is_named(monkeypatch, name: s
     kinds = [type(a).__name__ for a in actions]
     sets = [a for a in actions if type(a).__name__ == "SetEnvironmentVariable"]
     assert [a.args or (a.kwargs.get("name"), a.kwargs.get("value")) for a in sets] == [(KEY, expected)]
-    assert kinds.index("SetEnvironmentVariable") < kinds.index("Node")  # before any node starts
+    assert kinds[0] == "SetEnvironmentVariable"  # before any node starts
 
 
 def test_launch_files_run_the_composed_control_stack(monkeypatch) -> None:
-    """The car's launch file starts the controllers composed (one process); the simulated
-    graph's does so by default (``composed:=true``), the standalone pair only otherwise."""
+    """The car's launch file starts the controllers composed (one process) and the damper
+    driver; the simulated graph's does so by default (``composed:=true``), the standalone
+    pair only otherwise."""
     monkeypatch.setenv(KEY, "LOCALHOST")
-    car = [a for a in _load_launch(monkeypatch, "baja_vehicle.launch.py") if type(a).__name__ == "Node"]
-    assert sorted(a.kwargs["executable"] for a in car) == ["control_stack", "recorder"]
+    car = [a for a in _flat(_load_launch(monkeypatch, "baja_vehicle.launch.py")) if type(a).__name__ == "Node"]
+    assert sorted(a.kwargs["executable"] for a in car) == ["control_stack", "damper_driver", "recorder"]
     stack = next(a for a in car if a.kwargs["executable"] == "control_stack")
     assert "name" not in stack.kwargs  # a name remap would rename both of its nodes
-    sim = [a for a in _load_launch(monkeypatch, "baja_sim.launch.py") if type(a).__name__ == "Node"]
-    by_exe = {a.kwargs["executable"]: a for a in sim}
-    assert type(by_exe["control_stack"].kwargs["condition"]).__name__ == "IfCondition"
-    for exe in ("system_controller", "damper_controller"):
-        assert type(by_exe[exe].kwargs["condition"]).__name__ == "UnlessCondition"
+    top = _load_launch(monkeypatch, "baja_sim.launch.py")
     args = {a.args[0] if a.args else a.kwargs.get("name"): a.kwargs.get("default_value")
-            for a in _load_launch(monkeypatch, "baja_sim.launch.py") if type(a).__name__ == "DeclareLaunchArgument"}
+            for a in top if type(a).__name__ == "DeclareLaunchArgument"}
     assert args["composed"] == "true"
+    for composed, controllers in (("true", ["control_stack"]), ("false", ["damper_controller", "system_controller"])):
+        values = {**args, "composed": composed, "namespace": ""}
+        sim = [a.kwargs["executable"] for a in _flat(top, values) if type(a).__name__ == "Node"]
+        assert [e for e in sim if e in ("control_stack", "damper_controller", "system_controller")] == controllers
