@@ -22,6 +22,7 @@ NODES: dict[str, str] = {
     "damper_driver_sim": "baja_sim.nodes.damper_driver_sim:main",
     "live_view": "baja_control.nodes.live_view:main",
     "daq_bridge": "baja_control.nodes.daq_bridge:main",
+    "lifecycle_manager": "baja_control.nodes.lifecycle_manager:main",
 }
 
 setup(

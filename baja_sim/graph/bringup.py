@@ -3,7 +3,9 @@
 :func:`run_graph` writes the run's parameter overrides (from the command line)
 and a derived vehicle file, starts recorder, damper controller, system
 controller, sensor emulator and finally the simulator (each with
-``--ros-args --params-file ...``), waits for the simulator to finish its
+``--ros-args --params-file ...``), configures and activates the managed
+(lifecycle) nodes with ``lifecycle_manager`` before the simulator starts (a node
+that fails to configure ends the run with its one-line reason), waits for the simulator to finish its
 scenario, stops the others with SIGINT (then SIGTERM, SIGKILL, each bounded),
 and checks that the bag is closed and readable. The run's parameter files and
 node logs are copied into ``<bag>/run/`` so a bag documents how it was made.
@@ -39,6 +41,10 @@ NODE_MODULES: dict[str, str] = {
     "sensor_emulator": "baja_sim.nodes.sensor_emulator",
     "vehicle_simulator": "baja_sim.nodes.vehicle_simulator",
 }
+#: The module that drives managed nodes through their transitions (``lifecycle_manager``).
+LIFECYCLE_MANAGER = "baja_control.nodes.lifecycle_manager"
+#: The managed (lifecycle) nodes each process runs: configured and activated after start.
+MANAGED_NODES = {"control_stack": ("damper_controller",), "damper_controller": ("damper_controller",)}
 #: Start order (consumers first, the simulator, which paces everything, last), with the
 #: controllers composed in one process (the default) or each in its own.
 COMPOSED_ORDER = ("recorder", "control_stack", "sensor_emulator", "vehicle_simulator")
@@ -264,6 +270,28 @@ def node_command(run: GraphRun, node: str, files: list[Path]) -> list[str]:
     return cmd
 
 
+def activate_managed(managed: tuple[str, ...], python: str = sys.executable, namespace: str = "",
+                     timeout_s: float = 60.0) -> None:
+    """Configure, then activate the managed (lifecycle) nodes ``managed`` with
+    ``lifecycle_manager``; BajaError with the manager's one-line reason if one fails (e.g.
+    the parameter that failed validation)."""
+    import subprocess
+
+    cmd = [python, "-m", LIFECYCLE_MANAGER, *managed, "--timeout", f"{timeout_s:g}", "--ros-args", "--log-level", "warn"]
+    if namespace.strip("/"):
+        cmd += ["-r", f"__ns:=/{namespace.strip('/')}"]
+    try:
+        done = subprocess.run(cmd, env=ros_env(), capture_output=True, text=True, stdin=subprocess.DEVNULL,
+                              timeout=2.0 * timeout_s + 30.0)
+    except subprocess.TimeoutExpired as exc:
+        raise BajaError(f"graph: the lifecycle transitions of {list(managed)} did not finish within "
+                        f"{exc.timeout:.0f} s") from None
+    if done.returncode != 0:
+        lines = [ln for ln in done.stderr.splitlines() if ln.startswith("error:")] or done.stderr.splitlines()
+        reason = lines[-1].removeprefix("error: ") if lines else f"lifecycle_manager exit code {done.returncode}"
+        raise BajaError(f"graph: {reason}")
+
+
 def process_files(files: dict[str, list[Path]], process: str) -> list[Path]:
     """The parameter files of ``process`` (a composed process reads those of its nodes)."""
     if process in files:
@@ -289,16 +317,33 @@ class GraphProcesses:
         self.group = ProcessGroup(run_dir / "logs")
         self.procs: dict[str, Any] = {}
 
-    def start_node(self, node: str, log_name: str | None = None):  # -> subprocess.Popen
+    def start_node(self, node: str, log_name: str | None = None, activate: bool = True):  # -> subprocess.Popen
+        """Start one process; its managed nodes are configured and activated unless not ``activate``."""
         proc = self.group.start(log_name or node, node_command(self.run, node, process_files(self.files, node)),
                                 env=ros_env())
         self.procs[node] = proc
+        if activate and node in MANAGED_NODES:
+            self.activate(MANAGED_NODES[node])
         return proc
 
+    def activate(self, managed: tuple[str, ...], progress: Callable[[str], None] = lambda s: None) -> None:
+        """Configure, then activate the managed nodes (see :func:`activate_managed`)."""
+        activate_managed(managed, self.run.python, self.run.namespace, self.run.startup_timeout_s)
+        progress(f"configured and activated {', '.join(managed)}")
+
     def start(self, nodes: tuple[str, ...] | None = None, progress: Callable[[str], None] = lambda s: None) -> None:
+        """Start ``nodes`` (default: the run's processes) in order; the managed nodes among them
+        are configured and activated before the simulator starts (or after the last node)."""
+        managed: list[str] = []
         for node in (self.run.processes if nodes is None else nodes):
-            proc = self.start_node(node)
+            if node == "vehicle_simulator" and managed:
+                self.activate(tuple(managed), progress)
+                managed = []
+            proc = self.start_node(node, activate=False)
+            managed += [m for m in MANAGED_NODES.get(node, ()) if m not in managed]
             progress(f"started {node} (pid {proc.pid})")
+        if managed:
+            self.activate(tuple(managed), progress)
 
     def log(self, node: str) -> str:
         return self.group.log(node)
@@ -366,6 +411,31 @@ def run_graph(run: GraphRun, progress: Callable[[str], None] = lambda s: None) -
             for node, files in graph.files.items()}
     return GraphResult(bag=bag, wall_s=time.monotonic() - t0, return_codes=codes, simulator_log=sim_log, files=kept,
                        report=report)
+
+
+#: The recorder subscribes once to each of these topics (its ``required_subscribers`` count).
+RECORDED_SIM_TOPICS = ("sim/truth_block", "sim/state", "sensors/daq", "sensors/suspension", "sensors/accelerometers",
+                       "imu/data", "gyro/data", "sensors/extra", "control/force_demand", "control/damper_current")
+
+
+def required_subscribers(sim_files: list[Path], record: bool, namespace: str = "") -> list[str]:
+    """The simulator's ``required_subscribers`` of a run with or without the recorder.
+
+    The parameter files' list counts the recorder among the subscribers of every recorded
+    topic; without a recorder the simulator would wait its whole ``startup_timeout_s`` for a
+    subscriber that never comes (and then start anyway). Without it each count is one less,
+    and a topic only the recorder takes is not waited for."""
+    from baja_sim.graph.node_params import VehicleSimulatorParams
+    from baja_control.params.loader import load_params_files
+
+    files: list[str | Path] = list(sim_files)
+    params = load_params_files(files, VehicleSimulatorParams, "vehicle_simulator", namespace.strip("/"))
+    out = []
+    for topic, count in params.sim.required():
+        count -= 0 if record or topic not in RECORDED_SIM_TOPICS else 1
+        if count > 0:
+            out.append(f"{topic}:{count}")
+    return out
 
 
 def _scenario_duration(sim_files: list[Path], namespace: str = "") -> float:
