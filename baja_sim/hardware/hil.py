@@ -194,7 +194,7 @@ def run_hil(bag: str | Path, work: str | Path | None = None, stop_after_s: float
     from baja_sim.bag.measured import load_measured
     from baja_sim.bag.replay import _param_files
     from baja_sim.bag.workdir import prepare_work_dir
-    from baja_sim.graph.bringup import NODE_MODULES, process_files
+    from baja_sim.graph.bringup import NODE_MODULES, activate_managed, process_files
     from baja_sim.hardware.hil_rig import cpu_seconds
     from baja_sim.testing.processes import ProcessGroup, ros_env
 
@@ -228,6 +228,8 @@ def run_hil(bag: str | Path, work: str | Path | None = None, stop_after_s: float
     t0 = time.monotonic()
     try:
         stack = group.start("control_stack", stack_cmd, env=ros_env())
+        # the managed damper controller: configured and activated as on the car, before any frame
+        activate_managed(("damper_controller",), python=python, namespace=namespace, timeout_s=startup_timeout_s)
         rig_cmd = [python, "-m", "baja_sim.hardware.hil_rig", "--bag", str(bag), "--out", str(record_path),
                    "--namespace", namespace, "--tail-s", str(tail_s), "--start-timeout-s", str(startup_timeout_s),
                    "--watch-pid", str(stack.pid)]

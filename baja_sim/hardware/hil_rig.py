@@ -39,6 +39,7 @@ from typing import Any
 
 from rclpy.node import Node
 
+from baja_control.errors import BajaError
 from baja_control.atomic import write_text_atomic
 from baja_control.nodes.damper_driver import DamperDriverNode
 from baja_control.nodes.daq_bridge import DaqBridgeNode
@@ -84,9 +85,12 @@ class _HilDamperDriverNode(DamperDriverNode):
     """The car's damper driver on the in-process bus, its frames tapped."""
 
     bus_interface = "virtual"
+    tap: CommandTap
 
-    def __init__(self) -> None:
-        super().__init__()
+    def _configure(self) -> None:
+        super()._configure()
+        if self.bus is None:  # the in-process bus always opens; anything else is a rig fault
+            raise BajaError(f"hil: the damper driver's bus {self.bus_label} did not open")
         self.tap = CommandTap(self.bus, self.driver)
         self.bus = self.tap
         self.driver.set_bus(self.tap)
@@ -100,10 +104,16 @@ class _HilDamperDriverNode(DamperDriverNode):
 
 
 def start_damper_driver() -> _HilDamperDriverNode:
-    """The car's damper_driver, started as it starts today: a plain node that commands from
-    its construction. (When it becomes a lifecycle node, configure and activate it here:
-    this is the one place the rig starts it.)"""
-    return _HilDamperDriverNode()
+    """The car's damper_driver, brought up as on the car: configured (bus, DBC, core), then
+    activated (commanding). BajaError if a transition fails (the node logged why)."""
+    from rclpy.lifecycle import TransitionCallbackReturn
+
+    node = _HilDamperDriverNode()
+    for name, step in (("configure", node.trigger_configure), ("activate", node.trigger_activate)):
+        if step() != TransitionCallbackReturn.SUCCESS:
+            node.destroy_node()
+            raise BajaError(f"hil: the damper driver failed to {name} (see its log line above)")
+    return node
 
 
 class _HilBridgeNode(DaqBridgeNode):
