@@ -20,8 +20,10 @@ def write_text_atomic(path: str | Path, text: str, force: bool = False, option: 
     path = Path(path)
     if path.exists() and (not force or path.is_dir()):
         kind = "a directory" if path.is_dir() else "a file"
-        raise ConfigError(f"{option}: '{path}' already exists ({kind} this command did not write); "
-                          "expected a new file name, or --force to replace the file")
+        raise ConfigError(
+            f"{option}: '{path}' already exists ({kind} this command did not write); "
+            "expected a new file name, or --force to replace the file"
+        )
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:

@@ -68,7 +68,8 @@ class StrictLoader(_BASE_LOADER):  # type: ignore[misc]  # subclass of a base ch
         text = self.construct_scalar(node)
         if INT_RE.match(text) is None:
             raise yaml.constructor.ConstructorError(
-                None, None, f"{brief(text)} is not a decimal integer (ASCII digits)", node.start_mark)
+                None, None, f"{brief(text)} is not a decimal integer (ASCII digits)", node.start_mark
+            )
         return int(text)
 
     def construct_yaml_float(self, node: yaml.ScalarNode) -> float:
@@ -78,7 +79,8 @@ class StrictLoader(_BASE_LOADER):  # type: ignore[misc]  # subclass of a base ch
             return sign * _SPECIAL_FLOATS[text.lstrip("+-").lower()]
         if FLOAT_RE.match(text) is None:
             raise yaml.constructor.ConstructorError(
-                None, None, f"{brief(text)} is not a decimal number (ASCII digits)", node.start_mark)
+                None, None, f"{brief(text)} is not a decimal number (ASCII digits)", node.start_mark
+            )
         return float(text)
 
 
@@ -86,7 +88,8 @@ StrictLoader.add_constructor(_INT_TAG, StrictLoader.construct_yaml_int)
 StrictLoader.add_constructor(_FLOAT_TAG, StrictLoader.construct_yaml_float)
 StrictLoader.add_implicit_resolver(_INT_TAG, INT_RE, list("-+0123456789"))
 StrictLoader.add_implicit_resolver(
-    _FLOAT_TAG, re.compile(f"(?:{FLOAT_RE.pattern})|(?:{_SPECIAL_FLOAT_RE.pattern})"), list("-+0123456789."))
+    _FLOAT_TAG, re.compile(f"(?:{FLOAT_RE.pattern})|(?:{_SPECIAL_FLOAT_RE.pattern})"), list("-+0123456789.")
+)
 
 
 def _where(origin: str, mark: Any) -> str:
@@ -102,8 +105,10 @@ def _scan(text: str, origin: str, limits: YamlLimits, error: type[BajaError]) ->
     for event in yaml.parse(text, Loader=StrictLoader):
         if isinstance(event, yaml.AliasEvent):
             if any(event.anchor == a for a, _ in open_):
-                raise error(f"{_where(origin, event.start_mark)}: alias *{brief(event.anchor, 40)} refers to a "
-                            "node that contains it; expected a document without cycles")
+                raise error(
+                    f"{_where(origin, event.start_mark)}: alias *{brief(event.anchor, 40)} refers to a "
+                    "node that contains it; expected a document without cycles"
+                )
             total += sizes.get(event.anchor or "", 1)  # an unknown anchor is the composer's error
         elif isinstance(event, (yaml.ScalarEvent, yaml.SequenceStartEvent, yaml.MappingStartEvent)):
             total += 1
@@ -113,8 +118,10 @@ def _scan(text: str, origin: str, limits: YamlLimits, error: type[BajaError]) ->
             else:
                 depth += 1
                 if depth > limits.max_depth:
-                    raise error(f"{_where(origin, event.start_mark)}: nesting deeper than {limits.max_depth} "
-                                "levels; expected a flat configuration (at most a few levels of mappings)")
+                    raise error(
+                        f"{_where(origin, event.start_mark)}: nesting deeper than {limits.max_depth} "
+                        "levels; expected a flat configuration (at most a few levels of mappings)"
+                    )
                 open_.append((event.anchor, total - 1))
         elif isinstance(event, (yaml.SequenceEndEvent, yaml.MappingEndEvent)):
             depth -= 1
@@ -124,13 +131,16 @@ def _scan(text: str, origin: str, limits: YamlLimits, error: type[BajaError]) ->
         else:
             continue
         if total > limits.max_nodes:
-            raise error(f"{_where(origin, event.start_mark)}: more than {limits.max_nodes} YAML nodes "
-                        "(counting each alias as the nodes it repeats); expected a small configuration "
-                        "document (an alias bomb?)")
+            raise error(
+                f"{_where(origin, event.start_mark)}: more than {limits.max_nodes} YAML nodes "
+                "(counting each alias as the nodes it repeats); expected a small configuration "
+                "document (an alias bomb?)"
+            )
 
 
-def load_text(text: str | bytes, origin: str, limits: YamlLimits = DEFAULT_LIMITS,
-              error: type[BajaError] = ConfigError) -> Any:
+def load_text(
+    text: str | bytes, origin: str, limits: YamlLimits = DEFAULT_LIMITS, error: type[BajaError] = ConfigError
+) -> Any:
     """Parse one YAML document within ``limits``; ``origin`` names it in errors."""
     if isinstance(text, (bytes, bytearray)):
         if len(text) > limits.max_bytes:
@@ -140,14 +150,16 @@ def load_text(text: str | bytes, origin: str, limits: YamlLimits = DEFAULT_LIMIT
             text = raw.decode("utf-8")
         except UnicodeDecodeError as exc:
             line = raw[: exc.start].count(b"\n") + 1
-            raise error(f"{origin}: line {line}: byte {exc.start} (0x{raw[exc.start]:02x}) is not UTF-8; "
-                        "expected a UTF-8 text file") from None
+            raise error(
+                f"{origin}: line {line}: byte {exc.start} (0x{raw[exc.start]:02x}) is not UTF-8; "
+                "expected a UTF-8 text file"
+            ) from None
     elif len(text) > limits.max_bytes:
         raise error(f"{origin}: {len(text)} characters; expected a YAML text of at most {limits.max_bytes}")
     text = text.removeprefix("\ufeff")
     try:
         _scan(text, origin, limits, error)
-        return yaml.load(text, Loader=StrictLoader)  # noqa: S506 - StrictLoader is a SafeLoader
+        return yaml.load(text, Loader=StrictLoader)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None) or getattr(exc, "context_mark", None)
         problem = getattr(exc, "problem", None) or getattr(exc, "context", None) or type(exc).__name__
@@ -156,8 +168,13 @@ def load_text(text: str | bytes, origin: str, limits: YamlLimits = DEFAULT_LIMIT
         raise error(f"{origin}: nesting too deep; expected at most {limits.max_depth} levels") from None
 
 
-def load_file(path: str | Path, what: str = "YAML file", limits: YamlLimits = DEFAULT_LIMITS,
-              error: type[BajaError] = ConfigError, origin: str | None = None) -> Any:
+def load_file(
+    path: str | Path,
+    what: str = "YAML file",
+    limits: YamlLimits = DEFAULT_LIMITS,
+    error: type[BajaError] = ConfigError,
+    origin: str | None = None,
+) -> Any:
     """Read and parse ``path`` within ``limits``; errors start with ``origin``
     (default ``<what> '<path>'``)."""
     path = Path(path)

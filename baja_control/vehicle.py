@@ -15,9 +15,9 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
+from itertools import pairwise
 from pathlib import Path
 from typing import Any
-from itertools import pairwise
 
 import numpy as np
 
@@ -35,29 +35,40 @@ class MassParams(Params):
     """Sprung and unsprung masses and the sprung-mass inertia about its CoM."""
 
     sprung_mass_kg: float = param(
-        251.71, unit="kg", lo=50.0, hi=1000.0,
-        source="seed Table 4-1 (includes driver and test equipment)")
+        251.71, unit="kg", lo=50.0, hi=1000.0, source="seed Table 4-1 (includes driver and test equipment)"
+    )
     cg_from_front_pivot_m: float = param(
-        0.6096, unit="m", lo=0.0, hi=3.0,
-        source="seed Table 4-1: CoM along the length from the tilt-test front pivot R")
+        0.6096, unit="m", lo=0.0, hi=3.0, source="seed Table 4-1: CoM along the length from the tilt-test front pivot R"
+    )
     cg_height_m: float = param(
-        0.3851, unit="m", lo=0.05, hi=1.5,
-        source="seed Table 4-1 (+-15 mm, Ch. 4.2.1), above ground")
+        0.3851, unit="m", lo=0.05, hi=1.5, source="seed Table 4-1 (+-15 mm, Ch. 4.2.1), above ground"
+    )
     roll_inertia_kgm2: float = param(53.75, unit="kg m^2", lo=1.0, hi=1000.0, source="seed eq. 54")
     pitch_inertia_kgm2: float = param(90.58, unit="kg m^2", lo=1.0, hi=1000.0, source="seed eq. 55")
     yaw_inertia_kgm2: float = param(69.16, unit="kg m^2", lo=1.0, hi=1000.0, source="seed eq. 56")
     unsprung_mass_front_kg: float = param(
-        12.0, unit="kg", lo=1.0, hi=100.0,
+        12.0,
+        unit="kg",
+        lo=1.0,
+        hi=100.0,
         source="assumption: total about 300 kg (seed Ch. 4.2.4: 0.7358 kN per tyre) "
-               "less the 251.71 kg sprung mass leaves about 48 kg for four corners")
+        "less the 251.71 kg sprung mass leaves about 48 kg for four corners",
+    )
     unsprung_mass_rear_kg: float = param(
-        12.0, unit="kg", lo=1.0, hi=100.0,
-        source="assumption: as the front (hub-reduction gearbox offsets lighter uprights)")
+        12.0,
+        unit="kg",
+        lo=1.0,
+        hi=100.0,
+        source="assumption: as the front (hub-reduction gearbox offsets lighter uprights)",
+    )
     wheel_spin_inertia_kgm2: float = param(
-        0.35, unit="kg m^2", lo=0.01, hi=10.0,
+        0.35,
+        unit="kg m^2",
+        lo=0.01,
+        hi=10.0,
         source="assumption: 21x7-10 tyre on a 10 in rim, about 6 kg at a 0.24 m radius of "
-               "gyration (front wheel spin DOF; the rear axle speed is prescribed)")
-
+        "gyration (front wheel spin DOF; the rear axle speed is prescribed)",
+    )
 
 
 @dataclass(frozen=True)
@@ -66,23 +77,38 @@ class MrDamperLimits(Params):
     limit (the damper controller's clamp and thermal budget, the plant's current clip and
     the ideal plant's force saturation all read this group)."""
 
-    max_current_a: float = param(2.0, unit="A", lo=0.0, hi=5.0, source="seed Ch. 3.1: 2 A intermittent; Ch. 5.2.3 clamp [0, 2 A]")
+    max_current_a: float = param(
+        2.0, unit="A", lo=0.0, hi=5.0, source="seed Ch. 3.1: 2 A intermittent; Ch. 5.2.3 clamp [0, 2 A]"
+    )
     continuous_current_a: float = param(1.0, unit="A", lo=0.0, hi=5.0, source="seed Ch. 3.1: 1 A continuous")
     coil_resistance_cold_ohm: float = param(5.0, unit="ohm", lo=0.1, hi=100.0, source="seed Ch. 3.1: 5 ohm ambient")
     coil_resistance_hot_ohm: float = param(7.0, unit="ohm", lo=0.1, hi=100.0, source="seed Ch. 3.1: 7 ohm at 71 degC")
     supply_voltage_v: float = param(12.0, unit="V", lo=0.0, hi=60.0, source="seed Ch. 3.1: 12 V DC")
     response_time_s: float = param(0.015, unit="s", lo=0.0, hi=1.0, source="seed Ch. 3.1: < 15 ms")
-    ambient_temperature_c: float = param(25.0, unit="degC", lo=-40.0, hi=70.0, source="assumption: ambient at which 5 ohm holds")
-    hot_temperature_c: float = param(71.0, unit="degC", lo=0.0, hi=200.0, source="seed Ch. 3.1: 71 degC maximum operating temperature")
+    ambient_temperature_c: float = param(
+        25.0, unit="degC", lo=-40.0, hi=70.0, source="assumption: ambient at which 5 ohm holds"
+    )
+    hot_temperature_c: float = param(
+        71.0, unit="degC", lo=0.0, hi=200.0, source="seed Ch. 3.1: 71 degC maximum operating temperature"
+    )
     thermal_time_constant_s: float = param(
-        30.0, unit="s", lo=0.1, hi=3600.0,
+        30.0,
+        unit="s",
+        lo=0.1,
+        hi=3600.0,
         source="assumption: coil thermal time constant of a 0.92 kg damper; with it 2 A "
-               "is allowed for 0.29 tau = 8.6 s from cold before the 1 A continuous "
-               "rating holds (seed gives no duty cycle for 'intermittent')")
+        "is allowed for 0.29 tau = 8.6 s from cold before the 1 A continuous "
+        "rating holds (seed gives no duty cycle for 'intermittent')",
+    )
     force_limits_n: tuple[float, ...] = param(
-        (-2600.0, 2300.0), unit="N", lo=-1.0e5, hi=1.0e5, length=2,
+        (-2600.0, 2300.0),
+        unit="N",
+        lo=-1.0e5,
+        hi=1.0e5,
+        length=2,
         source="seed Ch. 5.3.3.2: the damper force saturates at -2.6 kN / +2.3 kN (compression, "
-               "tension); the ideal plant delivers demands clipped to it (seed Ch. 5.2.3)")
+        "tension); the ideal plant delivers demands clipped to it (seed Ch. 5.2.3)",
+    )
 
     def validate(self) -> None:
         if self.continuous_current_a > self.max_current_a:
@@ -93,16 +119,19 @@ class MrDamperLimits(Params):
         if self.coil_resistance_hot_ohm < self.coil_resistance_cold_ohm:
             raise ConfigError(
                 f"key 'coil_resistance_hot_ohm': value {self.coil_resistance_hot_ohm!r} is below "
-                f"coil_resistance_cold_ohm = {self.coil_resistance_cold_ohm!r}; expected hot >= cold [ohm]")
+                f"coil_resistance_cold_ohm = {self.coil_resistance_cold_ohm!r}; expected hot >= cold [ohm]"
+            )
         if self.hot_temperature_c <= self.ambient_temperature_c:
             raise ConfigError(
                 f"key 'hot_temperature_c': value {self.hot_temperature_c!r} must exceed "
-                f"ambient_temperature_c = {self.ambient_temperature_c!r} [degC]")
+                f"ambient_temperature_c = {self.ambient_temperature_c!r} [degC]"
+            )
         lo, hi = self.force_limits_n
         if not (lo < 0.0 < hi):
             raise ConfigError(
                 f"key 'force_limits_n': value {list(self.force_limits_n)!r}; expected [compression < 0, "
-                "tension > 0] [N]")
+                "tension > 0] [N]"
+            )
 
 
 @dataclass(frozen=True)
@@ -110,17 +139,29 @@ class GeometryParams(Params):
     """Wheel positions. The seed gives the track and the CoM, not the wheelbase."""
 
     wheelbase_m: float = param(
-        1.60, unit="m", lo=0.8, hi=3.0,
+        1.60,
+        unit="m",
+        lo=0.8,
+        hi=3.0,
         source="assumption: SAE Baja range 1.4-1.7 m; with the steering ratio below it "
-               "reproduces the seed's 62 deg/s lane-change yaw rate (r = V delta / L at 25 km/h, "
-               "20 mm rack)")
+        "reproduces the seed's 62 deg/s lane-change yaw rate (r = V delta / L at 25 km/h, "
+        "20 mm rack)",
+    )
     front_axle_from_front_pivot_m: float = param(
-        0.0, unit="m", lo=-1.0, hi=1.0,
+        0.0,
+        unit="m",
+        lo=-1.0,
+        hi=1.0,
         source="assumption: the tilt-test pivot R (seed Fig. 4-3) is on the front axle line, so "
-               "the CoM is 0.6096 m behind the front axle (62 % front static load; consistent "
-               "with the lower rear pre-charge, 5 vs 6 bar)")
-    track_front_m: float = param(1.35, unit="m", lo=0.5, hi=2.5, source="seed Ch. 4.4.2: bumps one track width (1.35 m) apart")
-    track_rear_m: float = param(1.35, unit="m", lo=0.5, hi=2.5, source="assumption: as the front (seed gives one track width)")
+        "the CoM is 0.6096 m behind the front axle (62 % front static load; consistent "
+        "with the lower rear pre-charge, 5 vs 6 bar)",
+    )
+    track_front_m: float = param(
+        1.35, unit="m", lo=0.5, hi=2.5, source="seed Ch. 4.4.2: bumps one track width (1.35 m) apart"
+    )
+    track_rear_m: float = param(
+        1.35, unit="m", lo=0.5, hi=2.5, source="assumption: as the front (seed gives one track width)"
+    )
 
 
 @dataclass(frozen=True)
@@ -132,39 +173,67 @@ class InstallationParams(Params):
     """
 
     unit_lever_ratio_front: float = param(
-        0.64, unit="1", lo=0.05, hi=2.0,
+        0.64,
+        unit="1",
+        lo=0.05,
+        hi=2.0,
         source="assumption: chosen so the static unit compression is 0.055 m (30 % sag of the "
-               "0.18 m stroke) under the front corner load; with 25 deg: ratio 0.580")
+        "0.18 m stroke) under the front corner load; with 25 deg: ratio 0.580",
+    )
     unit_inclination_front_deg: float = param(
-        25.0, unit="deg", lo=0.0, hi=80.0,
-        source="assumption: inclined unit between upper wishbone and body (seed Fig. 4-1, 4-26)")
+        25.0,
+        unit="deg",
+        lo=0.0,
+        hi=80.0,
+        source="assumption: inclined unit between upper wishbone and body (seed Fig. 4-1, 4-26)",
+    )
     unit_lever_ratio_rear: float = param(
-        0.495, unit="1", lo=0.05, hi=2.0,
+        0.495,
+        unit="1",
+        lo=0.05,
+        hi=2.0,
         source="assumption: as the front, static compression 0.055 m under the rear corner "
-               "load; with 30 deg: ratio 0.429. Check: droop to the rebound stop is then 22 mm "
-               "at the MR damper, the seed measured ~24 mm (Ch. 5.3.1, Fig. 5-14)")
+        "load; with 30 deg: ratio 0.429. Check: droop to the rebound stop is then 22 mm "
+        "at the MR damper, the seed measured ~24 mm (Ch. 5.3.1, Fig. 5-14)",
+    )
     unit_inclination_rear_deg: float = param(
-        30.0, unit="deg", lo=0.0, hi=80.0,
-        source="assumption: inclined unit between lower wishbone and body (seed Ch. 4.3)")
+        30.0,
+        unit="deg",
+        lo=0.0,
+        hi=80.0,
+        source="assumption: inclined unit between lower wishbone and body (seed Ch. 4.3)",
+    )
     mr_lever_ratio_front: float = param(
-        0.247, unit="1", lo=0.01, hi=2.0,
+        0.247,
+        unit="1",
+        lo=0.01,
+        hi=2.0,
         source="assumption: MR installation ratio 0.4 x the unit's, so the 73 mm MR stroke "
-               "spans the 180 mm unit stroke (seed Ch. 3.1, Ch. 4.5: ~70 mm measured at the MR "
-               "damper positions vs 180 mm); with 20 deg: ratio 0.232")
-    mr_inclination_front_deg: float = param(20.0, unit="deg", lo=0.0, hi=80.0, source="assumption: MR damper inclined (seed Ch. 5.1)")
+        "spans the 180 mm unit stroke (seed Ch. 3.1, Ch. 4.5: ~70 mm measured at the MR "
+        "damper positions vs 180 mm); with 20 deg: ratio 0.232",
+    )
+    mr_inclination_front_deg: float = param(
+        20.0, unit="deg", lo=0.0, hi=80.0, source="assumption: MR damper inclined (seed Ch. 5.1)"
+    )
     mr_lever_ratio_rear: float = param(
-        0.1825, unit="1", lo=0.01, hi=2.0,
-        source="assumption: 0.4 x the rear unit ratio, as the front; with 20 deg: ratio 0.171")
+        0.1825,
+        unit="1",
+        lo=0.01,
+        hi=2.0,
+        source="assumption: 0.4 x the rear unit ratio, as the front; with 20 deg: ratio 0.171",
+    )
     mr_inclination_rear_deg: float = param(20.0, unit="deg", lo=0.0, hi=80.0, source="assumption: as the front")
 
     def ratios(self) -> tuple[float, float, float, float]:
         """(unit front, unit rear, MR front, MR rear) installation ratios [1]."""
         c = math.cos
         r = math.radians
-        return (self.unit_lever_ratio_front * c(r(self.unit_inclination_front_deg)),
-                self.unit_lever_ratio_rear * c(r(self.unit_inclination_rear_deg)),
-                self.mr_lever_ratio_front * c(r(self.mr_inclination_front_deg)),
-                self.mr_lever_ratio_rear * c(r(self.mr_inclination_rear_deg)))
+        return (
+            self.unit_lever_ratio_front * c(r(self.unit_inclination_front_deg)),
+            self.unit_lever_ratio_rear * c(r(self.unit_inclination_rear_deg)),
+            self.mr_lever_ratio_front * c(r(self.mr_inclination_front_deg)),
+            self.mr_lever_ratio_rear * c(r(self.mr_inclination_rear_deg)),
+        )
 
 
 #: Velocity breakpoints of the passive damper curves [m/s], extension positive.
@@ -182,32 +251,53 @@ class PassiveDamperParams(Params):
     """
 
     velocities_mps: tuple[float, ...] = param(
-        _DAMPER_V, unit="m/s", lo=-10.0, hi=10.0, length=len(_DAMPER_V),
-        source="assumption: covers the seed's 1.005 m/s characterisation range (Ch. 4.2.3.3)")
+        _DAMPER_V,
+        unit="m/s",
+        lo=-10.0,
+        hi=10.0,
+        length=len(_DAMPER_V),
+        source="assumption: covers the seed's 1.005 m/s characterisation range (Ch. 4.2.3.3)",
+    )
     forces_front_n: tuple[float, ...] = param(
         (-1000.0, -650.0, -420.0, -250.0, -60.0, 0.0, 60.0, 400.0, 750.0, 1250.0, 2000.0),
-        unit="N", lo=-2.0e4, hi=2.0e4, length=len(_DAMPER_V),
+        unit="N",
+        lo=-2.0e4,
+        hi=2.0e4,
+        length=len(_DAMPER_V),
         source="assumption: Baja-class curve, tension positive; +-60 N seal friction at "
-               "0.02 m/s (seed Ch. 4.2.3.3 'friction around the zero velocity point')")
+        "0.02 m/s (seed Ch. 4.2.3.3 'friction around the zero velocity point')",
+    )
     forces_rear_n: tuple[float, ...] = param(
         (-1000.0, -650.0, -420.0, -250.0, -60.0, 0.0, 60.0, 400.0, 750.0, 1250.0, 2000.0),
-        unit="N", lo=-2.0e4, hi=2.0e4, length=len(_DAMPER_V),
-        source="assumption: same shape as the front (the seed says they differ but gives no curve)")
+        unit="N",
+        lo=-2.0e4,
+        hi=2.0e4,
+        length=len(_DAMPER_V),
+        source="assumption: same shape as the front (the seed says they differ but gives no curve)",
+    )
     curve_scale: float = param(
-        1.25, unit="1", lo=0.0, hi=20.0,
+        1.25,
+        unit="1",
+        lo=0.0,
+        hi=20.0,
         source="calibration: scale of the unknown curves so the passive "
-               "baseline on the measured Belgian block matches the seed (see config/vehicle.yaml)")
+        "baseline on the measured Belgian block matches the seed (see config/vehicle.yaml)",
+    )
     c_fac: float = param(
-        1.0, unit="1", lo=0.0, hi=1.0,
-        source="seed Ch. 5.1: passive damping factor (0 = no passive damping, 1 = baseline)")
+        1.0,
+        unit="1",
+        lo=0.0,
+        hi=1.0,
+        source="seed Ch. 5.1: passive damping factor (0 = no passive damping, 1 = baseline)",
+    )
 
     def validate(self) -> None:
         v = self.velocities_mps
         if any(b <= a for a, b in pairwise(v)):
             raise ConfigError(
                 f"key 'velocities_mps': value {list(v)!r} is not strictly increasing; "
-                "expected increasing velocities [m/s]")
-
+                "expected increasing velocities [m/s]"
+            )
 
 
 @dataclass(frozen=True)
@@ -219,19 +309,40 @@ class SensorMountParams(Params):
     """
 
     accel_front_middle_m: tuple[float, ...] = param(
-        (0.85, 0.0, 0.05), unit="m", lo=-3.0, hi=3.0, length=3,
-        source="assumption: nose of the frame, 0.25 m ahead of the front axle (eDAQ in the nose, seed Ch. 4.4.1)")
+        (0.85, 0.0, 0.05),
+        unit="m",
+        lo=-3.0,
+        hi=3.0,
+        length=3,
+        source="assumption: nose of the frame, 0.25 m ahead of the front axle (eDAQ in the nose, seed Ch. 4.4.1)",
+    )
     accel_rear_left_m: tuple[float, ...] = param(
-        (-0.80, 0.35, 0.10), unit="m", lo=-3.0, hi=3.0, length=3,
-        source="assumption: rear frame, left side, just ahead of the rear axle")
+        (-0.80, 0.35, 0.10),
+        unit="m",
+        lo=-3.0,
+        hi=3.0,
+        length=3,
+        source="assumption: rear frame, left side, just ahead of the rear axle",
+    )
     accel_rear_middle_m: tuple[float, ...] = param(
-        (-0.80, 0.0, 0.10), unit="m", lo=-3.0, hi=3.0, length=3,
-        source="assumption: rear frame, on the centre line, just ahead of the rear axle")
+        (-0.80, 0.0, 0.10),
+        unit="m",
+        lo=-3.0,
+        hi=3.0,
+        length=3,
+        source="assumption: rear frame, on the centre line, just ahead of the rear axle",
+    )
     gyro_m: tuple[float, ...] = param(
-        (0.0, 0.0, 0.75), unit="m", lo=-3.0, hi=3.0, length=3,
-        source="assumption: on the roof (seed Table 4-2); rates are the same anywhere on a rigid body")
+        (0.0, 0.0, 0.75),
+        unit="m",
+        lo=-3.0,
+        hi=3.0,
+        length=3,
+        source="assumption: on the roof (seed Table 4-2); rates are the same anywhere on a rigid body",
+    )
     imu_m: tuple[float, ...] = param(
-        (-0.60, 0.0, 0.20), unit="m", lo=-3.0, hi=3.0, length=3, source="assumption: rear of the body (seed Table 4-2)")
+        (-0.60, 0.0, 0.20), unit="m", lo=-3.0, hi=3.0, length=3, source="assumption: rear of the body (seed Table 4-2)"
+    )
 
 
 @dataclass(frozen=True)
@@ -281,7 +392,12 @@ class ControlGeometry:
     damper_ratio: np.ndarray  # (4,) MR damper stroke rate per wheel travel rate [1]
 
     def __post_init__(self) -> None:
-        shapes = {"body_accel_positions_m": (3, 3), "imu_position_m": (3,), "corner_positions_m": (4, 3), "damper_ratio": (4,)}
+        shapes = {
+            "body_accel_positions_m": (3, 3),
+            "imu_position_m": (3,),
+            "corner_positions_m": (4, 3),
+            "damper_ratio": (4,),
+        }
         for name, shape in shapes.items():
             arr = np.asarray(getattr(self, name), dtype=float)
             if arr.shape != shape or not np.all(np.isfinite(arr)):
@@ -291,8 +407,10 @@ class ControlGeometry:
             raise ConfigError(f"ControlGeometry.damper_ratio: {self.damper_ratio!r}; expected values > 0")
         a = self.body_accel_positions_m
         if np.linalg.matrix_rank(np.stack([a[1] - a[0], a[2] - a[0]])) < 2:
-            raise ConfigError("ControlGeometry.body_accel_positions_m: the three accelerometers are collinear; "
-                              "rigid-body kinematics needs three non-collinear points")
+            raise ConfigError(
+                "ControlGeometry.body_accel_positions_m: the three accelerometers are collinear; "
+                "rigid-body kinematics needs three non-collinear points"
+            )
 
 
 def corner_xy_m(vehicle: VehicleDescription) -> np.ndarray:
@@ -303,9 +421,16 @@ def corner_xy_m(vehicle: VehicleDescription) -> np.ndarray:
     if not (0.0 < a < geo.wheelbase_m):
         raise ConfigError(
             f"vehicle: CoM is {a:.3f} m behind the front axle; expected between 0 and the wheelbase "
-            f"{geo.wheelbase_m} m (check mass.cg_from_front_pivot_m, geometry.*)")
-    return np.array([[a, geo.track_front_m / 2], [a, -geo.track_front_m / 2],
-                     [-b, geo.track_rear_m / 2], [-b, -geo.track_rear_m / 2]])
+            f"{geo.wheelbase_m} m (check mass.cg_from_front_pivot_m, geometry.*)"
+        )
+    return np.array(
+        [
+            [a, geo.track_front_m / 2],
+            [a, -geo.track_front_m / 2],
+            [-b, geo.track_rear_m / 2],
+            [-b, -geo.track_rear_m / 2],
+        ]
+    )
 
 
 def control_geometry(vehicle: VehicleDescription) -> ControlGeometry:

@@ -304,8 +304,8 @@ def closed_loop_controller(
     if control is None:
         return None, "ideal"
     from baja_control.damper import seed_polynomial_model
-    from baja_sim.closed_loop import ClosedLoopController
     from baja_control.names import PLANT_OF_DAMPER
+    from baja_sim.closed_loop import ClosedLoopController
     from baja_sim.vehicle.model import build_model
 
     plant = PLANT_OF_DAMPER[control.damper_mode]

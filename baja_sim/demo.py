@@ -34,8 +34,10 @@ def plot(bag: Path, out: Path) -> Path:
     from baja_sim.bag.trace import trace_from_bag
 
     trace = trace_from_bag(bag)
-    cmds = [(m.msg.header.stamp.sec + 1e-9 * m.msg.header.stamp.nanosec, np.asarray(m.msg.current_a))
-            for m in read_messages(bag, ["/control/damper_current"])]
+    cmds = [
+        (m.msg.header.stamp.sec + 1e-9 * m.msg.header.stamp.nanosec, np.asarray(m.msg.current_a))
+        for m in read_messages(bag, ["/control/damper_current"])
+    ]
     t_cmd = np.array([c[0] for c in cmds])
     cur = np.array([c[1] for c in cmds])
     fig, ax = plt.subplots(3, 1, figsize=(10, 8), sharex=True)
@@ -60,15 +62,16 @@ def plot(bag: Path, out: Path) -> Path:
 
 
 def main() -> int:
-    from baja_sim.bag.summary import summarize
     from baja_control.errors import BajaError
+    from baja_sim.bag.summary import summarize
     from baja_sim.graph.bringup import GraphRun, run_graph
 
     bag = REPO / "bags" / time.strftime("demo-%Y%m%d-%H%M%S")
     print(f"baja demo: running the graph (lockstep) on the default ride scenario -> {bag}", flush=True)
     try:
-        result = run_graph(GraphRun(bag=bag, scenario="ride", mode="lockstep"),
-                           progress=lambda s: print(f"  {s}", flush=True))
+        result = run_graph(
+            GraphRun(bag=bag, scenario="ride", mode="lockstep"), progress=lambda s: print(f"  {s}", flush=True)
+        )
         summary = summarize(result.bag, "ride")
     except BajaError as exc:
         print(f"baja demo: error: {exc}", file=sys.stderr)
@@ -84,13 +87,17 @@ def main() -> int:
     if "separation_pct" in fig:
         print("  separation (deflection <= 0)       : " + " / ".join(f"{v:.1f}" for v in fig["separation_pct"]) + " %")
     print("  mean MR current FL/FR/RL/RR        : " + " / ".join(f"{v:.2f}" for v in cmd["mean_current_a"]) + " A")
-    print(f"  fail-safe commands                 : {cmd['failsafe_commands']}   "
-          f"non-finite currents: {cmd['non_finite_currents']}")
+    print(
+        f"  fail-safe commands                 : {cmd['failsafe_commands']}   "
+        f"non-finite currents: {cmd['non_finite_currents']}"
+    )
     print("\nThe seed's figures for orientation (m/s^2):")
     for k, v in SEED.items():
         print(f"  {k:<46} {v}")
-    print(f"\nbag: {result.bag} ({sum(t['count'] for t in summary['topics'].values())} messages, "
-          f"{len(summary['topics'])} topics), graph wall time {result.wall_s:.1f} s")
+    print(
+        f"\nbag: {result.bag} ({sum(t['count'] for t in summary['topics'].values())} messages, "
+        f"{len(summary['topics'])} topics), graph wall time {result.wall_s:.1f} s"
+    )
     print(f"plot: {plot(result.bag, result.bag / 'plots' / 'ride.png')}")
     return 0
 

@@ -8,13 +8,20 @@ simulator uses; the defaults here equal that file.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 from baja_control.errors import ConfigError
 from baja_control.params import Params, group, param
-from baja_control.vehicle import (GRAVITY_MPS2, GeometryParams, InstallationParams, MassParams,  # noqa: F401
-                                  MrDamperLimits, PassiveDamperParams, SensorMountParams, VehicleDescription)
+from baja_control.vehicle import (  # noqa: F401
+    GRAVITY_MPS2,
+    GeometryParams,
+    InstallationParams,
+    MassParams,
+    MrDamperLimits,
+    PassiveDamperParams,
+    SensorMountParams,
+    VehicleDescription,
+)
 
 
 @dataclass(frozen=True)
@@ -26,27 +33,48 @@ class GasSpringParams(Params):
     precharge_rear_pa: float = param(5.0e5, unit="Pa", lo=0.0, hi=1.0e7, source="seed Ch. 4.2.3.2 (5 bar)")
     stroke_m: float = param(0.18, unit="m", lo=0.01, hi=1.0, source="seed Ch. 4.2.3.2: stroke limit")
     bump_stop_onset_m: float = param(
-        0.16, unit="m", lo=0.0, hi=1.0, source="seed Ch. 4.2.3.2: steep rise beyond 0.16 m compression")
+        0.16, unit="m", lo=0.0, hi=1.0, source="seed Ch. 4.2.3.2: steep rise beyond 0.16 m compression"
+    )
     gas_column_rear_m: float = param(
-        0.1977, unit="m", lo=0.01, hi=2.0,
+        0.1977,
+        unit="m",
+        lo=0.01,
+        hi=2.0,
         source="fitted to seed Ch. 4.2.3.3: rear unit 1330 N at 0.08 m compression with the "
-               "791.7 N preload: L0 = 0.08 r/(r-1), r = 1330/791.7, isothermal (n = 1)",
-        description="gas volume at full extension divided by the piston area")
+        "791.7 N preload: L0 = 0.08 r/(r-1), r = 1330/791.7, isothermal (n = 1)",
+        description="gas volume at full extension divided by the piston area",
+    )
     gas_column_front_m: float = param(
-        0.1977, unit="m", lo=0.01, hi=2.0,
-        source="assumption: as the rear (the seed gives no front static curve; Fig. 4-14 is missing)")
+        0.1977,
+        unit="m",
+        lo=0.01,
+        hi=2.0,
+        source="assumption: as the rear (the seed gives no front static curve; Fig. 4-14 is missing)",
+    )
     polytropic_exponent: float = param(
-        1.0, unit="1", lo=1.0, hi=1.67,
+        1.0,
+        unit="1",
+        lo=1.0,
+        hi=1.67,
         source="seed Ch. 4.2.3.2: the spring curve was measured at 0.01 Hz (isothermal) and "
-               "used as-is in the seed's ADAMS model; 1.4 would be the adiabatic limit")
+        "used as-is in the seed's ADAMS model; 1.4 would be the adiabatic limit",
+    )
     rebound_stop_stiffness_n_per_m: float = param(
-        5.0e5, unit="N/m", lo=1.0e3, hi=1.0e8,
+        5.0e5,
+        unit="N/m",
+        lo=1.0e3,
+        hi=1.0e8,
         source="assumption: 'sharp rise at the rebound stop' (seed Ch. 4.2.3.2); the preload "
-               "is cancelled within 2 mm of over-extension")
+        "is cancelled within 2 mm of over-extension",
+    )
     bump_stop_stiffness_n_per_m: float = param(
-        2.0e5, unit="N/m", lo=1.0e3, hi=1.0e8,
+        2.0e5,
+        unit="N/m",
+        lo=1.0e3,
+        hi=1.0e8,
         source="assumption: 'exponential increase beyond 0.16 m' (seed Ch. 4.2.3.2) modelled "
-               "as k d (1 + (d/(stroke - onset))^2), d = compression beyond the onset")
+        "as k d (1 + (d/(stroke - onset))^2), d = compression beyond the onset",
+    )
 
     def validate(self) -> None:
         if self.bump_stop_onset_m >= self.stroke_m:
@@ -58,7 +86,8 @@ class GasSpringParams(Params):
             if getattr(self, name) <= self.stroke_m:
                 raise ConfigError(
                     f"key '{name}': value {getattr(self, name)!r} must exceed stroke_m = "
-                    f"{self.stroke_m!r}; expected a gas column longer than the stroke [m]")
+                    f"{self.stroke_m!r}; expected a gas column longer than the stroke [m]"
+                )
 
 
 @dataclass(frozen=True)
@@ -66,28 +95,41 @@ class TyreParams(Params):
     """Where the Pacejka '89 property file is and the tyre data the seed states."""
 
     property_file: str = param(
-        "baja_razr.tir", unit="", source="seed Appendix B (Maxxis Razr PAC89), as config/baja_razr.tir",
-        description="path of the ADAMS .tir file, relative to the config directory")
+        "baja_razr.tir",
+        unit="",
+        source="seed Appendix B (Maxxis Razr PAC89), as config/baja_razr.tir",
+        description="path of the ADAMS .tir file, relative to the config directory",
+    )
     damping_ramp_deflection_m: float = param(
-        0.004, unit="m", lo=0.0, hi=0.011,
+        0.004,
+        unit="m",
+        lo=0.0,
+        hi=0.011,
         source="assumption: the .tir vertical damping (3.1 N s/mm) is ramped in over the first "
-               "millimetres of deflection with a cubic step, as MSC Adams' IMPACT contact ramps "
-               "its damping in up to a penetration dmax (no damping force at zero deflection, so "
-               "no tensile pull-off and no force jump at touch-down); 4 mm is about half the "
-               "7-11 mm static deflection. 0: full damping from the first contact",
-        description="tyre deflection at which the vertical damping is fully in")
+        "millimetres of deflection with a cubic step, as MSC Adams' IMPACT contact ramps "
+        "its damping in up to a penetration dmax (no damping force at zero deflection, so "
+        "no tensile pull-off and no force jump at touch-down); 4 mm is about half the "
+        "7-11 mm static deflection. 0: full damping from the first contact",
+        description="tyre deflection at which the vertical damping is fully in",
+    )
     offset_fade_speed_mps: float = param(
-        1.0, unit="m/s", lo=0.0, hi=5.0,
+        1.0,
+        unit="m/s",
+        lo=0.0,
+        hi=5.0,
         source="assumption: the PAC89 fit's zero-slip offsets (Sh_x, and the camber-free parts of "
-               "Sh_y, Sv_y, Sh_z, Sv_z: drum-test ply-steer, conicity and fit offsets, -39 N of Fx "
-               "per tyre at the Baja load) fade out below this contact speed with a cubic step, so "
-               "a car at rest feels no force; at the manoeuvres' 5.6-8.3 m/s they act in full. "
-               "0: no fade")
+        "Sh_y, Sv_y, Sh_z, Sv_z: drum-test ply-steer, conicity and fit offsets, -39 N of Fx "
+        "per tyre at the Baja load) fade out below this contact speed with a cubic step, so "
+        "a car at rest feels no force; at the manoeuvres' 5.6-8.3 m/s they act in full. "
+        "0: no fade",
+    )
     normal_force_along_road_normal: bool = param(
-        False, unit="",
+        False,
+        unit="",
         source="modelling choice: True puts the tyre's normal force along the normal of the "
-               "rigid-disc road envelope (the direction from contact to wheel centre), False "
-               "vertical; see config/vehicle.yaml for the measured effect on the Belgian block")
+        "rigid-disc road envelope (the direction from contact to wheel centre), False "
+        "vertical; see config/vehicle.yaml for the measured effect on the Belgian block",
+    )
 
 
 @dataclass(frozen=True)
@@ -104,28 +146,48 @@ class SuspensionKinematicsParams(Params):
     """
 
     roll_centre_height_front_m: float = param(
-        0.0, unit="m", lo=-0.10, hi=0.40,
+        0.0,
+        unit="m",
+        lo=-0.10,
+        hi=0.40,
         source="assumption (to be identified): SAE Baja double wishbones put the static roll "
-               "centre 0-300 mm above the ground; 0 keeps the calibrated prismatic model")
+        "centre 0-300 mm above the ground; 0 keeps the calibrated prismatic model",
+    )
     roll_centre_height_rear_m: float = param(
-        0.0, unit="m", lo=-0.10, hi=0.40, source="assumption (to be identified): as the front")
+        0.0, unit="m", lo=-0.10, hi=0.40, source="assumption (to be identified): as the front"
+    )
     camber_gain_front_deg_per_m: float = param(
-        0.0, unit="deg/m", lo=0.0, hi=80.0,
+        0.0,
+        unit="deg/m",
+        lo=0.0,
+        hi=80.0,
         source="assumption (to be identified): Baja double wishbones gain 0.2-1 deg of negative "
-               "camber per 25 mm of bump (8-40 deg/m; swing arms 1.4-7 m); 0: no camber change")
+        "camber per 25 mm of bump (8-40 deg/m; swing arms 1.4-7 m); 0: no camber change",
+    )
     camber_gain_rear_deg_per_m: float = param(
-        0.0, unit="deg/m", lo=0.0, hi=80.0, source="assumption (to be identified): as the front")
+        0.0, unit="deg/m", lo=0.0, hi=80.0, source="assumption (to be identified): as the front"
+    )
     unit_ratio_gradient_front_per_m: float = param(
-        0.0, unit="1/m", lo=-5.0, hi=5.0,
+        0.0,
+        unit="1/m",
+        lo=-5.0,
+        hi=5.0,
         source="assumption (to be identified): change of the spring-damper unit's installation "
-               "ratio per metre of wheel travel (positive: rising rate in bump); 0: constant")
+        "ratio per metre of wheel travel (positive: rising rate in bump); 0: constant",
+    )
     unit_ratio_gradient_rear_per_m: float = param(
-        0.0, unit="1/m", lo=-5.0, hi=5.0, source="assumption (to be identified): as the front")
+        0.0, unit="1/m", lo=-5.0, hi=5.0, source="assumption (to be identified): as the front"
+    )
     mr_ratio_gradient_front_per_m: float = param(
-        0.0, unit="1/m", lo=-5.0, hi=5.0,
-        source="assumption (to be identified): as the unit's, for the MR damper's ratio")
+        0.0,
+        unit="1/m",
+        lo=-5.0,
+        hi=5.0,
+        source="assumption (to be identified): as the unit's, for the MR damper's ratio",
+    )
     mr_ratio_gradient_rear_per_m: float = param(
-        0.0, unit="1/m", lo=-5.0, hi=5.0, source="assumption (to be identified): as the front")
+        0.0, unit="1/m", lo=-5.0, hi=5.0, source="assumption (to be identified): as the front"
+    )
 
 
 @dataclass(frozen=True)
@@ -133,16 +195,24 @@ class SteeringParams(Params):
     """Rack displacement to road-wheel angle (seed Ch. 4.3: rack lateral displacement input)."""
 
     steering_arm_m: float = param(
-        0.052, unit="m", lo=0.01, hi=1.0,
+        0.052,
+        unit="m",
+        lo=0.01,
+        hi=1.0,
         source="calibrated (unknown in the seed): mean road-wheel angle = rack / arm; 52 mm "
-               "makes the seed's open-loop single lane change (20 mm rack sine, 1.80 s, 25 km/h) "
-               "reach its stated 4 m lateral offset (Ch. 5.3.2); Baja arms are 50-100 mm")
+        "makes the seed's open-loop single lane change (20 mm rack sine, 1.80 s, 25 km/h) "
+        "reach its stated 4 m lateral offset (Ch. 5.3.2); Baja arms are 50-100 mm",
+    )
     ackermann_fraction: float = param(
-        0.5, unit="1", lo=0.0, hi=1.0,
-        source="assumption: partial Ackermann (0 = parallel steer, 1 = full), typical of Baja "
-               "rack-and-pinion layouts")
+        0.5,
+        unit="1",
+        lo=0.0,
+        hi=1.0,
+        source="assumption: partial Ackermann (0 = parallel steer, 1 = full), typical of Baja rack-and-pinion layouts",
+    )
     rack_limit_m: float = param(
-        0.045, unit="m", lo=0.001, hi=0.5, source="assumption: +-45 mm rack travel (about +-32 deg)")
+        0.045, unit="m", lo=0.001, hi=0.5, source="assumption: +-45 mm rack travel (about +-32 deg)"
+    )
 
 
 @dataclass(frozen=True)
@@ -150,12 +220,19 @@ class MrPlantParams(Params):
     """The MR damper as a plant in the simulator ('bouc_wen' plant)."""
 
     current_time_constant_s: float = param(
-        0.005, unit="s", lo=0.0, hi=1.0,
+        0.005,
+        unit="s",
+        lo=0.0,
+        hi=1.0,
         source="assumption: first-order coil-current lag; 3 tau = 15 ms = the rated response "
-               "time (seed Ch. 3.1: < 15 ms)")
+        "time (seed Ch. 3.1: < 15 ms)",
+    )
     bouc_wen_table: str = param(
-        "table_3_7", unit="", choices=("table_3_6", "table_3_7"),
-        source="seed Table 3-7 (Random #1, 0-2 A, nine currents): the broad-band fit")
+        "table_3_7",
+        unit="",
+        choices=("table_3_6", "table_3_7"),
+        source="seed Table 3-7 (Random #1, 0-2 A, nine currents): the broad-band fit",
+    )
 
 
 @dataclass(frozen=True)
@@ -163,14 +240,22 @@ class IntegrationParams(Params):
     """Fixed-step integration of the 12-DOF model."""
 
     step_s: float = param(
-        0.001, unit="s", lo=1.0e-5, hi=0.001,
+        0.001,
+        unit="s",
+        lo=1.0e-5,
+        hi=0.001,
         source="assumption: RK4 with 1 ms is within 0.1 % of 0.5 ms on the Belgian-block ride "
-               "metrics and stable for the front-wheel slip dynamics at the slip speed floor "
-               "(seed ADAMS used 2 ms)")
+        "metrics and stable for the front-wheel slip dynamics at the slip speed floor "
+        "(seed ADAMS used 2 ms)",
+    )
     slip_speed_floor_mps: float = param(
-        3.0, unit="m/s", lo=0.1, hi=10.0,
+        3.0,
+        unit="m/s",
+        lo=0.1,
+        hi=10.0,
         source="assumption: lower bound of the speed in the slip definitions (keeps slip finite "
-               "near standstill; the manoeuvres run at 20-30 km/h)")
+        "near standstill; the manoeuvres run at 20-30 km/h)",
+    )
 
 
 @dataclass(frozen=True)

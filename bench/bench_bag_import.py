@@ -71,12 +71,29 @@ def main(argv: list[str] | None = None) -> int:
     tmp.mkdir(parents=True, exist_ok=True)
     csv, bag = tmp / "long.csv", tmp / "long_bag"
     write_csv(csv, args.rows)
-    parse = [sys.executable, "-c", ("import sys; from baja_sim.bag.channel_map import load_channel_map; "
-             "from baja_sim.bag.importer import iter_csv; "
-             f"print(sum(len(b) for b in iter_csv({str(csv)!r}, load_channel_map({str(SEED_MAP)!r}))))")]
+    parse = [
+        sys.executable,
+        "-c",
+        (
+            "import sys; from baja_sim.bag.channel_map import load_channel_map; "
+            "from baja_sim.bag.importer import iter_csv; "
+            f"print(sum(len(b) for b in iter_csv({str(csv)!r}, load_channel_map({str(SEED_MAP)!r}))))"
+        ),
+    ]
     t_parse, rss_parse, _ = run(parse)
-    imp = [sys.executable, "-m", "baja_sim.cli.main", "bag", "import", str(csv), "--channels", str(SEED_MAP),
-           "--out", str(bag), "--json"]
+    imp = [
+        sys.executable,
+        "-m",
+        "baja_sim.cli.main",
+        "bag",
+        "import",
+        str(csv),
+        "--channels",
+        str(SEED_MAP),
+        "--out",
+        str(bag),
+        "--json",
+    ]
     t_imp, rss_imp, code = run(imp)
     whole = (bag / "metadata.yaml").is_file()
     counts = None
@@ -85,14 +102,25 @@ def main(argv: list[str] | None = None) -> int:
 
         counts = {t: v["count"] for t, v in topic_summary(bag).items()}
     size = sum(f.stat().st_size for f in bag.rglob("*") if f.is_file()) if bag.exists() else 0
-    print(json.dumps({
-        "rows": args.rows, "csv_mb": csv.stat().st_size / 1e6, "exit_code": code,
-        "import_wall_s": round(t_imp, 2), "import_rows_per_s": round(args.rows / t_imp),
-        "import_peak_rss_mb": round(rss_imp / 1e6, 1), "parse_only_wall_s": round(t_parse, 2),
-        "parse_only_peak_rss_mb": round(rss_parse / 1e6, 1), "import_over_parse": round(t_imp / t_parse, 2),
-        "bag_mb": round(size / 1e6, 1), "bag_whole": whole,
-        "counts_ok": counts is not None and all(c == args.rows for c in counts.values()) and len(counts) == 5,
-    }, indent=2))
+    print(
+        json.dumps(
+            {
+                "rows": args.rows,
+                "csv_mb": csv.stat().st_size / 1e6,
+                "exit_code": code,
+                "import_wall_s": round(t_imp, 2),
+                "import_rows_per_s": round(args.rows / t_imp),
+                "import_peak_rss_mb": round(rss_imp / 1e6, 1),
+                "parse_only_wall_s": round(t_parse, 2),
+                "parse_only_peak_rss_mb": round(rss_parse / 1e6, 1),
+                "import_over_parse": round(t_imp / t_parse, 2),
+                "bag_mb": round(size / 1e6, 1),
+                "bag_whole": whole,
+                "counts_ok": counts is not None and all(c == args.rows for c in counts.values()) and len(counts) == 5,
+            },
+            indent=2,
+        )
+    )
     if not args.keep:
         import shutil
 

@@ -27,10 +27,16 @@ def _frames(n: int):
     rng = np.random.default_rng(0)
     frames = []
     for k in range(n):
-        s = dict(time_s=np.array(k * 0.01), accel_body_mps2=rng.normal(0, 2, 3), angular_velocity_body_radps=rng.normal(0, 0.3, 3),
-                 angular_accel_body_radps2=rng.normal(0, 3, 3), euler_rad=rng.normal(0, 0.03, 3),
-                 wheel_vertical_accel_mps2=rng.normal(0, 30, 4), damper_stroke_m=rng.normal(0, 0.01, 4),
-                 steering_rack_m=np.array(0.0))
+        s = dict(
+            time_s=np.array(k * 0.01),
+            accel_body_mps2=rng.normal(0, 2, 3),
+            angular_velocity_body_radps=rng.normal(0, 0.3, 3),
+            angular_accel_body_radps2=rng.normal(0, 3, 3),
+            euler_rad=rng.normal(0, 0.03, 3),
+            wheel_vertical_accel_mps2=rng.normal(0, 30, 4),
+            damper_stroke_m=rng.normal(0, 0.01, 4),
+            steering_rack_m=np.array(0.0),
+        )
         frames.append(sens.step(s))
     return geo, frames
 
@@ -43,7 +49,7 @@ def _time(fn, items, repeats: int = 7) -> float:
     chunk = max(1, len(items) // repeats)
     best = float("inf")
     for r in range(repeats):
-        part = items[r * chunk:(r + 1) * chunk]
+        part = items[r * chunk : (r + 1) * chunk]
         t0 = time.perf_counter()
         for it in part:
             fn(it)
@@ -54,8 +60,11 @@ def _time(fn, items, repeats: int = 7) -> float:
 def main() -> None:
     geo, frames = _frames(N)
     est = StateEstimator(EstimatorParams(), geo, 0.01)
-    sysc = SystemController(SystemControllerParams(law=LawParams(law="skyhook", gain_nspm=1200.0)), geo.damper_ratio,
-                            passive_vertical_force=lambda z: 300.0 * z)
+    sysc = SystemController(
+        SystemControllerParams(law=LawParams(law="skyhook", gain_nspm=1200.0)),
+        geo.damper_ratio,
+        passive_vertical_force=lambda z: 300.0 * z,
+    )
     dc = DamperController(DamperControllerParams(), seed_polynomial_model())
     a = np.ones(4)
     base_us = _time(lambda f: np.dot(a, a), frames)
@@ -65,8 +74,14 @@ def main() -> None:
     cmds = [sysc.step(e) for e in estimates]
     law_us = _time(sysc.step, estimates)
     pairs = list(zip(estimates, cmds))
-    dc_us = _time(lambda p: dc.step(DamperDemand(p[0].time_s, p[0].time_s, p[1].mr_force_axial_n,
-                                                 p[0].damper_velocity_mps, p[0].damper_accel_mps2)), pairs)
+    dc_us = _time(
+        lambda p: dc.step(
+            DamperDemand(
+                p[0].time_s, p[0].time_s, p[1].mr_force_axial_n, p[0].damper_velocity_mps, p[0].damper_accel_mps2
+            )
+        ),
+        pairs,
+    )
     est2 = StateEstimator(EstimatorParams(), geo, 0.01)
     sysc.reset()
     dc.reset()

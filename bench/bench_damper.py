@@ -84,10 +84,12 @@ def main() -> None:
         res = fitting.fit_model(name, s)
         dt = time.perf_counter() - t0
         st = res.optimiser
-        print(f"   {name:<17} {dt:7.3f} s = {dt / t_sim:7.0f} simulations; NRMS {res.nrms_pct:.3f} %; "
-              f"{st.evaluations} evaluations, {st.n_starts} starts (NRMS "
-               f"{st.best_nrms_pct:.3f}..{st.worst_nrms_pct:.3f} %), "
-              f"converged {st.converged}")
+        print(
+            f"   {name:<17} {dt:7.3f} s = {dt / t_sim:7.0f} simulations; NRMS {res.nrms_pct:.3f} %; "
+            f"{st.evaluations} evaluations, {st.n_starts} starts (NRMS "
+            f"{st.best_nrms_pct:.3f}..{st.worst_nrms_pct:.3f} %), "
+            f"converged {st.converged}"
+        )
 
     kernels.bw_simulate(xs, vs, cur, 0.002, lv, tb, 0.0)
     t0 = time.perf_counter()

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import json
 import sys
-import threading
 import time
 import uuid
 
@@ -75,8 +74,13 @@ def main() -> int:
     # status pairs: what the board sends, fed to the driver
     cur = [dbc.encode_current_status(k % 16, 1, currents[k] * 0.99) for k in range(N + 100)]
     coil = [dbc.encode_coil_status(k % 16, 12.0, [5.0, 5.1, 5.2, 5.3]) for k in range(N + 100)]
-    msgs = [(can.Message(arbitration_id=dbc.current_status_id, data=a, is_extended_id=False),
-             can.Message(arbitration_id=dbc.coil_status_id, data=b, is_extended_id=False)) for a, b in zip(cur, coil)]
+    msgs = [
+        (
+            can.Message(arbitration_id=dbc.current_status_id, data=a, is_extended_id=False),
+            can.Message(arbitration_id=dbc.coil_status_id, data=b, is_extended_id=False),
+        )
+        for a, b in zip(cur, coil)
+    ]
 
     def status(k: int) -> None:
         a, b = msgs[k]
@@ -92,12 +96,13 @@ def main() -> int:
     # live round trip with the simulated board in its thread (monotonic clock)
     channel = f"bench-{uuid.uuid4().hex[:8]}"
     drv_bus = can.Bus(interface="virtual", channel=channel, receive_own_messages=False)
-    board = SimBoard(dbc, rating, can.Bus(interface="virtual", channel=channel, receive_own_messages=False),
-                     start_s=time.monotonic())
+    board = SimBoard(
+        dbc, rating, can.Bus(interface="virtual", channel=channel, receive_own_messages=False), start_s=time.monotonic()
+    )
     accepted: list[float] = []
     receive = board.receive
 
-    def timed_receive(msg, now_s):  # noqa: ANN001
+    def timed_receive(msg, now_s):
         before = board.stats["accepted"]
         receive(msg, now_s)
         if board.stats["accepted"] > before:

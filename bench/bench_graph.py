@@ -45,7 +45,7 @@ os.environ.setdefault("ROS_LOG_DIR", tempfile.mkdtemp(prefix="baja-bench-roslog-
 from baja_sim.graph.bringup import GraphProcesses, GraphRun  # noqa: E402
 from baja_sim.testing.processes import ProcessGroup  # noqa: E402
 
-RELAY = r'''
+RELAY = r"""
 import sys, time, json, rclpy
 from std_msgs.msg import Header
 from rclpy.qos import QoSProfile, ReliabilityPolicy
@@ -74,7 +74,7 @@ else:
         rclpy.spin(n)
     finally:
         out.close()
-'''
+"""
 
 
 # Machine-pause witness: one thread per CPU, pinned, at SCHED_FIFO 99, sleeping 1 ms at a
@@ -82,7 +82,7 @@ else:
 # (the hypervisor did not run the virtual CPU, or the kernel held it): no process of the
 # graph, whatever its priority, could have run then. Each such gap: wall time at its end
 # [s], length [s], CPU.
-PAUSE_WITNESS = r'''
+PAUSE_WITNESS = r"""
 import os, sys, time
 cpu, out_path, seconds = int(sys.argv[1]), sys.argv[2], float(sys.argv[3])
 os.sched_setaffinity(0, {cpu})
@@ -100,10 +100,10 @@ while prev < end:
         out.write(f"{time.time():.6f} {now - prev:.6f} {cpu}\n")
         out.flush()
     prev = now
-'''
+"""
 
 
-def start_pause_witnesses(group, work: Path, seconds: float) -> list[Path]:  # noqa: ANN001 - ProcessGroup
+def start_pause_witnesses(group, work: Path, seconds: float) -> list[Path]:
     script = work / "pause_witness.py"
     script.write_text(PAUSE_WITNESS)
     outs = []
@@ -124,8 +124,11 @@ def read_pauses(paths: list[Path]) -> list[tuple[float, float, int]]:
 
 
 def stats_ms(lat: np.ndarray) -> dict[str, float]:
-    return {"p50_ms": float(np.percentile(lat, 50) * 1e3), "p99_ms": float(np.percentile(lat, 99) * 1e3),
-            "max_ms": float(lat.max() * 1e3)}
+    return {
+        "p50_ms": float(np.percentile(lat, 50) * 1e3),
+        "p99_ms": float(np.percentile(lat, 99) * 1e3),
+        "max_ms": float(lat.max() * 1e3),
+    }
 
 
 def floor(seconds: float, work: Path) -> dict[str, float]:
@@ -151,7 +154,7 @@ def floor(seconds: float, work: Path) -> dict[str, float]:
     return {**stats_ms(lat), "samples": len(a), "lost": len(a) - len(lat)}
 
 
-def _cpu_sampler(graph, handles: dict):  # noqa: ANN001
+def _cpu_sampler(graph, handles: dict):
     """Latest user+system CPU seconds per process (sampled while the run goes on)."""
     import psutil
 
@@ -195,6 +198,7 @@ def _bag_receipts(bag: Path) -> dict[str, dict[int, int]]:
                 if key == "current":
                     if cur_schema is None:
                         from baja_control.recording.typestore import typestore
+
                         cur_schema = typestore()
                     msg = cur_schema.deserialize_cdr(message.data, "baja_msgs/msg/DamperCurrentCommand")
                     if int(msg.failsafe_state) != 0:
@@ -230,19 +234,29 @@ def late_breakdown(bag: Path, late_stamps_s: list[float], watchdog_s: float) -> 
     return {"sensor_sample_already_stale": upstream, "control_path": control, "samples": rows[:20]}
 
 
-def graph_latency(seconds: float, work: Path, watchdog_s: float = 0.035, rt_priority: int = 0,
-                  source_rt_priority: int = 0) -> dict[str, float]:
+def graph_latency(
+    seconds: float, work: Path, watchdog_s: float = 0.035, rt_priority: int = 0, source_rt_priority: int = 0
+) -> dict[str, float]:
     import psutil
 
     mon = work / "monitor.jsonl"
     # The simulator starts only when the monitor hears the samples and the commands too (else
     # its own discovery would count as late answers).
     req = work / "with_monitor.yaml"
-    req.write_text("/**/vehicle_simulator:\n  ros__parameters:\n    sim:\n      required_subscribers: "
-                   "['sim/truth_block:2', 'sim/state:1', 'sensors/daq:3', 'control/force_demand:3', "
-                   "'control/damper_current:3']\n")
-    run = GraphRun(bag=work / f"rt_bag{rt_priority}", scenario="ride", mode="realtime", duration_s=seconds + 5.0,
-                   rt_priority=rt_priority, source_rt_priority=source_rt_priority, extra_params=(req,))
+    req.write_text(
+        "/**/vehicle_simulator:\n  ros__parameters:\n    sim:\n      required_subscribers: "
+        "['sim/truth_block:2', 'sim/state:1', 'sensors/daq:3', 'control/force_demand:3', "
+        "'control/damper_current:3']\n"
+    )
+    run = GraphRun(
+        bag=work / f"rt_bag{rt_priority}",
+        scenario="ride",
+        mode="realtime",
+        duration_s=seconds + 5.0,
+        rt_priority=rt_priority,
+        source_rt_priority=source_rt_priority,
+        extra_params=(req,),
+    )
     cpu: dict[str, float] = {}
     base: dict[str, float] | None = None
     steal = [0, 0]
@@ -290,13 +304,24 @@ def graph_latency(seconds: float, work: Path, watchdog_s: float = 0.035, rt_prio
     periods = max((t_end - (t_run or t_end)) / 0.01, 1.0)
     base = base or {}
     per_period = {n: 1e3 * (c - base.get(n, 0.0)) / periods for n, c in cpu.items()}
-    return {**stats_ms(lat), "samples": len(sample), "late": late, "late_breakdown": breakdown,
-            "machine_pauses": {"over_5ms": len(pauses), "over_10ms": len(big),
-                               "longest_ms": 1e3 * max((g for _t, g, _c in pauses), default=0.0),
-                               "late_samples_during_a_pause": during, "pauses_over_10ms": big[:20]},
-            "steal_s": (steal[1] - steal[0]) / os.sysconf("SC_CLK_TCK"), "failsafe_commands": failsafe,
-            "duration_s": (max(sample) - min(sample)) if sample else 0.0, "cpu_ms_per_period": per_period,
-            "car_side_cpu_ms_per_period": per_period.get("control_stack", 0.0) + per_period.get("recorder", 0.0)}
+    return {
+        **stats_ms(lat),
+        "samples": len(sample),
+        "late": late,
+        "late_breakdown": breakdown,
+        "machine_pauses": {
+            "over_5ms": len(pauses),
+            "over_10ms": len(big),
+            "longest_ms": 1e3 * max((g for _t, g, _c in pauses), default=0.0),
+            "late_samples_during_a_pause": during,
+            "pauses_over_10ms": big[:20],
+        },
+        "steal_s": (steal[1] - steal[0]) / os.sysconf("SC_CLK_TCK"),
+        "failsafe_commands": failsafe,
+        "duration_s": (max(sample) - min(sample)) if sample else 0.0,
+        "cpu_ms_per_period": per_period,
+        "car_side_cpu_ms_per_period": per_period.get("control_stack", 0.0) + per_period.get("recorder", 0.0),
+    }
 
 
 def lockstep_speed(seconds: float, work: Path) -> tuple[float, dict[str, float]]:
@@ -322,20 +347,26 @@ def lockstep_speed(seconds: float, work: Path) -> tuple[float, dict[str, float]]
     m = re.search(r"\(([0-9.]+)x real time\)", log)
     periods = seconds / 0.01
     base = base or {}
-    return (float(m.group(1)) if m else float("nan")), {n: 1e3 * (c - base.get(n, 0.0)) / periods for n, c in cpu.items()}
+    return (float(m.group(1)) if m else float("nan")), {
+        n: 1e3 * (c - base.get(n, 0.0)) / periods for n, c in cpu.items()
+    }
 
 
 def print_late(g: dict) -> None:
     """Where a real-time run's late samples lost their time, and the machine's own pauses."""
     if g["late"]:
         b = g["late_breakdown"]
-        print(f"  late samples: {b.get('sensor_sample_already_stale', 0)} reached the controller already older than "
-              f"the watchdog (simulator/emulator pause), {b.get('control_path', 0)} lost their time in the "
-              f"control path; CPU steal during the run {g['steal_s']:.2f} s")
+        print(
+            f"  late samples: {b.get('sensor_sample_already_stale', 0)} reached the controller already older than "
+            f"the watchdog (simulator/emulator pause), {b.get('control_path', 0)} lost their time in the "
+            f"control path; CPU steal during the run {g['steal_s']:.2f} s"
+        )
     mp = g["machine_pauses"]
-    print(f"  machine pauses seen by a SCHED_FIFO 99 witness per CPU: {mp['over_5ms']} over 5 ms, {mp['over_10ms']} "
-          f"over 10 ms, longest {mp['longest_ms']:.1f} ms; late samples during such a pause: "
-          f"{mp['late_samples_during_a_pause']} of {g['late']}")
+    print(
+        f"  machine pauses seen by a SCHED_FIFO 99 witness per CPU: {mp['over_5ms']} over 5 ms, {mp['over_10ms']} "
+        f"over 10 ms, longest {mp['longest_ms']:.1f} ms; late samples during such a pause: "
+        f"{mp['late_samples_during_a_pause']} of {g['late']}"
+    )
 
 
 def main() -> int:
@@ -343,45 +374,75 @@ def main() -> int:
     ap.add_argument("--seconds", type=float, default=60.0, help="real-time measurement length [s]")
     ap.add_argument("--lockstep-seconds", type=float, default=20.0)
     ap.add_argument("--lockstep-only", action="store_true", help="skip the floor and the real-time run")
-    ap.add_argument("--rt-priority", type=int, default=0,
-                    help="also run the real-time graph with the control stack at this SCHED_FIFO priority")
-    ap.add_argument("--source-rt-priority", type=int, default=0,
-                    help="... and, in that run, the simulator and sensor emulator (the sensors' stand-ins) at this "
-                         "one (a hardware-in-the-loop rig)")
+    ap.add_argument(
+        "--rt-priority",
+        type=int,
+        default=0,
+        help="also run the real-time graph with the control stack at this SCHED_FIFO priority",
+    )
+    ap.add_argument(
+        "--source-rt-priority",
+        type=int,
+        default=0,
+        help="... and, in that run, the simulator and sensor emulator (the sensors' stand-ins) at this "
+        "one (a hardware-in-the-loop rig)",
+    )
     args = ap.parse_args()
     with tempfile.TemporaryDirectory(prefix="baja-bench-graph-") as tmp:
         work = Path(tmp)
         speed, cpu = lockstep_speed(args.lockstep_seconds, work)
         if args.lockstep_only:
-            print(f"lockstep speed: {speed:.2f}x real time; CPU per period: "
-                  + ", ".join(f"{n} {ms:.2f} ms" for n, ms in cpu.items()))
+            print(
+                f"lockstep speed: {speed:.2f}x real time; CPU per period: "
+                + ", ".join(f"{n} {ms:.2f} ms" for n, ms in cpu.items())
+            )
             return 0
         fl = floor(args.seconds, work)
         gr = graph_latency(args.seconds, work)
-        grt = (graph_latency(args.seconds, work, rt_priority=args.rt_priority,
-                             source_rt_priority=args.source_rt_priority) if args.rt_priority else None)
-    print(f"floor (bare 2-hop rclpy relay, 100 Hz, {fl['samples']} msgs): p50 {fl['p50_ms']:.2f} ms, "
-          f"p99 {fl['p99_ms']:.2f} ms, max {fl['max_ms']:.2f} ms, lost {fl['lost']}")
-    print(f"graph sensor -> current ({gr['samples']} samples over {gr['duration_s']:.0f} s): p50 {gr['p50_ms']:.2f} ms, "
-          f"p99 {gr['p99_ms']:.2f} ms, max {gr['max_ms']:.2f} ms, late (after the watchdog) {gr['late']}, "
-          f"fail-safe commands {gr['failsafe_commands']}")
+        grt = (
+            graph_latency(args.seconds, work, rt_priority=args.rt_priority, source_rt_priority=args.source_rt_priority)
+            if args.rt_priority
+            else None
+        )
+    print(
+        f"floor (bare 2-hop rclpy relay, 100 Hz, {fl['samples']} msgs): p50 {fl['p50_ms']:.2f} ms, "
+        f"p99 {fl['p99_ms']:.2f} ms, max {fl['max_ms']:.2f} ms, lost {fl['lost']}"
+    )
+    print(
+        f"graph sensor -> current ({gr['samples']} samples over {gr['duration_s']:.0f} s): p50 {gr['p50_ms']:.2f} ms, "
+        f"p99 {gr['p99_ms']:.2f} ms, max {gr['max_ms']:.2f} ms, late (after the watchdog) {gr['late']}, "
+        f"fail-safe commands {gr['failsafe_commands']}"
+    )
     print_late(gr)
-    print(f"ratio graph/floor: p50 {gr['p50_ms'] / fl['p50_ms']:.2f}x, p99 {gr['p99_ms'] / fl['p99_ms']:.2f}x "
-          "(target p99 <= 2x)")
-    print("real-time CPU per 10 ms period: " + ", ".join(f"{n} {ms:.2f} ms" for n, ms in gr["cpu_ms_per_period"].items())
-          + f"; car side (control stack + recorder) {gr['car_side_cpu_ms_per_period']:.2f} ms (target <= 2 ms)")
+    print(
+        f"ratio graph/floor: p50 {gr['p50_ms'] / fl['p50_ms']:.2f}x, p99 {gr['p99_ms'] / fl['p99_ms']:.2f}x "
+        "(target p99 <= 2x)"
+    )
+    print(
+        "real-time CPU per 10 ms period: "
+        + ", ".join(f"{n} {ms:.2f} ms" for n, ms in gr["cpu_ms_per_period"].items())
+        + f"; car side (control stack + recorder) {gr['car_side_cpu_ms_per_period']:.2f} ms (target <= 2 ms)"
+    )
     if grt is not None:
         sources = f", simulator and emulator at {args.source_rt_priority}" if args.source_rt_priority else ""
-        print(f"graph, control stack at SCHED_FIFO {args.rt_priority}{sources}: p50 {grt['p50_ms']:.2f} ms, p99 "
-              f"{grt['p99_ms']:.2f} ms ({grt['p99_ms'] / fl['p99_ms']:.2f}x the floor), max {grt['max_ms']:.2f} ms, "
-              f"late {grt['late']} of {grt['samples']}, fail-safe commands {grt['failsafe_commands']}, car side "
-              f"{grt['car_side_cpu_ms_per_period']:.2f} ms CPU per period")
+        print(
+            f"graph, control stack at SCHED_FIFO {args.rt_priority}{sources}: p50 {grt['p50_ms']:.2f} ms, p99 "
+            f"{grt['p99_ms']:.2f} ms ({grt['p99_ms'] / fl['p99_ms']:.2f}x the floor), max {grt['max_ms']:.2f} ms, "
+            f"late {grt['late']} of {grt['samples']}, fail-safe commands {grt['failsafe_commands']}, car side "
+            f"{grt['car_side_cpu_ms_per_period']:.2f} ms CPU per period"
+        )
         print_late(grt)
     print(f"lockstep speed: {speed:.2f}x real time (target >= 3x)")
-    print("lockstep CPU per 10 ms control period (start-up excluded): "
-          + ", ".join(f"{n} {ms:.2f} ms" for n, ms in cpu.items()) + f"; total {sum(cpu.values()):.2f} ms")
-    print(json.dumps({"floor": fl, "graph": gr, "graph_rt": grt, "lockstep_x_realtime": speed,
-                      "lockstep_cpu_ms_per_period": cpu}))
+    print(
+        "lockstep CPU per 10 ms control period (start-up excluded): "
+        + ", ".join(f"{n} {ms:.2f} ms" for n, ms in cpu.items())
+        + f"; total {sum(cpu.values()):.2f} ms"
+    )
+    print(
+        json.dumps(
+            {"floor": fl, "graph": gr, "graph_rt": grt, "lockstep_x_realtime": speed, "lockstep_cpu_ms_per_period": cpu}
+        )
+    )
     return 0
 
 

@@ -57,8 +57,10 @@ def bench_tyre() -> None:
     loop(pure, 10), loop(comb, 10)
     t_pure = _best(lambda: loop(pure, n), 3) / n
     t_comb = _best(lambda: loop(comb, n), 3) / n
-    print(f"PAC89 kernel: pure slip {t_pure * 1e9:6.0f} ns/call (baseline), "
-          f"combined {t_comb * 1e9:6.0f} ns/call ({t_comb / t_pure:4.1f} x)")
+    print(
+        f"PAC89 kernel: pure slip {t_pure * 1e9:6.0f} ns/call (baseline), "
+        f"combined {t_comb * 1e9:6.0f} ns/call ({t_comb / t_pure:4.1f} x)"
+    )
 
 
 if __name__ == "__main__":

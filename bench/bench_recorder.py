@@ -31,7 +31,7 @@ from baja_sim.testing.processes import ProcessGroup, ros_env  # noqa: E402
 
 IDLE_S = 3.0  # the recorders' idle CPU is measured over this long before publishing
 
-PUBLISHER = r'''
+PUBLISHER = r"""
 import sys, time, rclpy
 from baja_control.graph.topics import ACCELEROMETERS, DAMPER_CURRENT, IMU, SUSPENSION, resolve
 from baja_control.nodes.qos import qos_for
@@ -55,12 +55,12 @@ while k < int(seconds * rate):
 time.sleep(1.0)  # the last messages reach the recorders
 print("END", k, flush=True)
 time.sleep(3600)
-'''
+"""
 
 
 # Runs a recorder module on the baseline tree's LeanExecutor (the executor the car's nodes
 # use on main), so the recorders' own costs are compared without rclpy's executor overhead.
-LEAN_DRIVER = r'''
+LEAN_DRIVER = r"""
 import importlib.util, signal, sys, rclpy
 from rclpy.signals import SignalHandlerOptions
 def load(name, path):
@@ -77,7 +77,7 @@ for sig in (signal.SIGINT, signal.SIGTERM):
 while not ex._stopped and ex.context.ok():
     ex.spin_once(0.02)  # a bounded wait lets the Python signal handler run (as run_nodes on main)
 node.close(); node.destroy_node(); rclpy.try_shutdown()
-'''
+"""
 
 
 def _wait_for(group: ProcessGroup, name: str, word: str, timeout_s: float) -> None:
@@ -88,12 +88,12 @@ def _wait_for(group: ProcessGroup, name: str, word: str, timeout_s: float) -> No
         time.sleep(0.02)
 
 
-def _cpu_s(proc) -> float:  # noqa: ANN001 - psutil.Process
+def _cpu_s(proc) -> float:
     t = proc.cpu_times()
     return t.user + t.system
 
 
-def _thread_cpu_s(proc) -> dict[str, float]:  # noqa: ANN001 - psutil.Process
+def _thread_cpu_s(proc) -> dict[str, float]:
     """CPU [s] by thread group: ``main`` (executor and callbacks), ``python`` (the other
     Python threads: the bag writer), ``dds`` (the middleware's threads)."""
     out = {"main": 0.0, "python": 0.0, "dds": 0.0}
@@ -125,16 +125,36 @@ def bench_nodes(baseline: Path, seconds: float, rate_hz: float, work: Path, exec
         for name, tree in trees.items():
             env = ros_env({"PYTHONPATH": str(REPO)})
             script = str(tree / "baja_control" / "nodes" / "recorder.py")
-            head = [script] if executor == "rclpy" else [
-                "-c", LEAN_DRIVER, script, str(baseline / "baja_control" / "nodes" / "executor.py")]
-            recs[name] = group.start(name, [sys.executable, *head, "--ros-args",
-                                            "-r", "__ns:=/bench", "-r", f"__node:=recorder_{name}",
-                                            "-p", f"bag_path:={work / executor / name}", "-p", "include_clock:=false"],
-                                     env=env, cwd=work)
+            head = (
+                [script]
+                if executor == "rclpy"
+                else ["-c", LEAN_DRIVER, script, str(baseline / "baja_control" / "nodes" / "executor.py")]
+            )
+            recs[name] = group.start(
+                name,
+                [
+                    sys.executable,
+                    *head,
+                    "--ros-args",
+                    "-r",
+                    "__ns:=/bench",
+                    "-r",
+                    f"__node:=recorder_{name}",
+                    "-p",
+                    f"bag_path:={work / executor / name}",
+                    "-p",
+                    "include_clock:=false",
+                ],
+                env=env,
+                cwd=work,
+            )
         for name in trees:
             _wait_for(group, name, "recording", 120.0)
-        pub = group.start("pub", [sys.executable, "-c", PUBLISHER, str(seconds), str(rate_hz), str(len(trees)),
-                                  str(IDLE_S)], env=ros_env({"PYTHONPATH": str(REPO)}))
+        pub = group.start(
+            "pub",
+            [sys.executable, "-c", PUBLISHER, str(seconds), str(rate_hz), str(len(trees)), str(IDLE_S)],
+            env=ros_env({"PYTHONPATH": str(REPO)}),
+        )
         ps = {name: psutil.Process(p.pid) for name, p in recs.items()}
         _wait_for(group, "pub", "IDLE", 120.0)
         idle0 = {name: _cpu_s(p) for name, p in ps.items()}
@@ -150,7 +170,9 @@ def bench_nodes(baseline: Path, seconds: float, rate_hz: float, work: Path, exec
             # the exit code is reported, not required: a traceback in rclpy's shutdown after the
             # bag was closed does not change what was measured
             if not (work / executor / name / "metadata.yaml").exists():
-                raise SystemExit(f"bench: recorder {name} (exit {code}) left no metadata.yaml:\n{group.log(name)[-2000:]}")
+                raise SystemExit(
+                    f"bench: recorder {name} (exit {code}) left no metadata.yaml:\n{group.log(name)[-2000:]}"
+                )
         group.stop(pub)
     out = {}
     for name in trees:
@@ -200,26 +222,39 @@ def bench_writer(repeats: int, work: Path) -> dict[str, float]:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--baseline", type=Path, default=Path("/work/wt/rec-base"),
-                        help="a checkout whose recorder is the baseline (default /work/wt/rec-base)")
+    parser.add_argument(
+        "--baseline",
+        type=Path,
+        default=Path("/work/wt/rec-base"),
+        help="a checkout whose recorder is the baseline (default /work/wt/rec-base)",
+    )
     parser.add_argument("--seconds", type=float, default=20.0)
     parser.add_argument("--rate-hz", type=float, default=100.0)
     parser.add_argument("--writer-repeats", type=int, default=15)
-    parser.add_argument("--executor", choices=("rclpy", "lean", "both"), default="both",
-                        help="rclpy: each recorder's own main() (this tree's run_node); lean: the baseline's "
-                             "LeanExecutor (baja_control/nodes/executor.py there)")
+    parser.add_argument(
+        "--executor",
+        choices=("rclpy", "lean", "both"),
+        default="both",
+        help="rclpy: each recorder's own main() (this tree's run_node); lean: the baseline's "
+        "LeanExecutor (baja_control/nodes/executor.py there)",
+    )
     args = parser.parse_args(argv)
     if not (args.baseline / "baja_control" / "nodes" / "recorder.py").is_file():
-        print(f"error: --baseline {args.baseline}: no baja_control/nodes/recorder.py there; expected a checkout "
-              "(git -C <repo> worktree add --detach /work/wt/rec-base main)", file=sys.stderr)
+        print(
+            f"error: --baseline {args.baseline}: no baja_control/nodes/recorder.py there; expected a checkout "
+            "(git -C <repo> worktree add --detach /work/wt/rec-base main)",
+            file=sys.stderr,
+        )
         return 2
     with tempfile.TemporaryDirectory(prefix="baja-bench-recorder-") as tmp:
         work = Path(tmp)
         writer = bench_writer(args.writer_repeats, work)
-        print(f"writer alone, CPU per message: none {writer['writer_none_us_per_msg']:.2f} us "
-              f"({writer['writer_none_bytes']} B), zstd {writer['writer_zstd_us_per_msg']:.2f} us "
-              f"({writer['writer_zstd_bytes']} B); zstd/none "
-               f"{writer['writer_zstd_us_per_msg'] / writer['writer_none_us_per_msg']:.2f}")
+        print(
+            f"writer alone, CPU per message: none {writer['writer_none_us_per_msg']:.2f} us "
+            f"({writer['writer_none_bytes']} B), zstd {writer['writer_zstd_us_per_msg']:.2f} us "
+            f"({writer['writer_zstd_bytes']} B); zstd/none "
+            f"{writer['writer_zstd_us_per_msg'] / writer['writer_none_us_per_msg']:.2f}"
+        )
         executors = ("rclpy", "lean") if args.executor == "both" else (args.executor,)
         if "lean" in executors and not (args.baseline / "baja_control" / "nodes" / "executor.py").is_file():
             print(f"note: {args.baseline} has no LeanExecutor; rclpy's executor only")
@@ -229,14 +264,18 @@ def main(argv: list[str] | None = None) -> int:
             nodes = bench_nodes(args.baseline, args.seconds, args.rate_hz, work, executor)
             for name in ("old", "new"):
                 g = {k: nodes[f"{name}_{k}_us_per_msg"] for k in ("main", "python", "dds")}
-                print(f"[{executor} executor] recorder {name}: {nodes[f'{name}_messages']} messages, "
-                      f"{nodes[f'{name}_cpu_s']:.2f} s CPU, {nodes[f'{name}_us_per_msg']:.1f} us per message "
-                      f"(main thread {g['main']:.1f}, writer thread {g['python']:.1f}, DDS threads {g['dds']:.1f}); "
-                      f"idle {nodes[f'{name}_idle_ms_per_s']:.1f} ms CPU per s, above idle "
-                      f"{nodes[f'{name}_above_idle_us_per_msg']:.1f} us per message (exit code {nodes[f'{name}_exit']})")
-            print(f"[{executor} executor] ratio new/old CPU per message: "
-                  f"{nodes['new_us_per_msg'] / nodes['old_us_per_msg']:.2f} (above idle: "
-                  f"{nodes['new_above_idle_us_per_msg'] / nodes['old_above_idle_us_per_msg']:.2f})")
+                print(
+                    f"[{executor} executor] recorder {name}: {nodes[f'{name}_messages']} messages, "
+                    f"{nodes[f'{name}_cpu_s']:.2f} s CPU, {nodes[f'{name}_us_per_msg']:.1f} us per message "
+                    f"(main thread {g['main']:.1f}, writer thread {g['python']:.1f}, DDS threads {g['dds']:.1f}); "
+                    f"idle {nodes[f'{name}_idle_ms_per_s']:.1f} ms CPU per s, above idle "
+                    f"{nodes[f'{name}_above_idle_us_per_msg']:.1f} us per message (exit code {nodes[f'{name}_exit']})"
+                )
+            print(
+                f"[{executor} executor] ratio new/old CPU per message: "
+                f"{nodes['new_us_per_msg'] / nodes['old_us_per_msg']:.2f} (above idle: "
+                f"{nodes['new_above_idle_us_per_msg'] / nodes['old_above_idle_us_per_msg']:.2f})"
+            )
     return 0
 
 

@@ -29,7 +29,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import statistics
 import subprocess
 import sys
 import tempfile
@@ -89,8 +88,14 @@ def _env(tree: Path) -> dict[str, str]:
 
 
 def measure(tree: Path, bag: Path, repeats: int, streaming: bool = False) -> dict:
-    out = subprocess.run([sys.executable, "-c", WORKER, str(bag), str(repeats), "1" if streaming else "0"],
-                         cwd=tree, env=_env(tree), capture_output=True, text=True, check=True)
+    out = subprocess.run(
+        [sys.executable, "-c", WORKER, str(bag), str(repeats), "1" if streaming else "0"],
+        cwd=tree,
+        env=_env(tree),
+        capture_output=True,
+        text=True,
+        check=True,
+    )
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
@@ -98,8 +103,9 @@ def cold_cli(tree: Path, bag: Path) -> dict:
     import resource
 
     r0, t0 = resource.getrusage(resource.RUSAGE_CHILDREN), time.perf_counter()
-    out = subprocess.run([sys.executable, "-c", CLI, str(bag)], cwd=tree, env=_env(tree),
-                         capture_output=True, text=True, check=True)
+    out = subprocess.run(
+        [sys.executable, "-c", CLI, str(bag)], cwd=tree, env=_env(tree), capture_output=True, text=True, check=True
+    )
     r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
     res = json.loads(out.stdout.strip().splitlines()[-1])
     res["process_s"] = time.perf_counter() - t0
@@ -128,9 +134,11 @@ def _load() -> str:
 
 def _row(label: str, r: dict) -> str:
     d = r["duration_s"]
-    return (f"  {label:<34} wall {r['wall_s'] * 1e3:8.1f} ms -> {d / r['wall_s']:5.1f}x real time | "
-            f"CPU {r['cpu_s'] * 1e3:8.1f} ms -> {d / r['cpu_s']:5.1f}x | sim+sensors {r['sim_s'] * 1e3:7.1f} ms | "
-            f"load bag {r['load_s'] * 1e3:6.1f} ms")
+    return (
+        f"  {label:<34} wall {r['wall_s'] * 1e3:8.1f} ms -> {d / r['wall_s']:5.1f}x real time | "
+        f"CPU {r['cpu_s'] * 1e3:8.1f} ms -> {d / r['cpu_s']:5.1f}x | sim+sensors {r['sim_s'] * 1e3:7.1f} ms | "
+        f"load bag {r['load_s'] * 1e3:6.1f} ms"
+    )
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -152,41 +160,58 @@ def main(argv: list[str] | None = None) -> int:
                 runs["new"].append(measure(REPO, bag, args.repeats))
                 runs["base"].append(measure(base_tree or REPO, bag, args.repeats, streaming=base_tree is None))
             results[name] = runs
-        cold = {"new": [cold_cli(REPO, BAG) for _ in range(2)],
-                "base": [cold_cli(base_tree, BAG) for _ in range(2)] if base_tree else []}
+        cold = {
+            "new": [cold_cli(REPO, BAG) for _ in range(2)],
+            "base": [cold_cli(base_tree, BAG) for _ in range(2)] if base_tree else [],
+        }
     print(f"end:   {_load()}")
 
     best = lambda rs: min(rs, key=lambda r: r["wall_s"])  # noqa: E731 - the least disturbed process
     for name, runs in results.items():
         new, base = best(runs["new"]), best(runs["base"])
-        print(f"\n{name}: {new['duration_s']:.2f} s, {new['samples']} samples, {new['channels']} channels "
-              f"(best of {args.rounds} processes, each the median of {args.repeats})")
+        print(
+            f"\n{name}: {new['duration_s']:.2f} s, {new['samples']} samples, {new['channels']} channels "
+            f"(best of {args.rounds} processes, each the median of {args.repeats})"
+        )
         print(_row("this tree", new))
         print(_row(base_label, base))
-        print(f"  speed-up (wall, CPU):              {base['wall_s'] / new['wall_s']:.2f}x, "
-              f"{base['cpu_s'] / new['cpu_s']:.2f}x")
+        print(
+            f"  speed-up (wall, CPU):              {base['wall_s'] / new['wall_s']:.2f}x, "
+            f"{base['cpu_s'] / new['cpu_s']:.2f}x"
+        )
         rtf = new["duration_s"] / new["wall_s"]
         each = ", ".join(f"{r['duration_s'] / r['wall_s']:.1f}x" for r in runs["new"])
-        print(f"  target >= 20x real time (wall):   {'met' if rtf >= 20 else 'NOT met'} ({rtf:.1f}x); "
-              f"every process of this tree: {each}")
+        print(
+            f"  target >= 20x real time (wall):   {'met' if rtf >= 20 else 'NOT met'} ({rtf:.1f}x); "
+            f"every process of this tree: {each}"
+        )
 
     nb = [r["numba"] for runs in results.values() for r in runs["new"]]
     cached = all(n["misses"] == 0 and n["hits"] > 0 for n in nb)
-    where = nb[0]["dir"] + (" = NUMBA_CACHE_DIR" if os.environ.get("NUMBA_CACHE_DIR")
-                            else ", no NUMBA_CACHE_DIR: __pycache__ beside the sources")
-    print(f"\nnumba: in the {len(nb)} fresh processes of this tree the kernels {nb[0]['kernels']} were "
-          + (f"LOADED from the on-disk cache every time (hits, no compilation; cache {where}): "
-             "the warm-up excludes only loading, which a new process pays (see the cold runs)"
-             if cached else
-             f"COMPILED in some (misses {[n['misses'] for n in nb]}): not cached on disk, so the warm-up "
-             "excluded real compilation; the cold runs below include it"))
+    where = nb[0]["dir"] + (
+        " = NUMBA_CACHE_DIR"
+        if os.environ.get("NUMBA_CACHE_DIR")
+        else ", no NUMBA_CACHE_DIR: __pycache__ beside the sources"
+    )
+    print(
+        f"\nnumba: in the {len(nb)} fresh processes of this tree the kernels {nb[0]['kernels']} were "
+        + (
+            f"LOADED from the on-disk cache every time (hits, no compilation; cache {where}): "
+            "the warm-up excludes only loading, which a new process pays (see the cold runs)"
+            if cached
+            else f"COMPILED in some (misses {[n['misses'] for n in nb]}): not cached on disk, so the warm-up "
+            "excluded real compilation; the cold runs below include it"
+        )
+    )
     short = results["6 s sample"]["new"][0]["duration_s"]
     for key, label in (("new", "this tree"), ("base", base_label)):
         for i, c in enumerate(cold[key]):
-            print(f"cold `baja replay --mode validate` process {i + 1}, {label}: wall {c['process_s']:.2f} s "
-                  f"(in Python {c['in_process_s']:.2f} s), CPU {c['cpu_s']:.2f} s -> {short / c['process_s']:.1f}x "
-                  f"real time on the 6 s sample (CPU {short / c['cpu_s']:.1f}x); "
-                  f"integrator cache hits {c['hits']}, compilations {c['misses']}")
+            print(
+                f"cold `baja replay --mode validate` process {i + 1}, {label}: wall {c['process_s']:.2f} s "
+                f"(in Python {c['in_process_s']:.2f} s), CPU {c['cpu_s']:.2f} s -> {short / c['process_s']:.1f}x "
+                f"real time on the 6 s sample (CPU {short / c['cpu_s']:.1f}x); "
+                f"integrator cache hits {c['hits']}, compilations {c['misses']}"
+            )
     return 0
 
 

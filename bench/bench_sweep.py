@@ -63,8 +63,13 @@ print(json.dumps({"points": len(recs), "wall_s": w1 - w0, "cpu_s": c1 - c0, "loa
 
 def run_tree(tree: Path, rows: int, duration: float, out: Path) -> dict:
     env = dict(os.environ, PYTHONPATH=str(tree))
-    r = subprocess.run([sys.executable, "-c", CHILD, str(rows), str(duration), str(out)], cwd=tree, env=env,
-                       capture_output=True, text=True)
+    r = subprocess.run(
+        [sys.executable, "-c", CHILD, str(rows), str(duration), str(out)],
+        cwd=tree,
+        env=env,
+        capture_output=True,
+        text=True,
+    )
     if r.returncode != 0:
         raise SystemExit(f"bench_sweep: sweep in {tree} failed:\n{r.stderr[-3000:]}")
     res = json.loads(r.stdout.strip().splitlines()[-1])
@@ -109,17 +114,23 @@ def split(duration: float) -> None:
     kernel_records(spec, ch, False)
     w2, c2 = time.perf_counter(), time.process_time()
     n = len(pts)
-    print(f"split (16-point chunk, this tree): setup + kernel {(w1 - w0) / n:.3f} s wall / {(c1 - c0) / n:.3f} s CPU "
-          f"per run; metrics (ride_summary) {(w2 - w1) / n:.3f} s wall / {(c2 - c1) / n:.3f} s CPU per run; "
-          f"steps per run {int(round(duration / 1e-3)) + 1} (RK4, 4 derivative evaluations each)")
+    print(
+        f"split (16-point chunk, this tree): setup + kernel {(w1 - w0) / n:.3f} s wall / {(c1 - c0) / n:.3f} s CPU "
+        f"per run; metrics (ride_summary) {(w2 - w1) / n:.3f} s wall / {(c2 - c1) / n:.3f} s CPU per run; "
+        f"steps per run {int(round(duration / 1e-3)) + 1} (RK4, 4 derivative evaluations each)"
+    )
 
 
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--rows", type=int, default=21, help="c_fac rows of 21 points to run (21 = the 441-point grid)")
     ap.add_argument("--duration", type=float, default=20.0, help="simulated seconds per run")
-    ap.add_argument("--baseline-tree", type=Path, default=Path("/tmp/sweep_old"),
-                    help="checkout of the baseline commit (skipped if missing)")
+    ap.add_argument(
+        "--baseline-tree",
+        type=Path,
+        default=Path("/tmp/sweep_old"),
+        help="checkout of the baseline commit (skipped if missing)",
+    )
     ap.add_argument("--baseline-runs", type=int, default=2, help="Python closed-loop runs (extrapolated); 0: skip")
     ap.add_argument("--split", action="store_true", help="also print kernel vs metrics per run (this tree)")
     args = ap.parse_args()
@@ -127,8 +138,10 @@ def main() -> None:
         raise SystemExit(f"--rows {args.rows}: expected 1..21")
     n = 21 * args.rows
     scale = 441 / n
-    print(f"cores: {os.cpu_count()}  load average: {os.getloadavg()}  grid subset: {n} points "
-          f"({args.rows} c_fac rows), projected to 441 x {scale:.2f}")
+    print(
+        f"cores: {os.cpu_count()}  load average: {os.getloadavg()}  grid subset: {n} points "
+        f"({args.rows} c_fac rows), projected to 441 x {scale:.2f}"
+    )
 
     with tempfile.TemporaryDirectory() as d:
         res = {}
@@ -137,20 +150,26 @@ def main() -> None:
             print(f"baseline tree {args.baseline_tree} missing: only this tree is measured")
         for name, tree in trees + [("this tree", HERE)]:
             r = res[name] = run_tree(tree, args.rows, args.duration, Path(d) / name.replace(" ", "_"))
-            print(f"{name:>10} ({tree}): {r['points']} points in {r['wall_s']:.1f} s wall, {r['cpu_s']:.1f} s CPU "
-                  f"-> 441 points: {r['wall_s'] * scale:.1f} s wall, CPU/2 {r['cpu_s'] * scale / 2:.1f} s "
-                  f"({r['threads']} kernel thread{'s' * (r['threads'] != 1)}; load {r['load0']:.2f} -> {r['load1']:.2f})")
+            print(
+                f"{name:>10} ({tree}): {r['points']} points in {r['wall_s']:.1f} s wall, {r['cpu_s']:.1f} s CPU "
+                f"-> 441 points: {r['wall_s'] * scale:.1f} s wall, CPU/2 {r['cpu_s'] * scale / 2:.1f} s "
+                f"({r['threads']} kernel thread{'s' * (r['threads'] != 1)}; load {r['load0']:.2f} -> {r['load1']:.2f})"
+            )
         new = res["this tree"]
         if "baseline" in res:
             old = res["baseline"]
             diff, key = max_rel_diff(new["records"], old["records"])
-            print(f"ratio baseline / this tree: wall {old['wall_s'] / new['wall_s']:.2f}x, "
-                  f"CPU {old['cpu_s'] / new['cpu_s']:.2f}x; records differ by at most {diff:.3g} (relative, {key or '-'})")
+            print(
+                f"ratio baseline / this tree: wall {old['wall_s'] / new['wall_s']:.2f}x, "
+                f"CPU {old['cpu_s'] / new['cpu_s']:.2f}x; records differ by at most {diff:.3g} (relative, {key or '-'})"
+            )
         ok = new["wall_s"] * scale <= TARGET_S
         what = "441 points" if n == 441 else f"441 points (projected from {n})"
-        print(f"target {TARGET_S:g} s wall for {what}: {'met' if ok else 'NOT met'} in this run: "
-              f"{new['wall_s'] * scale:.1f} s wall on {new['threads']} kernel thread{'s' * (new['threads'] != 1)} "
-              f"at load {new['load0']:.2f} (CPU/2 {new['cpu_s'] * scale / 2:.1f} s)")
+        print(
+            f"target {TARGET_S:g} s wall for {what}: {'met' if ok else 'NOT met'} in this run: "
+            f"{new['wall_s'] * scale:.1f} s wall on {new['threads']} kernel thread{'s' * (new['threads'] != 1)} "
+            f"at load {new['load0']:.2f} (CPU/2 {new['cpu_s'] * scale / 2:.1f} s)"
+        )
 
     if args.baseline_runs > 0:
         import numpy as np
@@ -160,12 +179,14 @@ def main() -> None:
         gains = tuple(float(g) for g in np.linspace(0.0, 4000.0, 21))
         spec = SweepSpec("ride", "skyhook", gains, (0.5,), duration_s=args.duration)
         w0 = time.perf_counter()
-        for p in spec.points()[1:1 + args.baseline_runs]:
+        for p in spec.points()[1 : 1 + args.baseline_runs]:
             run_point(spec, p)
         per = (time.perf_counter() - w0) / args.baseline_runs
-        print(f"Python closed loop: {per:.2f} s per run -> {per * 441:.0f} s for 441 on one core "
-              f"({per * 441 / 2:.0f} s on 2); ratio to this tree's sweep: {per * 441 / (new['wall_s'] * scale):.1f}x "
-              f"(load {os.getloadavg()[0]:.2f})")
+        print(
+            f"Python closed loop: {per:.2f} s per run -> {per * 441:.0f} s for 441 on one core "
+            f"({per * 441 / 2:.0f} s on 2); ratio to this tree's sweep: {per * 441 / (new['wall_s'] * scale):.1f}x "
+            f"(load {os.getloadavg()[0]:.2f})"
+        )
     if args.split:
         split(args.duration)
     print(f"load average after: {os.getloadavg()}")

@@ -37,29 +37,37 @@ def main() -> None:
     simulate(scenario, params)
     el = time.perf_counter() - t0
     rtf = scenario.duration_s / el
-    print(f"12-DOF fixed-step RK4 (h = {params.integration.step_s * 1e3:g} ms, numba, 1 thread): "
-          f"20 s Belgian block in {el:.3f} s -> real-time factor {rtf:.1f}x (target >= 50x)")
+    print(
+        f"12-DOF fixed-step RK4 (h = {params.integration.step_s * 1e3:g} ms, numba, 1 thread): "
+        f"20 s Belgian block in {el:.3f} s -> real-time factor {rtf:.1f}x (target >= 50x)"
+    )
 
     # the same equations through scipy solve_ivp (RK45, adaptive), for the first seconds
     model = build_model(params)
     from baja_sim.road.contact import effective_profile
 
     # the road as simulate() preprocesses it (the profile's contact model, mean static load)
-    road = RoadArrays.from_profile(effective_profile(scenario.road, float(model.P[K.P_R0]), float(model.P[K.P_KT]),
-                                                     float(model.static_corner_load_n.mean())))
+    road = RoadArrays.from_profile(
+        effective_profile(
+            scenario.road, float(model.P[K.P_R0]), float(model.P[K.P_KT]), float(model.static_corner_load_n.mean())
+        )
+    )
     v = 25.0 / 3.6
     u = np.array([0.0, v / rear_effective_radius(model), 0, 0, 0, 0])
     x0 = initial_state(model, v, 0.5 * (road.z[0, 0] + road.z[1, 0]))
     T = args.ivp_seconds
     f(0.0, x0, u, (model, road))
     t0 = time.perf_counter()
-    sol = solve_ivp(lambda t, x: f(t, x, u, (model, road)), (0.0, T), x0, method="RK45", rtol=1e-6,
-                    atol=1e-8, max_step=0.002)
+    sol = solve_ivp(
+        lambda t, x: f(t, x, u, (model, road)), (0.0, T), x0, method="RK45", rtol=1e-6, atol=1e-8, max_step=0.002
+    )
     el_ivp = time.perf_counter() - t0
     rtf_ivp = T / el_ivp
-    print(f"same equations, scipy solve_ivp RK45 (rtol 1e-6, max_step 2 ms): {T:g} s in {el_ivp:.2f} s "
-          f"-> real-time factor {rtf_ivp:.2f}x ({sol.nfev} evaluations); numba fixed-step is "
-          f"{rtf / rtf_ivp:.0f}x faster")
+    print(
+        f"same equations, scipy solve_ivp RK45 (rtol 1e-6, max_step 2 ms): {T:g} s in {el_ivp:.2f} s "
+        f"-> real-time factor {rtf_ivp:.2f}x ({sol.nfev} evaluations); numba fixed-step is "
+        f"{rtf / rtf_ivp:.0f}x faster"
+    )
     # accuracy: the same 2 s by the fixed-step kernel vs solve_ivp
     tr = simulate(M.Scenario("cmp", T, M.constant(v), road=scenario.road, output_rate_hz=1000.0), params)
     dz = np.max(np.abs(np.interp(sol.t, tr.time_s, tr.position_m[:, 2]) - sol.y[2]))
@@ -69,14 +77,19 @@ def main() -> None:
     ncpu = os.cpu_count() or 1
     numba.set_num_threads(ncpu)
     cf = np.linspace(0.0, 1.0, args.batch)
-    plist = [VehicleParams(passive_damper=PassiveDamperParams(curve_scale=params.passive_damper.curve_scale, c_fac=float(c))) for c in cf]
+    plist = [
+        VehicleParams(passive_damper=PassiveDamperParams(curve_scale=params.passive_damper.curve_scale, c_fac=float(c)))
+        for c in cf
+    ]
     simulate_batch(M.ride("flat", 25.0, 0.05), plist[:2])  # compile / load cache
     t0 = time.perf_counter()
     simulate_batch(scenario, plist)
     el_b = time.perf_counter() - t0
     per_run = el_b / args.batch
-    print(f"batch of {args.batch} runs (c_fac sweep) on {ncpu} threads: {el_b:.2f} s, {per_run:.3f} s/run "
-          f"-> 441 runs extrapolated {441 * per_run:.0f} s ({args.batch * 20.0 / el_b:.0f} simulated s per s)")
+    print(
+        f"batch of {args.batch} runs (c_fac sweep) on {ncpu} threads: {el_b:.2f} s, {per_run:.3f} s/run "
+        f"-> 441 runs extrapolated {441 * per_run:.0f} s ({args.batch * 20.0 / el_b:.0f} simulated s per s)"
+    )
     print(f"ratio batch throughput / single-run: {(args.batch * 20.0 / el_b) / rtf:.2f}")
     if args.full:
         grid = [(float(c), float(k)) for c in np.linspace(0.0, 1.0, 21) for k in np.linspace(0.5, 2.0, 21)]
@@ -85,12 +98,16 @@ def main() -> None:
         from baja_sim.metrics.comfort import weighted_rms
 
         for i in range(0, len(grid), 49):
-            chunk = [VehicleParams(passive_damper=PassiveDamperParams(c_fac=c, curve_scale=k)) for c, k in grid[i:i + 49]]
+            chunk = [
+                VehicleParams(passive_damper=PassiveDamperParams(c_fac=c, curve_scale=k)) for c, k in grid[i : i + 49]
+            ]
             for tr in simulate_batch(scenario, chunk):
                 wb.append(weighted_rms(tr.accel_body_mps2[100:, 2], "Wb", fs_hz=100.0))
         el_f = time.perf_counter() - t0
-        print(f"full batch of {len(grid)} runs (21 c_fac x 21 curve scales, chunks of 49): {el_f:.1f} s "
-              f"({len(grid) * 20.0 / el_f:.0f} simulated s per s); Wb range {min(wb):.2f}..{max(wb):.2f} m/s^2")
+        print(
+            f"full batch of {len(grid)} runs (21 c_fac x 21 curve scales, chunks of 49): {el_f:.1f} s "
+            f"({len(grid) * 20.0 / el_f:.0f} simulated s per s); Wb range {min(wb):.2f}..{max(wb):.2f} m/s^2"
+        )
 
 
 if __name__ == "__main__":

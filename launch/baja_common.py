@@ -46,16 +46,26 @@ def required_exit(what: str) -> list[Any]:
 def managed(process: Node, nodes: list[str]) -> RegisterEventHandler:
     """At every start of ``process``: configure and activate its managed ``nodes``."""
 
-    def on_start(event: Any, context: Any) -> list[Any]:  # noqa: ARG001
+    def on_start(event: Any, context: Any) -> list[Any]:
         # The namespace explicitly: this runs after the group that pushed it has ended.
-        manager = Node(package="baja", executable="lifecycle_manager", output="screen",
-                       name=f"lifecycle_manager_{'_'.join(nodes)}", namespace=LaunchConfiguration("namespace"),
-                       arguments=[*nodes, "--timeout", str(MANAGER_TIMEOUT_S)], ros_arguments=ros_arguments())
+        manager = Node(
+            package="baja",
+            executable="lifecycle_manager",
+            output="screen",
+            name=f"lifecycle_manager_{'_'.join(nodes)}",
+            namespace=LaunchConfiguration("namespace"),
+            arguments=[*nodes, "--timeout", str(MANAGER_TIMEOUT_S)],
+            ros_arguments=ros_arguments(),
+        )
 
-        def on_exit(exit_event: Any, exit_context: Any) -> list[Any]:  # noqa: ARG001
+        def on_exit(exit_event: Any, exit_context: Any) -> list[Any]:
             if exit_event.returncode != 0:
-                return [Shutdown(reason=f"{', '.join(nodes)} could not be configured and activated "
-                                        "(the lifecycle manager's error above)")]
+                return [
+                    Shutdown(
+                        reason=f"{', '.join(nodes)} could not be configured and activated "
+                        "(the lifecycle manager's error above)"
+                    )
+                ]
             return []
 
         return [RegisterEventHandler(OnProcessExit(target_action=manager, on_exit=on_exit)), manager]

@@ -22,44 +22,70 @@ import os
 import sys
 
 from ament_index_python.packages import get_package_share_directory
-from launch import LaunchDescription
 from launch.actions import DeclareLaunchArgument, GroupAction, SetEnvironmentVariable
 from launch.conditions import IfCondition
 from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node, PushRosNamespace
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from baja_common import (LAUNCH_ARGUMENTS, RESPAWN_DELAY_S, managed, required_exit,  # noqa: E402
-                         ros_arguments)
+from launch import LaunchDescription
 
-from baja_control.graph.discovery import KEY as DISCOVERY_KEY, discovery_range  # noqa: E402
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from baja_common import LAUNCH_ARGUMENTS, RESPAWN_DELAY_S, managed, required_exit, ros_arguments
+
+from baja_control.graph.discovery import KEY as DISCOVERY_KEY
+from baja_control.graph.discovery import discovery_range
 
 
 def generate_launch_description() -> LaunchDescription:
     config = os.path.join(get_package_share_directory("baja"), "config")
-    files = [os.path.join(config, f) for f in ("control.yaml", "graph.yaml")
-             if os.path.exists(os.path.join(config, f))]
+    files = [os.path.join(config, f) for f in ("control.yaml", "graph.yaml") if os.path.exists(os.path.join(config, f))]
     # No name= for the composed executable: a name remap would rename both of its nodes.
-    control_stack = Node(package="baja", executable="control_stack", output="screen", parameters=files,
-                         ros_arguments=ros_arguments(), on_exit=required_exit("control_stack"))
-    driver = Node(package="baja", executable="damper_driver", name="damper_driver", output="screen",
-                  parameters=[LaunchConfiguration("can_params")], ros_arguments=ros_arguments(),
-                  respawn=True, respawn_delay=RESPAWN_DELAY_S)
-    return LaunchDescription([
-        # Discovery stays on this machine unless the user names a range (blank = unset).
-        SetEnvironmentVariable(DISCOVERY_KEY, discovery_range(os.environ)),
-        *LAUNCH_ARGUMENTS,
-        DeclareLaunchArgument("bag", default_value="baja_run", description="output bag directory (new)"),
-        DeclareLaunchArgument("can_params", default_value=os.path.join(config, "can.yaml"),
-                              description="the damper driver's parameter file (bus, DBC, fail-safe)"),
-        GroupAction([
-            PushRosNamespace(LaunchConfiguration("namespace")),
-            Node(package="baja", executable="recorder", name="recorder", output="screen",
-                 parameters=[*files, {"bag_path": LaunchConfiguration("bag"), "include_clock": False}],
-                 ros_arguments=ros_arguments(), condition=IfCondition(LaunchConfiguration("record"))),
-            control_stack,
-            managed(control_stack, ["damper_controller"]),
-            driver,
-            managed(driver, ["damper_driver"]),
-        ]),
-    ])
+    control_stack = Node(
+        package="baja",
+        executable="control_stack",
+        output="screen",
+        parameters=files,
+        ros_arguments=ros_arguments(),
+        on_exit=required_exit("control_stack"),
+    )
+    driver = Node(
+        package="baja",
+        executable="damper_driver",
+        name="damper_driver",
+        output="screen",
+        parameters=[LaunchConfiguration("can_params")],
+        ros_arguments=ros_arguments(),
+        respawn=True,
+        respawn_delay=RESPAWN_DELAY_S,
+    )
+    return LaunchDescription(
+        [
+            # Discovery stays on this machine unless the user names a range (blank = unset).
+            SetEnvironmentVariable(DISCOVERY_KEY, discovery_range(os.environ)),
+            *LAUNCH_ARGUMENTS,
+            DeclareLaunchArgument("bag", default_value="baja_run", description="output bag directory (new)"),
+            DeclareLaunchArgument(
+                "can_params",
+                default_value=os.path.join(config, "can.yaml"),
+                description="the damper driver's parameter file (bus, DBC, fail-safe)",
+            ),
+            GroupAction(
+                [
+                    PushRosNamespace(LaunchConfiguration("namespace")),
+                    Node(
+                        package="baja",
+                        executable="recorder",
+                        name="recorder",
+                        output="screen",
+                        parameters=[*files, {"bag_path": LaunchConfiguration("bag"), "include_clock": False}],
+                        ros_arguments=ros_arguments(),
+                        condition=IfCondition(LaunchConfiguration("record")),
+                    ),
+                    control_stack,
+                    managed(control_stack, ["damper_controller"]),
+                    driver,
+                    managed(driver, ["damper_driver"]),
+                ]
+            ),
+        ]
+    )

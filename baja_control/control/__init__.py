@@ -12,9 +12,23 @@ system controller::
 """
 
 from baja_control.control.decision import Decision, DecisionStrategy
-from baja_control.control.params import (DecisionParams, EstimatorParams, LawParams, MrShareParams,
-                                         SystemControllerParams)
+from baja_control.control.params import (
+    DecisionParams,
+    EstimatorParams,
+    LawParams,
+    MrShareParams,
+    SystemControllerParams,
+)
 from baja_control.control.system import SystemCommand, SystemController
 
-__all__ = ["Decision", "DecisionParams", "DecisionStrategy", "EstimatorParams", "LawParams", "MrShareParams",
-           "SystemCommand", "SystemController", "SystemControllerParams"]
+__all__ = [
+    "Decision",
+    "DecisionParams",
+    "DecisionStrategy",
+    "EstimatorParams",
+    "LawParams",
+    "MrShareParams",
+    "SystemCommand",
+    "SystemController",
+    "SystemControllerParams",
+]

@@ -57,8 +57,7 @@ class DecisionStrategy:
         self._last_switch_s = -math.inf
         self._quiet_since_s: float | None = None
 
-    def step(self, time_s: float, lateral_accel_mps2: float, yaw_rate_radps: float,
-             rack_rate_mps: float) -> Decision:
+    def step(self, time_s: float, lateral_accel_mps2: float, yaw_rate_radps: float, rack_rate_mps: float) -> Decision:
         """Update with one measurement set; non-finite inputs count as "handling"
         (the conservative mode) and are not fed into the filters."""
         p = self.params

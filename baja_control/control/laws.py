@@ -35,8 +35,9 @@ SKYHOOK_2STATE = LAW_CODES[Law.SKYHOOK_2STATE]
 
 
 @njit(cache=True)
-def law_demand(code: int, zs: float, zu: float, rel: float, gain_nspm: float, bias: float,
-               c_on_nspm: float, c_off_nspm: float) -> float:
+def law_demand(
+    code: int, zs: float, zu: float, rel: float, gain_nspm: float, bias: float, c_on_nspm: float, c_off_nspm: float
+) -> float:
     """Semi-active demand F_SA [N] (tension +) of law ``code`` at one corner.
 
     - passive (0): 0, the MR damper off;

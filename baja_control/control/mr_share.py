@@ -16,8 +16,9 @@ from numba import njit
 
 
 @njit(cache=True)
-def mr_share_axial(demand_z_n: float, passive_z_n: float, ratio: float, damper_velocity_mps: float,
-                   dissipative_only: bool) -> float:
+def mr_share_axial(
+    demand_z_n: float, passive_z_n: float, ratio: float, damper_velocity_mps: float, dissipative_only: bool
+) -> float:
     """Axial MR force [N] for a vertical demand ``demand_z_n`` [N], given the passive damper's
     vertical force ``passive_z_n`` [N] and the corner's ratio k > 0 [1].
 

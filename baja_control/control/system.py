@@ -46,8 +46,9 @@ class SystemController:
     the vehicle's passive damper with its c_fac (None: no passive damper).
     """
 
-    def __init__(self, params: SystemControllerParams, mr_ratio: np.ndarray,
-                 passive_vertical_force: PassiveForceFn | None = None) -> None:
+    def __init__(
+        self, params: SystemControllerParams, mr_ratio: np.ndarray, passive_vertical_force: PassiveForceFn | None = None
+    ) -> None:
         self.params = params
         self.mr_ratio = np.asarray(mr_ratio, dtype=float)
         if self.mr_ratio.shape != (4,) or np.any(self.mr_ratio <= 0.0):
@@ -57,9 +58,15 @@ class SystemController:
         decides = params.law.law == Law.DECISION
         self.decision = DecisionStrategy(params.decision, params.period_s) if decides else None
         lp = params.law
-        self._row = law_row(LAW_CODES[Law.SKYHOOK] if decides else LAW_CODES[lp.law], lp.gain_nspm, lp.bias,
-                            lp.on_damping_nspm, lp.off_damping_nspm, lp.use_damper_velocity,
-                            params.share.dissipative_only)
+        self._row = law_row(
+            LAW_CODES[Law.SKYHOOK] if decides else LAW_CODES[lp.law],
+            lp.gain_nspm,
+            lp.bias,
+            lp.on_damping_nspm,
+            lp.off_damping_nspm,
+            lp.use_damper_velocity,
+            params.share.dissipative_only,
+        )
 
     def reset(self) -> None:
         if self.decision is not None:
@@ -86,6 +93,15 @@ class SystemController:
         else:
             passive = np.zeros(4)
         demand, axial = np.empty(4), np.empty(4)
-        corner_commands(row, est.body_vertical_velocity_mps, est.wheel_vertical_velocity_mps, zsu,
-                        est.damper_velocity_mps, passive, self.mr_ratio, demand, axial)
+        corner_commands(
+            row,
+            est.body_vertical_velocity_mps,
+            est.wheel_vertical_velocity_mps,
+            zsu,
+            est.damper_velocity_mps,
+            passive,
+            self.mr_ratio,
+            demand,
+            axial,
+        )
         return SystemCommand(float(est.time_s), demand, passive, axial, mode, float(gain))

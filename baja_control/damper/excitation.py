@@ -47,19 +47,49 @@ _ONE = (1.0,)
 # rows 3/4 and 16-24 have merged current cells that the extraction garbles: row 4 is read as
 # 0.0-2.0/0.25 A, and rows 17-20 (30 mm, 0.5-3 Hz) as 0.0-2.0/0.25 A because Ch. 3.2.4 uses
 # 0, 0.25, 0.5, 0.75, 1.25 and 1.75 A of the 30 mm / 2 Hz set; rows 21-24 as 1.0 A.
-_ROWS = [
-    (1, 64, 0.10, _A02), (2, 64, 0.10, _ONE), (3, 64, 0.20, _A02), (4, 60, 0.25, _A025),
-    (5, 60, 0.50, _A025), (6, 60, 1.00, _A025), (7, 60, 2.00, _A025), (8, 60, 2.50, _ONE),
-    (9, 60, 3.00, _ONE), (10, 60, 3.50, _ONE), (11, 55, 0.40, _A02), (12, 35, 0.60, _A02),
-    (13, 35, 0.80, _A02), (14, 35, 1.00, _A02), (15, 35, 1.20, _A02), (16, 30, 0.10, _ONE),
-    (17, 30, 0.50, _A025), (18, 30, 1.00, _A025), (19, 30, 2.00, _A025), (20, 30, 3.00, _A025),
-    (21, 30, 4.00, _ONE), (22, 30, 5.00, _ONE), (23, 30, 6.00, _ONE), (24, 30, 7.00, _ONE),
-    (25, 28, 1.40, _A02), (26, 28, 2.00, _A02),
-] + [(i, 22, f, _A02) for i, f in zip(range(27, 35), (2.2, 2.8, 3.4, 4.0, 4.6, 5.0, 5.6, 6.0))] + [
-    (35, 20, 7.00, _A02), (36, 20, 8.00, _A02), (37, 20, 9.00, _A02), (38, 20, 10.0, _A02),
-    (39, 10, 12.0, _A02), (40, 6, 13.0, _A02), (41, 5, 14.0, _A02), (42, 5, 15.0, _A02),
-    (43, 2, 18.0, _A02), (44, 2, 20.0, _A02),
-]
+_ROWS = (
+    [
+        (1, 64, 0.10, _A02),
+        (2, 64, 0.10, _ONE),
+        (3, 64, 0.20, _A02),
+        (4, 60, 0.25, _A025),
+        (5, 60, 0.50, _A025),
+        (6, 60, 1.00, _A025),
+        (7, 60, 2.00, _A025),
+        (8, 60, 2.50, _ONE),
+        (9, 60, 3.00, _ONE),
+        (10, 60, 3.50, _ONE),
+        (11, 55, 0.40, _A02),
+        (12, 35, 0.60, _A02),
+        (13, 35, 0.80, _A02),
+        (14, 35, 1.00, _A02),
+        (15, 35, 1.20, _A02),
+        (16, 30, 0.10, _ONE),
+        (17, 30, 0.50, _A025),
+        (18, 30, 1.00, _A025),
+        (19, 30, 2.00, _A025),
+        (20, 30, 3.00, _A025),
+        (21, 30, 4.00, _ONE),
+        (22, 30, 5.00, _ONE),
+        (23, 30, 6.00, _ONE),
+        (24, 30, 7.00, _ONE),
+        (25, 28, 1.40, _A02),
+        (26, 28, 2.00, _A02),
+    ]
+    + [(i, 22, f, _A02) for i, f in zip(range(27, 35), (2.2, 2.8, 3.4, 4.0, 4.6, 5.0, 5.6, 6.0))]
+    + [
+        (35, 20, 7.00, _A02),
+        (36, 20, 8.00, _A02),
+        (37, 20, 9.00, _A02),
+        (38, 20, 10.0, _A02),
+        (39, 10, 12.0, _A02),
+        (40, 6, 13.0, _A02),
+        (41, 5, 14.0, _A02),
+        (42, 5, 15.0, _A02),
+        (43, 2, 18.0, _A02),
+        (44, 2, 20.0, _A02),
+    ]
+)
 
 TABLE_3_1: tuple[ExcitationSet, ...] = tuple(
     ExcitationSet(i, float(s), float(f), c, f"set{i}_{s}mm_{f:g}Hz") for i, s, f, c in _ROWS
@@ -75,17 +105,24 @@ def time_vector(duration_s: float, sample_rate_hz: float = SAMPLE_RATE_HZ) -> np
     return np.arange(int(round(duration_s * sample_rate_hz))) / sample_rate_hz
 
 
-def sinusoid(amplitude_m: float, frequency_hz: float, duration_s: float,
-             sample_rate_hz: float = SAMPLE_RATE_HZ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def sinusoid(
+    amplitude_m: float, frequency_hz: float, duration_s: float, sample_rate_hz: float = SAMPLE_RATE_HZ
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(t [s], x [m], v [m/s]) of x = a sin(2 pi f t); v analytic (the rig's true velocity)."""
     t = time_vector(duration_s, sample_rate_hz)
     w = 2 * np.pi * frequency_hz
     return t, amplitude_m * np.sin(w * t), amplitude_m * w * np.cos(w * t)
 
 
-def random_displacement(name: str = "random1", duration_s: float = 20.0, peak_velocity_mps: float = 0.37,
-                        band_hz: tuple[float, float] = (1.0, 15.0), max_displacement_m: float = 0.030,
-                        sample_rate_hz: float = SAMPLE_RATE_HZ, seed: int | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def random_displacement(
+    name: str = "random1",
+    duration_s: float = 20.0,
+    peak_velocity_mps: float = 0.37,
+    band_hz: tuple[float, float] = (1.0, 15.0),
+    max_displacement_m: float = 0.030,
+    sample_rate_hz: float = SAMPLE_RATE_HZ,
+    seed: int | None = None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(t, x, v) of a synthetic random displacement (see module docstring). ``name`` random1 or
     random2 selects the default seed (1 or 2). Built in the frequency domain so v is exact."""
     if seed is None:

@@ -29,8 +29,9 @@ steps the models cannot follow (a displacement jump implying |v| > 5 m/s, or a f
 from __future__ import annotations
 
 import sys
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -38,7 +39,14 @@ import numpy.typing as npt
 from baja_control.damper import kernels, solvers
 from baja_control.damper.metrics import nrms_error_pct, rms_error
 from baja_control.damper.models import (
-    BinghamModel, BLSModel, BoucWenModel, DamperModel, KwokModel, ModifiedBinghamModel, PolynomialModel, TanhModel,
+    BinghamModel,
+    BLSModel,
+    BoucWenModel,
+    DamperModel,
+    KwokModel,
+    ModifiedBinghamModel,
+    PolynomialModel,
+    TanhModel,
     bls_regressor,
 )
 from baja_control.damper.models.bingham import delay_series
@@ -87,8 +95,10 @@ def _channel(name: str, value: npt.ArrayLike, n: int | None, label: str, lines: 
     if bad.any():
         i = int(np.flatnonzero(bad)[0])
         at = f" (line {int(lines[i])})" if lines is not None else ""
-        raise DataError(f"{label}: {name} is {float(a[i])!r} at sample {i}{at} ({int(bad.sum())} bad values); "
-                        "expected finite numbers")
+        raise DataError(
+            f"{label}: {name} is {float(a[i])!r} at sample {i}{at} ({int(bad.sum())} bad values); "
+            "expected finite numbers"
+        )
     return a
 
 
@@ -104,8 +114,17 @@ def differentiate(t: np.ndarray, y: np.ndarray, method: str = "central") -> np.n
     raise DataError(f"velocity method {method!r}; expected 'central' or 'backward'")
 
 
-def prepare(time_s: npt.ArrayLike, displacement_m: npt.ArrayLike, current_a: npt.ArrayLike, force_n: npt.ArrayLike,
-            *, velocity: str = "central", name: str = "data", lines: Lines = None, period_tolerance: float = PERIOD_TOLERANCE) -> Series:
+def prepare(
+    time_s: npt.ArrayLike,
+    displacement_m: npt.ArrayLike,
+    current_a: npt.ArrayLike,
+    force_n: npt.ArrayLike,
+    *,
+    velocity: str = "central",
+    name: str = "data",
+    lines: Lines = None,
+    period_tolerance: float = PERIOD_TOLERANCE,
+) -> Series:
     """Validate the channels, fit the time base and derive velocity/acceleration (module
     docstring). The returned time is the regular grid fitted to the stamps
     (:func:`timebase.regular_grid`: stamps within ``period_tolerance`` of a period from the grid,
@@ -125,14 +144,18 @@ def prepare(time_s: npt.ArrayLike, displacement_m: npt.ArrayLike, current_a: npt
     jump = np.abs(np.diff(x)) / dt
     if jump.max() > MAX_VELOCITY_MPS:
         k = int(np.argmax(jump))
-        raise DataError(f"{where(name, lines, k + 1)}: displacement steps by {x[k + 1] - x[k]:.4g} m between "
-                        f"t={t[k]:.4g} s and t={t[k + 1]:.4g} s (|v| = {jump[k]:.3g} m/s > {MAX_VELOCITY_MPS} m/s): "
-                        "a step the damper models cannot follow")
+        raise DataError(
+            f"{where(name, lines, k + 1)}: displacement steps by {x[k + 1] - x[k]:.4g} m between "
+            f"t={t[k]:.4g} s and t={t[k + 1]:.4g} s (|v| = {jump[k]:.3g} m/s > {MAX_VELOCITY_MPS} m/s): "
+            "a step the damper models cannot follow"
+        )
     df = np.abs(np.diff(f))
     if df.max() > MAX_FORCE_STEP_N:
         k = int(np.argmax(df))
-        raise DataError(f"{where(name, lines, k + 1)}: force steps by {f[k + 1] - f[k]:.4g} N between t={t[k]:.4g} s "
-                        f"and t={t[k + 1]:.4g} s (> {MAX_FORCE_STEP_N} N per sample): a step the damper models cannot follow")
+        raise DataError(
+            f"{where(name, lines, k + 1)}: force steps by {f[k + 1] - f[k]:.4g} N between t={t[k]:.4g} s "
+            f"and t={t[k + 1]:.4g} s (> {MAX_FORCE_STEP_N} N per sample): a step the damper models cannot follow"
+        )
     a = differentiate(t, v, "central")
     return Series(t, x, v, a, i, f, dt, name, tb.max_stamp_deviation_s)
 
@@ -141,8 +164,10 @@ def require_constant_current(series: Series, model: str) -> float:
     di = np.abs(np.diff(series.current_a))
     if di.max() > CURRENT_STEP_A:
         k = int(np.argmax(di))
-        raise DataError(f"{series.name}: current steps from {series.current_a[k]:.3g} A to {series.current_a[k + 1]:.3g} A "
-                        f"at t={series.time_s[k + 1]:.4g} s; model {model!r} is per current level: give one file per level")
+        raise DataError(
+            f"{series.name}: current steps from {series.current_a[k]:.3g} A to {series.current_a[k + 1]:.3g} A "
+            f"at t={series.time_s[k + 1]:.4g} s; model {model!r} is per current level: give one file per level"
+        )
     return max(0.0, float(np.mean(series.current_a)))
 
 
@@ -154,8 +179,10 @@ def current_levels(series_list: Sequence[Series]) -> np.ndarray:
 def require_several_currents(series_list: Sequence[Series], model: str) -> None:
     lv = current_levels(series_list)
     if lv.size < 2:
-        raise DataError(f"model {model!r} is current dependent and needs data at two or more currents; "
-                        f"got a single current level ({lv[0]:.3g} A)")
+        raise DataError(
+            f"model {model!r} is current dependent and needs data at two or more currents; "
+            f"got a single current level ({lv[0]:.3g} A)"
+        )
 
 
 @dataclass(frozen=True)
@@ -290,10 +317,12 @@ def fit_modified_bingham(series: Series, max_delay_s: float = 0.02) -> FitResult
     vd = delay_series(series.velocity_mps, float(k))
     phi = modified_bingham_regressor(vd, b)
     th = solvers.linear_lsq(phi, f, lo=(0.0, 0.0, _NO_BOUND))
-    model = ModifiedBinghamModel(fc_n=float(th[0]), b_s_per_m=b, c_ns_per_m=float(th[1]),
-                                 f0_n=float(th[2]), delay_s=float(k * series.dt_s))
-    status = replace(sr.status, evaluations=evaluations,
-                     method=f"{n_delays} whole-sample delays, each: {sr.status.method}")
+    model = ModifiedBinghamModel(
+        fc_n=float(th[0]), b_s_per_m=b, c_ns_per_m=float(th[1]), f0_n=float(th[2]), delay_s=float(k * series.dt_s)
+    )
+    status = replace(
+        sr.status, evaluations=evaluations, method=f"{n_delays} whole-sample delays, each: {sr.status.method}"
+    )
     return _result(model, series, status)
 
 
@@ -323,12 +352,26 @@ def fit_kwok(series: Series, n_starts: int = 3) -> FitResult:
     lb, db = np.linspace(*KWOK_LOG10_BETA, 16), np.linspace(-1.0, 1.0, 11)
     grid = np.array([(a, b) for a in lb for b in db])
     lo, hi = np.array([KWOK_LOG10_BETA[0], KWOK_DELTA[0]]), np.array([KWOK_LOG10_BETA[1], KWOK_DELTA[1]])
-    sr = solvers.multistart(resid, grid, lo, hi, f, n_starts=n_starts, x_scale=[0.3, 0.3],
-                            method_name="variable projection on (log10 beta, delta)")
+    sr = solvers.multistart(
+        resid,
+        grid,
+        lo,
+        hi,
+        f,
+        n_starts=n_starts,
+        x_scale=[0.3, 0.3],
+        method_name="variable projection on (log10 beta, delta)",
+    )
     beta, delta = 10.0 ** float(sr.q[0]), float(sr.q[1])
     th = solvers.linear_lsq(kwok_regressor(x, v, beta, delta), f, lo=lin_lo)
-    model = KwokModel(c_ns_per_m=float(th[0]), k_n_per_m=float(th[1]), alpha_n=float(th[2]),
-                      beta_s_per_m=beta, delta=delta, f0_n=float(th[3]))
+    model = KwokModel(
+        c_ns_per_m=float(th[0]),
+        k_n_per_m=float(th[1]),
+        alpha_n=float(th[2]),
+        beta_s_per_m=beta,
+        delta=delta,
+        f0_n=float(th[3]),
+    )
     return _result(model, series, sr.status)
 
 
@@ -343,8 +386,14 @@ def bouc_wen_invariants(model: BoucWenModel, level: int = 0) -> dict[str, float]
     A -> s A, beta, gamma -> s^(1-n) beta, gamma leaves F unchanged, so only c, k, n, F0,
     beta/gamma and alpha (A/(beta+gamma))^(1/n) (the post-yield hysteretic force) are unique."""
     c, k, al, a, b, g, n, f0 = model.table()[1][level]
-    return {"c_ns_per_m": c, "k_n_per_m": k, "n": n, "f0_n": f0, "beta_over_gamma": b / g if g else np.inf,
-            "alpha_zmax_n": al * (a / (b + g)) ** (1.0 / n)}
+    return {
+        "c_ns_per_m": c,
+        "k_n_per_m": k,
+        "n": n,
+        "f0_n": f0,
+        "beta_over_gamma": b / g if g else np.inf,
+        "alpha_zmax_n": al * (a / (b + g)) ** (1.0 / n),
+    }
 
 
 #: Bouc-Wen shape search box, z normalised to |z| <= 1 (A = 1/x_y, beta + gamma = A, see
@@ -374,8 +423,9 @@ def bouc_wen_shape_z(series: Series, q: npt.ArrayLike) -> np.ndarray:
     a = 10.0 ** -float(q[0])
     one_minus_r = 10.0 ** float(q[2])
     row = np.array([[0.0, 0.0, 1.0, a, (1.0 - one_minus_r) * a, one_minus_r * a, float(q[1]), 0.0]])
-    return kernels.bw_simulate(series.displacement_m, series.velocity_mps, np.zeros_like(series.velocity_mps),
-                               series.dt_s, _LEVEL0, row, 0.0)[0]
+    return kernels.bw_simulate(
+        series.displacement_m, series.velocity_mps, np.zeros_like(series.velocity_mps), series.dt_s, _LEVEL0, row, 0.0
+    )[0]
 
 
 def bouc_wen_regressor(series: Series, q: npt.ArrayLike) -> np.ndarray:
@@ -395,8 +445,12 @@ def bouc_wen_candidates(n_random: int, seed: int) -> np.ndarray:
     """Screening candidates (log10 x_y, n, log10(1 - r)): a 5 x 4 x 4 grid (x_y 0.05..5 mm,
     n 1..8, r -4, -0.5, 0.5, 0.9) and ``n_random`` uniform draws in the search box with n <= 10
     and r >= -9 (numpy Generator ``seed``); the local searches may leave those limits."""
-    grid = [(lx, n, np.log10(1.0 - r)) for lx in np.linspace(np.log10(5e-5), np.log10(5e-3), 5)
-            for n in (1.0, 2.0, 4.0, 8.0) for r in (-4.0, -0.5, 0.5, 0.9)]
+    grid = [
+        (lx, n, np.log10(1.0 - r))
+        for lx in np.linspace(np.log10(5e-5), np.log10(5e-3), 5)
+        for n in (1.0, 2.0, 4.0, 8.0)
+        for r in (-4.0, -0.5, 0.5, 0.9)
+    ]
     rng = np.random.default_rng(seed)
     lo = np.array([BOUC_WEN_LOG10_XY_M[0], BOUC_WEN_N[0], BOUC_WEN_LOG10_1_MINUS_R[0]])
     # random n <= 10 and r >= -9: steeper shapes are rare and costly (substeps grow with 1 - 2 r)
@@ -405,8 +459,16 @@ def bouc_wen_candidates(n_random: int, seed: int) -> np.ndarray:
     return np.vstack([np.array(grid), rand]) if n_random else np.array(grid)
 
 
-def fit_bouc_wen(series: Series, x0: npt.ArrayLike | None = None, progress: bool = False, max_nfev: int = 200,
-                 a_per_mm: float = 10.0, n_starts: int = 4, n_random: int = 20, seed: int = 0) -> FitResult:
+def fit_bouc_wen(
+    series: Series,
+    x0: npt.ArrayLike | None = None,
+    progress: bool = False,
+    max_nfev: int = 200,
+    a_per_mm: float = 10.0,
+    n_starts: int = 4,
+    n_random: int = 20,
+    seed: int = 0,
+) -> FitResult:
     """Eq. 10-11 on one current level by variable projection: F is linear in (c, k, alpha, F0)
     given z, and z depends only on the shape (A, beta, gamma, n). Because of the z-scaling
     redundancy (:func:`bouc_wen_invariants`) the search normalises |z| <= 1 and varies
@@ -435,9 +497,18 @@ def fit_bouc_wen(series: Series, x0: npt.ArrayLike | None = None, progress: bool
         cands = np.vstack([_bouc_wen_shape_of(x0), cands])
     lo = np.array([BOUC_WEN_LOG10_XY_M[0], BOUC_WEN_N[0], BOUC_WEN_LOG10_1_MINUS_R[0]])
     hi = np.array([BOUC_WEN_LOG10_XY_M[1], BOUC_WEN_N[1], BOUC_WEN_LOG10_1_MINUS_R[1]])
-    sr = solvers.multistart(resid, cands, lo, hi, f, n_starts=n_starts, max_nfev=max_nfev, x_scale=[0.2, 0.5, 0.1],
-                            method_name="variable projection on the normalised shape (log10 x_y, n, log10(1 - r))",
-                            seed=seed if n_random else None)
+    sr = solvers.multistart(
+        resid,
+        cands,
+        lo,
+        hi,
+        f,
+        n_starts=n_starts,
+        max_nfev=max_nfev,
+        x_scale=[0.2, 0.5, 0.1],
+        method_name="variable projection on the normalised shape (log10 x_y, n, log10(1 - r))",
+        seed=seed if n_random else None,
+    )
     if bar is not None:
         bar.close()
     c, k, alpha, f0 = solvers.linear_lsq(bouc_wen_regressor(series, sr.q), f, lo=_BW_LIN_LO)
@@ -496,11 +567,24 @@ def fit_tanh(series: Series | Sequence[Series], n_starts: int = 4) -> FitResult:
 
     lo = np.array([TANH_LOG10_D3[0], TANH_D4[0], TANH_D5[0]])
     hi = np.array([TANH_LOG10_D3[1], TANH_D4[1], TANH_D5[1]])
-    sr = solvers.multistart(resid, _tanh_candidates(v, i, f), lo, hi, f, n_starts=n_starts, x_scale=[0.2, 1.0, 0.1],
-                            method_name="variable projection on (log10 delta3, delta4, delta5)")
+    sr = solvers.multistart(
+        resid,
+        _tanh_candidates(v, i, f),
+        lo,
+        hi,
+        f,
+        n_starts=n_starts,
+        x_scale=[0.2, 1.0, 0.1],
+        method_name="variable projection on (log10 delta3, delta4, delta5)",
+    )
     d1, d2 = solvers.linear_lsq(tanh_regressor(v, i, sr.q), f)
-    model = TanhModel(delta1_n_per_a=float(d1), delta2_n=float(d2), delta3_s_per_m=10.0 ** float(sr.q[0]),
-                      delta4_s_per_m=float(sr.q[1]), delta5=float(sr.q[2]))
+    model = TanhModel(
+        delta1_n_per_a=float(d1),
+        delta2_n=float(d2),
+        delta3_s_per_m=10.0 ** float(sr.q[0]),
+        delta4_s_per_m=float(sr.q[1]),
+        delta5=float(sr.q[2]),
+    )
     return _result(model, sl, sr.status)
 
 
@@ -520,33 +604,46 @@ def fit_polynomial(series: Series | Sequence[Series], order: int = 7, split: str
     if split == "none":
         design = _poly_design(v, i, order)
         coef = solvers.linear_lsq(design, f)
-        model = PolynomialModel(b_pos=tuple(coef[:order + 1]), c_pos=tuple(coef[order + 1:]))
-        return _result(model, sl, solvers.closed_form_status(design @ coef - f, f, "linear least squares on [v^j, I v^j]"))
+        model = PolynomialModel(b_pos=tuple(coef[: order + 1]), c_pos=tuple(coef[order + 1 :]))
+        return _result(
+            model, sl, solvers.closed_form_status(design @ coef - f, f, "linear least squares on [v^j, I v^j]")
+        )
     sel = _concat(sl, "acceleration_mps2" if split == "acceleration" else "displacement_m")
     sets = []
     resid = np.empty_like(f)
     for mask in (sel >= 0, sel < 0):
         if mask.sum() < 2 * (order + 1):
-            raise DataError(f"polynomial_split: only {int(mask.sum())} samples with one {split} sign; "
-                            f"expected at least {2 * (order + 1)}")
+            raise DataError(
+                f"polynomial_split: only {int(mask.sum())} samples with one {split} sign; "
+                f"expected at least {2 * (order + 1)}"
+            )
         design = _poly_design(v[mask], i[mask], order)
         sets.append(solvers.linear_lsq(design, f[mask]))
         resid[mask] = design @ sets[-1] - f[mask]
     (p, n) = sets
-    model = PolynomialModel(b_pos=tuple(p[:order + 1]), c_pos=tuple(p[order + 1:]),
-                            b_neg=tuple(n[:order + 1]), c_neg=tuple(n[order + 1:]), split=split)
+    model = PolynomialModel(
+        b_pos=tuple(p[: order + 1]),
+        c_pos=tuple(p[order + 1 :]),
+        b_neg=tuple(n[: order + 1]),
+        c_neg=tuple(n[order + 1 :]),
+        split=split,
+    )
     status = solvers.closed_form_status(resid, f, f"linear least squares on [v^j, I v^j] per {split} sign")
     return _result(model, sl, status)
 
 
-def fit_missing_coefficient(model: PolynomialModel, series: Series | Sequence[Series], set_name: str, kind: str, index: int) -> float:
+def fit_missing_coefficient(
+    model: PolynomialModel, series: Series | Sequence[Series], set_name: str, kind: str, index: int
+) -> float:
     """Least-squares value of ONE coefficient of a split polynomial with all others fixed, e.g.
     the c_3 of Table 3-13's negative-displacement set that the seed does not print. Returns the
     value FITTED BY US to ``series`` (label it so); ``set_name`` 'pos'|'neg', ``kind`` 'b'|'c'."""
     sl = _as_list(series)
     if model.split == "none" or set_name not in ("pos", "neg") or kind not in ("b", "c"):
-        raise DataError(f"fit_missing_coefficient: split={model.split!r}, set {set_name!r}, kind {kind!r}; "
-                        "expected a split model, set 'pos'|'neg', kind 'b'|'c'")
+        raise DataError(
+            f"fit_missing_coefficient: split={model.split!r}, set {set_name!r}, kind {kind!r}; "
+            "expected a split model, set 'pos'|'neg', kind 'b'|'c'"
+        )
     v, i, f = _concat(sl, "velocity_mps"), _concat(sl, "current_a"), _concat(sl, "force_n")
     sel = _concat(sl, "acceleration_mps2" if model.split == "acceleration" else "displacement_m")
     mask = sel >= 0 if set_name == "pos" else sel < 0
@@ -557,7 +654,9 @@ def fit_missing_coefficient(model: PolynomialModel, series: Series | Sequence[Se
     resid = f[mask] - base.force(v[mask], i[mask], sel[mask])
     reg = v[mask] ** index * (i[mask] if kind == "c" else 1.0)
     if mask.sum() < MIN_SAMPLES or not np.any(reg):
-        raise DataError(f"fit_missing_coefficient: {int(mask.sum())} samples in the {set_name} set; expected >= {MIN_SAMPLES}")
+        raise DataError(
+            f"fit_missing_coefficient: {int(mask.sum())} samples in the {set_name} set; expected >= {MIN_SAMPLES}"
+        )
     return float(reg @ resid / (reg @ reg))
 
 
@@ -611,7 +710,17 @@ def split_by_current(s: Series) -> list[Series]:
     out = []
     for a, b in zip(np.r_[0, cuts], np.r_[cuts, s.time_s.size]):
         if b - a >= MIN_SAMPLES:
-            out.append(Series(s.time_s[a:b], s.displacement_m[a:b], s.velocity_mps[a:b], s.acceleration_mps2[a:b],
-                              s.current_a[a:b], s.force_n[a:b], s.dt_s, f"{s.name}[{a}:{b}]",
-                              s.max_stamp_deviation_s))
+            out.append(
+                Series(
+                    s.time_s[a:b],
+                    s.displacement_m[a:b],
+                    s.velocity_mps[a:b],
+                    s.acceleration_mps2[a:b],
+                    s.current_a[a:b],
+                    s.force_n[a:b],
+                    s.dt_s,
+                    f"{s.name}[{a}:{b}]",
+                    s.max_stamp_deviation_s,
+                )
+            )
     return out

@@ -8,7 +8,6 @@ import numpy as np
 import numpy.typing as npt
 
 from baja_control.damper.kernels import FloatArray
-
 from baja_control.damper.models.kwok import KwokModel
 from baja_control.damper.models.polynomial import PolynomialModel, poly_command_kernel
 
@@ -45,13 +44,17 @@ class CurrentCommand:
     ) -> tuple[FloatArray, FloatArray]:
         f, v, s, x = force_demand_n, velocity_mps, selector, displacement_m
         if (
-            type(f) is np.ndarray and type(v) is np.ndarray and type(s) is np.ndarray and type(x) is np.ndarray
+            type(f) is np.ndarray
+            and type(v) is np.ndarray
+            and type(s) is np.ndarray
+            and type(x) is np.ndarray
             and all(a.ndim == 1 and a.dtype == np.float64 and a.shape == f.shape for a in (f, v, s, x))
         ):  # fast path: e.g. four corners as float64 arrays
             out_i, out_f = np.empty_like(f), np.empty_like(f)
             sel = s if self.model.split != "none" else v
-            poly_command_kernel(f, v, sel, x, self.model._coeffs,
-                                self.model.i_max_a, self.zero_band_n, self._kwok_arr, out_i, out_f)
+            poly_command_kernel(
+                f, v, sel, x, self.model._coeffs, self.model.i_max_a, self.zero_band_n, self._kwok_arr, out_i, out_f
+            )
             return out_i, out_f
         demand = np.asarray(force_demand_n, dtype=float)
         current, force = self.model.current_and_force(demand, velocity_mps, selector)

@@ -13,7 +13,14 @@ from baja_control.errors import FileFormatError
 COLUMNS = ("time_s", "displacement_m", "current_a", "force_n")
 
 
-def write_csv(path: str | Path, time_s: npt.ArrayLike, displacement_m: npt.ArrayLike, current_a: npt.ArrayLike, force_n: npt.ArrayLike, comment: str = "") -> None:
+def write_csv(
+    path: str | Path,
+    time_s: npt.ArrayLike,
+    displacement_m: npt.ArrayLike,
+    current_a: npt.ArrayLike,
+    force_n: npt.ArrayLike,
+    comment: str = "",
+) -> None:
     data = np.column_stack([np.asarray(a, float) for a in (time_s, displacement_m, current_a, force_n)])
     header = "".join(f"# {line}\n" for line in comment.splitlines()) + ",".join(COLUMNS)
     np.savetxt(path, data, delimiter=",", header=header, comments="", fmt="%.9g")
@@ -26,8 +33,11 @@ def read_csv(path: str | Path) -> dict[str, np.ndarray]:
     p = Path(path)
     if not p.is_file():
         raise FileFormatError(f"{p}: no such file")
-    numbered = [(n, ln) for n, ln in enumerate(p.read_text().splitlines(), start=1)
-                if ln.strip() and not ln.lstrip().startswith("#")]
+    numbered = [
+        (n, ln)
+        for n, ln in enumerate(p.read_text().splitlines(), start=1)
+        if ln.strip() and not ln.lstrip().startswith("#")
+    ]
     if not numbered:
         raise FileFormatError(f"{p}: empty; expected header {','.join(COLUMNS)}")
     header = tuple(h.strip() for h in numbered[0][1].split(","))

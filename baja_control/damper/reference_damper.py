@@ -29,8 +29,10 @@ from baja_control.damper import kernels
 from baja_control.damper.presets import bouc_wen_table_si
 from baja_control.params import Params, param
 
-SYNTHETIC_LABEL = ("SYNTHETIC data from the baja reference damper model (Bouc-Wen, seed Table 3-7, "
-                   "heating coil 5->7 ohm at 12 V, load-cell noise); NOT a measurement")
+SYNTHETIC_LABEL = (
+    "SYNTHETIC data from the baja reference damper model (Bouc-Wen, seed Table 3-7, "
+    "heating coil 5->7 ohm at 12 V, load-cell noise); NOT a measurement"
+)
 
 
 @dataclass(frozen=True)
@@ -40,8 +42,12 @@ class ReferenceDamperParams(Params):
     r_hot_ohm: float = param(7.0, unit="ohm", lo=0.1, source="seed Ch. 3.1 (7 ohm at 71 degC)")
     t_ambient_c: float = param(25.0, unit="degC", source="assumption: laboratory ambient")
     t_hot_c: float = param(71.0, unit="degC", source="seed Ch. 3.1 (max operating temperature)")
-    inductance_h: float = param(0.025, unit="H", lo=0.0, source="assumption: tau = L/R = 5 ms (< 15 ms response, Ch. 3.1)")
-    heat_capacity_j_per_k: float = param(420.0, unit="J/K", lo=1.0, source="assumption: 0.92 kg (Ch. 3.1) x 460 J/(kg K)")
+    inductance_h: float = param(
+        0.025, unit="H", lo=0.0, source="assumption: tau = L/R = 5 ms (< 15 ms response, Ch. 3.1)"
+    )
+    heat_capacity_j_per_k: float = param(
+        420.0, unit="J/K", lo=1.0, source="assumption: 0.92 kg (Ch. 3.1) x 460 J/(kg K)"
+    )
     thermal_resistance_k_per_w: float = param(1.0, unit="K/W", lo=0.01, source="assumption: fan-cooled (Ch. 3.1)")
     load_cell_noise_n: float = param(5.0, unit="N", lo=0.0, source="assumption: 1 t load cell")
     current_noise_a: float = param(0.002, unit="A", lo=0.0, source="assumption")
@@ -65,8 +71,13 @@ class LabRecord:
 class ReferenceDamper:
     """Stateful synthetic damper: the coil temperature carries over from run to run."""
 
-    def __init__(self, params: ReferenceDamperParams | None = None, seed: int = 1,
-                 table: str = "table_3_7", temperature_c: float | None = None) -> None:
+    def __init__(
+        self,
+        params: ReferenceDamperParams | None = None,
+        seed: int = 1,
+        table: str = "table_3_7",
+        temperature_c: float | None = None,
+    ) -> None:
         self.params = params or ReferenceDamperParams()
         self.levels, self.table = bouc_wen_table_si(table)
         self.rng = np.random.default_rng(seed)
@@ -83,7 +94,13 @@ class ReferenceDamper:
         tau = p.heat_capacity_j_per_k * p.thermal_resistance_k_per_w
         self.temperature_c = p.t_ambient_c + (self.temperature_c - p.t_ambient_c) * np.exp(-duration_s / tau)
 
-    def run(self, time_s: npt.ArrayLike, displacement_m: npt.ArrayLike, velocity_mps: npt.ArrayLike, nominal_current_a: float) -> LabRecord:
+    def run(
+        self,
+        time_s: npt.ArrayLike,
+        displacement_m: npt.ArrayLike,
+        velocity_mps: npt.ArrayLike,
+        nominal_current_a: float,
+    ) -> LabRecord:
         """Drive with x(t), v(t) (true, analytic) at a nominal current; returns the record."""
         p = self.params
         t = np.asarray(time_s, float)

@@ -16,8 +16,8 @@ the bounded problem is solved by scipy's bounded-variable least squares, which i
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass
-from typing import Callable, Sequence
 
 import numpy as np
 import numpy.typing as npt
@@ -57,8 +57,9 @@ def nrms_pct_of(residual: np.ndarray, force_n: np.ndarray) -> float:
     return float(np.sqrt(np.mean(residual**2)) / np.max(np.abs(force_n)) * 100.0)
 
 
-def linear_lsq(phi: np.ndarray, f: np.ndarray, lo: Sequence[float] | None = None,
-               hi: Sequence[float] | None = None) -> np.ndarray:
+def linear_lsq(
+    phi: np.ndarray, f: np.ndarray, lo: Sequence[float] | None = None, hi: Sequence[float] | None = None
+) -> np.ndarray:
     """argmin_theta ||phi theta - f||_2 subject to lo <= theta <= hi (-inf/inf: free).
 
     Columns are scaled to unit norm first (v ~ 0.1 m/s beside a column of ones); the
@@ -81,9 +82,16 @@ def linear_lsq(phi: np.ndarray, f: np.ndarray, lo: Sequence[float] | None = None
 
 def closed_form_status(residual: np.ndarray, f: np.ndarray, method: str) -> OptimiserStatus:
     nrms = nrms_pct_of(residual, f)
-    return OptimiserStatus(method=method, converged=True, iterations=0, evaluations=1,
-                           message="closed form: exact linear least squares", n_starts=1,
-                           best_nrms_pct=nrms, worst_nrms_pct=nrms)
+    return OptimiserStatus(
+        method=method,
+        converged=True,
+        iterations=0,
+        evaluations=1,
+        message="closed form: exact linear least squares",
+        n_starts=1,
+        best_nrms_pct=nrms,
+        worst_nrms_pct=nrms,
+    )
 
 
 @dataclass(frozen=True)
@@ -92,9 +100,19 @@ class SearchResult:
     status: OptimiserStatus
 
 
-def multistart(residual: Callable[[np.ndarray], np.ndarray], candidates: npt.ArrayLike, lo: npt.ArrayLike,
-               hi: npt.ArrayLike, f: np.ndarray, *, n_starts: int = 4, max_nfev: int = 200,
-               x_scale: Sequence[float] | None = None, method_name: str = "", seed: int | None = None) -> SearchResult:
+def multistart(
+    residual: Callable[[np.ndarray], np.ndarray],
+    candidates: npt.ArrayLike,
+    lo: npt.ArrayLike,
+    hi: npt.ArrayLike,
+    f: np.ndarray,
+    *,
+    n_starts: int = 4,
+    max_nfev: int = 200,
+    x_scale: Sequence[float] | None = None,
+    method_name: str = "",
+    seed: int | None = None,
+) -> SearchResult:
     """Screen every candidate q (rows of ``candidates``) by its residual, then run a bounded
     trust-region least squares ('trf') from the ``n_starts`` best; the lowest cost wins.
 
@@ -110,22 +128,39 @@ def multistart(residual: Callable[[np.ndarray], np.ndarray], candidates: npt.Arr
         r = residual(q)
         evals += 1
         costs.append(float(r @ r) if np.all(np.isfinite(r)) else np.inf)
-    order = [j for j in np.argsort(costs) if np.isfinite(costs[j])][:max(1, n_starts)]
+    order = [j for j in np.argsort(costs) if np.isfinite(costs[j])][: max(1, n_starts)]
     if not order:
-        raise DataError(f"{method_name or 'fit'}: the model gives no finite force at any of {len(cands)} "
-                        "candidate parameter sets; expected finite data within the damper models' range")
+        raise DataError(
+            f"{method_name or 'fit'}: the model gives no finite force at any of {len(cands)} "
+            "candidate parameter sets; expected finite data within the damper models' range"
+        )
     runs = []
     for j in order:
-        res = least_squares(residual, cands[j], bounds=(lo_a, hi_a), method="trf", max_nfev=max_nfev,
-                            x_scale=x_scale if x_scale is not None else 1.0)
+        res = least_squares(
+            residual,
+            cands[j],
+            bounds=(lo_a, hi_a),
+            method="trf",
+            max_nfev=max_nfev,
+            x_scale=x_scale if x_scale is not None else 1.0,
+        )
         evals += res.nfev + res.njev * cands.shape[1]
         runs.append(res)
     best = min(runs, key=lambda r: r.cost)
     nrms = [nrms_pct_of(r.fun, f) for r in runs]
     name = method_name or "variable projection"
     status = OptimiserStatus(
-        method=(f"{name}: {len(cands)} screened candidates, "
-                f"bounded trust-region least squares (trf) from the best {len(runs)}"),
-        converged=bool(best.status > 0), iterations=int(best.njev or 0), evaluations=int(evals),
-        message=str(best.message), n_starts=len(runs), best_nrms_pct=min(nrms), worst_nrms_pct=max(nrms), seed=seed)
+        method=(
+            f"{name}: {len(cands)} screened candidates, "
+            f"bounded trust-region least squares (trf) from the best {len(runs)}"
+        ),
+        converged=bool(best.status > 0),
+        iterations=int(best.njev or 0),
+        evaluations=int(evals),
+        message=str(best.message),
+        n_starts=len(runs),
+        best_nrms_pct=min(nrms),
+        worst_nrms_pct=max(nrms),
+        seed=seed,
+    )
     return SearchResult(q=np.asarray(best.x, float), status=status)

@@ -10,9 +10,10 @@ the same model/signal pair (None where the seed gives none).
 from __future__ import annotations
 
 import sys
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -62,7 +63,7 @@ class StudyConfig:
     seed: int = 1
 
     @classmethod
-    def quick(cls) -> "StudyConfig":
+    def quick(cls) -> StudyConfig:
         return cls(sinusoid_duration_s=2.0, random_duration_s=4.0, random_currents=(0.0, 0.5, 1.75))
 
 
@@ -70,12 +71,18 @@ def measure(cfg: StudyConfig) -> dict[str, dict[float, fitting.Series]]:
     """Synthetic test program: signal name -> current -> prepared Series."""
     damper = ReferenceDamper(seed=cfg.seed)
     signals = {
-        "sinusoid": (excitation.sinusoid(0.030, 2.0, cfg.sinusoid_duration_s),
-                     sorted(set(SIX_CURRENTS) | set(SIN_LEVEL_CURRENTS))),
-        "random1": (excitation.random_displacement("random1", cfg.random_duration_s),
-                    sorted(set(SIX_CURRENTS) | set(cfg.random_currents))),
-        "random2": (excitation.random_displacement("random2", cfg.random_duration_s),
-                    sorted(set(SIX_CURRENTS) | set(cfg.random_currents))),
+        "sinusoid": (
+            excitation.sinusoid(0.030, 2.0, cfg.sinusoid_duration_s),
+            sorted(set(SIX_CURRENTS) | set(SIN_LEVEL_CURRENTS)),
+        ),
+        "random1": (
+            excitation.random_displacement("random1", cfg.random_duration_s),
+            sorted(set(SIX_CURRENTS) | set(cfg.random_currents)),
+        ),
+        "random2": (
+            excitation.random_displacement("random2", cfg.random_duration_s),
+            sorted(set(SIX_CURRENTS) | set(cfg.random_currents)),
+        ),
     }
     out: dict[str, dict[float, fitting.Series]] = {}
     for name, ((t, x, v), currents) in signals.items():
@@ -83,14 +90,21 @@ def measure(cfg: StudyConfig) -> dict[str, dict[float, fitting.Series]]:
         for i in currents:
             rec = damper.run(t, x, v, float(i))
             damper.rest(cfg.rest_s)
-            out[name][float(i)] = fitting.prepare(rec.time_s, rec.displacement_m, rec.current_a, rec.force_n,
-                                                  name=f"{name}@{i:g}A")
+            out[name][float(i)] = fitting.prepare(
+                rec.time_s, rec.displacement_m, rec.current_a, rec.force_n, name=f"{name}@{i:g}A"
+            )
     return out
 
 
 def _row(model: str, dev: str, test: str, rms: float, nrms: float) -> dict[str, Any]:
-    return {"model": model, "development_signal": dev, "test_signal": test, "rms_n": float(rms),
-            "nrms_pct": float(nrms), "seed_nrms_pct": SEED_NRMS.get((model, dev, test))}
+    return {
+        "model": model,
+        "development_signal": dev,
+        "test_signal": test,
+        "rms_n": float(rms),
+        "nrms_pct": float(nrms),
+        "seed_nrms_pct": SEED_NRMS.get((model, dev, test)),
+    }
 
 
 def save_data(data: dict[str, dict[float, fitting.Series]], out_dir: str | Path) -> list[str]:
@@ -104,8 +118,14 @@ def save_data(data: dict[str, dict[float, fitting.Series]], out_dir: str | Path)
     for sig, runs in data.items():
         for i, s in runs.items():
             p = out / f"{sig}_{i:.2f}A.csv"
-            io.write_csv(p, s.time_s, s.displacement_m, s.current_a, s.force_n,
-                         comment=f"{SYNTHETIC_LABEL}\nsignal {sig}, nominal current {i:.2f} A")
+            io.write_csv(
+                p,
+                s.time_s,
+                s.displacement_m,
+                s.current_a,
+                s.force_n,
+                comment=f"{SYNTHETIC_LABEL}\nsignal {sig}, nominal current {i:.2f} A",
+            )
             files.append(str(p))
     return files
 
@@ -122,8 +142,12 @@ def run_table(
         save_data(data, save_dir)
     rows: list[dict[str, Any]] = []
     fitted: dict[tuple[Any, ...], Any] = {}  # (model, signal[, current]) -> fitted model
-    per_level = [("bingham", ["sinusoid"]), ("modified_bingham", ["sinusoid", "random1"]),
-                 ("kwok", ["sinusoid", "random1"]), ("bouc_wen", ["sinusoid", "random1"])]
+    per_level = [
+        ("bingham", ["sinusoid"]),
+        ("modified_bingham", ["sinusoid", "random1"]),
+        ("kwok", ["sinusoid", "random1"]),
+        ("bouc_wen", ["sinusoid", "random1"]),
+    ]
     jobs = sum(len(SIN_LEVEL_CURRENTS if d == "sinusoid" else cfg.random_currents) for _, ds in per_level for d in ds)
     bar = tqdm(total=jobs + 8, desc="damper table", file=sys.stderr, disable=not progress)
     for model, devs in per_level:
@@ -147,16 +171,17 @@ def run_table(
     # current-dependent models on the six concatenated levels
     six = {s: [data[s][i] for i in SIX_CURRENTS] for s in data}
     cd: list[tuple[str, dict[str, Any], list[str]]] = [
-          ("tanh", {}, ["sinusoid", "random1"]),
-          ("polynomial", {"order": 7}, ["sinusoid", "random1"]),
-          ("polynomial_split", {"order": 8, "split": "displacement"}, ["sinusoid"]),
-          ("polynomial_split", {"order": 8, "split": "acceleration"}, ["random1"]),
-          ("bls", {}, ["sinusoid", "random1"])]
+        ("tanh", {}, ["sinusoid", "random1"]),
+        ("polynomial", {"order": 7}, ["sinusoid", "random1"]),
+        ("polynomial_split", {"order": 8, "split": "displacement"}, ["sinusoid"]),
+        ("polynomial_split", {"order": 8, "split": "acceleration"}, ["random1"]),
+        ("bls", {}, ["sinusoid", "random1"]),
+    ]
     for model, kw, devs in cd:
         for dev in devs:
             res = fitting.fit_model(model, six[dev], **kw)
             fitted[(model, dev)] = res.model
-            for t in (["sinusoid"] if dev == "sinusoid" else ["random1", "random2"]):
+            for t in ["sinusoid"] if dev == "sinusoid" else ["random1", "random2"]:
                 rows.append(_row(model, dev, t, *fitting.evaluate(res.model, six[t])[:2]))
         bar.update(1)
     # recursive models, started from the BLS fits (Ch. 3.2.6)
@@ -197,8 +222,16 @@ def seed_preset_rows(
                 errs.append(fitting.evaluate(m, data[test][i])[:2])
         if errs:
             e = np.array(errs)
-            rows.append({"model": name, "development_signal": "seed", "test_signal": test,
-                         "rms_n": float(e[:, 0].max()), "nrms_pct": float(e[:, 1].max()), "seed_nrms_pct": seed_nrms})
+            rows.append(
+                {
+                    "model": name,
+                    "development_signal": "seed",
+                    "test_signal": test,
+                    "rms_n": float(e[:, 0].max()),
+                    "nrms_pct": float(e[:, 1].max()),
+                    "seed_nrms_pct": seed_nrms,
+                }
+            )
 
     per_level("bingham[table_3_2]", P.bingham_table_3_2(), "sinusoid", 19.99)
     per_level("modified_bingham[table_3_3]", P.modified_bingham_table_3_3(), "sinusoid", 3.97)
@@ -216,8 +249,16 @@ def seed_preset_rows(
         ("bls[table_3_16]", P.bls_table_3_16(), "random2", 14.86),
     ):
         rms, nrms, _ = fitting.evaluate(preset.models[P.ALL_CURRENTS], six[test])
-        rows.append({"model": name, "development_signal": "seed", "test_signal": test,
-                     "rms_n": float(rms), "nrms_pct": float(nrms), "seed_nrms_pct": seed_nrms})
+        rows.append(
+            {
+                "model": name,
+                "development_signal": "seed",
+                "test_signal": test,
+                "rms_n": float(rms),
+                "nrms_pct": float(nrms),
+                "seed_nrms_pct": seed_nrms,
+            }
+        )
     return rows
 
 

@@ -44,33 +44,42 @@ def where(name: str, lines: npt.ArrayLike | None, k: int) -> str:
     return f"{name} line {int(np.asarray(lines)[k])}" if lines is not None else f"{name} sample {k}"
 
 
-def regular_grid(time_s: np.ndarray, *, name: str = "data", lines: npt.ArrayLike | None = None,
-                 tolerance: float = PERIOD_TOLERANCE) -> TimeBase:
+def regular_grid(
+    time_s: np.ndarray, *, name: str = "data", lines: npt.ArrayLike | None = None, tolerance: float = PERIOD_TOLERANCE
+) -> TimeBase:
     """Fit and check the grid (module docstring). ``lines``: file line number of each sample
     (for the error messages), or None."""
     if not 0.0 < tolerance < 0.5:
-        raise DataError(f"{name}: period tolerance {tolerance!r}; expected 0 < tolerance < 0.5 of the period "
-                        "(at 0.5 a lost sample could pass)")
+        raise DataError(
+            f"{name}: period tolerance {tolerance!r}; expected 0 < tolerance < 0.5 of the period "
+            "(at 0.5 a lost sample could pass)"
+        )
     t = np.asarray(time_s, float)
     d = np.diff(t)
     if np.any(d <= 0):
         k = int(np.flatnonzero(d <= 0)[0]) + 1
-        raise DataError(f"{where(name, lines, k)}: time_s does not increase ({float(t[k - 1])!r} -> {float(t[k])!r} s); "
-                        "expected strictly increasing time")
+        raise DataError(
+            f"{where(name, lines, k)}: time_s does not increase ({float(t[k - 1])!r} -> {float(t[k])!r} s); "
+            "expected strictly increasing time"
+        )
     period = (t[-1] - t[0]) / (t.size - 1)
     dev = np.abs(d - period)
     if dev.max() > 2.0 * tolerance * period:
         k = int(np.argmax(dev)) + 1
-        raise DataError(f"{where(name, lines, k)}: sample period {d[k - 1]:.6g} s ({float(t[k - 1])!r} -> {float(t[k])!r} s) is "
-                        f"{dev[k - 1] / period:.1%} off the mean {period:.6g} s; expected within {2.0 * tolerance:.1%} "
-                        f"(two stamps of {tolerance:.1%} jitter each; a gap, a lost or repeated sample, or non-uniform sampling)")
+        raise DataError(
+            f"{where(name, lines, k)}: sample period {d[k - 1]:.6g} s ({float(t[k - 1])!r} -> {float(t[k])!r} s) is "
+            f"{dev[k - 1] / period:.1%} off the mean {period:.6g} s; expected within {2.0 * tolerance:.1%} "
+            f"(two stamps of {tolerance:.1%} jitter each; a gap, a lost or repeated sample, or non-uniform sampling)"
+        )
     k_idx = np.arange(t.size, dtype=float)
     slope, intercept = np.polyfit(k_idx, t, 1)
     grid = intercept + slope * k_idx
     off = np.abs(t - grid)
     if off.max() > tolerance * slope:
         k = int(np.argmax(off))
-        raise DataError(f"{where(name, lines, k)}: time stamp {float(t[k])!r} s is {off[k] / slope:.0%} of a period off the "
-                        f"regular {1.0 / slope:.6g} Hz grid through the stamps; expected within {tolerance:.1%} "
-                        "(the sampling rate changes part-way)")
+        raise DataError(
+            f"{where(name, lines, k)}: time stamp {float(t[k])!r} s is {off[k] / slope:.0%} of a period off the "
+            f"regular {1.0 / slope:.6g} Hz grid through the stamps; expected within {tolerance:.1%} "
+            "(the sampling rate changes part-way)"
+        )
     return TimeBase(grid, float(slope), float(off.max()))

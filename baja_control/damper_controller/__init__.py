@@ -17,6 +17,13 @@ from baja_control.damper_controller.thermal import CoilBudget
 from baja_control.damper_controller.watchdog import InputWatchdog, WatchdogEvent
 
 __all__ = [
-    "CoilBudget", "DamperCommand", "DamperController", "DamperControllerParams",
-    "DamperDemand", "InputWatchdog", "InverseModel", "WatchdogEvent", "WatchdogParams",
+    "CoilBudget",
+    "DamperCommand",
+    "DamperController",
+    "DamperControllerParams",
+    "DamperDemand",
+    "InputWatchdog",
+    "InverseModel",
+    "WatchdogEvent",
+    "WatchdogParams",
 ]

@@ -20,8 +20,8 @@ from typing import Protocol
 
 import numpy as np
 
-from baja_control.damper_controller.params import DamperControllerParams
 from baja_control.damper_controller.kernel import accumulate, limit_currents
+from baja_control.damper_controller.params import DamperControllerParams
 from baja_control.damper_controller.thermal import CoilBudget
 from baja_control.damper_controller.watchdog import InputWatchdog, WatchdogEvent
 from baja_control.errors import ConfigError, DataError
@@ -77,14 +77,16 @@ class DamperCommand:
 class DamperController:
     """Four-corner demand-to-current controller; ``step`` once per period."""
 
-    def __init__(self, params: DamperControllerParams, model: InverseModel, n: int = 4,
-                 rating: MrDamperLimits | None = None) -> None:
+    def __init__(
+        self, params: DamperControllerParams, model: InverseModel, n: int = 4, rating: MrDamperLimits | None = None
+    ) -> None:
         self.params = params
         self.rating = rating if rating is not None else MrDamperLimits()
         if params.watchdog.handling_current_a > self.rating.max_current_a:
             raise ConfigError(
                 f"key 'watchdog.handling_current_a': value {params.watchdog.handling_current_a!r} exceeds "
-                f"the damper's mr_damper.max_current_a = {self.rating.max_current_a!r} [A]")
+                f"the damper's mr_damper.max_current_a = {self.rating.max_current_a!r} [A]"
+            )
         self.model = model
         self.n = n
         self.budget = CoilBudget(self.rating, params.period_s, n)
@@ -122,11 +124,29 @@ class DamperController:
         saturated, thermal_limited, supply_limited = (np.empty(n, dtype=np.bool_) for _ in range(3))
         c = self.rating
         b = self.budget
-        changed = limit_currents(force, i_inv, fault, self._fail_safe_a, p.watchdog.zero_demand_n, c.max_current_a,
-                                 b.mean_square_a2, b.alpha, c.continuous_current_a ** 2, c.coil_resistance_cold_ohm,
-                                 c.coil_resistance_hot_ohm, c.supply_voltage_v, c.ambient_temperature_c,
-                                 c.hot_temperature_c, current, requested, saturated, thermal_limited,
-                                 supply_limited, temperature, limit)
+        changed = limit_currents(
+            force,
+            i_inv,
+            fault,
+            self._fail_safe_a,
+            p.watchdog.zero_demand_n,
+            c.max_current_a,
+            b.mean_square_a2,
+            b.alpha,
+            c.continuous_current_a**2,
+            c.coil_resistance_cold_ohm,
+            c.coil_resistance_hot_ohm,
+            c.supply_voltage_v,
+            c.ambient_temperature_c,
+            c.hot_temperature_c,
+            current,
+            requested,
+            saturated,
+            thermal_limited,
+            supply_limited,
+            temperature,
+            limit,
+        )
         if f_inv is not None and not changed:
             expected = np.asarray(f_inv, dtype=float)  # no clamp or limit changed the inverse's current
         else:
@@ -134,13 +154,28 @@ class DamperController:
         if any_fault:
             expected = np.where(fault, 0.0, expected)
         self.steps += 1
-        accumulate(saturated, thermal_limited, supply_limited, current, self.saturated_steps, self.limited_steps,
-                   self.current_sum_a)
+        accumulate(
+            saturated,
+            thermal_limited,
+            supply_limited,
+            current,
+            self.saturated_steps,
+            self.limited_steps,
+            self.current_sum_a,
+        )
         return DamperCommand(
-            time_s=float(sample.time_s), current_a=current, requested_current_a=requested,
-            expected_force_n=expected, saturated=saturated, thermal_limited=thermal_limited,
-            supply_limited=supply_limited, fail_safe=fault, coil_temperature_c=temperature, events=tuple(events),
-            current_limit_a=limit)
+            time_s=float(sample.time_s),
+            current_a=current,
+            requested_current_a=requested,
+            expected_force_n=expected,
+            saturated=saturated,
+            thermal_limited=thermal_limited,
+            supply_limited=supply_limited,
+            fail_safe=fault,
+            coil_temperature_c=temperature,
+            events=tuple(events),
+            current_limit_a=limit,
+        )
 
     @property
     def mean_current_a(self) -> np.ndarray:

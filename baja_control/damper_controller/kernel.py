@@ -17,8 +17,9 @@ from numba import njit
 
 
 @njit(cache=True)
-def coil_state(m: float, alpha: float, cont2: float, r_cold: float, r_hot: float, v_supply: float,
-               t_amb: float, t_hot: float) -> tuple[float, float, float]:
+def coil_state(
+    m: float, alpha: float, cont2: float, r_cold: float, r_hot: float, v_supply: float, t_amb: float, t_hot: float
+) -> tuple[float, float, float]:
     """(supply limit V / R(T) [A], thermal limit [A], temperature [degC]) of a coil whose
     thermal state (exponentially weighted mean square current) is ``m`` [A^2].
 
@@ -34,22 +35,50 @@ def coil_state(m: float, alpha: float, cont2: float, r_cold: float, r_hot: float
 
 
 @njit(cache=True)
-def coil_states(mean_sq: npt.NDArray[np.float64], alpha: float, cont2: float, r_cold: float, r_hot: float, v_supply: float,
-                t_amb: float, t_hot: float, supply: npt.NDArray[np.float64], thermal: npt.NDArray[np.float64],
-                temperature: npt.NDArray[np.float64]) -> None:
+def coil_states(
+    mean_sq: npt.NDArray[np.float64],
+    alpha: float,
+    cont2: float,
+    r_cold: float,
+    r_hot: float,
+    v_supply: float,
+    t_amb: float,
+    t_hot: float,
+    supply: npt.NDArray[np.float64],
+    thermal: npt.NDArray[np.float64],
+    temperature: npt.NDArray[np.float64],
+) -> None:
     """:func:`coil_state` of every corner into the three output arrays."""
     for i in range(mean_sq.shape[0]):
-        supply[i], thermal[i], temperature[i] = coil_state(mean_sq[i], alpha, cont2, r_cold, r_hot, v_supply,
-                                                           t_amb, t_hot)
+        supply[i], thermal[i], temperature[i] = coil_state(
+            mean_sq[i], alpha, cont2, r_cold, r_hot, v_supply, t_amb, t_hot
+        )
 
 
 @njit(cache=True)
-def limit_currents(force: npt.NDArray[np.float64], i_inverse: npt.NDArray[np.float64], fault: npt.NDArray[np.bool_], fail_safe_a: float,
-                   zero_n: float, i_max: float, mean_sq: npt.NDArray[np.float64], alpha: float, cont2: float,
-                   r_cold: float, r_hot: float, v_supply: float, t_amb: float, t_hot: float,
-                   current: npt.NDArray[np.float64], requested: npt.NDArray[np.float64], saturated: npt.NDArray[np.bool_],
-                   thermal_lim: npt.NDArray[np.bool_], supply_lim: npt.NDArray[np.bool_], temperature: npt.NDArray[np.float64],
-                   limit: npt.NDArray[np.float64]) -> bool:
+def limit_currents(
+    force: npt.NDArray[np.float64],
+    i_inverse: npt.NDArray[np.float64],
+    fault: npt.NDArray[np.bool_],
+    fail_safe_a: float,
+    zero_n: float,
+    i_max: float,
+    mean_sq: npt.NDArray[np.float64],
+    alpha: float,
+    cont2: float,
+    r_cold: float,
+    r_hot: float,
+    v_supply: float,
+    t_amb: float,
+    t_hot: float,
+    current: npt.NDArray[np.float64],
+    requested: npt.NDArray[np.float64],
+    saturated: npt.NDArray[np.bool_],
+    thermal_lim: npt.NDArray[np.bool_],
+    supply_lim: npt.NDArray[np.bool_],
+    temperature: npt.NDArray[np.float64],
+    limit: npt.NDArray[np.float64],
+) -> bool:
     """Fill the output arrays; advance ``mean_sq`` in place. ``limit``: the current each
     corner may carry now [A] (the least of I_max, the supply's V / R(T) and the I^2t
     budget's). Returns True if any corner's commanded current differs from the inverse's
@@ -81,8 +110,13 @@ def limit_currents(force: npt.NDArray[np.float64], i_inverse: npt.NDArray[np.flo
 
 
 @njit(cache=True)
-def inputs_ok(force: npt.NDArray[np.float64], velocity: npt.NDArray[np.float64], selector: npt.NDArray[np.float64], max_force: float,
-              max_velocity: float) -> bool:
+def inputs_ok(
+    force: npt.NDArray[np.float64],
+    velocity: npt.NDArray[np.float64],
+    selector: npt.NDArray[np.float64],
+    max_force: float,
+    max_velocity: float,
+) -> bool:
     """True if every value is finite and within the force/velocity ranges (watchdog fast path)."""
     for i in range(force.shape[0]):
         f, v, s = force[i], velocity[i], selector[i]
@@ -94,8 +128,15 @@ def inputs_ok(force: npt.NDArray[np.float64], velocity: npt.NDArray[np.float64],
 
 
 @njit(cache=True)
-def accumulate(saturated: npt.NDArray[np.bool_], thermal_lim: npt.NDArray[np.bool_], supply_lim: npt.NDArray[np.bool_], current: npt.NDArray[np.float64],
-               sat_steps: npt.NDArray[np.int64], lim_steps: npt.NDArray[np.int64], current_sum: npt.NDArray[np.float64]) -> None:
+def accumulate(
+    saturated: npt.NDArray[np.bool_],
+    thermal_lim: npt.NDArray[np.bool_],
+    supply_lim: npt.NDArray[np.bool_],
+    current: npt.NDArray[np.float64],
+    sat_steps: npt.NDArray[np.int64],
+    lim_steps: npt.NDArray[np.int64],
+    current_sum: npt.NDArray[np.float64],
+) -> None:
     """Running counters of the controller (saturation %, limiting, mean current)."""
     for i in range(current.shape[0]):
         if saturated[i]:

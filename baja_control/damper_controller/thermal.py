@@ -46,9 +46,19 @@ class CoilBudget:
         """(supply limit [A], thermal limit [A], temperature [degC]) per corner, now."""
         p = self.params
         supply, thermal, temperature = np.empty(self.n), np.empty(self.n), np.empty(self.n)
-        coil_states(self.mean_square_a2, self.alpha, p.continuous_current_a ** 2, p.coil_resistance_cold_ohm,
-                    p.coil_resistance_hot_ohm, p.supply_voltage_v, p.ambient_temperature_c, p.hot_temperature_c,
-                    supply, thermal, temperature)
+        coil_states(
+            self.mean_square_a2,
+            self.alpha,
+            p.continuous_current_a**2,
+            p.coil_resistance_cold_ohm,
+            p.coil_resistance_hot_ohm,
+            p.supply_voltage_v,
+            p.ambient_temperature_c,
+            p.hot_temperature_c,
+            supply,
+            thermal,
+            temperature,
+        )
         return supply, thermal, temperature
 
     @property

@@ -34,7 +34,7 @@ class WatchdogEvent:
 class WatchdogCounters:
     """Faulty periods per kind and the number of fault onsets reported."""
 
-    periods: dict[str, int] = field(default_factory=lambda: {k: 0 for k in KINDS})
+    periods: dict[str, int] = field(default_factory=lambda: dict.fromkeys(KINDS, 0))
     events: int = 0
 
 
@@ -52,15 +52,19 @@ class InputWatchdog:
         self._any_active = False
         self._no_fault = np.zeros(self.n, dtype=bool)
 
-    def check(self, time_s: float, stamp_s: float, force_n: np.ndarray, velocity_mps: np.ndarray,
-              selector: np.ndarray) -> tuple[np.ndarray, list[WatchdogEvent]]:
+    def check(
+        self, time_s: float, stamp_s: float, force_n: np.ndarray, velocity_mps: np.ndarray, selector: np.ndarray
+    ) -> tuple[np.ndarray, list[WatchdogEvent]]:
         """Return (fault mask (n,), new events)."""
         p = self.params
         age = time_s - stamp_s
         stale_all = not (math.isfinite(age) and -1e-9 <= age <= p.stale_timeout_s + 1e-9)
         # fast path: all finite and in range, and no fault active in the previous period
-        if (not stale_all and not self._any_active
-                and inputs_ok(force_n, velocity_mps, selector, p.max_abs_force_n, p.max_abs_velocity_mps)):
+        if (
+            not stale_all
+            and not self._any_active
+            and inputs_ok(force_n, velocity_mps, selector, p.max_abs_force_n, p.max_abs_velocity_mps)
+        ):
             return self._no_fault, []
         finite = np.isfinite(force_n) & np.isfinite(velocity_mps) & np.isfinite(selector)
         with np.errstate(invalid="ignore"):
@@ -71,8 +75,11 @@ class InputWatchdog:
             mask = now[kind]
             onset = mask & ~self._active[kind]
             if onset.any():
-                events.append(WatchdogEvent(float(time_s), kind, tuple(int(i) for i in np.flatnonzero(onset)),
-                                            self._detail(kind, age)))
+                events.append(
+                    WatchdogEvent(
+                        float(time_s), kind, tuple(int(i) for i in np.flatnonzero(onset)), self._detail(kind, age)
+                    )
+                )
             if mask.any():
                 self.counters.periods[kind] += 1
             self._active[kind] = mask

@@ -29,8 +29,9 @@ def _systemd(args: argparse.Namespace) -> int:
 
     config = Path(args.config).absolute()
     params = load_deploy_params(config)
-    install = Install(prefix=Path(args.prefix).expanduser().absolute(), user=args.user,
-                      group=args.group or args.user, config=config)
+    install = Install(
+        prefix=Path(args.prefix).expanduser().absolute(), user=args.user, group=args.group or args.user, config=config
+    )
     check_install(install)
     units = render_units(params, install)
     unit_dir = Path(args.unit_dir)
@@ -43,8 +44,9 @@ def _systemd(args: argparse.Namespace) -> int:
             owned.write(planned, body)
             print(f"{planned.path}: {planned.action}")
     if not args.dry_run:
-        print("next: sudo systemctl daemon-reload && sudo systemctl enable --now baja-vehicle.service "
-              "baja-rotate.timer")
+        print(
+            "next: sudo systemctl daemon-reload && sudo systemctl enable --now baja-vehicle.service baja-rotate.timer"
+        )
     return 0
 
 
@@ -58,8 +60,7 @@ def _prewarm(args: argparse.Namespace) -> int:
 
         loaded = str(getattr(numba_config, "CACHE_DIR", "") or "")
         if Path(loaded).absolute() != cache:
-            raise ConfigError(f"--cache-dir: numba is already loaded with cache '{loaded}'; "
-                              "expected a fresh process")
+            raise ConfigError(f"--cache-dir: numba is already loaded with cache '{loaded}'; expected a fresh process")
     os.environ["NUMBA_CACHE_DIR"] = str(cache)
     cache.mkdir(parents=True, exist_ok=True)
     if not os.access(cache, os.W_OK):
@@ -72,11 +73,16 @@ def _prewarm(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps({"cache_dir": str(cache), "kernels": [asdict(r) for r in reports]}, indent=1))
     else:
-        print(f"numba cache {cache}: {len(used)} kernels used by the control stack, "
-              f"{sum(r.cache_misses for r in used)} compiled now, {sum(r.cache_hits for r in used)} loaded")
+        print(
+            f"numba cache {cache}: {len(used)} kernels used by the control stack, "
+            f"{sum(r.cache_misses for r in used)} compiled now, {sum(r.cache_hits for r in used)} loaded"
+        )
         for r in reports:
-            state = (f"{r.signatures} signature(s), {r.cache_hits} loaded, {r.cache_misses} compiled"
-                     if r.signatures else "not used by this configuration")
+            state = (
+                f"{r.signatures} signature(s), {r.cache_hits} loaded, {r.cache_misses} compiled"
+                if r.signatures
+                else "not used by this configuration"
+            )
             print(f"  {r.name}: {state}")
     if uncached:
         print(f"error: no cache file written for {uncached} in '{cache}'", file=sys.stderr)
@@ -98,8 +104,10 @@ def _rotate(args: argparse.Namespace) -> int:
         print(f"{verb} {path}")
     for line in out.kept_foreign:
         print(f"kept (not a recorder bag) {line}")
-    print(f"bags: {out.bag_count}, {out.bag_bytes} B (budget {params.bag_budget_count}, "
-          f"{params.bag_budget_bytes} B); ROS logs: {out.log_bytes} B (budget {params.log_budget_bytes} B)")
+    print(
+        f"bags: {out.bag_count}, {out.bag_bytes} B (budget {params.bag_budget_count}, "
+        f"{params.bag_budget_bytes} B); ROS logs: {out.log_bytes} B (budget {params.log_budget_bytes} B)"
+    )
     return 0
 
 
@@ -151,10 +159,18 @@ def build_parser() -> argparse.ArgumentParser:
     r.set_defaults(func=_rotate)
     c = sub.add_parser("can-table", help="the wiring table (frames, signals, scaling, periods) of a DBC file")
     c.add_argument("dbc", nargs="?", default="", help="DBC file to print as a Markdown table")
-    c.add_argument("--update", default="", metavar="DOC",
-                   help="rewrite every <!-- dbc-table PATH --> block of DOC from its DBC instead")
-    c.add_argument("--root", default="", help="directory the blocks' DBC paths are relative to "
-                                              "(default: the document's parent's parent, the repository)")
+    c.add_argument(
+        "--update",
+        default="",
+        metavar="DOC",
+        help="rewrite every <!-- dbc-table PATH --> block of DOC from its DBC instead",
+    )
+    c.add_argument(
+        "--root",
+        default="",
+        help="directory the blocks' DBC paths are relative to "
+        "(default: the document's parent's parent, the repository)",
+    )
     c.set_defaults(func=_can_table)
     return ap
 

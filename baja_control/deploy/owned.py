@@ -39,7 +39,7 @@ def owner_state(path: Path) -> str:
     first, _, body = text.partition("\n")
     if not first.startswith(MARK):
         return "foreign"
-    return "ours" if first[len(MARK):] == digest(body) else "edited"
+    return "ours" if first[len(MARK) :] == digest(body) else "edited"
 
 
 @dataclass(frozen=True)

@@ -69,8 +69,12 @@ def run_first_cycle(config_dir: Path | None = None) -> None:
     vehicle_file = system.graph.vehicle_file
     if config_dir is not None and not Path(vehicle_file).is_absolute():
         vehicle_file = str(config_dir / vehicle_file)
-    chain = build_chain(load_vehicle(vehicle_file), control=system.narrow(SystemControllerParams),
-                        damper=damper.narrow(DamperControllerParams), estimator=system.graph.estimator)
+    chain = build_chain(
+        load_vehicle(vehicle_file),
+        control=system.narrow(SystemControllerParams),
+        damper=damper.narrow(DamperControllerParams),
+        estimator=system.graph.estimator,
+    )
     chain.warm_up()
 
 
@@ -87,8 +91,13 @@ def prewarm(cache_dir: Path, config_dir: Path | None = None) -> list[KernelRepor
     reports = []
     for name, disp in dispatchers.items():
         stats = disp.stats
-        reports.append(KernelReport(name=name, signatures=len(disp.signatures),
-                                    cache_hits=sum(stats.cache_hits.values()),
-                                    cache_misses=sum(stats.cache_misses.values()),
-                                    cache_files=cache_index_files(cache_dir, name)))
+        reports.append(
+            KernelReport(
+                name=name,
+                signatures=len(disp.signatures),
+                cache_hits=sum(stats.cache_hits.values()),
+                cache_misses=sum(stats.cache_misses.values()),
+                cache_files=cache_index_files(cache_dir, name),
+            )
+        )
     return reports

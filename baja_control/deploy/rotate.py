@@ -42,11 +42,11 @@ def mcap_library(path: Path) -> str | None:
     if not head.startswith(MCAP_MAGIC) or len(head) < 17 or head[8] != _HEADER_OPCODE:
         return None
     (length,) = struct.unpack_from("<Q", head, 9)
-    body = head[17:17 + min(length, 4096)]
+    body = head[17 : 17 + min(length, 4096)]
     try:
         (n_profile,) = struct.unpack_from("<I", body, 0)
         (n_library,) = struct.unpack_from("<I", body, 4 + n_profile)
-        raw = body[8 + n_profile:8 + n_profile + n_library]
+        raw = body[8 + n_profile : 8 + n_profile + n_library]
     except struct.error:
         return None
     if len(raw) != n_library:
@@ -102,8 +102,15 @@ def _remove(path: Path, dry_run: bool, out: Rotation) -> None:
         path.unlink()
 
 
-def rotate_bags(bag_dir: Path, max_bytes: int, max_count: int, now: float, dry_run: bool = False,
-                out: Rotation | None = None, min_age_s: float = MIN_AGE_S) -> Rotation:
+def rotate_bags(
+    bag_dir: Path,
+    max_bytes: int,
+    max_count: int,
+    now: float,
+    dry_run: bool = False,
+    out: Rotation | None = None,
+    min_age_s: float = MIN_AGE_S,
+) -> Rotation:
     out = out or Rotation()
     if not bag_dir.is_dir():
         return out
@@ -127,8 +134,15 @@ def rotate_bags(bag_dir: Path, max_bytes: int, max_count: int, now: float, dry_r
     return out
 
 
-def rotate_logs(log_dir: Path, max_bytes: int, max_age_s: float, now: float, dry_run: bool = False,
-                out: Rotation | None = None, min_age_s: float = MIN_AGE_S) -> Rotation:
+def rotate_logs(
+    log_dir: Path,
+    max_bytes: int,
+    max_age_s: float,
+    now: float,
+    dry_run: bool = False,
+    out: Rotation | None = None,
+    min_age_s: float = MIN_AGE_S,
+) -> Rotation:
     out = out or Rotation()
     if not log_dir.is_dir():
         return out
@@ -148,4 +162,3 @@ def rotate(params: DeployParams, dry_run: bool = False, now: float | None = None
     now = time.time() if now is None else now
     out = rotate_bags(params.bag_dir, params.bag_budget_bytes, params.bag_budget_count, now, dry_run)
     return rotate_logs(params.ros_log_dir, params.log_budget_bytes, params.log_max_age_s, now, dry_run, out)
-

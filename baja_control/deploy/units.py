@@ -58,12 +58,15 @@ def check_install(install: Install) -> None:
         if not path.is_absolute():
             raise ConfigError(f"{option}: '{path}' is relative; expected an absolute path (systemd has no cwd)")
     if not install.setup.is_file():
-        raise ConfigError(f"--prefix: '{install.prefix}' has no setup.bash; expected a colcon install directory "
-                          "(e.g. ~/baja_ws/install)")
+        raise ConfigError(
+            f"--prefix: '{install.prefix}' has no setup.bash; expected a colcon install directory "
+            "(e.g. ~/baja_ws/install)"
+        )
     for path in (install.prefix, install.config):
         if re.search(r"[\s'\"\\$%]", str(path)):
-            raise ConfigError(f"'{path}': spaces, quotes, '$', '%' or backslashes in a path the units run; "
-                              "expected a plain path")
+            raise ConfigError(
+                f"'{path}': spaces, quotes, '$', '%' or backslashes in a path the units run; expected a plain path"
+            )
 
 
 def control_prefix(params: DeployParams) -> str:
@@ -78,8 +81,10 @@ def values(params: DeployParams, install: Install) -> dict[str, str]:
     can = ""
     if params.can_interface:
         # The bit rate cannot change while the link is up ('-': a link already up keeps its rate).
-        can = (f"ExecStartPre=+-/sbin/ip link set {params.can_interface} type can bitrate {params.can_bitrate}\n"
-               f"ExecStartPre=+/sbin/ip link set {params.can_interface} up")
+        can = (
+            f"ExecStartPre=+-/sbin/ip link set {params.can_interface} type can bitrate {params.can_bitrate}\n"
+            f"ExecStartPre=+/sbin/ip link set {params.can_interface} up"
+        )
     affinity = " ".join(str(c) for c in params.cpu_affinity)
     return {
         "user": install.user,

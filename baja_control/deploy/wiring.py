@@ -17,8 +17,10 @@ from typing import Any
 from baja_control.errors import ConfigError, FileFormatError
 
 BLOCK = re.compile(r"(<!-- dbc-table (?P<path>\S+) -->\n)(?P<body>.*?)(<!-- /dbc-table -->)", re.DOTALL)
-HEADER = ("| id | frame | from | period | bits | signal | byte order | scale, offset | range | unit | values |\n"
-          "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n")
+HEADER = (
+    "| id | frame | from | period | bits | signal | byte order | scale, offset | range | unit | values |\n"
+    "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n"
+)
 
 
 def _num(x: Any) -> str:
@@ -55,9 +57,11 @@ def dbc_table(path: Path) -> str:
             bits = f"{sig.start}" if sig.length == 1 else f"{sig.start}+{sig.length}"
             order = ("little" if sig.byte_order == "little_endian" else "big") + (", signed" if sig.is_signed else "")
             values = ", ".join(f"{int(k)} {v}" for k, v in sorted(sig.choices.items())) if sig.choices else ""
-            rows.append(f"| {ident} | {frame} | {sender} | {period} | {bits} | `{sig.name}` | {order} | "
-                        f"{_num(sig.scale)}, {_num(sig.offset)} | {_num(sig.minimum)}..{_num(sig.maximum)} | "
-                        f"{sig.unit or ''} | {values} |")
+            rows.append(
+                f"| {ident} | {frame} | {sender} | {period} | {bits} | `{sig.name}` | {order} | "
+                f"{_num(sig.scale)}, {_num(sig.offset)} | {_num(sig.minimum)}..{_num(sig.maximum)} | "
+                f"{sig.unit or ''} | {values} |"
+            )
     return HEADER + "\n".join(rows) + "\n"
 
 

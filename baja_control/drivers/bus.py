@@ -18,5 +18,7 @@ def open_bus(params: CanBusParams, interface: str | None = None) -> Any:
         return can.Bus(interface=interface, channel=params.channel, receive_own_messages=False)
     except (can.CanError, OSError, ValueError, ImportError) as exc:
         first = (str(exc).strip().splitlines() or [type(exc).__name__])[0]
-        raise ConfigError(f"parameters 'bus.interface' = {interface!r}, 'bus.channel' = {params.channel!r}: "
-                          f"cannot open the CAN bus: {first}") from None
+        raise ConfigError(
+            f"parameters 'bus.interface' = {interface!r}, 'bus.channel' = {params.channel!r}: "
+            f"cannot open the CAN bus: {first}"
+        ) from None

@@ -35,15 +35,15 @@ from __future__ import annotations
 
 import math
 from collections import deque
-from dataclasses import dataclass, field
+from collections.abc import Sequence
+from dataclasses import dataclass
 from enum import IntEnum
-from typing import Any, Generic, Sequence, TypeVar
+from typing import Any, Generic, TypeVar
 
 import numpy as np
 
 from baja_control.drivers.checksum import counter_step, next_counter
-from baja_control.drivers.damper_frames import (CORNERS, MODE_CURRENT, MODE_SAFE, CoilStatus, CurrentStatus,
-                                                DamperDbc)
+from baja_control.drivers.damper_frames import CORNERS, MODE_CURRENT, MODE_SAFE, CoilStatus, CurrentStatus, DamperDbc
 from baja_control.drivers.params import DamperDriverParams
 from baja_control.errors import CanFrameError, ConfigError, ModelInputError, brief
 from baja_control.vehicle import MrDamperLimits
@@ -125,8 +125,11 @@ def board_faults(current: CurrentStatus | None, coil: CoilStatus | None) -> list
     """The fault bits of the newest status frames, in words (empty: none)."""
     out: list[str] = []
     if coil is not None:
-        for name, bits in (("open coil", coil.open_coil), ("short circuit", coil.short_circuit),
-                           ("over-temperature", coil.over_temperature)):
+        for name, bits in (
+            ("open coil", coil.open_coil),
+            ("short circuit", coil.short_circuit),
+            ("over-temperature", coil.over_temperature),
+        ):
             corners = [c for c, b in zip(CORNERS, bits) if b]
             if corners:
                 out.append(f"{name} {'+'.join(corners)}")
@@ -148,11 +151,15 @@ class DamperCanDriver:
 
     def __init__(self, params: DamperDriverParams, rating: MrDamperLimits, dbc: DamperDbc, bus: Any) -> None:
         if rating.max_current_a > dbc.max_command_current_a + 1e-12:
-            raise ConfigError(f"mr_damper.max_current_a: value {rating.max_current_a!r} exceeds the DBC's command "
-                              f"range {dbc.max_command_current_a} A ({dbc.path}); expected <= the DBC's maximum")
+            raise ConfigError(
+                f"mr_damper.max_current_a: value {rating.max_current_a!r} exceeds the DBC's command "
+                f"range {dbc.max_command_current_a} A ({dbc.path}); expected <= the DBC's maximum"
+            )
         if params.fail_safe_current_a > rating.max_current_a:
-            raise ConfigError(f"key 'fail_safe_current_a': value {params.fail_safe_current_a!r} exceeds "
-                              f"mr_damper.max_current_a = {rating.max_current_a!r}; expected <= the coil's maximum [A]")
+            raise ConfigError(
+                f"key 'fail_safe_current_a': value {params.fail_safe_current_a!r} exceeds "
+                f"mr_damper.max_current_a = {rating.max_current_a!r}; expected <= the coil's maximum [A]"
+            )
         self.params = params
         self.rating = rating
         self.dbc = dbc
@@ -187,11 +194,15 @@ class DamperCanDriver:
         arr = np.asarray(current_a, dtype=float)
         if arr.shape != (4,):
             self.counters.refused_commands += 1
-            raise ModelInputError(f"damper current command: shape {arr.shape}; expected 4 currents [FL, FR, RL, RR] [A]")
+            raise ModelInputError(
+                f"damper current command: shape {arr.shape}; expected 4 currents [FL, FR, RL, RR] [A]"
+            )
         if not np.all(np.isfinite(arr)):
             self.counters.refused_commands += 1
-            raise ModelInputError(f"damper current command: {brief(arr.tolist())} is not finite; expected "
-                                  f"0 <= I <= {self.max_current_a} A per corner")
+            raise ModelInputError(
+                f"damper current command: {brief(arr.tolist())} is not finite; expected "
+                f"0 <= I <= {self.max_current_a} A per corner"
+            )
         self._requested = np.clip(arr, 0.0, self.max_current_a)
         self._t_request = now_s
         self.update(now_s)
@@ -236,8 +247,9 @@ class DamperCanDriver:
         if self.bus is None:
             return self.commanded_a
         try:
-            self.bus.send(can.Message(arbitration_id=self.dbc.command_id, data=data, is_extended_id=False),
-                          timeout=SEND_TIMEOUT_S)
+            self.bus.send(
+                can.Message(arbitration_id=self.dbc.command_id, data=data, is_extended_id=False), timeout=SEND_TIMEOUT_S
+            )
         except (can.CanError, OSError) as exc:
             self.counters.send_errors += 1
             self._bus_off = f"send failed: {(str(exc).splitlines() or [type(exc).__name__])[0]}"
@@ -313,15 +325,17 @@ class DamperCanDriver:
         if now_s - self._t_board > p.board_timeout_s:
             if math.isinf(self._t_board):
                 return DriverState.BOARD_MISSING, "board missing: no frame from the board yet"
-            return DriverState.BOARD_MISSING, (f"board missing: no frame from the board for "
-                                               f"{(now_s - self._t_board) * 1e3:.0f} ms")
+            return DriverState.BOARD_MISSING, (
+                f"board missing: no frame from the board for {(now_s - self._t_board) * 1e3:.0f} ms"
+            )
         for name, stream in (("DamperStatusCurrent", self._current), ("DamperStatusCoil", self._coil)):
             if now_s - stream.time_s > p.feedback_timeout_s:
                 age = "none yet" if math.isinf(stream.time_s) else f"none for {(now_s - stream.time_s) * 1e3:.0f} ms"
                 c = self.counters
                 return DriverState.FEEDBACK_STALE, (
                     f"feedback stale: frames arrive but no valid {name} ({age}; {c.bad_checksum_frames} bad "
-                    f"checksums, {c.repeated_counter_frames} repeated counters so far)")
+                    f"checksums, {c.repeated_counter_frames} repeated counters so far)"
+                )
         faults = board_faults(self._current.status, self._coil.status)
         if faults:
             return DriverState.BOARD_FAULT, "board fault: " + ", ".join(faults)
@@ -340,15 +354,19 @@ class DamperCanDriver:
             held = now_s - self._clear_since
             if self._board_bad != DriverState.OK and held < self.params.recovery_hold_s:
                 state = self._board_bad
-                reason = (f"recovering from {self._board_bad.name}: clear for {held * 1e3:.0f} ms of "
-                          f"{self.params.recovery_hold_s * 1e3:.0f} ms")
+                reason = (
+                    f"recovering from {self._board_bad.name}: clear for {held * 1e3:.0f} ms of "
+                    f"{self.params.recovery_hold_s * 1e3:.0f} ms"
+                )
             else:
                 self._board_bad = DriverState.OK
                 if self._requested is None:
                     state, reason = DriverState.COMMAND_STALE, "waiting for the first current command"
                 elif now_s - self._t_request > self.params.command_timeout_s:
-                    state, reason = DriverState.COMMAND_STALE, (
-                        f"command stale: no control/damper_current for {(now_s - self._t_request) * 1e3:.0f} ms")
+                    state, reason = (
+                        DriverState.COMMAND_STALE,
+                        (f"command stale: no control/damper_current for {(now_s - self._t_request) * 1e3:.0f} ms"),
+                    )
                 else:
                     state, reason = DriverState.OK, ""
         if state != self.state:

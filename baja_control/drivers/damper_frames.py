@@ -14,9 +14,10 @@ Corner order [FL, FR, RL, RR]; currents [A] >= 0, resistances [ohm], voltage [V]
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -39,8 +40,16 @@ STATUS_COIL = "DamperStatusCoil"
 #: Signals the code reads or writes, per message (the DBC may hold more; it must hold these).
 _REQUIRED: dict[str, tuple[str, ...]] = {
     COMMAND: ("DC_Checksum", "DC_Counter", "DC_Mode") + tuple(f"DC_Current_{c}" for c in CORNERS),
-    STATUS_CURRENT: ("DS1_Checksum", "DS1_Counter", "DS1_OutputMode", "DS1_Undervoltage", "DS1_CmdTimeout",
-                     "DS1_CmdChecksumError", "DS1_CmdCounterError") + tuple(f"DS1_Current_{c}" for c in CORNERS),
+    STATUS_CURRENT: (
+        "DS1_Checksum",
+        "DS1_Counter",
+        "DS1_OutputMode",
+        "DS1_Undervoltage",
+        "DS1_CmdTimeout",
+        "DS1_CmdChecksumError",
+        "DS1_CmdCounterError",
+    )
+    + tuple(f"DS1_Current_{c}" for c in CORNERS),
     STATUS_COIL: ("DS2_Checksum", "DS2_Counter", "DS2_SupplyVoltage")
     + tuple(f"DS2_{kind}_{c}" for kind in ("Resistance", "OpenCoil", "Short", "OverTemp") for c in CORNERS),
 }
@@ -97,7 +106,7 @@ class DamperDbc:
             db = cantools.database.load_file(self.path, database_format="dbc", strict=True)
         except FileNotFoundError:
             raise ConfigError(f"{self.path}: DBC file not found") from None
-        except Exception as exc:  # noqa: BLE001 - cantools raises several parser errors
+        except Exception as exc:
             first = (str(exc).strip().splitlines() or [type(exc).__name__])[0]
             raise FileFormatError(f"{self.path}: not a readable DBC file: {first}") from None
         if not isinstance(db, cantools.database.can.Database):  # database_format="dbc" gives a CAN database
@@ -107,16 +116,19 @@ class DamperDbc:
             try:
                 msg = db.get_message_by_name(name)
             except KeyError:
-                raise FileFormatError(f"{self.path}: message '{name}' missing; expected the board's messages "
-                                      f"{sorted(_REQUIRED)}") from None
+                raise FileFormatError(
+                    f"{self.path}: message '{name}' missing; expected the board's messages {sorted(_REQUIRED)}"
+                ) from None
             have = {s.name for s in msg.signals}
             missing = [s for s in signals if s not in have]
             if missing:
                 raise FileFormatError(f"{self.path}: message '{name}' lacks signals {missing}")
             if msg.length != FRAME_LENGTH or msg.is_extended_frame:
-                raise FileFormatError(f"{self.path}: message '{name}' is {msg.length} bytes"
-                                      f"{' extended' if msg.is_extended_frame else ''}; expected an 8-byte "
-                                      "standard (11-bit) frame")
+                raise FileFormatError(
+                    f"{self.path}: message '{name}' is {msg.length} bytes"
+                    f"{' extended' if msg.is_extended_frame else ''}; expected an 8-byte "
+                    "standard (11-bit) frame"
+                )
             self._check_layout(msg, _PREFIX[name])
             self._messages[name] = msg
         self.command_id: int = self._messages[COMMAND].frame_id
@@ -132,8 +144,10 @@ class DamperDbc:
         self.resistance_unavailable_ohm: float = float(coil.get_signal_by_name("DS2_Resistance_FL").maximum)
         periods = {self._messages[n].cycle_time for n in (STATUS_CURRENT, STATUS_COIL)}
         if len(periods) != 1 or not all(periods):
-            raise FileFormatError(f"{self.path}: the status messages' GenMsgCycleTime are {sorted(map(str, periods))}; "
-                                  "expected one cycle time [ms] for both")
+            raise FileFormatError(
+                f"{self.path}: the status messages' GenMsgCycleTime are {sorted(map(str, periods))}; "
+                "expected one cycle time [ms] for both"
+            )
         #: The board's status period (GenMsgCycleTime of the status messages) [s].
         self.status_period_s: float = periods.pop() * 1e-3
         self._command_names = tuple(f"DC_Current_{c}" for c in CORNERS)
@@ -143,9 +157,11 @@ class DamperDbc:
         for sig_name, start, length in ((f"{prefix}_Checksum", 0, 8), (f"{prefix}_Counter", 8, 4)):
             sig = msg.get_signal_by_name(sig_name)
             if sig.start != start or sig.length != length or sig.byte_order != "little_endian" or sig.is_signed:
-                raise FileFormatError(f"{self.path}: signal '{sig_name}' at bit {sig.start}, {sig.length} bits, "
-                                      f"{sig.byte_order}; expected unsigned little-endian bits {start}.."
-                                      f"{start + length - 1}")
+                raise FileFormatError(
+                    f"{self.path}: signal '{sig_name}' at bit {sig.start}, {sig.length} bits, "
+                    f"{sig.byte_order}; expected unsigned little-endian bits {start}.."
+                    f"{start + length - 1}"
+                )
 
     # -- helpers ---------------------------------------------------------------------------
     def _seal(self, frame_id: int, payload: bytes) -> bytes:
@@ -155,12 +171,12 @@ class DamperDbc:
 
     def _open(self, name: str, frame_id: int, data: bytes | bytearray) -> dict[str, Any]:
         if len(data) != FRAME_LENGTH:
-            raise CanFrameError(f"{name} frame 0x{frame_id:03X}: {len(data)} bytes; expected {FRAME_LENGTH}",
-                                "length")
+            raise CanFrameError(f"{name} frame 0x{frame_id:03X}: {len(data)} bytes; expected {FRAME_LENGTH}", "length")
         crc = frame_crc(data, frame_id)
         if data[0] != crc:
-            raise CanFrameError(f"{name} frame 0x{frame_id:03X}: checksum 0x{data[0]:02X}; expected 0x{crc:02X}",
-                                "checksum")
+            raise CanFrameError(
+                f"{name} frame 0x{frame_id:03X}: checksum 0x{data[0]:02X}; expected 0x{crc:02X}", "checksum"
+            )
         decoded: dict[str, Any] = self._messages[name].decode(bytes(data), decode_choices=False, scaling=True)
         return decoded
 
@@ -169,7 +185,9 @@ class DamperDbc:
         """The command frame's 8 bytes. ``current_a`` must be finite and within the DBC's range
         (the driver clamps before); a NaN, Inf or out-of-range value raises ModelInputError."""
         if len(current_a) != len(CORNERS):
-            raise ModelInputError(f"command currents: {len(current_a)} values; expected {len(CORNERS)} [FL, FR, RL, RR]")
+            raise ModelInputError(
+                f"command currents: {len(current_a)} values; expected {len(CORNERS)} [FL, FR, RL, RR]"
+            )
         values: dict[str, Any] = {"DC_Checksum": 0, "DC_Counter": int(counter), "DC_Mode": int(mode)}
         hi = self.max_command_current_a
         for name, i in zip(self._command_names, current_a):
@@ -189,20 +207,33 @@ class DamperDbc:
             raise CanFrameError(f"command frame: reserved mode {mode}; expected one of {list(COMMAND_MODES)}", "range")
         currents = tuple(float(d[n]) for n in self._command_names)
         if any(i > self.max_command_current_a + 1e-9 for i in currents):
-            raise CanFrameError(f"command frame: current {brief(list(currents))} above "
-                                f"{self.max_command_current_a} A", "range")
+            raise CanFrameError(
+                f"command frame: current {brief(list(currents))} above {self.max_command_current_a} A", "range"
+            )
         return CommandFrame(int(d["DC_Counter"]), mode, currents)
 
     # -- status (board -> car) -------------------------------------------------------------
-    def encode_current_status(self, counter: int, output_mode: int, current_a: _Floats, *,
-                              undervoltage: bool = False, command_timeout: bool = False,
-                              command_checksum_error: bool = False, command_counter_error: bool = False) -> bytes:
+    def encode_current_status(
+        self,
+        counter: int,
+        output_mode: int,
+        current_a: _Floats,
+        *,
+        undervoltage: bool = False,
+        command_timeout: bool = False,
+        command_checksum_error: bool = False,
+        command_counter_error: bool = False,
+    ) -> bytes:
         msg = self._messages[STATUS_CURRENT]
         hi = float(msg.get_signal_by_name("DS1_Current_FL").maximum)
         values: dict[str, Any] = {
-            "DS1_Checksum": 0, "DS1_Counter": int(counter), "DS1_OutputMode": int(output_mode),
-            "DS1_Undervoltage": int(undervoltage), "DS1_CmdTimeout": int(command_timeout),
-            "DS1_CmdChecksumError": int(command_checksum_error), "DS1_CmdCounterError": int(command_counter_error),
+            "DS1_Checksum": 0,
+            "DS1_Counter": int(counter),
+            "DS1_OutputMode": int(output_mode),
+            "DS1_Undervoltage": int(undervoltage),
+            "DS1_CmdTimeout": int(command_timeout),
+            "DS1_CmdChecksumError": int(command_checksum_error),
+            "DS1_CmdCounterError": int(command_counter_error),
             "DS1_Reserved": 0,
         }
         for c, i in zip(CORNERS, current_a):
@@ -212,22 +243,34 @@ class DamperDbc:
     def decode_current_status(self, data: bytes | bytearray) -> CurrentStatus:
         d = self._open(STATUS_CURRENT, self.current_status_id, data)
         return CurrentStatus(
-            counter=int(d["DS1_Counter"]), output_mode=int(d["DS1_OutputMode"]),
-            undervoltage=bool(d["DS1_Undervoltage"]), command_timeout=bool(d["DS1_CmdTimeout"]),
+            counter=int(d["DS1_Counter"]),
+            output_mode=int(d["DS1_OutputMode"]),
+            undervoltage=bool(d["DS1_Undervoltage"]),
+            command_timeout=bool(d["DS1_CmdTimeout"]),
             command_checksum_error=bool(d["DS1_CmdChecksumError"]),
             command_counter_error=bool(d["DS1_CmdCounterError"]),
             current_a=tuple(float(d[f"DS1_Current_{c}"]) for c in CORNERS),
         )
 
-    def encode_coil_status(self, counter: int, supply_voltage_v: float, resistance_ohm: _Floats, *,
-                           open_coil: _Flags = (False,) * 4, short_circuit: _Flags = (False,) * 4,
-                           over_temperature: _Flags = (False,) * 4) -> bytes:
+    def encode_coil_status(
+        self,
+        counter: int,
+        supply_voltage_v: float,
+        resistance_ohm: _Floats,
+        *,
+        open_coil: _Flags = (False,) * 4,
+        short_circuit: _Flags = (False,) * 4,
+        over_temperature: _Flags = (False,) * 4,
+    ) -> bytes:
         """A resistance that is not finite or beyond the signal's range is sent as 'not measurable'."""
         msg = self._messages[STATUS_COIL]
         v_hi = float(msg.get_signal_by_name("DS2_SupplyVoltage").maximum)
         r_na = self.resistance_unavailable_ohm
-        values: dict[str, Any] = {"DS2_Checksum": 0, "DS2_Counter": int(counter),
-                                  "DS2_SupplyVoltage": min(max(float(supply_voltage_v), 0.0), v_hi)}
+        values: dict[str, Any] = {
+            "DS2_Checksum": 0,
+            "DS2_Counter": int(counter),
+            "DS2_SupplyVoltage": min(max(float(supply_voltage_v), 0.0), v_hi),
+        }
         for k, c in enumerate(CORNERS):
             r = float(resistance_ohm[k])
             values[f"DS2_Resistance_{c}"] = r if math.isfinite(r) and 0.0 <= r < r_na else r_na
@@ -242,8 +285,10 @@ class DamperDbc:
         raw_r = [float(d[f"DS2_Resistance_{c}"]) for c in CORNERS]
         valid = tuple(r < r_na - 1e-9 for r in raw_r)
         return CoilStatus(
-            counter=int(d["DS2_Counter"]), supply_voltage_v=float(d["DS2_SupplyVoltage"]),
-            resistance_ohm=tuple(r if ok else 0.0 for r, ok in zip(raw_r, valid)), resistance_valid=valid,
+            counter=int(d["DS2_Counter"]),
+            supply_voltage_v=float(d["DS2_SupplyVoltage"]),
+            resistance_ohm=tuple(r if ok else 0.0 for r, ok in zip(raw_r, valid)),
+            resistance_valid=valid,
             open_coil=tuple(bool(d[f"DS2_OpenCoil_{c}"]) for c in CORNERS),
             short_circuit=tuple(bool(d[f"DS2_Short_{c}"]) for c in CORNERS),
             over_temperature=tuple(bool(d[f"DS2_OverTemp_{c}"]) for c in CORNERS),

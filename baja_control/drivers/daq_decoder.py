@@ -61,11 +61,26 @@ from baja_control.errors import CanFrameError
 
 #: The kinds of problem the core reports (one counter and one log line each).
 PROBLEM_KINDS: tuple[str, ...] = (
-    "malformed", "unknown", "error_frame", "checksum", "counter", "lost", "incomplete", "out_of_range",
-    "invalid_channel", "timing", "stale", "clock_reset")
+    "malformed",
+    "unknown",
+    "error_frame",
+    "checksum",
+    "counter",
+    "lost",
+    "incomplete",
+    "out_of_range",
+    "invalid_channel",
+    "timing",
+    "stale",
+    "clock_reset",
+)
 #: Shapes of the sample's fields (SensorFrame's): body accelerometers are (3, 3).
-FIELD_SHAPES: dict[str, tuple[int, ...]] = {"body_accel_mps2": (3, 3), "rack_pot_m": (), "vbox_speed_mps": (),
-                                            "cvt_secondary_speed_radps": ()}
+FIELD_SHAPES: dict[str, tuple[int, ...]] = {
+    "body_accel_mps2": (3, 3),
+    "rack_pot_m": (),
+    "vbox_speed_mps": (),
+    "cvt_secondary_speed_radps": (),
+}
 
 
 @dataclass
@@ -148,8 +163,11 @@ class StampMapper:
             if d - self.offset_ns > self.max_lag_ns:
                 self._late += 1
                 if self._late >= self.resync_cycles:
-                    self._reset(d, f"frames {(d - self.offset_ns) * 1e-6:.1f} ms later than the offset for "
-                                   f"{self._late} cycles in a row")
+                    self._reset(
+                        d,
+                        f"frames {(d - self.offset_ns) * 1e-6:.1f} ms later than the offset for "
+                        f"{self._late} cycles in a row",
+                    )
             else:
                 self._late = 0
         self._last_logger_ns = logger_ns
@@ -187,8 +205,16 @@ class DaqDecoder:
         self._tol_ns = int(params.rate_tolerance_s * 1e9)
 
     # -- input ------------------------------------------------------------------------
-    def receive(self, frame_id: int, data: bytes | bytearray, rx_ns: int, *, is_extended: bool = False,
-                is_remote: bool = False, is_error: bool = False) -> DaqSampleData | None:
+    def receive(
+        self,
+        frame_id: int,
+        data: bytes | bytearray,
+        rx_ns: int,
+        *,
+        is_extended: bool = False,
+        is_remote: bool = False,
+        is_error: bool = False,
+    ) -> DaqSampleData | None:
         """One received frame; the sample it completes, if any."""
         c = self.counters
         c.frames += 1
@@ -199,8 +225,10 @@ class DaqDecoder:
         name = None if is_extended else self.dbc.names_by_id.get(frame_id)
         if name is None:
             c.unknown_frames += 1
-            self._report("unknown", f"frame 0x{frame_id:X}{' (extended)' if is_extended else ''}: not a logger "
-                                    f"message of {self.dbc.path}")
+            self._report(
+                "unknown",
+                f"frame 0x{frame_id:X}{' (extended)' if is_extended else ''}: not a logger message of {self.dbc.path}",
+            )
             return None
         if is_remote:
             c.malformed_frames += 1
@@ -219,8 +247,11 @@ class DaqDecoder:
         previous = self._last_counter.get(name)
         if previous is not None and counter_step(previous, frame.counter) == 0:
             c.repeated_counter_frames += 1
-            self._report("counter", f"{name} frame 0x{frame_id:03X}: counter {frame.counter} repeats the previous "
-                                    "one (a frozen or duplicating sender); dropped")
+            self._report(
+                "counter",
+                f"{name} frame 0x{frame_id:03X}: counter {frame.counter} repeats the previous "
+                "one (a frozen or duplicating sender); dropped",
+            )
             return None
         self._last_counter[name] = frame.counter
         self._expire(rx_ns)
@@ -244,8 +275,11 @@ class DaqDecoder:
         if self._last_sample_rx is not None and not self.stale and now_ns - self._last_sample_rx > self._stale_ns:
             self.stale = True
             self.counters.stale_events += 1
-            self._report("stale", f"no complete logger sample for {(now_ns - self._last_sample_rx) * 1e-6:.0f} ms "
-                                  f"(stale_timeout_s {self.params.stale_timeout_s} s)")
+            self._report(
+                "stale",
+                f"no complete logger sample for {(now_ns - self._last_sample_rx) * 1e-6:.0f} ms "
+                f"(stale_timeout_s {self.params.stale_timeout_s} s)",
+            )
 
     def next_deadline_ns(self) -> int | None:
         """When :meth:`tick` next has something to do (an open cycle's timeout or staleness)."""
@@ -266,12 +300,14 @@ class DaqDecoder:
     def _close_incomplete(self, cycle: _Cycle, why: str) -> None:
         self.counters.incomplete_cycles += 1
         missing = [m for m in self._messages if m not in cycle.frames]
-        self._report("incomplete", f"logger cycle {cycle.counter} incomplete, not published: {missing} missing "
-                                   f"({why})")
+        self._report("incomplete", f"logger cycle {cycle.counter} incomplete, not published: {missing} missing ({why})")
 
     def _unwrap(self, ticks: int) -> int:
-        if self._last_ticks is not None and ticks < self._last_ticks and \
-                self._last_ticks - ticks > self.dbc.timestamp_modulo // 2:
+        if (
+            self._last_ticks is not None
+            and ticks < self._last_ticks
+            and self._last_ticks - ticks > self.dbc.timestamp_modulo // 2
+        ):
             self._ticks_hi += self.dbc.timestamp_modulo  # the 32-bit counter wrapped
         self._last_ticks = ticks
         return self._ticks_hi + ticks
@@ -312,14 +348,20 @@ class DaqDecoder:
         self._prev_sample = (cycle.counter, logger_ns)
         if out_of_range:
             c.out_of_range_samples += 1
-            self._report("out_of_range", f"logger cycle {cycle.counter} at {logger_ns * 1e-9:.3f} s: "
-                                         + "; ".join(out_of_range)
-                                         + (" (not published)" if bad_control else " (published, channel NaN)"))
+            self._report(
+                "out_of_range",
+                f"logger cycle {cycle.counter} at {logger_ns * 1e-9:.3f} s: "
+                + "; ".join(out_of_range)
+                + (" (not published)" if bad_control else " (published, channel NaN)"),
+            )
         elif bad_control:
             c.invalid_channel_samples += 1
-            self._report("invalid_channel", f"logger cycle {cycle.counter} at {logger_ns * 1e-9:.3f} s: the logger "
-                                            f"flags {bad_control} invalid (channel_status 0x{status:04X}); "
-                                            "not published")
+            self._report(
+                "invalid_channel",
+                f"logger cycle {cycle.counter} at {logger_ns * 1e-9:.3f} s: the logger "
+                f"flags {bad_control} invalid (channel_status 0x{status:04X}); "
+                "not published",
+            )
         if bad_control:
             return None
         self._last_sample_rx = rx_ns
@@ -338,13 +380,19 @@ class DaqDecoder:
             periods += 16 * max(0, round((dt / self._period_ns - periods) / 16))
         if periods > 1:
             self.counters.lost_cycles += periods - 1
-            self._report("lost", f"logger cycle counter {prev_counter} -> {counter} after {dt * 1e-6:.1f} ms: "
-                                 f"{periods - 1} cycle(s) lost")
+            self._report(
+                "lost",
+                f"logger cycle counter {prev_counter} -> {counter} after {dt * 1e-6:.1f} ms: "
+                f"{periods - 1} cycle(s) lost",
+            )
         expected = periods * self._period_ns
         if abs(dt - expected) > self._tol_ns:
             self.counters.timing_errors += 1
-            self._report("timing", f"logger timestamp step {dt * 1e-6:.3f} ms for {periods} cycle(s); expected "
-                                   f"{expected * 1e-6:.1f} +- {self.params.rate_tolerance_s * 1e3:g} ms")
+            self._report(
+                "timing",
+                f"logger timestamp step {dt * 1e-6:.3f} ms for {periods} cycle(s); expected "
+                f"{expected * 1e-6:.1f} +- {self.params.rate_tolerance_s * 1e3:g} ms",
+            )
 
     def _report(self, kind: str, text: str) -> None:
         self.problems.append(Problem(kind, text))

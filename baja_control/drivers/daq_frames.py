@@ -34,13 +34,24 @@ STATUS_SIGNAL = "DT_ChannelStatus"
 #: SensorFrame field -> the (message, signal) of each of its elements, in the field's order
 #: (body accelerometers row-major: front-middle XYZ, rear-left XYZ, rear-middle XYZ).
 FIELD_SIGNALS: dict[str, tuple[tuple[str, str], ...]] = {
-    "damper_pot_m": (("DaqStrokeA", "DSA_Stroke_FL"), ("DaqStrokeA", "DSA_Stroke_FR"),
-                     ("DaqStrokeA", "DSA_Stroke_RL"), ("DaqStrokeB", "DSB_Stroke_RR")),
+    "damper_pot_m": (
+        ("DaqStrokeA", "DSA_Stroke_FL"),
+        ("DaqStrokeA", "DSA_Stroke_FR"),
+        ("DaqStrokeA", "DSA_Stroke_RL"),
+        ("DaqStrokeB", "DSB_Stroke_RR"),
+    ),
     "rack_pot_m": (("DaqStrokeB", "DSB_Rack"),),
-    "body_accel_mps2": tuple((m, f"{p}_Accel_{a}") for m, p in (("DaqBodyAccelFM", "DBF"), ("DaqBodyAccelRL", "DBL"),
-                                                                ("DaqBodyAccelRM", "DBM")) for a in "XYZ"),
-    "wheel_accel_mps2": (("DaqWheelAccelA", "DWA_Accel_FL"), ("DaqWheelAccelA", "DWA_Accel_FR"),
-                         ("DaqWheelAccelA", "DWA_Accel_RL"), ("DaqWheelAccelB", "DWB_Accel_RR")),
+    "body_accel_mps2": tuple(
+        (m, f"{p}_Accel_{a}")
+        for m, p in (("DaqBodyAccelFM", "DBF"), ("DaqBodyAccelRL", "DBL"), ("DaqBodyAccelRM", "DBM"))
+        for a in "XYZ"
+    ),
+    "wheel_accel_mps2": (
+        ("DaqWheelAccelA", "DWA_Accel_FL"),
+        ("DaqWheelAccelA", "DWA_Accel_FR"),
+        ("DaqWheelAccelA", "DWA_Accel_RL"),
+        ("DaqWheelAccelB", "DWB_Accel_RR"),
+    ),
     "gyro_radps": tuple(("DaqGyro", f"DG_Rate_{a}") for a in ("Roll", "Pitch", "Yaw")),
     "imu_euler_rad": tuple(("DaqImuEuler", f"DIE_Angle_{a}") for a in ("Roll", "Pitch", "Yaw")),
     "imu_rate_radps": tuple(("DaqImuRate", f"DIR_Rate_{a}") for a in ("Roll", "Pitch", "Yaw")),
@@ -50,12 +61,20 @@ FIELD_SIGNALS: dict[str, tuple[tuple[str, str], ...]] = {
 }
 #: Fields the controllers need (a sample without one of them valid is not a sample); the
 #: speeds are recorded for validation only.
-CONTROL_FIELDS: tuple[str, ...] = tuple(f for f in FIELD_SIGNALS if f not in ("vbox_speed_mps",
-                                                                              "cvt_secondary_speed_radps"))
+CONTROL_FIELDS: tuple[str, ...] = tuple(
+    f for f in FIELD_SIGNALS if f not in ("vbox_speed_mps", "cvt_secondary_speed_radps")
+)
 #: SensorFrame field -> its bit of baja_msgs/DaqSample channel_status (STATUS_*_INVALID).
 STATUS_BITS: dict[str, int] = {
-    "damper_pot_m": 1, "rack_pot_m": 2, "body_accel_mps2": 4, "wheel_accel_mps2": 8, "gyro_radps": 16,
-    "imu_euler_rad": 32, "imu_rate_radps": 32, "imu_accel_mps2": 32, "vbox_speed_mps": 64,
+    "damper_pot_m": 1,
+    "rack_pot_m": 2,
+    "body_accel_mps2": 4,
+    "wheel_accel_mps2": 8,
+    "gyro_radps": 16,
+    "imu_euler_rad": 32,
+    "imu_rate_radps": 32,
+    "imu_accel_mps2": 32,
+    "vbox_speed_mps": 64,
     "cvt_secondary_speed_radps": 128,
 }
 
@@ -98,7 +117,7 @@ class DaqDbc:
             db: Any = cantools.database.load_file(self.path, database_format="dbc", strict=True)
         except FileNotFoundError:
             raise ConfigError(f"{self.path}: DBC file not found") from None
-        except Exception as exc:  # noqa: BLE001 - cantools raises several parser errors
+        except Exception as exc:
             first = (str(exc).strip().splitlines() or [type(exc).__name__])[0]
             raise FileFormatError(f"{self.path}: not a readable DBC file: {first}") from None
         wanted: dict[str, list[str]] = {TIME_MESSAGE: [TIMESTAMP_SIGNAL, STATUS_SIGNAL]}
@@ -111,16 +130,19 @@ class DaqDbc:
             try:
                 msg = db.get_message_by_name(name)
             except KeyError:
-                raise FileFormatError(f"{self.path}: message '{name}' missing; expected the logger's messages "
-                                      f"{sorted(wanted)}") from None
+                raise FileFormatError(
+                    f"{self.path}: message '{name}' missing; expected the logger's messages {sorted(wanted)}"
+                ) from None
             have = {s.name for s in msg.signals}
             missing = [s for s in signals if s not in have]
             if missing:
                 raise FileFormatError(f"{self.path}: message '{name}' lacks signals {missing}")
             if msg.length != FRAME_LENGTH or msg.is_extended_frame:
-                raise FileFormatError(f"{self.path}: message '{name}' is {msg.length} bytes"
-                                      f"{' extended' if msg.is_extended_frame else ''}; expected an 8-byte "
-                                      "standard (11-bit) frame")
+                raise FileFormatError(
+                    f"{self.path}: message '{name}' is {msg.length} bytes"
+                    f"{' extended' if msg.is_extended_frame else ''}; expected an 8-byte "
+                    "standard (11-bit) frame"
+                )
             self._prefix[name] = self._check_layout(msg)
             self._messages[name] = msg
         ids = [m.frame_id for m in self._messages.values()]
@@ -128,8 +150,10 @@ class DaqDbc:
             raise FileFormatError(f"{self.path}: the logger's {len(ids)} messages need {len(ids)} different ids")
         periods = {m.cycle_time for m in self._messages.values()}
         if len(periods) != 1 or not all(periods):
-            raise FileFormatError(f"{self.path}: the logger messages' GenMsgCycleTime are "
-                                  f"{sorted(map(str, periods))}; expected one cycle time [ms] for all")
+            raise FileFormatError(
+                f"{self.path}: the logger messages' GenMsgCycleTime are "
+                f"{sorted(map(str, periods))}; expected one cycle time [ms] for all"
+            )
         #: The logger's sample period (GenMsgCycleTime) [s].
         self.period_s: float = float(periods.pop()) * 1e-3
         ts = self._messages[TIME_MESSAGE].get_signal_by_name(TIMESTAMP_SIGNAL)
@@ -152,9 +176,13 @@ class DaqDbc:
                     if str(label) == NOT_MEASURED:
                         na = float(int(raw) * sig.scale + sig.offset)
                 if sig.minimum is None or sig.maximum is None:
-                    raise FileFormatError(f"{self.path}: signal '{signal}' of message '{message}' has no "
-                                          "[min|max] range; expected the channel's full scale")
-                specs.append(SignalSpec(fld, k, message, signal, float(sig.minimum), float(sig.maximum), float(sig.scale), na))
+                    raise FileFormatError(
+                        f"{self.path}: signal '{signal}' of message '{message}' has no "
+                        "[min|max] range; expected the channel's full scale"
+                    )
+                specs.append(
+                    SignalSpec(fld, k, message, signal, float(sig.minimum), float(sig.maximum), float(sig.scale), na)
+                )
             self.signals[fld] = tuple(specs)
         #: Message name -> the value signals it carries (name -> spec).
         self.by_message: dict[str, dict[str, SignalSpec]] = {n: {} for n in self._messages}
@@ -172,12 +200,16 @@ class DaqDbc:
             try:
                 sig = msg.get_signal_by_name(sig_name)
             except KeyError:
-                raise FileFormatError(f"{self.path}: message '{msg.name}' lacks signal '{sig_name}' (checksum in "
-                                      "byte 0, cycle counter in bits 8-11)") from None
+                raise FileFormatError(
+                    f"{self.path}: message '{msg.name}' lacks signal '{sig_name}' (checksum in "
+                    "byte 0, cycle counter in bits 8-11)"
+                ) from None
             if sig.start != start or sig.length != length or sig.byte_order != "little_endian" or sig.is_signed:
-                raise FileFormatError(f"{self.path}: signal '{sig_name}' at bit {sig.start}, {sig.length} bits, "
-                                      f"{sig.byte_order}; expected unsigned little-endian bits {start}.."
-                                      f"{start + length - 1}")
+                raise FileFormatError(
+                    f"{self.path}: signal '{sig_name}' at bit {sig.start}, {sig.length} bits, "
+                    f"{sig.byte_order}; expected unsigned little-endian bits {start}.."
+                    f"{start + length - 1}"
+                )
         return str(prefix)
 
     @property
@@ -185,8 +217,9 @@ class DaqDbc:
         return tuple(self._messages)
 
     # -- encode (the logger's side) ------------------------------------------------------
-    def encode_cycle(self, values: Mapping[str, Sequence[float] | float], timestamp_ticks: int, counter: int,
-                     channel_status: int = 0) -> list[tuple[int, bytes]]:
+    def encode_cycle(
+        self, values: Mapping[str, Sequence[float] | float], timestamp_ticks: int, counter: int, channel_status: int = 0
+    ) -> list[tuple[int, bytes]]:
         """The frames of one cycle, (id, 8 bytes), DaqTime first. ``values`` maps every
         SensorFrame field of :data:`FIELD_SIGNALS` to its value(s) [SI]; each must be finite and
         within the signal's [min|max] (NaN allowed where the DBC has a NOT_MEASURED code).
@@ -206,11 +239,14 @@ class DaqDbc:
                     per_message[message][spec.name] = spec.not_measured
                     continue
                 if not (spec.minimum <= x <= spec.maximum):  # also False for NaN
-                    raise ModelInputError(f"logger signal {spec.name}: value {brief(x)}; expected a finite "
-                                          f"{spec.minimum} <= x <= {spec.maximum}")
+                    raise ModelInputError(
+                        f"logger signal {spec.name}: value {brief(x)}; expected a finite "
+                        f"{spec.minimum} <= x <= {spec.maximum}"
+                    )
                 per_message[message][spec.name] = x
-        per_message[TIME_MESSAGE][TIMESTAMP_SIGNAL] = (int(timestamp_ticks) % self.timestamp_modulo) * \
-            self.timestamp_tick_s
+        per_message[TIME_MESSAGE][TIMESTAMP_SIGNAL] = (
+            int(timestamp_ticks) % self.timestamp_modulo
+        ) * self.timestamp_tick_s
         per_message[TIME_MESSAGE][STATUS_SIGNAL] = int(channel_status) & 0xFFFF
         out = []
         for name, msg in self._messages.items():
@@ -228,12 +264,12 @@ class DaqDbc:
         """One frame of a known id; CanFrameError (kind 'length' or 'checksum') if unusable."""
         name = self.names_by_id[frame_id]
         if len(data) != FRAME_LENGTH:
-            raise CanFrameError(f"{name} frame 0x{frame_id:03X}: {len(data)} bytes; expected {FRAME_LENGTH}",
-                                "length")
+            raise CanFrameError(f"{name} frame 0x{frame_id:03X}: {len(data)} bytes; expected {FRAME_LENGTH}", "length")
         crc = frame_crc(data, frame_id)
         if data[0] != crc:
-            raise CanFrameError(f"{name} frame 0x{frame_id:03X}: checksum 0x{data[0]:02X}; expected 0x{crc:02X}",
-                                "checksum")
+            raise CanFrameError(
+                f"{name} frame 0x{frame_id:03X}: checksum 0x{data[0]:02X}; expected 0x{crc:02X}", "checksum"
+            )
         d = self._messages[name].decode(bytes(data), decode_choices=False, scaling=True)
         p = self._prefix[name]
         return DecodedFrame(name, int(d[f"{p}_Counter"]), {k: float(v) for k, v in d.items()})

@@ -78,8 +78,9 @@ class StateEstimator:
         self.array = AccelerometerArray(geometry.body_accel_positions_m)
         self.corners = np.asarray(geometry.corner_positions_m, dtype=float)
         # w x r_c = S_c w with S_c = -[r_c]x; stacked (12, 3) so one matmul serves all corners
-        self._s_corners = np.vstack([-np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
-                                     for r in self.corners])
+        self._s_corners = np.vstack(
+            [-np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]]) for r in self.corners]
+        )
         self.ratio = np.asarray(geometry.damper_ratio, dtype=float)
         self._lam_heave = pole(params.body_velocity_highpass_hz, period_s)
         fc = params.derivative_cutoff_hz
@@ -95,14 +96,39 @@ class StateEstimator:
         zs, zu, xmr, xacc = np.empty(4), np.empty(4), np.empty(4), np.empty(4)
         gyro = _f64(frame.gyro_radps)
         lateral, rack_rate = estimator_step(
-            _f64(frame.body_accel_mps2), gyro, _f64(frame.imu_euler_rad), _f64(frame.wheel_accel_mps2),
-            _f64(frame.damper_pot_m), float(frame.rack_pot_m), self.array._pinv, self.array.positions,
-            self._s_corners, self.ratio, self._lam_heave, self._alpha_d, self._lam_wheel,
-            p.delay_compensation_s, self.dt, p.gravity_mps2, self._state, zs, zu, xmr, xacc)
+            _f64(frame.body_accel_mps2),
+            gyro,
+            _f64(frame.imu_euler_rad),
+            _f64(frame.wheel_accel_mps2),
+            _f64(frame.damper_pot_m),
+            float(frame.rack_pot_m),
+            self.array._pinv,
+            self.array.positions,
+            self._s_corners,
+            self.ratio,
+            self._lam_heave,
+            self._alpha_d,
+            self._lam_wheel,
+            p.delay_compensation_s,
+            self.dt,
+            p.gravity_mps2,
+            self._state,
+            zs,
+            zu,
+            xmr,
+            xacc,
+        )
         return StateEstimate(
-            time_s=float(frame.time_s), body_vertical_velocity_mps=zs, wheel_vertical_velocity_mps=zu,
-            relative_vertical_velocity_mps=zs - zu, damper_velocity_mps=xmr, damper_accel_mps2=xacc,
-            lateral_accel_mps2=float(lateral), yaw_rate_radps=float(gyro[2]), rack_rate_mps=float(rack_rate))
+            time_s=float(frame.time_s),
+            body_vertical_velocity_mps=zs,
+            wheel_vertical_velocity_mps=zu,
+            relative_vertical_velocity_mps=zs - zu,
+            damper_velocity_mps=xmr,
+            damper_accel_mps2=xacc,
+            lateral_accel_mps2=float(lateral),
+            yaw_rate_radps=float(gyro[2]),
+            rack_rate_mps=float(rack_rate),
+        )
 
 
 def _f64(x: npt.ArrayLike) -> npt.NDArray[np.float64]:
@@ -139,7 +165,13 @@ class TruthEstimator:
         euler = np.asarray(sample["euler_rad"], dtype=float)
         lateral = float(a_body[1] + 9.80665 * np.sin(euler[0]) * np.cos(euler[1]))  # specific force, as measured
         return StateEstimate(
-            time_s=float(np.asarray(sample["time_s"])), body_vertical_velocity_mps=zs,
-            wheel_vertical_velocity_mps=zu, relative_vertical_velocity_mps=zs - zu,
-            damper_velocity_mps=v, damper_accel_mps2=acc, lateral_accel_mps2=lateral,
-            yaw_rate_radps=float(np.asarray(sample["angular_velocity_body_radps"])[2]), rack_rate_mps=rack_rate)
+            time_s=float(np.asarray(sample["time_s"])),
+            body_vertical_velocity_mps=zs,
+            wheel_vertical_velocity_mps=zu,
+            relative_vertical_velocity_mps=zs - zu,
+            damper_velocity_mps=v,
+            damper_accel_mps2=acc,
+            lateral_accel_mps2=lateral,
+            yaw_rate_radps=float(np.asarray(sample["angular_velocity_body_radps"])[2]),
+            rack_rate_mps=rack_rate,
+        )

@@ -29,8 +29,9 @@ def filtered_derivative(y_prev: float, x: float, x_prev: float, dt: float, alpha
 
 
 @njit(cache=True, inline="always")
-def drift_free_integral(a: float, a_prev: float, hp_prev: float, v_prev: float, lam: float,
-                        dt: float) -> tuple[float, float]:
+def drift_free_integral(
+    a: float, a_prev: float, hp_prev: float, v_prev: float, lam: float, dt: float
+) -> tuple[float, float]:
     """One step of velocity from acceleration without drift: the first-order high-pass
     ``hp = lam (hp_prev + a - a_prev)`` (removes bias and gravity residue), then the leaky
     trapezoidal integrator ``v = lam v_prev + dt/2 (hp + hp_prev)``; returns (hp, v).

@@ -24,10 +24,29 @@ _F64 = npt.NDArray[np.float64]
 
 
 @njit(cache=True)
-def estimator_step(body_accel: _F64, gyro: _F64, euler: _F64, wheel_accel: _F64, pots: _F64, rack: float,
-                   pinv: _F64, positions: _F64, s_corners: _F64, ratio: _F64, lam_heave: float, alpha_d: float,
-                   lam_wheel: float, tau: float, dt: float, g: float, s: _F64, zs_out: _F64, zu_out: _F64,
-                   xmr_out: _F64, xacc_out: _F64) -> tuple[float, float]:
+def estimator_step(
+    body_accel: _F64,
+    gyro: _F64,
+    euler: _F64,
+    wheel_accel: _F64,
+    pots: _F64,
+    rack: float,
+    pinv: _F64,
+    positions: _F64,
+    s_corners: _F64,
+    ratio: _F64,
+    lam_heave: float,
+    alpha_d: float,
+    lam_wheel: float,
+    tau: float,
+    dt: float,
+    g: float,
+    s: _F64,
+    zs_out: _F64,
+    zu_out: _F64,
+    xmr_out: _F64,
+    xacc_out: _F64,
+) -> tuple[float, float]:
     """Advance ``s`` by one period; fill the (4,) outputs; return (lateral specific force, rack rate)."""
     wx, wy, wz = gyro[0], gyro[1], gyro[2]
     w2 = wx * wx + wy * wy + wz * wz

@@ -15,15 +15,20 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from baja_control.control.params import SystemControllerParams
-from baja_control.control.system import SystemController
+from baja_control.control.system import SystemCommand, SystemController
 from baja_control.damper_controller import DamperController, DamperControllerParams
-from baja_control.damper_controller.controller import InverseModel
+from baja_control.damper_controller.controller import DamperCommand, InverseModel
 from baja_control.errors import ConfigError
 from baja_control.estimation import StateEstimate, StateEstimator, TruthEstimator
 from baja_control.names import ESTIMATORS, Estimator
 from baja_control.params.paths import resolve_config
-from baja_control.vehicle import (ControlGeometry, PassiveDamperModel, VehicleDescription, control_geometry,
-                                  load_vehicle_description)
+from baja_control.vehicle import (
+    ControlGeometry,
+    PassiveDamperModel,
+    VehicleDescription,
+    control_geometry,
+    load_vehicle_description,
+)
 
 
 @dataclass
@@ -41,7 +46,7 @@ class ControlChain:
         self.system.reset()
         self.damper.reset()
 
-    def warm_up(self) -> "WarmUp":
+    def warm_up(self) -> WarmUp:
         """Run every core once on a car at rest, then reset: numba kernels are compiled (or
         loaded from their cache) now, not in the first control cycle, where a 1-3 s load
         would overflow a sensor queue. The cores' state after this equals a fresh chain's.
@@ -53,10 +58,17 @@ class ControlChain:
         from baja_control.sensing import SensorFrame
 
         g = 9.80665
-        frame = SensorFrame(time_s=0.0, body_accel_mps2=np.tile([0.0, 0.0, g], (3, 1)),
-                            wheel_accel_mps2=np.full(4, g), damper_pot_m=np.zeros(4), rack_pot_m=0.0,
-                            gyro_radps=np.zeros(3), imu_euler_rad=np.zeros(3), imu_rate_radps=np.zeros(3),
-                            imu_accel_mps2=np.array([0.0, 0.0, g]))
+        frame = SensorFrame(
+            time_s=0.0,
+            body_accel_mps2=np.tile([0.0, 0.0, g], (3, 1)),
+            wheel_accel_mps2=np.full(4, g),
+            damper_pot_m=np.zeros(4),
+            rack_pot_m=0.0,
+            gyro_radps=np.zeros(3),
+            imu_euler_rad=np.zeros(3),
+            imu_rate_radps=np.zeros(3),
+            imu_accel_mps2=np.array([0.0, 0.0, g]),
+        )
         est = cmd = None
         if isinstance(self.estimator, StateEstimator):
             for _ in range(3):
@@ -77,14 +89,18 @@ class WarmUp:
     """What :meth:`ControlChain.warm_up` computed on the car at rest (``estimate`` and
     ``command`` are None with the truth estimator, which needs the simulator's state)."""
 
-    estimate: object | None
-    command: object | None
-    damper_command: object
+    estimate: StateEstimate | None
+    command: SystemCommand | None
+    damper_command: DamperCommand
 
 
-def build_chain(vehicle: VehicleDescription, control: SystemControllerParams | None = None,
-                damper: DamperControllerParams | None = None, estimator: str = Estimator.SENSORS.value,
-                inverse_model: InverseModel | None = None) -> ControlChain:
+def build_chain(
+    vehicle: VehicleDescription,
+    control: SystemControllerParams | None = None,
+    damper: DamperControllerParams | None = None,
+    estimator: str = Estimator.SENSORS.value,
+    inverse_model: InverseModel | None = None,
+) -> ControlChain:
     """The control chain for ``vehicle``.
 
     The damper controller runs at the system controller's period when ``control`` is
@@ -105,7 +121,7 @@ def build_chain(vehicle: VehicleDescription, control: SystemControllerParams | N
         inverse_model = seed_polynomial_model()
     geo = control_geometry(vehicle)
     period = control.period_s
-    est = (StateEstimator(control.estimator, geo, period) if estimator == Estimator.SENSORS else TruthEstimator(period))
+    est = StateEstimator(control.estimator, geo, period) if estimator == Estimator.SENSORS else TruthEstimator(period)
     passive = PassiveDamperModel(vehicle)
     system = SystemController(control, geo.damper_ratio, passive)
     dc = DamperController(damper, inverse_model, rating=vehicle.mr_damper)

@@ -8,7 +8,7 @@ helpers, the launch files) uses :func:`env_default`, so an empty value counts as
 
 from __future__ import annotations
 
-from typing import Mapping, MutableMapping
+from collections.abc import Mapping, MutableMapping
 
 KEY = "ROS_AUTOMATIC_DISCOVERY_RANGE"
 #: The range used unless the user names one (on the vehicle, SUBNET may be legitimate).

@@ -13,7 +13,6 @@ from dataclasses import dataclass
 from baja_control.control.params import SystemControllerParams
 from baja_control.damper_controller import DamperControllerParams
 from baja_control.graph.validation import SensorLimits
-from baja_control.errors import ConfigError
 from baja_control.names import ESTIMATORS
 from baja_control.params import Params, group, param
 
@@ -22,20 +21,39 @@ from baja_control.params import Params, group, param
 class GraphLinks(Params):
     """What a node needs to know of the rest of the graph (``graph.*`` parameters)."""
 
-    vehicle_file: str = param("vehicle.yaml", unit="", source="config/vehicle.yaml: geometry, passive damper, ratios",
-                              description="vehicle parameter file (section /vehicle_simulator)")
-    estimator: str = param("sensors", unit="", choices=ESTIMATORS,
-                           source="sensors: Table 4-2 channels; truth: simulator state (sim/state)")
-    sensor_input: str = param("daq", unit="", choices=("daq", "per_sensor"),
-                              source="daq: one sensors/daq message per sample (as the eDAQ logs it); per_sensor: "
-                                     "sensors/suspension + sensors/accelerometers + imu/data + gyro/data, grouped")
-    sync_tolerance_s: float = param(0.002, unit="s", lo=0.0, hi=0.005,
-                                    source="assumption: separate drivers stamp one 100 Hz sample within 2 ms of "
-                                           "each other; below half the 10 ms period so samples never merge")
-    max_future_stamp_s: float = param(0.05, unit="s", lo=0.001, hi=1.0,
-                                      source="assumption: a sample stamped more than this ahead of the receiver's "
-                                             "clock is rejected and counted (5 periods: sensor-host clock skew and "
-                                             "the sim clock's delivery order in lockstep stay below it)")
+    vehicle_file: str = param(
+        "vehicle.yaml",
+        unit="",
+        source="config/vehicle.yaml: geometry, passive damper, ratios",
+        description="vehicle parameter file (section /vehicle_simulator)",
+    )
+    estimator: str = param(
+        "sensors", unit="", choices=ESTIMATORS, source="sensors: Table 4-2 channels; truth: simulator state (sim/state)"
+    )
+    sensor_input: str = param(
+        "daq",
+        unit="",
+        choices=("daq", "per_sensor"),
+        source="daq: one sensors/daq message per sample (as the eDAQ logs it); per_sensor: "
+        "sensors/suspension + sensors/accelerometers + imu/data + gyro/data, grouped",
+    )
+    sync_tolerance_s: float = param(
+        0.002,
+        unit="s",
+        lo=0.0,
+        hi=0.005,
+        source="assumption: separate drivers stamp one 100 Hz sample within 2 ms of "
+        "each other; below half the 10 ms period so samples never merge",
+    )
+    max_future_stamp_s: float = param(
+        0.05,
+        unit="s",
+        lo=0.001,
+        hi=1.0,
+        source="assumption: a sample stamped more than this ahead of the receiver's "
+        "clock is rejected and counted (5 periods: sensor-host clock skew and "
+        "the sim clock's delivery order in lockstep stay below it)",
+    )
     status_rate_hz: float = param(10.0, unit="Hz", lo=0.1, hi=1000.0, source="assumption: status/diagnostics rate")
     limits: SensorLimits = group(SensorLimits)
 
@@ -55,6 +73,10 @@ class RecorderParams(Params):
     bag_path: str = param("bags/latest", unit="", source="user choice: output directory, must not exist")
     include_clock: bool = param(True, unit="", source="record /clock as well (sim time runs)")
     wake_interval_s: float = param(
-        0.05, unit="s", lo=0.0, hi=0.5,
+        0.05,
+        unit="s",
+        lo=0.0,
+        hi=0.5,
         source="assumption: the recorder takes what arrived at most this often (every topic's history holds "
-               "100 messages, 1 s at 100 Hz); one wake-up per batch instead of one per message; 0 = per message")
+        "100 messages, 1 s at 100 Hz); one wake-up per batch instead of one per message; 0 = per message",
+    )

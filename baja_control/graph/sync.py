@@ -10,7 +10,8 @@ group (beyond the tolerance) is late, counted and ignored.
 
 from __future__ import annotations
 
-from typing import Any, Sequence
+from collections.abc import Sequence
+from typing import Any
 
 
 class StampSynchronizer:

@@ -22,10 +22,16 @@ if TYPE_CHECKING:
 
 @dataclass(frozen=True)
 class SensorLimits(Params):
-    max_abs_accel_mps2: float = param(300.0, unit="m/s^2", lo=1.0, hi=5000.0,
-                                      source="assumption: ~30 g, beyond the seed's 19-28 m/s^2 RMS wheel levels")
-    max_abs_stroke_m: float = param(0.2, unit="m", lo=0.001, hi=2.0,
-                                    source="seed Ch. 3.1: 73 mm MR damper stroke; generous margin")
+    max_abs_accel_mps2: float = param(
+        300.0,
+        unit="m/s^2",
+        lo=1.0,
+        hi=5000.0,
+        source="assumption: ~30 g, beyond the seed's 19-28 m/s^2 RMS wheel levels",
+    )
+    max_abs_stroke_m: float = param(
+        0.2, unit="m", lo=0.001, hi=2.0, source="seed Ch. 3.1: 73 mm MR damper stroke; generous margin"
+    )
     max_abs_rack_m: float = param(0.1, unit="m", lo=0.001, hi=1.0, source="assumption: rack travel")
     max_abs_rate_radps: float = param(20.0, unit="rad/s", lo=0.1, hi=200.0, source="assumption: gyro range")
     max_abs_angle_rad: float = param(3.2, unit="rad", lo=0.1, hi=7.0, source="Euler angles within +-pi")
@@ -33,10 +39,14 @@ class SensorLimits(Params):
 
 #: The checked channels, in order, and the SensorLimits field that bounds each.
 _CHANNELS: tuple[tuple[str, str], ...] = (
-    ("body_accel_mps2", "max_abs_accel_mps2"), ("wheel_accel_mps2", "max_abs_accel_mps2"),
-    ("imu_accel_mps2", "max_abs_accel_mps2"), ("damper_pot_m", "max_abs_stroke_m"),
-    ("rack_pot_m", "max_abs_rack_m"), ("gyro_radps", "max_abs_rate_radps"),
-    ("imu_rate_radps", "max_abs_rate_radps"), ("imu_euler_rad", "max_abs_angle_rad"),
+    ("body_accel_mps2", "max_abs_accel_mps2"),
+    ("wheel_accel_mps2", "max_abs_accel_mps2"),
+    ("imu_accel_mps2", "max_abs_accel_mps2"),
+    ("damper_pot_m", "max_abs_stroke_m"),
+    ("rack_pot_m", "max_abs_rack_m"),
+    ("gyro_radps", "max_abs_rate_radps"),
+    ("imu_rate_radps", "max_abs_rate_radps"),
+    ("imu_euler_rad", "max_abs_angle_rad"),
 )
 
 

@@ -89,7 +89,7 @@ def ros2msg_schema(msgtype: str) -> str:
 
     try:
         return str(typestore().generate_msgdef(msgtype, ros_version=2)[0])
-    except Exception as exc:  # noqa: BLE001 - rosbags raises its own TypesysError (or KeyError)
+    except Exception as exc:
         raise ConfigError(f"message type '{msgtype}' is not in the type store ({exc})") from None
 
 

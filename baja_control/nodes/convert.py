@@ -10,13 +10,19 @@ import math
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from baja_msgs.msg import (Accelerometers, DamperCurrentCommand, DamperForceDemand, DaqSample, SuspensionSensors,
-                           VehicleState)
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import Vector3
 from sensor_msgs.msg import Imu, JointState
 
 from baja_control.errors import DataError
+from baja_msgs.msg import (
+    Accelerometers,
+    DamperCurrentCommand,
+    DamperForceDemand,
+    DaqSample,
+    SuspensionSensors,
+    VehicleState,
+)
 
 if TYPE_CHECKING:
     from baja_control.sensing import SensorFrame
@@ -36,7 +42,7 @@ def to_time(t_s: float) -> Time:
     return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
 
 
-def as_time(stamp: "float | Time") -> Time:
+def as_time(stamp: float | Time) -> Time:
     """Pass a Time through unchanged (no float round trip); convert seconds."""
     return stamp if isinstance(stamp, Time) else to_time(stamp)
 
@@ -51,7 +57,8 @@ def to_nanoseconds(stamp: Time) -> int:
 
 # --- ground truth -------------------------------------------------------------------
 
-def state_to_msg(sample: dict[str, Any], stamp_s: "float | Time") -> VehicleState:
+
+def state_to_msg(sample: dict[str, Any], stamp_s: float | Time) -> VehicleState:
     """One true-state sample (VehicleTrace.sample keys, plus the hook extras) -> message.
 
     Fields missing from ``sample`` (e.g. the plant's coil current with the ideal
@@ -89,6 +96,7 @@ def msg_to_state(msg: VehicleState) -> dict[str, Any]:
 
 # --- sensors --------------------------------------------------------------------------
 
+
 def _vec(v: np.ndarray) -> Vector3:
     return Vector3(x=float(v[0]), y=float(v[1]), z=float(v[2]))
 
@@ -102,7 +110,12 @@ def quaternion_from_euler(roll: float, pitch: float, yaw: float) -> tuple[float,
     cr, sr = math.cos(roll / 2), math.sin(roll / 2)
     cp, sp = math.cos(pitch / 2), math.sin(pitch / 2)
     cy, sy = math.cos(yaw / 2), math.sin(yaw / 2)
-    return (sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy, cr * cp * cy + sr * sp * sy)
+    return (
+        sr * cp * cy - cr * sp * sy,
+        cr * sp * cy + sr * cp * sy,
+        cr * cp * sy - sr * sp * cy,
+        cr * cp * cy + sr * sp * sy,
+    )
 
 
 def euler_from_quaternion(x: float, y: float, z: float, w: float) -> np.ndarray:
@@ -113,8 +126,9 @@ def euler_from_quaternion(x: float, y: float, z: float, w: float) -> np.ndarray:
     return np.array([roll, pitch, yaw])
 
 
-def frame_to_msgs(frame: Any, stamp_s: "float | Time", covariances: dict[str, float] | None = None
-                  ) -> tuple[SuspensionSensors, Accelerometers, Imu, Imu]:
+def frame_to_msgs(
+    frame: Any, stamp_s: float | Time, covariances: dict[str, float] | None = None
+) -> tuple[SuspensionSensors, Accelerometers, Imu, Imu]:
     """A SensorFrame -> (suspension, accelerometers, IMU, gyro) messages, one stamp.
 
     ``covariances`` gives the variance per IMU quantity ("angle", "rate", "accel",
@@ -149,7 +163,7 @@ def frame_to_msgs(frame: Any, stamp_s: "float | Time", covariances: dict[str, fl
     return susp, acc, imu, gyro
 
 
-def frame_to_daq(frame: Any, stamp_s: "float | Time") -> DaqSample:
+def frame_to_daq(frame: Any, stamp_s: float | Time) -> DaqSample:
     """A SensorFrame -> one DaqSample (every channel, lossless, no quaternion round trip)."""
     msg = DaqSample()
     msg.header.stamp, msg.header.frame_id = as_time(stamp_s), BASE_FRAME
@@ -171,11 +185,18 @@ def daq_to_frame(msg: DaqSample) -> SensorFrame:
     from baja_control.sensing import SensorFrame
 
     return SensorFrame(
-        time_s=to_seconds(msg.header.stamp), body_accel_mps2=msg.body_accel_mps2.reshape(3, 3),
-        wheel_accel_mps2=msg.wheel_accel_mps2, damper_pot_m=msg.damper_stroke_m, rack_pot_m=float(msg.steering_rack_m),
-        gyro_radps=msg.gyro_radps, imu_euler_rad=msg.imu_euler_rad, imu_rate_radps=msg.imu_rate_radps,
-        imu_accel_mps2=msg.imu_accel_mps2, vbox_speed_mps=float(msg.vbox_speed_mps),
-        cvt_secondary_speed_radps=float(msg.cvt_secondary_speed_radps))
+        time_s=to_seconds(msg.header.stamp),
+        body_accel_mps2=msg.body_accel_mps2.reshape(3, 3),
+        wheel_accel_mps2=msg.wheel_accel_mps2,
+        damper_pot_m=msg.damper_stroke_m,
+        rack_pot_m=float(msg.steering_rack_m),
+        gyro_radps=msg.gyro_radps,
+        imu_euler_rad=msg.imu_euler_rad,
+        imu_rate_radps=msg.imu_rate_radps,
+        imu_accel_mps2=msg.imu_accel_mps2,
+        vbox_speed_mps=float(msg.vbox_speed_mps),
+        cvt_secondary_speed_radps=float(msg.cvt_secondary_speed_radps),
+    )
 
 
 #: Name in ``sensors/extra`` (JointState ``name[i]``, SI value in ``position[i]``; the channel
@@ -183,7 +204,7 @@ def daq_to_frame(msg: DaqSample) -> SensorFrame:
 SPEED_FIELDS = {"vbox_speed": "vbox_speed_mps", "cvt_secondary_speed": "cvt_secondary_speed_radps"}
 
 
-def frame_to_extra(frame: Any, stamp_s: "float | Time") -> JointState:
+def frame_to_extra(frame: Any, stamp_s: float | Time) -> JointState:
     """The speed channels of a SensorFrame -> sensors/extra (sensor_msgs/JointState, as in
     an imported bag: ``name`` the channel names, ``position`` the SI values, velocity and
     effort empty). A channel the frame does not measure (NaN) is left out."""
@@ -196,13 +217,14 @@ def frame_to_extra(frame: Any, stamp_s: "float | Time") -> JointState:
     return msg
 
 
-def extra_speeds(msg: "JointState | None") -> dict[str, float]:
+def extra_speeds(msg: JointState | None) -> dict[str, float]:
     """sensors/extra -> the SensorFrame speed fields it carries (the others are not measured)."""
     if msg is None:
         return {}
     if len(msg.name) != len(msg.position):
-        raise DataError(f"sensors/extra: {len(msg.name)} names and {len(msg.position)} positions; expected one value "
-                        f"per name")
+        raise DataError(
+            f"sensors/extra: {len(msg.name)} names and {len(msg.position)} positions; expected one value per name"
+        )
     return {SPEED_FIELDS[n]: float(v) for n, v in zip(msg.name, msg.position) if n in SPEED_FIELDS}
 
 
@@ -239,8 +261,10 @@ def _unknown() -> np.ndarray:
 
 # --- commands -----------------------------------------------------------------------
 
-def demand_to_msg(cmd: Any, est: Any, stamp_s: "float | Time", control_mode: int, strategy_state: int,
-                  axial_demand_n: np.ndarray) -> DamperForceDemand:
+
+def demand_to_msg(
+    cmd: Any, est: Any, stamp_s: float | Time, control_mode: int, strategy_state: int, axial_demand_n: np.ndarray
+) -> DamperForceDemand:
     """A SystemCommand (+ the estimate it came from) -> DamperForceDemand."""
     msg = DamperForceDemand()
     msg.header.stamp, msg.header.frame_id = as_time(stamp_s), BASE_FRAME
@@ -257,7 +281,7 @@ def demand_to_msg(cmd: Any, est: Any, stamp_s: "float | Time", control_mode: int
     return msg
 
 
-def command_to_msg(cmd: Any, stamp_s: "float | Time", max_current_a: float, failsafe_state: int) -> DamperCurrentCommand:
+def command_to_msg(cmd: Any, stamp_s: float | Time, max_current_a: float, failsafe_state: int) -> DamperCurrentCommand:
     """A DamperCommand -> DamperCurrentCommand; NaN can never leave here."""
     current = np.asarray(cmd.current_a, dtype=float)
     # One comparison catches NaN as well (it is neither >= 0 nor <= the limit).
@@ -282,13 +306,20 @@ def command_to_msg(cmd: Any, stamp_s: "float | Time", max_current_a: float, fail
 
 #: TruthBlock fields and their per-sample widths (0 = scalar per sample).
 BLOCK_FIELDS: tuple[tuple[str, int], ...] = (
-    ("time_s", 0), ("accel_body_mps2", 3), ("angular_velocity_body_radps", 3),
-    ("angular_accel_body_radps2", 3), ("euler_rad", 3), ("wheel_vertical_accel_mps2", 4),
-    ("damper_stroke_m", 4), ("steering_rack_m", 0), ("velocity_body_mps", 3), ("wheel_spin_radps", 4),
+    ("time_s", 0),
+    ("accel_body_mps2", 3),
+    ("angular_velocity_body_radps", 3),
+    ("angular_accel_body_radps2", 3),
+    ("euler_rad", 3),
+    ("wheel_vertical_accel_mps2", 4),
+    ("damper_stroke_m", 4),
+    ("steering_rack_m", 0),
+    ("velocity_body_mps", 3),
+    ("wheel_spin_radps", 4),
 )
 
 
-def block_to_msg(samples: list[dict[str, Any]], stamp: "float | Time") -> Any:
+def block_to_msg(samples: list[dict[str, Any]], stamp: float | Time) -> Any:
     """The true-state samples of one control period -> TruthBlock (lossless)."""
     from baja_msgs.msg import TruthBlock
 
@@ -315,5 +346,7 @@ def msg_to_block_arrays(msg: Any) -> dict[str, np.ndarray]:
 def msg_to_block(msg: Any) -> list[dict[str, Any]]:
     """TruthBlock -> the list of per-sample dicts (only the block's fields)."""
     cols = msg_to_block_arrays(msg)
-    return [{name: (cols[name][i] if width else np.float64(cols[name][i])) for name, width in BLOCK_FIELDS}
-            for i in range(len(cols["time_s"]))]
+    return [
+        {name: (cols[name][i] if width else np.float64(cols[name][i])) for name, width in BLOCK_FIELDS}
+        for i in range(len(cols["time_s"]))
+    ]

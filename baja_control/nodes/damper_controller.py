@@ -48,7 +48,6 @@ from typing import Any
 
 import numpy as np
 import numpy.typing as npt
-from baja_msgs.msg import ControllerStatus, DamperCurrentCommand, DamperFeedback, DamperForceDemand
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rclpy.duration import Duration
 from rclpy.qos import QoSProfile, ReliabilityPolicy
@@ -57,21 +56,26 @@ from rclpy.timer import Timer
 
 from baja_control.damper_controller import DamperControllerParams, DamperDemand
 from baja_control.damper_controller.controller import DamperCommand, DamperController
-from baja_control.nodes.managed import ACTIVE, INACTIVE, ManagedParamsNode
 from baja_control.graph.chain import build_chain, load_vehicle
 from baja_control.graph.node_params import DamperControllerNodeParams
 from baja_control.graph.topics import DAMPER_CURRENT, DAMPER_FEEDBACK, DAMPER_STATUS, DIAGNOSTICS, FORCE_DEMAND
 from baja_control.nodes.convert import command_to_msg, to_seconds
 from baja_control.nodes.diagnostics import diagnostic_array
+from baja_control.nodes.managed import ACTIVE, INACTIVE, ManagedParamsNode
 from baja_control.nodes.params_bridge import run_node
 from baja_control.nodes.qos import overriding, qos_for
+from baja_msgs.msg import ControllerStatus, DamperCurrentCommand, DamperFeedback, DamperForceDemand
 
 NOMINAL = DamperCurrentCommand.STATE_NOMINAL
 STALE = DamperCurrentCommand.STATE_FAILSAFE_STALE
 INVALID = DamperCurrentCommand.STATE_FAILSAFE_INVALID
 SHUTDOWN = DamperCurrentCommand.STATE_FAILSAFE_SHUTDOWN
-STATE_NAMES = {NOMINAL: "nominal", STALE: "fail-safe: stale demand", INVALID: "fail-safe: invalid demand",
-               SHUTDOWN: "fail-safe: controller stopping"}
+STATE_NAMES = {
+    NOMINAL: "nominal",
+    STALE: "fail-safe: stale demand",
+    INVALID: "fail-safe: invalid demand",
+    SHUTDOWN: "fail-safe: controller stopping",
+}
 #: How long the exit waits for the fail-safe command to be acknowledged [s].
 EXIT_ACK_TIMEOUT_S = 0.5
 #: Future-stamped demands in a row after which the diagnostics turn from WARN to ERROR.
@@ -119,17 +123,28 @@ class DamperControllerNode(ManagedParamsNode[DamperControllerNodeParams]):
         self._sim_time = bool(self.get_parameter("use_sim_time").value)
         # A plain publisher, not a lifecycle one: the inactive node must still command the
         # fail-safe (a lifecycle publisher would drop it).
-        self._pub = self.create_publisher(DamperCurrentCommand, DAMPER_CURRENT.name, qos_for(DAMPER_CURRENT),
-                                          qos_overriding_options=overriding())
+        self._pub = self.create_publisher(
+            DamperCurrentCommand, DAMPER_CURRENT.name, qos_for(DAMPER_CURRENT), qos_overriding_options=overriding()
+        )
         self._status_pub = self.create_publisher(ControllerStatus, DAMPER_STATUS.name, qos_for(DAMPER_STATUS))
         self._diag_pub = self.create_publisher(DiagnosticArray, DIAGNOSTICS.name, qos_for(DIAGNOSTICS))
         self._entities = [self._pub, self._status_pub, self._diag_pub]
         if self._subscribe_demand:
-            self._entities.append(self.create_subscription(
-                DamperForceDemand, FORCE_DEMAND.name, self.on_demand, qos_for(FORCE_DEMAND),
-                qos_overriding_options=overriding()))
-        self._feedback_sub = self.create_subscription(DamperFeedback, DAMPER_FEEDBACK.name, _ignore,
-                                                      QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT))
+            self._entities.append(
+                self.create_subscription(
+                    DamperForceDemand,
+                    FORCE_DEMAND.name,
+                    self.on_demand,
+                    qos_for(FORCE_DEMAND),
+                    qos_overriding_options=overriding(),
+                )
+            )
+        self._feedback_sub = self.create_subscription(
+            DamperFeedback,
+            DAMPER_FEEDBACK.name,
+            _ignore,
+            QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT),
+        )
         self._feedback_sub.polled = True  # the lean executor leaves it out of its wait set
         self._entities.append(self._feedback_sub)
         self._last: DamperDemand | None = None
@@ -169,7 +184,7 @@ class DamperControllerNode(ManagedParamsNode[DamperControllerNodeParams]):
         self._pub = None
         self._feedback_sub = None
 
-    def _warm_up_messages(self, cmd) -> None:  # noqa: ANN001 - the warm-up's DamperCommand
+    def _warm_up_messages(self, cmd: DamperCommand) -> None:
         """First-use costs (type support, serialisers, the diagnostics' formatting) paid now,
         not in the first control cycle: one command (from the chain's warm-up, the core is not
         stepped again) and one diagnostics message built and serialised, nothing published."""
@@ -179,8 +194,10 @@ class DamperControllerNode(ManagedParamsNode[DamperControllerNodeParams]):
         serialize_message(self._diagnostics_message())
         serialize_message(ControllerStatus())
         # the first log record (its /rosout publisher) costs tens of ms: pay it at start-up
-        self.get_logger().info(f"ready: coil limit {self.max_current_a} A, watchdog {self._timeout_s} s, "
-                               f"fail-safe {self.core.params.watchdog.fail_safe_mode}")
+        self.get_logger().info(
+            f"ready: coil limit {self.max_current_a} A, watchdog {self._timeout_s} s, "
+            f"fail-safe {self.core.params.watchdog.fail_safe_mode}"
+        )
 
     def _now_s(self) -> float:
         return self.get_clock().now().nanoseconds * 1e-9
@@ -197,8 +214,10 @@ class DamperControllerNode(ManagedParamsNode[DamperControllerNodeParams]):
         if stamp - now > self._future_s:
             self.future_stamps += 1
             self._future_in_a_row += 1
-            self.last_event = (f"rejected a demand stamped {stamp - now:.3f} s ahead of this node's clock "
-                               f"({self.future_stamps} so far)")
+            self.last_event = (
+                f"rejected a demand stamped {stamp - now:.3f} s ahead of this node's clock "
+                f"({self.future_stamps} so far)"
+            )
             self.get_logger().warning(self.last_event, throttle_duration_sec=1.0)
             self._publish_diagnostics()
             return
@@ -210,7 +229,8 @@ class DamperControllerNode(ManagedParamsNode[DamperControllerNodeParams]):
         else:
             sampled = min(stamp, now)  # freshness on the receiver's clock as well as on the stamp
         demand = DamperDemand(
-            time_s=now, stamp_s=sampled,
+            time_s=now,
+            stamp_s=sampled,
             force_n=np.array(msg.mr_axial_force_n, dtype=float),
             velocity_mps=np.array(msg.damper_velocity_mps, dtype=float),
             selector=np.array(msg.damper_accel_mps2, dtype=float),
@@ -242,13 +262,18 @@ class DamperControllerNode(ManagedParamsNode[DamperControllerNodeParams]):
         d = self._last
         self._step(DamperDemand(now, d.stamp_s, d.force_n, d.velocity_mps, d.selector), now)
 
-    def _step(self, demand: DamperDemand, stamp, forced_state: int | None = None) -> None:  # noqa: ANN001
+    def _step(self, demand: DamperDemand, stamp: Any, forced_state: int | None = None) -> None:
         cmd = self.core.step(demand)
         if demand.time_s >= self._next_feedback_take:
             self._take_feedback(demand.time_s)
         if demand.time_s - self._coil_stamp_s <= FEEDBACK_MAX_AGE_S:
-            cmd = measured_coil_limit(cmd, self._coil_resistance_ohm, self._coil_supply_v or self.core.rating.supply_voltage_v,
-                                      self.core.model, demand)
+            cmd = measured_coil_limit(
+                cmd,
+                self._coil_resistance_ohm,
+                self._coil_supply_v or self.core.rating.supply_voltage_v,
+                self.core.model,
+                demand,
+            )
         stale = not (demand.time_s - demand.stamp_s <= self._timeout_s)
         if forced_state is not None:
             state = forced_state
@@ -303,9 +328,12 @@ class DamperControllerNode(ManagedParamsNode[DamperControllerNodeParams]):
                 # A reliable sample not yet acknowledged is discarded with its writer: wait
                 # (bounded) until every subscriber (the driver, the recorder) has it.
                 if not self._pub.wait_for_all_acked(Duration(seconds=EXIT_ACK_TIMEOUT_S)):
-                    print("damper_controller: the fail-safe command was not acknowledged by every "
-                          f"subscriber within {EXIT_ACK_TIMEOUT_S} s", flush=True)
-            except Exception as exc:  # noqa: BLE001 - report; the board's own timeout remains
+                    print(
+                        "damper_controller: the fail-safe command was not acknowledged by every "
+                        f"subscriber within {EXIT_ACK_TIMEOUT_S} s",
+                        flush=True,
+                    )
+            except Exception as exc:
                 print(f"damper_controller: could not publish the fail-safe on exit: {exc}", flush=True)
 
     def _publish_status(self) -> None:
@@ -318,8 +346,9 @@ class DamperControllerNode(ManagedParamsNode[DamperControllerNodeParams]):
             msg.level = ControllerStatus.LEVEL_WARN
         msg.cycles = int(c.steps)
         counters = c.watchdog.counters
-        msg.rejected_samples = int(counters.periods.get("non_finite", 0) + counters.periods.get("out_of_range", 0)
-                                   + self.future_stamps)
+        msg.rejected_samples = int(
+            counters.periods.get("non_finite", 0) + counters.periods.get("out_of_range", 0) + self.future_stamps
+        )
         msg.stale_events = int(counters.periods.get("stale", 0))
         msg.failsafe_entries = self.failsafe_entries
         msg.message = self.last_event
@@ -338,7 +367,8 @@ class DamperControllerNode(ManagedParamsNode[DamperControllerNodeParams]):
         else:
             level = DiagnosticStatus.OK
         message = STATE_NAMES[self.state] + (
-            f"; {self.future_stamps} future-stamped demands rejected" if self.future_stamps else "")
+            f"; {self.future_stamps} future-stamped demands rejected" if self.future_stamps else ""
+        )
         counters = c.watchdog.counters
         values = {
             "failsafe_entries": self.failsafe_entries,
@@ -351,16 +381,18 @@ class DamperControllerNode(ManagedParamsNode[DamperControllerNodeParams]):
             "coil_temperature_c": np.round(c.budget.temperature_c, 2).tolist(),
             "last_event": self.last_event,
         }
-        return diagnostic_array(self.get_clock().now().to_msg(), f"{self.get_name()}: dampers", "LORD RD-8041-1 x4",
-                                level, message, values)
+        return diagnostic_array(
+            self.get_clock().now().to_msg(), f"{self.get_name()}: dampers", "LORD RD-8041-1 x4", level, message, values
+        )
 
 
-def _ignore(msg: DamperFeedback) -> None:  # noqa: ARG001 - the polled subscription's callback (never run)
+def _ignore(msg: DamperFeedback) -> None:
     return None
 
 
-def measured_coil_limit(cmd: DamperCommand, resistance_ohm: npt.NDArray[np.float64], supply_v: float, model: Any,
-                        demand: DamperDemand) -> DamperCommand:
+def measured_coil_limit(
+    cmd: DamperCommand, resistance_ohm: npt.NDArray[np.float64], supply_v: float, model: Any, demand: DamperDemand
+) -> DamperCommand:
     """``cmd`` with each coil's current limited to the supply over its *measured* resistance
     (V / R; corners with NaN keep the model's limit). The force the damper delivers is
     recomputed where the current was lowered."""
@@ -376,8 +408,13 @@ def measured_coil_limit(cmd: DamperCommand, resistance_ohm: npt.NDArray[np.float
         vel = np.where(clean, demand.velocity_mps, 0.0)
         sel = np.where(clean, demand.selector, 0.0)
         force = np.where(lowered & clean, np.asarray(model.force(vel, current, sel), dtype=float), force)
-    return replace(cmd, current_a=current, current_limit_a=limit, expected_force_n=force,
-                   supply_limited=np.asarray(cmd.supply_limited, dtype=bool) | lowered)
+    return replace(
+        cmd,
+        current_a=current,
+        current_limit_a=limit,
+        expected_force_n=force,
+        supply_limited=np.asarray(cmd.supply_limited, dtype=bool) | lowered,
+    )
 
 
 def main(args: list[str] | None = None) -> int:

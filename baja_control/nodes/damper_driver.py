@@ -32,7 +32,6 @@ import time
 from typing import Any
 
 import numpy as np
-from baja_msgs.msg import DamperCurrentCommand, DamperFeedback
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rclpy.duration import Duration
 from rclpy.subscription import Subscription
@@ -51,6 +50,7 @@ from baja_control.nodes.params_bridge import run_node
 from baja_control.nodes.qos import overriding, qos_for, subscription_qos
 from baja_control.params.paths import resolve_config
 from baja_control.vehicle import load_vehicle_description
+from baja_msgs.msg import DamperCurrentCommand, DamperFeedback
 
 
 class DamperDriverNode(ManagedParamsNode[DamperDriverNodeParams]):
@@ -68,8 +68,9 @@ class DamperDriverNode(ManagedParamsNode[DamperDriverNodeParams]):
     # -- lifecycle ---------------------------------------------------------------------------
     def _configure(self) -> None:
         p = self.params
-        vehicle = load_vehicle_description(resolve_config(p.graph.vehicle_file, "graph.vehicle_file"),
-                                           self.get_namespace())
+        vehicle = load_vehicle_description(
+            resolve_config(p.graph.vehicle_file, "graph.vehicle_file"), self.get_namespace()
+        )
         dbc = DamperDbc(resolve_config(p.dbc_file, "dbc_file"))
         self.interface = self.bus_interface or p.bus.interface
         self.bus_label = f"{self.interface}/{p.bus.channel}"
@@ -83,8 +84,13 @@ class DamperDriverNode(ManagedParamsNode[DamperDriverNodeParams]):
             self._retry.cancel()
         self._feedback_pub = self.create_publisher(DamperFeedback, DAMPER_FEEDBACK.name, qos_for(DAMPER_FEEDBACK))
         self._diag_pub = self.create_publisher(DiagnosticArray, DIAGNOSTICS.name, qos_for(DIAGNOSTICS))
-        sub = self.create_subscription(DamperCurrentCommand, DAMPER_CURRENT.name, self.on_command,
-                                       subscription_qos(DAMPER_CURRENT), qos_overriding_options=overriding())
+        sub = self.create_subscription(
+            DamperCurrentCommand,
+            DAMPER_CURRENT.name,
+            self.on_command,
+            subscription_qos(DAMPER_CURRENT),
+            qos_overriding_options=overriding(),
+        )
         self._state = self.driver.state
         self._feedback = DamperFeedback()
         poll = self.create_timer(p.graph.poll_period_s, self._poll)
@@ -105,7 +111,7 @@ class DamperDriverNode(ManagedParamsNode[DamperDriverNodeParams]):
         if self.bus is not None:
             try:
                 self.driver.close(self._now())  # mode SAFE: the board's own safe current at once
-            except Exception as exc:  # noqa: BLE001 - report; the board's own timeout remains
+            except Exception as exc:
                 self.get_logger().error(f"could not send the safe frame: {exc}")
         for entity in reversed(self._entities):
             if isinstance(entity, Timer):
@@ -128,7 +134,8 @@ class DamperDriverNode(ManagedParamsNode[DamperDriverNodeParams]):
         serialize_message(self._diagnostics_message())
         self.get_logger().info(
             f"ready: {self.bus_label}, DBC {self.driver.dbc.path}, "
-            f"coil limit {self.driver.max_current_a} A, fail-safe {self.params.fail_safe_current_a} A")
+            f"coil limit {self.driver.max_current_a} A, fail-safe {self.params.fail_safe_current_a} A"
+        )
 
     def _open_bus(self) -> None:
         if self.bus is not None:
@@ -137,8 +144,9 @@ class DamperDriverNode(ManagedParamsNode[DamperDriverNodeParams]):
             self.bus = open_bus(self.params.bus, self.interface)
         except ConfigError as exc:
             self.driver.set_bus(None, str(exc))
-            self.get_logger().error(f"{exc}; retrying every {self.params.graph.bus_retry_period_s} s",
-                                    throttle_duration_sec=10.0)
+            self.get_logger().error(
+                f"{exc}; retrying every {self.params.graph.bus_retry_period_s} s", throttle_duration_sec=10.0
+            )
             return
         self.driver.set_bus(self.bus)
         if self._retry is not None:
@@ -194,13 +202,13 @@ class DamperDriverNode(ManagedParamsNode[DamperDriverNodeParams]):
             return
         try:
             self.driver.close(self._now())
-        except Exception as exc:  # noqa: BLE001 - report; the board's own timeout remains
+        except Exception as exc:
             print(f"damper_driver: could not send the safe frame on exit: {exc}", flush=True)
         if self.context.ok():
             try:
                 self._publish_diagnostics()
                 self._diag_pub.wait_for_all_acked(Duration(seconds=0.2))
-            except Exception:  # noqa: BLE001 - best effort on the way out
+            except Exception:
                 pass
         if self.bus is not None:
             self.bus.shutdown()
@@ -265,8 +273,14 @@ class DamperDriverNode(ManagedParamsNode[DamperDriverNodeParams]):
             values["coil_resistance_ohm"] = list(d.coil_status.resistance_ohm)
             values["supply_voltage_v"] = d.coil_status.supply_voltage_v
         values.update(vars(d.counters))
-        return diagnostic_array(self.get_clock().now().to_msg(), f"{self.get_name()}: CAN board",
-                                f"damper driver board on {self.bus_label}", level, message, values)
+        return diagnostic_array(
+            self.get_clock().now().to_msg(),
+            f"{self.get_name()}: CAN board",
+            f"damper driver board on {self.bus_label}",
+            level,
+            message,
+            values,
+        )
 
 
 def main(args: list[str] | None = None) -> int:

@@ -57,10 +57,18 @@ def sample_frame(sample: DaqSampleData) -> SensorFrame:
     """The decoded sample as the controllers' SensorFrame (time = the stamp [s])."""
     v = sample.values
     return SensorFrame(
-        time_s=sample.stamp_ns * 1e-9, body_accel_mps2=v["body_accel_mps2"], wheel_accel_mps2=v["wheel_accel_mps2"],
-        damper_pot_m=v["damper_pot_m"], rack_pot_m=float(v["rack_pot_m"]), gyro_radps=v["gyro_radps"],
-        imu_euler_rad=v["imu_euler_rad"], imu_rate_radps=v["imu_rate_radps"], imu_accel_mps2=v["imu_accel_mps2"],
-        vbox_speed_mps=float(v["vbox_speed_mps"]), cvt_secondary_speed_radps=float(v["cvt_secondary_speed_radps"]))
+        time_s=sample.stamp_ns * 1e-9,
+        body_accel_mps2=v["body_accel_mps2"],
+        wheel_accel_mps2=v["wheel_accel_mps2"],
+        damper_pot_m=v["damper_pot_m"],
+        rack_pot_m=float(v["rack_pot_m"]),
+        gyro_radps=v["gyro_radps"],
+        imu_euler_rad=v["imu_euler_rad"],
+        imu_rate_radps=v["imu_rate_radps"],
+        imu_accel_mps2=v["imu_accel_mps2"],
+        vbox_speed_mps=float(v["vbox_speed_mps"]),
+        cvt_secondary_speed_radps=float(v["cvt_secondary_speed_radps"]),
+    )
 
 
 def stamp_of(ns: int) -> Time:
@@ -101,8 +109,14 @@ class DaqBridgeNode(ParamsNode[DaqBridgeNodeParams]):
         if self.per_sensor:
             self._pubs: dict[str, Any] = {
                 t.name: self.create_publisher(cls, t.name, qos_for(t))
-                for t, cls in ((SUSPENSION, SuspensionSensors), (ACCELEROMETERS, Accelerometers), (IMU, Imu),
-                               (GYRO, Imu), (EXTRA, JointState))}
+                for t, cls in (
+                    (SUSPENSION, SuspensionSensors),
+                    (ACCELEROMETERS, Accelerometers),
+                    (IMU, Imu),
+                    (GYRO, Imu),
+                    (EXTRA, JointState),
+                )
+            }
         else:
             self._daq_pub = self.create_publisher(DaqSample, DAQ.name, qos_for(DAQ))
         self._diag_pub = self.create_publisher(DiagnosticArray, DIAGNOSTICS.name, qos_for(DIAGNOSTICS))
@@ -125,8 +139,10 @@ class DaqBridgeNode(ParamsNode[DaqBridgeNodeParams]):
 
         serialize_message(DaqSample())
         serialize_message(self._diagnostics_message())
-        self.get_logger().info(f"ready: {self.bus_label}, DBC {self.decoder.dbc.path}, output {self.params.graph.output}, "
-                               f"logger period {self.decoder.dbc.period_s * 1e3:g} ms")
+        self.get_logger().info(
+            f"ready: {self.bus_label}, DBC {self.decoder.dbc.path}, output {self.params.graph.output}, "
+            f"logger period {self.decoder.dbc.period_s * 1e3:g} ms"
+        )
 
     def _open_bus(self) -> None:
         if self.bus is not None:
@@ -135,8 +151,9 @@ class DaqBridgeNode(ParamsNode[DaqBridgeNodeParams]):
             self.bus = open_bus(self.params.bus, self.interface)
         except ConfigError as exc:
             self._bus_error = str(exc)
-            self.get_logger().error(f"{exc}; retrying every {self.params.graph.bus_retry_period_s} s",
-                                    throttle_duration_sec=10.0)
+            self.get_logger().error(
+                f"{exc}; retrying every {self.params.graph.bus_retry_period_s} s", throttle_duration_sec=10.0
+            )
             return
         self._bus_error = ""
         if hasattr(self, "_retry"):
@@ -175,9 +192,14 @@ class DaqBridgeNode(ParamsNode[DaqBridgeNodeParams]):
                     dec.tick(now)
                     sample = None
                 else:
-                    sample = dec.receive(msg.arbitration_id, msg.data, reception_ns(msg, now),
-                                         is_extended=msg.is_extended_id,
-                                         is_remote=msg.is_remote_frame, is_error=msg.is_error_frame)
+                    sample = dec.receive(
+                        msg.arbitration_id,
+                        msg.data,
+                        reception_ns(msg, now),
+                        is_extended=msg.is_extended_id,
+                        is_remote=msg.is_remote_frame,
+                        is_error=msg.is_error_frame,
+                    )
             if sample is not None:
                 self._publish(sample)
             if dec.problems:
@@ -190,8 +212,13 @@ class DaqBridgeNode(ParamsNode[DaqBridgeNodeParams]):
         msg.channel_status = int(sample.channel_status)
         if self.per_sensor:
             susp, acc, imu, gyro = frame_to_msgs(frame, stamp)
-            for name, m in ((SUSPENSION.name, susp), (ACCELEROMETERS.name, acc), (IMU.name, imu), (GYRO.name, gyro),
-                            (EXTRA.name, frame_to_extra(frame, stamp))):
+            for name, m in (
+                (SUSPENSION.name, susp),
+                (ACCELEROMETERS.name, acc),
+                (IMU.name, imu),
+                (GYRO.name, gyro),
+                (EXTRA.name, frame_to_extra(frame, stamp)),
+            ):
                 self._pubs[name].publish(m)
         else:
             self._daq_pub.publish(msg)
@@ -228,8 +255,10 @@ class DaqBridgeNode(ParamsNode[DaqBridgeNodeParams]):
         if self._bus_error:
             level, message = DiagnosticStatus.ERROR, f"CAN bus: {self._bus_error}"
         elif stale:
-            level, message = DiagnosticStatus.ERROR, (f"stale: no complete logger sample for more than "
-                                                      f"{self.params.stale_timeout_s * 1e3:.0f} ms")
+            level, message = (
+                DiagnosticStatus.ERROR,
+                (f"stale: no complete logger sample for more than {self.params.stale_timeout_s * 1e3:.0f} ms"),
+            )
         elif not started:
             level, message = DiagnosticStatus.WARN, "waiting for the first complete logger sample"
         elif bad > self._reported_bad:
@@ -239,8 +268,14 @@ class DaqBridgeNode(ParamsNode[DaqBridgeNodeParams]):
             level, message = DiagnosticStatus.OK, "OK: logger samples arriving"
         self._reported_bad = bad
         values["offset_s"] = None if offset is None else offset * 1e-9
-        return diagnostic_array(self.get_clock().now().to_msg(), f"{self.get_name()}: CAN logger",
-                                f"data logger on {self.bus_label}", level, message, values)
+        return diagnostic_array(
+            self.get_clock().now().to_msg(),
+            f"{self.get_name()}: CAN logger",
+            f"data logger on {self.bus_label}",
+            level,
+            message,
+            values,
+        )
 
     def close(self) -> None:
         self._stop.set()

@@ -8,8 +8,9 @@ from typing import Any
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 
 
-def diagnostic_array(stamp: Any, name: str, hardware_id: str, level: bytes, message: str,
-                     values: dict[str, Any]) -> DiagnosticArray:
+def diagnostic_array(
+    stamp: Any, name: str, hardware_id: str, level: bytes, message: str, values: dict[str, Any]
+) -> DiagnosticArray:
     """``values`` become key/value pairs (``str(value)``: lists and numbers as Python prints them)."""
     status = DiagnosticStatus()
     status.name, status.hardware_id = name, hardware_id

@@ -22,7 +22,8 @@ down (SIGINT/SIGTERM, ``rclpy.shutdown``) or :meth:`shutdown` is called.
 
 from __future__ import annotations
 
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
 from rclpy.exceptions import InvalidHandle
 from rclpy.guard_condition import GuardCondition
@@ -70,11 +71,14 @@ class LeanExecutor:
 
     def add_node(self, node: Node) -> None:
         if list(node.clients):
-            raise ExecutorError(f"node '{node.get_name()}' has service clients; the lean executor serves "
-                                "subscriptions, timers, services and QoS events only")
+            raise ExecutorError(
+                f"node '{node.get_name()}' has service clients; the lean executor serves "
+                "subscriptions, timers, services and QoS events only"
+            )
         if node not in self._nodes:
             self._nodes.append(node)
-            node.executor = self  # type: ignore[assignment] - rclpy only calls wake() on it
+            # rclpy only calls wake() on it
+            node.executor = self  # type: ignore[assignment]
             self._dirty = True
 
     def _on_context_shutdown(self) -> None:
@@ -91,7 +95,7 @@ class LeanExecutor:
         except InvalidHandle:
             pass
 
-    def shutdown(self, timeout_sec: float | None = None) -> bool:  # noqa: ARG002 - rclpy's signature
+    def shutdown(self, timeout_sec: float | None = None) -> bool:
         self._stopped = True
         try:
             self._wake.trigger()
@@ -210,8 +214,9 @@ class LeanExecutor:
             n_events += counts.num_events
         self._wait_set = _rclpy.WaitSet(n_subs, n_gcs, n_tmrs, 0, n_srvs, n_events, self._context.handle)
         self._entities = ent
-        self._by_pointer = {kind: {e.handle.pointer: e for e in items}
-                            for kind, items in ent.items() if kind != "waitable"}
+        self._by_pointer = {
+            kind: {e.handle.pointer: e for e in items} for kind, items in ent.items() if kind != "waitable"
+        }
 
 
 def _run(coro: Any) -> None:
@@ -223,7 +228,7 @@ def _run(coro: Any) -> None:
     coro.close()
 
 
-def spin_nodes(nodes: "list[Node]", stop: Callable[[], bool] = lambda: False) -> LeanExecutor:
+def spin_nodes(nodes: list[Node], stop: Callable[[], bool] = lambda: False) -> LeanExecutor:
     """Spin ``nodes`` on one lean executor until the context shuts down or ``stop()``."""
     ex = LeanExecutor(nodes[0].context)
     for node in nodes:

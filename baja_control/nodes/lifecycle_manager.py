@@ -35,8 +35,9 @@ ERROR_LEVEL = 40
 def parse(argv: list[str]) -> argparse.Namespace:
     ap = argparse.ArgumentParser(prog="lifecycle_manager", description=__doc__.splitlines()[0])
     ap.add_argument("nodes", nargs="+", help="managed nodes, in order")
-    ap.add_argument("--transitions", default="configure,activate",
-                    help="comma-separated, in order: " + ", ".join(TRANSITIONS))
+    ap.add_argument(
+        "--transitions", default="configure,activate", help="comma-separated, in order: " + ", ".join(TRANSITIONS)
+    )
     ap.add_argument("--timeout", type=float, default=30.0, help="seconds to wait for each service [s]")
     args = ap.parse_args(argv)
     for t in args.transitions.split(","):
@@ -57,7 +58,9 @@ class Manager:
         self.timeout_s = timeout_s
         self.node = rclpy.create_node("lifecycle_manager")
         self.errors: dict[str, str] = {}  # logger name -> its newest error line
-        qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        qos = QoSProfile(
+            depth=1000, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL
+        )
         self.node.create_subscription(Log, "/rosout", self._on_log, qos)
 
     def _on_log(self, msg: Any) -> None:

@@ -28,8 +28,8 @@ from typing import Any, TypeVar
 from rclpy.lifecycle import LifecycleNodeMixin, LifecycleState, TransitionCallbackReturn
 
 from baja_control.errors import BajaError
-from baja_control.params import Params
 from baja_control.nodes.params_bridge import ParamsNode
+from baja_control.params import Params
 
 P = TypeVar("P", bound=Params)
 
@@ -70,7 +70,7 @@ class ManagedParamsNode(LifecycleNodeMixin, ParamsNode[P]):
             self.get_logger().error(f"configure failed: {exc}")
             self._release()
             return TransitionCallbackReturn.FAILURE
-        except Exception as exc:  # noqa: BLE001 - reported; the error transition releases
+        except Exception as exc:
             self.get_logger().error(f"configure failed: {type(exc).__name__}: {exc}")
             return TransitionCallbackReturn.ERROR
         self.configured = True

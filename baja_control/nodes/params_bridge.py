@@ -13,11 +13,11 @@ import gc
 import signal
 import sys
 import time
-from typing import Any, Callable, Generic, TypeVar
+import typing
+from collections.abc import Callable
+from typing import Any, Generic, TypeVar
 
 import rclpy
-import typing
-
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, ParameterType, SetParametersResult
 from rclpy.node import Node
 from rclpy.parameter import Parameter
@@ -36,7 +36,9 @@ def descriptor_for(leaf: LeafInfo) -> ParameterDescriptor:
     desc = ParameterDescriptor(name=leaf.name, description=text, type=_ros_type(leaf.type), dynamic_typing=False)
     if spec.lo is not None and spec.hi is not None and leaf.type in (float, int):
         if leaf.type is float:
-            desc.floating_point_range = [FloatingPointRange(from_value=float(spec.lo), to_value=float(spec.hi), step=0.0)]
+            desc.floating_point_range = [
+                FloatingPointRange(from_value=float(spec.lo), to_value=float(spec.hi), step=0.0)
+            ]
         else:
             desc.integer_range = [IntegerRange(from_value=int(spec.lo), to_value=int(spec.hi), step=0)]
     if spec.choices is not None:
@@ -45,12 +47,16 @@ def descriptor_for(leaf: LeafInfo) -> ParameterDescriptor:
 
 
 _SCALAR_TYPES: dict[Any, int] = {
-    float: ParameterType.PARAMETER_DOUBLE, int: ParameterType.PARAMETER_INTEGER,
-    bool: ParameterType.PARAMETER_BOOL, str: ParameterType.PARAMETER_STRING,
+    float: ParameterType.PARAMETER_DOUBLE,
+    int: ParameterType.PARAMETER_INTEGER,
+    bool: ParameterType.PARAMETER_BOOL,
+    str: ParameterType.PARAMETER_STRING,
 }
 _ARRAY_TYPES: dict[Any, int] = {
-    float: ParameterType.PARAMETER_DOUBLE_ARRAY, int: ParameterType.PARAMETER_INTEGER_ARRAY,
-    bool: ParameterType.PARAMETER_BOOL_ARRAY, str: ParameterType.PARAMETER_STRING_ARRAY,
+    float: ParameterType.PARAMETER_DOUBLE_ARRAY,
+    int: ParameterType.PARAMETER_INTEGER_ARRAY,
+    bool: ParameterType.PARAMETER_BOOL_ARRAY,
+    str: ParameterType.PARAMETER_STRING_ARRAY,
 }
 
 
@@ -103,10 +109,7 @@ class ParamsNode(Node, Generic[P]):
         """Validate the node's current parameter values into ``self.params`` (ConfigError
         naming the key otherwise), declare every leaf with its descriptor, and from then on
         check every update."""
-        given = {
-            name: p.value for name, p in self._parameters.items()
-            if name.split(".")[0] not in ROS_BUILTIN_KEYS
-        }
+        given = {name: p.value for name, p in self._parameters.items() if name.split(".")[0] not in ROS_BUILTIN_KEYS}
         origin = f"node '{self.get_fully_qualified_name()}' parameters"
         self.params: P = self._params_cls.from_mapping(_nest(given), origin=origin)
         for leaf in self._params_cls.leaves():
@@ -128,8 +131,9 @@ class ParamsNode(Node, Generic[P]):
         node's section is normal (control.yaml for the recorder) and is not reported."""
         from baja_control.params.registry import params_file_warnings
 
-        for text in params_file_warnings(params_files_in_args(_INIT_ARGS or sys.argv), self.get_name(),
-                                         self.get_namespace()):
+        for text in params_file_warnings(
+            params_files_in_args(_INIT_ARGS or sys.argv), self.get_name(), self.get_namespace()
+        ):
             self.get_logger().warning(text)
 
     def _validate_update(self, updates: list[Parameter]) -> SetParametersResult:
@@ -155,8 +159,10 @@ class ParamsNode(Node, Generic[P]):
         if self.on_params_changed is None:
             # The cores were built from the start-up parameters; silently accepting a
             # value that changes nothing would mislead the operator.
-            reason = (f"valid, but {self.get_name()} applies its parameters at start-up only; "
-                      "restart the node with the new value")
+            reason = (
+                f"valid, but {self.get_name()} applies its parameters at start-up only; "
+                "restart the node with the new value"
+            )
             self.get_logger().info(f"parameter update not applied: {reason}")
             return SetParametersResult(successful=False, reason=reason)
         self.params = new
@@ -190,8 +196,11 @@ def run_node(factory: Callable[[], Node], args: list[str] | None = None) -> int:
     return run_nodes([factory], args)
 
 
-def run_nodes(factories: "list[Callable[..., Node]]", args: list[str] | None = None,
-              wire: Callable[[list[Node]], None] | None = None) -> int:
+def run_nodes(
+    factories: list[Callable[..., Node]],
+    args: list[str] | None = None,
+    wire: Callable[[list[Node]], None] | None = None,
+) -> int:
     """Init rclpy, build the nodes (in order), spin them on one :class:`LeanExecutor` until
     SIGINT/SIGTERM or shutdown, then close them while the context is still valid.
 
@@ -218,7 +227,7 @@ def run_nodes(factories: "list[Callable[..., Node]]", args: list[str] | None = N
     executor: LeanExecutor | None = None
     stop = {"signals": 0}
 
-    def on_signal(signum: int, frame: object) -> None:  # noqa: ARG001
+    def on_signal(signum: int, frame: object) -> None:
         stop["signals"] += 1
         if executor is not None:
             executor.shutdown()

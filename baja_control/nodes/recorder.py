@@ -30,9 +30,10 @@ from __future__ import annotations
 import sys
 import threading
 from collections import deque
+from collections.abc import Callable
 from functools import partial
 from pathlib import Path
-from typing import Any, Callable, cast
+from typing import Any, cast
 
 from rclpy.event_handler import EventHandler, SubscriptionEventCallbacks
 from rclpy.subscription import Subscription
@@ -59,9 +60,12 @@ def _duration(d: Any) -> dict[str, int]:
 def offered_qos_dict(qos: Any) -> dict[str, Any]:
     """An rclpy QoSProfile as the rosbag2 version 9 mapping (lowercase policy names, sec/nsec durations)."""
     return {
-        "history": qos.history.name.lower(), "depth": int(qos.depth),
-        "reliability": qos.reliability.name.lower(), "durability": qos.durability.name.lower(),
-        "deadline": _duration(qos.deadline), "lifespan": _duration(qos.lifespan),
+        "history": qos.history.name.lower(),
+        "depth": int(qos.depth),
+        "reliability": qos.reliability.name.lower(),
+        "durability": qos.durability.name.lower(),
+        "deadline": _duration(qos.deadline),
+        "lifespan": _duration(qos.lifespan),
         "liveliness": qos.liveliness.name.lower(),
         "liveliness_lease_duration": _duration(qos.liveliness_lease_duration),
         "avoid_ros_namespace_conventions": bool(qos.avoid_ros_namespace_conventions),
@@ -78,8 +82,9 @@ class Recorder(ParamsNode[RecorderParams]):
         #: run_nodes wakes this node at most this often [s]: one wait per batch of messages.
         self.wake_interval_s = 0.0 if self._sim_time else self.params.wake_interval_s
         path = Path(self.params.bag_path)
-        self._bag: BagWriter | None = BagWriter(path, max_buffer_bytes=BAG_BUFFER_BYTES,
-                                                 max_buffer_age_s=BAG_BUFFER_AGE_S)  # refuses an existing path
+        self._bag: BagWriter | None = BagWriter(
+            path, max_buffer_bytes=BAG_BUFFER_BYTES, max_buffer_age_s=BAG_BUFFER_AGE_S
+        )  # refuses an existing path
         self._path = path
         ns = self.get_namespace()
         self._topics: list[tuple[Topic, str]] = [
@@ -100,8 +105,14 @@ class Recorder(ParamsNode[RecorderParams]):
             # rclpy annotates the callback as message-only; it also calls a (message, MessageInfo)
             # callback (Subscription.CallbackType.WithMessageInfo), which this one is.
             callback = self._first_callback(i)
-            sub = self.create_subscription(ros_class(topic.msgtype), name, callback,  # type: ignore[arg-type]
-                                           qos_for(topic), raw=True, event_callbacks=events)
+            sub = self.create_subscription(
+                ros_class(topic.msgtype),
+                name,
+                callback,  # type: ignore[arg-type]
+                qos_for(topic),
+                raw=True,
+                event_callbacks=events,
+            )
             self._subs.append(sub)
             # The QoS event handlers (message lost, and rclpy's default incompatible-QoS/-type
             # warnings) are polled by the writer thread instead of waited on by the executor:
@@ -122,8 +133,9 @@ class Recorder(ParamsNode[RecorderParams]):
         if self._sim_time:
             return lambda data, info: append((i, get_now().nanoseconds, data, info["publication_sequence_number"]))
         # System clock: the middleware's reception time (0 if the rmw does not give one).
-        return lambda data, info: append((i, info["received_timestamp"] or get_now().nanoseconds, data,
-                                          info["publication_sequence_number"]))
+        return lambda data, info: append(
+            (i, info["received_timestamp"] or get_now().nanoseconds, data, info["publication_sequence_number"])
+        )
 
     def _first_callback(self, i: int) -> Callable[[bytes, dict[str, Any]], None]:
         """Takes the publishers' offered QoS once, then swaps in the fast callback."""
@@ -145,7 +157,7 @@ class Recorder(ParamsNode[RecorderParams]):
             handler._ready_to_take_data = True  # take_data() takes only from a handler marked ready
             try:
                 status = handler.take_data()
-            except Exception:  # noqa: BLE001 - a handle destroyed at shutdown: nothing more to learn
+            except Exception:
                 continue
             if status is not None and getattr(status, "total_count_change", 0) > 0:
                 handler.callback(status)
@@ -166,8 +178,9 @@ class Recorder(ParamsNode[RecorderParams]):
 
     def _on_lost(self, i: int, info: Any) -> None:
         self._lost[i] = int(info.total_count)  # cumulative for this subscription
-        self.get_logger().warning(f"{self._topics[i][1]}: {info.total_count_change} message(s) lost "
-                                  f"({info.total_count} in all)")
+        self.get_logger().warning(
+            f"{self._topics[i][1]}: {info.total_count_change} message(s) lost ({info.total_count} in all)"
+        )
 
     # -- writer thread ----------------------------------------------------------------------------
     def _writer_loop(self) -> None:

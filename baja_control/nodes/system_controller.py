@@ -21,11 +21,10 @@ same process. Status on ``control/system_status`` at ``graph.status_rate_hz``.
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from functools import partial
-from typing import Any, Callable
+from typing import Any
 
-from baja_msgs.msg import (Accelerometers, ControllerStatus, DamperForceDemand, DaqSample, SuspensionSensors,
-                           VehicleState)
 from sensor_msgs.msg import Imu
 
 from baja_control.control.params import SystemControllerParams
@@ -33,13 +32,20 @@ from baja_control.estimation.estimator import TruthEstimator
 from baja_control.graph.chain import build_chain, load_vehicle
 from baja_control.graph.node_params import SystemControllerNodeParams
 from baja_control.graph.sync import StampSynchronizer
-from baja_control.graph.topics import (ACCELEROMETERS, DAQ, FORCE_DEMAND, GYRO, IMU, SIM_STATE, SUSPENSION,
-                                       SYSTEM_STATUS)
+from baja_control.graph.topics import ACCELEROMETERS, DAQ, FORCE_DEMAND, GYRO, IMU, SIM_STATE, SUSPENSION, SYSTEM_STATUS
 from baja_control.graph.validation import frame_problem
 from baja_control.names import MODE_CODES
 from baja_control.nodes.convert import daq_to_frame, demand_to_msg, msg_to_state, msgs_to_frame, to_nanoseconds
 from baja_control.nodes.params_bridge import ParamsNode, run_node
 from baja_control.nodes.qos import overriding, qos_for, subscription_qos
+from baja_msgs.msg import (
+    Accelerometers,
+    ControllerStatus,
+    DamperForceDemand,
+    DaqSample,
+    SuspensionSensors,
+    VehicleState,
+)
 
 #: DamperForceDemand.STRATEGY_* per decision mode.
 STRATEGY_CODES = {"ride": 1, "handling": 2}
@@ -60,23 +66,34 @@ class SystemControllerNode(ParamsNode[SystemControllerNodeParams]):
         self.demand_sink = demand_sink
         self.truth = links.estimator == "truth"
         self._future_ns = int(links.max_future_stamp_s * 1e9)
-        self._pub = self.create_publisher(DamperForceDemand, FORCE_DEMAND.name, qos_for(FORCE_DEMAND),
-                                          qos_overriding_options=overriding())
+        self._pub = self.create_publisher(
+            DamperForceDemand, FORCE_DEMAND.name, qos_for(FORCE_DEMAND), qos_overriding_options=overriding()
+        )
         self._status_pub = self.create_publisher(ControllerStatus, SYSTEM_STATUS.name, qos_for(SYSTEM_STATUS))
         self.sync: StampSynchronizer | None = None
         if self.truth:
             self.create_subscription(VehicleState, SIM_STATE.name, self._on_state, qos_for(SIM_STATE))
         elif links.sensor_input == "daq":
-            self.create_subscription(DaqSample, DAQ.name, self._on_daq, subscription_qos(DAQ),
-                                     qos_overriding_options=overriding())
+            self.create_subscription(
+                DaqSample, DAQ.name, self._on_daq, subscription_qos(DAQ), qos_overriding_options=overriding()
+            )
         else:
-            self.sync = StampSynchronizer(("suspension", "accelerometers", "imu", "gyro"),
-                                          tolerance_ns=int(links.sync_tolerance_s * 1e9))
-            for slot, topic, cls in (("suspension", SUSPENSION, SuspensionSensors),
-                                     ("accelerometers", ACCELEROMETERS, Accelerometers),
-                                     ("imu", IMU, Imu), ("gyro", GYRO, Imu)):
-                self.create_subscription(cls, topic.name, partial(self._on_sensor, slot),
-                                         subscription_qos(topic), qos_overriding_options=overriding())
+            self.sync = StampSynchronizer(
+                ("suspension", "accelerometers", "imu", "gyro"), tolerance_ns=int(links.sync_tolerance_s * 1e9)
+            )
+            for slot, topic, cls in (
+                ("suspension", SUSPENSION, SuspensionSensors),
+                ("accelerometers", ACCELEROMETERS, Accelerometers),
+                ("imu", IMU, Imu),
+                ("gyro", GYRO, Imu),
+            ):
+                self.create_subscription(
+                    cls,
+                    topic.name,
+                    partial(self._on_sensor, slot),
+                    subscription_qos(topic),
+                    qos_overriding_options=overriding(),
+                )
         self.cycles = 0
         self.rejected = 0
         self.future_stamps = 0
@@ -103,8 +120,10 @@ class SystemControllerNode(ParamsNode[SystemControllerNodeParams]):
             serialize_message(demand_to_msg(cmd, est, sample.header.stamp, 0, 0, cmd.mr_force_axial_n))
         serialize_message(ControllerStatus())
         # the first log record (its /rosout publisher) costs tens of ms: pay it at start-up
-        self.get_logger().info(f"ready: law {self.params.law.law}, input {self.params.graph.sensor_input}, "
-                               f"estimator {self.params.graph.estimator}")
+        self.get_logger().info(
+            f"ready: law {self.params.law.law}, input {self.params.graph.sensor_input}, "
+            f"estimator {self.params.graph.estimator}"
+        )
 
     # --- inputs -----------------------------------------------------------------------------
     def _on_daq(self, msg: DaqSample) -> None:
@@ -136,8 +155,10 @@ class SystemControllerNode(ParamsNode[SystemControllerNodeParams]):
         if ahead_ns <= self._future_ns:
             return False
         self.future_stamps += 1
-        self._reject(f"rejected sensor sample stamped {ahead_ns * 1e-9:.3f} s ahead of this node's clock "
-                     f"(tolerance {self._future_ns * 1e-9:g} s)")
+        self._reject(
+            f"rejected sensor sample stamped {ahead_ns * 1e-9:.3f} s ahead of this node's clock "
+            f"(tolerance {self._future_ns * 1e-9:g} s)"
+        )
         return True
 
     def _reject(self, problem: str) -> None:

@@ -8,14 +8,15 @@ and every key in them must be known to the parameter class.
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any, Mapping, Sequence, TypeVar
+from typing import Any, TypeVar
 
 import yaml
 
 from baja_control.errors import ConfigError, brief
-from baja_control.safe_yaml import load_file
 from baja_control.params.schema import Params
+from baja_control.safe_yaml import load_file
 
 P = TypeVar("P", bound=Params)
 
@@ -52,7 +53,9 @@ def node_section(document: Any, node: str, origin: str, namespace: str = "") -> 
             raise ConfigError(f"{origin}: section '{key}' has no 'ros__parameters' mapping")
         extra = sorted(map(str, set(section) - {"ros__parameters"}))
         if extra:
-            raise ConfigError(f"{origin}: section '{key}': unknown key {brief(extra[0])}; expected only 'ros__parameters'")
+            raise ConfigError(
+                f"{origin}: section '{key}': unknown key {brief(extra[0])}; expected only 'ros__parameters'"
+            )
         body = section["ros__parameters"] or {}
         if not isinstance(body, Mapping):
             raise ConfigError(f"{origin}: section '{key}': 'ros__parameters' is {brief(body)}; expected a mapping")
@@ -82,7 +85,7 @@ def foreign_sections(document: Any, node: str, namespace: str = "") -> list[str]
     return None if any(k in names for k in keys) else sorted(keys)
 
 
-def params_files_in_args(argv: "list[str]") -> list[str]:
+def params_files_in_args(argv: list[str]) -> list[str]:
     """The ``--params-file`` paths inside the ``--ros-args`` sections of a command line
     (a section ends at ``--`` or at the next ``--ros-args``)."""
     files: list[str] = []
@@ -125,7 +128,7 @@ def dump_params(params: Params, node: str) -> str:
     return yaml.safe_dump({f"/**/{node}": {"ros__parameters": params.to_mapping()}}, sort_keys=False)
 
 
-def load_params_files(paths: "Sequence[str | Path]", cls: type[P], node: str, namespace: str = "") -> P:
+def load_params_files(paths: Sequence[str | Path], cls: type[P], node: str, namespace: str = "") -> P:
     """Like ROS with several ``--params-file``: later files override earlier ones.
 
     Files without a section for ``node`` are skipped; at least one must have one.

@@ -69,9 +69,11 @@ def config_dir() -> Path:
     dirs = config_dirs()
     if not dirs:
         prefixes = os.environ.get("AMENT_PREFIX_PATH") or "unset"
-        raise ConfigError(f"no configuration directory: {SOURCE_TREE} is not a source checkout and package "
-                          f"'{PACKAGE}' is not installed (AMENT_PREFIX_PATH: {prefixes}; {sys.prefix}); "
-                          "expected a ROS install with share/baja/config, or set BAJA_CONFIG_DIR")
+        raise ConfigError(
+            f"no configuration directory: {SOURCE_TREE} is not a source checkout and package "
+            f"'{PACKAGE}' is not installed (AMENT_PREFIX_PATH: {prefixes}; {sys.prefix}); "
+            "expected a ROS install with share/baja/config, or set BAJA_CONFIG_DIR"
+        )
     return dirs[0]
 
 

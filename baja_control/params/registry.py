@@ -43,8 +43,7 @@ def unknown_sections(document: Any) -> list[str]:
     """Top-level sections of a parameter file that name no known node (``/**`` apart)."""
     if not isinstance(document, dict):
         return []
-    return sorted(str(k) for k in document
-                  if str(k) != "/**" and str(k).rsplit("/", 1)[-1] not in NODE_PARAMS)
+    return sorted(str(k) for k in document if str(k) != "/**" and str(k).rsplit("/", 1)[-1] not in NODE_PARAMS)
 
 
 def check_sections(document: Any, origin: str) -> list[str]:
@@ -53,11 +52,15 @@ def check_sections(document: Any, origin: str) -> list[str]:
     leave that node on its defaults). ``/**`` sections apply to every node and are checked
     with each node's section."""
     if document is None or document == {}:
-        raise ConfigError(f"{origin}: the file is empty; expected sections '/<node>: {{ros__parameters: ...}}' "
-                          f"for nodes {sorted(NODE_PARAMS)}")
+        raise ConfigError(
+            f"{origin}: the file is empty; expected sections '/<node>: {{ros__parameters: ...}}' "
+            f"for nodes {sorted(NODE_PARAMS)}"
+        )
     if not isinstance(document, dict):
-        raise ConfigError(f"{origin}: top level is {type(document).__name__}; expected a mapping of "
-                          "'/<node>: {ros__parameters: ...}'")
+        raise ConfigError(
+            f"{origin}: top level is {type(document).__name__}; expected a mapping of "
+            "'/<node>: {ros__parameters: ...}'"
+        )
     nodes = []
     for key in document:
         if not isinstance(key, str):
@@ -68,16 +71,20 @@ def check_sections(document: Any, origin: str) -> list[str]:
         if node not in NODE_PARAMS:
             near = difflib.get_close_matches(node, list(NODE_PARAMS), n=1)
             hint = f" (did you mean '/{near[0]}'?)" if near else ""
-            raise ConfigError(f"{origin}: section {brief(key)} names no known node{hint}; "
-                              f"expected one of {['/' + n for n in sorted(NODE_PARAMS)]} or '/**'")
+            raise ConfigError(
+                f"{origin}: section {brief(key)} names no known node{hint}; "
+                f"expected one of {['/' + n for n in sorted(NODE_PARAMS)]} or '/**'"
+            )
         nodes.append(node)
     if not nodes:
-        raise ConfigError(f"{origin}: only '/**' sections; expected at least one node section of "
-                          f"{['/' + n for n in sorted(NODE_PARAMS)]}")
+        raise ConfigError(
+            f"{origin}: only '/**' sections; expected at least one node section of "
+            f"{['/' + n for n in sorted(NODE_PARAMS)]}"
+        )
     return sorted(set(nodes))
 
 
-def params_file_warnings(paths: "list[str]", node: str, namespace: str = "") -> list[str]:
+def params_file_warnings(paths: list[str], node: str, namespace: str = "") -> list[str]:
     """What a node started with ``--params-file`` ``paths`` should warn about: sections that
     name no known node (a misspelling), and no file with a section for ``node`` (it would run
     on its defaults). A shared file without this node's section is normal and not reported.
@@ -100,6 +107,8 @@ def params_file_warnings(paths: "list[str]", node: str, namespace: str = "") -> 
         if unknown:
             out.append(f"parameter file '{path}': sections {brief(unknown)} name no known node; they are ignored")
     if foreign and not named:
-        out.append(f"no parameter file has a section for this node ('/{node}'): {'; '.join(foreign)}; "
-                   "the node runs on its defaults")
+        out.append(
+            f"no parameter file has a section for this node ('/{node}'): {'; '.join(foreign)}; "
+            "the node runs on its defaults"
+        )
     return out

@@ -24,8 +24,9 @@ from __future__ import annotations
 import dataclasses
 import math
 import typing
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
-from typing import Any, ClassVar, Iterator, Mapping, Self, TypeVar
+from typing import Any, ClassVar, Self, TypeVar
 
 from baja_control.errors import ConfigError, ConfigTypeError, brief
 
@@ -119,10 +120,13 @@ def _check_scalar(tp: type, value: Any, where: str, spec: ParamSpec, tname: str)
     else:  # pragma: no cover - schema author error
         raise ConfigTypeError(f"{where}: unsupported parameter type {tp!r}")
     if not ok:
-        hint = " (write 1.0, not 1: ROS 2 parameters are typed)" if tp is float and isinstance(value, int) and not isinstance(value, bool) else ""
+        hint = (
+            " (write 1.0, not 1: ROS 2 parameters are typed)"
+            if tp is float and isinstance(value, int) and not isinstance(value, bool)
+            else ""
+        )
         raise ConfigTypeError(
-            f"{where}: value {brief(value)} has type {type(value).__name__}; "
-            f"expected {spec.expectation(tname)}{hint}"
+            f"{where}: value {brief(value)} has type {type(value).__name__}; expected {spec.expectation(tname)}{hint}"
         )
     if tp is float and not math.isfinite(value):
         raise ConfigError(f"{where}: value {brief(value)} is not finite; expected {spec.expectation(tname)}")
@@ -156,9 +160,7 @@ def check_leaf(tp: Any, value: Any, where: str, spec: ParamSpec) -> Any:
             raise ConfigError(
                 f"{where}: value {brief(list(value))} has length {len(value)}; expected {spec.expectation(tname)}"
             )
-        return tuple(
-            _check_scalar(inner, v, _indexed(where, i), spec, tname) for i, v in enumerate(value)
-        )
+        return tuple(_check_scalar(inner, v, _indexed(where, i), spec, tname) for i, v in enumerate(value))
     return _check_scalar(tp, value, where, spec, tname)
 
 
@@ -198,9 +200,7 @@ class Params:
         """Cross-field checks; override and raise :class:`ConfigError`."""
 
     @classmethod
-    def from_mapping(
-        cls, mapping: Mapping[str, Any] | None, origin: str = "<mapping>", prefix: str = ""
-    ) -> Self:
+    def from_mapping(cls, mapping: Mapping[str, Any] | None, origin: str = "<mapping>", prefix: str = "") -> Self:
         """Build from a nested mapping; missing keys take their defaults.
 
         Dotted keys (``"spring.preload_n"``) are accepted like nested ones, as
@@ -222,7 +222,9 @@ class Params:
             where = f"{origin}: key '{prefix}{name}'"
             if "baja_group" in f.metadata:
                 if not isinstance(value, Mapping):
-                    raise ConfigTypeError(f"{where}: value {brief(value)} is not a mapping; expected a group of parameters")
+                    raise ConfigTypeError(
+                        f"{where}: value {brief(value)} is not a mapping; expected a group of parameters"
+                    )
                 kwargs[name] = f.metadata["baja_group"].from_mapping(value, origin, f"{prefix}{name}.")
             else:
                 kwargs[name] = check_leaf(hints[name], value, where, f.metadata["baja"])
@@ -256,7 +258,7 @@ class Params:
             else:
                 yield LeafInfo(prefix + f.name, hints[f.name], f.metadata["baja"], getattr(defaults, f.name))
 
-    def narrow(self, cls: type["P_"]) -> "P_":
+    def narrow(self, cls: type[P_]) -> P_:
         """This object's values of the fields of base class ``cls``, as a ``cls``.
 
         A node's parameter class extends its core's class with node-only groups
@@ -272,7 +274,9 @@ class Params:
 
 def _unflatten(mapping: Mapping[str, Any], origin: str, prefix: str) -> dict[str, Any]:
     if not isinstance(mapping, Mapping):
-        raise ConfigTypeError(f"{origin}: key '{prefix.rstrip('.') or '(top level)'}': value {brief(mapping)} is not a mapping")
+        raise ConfigTypeError(
+            f"{origin}: key '{prefix.rstrip('.') or '(top level)'}': value {brief(mapping)} is not a mapping"
+        )
     out: dict[str, Any] = {}
     for key, value in mapping.items():
         if not isinstance(key, str):
@@ -288,4 +292,3 @@ def _unflatten(mapping: Mapping[str, Any], origin: str, prefix: str) -> dict[str
         else:
             out[head] = value
     return out
-

@@ -25,16 +25,26 @@ from __future__ import annotations
 
 import os
 import time
+from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any, Mapping, Sequence
+from typing import Any
 
 from baja_control.errors import ConfigError
 from baja_control.recording.atomic import atomic_write_text
 
 ROS_DISTRO = "jazzy"
 METADATA_VERSION = 9
-QOS_KEYS = ("history", "depth", "reliability", "durability", "deadline", "lifespan", "liveliness",
-            "liveliness_lease_duration", "avoid_ros_namespace_conventions")
+QOS_KEYS = (
+    "history",
+    "depth",
+    "reliability",
+    "durability",
+    "deadline",
+    "lifespan",
+    "liveliness",
+    "liveliness_lease_duration",
+    "avoid_ros_namespace_conventions",
+)
 COMPRESSIONS = ("none", "zstd")
 _RECORD_OVERHEAD_B = 31  # opcode, length, channel id, sequence, log and publish time of an MCAP Message record
 
@@ -53,8 +63,10 @@ def _check_qos(topic: str, profiles: Sequence[Mapping[str, Any]]) -> list[dict[s
             raise ConfigError(f"topic '{topic}': offered QoS profile {i} is {type(prof).__name__}; expected a mapping")
         missing = [k for k in QOS_KEYS if k not in prof]
         if missing:
-            raise ConfigError(f"topic '{topic}': offered QoS profile {i} lacks {', '.join(missing)}; "
-                              f"expected the rosbag2 version 9 keys {', '.join(QOS_KEYS)}")
+            raise ConfigError(
+                f"topic '{topic}': offered QoS profile {i} lacks {', '.join(missing)}; "
+                f"expected the rosbag2 version 9 keys {', '.join(QOS_KEYS)}"
+            )
         out.append({k: prof[k] for k in QOS_KEYS})
     return out
 
@@ -66,8 +78,15 @@ class BagWriter:
     Log times are nanoseconds on the recorder's clock (sim time in lockstep runs).
     """
 
-    def __init__(self, path: str | Path, *, compression: str = "none", max_buffer_bytes: int = 1 << 20,
-                 max_buffer_age_s: float = 1.0, typestore: Any = None) -> None:
+    def __init__(
+        self,
+        path: str | Path,
+        *,
+        compression: str = "none",
+        max_buffer_bytes: int = 1 << 20,
+        max_buffer_age_s: float = 1.0,
+        typestore: Any = None,
+    ) -> None:
         from mcap.writer import CompressionType, Writer
 
         if compression not in COMPRESSIONS:
@@ -88,11 +107,13 @@ class BagWriter:
             typestore = default_store()
         self._store = typestore
         self.mcap_path = self.path / f"{self.path.name}.mcap"
-        self._fh = open(self.mcap_path, "xb")  # noqa: SIM115 - closed in close()
+        self._fh = open(self.mcap_path, "xb")
         self._mcap = Writer(
-            self._fh, chunk_size=max_buffer_bytes,
+            self._fh,
+            chunk_size=max_buffer_bytes,
             compression=CompressionType.ZSTD if compression == "zstd" else CompressionType.NONE,
-            enable_crcs=True, enable_data_crcs=True,
+            enable_crcs=True,
+            enable_data_crcs=True,
         )
         self._mcap.start(profile="ros2", library="baja_control.recording.mcap_bag")
         self._max_bytes = max_buffer_bytes
@@ -120,18 +141,26 @@ class BagWriter:
         try:
             msgdef, _md5 = self._store.generate_msgdef(msgtype, ros_version=2)
             type_hash = self._store.hash_rihs01(msgtype)
-        except Exception as exc:  # noqa: BLE001 - rosbags raises its own TypesysError (or KeyError)
+        except Exception as exc:
             raise ConfigError(f"topic '{name}': message type '{msgtype}' is not in the type store ({exc})") from None
         if msgtype not in self._schemas:
             self._schemas[msgtype] = self._mcap.register_schema(msgtype, "ros2msg", msgdef.encode("utf-8"))
         qos_text = _dump_yaml(profiles).strip() if profiles else ""
         cid = self._mcap.register_channel(
-            name, "cdr", self._schemas[msgtype], {"offered_qos_profiles": qos_text, "topic_type_hash": type_hash},
+            name,
+            "cdr",
+            self._schemas[msgtype],
+            {"offered_qos_profiles": qos_text, "topic_type_hash": type_hash},
         )
         self._by_name[name] = cid
         self._counts[cid] = 0
-        self._topics[cid] = {"name": name, "type": msgtype, "serialization_format": "cdr",
-                             "offered_qos_profiles": profiles, "type_description_hash": type_hash}
+        self._topics[cid] = {
+            "name": name,
+            "type": msgtype,
+            "serialization_format": "cdr",
+            "offered_qos_profiles": profiles,
+            "type_description_hash": type_hash,
+        }
         return cid
 
     # -- messages -----------------------------------------------------------------------------
@@ -169,8 +198,7 @@ class BagWriter:
 
     def flush_if_due(self) -> None:
         """Flush when the buffer is over its size or age limit (for a writer that goes quiet)."""
-        if self._buf and (self._buf_bytes >= self._max_bytes
-                          or time.monotonic() - self._buf_since >= self._max_age_s):
+        if self._buf and (self._buf_bytes >= self._max_bytes or time.monotonic() - self._buf_since >= self._max_age_s):
             self.flush()
 
     @property
@@ -201,23 +229,25 @@ class BagWriter:
         start = self._t_min if total else 0
         duration = self._t_max - self._t_min if total else 0
         span = {"starting_time": {"nanoseconds_since_epoch": start}, "duration": {"nanoseconds": duration}}
-        return {"rosbag2_bagfile_information": {
-            "version": METADATA_VERSION,
-            "storage_identifier": "mcap",
-            "relative_file_paths": [self.mcap_path.name],
-            **span,
-            "message_count": total,
-            "topics_with_message_count": [
-                {"topic_metadata": meta, "message_count": self._counts[cid]} for cid, meta in self._topics.items()
-            ],
-            "compression_format": "",
-            "compression_mode": "",
-            "files": [{"path": self.mcap_path.name, **span, "message_count": total}],
-            "custom_data": None,
-            "ros_distro": ROS_DISTRO,
-        }}
+        return {
+            "rosbag2_bagfile_information": {
+                "version": METADATA_VERSION,
+                "storage_identifier": "mcap",
+                "relative_file_paths": [self.mcap_path.name],
+                **span,
+                "message_count": total,
+                "topics_with_message_count": [
+                    {"topic_metadata": meta, "message_count": self._counts[cid]} for cid, meta in self._topics.items()
+                ],
+                "compression_format": "",
+                "compression_mode": "",
+                "files": [{"path": self.mcap_path.name, **span, "message_count": total}],
+                "custom_data": None,
+                "ros_distro": ROS_DISTRO,
+            }
+        }
 
-    def __enter__(self) -> "BagWriter":
+    def __enter__(self) -> BagWriter:
         return self
 
     def __exit__(self, *exc: object) -> None:

@@ -78,18 +78,29 @@ class RecorderAccount:
         return sum(t.messages for t in self.topics.values())
 
     def to_mapping(self, bag: Path) -> dict[str, Any]:
-        return {"recorder_report": {
-            "version": REPORT_VERSION,
-            "bag": str(Path(bag).resolve()),
-            "messages_total": self.messages_total,
-            "lost_total": self.lost_total,
-            "lost_clock": self.lost_clock,
-            "flushes": self.flushes,
-            "max_queue_length": self.max_queue_length,
-            "topics": {name: {"kind": t.kind, "messages": t.messages, "lost": t.lost, "lost_events": t.lost_events,
-                              "sequence_gaps": t.sequence_gaps, "first_receive_ns": t.first_receive_ns,
-                              "last_receive_ns": t.last_receive_ns} for name, t in self.topics.items()},
-        }}
+        return {
+            "recorder_report": {
+                "version": REPORT_VERSION,
+                "bag": str(Path(bag).resolve()),
+                "messages_total": self.messages_total,
+                "lost_total": self.lost_total,
+                "lost_clock": self.lost_clock,
+                "flushes": self.flushes,
+                "max_queue_length": self.max_queue_length,
+                "topics": {
+                    name: {
+                        "kind": t.kind,
+                        "messages": t.messages,
+                        "lost": t.lost,
+                        "lost_events": t.lost_events,
+                        "sequence_gaps": t.sequence_gaps,
+                        "first_receive_ns": t.first_receive_ns,
+                        "last_receive_ns": t.last_receive_ns,
+                    }
+                    for name, t in self.topics.items()
+                },
+            }
+        }
 
 
 def write_report(bag: Path, account: RecorderAccount) -> Path:
@@ -103,7 +114,6 @@ def write_report(bag: Path, account: RecorderAccount) -> Path:
 
 def read_report(bag: Path) -> dict[str, Any]:
     """The ``recorder_report`` mapping of ``bag`` (FileFormatError naming the file when absent or malformed)."""
-    import yaml
 
     path = Path(bag) / REPORT_NAME
     try:

@@ -26,9 +26,11 @@ def baja_msg_dir() -> Path:
     tree = source_checkout()
     if tree is not None and (tree / "baja_msgs" / "msg").is_dir():
         return tree / "baja_msgs" / "msg"
-    raise FileFormatError("baja_msgs message definitions not found: package 'baja_msgs' is not installed "
-                          "(no share/baja_msgs/msg in the ament index or sys.prefix) and this is not a source "
-                          "checkout; expected a ROS install or a checkout with baja_msgs/msg")
+    raise FileFormatError(
+        "baja_msgs message definitions not found: package 'baja_msgs' is not installed "
+        "(no share/baja_msgs/msg in the ament index or sys.prefix) and this is not a source "
+        "checkout; expected a ROS install or a checkout with baja_msgs/msg"
+    )
 
 
 @lru_cache(maxsize=1)

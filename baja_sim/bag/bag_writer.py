@@ -118,12 +118,12 @@ class _McapFile:
         for j, (cid, mat) in enumerate(zip(cids, mats)):
             p = int(starts[j])
             rows[:, p] = 0x05
-            rows[:, p + 1:p + 9] = np.frombuffer(struct.pack("<Q", 22 + sizes[j]), dtype=np.uint8)
-            rows[:, p + 9:p + 11] = np.frombuffer(struct.pack("<H", cid), dtype=np.uint8)
-            rows[:, p + 11:p + 15] = 0
-            rows[:, p + 15:p + 23] = t
-            rows[:, p + 23:p + 31] = t
-            rows[:, p + 31:p + 31 + sizes[j]] = mat
+            rows[:, p + 1 : p + 9] = np.frombuffer(struct.pack("<Q", 22 + sizes[j]), dtype=np.uint8)
+            rows[:, p + 9 : p + 11] = np.frombuffer(struct.pack("<H", cid), dtype=np.uint8)
+            rows[:, p + 11 : p + 15] = 0
+            rows[:, p + 15 : p + 23] = t
+            rows[:, p + 23 : p + 31] = t
+            rows[:, p + 31 : p + 31 + sizes[j]] = mat
             self._counts[cid] += n
         per_chunk = max(1, self._chunk_size // width)
         for a in range(0, n, per_chunk):
@@ -140,7 +140,9 @@ class _McapFile:
             return
         records = bytes(self._open)
         t0, t1 = self._open_t
-        body = struct.pack("<QQQI", t0, t1, len(records), zlib.crc32(records)) + _s("") + struct.pack("<Q", len(records))
+        body = (
+            struct.pack("<QQQI", t0, t1, len(records), zlib.crc32(records)) + _s("") + struct.pack("<Q", len(records))
+        )
         start = self._pos
         self._emit(_record(0x06, body + records))
         chunk_len = self._pos - start
@@ -156,9 +158,17 @@ class _McapFile:
             self._emit(_record(0x07, struct.pack("<HI", cid, len(blob)) + blob))
         index_len = self._pos - start - chunk_len
         offs = b"".join(struct.pack("<HQ", c, o) for c, o in index_offsets)
-        self._chunk_indexes.append(_record(0x08, struct.pack("<QQQQ", t0, t1, start, chunk_len)
-                                           + struct.pack("<I", len(offs)) + offs + struct.pack("<Q", index_len)
-                                           + _s("") + struct.pack("<QQ", len(records), len(records))))
+        self._chunk_indexes.append(
+            _record(
+                0x08,
+                struct.pack("<QQQQ", t0, t1, start, chunk_len)
+                + struct.pack("<I", len(offs))
+                + offs
+                + struct.pack("<Q", index_len)
+                + _s("")
+                + struct.pack("<QQ", len(records), len(records)),
+            )
+        )
         self._open, self._open_index, self._open_t = bytearray(), {}, [None, None]
 
     def finish(self) -> None:
@@ -175,10 +185,24 @@ class _McapFile:
                 groups[-1] = (op, groups[-1][1], self._pos - groups[-1][1])
         counts = b"".join(struct.pack("<HQ", c, n) for c, n in sorted(self._counts.items()))
         groups.append((0x0B, self._pos))
-        self._emit(_record(0x0B, struct.pack("<QHIIIIQQ", sum(self._counts.values()), len(self._schemas),
-                                             len(self._channels), 0, 0, len(self._chunk_indexes),
-                                             self._t0 or 0, self._t1 or 0)
-                           + struct.pack("<I", len(counts)) + counts))
+        self._emit(
+            _record(
+                0x0B,
+                struct.pack(
+                    "<QHIIIIQQ",
+                    sum(self._counts.values()),
+                    len(self._schemas),
+                    len(self._channels),
+                    0,
+                    0,
+                    len(self._chunk_indexes),
+                    self._t0 or 0,
+                    self._t1 or 0,
+                )
+                + struct.pack("<I", len(counts))
+                + counts,
+            )
+        )
         groups[-1] = (0x0B, groups[-1][1], self._pos - groups[-1][1])
         if self._chunk_indexes:
             groups.append((0x08, self._pos))
@@ -232,8 +256,9 @@ class BagWriter:
             self._mcap.add_schema(self._schemas[key], name, encoding, bytes(data))
         return self._schemas[key]
 
-    def add_connection(self, topic: str, msgtype: str, store=None, schema: tuple[str, bytes] | None = None,
-                       rihs01: str = "") -> int:
+    def add_connection(
+        self, topic: str, msgtype: str, store=None, schema: tuple[str, bytes] | None = None, rihs01: str = ""
+    ) -> int:
         """A channel of ``msgtype`` on ``topic``; its schema is today's definition from ``store``,
         or ``schema`` = (encoding, data) copied from another file. Returns the channel id."""
         if schema is None:
@@ -282,7 +307,9 @@ class BagWriter:
         tmp.write_text(yaml.safe_dump(self._metadata(), sort_keys=False))
         os.replace(tmp, meta)
         if self.out.exists() or self.out.is_symlink():  # appeared while we were writing: keep ours aside
-            raise FileFormatError(f"'{self.out}' appeared while the bag was written; the bag is left in '{self.folder}'")
+            raise FileFormatError(
+                f"'{self.out}' appeared while the bag was written; the bag is left in '{self.folder}'"
+            )
         os.rename(self.folder, self.out)
         self._done = True
         return self.out
@@ -297,7 +324,7 @@ class BagWriter:
             shutil.rmtree(self.folder, ignore_errors=True)
             self._done = True
 
-    def __enter__(self) -> "BagWriter":
+    def __enter__(self) -> BagWriter:
         return self
 
     def __exit__(self, exc_type, exc, tb) -> None:
@@ -307,16 +334,38 @@ class BagWriter:
     def _metadata(self) -> dict:
         t0, t1 = (self._t0 or 0), (self._t1 or 0)
         total = sum(t.count for t in self._topics.values())
-        return {"rosbag2_bagfile_information": {
-            "version": 9, "storage_identifier": "mcap",
-            "duration": {"nanoseconds": t1 - t0}, "starting_time": {"nanoseconds_since_epoch": t0},
-            "message_count": total,
-            "topics_with_message_count": [
-                {"topic_metadata": {"name": t.topic, "type": t.msgtype, "serialization_format": "cdr",
-                                    "offered_qos_profiles": [], "type_description_hash": t.rihs01},
-                 "message_count": t.count} for t in self._topics.values()],
-            "compression_format": "", "compression_mode": "",
-            "relative_file_paths": [self.file.name],
-            "files": [{"path": self.file.name, "starting_time": {"nanoseconds_since_epoch": t0},
-                       "duration": {"nanoseconds": t1 - t0}, "message_count": total}],
-            "custom_data": None, "ros_distro": "jazzy"}}
+        return {
+            "rosbag2_bagfile_information": {
+                "version": 9,
+                "storage_identifier": "mcap",
+                "duration": {"nanoseconds": t1 - t0},
+                "starting_time": {"nanoseconds_since_epoch": t0},
+                "message_count": total,
+                "topics_with_message_count": [
+                    {
+                        "topic_metadata": {
+                            "name": t.topic,
+                            "type": t.msgtype,
+                            "serialization_format": "cdr",
+                            "offered_qos_profiles": [],
+                            "type_description_hash": t.rihs01,
+                        },
+                        "message_count": t.count,
+                    }
+                    for t in self._topics.values()
+                ],
+                "compression_format": "",
+                "compression_mode": "",
+                "relative_file_paths": [self.file.name],
+                "files": [
+                    {
+                        "path": self.file.name,
+                        "starting_time": {"nanoseconds_since_epoch": t0},
+                        "duration": {"nanoseconds": t1 - t0},
+                        "message_count": total,
+                    }
+                ],
+                "custom_data": None,
+                "ros_distro": "jazzy",
+            }
+        }

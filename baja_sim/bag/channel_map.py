@@ -41,12 +41,20 @@ G0 = 9.80665  # standard gravity [m/s^2] (ISO 80000-3), the unit "g"
 
 #: unit -> (SI unit, factor to SI)
 UNITS: dict[str, tuple[str, float]] = {
-    "m": ("m", 1.0), "cm": ("m", 1e-2), "mm": ("m", 1e-3),
-    "m/s^2": ("m/s^2", 1.0), "g": ("m/s^2", G0),
-    "rad/s": ("rad/s", 1.0), "deg/s": ("rad/s", math.pi / 180.0), "rpm": ("rad/s", 2.0 * math.pi / 60.0),
-    "rad": ("rad", 1.0), "deg": ("rad", math.pi / 180.0),
-    "m/s": ("m/s", 1.0), "km/h": ("m/s", 1.0 / 3.6),
-    "s": ("s", 1.0), "ms": ("s", 1e-3),
+    "m": ("m", 1.0),
+    "cm": ("m", 1e-2),
+    "mm": ("m", 1e-3),
+    "m/s^2": ("m/s^2", 1.0),
+    "g": ("m/s^2", G0),
+    "rad/s": ("rad/s", 1.0),
+    "deg/s": ("rad/s", math.pi / 180.0),
+    "rpm": ("rad/s", 2.0 * math.pi / 60.0),
+    "rad": ("rad", 1.0),
+    "deg": ("rad", math.pi / 180.0),
+    "m/s": ("m/s", 1.0),
+    "km/h": ("m/s", 1.0 / 3.6),
+    "s": ("s", 1.0),
+    "ms": ("s", 1e-3),
 }
 
 
@@ -65,14 +73,29 @@ def _build_channels() -> dict[str, Channel]:
     out: list[Channel] = []
     corners = ("fl", "fr", "rl", "rr")
     for i, c in enumerate(corners):
-        out.append(Channel(f"damper_stroke_{c}", "m", "damper_pot_m", (i,), f"string pot at the {c.upper()} MR damper, extension +"))
+        out.append(
+            Channel(
+                f"damper_stroke_{c}", "m", "damper_pot_m", (i,), f"string pot at the {c.upper()} MR damper, extension +"
+            )
+        )
     out.append(Channel("steering_rack", "m", "rack_pot_m", (), "steering rack string pot, positive left"))
     for j, loc in enumerate(("front_middle", "rear_left", "rear_middle")):
         for k, ax in enumerate("xyz"):
-            out.append(Channel(f"body_accel_{loc}_{ax}", "m/s^2", "body_accel_mps2", (j, k),
-                               f"body accelerometer {loc}, {ax} (specific force, base_link)"))
+            out.append(
+                Channel(
+                    f"body_accel_{loc}_{ax}",
+                    "m/s^2",
+                    "body_accel_mps2",
+                    (j, k),
+                    f"body accelerometer {loc}, {ax} (specific force, base_link)",
+                )
+            )
     for i, c in enumerate(corners):
-        out.append(Channel(f"wheel_accel_{c}", "m/s^2", "wheel_accel_mps2", (i,), f"{c.upper()} upright, vertical specific force"))
+        out.append(
+            Channel(
+                f"wheel_accel_{c}", "m/s^2", "wheel_accel_mps2", (i,), f"{c.upper()} upright, vertical specific force"
+            )
+        )
     for k, ax in enumerate(("roll", "pitch", "yaw")):
         out.append(Channel(f"gyro_{ax}_rate", "rad/s", "gyro_radps", (k,), f"roof gyroscope {ax} rate"))
     for k, ax in enumerate(("roll", "pitch", "yaw")):
@@ -110,7 +133,8 @@ PLAUSIBLE_BY_FIELD: dict[str, tuple[float, str]] = {
 }
 #: The same bound per channel of the vocabulary: (limit [SI unit], why).
 PLAUSIBLE_ABS: dict[str, tuple[float, str]] = {
-    n: PLAUSIBLE_BY_FIELD[c.field if c.field != "extra" else n] for n, c in CHANNELS.items()}
+    n: PLAUSIBLE_BY_FIELD[c.field if c.field != "extra" else n] for n, c in CHANNELS.items()
+}
 #: The SensorFrame fields each sensor topic needs, complete.
 TOPIC_FIELDS: dict[str, tuple[str, ...]] = {
     "sensors/suspension": ("damper_pot_m", "rack_pot_m"),
@@ -166,7 +190,9 @@ def _num(where: str, key: str, value: Any, lo: float, hi: float) -> float:
 
 def _column(where: str, raw: Any, time: bool = False) -> ColumnSpec:
     if not isinstance(raw, dict):
-        raise ConfigError(f"{where}: value {brief(raw)}; expected a mapping with column, channel, unit[, scale, offset, sign]")
+        raise ConfigError(
+            f"{where}: value {brief(raw)}; expected a mapping with column, channel, unit[, scale, offset, sign]"
+        )
     allowed = {"column", "unit", "scale", "offset", "sign"} | (set() if time else {"channel"})
     unknown = set(raw) - allowed
     if unknown:
@@ -176,15 +202,21 @@ def _column(where: str, raw: Any, time: bool = False) -> ColumnSpec:
         raise ConfigError(f"{where}: key 'column': value {brief(column)}; expected a non-empty column name")
     channel = "time" if time else raw.get("channel")
     if not isinstance(channel, str) or (not time and channel not in CHANNELS):
-        raise ConfigError(f"{where} (column {brief(column)}): key 'channel': value {brief(channel)}; "
-                          f"expected one of {sorted(CHANNELS)}")
+        raise ConfigError(
+            f"{where} (column {brief(column)}): key 'channel': value {brief(channel)}; "
+            f"expected one of {sorted(CHANNELS)}"
+        )
     unit = raw.get("unit")
     if not isinstance(unit, str) or unit not in UNITS:
-        raise ConfigError(f"{where} (column {brief(column)}): key 'unit': value {brief(unit)}; expected one of {sorted(UNITS)}")
+        raise ConfigError(
+            f"{where} (column {brief(column)}): key 'unit': value {brief(unit)}; expected one of {sorted(UNITS)}"
+        )
     want = "s" if time else CHANNELS[channel].si_unit
     if UNITS[unit][0] != want:
-        raise ConfigError(f"{where} (column {brief(column)}): key 'unit': value {brief(unit)} is a {UNITS[unit][0]} unit; "
-                          f"channel {brief(channel)} needs a {want} unit")
+        raise ConfigError(
+            f"{where} (column {brief(column)}): key 'unit': value {brief(unit)} is a {UNITS[unit][0]} unit; "
+            f"channel {brief(channel)} needs a {want} unit"
+        )
     sign = raw.get("sign", 1)
     if sign not in (1, -1) or isinstance(sign, bool):
         raise ConfigError(f"{where} (column {brief(column)}): key 'sign': value {brief(sign)}; expected 1 or -1")
@@ -202,12 +234,23 @@ def parse_channel_map(data: Any, where: str = "channel map") -> ChannelMap:
     if not isinstance(data, dict) or not isinstance(data.get("channel_map"), dict):
         raise ConfigError(f"{where}: expected a top-level mapping 'channel_map:'")
     body = data["channel_map"]
-    allowed = {"name", "description", "sample_rate_hz", "max_gap_factor", "time", "columns", "ignore",
-               "cvt_reduction_ratio", "road"}
+    allowed = {
+        "name",
+        "description",
+        "sample_rate_hz",
+        "max_gap_factor",
+        "time",
+        "columns",
+        "ignore",
+        "cvt_reduction_ratio",
+        "road",
+    }
     unknown = set(body) - allowed
     if unknown:
-        raise ConfigError(f"{where}: unknown keys {brief(sorted(map(str, unknown)))} under channel_map; "
-                          f"expected only {sorted(allowed)}")
+        raise ConfigError(
+            f"{where}: unknown keys {brief(sorted(map(str, unknown)))} under channel_map; "
+            f"expected only {sorted(allowed)}"
+        )
     rate = _num(where, "sample_rate_hz", body.get("sample_rate_hz"), 0.1, 1e5)
     gap = _num(where, "max_gap_factor", body.get("max_gap_factor", 1.5), 1.0, 1e3)
     if "time" not in body:
@@ -239,8 +282,17 @@ def parse_channel_map(data: Any, where: str = "channel map") -> ChannelMap:
     for key in ("name", "description"):
         if not isinstance(body.get(key, ""), str):
             raise ConfigError(f"{where}: key '{key}': value {brief(body[key])}; expected a string")
-    cmap = ChannelMap(str(body.get("name", "unnamed")), rate, gap, time, cols, tuple(ignore), ratio, road,
-                      str(body.get("description", "")))
+    cmap = ChannelMap(
+        str(body.get("name", "unnamed")),
+        rate,
+        gap,
+        time,
+        cols,
+        tuple(ignore),
+        ratio,
+        road,
+        str(body.get("description", "")),
+    )
     _check_topics_complete(cmap, where)
     return cmap
 
@@ -253,8 +305,9 @@ def _check_topics_complete(cmap: ChannelMap, where: str) -> None:
         got = [n for n in need if n in have]
         if got and len(got) != len(need):
             missing = [n for n in need if n not in have]
-            raise ConfigError(f"{where}: topic '{topic}' is partly mapped; channels {missing} missing "
-                              f"(map all of {need} or none)")
+            raise ConfigError(
+                f"{where}: topic '{topic}' is partly mapped; channels {missing} missing (map all of {need} or none)"
+            )
 
 
 def load_channel_map(path: str | Path) -> ChannelMap:

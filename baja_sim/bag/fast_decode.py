@@ -59,7 +59,7 @@ def decode_fixed(raws: list[bytes], msgtype: str, store) -> dict[str, np.ndarray
         first = blob.find(pats[0])
         if first < 0 or blob.count(pats[0]) != 1:
             return None
-        if any(blob[first + 8 * i:first + 8 * i + 8] != p for i, p in enumerate(pats)):
+        if any(blob[first + 8 * i : first + 8 * i + 8] != p for i, p in enumerate(pats)):
             return None
         count = next(c for pth, _p, _a, c in leaves if pth == path)
         offsets[path] = (first, count)
@@ -67,7 +67,7 @@ def decode_fixed(raws: list[bytes], msgtype: str, store) -> dict[str, np.ndarray
     out: dict[str, np.ndarray] = {}
     for path, (off, count) in offsets.items():
         n = max(count, 1)
-        arr = np.ascontiguousarray(mat[:, off:off + 8 * n]).view("<f8")
+        arr = np.ascontiguousarray(mat[:, off : off + 8 * n]).view("<f8")
         out[path] = arr[:, 0] if count < 0 else arr
     sec = np.ascontiguousarray(mat[:, 4:8]).view("<i4")[:, 0].astype(np.int64)
     nsec = np.ascontiguousarray(mat[:, 8:12]).view("<u4")[:, 0].astype(np.int64)

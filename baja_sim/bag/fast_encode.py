@@ -46,8 +46,11 @@ class FixedLayout:
         self.offsets: dict[str, tuple[int, int]] = {}
         for p, pats in patterns.items():
             first = blob.find(pats[0])
-            if first < 0 or blob.count(pats[0]) != 1 or any(
-                    blob[first + 8 * i:first + 8 * i + 8] != pat for i, pat in enumerate(pats)):
+            if (
+                first < 0
+                or blob.count(pats[0]) != 1
+                or any(blob[first + 8 * i : first + 8 * i + 8] != pat for i, pat in enumerate(pats))
+            ):
                 raise ValueError(f"{msgtype}: leaf {p} not found once in the probe")
             self.offsets[p] = (first, len(pats))
 
@@ -57,7 +60,7 @@ class FixedLayout:
         mat = np.tile(self.template, (n, 1))
         for p, (off, count) in self.offsets.items():
             v = np.ascontiguousarray(np.asarray(values[p], dtype="<f8").reshape(n, count))
-            mat[:, off:off + 8 * count] = v.view(np.uint8).reshape(n, 8 * count)
+            mat[:, off : off + 8 * count] = v.view(np.uint8).reshape(n, 8 * count)
         sec = (stamps_ns // 1_000_000_000).astype("<i4")
         nsec = (stamps_ns % 1_000_000_000).astype("<u4")
         mat[:, 4:8] = sec.reshape(n, 1).view(np.uint8)

@@ -42,17 +42,17 @@ import hashlib
 import math
 import re
 import shutil
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable, Iterator
+from typing import Any
 
 import numpy as np
 import yaml
 
-from baja_sim.bag.channel_map import (CHANNELS, EXTRA_CHANNELS, PLAUSIBLE_ABS, TOPIC_FIELDS, ChannelMap,
-                                          load_channel_map)
 from baja_control.errors import ConfigError, DataError, FileFormatError
 from baja_control.graph.topics import EXTRA
+from baja_sim.bag.channel_map import CHANNELS, EXTRA_CHANNELS, PLAUSIBLE_ABS, TOPIC_FIELDS, ChannelMap, load_channel_map
 
 EXTRA_TOPIC = EXTRA.name  # the sensor emulator's per-sensor output uses the same topic and type
 EXTRA_TYPE = EXTRA.msgtype
@@ -68,7 +68,7 @@ BLOCK_ROWS = 5_000
 #: Longest accepted line [bytes]: a file without newlines is refused before it fills memory.
 MAX_LINE_BYTES = 1 << 20
 #: builtin_interfaces/Time has an int32 ``sec``: stamps must stay below 2^31 s.
-STAMP_LIMIT_S = 2.0 ** 31
+STAMP_LIMIT_S = 2.0**31
 #: Accepted relative difference between the measured and the declared sample rate [1]: a
 #: logger's clock is good to far better than this, a wrong time unit is off by 10^3.
 RATE_TOLERANCE = 0.05
@@ -129,14 +129,16 @@ def _line_blocks(fh, path: Path, piece_bytes: int = 1 << 18) -> Iterator[tuple[i
         cut = data.rfind(b"\n") if data else -1
         if cut < 0:
             if len(data) > MAX_LINE_BYTES:
-                raise DataError(f"{path}: line {first_line}: longer than {MAX_LINE_BYTES} bytes; expected one sample per line")
+                raise DataError(
+                    f"{path}: line {first_line}: longer than {MAX_LINE_BYTES} bytes; expected one sample per line"
+                )
             more = fh.read(piece_bytes)
             if more:
                 carry = data + more
                 continue
             piece, carry = data, b""  # the last line, without a line end
         else:
-            piece, carry = data[:cut + 1], data[cut + 1:]
+            piece, carry = data[: cut + 1], data[cut + 1 :]
         if first and piece.startswith(b"\xef\xbb\xbf"):
             piece = piece[3:]
         first = False
@@ -145,17 +147,25 @@ def _line_blocks(fh, path: Path, piece_bytes: int = 1 << 18) -> Iterator[tuple[i
         except UnicodeDecodeError as exc:
             line = first_line + piece.count(b"\n", 0, exc.start)
             col = exc.start - (piece.rfind(b"\n", 0, exc.start) + 1) + 1
-            raise DataError(f"{path}: line {line}, column {col}: byte 0x{piece[exc.start]:02x} is not UTF-8 text; "
-                            f"expected a UTF-8 (or ASCII) CSV export") from None
+            raise DataError(
+                f"{path}: line {line}, column {col}: byte 0x{piece[exc.start]:02x} is not UTF-8 text; "
+                f"expected a UTF-8 (or ASCII) CSV export"
+            ) from None
         lines = text.split("\n")
         if lines and lines[-1] == "":
             lines.pop()
         if "\r" in text:
             lines = [ln[:-1] if ln.endswith("\r") else ln for ln in lines]
-        long_line = next((k for k, ln in enumerate(lines) if len(ln) > MAX_LINE_BYTES), None) if len(piece) > MAX_LINE_BYTES else None
+        long_line = (
+            next((k for k, ln in enumerate(lines) if len(ln) > MAX_LINE_BYTES), None)
+            if len(piece) > MAX_LINE_BYTES
+            else None
+        )
         if long_line is not None:
-            raise DataError(f"{path}: line {first_line + long_line}: longer than {MAX_LINE_BYTES} bytes; "
-                            f"expected one sample per line")
+            raise DataError(
+                f"{path}: line {first_line + long_line}: longer than {MAX_LINE_BYTES} bytes; "
+                f"expected one sample per line"
+            )
         yield first_line, lines
         first_line += len(lines)
 
@@ -187,13 +197,17 @@ def _header(path: Path, rows: Iterator[tuple[int, list[str]]], cmap: ChannelMap)
     mapped = [cmap.time, *cmap.columns]
     missing = [c.column for c in mapped if c.column not in header]
     if missing:
-        raise DataError(f"{path}: columns {missing} of channel map '{cmap.name}' are not in the file "
-                        f"(header line {header_line} has {header})")
+        raise DataError(
+            f"{path}: columns {missing} of channel map '{cmap.name}' are not in the file "
+            f"(header line {header_line} has {header})"
+        )
     known = {c.column for c in mapped} | set(cmap.ignore)
     unknown = [h for h in header if h not in known]
     if unknown:
-        raise DataError(f"{path}: unknown columns {unknown} (neither mapped nor listed under 'ignore' in "
-                        f"channel map '{cmap.name}'); nothing is dropped silently")
+        raise DataError(
+            f"{path}: unknown columns {unknown} (neither mapped nor listed under 'ignore' in "
+            f"channel map '{cmap.name}'); nothing is dropped silently"
+        )
     idx = {h: i for i, h in enumerate(header)}
     return header_line, header, [idx[c.column] for c in mapped]
 
@@ -218,8 +232,9 @@ def _parse_column(cells: tuple[str, ...], lines: list[int], name: str, found: _F
     return np.array([float(c) if c.strip() else math.nan for c in cells])  # empty cells: NaN, reported later
 
 
-def iter_csv(path: str | Path, cmap: ChannelMap, block_rows: int = BLOCK_ROWS,
-             progress: Callable[[int, int], None] | None = None) -> Iterator[MeasuredTable]:
+def iter_csv(
+    path: str | Path, cmap: ChannelMap, block_rows: int = BLOCK_ROWS, progress: Callable[[int, int], None] | None = None
+) -> Iterator[MeasuredTable]:
     """Parse and check the CSV export in blocks of ``block_rows`` rows (see the module docstring).
 
     Memory is bounded by the block size. A block is yielded only while the file has shown
@@ -289,8 +304,10 @@ def _block(path, buf, header, use, mapped, cmap, found, state) -> MeasuredTable 
     late = np.nonzero(~(t < STAMP_LIMIT_S))[0]
     if late.size:
         k = int(late[0])
-        raise DataError(f"{path}: line {lines[k]} column {cmap.time.column!r}: time {float(t[k])!r} s; expected at most "
-                        f"2147483647.999999999 s (a bag's header stamp has an int32 'sec' field)")
+        raise DataError(
+            f"{path}: line {lines[k]} column {cmap.time.column!r}: time {float(t[k])!r} s; expected at most "
+            f"2147483647.999999999 s (a bag's header stamp has an int32 'sec' field)"
+        )
     full_t = t if state["prev_t"] is None else np.concatenate(([state["prev_t"]], t))
     full_l = larr if state["prev_t"] is None else np.concatenate(([state["prev_line"]], larr))
     dt = np.diff(full_t)
@@ -309,9 +326,15 @@ def _block(path, buf, header, use, mapped, cmap, found, state) -> MeasuredTable 
         limit_abs = PLAUSIBLE_ABS[c.channel][0]
         wrong = np.nonzero(~(np.abs(si) <= limit_abs))[0]
         if wrong.size:
-            found.add("implausible", [f"line {lines[k]} column {c.column!r} = {buf[k][1][use[j + 1]].strip()!r} "
-                                      f"({si[k]:.6g} {CHANNELS[c.channel].si_unit}; expected |value| <= "
-                                      f"{limit_abs:g} {CHANNELS[c.channel].si_unit})" for k in wrong])
+            found.add(
+                "implausible",
+                [
+                    f"line {lines[k]} column {c.column!r} = {buf[k][1][use[j + 1]].strip()!r} "
+                    f"({si[k]:.6g} {CHANNELS[c.channel].si_unit}; expected |value| <= "
+                    f"{limit_abs:g} {CHANNELS[c.channel].si_unit})"
+                    for k in wrong
+                ],
+            )
         channels[c.channel] = si
     if found:
         return None
@@ -325,10 +348,12 @@ def _check_rate(path: Path, dt: np.ndarray, lines: np.ndarray, cmap: ChannelMap)
         return  # duplicated / backwards stamps: reported with their lines
     rate = 1.0 / step
     if abs(rate / cmap.sample_rate_hz - 1.0) > RATE_TOLERANCE:
-        raise DataError(f"{path}: lines {lines[0]}-{lines[-1]}: measured sample rate {rate:.6g} Hz (median step "
-                        f"{step:.6g} s with time unit '{cmap.time.unit}') differs from the channel map's "
-                        f"sample_rate_hz {cmap.sample_rate_hz:g} Hz by more than {RATE_TOLERANCE:.0%}; "
-                        f"check the map's time unit and rate")
+        raise DataError(
+            f"{path}: lines {lines[0]}-{lines[-1]}: measured sample rate {rate:.6g} Hz (median step "
+            f"{step:.6g} s with time unit '{cmap.time.unit}') differs from the channel map's "
+            f"sample_rate_hz {cmap.sample_rate_hz:g} Hz by more than {RATE_TOLERANCE:.0%}; "
+            f"check the map's time unit and rate"
+        )
 
 
 def _raise_findings(path: Path, found: _Findings, n_fields: int, state: dict, cmap: ChannelMap) -> None:
@@ -336,42 +361,63 @@ def _raise_findings(path: Path, found: _Findings, n_fields: int, state: dict, cm
         return
     if "field_count" in found.count:
         hint = " (the last line is short: truncated file?)" if state.get("last_short") == state["last_line"] else ""
-        raise DataError(f"{path}: lines {found.listed('field_count')} have a field count other than the header's "
-                        f"{n_fields}{hint}")
+        raise DataError(
+            f"{path}: lines {found.listed('field_count')} have a field count other than the header's {n_fields}{hint}"
+        )
     if "not_number" in found.count:
-        raise DataError(f"{path}: cells that are not numbers (expected ASCII decimals such as -1.25e-3): "
-                        f"{'; '.join(found.items['not_number'])}"
-                        + (f" ... ({found.count['not_number']} in all)" if found.count["not_number"] > _MAX_LISTED else ""))
+        raise DataError(
+            f"{path}: cells that are not numbers (expected ASCII decimals such as -1.25e-3): "
+            f"{'; '.join(found.items['not_number'])}"
+            + (f" ... ({found.count['not_number']} in all)" if found.count["not_number"] > _MAX_LISTED else "")
+        )
     if "non_finite" in found.count:
-        raise DataError(f"{path}: NaN, Inf or empty cells on lines {found.listed('non_finite')} "
-                        f"(columns {sorted(found.items.get('non_finite_cols', []))})")
+        raise DataError(
+            f"{path}: NaN, Inf or empty cells on lines {found.listed('non_finite')} "
+            f"(columns {sorted(found.items.get('non_finite_cols', []))})"
+        )
     if "duplicated" in found.count or "backwards" in found.count:
         dupl = found.listed("duplicated") if "duplicated" in found.count else "none"
         back = found.listed("backwards") if "backwards" in found.count else "none"
-        raise DataError(f"{path}: non-increasing time stamps: duplicated on lines {dupl}; going backwards on lines {back}")
+        raise DataError(
+            f"{path}: non-increasing time stamps: duplicated on lines {dupl}; going backwards on lines {back}"
+        )
     if "gaps" in found.count:
         limit = cmap.max_gap_factor / cmap.sample_rate_hz
-        raise DataError(f"{path}: {found.count['gaps']} gaps longer than {limit * 1e3:.1f} ms "
-                        f"({cmap.max_gap_factor} x the {cmap.sample_rate_hz:g} Hz period): {found.listed('gaps')}")
+        raise DataError(
+            f"{path}: {found.count['gaps']} gaps longer than {limit * 1e3:.1f} ms "
+            f"({cmap.max_gap_factor} x the {cmap.sample_rate_hz:g} Hz period): {found.listed('gaps')}"
+        )
     if "implausible" in found.count:
-        raise DataError(f"{path}: values no sensor of the car can read (or overflowing in SI units): "
-                        f"{'; '.join(found.items['implausible'])}"
-                        + (f" ... ({found.count['implausible']} in all)" if found.count["implausible"] > _MAX_LISTED else ""))
+        raise DataError(
+            f"{path}: values no sensor of the car can read (or overflowing in SI units): "
+            f"{'; '.join(found.items['implausible'])}"
+            + (f" ... ({found.count['implausible']} in all)" if found.count["implausible"] > _MAX_LISTED else "")
+        )
 
 
 def read_csv(path: str | Path, cmap: ChannelMap) -> MeasuredTable:
     """The whole CSV export as one table (see :func:`iter_csv`; for large files stream with it instead)."""
     blocks = list(iter_csv(path, cmap))
-    return MeasuredTable(np.concatenate([b.time_s for b in blocks]),
-                         {c: np.concatenate([b.channels[c] for b in blocks]) for c in blocks[0].channels},
-                         np.concatenate([b.lines for b in blocks]))
+    return MeasuredTable(
+        np.concatenate([b.time_s for b in blocks]),
+        {c: np.concatenate([b.channels[c] for b in blocks]) for c in blocks[0].channels},
+        np.concatenate([b.lines for b in blocks]),
+    )
 
 
 def table_frames(table: MeasuredTable) -> dict[str, np.ndarray]:
     """The SensorFrame fields as arrays with a leading time axis (unmapped fields are zero)."""
     n = len(table)
-    shapes = {"body_accel_mps2": (3, 3), "wheel_accel_mps2": (4,), "damper_pot_m": (4,), "rack_pot_m": (),
-              "gyro_radps": (3,), "imu_euler_rad": (3,), "imu_rate_radps": (3,), "imu_accel_mps2": (3,)}
+    shapes = {
+        "body_accel_mps2": (3, 3),
+        "wheel_accel_mps2": (4,),
+        "damper_pot_m": (4,),
+        "rack_pot_m": (),
+        "gyro_radps": (3,),
+        "imu_euler_rad": (3,),
+        "imu_rate_radps": (3,),
+        "imu_accel_mps2": (3,),
+    }
     out = {f: np.zeros((n, *s)) for f, s in shapes.items()}
     for name, values in table.channels.items():
         ch = CHANNELS[name]
@@ -395,9 +441,10 @@ def topics_of(cmap: ChannelMap) -> list[str]:
 _LEAVES = {
     "sensors/suspension": ["damper_stroke_m", "steering_rack_m"],
     "sensors/accelerometers": [f"{loc}.{a}" for loc in ("front_middle", "rear_left", "rear_middle") for a in "xyz"]
-                              + ["wheel_vertical_mps2"],
-    "imu/data": [f"orientation.{a}" for a in "xyzw"] + [f"angular_velocity.{a}" for a in "xyz"]
-                + [f"linear_acceleration.{a}" for a in "xyz"],
+    + ["wheel_vertical_mps2"],
+    "imu/data": [f"orientation.{a}" for a in "xyzw"]
+    + [f"angular_velocity.{a}" for a in "xyz"]
+    + [f"linear_acceleration.{a}" for a in "xyz"],
     "gyro/data": [f"angular_velocity.{a}" for a in "xyz"],
 }
 
@@ -407,8 +454,15 @@ def _quaternions(euler: np.ndarray) -> np.ndarray:
     cr, sr = np.cos(euler[:, 0] / 2), np.sin(euler[:, 0] / 2)
     cp, sp = np.cos(euler[:, 1] / 2), np.sin(euler[:, 1] / 2)
     cy, sy = np.cos(euler[:, 2] / 2), np.sin(euler[:, 2] / 2)
-    return np.stack([sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy,
-                     cr * cp * sy - sr * sp * cy, cr * cp * cy + sr * sp * sy], axis=1)
+    return np.stack(
+        [
+            sr * cp * cy - cr * sp * sy,
+            cr * sp * cy + sr * cp * sy,
+            cr * cp * sy - sr * sp * cy,
+            cr * cp * cy + sr * sp * sy,
+        ],
+        axis=1,
+    )
 
 
 def _leaf_values(topic: str, f: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
@@ -416,14 +470,19 @@ def _leaf_values(topic: str, f: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
     if topic == "sensors/suspension":
         return {"damper_stroke_m": f["damper_pot_m"], "steering_rack_m": f["rack_pot_m"]}
     if topic == "sensors/accelerometers":
-        out = {f"{loc}.{a}": f["body_accel_mps2"][:, j, k]
-               for j, loc in enumerate(("front_middle", "rear_left", "rear_middle")) for k, a in enumerate("xyz")}
+        out = {
+            f"{loc}.{a}": f["body_accel_mps2"][:, j, k]
+            for j, loc in enumerate(("front_middle", "rear_left", "rear_middle"))
+            for k, a in enumerate("xyz")
+        }
         return {**out, "wheel_vertical_mps2": f["wheel_accel_mps2"]}
     if topic == "imu/data":
         q = _quaternions(f["imu_euler_rad"])
-        return {**{f"orientation.{a}": q[:, k] for k, a in enumerate("xyzw")},
-                **{f"angular_velocity.{a}": f["imu_rate_radps"][:, k] for k, a in enumerate("xyz")},
-                **{f"linear_acceleration.{a}": f["imu_accel_mps2"][:, k] for k, a in enumerate("xyz")}}
+        return {
+            **{f"orientation.{a}": q[:, k] for k, a in enumerate("xyzw")},
+            **{f"angular_velocity.{a}": f["imu_rate_radps"][:, k] for k, a in enumerate("xyz")},
+            **{f"linear_acceleration.{a}": f["imu_accel_mps2"][:, k] for k, a in enumerate("xyz")},
+        }
     return {f"angular_velocity.{a}": f["gyro_radps"][:, k] for k, a in enumerate("xyz")}
 
 
@@ -433,9 +492,9 @@ class _Encoder:
     def __init__(self, topics: list[str], extras: list[str]) -> None:
         from rclpy.serialization import serialize_message
 
-        from baja_sim.bag.fast_encode import FixedLayout
-        from baja_control.recording.typestore import typestore
         from baja_control.nodes.convert import frame_to_msgs
+        from baja_control.recording.typestore import typestore
+        from baja_sim.bag.fast_encode import FixedLayout
         from baja_sim.sensors.model import SensorFrame
 
         store = typestore()
@@ -445,10 +504,19 @@ class _Encoder:
         self.layouts = {}
         for t in topics:
             if t == EXTRA_TOPIC:  # rosbags' own CDR: rclpy pads empty trailing sequences differently
-                js, hdr, tm = (store.types[n] for n in (EXTRA_TYPE, "std_msgs/msg/Header", "builtin_interfaces/msg/Time"))
-                raw = store.serialize_cdr(js(header=hdr(stamp=tm(sec=0, nanosec=0), frame_id="base_link"),
-                                             name=list(extras), position=np.zeros(len(extras)),
-                                             velocity=np.zeros(0), effort=np.zeros(0)), EXTRA_TYPE)
+                js, hdr, tm = (
+                    store.types[n] for n in (EXTRA_TYPE, "std_msgs/msg/Header", "builtin_interfaces/msg/Time")
+                )
+                raw = store.serialize_cdr(
+                    js(
+                        header=hdr(stamp=tm(sec=0, nanosec=0), frame_id="base_link"),
+                        name=list(extras),
+                        position=np.zeros(len(extras)),
+                        velocity=np.zeros(0),
+                        effort=np.zeros(0),
+                    ),
+                    EXTRA_TYPE,
+                )
                 self.layouts[t] = FixedLayout(bytes(raw), EXTRA_TYPE, store, ["position"])
             else:
                 self.layouts[t] = FixedLayout(bytes(serialize_message(msgs[t])), SENSOR_TYPES[t], store, _LEAVES[t])
@@ -469,13 +537,26 @@ class _Encoder:
 
 
 def _zero_frames(n: int) -> dict[str, np.ndarray]:
-    shapes = {"body_accel_mps2": (3, 3), "wheel_accel_mps2": (4,), "damper_pot_m": (4,), "rack_pot_m": (),
-              "gyro_radps": (3,), "imu_euler_rad": (3,), "imu_rate_radps": (3,), "imu_accel_mps2": (3,)}
+    shapes = {
+        "body_accel_mps2": (3, 3),
+        "wheel_accel_mps2": (4,),
+        "damper_pot_m": (4,),
+        "rack_pot_m": (),
+        "gyro_radps": (3,),
+        "imu_euler_rad": (3,),
+        "imu_rate_radps": (3,),
+        "imu_accel_mps2": (3,),
+    }
     return {**{f: np.zeros((n, *s)) for f, s in shapes.items()}, "time_s": np.zeros(n)}
 
 
-def import_csv(csv_path: str | Path, map_path: str | Path, out: str | Path, road: str | None = None,
-               progress: Callable[[int, int], None] | None = None) -> dict:
+def import_csv(
+    csv_path: str | Path,
+    map_path: str | Path,
+    out: str | Path,
+    road: str | None = None,
+    progress: Callable[[int, int], None] | None = None,
+) -> dict:
     """``baja bag import``: CSV + channel map -> bag; returns a report.
 
     Streams: the CSV is read in blocks and each block written at once, so memory does
@@ -483,8 +564,8 @@ def import_csv(csv_path: str | Path, map_path: str | Path, out: str | Path, road
     any problem found in the file, or an interrupt, leaves no bag. ``progress(bytes
     read, file size)`` is called after each block.
     """
-    from baja_sim.bag.bag_writer import BagWriter
     from baja_control.recording.typestore import typestore
+    from baja_sim.bag.bag_writer import BagWriter
 
     cmap = load_channel_map(map_path)
     out = Path(out)
@@ -509,16 +590,28 @@ def import_csv(csv_path: str | Path, map_path: str | Path, out: str | Path, road
         info_dir.mkdir()
         shutil.copyfile(map_path, info_dir / "channel_map.yaml")
         info = {
-            "source": str(csv_path), "sha256": _sha256(Path(csv_path)), "channel_map": cmap.name,
-            "rows": rows, "start_s": start, "end_s": end,
-            "road": road if road is not None else cmap.road, "cvt_reduction_ratio": cmap.cvt_reduction_ratio,
+            "source": str(csv_path),
+            "sha256": _sha256(Path(csv_path)),
+            "channel_map": cmap.name,
+            "rows": rows,
+            "start_s": start,
+            "end_s": end,
+            "road": road if road is not None else cmap.road,
+            "cvt_reduction_ratio": cmap.cvt_reduction_ratio,
             "channels": sorted(c.channel for c in cmap.columns),
         }
         (info_dir / "info.yaml").write_text(yaml.safe_dump(info, sort_keys=False))
         counts = {t: bag.counts()["/" + t] for t in topics}
         bag.commit()
-    return {"bag": str(out), "rows": rows, "topics": counts, "channels": len(cmap.columns),
-            "start_s": start, "end_s": end, "road": info["road"]}
+    return {
+        "bag": str(out),
+        "rows": rows,
+        "topics": counts,
+        "channels": len(cmap.columns),
+        "start_s": start,
+        "end_s": end,
+        "road": info["road"],
+    }
 
 
 def _sha256(path: Path) -> str:

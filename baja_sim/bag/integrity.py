@@ -12,7 +12,6 @@ from __future__ import annotations
 import mmap
 from pathlib import Path
 
-
 from baja_control.errors import DataError, FileFormatError
 
 
@@ -38,8 +37,10 @@ def bag_files(bag: str | Path) -> tuple[str, list[Path]] | None:
     for name in names:
         target = (bag / name).resolve()
         if target != root and root not in target.parents:
-            raise FileFormatError(f"{meta}: relative_file_paths names '{name}', which resolves to '{target}', "
-                                  f"outside the bag folder; refused")
+            raise FileFormatError(
+                f"{meta}: relative_file_paths names '{name}', which resolves to '{target}', "
+                f"outside the bag folder; refused"
+            )
         files.append(target)
     return str(info.get("storage_identifier", "")), files
 
@@ -52,7 +53,7 @@ def check_mcap(path: Path, bag: Path | None = None) -> None:
     if not path.is_file() or path.stat().st_size == 0:
         return  # missing / empty: the reader says so
     with open(path, "rb") as fh, mmap.mmap(fh.fileno(), 0, access=mmap.ACCESS_READ) as buf:
-        if buf[:len(MAGIC)] != MAGIC:
+        if buf[: len(MAGIC)] != MAGIC:
             return  # not MCAP: the reader says so
         scan = scan_mcap_buffer(buf, keep_messages=False, parse_chunks=False)
     if scan.damage:
@@ -61,12 +62,16 @@ def check_mcap(path: Path, bag: Path | None = None) -> None:
         what = "chunk" if d.chunk else "record"
         more = f"; {len(scan.damage) - 1} more damaged chunks/records" if len(scan.damage) > 1 else ""
         error = DataError if d.reason.startswith("CRC") else FileFormatError  # flipped bits vs broken structure
-        raise error(f"{label}: {what} at offset {d.offset}: {d.reason}"
-                        f"{' (topics ' + ', '.join(topics) + ')' if topics else ''}{more}; the bag is damaged: "
-                        f"'baja bag recover' copies its intact chunks into a new bag")
+        raise error(
+            f"{label}: {what} at offset {d.offset}: {d.reason}"
+            f"{' (topics ' + ', '.join(topics) + ')' if topics else ''}{more}; the bag is damaged: "
+            f"'baja bag recover' copies its intact chunks into a new bag"
+        )
     if scan.data_crc_ok is False:
-        raise DataError(f"{label}: data section CRC mismatch (damage outside the chunks' own CRCs: an index or "
-                        f"header record); the bag is damaged: 'baja bag recover' rebuilds it")
+        raise DataError(
+            f"{label}: data section CRC mismatch (damage outside the chunks' own CRCs: an index or "
+            f"header record); the bag is damaged: 'baja bag recover' rebuilds it"
+        )
 
 
 def check_bag(bag: str | Path) -> None:

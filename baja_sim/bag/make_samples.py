@@ -51,8 +51,15 @@ def scenario(duration_s: float = DURATION_S):
         return -0.010 * (0.5 - 0.5 * np.cos(np.pi * u))
 
     road = road_from_spec("bump", v0 * duration_s + 15.0)
-    return Scenario(name=NAME, duration_s=duration_s, speed_mps=speed, rack_m=rack, road=road,
-                    output_rate_hz=1000.0, description="SYNTHETIC bump test with a right steer")
+    return Scenario(
+        name=NAME,
+        duration_s=duration_s,
+        speed_mps=speed,
+        rack_m=rack,
+        road=road,
+        output_rate_hz=1000.0,
+        description="SYNTHETIC bump test with a right steer",
+    )
 
 
 def load_vehicle(path):
@@ -73,11 +80,14 @@ def nominal_vehicle():
 def perturbed_vehicle():
     base = nominal_vehicle()
     pd = base.passive_damper
-    return base.replace(passive_damper=pd.replace(forces_rear_n=tuple(REAR_DAMPER_FACTOR * f for f in pd.forces_rear_n)))
+    return base.replace(
+        passive_damper=pd.replace(forces_rear_n=tuple(REAR_DAMPER_FACTOR * f for f in pd.forces_rear_n))
+    )
 
 
-def synthetic_channels(params, sensor_seed: int = SENSOR_SEED, noisy: bool = True, duration_s: float = DURATION_S
-                       ) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+def synthetic_channels(
+    params, sensor_seed: int = SENSOR_SEED, noisy: bool = True, duration_s: float = DURATION_S
+) -> tuple[np.ndarray, dict[str, np.ndarray]]:
     """Simulate the sample drive with ``params``; (time [s], channel name -> SI values at 100 Hz)."""
     from baja_sim.bag.model_channels import model_channels
     from baja_sim.sensors import SensorParams
@@ -99,17 +109,19 @@ def write_csv(path: Path, t: np.ndarray, channels: dict[str, np.ndarray], cmap, 
     lines = [f"# {c}" for c in comments]
     lines.append(",".join(c.column for c in cols))
     # si = sign * unit_factor * (scale * raw + offset), and c.factor = sign * unit_factor * scale
-    raw = [t / cmap.time.factor] + [(channels[c.channel] / (c.factor / c.scale) - c.offset) / c.scale for c in cmap.columns]
+    raw = [t / cmap.time.factor] + [
+        (channels[c.channel] / (c.factor / c.scale) - c.offset) / c.scale for c in cmap.columns
+    ]
     for k in range(t.size):
         lines.append(",".join(f"{r[k]:.9g}" for r in raw))
     path.write_text("\n".join(lines) + "\n")
 
 
 def main(argv: list[str] | None = None) -> int:
-    from baja_sim.bag.channel_map import load_channel_map
-    from baja_sim.bag.importer import import_csv
     from baja_control.params import dump_params
     from baja_control.params.paths import resolve_config
+    from baja_sim.bag.channel_map import load_channel_map
+    from baja_sim.bag.importer import import_csv
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", default="bags/samples")
@@ -131,7 +143,8 @@ def main(argv: list[str] | None = None) -> int:
     write_csv(csv_path, t, ch, cmap, comments)
     (out / f"{NAME}.vehicle.yaml").write_text(
         "# SYNTHETIC sample: the perturbed vehicle the sample was generated with "
-        f"(rear passive damper x {REAR_DAMPER_FACTOR})\n" + dump_params(params, "vehicle_simulator"))
+        f"(rear passive damper x {REAR_DAMPER_FACTOR})\n" + dump_params(params, "vehicle_simulator")
+    )
     bag = out / NAME
     if bag.exists():
         shutil.rmtree(bag)

@@ -61,14 +61,14 @@ def _metadata(bag: Path) -> tuple[Path, list[Connection]]:
     return bag / files[0], conns
 
 
-def open_fast(bag: str | Path) -> "FastBag | None":
+def open_fast(bag: str | Path) -> FastBag | None:
     """The bag, read and checked as the module docstring says, or None (use rosbags)."""
     from baja_sim.bag.integrity import check_bag
 
     check_bag(bag)  # damage and paths outside the bag: one-line errors, not a fallback
     try:
         return FastBag(Path(bag))
-    except Exception:  # noqa: BLE001 - anything (a bad record, a zstd error ...): rosbags reads it and reports
+    except Exception:
         return None
 
 
@@ -95,8 +95,10 @@ class FastBag:
                 if ch.topic not in types or schema is None or schema.name != types[ch.topic]:
                     raise _Bad(f"channel {ch.topic!r} disagrees with metadata.yaml")
                 self._schemas[ch.topic] = (schema.encoding, schema.data.decode("utf-8"))
-            rows = [(ch.topic, m.log_time, m.data, types[ch.topic])
-                    for _schema, ch, m in reader.iter_messages(log_time_order=True)]
+            rows = [
+                (ch.topic, m.log_time, m.data, types[ch.topic])
+                for _schema, ch, m in reader.iter_messages(log_time_order=True)
+            ]
         counts: dict[str, int] = {}
         for r in rows:
             counts[r[0]] = counts.get(r[0], 0) + 1
@@ -105,8 +107,8 @@ class FastBag:
         self._rows = rows
 
     def rows(self, topics: list[str]) -> list[tuple[str, int, bytes, str]]:
-        from baja_sim.bag.schema import check_layout
         from baja_control.recording.typestore import typestore
+        from baja_sim.bag.schema import check_layout
 
         wanted = set(topics)
         for c in self.connections:

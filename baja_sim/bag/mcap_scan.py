@@ -93,7 +93,7 @@ def _str(buf, pos: int) -> tuple[str, int]:
     (n,) = struct.unpack_from("<I", buf, pos)
     if pos + 4 + n > len(buf):
         raise _Malformed(f"string of {n} bytes past the end of its record")
-    return bytes(buf[pos + 4:pos + 4 + n]).decode("utf-8"), pos + 4 + n
+    return bytes(buf[pos + 4 : pos + 4 + n]).decode("utf-8"), pos + 4 + n
 
 
 def _schema(body) -> tuple[int, tuple[str, str, bytes]]:
@@ -103,7 +103,7 @@ def _schema(body) -> tuple[int, tuple[str, str, bytes]]:
     (n,) = struct.unpack_from("<I", body, p)
     if p + 4 + n != len(body):
         raise _Malformed("schema data length disagrees with the record length")
-    return sid, (name, enc, bytes(body[p + 4:p + 4 + n]))
+    return sid, (name, enc, bytes(body[p + 4 : p + 4 + n]))
 
 
 def _channel(body) -> tuple[int, tuple[int, str, str]]:
@@ -122,7 +122,7 @@ def _inner(raw: bytes, scan: Scan, keep: bool) -> None:
             end = pos + 9 + length
             if end > len(raw):
                 raise _Malformed(f"inner record at {pos} runs past the chunk")
-            body = raw[pos + 9:end]
+            body = raw[pos + 9 : end]
             if op == OP_SCHEMA:
                 sid, s = _schema(body)
                 schemas[sid] = s
@@ -155,7 +155,7 @@ def _chunk_header(buf, pos: int, end: int) -> tuple[int, int, int, str, int, int
     if n > 8 or t0 > t1:
         return None
     try:
-        comp = bytes(buf[body + 32:body + 32 + n]).decode("ascii")
+        comp = bytes(buf[body + 32 : body + 32 + n]).decode("ascii")
     except UnicodeDecodeError:
         return None
     if comp not in COMPRESSIONS:
@@ -185,9 +185,9 @@ def _check_chunk(buf, pos: int, end: int, scan: Scan, keep: bool, parse: bool) -
         return "its record header is inconsistent (sizes, compression or times)", None
     usize, crc, start, comp, csize, rec_end = head
     try:
-        raw = _decompress(bytes(buf[start:start + csize]), comp, usize)
+        raw = _decompress(bytes(buf[start : start + csize]), comp, usize)
         release(buf, pos, rec_end)
-    except Exception as exc:  # noqa: BLE001 - a damaged compressed stream, whatever the codec raises
+    except Exception as exc:
         return f"cannot decompress ({type(exc).__name__})", rec_end
     if len(raw) != usize:
         return f"{len(raw)} bytes decompressed, the header says {usize}", rec_end
@@ -209,7 +209,7 @@ def chunk_messages(buf, offset: int) -> list[tuple[int, int, bytes]]:
     if head is None:
         raise ValueError(f"no consistent chunk at offset {offset}")
     usize, _crc, start, comp, csize, rec_end = head
-    raw = _decompress(bytes(buf[start:start + csize]), comp, usize)
+    raw = _decompress(bytes(buf[start : start + csize]), comp, usize)
     release(buf, offset, rec_end)
     inner = Scan()
     _inner(raw, inner, keep=True)
@@ -243,7 +243,7 @@ def _resync(buf, start: int, end: int) -> int | None:
 def _summary(buf, scan: Scan) -> None:
     """Footer and summary section, read from the end of the file."""
     n = len(buf)
-    if n < len(MAGIC) + _FOOTER_LEN or bytes(buf[n - 8:]) != MAGIC:
+    if n < len(MAGIC) + _FOOTER_LEN or bytes(buf[n - 8 :]) != MAGIC:
         return
     f = n - 8 - _FOOTER_LEN
     op, length = struct.unpack_from("<BQ", buf, f)
@@ -263,7 +263,7 @@ def _summary(buf, scan: Scan) -> None:
     try:
         while pos < f:
             op, length = struct.unpack_from("<BQ", buf, pos)
-            body = bytes(buf[pos + 9:pos + 9 + length])
+            body = bytes(buf[pos + 9 : pos + 9 + length])
             if pos + 9 + length > f:
                 raise _Malformed("summary record past the footer")
             if op == OP_SCHEMA:
@@ -308,11 +308,15 @@ def scan_mcap_buffer(buf, keep_messages: bool = True, parse_chunks: bool = True)
         if op not in VALID_OPS or body_end > end:
             nxt = _resync(buf, pos + 1, end)
             if nxt is None and op in VALID_OPS:
-                scan.stopped = (f"record 0x{op:02x} at offset {pos} needs {length} bytes, {end - pos - 9} left "
-                                f"(truncated)")
+                scan.stopped = (
+                    f"record 0x{op:02x} at offset {pos} needs {length} bytes, {end - pos - 9} left (truncated)"
+                )
                 break
-            why = f"unknown record opcode 0x{op:02x}" if op not in VALID_OPS else (
-                f"record 0x{op:02x} claims {length} bytes, past the end of the file")
+            why = (
+                f"unknown record opcode 0x{op:02x}"
+                if op not in VALID_OPS
+                else (f"record 0x{op:02x} claims {length} bytes, past the end of the file")
+            )
             last_bad = Damage(pos, why, chunk=False)
             scan.damage.append(last_bad)
             if nxt is None:
@@ -338,7 +342,7 @@ def scan_mcap_buffer(buf, keep_messages: bool = True, parse_chunks: bool = True)
                     break
             pos = nxt
             continue
-        body = buf[pos + 9:body_end]
+        body = buf[pos + 9 : body_end]
         try:
             if op == OP_MESSAGE_INDEX:
                 if last_bad is not None and last_bad.chunk:

@@ -17,10 +17,10 @@ from typing import Any
 
 import numpy as np
 
+from baja_control.errors import DataError, FileFormatError
 from baja_sim.bag.importer import EXTRA_TOPIC, EXTRA_TYPE, SENSOR_TYPES
 from baja_sim.bag.mcap_fast import open_fast
 from baja_sim.bag.reader import check_layouts, open_reader
-from baja_control.errors import DataError, FileFormatError
 
 SENSOR_TOPICS = tuple(SENSOR_TYPES)
 #: One message per logger sample with every channel (the car's and the emulator's default).
@@ -75,12 +75,15 @@ def _read_open(bag: Path, reader, topics: list[str]):
         for conn, ts, raw in reader.messages(connections=conns):
             out.append((conn.topic, ts, bytes(raw), conn.msgtype))
     except Exception as exc:  # rosbags raises its own errors for a damaged chunk
-        raise FileFormatError(f"{bag}: cannot read the bag to its end ({exc}); "
-                              f"it may be truncated or corrupt: try 'baja bag recover'") from None
+        raise FileFormatError(
+            f"{bag}: cannot read the bag to its end ({exc}); it may be truncated or corrupt: try 'baja bag recover'"
+        ) from None
     expected = sum(c.msgcount for c in conns)
     if len(out) != expected:
-        raise FileFormatError(f"{bag}: read {len(out)} messages of {topics}, the metadata lists {expected}; "
-                              f"the bag is truncated or inconsistent")
+        raise FileFormatError(
+            f"{bag}: read {len(out)} messages of {topics}, the metadata lists {expected}; "
+            f"the bag is truncated or inconsistent"
+        )
     return out
 
 
@@ -104,8 +107,15 @@ def sensor_topics(connections, namespace: str = "") -> dict[str, str]:
     return four
 
 
-def load_measured(bag: str | Path, namespace: str = "", max_step_factor: float = 1.5, max_jump_periods: float = 10.0,
-                  start_ns: int | None = None, allow_incomplete: bool = False, fast: bool = True) -> MeasuredDrive:
+def load_measured(
+    bag: str | Path,
+    namespace: str = "",
+    max_step_factor: float = 1.5,
+    max_jump_periods: float = 10.0,
+    start_ns: int | None = None,
+    allow_incomplete: bool = False,
+    fast: bool = True,
+) -> MeasuredDrive:
     """The bag's sensor samples (``sensors/daq``, or the four per-sensor topics; and
     ``sensors/extra`` if present) as arrays. The speed channels (``vbox_speed``,
     ``cvt_secondary_speed``) are in ``extras``, from ``sensors/extra`` or from the
@@ -147,7 +157,7 @@ def load_measured(bag: str | Path, namespace: str = "", max_step_factor: float =
     store = typestore()
     try:
         decoded = _decode_all(rows, names, store) if fast else None
-    except Exception:  # noqa: BLE001 - an undecodable message: the per-message path names it
+    except Exception:
         decoded = None
     by_stamp: dict[int, dict[str, object]] = {}  # stamp -> topic -> message (or row index when decoded)
     if decoded is not None:
@@ -163,10 +173,12 @@ def load_measured(bag: str | Path, namespace: str = "", max_step_factor: float =
         for topic, ts, raw, msgtype in rows:
             try:
                 msg: Any = store.deserialize_cdr(raw, msgtype)
-            except Exception as exc:  # noqa: BLE001 - rosbags' SerdeError and what a damaged buffer raises
-                raise FileFormatError(f"{bag}: topic {topic}: the message logged at {ts * 1e-9:.6f} s cannot be "
-                                      f"decoded as {msgtype} ({type(exc).__name__}); the bag is corrupt "
-                                      f"(a bag without CRCs cannot say where): try 'baja bag recover'") from None
+            except Exception as exc:
+                raise FileFormatError(
+                    f"{bag}: topic {topic}: the message logged at {ts * 1e-9:.6f} s cannot be "
+                    f"decoded as {msgtype} ({type(exc).__name__}); the bag is corrupt "
+                    f"(a bag without CRCs cannot say where): try 'baja bag recover'"
+                ) from None
             ns = to_nanoseconds(msg.header.stamp)
             slot = by_stamp.setdefault(ns, {})
             if topic in slot:
@@ -183,28 +195,37 @@ def load_measured(bag: str | Path, namespace: str = "", max_step_factor: float =
         stamps = np.array([s for s in stamps.tolist() if s not in left_out], dtype=np.int64)
     elif incomplete:
         shown = ", ".join(f"{s * 1e-9:.3f}" for s in incomplete[:10])
-        raise DataError(f"{bag}: {len(incomplete)} sample stamps lack one of the sensor topics {list(full)} "
-                        f"(at {shown} s); every sample needs all four "
-                        "(allow_incomplete / --allow-incomplete leaves them out, listed)")
+        raise DataError(
+            f"{bag}: {len(incomplete)} sample stamps lack one of the sensor topics {list(full)} "
+            f"(at {shown} s); every sample needs all four "
+            "(allow_incomplete / --allow-incomplete leaves them out, listed)"
+        )
     t = stamps * 1e-9
     dt = np.diff(t)
     period = float(np.median(dt))
     jumps = np.nonzero(dt > max_jump_periods * period)[0]
     if jumps.size:
         i = int(jumps[0])
-        raise DataError(f"{bag}: sample clock jump at t = {t[i]:.3f} s: step {dt[i]:.4f} s, the median period is "
-                        f"{period:.4f} s ({jumps.size} steps > {max_jump_periods:g} periods); replay stops")
+        raise DataError(
+            f"{bag}: sample clock jump at t = {t[i]:.3f} s: step {dt[i]:.4f} s, the median period is "
+            f"{period:.4f} s ({jumps.size} steps > {max_jump_periods:g} periods); replay stops"
+        )
     holes = np.nonzero(dt > max_step_factor * period)[0]
     if holes.size and not allow_incomplete:
         shown = ", ".join(f"{t[i]:.3f}-{t[i + 1]:.3f}" for i in holes[:10])
-        raise DataError(f"{bag}: samples missing between {shown} s ({holes.size} holes > {max_step_factor} periods); "
-                        f"allow_incomplete / --allow-incomplete replays without them (listed)")
+        raise DataError(
+            f"{bag}: samples missing between {shown} s ({holes.size} holes > {max_step_factor} periods); "
+            f"allow_incomplete / --allow-incomplete replays without them (listed)"
+        )
     missing = [(float(t[i]), float(t[i + 1])) for i in holes]
     extras: dict[str, np.ndarray] = {}
     daq = len(full) == 1
     if decoded is not None:
-        frames = (_frames_from_daq(decoded, by_stamp, stamps, next(iter(full))) if daq
-                  else _frames_from_arrays(decoded, by_stamp, stamps, list(full)))
+        frames = (
+            _frames_from_daq(decoded, by_stamp, stamps, next(iter(full)))
+            if daq
+            else _frames_from_arrays(decoded, by_stamp, stamps, list(full))
+        )
         if has_extra and all(extra_name in by_stamp[s] for s in stamps.tolist()):
             idx = np.array([by_stamp[s][extra_name] for s in stamps.tolist()], dtype=int)
             pos = decoded[extra_name]["position"][idx]
@@ -214,8 +235,12 @@ def load_measured(bag: str | Path, namespace: str = "", max_step_factor: float =
         from baja_control.nodes.convert import daq_to_frame, msgs_to_frame
         from baja_sim.sensors.model import stack_frames
 
-        frames = stack_frames([daq_to_frame(by_stamp[s][next(iter(full))]) if daq
-                               else msgs_to_frame(*(by_stamp[s][n] for n in full)) for s in stamps])
+        frames = stack_frames(
+            [
+                daq_to_frame(by_stamp[s][next(iter(full))]) if daq else msgs_to_frame(*(by_stamp[s][n] for n in full))
+                for s in stamps
+            ]
+        )
         if has_extra:
             ex: list[Any] = [by_stamp[s].get(extra_name) for s in stamps]
             if all(r is not None for r in ex):
@@ -232,8 +257,7 @@ def load_measured(bag: str | Path, namespace: str = "", max_step_factor: float =
             extras[name] = np.asarray(values, dtype=float)
             extra_sources[name] = (DAQ_TOPIC, fld)
     _check_plausible(bag, namespace, t, frames, extras, extra_sources)
-    return MeasuredDrive(bag, t, stamps, frames, extras, tuple(incomplete) if allow_incomplete else (),
-                         tuple(missing))
+    return MeasuredDrive(bag, t, stamps, frames, extras, tuple(incomplete) if allow_incomplete else (), tuple(missing))
 
 
 #: SensorFrame field -> (topic, message field; per-index names for the body accelerometers).
@@ -249,8 +273,14 @@ _SOURCES = {
 }
 
 
-def _check_plausible(bag: Path, namespace: str, t: np.ndarray, frames: dict[str, np.ndarray],
-                     extras: dict[str, np.ndarray], extra_sources: dict[str, tuple[str, str]]) -> None:
+def _check_plausible(
+    bag: Path,
+    namespace: str,
+    t: np.ndarray,
+    frames: dict[str, np.ndarray],
+    extras: dict[str, np.ndarray],
+    extra_sources: dict[str, tuple[str, str]],
+) -> None:
     """Every sample finite and within PLAUSIBLE_BY_FIELD (baja_sim.bag.channel_map); else a
     DataError naming topic, field and stamp (NaN or 1e300 would give NaN metrics, not an answer)."""
     from baja_sim.bag.channel_map import PLAUSIBLE_BY_FIELD
@@ -270,9 +300,11 @@ def _check_plausible(bag: Path, namespace: str, t: np.ndarray, frames: dict[str,
             fld = f"{fld.split('|')[col // 3]}.{'xyz'[col % 3]}"
         elif flat.shape[1] > 1:
             fld = f"{fld}[{col}]"
-        raise DataError(f"{bag}: topic {topic_name(topic, namespace)} field {fld} at stamp {t[k]:.3f} s: value "
-                        f"{float(flat[k, col])!r}; expected a finite |value| <= {limit:g} ({why}); {rows.size} such samples "
-                        f"of {len(t)}")
+        raise DataError(
+            f"{bag}: topic {topic_name(topic, namespace)} field {fld} at stamp {t[k]:.3f} s: value "
+            f"{float(flat[k, col])!r}; expected a finite |value| <= {limit:g} ({why}); {rows.size} such samples "
+            f"of {len(t)}"
+        )
 
 
 def _decode_all(rows, names: list[str], store) -> dict[str, dict] | None:

@@ -37,21 +37,29 @@ def ideal_frames(trace, sensor_params, geometry, g: float | None = None) -> dict
     baja_sim.sensors.emulate with ``sensor_params.ideal()`` and zero latency: the
     specific-force formulas of baja_sim.sensors.model, the Butterworth low-pass at the
     trace's rate started at steady state, every decimation-th sample from the first)."""
-    from baja_sim.sensors.model import TRUE_STATE_KEYS, anti_alias_block, anti_alias_sos, split_channels, true_channels_rows
+    from baja_sim.sensors.model import (
+        TRUE_STATE_KEYS,
+        anti_alias_block,
+        anti_alias_sos,
+        split_channels,
+        true_channels_rows,
+    )
     from baja_sim.vehicle_params import GRAVITY_MPS2
 
     g = GRAVITY_MPS2 if g is None else g
     t = np.asarray(trace.time_s, dtype=float)
     rate = 1.0 / float(np.median(np.diff(t)))
     dec = int(round(rate / sensor_params.sample_rate_hz))
-    flat = true_channels_rows({k: getattr(trace, k) for k in TRUE_STATE_KEYS}, geometry, g,
-                              sensor_params.cvt_speed.reduction_ratio)
+    flat = true_channels_rows(
+        {k: getattr(trace, k) for k in TRUE_STATE_KEYS}, geometry, g, sensor_params.cvt_speed.reduction_ratio
+    )
     flat, _ = anti_alias_block(anti_alias_sos(sensor_params, rate), flat)
     return {"time_s": t[::dec], **split_channels(flat[::dec])}
 
 
-def model_channels(scenario, params, sensor_params, cvt_reduction_ratio: float | None = None, model=None
-                   ) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+def model_channels(
+    scenario, params, sensor_params, cvt_reduction_ratio: float | None = None, model=None
+) -> tuple[np.ndarray, dict[str, np.ndarray]]:
     """Simulate ``scenario`` (1 kHz output) with ``params``; (time [s], channels) at the sensor rate.
 
     ``cvt_reduction_ratio`` [1] replaces the sensor parameters' ratio; None leaves the
@@ -64,7 +72,8 @@ def model_channels(scenario, params, sensor_params, cvt_reduction_ratio: float |
 
     if cvt_reduction_ratio is not None:
         sensor_params = sensor_params.replace(
-            cvt_speed=sensor_params.cvt_speed.replace(reduction_ratio=float(cvt_reduction_ratio)))
+            cvt_speed=sensor_params.cvt_speed.replace(reduction_ratio=float(cvt_reduction_ratio))
+        )
     model = model if model is not None else build_model(params)
     trace = simulate(scenario, params, model=model)
     geometry = geometry_from_model(model, params)
@@ -87,5 +96,10 @@ def model_channels(scenario, params, sensor_params, cvt_reduction_ratio: float |
 def _is_ideal(p) -> bool:
     from baja_sim.sensors.params import GROUPS
 
-    return all(getattr(p, grp).noise_std == 0 and getattr(p, grp).bias_std == 0 and getattr(p, grp).quantum == 0
-               and getattr(p, grp).latency_samples == 0 for grp in GROUPS)
+    return all(
+        getattr(p, grp).noise_std == 0
+        and getattr(p, grp).bias_std == 0
+        and getattr(p, grp).quantum == 0
+        and getattr(p, grp).latency_samples == 0
+        for grp in GROUPS
+    )

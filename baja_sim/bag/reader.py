@@ -8,13 +8,14 @@ is a one-line error naming the bag (and file offset, topic, field).
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Iterable, Iterator
+from typing import Any
 
-from baja_sim.bag.integrity import check_bag
-from baja_control.recording.typestore import typestore
 from baja_control.errors import FileFormatError
+from baja_control.recording.typestore import typestore
+from baja_sim.bag.integrity import check_bag
 
 
 @dataclass(frozen=True)
@@ -71,8 +72,10 @@ def read_messages(path: str | Path, topics: Iterable[str] | None = None) -> Iter
                 conn, timestamp, raw = item
                 msg = store.deserialize_cdr(raw, conn.msgtype)
             except Exception as exc:  # rosbags' ReaderError / SerdeError on a damaged or odd file
-                raise FileFormatError(f"{path}: cannot read the bag to its end ({type(exc).__name__}: "
-                                      f"{str(exc)[:200]}); it may be truncated or corrupt: try 'baja bag recover'") from None
+                raise FileFormatError(
+                    f"{path}: cannot read the bag to its end ({type(exc).__name__}: "
+                    f"{str(exc)[:200]}); it may be truncated or corrupt: try 'baja bag recover'"
+                ) from None
             yield BagMessage(conn.topic, conn.msgtype, timestamp, msg)
     finally:
         reader.close()

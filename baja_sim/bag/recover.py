@@ -26,9 +26,8 @@ import shutil
 from contextlib import contextmanager
 from pathlib import Path
 
-
-from baja_sim.bag.mcap_scan import MAGIC, Scan, iter_messages, scan_mcap_buffer
 from baja_control.errors import FileFormatError
+from baja_sim.bag.mcap_scan import MAGIC, Scan, iter_messages, scan_mcap_buffer
 
 
 def scan_mcap(path: str | Path, keep_messages: bool = True) -> Scan:
@@ -42,7 +41,7 @@ def _mapped(path: Path):
     if not path.is_file() or path.stat().st_size == 0:
         raise FileFormatError(f"{path}: empty or missing file; not an MCAP file")
     with open(path, "rb") as fh, mmap.mmap(fh.fileno(), 0, access=mmap.ACCESS_READ) as buf:
-        if buf[:len(MAGIC)] != MAGIC:
+        if buf[: len(MAGIC)] != MAGIC:
             raise FileFormatError(f"{path}: not an MCAP file (no magic bytes at the start)")
         yield buf
 
@@ -64,10 +63,14 @@ def _metadata_info(bag_dir: Path) -> dict:
         from baja_control.safe_yaml import load_file
 
         info = load_file(meta, what="bag metadata", error=FileFormatError)["rosbag2_bagfile_information"]
-        hashes = {(t["topic_metadata"]["name"], t["topic_metadata"]["type"]): str(t["topic_metadata"].get("type_description_hash") or "")
-                  for t in info.get("topics_with_message_count") or []}
+        hashes = {
+            (t["topic_metadata"]["name"], t["topic_metadata"]["type"]): str(
+                t["topic_metadata"].get("type_description_hash") or ""
+            )
+            for t in info.get("topics_with_message_count") or []
+        }
         return {"message_count": int(info["message_count"]), "hashes": hashes}
-    except Exception:  # noqa: BLE001 - absent or damaged metadata: recovery works from the MCAP file alone
+    except Exception:
         return {}
 
 
@@ -96,11 +99,12 @@ def recover(bag: str | Path, out: str | Path | None = None) -> dict:
 
 
 def _write(src: Path, bag_dir: Path, out: Path, buf, scan: Scan) -> dict:
-    from baja_sim.bag.bag_writer import BagWriter
     from baja_control.recording.typestore import typestore
+    from baja_sim.bag.bag_writer import BagWriter
 
-    bad = [{"offset": d.offset, "reason": d.reason, "topics": scan.topics(d.channel_ids)}
-           for d in scan.damage if d.chunk]
+    bad = [
+        {"offset": d.offset, "reason": d.reason, "topics": scan.topics(d.channel_ids)} for d in scan.damage if d.chunk
+    ]
     records = [{"offset": d.offset, "reason": d.reason} for d in scan.damage if not d.chunk]
     meta = _metadata_info(bag_dir)
     claimed = scan.claimed if scan.claimed is not None else meta.get("message_count")
@@ -115,25 +119,48 @@ def _write(src: Path, bag_dir: Path, out: Path, buf, scan: Scan) -> dict:
                     raise FileFormatError(f"{src}: messages on channel id {cid} whose Channel/Schema record was lost")
                 sid, topic, _enc = scan.channels[cid]
                 name, encoding, schema = scan.schemas[sid]
-                conns[cid] = writer.add_connection(topic, name, schema=(encoding, schema), rihs01=_rihs01(
-                    store, topic, name, encoding, schema, meta.get("hashes", {})))
+                conns[cid] = writer.add_connection(
+                    topic,
+                    name,
+                    schema=(encoding, schema),
+                    rihs01=_rihs01(store, topic, name, encoding, schema, meta.get("hashes", {})),
+                )
                 counts[topic] = 0
             writer.write(conns[cid], ts, data)
             counts[scan.channels[cid][1]] += 1
             kept += 1
         if kept == 0:  # leaving the block removes the empty partial bag
             first = (bad or records or [{"offset": None, "reason": scan.stopped or "empty file"}])[0]
-            raise FileFormatError(f"{src}: no complete chunk with messages intact ({len(bad)} damaged chunks; first: "
-                                  f"offset {first['offset']}: {first['reason']}); nothing to recover")
+            raise FileFormatError(
+                f"{src}: no complete chunk with messages intact ({len(bad)} damaged chunks; first: "
+                f"offset {first['offset']}: {first['reason']}); nothing to recover"
+            )
         if (bag_dir / "run").is_dir():
             shutil.copytree(bag_dir / "run", writer.folder / "run", symlinks=True)
         writer.commit()
     lost = None if claimed is None else max(claimed - kept, 0)
     discarded = scan.bytes_total - scan.bytes_used
-    complete = not bad and not records and discarded == 0 and (claimed is None or kept >= claimed) \
+    complete = (
+        not bad
+        and not records
+        and discarded == 0
+        and (claimed is None or kept >= claimed)
         and scan.data_crc_ok is not False
-    return {"source": str(src), "bag": str(out), "complete": complete, "had_footer": scan.has_footer,
-            "complete_chunks": len(scan.good_chunks), "bad_chunks": bad, "damaged_records": records,
-            "messages": kept, "messages_claimed": claimed, "messages_lost": lost, "topics": counts,
-            "data_section_crc_ok": scan.data_crc_ok, "bytes_in_file": scan.bytes_total,
-            "bytes_discarded": discarded, "stopped_at": scan.stopped}
+    )
+    return {
+        "source": str(src),
+        "bag": str(out),
+        "complete": complete,
+        "had_footer": scan.has_footer,
+        "complete_chunks": len(scan.good_chunks),
+        "bad_chunks": bad,
+        "damaged_records": records,
+        "messages": kept,
+        "messages_claimed": claimed,
+        "messages_lost": lost,
+        "topics": counts,
+        "data_section_crc_ok": scan.data_crc_ok,
+        "bytes_in_file": scan.bytes_total,
+        "bytes_discarded": discarded,
+        "stopped_at": scan.stopped,
+    }

@@ -28,16 +28,16 @@ from __future__ import annotations
 import json
 import sys
 import time
+from itertools import pairwise
 from pathlib import Path
 from typing import Any
-from itertools import pairwise
 
 import numpy as np
 import yaml
 
+from baja_control.errors import BajaError, DataError
 from baja_sim.bag.measured import load_measured, topic_name
 from baja_sim.bag.reader import open_reader, read_messages
-from baja_control.errors import BajaError, DataError
 
 CONTROLLERS = ("damper_controller", "system_controller")
 #: What a controller replay writes into its work directory (and only this is ever cleared).
@@ -66,14 +66,22 @@ def first_command_ns(bag: str | Path, namespace: str = "") -> int | None:
     return stamps[0] if stamps else None
 
 
-def compare_commands(recorded_bag: str | Path, replayed_bag: str | Path, namespace: str = "",
-                     tolerance_a: float = 1e-6, tolerance_n: float = 1e-6, until_ns: int | None = None) -> dict[str, Any]:
+def compare_commands(
+    recorded_bag: str | Path,
+    replayed_bag: str | Path,
+    namespace: str = "",
+    tolerance_a: float = 1e-6,
+    tolerance_n: float = 1e-6,
+    until_ns: int | None = None,
+) -> dict[str, Any]:
     """Per-stamp differences between the recorded and replayed current commands and force demands
     (only stamps before ``until_ns`` when given: e.g. up to the first input sample the bag lost)."""
     out: dict[str, Any] = {"tolerance_a": tolerance_a, "tolerance_n": tolerance_n}
     ok = True
-    for key, topic, field, tol in (("current", "control/damper_current", "current_a", tolerance_a),
-                                   ("force_demand", "control/force_demand", "mr_axial_force_n", tolerance_n)):
+    for key, topic, field, tol in (
+        ("current", "control/damper_current", "current_a", tolerance_a),
+        ("force_demand", "control/force_demand", "mr_axial_force_n", tolerance_n),
+    ):
         rec = commands_by_stamp(recorded_bag, topic_name(topic, namespace))
         rep = commands_by_stamp(replayed_bag, topic_name(topic, namespace))
         common = sorted(s for s in set(rec) & set(rep) if until_ns is None or s < until_ns)
@@ -85,10 +93,17 @@ def compare_commands(recorded_bag: str | Path, replayed_bag: str | Path, namespa
         b = np.array([getattr(rep[s], field) for s in common], dtype=float)
         diff = np.abs(a - b)
         worst = int(np.argmax(diff.max(axis=1)))
-        entry: dict[str, Any] = {"recorded": len(rec), "replayed": len(rep), "common": len(common),
-                 "only_recorded": len(set(rec) - set(rep)), "only_replayed": len(set(rep) - set(rec)),
-                 "max_abs_diff": float(diff.max()), "rms_diff": float(np.sqrt(np.mean(diff ** 2))),
-                 "worst_stamp_s": common[worst] * 1e-9, "within_tolerance": bool(diff.max() <= tol)}
+        entry: dict[str, Any] = {
+            "recorded": len(rec),
+            "replayed": len(rep),
+            "common": len(common),
+            "only_recorded": len(set(rec) - set(rep)),
+            "only_replayed": len(set(rep) - set(rec)),
+            "max_abs_diff": float(diff.max()),
+            "rms_diff": float(np.sqrt(np.mean(diff**2))),
+            "worst_stamp_s": common[worst] * 1e-9,
+            "within_tolerance": bool(diff.max() <= tol),
+        }
         if key == "current":
             sat = [np.array(rec[s].saturated_high) != np.array(rep[s].saturated_high) for s in common]
             entry["saturation_flag_mismatches"] = int(np.sum(sat))
@@ -111,11 +126,17 @@ def commanded(replayed_bag: str | Path, stamps_ns: set[int], namespace: str = ""
     dkeys = sorted(s for s in dem if s in stamps_ns)
     modes = [(dem[s].control_mode, dem[s].strategy_state) for s in dkeys]
     switches = sum(1 for a, b in pairwise(modes) if a != b)
-    return {"commands": len(keys), "mean_current_a": c.mean(axis=0), "max_current_a": c.max(axis=0),
-            "rms_current_a": np.sqrt(np.mean(c ** 2, axis=0)),
-            "saturated_high_pct": 100.0 * hi.mean(axis=0), "saturated_low_pct": 100.0 * lo.mean(axis=0),
-            "failsafe_commands": int(sum(cur[s].failsafe_state != 0 for s in keys)),
-            "mode_switches": switches, "modes_seen": sorted({f"mode {m}/strategy {s}" for m, s in modes})}
+    return {
+        "commands": len(keys),
+        "mean_current_a": c.mean(axis=0),
+        "max_current_a": c.max(axis=0),
+        "rms_current_a": np.sqrt(np.mean(c**2, axis=0)),
+        "saturated_high_pct": 100.0 * hi.mean(axis=0),
+        "saturated_low_pct": 100.0 * lo.mean(axis=0),
+        "failsafe_commands": int(sum(cur[s].failsafe_state != 0 for s in keys)),
+        "mode_switches": switches,
+        "modes_seen": sorted({f"mode {m}/strategy {s}" for m, s in modes}),
+    }
 
 
 def _param_files(bag: Path, work: Path, extra: tuple[Path, ...]) -> dict[str, list[Path]]:
@@ -147,10 +168,19 @@ def _param_files(bag: Path, work: Path, extra: tuple[Path, ...]) -> dict[str, li
     return {n: [*fs, *extra] for n, fs in files.items()}
 
 
-def replay_controller(bag: str | Path, work: str | Path | None = None, params_files: tuple[Path, ...] = (),
-                      namespace: str = "", tolerance_a: float = 1e-6, tolerance_n: float = 1e-6,
-                      sample_timeout_s: float = 5.0, startup_timeout_s: float = 60.0, allow_incomplete: bool = False,
-                      python: str = sys.executable, force: bool = False) -> dict[str, Any]:
+def replay_controller(
+    bag: str | Path,
+    work: str | Path | None = None,
+    params_files: tuple[Path, ...] = (),
+    namespace: str = "",
+    tolerance_a: float = 1e-6,
+    tolerance_n: float = 1e-6,
+    sample_timeout_s: float = 5.0,
+    startup_timeout_s: float = 60.0,
+    allow_incomplete: bool = False,
+    python: str = sys.executable,
+    force: bool = False,
+) -> dict[str, Any]:
     """Replay ``bag`` through the controllers; ``work`` (default ``.<bag>.replay`` beside it)
     holds the run files, logs and outputs. Only what an earlier replay wrote there is
     cleared (:mod:`baja_sim.bag.workdir`): an existing directory of the user's is
@@ -162,15 +192,23 @@ def replay_controller(bag: str | Path, work: str | Path | None = None, params_fi
     bag = Path(bag).resolve()
     start = first_command_ns(bag, namespace)
     drive = load_measured(bag, namespace, start_ns=start, allow_incomplete=allow_incomplete)  # checks first
-    work = prepare_work_dir(work if work is not None else bag.parent / f".{bag.name}.replay", WORK_ENTRIES,
-                            protected=[bag], force=force, own_default=work is None)
+    work = prepare_work_dir(
+        work if work is not None else bag.parent / f".{bag.name}.replay",
+        WORK_ENTRIES,
+        protected=[bag],
+        force=force,
+        own_default=work is None,
+    )
     files = _param_files(bag, work, tuple(Path(p) for p in params_files))
     ns_args = ["-r", f"__ns:=/{namespace.strip('/')}"] if namespace.strip("/") else []
-    from baja_sim.bag.measured import DAQ_TOPIC, sensor_topics, topic_name as _full
+    from baja_sim.bag.measured import DAQ_TOPIC, sensor_topics
+    from baja_sim.bag.measured import topic_name as _full
 
     reader = open_reader(bag)
     try:  # the system controller listens where the bag's samples are
-        sensor_input = "daq" if _full(DAQ_TOPIC, namespace) in sensor_topics(reader.connections, namespace) else "per_sensor"
+        sensor_input = (
+            "daq" if _full(DAQ_TOPIC, namespace) in sensor_topics(reader.connections, namespace) else "per_sensor"
+        )
     finally:
         reader.close()
     out_bag = work / "outputs"
@@ -188,9 +226,21 @@ def replay_controller(bag: str | Path, work: str | Path | None = None, params_fi
                     extra += ["-p", f"qos_overrides.{_full(rel, namespace)}.subscription.reliability:=reliable"]
             group.start(node, [*cmd, "-p", "use_sim_time:=true", *extra], env=ros_env())
         activate_managed(("damper_controller",), python, namespace, startup_timeout_s)  # a managed node
-        player_cmd = [python, "-m", "baja_sim.nodes.bag_player", "--bag", str(bag), "--out", str(out_bag),
-                      "--namespace", namespace, "--sample-timeout", str(sample_timeout_s),
-                      "--startup-timeout", str(startup_timeout_s)]
+        player_cmd = [
+            python,
+            "-m",
+            "baja_sim.nodes.bag_player",
+            "--bag",
+            str(bag),
+            "--out",
+            str(out_bag),
+            "--namespace",
+            namespace,
+            "--sample-timeout",
+            str(sample_timeout_s),
+            "--startup-timeout",
+            str(startup_timeout_s),
+        ]
         if start is not None:
             player_cmd += ["--start-ns", str(start)]
         if allow_incomplete:
@@ -198,12 +248,16 @@ def replay_controller(bag: str | Path, work: str | Path | None = None, params_fi
         player = group.start("bag_player", [*player_cmd, "--ros-args", *ns_args], env=ros_env())
         budget = startup_timeout_s + 30.0 + len(drive) * (sample_timeout_s + 0.05)
         while player.poll() is None and time.monotonic() - t0 < budget:
-            for node, proc in zip(CONTROLLERS, group._procs):  # noqa: SLF001 - our own group
+            for node, proc in zip(CONTROLLERS, group._procs):
                 if proc[1].poll() is not None:
-                    raise BajaError(f"replay: {node} exited early (code {proc[1].returncode}):\n{group.log(node)[-2000:]}")
+                    raise BajaError(
+                        f"replay: {node} exited early (code {proc[1].returncode}):\n{group.log(node)[-2000:]}"
+                    )
             time.sleep(0.1)
         if player.poll() is None:
-            raise BajaError(f"replay: the player did not finish within {budget:.0f} s:\n{group.log('bag_player')[-2000:]}")
+            raise BajaError(
+                f"replay: the player did not finish within {budget:.0f} s:\n{group.log('bag_player')[-2000:]}"
+            )
         log = group.log("bag_player")
         if player.returncode != 0:
             raise BajaError(f"replay: bag_player failed (code {player.returncode}):\n{log[-3000:]}")
@@ -211,12 +265,18 @@ def replay_controller(bag: str | Path, work: str | Path | None = None, params_fi
         group.close()
     lines = [ln for ln in log.splitlines() if ln.startswith("{")]
     played = json.loads(lines[-1]) if lines else {}
-    result: dict[str, Any] = {"bag": str(bag), "outputs": str(out_bag), "samples": len(drive),
-                              "start_s": drive.time_s[0], "end_s": drive.time_s[-1], "player": played,
-                              "skipped_incomplete_samples_s": [s * 1e-9 for s in drive.skipped_ns],
-                              "missing_sample_holes_s": list(drive.holes_s),
-                              "wall_s": time.monotonic() - t0,
-                              "parameter_files": {n: [str(f) for f in fs] for n, fs in files.items() if n in CONTROLLERS}}
+    result: dict[str, Any] = {
+        "bag": str(bag),
+        "outputs": str(out_bag),
+        "samples": len(drive),
+        "start_s": drive.time_s[0],
+        "end_s": drive.time_s[-1],
+        "player": played,
+        "skipped_incomplete_samples_s": [s * 1e-9 for s in drive.skipped_ns],
+        "missing_sample_holes_s": list(drive.holes_s),
+        "wall_s": time.monotonic() - t0,
+        "parameter_files": {n: [str(f) for f in fs] for n, fs in files.items() if n in CONTROLLERS},
+    }
     stamps = {int(s) for s in drive.stamps_ns}
     result["commanded"] = commanded(out_bag, stamps, namespace)
     if start is not None:
@@ -225,5 +285,7 @@ def replay_controller(bag: str | Path, work: str | Path | None = None, params_fi
         if losses:  # the recorded controller saw samples the bag lost: it can only agree up to there
             first = min(losses)
             result["regression_before_first_input_loss"] = {
-                "until_s": first * 1e-9, **compare_commands(bag, out_bag, namespace, tolerance_a, tolerance_n, first)}
+                "until_s": first * 1e-9,
+                **compare_commands(bag, out_bag, namespace, tolerance_a, tolerance_n, first),
+            }
     return result

@@ -62,7 +62,7 @@ def _flatten(types: dict, name: str, prefix: str = "", depth: int = 0) -> list[t
                 out.append((path, _base(sub) + suffix))
             else:
                 out.append((path, f"{sub}{suffix}"))
-                out.extend((f"{path}[]{p[len(''):]}", t) for p, t in _flatten(types, sub, ".", depth + 1))
+                out.extend((f"{path}[]{p[len('') :]}", t) for p, t in _flatten(types, sub, ".", depth + 1))
     return out
 
 
@@ -89,9 +89,11 @@ def check_layout(bag, topic: str, msgtype: str, encoding: str, text: str, store)
         return  # a bag without definitions (e.g. SQLite3 of older distributions): nothing to compare
     try:
         theirs = layout(msgtype, encoding, text, store.fielddefs)
-    except Exception as exc:  # noqa: BLE001 - any parse failure of a definition stored in the file
-        raise DataError(f"{bag}: topic {topic}: the bag's definition of {msgtype} cannot be parsed "
-                        f"({type(exc).__name__}: {str(exc)[:120]})") from None
+    except Exception as exc:
+        raise DataError(
+            f"{bag}: topic {topic}: the bag's definition of {msgtype} cannot be parsed "
+            f"({type(exc).__name__}: {str(exc)[:120]})"
+        ) from None
     ours = today_layout(msgtype, store)
     if theirs == ours:
         return
@@ -102,5 +104,7 @@ def check_layout(bag, topic: str, msgtype: str, encoding: str, text: str, store)
     if not diffs:
         diffs = ["the fields are in another order"]
     shown = "; ".join(diffs[:4]) + (f" ... ({len(diffs)} differences)" if len(diffs) > 4 else "")
-    raise DataError(f"{bag}: topic {topic}: the bag's {msgtype} has another layout than today's: {shown}; "
-                    f"it cannot be decoded with today's definition")
+    raise DataError(
+        f"{bag}: topic {topic}: the bag's {msgtype} has another layout than today's: {shown}; "
+        f"it cannot be decoded with today's definition"
+    )

@@ -7,8 +7,8 @@ from pathlib import Path
 
 import numpy as np
 
-from baja_sim.bag.reader import read_messages
 from baja_control.errors import DataError
+from baja_sim.bag.reader import read_messages
 from baja_sim.state import VehicleTrace
 
 

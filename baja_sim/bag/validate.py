@@ -35,16 +35,28 @@ from baja_control.errors import DataError
 GROUPS: dict[str, tuple[str, ...]] = {
     "damper_stroke": ("damper_stroke_fl", "damper_stroke_fr", "damper_stroke_rl", "damper_stroke_rr"),
     "body_rates": ("gyro_roll_rate", "gyro_pitch_rate", "gyro_yaw_rate"),
-    "body_accel": tuple(f"body_accel_{loc}_{ax}" for loc in ("front_middle", "rear_left", "rear_middle") for ax in "xyz"),
+    "body_accel": tuple(
+        f"body_accel_{loc}_{ax}" for loc in ("front_middle", "rear_left", "rear_middle") for ax in "xyz"
+    ),
     "wheel_accel": ("wheel_accel_fl", "wheel_accel_fr", "wheel_accel_rl", "wheel_accel_rr"),
-    "imu": ("imu_roll", "imu_pitch", "imu_yaw", "imu_roll_rate", "imu_pitch_rate", "imu_yaw_rate",
-            "imu_accel_x", "imu_accel_y", "imu_accel_z"),
+    "imu": (
+        "imu_roll",
+        "imu_pitch",
+        "imu_yaw",
+        "imu_roll_rate",
+        "imu_pitch_rate",
+        "imu_yaw_rate",
+        "imu_accel_x",
+        "imu_accel_y",
+        "imu_accel_z",
+    ),
     "extra": ("body_height", "vbox_speed", "cvt_secondary_speed", "steering_rack"),
 }
 
 
-def channel_metrics(t: np.ndarray, measured: np.ndarray, simulated: np.ndarray, baseline_s: float = 0.1,
-                    max_lag_s: float = 0.5) -> dict[str, Any]:
+def channel_metrics(
+    t: np.ndarray, measured: np.ndarray, simulated: np.ndarray, baseline_s: float = 0.1, max_lag_s: float = 0.5
+) -> dict[str, Any]:
     """The figures of the module docstring for one channel (uniform ``t`` [s])."""
     m = np.asarray(measured, dtype=float)
     s = np.asarray(simulated, dtype=float)
@@ -60,9 +72,9 @@ def channel_metrics(t: np.ndarray, measured: np.ndarray, simulated: np.ndarray, 
 
     err = s - m
     rng = float(m.max() - m.min())
-    rms = float(np.sqrt(np.mean(err ** 2)))
+    rms = float(np.sqrt(np.mean(err**2)))
     md, sd = m - m.mean(), s - s.mean()
-    denom = float(np.sqrt(np.sum(md ** 2) * np.sum(sd ** 2)))
+    denom = float(np.sqrt(np.sum(md**2) * np.sum(sd**2)))
     corr = float(np.sum(md * sd) / denom) if denom > 0 else None
     lag = None
     if denom > 0:
@@ -73,10 +85,19 @@ def channel_metrics(t: np.ndarray, measured: np.ndarray, simulated: np.ndarray, 
         padded = np.concatenate((np.zeros(kmax), sd, np.zeros(kmax)))
         xc = np.lib.stride_tricks.sliding_window_view(padded, m.size) @ md
         lag = float(lags[int(np.argmax(xc))] * dt)
-    return {"measured_peak": mp, "simulated_peak": sp, "peak_diff_pct": pct(sp, mp),
-            "measured_valley": mv, "simulated_valley": sv, "valley_diff_pct": pct(-sv, -mv),
-            "rms_error": rms, "nrms": rms / rng if rng > 0 else None, "correlation": corr, "lag_s": lag,
-            "baseline": b}
+    return {
+        "measured_peak": mp,
+        "simulated_peak": sp,
+        "peak_diff_pct": pct(sp, mp),
+        "measured_valley": mv,
+        "simulated_valley": sv,
+        "valley_diff_pct": pct(-sv, -mv),
+        "rms_error": rms,
+        "nrms": rms / rng if rng > 0 else None,
+        "correlation": corr,
+        "lag_s": lag,
+        "baseline": b,
+    }
 
 
 @dataclass(frozen=True)
@@ -89,14 +110,20 @@ class ValidationResult:
     sim_wall_s: float
 
     def report(self) -> dict[str, Any]:
-        return {"inputs": self.inputs, "duration_s": float(self.time_s[-1] - self.time_s[0]),
-                "sim_wall_s": self.sim_wall_s,
-                "realtime_factor": float(self.time_s[-1] - self.time_s[0]) / self.sim_wall_s if self.sim_wall_s > 0 else None,
-                "channels": self.metrics}
+        return {
+            "inputs": self.inputs,
+            "duration_s": float(self.time_s[-1] - self.time_s[0]),
+            "sim_wall_s": self.sim_wall_s,
+            "realtime_factor": float(self.time_s[-1] - self.time_s[0]) / self.sim_wall_s
+            if self.sim_wall_s > 0
+            else None,
+            "channels": self.metrics,
+        }
 
 
-def speed_program(t: np.ndarray, measured: dict[str, np.ndarray], source: str, cvt_ratio: float | None,
-                  rear_radius_m: float) -> tuple[np.ndarray, str]:
+def speed_program(
+    t: np.ndarray, measured: dict[str, np.ndarray], source: str, cvt_ratio: float | None, rear_radius_m: float
+) -> tuple[np.ndarray, str]:
     """Forward speed [m/s] from the VBox or the CVT secondary speed (``source``: vbox|cvt|auto)."""
     if source in ("vbox", "auto") and "vbox_speed" in measured:
         return measured["vbox_speed"], "vbox_speed"
@@ -104,12 +131,20 @@ def speed_program(t: np.ndarray, measured: dict[str, np.ndarray], source: str, c
         if cvt_ratio is None:
             raise DataError("speed from the CVT needs 'cvt_reduction_ratio' in the channel map (or --cvt-ratio)")
         return measured["cvt_secondary_speed"] / cvt_ratio * rear_radius_m, "cvt_secondary_speed"
-    raise DataError(f"speed source {source!r}: the bag has neither a usable vbox_speed nor cvt_secondary_speed "
-                    f"channel (sensors/extra has {sorted(k for k in measured if k in GROUPS['extra'])})")
+    raise DataError(
+        f"speed source {source!r}: the bag has neither a usable vbox_speed nor cvt_secondary_speed "
+        f"channel (sensors/extra has {sorted(k for k in measured if k in GROUPS['extra'])})"
+    )
 
 
-def validate_drive(bag: str | Path, params=None, road: str | None = None, speed_source: str = "auto",
-                   cvt_ratio: float | None = None, namespace: str = "") -> ValidationResult:
+def validate_drive(
+    bag: str | Path,
+    params=None,
+    road: str | None = None,
+    speed_source: str = "auto",
+    cvt_ratio: float | None = None,
+    namespace: str = "",
+) -> ValidationResult:
     """Load ``bag`` (see baja_sim.bag.measured), simulate with its inputs, compare.
 
     The road, the CVT ratio and (unless ``params`` is given) the car come from the bag's
@@ -154,9 +189,14 @@ def validate_drive(bag: str | Path, params=None, road: str | None = None, speed_
     length = float(np.trapezoid(v, t)) + 15.0
     if profile is None and road:
         profile = road_from_spec(road, length, seed=info.get("road_seed", 0))
-    scenario = Scenario(name=f"replay:{Path(bag).name}", duration_s=duration,
-                        speed_mps=lambda x: np.interp(x, t, v), rack_m=lambda x: np.interp(x, t, rack),
-                        road=profile, output_rate_hz=1000.0)
+    scenario = Scenario(
+        name=f"replay:{Path(bag).name}",
+        duration_s=duration,
+        speed_mps=lambda x: np.interp(x, t, v),
+        rack_m=lambda x: np.interp(x, t, rack),
+        road=profile,
+        output_rate_hz=1000.0,
+    )
     sens = (run.sensor_params() if run is not None else SensorParams()).replace(sample_rate_hz=1.0 / dt).ideal()
     t0 = _time.perf_counter()
     ts, sim = model_channels(scenario, params, sens, cvt_reduction_ratio=cvt_ratio, model=model)
@@ -167,12 +207,21 @@ def validate_drive(bag: str | Path, params=None, road: str | None = None, speed_
     for n, m in metrics.items():  # finite inputs are checked on load: a non-finite figure is the model's
         bad = [k for k, v in m.items() if isinstance(v, float) and not np.isfinite(v)]
         if bad or not np.all(np.isfinite(simulated[n])):
-            raise DataError(f"{bag}: channel {n}: the simulation gives non-finite values or figures {bad}; "
-                            f"no metrics are reported (check the vehicle parameters and the drive's inputs)")
+            raise DataError(
+                f"{bag}: channel {n}: the simulation gives non-finite values or figures {bad}; "
+                f"no metrics are reported (check the vehicle parameters and the drive's inputs)"
+            )
     made_by = "baja graph run" if run is not None else "baja bag import" if info else "unknown"
-    inputs = {"bag": str(bag), "made_by": made_by,
-              "speed_from": v_name, "steering_from": "steering_rack", "road": road or "flat",
-              "cvt_reduction_ratio": cvt_ratio, "samples": int(t.size), "period_s": dt}
+    inputs = {
+        "bag": str(bag),
+        "made_by": made_by,
+        "speed_from": v_name,
+        "steering_from": "steering_rack",
+        "road": road or "flat",
+        "cvt_reduction_ratio": cvt_ratio,
+        "samples": int(t.size),
+        "period_s": dt,
+    }
     return ValidationResult(t, {n: measured[n] for n in names}, simulated, metrics, inputs, wall)
 
 
@@ -188,9 +237,11 @@ def report_rows(metrics: dict[str, dict[str, Any]]) -> list[str]:
         for n in names:
             if n in metrics:
                 m = metrics[n]
-                rows.append(f"{n:<28} {f(m['peak_diff_pct'], '8.1f'):>8} {f(m['valley_diff_pct'], '9.1f'):>9} "
-                            f"{m['rms_error']:10.3g} {f(m['nrms'], '6.3f'):>6} {f(m['correlation'], '6.3f'):>6} "
-                            f"{f(m['lag_s'], '6.2f'):>6}")
+                rows.append(
+                    f"{n:<28} {f(m['peak_diff_pct'], '8.1f'):>8} {f(m['valley_diff_pct'], '9.1f'):>9} "
+                    f"{m['rms_error']:10.3g} {f(m['nrms'], '6.3f'):>6} {f(m['correlation'], '6.3f'):>6} "
+                    f"{f(m['lag_s'], '6.2f'):>6}"
+                )
     return rows
 
 

@@ -13,8 +13,8 @@ from __future__ import annotations
 import json
 import os
 import shutil
+from collections.abc import Iterable
 from pathlib import Path
-from typing import Iterable
 
 from baja_control.errors import ConfigError
 
@@ -33,12 +33,20 @@ def _marked_entries(work: Path) -> set[str] | None:
         data = json.loads(marker.read_text(encoding="utf-8"))
         return {str(e) for e in data["entries"] if "/" not in str(e) and str(e) not in ("", ".", "..")}
     except (OSError, ValueError, KeyError, TypeError):
-        raise ConfigError(f"work directory '{work}': marker {MARKER} is unreadable; "
-                          "expected a directory created by this tool (remove it yourself)") from None
+        raise ConfigError(
+            f"work directory '{work}': marker {MARKER} is unreadable; "
+            "expected a directory created by this tool (remove it yourself)"
+        ) from None
 
 
-def prepare_work_dir(work: str | Path, entries: Iterable[str], protected: Iterable[str | Path] = (),
-                     force: bool = False, own_default: bool = False, option: str = "--work") -> Path:
+def prepare_work_dir(
+    work: str | Path,
+    entries: Iterable[str],
+    protected: Iterable[str | Path] = (),
+    force: bool = False,
+    own_default: bool = False,
+    option: str = "--work",
+) -> Path:
     """Make ``work`` ready for a tool that writes ``entries`` (top-level names) into it.
 
     ``own_default``: ``work`` is the path the tool derives by itself (e.g. ``.<bag>.replay``),
@@ -50,8 +58,10 @@ def prepare_work_dir(work: str | Path, entries: Iterable[str], protected: Iterab
     for p in protected:
         guarded = Path(p).resolve()
         if _overlaps(path, guarded):
-            raise ConfigError(f"{option}: '{work}' is, contains or lies inside the bag '{p}'; "
-                              "expected a work directory apart from the bag (the bag is never touched)")
+            raise ConfigError(
+                f"{option}: '{work}' is, contains or lies inside the bag '{p}'; "
+                "expected a work directory apart from the bag (the bag is never touched)"
+            )
     if path.exists() and not path.is_dir():
         raise ConfigError(f"{option}: '{work}' exists and is not a directory; expected a new or a work directory")
     if path.is_dir():
@@ -67,14 +77,18 @@ def prepare_work_dir(work: str | Path, entries: Iterable[str], protected: Iterab
                 else:
                     target.unlink()
         elif present and not force:
-            raise ConfigError(f"{option}: '{work}' exists, is not empty and was not created by this tool "
-                              f"(it holds {sorted(present)[:5]}); expected a new directory, or --force to use it "
-                              "(nothing in it is deleted)")
+            raise ConfigError(
+                f"{option}: '{work}' exists, is not empty and was not created by this tool "
+                f"(it holds {sorted(present)[:5]}); expected a new directory, or --force to use it "
+                "(nothing in it is deleted)"
+            )
         elif present:
             clash = sorted(set(entries) & present)
             if clash:
-                raise ConfigError(f"{option}: '{work}' already holds {clash}, which this tool would write; "
-                                  "expected another directory (files the tool did not create are never replaced)")
+                raise ConfigError(
+                    f"{option}: '{work}' already holds {clash}, which this tool would write; "
+                    "expected another directory (files the tool did not create are never replaced)"
+                )
     path.mkdir(parents=True, exist_ok=True)
     (path / MARKER).write_text(json.dumps({"entries": entries}) + "\n", encoding="utf-8")
     return path

@@ -26,8 +26,11 @@ def config_file(name: str) -> Path:
 
 
 def __getattr__(name: str) -> Path:  # the default files, resolved when asked for
-    files = {"DEFAULT_PARAMETERS": "calibration/parameters.yaml", "DEFAULT_TARGETS": "calibration/targets.yaml",
-             "DEFAULT_VEHICLE": "vehicle.yaml"}
+    files = {
+        "DEFAULT_PARAMETERS": "calibration/parameters.yaml",
+        "DEFAULT_TARGETS": "calibration/targets.yaml",
+        "DEFAULT_VEHICLE": "vehicle.yaml",
+    }
     if name in files:
         return config_file(files[name])
     raise AttributeError(name)

@@ -18,8 +18,9 @@ candidate, or None for a candidate the model cannot build (no static position, .
 
 from __future__ import annotations
 
+from collections.abc import Collection, Sequence
 from dataclasses import dataclass, replace
-from typing import Any, Collection, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -30,8 +31,14 @@ EXPERIMENTS = ("ride", "slalom", "static")
 
 #: Ride-summary keys computed by the lean summary (the same functions as ride_summary);
 #: any other ride key makes the evaluation use the full :func:`ride_summary`.
-LEAN_RIDE_KEYS = ("weighted_rms_wb", "weighted_rms_wb_lp20hz", "wheel_rms_lp20hz", "wheel_rms_lp20hz_axle",
-                  "contact_loss_pct", "separation_pct")
+LEAN_RIDE_KEYS = (
+    "weighted_rms_wb",
+    "weighted_rms_wb_lp20hz",
+    "wheel_rms_lp20hz",
+    "wheel_rms_lp20hz_axle",
+    "contact_loss_pct",
+    "separation_pct",
+)
 
 
 @dataclass(frozen=True)
@@ -48,23 +55,28 @@ class ExperimentSettings:
     chunk: int = 8
 
     @classmethod
-    def quick(cls) -> "ExperimentSettings":
+    def quick(cls) -> ExperimentSettings:
         return cls(ride_duration_s=3.0, ride_skip_s=0.5)
 
     def describe(self) -> dict[str, Any]:
-        return {"ride": f"{self.ride_road}, {self.ride_speed_kmh:g} km/h, {self.ride_duration_s:g} s "
-                        f"(first {self.ride_skip_s:g} s skipped), passive baseline, 20 Hz low-pass as measured",
-                "slalom": "5 cones x 7.5 m, path-following driver, "
-                          + (f"{self.slalom_speed_kmh:g} km/h" if self.slalom_speed_kmh else "27 rad/s rear wheels (seed)"),
-                "road": _road_name(self.ride_road),
-                "static": "static equilibrium (MR droop to the rebound stop, total mass)"}
+        return {
+            "ride": f"{self.ride_road}, {self.ride_speed_kmh:g} km/h, {self.ride_duration_s:g} s "
+            f"(first {self.ride_skip_s:g} s skipped), passive baseline, 20 Hz low-pass as measured",
+            "slalom": "5 cones x 7.5 m, path-following driver, "
+            + (f"{self.slalom_speed_kmh:g} km/h" if self.slalom_speed_kmh else "27 rad/s rear wheels (seed)"),
+            "road": _road_name(self.ride_road),
+            "static": "static equilibrium (MR droop to the rebound stop, total mass)",
+        }
 
 
 def _road_name(spec: str) -> str:
     try:
         from baja_sim.road.spec import canonical_road_spec
 
-        return canonical_road_spec(spec) + " (effective road of the base car's mean corner load, the same for every candidate)"
+        return (
+            canonical_road_spec(spec)
+            + " (effective road of the base car's mean corner load, the same for every candidate)"
+        )
     except ImportError:  # pragma: no cover - older road package
         return spec
 
@@ -107,8 +119,13 @@ def fixed_road_scenario(scenario, params: VehicleParams):
     from baja_sim.vehicle.runner import _cam_overrides
 
     m = build_model(params)
-    road = effective_profile(scenario.road, float(m.P[K.P_R0]), float(m.P[K.P_KT]), float(m.static_corner_load_n.mean()),
-                             cam_overrides=_cam_overrides(scenario, params))
+    road = effective_profile(
+        scenario.road,
+        float(m.P[K.P_R0]),
+        float(m.P[K.P_KT]),
+        float(m.static_corner_load_n.mean()),
+        cam_overrides=_cam_overrides(scenario, params),
+    )
     return replace(scenario, road=road, envelope_road=False)
 
 
@@ -120,18 +137,30 @@ def static_summary(params: VehicleParams) -> dict[str, Any]:
     m = build_model(params)
     # MR stroke (extension positive) from rest to full droop (wheel travel 0), with the
     # ratio's travel gradient where the model has one
-    droop = np.array([K.installation(i, 0.0, m.P)[3] for i in range(4)]) if hasattr(K, "installation") \
-        else m.static_travel_m * m.P[K.P_RM:K.P_RM + 4]
-    return {"mr_droop_m": [float(d) for d in droop], "rear_mr_droop_m": float(np.mean(droop[2:])),
-            "front_mr_droop_m": float(np.mean(droop[:2])), "total_mass_kg": float(params.total_mass_kg),
-            "front_static_load_fraction": float(np.sum(m.static_corner_load_n[:2]) / np.sum(m.static_corner_load_n))}
+    droop = (
+        np.array([K.installation(i, 0.0, m.P)[3] for i in range(4)])
+        if hasattr(K, "installation")
+        else m.static_travel_m * m.P[K.P_RM : K.P_RM + 4]
+    )
+    return {
+        "mr_droop_m": [float(d) for d in droop],
+        "rear_mr_droop_m": float(np.mean(droop[2:])),
+        "front_mr_droop_m": float(np.mean(droop[:2])),
+        "total_mass_kg": float(params.total_mass_kg),
+        "front_static_load_fraction": float(np.sum(m.static_corner_load_n[:2]) / np.sum(m.static_corner_load_n)),
+    }
 
 
 class Experiments:
     """Builds the scenarios once; :meth:`evaluate` runs candidates through them."""
 
-    def __init__(self, needed: Collection[str], settings: ExperimentSettings, ride_keys: Sequence[str] = (),
-                 base: VehicleParams | None = None) -> None:
+    def __init__(
+        self,
+        needed: Collection[str],
+        settings: ExperimentSettings,
+        ride_keys: Sequence[str] = (),
+        base: VehicleParams | None = None,
+    ) -> None:
         from baja_sim.maneuvers import ride, slalom
 
         self.needed = tuple(e for e in EXPERIMENTS if e in needed)
@@ -139,8 +168,9 @@ class Experiments:
         self.full_ride = any(k not in LEAN_RIDE_KEYS for k in ride_keys)
         self.scenarios = {}
         if "ride" in self.needed:
-            self.scenarios["ride"] = fixed_road_scenario(ride(s.ride_road, s.ride_speed_kmh, s.ride_duration_s),
-                                                         base or VehicleParams())
+            self.scenarios["ride"] = fixed_road_scenario(
+                ride(s.ride_road, s.ride_speed_kmh, s.ride_duration_s), base or VehicleParams()
+            )
         if "slalom" in self.needed:
             self.scenarios["slalom"] = slalom(s.slalom_speed_kmh)
 
@@ -149,8 +179,10 @@ class Experiments:
             if self.full_ride:
                 from baja_sim.evaluation import ride_summary
 
-                return [ride_summary(t, skip_s=self.settings.ride_skip_s, bump_stop_onset_m=p.spring.bump_stop_onset_m)
-                        for t, p in zip(traces, params)]
+                return [
+                    ride_summary(t, skip_s=self.settings.ride_skip_s, bump_stop_onset_m=p.spring.bump_stop_onset_m)
+                    for t, p in zip(traces, params)
+                ]
             return [lean_ride_summary(t, self.settings.ride_skip_s) for t in traces]
         from baja_sim.evaluation import handling_summary
         from baja_sim.vehicle.model import build_model
@@ -179,7 +211,7 @@ class Experiments:
             sc = self.scenarios[name]
             n = self.settings.chunk
             for j in range(0, len(ok), n):
-                idx = ok[j:j + n]
+                idx = ok[j : j + n]
                 ps = [params_list[i] for i in idx]
                 try:
                     traces = simulate_batch(sc, ps)

@@ -33,8 +33,9 @@ build or run (no static position, non-finite results) scores :data:`PENALTY`.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, Callable, Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -66,7 +67,7 @@ class FitOptions:
     tol: float = 1e-3
 
     @classmethod
-    def quick(cls) -> "FitOptions":
+    def quick(cls) -> FitOptions:
         return cls(popsize=2, maxiter=2, polish_nfev=2, ensemble_members=3)
 
 
@@ -82,8 +83,13 @@ class Evaluation:
 class Problem:
     """Targets x parameter space x experiments; every evaluation is kept in ``history``."""
 
-    def __init__(self, space: ParameterSpace, targets: Sequence[Target], settings: ExperimentSettings,
-                 progress: Callable[[str], None] | None = None) -> None:
+    def __init__(
+        self,
+        space: ParameterSpace,
+        targets: Sequence[Target],
+        settings: ExperimentSettings,
+        progress: Callable[[str], None] | None = None,
+    ) -> None:
         self.space = space
         self.targets = tuple(targets)
         ride_keys = [t.metric_key for t in self.targets if t.experiment == "ride"]
@@ -112,7 +118,8 @@ class Problem:
                     except (KeyError, IndexError, TypeError):
                         raise ConfigError(
                             f"target '{t.name}': metric {t.metric!r} is not in the {t.experiment} summary; "
-                            f"expected one of {sorted(s[t.experiment])}") from None
+                            f"expected one of {sorted(s[t.experiment])}"
+                        ) from None
             feasible = bool(np.all(np.isfinite(model)))
             r = (model - self.value) / self.sigma if feasible else np.full(len(self.targets), PENALTY_RESIDUAL)
             chi2 = float(np.sum(r * r)) if feasible else PENALTY
@@ -140,9 +147,16 @@ class Problem:
         return differential_evolution(
             fun,  # type: ignore[arg-type]
             [(0.0, 1.0)] * n,  # type: ignore[arg-type]
-            popsize=opts.popsize, maxiter=opts.maxiter, tol=opts.tol, seed=opts.seed,
-            init="sobol" if opts.popsize * n >= 4 else "latinhypercube", x0=np.clip(u0, 0, 1), polish=False,
-            vectorized=True, updating="deferred")
+            popsize=opts.popsize,
+            maxiter=opts.maxiter,
+            tol=opts.tol,
+            seed=opts.seed,
+            init="sobol" if opts.popsize * n >= 4 else "latinhypercube",
+            x0=np.clip(u0, 0, 1),
+            polish=False,
+            vectorized=True,
+            updating="deferred",
+        )
 
     def jacobian(self, u: np.ndarray, step: float, central: bool = True) -> tuple[np.ndarray, Evaluation]:
         """d(normalised residual)/d(unit coordinate) at ``u`` (one batch); and the centre evaluation."""
@@ -187,8 +201,15 @@ class Problem:
             cache[np.asarray(u, float).tobytes()] = e0.residuals
             return J
 
-        return least_squares(res, np.clip(u0, 1e-9, 1 - 1e-9), jac=jac, bounds=(0.0, 1.0), method="trf",
-                             max_nfev=opts.polish_nfev, x_scale=1.0)
+        return least_squares(
+            res,
+            np.clip(u0, 1e-9, 1 - 1e-9),
+            jac=jac,
+            bounds=(0.0, 1.0),
+            method="trf",
+            max_nfev=opts.polish_nfev,
+            x_scale=1.0,
+        )
 
 
 @dataclass
@@ -216,7 +237,7 @@ class FitResult:
     def _svd(self):
         _, s, Vt = np.linalg.svd(self.jacobian, full_matrices=True)
         sv = np.zeros(Vt.shape[0])
-        sv[:len(s)] = s
+        sv[: len(s)] = s
         return sv, Vt
 
     def flat_share(self, threshold: float = 1.0) -> np.ndarray:
@@ -233,7 +254,9 @@ class FitResult:
         for k in range(len(sv)):
             if sv[k] < threshold:
                 v = Vt[k] * (1.0 if Vt[k][np.argmax(np.abs(Vt[k]))] > 0 else -1.0)
-                comp = {self.space.names[j]: round(float(v[j]), 3) for j in np.argsort(-np.abs(v)) if abs(v[j]) >= loading}
+                comp = {
+                    self.space.names[j]: round(float(v[j]), 3) for j in np.argsort(-np.abs(v)) if abs(v[j]) >= loading
+                }
                 out.append({"singular_value": float(sv[k]), "combination": comp})
         return out
 
@@ -248,15 +271,29 @@ class FitResult:
         for j, p in enumerate(self.space.parameters):
             span = p.hi - p.lo
             ratio = sd[j] / prior_sd
-            verdict = "undetermined" if ratio >= UNDETERMINED_RATIO else ("weak" if ratio >= WEAK_RATIO else "determined")
+            verdict = (
+                "undetermined" if ratio >= UNDETERMINED_RATIO else ("weak" if ratio >= WEAK_RATIO else "determined")
+            )
             vals = p.lo + ens[:, j] * span
-            rows.append({
-                "key": p.key, "unit": p.unit, "lo": p.lo, "hi": p.hi, "source": p.source,
-                "base": float(p.value(base_u[j])), "identified": float(best[j]),
-                "sd": float(sd[j] * span), "sd_over_prior": float(ratio), "flat_share": float(share[j]),
-                "ensemble_min": float(vals.min()), "ensemble_median": float(np.median(vals)),
-                "ensemble_max": float(vals.max()),
-                "ensemble_range_fraction": float((vals.max() - vals.min()) / span), "verdict": verdict})
+            rows.append(
+                {
+                    "key": p.key,
+                    "unit": p.unit,
+                    "lo": p.lo,
+                    "hi": p.hi,
+                    "source": p.source,
+                    "base": float(p.value(base_u[j])),
+                    "identified": float(best[j]),
+                    "sd": float(sd[j] * span),
+                    "sd_over_prior": float(ratio),
+                    "flat_share": float(share[j]),
+                    "ensemble_min": float(vals.min()),
+                    "ensemble_median": float(np.median(vals)),
+                    "ensemble_max": float(vals.max()),
+                    "ensemble_range_fraction": float((vals.max() - vals.min()) / span),
+                    "verdict": verdict,
+                }
+            )
         return rows
 
     def target_table(self, ev: Evaluation | None = None) -> list[dict[str, Any]]:
@@ -264,20 +301,37 @@ class FitResult:
         ens = np.array([e.model for e in self.ensemble]) if self.ensemble else ev.model[None, :]
         rows = []
         for k, t in enumerate(self.targets):
-            rows.append({
-                "name": t.name, "experiment": t.experiment, "metric": t.metric, "unit": t.unit, "measured": t.value,
-                "sigma": t.sigma, "base_model": float(self.base.model[k]), "model": float(ev.model[k]),
-                "residual": float(ev.model[k] - t.value), "normalised": float(ev.residuals[k]),
-                "ensemble_min": float(np.nanmin(ens[:, k])), "ensemble_max": float(np.nanmax(ens[:, k])),
-                "source": t.source})
+            rows.append(
+                {
+                    "name": t.name,
+                    "experiment": t.experiment,
+                    "metric": t.metric,
+                    "unit": t.unit,
+                    "measured": t.value,
+                    "sigma": t.sigma,
+                    "base_model": float(self.base.model[k]),
+                    "model": float(ev.model[k]),
+                    "residual": float(ev.model[k] - t.value),
+                    "normalised": float(ev.residuals[k]),
+                    "ensemble_min": float(np.nanmin(ens[:, k])),
+                    "ensemble_max": float(np.nanmax(ens[:, k])),
+                    "source": t.source,
+                }
+            )
         return rows
 
     def summary(self) -> dict[str, Any]:
         return {
-            "chi2": self.best.chi2, "chi2_base": self.base.chi2, "n_targets": len(self.targets),
-            "n_parameters": len(self.space), "n_evaluations": self.n_evaluations,
-            "ensemble_size": len(self.ensemble), "ensemble_delta_chi2": self.delta_chi2,
-            "optimiser": self.optimiser, "targets": self.target_table(), "parameters": self.parameter_table(),
+            "chi2": self.best.chi2,
+            "chi2_base": self.base.chi2,
+            "n_targets": len(self.targets),
+            "n_parameters": len(self.space),
+            "n_evaluations": self.n_evaluations,
+            "ensemble_size": len(self.ensemble),
+            "ensemble_delta_chi2": self.delta_chi2,
+            "optimiser": self.optimiser,
+            "targets": self.target_table(),
+            "parameters": self.parameter_table(),
             "flat_directions": self.flat_directions(),
             "undetermined": [r["key"] for r in self.parameter_table() if r["verdict"] == "undetermined"],
             "kept_at_base": list(self.kept_at_base),
@@ -324,8 +378,13 @@ def _keep_at_base(prob: Problem, best: Evaluation, u_base: np.ndarray, und: list
     return ev[n - 1], [prob.space.names[j] for j in order[:n]]
 
 
-def calibrate(space: ParameterSpace, targets: Sequence[Target], settings: ExperimentSettings, opts: FitOptions,
-              progress: Callable[[str], None] | None = None) -> FitResult:
+def calibrate(
+    space: ParameterSpace,
+    targets: Sequence[Target],
+    settings: ExperimentSettings,
+    opts: FitOptions,
+    progress: Callable[[str], None] | None = None,
+) -> FitResult:
     """Run the whole identification (see module doc)."""
     from scipy.stats import chi2 as chi2_dist
 
@@ -351,13 +410,30 @@ def calibrate(space: ParameterSpace, targets: Sequence[Target], settings: Experi
         ensemble.append(best)
     members = _spread_members(ensemble, best, opts.ensemble_members)
     optimiser = {
-        "global": {"method": "scipy.optimize.differential_evolution (vectorised, deferred updating, Sobol init)",
-                   "popsize": opts.popsize, "maxiter": opts.maxiter, "seed": opts.seed, "nit": int(de.nit),
-                   "batches": int(de.nfev), "success": bool(de.success), "message": str(de.message), "chi2": float(de.fun)},
-        "local": {"method": "scipy.optimize.least_squares (trf, bounds = plausible ranges)", "nfev": int(ls.nfev),
-                  "status": int(ls.status), "message": str(ls.message), "chi2": float(2.0 * ls.cost)},
+        "global": {
+            "method": "scipy.optimize.differential_evolution (vectorised, deferred updating, Sobol init)",
+            "popsize": opts.popsize,
+            "maxiter": opts.maxiter,
+            "seed": opts.seed,
+            "nit": int(de.nit),
+            "batches": int(de.nfev),
+            "success": bool(de.success),
+            "message": str(de.message),
+            "chi2": float(de.fun),
+        },
+        "local": {
+            "method": "scipy.optimize.least_squares (trf, bounds = plausible ranges)",
+            "nfev": int(ls.nfev),
+            "status": int(ls.status),
+            "message": str(ls.message),
+            "chi2": float(2.0 * ls.cost),
+        },
         "lowest_chi2_found": float(best_found.chi2),
-        "identified": ("lowest chi^2 found with undetermined parameters back at their base values: " + ", ".join(kept) + " "
-                       f"(chi^2 {best.chi2:.3f} vs {best_found.chi2:.3f})" if kept else "lowest chi^2 found"),
+        "identified": (
+            "lowest chi^2 found with undetermined parameters back at their base values: " + ", ".join(kept) + " "
+            f"(chi^2 {best.chi2:.3f} vs {best_found.chi2:.3f})"
+            if kept
+            else "lowest chi^2 found"
+        ),
     }
     return FitResult(space, tuple(targets), best, base, J, ensemble, members, delta, optimiser, len(prob.history), kept)

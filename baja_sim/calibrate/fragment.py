@@ -78,12 +78,16 @@ def fragment_text(result, command: str) -> str:
     for key, r in rows.items():
         spread = f"good fits {r['ensemble_min']:.4g}..{r['ensemble_max']:.4g}"
         sd = f", 1-sigma {r['sd']:.3g} = {r['sd_over_prior']:.2f} x prior"
-        note = (f"identified {r['identified']:.5g} {r['unit']} in [{r['lo']:g}, {r['hi']:g}] ({r['verdict']}{sd}; {spread})")
+        note = (
+            f"identified {r['identified']:.5g} {r['unit']} in [{r['lo']:g}, {r['hi']:g}] ({r['verdict']}{sd}; {spread})"
+        )
         by_leaf[key] = note
     derived = {p.key for p in space.parameters if p.derived}
     lines = [
-        (f"# Identified by `{command}` against the seed's measured figures (chi^2 {result.best.chi2:.3f} over "
-        f"{len(result.targets)} targets; base {result.base.chi2:.3f})."),
+        (
+            f"# Identified by `{command}` against the seed's measured figures (chi^2 {result.best.chi2:.3f} over "
+            f"{len(result.targets)} targets; base {result.base.chi2:.3f})."
+        ),
         "# Load after config/vehicle.yaml (later files win), or: baja report seed --vehicle THIS_FILE.",
         "# 'undetermined' = the measured figures do not fix the value (it stays a stated assumption).",
     ]
@@ -99,8 +103,11 @@ def fragment_text(result, command: str) -> str:
         for name, v in items:
             leaf_note = by_leaf.get(f"{g}.{name}")
             if leaf_note is None:
-                leaf_note = "follows from: " + ", ".join(sorted(k for k in derived if k.split(".")[0] == g)) if any(
-                    k.split(".")[0] == g for k in derived) else "follows from the fitted keys"
+                leaf_note = (
+                    "follows from: " + ", ".join(sorted(k for k in derived if k.split(".")[0] == g))
+                    if any(k.split(".")[0] == g for k in derived)
+                    else "follows from the fitted keys"
+                )
             lines.append(f"      {name}: {_literal(v)}  # {leaf_note}")
     return "\n".join(lines) + "\n"
 
@@ -120,10 +127,14 @@ def ensemble_document(result, settings_desc: dict, base_config: Path | None) -> 
     sp = result.space
     return {
         "base_config": None if base_config is None else str(base_config),
-        "parameters": [{"key": p.key, "lo": p.lo, "hi": p.hi, "unit": p.unit, "source": p.source} for p in sp.parameters],
+        "parameters": [
+            {"key": p.key, "lo": p.lo, "hi": p.hi, "unit": p.unit, "source": p.source} for p in sp.parameters
+        ],
         "best": {p.key: float(v) for p, v in zip(sp.parameters, result.best_values())},
-        "members": [{"chi2": e.chi2, "values": {p.key: float(v) for p, v in zip(sp.parameters, sp.values(e.u))}}
-                    for e in result.members],
+        "members": [
+            {"chi2": e.chi2, "values": {p.key: float(v) for p, v in zip(sp.parameters, sp.values(e.u))}}
+            for e in result.members
+        ],
         "summary": result.summary(),
         "experiments": settings_desc,
     }

@@ -20,9 +20,10 @@ from __future__ import annotations
 
 import copy
 import math
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable, Mapping, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -83,9 +84,12 @@ def _apply_rear_scale(m: dict, value: float) -> None:
     pd["forces_rear_n"] = [x * value for x in pd["forces_rear_n"]]
 
 
-def gas_column_for_static_point(preload_n: float, exponent: float,
-                                compression_m: float = STATIC_POINT_COMPRESSION_M,
-                                force_n: float = STATIC_POINT_FORCE_N) -> float:
+def gas_column_for_static_point(
+    preload_n: float,
+    exponent: float,
+    compression_m: float = STATIC_POINT_COMPRESSION_M,
+    force_n: float = STATIC_POINT_FORCE_N,
+) -> float:
     """Gas column L0 [m] such that F = preload (L0 / (L0 - x))^n passes through (x, F)."""
     r = force_n / preload_n
     return compression_m / (1.0 - r ** (-1.0 / exponent))
@@ -119,20 +123,35 @@ class Derived:
 #: Derived keys (applied after the plain leaves, in table order).
 DERIVED: dict[str, Derived] = {
     "passive_damper.rebound_ratio": Derived(
-        "1", f"tension / compression force of both passive curves at +-{SHAPE_PIVOT_MPS} m/s "
-             "(their geometric mean kept)", _apply_rebound_ratio, (0.2, 10.0)),
+        "1",
+        f"tension / compression force of both passive curves at +-{SHAPE_PIVOT_MPS} m/s (their geometric mean kept)",
+        _apply_rebound_ratio,
+        (0.2, 10.0),
+    ),
     "passive_damper.digressivity": Derived(
-        "1", f"exponent q: every curve point x (|v| / {SHAPE_PIVOT_MPS} m/s)^q (q < 0 more low-speed "
-             "force, q > 0 more progressive)", _apply_digressivity, (-1.0, 1.0)),
+        "1",
+        f"exponent q: every curve point x (|v| / {SHAPE_PIVOT_MPS} m/s)^q (q < 0 more low-speed "
+        "force, q > 0 more progressive)",
+        _apply_digressivity,
+        (-1.0, 1.0),
+    ),
     "passive_damper.rear_scale": Derived(
-        "1", "rear passive curve / front passive curve", _apply_rear_scale, (0.2, 5.0)),
+        "1", "rear passive curve / front passive curve", _apply_rear_scale, (0.2, 5.0)
+    ),
     "spring.polytropic_exponent": Derived(
-        "1", "gas exponent n; both gas columns re-derived so the rear unit keeps the measured "
-             "1330 N at 0.08 m (seed Ch. 4.2.3.3), their ratio kept", _apply_gas_exponent, (1.0, 1.67)),
+        "1",
+        "gas exponent n; both gas columns re-derived so the rear unit keeps the measured "
+        "1330 N at 0.08 m (seed Ch. 4.2.3.3), their ratio kept",
+        _apply_gas_exponent,
+        (1.0, 1.67),
+    ),
     "spring.front_gas_column_ratio": Derived(
-        "1", "front gas column / rear gas column (the front unit's gas volume is not measured; "
-             "seed Ch. 4.2.3.2: front and rear differ in oil and gas volume)", _apply_front_gas_column_ratio,
-        (0.5, 4.0)),
+        "1",
+        "front gas column / rear gas column (the front unit's gas volume is not measured; "
+        "seed Ch. 4.2.3.2: front and rear differ in oil and gas volume)",
+        _apply_front_gas_column_ratio,
+        (0.5, 4.0),
+    ),
 }
 
 
@@ -177,7 +196,9 @@ def parse_parameters(data: Any, origin: str) -> tuple[FittedParameter, ...]:
             raise ConfigError(f"{where}: lo = {lo!r}, hi = {hi!r}; expected lo < hi")
         source = row["source"]
         if not isinstance(source, str) or not source.strip():
-            raise ConfigError(f"{where}: source {source!r}; expected a non-empty text saying where the range comes from")
+            raise ConfigError(
+                f"{where}: source {source!r}; expected a non-empty text saying where the range comes from"
+            )
         if key in seen:
             raise ConfigError(f"{where}: key given twice; expected each parameter once")
         seen.add(key)
@@ -187,14 +208,20 @@ def parse_parameters(data: Any, origin: str) -> tuple[FittedParameter, ...]:
         elif key in leaves:
             leaf = leaves[key]
             if leaf.type is not float:
-                raise ConfigError(f"{where}: the parameter is a {getattr(leaf.type, '__name__', leaf.type)}; "
-                                  "expected a scalar float parameter")
+                raise ConfigError(
+                    f"{where}: the parameter is a {getattr(leaf.type, '__name__', leaf.type)}; "
+                    "expected a scalar float parameter"
+                )
             hard_lo, hard_hi, unit, derived = leaf.spec.lo, leaf.spec.hi, leaf.spec.unit, False
         else:
-            raise ConfigError(f"{where}: unknown parameter; expected a float leaf of config/vehicle.yaml "
-                              f"(e.g. 'geometry.wheelbase_m') or one of {sorted(DERIVED)}")
+            raise ConfigError(
+                f"{where}: unknown parameter; expected a float leaf of config/vehicle.yaml "
+                f"(e.g. 'geometry.wheelbase_m') or one of {sorted(DERIVED)}"
+            )
         if (hard_lo is not None and lo < hard_lo) or (hard_hi is not None and hi > hard_hi):
-            raise ConfigError(f"{where}: range [{lo}, {hi}] leaves the parameter's limits [{hard_lo}, {hard_hi}] [{unit}]")
+            raise ConfigError(
+                f"{where}: range [{lo}, {hi}] leaves the parameter's limits [{hard_lo}, {hard_hi}] [{unit}]"
+            )
         out.append(FittedParameter(key, lo, hi, unit, source.strip(), derived))
     return tuple(out)
 
@@ -231,11 +258,18 @@ class ParameterSpace:
             elif p.key == "passive_damper.digressivity":
                 out.append(0.0)
             elif p.key == "spring.front_gas_column_ratio":
-                out.append(float(self._base_map["spring"]["gas_column_front_m"]
-                                 / self._base_map["spring"]["gas_column_rear_m"]))
+                out.append(
+                    float(
+                        self._base_map["spring"]["gas_column_front_m"] / self._base_map["spring"]["gas_column_rear_m"]
+                    )
+                )
             elif p.key == "passive_damper.rear_scale":
-                out.append(float(np.interp(SHAPE_PIVOT_MPS, pd["velocities_mps"], pd["forces_rear_n"])
-                                 / np.interp(SHAPE_PIVOT_MPS, pd["velocities_mps"], pd["forces_front_n"])))
+                out.append(
+                    float(
+                        np.interp(SHAPE_PIVOT_MPS, pd["velocities_mps"], pd["forces_rear_n"])
+                        / np.interp(SHAPE_PIVOT_MPS, pd["velocities_mps"], pd["forces_front_n"])
+                    )
+                )
             else:
                 out.append(float(_get(self._base_map, p.key)))
         return np.array(out)

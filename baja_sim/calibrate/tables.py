@@ -5,7 +5,8 @@ names the file, the entry and what was expected (ConfigError, one line)."""
 from __future__ import annotations
 
 import math
-from typing import Any, Iterator, Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
+from typing import Any
 
 from baja_control.errors import ConfigError
 
@@ -25,8 +26,10 @@ def table_entries(data: Any, origin: str, table: str, keys: Sequence[str]) -> It
         extra = sorted(set(row) - set(keys))
         missing = [k for k in keys if k not in row]
         if extra or missing:
-            raise ConfigError(f"{where}: {'unknown key ' + repr(extra[0]) if extra else 'missing key ' + repr(missing[0])}; "
-                              f"expected keys {list(keys)}")
+            raise ConfigError(
+                f"{where}: {'unknown key ' + repr(extra[0]) if extra else 'missing key ' + repr(missing[0])}; "
+                f"expected keys {list(keys)}"
+            )
         yield i, row
 
 

@@ -15,9 +15,10 @@ by (the normalised residual is (model - value) / sigma).
 from __future__ import annotations
 
 import re
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
 
 from baja_control.errors import ConfigError
 from baja_control.params import read_yaml
@@ -76,8 +77,11 @@ def parse_targets(data: Any, origin: str, experiments: tuple[str, ...]) -> tuple
         for k in ("unit", "source"):
             if not isinstance(row[k], str) or not row[k].strip():
                 raise ConfigError(f"{where}: '{k}' = {row[k]!r}; expected a non-empty text")
-        out.append(Target(name, row["experiment"], row["metric"], nums["value"], nums["sigma"], row["unit"],
-                          row["source"].strip()))
+        out.append(
+            Target(
+                name, row["experiment"], row["metric"], nums["value"], nums["sigma"], row["unit"], row["source"].strip()
+            )
+        )
     return tuple(out)
 
 

@@ -14,11 +14,18 @@ def register(sub: Any) -> None:
     cmds = parser.add_subparsers(dest="bag_command", metavar="ACTION", required=True)
     imp = cmds.add_parser("import", help="logger CSV export -> MCAP bag with the sensor topics")
     imp.add_argument("csv", metavar="FILE.csv")
-    imp.add_argument("--channels", required=True, metavar="MAP.yaml",
-                     help="channel map (e.g. config/channels/seed_edaq.yaml)")
+    imp.add_argument(
+        "--channels", required=True, metavar="MAP.yaml", help="channel map (e.g. config/channels/seed_edaq.yaml)"
+    )
     imp.add_argument("--out", required=True, metavar="BAG", help="new bag directory (must not exist)")
-    imp.add_argument("--road", default=None, help=("road of the drive when known (flat | bump | "
-                                                   "belgian_block[:psd|mirror][,tandem_cam|rigid_disc] | iso8608:C)"))
+    imp.add_argument(
+        "--road",
+        default=None,
+        help=(
+            "road of the drive when known (flat | bump | "
+            "belgian_block[:psd|mirror][,tandem_cam|rigid_disc] | iso8608:C)"
+        ),
+    )
     add_json_flag(imp)
     imp.set_defaults(func=import_cmd)
     rec = cmds.add_parser("recover", help="rebuild a bag without footer/metadata from its complete chunks")
@@ -46,8 +53,8 @@ def _progress_bar():
 def import_cmd(args: argparse.Namespace) -> int:
     import signal
 
-    from baja_sim.bag.importer import import_csv
     from baja_control.params.paths import resolve_config
+    from baja_sim.bag.importer import import_csv
 
     def terminate(_sig, _frame):  # SIGTERM cleans up like Ctrl-C: no partial bag is left
         raise KeyboardInterrupt
@@ -74,7 +81,10 @@ def recover_cmd(args: argparse.Namespace) -> int:
     if report["complete"]:
         return 0
     claimed = report["messages_claimed"]
-    print(f"baja bag recover: kept {report['messages']} of {claimed if claimed is not None else 'an unknown number of'} "
-          f"messages; {len(report['bad_chunks'])} damaged chunks, {len(report['damaged_records'])} damaged records, "
-          f"{report['bytes_discarded']} bytes of an unfinished tail discarded", file=sys.stderr)
+    print(
+        f"baja bag recover: kept {report['messages']} of {claimed if claimed is not None else 'an unknown number of'} "
+        f"messages; {len(report['bad_chunks'])} damaged chunks, {len(report['damaged_records'])} damaged records, "
+        f"{report['bytes_discarded']} bytes of an unfinished tail discarded",
+        file=sys.stderr,
+    )
     return 1

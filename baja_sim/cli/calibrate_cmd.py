@@ -15,15 +15,30 @@ from baja_sim.cli.output import add_json_flag, emit
 def register(sub: Any) -> None:
     p = sub.add_parser("calibrate", help="fit the unknown vehicle parameters to the seed's measured figures")
     p.add_argument("--out", required=True, metavar="FILE", help="config fragment to write (refused if it exists)")
-    p.add_argument("--ensemble-out", default=None, metavar="FILE",
-                   help="ensemble file (default: <out stem>.ensemble.json beside --out)")
-    p.add_argument("--parameters", default=None, metavar="FILE", help="fitted-parameter table (default config/calibration/parameters.yaml)")
-    p.add_argument("--targets", default=None, metavar="FILE", help="measured targets (default config/calibration/targets.yaml)")
+    p.add_argument(
+        "--ensemble-out",
+        default=None,
+        metavar="FILE",
+        help="ensemble file (default: <out stem>.ensemble.json beside --out)",
+    )
+    p.add_argument(
+        "--parameters",
+        default=None,
+        metavar="FILE",
+        help="fitted-parameter table (default config/calibration/parameters.yaml)",
+    )
+    p.add_argument(
+        "--targets", default=None, metavar="FILE", help="measured targets (default config/calibration/targets.yaml)"
+    )
     p.add_argument("--config", default=None, metavar="FILE", help="base vehicle file (default config/vehicle.yaml)")
     p.add_argument("--popsize", type=int, default=None, help="differential-evolution population multiplier (default 4)")
     p.add_argument("--maxiter", type=int, default=None, help="differential-evolution generations (default 12)")
-    p.add_argument("--polish-nfev", type=int, default=None,
-                   help="local least-squares evaluations after the global search (default 8)")
+    p.add_argument(
+        "--polish-nfev",
+        type=int,
+        default=None,
+        help="local least-squares evaluations after the global search (default 8)",
+    )
     p.add_argument("--seed", type=int, default=0, help="optimiser seed (results are repeatable)")
     p.add_argument("--ride-duration", type=float, default=None, help="ride run length [s] (default 20; --quick 3)")
     p.add_argument("--quick", action="store_true", help="few evaluations, short runs (tests)")
@@ -43,12 +58,29 @@ def main_calibrate(args: argparse.Namespace) -> int:
             from baja_control.errors import ConfigError
 
             raise ConfigError(f"--{name.replace('_', '-')}: value {v!r}; expected >= 1")
-    summary = run_calibration(args.out, args.parameters, args.targets, args.config, args.ensemble_out, args.force,
-                              args.quick, args.popsize, args.maxiter, args.seed, args.ride_duration,
-                              progress=not args.quiet, polish_nfev=args.polish_nfev)
-    files = [str(config_file(name)) for name in (args.parameters or "calibration/parameters.yaml",
-                                                 args.targets or "calibration/targets.yaml",
-                                                 args.config or "vehicle.yaml")]  # the files it read
+    summary = run_calibration(
+        args.out,
+        args.parameters,
+        args.targets,
+        args.config,
+        args.ensemble_out,
+        args.force,
+        args.quick,
+        args.popsize,
+        args.maxiter,
+        args.seed,
+        args.ride_duration,
+        progress=not args.quiet,
+        polish_nfev=args.polish_nfev,
+    )
+    files = [
+        str(config_file(name))
+        for name in (
+            args.parameters or "calibration/parameters.yaml",
+            args.targets or "calibration/targets.yaml",
+            args.config or "vehicle.yaml",
+        )
+    ]  # the files it read
     if args.json:
         emit({**summary, "config": files}, True)
     else:

@@ -11,13 +11,20 @@ HEADER = ("time_s", "accel_ms2")
 
 
 def register(sub: Any) -> None:
-    parser = sub.add_parser(
-        "comfort", help="ISO 2631-1 / BS 6841 weighted RMS, VDV and crest factor of a CSV record")
+    parser = sub.add_parser("comfort", help="ISO 2631-1 / BS 6841 weighted RMS, VDV and crest factor of a CSV record")
     parser.add_argument("file", metavar="FILE.csv", help="CSV with header 'time_s,accel_ms2' [s, m/s^2]")
-    parser.add_argument("--weighting", default="Wb", choices=("Wb", "Wc", "Wd", "We", "Wf", "Wk"),
-                        help="frequency weighting (default Wb, BS 6841 vertical as in the seed)")
-    parser.add_argument("--method", default="fft", choices=("fft", "iir"),
-                        help="exact analog response via FFT (default) or causal pre-warped IIR")
+    parser.add_argument(
+        "--weighting",
+        default="Wb",
+        choices=("Wb", "Wc", "Wd", "We", "Wf", "Wk"),
+        help="frequency weighting (default Wb, BS 6841 vertical as in the seed)",
+    )
+    parser.add_argument(
+        "--method",
+        default="fft",
+        choices=("fft", "iir"),
+        help="exact analog response via FFT (default) or causal pre-warped IIR",
+    )
     add_json_flag(parser)
     parser.set_defaults(func=run)
 
@@ -44,8 +51,7 @@ def read_record(path: str):
             raise FileFormatError(f"{path}:1: not a CSV file ({exc})") from None
         names = [h.strip() for h in header]
         if names[:2] != list(HEADER) or len(names) != 2:
-            raise FileFormatError(
-                f"{path}:1: header {','.join(names)!r}; expected exactly {','.join(HEADER)!r}")
+            raise FileFormatError(f"{path}:1: header {','.join(names)!r}; expected exactly {','.join(HEADER)!r}")
         t: list[float] = []
         a: list[float] = []
         try:
@@ -80,11 +86,13 @@ def run(args: argparse.Namespace) -> int:
         raise FileFormatError(f"{args.file}: {exc}") from None
     dt = np.diff(t)
     result = summary.as_dict()
-    result.update({
-        "samples": int(t.size),
-        "uniform_time_stamps": bool(np.ptp(dt) <= 1e-6 * np.median(dt)),
-        "method": args.method,
-        "file": args.file,
-    })
+    result.update(
+        {
+            "samples": int(t.size),
+            "uniform_time_stamps": bool(np.ptp(dt) <= 1e-6 * np.median(dt)),
+            "method": args.method,
+            "file": args.file,
+        }
+    )
     emit(result, args.json)
     return 0

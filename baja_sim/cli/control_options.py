@@ -24,19 +24,38 @@ CONTROLS = LAWS
 def add_control_arguments(parser: argparse.ArgumentParser, quarter_car: bool = False) -> None:
     g = parser.add_argument_group("semi-active control")
     choices = FIXED_LAWS if quarter_car else CONTROLS
-    g.add_argument("--control", default=None, choices=choices,
-                   help="control law; default: no controller (the passive car, MR dampers off)")
-    g.add_argument("--gain", type=float, default=None,
-                   help="control gain G [N s/m] (default from config/control.yaml; seed: 1200 ride, 4000/8000 handling)")
+    g.add_argument(
+        "--control",
+        default=None,
+        choices=choices,
+        help="control law; default: no controller (the passive car, MR dampers off)",
+    )
+    g.add_argument(
+        "--gain",
+        type=float,
+        default=None,
+        help="control gain G [N s/m] (default from config/control.yaml; seed: 1200 ride, 4000/8000 handling)",
+    )
     g.add_argument("--bias", type=float, default=None, help="hybrid bias a, 0..1 (eq. 8; 1 = skyhook)")
     if quarter_car:
         return
-    g.add_argument("--damper", default="ideal", choices=DAMPER_MODES,
-                   help="ideal: demanded MR forces delivered; model: Bouc-Wen plant, polynomial inverse (seed Ch. 5.2.3)")
-    g.add_argument("--estimator", default="sensors", choices=ESTIMATORS,
-                   help="controller inputs: true states or the emulated Table 4-2 sensors + estimator")
-    g.add_argument("--control-config", default=None,
-                   help="control parameter file (default: control.yaml of the configuration directory)")
+    g.add_argument(
+        "--damper",
+        default="ideal",
+        choices=DAMPER_MODES,
+        help="ideal: demanded MR forces delivered; model: Bouc-Wen plant, polynomial inverse (seed Ch. 5.2.3)",
+    )
+    g.add_argument(
+        "--estimator",
+        default="sensors",
+        choices=ESTIMATORS,
+        help="controller inputs: true states or the emulated Table 4-2 sensors + estimator",
+    )
+    g.add_argument(
+        "--control-config",
+        default=None,
+        help="control parameter file (default: control.yaml of the configuration directory)",
+    )
 
 
 def choice_from_args(args: argparse.Namespace) -> ControlChoice | None:
@@ -45,8 +64,9 @@ def choice_from_args(args: argparse.Namespace) -> ControlChoice | None:
 
     if getattr(args, "control", None) is None:
         return None
-    return ControlChoice(args.control, args.gain, args.bias, getattr(args, "damper", "ideal"),
-                         getattr(args, "estimator", "sensors"))
+    return ControlChoice(
+        args.control, args.gain, args.bias, getattr(args, "damper", "ideal"), getattr(args, "estimator", "sensors")
+    )
 
 
 def control_path(args: argparse.Namespace):

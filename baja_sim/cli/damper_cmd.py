@@ -25,26 +25,47 @@ def register(subparsers: Any) -> None:
     f.add_argument("--data", required=True, help="development CSV")
     f.add_argument("--test", help="test CSV (evaluated with the fitted model)")
     f.add_argument("--order", type=int, default=None, help="polynomial order (default 7, split 8)")
-    f.add_argument("--split", choices=("acceleration", "displacement"), default="acceleration",
-                   help="selector of polynomial_split (default acceleration)")
-    f.add_argument("--velocity-method", choices=("central", "backward"), default="central",
-                   help="velocity from displacement (default central; the seed used backward)")
-    f.add_argument("--period-tolerance", type=float, default=None, metavar="FRACTION",
-                   help="accepted jitter of a time stamp about the fitted grid as a fraction of the mean period, "
-                        "a period may deviate by twice this (default 0.2: "
-                        "rounded logger stamps pass, a lost sample does not); the fit uses the regular grid "
-                        "fitted to the stamps")
+    f.add_argument(
+        "--split",
+        choices=("acceleration", "displacement"),
+        default="acceleration",
+        help="selector of polynomial_split (default acceleration)",
+    )
+    f.add_argument(
+        "--velocity-method",
+        choices=("central", "backward"),
+        default="central",
+        help="velocity from displacement (default central; the seed used backward)",
+    )
+    f.add_argument(
+        "--period-tolerance",
+        type=float,
+        default=None,
+        metavar="FRACTION",
+        help="accepted jitter of a time stamp about the fitted grid as a fraction of the mean period, "
+        "a period may deviate by twice this (default 0.2: "
+        "rounded logger stamps pass, a lost sample does not); the fit uses the regular grid "
+        "fitted to the stamps",
+    )
     f.add_argument("--seed", type=int, default=0, help="seed of the random starts of the Bouc-Wen search (default 0)")
     add_json_flag(f)
     f.set_defaults(func=_fit)
 
-    i = sub.add_parser("inverse", help="current for a desired force (seed eq. 21, Table 3-14) and the deliverable force")
-    i.add_argument("--model", default="polynomial", choices=("polynomial", "polynomial_plain"),
-                   help="polynomial = Table 3-14 (split by acceleration sign), polynomial_plain = Table 3-12")
+    i = sub.add_parser(
+        "inverse", help="current for a desired force (seed eq. 21, Table 3-14) and the deliverable force"
+    )
+    i.add_argument(
+        "--model",
+        default="polynomial",
+        choices=("polynomial", "polynomial_plain"),
+        help="polynomial = Table 3-14 (split by acceleration sign), polynomial_plain = Table 3-12",
+    )
     i.add_argument("--velocity", type=float, required=True, help="damper velocity [m/s], extension positive")
     i.add_argument("--force", type=float, required=True, help="desired force [N], tension positive")
     i.add_argument("--displacement", type=float, default=0.0, help="stroke [m] for the 0 A Kwok off state")
-    i.add_argument("--acceleration", type=float, default=0.0, help="piston acceleration [m/s^2] (its sign picks the set)")
+    i.add_argument(
+        "--acceleration", type=float, default=0.0, help="piston acceleration [m/s^2] (its sign picks the set)"
+    )
     add_json_flag(i)
     i.set_defaults(func=_inverse)
 
@@ -67,13 +88,17 @@ def _table(args: argparse.Namespace) -> int:
         emit(rows, True)
         return 0
     out = sys.stdout
-    out.write("MR damper models on SYNTHETIC reference-damper data (seed figures: real RD-8041-1)\n"
-              "development 'seed' = the seed's own parameter table evaluated on our synthetic data\n")
+    out.write(
+        "MR damper models on SYNTHETIC reference-damper data (seed figures: real RD-8041-1)\n"
+        "development 'seed' = the seed's own parameter table evaluated on our synthetic data\n"
+    )
     out.write(f"{'model':<30}{'development':<12}{'test':<10}{'RMS [N]':>10}{'NRMS [%]':>10}{'seed NRMS [%]':>15}\n")
     for r in rows:
         seed = "-" if r["seed_nrms_pct"] is None else f"{r['seed_nrms_pct']:.2f}"
-        out.write(f"{r['model']:<30}{r['development_signal']:<12}{r['test_signal']:<10}"
-                  f"{r['rms_n']:>10.2f}{r['nrms_pct']:>10.2f}{seed:>15}\n")
+        out.write(
+            f"{r['model']:<30}{r['development_signal']:<12}{r['test_signal']:<10}"
+            f"{r['rms_n']:>10.2f}{r['nrms_pct']:>10.2f}{seed:>15}\n"
+        )
     return 0
 
 
@@ -83,13 +108,25 @@ def _load(path: str, args: argparse.Namespace):
 
     d = io.read_csv(path)
     tol = PERIOD_TOLERANCE if args.period_tolerance is None else args.period_tolerance
-    return fitting.prepare(d["time_s"], d["displacement_m"], d["current_a"], d["force_n"],
-                           velocity=args.velocity_method, name=path, lines=d["line"], period_tolerance=tol)
+    return fitting.prepare(
+        d["time_s"],
+        d["displacement_m"],
+        d["current_a"],
+        d["force_n"],
+        velocity=args.velocity_method,
+        name=path,
+        lines=d["line"],
+        period_tolerance=tol,
+    )
 
 
 def _time_base(s) -> dict[str, Any]:
-    return {"period_s": s.dt_s, "rate_hz": 1.0 / s.dt_s, "max_stamp_deviation_s": s.max_stamp_deviation_s,
-            "time": "least-squares regular grid through the file's time stamps"}
+    return {
+        "period_s": s.dt_s,
+        "rate_hz": 1.0 / s.dt_s,
+        "max_stamp_deviation_s": s.max_stamp_deviation_s,
+        "time": "least-squares regular grid through the file's time stamps",
+    }
 
 
 def _fit(args: argparse.Namespace) -> int:
@@ -108,8 +145,14 @@ def _fit(args: argparse.Namespace) -> int:
             kw["order"] = args.order or 8
             kw["split"] = args.split
     res = fitting.fit_model(args.model, series, progress=not args.json, **kw)
-    out: dict[str, Any] = {"model": args.model, "parameters": res.parameters, "rms_n": res.rms_n,
-                           "nrms_pct": res.nrms_pct, "optimiser": res.optimiser.to_mapping() if res.optimiser is not None else None, "time_base": time_base}
+    out: dict[str, Any] = {
+        "model": args.model,
+        "parameters": res.parameters,
+        "rms_n": res.rms_n,
+        "nrms_pct": res.nrms_pct,
+        "optimiser": res.optimiser.to_mapping() if res.optimiser is not None else None,
+        "time_base": time_base,
+    }
     if args.test:
         test = _load(args.test, args)
         out["test_time_base"] = _time_base(test)
@@ -137,10 +180,20 @@ def _inverse(args: argparse.Namespace) -> int:
     current, force = cmd(args.force, args.velocity, sel, args.displacement)
     raw = model._sums(args.velocity, sel)
     unclamped = (args.force - float(raw[0])) / float(raw[1]) if float(raw[1]) != 0 else float("nan")
-    emit({"model": args.model, "source": src, "velocity_mps": args.velocity, "force_demand_n": args.force,
-          "current_a": float(current), "deliverable_force_n": float(force),
-          "unclamped_current_a": unclamped, "clamped": bool(abs(unclamped - float(current)) > 1e-12),
-          "off_state": args.force == 0.0}, args.json)
+    emit(
+        {
+            "model": args.model,
+            "source": src,
+            "velocity_mps": args.velocity,
+            "force_demand_n": args.force,
+            "current_a": float(current),
+            "deliverable_force_n": float(force),
+            "unclamped_current_a": unclamped,
+            "clamped": bool(abs(unclamped - float(current)) > 1e-12),
+            "off_state": args.force == 0.0,
+        },
+        args.json,
+    )
     return 0
 
 

@@ -25,21 +25,40 @@ def register(sub: Any) -> None:
     run.add_argument("--estimator", default=None, choices=ESTIMATORS)
     run.add_argument("--c-fac", type=float, default=None, help="passive damping factor [0..1]")
     run.add_argument("--speed-kmh", type=float, default=None)
-    run.add_argument("--road", default=None, help="belgian_block[:psd|mirror][,tandem_cam|rigid_disc] | iso8608:C | bump | flat")
+    run.add_argument(
+        "--road", default=None, help="belgian_block[:psd|mirror][,tandem_cam|rigid_disc] | iso8608:C | bump | flat"
+    )
     run.add_argument("--seed", type=int, default=None)
     run.add_argument("--namespace", default="", help="run the car under this namespace")
     run.add_argument("--params-file", action="append", default=[], help="extra ROS parameter file (repeatable)")
     run.add_argument("--bag", required=True, help="output bag directory (must not exist)")
-    run.add_argument("--standalone", action="store_true",
-                     help="system and damper controller as two processes (default: composed in control_stack)")
-    run.add_argument("--rt-priority", type=int, default=0, metavar="N",
-                     help="run the controllers at SCHED_FIFO priority N (1..98, as on the car; needs the "
-                          "right to: root or CAP_SYS_NICE); default 0: normal scheduling")
-    run.add_argument("--source-rt-priority", type=int, default=0, metavar="M",
-                     help="run the simulator and the sensor emulator (the stand-ins for the car's sensors) at "
-                          "SCHED_FIFO priority M, as on a hardware-in-the-loop rig; default 0: normal scheduling")
-    run.add_argument("--sensor-input", default="daq", choices=("daq", "per_sensor"),
-                     help="daq: one sensors/daq message per sample (default); per_sensor: the four sensor topics")
+    run.add_argument(
+        "--standalone",
+        action="store_true",
+        help="system and damper controller as two processes (default: composed in control_stack)",
+    )
+    run.add_argument(
+        "--rt-priority",
+        type=int,
+        default=0,
+        metavar="N",
+        help="run the controllers at SCHED_FIFO priority N (1..98, as on the car; needs the "
+        "right to: root or CAP_SYS_NICE); default 0: normal scheduling",
+    )
+    run.add_argument(
+        "--source-rt-priority",
+        type=int,
+        default=0,
+        metavar="M",
+        help="run the simulator and the sensor emulator (the stand-ins for the car's sensors) at "
+        "SCHED_FIFO priority M, as on a hardware-in-the-loop rig; default 0: normal scheduling",
+    )
+    run.add_argument(
+        "--sensor-input",
+        default="daq",
+        choices=("daq", "per_sensor"),
+        help="daq: one sensors/daq message per sample (default); per_sensor: the four sensor topics",
+    )
     add_json_flag(run)
     run.set_defaults(func=run_cmd)
 
@@ -49,17 +68,31 @@ def run_cmd(args: argparse.Namespace) -> int:
     from baja_sim.graph.bringup import GraphRun, run_graph
 
     spec = GraphRun(
-        bag=Path(args.bag), scenario=args.scenario, mode=args.mode, duration_s=args.duration,
-        speed_kmh=args.speed_kmh, road=args.road, seed=args.seed, control=args.control, gain_nspm=args.gain,
-        bias=args.bias, damper=args.damper, estimator=args.estimator, c_fac=args.c_fac,
-        namespace=args.namespace, extra_params=tuple(Path(p) for p in args.params_file),
-        composed=not args.standalone, sensor_input=args.sensor_input, rt_priority=args.rt_priority,
+        bag=Path(args.bag),
+        scenario=args.scenario,
+        mode=args.mode,
+        duration_s=args.duration,
+        speed_kmh=args.speed_kmh,
+        road=args.road,
+        seed=args.seed,
+        control=args.control,
+        gain_nspm=args.gain,
+        bias=args.bias,
+        damper=args.damper,
+        estimator=args.estimator,
+        c_fac=args.c_fac,
+        namespace=args.namespace,
+        extra_params=tuple(Path(p) for p in args.params_file),
+        composed=not args.standalone,
+        sensor_input=args.sensor_input,
+        rt_priority=args.rt_priority,
         source_rt_priority=args.source_rt_priority,
     )
     result = run_graph(spec, progress=lambda s: print(f"[graph] {s}", file=sys.stderr))
     summary = summarize(result.bag, args.scenario, args.namespace)
     summary["wall_s"] = result.wall_s
-    summary["run_report"] = {k: result.report.get(k) for k in ("samples", "nominal_commands", "failsafe_commands",
-                                                               "problems")}
+    summary["run_report"] = {
+        k: result.report.get(k) for k in ("samples", "nominal_commands", "failsafe_commands", "problems")
+    }
     emit(summary, args.json)
     return 0

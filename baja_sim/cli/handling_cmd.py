@@ -18,8 +18,12 @@ from baja_sim.cli.ride_cmd import add_vehicle_arguments, control_from_args, run_
 def register(sub: Any) -> None:
     p = sub.add_parser("handling", help="handling manoeuvre of the 12-DOF model")
     p.add_argument("--maneuver", default="single_lane_change", choices=HANDLING_MANEUVERS)
-    p.add_argument("--speed-kmh", type=float, default=None,
-                   help="prescribed speed [km/h] (default 25; slalom: 27 rad/s rear wheels, seed)")
+    p.add_argument(
+        "--speed-kmh",
+        type=float,
+        default=None,
+        help="prescribed speed [km/h] (default 25; slalom: 27 rad/s rear wheels, seed)",
+    )
     add_vehicle_arguments(p)
     add_control_arguments(p)
     add_json_flag(p)

@@ -12,21 +12,44 @@ HEADLINE = ("samples", "max_current_diff_a", "latency_p50_ms", "latency_p99_ms",
 
 
 def register(sub: Any) -> None:
-    p = sub.add_parser("hil", help="hardware-in-the-loop rehearsal: a bag as CAN logger frames -> daq_bridge -> "
-                                   "control_stack -> damper_driver -> a simulated board, checked offline")
+    p = sub.add_parser(
+        "hil",
+        help="hardware-in-the-loop rehearsal: a bag as CAN logger frames -> daq_bridge -> "
+        "control_stack -> damper_driver -> a simulated board, checked offline",
+    )
     p.add_argument("bag", metavar="BAG", help="a bag with sensor samples (baja graph run, baja bag import)")
-    p.add_argument("--stop-after", type=float, default=None, metavar="S",
-                   help="stop the logger frames after S seconds of the drive (the fail-safe must reach the board)")
-    p.add_argument("--tail", type=float, default=0.5, metavar="S",
-                   help="keep the rig running S seconds after the last frame [s]")
-    p.add_argument("--work", default=None, help="work directory (default: .<BAG>.hil beside the bag); an existing "
-                                                "directory not made by a HIL run is refused")
-    p.add_argument("--force", action="store_true", help="use an existing --work directory anyway (nothing in it "
-                                                        "is deleted)")
-    p.add_argument("--startup-timeout", type=float, default=120.0, metavar="S",
-                   help="longest wait for the controllers to start [s]")
-    p.add_argument("--params-file", action="append", default=[],
-                   help="extra ROS parameter file for every process and the offline chain (e.g. other timeouts)")
+    p.add_argument(
+        "--stop-after",
+        type=float,
+        default=None,
+        metavar="S",
+        help="stop the logger frames after S seconds of the drive (the fail-safe must reach the board)",
+    )
+    p.add_argument(
+        "--tail", type=float, default=0.5, metavar="S", help="keep the rig running S seconds after the last frame [s]"
+    )
+    p.add_argument(
+        "--work",
+        default=None,
+        help="work directory (default: .<BAG>.hil beside the bag); an existing "
+        "directory not made by a HIL run is refused",
+    )
+    p.add_argument(
+        "--force", action="store_true", help="use an existing --work directory anyway (nothing in it is deleted)"
+    )
+    p.add_argument(
+        "--startup-timeout",
+        type=float,
+        default=120.0,
+        metavar="S",
+        help="longest wait for the controllers to start [s]",
+    )
+    p.add_argument(
+        "--params-file",
+        action="append",
+        default=[],
+        help="extra ROS parameter file for every process and the offline chain (e.g. other timeouts)",
+    )
     p.add_argument("--namespace", default="")
     add_json_flag(p)
     p.set_defaults(func=run)
@@ -35,13 +58,24 @@ def register(sub: Any) -> None:
 def run(args: argparse.Namespace) -> int:
     from baja_sim.hardware.hil import run_hil
 
-    result = run_hil(args.bag, work=args.work, stop_after_s=args.stop_after, tail_s=args.tail,
-                     startup_timeout_s=args.startup_timeout, namespace=args.namespace, force=args.force,
-                     params_files=tuple(args.params_file))
+    result = run_hil(
+        args.bag,
+        work=args.work,
+        stop_after_s=args.stop_after,
+        tail_s=args.tail,
+        startup_timeout_s=args.startup_timeout,
+        namespace=args.namespace,
+        force=args.force,
+        params_files=tuple(args.params_file),
+    )
     ordered = {k: result[k] for k in HEADLINE}
     ordered.update({k: v for k, v in result.items() if k not in ordered})
     emit(ordered, args.json)
     clean = args.stop_after is None
-    ok = result["samples"] > 0 and result["max_current_diff_a"] is not None and \
-        result["max_current_diff_a"] <= result["current_tolerance_a"] and (not clean or result["failsafe_commands"] == 0)
+    ok = (
+        result["samples"] > 0
+        and result["max_current_diff_a"] is not None
+        and result["max_current_diff_a"] <= result["current_tolerance_a"]
+        and (not clean or result["failsafe_commands"] == 0)
+    )
     return 0 if ok else 1

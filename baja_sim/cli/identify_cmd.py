@@ -30,20 +30,36 @@ def register(subparsers: Any) -> None:
     p.add_argument("--out", metavar="FILE", help="write the config fragment (ROS parameter file) to this new file")
     p.add_argument("--force", action="store_true", help="replace an existing --out file")
     p.add_argument("--plot", metavar="DIR", help="write a PNG of the fit into DIR")
-    p.add_argument("--min-angle-deg", type=float, default=3.0,
-                   help="cg: smallest lift angle used for h (default 3 deg)")
-    p.add_argument("--corner", choices=("front", "rear"),
-                   help="unit: which unit (default: 'corner' metadata of the first file, else rear)")
-    p.add_argument("--precharge-pa", type=float,
-                   help="unit: pre-charge for the P*A check (default: 'precharge_pa' metadata, "
-                        "else config default of the corner)")
-    p.add_argument("--piston-diameter-m", type=float,
-                   help="unit: gas piston diameter (default: 'piston_diameter_m' metadata, else 0.0449)")
-    p.add_argument("--config", metavar="FILE",
-                   help="unit: vehicle parameter file whose spring and passive_damper breakpoints "
-                        "to use (default: the schema defaults, as config/vehicle.yaml)")
-    p.add_argument("--extrapolate-to-mps", type=float, default=2.0,
-                   help="unit: extend the damper curve linearly to this speed, flagged (default 2.0; 0 = off)")
+    p.add_argument(
+        "--min-angle-deg", type=float, default=3.0, help="cg: smallest lift angle used for h (default 3 deg)"
+    )
+    p.add_argument(
+        "--corner",
+        choices=("front", "rear"),
+        help="unit: which unit (default: 'corner' metadata of the first file, else rear)",
+    )
+    p.add_argument(
+        "--precharge-pa",
+        type=float,
+        help="unit: pre-charge for the P*A check (default: 'precharge_pa' metadata, else config default of the corner)",
+    )
+    p.add_argument(
+        "--piston-diameter-m",
+        type=float,
+        help="unit: gas piston diameter (default: 'piston_diameter_m' metadata, else 0.0449)",
+    )
+    p.add_argument(
+        "--config",
+        metavar="FILE",
+        help="unit: vehicle parameter file whose spring and passive_damper breakpoints "
+        "to use (default: the schema defaults, as config/vehicle.yaml)",
+    )
+    p.add_argument(
+        "--extrapolate-to-mps",
+        type=float,
+        default=2.0,
+        help="unit: extend the damper curve linearly to this speed, flagged (default 2.0; 0 = off)",
+    )
     add_json_flag(p)
     p.set_defaults(func=run)
 
@@ -111,8 +127,17 @@ def _run_unit(args: argparse.Namespace, tables: list[Any], vehicle: Any) -> Any:
     spring = vehicle.spring
     default_p = spring.precharge_front_pa if corner == "front" else spring.precharge_rear_pa
     precharge = args.precharge_pa if args.precharge_pa is not None else first.number("precharge_pa", default_p)
-    diameter = (args.piston_diameter_m if args.piston_diameter_m is not None
-                else first.number("piston_diameter_m", spring.piston_diameter_m))
-    return identify_unit(tables, corner, precharge, diameter, args.extrapolate_to_mps,
-                         polytropic_n=getattr(spring, "polytropic_exponent", 1.0),
-                         bump_stop_onset_m=spring.bump_stop_onset_m)
+    diameter = (
+        args.piston_diameter_m
+        if args.piston_diameter_m is not None
+        else first.number("piston_diameter_m", spring.piston_diameter_m)
+    )
+    return identify_unit(
+        tables,
+        corner,
+        precharge,
+        diameter,
+        args.extrapolate_to_mps,
+        polytropic_n=getattr(spring, "polytropic_exponent", 1.0),
+        bump_stop_onset_m=spring.bump_stop_onset_m,
+    )

@@ -15,7 +15,11 @@ from baja_sim.cli.output import add_json_flag, emit
 
 def register(sub: Any) -> None:
     p = sub.add_parser("quarter-car", help="2-DOF quarter car over a road (ISO 8608 C by default)")
-    p.add_argument("--road", default="iso8608:C", help="iso8608:A..H | belgian_block[:psd|mirror] | bump | flat (a contact option is ignored: point follower)")
+    p.add_argument(
+        "--road",
+        default="iso8608:C",
+        help="iso8608:A..H | belgian_block[:psd|mirror] | bump | flat (a contact option is ignored: point follower)",
+    )
     p.add_argument("--speed-ms", type=float, default=20.0, help="speed [m/s]")
     p.add_argument("--ms", type=float, default=250.0, help="sprung mass [kg]")
     p.add_argument("--mu", type=float, default=35.0, help="unsprung mass [kg]")
@@ -35,11 +39,16 @@ def main_quarter_car(args: argparse.Namespace) -> int:
     from baja_sim.cli.control_options import choice_from_args
     from baja_sim.quarter_car import QuarterCarParams
 
-    params = QuarterCarParams(sprung_mass_kg=float(args.ms), unsprung_mass_kg=float(args.mu),
-                              spring_stiffness_npm=float(args.ks), tyre_stiffness_npm=float(args.kt),
-                              damping_nspm=float(args.cs))
-    run = run_quarter_car(QuarterCarSpec(args.road, args.speed_ms, args.duration, args.seed), params,
-                          choice_from_args(args))
+    params = QuarterCarParams(
+        sprung_mass_kg=float(args.ms),
+        unsprung_mass_kg=float(args.mu),
+        spring_stiffness_npm=float(args.ks),
+        tyre_stiffness_npm=float(args.kt),
+        damping_nspm=float(args.cs),
+    )
+    run = run_quarter_car(
+        QuarterCarSpec(args.road, args.speed_ms, args.duration, args.seed), params, choice_from_args(args)
+    )
     summary, res = dict(run.summary), run.result
     if args.plot:
         from pathlib import Path
@@ -52,9 +61,12 @@ def main_quarter_car(args: argparse.Namespace) -> int:
         out = Path(args.plot)
         out.mkdir(parents=True, exist_ok=True)
         fig, ax = plt.subplots(3, 1, figsize=(9, 7), sharex=True)
-        ax[0].plot(res.time_s, res.body_accel_mps2); ax[0].set_ylabel("body a [m/s^2]")
-        ax[1].plot(res.time_s, res.suspension_travel_m); ax[1].set_ylabel("travel [m]")
-        ax[2].plot(res.time_s, res.dynamic_tyre_load_n); ax[2].set_ylabel("dyn. tyre load [N]")
+        ax[0].plot(res.time_s, res.body_accel_mps2)
+        ax[0].set_ylabel("body a [m/s^2]")
+        ax[1].plot(res.time_s, res.suspension_travel_m)
+        ax[1].set_ylabel("travel [m]")
+        ax[2].plot(res.time_s, res.dynamic_tyre_load_n)
+        ax[2].set_ylabel("dyn. tyre load [N]")
         ax[2].set_xlabel("t [s]")
         fig.tight_layout()
         fig.savefig(out / "quarter_car.png", dpi=100)

@@ -15,23 +15,43 @@ def register(sub: Any) -> None:
     p.add_argument("bag", metavar="BAG")
     p.add_argument("--mode", required=True, choices=("controller", "validate"))
     p.add_argument("--plot", default=None, metavar="DIR", help="validate: write overlay plots (PNG) to DIR")
-    p.add_argument("--vehicle", default=None,
-                   help="validate: vehicle parameter file (default: a graph run's own car, else the nominal car)")
-    p.add_argument("--road", default=None,
-                   help="validate: road of the drive (default: the bag's record: import info or graph run; else flat)")
-    p.add_argument("--speed", default="auto", choices=("auto", "vbox", "cvt"),
-                   help="validate: speed input source (auto: VBox if recorded, else CVT; the CVT speed is the "
-                        "model's own input, the rear axle spin, when the ratio is right)")
+    p.add_argument(
+        "--vehicle",
+        default=None,
+        help="validate: vehicle parameter file (default: a graph run's own car, else the nominal car)",
+    )
+    p.add_argument(
+        "--road",
+        default=None,
+        help="validate: road of the drive (default: the bag's record: import info or graph run; else flat)",
+    )
+    p.add_argument(
+        "--speed",
+        default="auto",
+        choices=("auto", "vbox", "cvt"),
+        help="validate: speed input source (auto: VBox if recorded, else CVT; the CVT speed is the "
+        "model's own input, the rear axle spin, when the ratio is right)",
+    )
     p.add_argument("--cvt-ratio", type=float, default=None, help="validate: CVT secondary / axle speed ratio [1]")
     p.add_argument("--params-file", action="append", default=[], help="controller: extra ROS parameter file")
-    p.add_argument("--work", default=None, help="controller: work directory (default: .<BAG>.replay beside the bag); "
-                   "an existing directory not made by a replay is refused")
-    p.add_argument("--force", action="store_true",
-                   help="controller: use an existing --work directory anyway (nothing in it is deleted)")
+    p.add_argument(
+        "--work",
+        default=None,
+        help="controller: work directory (default: .<BAG>.replay beside the bag); "
+        "an existing directory not made by a replay is refused",
+    )
+    p.add_argument(
+        "--force",
+        action="store_true",
+        help="controller: use an existing --work directory anyway (nothing in it is deleted)",
+    )
     p.add_argument("--tolerance-a", type=float, default=1e-6, help="controller: regression tolerance on currents [A]")
     p.add_argument("--tolerance-n", type=float, default=1e-6, help="controller: regression tolerance on forces [N]")
-    p.add_argument("--allow-incomplete", action="store_true",
-                   help="replay without samples the bag lost (they are listed; regression is also given up to the first)")
+    p.add_argument(
+        "--allow-incomplete",
+        action="store_true",
+        help="replay without samples the bag lost (they are listed; regression is also given up to the first)",
+    )
     p.add_argument("--namespace", default="")
     add_json_flag(p)
     p.set_defaults(func=run)
@@ -41,10 +61,16 @@ def run(args: argparse.Namespace) -> int:
     if args.mode == "controller":
         from baja_sim.bag.replay import replay_controller
 
-        result = replay_controller(args.bag, work=args.work, params_files=tuple(Path(f) for f in args.params_file),
-                                   namespace=args.namespace, tolerance_a=args.tolerance_a,
-                                   tolerance_n=args.tolerance_n, allow_incomplete=args.allow_incomplete,
-                                   force=args.force)
+        result = replay_controller(
+            args.bag,
+            work=args.work,
+            params_files=tuple(Path(f) for f in args.params_file),
+            namespace=args.namespace,
+            tolerance_a=args.tolerance_a,
+            tolerance_n=args.tolerance_n,
+            allow_incomplete=args.allow_incomplete,
+            force=args.force,
+        )
         emit(result, args.json)
         reg = result.get("regression")
         return 0 if reg is None or reg["reproduced"] or args.allow_incomplete else 1
@@ -52,13 +78,19 @@ def run(args: argparse.Namespace) -> int:
 
     params, vehicle = None, None
     if args.vehicle:
-        from baja_sim.bag.make_samples import load_vehicle
         from baja_control.params.paths import resolve_config
+        from baja_sim.bag.make_samples import load_vehicle
 
         vehicle = resolve_config(args.vehicle, key="--vehicle")
         params = load_vehicle(vehicle)
-    drive = validate_drive(args.bag, params=params, road=args.road, speed_source=args.speed,
-                           cvt_ratio=args.cvt_ratio, namespace=args.namespace)
+    drive = validate_drive(
+        args.bag,
+        params=params,
+        road=args.road,
+        speed_source=args.speed,
+        cvt_ratio=args.cvt_ratio,
+        namespace=args.namespace,
+    )
     report = drive.report()
     if vehicle is not None:
         report["config"] = [str(vehicle)]

@@ -18,15 +18,31 @@ def register(sub: Any) -> None:
     p.add_argument("--out", required=True, metavar="DIR", help="output directory (report.md, figures/, sweeps/)")
     p.add_argument("--executor", default="local", choices=("local", "dask"), help="where the ride grids run")
     p.add_argument("--duration", type=float, default=20.0, help="ride duration [s] (seed-like default 20 s)")
-    p.add_argument("--vehicle", default=None, metavar="FILE",
-                   help="identified vehicle fragment (baja calibrate --out) over config/vehicle.yaml for every study; "
-                        "adds the validation sections (seed / before / after / ensemble, sensitivities)")
-    p.add_argument("--ensemble", default=None, metavar="FILE",
-                   help="ensemble file of the calibration (default: <vehicle stem>.ensemble.json beside --vehicle)")
-    p.add_argument("--studies", default="full", choices=("full", "quick"),
-                   help="full: every study grid (minutes); quick: only the validation sections (needs --vehicle)")
-    p.add_argument("--validation-duration", type=float, default=20.0,
-                   help="ride duration of the validation grid [s] (default 20, as the full grids)")
+    p.add_argument(
+        "--vehicle",
+        default=None,
+        metavar="FILE",
+        help="identified vehicle fragment (baja calibrate --out) over config/vehicle.yaml for every study; "
+        "adds the validation sections (seed / before / after / ensemble, sensitivities)",
+    )
+    p.add_argument(
+        "--ensemble",
+        default=None,
+        metavar="FILE",
+        help="ensemble file of the calibration (default: <vehicle stem>.ensemble.json beside --vehicle)",
+    )
+    p.add_argument(
+        "--studies",
+        default="full",
+        choices=("full", "quick"),
+        help="full: every study grid (minutes); quick: only the validation sections (needs --vehicle)",
+    )
+    p.add_argument(
+        "--validation-duration",
+        type=float,
+        default=20.0,
+        help="ride duration of the validation grid [s] (default 20, as the full grids)",
+    )
     p.add_argument("--no-sensitivity", action="store_true", help="skip the finite-difference sensitivity table")
     p.add_argument("--quiet", action="store_true", help="no progress bars")
     add_json_flag(p)
@@ -47,10 +63,17 @@ def main_report(args: argparse.Namespace) -> int:
         if f is not None and not Path(f).is_file():
             raise ConfigError(f"--{name}: {f} does not exist; expected a file written by baja calibrate")
     files = [str(f) for f in (vehicle_file(), args.vehicle, control_file()) if f is not None]
-    summary = run_report(Path(args.out), progress=not args.quiet, duration_s=args.duration, executor=args.executor,
-                         vehicle=Path(args.vehicle) if args.vehicle else None,
-                         ensemble=Path(args.ensemble) if args.ensemble else None, studies=args.studies,
-                         validation_duration_s=args.validation_duration, sensitivity=not args.no_sensitivity)
+    summary = run_report(
+        Path(args.out),
+        progress=not args.quiet,
+        duration_s=args.duration,
+        executor=args.executor,
+        vehicle=Path(args.vehicle) if args.vehicle else None,
+        ensemble=Path(args.ensemble) if args.ensemble else None,
+        studies=args.studies,
+        validation_duration_s=args.validation_duration,
+        sensitivity=not args.no_sensitivity,
+    )
     summary["config"] = files
     if not args.json:
         summary = {k: v for k, v in summary.items() if k in ("report", "vehicle", "config", "checks_hold", "checks")}

@@ -15,20 +15,30 @@ from baja_sim.cli.output import add_json_flag, emit
 
 
 def add_vehicle_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--c-fac", type=float, default=None,
-                        help="passive damping factor 0..1 (seed Ch. 5.1; default from config: 1.0)")
-    parser.add_argument("--config", default=None,
-                        help="vehicle parameter file (default: vehicle.yaml of the configuration directory)")
+    parser.add_argument(
+        "--c-fac", type=float, default=None, help="passive damping factor 0..1 (seed Ch. 5.1; default from config: 1.0)"
+    )
+    parser.add_argument(
+        "--config", default=None, help="vehicle parameter file (default: vehicle.yaml of the configuration directory)"
+    )
     parser.add_argument("--plot", default=None, metavar="DIR", help="write PNG plots into DIR")
 
 
 def register(sub: Any) -> None:
     p = sub.add_parser("ride", help="ride comfort run of the 12-DOF model (Belgian block by default)")
-    p.add_argument("--road", default="belgian_block", help=("belgian_block[:psd|mirror][,tandem_cam|rigid_disc] | iso8608:C[,contact] | bump | "
-                                                            "flat (default belgian_block = psd continuation, tandem-cam contact)"))
+    p.add_argument(
+        "--road",
+        default="belgian_block",
+        help=(
+            "belgian_block[:psd|mirror][,tandem_cam|rigid_disc] | iso8608:C[,contact] | bump | "
+            "flat (default belgian_block = psd continuation, tandem-cam contact)"
+        ),
+    )
     p.add_argument("--speed-kmh", type=float, default=25.0, help="prescribed speed [km/h] (seed 23-26)")
     p.add_argument("--duration", type=float, default=20.0, help="simulated time [s]")
-    p.add_argument("--seed", type=int, default=0, help="random road seed (iso8608 synthesis, Belgian block continuation)")
+    p.add_argument(
+        "--seed", type=int, default=0, help="random road seed (iso8608 synthesis, Belgian block continuation)"
+    )
     add_vehicle_arguments(p)
     add_control_arguments(p)
     add_json_flag(p)
@@ -75,10 +85,15 @@ def plot_trace(trace: Any, directory: str, title: str) -> list[str]:
     out.mkdir(parents=True, exist_ok=True)
     t = trace.time_s
     fig, ax = plt.subplots(4, 1, figsize=(9, 10), sharex=True)
-    ax[0].plot(t, trace.accel_body_mps2[:, 2]); ax[0].set_ylabel("body a_z [m/s^2]")
-    ax[1].plot(t, np.degrees(trace.euler_rad[:, :2])); ax[1].set_ylabel("roll, pitch [deg]")
-    ax[2].plot(t, trace.wheel_travel_m); ax[2].set_ylabel("wheel travel [m]")
-    ax[3].plot(t, trace.tyre_vertical_force_n); ax[3].set_ylabel("Fz [N]"); ax[3].set_xlabel("t [s]")
+    ax[0].plot(t, trace.accel_body_mps2[:, 2])
+    ax[0].set_ylabel("body a_z [m/s^2]")
+    ax[1].plot(t, np.degrees(trace.euler_rad[:, :2]))
+    ax[1].set_ylabel("roll, pitch [deg]")
+    ax[2].plot(t, trace.wheel_travel_m)
+    ax[2].set_ylabel("wheel travel [m]")
+    ax[3].plot(t, trace.tyre_vertical_force_n)
+    ax[3].set_ylabel("Fz [N]")
+    ax[3].set_xlabel("t [s]")
     ax[3].legend(["FL", "FR", "RL", "RR"], ncol=4)
     fig.suptitle(title)
     fig.tight_layout()
@@ -86,10 +101,14 @@ def plot_trace(trace: Any, directory: str, title: str) -> list[str]:
     fig.savefig(p1, dpi=100)
     plt.close(fig)
     fig, ax = plt.subplots(1, 2, figsize=(11, 4))
-    ax[0].plot(trace.position_m[:, 0], trace.position_m[:, 1]); ax[0].set_xlabel("X [m]"); ax[0].set_ylabel("Y [m]")
+    ax[0].plot(trace.position_m[:, 0], trace.position_m[:, 1])
+    ax[0].set_xlabel("X [m]")
+    ax[0].set_ylabel("Y [m]")
     ax[0].set_title("path")
-    ax[1].plot(t, np.degrees(trace.angular_velocity_body_radps)); ax[1].set_xlabel("t [s]")
-    ax[1].set_ylabel("rates [deg/s]"); ax[1].legend(["roll", "pitch", "yaw"])
+    ax[1].plot(t, np.degrees(trace.angular_velocity_body_radps))
+    ax[1].set_xlabel("t [s]")
+    ax[1].set_ylabel("rates [deg/s]")
+    ax[1].legend(["roll", "pitch", "yaw"])
     fig.tight_layout()
     p2 = out / "path_rates.png"
     fig.savefig(p2, dpi=100)
@@ -103,5 +122,7 @@ def main_ride(args: argparse.Namespace) -> int:
     spec = RideSpec(args.road, args.speed_kmh, args.duration, args.seed)
     (vehicle, vehicle_path), (control, control_path) = vehicle_from_args(args), control_from_args(args, False)
     result = run_ride(spec, vehicle, control)
-    emit(run_summary(result, [vehicle_path, control_path], args, f"ride {args.road} {args.speed_kmh:g} km/h"), args.json)
+    emit(
+        run_summary(result, [vehicle_path, control_path], args, f"ride {args.road} {args.speed_kmh:g} km/h"), args.json
+    )
     return 0

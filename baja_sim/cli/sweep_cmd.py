@@ -25,24 +25,45 @@ def register(sub: Any) -> None:
     p.add_argument("--test", required=True, choices=SWEEP_TESTS)
     p.add_argument("--control", required=True, choices=SWEEP_LAWS)
     p.add_argument("--gains", required=True, metavar="START:STOP:STEP", help="control gains G [N s/m], STOP inclusive")
-    p.add_argument("--c-fac", required=True, metavar="START:STOP:STEP", help="passive damping factors 0..1, STOP inclusive")
-    p.add_argument("--damper", default="ideal", choices=DAMPER_MODES,
-                   help="ideal forces (seed Ch. 5.2.2) or the Bouc-Wen plant with the polynomial inverse (Ch. 5.2.3)")
-    p.add_argument("--estimator", default="truth", choices=ESTIMATORS,
-                   help="controller inputs (default truth: the seed's ADAMS states)")
+    p.add_argument(
+        "--c-fac", required=True, metavar="START:STOP:STEP", help="passive damping factors 0..1, STOP inclusive"
+    )
+    p.add_argument(
+        "--damper",
+        default="ideal",
+        choices=DAMPER_MODES,
+        help="ideal forces (seed Ch. 5.2.2) or the Bouc-Wen plant with the polynomial inverse (Ch. 5.2.3)",
+    )
+    p.add_argument(
+        "--estimator",
+        default="truth",
+        choices=ESTIMATORS,
+        help="controller inputs (default truth: the seed's ADAMS states)",
+    )
     p.add_argument("--bias", type=float, default=None, help="hybrid bias a (eq. 8; default from config/control.yaml)")
-    p.add_argument("--out", required=True, metavar="DIR",
-                   help="output directory (resumes the same grid; another sweep there is refused)")
-    p.add_argument("--force", action="store_true",
-                   help="replace the sweep.csv / sweep.json of another sweep in --out (nothing else is deleted)")
+    p.add_argument(
+        "--out",
+        required=True,
+        metavar="DIR",
+        help="output directory (resumes the same grid; another sweep there is refused)",
+    )
+    p.add_argument(
+        "--force",
+        action="store_true",
+        help="replace the sweep.csv / sweep.json of another sweep in --out (nothing else is deleted)",
+    )
     p.add_argument("--executor", default="local", choices=("local", "dask"))
     p.add_argument("--scheduler", default=None, help="Dask scheduler address (default: a LocalCluster on 127.0.0.1)")
     p.add_argument("--workers", type=int, default=2, help="processes (local Python path / Dask LocalCluster)")
-    p.add_argument("--batch-size", type=int, default=None, help="points per batch/task (default 16 batched, 1 otherwise)")
+    p.add_argument(
+        "--batch-size", type=int, default=None, help="points per batch/task (default 16 batched, 1 otherwise)"
+    )
     p.add_argument("--road", default="belgian_block", help="ride road (as baja ride)")
     p.add_argument("--speed-kmh", type=float, default=None, help="speed [km/h] (defaults of baja ride / baja handling)")
     p.add_argument("--duration", type=float, default=20.0, help="ride duration [s] (as baja ride)")
-    p.add_argument("--seed", type=int, default=0, help="random road seed (iso8608 synthesis, Belgian block continuation)")
+    p.add_argument(
+        "--seed", type=int, default=0, help="random road seed (iso8608 synthesis, Belgian block continuation)"
+    )
     p.add_argument("--config", default=None, help="vehicle parameter file")
     p.add_argument("--control-config", default=None, help="control parameter file")
     p.add_argument("--no-plots", action="store_true", help="skip the PNG figures")
@@ -55,10 +76,21 @@ def spec_from_args(args: argparse.Namespace):
     from baja_sim.api import SweepSpec
     from baja_sim.studies.grid import parse_range
 
-    return SweepSpec(test=args.test, control=args.control, gains=tuple(parse_range(args.gains, "--gains")),
-                     c_facs=tuple(parse_range(args.c_fac, "--c-fac")), bias=args.bias, damper=args.damper,
-                     estimator=args.estimator, road=args.road, speed_kmh=args.speed_kmh, duration_s=args.duration,
-                     seed=args.seed, config=args.config, control_config=args.control_config)
+    return SweepSpec(
+        test=args.test,
+        control=args.control,
+        gains=tuple(parse_range(args.gains, "--gains")),
+        c_facs=tuple(parse_range(args.c_fac, "--c-fac")),
+        bias=args.bias,
+        damper=args.damper,
+        estimator=args.estimator,
+        road=args.road,
+        speed_kmh=args.speed_kmh,
+        duration_s=args.duration,
+        seed=args.seed,
+        config=args.config,
+        control_config=args.control_config,
+    )
 
 
 def main_sweep(args: argparse.Namespace) -> int:
@@ -71,12 +103,25 @@ def main_sweep(args: argparse.Namespace) -> int:
     spec = spec_from_args(args)
     files = [vehicle_file(spec.config, key="--config"), control_file(spec.control_config, key="--control-config")]
     t0 = time.perf_counter()
-    records = run_sweep(spec, args.out, executor=args.executor, batch_size=args.batch_size, workers=args.workers,
-                        scheduler=args.scheduler, progress=not args.quiet, force=args.force)
+    records = run_sweep(
+        spec,
+        args.out,
+        executor=args.executor,
+        batch_size=args.batch_size,
+        workers=args.workers,
+        scheduler=args.scheduler,
+        progress=not args.quiet,
+        force=args.force,
+    )
     wall = time.perf_counter() - t0
     out = Path(args.out)
-    summary: dict[str, Any] = {"points": len(records), "wall_s": wall, "csv": str(out / "sweep.csv"),
-                               "json": str(out / "sweep.json"), "config": [str(f) for f in files]}
+    summary: dict[str, Any] = {
+        "points": len(records),
+        "wall_s": wall,
+        "csv": str(out / "sweep.csv"),
+        "json": str(out / "sweep.json"),
+        "config": [str(f) for f in files],
+    }
     if spec.test == "ride":
         cf, gs, Z = grid_table(records, "weighted_rms_wb")
         import numpy as np
@@ -87,7 +132,8 @@ def main_sweep(args: argparse.Namespace) -> int:
         from baja_sim.studies.figures import handling_figures, ride_figures
 
         title = f"{spec.test} {spec.control} ({spec.damper} damper)"
-        summary["plots"] = (ride_figures(records, out, title) if spec.test == "ride"
-                            else handling_figures(records, out, out, title))
+        summary["plots"] = (
+            ride_figures(records, out, title) if spec.test == "ride" else handling_figures(records, out, out, title)
+        )
     emit(summary, args.json)
     return 0

@@ -18,11 +18,16 @@ def register(sub: Any) -> None:
     parser = sub.add_parser("tyre", help="Pacejka '89 tyre forces Fx, Fy, Mz at one operating point")
     parser.add_argument("--fz", type=float, required=True, metavar="N", help="vertical load [N]")
     parser.add_argument("--slip-angle-deg", type=float, required=True, metavar="A", help="slip angle [deg]")
-    parser.add_argument("--slip-ratio", type=float, default=0.0, metavar="K",
-                        help="longitudinal slip as a fraction (0.1 = 10 %%) [1]")
+    parser.add_argument(
+        "--slip-ratio", type=float, default=0.0, metavar="K", help="longitudinal slip as a fraction (0.1 = 10 %%) [1]"
+    )
     parser.add_argument("--camber-deg", type=float, default=0.0, metavar="G", help="camber angle [deg]")
-    parser.add_argument("--tir", default=None, metavar="FILE", help="ADAMS PAC89 .tir file "
-                        "(default: config/baja_razr.tir, seed Appendix B)")
+    parser.add_argument(
+        "--tir",
+        default=None,
+        metavar="FILE",
+        help="ADAMS PAC89 .tir file (default: config/baja_razr.tir, seed Appendix B)",
+    )
     mode = parser.add_mutually_exclusive_group()
     mode.add_argument("--pure", action="store_true", help="pure-slip formulas (ignore USE_MODE combined)")
     mode.add_argument("--combined", action="store_true", help="force combined slip")
@@ -47,20 +52,24 @@ def run(args: argparse.Namespace) -> int:
     props = load_tir(args.tir or DEFAULT_TIR_PATH)
     combined = False if args.pure else (True if args.combined else None)
     coeffs = props.coefficient_array(combined=combined, large_slip_guard=args.guard)
-    fx, fy, mz = pac89_forces(coeffs, args.fz, args.slip_ratio, math.radians(args.slip_angle_deg),
-                              math.radians(args.camber_deg))
-    emit({
-        "fx_n": float(fx),
-        "fy_n": float(fy),
-        "mz_nm": float(mz),
-        "fz_n": args.fz,
-        "slip_ratio": args.slip_ratio,
-        "slip_angle_deg": args.slip_angle_deg,
-        "camber_deg": args.camber_deg,
-        "combined_slip": bool(coeffs[43] > 0.5),
-        "large_slip_guard": args.guard,
-        "rolling_resistance_n": -props.rolling_resistance * max(args.fz, 0.0),
-        "tir_file": props.source_file,
-        "convention": CONVENTION,
-    }, args.json)
+    fx, fy, mz = pac89_forces(
+        coeffs, args.fz, args.slip_ratio, math.radians(args.slip_angle_deg), math.radians(args.camber_deg)
+    )
+    emit(
+        {
+            "fx_n": float(fx),
+            "fy_n": float(fy),
+            "mz_nm": float(mz),
+            "fz_n": args.fz,
+            "slip_ratio": args.slip_ratio,
+            "slip_angle_deg": args.slip_angle_deg,
+            "camber_deg": args.camber_deg,
+            "combined_slip": bool(coeffs[43] > 0.5),
+            "large_slip_guard": args.guard,
+            "rolling_resistance_n": -props.rolling_resistance * max(args.fz, 0.0),
+            "tir_file": props.source_file,
+            "convention": CONVENTION,
+        },
+        args.json,
+    )
     return 0

@@ -8,8 +8,20 @@ and damper controller in one process; see :mod:`baja_sim.closed_loop.loop`.
     res.trace, res.mean_current_a, res.saturation_pct, res.mode_switches
 """
 
-from baja_sim.closed_loop.loop import (ClosedLoopController, ClosedLoopResult, ClosedLoopSettings, ControlLog,
-                                       run_closed_loop, run_passive)
+from baja_sim.closed_loop.loop import (
+    ClosedLoopController,
+    ClosedLoopResult,
+    ClosedLoopSettings,
+    ControlLog,
+    run_closed_loop,
+    run_passive,
+)
 
-__all__ = ["ClosedLoopController", "ClosedLoopResult", "ClosedLoopSettings",
-           "ControlLog", "run_closed_loop", "run_passive"]
+__all__ = [
+    "ClosedLoopController",
+    "ClosedLoopResult",
+    "ClosedLoopSettings",
+    "ControlLog",
+    "run_closed_loop",
+    "run_passive",
+]

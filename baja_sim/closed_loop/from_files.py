@@ -14,12 +14,12 @@ from baja_sim.graph.node_params import SensorEmulatorParams
 from baja_sim.sensors import SensorParams
 
 
-def settings_from_files(files: "list[Path]", damper_mode: str, estimator: str) -> ClosedLoopSettings:
+def settings_from_files(files: list[Path], damper_mode: str, estimator: str) -> ClosedLoopSettings:
     """Read the ``/sensor_emulator``, ``/system_controller`` and ``/damper_controller``
     sections as ROS would (later files override earlier ones), so an offline run and a
     graph run configured by those files compute the same thing."""
 
-    def node(cls, name):  # noqa: ANN001, ANN202
+    def node(cls, name):
         try:
             return load_params_files(files, cls, name)
         except ConfigError as exc:
@@ -31,4 +31,6 @@ def settings_from_files(files: "list[Path]", damper_mode: str, estimator: str) -
         control=node(SystemControllerNodeParams, "system_controller").narrow(SystemControllerParams),
         damper=node(DamperControllerNodeParams, "damper_controller").narrow(DamperControllerParams),
         sensors=node(SensorEmulatorParams, "sensor_emulator").narrow(SensorParams),
-        damper_mode=damper_mode, estimator=estimator)
+        damper_mode=damper_mode,
+        estimator=estimator,
+    )

@@ -37,7 +37,6 @@ from baja_sim.state import VehicleTrace
 from baja_sim.vehicle_params import VehicleParams
 
 
-
 @dataclass(frozen=True)
 class ClosedLoopSettings:
     """Which parts run, and their parameters."""
@@ -94,15 +93,17 @@ class ClosedLoopController:
     handled here.
     """
 
-    def __init__(self, settings: ClosedLoopSettings, model, vehicle_params: VehicleParams,
-                 inverse_model: InverseModel) -> None:
+    def __init__(
+        self, settings: ClosedLoopSettings, model, vehicle_params: VehicleParams, inverse_model: InverseModel
+    ) -> None:
         self.settings = settings
         h = vehicle_params.integration.step_s
         ctl_period = settings.control.period_s
         self.substeps = int(round(ctl_period / h))
         if self.substeps < 1 or abs(self.substeps * h - ctl_period) > 1e-9:
             raise ConfigError(
-                f"closed loop: control period {ctl_period} s is not a multiple of the integration step {h} s")
+                f"closed loop: control period {ctl_period} s is not a multiple of the integration step {h} s"
+            )
         self.period_s = h
         self.latency_s = 0.0
         latency = ctl_period if settings.latency_s is None else settings.latency_s
@@ -145,12 +146,25 @@ class ClosedLoopController:
             est = self.estimator.step(sample)
         cmd = self.system.step(est)
         t = float(np.asarray(sample["time_s"]))
-        dcmd = self.damper.step(DamperDemand(t, t, cmd.mr_force_axial_n, est.damper_velocity_mps, est.damper_accel_mps2))
-        self._rows.append((t, dcmd.current_a, cmd.mr_force_axial_n, cmd.demand_vertical_n, dcmd.saturated,
-                           cmd.mode == DecisionMode.HANDLING, est.body_vertical_velocity_mps, est.wheel_vertical_velocity_mps,
-                           est.damper_velocity_mps, np.asarray(sample["body_vertical_velocity_corner_mps"]).copy(),
-                           np.asarray(sample["wheel_vertical_velocity_mps"]).copy(),
-                           np.asarray(sample["damper_velocity_mps"]).copy()))
+        dcmd = self.damper.step(
+            DamperDemand(t, t, cmd.mr_force_axial_n, est.damper_velocity_mps, est.damper_accel_mps2)
+        )
+        self._rows.append(
+            (
+                t,
+                dcmd.current_a,
+                cmd.mr_force_axial_n,
+                cmd.demand_vertical_n,
+                dcmd.saturated,
+                cmd.mode == DecisionMode.HANDLING,
+                est.body_vertical_velocity_mps,
+                est.wheel_vertical_velocity_mps,
+                est.damper_velocity_mps,
+                np.asarray(sample["body_vertical_velocity_corner_mps"]).copy(),
+                np.asarray(sample["wheel_vertical_velocity_mps"]).copy(),
+                np.asarray(sample["damper_velocity_mps"]).copy(),
+            )
+        )
         if self.settings.damper_mode == DamperMode.IDEAL:
             lo, hi = self.force_limits_n
             return np.clip(cmd.mr_force_axial_n, lo, hi)
@@ -161,8 +175,9 @@ class ClosedLoopController:
         return ControlLog(*[np.asarray(c) for c in cols])
 
 
-def run_closed_loop(scenario, vehicle_params: VehicleParams, settings: ClosedLoopSettings,
-                    inverse_model: InverseModel | None = None) -> ClosedLoopResult:
+def run_closed_loop(
+    scenario, vehicle_params: VehicleParams, settings: ClosedLoopSettings, inverse_model: InverseModel | None = None
+) -> ClosedLoopResult:
     """Simulate ``scenario`` with the control chain in the loop."""
     from baja_sim.vehicle import simulate
     from baja_sim.vehicle.model import build_model
@@ -175,9 +190,14 @@ def run_closed_loop(scenario, vehicle_params: VehicleParams, settings: ClosedLoo
     model = build_model(vehicle_params, plant=plant)
     ctl = ClosedLoopController(settings, model, vehicle_params, inverse_model)
     trace = simulate(scenario, vehicle_params, controller=ctl, plant=plant, model=model)
-    return ClosedLoopResult(trace=trace, log=ctl.log(), mean_current_a=ctl.damper.mean_current_a.copy(),
-                            saturation_pct=ctl.damper.saturation_pct.copy(), mode_switches=ctl.system.mode_switches,
-                            watchdog_events=ctl.damper.watchdog.counters.events)
+    return ClosedLoopResult(
+        trace=trace,
+        log=ctl.log(),
+        mean_current_a=ctl.damper.mean_current_a.copy(),
+        saturation_pct=ctl.damper.saturation_pct.copy(),
+        mode_switches=ctl.system.mode_switches,
+        watchdog_events=ctl.damper.watchdog.counters.events,
+    )
 
 
 def run_passive(scenario, vehicle_params: VehicleParams, damper_mode: str = DamperMode.IDEAL.value) -> VehicleTrace:

@@ -125,8 +125,12 @@ def _rows(x: np.ndarray, sel) -> np.ndarray:
     return np.ascontiguousarray(np.asarray(x)[sel].T)
 
 
-def ride_summary(trace: VehicleTrace, skip_s: float = 1.0, bump_stop_onset_m: float = 0.16,
-                 unit_ratio: tuple[float, float, float, float] | None = None) -> dict[str, Any]:
+def ride_summary(
+    trace: VehicleTrace,
+    skip_s: float = 1.0,
+    bump_stop_onset_m: float = 0.16,
+    unit_ratio: tuple[float, float, float, float] | None = None,
+) -> dict[str, Any]:
     fs = _rate(trace)
     sel = _kept(trace.time_s, skip_s)
     col = lambda a, j: np.ascontiguousarray(a[sel, j])  # noqa: E731

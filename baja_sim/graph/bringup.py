@@ -20,9 +20,10 @@ from __future__ import annotations
 import shutil
 import sys
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 import yaml
 
@@ -131,9 +132,16 @@ def _config(run: GraphRun, name: str) -> Path | None:
 
 def overrides(run: GraphRun, vehicle_file: Path) -> dict[str, dict[str, Any]]:
     """The ``ros__parameters`` each node gets from the command line (nested)."""
-    sim: dict[str, Any] = {"scenario": {"maneuver": run.scenario},
-                           "sim": {"mode": run.mode, "plant": PLANT_OF_DAMPER[run.damper]}}
-    for key, value in (("duration_s", run.duration_s), ("speed_kmh", run.speed_kmh), ("road", run.road), ("seed", run.seed)):
+    sim: dict[str, Any] = {
+        "scenario": {"maneuver": run.scenario},
+        "sim": {"mode": run.mode, "plant": PLANT_OF_DAMPER[run.damper]},
+    }
+    for key, value in (
+        ("duration_s", run.duration_s),
+        ("speed_kmh", run.speed_kmh),
+        ("road", run.road),
+        ("seed", run.seed),
+    ):
         if value is not None:
             sim["scenario"][key] = value
     links = {"vehicle_file": str(vehicle_file)}
@@ -145,8 +153,12 @@ def overrides(run: GraphRun, vehicle_file: Path) -> dict[str, dict[str, Any]]:
         control["graph"]["estimator"] = run.estimator
         if run.estimator == "truth":  # the system controller listens to sim/state, not the sensors
             sim["sim"]["required_subscribers"] = [
-                "sim/truth_block:2", "sim/state:2", "sensors/daq:1", "control/force_demand:2",
-                "control/damper_current:2"]
+                "sim/truth_block:2",
+                "sim/state:2",
+                "sensors/daq:1",
+                "control/force_demand:2",
+                "control/damper_current:2",
+            ]
     if run.mode == "lockstep":
         # Lockstep must not lose a sample: the controllers' sensor subscriptions (best effort
         # by default, as for real drivers) are made reliable through the standard overrides.
@@ -155,20 +167,33 @@ def overrides(run: GraphRun, vehicle_file: Path) -> dict[str, dict[str, Any]]:
         # /clock reaches the controllers best effort and may lag the stamps of sim time at the
         # start: a future stamp is judged against a looser bound there.
         control["graph"]["max_future_stamp_s"] = LOCKSTEP_FUTURE_TOLERANCE_S
-        control["qos_overrides"] = {f"{prefix}/{t}": {"subscription": dict(reliable)}
-                                    for t in ("sensors/daq", "sensors/suspension", "sensors/accelerometers",
-                                              "imu/data", "gyro/data")}
+        control["qos_overrides"] = {
+            f"{prefix}/{t}": {"subscription": dict(reliable)}
+            for t in ("sensors/daq", "sensors/suspension", "sensors/accelerometers", "imu/data", "gyro/data")
+        }
     control["graph"]["sensor_input"] = run.sensor_input
     if run.sensor_input == "per_sensor":
         sim["sim"]["required_subscribers"] = [
-            "sim/truth_block:2", "sim/state:1", "sensors/suspension:2", "sensors/accelerometers:2", "imu/data:2",
-            "gyro/data:2", "sensors/extra:1", "control/force_demand:2", "control/damper_current:2"]
+            "sim/truth_block:2",
+            "sim/state:1",
+            "sensors/suspension:2",
+            "sensors/accelerometers:2",
+            "imu/data:2",
+            "gyro/data:2",
+            "sensors/extra:1",
+            "control/force_demand:2",
+            "control/damper_current:2",
+        ]
     return {
         "vehicle_simulator": sim,
         "sensor_emulator": {"graph": dict(links), "output": {"publish": run.sensor_input}},
         "system_controller": control,
-        "damper_controller": {"graph": {**links, **({"max_future_stamp_s": LOCKSTEP_FUTURE_TOLERANCE_S}
-                                                     if run.mode == "lockstep" else {})}},
+        "damper_controller": {
+            "graph": {
+                **links,
+                **({"max_future_stamp_s": LOCKSTEP_FUTURE_TOLERANCE_S} if run.mode == "lockstep" else {}),
+            }
+        },
         "recorder": {"bag_path": str(Path(run.bag).resolve())},
     }
 
@@ -193,8 +218,11 @@ def write_run_files(run: GraphRun, run_dir: Path) -> dict[str, list[Path]]:
     over_file = run_dir / "overrides.yaml"
     body = overrides(run, vehicle_file)
     body["vehicle_simulator"]["sim"]["report_file"] = str((run_dir / SIM_REPORT).resolve())
-    over_file.write_text(yaml.safe_dump(
-        {f"{prefix}/{node}": {"ros__parameters": section} for node, section in body.items()}, sort_keys=False))
+    over_file.write_text(
+        yaml.safe_dump(
+            {f"{prefix}/{node}": {"ros__parameters": section} for node, section in body.items()}, sort_keys=False
+        )
+    )
     common = [p for p in (_config(run, "control.yaml"), _config(run, "sensors.yaml"), _config(run, "graph.yaml")) if p]
     # Copies, so the bag's run/ folder documents every parameter the run used.
     extra = [_copy(Path(f), run_dir, i) for i, f in enumerate([*common, *run.extra_params])]
@@ -219,8 +247,10 @@ def write_param_files(run_dir: Path, files: dict[str, list[Path]], namespace: st
     outside = sorted({str(f) for fs in files.values() for f in fs if Path(f).parent != run_dir})
     if outside:
         raise ConfigError(f"run files {outside} are outside the run folder {run_dir}; expected copies inside it")
-    body = {"namespace": namespace.strip("/"),
-            "nodes": {node: [Path(f).name for f in fs] for node, fs in files.items()}}
+    body = {
+        "namespace": namespace.strip("/"),
+        "nodes": {node: [Path(f).name for f in fs] for node, fs in files.items()},
+    }
     # the run folder is the bringup's own (made afresh for each run), as are the files beside it
     return write_text_atomic(run_dir / PARAM_FILES, yaml.safe_dump(body, sort_keys=False), force=True)
 
@@ -244,8 +274,14 @@ def _namespaced_copy(path: Path, prefix: str, run_dir: Path) -> Path:
     document = read_yaml(path) or {}
     if not isinstance(document, dict):
         raise ConfigError(f"{path}: top level is {type(document).__name__}; expected a mapping of '/<node_name>: ...'")
-    renamed = {(f"{prefix}{k}" if isinstance(k, str) and k.startswith("/") and not k.startswith("/**") and
-                k.count("/") == 1 else k): v for k, v in document.items()}
+    renamed = {
+        (
+            f"{prefix}{k}"
+            if isinstance(k, str) and k.startswith("/") and not k.startswith("/**") and k.count("/") == 1
+            else k
+        ): v
+        for k, v in document.items()
+    }
     out = run_dir / f"ns-{Path(path).name}"
     out.write_text(yaml.safe_dump(renamed, sort_keys=False))
     return out
@@ -257,8 +293,9 @@ SOURCE_PROCESSES = ("vehicle_simulator", "sensor_emulator")
 
 
 def node_command(run: GraphRun, node: str, files: list[Path]) -> list[str]:
-    priority = (run.rt_priority if node in CONTROL_PROCESSES
-                else run.source_rt_priority if node in SOURCE_PROCESSES else 0)
+    priority = (
+        run.rt_priority if node in CONTROL_PROCESSES else run.source_rt_priority if node in SOURCE_PROCESSES else 0
+    )
     prefix = ["chrt", "-f", str(priority)] if priority else []
     cmd = [*prefix, run.python, "-m", NODE_MODULES[node], "--ros-args"]
     if run.namespace.strip("/"):
@@ -270,22 +307,35 @@ def node_command(run: GraphRun, node: str, files: list[Path]) -> list[str]:
     return cmd
 
 
-def activate_managed(managed: tuple[str, ...], python: str = sys.executable, namespace: str = "",
-                     timeout_s: float = 60.0) -> None:
+def activate_managed(
+    managed: tuple[str, ...], python: str = sys.executable, namespace: str = "", timeout_s: float = 60.0
+) -> None:
     """Configure, then activate the managed (lifecycle) nodes ``managed`` with
     ``lifecycle_manager``; BajaError with the manager's one-line reason if one fails (e.g.
     the parameter that failed validation)."""
     import subprocess
 
-    cmd = [python, "-m", LIFECYCLE_MANAGER, *managed, "--timeout", f"{timeout_s:g}", "--ros-args", "--log-level", "warn"]
+    cmd = [
+        python,
+        "-m",
+        LIFECYCLE_MANAGER,
+        *managed,
+        "--timeout",
+        f"{timeout_s:g}",
+        "--ros-args",
+        "--log-level",
+        "warn",
+    ]
     if namespace.strip("/"):
         cmd += ["-r", f"__ns:=/{namespace.strip('/')}"]
     try:
-        done = subprocess.run(cmd, env=ros_env(), capture_output=True, text=True, stdin=subprocess.DEVNULL,
-                              timeout=2.0 * timeout_s + 30.0)
+        done = subprocess.run(
+            cmd, env=ros_env(), capture_output=True, text=True, stdin=subprocess.DEVNULL, timeout=2.0 * timeout_s + 30.0
+        )
     except subprocess.TimeoutExpired as exc:
-        raise BajaError(f"graph: the lifecycle transitions of {list(managed)} did not finish within "
-                        f"{exc.timeout:.0f} s") from None
+        raise BajaError(
+            f"graph: the lifecycle transitions of {list(managed)} did not finish within {exc.timeout:.0f} s"
+        ) from None
     if done.returncode != 0:
         lines = [ln for ln in done.stderr.splitlines() if ln.startswith("error:")] or done.stderr.splitlines()
         reason = lines[-1].removeprefix("error: ") if lines else f"lifecycle_manager exit code {done.returncode}"
@@ -319,8 +369,9 @@ class GraphProcesses:
 
     def start_node(self, node: str, log_name: str | None = None, activate: bool = True):  # -> subprocess.Popen
         """Start one process; its managed nodes are configured and activated unless not ``activate``."""
-        proc = self.group.start(log_name or node, node_command(self.run, node, process_files(self.files, node)),
-                                env=ros_env())
+        proc = self.group.start(
+            log_name or node, node_command(self.run, node, process_files(self.files, node)), env=ros_env()
+        )
         self.procs[node] = proc
         if activate and node in MANAGED_NODES:
             self.activate(MANAGED_NODES[node])
@@ -335,7 +386,7 @@ class GraphProcesses:
         """Start ``nodes`` (default: the run's processes) in order; the managed nodes among them
         are configured and activated before the simulator starts (or after the last node)."""
         managed: list[str] = []
-        for node in (self.run.processes if nodes is None else nodes):
+        for node in self.run.processes if nodes is None else nodes:
             if node == "vehicle_simulator" and managed:
                 self.activate(tuple(managed), progress)
                 managed = []
@@ -358,7 +409,7 @@ class GraphProcesses:
     def close(self) -> None:
         self.group.close()
 
-    def __enter__(self) -> "GraphProcesses":
+    def __enter__(self) -> GraphProcesses:
         return self
 
     def __exit__(self, *exc: object) -> None:
@@ -381,11 +432,14 @@ def run_graph(run: GraphRun, progress: Callable[[str], None] = lambda s: None) -
         while sim.poll() is None and time.monotonic() - t0 < budget:
             for node, proc in graph.procs.items():
                 if node != "vehicle_simulator" and proc.poll() is not None:
-                    raise BajaError(f"graph: node {node} exited early with code {proc.returncode}:\n"
-                                    f"{graph.log(node)[-3000:]}")
+                    raise BajaError(
+                        f"graph: node {node} exited early with code {proc.returncode}:\n{graph.log(node)[-3000:]}"
+                    )
             time.sleep(0.1)
         if sim.poll() is None:
-            raise BajaError(f"graph: the scenario did not finish within {budget:.0f} s:\n{graph.log('vehicle_simulator')[-3000:]}")
+            raise BajaError(
+                f"graph: the scenario did not finish within {budget:.0f} s:\n{graph.log('vehicle_simulator')[-3000:]}"
+            )
         progress("scenario finished; stopping the nodes")
         codes = graph.stop_all()
         sim_log = graph.log("vehicle_simulator")
@@ -405,17 +459,30 @@ def run_graph(run: GraphRun, progress: Callable[[str], None] = lambda s: None) -
     report = check_run(bag, bag / "run", run.mode, run.namespace)
     write_report(bag / "run" / RUN_REPORT, report)
     if report["problems"]:
-        raise BajaError(f"graph: the run is not what it claims ({bag / 'run' / RUN_REPORT}): "
-                        + "; ".join(report["problems"]))
-    kept = {node: [bag / "run" / f.name if f.parent == run_dir else f for f in files]
-            for node, files in graph.files.items()}
-    return GraphResult(bag=bag, wall_s=time.monotonic() - t0, return_codes=codes, simulator_log=sim_log, files=kept,
-                       report=report)
+        raise BajaError(
+            f"graph: the run is not what it claims ({bag / 'run' / RUN_REPORT}): " + "; ".join(report["problems"])
+        )
+    kept = {
+        node: [bag / "run" / f.name if f.parent == run_dir else f for f in files] for node, files in graph.files.items()
+    }
+    return GraphResult(
+        bag=bag, wall_s=time.monotonic() - t0, return_codes=codes, simulator_log=sim_log, files=kept, report=report
+    )
 
 
 #: The recorder subscribes once to each of these topics (its ``required_subscribers`` count).
-RECORDED_SIM_TOPICS = ("sim/truth_block", "sim/state", "sensors/daq", "sensors/suspension", "sensors/accelerometers",
-                       "imu/data", "gyro/data", "sensors/extra", "control/force_demand", "control/damper_current")
+RECORDED_SIM_TOPICS = (
+    "sim/truth_block",
+    "sim/state",
+    "sensors/daq",
+    "sensors/suspension",
+    "sensors/accelerometers",
+    "imu/data",
+    "gyro/data",
+    "sensors/extra",
+    "control/force_demand",
+    "control/damper_current",
+)
 
 
 def required_subscribers(sim_files: list[Path], record: bool, namespace: str = "") -> list[str]:
@@ -425,8 +492,8 @@ def required_subscribers(sim_files: list[Path], record: bool, namespace: str = "
     topic; without a recorder the simulator would wait its whole ``startup_timeout_s`` for a
     subscriber that never comes (and then start anyway). Without it each count is one less,
     and a topic only the recorder takes is not waited for."""
-    from baja_sim.graph.node_params import VehicleSimulatorParams
     from baja_control.params.loader import load_params_files
+    from baja_sim.graph.node_params import VehicleSimulatorParams
 
     files: list[str | Path] = list(sim_files)
     params = load_params_files(files, VehicleSimulatorParams, "vehicle_simulator", namespace.strip("/"))
@@ -439,8 +506,8 @@ def required_subscribers(sim_files: list[Path], record: bool, namespace: str = "
 
 
 def _scenario_duration(sim_files: list[Path], namespace: str = "") -> float:
-    from baja_sim.graph.node_params import VehicleSimulatorParams
     from baja_control.params.loader import load_params_files
+    from baja_sim.graph.node_params import VehicleSimulatorParams
 
     params = load_params_files(sim_files, VehicleSimulatorParams, "vehicle_simulator", namespace.strip("/"))
     from baja_sim.graph.scenario import build_scenario

@@ -50,10 +50,16 @@ class RecordedRun:
     def info(self) -> dict[str, Any]:
         """The same keys as an imported bag's ``import/info.yaml`` where they apply."""
         s = self.simulator.scenario
-        return {"source": "baja graph run", "run_dir": str(self.run_dir), "maneuver": s.maneuver,
-                "road": s.road if s.maneuver == "ride" else ("bump" if s.maneuver == "bump" else "flat"),
-                "road_seed": s.seed, "speed_kmh": s.speed_kmh,
-                "cvt_reduction_ratio": float(self.sensors.cvt_speed.reduction_ratio), "namespace": self.namespace}
+        return {
+            "source": "baja graph run",
+            "run_dir": str(self.run_dir),
+            "maneuver": s.maneuver,
+            "road": s.road if s.maneuver == "ride" else ("bump" if s.maneuver == "bump" else "flat"),
+            "road_seed": s.seed,
+            "speed_kmh": s.speed_kmh,
+            "cvt_reduction_ratio": float(self.sensors.cvt_speed.reduction_ratio),
+            "namespace": self.namespace,
+        }
 
 
 def recorded_run(bag: str | Path) -> RecordedRun | None:

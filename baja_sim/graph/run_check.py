@@ -90,10 +90,20 @@ def check_run(bag: Path, run_dir: Path, mode: str, namespace: str = "") -> dict[
             if got != samples:
                 problems.append(f"{ns}/{rel}: {got} messages for {samples} samples")
         if nominal != samples:
-            problems.append(f"{current_topic}: {nominal} nominal commands for {samples} samples "
-                            f"(fail-safe commands by state: {failsafe})")
-    return {"mode": mode, "samples": samples, "simulator": sim, "recorder": rec, "messages": counts,
-            "nominal_commands": nominal, "failsafe_commands": failsafe, "problems": problems}
+            problems.append(
+                f"{current_topic}: {nominal} nominal commands for {samples} samples "
+                f"(fail-safe commands by state: {failsafe})"
+            )
+    return {
+        "mode": mode,
+        "samples": samples,
+        "simulator": sim,
+        "recorder": rec,
+        "messages": counts,
+        "nominal_commands": nominal,
+        "failsafe_commands": failsafe,
+        "problems": problems,
+    }
 
 
 def write_report(path: Path, report: dict[str, Any]) -> None:

@@ -62,7 +62,7 @@ def logger_values(drive: Any, dbc: DaqDbc, start_ticks: int = DEFAULT_START_TICK
         else:
             extra = next((e for e, f in SPEED_EXTRAS.items() if f == fld), None)
             src = drive.extras.get(extra) if extra is not None else None
-            raw = (np.full((n, 1), math.nan) if src is None else np.asarray(src, dtype=float).reshape(n, 1))
+            raw = np.full((n, 1), math.nan) if src is None else np.asarray(src, dtype=float).reshape(n, 1)
         raw = raw.copy()
         if fld == "imu_euler_rad":
             raw = (raw + math.pi) % (2.0 * math.pi) - math.pi
@@ -89,8 +89,14 @@ class Played:
 class LoggerPlayer:
     """Sends the cycles of ``values`` on ``bus`` in real time, in a thread (see the module doc)."""
 
-    def __init__(self, dbc: DaqDbc, bus: Any, values: LoggerValues, stop_after_cycles: int | None = None,
-                 clock: Callable[[], float] = time.monotonic) -> None:
+    def __init__(
+        self,
+        dbc: DaqDbc,
+        bus: Any,
+        values: LoggerValues,
+        stop_after_cycles: int | None = None,
+        clock: Callable[[], float] = time.monotonic,
+    ) -> None:
         self.dbc = dbc
         self.bus = bus
         self.values = values
@@ -107,8 +113,10 @@ class LoggerPlayer:
         import can
 
         v = self.values
-        return [can.Message(arbitration_id=fid, data=data, is_extended_id=False)
-                for fid, data in self.dbc.encode_cycle(v.cycle(k), int(v.ticks[k]), k % 16)]
+        return [
+            can.Message(arbitration_id=fid, data=data, is_extended_id=False)
+            for fid, data in self.dbc.encode_cycle(v.cycle(k), int(v.ticks[k]), k % 16)
+        ]
 
     def start(self) -> LoggerPlayer:
         self._thread.start()

@@ -76,8 +76,9 @@ def offline_currents(published: list[dict[str, Any]], files: dict[str, list[Path
     sp = _node_params(files["system_controller"], SystemControllerNodeParams, "system_controller")
     dp = _node_params(files["damper_controller"], DamperControllerNodeParams, "damper_controller")
     sp = sp.replace(graph=sp.graph.replace(estimator="sensors"))
-    system_chain = build_chain(load_vehicle(sp.graph.vehicle_file), control=sp.narrow(SystemControllerParams),
-                               estimator="sensors")
+    system_chain = build_chain(
+        load_vehicle(sp.graph.vehicle_file), control=sp.narrow(SystemControllerParams), estimator="sensors"
+    )
     damper = build_chain(load_vehicle(dp.graph.vehicle_file), damper=dp.narrow(DamperControllerParams)).damper
     est_core, system = system_chain.estimator, system_chain.system
     if not isinstance(est_core, StateEstimator):  # build_chain(estimator="sensors") gives one
@@ -88,20 +89,30 @@ def offline_currents(published: list[dict[str, Any]], files: dict[str, list[Path
         stamp = int(row["stamp_ns"])
         t = stamp // 1_000_000_000 + (stamp % 1_000_000_000) * 1e-9  # as convert.to_seconds reads the stamp
         frame = SensorFrame(
-            time_s=t, body_accel_mps2=np.asarray(v["body_accel_mps2"], dtype=float).reshape(3, 3),
+            time_s=t,
+            body_accel_mps2=np.asarray(v["body_accel_mps2"], dtype=float).reshape(3, 3),
             wheel_accel_mps2=np.asarray(v["wheel_accel_mps2"], dtype=float),
-            damper_pot_m=np.asarray(v["damper_pot_m"], dtype=float), rack_pot_m=float(v["rack_pot_m"]),
-            gyro_radps=np.asarray(v["gyro_radps"], dtype=float), imu_euler_rad=np.asarray(v["imu_euler_rad"], dtype=float),
+            damper_pot_m=np.asarray(v["damper_pot_m"], dtype=float),
+            rack_pot_m=float(v["rack_pot_m"]),
+            gyro_radps=np.asarray(v["gyro_radps"], dtype=float),
+            imu_euler_rad=np.asarray(v["imu_euler_rad"], dtype=float),
             imu_rate_radps=np.asarray(v["imu_rate_radps"], dtype=float),
-            imu_accel_mps2=np.asarray(v["imu_accel_mps2"], dtype=float))
+            imu_accel_mps2=np.asarray(v["imu_accel_mps2"], dtype=float),
+        )
         if frame_problem(frame, sp.graph.limits) is not None:
             continue
         est = est_core.step(frame)
         cmd = system.step(est)
         accel = getattr(est, "damper_accel_mps2", None)
-        dcmd = damper.step(DamperDemand(t, t, np.asarray(cmd.mr_force_axial_n, dtype=float),
-                                        np.asarray(est.damper_velocity_mps, dtype=float),
-                                        np.zeros(4) if accel is None else np.asarray(accel, dtype=float)))
+        dcmd = damper.step(
+            DamperDemand(
+                t,
+                t,
+                np.asarray(cmd.mr_force_axial_n, dtype=float),
+                np.asarray(est.damper_velocity_mps, dtype=float),
+                np.zeros(4) if accel is None else np.asarray(accel, dtype=float),
+            )
+        )
         out[stamp] = np.asarray(dcmd.current_a, dtype=float)
     return out
 
@@ -161,30 +172,46 @@ def evaluate(record: dict[str, Any], files: dict[str, list[Path]], damper_dbc: A
         "failsafe_commands": sum(during.values()),
         "failsafe_commands_by_source": during,
         "current_tolerance_a": current_tolerance_a(damper_dbc),
-        "cycles_played": record["cycles_played"], "samples_in_drive": record["samples_in_drive"],
-        "samples_published": len(record["published"]), "samples_expected": len(expected),
+        "cycles_played": record["cycles_played"],
+        "samples_in_drive": record["samples_in_drive"],
+        "samples_published": len(record["published"]),
+        "samples_expected": len(expected),
         "samples_unanswered": len([s for s in expected if s not in answered]),
         "latency_max_ms": max(latencies) * 1e3 if latencies else None,
         "failsafe_after_stop_ms": (after_stop[0][0] - t_stop) * 1e3 if after_stop and t_stop is not None else None,
         "failsafe_after_last_stamp_ms": (
             (after_stop[0][0] - (last_stamp - record["clock_offset_ns"]) * 1e-9) * 1e3
-            if after_stop and last_stamp is not None and "clock_offset_ns" in record else None),
+            if after_stop and last_stamp is not None and "clock_offset_ns" in record
+            else None
+        ),
         "failsafe_current_a": list(after_stop[0][1]) if after_stop else None,
         "failsafe_frames_after_stop": len(after_stop),
         "cpu_ms_per_period": {"rig": rig_ms, "control_stack": stack_ms, "period_ms": period_ms},
-        "cpu_percent_of_a_core": {"rig": None if rig_ms is None else 100.0 * rig_ms / period_ms,
-                                  "control_stack": None if stack_ms is None else 100.0 * stack_ms / period_ms},
+        "cpu_percent_of_a_core": {
+            "rig": None if rig_ms is None else 100.0 * rig_ms / period_ms,
+            "control_stack": None if stack_ms is None else 100.0 * stack_ms / period_ms,
+        },
         "play_wall_s": wall,
-        "bridge_counters": record["bridge"], "driver_counters": record["driver"], "board": record["board"],
+        "bridge_counters": record["bridge"],
+        "driver_counters": record["driver"],
+        "board": record["board"],
         "driver_transitions": record.get("driver_transitions", []),
         "saturated_values": record["saturated_values"],
     }
     return out
 
 
-def run_hil(bag: str | Path, work: str | Path | None = None, stop_after_s: float | None = None, tail_s: float = 0.5,
-            startup_timeout_s: float = 120.0, namespace: str = "", force: bool = False,
-            params_files: tuple[str | Path, ...] = (), python: str = sys.executable) -> dict[str, Any]:
+def run_hil(
+    bag: str | Path,
+    work: str | Path | None = None,
+    stop_after_s: float | None = None,
+    tail_s: float = 0.5,
+    startup_timeout_s: float = 120.0,
+    namespace: str = "",
+    force: bool = False,
+    params_files: tuple[str | Path, ...] = (),
+    python: str = sys.executable,
+) -> dict[str, Any]:
     """Play ``bag`` through the car's CAN nodes and controllers; the figures (see the module
     doc). ``work`` (default ``.<bag>.hil`` beside the bag) holds the run files, the logs and
     the rig's record; only what an earlier HIL run wrote there is cleared. ``params_files``
@@ -202,8 +229,13 @@ def run_hil(bag: str | Path, work: str | Path | None = None, stop_after_s: float
     drive = load_measured(bag, namespace)  # a one-line error for a bag that cannot be played, before anything starts
     if stop_after_s is not None and not (0.0 < stop_after_s):
         raise DataError(f"--stop-after: value {stop_after_s!r} s; expected > 0")
-    work = prepare_work_dir(work if work is not None else bag.parent / f".{bag.name}.hil", WORK_ENTRIES,
-                            protected=[bag], force=force, own_default=work is None)
+    work = prepare_work_dir(
+        work if work is not None else bag.parent / f".{bag.name}.hil",
+        WORK_ENTRIES,
+        protected=[bag],
+        force=force,
+        own_default=work is None,
+    )
     extra = tuple(Path(p).resolve() for p in params_files)
     for p in extra:
         if not p.is_file():
@@ -211,18 +243,33 @@ def run_hil(bag: str | Path, work: str | Path | None = None, stop_after_s: float
     files = _param_files(bag, work, extra)
     tag = uuid.uuid4().hex[:8]
     hil_params = work / "hil_params.yaml"
-    hil_params.write_text(yaml.safe_dump({
-        "/**/daq_bridge": {"ros__parameters": {"bus": {"interface": "virtual", "channel": f"hil-logger-{tag}"}}},
-        "/**/damper_driver": {"ros__parameters": {"bus": {"interface": "virtual", "channel": f"hil-board-{tag}"}}},
-    }, sort_keys=False))
+    hil_params.write_text(
+        yaml.safe_dump(
+            {
+                "/**/daq_bridge": {
+                    "ros__parameters": {"bus": {"interface": "virtual", "channel": f"hil-logger-{tag}"}}
+                },
+                "/**/damper_driver": {
+                    "ros__parameters": {"bus": {"interface": "virtual", "channel": f"hil-board-{tag}"}}
+                },
+            },
+            sort_keys=False,
+        )
+    )
     ns_args = ["-r", f"__ns:=/{namespace.strip('/')}"] if namespace.strip("/") else []
     stack_cmd = [python, "-m", NODE_MODULES["control_stack"], "--ros-args", *ns_args]
     for f in process_files(files, "control_stack"):
         stack_cmd += ["--params-file", str(f)]
     daq = f"/{namespace.strip('/')}/sensors/daq" if namespace.strip("/") else "/sensors/daq"
     # the car's input (sensors/daq) from the sensor estimator; reliable, so the comparison sees every sample
-    stack_cmd += ["-p", "graph.sensor_input:=daq", "-p", "graph.estimator:=sensors",
-                  "-p", f"qos_overrides.{daq}.subscription.reliability:=reliable"]
+    stack_cmd += [
+        "-p",
+        "graph.sensor_input:=daq",
+        "-p",
+        "graph.estimator:=sensors",
+        "-p",
+        f"qos_overrides.{daq}.subscription.reliability:=reliable",
+    ]
     record_path = work / "record.json"
     group = ProcessGroup(work / "logs")
     t0 = time.monotonic()
@@ -230,21 +277,43 @@ def run_hil(bag: str | Path, work: str | Path | None = None, stop_after_s: float
         stack = group.start("control_stack", stack_cmd, env=ros_env())
         # the managed damper controller: configured and activated as on the car, before any frame
         activate_managed(("damper_controller",), python=python, namespace=namespace, timeout_s=startup_timeout_s)
-        rig_cmd = [python, "-m", "baja_sim.hardware.hil_rig", "--bag", str(bag), "--out", str(record_path),
-                   "--namespace", namespace, "--tail-s", str(tail_s), "--start-timeout-s", str(startup_timeout_s),
-                   "--watch-pid", str(stack.pid)]
+        rig_cmd = [
+            python,
+            "-m",
+            "baja_sim.hardware.hil_rig",
+            "--bag",
+            str(bag),
+            "--out",
+            str(record_path),
+            "--namespace",
+            namespace,
+            "--tail-s",
+            str(tail_s),
+            "--start-timeout-s",
+            str(startup_timeout_s),
+            "--watch-pid",
+            str(stack.pid),
+        ]
         if stop_after_s is not None:
             rig_cmd += ["--stop-after-s", str(stop_after_s)]
-        rig_cmd += ["--ros-args", *ns_args, "--params-file", str(resolve_config("can.yaml")),
-                    "--params-file", str(hil_params)]
+        rig_cmd += [
+            "--ros-args",
+            *ns_args,
+            "--params-file",
+            str(resolve_config("can.yaml")),
+            "--params-file",
+            str(hil_params),
+        ]
         for p in extra:
             rig_cmd += ["--params-file", str(p)]
         rig = group.start("hil_rig", rig_cmd, env=ros_env())
         budget = startup_timeout_s + float(drive.time_s[-1] - drive.time_s[0]) + tail_s + 30.0
         while rig.poll() is None and time.monotonic() - t0 < budget:
             if stack.poll() is not None:
-                raise BajaError(f"hil: control_stack exited early (code {stack.returncode}): "
-                                f"{_last_line(group.log('control_stack'))}")
+                raise BajaError(
+                    f"hil: control_stack exited early (code {stack.returncode}): "
+                    f"{_last_line(group.log('control_stack'))}"
+                )
             time.sleep(0.1)
         if rig.poll() is None:
             raise BajaError(f"hil: the rig did not finish within {budget:.0f} s: {_last_line(group.log('hil_rig'))}")
@@ -252,15 +321,24 @@ def run_hil(bag: str | Path, work: str | Path | None = None, stop_after_s: float
     finally:
         group.close()
     if rig.returncode != 0 or not record_path.is_file():
-        raise BajaError(f"hil: the rig failed (code {rig.returncode}): {_last_line(group.log('hil_rig'))} "
-                        f"(log: {work / 'logs' / 'hil_rig.log'})")
+        raise BajaError(
+            f"hil: the rig failed (code {rig.returncode}): {_last_line(group.log('hil_rig'))} "
+            f"(log: {work / 'logs' / 'hil_rig.log'})"
+        )
     record = json.loads(record_path.read_text())
     if not record.get("ok"):
         raise BajaError(f"hil: {_last_line(group.log('hil_rig'))} (log: {work / 'logs' / 'hil_rig.log'})")
     result = evaluate(record, files, DamperDbc(resolve_config("can/damper_driver.dbc")))
-    result.update({"bag": str(bag), "work": str(work), "wall_s": time.monotonic() - t0,
-                   "control_stack_cpu_total_s": stack_cpu, "stop_after_s": stop_after_s,
-                   "parameter_files": [str(f) for f in process_files(files, "control_stack")]})
+    result.update(
+        {
+            "bag": str(bag),
+            "work": str(work),
+            "wall_s": time.monotonic() - t0,
+            "control_stack_cpu_total_s": stack_cpu,
+            "stop_after_s": stop_after_s,
+            "parameter_files": [str(f) for f in process_files(files, "control_stack")],
+        }
+    )
     return result
 
 

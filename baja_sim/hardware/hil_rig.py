@@ -39,8 +39,8 @@ from typing import Any
 
 from rclpy.node import Node
 
-from baja_control.errors import BajaError
 from baja_control.atomic import write_text_atomic
+from baja_control.errors import BajaError
 from baja_control.nodes.damper_driver import DamperDriverNode
 from baja_control.nodes.daq_bridge import DaqBridgeNode
 
@@ -54,7 +54,7 @@ def cpu_seconds(pid: int) -> float | None:
         text = Path(f"/proc/{pid}/stat").read_text()
     except OSError:
         return None
-    fields = text[text.rindex(")") + 2:].split()
+    fields = text[text.rindex(")") + 2 :].split()
     return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
@@ -156,15 +156,23 @@ class HilRigNode(Node):
         self._t_ready: float | None = None
         self._cpu: dict[str, Any] = {}
         self.create_timer(CHECK_PERIOD_S, self._check)
-        self.get_logger().info(f"rig: {len(self.values)} samples of {args.bag}; logger on virtual/"
-                               f"{bridge.params.bus.channel}, board on virtual/{driver.params.bus.channel}")
+        self.get_logger().info(
+            f"rig: {len(self.values)} samples of {args.bag}; logger on virtual/"
+            f"{bridge.params.bus.channel}, board on virtual/{driver.params.bus.channel}"
+        )
 
     def on_sample(self, msg: Any, sample: Any) -> None:
         """The bridge published ``msg`` (from its reader thread)."""
-        self.published.append({
-            "t": time.monotonic(), "ticks": int(sample.logger_ticks), "counter": int(sample.counter),
-            "stamp_ns": int(sample.stamp_ns), "channel_status": int(msg.channel_status),
-            "values": {k: (v.tolist() if hasattr(v, "tolist") else float(v)) for k, v in sample.values.items()}})
+        self.published.append(
+            {
+                "t": time.monotonic(),
+                "ticks": int(sample.logger_ticks),
+                "counter": int(sample.counter),
+                "stamp_ns": int(sample.stamp_ns),
+                "channel_status": int(msg.channel_status),
+                "values": {k: (v.tolist() if hasattr(v, "tolist") else float(v)) for k, v in sample.values.items()},
+            }
+        )
 
     def _cpu_now(self) -> dict[str, float | None]:
         out: dict[str, float | None] = {"rig_s": cpu_seconds(os.getpid()), "wall_s": time.monotonic()}
@@ -184,8 +192,10 @@ class HilRigNode(Node):
                 self.phase = "playing"
                 self.get_logger().info("rig: controllers matched, playing")
             elif now - self._t_start > self.args.start_timeout_s:
-                self.get_logger().error(f"rig: no controllers on {self.daq_topic} / {self.current_topic} within "
-                                        f"{self.args.start_timeout_s} s")
+                self.get_logger().error(
+                    f"rig: no controllers on {self.daq_topic} / {self.current_topic} within "
+                    f"{self.args.start_timeout_s} s"
+                )
                 self.phase = "failed"
                 self._finish()
         elif self.phase == "playing" and self.player.done.is_set():
@@ -204,16 +214,28 @@ class HilRigNode(Node):
         with self.board_thread.lock:
             board = dict(self.board.stats)
         rec = {
-            "bag": str(self.args.bag), "ok": self.phase == "done", "period_s": self.bridge.decoder.dbc.period_s,
-            "samples_in_drive": len(self.values), "saturated_values": self.values.saturated,
-            "cycles_played": len(self.player.played.last_s), "stop_after_s": self.args.stop_after_s,
-            "played": {"ticks": self.values.ticks[: len(self.player.played.last_s)].tolist(),
-                       "first_s": self.player.played.first_s, "last_s": self.player.played.last_s,
-                       "errors": self.player.played.errors},
-            "published": self.published, "frames": self.driver.tap.frames,
-            "bridge": dict(vars(self.bridge.decoder.counters)), "driver": dict(vars(self.driver.driver.counters)),
-            "driver_transitions": [(t.time_s, t.old.name, t.new.name, t.reason) for t in self.driver.driver.transitions],
-            "board": board, "board_error": repr(self.board_thread.error) if self.board_thread.error else None,
+            "bag": str(self.args.bag),
+            "ok": self.phase == "done",
+            "period_s": self.bridge.decoder.dbc.period_s,
+            "samples_in_drive": len(self.values),
+            "saturated_values": self.values.saturated,
+            "cycles_played": len(self.player.played.last_s),
+            "stop_after_s": self.args.stop_after_s,
+            "played": {
+                "ticks": self.values.ticks[: len(self.player.played.last_s)].tolist(),
+                "first_s": self.player.played.first_s,
+                "last_s": self.player.played.last_s,
+                "errors": self.player.played.errors,
+            },
+            "published": self.published,
+            "frames": self.driver.tap.frames,
+            "bridge": dict(vars(self.bridge.decoder.counters)),
+            "driver": dict(vars(self.driver.driver.counters)),
+            "driver_transitions": [
+                (t.time_s, t.old.name, t.new.name, t.reason) for t in self.driver.driver.transitions
+            ],
+            "board": board,
+            "board_error": repr(self.board_thread.error) if self.board_thread.error else None,
             "cpu": self._cpu,
             # the stamps are on the ROS clock (system time), the rig's times monotonic: their difference
             "clock_offset_ns": time.time_ns() - time.monotonic_ns(),
@@ -258,11 +280,19 @@ def main(argv: list[str] | None = None) -> int:
         def build() -> Node:
             built[name] = factory()
             return built[name]
+
         return build
 
     # the bridge and the driver first (as on the car), then the rig, which needs both
-    return run_nodes([make("bridge", lambda: start_daq_bridge(on_sample)), make("driver", start_damper_driver),
-                      make("rig", lambda: HilRigNode(args, built["bridge"], built["driver"]))], ros_args)
+    return run_nodes(
+        [
+            make("bridge", lambda: start_daq_bridge(on_sample)),
+            make("driver", start_damper_driver),
+            make("rig", lambda: HilRigNode(args, built["bridge"], built["driver"])),
+        ],
+        ros_args,
+    )
+
 
 if __name__ == "__main__":
     raise SystemExit(main())

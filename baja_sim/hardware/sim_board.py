@@ -29,8 +29,9 @@ from __future__ import annotations
 import math
 import threading
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 
@@ -45,42 +46,56 @@ from baja_control.vehicle import MrDamperLimits
 class SimBoardParams(Params):
     """The simulated board's own behaviour (what a real board's firmware would fix)."""
 
-    command_timeout_s: float = param(0.1, unit="s", lo=0.001, hi=10.0,
-                                     source="config/can/damper_driver.dbc: the board's heartbeat timeout, 100 ms")
-    safe_current_a: float = param(0.0, unit="A", lo=0.0, hi=2.0,
-                                  source="config/can/damper_driver.dbc: the board's own safe current, 0 A (MR off)")
-    status_period_s: float = param(0.0, unit="s", lo=0.0, hi=1.0,
-                                   source="0 = the DBC's cycle time of the status frames (10 ms); tests set a "
-                                          "shorter period to sample the step response")
-    undervoltage_v: float = param(9.0, unit="V", lo=0.0, hi=60.0,
-                                  source="config/can/damper_driver.dbc: undervoltage below 9.0 V (75 % of 12 V)")
-    over_temperature_c: float = param(80.0, unit="degC", lo=0.0, hi=300.0,
-                                      source="config/can/damper_driver.dbc: 9 K above the 71 degC maximum "
-                                             "operating temperature (seed Ch. 3.1)")
-    flag_hold_s: float = param(0.1, unit="s", lo=0.0, hi=10.0,
-                               source="config/can/damper_driver.dbc: a rejected command is flagged for 100 ms")
+    command_timeout_s: float = param(
+        0.1, unit="s", lo=0.001, hi=10.0, source="config/can/damper_driver.dbc: the board's heartbeat timeout, 100 ms"
+    )
+    safe_current_a: float = param(
+        0.0, unit="A", lo=0.0, hi=2.0, source="config/can/damper_driver.dbc: the board's own safe current, 0 A (MR off)"
+    )
+    status_period_s: float = param(
+        0.0,
+        unit="s",
+        lo=0.0,
+        hi=1.0,
+        source="0 = the DBC's cycle time of the status frames (10 ms); tests set a "
+        "shorter period to sample the step response",
+    )
+    undervoltage_v: float = param(
+        9.0, unit="V", lo=0.0, hi=60.0, source="config/can/damper_driver.dbc: undervoltage below 9.0 V (75 % of 12 V)"
+    )
+    over_temperature_c: float = param(
+        80.0,
+        unit="degC",
+        lo=0.0,
+        hi=300.0,
+        source="config/can/damper_driver.dbc: 9 K above the 71 degC maximum operating temperature (seed Ch. 3.1)",
+    )
+    flag_hold_s: float = param(
+        0.1, unit="s", lo=0.0, hi=10.0, source="config/can/damper_driver.dbc: a rejected command is flagged for 100 ms"
+    )
 
 
 def coil_resistance_ohm(mean_square_a2: np.ndarray, rating: MrDamperLimits) -> np.ndarray:
     """R(m) [ohm]: 5 ohm cold, 7 ohm at the continuous rating's heat, linear beyond."""
-    heat = np.asarray(mean_square_a2, dtype=float) / rating.continuous_current_a ** 2
+    heat = np.asarray(mean_square_a2, dtype=float) / rating.continuous_current_a**2
     return rating.coil_resistance_cold_ohm + (rating.coil_resistance_hot_ohm - rating.coil_resistance_cold_ohm) * heat
 
 
 def coil_temperature_c(mean_square_a2: np.ndarray, rating: MrDamperLimits) -> np.ndarray:
     """T(m) [degC]: ambient cold, the maximum operating temperature at the continuous rating's heat."""
-    heat = np.asarray(mean_square_a2, dtype=float) / rating.continuous_current_a ** 2
+    heat = np.asarray(mean_square_a2, dtype=float) / rating.continuous_current_a**2
     return rating.ambient_temperature_c + (rating.hot_temperature_c - rating.ambient_temperature_c) * heat
 
 
 def mean_square_for_temperature(temperature_c: float, rating: MrDamperLimits) -> float:
     """The thermal state m [A^2] at which the coil has ``temperature_c`` (inverse of T(m))."""
     heat = (temperature_c - rating.ambient_temperature_c) / (rating.hot_temperature_c - rating.ambient_temperature_c)
-    return max(heat, 0.0) * rating.continuous_current_a ** 2
+    return max(heat, 0.0) * rating.continuous_current_a**2
 
 
-def coil_step(current_a: np.ndarray, mean_square_a2: np.ndarray, target_a: np.ndarray, dt_s: float,
-              rating: MrDamperLimits) -> tuple[np.ndarray, np.ndarray]:
+def coil_step(
+    current_a: np.ndarray, mean_square_a2: np.ndarray, target_a: np.ndarray, dt_s: float, rating: MrDamperLimits
+) -> tuple[np.ndarray, np.ndarray]:
     """The coil state after ``dt_s`` with ``target_a`` held: f(t, x, u, params) integrated
     (exactly for the current, first order in the thermal state)."""
     decay = math.exp(-dt_s / rating.response_time_s) if rating.response_time_s > 0.0 else 0.0
@@ -93,8 +108,14 @@ def coil_step(current_a: np.ndarray, mean_square_a2: np.ndarray, target_a: np.nd
 class SimBoard:
     """The board on ``bus`` (a python-can bus). Call :meth:`step` with a monotonic time."""
 
-    def __init__(self, dbc: DamperDbc, rating: MrDamperLimits, bus: Any, params: SimBoardParams | None = None,
-                 start_s: float = 0.0) -> None:
+    def __init__(
+        self,
+        dbc: DamperDbc,
+        rating: MrDamperLimits,
+        bus: Any,
+        params: SimBoardParams | None = None,
+        start_s: float = 0.0,
+    ) -> None:
         self.dbc = dbc
         self.rating = rating
         self.bus = bus
@@ -153,8 +174,9 @@ class SimBoard:
     def _integrate(self, now_s: float) -> None:
         dt = now_s - self._t
         if dt > 0.0:
-            self.current_a, self.mean_square_a2 = coil_step(self.current_a, self.mean_square_a2, self.target_a(), dt,
-                                                            self.rating)
+            self.current_a, self.mean_square_a2 = coil_step(
+                self.current_a, self.mean_square_a2, self.target_a(), dt, self.rating
+            )
             self._t = now_s
 
     # -- bus ---------------------------------------------------------------------------
@@ -210,14 +232,29 @@ class SimBoard:
             self._counters = [next_counter(c) for c in self._counters]
         r = np.where(self.open_coil, math.inf, np.where(self.short_circuit, 0.0, self.resistance_ohm))
         frames = (
-            (self.dbc.current_status_id, self.dbc.encode_current_status(
-                self._counters[0], MODE_SAFE if self.timed_out else self.mode, self.current_a,
-                undervoltage=self.supply_voltage_v < p.undervoltage_v, command_timeout=self.timed_out,
-                command_checksum_error=now_s - self._t_checksum_error <= p.flag_hold_s,
-                command_counter_error=now_s - self._t_counter_error <= p.flag_hold_s)),
-            (self.dbc.coil_status_id, self.dbc.encode_coil_status(
-                self._counters[1], self.supply_voltage_v, r, open_coil=self.open_coil,
-                short_circuit=self.short_circuit, over_temperature=self.temperature_c > p.over_temperature_c)),
+            (
+                self.dbc.current_status_id,
+                self.dbc.encode_current_status(
+                    self._counters[0],
+                    MODE_SAFE if self.timed_out else self.mode,
+                    self.current_a,
+                    undervoltage=self.supply_voltage_v < p.undervoltage_v,
+                    command_timeout=self.timed_out,
+                    command_checksum_error=now_s - self._t_checksum_error <= p.flag_hold_s,
+                    command_counter_error=now_s - self._t_counter_error <= p.flag_hold_s,
+                ),
+            ),
+            (
+                self.dbc.coil_status_id,
+                self.dbc.encode_coil_status(
+                    self._counters[1],
+                    self.supply_voltage_v,
+                    r,
+                    open_coil=self.open_coil,
+                    short_circuit=self.short_circuit,
+                    over_temperature=self.temperature_c > p.over_temperature_c,
+                ),
+            ),
         )
         for frame_id, data in frames:
             if self.corrupt_checksum:
@@ -243,7 +280,7 @@ class BoardThread:
         """Hold it to change the board's faults from another thread."""
         return self._lock
 
-    def start(self) -> "BoardThread":
+    def start(self) -> BoardThread:
         self._thread.start()
         return self
 
@@ -258,7 +295,7 @@ class BoardThread:
                     if msg is not None:
                         board.receive(msg, now)
                     board.step(now)
-        except BaseException as exc:  # noqa: BLE001 - reported by close()
+        except BaseException as exc:
             self.error = exc
 
     def close(self, timeout_s: float = 1.0) -> None:

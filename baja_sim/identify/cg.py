@@ -66,16 +66,16 @@ class CgResult:
 
     source: str
     mass_kg: float
-    b_m: float                    # CoM behind the pivot R along the car
-    h_m: float                    # weighted mean height above ground
-    h_uncertainty_m: float        # half the range of per-angle h (seed's +- figure)
-    h_std_m: float                # sample standard deviation of per-angle h
-    angles_deg: np.ndarray        # angles used for h
-    h_per_angle_m: np.ndarray     # h at each of those angles
-    converged: bool               # per-angle h over the upper half of angles within tolerance
-    convergence_drift_m: float    # mean h of upper half of angles minus lower half
-    level_force_n: float          # mean lift force at theta = 0
-    pivot_height_m: float         # added to h; 0 means h is above the pivot axis, not the ground
+    b_m: float  # CoM behind the pivot R along the car
+    h_m: float  # weighted mean height above ground
+    h_uncertainty_m: float  # half the range of per-angle h (seed's +- figure)
+    h_std_m: float  # sample standard deviation of per-angle h
+    angles_deg: np.ndarray  # angles used for h
+    h_per_angle_m: np.ndarray  # h at each of those angles
+    converged: bool  # per-angle h over the upper half of angles within tolerance
+    convergence_drift_m: float  # mean h of upper half of angles minus lower half
+    level_force_n: float  # mean lift force at theta = 0
+    pivot_height_m: float  # added to h; 0 means h is above the pivot axis, not the ground
 
     def summary(self) -> dict[str, object]:
         return {
@@ -93,9 +93,7 @@ class CgResult:
         }
 
 
-def height_per_angle(
-    angle_rad: np.ndarray, force_n: np.ndarray, b_m: float, geom: TiltGeometry
-) -> np.ndarray:
+def height_per_angle(angle_rad: np.ndarray, force_n: np.ndarray, b_m: float, geom: TiltGeometry) -> np.ndarray:
     """h above the pivot axis at each angle from eq. 43 [m]; angles must be non-zero."""
     mg = geom.mass_kg * GRAVITY_MPS2
     return geom.lift_height_m * force_n / mg + (b_m - geom.lift_arm_m * force_n / mg) / np.tan(angle_rad)

@@ -23,8 +23,8 @@ lists a k per run); otherwise the metadata value is used.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 from itertools import pairwise
 
 import numpy as np
@@ -83,10 +83,10 @@ class Oscillation:
 
     damped_period_s: float
     log_decrement: float
-    amplitude: float          # first-cycle amplitude in the trace's unit
+    amplitude: float  # first-cycle amplitude in the trace's unit
     offset: float
     fit_r2: float
-    cycles: float             # number of periods in the fitted window
+    cycles: float  # number of periods in the fitted window
 
 
 @dataclass(frozen=True)
@@ -182,7 +182,7 @@ def _upward_crossings(t: np.ndarray, y: np.ndarray, threshold: float) -> np.ndar
     times = []
     for r in rises:
         lo, hi = idx[r], idx[r + 1]
-        seg = y[lo:hi + 1]
+        seg = y[lo : hi + 1]
         j = lo + int(np.flatnonzero((seg[:-1] < 0.0) & (seg[1:] >= 0.0))[-1])
         times.append(t[j] - y[j] * (t[j + 1] - t[j]) / (y[j + 1] - y[j]))
     return np.array(times)
@@ -236,8 +236,11 @@ def fit_oscillation(t: np.ndarray, y: np.ndarray, source: str = "<trace>") -> Os
         return _linear_part(t, yc, x[0], x[1])[1] / scale
 
     fit = least_squares(
-        residual, x0=[sigma0, omega0], bounds=([-0.5 * omega0, 0.5 * omega0], [omega0, 2.0 * omega0]),
-        x_scale=[omega0 * 0.01 + 1e-6, omega0], method="trf",
+        residual,
+        x0=[sigma0, omega0],
+        bounds=([-0.5 * omega0, 0.5 * omega0], [omega0, 2.0 * omega0]),
+        x_scale=[omega0 * 0.01 + 1e-6, omega0],
+        method="trf",
     )
     sigma, omega = float(fit.x[0]), float(fit.x[1])
     coef, res = _linear_part(t, yc, sigma, omega)
@@ -270,9 +273,7 @@ def inertia_from_period(
     if not 0.0 <= damping_ratio < 1.0:
         raise DataError(f"damping ratio {damping_ratio!r}; expected 0 <= zeta < 1 (under-damped oscillation)")
     if not (damped_period_s > 0.0 and stiffness_n_per_m > 0.0):
-        raise DataError(
-            f"damped period {damped_period_s!r} s, stiffness {stiffness_n_per_m!r} N/m; expected both > 0"
-        )
+        raise DataError(f"damped period {damped_period_s!r} s, stiffness {stiffness_n_per_m!r} N/m; expected both > 0")
     tau = math.sqrt(1.0 - damping_ratio**2) * damped_period_s
     i_pivot = tau**2 * stiffness_n_per_m * geom.lever_arm_m**2 / TWO_PI**2
     i_axis = i_pivot - geom.fixture_inertia_kgm2 - geom.mass_kg * geom.axis_distance_m**2

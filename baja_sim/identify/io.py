@@ -20,9 +20,9 @@ from __future__ import annotations
 
 import csv
 import math
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Iterable, Mapping
 
 import numpy as np
 
@@ -40,9 +40,7 @@ class BenchTable:
 
     def column(self, name: str) -> np.ndarray:
         if name not in self.columns:
-            raise FileFormatError(
-                f"{self.path}: column '{name}' missing; found columns {sorted(self.columns)}"
-            )
+            raise FileFormatError(f"{self.path}: column '{name}' missing; found columns {sorted(self.columns)}")
         return self.columns[name]
 
     def has(self, name: str) -> bool:
@@ -53,8 +51,7 @@ class BenchTable:
         if key not in self.meta:
             if default is None:
                 raise FileFormatError(
-                    f"{self.path}: metadata line '# {key}: <value>' missing; "
-                    f"found metadata keys {sorted(self.meta)}"
+                    f"{self.path}: metadata line '# {key}: <value>' missing; found metadata keys {sorted(self.meta)}"
                 )
             return default
         value = self.meta[key]
@@ -127,9 +124,7 @@ def read_bench_csv(path: str | Path, required: Iterable[str] = ()) -> BenchTable
     for number, line in body[1:]:
         cells = next(csv.reader([line]))
         if len(cells) != len(names):
-            raise FileFormatError(
-                f"{path}:{number}: {len(cells)} values; expected {len(names)} for columns {names}"
-            )
+            raise FileFormatError(f"{path}:{number}: {len(cells)} values; expected {len(names)} for columns {names}")
         row: list[float] = []
         for name, cell in zip(names, cells):
             try:

@@ -14,8 +14,9 @@ same file, which the vehicle node ignores (see docs/identify.md).
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Iterable, Sequence
 from pathlib import Path
-from typing import Any, Iterable, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -59,12 +60,16 @@ def cg_yaml(res: CgResult) -> str:
         "    mass:",
         f"      sprung_mass_kg: {yaml_float(res.mass_kg)}  # kg, tilted mass stated in {src}",
         f"      cg_from_front_pivot_m: {yaml_float(res.b_m, 5)}  # m, {src}, eq. 43 at theta = 0",
-        (f"      cg_height_m: {yaml_float(res.h_m, 5)}  # m, {src}, +-{res.h_uncertainty_m * 1e3:.1f} mm "
-        f"(half range over {res.angles_deg.size} angles; converged: {str(res.converged).lower()})"),
+        (
+            f"      cg_height_m: {yaml_float(res.h_m, 5)}  # m, {src}, +-{res.h_uncertainty_m * 1e3:.1f} mm "
+            f"(half range over {res.angles_deg.size} angles; converged: {str(res.converged).lower()})"
+        ),
     ]
     if res.pivot_height_m == 0.0:
-        lines.append("      # cg_height_m is above the PIVOT AXIS (no pivot_height_m in the data); "
-                     "the model expects height above ground")
+        lines.append(
+            "      # cg_height_m is above the PIVOT AXIS (no pivot_height_m in the data); "
+            "the model expects height above ground"
+        )
     return "\n".join(lines) + "\n"
 
 
@@ -75,8 +80,10 @@ def inertia_yaml(res: InertiaResult) -> str:
         f"/{NODE}:",
         "  ros__parameters:",
         "    mass:",
-        (f"      {res.axis}_inertia_kgm2: {yaml_float(res.inertia_kgm2, 5)}  # kg m^2, mean of "
-        f"{len(res.runs)} runs (std {res.inertia_std_kgm2:.2f}) from the files above"),
+        (
+            f"      {res.axis}_inertia_kgm2: {yaml_float(res.inertia_kgm2, 5)}  # kg m^2, mean of "
+            f"{len(res.runs)} runs (std {res.inertia_std_kgm2:.2f}) from the files above"
+        ),
     ]
     return "\n".join(lines) + "\n"
 
@@ -108,14 +115,17 @@ def unit_yaml(res: UnitResult, damper_breakpoints_mps: Sequence[float] | None = 
         f"/{NODE}:",
         "  ros__parameters:",
         "    spring:",
-        (f"      precharge_{c}_pa: {yaml_float(p.effective_precharge_pa, 5)}  # Pa, effective: "
-        f"preload {p.measured_n:.1f} N at full extension / piston area (from {s.source}); "
-        f"P*A check {p.expected_n:.1f} N, {100 * p.relative_error:+.1f} %"),
+        (
+            f"      precharge_{c}_pa: {yaml_float(p.effective_precharge_pa, 5)}  # Pa, effective: "
+            f"preload {p.measured_n:.1f} N at full extension / piston area (from {s.source}); "
+            f"P*A check {p.expected_n:.1f} N, {100 * p.relative_error:+.1f} %"
+        ),
     ]
     if _schema_has("spring", f"gas_column_{c}_m"):
         lines.append(
             f"      gas_column_{c}_m: {yaml_float(g.gas_column_m)}  # m, polytropic fit (n = "
-            f"{g.polytropic_n:g}) to {g.points} spring-curve points of {s.source}, rms {g.rms_residual_n:.1f} N")
+            f"{g.polytropic_n:g}) to {g.points} spring-curve points of {s.source}, rms {g.rms_residual_n:.1f} N"
+        )
     breakpoints = damper_breakpoints_mps if damper_breakpoints_mps is not None else default_damper_breakpoints()
     if breakpoints is not None and _schema_has("passive_damper", f"forces_{c}_n"):
         forces, beyond = resample_damper(d, breakpoints)
@@ -124,7 +134,8 @@ def unit_yaml(res: UnitResult, damper_breakpoints_mps: Sequence[float] | None = 
             "    passive_damper:",
             f"      # at velocities_mps = {_yaml_list(breakpoints, 4)} (must match the config in use);",
             f"      # EXTRAPOLATED beyond the measured {d.max_measured_speed_mps:.3f} m/s at: "
-            + (", ".join(flagged) if flagged else "none") + ".",
+            + (", ".join(flagged) if flagged else "none")
+            + ".",
             "      # A measured curve is the real force: use curve_scale 1.0 with it (not written here).",
             f"      forces_{c}_n: {_yaml_list(forces)}  # N, peak-velocity points of the files above",
         ]
@@ -138,8 +149,10 @@ def unit_yaml(res: UnitResult, damper_breakpoints_mps: Sequence[float] | None = 
         f"      spring_displacement_m: {_yaml_list(s.displacement_m, 5)}",
         f"      spring_force_n: {_yaml_list(s.force_n)}",
         "      # damper: force at peak velocities of each file (velocity positive in extension),",
-        (f"      # friction {d.friction_extension_n:.1f} / {d.friction_compression_n:.1f} N near 0; points with "
-        f"extrapolated = true lie beyond the measured {d.max_measured_speed_mps:.3f} m/s"),
+        (
+            f"      # friction {d.friction_extension_n:.1f} / {d.friction_compression_n:.1f} N near 0; points with "
+            f"extrapolated = true lie beyond the measured {d.max_measured_speed_mps:.3f} m/s"
+        ),
         f"      damper_velocity_mps: {_yaml_list(d.velocity_mps, 5)}",
         f"      damper_force_n: {_yaml_list(d.force_n)}",
         f"      damper_extrapolated: {_bool_list(d.extrapolated)}",
@@ -170,8 +183,12 @@ def plot_cg(res: CgResult, out_dir: str | Path) -> Path:
     a = ax[0][0]
     a.plot(res.angles_deg, res.h_per_angle_m * 1e3, "o-", label="h per angle (eq. 43)")
     a.axhline(res.h_m * 1e3, color="k", label=f"weighted mean {res.h_m * 1e3:.1f} mm")
-    a.axhspan((res.h_m - res.h_uncertainty_m) * 1e3, (res.h_m + res.h_uncertainty_m) * 1e3,
-              color="0.85", label=f"+-{res.h_uncertainty_m * 1e3:.1f} mm")
+    a.axhspan(
+        (res.h_m - res.h_uncertainty_m) * 1e3,
+        (res.h_m + res.h_uncertainty_m) * 1e3,
+        color="0.85",
+        label=f"+-{res.h_uncertainty_m * 1e3:.1f} mm",
+    )
     a.set_xlabel("lift angle [deg]")
     a.set_ylabel("CoM height [mm]")
     a.set_title(f"Tilt test: b = {res.b_m:.4f} m, h = {res.h_m:.4f} m ({Path(res.source).name})")
@@ -181,14 +198,16 @@ def plot_cg(res: CgResult, out_dir: str | Path) -> Path:
     return _save(plt, fig, path)
 
 
-def plot_inertia(res: InertiaResult, tables_t_y: Sequence[tuple[str, np.ndarray, np.ndarray]], out_dir: str | Path) -> Path:
+def plot_inertia(
+    res: InertiaResult, tables_t_y: Sequence[tuple[str, np.ndarray, np.ndarray]], out_dir: str | Path
+) -> Path:
     """Each run's trace with its fitted decay envelope, and the per-run inertia."""
     plt, fig, ax = _figure(1, 2, (12.0, 5.0))
     for (src, t, y), _run in zip(tables_t_y, res.runs):
         osc = fit_oscillation(t, y, src)
         tt = t - t[0]
         env = osc.amplitude * np.exp(-osc.log_decrement / osc.damped_period_s * tt)
-        line, = ax[0][0].plot(tt, y, lw=0.6, label=Path(src).name)
+        (line,) = ax[0][0].plot(tt, y, lw=0.6, label=Path(src).name)
         ax[0][0].plot(tt, osc.offset + env, "--", color=line.get_color(), lw=0.8)
     ax[0][0].set_xlabel("time [s]")
     ax[0][0].set_ylabel("trace")
@@ -198,8 +217,9 @@ def plot_inertia(res: InertiaResult, tables_t_y: Sequence[tuple[str, np.ndarray,
         ax[0][0].legend(fontsize=7)
     vals = [r.inertia_axis_kgm2 for r in res.runs]
     ax[0][1].plot(range(1, len(vals) + 1), vals, "o")
-    ax[0][1].axhline(res.inertia_kgm2, color="k",
-                     label=f"mean {res.inertia_kgm2:.2f} +- {res.inertia_std_kgm2:.2f} kg m^2")
+    ax[0][1].axhline(
+        res.inertia_kgm2, color="k", label=f"mean {res.inertia_kgm2:.2f} +- {res.inertia_std_kgm2:.2f} kg m^2"
+    )
     ax[0][1].set_xlabel("run")
     ax[0][1].set_ylabel(f"I_{res.axis} about CoM [kg m^2]")
     ax[0][1].legend()

@@ -123,15 +123,27 @@ class SyntheticUnit:
         """Spring force at displacement x [N] (tension positive, so mostly negative)."""
         x = np.asarray(x, dtype=float)
         xc = np.minimum(x, 0.0)
-        gas = -self.precharge_pa * self.piston_area_m2 * (self.gas_length_m / (self.gas_length_m + xc)) ** self.polytropic_n
+        gas = (
+            -self.precharge_pa
+            * self.piston_area_m2
+            * (self.gas_length_m / (self.gas_length_m + xc)) ** self.polytropic_n
+        )
         return gas + self.rebound_stop_n_per_m * np.maximum(x, 0.0)
 
     def damper_force(self, v: np.ndarray) -> np.ndarray:
         """Damper force at velocity v [N], tension (extension) positive."""
         v = np.asarray(v, dtype=float)
         s = np.abs(v)
-        ext = np.where(s <= self.knee_mps, self.c_ext_low * s, self.c_ext_low * self.knee_mps + self.c_ext_high * (s - self.knee_mps))
-        comp = np.where(s <= self.knee_mps, self.c_comp_low * s, self.c_comp_low * self.knee_mps + self.c_comp_high * (s - self.knee_mps))
+        ext = np.where(
+            s <= self.knee_mps,
+            self.c_ext_low * s,
+            self.c_ext_low * self.knee_mps + self.c_ext_high * (s - self.knee_mps),
+        )
+        comp = np.where(
+            s <= self.knee_mps,
+            self.c_comp_low * s,
+            self.c_comp_low * self.knee_mps + self.c_comp_high * (s - self.knee_mps),
+        )
         viscous = np.where(v >= 0.0, ext, -comp)
         return self.friction_n * np.tanh(v / self.friction_speed_mps) + viscous
 
@@ -153,8 +165,12 @@ def rig_sinusoid(
     x = -amplitude_m * (1.0 - np.cos(w * t))
     v = -amplitude_m * w * np.sin(w * t)
     f = unit.spring_force(x) + unit.damper_force(v)
-    meta: Meta = {"test": "spring-damper rig", "corner": corner, "frequency_hz": frequency_hz,
-                  "amplitude_m": amplitude_m}
+    meta: Meta = {
+        "test": "spring-damper rig",
+        "corner": corner,
+        "frequency_hz": frequency_hz,
+        "amplitude_m": amplitude_m,
+    }
     return {
         "time_s": t,
         "displacement_m": x + rng.normal(0.0, displacement_noise_m, t.size),
@@ -187,13 +203,23 @@ def write_examples(out_dir: str, seed: int = 1) -> list[str]:
     paths.append(write_bench_csv(out / "tilt.csv", cols, meta, "tilt test (synthetic)"))
     pitch_geom = PivotGeometry(lever_arm_m=1.5143, axis_distance_m=0.72105, fixture_inertia_kgm2=2.01, mass_kg=251.71)
     for i in range(9):
-        cols, meta = pivot_run(90.58, pitch_geom, "pitch", 14986.0 + rng.normal(0.0, 80.0), 0.0006,
-                               0.005 + 0.002 * i, rng, deflection_noise_m=2e-5, force_noise_n=2.0)
+        cols, meta = pivot_run(
+            90.58,
+            pitch_geom,
+            "pitch",
+            14986.0 + rng.normal(0.0, 80.0),
+            0.0006,
+            0.005 + 0.002 * i,
+            rng,
+            deflection_noise_m=2e-5,
+            force_noise_n=2.0,
+        )
         paths.append(write_bench_csv(out / f"pitch_run{i + 1}.csv", cols, meta, "pitch oscillation (synthetic)"))
     unit = SyntheticUnit()
     for f in SEED_FREQUENCIES_HZ:
-        cols, meta = rig_sinusoid(unit, f, rng, cycles=1.0 if f < 0.1 else 3.0,
-                                  displacement_noise_m=1e-5, force_noise_n=5.0)
+        cols, meta = rig_sinusoid(
+            unit, f, rng, cycles=1.0 if f < 0.1 else 3.0, displacement_noise_m=1e-5, force_noise_n=5.0
+        )
         paths.append(write_bench_csv(out / f"rear_unit_{f:g}hz.csv", cols, meta, "spring-damper rig (synthetic)"))
     return [str(p) for p in paths]
 

@@ -29,8 +29,8 @@ points are flagged ``extrapolated``.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 from itertools import pairwise
 
 import numpy as np
@@ -63,7 +63,7 @@ class RigTrace:
 @dataclass(frozen=True)
 class SpringCurve:
     displacement_m: np.ndarray
-    force_n: np.ndarray              # mean of compression and rebound branches
+    force_n: np.ndarray  # mean of compression and rebound branches
     compression_force_n: np.ndarray
     rebound_force_n: np.ndarray
     source: str
@@ -80,11 +80,11 @@ class SpringCurve:
 
 @dataclass(frozen=True)
 class PreloadCheck:
-    measured_n: float                # |spring force| at x = 0 (full extension)
-    expected_n: float                # P * A
-    precharge_pa: float              # P used for the expectation
+    measured_n: float  # |spring force| at x = 0 (full extension)
+    expected_n: float  # P * A
+    precharge_pa: float  # P used for the expectation
     piston_area_m2: float
-    extrapolated_mm: float           # how far the table was extended to reach x = 0 [mm]
+    extrapolated_mm: float  # how far the table was extended to reach x = 0 [mm]
 
     @property
     def relative_error(self) -> float:
@@ -102,11 +102,11 @@ class PreloadCheck:
 
 @dataclass(frozen=True)
 class DamperCurve:
-    velocity_mps: np.ndarray         # strictly increasing, includes 0
-    force_n: np.ndarray              # tension positive, 0 at v = 0
-    extrapolated: np.ndarray         # bool: point lies beyond the measured velocities
-    sources: tuple[str, ...]         # file of each point ("" for v = 0 and extrapolated ones)
-    friction_extension_n: float      # damper force at the slowest file's peak speeds
+    velocity_mps: np.ndarray  # strictly increasing, includes 0
+    force_n: np.ndarray  # tension positive, 0 at v = 0
+    extrapolated: np.ndarray  # bool: point lies beyond the measured velocities
+    sources: tuple[str, ...]  # file of each point ("" for v = 0 and extrapolated ones)
+    friction_extension_n: float  # damper force at the slowest file's peak speeds
     friction_compression_n: float
     max_measured_speed_mps: float
 

@@ -47,8 +47,13 @@ def _kmh(v: float) -> float:
     return v / 3.6
 
 
-def ride(road: str = "belgian_block", speed_kmh: float = 25.0, duration_s: float = 20.0,
-         seed: int = 0, output_rate_hz: float = 1000.0) -> Scenario:
+def ride(
+    road: str = "belgian_block",
+    speed_kmh: float = 25.0,
+    duration_s: float = 20.0,
+    seed: int = 0,
+    output_rate_hz: float = 1000.0,
+) -> Scenario:
     """Straight run over ``road`` (spec as :func:`baja_sim.road.road_from_spec`)."""
     from baja_sim.road import road_from_spec
 
@@ -57,9 +62,15 @@ def ride(road: str = "belgian_block", speed_kmh: float = 25.0, duration_s: float
         raise ModelInputError(f"duration_s = {duration_s!r}; expected > 0 s")
     length = v * duration_s + 10.0
     profile = road_from_spec(road, length, seed=seed)
-    return Scenario(name=f"ride:{road}", duration_s=duration_s, speed_mps=constant(v), road=profile,
-                    output_rate_hz=output_rate_hz, seed=seed,
-                    description=f"straight, {speed_kmh:g} km/h, steering fixed, road {road}")
+    return Scenario(
+        name=f"ride:{road}",
+        duration_s=duration_s,
+        speed_mps=constant(v),
+        road=profile,
+        output_rate_hz=output_rate_hz,
+        seed=seed,
+        description=f"straight, {speed_kmh:g} km/h, steering fixed, road {road}",
+    )
 
 
 def bump_test(speed_kmh: float = 15.0, duration_s: float = 6.0, output_rate_hz: float = 1000.0) -> Scenario:
@@ -68,13 +79,24 @@ def bump_test(speed_kmh: float = 15.0, duration_s: float = 6.0, output_rate_hz: 
 
     v = _kmh(speed_kmh)
     profile = bump_road(positions_m=(5.0,), road_length_m=max(v * duration_s + 10.0, 20.0), tracks="both")
-    return Scenario(name="bump", duration_s=duration_s, speed_mps=constant(v), road=profile,
-                    output_rate_hz=output_rate_hz, description=f"bump test at {speed_kmh:g} km/h")
+    return Scenario(
+        name="bump",
+        duration_s=duration_s,
+        speed_mps=constant(v),
+        road=profile,
+        output_rate_hz=output_rate_hz,
+        description=f"bump test at {speed_kmh:g} km/h",
+    )
 
 
-def single_lane_change(speed_kmh: float = 25.0, amplitude_m: float = 0.020, period_s: float = 1.80,
-                       start_s: float = 1.0, duration_s: float = 6.0,
-                       output_rate_hz: float = 1000.0) -> Scenario:
+def single_lane_change(
+    speed_kmh: float = 25.0,
+    amplitude_m: float = 0.020,
+    period_s: float = 1.80,
+    start_s: float = 1.0,
+    duration_s: float = 6.0,
+    output_rate_hz: float = 1000.0,
+) -> Scenario:
     """One full rack sine (left first), seed Ch. 5.3.2, flat road, open loop."""
     v = _kmh(speed_kmh)
 
@@ -83,9 +105,14 @@ def single_lane_change(speed_kmh: float = 25.0, amplitude_m: float = 0.020, peri
         on = (tau >= 0.0) & (tau <= 1.0)
         return np.where(on, amplitude_m * np.sin(2.0 * np.pi * tau), 0.0)
 
-    return Scenario(name="single_lane_change", duration_s=duration_s, speed_mps=constant(v), rack_m=rack,
-                    output_rate_hz=output_rate_hz,
-                    description=f"rack sine {amplitude_m * 1e3:g} mm, {period_s:g} s, {speed_kmh:g} km/h")
+    return Scenario(
+        name="single_lane_change",
+        duration_s=duration_s,
+        speed_mps=constant(v),
+        rack_m=rack,
+        output_rate_hz=output_rate_hz,
+        description=f"rack sine {amplitude_m * 1e3:g} mm, {period_s:g} s, {speed_kmh:g} km/h",
+    )
 
 
 def _smoothstep(u: np.ndarray) -> np.ndarray:
@@ -93,8 +120,13 @@ def _smoothstep(u: np.ndarray) -> np.ndarray:
     return 0.5 - 0.5 * np.cos(np.pi * u)
 
 
-def slalom_path(n_cones: int = 5, spacing_m: float = 7.5, first_cone_m: float = 15.0,
-                amplitude_m: float = 1.0, lookahead_m: float = 2.5) -> Path:
+def slalom_path(
+    n_cones: int = 5,
+    spacing_m: float = 7.5,
+    first_cone_m: float = 15.0,
+    amplitude_m: float = 1.0,
+    lookahead_m: float = 2.5,
+) -> Path:
     """Sine through the cone line, extreme beside each cone, eased in and out over half a
     spacing (seed Ch. 4.5.2: 'a sinusoidal curve through the cone locations')."""
     ds = 0.05
@@ -103,7 +135,9 @@ def slalom_path(n_cones: int = 5, spacing_m: float = 7.5, first_cone_m: float = 
     y = amplitude_m * np.cos(np.pi * phase)
     start = first_cone_m - spacing_m
     end = first_cone_m + (n_cones - 1) * spacing_m + spacing_m
-    w = _smoothstep((x - start) / (0.5 * spacing_m)) * (1.0 - _smoothstep((x - (end - 0.5 * spacing_m)) / (0.5 * spacing_m)))
+    w = _smoothstep((x - start) / (0.5 * spacing_m)) * (
+        1.0 - _smoothstep((x - (end - 0.5 * spacing_m)) / (0.5 * spacing_m))
+    )
     return Path(0.0, ds, y * w, lookahead_m)
 
 
@@ -112,8 +146,14 @@ def slalom(speed_kmh: float | None = None, output_rate_hz: float = 1000.0, looka
     v = _kmh(speed_kmh) if speed_kmh is not None else 27.0 * 0.2637
     path = slalom_path(lookahead_m=lookahead_m)
     length = path.x0_m + path.dx_m * (path.y_m.size - 1)
-    return Scenario(name="slalom", duration_s=(length - 5.0) / v, speed_mps=constant(v), path=path,
-                    output_rate_hz=output_rate_hz, description=f"slalom 5 cones x 7.5 m at {v * 3.6:.1f} km/h")
+    return Scenario(
+        name="slalom",
+        duration_s=(length - 5.0) / v,
+        speed_mps=constant(v),
+        path=path,
+        output_rate_hz=output_rate_hz,
+        description=f"slalom 5 cones x 7.5 m at {v * 3.6:.1f} km/h",
+    )
 
 
 def double_lane_change_path(vehicle_width_m: float = VEHICLE_WIDTH_M, lookahead_m: float = 5.0) -> Path:
@@ -135,9 +175,14 @@ def double_lane_change(speed_kmh: float = 25.0, output_rate_hz: float = 1000.0, 
     v = _kmh(speed_kmh)
     path = double_lane_change_path(lookahead_m=lookahead_m)
     length = path.dx_m * (path.y_m.size - 1)
-    return Scenario(name="double_lane_change", duration_s=(length - 15.0) / v, speed_mps=constant(v),
-                    path=path, output_rate_hz=output_rate_hz,
-                    description=f"ISO 3888-1 double lane change at {speed_kmh:g} km/h")
+    return Scenario(
+        name="double_lane_change",
+        duration_s=(length - 15.0) / v,
+        speed_mps=constant(v),
+        path=path,
+        output_rate_hz=output_rate_hz,
+        description=f"ISO 3888-1 double lane change at {speed_kmh:g} km/h",
+    )
 
 
 def handling(maneuver: str, speed_kmh: float | None = None, output_rate_hz: float = 1000.0) -> Scenario:

@@ -8,8 +8,9 @@ follow with the pure-pursuit driver of :func:`baja_sim.vehicle.kernel.pure_pursu
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Callable
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -41,7 +42,8 @@ class Path:
             raise ModelInputError(f"Path: y_m has shape {y.shape}; expected a finite 1-D array of >= 2 samples")
         if not self.dx_m > 0 or not self.lookahead_m > 0:
             raise ModelInputError(
-                f"Path: dx_m = {self.dx_m!r}, lookahead_m = {self.lookahead_m!r}; expected both > 0 [m]")
+                f"Path: dx_m = {self.dx_m!r}, lookahead_m = {self.lookahead_m!r}; expected both > 0 [m]"
+            )
         object.__setattr__(self, "y_m", y)
 
     def y_at(self, x_m) -> np.ndarray:
@@ -77,4 +79,5 @@ class Scenario:
             raise ModelInputError(f"Scenario {self.name!r}: duration_s = {self.duration_s!r}; expected > 0 [s]")
         if not (np.isfinite(self.output_rate_hz) and self.output_rate_hz > 0):
             raise ModelInputError(
-                f"Scenario {self.name!r}: output_rate_hz = {self.output_rate_hz!r}; expected > 0 [Hz]")
+                f"Scenario {self.name!r}: output_rate_hz = {self.output_rate_hz!r}; expected > 0 [Hz]"
+            )

@@ -34,8 +34,7 @@ def _weighted(accel, weighting, fs_hz, time_s, axis, method="fft"):
     return apply_weighting(accel, weighting, fs_hz=fs_hz, time_s=time_s, axis=axis, method=method)
 
 
-def weighted_rms(accel, weighting: str, fs_hz: float | None = None, time_s=None,
-                 axis: int = -1, method: str = "fft"):
+def weighted_rms(accel, weighting: str, fs_hz: float | None = None, time_s=None, axis: int = -1, method: str = "fft"):
     """Frequency-weighted RMS acceleration [m/s^2]."""
     y, _ = _weighted(accel, weighting, fs_hz, time_s, axis, method)
     return rms(y, axis=axis)
@@ -48,15 +47,13 @@ def vdv_of_weighted(weighted, fs_hz: float, axis: int = -1):
     return (np.sum(y2 * y2, axis=axis) / fs_hz) ** 0.25
 
 
-def vdv(accel, weighting: str, fs_hz: float | None = None, time_s=None,
-        axis: int = -1, method: str = "fft"):
+def vdv(accel, weighting: str, fs_hz: float | None = None, time_s=None, axis: int = -1, method: str = "fft"):
     """Vibration dose value (fourth-power, ISO 2631-1 eq. 5) [m/s^1.75]."""
     y, fs = _weighted(accel, weighting, fs_hz, time_s, axis, method)
     return vdv_of_weighted(y, fs, axis)
 
 
-def crest_factor(accel, weighting: str, fs_hz: float | None = None, time_s=None,
-                 axis: int = -1, method: str = "fft"):
+def crest_factor(accel, weighting: str, fs_hz: float | None = None, time_s=None, axis: int = -1, method: str = "fft"):
     """Peak of |weighted acceleration| over its RMS [1]."""
     y, _ = _weighted(accel, weighting, fs_hz, time_s, axis, method)
     return np.max(np.abs(y), axis=axis) / rms(y, axis=axis)
@@ -95,8 +92,9 @@ class ComfortSummary:
         return {k: getattr(self, k) for k in self.__dataclass_fields__}
 
 
-def comfort_summary(accel, weighting: str, fs_hz: float | None = None, time_s=None,
-                    method: str = "fft") -> ComfortSummary:
+def comfort_summary(
+    accel, weighting: str, fs_hz: float | None = None, time_s=None, method: str = "fft"
+) -> ComfortSummary:
     """All comfort values of a 1-D acceleration record [m/s^2]."""
     wd = get_weighting(weighting)
     x = np.asarray(accel, dtype=np.float64)

@@ -41,8 +41,8 @@ as if they were uniform.
 from __future__ import annotations
 
 import math
-from functools import lru_cache
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -71,9 +71,20 @@ class WeightingDef:
 
 #: ISO 2631-1:1997 Table A.2, BS 6841:1987 (Wb, also ISO 2631-4:2001).
 WEIGHTING_DEFS: dict[str, WeightingDef] = {
-    "Wb": WeightingDef("Wb", 0.4, 100.0, 16.0, 16.0, 0.55, 2.5, 0.9, 4.0, 0.95,
-                       "BS 6841:1987 / ISO 2631-4:2001 Table A.1 / ISO 8041 (K = 1.024); "
-                       "the seed's ride metric, Ch. 5.2.2", gain=1.024),
+    "Wb": WeightingDef(
+        "Wb",
+        0.4,
+        100.0,
+        16.0,
+        16.0,
+        0.55,
+        2.5,
+        0.9,
+        4.0,
+        0.95,
+        "BS 6841:1987 / ISO 2631-4:2001 Table A.1 / ISO 8041 (K = 1.024); the seed's ride metric, Ch. 5.2.2",
+        gain=1.024,
+    ),
     "Wc": WeightingDef("Wc", 0.4, 100.0, 8.0, 8.0, 0.63, INF, 1.0, INF, 1.0, "ISO 2631-1 Table A.2"),
     "Wd": WeightingDef("Wd", 0.4, 100.0, 2.0, 2.0, 0.63, INF, 1.0, INF, 1.0, "ISO 2631-1 Table A.2"),
     "We": WeightingDef("We", 0.4, 100.0, 1.0, 1.0, 0.63, INF, 1.0, INF, 1.0, "ISO 2631-1 Table A.2"),
@@ -176,8 +187,7 @@ def resample_uniform(time_s, values, fs_hz: float | None = None):
     dt = np.diff(t)
     if np.any(dt <= 0):
         i = int(np.argmax(dt <= 0))
-        raise DataError(
-            f"time stamps must increase strictly: t[{i}] = {t[i]!r}, t[{i + 1}] = {t[i + 1]!r}")
+        raise DataError(f"time stamps must increase strictly: t[{i}] = {t[i]!r}, t[{i + 1}] = {t[i + 1]!r}")
     if fs_hz is None:
         fs_hz = 1.0 / float(np.median(dt))
     n = int(math.floor((t[-1] - t[0]) * fs_hz + 1e-9)) + 1
@@ -224,8 +234,7 @@ def _weight_fft(x: np.ndarray, name: str, fs_hz: float) -> np.ndarray:
     return irfft(rfft(x, m, axis=-1) * h, m, axis=-1)[..., :n]
 
 
-def apply_weighting(accel, name: str, fs_hz: float | None = None, time_s=None,
-                    axis: int = -1, method: str = "fft"):
+def apply_weighting(accel, name: str, fs_hz: float | None = None, time_s=None, axis: int = -1, method: str = "fft"):
     """Weighted acceleration of ``accel`` [m/s^2]; returns (weighted, fs_hz).
 
     Give ``fs_hz`` for a uniformly sampled signal, or ``time_s`` (uniform or

@@ -22,8 +22,8 @@ import sys
 import threading
 import time
 from functools import partial
-from typing import Any
 from pathlib import Path
+from typing import Any
 
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
@@ -32,20 +32,21 @@ from rclpy.serialization import deserialize_message
 from rosbags.rosbag2 import StoragePlugin, Writer
 from rosgraph_msgs.msg import Clock
 
-from baja_sim.bag.measured import read_raw, sensor_topics, topic_name
-from baja_control.recording.typestore import typestore
-from baja_sim.bag.reader import open_reader
 from baja_control.graph.topics import ALL_TOPICS, CLOCK, DAMPER_CURRENT, DAMPER_STATUS, FORCE_DEMAND, SYSTEM_STATUS
 from baja_control.nodes.convert import to_nanoseconds, to_time
 from baja_control.nodes.msg_types import ros_class
 from baja_control.nodes.qos import qos_for
+from baja_control.recording.typestore import typestore
+from baja_sim.bag.measured import read_raw, sensor_topics, topic_name
+from baja_sim.bag.reader import open_reader
 
 _TOPICS = {t.name: t for t in ALL_TOPICS}
 _OUTPUTS = (FORCE_DEMAND, DAMPER_CURRENT, SYSTEM_STATUS, DAMPER_STATUS)
 
 
-def load_samples(bag: Path, namespace: str, start_ns: int | None, allow_incomplete: bool = False
-                 ) -> list[tuple[int, list[tuple[str, bytes]]]]:
+def load_samples(
+    bag: Path, namespace: str, start_ns: int | None, allow_incomplete: bool = False
+) -> list[tuple[int, list[tuple[str, bytes]]]]:
     """(stamp ns, [(relative topic, raw)] in sensor-topic order) per sample, checked by load_measured."""
     from baja_sim.bag.measured import load_measured
 
@@ -58,7 +59,7 @@ def load_samples(bag: Path, namespace: str, start_ns: int | None, allow_incomple
     finally:
         reader.close()
     prefix = topic_name("", namespace)
-    names = {t: t[len(prefix):] for t in full}
+    names = {t: t[len(prefix) :] for t in full}
     by_stamp: dict[int, dict[str, bytes]] = {}
     for topic, _ts, raw, msgtype in read_raw(bag, list(names)):
         msg: Any = store.deserialize_cdr(raw, msgtype)
@@ -76,8 +77,10 @@ class BagPlayer(Node):
         self._demand: set[int] = set()
         self._current: set[int] = set()
         self._clock_pub = self.create_publisher(Clock, CLOCK.name, qos_for(CLOCK))
-        self._pubs = {name: self.create_publisher(ros_class(_TOPICS[name].msgtype), name, qos_for(_TOPICS[name]))
-                      for name in sensor_names}
+        self._pubs = {
+            name: self.create_publisher(ros_class(_TOPICS[name].msgtype), name, qos_for(_TOPICS[name]))
+            for name in sensor_names
+        }
         self._writer: Writer | None = Writer(out, version=9, storage_plugin=StoragePlugin.MCAP)
         self._writer.open()
         store = typestore()
@@ -85,11 +88,13 @@ class BagPlayer(Node):
         for topic in _OUTPUTS:
             conn = self._writer.add_connection(f"{ns}/{topic.name}", topic.msgtype, typestore=store)
             cls = ros_class(topic.msgtype)
-            self.create_subscription(cls, topic.name, partial(self._on_output, conn, cls, topic.name), qos_for(topic), raw=True)
+            self.create_subscription(
+                cls, topic.name, partial(self._on_output, conn, cls, topic.name), qos_for(topic), raw=True
+            )
         self.written = 0
         self.sim_now_ns = 0
 
-    def _on_output(self, conn, cls, name: str, raw: bytes) -> None:  # noqa: ANN001 - rosbags Connection
+    def _on_output(self, conn, cls, name: str, raw: bytes) -> None:
         with self._cond:
             now = self.sim_now_ns  # log time = the sim time played (the player itself runs on wall time)
             if self._writer is None:
@@ -103,9 +108,12 @@ class BagPlayer(Node):
                 self._cond.notify_all()
 
     def chain_ready(self) -> bool:
-        return (all(self.count_subscribers(n) >= 1 for n in self._pubs)
-                and self.count_publishers(FORCE_DEMAND.name) >= 1 and self.count_publishers(DAMPER_CURRENT.name) >= 1
-                and self.count_subscribers(FORCE_DEMAND.name) >= 2)
+        return (
+            all(self.count_subscribers(n) >= 1 for n in self._pubs)
+            and self.count_publishers(FORCE_DEMAND.name) >= 1
+            and self.count_publishers(DAMPER_CURRENT.name) >= 1
+            and self.count_subscribers(FORCE_DEMAND.name) >= 2
+        )
 
     def play(self, stamp_ns: int, msgs: list[tuple[str, bytes]], timeout_s: float) -> bool:
         stamp = to_time(stamp_ns * 1e-9)
@@ -115,7 +123,9 @@ class BagPlayer(Node):
         for name, raw in msgs:
             self._pubs[name].publish(raw)
         with self._cond:
-            return self._cond.wait_for(lambda: stamp_ns in self._demand and stamp_ns in self._current, timeout=timeout_s)
+            return self._cond.wait_for(
+                lambda: stamp_ns in self._demand and stamp_ns in self._current, timeout=timeout_s
+            )
 
     def close(self) -> None:
         with self._cond:
@@ -126,8 +136,8 @@ class BagPlayer(Node):
 
 def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
-    ros_args = argv[argv.index("--ros-args"):] if "--ros-args" in argv else []
-    own = argv[:len(argv) - len(ros_args)]
+    ros_args = argv[argv.index("--ros-args") :] if "--ros-args" in argv else []
+    own = argv[: len(argv) - len(ros_args)]
     ap = argparse.ArgumentParser(prog="bag_player", description=__doc__.splitlines()[0])
     ap.add_argument("--bag", required=True)
     ap.add_argument("--out", required=True)

@@ -15,16 +15,17 @@ from __future__ import annotations
 import json
 import sys
 import time
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 import rclpy
-from baja_msgs.msg import ControllerStatus, DamperCurrentCommand, DamperForceDemand, DaqSample, SuspensionSensors
 from diagnostic_msgs.msg import DiagnosticArray
 
 from baja_control.graph.topics import DAMPER_CURRENT, DAQ, DIAGNOSTICS, FORCE_DEMAND, SUSPENSION, SYSTEM_STATUS
 from baja_control.nodes.executor import LeanExecutor
 from baja_control.nodes.qos import qos_for
+from baja_msgs.msg import ControllerStatus, DamperCurrentCommand, DamperForceDemand, DaqSample, SuspensionSensors
 
 
 def read_log(path: str) -> list[dict]:
@@ -87,8 +88,13 @@ def main() -> int:
     def on_diagnostics(m: Any) -> None:
         for s in m.status:
             level = int.from_bytes(s.level, "little") if isinstance(s.level, bytes) else int(s.level)
-            write("diagnostics", m.header.stamp, level=level, message=s.message,
-                  values={kv.key: kv.value for kv in s.values})
+            write(
+                "diagnostics",
+                m.header.stamp,
+                level=level,
+                message=s.message,
+                values={kv.key: kv.value for kv in s.values},
+            )
 
     def on_stamped(topic: str) -> Callable[[Any], None]:
         return lambda m: write(topic, m.header.stamp)

@@ -14,13 +14,13 @@ this node is not started: the drivers publish the same topics.
 
 from __future__ import annotations
 
-from baja_msgs.msg import Accelerometers, DaqSample, SuspensionSensors, TruthBlock
 from sensor_msgs.msg import Imu, JointState
 
 from baja_control.graph.topics import ACCELEROMETERS, DAQ, EXTRA, GYRO, IMU, SUSPENSION, TRUTH_BLOCK
 from baja_control.nodes.convert import frame_to_daq, frame_to_extra, frame_to_msgs, msg_to_block_arrays
 from baja_control.nodes.params_bridge import ParamsNode, run_node
 from baja_control.nodes.qos import qos_for
+from baja_msgs.msg import Accelerometers, DaqSample, SuspensionSensors, TruthBlock
 from baja_sim.graph.node_params import SensorEmulatorParams
 from baja_sim.sensors import SensorParams
 from baja_sim.sensors.plant import sensor_model_for
@@ -32,18 +32,25 @@ class SensorEmulator(ParamsNode[SensorEmulatorParams]):
         sensors = self.params.narrow(SensorParams)
         self.model = sensor_model_for(self.params.graph, sensors, self.get_namespace())
         p = self.model.params
-        self._cov = {"angle": p.imu_angle.noise_std ** 2, "rate": p.imu_rate.noise_std ** 2,
-                     "accel": p.imu_accel.noise_std ** 2, "gyro": p.gyro.noise_std ** 2}
+        self._cov = {
+            "angle": p.imu_angle.noise_std**2,
+            "rate": p.imu_rate.noise_std**2,
+            "accel": p.imu_accel.noise_std**2,
+            "gyro": p.gyro.noise_std**2,
+        }
         publish = self.params.output.publish
-        self._daq = (self.create_publisher(DaqSample, DAQ.name, qos_for(DAQ))
-                     if publish in ("daq", "both") else None)
+        self._daq = self.create_publisher(DaqSample, DAQ.name, qos_for(DAQ)) if publish in ("daq", "both") else None
         self._pubs = (
-            self.create_publisher(SuspensionSensors, SUSPENSION.name, qos_for(SUSPENSION)),
-            self.create_publisher(Accelerometers, ACCELEROMETERS.name, qos_for(ACCELEROMETERS)),
-            self.create_publisher(Imu, IMU.name, qos_for(IMU)),
-            self.create_publisher(Imu, GYRO.name, qos_for(GYRO)),
-            self.create_publisher(JointState, EXTRA.name, qos_for(EXTRA)),
-        ) if publish in ("per_sensor", "both") else ()
+            (
+                self.create_publisher(SuspensionSensors, SUSPENSION.name, qos_for(SUSPENSION)),
+                self.create_publisher(Accelerometers, ACCELEROMETERS.name, qos_for(ACCELEROMETERS)),
+                self.create_publisher(Imu, IMU.name, qos_for(IMU)),
+                self.create_publisher(Imu, GYRO.name, qos_for(GYRO)),
+                self.create_publisher(JointState, EXTRA.name, qos_for(EXTRA)),
+            )
+            if publish in ("per_sensor", "both")
+            else ()
+        )
         self.create_subscription(TruthBlock, TRUTH_BLOCK.name, self._on_block, qos_for(TRUTH_BLOCK))
         self.frames = 0
 

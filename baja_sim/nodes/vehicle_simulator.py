@@ -41,13 +41,13 @@ from collections import deque
 from typing import Any
 
 import numpy as np
-from baja_msgs.msg import DamperCurrentCommand, DamperForceDemand, TruthBlock, VehicleState
 from rosgraph_msgs.msg import Clock
 
 from baja_control.graph.topics import CLOCK, DAMPER_CURRENT, FORCE_DEMAND, SIM_STATE, TRUTH_BLOCK
 from baja_control.nodes.convert import block_to_msg, state_to_msg, to_nanoseconds, to_time
 from baja_control.nodes.params_bridge import ParamsNode, run_node
 from baja_control.nodes.qos import qos_for
+from baja_msgs.msg import DamperCurrentCommand, DamperForceDemand, TruthBlock, VehicleState
 from baja_sim.graph.node_params import VehicleSimulatorParams
 from baja_sim.graph.scenario import build_scenario
 from baja_sim.vehicle_params import VehicleParams
@@ -57,7 +57,7 @@ class _RosHook:
     """The core's controller hook, bridged to topics (runs in the simulation thread):
     called at every state sample, with no latency of its own (the node applies it)."""
 
-    def __init__(self, node: "VehicleSimulator") -> None:
+    def __init__(self, node: VehicleSimulator) -> None:
         self.node = node
         self.period_s = node.params.sim.state_period_s
         self.latency_s = 0.0
@@ -107,7 +107,7 @@ class VehicleSimulator(ParamsNode[VehicleSimulatorParams]):
         self._thread.start()
 
     # --- command input (executor thread) ---------------------------------------------
-    def _accept(self, kind: str, values: Any, stamp) -> None:  # noqa: ANN001 - builtin_interfaces/Time
+    def _accept(self, kind: str, values: Any, stamp) -> None:
         applies = (kind == "force") == (self.params.sim.plant == "ideal")
         if not applies:
             with self._cond:
@@ -161,7 +161,9 @@ class VehicleSimulator(ParamsNode[VehicleSimulatorParams]):
                 self.overruns += 1  # the core cannot keep real time here: report, do not pretend
                 self.get_logger().warning(
                     f"real time: {-delay * 1e3:.1f} ms behind the wall clock at t = {t:.2f} s "
-                    f"({self.overruns} overruns)", throttle_duration_sec=2.0)
+                    f"({self.overruns} overruns)",
+                    throttle_duration_sec=2.0,
+                )
             # A sample is stamped when it is taken, as a sensor would: the graph's latency and
             # its watchdogs see real time even if the simulator itself falls behind.
             stamp = self.get_clock().now().to_msg()
@@ -187,7 +189,8 @@ class VehicleSimulator(ParamsNode[VehicleSimulatorParams]):
                         self.plant_timeouts += 1
                         self.get_logger().error(
                             f"no command for {self.params.sim.plant_command_timeout_s} s: the plant falls back "
-                            f"to its safe command ({self.plant_timeouts} plant timeouts)")
+                            f"to its safe command ({self.plant_timeouts} plant timeouts)"
+                        )
                     return np.zeros(4)
                 self._plant_safe = False
                 return self._command.copy()
@@ -199,8 +202,10 @@ class VehicleSimulator(ParamsNode[VehicleSimulatorParams]):
     def _await_command(self, want: int) -> np.ndarray:
         """Block until both commands of the sample stamped ``want`` (ns) are in (or the timeout)."""
         with self._cond:
-            ok = self._cond.wait_for(lambda: all(v >= want for v in self._stamps_ns.values()) or self._stop.is_set(),
-                                     timeout=self.params.sim.lockstep_timeout_s)
+            ok = self._cond.wait_for(
+                lambda: all(v >= want for v in self._stamps_ns.values()) or self._stop.is_set(),
+                timeout=self.params.sim.lockstep_timeout_s,
+            )
             if self._stop.is_set():
                 raise _Stopped()
             cmd = self._by_stamp.pop(want, None)
@@ -210,7 +215,8 @@ class VehicleSimulator(ParamsNode[VehicleSimulatorParams]):
                 self.timeouts += 1
                 self.get_logger().warning(
                     f"lockstep: no command for t = {want * 1e-9:.3f} s within {self.params.sim.lockstep_timeout_s} s "
-                    f"({self.timeouts} timeouts); applying the newest command received")
+                    f"({self.timeouts} timeouts); applying the newest command received"
+                )
                 cmd = self._command
             return cmd.copy()
 
@@ -227,7 +233,9 @@ class VehicleSimulator(ParamsNode[VehicleSimulatorParams]):
         if self.count_publishers(name(command.name)) < 1:
             return False
         links = (FORCE_DEMAND, DAMPER_CURRENT) if p.wait_for_chain else ()
-        return all(self.count_publishers(name(t.name)) >= 1 and self.count_subscribers(name(t.name)) >= 1 for t in links)
+        return all(
+            self.count_publishers(name(t.name)) >= 1 and self.count_subscribers(name(t.name)) >= 1 for t in links
+        )
 
     def _wait_for_graph(self) -> None:
         deadline = time.monotonic() + self.params.sim.startup_timeout_s
@@ -249,7 +257,8 @@ class VehicleSimulator(ParamsNode[VehicleSimulatorParams]):
             t0 = time.monotonic()
             self.get_logger().info(
                 f"running {self.scenario.name} for {self.scenario.duration_s} s, {self.params.sim.mode}, "
-                f"plant {self.params.sim.plant}")
+                f"plant {self.params.sim.plant}"
+            )
             vehicle = self.params.narrow(VehicleParams)
             simulate(self.scenario, vehicle, controller=_RosHook(self), plant=self.params.sim.plant)
             while self._awaiting:  # the last samples' commands act after the end: still wait for them,
@@ -259,7 +268,8 @@ class VehicleSimulator(ParamsNode[VehicleSimulatorParams]):
                 f"scenario done: {self.samples} samples, {wall:.2f} s wall "
                 f"({self.scenario.duration_s / max(wall, 1e-9):.1f}x real time), {self.timeouts} lockstep timeouts, "
                 f"{self.overruns} real-time overruns, "
-                f"{self.rejected_commands} rejected commands")
+                f"{self.rejected_commands} rejected commands"
+            )
         except _Stopped:
             pass
         except Exception as exc:  # report, never die silently
@@ -282,10 +292,16 @@ class VehicleSimulator(ParamsNode[VehicleSimulatorParams]):
 
         import yaml
 
-        report = {"samples": self.samples, "mode": self.params.sim.mode, "wall_s": round(wall_s, 3),
-                  "duration_s": self.scenario.duration_s, "lockstep_timeouts": self.timeouts,
-                  "realtime_overruns": self.overruns, "plant_timeouts": self.plant_timeouts,
-                  "rejected_commands": self.rejected_commands}
+        report = {
+            "samples": self.samples,
+            "mode": self.params.sim.mode,
+            "wall_s": round(wall_s, 3),
+            "duration_s": self.scenario.duration_s,
+            "lockstep_timeouts": self.timeouts,
+            "realtime_overruns": self.overruns,
+            "plant_timeouts": self.plant_timeouts,
+            "rejected_commands": self.rejected_commands,
+        }
         tmp = f"{path}.part"
         with open(tmp, "w", encoding="utf-8") as fh:
             yaml.safe_dump(report, fh, sort_keys=False)

@@ -18,18 +18,47 @@ from baja_sim.vehicle_params import GRAVITY_MPS2
 class QuarterCarParams(Params):
     """Quarter-car parameters; defaults are the CLI's (a generic passenger-car corner)."""
 
-    sprung_mass_kg: float = param(250.0, unit="kg", lo=1.0, hi=5000.0, source="assumption: a quarter of a generic passenger-car body (CLI default)")
-    unsprung_mass_kg: float = param(35.0, unit="kg", lo=0.1, hi=1000.0, source="assumption: a generic passenger-car corner (CLI default)")
-    spring_stiffness_npm: float = param(16000.0, unit="N/m", lo=0.0, hi=1e7, source="assumption: a generic passenger-car corner (CLI default)")
-    tyre_stiffness_npm: float = param(160000.0, unit="N/m", lo=1.0, hi=1e8, source="assumption: a generic passenger-car corner (CLI default)")
-    damping_nspm: float = param(1000.0, unit="N s/m", lo=0.0, hi=1e6, source="assumption: a generic passenger-car corner (CLI default)")
-    tyre_damping_nspm: float = param(0.0, unit="N s/m", lo=0.0, hi=1e6, source="assumption: tyre damping neglected (seed Fig. 2-2 shows c_t; 0 by default)")
+    sprung_mass_kg: float = param(
+        250.0,
+        unit="kg",
+        lo=1.0,
+        hi=5000.0,
+        source="assumption: a quarter of a generic passenger-car body (CLI default)",
+    )
+    unsprung_mass_kg: float = param(
+        35.0, unit="kg", lo=0.1, hi=1000.0, source="assumption: a generic passenger-car corner (CLI default)"
+    )
+    spring_stiffness_npm: float = param(
+        16000.0, unit="N/m", lo=0.0, hi=1e7, source="assumption: a generic passenger-car corner (CLI default)"
+    )
+    tyre_stiffness_npm: float = param(
+        160000.0, unit="N/m", lo=1.0, hi=1e8, source="assumption: a generic passenger-car corner (CLI default)"
+    )
+    damping_nspm: float = param(
+        1000.0, unit="N s/m", lo=0.0, hi=1e6, source="assumption: a generic passenger-car corner (CLI default)"
+    )
+    tyre_damping_nspm: float = param(
+        0.0,
+        unit="N s/m",
+        lo=0.0,
+        hi=1e6,
+        source="assumption: tyre damping neglected (seed Fig. 2-2 shows c_t; 0 by default)",
+    )
     step_s: float = param(0.001, unit="s", lo=1e-5, hi=0.01, source="assumption: RK4, 1 ms (wheel hop ~11 Hz)")
 
 
 def _pvec(p: QuarterCarParams) -> np.ndarray:
-    return np.array([p.sprung_mass_kg, p.unsprung_mass_kg, p.spring_stiffness_npm, p.tyre_stiffness_npm,
-                     p.damping_nspm, p.tyre_damping_nspm, GRAVITY_MPS2])
+    return np.array(
+        [
+            p.sprung_mass_kg,
+            p.unsprung_mass_kg,
+            p.spring_stiffness_npm,
+            p.tyre_stiffness_npm,
+            p.damping_nspm,
+            p.tyre_damping_nspm,
+            GRAVITY_MPS2,
+        ]
+    )
 
 
 @njit(cache=True)
@@ -58,12 +87,23 @@ def linear_system(p: QuarterCarParams):
     """(A, B, C, D) of the linear model (no lift-off). Inputs [z_r, v_r, F_sa]; outputs
     [body acceleration, suspension travel z_s - z_u, tyre deflection z_u - z_r,
     dynamic tyre load k_t (z_r - z_u) + c_t (v_r - v_u)]."""
-    ms, mu, ks, kt, cs, ct = (p.sprung_mass_kg, p.unsprung_mass_kg, p.spring_stiffness_npm,
-                              p.tyre_stiffness_npm, p.damping_nspm, p.tyre_damping_nspm)
-    A = np.array([[0, 1, 0, 0],
-                  [-ks / ms, -cs / ms, ks / ms, cs / ms],
-                  [0, 0, 0, 1],
-                  [ks / mu, cs / mu, -(ks + kt) / mu, -(cs + ct) / mu]], float)
+    ms, mu, ks, kt, cs, ct = (
+        p.sprung_mass_kg,
+        p.unsprung_mass_kg,
+        p.spring_stiffness_npm,
+        p.tyre_stiffness_npm,
+        p.damping_nspm,
+        p.tyre_damping_nspm,
+    )
+    A = np.array(
+        [
+            [0, 1, 0, 0],
+            [-ks / ms, -cs / ms, ks / ms, cs / ms],
+            [0, 0, 0, 1],
+            [ks / mu, cs / mu, -(ks + kt) / mu, -(cs + ct) / mu],
+        ],
+        float,
+    )
     B = np.array([[0, 0, 0], [0, 0, -1 / ms], [0, 0, 0], [kt / mu, ct / mu, 1 / mu]], float)
     C = np.array([A[1], [1, 0, -1, 0], [0, 0, 1, 0], [0, 0, -kt, -ct]], float)
     D = np.array([B[1], [0, 0, 0], [-1, 0, 0], [kt, ct, 0]], float)
@@ -126,15 +166,23 @@ class QuarterCarResult:
         return self.unsprung_displacement_m - self.road_height_m
 
 
-def simulate_quarter_car(p: QuarterCarParams, road_height_m: np.ndarray, road_ds_m: float,
-                         speed_mps: float, duration_s: float, controller: Any = None) -> QuarterCarResult:
+def simulate_quarter_car(
+    p: QuarterCarParams,
+    road_height_m: np.ndarray,
+    road_ds_m: float,
+    speed_mps: float,
+    duration_s: float,
+    controller: Any = None,
+) -> QuarterCarResult:
     """Drive over a road track (heights every ``road_ds_m`` from s = 0) at constant speed.
 
     The road height at time t is the track at s = v t (linear interpolation); its velocity
     is the local slope times v. Starts at rest relative to the road at static equilibrium.
     """
     if not (speed_mps > 0 and duration_s > 0):
-        raise ModelInputError(f"simulate_quarter_car: speed {speed_mps!r} m/s, duration {duration_s!r} s; expected both > 0")
+        raise ModelInputError(
+            f"simulate_quarter_car: speed {speed_mps!r} m/s, duration {duration_s!r} s; expected both > 0"
+        )
     z = np.asarray(road_height_m, float)
     h = p.step_s
     n = int(round(duration_s / h))
@@ -142,8 +190,7 @@ def simulate_quarter_car(p: QuarterCarParams, road_height_m: np.ndarray, road_ds
     s = speed_mps * t
     sg = np.arange(z.size) * road_ds_m
     if s[-1] > sg[-1]:
-        raise ModelInputError(
-            f"simulate_quarter_car: road is {sg[-1]:.1f} m long; the run needs {s[-1]:.1f} m")
+        raise ModelInputError(f"simulate_quarter_car: road is {sg[-1]:.1f} m long; the run needs {s[-1]:.1f} m")
     zr = np.interp(s, sg, z)
     slope = np.gradient(z, road_ds_m)
     vr = np.interp(s, sg, slope) * speed_mps
@@ -166,8 +213,13 @@ def simulate_quarter_car(p: QuarterCarParams, road_height_m: np.ndarray, road_ds
         nxt_s = 0
         while k <= n:
             if k == nxt_s:
-                sample = {"time_s": k * h, "sprung_velocity_mps": x[1], "unsprung_velocity_mps": x[3],
-                          "stroke_m": x[0] - x[2], "stroke_velocity_mps": x[1] - x[3]}
+                sample = {
+                    "time_s": k * h,
+                    "sprung_velocity_mps": x[1],
+                    "unsprung_velocity_mps": x[3],
+                    "stroke_m": x[0] - x[2],
+                    "stroke_velocity_mps": x[1] - x[3],
+                }
                 pend.append((k + n_l, float(np.asarray(controller.step(sample)).reshape(-1)[0])))
                 nxt_s += n_p
             while pend and pend[0][0] <= k:
@@ -176,8 +228,7 @@ def simulate_quarter_car(p: QuarterCarParams, road_height_m: np.ndarray, road_ds
             _integrate(x, k, nxt - k, h, zr, vr, cmd, P, out)
             fcmd[k:nxt] = cmd
             k = nxt
-    return QuarterCarResult(t, out[:, 0], out[:, 1], out[:, 2], out[:, 3], out[:, 4], zr,
-                            out[:, 5], fcmd)
+    return QuarterCarResult(t, out[:, 0], out[:, 1], out[:, 2], out[:, 3], out[:, 4], zr, out[:, 5], fcmd)
 
 
 def baja_corner(vehicle, axle: str = "rear") -> QuarterCarParams:

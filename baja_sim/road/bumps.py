@@ -16,7 +16,7 @@ Shapes, with x = (s - start) / length in [0, 1]:
 
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -69,7 +69,8 @@ def bump_road(
     if not (length_m > 0 and ds_m > 0 and road_length_m > 0):
         raise ModelInputError(
             f"bump_road: length_m = {length_m!r}, ds_m = {ds_m!r}, road_length_m = {road_length_m!r}; "
-            "expected positive values [m]")
+            "expected positive values [m]"
+        )
     if not np.isfinite(height_m) or abs(height_m) > 1.0:
         raise ModelInputError(f"bump_road: height_m = {height_m!r}; expected |h| <= 1 m")
     n = int(round(road_length_m / ds_m)) + 1
@@ -78,12 +79,14 @@ def bump_road(
     for p in positions_m:
         if not (0.0 <= p and p + length_m <= road_length_m):
             raise ModelInputError(
-                f"bump_road: bump at {p!r} m of length {length_m!r} m does not fit on a "
-                f"{road_length_m!r} m road")
+                f"bump_road: bump at {p!r} m of length {length_m!r} m does not fit on a {road_length_m!r} m road"
+            )
         z = z + height_m * bump_shape((s - p) / length_m, shape, ramp_fraction)
     zero = np.zeros(n)
     zl = z if tracks in ("both", "left") else zero
     zr = z if tracks in ("both", "right") else zero
-    prov = (f"{shape} bump(s) {height_m * 1e3:g} mm x {length_m:g} m at {list(positions_m)} m on "
-            f"{tracks} track(s) (assumed geometry; seed Ch. 4.4.2 gives only the 1.35 m spacing)")
+    prov = (
+        f"{shape} bump(s) {height_m * 1e3:g} mm x {length_m:g} m at {list(positions_m)} m on "
+        f"{tracks} track(s) (assumed geometry; seed Ch. 4.4.2 gives only the 1.35 m spacing)"
+    )
     return RoadProfile(ds_m, zl, zr, "bump", prov, 0.0, track_width_m)

@@ -16,15 +16,20 @@ Both are evaluated on the profile's own grid and returned as a RoadProfile.
 
 from __future__ import annotations
 
-from typing import Mapping
+from collections.abc import Mapping
 
 from baja_control.errors import ModelInputError
 from baja_sim.road.profile import CONTACTS, RoadProfile
 
 
-def effective_profile(profile: RoadProfile, radius_m: float, vertical_stiffness_npm: float,
-                      static_load_n: float, contact: str | None = None,
-                      cam_overrides: Mapping[str, float] | None = None) -> RoadProfile:
+def effective_profile(
+    profile: RoadProfile,
+    radius_m: float,
+    vertical_stiffness_npm: float,
+    static_load_n: float,
+    contact: str | None = None,
+    cam_overrides: Mapping[str, float] | None = None,
+) -> RoadProfile:
     """``profile`` as seen by tyres of unloaded radius ``radius_m`` [m], vertical stiffness
     ``vertical_stiffness_npm`` [N/m] at ``static_load_n`` [N] (tandem cam: the contact length);
     ``contact`` defaults to ``profile.contact``; ``cam_overrides`` are TandemCamParams fields
@@ -37,7 +42,12 @@ def effective_profile(profile: RoadProfile, radius_m: float, vertical_stiffness_
     if how == "tandem_cam":
         from baja_sim.road.tandem_cam import TandemCamParams, static_contact_length, tandem_cam
 
-        params = TandemCamParams(unloaded_radius_m=float(radius_m), contact_length_m=static_contact_length(
-            float(radius_m), float(vertical_stiffness_npm), float(static_load_n)), **dict(cam_overrides or {}))
+        params = TandemCamParams(
+            unloaded_radius_m=float(radius_m),
+            contact_length_m=static_contact_length(
+                float(radius_m), float(vertical_stiffness_npm), float(static_load_n)
+            ),
+            **dict(cam_overrides or {}),
+        )
         return tandem_cam(profile, params)
     raise ModelInputError(f"effective_profile: contact = {how!r}; expected one of {list(CONTACTS)}")

@@ -101,9 +101,16 @@ def _best_shift(yl: np.ndarray, yr: np.ndarray, end: np.ndarray, end_slope: np.n
     return int(np.argmin(cost))
 
 
-def psd_continuation(z_left: np.ndarray, z_right: np.ndarray, ds_m: float, n_out: int, *,
-                     seed: int = DEFAULT_CONTINUATION_SEED, blend_m: float = 0.5,
-                     min_period_m: float = 200.0) -> Continuation:
+def psd_continuation(
+    z_left: np.ndarray,
+    z_right: np.ndarray,
+    ds_m: float,
+    n_out: int,
+    *,
+    seed: int = DEFAULT_CONTINUATION_SEED,
+    blend_m: float = 0.5,
+    min_period_m: float = 200.0,
+) -> Continuation:
     """Keep the record and continue it to ``n_out`` samples (see module doc)."""
     zl = np.asarray(z_left, dtype=np.float64)
     zr = np.asarray(z_right, dtype=np.float64)
@@ -129,6 +136,6 @@ def psd_continuation(z_left: np.ndarray, z_right: np.ndarray, ds_m: float, n_out
     for z, y in ((zl, yl), (zr, yr)):
         d0 = z[-1] - y[0]
         d1 = ((z[-1] - z[-2]) - (y[0] - y[-1])) / ds_m  # slope offset [1]
-        tail = y[1:n_new + 1] + (d0 + d1 * x) * fade
+        tail = y[1 : n_new + 1] + (d0 + d1 * x) * fade
         out.append(np.concatenate([z, tail]))
     return Continuation(out[0], out[1], n_rec, spec, k, int(seed))

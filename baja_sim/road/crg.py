@@ -63,6 +63,7 @@ from baja_sim.road.profile import DEFAULT_TRACK_WIDTH_M, RoadProfile
 EXTENSIONS = ("mirror", "psd")
 DEFAULT_EXTENSION = "psd"
 
+
 def _default_crg_path() -> Path:
     """The measured Belgian block (ASAM OpenCRG demo data, see config/roads/NOTICE.md):
     the copy shipped in config/roads (source tree or installed share), else the
@@ -101,7 +102,8 @@ def read_crg_tracks(
             if not (v_lo <= -half and half <= v_hi):
                 raise FileFormatError(
                     f"{p}: lateral range v = {v_lo:g}..{v_hi:g} m does not contain the tracks at "
-                    f"+-{half:g} m (track width {track_width_m:g} m)")
+                    f"+-{half:g} m (track width {track_width_m:g} m)"
+                )
             n = int(np.floor((u1 - u0) / ds_m + 1e-9)) + 1
             if n < 3:
                 raise FileFormatError(f"{p}: u range {u0:g}..{u1:g} m is shorter than 2 samples of {ds_m:g} m")
@@ -117,11 +119,13 @@ def read_crg_tracks(
             i = int(np.argmax(bad))
             raise FileFormatError(
                 f"{p}: {label} track elevation is not finite at u = {u[i]:g} m "
-                f"({int(bad.sum())} samples); expected a complete surface")
+                f"({int(bad.sum())} samples); expected a complete surface"
+            )
         if np.ptp(z) > 5.0:
             raise FileFormatError(
                 f"{p}: {label} track elevation range {np.ptp(z):g} m is implausible for a road; "
-                "check the file's units (expected metres)")
+                "check the file's units (expected metres)"
+            )
     return z_left, z_right, float(u0), f"{p.name}: u {u0:g}..{u1:g} m, v = +-{half:g} m"
 
 
@@ -164,8 +168,7 @@ def belgian_block(
     if not ds_m > 0:
         raise ModelInputError(f"belgian_block: ds_m = {ds_m!r}; expected a positive spacing [m]")
     if lead_in_m < 0 or fade_in_m < 0:
-        raise ModelInputError(
-            f"belgian_block: lead_in_m = {lead_in_m!r}, fade_in_m = {fade_in_m!r}; expected >= 0 [m]")
+        raise ModelInputError(f"belgian_block: lead_in_m = {lead_in_m!r}, fade_in_m = {fade_in_m!r}; expected >= 0 [m]")
     if extension not in EXTENSIONS:
         raise ModelInputError(f"belgian_block: extension = {extension!r}; expected one of {list(EXTENSIONS)}")
     z_left, z_right, _u0, desc = read_crg_tracks(path, track_width_m, ds_m)
@@ -175,8 +178,8 @@ def belgian_block(
     block_m = measured_m if length_m is None else float(length_m) - lead_in_m
     if not block_m > ds_m:
         raise ModelInputError(
-            f"belgian_block: length_m = {length_m!r} leaves {block_m:g} m after the lead-in; "
-            "expected a longer road [m]")
+            f"belgian_block: length_m = {length_m!r} leaves {block_m:g} m after the lead-in; expected a longer road [m]"
+        )
     n_block = int(round(block_m / ds_m)) + 1
     if extension == "mirror":
         zl, zr = mirror_extend(z_left, n_block), mirror_extend(z_right, n_block)
@@ -194,6 +197,8 @@ def belgian_block(
     zr = np.concatenate([np.zeros(n_lead), zr])
     if not np.all(np.isfinite(zl)) or not np.all(np.isfinite(zr)):  # pragma: no cover - defensive
         raise DataError("belgian_block: non-finite elevation after extension")
-    prov = (f"{desc}; detrend={detrend}; {how} to "
-            f"{(zl.size - 1) * ds_m:g} m; lead-in {lead_in_m:g} m, fade-in {fade_in_m:g} m")
+    prov = (
+        f"{desc}; detrend={detrend}; {how} to "
+        f"{(zl.size - 1) * ds_m:g} m; lead-in {lead_in_m:g} m, fade-in {fade_in_m:g} m"
+    )
     return RoadProfile(ds_m, zl, zr, "belgian_block", prov, 0.0, track_width_m)

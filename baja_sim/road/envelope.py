@@ -33,7 +33,7 @@ def envelope_track(z: np.ndarray, ds_m: float, radius_m: float) -> np.ndarray:
     out = np.full(n, -np.inf)
     for j in range(-m, m + 1):
         lift = np.sqrt(max(radius_m**2 - (j * ds_m) ** 2, 0.0)) - radius_m
-        np.maximum(out, padded[m + j:m + j + n] + lift, out=out)
+        np.maximum(out, padded[m + j : m + j + n] + lift, out=out)
     return out
 
 
@@ -41,6 +41,13 @@ def envelope(profile: RoadProfile, radius_m: float) -> RoadProfile:
     """Effective two-track profile for a tyre of (unloaded) radius ``radius_m`` [m]."""
     zl = envelope_track(profile.z_left_m, profile.ds_m, radius_m)
     zr = envelope_track(profile.z_right_m, profile.ds_m, radius_m)
-    return RoadProfile(profile.ds_m, zl, zr, profile.name,
-                       f"{profile.provenance}; rigid-disc envelope R = {radius_m:g} m",
-                       profile.s0_m, profile.track_width_m, profile.contact)
+    return RoadProfile(
+        profile.ds_m,
+        zl,
+        zr,
+        profile.name,
+        f"{profile.provenance}; rigid-disc envelope R = {radius_m:g} m",
+        profile.s0_m,
+        profile.track_width_m,
+        profile.contact,
+    )

@@ -101,13 +101,15 @@ def iso8608_road(
     if not (length_m > 0 and ds_m > 0 and track_width_m > 0):
         raise ModelInputError(
             f"iso8608_road: length_m = {length_m!r}, ds_m = {ds_m!r}, track_width_m = "
-            f"{track_width_m!r}; expected positive values [m]")
+            f"{track_width_m!r}; expected positive values [m]"
+        )
     if n_max is None:
         n_max = 0.25 / ds_m
     if not (0 < n_min < n_max <= 0.5 / ds_m):
         raise ModelInputError(
             f"iso8608_road: n_min = {n_min!r}, n_max = {n_max!r}; expected "
-            f"0 < n_min < n_max <= Nyquist 0.5/ds = {0.5 / ds_m:g} cycles/m")
+            f"0 < n_min < n_max <= Nyquist 0.5/ds = {0.5 / ds_m:g} cycles/m"
+        )
     if not 0.5 <= waviness <= 4.0:
         raise ModelInputError(f"iso8608_road: waviness = {waviness!r}; expected 0.5 <= w <= 4 (ISO: 2)")
     gen = rng if rng is not None else np.random.default_rng(seed)
@@ -129,7 +131,9 @@ def iso8608_road(
     z_left = np.fft.irfft(amp * np.exp(1j * phi) * scale, n_fft)[:n_samples]
     z_right = np.fft.irfft(amp * np.exp(1j * phi_r) * scale, n_fft)[:n_samples]
     realised = (float(n[band].min()), float(n[band].max())) if band.any() else (float("nan"),) * 2
-    prov = (f"ISO 8608 class {road_class.upper()}, Gd(n0={N0_CPM}) = {g0:.3g} m^3, w = {waviness:g}, "
-            f"n = {realised[0]:.4g}..{realised[1]:.4g} cycles/m ({int(band.sum())} lines), "
-            f"isotropic track coherence over {track_width_m:g} m, seed {seed if rng is None else 'rng'}")
+    prov = (
+        f"ISO 8608 class {road_class.upper()}, Gd(n0={N0_CPM}) = {g0:.3g} m^3, w = {waviness:g}, "
+        f"n = {realised[0]:.4g}..{realised[1]:.4g} cycles/m ({int(band.sum())} lines), "
+        f"isotropic track coherence over {track_width_m:g} m, seed {seed if rng is None else 'rng'}"
+    )
     return RoadProfile(ds_m, z_left, z_right, f"iso8608:{road_class.upper()}", prov, 0.0, track_width_m)

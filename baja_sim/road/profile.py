@@ -45,14 +45,12 @@ class RoadProfile:
         if not (isinstance(self.ds_m, (int, float)) and np.isfinite(self.ds_m) and self.ds_m > 0):
             raise ModelInputError(f"RoadProfile: ds_m = {self.ds_m!r}; expected a positive spacing [m]")
         if not (np.isfinite(self.track_width_m) and self.track_width_m > 0):
-            raise ModelInputError(
-                f"RoadProfile: track_width_m = {self.track_width_m!r}; expected a positive width [m]")
+            raise ModelInputError(f"RoadProfile: track_width_m = {self.track_width_m!r}; expected a positive width [m]")
         arrays = []
         for label in ("z_left_m", "z_right_m"):
             z = np.ascontiguousarray(getattr(self, label), dtype=np.float64)
             if z.ndim != 1 or z.size < 2:
-                raise ModelInputError(
-                    f"RoadProfile: {label} has shape {z.shape}; expected a 1-D array of >= 2 samples")
+                raise ModelInputError(f"RoadProfile: {label} has shape {z.shape}; expected a 1-D array of >= 2 samples")
             if not np.all(np.isfinite(z)):
                 raise ModelInputError(f"RoadProfile: {label} contains NaN or inf; expected finite elevations [m]")
             z = z.copy()
@@ -61,7 +59,8 @@ class RoadProfile:
         if arrays[0].shape != arrays[1].shape:
             raise ModelInputError(
                 f"RoadProfile: z_left_m has {arrays[0].size} samples, z_right_m {arrays[1].size}; "
-                "expected equal lengths")
+                "expected equal lengths"
+            )
         object.__setattr__(self, "z_left_m", arrays[0])
         object.__setattr__(self, "z_right_m", arrays[1])
         object.__setattr__(self, "ds_m", float(self.ds_m))
@@ -123,8 +122,7 @@ def height_at(z: np.ndarray, s0_m: float, ds_m: float, s_m: float) -> float:
     return float(z[i] * (1.0 - w) + z[i + 1] * w)
 
 
-def flat_road(length_m: float = 100.0, ds_m: float = 0.01,
-              track_width_m: float = DEFAULT_TRACK_WIDTH_M) -> RoadProfile:
+def flat_road(length_m: float = 100.0, ds_m: float = 0.01, track_width_m: float = DEFAULT_TRACK_WIDTH_M) -> RoadProfile:
     """A level road of ``length_m`` [m] (z = 0 on both tracks)."""
     if not length_m > ds_m:
         raise ModelInputError(f"flat_road: length_m = {length_m!r}; expected > ds_m = {ds_m!r} [m]")

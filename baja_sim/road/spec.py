@@ -23,8 +23,12 @@ from baja_control.errors import ModelInputError
 from baja_control.names import ROADS
 from baja_sim.road.profile import CONTACTS, DEFAULT_CONTACT, RoadProfile, flat_road
 
-ROAD_SPECS = ("flat", "belgian_block[:mirror|psd][,rigid_disc|tandem_cam]",
-              "iso8608:A..H[,rigid_disc|tandem_cam]", "bump[:rigid_disc|tandem_cam]")
+ROAD_SPECS = (
+    "flat",
+    "belgian_block[:mirror|psd][,rigid_disc|tandem_cam]",
+    "iso8608:A..H[,rigid_disc|tandem_cam]",
+    "bump[:rigid_disc|tandem_cam]",
+)
 _BELGIAN = ("belgian_block", "belgian", "belgian_paving")
 
 
@@ -88,8 +92,9 @@ def road_from_spec(spec: str, length_m: float, seed: int | None = 0, ds_m: float
         from baja_sim.road.continuation import DEFAULT_CONTINUATION_SEED
         from baja_sim.road.crg import belgian_block
 
-        road = belgian_block(length_m, ds_m=ds_m, extension=rs.extension,
-                             seed=DEFAULT_CONTINUATION_SEED if seed is None else int(seed))
+        road = belgian_block(
+            length_m, ds_m=ds_m, extension=rs.extension, seed=DEFAULT_CONTINUATION_SEED if seed is None else int(seed)
+        )
     elif rs.name == "iso8608":
         from baja_sim.road.iso8608 import iso8608_road
 

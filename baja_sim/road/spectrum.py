@@ -111,8 +111,9 @@ def octave_bands(n_lo_cpm: float, n_hi_cpm: float) -> tuple[np.ndarray, np.ndarr
     return c, c / math.sqrt(2.0), c * math.sqrt(2.0)
 
 
-def band_spectrum(z_left: np.ndarray, z_right: np.ndarray, ds_m: float,
-                  bands: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None) -> BandSpectrum:
+def band_spectrum(
+    z_left: np.ndarray, z_right: np.ndarray, ds_m: float, bands: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+) -> BandSpectrum:
     """Octave-band PSD levels and co-spectrum ratio of two tracks (see module doc).
 
     ``bands`` (centres, lo, hi) defaults to every ISO octave the record resolves;
@@ -122,7 +123,8 @@ def band_spectrum(z_left: np.ndarray, z_right: np.ndarray, ds_m: float,
     zr = np.asarray(z_right, dtype=np.float64)
     if zl.shape != zr.shape or zl.ndim != 1 or zl.size < 16:
         raise ModelInputError(
-            f"band_spectrum: tracks of shape {zl.shape} and {zr.shape}; expected equal 1-D arrays of >= 16 samples")
+            f"band_spectrum: tracks of shape {zl.shape} and {zr.shape}; expected equal 1-D arrays of >= 16 samples"
+        )
     if not ds_m > 0:
         raise ModelInputError(f"band_spectrum: ds_m = {ds_m!r}; expected a positive spacing [m]")
     n, gl = periodogram(zl, ds_m)
@@ -148,8 +150,9 @@ def band_spectrum(z_left: np.ndarray, z_right: np.ndarray, ds_m: float,
     if not keep_c:
         raise ModelInputError("band_spectrum: no octave band holds a periodogram line; record too short")
     arr = lambda x: np.asarray(x, dtype=np.float64)  # noqa: E731
-    return BandSpectrum(arr(keep_c), arr(keep_lo), arr(keep_hi), arr(lev_l), arr(lev_r), arr(coh),
-                        np.asarray(cnt, dtype=np.int64))
+    return BandSpectrum(
+        arr(keep_c), arr(keep_lo), arr(keep_hi), arr(lev_l), arr(lev_r), arr(coh), np.asarray(cnt, dtype=np.int64)
+    )
 
 
 def class_of(gd_n0_m3: float) -> str:
@@ -166,10 +169,12 @@ def iso8608_fit(spec: BandSpectrum) -> Iso8608Fit:
     if sel.sum() < 2:
         raise ModelInputError(
             f"iso8608_fit: {int(sel.sum())} octave band(s) inside {ISO_N_MIN_CPM}..{ISO_N_MAX_CPM} cycles/m; "
-            "expected at least 2 (record too short or too coarse)")
+            "expected at least 2 (record too short or too coarse)"
+        )
     x = np.log10(np.concatenate([spec.centre_cpm[sel]] * 2) / N0_CPM)
     y = np.log10(np.concatenate([spec.gd_left_m3[sel], spec.gd_right_m3[sel]]))
     gd_w2 = 10.0 ** float(np.mean(y + 2.0 * x))
     slope, icpt = np.polyfit(x, y, 1)
-    return Iso8608Fit(class_of(gd_w2), gd_w2, float(10.0**icpt), float(-slope),
-                      tuple(float(v) for v in spec.centre_cpm[sel]))
+    return Iso8608Fit(
+        class_of(gd_w2), gd_w2, float(10.0**icpt), float(-slope), tuple(float(v) for v in spec.centre_cpm[sel])
+    )

@@ -49,8 +49,10 @@ from baja_control.errors import ModelInputError
 from baja_control.params import Params, param
 from baja_sim.road.profile import RoadProfile
 
-_SWIFT = ("assumed: MF-Swift default .tir [CONTACT_PATCH] value; config/baja_razr.tir "
-          "(PAC89, seed Appendix B) has no enveloping parameters")
+_SWIFT = (
+    "assumed: MF-Swift default .tir [CONTACT_PATCH] value; config/baja_razr.tir "
+    "(PAC89, seed Appendix B) has no enveloping parameters"
+)
 _TIR = "config/baja_razr.tir [DIMENSION] UNLOADED_RADIUS (seed Appendix B)"
 
 
@@ -59,19 +61,26 @@ class TandemCamParams(Params):
     """Tandem-cam enveloping parameters (see module doc); lengths in m."""
 
     unloaded_radius_m: float = param(0.267, unit="m", lo=0.05, hi=2.0, source=_TIR + ": 267 mm")
-    ellips_length: float = param(1.0, unit="1", lo=0.1, hi=3.0,
-                                 source="ELLIPS_LENGTH, a_e / R; " + _SWIFT + " (1.0)")
-    ellips_height: float = param(1.0, unit="1", lo=0.1, hi=3.0,
-                                 source="ELLIPS_HEIGHT, b_e / R; " + _SWIFT + " (1.0)")
-    ellips_order: float = param(1.8, unit="1", lo=1.0, hi=10.0,
-                                source="ELLIPS_ORDER, c_e; " + _SWIFT + " (1.8)")
-    ellips_shift: float = param(0.8, unit="1", lo=0.0, hi=2.0,
-                                source="ELLIPS_SHIFT, l_s / (static contact length 2a); " + _SWIFT
-                                + " (0.8); reading it as a fraction of 2a is an assumption")
+    ellips_length: float = param(1.0, unit="1", lo=0.1, hi=3.0, source="ELLIPS_LENGTH, a_e / R; " + _SWIFT + " (1.0)")
+    ellips_height: float = param(1.0, unit="1", lo=0.1, hi=3.0, source="ELLIPS_HEIGHT, b_e / R; " + _SWIFT + " (1.0)")
+    ellips_order: float = param(1.8, unit="1", lo=1.0, hi=10.0, source="ELLIPS_ORDER, c_e; " + _SWIFT + " (1.8)")
+    ellips_shift: float = param(
+        0.8,
+        unit="1",
+        lo=0.0,
+        hi=2.0,
+        source="ELLIPS_SHIFT, l_s / (static contact length 2a); "
+        + _SWIFT
+        + " (0.8); reading it as a fraction of 2a is an assumption",
+    )
     contact_length_m: float = param(
-        0.14, unit="m", lo=0.0, hi=1.0,
+        0.14,
+        unit="m",
+        lo=0.0,
+        hi=1.0,
         source="static contact length 2a = 2 sqrt(2 R rho - rho^2), rho = Fz_static / k_z: derived, "
-               "see tandem_cam_params(); default for Fz = 735 N (car mean), k_z = 80 N/mm")
+        "see tandem_cam_params(); default for Fz = 735 N (car mean), k_z = 80 N/mm",
+    )
 
     @property
     def semi_length_m(self) -> float:
@@ -94,14 +103,19 @@ def static_contact_length(radius_m: float, stiffness_npm: float, load_n: float) 
     if not (radius_m > 0 and stiffness_npm > 0 and load_n >= 0):
         raise ModelInputError(
             f"static_contact_length: radius_m = {radius_m!r}, stiffness_npm = {stiffness_npm!r}, "
-            f"load_n = {load_n!r}; expected R > 0, k_z > 0, Fz >= 0")
+            f"load_n = {load_n!r}; expected R > 0, k_z > 0, Fz >= 0"
+        )
     rho = min(load_n / stiffness_npm, radius_m)
     return 2.0 * math.sqrt(max(2.0 * radius_m * rho - rho * rho, 0.0))
 
 
 #: [CONTACT_PATCH] keys of an MF-Swift .tir file -> TandemCamParams fields.
-_TIR_KEYS = {"ELLIPS_SHIFT": "ellips_shift", "ELLIPS_LENGTH": "ellips_length",
-             "ELLIPS_HEIGHT": "ellips_height", "ELLIPS_ORDER": "ellips_order"}
+_TIR_KEYS = {
+    "ELLIPS_SHIFT": "ellips_shift",
+    "ELLIPS_LENGTH": "ellips_length",
+    "ELLIPS_HEIGHT": "ellips_height",
+    "ELLIPS_ORDER": "ellips_order",
+}
 
 
 def contact_patch_from_tir(path) -> dict[str, float]:
@@ -130,8 +144,9 @@ def contact_patch_from_tir(path) -> dict[str, float]:
         if entry is None:
             continue
         if not isinstance(entry.value, float):
-            raise FileFormatError(f"{p}:{entry.line}: [CONTACT_PATCH] key {key!r}: value {entry.value!r}; "
-                                  "expected a number")
+            raise FileFormatError(
+                f"{p}:{entry.line}: [CONTACT_PATCH] key {key!r}: value {entry.value!r}; expected a number"
+            )
         try:
             TandemCamParams(**{name: entry.value})
         except ConfigError as exc:
@@ -162,7 +177,8 @@ def cam_height_track(z: np.ndarray, ds_m: float, a_m: float, b_m: float, order: 
     """h(x) on the track's grid: one cam resting on the road (ends held beyond the record)."""
     if not (a_m > 0 and b_m > 0 and order >= 1.0):
         raise ModelInputError(
-            f"cam_height_track: a = {a_m!r} m, b = {b_m!r} m, order = {order!r}; expected a, b > 0, order >= 1")
+            f"cam_height_track: a = {a_m!r} m, b = {b_m!r} m, order = {order!r}; expected a, b > 0, order >= 1"
+        )
     z = np.asarray(z, dtype=np.float64)
     m = int(np.floor(a_m / ds_m + 1e-9))
     padded = np.concatenate([np.full(m, z[0]), z, np.full(m, z[-1])])
@@ -170,7 +186,7 @@ def cam_height_track(z: np.ndarray, ds_m: float, a_m: float, b_m: float, order: 
     out = np.full(n, -np.inf)
     lowering = cam_lowering(ds_m * np.arange(-m, m + 1), a_m, b_m, order)
     for j in range(-m, m + 1):
-        np.maximum(out, padded[m + j:m + j + n] - lowering[j + m], out=out)
+        np.maximum(out, padded[m + j : m + j + n] - lowering[j + m], out=out)
     return out
 
 
@@ -191,8 +207,15 @@ def tandem_cam(profile: RoadProfile, p: TandemCamParams) -> RoadProfile:
     """Effective two-track profile (heights w) of ``profile`` for tandem-cam tyres ``p``."""
     zl, _ = tandem_cam_track(profile.z_left_m, profile.ds_m, p)
     zr, _ = tandem_cam_track(profile.z_right_m, profile.ds_m, p)
-    return RoadProfile(profile.ds_m, zl, zr, profile.name,
-                       f"{profile.provenance}; tandem-cam envelope R = {p.unloaded_radius_m:g} m, "
-                       f"a_e = {p.semi_length_m:.4g} m, b_e = {p.semi_height_m:.4g} m, c_e = {p.ellips_order:g}, "
-                       f"l_s = {p.cam_spacing_m:.4g} m",
-                       profile.s0_m, profile.track_width_m, profile.contact)
+    return RoadProfile(
+        profile.ds_m,
+        zl,
+        zr,
+        profile.name,
+        f"{profile.provenance}; tandem-cam envelope R = {p.unloaded_radius_m:g} m, "
+        f"a_e = {p.semi_length_m:.4g} m, b_e = {p.semi_height_m:.4g} m, c_e = {p.ellips_order:g}, "
+        f"l_s = {p.cam_spacing_m:.4g} m",
+        profile.s0_m,
+        profile.track_width_m,
+        profile.contact,
+    )

@@ -8,8 +8,26 @@
 """
 
 from baja_sim.sensors.geometry import SensorGeometry, default_geometry
-from baja_sim.sensors.model import SensorFrame, SensorModel, emulate, gravity_in_body, specific_force, stack_frames, true_channels
+from baja_sim.sensors.model import (
+    SensorFrame,
+    SensorModel,
+    emulate,
+    gravity_in_body,
+    specific_force,
+    stack_frames,
+    true_channels,
+)
 from baja_sim.sensors.params import SensorParams
 
-__all__ = ["SensorFrame", "SensorGeometry", "SensorModel", "SensorParams", "default_geometry", "emulate",
-           "gravity_in_body", "specific_force", "stack_frames", "true_channels"]
+__all__ = [
+    "SensorFrame",
+    "SensorGeometry",
+    "SensorModel",
+    "SensorParams",
+    "default_geometry",
+    "emulate",
+    "gravity_in_body",
+    "specific_force",
+    "stack_frames",
+    "true_channels",
+]

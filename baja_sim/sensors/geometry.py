@@ -13,19 +13,23 @@ import numpy as np
 
 from baja_control.vehicle import ControlGeometry
 
-
 #: The geometry type of the sensor model is the controllers' (one definition).
 SensorGeometry = ControlGeometry
 
 
-def default_geometry(a_front_m: float = 0.70, b_rear_m: float = 0.90, track_m: float = 1.35,
-                     damper_ratio: float = 0.6) -> SensorGeometry:
+def default_geometry(
+    a_front_m: float = 0.70, b_rear_m: float = 0.90, track_m: float = 1.35, damper_ratio: float = 0.6
+) -> SensorGeometry:
     """Fallback geometry (assumptions): axle distances from the CoM, the seed's
     1.35 m track (Ch. 4.4.2), accelerometers 0.1 m above the CoM."""
     half = track_m / 2.0
     return SensorGeometry(
-        body_accel_positions_m=np.array([[a_front_m + 0.3, 0.0, 0.1], [-b_rear_m + 0.2, 0.5, 0.1], [-b_rear_m + 0.2, 0.0, 0.1]]),
+        body_accel_positions_m=np.array(
+            [[a_front_m + 0.3, 0.0, 0.1], [-b_rear_m + 0.2, 0.5, 0.1], [-b_rear_m + 0.2, 0.0, 0.1]]
+        ),
         imu_position_m=np.array([-b_rear_m + 0.3, 0.0, 0.05]),
-        corner_positions_m=np.array([[a_front_m, half, 0.0], [a_front_m, -half, 0.0], [-b_rear_m, half, 0.0], [-b_rear_m, -half, 0.0]]),
+        corner_positions_m=np.array(
+            [[a_front_m, half, 0.0], [a_front_m, -half, 0.0], [-b_rear_m, half, 0.0], [-b_rear_m, -half, 0.0]]
+        ),
         damper_ratio=np.full(4, damper_ratio),
     )

@@ -34,7 +34,7 @@ keys), no clock is read.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, fields
+from dataclasses import fields
 from typing import Any
 
 import numpy as np
@@ -76,16 +76,21 @@ def _cross(w: np.ndarray, r: np.ndarray) -> np.ndarray:
     return np.stack((w[1] * z - w[2] * y, w[2] * x - w[0] * z, w[0] * y - w[1] * x), axis=-1)
 
 
-def specific_force(accel: np.ndarray, omega: np.ndarray, alpha: np.ndarray, euler: np.ndarray,
-                   r: np.ndarray, g: float = GRAVITY_MPS2) -> np.ndarray:
+def specific_force(
+    accel: np.ndarray, omega: np.ndarray, alpha: np.ndarray, euler: np.ndarray, r: np.ndarray, g: float = GRAVITY_MPS2
+) -> np.ndarray:
     """Specific force [m/s^2] at body points ``r`` (..., 3) in base_link."""
     r = np.asarray(r, dtype=float)
     rot = _cross(alpha, r) + _cross(omega, _cross(omega, r))
     return accel + rot + gravity_in_body(euler, g)
 
 
-def speed_channels_rows(euler_rad: np.ndarray, velocity_body_mps: np.ndarray | None,
-                        wheel_spin_radps: np.ndarray | None, cvt_reduction_ratio: float) -> np.ndarray:
+def speed_channels_rows(
+    euler_rad: np.ndarray,
+    velocity_body_mps: np.ndarray | None,
+    wheel_spin_radps: np.ndarray | None,
+    cvt_reduction_ratio: float,
+) -> np.ndarray:
     """(N, 2): VBox speed [m/s] and CVT secondary speed [rad/s] of N true-state samples
     (see the module docstring); NaN columns when the velocity or the wheel spin is absent."""
     eu = np.asarray(euler_rad, dtype=float).reshape(-1, 3)
@@ -104,8 +109,12 @@ def speed_channels_rows(euler_rad: np.ndarray, velocity_body_mps: np.ndarray | N
     return out
 
 
-def true_channels(sample: dict[str, np.ndarray], geometry: SensorGeometry, g: float = GRAVITY_MPS2,
-                  cvt_reduction_ratio: float = math.nan) -> np.ndarray:
+def true_channels(
+    sample: dict[str, np.ndarray],
+    geometry: SensorGeometry,
+    g: float = GRAVITY_MPS2,
+    cvt_reduction_ratio: float = math.nan,
+) -> np.ndarray:
     """Flat vector of the noiseless, unfiltered channels for one true-state sample
     (``cvt_reduction_ratio``: ``SensorParams.cvt_speed.reduction_ratio``; NaN: CVT speed not emulated)."""
     try:
@@ -117,22 +126,38 @@ def true_channels(sample: dict[str, np.ndarray], geometry: SensorGeometry, g: fl
         pots = np.asarray(sample["damper_stroke_m"], dtype=float)
         rack = float(np.asarray(sample["steering_rack_m"]))
     except KeyError as exc:
-        raise DataError(f"sensor emulation: state sample lacks key {exc}; expected the VehicleTrace.sample keys") from None
+        raise DataError(
+            f"sensor emulation: state sample lacks key {exc}; expected the VehicleTrace.sample keys"
+        ) from None
     body = specific_force(acc, om, al, eu, geometry.body_accel_positions_m, g)
     imu = specific_force(acc, om, al, eu, geometry.imu_position_m, g)
-    speeds = speed_channels_rows(eu, sample.get("velocity_body_mps"), sample.get("wheel_spin_radps"),
-                                 cvt_reduction_ratio)[0]
+    speeds = speed_channels_rows(
+        eu, sample.get("velocity_body_mps"), sample.get("wheel_spin_radps"), cvt_reduction_ratio
+    )[0]
     return np.concatenate([body.ravel(), wheel, pots, [rack], om, eu, om, imu, speeds])
 
 
 #: The true-state keys the sensors read (VehicleTrace field names).
-TRUE_STATE_KEYS = ("time_s", "accel_body_mps2", "angular_velocity_body_radps", "angular_accel_body_radps2",
-                    "euler_rad", "wheel_vertical_accel_mps2", "damper_stroke_m", "steering_rack_m",
-                    "velocity_body_mps", "wheel_spin_radps")
+TRUE_STATE_KEYS = (
+    "time_s",
+    "accel_body_mps2",
+    "angular_velocity_body_radps",
+    "angular_accel_body_radps2",
+    "euler_rad",
+    "wheel_vertical_accel_mps2",
+    "damper_stroke_m",
+    "steering_rack_m",
+    "velocity_body_mps",
+    "wheel_spin_radps",
+)
 
 
-def true_channels_rows(block: dict[str, np.ndarray], geometry: SensorGeometry, g: float = GRAVITY_MPS2,
-                       cvt_reduction_ratio: float = math.nan) -> np.ndarray:
+def true_channels_rows(
+    block: dict[str, np.ndarray],
+    geometry: SensorGeometry,
+    g: float = GRAVITY_MPS2,
+    cvt_reduction_ratio: float = math.nan,
+) -> np.ndarray:
     """:func:`true_channels` for N samples at once: (N, n_channels).
 
     ``block`` holds the same keys with a leading sample axis (``accel_body_mps2``
@@ -148,31 +173,49 @@ def true_channels_rows(block: dict[str, np.ndarray], geometry: SensorGeometry, g
         pots = np.asarray(block["damper_stroke_m"], dtype=float).reshape(-1, 4)
         rack = np.asarray(block["steering_rack_m"], dtype=float).reshape(-1, 1)
     except KeyError as exc:
-        raise DataError(f"sensor emulation: state block lacks key {exc}; expected the VehicleTrace.sample keys") from None
+        raise DataError(
+            f"sensor emulation: state block lacks key {exc}; expected the VehicleTrace.sample keys"
+        ) from None
     roll, pitch = eu[:, 0], eu[:, 1]
     grav = g * np.stack((-np.sin(pitch), np.sin(roll) * np.cos(pitch), np.cos(roll) * np.cos(pitch)), axis=1)
-    r = np.vstack([np.asarray(geometry.body_accel_positions_m, dtype=float).reshape(-1, 3),
-                   np.asarray(geometry.imu_position_m, dtype=float).reshape(1, 3)])  # (P, 3)
+    r = np.vstack(
+        [
+            np.asarray(geometry.body_accel_positions_m, dtype=float).reshape(-1, 3),
+            np.asarray(geometry.imu_position_m, dtype=float).reshape(1, 3),
+        ]
+    )  # (P, 3)
     om_b, al_b = om[:, None, :], al[:, None, :]
     rot = _cross_rows(al_b, r[None]) + _cross_rows(om_b, _cross_rows(om_b, r[None]))
     f = acc[:, None, :] + rot + grav[:, None, :]  # (N, P, 3)
     n_body = r.shape[0] - 1
     speeds = speed_channels_rows(eu, block.get("velocity_body_mps"), block.get("wheel_spin_radps"), cvt_reduction_ratio)
-    return np.concatenate([f[:, :n_body].reshape(len(acc), -1), wheel, pots, rack, om, eu, om, f[:, n_body], speeds],
-                          axis=1)
+    return np.concatenate(
+        [f[:, :n_body].reshape(len(acc), -1), wheel, pots, rack, om, eu, om, f[:, n_body], speeds], axis=1
+    )
 
 
 def _cross_rows(w: np.ndarray, r: np.ndarray) -> np.ndarray:
     """Row-wise ``w x r`` with broadcasting over the leading axes."""
-    return np.stack((w[..., 1] * r[..., 2] - w[..., 2] * r[..., 1], w[..., 2] * r[..., 0] - w[..., 0] * r[..., 2],
-                     w[..., 0] * r[..., 1] - w[..., 1] * r[..., 0]), axis=-1)
+    return np.stack(
+        (
+            w[..., 1] * r[..., 2] - w[..., 2] * r[..., 1],
+            w[..., 2] * r[..., 0] - w[..., 0] * r[..., 2],
+            w[..., 0] * r[..., 1] - w[..., 1] * r[..., 0],
+        ),
+        axis=-1,
+    )
 
 
 class SensorModel:
     """Streaming sensor emulation; ``step`` once per sample period."""
 
-    def __init__(self, params: SensorParams, geometry: SensorGeometry, gravity_mps2: float = GRAVITY_MPS2,
-                 input_rate_hz: float | None = None) -> None:
+    def __init__(
+        self,
+        params: SensorParams,
+        geometry: SensorGeometry,
+        gravity_mps2: float = GRAVITY_MPS2,
+        input_rate_hz: float | None = None,
+    ) -> None:
         self.params = params
         self.geometry = geometry
         self.g = gravity_mps2
@@ -183,14 +226,23 @@ class SensorModel:
         if self.decimation < 1 or abs(ratio - self.decimation) > 1e-6:
             raise DataError(
                 f"SensorModel: input rate {self.input_rate_hz} Hz is not an integer multiple of the "
-                f"sample rate {params.sample_rate_hz} Hz")
+                f"sample rate {params.sample_rate_hz} Hz"
+            )
         sizes = [int(np.prod(shape)) for _, _, shape in CHANNEL_LAYOUT]
         self._slices = np.cumsum([0] + sizes)
         n = int(self._slices[-1])
-        self._noise = np.concatenate([np.full(s, getattr(params, grp).noise_std) for (grp, _, _), s in zip(CHANNEL_LAYOUT, sizes)])
-        self._bias_std = np.concatenate([np.full(s, getattr(params, grp).bias_std) for (grp, _, _), s in zip(CHANNEL_LAYOUT, sizes)])
-        self._quantum = np.concatenate([np.full(s, getattr(params, grp).quantum) for (grp, _, _), s in zip(CHANNEL_LAYOUT, sizes)])
-        self._latency = np.concatenate([np.full(s, getattr(params, grp).latency_samples) for (grp, _, _), s in zip(CHANNEL_LAYOUT, sizes)]).astype(int)
+        self._noise = np.concatenate(
+            [np.full(s, getattr(params, grp).noise_std) for (grp, _, _), s in zip(CHANNEL_LAYOUT, sizes)]
+        )
+        self._bias_std = np.concatenate(
+            [np.full(s, getattr(params, grp).bias_std) for (grp, _, _), s in zip(CHANNEL_LAYOUT, sizes)]
+        )
+        self._quantum = np.concatenate(
+            [np.full(s, getattr(params, grp).quantum) for (grp, _, _), s in zip(CHANNEL_LAYOUT, sizes)]
+        )
+        self._latency = np.concatenate(
+            [np.full(s, getattr(params, grp).latency_samples) for (grp, _, _), s in zip(CHANNEL_LAYOUT, sizes)]
+        ).astype(int)
         self.n_channels = n
         #: channels drawn from the main random stream (the speed channels follow them)
         self._n_main = int(sum(sz for (grp, _, _), sz in zip(CHANNEL_LAYOUT, sizes) if grp not in SPEED_GROUPS))
@@ -202,8 +254,10 @@ class SensorModel:
         self._rng = np.random.default_rng(self.params.seed)
         self._rng_speed = np.random.default_rng([self.params.seed, 1])
         m = self._n_main
-        self.bias = np.concatenate([self._rng.normal(0.0, 1.0, m),
-                                    self._rng_speed.normal(0.0, 1.0, self.n_channels - m)]) * self._bias_std
+        self.bias = (
+            np.concatenate([self._rng.normal(0.0, 1.0, m), self._rng_speed.normal(0.0, 1.0, self.n_channels - m)])
+            * self._bias_std
+        )
         self._zi: np.ndarray | None = None
         depth = int(self._latency.max()) + 1
         self._history = np.zeros((depth, self.n_channels))
@@ -238,8 +292,9 @@ class SensorModel:
         """:meth:`step` for N consecutive input samples at once (arrays with a leading
         sample axis, see :func:`true_channels_rows`); the frames of the output instants
         among them, in order. Same results as N calls of :meth:`step`, vectorised."""
-        x, self._zi = anti_alias_block(self._sos, true_channels_rows(block, self.geometry, self.g,
-                                                                     self.cvt_reduction_ratio), self._zi)
+        x, self._zi = anti_alias_block(
+            self._sos, true_channels_rows(block, self.geometry, self.g, self.cvt_reduction_ratio), self._zi
+        )
         t = np.asarray(block["time_s"], dtype=float).reshape(-1)
         k0 = self._inputs
         self._inputs += len(x)
@@ -293,9 +348,9 @@ def _steady_state(sos: npt.NDArray[np.float64], x0: npt.NDArray[np.float64]) -> 
     return np.asarray(signal.sosfilt_zi(sos)[:, :, None] * np.asarray(x0)[None, None, :])
 
 
-def anti_alias_block(sos: npt.NDArray[np.float64], x: npt.NDArray[np.float64],
-                     zi: npt.NDArray[np.float64] | None = None
-                     ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64] | None]:
+def anti_alias_block(
+    sos: npt.NDArray[np.float64], x: npt.NDArray[np.float64], zi: npt.NDArray[np.float64] | None = None
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64] | None]:
     """Low-pass the rows ``x`` (samples, channels) through ``sos``, from the state ``zi``
     (None: at rest on the first row); returns (filtered rows, state after the last row)."""
     if len(sos) == 0:
@@ -312,7 +367,7 @@ def split_channels(rows: npt.NDArray[np.float64]) -> dict[str, npt.NDArray[np.fl
     out, lo = {}, 0
     for _group, name, shape in CHANNEL_LAYOUT:
         width = int(np.prod(shape))
-        part = rows[:, lo:lo + width]
+        part = rows[:, lo : lo + width]
         out[name] = part.reshape(-1, *shape) if shape else part[:, 0]
         lo += width
     return out
@@ -330,5 +385,3 @@ def emulate(trace, params: SensorParams, geometry: SensorGeometry) -> list[Senso
 def stack_frames(frames: list[SensorFrame]) -> dict[str, np.ndarray]:
     """Frames as arrays with a leading time axis, keyed by field name."""
     return {f.name: np.asarray([getattr(fr, f.name) for fr in frames]) for f in fields(SensorFrame)}
-
-

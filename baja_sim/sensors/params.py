@@ -15,7 +15,6 @@ from typing import Any
 
 from baja_control.params import Params, group, param
 
-
 _EDAQ_QUANTUM = "assumption: 16-bit eDAQ conversion over the sensor range (seed Ch. 4.4.1)"
 
 
@@ -149,9 +148,14 @@ class CvtSpeedChannel(Params):
     bias_std: float = _spread(0.0, "rad/s", _CVT_SPEED)
     quantum: float = _quantum(2.0 * math.pi / 60.0, "rad/s", "assumption: 1 rpm resolution of the logged speed")
     latency_samples: int = _latency()
-    reduction_ratio: float = param(8.0, unit="1", lo=1.0, hi=50.0,
-                                   source="assumption: the hub-reduction gearbox's fixed ratio, CVT secondary / rear "
-                                          "axle speed (seed Ch. 4.5 uses it, gives no value; Baja gearboxes 7-10:1)")
+    reduction_ratio: float = param(
+        8.0,
+        unit="1",
+        lo=1.0,
+        hi=50.0,
+        source="assumption: the hub-reduction gearbox's fixed ratio, CVT secondary / rear "
+        "axle speed (seed Ch. 4.5 uses it, gives no value; Baja gearboxes 7-10:1)",
+    )
 
 
 @dataclass(frozen=True)
@@ -159,9 +163,12 @@ class SensorParams(Params):
     """The sensor emulation (``/sensor_emulator`` in config/control.yaml)."""
 
     sample_rate_hz: float = param(100.0, unit="Hz", lo=1.0, hi=10000.0, source="seed Ch. 4.4.1: 100 Hz")
-    lowpass_hz: float = param(20.0, unit="Hz", lo=0.1, hi=5000.0, source="seed Ch. 4.4.1: data low-pass filtered at 20 Hz")
-    lowpass_order: int = param(2, unit="1", lo=0, hi=8,
-                               source="assumption: 2nd-order Butterworth (seed gives only the cut-off); 0 = none")
+    lowpass_hz: float = param(
+        20.0, unit="Hz", lo=0.1, hi=5000.0, source="seed Ch. 4.4.1: data low-pass filtered at 20 Hz"
+    )
+    lowpass_order: int = param(
+        2, unit="1", lo=0, hi=8, source="assumption: 2nd-order Butterworth (seed gives only the cut-off); 0 = none"
+    )
     seed: int = param(1, unit="1", lo=0, hi=2**31 - 1, source="assumption: random seed of noise and biases")
     body_accel: BodyAccelChannel = group(BodyAccelChannel)
     wheel_accel: WheelAccelChannel = group(WheelAccelChannel)
@@ -174,11 +181,21 @@ class SensorParams(Params):
     vbox: VboxChannel = group(VboxChannel)
     cvt_speed: CvtSpeedChannel = group(CvtSpeedChannel)
 
-    def ideal(self) -> "SensorParams":
+    def ideal(self) -> SensorParams:
         """Same channels without noise, bias or quantisation (filter and latency kept)."""
         zero = {"noise_std": 0.0, "bias_std": 0.0, "quantum": 0.0}
         return self.replace(**{g: getattr(self, g).replace(**zero) for g in GROUPS})
 
 
-GROUPS: tuple[str, ...] = ("body_accel", "wheel_accel", "string_pot", "rack_pot", "gyro",
-                           "imu_angle", "imu_rate", "imu_accel", "vbox", "cvt_speed")
+GROUPS: tuple[str, ...] = (
+    "body_accel",
+    "wheel_accel",
+    "string_pot",
+    "rack_pot",
+    "gyro",
+    "imu_angle",
+    "imu_rate",
+    "imu_accel",
+    "vbox",
+    "cvt_speed",
+)

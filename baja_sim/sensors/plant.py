@@ -10,16 +10,25 @@ from baja_control.params.paths import resolve_config
 from baja_sim.sensors.model import SensorModel
 from baja_sim.sensors.params import SensorParams
 
-def sensor_model_for(links: GraphLinks, sensors: SensorParams, namespace: str = "",
-                     control_period_s: float = 0.01) -> SensorModel:
+
+def sensor_model_for(
+    links: GraphLinks, sensors: SensorParams, namespace: str = "", control_period_s: float = 0.01
+) -> SensorModel:
     """The emulator's :class:`SensorModel` for the vehicle file named in ``links``."""
     from baja_sim.closed_loop.plant_info import geometry_from_model
     from baja_sim.vehicle.model import build_model
     from baja_sim.vehicle_params import VehicleParams
 
-    vehicle = load_params(resolve_config(links.vehicle_file, "graph.vehicle_file"), VehicleParams,
-                          "vehicle_simulator", namespace.strip("/"))
+    vehicle = load_params(
+        resolve_config(links.vehicle_file, "graph.vehicle_file"),
+        VehicleParams,
+        "vehicle_simulator",
+        namespace.strip("/"),
+    )
     model = build_model(vehicle)
     h = vehicle.integration.step_s
-    return SensorModel(sensors.replace(sample_rate_hz=1.0 / control_period_s), geometry_from_model(model, vehicle),
-                       input_rate_hz=1.0 / h)
+    return SensorModel(
+        sensors.replace(sample_rate_hz=1.0 / control_period_s),
+        geometry_from_model(model, vehicle),
+        input_rate_hz=1.0 / h,
+    )

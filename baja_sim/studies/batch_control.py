@@ -28,8 +28,8 @@ Python closed loop for those).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 import numpy as np
 from numba import njit, prange
@@ -62,24 +62,39 @@ class BatchControl:
     def row(self) -> np.ndarray:
         if self.law not in LAW_CODES:
             raise ConfigError(f"batch control: law = {self.law!r}; expected one of {list(LAW_CODES)}")
-        law = law_row(LAW_CODES[self.law], self.gain_nspm, self.bias, self.on_damping_nspm, self.off_damping_nspm,
-                      self.use_damper_velocity, self.dissipative_only)
+        law = law_row(
+            LAW_CODES[self.law],
+            self.gain_nspm,
+            self.bias,
+            self.on_damping_nspm,
+            self.off_damping_nspm,
+            self.use_damper_velocity,
+            self.dissipative_only,
+        )
         return np.concatenate([law, [float(self.subtract_passive), *self.force_limits_n]])
 
     @classmethod
-    def from_settings(cls, settings, force_limits_n: tuple[float, float] = (-2600.0, 2300.0)) -> "BatchControl":
+    def from_settings(cls, settings, force_limits_n: tuple[float, float] = (-2600.0, 2300.0)) -> BatchControl:
         """From a :class:`baja_sim.closed_loop.ClosedLoopSettings` (truth estimator, ideal damper) and
         the vehicle's ``mr_damper.force_limits_n`` [N]."""
         if settings.estimator != Estimator.TRUTH or settings.damper_mode != DamperMode.IDEAL:
             raise ConfigError(
                 f"batch control: estimator={settings.estimator!r}, damper_mode={settings.damper_mode!r}; "
-                "the batched kernel supports only estimator='truth', damper_mode='ideal'")
+                "the batched kernel supports only estimator='truth', damper_mode='ideal'"
+            )
         lp = settings.control.law
         sh = settings.control.share
-        return cls(lp.law, float(lp.gain_nspm), float(lp.bias), bool(lp.use_damper_velocity),
-                   bool(sh.subtract_passive), bool(sh.dissipative_only),
-                   (float(force_limits_n[0]), float(force_limits_n[1])),
-                   float(lp.on_damping_nspm), float(lp.off_damping_nspm))
+        return cls(
+            lp.law,
+            float(lp.gain_nspm),
+            float(lp.bias),
+            bool(lp.use_damper_velocity),
+            bool(sh.subtract_passive),
+            bool(sh.dissipative_only),
+            (float(force_limits_n[0]), float(force_limits_n[1])),
+            float(lp.on_damping_nspm),
+            float(lp.off_damping_nspm),
+        )
 
 
 @njit(cache=True)
@@ -121,9 +136,37 @@ def control_kinematics(x, P, A, aux):
 
 
 @njit(cache=True)
-def integrate_controlled(x, mr, n_steps, h, out_every, P, dv, dfc, tyre, road, road_s0, road_ds,
-                         bw_levels, bw_table, rack, spin, steer_mode, path_y, path_x0, path_dx,
-                         lookahead, ctl, substeps, latency_steps, x_cols, aux_cols, out_t, out_x, out_aux):
+def integrate_controlled(
+    x,
+    mr,
+    n_steps,
+    h,
+    out_every,
+    P,
+    dv,
+    dfc,
+    tyre,
+    road,
+    road_s0,
+    road_ds,
+    bw_levels,
+    bw_table,
+    rack,
+    spin,
+    steer_mode,
+    path_y,
+    path_x0,
+    path_dx,
+    lookahead,
+    ctl,
+    substeps,
+    latency_steps,
+    x_cols,
+    aux_cols,
+    out_t,
+    out_x,
+    out_aux,
+):
     """One closed-loop run from t = 0 over ``n_steps`` steps; returns samples written.
 
     Per step it does what :func:`baja_sim.vehicle.kernel.integrate` does (same inputs, same
@@ -196,16 +239,71 @@ def integrate_controlled(x, mr, n_steps, h, out_every, P, dv, dfc, tyre, road, r
 
 
 @njit(cache=True, parallel=True, nogil=True)
-def integrate_controlled_batch(X, MR, n_steps, h, out_every, PB, dv, DFC, tyre, road, road_s0, road_ds,
-                               bw_levels, bw_table, rack, spin, steer_mode, path_y, path_x0, path_dx,
-                               lookahead, CTL, substeps, latency_steps, x_cols, aux_cols, out_t, out_x, out_aux):
+def integrate_controlled_batch(
+    X,
+    MR,
+    n_steps,
+    h,
+    out_every,
+    PB,
+    dv,
+    DFC,
+    tyre,
+    road,
+    road_s0,
+    road_ds,
+    bw_levels,
+    bw_table,
+    rack,
+    spin,
+    steer_mode,
+    path_y,
+    path_x0,
+    path_dx,
+    lookahead,
+    CTL,
+    substeps,
+    latency_steps,
+    x_cols,
+    aux_cols,
+    out_t,
+    out_x,
+    out_aux,
+):
     """Parallel over runs b: parameters PB[b], damper tables DFC[b], control row CTL[b].
     Releases the GIL, so a sweep computes the metrics of one chunk while the next runs."""
     for bi in prange(X.shape[0]):
-        integrate_controlled(X[bi], MR[bi], n_steps, h, out_every, PB[bi], dv, DFC[bi], tyre, road,
-                             road_s0, road_ds, bw_levels, bw_table, rack, spin, steer_mode, path_y,
-                             path_x0, path_dx, lookahead, CTL[bi], substeps, latency_steps, x_cols, aux_cols,
-                             out_t[bi], out_x[bi], out_aux[bi])
+        integrate_controlled(
+            X[bi],
+            MR[bi],
+            n_steps,
+            h,
+            out_every,
+            PB[bi],
+            dv,
+            DFC[bi],
+            tyre,
+            road,
+            road_s0,
+            road_ds,
+            bw_levels,
+            bw_table,
+            rack,
+            spin,
+            steer_mode,
+            path_y,
+            path_x0,
+            path_dx,
+            lookahead,
+            CTL[bi],
+            substeps,
+            latency_steps,
+            x_cols,
+            aux_cols,
+            out_t[bi],
+            out_x[bi],
+            out_aux[bi],
+        )
 
 
 #: VehicleTrace fields as kernel sample columns: (row 'x' or 'aux', first column, width), as
@@ -239,9 +337,18 @@ TRACE_COLUMNS = {
 _SCALAR_FIELDS = ("distance_m", "steering_rack_m")
 
 #: What :func:`baja_sim.evaluation.ride_summary` reads from a trace.
-RIDE_SUMMARY_FIELDS = ("position_m", "euler_rad", "velocity_body_mps", "angular_velocity_body_radps",
-                       "accel_body_mps2", "wheel_vertical_accel_mps2", "tyre_vertical_force_n", "in_contact",
-                       "wheel_travel_m", "damper_stroke_m")
+RIDE_SUMMARY_FIELDS = (
+    "position_m",
+    "euler_rad",
+    "velocity_body_mps",
+    "angular_velocity_body_radps",
+    "accel_body_mps2",
+    "wheel_vertical_accel_mps2",
+    "tyre_vertical_force_n",
+    "in_contact",
+    "wheel_travel_m",
+    "damper_stroke_m",
+)
 
 
 class ChannelTrace:
@@ -283,23 +390,79 @@ def _channel_traces(out_t, out_x, out_aux, where) -> list[ChannelTrace]:
         d = {}
         for f, (row, first, width) in where.items():
             src = out_x[b] if row == "x" else out_aux[b]
-            v = src[:, first] if f in _SCALAR_FIELDS else src[:, first:first + width]
+            v = src[:, first] if f in _SCALAR_FIELDS else src[:, first : first + width]
             d[f] = v > 0.5 if f == "in_contact" else v
         out.append(ChannelTrace(out_t[b], d))
     return out
 
 
 @njit(cache=True, nogil=True)
-def integrate_controlled_run(bi, X, MR, n_steps, h, out_every, PB, dv, DFC, tyre, road, road_s0, road_ds,
-                             bw_levels, bw_table, rack, spin, steer_mode, path_y, path_x0, path_dx,
-                             lookahead, CTL, substeps, latency_steps, x_cols, aux_cols, out_t, out_x, out_aux):
+def integrate_controlled_run(
+    bi,
+    X,
+    MR,
+    n_steps,
+    h,
+    out_every,
+    PB,
+    dv,
+    DFC,
+    tyre,
+    road,
+    road_s0,
+    road_ds,
+    bw_levels,
+    bw_table,
+    rack,
+    spin,
+    steer_mode,
+    path_y,
+    path_x0,
+    path_dx,
+    lookahead,
+    CTL,
+    substeps,
+    latency_steps,
+    x_cols,
+    aux_cols,
+    out_t,
+    out_x,
+    out_aux,
+):
     """Run ``bi`` of a batch, as :func:`integrate_controlled_batch` runs it, without the GIL:
     Python worker threads can then take the runs one at a time (no idle thread at the end
     of a chunk while another still has its static share to run)."""
-    return integrate_controlled(X[bi], MR[bi], n_steps, h, out_every, PB[bi], dv, DFC[bi], tyre, road,
-                                road_s0, road_ds, bw_levels, bw_table, rack, spin, steer_mode, path_y,
-                                path_x0, path_dx, lookahead, CTL[bi], substeps, latency_steps, x_cols, aux_cols,
-                                out_t[bi], out_x[bi], out_aux[bi])
+    return integrate_controlled(
+        X[bi],
+        MR[bi],
+        n_steps,
+        h,
+        out_every,
+        PB[bi],
+        dv,
+        DFC[bi],
+        tyre,
+        road,
+        road_s0,
+        road_ds,
+        bw_levels,
+        bw_table,
+        rack,
+        spin,
+        steer_mode,
+        path_y,
+        path_x0,
+        path_dx,
+        lookahead,
+        CTL[bi],
+        substeps,
+        latency_steps,
+        x_cols,
+        aux_cols,
+        out_t[bi],
+        out_x[bi],
+        out_aux[bi],
+    )
 
 
 class ControlledBatch:
@@ -307,16 +470,23 @@ class ControlledBatch:
     run all at once (:meth:`run_all`, numba threads) or run by run (:meth:`run`, any thread);
     :meth:`traces` once every run is done."""
 
-    def __init__(self, scenario, params_list: Sequence, controls: Sequence[BatchControl],
-                 control_period_s: float = 0.01, latency_s: float | None = None,
-                 fields: Sequence[str] | None = None) -> None:
+    def __init__(
+        self,
+        scenario,
+        params_list: Sequence,
+        controls: Sequence[BatchControl],
+        control_period_s: float = 0.01,
+        latency_s: float | None = None,
+        fields: Sequence[str] | None = None,
+    ) -> None:
         from baja_sim.vehicle.model import ModelArrays, build_model
         from baja_sim.vehicle.runner import batch_arrays
 
         if len(params_list) == 0 or len(params_list) != len(controls):
             raise ModelInputError(
                 f"simulate_controlled_batch: {len(params_list)} parameter sets and {len(controls)} controls; "
-                "expected the same number >= 1")
+                "expected the same number >= 1"
+            )
         cache: dict[int, ModelArrays] = {}  # one model per distinct parameter object
         for p in params_list:
             if id(p) not in cache:
@@ -326,7 +496,8 @@ class ControlledBatch:
         substeps = int(round(control_period_s / a.h))
         if substeps < 1 or abs(substeps * a.h - control_period_s) > 1e-9:
             raise ConfigError(
-                f"batch control: control period {control_period_s} s is not a multiple of the step {a.h} s")
+                f"batch control: control period {control_period_s} s is not a multiple of the step {a.h} s"
+            )
         latency_steps = int(round((control_period_s if latency_s is None else latency_s) / a.h))
         CTL = np.ascontiguousarray(np.stack([c.row() for c in controls]))
         if fields is None:
@@ -340,9 +511,33 @@ class ControlledBatch:
             a.out_aux = np.zeros((nb, aux_cols.size, n_out)).transpose(0, 2, 1)
         self._a = a
         m0, road = a.m0, a.road
-        self._args = (a.X, a.MR, a.n_steps + 1, a.h, a.out_every, a.PB, m0.damper_v, a.DFC, m0.tyre, road.z,
-                      road.s0, road.ds, m0.bw_levels, m0.bw_table, a.rack, a.spin, *a.path, CTL, substeps,
-                      latency_steps, x_cols, aux_cols, a.out_t, a.out_x, a.out_aux)
+        self._args = (
+            a.X,
+            a.MR,
+            a.n_steps + 1,
+            a.h,
+            a.out_every,
+            a.PB,
+            m0.damper_v,
+            a.DFC,
+            m0.tyre,
+            road.z,
+            road.s0,
+            road.ds,
+            m0.bw_levels,
+            m0.bw_table,
+            a.rack,
+            a.spin,
+            *a.path,
+            CTL,
+            substeps,
+            latency_steps,
+            x_cols,
+            aux_cols,
+            a.out_t,
+            a.out_x,
+            a.out_aux,
+        )
 
     def __len__(self) -> int:
         return int(self._a.X.shape[0])
@@ -358,9 +553,14 @@ class ControlledBatch:
         return a.traces() if self._where is None else _channel_traces(a.out_t, a.out_x, a.out_aux, self._where)
 
 
-def simulate_controlled_batch(scenario, params_list: Sequence, controls: Sequence[BatchControl],
-                              control_period_s: float = 0.01, latency_s: float | None = None,
-                              fields: Sequence[str] | None = None):
+def simulate_controlled_batch(
+    scenario,
+    params_list: Sequence,
+    controls: Sequence[BatchControl],
+    control_period_s: float = 0.01,
+    latency_s: float | None = None,
+    fields: Sequence[str] | None = None,
+):
     """Closed-loop runs (ideal plant, true states) of ``scenario``, one per (params, control).
 
     Returns a list of :class:`baja_sim.state.VehicleTrace`, or with ``fields`` (names of

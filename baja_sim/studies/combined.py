@@ -19,8 +19,8 @@ better, seed Ch. 5.3.4) and (Wb, total contact loss).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, fields, replace
-from typing import Sequence
 
 import numpy as np
 
@@ -37,8 +37,14 @@ class CombinedScenario:
     rack_window_s: tuple[float, float]  # rack sine start, end [s]
 
 
-def combined_scenario(name: str, speed_kmh: float = 25.0, rough_s: float = 10.0, amplitude_m: float = 0.020,
-                      period_s: float = 1.80, output_rate_hz: float = 1000.0) -> CombinedScenario:
+def combined_scenario(
+    name: str,
+    speed_kmh: float = 25.0,
+    rough_s: float = 10.0,
+    amplitude_m: float = 0.020,
+    period_s: float = 1.80,
+    output_rate_hz: float = 1000.0,
+) -> CombinedScenario:
     """Build one of :data:`SCENARIOS` (see module doc)."""
     from baja_sim.road.crg import belgian_block
     from baja_sim.road.profile import RoadProfile
@@ -61,17 +67,30 @@ def combined_scenario(name: str, speed_kmh: float = 25.0, rough_s: float = 10.0,
     block = belgian_block(length, lead_in_m=x0, fade_in_m=1.0)
     s = block.s_m
     fade_out = np.where(s <= x1, 1.0, np.where(s >= x1 + 2.0, 0.0, 0.5 + 0.5 * np.cos(np.pi * (s - x1) / 2.0)))
-    road = RoadProfile(block.ds_m, block.z_left_m * fade_out, block.z_right_m * fade_out, f"belgian_block[{x0:g}..{x1:g} m]",
-                       block.provenance + f"; flat beyond {x1:g} m (2 m raised-cosine fade)", block.s0_m, block.track_width_m,
-                       block.contact)
+    road = RoadProfile(
+        block.ds_m,
+        block.z_left_m * fade_out,
+        block.z_right_m * fade_out,
+        f"belgian_block[{x0:g}..{x1:g} m]",
+        block.provenance + f"; flat beyond {x1:g} m (2 m raised-cosine fade)",
+        block.s0_m,
+        block.track_width_m,
+        block.contact,
+    )
 
     def rack(t: np.ndarray) -> np.ndarray:
         tau = (np.asarray(t) - t_rack) / period_s
         return np.where((tau >= 0.0) & (tau <= 1.0), amplitude_m * np.sin(2.0 * np.pi * tau), 0.0)
 
-    sc = Scenario(name=name, duration_s=duration, speed_mps=constant(v), rack_m=rack, road=road,
-                  output_rate_hz=output_rate_hz,
-                  description=f"{name}: Belgian block X {x0:g}..{x1:g} m, lane change at {t_rack:g} s, {speed_kmh:g} km/h")
+    sc = Scenario(
+        name=name,
+        duration_s=duration,
+        speed_mps=constant(v),
+        rack_m=rack,
+        road=road,
+        output_rate_hz=output_rate_hz,
+        description=f"{name}: Belgian block X {x0:g}..{x1:g} m, lane change at {t_rack:g} s, {speed_kmh:g} km/h",
+    )
     return CombinedScenario(sc, (x0, x1), (t_rack, t_rack + period_s))
 
 
@@ -95,11 +114,15 @@ def combined_metrics(cs: CombinedScenario, trace, bump_stop_onset_m: float = 0.1
     hand = handling_summary(slice_trace(trace, hsel))
     fs = 1.0 / float(np.median(np.diff(t)))
     if np.count_nonzero(on_rough) < 2.0 * fs:  # under 2 s on the rough section: the car left the course
-        return {"left_course": True, "x_max_m": float(np.max(x)),
-                "lateral_offset_m": float(np.max(np.abs(trace.position_m[:, 1]))),
-                "yaw_max_deg": float(np.degrees(np.max(np.abs(trace.euler_rad[:, 2])))),
-                "yaw_rate_max_deg_s": hand["yaw_rate_max_deg_s"], "roll_max_deg": hand["roll_max_deg"],
-                "lateral_accel_max_g": hand["lateral_accel_max_g"]}
+        return {
+            "left_course": True,
+            "x_max_m": float(np.max(x)),
+            "lateral_offset_m": float(np.max(np.abs(trace.position_m[:, 1]))),
+            "yaw_max_deg": float(np.degrees(np.max(np.abs(trace.euler_rad[:, 2])))),
+            "yaw_rate_max_deg_s": hand["yaw_rate_max_deg_s"],
+            "roll_max_deg": hand["roll_max_deg"],
+            "lateral_accel_max_g": hand["lateral_accel_max_g"],
+        }
     ride = ride_summary(slice_trace(trace, on_rough), skip_s=1.0, bump_stop_onset_m=bump_stop_onset_m)
     return {
         "left_course": False,
@@ -131,18 +154,24 @@ class Candidate:
 def default_candidates(best_passive_ride: float, best_fixed_ride: tuple[float, float]) -> list[Candidate]:
     """Passive levels, the ride and handling optima of the sweeps and the seed, fixed gains at
     the proposed 7.5 %, and the decision strategy (7.5 %, ride gain 0, handling 4000/8000)."""
-    cands = [Candidate(f"passive {c*100:g} %", c, "passive") for c in sorted({0.075, 0.2, 0.5, 1.0, best_passive_ride})]
+    cands = [
+        Candidate(f"passive {c * 100:g} %", c, "passive") for c in sorted({0.075, 0.2, 0.5, 1.0, best_passive_ride})
+    ]
     cf, g = best_fixed_ride
-    cands.append(Candidate(f"skyhook {g:g} @ {cf*100:g} % (ride optimum)", cf, "skyhook", g))
+    cands.append(Candidate(f"skyhook {g:g} @ {cf * 100:g} % (ride optimum)", cf, "skyhook", g))
     cands += [Candidate(f"skyhook {g:g} @ 7.5 %", 0.075, "skyhook", g) for g in (1200.0, 4000.0, 8000.0)]
     cands.append(Candidate("skyhook 8000 @ 50 % (seed handling optimum)", 0.5, "skyhook", 8000.0))
     cands += [Candidate(f"decision 0/{g:g} @ 7.5 %", 0.075, "decision", g, 0.0) for g in (4000.0, 8000.0)]
     # the same strategy with our own ride optimum as its ride mode (not the seed's proposal)
-    cands.append(Candidate(f"decision {g:g}/8000 @ {cf*100:g} % (ride mode = our ride optimum)", cf, "decision", 8000.0, g))
+    cands.append(
+        Candidate(f"decision {g:g}/8000 @ {cf * 100:g} % (ride mode = our ride optimum)", cf, "decision", 8000.0, g)
+    )
     return cands
 
 
-def run_candidate(cs: CombinedScenario, cand: Candidate, vehicle_params, control_settings, estimator: str = "truth") -> dict:
+def run_candidate(
+    cs: CombinedScenario, cand: Candidate, vehicle_params, control_settings, estimator: str = "truth"
+) -> dict:
     """One closed-loop run (ideal forces; true states unless ``estimator='sensors'``)."""
     from baja_sim.closed_loop import run_closed_loop
     from baja_sim.vehicle import simulate
@@ -154,17 +183,25 @@ def run_candidate(cs: CombinedScenario, cand: Candidate, vehicle_params, control
     else:
         ctl = control_settings.control
         if cand.law == "decision":
-            ctl = ctl.replace(law=ctl.law.replace(law="decision"),
-                              decision=ctl.decision.replace(handling_gain_nspm=cand.gain_nspm,
-                                                            ride_gain_nspm=cand.ride_gain_nspm))
+            ctl = ctl.replace(
+                law=ctl.law.replace(law="decision"),
+                decision=ctl.decision.replace(handling_gain_nspm=cand.gain_nspm, ride_gain_nspm=cand.ride_gain_nspm),
+            )
         else:  # fixed gain; eq. 60 conditions (always deliverable) as the seed's handling runs
             ctl = ctl.replace(law=ctl.law.replace(law="skyhook", gain_nspm=cand.gain_nspm, use_damper_velocity=True))
         settings = replace(control_settings, control=ctl, damper_mode="ideal", estimator=estimator)
         res = run_closed_loop(cs.scenario, vp, settings)
         trace, switches = res.trace, res.mode_switches
     m = combined_metrics(cs, trace, vp.spring.bump_stop_onset_m)
-    return {"label": cand.label, "c_fac": cand.c_fac, "law": cand.law, "gain_nspm": cand.gain_nspm,
-            "ride_gain_nspm": cand.ride_gain_nspm, "mode_switches": switches, **m}
+    return {
+        "label": cand.label,
+        "c_fac": cand.c_fac,
+        "law": cand.law,
+        "gain_nspm": cand.gain_nspm,
+        "ride_gain_nspm": cand.ride_gain_nspm,
+        "mode_switches": switches,
+        **m,
+    }
 
 
 def pareto_front(points: Sequence[Sequence[float]]) -> list[int]:

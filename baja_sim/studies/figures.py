@@ -3,15 +3,17 @@ and handling time traces per setting (Fig. 5-18 to 5-22)."""
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Sequence
 
 import numpy as np
 
 from baja_sim.studies.runner import grid_table, load_trace
 
-RIDE_PANELS = (("weighted_rms_wb", None, "weighted RMS body a_z (Wb) [m/s^2]", "wb"),
-               ("wheel_rms_lp20hz", 3, "RMS rear-right wheel a_z (20 Hz LP) [m/s^2]", "wheel_rr"))
+RIDE_PANELS = (
+    ("weighted_rms_wb", None, "weighted RMS body a_z (Wb) [m/s^2]", "wb"),
+    ("wheel_rms_lp20hz", 3, "RMS rear-right wheel a_z (20 Hz LP) [m/s^2]", "wheel_rr"),
+)
 
 
 def _plt():
@@ -23,7 +25,7 @@ def _plt():
     return plt
 
 
-def _save(fig, path: Path) -> str:  # noqa: ANN001 - a matplotlib Figure
+def _save(fig, path: Path) -> str:
     """Lay out, write (90 dpi) and close ``fig``; the path written."""
     fig.tight_layout()
     fig.savefig(path, dpi=90)
@@ -43,7 +45,7 @@ def ride_figures(records: Sequence[dict], out_dir: Path, title: str) -> list[str
         im = ax.pcolormesh(gs, cf * 100, Z, shading="nearest", cmap="viridis")
         fig.colorbar(im, ax=ax, label=label)
         i, j = np.unravel_index(np.nanargmin(Z), Z.shape)
-        ax.plot(gs[j], cf[i] * 100, "r*", ms=12, label=f"min {Z[i, j]:.3f} (G={gs[j]:g}, {cf[i]*100:g} %)")
+        ax.plot(gs[j], cf[i] * 100, "r*", ms=12, label=f"min {Z[i, j]:.3f} (G={gs[j]:g}, {cf[i] * 100:g} %)")
         ax.set_xlabel("control gain G [N s/m]")
         ax.set_ylabel("passive damping factor c_fac [%]")
         ax.legend(loc="upper right", fontsize=8)
@@ -59,8 +61,9 @@ def ride_figures(records: Sequence[dict], out_dir: Path, title: str) -> list[str
     return files
 
 
-def handling_figures(records: Sequence[dict], sweep_dir: Path, out_dir: Path, title: str,
-                     prefix: str = "handling") -> list[str]:
+def handling_figures(
+    records: Sequence[dict], sweep_dir: Path, out_dir: Path, title: str, prefix: str = "handling"
+) -> list[str]:
     """Angles, rates, tyre forces, path, accelerations vs time, one line per setting."""
     plt = _plt()
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -68,23 +71,46 @@ def handling_figures(records: Sequence[dict], sweep_dir: Path, out_dir: Path, ti
     for r in records:
         tr = load_trace(sweep_dir, r)
         if tr is not None:
-            runs.append((f"{r['c_fac']*100:g} % + G={r['gain']:g}", tr))
+            runs.append((f"{r['c_fac'] * 100:g} % + G={r['gain']:g}", tr))
     if not runs:
         return []
     files = []
     deg = np.degrees
     panels = [
-        ("angles", "Fig. 5-18: pitch, roll, yaw [deg]",
-         [("pitch", lambda t: deg(t["euler_rad"][:, 1])), ("roll", lambda t: deg(t["euler_rad"][:, 0])),
-          ("yaw", lambda t: deg(t["euler_rad"][:, 2] - t["euler_rad"][0, 2]))]),
-        ("rates", "Fig. 5-19: pitch, roll, yaw rates [deg/s]",
-         [("pitch rate", lambda t: deg(t["angular_velocity_body_radps"][:, 1])),
-          ("roll rate", lambda t: deg(t["angular_velocity_body_radps"][:, 0])),
-          ("yaw rate", lambda t: deg(t["angular_velocity_body_radps"][:, 2]))]),
-        ("tyre_forces", "Fig. 5-20: vertical tyre forces [N]",
-         [(c, (lambda k: lambda t: t["tyre_vertical_force_n"][:, k])(i)) for i, c in enumerate(("FL", "FR", "RL", "RR"))]),
-        ("accel", "Fig. 5-22: accelerations at the CoM [g]",
-         [("a_x", lambda t: t["accel_body_mps2"][:, 0] / 9.80665), ("a_y", lambda t: t["accel_body_mps2"][:, 1] / 9.80665)]),
+        (
+            "angles",
+            "Fig. 5-18: pitch, roll, yaw [deg]",
+            [
+                ("pitch", lambda t: deg(t["euler_rad"][:, 1])),
+                ("roll", lambda t: deg(t["euler_rad"][:, 0])),
+                ("yaw", lambda t: deg(t["euler_rad"][:, 2] - t["euler_rad"][0, 2])),
+            ],
+        ),
+        (
+            "rates",
+            "Fig. 5-19: pitch, roll, yaw rates [deg/s]",
+            [
+                ("pitch rate", lambda t: deg(t["angular_velocity_body_radps"][:, 1])),
+                ("roll rate", lambda t: deg(t["angular_velocity_body_radps"][:, 0])),
+                ("yaw rate", lambda t: deg(t["angular_velocity_body_radps"][:, 2])),
+            ],
+        ),
+        (
+            "tyre_forces",
+            "Fig. 5-20: vertical tyre forces [N]",
+            [
+                (c, (lambda k: lambda t: t["tyre_vertical_force_n"][:, k])(i))
+                for i, c in enumerate(("FL", "FR", "RL", "RR"))
+            ],
+        ),
+        (
+            "accel",
+            "Fig. 5-22: accelerations at the CoM [g]",
+            [
+                ("a_x", lambda t: t["accel_body_mps2"][:, 0] / 9.80665),
+                ("a_y", lambda t: t["accel_body_mps2"][:, 1] / 9.80665),
+            ],
+        ),
     ]
     for tag, head, rows in panels:
         fig, axs = plt.subplots(len(rows), 1, figsize=(9, 2.3 * len(rows) + 0.8), sharex=True)

@@ -19,8 +19,9 @@ def parse_range(text: str, name: str = "range") -> list[float]:
     if any(p.lower().lstrip("+-") in ("inf", "infinity", "nan") for p in parts):
         raise ConfigError(f"{name}: {text!r} has a non-finite value; expected finite numbers")
     if not all(is_number_text(p) for p in parts):  # strict ASCII grammar: no 1_0, no non-ASCII digits
-        raise ConfigError(f"{name}: {text!r} is not START:STOP:STEP (or one number); expected numbers "
-                          "in ASCII digits like 0:2000:400")
+        raise ConfigError(
+            f"{name}: {text!r} is not START:STOP:STEP (or one number); expected numbers in ASCII digits like 0:2000:400"
+        )
     nums = [float(p) for p in parts]
     if not all(math.isfinite(v) for v in nums):
         raise ConfigError(f"{name}: {text!r} has a non-finite value; expected finite numbers")
@@ -52,8 +53,10 @@ class SweepPoint:
     estimator: str
 
     def key(self) -> str:
-        return (f"{self.test}|{self.control}|{self.gain:.9g}|{self.c_fac:.9g}|{self.bias:.9g}|"
-                f"{self.damper}|{self.estimator}")
+        return (
+            f"{self.test}|{self.control}|{self.gain:.9g}|{self.c_fac:.9g}|{self.bias:.9g}|"
+            f"{self.damper}|{self.estimator}"
+        )
 
     def as_dict(self) -> dict:
         return asdict(self)

@@ -32,8 +32,9 @@ import io
 import json
 import os
 import sys
+from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
-from typing import Any, Callable, Iterable, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -150,8 +151,9 @@ def check_out_dir(spec: SweepSpec, out_dir: Path, keys: Sequence[str], force: bo
             held = json.loads(spec_path.read_text(encoding="utf-8"))
             old_keys, old_spec = set(held["keys"]), dict(held["spec"])
         except (OSError, ValueError, KeyError, TypeError):
-            raise ConfigError(f"sweep: {spec_path} is unreadable; expected the record of the sweep there "
-                              "(use another --out)") from None
+            raise ConfigError(
+                f"sweep: {spec_path} is unreadable; expected the record of the sweep there (use another --out)"
+            ) from None
     elif json_path.is_file():  # a sweep written before sweep.spec.json existed
         found: set[str] | None
         try:
@@ -159,22 +161,29 @@ def check_out_dir(spec: SweepSpec, out_dir: Path, keys: Sequence[str], force: bo
         except (OSError, ValueError, KeyError, TypeError):
             found = None
         if found is None and not force:
-            raise ConfigError(f"sweep: --out '{out_dir}' holds a sweep.json that is not a sweep's "
-                              "(not a sweep directory); expected another --out, or --force to replace it")
+            raise ConfigError(
+                f"sweep: --out '{out_dir}' holds a sweep.json that is not a sweep's "
+                "(not a sweep directory); expected another --out, or --force to replace it"
+            )
         old_keys = found or set()
     elif names - {"points.jsonl", "traces"} and not force:
-        raise ConfigError(f"sweep: --out '{out_dir}' is not empty and is not a sweep directory (it holds "
-                          f"{sorted(names)[:5]}); expected a new or a sweep directory, or --force "
-                          "(files are added beside yours; sweep.csv / sweep.json are replaced)")
+        raise ConfigError(
+            f"sweep: --out '{out_dir}' is not empty and is not a sweep directory (it holds "
+            f"{sorted(names)[:5]}); expected a new or a sweep directory, or --force "
+            "(files are added beside yours; sweep.csv / sweep.json are replaced)"
+        )
     else:
         return  # empty, an interrupted sweep (points only), or forced
     missing = old_keys - set(keys)
     if missing and not force:
         what = (_differences(old_spec, _spec_dict(spec)) if old_spec is not None else []) or [
-            f"{len(missing)} of its {len(old_keys)} points are not in the requested grid"]
-        raise ConfigError(f"sweep: --out '{out_dir}' holds another sweep ({'; '.join(what)}); expected the same "
-                          "grid (resume) or one containing it; use another --out, or --force to replace its "
-                          "sweep.csv / sweep.json")
+            f"{len(missing)} of its {len(old_keys)} points are not in the requested grid"
+        ]
+        raise ConfigError(
+            f"sweep: --out '{out_dir}' holds another sweep ({'; '.join(what)}); expected the same "
+            "grid (resume) or one containing it; use another --out, or --force to replace its "
+            "sweep.csv / sweep.json"
+        )
 
 
 def _spec_dict(spec: SweepSpec) -> dict:
@@ -191,7 +200,7 @@ def _write_atomic(path: Path, text: str) -> None:
 
 
 def _chunks(items: list, n: int) -> list[list]:
-    return [items[i:i + n] for i in range(0, len(items), n)]
+    return [items[i : i + n] for i in range(0, len(items), n)]
 
 
 def _progress(total: int, initial: int, enabled: bool):
@@ -203,9 +212,17 @@ def _progress(total: int, initial: int, enabled: bool):
         return None
 
 
-def run_sweep(spec: SweepSpec, out_dir: str | os.PathLike, executor: str = "local", batch_size: int | None = None,
-              workers: int = 2, scheduler: str | None = None, progress: bool = True,
-              evaluator: Evaluator | None = None, force: bool = False) -> list[dict]:
+def run_sweep(
+    spec: SweepSpec,
+    out_dir: str | os.PathLike,
+    executor: str = "local",
+    batch_size: int | None = None,
+    workers: int = 2,
+    scheduler: str | None = None,
+    progress: bool = True,
+    evaluator: Evaluator | None = None,
+    force: bool = False,
+) -> list[dict]:
     """Run the missing points of ``spec`` into ``out_dir``; returns the grid's records in
     grid order (c_fac outer, gain inner) and writes sweep.csv / sweep.json. Another sweep
     in ``out_dir`` is refused unless ``force`` (:func:`check_out_dir`)."""
@@ -259,13 +276,16 @@ def _run_dask(spec, chunks, done, workers, scheduler, evaluator) -> None:
     try:
         from dask.distributed import Client, LocalCluster, as_completed
     except ImportError as exc:
-        raise ConfigError("sweep: --executor dask needs 'dask' and 'distributed' (pip install dask distributed)") from exc
+        raise ConfigError(
+            "sweep: --executor dask needs 'dask' and 'distributed' (pip install dask distributed)"
+        ) from exc
     cluster = None
     if scheduler:
         client = Client(scheduler)
     else:
-        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
-                               dashboard_address=None)
+        cluster = LocalCluster(
+            n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None
+        )
         client = Client(cluster)
     try:
         futs = {client.submit(evaluator, spec, c, pure=False): c for c in chunks}

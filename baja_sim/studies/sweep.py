@@ -20,14 +20,26 @@ Both paths take the vehicle, control and scenario of a point from the same funct
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 
 from baja_control.names import DamperMode, Estimator
-from baja_sim.api import (SWEEP_CONTROLS, TESTS, RunResult, SweepSpec, control_settings, handling_summary, load_vehicle,
-                          ride_summary, run_handling, run_ride, with_c_fac)
+from baja_sim.api import (
+    SWEEP_CONTROLS,
+    TESTS,
+    RunResult,
+    SweepSpec,
+    control_settings,
+    handling_summary,
+    load_vehicle,
+    ride_summary,
+    run_handling,
+    run_ride,
+    with_c_fac,
+)
 from baja_sim.studies.grid import SweepPoint
 
 __all__ = ["SWEEP_CONTROLS", "TESTS", "SweepSpec", "evaluate_chunks", "evaluate_points", "run_point", "uses_kernel"]
@@ -37,8 +49,15 @@ TRACE_RATE_HZ = 100.0
 
 
 def _control_columns(point: SweepPoint) -> dict[str, Any]:
-    return {"test": point.test, "control": point.control, "gain": point.gain, "c_fac": point.c_fac,
-            "bias": point.bias, "damper": point.damper, "estimator": point.estimator}
+    return {
+        "test": point.test,
+        "control": point.control,
+        "gain": point.gain,
+        "c_fac": point.c_fac,
+        "bias": point.bias,
+        "damper": point.damper,
+        "estimator": point.estimator,
+    }
 
 
 def compact_trace(trace) -> dict[str, np.ndarray]:
@@ -46,9 +65,15 @@ def compact_trace(trace) -> dict[str, np.ndarray]:
     t = np.asarray(trace.time_s)
     step = max(1, int(round(1.0 / (TRACE_RATE_HZ * float(np.median(np.diff(t)))))))
     s = slice(None, None, step)
-    return {"time_s": t[s], "euler_rad": trace.euler_rad[s], "angular_velocity_body_radps": trace.angular_velocity_body_radps[s],
-            "tyre_vertical_force_n": trace.tyre_vertical_force_n[s], "position_m": trace.position_m[s],
-            "accel_body_mps2": trace.accel_body_mps2[s], "mr_damper_force_n": trace.mr_damper_force_n[s]}
+    return {
+        "time_s": t[s],
+        "euler_rad": trace.euler_rad[s],
+        "angular_velocity_body_radps": trace.angular_velocity_body_radps[s],
+        "tyre_vertical_force_n": trace.tyre_vertical_force_n[s],
+        "position_m": trace.position_m[s],
+        "accel_body_mps2": trace.accel_body_mps2[s],
+        "mr_damper_force_n": trace.mr_damper_force_n[s],
+    }
 
 
 def run_point(spec: SweepSpec, point: SweepPoint) -> RunResult:
@@ -145,8 +170,7 @@ def kernel_fields(spec: SweepSpec, keep: bool) -> tuple[str, ...] | None:
     return RIDE_SUMMARY_FIELDS if spec.test == "ride" and not keep else None
 
 
-def _prepare_kernel(spec: SweepSpec, points: Sequence[SweepPoint], ctx: KernelContext,
-                    fields: Sequence[str] | None):
+def _prepare_kernel(spec: SweepSpec, points: Sequence[SweepPoint], ctx: KernelContext, fields: Sequence[str] | None):
     """(chunk without traces, ControlledBatch) of ``points``; ``fields``: trace fields to keep."""
     from baja_sim.studies.batch_control import BatchControl, ControlledBatch
 
@@ -155,13 +179,20 @@ def _prepare_kernel(spec: SweepSpec, points: Sequence[SweepPoint], ctx: KernelCo
     for p, st in zip(points, settings):
         params.append(ctx.vehicle_params(p))
         controls.append(BatchControl.from_settings(st, params[-1].mr_damper.force_limits_n))
-    batch = ControlledBatch(ctx.scenario, params, controls, control_period_s=settings[0].control.period_s,
-                            latency_s=settings[0].latency_s, fields=fields)
+    batch = ControlledBatch(
+        ctx.scenario,
+        params,
+        controls,
+        control_period_s=settings[0].control.period_s,
+        latency_s=settings[0].latency_s,
+        fields=fields,
+    )
     return KernelChunk(points, params, controls, [], ctx.scenario), batch
 
 
-def simulate_kernel(spec: SweepSpec, points: Sequence[SweepPoint], ctx: KernelContext | None = None,
-                    fields: Sequence[str] | None = None) -> KernelChunk:
+def simulate_kernel(
+    spec: SweepSpec, points: Sequence[SweepPoint], ctx: KernelContext | None = None, fields: Sequence[str] | None = None
+) -> KernelChunk:
     """Run ``points`` in one kernel call (numba threads); ``fields``: trace fields to keep (None: all)."""
     if ctx is None or ctx.spec != spec:
         ctx = KernelContext(spec)
@@ -176,8 +207,11 @@ def kernel_records(spec: SweepSpec, ch: KernelChunk, keep: bool) -> list[dict]:
     settings, and its compact trace when ``keep``."""
     out = []
     for p, vp, bc, tr in zip(ch.points, ch.params, ch.controls, ch.traces):
-        m = (handling_summary(spec.handling_spec(), vp, ch.scenario, tr) if spec.handling
-             else ride_summary(spec.ride_spec(), vp, tr))
+        m = (
+            handling_summary(spec.handling_spec(), vp, ch.scenario, tr)
+            if spec.handling
+            else ride_summary(spec.ride_spec(), vp, tr)
+        )
         rec = {**m, "gain_nspm": bc.gain_nspm, **_control_columns(p)}
         if keep:
             rec["trace"] = compact_trace(tr)
@@ -185,13 +219,15 @@ def kernel_records(spec: SweepSpec, ch: KernelChunk, keep: bool) -> list[dict]:
     return out
 
 
-def _evaluate_kernel(spec: SweepSpec, points: Sequence[SweepPoint], keep: bool,
-                     ctx: KernelContext | None = None) -> list[dict]:
+def _evaluate_kernel(
+    spec: SweepSpec, points: Sequence[SweepPoint], keep: bool, ctx: KernelContext | None = None
+) -> list[dict]:
     return kernel_records(spec, simulate_kernel(spec, points, ctx, kernel_fields(spec, keep)), keep)
 
 
-def evaluate_chunks(spec: SweepSpec, chunks: Sequence[Sequence[SweepPoint]], keep_traces: bool | None = None,
-                    workers: int | None = None):
+def evaluate_chunks(
+    spec: SweepSpec, chunks: Sequence[Sequence[SweepPoint]], keep_traces: bool | None = None, workers: int | None = None
+):
     """Yield ``(chunk, records)`` in order, as :func:`evaluate_points` would give them.
     ``workers``: kernel worker threads (None: numba's thread count, NUMBA_NUM_THREADS).
 

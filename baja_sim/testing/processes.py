@@ -12,8 +12,9 @@ import signal
 import subprocess
 import sys
 import time
+from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import IO, Mapping, Sequence
+from typing import IO
 
 
 def ros_env(extra: Mapping[str, str] | None = None) -> dict[str, str]:
@@ -40,17 +41,25 @@ class ProcessGroup:
         self._log_dir = log_dir
 
     def start(
-        self, name: str, argv: Sequence[str], env: Mapping[str, str] | None = None,
+        self,
+        name: str,
+        argv: Sequence[str],
+        env: Mapping[str, str] | None = None,
         cwd: str | Path | None = None,
     ) -> subprocess.Popen[bytes]:
         """Start ``argv`` in its own session; output goes to ``<log_dir>/<name>.log``."""
         out: int | IO[bytes] = subprocess.DEVNULL
         if self._log_dir is not None:
             self._log_dir.mkdir(parents=True, exist_ok=True)
-            out = open(self._log_dir / f"{name}.log", "wb")  # noqa: SIM115 - closed in close()
+            out = open(self._log_dir / f"{name}.log", "wb")
         proc = subprocess.Popen(
-            list(argv), env=dict(env or ros_env()), cwd=cwd, stdout=out,
-            stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, start_new_session=True,
+            list(argv),
+            env=dict(env or ros_env()),
+            cwd=cwd,
+            stdout=out,
+            stderr=subprocess.STDOUT,
+            stdin=subprocess.DEVNULL,
+            start_new_session=True,
         )
         self._procs.append((name, proc, out))
         return proc
@@ -91,7 +100,7 @@ class ProcessGroup:
                 out.close()
         self._procs.clear()
 
-    def __enter__(self) -> "ProcessGroup":
+    def __enter__(self) -> ProcessGroup:
         return self
 
     def __exit__(self, *exc: object) -> None:

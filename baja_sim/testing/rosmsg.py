@@ -13,9 +13,17 @@ import re
 from typing import Any
 
 _INT_RANGES = {
-    "int8": (-128, 127), "uint8": (0, 255), "int16": (-32768, 32767), "uint16": (0, 65535),
-    "int32": (-(2**31), 2**31 - 1), "uint32": (0, 2**32 - 1), "int64": (-(2**63), 2**63 - 1),
-    "uint64": (0, 2**64 - 1), "octet": (0, 255), "char": (0, 255), "byte": (0, 255),
+    "int8": (-128, 127),
+    "uint8": (0, 255),
+    "int16": (-32768, 32767),
+    "uint16": (0, 65535),
+    "int32": (-(2**31), 2**31 - 1),
+    "uint32": (0, 2**32 - 1),
+    "int64": (-(2**63), 2**63 - 1),
+    "uint64": (0, 2**64 - 1),
+    "octet": (0, 255),
+    "char": (0, 255),
+    "byte": (0, 255),
 }
 _ARRAY = re.compile(r"^(?P<base>[^\[<]+)\[(?P<n>\d+)\]$")
 _SEQ = re.compile(r"^sequence<(?P<base>[^,>]+)(,\s*\d+)?>$")
@@ -92,6 +100,7 @@ def interface_types(package: str) -> list[str]:
     """Every message type name ("pkg/Msg") a generated interface package exports."""
     module = importlib.import_module(f"{package}.msg")
     return sorted(
-        f"{package}/{name}" for name in dir(module)
+        f"{package}/{name}"
+        for name in dir(module)
         if not name.startswith("_") and hasattr(getattr(module, name), "get_fields_and_field_types")
     )

@@ -164,7 +164,11 @@ def pac89_kernel(
 
 @njit(cache=True)
 def pac89_kernel_offsets(
-    coeffs: np.ndarray, fz_n: float, slip_ratio: float, slip_angle_rad: float, camber_rad: float,
+    coeffs: np.ndarray,
+    fz_n: float,
+    slip_ratio: float,
+    slip_angle_rad: float,
+    camber_rad: float,
     offset_weight: float,
 ) -> tuple[float, float, float]:
     """:func:`pac89_kernel` with the fit's camber-free zero-slip offsets (Sh_x = b9 Fz + b10;
@@ -199,7 +203,12 @@ def pac89_kernel_offsets(
 
     cz = coeffs[C + 0]
     dz = coeffs[C + 1] * fz * fz + coeffs[C + 2] * fz
-    bz = (coeffs[C + 3] * fz * fz + coeffs[C + 4] * fz) * (1.0 - coeffs[C + 6] * agam) * math.exp(-coeffs[C + 5] * fz) / (cz * dz)
+    bz = (
+        (coeffs[C + 3] * fz * fz + coeffs[C + 4] * fz)
+        * (1.0 - coeffs[C + 6] * agam)
+        * math.exp(-coeffs[C + 5] * fz)
+        / (cz * dz)
+    )
     ez = (coeffs[C + 7] * fz * fz + coeffs[C + 8] * fz + coeffs[C + 9]) * (1.0 - coeffs[C + 10] * agam)
     shz = coeffs[C + 11] * gamma + coeffs[C + 12] * fz * w + coeffs[C + 13] * w
     svz = (coeffs[C + 14] * fz * fz + coeffs[C + 15] * fz) * gamma + coeffs[C + 16] * fz * w + coeffs[C + 17] * w
@@ -267,9 +276,7 @@ def slip_kernel(
 
 
 @njit(cache=True)
-def rolling_resistance_kernel(
-    coeffs: np.ndarray, fz_n: float, vx_mps: float, v_smooth_mps: float
-) -> float:
+def rolling_resistance_kernel(coeffs: np.ndarray, fz_n: float, vx_mps: float, v_smooth_mps: float) -> float:
     """Rolling resistance force at the contact [N], opposing the rolling direction.
 
     F = -f Fz tanh(vx / v_smooth) for Fz > 0, else 0. Applied at the contact
@@ -325,10 +332,11 @@ def pac89_forces(coeffs: np.ndarray, fz_n, slip_ratio, slip_angle_rad, camber_ra
     """
     coeffs = np.asarray(coeffs, dtype=np.float64)
     fz_n, slip_ratio, slip_angle_rad, camber_rad = np.broadcast_arrays(
-        *(np.asarray(v, dtype=np.float64) for v in (fz_n, slip_ratio, slip_angle_rad, camber_rad)))
-    a = coeffs[IDX_A:IDX_A + 14]
-    b = coeffs[IDX_B:IDX_B + 11]
-    c = coeffs[IDX_C:IDX_C + 18]
+        *(np.asarray(v, dtype=np.float64) for v in (fz_n, slip_ratio, slip_angle_rad, camber_rad))
+    )
+    a = coeffs[IDX_A : IDX_A + 14]
+    b = coeffs[IDX_B : IDX_B + 11]
+    c = coeffs[IDX_C : IDX_C + 18]
     loaded = fz_n > 0.0
     fz = np.where(loaded, fz_n, 1.0) * 1e-3  # dummy load where lifted off, masked below
     alpha = slip_angle_rad * _RAD2DEG
@@ -389,8 +397,8 @@ def peak_slips(coeffs: np.ndarray, fz_n: float) -> tuple[float, float]:
     """Pure-slip peak positions at load ``fz_n``: (slip ratio [1], slip angle [rad]),
     measured from the shifted origin (X = 0), camber zero."""
     fz = fz_n * 1e-3
-    a = coeffs[IDX_A:IDX_A + 14]
-    b = coeffs[IDX_B:IDX_B + 11]
+    a = coeffs[IDX_A : IDX_A + 14]
+    b = coeffs[IDX_B : IDX_B + 11]
     cy, dy = a[0], (a[1] * fz + a[2]) * fz
     by = a[3] * math.sin(2.0 * math.atan(fz / a[4])) / (cy * dy)
     cx, dx = b[0], (b[1] * fz + b[2]) * fz

@@ -31,6 +31,7 @@ import numpy as np
 from baja_control.errors import ConfigError, FileFormatError
 from baja_control.params import Params, param
 
+
 #: The project's tyre: seed Appendix B (Maxxis Razr), see config/baja_razr.tir.
 def _default_tir_path() -> Path:
     """config/baja_razr.tir of the source tree, $BAJA_CONFIG_DIR or the installed share."""
@@ -47,17 +48,61 @@ DEFAULT_TIR_PATH = _default_tir_path()
 _SEED_B = "seed Appendix B (Maxxis Razr PAC89 property file), Ch. 4.2.4"
 
 # Unit name -> factor to SI (lower-case names as ADAMS spells them).
-_LENGTH = {"mm": 1e-3, "millimeter": 1e-3, "cm": 1e-2, "centimeter": 1e-2, "m": 1.0, "meter": 1.0,
-           "km": 1e3, "kilometer": 1e3, "inch": 0.0254, "in": 0.0254, "foot": 0.3048, "ft": 0.3048}
-_FORCE = {"newton": 1.0, "n": 1.0, "kilo_newton": 1e3, "kn": 1e3, "millinewton": 1e-3,
-          "pound_force": 4.4482216152605, "lbf": 4.4482216152605, "kg_force": 9.80665,
-          "ounce_force": 0.27801385095378, "dyne": 1e-5}
-_ANGLE = {"radians": 1.0, "radian": 1.0, "rad": 1.0, "degrees": math.pi / 180.0,
-          "degree": math.pi / 180.0, "deg": math.pi / 180.0}
-_MASS = {"kg": 1.0, "kilogram": 1.0, "gram": 1e-3, "g": 1e-3, "tonne": 1e3,
-         "pound_mass": 0.45359237, "lbm": 0.45359237, "slug": 14.593902937, "kpound_mass": 453.59237}
-_TIME = {"sec": 1.0, "second": 1.0, "s": 1.0, "millisecond": 1e-3, "ms": 1e-3,
-         "minute": 60.0, "min": 60.0, "hour": 3600.0}
+_LENGTH = {
+    "mm": 1e-3,
+    "millimeter": 1e-3,
+    "cm": 1e-2,
+    "centimeter": 1e-2,
+    "m": 1.0,
+    "meter": 1.0,
+    "km": 1e3,
+    "kilometer": 1e3,
+    "inch": 0.0254,
+    "in": 0.0254,
+    "foot": 0.3048,
+    "ft": 0.3048,
+}
+_FORCE = {
+    "newton": 1.0,
+    "n": 1.0,
+    "kilo_newton": 1e3,
+    "kn": 1e3,
+    "millinewton": 1e-3,
+    "pound_force": 4.4482216152605,
+    "lbf": 4.4482216152605,
+    "kg_force": 9.80665,
+    "ounce_force": 0.27801385095378,
+    "dyne": 1e-5,
+}
+_ANGLE = {
+    "radians": 1.0,
+    "radian": 1.0,
+    "rad": 1.0,
+    "degrees": math.pi / 180.0,
+    "degree": math.pi / 180.0,
+    "deg": math.pi / 180.0,
+}
+_MASS = {
+    "kg": 1.0,
+    "kilogram": 1.0,
+    "gram": 1e-3,
+    "g": 1e-3,
+    "tonne": 1e3,
+    "pound_mass": 0.45359237,
+    "lbm": 0.45359237,
+    "slug": 14.593902937,
+    "kpound_mass": 453.59237,
+}
+_TIME = {
+    "sec": 1.0,
+    "second": 1.0,
+    "s": 1.0,
+    "millisecond": 1e-3,
+    "ms": 1e-3,
+    "minute": 60.0,
+    "min": 60.0,
+    "hour": 3600.0,
+}
 _UNIT_TABLES = {"LENGTH": _LENGTH, "FORCE": _FORCE, "ANGLE": _ANGLE, "MASS": _MASS, "TIME": _TIME}
 
 _N_LAT, _N_LON, _N_ALN = 14, 11, 18
@@ -72,30 +117,66 @@ class TirProperties(Params):
 
     source_file: str = param("", unit="1", source="path of the .tir file read")
     property_file_format: str = param("PAC89", unit="1", source=_SEED_B, choices=("PAC89",))
-    use_mode: int = param(
-        4, unit="1", lo=1, hi=4, source=_SEED_B + ": USE_MODE = 4 (smoothing + combined slip)")
+    use_mode: int = param(4, unit="1", lo=1, hi=4, source=_SEED_B + ": USE_MODE = 4 (smoothing + combined slip)")
     unloaded_radius_m: float = param(0.267, unit="m", lo=0.05, hi=2.0, source=_SEED_B + ": 267 mm")
     width_m: float = param(0.150, unit="m", lo=0.01, hi=1.0, source=_SEED_B + ": 150 mm")
     aspect_ratio: float = param(0.75, unit="1", lo=0.05, hi=2.0, source=_SEED_B)
-    vertical_stiffness_npm: float = param(
-        80e3, unit="N/m", lo=1e3, hi=1e8, source=_SEED_B + ": 80 N/mm")
-    vertical_damping_nspm: float = param(
-        3.1e3, unit="N s/m", lo=0.0, hi=1e6, source=_SEED_B + ": 3.1 N s/mm")
-    lateral_stiffness_npm: float = param(
-        150e3, unit="N/m", lo=0.0, hi=1e9, source=_SEED_B + ": 150 N/mm")
+    vertical_stiffness_npm: float = param(80e3, unit="N/m", lo=1e3, hi=1e8, source=_SEED_B + ": 80 N/mm")
+    vertical_damping_nspm: float = param(3.1e3, unit="N s/m", lo=0.0, hi=1e6, source=_SEED_B + ": 3.1 N s/mm")
+    lateral_stiffness_npm: float = param(150e3, unit="N/m", lo=0.0, hi=1e9, source=_SEED_B + ": 150 N/mm")
     rolling_resistance: float = param(0.02, unit="1", lo=0.0, hi=1.0, source=_SEED_B)
     lateral_coefficients: tuple[float, ...] = param(
-        (1.65, -34.0, 1250.0, 3036.0, 12.8, 0.00501, -0.02103, 0.77394, 0.002289, 0.013442,
-         0.003709, 19.1656, 1.21356, 6.26206),
-        unit="PAC89 units (kN, deg)", length=_N_LAT, source=_SEED_B + ": a0..a13")
+        (
+            1.65,
+            -34.0,
+            1250.0,
+            3036.0,
+            12.8,
+            0.00501,
+            -0.02103,
+            0.77394,
+            0.002289,
+            0.013442,
+            0.003709,
+            19.1656,
+            1.21356,
+            6.26206,
+        ),
+        unit="PAC89 units (kN, deg)",
+        length=_N_LAT,
+        source=_SEED_B + ": a0..a13",
+    )
     longitudinal_coefficients: tuple[float, ...] = param(
         (2.37272, -9.46, 1490.0, 130.0, 276.0, 0.0886, 0.00402, -0.0615, 1.2, 0.0299, -0.176),
-        unit="PAC89 units (kN, %)", length=_N_LON, source=_SEED_B + ": b0..b10")
+        unit="PAC89 units (kN, %)",
+        length=_N_LON,
+        source=_SEED_B + ": b0..b10",
+    )
     aligning_coefficients: tuple[float, ...] = param(
-        (2.34, 1.495, 6.416654, -3.57403, -0.087737, 0.09841, 0.0027699, -0.0001151, 0.1,
-         -1.33329, 0.025501, -0.02357, 0.03027, -0.0647, 0.0211329, 0.89469, -0.099443,
-         -3.336941),
-        unit="PAC89 units (kN, deg, N m)", length=_N_ALN, source=_SEED_B + ": c0..c17")
+        (
+            2.34,
+            1.495,
+            6.416654,
+            -3.57403,
+            -0.087737,
+            0.09841,
+            0.0027699,
+            -0.0001151,
+            0.1,
+            -1.33329,
+            0.025501,
+            -0.02357,
+            0.03027,
+            -0.0647,
+            0.0211329,
+            0.89469,
+            -0.099443,
+            -3.336941,
+        ),
+        unit="PAC89 units (kN, deg, N m)",
+        length=_N_ALN,
+        source=_SEED_B + ": c0..c17",
+    )
     comments: tuple[str, ...] = param((), unit="1", source="[MDI_HEADER] (COMMENTS) table")
 
     @property
@@ -103,9 +184,7 @@ class TirProperties(Params):
         """USE_MODE 3 and 4 switch combined slip on (ADAMS PAC89 mode table)."""
         return self.use_mode >= 3
 
-    def coefficient_array(
-        self, combined: bool | None = None, large_slip_guard: bool = False
-    ) -> np.ndarray:
+    def coefficient_array(self, combined: bool | None = None, large_slip_guard: bool = False) -> np.ndarray:
         """Pack what :func:`baja_sim.tyre.pac89.pac89_kernel` needs (float64, C-contiguous).
 
         ``combined`` defaults to the file's USE_MODE; ``large_slip_guard`` holds
@@ -114,9 +193,9 @@ class TirProperties(Params):
         from baja_sim.tyre import pac89
 
         out = np.zeros(pac89.N_COEFFS, dtype=np.float64)
-        out[pac89.IDX_A:pac89.IDX_A + _N_LAT] = self.lateral_coefficients
-        out[pac89.IDX_B:pac89.IDX_B + _N_LON] = self.longitudinal_coefficients
-        out[pac89.IDX_C:pac89.IDX_C + _N_ALN] = self.aligning_coefficients
+        out[pac89.IDX_A : pac89.IDX_A + _N_LAT] = self.lateral_coefficients
+        out[pac89.IDX_B : pac89.IDX_B + _N_LON] = self.longitudinal_coefficients
+        out[pac89.IDX_C : pac89.IDX_C + _N_ALN] = self.aligning_coefficients
         out[pac89.IDX_COMBINED] = 1.0 if (self.combined if combined is None else combined) else 0.0
         out[pac89.IDX_GUARD] = 1.0 if large_slip_guard else 0.0
         out[pac89.IDX_ROLLING_RESISTANCE] = self.rolling_resistance
@@ -128,8 +207,8 @@ class TirProperties(Params):
         a, b = self.lateral_coefficients, self.longitudinal_coefficients
         ex = b[6] * fz * fz + b[7] * fz + b[8]
         ey = a[6] * fz + a[7]
-        out[pac89.IDX_PEAK_X:pac89.IDX_PEAK_X + 4] = pac89.peak_start(b[0], ex)
-        out[pac89.IDX_PEAK_Y:pac89.IDX_PEAK_Y + 4] = pac89.peak_start(a[0], ey)
+        out[pac89.IDX_PEAK_X : pac89.IDX_PEAK_X + 4] = pac89.peak_start(b[0], ex)
+        out[pac89.IDX_PEAK_Y : pac89.IDX_PEAK_Y + 4] = pac89.peak_start(a[0], ey)
         return out
 
 
@@ -217,7 +296,8 @@ def parse_tir_text(text: str, origin: str) -> dict[str, _Section]:
                 raise FileFormatError(f"{where}: [{cur_name}] malformed key {key!r}")
             if key in current.keys:
                 raise FileFormatError(
-                    f"{where}: [{cur_name}] key {key!r} given twice (first on line {current.keys[key].line})")
+                    f"{where}: [{cur_name}] key {key!r} given twice (first on line {current.keys[key].line})"
+                )
             current.keys[key] = _Entry(_parse_value(raw, f"{where}: [{cur_name}] key {key!r}"), lineno)
             table = None
             continue
@@ -238,16 +318,14 @@ class _Reader:
     def section(self, name: str) -> _Section:
         sec = self.sections.get(name)
         if sec is None:
-            raise FileFormatError(
-                f"{self.origin}: missing section [{name}]; found {sorted(self.sections)}")
+            raise FileFormatError(f"{self.origin}: missing section [{name}]; found {sorted(self.sections)}")
         return sec
 
     def entry(self, sec_name: str, key: str) -> _Entry:
         sec = self.section(sec_name)
         ent = sec.keys.get(key.upper())
         if ent is None:
-            raise FileFormatError(
-                f"{self.origin}:{sec.line}: section [{sec_name}] lacks key {key!r}")
+            raise FileFormatError(f"{self.origin}:{sec.line}: section [{sec_name}] lacks key {key!r}")
         return ent
 
     def number(self, sec_name: str, key: str) -> tuple[float, int]:
@@ -255,7 +333,8 @@ class _Reader:
         if not isinstance(ent.value, float):
             raise FileFormatError(
                 f"{self.origin}:{ent.line}: [{sec_name}] key {key!r}: value {ent.value!r} "
-                "is a string; expected a number")
+                "is a string; expected a number"
+            )
         return ent.value, ent.line
 
     def string(self, sec_name: str, key: str) -> tuple[str, int]:
@@ -263,7 +342,8 @@ class _Reader:
         if not isinstance(ent.value, str):
             raise FileFormatError(
                 f"{self.origin}:{ent.line}: [{sec_name}] key {key!r}: value {ent.value!r} "
-                "is a number; expected a 'quoted string'")
+                "is a number; expected a 'quoted string'"
+            )
         return ent.value, ent.line
 
     def unit(self, key: str) -> float:
@@ -272,8 +352,8 @@ class _Reader:
         factor = table.get(name.strip().lower())
         if factor is None:
             raise FileFormatError(
-                f"{self.origin}:{line}: [UNITS] key {key!r}: unknown unit {name!r}; "
-                f"expected one of {sorted(table)}")
+                f"{self.origin}:{line}: [UNITS] key {key!r}: unknown unit {name!r}; expected one of {sorted(table)}"
+            )
         return factor
 
     def coefficients(self, sec_name: str, prefix: str, count: int) -> tuple[float, ...]:
@@ -284,7 +364,8 @@ class _Reader:
             ent = sec.keys[extra[0]]
             raise FileFormatError(
                 f"{self.origin}:{ent.line}: [{sec_name}] unexpected key {extra[0].lower()!r}; "
-                f"PAC89 expects exactly {prefix}0..{prefix}{count - 1}")
+                f"PAC89 expects exactly {prefix}0..{prefix}{count - 1}"
+            )
         return tuple(self.number(sec_name, f"{prefix}{i}")[0] for i in range(count))
 
 
@@ -298,22 +379,19 @@ def tir_properties_from_text(text: str, origin: str = "<text>") -> TirProperties
     fmt, fmt_line = rd.string("MODEL", "PROPERTY_FILE_FORMAT")
     if fmt.upper() != "PAC89":
         raise FileFormatError(
-            f"{origin}:{fmt_line}: [MODEL] key 'PROPERTY_FILE_FORMAT': value {fmt!r} "
-            "is not supported; expected 'PAC89'")
+            f"{origin}:{fmt_line}: [MODEL] key 'PROPERTY_FILE_FORMAT': value {fmt!r} is not supported; expected 'PAC89'"
+        )
     mode, mode_line = rd.number("MODEL", "USE_MODE")
     if mode != round(mode) or not 1 <= mode <= 4:
-        raise FileFormatError(
-            f"{origin}:{mode_line}: [MODEL] key 'USE_MODE': value {mode!r}; expected 1, 2, 3 or 4")
+        raise FileFormatError(f"{origin}:{mode_line}: [MODEL] key 'USE_MODE': value {mode!r}; expected 1, 2, 3 or 4")
 
     def positive(sec: str, key: str, scale: float) -> float:
         value, line = rd.number(sec, key)
         if value < 0.0 or (value == 0.0 and key != "VERTICAL_DAMPING"):
-            raise FileFormatError(
-                f"{origin}:{line}: [{sec}] key {key!r}: value {value!r}; expected a positive number")
+            raise FileFormatError(f"{origin}:{line}: [{sec}] key {key!r}: value {value!r}; expected a positive number")
         return value * scale
 
-    comments = tuple(
-        str(e.value) for e in rd.section("MDI_HEADER").tables.get("COMMENTS", []))
+    comments = tuple(str(e.value) for e in rd.section("MDI_HEADER").tables.get("COMMENTS", []))
     try:
         return TirProperties(
             source_file=origin,
@@ -347,4 +425,3 @@ def load_tir(path: str | os.PathLike[str] = DEFAULT_TIR_PATH) -> TirProperties:
     except OSError as exc:
         raise FileFormatError(f"{p}: cannot read tyre property file: {exc.strerror}") from None
     return tir_properties_from_text(text, str(p))
-

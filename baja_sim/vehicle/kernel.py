@@ -215,7 +215,7 @@ def gas_spring_force(x, fpre, l0, npoly, krb, kbs, xon, stroke):
     lim = 0.95 * l0
     if xc < lim:
         ratio = l0 / (l0 - xc)
-        f = fpre * (ratio if npoly == 1.0 else ratio ** npoly)
+        f = fpre * (ratio if npoly == 1.0 else ratio**npoly)
     else:  # beyond 95 % of the column: linear continuation (never reached in use)
         f0 = fpre * (l0 / (l0 - lim)) ** npoly
         f = f0 + f0 * npoly / (l0 - lim) * (xc - lim)
@@ -317,15 +317,24 @@ def _solve(M, b, n):
 
 
 @njit(cache=True)
-def derivatives(t, x, u, P, dv, dfc, tyre, road, road_s0, road_ds, mr, bw_levels, bw_table,
-                dx, aux, want_aux):
+def derivatives(t, x, u, P, dv, dfc, tyre, road, road_s0, road_ds, mr, bw_levels, bw_table, dx, aux, want_aux):
     """dx/dt of the 12-DOF model (writes ``dx``); fills ``aux`` if ``want_aux``.
 
     ``dfc`` (4, n): passive damper force table per corner; ``road`` (2, N) left/right
     effective (enveloped) road heights; ``mr`` (8,) Bouc-Wen z and coil currents.
     """
-    eval_derivatives(t, x, u, Vehicle(P, dv, dfc, tyre, bw_levels, bw_table), Road(road, road_s0, road_ds),
-                     mr, dx, aux, want_aux, new_work())
+    eval_derivatives(
+        t,
+        x,
+        u,
+        Vehicle(P, dv, dfc, tyre, bw_levels, bw_table),
+        Road(road, road_s0, road_ds),
+        mr,
+        dx,
+        aux,
+        want_aux,
+        new_work(),
+    )
 
 
 @njit(cache=True, inline="always")
@@ -430,8 +439,7 @@ def _suspension(i, si, sd, u, P, dv, dfc, mr, bw_levels, bw_table):
     unit compression [m], MR extension rate [m/s], generalised force on s_i [N], MR
     stroke from static [m])."""
     ru, xu, rm, xm = installation(i, si, P)
-    fsp = gas_spring_force(xu, P[P_FPRE + i], P[P_L0 + i], P[P_NPOLY], P[P_KRB], P[P_KBS],
-                           P[P_XON], P[P_STROKE])
+    fsp = gas_spring_force(xu, P[P_FPRE + i], P[P_L0 + i], P[P_NPOLY], P[P_KRB], P[P_KBS], P[P_XON], P[P_STROKE])
     vext_u = -ru * sd
     fpass = P[P_DSCALE] * curve_row(vext_u, dv, dfc, i)
     vext_m = -rm * sd
@@ -483,8 +491,9 @@ def tyre_normal_force(defl, ddefl, kt, ct, ramp):
 
 
 @njit(cache=True, inline="always")
-def _tyre_forces(side, defl, ddefl, vlong, vlat, spin, a20, a21, a22, cd, sdl, cth, sth, kt, ct, ramp, r0,
-                 vfloor, voff, th, tyre):
+def _tyre_forces(
+    side, defl, ddefl, vlong, vlat, spin, a20, a21, a22, cd, sdl, cth, sth, kt, ct, ramp, r0, vfloor, voff, th, tyre
+):
     """Tyre forces at one contact: (Fz, Fx, Fy, Mz, F_rr) [N, N m], horizontal forces
     scaled by P_TYREH. ``defl`` deflection [m] (> 0 in contact), ``ddefl`` its rate [m/s];
     contact-point velocities along the wheel heading and lateral [m/s]; a20..a22 (rotation
@@ -519,8 +528,31 @@ def _tyre_forces(side, defl, ddefl, vlong, vlat, spin, a20, a21, a22, cd, sdl, c
 
 
 @njit(cache=True, inline="always")
-def _apply_contact(j, A, rx, ry, rz, rload, fxt, fy, fz, mz, hx, hy, lx, ly, nx, nz, free_axle_x, free_axle_y,
-                   free_axle_z, ey, ez, kth, b):
+def _apply_contact(
+    j,
+    A,
+    rx,
+    ry,
+    rz,
+    rload,
+    fxt,
+    fy,
+    fz,
+    mz,
+    hx,
+    hy,
+    lx,
+    ly,
+    nx,
+    nz,
+    free_axle_x,
+    free_axle_y,
+    free_axle_z,
+    ey,
+    ez,
+    kth,
+    b,
+):
     """Add the tyre force (world fxt h + fy l + fz n at the contact point, rload below the
     wheel centre; n = (nx, 0, nz) the normal) and the aligning moment mz about world z to
     the body and wheel rows.
@@ -669,10 +701,12 @@ def eval_derivatives(t, x, u, veh, road, mr, dx, aux, want_aux, work):
         sd = x[16 + i]
         ry, rz, ey, ez, cy, cz, theta = wheel_point(i, si, P)
         kth = P[P_KTH + i]
-        wrx, wry, wrz = _wheel_mass_rows(j, P[P_MU + i], rx, ry, rz, ey, ez, cy, cz, sd, p, q, r, g, wvx, wvy, wvz,
-                                         gbx, gby, gbz, M, b)
-        fsp, fpass, fmr, xu, vext_m, fgen, xm = _suspension(i, si, sd, u, P, veh.dv, veh.dfc, mr, veh.bw_levels,
-                                                            veh.bw_table)
+        wrx, wry, wrz = _wheel_mass_rows(
+            j, P[P_MU + i], rx, ry, rz, ey, ez, cy, cz, sd, p, q, r, g, wvx, wvy, wvz, gbx, gby, gbz, M, b
+        )
+        fsp, fpass, fmr, xu, vext_m, fgen, xm = _suspension(
+            i, si, sd, u, P, veh.dv, veh.dfc, mr, veh.bw_levels, veh.bw_table
+        )
         b[j] += fgen
 
         # ---- tyre: wheel centre and its velocity in world
@@ -705,8 +739,29 @@ def eval_derivatives(t, x, u, veh, road, mr, dx, aux, want_aux, work):
             cth, sth = 1.0, 0.0
         else:
             cth, sth = math.cos(theta), math.sin(theta)
-        fz, fx, fy, mz, frr = _tyre_forces(side, defl, -(vcz - slope * vcx), vlong, vlat, spin, A[2, 0], A[2, 1],
-                                           A[2, 2], cd, sdl, cth, sth, kt, ct, ramp, r0, vfloor, voff, th, veh.tyre)
+        fz, fx, fy, mz, frr = _tyre_forces(
+            side,
+            defl,
+            -(vcz - slope * vcx),
+            vlong,
+            vlat,
+            spin,
+            A[2, 0],
+            A[2, 1],
+            A[2, 2],
+            cd,
+            sdl,
+            cth,
+            sth,
+            kt,
+            ct,
+            ramp,
+            r0,
+            vfloor,
+            voff,
+            th,
+            veh.tyre,
+        )
         if along_normal:  # the rigid-disc envelope's normal: (-slope, 0, 1) / |.|
             nn = math.sqrt(1.0 + slope * slope)
             nx, nz = -slope / nn, 1.0 / nn
@@ -716,8 +771,31 @@ def eval_derivatives(t, x, u, veh, road, mr, dx, aux, want_aux, work):
             # front wheel: free on its axle; rolling resistance is a moment on the wheel
             # (the load's forward offset), so it enters the spin, not the body directly
             fxt = fx
-            spin_moment = _apply_contact(j, A, rx, ry, rz, rload, fxt, fy, fz, mz, hx, hy, lx, ly, nx, nz,
-                                         -sdl, cd * cth, cd * sth, ey, ez, kth, b)
+            spin_moment = _apply_contact(
+                j,
+                A,
+                rx,
+                ry,
+                rz,
+                rload,
+                fxt,
+                fy,
+                fz,
+                mz,
+                hx,
+                hy,
+                lx,
+                ly,
+                nx,
+                nz,
+                -sdl,
+                cd * cth,
+                cd * sth,
+                ey,
+                ez,
+                kth,
+                b,
+            )
             spin_dot = (spin_moment + frr * rload) / P[P_IW]
             if i == 0:
                 spin_fl_dot = spin_dot
@@ -727,8 +805,9 @@ def eval_derivatives(t, x, u, veh, road, mr, dx, aux, want_aux, work):
             # rear wheel: spin prescribed, the drive train reacts on the body, so the
             # rolling resistance acts as its equivalent force at the contact point
             fxt = fx + frr
-            _apply_contact(j, A, rx, ry, rz, rload, fxt, fy, fz, mz, hx, hy, lx, ly, nx, nz, 0.0, 0.0, 0.0, ey, ez,
-                           kth, b)
+            _apply_contact(
+                j, A, rx, ry, rz, rload, fxt, fy, fz, mz, hx, hy, lx, ly, nx, nz, 0.0, 0.0, 0.0, ey, ez, kth, b
+            )
 
         if want_aux:
             aux[A_WVEL + i] = vcz
@@ -811,9 +890,35 @@ def _advance_mr(x, mr, cmd, h, veh):
 
 
 @njit(cache=True)
-def integrate(x, mr, t0, n_steps, h, out_every, P, dv, dfc, tyre, road, road_s0, road_ds,
-              bw_levels, bw_table, rack_prog, spin_prog, cmd, steer_mode, path_y, path_x0,
-              path_dx, lookahead, out_t, out_x, out_aux, out_start):
+def integrate(
+    x,
+    mr,
+    t0,
+    n_steps,
+    h,
+    out_every,
+    P,
+    dv,
+    dfc,
+    tyre,
+    road,
+    road_s0,
+    road_ds,
+    bw_levels,
+    bw_table,
+    rack_prog,
+    spin_prog,
+    cmd,
+    steer_mode,
+    path_y,
+    path_x0,
+    path_dx,
+    lookahead,
+    out_t,
+    out_x,
+    out_aux,
+    out_start,
+):
     """Advance ``x`` (in place) by ``n_steps`` RK4 steps of ``h`` from ``t0``.
 
     ``rack_prog``/``spin_prog``: inputs at every step start, absolute step index
@@ -865,14 +970,63 @@ def integrate(x, mr, t0, n_steps, h, out_every, P, dv, dfc, tyre, road, road_s0,
 
 
 @njit(cache=True, parallel=True)
-def integrate_batch(X, MR, n_steps, h, out_every, PB, dv, DFC, tyre, road, road_s0, road_ds,
-                    bw_levels, bw_table, rack_prog, spin_prog, steer_mode, path_y, path_x0,
-                    path_dx, lookahead, out_t, out_x, out_aux):
+def integrate_batch(
+    X,
+    MR,
+    n_steps,
+    h,
+    out_every,
+    PB,
+    dv,
+    DFC,
+    tyre,
+    road,
+    road_s0,
+    road_ds,
+    bw_levels,
+    bw_table,
+    rack_prog,
+    spin_prog,
+    steer_mode,
+    path_y,
+    path_x0,
+    path_dx,
+    lookahead,
+    out_t,
+    out_x,
+    out_aux,
+):
     """Open-loop batch: run b advances X[b] from t = 0 with parameters PB[b] and damper
     tables DFC[b] (zero MR command). Parallel over runs."""
     nb = X.shape[0]
     for bi in prange(nb):
         cmd = np.zeros(4)
-        integrate(X[bi], MR[bi], 0.0, n_steps, h, out_every, PB[bi], dv, DFC[bi], tyre, road,
-                  road_s0, road_ds, bw_levels, bw_table, rack_prog, spin_prog, cmd, steer_mode,
-                  path_y, path_x0, path_dx, lookahead, out_t[bi], out_x[bi], out_aux[bi], 0)
+        integrate(
+            X[bi],
+            MR[bi],
+            0.0,
+            n_steps,
+            h,
+            out_every,
+            PB[bi],
+            dv,
+            DFC[bi],
+            tyre,
+            road,
+            road_s0,
+            road_ds,
+            bw_levels,
+            bw_table,
+            rack_prog,
+            spin_prog,
+            cmd,
+            steer_mode,
+            path_y,
+            path_x0,
+            path_dx,
+            lookahead,
+            out_t[bi],
+            out_x[bi],
+            out_aux[bi],
+            0,
+        )

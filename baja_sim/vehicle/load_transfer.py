@@ -75,8 +75,9 @@ def _wheel_rate(model, i: int, step_m: float = 1e-5) -> tuple[float, float]:
 
     def wheel_force(s: float) -> float:
         ru, xu, _, _ = K.installation(i, s, P)
-        return ru * K.gas_spring_force(xu, P[K.P_FPRE + i], P[K.P_L0 + i], P[K.P_NPOLY], P[K.P_KRB],
-                                       P[K.P_KBS], P[K.P_XON], P[K.P_STROKE])
+        return ru * K.gas_spring_force(
+            xu, P[K.P_FPRE + i], P[K.P_L0 + i], P[K.P_NPOLY], P[K.P_KRB], P[K.P_KBS], P[K.P_XON], P[K.P_STROKE]
+        )
 
     s = float(model.static_travel_m[i])
     return (wheel_force(s + step_m) - wheel_force(s - step_m)) / (2.0 * step_m), wheel_force(s)
@@ -102,34 +103,51 @@ def steady_load_transfer(params: VehicleParams) -> LoadTransfer:
     ms_axle = ms * np.array([b, a]) / L
     mu = np.array([P[K.P_MU], P[K.P_MU + 2]])
     h_wheel = P[K.P_R0] - m.static_corner_load_n[[0, 2]] / kt
-    prismatic = not (np.any(P[K.P_KTH:K.P_KTH + 4]) or np.any(P[K.P_SLANT:K.P_SLANT + 4]))
+    prismatic = not (np.any(P[K.P_KTH : K.P_KTH + 4]) or np.any(P[K.P_SLANT : K.P_SLANT + 4]))
     shift = h - float(np.dot(ms_axle, h_wheel) / ms) if prismatic else arm
     phi = ms * g * arm / (K_roll.sum() - ms * g * shift)  # per g
     transfer = (K_roll * phi + ms_axle * g * h_rc + 2.0 * mu * g * h_wheel) / np.array(tracks)
     preload = np.array([K.installation(i, 0.0, P)[0] * P[K.P_FPRE + i] for i in range(4)])
-    return LoadTransfer(static_load_n=m.static_corner_load_n.copy(), sprung_load_n=np.array(sprung),
-                        wheel_preload_n=preload, wheel_rate_npm=k_wheel, roll_stiffness_nm_per_rad=K_roll,
-                        roll_axis_height_m=h_ra, roll_gradient_rad_per_g=float(phi),
-                        transfer_n_per_g=transfer, total_transfer_n_per_g=float(transfer.sum()))
+    return LoadTransfer(
+        static_load_n=m.static_corner_load_n.copy(),
+        sprung_load_n=np.array(sprung),
+        wheel_preload_n=preload,
+        wheel_rate_npm=k_wheel,
+        roll_stiffness_nm_per_rad=K_roll,
+        roll_axis_height_m=h_ra,
+        roll_gradient_rad_per_g=float(phi),
+        transfer_n_per_g=transfer,
+        total_transfer_n_per_g=float(transfer.sum()),
+    )
 
 
 def describe(lt: LoadTransfer, ay_g: float = 0.85) -> str:
     """A few lines of the figures (for reports and the command line)."""
     f = lt
-    return "\n".join([
-        (f"static loads FL/FR/RL/RR {np.round(f.static_load_n).astype(int).tolist()} N, sprung "
-        f"{np.round(f.sprung_load_n).astype(int).tolist()} N, preload at the wheel "
-        f"{np.round(f.wheel_preload_n).astype(int).tolist()} N"),
-        (f"wheel rates front/rear {f.wheel_rate_npm[0] / 1e3:.2f}/{f.wheel_rate_npm[1] / 1e3:.2f} N/mm, "
-        "roll stiffness "
-        f"{f.roll_stiffness_nm_per_rad[0]:.0f}/{f.roll_stiffness_nm_per_rad[1]:.0f} N m/rad (rear share of the "
-        f"transfer {f.rear_share:.2f}), roll axis {f.roll_axis_height_m:.3f} m, roll "
-        f"{math.degrees(f.roll_gradient_rad_per_g):.1f} deg/g"),
-        (f"transfer per wheel front/rear {f.transfer_n_per_g[0]:.0f}/{f.transfer_n_per_g[1]:.0f} N/g; "
-        f"at {ay_g:g} g "
-        f"{ay_g * f.transfer_n_per_g[0]:.0f}/{ay_g * f.transfer_n_per_g[1]:.0f} N"),
-        (f"inner unit tops out at {f.top_out_g[0]:.2f}/{f.top_out_g[1]:.2f} g, inner tyre lifts (linear) at "
-        f"{f.lift_off_g[0]:.2f}/{f.lift_off_g[1]:.2f} g; the rear lifts at {ay_g:g} g "
-        "only with a rear share of "
-        f"{f.static_load_n[2] / (ay_g * f.total_transfer_n_per_g):.2f}"),
-    ])
+    return "\n".join(
+        [
+            (
+                f"static loads FL/FR/RL/RR {np.round(f.static_load_n).astype(int).tolist()} N, sprung "
+                f"{np.round(f.sprung_load_n).astype(int).tolist()} N, preload at the wheel "
+                f"{np.round(f.wheel_preload_n).astype(int).tolist()} N"
+            ),
+            (
+                f"wheel rates front/rear {f.wheel_rate_npm[0] / 1e3:.2f}/{f.wheel_rate_npm[1] / 1e3:.2f} N/mm, "
+                "roll stiffness "
+                f"{f.roll_stiffness_nm_per_rad[0]:.0f}/{f.roll_stiffness_nm_per_rad[1]:.0f} N m/rad (rear share of the "
+                f"transfer {f.rear_share:.2f}), roll axis {f.roll_axis_height_m:.3f} m, roll "
+                f"{math.degrees(f.roll_gradient_rad_per_g):.1f} deg/g"
+            ),
+            (
+                f"transfer per wheel front/rear {f.transfer_n_per_g[0]:.0f}/{f.transfer_n_per_g[1]:.0f} N/g; "
+                f"at {ay_g:g} g "
+                f"{ay_g * f.transfer_n_per_g[0]:.0f}/{ay_g * f.transfer_n_per_g[1]:.0f} N"
+            ),
+            (
+                f"inner unit tops out at {f.top_out_g[0]:.2f}/{f.top_out_g[1]:.2f} g, inner tyre lifts (linear) at "
+                f"{f.lift_off_g[0]:.2f}/{f.lift_off_g[1]:.2f} g; the rear lifts at {ay_g:g} g "
+                "only with a rear share of "
+                f"{f.static_load_n[2] / (ay_g * f.total_transfer_n_per_g):.2f}"
+            ),
+        ]
+    )

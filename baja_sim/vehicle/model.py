@@ -35,18 +35,25 @@ class ModelArrays:
     static_travel_m: np.ndarray  # (4,) s at rest (from full droop) [m]
     static_state: np.ndarray  # (N_STATE,) at rest on level ground, zero speed
 
-    def with_damper_scale(self, scale: float) -> "ModelArrays":
+    def with_damper_scale(self, scale: float) -> ModelArrays:
         P = self.P.copy()
         P[K.P_DSCALE] = scale
-        return ModelArrays(P, self.damper_v, self.damper_f, self.tyre, self.bw_levels,
-                           self.bw_table, self.static_corner_load_n, self.static_travel_m,
-                           self.static_state)
+        return ModelArrays(
+            P,
+            self.damper_v,
+            self.damper_f,
+            self.tyre,
+            self.bw_levels,
+            self.bw_table,
+            self.static_corner_load_n,
+            self.static_travel_m,
+            self.static_state,
+        )
 
 
 def _tyre_arrays(params: VehicleParams):
-    from baja_sim.tyre import load_tir
-
     from baja_control.params.paths import resolve_config
+    from baja_sim.tyre import load_tir
 
     # Source tree, $BAJA_CONFIG_DIR or the installed share/baja/config (ros2 run installs).
     props = load_tir(resolve_config(params.tyre.property_file, "tyre.property_file"))
@@ -75,28 +82,29 @@ def build_model(params: VehicleParams, *, plant: str = "ideal") -> ModelArrays:
     P[K.P_IXX], P[K.P_IYY], P[K.P_IZZ] = m.roll_inertia_kgm2, m.pitch_inertia_kgm2, m.yaw_inertia_kgm2
     P[K.P_G] = g
     mu = np.array([m.unsprung_mass_front_kg] * 2 + [m.unsprung_mass_rear_kg] * 2)
-    P[K.P_MU:K.P_MU + 4] = mu
+    P[K.P_MU : K.P_MU + 4] = mu
     P[K.P_IW] = m.wheel_spin_inertia_kgm2
     a = m.cg_from_front_pivot_m - geo.front_axle_from_front_pivot_m  # CoM behind front axle
     b = geo.wheelbase_m - a
     if not (0.0 < a < geo.wheelbase_m):
         raise ModelInputError(
             f"build_model: CoM is {a:.3f} m behind the front axle; expected between 0 and the "
-            f"wheelbase {geo.wheelbase_m} m (check mass.cg_from_front_pivot_m, geometry.*)")
+            f"wheelbase {geo.wheelbase_m} m (check mass.cg_from_front_pivot_m, geometry.*)"
+        )
     hx = np.array([a, a, -b, -b])
     hy = np.array([geo.track_front_m / 2, -geo.track_front_m / 2, geo.track_rear_m / 2, -geo.track_rear_m / 2])
-    P[K.P_HX:K.P_HX + 4] = hx
-    P[K.P_HY:K.P_HY + 4] = hy
+    P[K.P_HX : K.P_HX + 4] = hx
+    P[K.P_HY : K.P_HY + 4] = hy
     ru_f, ru_r, rm_f, rm_r = ins.ratios()
     ru = np.array([ru_f, ru_f, ru_r, ru_r])
     rm = np.array([rm_f, rm_f, rm_r, rm_r])
-    P[K.P_RU:K.P_RU + 4] = ru
-    P[K.P_RM:K.P_RM + 4] = rm
+    P[K.P_RU : K.P_RU + 4] = ru
+    P[K.P_RM : K.P_RM + 4] = rm
     area = math.pi * (sp.piston_diameter_m / 2.0) ** 2
     fpre = np.array([sp.precharge_front_pa] * 2 + [sp.precharge_rear_pa] * 2) * area
     l0 = np.array([sp.gas_column_front_m] * 2 + [sp.gas_column_rear_m] * 2)
-    P[K.P_FPRE:K.P_FPRE + 4] = fpre
-    P[K.P_L0:K.P_L0 + 4] = l0
+    P[K.P_FPRE : K.P_FPRE + 4] = fpre
+    P[K.P_L0 : K.P_L0 + 4] = l0
     P[K.P_NPOLY] = sp.polytropic_exponent
     P[K.P_KRB] = sp.rebound_stop_stiffness_n_per_m
     P[K.P_KBS] = sp.bump_stop_stiffness_n_per_m
@@ -121,9 +129,9 @@ def build_model(params: VehicleParams, *, plant: str = "ideal") -> ModelArrays:
     P[K.P_ROADN] = 1.0 if ty.normal_force_along_road_normal else 0.0
 
     kin = params.suspension
-    P[K.P_RUG:K.P_RUG + 4] = [kin.unit_ratio_gradient_front_per_m] * 2 + [kin.unit_ratio_gradient_rear_per_m] * 2
-    P[K.P_RMG:K.P_RMG + 4] = [kin.mr_ratio_gradient_front_per_m] * 2 + [kin.mr_ratio_gradient_rear_per_m] * 2
-    rug = P[K.P_RUG:K.P_RUG + 4]
+    P[K.P_RUG : K.P_RUG + 4] = [kin.unit_ratio_gradient_front_per_m] * 2 + [kin.unit_ratio_gradient_rear_per_m] * 2
+    P[K.P_RMG : K.P_RMG + 4] = [kin.mr_ratio_gradient_front_per_m] * 2 + [kin.mr_ratio_gradient_rear_per_m] * 2
+    rug = P[K.P_RUG : K.P_RUG + 4]
 
     # static equilibrium: sprung load per corner from the CoM position (level body); the
     # ratio at static is ru (its gradient integrates to x_u(s) = ru s - g s^2 / 2 there)
@@ -131,11 +139,23 @@ def build_model(params: VehicleParams, *, plant: str = "ideal") -> ModelArrays:
     w_sprung = np.array([b, b, a, a]) / geo.wheelbase_m * ms * g / 2.0
     s_stat = np.empty(4)
     for i in range(4):
+
         def resid(s: float, i: int = i) -> float:
-            return ru[i] * K.gas_spring_force(ru[i] * s - 0.5 * rug[i] * s * s, fpre[i], l0[i], sp.polytropic_exponent,
-                                              sp.rebound_stop_stiffness_n_per_m,
-                                              sp.bump_stop_stiffness_n_per_m,
-                                              sp.bump_stop_onset_m, sp.stroke_m) - w_sprung[i]
+            return (
+                ru[i]
+                * K.gas_spring_force(
+                    ru[i] * s - 0.5 * rug[i] * s * s,
+                    fpre[i],
+                    l0[i],
+                    sp.polytropic_exponent,
+                    sp.rebound_stop_stiffness_n_per_m,
+                    sp.bump_stop_stiffness_n_per_m,
+                    sp.bump_stop_onset_m,
+                    sp.stroke_m,
+                )
+                - w_sprung[i]
+            )
+
         lo, hi = -0.05 / ru[i], 0.9 * l0[i] / ru[i]
         if resid(lo) > 0 or resid(hi) < 0:
             raise ModelInputError(f"build_model: no static position for corner {i}; check spring and installation")
@@ -144,8 +164,8 @@ def build_model(params: VehicleParams, *, plant: str = "ideal") -> ModelArrays:
     defl = fz_stat / props.vertical_stiffness_npm
     centre_height = props.unloaded_radius_m - defl  # wheel centre above ground at rest
     z_static_body = centre_height - m.cg_height_m  # body-frame z of wheel centres at rest
-    P[K.P_HZ:K.P_HZ + 4] = z_static_body - s_stat
-    P[K.P_SSTAT:K.P_SSTAT + 4] = s_stat
+    P[K.P_HZ : K.P_HZ + 4] = z_static_body - s_stat
+    P[K.P_SSTAT : K.P_SSTAT + 4] = s_stat
     _pack_swing_arms(P, kin, hy, centre_height, z_static_body)
 
     dv = np.ascontiguousarray(pd.velocities_mps, dtype=np.float64)
@@ -157,8 +177,7 @@ def build_model(params: VehicleParams, *, plant: str = "ideal") -> ModelArrays:
     return ModelArrays(P, dv, dfc, tyre, levels, table, fz_stat, s_stat, x0)
 
 
-def _pack_swing_arms(P: np.ndarray, kin, hy: np.ndarray, centre_height: np.ndarray,
-                     z_centre_body: np.ndarray) -> None:
+def _pack_swing_arms(P: np.ndarray, kin, hy: np.ndarray, centre_height: np.ndarray, z_centre_body: np.ndarray) -> None:
     """Instant centres from roll-centre height h_rc and camber gain k = 1 / L per axle.
 
     The contact point C (below the wheel centre, at half track t/2 from the centre line)
@@ -207,11 +226,11 @@ class RoadArrays:
         self.ds = float(ds)
 
     @classmethod
-    def from_profile(cls, profile) -> "RoadArrays":
+    def from_profile(cls, profile) -> RoadArrays:
         return cls(profile.stacked(), profile.s0_m, profile.ds_m)
 
     @classmethod
-    def flat(cls) -> "RoadArrays":
+    def flat(cls) -> RoadArrays:
         return cls(np.zeros((2, 2)), 0.0, 1.0e6)
 
 
@@ -225,9 +244,24 @@ def f(t: float, x: np.ndarray, u: np.ndarray, params: tuple) -> np.ndarray:
     dx = np.empty(K.N_STATE)
     aux = np.empty(K.N_AUX)
     mr = np.zeros(8)
-    K.derivatives(float(t), np.ascontiguousarray(x, dtype=np.float64), np.asarray(u, dtype=np.float64),
-                  model.P, model.damper_v, model.damper_f, model.tyre, road.z, road.s0, road.ds,
-                  mr, model.bw_levels, model.bw_table, dx, aux, False)
+    K.derivatives(
+        float(t),
+        np.ascontiguousarray(x, dtype=np.float64),
+        np.asarray(u, dtype=np.float64),
+        model.P,
+        model.damper_v,
+        model.damper_f,
+        model.tyre,
+        road.z,
+        road.s0,
+        road.ds,
+        mr,
+        model.bw_levels,
+        model.bw_table,
+        dx,
+        aux,
+        False,
+    )
     return dx
 
 
@@ -237,7 +271,22 @@ def outputs(t: float, x: np.ndarray, u: np.ndarray, params: tuple, mr: np.ndarra
     dx = np.empty(K.N_STATE)
     aux = np.zeros(K.N_AUX)
     mrs = np.zeros(8) if mr is None else np.asarray(mr, dtype=np.float64)
-    K.derivatives(float(t), np.ascontiguousarray(x, dtype=np.float64), np.asarray(u, dtype=np.float64),
-                  model.P, model.damper_v, model.damper_f, model.tyre, road.z, road.s0, road.ds,
-                  mrs, model.bw_levels, model.bw_table, dx, aux, True)
+    K.derivatives(
+        float(t),
+        np.ascontiguousarray(x, dtype=np.float64),
+        np.asarray(u, dtype=np.float64),
+        model.P,
+        model.damper_v,
+        model.damper_f,
+        model.tyre,
+        road.z,
+        road.s0,
+        road.ds,
+        mrs,
+        model.bw_levels,
+        model.bw_table,
+        dx,
+        aux,
+        True,
+    )
     return aux

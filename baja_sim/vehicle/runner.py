@@ -6,8 +6,9 @@ See the package docstring (:mod:`baja_sim.vehicle`) for the controller hook cont
 from __future__ import annotations
 
 from collections import deque
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, Protocol, Sequence
+from typing import Any, Protocol
 
 import numpy as np
 
@@ -46,9 +47,13 @@ def _road_arrays(scenario: Scenario, model: ModelArrays, params: VehicleParams |
 
         # one effective profile per track serves both axles: the car's mean static corner load;
         # radius and vertical stiffness as the model uses them
-        profile = effective_profile(profile, float(model.P[K.P_R0]), float(model.P[K.P_KT]),
-                                    float(model.static_corner_load_n.mean()),
-                                    cam_overrides=_cam_overrides(scenario, params))
+        profile = effective_profile(
+            profile,
+            float(model.P[K.P_R0]),
+            float(model.P[K.P_KT]),
+            float(model.static_corner_load_n.mean()),
+            cam_overrides=_cam_overrides(scenario, params),
+        )
     return RoadArrays.from_profile(profile)
 
 
@@ -74,7 +79,8 @@ def _programs(scenario: Scenario, model: ModelArrays, h: float, n_steps: int):
     spin = np.ascontiguousarray(speed / rear_effective_radius(model))
     if rack.shape != t.shape or spin.shape != t.shape or not (np.all(np.isfinite(rack)) and np.all(np.isfinite(spin))):
         raise ModelInputError(
-            f"scenario {scenario.name!r}: rack/speed programs must return finite arrays shaped like t")
+            f"scenario {scenario.name!r}: rack/speed programs must return finite arrays shaped like t"
+        )
     return rack, spin, float(speed[0])
 
 
@@ -94,37 +100,42 @@ def trace_fields(t: np.ndarray, X: np.ndarray, AUX: np.ndarray) -> dict[str, np.
         euler_rad=X[..., 3:6],
         velocity_body_mps=X[..., 6:9],
         angular_velocity_body_radps=X[..., 9:12],
-        accel_body_mps2=a[..., K.A_ACC:K.A_ACC + 3],
-        angular_accel_body_radps2=a[..., K.A_ALPHA:K.A_ALPHA + 3],
-        wheel_travel_m=a[..., K.A_TRAVEL:K.A_TRAVEL + 4],
-        wheel_vertical_velocity_mps=a[..., K.A_WVEL:K.A_WVEL + 4],
-        wheel_vertical_accel_mps2=a[..., K.A_WACC:K.A_WACC + 4],
-        damper_stroke_m=a[..., K.A_STROKE:K.A_STROKE + 4],
-        damper_velocity_mps=a[..., K.A_SVEL:K.A_SVEL + 4],
-        mr_damper_force_n=a[..., K.A_FMR:K.A_FMR + 4],
-        passive_damper_force_n=a[..., K.A_FPASS:K.A_FPASS + 4],
-        spring_force_n=a[..., K.A_FSPR:K.A_FSPR + 4],
-        tyre_vertical_force_n=a[..., K.A_FZ:K.A_FZ + 4],
-        tyre_lateral_force_n=a[..., K.A_FY:K.A_FY + 4],
-        tyre_longitudinal_force_n=a[..., K.A_FX:K.A_FX + 4],
-        in_contact=a[..., K.A_CONTACT:K.A_CONTACT + 4] > 0.5,
-        road_height_m=a[..., K.A_ZROAD:K.A_ZROAD + 4],
+        accel_body_mps2=a[..., K.A_ACC : K.A_ACC + 3],
+        angular_accel_body_radps2=a[..., K.A_ALPHA : K.A_ALPHA + 3],
+        wheel_travel_m=a[..., K.A_TRAVEL : K.A_TRAVEL + 4],
+        wheel_vertical_velocity_mps=a[..., K.A_WVEL : K.A_WVEL + 4],
+        wheel_vertical_accel_mps2=a[..., K.A_WACC : K.A_WACC + 4],
+        damper_stroke_m=a[..., K.A_STROKE : K.A_STROKE + 4],
+        damper_velocity_mps=a[..., K.A_SVEL : K.A_SVEL + 4],
+        mr_damper_force_n=a[..., K.A_FMR : K.A_FMR + 4],
+        passive_damper_force_n=a[..., K.A_FPASS : K.A_FPASS + 4],
+        spring_force_n=a[..., K.A_FSPR : K.A_FSPR + 4],
+        tyre_vertical_force_n=a[..., K.A_FZ : K.A_FZ + 4],
+        tyre_lateral_force_n=a[..., K.A_FY : K.A_FY + 4],
+        tyre_longitudinal_force_n=a[..., K.A_FX : K.A_FX + 4],
+        in_contact=a[..., K.A_CONTACT : K.A_CONTACT + 4] > 0.5,
+        road_height_m=a[..., K.A_ZROAD : K.A_ZROAD + 4],
         steering_rack_m=a[..., K.A_RACK],
-        road_wheel_angle_rad=a[..., K.A_DELTA:K.A_DELTA + 4],
-        wheel_spin_radps=a[..., K.A_SPIN:K.A_SPIN + 4],
+        road_wheel_angle_rad=a[..., K.A_DELTA : K.A_DELTA + 4],
+        wheel_spin_radps=a[..., K.A_SPIN : K.A_SPIN + 4],
         distance_m=X[..., 22],
     )
 
 
 def _sample(t: float, x: np.ndarray, aux: np.ndarray) -> dict[str, np.ndarray]:
     d = trace_fields(np.asarray(t), x.copy(), aux.copy())
-    d["body_vertical_velocity_corner_mps"] = aux[K.A_BODYVZ:K.A_BODYVZ + 4].copy()
-    d["wheel_unit_compression_m"] = aux[K.A_UNIT_STROKE:K.A_UNIT_STROKE + 4].copy()
+    d["body_vertical_velocity_corner_mps"] = aux[K.A_BODYVZ : K.A_BODYVZ + 4].copy()
+    d["wheel_unit_compression_m"] = aux[K.A_UNIT_STROKE : K.A_UNIT_STROKE + 4].copy()
     return d
 
 
-def simulate(scenario: Scenario, params: VehicleParams | None = None, controller: Any = None,
-             plant: str = "ideal", model: ModelArrays | None = None) -> VehicleTrace:
+def simulate(
+    scenario: Scenario,
+    params: VehicleParams | None = None,
+    controller: Any = None,
+    plant: str = "ideal",
+    model: ModelArrays | None = None,
+) -> VehicleTrace:
     """Run ``scenario`` with the 12-DOF model; see :mod:`baja_sim.vehicle` for the hook."""
     params = params or VehicleParams()
     model = model or build_model(params, plant=plant)
@@ -141,23 +152,70 @@ def simulate(scenario: Scenario, params: VehicleParams | None = None, controller
     out_t = np.zeros(n_out)
     out_x = np.zeros((n_out, K.N_STATE))
     out_aux = np.zeros((n_out, K.N_AUX))
-    args: KernelArgs = (model.P, model.damper_v, model.damper_f, model.tyre, road.z, road.s0, road.ds,
-            model.bw_levels, model.bw_table, rack, spin)
+    args: KernelArgs = (
+        model.P,
+        model.damper_v,
+        model.damper_f,
+        model.tyre,
+        road.z,
+        road.s0,
+        road.ds,
+        model.bw_levels,
+        model.bw_table,
+        rack,
+        spin,
+    )
     tail: KernelTail = (steer_mode, path_y, path_x0, path_dx, lookahead, out_t, out_x, out_aux)
 
     written = 0
     if controller is None:
         written = K.integrate(x, mr, 0.0, n_steps + 1, h, out_every, *args, np.zeros(4), *tail, 0)
     else:
-        written = _closed_loop(controller, x, mr, h, n_steps, out_every, args, tail, model, road,
-                               rack, spin, steer_mode, path_y, path_x0, path_dx, lookahead, plant)
+        written = _closed_loop(
+            controller,
+            x,
+            mr,
+            h,
+            n_steps,
+            out_every,
+            args,
+            tail,
+            model,
+            road,
+            rack,
+            spin,
+            steer_mode,
+            path_y,
+            path_x0,
+            path_dx,
+            lookahead,
+            plant,
+        )
     fields = trace_fields(out_t[:written], out_x[:written], out_aux[:written])
     return VehicleTrace(**fields)
 
 
-def _closed_loop(controller, x, mr, h, n_steps, out_every, args: KernelArgs, tail: KernelTail, model, road, rack, spin,
-                 steer_mode, path_y, path_x0, path_dx, lookahead, plant) -> int:
-    period = float(getattr(controller, "period_s"))
+def _closed_loop(
+    controller,
+    x,
+    mr,
+    h,
+    n_steps,
+    out_every,
+    args: KernelArgs,
+    tail: KernelTail,
+    model,
+    road,
+    rack,
+    spin,
+    steer_mode,
+    path_y,
+    path_x0,
+    path_dx,
+    lookahead,
+    plant,
+) -> int:
+    period = float(controller.period_s)
     latency = float(getattr(controller, "latency_s", period))
     if not (np.isfinite(period) and period >= h):
         raise ModelInputError(f"controller.period_s = {period!r}; expected >= the step {h} s")
@@ -179,16 +237,36 @@ def _closed_loop(controller, x, mr, h, n_steps, out_every, args: KernelArgs, tai
     while step < last:
         if step == next_sample:
             t = step * h
-            u[0] = (K.pure_pursuit_rack(x, model.P, path_y, path_x0, path_dx, lookahead)
-                    if steer_mode == 1 else rack[min(step, rack.size - 1)])
+            u[0] = (
+                K.pure_pursuit_rack(x, model.P, path_y, path_x0, path_dx, lookahead)
+                if steer_mode == 1
+                else rack[min(step, rack.size - 1)]
+            )
             u[1] = spin[min(step, spin.size - 1)]
             u[2:] = cmd
-            K.derivatives(t, x, u, model.P, model.damper_v, model.damper_f, model.tyre, road.z,
-                          road.s0, road.ds, mr, model.bw_levels, model.bw_table, dxd, aux, True)
+            K.derivatives(
+                t,
+                x,
+                u,
+                model.P,
+                model.damper_v,
+                model.damper_f,
+                model.tyre,
+                road.z,
+                road.s0,
+                road.ds,
+                mr,
+                model.bw_levels,
+                model.bw_table,
+                dxd,
+                aux,
+                True,
+            )
             c = np.asarray(controller.step(_sample(t, x, aux)), dtype=np.float64).reshape(-1)
             if c.shape != (4,) or not np.all(np.isfinite(c)):
                 raise ModelInputError(
-                    f"controller.step returned {c!r}; expected 4 finite per-corner commands [FL, FR, RL, RR]")
+                    f"controller.step returned {c!r}; expected 4 finite per-corner commands [FL, FR, RL, RR]"
+                )
             pending.append((step + n_l, c.copy()))
             next_sample += n_p
         while pending and pending[0][0] <= step:
@@ -220,12 +298,14 @@ class BatchArrays:
     out_aux: np.ndarray
 
     def traces(self) -> list[VehicleTrace]:
-        return [VehicleTrace(**trace_fields(self.out_t[b], self.out_x[b], self.out_aux[b]))
-                for b in range(self.X.shape[0])]
+        return [
+            VehicleTrace(**trace_fields(self.out_t[b], self.out_x[b], self.out_aux[b])) for b in range(self.X.shape[0])
+        ]
 
 
-def batch_arrays(scenario: Scenario, params_list: Sequence[VehicleParams], models: Sequence[ModelArrays],
-                 who: str = "simulate_batch") -> BatchArrays:
+def batch_arrays(
+    scenario: Scenario, params_list: Sequence[VehicleParams], models: Sequence[ModelArrays], who: str = "simulate_batch"
+) -> BatchArrays:
     """Set up the arrays of a batched run (shared by the open- and closed-loop batches).
 
     All parameter sets must share the integration step, the damper-curve breakpoints and
@@ -245,14 +325,27 @@ def batch_arrays(scenario: Scenario, params_list: Sequence[VehicleParams], model
     nb = len(models)
     n_out = (n_steps + 1 + out_every - 1) // out_every
     return BatchArrays(
-        h=h, n_steps=n_steps, out_every=out_every, m0=m0, road=road, rack=rack, spin=spin, path=path,
-        X=np.stack([initial_state(m, v0, z0) for m in models]), MR=np.zeros((nb, 8)),
+        h=h,
+        n_steps=n_steps,
+        out_every=out_every,
+        m0=m0,
+        road=road,
+        rack=rack,
+        spin=spin,
+        path=path,
+        X=np.stack([initial_state(m, v0, z0) for m in models]),
+        MR=np.zeros((nb, 8)),
         PB=np.ascontiguousarray(np.stack([m.P for m in models])),
         DFC=np.ascontiguousarray(np.stack([m.damper_f for m in models])),
-        out_t=np.zeros((nb, n_out)), out_x=np.zeros((nb, n_out, K.N_STATE)), out_aux=np.zeros((nb, n_out, K.N_AUX)))
+        out_t=np.zeros((nb, n_out)),
+        out_x=np.zeros((nb, n_out, K.N_STATE)),
+        out_aux=np.zeros((nb, n_out, K.N_AUX)),
+    )
 
 
-def simulate_batch(scenario: Scenario, params_list: Sequence[VehicleParams], plant: str = "ideal") -> list[VehicleTrace]:
+def simulate_batch(
+    scenario: Scenario, params_list: Sequence[VehicleParams], plant: str = "ideal"
+) -> list[VehicleTrace]:
     """Open-loop runs of ``scenario`` for each parameter set, in parallel (numba prange).
 
     All parameter sets must share the damper-curve breakpoints and the tyre file.
@@ -261,7 +354,26 @@ def simulate_batch(scenario: Scenario, params_list: Sequence[VehicleParams], pla
         raise ModelInputError("simulate_batch: params_list is empty; expected >= 1 parameter set")
     a = batch_arrays(scenario, params_list, [build_model(p, plant=plant) for p in params_list])
     m0, road = a.m0, a.road
-    K.integrate_batch(a.X, a.MR, a.n_steps + 1, a.h, a.out_every, a.PB, m0.damper_v, a.DFC, m0.tyre, road.z,
-                      road.s0, road.ds, m0.bw_levels, m0.bw_table, a.rack, a.spin, *a.path,
-                      a.out_t, a.out_x, a.out_aux)
+    K.integrate_batch(
+        a.X,
+        a.MR,
+        a.n_steps + 1,
+        a.h,
+        a.out_every,
+        a.PB,
+        m0.damper_v,
+        a.DFC,
+        m0.tyre,
+        road.z,
+        road.s0,
+        road.ds,
+        m0.bw_levels,
+        m0.bw_table,
+        a.rack,
+        a.spin,
+        *a.path,
+        a.out_t,
+        a.out_x,
+        a.out_aux,
+    )
     return a.traces()

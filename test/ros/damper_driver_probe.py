@@ -17,13 +17,13 @@ import time
 
 import numpy as np
 import rclpy
-from baja_msgs.msg import DamperCurrentCommand, DamperFeedback
 from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.signals import SignalHandlerOptions
 
 from baja_control.drivers.topics import DAMPER_FEEDBACK
 from baja_control.graph.topics import DAMPER_CURRENT, DIAGNOSTICS
 from baja_control.nodes.qos import qos_for
+from baja_msgs.msg import DamperCurrentCommand, DamperFeedback
 
 PERIOD_S = 0.01
 
@@ -40,19 +40,31 @@ def main() -> int:
     diagnostics: list[dict] = []
 
     def on_feedback(m: DamperFeedback) -> None:
-        feedback.append({"t": time.monotonic(), "state": int(m.state), "reason": m.reason,
-                         "measured": np.asarray(m.measured_current_a).tolist(),
-                         "commanded": np.asarray(m.commanded_current_a).tolist(),
-                         "resistance": np.asarray(m.coil_resistance_ohm).tolist(),
-                         "temperature": np.asarray(m.coil_temperature_c).tolist(),
-                         "supply": m.supply_voltage_v, "frames_sent": int(m.frames_sent),
-                         "bad": int(m.bad_checksum_frames + m.repeated_counter_frames + m.malformed_frames)})
+        feedback.append(
+            {
+                "t": time.monotonic(),
+                "state": int(m.state),
+                "reason": m.reason,
+                "measured": np.asarray(m.measured_current_a).tolist(),
+                "commanded": np.asarray(m.commanded_current_a).tolist(),
+                "resistance": np.asarray(m.coil_resistance_ohm).tolist(),
+                "temperature": np.asarray(m.coil_temperature_c).tolist(),
+                "supply": m.supply_voltage_v,
+                "frames_sent": int(m.frames_sent),
+                "bad": int(m.bad_checksum_frames + m.repeated_counter_frames + m.malformed_frames),
+            }
+        )
 
     def on_diag(m: DiagnosticArray) -> None:
         for s in m.status:
             if s.name.startswith("damper_driver"):
-                diagnostics.append({"t": time.monotonic(), "level": int.from_bytes(s.level, "little")
-                                    if isinstance(s.level, bytes) else int(s.level), "message": s.message})
+                diagnostics.append(
+                    {
+                        "t": time.monotonic(),
+                        "level": int.from_bytes(s.level, "little") if isinstance(s.level, bytes) else int(s.level),
+                        "message": s.message,
+                    }
+                )
 
     pub = node.create_publisher(DamperCurrentCommand, DAMPER_CURRENT.name, qos_for(DAMPER_CURRENT))
     node.create_subscription(DamperFeedback, DAMPER_FEEDBACK.name, on_feedback, qos_for(DAMPER_FEEDBACK))

@@ -16,11 +16,11 @@ import time
 
 import numpy as np
 import rclpy
-from baja_msgs.msg import DamperForceDemand
 from rclpy.signals import SignalHandlerOptions
 
 from baja_control.nodes.damper_controller import DamperControllerNode
 from baja_control.nodes.executor import LeanExecutor
+from baja_msgs.msg import DamperForceDemand
 
 NOMINAL_S = 2.0
 STALE_S = 1.0
@@ -43,7 +43,7 @@ def main() -> int:
     sent: list[tuple[float, int, list[float]]] = []
     publish = node._pub.publish
 
-    def recording_publish(msg) -> None:  # noqa: ANN001
+    def recording_publish(msg) -> None:
         sent.append((time.monotonic(), int(msg.failsafe_state), np.asarray(msg.current_a).tolist()))
         publish(msg)
 
@@ -64,10 +64,17 @@ def main() -> int:
         t_last = time.monotonic()
         timers1 = ex.counts["timer"]
         spin_until(ex, t_last + STALE_S)
-        result = {"nominal_s": NOMINAL_S, "stale_s": STALE_S, "t_last_demand": t_last,
-                  "status_rate_hz": node.params.graph.status_rate_hz,
-                  "timeout_s": node.core.params.watchdog.stale_timeout_s, "period_s": node.core.params.period_s,
-                  "timers_nominal": timers1 - timers0, "timers_stale": ex.counts["timer"] - timers1, "sent": sent}
+        result = {
+            "nominal_s": NOMINAL_S,
+            "stale_s": STALE_S,
+            "t_last_demand": t_last,
+            "status_rate_hz": node.params.graph.status_rate_hz,
+            "timeout_s": node.core.params.watchdog.stale_timeout_s,
+            "period_s": node.core.params.period_s,
+            "timers_nominal": timers1 - timers0,
+            "timers_stale": ex.counts["timer"] - timers1,
+            "sent": sent,
+        }
         with open(out, "w", encoding="utf-8") as fh:
             json.dump(result, fh)
         return 0

@@ -43,7 +43,7 @@ class FoxgloveClient:
             (
                 f"GET / HTTP/1.1\r\nHost: {host}:{port}\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
                 f"Sec-WebSocket-Key: {key}\r\nSec-WebSocket-Version: 13\r\nSec-WebSocket-Protocol: "
-                 f"{', '.join(SUBPROTOCOLS)}\r\n\r\n"
+                f"{', '.join(SUBPROTOCOLS)}\r\n\r\n"
             ).encode()
         )
         head = b""

@@ -26,8 +26,11 @@ def main() -> int:
     end = time.monotonic() + 60.0
     info = []
     while time.monotonic() < end:
-        info = [i for i in node.get_subscriptions_info_by_topic(topic)
-                if i.node_name == name and i.node_namespace == (ns or "/")]
+        info = [
+            i
+            for i in node.get_subscriptions_info_by_topic(topic)
+            if i.node_name == name and i.node_namespace == (ns or "/")
+        ]
         if info:
             break
         time.sleep(0.1)
@@ -40,8 +43,12 @@ def main() -> int:
     rclpy.spin_until_future_complete(node, future, timeout_sec=30.0)
     values = [parameter_value_to_python(v) for v in future.result().values]
     qos = info[0].qos_profile
-    print(json.dumps({"reliability": qos.reliability.name.lower(), "depth": qos.depth,
-                      "params": dict(zip(names, values))}), flush=True)
+    print(
+        json.dumps(
+            {"reliability": qos.reliability.name.lower(), "depth": qos.depth, "params": dict(zip(names, values))}
+        ),
+        flush=True,
+    )
     node.destroy_node()
     rclpy.try_shutdown()
     return 0

@@ -9,17 +9,19 @@ from __future__ import annotations
 
 import sys
 
-from launch import LaunchDescription, LaunchService
 from launch.actions import IncludeLaunchDescription
 from launch.launch_description_sources import PythonLaunchDescriptionSource
+
+from launch import LaunchDescription, LaunchService
 
 
 def main() -> int:
     path, pairs = sys.argv[1], sys.argv[2:]
     arguments = [tuple(p.split(":=", 1)) for p in pairs]
     service = LaunchService(argv=pairs)
-    service.include_launch_description(LaunchDescription([
-        IncludeLaunchDescription(PythonLaunchDescriptionSource(path), launch_arguments=arguments)]))
+    service.include_launch_description(
+        LaunchDescription([IncludeLaunchDescription(PythonLaunchDescriptionSource(path), launch_arguments=arguments)])
+    )
     return service.run()
 
 

@@ -22,13 +22,13 @@ from typing import Any
 
 import numpy as np
 import rclpy
-from baja_msgs.msg import DamperCurrentCommand, DamperFeedback, DamperForceDemand
 from lifecycle_msgs.msg import Transition
 from lifecycle_msgs.srv import ChangeState, GetState
 from rclpy.signals import SignalHandlerOptions
 
 from baja_control.graph.topics import DAMPER_CURRENT, DAMPER_FEEDBACK, FORCE_DEMAND
 from baja_control.nodes.qos import qos_for
+from baja_msgs.msg import DamperCurrentCommand, DamperFeedback, DamperForceDemand
 
 PERIOD_S = 0.01
 #: The controller's demand (forces [N], damper velocities [m/s]; FR needs about 1.9 A).
@@ -40,9 +40,13 @@ COMMAND_A = [1.2, 0.4, 2.0, 0.0]
 HOT_OHM = [7.5, 7.5, 7.5, 5.0]
 HOT_VALID = [True, True, False, True]
 HOT_SUPPLY_V = 12.0
-IDS = {"configure": Transition.TRANSITION_CONFIGURE, "activate": Transition.TRANSITION_ACTIVATE,
-       "deactivate": Transition.TRANSITION_DEACTIVATE, "cleanup": Transition.TRANSITION_CLEANUP,
-       "shutdown": Transition.TRANSITION_ACTIVE_SHUTDOWN}
+IDS = {
+    "configure": Transition.TRANSITION_CONFIGURE,
+    "activate": Transition.TRANSITION_ACTIVATE,
+    "deactivate": Transition.TRANSITION_DEACTIVATE,
+    "cleanup": Transition.TRANSITION_CLEANUP,
+    "shutdown": Transition.TRANSITION_ACTIVE_SHUTDOWN,
+}
 
 
 def main() -> int:
@@ -61,8 +65,14 @@ def main() -> int:
         out_msg.damper_velocity_mps = np.array(VELOCITY_MPS)
 
         def on_command(m: DamperCurrentCommand) -> None:
-            rows.append({"t": time.monotonic(), "state": int(m.failsafe_state),
-                         "current": np.asarray(m.current_a).tolist(), "limit": np.asarray(m.current_limit_a).tolist()})
+            rows.append(
+                {
+                    "t": time.monotonic(),
+                    "state": int(m.failsafe_state),
+                    "current": np.asarray(m.current_a).tolist(),
+                    "limit": np.asarray(m.current_limit_a).tolist(),
+                }
+            )
 
         node.create_subscription(DamperCurrentCommand, DAMPER_CURRENT.name, on_command, qos_for(DAMPER_CURRENT))
     else:
@@ -71,9 +81,15 @@ def main() -> int:
         out_msg.current_a = np.array(COMMAND_A)
 
         def on_feedback(m: DamperFeedback) -> None:
-            rows.append({"t": time.monotonic(), "state": int(m.state), "reason": m.reason,
-                         "commanded": np.asarray(m.commanded_current_a).tolist(),
-                         "measured": np.asarray(m.measured_current_a).tolist()})
+            rows.append(
+                {
+                    "t": time.monotonic(),
+                    "state": int(m.state),
+                    "reason": m.reason,
+                    "commanded": np.asarray(m.commanded_current_a).tolist(),
+                    "measured": np.asarray(m.measured_current_a).tolist(),
+                }
+            )
 
         node.create_subscription(DamperFeedback, DAMPER_FEEDBACK.name, on_feedback, qos_for(DAMPER_FEEDBACK))
     hot_pub = node.create_publisher(DamperFeedback, DAMPER_FEEDBACK.name, qos_for(DAMPER_FEEDBACK))
@@ -100,8 +116,14 @@ def main() -> int:
                 reply = call(change, req)
                 success = None if reply is None else bool(reply.success)
             state = call(get, GetState.Request())
-            steps.append({"step": step, "t": t_step, "success": success,
-                          "state": None if state is None else state.current_state.label})
+            steps.append(
+                {
+                    "step": step,
+                    "t": t_step,
+                    "success": success,
+                    "state": None if state is None else state.current_state.label,
+                }
+            )
             t_end = time.monotonic() + seconds
             while (now := time.monotonic()) < t_end:
                 if now >= t_next:

@@ -35,7 +35,10 @@ def main() -> int:
     received: dict[str, object] = {}
     try:
         if mode == "pub":
-            pubs = [(node.create_publisher(message_class(t), topic(t), qos), fill(message_class(t), int(arg))) for t in types]
+            pubs = [
+                (node.create_publisher(message_class(t), topic(t), qos), fill(message_class(t), int(arg)))
+                for t in types
+            ]
             while time.monotonic() < end:
                 for pub, msg in pubs:
                     pub.publish(msg)

@@ -1,6 +1,6 @@
 """Child process: describe and set parameters of a running node, print JSON results.
 
-    python param_client.py NODE NAME VALUE [NAME VALUE ...]   (VALUE parsed as YAML)
+python param_client.py NODE NAME VALUE [NAME VALUE ...]   (VALUE parsed as YAML)
 """
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ from rcl_interfaces.srv import DescribeParameters, SetParameters
 from rclpy.parameter import Parameter
 
 
-def call(node, client, request):  # noqa: ANN001, ANN201
+def call(node, client, request):
     if not client.wait_for_service(timeout_sec=30.0):
         raise SystemExit(f"service {client.srv_name} not available")
     future = client.call_async(request)
@@ -28,8 +28,11 @@ def main() -> int:
     rclpy.init()
     node = rclpy.create_node("param_client")
     names = pairs[0::2]
-    describe = call(node, node.create_client(DescribeParameters, f"/{target}/describe_parameters"),
-                    DescribeParameters.Request(names=names))
+    describe = call(
+        node,
+        node.create_client(DescribeParameters, f"/{target}/describe_parameters"),
+        DescribeParameters.Request(names=names),
+    )
     results = []
     for name, text in zip(names, pairs[1::2]):
         req = SetParameters.Request(parameters=[Parameter(name, value=yaml.safe_load(text)).to_parameter_msg()])

@@ -18,13 +18,13 @@ import time
 
 import numpy as np
 import rclpy
-from baja_msgs.msg import Accelerometers, DaqSample, SuspensionSensors
 from sensor_msgs.msg import Imu
 
 from baja_control.graph.topics import ACCELEROMETERS, DAQ, GYRO, IMU, SUSPENSION
 from baja_control.nodes.convert import frame_to_daq, frame_to_msgs
 from baja_control.nodes.qos import qos_for
 from baja_control.sensing import SensorFrame
+from baja_msgs.msg import Accelerometers, DaqSample, SuspensionSensors
 
 G = 9.80665
 
@@ -38,9 +38,17 @@ def frame(t: float, kind: str) -> SensorFrame:
         wheel[2] = np.inf
     elif kind == "range":
         body[0, 2] = 1.0e4
-    return SensorFrame(time_s=t, body_accel_mps2=body, wheel_accel_mps2=wheel, damper_pot_m=np.zeros(4),
-                       rack_pot_m=0.0, gyro_radps=np.zeros(3), imu_euler_rad=np.zeros(3),
-                       imu_rate_radps=np.zeros(3), imu_accel_mps2=np.array([0.0, 0.0, G]))
+    return SensorFrame(
+        time_s=t,
+        body_accel_mps2=body,
+        wheel_accel_mps2=wheel,
+        damper_pot_m=np.zeros(4),
+        rack_pot_m=0.0,
+        gyro_radps=np.zeros(3),
+        imu_euler_rad=np.zeros(3),
+        imu_rate_radps=np.zeros(3),
+        imu_accel_mps2=np.array([0.0, 0.0, G]),
+    )
 
 
 def main() -> int:
@@ -49,11 +57,15 @@ def main() -> int:
     per_sensor = len(sys.argv) > 3 and sys.argv[3] == "per_sensor"
     rclpy.init()
     node = rclpy.create_node("sensor_injector")
-    kinds = (((SuspensionSensors, SUSPENSION), (Accelerometers, ACCELEROMETERS), (Imu, IMU), (Imu, GYRO))
-             if per_sensor else ((DaqSample, DAQ),))
+    kinds = (
+        ((SuspensionSensors, SUSPENSION), (Accelerometers, ACCELEROMETERS), (Imu, IMU), (Imu, GYRO))
+        if per_sensor
+        else ((DaqSample, DAQ),)
+    )
     pubs = [node.create_publisher(cls, t.name, qos_for(t)) for cls, t in kinds]
     end = time.monotonic() + deadline_s
     topics = [t for _, t in kinds]
+
     def controller_listens(topic: str) -> bool:  # the system controller, not only the monitor
         names = {i.node_name for i in node.get_subscriptions_info_by_topic(node.resolve_topic_name(topic))}
         return "system_controller" in names
@@ -64,8 +76,10 @@ def main() -> int:
         pubs = {i.node_name for i in node.get_publishers_info_by_topic(demand)}
         return "graph_monitor" in subs and "system_controller" in pubs
 
-    while not (all(controller_listens(t.name) for t in topics) and monitor_hears_the_controller()) \
-            and time.monotonic() < end:
+    while (
+        not (all(controller_listens(t.name) for t in topics) and monitor_hears_the_controller())
+        and time.monotonic() < end
+    ):
         time.sleep(0.05)
     time.sleep(1.0)
     bad = 0
@@ -74,8 +88,9 @@ def main() -> int:
     for kind, count in plan:
         for _ in range(count):
             stamp = time.time() + {"future": 3600.0, "ahead": 0.040}.get(kind, 0.0)
-            msgs = (frame_to_msgs(frame(stamp, kind), stamp) if per_sensor
-                    else (frame_to_daq(frame(stamp, kind), stamp),))
+            msgs = (
+                frame_to_msgs(frame(stamp, kind), stamp) if per_sensor else (frame_to_daq(frame(stamp, kind), stamp),)
+            )
             for pub, msg in zip(pubs, msgs):
                 pub.publish(msg)
             if kind not in ("good", "ahead"):

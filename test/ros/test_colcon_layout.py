@@ -74,8 +74,12 @@ def tracked_files() -> list[str]:
 
 
 def colcon_env() -> dict[str, str]:
-    return dict(os.environ, AMENT_PREFIX_PATH=str(VENV_BIN.parent), CMAKE_PREFIX_PATH=str(VENV_BIN.parent),
-                PATH=f"{VENV_BIN}:{os.environ.get('PATH', '')}")
+    return dict(
+        os.environ,
+        AMENT_PREFIX_PATH=str(VENV_BIN.parent),
+        CMAKE_PREFIX_PATH=str(VENV_BIN.parent),
+        PATH=f"{VENV_BIN}:{os.environ.get('PATH', '')}",
+    )
 
 
 @pytest.fixture(scope="module")
@@ -96,8 +100,14 @@ def workspace(checkout: Path) -> Path:
     if not COLCON.exists():
         pytest.fail(f"colcon is not installed in {VENV_BIN}; `make setup` installs it")
     argv = documented("colcon build")
-    proc = subprocess.run([str(COLCON), *argv[1:], *LOCAL_CMAKE_ARGS], cwd=checkout, env=colcon_env(),
-                          capture_output=True, text=True, timeout=600)
+    proc = subprocess.run(
+        [str(COLCON), *argv[1:], *LOCAL_CMAKE_ARGS],
+        cwd=checkout,
+        env=colcon_env(),
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
     return checkout
 
@@ -113,8 +123,9 @@ def test_both_documents_give_the_same_install_commands() -> None:
 @pytest.mark.ros
 def test_colcon_finds_both_packages_only_with_the_documented_base_paths(checkout: Path) -> None:
     def listed(*args: str) -> dict[str, str]:
-        out = subprocess.run([str(COLCON), "list", *args], cwd=checkout, env=colcon_env(),
-                             capture_output=True, text=True, timeout=120)
+        out = subprocess.run(
+            [str(COLCON), "list", *args], cwd=checkout, env=colcon_env(), capture_output=True, text=True, timeout=120
+        )
         assert out.returncode == 0, out.stderr
         return {line.split()[0]: line.split()[1] for line in out.stdout.splitlines() if line.strip()}
 
@@ -124,17 +135,25 @@ def test_colcon_finds_both_packages_only_with_the_documented_base_paths(checkout
 
 
 def rosdep_env(home: Path, sources: Path, index: Path) -> dict[str, str]:
-    return dict(os.environ, ROS_HOME=str(home), ROSDEP_SOURCE_PATH=str(sources),
-                ROSDISTRO_INDEX_URL=index.as_uri(), ROS_DISTRO="jazzy", ROS_PYTHON_VERSION="3")
+    return dict(
+        os.environ,
+        ROS_HOME=str(home),
+        ROSDEP_SOURCE_PATH=str(sources),
+        ROSDISTRO_INDEX_URL=index.as_uri(),
+        ROS_DISTRO="jazzy",
+        ROS_PYTHON_VERSION="3",
+    )
 
 
 def jazzy_index(root: Path, distribution: Path) -> Path:
     """A rosdistro index naming only Jazzy (the real one also names caches on the network)."""
     index = root / "index-v4.yaml"
-    index.write_text("%YAML 1.1\n---\ndistributions:\n  jazzy:\n"
-                     f"    distribution: [{distribution.relative_to(root)}]\n"
-                     "    distribution_status: active\n    distribution_type: ros2\n    python_version: 3\n"
-                     "type: index\nversion: 4\n")
+    index.write_text(
+        "%YAML 1.1\n---\ndistributions:\n  jazzy:\n"
+        f"    distribution: [{distribution.relative_to(root)}]\n"
+        "    distribution_status: active\n    distribution_type: ros2\n    python_version: 3\n"
+        "type: index\nversion: 4\n"
+    )
     return index
 
 
@@ -157,8 +176,9 @@ def test_rosdep_crawls_both_packages_with_the_documented_paths(checkout: Path, t
     # reads package.xml files, but refuses to run before `rosdep update`.
     (tmp_path / "jazzy").mkdir()
     dist = tmp_path / "jazzy" / "distribution.yaml"
-    dist.write_text("%YAML 1.1\n---\nrepositories: {}\nrelease_platforms:\n  ubuntu: [noble]\n"
-                    "type: distribution\nversion: 2\n")
+    dist.write_text(
+        "%YAML 1.1\n---\nrepositories: {}\nrelease_platforms:\n  ubuntu: [noble]\ntype: distribution\nversion: 2\n"
+    )
     sources = tmp_path / "sources.list.d"
     sources.mkdir()
     (sources / "50-baja.list").write_text(registered_source(checkout) + "\n")
@@ -206,7 +226,8 @@ def test_rosdep_install_resolves_every_key_against_the_ros_database(checkout: Pa
     sources = tmp_path / "sources.list.d"
     sources.mkdir()
     (sources / "20-default.list").write_text(
-        f"yaml {(data / 'rosdep' / 'base.yaml').as_uri()}\nyaml {(data / 'rosdep' / 'python.yaml').as_uri()}\n")
+        f"yaml {(data / 'rosdep' / 'base.yaml').as_uri()}\nyaml {(data / 'rosdep' / 'python.yaml').as_uri()}\n"
+    )
     (sources / "50-baja.list").write_text(registered_source(checkout) + "\n")
     env = rosdep_env(tmp_path / "home", sources, jazzy_index(data, data / "jazzy" / "distribution.yaml"))
     update = run_rosdep(documented("rosdep update"), checkout, env)
@@ -216,8 +237,16 @@ def test_rosdep_install_resolves_every_key_against_the_ros_database(checkout: Pa
     assert out.returncode == 0, out.stdout[-3000:] + out.stderr[-3000:]
     # --reinstall lists every key's installer command, installed here or not.
     installed = {line.split()[-1] for line in out.stdout.splitlines() if line.strip().startswith(("apt-get", "pip3"))}
-    for expected in ("ros-jazzy-rclpy", "ros-jazzy-launch-ros", "ros-jazzy-lifecycle-msgs", "python3-numba",
-                     "ros-jazzy-rosidl-default-generators", "mcap", "cantools", "rosbags"):
+    for expected in (
+        "ros-jazzy-rclpy",
+        "ros-jazzy-launch-ros",
+        "ros-jazzy-lifecycle-msgs",
+        "python3-numba",
+        "ros-jazzy-rosidl-default-generators",
+        "mcap",
+        "cantools",
+        "rosbags",
+    ):
         assert expected in installed, f"{expected!r} not in the simulated install:\n{out.stdout}"
 
 
@@ -243,8 +272,15 @@ def test_both_packages_install_where_ros2_run_looks(workspace: Path) -> None:
     assert (install / "baja" / "share" / "baja" / "config" / "vehicle.yaml").exists()
     assert (install / "baja" / "share" / "baja" / "config" / "rosdep" / "baja.yaml").exists()
     executables = declared_executables(workspace)
-    assert {"baja", "baja-deploy", "vehicle_simulator", "sensor_emulator", "system_controller",
-            "damper_controller", "recorder"} <= set(executables)
+    assert {
+        "baja",
+        "baja-deploy",
+        "vehicle_simulator",
+        "sensor_emulator",
+        "system_controller",
+        "damper_controller",
+        "recorder",
+    } <= set(executables)
     for exe in executables:
         path = install / "baja" / "lib" / "baja" / exe
         assert path.exists() and os.access(path, os.X_OK), f"{exe} not at {path}"
@@ -255,11 +291,13 @@ def test_both_packages_install_where_ros2_run_looks(workspace: Path) -> None:
 @pytest.mark.timeout(300)
 def test_every_declared_executable_starts_from_the_install(workspace: Path, tmp_path: Path) -> None:
     lib = workspace / "install" / "baja" / "lib" / "baja"
-    out = subprocess.run(sourced(workspace, f"{lib}/baja --version"), capture_output=True, text=True,
-                         timeout=60, env=ros_env())
+    out = subprocess.run(
+        sourced(workspace, f"{lib}/baja --version"), capture_output=True, text=True, timeout=60, env=ros_env()
+    )
     assert out.returncode == 0 and "baja 0.1.0" in out.stdout, out.stderr
-    deploy = subprocess.run(sourced(workspace, f"{lib}/baja-deploy --help"), capture_output=True, text=True,
-                            timeout=60, env=ros_env())
+    deploy = subprocess.run(
+        sourced(workspace, f"{lib}/baja-deploy --help"), capture_output=True, text=True, timeout=60, env=ros_env()
+    )
     assert deploy.returncode == 0 and "systemd" in deploy.stdout, deploy.stderr
     # ROS nodes: start each, let it come up, stop it by PID; it must not die on its own.
     with ProcessGroup(tmp_path / "logs") as group:
@@ -275,7 +313,10 @@ def test_every_declared_executable_starts_from_the_install(workspace: Path, tmp_
     # The interface package is importable from the workspace install alone.
     probe = subprocess.run(
         sourced(workspace, f"{sys.executable} -c 'import baja_msgs.msg, sys; print(baja_msgs.msg.__file__)'"),
-        capture_output=True, text=True, timeout=60, env=ros_env(),
+        capture_output=True,
+        text=True,
+        timeout=60,
+        env=ros_env(),
     )
     assert probe.returncode == 0, probe.stderr
     assert str(workspace) in probe.stdout, probe.stdout
@@ -292,9 +333,14 @@ def test_the_installed_command_reads_the_installed_config(workspace: Path, tmp_p
     vehicle = share / "vehicle.yaml"
     # an edited installed file must be what the command runs on
     vehicle.write_text(vehicle.read_text().replace("      c_fac: 1.0 ", "      c_fac: 0.5 ", 1))
-    out = subprocess.run(sourced(workspace, f"{lib}/baja ride --road flat --duration 1.5 --json"),
-                         capture_output=True, text=True, timeout=600, cwd=tmp_path,
-                         env=dict(ros_env(), NUMBA_CACHE_DIR=str(tmp_path / "numba")))
+    out = subprocess.run(
+        sourced(workspace, f"{lib}/baja ride --road flat --duration 1.5 --json"),
+        capture_output=True,
+        text=True,
+        timeout=600,
+        cwd=tmp_path,
+        env=dict(ros_env(), NUMBA_CACHE_DIR=str(tmp_path / "numba")),
+    )
     assert out.returncode == 0, out.stderr[-2000:]
     summary = json.loads(out.stdout)
     assert summary["config"] == [str(vehicle)] and summary["c_fac"] == 0.5

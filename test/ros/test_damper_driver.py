@@ -60,7 +60,8 @@ def test_driver_states_are_the_messages_constants():
 @pytest.mark.ros
 @pytest.mark.timeout(120)
 def test_commands_reach_the_simulated_board_a_stop_gives_the_failsafe_and_commands_recover(
-        processes: ProcessGroup, tmp_path: Path) -> None:
+    processes: ProcessGroup, tmp_path: Path
+) -> None:
     channel = f"ros-{uuid.uuid4().hex[:8]}"
     node = processes.python("driver", _node_args("baja_sim.nodes.damper_driver_sim", channel))
     _bring_up(processes)
@@ -77,8 +78,9 @@ def test_commands_reach_the_simulated_board_a_stop_gives_the_failsafe_and_comman
     nominal = _phase_rows(r, 0)
     assert nominal, "no feedback while commanding"
     last = nominal[-1]
-    assert last["state"] == DriverState.OK, [(round(x["t"] - nominal[0]["t"], 3), x["state"], x["reason"])
-                                             for x in nominal if x["state"] != DriverState.OK]
+    assert last["state"] == DriverState.OK, [
+        (round(x["t"] - nominal[0]["t"], 3), x["state"], x["reason"]) for x in nominal if x["state"] != DriverState.OK
+    ]
     assert np.allclose(last["commanded"], COMMAND, atol=0.0005)
     assert np.allclose(last["measured"], COMMAND, atol=0.0021), last["measured"]
     # the coils heat with their current (I^2, 30 s thermal constant): 0 A stays at 5 ohm, 2 A is warmest
@@ -110,19 +112,41 @@ def test_commands_reach_the_simulated_board_a_stop_gives_the_failsafe_and_comman
 
 @pytest.mark.ros
 @pytest.mark.timeout(90)
-@pytest.mark.parametrize("bus_args, state, reason, message", [
-    (["-p", "bus.interface:=virtual"], DriverState.BOARD_MISSING, "board missing: no frame from the board yet",
-     "BOARD_MISSING: board missing"),
-    # a SocketCAN link that is not there (not up yet at boot): the node stays up, retries, reports it
-    (["-p", "bus.interface:=socketcan", "-p", "bus.channel:=nosuchcan0"], DriverState.BUS_OFF,
-     "bus-off: parameters 'bus.interface' = 'socketcan', 'bus.channel' = 'nosuchcan0': cannot open the CAN bus",
-     "BUS_OFF: bus-off: parameters"),
-])
+@pytest.mark.parametrize(
+    "bus_args, state, reason, message",
+    [
+        (
+            ["-p", "bus.interface:=virtual"],
+            DriverState.BOARD_MISSING,
+            "board missing: no frame from the board yet",
+            "BOARD_MISSING: board missing",
+        ),
+        # a SocketCAN link that is not there (not up yet at boot): the node stays up, retries, reports it
+        (
+            ["-p", "bus.interface:=socketcan", "-p", "bus.channel:=nosuchcan0"],
+            DriverState.BUS_OFF,
+            "bus-off: parameters 'bus.interface' = 'socketcan', 'bus.channel' = 'nosuchcan0': cannot open the CAN bus",
+            "BUS_OFF: bus-off: parameters",
+        ),
+    ],
+)
 def test_no_board_or_no_bus_is_reported_and_the_failsafe_commanded(
-        processes: ProcessGroup, tmp_path: Path, bus_args, state, reason, message) -> None:
+    processes: ProcessGroup, tmp_path: Path, bus_args, state, reason, message
+) -> None:
     channel = f"ros-{uuid.uuid4().hex[:8]}"
-    node = processes.python("driver", ["-m", "baja_control.nodes.damper_driver", "--ros-args", "--params-file",
-                                       CAN_YAML, "-p", f"bus.channel:={channel}", *bus_args])
+    node = processes.python(
+        "driver",
+        [
+            "-m",
+            "baja_control.nodes.damper_driver",
+            "--ros-args",
+            "--params-file",
+            CAN_YAML,
+            "-p",
+            f"bus.channel:={channel}",
+            *bus_args,
+        ],
+    )
     _bring_up(processes)
     out = tmp_path / "probe.json"
     probe = processes.python("probe", [PROBE, str(out), f"{'/'.join(map(str, COMMAND))}:0.6", "40"])
@@ -145,10 +169,23 @@ def test_a_missing_dbc_fails_the_configure_in_one_line(processes: ProcessGroup) 
     """A managed node: the missing DBC is found at configure, which fails with one line naming
     the parameter (the lifecycle manager's exit 1 and its stderr); the node stays up,
     unconfigured, and sends nothing."""
-    proc = processes.python("driver", ["-m", "baja_control.nodes.damper_driver", "--ros-args", "--params-file",
-                                       CAN_YAML, "-p", "bus.interface:=virtual", "-p", "dbc_file:=nosuch.dbc"])
-    manager = processes.python("lifecycle", ["-m", "baja_control.nodes.lifecycle_manager", "damper_driver",
-                                             "--timeout", "40"])
+    proc = processes.python(
+        "driver",
+        [
+            "-m",
+            "baja_control.nodes.damper_driver",
+            "--ros-args",
+            "--params-file",
+            CAN_YAML,
+            "-p",
+            "bus.interface:=virtual",
+            "-p",
+            "dbc_file:=nosuch.dbc",
+        ],
+    )
+    manager = processes.python(
+        "lifecycle", ["-m", "baja_control.nodes.lifecycle_manager", "damper_driver", "--timeout", "40"]
+    )
     assert manager.wait(timeout=60) == 1, processes.log("lifecycle")
     lines = processes.log("lifecycle").strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("error: /damper_driver: configure failed: "), lines

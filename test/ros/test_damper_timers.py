@@ -19,12 +19,23 @@ SCRIPT = str(HERE / "damper_timing_process.py")
 @pytest.mark.ros
 @pytest.mark.timeout(90)
 def test_on_time_demands_wake_only_the_status_timer_and_a_stale_demand_is_held_at_the_control_rate(
-        processes: ProcessGroup, tmp_path: Path) -> None:
+    processes: ProcessGroup, tmp_path: Path
+) -> None:
     out = tmp_path / "timing.json"
     # A 0.2 s watchdog (35 ms on the car): a pause of this busy 2-core machine between two
     # fed demands must not count as a lost demand; the mechanism under test is the same.
-    proc = processes.python("damper", [SCRIPT, str(out), "--ros-args", "--params-file",
-                                       str(REPO / "config" / "control.yaml"), "-p", "watchdog.stale_timeout_s:=0.2"])
+    proc = processes.python(
+        "damper",
+        [
+            SCRIPT,
+            str(out),
+            "--ros-args",
+            "--params-file",
+            str(REPO / "config" / "control.yaml"),
+            "-p",
+            "watchdog.stale_timeout_s:=0.2",
+        ],
+    )
     assert proc.wait(timeout=60) == 0, processes.log("damper")
     r = json.loads(out.read_text())
     # Nominal: 200 demands, and no timer but the status timer fired (a deadline re-armed by

@@ -30,10 +30,18 @@ VBOX = 7.5  # m/s
 
 def _values(k: int) -> dict[str, object]:
     g = 9.80665
-    return {"damper_pot_m": [STROKE_FL + 1e-4 * k, 0.0, 0.0, 0.0], "rack_pot_m": RACK,
-            "body_accel_mps2": [0.0, 0.0, g] * 3, "wheel_accel_mps2": [g] * 4, "gyro_radps": [0.0, 0.0, 0.1],
-            "imu_euler_rad": [0.0, 0.0, 0.5], "imu_rate_radps": [0.0] * 3, "imu_accel_mps2": [0.0, 0.0, g],
-            "vbox_speed_mps": VBOX, "cvt_secondary_speed_radps": float("nan")}
+    return {
+        "damper_pot_m": [STROKE_FL + 1e-4 * k, 0.0, 0.0, 0.0],
+        "rack_pot_m": RACK,
+        "body_accel_mps2": [0.0, 0.0, g] * 3,
+        "wheel_accel_mps2": [g] * 4,
+        "gyro_radps": [0.0, 0.0, 0.1],
+        "imu_euler_rad": [0.0, 0.0, 0.5],
+        "imu_rate_radps": [0.0] * 3,
+        "imu_accel_mps2": [0.0, 0.0, g],
+        "vbox_speed_mps": VBOX,
+        "cvt_secondary_speed_radps": float("nan"),
+    }
 
 
 def probe(out: str, ros_args: list[str]) -> int:
@@ -54,15 +62,36 @@ def probe(out: str, ros_args: list[str]) -> int:
     bridge = DaqBridgeNode()
     listen = Node("probe_listener")
     got: dict[str, list] = {"suspension": [], "imu": [], "extra": [], "diagnostics": []}
-    listen.create_subscription(SuspensionSensors, "sensors/suspension", lambda m: got["suspension"].append(
-        (m.header.stamp.sec * 10**9 + m.header.stamp.nanosec, list(m.damper_stroke_m), m.steering_rack_m)), 100)
-    listen.create_subscription(Imu, "imu/data", lambda m: got["imu"].append(m.header.stamp.sec * 10**9
-                                                                            + m.header.stamp.nanosec), 100)
-    listen.create_subscription(JointState, "sensors/extra", lambda m: got["extra"].append(
-        dict(zip(m.name, m.position))), 100)
-    listen.create_subscription(DiagnosticArray, "/diagnostics", lambda m: got["diagnostics"].append(
-        [(s.level[0] if isinstance(s.level, bytes) else int(s.level), s.message, {v.key: v.value for v in s.values})
-         for s in m.status if "daq_bridge" in s.name]), 100)
+    listen.create_subscription(
+        SuspensionSensors,
+        "sensors/suspension",
+        lambda m: got["suspension"].append(
+            (m.header.stamp.sec * 10**9 + m.header.stamp.nanosec, list(m.damper_stroke_m), m.steering_rack_m)
+        ),
+        100,
+    )
+    listen.create_subscription(
+        Imu, "imu/data", lambda m: got["imu"].append(m.header.stamp.sec * 10**9 + m.header.stamp.nanosec), 100
+    )
+    listen.create_subscription(
+        JointState, "sensors/extra", lambda m: got["extra"].append(dict(zip(m.name, m.position))), 100
+    )
+    listen.create_subscription(
+        DiagnosticArray,
+        "/diagnostics",
+        lambda m: got["diagnostics"].append(
+            [
+                (
+                    s.level[0] if isinstance(s.level, bytes) else int(s.level),
+                    s.message,
+                    {v.key: v.value for v in s.values},
+                )
+                for s in m.status
+                if "daq_bridge" in s.name
+            ]
+        ),
+        100,
+    )
     ex = SingleThreadedExecutor()
     ex.add_node(bridge)
     ex.add_node(listen)
@@ -103,11 +132,25 @@ def probe(out: str, ros_args: list[str]) -> int:
 @pytest.mark.ros
 @pytest.mark.timeout(120)
 def test_frames_become_per_sensor_topics_with_the_logger_stamps_and_bad_frames_are_counted(
-        processes: ProcessGroup, tmp_path: Path) -> None:
+    processes: ProcessGroup, tmp_path: Path
+) -> None:
     out = tmp_path / "probe.json"
-    proc = processes.python("probe", [str(HERE), str(out), "--ros-args", "-p", "bus.interface:=virtual",
-                                      "-p", f"bus.channel:=daq-{uuid.uuid4().hex[:8]}",
-                                      "-p", "graph.output:=per_sensor", "-p", "graph.status_rate_hz:=20.0"])
+    proc = processes.python(
+        "probe",
+        [
+            str(HERE),
+            str(out),
+            "--ros-args",
+            "-p",
+            "bus.interface:=virtual",
+            "-p",
+            f"bus.channel:=daq-{uuid.uuid4().hex[:8]}",
+            "-p",
+            "graph.output:=per_sensor",
+            "-p",
+            "graph.status_rate_hz:=20.0",
+        ],
+    )
     assert proc.wait(timeout=90) == 0, processes.log("probe")
     log = processes.log("probe")
     r = json.loads(out.read_text())
@@ -128,7 +171,11 @@ def test_frames_become_per_sensor_topics_with_the_logger_stamps_and_bad_frames_a
     diags = [d[0] for d in r["got"]["diagnostics"] if d]
     assert diags, log
     counters = diags[-1][2]
-    assert (counters["unknown_frames"], counters["bad_checksum_frames"], counters["malformed_frames"]) == ("1", "1", "1")
+    assert (counters["unknown_frames"], counters["bad_checksum_frames"], counters["malformed_frames"]) == (
+        "1",
+        "1",
+        "1",
+    )
     assert counters["samples"] == str(CYCLES)
     assert diags[-1][0] == 2 and "stale" in diags[-1][1]  # ERROR once the frames stopped
     assert any(d[0] == 1 and "bad frames" in d[1] for d in diags)  # WARN when the bad frames came
@@ -144,8 +191,10 @@ def test_a_dbc_that_does_not_match_is_one_line_and_exit_2(processes: ProcessGrou
     text = Path(resolve_config("can/daq_logger.dbc")).read_text().replace("DG_Rate_Yaw", "DG_Rate_Z")
     bad = tmp_path / "logger.dbc"
     bad.write_text(text)
-    proc = processes.python("bridge", ["-m", "baja_control.nodes.daq_bridge", "--ros-args", "-p",
-                                       "bus.interface:=virtual", "-p", f"dbc_file:={bad}"])
+    proc = processes.python(
+        "bridge",
+        ["-m", "baja_control.nodes.daq_bridge", "--ros-args", "-p", "bus.interface:=virtual", "-p", f"dbc_file:={bad}"],
+    )
     assert proc.wait(timeout=40) == 2, processes.log("bridge")
     log = processes.log("bridge")
     assert "Traceback" not in log

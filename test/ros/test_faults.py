@@ -27,7 +27,7 @@ if TYPE_CHECKING:
     from baja_sim.nodes.monitor import LogTail
 
 
-_TAILS: dict[Path, "LogTail"] = {}
+_TAILS: dict[Path, LogTail] = {}
 
 
 def rows(path: Path) -> list[dict]:
@@ -39,7 +39,7 @@ def rows(path: Path) -> list[dict]:
     return list(_TAILS[path].rows())
 
 
-def wait_for(pred, timeout_s: float, what: str) -> None:  # noqa: ANN001
+def wait_for(pred, timeout_s: float, what: str) -> None:
     end = time.monotonic() + timeout_s
     while time.monotonic() < end:
         if pred():
@@ -71,13 +71,19 @@ def test_lost_system_controller_gives_failsafe_within_50ms_reported_and_recovers
         t_kill = time.time()
         os.kill(graph.procs["system_controller"].pid, signal.SIGKILL)
         time.sleep(0.3)  # no polling while the fail-safe is due: the poller must not delay it
-        wait_for(lambda: any(r["state"] != 0 and r["recv"] > t_kill for r in currents(rows(mon_file))), 5,
-                 "a fail-safe command after the kill")
+        wait_for(
+            lambda: any(r["state"] != 0 and r["recv"] > t_kill for r in currents(rows(mon_file))),
+            5,
+            "a fail-safe command after the kill",
+        )
         time.sleep(1.0)
         t_restart = time.time()
         graph.start_node("system_controller", log_name="system_controller_restarted")
-        wait_for(lambda: sum(r["state"] == 0 and r["recv"] > t_restart for r in currents(rows(mon_file))) >= 50,
-                 90, "nominal commands after the controller returned")
+        wait_for(
+            lambda: sum(r["state"] == 0 and r["recv"] > t_restart for r in currents(rows(mon_file))) >= 50,
+            90,
+            "nominal commands after the controller returned",
+        )
         graph.stop_all()
     log = rows(mon_file)
     cur = currents(log)
@@ -88,8 +94,10 @@ def test_lost_system_controller_gives_failsafe_within_50ms_reported_and_recovers
     # (the monitor) receives it. The stricter figure, from the controller's last command,
     # adds up to one control period (the kill falls anywhere within one) and is reported.
     delay_s = first_fs["recv"] - t_kill
-    print(f"fail-safe {delay_s * 1e3:.1f} ms after the kill, "
-          f"{(first_fs['recv'] - last_nominal) * 1e3:.1f} ms after the last nominal command")
+    print(
+        f"fail-safe {delay_s * 1e3:.1f} ms after the kill, "
+        f"{(first_fs['recv'] - last_nominal) * 1e3:.1f} ms after the last nominal command"
+    )
     assert 0.0 < delay_s <= 0.050, delay_s
     assert first_fs["state"] == 1  # STATE_FAILSAFE_STALE
     assert first_fs["current"] == [0.0, 0.0, 0.0, 0.0]  # configured fail-safe: soft (0 A)
@@ -148,10 +156,16 @@ def test_bad_parameter_file_fails_the_configure_naming_the_key(tmp_path: Path, b
     bad = tmp_path / "bad.yaml"
     bad.write_text("/damper_controller:\n  ros__parameters:\n" + body)
     with ProcessGroup(tmp_path / "logs") as group:
-        proc = group.python("damper_controller", ["-m", "baja_control.nodes.damper_controller",
-                                                  "--ros-args", "--params-file", str(bad)], env=ros_env())
-        manager = group.python("lifecycle", ["-m", "baja_control.nodes.lifecycle_manager", "damper_controller",
-                                             "--timeout", "60"], env=ros_env())
+        proc = group.python(
+            "damper_controller",
+            ["-m", "baja_control.nodes.damper_controller", "--ros-args", "--params-file", str(bad)],
+            env=ros_env(),
+        )
+        manager = group.python(
+            "lifecycle",
+            ["-m", "baja_control.nodes.lifecycle_manager", "damper_controller", "--timeout", "60"],
+            env=ros_env(),
+        )
         code = manager.wait(timeout=90)
         alive = proc.poll() is None
         reply = group.log("lifecycle").strip().splitlines()
@@ -179,8 +193,12 @@ def test_sigint_and_sigterm_stop_every_node_cleanly_and_the_bag_is_closed(tmp_pa
         graph.group.python("monitor", [*MONITOR, str(mon_file), "200"])
         graph.start()
         wait_for(lambda: len(currents(rows(mon_file))) >= 100, 120, "100 commands")
-        sigs = {"vehicle_simulator": signal.SIGTERM, "sensor_emulator": signal.SIGINT,
-                "control_stack": signal.SIGTERM, "recorder": signal.SIGTERM}
+        sigs = {
+            "vehicle_simulator": signal.SIGTERM,
+            "sensor_emulator": signal.SIGINT,
+            "control_stack": signal.SIGTERM,
+            "recorder": signal.SIGTERM,
+        }
         assert set(sigs) == set(run.processes)
         for node, sig in sigs.items():
             os.kill(graph.procs[node].pid, sig)
@@ -188,7 +206,7 @@ def test_sigint_and_sigterm_stop_every_node_cleanly_and_the_bag_is_closed(tmp_pa
                 graph.procs[node].wait(timeout=20)  # the recorder must still be there for its last command
         codes = {node: graph.procs[node].wait(timeout=20) for node in sigs}
         logs = {node: graph.log(node) for node in sigs}
-    assert codes == {node: 0 for node in sigs}, "\n".join(f"{n}: {codes[n]}\n{t[-1500:]}" for n, t in logs.items())
+    assert codes == dict.fromkeys(sigs, 0), "\n".join(f"{n}: {codes[n]}\n{t[-1500:]}" for n, t in logs.items())
     assert "bag closed" in logs["recorder"]
     counts = {t: v["count"] for t, v in topic_summary(bag).items()}
     assert counts["/control/damper_current"] >= 100
@@ -213,10 +231,22 @@ def test_parameters_carry_units_and_invalid_updates_are_rejected_with_a_reason(t
     with ProcessGroup(tmp_path / "logs") as group:
         group.python("damper_controller", ["-m", "baja_control.nodes.damper_controller"], env=ros_env())
         out = subprocess.run(
-            [sys.executable, str(HERE / "param_client.py"), "damper_controller",
-             "watchdog.stale_timeout_s", "-1.0", "watchdog.fail_safe_mode", "sporty",
-             "watchdog.stale_timeout_s", "0.04"],
-            capture_output=True, text=True, timeout=90, env=ros_env())
+            [
+                sys.executable,
+                str(HERE / "param_client.py"),
+                "damper_controller",
+                "watchdog.stale_timeout_s",
+                "-1.0",
+                "watchdog.fail_safe_mode",
+                "sporty",
+                "watchdog.stale_timeout_s",
+                "0.04",
+            ],
+            capture_output=True,
+            text=True,
+            timeout=90,
+            env=ros_env(),
+        )
     assert out.returncode == 0, out.stderr
     result = json.loads(out.stdout.strip().splitlines()[-1])
     desc = result["descriptors"][0]

@@ -7,16 +7,15 @@ the offline in-process loop on the same configuration.
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from baja_control.graph.topics import ALL_TOPICS
 from baja_sim.bag.reader import read_messages, topic_summary
 from baja_sim.bag.trace import trace_from_bag
 from baja_sim.graph.bringup import GraphRun, run_graph
-from baja_control.graph.topics import ALL_TOPICS
 
 DURATION_S = 3.0
 SAMPLES = int(round(DURATION_S / 0.01)) + 1  # 100 Hz control instants, both ends included
@@ -106,25 +105,26 @@ def test_bag_reads_with_mcap_and_rclpy_deserialisation(ride) -> None:
 @pytest.mark.timeout(400)
 def test_lockstep_graph_equals_the_offline_loop(ride) -> None:
     """Same configuration, same code: the weighted RMS agrees within 2 % (issue 6)."""
+    from baja_control.params import load_params, load_params_files
     from baja_sim.closed_loop import run_closed_loop
+    from baja_sim.closed_loop.from_files import settings_from_files
     from baja_sim.evaluation import ride_summary
+    from baja_sim.graph.node_params import VehicleSimulatorParams
     from baja_sim.graph.scenario import build_scenario
     from baja_sim.vehicle_params import VehicleParams
-
-    from baja_sim.closed_loop.from_files import settings_from_files
-    from baja_sim.graph.node_params import VehicleSimulatorParams
-    from baja_control.params import load_params, load_params_files
 
     sim_files = ride.files["vehicle_simulator"]
     sim = load_params_files(sim_files, VehicleSimulatorParams, "vehicle_simulator")
     vehicle = load_params(sim_files[0], VehicleParams, "vehicle_simulator")
     settings = settings_from_files(ride.files["system_controller"], "ideal", "sensors")
-    offline = run_closed_loop(build_scenario(sim.scenario, output_rate_hz=1.0 / sim.sim.state_period_s),
-                              vehicle, settings)
+    offline = run_closed_loop(
+        build_scenario(sim.scenario, output_rate_hz=1.0 / sim.sim.state_period_s), vehicle, settings
+    )
     step = int(round(sim.sim.control_period_s / sim.sim.state_period_s))
     t = offline.trace
-    from baja_sim.state import VehicleTrace
     from dataclasses import fields
+
+    from baja_sim.state import VehicleTrace
 
     at_instants = VehicleTrace(**{f.name: getattr(t, f.name)[::step] for f in fields(VehicleTrace)})
     graph = ride_summary(trace_from_bag(ride.bag))
@@ -133,8 +133,9 @@ def test_lockstep_graph_equals_the_offline_loop(ride) -> None:
     assert graph["weighted_rms_wb"] == pytest.approx(ref["weighted_rms_wb"], rel=0.02)
     assert graph["wheel_rms"] == pytest.approx(ref["wheel_rms"], rel=0.02)
     # The recorded currents are the offline damper controller's, cycle by cycle.
-    cur = np.array([m.msg.current_a for m in read_messages(ride.bag, ["/control/damper_current"])
-                    if m.msg.failsafe_state == 0])
+    cur = np.array(
+        [m.msg.current_a for m in read_messages(ride.bag, ["/control/damper_current"]) if m.msg.failsafe_state == 0]
+    )
     np.testing.assert_allclose(cur, offline.log.current_a[:SAMPLES], atol=1e-6)
 
 
@@ -144,8 +145,11 @@ def test_namespaced_handling_run_keeps_every_topic_under_the_namespace(tmp_path:
     """Relative topic names: a second car runs under its own namespace."""
     from baja_sim.bag.summary import summarize
 
-    result = run_graph(GraphRun(bag=tmp_path / "car2", scenario="single_lane_change", mode="lockstep",
-                                duration_s=2.0, namespace="car2"))
+    result = run_graph(
+        GraphRun(
+            bag=tmp_path / "car2", scenario="single_lane_change", mode="lockstep", duration_s=2.0, namespace="car2"
+        )
+    )
     counts = {t: v["count"] for t, v in topic_summary(result.bag).items()}
     own = {t for t in counts if t not in ("/diagnostics", "/clock")}
     assert own and all(t.startswith("/car2/") for t in own), counts
@@ -163,15 +167,24 @@ def test_namespaced_handling_run_keeps_every_topic_under_the_namespace(tmp_path:
 def test_standalone_controllers_on_per_sensor_topics_compute_the_composed_currents(ride, tmp_path: Path) -> None:
     """Two processes, four sensor topics grouped by stamp, the demand over DDS: the same
     currents as the composed stack's in-process hand-over on sensors/daq, cycle by cycle."""
-    alone = run_graph(GraphRun(bag=tmp_path / "alone", scenario="ride", mode="lockstep", duration_s=DURATION_S,
-                               composed=False, sensor_input="per_sensor"))
+    alone = run_graph(
+        GraphRun(
+            bag=tmp_path / "alone",
+            scenario="ride",
+            mode="lockstep",
+            duration_s=DURATION_S,
+            composed=False,
+            sensor_input="per_sensor",
+        )
+    )
     assert alone.report["problems"] == []
     counts = {t: v["count"] for t, v in topic_summary(alone.bag).items()}
     assert "/sensors/daq" not in counts and counts["/sensors/suspension"] == counts["/imu/data"] == SAMPLES
 
     def currents(bag):
-        return np.array([m.msg.current_a for m in read_messages(bag, ["/control/damper_current"])
-                         if m.msg.failsafe_state == 0])
+        return np.array(
+            [m.msg.current_a for m in read_messages(bag, ["/control/damper_current"]) if m.msg.failsafe_state == 0]
+        )
 
     a, b = currents(alone.bag), currents(ride.bag)
     assert a.shape == b.shape == (SAMPLES, 4)

@@ -39,8 +39,9 @@ STOP_AFTER_S = 2.0
 #: Timeouts that a scheduling pause of the loaded test machine does not reach (see the module doc).
 RELAXED = {
     "/**/damper_controller": {"ros__parameters": {"watchdog": {"stale_timeout_s": 0.3}}},
-    "/**/damper_driver": {"ros__parameters": {"command_timeout_s": 0.5, "board_timeout_s": 0.5,
-                                              "feedback_timeout_s": 0.5}},
+    "/**/damper_driver": {
+        "ros__parameters": {"command_timeout_s": 0.5, "board_timeout_s": 0.5, "feedback_timeout_s": 0.5}
+    },
 }
 STALE_TIMEOUT_S = 0.3
 
@@ -78,8 +79,7 @@ def _stale_current_a() -> np.ndarray:
 
 @pytest.mark.ros
 @pytest.mark.timeout(240)
-def test_a_clean_drive_gives_the_offline_currents_on_the_board_frames(bag: Path, relaxed: Path,
-                                                                     tmp_path: Path) -> None:
+def test_a_clean_drive_gives_the_offline_currents_on_the_board_frames(bag: Path, relaxed: Path, tmp_path: Path) -> None:
     from baja_sim.hardware.hil import offline_currents, run_hil
 
     work = tmp_path / "work"
@@ -93,8 +93,9 @@ def test_a_clean_drive_gives_the_offline_currents_on_the_board_frames(bag: Path,
     # every frame good, no cycle lost or incomplete; stale once (the end of the drive). Not asserted:
     # clock_resets, which counts a player that fell more than 50 ms behind its own timestamps for 10
     # cycles (a pause of the rig on a loaded machine): the bridge then measures the offset again
-    bridge = {k: v for k, v in r["bridge_counters"].items()
-              if k not in ("frames", "samples", "stale_events", "clock_resets")}
+    bridge = {
+        k: v for k, v in r["bridge_counters"].items() if k not in ("frames", "samples", "stale_events", "clock_resets")
+    }
     assert all(v == 0 for v in bridge.values()), bridge
     assert r["bridge_counters"]["stale_events"] == 1
     assert r["bridge_counters"]["frames"] == 13 * DRIVE_SAMPLES
@@ -124,12 +125,14 @@ def test_a_clean_drive_gives_the_offline_currents_on_the_board_frames(bag: Path,
 
 @pytest.mark.ros
 @pytest.mark.timeout(240)
-def test_when_the_frames_stop_the_watchdog_failsafe_reaches_the_board_frames(bag: Path, relaxed: Path,
-                                                                             tmp_path: Path) -> None:
+def test_when_the_frames_stop_the_watchdog_failsafe_reaches_the_board_frames(
+    bag: Path, relaxed: Path, tmp_path: Path
+) -> None:
     from baja_sim.hardware.hil import run_hil
 
-    r = run_hil(bag, work=tmp_path / "work", stop_after_s=STOP_AFTER_S, tail_s=STALE_TIMEOUT_S + 0.5,
-                params_files=(relaxed,))
+    r = run_hil(
+        bag, work=tmp_path / "work", stop_after_s=STOP_AFTER_S, tail_s=STALE_TIMEOUT_S + 0.5, params_files=(relaxed,)
+    )
     period = 0.01
     assert r["cycles_played"] == round(STOP_AFTER_S / period)
     assert r["failsafe_commands"] == 0 and r["max_current_diff_a"] <= r["current_tolerance_a"]

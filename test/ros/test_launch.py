@@ -22,8 +22,8 @@ import signal
 import subprocess
 import sys
 import time
+from collections.abc import Callable, Iterator
 from pathlib import Path
-from typing import Callable, Iterator
 
 import pytest
 
@@ -46,7 +46,7 @@ def prefix(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
     tree = ast.parse((REPO / "setup.py").read_text())
     (nodes,) = [n.value for n in tree.body if isinstance(n, ast.AnnAssign) and getattr(n.target, "id", "") == "NODES"]
-    NODES = ast.literal_eval(nodes)  # the executables setup.py declares  # noqa: N806
+    NODES = ast.literal_eval(nodes)  # the executables setup.py declares
     root = tmp_path_factory.mktemp("prefix")
     (root / "share" / "ament_index" / "resource_index" / "packages").mkdir(parents=True)
     (root / "share" / "ament_index" / "resource_index" / "packages" / "baja").write_text("")
@@ -56,13 +56,15 @@ def prefix(tmp_path_factory: pytest.TempPathFactory) -> Path:
     lib.mkdir(parents=True)
     for name, target in NODES.items():
         exe = lib / name
-        exe.write_text(f"#!/bin/sh\nexec {sys.executable} -m {target.split(':')[0]} \"$@\"\n")
+        exe.write_text(f'#!/bin/sh\nexec {sys.executable} -m {target.split(":")[0]} "$@"\n')
         exe.chmod(0o755)
     return root
 
 
 @pytest.fixture
-def launches(tmp_path: Path, prefix: Path) -> Iterator[Callable[..., tuple[subprocess.Popen[bytes], Callable[[], str]]]]:
+def launches(
+    tmp_path: Path, prefix: Path
+) -> Iterator[Callable[..., tuple[subprocess.Popen[bytes], Callable[[], str]]]]:
     group = ProcessGroup(tmp_path / "logs")
     started: list[Callable[[], str]] = []
     env = ros_env({"AMENT_PREFIX_PATH": f"{prefix}:{Path(sys.executable).parents[1]}", "PYTHONUNBUFFERED": "1"})
@@ -107,11 +109,13 @@ def _kill(pid: int) -> None:
             pass
 
 
-def wait_for(log: Callable[[], str], what: str | re.Pattern[str], timeout_s: float, proc: subprocess.Popen[bytes]) -> str:
+def wait_for(
+    log: Callable[[], str], what: str | re.Pattern[str], timeout_s: float, proc: subprocess.Popen[bytes]
+) -> str:
     end = time.monotonic() + timeout_s
     while time.monotonic() < end:
         text = log()
-        if (what.search(text) if isinstance(what, re.Pattern) else what in text):
+        if what.search(text) if isinstance(what, re.Pattern) else what in text:
             return text
         if proc.poll() is not None:
             break
@@ -141,8 +145,11 @@ def test_record_false_starts_the_simulated_graph_without_waiting_for_a_recorder(
     assert "starting before the whole graph was discovered" not in text
     from baja_sim.graph.bringup import required_subscribers
 
-    assert "sim/state:1" in ",".join(required_subscribers(
-        [REPO / "config" / "vehicle.yaml", REPO / "config" / "control.yaml", REPO / "config" / "graph.yaml"], True))
+    assert "sim/state:1" in ",".join(
+        required_subscribers(
+            [REPO / "config" / "vehicle.yaml", REPO / "config" / "control.yaml", REPO / "config" / "graph.yaml"], True
+        )
+    )
     waited = _stamp("running ride", text) - t_started
     print(f"simulator: running {waited:.1f} s after its start (start-up timeout 30 s)")
     assert waited < 0.5 * 30.0, waited
@@ -193,15 +200,26 @@ def test_namespace_and_log_level_reach_every_node(launches, tmp_path: Path) -> N
     wait_for(log, "lifecycle_manager: /car7/damper_driver active", 120, proc)
     text = wait_for(log, "lifecycle_manager: /car7/damper_controller active", 120, proc)
     topics = ("control/damper_current", "control/force_demand", "damper/feedback", "control/damper_status")
-    lister = subprocess.run([sys.executable, "-c", (
-        "import json, sys, time, rclpy\n"
-        "want = set(sys.argv[1:])\n"
-        "rclpy.init(); n = rclpy.create_node('topic_lister'); end = time.monotonic() + 30\n"
-        "while time.monotonic() < end:\n"
-        "    rclpy.spin_once(n, timeout_sec=0.2); names = [t for t, _ in n.get_topic_names_and_types()]\n"
-        "    if want <= set(names): break\n"
-        "print(json.dumps(sorted(names)))\n"), *(f"/car7/{t}" for t in topics)],
-        capture_output=True, text=True, timeout=60, env=ros_env())
+    lister = subprocess.run(
+        [
+            sys.executable,
+            "-c",
+            (
+                "import json, sys, time, rclpy\n"
+                "want = set(sys.argv[1:])\n"
+                "rclpy.init(); n = rclpy.create_node('topic_lister'); end = time.monotonic() + 30\n"
+                "while time.monotonic() < end:\n"
+                "    rclpy.spin_once(n, timeout_sec=0.2); names = [t for t, _ in n.get_topic_names_and_types()]\n"
+                "    if want <= set(names): break\n"
+                "print(json.dumps(sorted(names)))\n"
+            ),
+            *(f"/car7/{t}" for t in topics),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=60,
+        env=ros_env(),
+    )
     names = json.loads(lister.stdout.strip().splitlines()[-1])
     for topic in topics:
         assert f"/car7/{topic}" in names and f"/{topic}" not in names, (topic, names)

@@ -30,8 +30,15 @@ SHUTDOWN = 4  # DamperCurrentCommand.STATE_FAILSAFE_SHUTDOWN
 NOMINAL = 0
 HOLD_S = 0.8
 #: What each step leaves the node in.
-WALK = [("none", "unconfigured"), ("configure", "inactive"), ("activate", "active"), ("hot", "active"),
-        ("deactivate", "inactive"), ("activate", "active"), ("shutdown", "finalized")]
+WALK = [
+    ("none", "unconfigured"),
+    ("configure", "inactive"),
+    ("activate", "active"),
+    ("hot", "active"),
+    ("deactivate", "inactive"),
+    ("activate", "active"),
+    ("shutdown", "finalized"),
+]
 #: The fail-safe of the controller for this test: a fixed 'handling' current (not 0 A, so an
 #: inactive node's commands cannot be mistaken for a zero demand's).
 HANDLING_A = 0.5
@@ -54,8 +61,15 @@ def _offline_current() -> tuple[np.ndarray, np.ndarray]:
 
     params = load_params(CONTROL_YAML, DamperControllerNodeParams, "damper_controller")
     chain = build_chain(load_vehicle(params.graph.vehicle_file, ""), damper=params.narrow(DamperControllerParams))
-    cmd = chain.damper.step(DamperDemand(time_s=0.0, stamp_s=0.0, force_n=np.array(probe.FORCE_N),
-                                         velocity_mps=np.array(probe.VELOCITY_MPS), selector=np.zeros(4)))
+    cmd = chain.damper.step(
+        DamperDemand(
+            time_s=0.0,
+            stamp_s=0.0,
+            force_n=np.array(probe.FORCE_N),
+            velocity_mps=np.array(probe.VELOCITY_MPS),
+            selector=np.zeros(4),
+        )
+    )
     return np.asarray(cmd.current_a), np.asarray(cmd.current_limit_a)
 
 
@@ -73,10 +87,22 @@ def _walk(processes: ProcessGroup, tmp_path: Path, mode: str) -> dict[str, Any]:
 @pytest.mark.ros
 @pytest.mark.timeout(180)
 def test_damper_controller_walks_its_transitions_and_commands_what_each_state_asks(
-        processes: ProcessGroup, tmp_path: Path) -> None:
-    node = processes.python("node", ["-m", "baja_control.nodes.damper_controller", "--ros-args", "--params-file",
-                                     str(CONTROL_YAML), "-p", "watchdog.fail_safe_mode:=handling",
-                                     "-p", f"watchdog.handling_current_a:={HANDLING_A}"])
+    processes: ProcessGroup, tmp_path: Path
+) -> None:
+    node = processes.python(
+        "node",
+        [
+            "-m",
+            "baja_control.nodes.damper_controller",
+            "--ros-args",
+            "--params-file",
+            str(CONTROL_YAML),
+            "-p",
+            "watchdog.fail_safe_mode:=handling",
+            "-p",
+            f"watchdog.handling_current_a:={HANDLING_A}",
+        ],
+    )
     r = _walk(processes, tmp_path, "controller")
     assert node.poll() is None, processes.log("node")  # finalized, still up until stopped
     assert ProcessGroup.stop(node) == 0, processes.log("node")
@@ -100,15 +126,16 @@ def test_damper_controller_walks_its_transitions_and_commands_what_each_state_as
     for k in (4, 6):
         rows = [x for x in r["rows"] if r["steps"][k]["t"] <= x["t"] < r["steps"][k]["t_end"]]
         first = next(i for i, x in enumerate(rows) if x["state"] == SHUTDOWN)
-        assert first <= 1 and all(x["state"] == SHUTDOWN and x["current"] == [HANDLING_A] * 4
-                                  for x in rows[first:]), rows[:4]
+        assert first <= 1 and all(x["state"] == SHUTDOWN and x["current"] == [HANDLING_A] * 4 for x in rows[first:]), (
+            rows[:4]
+        )
     # finalized: only the shutdown's own fail-safe, the later demands unanswered
     after = [x for x in r["rows"] if x["t"] >= r["steps"][6]["t"] and x["state"] == SHUTDOWN]
     assert len(after) == 1, after
 
     # measured hot coils (damper/feedback): the limit is the supply over the measured
     # resistance where it is valid, the model's elsewhere; FR's current is lowered to it
-    hot = [x for x in _rows(r, 3, settle_s=0.3)]
+    hot = list(_rows(r, 3, settle_s=0.3))
     assert len(hot) >= 20
     v_over_r = probe.HOT_SUPPLY_V / np.array(probe.HOT_OHM)
     want = np.where(probe.HOT_VALID, np.minimum(model_limit, v_over_r), model_limit)
@@ -122,13 +149,29 @@ def test_damper_controller_walks_its_transitions_and_commands_what_each_state_as
 @pytest.mark.ros
 @pytest.mark.timeout(180)
 def test_damper_driver_walks_its_transitions_and_sends_what_each_state_asks(
-        processes: ProcessGroup, tmp_path: Path) -> None:
+    processes: ProcessGroup, tmp_path: Path
+) -> None:
     channel = f"ros-{uuid.uuid4().hex[:8]}"
-    node = processes.python("node", ["-m", "baja_sim.nodes.damper_driver_sim", "--ros-args", "--params-file",
-                                     CAN_YAML, "-p", f"bus.channel:={channel}",
-                                     "-p", f"fail_safe_current_a:={DRIVER_FAILSAFE_A}",
-                                     "-p", "board_timeout_s:=0.5", "-p", "feedback_timeout_s:=0.5",
-                                     "-p", "command_timeout_s:=0.2"])
+    node = processes.python(
+        "node",
+        [
+            "-m",
+            "baja_sim.nodes.damper_driver_sim",
+            "--ros-args",
+            "--params-file",
+            CAN_YAML,
+            "-p",
+            f"bus.channel:={channel}",
+            "-p",
+            f"fail_safe_current_a:={DRIVER_FAILSAFE_A}",
+            "-p",
+            "board_timeout_s:=0.5",
+            "-p",
+            "feedback_timeout_s:=0.5",
+            "-p",
+            "command_timeout_s:=0.2",
+        ],
+    )
     r = _walk(processes, tmp_path, "driver")
     assert ProcessGroup.stop(node) == 0, processes.log("node")
     # unconfigured: no bus, no feedback
@@ -146,9 +189,20 @@ def test_damper_driver_walks_its_transitions_and_sends_what_each_state_asks(
 @pytest.mark.ros
 @pytest.mark.timeout(120)
 def test_a_bad_parameter_fails_the_configure_and_the_node_stays_unconfigured(
-        processes: ProcessGroup, tmp_path: Path) -> None:
-    node = processes.python("node", ["-m", "baja_control.nodes.damper_controller", "--ros-args", "--params-file",
-                                     str(CONTROL_YAML), "-p", "watchdog.stale_timeout_s:=-0.5"])
+    processes: ProcessGroup, tmp_path: Path
+) -> None:
+    node = processes.python(
+        "node",
+        [
+            "-m",
+            "baja_control.nodes.damper_controller",
+            "--ros-args",
+            "--params-file",
+            str(CONTROL_YAML),
+            "-p",
+            "watchdog.stale_timeout_s:=-0.5",
+        ],
+    )
     out = tmp_path / "bad.json"
     p = processes.python("probe", [PROBE, str(out), "controller", f"configure:{HOLD_S}", "60"])
     assert p.wait(timeout=90) == 0, processes.log("probe") + processes.log("node")
@@ -170,9 +224,25 @@ def test_baja_graph_run_ends_with_one_line_when_the_damper_controller_fails_to_c
 
     bad = tmp_path / "bad.yaml"
     bad.write_text("/**/damper_controller:\n  ros__parameters:\n    watchdog:\n      stale_timeout_s: 500.0\n")
-    out = subprocess.run([sys.executable, "-m", "baja_sim.cli.main", "graph", "run", "--duration", "1",
-                          "--bag", str(tmp_path / "bag"), "--params-file", str(bad)],
-                         capture_output=True, text=True, timeout=150, env=ros_env())
+    out = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "baja_sim.cli.main",
+            "graph",
+            "run",
+            "--duration",
+            "1",
+            "--bag",
+            str(tmp_path / "bag"),
+            "--params-file",
+            str(bad),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=150,
+        env=ros_env(),
+    )
     errors = [ln for ln in out.stderr.splitlines() if "error" in ln]
     assert out.returncode != 0 and len(errors) == 1, out.stderr[-3000:]
     assert errors[0].startswith("baja graph: error: graph: /damper_controller: configure failed: "), errors

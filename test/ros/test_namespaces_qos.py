@@ -17,8 +17,13 @@ HERE = Path(__file__).resolve().parent
 
 
 def _probe(args: list[str]) -> dict:
-    out = subprocess.run([sys.executable, str(HERE / "graph_probe.py"), *args], capture_output=True, text=True,
-                         timeout=120, env=ros_env())
+    out = subprocess.run(
+        [sys.executable, str(HERE / "graph_probe.py"), *args],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        env=ros_env(),
+    )
     assert out.returncode == 0, out.stderr[-2000:]
     return json.loads(out.stdout.strip().splitlines()[-1])
 
@@ -36,10 +41,22 @@ def test_namespaced_node_uses_its_file_and_the_qos_overrides(tmp_path: Path) -> 
         "      /car1/sensors/daq:\n"
         "        subscription:\n"
         "          reliability: reliable\n"
-        "          depth: 42\n")
+        "          depth: 42\n"
+    )
     with ProcessGroup(tmp_path / "logs") as group:
-        group.python("system_controller", ["-m", "baja_control.nodes.system_controller", "--ros-args",
-                                           "-r", "__ns:=/car1", "--params-file", str(params)], env=ros_env())
+        group.python(
+            "system_controller",
+            [
+                "-m",
+                "baja_control.nodes.system_controller",
+                "--ros-args",
+                "-r",
+                "__ns:=/car1",
+                "--params-file",
+                str(params),
+            ],
+            env=ros_env(),
+        )
         got = _probe(["/car1/system_controller", "/car1/sensors/daq", "law.gain_nspm", "law.law"])
     assert got["params"] == {"law.gain_nspm": 777.0, "law.law": "skyhook"}  # the file's value, not the default 1200
     assert got["reliability"] == "reliable"  # (history depth is not visible through discovery)

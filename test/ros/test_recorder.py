@@ -40,21 +40,40 @@ def test_recorder_writes_what_was_published_byte_for_byte(processes: ProcessGrou
     from baja_msgs.msg import DamperCurrentCommand, SuspensionSensors
 
     bag = tmp_path / "bag"
-    rec = processes.python("recorder", [
-        "-m", "baja_control.nodes.recorder", "--ros-args", "-r", f"__ns:={NS}",
-        "-p", f"bag_path:={bag}", "-p", "include_clock:=false",
-    ])
+    rec = processes.python(
+        "recorder",
+        [
+            "-m",
+            "baja_control.nodes.recorder",
+            "--ros-args",
+            "-r",
+            f"__ns:={NS}",
+            "-p",
+            f"bag_path:={bag}",
+            "-p",
+            "include_clock:=false",
+        ],
+    )
     ctx = rclpy.Context()
     rclpy.init(context=ctx)
     try:
         node = rclpy.create_node("recorder_test_pub", context=ctx)
         # offered QoS the recorder must take from the publishers, not from its own subscriptions
-        susp_pub = node.create_publisher(SuspensionSensors, resolve(SUSPENSION, NS), QoSProfile(
-            depth=100, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL))
-        cur_pub = node.create_publisher(DamperCurrentCommand, resolve(DAMPER_CURRENT, NS), QoSProfile(
-            depth=100, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE))
-        _wait(lambda: susp_pub.get_subscription_count() > 0 and cur_pub.get_subscription_count() > 0, 60.0,
-              "the recorder to subscribe" + (f" (it exited: {processes.log('recorder')})" if rec.poll() else ""))
+        susp_pub = node.create_publisher(
+            SuspensionSensors,
+            resolve(SUSPENSION, NS),
+            QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL),
+        )
+        cur_pub = node.create_publisher(
+            DamperCurrentCommand,
+            resolve(DAMPER_CURRENT, NS),
+            QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE),
+        )
+        _wait(
+            lambda: susp_pub.get_subscription_count() > 0 and cur_pub.get_subscription_count() > 0,
+            60.0,
+            "the recorder to subscribe" + (f" (it exited: {processes.log('recorder')})" if rec.poll() else ""),
+        )
         store = typestore()
         type_of = {susp_pub: SUSPENSION.msgtype, cur_pub: DAMPER_CURRENT.msgtype}
         sent: dict[str, list[bytes]] = {resolve(SUSPENSION, NS): [], resolve(DAMPER_CURRENT, NS): []}
@@ -73,7 +92,9 @@ def test_recorder_writes_what_was_published_byte_for_byte(processes: ProcessGrou
             # serialisation leaves alignment padding uninitialised, and Fast DDS pads a payload
             # to a multiple of 4 bytes (zeros), so the bytes are made that way here.
             for pub, msg in ((susp_pub, s), (cur_pub, c)):
-                raw = bytes(store.serialize_cdr(store.deserialize_cdr(serialize_message(msg), type_of[pub]), type_of[pub]))
+                raw = bytes(
+                    store.serialize_cdr(store.deserialize_cdr(serialize_message(msg), type_of[pub]), type_of[pub])
+                )
                 raw += b"\0" * (-len(raw) % 4)
                 published_ns[pub.topic_name].append(time.time_ns())
                 pub.publish(raw)
@@ -137,17 +158,28 @@ def test_a_frozen_recorder_reports_what_it_lost(processes: ProcessGroup, tmp_pat
     from baja_msgs.msg import SuspensionSensors
 
     bag = tmp_path / "bag"
-    rec = processes.python("recorder", [
-        "-m", "baja_control.nodes.recorder", "--ros-args", "-r", f"__ns:={NS}",
-        "-p", f"bag_path:={bag}", "-p", "include_clock:=false",
-    ])
+    rec = processes.python(
+        "recorder",
+        [
+            "-m",
+            "baja_control.nodes.recorder",
+            "--ros-args",
+            "-r",
+            f"__ns:={NS}",
+            "-p",
+            f"bag_path:={bag}",
+            "-p",
+            "include_clock:=false",
+        ],
+    )
     n, freeze_at, freeze_s = 500, 100, 2.0
     ctx = rclpy.Context()
     rclpy.init(context=ctx)
     try:
         node = rclpy.create_node("recorder_loss_pub", context=ctx)
-        pub = node.create_publisher(SuspensionSensors, resolve(SUSPENSION, NS),
-                                    QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE))
+        pub = node.create_publisher(
+            SuspensionSensors, resolve(SUSPENSION, NS), QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
+        )
         _wait(lambda: pub.get_subscription_count() > 0, 60.0, "the recorder to subscribe")
         t0 = time.monotonic()
         for k in range(n):

@@ -69,8 +69,10 @@ def test_recover_a_bag_whose_recorder_was_sigkilled(tmp_path: Path) -> None:
     assert not (bag / "metadata.yaml").exists()
     expected = complete_record_messages(mcap)  # messages in the complete chunks, by the mcap library
     report = recover(bag, tmp_path / "recovered")
-    print(f"size at kill {size_at_kill} B, chunks {report['complete_chunks']}, "
-          f"messages {report['messages']}, discarded tail {report['bytes_discarded']} B")
+    print(
+        f"size at kill {size_at_kill} B, chunks {report['complete_chunks']}, "
+        f"messages {report['messages']}, discarded tail {report['bytes_discarded']} B"
+    )
     assert report["messages"] == expected > 0 and not report["had_footer"]
     counts = {t: v["count"] for t, v in topic_summary(tmp_path / "recovered").items()}
     assert sum(counts.values()) == expected and counts["/sensors/daq"] > 0

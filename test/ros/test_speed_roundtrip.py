@@ -42,8 +42,17 @@ def _tolerance(values: np.ndarray) -> float:
 @pytest.mark.parametrize("sensor_input", ["daq", "per_sensor"])
 def test_a_graph_run_bag_validates_with_near_zero_error(tmp_path: Path, sensor_input: str) -> None:
     bag = tmp_path / "ride"
-    run_graph(GraphRun(bag=bag, scenario="ride", mode="lockstep", duration_s=DURATION_S, control="passive",
-                       sensor_input=sensor_input, extra_params=(_ideal_sensors(tmp_path / "ideal.yaml"),)))
+    run_graph(
+        GraphRun(
+            bag=bag,
+            scenario="ride",
+            mode="lockstep",
+            duration_s=DURATION_S,
+            control="passive",
+            sensor_input=sensor_input,
+            extra_params=(_ideal_sensors(tmp_path / "ideal.yaml"),),
+        )
+    )
     result = validate_drive(bag, speed_source="cvt")
     assert result.inputs["made_by"] == "baja graph run" and result.inputs["road"] == "belgian_block"
     assert result.inputs["speed_from"] == "cvt_secondary_speed" and result.inputs["cvt_reduction_ratio"] == 8.0

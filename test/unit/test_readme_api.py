@@ -26,7 +26,7 @@ def ran() -> tuple[dict, str]:
     names: dict = {}
     out = io.StringIO()
     with contextlib.redirect_stdout(out):
-        exec(compile(_example(), str(README), "exec"), names)  # noqa: S102 - the documented example itself
+        exec(compile(_example(), str(README), "exec"), names)
     return names, out.getvalue()
 
 

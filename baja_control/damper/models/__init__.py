@@ -8,9 +8,7 @@ from baja_control.damper.models.polynomial import PolynomialModel
 from baja_control.damper.models.tanh import TanhModel
 
 #: Any of the damper models (a fitted or preset model).
-DamperModel = (
-    BinghamModel | ModifiedBinghamModel | BoucWenModel | KwokModel | TanhModel | PolynomialModel | BLSModel
-)
+DamperModel = BinghamModel | ModifiedBinghamModel | BoucWenModel | KwokModel | TanhModel | PolynomialModel | BLSModel
 
 __all__ = [
     "BLSModel",

@@ -36,7 +36,9 @@ class BoucWenModel(Params):
         cols = self._columns()
         m = len(self.levels_a)
         if m < 1 or any(len(c) != m for c in cols):
-            raise ConfigError(f"BoucWenModel: every column needs {m} values (one per level); got {[len(c) for c in cols]}")
+            raise ConfigError(
+                f"BoucWenModel: every column needs {m} values (one per level); got {[len(c) for c in cols]}"
+            )
         if np.any(np.diff(self.levels_a) <= 0):
             raise ConfigError(f"BoucWenModel: levels_a {self.levels_a} must increase strictly")
         bg = np.add(self.beta_per_m, self.gamma_per_m)
@@ -54,8 +56,16 @@ class BoucWenModel(Params):
         return np.array(self._columns(), dtype=np.float64).T.copy()
 
     def _columns(self) -> tuple[tuple[float, ...], ...]:
-        return (self.c_ns_per_m, self.k_n_per_m, self.alpha_n, self.a_per_m,
-                self.beta_per_m, self.gamma_per_m, self.n, self.f0_n)
+        return (
+            self.c_ns_per_m,
+            self.k_n_per_m,
+            self.alpha_n,
+            self.a_per_m,
+            self.beta_per_m,
+            self.gamma_per_m,
+            self.n,
+            self.f0_n,
+        )
 
     def table(self) -> tuple[FloatArray, FloatArray]:
         """(levels (n_levels,), table (n_levels, 8)) for :mod:`kernels` (columns TABLE_COLUMNS)."""
@@ -91,6 +101,12 @@ class BoucWenModel(Params):
         z = np.empty_like(xf)
         for j in range(xf.shape[1]):
             force[:, j], z[:, j] = kernels.bw_simulate(
-                np.ascontiguousarray(xf[:, j]), np.ascontiguousarray(vf[:, j]),
-                np.ascontiguousarray(cf[:, j]), dt, self._levels, self._table, float(zf0[j]))
+                np.ascontiguousarray(xf[:, j]),
+                np.ascontiguousarray(vf[:, j]),
+                np.ascontiguousarray(cf[:, j]),
+                dt,
+                self._levels,
+                self._table,
+                float(zf0[j]),
+            )
         return force.reshape(x.shape), z.reshape(x.shape)

@@ -15,7 +15,6 @@ import numpy.typing as npt
 from numba import njit
 
 from baja_control.damper.kernels import FloatArray
-
 from baja_control.errors import ModelInputError
 from baja_control.params import Params, param
 
@@ -70,7 +69,9 @@ _NO_OFF = np.zeros(6)
 class PolynomialModel(Params):
     b_pos: tuple[float, ...] = param((0.0, 1000.0), unit="N s^i/m^i", source="seed eq. 19-20 (b_i, i = 0..n)")
     c_pos: tuple[float, ...] = param((0.0, 1000.0), unit="N s^i/(A m^i)", source="seed eq. 19-20 (c_i)")
-    b_neg: tuple[float, ...] = param((), unit="N s^i/m^i", source="seed Tables 3-13/3-14 (negative set); empty if split='none'")
+    b_neg: tuple[float, ...] = param(
+        (), unit="N s^i/m^i", source="seed Tables 3-13/3-14 (negative set); empty if split='none'"
+    )
     c_neg: tuple[float, ...] = param((), unit="N s^i/(A m^i)", source="seed Tables 3-13/3-14 (negative set)")
     split: str = param("none", unit="1", choices=SPLITS, source="seed Ch. 2.6.3.2.1, 3.2.4")
     i_max_a: float = param(2.0, unit="A", lo=0.0, source="seed Ch. 2.6.3.2.1 / 5.2.3: current clamped to 0..2 A")
@@ -144,13 +145,29 @@ class PolynomialModel(Params):
         """(clamped current [A], deliverable force [N] at that current): one evaluation.
         1-D float64 arrays of equal length (e.g. 4 corners) take a numba fast path."""
         f = force_n
-        if (type(f) is np.ndarray and type(velocity_mps) is np.ndarray and f.ndim == 1
-                and f.shape == velocity_mps.shape and f.dtype == np.float64 and velocity_mps.dtype == np.float64):
+        if (
+            type(f) is np.ndarray
+            and type(velocity_mps) is np.ndarray
+            and f.ndim == 1
+            and f.shape == velocity_mps.shape
+            and f.dtype == np.float64
+            and velocity_mps.dtype == np.float64
+        ):
             sel = velocity_mps if self.split == "none" else selector
             if type(sel) is np.ndarray and sel.shape == f.shape and sel.dtype == np.float64:
                 out_i, out_f = np.empty_like(f), np.empty_like(f)
-                poly_command_kernel(f, velocity_mps, sel if self.split != "none" else np.zeros_like(f), f,
-                                    self._coeffs, self.i_max_a, -1.0, _NO_OFF, out_i, out_f)
+                poly_command_kernel(
+                    f,
+                    velocity_mps,
+                    sel if self.split != "none" else np.zeros_like(f),
+                    f,
+                    self._coeffs,
+                    self.i_max_a,
+                    -1.0,
+                    _NO_OFF,
+                    out_i,
+                    out_f,
+                )
                 return out_i, out_f
         sb, sc = self._sums(velocity_mps, selector)
         safe = np.where(sc == 0.0, np.inf, sc)  # (F - sb)/inf = 0 A where there is no authority

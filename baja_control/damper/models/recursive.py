@@ -18,7 +18,6 @@ import numpy.typing as npt
 from numba import njit
 
 from baja_control.damper.kernels import FloatArray
-
 from baja_control.errors import ModelInputError
 
 
@@ -95,7 +94,9 @@ def _rls(
     return out, th
 
 
-def lms(phi: npt.ArrayLike, force_n: npt.ArrayLike, theta0: npt.ArrayLike, gamma: float = 0.2) -> tuple[FloatArray, FloatArray]:
+def lms(
+    phi: npt.ArrayLike, force_n: npt.ArrayLike, theta0: npt.ArrayLike, gamma: float = 0.2
+) -> tuple[FloatArray, FloatArray]:
     if not 0.0 < gamma <= 1.0:
         raise ModelInputError(f"lms: gamma {gamma}; expected 0 < gamma <= 1 (eq. 28)")
     phi_a, th = _check(phi, theta0)

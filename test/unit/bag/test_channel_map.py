@@ -6,8 +6,8 @@ import math
 
 import pytest
 
-from baja_sim.bag.channel_map import CHANNELS, G0, ColumnSpec, load_channel_map, parse_channel_map
 from baja_control.errors import ConfigError
+from baja_sim.bag.channel_map import CHANNELS, G0, ColumnSpec, load_channel_map, parse_channel_map
 
 from .conftest import SEED_MAP, write_map
 
@@ -29,14 +29,17 @@ def test_conversion_formula():
     assert ColumnSpec("V", "vbox_speed", "km/h").to_si(36.0) == pytest.approx(10.0)
 
 
-@pytest.mark.parametrize("column, expect", [
-    ({"column": "x", "channel": "no_such_channel", "unit": "m"}, "no_such_channel"),
-    ({"column": "x", "channel": "body_height", "unit": "g"}, "needs a m unit"),
-    ({"column": "x", "channel": "body_height", "unit": "furlong"}, "furlong"),
-    ({"column": "x", "channel": "body_height", "unit": "mm", "sign": 2}, "sign"),
-    ({"column": "x", "channel": "body_height", "unit": "mm", "scale": 0}, "scale"),
-    ({"column": "x", "channel": "body_height", "unit": "mm", "gain": 3}, "gain"),
-])
+@pytest.mark.parametrize(
+    "column, expect",
+    [
+        ({"column": "x", "channel": "no_such_channel", "unit": "m"}, "no_such_channel"),
+        ({"column": "x", "channel": "body_height", "unit": "g"}, "needs a m unit"),
+        ({"column": "x", "channel": "body_height", "unit": "furlong"}, "furlong"),
+        ({"column": "x", "channel": "body_height", "unit": "mm", "sign": 2}, "sign"),
+        ({"column": "x", "channel": "body_height", "unit": "mm", "scale": 0}, "scale"),
+        ({"column": "x", "channel": "body_height", "unit": "mm", "gain": 3}, "gain"),
+    ],
+)
 def test_malformed_column_names_the_problem(tmp_path, column, expect):
     path = write_map(tmp_path / "m.yaml", [column])
     with pytest.raises(ConfigError, match=expect):
@@ -50,16 +53,29 @@ def test_partly_mapped_topic_is_rejected(tmp_path):
 
 
 def test_duplicates_and_structure(tmp_path):
-    cols = [{"column": "h", "channel": "body_height", "unit": "mm"}, {"column": "h", "channel": "vbox_speed", "unit": "m/s"}]
+    cols = [
+        {"column": "h", "channel": "body_height", "unit": "mm"},
+        {"column": "h", "channel": "vbox_speed", "unit": "m/s"},
+    ]
     with pytest.raises(ConfigError, match="more than once"):
         load_channel_map(write_map(tmp_path / "a.yaml", cols))
-    cols = [{"column": "h", "channel": "body_height", "unit": "mm"}, {"column": "k", "channel": "body_height", "unit": "m"}]
+    cols = [
+        {"column": "h", "channel": "body_height", "unit": "mm"},
+        {"column": "k", "channel": "body_height", "unit": "m"},
+    ]
     with pytest.raises(ConfigError, match="more than one column"):
         load_channel_map(write_map(tmp_path / "b.yaml", cols))
     with pytest.raises(ConfigError, match="channel_map"):
         parse_channel_map({"columns": []})
     with pytest.raises(ConfigError, match="time"):
-        parse_channel_map({"channel_map": {"sample_rate_hz": 100, "columns": [{"column": "h", "channel": "body_height", "unit": "m"}]}})
+        parse_channel_map(
+            {
+                "channel_map": {
+                    "sample_rate_hz": 100,
+                    "columns": [{"column": "h", "channel": "body_height", "unit": "m"}],
+                }
+            }
+        )
     (tmp_path / "bad.yaml").write_text("channel_map: [unclosed")
     with pytest.raises(ConfigError, match="YAML"):
         load_channel_map(tmp_path / "bad.yaml")

@@ -10,8 +10,23 @@ from .conftest import SEED_MAP
 
 
 def test_bag_import_json(tmp_path, capsys, sample_csv):
-    assert main(["bag", "import", str(sample_csv), "--channels", str(SEED_MAP), "--out", str(tmp_path / "b"),
-                 "--road", "bump", "--json"]) == 0
+    assert (
+        main(
+            [
+                "bag",
+                "import",
+                str(sample_csv),
+                "--channels",
+                str(SEED_MAP),
+                "--out",
+                str(tmp_path / "b"),
+                "--road",
+                "bump",
+                "--json",
+            ]
+        )
+        == 0
+    )
     out = json.loads(capsys.readouterr().out)
     assert out["rows"] == 601 and out["topics"]["gyro/data"] == 601 and out["road"] == "bump"
     assert out["config"] == [str(SEED_MAP)]  # the command names the channel map it read
@@ -20,8 +35,10 @@ def test_bag_import_json(tmp_path, capsys, sample_csv):
 
 def test_bag_import_bad_map_is_an_error(tmp_path, capsys, sample_csv):
     bad = tmp_path / "m.yaml"
-    bad.write_text(("channel_map: {sample_rate_hz: 100, time: {column: Time, unit: s}, columns: "
-                    "[{column: X, channel: nope, unit: m}]}"))
+    bad.write_text(
+        "channel_map: {sample_rate_hz: 100, time: {column: Time, unit: s}, columns: "
+        "[{column: X, channel: nope, unit: m}]}"
+    )
     assert main(["bag", "import", str(sample_csv), "--channels", str(bad), "--out", str(tmp_path / "b")]) == 2
     assert "nope" in capsys.readouterr().err and not (tmp_path / "b").exists()
 

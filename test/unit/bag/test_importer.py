@@ -9,17 +9,24 @@ import numpy as np
 import pytest
 import yaml
 
-from baja_sim.bag.importer import import_csv, import_info, read_csv
+from baja_control.errors import ConfigError, DataError
 from baja_sim.bag.channel_map import load_channel_map
+from baja_sim.bag.importer import import_csv, import_info, read_csv
 from baja_sim.bag.measured import load_measured
 from baja_sim.bag.model_channels import frame_channels
-from baja_control.errors import ConfigError, DataError
 
 from .conftest import SEED_MAP, write_map
 
 # Independent of baja_sim.bag.channel_map.UNITS on purpose.
-FACTORS = {"s": 1.0, "mm": 0.001, "g": 9.80665, "deg/s": math.pi / 180, "deg": math.pi / 180,
-           "rpm": 2 * math.pi / 60, "km/h": 1000.0 / 3600.0}
+FACTORS = {
+    "s": 1.0,
+    "mm": 0.001,
+    "g": 9.80665,
+    "deg/s": math.pi / 180,
+    "deg": math.pi / 180,
+    "rpm": 2 * math.pi / 60,
+    "km/h": 1000.0 / 3600.0,
+}
 
 
 def _expected(csv_path: Path) -> tuple[np.ndarray, dict[str, np.ndarray]]:
@@ -28,8 +35,10 @@ def _expected(csv_path: Path) -> tuple[np.ndarray, dict[str, np.ndarray]]:
     header = lines[0].split(",")
     data = np.array([[float(x) for x in ln.split(",")] for ln in lines[1:]])
     col = {h: data[:, i] for i, h in enumerate(header)}
-    out = {c["channel"]: c["sign"] * FACTORS[c["unit"]] * (c["scale"] * col[c["column"]] + c["offset"])
-           for c in spec["columns"]}
+    out = {
+        c["channel"]: c["sign"] * FACTORS[c["unit"]] * (c["scale"] * col[c["column"]] + c["offset"])
+        for c in spec["columns"]
+    }
     return col[spec["time"]["column"]], out
 
 
@@ -60,9 +69,11 @@ def test_shipped_sample_bag_is_the_import_of_the_sample_csv(sample_csv, sample_b
 
 
 def test_units_and_signs_by_hand(tmp_path):
-    cols = [{"column": "pot", "channel": "body_height", "unit": "mm", "offset": 100.0},
-            {"column": "v", "channel": "vbox_speed", "unit": "km/h", "sign": -1},
-            {"column": "n", "channel": "cvt_secondary_speed", "unit": "rpm", "scale": 2.0}]
+    cols = [
+        {"column": "pot", "channel": "body_height", "unit": "mm", "offset": 100.0},
+        {"column": "v", "channel": "vbox_speed", "unit": "km/h", "sign": -1},
+        {"column": "n", "channel": "cvt_secondary_speed", "unit": "rpm", "scale": 2.0},
+    ]
     cmap = write_map(tmp_path / "m.yaml", cols)
     csv = tmp_path / "d.csv"
     csv.write_text("# hand-made\nt,pot,v,n\n0.00,25.4,36,30\n0.01,0,-18,0\n")
@@ -100,13 +111,24 @@ def test_truncated_csv_fails_with_the_line(tmp_path, sample_csv):
         read_csv(cut, load_channel_map(SEED_MAP))
 
 
-@pytest.mark.parametrize("what, edit, pattern", [
-    ("nan", lambda L, k: L[:k] + [L[k].replace(L[k].split(",")[3], "nan", 1)] + L[k + 1:], "NaN.*lines {line}"),
-    ("empty", lambda L, k: L[:k] + [",".join([L[k].split(",")[0], ""] + L[k].split(",")[2:])] + L[k + 1:], "NaN.*lines {line}"),
-    ("text", lambda L, k: L[:k] + [",".join([L[k].split(",")[0], "abc"] + L[k].split(",")[2:])] + L[k + 1:], "line {line} column 'MRD_FL'"),
-    ("duplicate", lambda L, k: L[:k] + [L[k - 1]] + L[k + 1:], "duplicated on lines {line}"),
-    ("gap", lambda L, k: L[:k] + L[k + 1:], "gaps"),
-])
+@pytest.mark.parametrize(
+    "what, edit, pattern",
+    [
+        ("nan", lambda L, k: L[:k] + [L[k].replace(L[k].split(",")[3], "nan", 1)] + L[k + 1 :], "NaN.*lines {line}"),
+        (
+            "empty",
+            lambda L, k: L[:k] + [",".join([L[k].split(",")[0], ""] + L[k].split(",")[2:])] + L[k + 1 :],
+            "NaN.*lines {line}",
+        ),
+        (
+            "text",
+            lambda L, k: L[:k] + [",".join([L[k].split(",")[0], "abc"] + L[k].split(",")[2:])] + L[k + 1 :],
+            "line {line} column 'MRD_FL'",
+        ),
+        ("duplicate", lambda L, k: L[:k] + [L[k - 1]] + L[k + 1 :], "duplicated on lines {line}"),
+        ("gap", lambda L, k: L[:k] + L[k + 1 :], "gaps"),
+    ],
+)
 def test_bad_rows_are_reported_with_line_numbers(tmp_path, sample_csv, what, edit, pattern):
     lines = sample_csv.read_text().splitlines()
     head = next(i for i, ln in enumerate(lines) if not ln.startswith("#"))

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import pytest
 
-from baja_sim.bag.make_samples import load_vehicle
 from baja_control.errors import ConfigError
 from baja_control.params import load_params
 from baja_control.params.paths import resolve_config
+from baja_sim.bag.make_samples import load_vehicle
 from baja_sim.vehicle_params import VehicleParams
 
 from .conftest import SAMPLES

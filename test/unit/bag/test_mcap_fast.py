@@ -8,10 +8,10 @@ import zlib
 
 import pytest
 
+from baja_control.errors import DataError, FileFormatError
 from baja_sim.bag.mcap_fast import MAGIC, open_fast
 from baja_sim.bag.measured import load_measured, read_raw
 from baja_sim.bag.reader import open_reader
-from baja_control.errors import DataError, FileFormatError
 
 from .bagtools import rewrite
 
@@ -77,7 +77,7 @@ def test_a_chunk_crc_is_checked(tmp_path, sample_bag):
     assert clen_str == 0  # no compression
     (size,) = struct.unpack_from("<Q", data, body + 32)
     records = body + 40
-    struct.pack_into("<I", data, body + 24, zlib.crc32(bytes(data[records:records + size])))
+    struct.pack_into("<I", data, body + 24, zlib.crc32(bytes(data[records : records + size])))
     mcap.write_bytes(bytes(data))
     assert open_fast(bag) is not None  # a correct CRC is accepted
     data[records + 5000] ^= 0x01

@@ -7,8 +7,8 @@ import shutil
 import numpy as np
 import pytest
 
-from baja_sim.bag.measured import load_measured
 from baja_control.errors import DataError, FileFormatError
+from baja_sim.bag.measured import load_measured
 
 from .bagtools import rewrite
 

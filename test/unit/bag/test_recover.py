@@ -9,25 +9,32 @@ from mcap.records import Chunk
 from mcap.stream_reader import StreamReader
 from rosbags.rosbag2 import StoragePlugin, Writer
 
+from baja_control.errors import FileFormatError
+from baja_control.recording.typestore import typestore
 from baja_sim.bag.reader import read_messages, topic_summary
 from baja_sim.bag.recover import recover, scan_mcap
-from baja_control.recording.typestore import typestore
 from baja_sim.testing.mcap_count import complete_record_messages
-from baja_control.errors import FileFormatError
 
 
 @pytest.fixture(scope="module")
 def big_bag(tmp_path_factory):
     """~3.5 MiB of JointState messages (rosbags closes a chunk above 1 MiB: 3 complete chunks)."""
     store = typestore()
-    js, hdr, tm = (store.types[n] for n in ("sensor_msgs/msg/JointState", "std_msgs/msg/Header", "builtin_interfaces/msg/Time"))
+    js, hdr, tm = (
+        store.types[n] for n in ("sensor_msgs/msg/JointState", "std_msgs/msg/Header", "builtin_interfaces/msg/Time")
+    )
     path = tmp_path_factory.mktemp("big") / "bag"
     w = Writer(path, version=9, storage_plugin=StoragePlugin.MCAP)
     w.open()
     conn = w.add_connection("/sensors/extra", "sensor_msgs/msg/JointState", typestore=store)
     for k in range(1750):
-        msg = js(header=hdr(stamp=tm(sec=k // 100, nanosec=(k % 100) * 10_000_000), frame_id="base_link"),
-                 name=["a"], position=np.full(250, float(k)), velocity=np.zeros(0), effort=np.zeros(0))
+        msg = js(
+            header=hdr(stamp=tm(sec=k // 100, nanosec=(k % 100) * 10_000_000), frame_id="base_link"),
+            name=["a"],
+            position=np.full(250, float(k)),
+            velocity=np.zeros(0),
+            effort=np.zeros(0),
+        )
         w.write(conn, k * 10_000_000, store.serialize_cdr(msg, "sensor_msgs/msg/JointState"))
     w.close()
     return path

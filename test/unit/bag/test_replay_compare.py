@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 from rosbags.rosbag2 import StoragePlugin, Writer
 
-from baja_sim.bag.replay import commanded, compare_commands, first_command_ns
 from baja_control.recording.typestore import typestore
+from baja_sim.bag.replay import commanded, compare_commands, first_command_ns
 
 CUR, DEM = "baja_msgs/msg/DamperCurrentCommand", "baja_msgs/msg/DamperForceDemand"
 
@@ -23,12 +23,29 @@ def _write(path, currents, forces, strategies):
     z4 = np.zeros(4)
     for k, (c, f, s) in enumerate(zip(currents, forces, strategies)):
         h = H(stamp=T(sec=0, nanosec=10_000_000 * (k + 1)), frame_id="base_link")
-        cur = cur_t(header=h, current_a=np.asarray(c, float), deliverable_force_n=z4,
-                    saturated_high=np.asarray(c) >= 2.0, saturated_low=np.asarray(c) <= 0.0,
-                    limited=np.zeros(4, bool), current_limit_a=np.full(4, 2.0), failsafe_state=0)
-        dem = dem_t(header=h, vertical_force_n=z4, axial_force_n=z4, mr_axial_force_n=np.asarray(f, float),
-                    damper_velocity_mps=z4, damper_stroke_m=z4, damper_accel_mps2=z4, control_mode=3,
-                    strategy_state=s, gain_nspm=0.0, bias=0.0)
+        cur = cur_t(
+            header=h,
+            current_a=np.asarray(c, float),
+            deliverable_force_n=z4,
+            saturated_high=np.asarray(c) >= 2.0,
+            saturated_low=np.asarray(c) <= 0.0,
+            limited=np.zeros(4, bool),
+            current_limit_a=np.full(4, 2.0),
+            failsafe_state=0,
+        )
+        dem = dem_t(
+            header=h,
+            vertical_force_n=z4,
+            axial_force_n=z4,
+            mr_axial_force_n=np.asarray(f, float),
+            damper_velocity_mps=z4,
+            damper_stroke_m=z4,
+            damper_accel_mps2=z4,
+            control_mode=3,
+            strategy_state=s,
+            gain_nspm=0.0,
+            bias=0.0,
+        )
         w.write(cd, 10_000_000 * (k + 1), store.serialize_cdr(dem, DEM))
         w.write(cc, 10_000_000 * (k + 1), store.serialize_cdr(cur, CUR))
     w.close()

@@ -46,8 +46,8 @@ def test_constant_signal_has_no_correlation():
 
 
 def test_ideal_frames_match_the_streaming_sensor_model():
-    from baja_sim.bag.model_channels import ideal_frames
     from baja_sim.bag.make_samples import nominal_vehicle
+    from baja_sim.bag.model_channels import ideal_frames
     from baja_sim.closed_loop.plant_info import geometry_from_model
     from baja_sim.maneuvers import bump_test
     from baja_sim.sensors import SensorParams

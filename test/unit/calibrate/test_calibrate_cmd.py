@@ -5,9 +5,9 @@ import json
 
 import pytest
 
-from baja_sim.cli.main import main
 from baja_control.params import load_params_files
 from baja_sim.calibrate import DEFAULT_VEHICLE
+from baja_sim.cli.main import main
 from baja_sim.vehicle_params import VehicleParams
 
 PARAMS = """parameters:
@@ -37,8 +37,9 @@ def _run(argv, capsys):
 def test_writes_a_fragment_that_loads_over_the_base(files, capsys):
     d, p, t = files
     out = d / "fit.yaml"
-    code, stdout, _ = _run(["--out", str(out), "--parameters", str(p), "--targets", str(t), "--quick", "--quiet",
-                            "--json"], capsys)
+    code, stdout, _ = _run(
+        ["--out", str(out), "--parameters", str(p), "--targets", str(t), "--quick", "--quiet", "--json"], capsys
+    )
     assert code == 0
     s = json.loads(stdout)
     assert s["fragment"] == str(out) and (d / "fit.ensemble.json").exists()
@@ -66,21 +67,39 @@ def test_refuses_to_overwrite(files, capsys):
     ens.write_text("{}")
     code, _, err = _run(["--out", str(out), "--parameters", str(p), "--targets", str(t), "--quick", "--quiet"], capsys)
     assert code == 2 and str(ens) in err and not out.exists() and ens.read_text() == "{}"
-    code, _, _ = _run(["--out", str(out), "--parameters", str(p), "--targets", str(t), "--quick", "--quiet", "--force"],
-                      capsys)
-    assert code == 0 and out.exists() and json.loads(ens.read_text())["parameters"][0]["key"] == "mass.unsprung_mass_front_kg"
+    code, _, _ = _run(
+        ["--out", str(out), "--parameters", str(p), "--targets", str(t), "--quick", "--quiet", "--force"], capsys
+    )
+    assert (
+        code == 0
+        and out.exists()
+        and json.loads(ens.read_text())["parameters"][0]["key"] == "mass.unsprung_mass_front_kg"
+    )
 
 
-@pytest.mark.parametrize("which, text, needle", [
-    ("p", "parameters:\n  - {key: mass.nope_kg, lo: 1.0, hi: 2.0, source: x}\n", "unknown parameter"),
-    ("p", "parameters: [\n", "is not valid YAML"),
-    ("t", ("targets:\n  - {name: a, experiment: static, metric: total_mass_kg, value: 1.0, "
-           "sigma: -1.0, unit: kg, source: x}\n"),
-     "sigma = -1.0"),
-    ("t", ("targets:\n  - {name: a, experiment: static, metric: no_such_metric, value: 1.0, "
-           "sigma: 1.0, unit: kg, source: x}\n"),
-     "no_such_metric"),
-])
+@pytest.mark.parametrize(
+    "which, text, needle",
+    [
+        ("p", "parameters:\n  - {key: mass.nope_kg, lo: 1.0, hi: 2.0, source: x}\n", "unknown parameter"),
+        ("p", "parameters: [\n", "is not valid YAML"),
+        (
+            "t",
+            (
+                "targets:\n  - {name: a, experiment: static, metric: total_mass_kg, value: 1.0, "
+                "sigma: -1.0, unit: kg, source: x}\n"
+            ),
+            "sigma = -1.0",
+        ),
+        (
+            "t",
+            (
+                "targets:\n  - {name: a, experiment: static, metric: no_such_metric, value: 1.0, "
+                "sigma: 1.0, unit: kg, source: x}\n"
+            ),
+            "no_such_metric",
+        ),
+    ],
+)
 def test_bad_files_give_one_line_errors(files, capsys, which, text, needle):
     d, p, t = files
     (p if which == "p" else t).write_text(text)
@@ -107,10 +126,26 @@ def test_atomic_write_mode_follows_the_umask(tmp_path):
 def test_polish_budget_option(files, capsys):
     d, p, t = files
     out = d / "fit.yaml"
-    code, _, err = _run(["--out", str(out), "--parameters", str(p), "--targets", str(t), "--quick", "--quiet",
-                         "--polish-nfev", "0"], capsys)
+    code, _, err = _run(
+        ["--out", str(out), "--parameters", str(p), "--targets", str(t), "--quick", "--quiet", "--polish-nfev", "0"],
+        capsys,
+    )
     assert code == 2 and "--polish-nfev: value 0" in err and err.count("\n") == 1 and not out.exists()
-    code, stdout, _ = _run(["--out", str(out), "--parameters", str(p), "--targets", str(t), "--quick", "--quiet",
-                            "--polish-nfev", "1", "--json"], capsys)
+    code, stdout, _ = _run(
+        [
+            "--out",
+            str(out),
+            "--parameters",
+            str(p),
+            "--targets",
+            str(t),
+            "--quick",
+            "--quiet",
+            "--polish-nfev",
+            "1",
+            "--json",
+        ],
+        capsys,
+    )
     assert code == 0
     assert json.loads(stdout)["optimiser"]["local"]["nfev"] == 1

@@ -12,21 +12,34 @@ from baja_sim.vehicle_params import VehicleParams
 
 
 def _table(rows):
-    return parse_parameters({"parameters": [{"key": k, "lo": lo, "hi": hi, "source": "test"} for k, lo, hi in rows]}, "t")
+    return parse_parameters(
+        {"parameters": [{"key": k, "lo": lo, "hi": hi, "source": "test"} for k, lo, hi in rows]}, "t"
+    )
 
 
 def test_recovers_a_known_parameter_set():
-    space = ParameterSpace(_table([("passive_damper.curve_scale", 0.8, 2.0),
-                                   ("installation.mr_lever_ratio_rear", 0.12, 0.30),
-                                   ("mass.unsprung_mass_front_kg", 8.0, 16.0)]), VehicleParams())
+    space = ParameterSpace(
+        _table(
+            [
+                ("passive_damper.curve_scale", 0.8, 2.0),
+                ("installation.mr_lever_ratio_rear", 0.12, 0.30),
+                ("mass.unsprung_mass_front_kg", 8.0, 16.0),
+            ]
+        ),
+        VehicleParams(),
+    )
     settings = ExperimentSettings(ride_duration_s=3.0, ride_skip_s=0.5)
     truth = np.array([0.6, 0.3, 0.7])
-    probe = [Target("wb", "ride", "weighted_rms_wb_lp20hz", 0.0, 0.02, "m/s^2", "synthetic"),
-             Target("fl", "ride", "wheel_rms_lp20hz[0]", 0.0, 0.3, "m/s^2", "synthetic"),
-             Target("droop", "static", "rear_mr_droop_m", 0.0, 0.0005, "m", "synthetic"),
-             Target("mass", "static", "total_mass_kg", 0.0, 1.0, "kg", "synthetic")]
+    probe = [
+        Target("wb", "ride", "weighted_rms_wb_lp20hz", 0.0, 0.02, "m/s^2", "synthetic"),
+        Target("fl", "ride", "wheel_rms_lp20hz[0]", 0.0, 0.3, "m/s^2", "synthetic"),
+        Target("droop", "static", "rear_mr_droop_m", 0.0, 0.0005, "m", "synthetic"),
+        Target("mass", "static", "total_mass_kg", 0.0, 1.0, "kg", "synthetic"),
+    ]
     model = Problem(space, probe, settings).evaluate(truth[None, :])[0].model
-    targets = [Target(t.name, t.experiment, t.metric, float(v), t.sigma, t.unit, t.source) for t, v in zip(probe, model)]
+    targets = [
+        Target(t.name, t.experiment, t.metric, float(v), t.sigma, t.unit, t.source) for t, v in zip(probe, model)
+    ]
     res = calibrate(space, targets, settings, FitOptions(popsize=4, maxiter=6, polish_nfev=10, ensemble_members=3))
     # stated tolerance: within 5 % of each plausible range, and the targets matched within their sigma
     assert np.all(np.abs(res.best.u - truth) < 0.05), (res.best.u, truth)
@@ -41,14 +54,15 @@ def test_recovers_a_known_parameter_set():
 def test_flat_direction_of_a_sum():
     """Total mass fixes m_front + m_rear only: the flat direction is (1, -1)/sqrt(2), each
     axis lies half in it, and the posterior sd follows the closed form."""
-    space = ParameterSpace(_table([("mass.unsprung_mass_front_kg", 8.0, 16.0),
-                                   ("mass.unsprung_mass_rear_kg", 8.0, 16.0)]), VehicleParams())
+    space = ParameterSpace(
+        _table([("mass.unsprung_mass_front_kg", 8.0, 16.0), ("mass.unsprung_mass_rear_kg", 8.0, 16.0)]), VehicleParams()
+    )
     targets = [Target("mass", "static", "total_mass_kg", 300.0, 1.0, "kg", "synthetic")]
     res = calibrate(space, targets, ExperimentSettings(), FitOptions(popsize=5, maxiter=5, polish_nfev=5))
     flat = res.flat_directions()
     assert len(flat) == 1
     comb = flat[0]["combination"]
-    assert abs(abs(comb["mass.unsprung_mass_front_kg"]) - 2 ** -0.5) < 1e-3
+    assert abs(abs(comb["mass.unsprung_mass_front_kg"]) - 2**-0.5) < 1e-3
     assert comb["mass.unsprung_mass_front_kg"] == pytest.approx(-comb["mass.unsprung_mass_rear_kg"], abs=1e-3)
     assert np.allclose(res.flat_share(), 0.5, atol=1e-6)
     # d(total)/du = 2 x 8 kg per unit coordinate, sigma 1 kg: J = [16, 16]
@@ -72,8 +86,9 @@ def test_lean_ride_summary_equals_ride_summary():
 
 def test_a_parameter_the_data_cannot_see_keeps_its_base_value():
     base = VehicleParams()
-    space = ParameterSpace(_table([("mass.unsprung_mass_front_kg", 8.0, 16.0),
-                                   ("steering.steering_arm_m", 0.045, 0.10)]), base)
+    space = ParameterSpace(
+        _table([("mass.unsprung_mass_front_kg", 8.0, 16.0), ("steering.steering_arm_m", 0.045, 0.10)]), base
+    )
     targets = [Target("mass", "static", "total_mass_kg", 303.0, 1.0, "kg", "synthetic")]
     res = calibrate(space, targets, ExperimentSettings(), FitOptions(popsize=5, maxiter=4, polish_nfev=5))
     rows = {r["key"]: r for r in res.parameter_table()}

@@ -5,11 +5,14 @@ import json
 
 import pytest
 
-from baja_sim.cli.main import main
 from baja_sim.calibrate import validation as V
+from baja_sim.cli.main import main
 
 SMALL_GRID = {
-    "ride_skyhook": [("ride", "skyhook", (0.0,), (0.0, 0.075, 0.2, 1.0)), ("ride", "skyhook", (1200.0, 4000.0), (0.0,))],
+    "ride_skyhook": [
+        ("ride", "skyhook", (0.0,), (0.0, 0.075, 0.2, 1.0)),
+        ("ride", "skyhook", (1200.0, 4000.0), (0.0,)),
+    ],
     "ride_groundhook": [("ride", "groundhook", (0.0, 400.0, 4000.0), (0.0, 1.0))],
     "slc_skyhook": [("single_lane_change", "skyhook", (0.0, 8000.0), (0.2, 0.5, 1.0))],
     "slc_groundhook": [("single_lane_change", "groundhook", (0.0, 8000.0), (0.2, 0.5, 1.0))],
@@ -29,12 +32,43 @@ def test_report_validation_quick(tmp_path, monkeypatch, capsys):
     (tmp_path / "p.yaml").write_text(PARAMS)
     (tmp_path / "t.yaml").write_text(TARGETS)
     frag = tmp_path / "fit.yaml"
-    assert main(["calibrate", "--out", str(frag), "--parameters", str(tmp_path / "p.yaml"), "--targets",
-                 str(tmp_path / "t.yaml"), "--quick", "--quiet"]) == 0
+    assert (
+        main(
+            [
+                "calibrate",
+                "--out",
+                str(frag),
+                "--parameters",
+                str(tmp_path / "p.yaml"),
+                "--targets",
+                str(tmp_path / "t.yaml"),
+                "--quick",
+                "--quiet",
+            ]
+        )
+        == 0
+    )
     capsys.readouterr()
     out = tmp_path / "rep"
-    assert main(["report", "seed", "--out", str(out), "--vehicle", str(frag), "--studies", "quick",
-                 "--validation-duration", "1.5", "--quiet", "--json"]) == 0
+    assert (
+        main(
+            [
+                "report",
+                "seed",
+                "--out",
+                str(out),
+                "--vehicle",
+                str(frag),
+                "--studies",
+                "quick",
+                "--validation-duration",
+                "1.5",
+                "--quiet",
+                "--json",
+            ]
+        )
+        == 0
+    )
     s = json.loads(capsys.readouterr().out)
     md = (out / "report.md").read_text()
     assert "| Table 5-1 figure | seed (ADAMS) | before | after | ensemble range |" in md
@@ -54,21 +88,61 @@ def test_report_validation_quick(tmp_path, monkeypatch, capsys):
 
 
 def test_report_refuses_a_missing_vehicle(tmp_path, capsys):
-    assert main(["report", "seed", "--out", str(tmp_path / "r"), "--vehicle", str(tmp_path / "nope.yaml"),
-                 "--studies", "quick"]) == 2
+    assert (
+        main(
+            [
+                "report",
+                "seed",
+                "--out",
+                str(tmp_path / "r"),
+                "--vehicle",
+                str(tmp_path / "nope.yaml"),
+                "--studies",
+                "quick",
+            ]
+        )
+        == 2
+    )
     err = capsys.readouterr().err
     assert "nope.yaml does not exist" in err and err.count("\n") == 1
 
 
-@pytest.mark.parametrize("text, needle", [("{", "not JSON"), ('{"parameters": []}', "no 'best' entry"),
-                                          (('{"parameters": [{"key": "steering.steering_arm_m", "lo": 0.045, "hi": 0.1, '
-                                           '"source": "x"}], "best": {}, "members": [], "summary": {}}'), "malformed")])
+@pytest.mark.parametrize(
+    "text, needle",
+    [
+        ("{", "not JSON"),
+        ('{"parameters": []}', "no 'best' entry"),
+        (
+            (
+                '{"parameters": [{"key": "steering.steering_arm_m", "lo": 0.045, "hi": 0.1, '
+                '"source": "x"}], "best": {}, "members": [], "summary": {}}'
+            ),
+            "malformed",
+        ),
+    ],
+)
 def test_report_bad_ensemble_file_gives_one_line_error(tmp_path, capsys, text, needle):
     frag = tmp_path / "fit.yaml"
     frag.write_text("/vehicle_simulator:\n  ros__parameters:\n    steering:\n      steering_arm_m: 0.06\n")
     ens = tmp_path / "e.json"
     ens.write_text(text)
-    assert main(["report", "seed", "--out", str(tmp_path / "r"), "--vehicle", str(frag), "--ensemble", str(ens),
-                 "--studies", "quick", "--quiet"]) == 2
+    assert (
+        main(
+            [
+                "report",
+                "seed",
+                "--out",
+                str(tmp_path / "r"),
+                "--vehicle",
+                str(frag),
+                "--ensemble",
+                str(ens),
+                "--studies",
+                "quick",
+                "--quiet",
+            ]
+        )
+        == 2
+    )
     err = capsys.readouterr().err
     assert needle in err and str(ens) in err and err.count("\n") == 1

@@ -14,8 +14,23 @@ def _run(capsys, argv):
 
 def test_ride_skyhook_json_has_the_control_fields_and_beats_the_baseline(capsys):
     base = _run(capsys, ["ride", "--duration", "4", "--json"])
-    sky = _run(capsys, ["ride", "--duration", "4", "--c-fac", "0", "--control", "skyhook", "--gain", "1200",
-                        "--estimator", "truth", "--json"])
+    sky = _run(
+        capsys,
+        [
+            "ride",
+            "--duration",
+            "4",
+            "--c-fac",
+            "0",
+            "--control",
+            "skyhook",
+            "--gain",
+            "1200",
+            "--estimator",
+            "truth",
+            "--json",
+        ],
+    )
     assert len(sky["mean_current_a"]) == 4 and len(sky["saturation_pct"]) == 4
     assert sky["mode_switches"] == 0 and sky["control"] == "skyhook" and sky["gain_nspm"] == 1200.0
     assert sky["weighted_rms_wb"] < base["weighted_rms_wb"]
@@ -23,7 +38,9 @@ def test_ride_skyhook_json_has_the_control_fields_and_beats_the_baseline(capsys)
 
 
 def test_ride_model_damper_reports_currents(capsys):
-    out = _run(capsys, ["ride", "--duration", "3", "--c-fac", "0", "--control", "skyhook", "--damper", "model", "--json"])
+    out = _run(
+        capsys, ["ride", "--duration", "3", "--c-fac", "0", "--control", "skyhook", "--damper", "model", "--json"]
+    )
     assert out["damper"] == "model" and all(i > 0.0 for i in out["mean_current_a"])
 
 
@@ -34,7 +51,9 @@ def test_handling_decision_switches_mode(capsys):
 
 def test_quarter_car_control(capsys):
     base = _run(capsys, ["quarter-car", "--duration", "20", "--cs", "300", "--json"])
-    sky = _run(capsys, ["quarter-car", "--duration", "20", "--cs", "300", "--control", "skyhook", "--gain", "3000", "--json"])
+    sky = _run(
+        capsys, ["quarter-car", "--duration", "20", "--cs", "300", "--control", "skyhook", "--gain", "3000", "--json"]
+    )
     assert sky["control"] == "skyhook"
     assert sky["body_accel_rms"] < base["body_accel_rms"]
 

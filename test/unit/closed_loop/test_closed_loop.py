@@ -96,7 +96,8 @@ def test_estimator_error_on_the_belgian_block_within_stated_bounds(skyhook_ideal
     assert np.all(rel(log.est_damper_velocity_mps, log.true_damper_velocity_mps) < 0.60)
     # the skyhook condition's sign agrees with the truth most of the time
     agree = np.sign(log.est_body_velocity_mps * log.est_damper_velocity_mps) == np.sign(
-        log.true_body_velocity_mps * log.true_damper_velocity_mps)
+        log.true_body_velocity_mps * log.true_damper_velocity_mps
+    )
     assert np.mean(agree[k:]) > 0.75
 
 
@@ -108,16 +109,22 @@ def test_decision_mode_stays_in_ride_on_straight_paving(scenario):
 def test_decision_mode_enters_handling_in_the_lane_change():
     from baja_sim.maneuvers import single_lane_change
 
-    res = run_closed_loop(single_lane_change(duration_s=5.0, output_rate_hz=100.0), _vp(0.075),
-                          _settings("decision", 0.0, damper_mode="ideal", estimator="sensors"))
+    res = run_closed_loop(
+        single_lane_change(duration_s=5.0, output_rate_hz=100.0),
+        _vp(0.075),
+        _settings("decision", 0.0, damper_mode="ideal", estimator="sensors"),
+    )
     assert res.mode_switches >= 1 and res.log.handling.any()
     t_first = res.log.time_s[np.argmax(res.log.handling)]
     assert 1.0 < t_first < 2.5  # the rack sine starts at 1 s
 
 
 def test_command_acts_one_control_period_later_and_is_held():
-    res = run_closed_loop(ride(duration_s=1.0, output_rate_hz=FS), _vp(0.0),
-                          _settings("skyhook", 1200.0, damper_mode="ideal", estimator="truth"))
+    res = run_closed_loop(
+        ride(duration_s=1.0, output_rate_hz=FS),
+        _vp(0.0),
+        _settings("skyhook", 1200.0, damper_mode="ideal", estimator="truth"),
+    )
     lo, hi = _vp(0.0).mr_damper.force_limits_n
     demand = np.clip(res.log.mr_force_demand_n, lo, hi)
     t = res.trace.time_s

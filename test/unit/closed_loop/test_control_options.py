@@ -6,12 +6,12 @@ import argparse
 import numpy as np
 import pytest
 
+from baja_control.control.params import LawParams
+from baja_control.errors import ConfigError
 from baja_sim.api import closed_loop_controller, control_summary, law_params
 from baja_sim.cli.control_options import add_control_arguments, choice_from_args, settings_from_args
-from baja_sim.vehicle_params import VehicleParams
-from baja_control.errors import ConfigError
 from baja_sim.closed_loop.quarter_car import QuarterCarController
-from baja_control.control.params import LawParams
+from baja_sim.vehicle_params import VehicleParams
 
 
 def _parse(argv, quarter_car=False):
@@ -45,8 +45,9 @@ def test_bad_bias_is_a_config_error():
 
 
 def test_controller_and_summary_fields():
-    ctl, plant = closed_loop_controller(settings_from_args(_parse(["--control", "skyhook", "--damper", "model"])),
-                                        VehicleParams())
+    ctl, plant = closed_loop_controller(
+        settings_from_args(_parse(["--control", "skyhook", "--damper", "model"])), VehicleParams()
+    )
     assert plant == "bouc_wen" and ctl.period_s > 0
     s = control_summary(ctl)
     assert len(s["mean_current_a"]) == 4 and len(s["saturation_pct"]) == 4 and s["mode_switches"] == 0
@@ -66,20 +67,34 @@ def test_quarter_car_skyhook_lowers_body_acceleration():
     from baja_sim.quarter_car import QuarterCarParams, simulate_quarter_car
     from baja_sim.road import road_from_spec
 
-    p = QuarterCarParams(sprung_mass_kg=250.0, unsprung_mass_kg=35.0, spring_stiffness_npm=16000.0,
-                         tyre_stiffness_npm=160000.0, damping_nspm=300.0)
+    p = QuarterCarParams(
+        sprung_mass_kg=250.0,
+        unsprung_mass_kg=35.0,
+        spring_stiffness_npm=16000.0,
+        tyre_stiffness_npm=160000.0,
+        damping_nspm=300.0,
+    )
     road = road_from_spec("iso8608:C", 20.0 * 12.0 + 10.0, seed=1)
     base = simulate_quarter_car(p, road.z_left_m, road.ds_m, 20.0, 12.0)
-    sky = simulate_quarter_car(p, road.z_left_m, road.ds_m, 20.0, 12.0,
-                               QuarterCarController(LawParams(law="skyhook", gain_nspm=3000.0), 300.0, period_s=0.002))
+    sky = simulate_quarter_car(
+        p,
+        road.z_left_m,
+        road.ds_m,
+        20.0,
+        12.0,
+        QuarterCarController(LawParams(law="skyhook", gain_nspm=3000.0), 300.0, period_s=0.002),
+    )
+
     def rms(r):
         return float(np.sqrt(np.mean(r.body_accel_mps2[1000:] ** 2)))
+
     assert rms(sky) < rms(base)
 
 
 def test_control_config_file_is_read(tmp_path):
-    import yaml
     from pathlib import Path
+
+    import yaml
 
     doc = yaml.safe_load((Path(__file__).resolve().parents[3] / "config" / "control.yaml").read_text())
     doc["/**/damper_controller"]["ros__parameters"]["watchdog"]["fail_safe_mode"] = "handling"

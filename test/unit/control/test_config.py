@@ -14,9 +14,14 @@ from baja_sim.sensors.params import SensorParams
 CONFIG = Path(__file__).resolve().parents[3] / "config" / "control.yaml"
 
 
-@pytest.mark.parametrize("cls,node", [(SystemControllerParams, "system_controller"),
-                                      (DamperControllerParams, "damper_controller"),
-                                      (SensorParams, "sensor_emulator")])
+@pytest.mark.parametrize(
+    "cls,node",
+    [
+        (SystemControllerParams, "system_controller"),
+        (DamperControllerParams, "damper_controller"),
+        (SensorParams, "sensor_emulator"),
+    ],
+)
 def test_sections_load_and_match_defaults(cls, node):
     assert load_params(CONFIG, cls, node) == cls()
 

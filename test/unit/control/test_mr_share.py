@@ -5,8 +5,17 @@ import pytest
 from baja_control.control.mr_share import mr_share_axial
 
 
-@pytest.mark.parametrize("demand,passive,share", [(500.0, 200.0, 300.0), (500.0, 700.0, 0.0), (-500.0, -200.0, -300.0),
-                                                  (-500.0, -700.0, 0.0), (0.0, 100.0, 0.0), (300.0, -100.0, 400.0)])
+@pytest.mark.parametrize(
+    "demand,passive,share",
+    [
+        (500.0, 200.0, 300.0),
+        (500.0, 700.0, 0.0),
+        (-500.0, -200.0, -300.0),
+        (-500.0, -700.0, 0.0),
+        (0.0, 100.0, 0.0),
+        (300.0, -100.0, 400.0),
+    ],
+)
 def test_share_is_demand_minus_passive_floored_in_demand_direction(demand, passive, share):
     assert mr_share_axial(demand, passive, 1.0, 0.0, False) == pytest.approx(share)
 

@@ -18,8 +18,11 @@ def _est(zs, zu, xmr, t=0.0, ay=0.0):
 
 def test_skyhook_share_with_linear_passive_damper():
     c_pass = 500.0  # N s/m vertical
-    ctl = SystemController(SystemControllerParams(law=LawParams(law="skyhook", gain_nspm=1200.0)), K,
-                           passive_vertical_force=lambda zsu: c_pass * zsu)
+    ctl = SystemController(
+        SystemControllerParams(law=LawParams(law="skyhook", gain_nspm=1200.0)),
+        K,
+        passive_vertical_force=lambda zsu: c_pass * zsu,
+    )
     zs = np.array([0.5, 0.5, -0.5, 0.2])
     zu = np.array([0.0, 1.0, 0.0, 0.0])
     cmd = ctl.step(_est(zs, zu, K * (zs - zu)))
@@ -48,8 +51,10 @@ def test_eq60_option_uses_damper_velocity():
 
 
 def test_decision_law_switches_gain_with_lateral_acceleration():
-    p = SystemControllerParams(law=LawParams(law="decision"),
-                               decision=DecisionParams(ride_gain_nspm=0.0, handling_gain_nspm=4000.0, indicator_cutoff_hz=50.0))
+    p = SystemControllerParams(
+        law=LawParams(law="decision"),
+        decision=DecisionParams(ride_gain_nspm=0.0, handling_gain_nspm=4000.0, indicator_cutoff_hz=50.0),
+    )
     ctl = SystemController(p, K)
     zs = np.full(4, 0.2)
     ride = ctl.step(_est(zs, np.zeros(4), K * zs, t=0.0, ay=0.0))
@@ -78,10 +83,17 @@ def test_estimator_and_controller_on_sensor_frames():
     sens = SensorModel(SensorParams().ideal(), geo)
     t = np.arange(300) * 0.01
     for tk in t:  # body heaving at 1.5 Hz, wheels following: zsu = 0, no demand expected
-        zdd = -(2 * np.pi * 1.5) ** 2 * 0.02 * np.sin(2 * np.pi * 1.5 * tk)
-        s = dict(time_s=np.array(tk), accel_body_mps2=np.array([0, 0, zdd]), angular_velocity_body_radps=np.zeros(3),
-                 angular_accel_body_radps2=np.zeros(3), euler_rad=np.zeros(3), wheel_vertical_accel_mps2=np.full(4, zdd),
-                 damper_stroke_m=np.zeros(4), steering_rack_m=np.array(0.0))
+        zdd = -((2 * np.pi * 1.5) ** 2) * 0.02 * np.sin(2 * np.pi * 1.5 * tk)
+        s = dict(
+            time_s=np.array(tk),
+            accel_body_mps2=np.array([0, 0, zdd]),
+            angular_velocity_body_radps=np.zeros(3),
+            angular_accel_body_radps2=np.zeros(3),
+            euler_rad=np.zeros(3),
+            wheel_vertical_accel_mps2=np.full(4, zdd),
+            damper_stroke_m=np.zeros(4),
+            steering_rack_m=np.array(0.0),
+        )
         est = estimator.step(sens.step(s))
         cmd = controller.step(est)
     v_true = 2 * np.pi * 1.5 * 0.02 * np.cos(2 * np.pi * 1.5 * t[-1])

@@ -1,5 +1,6 @@
 import numpy as np
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from baja_control.damper import kernels as K
 from baja_control.damper.models import BoucWenModel
@@ -7,8 +8,13 @@ from baja_control.damper.presets import bouc_wen_model, bouc_wen_seed_rows, seed
 
 
 @settings(max_examples=25, deadline=None)
-@given(A=st.floats(100.0, 30000.0), beta=st.floats(10.0, 5000.0), gamma_ratio=st.floats(0.2, 5.0),
-       n=st.floats(1.0, 20.0), seed=st.integers(0, 1000))
+@given(
+    A=st.floats(100.0, 30000.0),
+    beta=st.floats(10.0, 5000.0),
+    gamma_ratio=st.floats(0.2, 5.0),
+    n=st.floats(1.0, 20.0),
+    seed=st.integers(0, 1000),
+)
 def test_z_never_exceeds_the_analytic_bound(A, beta, gamma_ratio, n, seed):
     """|z| <= (A/(beta+gamma))^(1/n) from z0 = 0 for A > 0, beta + gamma > 0, gamma > 0.
     (At gamma = 0 the unloading branch is marginal: any round-off above the bound diverges.)"""
@@ -64,6 +70,14 @@ def test_invalid_parameters_rejected():
     with pytest.raises(ConfigError, match="beta \\+ gamma"):
         BoucWenModel(beta_per_m=(-5.0,), gamma_per_m=(1.0,))
     with pytest.raises(ConfigError, match="increase"):
-        BoucWenModel(levels_a=(1.0, 0.5), c_ns_per_m=(1.0, 1.0), k_n_per_m=(1.0, 1.0), alpha_n=(1.0, 1.0),
-                     a_per_m=(1.0, 1.0), beta_per_m=(1.0, 1.0), gamma_per_m=(1.0, 1.0), n=(1.0, 1.0),
-                     f0_n=(1.0, 1.0))
+        BoucWenModel(
+            levels_a=(1.0, 0.5),
+            c_ns_per_m=(1.0, 1.0),
+            k_n_per_m=(1.0, 1.0),
+            alpha_n=(1.0, 1.0),
+            a_per_m=(1.0, 1.0),
+            beta_per_m=(1.0, 1.0),
+            gamma_per_m=(1.0, 1.0),
+            n=(1.0, 1.0),
+            f0_n=(1.0, 1.0),
+        )

@@ -6,10 +6,8 @@ import numpy as np
 import pytest
 from scipy.optimize import lsq_linear
 
-from baja_control.damper import excitation
+from baja_control.damper import excitation, solvers
 from baja_control.damper import fitting as F
-from baja_control.damper import presets as P
-from baja_control.damper import solvers
 from baja_control.damper.models import KwokModel, ModifiedBinghamModel, TanhModel, bls_regressor
 from baja_control.damper.reference_damper import ReferenceDamper, ReferenceDamperParams
 
@@ -138,8 +136,10 @@ def test_tanh_reaches_the_noise_floor(rand10, rng):
     t, x, _v = rand10
     true = TanhModel(delta1_n_per_a=250.0, delta2_n=80.0, delta3_s_per_m=60.0, delta4_s_per_m=5.0, delta5=-0.3)
     vg = np.gradient(x, t)
-    six = [_series(t, x, true.force(vg, np.full(t.size, i)) + rng.normal(0, NOISE_N, t.size), i)
-           for i in (0.0, 0.5, 1.0, 1.75)]
+    six = [
+        _series(t, x, true.force(vg, np.full(t.size, i)) + rng.normal(0, NOISE_N, t.size), i)
+        for i in (0.0, 0.5, 1.0, 1.75)
+    ]
     res = F.fit_tanh(six)
     assert res.nrms_pct <= _nrms_of(true, six) * (1 + 1e-6)
     assert res.model.delta3_s_per_m == pytest.approx(60.0, rel=0.02)

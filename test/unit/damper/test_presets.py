@@ -12,6 +12,7 @@ def hand_poly(coeffs, v):
         total += a * v**i
     return total
 
+
 V_PEAK = 2 * np.pi * 2.0 * 0.030  # 30 mm amplitude, 2 Hz
 
 
@@ -51,7 +52,7 @@ def test_table_3_13_missing_value_is_not_invented():
 def _sin_peak(model_force):
     t = np.arange(0, 2.0, 0.0005)
     x, v = 0.03 * np.sin(4 * np.pi * t), 0.03 * 4 * np.pi * np.cos(4 * np.pi * t)
-    return np.max(np.abs(model_force(t, x, v)[len(t) // 2:]))
+    return np.max(np.abs(model_force(t, x, v)[len(t) // 2 :]))
 
 
 @pytest.mark.parametrize("current", [0.5, 1.75])

@@ -7,8 +7,13 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from baja_control.damper_controller import (CoilBudget, DamperController, DamperControllerParams, DamperDemand,
-                                            WatchdogParams)
+from baja_control.damper_controller import (
+    CoilBudget,
+    DamperController,
+    DamperControllerParams,
+    DamperDemand,
+    WatchdogParams,
+)
 from baja_control.errors import ConfigError, DataError
 from baja_control.vehicle import MrDamperLimits
 
@@ -16,8 +21,13 @@ DT = 0.01
 
 
 def _demand(t, f, v=0.5, a=0.0, stamp=None):
-    return DamperDemand(time_s=t, stamp_s=t if stamp is None else stamp, force_n=np.broadcast_to(f, (4,)).astype(float),
-                        velocity_mps=np.full(4, v), selector=np.full(4, a))
+    return DamperDemand(
+        time_s=t,
+        stamp_s=t if stamp is None else stamp,
+        force_n=np.broadcast_to(f, (4,)).astype(float),
+        velocity_mps=np.full(4, v),
+        selector=np.full(4, a),
+    )
 
 
 def test_zero_demand_gives_zero_current(linear_damper):
@@ -62,7 +72,7 @@ def test_i2t_budget_allows_2a_briefly_then_holds_rms_at_1a(linear_damper):
     # the reported limit is what was allowed: I_max while the burst lasts, then the budget's,
     # which the commanded current (asking for more) then equals
     assert np.all(allowed[: int(burst / DT) - 1] == pytest.approx(2.0))
-    np.testing.assert_allclose(allowed[int(burst / DT) + 1:], cur[int(burst / DT) + 1:], rtol=1e-12)
+    np.testing.assert_allclose(allowed[int(burst / DT) + 1 :], cur[int(burst / DT) + 1 :], rtol=1e-12)
     # 2 A allowed at first, for tau ln(4/3) (budget of the exponential mean square)
     assert cur[0] == pytest.approx(2.0)
     assert burst == pytest.approx(5.0 * math.log(4.0 / 3.0), abs=0.05)
@@ -74,15 +84,17 @@ def test_i2t_budget_allows_2a_briefly_then_holds_rms_at_1a(linear_damper):
         m += alpha * (i * i - m)
         assert m <= 1.0 + 1e-9
     # and the plain RMS over the last 30 s (steady state) is <= 1 A, and close to it
-    tail = cur[-int(30 / DT):]
-    assert math.sqrt(np.mean(tail ** 2)) <= 1.0 + 1e-9
-    assert math.sqrt(np.mean(tail ** 2)) > 0.99
+    tail = cur[-int(30 / DT) :]
+    assert math.sqrt(np.mean(tail**2)) <= 1.0 + 1e-9
+    assert math.sqrt(np.mean(tail**2)) > 0.99
     # the coil is at its maximum operating temperature then
     assert cmd.coil_temperature_c[0] == pytest.approx(71.0, abs=0.5)
 
 
 def test_hot_coil_supply_limits_reachable_current(linear_damper):
-    ctl = DamperController(DamperControllerParams(), linear_damper, rating=MrDamperLimits(thermal_time_constant_s=1000.0))
+    ctl = DamperController(
+        DamperControllerParams(), linear_damper, rating=MrDamperLimits(thermal_time_constant_s=1000.0)
+    )
     ctl.budget.reset(mean_square_a2=0.999)  # almost hot: 12 V / ~7 ohm
     # tau = 1000 s: the thermal budget still allows sqrt(m + (1 - m)/alpha) ~ 10 A, so only the supply binds
     assert np.all(ctl.budget.thermal_limit_a() > 5.0)
@@ -145,8 +157,11 @@ def test_bad_shapes_and_params_rejected(linear_damper):
     with pytest.raises(ConfigError):
         MrDamperLimits(continuous_current_a=3.0)
     with pytest.raises(ConfigError):
-        DamperController(DamperControllerParams(watchdog=WatchdogParams(handling_current_a=1.9)), linear_damper,
-                         rating=MrDamperLimits(max_current_a=1.5))
+        DamperController(
+            DamperControllerParams(watchdog=WatchdogParams(handling_current_a=1.9)),
+            linear_damper,
+            rating=MrDamperLimits(max_current_a=1.5),
+        )
 
 
 @settings(max_examples=200, deadline=None)
@@ -158,10 +173,13 @@ def test_coil_budget_limits_follow_the_thermal_model(m, tau):
     budget = CoilBudget(rating, DT)
     budget.reset(mean_square_a2=m)
     alpha = 1.0 - math.exp(-DT / tau)
-    heat = m / rating.continuous_current_a ** 2
-    r = rating.coil_resistance_cold_ohm + (rating.coil_resistance_hot_ohm - rating.coil_resistance_cold_ohm) * min(heat, 1.0)
+    heat = m / rating.continuous_current_a**2
+    r = rating.coil_resistance_cold_ohm + (rating.coil_resistance_hot_ohm - rating.coil_resistance_cold_ohm) * min(
+        heat, 1.0
+    )
     np.testing.assert_allclose(budget.supply_limit_a(), rating.supply_voltage_v / r, rtol=1e-12)
-    np.testing.assert_allclose(budget.thermal_limit_a(),
-                               math.sqrt(max(m + (rating.continuous_current_a ** 2 - m) / alpha, 0.0)), rtol=1e-12)
+    np.testing.assert_allclose(
+        budget.thermal_limit_a(), math.sqrt(max(m + (rating.continuous_current_a**2 - m) / alpha, 0.0)), rtol=1e-12
+    )
     t = rating.ambient_temperature_c + (rating.hot_temperature_c - rating.ambient_temperature_c) * heat
     np.testing.assert_allclose(budget.temperature_c, t, rtol=1e-12)

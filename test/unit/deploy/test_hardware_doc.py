@@ -24,11 +24,15 @@ def test_every_dbc_has_its_table_and_it_matches() -> None:
     held = blocks(doc_text())
     for dbc in sorted((REPO / "config" / "can").glob("*.dbc")):
         rel = str(dbc.relative_to(REPO))
-        assert rel in held, f"docs/hardware.md has no table for {rel}: add <!-- dbc-table {rel} --> " \
-                            "<!-- /dbc-table --> and run `baja-deploy can-table --update docs/hardware.md`"
+        assert rel in held, (
+            f"docs/hardware.md has no table for {rel}: add <!-- dbc-table {rel} --> "
+            "<!-- /dbc-table --> and run `baja-deploy can-table --update docs/hardware.md`"
+        )
     for rel, body in held.items():
-        assert body == expected_body(rel, REPO), (f"docs/hardware.md: the table of {rel} differs from the DBC; "
-                                                  "run `baja-deploy can-table --update docs/hardware.md`")
+        assert body == expected_body(rel, REPO), (
+            f"docs/hardware.md: the table of {rel} differs from the DBC; "
+            "run `baja-deploy can-table --update docs/hardware.md`"
+        )
 
 
 def test_the_table_is_the_dbcs() -> None:
@@ -74,15 +78,19 @@ def diagnostic_value_keys() -> set[str]:
                 for n in ast.walk(fn):
                     if isinstance(n, ast.Dict):
                         keys |= {k.value for k in n.keys if isinstance(k, ast.Constant)}
-                    if isinstance(n, ast.Subscript) and isinstance(n.ctx, ast.Store) \
-                            and isinstance(n.slice, ast.Constant):
+                    if (
+                        isinstance(n, ast.Subscript)
+                        and isinstance(n.ctx, ast.Store)
+                        and isinstance(n.slice, ast.Constant)
+                    ):
                         keys.add(n.slice.value)
     # the driver and the sensor bridge add their counters (vars(counters))
     for core, name in ((DRIVER_CORE, "DriverCounters"), (DAQ_CORE, "DaqCounters")):
         for cls in ast.walk(_tree(core)):
             if isinstance(cls, ast.ClassDef) and cls.name == name:
-                keys |= {s.target.id for s in cls.body
-                         if isinstance(s, ast.AnnAssign) and isinstance(s.target, ast.Name)}
+                keys |= {
+                    s.target.id for s in cls.body if isinstance(s, ast.AnnAssign) and isinstance(s.target, ast.Name)
+                }
     return keys
 
 
@@ -102,8 +110,11 @@ def test_every_status_name_and_value_is_explained() -> None:
 def test_every_controller_message_and_driver_state_and_fault_is_explained() -> None:
     text = doc_text()
     tree = _tree(NODES / "damper_controller.py")
-    (names,) = [n.value for n in ast.walk(tree) if isinstance(n, ast.Assign)
-                and any(getattr(t, "id", "") == "STATE_NAMES" for t in n.targets)]
+    (names,) = [
+        n.value
+        for n in ast.walk(tree)
+        if isinstance(n, ast.Assign) and any(getattr(t, "id", "") == "STATE_NAMES" for t in n.targets)
+    ]
     assert isinstance(names, ast.Dict)
     for message in _strings(names):
         assert f"`{message}`" in text, message
@@ -125,11 +136,17 @@ def test_every_controller_message_and_driver_state_and_fault_is_explained() -> N
 
 def test_the_guide_has_the_bring_up_sections_and_links() -> None:
     text = doc_text()
-    for heading in ("## 1. Install", "## 2. Wiring", "## 3. The order of checks", "## 4. What each diagnostic",
-                    "## 6. Real time"):
+    for heading in (
+        "## 1. Install",
+        "## 2. Wiring",
+        "## 3. The order of checks",
+        "## 4. What each diagnostic",
+        "## 6. Real time",
+    ):
         assert heading in text
-    order = [text.index(s) for s in ("**Board heartbeat.**", "**Sensor rates.**", "**0 A dry run.**",
-                                     "**Low-gain run.**")]
+    order = [
+        text.index(s) for s in ("**Board heartbeat.**", "**Sensor rates.**", "**0 A dry run.**", "**Low-gain run.**")
+    ]
     assert order == sorted(order)
     assert "(hil.md)" in text and "config/can/daq_logger.dbc" in text
     assert "p99 1.5-1.6 ms" in text  # the measured budget stays

@@ -19,15 +19,22 @@ import pytest
 
 REPO = Path(__file__).resolve().parents[3]
 #: The stack's path: estimator, inverse (seed polynomial), damper controller kernels.
-TOP_LEVEL = {"baja_control.estimation.kernel.estimator_step",
-             "baja_control.damper.models.polynomial.poly_command_kernel",
-             "baja_control.damper_controller.kernel.limit_currents"}
+TOP_LEVEL = {
+    "baja_control.estimation.kernel.estimator_step",
+    "baja_control.damper.models.polynomial.poly_command_kernel",
+    "baja_control.damper_controller.kernel.limit_currents",
+}
 
 
 def prewarm(cache: Path) -> dict[str, dict[str, int]]:
     env = dict(os.environ, NUMBA_CACHE_DIR="", PYTHONPATH=str(REPO), NUMBA_NUM_THREADS="1")
-    out = subprocess.run([sys.executable, "-m", "baja_control.deploy", "prewarm", "--cache-dir", str(cache),
-                          "--json"], env=env, capture_output=True, text=True, timeout=600)
+    out = subprocess.run(
+        [sys.executable, "-m", "baja_control.deploy", "prewarm", "--cache-dir", str(cache), "--json"],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert out.returncode == 0, out.stderr[-3000:]
     return {k["name"]: k for k in json.loads(out.stdout)["kernels"]}
 
@@ -60,7 +67,12 @@ def test_an_unwritable_cache_is_refused(tmp_path: Path) -> None:
         target.mkdir()
         target.chmod(0o500)
     env = dict(os.environ, PYTHONPATH=str(REPO))
-    out = subprocess.run([sys.executable, "-m", "baja_control.deploy", "prewarm", "--cache-dir", str(target)],
-                         env=env, capture_output=True, text=True, timeout=120)
+    out = subprocess.run(
+        [sys.executable, "-m", "baja_control.deploy", "prewarm", "--cache-dir", str(target)],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert out.returncode == 2 and out.stderr.startswith("error: "), out.stderr
     assert str(target) in out.stderr and len(out.stderr.strip().splitlines()) == 1

@@ -56,8 +56,14 @@ def prefix(tmp_path: Path) -> Path:
 @pytest.fixture
 def settings(tmp_path: Path) -> Path:
     doc = yaml.safe_load((REPO / "config" / "systemd" / "deploy.yaml").read_text())
-    doc.update(ros_domain_id=17, rt_priority=47, cpu_affinity=[0, 2], control_cpus=[3], state_dir="/srv/baja",
-               discovery_range="SUBNET")
+    doc.update(
+        ros_domain_id=17,
+        rt_priority=47,
+        cpu_affinity=[0, 2],
+        control_cpus=[3],
+        state_dir="/srv/baja",
+        discovery_range="SUBNET",
+    )
     path = tmp_path / "deploy.yaml"
     path.write_text(yaml.safe_dump(doc))
     return path
@@ -132,21 +138,26 @@ def test_systemd_analyze_verify_accepts_the_units(tmp_path: Path, prefix: Path) 
     for name, text in units.items():
         (tmp_path / name).write_text(owned.marked(text))
     names = [f"./{n}" for n in units]
-    ok = subprocess.run(["systemd-analyze", "verify", *names], cwd=tmp_path, capture_output=True, text=True,
-                        timeout=60)
+    ok = subprocess.run(["systemd-analyze", "verify", *names], cwd=tmp_path, capture_output=True, text=True, timeout=60)
     # bash and install exist here; the prefix's baja-deploy is not executed by verify
     assert ok.returncode == 0 and "baja" not in ok.stderr, ok.stderr
     # control: a misspelt directive is reported
     (tmp_path / "broken.service").write_text(units["baja-rotate.service"].replace("Type=", "Tpye="))
-    bad = subprocess.run(["systemd-analyze", "verify", "./broken.service"], cwd=tmp_path, capture_output=True,
-                         text=True, timeout=60)
+    bad = subprocess.run(
+        ["systemd-analyze", "verify", "./broken.service"], cwd=tmp_path, capture_output=True, text=True, timeout=60
+    )
     assert "Tpye" in bad.stderr
 
 
 def test_bad_settings_name_the_key(tmp_path: Path) -> None:
-    for text, key in (("rt_priority: 99\n", "rt_priority"), ("state_dir: var/lib\n", "state_dir"),
-                      ("discovery_range: WAN\n", "discovery_range"), ("can_interface: 'can 0'\n", "can_interface"),
-                      ("ros_domain_id: 300\n", "ros_domain_id"), ("bag_budget: 3\n", "bag_budget")):
+    for text, key in (
+        ("rt_priority: 99\n", "rt_priority"),
+        ("state_dir: var/lib\n", "state_dir"),
+        ("discovery_range: WAN\n", "discovery_range"),
+        ("can_interface: 'can 0'\n", "can_interface"),
+        ("ros_domain_id: 300\n", "ros_domain_id"),
+        ("bag_budget: 3\n", "bag_budget"),
+    ):
         path = tmp_path / "d.yaml"
         path.write_text(text)
         with pytest.raises(ConfigError, match=key):
@@ -155,12 +166,23 @@ def test_bad_settings_name_the_key(tmp_path: Path) -> None:
 
 
 def install_args(settings: Path, prefix: Path, units: Path, *extra: str) -> list[str]:
-    return ["systemd", "--config", str(settings), "--prefix", str(prefix), "--user", "pilot", "--unit-dir",
-            str(units), *extra]
+    return [
+        "systemd",
+        "--config",
+        str(settings),
+        "--prefix",
+        str(prefix),
+        "--user",
+        "pilot",
+        "--unit-dir",
+        str(units),
+        *extra,
+    ]
 
 
-def test_install_writes_only_its_own_units(settings: Path, prefix: Path, tmp_path: Path,
-                                           capsys: pytest.CaptureFixture[str]) -> None:
+def test_install_writes_only_its_own_units(
+    settings: Path, prefix: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     units = tmp_path / "units"
     assert main(install_args(settings, prefix, units, "--dry-run")) == 0
     assert not units.exists()  # dry run: nothing written
@@ -186,7 +208,8 @@ def test_install_writes_only_its_own_units(settings: Path, prefix: Path, tmp_pat
     assert not list(units.glob(".*.tmp"))
 
 
-def test_install_refuses_a_prefix_without_setup_bash(settings: Path, tmp_path: Path,
-                                                     capsys: pytest.CaptureFixture[str]) -> None:
+def test_install_refuses_a_prefix_without_setup_bash(
+    settings: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     assert main(install_args(settings, tmp_path, tmp_path / "u")) == 2
     assert "setup.bash" in capsys.readouterr().err

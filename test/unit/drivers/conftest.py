@@ -7,7 +7,7 @@ traffic leaves the process and tests never hear each other.
 from __future__ import annotations
 
 import uuid
-from typing import Iterator
+from collections.abc import Iterator
 
 import can
 import pytest

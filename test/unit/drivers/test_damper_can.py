@@ -121,8 +121,9 @@ def test_counter_advances_by_one_per_frame(rig: Rig):
     assert rig.board.stats["counter"] == 0 and rig.board.stats["checksum"] == 0
 
 
-def _check_failsafe_and_recovery(rig: Rig, state: DriverState, reason: str, inject, clear, within_s: float,
-                                 frames_reach: bool = True) -> None:
+def _check_failsafe_and_recovery(
+    rig: Rig, state: DriverState, reason: str, inject, clear, within_s: float, frames_reach: bool = True
+) -> None:
     t_fault = rig.t
     inject()
     rig.run(t_fault + 0.3)
@@ -154,49 +155,84 @@ def _set(obj, name, value, index=None):
             setattr(obj, name, value)
         else:
             getattr(obj, name)[index] = value
+
     return f
 
 
 def test_board_missing(rig: Rig):
     p = rig.params
-    _check_failsafe_and_recovery(rig, DriverState.BOARD_MISSING, "board missing: no frame from the board",
-                                 _set(rig.board, "silent", True), _set(rig.board, "silent", False),
-                                 within_s=p.board_timeout_s + 0.01 + 2 * DT)
+    _check_failsafe_and_recovery(
+        rig,
+        DriverState.BOARD_MISSING,
+        "board missing: no frame from the board",
+        _set(rig.board, "silent", True),
+        _set(rig.board, "silent", False),
+        within_s=p.board_timeout_s + 0.01 + 2 * DT,
+    )
 
 
 def test_feedback_stale_on_bad_checksums(rig: Rig):
-    _check_failsafe_and_recovery(rig, DriverState.FEEDBACK_STALE, "no valid DamperStatus",
-                                 _set(rig.board, "corrupt_checksum", True), _set(rig.board, "corrupt_checksum", False),
-                                 within_s=rig.params.feedback_timeout_s + 0.01 + 2 * DT)
+    _check_failsafe_and_recovery(
+        rig,
+        DriverState.FEEDBACK_STALE,
+        "no valid DamperStatus",
+        _set(rig.board, "corrupt_checksum", True),
+        _set(rig.board, "corrupt_checksum", False),
+        within_s=rig.params.feedback_timeout_s + 0.01 + 2 * DT,
+    )
     assert rig.driver.counters.bad_checksum_frames >= 2 * 4
 
 
 def test_feedback_stale_on_a_frozen_counter(rig: Rig):
-    _check_failsafe_and_recovery(rig, DriverState.FEEDBACK_STALE, "repeated counters",
-                                 _set(rig.board, "freeze_counter", True), _set(rig.board, "freeze_counter", False),
-                                 within_s=rig.params.feedback_timeout_s + 0.01 + 2 * DT)
+    _check_failsafe_and_recovery(
+        rig,
+        DriverState.FEEDBACK_STALE,
+        "repeated counters",
+        _set(rig.board, "freeze_counter", True),
+        _set(rig.board, "freeze_counter", False),
+        within_s=rig.params.feedback_timeout_s + 0.01 + 2 * DT,
+    )
     assert rig.driver.counters.repeated_counter_frames >= 2 * 4
 
 
-@pytest.mark.parametrize("attr, index, on, off, reason", [
-    ("open_coil", 0, True, False, "open coil FL"),
-    ("short_circuit", 3, True, False, "short circuit RR"),
-])
+@pytest.mark.parametrize(
+    "attr, index, on, off, reason",
+    [
+        ("open_coil", 0, True, False, "open coil FL"),
+        ("short_circuit", 3, True, False, "short circuit RR"),
+    ],
+)
 def test_board_fault_bits(rig: Rig, attr, index, on, off, reason):
-    _check_failsafe_and_recovery(rig, DriverState.BOARD_FAULT, reason, _set(rig.board, attr, on, index),
-                                 _set(rig.board, attr, off, index), within_s=0.01 + 2 * DT)
+    _check_failsafe_and_recovery(
+        rig,
+        DriverState.BOARD_FAULT,
+        reason,
+        _set(rig.board, attr, on, index),
+        _set(rig.board, attr, off, index),
+        within_s=0.01 + 2 * DT,
+    )
 
 
 def test_board_over_temperature(rig: Rig):
-    _check_failsafe_and_recovery(rig, DriverState.BOARD_FAULT, "over-temperature RL",
-                                 lambda: rig.board.set_coil_temperature(2, 90.0),
-                                 lambda: rig.board.set_coil_temperature(2, 40.0), within_s=0.01 + 2 * DT)
+    _check_failsafe_and_recovery(
+        rig,
+        DriverState.BOARD_FAULT,
+        "over-temperature RL",
+        lambda: rig.board.set_coil_temperature(2, 90.0),
+        lambda: rig.board.set_coil_temperature(2, 40.0),
+        within_s=0.01 + 2 * DT,
+    )
 
 
 def test_board_undervoltage(rig: Rig):
-    _check_failsafe_and_recovery(rig, DriverState.BOARD_FAULT, "undervoltage (8.0 V)",
-                                 _set(rig.board, "supply_voltage_v", 8.0), _set(rig.board, "supply_voltage_v", 12.0),
-                                 within_s=0.01 + 2 * DT)
+    _check_failsafe_and_recovery(
+        rig,
+        DriverState.BOARD_FAULT,
+        "undervoltage (8.0 V)",
+        _set(rig.board, "supply_voltage_v", 8.0),
+        _set(rig.board, "supply_voltage_v", 12.0),
+        within_s=0.01 + 2 * DT,
+    )
 
 
 class FailingBus:
@@ -223,9 +259,15 @@ def test_bus_off_when_sends_fail(dbc, rating, buses):
     failing = FailingBus(r.driver_bus)
     r.driver.bus = failing
     r.run(0.3)
-    _check_failsafe_and_recovery(r, DriverState.BUS_OFF, "bus-off: send failed: Failed to transmit",
-                                 _set(failing, "failing", True), _set(failing, "failing", False), within_s=0.01 + DT,
-                                 frames_reach=False)
+    _check_failsafe_and_recovery(
+        r,
+        DriverState.BUS_OFF,
+        "bus-off: send failed: Failed to transmit",
+        _set(failing, "failing", True),
+        _set(failing, "failing", False),
+        within_s=0.01 + DT,
+        frames_reach=False,
+    )
     assert r.driver.counters.send_errors >= 20
 
 
@@ -286,9 +328,15 @@ def test_board_command_timeout_bit_is_a_fault(dbc, rating, buses):
     lossy = FailingBus(r.driver_bus)
     r.driver.bus = lossy
     r.run(0.3)
-    _check_failsafe_and_recovery(r, DriverState.BOARD_FAULT, "board command timeout (board at its safe current)",
-                                 _set(lossy, "dropping", True), _set(lossy, "dropping", False),
-                                 within_s=0.1 + 0.01 + 2 * DT, frames_reach=False)
+    _check_failsafe_and_recovery(
+        r,
+        DriverState.BOARD_FAULT,
+        "board command timeout (board at its safe current)",
+        _set(lossy, "dropping", True),
+        _set(lossy, "dropping", False),
+        within_s=0.1 + 0.01 + 2 * DT,
+        frames_reach=False,
+    )
 
 
 def test_unknown_malformed_and_lost_frames_are_counted(rig: Rig, buses):
@@ -303,8 +351,9 @@ def test_unknown_malformed_and_lost_frames_are_counted(rig: Rig, buses):
     last = rig.driver.current_status
     data = bytearray(rig.dbc.encode_current_status((last.counter + 2) % 16, MODE_CURRENT, [0.0] * 4))
     data[0] = frame_crc(data, rig.dbc.current_status_id)
-    rig.driver.receive(can.Message(arbitration_id=rig.dbc.current_status_id, data=bytes(data),
-                                  is_extended_id=False), rig.t)
+    rig.driver.receive(
+        can.Message(arbitration_id=rig.dbc.current_status_id, data=bytes(data), is_extended_id=False), rig.t
+    )
     assert c.lost_frames == 1 and rig.driver.current_status.counter == (last.counter + 2) % 16
 
 
@@ -324,7 +373,11 @@ def test_parameters_from_the_config_file_and_their_checks(rating, dbc, buses):
     with pytest.raises(ConfigError, match=r"bus\.interface.*'can'.*one of"):
         DamperDriverNodeParams.from_mapping({"bus": {"interface": "can"}}, origin="x.yaml")
     with pytest.raises(ConfigError, match=r"fail_safe_current_a.*1\.5.*exceeds mr_damper\.max_current_a = 1\.0"):
-        DamperCanDriver(DamperDriverParams(fail_safe_current_a=1.5), rating.replace(max_current_a=1.0,
-                        continuous_current_a=1.0), dbc, buses.new())
+        DamperCanDriver(
+            DamperDriverParams(fail_safe_current_a=1.5),
+            rating.replace(max_current_a=1.0, continuous_current_a=1.0),
+            dbc,
+            buses.new(),
+        )
     with pytest.raises(ConfigError, match="exceeds the DBC's command range"):
         DamperCanDriver(DamperDriverParams(), rating.replace(max_current_a=3.0), dbc, buses.new())

@@ -31,10 +31,17 @@ def dbc() -> DaqDbc:
 
 def at_rest(**over: object) -> dict[str, object]:
     v: dict[str, object] = {
-        "damper_pot_m": [0.0, 0.0, 0.0, 0.0], "rack_pot_m": 0.0,
-        "body_accel_mps2": [0.0, 0.0, G] * 3, "wheel_accel_mps2": [G] * 4, "gyro_radps": [0.0] * 3,
-        "imu_euler_rad": [0.0] * 3, "imu_rate_radps": [0.0] * 3, "imu_accel_mps2": [0.0, 0.0, G],
-        "vbox_speed_mps": 4.2, "cvt_secondary_speed_radps": 115.0}
+        "damper_pot_m": [0.0, 0.0, 0.0, 0.0],
+        "rack_pot_m": 0.0,
+        "body_accel_mps2": [0.0, 0.0, G] * 3,
+        "wheel_accel_mps2": [G] * 4,
+        "gyro_radps": [0.0] * 3,
+        "imu_euler_rad": [0.0] * 3,
+        "imu_rate_radps": [0.0] * 3,
+        "imu_accel_mps2": [0.0, 0.0, G],
+        "vbox_speed_mps": 4.2,
+        "cvt_secondary_speed_radps": 115.0,
+    }
     v.update(over)
     return v
 
@@ -64,6 +71,7 @@ def reseal(fid: int, data: bytes) -> bytes:
 
 
 # --- round trip -------------------------------------------------------------------------
+
 
 def test_a_cycle_round_trips_within_half_a_dbc_step(dbc: DaqDbc) -> None:
     rng = np.random.default_rng(3)
@@ -109,6 +117,7 @@ def test_encoding_refuses_nan_or_out_of_range_control_values(dbc: DaqDbc) -> Non
 
 # --- bad frames, each kind counted -------------------------------------------------------
 
+
 def test_bad_frames_are_counted_by_kind_and_the_good_cycle_still_comes_through(dbc: DaqDbc) -> None:
     dec = DaqDecoder(DaqBridgeParams(), dbc)
     frames = dbc.encode_cycle(at_rest(), ticks(0), 0)
@@ -123,8 +132,7 @@ def test_bad_frames_are_counted_by_kind_and_the_good_cycle_still_comes_through(d
     c = dec.counters
     assert (c.malformed_frames, c.unknown_frames, c.error_frames, c.bad_checksum_frames) == (2, 2, 1, 1)
     assert len(feed(dec, frames, 0)) == 1
-    assert [p.kind for p in dec.problems] == ["malformed", "malformed", "unknown", "unknown", "error_frame",
-                                              "checksum"]
+    assert [p.kind for p in dec.problems] == ["malformed", "malformed", "unknown", "unknown", "error_frame", "checksum"]
     assert all("\n" not in p.text for p in dec.problems)
 
 
@@ -176,8 +184,9 @@ def test_lost_cycles_and_a_wrong_timestamp_step_are_counted(dbc: DaqDbc) -> None
 def test_a_control_channel_out_of_range_is_not_published_a_speed_becomes_nan(dbc: DaqDbc) -> None:
     dec = DaqDecoder(DaqBridgeParams(), dbc)
     frames = dbc.encode_cycle(at_rest(), ticks(0), 0)
-    bad = [(f, reseal(f, d[:2] + (32767).to_bytes(2, "little", signed=True) + d[4:]) if f == 771 else d)
-           for f, d in frames]  # DBF_Accel_X raw 32767 = 327.67 m/s^2, beyond the DBC's 300
+    bad = [
+        (f, reseal(f, d[:2] + (32767).to_bytes(2, "little", signed=True) + d[4:]) if f == 771 else d) for f, d in frames
+    ]  # DBF_Accel_X raw 32767 = 327.67 m/s^2, beyond the DBC's 300
     assert feed(dec, bad, 0) == []
     assert dec.counters.out_of_range_samples == 1
     text = next(p.text for p in dec.problems if p.kind == "out_of_range")
@@ -187,8 +196,10 @@ def test_a_control_channel_out_of_range_is_not_published_a_speed_becomes_nan(dbc
     (s,) = feed(dec, fast, 1)  # VBox 65.534 m/s is the DBC's maximum: still valid
     assert s.values["vbox_speed_mps"] == pytest.approx(65.534)
     frames = dbc.encode_cycle(at_rest(), ticks(2), 2)
-    neg = [(f, reseal(f, d[:4] + (-32767).to_bytes(2, "little", signed=True) + d[6:]) if f == 780 else d)
-           for f, d in frames]  # CVT -655.34 is in range; below it only the NOT_MEASURED code
+    neg = [
+        (f, reseal(f, d[:4] + (-32767).to_bytes(2, "little", signed=True) + d[6:]) if f == 780 else d)
+        for f, d in frames
+    ]  # CVT -655.34 is in range; below it only the NOT_MEASURED code
     (s,) = feed(dec, neg, 2)
     assert s.values["cvt_secondary_speed_radps"] == pytest.approx(-655.34)
     assert dec.counters.out_of_range_samples == 1
@@ -217,6 +228,7 @@ def test_stale_is_reported_once_per_episode(dbc: DaqDbc) -> None:
 
 
 # --- the stamp --------------------------------------------------------------------------
+
 
 def test_the_stamp_is_logger_time_plus_the_smallest_delay(dbc: DaqDbc) -> None:
     """Deliveries delayed by 0.3..2 ms of jitter: stamps are the logger's times + the smallest
@@ -280,6 +292,7 @@ def test_the_32_bit_timestamp_is_unwrapped(dbc: DaqDbc) -> None:
 
 
 # --- a DBC that does not match -------------------------------------------------------------
+
 
 def _edited(tmp_path: Path, old: str, new: str) -> Path:
     text = DBC_PATH.read_text()

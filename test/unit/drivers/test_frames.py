@@ -64,15 +64,26 @@ def test_command_round_trip_against_cantools_and_the_checksum_byte(dbc: DamperDb
 
 
 def test_status_round_trips(dbc: DamperDbc):
-    data = dbc.encode_current_status(9, MODE_SAFE, [0.1234, 2.0, 0.0, 1.9996], undervoltage=True,
-                                     command_timeout=True, command_counter_error=True)
+    data = dbc.encode_current_status(
+        9, MODE_SAFE, [0.1234, 2.0, 0.0, 1.9996], undervoltage=True, command_timeout=True, command_counter_error=True
+    )
     s = dbc.decode_current_status(data)
     assert s.counter == 9 and s.output_mode == MODE_SAFE
     assert (s.undervoltage, s.command_timeout, s.command_checksum_error, s.command_counter_error) == (
-        True, True, False, True)
+        True,
+        True,
+        False,
+        True,
+    )
     assert np.allclose(s.current_a, [0.123, 2.0, 0.0, 2.0], atol=1e-9)
-    data = dbc.encode_coil_status(3, 11.87, [5.0, 6.02, math.inf, 0.0], open_coil=[False, False, True, False],
-                                  short_circuit=[False, False, False, True], over_temperature=[False, True, False, False])
+    data = dbc.encode_coil_status(
+        3,
+        11.87,
+        [5.0, 6.02, math.inf, 0.0],
+        open_coil=[False, False, True, False],
+        short_circuit=[False, False, False, True],
+        over_temperature=[False, True, False, False],
+    )
     c = dbc.decode_coil_status(data)
     assert c.counter == 3 and c.supply_voltage_v == pytest.approx(11.9, abs=1e-9)
     assert c.resistance_valid == (True, True, False, True)  # an open coil: not measurable
@@ -107,16 +118,30 @@ def test_wrong_length_and_reserved_mode_and_out_of_range_current_are_refused(dbc
     assert err.value.kind == "length"
     # a frame with a valid checksum but mode 7
     raw_db = cantools.database.load_file(str(DBC_PATH))
-    payload = bytearray(raw_db.get_message_by_name("DamperCommand").encode(
-        {"DC_Checksum": 0, "DC_Counter": 1, "DC_Mode": 7, **{f"DC_Current_{c}": 0.0 for c in CORNERS}}))
+    payload = bytearray(
+        raw_db.get_message_by_name("DamperCommand").encode(
+            {"DC_Checksum": 0, "DC_Counter": 1, "DC_Mode": 7, **{f"DC_Current_{c}": 0.0 for c in CORNERS}}
+        )
+    )
     payload[0] = frame_crc(payload, dbc.command_id)
     with pytest.raises(CanFrameError, match="reserved mode 7") as err:
         dbc.decode_command(bytes(payload))
     assert err.value.kind == "range"
     # raw 4000 (4.0 A) fits the 12 bits but exceeds the DBC's 2 A range
-    payload = bytearray(raw_db.get_message_by_name("DamperCommand").encode(
-        {"DC_Checksum": 0, "DC_Counter": 1, "DC_Mode": 1, "DC_Current_FL": 4.0, "DC_Current_FR": 0.0,
-         "DC_Current_RL": 0.0, "DC_Current_RR": 0.0}, strict=False))
+    payload = bytearray(
+        raw_db.get_message_by_name("DamperCommand").encode(
+            {
+                "DC_Checksum": 0,
+                "DC_Counter": 1,
+                "DC_Mode": 1,
+                "DC_Current_FL": 4.0,
+                "DC_Current_FR": 0.0,
+                "DC_Current_RL": 0.0,
+                "DC_Current_RR": 0.0,
+            },
+            strict=False,
+        )
+    )
     payload[0] = frame_crc(payload, dbc.command_id)
     with pytest.raises(CanFrameError, match="above 2") as err:
         dbc.decode_command(bytes(payload))

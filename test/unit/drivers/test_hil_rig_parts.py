@@ -42,10 +42,16 @@ def drive(n: int = 5) -> Drive:
     body[2, 0, 2] = 450.0  # beyond the accelerometer's 300 m/s^2 full scale
     euler = np.zeros((n, 3))
     euler[:, 2] = 3.5  # an unwrapped yaw beyond pi
-    frames = {"body_accel_mps2": body, "wheel_accel_mps2": np.full((n, 4), G),
-              "damper_pot_m": np.linspace(0.0, 0.01, 4 * n).reshape(n, 4), "rack_pot_m": np.full(n, -0.002),
-              "gyro_radps": np.zeros((n, 3)), "imu_euler_rad": euler, "imu_rate_radps": np.zeros((n, 3)),
-              "imu_accel_mps2": np.tile([0.0, 0.0, G], (n, 1))}
+    frames = {
+        "body_accel_mps2": body,
+        "wheel_accel_mps2": np.full((n, 4), G),
+        "damper_pot_m": np.linspace(0.0, 0.01, 4 * n).reshape(n, 4),
+        "rack_pot_m": np.full(n, -0.002),
+        "gyro_radps": np.zeros((n, 3)),
+        "imu_euler_rad": euler,
+        "imu_rate_radps": np.zeros((n, 3)),
+        "imu_accel_mps2": np.tile([0.0, 0.0, G], (n, 1)),
+    }
     return Drive(t, frames, {"cvt_secondary_speed": np.full(n, 120.0)})
 
 
@@ -89,23 +95,38 @@ def test_the_player_sends_every_cycle_and_the_decoder_gets_the_values_back(dbc: 
 
 
 def _record(frames: list[list[Any]], stamps: list[int], last_s: list[float]) -> dict[str, Any]:
-    return {"published": [{"stamp_ns": s, "ticks": 1000 + k, "values": {}} for k, s in enumerate(stamps)],
-            "played": {"ticks": [1000 + k for k in range(len(last_s))], "last_s": last_s, "first_s": last_s},
-            "frames": frames, "cycles_played": len(last_s), "period_s": 0.01, "samples_in_drive": len(last_s),
-            "bridge": {}, "driver": {}, "board": {}, "saturated_values": 0, "clock_offset_ns": 0,
-            "cpu": {"start": {"rig_s": 1.0, "control_stack_s": 2.0, "wall_s": 0.0},
-                    "end": {"rig_s": 1.03, "control_stack_s": 2.01, "wall_s": 0.03}}}
+    return {
+        "published": [{"stamp_ns": s, "ticks": 1000 + k, "values": {}} for k, s in enumerate(stamps)],
+        "played": {"ticks": [1000 + k for k in range(len(last_s))], "last_s": last_s, "first_s": last_s},
+        "frames": frames,
+        "cycles_played": len(last_s),
+        "period_s": 0.01,
+        "samples_in_drive": len(last_s),
+        "bridge": {},
+        "driver": {},
+        "board": {},
+        "saturated_values": 0,
+        "clock_offset_ns": 0,
+        "cpu": {
+            "start": {"rig_s": 1.0, "control_stack_s": 2.0, "wall_s": 0.0},
+            "end": {"rig_s": 1.03, "control_stack_s": 2.01, "wall_s": 0.03},
+        },
+    }
 
 
 def test_evaluate_aligns_frames_by_stamp_and_counts_failsafes_before_the_stop_only(monkeypatch) -> None:
     ddbc = DamperDbc(resolve_config("can/damper_driver.dbc"))
     stamps = [10_000_000_000, 10_010_000_000, 10_020_000_000]
-    expected = {stamps[0]: np.array([0.1, 0.2, 0.3, 0.4]), stamps[1]: np.array([1.0, 0.0, 0.0, 2.0]),
-                stamps[2]: np.array([0.5, 0.5, 0.5, 0.5])}
+    expected = {
+        stamps[0]: np.array([0.1, 0.2, 0.3, 0.4]),
+        stamps[1]: np.array([1.0, 0.0, 0.0, 2.0]),
+        stamps[2]: np.array([0.5, 0.5, 0.5, 0.5]),
+    }
     monkeypatch.setattr(hil, "offline_currents", lambda published, files: expected)
 
-    def frame(t: float, stamp: int | None, state: int | None, current: list[float], counter: int,
-              driver_state: int = 0) -> list[Any]:
+    def frame(
+        t: float, stamp: int | None, state: int | None, current: list[float], counter: int, driver_state: int = 0
+    ) -> list[Any]:
         return [t, stamp, state, driver_state, ddbc.encode_command(current, 1, counter).hex()]
 
     last_s = [1.000, 1.010, 1.020]
@@ -121,13 +142,16 @@ def test_evaluate_aligns_frames_by_stamp_and_counts_failsafes_before_the_stop_on
     r = hil.evaluate(_record(frames, stamps, last_s), {}, ddbc)
     assert r["samples"] == 2 and r["samples_unanswered"] == 1
     assert r["max_current_diff_a"] == pytest.approx(0.002, abs=1e-9)
-    assert r["failsafe_commands"] == 2 and r["failsafe_commands_by_source"] == {"damper_controller": 1,
-                                                                                 "damper_driver": 1}
+    assert r["failsafe_commands"] == 2 and r["failsafe_commands_by_source"] == {
+        "damper_controller": 1,
+        "damper_driver": 1,
+    }
     assert r["failsafe_frames_after_stop"] == 1 and r["failsafe_after_stop_ms"] == pytest.approx(50.0)
     assert r["failsafe_after_last_stamp_ms"] == pytest.approx((1.070 - 10.02) * 1e3)
     # latencies: stamp 0 answered 3 ms after its last frame, stamp 1 -8 ms (answered before its own
     # last frame: impossible on a real bus; here it shows the pairing is by stamp, not by order)
     assert r["latency_p50_ms"] == pytest.approx(np.percentile([3.0, -8.0], 50))
-    assert r["cpu_ms_per_period"]["rig"] == pytest.approx(10.0) and r["cpu_percent_of_a_core"]["control_stack"] == \
-        pytest.approx(100.0 / 3)
+    assert r["cpu_ms_per_period"]["rig"] == pytest.approx(10.0) and r["cpu_percent_of_a_core"][
+        "control_stack"
+    ] == pytest.approx(100.0 / 3)
     assert r["current_tolerance_a"] == pytest.approx(0.0005, abs=1e-8)

@@ -88,7 +88,9 @@ def test_step_response_has_the_ratings_time_constant_within_10_percent(dbc, rati
         # and the whole curve follows 1 - exp(-t / tau) within the 1 mA quantisation (+ one step)
         ideal = final * (1.0 - np.exp(-t / rating.response_time_s))
         ideal_late = final * (1.0 - np.exp(-np.maximum(t - DT, 0.0) / rating.response_time_s))
-        assert np.all((i[:, ch] <= np.maximum(ideal, ideal_late) + 0.0011) & (i[:, ch] >= np.minimum(ideal, ideal_late) - 0.0011))
+        assert np.all(
+            (i[:, ch] <= np.maximum(ideal, ideal_late) + 0.0011) & (i[:, ch] >= np.minimum(ideal, ideal_late) - 0.0011)
+        )
     assert np.all(i[:, 3] == 0.0)
 
 

@@ -42,8 +42,13 @@ def synthetic_samples(duration_s=20.0, dt=0.01, seed=0, geometry=None):
         R = _rot(roll, pitch)
         # body rates for ZYX with yaw fixed: omega = (roll', pitch' cos roll, -pitch' sin roll)
         om = np.array([phd[k], thd[k] * math.cos(roll), -thd[k] * math.sin(roll)])
-        al = np.array([phdd[k], thdd[k] * math.cos(roll) - thd[k] * phd[k] * math.sin(roll),
-                       -thdd[k] * math.sin(roll) - thd[k] * phd[k] * math.cos(roll)])
+        al = np.array(
+            [
+                phdd[k],
+                thdd[k] * math.cos(roll) - thd[k] * phd[k] * math.sin(roll),
+                -thdd[k] * math.sin(roll) - thd[k] * phd[k] * math.cos(roll),
+            ]
+        )
         acc_body = R.T @ np.array([0.0, 0.0, zdd[k]])
         zs_c = zd[k] + (R @ np.cross(om, geo.corner_positions_m).T)[2]
         zu = np.array([w[1][k] for w in wheel])
@@ -51,11 +56,22 @@ def synthetic_samples(duration_s=20.0, dt=0.01, seed=0, geometry=None):
         # stroke position: ratio times (body corner height - wheel height), positions from the same formulas
         zc_pos = z[k] + (R @ geo.corner_positions_m.T)[2] - geo.corner_positions_m[:, 2]
         stroke = geo.damper_ratio * (zc_pos - np.array([w[0][k] for w in wheel]))
-        samples.append(dict(time_s=np.array(t[k]), accel_body_mps2=acc_body, angular_velocity_body_radps=om,
-                            angular_accel_body_radps2=al, euler_rad=np.array([roll, pitch, 0.0]),
-                            wheel_vertical_accel_mps2=zu_acc, damper_stroke_m=stroke, steering_rack_m=np.array(0.0),
-                            body_vertical_velocity_corner_mps=zs_c, wheel_vertical_velocity_mps=zu,
-                            damper_velocity_mps=geo.damper_ratio * (zs_c - zu), velocity_body_mps=np.zeros(3)))
+        samples.append(
+            dict(
+                time_s=np.array(t[k]),
+                accel_body_mps2=acc_body,
+                angular_velocity_body_radps=om,
+                angular_accel_body_radps2=al,
+                euler_rad=np.array([roll, pitch, 0.0]),
+                wheel_vertical_accel_mps2=zu_acc,
+                damper_stroke_m=stroke,
+                steering_rack_m=np.array(0.0),
+                body_vertical_velocity_corner_mps=zs_c,
+                wheel_vertical_velocity_mps=zu,
+                damper_velocity_mps=geo.damper_ratio * (zs_c - zu),
+                velocity_body_mps=np.zeros(3),
+            )
+        )
         truth["zs"].append(zs_c)
         truth["zu"].append(zu)
         truth["xmr"].append(geo.damper_ratio * (zs_c - zu))

@@ -73,7 +73,11 @@ def test_corner_velocities_from_noisy_biased_quantised_sensors(synthetic):
     zs, zu, xmr, truth = _run(SensorParams(), synthetic)
     start = int(5.0 / DT)  # after the high-pass transient
     # stated bounds (relative RMS error, synthetic 0.8-14 Hz motion, default sensor grades)
-    e_zs, e_zu, e_xmr = _rel_err(zs, truth["zs"], start), _rel_err(zu, truth["zu"], start), _rel_err(xmr, truth["xmr"], start)
+    e_zs, e_zu, e_xmr = (
+        _rel_err(zs, truth["zs"], start),
+        _rel_err(zu, truth["zu"], start),
+        _rel_err(xmr, truth["xmr"], start),
+    )
     assert e_zs < 0.25, e_zs  # measured 0.19 (high-pass phase lead at 0.9 Hz dominates)
     assert e_zu < 0.30, e_zu  # measured 0.21
     assert e_xmr < 0.20, e_xmr  # measured 0.17 (pot noise through the derivative)

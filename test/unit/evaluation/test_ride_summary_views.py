@@ -29,11 +29,13 @@ def per_corner_summary(trace, skip_s: float = 1.0) -> dict:
     return {
         "weighted_rms_wb": float(wb_rms),
         "weighted_rms_wk": float(weighted_rms(az, "Wk", fs_hz=fs)),
-        "vdv_wb": float((np.sum(wb ** 4) / fs) ** 0.25),
+        "vdv_wb": float((np.sum(wb**4) / fs) ** 0.25),
         "crest_factor_wb": float(np.max(np.abs(wb)) / wb_rms),
         "unweighted_rms": float(rms(az)),
         "wheel_rms": [float(rms(trace.wheel_vertical_accel_mps2[sel, i])) for i in range(4)],
-        "wheel_rms_lp20hz": (lp := [float(np.std(w)) for w in seed_lowpass(trace.wheel_vertical_accel_mps2[sel], fs).T]),
+        "wheel_rms_lp20hz": (
+            lp := [float(np.std(w)) for w in seed_lowpass(trace.wheel_vertical_accel_mps2[sel], fs).T]
+        ),
         "wheel_rms_lp20hz_axle": [(lp[0] + lp[1]) / 2.0, (lp[2] + lp[3]) / 2.0],
         "weighted_rms_wb_lp20hz": float(weighted_rms(seed_lowpass(az, fs), "Wb", fs_hz=fs)),
         **contact_figures(trace, sel),

@@ -7,8 +7,8 @@ import dataclasses
 import numpy as np
 import pytest
 
-from baja_sim.evaluation import handling_summary, ride_summary
 from baja_control.errors import DataError
+from baja_sim.evaluation import handling_summary, ride_summary
 from baja_sim.evaluation.summaries import axle_means, contact_loss_pct, rebound_stop_pct, stop_contacts
 from baja_sim.metrics.weighting import weighting_gain
 from baja_sim.state import VehicleTrace
@@ -24,21 +24,39 @@ def synthetic_trace(n: int = 20000, fs: float = 1000.0) -> VehicleTrace:
     contact = np.ones((n, 4), bool)
     contact[: n // 4, 3] = False
     fz = np.where(contact, 600.0, 0.0)
-    fz[n // 4: n // 4 + n // 10, 3] = 5.0  # touching the road, nearly unloaded: 10 % more
+    fz[n // 4 : n // 4 + n // 10, 3] = 5.0  # touching the road, nearly unloaded: 10 % more
     w = z3.copy()
     w[:, 2] = np.radians(30.0) * np.sin(2 * np.pi * 0.5 * t)
     wheel = z4.copy()
     wheel[:, 0] = 20.0 * np.sin(2 * np.pi * 11.0 * t)
     pos = z3.copy()
     pos[:, 1] = 3.0 * np.sin(np.pi * t / t[-1])
-    return VehicleTrace(time_s=t, position_m=pos, euler_rad=z3, velocity_body_mps=z3, angular_velocity_body_radps=w,
-                        accel_body_mps2=acc, angular_accel_body_radps2=z3, wheel_travel_m=z4,
-                        wheel_vertical_velocity_mps=z4, wheel_vertical_accel_mps2=wheel, damper_stroke_m=z4,
-                        damper_velocity_mps=z4, mr_damper_force_n=z4, passive_damper_force_n=z4,
-                        spring_force_n=z4, tyre_vertical_force_n=fz, tyre_lateral_force_n=z4,
-                        tyre_longitudinal_force_n=z4, in_contact=contact, road_height_m=z4,
-                        steering_rack_m=np.zeros(n), road_wheel_angle_rad=z4, wheel_spin_radps=z4,
-                        distance_m=np.zeros(n))
+    return VehicleTrace(
+        time_s=t,
+        position_m=pos,
+        euler_rad=z3,
+        velocity_body_mps=z3,
+        angular_velocity_body_radps=w,
+        accel_body_mps2=acc,
+        angular_accel_body_radps2=z3,
+        wheel_travel_m=z4,
+        wheel_vertical_velocity_mps=z4,
+        wheel_vertical_accel_mps2=wheel,
+        damper_stroke_m=z4,
+        damper_velocity_mps=z4,
+        mr_damper_force_n=z4,
+        passive_damper_force_n=z4,
+        spring_force_n=z4,
+        tyre_vertical_force_n=fz,
+        tyre_lateral_force_n=z4,
+        tyre_longitudinal_force_n=z4,
+        in_contact=contact,
+        road_height_m=z4,
+        steering_rack_m=np.zeros(n),
+        road_wheel_angle_rad=z4,
+        wheel_spin_radps=z4,
+        distance_m=np.zeros(n),
+    )
 
 
 def test_ride_summary_of_a_sine_uses_the_weighting_gain() -> None:

@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import json
 
-import pytest
-
 from baja_sim.cli.main import main
 
 
@@ -24,8 +22,14 @@ def test_ride_json_keys(capsys) -> None:
 
 def test_handling_json_keys(capsys) -> None:
     out = _run(capsys, ["handling", "--maneuver", "single_lane_change", "--c-fac", "0.5", "--json"])
-    for key in ("yaw_rate_max_deg_s", "roll_max_deg", "lateral_accel_max_g", "longitudinal_accel_max_g",
-                "contact_loss_pct", "lateral_offset_max_m"):
+    for key in (
+        "yaw_rate_max_deg_s",
+        "roll_max_deg",
+        "lateral_accel_max_g",
+        "longitudinal_accel_max_g",
+        "contact_loss_pct",
+        "lateral_offset_max_m",
+    ):
         assert key in out
     assert out["c_fac"] == 0.5
     assert out["lateral_offset_max_m"] > 1.0
@@ -33,8 +37,13 @@ def test_handling_json_keys(capsys) -> None:
 
 def test_quarter_car_json_keys(capsys) -> None:
     out = _run(capsys, ["quarter-car", "--duration", "20", "--json"])
-    for key in ("body_accel_rms", "weighted_rms_wk", "suspension_travel_rms_m", "tyre_deflection_rms_m",
-                "dynamic_tyre_load_rms_n"):
+    for key in (
+        "body_accel_rms",
+        "weighted_rms_wk",
+        "suspension_travel_rms_m",
+        "tyre_deflection_rms_m",
+        "dynamic_tyre_load_rms_n",
+    ):
         assert out[key] > 0
 
 
@@ -44,8 +53,9 @@ def test_bad_c_fac_is_an_error(capsys) -> None:
 
 
 def test_ride_plot_writes_pngs(capsys, tmp_path) -> None:
-    out = _run(capsys, ["ride", "--road", "bump", "--duration", "2", "--speed-kmh", "15", "--json",
-                        "--plot", str(tmp_path)])
+    out = _run(
+        capsys, ["ride", "--road", "bump", "--duration", "2", "--speed-kmh", "15", "--json", "--plot", str(tmp_path)]
+    )
     assert len(out["plots"]) == 2
     for p in out["plots"]:
         with open(p, "rb") as fh:

@@ -31,8 +31,7 @@ def test_zero_means_normal_scheduling(tmp_path: Path) -> None:
         assert _prefix(run, node) == []
 
 
-@pytest.mark.parametrize("field,value", [("rt_priority", 99), ("source_rt_priority", -1),
-                                         ("source_rt_priority", 1.5)])
+@pytest.mark.parametrize("field,value", [("rt_priority", 99), ("source_rt_priority", -1), ("source_rt_priority", 1.5)])
 def test_a_priority_outside_0_to_98_is_refused_naming_the_field(tmp_path: Path, field: str, value: object) -> None:
     with pytest.raises(ConfigError, match=field):
         GraphRun(bag=tmp_path / "bag", **{field: value})

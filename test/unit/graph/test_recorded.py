@@ -26,9 +26,19 @@ def _recorded_bag(tmp_path: Path, **run_args) -> Path:
 
 def test_the_run_is_rebuilt_from_its_files_in_their_order(tmp_path: Path) -> None:
     extra = tmp_path / "ratio.yaml"  # read last by the emulator: its ratio wins over config/control.yaml
-    extra.write_text(yaml.safe_dump({"/**/sensor_emulator": {"ros__parameters": {"cvt_speed": {"reduction_ratio": 9.5}}}}))
-    bag = _recorded_bag(tmp_path, scenario="ride", road="iso8608:C", seed=7, speed_kmh=20.0, duration_s=4.0,
-                        c_fac=0.3, extra_params=(extra,))
+    extra.write_text(
+        yaml.safe_dump({"/**/sensor_emulator": {"ros__parameters": {"cvt_speed": {"reduction_ratio": 9.5}}}})
+    )
+    bag = _recorded_bag(
+        tmp_path,
+        scenario="ride",
+        road="iso8608:C",
+        seed=7,
+        speed_kmh=20.0,
+        duration_s=4.0,
+        c_fac=0.3,
+        extra_params=(extra,),
+    )
     run = recorded_run(bag)
     assert run is not None and run.namespace == ""
     info = run.info()

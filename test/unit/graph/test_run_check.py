@@ -7,12 +7,12 @@ from __future__ import annotations
 from pathlib import Path
 
 import yaml
-from baja_msgs.msg import DamperCurrentCommand, DamperForceDemand, VehicleState
 from rclpy.serialization import serialize_message
 
 from baja_control.nodes.convert import to_time
 from baja_control.recording.mcap_bag import BagWriter
 from baja_control.recording.report import RecorderAccount, TopicAccount, write_report
+from baja_msgs.msg import DamperCurrentCommand, DamperForceDemand, VehicleState
 from baja_sim.graph.run_check import check_run
 
 N = 20
@@ -21,16 +21,24 @@ N = 20
 def _bag(tmp_path: Path, samples: int = N, states: tuple[int, ...] = (), lost: int = 0) -> Path:
     bag = tmp_path / "bag"
     w = BagWriter(bag)
-    ids = {t: w.add_topic(t, ty, []) for t, ty in (("/sim/state", "baja_msgs/msg/VehicleState"),
-                                                  ("/sim/truth_block", "baja_msgs/msg/TruthBlock"),
-                                                  ("/control/force_demand", "baja_msgs/msg/DamperForceDemand"),
-                                                  ("/control/damper_current", "baja_msgs/msg/DamperCurrentCommand"))}
+    ids = {
+        t: w.add_topic(t, ty, [])
+        for t, ty in (
+            ("/sim/state", "baja_msgs/msg/VehicleState"),
+            ("/sim/truth_block", "baja_msgs/msg/TruthBlock"),
+            ("/control/force_demand", "baja_msgs/msg/DamperForceDemand"),
+            ("/control/damper_current", "baja_msgs/msg/DamperCurrentCommand"),
+        )
+    }
     from baja_msgs.msg import TruthBlock
 
     for k in range(samples):
         stamp = to_time(0.01 * k)
-        for topic, cls in (("/sim/state", VehicleState), ("/sim/truth_block", TruthBlock),
-                           ("/control/force_demand", DamperForceDemand)):
+        for topic, cls in (
+            ("/sim/state", VehicleState),
+            ("/sim/truth_block", TruthBlock),
+            ("/control/force_demand", DamperForceDemand),
+        ):
             m = cls()
             m.header.stamp = stamp
             w.write(ids[topic], k * 10_000_000, serialize_message(m))
@@ -39,17 +47,25 @@ def _bag(tmp_path: Path, samples: int = N, states: tuple[int, ...] = (), lost: i
         c.failsafe_state = states[k] if k < len(states) else DamperCurrentCommand.STATE_NOMINAL
         w.write(ids["/control/damper_current"], k * 10_000_000, serialize_message(c))
     w.close()
-    account = RecorderAccount(topics={"/sim/state": TopicAccount(kind="state", messages=samples,
-                                                                   sequence_gaps=lost)})
+    account = RecorderAccount(topics={"/sim/state": TopicAccount(kind="state", messages=samples, sequence_gaps=lost)})
     write_report(bag, account)
     return bag
 
 
 def _sim_report(run: Path, samples: int = N, timeouts: int = 0) -> Path:
     run.mkdir(parents=True, exist_ok=True)
-    (run / "simulator_report.yaml").write_text(yaml.safe_dump(
-        {"samples": samples, "mode": "lockstep", "lockstep_timeouts": timeouts, "realtime_overruns": 0,
-         "plant_timeouts": 0, "rejected_commands": 0}))
+    (run / "simulator_report.yaml").write_text(
+        yaml.safe_dump(
+            {
+                "samples": samples,
+                "mode": "lockstep",
+                "lockstep_timeouts": timeouts,
+                "realtime_overruns": 0,
+                "plant_timeouts": 0,
+                "rejected_commands": 0,
+            }
+        )
+    )
     return run
 
 

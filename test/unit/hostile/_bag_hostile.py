@@ -87,16 +87,16 @@ def chunk_messages(path: Path) -> list[tuple[int, int, list[bytes]]]:
     while pos + 9 <= len(buf):
         op, length = struct.unpack_from("<BQ", buf, pos)
         if op == 0x06:
-            body = buf[pos + 9:pos + 9 + length]
+            body = buf[pos + 9 : pos + 9 + length]
             (n,) = struct.unpack_from("<I", body, 28)
             (size,) = struct.unpack_from("<Q", body, 32 + n)
-            raw = body[40 + n:40 + n + size]
+            raw = body[40 + n : 40 + n + size]
             assert zlib.crc32(raw) == struct.unpack_from("<I", body, 24)[0]
             q, datas = 0, []
             while q < len(raw):
                 rop, rlen = struct.unpack_from("<BQ", raw, q)
                 if rop == 0x05:
-                    datas.append(bytes(raw[q + 9 + 22:q + 9 + rlen]))
+                    datas.append(bytes(raw[q + 9 + 22 : q + 9 + rlen]))
                 q += 9 + rlen
             out.append((pos, pos + 9 + length, datas))
         if op == 0x02:

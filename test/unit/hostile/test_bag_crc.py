@@ -10,11 +10,11 @@ import pytest
 from mcap.records import Chunk, DataEnd
 from mcap.stream_reader import StreamReader
 
+from baja_control.errors import DataError
 from baja_sim.bag.importer import import_csv
 from baja_sim.bag.measured import load_measured
 from baja_sim.bag.reader import read_messages
 from baja_sim.cli.main import main
-from baja_control.errors import DataError
 
 from ._bag_hostile import SAMPLE_BAG, SAMPLE_CSV, SEED_MAP
 
@@ -39,7 +39,7 @@ def _first_chunk(data: bytearray) -> tuple[int, int, int]:
     start = body + 40 + n
     assert n == 0  # uncompressed
     if struct.unpack_from("<I", data, body + 24)[0] == 0:
-        struct.pack_into("<I", data, body + 24, zlib.crc32(bytes(data[start:start + size])))
+        struct.pack_into("<I", data, body + 24, zlib.crc32(bytes(data[start : start + size])))
     return pos, start, size
 
 
@@ -55,8 +55,9 @@ def flipped(tmp_path):
     return bag, offset
 
 
-@pytest.mark.parametrize("read", [lambda b: load_measured(b), lambda b: list(read_messages(b)),
-                                  lambda b: load_measured(b, fast=False)])
+@pytest.mark.parametrize(
+    "read", [lambda b: load_measured(b), lambda b: list(read_messages(b)), lambda b: load_measured(b, fast=False)]
+)
 def test_a_flipped_bit_is_a_one_line_data_error(flipped, read):
     bag, offset = flipped
     with pytest.raises(DataError) as err:

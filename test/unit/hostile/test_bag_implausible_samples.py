@@ -2,17 +2,15 @@
 
 from __future__ import annotations
 
-import json
 import math
 
-import numpy as np
 import pytest
 from rosbags.rosbag2 import Reader, StoragePlugin, Writer
 
-from baja_sim.bag.measured import load_measured
-from baja_control.recording.typestore import typestore
-from baja_sim.cli.main import main
 from baja_control.errors import DataError
+from baja_control.recording.typestore import typestore
+from baja_sim.bag.measured import load_measured
+from baja_sim.cli.main import main
 
 from ._bag_hostile import SAMPLE_BAG
 
@@ -42,6 +40,7 @@ def _set_stroke(value):
     def edit(msg):
         msg.damper_stroke_m = msg.damper_stroke_m.copy()
         msg.damper_stroke_m[1] = value
+
     return edit
 
 
@@ -49,9 +48,11 @@ def _set_accel(msg):
     msg.linear_acceleration.z = 1e300
 
 
-CASES = [("/sensors/suspension", _set_stroke(math.nan), "damper_stroke_m"),
-         ("/sensors/suspension", _set_stroke(math.inf), "damper_stroke_m"),
-         ("/imu/data", _set_accel, "linear_acceleration")]
+CASES = [
+    ("/sensors/suspension", _set_stroke(math.nan), "damper_stroke_m"),
+    ("/sensors/suspension", _set_stroke(math.inf), "damper_stroke_m"),
+    ("/imu/data", _set_accel, "linear_acceleration"),
+]
 
 
 @pytest.mark.parametrize("topic, edit, fld", CASES)

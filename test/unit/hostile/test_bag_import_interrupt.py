@@ -16,12 +16,27 @@ def test_sigint_during_import_leaves_no_bag(tmp_path):
     csv.write_text(csv_text(rows=300_000))  # several seconds of writing even on a quiet machine
     out = tmp_path / "bag"
     env = {**os.environ, "PYTHONPATH": str(REPO)}
-    proc = subprocess.Popen([sys.executable, "-m", "baja_sim.cli.main", "bag", "import", str(csv),
-                             "--channels", str(SEED_MAP), "--out", str(out)],
-                            env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            # a test runner started in the background inherits SIGINT ignored:
-                            # the import must see Ctrl-C as a terminal would deliver it
-                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "baja_sim.cli.main",
+            "bag",
+            "import",
+            str(csv),
+            "--channels",
+            str(SEED_MAP),
+            "--out",
+            str(out),
+        ],
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        # a test runner started in the background inherits SIGINT ignored:
+        # the import must see Ctrl-C as a terminal would deliver it
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )
     try:
         deadline = time.monotonic() + 120
         # wait until messages are being written (an .mcap somewhere under tmp_path with data)

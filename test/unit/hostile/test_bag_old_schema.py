@@ -9,11 +9,11 @@ from mcap.reader import make_reader
 from rosbags.rosbag2 import Reader, StoragePlugin, Writer
 from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 
+from baja_control.errors import DataError
+from baja_control.recording.typestore import baja_msg_dir, typestore
 from baja_sim.bag.measured import load_measured
 from baja_sim.bag.recover import recover
-from baja_control.recording.typestore import baja_msg_dir, typestore
 from baja_sim.cli.main import main
-from baja_control.errors import DataError
 
 from ._bag_hostile import SAMPLE_BAG
 
@@ -48,8 +48,12 @@ def old_bag(tmp_path):
             conns[t] = w.add_connection(t, ty, typestore=old)
         if ty == SUSP:
             m = new.deserialize_cdr(raw, ty)
-            m = old.types[SUSP](header=m.header, damper_stroke_m=m.damper_stroke_m.astype(np.float32),
-                                steering_rack_m=m.steering_rack_m, channel_status=m.channel_status)
+            m = old.types[SUSP](
+                header=m.header,
+                damper_stroke_m=m.damper_stroke_m.astype(np.float32),
+                steering_rack_m=m.steering_rack_m,
+                channel_status=m.channel_status,
+            )
             raw = old.serialize_cdr(m, ty)
         w.write(conns[t], ts, raw)
     w.close()

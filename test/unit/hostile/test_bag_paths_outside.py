@@ -6,9 +6,9 @@ import shutil
 
 import pytest
 
+from baja_control.errors import FileFormatError
 from baja_sim.bag.measured import load_measured
 from baja_sim.bag.reader import read_messages
-from baja_control.errors import FileFormatError
 
 from ._bag_hostile import SAMPLE_BAG
 

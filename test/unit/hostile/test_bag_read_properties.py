@@ -11,10 +11,10 @@ from pathlib import Path
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from baja_control.errors import BajaError
 from baja_sim.bag.measured import load_measured
 from baja_sim.bag.reader import read_messages
 from baja_sim.bag.recover import recover
-from baja_control.errors import BajaError
 
 from ._bag_hostile import SAMPLE_BAG
 
@@ -46,8 +46,7 @@ def _all_readers(data: bytes) -> None:
         bag.mkdir()
         (bag / "synthetic_bump.mcap").write_bytes(data)
         (bag / "metadata.yaml").write_text(META)
-        for read in (load_measured, lambda b: sum(1 for _ in read_messages(b)),
-                     lambda b: recover(b, Path(d) / "rec")):
+        for read in (load_measured, lambda b: sum(1 for _ in read_messages(b)), lambda b: recover(b, Path(d) / "rec")):
             try:
                 read(bag)
             except BajaError as exc:
@@ -68,8 +67,7 @@ def test_truncations(cut):
 
 
 @SETTINGS
-@given(st.lists(st.tuples(st.integers(0, len(MCAP) - 1), st.integers(0, 7)), min_size=1, max_size=10),
-       st.booleans())
+@given(st.lists(st.tuples(st.integers(0, len(MCAP) - 1), st.integers(0, 7)), min_size=1, max_size=10), st.booleans())
 def test_bit_flips(flips, crcs):
     data = bytearray(MCAP if crcs else MCAP_NO_CRC)
     for pos, bit in flips:

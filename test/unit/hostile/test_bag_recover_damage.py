@@ -4,9 +4,7 @@ from __future__ import annotations
 
 import json
 import random
-import struct
 
-import pytest
 from mcap.reader import make_reader
 
 from baja_sim.bag.recover import recover

@@ -7,8 +7,8 @@ from pathlib import Path
 
 import pytest
 
-from baja_sim.cli.main import main
 from baja_control.errors import ConfigError
+from baja_sim.cli.main import main
 
 REPO = Path(__file__).resolve().parents[3]
 
@@ -58,8 +58,8 @@ def test_sections_naming_no_known_node_are_found() -> None:
 
 
 def test_node_warnings_for_a_misspelled_section_and_none_for_the_graphs_own_files(tmp_path: Path) -> None:
-    from baja_sim.graph.bringup import GraphRun, write_run_files
     from baja_control.params.registry import params_file_warnings
+    from baja_sim.graph.bringup import GraphRun, write_run_files
 
     typo = _write(tmp_path, "/damper_controler:\n  ros__parameters: {}\n", "typo.yaml")
     alone = params_file_warnings([str(typo)], "damper_controller")
@@ -74,8 +74,22 @@ def test_node_warnings_for_a_misspelled_section_and_none_for_the_graphs_own_file
 def test_params_files_are_found_in_ros_args() -> None:
     from baja_control.params.loader import params_files_in_args
 
-    argv = ["prog", "--bag", "x.yaml", "--ros-args", "-p", "a:=1", "--params-file", "a.yaml", "--",
-            "--params-file", "not_ros.yaml", "--ros-args", "--params-file", "b.yaml"]
+    argv = [
+        "prog",
+        "--bag",
+        "x.yaml",
+        "--ros-args",
+        "-p",
+        "a:=1",
+        "--params-file",
+        "a.yaml",
+        "--",
+        "--params-file",
+        "not_ros.yaml",
+        "--ros-args",
+        "--params-file",
+        "b.yaml",
+    ]
     assert params_files_in_args(argv) == ["a.yaml", "b.yaml"]
 
 

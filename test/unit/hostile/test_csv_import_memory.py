@@ -10,9 +10,15 @@ from baja_sim.bag.importer import import_csv
 
 
 def _map(path):
-    body = {"name": "speed_only", "sample_rate_hz": 100.0, "time": {"column": "t", "unit": "s"},
-            "columns": [{"column": "v", "channel": "vbox_speed", "unit": "km/h"},
-                        {"column": "h", "channel": "body_height", "unit": "mm"}]}
+    body = {
+        "name": "speed_only",
+        "sample_rate_hz": 100.0,
+        "time": {"column": "t", "unit": "s"},
+        "columns": [
+            {"column": "v", "channel": "vbox_speed", "unit": "km/h"},
+            {"column": "h", "channel": "body_height", "unit": "mm"},
+        ],
+    }
     path.write_text(yaml.safe_dump({"channel_map": body}))
     return path
 

@@ -8,9 +8,9 @@ from pathlib import Path
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from baja_control.errors import BajaError
 from baja_sim.bag.channel_map import load_channel_map
 from baja_sim.bag.importer import read_csv
-from baja_control.errors import BajaError
 
 from ._bag_hostile import SEED_MAP, csv_text
 
@@ -37,20 +37,25 @@ def test_random_bytes(data):
 
 
 @SETTINGS
-@given(st.lists(st.tuples(st.integers(0, len(BASE) - 1), st.binary(min_size=0, max_size=8)), max_size=6),
-       st.integers(0, len(BASE)))
+@given(
+    st.lists(st.tuples(st.integers(0, len(BASE) - 1), st.binary(min_size=0, max_size=8)), max_size=6),
+    st.integers(0, len(BASE)),
+)
 def test_edits_and_truncations_of_a_valid_file(edits, cut):
     data = bytearray(BASE[:cut] if cut > len(BASE) // 3 else BASE)
     for pos, new in edits:
         pos = min(pos, len(data))
-        data[pos:pos + len(new)] = new
+        data[pos : pos + len(new)] = new
     _read(bytes(data))
 
 
 @SETTINGS
-@given(st.text(alphabet=st.characters(blacklist_categories=("Cs",)), max_size=12), st.integers(0, 29), st.integers(0, 33))
+@given(
+    st.text(alphabet=st.characters(blacklist_categories=("Cs",)), max_size=12), st.integers(0, 29), st.integers(0, 33)
+)
 def test_any_cell_text(cell, row, col):
     def edit(k, cells):
         if k == row:
             cells[col] = cell.replace(",", "").replace("\n", "").replace("\r", "").replace('"', "")
+
     _read(csv_text(rows=30, edit=edit).encode())

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import pytest
 
-from baja_sim.bag.importer import import_csv, read_csv
-from baja_sim.bag.channel_map import load_channel_map
-from baja_sim.cli.main import main
 from baja_control.errors import DataError
+from baja_sim.bag.channel_map import load_channel_map
+from baja_sim.bag.importer import read_csv
+from baja_sim.cli.main import main
 
 from ._bag_hostile import SEED_MAP, csv_text
 
@@ -36,6 +36,7 @@ def test_lenient_float_spellings_are_refused(tmp_path, cell):
     def edit(k, cells):
         if k == 7:
             cells[2] = cell  # MRD_FR
+
     path = tmp_path / "odd.csv"
     path.write_text(csv_text(rows=40, edit=edit), encoding="utf-8")
     with pytest.raises(DataError) as err:
@@ -49,6 +50,7 @@ def test_plain_ascii_numbers_still_parse(tmp_path, cell, value):
     def edit(k, cells):
         if k == 3:
             cells[1] = cell  # MRD_FL [mm] -> m
+
     path = tmp_path / "ok.csv"
     path.write_text(csv_text(rows=40, edit=edit))
     table = read_csv(path, load_channel_map(SEED_MAP))

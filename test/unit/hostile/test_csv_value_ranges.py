@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import pytest
 
-from baja_sim.bag.importer import import_csv
 from baja_control.errors import DataError
+from baja_sim.bag.importer import import_csv
 
 from ._bag_hostile import SEED_MAP, csv_text, write_seed_map
 
 
-@pytest.mark.parametrize("t0", [2.0 ** 31 - 0.5, 3.0e9, 1.0e12])
+@pytest.mark.parametrize("t0", [2.0**31 - 0.5, 3.0e9, 1.0e12])
 def test_times_beyond_the_int32_stamp_are_refused(tmp_path, t0):
     # builtin_interfaces/Time.sec is int32: 2^31 s and above wrap (sec = -1294967296 for 3e9 s)
     csv = tmp_path / "late.csv"
@@ -27,6 +27,7 @@ def test_a_converted_value_that_overflows_is_refused(tmp_path):
     def edit(k, cells):
         if k == 50:
             cells[6] = "1e308"  # ACC_FM_X [g]
+
     csv = tmp_path / "big.csv"
     csv.write_text(csv_text(rows=100, edit=edit))
     with pytest.raises(DataError, match=r"line 52.*ACC_FM_X") as err:

@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import importlib.util
 import os
-import re
 import subprocess
 import sys
 import types
@@ -18,8 +17,10 @@ REPO = Path(__file__).resolve().parents[3]
 KEY = "ROS_AUTOMATIC_DISCOVERY_RANGE"
 
 
-@pytest.mark.parametrize(("value", "expected"), [(None, "LOCALHOST"), ("", "LOCALHOST"), ("  ", "LOCALHOST"),
-                                                 ("SUBNET", "SUBNET"), ("OFF", "OFF")])
+@pytest.mark.parametrize(
+    ("value", "expected"),
+    [(None, "LOCALHOST"), ("", "LOCALHOST"), ("  ", "LOCALHOST"), ("SUBNET", "SUBNET"), ("OFF", "OFF")],
+)
 def test_ros_env_treats_empty_as_unset(monkeypatch, value: str | None, expected: str) -> None:
     from baja_sim.testing.processes import ros_env
 
@@ -34,8 +35,10 @@ def test_conftest_treats_empty_as_unset() -> None:
     env = {k: v for k, v in os.environ.items() if not k.startswith("ROS_")}
     env[KEY] = ""
     env["PYTHONPATH"] = str(REPO)
-    code = ("import importlib.util, os; s = importlib.util.spec_from_file_location('c', 'test/conftest.py'); "
-            f"m = importlib.util.module_from_spec(s); s.loader.exec_module(m); print(os.environ['{KEY}'])")
+    code = (
+        "import importlib.util, os; s = importlib.util.spec_from_file_location('c', 'test/conftest.py'); "
+        f"m = importlib.util.module_from_spec(s); s.loader.exec_module(m); print(os.environ['{KEY}'])"
+    )
     out = subprocess.run([sys.executable, "-c", code], cwd=REPO, env=env, capture_output=True, text=True, timeout=60)
     assert out.stdout.strip() == "LOCALHOST", out.stderr
 
@@ -43,12 +46,24 @@ def test_conftest_treats_empty_as_unset() -> None:
 def test_makefile_treats_empty_as_unset() -> None:
     env = {k: v for k, v in os.environ.items() if not k.startswith("ROS_")}
     env[KEY] = ""
-    out = subprocess.run(["make", "-s", "--no-print-directory", "--eval", f"show-range: ; @echo \"[$${KEY}]\"",
-                          "show-range"], cwd=REPO, env=env, capture_output=True, text=True, timeout=60)
+    out = subprocess.run(
+        ["make", "-s", "--no-print-directory", "--eval", f'show-range: ; @echo "[$${KEY}]"', "show-range"],
+        cwd=REPO,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
     assert out.stdout.strip() == "[LOCALHOST]", out.stderr
     env[KEY] = "SUBNET"
-    out = subprocess.run(["make", "-s", "--no-print-directory", "--eval", f"show-range: ; @echo \"[$${KEY}]\"",
-                          "show-range"], cwd=REPO, env=env, capture_output=True, text=True, timeout=60)
+    out = subprocess.run(
+        ["make", "-s", "--no-print-directory", "--eval", f'show-range: ; @echo "[$${KEY}]"', "show-range"],
+        cwd=REPO,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
     assert out.stdout.strip() == "[SUBNET]", out.stderr
 
 
@@ -57,8 +72,13 @@ def test_ci_script_treats_empty_as_unset() -> None:
     assert lines
     env = {k: v for k, v in os.environ.items() if not k.startswith("ROS_")}
     env[KEY] = ""
-    out = subprocess.run(["bash", "-c", "set -euo pipefail; " + "; ".join(lines) + f"; echo \"[${KEY}]\""],
-                         env=env, capture_output=True, text=True, timeout=30)
+    out = subprocess.run(
+        ["bash", "-c", "set -euo pipefail; " + "; ".join(lines) + f'; echo "[${KEY}]"'],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=30,
+    )
     assert out.stdout.strip() == "[LOCALHOST]"
 
 
@@ -68,7 +88,7 @@ class _Action:
 
 
 class _Configuration(_Action):
-    def perform(self, context):  # noqa: ANN001, ANN201 - a dict of the launch arguments here
+    def perform(self, context):
         return context[self.args[0]]
 
 
@@ -78,8 +98,14 @@ def _load_launch(monkeypatch, name: str):
     launch = types.ModuleType("launch")
     launch.LaunchDescription = lambda actions: list(actions)
     actions = types.ModuleType("launch.actions")
-    for kind in ("DeclareLaunchArgument", "SetEnvironmentVariable", "GroupAction", "OpaqueFunction",
-                 "RegisterEventHandler", "Shutdown"):
+    for kind in (
+        "DeclareLaunchArgument",
+        "SetEnvironmentVariable",
+        "GroupAction",
+        "OpaqueFunction",
+        "RegisterEventHandler",
+        "Shutdown",
+    ):
         setattr(actions, kind, type(kind, (_Action,), {}))
     events = types.ModuleType("launch.event_handlers")
     events.OnProcessExit = type("OnProcessExit", (_Action,), {})
@@ -143,8 +169,11 @@ def test_launch_files_run_the_composed_control_stack(monkeypatch) -> None:
     stack = next(a for a in car if a.kwargs["executable"] == "control_stack")
     assert "name" not in stack.kwargs  # a name remap would rename both of its nodes
     top = _load_launch(monkeypatch, "baja_sim.launch.py")
-    args = {a.args[0] if a.args else a.kwargs.get("name"): a.kwargs.get("default_value")
-            for a in top if type(a).__name__ == "DeclareLaunchArgument"}
+    args = {
+        a.args[0] if a.args else a.kwargs.get("name"): a.kwargs.get("default_value")
+        for a in top
+        if type(a).__name__ == "DeclareLaunchArgument"
+    }
     assert args["composed"] == "true"
     for composed, controllers in (("true", ["control_stack"]), ("false", ["damper_controller", "system_controller"])):
         values = {**args, "composed": composed, "namespace": ""}

@@ -10,8 +10,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from baja_sim.cli.main import main
 from baja_control.errors import ConfigError
+from baja_sim.cli.main import main
 
 REPO = Path(__file__).resolve().parents[3]
 SAMPLE = REPO / "bags" / "samples" / "synthetic_bump"
@@ -67,8 +67,7 @@ def test_replay_never_deletes_the_bag(bag: Path, no_processes) -> None:
         assert sorted(p.name for p in bag.iterdir()) == before
 
 
-def test_replay_reuses_its_own_work_dir_and_force_spares_foreign_files(tmp_path: Path, bag: Path,
-                                                                      no_processes) -> None:
+def test_replay_reuses_its_own_work_dir_and_force_spares_foreign_files(tmp_path: Path, bag: Path, no_processes) -> None:
     work = tmp_path / "w"
     _replay(bag, work)  # created and marked by the tool
     assert (work / "run").is_dir()
@@ -88,9 +87,15 @@ def test_identify_refuses_to_replace_an_existing_file(tmp_path: Path, capsys) ->
     from baja_sim.identify.cg import TiltGeometry
     from baja_sim.identify.io import write_bench_csv
 
-    cols, meta = syn.tilt_test(0.6096, 0.3851, TiltGeometry(lift_arm_m=1.60, lift_height_m=0.35, mass_kg=251.71),
-                               np.array([0.0, 0.0, 4.0, 8.0, 12.0, 16.0, 20.0, 24.0]), 2.0,
-                               np.random.default_rng(1), 0.0)
+    cols, meta = syn.tilt_test(
+        0.6096,
+        0.3851,
+        TiltGeometry(lift_arm_m=1.60, lift_height_m=0.35, mass_kg=251.71),
+        np.array([0.0, 0.0, 4.0, 8.0, 12.0, 16.0, 20.0, 24.0]),
+        2.0,
+        np.random.default_rng(1),
+        0.0,
+    )
     tilt = write_bench_csv(tmp_path / "tilt.csv", cols, meta, "tilt test")
     vehicle = tmp_path / "my_vehicle.yaml"
     whole = (REPO / "config" / "vehicle.yaml").read_text()
@@ -105,8 +110,17 @@ def test_identify_refuses_to_replace_an_existing_file(tmp_path: Path, capsys) ->
 
 class _Ev:
     def __call__(self, spec, points):
-        return [{"weighted_rms_wb": p.gain + 10 * p.c_fac, "control": p.control, "gain": p.gain,
-                 "c_fac": p.c_fac, "bias": p.bias, "damper": p.damper} for p in points]
+        return [
+            {
+                "weighted_rms_wb": p.gain + 10 * p.c_fac,
+                "control": p.control,
+                "gain": p.gain,
+                "c_fac": p.c_fac,
+                "bias": p.bias,
+                "damper": p.damper,
+            }
+            for p in points
+        ]
 
 
 def test_sweep_refuses_another_grid_and_says_what_differs(tmp_path: Path) -> None:
@@ -159,6 +173,7 @@ def test_sweep_without_a_spec_record_is_compared_by_its_points(tmp_path: Path) -
     (tmp_path / SPEC_FILE).unlink()  # as written before the spec record existed
     with pytest.raises(ConfigError, match="1 of its 2 points"):
         run_sweep(SweepSpec("ride", "skyhook", (0.0,), (0.0,), bias=1.0), tmp_path, evaluator=_Ev(), progress=False)
-    recs = run_sweep(SweepSpec("ride", "skyhook", (0.0, 1000.0, 2000.0), (0.0,), bias=1.0), tmp_path,
-                     evaluator=_Ev(), progress=False)  # contains the sweep there: extended
+    recs = run_sweep(
+        SweepSpec("ride", "skyhook", (0.0, 1000.0, 2000.0), (0.0,), bias=1.0), tmp_path, evaluator=_Ev(), progress=False
+    )  # contains the sweep there: extended
     assert [r["gain"] for r in recs] == [0.0, 1000.0, 2000.0]

@@ -24,11 +24,13 @@ def _env() -> dict[str, str]:
     return ros_env({"PYTHONPATH": str(REPO) + os.pathsep + os.environ.get("PYTHONPATH", "")})
 
 
-@pytest.mark.parametrize("ros_args", [["-p"], ["--params-file", "/nonexistent/params.yaml"], ["--bogus-flag"],
-                                      ["-r", "::=::"]])
+@pytest.mark.parametrize(
+    "ros_args", [["-p"], ["--params-file", "/nonexistent/params.yaml"], ["--bogus-flag"], ["-r", "::=::"]]
+)
 def test_bad_ros_arguments_give_one_line_and_exit_2(ros_args: list[str]) -> None:
-    proc = subprocess.run([sys.executable, "-m", NODE, "--ros-args", *ros_args], env=_env(),
-                          capture_output=True, text=True, timeout=60)
+    proc = subprocess.run(
+        [sys.executable, "-m", NODE, "--ros-args", *ros_args], env=_env(), capture_output=True, text=True, timeout=60
+    )
     assert proc.returncode == 2, proc.stderr
     assert "Traceback" not in proc.stderr
     errors = [ln for ln in proc.stderr.splitlines() if ln.startswith("error:")]
@@ -38,8 +40,13 @@ def test_bad_ros_arguments_give_one_line_and_exit_2(ros_args: list[str]) -> None
 def test_node_warns_when_its_file_names_other_nodes(tmp_path: Path) -> None:
     path = tmp_path / "typo.yaml"
     path.write_text("/damper_controler:\n  ros__parameters:\n    watchdog:\n      stale_timeout_s: 0.05\n")
-    proc = subprocess.Popen([sys.executable, "-m", NODE, "--ros-args", "--params-file", str(path)], env=_env(),
-                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", NODE, "--ros-args", "--params-file", str(path)],
+        env=_env(),
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+    )
     lines: list[str] = []
     try:
         deadline = time.monotonic() + 60.0

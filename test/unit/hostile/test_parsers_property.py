@@ -10,7 +10,6 @@ import tracemalloc
 from datetime import timedelta
 from pathlib import Path
 
-import pytest
 import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -20,8 +19,11 @@ from baja_control.errors import BajaError
 REPO = Path(__file__).resolve().parents[3]
 #: Peak Python allocation allowed for one parse [bytes]: a small document needs far less.
 MAX_PEAK = 64 * 1024 * 1024
-SETTINGS = settings(max_examples=int(os.environ.get("BAJA_HYPOTHESIS_EXAMPLES", "150")), deadline=timedelta(seconds=5),
-                    suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
+SETTINGS = settings(
+    max_examples=int(os.environ.get("BAJA_HYPOTHESIS_EXAMPLES", "150")),
+    deadline=timedelta(seconds=5),
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture],
+)
 
 NODES = ("damper_controller", "system_controller", "vehicle_simulator", "sensor_emulator", "recorder")
 
@@ -81,11 +83,21 @@ def _load_map(path: str):
     return load_channel_map(path)
 
 
-scalars = st.one_of(st.none(), st.booleans(), st.integers(), st.integers(min_value=-10**400, max_value=10**400),
-                    st.floats(allow_nan=True, allow_infinity=True), st.text(max_size=20))
-structures = st.recursive(scalars, lambda inner: st.one_of(
-    st.lists(inner, max_size=5), st.dictionaries(st.one_of(st.text(max_size=12), st.integers()), inner, max_size=5)),
-    max_leaves=30)
+scalars = st.one_of(
+    st.none(),
+    st.booleans(),
+    st.integers(),
+    st.integers(min_value=-(10**400), max_value=10**400),
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.text(max_size=20),
+)
+structures = st.recursive(
+    scalars,
+    lambda inner: st.one_of(
+        st.lists(inner, max_size=5), st.dictionaries(st.one_of(st.text(max_size=12), st.integers()), inner, max_size=5)
+    ),
+    max_leaves=30,
+)
 
 
 def _dump(doc) -> bytes:
@@ -100,9 +112,15 @@ def alias_documents(draw) -> str:
     lines = [f"a0: &a0 [{draw(st.sampled_from(['x', '1', '1.0', '{k: v}']))}]"]
     for i in range(1, levels):
         lines.append(f"a{i}: &a{i} [{', '.join([f'*a{i - 1}'] * width)}]")
-    where = draw(st.sampled_from(["/damper_controller:\n  ros__parameters:\n    watchdog: *a{n}\n",
-                                  "/damper_controller:\n  ros__parameters:\n    bogus: *a{n}\n",
-                                  "channel_map:\n  name: *a{n}\n  columns: *a{n}\n  sample_rate_hz: 100.0\n"]))
+    where = draw(
+        st.sampled_from(
+            [
+                "/damper_controller:\n  ros__parameters:\n    watchdog: *a{n}\n",
+                "/damper_controller:\n  ros__parameters:\n    bogus: *a{n}\n",
+                "channel_map:\n  name: *a{n}\n  columns: *a{n}\n  sample_rate_hz: 100.0\n",
+            ]
+        )
+    )
     return "\n".join(lines) + "\n" + where.format(n=levels - 1)
 
 

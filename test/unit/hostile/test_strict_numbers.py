@@ -20,8 +20,9 @@ def test_strict_parser_refuses_what_float_accepts(text: str) -> None:
         parse_float(text, "x")
 
 
-@pytest.mark.parametrize(("text", "value"), [("10", 10.0), ("-0.5", -0.5), ("1e-3", 1e-3), (".5", 0.5),
-                                             ("+2.", 2.0), ("1E3", 1000.0)])
+@pytest.mark.parametrize(
+    ("text", "value"), [("10", 10.0), ("-0.5", -0.5), ("1e-3", 1e-3), (".5", 0.5), ("+2.", 2.0), ("1E3", 1000.0)]
+)
 def test_strict_parser_reads_plain_numbers(text: str, value: float) -> None:
     from baja_control.numbers import parse_float
 

@@ -10,6 +10,7 @@ from pathlib import Path
 import pytest
 
 from baja_control.errors import ConfigError, ConfigTypeError
+
 from .yamlbombs import Outer, alias_bomb, channel_map_bomb, deep_nesting
 
 REPO = Path(__file__).resolve().parents[3]
@@ -54,8 +55,9 @@ def test_alias_bomb_in_vehicle_file_of_replay_is_refused(tmp_path: Path) -> None
 def test_small_alias_use_is_still_accepted(tmp_path: Path) -> None:
     from baja_control.params import load_params
 
-    path = _file(tmp_path, "/ctrl:\n  ros__parameters:\n    offsets_m: &z [0.1, 0.0, 0.0, 0.0]\n"
-                           "    inner: {gain_nspm: 10.0}\n")
+    path = _file(
+        tmp_path, "/ctrl:\n  ros__parameters:\n    offsets_m: &z [0.1, 0.0, 0.0, 0.0]\n    inner: {gain_nspm: 10.0}\n"
+    )
     assert load_params(path, Outer, "ctrl").offsets_m == (0.1, 0.0, 0.0, 0.0)
 
 
@@ -69,8 +71,8 @@ def test_self_referencing_alias_is_refused(tmp_path: Path) -> None:
 
 @pytest.mark.parametrize("reader", ["params", "channel_map"])
 def test_deep_nesting_gives_a_message(tmp_path: Path, reader: str) -> None:
-    from baja_sim.bag.channel_map import load_channel_map
     from baja_control.params import load_params
+    from baja_sim.bag.channel_map import load_channel_map
 
     path = _file(tmp_path, deep_nesting(5000))
     with pytest.raises(ConfigError) as info:
@@ -80,8 +82,8 @@ def test_deep_nesting_gives_a_message(tmp_path: Path, reader: str) -> None:
 
 @pytest.mark.parametrize("reader", ["params", "channel_map"])
 def test_non_utf8_file_gives_a_message(tmp_path: Path, reader: str) -> None:
-    from baja_sim.bag.channel_map import load_channel_map
     from baja_control.params import load_params
+    from baja_sim.bag.channel_map import load_channel_map
 
     path = _file(tmp_path, b"/ctrl:\n  ros__parameters:\n    # caf\xe9\n    rate_hz: 10\n")
     with pytest.raises(ConfigError) as info:
@@ -128,8 +130,12 @@ def test_strict_numbers_are_read(tmp_path: Path, text: str, value: float) -> Non
 def test_lenient_number_in_channel_map_is_refused(tmp_path: Path) -> None:
     from baja_sim.bag.channel_map import load_channel_map
 
-    path = _file(tmp_path, "channel_map:\n  sample_rate_hz: 1_00.0\n  time: {column: t, unit: s}\n"
-                           "  columns:\n    - {column: v, channel: vbox_speed, unit: m/s}\n", "map.yaml")
+    path = _file(
+        tmp_path,
+        "channel_map:\n  sample_rate_hz: 1_00.0\n  time: {column: t, unit: s}\n"
+        "  columns:\n    - {column: v, channel: vbox_speed, unit: m/s}\n",
+        "map.yaml",
+    )
     with pytest.raises(ConfigError, match="sample_rate_hz"):
         load_channel_map(path)
 

@@ -21,8 +21,9 @@ I_PITCH_TRUE = 90.58
 RIG_FREQS_HZ = (0.01, 0.02, 0.05, 0.5, 0.8, 1.0, 2.0)
 
 
-def write_tilt(path: Path, rng: np.random.Generator, noise_n: float = 2.0, drift: float = 0.0,
-               angles: np.ndarray | None = None) -> Path:
+def write_tilt(
+    path: Path, rng: np.random.Generator, noise_n: float = 2.0, drift: float = 0.0, angles: np.ndarray | None = None
+) -> Path:
     if angles is None:
         angles = np.array([0.0, 0.0, 4.0, 8.0, 12.0, 16.0, 20.0, 24.0])
     cols, meta = syn.tilt_test(B_TRUE, H_TRUE, TILT_GEOM, angles, noise_n, rng, drift)
@@ -38,14 +39,26 @@ def write_pitch_runs(dirpath: Path, rng: np.random.Generator, n: int = 4, **kw: 
     return paths
 
 
-def write_rig(dirpath: Path, rng: np.random.Generator, unit: syn.SyntheticUnit,
-              freqs: tuple[float, ...] = RIG_FREQS_HZ, corner: str = "rear") -> list[Path]:
+def write_rig(
+    dirpath: Path,
+    rng: np.random.Generator,
+    unit: syn.SyntheticUnit,
+    freqs: tuple[float, ...] = RIG_FREQS_HZ,
+    corner: str = "rear",
+) -> list[Path]:
     paths = []
     for f in freqs:
         slow = f < 0.1
-        cols, meta = syn.rig_sinusoid(unit, f, rng, cycles=1.0 if slow else 2.0,
-                                      sample_rate_hz=100.0 if slow else 1000.0,
-                                      displacement_noise_m=1e-5, force_noise_n=5.0, corner=corner)
+        cols, meta = syn.rig_sinusoid(
+            unit,
+            f,
+            rng,
+            cycles=1.0 if slow else 2.0,
+            sample_rate_hz=100.0 if slow else 1000.0,
+            displacement_noise_m=1e-5,
+            force_noise_n=5.0,
+            corner=corner,
+        )
         paths.append(write_bench_csv(dirpath / f"rig_{f:g}hz.csv", cols, meta, "spring-damper rig"))
     return paths
 
@@ -61,7 +74,13 @@ def bench():
     from types import SimpleNamespace
 
     return SimpleNamespace(
-        B_TRUE=B_TRUE, H_TRUE=H_TRUE, TILT_GEOM=TILT_GEOM, PITCH_GEOM=PITCH_GEOM,
-        I_PITCH_TRUE=I_PITCH_TRUE, RIG_FREQS_HZ=RIG_FREQS_HZ,
-        write_tilt=write_tilt, write_pitch_runs=write_pitch_runs, write_rig=write_rig,
+        B_TRUE=B_TRUE,
+        H_TRUE=H_TRUE,
+        TILT_GEOM=TILT_GEOM,
+        PITCH_GEOM=PITCH_GEOM,
+        I_PITCH_TRUE=I_PITCH_TRUE,
+        RIG_FREQS_HZ=RIG_FREQS_HZ,
+        write_tilt=write_tilt,
+        write_pitch_runs=write_pitch_runs,
+        write_rig=write_rig,
     )

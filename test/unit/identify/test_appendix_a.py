@@ -18,8 +18,8 @@ import pytest
 
 from baja_sim.identify.inertia import PivotGeometry, inertia_from_period
 
-M_BAJA = 251.71                    # Table 4-1
-B_COM, H_COM = 0.6096, 0.3851      # Table 4-1
+M_BAJA = 251.71  # Table 4-1
+B_COM, H_COM = 0.6096, 0.3851  # Table 4-1
 I_O = np.array([223.73, 222.73, 222.55, 223.23, 223.23, 223.50, 223.96, 224.52, 223.75])
 I_PITCH = np.array([90.85, 89.85, 89.67, 90.35, 90.35, 90.62, 91.08, 91.63, 90.87])
 OMEGA_D = np.array([12.40, 12.48, 12.46, 12.40, 12.40, 12.42, 12.37, 12.34, 12.34])
@@ -64,4 +64,5 @@ def test_damping_this_small_does_not_change_the_period():
     tau_d = 2 * math.pi / 12.40
     g = implied_geometry()
     assert inertia_from_period(tau_d, 0.00069, 15000.0, g)[1] == pytest.approx(
-        inertia_from_period(tau_d, 0.0, 15000.0, g)[1], rel=1e-6)
+        inertia_from_period(tau_d, 0.0, 15000.0, g)[1], rel=1e-6
+    )

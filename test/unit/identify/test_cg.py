@@ -79,8 +79,9 @@ def test_missing_level_reading_is_an_error():
 
 def test_nan_in_csv_is_an_error(tmp_path):
     path = tmp_path / "bad.csv"
-    path.write_text("# mass_kg: 251.71\n# lift_arm_m: 1.6\n# lift_height_m: 0.35\n"
-                    "angle_deg,force_n\n0,950\n5,nan\n10,850\n15,800\n")
+    path.write_text(
+        "# mass_kg: 251.71\n# lift_arm_m: 1.6\n# lift_height_m: 0.35\nangle_deg,force_n\n0,950\n5,nan\n10,850\n15,800\n"
+    )
     with pytest.raises(DataError, match=r"bad.csv:6: column 'force_n' value 'nan' is not finite"):
         read_bench_csv(path)
 

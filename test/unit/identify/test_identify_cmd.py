@@ -7,8 +7,8 @@ import json
 import numpy as np
 import pytest
 
-from baja_sim.cli.main import main
 from baja_control.params import load_params
+from baja_sim.cli.main import main
 from baja_sim.identify.synthetic import SyntheticUnit
 from baja_sim.vehicle_params import VehicleParams
 
@@ -27,7 +27,9 @@ def test_cg_command(tmp_path, capsys, rng, bench):
     assert data["cg_from_front_pivot_m"] == pytest.approx(bench.B_TRUE, abs=0.003)
     assert data["cg_height_m"] == pytest.approx(bench.H_TRUE, abs=0.012)
     assert data["out"] == str(out) and (tmp_path / "identify_cg.png").is_file()
-    assert load_params(out, VehicleParams, "vehicle_simulator").mass.cg_height_m == pytest.approx(data["cg_height_m"], abs=1e-5)
+    assert load_params(out, VehicleParams, "vehicle_simulator").mass.cg_height_m == pytest.approx(
+        data["cg_height_m"], abs=1e-5
+    )
 
 
 def test_inertia_command_without_out_returns_yaml(tmp_path, capsys, rng, bench):

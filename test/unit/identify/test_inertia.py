@@ -21,8 +21,9 @@ from baja_sim.identify.synthetic import pivot_run
 
 @pytest.mark.parametrize("zeta", [0.0005, 0.02, 0.1])
 def test_noiseless_run_recovers_inertia_and_damping(bench, rng, zeta):
-    cols, meta = pivot_run(bench.I_PITCH_TRUE, bench.PITCH_GEOM, "pitch", 14986.0, zeta, 0.01, rng,
-                           duration_s=8.0 if zeta < 0.05 else 3.0)
+    cols, meta = pivot_run(
+        bench.I_PITCH_TRUE, bench.PITCH_GEOM, "pitch", 14986.0, zeta, 0.01, rng, duration_s=8.0 if zeta < 0.05 else 3.0
+    )
     run = identify_run(BenchTable("mem", meta, cols), bench.PITCH_GEOM)
     assert run.inertia_axis_kgm2 == pytest.approx(bench.I_PITCH_TRUE, rel=1e-6)
     assert run.spring_stiffness_n_per_m == pytest.approx(14986.0, rel=1e-9)

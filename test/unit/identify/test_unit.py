@@ -94,7 +94,9 @@ def test_single_file_is_an_error(tmp_path, bench):
 
 def test_no_stroke_is_an_error():
     t = np.arange(0.0, 10.0, 0.01)
-    flat = BenchTable("flat", {}, {"time_s": t, "displacement_m": np.full(t.size, -0.08), "force_n": np.full(t.size, -1330.0)})
+    flat = BenchTable(
+        "flat", {}, {"time_s": t, "displacement_m": np.full(t.size, -0.08), "force_n": np.full(t.size, -1330.0)}
+    )
     cols, meta = rig_sinusoid(UNIT, 1.0, np.random.default_rng(0))
     with pytest.raises(DataError, match="expected a stroke"):
         identify_unit([flat, BenchTable("ok", meta, cols)], "rear", 5.0e5, 0.0449)

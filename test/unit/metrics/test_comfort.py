@@ -10,7 +10,13 @@ import pytest
 
 from baja_sim.cli.main import main
 from baja_sim.metrics import (
-    comfort_summary, crest_factor, rms, running_rms, vdv, weighted_rms, weighting_gain,
+    comfort_summary,
+    crest_factor,
+    rms,
+    running_rms,
+    vdv,
+    weighted_rms,
+    weighting_gain,
 )
 
 FS = 500.0
@@ -40,7 +46,7 @@ def test_vdv_scales_with_fourth_root_of_duration_and_rms_does_not():
     rng = np.random.default_rng(3)
     x = rng.standard_normal(int(120 * FS))
     half = x[: x.size // 2]
-    assert vdv(x, "Wk", FS) / vdv(half, "Wk", FS) == pytest.approx(2 ** 0.25, rel=0.03)
+    assert vdv(x, "Wk", FS) / vdv(half, "Wk", FS) == pytest.approx(2**0.25, rel=0.03)
     assert weighted_rms(x, "Wk", FS) == pytest.approx(weighted_rms(half, "Wk", FS), rel=0.03)
 
 

@@ -10,16 +10,110 @@ from scipy.signal import sosfreqz
 
 from baja_control.errors import DataError, ModelInputError
 from baja_sim.metrics.weighting import (
-    WEIGHTINGS, apply_weighting, resample_uniform, weighting_filter, weighting_gain,
+    WEIGHTINGS,
+    apply_weighting,
+    resample_uniform,
+    weighting_filter,
+    weighting_gain,
 )
 
 # ISO 2631-1:1997 Table 3, one-third-octave band centres (nominal) and weighting factors x 1000
-F_BANDS = [0.1, 0.125, 0.16, 0.2, 0.25, 0.315, 0.4, 0.5, 0.63, 0.8, 1.0, 1.25, 1.6, 2.0, 2.5, 3.15,
-           4.0, 5.0, 6.3, 8.0, 10.0, 12.5, 16.0, 20.0, 25.0, 31.5, 40.0, 50.0, 63.0, 80.0]
-WK_TABLE = [31.2, 48.6, 79.0, 121, 182, 263, 352, 418, 459, 477, 482, 484, 494, 531, 631, 804, 967,
-            1039, 1054, 1036, 988, 902, 768, 636, 513, 405, 314, 246, 186, 132]
-WD_TABLE = [62.4, 97.3, 158, 243, 365, 530, 713, 853, 944, 992, 1011, 1008, 968, 890, 776, 642, 512,
-            409, 323, 253, 202, 161, 125, 100, 80.0, 63.2, 49.4, 38.8, 29.5, 21.1]
+F_BANDS = [
+    0.1,
+    0.125,
+    0.16,
+    0.2,
+    0.25,
+    0.315,
+    0.4,
+    0.5,
+    0.63,
+    0.8,
+    1.0,
+    1.25,
+    1.6,
+    2.0,
+    2.5,
+    3.15,
+    4.0,
+    5.0,
+    6.3,
+    8.0,
+    10.0,
+    12.5,
+    16.0,
+    20.0,
+    25.0,
+    31.5,
+    40.0,
+    50.0,
+    63.0,
+    80.0,
+]
+WK_TABLE = [
+    31.2,
+    48.6,
+    79.0,
+    121,
+    182,
+    263,
+    352,
+    418,
+    459,
+    477,
+    482,
+    484,
+    494,
+    531,
+    631,
+    804,
+    967,
+    1039,
+    1054,
+    1036,
+    988,
+    902,
+    768,
+    636,
+    513,
+    405,
+    314,
+    246,
+    186,
+    132,
+]
+WD_TABLE = [
+    62.4,
+    97.3,
+    158,
+    243,
+    365,
+    530,
+    713,
+    853,
+    944,
+    992,
+    1011,
+    1008,
+    968,
+    890,
+    776,
+    642,
+    512,
+    409,
+    323,
+    253,
+    202,
+    161,
+    125,
+    100,
+    80.0,
+    63.2,
+    49.4,
+    38.8,
+    29.5,
+    21.1,
+]
 
 
 @pytest.mark.parametrize("name,table", [("Wk", WK_TABLE), ("Wd", WD_TABLE)])
@@ -39,8 +133,9 @@ def _reference_gain(f, f1, f2, f3, f4, q4, f5=math.inf, q5=1.0, f6=math.inf, q6=
     ht = (1 + (p / w(f3) if math.isfinite(f3) else 0)) / (1 + p / (q4 * w(f4)) + (p / w(f4)) ** 2)
     hs = 1.0
     if math.isfinite(f5):
-        hs = ((1 + p / (q5 * w(f5)) + (p / w(f5)) ** 2) / (1 + p / (q6 * w(f6)) + (p / w(f6)) ** 2)
-              * (w(f5) / w(f6)) ** 2)
+        hs = (
+            (1 + p / (q5 * w(f5)) + (p / w(f5)) ** 2) / (1 + p / (q6 * w(f6)) + (p / w(f6)) ** 2) * (w(f5) / w(f6)) ** 2
+        )
     return k * abs(hh * hl * ht * hs)
 
 

@@ -48,9 +48,14 @@ def test_time_conversion_rounds_to_nanoseconds_and_rejects_bad_stamps() -> None:
 def test_sensor_frame_round_trip() -> None:
     rng = np.random.default_rng(5)
     frame = SensorFrame(
-        time_s=3.25, body_accel_mps2=rng.normal(size=(3, 3)), wheel_accel_mps2=rng.normal(size=4),
-        damper_pot_m=rng.normal(size=4), rack_pot_m=0.012, gyro_radps=rng.normal(size=3),
-        imu_euler_rad=np.array([0.1, -0.2, 2.5]), imu_rate_radps=rng.normal(size=3),
+        time_s=3.25,
+        body_accel_mps2=rng.normal(size=(3, 3)),
+        wheel_accel_mps2=rng.normal(size=4),
+        damper_pot_m=rng.normal(size=4),
+        rack_pot_m=0.012,
+        gyro_radps=rng.normal(size=3),
+        imu_euler_rad=np.array([0.1, -0.2, 2.5]),
+        imu_rate_radps=rng.normal(size=3),
         imu_accel_mps2=rng.normal(size=3),
     )
     msgs = convert.frame_to_msgs(frame, frame.time_s, {"angle": 1e-4, "rate": 1e-5, "accel": 1e-2, "gyro": 1e-5})
@@ -59,7 +64,14 @@ def test_sensor_frame_round_trip() -> None:
     assert msgs[3].orientation_covariance[0] == -1.0  # gyro: orientation not provided
     back = convert.msgs_to_frame(*msgs)
     assert back.time_s == pytest.approx(3.25, abs=1e-9)
-    for name in ("body_accel_mps2", "wheel_accel_mps2", "damper_pot_m", "gyro_radps", "imu_rate_radps", "imu_accel_mps2"):
+    for name in (
+        "body_accel_mps2",
+        "wheel_accel_mps2",
+        "damper_pot_m",
+        "gyro_radps",
+        "imu_rate_radps",
+        "imu_accel_mps2",
+    ):
         np.testing.assert_array_equal(getattr(back, name), getattr(frame, name), err_msg=name)
     assert back.rack_pot_m == frame.rack_pot_m
     np.testing.assert_allclose(back.imu_euler_rad, frame.imu_euler_rad, atol=1e-12)
@@ -79,9 +91,15 @@ def test_command_with_nan_or_out_of_range_current_never_becomes_a_message() -> N
 
     def cmd(current: list[float]) -> SimpleNamespace:
         z = np.zeros(4)
-        return SimpleNamespace(current_a=np.array(current), expected_force_n=z, requested_current_a=z,
-                               saturated=np.zeros(4, bool), thermal_limited=np.zeros(4, bool),
-                               supply_limited=np.zeros(4, bool), current_limit_a=np.array([2.0, 2.0, 2.0, 1.7]))
+        return SimpleNamespace(
+            current_a=np.array(current),
+            expected_force_n=z,
+            requested_current_a=z,
+            saturated=np.zeros(4, bool),
+            thermal_limited=np.zeros(4, bool),
+            supply_limited=np.zeros(4, bool),
+            current_limit_a=np.array([2.0, 2.0, 2.0, 1.7]),
+        )
 
     msg = convert.command_to_msg(cmd([0.0, 1.0, 2.0, 0.5]), 1.0, 2.0, 0)
     assert list(msg.current_a) == [0.0, 1.0, 2.0, 0.5]

@@ -16,26 +16,40 @@ from baja_control.sensing import SensorFrame
 
 def _frame(rng: np.random.Generator, t: float, vbox: float = 6.94, cvt: float = 208.3) -> SensorFrame:
     return SensorFrame(
-        time_s=t, body_accel_mps2=rng.normal(size=(3, 3)), wheel_accel_mps2=rng.normal(size=4),
-        damper_pot_m=rng.normal(0, 0.01, size=4), rack_pot_m=0.012, gyro_radps=rng.normal(size=3),
-        imu_euler_rad=np.array([0.1, -0.2, 2.5]), imu_rate_radps=rng.normal(size=3), imu_accel_mps2=rng.normal(size=3),
-        vbox_speed_mps=vbox, cvt_secondary_speed_radps=cvt)
+        time_s=t,
+        body_accel_mps2=rng.normal(size=(3, 3)),
+        wheel_accel_mps2=rng.normal(size=4),
+        damper_pot_m=rng.normal(0, 0.01, size=4),
+        rack_pot_m=0.012,
+        gyro_radps=rng.normal(size=3),
+        imu_euler_rad=np.array([0.1, -0.2, 2.5]),
+        imu_rate_radps=rng.normal(size=3),
+        imu_accel_mps2=rng.normal(size=3),
+        vbox_speed_mps=vbox,
+        cvt_secondary_speed_radps=cvt,
+    )
 
 
 def test_daq_sample_carries_the_speeds_bit_exact_through_cdr() -> None:
     from rclpy.serialization import deserialize_message, serialize_message
+
     from baja_msgs.msg import DaqSample
 
     frame = _frame(np.random.default_rng(1), 2.5, vbox=6.9444444444444, cvt=1.0 / 3.0 * 625.0)
     msg = deserialize_message(serialize_message(convert.frame_to_daq(frame, frame.time_s)), DaqSample)
     back = convert.daq_to_frame(msg)
-    assert back.vbox_speed_mps == frame.vbox_speed_mps and back.cvt_secondary_speed_radps == frame.cvt_secondary_speed_radps
+    assert (
+        back.vbox_speed_mps == frame.vbox_speed_mps
+        and back.cvt_secondary_speed_radps == frame.cvt_secondary_speed_radps
+    )
     np.testing.assert_array_equal(back.damper_pot_m, frame.damper_pot_m)
 
 
 def test_a_frame_without_speeds_gives_nan_fields_not_zero() -> None:
     frame = _frame(np.random.default_rng(2), 0.0)
-    bare = SensorFrame(**{k: v for k, v in frame.__dict__.items() if k not in ("vbox_speed_mps", "cvt_secondary_speed_radps")})
+    bare = SensorFrame(
+        **{k: v for k, v in frame.__dict__.items() if k not in ("vbox_speed_mps", "cvt_secondary_speed_radps")}
+    )
     msg = convert.frame_to_daq(bare, 0.0)
     assert math.isnan(msg.vbox_speed_mps) and math.isnan(msg.cvt_secondary_speed_radps)
 
@@ -50,7 +64,10 @@ def test_per_sensor_form_sensors_extra_round_trip() -> None:
     msgs = convert.frame_to_msgs(frame, frame.time_s)
     assert extra.header.stamp == msgs[0].header.stamp
     back = convert.msgs_to_frame(*msgs, extra)
-    assert back.vbox_speed_mps == frame.vbox_speed_mps and back.cvt_secondary_speed_radps == frame.cvt_secondary_speed_radps
+    assert (
+        back.vbox_speed_mps == frame.vbox_speed_mps
+        and back.cvt_secondary_speed_radps == frame.cvt_secondary_speed_radps
+    )
     # without sensors/extra (a car without the speed sensors) the speeds are not measured
     plain = convert.msgs_to_frame(*msgs)
     assert math.isnan(plain.vbox_speed_mps) and math.isnan(plain.cvt_secondary_speed_radps)
@@ -64,8 +81,10 @@ def test_per_sensor_form_sensors_extra_round_trip() -> None:
 
 def test_truth_block_carries_velocity_and_wheel_spin() -> None:
     rng = np.random.default_rng(4)
-    samples = [{name: (rng.normal(size=w) if w else np.float64(rng.normal())) for name, w in convert.BLOCK_FIELDS}
-               for _ in range(10)]
+    samples = [
+        {name: (rng.normal(size=w) if w else np.float64(rng.normal())) for name, w in convert.BLOCK_FIELDS}
+        for _ in range(10)
+    ]
     cols = convert.msg_to_block_arrays(convert.block_to_msg(samples, 0.01))
     np.testing.assert_array_equal(cols["velocity_body_mps"], np.array([s["velocity_body_mps"] for s in samples]))
     np.testing.assert_array_equal(cols["wheel_spin_radps"], np.array([s["wheel_spin_radps"] for s in samples]))

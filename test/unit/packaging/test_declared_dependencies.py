@@ -47,8 +47,18 @@ PYPI: dict[str, tuple[str, str]] = {
 
 #: ROS packages (import name = package name): package.xml only, see the comment in setup.py.
 ROS = {
-    "rclpy", "std_msgs", "sensor_msgs", "geometry_msgs", "diagnostic_msgs", "rosgraph_msgs",
-    "builtin_interfaces", "rcl_interfaces", "lifecycle_msgs", "ament_index_python", "launch", "launch_ros",
+    "rclpy",
+    "std_msgs",
+    "sensor_msgs",
+    "geometry_msgs",
+    "diagnostic_msgs",
+    "rosgraph_msgs",
+    "builtin_interfaces",
+    "rcl_interfaces",
+    "lifecycle_msgs",
+    "ament_index_python",
+    "launch",
+    "launch_ros",
 }
 
 
@@ -96,8 +106,11 @@ def scanned_imports() -> list[Import]:
 
 
 def third_party(imports: list[Import]) -> list[Import]:
-    return [i for i in imports if i.module not in sys.stdlib_module_names and i.module not in OWN
-            and i.module != "__future__"]
+    return [
+        i
+        for i in imports
+        if i.module not in sys.stdlib_module_names and i.module not in OWN and i.module != "__future__"
+    ]
 
 
 def package_xml_keys(path: Path) -> dict[str, set[str]]:
@@ -148,10 +161,17 @@ def test_the_scanner_classifies_levels() -> None:
 
 
 def test_every_import_is_known_to_the_table() -> None:
-    unknown = sorted({f"{i.module} ({i.where})" for i in third_party(scanned_imports())
-                      if i.module not in PYPI and i.module not in ROS})
-    assert not unknown, (f"undeclared imports: {unknown}; declare each in package.xml (and setup.py for a PyPI "
-                         "library) and add it to the table in this test")
+    unknown = sorted(
+        {
+            f"{i.module} ({i.where})"
+            for i in third_party(scanned_imports())
+            if i.module not in PYPI and i.module not in ROS
+        }
+    )
+    assert not unknown, (
+        f"undeclared imports: {unknown}; declare each in package.xml (and setup.py for a PyPI "
+        "library) and add it to the table in this test"
+    )
 
 
 @pytest.mark.parametrize("pkg", ["package.xml"])

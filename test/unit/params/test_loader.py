@@ -37,14 +37,17 @@ def write(tmp_path: Path, text: str) -> Path:
 
 
 def test_good_file_builds_frozen_typed_object(tmp_path: Path) -> None:
-    path = write(tmp_path, """
+    path = write(
+        tmp_path,
+        """
 /ctrl:
   ros__parameters:
     rate_hz: 200
     offsets_m: [0.1, -0.1, 0.0, 0.2]
     inner:
       gain_nspm: 4000.0
-""")
+""",
+    )
     p = load_params(path, Outer, "ctrl")
     assert p.rate_hz == 200 and p.inner.gain_nspm == 4000.0 and p.inner.mode == "skyhook"
     assert p.offsets_m == (0.1, -0.1, 0.0, 0.2)
@@ -53,7 +56,9 @@ def test_good_file_builds_frozen_typed_object(tmp_path: Path) -> None:
 
 
 def test_dotted_keys_and_wildcard_section_are_merged(tmp_path: Path) -> None:
-    path = write(tmp_path, """
+    path = write(
+        tmp_path,
+        """
 /**:
   ros__parameters:
     use_sim_time: true
@@ -61,7 +66,8 @@ def test_dotted_keys_and_wildcard_section_are_merged(tmp_path: Path) -> None:
 /ctrl:
   ros__parameters:
     inner.gain_nspm: 8000.0
-""")
+""",
+    )
     p = load_params(path, Outer, "ctrl")
     assert p.enabled is False and p.inner.gain_nspm == 8000.0
 
@@ -78,7 +84,11 @@ def test_round_trip_through_dump(tmp_path: Path) -> None:
         ("    rate_hz: 0\n", ConfigError, ["key 'rate_hz'", "value 0", "out of range", "1 <= value <= 10000"]),
         ("    rate_hz: fast\n", ConfigTypeError, ["key 'rate_hz'", "'fast'", "expected int"]),
         ("    inner:\n      gain_nspm: 1200\n", ConfigTypeError, ["key 'inner.gain_nspm'", "1200", "write 1.0"]),
-        ("    inner:\n      gain_nspm: -5.0\n", ConfigError, ["inner.gain_nspm", "-5.0", "0.0 <= value <= 20000.0", "[N s/m]"]),
+        (
+            "    inner:\n      gain_nspm: -5.0\n",
+            ConfigError,
+            ["inner.gain_nspm", "-5.0", "0.0 <= value <= 20000.0", "[N s/m]"],
+        ),
         ("    inner:\n      gain_nspm: .nan\n", ConfigError, ["inner.gain_nspm", "not finite"]),
         ("    inner:\n      mode: sky\n", ConfigError, ["inner.mode", "'sky'", "one of ['skyhook', 'groundhook']"]),
         ("    enabled: 1\n", ConfigTypeError, ["key 'enabled'", "expected bool"]),

@@ -13,10 +13,16 @@ P = QuarterCarParams()
 def closed_form_body_accel(p: QuarterCarParams, w: np.ndarray) -> np.ndarray:
     """|z_s''| / |z_r| from the two equations of motion solved by hand (c_t = 0):
     H = k_t (k_s + j w c_s) / [(k_s + j w c_s - m_s w^2)(k_s + k_t + j w c_s - m_u w^2) - (k_s + j w c_s)^2]."""
-    ms, mu, ks, kt, cs = p.sprung_mass_kg, p.unsprung_mass_kg, p.spring_stiffness_npm, p.tyre_stiffness_npm, p.damping_nspm
+    ms, mu, ks, kt, cs = (
+        p.sprung_mass_kg,
+        p.unsprung_mass_kg,
+        p.spring_stiffness_npm,
+        p.tyre_stiffness_npm,
+        p.damping_nspm,
+    )
     s = ks + 1j * w * cs
-    H = kt * s / ((s - ms * w ** 2) * (s + kt - mu * w ** 2) - s ** 2)
-    return np.abs(-(w ** 2) * H)
+    H = kt * s / ((s - ms * w**2) * (s + kt - mu * w**2) - s**2)
+    return np.abs(-(w**2) * H)
 
 
 @pytest.mark.parametrize("freq", [0.7, 1.3, 4.0, 10.0])
@@ -49,7 +55,7 @@ def test_random_road_variance_matches_psd_integral() -> None:
     # ISO 8608 class C, w = 2: G_d(n) = G_d(n0) (n / n0)^-2 (road velocity white in time),
     # synthesised as random-phase lines on an FFT grid; the variance of each output is the
     # sum over the lines of |H(j 2 pi n v)|^2 amp^2 / 2.
-    v, N, length = 20.0, 2 ** 19, 4096.0
+    v, N, length = 20.0, 2**19, 4096.0
     ds = length / N
     dn = 1.0 / length
     k = np.arange(N // 2 + 1)
@@ -64,7 +70,7 @@ def test_random_road_variance_matches_psd_integral() -> None:
     sel = res.time_s > 5.0
     w = 2 * np.pi * n[band] * v
     a = amp[band]
-    expected = np.sqrt(np.sum(closed_form_body_accel(P, w) ** 2 * a ** 2 / 2))
+    expected = np.sqrt(np.sum(closed_form_body_accel(P, w) ** 2 * a**2 / 2))
     assert res.body_accel_mps2[sel].std() == pytest.approx(expected, rel=0.05)
     # suspension travel and dynamic tyre load through the linear state space (scipy.signal)
     A, B, C, D = linear_system(P)
@@ -72,7 +78,7 @@ def test_random_road_variance_matches_psd_integral() -> None:
     for row in (1, 3):
         num, den = signal.ss2tf(A, B[:, [0]], C[[row]], D[[row]][:, [0]])
         _, h = signal.freqs(num[0], den, worN=w)
-        out.append(np.sqrt(np.sum(np.abs(h) ** 2 * a ** 2 / 2)))
+        out.append(np.sqrt(np.sum(np.abs(h) ** 2 * a**2 / 2)))
     assert res.suspension_travel_m[sel].std() == pytest.approx(out[0], rel=0.05)
     assert res.dynamic_tyre_load_n[sel].std() == pytest.approx(out[1], rel=0.05)
 
@@ -128,5 +134,5 @@ def test_baja_corner_static_load_and_wheel_rate() -> None:
     F = w / ru
     area = math.pi * (vp.spring.piston_diameter_m / 2) ** 2
     x = vp.spring.gas_column_rear_m * (1 - vp.spring.precharge_rear_pa * area / F)
-    assert q.spring_stiffness_npm == pytest.approx(ru ** 2 * F / (vp.spring.gas_column_rear_m - x), rel=1e-4)
+    assert q.spring_stiffness_npm == pytest.approx(ru**2 * F / (vp.spring.gas_column_rear_m - x), rel=1e-4)
     assert q.tyre_stiffness_npm == 80000.0 and q.tyre_damping_nspm == 3100.0

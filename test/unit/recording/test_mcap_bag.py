@@ -22,8 +22,12 @@ SAMPLE = REPO / "bags" / "samples" / "synthetic_bump"
 
 def _qos(depth: int, reliability: str = "reliable", lease_ns: int = 2**63 - 1) -> dict:
     return {
-        "history": "keep_last", "depth": depth, "reliability": reliability, "durability": "volatile",
-        "deadline": {"sec": 9223372036, "nsec": 854775807}, "lifespan": {"sec": 9223372036, "nsec": 854775807},
+        "history": "keep_last",
+        "depth": depth,
+        "reliability": reliability,
+        "durability": "volatile",
+        "deadline": {"sec": 9223372036, "nsec": 854775807},
+        "lifespan": {"sec": 9223372036, "nsec": 854775807},
         "liveliness": "automatic",
         "liveliness_lease_duration": {"sec": lease_ns // 10**9, "nsec": lease_ns % 10**9},
         "avoid_ros_namespace_conventions": False,
@@ -120,11 +124,11 @@ def test_every_chunk_carries_its_crc_and_a_flipped_byte_is_caught(tmp_path, rows
         op, length = struct.unpack_from("<BQ", buf, pos)
         if op == 0x06:  # Chunk: start, end, uncompressed size, uncompressed crc, compression, records
             _s, _e, size, crc, n = struct.unpack_from("<QQQII", buf, pos + 9)
-            comp = bytes(buf[pos + 41:pos + 41 + n]).decode()
+            comp = bytes(buf[pos + 41 : pos + 41 + n]).decode()
             (rec_len,) = struct.unpack_from("<Q", buf, pos + 41 + n)
             records_at = pos + 49 + n
             assert comp == "" and rec_len == size
-            assert crc == zlib.crc32(bytes(buf[records_at:records_at + rec_len])) != 0
+            assert crc == zlib.crc32(bytes(buf[records_at : records_at + rec_len])) != 0
             chunks.append(records_at + rec_len // 2)
         pos += 9 + length
     assert len(chunks) > 2
@@ -139,8 +143,10 @@ def test_offered_qos_profiles_round_trip(tmp_path, rows):
     from rosbags.rosbag2 import Reader
     from rosbags.rosbag2.metadata import dump_qos_v9
 
-    profiles = {t: [_qos(7 + i, "best_effort" if i % 2 else "reliable", lease_ns=1_500_000_000 + i)]
-                for i, t in enumerate(sorted({r[0] for r in rows}))}
+    profiles = {
+        t: [_qos(7 + i, "best_effort" if i % 2 else "reliable", lease_ns=1_500_000_000 + i)]
+        for i, t in enumerate(sorted({r[0] for r in rows}))
+    }
     profiles["/imu/data"].append(_qos(1))  # two publishers on one topic
     _write(tmp_path / "bag", rows[:300], qos_for=lambda topic: profiles[topic])
     with Reader(tmp_path / "bag") as reader:
@@ -169,8 +175,9 @@ def test_metadata_has_rosbags_v9_layout(tmp_path, rows):
     mine = yaml.safe_load((tmp_path / "bag" / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
     theirs = yaml.safe_load((tmp_path / "ref" / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
     assert set(mine) == set(theirs) and mine["version"] == 9 and mine["ros_distro"] == "jazzy"
-    assert set(mine["topics_with_message_count"][0]["topic_metadata"]) == \
-        set(theirs["topics_with_message_count"][0]["topic_metadata"])
+    assert set(mine["topics_with_message_count"][0]["topic_metadata"]) == set(
+        theirs["topics_with_message_count"][0]["topic_metadata"]
+    )
     for key in ("duration", "starting_time", "message_count", "storage_identifier"):
         assert mine[key] == theirs[key], key
 

@@ -26,14 +26,15 @@ def road():
 
 
 def _synth_spectrum(road, n_meas, ref):
-    return band_spectrum(road.z_left_m[n_meas:], road.z_right_m[n_meas:], road.ds_m,
-                         (ref.centre_cpm, ref.lo_cpm, ref.hi_cpm))
+    return band_spectrum(
+        road.z_left_m[n_meas:], road.z_right_m[n_meas:], road.ds_m, (ref.centre_cpm, ref.lo_cpm, ref.hi_cpm)
+    )
 
 
 def test_measured_patch_is_kept_as_is(patch, road):
     assert road.length_m == pytest.approx(LENGTH_M)
-    np.testing.assert_array_equal(road.z_left_m[:patch.n_samples], patch.z_left_m)
-    np.testing.assert_array_equal(road.z_right_m[:patch.n_samples], patch.z_right_m)
+    np.testing.assert_array_equal(road.z_left_m[: patch.n_samples], patch.z_left_m)
+    np.testing.assert_array_equal(road.z_right_m[: patch.n_samples], patch.z_right_m)
 
 
 @pytest.mark.parametrize("seed", [0, 1, 7])
@@ -78,7 +79,7 @@ def test_seam_has_no_step_and_no_slope_jump(patch, road):
         assert abs(step) <= np.percentile(np.abs(d1), 99)
         assert slope_jump <= np.percentile(d2, 99)
         # and over the next 1 m (the blend) the curvature stays within the surface's own range
-        assert np.abs(np.diff(z[n - 2:n + 100], 2)).max() <= d2.max()
+        assert np.abs(np.diff(z[n - 2 : n + 100], 2)).max() <= d2.max()
 
 
 def test_seam_continuity_in_the_limit_of_a_smooth_record():
@@ -103,7 +104,7 @@ def test_no_mirror_symmetry_about_the_seam(patch, road):
     # nor a plain repeat of the patch anywhere in the continuation
     z = road.z_left_m
     for k in range(1, int(LENGTH_M / 10.0) - 1):
-        seg = z[k * (n - 1):k * (n - 1) + n]
+        seg = z[k * (n - 1) : k * (n - 1) + n]
         assert abs(np.corrcoef(seg, patch.z_left_m)[0, 1]) < 0.7
 
 

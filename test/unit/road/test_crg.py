@@ -47,7 +47,7 @@ def test_mirror_repeat_extension_is_continuous_and_symmetric():
     n = base.n_samples
     np.testing.assert_array_equal(long.z_left_m[:n], base.z_left_m)
     # z(2L - s) = z(s): the second 10 m are the first, backwards
-    np.testing.assert_array_equal(long.z_left_m[n - 1:2 * n - 1], base.z_left_m[::-1])
+    np.testing.assert_array_equal(long.z_left_m[n - 1 : 2 * n - 1], base.z_left_m[::-1])
     for zb, zl in ((base.z_left_m, long.z_left_m), (base.z_right_m, long.z_right_m)):
         assert np.abs(np.diff(zl)).max() <= np.abs(np.diff(zb)).max() + 1e-15  # no step at joints
     np.testing.assert_array_equal(mirror_extend(np.array([1.0, 2.0, 3.0]), 7), [1, 2, 3, 2, 1, 2, 3])
@@ -81,22 +81,22 @@ def _raw_long_sections(path):
     header's v_right..v_left grid and the 'KRBI' block (big-endian float32 records, per u
     the reference-line heading then one value per long section, v_right first)."""
     data = path.read_bytes()
-    head = data[:data.index(b"$KD_DEFINITION")].decode("latin-1")
+    head = data[: data.index(b"$KD_DEFINITION")].decode("latin-1")
 
     def value(key):
         line = next(ln for ln in head.splitlines() if ln.strip().startswith(key))
         return float(line.split("=")[1])
 
-    v = np.arange(value("long_section_v_right"), value("long_section_v_left") + 1e-9,
-                  value("long_section_v_increment"))
-    u = np.arange(value("reference_line_start_u"), value("reference_line_end_u") + 1e-9,
-                  value("reference_line_increment"))
+    v = np.arange(value("long_section_v_right"), value("long_section_v_left") + 1e-9, value("long_section_v_increment"))
+    u = np.arange(
+        value("reference_line_start_u"), value("reference_line_end_u") + 1e-9, value("reference_line_increment")
+    )
     marker = b"$" * 72
     start = data.index(marker) + len(marker)
-    while data[start:start + 1] in (b"\n", b"\r"):
+    while data[start : start + 1] in (b"\n", b"\r"):
         start += 1
     n = u.size * (v.size + 1)
-    z = np.frombuffer(data[start:start + 4 * n], dtype=">f4").reshape(u.size, v.size + 1)[:, 1:]
+    z = np.frombuffer(data[start : start + 4 * n], dtype=">f4").reshape(u.size, v.size + 1)[:, 1:]
     return v, u, z.astype(np.float64)
 
 

@@ -63,8 +63,7 @@ def test_gentle_profile_unchanged_at_crests_and_flat_unchanged():
 
 
 def test_envelope_of_bump_is_wider_and_not_higher():
-    b = bump_road(height_m=0.05, length_m=0.3, shape="rectangle", positions_m=(5.0,), road_length_m=10.0,
-                  ds_m=DS)
+    b = bump_road(height_m=0.05, length_m=0.3, shape="rectangle", positions_m=(5.0,), road_length_m=10.0, ds_m=DS)
     e = envelope(b, R)
     assert e.z_left_m.max() == pytest.approx(0.05)
     assert np.count_nonzero(e.z_left_m > 1e-4) > np.count_nonzero(b.z_left_m > 1e-4)

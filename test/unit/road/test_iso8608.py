@@ -11,7 +11,11 @@ from scipy.signal import csd, welch
 
 from baja_control.errors import ModelInputError
 from baja_sim.road.iso8608 import (
-    GD_N0, elevation_variance, iso8608_road, psd_gd, track_coherence,
+    GD_N0,
+    elevation_variance,
+    iso8608_road,
+    psd_gd,
+    track_coherence,
 )
 
 DS = 0.05

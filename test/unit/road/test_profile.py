@@ -52,8 +52,7 @@ def test_flat_road():
 
 @pytest.mark.parametrize("shape", ["haversine", "trapezoid", "triangle", "rectangle"])
 def test_bump_geometry(shape):
-    r = bump_road(height_m=0.08, length_m=0.4, shape=shape, positions_m=(5.0, 12.0), road_length_m=20.0,
-                  ds_m=0.001)
+    r = bump_road(height_m=0.08, length_m=0.4, shape=shape, positions_m=(5.0, 12.0), road_length_m=20.0, ds_m=0.001)
     s = r.s_m
     for p in (5.0, 12.0):
         assert r.height(p + 0.2, LEFT) == pytest.approx(0.08)  # top at mid-length

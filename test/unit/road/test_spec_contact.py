@@ -22,8 +22,13 @@ def test_parse_options():
     rs = parse_road_spec("iso8608:d,tandem_cam")
     assert (rs.name, rs.road_class, rs.contact) == ("iso8608", "D", "tandem_cam")
     assert parse_road_spec("bump").contact == DEFAULT_CONTACT
-    for bad, what in (("flat:psd", "option 'psd'"), ("belgian_block:tile", "option 'tile'"),
-                      ("iso8608", "class"), ("belgian_block:psd,,", "empty option"), ("cobbles", "road spec")):
+    for bad, what in (
+        ("flat:psd", "option 'psd'"),
+        ("belgian_block:tile", "option 'tile'"),
+        ("iso8608", "class"),
+        ("belgian_block:psd,,", "empty option"),
+        ("cobbles", "road spec"),
+    ):
         with pytest.raises(ModelInputError, match=what):
             parse_road_spec(bad)
 
@@ -40,7 +45,7 @@ def test_spec_builds_the_chosen_road():
     n = 1001
     np.testing.assert_array_equal(psd.z_left_m[:n], mirror.z_left_m[:n])  # the measured patch
     m = 200  # past the 1 m fade-in: the second 10 m are the first, backwards
-    np.testing.assert_array_equal(mirror.z_left_m[n - 1:2 * n - 1 - m], mirror.z_left_m[m:n][::-1])
+    np.testing.assert_array_equal(mirror.z_left_m[n - 1 : 2 * n - 1 - m], mirror.z_left_m[m:n][::-1])
     assert not np.allclose(psd.z_left_m[n:], mirror.z_left_m[n:])
     again = road_from_spec("belgian_block:psd", 30.0, seed=3)
     np.testing.assert_array_equal(again.z_right_m, psd.z_right_m)

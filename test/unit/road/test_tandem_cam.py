@@ -31,8 +31,7 @@ def _params(spacing_m=0.12, **kw):
 def test_circle_cam_without_spacing_is_the_rigid_disc():
     rng = np.random.default_rng(4)
     z = np.cumsum(rng.normal(0.0, 1e-3, 3000))
-    p = TandemCamParams(unloaded_radius_m=R, ellips_length=1.0, ellips_height=1.0, ellips_order=2.0,
-                        ellips_shift=0.0)
+    p = TandemCamParams(unloaded_radius_m=R, ellips_length=1.0, ellips_height=1.0, ellips_order=2.0, ellips_shift=0.0)
     w, _ = tandem_cam_track(z, 0.01, p)
     np.testing.assert_allclose(w, envelope_track(z, 0.01, R), atol=1e-12)
 
@@ -69,8 +68,9 @@ def test_step_closed_form():
     np.testing.assert_allclose(w[inner], 0.5 * (rear + front)[inner], atol=1e-12)
     np.testing.assert_allclose(beta[inner], ((front - rear) / p.cam_spacing_m)[inner], atol=1e-9)
     # the effective step is spread over the spacing: half height where the wheel centre is at the edge
-    assert w[int(round(s_edge / DS))] == pytest.approx(0.5 * (height + _step_closed_form(
-        np.array([s_edge - half]), s_edge, height, p)[0]), abs=1e-12)
+    assert w[int(round(s_edge / DS))] == pytest.approx(
+        0.5 * (height + _step_closed_form(np.array([s_edge - half]), s_edge, height, p)[0]), abs=1e-12
+    )
     # and it is smoother than the rigid disc's: the steepest effective slope is lower
     assert np.abs(np.diff(w)).max() < np.abs(np.diff(envelope_track(z, DS, R))).max()
 

@@ -13,10 +13,16 @@ GEO = default_geometry()
 
 
 def _sample(t=0.0, acc=(0, 0, 0), om=(0, 0, 0), al=(0, 0, 0), eu=(0, 0, 0), wheel_acc=0.0, stroke=0.0, rack=0.0):
-    return dict(time_s=np.array(t), accel_body_mps2=np.array(acc, float), angular_velocity_body_radps=np.array(om, float),
-                angular_accel_body_radps2=np.array(al, float), euler_rad=np.array(eu, float),
-                wheel_vertical_accel_mps2=np.full(4, wheel_acc), damper_stroke_m=np.full(4, stroke),
-                steering_rack_m=np.array(rack))
+    return dict(
+        time_s=np.array(t),
+        accel_body_mps2=np.array(acc, float),
+        angular_velocity_body_radps=np.array(om, float),
+        angular_accel_body_radps2=np.array(al, float),
+        euler_rad=np.array(eu, float),
+        wheel_vertical_accel_mps2=np.full(4, wheel_acc),
+        damper_stroke_m=np.full(4, stroke),
+        steering_rack_m=np.array(rack),
+    )
 
 
 def test_level_and_tilted_car_read_gravity_as_specific_force():
@@ -67,7 +73,9 @@ def test_lowpass_is_20hz_butterworth_at_100hz():
     for f_hz, gain in ((20.0, 1 / math.sqrt(2)), (2.0, 1.0)):
         m = SensorModel(p, GEO)
         n = 1000
-        out = np.array([m.step(_sample(t=k / fs, rack=math.sin(2 * math.pi * f_hz * k / fs))).rack_pot_m for k in range(n)])
+        out = np.array(
+            [m.step(_sample(t=k / fs, rack=math.sin(2 * math.pi * f_hz * k / fs))).rack_pot_m for k in range(n)]
+        )
         amp = np.sqrt(2) * np.std(out[200:])
         assert amp == pytest.approx(gain, rel=0.03)
     # independent: the design equals scipy's Butterworth
@@ -89,6 +97,7 @@ def test_latency_delays_a_step_by_whole_samples():
 
 def test_missing_state_key_is_a_data_error():
     from baja_control.errors import DataError
+
     s = _sample()
     del s["damper_stroke_m"]
     with pytest.raises(DataError):
@@ -105,11 +114,12 @@ def test_fine_input_is_low_passed_before_sampling_no_aliasing():
     assert len(out) == 300  # one frame per 10 input samples
     amp = np.sqrt(2) * np.std(out[50:])
     assert amp < 0.06
-    assert amp == pytest.approx(1 / math.sqrt(1 + 4.5 ** 4), rel=0.3)
+    assert amp == pytest.approx(1 / math.sqrt(1 + 4.5**4), rel=0.3)
 
 
 def test_input_rate_must_be_an_integer_multiple():
     from baja_control.errors import DataError
+
     with pytest.raises(DataError):
         SensorModel(SensorParams(), GEO, input_rate_hz=250.0)
 
@@ -119,10 +129,16 @@ def test_block_step_equals_sample_by_sample_with_noise_latency_and_odd_splits():
     of the per-sample path (offline loop), whatever the block boundaries."""
     rng = np.random.default_rng(7)
     n = 237
-    block = dict(time_s=np.arange(n) * 1e-3, accel_body_mps2=rng.normal(0, 5, (n, 3)),
-                 angular_velocity_body_radps=rng.normal(0, 1, (n, 3)), angular_accel_body_radps2=rng.normal(0, 20, (n, 3)),
-                 euler_rad=rng.normal(0, 0.1, (n, 3)), wheel_vertical_accel_mps2=rng.normal(0, 30, (n, 4)),
-                 damper_stroke_m=rng.normal(0, 0.02, (n, 4)), steering_rack_m=rng.normal(0, 0.01, n))
+    block = dict(
+        time_s=np.arange(n) * 1e-3,
+        accel_body_mps2=rng.normal(0, 5, (n, 3)),
+        angular_velocity_body_radps=rng.normal(0, 1, (n, 3)),
+        angular_accel_body_radps2=rng.normal(0, 20, (n, 3)),
+        euler_rad=rng.normal(0, 0.1, (n, 3)),
+        wheel_vertical_accel_mps2=rng.normal(0, 30, (n, 4)),
+        damper_stroke_m=rng.normal(0, 0.02, (n, 4)),
+        steering_rack_m=rng.normal(0, 0.01, n),
+    )
     params = SensorParams().replace(sample_rate_hz=100.0)
     params = params.replace(imu_rate=params.imu_rate.replace(latency_samples=2))
     one, blk = SensorModel(params, GEO, input_rate_hz=1000.0), SensorModel(params, GEO, input_rate_hz=1000.0)
@@ -133,8 +149,15 @@ def test_block_step_equals_sample_by_sample_with_noise_latency_and_odd_splits():
     assert len(by_sample) == len(by_block) == 24
     for a, b in zip(by_sample, by_block):
         assert a.time_s == b.time_s
-        for name in ("body_accel_mps2", "wheel_accel_mps2", "damper_pot_m", "gyro_radps", "imu_euler_rad",
-                     "imu_rate_radps", "imu_accel_mps2"):
+        for name in (
+            "body_accel_mps2",
+            "wheel_accel_mps2",
+            "damper_pot_m",
+            "gyro_radps",
+            "imu_euler_rad",
+            "imu_rate_radps",
+            "imu_accel_mps2",
+        ):
             np.testing.assert_allclose(getattr(b, name), getattr(a, name), rtol=0, atol=1e-12, err_msg=name)
         assert abs(a.rack_pot_m - b.rack_pot_m) <= 1e-12
     assert blk.last_input_was_sampled is False and (n - 1) % 10 != 0

@@ -23,10 +23,18 @@ def _block(n: int, rate_hz: float, speed, spin_rear, euler=(0.0, 0.0, 0.0)) -> d
     spin = np.zeros((n, 4))
     spin[:, :2] = 1.0  # the front wheels must not enter the CVT speed
     spin[:, 2] = spin[:, 3] = spin_rear(t)
-    return dict(time_s=t, accel_body_mps2=np.zeros((n, 3)), angular_velocity_body_radps=np.zeros((n, 3)),
-                angular_accel_body_radps2=np.zeros((n, 3)), euler_rad=np.tile(euler, (n, 1)),
-                wheel_vertical_accel_mps2=np.zeros((n, 4)), damper_stroke_m=np.zeros((n, 4)),
-                steering_rack_m=np.zeros(n), velocity_body_mps=vel, wheel_spin_radps=spin)
+    return dict(
+        time_s=t,
+        accel_body_mps2=np.zeros((n, 3)),
+        angular_velocity_body_radps=np.zeros((n, 3)),
+        angular_accel_body_radps2=np.zeros((n, 3)),
+        euler_rad=np.tile(euler, (n, 1)),
+        wheel_vertical_accel_mps2=np.zeros((n, 4)),
+        damper_stroke_m=np.zeros((n, 4)),
+        steering_rack_m=np.zeros(n),
+        velocity_body_mps=vel,
+        wheel_spin_radps=spin,
+    )
 
 
 @pytest.mark.parametrize("euler", [(0.0, 0.0, 0.0), (0.3, 0.0, 0.0), (0.0, -0.25, 0.0), (0.2, 0.15, 2.0)])
@@ -79,14 +87,16 @@ def test_emulated_speed_of_a_known_trace_constant_and_ramp() -> None:
 
 def test_speed_noise_resolution_and_ratio_come_from_the_parameters() -> None:
     base = SensorParams()
-    p = base.replace(vbox=base.vbox.replace(noise_std=0.05, quantum=0.01),
-                     cvt_speed=base.cvt_speed.replace(noise_std=0.0, quantum=0.0, reduction_ratio=9.0))
+    p = base.replace(
+        vbox=base.vbox.replace(noise_std=0.05, quantum=0.01),
+        cvt_speed=base.cvt_speed.replace(noise_std=0.0, quantum=0.0, reduction_ratio=9.0),
+    )
     model = SensorModel(p, GEO, input_rate_hz=1000.0)
     frames = model.step_block(_block(40000, 1000.0, lambda t: np.full_like(t, 7.0), lambda t: np.full_like(t, 26.0)))
     v = np.array([f.vbox_speed_mps for f in frames])
     k = v / 0.01
     np.testing.assert_allclose(k, np.round(k), atol=1e-9)  # multiples of the 0.01 m/s quantum
-    assert np.std(v) == pytest.approx(math.sqrt(0.05 ** 2 + 0.01 ** 2 / 12), rel=0.1)
+    assert np.std(v) == pytest.approx(math.sqrt(0.05**2 + 0.01**2 / 12), rel=0.1)
     np.testing.assert_allclose([f.cvt_secondary_speed_radps for f in frames], 26.0 * 9.0, rtol=1e-12)
 
 

@@ -49,18 +49,43 @@ def _event_loop_reference(sc, vp, bc, period_s: float, latency_s: float):
         while pending and pending[0][0] <= step:
             cmd = pending.pop(0)[1]
         nxt = min((step // sub + 1) * sub, pending[0][0] if pending else n, n)
-        written += K.integrate(x, mr, step * a.h, nxt - step, a.h, a.out_every, m.P, m.damper_v, a.DFC[0], m.tyre,
-                               a.road.z, a.road.s0, a.road.ds, m.bw_levels, m.bw_table, a.rack, a.spin, cmd,
-                               *a.path, out_t, out_x, out_aux, written)
+        written += K.integrate(
+            x,
+            mr,
+            step * a.h,
+            nxt - step,
+            a.h,
+            a.out_every,
+            m.P,
+            m.damper_v,
+            a.DFC[0],
+            m.tyre,
+            a.road.z,
+            a.road.s0,
+            a.road.ds,
+            m.bw_levels,
+            m.bw_table,
+            a.rack,
+            a.spin,
+            cmd,
+            *a.path,
+            out_t,
+            out_x,
+            out_aux,
+            written,
+        )
         step = nxt
     return VehicleTrace(**trace_fields(out_t[:written], out_x[:written], out_aux[:written]))
 
 
-@pytest.mark.parametrize("control,gain,c_fac,latency,test", [
-    ("skyhook", 2500.0, 0.3, None, "ride"),
-    ("hybrid", 1500.0, 0.0, 0.025, "ride"),
-    ("skyhook", 6000.0, 0.5, None, "slalom"),  # the path-following driver (pure pursuit per step)
-])
+@pytest.mark.parametrize(
+    "control,gain,c_fac,latency,test",
+    [
+        ("skyhook", 2500.0, 0.3, None, "ride"),
+        ("hybrid", 1500.0, 0.0, 0.025, "ride"),
+        ("skyhook", 6000.0, 0.5, None, "slalom"),  # the path-following driver (pure pursuit per step)
+    ],
+)
 def test_one_loop_equals_the_event_chain_of_integrate_calls(control, gain, c_fac, latency, test):
     vp, st, bc = _setting(control, gain, c_fac, latency)
     sc = ride("belgian_block", 25.0, 1.2) if test == "ride" else dataclasses.replace(slalom(), duration_s=2.5)

@@ -11,9 +11,14 @@ from baja_sim.vehicle import kernel as K
 from baja_sim.vehicle.model import RoadArrays, build_model, initial_state
 from baja_sim.vehicle_params import SuspensionKinematicsParams, VehicleParams
 
-SWING = SuspensionKinematicsParams(roll_centre_height_front_m=0.15, roll_centre_height_rear_m=0.25,
-                                   camber_gain_front_deg_per_m=30.0, camber_gain_rear_deg_per_m=15.0,
-                                   mr_ratio_gradient_front_per_m=0.7, mr_ratio_gradient_rear_per_m=-0.4)
+SWING = SuspensionKinematicsParams(
+    roll_centre_height_front_m=0.15,
+    roll_centre_height_rear_m=0.25,
+    camber_gain_front_deg_per_m=30.0,
+    camber_gain_rear_deg_per_m=15.0,
+    mr_ratio_gradient_front_per_m=0.7,
+    mr_ratio_gradient_rear_per_m=-0.4,
+)
 
 
 @pytest.mark.parametrize("kin", [SuspensionKinematicsParams(), SWING])
@@ -28,9 +33,25 @@ def test_control_kinematics_equal_the_derivative_outputs(kin) -> None:
         x[12:16] += rng.normal(0, 0.01, 4)
         x[16:20] = rng.normal(0, 0.5, 4)
         full = np.zeros(K.N_AUX)
-        K.derivatives(0.0, x, np.zeros(6), m.P, m.damper_v, m.damper_f, m.tyre, flat.z, flat.s0, flat.ds,
-                      np.zeros(8), m.bw_levels, m.bw_table, np.empty(K.N_STATE), full, True)
+        K.derivatives(
+            0.0,
+            x,
+            np.zeros(6),
+            m.P,
+            m.damper_v,
+            m.damper_f,
+            m.tyre,
+            flat.z,
+            flat.s0,
+            flat.ds,
+            np.zeros(8),
+            m.bw_levels,
+            m.bw_table,
+            np.empty(K.N_STATE),
+            full,
+            True,
+        )
         part = np.zeros(K.N_AUX)
         control_kinematics(x, m.P, np.empty((3, 3)), part)
         for a in (K.A_WVEL, K.A_SVEL, K.A_BODYVZ):
-            np.testing.assert_array_equal(part[a:a + 4], full[a:a + 4])
+            np.testing.assert_array_equal(part[a : a + 4], full[a : a + 4])

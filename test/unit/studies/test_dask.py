@@ -4,8 +4,8 @@ import pytest
 
 pytest.importorskip("distributed")
 
-from baja_sim.studies.runner import run_sweep  # noqa: E402
-from baja_sim.studies.sweep import SweepSpec  # noqa: E402
+from baja_sim.studies.runner import run_sweep
+from baja_sim.studies.sweep import SweepSpec
 
 
 @pytest.mark.timeout(300)

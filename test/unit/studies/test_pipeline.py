@@ -34,7 +34,7 @@ def test_two_kernel_workers_give_the_same_records():
 def test_handling_chunks_keep_traces_like_evaluate_points():
     spec = SweepSpec("single_lane_change", "skyhook", (0.0, 8000.0), (0.5,))
     pts = spec.points()
-    (c0, recs), = list(evaluate_chunks(spec, [pts]))
+    ((c0, recs),) = list(evaluate_chunks(spec, [pts]))
     ref = evaluate_points(spec, pts)
     assert c0 == pts and "trace" in recs[0]
     for a, b in zip(recs, ref):

@@ -1,8 +1,6 @@
 """The report's trend checks are computed from the results: synthetic results with a trend
 reversed give the opposite verdict, and the Markdown says so."""
 
-import numpy as np
-
 from baja_sim.studies import seed_report as R
 
 CF = (0.0, 0.05, 0.075, 0.1, 0.2, 0.5, 1.0)
@@ -37,18 +35,38 @@ def _slc(control, reversed_=False, c_facs=R.SLC_C_FACS, gains=R.SLC_GAINS):
             yaw = 60.0 + (30.0 * c if reversed_ else 30.0 * (1 - c)) - 0.0005 * g
             roll = 8.0 - 4.0 * c - (0.0004 * g if control == "skyhook" else 0.0)
             loss = max(0.0, 12.0 - 6.0 * c - (0.001 * g if control == "skyhook" else 0.0))
-            out.append({"c_fac": c, "gain": g, "yaw_rate_max_deg_s": yaw, "roll_max_deg": roll, "yaw_max_deg": yaw / 2,
-                        "lateral_accel_max_g": 0.8 + 0.3 * (1 - c), "longitudinal_accel_max_g": 0.4,
-                        "contact_loss_pct": [0.0, loss / 2, loss / 2, loss]})
+            out.append(
+                {
+                    "c_fac": c,
+                    "gain": g,
+                    "yaw_rate_max_deg_s": yaw,
+                    "roll_max_deg": roll,
+                    "yaw_max_deg": yaw / 2,
+                    "lateral_accel_max_g": 0.8 + 0.3 * (1 - c),
+                    "longitudinal_accel_max_g": 0.4,
+                    "contact_loss_pct": [0.0, loss / 2, loss / 2, loss],
+                }
+            )
     return out
 
 
 def _combined(decision_good=True):
     rows = [
         {"label": "passive 7.5 %", "law": "passive", "c_fac": 0.075, "weighted_rms_wb": 0.40, "roll_max_deg": 10.0},
-        {"label": "skyhook 4000 @ 7.5 %", "law": "skyhook", "c_fac": 0.075, "weighted_rms_wb": 0.90, "roll_max_deg": 4.0},
-        {"label": "decision 0/4000 @ 7.5 %", "law": "decision", "c_fac": 0.075,
-         "weighted_rms_wb": 0.40 if decision_good else 0.95, "roll_max_deg": 5.0 if decision_good else 11.0},
+        {
+            "label": "skyhook 4000 @ 7.5 %",
+            "law": "skyhook",
+            "c_fac": 0.075,
+            "weighted_rms_wb": 0.90,
+            "roll_max_deg": 4.0,
+        },
+        {
+            "label": "decision 0/4000 @ 7.5 %",
+            "law": "decision",
+            "c_fac": 0.075,
+            "weighted_rms_wb": 0.40 if decision_good else 0.95,
+            "roll_max_deg": 5.0 if decision_good else 11.0,
+        },
     ]
     for r in rows:
         r.update(yaw_rate_max_deg_s=80.0, handling_contact_loss_total_pct=0.0, lateral_accel_max_g=1.0, mode_switches=2)
@@ -56,10 +74,15 @@ def _combined(decision_good=True):
 
 
 def _results(reversed_=False, decision_good=True):
-    return {"ride_skyhook": _ride("skyhook", SKY_G, reversed_), "ride_groundhook": _ride("groundhook", GND_G, reversed_),
-            "ride_model": [], "slc_skyhook": _slc("skyhook", reversed_), "slc_groundhook": _slc("groundhook", reversed_),
-            "slc_passive": _slc("skyhook", reversed_, c_facs=R.SLC_PASSIVE_C_FACS, gains=(0.0,)),
-            "combined": _combined(decision_good)}
+    return {
+        "ride_skyhook": _ride("skyhook", SKY_G, reversed_),
+        "ride_groundhook": _ride("groundhook", GND_G, reversed_),
+        "ride_model": [],
+        "slc_skyhook": _slc("skyhook", reversed_),
+        "slc_groundhook": _slc("groundhook", reversed_),
+        "slc_passive": _slc("skyhook", reversed_, c_facs=R.SLC_PASSIVE_C_FACS, gains=(0.0,)),
+        "combined": _combined(decision_good),
+    }
 
 
 def _verdicts(res):
@@ -68,10 +91,15 @@ def _verdicts(res):
 
 def test_seed_like_results_hold():
     v = _verdicts(_results())
-    for name in ("passive optimum at low damping", "below the passive optimum ride deteriorates (wheel hop)",
-                 "skyhook beats the best passive, by a small margin", "less passive damping, more yaw rate (no differential)",
-                 "yaw rate falls monotonically with passive damping", "skyhook reduces body roll",
-                 "ride_then_lane_change: 'decision 0/4000 @ 7.5 %' not dominated by a fixed setting (ride vs roll)"):
+    for name in (
+        "passive optimum at low damping",
+        "below the passive optimum ride deteriorates (wheel hop)",
+        "skyhook beats the best passive, by a small margin",
+        "less passive damping, more yaw rate (no differential)",
+        "yaw rate falls monotonically with passive damping",
+        "skyhook reduces body roll",
+        "ride_then_lane_change: 'decision 0/4000 @ 7.5 %' not dominated by a fixed setting (ride vs roll)",
+    ):
         assert v[name].holds, (name, v[name].ours)
     assert "7.5 %" in v["passive optimum at low damping"].ours
 
@@ -83,7 +111,9 @@ def test_reversed_trends_are_reported(tmp_path):
     assert "100 %" in v["passive optimum at low damping"].ours  # the computed optimum, not the seed's
     assert not v["less passive damping, more yaw rate (no differential)"].holds
     assert not v["yaw rate falls monotonically with passive damping"].holds
-    assert not v["ride_then_lane_change: 'decision 0/4000 @ 7.5 %' not dominated by a fixed setting (ride vs roll)"].holds
+    assert not v[
+        "ride_then_lane_change: 'decision 0/4000 @ 7.5 %' not dominated by a fixed setting (ride vs roll)"
+    ].holds
     md = R.render_markdown(res, list(v.values()), {}, tmp_path)
     line = next(l for l in md.splitlines() if l.startswith("| less passive damping, more yaw rate"))
     assert line.endswith("| **NO** |")
@@ -96,7 +126,7 @@ def test_table_shows_computed_values_beside_seed(tmp_path):
     seed, ours = rows["optimal passive: c_fac / Wb"]
     assert seed == "7.5 % / 0.9533"
     best = min((r for r in res["ride_skyhook"] if r["gain"] == 0.0), key=lambda r: r["weighted_rms_wb"])
-    assert ours == f"{best['c_fac']*100:g} % / {best['weighted_rms_wb']:.4g}"
+    assert ours == f"{best['c_fac'] * 100:g} % / {best['weighted_rms_wb']:.4g}"
     res["ride_skyhook"] = [dict(r, weighted_rms_wb=r["weighted_rms_wb"] + 1.0) for r in res["ride_skyhook"]]
     assert {q: o for q, _, o, _ in R.table_rows(res)}["optimal passive: c_fac / Wb"] != ours
 

@@ -17,14 +17,30 @@ def test_report_seed_small(tmp_path, monkeypatch, capsys):
     monkeypatch.setattr(R, "SKYHOOK_GAINS", (0.0, 1200.0, 4000.0))
     monkeypatch.setattr(R, "GROUNDHOOK_GAINS", (0.0, 400.0, 4000.0))
     monkeypatch.setattr(R, "SLC_PASSIVE_C_FACS", (0.2, 0.6, 1.0))
-    monkeypatch.setattr(R, "ride_spec", lambda control, gains, damper="ideal", c_facs=None, duration_s=1.5, config=None: SweepSpec(
-        "ride", control, tuple(gains), tuple(c_facs or R.RIDE_C_FACS), damper=damper, duration_s=duration_s,
-        config=config))
+    monkeypatch.setattr(
+        R,
+        "ride_spec",
+        lambda control, gains, damper="ideal", c_facs=None, duration_s=1.5, config=None: SweepSpec(
+            "ride",
+            control,
+            tuple(gains),
+            tuple(c_facs or R.RIDE_C_FACS),
+            damper=damper,
+            duration_s=duration_s,
+            config=config,
+        ),
+    )
     orig = C.combined_scenario
     monkeypatch.setattr(C, "combined_scenario", lambda name: orig(name, rough_s=2.0))
-    monkeypatch.setattr(C, "default_candidates", lambda p, f: [
-        C.Candidate("passive 7.5 %", 0.075, "passive"), C.Candidate("skyhook 4000 @ 7.5 %", 0.075, "skyhook", 4000.0),
-        C.Candidate("decision 0/4000 @ 7.5 %", 0.075, "decision", 4000.0)])
+    monkeypatch.setattr(
+        C,
+        "default_candidates",
+        lambda p, f: [
+            C.Candidate("passive 7.5 %", 0.075, "passive"),
+            C.Candidate("skyhook 4000 @ 7.5 %", 0.075, "skyhook", 4000.0),
+            C.Candidate("decision 0/4000 @ 7.5 %", 0.075, "decision", 4000.0),
+        ],
+    )
     out = tmp_path / "rep"
     assert main(["report", "seed", "--out", str(out), "--duration", "1.5", "--quiet", "--json"]) == 0
     summary = json.loads(capsys.readouterr().out)

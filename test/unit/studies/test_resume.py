@@ -4,7 +4,7 @@ results do not depend on the chunking."""
 import json
 
 from baja_sim.studies.runner import PointStore, record_key, run_sweep
-from baja_sim.studies.sweep import SweepSpec, evaluate_points
+from baja_sim.studies.sweep import SweepSpec
 
 
 class Counting:
@@ -13,8 +13,18 @@ class Counting:
 
     def __call__(self, spec, points):
         self.points += list(points)
-        return [{"weighted_rms_wb": p.gain + 10 * p.c_fac, "control": p.control, "gain": p.gain, "c_fac": p.c_fac,
-                 "bias": p.bias, "damper": p.damper, "wheel_rms": [1.0, 2.0, 3.0, 4.0]} for p in points]
+        return [
+            {
+                "weighted_rms_wb": p.gain + 10 * p.c_fac,
+                "control": p.control,
+                "gain": p.gain,
+                "c_fac": p.c_fac,
+                "bias": p.bias,
+                "damper": p.damper,
+                "wheel_rms": [1.0, 2.0, 3.0, 4.0],
+            }
+            for p in points
+        ]
 
 
 def test_resume_skips_finished_points(tmp_path):

@@ -7,8 +7,8 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from baja_sim.api import ControlChoice, control_settings, load_vehicle
 from baja_control.errors import DataError
+from baja_sim.api import ControlChoice, control_settings, load_vehicle
 from baja_sim.evaluation import ride_summary
 from baja_sim.evaluation.summaries import seed_lowpass
 from baja_sim.maneuvers import ride
@@ -55,7 +55,7 @@ def test_cached_weighting_equals_a_fresh_fft_of_the_response(traces):
         h = weighting_response(name, np.fft.rfftfreq(m, 1e-3))
         h[-1] = h[-1].real
         ref = irfft(rfft(az, m) * h, m)[:n]
-        assert np.sqrt(np.mean((got - ref) ** 2)) < 1e-3 * np.sqrt(np.mean(ref ** 2))
+        assert np.sqrt(np.mean((got - ref) ** 2)) < 1e-3 * np.sqrt(np.mean(ref**2))
 
 
 def test_repeat_stays_equal_and_low_pass_design_is_cached(traces):

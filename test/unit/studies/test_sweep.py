@@ -11,7 +11,6 @@ import pytest
 
 from baja_sim.api import ControlChoice, HandlingSpec, RideSpec, control_settings, load_vehicle, run_handling, run_ride
 from baja_sim.cli.main import main
-from baja_sim.studies.grid import SweepPoint
 from baja_sim.studies.sweep import SweepSpec, evaluate_points
 
 
@@ -26,8 +25,26 @@ def _close(a, b, rtol=1e-7):
 
 def test_cli_sweep_points_equal_single_ride_runs(tmp_path, capsys):
     out = tmp_path / "sw"
-    rc = main(["sweep", "--test", "ride", "--control", "skyhook", "--gains", "0:1500:1500", "--c-fac", "0.1",
-               "--duration", "1.5", "--out", str(out), "--quiet", "--no-plots", "--json"])
+    rc = main(
+        [
+            "sweep",
+            "--test",
+            "ride",
+            "--control",
+            "skyhook",
+            "--gains",
+            "0:1500:1500",
+            "--c-fac",
+            "0.1",
+            "--duration",
+            "1.5",
+            "--out",
+            str(out),
+            "--quiet",
+            "--no-plots",
+            "--json",
+        ]
+    )
     assert rc == 0
     summary = json.loads(capsys.readouterr().out)
     assert summary["points"] == 2
@@ -82,14 +99,18 @@ def test_spec_validation():
 
 def test_cli_grid_error_is_reported(capsys, tmp_path):
     out = tmp_path / "x"
-    rc = main(["sweep", "--test", "ride", "--control", "skyhook", "--gains", "0:100", "--c-fac", "0", "--out", str(out)])
+    rc = main(
+        ["sweep", "--test", "ride", "--control", "skyhook", "--gains", "0:100", "--c-fac", "0", "--out", str(out)]
+    )
     assert rc == 2
     assert "--gains" in capsys.readouterr().err
     assert not out.exists()  # nothing written for a bad grid
 
 
-@pytest.mark.parametrize("test,control,bias", [("ride", "hybrid", 0.3), ("single_lane_change", "skyhook", None),
-                                               ("ride", "groundhook", None)])
+@pytest.mark.parametrize(
+    "test,control,bias",
+    [("ride", "hybrid", 0.3), ("single_lane_change", "skyhook", None), ("ride", "groundhook", None)],
+)
 def test_point_settings_equal_control_settings(test, control, bias):
     from baja_sim.studies.sweep import point_settings
 

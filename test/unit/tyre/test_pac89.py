@@ -9,8 +9,15 @@ import pytest
 
 from baja_sim.tyre import load_tir
 from baja_sim.tyre.pac89 import (
-    IDX_A, IDX_B, IDX_C, pac89_forces, pac89_kernel, peak_slips, rolling_resistance_kernel,
-    slip_kernel, vertical_force_kernel,
+    IDX_A,
+    IDX_B,
+    IDX_C,
+    pac89_forces,
+    pac89_kernel,
+    peak_slips,
+    rolling_resistance_kernel,
+    slip_kernel,
+    vertical_force_kernel,
 )
 
 PROPS = load_tir()
@@ -65,10 +72,13 @@ def _coeffs(combined=False, guard=False, symmetric=False):
     return co
 
 
-GRID = [(fz, k, a, g) for fz in (200.0, 735.8, 1500.0, 3000.0)
-        for k in (-0.5, -0.1, -0.02, 0.0, 0.03, 0.15, 0.6)
-        for a in (-0.3, -0.05, 0.0, 0.01, 0.12, 0.5)
-        for g in (-0.05, 0.0, 0.035)]
+GRID = [
+    (fz, k, a, g)
+    for fz in (200.0, 735.8, 1500.0, 3000.0)
+    for k in (-0.5, -0.1, -0.02, 0.0, 0.03, 0.15, 0.6)
+    for a in (-0.3, -0.05, 0.0, 0.01, 0.12, 0.5)
+    for g in (-0.05, 0.0, 0.035)
+]
 
 
 def test_pure_slip_matches_independent_formulas():
@@ -194,8 +204,9 @@ def test_kernel_equals_numpy_path(combined, guard):
     g = rng.uniform(-0.1, 0.1, n)
     fx, fy, mz = pac89_forces(co, fz, k, al, g)
     for i in range(n):
-        np.testing.assert_allclose(pac89_kernel(co, fz[i], k[i], al[i], g[i]), (fx[i], fy[i], mz[i]),
-                                   rtol=1e-9, atol=1e-8)
+        np.testing.assert_allclose(
+            pac89_kernel(co, fz[i], k[i], al[i], g[i]), (fx[i], fy[i], mz[i]), rtol=1e-9, atol=1e-8
+        )
 
 
 def test_vertical_force_spring_damper_and_lift_off():

@@ -12,11 +12,43 @@ from baja_sim.tyre import DEFAULT_TIR_PATH, TirProperties, load_tir
 from baja_sim.tyre.tir import tir_properties_from_text
 
 # Seed Appendix B, as printed (a0 restored from "a = 1.65000").
-SEED_A = [1.65, -34.0, 1250.0, 3036.0, 12.80, 0.00501, -0.02103, 0.77394, 0.0022890, 0.013442,
-          0.003709, 19.1656, 1.21356, 6.26206]
+SEED_A = [
+    1.65,
+    -34.0,
+    1250.0,
+    3036.0,
+    12.80,
+    0.00501,
+    -0.02103,
+    0.77394,
+    0.0022890,
+    0.013442,
+    0.003709,
+    19.1656,
+    1.21356,
+    6.26206,
+]
 SEED_B = [2.37272, -9.46, 1490.0, 130.0, 276.0, 0.0886, 0.00402, -0.0615, 1.2, 0.0299, -0.176]
-SEED_C = [2.34, 1.495, 6.416654, -3.57403, -0.087737, 0.098410, 0.0027699, -0.0001151, 0.1,
-          -1.33329, 0.025501, -0.02357, 0.03027, -0.0647, 0.0211329, 0.89469, -0.099443, -3.336941]
+SEED_C = [
+    2.34,
+    1.495,
+    6.416654,
+    -3.57403,
+    -0.087737,
+    0.098410,
+    0.0027699,
+    -0.0001151,
+    0.1,
+    -1.33329,
+    0.025501,
+    -0.02357,
+    0.03027,
+    -0.0647,
+    0.0211329,
+    0.89469,
+    -0.099443,
+    -3.336941,
+]
 
 TEXT = DEFAULT_TIR_PATH.read_text()
 
@@ -50,14 +82,21 @@ def test_other_units_give_the_same_si_values():
     # damping numbers stay, only the lengths change, and the SI result must not.
     p = tir_properties_from_text(text, "alt.tir")
     ref = load_tir()
-    for name in ("unloaded_radius_m", "width_m", "vertical_stiffness_npm",
-                 "vertical_damping_nspm", "lateral_stiffness_npm"):
+    for name in (
+        "unloaded_radius_m",
+        "width_m",
+        "vertical_stiffness_npm",
+        "vertical_damping_nspm",
+        "lateral_stiffness_npm",
+    ):
         assert getattr(p, name) == pytest.approx(getattr(ref, name)), name
 
 
 def test_comments_and_quoted_strings(tmp_path: Path):
-    text = TEXT.replace("PROPERTY_FILE_FORMAT     = 'PAC89'",
-                        "PROPERTY_FILE_FORMAT = 'PAC89'  ! trailing comment with 'quotes' $ and dollars")
+    text = TEXT.replace(
+        "PROPERTY_FILE_FORMAT     = 'PAC89'",
+        "PROPERTY_FILE_FORMAT = 'PAC89'  ! trailing comment with 'quotes' $ and dollars",
+    )
     text = text.replace("a3                       = 3036.00", "a3 = 3.036e3 $ scientific notation")
     f = tmp_path / "c.tir"
     f.write_text(text)

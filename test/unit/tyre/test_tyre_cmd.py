@@ -19,8 +19,7 @@ def _run(capsys, *argv):
 
 
 def test_json_keys_and_values(capsys):
-    rc, out = _run(capsys, "--fz", "735.8", "--slip-angle-deg", "4", "--slip-ratio", "0.05",
-                   "--camber-deg", "1")
+    rc, out = _run(capsys, "--fz", "735.8", "--slip-angle-deg", "4", "--slip-ratio", "0.05", "--camber-deg", "1")
     assert rc == 0
     data = json.loads(out.out)
     co = load_tir().coefficient_array()

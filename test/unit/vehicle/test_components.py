@@ -21,8 +21,16 @@ def _spring(p: VehicleParams, x: float, rear: bool) -> float:
     area = math.pi * (s.piston_diameter_m / 2) ** 2
     pre = (s.precharge_rear_pa if rear else s.precharge_front_pa) * area
     l0 = s.gas_column_rear_m if rear else s.gas_column_front_m
-    return K.gas_spring_force(x, pre, l0, s.polytropic_exponent, s.rebound_stop_stiffness_n_per_m,
-                              s.bump_stop_stiffness_n_per_m, s.bump_stop_onset_m, s.stroke_m)
+    return K.gas_spring_force(
+        x,
+        pre,
+        l0,
+        s.polytropic_exponent,
+        s.rebound_stop_stiffness_n_per_m,
+        s.bump_stop_stiffness_n_per_m,
+        s.bump_stop_onset_m,
+        s.stroke_m,
+    )
 
 
 def test_gas_spring_reproduces_seed_preloads_and_rear_half_stroke_force() -> None:
@@ -76,8 +84,7 @@ def test_full_ackermann_puts_both_turn_centres_together(rack: float) -> None:
 
 def test_prescribed_rear_axle_drives_at_the_set_speed_without_differential() -> None:
     v = 20.0 / 3.6
-    sc = M.Scenario("turn", duration_s=6.0, speed_mps=M.constant(v), rack_m=M.constant(0.008),
-                    output_rate_hz=100.0)
+    sc = M.Scenario("turn", duration_s=6.0, speed_mps=M.constant(v), rack_m=M.constant(0.008), output_rate_hz=100.0)
     tr = simulate(sc)
     late = tr.time_s > 4.0
     # one rear axle: both rear wheels spin at the same prescribed rate

@@ -56,9 +56,9 @@ def test_reference_trace_is_sensitive_to_the_physics() -> None:
     import dataclasses
 
     from baja_sim import maneuvers as M
+    from baja_sim.vehicle import kernel as K
     from baja_sim.vehicle import simulate
     from baja_sim.vehicle.model import build_model
-    from baja_sim.vehicle import kernel as K
     from baja_sim.vehicle_params import VehicleParams
 
     p = VehicleParams()

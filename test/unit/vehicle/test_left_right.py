@@ -8,7 +8,8 @@ import pytest
 from baja_sim.evaluation import ride_summary
 from baja_sim.maneuvers import Scenario, constant
 from baja_sim.road import bump_road
-from baja_sim.vehicle import kernel as K, simulate
+from baja_sim.vehicle import kernel as K
+from baja_sim.vehicle import simulate
 from baja_sim.vehicle.model import build_model
 from baja_sim.vehicle_params import VehicleParams
 

@@ -7,7 +7,8 @@ import pytest
 
 from baja_sim.evaluation.summaries import contact_figures, rebound_stop_pct
 from baja_sim.maneuvers import Scenario, constant
-from baja_sim.vehicle import kernel as K, simulate
+from baja_sim.vehicle import kernel as K
+from baja_sim.vehicle import simulate
 from baja_sim.vehicle.load_transfer import describe, steady_load_transfer
 from baja_sim.vehicle.model import build_model
 from baja_sim.vehicle_params import GRAVITY_MPS2, VehicleParams
@@ -15,8 +16,13 @@ from baja_sim.vehicle_params import GRAVITY_MPS2, VehicleParams
 
 def _steady_corner(params, rack_m, hold_from_s=6.0):
     """Rack eased to ``rack_m`` over 1 s, held to 8 s at 25 km/h on a flat road; the hold's samples."""
-    sc = Scenario("steady_corner", 8.0, constant(25.0 / 3.6),
-                  rack_m=lambda t: rack_m * np.clip(np.asarray(t) - 0.5, 0.0, 1.0), output_rate_hz=200.0)
+    sc = Scenario(
+        "steady_corner",
+        8.0,
+        constant(25.0 / 3.6),
+        rack_m=lambda t: rack_m * np.clip(np.asarray(t) - 0.5, 0.0, 1.0),
+        output_rate_hz=200.0,
+    )
     tr = simulate(sc, params)
     return tr, tr.time_s > hold_from_s
 

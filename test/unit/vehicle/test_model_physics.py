@@ -73,8 +73,24 @@ def _momentum_balance(m, x, u):
     P = m.P
     dx = np.empty(K.N_STATE)
     aux = np.zeros(K.N_AUX)
-    K.derivatives(0.0, x, u, P, m.damper_v, m.damper_f, m.tyre, FLAT.z, FLAT.s0, FLAT.ds, np.zeros(8),
-                  m.bw_levels, m.bw_table, dx, aux, True)
+    K.derivatives(
+        0.0,
+        x,
+        u,
+        P,
+        m.damper_v,
+        m.damper_f,
+        m.tyre,
+        FLAT.z,
+        FLAT.s0,
+        FLAT.ds,
+        np.zeros(8),
+        m.bw_levels,
+        m.bw_table,
+        dx,
+        aux,
+        True,
+    )
     assert np.all(x[9:12] == 0.0) and np.all(x[16:20] == 0.0) and np.all(x[3:6] == 0.0)
     ms, g = P[K.P_MS], P[K.P_G]
     I = np.diag([P[K.P_IXX], P[K.P_IYY], P[K.P_IZZ]])
@@ -122,9 +138,14 @@ def test_front_wheel_spin_coupling_balances_momentum(speed: float, swing_arms: b
     if swing_arms:
         from baja_sim.vehicle_params import SuspensionKinematicsParams
 
-        p = VehicleParams(suspension=SuspensionKinematicsParams(
-            roll_centre_height_front_m=0.15, roll_centre_height_rear_m=0.25, camber_gain_front_deg_per_m=30.0,
-            camber_gain_rear_deg_per_m=15.0))
+        p = VehicleParams(
+            suspension=SuspensionKinematicsParams(
+                roll_centre_height_front_m=0.15,
+                roll_centre_height_rear_m=0.25,
+                camber_gain_front_deg_per_m=30.0,
+                camber_gain_rear_deg_per_m=15.0,
+            )
+        )
         m = build_model(p)
     else:
         p, m = _model()
@@ -133,7 +154,7 @@ def test_front_wheel_spin_coupling_balances_momentum(speed: float, swing_arms: b
     x[20:22] = -10.0 if speed == 0.0 else 0.8 * speed / 0.26
     u = np.array([0.0, speed / 0.26, 0.0, 0.0, 0.0, 0.0])
     dpf, dhm, aux = _momentum_balance(m, x, u)
-    fx = aux[K.A_FX:K.A_FX + 2]
+    fx = aux[K.A_FX : K.A_FX + 2]
     assert np.all(fx < -100.0)  # the fronts do brake
     scale_f = p.total_mass_kg * GRAVITY_MPS2
     assert np.max(np.abs(dpf)) < 1e-9 * scale_f
@@ -150,10 +171,36 @@ def test_a_car_at_rest_stays_at_rest() -> None:
     out_t = np.zeros(n + 1)
     out_x = np.zeros((n + 1, K.N_STATE))
     out_aux = np.zeros((n + 1, K.N_AUX))
-    K.integrate(x, np.zeros(8), 0.0, n + 1, h, 100, m.P, m.damper_v, m.damper_f, m.tyre, FLAT.z, FLAT.s0,
-                FLAT.ds, m.bw_levels, m.bw_table, np.zeros(n + 1), np.zeros(n + 1), np.zeros(4), 0, np.zeros(2),
-                0.0, 1.0, 1.0, out_t, out_x, out_aux, 0)
+    K.integrate(
+        x,
+        np.zeros(8),
+        0.0,
+        n + 1,
+        h,
+        100,
+        m.P,
+        m.damper_v,
+        m.damper_f,
+        m.tyre,
+        FLAT.z,
+        FLAT.s0,
+        FLAT.ds,
+        m.bw_levels,
+        m.bw_table,
+        np.zeros(n + 1),
+        np.zeros(n + 1),
+        np.zeros(4),
+        0,
+        np.zeros(2),
+        0.0,
+        1.0,
+        1.0,
+        out_t,
+        out_x,
+        out_aux,
+        0,
+    )
     assert np.max(np.abs(out_x[:, 0:2])) < 1e-9  # no creep [m]
     assert np.max(np.abs(out_x[:, 6:12])) < 1e-9  # no velocity, no rotation
     assert np.max(np.abs(out_x[:, 20:22])) < 1e-9  # front wheels do not spin up
-    assert np.max(np.abs(out_aux[:, K.A_FX:K.A_FX + 4])) < 1e-9
+    assert np.max(np.abs(out_aux[:, K.A_FX : K.A_FX + 4])) < 1e-9

@@ -5,7 +5,6 @@ potentials along the curved wheel paths), momentum balance, and the prismatic sp
 
 from __future__ import annotations
 
-import dataclasses
 import math
 
 import numpy as np
@@ -13,15 +12,20 @@ import pytest
 
 from baja_sim.vehicle import kernel as K
 from baja_sim.vehicle.model import RoadArrays, build_model, initial_state, outputs
-from baja_sim.vehicle_params import (GRAVITY_MPS2, PassiveDamperParams, SuspensionKinematicsParams,
-                                     VehicleParams)
+from baja_sim.vehicle_params import GRAVITY_MPS2, PassiveDamperParams, SuspensionKinematicsParams, VehicleParams
 
 G = GRAVITY_MPS2
 FLAT = RoadArrays.flat()
-KIN = SuspensionKinematicsParams(roll_centre_height_front_m=0.12, roll_centre_height_rear_m=0.20,
-                                 camber_gain_front_deg_per_m=30.0, camber_gain_rear_deg_per_m=20.0,
-                                 unit_ratio_gradient_front_per_m=1.5, unit_ratio_gradient_rear_per_m=-0.8,
-                                 mr_ratio_gradient_front_per_m=0.5, mr_ratio_gradient_rear_per_m=0.3)
+KIN = SuspensionKinematicsParams(
+    roll_centre_height_front_m=0.12,
+    roll_centre_height_rear_m=0.20,
+    camber_gain_front_deg_per_m=30.0,
+    camber_gain_rear_deg_per_m=20.0,
+    unit_ratio_gradient_front_per_m=1.5,
+    unit_ratio_gradient_rear_per_m=-0.8,
+    mr_ratio_gradient_front_per_m=0.5,
+    mr_ratio_gradient_rear_per_m=0.3,
+)
 
 
 def _params(kin=KIN, **kw):
@@ -74,13 +78,33 @@ def test_static_equilibrium_is_unchanged_by_the_kinematics() -> None:
     m1 = build_model(_params())
     x = initial_state(m1, 0.0)
     np.testing.assert_allclose(m1.static_state[:12], m0.static_state[:12], rtol=0, atol=1e-12)
-    np.testing.assert_allclose(m1.P[K.P_HZ:K.P_HZ + 4] + m1.static_travel_m,
-                               m0.P[K.P_HZ:K.P_HZ + 4] + m0.static_travel_m, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(
+        m1.P[K.P_HZ : K.P_HZ + 4] + m1.static_travel_m,
+        m0.P[K.P_HZ : K.P_HZ + 4] + m0.static_travel_m,
+        rtol=0,
+        atol=1e-12,
+    )
     aux = outputs(0.0, x, np.zeros(6), (m1, FLAT))
-    np.testing.assert_allclose(aux[K.A_FZ:K.A_FZ + 4], m0.static_corner_load_n, rtol=1e-9)
+    np.testing.assert_allclose(aux[K.A_FZ : K.A_FZ + 4], m0.static_corner_load_n, rtol=1e-9)
     dx = np.empty(K.N_STATE)
-    K.derivatives(0.0, x, np.zeros(6), m1.P, m1.damper_v, m1.damper_f, m1.tyre, FLAT.z, FLAT.s0, FLAT.ds,
-                  np.zeros(8), m1.bw_levels, m1.bw_table, dx, np.zeros(K.N_AUX), False)
+    K.derivatives(
+        0.0,
+        x,
+        np.zeros(6),
+        m1.P,
+        m1.damper_v,
+        m1.damper_f,
+        m1.tyre,
+        FLAT.z,
+        FLAT.s0,
+        FLAT.ds,
+        np.zeros(8),
+        m1.bw_levels,
+        m1.bw_table,
+        dx,
+        np.zeros(K.N_AUX),
+        False,
+    )
     assert np.max(np.abs(dx[6:20])) < 1e-9
 
 
@@ -128,16 +152,42 @@ def test_free_vibration_with_swing_arms_conserves_energy() -> None:
     out_t = np.zeros(n + 1)
     out_x = np.zeros((n + 1, K.N_STATE))
     out_aux = np.zeros((n + 1, K.N_AUX))
-    K.integrate(x, np.zeros(8), 0.0, n + 1, h, 1, m.P, m.damper_v, m.damper_f, m.tyre, FLAT.z, FLAT.s0, FLAT.ds,
-                m.bw_levels, m.bw_table, np.zeros(n + 1), np.zeros(n + 1), np.zeros(4), 0, np.zeros(2), 0.0, 1.0,
-                1.0, out_t, out_x, out_aux, 0)
+    K.integrate(
+        x,
+        np.zeros(8),
+        0.0,
+        n + 1,
+        h,
+        1,
+        m.P,
+        m.damper_v,
+        m.damper_f,
+        m.tyre,
+        FLAT.z,
+        FLAT.s0,
+        FLAT.ds,
+        m.bw_levels,
+        m.bw_table,
+        np.zeros(n + 1),
+        np.zeros(n + 1),
+        np.zeros(4),
+        0,
+        np.zeros(2),
+        0.0,
+        1.0,
+        1.0,
+        out_t,
+        out_x,
+        out_aux,
+        0,
+    )
     E = _energy(m, p, out_x[::20])
     swing = 0.5 * 3000.0 * 0.012  # order of the oscillation energy [J]
     assert np.ptp(E) < 1e-3 * swing
     assert np.ptp(out_x[:, 3]) > 0.01  # it does roll
     # and the same start in the prismatic model moves differently (the kinematics act)
     m0 = build_model(VehicleParams(passive_damper=PassiveDamperParams(c_fac=0.0)))
-    assert not np.allclose(m0.P[K.P_KTH:K.P_RMG + 4], m.P[K.P_KTH:K.P_RMG + 4])
+    assert not np.allclose(m0.P[K.P_KTH : K.P_RMG + 4], m.P[K.P_KTH : K.P_RMG + 4])
 
 
 def test_roll_centre_jacks_the_body_up_in_a_turn() -> None:
@@ -147,8 +197,7 @@ def test_roll_centre_jacks_the_body_up_in_a_turn() -> None:
     from baja_sim.vehicle import simulate
 
     v = 15.0 / 3.6
-    sc = M.Scenario("circle", duration_s=6.0, speed_mps=M.constant(v), rack_m=M.constant(0.02),
-                    output_rate_hz=100.0)
+    sc = M.Scenario("circle", duration_s=6.0, speed_mps=M.constant(v), rack_m=M.constant(0.02), output_rate_hz=100.0)
     rc = SuspensionKinematicsParams(roll_centre_height_front_m=0.2, roll_centre_height_rear_m=0.2)
     t0 = simulate(sc, VehicleParams())
     t1 = simulate(sc, VehicleParams(suspension=rc))

@@ -3,7 +3,6 @@ the controller hook, the batch runner and the Bouc-Wen plant wiring."""
 
 from __future__ import annotations
 
-import dataclasses
 import math
 
 import numpy as np
@@ -36,9 +35,35 @@ def _run(m, x, seconds, h=0.0005):
     out_aux = np.zeros((n + 1, K.N_AUX))
     rack = np.zeros(n + 1)
     spin = np.zeros(n + 1)
-    K.integrate(x, np.zeros(8), 0.0, n + 1, h, 1, m.P, m.damper_v, m.damper_f, m.tyre, FLAT.z, FLAT.s0,
-                FLAT.ds, m.bw_levels, m.bw_table, rack, spin, np.zeros(4), 0, np.zeros(2), 0.0, 1.0, 1.0,
-                out_t, out_x, out_aux, 0)
+    K.integrate(
+        x,
+        np.zeros(8),
+        0.0,
+        n + 1,
+        h,
+        1,
+        m.P,
+        m.damper_v,
+        m.damper_f,
+        m.tyre,
+        FLAT.z,
+        FLAT.s0,
+        FLAT.ds,
+        m.bw_levels,
+        m.bw_table,
+        rack,
+        spin,
+        np.zeros(4),
+        0,
+        np.zeros(2),
+        0.0,
+        1.0,
+        1.0,
+        out_t,
+        out_x,
+        out_aux,
+        0,
+    )
     return out_t, out_x, out_aux
 
 
@@ -46,7 +71,7 @@ def test_static_equilibrium_loads_and_split() -> None:
     p, m = _undamped_vertical_model()
     x = initial_state(m, 0.0)
     aux = outputs(0.0, x, np.zeros(6), (m, FLAT))
-    fz = aux[K.A_FZ:K.A_FZ + 4]
+    fz = aux[K.A_FZ : K.A_FZ + 4]
     total = p.total_mass_kg * G
     assert fz.sum() == pytest.approx(total, rel=1e-9)
     # front/rear split of the sprung weight from the CoM position (moments about the front axle)
@@ -56,8 +81,24 @@ def test_static_equilibrium_loads_and_split() -> None:
     assert rear == pytest.approx(rear_sprung, rel=1e-9)
     assert fz[0] == pytest.approx(fz[1]) and fz[2] == pytest.approx(fz[3])
     dx = np.empty(K.N_STATE)
-    K.derivatives(0.0, x, np.zeros(6), m.P, m.damper_v, m.damper_f, m.tyre, FLAT.z, FLAT.s0, FLAT.ds,
-                  np.zeros(8), m.bw_levels, m.bw_table, dx, np.zeros(K.N_AUX), False)
+    K.derivatives(
+        0.0,
+        x,
+        np.zeros(6),
+        m.P,
+        m.damper_v,
+        m.damper_f,
+        m.tyre,
+        FLAT.z,
+        FLAT.s0,
+        FLAT.ds,
+        np.zeros(8),
+        m.bw_levels,
+        m.bw_table,
+        dx,
+        np.zeros(K.N_AUX),
+        False,
+    )
     assert np.max(np.abs(dx[6:20])) < 1e-9  # no acceleration at rest
     # CoM at the seed's height
     assert x[2] == pytest.approx(p.mass.cg_height_m)
@@ -66,16 +107,16 @@ def test_static_equilibrium_loads_and_split() -> None:
 def _linear_vertical(p, m):
     """Independent 7-DOF linearisation: q = [z, roll, pitch, s1..s4] (s relative travel)."""
     ms = p.mass.sprung_mass_kg
-    mu = m.P[K.P_MU:K.P_MU + 4]
-    hx, hy = m.P[K.P_HX:K.P_HX + 4], m.P[K.P_HY:K.P_HY + 4]
-    ru = m.P[K.P_RU:K.P_RU + 4]
+    mu = m.P[K.P_MU : K.P_MU + 4]
+    hx, hy = m.P[K.P_HX : K.P_HX + 4], m.P[K.P_HY : K.P_HY + 4]
+    ru = m.P[K.P_RU : K.P_RU + 4]
     area = math.pi * (p.spring.piston_diameter_m / 2) ** 2
     fpre = np.array([p.spring.precharge_front_pa] * 2 + [p.spring.precharge_rear_pa] * 2) * area
     l0 = np.array([p.spring.gas_column_front_m] * 2 + [p.spring.gas_column_rear_m] * 2)
     n = p.spring.polytropic_exponent
     xs = ru * m.static_travel_m
     f = fpre * (l0 / (l0 - xs)) ** n
-    kw = ru ** 2 * n * f / (l0 - xs)  # wheel rate = ratio^2 dF/dx
+    kw = ru**2 * n * f / (l0 - xs)  # wheel rate = ratio^2 dF/dx
     kt = m.P[K.P_KT]
     Mm = np.zeros((7, 7))
     Kk = np.zeros((7, 7))
@@ -92,7 +133,7 @@ def _linear_vertical(p, m):
     # the tyre contact points (vertically below the centres) shift by -z_i * angle and the
     # static tyre loads give a second-order potential sum((Fz_i - m_i g) z_i) angle^2 / 2
     # (tyre spring: Fz_i z_i, wheel weight: -m_i g z_i) in roll and in pitch.
-    zc = m.P[K.P_HZ:K.P_HZ + 4] + m.static_travel_m
+    zc = m.P[K.P_HZ : K.P_HZ + 4] + m.static_travel_m
     geo = np.sum((m.static_corner_load_n - mu * G) * zc)
     Kk[1, 1] += geo
     Kk[2, 2] += geo
@@ -129,9 +170,9 @@ def test_small_amplitude_body_frequencies_match_linearised_model(mode: int) -> N
 def _energy(m, p, X):
     ms = p.mass.sprung_mass_kg
     I = np.array([p.mass.roll_inertia_kgm2, p.mass.pitch_inertia_kgm2, p.mass.yaw_inertia_kgm2])
-    mu = m.P[K.P_MU:K.P_MU + 4]
-    hx, hy, hz = m.P[K.P_HX:K.P_HX + 4], m.P[K.P_HY:K.P_HY + 4], m.P[K.P_HZ:K.P_HZ + 4]
-    ru = m.P[K.P_RU:K.P_RU + 4]
+    mu = m.P[K.P_MU : K.P_MU + 4]
+    hx, hy, hz = m.P[K.P_HX : K.P_HX + 4], m.P[K.P_HY : K.P_HY + 4], m.P[K.P_HZ : K.P_HZ + 4]
+    ru = m.P[K.P_RU : K.P_RU + 4]
     area = math.pi * (p.spring.piston_diameter_m / 2) ** 2
     fpre = np.array([p.spring.precharge_front_pa] * 2 + [p.spring.precharge_rear_pa] * 2) * area
     l0 = np.array([p.spring.gas_column_front_m] * 2 + [p.spring.gas_column_rear_m] * 2)
@@ -184,20 +225,19 @@ def test_energy_decays_with_damping() -> None:
 
 def test_steady_state_cornering_lateral_acceleration_is_v2_over_r() -> None:
     v = 15.0 / 3.6
-    sc = M.Scenario("circle", duration_s=10.0, speed_mps=M.constant(v), rack_m=M.constant(0.006),
-                    output_rate_hz=100.0)
+    sc = M.Scenario("circle", duration_s=10.0, speed_mps=M.constant(v), rack_m=M.constant(0.006), output_rate_hz=100.0)
     tr = simulate(sc)
     sel = tr.time_s > 6.0
     xy = tr.position_m[sel, :2]
     # least-squares circle through the CoM path
     A = np.column_stack([2 * xy[:, 0], 2 * xy[:, 1], np.ones(len(xy))])
-    bvec = (xy ** 2).sum(1)
+    bvec = (xy**2).sum(1)
     cx, cy, c = np.linalg.lstsq(A, bvec, rcond=None)[0]
-    R = math.sqrt(c + cx ** 2 + cy ** 2)
+    R = math.sqrt(c + cx**2 + cy**2)
     speed = np.hypot(tr.velocity_body_mps[sel, 0], tr.velocity_body_mps[sel, 1]).mean()
     ay = tr.accel_body_mps2[sel, 1].mean()
     assert 3.0 < R < 100.0
-    assert ay == pytest.approx(speed ** 2 / R, rel=0.03)
+    assert ay == pytest.approx(speed**2 / R, rel=0.03)
     assert ay > 0  # left rack -> left turn -> acceleration to +y
 
 
@@ -207,12 +247,12 @@ def test_lift_off_gives_zero_tyre_force_and_free_fall() -> None:
     x = initial_state(m, 5.0)
     x[2] += 0.3  # whole car 0.3 m above the road
     aux = outputs(0.0, x, np.array([0.0, 5.0 / 0.26, 0, 0, 0, 0]), (m, FLAT))
-    assert np.all(aux[K.A_FZ:K.A_FZ + 4] == 0.0)
-    assert np.all(aux[K.A_FX:K.A_FX + 4] == 0.0) and np.all(aux[K.A_FY:K.A_FY + 4] == 0.0)
-    assert np.all(aux[K.A_CONTACT:K.A_CONTACT + 4] == 0.0)
+    assert np.all(aux[K.A_FZ : K.A_FZ + 4] == 0.0)
+    assert np.all(aux[K.A_FX : K.A_FX + 4] == 0.0) and np.all(aux[K.A_FY : K.A_FY + 4] == 0.0)
+    assert np.all(aux[K.A_CONTACT : K.A_CONTACT + 4] == 0.0)
     # with no external force but gravity the whole car's centre of mass falls at g
     # (the body alone does not at first: its springs still push it up)
-    total = p.mass.sprung_mass_kg * aux[K.A_ACC + 2] + np.sum(m.P[K.P_MU:K.P_MU + 4] * aux[K.A_WACC:K.A_WACC + 4])
+    total = p.mass.sprung_mass_kg * aux[K.A_ACC + 2] + np.sum(m.P[K.P_MU : K.P_MU + 4] * aux[K.A_WACC : K.A_WACC + 4])
     assert total == pytest.approx(-p.total_mass_kg * G, rel=1e-9)
 
 
@@ -221,7 +261,7 @@ def test_one_wheel_off_the_ground_carries_nothing() -> None:
     x = initial_state(m, 0.0)
     x[3] = 0.2  # roll right side down 0.2 rad: left wheels rise off the ground
     aux = outputs(0.0, x, np.zeros(6), (m, FLAT))
-    fz = aux[K.A_FZ:K.A_FZ + 4]
+    fz = aux[K.A_FZ : K.A_FZ + 4]
     assert fz[0] == 0.0 and fz[2] == 0.0 and fz[1] > 0.0 and fz[3] > 0.0
 
 

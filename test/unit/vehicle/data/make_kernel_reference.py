@@ -12,7 +12,6 @@ The runs are defined in :func:`runs` (shared with the test).
 from __future__ import annotations
 
 import dataclasses
-
 import sys
 from pathlib import Path
 
@@ -35,16 +34,20 @@ def runs(params=None):
     """{name: VehicleTrace} of the reference runs (50 Hz output)."""
     from baja_sim import maneuvers as M
     from baja_sim.vehicle import simulate
-    from baja_sim.vehicle_params import VehicleParams
-
-    from baja_sim.vehicle_params import SuspensionKinematicsParams
+    from baja_sim.vehicle_params import SuspensionKinematicsParams, VehicleParams
 
     # the prismatic special case of the suspension kinematics, spelled out (the reference is
     # the prismatic kernel: whatever the defaults become, these runs must reproduce it)
     prismatic = SuspensionKinematicsParams(
-        roll_centre_height_front_m=0.0, roll_centre_height_rear_m=0.0, camber_gain_front_deg_per_m=0.0,
-        camber_gain_rear_deg_per_m=0.0, unit_ratio_gradient_front_per_m=0.0, unit_ratio_gradient_rear_per_m=0.0,
-        mr_ratio_gradient_front_per_m=0.0, mr_ratio_gradient_rear_per_m=0.0)
+        roll_centre_height_front_m=0.0,
+        roll_centre_height_rear_m=0.0,
+        camber_gain_front_deg_per_m=0.0,
+        camber_gain_rear_deg_per_m=0.0,
+        unit_ratio_gradient_front_per_m=0.0,
+        unit_ratio_gradient_rear_per_m=0.0,
+        mr_ratio_gradient_front_per_m=0.0,
+        mr_ratio_gradient_rear_per_m=0.0,
+    )
     params = params or VehicleParams(suspension=prismatic)
     # the road pinned to the spec the reference was written with (the default road may change)
     ride = M.ride("belgian_block:mirror,rigid_disc", 25.0, 2.0, output_rate_hz=50.0)
@@ -58,9 +61,21 @@ def runs(params=None):
     }
 
 
-FIELDS = ("position_m", "euler_rad", "velocity_body_mps", "angular_velocity_body_radps", "accel_body_mps2",
-          "wheel_travel_m", "wheel_vertical_accel_mps2", "tyre_vertical_force_n", "tyre_lateral_force_n",
-          "tyre_longitudinal_force_n", "mr_damper_force_n", "wheel_spin_radps", "damper_stroke_m")
+FIELDS = (
+    "position_m",
+    "euler_rad",
+    "velocity_body_mps",
+    "angular_velocity_body_radps",
+    "accel_body_mps2",
+    "wheel_travel_m",
+    "wheel_vertical_accel_mps2",
+    "tyre_vertical_force_n",
+    "tyre_lateral_force_n",
+    "tyre_longitudinal_force_n",
+    "mr_damper_force_n",
+    "wheel_spin_radps",
+    "damper_stroke_m",
+)
 
 
 def main() -> None:
