@@ -1,7 +1,7 @@
 """The graph's topics as Foxglove channels: which topics, their schemas, rates and history depths.
 
-Every topic the recorder records (:data:`baja_control.graph.topics.ALL_TOPICS`, ``/clock``
-only on request) and the damper board's feedback are offered. A channel's topic is the
+Every topic the recorder records (:data:`baja_control.graph.topics.ALL_TOPICS`, the damper
+board's feedback among them; ``/clock`` only on request) is offered. A channel's topic is the
 fully qualified ROS name (``/sensors/daq``, ``/car2/sensors/daq`` under a namespace), its
 schema the ROS 2 message definition with its dependencies (encoding ``ros2msg``, the
 ``.msg`` text rosbag2 puts in an MCAP bag) and its messages the CDR bytes as received
@@ -19,7 +19,6 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from baja_control.drivers.topics import DAMPER_FEEDBACK
 from baja_control.errors import ConfigError
 from baja_control.graph.topics import ALL_TOPICS, Topic, resolve
 
@@ -44,11 +43,8 @@ class ChannelSpec:
 
 
 def live_topics(include_clock: bool = False) -> tuple[Topic, ...]:
-    """The topics the live view offers: the recorded set (``/clock`` only when asked), the board's feedback."""
-    out = [t for t in ALL_TOPICS if t.qos != "clock" or include_clock]
-    if all(t.name != DAMPER_FEEDBACK.name for t in out):
-        out.append(DAMPER_FEEDBACK)
-    return tuple(out)
+    """The topics the live view offers: the recorded set (``/clock`` only when asked)."""
+    return tuple(t for t in ALL_TOPICS if t.qos != "clock" or include_clock)
 
 
 def parse_topic_rates(text: str, topics: tuple[Topic, ...], where: str = "topic_rates") -> dict[str, float]:

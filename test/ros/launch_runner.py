@@ -9,10 +9,9 @@ from __future__ import annotations
 
 import sys
 
+from launch import LaunchDescription, LaunchService
 from launch.actions import IncludeLaunchDescription
 from launch.launch_description_sources import PythonLaunchDescriptionSource
-
-from launch import LaunchDescription, LaunchService
 
 
 def main() -> int:

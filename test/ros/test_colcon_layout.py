@@ -299,10 +299,15 @@ def test_every_declared_executable_starts_from_the_install(workspace: Path, tmp_
         sourced(workspace, f"{lib}/baja-deploy --help"), capture_output=True, text=True, timeout=60, env=ros_env()
     )
     assert deploy.returncode == 0 and "systemd" in deploy.stdout, deploy.stderr
+    # The lifecycle manager is a one-shot client (it drives transitions and exits), not a node.
+    manager = subprocess.run(
+        sourced(workspace, f"{lib}/lifecycle_manager --help"), capture_output=True, text=True, timeout=60, env=ros_env()
+    )
+    assert manager.returncode == 0 and "--transitions" in manager.stdout, manager.stderr
     # ROS nodes: start each, let it come up, stop it by PID; it must not die on its own.
     with ProcessGroup(tmp_path / "logs") as group:
         for exe in declared_executables(workspace):
-            if exe in ("baja", "baja-deploy"):
+            if exe in ("baja", "baja-deploy", "lifecycle_manager"):
                 continue
             # cwd in tmp: the recorder writes its default bag there, nowhere else.
             proc = group.start(exe, sourced(workspace, f"exec {lib}/{exe}"), env=ros_env(), cwd=tmp_path)

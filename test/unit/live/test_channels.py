@@ -26,8 +26,9 @@ SEPARATOR = "=" * 80
 
 def test_every_recorded_topic_and_the_board_feedback_get_a_channel_clock_only_on_request() -> None:
     names = [s.topic for s in channel_specs("", 25.0)]
-    expected = [("/" + t.name).replace("//", "/") for t in ALL_TOPICS if t is not CLOCK] + ["/damper/feedback"]
+    expected = [("/" + t.name).replace("//", "/") for t in ALL_TOPICS if t is not CLOCK]
     assert names == expected
+    assert "/damper/feedback" in names  # measured beside commanded currents in the layout
     assert "/clock" in [s.topic for s in channel_specs("", 25.0, include_clock=True)]
     assert len(set(names)) == len(names)
 

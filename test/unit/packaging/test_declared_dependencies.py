@@ -22,7 +22,8 @@ import yaml
 
 REPO = Path(__file__).resolve().parents[3]
 SCANNED = ("baja_control", "baja_sim", "launch")
-OWN = {"baja_control", "baja_sim", "baja_msgs"}
+# baja_common: the launch files' shared module, installed beside them (share/baja/launch).
+OWN = {"baja_control", "baja_sim", "baja_msgs", "baja_common"}
 
 #: import name -> (rosdep key in package.xml, PyPI distribution in setup.py)
 PYPI: dict[str, tuple[str, str]] = {
