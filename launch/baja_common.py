@@ -2,7 +2,9 @@
 
 - ``LAUNCH_ARGUMENTS``: ``namespace`` (the whole graph under it; topics are relative),
   ``log_level`` (every node's, e.g. ``debug``, ``info``, ``warn``), ``record`` (``false``:
-  no recorder).
+  no recorder), ``live_view`` (``true``: the Foxglove live view, docs/live_view.md, on
+  ``live_view_host``:``live_view_port``, 127.0.0.1:8765 by default).
+- :func:`live_view`: that node (started only with ``live_view:=true``).
 - :func:`managed`: the lifecycle manager (``baja_control.nodes.lifecycle_manager``) started
   at every start of a process with managed nodes (the first start and each respawn): it
   configures and activates them; if it fails (e.g. a parameter that fails validation), the
@@ -17,9 +19,11 @@ from __future__ import annotations
 from typing import Any
 
 from launch.actions import DeclareLaunchArgument, RegisterEventHandler, Shutdown
+from launch.conditions import IfCondition
 from launch.event_handlers import OnProcessExit, OnProcessStart
 from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node
+from launch_ros.parameter_descriptions import ParameterValue
 
 #: How long a respawned driver waits before it starts again [s] (assumption: long enough for
 #: a SocketCAN link or a USB adapter to come back, short against a run).
@@ -31,7 +35,32 @@ LAUNCH_ARGUMENTS = [
     DeclareLaunchArgument("namespace", default_value="", description="run the graph under this namespace"),
     DeclareLaunchArgument("log_level", default_value="info", description="every node's log level"),
     DeclareLaunchArgument("record", default_value="true", description="false: no recorder (no bag)"),
+    DeclareLaunchArgument(
+        "live_view", default_value="false", description="true: serve the topics to Foxglove (docs/live_view.md)"
+    ),
+    DeclareLaunchArgument(
+        "live_view_host", default_value="127.0.0.1", description="the live view's address (loopback: SSH tunnel)"
+    ),
+    DeclareLaunchArgument("live_view_port", default_value="8765", description="the live view's WebSocket port"),
 ]
+
+
+def live_view() -> Node:
+    """The Foxglove live view, started with ``live_view:=true`` (it needs no parameter file)."""
+    return Node(
+        package="baja",
+        executable="live_view",
+        name="live_view",
+        output="screen",
+        parameters=[
+            {
+                "host": LaunchConfiguration("live_view_host"),
+                "port": ParameterValue(LaunchConfiguration("live_view_port"), value_type=int),
+            }
+        ],
+        ros_arguments=ros_arguments(),
+        condition=IfCondition(LaunchConfiguration("live_view")),
+    )
 
 
 def ros_arguments() -> list[Any]:

@@ -36,7 +36,7 @@ from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node, PushRosNamespace
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from baja_common import LAUNCH_ARGUMENTS, MANAGER_TIMEOUT_S, required_exit, ros_arguments
+from baja_common import LAUNCH_ARGUMENTS, MANAGER_TIMEOUT_S, live_view, required_exit, ros_arguments
 
 from baja_control.graph.discovery import KEY as DISCOVERY_KEY
 from baja_control.graph.discovery import discovery_range
@@ -84,6 +84,7 @@ def _graph(context, config: str) -> list:
     else:
         actions += [node("damper_controller", control), node("system_controller", control)]
     actions.append(node("sensor_emulator", control))
+    actions.append(live_view())
     required = required_subscribers([Path(vehicle), *map(Path, control)], record, arg("namespace"))
     simulator = Node(
         package="baja",

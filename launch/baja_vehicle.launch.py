@@ -29,7 +29,7 @@ from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node, PushRosNamespace
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from baja_common import LAUNCH_ARGUMENTS, RESPAWN_DELAY_S, managed, required_exit, ros_arguments
+from baja_common import LAUNCH_ARGUMENTS, RESPAWN_DELAY_S, live_view, managed, required_exit, ros_arguments
 
 from baja_control.graph.discovery import KEY as DISCOVERY_KEY
 from baja_control.graph.discovery import discovery_range
@@ -84,6 +84,7 @@ def generate_launch_description() -> LaunchDescription:
                     managed(control_stack, ["damper_controller"]),
                     driver,
                     managed(driver, ["damper_driver"]),
+                    live_view(),
                 ]
             ),
         ]

@@ -228,3 +228,24 @@ def test_namespace_and_log_level_reach_every_node(launches, tmp_path: Path) -> N
     started = pids(text)
     assert ProcessGroup.stop(proc, timeout_s=20.0) is not None
     assert not [p for ps in started.values() for p in ps if _alive(p)]
+
+
+@pytest.mark.ros
+@pytest.mark.timeout(240)
+def test_live_view_starts_only_when_asked_on_loopback(launches, tmp_path: Path) -> None:
+    can = tmp_path / "can.yaml"
+    can.write_text((REPO / "config" / "can.yaml").read_text().replace("interface: socketcan", "interface: virtual"))
+    proc, log = launches(VEHICLE_LAUNCH, "record:=false", f"can_params:={can}", "live_view:=true", "live_view_port:=0")
+    text = wait_for(log, re.compile(r"live view on ws://127\.0\.0\.1:\d+: \d+ channels"), 120, proc)
+    started = pids(text)
+    assert "live_view" in started, text[-3000:]
+    assert "not loopback" not in text  # bound to loopback by default (no network warning)
+    assert ProcessGroup.stop(proc, timeout_s=20.0) is not None
+    assert not [p for ps in started.values() for p in ps if _alive(p)]
+    # without the argument (the default), no live view process
+    proc, log = launches(VEHICLE_LAUNCH, "record:=false", f"can_params:={can}")
+    text = wait_for(log, "lifecycle_manager: /damper_controller active", 120, proc)
+    started = pids(text)
+    assert "live_view" not in started and "control_stack" in started
+    assert ProcessGroup.stop(proc, timeout_s=20.0) is not None
+    assert not [p for ps in started.values() for p in ps if _alive(p)]

@@ -121,10 +121,12 @@ def _load_launch(monkeypatch, name: str):
     ros_actions = types.ModuleType("launch_ros.actions")
     ros_actions.Node = type("Node", (_Action,), {})
     ros_actions.PushRosNamespace = type("PushRosNamespace", (_Action,), {})
+    ros_params = types.ModuleType("launch_ros.parameter_descriptions")
+    ros_params.ParameterValue = type("ParameterValue", (_Action,), {})
     ament = types.ModuleType("ament_index_python")
     ament_pk = types.ModuleType("ament_index_python.packages")
     ament_pk.get_package_share_directory = lambda pkg: str(REPO)
-    for mod in (launch, actions, events, conditions, subs, ros, ros_actions, ament, ament_pk):
+    for mod in (launch, actions, events, conditions, subs, ros, ros_actions, ros_params, ament, ament_pk):
         monkeypatch.setitem(sys.modules, mod.__name__, mod)
     monkeypatch.delitem(sys.modules, "baja_common", raising=False)  # the launch files' shared part, on the stand-ins
     spec = importlib.util.spec_from_file_location(f"_launch_{name}", REPO / "launch" / name)
@@ -165,7 +167,9 @@ def test_launch_files_run_the_composed_control_stack(monkeypatch) -> None:
     pair only otherwise."""
     monkeypatch.setenv(KEY, "LOCALHOST")
     car = [a for a in _flat(_load_launch(monkeypatch, "baja_vehicle.launch.py")) if type(a).__name__ == "Node"]
-    assert sorted(a.kwargs["executable"] for a in car) == ["control_stack", "damper_driver", "recorder"]
+    assert sorted(a.kwargs["executable"] for a in car) == ["control_stack", "damper_driver", "live_view", "recorder"]
+    view = next(a for a in car if a.kwargs["executable"] == "live_view")
+    assert type(view.kwargs["condition"]).__name__ == "IfCondition"  # only with live_view:=true
     stack = next(a for a in car if a.kwargs["executable"] == "control_stack")
     assert "name" not in stack.kwargs  # a name remap would rename both of its nodes
     top = _load_launch(monkeypatch, "baja_sim.launch.py")
