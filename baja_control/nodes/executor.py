@@ -198,11 +198,15 @@ class LeanExecutor:
             if list(node.clients):
                 raise ExecutorError(f"node '{node.get_name()}' has service clients; not supported here")
             # A subscription marked ``polled`` is read by its node when it needs it (the damper
-            # controller's damper/feedback): it never wakes the wait.
+            # controller's damper/feedback): it never wakes the wait, and neither do its QoS
+            # event handlers (left in the wait set, an unread subscription's events keep the
+            # wait returning at once: a busy loop at 100 % CPU).
+            polled = [s for s in node.subscriptions if getattr(s, "polled", False)]
+            quiet = {id(h) for s in polled for h in s.event_handlers}
             ent["subscription"] += [s for s in node.subscriptions if not getattr(s, "polled", False)]
             ent["timer"] += list(node.timers)
             ent["service"] += list(node.services)
-            ent["waitable"] += list(node.waitables)
+            ent["waitable"] += [w for w in node.waitables if id(w) not in quiet]
         n_events = 0
         n_subs, n_gcs, n_tmrs, n_srvs = len(ent["subscription"]), 2, len(ent["timer"]), len(ent["service"])
         for wt in ent["waitable"]:
