@@ -22,3 +22,14 @@ def open_bus(params: CanBusParams, interface: str | None = None) -> Any:
             f"parameters 'bus.interface' = {interface!r}, 'bus.channel' = {params.channel!r}: "
             f"cannot open the CAN bus: {first}"
         ) from None
+
+
+def open_or_report(params: CanBusParams, interface: str | None, retry_period_s: float, logger: Any) -> tuple[Any, str]:
+    """(bus, "") if the bus opens, else (None, the one-line reason); the reason is logged on
+    ``logger`` (an rclpy logger) at most every 10 s while the caller retries every
+    ``retry_period_s``."""
+    try:
+        return open_bus(params, interface), ""
+    except ConfigError as exc:
+        logger.error(f"{exc}; retrying every {retry_period_s} s", throttle_duration_sec=10.0)
+        return None, str(exc)

@@ -23,10 +23,10 @@ import numpy as np
 import numpy.typing as npt
 
 from baja_control.drivers.checksum import frame_crc
-from baja_control.errors import CanFrameError, ConfigError, FileFormatError, ModelInputError, brief
+from baja_control.drivers.dbc import FRAME_LENGTH, load_dbc, required_message
+from baja_control.errors import CanFrameError, FileFormatError, ModelInputError, brief
 
 CORNERS: tuple[str, ...] = ("FL", "FR", "RL", "RR")
-FRAME_LENGTH = 8
 
 #: DC_Mode / DS1_OutputMode values.
 MODE_SAFE = 0
@@ -99,36 +99,11 @@ class DamperDbc:
     """The board's frames from a DBC file; :class:`FileFormatError` if it does not match."""
 
     def __init__(self, path: str | Path) -> None:
-        import cantools
-
         self.path = str(path)
-        try:
-            db = cantools.database.load_file(self.path, database_format="dbc", strict=True)
-        except FileNotFoundError:
-            raise ConfigError(f"{self.path}: DBC file not found") from None
-        except Exception as exc:
-            first = (str(exc).strip().splitlines() or [type(exc).__name__])[0]
-            raise FileFormatError(f"{self.path}: not a readable DBC file: {first}") from None
-        if not isinstance(db, cantools.database.can.Database):  # database_format="dbc" gives a CAN database
-            raise FileFormatError(f"{self.path}: not a CAN database; expected a DBC file")
+        db = load_dbc(self.path)
         self._messages: dict[str, Any] = {}
         for name, signals in _REQUIRED.items():
-            try:
-                msg = db.get_message_by_name(name)
-            except KeyError:
-                raise FileFormatError(
-                    f"{self.path}: message '{name}' missing; expected the board's messages {sorted(_REQUIRED)}"
-                ) from None
-            have = {s.name for s in msg.signals}
-            missing = [s for s in signals if s not in have]
-            if missing:
-                raise FileFormatError(f"{self.path}: message '{name}' lacks signals {missing}")
-            if msg.length != FRAME_LENGTH or msg.is_extended_frame:
-                raise FileFormatError(
-                    f"{self.path}: message '{name}' is {msg.length} bytes"
-                    f"{' extended' if msg.is_extended_frame else ''}; expected an 8-byte "
-                    "standard (11-bit) frame"
-                )
+            msg = required_message(db, self.path, name, signals, _REQUIRED, "the board's")
             self._check_layout(msg, _PREFIX[name])
             self._messages[name] = msg
         self.command_id: int = self._messages[COMMAND].frame_id

@@ -22,9 +22,9 @@ from pathlib import Path
 from typing import Any
 
 from baja_control.drivers.checksum import frame_crc
-from baja_control.errors import CanFrameError, ConfigError, FileFormatError, ModelInputError, brief
+from baja_control.drivers.dbc import FRAME_LENGTH, load_dbc, required_message
+from baja_control.errors import CanFrameError, FileFormatError, ModelInputError, brief
 
-FRAME_LENGTH = 8
 #: The DBC's name of the code a channel sends when the logger does not measure it.
 NOT_MEASURED = "NOT_MEASURED"
 TIME_MESSAGE = "DaqTime"
@@ -110,16 +110,8 @@ class DaqDbc:
     message or signal) if it does not match what the bridge needs."""
 
     def __init__(self, path: str | Path) -> None:
-        import cantools
-
         self.path = str(path)
-        try:
-            db: Any = cantools.database.load_file(self.path, database_format="dbc", strict=True)
-        except FileNotFoundError:
-            raise ConfigError(f"{self.path}: DBC file not found") from None
-        except Exception as exc:
-            first = (str(exc).strip().splitlines() or [type(exc).__name__])[0]
-            raise FileFormatError(f"{self.path}: not a readable DBC file: {first}") from None
+        db = load_dbc(self.path)
         wanted: dict[str, list[str]] = {TIME_MESSAGE: [TIMESTAMP_SIGNAL, STATUS_SIGNAL]}
         for pairs in FIELD_SIGNALS.values():
             for message, signal in pairs:
@@ -127,22 +119,7 @@ class DaqDbc:
         self._messages: dict[str, Any] = {}
         self._prefix: dict[str, str] = {}
         for name, signals in wanted.items():
-            try:
-                msg = db.get_message_by_name(name)
-            except KeyError:
-                raise FileFormatError(
-                    f"{self.path}: message '{name}' missing; expected the logger's messages {sorted(wanted)}"
-                ) from None
-            have = {s.name for s in msg.signals}
-            missing = [s for s in signals if s not in have]
-            if missing:
-                raise FileFormatError(f"{self.path}: message '{name}' lacks signals {missing}")
-            if msg.length != FRAME_LENGTH or msg.is_extended_frame:
-                raise FileFormatError(
-                    f"{self.path}: message '{name}' is {msg.length} bytes"
-                    f"{' extended' if msg.is_extended_frame else ''}; expected an 8-byte "
-                    "standard (11-bit) frame"
-                )
+            msg = required_message(db, self.path, name, signals, wanted, "the logger's")
             self._prefix[name] = self._check_layout(msg)
             self._messages[name] = msg
         ids = [m.frame_id for m in self._messages.values()]

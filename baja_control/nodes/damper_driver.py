@@ -37,12 +37,12 @@ from rclpy.duration import Duration
 from rclpy.subscription import Subscription
 from rclpy.timer import Timer
 
-from baja_control.drivers.bus import open_bus
+from baja_control.drivers.bus import open_or_report
 from baja_control.drivers.damper_can import DamperCanDriver, DriverState, coil_temperature_c
 from baja_control.drivers.damper_frames import DamperDbc
 from baja_control.drivers.params import DamperDriverNodeParams, DamperDriverParams
 from baja_control.drivers.topics import DAMPER_FEEDBACK
-from baja_control.errors import ConfigError, ModelInputError
+from baja_control.errors import ModelInputError
 from baja_control.graph.topics import DAMPER_CURRENT, DIAGNOSTICS
 from baja_control.nodes.diagnostics import diagnostic_array
 from baja_control.nodes.managed import ACTIVE, ManagedParamsNode
@@ -140,13 +140,11 @@ class DamperDriverNode(ManagedParamsNode[DamperDriverNodeParams]):
     def _open_bus(self) -> None:
         if self.bus is not None:
             return
-        try:
-            self.bus = open_bus(self.params.bus, self.interface)
-        except ConfigError as exc:
-            self.driver.set_bus(None, str(exc))
-            self.get_logger().error(
-                f"{exc}; retrying every {self.params.graph.bus_retry_period_s} s", throttle_duration_sec=10.0
-            )
+        self.bus, reason = open_or_report(
+            self.params.bus, self.interface, self.params.graph.bus_retry_period_s, self.get_logger()
+        )
+        if self.bus is None:
+            self.driver.set_bus(None, reason)
             return
         self.driver.set_bus(self.bus)
         if self._retry is not None:

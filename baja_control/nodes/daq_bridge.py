@@ -33,11 +33,10 @@ from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from sensor_msgs.msg import Imu, JointState
 
-from baja_control.drivers.bus import open_bus
+from baja_control.drivers.bus import open_or_report
 from baja_control.drivers.daq_decoder import DaqDecoder, DaqSampleData
 from baja_control.drivers.daq_frames import DaqDbc
 from baja_control.drivers.daq_params import DaqBridgeNodeParams, DaqBridgeParams
-from baja_control.errors import ConfigError
 from baja_control.graph.topics import ACCELEROMETERS, DAQ, DIAGNOSTICS, EXTRA, GYRO, IMU, SUSPENSION
 from baja_control.nodes.convert import frame_to_daq, frame_to_extra, frame_to_msgs
 from baja_control.nodes.diagnostics import diagnostic_array
@@ -147,15 +146,11 @@ class DaqBridgeNode(ParamsNode[DaqBridgeNodeParams]):
     def _open_bus(self) -> None:
         if self.bus is not None:
             return
-        try:
-            self.bus = open_bus(self.params.bus, self.interface)
-        except ConfigError as exc:
-            self._bus_error = str(exc)
-            self.get_logger().error(
-                f"{exc}; retrying every {self.params.graph.bus_retry_period_s} s", throttle_duration_sec=10.0
-            )
+        self.bus, self._bus_error = open_or_report(
+            self.params.bus, self.interface, self.params.graph.bus_retry_period_s, self.get_logger()
+        )
+        if self.bus is None:
             return
-        self._bus_error = ""
         if hasattr(self, "_retry"):
             self._retry.cancel()
             self.get_logger().info(f"CAN bus {self.bus_label} open")

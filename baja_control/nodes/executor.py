@@ -202,7 +202,8 @@ class LeanExecutor:
             # event handlers (left in the wait set, an unread subscription's events keep the
             # wait returning at once: a busy loop at 100 % CPU).
             polled = [s for s in node.subscriptions if getattr(s, "polled", False)]
-            quiet = {id(h) for s in polled for h in s.event_handlers}
+            # (rclpy annotates Subscription.event_handlers as one handler; it is a list)
+            quiet = {id(h) for s in polled for h in getattr(s, "event_handlers", ())}
             ent["subscription"] += [s for s in node.subscriptions if not getattr(s, "polled", False)]
             ent["timer"] += list(node.timers)
             ent["service"] += list(node.services)
