@@ -6,11 +6,14 @@ Per period and corner (seed Ch. 5.2.3, Ch. 3.1 ratings):
 2. a zero demand (|F| <= zero_demand_n) -> 0 A (the damper is switched off);
 3. otherwise the inverse model (eq. 21 of the polynomial, Table 3-14) gives
    the current, clamped to [0, I_max]; clamping is reported as saturation;
-4. the current is limited by the supply (V / R(T)) and by the I^2t budget
-   (:mod:`baja_control.damper_controller.thermal`); limiting is reported.
+4. the current is limited by the supply (V / R: the model's R(T), and the measured R of
+   a coil whose resistance the driver board reports) and by the I^2t budget
+   (:mod:`baja_control.damper_controller.thermal`, advanced on the limited current);
+   limiting is reported.
 
-Pure step-wise object: ``step(sample) -> DamperCommand``; time comes in with
-the sample (no clock read), so a ROS node can wrap it without adding logic.
+Pure step-wise object: ``step(sample[, measured coil resistances, supply voltage])
+-> DamperCommand``; time comes in with the sample (no clock read), so a ROS node can
+wrap it without adding logic.
 """
 
 from __future__ import annotations
@@ -19,6 +22,7 @@ from dataclasses import dataclass
 from typing import Protocol
 
 import numpy as np
+import numpy.typing as npt
 
 from baja_control.damper_controller.kernel import accumulate, limit_currents
 from baja_control.damper_controller.params import DamperControllerParams
@@ -67,11 +71,11 @@ class DamperCommand:
     expected_force_n: np.ndarray  # model force at the commanded current [N]
     saturated: np.ndarray  # bool: the inverse hit 0 A or I_max for a nonzero demand
     thermal_limited: np.ndarray  # bool: reduced by the I^2t budget
-    supply_limited: np.ndarray  # bool: reduced by V / R(T)
+    supply_limited: np.ndarray  # bool: reduced by V / R (model R(T) or measured R)
     fail_safe: np.ndarray  # bool: watchdog fault, fail-safe current applied
     coil_temperature_c: np.ndarray  # modelled coil temperature [degC]
     events: tuple[WatchdogEvent, ...]
-    current_limit_a: np.ndarray  # current allowed now: min(I_max, V / R(T), I^2t budget) [A]
+    current_limit_a: np.ndarray  # current allowed now: min(I_max, V / R, I^2t budget) [A]
 
 
 class DamperController:
@@ -93,6 +97,7 @@ class DamperController:
         self.watchdog = InputWatchdog(params.watchdog, n)
         wd = params.watchdog
         self._fail_safe_a = 0.0 if wd.fail_safe_mode == "soft" else wd.handling_current_a
+        self._not_measured = np.full(n, np.nan)  # no coil measured: the model's R(T) alone
         self.reset()
 
     def reset(self) -> None:
@@ -103,8 +108,20 @@ class DamperController:
         self.limited_steps = np.zeros(self.n, dtype=np.int64)
         self.current_sum_a = np.zeros(self.n)
 
-    def step(self, sample: DamperDemand) -> DamperCommand:
+    def step(
+        self,
+        sample: DamperDemand,
+        coil_resistance_ohm: npt.NDArray[np.float64] | None = None,
+        supply_voltage_v: float = 0.0,
+    ) -> DamperCommand:
+        """One period. ``coil_resistance_ohm``: each coil's measured resistance [ohm] (shape
+        (n,), NaN where not measured; None: none measured), driven from ``supply_voltage_v``
+        [V] (0: the rated supply): a measured coil's current is also limited to V / R."""
         p = self.params
+        if coil_resistance_ohm is None:
+            r_measured = self._not_measured
+        else:
+            r_measured = _vector(coil_resistance_ohm, self.n, "coil_resistance_ohm", "DamperController.step")
         force = _vector(sample.force_n, self.n, "force_n")
         vel = _vector(sample.velocity_mps, self.n, "velocity_mps")
         sel = _vector(sample.selector, self.n, "selector")
@@ -139,6 +156,8 @@ class DamperController:
             c.supply_voltage_v,
             c.ambient_temperature_c,
             c.hot_temperature_c,
+            r_measured,
+            float(supply_voltage_v) if supply_voltage_v > 0.0 else float(c.supply_voltage_v),
             current,
             requested,
             saturated,
@@ -186,12 +205,12 @@ class DamperController:
         return 100.0 * self.saturated_steps / max(self.steps, 1)
 
 
-def _vector(value: np.ndarray, n: int, name: str) -> np.ndarray:
+def _vector(value: np.ndarray, n: int, name: str, owner: str = "DamperDemand") -> np.ndarray:
     if type(value) is np.ndarray and value.shape == (n,) and value.dtype == np.float64:
         return value
     arr = np.asarray(value, dtype=float)
     if arr.shape == ():
         arr = np.full(n, float(arr))
     if arr.shape != (n,):
-        raise DataError(f"DamperDemand.{name}: shape {arr.shape}; expected ({n},)")
+        raise DataError(f"{owner}.{name}: shape {arr.shape}; expected ({n},)")
     return arr

@@ -2,8 +2,11 @@
 
 The coil model of :mod:`baja_control.damper_controller.thermal` (:func:`coil_state`, its one
 definition) and the controller's docstring: zero demand -> 0 A, fault -> fail-safe current,
-inverse current clamped to [0, I_max] (saturation flag), then min(supply V/R(T), I^2t
-thermal limit), then the thermal state advanced by one period. Pure numpy would cost ~60
+inverse current clamped to [0, I_max] (saturation flag), then min(supply V/R, I^2t
+thermal limit), then the thermal state advanced by one period on the current commanded. The
+supply limit V/R is the least of the rated supply over the model's R(T) and, on a corner whose
+coil resistance is measured (the driver board's feedback), the measured supply over the
+measured R. Pure numpy would cost ~60
 small-array calls.
 """
 
@@ -71,6 +74,8 @@ def limit_currents(
     v_supply: float,
     t_amb: float,
     t_hot: float,
+    r_measured: npt.NDArray[np.float64],
+    v_measured: float,
     current: npt.NDArray[np.float64],
     requested: npt.NDArray[np.float64],
     saturated: npt.NDArray[np.bool_],
@@ -79,10 +84,12 @@ def limit_currents(
     temperature: npt.NDArray[np.float64],
     limit: npt.NDArray[np.float64],
 ) -> bool:
-    """Fill the output arrays; advance ``mean_sq`` in place. ``limit``: the current each
-    corner may carry now [A] (the least of I_max, the supply's V / R(T) and the I^2t
-    budget's). Returns True if any corner's commanded current differs from the inverse's
-    (its force must be recomputed)."""
+    """Fill the output arrays; advance ``mean_sq`` in place (on the commanded current).
+    ``r_measured``: each coil's measured resistance [ohm], NaN where none is measured (the
+    model's R(T) alone then); ``v_measured``: the measured supply voltage [V] it is driven
+    from. ``limit``: the current each corner may carry now [A] (the least of I_max, the
+    supply's V / R and the I^2t budget's). Returns True if any corner's commanded current
+    differs from the inverse's (its force must be recomputed)."""
     changed = False
     for i in range(force.shape[0]):
         if fault[i]:
@@ -96,6 +103,9 @@ def limit_currents(
             sat = False
         m = mean_sq[i]
         supply, thermal, temperature[i] = coil_state(m, alpha, cont2, r_cold, r_hot, v_supply, t_amb, t_hot)
+        r_meas = r_measured[i]
+        if r_meas > 0.0:  # False for NaN (not measured); a short (0 ohm) limits nothing
+            supply = min(supply, v_measured / r_meas)
         cur = min(req, supply, thermal)
         supply_lim[i] = req > supply + 1e-12 and supply <= thermal
         thermal_lim[i] = req > thermal + 1e-12 and thermal < supply

@@ -36,18 +36,17 @@ command the fail-safe.
 The measured coils: the newest ``damper/feedback`` (DamperFeedback of the damper driver) is
 taken at most every ``FEEDBACK_TAKE_PERIOD_S`` from a subscription outside the executor's
 wait set (no wake-up of its own); while it is younger than ``FEEDBACK_MAX_AGE_S`` (its
-stamp, on this node's clock), each coil with a valid measured resistance R is limited to
-the measured supply voltage (the rated one when the board reports none) over R, below the
-model's V / R(T) and I^2t limits; without fresh feedback the model's limits alone.
+stamp, on this node's clock), the core limits each coil with a valid measured resistance R
+to the measured supply voltage (the rated one when the board reports none) over R as well
+as to the model's V / R(T) and I^2t limits (one limit, in the core's kernel; the I^2t state
+advances on the limited current); without fresh feedback the model's limits alone.
 """
 
 from __future__ import annotations
 
-from dataclasses import replace
 from typing import Any
 
 import numpy as np
-import numpy.typing as npt
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rclpy.duration import Duration
 from rclpy.qos import QoSProfile, ReliabilityPolicy
@@ -263,17 +262,12 @@ class DamperControllerNode(ManagedParamsNode[DamperControllerNodeParams]):
         self._step(DamperDemand(now, d.stamp_s, d.force_n, d.velocity_mps, d.selector), now)
 
     def _step(self, demand: DamperDemand, stamp: Any, forced_state: int | None = None) -> None:
-        cmd = self.core.step(demand)
         if demand.time_s >= self._next_feedback_take:
             self._take_feedback(demand.time_s)
-        if demand.time_s - self._coil_stamp_s <= FEEDBACK_MAX_AGE_S:
-            cmd = measured_coil_limit(
-                cmd,
-                self._coil_resistance_ohm,
-                self._coil_supply_v or self.core.rating.supply_voltage_v,
-                self.core.model,
-                demand,
-            )
+        if demand.time_s - self._coil_stamp_s <= FEEDBACK_MAX_AGE_S:  # fresh: the measured coils too
+            cmd = self.core.step(demand, self._coil_resistance_ohm, self._coil_supply_v)
+        else:
+            cmd = self.core.step(demand)
         stale = not (demand.time_s - demand.stamp_s <= self._timeout_s)
         if forced_state is not None:
             state = forced_state
@@ -388,33 +382,6 @@ class DamperControllerNode(ManagedParamsNode[DamperControllerNodeParams]):
 
 def _ignore(msg: DamperFeedback) -> None:
     return None
-
-
-def measured_coil_limit(
-    cmd: DamperCommand, resistance_ohm: npt.NDArray[np.float64], supply_v: float, model: Any, demand: DamperDemand
-) -> DamperCommand:
-    """``cmd`` with each coil's current limited to the supply over its *measured* resistance
-    (V / R; corners with NaN keep the model's limit). The force the damper delivers is
-    recomputed where the current was lowered."""
-    measured = supply_v / resistance_ohm  # NaN where not measured
-    limit = np.where(np.isfinite(measured), np.minimum(cmd.current_limit_a, measured), cmd.current_limit_a)
-    current = np.minimum(cmd.current_a, limit)
-    if np.array_equal(limit, cmd.current_limit_a) and np.array_equal(current, cmd.current_a):
-        return cmd
-    lowered = current < cmd.current_a
-    force = cmd.expected_force_n
-    if bool(lowered.any()):
-        clean = ~np.asarray(cmd.fail_safe, dtype=bool)
-        vel = np.where(clean, demand.velocity_mps, 0.0)
-        sel = np.where(clean, demand.selector, 0.0)
-        force = np.where(lowered & clean, np.asarray(model.force(vel, current, sel), dtype=float), force)
-    return replace(
-        cmd,
-        current_a=current,
-        current_limit_a=limit,
-        expected_force_n=force,
-        supply_limited=np.asarray(cmd.supply_limited, dtype=bool) | lowered,
-    )
 
 
 def main(args: list[str] | None = None) -> int:

@@ -183,3 +183,51 @@ def test_coil_budget_limits_follow_the_thermal_model(m, tau):
     )
     t = rating.ambient_temperature_c + (rating.hot_temperature_c - rating.ambient_temperature_c) * heat
     np.testing.assert_allclose(budget.temperature_c, t, rtol=1e-12)
+
+
+def test_measured_coil_resistance_limits_its_corner_to_v_over_r(linear_damper):
+    """A coil measured at 7.5 ohm on 12 V carries at most 12 / 7.5 = 1.6 A; the corners not
+    measured (NaN) keep the model's limit (cold: I_max = 2 A, as 12 V / 5 ohm = 2.4 A > 2 A)."""
+    ctl = DamperController(DamperControllerParams(), linear_damper)
+    r = np.array([np.nan, 7.5, np.nan, np.nan])
+    cmd = ctl.step(_demand(0.0, 5000.0), r, 12.0)  # asks for the 2 A clamp everywhere
+    np.testing.assert_allclose(cmd.current_limit_a, [2.0, 1.6, 2.0, 2.0], rtol=1e-12)
+    np.testing.assert_allclose(cmd.current_a, [2.0, 1.6, 2.0, 2.0], rtol=1e-12)
+    assert list(cmd.supply_limited) == [False, True, False, False] and not cmd.thermal_limited.any()
+    np.testing.assert_allclose(cmd.requested_current_a, 2.0)  # the inverse's, before the limits
+    # the force the damper delivers at the lowered current
+    np.testing.assert_allclose(cmd.expected_force_n, (800.0 + 2500.0 * cmd.current_a) * 0.5, rtol=1e-12)
+    # the I^2t state advanced on the limited current: m = alpha I^2 from cold
+    alpha = 1.0 - math.exp(-DT / ctl.rating.thermal_time_constant_s)
+    np.testing.assert_allclose(ctl.budget.mean_square_a2, alpha * np.array([4.0, 2.56, 4.0, 4.0]), rtol=1e-12)
+
+
+def test_measured_supply_voltage_and_a_cooler_measurement(linear_damper):
+    """The measured supply is the V of V / R (0: the rated 12 V); a measured R below the
+    model's R(T) does not raise the model's limit (the least of the two holds)."""
+    ctl = DamperController(DamperControllerParams(), linear_damper)
+    cmd = ctl.step(_demand(0.0, 5000.0), np.array([7.5, 7.5, np.nan, 6.0]), 9.0)
+    np.testing.assert_allclose(cmd.current_limit_a, [1.2, 1.2, 2.0, 1.5], rtol=1e-12)
+    rated = DamperController(DamperControllerParams(), linear_damper).step(_demand(0.0, 5000.0), np.full(4, 7.5), 0.0)
+    np.testing.assert_allclose(rated.current_limit_a, 1.6, rtol=1e-12)
+    hot = DamperController(
+        DamperControllerParams(), linear_damper, rating=MrDamperLimits(thermal_time_constant_s=1000.0)
+    )
+    hot.budget.reset(mean_square_a2=0.999)  # model: 12 V / (5 + 2 * 0.999) ohm
+    cmd = hot.step(_demand(0.0, 5000.0), np.array([5.0, np.nan, 5.0, np.nan]), 12.0)
+    np.testing.assert_allclose(cmd.current_limit_a, 12.0 / (5.0 + 2.0 * 0.999), rtol=1e-12)
+    assert cmd.supply_limited.all()
+
+
+def test_no_measurement_is_the_model_limit(linear_damper):
+    """All NaN (or None) gives the same command as the model alone, the same I^2t state."""
+    a = DamperController(DamperControllerParams(), linear_damper)
+    b = DamperController(DamperControllerParams(), linear_damper)
+    for k in range(50):
+        ca = a.step(_demand(k * DT, 5000.0))
+        cb = b.step(_demand(k * DT, 5000.0), np.full(4, np.nan), 12.0)
+        np.testing.assert_array_equal(ca.current_a, cb.current_a)
+        np.testing.assert_array_equal(ca.current_limit_a, cb.current_limit_a)
+    np.testing.assert_array_equal(a.budget.mean_square_a2, b.budget.mean_square_a2)
+    with pytest.raises(DataError, match="coil_resistance_ohm"):
+        a.step(_demand(1.0, 5000.0), np.full(3, 7.5), 12.0)
