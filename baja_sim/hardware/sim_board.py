@@ -18,6 +18,16 @@ Coil model per channel (pure, :func:`coil_step`; state x = (i [A], m [A^2])):
 rising on the same line). The current is integrated exactly over each interval with the
 target held; the thermal state with the current at the interval's start.
 
+These are the relations of the controller's coil estimate
+(:func:`baja_control.damper_controller.kernel.coil_state`), written again on purpose: the
+board is the physical coil, the controller's is an estimate. They agree wherever the
+estimate can be (m <= I_cont^2: the controller's I^2t budget never lets its state past it;
+``test/unit/drivers/test_sim_board_coil.py`` holds them equal there on random states), and
+part where the physical coil can go and the estimate cannot: a board commanded above the
+rating without a budget, or a coil heated by fault injection past 71 degC (the 80 degC
+over-temperature flag), keeps rising in R and T, while the estimate caps R at the hot
+resistance. The board also works on the four channels at once in numpy, at any interval.
+
 Fault injection (what the car side must survive): an open coil or a short per channel,
 a coil temperature, the supply voltage, a silent board, status frames with a wrong
 checksum, a frozen status counter. No model reads a clock: :meth:`SimBoard.step` takes the
@@ -76,7 +86,8 @@ class SimBoardParams(Params):
 
 
 def coil_resistance_ohm(mean_square_a2: np.ndarray, rating: MrDamperLimits) -> np.ndarray:
-    """R(m) [ohm]: 5 ohm cold, 7 ohm at the continuous rating's heat, linear beyond."""
+    """R(m) [ohm]: 5 ohm cold, 7 ohm at the continuous rating's heat, linear beyond (the
+    physical coil: the controller's estimate caps R at 7 ohm, see the module docstring)."""
     heat = np.asarray(mean_square_a2, dtype=float) / rating.continuous_current_a**2
     return rating.coil_resistance_cold_ohm + (rating.coil_resistance_hot_ohm - rating.coil_resistance_cold_ohm) * heat
 
