@@ -27,6 +27,7 @@ from typing import Any
 
 import numpy as np
 
+from baja_control.control.passive import curve_row
 from baja_control.errors import ConfigError
 from baja_control.params import read_yaml
 from baja_sim.calibrate.tables import finite_number, table_entries
@@ -57,9 +58,15 @@ def _set(mapping: dict, dotted: str, value: Any) -> None:
     node[parts[-1]] = value
 
 
+def _curve_force(v: Sequence[float], f: Sequence[float], speed: float) -> float:
+    """Force [N] of the passive curve (breakpoints ``v`` [m/s], forces ``f`` [N]) at ``speed``
+    [m/s], interpolated as the plant does (:func:`baja_control.control.passive.curve_row`)."""
+    return curve_row(float(speed), np.asarray(v, dtype=float), np.asarray(f, dtype=float).reshape(1, -1), 0)
+
+
 def _curve_ratio(v: Sequence[float], f: Sequence[float], speed: float) -> float:
-    """Tension / compression force ratio of a curve at +-``speed`` (linear interpolation)."""
-    return float(np.interp(speed, v, f) / -np.interp(-speed, v, f))
+    """Tension / compression force ratio of a curve at +-``speed``."""
+    return _curve_force(v, f, speed) / -_curve_force(v, f, -speed)
 
 
 def _apply_rebound_ratio(m: dict, value: float) -> None:
@@ -264,11 +271,10 @@ class ParameterSpace:
                     )
                 )
             elif p.key == "passive_damper.rear_scale":
+                v = pd["velocities_mps"]
                 out.append(
-                    float(
-                        np.interp(SHAPE_PIVOT_MPS, pd["velocities_mps"], pd["forces_rear_n"])
-                        / np.interp(SHAPE_PIVOT_MPS, pd["velocities_mps"], pd["forces_front_n"])
-                    )
+                    _curve_force(v, pd["forces_rear_n"], SHAPE_PIVOT_MPS)
+                    / _curve_force(v, pd["forces_front_n"], SHAPE_PIVOT_MPS)
                 )
             else:
                 out.append(float(_get(self._base_map, p.key)))
