@@ -29,7 +29,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from baja_control.errors import ConfigError
-from baja_control.names import DAMPER_MODES, ESTIMATORS, SWEEP_LAWS, SWEEP_TESTS
+from baja_control.names import DAMPER_MODES, ESTIMATORS, SWEEP_LAWS, SWEEP_TESTS, Law, Scenario
 from baja_sim.studies.grid import SweepPoint
 
 if TYPE_CHECKING:
@@ -164,7 +164,7 @@ class SweepSpec:
 
     @property
     def handling(self) -> bool:
-        return self.test != "ride"
+        return self.test != Scenario.RIDE
 
     def ride_spec(self) -> RideSpec:
         return RideSpec(self.road, 25.0 if self.speed_kmh is None else self.speed_kmh, self.duration_s, self.seed)
@@ -276,7 +276,7 @@ def control_settings(
         law = law.replace(gain_nspm=control.decision.handling_gain_nspm)
     if handling:
         law = law.replace(use_damper_velocity=True)
-    if choice.law == "decision" and choice.gain_nspm is not None:
+    if choice.law == Law.DECISION and choice.gain_nspm is not None:
         control = control.replace(decision=control.decision.replace(handling_gain_nspm=float(choice.gain_nspm)))
     control = control.replace(law=law)
     return ClosedLoopSettings(

@@ -34,7 +34,7 @@ from baja_control.graph.node_params import SystemControllerNodeParams
 from baja_control.graph.sync import StampSynchronizer
 from baja_control.graph.topics import ACCELEROMETERS, DAQ, FORCE_DEMAND, GYRO, IMU, SIM_STATE, SUSPENSION, SYSTEM_STATUS
 from baja_control.graph.validation import frame_problem
-from baja_control.names import MODE_CODES
+from baja_control.names import MODE_CODES, Estimator, Law
 from baja_control.nodes.convert import daq_to_frame, demand_to_msg, msg_to_state, msgs_to_frame, to_nanoseconds
 from baja_control.nodes.params_bridge import ParamsNode, run_node
 from baja_control.nodes.qos import overriding, qos_for, subscription_qos
@@ -64,7 +64,7 @@ class SystemControllerNode(ParamsNode[SystemControllerNodeParams]):
         self.estimator, self.system = chain.estimator, chain.system
         #: Called with every published demand (the composed stack's in-process hand-over).
         self.demand_sink = demand_sink
-        self.truth = links.estimator == "truth"
+        self.truth = links.estimator == Estimator.TRUTH
         self._future_ns = int(links.max_future_stamp_s * 1e9)
         self._pub = self.create_publisher(
             DamperForceDemand, FORCE_DEMAND.name, qos_for(FORCE_DEMAND), qos_overriding_options=overriding()
@@ -180,7 +180,7 @@ class SystemControllerNode(ParamsNode[SystemControllerNodeParams]):
         self._rejected_in_a_row = 0
         cmd = self.system.step(est)
         law = self.params.law.law
-        strategy = STRATEGY_CODES.get(cmd.mode, 0) if law == "decision" else 0
+        strategy = STRATEGY_CODES.get(cmd.mode, 0) if law == Law.DECISION else 0
         msg = demand_to_msg(cmd, est, stamp, MODE_CODES.get(law, 0), strategy, cmd.mr_force_axial_n)
         if self.demand_sink is not None:
             self.demand_sink(msg)  # the damper controller first: the current is what is urgent

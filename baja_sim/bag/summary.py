@@ -7,6 +7,7 @@ from typing import Any
 
 import numpy as np
 
+from baja_control.names import Scenario
 from baja_sim.bag.reader import read_messages, topic_summary
 from baja_sim.bag.trace import trace_from_bag
 
@@ -39,7 +40,7 @@ def summarize(bag: str | Path, scenario: str, namespace: str = "") -> dict[str, 
 
     ns = "/" + namespace.strip("/") if namespace.strip("/") else ""
     trace = trace_from_bag(bag, f"{ns}/sim/state")
-    figures = ride_summary(trace) if scenario in ("ride", "bump") else handling_summary(trace)
+    figures = ride_summary(trace) if scenario in (Scenario.RIDE, Scenario.BUMP) else handling_summary(trace)
     return {
         "bag": str(bag),
         "scenario": scenario,

@@ -16,7 +16,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from baja_control.names import DAMPER_MODES, ESTIMATORS, SWEEP_LAWS, SWEEP_TESTS
+from baja_control.names import DAMPER_MODES, ESTIMATORS, SWEEP_LAWS, SWEEP_TESTS, Scenario
 from baja_sim.cli.output import add_json_flag, emit
 
 
@@ -122,7 +122,7 @@ def main_sweep(args: argparse.Namespace) -> int:
         "json": str(out / "sweep.json"),
         "config": [str(f) for f in files],
     }
-    if spec.test == "ride":
+    if spec.test == Scenario.RIDE:
         cf, gs, Z = grid_table(records, "weighted_rms_wb")
         import numpy as np
 
@@ -133,7 +133,9 @@ def main_sweep(args: argparse.Namespace) -> int:
 
         title = f"{spec.test} {spec.control} ({spec.damper} damper)"
         summary["plots"] = (
-            ride_figures(records, out, title) if spec.test == "ride" else handling_figures(records, out, out, title)
+            ride_figures(records, out, title)
+            if spec.test == Scenario.RIDE
+            else handling_figures(records, out, out, title)
         )
     emit(summary, args.json)
     return 0

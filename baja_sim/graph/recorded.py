@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from baja_control.errors import ConfigError, FileFormatError
+from baja_control.names import Road, Scenario
 
 RUN_DIR = "run"
 
@@ -50,11 +51,15 @@ class RecordedRun:
     def info(self) -> dict[str, Any]:
         """The same keys as an imported bag's ``import/info.yaml`` where they apply."""
         s = self.simulator.scenario
+        if s.maneuver == Scenario.RIDE:
+            road = s.road
+        else:  # plain strings: the info is written to YAML
+            road = Road.BUMP.value if s.maneuver == Scenario.BUMP else Road.FLAT.value
         return {
             "source": "baja graph run",
             "run_dir": str(self.run_dir),
             "maneuver": s.maneuver,
-            "road": s.road if s.maneuver == "ride" else ("bump" if s.maneuver == "bump" else "flat"),
+            "road": road,
             "road_seed": s.seed,
             "speed_kmh": s.speed_kmh,
             "cvt_reduction_ratio": float(self.sensors.cvt_speed.reduction_ratio),

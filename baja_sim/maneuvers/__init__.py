@@ -20,6 +20,7 @@ from __future__ import annotations
 import numpy as np
 
 from baja_control.errors import ModelInputError
+from baja_control.names import Scenario as ScenarioName
 from baja_sim.maneuvers.scenario import Path, Scenario, constant
 
 __all__ = [
@@ -187,10 +188,10 @@ def double_lane_change(speed_kmh: float = 25.0, output_rate_hz: float = 1000.0, 
 
 def handling(maneuver: str, speed_kmh: float | None = None, output_rate_hz: float = 1000.0) -> Scenario:
     """Build a handling manoeuvre by name (one of MANEUVERS)."""
-    if maneuver == "single_lane_change":
+    if maneuver == ScenarioName.SINGLE_LANE_CHANGE:
         return single_lane_change(25.0 if speed_kmh is None else speed_kmh, output_rate_hz=output_rate_hz)
-    if maneuver == "slalom":
+    if maneuver == ScenarioName.SLALOM:
         return slalom(speed_kmh, output_rate_hz=output_rate_hz)
-    if maneuver == "double_lane_change":
+    if maneuver == ScenarioName.DOUBLE_LANE_CHANGE:
         return double_lane_change(25.0 if speed_kmh is None else speed_kmh, output_rate_hz=output_rate_hz)
     raise ModelInputError(f"maneuver {maneuver!r}; expected one of {list(MANEUVERS)}")

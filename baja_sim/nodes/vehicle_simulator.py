@@ -44,6 +44,7 @@ import numpy as np
 from rosgraph_msgs.msg import Clock
 
 from baja_control.graph.topics import CLOCK, DAMPER_CURRENT, FORCE_DEMAND, SIM_STATE, TRUTH_BLOCK
+from baja_control.names import Plant
 from baja_control.nodes.convert import block_to_msg, state_to_msg, to_nanoseconds, to_time
 from baja_control.nodes.params_bridge import ParamsNode, run_node
 from baja_control.nodes.qos import qos_for
@@ -108,7 +109,7 @@ class VehicleSimulator(ParamsNode[VehicleSimulatorParams]):
 
     # --- command input (executor thread) ---------------------------------------------
     def _accept(self, kind: str, values: Any, stamp) -> None:
-        applies = (kind == "force") == (self.params.sim.plant == "ideal")
+        applies = (kind == "force") == (self.params.sim.plant == Plant.IDEAL)
         if not applies:
             with self._cond:
                 self._stamps_ns[kind] = to_nanoseconds(stamp)
@@ -119,7 +120,7 @@ class VehicleSimulator(ParamsNode[VehicleSimulatorParams]):
             self.rejected_commands += 1
             self.get_logger().warning(f"rejected non-finite command {cmd.tolist()!r}; keeping the previous one")
             return
-        if self.params.sim.plant == "ideal":
+        if self.params.sim.plant == Plant.IDEAL:
             lo, hi = self.params.mr_damper.force_limits_n
             cmd = np.clip(cmd, lo, hi)
         with self._cond:
@@ -229,7 +230,7 @@ class VehicleSimulator(ParamsNode[VehicleSimulatorParams]):
             return False
         if not self.lockstep:
             return True
-        command = FORCE_DEMAND if p.plant == "ideal" else DAMPER_CURRENT
+        command = FORCE_DEMAND if p.plant == Plant.IDEAL else DAMPER_CURRENT
         if self.count_publishers(name(command.name)) < 1:
             return False
         links = (FORCE_DEMAND, DAMPER_CURRENT) if p.wait_for_chain else ()

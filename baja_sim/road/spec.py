@@ -20,7 +20,7 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 from baja_control.errors import ModelInputError
-from baja_control.names import ROADS
+from baja_control.names import ROADS, Road
 from baja_sim.road.profile import CONTACTS, DEFAULT_CONTACT, RoadProfile, flat_road
 
 ROAD_SPECS = (
@@ -52,21 +52,21 @@ def parse_road_spec(spec: str) -> RoadSpec:
     if any(not o for o in opts):
         raise ModelInputError(f"road spec {spec!r}: empty option; expected one of {list(ROAD_SPECS)}")
     out = RoadSpec(name="belgian_block" if name in _BELGIAN else name)
-    if out.name == "iso8608":
+    if out.name == Road.ISO8608:
         if not opts or len(opts[0]) != 1 or opts[0].upper() not in "ABCDEFGH":
             raise ModelInputError(f"road spec {spec!r}: ISO 8608 class missing or unknown; expected iso8608:A..H")
         out = replace(out, road_class=opts.pop(0).upper())
     elif out.name not in ROADS:
         raise ModelInputError(f"road spec {spec!r}; expected one of {list(ROAD_SPECS)}")
-    if out.name == "belgian_block":
+    if out.name == Road.BELGIAN_BLOCK:
         out = replace(out, extension=DEFAULT_EXTENSION)
     for o in opts:
         if o in CONTACTS:
             out = replace(out, contact=o)
-        elif o in EXTENSIONS and out.name == "belgian_block":
+        elif o in EXTENSIONS and out.name == Road.BELGIAN_BLOCK:
             out = replace(out, extension=o)
         else:
-            allowed = list(CONTACTS) + (list(EXTENSIONS) if out.name == "belgian_block" else [])
+            allowed = list(CONTACTS) + (list(EXTENSIONS) if out.name == Road.BELGIAN_BLOCK else [])
             raise ModelInputError(f"road spec {spec!r}: option {o!r}; expected one of {allowed}")
     return out
 
@@ -86,16 +86,16 @@ def road_from_spec(spec: str, length_m: float, seed: int | None = 0, ds_m: float
     block's PSD continuation (None there means the continuation's default seed).
     """
     rs = parse_road_spec(spec)
-    if rs.name == "flat":
+    if rs.name == Road.FLAT:
         road = flat_road(length_m, ds_m)
-    elif rs.name == "belgian_block":
+    elif rs.name == Road.BELGIAN_BLOCK:
         from baja_sim.road.continuation import DEFAULT_CONTINUATION_SEED
         from baja_sim.road.crg import belgian_block
 
         road = belgian_block(
             length_m, ds_m=ds_m, extension=rs.extension, seed=DEFAULT_CONTINUATION_SEED if seed is None else int(seed)
         )
-    elif rs.name == "iso8608":
+    elif rs.name == Road.ISO8608:
         from baja_sim.road.iso8608 import iso8608_road
 
         road = iso8608_road(rs.road_class, length_m, seed=seed, ds_m=ds_m)

@@ -25,6 +25,7 @@ from dataclasses import dataclass, fields, replace
 import numpy as np
 
 from baja_control.errors import ModelInputError
+from baja_control.names import Law
 from baja_sim.maneuvers.scenario import Scenario, constant
 
 SCENARIOS = ("ride_then_lane_change", "lane_change_then_ride")
@@ -178,11 +179,11 @@ def run_candidate(
 
     vp = replace(vehicle_params, passive_damper=replace(vehicle_params.passive_damper, c_fac=float(cand.c_fac)))
     switches = 0
-    if cand.law == "passive":
+    if cand.law == Law.PASSIVE:
         trace = simulate(cs.scenario, vp)
     else:
         ctl = control_settings.control
-        if cand.law == "decision":
+        if cand.law == Law.DECISION:
             ctl = ctl.replace(
                 law=ctl.law.replace(law="decision"),
                 decision=ctl.decision.replace(handling_gain_nspm=cand.gain_nspm, ride_gain_nspm=cand.ride_gain_nspm),

@@ -20,6 +20,7 @@ from typing import Any
 
 import numpy as np
 
+from baja_control.names import Law
 from baja_sim.api import SweepSpec
 
 #: c_fac axis of the ride grids: 2.5 % steps up to 20 % (the seed's optimum is 7.5 %), then 5 %.
@@ -467,14 +468,14 @@ def combined_checks(comb: dict) -> list[Check]:
         dec = [
             r
             for r in rows
-            if r["law"] == "decision"
+            if r["law"] == Law.DECISION
             and abs(r["c_fac"] - 0.075) < 1e-9
             and r.get("ride_gain_nspm", 0.0) == 0.0
             and "sensors" not in r["label"]
         ]
         if not dec:
             continue
-        others = [r for r in rows if r["law"] != "decision"]
+        others = [r for r in rows if r["law"] != Law.DECISION]
         for d in dec:
             dom = [
                 o["label"]
@@ -774,13 +775,13 @@ def answer(comb: dict) -> str:
     parts = []
     n_front = n_total = n_undominated = 0
     for name, rows in comb.items():
-        dec = [r for r in rows if r["law"] == "decision" and "sensors" not in r["label"]]
+        dec = [r for r in rows if r["law"] == Law.DECISION and "sensors" not in r["label"]]
         if not dec:
             continue
         fr = fronts(rows)
-        others = [r for r in rows if r["law"] != "decision"]
-        p75 = next((o for o in others if o["law"] == "passive" and abs(o["c_fac"] - 0.075) < 1e-9), None)
-        passives = [o for o in others if o["law"] == "passive"]
+        others = [r for r in rows if r["law"] != Law.DECISION]
+        p75 = next((o for o in others if o["law"] == Law.PASSIVE and abs(o["c_fac"] - 0.075) < 1e-9), None)
+        passives = [o for o in others if o["law"] == Law.PASSIVE]
         for d in dec:
             proposal = abs(d["c_fac"] - 0.075) < 1e-9 and d.get("ride_gain_nspm", 0.0) == 0.0
             n_total += proposal
@@ -828,7 +829,7 @@ def answer(comb: dict) -> str:
         (name, r)
         for name, rows in comb.items()
         for r in rows
-        if r["law"] == "decision" and "ride mode = our ride optimum" in r["label"]
+        if r["law"] == Law.DECISION and "ride mode = our ride optimum" in r["label"]
     ]
     v_front = sum(r["label"] in fronts(comb[name])["ride_vs_roll"] for name, r in variant)
     head = (

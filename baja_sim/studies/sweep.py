@@ -26,7 +26,7 @@ from typing import Any
 
 import numpy as np
 
-from baja_control.names import DamperMode, Estimator
+from baja_control.names import DamperMode, Estimator, Scenario
 from baja_sim.api import (
     SWEEP_CONTROLS,
     TESTS,
@@ -167,7 +167,7 @@ def kernel_fields(spec: SweepSpec, keep: bool) -> tuple[str, ...] | None:
     is kept (ride tests), else None (every field: handling metrics and compact traces)."""
     from baja_sim.studies.batch_control import RIDE_SUMMARY_FIELDS
 
-    return RIDE_SUMMARY_FIELDS if spec.test == "ride" and not keep else None
+    return RIDE_SUMMARY_FIELDS if spec.test == Scenario.RIDE and not keep else None
 
 
 def _prepare_kernel(spec: SweepSpec, points: Sequence[SweepPoint], ctx: KernelContext, fields: Sequence[str] | None):

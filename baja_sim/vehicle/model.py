@@ -17,6 +17,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from baja_control.errors import ModelInputError
+from baja_control.names import PLANTS, Plant
 from baja_sim.vehicle import kernel as K
 from baja_sim.vehicle_params import GRAVITY_MPS2, VehicleParams
 
@@ -72,7 +73,7 @@ def build_model(params: VehicleParams, *, plant: str = "ideal") -> ModelArrays:
 
     ``plant``: 'ideal' (MR command = axial force) or 'bouc_wen' (command = current).
     """
-    if plant not in ("ideal", "bouc_wen"):
+    if plant not in PLANTS:
         raise ModelInputError(f"build_model: plant = {plant!r}; expected 'ideal' or 'bouc_wen'")
     m, sp, geo, ins = params.mass, params.spring, params.geometry, params.installation
     props, tyre = _tyre_arrays(params)
@@ -119,7 +120,7 @@ def build_model(params: VehicleParams, *, plant: str = "ideal") -> ModelArrays:
     P[K.P_VFLOOR] = params.integration.slip_speed_floor_mps
     pd = params.passive_damper
     P[K.P_DSCALE] = pd.curve_scale * pd.c_fac
-    P[K.P_MRMODE] = 1.0 if plant == "bouc_wen" else 0.0
+    P[K.P_MRMODE] = 1.0 if plant == Plant.BOUC_WEN else 0.0
     P[K.P_TAU] = params.mr_plant.current_time_constant_s
     P[K.P_IMAX] = params.mr_damper.max_current_a
     P[K.P_TYREH] = 1.0
@@ -170,7 +171,7 @@ def build_model(params: VehicleParams, *, plant: str = "ideal") -> ModelArrays:
 
     dv = np.ascontiguousarray(pd.velocities_mps, dtype=np.float64)
     dfc = np.ascontiguousarray(np.vstack([pd.forces_front_n] * 2 + [pd.forces_rear_n] * 2), dtype=np.float64)
-    levels, table = _bouc_wen(params) if plant == "bouc_wen" else (np.array([0.0]), np.zeros((1, 8)))
+    levels, table = _bouc_wen(params) if plant == Plant.BOUC_WEN else (np.array([0.0]), np.zeros((1, 8)))
     x0 = np.zeros(K.N_STATE)
     x0[2] = m.cg_height_m
     x0[12:16] = s_stat

@@ -13,6 +13,7 @@ from typing import Any, Protocol
 import numpy as np
 
 from baja_control.errors import ModelInputError
+from baja_control.names import Plant
 from baja_sim.maneuvers.scenario import Scenario
 from baja_sim.state import VehicleTrace
 from baja_sim.vehicle import kernel as K
@@ -139,7 +140,7 @@ def simulate(
     """Run ``scenario`` with the 12-DOF model; see :mod:`baja_sim.vehicle` for the hook."""
     params = params or VehicleParams()
     model = model or build_model(params, plant=plant)
-    if (model.P[K.P_MRMODE] > 0.5) != (plant == "bouc_wen"):
+    if (model.P[K.P_MRMODE] > 0.5) != (plant == Plant.BOUC_WEN):
         raise ModelInputError(f"simulate: model was built for another plant than {plant!r}")
     road = _road_arrays(scenario, model, params)
     h, n_steps, out_every = _grid(scenario, params)
