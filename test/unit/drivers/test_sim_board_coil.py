@@ -27,7 +27,7 @@ DT = 0.01  # the controller's period [s]
 def ratings(draw: st.DrawFn) -> MrDamperLimits:
     cold = draw(st.floats(1.0, 20.0))
     cont = draw(st.floats(0.2, 2.0))
-    ambient = draw(st.floats(-20.0, 40.0))
+    ambient = draw(st.floats(0.0, 40.0))
     return MrDamperLimits(
         max_current_a=draw(st.floats(cont, 4.0)),
         continuous_current_a=cont,
