@@ -29,7 +29,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from baja_control.errors import ConfigError
-from baja_control.names import DAMPER_MODES, ESTIMATORS, SWEEP_LAWS, SWEEP_TESTS, Law, Scenario
+from baja_control.names import DAMPER_MODES, ESTIMATORS, SWEEP_LAWS, SWEEP_TESTS, Law
+from baja_control.names import Scenario as ScenarioName
 from baja_sim.studies.grid import SweepPoint
 
 if TYPE_CHECKING:
@@ -164,7 +165,7 @@ class SweepSpec:
 
     @property
     def handling(self) -> bool:
-        return self.test != Scenario.RIDE
+        return self.test != ScenarioName.RIDE
 
     def ride_spec(self) -> RideSpec:
         return RideSpec(self.road, 25.0 if self.speed_kmh is None else self.speed_kmh, self.duration_s, self.seed)
