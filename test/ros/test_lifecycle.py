@@ -101,6 +101,10 @@ def test_damper_controller_walks_its_transitions_and_commands_what_each_state_as
             "watchdog.fail_safe_mode:=handling",
             "-p",
             f"watchdog.handling_current_a:={HANDLING_A}",
+            # 0.2 s (35 ms on the car): a pause of this busy 2-core machine between two demands
+            # must not read as a lost demand here; the watchdog has its own tests
+            "-p",
+            "watchdog.stale_timeout_s:=0.2",
         ],
     )
     r = _walk(processes, tmp_path, "controller")
