@@ -1,8 +1,10 @@
-# The damper driver over CAN (SI units), ROS 2 parameter-file layout. Read by the
-# damper_driver node (--ros-args --params-file config/can.yaml) and offline through
-# baja_control.params.load_params. Every key is declared with unit, range and source in
-# baja_control/drivers/params.py; the comment beside each value repeats its [unit] and source.
-# Frame layout, scaling, the checksum and the board's own timeout: config/can/damper_driver.dbc.
+# The CAN nodes of the car (SI units), ROS 2 parameter-file layout: the damper driver and
+# the sensor bridge. Read by the damper_driver and daq_bridge nodes (--ros-args --params-file
+# config/can.yaml) and offline through baja_control.params.load_params. Every key is declared
+# with unit, range and source in baja_control/drivers/params.py (damper_driver) and
+# baja_control/drivers/daq_params.py (daq_bridge); the comment beside each value repeats its
+# [unit] and source. Frame layouts, scaling, checksums and periods: config/can/damper_driver.dbc
+# (the board's own timeout) and config/can/daq_logger.dbc (the logger's 10 ms cycle).
 
 /**/damper_driver:
   ros__parameters:
@@ -21,3 +23,20 @@
       poll_period_s: 0.005            # s, assumption: the bus is read every 5 ms (half the status period)
       status_rate_hz: 10.0            # Hz, assumption: /diagnostics rate
       bus_retry_period_s: 1.0         # s, assumption: a bus that cannot be opened is tried again this often (BUS_OFF meanwhile)
+
+/**/daq_bridge:
+  ros__parameters:
+    dbc_file: can/daq_logger.dbc      # the logger's frames (the project's design)
+    cycle_timeout_s: 0.02             # s, assumption: a cycle still missing frames 2 logger periods (10 ms, DBC) after its first frame is incomplete
+    stale_timeout_s: 0.05             # s, assumption: 5 logger periods without a complete sample = stale (/diagnostics ERROR)
+    rate_tolerance_s: 0.002           # s, assumption: consecutive logger stamps within 2 ms (20 % of 10 ms) of the counter's cycles x period
+    max_clock_drift: 0.001            # s/s, assumption: logger and vehicle computer clocks differ in rate by at most 1000 ppm
+    max_stamp_lag_s: 0.05             # s, assumption: frames this much later than the smallest delay seen, resync_cycles in a row = the clocks stepped
+    resync_cycles: 10                 # 1, assumption: 10 cycles (100 ms) in a row late before the offset is measured again
+    bus:
+      interface: socketcan            # socketcan on the car; virtual (in-process) in tests and in the HIL rehearsal
+      channel: can1                   # assumption: the logger on its own CAN port at 1 Mbit/s (13 frames per 10 ms, ~16 % load)
+    graph:
+      output: daq                     # daq: one sensors/daq message per sample (the controllers' default input) | per_sensor
+      status_rate_hz: 10.0            # Hz, assumption: /diagnostics rate
+      bus_retry_period_s: 1.0         # s, assumption: a bus that cannot be opened is tried again this often (ERROR meanwhile)

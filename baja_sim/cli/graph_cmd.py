@@ -59,6 +59,12 @@ def register(sub: Any) -> None:
         choices=("daq", "per_sensor"),
         help="daq: one sensors/daq message per sample (default); per_sensor: the four sensor topics",
     )
+    run.add_argument(
+        "--hardware-sim",
+        action="store_true",
+        help="also run the car's damper driver with a simulated current-driver board (same DBC, "
+        "in-process virtual CAN): the bag gets damper/feedback, the summary the board's figures",
+    )
     add_json_flag(run)
     run.set_defaults(func=run_cmd)
 
@@ -87,6 +93,7 @@ def run_cmd(args: argparse.Namespace) -> int:
         sensor_input=args.sensor_input,
         rt_priority=args.rt_priority,
         source_rt_priority=args.source_rt_priority,
+        hardware_sim=args.hardware_sim,
     )
     result = run_graph(spec, progress=lambda s: print(f"[graph] {s}", file=sys.stderr))
     summary = summarize(result.bag, args.scenario, args.namespace)
@@ -94,5 +101,7 @@ def run_cmd(args: argparse.Namespace) -> int:
     summary["run_report"] = {
         k: result.report.get(k) for k in ("samples", "nominal_commands", "failsafe_commands", "problems")
     }
+    if "board" in result.report:
+        summary["board"] = result.report["board"]
     emit(summary, args.json)
     return 0

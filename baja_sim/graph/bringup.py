@@ -3,10 +3,14 @@
 :func:`run_graph` writes the run's parameter overrides (from the command line)
 and a derived vehicle file, starts recorder, damper controller, system
 controller, sensor emulator and finally the simulator (each with
-``--ros-args --params-file ...``), configures and activates the managed
-(lifecycle) nodes with ``lifecycle_manager`` before the simulator starts (a node
-that fails to configure ends the run with its one-line reason), waits for the simulator to finish its
-scenario, stops the others with SIGINT (then SIGTERM, SIGKILL, each bounded),
+``--ros-args --params-file ...``); with ``hardware_sim`` also, after the controllers, the
+car's damper driver with a simulated current-driver board in its process
+(``damper_driver_sim``: ``config/can.yaml``'s parameters, a virtual CAN channel of its own
+for the run), which turns ``control/damper_current`` into frames and publishes the board's
+``damper/feedback`` (recorded; the simulator's plant still takes the commanded currents).
+It configures and activates the managed (lifecycle) nodes with ``lifecycle_manager``
+before the simulator starts (a node that fails to configure ends the run with its one-line
+reason), waits for the simulator to finish its scenario, stops the others with SIGINT (then SIGTERM, SIGKILL, each bounded),
 and checks that the bag is closed and readable. The run's parameter files and
 node logs are copied into ``<bag>/run/`` so a bag documents how it was made.
 
@@ -20,6 +24,7 @@ from __future__ import annotations
 import shutil
 import sys
 import time
+import uuid
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -28,7 +33,7 @@ from typing import Any
 import yaml
 
 from baja_control.errors import BajaError, ConfigError
-from baja_control.names import PLANT_OF_DAMPER, SCENARIOS
+from baja_control.names import PLANT_OF_DAMPER, SCENARIOS, Estimator
 from baja_control.params import dump_params, load_params
 from baja_control.params.paths import resolve_config
 from baja_sim.testing.processes import ProcessGroup, ros_env
@@ -41,18 +46,29 @@ NODE_MODULES: dict[str, str] = {
     "system_controller": "baja_control.nodes.system_controller",
     "sensor_emulator": "baja_sim.nodes.sensor_emulator",
     "vehicle_simulator": "baja_sim.nodes.vehicle_simulator",
+    "damper_driver_sim": "baja_sim.nodes.damper_driver_sim",
 }
 #: The module that drives managed nodes through their transitions (``lifecycle_manager``).
 LIFECYCLE_MANAGER = "baja_control.nodes.lifecycle_manager"
 #: The managed (lifecycle) nodes each process runs: configured and activated after start.
-MANAGED_NODES = {"control_stack": ("damper_controller",), "damper_controller": ("damper_controller",)}
+MANAGED_NODES = {
+    "control_stack": ("damper_controller",),
+    "damper_controller": ("damper_controller",),
+    "damper_driver_sim": ("damper_driver",),
+}
 #: Start order (consumers first, the simulator, which paces everything, last), with the
 #: controllers composed in one process (the default) or each in its own.
 COMPOSED_ORDER = ("recorder", "control_stack", "sensor_emulator", "vehicle_simulator")
 STANDALONE_ORDER = ("recorder", "damper_controller", "system_controller", "sensor_emulator", "vehicle_simulator")
 START_ORDER = COMPOSED_ORDER
+#: The process of the damper driver with the simulated board (``hardware_sim``), started
+#: after the controllers, before the sensor emulator and the simulator.
+HARDWARE_SIM_PROCESS = "damper_driver_sim"
 #: The parameter sections (ROS node names) each process reads.
-NODES_OF_PROCESS = {"control_stack": ("system_controller", "damper_controller")}
+NODES_OF_PROCESS = {
+    "control_stack": ("system_controller", "damper_controller"),
+    HARDWARE_SIM_PROCESS: ("damper_driver",),
+}
 #: Lockstep: how far a stamp may run ahead of a controller's (sim) clock [s].
 LOCKSTEP_FUTURE_TOLERANCE_S = 1.0
 
@@ -86,12 +102,21 @@ class GraphRun:
     #: sensors (which do not pause when the computer is busy), as on a hardware-in-the-loop
     #: rig; below rt_priority, so the controllers still come first; 0 = normal
     source_rt_priority: int = 0
+    #: the car's damper driver with a simulated board (damper_driver_sim) in the graph
+    hardware_sim: bool = False
+    #: the python-can virtual channel of the driver and its board; None: a unique one per
+    #: run (the virtual bus is in-process anyway; a unique name keeps two runs' logs apart)
+    can_channel: str | None = None
     python: str = field(default_factory=lambda: sys.executable)
 
     @property
     def processes(self) -> tuple[str, ...]:
         """The processes of this run, in start order."""
-        return COMPOSED_ORDER if self.composed else STANDALONE_ORDER
+        order = COMPOSED_ORDER if self.composed else STANDALONE_ORDER
+        if not self.hardware_sim:
+            return order
+        at = order.index("sensor_emulator")  # after the controllers: their commands are its input
+        return (*order[:at], HARDWARE_SIM_PROCESS, *order[at:])
 
     def __post_init__(self) -> None:
         if self.scenario not in SCENARIOS:
@@ -151,7 +176,7 @@ def overrides(run: GraphRun, vehicle_file: Path) -> dict[str, dict[str, Any]]:
         control["law"] = law
     if run.estimator is not None:
         control["graph"]["estimator"] = run.estimator
-        if run.estimator == "truth":  # the system controller listens to sim/state, not the sensors
+        if run.estimator == Estimator.TRUTH:  # the system controller listens to sim/state, not the sensors
             sim["sim"]["required_subscribers"] = [
                 "sim/truth_block:2",
                 "sim/state:2",
@@ -198,6 +223,33 @@ def overrides(run: GraphRun, vehicle_file: Path) -> dict[str, dict[str, Any]]:
     }
 
 
+def board_overrides(channel: str, vehicle_file: Path) -> dict[str, Any]:
+    """The damper driver's ``ros__parameters`` in a ``hardware_sim`` run: the in-process
+    virtual bus on ``channel`` (the simulated board's variant always opens a virtual bus;
+    the interface is set so the run files say so) and the run's vehicle file (the coil's
+    ratings the driver clamps to)."""
+    return {"bus": {"interface": "virtual", "channel": channel}, "graph": {"vehicle_file": str(vehicle_file)}}
+
+
+def with_driver_subscriber(required: list[str]) -> list[str]:
+    """``required`` (the simulator's ``topic:count`` list) with one more subscriber of
+    ``control/damper_current``: the damper driver, so the simulator starts only once the
+    driver takes the commands. ``damper/feedback`` is not the simulator's topic (the driver
+    publishes it, only the recorder takes it): it is not waited for."""
+    out, seen = [], False
+    for item in required:
+        topic, _, count = item.rpartition(":")
+        if topic == "control/damper_current":
+            item, seen = f"{topic}:{int(count) + 1}", True
+        out.append(item)
+    return out if seen else [*out, "control/damper_current:1"]
+
+
+def unique_channel() -> str:
+    """A virtual CAN channel name of one run's driver and board."""
+    return f"baja-board-{uuid.uuid4().hex[:12]}"
+
+
 def write_run_files(run: GraphRun, run_dir: Path) -> dict[str, list[Path]]:
     """Write the derived vehicle file and the overrides; return each node's params files."""
     from baja_sim.vehicle_params import VehicleParams
@@ -216,23 +268,45 @@ def write_run_files(run: GraphRun, run_dir: Path) -> dict[str, list[Path]]:
     # (the simulator's report path is added to its overrides below)
     prefix = f"/{run.namespace.strip('/')}" if run.namespace.strip("/") else ""
     over_file = run_dir / "overrides.yaml"
+    links_vehicle = vehicle_file
     body = overrides(run, vehicle_file)
     body["vehicle_simulator"]["sim"]["report_file"] = str((run_dir / SIM_REPORT).resolve())
-    over_file.write_text(
+    _write_overrides(over_file, body, prefix)
+    common = [p for p in (_config(run, "control.yaml"), _config(run, "sensors.yaml"), _config(run, "graph.yaml")) if p]
+    # Copies, so the bag's run/ folder documents every parameter the run used.
+    extra = [_copy(Path(f), run_dir, i) for i, f in enumerate([*common, *run.extra_params])]
+    can: Path | None = None
+    if run.hardware_sim:
+        can_file = _config(run, "can.yaml")
+        if can_file is None:
+            raise ConfigError("config: can.yaml not found; expected it in the config directory (--hardware-sim)")
+        can = _copy(can_file, run_dir, len(extra))
+    if prefix:  # rcl matches '/node' sections only outside a namespace: re-key copies
+        extra = [_namespaced_copy(f, prefix, run_dir) for f in extra]
+        vehicle_file = _namespaced_copy(vehicle_file, prefix, run_dir)
+        can = _namespaced_copy(can, prefix, run_dir) if can is not None else None
+    files = {node: [*extra, over_file] for node in NODE_MODULES if node not in NODES_OF_PROCESS}
+    files["vehicle_simulator"] = [vehicle_file, *files["vehicle_simulator"]]
+    if can is not None:
+        # the shipped driver section, then the user's files, then the run's channel
+        n_common = len(common)
+        files["damper_driver"] = [*extra[:n_common], can, *extra[n_common:], over_file]
+        body["damper_driver"] = board_overrides(run.can_channel or unique_channel(), Path(links_vehicle))
+        sim = body["vehicle_simulator"]["sim"]
+        sim["required_subscribers"] = with_driver_subscriber(
+            sim.get("required_subscribers") or required_subscribers(files["vehicle_simulator"], True, run.namespace)
+        )
+        _write_overrides(over_file, body, prefix)
+    write_param_files(run_dir, files, run.namespace)
+    return files
+
+
+def _write_overrides(path: Path, body: dict[str, dict[str, Any]], prefix: str) -> None:
+    path.write_text(
         yaml.safe_dump(
             {f"{prefix}/{node}": {"ros__parameters": section} for node, section in body.items()}, sort_keys=False
         )
     )
-    common = [p for p in (_config(run, "control.yaml"), _config(run, "sensors.yaml"), _config(run, "graph.yaml")) if p]
-    # Copies, so the bag's run/ folder documents every parameter the run used.
-    extra = [_copy(Path(f), run_dir, i) for i, f in enumerate([*common, *run.extra_params])]
-    if prefix:  # rcl matches '/node' sections only outside a namespace: re-key copies
-        extra = [_namespaced_copy(f, prefix, run_dir) for f in extra]
-        vehicle_file = _namespaced_copy(vehicle_file, prefix, run_dir)
-    files = {node: [*extra, over_file] for node in NODE_MODULES if node not in NODES_OF_PROCESS}
-    files["vehicle_simulator"] = [vehicle_file, *files["vehicle_simulator"]]
-    write_param_files(run_dir, files, run.namespace)
-    return files
 
 
 #: Each node's parameter files, in the order it reads them (names in the run folder), and
@@ -288,7 +362,7 @@ def _namespaced_copy(path: Path, prefix: str, run_dir: Path) -> Path:
 
 
 #: Processes that run the control path (real-time priority when asked).
-CONTROL_PROCESSES = ("control_stack", "system_controller", "damper_controller")
+CONTROL_PROCESSES = ("control_stack", "system_controller", "damper_controller", HARDWARE_SIM_PROCESS)
 SOURCE_PROCESSES = ("vehicle_simulator", "sensor_emulator")
 
 
@@ -401,7 +475,9 @@ class GraphProcesses:
 
     def stop_all(self) -> dict[str, int | None]:
         codes = {}
-        for node in reversed(STANDALONE_ORDER[:1] + ("control_stack",) + STANDALONE_ORDER[1:]):
+        # the driver after the controllers (it passes their last fail-safe command on), the
+        # recorder last (it records everyone's last messages)
+        for node in reversed(STANDALONE_ORDER[:1] + (HARDWARE_SIM_PROCESS, "control_stack") + STANDALONE_ORDER[1:]):
             if node in self.procs:
                 codes[node] = self.group.stop(self.procs[node])
         return codes
@@ -457,6 +533,12 @@ def run_graph(run: GraphRun, progress: Callable[[str], None] = lambda s: None) -
     from baja_sim.graph.run_check import check_run, write_report
 
     report = check_run(bag, bag / "run", run.mode, run.namespace)
+    if run.hardware_sim:
+        from baja_sim.graph.board_figures import board_figures
+
+        report["board"] = board_figures(bag, run.namespace)
+        if not report["board"]["feedback_messages"]:
+            report["problems"].append("--hardware-sim: the bag has no damper/feedback within the scenario")
     write_report(bag / "run" / RUN_REPORT, report)
     if report["problems"]:
         raise BajaError(

@@ -3,6 +3,7 @@ an empty file, a misspelled node section, a watchdog timeout the controller can 
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import pytest
@@ -36,7 +37,33 @@ def test_config_check_fails_on_an_unknown_node_section(tmp_path: Path, capsys) -
 
 def test_config_check_passes_the_shipped_files(capsys) -> None:
     files = [str(p) for p in sorted((REPO / "config").glob("*.yaml"))]
-    assert main(["config", "check", *files]) == 0, capsys.readouterr().err
+    assert main(["config", "check", "--json", *files]) == 0, capsys.readouterr().err
+    checked = {(Path(r["file"]).name, r["node"]) for r in json.loads(capsys.readouterr().out)["checked"]}
+    # every node section of every shipped file was validated against its node's class ...
+    from baja_control.params import read_yaml
+
+    sections = {(Path(f).name, str(k).rsplit("/", 1)[-1]) for f in files for k in read_yaml(f) if str(k) != "/**"}
+    assert checked == sections
+    # ... the car's CAN nodes among them
+    assert {("can.yaml", "damper_driver"), ("can.yaml", "daq_bridge")} <= checked
+
+
+@pytest.mark.parametrize("node", ["damper_driver", "daq_bridge"])
+def test_the_shipped_can_sections_name_every_parameter_of_their_node(node: str) -> None:
+    """config/can.yaml is the bring-up's one place for the CAN nodes' settings: a parameter it
+    leaves out would run on a code default nobody sees in the file."""
+    from baja_control.params import read_yaml
+    from baja_control.params.registry import params_class
+
+    section = read_yaml(REPO / "config" / "can.yaml")[f"/**/{node}"]["ros__parameters"]
+
+    def flat(mapping: dict, prefix: str = "") -> set[str]:
+        out: set[str] = set()
+        for key, value in mapping.items():
+            out |= flat(value, f"{prefix}{key}.") if isinstance(value, dict) else {prefix + key}
+        return out
+
+    assert flat(section) == {leaf.name for leaf in params_class(node).leaves()}
 
 
 def test_node_file_without_its_section_is_reported() -> None:

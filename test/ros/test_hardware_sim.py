@@ -1,0 +1,206 @@
+"""``baja graph run --hardware-sim``: the car's damper driver and the simulated current-driver
+board (damper_driver_sim, a managed node brought up with the damper controller) in the graph.
+
+One short real-time ride through the command line (module fixture): the bag has the board's
+feedback at its status rate, the measured coil currents follow the commanded ones with the
+board's first-order 15 ms response (closed form below), the driver ends the scenario OK with
+no fail-safe entry, and the printed summary carries the board's figures. A run without the
+flag has no feedback. Bounded in time; every process is started and stopped by PID
+(baja_sim.testing.processes, through the bringup); ROS traffic stays on the loopback
+(test/conftest.py).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+import pytest
+
+from baja_control.drivers.damper_can import DriverState
+from baja_sim.bag.reader import read_messages, topic_summary
+from baja_sim.graph.bringup import GraphRun, run_graph
+
+DURATION_S = 3.0
+#: The board's status period [s] (config/can/damper_driver.dbc: both status frames every 10 ms).
+STATUS_PERIOD_S = 0.01
+#: The coil's first-order response time [s] (config/vehicle.yaml mr_damper.response_time_s,
+#: seed Ch. 3.1 "< 15 ms", the simulated board's time constant).
+TAU_S = 0.015
+#: Resolution of a current in the command and in the status frame [A] (1 mA each, DBC): the
+#: board regulates to a command rounded to 1 mA and reports its current to 1 mA.
+QUANTUM_A = 0.001
+#: How far apart the driver and the recorder may receive one command [s] (assumption: two
+#: local subscribers of one publisher; the driver sends the frame as it receives it).
+DELIVERY_S = 0.002
+#: Share of (feedback, coil) pairs that must lie in the closed form's band (assumption: a
+#: loaded 2-core machine may pause the board's thread or the driver beyond the bounds now
+#: and then).
+INSIDE_SHARE = 0.97
+
+
+@pytest.fixture(scope="module")
+def hw(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
+    """One real-time run through ``baja graph run --hardware-sim --json``: the summary and the bag."""
+    from baja_sim.cli.main import main
+
+    bag = tmp_path_factory.mktemp("hwsim") / "ride"
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        code = main(
+            ["graph", "run", "--hardware-sim", "--mode", "realtime", "--duration", str(DURATION_S)]
+            + ["--bag", str(bag), "--json"]
+        )
+    assert code == 0
+    return {"bag": bag, "summary": json.loads(out.getvalue())}
+
+
+def _span(bag: Path) -> tuple[int, int]:
+    """The scenario's span [ns, recorder clock]: first to last nominal command."""
+    t = [m.log_time_ns for m in read_messages(bag, ["/control/damper_current"]) if m.msg.failsafe_state == 0]
+    return t[0], t[-1]
+
+
+def _feedback(bag: Path) -> list[Any]:
+    t0, t1 = _span(bag)
+    return [m for m in read_messages(bag, ["/damper/feedback"]) if t0 <= m.log_time_ns <= t1]
+
+
+def first_order_lag(
+    t_cmd: npt.NDArray[np.float64], cmd: npt.NDArray[np.float64], t: npt.NDArray[np.float64], tau_s: float
+) -> npt.NDArray[np.float64]:
+    """i(t) of di/dt = (c(t) - i) / tau, c(t) = cmd[k] from t_cmd[k] on (held), i = 0 before
+    t_cmd[0] (the board's safe current before the first command): per segment
+    i(t) = c_k + (i_k - c_k) exp(-(t - t_k) / tau), i_k the current at t_k. Shapes: t_cmd (n,),
+    cmd (n, 4), t (m,) -> (m, 4)."""
+    i_k = np.zeros_like(cmd)
+    for k in range(1, len(t_cmd)):
+        decay = np.exp(-(t_cmd[k] - t_cmd[k - 1]) / tau_s)
+        i_k[k] = cmd[k - 1] + (i_k[k - 1] - cmd[k - 1]) * decay
+    k = np.searchsorted(t_cmd, t, side="right") - 1
+    before = k < 0
+    k = np.maximum(k, 0)
+    out = cmd[k] + (i_k[k] - cmd[k]) * np.exp(-(t - t_cmd[k])[:, None] / tau_s)
+    out[before] = 0.0
+    return np.asarray(out, dtype=np.float64)
+
+
+def _band_share(bag: Path, tau_s: float) -> tuple[float, float]:
+    """Share of (feedback, coil) pairs whose measured current lies in the closed form's band,
+    and the RMS distance [A] of the others from it.
+
+    The band of a feedback stamped s (when the driver took the newest status frame) is the
+    closed form over [s - STATUS_PERIOD_S - DELIVERY_S, s + DELIVERY_S], widened by two
+    quanta: the frame was sent at most one status period before the driver took it (the
+    board sends every period, whenever the driver polls), the commands reach the board
+    within DELIVERY_S of the recorder's receive times, and command and report are each
+    rounded to 1 mA."""
+    commands = list(read_messages(bag, ["/control/damper_current"]))
+    t_cmd = np.array([m.log_time_ns for m in commands], dtype=float) * 1e-9
+    cmd = np.array([m.msg.current_a for m in commands], dtype=float)
+    feedback = _feedback(bag)
+    stamps = np.array([m.msg.header.stamp.sec + m.msg.header.stamp.nanosec * 1e-9 for m in feedback])
+    measured = np.array([m.msg.measured_current_a for m in feedback], dtype=float)
+    offsets = np.arange(-STATUS_PERIOD_S - DELIVERY_S, DELIVERY_S + 1e-9, 2.5e-4)
+    grid = first_order_lag(t_cmd, cmd, (stamps[:, None] + offsets[None, :]).ravel(), tau_s)
+    grid = grid.reshape(len(stamps), len(offsets), 4)
+    lo = grid.min(axis=1) - 2 * QUANTUM_A
+    hi = grid.max(axis=1) + 2 * QUANTUM_A
+    outside = np.maximum(lo - measured, 0.0) + np.maximum(measured - hi, 0.0)
+    share = float(np.mean(outside == 0.0))
+    rms = float(np.sqrt(np.mean(outside[outside > 0.0] ** 2))) if np.any(outside > 0.0) else 0.0
+    return share, rms
+
+
+@pytest.mark.ros
+@pytest.mark.timeout(300)
+def test_feedback_is_recorded_at_the_boards_status_rate(hw: dict[str, Any]) -> None:
+    feedback = _feedback(hw["bag"])
+    t0, t1 = _span(hw["bag"])
+    rate = len(feedback) / ((t1 - t0) * 1e-9)
+    # one feedback per status pair (both frames every 10 ms); a poll that takes two periods'
+    # frames at once publishes one message, so a little under 100 Hz on a loaded machine
+    assert 0.85 / STATUS_PERIOD_S <= rate <= 1.05 / STATUS_PERIOD_S, rate
+    last = feedback[-1].msg
+    assert last.lost_frames == 0 and last.bad_checksum_frames == 0 and last.send_errors == 0
+    assert hw["summary"]["board"]["feedback_messages"] == len(feedback)
+    assert hw["summary"]["board"]["feedback_rate_hz"] == pytest.approx(rate, rel=0.05)
+
+
+@pytest.mark.ros
+@pytest.mark.timeout(300)
+def test_measured_currents_follow_the_commands_with_the_boards_first_order_lag(hw: dict[str, Any]) -> None:
+    feedback = _feedback(hw["bag"])
+    # the supply limit I <= V / R stays out of the way (12 V over the reported resistances
+    # exceeds every command), so the board's response is the pure lag of the closed form
+    r = np.array([m.msg.coil_resistance_ohm for m in feedback], dtype=float)
+    supply = np.array([m.msg.supply_voltage_v for m in feedback], dtype=float)
+    cmd = np.array([m.msg.current_a for m in read_messages(hw["bag"], ["/control/damper_current"])])
+    assert np.min(supply[:, None] / r) > cmd.max() > 0.5, (supply.min(), r.max(), cmd.max())
+    share, rms = _band_share(hw["bag"], TAU_S)
+    assert share >= INSIDE_SHARE, (share, rms)
+    # the band tells the board's lag from none and from a slower one: no lag at all (the
+    # measured current = the command) and a three times slower coil leave many more pairs out
+    for other in (1e-6, 3.0 * TAU_S):
+        assert _band_share(hw["bag"], other)[0] < share - 0.05, other
+    # the summary's tracking figure is the lag's: measured and commanded differ
+    board = hw["summary"]["board"]
+    assert 0.0 < board["mean_abs_current_error_a"] < 0.5 * cmd.mean()
+
+
+@pytest.mark.ros
+@pytest.mark.timeout(300)
+def test_driver_ends_the_scenario_ok_without_a_failsafe_entry(hw: dict[str, Any]) -> None:
+    feedback = _feedback(hw["bag"])
+    states = [m.msg.state for m in feedback]
+    assert states[-1] == DriverState.OK and feedback[-1].msg.failsafe_entries == 0
+    # the driver took the first command before the recorder logged the first feedback of the span
+    assert np.mean(np.array(states) == DriverState.OK) >= 0.99, set(states)
+    board = hw["summary"]["board"]
+    assert board["state_at_end"] == "OK" and board["failsafe_entries"] == 0
+    # after the scenario the commands stop: the driver commands the fail-safe, as it must
+    assert board["state_after_stop"] != "OK"
+    assert hw["summary"]["run_report"]["problems"] == []
+
+
+@pytest.mark.ros
+@pytest.mark.timeout(300)
+def test_a_run_without_the_flag_has_no_board(tmp_path: Path) -> None:
+    result = run_graph(GraphRun(bag=tmp_path / "plain", scenario="ride", mode="lockstep", duration_s=1.0))
+    counts = {t: v["count"] for t, v in topic_summary(result.bag).items()}
+    assert counts["/control/damper_current"] > 0 and "/damper/feedback" not in counts
+    assert "board" not in result.report and "damper_driver_sim" not in result.return_codes
+
+
+def test_each_run_has_its_own_board_channel_and_waits_for_the_driver(tmp_path: Path) -> None:
+    """The run files (no process): the driver reads config/can.yaml, then the run's virtual
+    channel; the simulator waits for one more subscriber of the commands (the driver)."""
+    from baja_control.drivers.params import DamperDriverNodeParams
+    from baja_control.params import load_params_files
+    from baja_sim.graph.bringup import write_run_files
+    from baja_sim.graph.node_params import VehicleSimulatorParams
+
+    def files(name: str, hardware_sim: bool) -> dict[str, list[Path]]:
+        run = GraphRun(bag=tmp_path / name, hardware_sim=hardware_sim)
+        assert ("damper_driver_sim" in run.processes) is hardware_sim
+        return write_run_files(run, tmp_path / f".{name}.run")
+
+    a, b, plain = files("a", True), files("b", True), files("plain", False)
+    chan = [load_params_files(f["damper_driver"], DamperDriverNodeParams, "damper_driver").bus for f in (a, b)]
+    assert chan[0].interface == chan[1].interface == "virtual" and chan[0].channel != chan[1].channel
+    assert "damper_driver" not in plain
+
+    def required(f: dict[str, list[Path]]) -> dict[str, int]:
+        sim = load_params_files(f["vehicle_simulator"], VehicleSimulatorParams, "vehicle_simulator").sim
+        return dict(sim.required())
+
+    with_board, without = required(a), required(plain)
+    assert with_board["control/damper_current"] == without["control/damper_current"] + 1
+    assert {k: v for k, v in with_board.items() if k != "control/damper_current"} == {
+        k: v for k, v in without.items() if k != "control/damper_current"
+    }
