@@ -10,9 +10,11 @@ for the run), which turns ``control/damper_current`` into frames and publishes t
 ``damper/feedback`` (recorded; the simulator's plant still takes the commanded currents).
 It configures and activates the managed (lifecycle) nodes with ``lifecycle_manager``
 before the simulator starts (a node that fails to configure ends the run with its one-line
-reason), waits for the simulator to finish its scenario, stops the others with SIGINT (then SIGTERM, SIGKILL, each bounded),
-and checks that the bag is closed and readable. The run's parameter files and
-node logs are copied into ``<bag>/run/`` so a bag documents how it was made.
+reason), waits for the simulator to finish its scenario, stops the others with SIGINT
+(then SIGTERM, SIGKILL, each bounded), and checks that the bag is closed and readable.
+The run's parameter files and node logs are copied into ``<bag>/run/`` so a bag documents
+how it was made; with ``hardware_sim`` the run report has the board's figures
+(:mod:`baja_sim.graph.board_figures`).
 
 Pure Python (subprocess); the nodes themselves are the ROS part. The ROS
 environment (LOCALHOST discovery, domain, log dir) is inherited, with safe
@@ -129,6 +131,8 @@ class GraphRun:
             value = getattr(self, name)
             if not (isinstance(value, int) and 0 <= value <= 98):
                 raise ConfigError(f"{name}: value {value!r}; expected an integer 0 (normal) .. 98")
+        if self.can_channel is not None and not (isinstance(self.can_channel, str) and self.can_channel.strip()):
+            raise ConfigError(f"can_channel: value {self.can_channel!r}; expected a channel name or None (one per run)")
         if self.sensor_input not in ("daq", "per_sensor"):
             raise ConfigError(f"sensor_input: value {self.sensor_input!r}; expected 'daq' or 'per_sensor'")
         if Path(self.bag).exists():
@@ -236,7 +240,8 @@ def with_driver_subscriber(required: list[str]) -> list[str]:
     ``control/damper_current``: the damper driver, so the simulator starts only once the
     driver takes the commands. ``damper/feedback`` is not the simulator's topic (the driver
     publishes it, only the recorder takes it): it is not waited for."""
-    out, seen = [], False
+    out: list[str] = []
+    seen = False
     for item in required:
         topic, _, count = item.rpartition(":")
         if topic == "control/damper_current":
