@@ -42,6 +42,16 @@ DELIVERY_S = 0.002
 #: loaded 2-core machine may pause the board's thread or the driver beyond the bounds now
 #: and then).
 INSIDE_SHARE = 0.97
+#: The driver's fault timeouts are tested on a stepped clock (test/unit/drivers) and as a
+#: process (test/ros/test_damper_driver.py); here, on a loaded 2-core machine, the control
+#: stack or the driver's process can pause for tens of ms, which the shipped 50 ms would
+#: rightly call a fault: this run gives them more room, as test_damper_driver does.
+RELAXED = """/**/damper_driver:
+  ros__parameters:
+    command_timeout_s: 0.2
+    board_timeout_s: 0.5
+    feedback_timeout_s: 0.5
+"""
 
 
 @pytest.fixture(scope="module")
@@ -49,12 +59,15 @@ def hw(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
     """One real-time run through ``baja graph run --hardware-sim --json``: the summary and the bag."""
     from baja_sim.cli.main import main
 
-    bag = tmp_path_factory.mktemp("hwsim") / "ride"
+    work = tmp_path_factory.mktemp("hwsim")
+    bag = work / "ride"
+    relaxed = work / "relaxed.yaml"
+    relaxed.write_text(RELAXED)
     out, err = io.StringIO(), io.StringIO()
     with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
         code = main(
             ["graph", "run", "--hardware-sim", "--mode", "realtime", "--duration", str(DURATION_S)]
-            + ["--bag", str(bag), "--json"]
+            + ["--params-file", str(relaxed), "--bag", str(bag), "--json"]
         )
     assert code == 0, err.getvalue()[-3000:]
     return {"bag": bag, "summary": json.loads(out.getvalue())}
@@ -167,6 +180,11 @@ def test_measured_currents_follow_the_commands_with_the_boards_first_order_lag(h
 @pytest.mark.ros
 @pytest.mark.timeout(300)
 def test_driver_ends_the_scenario_ok_without_a_failsafe_entry(hw: dict[str, Any]) -> None:
+    import yaml
+
+    from baja_control.drivers.params import DamperDriverNodeParams
+    from baja_control.params import load_params_files
+
     feedback = _feedback(hw["bag"])
     states = [m.msg.state for m in feedback]
     assert states[-1] == DriverState.OK and feedback[-1].msg.failsafe_entries == 0
@@ -175,6 +193,11 @@ def test_driver_ends_the_scenario_ok_without_a_failsafe_entry(hw: dict[str, Any]
     board = hw["summary"]["board"]
     assert board["state_at_end"] == "OK" and board["failsafe_entries"] == 0
     assert board["state_after_stop"] in {s.name for s in DriverState}
+    # the driver ran with config/can.yaml and this test's timeouts (the run's own record)
+    run = hw["bag"] / "run"
+    names = yaml.safe_load((run / "param_files.yaml").read_text())["nodes"]["damper_driver"]
+    used = load_params_files([run / n for n in names], DamperDriverNodeParams, "damper_driver")
+    assert used.command_timeout_s == 0.2 and used.heartbeat_period_s == 0.02 and used.bus.interface == "virtual"
     assert hw["summary"]["run_report"]["problems"] == []
 
 
