@@ -1,7 +1,9 @@
 """The damper driver's and its board's figures of a graph run with ``--hardware-sim``, from the bag.
 
 The scenario's span is that of the nominal ``control/damper_current`` commands (first to
-last, by the recorder's receive time): after it the commands stop, so the driver goes
+last, by the recorder's receive time; messages logged strictly between them: on sim time
+the recorder's clock stands still before the first sample and after the last, and what it
+logs then carries those times): after it the commands stop, so the driver goes
 COMMAND_STALE (a fail-safe entry, as it must), which says nothing about the run. Within
 the span, from ``damper/feedback``:
 
@@ -47,8 +49,8 @@ def board_figures(bag: str | Path, namespace: str = "") -> dict[str, Any]:
         return {"feedback_messages": 0, "feedback_messages_in_bag": 0}
     nominal = [m.log_time_ns for m in read_messages(bag, [f"{ns}/{COMMANDS}"]) if int(m.msg.failsafe_state) == 0]
     t0, t1 = (nominal[0], nominal[-1]) if nominal else (feedback[0].log_time_ns, feedback[-1].log_time_ns)
-    inside = [m.msg for m in feedback if t0 <= m.log_time_ns <= t1]
-    times = np.array([m.log_time_ns for m in feedback if t0 <= m.log_time_ns <= t1], dtype=float) * 1e-9
+    inside = [m.msg for m in feedback if t0 < m.log_time_ns < t1]
+    times = np.array([m.log_time_ns for m in feedback if t0 < m.log_time_ns < t1], dtype=float) * 1e-9
     out: dict[str, Any] = {
         "feedback_messages": len(inside),
         "feedback_messages_in_bag": len(feedback),

@@ -104,7 +104,9 @@ class GraphRun:
     #: sensors (which do not pause when the computer is busy), as on a hardware-in-the-loop
     #: rig; below rt_priority, so the controllers still come first; 0 = normal
     source_rt_priority: int = 0
-    #: the car's damper driver with a simulated board (damper_driver_sim) in the graph
+    #: the car's damper driver with a simulated board (damper_driver_sim) in the graph; it
+    #: runs on the wall clock in either mode (in lockstep its feedback is stamped in wall
+    #: time and its board lags 15 ms of wall time: the board's figures are a real-time run's)
     hardware_sim: bool = False
     #: the python-can virtual channel of the driver and its board; None: a unique one per
     #: run (the virtual bus is in-process anyway; a unique name keeps two runs' logs apart)
@@ -381,7 +383,10 @@ def node_command(run: GraphRun, node: str, files: list[Path]) -> list[str]:
         cmd += ["-r", f"__ns:=/{run.namespace.strip('/')}"]
     for f in files:
         cmd += ["--params-file", str(f)]
-    if run.mode == "lockstep" and node != "vehicle_simulator":
+    # the damper driver and its board run on the wall clock in every mode (CAN runs in real
+    # time; on sim time the driver's poll and heartbeat timers would stand still before the
+    # first sample and after the last, and the board would time out)
+    if run.mode == "lockstep" and node not in ("vehicle_simulator", HARDWARE_SIM_PROCESS):
         cmd += ["-p", "use_sim_time:=true"]
     return cmd
 

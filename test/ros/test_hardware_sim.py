@@ -81,7 +81,7 @@ def _span(bag: Path) -> tuple[int, int]:
 
 def _feedback(bag: Path) -> list[Any]:
     t0, t1 = _span(bag)
-    return [m for m in read_messages(bag, ["/damper/feedback"]) if t0 <= m.log_time_ns <= t1]
+    return [m for m in read_messages(bag, ["/damper/feedback"]) if t0 < m.log_time_ns < t1]
 
 
 def first_order_lag(
