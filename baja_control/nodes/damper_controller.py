@@ -35,8 +35,10 @@ command the fail-safe.
 
 The measured coils: the newest ``damper/feedback`` (DamperFeedback of the damper driver) is
 taken at most every ``FEEDBACK_TAKE_PERIOD_S`` from a subscription outside the executor's
-wait set (no wake-up of its own); while it is younger than ``FEEDBACK_MAX_AGE_S`` (its
-stamp, on this node's clock), the core limits each coil with a valid measured resistance R
+wait set (no wake-up of its own); while it is fresh (:func:`feedback_fresh`: younger than
+``FEEDBACK_MAX_AGE_S`` on this node's clock, and not stamped more than
+``graph.max_future_stamp_s`` ahead of it: a driver on another clock, such as the wall clock
+beside a lockstep run, never counts as fresh), the core limits each coil with a valid measured resistance R
 to the measured supply voltage (the rated one when the board reports none) over R as well
 as to the model's V / R(T) and I^2t limits (one limit, in the core's kernel; the I^2t state
 advances on the limited current); without fresh feedback the model's limits alone.
@@ -264,7 +266,7 @@ class DamperControllerNode(ManagedParamsNode[DamperControllerNodeParams]):
     def _step(self, demand: DamperDemand, stamp: Any, forced_state: int | None = None) -> None:
         if demand.time_s >= self._next_feedback_take:
             self._take_feedback(demand.time_s)
-        if demand.time_s - self._coil_stamp_s <= FEEDBACK_MAX_AGE_S:  # fresh: the measured coils too
+        if feedback_fresh(demand.time_s - self._coil_stamp_s, FEEDBACK_MAX_AGE_S, self._future_s):
             cmd = self.core.step(demand, self._coil_resistance_ohm, self._coil_supply_v)
         else:
             cmd = self.core.step(demand)
@@ -382,6 +384,13 @@ class DamperControllerNode(ManagedParamsNode[DamperControllerNodeParams]):
 
 def _ignore(msg: DamperFeedback) -> None:
     return None
+
+
+def feedback_fresh(age_s: float, max_age_s: float, max_future_s: float) -> bool:
+    """Whether a feedback message of age ``age_s`` [s] (this node's time minus its stamp) may
+    limit the coils: not older than ``max_age_s``, not stamped more than ``max_future_s``
+    ahead. NaN or -inf stamps (none taken yet) give inf or NaN ages: not fresh."""
+    return -max_future_s <= age_s <= max_age_s
 
 
 def main(args: list[str] | None = None) -> int:
