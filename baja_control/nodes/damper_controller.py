@@ -52,8 +52,6 @@ import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rclpy.duration import Duration
 from rclpy.qos import QoSProfile, ReliabilityPolicy
-from rclpy.subscription import Subscription
-from rclpy.timer import Timer
 
 from baja_control.damper_controller import DamperControllerParams, DamperDemand
 from baja_control.damper_controller.controller import DamperCommand, DamperController
@@ -174,13 +172,7 @@ class DamperControllerNode(ManagedParamsNode[DamperControllerNodeParams]):
         if self._pub is not None and self.context.ok():
             # the last (fail-safe) command must reach every subscriber before its writer goes
             self._pub.wait_for_all_acked(Duration(seconds=EXIT_ACK_TIMEOUT_S))
-        for entity in reversed(self._entities):
-            if isinstance(entity, Timer):
-                self.destroy_timer(entity)
-            elif isinstance(entity, Subscription):
-                self.destroy_subscription(entity)
-            else:
-                self.destroy_publisher(entity)
+        self._destroy_entities(self._entities)
         self._entities = []
         self._pub = None
         self._feedback_sub = None

@@ -34,8 +34,6 @@ from typing import Any
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rclpy.duration import Duration
-from rclpy.subscription import Subscription
-from rclpy.timer import Timer
 
 from baja_control.drivers.bus import open_or_report
 from baja_control.drivers.damper_can import DamperCanDriver, DriverState, coil_temperature_c
@@ -113,13 +111,7 @@ class DamperDriverNode(ManagedParamsNode[DamperDriverNodeParams]):
                 self.driver.close(self._now())  # mode SAFE: the board's own safe current at once
             except Exception as exc:
                 self.get_logger().error(f"could not send the safe frame: {exc}")
-        for entity in reversed(self._entities):
-            if isinstance(entity, Timer):
-                self.destroy_timer(entity)
-            elif isinstance(entity, Subscription):
-                self.destroy_subscription(entity)
-            else:
-                self.destroy_publisher(entity)
+        self._destroy_entities(self._entities)
         self._entities = []
         if self.bus is not None:
             self.bus.shutdown()

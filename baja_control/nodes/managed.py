@@ -26,6 +26,8 @@ from __future__ import annotations
 from typing import Any, TypeVar
 
 from rclpy.lifecycle import LifecycleNodeMixin, LifecycleState, TransitionCallbackReturn
+from rclpy.subscription import Subscription
+from rclpy.timer import Timer
 
 from baja_control.errors import BajaError
 from baja_control.nodes.params_bridge import ParamsNode
@@ -113,6 +115,16 @@ class ManagedParamsNode(LifecycleNodeMixin, ParamsNode[P]):
             self._release()
         self.get_logger().error("error: fail-safe commanded, released (unconfigured)")
         return TransitionCallbackReturn.SUCCESS
+
+    def _destroy_entities(self, entities: list[Any]) -> None:
+        """Destroy what ``_configure`` created (timers, subscriptions, publishers), newest first."""
+        for entity in reversed(entities):
+            if isinstance(entity, Timer):
+                self.destroy_timer(entity)
+            elif isinstance(entity, Subscription):
+                self.destroy_subscription(entity)
+            else:
+                self.destroy_publisher(entity)
 
     def _release(self) -> None:
         self._cleanup()
