@@ -56,11 +56,13 @@ from pathlib import Path
 import numpy as np
 
 from baja_control.errors import DataError, FileFormatError, ModelInputError
+from baja_sim.road.cobbles import DEFAULT_JOINT_BAND_M as JOINT_BAND_M
+from baja_sim.road.cobbles import stone_continuation
 from baja_sim.road.continuation import DEFAULT_CONTINUATION_SEED, psd_continuation
 from baja_sim.road.profile import DEFAULT_TRACK_WIDTH_M, RoadProfile
 
 #: Ways to extend the measured patch to a run's length (module doc).
-EXTENSIONS = ("mirror", "psd")
+EXTENSIONS = ("mirror", "psd", "stones")
 DEFAULT_EXTENSION = "psd"
 
 
@@ -81,28 +83,42 @@ DEFAULT_CRG_PATH = _default_crg_path()
 
 
 def read_crg_tracks(
-    path: str | os.PathLike[str], track_width_m: float, ds_m: float
+    path: str | os.PathLike[str], track_width_m: float, ds_m: float, band_half_width_m: float | None = None
 ) -> tuple[np.ndarray, np.ndarray, float, str]:
     """Sample the CRG surface along v = +-track_width/2 every ``ds_m`` over its u range.
 
     Returns (z_left, z_right, u_start, description). Raises FileFormatError if
-    pycrg cannot load the file or the tracks fall outside its surface.
+    pycrg cannot load the file or the tracks fall outside its surface. With
+    ``band_half_width_m``, see :func:`read_crg_surface` (the band is dropped here).
     """
+    zl, zr, _band, u0, desc = read_crg_surface(path, track_width_m, ds_m, band_half_width_m)
+    return zl, zr, u0, desc
+
+
+def read_crg_surface(
+    path: str | os.PathLike[str], track_width_m: float, ds_m: float, band_half_width_m: float | None = None
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, float, str]:
+    """(z_left, z_right, band, u_start, description): the tracks as :func:`read_crg_tracks`,
+    and ``band`` (m, n), grid lines every ``ds_m`` across |v| <= ``band_half_width_m`` [m]
+    at the same stations (shape (0, n) when None), for what needs the surface between the
+    tracks (the joints between courses of setts, :mod:`baja_sim.road.cobbles`)."""
     import pycrg
 
     p = Path(path)
     if not p.is_file():
         raise FileFormatError(f"{p}: no such OpenCRG file")
     half = 0.5 * track_width_m
+    reach = max(half, band_half_width_m or 0.0)
     try:
         with pycrg.DataSet.open(str(p)) as ds:
             u0, u1 = ds.u_range()
             grid = ds.grid()
             v_lo, v_hi = float(np.min(grid.v)), float(np.max(grid.v))
-            if not (v_lo <= -half and half <= v_hi):
+            if not (v_lo <= -reach and reach <= v_hi):
                 raise FileFormatError(
                     f"{p}: lateral range v = {v_lo:g}..{v_hi:g} m does not contain the tracks at "
                     f"+-{half:g} m (track width {track_width_m:g} m)"
+                    + ("" if reach == half else f" and the band |v| <= {reach:g} m")
                 )
             n = int(np.floor((u1 - u0) / ds_m + 1e-9)) + 1
             if n < 3:
@@ -111,8 +127,17 @@ def read_crg_tracks(
             cp = ds.create_contact_point()
             z_left = np.asarray(cp.uv_to_z_many(u, np.full(n, half)), dtype=np.float64)
             z_right = np.asarray(cp.uv_to_z_many(u, np.full(n, -half)), dtype=np.float64)
+            if band_half_width_m is None:
+                band = np.zeros((0, n))
+            else:
+                k = int(np.floor(band_half_width_m / ds_m + 1e-9))
+                v = ds_m * np.arange(-k, k + 1)
+                flat = cp.uv_to_z_many(np.tile(u, v.size), np.repeat(v, n))
+                band = np.asarray(flat, dtype=np.float64).reshape(v.size, n)
     except pycrg.OpenCRGError as exc:
         raise FileFormatError(f"{p}: not a readable OpenCRG file: {exc}") from None
+    if not np.all(np.isfinite(band)):
+        raise FileFormatError(f"{p}: surface elevation is not finite inside |v| <= {reach:g} m; expected a complete surface")
     for label, z in (("left", z_left), ("right", z_right)):
         bad = ~np.isfinite(z)
         if bad.any():
@@ -126,7 +151,7 @@ def read_crg_tracks(
                 f"{p}: {label} track elevation range {np.ptp(z):g} m is implausible for a road; "
                 "check the file's units (expected metres)"
             )
-    return z_left, z_right, float(u0), f"{p.name}: u {u0:g}..{u1:g} m, v = +-{half:g} m"
+    return z_left, z_right, band, float(u0), f"{p.name}: u {u0:g}..{u1:g} m, v = +-{half:g} m"
 
 
 def mirror_extend(z: np.ndarray, n_out: int) -> np.ndarray:
@@ -171,7 +196,8 @@ def belgian_block(
         raise ModelInputError(f"belgian_block: lead_in_m = {lead_in_m!r}, fade_in_m = {fade_in_m!r}; expected >= 0 [m]")
     if extension not in EXTENSIONS:
         raise ModelInputError(f"belgian_block: extension = {extension!r}; expected one of {list(EXTENSIONS)}")
-    z_left, z_right, _u0, desc = read_crg_tracks(path, track_width_m, ds_m)
+    band_half = max(JOINT_BAND_M, 0.5 * track_width_m) if extension == "stones" else None
+    z_left, z_right, band, _u0, desc = read_crg_surface(path, track_width_m, ds_m, band_half)
     if detrend:
         z_left, z_right = _detrend(z_left), _detrend(z_right)
     measured_m = (z_left.size - 1) * ds_m
@@ -184,6 +210,13 @@ def belgian_block(
     if extension == "mirror":
         zl, zr = mirror_extend(z_left, n_block), mirror_extend(z_right, n_block)
         how = f"mirror-repeat of {measured_m:g} m"
+    elif extension == "stones":
+        stones = stone_continuation(z_left, z_right, band, ds_m, n_block, seed=seed)
+        zl, zr = stones.z_left_m, stones.z_right_m
+        how = (
+            f"measured {(stones.n_kept - 1) * ds_m:g} m, then its {stones.courses.joints.size - 1} courses "
+            f"re-laid in random order with PSD-matched long waves (seed {seed})"
+        )
     else:
         cont = psd_continuation(z_left, z_right, ds_m, n_block, seed=seed)
         zl, zr = cont.z_left_m, cont.z_right_m

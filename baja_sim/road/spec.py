@@ -3,7 +3,7 @@
 Grammar: ``NAME[:OPTION[,OPTION...]]``
 
 - NAME ``flat`` | ``belgian_block`` | ``iso8608`` (first option: the class A..H) | ``bump``;
-- ``mirror`` | ``psd``: how the measured Belgian block is extended beyond its
+- ``mirror`` | ``psd`` | ``stones``: how the measured Belgian block is extended beyond its
   10 m (belgian_block only; see :mod:`baja_sim.road.crg`), default
   :data:`baja_sim.road.crg.DEFAULT_EXTENSION`;
 - ``rigid_disc`` | ``tandem_cam``: the tyre-contact preprocessing the vehicle
@@ -11,7 +11,7 @@ Grammar: ``NAME[:OPTION[,OPTION...]]``
   :data:`baja_sim.road.profile.DEFAULT_CONTACT`. Simulators that take the
   road under the wheel as it is (the quarter car) ignore it.
 
-Examples: ``belgian_block``, ``belgian_block:psd,tandem_cam``, ``iso8608:C``,
+Examples: ``belgian_block``, ``belgian_block:stones,tandem_cam``, ``iso8608:C``,
 ``iso8608:D,tandem_cam``.
 """
 
@@ -25,7 +25,7 @@ from baja_sim.road.profile import CONTACTS, DEFAULT_CONTACT, RoadProfile, flat_r
 
 ROAD_SPECS = (
     "flat",
-    "belgian_block[:mirror|psd][,rigid_disc|tandem_cam]",
+    "belgian_block[:mirror|psd|stones][,rigid_disc|tandem_cam]",
     "iso8608:A..H[,rigid_disc|tandem_cam]",
     "bump[:rigid_disc|tandem_cam]",
 )
@@ -83,7 +83,7 @@ def road_from_spec(spec: str, length_m: float, seed: int | None = 0, ds_m: float
     """Road named by ``spec`` covering at least ``length_m`` [m] (see ROAD_SPECS).
 
     ``seed`` drives the random roads: the ISO 8608 synthesis and the Belgian
-    block's PSD continuation (None there means the continuation's default seed).
+    block's continuations (None there means the continuations' default seed).
     """
     rs = parse_road_spec(spec)
     if rs.name == Road.FLAT:

@@ -1,0 +1,307 @@
+"""Continue the measured Belgian block with its own stones: courses re-laid, long waves synthesised.
+
+The measured patch is paving laid in transverse courses (rows of setts across the
+road, one course about 0.17 m long including its joint). A Gaussian continuation
+(:mod:`baja_sim.road.continuation`) keeps the patch's octave-band PSD but not the
+edges of the stones: its slope is Gaussian (excess kurtosis ~0, the patch's is
+6.6 on the left track, 11.6 on the right, 8.9 pooled). This continuation keeps both, by splitting the surface in
+two parts along the road:
+
+1. Long waves L: each track low-passed along the road (Gaussian kernel of
+   standard deviation ``sigma_m`` = 0.15 m, applied by FFT to the track reflected
+   at its ends, so the patch is not wrapped round). The stone texture is T = z - L.
+2. Courses: the joints between courses are the local minima of the texture
+   averaged across the paved width (|v| <= ``joint_band_m``, from the 2-D
+   grid of the CRG file), at least ``min_course_m`` apart. One course is the
+   full-width strip between two joints; every track crosses the same strip, so
+   left and right see the two ends of one row of stones (a 2-D surface, not
+   two independent profiles).
+3. Re-laying: pieces of 1..``max_run`` consecutive measured courses (uniform;
+   0.15-0.9 m, so the course-to-course height pattern of the setts over a few
+   courses survives, which single courses lose: their slope kurtosis comes out
+   about 5 against the patch's 8-9), each from a uniformly drawn first course
+   and mirrored across the road with probability 1/2 (which swaps its left and
+   right track lines), laid joint to joint after the patch's last joint. Where
+   two pieces meet, the two joint bottoms are set to their mean, each piece
+   tilted linearly over its length to reach it (a few mm over 0.15-0.9 m): no
+   step, no drift, the stones' edges as measured. Course lengths, joint depths
+   and widths are therefore those of the patch, drawn at random.
+4. Long waves of the continuation: a random-phase synthesis
+   (:func:`baja_sim.road.continuation.synthesise`) whose octave-band levels are
+   the patch's band levels minus those of the re-laid texture (measured on the
+   re-laid texture itself, same estimator), with the band co-spectrum of the
+   patch minus that of the texture, so that texture + long waves has the patch's
+   band PSD and left/right co-spectrum. It is joined to the patch's long waves
+   at the last joint the way the Gaussian continuation joins the record
+   (circular shift to the best-matching sample, then height and slope offsets
+   faded out over ``blend_m``).
+
+The measured samples are kept as they are up to the patch's last joint (9.85 m
+of the 10 m file). The long waves beyond the patch are
+Gaussian (the patch holds only a few periods of its 2-3 m waves, too few to
+re-lay); the cobbles' non-Gaussian character is in the texture.
+
+Deterministic for a given ``seed`` (numpy ``default_rng``; the pieces and the
+synthesis phases come from two streams spawned from it).
+
+Check (test/unit/road/test_cobbles.py): octave-band PSD and co-spectrum of the
+continuation against the patch's; slope excess kurtosis (patch about 8-9 on the two
+tracks pooled, with a spread of about 2 between 10 m records, by a bootstrap over its
+courses; the continuation about 7; the Gaussian continuation 0.1); course-length
+and joint-depth moments; the join.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from baja_control.errors import ModelInputError
+from baja_sim.road.continuation import DEFAULT_CONTINUATION_SEED, synthesise
+from baja_sim.road.spectrum import BandSpectrum, band_spectrum
+
+#: Long-wave / texture split: Gaussian low-pass of this standard deviation along the road [m]
+#: (half power at 1.25 cycles/m; a course of 0.17 m is entirely texture).
+DEFAULT_SIGMA_M = 0.15
+#: Joints are at least this far apart [m] (a local minimum closer to a deeper one is not a joint).
+DEFAULT_MIN_COURSE_M = 0.08
+#: Longest piece of consecutive measured courses laid as one [courses] (runs are 1..this).
+DEFAULT_MAX_RUN = 6
+#: Half-width of the band across the road whose mean texture locates the joints [m].
+DEFAULT_JOINT_BAND_M = 1.0
+
+
+@dataclass(frozen=True)
+class Courses:
+    """The patch cut into courses: texture, long waves and joints of the two tracks.
+
+    ``texture`` (2, n) and ``long_waves`` (2, n) [m] of the left and right track;
+    ``joints`` (J,) sample indices of the joints, increasing; course k spans
+    joints[k] .. joints[k + 1].
+    """
+
+    texture: np.ndarray
+    long_waves: np.ndarray
+    joints: np.ndarray
+    ds_m: float
+
+    @property
+    def lengths_m(self) -> np.ndarray:
+        """Course lengths [m] (joint to joint)."""
+        return np.diff(self.joints) * self.ds_m
+
+
+@dataclass(frozen=True)
+class StoneContinuation:
+    """The continued tracks and what they were built from."""
+
+    z_left_m: np.ndarray  # (n_out,) measured samples, then re-laid courses + synthesised long waves [m]
+    z_right_m: np.ndarray
+    n_kept: int  # leading samples identical to the record
+    joint_index: int  # the patch's last joint: the continuation starts here
+    courses: Courses
+    first: np.ndarray  # (P,) first measured course of each re-laid piece, in order along the road
+    run: np.ndarray  # (P,) consecutive measured courses in each piece
+    mirrored: np.ndarray  # (P,) bool, piece laid mirrored across the road (left <-> right)
+    seed: int
+
+
+def _no_pieces() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    return np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros(0, bool)
+
+
+def lowpass(z: np.ndarray, ds_m: float, sigma_m: float) -> np.ndarray:
+    """Gaussian low-pass along the last axis (std ``sigma_m`` [m]); the record is reflected at
+    both ends first, so no wrap-round from the FFT. ``z`` (..., n)."""
+    z = np.asarray(z, dtype=np.float64)
+    n = z.shape[-1]
+    ext = np.concatenate([z[..., ::-1], z, z[..., ::-1]], axis=-1)
+    freq = np.fft.rfftfreq(ext.shape[-1], ds_m)
+    gain = np.exp(-0.5 * (2.0 * math.pi * freq * sigma_m) ** 2)
+    return np.fft.irfft(np.fft.rfft(ext, axis=-1) * gain, ext.shape[-1], axis=-1)[..., n : 2 * n]
+
+
+def find_joints(band_texture: np.ndarray, ds_m: float, min_course_m: float) -> np.ndarray:
+    """Joints: local minima of ``band_texture`` (1-D, the texture averaged across the road),
+    deepest first, each at least ``min_course_m`` [m] from every deeper one. Sorted indices."""
+    m = np.asarray(band_texture, dtype=np.float64)
+    i = np.flatnonzero((m[1:-1] < m[:-2]) & (m[1:-1] <= m[2:])) + 1
+    sep = max(1, int(round(min_course_m / ds_m)))
+    taken = np.zeros(m.size, dtype=bool)
+    keep: list[int] = []
+    for k in i[np.argsort(m[i], kind="stable")]:
+        if not taken[max(0, k - sep + 1) : k + sep].any():
+            keep.append(int(k))
+            taken[k] = True
+    return np.array(sorted(keep), dtype=np.int64)
+
+
+def cut_courses(
+    z_left: np.ndarray,
+    z_right: np.ndarray,
+    band: np.ndarray,
+    ds_m: float,
+    *,
+    sigma_m: float = DEFAULT_SIGMA_M,
+    min_course_m: float = DEFAULT_MIN_COURSE_M,
+) -> Courses:
+    """Split the tracks into long waves and texture and locate the joints (module doc, 1-2).
+
+    ``band`` (m, n): grid lines across the paved width (same stations as the tracks), whose
+    mean texture locates the joints."""
+    tracks = np.vstack([z_left, z_right]).astype(np.float64)
+    lw = lowpass(tracks, ds_m, sigma_m)
+    band = np.atleast_2d(np.asarray(band, dtype=np.float64))
+    if band.shape[-1] != tracks.shape[-1]:
+        raise ModelInputError(
+            f"cut_courses: band has {band.shape[-1]} stations, the tracks {tracks.shape[-1]}; expected equal"
+        )
+    band_tex = np.mean(band - lowpass(band, ds_m, sigma_m), axis=0)
+    joints = find_joints(band_tex, ds_m, min_course_m)
+    if joints.size < 3:
+        raise ModelInputError(f"cut_courses: {joints.size} joints found; expected a paved record of several courses")
+    return Courses(tracks - lw, lw, joints, float(ds_m))
+
+
+def lay_courses(
+    courses: Courses, start: np.ndarray, n_out: int, rng: np.random.Generator, max_run: int = 1
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(texture (2, n_out), first, run, mirrored): ``start`` (2, j0 + 1) is the texture up to
+    and including the first joint j0; then pieces of ``run`` consecutive measured courses
+    (1..``max_run``, uniform) from course ``first`` (uniform over the record), mirrored
+    across the road where ``mirrored``, joint to joint (module doc, 3)."""
+    tex, jts = courses.texture, courses.joints
+    n_courses = jts.size - 1
+    if not 1 <= max_run <= n_courses:
+        raise ModelInputError(f"lay_courses: max_run = {max_run!r}; expected 1..{n_courses} (the record's courses)")
+    out = np.empty((2, max(n_out, start.shape[1])))
+    out[:, : start.shape[1]] = start
+    p = start.shape[1] - 1  # output index of the current joint
+    need = out.shape[1] - 1 - p
+    mean_len = float(np.mean(np.diff(jts))) * 0.5 * (1 + max_run)
+    firsts: list[np.ndarray] = []
+    runs: list[np.ndarray] = []
+    flips: list[np.ndarray] = []
+    covered = 0
+    while covered < need:  # draw in batches, then cut to what covers the road
+        m = max(16, int(1.2 * (need - covered) / mean_len) + 1)
+        r = rng.integers(1, max_run + 1, m)
+        k = (rng.random(m) * (n_courses - r + 1)).astype(np.int64)  # first course: the run fits
+        firsts.append(k)
+        runs.append(r)
+        flips.append(rng.random(m) < 0.5)
+        covered += int(np.sum(jts[k + r] - jts[k]))
+    first = np.concatenate(firsts) if firsts else np.zeros(0, np.int64)
+    run = np.concatenate(runs) if runs else np.zeros(0, np.int64)
+    mirrored = np.concatenate(flips) if flips else np.zeros(0, bool)
+    cum = np.cumsum(jts[first + run] - jts[first])
+    n_used = int(np.searchsorted(cum, need)) + 1 if need > 0 else 0
+    first, run, mirrored = first[:n_used], run[:n_used], mirrored[:n_used]
+    a_idx, b_idx = jts[first], jts[first + run]
+    rows = np.where(mirrored[None, :], np.array([[1], [0]]), np.array([[0], [1]]))
+    starts = np.take_along_axis(tex[:, a_idx], rows, axis=0)
+    ends = np.take_along_axis(tex[:, b_idx], rows, axis=0)
+    # joint heights: the mean of the two joint bottoms that meet there (the first one: the record's)
+    meet = np.empty((2, n_used + 1))
+    meet[:, 0] = start[:, -1]
+    meet[:, 1:-1] = 0.5 * (ends[:, :-1] + starts[:, 1:])
+    meet[:, -1] = ends[:, -1] if n_used else start[:, -1]
+    for i in range(n_used):
+        a, b = int(a_idx[i]), int(b_idx[i])
+        piece = tex[::-1, a : b + 1] if mirrored[i] else tex[:, a : b + 1]
+        x = np.linspace(0.0, 1.0, b - a + 1)
+        # each piece tilted (linearly, a few mm over its length) so that its joint bottoms meet
+        # the neighbours' at the joint: the stones' edges stay as measured, no step, no drift
+        corr = np.outer(meet[:, i] - starts[:, i], 1.0 - x) + np.outer(meet[:, i + 1] - ends[:, i], x)
+        q = min(b - a + 1, out.shape[1] - p)
+        out[:, p : p + q] = (piece + corr)[:, :q]
+        p += b - a
+    return out[:, :n_out], first, run, mirrored
+
+
+def _long_wave_target(ref: BandSpectrum, tex: BandSpectrum) -> BandSpectrum:
+    """Band levels and co-spectrum ratio the long waves need so that long waves + texture
+    (independent) have the patch's ``ref`` levels; a band the texture alone fills gets a
+    floor of 1 % of the patch's level."""
+    gl = np.maximum(ref.gd_left_m3 - tex.gd_left_m3, 0.01 * ref.gd_left_m3)
+    gr = np.maximum(ref.gd_right_m3 - tex.gd_right_m3, 0.01 * ref.gd_right_m3)
+    co_ref = ref.coherence * np.sqrt(ref.gd_left_m3 * ref.gd_right_m3)
+    co_tex = tex.coherence * np.sqrt(tex.gd_left_m3 * tex.gd_right_m3)
+    rho = np.clip((co_ref - co_tex) / np.sqrt(gl * gr), -1.0, 1.0)
+    return BandSpectrum(ref.centre_cpm, ref.lo_cpm, ref.hi_cpm, gl, gr, rho, ref.n_lines)
+
+
+def _join_long_waves(lw_end: np.ndarray, syn: np.ndarray, ds_m: float, n_new: int, blend_m: float) -> np.ndarray:
+    """Synthesis (2, M) shifted to best match the measured long waves' end (2, 2: last two
+    samples) in height and slope, offsets faded out over ``blend_m``; returns (2, n_new) for the
+    samples after the joint."""
+    cost = np.zeros(syn.shape[1])
+    for y, z in zip(syn, lw_end):
+        d = y - np.roll(y, 1)
+        cost += ((y - z[1]) / max(np.std(y), 1e-15)) ** 2 + ((d - (z[1] - z[0])) / max(np.std(d), 1e-15)) ** 2
+    k = int(np.argmin(cost))
+    syn = np.roll(syn, -k, axis=1)
+    x = ds_m * np.arange(1, n_new + 1)
+    fade = np.where(x < blend_m, 0.5 + 0.5 * np.cos(np.pi * x / max(blend_m, 1e-12)), 0.0)
+    out = np.empty((2, n_new))
+    for t, (y, z) in enumerate(zip(syn, lw_end)):
+        d0 = z[1] - y[0]
+        d1 = ((z[1] - z[0]) - (y[0] - y[-1])) / ds_m
+        out[t] = y[1 : n_new + 1] + (d0 + d1 * x) * fade
+    return out
+
+
+def stone_continuation(
+    z_left: np.ndarray,
+    z_right: np.ndarray,
+    band: np.ndarray,
+    ds_m: float,
+    n_out: int,
+    *,
+    seed: int = DEFAULT_CONTINUATION_SEED,
+    sigma_m: float = DEFAULT_SIGMA_M,
+    min_course_m: float = DEFAULT_MIN_COURSE_M,
+    blend_m: float = 0.5,
+    min_period_m: float = 200.0,
+    max_run: int = DEFAULT_MAX_RUN,
+) -> StoneContinuation:
+    """Keep the record and continue it to ``n_out`` samples with its own courses (module doc).
+
+    ``z_left``, ``z_right`` (n,) the tracks [m]; ``band`` (m, n) grid lines across the paved
+    width at the same stations (joint detection); ``ds_m`` spacing [m]."""
+    zl = np.asarray(z_left, dtype=np.float64)
+    zr = np.asarray(z_right, dtype=np.float64)
+    if not (isinstance(n_out, (int, np.integer)) and n_out >= 1):
+        raise ModelInputError(f"stone_continuation: n_out = {n_out!r}; expected a positive sample count")
+    if not (blend_m >= 0 and sigma_m > 0):
+        raise ModelInputError(
+            f"stone_continuation: blend_m = {blend_m!r}, sigma_m = {sigma_m!r}; expected blend >= 0 and sigma > 0 [m]"
+        )
+    courses = cut_courses(zl, zr, band, ds_m, sigma_m=sigma_m, min_course_m=min_course_m)
+    j0 = int(courses.joints[-1])  # the patch's last joint: the continuation starts here
+    if n_out <= j0 + 1:
+        return StoneContinuation(
+            zl[:n_out].copy(), zr[:n_out].copy(), n_out, j0, courses, *_no_pieces(), int(seed)
+        )
+    rng_order, rng_phase = (np.random.default_rng(s) for s in np.random.SeedSequence(int(seed)).spawn(2))
+    n_tex = max(n_out, j0 + int(round(min_period_m / ds_m)))
+    tex, first, run, mirrored = lay_courses(courses, courses.texture[:, : j0 + 1], n_tex, rng_order, max_run)
+    # long waves: what the patch's band levels leave after the re-laid texture's (both measured
+    # the same way, over the continuation's length)
+    ref = band_spectrum(zl, zr, ds_m)
+    bands = (ref.centre_cpm, ref.lo_cpm, ref.hi_cpm)
+    tex_spec = band_spectrum(tex[0, j0:], tex[1, j0:], ds_m, bands)
+    target = _long_wave_target(ref, tex_spec)
+    n_new = n_out - 1 - j0
+    m = max(n_new + 2, int(round(min_period_m / ds_m)))
+    m += m % 2
+    syn = np.vstack(synthesise(target, m, ds_m, int(rng_phase.integers(2**63))))
+    lw = np.empty((2, n_out))
+    lw[:, : j0 + 1] = courses.long_waves[:, : j0 + 1]
+    lw[:, j0 + 1 :] = _join_long_waves(courses.long_waves[:, j0 - 1 : j0 + 1], syn, ds_m, n_new, blend_m)
+    z = lw + tex[:, :n_out]
+    n_keep = j0 + 1
+    z[0, :n_keep], z[1, :n_keep] = zl[:n_keep], zr[:n_keep]  # bit for bit, not L + T rounded
+    return StoneContinuation(z[0].copy(), z[1].copy(), n_keep, j0, courses, first, run, mirrored, int(seed))
