@@ -44,13 +44,19 @@ def main() -> None:
 
     # the same equations through scipy solve_ivp (RK45, adaptive), for the first seconds
     model = build_model(params)
-    from baja_sim.road.contact import effective_profile
+    from baja_sim.road.contact import wheel_roads
 
-    # the road as simulate() preprocesses it (the profile's contact model, mean static load)
-    road = RoadArrays.from_profile(
-        effective_profile(
-            scenario.road, float(model.P[K.P_R0]), float(model.P[K.P_KT]), float(model.static_corner_load_n.mean())
-        )
+    # the road as simulate() preprocesses it (the profile's contact model, each axle's static load)
+    load = model.static_corner_load_n
+    road = RoadArrays(
+        wheel_roads(
+            scenario.road,
+            float(model.P[K.P_R0]),
+            float(model.P[K.P_KT]),
+            (float(load[:2].mean()), float(load[2:].mean())),
+        ),
+        scenario.road.s0_m,
+        scenario.road.ds_m,
     )
     v = 25.0 / 3.6
     u = np.array([0.0, v / rear_effective_radius(model), 0, 0, 0, 0])

@@ -32,10 +32,17 @@ The kernel reads heights only and takes the slope as d w / ds of the
 interpolated heights (``slope_kernel``); ``beta`` is returned beside ``w``
 for models that tilt the tyre force with the effective slope.
 
+Per axle: the cams' size scales with the unloaded radius (a_e = ELLIPS_LENGTH R,
+b_e = ELLIPS_HEIGHT R) and their spacing with the static contact length at the
+axle's static tyre load (l_s = ELLIPS_SHIFT 2a(Fz)), so a front axle carrying
+880 N per tyre and a rear carrying 590 N (config/vehicle.yaml) get cams 0.121 m
+and 0.100 m apart (:func:`baja_sim.road.contact.wheel_roads`, one effective
+track per wheel). The load is the static one: the spacing does not follow the
+dynamic load during a run.
+
 Not modelled: ELLIPS_MAX_STEP (the limit on the step height the cams'
 basic functions are tuned for) and ENV_C1 / ENV_C2 (height attenuation with
-load); the cams are the same for the front and rear axle (one effective
-profile per wheel track, built from the car's mean static corner load).
+load).
 """
 
 from __future__ import annotations

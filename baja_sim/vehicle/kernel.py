@@ -272,7 +272,8 @@ def road_wheel_angles(rack, P):
 #: The vehicle's constant arrays: P (N_PARAM,), damper table dv (n,) and dfc (4, n), PAC89
 #: coefficients, Bouc-Wen levels (n_levels,) and table (n_levels, 8).
 Vehicle = namedtuple("Vehicle", ("P", "dv", "dfc", "tyre", "bw_levels", "bw_table"))
-#: The road as the kernel takes it: (2, N) left/right effective heights, first station s0, step ds.
+#: The road as the kernel takes it: (2, N) left/right or (4, N) per-corner [FL, FR, RL, RR] effective
+#: heights, first station s0, step ds.
 Road = namedtuple("Road", ("z", "s0", "ds"))
 #: Work arrays of one derivative evaluation: rotation A (3, 3), mass matrix M (10, 10), rhs b (10,).
 Work = namedtuple("Work", ("A", "M", "b"))
@@ -320,7 +321,7 @@ def _solve(M, b, n):
 def derivatives(t, x, u, P, dv, dfc, tyre, road, road_s0, road_ds, mr, bw_levels, bw_table, dx, aux, want_aux):
     """dx/dt of the 12-DOF model (writes ``dx``); fills ``aux`` if ``want_aux``.
 
-    ``dfc`` (4, n): passive damper force table per corner; ``road`` (2, N) left/right
+    ``dfc`` (4, n): passive damper force table per corner; ``road`` (2, N) left/right or (4, N) per-corner
     effective (enveloped) road heights; ``mr`` (8,) Bouc-Wen z and coil currents.
     """
     eval_derivatives(
@@ -716,7 +717,7 @@ def eval_derivatives(t, x, u, veh, road, mr, dx, aux, want_aux, work):
         vcx = A[0, 0] * vcx_b + A[0, 1] * vcy_b + A[0, 2] * vcz_b
         vcy = A[1, 0] * vcx_b + A[1, 1] * vcy_b + A[1, 2] * vcz_b
         vcz = A[2, 0] * vcx_b + A[2, 1] * vcy_b + A[2, 2] * vcz_b
-        side = i % 2  # 0 left, 1 right
+        side = i % road.z.shape[0]  # (2, N) road: 0 left, 1 right; (4, N): one row per corner
         zr, slope = road_at(road.z, side, road.s0, road.ds, pcx)
         defl = r0 - (pcz - zr)
         if i == 0:

@@ -219,7 +219,7 @@ def rear_effective_radius(model: ModelArrays) -> float:
 
 
 class RoadArrays:
-    """A road profile as the kernels take it: (2, N) heights, s0, ds."""
+    """A road profile as the kernels take it: (2, N) left/right or (4, N) per-corner heights, s0, ds."""
 
     def __init__(self, z: np.ndarray, s0: float, ds: float) -> None:
         self.z = np.ascontiguousarray(z, dtype=np.float64)

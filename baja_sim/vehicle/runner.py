@@ -44,17 +44,19 @@ def _road_arrays(scenario: Scenario, model: ModelArrays, params: VehicleParams |
         return RoadArrays.flat()
     profile = scenario.road
     if scenario.envelope_road:
-        from baja_sim.road.contact import effective_profile
+        from baja_sim.road.contact import wheel_roads
 
-        # one effective profile per track serves both axles: the car's mean static corner load;
-        # radius and vertical stiffness as the model uses them
-        profile = effective_profile(
+        # one effective track per wheel (4, N): each axle's mean static tyre load (the tandem
+        # cams' spacing follows the contact length); radius and vertical stiffness as the model uses them
+        load = model.static_corner_load_n
+        z = wheel_roads(
             profile,
             float(model.P[K.P_R0]),
             float(model.P[K.P_KT]),
-            float(model.static_corner_load_n.mean()),
+            (float(load[:2].mean()), float(load[2:].mean())),
             cam_overrides=_cam_overrides(scenario, params),
         )
+        return RoadArrays(z, profile.s0_m, profile.ds_m)
     return RoadArrays.from_profile(profile)
 
 
