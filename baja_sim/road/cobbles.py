@@ -104,12 +104,11 @@ class StoneContinuation:
     courses: Courses
     first: np.ndarray  # (P,) first measured course of each re-laid piece, in order along the road
     run: np.ndarray  # (P,) consecutive measured courses in each piece
-    mirrored: np.ndarray  # (P,) bool, piece laid mirrored across the road (left <-> right)
     seed: int
 
 
-def _no_pieces() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    return np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros(0, bool)
+def _no_pieces() -> tuple[np.ndarray, np.ndarray]:
+    return np.zeros(0, np.int64), np.zeros(0, np.int64)
 
 
 def lowpass(z: np.ndarray, ds_m: float, sigma_m: float) -> np.ndarray:
@@ -165,25 +164,37 @@ def cut_courses(
     return Courses(tracks - lw, lw, joints, float(ds_m))
 
 
+def track_joints(texture: np.ndarray, joints: np.ndarray, reach: int) -> np.ndarray:
+    """(2, J) each track's own joint bottom: the lowest texture sample within ``reach`` samples
+    of each joint of the band (a joint line across the road is not quite straight)."""
+    n = texture.shape[1]
+    out = np.empty((texture.shape[0], joints.size), dtype=np.int64)
+    for i, k in enumerate(joints):
+        lo, hi = max(0, int(k) - reach), min(n, int(k) + reach + 1)
+        out[:, i] = lo + np.argmin(texture[:, lo:hi], axis=1)
+    return out
+
+
 def lay_courses(
-    courses: Courses, start: np.ndarray, n_out: int, rng: np.random.Generator, max_run: int = 1
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """(texture (2, n_out), first, run, mirrored): ``start`` (2, j0 + 1) is the texture up to
-    and including the first joint j0; then pieces of ``run`` consecutive measured courses
-    (1..``max_run``, uniform) from course ``first`` (uniform over the record), mirrored
-    across the road where ``mirrored``, joint to joint (module doc, 3)."""
+    courses: Courses, n_out: int, rng: np.random.Generator, max_run: int = 1, reach: int = 3
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(texture (2, n_out), first, run): the record's texture up to its last joint, then pieces
+    of ``run`` consecutive measured courses (1..``max_run``, uniform) from course ``first``
+    (uniform over the record), laid joint to joint (module doc, 3)."""
     tex, jts = courses.texture, courses.joints
     n_courses = jts.size - 1
     if not 1 <= max_run <= n_courses:
         raise ModelInputError(f"lay_courses: max_run = {max_run!r}; expected 1..{n_courses} (the record's courses)")
-    out = np.empty((2, max(n_out, start.shape[1])))
-    out[:, : start.shape[1]] = start
-    p = start.shape[1] - 1  # output index of the current joint
-    need = out.shape[1] - 1 - p
+    tj = track_joints(tex, jts, reach)
+    j0 = int(jts[-1])
+    n_buf = max(n_out, j0 + 1) + int(np.max(jts[max_run:] - jts[:-max_run])) + reach + 2
+    out = np.zeros((2, n_buf))
+    for t in range(2):
+        out[t, : tj[t, -1] + 1] = tex[t, : tj[t, -1] + 1]
+    need = max(n_out, j0 + 1) - 1 - j0
     mean_len = float(np.mean(np.diff(jts))) * 0.5 * (1 + max_run)
     firsts: list[np.ndarray] = []
     runs: list[np.ndarray] = []
-    flips: list[np.ndarray] = []
     covered = 0
     while covered < need:  # draw in batches, then cut to what covers the road
         m = max(16, int(1.2 * (need - covered) / mean_len) + 1)
@@ -191,34 +202,31 @@ def lay_courses(
         k = (rng.random(m) * (n_courses - r + 1)).astype(np.int64)  # first course: the run fits
         firsts.append(k)
         runs.append(r)
-        flips.append(rng.random(m) < 0.5)
         covered += int(np.sum(jts[k + r] - jts[k]))
     first = np.concatenate(firsts) if firsts else np.zeros(0, np.int64)
     run = np.concatenate(runs) if runs else np.zeros(0, np.int64)
-    mirrored = np.concatenate(flips) if flips else np.zeros(0, bool)
     cum = np.cumsum(jts[first + run] - jts[first])
     n_used = int(np.searchsorted(cum, need)) + 1 if need > 0 else 0
-    first, run, mirrored = first[:n_used], run[:n_used], mirrored[:n_used]
-    a_idx, b_idx = jts[first], jts[first + run]
-    rows = np.where(mirrored[None, :], np.array([[1], [0]]), np.array([[0], [1]]))
-    starts = np.take_along_axis(tex[:, a_idx], rows, axis=0)
-    ends = np.take_along_axis(tex[:, b_idx], rows, axis=0)
-    # joint heights: the mean of the two joint bottoms that meet there (the first one: the record's)
-    meet = np.empty((2, n_used + 1))
-    meet[:, 0] = start[:, -1]
-    meet[:, 1:-1] = 0.5 * (ends[:, :-1] + starts[:, 1:])
-    meet[:, -1] = ends[:, -1] if n_used else start[:, -1]
-    for i in range(n_used):
-        a, b = int(a_idx[i]), int(b_idx[i])
-        piece = tex[::-1, a : b + 1] if mirrored[i] else tex[:, a : b + 1]
-        x = np.linspace(0.0, 1.0, b - a + 1)
-        # each piece tilted (linearly, a few mm over its length) so that its joint bottoms meet
-        # the neighbours' at the joint: the stones' edges stay as measured, no step, no drift
-        corr = np.outer(meet[:, i] - starts[:, i], 1.0 - x) + np.outer(meet[:, i + 1] - ends[:, i], x)
-        q = min(b - a + 1, out.shape[1] - p)
-        out[:, p : p + q] = (piece + corr)[:, :q]
-        p += b - a
-    return out[:, :n_out], first, run, mirrored
+    first, run = first[:n_used], run[:n_used]
+    end = tj[:, -1].copy()  # each track's last written sample
+    p = j0  # output index of the current joint of the band
+    for k, r in zip(first, run):
+        for t in range(2):
+            a, b = int(tj[t, k]), int(tj[t, k + r])
+            s0 = p + a - int(jts[k])  # the piece where its own joints put it
+            e = int(end[t])
+            if s0 > e + 1:  # a wider joint: its bottom bridged between the two bottoms
+                out[t, e + 1 : s0] = np.interp(np.arange(e + 1, s0), [e, s0], [out[t, e], tex[t, a]])
+            piece = tex[t, a : b + 1]
+            n_ov = e - s0 + 1  # samples both pieces cover: the end of one joint, the start of the other
+            if n_ov > 0:  # cross-faded: the first stone's wall down, the next one's up, no step
+                w = np.arange(1, n_ov + 1) / (n_ov + 1.0)
+                out[t, s0 : e + 1] = (1.0 - w) * out[t, s0 : e + 1] + w * piece[:n_ov]
+            lo = max(n_ov, 0)
+            out[t, s0 + lo : s0 + b - a + 1] = piece[lo:]
+            end[t] = s0 + b - a
+        p += int(jts[k + r] - jts[k])
+    return out[:, :n_out], first, run
 
 
 def _long_wave_target(ref: BandSpectrum, tex: BandSpectrum) -> BandSpectrum:
@@ -287,7 +295,7 @@ def stone_continuation(
         )
     rng_order, rng_phase = (np.random.default_rng(s) for s in np.random.SeedSequence(int(seed)).spawn(2))
     n_tex = max(n_out, j0 + int(round(min_period_m / ds_m)))
-    tex, first, run, mirrored = lay_courses(courses, courses.texture[:, : j0 + 1], n_tex, rng_order, max_run)
+    tex, first, run = lay_courses(courses, n_tex, rng_order, max_run)
     # long waves: what the patch's band levels leave after the re-laid texture's (both measured
     # the same way, over the continuation's length)
     ref = band_spectrum(zl, zr, ds_m)
@@ -302,6 +310,10 @@ def stone_continuation(
     lw[:, : j0 + 1] = courses.long_waves[:, : j0 + 1]
     lw[:, j0 + 1 :] = _join_long_waves(courses.long_waves[:, j0 - 1 : j0 + 1], syn, ds_m, n_new, blend_m)
     z = lw + tex[:, :n_out]
-    n_keep = j0 + 1
-    z[0, :n_keep], z[1, :n_keep] = zl[:n_keep], zr[:n_keep]  # bit for bit, not L + T rounded
-    return StoneContinuation(z[0].copy(), z[1].copy(), n_keep, j0, courses, first, run, mirrored, int(seed))
+    # up to each track's last joint the texture is the record's: the samples themselves (bit
+    # for bit, not L + T rounded) as far as both tracks are untouched
+    m = min(n_out, zl.size)
+    changed = np.flatnonzero((tex[:, :m] != courses.texture[:, :m]).any(axis=0))
+    n_keep = int(changed[0]) if changed.size else m
+    z[0, :n_keep], z[1, :n_keep] = zl[:n_keep], zr[:n_keep]
+    return StoneContinuation(z[0].copy(), z[1].copy(), n_keep, j0, courses, first, run, int(seed))
