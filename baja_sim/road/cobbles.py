@@ -1,54 +1,55 @@
 """Continue the measured Belgian block with its own stones: courses re-laid, long waves synthesised.
 
 The measured patch is paving laid in transverse courses (rows of setts across the
-road, one course about 0.17 m long including its joint). A Gaussian continuation
+road, one course about 0.15 m long including its joint). A Gaussian continuation
 (:mod:`baja_sim.road.continuation`) keeps the patch's octave-band PSD but not the
-edges of the stones: its slope is Gaussian (excess kurtosis ~0, the patch's is
-6.6 on the left track, 11.6 on the right, 8.9 pooled). This continuation keeps both, by splitting the surface in
-two parts along the road:
+edges of the stones: its slope is Gaussian (excess kurtosis 0.1; the patch's is 6.6
+on the left track, 11.6 on the right, 8.9 pooled). This continuation keeps the
+stones, by splitting each track in two parts along the road:
 
-1. Long waves L: each track low-passed along the road (Gaussian kernel of
-   standard deviation ``sigma_m`` = 0.15 m, applied by FFT to the track reflected
-   at its ends, so the patch is not wrapped round). The stone texture is T = z - L.
+1. Long waves L: the track low-passed (Gaussian kernel of standard deviation
+   ``sigma_m`` = 0.15 m, by FFT of the track reflected at its ends, so the patch
+   is not wrapped round). The stone texture is T = z - L.
 2. Courses: the joints between courses are the local minima of the texture
-   averaged across the paved width (|v| <= ``joint_band_m``, from the 2-D
-   grid of the CRG file), at least ``min_course_m`` apart. One course is the
-   full-width strip between two joints; every track crosses the same strip, so
-   left and right see the two ends of one row of stones (a 2-D surface, not
-   two independent profiles).
-3. Re-laying: pieces of 1..``max_run`` consecutive measured courses (uniform;
-   0.15-0.9 m, so the course-to-course height pattern of the setts over a few
-   courses survives, which single courses lose: their slope kurtosis comes out
-   about 5 against the patch's 8-9), each from a uniformly drawn first course
-   and mirrored across the road with probability 1/2 (which swaps its left and
-   right track lines), laid joint to joint after the patch's last joint. Where
-   two pieces meet, the two joint bottoms are set to their mean, each piece
-   tilted linearly over its length to reach it (a few mm over 0.15-0.9 m): no
-   step, no drift, the stones' edges as measured. Course lengths, joint depths
-   and widths are therefore those of the patch, drawn at random.
+   averaged across the paved width (|v| <= 1 m of the CRG file's 2-D grid,
+   :data:`DEFAULT_JOINT_BAND_M`), at least ``min_course_m`` apart; on each track
+   the joint is its own lowest sample within 3 cm of that (a joint line is not
+   quite straight). A course is the strip across the road between two joints,
+   so the left and the right track cross the same row of stones.
+3. Re-laying: after the patch's last joint, pieces of 1..``max_run``
+   consecutive measured courses (uniform; 0.15-0.9 m), each from a uniformly
+   drawn first course, are laid joint to joint, both tracks from the same
+   courses at the same place along the road (the layout follows the joints of
+   the band; each track's piece starts where its own joint puts it). Where the
+   joint regions of two pieces overlap on a track (1-5 samples), the first
+   stone's wall down and the next one's up are cross-faded linearly; where they
+   leave a gap, its bottom is bridged linearly. No step, no spike, no drift; the
+   stones, their lengths and the joints between them are the patch's, drawn at
+   random. Pieces of several courses keep the course-to-course height pattern
+   over a few courses: with single courses the slope kurtosis comes out about 5.
 4. Long waves of the continuation: a random-phase synthesis
    (:func:`baja_sim.road.continuation.synthesise`) whose octave-band levels are
    the patch's band levels minus those of the re-laid texture (measured on the
-   re-laid texture itself, same estimator), with the band co-spectrum of the
-   patch minus that of the texture, so that texture + long waves has the patch's
-   band PSD and left/right co-spectrum. It is joined to the patch's long waves
-   at the last joint the way the Gaussian continuation joins the record
-   (circular shift to the best-matching sample, then height and slope offsets
-   faded out over ``blend_m``).
+   re-laid texture itself, same estimator; at least 1 % of the patch's), with the
+   band co-spectrum of the patch minus that of the texture, so that texture + long
+   waves has the patch's band PSD. It is joined to the patch's long waves at the
+   last joint the way the Gaussian continuation joins the record (circular shift
+   to the best-matching sample, then height and slope offsets faded out over
+   ``blend_m``).
 
-The measured samples are kept as they are up to the patch's last joint (9.85 m
-of the 10 m file). The long waves beyond the patch are
-Gaussian (the patch holds only a few periods of its 2-3 m waves, too few to
-re-lay); the cobbles' non-Gaussian character is in the texture.
+The measured samples are kept as they are up to the first one a re-laid piece
+touches (9.85 m of the 10 m file). The long waves beyond the patch are Gaussian
+(the patch holds only a few periods of its 2-3 m waves, too few to re-lay).
+
+What does not carry over exactly (test/unit/road/test_cobbles.py states the
+tolerances): the co-spectrum ratio in the 2 cycles/m octave (0.43 on the patch,
+about 0.1 here: the patch's long waves and texture are correlated there and
+the re-laid texture is not), and 0.5-2 dB more power in the 32 cycles/m octave
+(3 cm waves: the cross-faded joints), far shorter than the tyre's 0.12-0.15 m
+contact, which the tandem cams average out.
 
 Deterministic for a given ``seed`` (numpy ``default_rng``; the pieces and the
 synthesis phases come from two streams spawned from it).
-
-Check (test/unit/road/test_cobbles.py): octave-band PSD and co-spectrum of the
-continuation against the patch's; slope excess kurtosis (patch about 8-9 on the two
-tracks pooled, with a spread of about 2 between 10 m records, by a bootstrap over its
-courses; the continuation about 7; the Gaussian continuation 0.1); course-length
-and joint-depth moments; the join.
 """
 
 from __future__ import annotations
@@ -63,7 +64,7 @@ from baja_sim.road.continuation import DEFAULT_CONTINUATION_SEED, synthesise
 from baja_sim.road.spectrum import BandSpectrum, band_spectrum
 
 #: Long-wave / texture split: Gaussian low-pass of this standard deviation along the road [m]
-#: (half power at 1.25 cycles/m; a course of 0.17 m is entirely texture).
+#: (half power at 1.25 cycles/m; a course of 0.15 m is entirely texture).
 DEFAULT_SIGMA_M = 0.15
 #: Joints are at least this far apart [m] (a local minimum closer to a deeper one is not a joint).
 DEFAULT_MIN_COURSE_M = 0.08
@@ -71,6 +72,8 @@ DEFAULT_MIN_COURSE_M = 0.08
 DEFAULT_MAX_RUN = 6
 #: Half-width of the band across the road whose mean texture locates the joints [m].
 DEFAULT_JOINT_BAND_M = 1.0
+#: A track's own joint bottom lies within this distance of the band's joint [m].
+DEFAULT_JOINT_REACH_M = 0.03
 
 
 @dataclass(frozen=True)
@@ -176,7 +179,7 @@ def track_joints(texture: np.ndarray, joints: np.ndarray, reach: int) -> np.ndar
 
 
 def lay_courses(
-    courses: Courses, n_out: int, rng: np.random.Generator, max_run: int = 1, reach: int = 3
+    courses: Courses, n_out: int, rng: np.random.Generator, max_run: int = 1, reach_m: float = DEFAULT_JOINT_REACH_M
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(texture (2, n_out), first, run): the record's texture up to its last joint, then pieces
     of ``run`` consecutive measured courses (1..``max_run``, uniform) from course ``first``
@@ -185,6 +188,7 @@ def lay_courses(
     n_courses = jts.size - 1
     if not 1 <= max_run <= n_courses:
         raise ModelInputError(f"lay_courses: max_run = {max_run!r}; expected 1..{n_courses} (the record's courses)")
+    reach = max(0, int(round(reach_m / courses.ds_m)))
     tj = track_joints(tex, jts, reach)
     j0 = int(jts[-1])
     n_buf = max(n_out, j0 + 1) + int(np.max(jts[max_run:] - jts[:-max_run])) + reach + 2
