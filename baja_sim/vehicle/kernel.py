@@ -717,8 +717,9 @@ def eval_derivatives(t, x, u, veh, road, mr, dx, aux, want_aux, work):
         vcx = A[0, 0] * vcx_b + A[0, 1] * vcy_b + A[0, 2] * vcz_b
         vcy = A[1, 0] * vcx_b + A[1, 1] * vcy_b + A[1, 2] * vcz_b
         vcz = A[2, 0] * vcx_b + A[2, 1] * vcy_b + A[2, 2] * vcz_b
-        side = i % road.z.shape[0]  # (2, N) road: 0 left, 1 right; (4, N): one row per corner
-        zr, slope = road_at(road.z, side, road.s0, road.ds, pcx)
+        side = i % 2  # 0 left, 1 right
+        row = i % road.z.shape[0]  # the road's row under this wheel: (2, N) left/right, (4, N) per corner
+        zr, slope = road_at(road.z, row, road.s0, road.ds, pcx)
         defl = r0 - (pcz - zr)
         if i == 0:
             delta = d_left
