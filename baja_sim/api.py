@@ -57,7 +57,7 @@ class RideSpec:
     """A straight run over a road at constant speed, the steering fixed.
 
     ``road``: a road spec as :func:`baja_sim.road.road_from_spec` reads it
-    (``belgian_block[:psd|mirror][,tandem_cam|rigid_disc]``, ``iso8608:C``, ``bump``, ``flat``);
+    (``belgian_block[:psd|stones|mirror][,tandem_cam|rigid_disc]``, ``iso8608:C``, ``bump``, ``flat``);
     ``speed_kmh`` [km/h] (the seed drove 23-26); ``duration_s`` [s]; ``seed``: random road
     seed (ISO 8608 synthesis, Belgian block continuation).
     """

@@ -23,7 +23,7 @@ def register(sub: Any) -> None:
         default=None,
         help=(
             "road of the drive when known (flat | bump | "
-            "belgian_block[:psd|mirror][,tandem_cam|rigid_disc] | iso8608:C)"
+            "belgian_block[:psd|stones|mirror][,tandem_cam|rigid_disc] | iso8608:C)"
         ),
     )
     add_json_flag(imp)

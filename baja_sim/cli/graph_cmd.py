@@ -26,7 +26,9 @@ def register(sub: Any) -> None:
     run.add_argument("--c-fac", type=float, default=None, help="passive damping factor [0..1]")
     run.add_argument("--speed-kmh", type=float, default=None)
     run.add_argument(
-        "--road", default=None, help="belgian_block[:psd|mirror][,tandem_cam|rigid_disc] | iso8608:C | bump | flat"
+        "--road",
+        default=None,
+        help="belgian_block[:psd|stones|mirror][,tandem_cam|rigid_disc] | iso8608:C | bump | flat",
     )
     run.add_argument("--seed", type=int, default=None)
     run.add_argument("--namespace", default="", help="run the car under this namespace")

@@ -30,7 +30,7 @@ def register(sub: Any) -> None:
         "--road",
         default="belgian_block",
         help=(
-            "belgian_block[:psd|mirror][,tandem_cam|rigid_disc] | iso8608:C[,contact] | bump | "
+            "belgian_block[:psd|stones|mirror][,tandem_cam|rigid_disc] | iso8608:C[,contact] | bump | "
             "flat (default belgian_block = psd continuation, tandem-cam contact)"
         ),
     )

@@ -27,7 +27,8 @@ Public API (SI units; s is distance along the road [m], z elevation, up positive
                   track_width_m=1.35, ds_m=0.01, detrend=True, lead_in_m=0.0,
                   fade_in_m=1.0, extension="psd", seed=0) -> RoadProfile
         # measured OpenCRG surface read with pycrg, tracks at v = +-track_width/2,
-        # kept as is and continued by a PSD-matched random road ("psd", continuation.py)
+        # kept as is and continued by a PSD-matched random road ("psd", continuation.py),
+        # by its own courses of setts re-laid at random ("stones", cobbles.py)
         # or mirror-repeated ("mirror"); FileFormatError if malformed.
     iso8608_road(road_class: str = "C", length_m: float = 200.0, *, seed: int | None = 0,
                  ds_m: float = 0.01, track_width_m=1.35, n_min=0.011, n_max=2.83 (None: 0.25/ds),
@@ -46,9 +47,12 @@ Public API (SI units; s is distance along the road [m], z elevation, up positive
         # flexible-tyre effective height (two elliptical cams, Schmeitz type); one track:
         # tandem_cam_track(z, ds_m, params) -> (height w, effective slope beta).
     baja_sim.road.contact.effective_profile(profile, radius_m, kz_npm, static_load_n)
-        # the profile's contact model applied (what the vehicle simulator samples).
+        # the profile's contact model applied at one static tyre load.
+    baja_sim.road.contact.wheel_roads(profile, radius_m, kz_npm, (front_n, rear_n)) -> (4, N)
+        # one effective track per wheel [FL, FR, RL, RR] from each axle's static tyre
+        # load (what the vehicle simulator samples).
     road_from_spec(spec: str, length_m: float, seed: int | None = 0, ds_m: float = 0.01) -> RoadProfile
-        # "flat" | "belgian_block[:psd|mirror]" | "iso8608:C" | "bump", each with an
+        # "flat" | "belgian_block[:psd|stones|mirror]" | "iso8608:C" | "bump", each with an
         # optional ",tandem_cam" | ",rigid_disc" (spec.py; CLI helper). A road is
         # never extrapolated: beyond its end height() holds the last value, so
         # build it at least as long as the run (speed x duration + margin).

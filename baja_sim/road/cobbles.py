@@ -294,9 +294,7 @@ def stone_continuation(
     courses = cut_courses(zl, zr, band, ds_m, sigma_m=sigma_m, min_course_m=min_course_m)
     j0 = int(courses.joints[-1])  # the patch's last joint: the continuation starts here
     if n_out <= j0 + 1:
-        return StoneContinuation(
-            zl[:n_out].copy(), zr[:n_out].copy(), n_out, j0, courses, *_no_pieces(), int(seed)
-        )
+        return StoneContinuation(zl[:n_out].copy(), zr[:n_out].copy(), n_out, j0, courses, *_no_pieces(), int(seed))
     rng_order, rng_phase = (np.random.default_rng(s) for s in np.random.SeedSequence(int(seed)).spawn(2))
     n_tex = max(n_out, j0 + int(round(min_period_m / ds_m)))
     tex, first, run = lay_courses(courses, n_tex, rng_order, max_run)

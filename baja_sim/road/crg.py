@@ -19,6 +19,15 @@ Extension to any run length (``extension``):
   no lines at multiples of 1/(2L), no time-reversed copy of the patch. The
   price: beyond the patch the cobbles are Gaussian, not the measured,
   non-Gaussian shapes.
+- ``"stones"``: the measured samples kept up to the patch's last course joint,
+  then its own courses of setts (strips across the road between two joints,
+  located on the 2-D grid) re-laid in a seeded random order, in pieces of 1-6
+  consecutive courses joined joint to joint, plus long waves synthesised to the
+  patch's octave-band PSD less the re-laid texture's
+  (:mod:`baja_sim.road.cobbles`). Keeps what the Gaussian continuation loses:
+  the stones' edges (slope excess kurtosis about 7 against the patch's 8.9; the
+  Gaussian continuation 0.1), course lengths and joints; both tracks cross the
+  same courses.
 - ``"mirror"``: MIRROR-REPEAT. The measured 10 m are laid out forwards, then
   backwards, then forwards... (z(2L - s) = z(s)), which keeps the surface
   continuous at every joint (a plain repeat would put a step of z(L) - z(0),
@@ -137,7 +146,9 @@ def read_crg_surface(
     except pycrg.OpenCRGError as exc:
         raise FileFormatError(f"{p}: not a readable OpenCRG file: {exc}") from None
     if not np.all(np.isfinite(band)):
-        raise FileFormatError(f"{p}: surface elevation is not finite inside |v| <= {reach:g} m; expected a complete surface")
+        raise FileFormatError(
+            f"{p}: surface elevation is not finite inside |v| <= {reach:g} m; expected a complete surface"
+        )
     for label, z in (("left", z_left), ("right", z_right)):
         bad = ~np.isfinite(z)
         if bad.any():
@@ -186,7 +197,7 @@ def belgian_block(
     ``length_m`` None gives the measured length (10 m for the default file).
     ``lead_in_m`` prepends a flat approach; the block then fades in over
     ``fade_in_m`` (raised cosine on the elevation) so the car is not launched
-    by a step at the start. ``extension`` "psd" | "mirror" (module doc);
+    by a step at the start. ``extension`` "psd" | "stones" | "mirror" (module doc);
     ``seed`` is the continuation's random seed. Raises FileFormatError for a
     malformed file.
     """

@@ -170,7 +170,10 @@ def test_slope_kurtosis_is_the_patchs(patch, roads):
     assert k_meas > 5.0  # the patch is far from Gaussian (0)
     # spread of the kurtosis between 10 m records: blocks of 0.3 m (two courses) of each track
     sd = np.hypot(
-        *(_block_bootstrap_sd(np.diff(z) / DS, 30, 300, np.random.default_rng(3)) for z in (patch.z_left_m, patch.z_right_m))
+        *(
+            _block_bootstrap_sd(np.diff(z) / DS, 30, 300, np.random.default_rng(3))
+            for z in (patch.z_left_m, patch.z_right_m)
+        )
     ) / np.sqrt(2.0)
     assert 0.5 < sd < 4.0
     for road in roads.values():

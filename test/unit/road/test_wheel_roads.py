@@ -64,7 +64,9 @@ def test_kernel_reads_one_row_per_corner():
     x = initial_state(model, 5.0, 0.0)
     u = np.zeros(K.N_INPUT)
     base = RoadArrays(two, -1.0, 0.01)
-    np.testing.assert_array_equal(f(0.0, x, u, (model, base)), f(0.0, x, u, (model, RoadArrays(np.vstack([two, two]), -1.0, 0.01))))
+    np.testing.assert_array_equal(
+        f(0.0, x, u, (model, base)), f(0.0, x, u, (model, RoadArrays(np.vstack([two, two]), -1.0, 0.01)))
+    )
     aux0 = outputs(0.0, x, u, (model, base))
     kt = float(model.P[K.P_KT])
     for corner in range(4):
