@@ -18,7 +18,7 @@ def register(sub: Any) -> None:
     p.add_argument(
         "--road",
         default="iso8608:C",
-        help="iso8608:A..H | belgian_block[:psd|stones|mirror] | bump | flat (a contact option is ignored: point follower)",
+        help="iso8608:A..H | belgian_block[:psd|stones|mirror] | bump | flat (contact options ignored: point follower)",
     )
     p.add_argument("--speed-ms", type=float, default=20.0, help="speed [m/s]")
     p.add_argument("--ms", type=float, default=250.0, help="sprung mass [kg]")

@@ -15,8 +15,8 @@ from scipy.stats import kurtosis
 from baja_control.errors import ModelInputError
 from baja_sim.road import DEFAULT_CRG_PATH, belgian_block, road_from_spec
 from baja_sim.road.cobbles import cut_courses, lay_courses, stone_continuation
-from baja_sim.road.spectrum import band_spectrum
 from baja_sim.road.spec import canonical_road_spec
+from baja_sim.road.spectrum import band_spectrum
 
 pytestmark = pytest.mark.skipif(not DEFAULT_CRG_PATH.exists(), reason="measured road not available")
 
