@@ -160,7 +160,8 @@ def cut_courses(
         raise ModelInputError(
             f"cut_courses: band has {band.shape[-1]} stations, the tracks {tracks.shape[-1]}; expected equal"
         )
-    band_tex = np.mean(band - lowpass(band, ds_m, sigma_m), axis=0)
+    mean = np.mean(band, axis=0)  # the low-pass is linear: average across the road first
+    band_tex = mean - lowpass(mean, ds_m, sigma_m)
     joints = find_joints(band_tex, ds_m, min_course_m)
     if joints.size < 3:
         raise ModelInputError(f"cut_courses: {joints.size} joints found; expected a paved record of several courses")
