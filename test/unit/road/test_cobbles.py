@@ -205,6 +205,11 @@ def test_course_length_and_joint_statistics_are_the_patchs(patch, roads):
             skew_m = np.mean((m - m.mean()) ** 3) / np.std(m) ** 3
             skew_c = np.mean((c - c.mean()) ** 3) / np.std(c) ** 3
             assert abs(skew_c - skew_m) <= 3.0 * np.sqrt(6.0 / n), (key, skew_c, skew_m)
+    # the Gaussian continuation has no courses: its "courses" (minima of a random texture) are
+    # shorter than the setts by more than the tolerance (the check can fail)
+    gauss = _joint_stats(*_continuation(patch, belgian_block(LENGTH_M, fade_in_m=0.0, extension="psd")))
+    m = meas["length"]
+    assert abs(np.mean(gauss["length"]) - np.mean(m)) > 3.0 * np.std(m) / np.sqrt(m.size)
 
 
 def test_left_and_right_cross_the_same_courses(patch):
