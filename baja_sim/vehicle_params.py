@@ -9,6 +9,7 @@ simulator uses; the defaults here equal that file.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 from baja_control.errors import ConfigError
 from baja_control.params import Params, group, param
@@ -188,6 +189,109 @@ class SuspensionKinematicsParams(Params):
     mr_ratio_gradient_rear_per_m: float = param(
         0.0, unit="1/m", lo=-5.0, hi=5.0, source="assumption (to be identified): as the front"
     )
+    mr_stroke_m: float = param(
+        0.073,
+        unit="m",
+        lo=0.01,
+        hi=0.5,
+        source="seed Ch. 3.1: 73 mm stroke (67 mm with the recommended 6 mm safety clearance); "
+        "enforced by stops in the 'hard_points' model",
+    )
+    mr_stop_stiffness_n_per_m: float = param(
+        2.0e5,
+        unit="N/m",
+        lo=1.0e3,
+        hi=1.0e8,
+        source="assumption: the MR damper's end stops as the unit's bump stop (elastomer), "
+        "k d (1 + (d / mr_stop_range_m)^2) beyond either end of the stroke",
+    )
+    mr_stop_range_m: float = param(
+        0.01,
+        unit="m",
+        lo=0.001,
+        hi=0.05,
+        source="assumption: depth over which the MR stop's stiffness doubles (a 10 mm elastomer bumper)",
+    )
+    kinematics_model: str = param(
+        "swing_arm",
+        unit="",
+        choices=("swing_arm", "hard_points"),
+        source="modelling choice: 'swing_arm' the equivalent swing arms above with the constant "
+        "installation ratios of 'installation' (the calibrated model); 'hard_points' the "
+        "double wishbones of 'hard_points_front' / 'hard_points_rear' (roll centre, camber, "
+        "track, bump steer and installation ratios follow from the points over the travel; "
+        "the MR damper's 73 mm stroke ends in stops)",
+    )
+
+
+_HP = "assumption: Baja-class double wishbone (the seed's car, Ch. 4.1, gives no hard points)"
+
+
+def _point(default: tuple[float, float, float], source: str) -> Any:
+    return param(
+        default,
+        unit="m",
+        lo=-2.0,
+        hi=2.0,
+        length=3,
+        source=source,
+        description="[x, y, z] of the left corner: x forward from the axle line, y left from the "
+        "centre line, z up from level ground at the design position",
+    )
+
+
+@dataclass(frozen=True)
+class HardPointsFrontParams(Params):
+    """Hard points of the front double wishbone, left corner (right: mirrored in y); used
+    when ``suspension.kinematics_model`` is 'hard_points' (see baja_sim.vehicle.hardpoints).
+
+    The default points were laid out for a 1.35 m track (seed Ch. 4.4.2) and a 21x7-10 tyre
+    (267 mm unloaded radius, seed Appendix B): ball joints inside the 10-inch rim, arms
+    converging to a front-view instant centre about 2.5 m inboard and 0.37 m up at the
+    design position (roll centre about 0.1 m, camber gain about 20 deg/m: the middle of the
+    Baja ranges stated under ``suspension``); the unit on the upper wishbone (seed
+    Ch. 4.3) at an installation ratio of about 0.58 at the design position, the MR damper
+    on the lower wishbone at about 0.23 (its 73 mm stroke spans the unit's 180 mm with a
+    24 mm MR droop, seed Ch. 5.3.1)."""
+
+    lower_inner_m: tuple[float, ...] = _point((0.0, 0.2, 0.203), _HP + ": lower wishbone inner pivot axis (along x)")
+    lower_outer_m: tuple[float, ...] = _point((0.0, 0.6, 0.17), _HP + ": lower ball joint")
+    upper_inner_m: tuple[float, ...] = _point((0.0, 0.25, 0.3614), _HP + ": upper wishbone inner pivot axis (along x)")
+    upper_outer_m: tuple[float, ...] = _point((0.0, 0.58, 0.36), _HP + ": upper ball joint")
+    tie_inner_m: tuple[float, ...] = _point((-0.07, 0.24, 0.2678), _HP + ": tie rod inner joint (rack centred)")
+    tie_outer_m: tuple[float, ...] = _point((-0.07, 0.6, 0.25), _HP + ": tie rod outer joint on the upright")
+    wheel_centre_m: tuple[float, ...] = _point(
+        (0.0, 0.675, 0.257), "seed Ch. 4.4.2 (1.35 m track) and Appendix B (267 mm radius, about 10 mm deflection)"
+    )
+    unit_body_m: tuple[float, ...] = _point((0.0, 0.2862, 0.7547), _HP + ": spring-damper unit's frame mount")
+    unit_arm_m: tuple[float, ...] = _point((0.0, 0.47, 0.3605), _HP + ": unit's wishbone mount (25 deg inclined)")
+    unit_on_upper: bool = param(True, unit="", source="seed Ch. 4.3: front unit between upper wishbone and body")
+    mr_body_m: tuple[float, ...] = _point((0.0, 0.2287, 0.4066), _HP + ": MR damper's frame mount")
+    mr_arm_m: tuple[float, ...] = _point((0.0, 0.306, 0.1942), _HP + ": MR damper's wishbone mount (20 deg)")
+    mr_on_upper: bool = param(False, unit="", source="assumption: MR damper on the lower wishbone")
+    unit_extended_length_m: float = param(
+        0.5,
+        unit="m",
+        lo=0.2,
+        hi=1.5,
+        source="assumption: eye-to-eye length of the unit at full extension (180 mm stroke, seed Ch. 4.2.3.2)",
+    )
+    mr_extended_length_m: float = param(
+        0.25, unit="m", lo=0.1, hi=1.0, source="seed Ch. 3.1: the MR damper's extended length 250 mm"
+    )
+
+
+@dataclass(frozen=True)
+class HardPointsRearParams(HardPointsFrontParams):
+    """Hard points of the rear double wishbone, left corner: the front's wishbones and toe
+    link (no steering at the rear), the unit on the LOWER wishbone (seed Ch. 4.3) at about
+    0.43 (the rear's lower 5 bar pre-charge at 30 % sag), the MR damper at about 0.17."""
+
+    unit_body_m: tuple[float, ...] = _point((0.0, 0.1995, 0.5618), _HP + ": spring-damper unit's frame mount")
+    unit_arm_m: tuple[float, ...] = _point((0.0, 0.417, 0.1851), _HP + ": unit's wishbone mount (30 deg inclined)")
+    unit_on_upper: bool = param(False, unit="", source="seed Ch. 4.3: rear unit between lower wishbone and body")
+    mr_body_m: tuple[float, ...] = _point((0.0, 0.2007, 0.4089), _HP + ": MR damper's frame mount")
+    mr_arm_m: tuple[float, ...] = _point((0.0, 0.278, 0.1966), _HP + ": MR damper's wishbone mount (20 deg)")
 
 
 @dataclass(frozen=True)
@@ -266,6 +370,8 @@ class VehicleParams(VehicleDescription):
     spring: GasSpringParams = group(GasSpringParams)
     tyre: TyreParams = group(TyreParams)
     suspension: SuspensionKinematicsParams = group(SuspensionKinematicsParams)
+    hard_points_front: HardPointsFrontParams = group(HardPointsFrontParams)
+    hard_points_rear: HardPointsRearParams = group(HardPointsRearParams)
     steering: SteeringParams = group(SteeringParams)
     mr_plant: MrPlantParams = group(MrPlantParams)
     integration: IntegrationParams = group(IntegrationParams)

@@ -83,7 +83,26 @@ P_ICZ = 72  # 4 instant centre z in base_link [m]
 P_SLANT = 76  # 4 lateral per vertical travel of a straight slide (used where P_KTH == 0) [1]
 P_RUG = 80  # 4 unit installation-ratio gradient d(ratio)/ds [1/m] (P_RU: ratio at static)
 P_RMG = 84  # 4 MR installation-ratio gradient [1/m] (P_RM: ratio at static)
-N_PARAM = 88
+# hard-point kinematics (baja_sim.vehicle.hardpoints), tabulated over the travel s per corner
+P_KINTAB = 88  # 1.0: wheel path, camber, toe and installation from the tables below
+P_MRSTOP = 89  # 1.0: the MR damper's stroke ends in stops
+P_MRSTROKE = 90  # MR stroke [m]
+P_KMRSTOP = 91  # MR stop stiffness [N/m]
+P_MRSTOPR = 92  # MR stop progression depth [m]
+P_MCSTAT = 93  # 4 MR compression from full extension at static [m]
+P_KS0 = 97  # 4 table: first travel [m]
+P_KDS = 101  # 4 table: travel step [m]
+P_RCSTAT = 105  # 4 static kinematic roll-centre height above the ground [m] (information)
+P_TAB = 109  # 4 x KT_N x N_KNOT table values (corner-major, then field, then knot)
+N_KNOT = 65
+# table fields (signed for the corner's side in base_link, see model.pack_hard_points)
+KT_Y, KT_DY, KT_DDY = 0, 1, 2  # wheel-centre y [m], dy/ds [1], d2y/ds2 [1/m]
+KT_TH, KT_DTH = 3, 4  # rotation about body x [rad], d/ds [rad/m]
+KT_XU, KT_RU = 5, 6  # unit compression from full extension [m], ratio [1]
+KT_XM, KT_RM = 7, 8  # MR compression from full extension [m], ratio [1]
+KT_TOE = 9  # rotation about body z (bump steer) [rad]
+KT_N = 10
+N_PARAM = P_TAB + 4 * KT_N * N_KNOT
 
 # --- aux output layout (one sample)
 A_ACC = 0  # 3 body accel (kinematic, base_link)
@@ -144,6 +163,17 @@ def wheel_point(i, si, P):
     sideways by h_IC / L per unit of travel (the roll centre) and the camber changes by
     theta. P_KTH = 0: a straight slide, lateral P_SLANT per unit of vertical travel
     (P_SLANT = 0: the prismatic slide along body z, roll centre on the ground)."""
+    if P[P_KINTAB] > 0.5:
+        k, w = _knot(i, si, P)
+        return (
+            _tab(P, i, KT_Y, k, w),
+            P[P_HZ + i] + si,
+            _tab(P, i, KT_DY, k, w),
+            1.0,
+            _tab(P, i, KT_DDY, k, w),
+            0.0,
+            _tab(P, i, KT_TH, k, w),
+        )
     kth = P[P_KTH + i]
     ds_ = si - P[P_SSTAT + i]
     if kth == 0.0:
@@ -160,10 +190,70 @@ def wheel_point(i, si, P):
 
 
 @njit(cache=True, inline="always")
+def _knot(i, si, P):
+    """(knot index, weight) of travel ``si`` in corner ``i``'s table; linear extrapolation
+    beyond either end (the weight leaves [0, 1])."""
+    xk = (si - P[P_KS0 + i]) / P[P_KDS + i]
+    k = int(math.floor(xk))
+    k = min(max(k, 0), N_KNOT - 2)
+    return k, xk - k
+
+
+@njit(cache=True, inline="always")
+def _tab(P, i, field, k, w):
+    base = P_TAB + (i * KT_N + field) * N_KNOT + k
+    return P[base] * (1.0 - w) + P[base + 1] * w
+
+
+@njit(cache=True, inline="always")
+def swing_rate(i, si, P):
+    """The wheel's rotation about body x per unit travel, d(theta)/ds [rad/m]."""
+    if P[P_KINTAB] > 0.5:
+        k, w = _knot(i, si, P)
+        return _tab(P, i, KT_DTH, k, w)
+    return P[P_KTH + i]
+
+
+@njit(cache=True, inline="always")
+def bump_steer(i, si, P):
+    """The wheel's kinematic rotation about body z at travel ``si`` (positive left) [rad]."""
+    if P[P_KINTAB] > 0.5:
+        k, w = _knot(i, si, P)
+        return _tab(P, i, KT_TOE, k, w)
+    return 0.0
+
+
+@njit(cache=True, inline="always")
+def mr_stop_force(xm, P, i):
+    """Axial force of the MR damper's end stops [N], compression-resisting positive (as the
+    gas spring), at MR stroke ``xm`` from static (extension positive): k d (1 + (d / range)^2)
+    beyond either end of the stroke, 0 inside it or with P_MRSTOP off."""
+    if P[P_MRSTOP] < 0.5:
+        return 0.0
+    comp = P[P_MCSTAT + i] - xm
+    k, r = P[P_KMRSTOP], P[P_MRSTOPR]
+    if comp < 0.0:
+        d = -comp
+        return -k * d * (1.0 + (d / r) ** 2)
+    d = comp - P[P_MRSTROKE]
+    if d > 0.0:
+        return k * d * (1.0 + (d / r) ** 2)
+    return 0.0
+
+
+@njit(cache=True, inline="always")
 def installation(i, si, P):
     """(unit ratio, unit compression from full extension [m], MR ratio, MR stroke from
     static, extension positive [m]) at travel ``si``: ratio(s) = ratio_static + gradient
     (s - s_static), compression = its integral from full droop."""
+    if P[P_KINTAB] > 0.5:
+        k, w = _knot(i, si, P)
+        return (
+            _tab(P, i, KT_RU, k, w),
+            _tab(P, i, KT_XU, k, w),
+            _tab(P, i, KT_RM, k, w),
+            P[P_MCSTAT + i] - _tab(P, i, KT_XM, k, w),
+        )
     ds_ = si - P[P_SSTAT + i]
     gu = P[P_RUG + i]
     gm = P[P_RMG + i]
@@ -447,7 +537,8 @@ def _suspension(i, si, sd, u, P, dv, dfc, mr, bw_levels, bw_table):
         fmr = u[2 + i]
     else:
         fmr = bw_force(xm, vext_m, mr[i], mr[4 + i], bw_levels, bw_table)
-    return fsp, fpass, fmr, xu, vext_m, -ru * fsp + ru * fpass + rm * fmr, xm
+    fstop = mr_stop_force(xm, P, i)
+    return fsp, fpass, fmr, xu, vext_m, -ru * fsp + ru * fpass + rm * fmr - rm * fstop, xm
 
 
 @njit(cache=True, inline="always")
@@ -700,7 +791,7 @@ def eval_derivatives(t, x, u, veh, road, mr, dx, aux, want_aux, work):
         si = x[12 + i]
         sd = x[16 + i]
         ry, rz, ey, ez, cy, cz, theta = wheel_point(i, si, P)
-        kth = P[P_KTH + i]
+        kth = swing_rate(i, si, P)
         wrx, wry, wrz = _wheel_mass_rows(
             j, P[P_MU + i], rx, ry, rz, ey, ez, cy, cz, sd, p, q, r, g, wvx, wvy, wvz, gbx, gby, gbz, M, b
         )
@@ -725,6 +816,7 @@ def eval_derivatives(t, x, u, veh, road, mr, dx, aux, want_aux, work):
             delta = d_right
         else:
             delta = 0.0
+        delta += bump_steer(i, si, P)
         hx, hy, lx, ly, cd, sdl = _wheel_heading(A[0, 0], A[0, 1], A[1, 0], A[1, 1], A[2, 0], A[2, 1], delta)
         rload = r0 - defl if defl > 0.0 else r0
         # contact point velocity = centre velocity + omega_world x (0, 0, -rload)
@@ -882,7 +974,7 @@ def _advance_mr(x, mr, cmd, h, veh):
     tau = P[P_TAU]
     a = 1.0 - math.exp(-h / tau) if tau > 0.0 else 1.0
     for i in range(4):
-        rm = P[P_RM + i]
+        rm = installation(i, x[12 + i], P)[2]
         vm = -rm * x[16 + i]
         mr[i] = bw_z_step(vm, mr[i], mr[4 + i], h, veh.bw_levels, veh.bw_table)
         icmd = min(max(cmd[i], 0.0), P[P_IMAX])

@@ -134,40 +134,21 @@ def build_model(params: VehicleParams, *, plant: str = "ideal") -> ModelArrays:
     P[K.P_RMG : K.P_RMG + 4] = [kin.mr_ratio_gradient_front_per_m] * 2 + [kin.mr_ratio_gradient_rear_per_m] * 2
     rug = P[K.P_RUG : K.P_RUG + 4]
 
-    # static equilibrium: sprung load per corner from the CoM position (level body); the
-    # ratio at static is ru (its gradient integrates to x_u(s) = ru s - g s^2 / 2 there)
     ms = m.sprung_mass_kg
     w_sprung = np.array([b, b, a, a]) / geo.wheelbase_m * ms * g / 2.0
-    s_stat = np.empty(4)
-    for i in range(4):
-
-        def resid(s: float, i: int = i) -> float:
-            return (
-                ru[i]
-                * K.gas_spring_force(
-                    ru[i] * s - 0.5 * rug[i] * s * s,
-                    fpre[i],
-                    l0[i],
-                    sp.polytropic_exponent,
-                    sp.rebound_stop_stiffness_n_per_m,
-                    sp.bump_stop_stiffness_n_per_m,
-                    sp.bump_stop_onset_m,
-                    sp.stroke_m,
-                )
-                - w_sprung[i]
-            )
-
-        lo, hi = -0.05 / ru[i], 0.9 * l0[i] / ru[i]
-        if resid(lo) > 0 or resid(hi) < 0:
-            raise ModelInputError(f"build_model: no static position for corner {i}; check spring and installation")
-        s_stat[i] = brentq(resid, lo, hi, xtol=1e-12)
     fz_stat = w_sprung + mu * g
     defl = fz_stat / props.vertical_stiffness_npm
     centre_height = props.unloaded_radius_m - defl  # wheel centre above ground at rest
+    hard_points = kin.kinematics_model == "hard_points"
+    tables = pack_hard_points(P, params, centre_height) if hard_points else None
+    s_stat = _static_travel(P, w_sprung, sp, ru, rug, l0, tables)
     z_static_body = centre_height - m.cg_height_m  # body-frame z of wheel centres at rest
     P[K.P_HZ : K.P_HZ + 4] = z_static_body - s_stat
     P[K.P_SSTAT : K.P_SSTAT + 4] = s_stat
-    _pack_swing_arms(P, kin, hy, centre_height, z_static_body)
+    if tables is not None:
+        _finish_hard_points(P, params, tables, s_stat)
+    else:
+        _pack_swing_arms(P, kin, hy, centre_height, z_static_body)
 
     dv = np.ascontiguousarray(pd.velocities_mps, dtype=np.float64)
     dfc = np.ascontiguousarray(np.vstack([pd.forces_front_n] * 2 + [pd.forces_rear_n] * 2), dtype=np.float64)
@@ -176,6 +157,129 @@ def build_model(params: VehicleParams, *, plant: str = "ideal") -> ModelArrays:
     x0[2] = m.cg_height_m
     x0[12:16] = s_stat
     return ModelArrays(P, dv, dfc, tyre, levels, table, fz_stat, s_stat, x0)
+
+
+def _static_travel(P, w_sprung, sp, ru, rug, l0, tables) -> np.ndarray:
+    """Travel from full droop at rest per corner [m]: the unit's wheel force balances the
+    sprung corner load (level body); with the swing-arm model the ratio at static is ru
+    (its gradient integrates to x_u(s) = ru s - g s^2 / 2 there), with hard points the
+    kernel's own tables give ratio and compression."""
+    s_stat = np.empty(4)
+    for i in range(4):
+        if tables is not None:
+
+            def resid(s: float, i: int = i) -> float:
+                r, xu, _, _ = K.installation(i, s, P)
+                return r * K.gas_spring_force(
+                    xu, P[K.P_FPRE + i], P[K.P_L0 + i], P[K.P_NPOLY], P[K.P_KRB], P[K.P_KBS], P[K.P_XON], P[K.P_STROKE]
+                ) - float(w_sprung[i])
+
+            lo, hi = float(tables[i].s[0]), float(tables[i].s[-1])
+        else:
+
+            def resid(s: float, i: int = i) -> float:
+                return (
+                    ru[i]
+                    * K.gas_spring_force(
+                        ru[i] * s - 0.5 * rug[i] * s * s,
+                        P[K.P_FPRE + i],
+                        l0[i],
+                        sp.polytropic_exponent,
+                        sp.rebound_stop_stiffness_n_per_m,
+                        sp.bump_stop_stiffness_n_per_m,
+                        sp.bump_stop_onset_m,
+                        sp.stroke_m,
+                    )
+                    - w_sprung[i]
+                )
+
+            lo, hi = -0.05 / ru[i], 0.9 * l0[i] / ru[i]
+        if resid(lo) > 0 or resid(hi) < 0:
+            axle = "front" if i < 2 else "rear"
+            raise ModelInputError(
+                f"build_model: no static position for corner {i} ({axle}): the spring's wheel force "
+                f"never equals the {w_sprung[i]:.0f} N corner load over the travel; check "
+                f"spring.precharge_{axle}_pa, spring.gas_column_{axle}_m and the {axle} installation"
+            )
+        s_stat[i] = brentq(resid, lo, hi, xtol=1e-12)
+    return s_stat
+
+
+def pack_hard_points(P: np.ndarray, params: VehicleParams, centre_height: np.ndarray) -> list:
+    """Solve both axles' hard points (:mod:`baja_sim.vehicle.hardpoints`) and write the
+    kernel's tables into ``P`` (signed for each corner's side: the right corners mirror the
+    left in y, so y, camber rotation and toe change sign). Returns the four corners'
+    :class:`~baja_sim.vehicle.hardpoints.AxleKinematics` (left tables, unsigned)."""
+    from baja_sim.vehicle.hardpoints import axle_points, solve_axle
+
+    kin = params.suspension
+    tables = []
+    for axle, hp in (("front", params.hard_points_front), ("rear", params.hard_points_rear)):
+        pts = axle_points(hp, f"hard_points_{axle}", params.spring.stroke_m, kin.mr_stroke_m)
+        i0 = 0 if axle == "front" else 2
+        tab = solve_axle(pts, float(centre_height[i0]), n_table=K.N_KNOT)
+        tables += [tab, tab]
+    P[K.P_KINTAB] = 1.0
+    P[K.P_MRSTOP] = 1.0
+    P[K.P_MRSTROKE] = kin.mr_stroke_m
+    P[K.P_KMRSTOP] = kin.mr_stop_stiffness_n_per_m
+    P[K.P_MRSTOPR] = kin.mr_stop_range_m
+    P[K.P_KTH : K.P_KTH + 4] = 0.0
+    P[K.P_SLANT : K.P_SLANT + 4] = 0.0
+    for i, tab in enumerate(tables):
+        side = 1.0 if i % 2 == 0 else -1.0
+        s = tab.s
+        dy = np.gradient(tab.y, s)
+        dth = np.gradient(tab.camber, s)
+        cols = {
+            K.KT_Y: side * tab.y,
+            K.KT_DY: side * dy,
+            K.KT_DDY: side * np.gradient(dy, s),
+            K.KT_TH: side * tab.camber,
+            K.KT_DTH: side * dth,
+            K.KT_XU: tab.unit_compression,
+            K.KT_RU: tab.unit_ratio,
+            K.KT_XM: tab.mr_compression,
+            K.KT_RM: tab.mr_ratio,
+            K.KT_TOE: side * tab.toe,
+        }
+        for field, values in cols.items():
+            base = K.P_TAB + (i * K.KT_N + field) * K.N_KNOT
+            P[base : base + K.N_KNOT] = values
+        P[K.P_KS0 + i] = s[0]
+        P[K.P_KDS + i] = s[1] - s[0]
+    return tables
+
+
+def _finish_hard_points(P: np.ndarray, params: VehicleParams, tables: list, s_stat: np.ndarray) -> None:
+    """Static figures of the hard-point model into ``P`` (wheel y, ratios, MR position, roll
+    centre) and the checks that need the static position (one-line HardPointError)."""
+    from baja_sim.vehicle.hardpoints import HardPointError
+
+    geo = params.geometry
+    for i, tab in enumerate(tables):
+        axle = "front" if i < 2 else "rear"
+        side = 1.0 if i % 2 == 0 else -1.0
+        s = float(s_stat[i])
+        y = tab.at("y", s)
+        track = geo.track_front_m if i < 2 else geo.track_rear_m
+        if abs(2.0 * y - track) > 0.02:
+            raise HardPointError(
+                f"hard_points_{axle}.wheel_centre_m: the track at rest is {2.0 * y:.3f} m; expected "
+                f"geometry.track_{axle}_m = {track:.3f} m within 0.02 m"
+            )
+        P[K.P_HY + i] = side * y
+        ru, _xu, rm, _xm = K.installation(i, s, P)
+        P[K.P_RU + i] = ru
+        P[K.P_RM + i] = rm
+        mc = tab.at("mr_compression", s)
+        if not 0.0 < mc < tab.mr_stroke:
+            raise HardPointError(
+                f"hard_points_{axle}.mr_body_m: the MR damper is {mc * 1e3:.1f} mm compressed at rest; "
+                f"expected within its stroke 0..{tab.mr_stroke * 1e3:.0f} mm (suspension.mr_stroke_m)"
+            )
+        P[K.P_MCSTAT + i] = mc
+        P[K.P_RCSTAT + i] = tab.roll_centre_height(s)
 
 
 def _pack_swing_arms(P: np.ndarray, kin, hy: np.ndarray, centre_height: np.ndarray, z_centre_body: np.ndarray) -> None:
