@@ -20,10 +20,13 @@ geometry that cannot assemble, or a wheel path the kernel cannot use, raises
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.interpolate import CubicSpline
+from scipy.optimize import brentq
 
 from baja_control.errors import ModelInputError
 
@@ -68,7 +71,8 @@ class AxleKinematics:
     left wheel steers left, toe-out); ``unit_compression``/``mr_compression``: shortening
     from full extension [m]; ``unit_ratio``/``mr_ratio``: their derivatives with respect to
     ``s`` (the installation ratios) [1]; ``ic_y``, ``ic_z``: the front-view instant centre
-    [m] (nan where the wishbone lines are parallel); ``contact_dy_ds``: lateral motion of a
+    [m] (nan where the wishbone lines are parallel); ``dy_ds``, ``d2y_ds2``, ``dcamber_ds``: derivatives of the path and camber (from the
+    splines through the swept poses); ``contact_dy_ds``: lateral motion of a
     contact point fixed to the upright ``radius`` below the wheel centre per unit of travel
     (the track change rate) [1].
     """
@@ -85,6 +89,9 @@ class AxleKinematics:
     ic_y: np.ndarray
     ic_z: np.ndarray
     contact_dy_ds: np.ndarray
+    dy_ds: np.ndarray  # d y / d s [1]
+    d2y_ds2: np.ndarray  # [1/m]
+    dcamber_ds: np.ndarray  # [rad/m]
     radius: float
     unit_stroke: float
     mr_stroke: float
@@ -239,40 +246,43 @@ def check_points(pts: AxlePoints) -> None:
     g = pts.name
     for key in ("lower_outer", "upper_outer", "tie_outer", "wheel_centre"):
         if getattr(pts, key)[1] <= 0.0:
-            raise HardPointError(f"{g}.{key}: y = {getattr(pts, key)[1]!r} m; expected > 0 (left corner, y left)")
+            raise HardPointError(f"{g}.{key}_m: y = {getattr(pts, key)[1]!r} m; expected > 0 (left corner, y left)")
     for arm in ("lower", "upper"):
         yi, yo = getattr(pts, f"{arm}_inner")[1], getattr(pts, f"{arm}_outer")[1]
         if not yo - yi >= 0.05:
             raise HardPointError(
-                f"{g}.{arm}_outer: y = {yo!r} m is {yo - yi:.3f} m outboard of {arm}_inner; expected a "
+                f"{g}.{arm}_outer_m: y = {yo!r} m is {yo - yi:.3f} m outboard of {arm}_inner_m; expected a "
                 "wishbone at least 0.05 m long in front view"
             )
     if not pts.upper_outer[2] - pts.lower_outer[2] >= 0.05:
         raise HardPointError(
-            f"{g}.upper_outer: z = {pts.upper_outer[2]!r} m is {pts.upper_outer[2] - pts.lower_outer[2]:.3f} m "
-            "above lower_outer; expected the upper ball joint at least 0.05 m above the lower"
+            f"{g}.upper_outer_m: z = {pts.upper_outer[2]!r} m is {pts.upper_outer[2] - pts.lower_outer[2]:.3f} m "
+            "above lower_outer_m; expected the upper ball joint at least 0.05 m above the lower"
         )
     for unit, ext in (("unit", pts.unit_extended_length), ("mr", pts.mr_extended_length)):
         length = float(np.linalg.norm(np.array(getattr(pts, f"{unit}_arm")) - np.array(getattr(pts, f"{unit}_body"))))
         stroke = pts.unit_stroke if unit == "unit" else pts.mr_stroke
         if not ext - stroke < length < ext:
             raise HardPointError(
-                f"{g}.{unit}_body: mount distance {length:.4f} m at the design position; expected between "
+                f"{g}.{unit}_body_m: mount distance {length:.4f} m at the design position; expected between "
                 f"the compressed {ext - stroke:.4f} m and the extended {ext:.4f} m length "
                 f"({unit}_extended_length_m, stroke)"
             )
 
 
+@functools.lru_cache(maxsize=64)
 def solve_axle(pts: AxlePoints, radius: float, n_table: int = 65, margin: float = 0.02) -> AxleKinematics:
     """Tabulate the corner's kinematics over travel (see :class:`AxleKinematics`).
 
     ``radius``: the loaded tyre radius [m] (contact point below the wheel centre); the table
     runs from ``margin`` [m] below full droop to ``margin`` beyond the unit's full stroke.
+    Cached by its (frozen) arguments: a sweep over other parameters solves each geometry
+    once; the returned arrays are shared, so they are read-only by convention.
     """
     check_points(pts)
     g = pts.name
     arm = pts.lower_outer[1] - pts.lower_inner[1]
-    phis = np.linspace(-0.9, 0.9, 1801) * min(1.0, 0.6 / max(arm, 1e-3))
+    phis = np.linspace(-0.9, 0.9, 361) * min(1.0, 0.6 / max(arm, 1e-3))
     poses = _sweep(pts, phis)
     ok = np.array([p is not None for p in poses])
     i0 = int(np.argmin(np.abs(phis)))
@@ -299,7 +309,7 @@ def solve_axle(pts: AxlePoints, radius: float, n_table: int = 65, margin: float 
     mr_c = pts.mr_extended_length - np.array([p["mr_len"] for p in sel])
     if not np.all(np.diff(unit_c) > 0):
         raise HardPointError(
-            f"{g}.unit_arm: the unit does not shorten monotonically as the wheel rises; expected a "
+            f"{g}.unit_arm_m: the unit does not shorten monotonically as the wheel rises; expected a "
             "positive installation ratio over the travel"
         )
     if unit_c[0] > -margin or unit_c[-1] < pts.unit_stroke + margin:
@@ -308,42 +318,51 @@ def solve_axle(pts: AxlePoints, radius: float, n_table: int = 65, margin: float 
             f"{unit_c[-1]:.4f} m compression; expected it to reach -{margin} (beyond full extension) "
             f"and {pts.unit_stroke + margin:.3f} m (beyond the stroke) before the wishbones lock"
         )
-    z_droop = float(np.interp(0.0, unit_c, wz))
-    z_bump = float(np.interp(pts.unit_stroke, unit_c, wz))
-    s_dense = wz - z_droop
-    s = np.linspace(-margin, z_bump - z_droop + margin, n_table)
-
-    def col(values) -> np.ndarray:
-        return np.interp(s, s_dense, np.asarray(values, dtype=float))
-
-    y = col([p["w"][1] for p in sel])
-    camber = col([p["camber"] for p in sel])
-    toe = col([p["toe"] for p in sel])
-    uc = col(unit_c)
-    mc = col(mr_c)
-    icy = col([p["ic"][0] for p in sel])
-    icz = col([p["ic"][1] for p in sel])
+    # cubic splines of the swept poses against the wheel centre's height: smooth first and
+    # second derivatives for the kernel (ratios, path tangent and curvature)
+    spl = {
+        "y": CubicSpline(wz, [p["w"][1] for p in sel]),
+        "camber": CubicSpline(wz, [p["camber"] for p in sel]),
+        "toe": CubicSpline(wz, [p["toe"] for p in sel]),
+        "unit": CubicSpline(wz, unit_c),
+        "mr": CubicSpline(wz, mr_c),
+    }
+    # the instant centre passes through infinity where the arms are parallel: linear, nan there
+    icy_dense = np.array([p["ic"][0] for p in sel])
+    icz_dense = np.array([p["ic"][1] for p in sel])
     # contact point fixed to the upright, radius below the wheel centre at the design pose
     contact = np.array([p["w"] + p["rot"] @ np.array([0.0, 0.0, -radius]) for p in sel])
-    cy = col(contact[:, 1])
+    spl["contact"] = CubicSpline(wz, contact[:, 1])
+    z_droop = _root(spl["unit"], 0.0, wz)
+    z_bump = _root(spl["unit"], pts.unit_stroke, wz)
+    s = np.linspace(-margin, z_bump - z_droop + margin, n_table)
+    z = z_droop + s
     return AxleKinematics(
         s=s,
-        y=y,
-        z=col(wz),
-        camber=camber,
-        toe=toe,
-        unit_compression=uc,
-        unit_ratio=np.gradient(uc, s),
-        mr_compression=mc,
-        mr_ratio=np.gradient(mc, s),
-        ic_y=icy,
-        ic_z=icz,
-        contact_dy_ds=np.gradient(cy, s),
+        y=spl["y"](z),
+        z=z,
+        camber=spl["camber"](z),
+        toe=spl["toe"](z),
+        unit_compression=spl["unit"](z),
+        unit_ratio=spl["unit"](z, 1),
+        mr_compression=spl["mr"](z),
+        mr_ratio=spl["mr"](z, 1),
+        ic_y=np.interp(z, wz, icy_dense),
+        ic_z=np.interp(z, wz, icz_dense),
+        contact_dy_ds=spl["contact"](z, 1),
+        dy_ds=spl["y"](z, 1),
+        d2y_ds2=spl["y"](z, 2),
+        dcamber_ds=spl["camber"](z, 1),
         radius=radius,
         unit_stroke=pts.unit_stroke,
         mr_stroke=pts.mr_stroke,
         mr_extended_length=pts.mr_extended_length,
     )
+
+
+def _root(spline, value: float, z: np.ndarray) -> float:
+    """The height where the monotonic ``spline`` equals ``value`` (within the swept ``z``)."""
+    return float(brentq(lambda h: float(spline(h)) - value, float(z[0]), float(z[-1]), xtol=1e-12))
 
 
 def axle_points(hp, name: str, unit_stroke: float, mr_stroke: float) -> AxlePoints:

@@ -229,14 +229,12 @@ def pack_hard_points(P: np.ndarray, params: VehicleParams, centre_height: np.nda
     for i, tab in enumerate(tables):
         side = 1.0 if i % 2 == 0 else -1.0
         s = tab.s
-        dy = np.gradient(tab.y, s)
-        dth = np.gradient(tab.camber, s)
         cols = {
             K.KT_Y: side * tab.y,
-            K.KT_DY: side * dy,
-            K.KT_DDY: side * np.gradient(dy, s),
+            K.KT_DY: side * tab.dy_ds,
+            K.KT_DDY: side * tab.d2y_ds2,
             K.KT_TH: side * tab.camber,
-            K.KT_DTH: side * dth,
+            K.KT_DTH: side * tab.dcamber_ds,
             K.KT_XU: tab.unit_compression,
             K.KT_RU: tab.unit_ratio,
             K.KT_XM: tab.mr_compression,
@@ -263,10 +261,11 @@ def _finish_hard_points(P: np.ndarray, params: VehicleParams, tables: list, s_st
         s = float(s_stat[i])
         y = tab.at("y", s)
         track = geo.track_front_m if i < 2 else geo.track_rear_m
-        if abs(2.0 * y - track) > 0.02:
+        hp = params.hard_points_front if i < 2 else params.hard_points_rear
+        if abs(2.0 * hp.wheel_centre_m[1] - track) > 0.005:
             raise HardPointError(
-                f"hard_points_{axle}.wheel_centre_m: the track at rest is {2.0 * y:.3f} m; expected "
-                f"geometry.track_{axle}_m = {track:.3f} m within 0.02 m"
+                f"hard_points_{axle}.wheel_centre_m: y = {hp.wheel_centre_m[1]!r} m gives a design track of "
+                f"{2.0 * hp.wheel_centre_m[1]:.3f} m; expected geometry.track_{axle}_m = {track:.3f} m within 5 mm"
             )
         P[K.P_HY + i] = side * y
         ru, _xu, rm, _xm = K.installation(i, s, P)
