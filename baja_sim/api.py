@@ -364,22 +364,25 @@ def handling_summary(
 
 def run_ride(spec: RideSpec, vehicle: VehicleParams, control: ClosedLoopSettings | None = None) -> RunResult:
     """Drive ``spec`` with ``vehicle``; ``control`` None: the passive car (no controller)."""
-    from baja_sim.vehicle import simulate
+    from baja_sim.vehicle.runner import drive_figures, simulate_detailed
 
     controller, plant = closed_loop_controller(control, vehicle)
-    trace = simulate(spec.scenario(), vehicle, controller=controller, plant=plant)
-    return RunResult({**ride_summary(spec, vehicle, trace), **control_summary(controller)}, trace)
+    trace, aux = simulate_detailed(spec.scenario(), vehicle, controller=controller, plant=plant)
+    drive = drive_figures(vehicle.drive.mode, aux)
+    return RunResult({**ride_summary(spec, vehicle, trace), **drive, **control_summary(controller)}, trace)
 
 
 def run_handling(spec: HandlingSpec, vehicle: VehicleParams, control: ClosedLoopSettings | None = None) -> RunResult:
     """Drive the manoeuvre ``spec``; ``control`` as :func:`run_ride` (build it with
     ``control_settings(choice, handling=True)`` for the handling conditions)."""
-    from baja_sim.vehicle import simulate
+    from baja_sim.vehicle.runner import drive_figures, simulate_detailed
 
     controller, plant = closed_loop_controller(control, vehicle)
     scenario = spec.scenario()
-    trace = simulate(scenario, vehicle, controller=controller, plant=plant)
-    return RunResult({**handling_summary(spec, vehicle, scenario, trace), **control_summary(controller)}, trace)
+    trace, aux = simulate_detailed(scenario, vehicle, controller=controller, plant=plant)
+    drive = drive_figures(vehicle.drive.mode, aux)
+    summary = {**handling_summary(spec, vehicle, scenario, trace), **drive, **control_summary(controller)}
+    return RunResult(summary, trace)
 
 
 @dataclass(frozen=True)

@@ -124,6 +124,39 @@ class TyreParams(Params):
         "a car at rest feels no force; at the manoeuvres' 5.6-8.3 m/s they act in full. "
         "0: no fade",
     )
+    vertical_damping_from: str = param(
+        "property_file",
+        unit="",
+        choices=("property_file", "damping_ratio"),
+        source="modelling choice: 'property_file' the .tir's VERTICAL_DAMPING (3.1 N s/mm, seed "
+        "Appendix B: a damping ratio of 1.5-1.7 on the 12 kg wheel's hop, the calibrated "
+        "model); 'damping_ratio' c = 2 zeta sqrt(k_t m_u) from vertical_damping_ratio",
+    )
+    vertical_damping_ratio: float = param(
+        0.07,
+        unit="1",
+        lo=0.0,
+        hi=2.0,
+        source="assumption within the seed's drop test (Ch. 4.2.4): the tyre dropped by a "
+        "pendulum rebounds 'for several oscillations', which needs a damping ratio well "
+        "below 0.2 (three rebounds above 10 % of the first: zeta < 0.18 by eq. 50-51); "
+        "pneumatic tyres are lightly damped, about 0.05-0.1; 0.07 with the mean unsprung mass",
+    )
+    large_slip_guard: bool = param(
+        True,
+        unit="",
+        source="modelling choice: the PAC89 fit's Fx reverses sign beyond about 110 % slip "
+        "(an extrapolation artefact, baja_sim.tyre.pac89); the guard holds the slip input at "
+        "the peak beyond it",
+    )
+    relaxation: bool = param(
+        False,
+        unit="",
+        source="modelling choice: True lags the slip angle and slip ratio by first-order "
+        "relaxation, d(slip')/dt = (V / sigma)(slip - slip'), sigma_y = cornering stiffness "
+        "/ LATERAL_STIFFNESS of the .tir at the static load; sigma_x as sigma_y "
+        "(the .tir gives no longitudinal stiffness: assumption); False steady-state slip",
+    )
     normal_force_along_road_normal: bool = param(
         False,
         unit="",
@@ -295,6 +328,61 @@ class HardPointsRearParams(HardPointsFrontParams):
 
 
 @dataclass(frozen=True)
+class DriveParams(Params):
+    """The rear axle's drive (seed Ch. 4.1: 7.5 kW engine, CVT, hub-reduction gearbox, no
+    differential): the seed's prescribed axle speed, or a torque source limited by power
+    and torque behind a driver's PI speed controller."""
+
+    mode: str = param(
+        "prescribed_speed",
+        unit="",
+        choices=("prescribed_speed", "torque"),
+        source="modelling choice: 'prescribed_speed' the seed's ADAMS input (rear wheel speed, "
+        "Ch. 4.3; unlimited torque); 'torque' the engine through CVT and gearbox as a torque "
+        "source, min(max_axle_torque, eta P / omega), commanded by the PI speed controller",
+    )
+    engine_power_w: float = param(7500.0, unit="W", lo=100.0, hi=1.0e5, source="seed Ch. 4.1: 7.5 kW engine")
+    driveline_efficiency: float = param(
+        0.85,
+        unit="1",
+        lo=0.1,
+        hi=1.0,
+        source="assumption: rubber-belt CVT about 0.85-0.9 and a gear reduction about 0.97",
+    )
+    max_axle_torque_nm: float = param(
+        440.0,
+        unit="N m",
+        lo=1.0,
+        hi=1.0e4,
+        source="assumption: 10 hp Baja engine about 19 N m peak x CVT low ratio about 3.9 x hub "
+        "reduction about 7 x efficiency 0.85 (about 1.7 kN at the tyres, traction-limited)",
+    )
+    axle_inertia_kgm2: float = param(
+        1.7,
+        unit="kg m^2",
+        lo=0.01,
+        hi=50.0,
+        source="assumption: both rear wheels (2 x mass.wheel_spin_inertia_kgm2 = 0.7) plus about 1.0 "
+        "of engine, CVT and gears reflected at the axle at cruise ratios",
+    )
+    speed_gain_n_per_mps: float = param(
+        600.0,
+        unit="N s/m",
+        lo=0.0,
+        hi=1.0e5,
+        source="assumption: the driver's proportional gain, drive force per speed error (300 kg "
+        "x 2 1/s: a 0.5 s speed response, a human throttle foot's bandwidth)",
+    )
+    speed_integral_gain_n_per_m: float = param(
+        300.0,
+        unit="N/m",
+        lo=0.0,
+        hi=1.0e5,
+        source="assumption: the driver's integral gain (reset time 2 s), holds the rolling resistance",
+    )
+
+
+@dataclass(frozen=True)
 class SteeringParams(Params):
     """Rack displacement to road-wheel angle (seed Ch. 4.3: rack lateral displacement input)."""
 
@@ -373,6 +461,7 @@ class VehicleParams(VehicleDescription):
     hard_points_front: HardPointsFrontParams = group(HardPointsFrontParams)
     hard_points_rear: HardPointsRearParams = group(HardPointsRearParams)
     steering: SteeringParams = group(SteeringParams)
+    drive: DriveParams = group(DriveParams)
     mr_plant: MrPlantParams = group(MrPlantParams)
     integration: IntegrationParams = group(IntegrationParams)
 

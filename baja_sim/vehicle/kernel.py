@@ -11,6 +11,10 @@ State vector ``x`` (``N_STATE`` = 23):
 16-19 wheel travel rates [m/s]
 20-21 front wheel spin FL, FR [rad/s] (rear axle spin is prescribed)
 22    distance travelled (horizontal path length) [m]
+23    rear axle spin [rad/s] (drive 'torque'; with the prescribed speed it is the input)
+24    integral of the driver's speed error [m] (drive 'torque')
+25-28 lagged slip ratios per wheel [1] (tyre relaxation on; else unused)
+29-32 lagged slip angles per wheel [rad] (tyre relaxation on; else unused)
 ====  ===============================================================================
 
 Input vector ``u`` (``N_INPUT`` = 6): steering rack [m] (positive left), rear axle spin
@@ -48,9 +52,14 @@ from baja_control.damper.kernels import bw_force, bw_z_step
 from baja_sim.road.kernels import height_kernel
 from baja_sim.tyre.pac89 import pac89_kernel_offsets, rolling_resistance_kernel
 
-N_STATE = 23
+N_STATE = 33
 N_INPUT = 6
 N_AUX = 96
+# states beyond the body, wheels and distance (see the module docstring)
+X_RSPIN = 23  # rear axle spin [rad/s]
+X_PI = 24  # the driver's speed-error integral [m]
+X_KAPPA = 25  # 4 lagged slip ratios [1]
+X_ALPHA = 29  # 4 lagged slip angles [rad]
 
 # --- indices into the float parameter vector P (built by baja_sim.vehicle.model.pack)
 P_MS, P_IXX, P_IYY, P_IZZ, P_G = 0, 1, 2, 3, 4
@@ -93,7 +102,17 @@ P_MCSTAT = 93  # 4 MR compression from full extension at static [m]
 P_KS0 = 97  # 4 table: first travel [m]
 P_KDS = 101  # 4 table: travel step [m]
 P_RCSTAT = 105  # 4 static kinematic roll-centre height above the ground [m] (information)
-P_TAB = 109  # 4 x KT_N x N_KNOT table values (corner-major, then field, then knot)
+P_DRIVE = 109  # 0.0 prescribed rear axle speed; 1.0 torque source behind the PI speed controller
+P_PMAX = 110  # drive power at the axle, engine power x efficiency [W]
+P_TMAX = 111  # axle torque limit [N m]
+P_IAXLE = 112  # rear axle spin inertia (wheels + reflected driveline) [kg m^2]
+P_KPV = 113  # driver's proportional gain [N s/m]
+P_KIV = 114  # driver's integral gain [N/m]
+P_REFF = 115  # rear effective rolling radius at rest [m] (spin program -> target speed)
+P_RELAX = 116  # 1.0: slip relaxation on
+P_SIGX = 117  # longitudinal relaxation length [m]
+P_SIGY = 118  # lateral relaxation length [m]
+P_TAB = 119  # 4 x KT_N x N_KNOT table values (corner-major, then field, then knot)
 N_KNOT = 65
 # table fields (signed for the corner's side in base_link, see model.pack_hard_points)
 KT_Y, KT_DY, KT_DDY = 0, 1, 2  # wheel-centre y [m], dy/ds [1], d2y/ds2 [1/m]
@@ -126,6 +145,9 @@ A_BODYVZ = 63  # 4 world-vertical velocity of the body above each wheel
 A_TRAVEL = 67  # 4 wheel travel rel. static (up positive)
 A_UNIT_STROKE = 71  # 4 unit compression from full extension
 A_DEFL = 75  # 4 tyre deflection [m] (> 0: touching the road)
+A_DRIVE_T = 79  # rear axle drive torque [N m] (prescribed speed: what the road takes)
+A_DRIVE_P = 80  # drive power at the axle, torque x axle spin [W]
+A_DRIVE_F = 81  # drive torque over the rear rolling radius at rest [N]
 
 
 @njit(cache=True)
@@ -583,39 +605,66 @@ def tyre_normal_force(defl, ddefl, kt, ct, ramp):
 
 @njit(cache=True, inline="always")
 def _tyre_forces(
-    side, defl, ddefl, vlong, vlat, spin, a20, a21, a22, cd, sdl, cth, sth, kt, ct, ramp, r0, vfloor, voff, th, tyre
+    side,
+    defl,
+    ddefl,
+    vlong,
+    vlat,
+    spin,
+    a20,
+    a21,
+    a22,
+    cd,
+    sdl,
+    cth,
+    sth,
+    kt,
+    ct,
+    ramp,
+    r0,
+    vfloor,
+    voff,
+    th,
+    tyre,
+    lag,
+    kappa_l,
+    alpha_l,
 ):
-    """Tyre forces at one contact: (Fz, Fx, Fy, Mz, F_rr) [N, N m], horizontal forces
-    scaled by P_TYREH. ``defl`` deflection [m] (> 0 in contact), ``ddefl`` its rate [m/s];
-    contact-point velocities along the wheel heading and lateral [m/s]; a20..a22 (rotation
-    entries), cd, sdl (cos, sin of steer), cth, sth (of the kinematic rotation) the camber.
-    F_rr: rolling resistance as the equivalent force at the contact [N] (its moment about the
-    axle is F_rr R_loaded)."""
+    """Tyre forces at one contact: (Fz, Fx, Fy, Mz, F_rr, kappa, alpha) [N, N m, 1, rad],
+    horizontal forces scaled by P_TYREH. ``defl`` deflection [m] (> 0 in contact), ``ddefl``
+    its rate [m/s]; contact-point velocities along the wheel heading and lateral [m/s];
+    a20..a22 (rotation entries), cd, sdl (cos, sin of steer), cth, sth (of the kinematic
+    rotation) the camber. F_rr: rolling resistance as the equivalent force at the contact
+    [N] (its moment about the axle is F_rr R_loaded). kappa, alpha: the kinematic slips;
+    with ``lag`` the forces take the relaxed slips ``kappa_l``, ``alpha_l`` instead."""
     fz = tyre_normal_force(defl, ddefl, kt, ct, ramp)
     fx = 0.0
     fy = 0.0
     mz = 0.0
     frr = 0.0
+    d = defl if defl > 0.0 else 0.0
+    reff = r0 - d / 3.0
+    vref = max(abs(vlong), vfloor)
+    kappa = (spin * reff - vlong) / vref
+    alpha = math.atan2(-vlat, vref)
     if fz > 0.0:
-        reff = r0 - defl / 3.0
-        vref = max(abs(vlong), vfloor)
-        kappa = (spin * reff - vlong) / vref
-        alpha = math.atan2(-vlat, vref)
+        ku = kappa_l if lag else kappa
+        au = alpha_l if lag else alpha
         camber = _camber(a20, a21, a22, cd, sdl, cth, sth)
         # the fit's zero-slip offsets fade out towards standstill (a car at rest feels none)
         w = cubic_step(abs(vlong), voff)
         if side == 0:
-            fx, fy, mz = pac89_kernel_offsets(tyre, fz, kappa, alpha, camber, w)
+            fx, fy, mz = pac89_kernel_offsets(tyre, fz, ku, au, camber, w)
         else:  # right-hand tyre: mirrored property file (ADAMS TYRESIDE), so the
             # ply-steer/conicity offsets of left and right cancel when driving straight
-            fx, fy, mz = pac89_kernel_offsets(tyre, fz, kappa, -alpha, -camber, w)
+            fx, fy, mz = pac89_kernel_offsets(tyre, fz, ku, -au, -camber, w)
             fy = -fy
             mz = -mz
         frr = th * rolling_resistance_kernel(tyre, fz, vlong, 0.5)
         fx *= th
         fy *= th
         mz *= th
-    return fz, fx, fy, mz, frr
+    return fz, fx, fy, mz, frr, kappa, alpha
 
 
 @njit(cache=True, inline="always")
@@ -759,6 +808,43 @@ def _aux_accelerations(x, P, A, acc, wvx, wvy, wvz, aux):
         aux[A_WACC + i] = A[2, 0] * ax + A[2, 1] * ay + A[2, 2] * az
 
 
+@njit(cache=True, inline="always")
+def drive_limit(spin, P):
+    """The axle torque the engine can give at axle spin ``spin`` [rad/s]: the torque limit,
+    and above the corner speed the power limit eta P / spin [N m]."""
+    tmax = P[P_TMAX]
+    if spin > 0.0 and tmax * spin > P[P_PMAX]:
+        return P[P_PMAX] / spin
+    return tmax
+
+
+@njit(cache=True, inline="always")
+def drive_torque(x, u, P):
+    """The driver's PI speed controller on the target speed u[1] x rear effective radius
+    [N m]: drive force kp e + ki int(e) at the rear radius, within [0, drive_limit] (the
+    centrifugal clutch passes no engine braking; the car has no brakes in these runs)."""
+    err = u[1] * P[P_REFF] - x[6]
+    t = (P[P_KPV] * err + P[P_KIV] * x[X_PI]) * P[P_REFF]
+    lim = drive_limit(x[X_RSPIN], P)
+    if t > lim:
+        return lim
+    if t < 0.0:
+        return 0.0
+    return t
+
+
+@njit(cache=True, inline="always")
+def _speed_error_rate(x, u, P, drive_t):
+    """d/dt of the speed-error integral: the error, except while the torque is saturated
+    and the error would push it further (conditional integration, no wind-up)."""
+    err = u[1] * P[P_REFF] - x[6]
+    if err > 0.0 and drive_t >= drive_limit(x[X_RSPIN], P) * (1.0 - 1e-9):
+        return 0.0
+    if err < 0.0 and drive_t <= 0.0:
+        return 0.0
+    return err
+
+
 # ``_nrt=False`` (numba's flag for compiling without its reference-counting runtime) on the
 # hot path: profiling a 20 s ride (perf) showed the atomic NRT_incref / NRT_decref of the
 # arrays handed between the helpers taking 26-40 % of the kernel's time. These functions
@@ -785,6 +871,12 @@ def eval_derivatives(t, x, u, veh, road, mr, dx, aux, want_aux, work):
     ramp, voff, along_normal = P[P_CTRAMP], P[P_VOFF], P[P_ROADN] > 0.5
     spin_fl_dot = 0.0
     spin_fr_dot = 0.0
+    torque_drive = P[P_DRIVE] > 0.5
+    lag = P[P_RELAX] > 0.5
+    rear_moment = 0.0
+    drive_t = 0.0
+    if torque_drive:
+        drive_t = drive_torque(x, u, P)
     for i in range(4):
         j = 6 + i
         rx = P[P_HX + i]
@@ -826,12 +918,12 @@ def eval_derivatives(t, x, u, veh, road, mr, dx, aux, want_aux, work):
         vpy = vcy - owx * (-rload)
         vlong = vpx * hx + vpy * hy
         vlat = vpx * lx + vpy * ly
-        spin = x[20 + i] if i < 2 else u[1]
+        spin = x[20 + i] if i < 2 else (x[X_RSPIN] if torque_drive else u[1])
         if theta == 0.0:
             cth, sth = 1.0, 0.0
         else:
             cth, sth = math.cos(theta), math.sin(theta)
-        fz, fx, fy, mz, frr = _tyre_forces(
+        fz, fx, fy, mz, frr, kappa, alpha = _tyre_forces(
             side,
             defl,
             -(vcz - slope * vcx),
@@ -853,7 +945,17 @@ def eval_derivatives(t, x, u, veh, road, mr, dx, aux, want_aux, work):
             voff,
             th,
             veh.tyre,
+            lag,
+            x[X_KAPPA + i],
+            x[X_ALPHA + i],
         )
+        if lag:
+            vrel = max(abs(vlong), vfloor)
+            dx[X_KAPPA + i] = vrel / P[P_SIGX] * (kappa - x[X_KAPPA + i])
+            dx[X_ALPHA + i] = vrel / P[P_SIGY] * (alpha - x[X_ALPHA + i])
+        else:
+            dx[X_KAPPA + i] = 0.0
+            dx[X_ALPHA + i] = 0.0
         if along_normal:  # the rigid-disc envelope's normal: (-slope, 0, 1) / |.|
             nn = math.sqrt(1.0 + slope * slope)
             nx, nz = -slope / nn, 1.0 / nn
@@ -893,6 +995,19 @@ def eval_derivatives(t, x, u, veh, road, mr, dx, aux, want_aux, work):
                 spin_fl_dot = spin_dot
             else:
                 spin_fr_dot = spin_dot
+        elif torque_drive:
+            # rear wheel on the driven axle: like a front wheel, the contact force's moment
+            # about the axle and the rolling resistance go to the axle's spin; the drive
+            # torque turns the axle and reacts on the body (engine and gearbox on the frame)
+            fxt = fx
+            ax_x, ax_y, ax_z = -sdl, cd * cth, cd * sth
+            spin_moment = _apply_contact(
+                j, A, rx, ry, rz, rload, fxt, fy, fz, mz, hx, hy, lx, ly, nx, nz, ax_x, ax_y, ax_z, ey, ez, kth, b
+            )
+            rear_moment += spin_moment + frr * rload
+            b[3] -= drive_t * 0.5 * ax_x
+            b[4] -= drive_t * 0.5 * ax_y
+            b[5] -= drive_t * 0.5 * ax_z
         else:
             # rear wheel: spin prescribed, the drive train reacts on the body, so the
             # rolling resistance acts as its equivalent force at the contact point
@@ -900,6 +1015,7 @@ def eval_derivatives(t, x, u, veh, road, mr, dx, aux, want_aux, work):
             _apply_contact(
                 j, A, rx, ry, rz, rload, fxt, fy, fz, mz, hx, hy, lx, ly, nx, nz, 0.0, 0.0, 0.0, ey, ez, kth, b
             )
+            drive_t += fxt * rload
 
         if want_aux:
             aux[A_WVEL + i] = vcz
@@ -922,7 +1038,16 @@ def eval_derivatives(t, x, u, veh, road, mr, dx, aux, want_aux, work):
 
     acc = _solve_accelerations(M, b)
     _kinematics(x, A, sf, cf, ct_, acc, spin_fl_dot, spin_fr_dot, dx)
+    if torque_drive:
+        dx[X_RSPIN] = (drive_t + rear_moment) / P[P_IAXLE]
+        dx[X_PI] = _speed_error_rate(x, u, P, drive_t)
+    else:
+        dx[X_RSPIN] = 0.0
+        dx[X_PI] = 0.0
     if want_aux:
+        aux[A_DRIVE_T] = drive_t
+        aux[A_DRIVE_F] = drive_t / P[P_REFF]
+        aux[A_DRIVE_P] = drive_t * (x[X_RSPIN] if torque_drive else u[1])
         aux[A_RACK] = rack
         _aux_accelerations(x, P, A, acc, wvx, wvy, wvz, aux)
 

@@ -58,7 +58,29 @@ def _tyre_arrays(params: VehicleParams):
 
     # Source tree, $BAJA_CONFIG_DIR or the installed share/baja/config (ros2 run installs).
     props = load_tir(resolve_config(params.tyre.property_file, "tyre.property_file"))
-    return props, np.ascontiguousarray(props.coefficient_array(), dtype=np.float64)
+    coeffs = props.coefficient_array(large_slip_guard=params.tyre.large_slip_guard)
+    return props, np.ascontiguousarray(coeffs, dtype=np.float64)
+
+
+def tyre_vertical_damping(params: VehicleParams, props) -> float:
+    """Vertical tyre damping [N s/m]: the property file's, or 2 zeta sqrt(k_t m_u) for the
+    configured damping ratio of the wheel hop on the tyre alone (mean unsprung mass)."""
+    ty = params.tyre
+    if ty.vertical_damping_from == "property_file":
+        return float(props.vertical_damping_nspm)
+    mu = 0.5 * (params.mass.unsprung_mass_front_kg + params.mass.unsprung_mass_rear_kg)
+    return 2.0 * ty.vertical_damping_ratio * math.sqrt(props.vertical_stiffness_npm * mu)
+
+
+def relaxation_length_m(props, coeffs: np.ndarray, fz_n: float) -> float:
+    """Lateral relaxation length [m]: cornering stiffness at ``fz_n`` (PAC89, the slope at
+    zero slip angle) over the .tir's LATERAL_STIFFNESS."""
+    from baja_sim.tyre.pac89 import pac89_forces
+
+    d = 1.0e-4
+    fy_p = float(np.asarray(pac89_forces(coeffs, fz_n, 0.0, d)[1]))
+    fy_m = float(np.asarray(pac89_forces(coeffs, fz_n, 0.0, -d)[1]))
+    return abs(fy_p - fy_m) / (2.0 * d) / props.lateral_stiffness_npm
 
 
 def _bouc_wen(params: VehicleParams):
@@ -113,7 +135,7 @@ def build_model(params: VehicleParams, *, plant: str = "ideal") -> ModelArrays:
     P[K.P_STROKE] = sp.stroke_m
     P[K.P_R0] = props.unloaded_radius_m
     P[K.P_KT] = props.vertical_stiffness_npm
-    P[K.P_CT] = props.vertical_damping_nspm
+    P[K.P_CT] = tyre_vertical_damping(params, props)
     st = params.steering
     P[K.P_ARM], P[K.P_ACK], P[K.P_RACKLIM] = st.steering_arm_m, st.ackermann_fraction, st.rack_limit_m
     P[K.P_WB], P[K.P_TRACKF] = geo.wheelbase_m, geo.track_front_m
@@ -149,6 +171,19 @@ def build_model(params: VehicleParams, *, plant: str = "ideal") -> ModelArrays:
         _finish_hard_points(P, params, tables, s_stat)
     else:
         _pack_swing_arms(P, kin, hy, centre_height, z_static_body)
+
+    dr = params.drive
+    P[K.P_DRIVE] = 1.0 if dr.mode == "torque" else 0.0
+    P[K.P_PMAX] = dr.engine_power_w * dr.driveline_efficiency
+    P[K.P_TMAX] = dr.max_axle_torque_nm
+    P[K.P_IAXLE] = dr.axle_inertia_kgm2
+    P[K.P_KPV] = dr.speed_gain_n_per_mps
+    P[K.P_KIV] = dr.speed_integral_gain_n_per_m
+    P[K.P_REFF] = props.unloaded_radius_m - fz_stat[2] / props.vertical_stiffness_npm / 3.0
+    P[K.P_RELAX] = 1.0 if params.tyre.relaxation else 0.0
+    sigma = relaxation_length_m(props, tyre, float(np.mean(fz_stat)))
+    P[K.P_SIGX] = sigma
+    P[K.P_SIGY] = sigma
 
     dv = np.ascontiguousarray(pd.velocities_mps, dtype=np.float64)
     dfc = np.ascontiguousarray(np.vstack([pd.forces_front_n] * 2 + [pd.forces_rear_n] * 2), dtype=np.float64)
@@ -313,6 +348,13 @@ def initial_state(model: ModelArrays, speed_mps: float, ground_height_m: float =
     x0[6] = speed_mps
     reff = model.P[K.P_R0] - model.static_corner_load_n[:2] / model.P[K.P_KT] / 3.0
     x0[20:22] = speed_mps / reff
+    x0[K.X_RSPIN] = speed_mps / rear_effective_radius(model)
+    if model.P[K.P_KIV] > 0.0:
+        # the driver already holds the rolling resistance of all four tyres (steady speed)
+        from baja_sim.tyre.pac89 import rolling_resistance_kernel
+
+        rr = sum(-rolling_resistance_kernel(model.tyre, float(fz), speed_mps, 0.5) for fz in model.static_corner_load_n)
+        x0[K.X_PI] = rr / model.P[K.P_KIV]
     return x0
 
 

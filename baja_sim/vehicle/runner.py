@@ -138,6 +138,18 @@ def simulate(
     model: ModelArrays | None = None,
 ) -> VehicleTrace:
     """Run ``scenario`` with the 12-DOF model; see :mod:`baja_sim.vehicle` for the hook."""
+    return simulate_detailed(scenario, params, controller, plant, model)[0]
+
+
+def simulate_detailed(
+    scenario: Scenario,
+    params: VehicleParams | None = None,
+    controller: Any = None,
+    plant: str = "ideal",
+    model: ModelArrays | None = None,
+) -> tuple[VehicleTrace, np.ndarray]:
+    """:func:`simulate`, and the kernel's auxiliary outputs at the trace's samples
+    ((N, kernel.N_AUX): the drive torque and power among them, kernel.A_DRIVE_*)."""
     params = params or VehicleParams()
     model = model or build_model(params, plant=plant)
     if (model.P[K.P_MRMODE] > 0.5) != (plant == Plant.BOUC_WEN):
@@ -193,7 +205,26 @@ def simulate(
             plant,
         )
     fields = trace_fields(out_t[:written], out_x[:written], out_aux[:written])
-    return VehicleTrace(**fields)
+    return VehicleTrace(**fields), out_aux[:written]
+
+
+def drive_figures(mode: str, aux: np.ndarray, skip: int = 0) -> dict:
+    """The drive's figures of a run from :func:`simulate_detailed`'s ``aux`` (samples from
+    index ``skip``): the mode ('prescribed_speed' / 'torque'), the rear axle torque as a
+    drive force at the rear rolling radius [N] and the axle power (torque x axle spin) [W],
+    largest and mean. With the prescribed speed they are what the road took from the axle."""
+    a = aux[skip:] if skip < len(aux) else aux
+    force = a[:, K.A_DRIVE_F]
+    power = a[:, K.A_DRIVE_P]
+    if not len(a):
+        return {"drive_mode": mode}
+    return {
+        "drive_mode": mode,
+        "drive_force_max_n": float(np.max(force)),
+        "drive_force_mean_n": float(np.mean(force)),
+        "drive_power_max_w": float(np.max(power)),
+        "drive_power_mean_w": float(np.mean(power)),
+    }
 
 
 def _closed_loop(
