@@ -143,11 +143,12 @@ class TyreParams(Params):
         "pneumatic tyres are lightly damped, about 0.05-0.1; 0.07 with the mean unsprung mass",
     )
     large_slip_guard: bool = param(
-        True,
+        False,
         unit="",
         source="modelling choice: the PAC89 fit's Fx reverses sign beyond about 110 % slip "
-        "(an extrapolation artefact, baja_sim.tyre.pac89); the guard holds the slip input at "
-        "the peak beyond it",
+        "(an extrapolation artefact, baja_sim.tyre.pac89); True holds the slip input at the "
+        "peak beyond it. False keeps the calibrated figures (with True the 20 s Belgian-block "
+        "ride moves by about 3e-4 relative, the lane change's yaw rate by -0.7 %)",
     )
     relaxation: bool = param(
         False,

@@ -41,6 +41,10 @@
       damping_ramp_deflection_m: 0.004  # m, assumption: vertical damping ramped in (cubic step, Adams IMPACT-like)
       offset_fade_speed_mps: 1.0      # m/s, assumption: PAC89 zero-slip offsets fade out towards standstill
       normal_force_along_road_normal: false  # modelling choice (see the measurement below)
+      vertical_damping_from: property_file  # modelling choice: property_file (3.1 N s/mm, zeta 1.5-1.7 on wheel hop) | damping_ratio
+      vertical_damping_ratio: 0.07    # 1, assumption within the seed's drop test (Ch. 4.2.4: "several oscillations")
+      large_slip_guard: false         # modelling choice: true holds the PAC89 slip at the peak (Fx reverses beyond ~110 % slip); false: calibrated figures
+      relaxation: false               # modelling choice: first-order slip lag, sigma = cornering stiffness / LATERAL_STIFFNESS
     geometry:
       wheelbase_m: 1.6                # m, assumption (Baja 1.4-1.7 m; reproduces 62 deg/s lane change)
       front_axle_from_front_pivot_m: 0.0  # m, assumption: pivot R on the front axle line
@@ -64,6 +68,45 @@
       unit_ratio_gradient_rear_per_m: 0.0   # 1/m
       mr_ratio_gradient_front_per_m: 0.0    # 1/m
       mr_ratio_gradient_rear_per_m: 0.0     # 1/m
+      mr_stroke_m: 0.073              # m, seed Ch. 3.1 (enforced by stops with hard_points)
+      mr_stop_stiffness_n_per_m: 200000.0  # N/m, assumption: as the unit's bump stop
+      mr_stop_range_m: 0.01           # m, assumption: 10 mm elastomer bumper
+      kinematics_model: swing_arm     # modelling choice: swing_arm (calibrated) | hard_points (below)
+    hard_points_front:                # [x, y, z] m, left corner: x forward of the axle line, y left of the
+                                      # centre line, z above level ground at the design position;
+                                      # assumption: Baja-class layout (seed Ch. 4.1 gives no points), see
+                                      # baja_sim/vehicle_params.py; roll centre ~0.12 m, ~21 deg/m camber gain
+      lower_inner_m: [0.0, 0.2, 0.203]      # wishbone pivot axes along x
+      lower_outer_m: [0.0, 0.6, 0.17]
+      upper_inner_m: [0.0, 0.25, 0.3614]
+      upper_outer_m: [0.0, 0.58, 0.36]
+      tie_inner_m: [-0.07, 0.24, 0.2678]    # rack centred
+      tie_outer_m: [-0.07, 0.6, 0.25]
+      wheel_centre_m: [0.0, 0.675, 0.257]   # seed Ch. 4.4.2 track 1.35 m, Appendix B radius
+      unit_body_m: [0.0, 0.2862, 0.7547]
+      unit_arm_m: [0.0, 0.47, 0.3605]
+      unit_on_upper: true             # seed Ch. 4.3: front unit on the upper wishbone
+      mr_body_m: [0.0, 0.2287, 0.4066]
+      mr_arm_m: [0.0, 0.306, 0.1942]
+      mr_on_upper: false              # assumption
+      unit_extended_length_m: 0.5     # m, assumption (180 mm stroke)
+      mr_extended_length_m: 0.25      # m, seed Ch. 3.1
+    hard_points_rear:                 # as the front; the unit on the lower wishbone (seed Ch. 4.3)
+      lower_inner_m: [0.0, 0.2, 0.203]
+      lower_outer_m: [0.0, 0.6, 0.17]
+      upper_inner_m: [0.0, 0.25, 0.3614]
+      upper_outer_m: [0.0, 0.58, 0.36]
+      tie_inner_m: [-0.07, 0.24, 0.2678]    # toe link
+      tie_outer_m: [-0.07, 0.6, 0.25]
+      wheel_centre_m: [0.0, 0.675, 0.257]
+      unit_body_m: [0.0, 0.1995, 0.5618]
+      unit_arm_m: [0.0, 0.417, 0.1851]
+      unit_on_upper: false
+      mr_body_m: [0.0, 0.2007, 0.4089]
+      mr_arm_m: [0.0, 0.278, 0.1966]
+      mr_on_upper: false
+      unit_extended_length_m: 0.5
+      mr_extended_length_m: 0.25
     passive_damper:                   # axial force [N] vs stroke velocity [m/s], tension positive
       velocities_mps: [-1.0, -0.5, -0.25, -0.1, -0.02, 0.0, 0.02, 0.1, 0.25, 0.5, 1.0]
       forces_front_n: [-1000.0, -650.0, -420.0, -250.0, -60.0, 0.0, 60.0, 400.0, 750.0, 1250.0, 2000.0]
@@ -97,6 +140,14 @@
       steering_arm_m: 0.052           # m, CALIBRATED: seed's 20 mm / 1.8 s rack sine -> 4 m offset (Ch. 5.3.2)
       ackermann_fraction: 0.5         # 1, assumption
       rack_limit_m: 0.045             # m, assumption
+    drive:                            # rear axle, no differential (seed Ch. 4.1)
+      mode: prescribed_speed          # modelling choice: prescribed_speed (the seed's input) | torque
+      engine_power_w: 7500.0          # W, seed Ch. 4.1
+      driveline_efficiency: 0.85      # 1, assumption: belt CVT + gears
+      max_axle_torque_nm: 440.0       # N m, assumption: ~19 N m x CVT low ~3.9 x hub ~7 x 0.85
+      axle_inertia_kgm2: 1.7          # kg m^2, assumption: two wheels + reflected driveline
+      speed_gain_n_per_mps: 600.0     # N s/m, assumption: driver's P gain (0.5 s speed response)
+      speed_integral_gain_n_per_m: 300.0  # N/m, assumption: driver's I gain (2 s reset)
     mr_plant:
       current_time_constant_s: 0.005  # s, assumption: 3 tau = 15 ms response (seed Ch. 3.1)
       bouc_wen_table: table_3_7       # seed Table 3-7

@@ -4,11 +4,21 @@ Model (see :mod:`baja_sim.vehicle.kernel` for the equations, :mod:`.model` for t
 -----------------------------------------------------------------
 Degrees of freedom (12): sprung body 6 (CoM position in odom, ZYX Euler angles roll,
 pitch, yaw; body-frame velocity and angular velocity), four wheel travels, two front wheel
-spins. Each wheel centre moves on its double wishbones' equivalent swing arm (config
-``suspension``: roll-centre height and camber gain per axle, so track and camber change
-with travel); with both zero it slides along the body z axis (the prismatic special case:
-roll centre on the ground, no track or camber change). The rear wheels share one
-prescribed axle speed (no differential, seed Ch. 4.1), so they are not degrees of freedom.
+spins. Each wheel centre moves on its double wishbones' kinematics, chosen by
+``suspension.kinematics_model``: 'swing_arm' (the default, calibrated) the equivalent swing
+arm (roll-centre height and camber gain per axle, so track and camber change with travel;
+with both zero it slides along the body z axis, the prismatic special case: roll centre on
+the ground, no track or camber change), or 'hard_points' the wishbones' pivot and ball-joint
+points, tie rods and damper mounts (``hard_points_front`` / ``hard_points_rear``,
+:mod:`baja_sim.vehicle.hardpoints`): wheel path, camber, bump steer and the unit's and MR
+damper's installation ratios follow from the points, solved once per geometry and tabulated
+over the travel (65 knots, linear interpolation in the kernel); the MR damper's 73 mm stroke
+then ends in stops. :mod:`baja_sim.vehicle.buildable` says whether a parameter set is a car
+that could be built (one line per violated limit). The rear wheels share one axle (no
+differential, seed Ch. 4.1): its speed is prescribed (``drive.mode`` 'prescribed_speed', the
+seed's input) or it is driven by a torque source limited by the engine's power and the
+driveline's torque behind the driver's PI speed controller ('torque'; states 23-24), its
+drive force and power reported in the run summaries.
 Equations from Kane's method with the generalised speeds [v_body(3), omega_body(3),
 travel_rate(4)]: an exact 10x10 mass matrix, so energy is conserved when damping is
 removed; the front wheel spins are driven by the contact force's moment about the axle
@@ -91,20 +101,24 @@ traces. Everything is deterministic: the only randomness is the road, seeded by
 
 Known limits
 ------------
-- Prismatic wheel guidance: no camber/track/toe change with travel, roll and pitch
-  centres at ground level, no anti-dive/squat; unsprung masses are point masses (no
-  wheel-carrier rotary inertia, no gyroscopic spin coupling).
-- Constant installation ratios; wheelbase, geometry, unsprung masses, damper curves and
-  the steering ratio are assumptions or calibrations (config/vehicle.yaml says which).
-- Tyres: PAC89 steady-state slip (no relaxation length, no lateral tyre compliance), point
+- Wheel guidance in the transverse plane only: the wishbone pivot axes are parallel to x
+  (no anti-dive/squat, pitch centres at ground level), the wheel centre's small fore-aft
+  motion is neglected, bump steer turns the tyre's heading but the rotation is not a
+  degree of freedom; unsprung masses are point masses (no wheel-carrier rotary inertia,
+  no gyroscopic spin coupling).
+- Wheelbase, hard points, unsprung masses, damper curves and the steering ratio are
+  assumptions or calibrations (config/vehicle.yaml says which).
+- Tyres: PAC89 slip, steady state or lagged by first-order relaxation
+  (``tyre.relaxation``; the lateral tyre compliance enters only through the lag), point
   contact under the wheel centre on the effective road of the profile's contact model
   (tandem cam by default: one profile per track for both axles, cams sized by the mean
   static load; the kernel's slope is d(height)/ds, not the cams' own effective slope); road tracks are
   chosen by side (left/right wheels), the road is indexed by world X (straight roads).
 - Slip uses a speed floor (``integration.slip_speed_floor_mps``): not valid near standstill.
 - The driver (path follower) is a pure-pursuit geometric controller, not the seed's
-  Botha-Els driver. No aerodynamics, no engine/CVT dynamics (the rear axle spin is
-  prescribed). Driver motion is not modelled (rigid sprung mass, seed Ch. 4.2.1).
+  Botha-Els driver. No aerodynamics, no brakes; the torque drive is a static engine map
+  (torque and power limits, no CVT shift dynamics, no engine braking). Driver motion is not
+  modelled (rigid sprung mass, seed Ch. 4.2.1).
 """
 
 from __future__ import annotations

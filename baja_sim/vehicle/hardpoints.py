@@ -71,8 +71,9 @@ class AxleKinematics:
     left wheel steers left, toe-out); ``unit_compression``/``mr_compression``: shortening
     from full extension [m]; ``unit_ratio``/``mr_ratio``: their derivatives with respect to
     ``s`` (the installation ratios) [1]; ``ic_y``, ``ic_z``: the front-view instant centre
-    [m] (nan where the wishbone lines are parallel); ``dy_ds``, ``d2y_ds2``, ``dcamber_ds``: derivatives of the path and camber (from the
-    splines through the swept poses); ``contact_dy_ds``: lateral motion of a
+    [m] (nan where the wishbone lines are parallel); ``dy_ds``, ``d2y_ds2``, ``dcamber_ds``:
+    derivatives of the path and camber (from the splines through the swept poses);
+    ``contact_dy_ds``: lateral motion of a
     contact point fixed to the upright ``radius`` below the wheel centre per unit of travel
     (the track change rate) [1].
     """

@@ -24,11 +24,16 @@ Bouc-Wen plant live outside ``x`` (``mr`` array: z[4], current[4]) and are advan
 each step (operator splitting; the z equation is stiff and sub-stepped by its own kernel).
 
 Equations: Kane's method with generalised speeds [v(3), omega(3), s_dot(4)]; the
-unsprung masses are point masses sliding along the body z axis at their hard points
-(prismatic wheel guidance), the sprung body is a rigid body with the seed's inertia
-about its CoM (principal axes = base_link). Suspension forces act between body and wheel
-along the slide (wheel force = installation ratio x axial force); tyre forces act at the
-contact point below the wheel centre, so the roll centre is at ground level.
+unsprung masses are point masses moving on their wheel paths in the body's y-z plane
+(:func:`wheel_point`: the equivalent swing arm, or the hard-point tables P_TAB), the sprung
+body is a rigid body with the seed's inertia about its CoM (principal axes = base_link).
+Suspension forces act between body and wheel through the installation ratios (generalised
+force = ratio x axial force; the MR damper's end stops likewise); tyre forces act at the
+contact point below the wheel centre, which moves with the wheel's rotation (roll centre).
+The rear axle is either prescribed (input u[1]) or driven (states 23-24: its spin under the
+drive torque, the contact forces' moments and the rolling resistance, the torque reacting
+on the body; the driver's PI integral). The slip relaxation states 25-32 follow
+d(slip')/dt = max(|V|, floor) / sigma (slip - slip').
 
 Tyres: normal force kt d + ct step(d) d' >= 0 (damping ramped in over the first millimetres
 of deflection d, never tensile); PAC89 horizontal forces, their zero-slip offsets faded out

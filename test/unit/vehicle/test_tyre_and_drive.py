@@ -102,6 +102,7 @@ def test_the_property_files_damping_is_overdamped_on_wheel_hop():
 
 def test_large_slip_guard_keeps_the_drive_force_from_reversing():
     p = VehicleParams()
+    p = p.replace(tyre=p.tyre.replace(large_slip_guard=True))
     m = build_model(p)
     assert m.tyre[IDX_GUARD] == 1.0
     fz = float(m.static_corner_load_n[2])
@@ -132,14 +133,16 @@ def _props(p: VehicleParams):
 
 
 def test_relaxation_lags_the_lateral_force_by_sigma_over_speed():
-    """A small step steer (0.6 deg, the linear range) on the flat: with relaxation the front lateral force builds up with
-    the time constant sigma / V (first order), without it at once."""
+    """A small step steer (0.6 deg, the linear range) on the flat: with relaxation the front
+    lateral force builds up with the time constant sigma / V (first order), without it at once."""
     p = VehicleParams()
     v = 25.0 / 3.6
 
     def run(relax: bool):
         q = p.replace(tyre=p.tyre.replace(relaxation=relax))
-        sc = M.Scenario("step", 0.6, M.constant(v), rack_m=lambda t: 0.0005 * (np.asarray(t) >= 0.2), output_rate_hz=1000.0)
+        sc = M.Scenario(
+            "step", 0.6, M.constant(v), rack_m=lambda t: 0.0005 * (np.asarray(t) >= 0.2), output_rate_hz=1000.0
+        )
         tr, _ = simulate_detailed(sc, q)
         return tr.time_s, tr.tyre_lateral_force_n[:, 0], build_model(q).P[K.P_SIGY]
 
@@ -193,7 +196,13 @@ def test_power_never_exceeds_the_engine_and_the_torque_source_is_power_limited()
     assert np.max(power) <= 7500.0
     assert np.max(power) > 0.95 * limit  # it does use the power
     assert np.max(aux[:, K.A_DRIVE_T]) <= p.drive.max_axle_torque_nm * (1 + 1e-9)
-    # the acceleration is what the power gives: m dv/dt <= P / v
+    # the car reaches the target, but no sooner than the power allows: the kinetic energy
+    # gained by then is at most the limit x the time under power
+    v = tr.velocity_body_mps[:, 0]
+    k = int(np.argmax(v >= 39.0 / 3.6))
+    assert v[k] >= 39.0 / 3.6
+    gained = 0.5 * p.total_mass_kg * (v[k] ** 2 - (15.0 / 3.6) ** 2)
+    assert tr.time_s[k] - 1.0 >= gained / limit
     figs = drive_figures("torque", aux)
     assert figs["drive_power_max_w"] == pytest.approx(float(np.max(power)))
 
