@@ -294,14 +294,20 @@ def solve_axle(pts: AxlePoints, radius: float, n_table: int = 65, margin: float 
         hi_i += 1
     # the monotonic stretch of the wheel's height through the design pose (beyond it the
     # wishbones toggle); the travel checks below say whether it is long enough
-    wz_all = np.array([poses[k]["w"][2] for k in range(lo_i, hi_i + 1)])  # type: ignore[index]
+    if not ok[i0]:
+        raise HardPointError(
+            f"{g}.upper_outer_m: the upper wishbone, the lower wishbone and the tie rod do not close "
+            "at the design position; expected points of one assembled corner"
+        )
+    assembled: list[dict] = [p for p in poses[lo_i : hi_i + 1] if p is not None]
+    wz_all = np.array([p["w"][2] for p in assembled])
     sign = 1.0 if wz_all[min(i0 - lo_i + 1, len(wz_all) - 1)] >= wz_all[i0 - lo_i] else -1.0
     a, b = i0 - lo_i, i0 - lo_i
     while a > 0 and sign * (wz_all[a] - wz_all[a - 1]) > 0:
         a -= 1
     while b < len(wz_all) - 1 and sign * (wz_all[b + 1] - wz_all[b]) > 0:
         b += 1
-    sel = [poses[lo_i + k] for k in range(a, b + 1)]
+    sel = assembled[a : b + 1]
     wz = wz_all[a : b + 1]
     order = np.argsort(wz)
     sel = [sel[k] for k in order]
