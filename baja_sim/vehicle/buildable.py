@@ -72,7 +72,9 @@ def static_figures(params: VehicleParams) -> StaticFigures:
         gains = np.radians([kin.camber_gain_front_deg_per_m] * 2 + [kin.camber_gain_rear_deg_per_m] * 2)
         arm = np.where(gains > 0, 1.0 / np.where(gains > 0, gains, 1.0), math.inf)
         half = np.abs(P[K.P_HY : K.P_HY + 4])
-        ic_h = np.where(np.isfinite(arm), rc * arm / half, math.nan)
+        finite = np.isfinite(arm)
+        ic_h = np.full(4, math.nan)
+        ic_h[finite] = rc[finite] * arm[finite] / half[finite]
     return StaticFigures(sag, rc, ic_h, arm)
 
 

@@ -97,13 +97,16 @@ def steady_load_transfer(params: VehicleParams) -> LoadTransfer:
     k_wheel = np.array([rates[0], rates[2]])
     k_series = k_wheel * kt / (k_wheel + kt)
     K_roll = k_series * np.array(tracks) ** 2 / 2.0
-    h_rc = np.array([params.suspension.roll_centre_height_front_m, params.suspension.roll_centre_height_rear_m])
+    if P[K.P_KINTAB] > 0.5:  # hard points: the static kinematic roll centres of the tables
+        h_rc = np.array([P[K.P_RCSTAT], P[K.P_RCSTAT + 2]])
+    else:
+        h_rc = np.array([params.suspension.roll_centre_height_front_m, params.suspension.roll_centre_height_rear_m])
     h_ra = float(h_rc[0] + (h_rc[1] - h_rc[0]) * a / L)
     arm = h - h_ra
     ms_axle = ms * np.array([b, a]) / L
     mu = np.array([P[K.P_MU], P[K.P_MU + 2]])
     h_wheel = P[K.P_R0] - m.static_corner_load_n[[0, 2]] / kt
-    prismatic = not (np.any(P[K.P_KTH : K.P_KTH + 4]) or np.any(P[K.P_SLANT : K.P_SLANT + 4]))
+    prismatic = P[K.P_KINTAB] < 0.5 and not (np.any(P[K.P_KTH : K.P_KTH + 4]) or np.any(P[K.P_SLANT : K.P_SLANT + 4]))
     shift = h - float(np.dot(ms_axle, h_wheel) / ms) if prismatic else arm
     phi = ms * g * arm / (K_roll.sum() - ms * g * shift)  # per g
     transfer = (K_roll * phi + ms_axle * g * h_rc + 2.0 * mu * g * h_wheel) / np.array(tracks)

@@ -232,3 +232,20 @@ def test_a_wheel_that_cannot_reach_the_ground_and_out_of_range_sag_are_reported(
 def test_a_point_of_the_wrong_length_is_a_config_error():
     with pytest.raises(ConfigError, match="lower_inner_m"):
         VehicleParams.from_mapping({"hard_points_front": {"lower_inner_m": [0.0, 0.2]}})
+
+
+def test_the_buildability_check_finds_what_the_review_of_the_identified_car_found():
+    """config/vehicle_identified.yaml (swing-arm fit): the front unit 59 % compressed at rest
+    and the rear instant centre about 3 m up (the review's figures); the base car passes."""
+    from baja_control.params import load_params_files
+    from baja_control.params.paths import resolve_config
+
+    files = [resolve_config("vehicle.yaml", "vehicle"), resolve_config("vehicle_identified.yaml", "vehicle")]
+    ident = load_params_files(files, VehicleParams, "vehicle_simulator")
+    problems = build_problems(ident)
+    assert any(s.startswith("front axle: static sag 59.") for s in problems)
+    assert any(s.startswith("rear axle: front-view instant centre") for s in problems)
+    assert all("\n" not in s for s in problems)
+    fig = static_figures(ident)
+    assert 2.5 < fig.ic_height_m[2] < 4.0
+    assert build_problems(VehicleParams()) == []
