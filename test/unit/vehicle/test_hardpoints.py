@@ -249,3 +249,34 @@ def test_the_buildability_check_finds_what_the_review_of_the_identified_car_foun
     fig = static_figures(ident)
     assert 2.5 < fig.ic_height_m[2] < 4.0
     assert build_problems(VehicleParams()) == []
+
+
+def test_a_drop_onto_the_road_ends_on_the_mr_dampers_stops():
+    """The car dropped 0.5 m: each wheel hangs on the first of its stops (the front on the MR
+    damper's extension stop: its 21 mm droop ends before the unit's), then lands; the MR stroke stays within its 73 mm but for the
+    stops' few millimetres of compression."""
+    from baja_sim.vehicle.model import RoadArrays, initial_state
+
+    base = VehicleParams()
+    p = base.replace(suspension=base.suspension.replace(kinematics_model="hard_points"))
+    m = build_model(p)
+    flat = RoadArrays.flat()
+    x = initial_state(m, 0.0)
+    x[2] += 0.5
+    h, n = 0.0005, 3000
+    aux = np.zeros((n + 1, K.N_AUX))
+    K.integrate(
+        x, np.zeros(8), 0.0, n + 1, h, 1, m.P, m.damper_v, m.damper_f, m.tyre, flat.z, flat.s0, flat.ds,
+        m.bw_levels, m.bw_table, np.zeros(n + 1), np.zeros(n + 1), np.zeros(4), 0, np.zeros(2), 0.0, 1.0, 1.0,
+        np.zeros(n + 1), np.zeros((n + 1, K.N_STATE)), aux, 0,
+    )  # fmt: skip
+    xm = aux[:, K.A_STROKE : K.A_STROKE + 4]  # MR stroke from static, extension positive
+    mc = m.P[K.P_MCSTAT : K.P_MCSTAT + 4]
+    stroke = m.P[K.P_MRSTROKE]
+    unit = aux[:, K.A_UNIT_STROKE : K.A_UNIT_STROKE + 4]  # unit compression from full extension
+    on_mr_stop = np.max(xm, axis=0) > mc
+    on_unit_stop = np.min(unit, axis=0) < 0.0
+    assert np.all(on_mr_stop | on_unit_stop)
+    assert np.all(np.max(xm, axis=0) < mc + 0.006)
+    assert np.all(np.min(xm, axis=0) > -(stroke - mc) - 0.006)
+    assert np.all(np.isfinite(aux))

@@ -209,3 +209,31 @@ def test_roll_centre_jacks_the_body_up_in_a_turn() -> None:
     # roll moment arm: the CoM 0.385 m above ground, 0.2 m above the roll centre -> about half
     assert abs(roll1) / abs(roll0) == pytest.approx((0.3851 - 0.2) / 0.3851, rel=0.35)
     assert z1 > z0
+
+
+def test_free_vibration_with_hard_points_conserves_energy() -> None:
+    """The hard-point tables (wheel path, its curvature, rotation and the unit's ratio from
+    one set of splines) keep the undamped car's energy: the generalised forces are the
+    gradients of the energies the tables describe (to their interpolation error)."""
+    base = VehicleParams(passive_damper=PassiveDamperParams(c_fac=0.0))
+    p = base.replace(suspension=base.suspension.replace(kinematics_model="hard_points"))
+    m = build_model(p)
+    m.P[K.P_CT] = 0.0
+    m.P[K.P_TYREH] = 0.0
+    x = initial_state(m, 0.0)
+    x[2] += 0.012
+    x[3] += 0.012
+    x[4] -= 0.008
+    x[12] += 0.006
+    x[15] -= 0.004
+    h, n = 0.0005, 6000
+    out_x = np.zeros((n + 1, K.N_STATE))
+    K.integrate(
+        x, np.zeros(8), 0.0, n + 1, h, 1, m.P, m.damper_v, m.damper_f, m.tyre, FLAT.z, FLAT.s0, FLAT.ds,
+        m.bw_levels, m.bw_table, np.zeros(n + 1), np.zeros(n + 1), np.zeros(4), 0, np.zeros(2), 0.0, 1.0, 1.0,
+        np.zeros(n + 1), out_x, np.zeros((n + 1, K.N_AUX)), 0,
+    )  # fmt: skip
+    E = _energy(m, p, out_x[::20])
+    swing = 0.5 * 3000.0 * 0.012
+    assert np.ptp(E) < 1e-3 * swing  # as the swing arm's (measured 0.7e-3)
+    assert np.ptp(out_x[:, 3]) > 0.01
