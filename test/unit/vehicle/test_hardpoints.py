@@ -252,9 +252,9 @@ def test_the_buildability_check_finds_what_the_review_of_the_identified_car_foun
 
 
 def test_a_drop_onto_the_road_ends_on_the_mr_dampers_stops():
-    """The car dropped 0.5 m: each wheel hangs on the first of its stops (the front on the MR
-    damper's extension stop: its 21 mm droop ends before the unit's), then lands; the MR stroke stays within its 73 mm but for the
-    stops' few millimetres of compression."""
+    """The car dropped 0.5 m: each wheel hangs on the first of its stops (the front on the
+    MR damper's extension stop: its 21 mm droop ends before the unit's), then lands; the MR
+    stroke stays within its 73 mm but for the stops' few millimetres of compression."""
     from baja_sim.vehicle.model import RoadArrays, initial_state
 
     base = VehicleParams()
