@@ -280,3 +280,16 @@ def test_a_drop_onto_the_road_ends_on_the_mr_dampers_stops():
     assert np.all(np.max(xm, axis=0) < mc + 0.006)
     assert np.all(np.min(xm, axis=0) > -(stroke - mc) - 0.006)
     assert np.all(np.isfinite(aux))
+
+
+def test_bump_steer_vanishes_for_a_tie_rod_parallel_to_the_wishbones():
+    """A tie rod of the wishbones' length, parallel to them with its inner joint on their
+    pivots' line, moves as a third wishbone: no toe change over the travel; raised by
+    20 mm at its inner joint it steers the wheel as it travels (bump steer)."""
+    pts = _parallel()
+    tab = solve_axle(pts, R)
+    assert np.max(np.abs(tab.toe)) < 1e-9
+    raised = _with(pts, tie_inner=(-0.07, 0.2, 0.27))
+    tab2 = solve_axle(raised, R)
+    s0 = _design_s(tab2)
+    assert abs(tab2.at("toe", s0 + 0.05) - tab2.at("toe", s0 - 0.05)) > math.radians(0.2)
