@@ -57,6 +57,8 @@ def test_cli_sweep_points_equal_single_ride_runs(tmp_path, capsys):
         for k, v in single.items():
             if k in ("mean_current_a", "saturation_pct", "mode_switches", "watchdog_events"):
                 continue  # damper-controller statistics: not produced by the batched kernel
+            if k.startswith("drive_"):
+                continue  # the drive's figures come from the kernel's aux rows, which the batch does not keep
             assert k in rec, k
             if isinstance(v, str):
                 assert rec[k] == v
