@@ -10,7 +10,8 @@ kernel alternate over ``--rounds`` rounds, the fastest of each counts.
 ``git archive`` of the commit before a change) in a subprocess, so the ratio against the
 previous kernel comes from the same machine at the same time.
 
-Run: .venv/bin/python bench/bench_car_model.py [--repeat N] [--rounds N] [--baseline-src DIR]
+Run: .venv/bin/python bench/bench_car_model.py [--repeat N] [--rounds N] [--batch N] [--baseline-src DIR]
+(``--batch N``: also the CPU time per run of a batch of N default cars, as the sweeps run them.)
 """
 
 from __future__ import annotations
@@ -36,7 +37,14 @@ m = build_model(p)
 best = 1e9
 for _ in range({repeat}):
     t0 = time.process_time(); simulate(sc, p, model=m); best = min(best, time.process_time() - t0)
-print(json.dumps({{"elapsed_s": best}}))
+batch = None
+if {batch}:
+    from baja_sim.vehicle import simulate_batch
+    from baja_sim.vehicle_params import PassiveDamperParams
+    plist = [VehicleParams(passive_damper=PassiveDamperParams(c_fac=c)) for c in [i / {batch} for i in range({batch})]]
+    simulate_batch(M.ride("flat", 25.0, 0.05), plist[:2])
+    t0 = time.process_time(); simulate_batch(sc, plist); batch = (time.process_time() - t0) / {batch}
+print(json.dumps({{"elapsed_s": best, "batch_cpu_s_per_run": batch}}))
 """
 
 
@@ -56,9 +64,23 @@ def _time(params, repeat: int) -> float:
     return best
 
 
+def _batch(n: int) -> float:
+    """CPU seconds per run of a batch of ``n`` default cars (c_fac sweep), all threads."""
+    from baja_sim import maneuvers as M
+    from baja_sim.vehicle import simulate_batch
+    from baja_sim.vehicle_params import PassiveDamperParams, VehicleParams
+
+    plist = [VehicleParams(passive_damper=PassiveDamperParams(c_fac=i / n)) for i in range(n)]
+    simulate_batch(M.ride("flat", 25.0, 0.05), plist[:2])
+    t0 = time.process_time()
+    simulate_batch(M.ride("belgian_block", 25.0, 20.0, output_rate_hz=100.0), plist)
+    return (time.process_time() - t0) / n
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--repeat", type=int, default=3, help="runs per variant (the fastest counts)")
+    ap.add_argument("--batch", type=int, default=0, help="also time a batch of N default cars (CPU s per run)")
     ap.add_argument("--rounds", type=int, default=2, help="alternating rounds of all variants")
     ap.add_argument("--baseline-src", default="", help="source tree of the previous kernel (optional)")
     args = ap.parse_args()
@@ -76,11 +98,12 @@ def main() -> None:
     )
     variants = [("swing arm, prescribed speed (default)", p), ("hard points", hp), ("all new options on", every)]
     best: dict[str, float] = {}
+    batch: dict[str, float] = {}
     for _ in range(args.rounds):
         if args.baseline_src:
             env = {**os.environ, "PYTHONPATH": args.baseline_src}
             out = subprocess.run(
-                [sys.executable, "-c", _RIDE.format(repeat=args.repeat)],
+                [sys.executable, "-c", _RIDE.format(repeat=args.repeat, batch=args.batch)],
                 env=env,
                 capture_output=True,
                 text=True,
@@ -88,13 +111,24 @@ def main() -> None:
                 check=True,
                 cwd=args.baseline_src,
             )
-            el = json.loads(out.stdout.strip().splitlines()[-1])["elapsed_s"]
-            best["previous"] = min(best.get("previous", 1e9), el)
+            rec = json.loads(out.stdout.strip().splitlines()[-1])
+            best["previous"] = min(best.get("previous", 1e9), rec["elapsed_s"])
+            if rec["batch_cpu_s_per_run"]:
+                batch["previous"] = min(batch.get("previous", 1e9), rec["batch_cpu_s_per_run"])
+        if args.batch:
+            batch["current"] = min(batch.get("current", 1e9), _batch(args.batch))
         for name, params in variants:
             best[name] = min(best.get(name, 1e9), _time(params, args.repeat))
     base = best.get("previous")
     if base:
         print(f"previous kernel ({args.baseline_src}): 20 s ride in {base:.3f} s CPU -> {20.0 / base:.0f}x real time")
+    if "current" in batch:
+        prev = batch.get("previous")
+        rel = f" ({prev / batch['current']:.2f}x the previous kernel's {prev:.3f} s)" if prev else ""
+        print(
+            f"batch of {args.batch} default cars: {batch['current']:.3f} CPU s per 20 s run{rel}; 441 runs on 2 "
+            f"cores about {441 * batch['current'] / 2:.0f} s"
+        )
     ref = best[variants[0][0]]
     for name, _params in variants:
         el = best[name]
