@@ -18,7 +18,7 @@ State vector ``x`` (``N_STATE`` = 23):
 ====  ===============================================================================
 
 Input vector ``u`` (``N_INPUT`` = 6): steering rack [m] (positive left), rear axle spin
-[rad/s], then per corner either the MR axial force [N] (tension positive, plant 'ideal')
+[rad/s] (with the torque drive: the driver's target, target speed = u[1] x P_REFF), then per corner either the MR axial force [N] (tension positive, plant 'ideal')
 or the coil current [A] (plant 'bouc_wen'). Hysteresis states z and coil currents of the
 Bouc-Wen plant live outside ``x`` (``mr`` array: z[4], current[4]) and are advanced after
 each step (operator splitting; the z equation is stiff and sub-stepped by its own kernel).
