@@ -18,10 +18,11 @@ State vector ``x`` (``N_STATE`` = 23):
 ====  ===============================================================================
 
 Input vector ``u`` (``N_INPUT`` = 6): steering rack [m] (positive left), rear axle spin
-[rad/s] (with the torque drive: the driver's target, target speed = u[1] x P_REFF), then per corner either the MR axial force [N] (tension positive, plant 'ideal')
-or the coil current [A] (plant 'bouc_wen'). Hysteresis states z and coil currents of the
-Bouc-Wen plant live outside ``x`` (``mr`` array: z[4], current[4]) and are advanced after
-each step (operator splitting; the z equation is stiff and sub-stepped by its own kernel).
+[rad/s] (with the torque drive the driver's target: target speed = u[1] x P_REFF), then per
+corner either the MR axial force [N] (tension positive, plant 'ideal') or the coil current
+[A] (plant 'bouc_wen'). Hysteresis states z and coil currents of the Bouc-Wen plant live
+outside ``x`` (``mr`` array: z[4], current[4]) and are advanced after each step (operator
+splitting; the z equation is stiff and sub-stepped by its own kernel).
 
 Equations: Kane's method with generalised speeds [v(3), omega(3), s_dot(4)]; the
 unsprung masses are point masses moving on their wheel paths in the body's y-z plane
