@@ -32,6 +32,7 @@ from typing import Any, ClassVar
 import yaml
 
 from baja_control.errors import BajaError, ConfigError, brief
+from baja_control.infile import open_regular
 from baja_control.numbers import FLOAT_RE, INT_RE
 
 # libyaml when built with it (~10x faster); Any: the base class is chosen at import time
@@ -179,12 +180,12 @@ def load_file(
     (default ``<what> '<path>'``)."""
     path = Path(path)
     origin = origin if origin is not None else f"{what} '{path}'"
-    try:
-        with path.open("rb") as fh:
-            size = os.fstat(fh.fileno()).st_size  # 0 for pipes and devices: read at most the limit
-            data = fh.read(min(size, limits.max_bytes) + 1 if size else limits.max_bytes + 1)
-    except OSError as exc:
-        raise error(f"{origin}: cannot read {what}: {exc.strerror or exc}") from None
+    with open_regular(path, what, error, origin) as fh:  # a FIFO or a device is refused, not read
+        try:
+            size = os.fstat(fh.fileno()).st_size
+            data = fh.read(min(size, limits.max_bytes) + 1)
+        except OSError as exc:
+            raise error(f"{origin}: cannot read {what}: {exc.strerror or exc}") from None
     if len(data) > limits.max_bytes:
         raise error(f"{origin}: larger than {limits.max_bytes} bytes; expected a small YAML file")
     return load_text(data, origin, limits, error)

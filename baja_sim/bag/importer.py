@@ -40,6 +40,7 @@ from __future__ import annotations
 import csv
 import hashlib
 import math
+import os
 import re
 import shutil
 from collections.abc import Callable, Iterator
@@ -52,6 +53,7 @@ import yaml
 
 from baja_control.errors import ConfigError, DataError, FileFormatError
 from baja_control.graph.topics import EXTRA
+from baja_control.infile import open_regular
 from baja_sim.bag.channel_map import CHANNELS, EXTRA_CHANNELS, PLAUSIBLE_ABS, TOPIC_FIELDS, ChannelMap, load_channel_map
 
 EXTRA_TOPIC = EXTRA.name  # the sensor emulator's per-sensor output uses the same topic and type
@@ -67,6 +69,12 @@ _MAX_LISTED = 10
 BLOCK_ROWS = 5_000
 #: Longest accepted line [bytes]: a file without newlines is refused before it fills memory.
 MAX_LINE_BYTES = 1 << 20
+#: Most columns a header may have: a logger export has tens; the checks below are linear in it,
+#: and a header of 10^5 names is refused before it is compared with the channel map.
+MAX_COLUMNS = 4096
+#: Fewest samples an import accepts: the sample rate is measured from two steps, and the
+#: validation replay's figures (peaks, RMS, correlation, lag) need three samples.
+MIN_ROWS = 3
 #: builtin_interfaces/Time has an int32 ``sec``: stamps must stay below 2^31 s.
 STAMP_LIMIT_S = 2.0**31
 #: Accepted relative difference between the measured and the declared sample rate [1]: a
@@ -89,6 +97,13 @@ class MeasuredTable:
 
     def __len__(self) -> int:
         return int(self.time_s.size)
+
+
+def _names(items: list[str], limit: int = 40) -> str:
+    """A list of column names for a message: all of a short list, the first ``limit`` of a long one."""
+    if len(items) <= limit:
+        return repr(items)
+    return f"{items[:limit]!r} ... ({len(items)} in all)"
 
 
 def _lines(items: list[int]) -> str:
@@ -156,6 +171,12 @@ def _line_blocks(fh, path: Path, piece_bytes: int = 1 << 18) -> Iterator[tuple[i
             lines.pop()
         if "\r" in text:
             lines = [ln[:-1] if ln.endswith("\r") else ln for ln in lines]
+            bare = next((k for k, ln in enumerate(lines) if "\r" in ln), None)
+            if bare is not None:  # classic Mac OS line ends: the file would be read as one line
+                raise DataError(
+                    f"{path}: line {first_line + bare}: a carriage return without a line feed; "
+                    f"expected LF or CRLF line ends (convert the file, e.g. with 'tr \"\\r\" \"\\n\"')"
+                )
         long_line = (
             next((k for k, ln in enumerate(lines) if len(ln) > MAX_LINE_BYTES), None)
             if len(piece) > MAX_LINE_BYTES
@@ -190,22 +211,31 @@ def _header(path: Path, rows: Iterator[tuple[int, list[str]]], cmap: ChannelMap)
     first = next(rows, None)
     if first is None:
         raise DataError(f"{path}: no header line; expected the column names, then one line per sample")
-    header_line, header = first[0], [h.strip() for h in first[1]]
-    dup = sorted({h for h in header if header.count(h) > 1})
+    header_line, cells = first
+    if len(cells) > MAX_COLUMNS:
+        raise DataError(
+            f"{path}: line {header_line}: a header of {len(cells)} columns; expected at most {MAX_COLUMNS} "
+            f"(a logger export names tens of channels)"
+        )
+    header = [h.strip() for h in cells]
+    seen: dict[str, int] = {}
+    for h in header:  # one pass (a list.count per name is quadratic in the columns)
+        seen[h] = seen.get(h, 0) + 1
+    dup = sorted(h for h, n in seen.items() if n > 1)
     if dup:
-        raise DataError(f"{path}: line {header_line}: duplicated column names {dup}")
+        raise DataError(f"{path}: line {header_line}: duplicated column names {_names(dup)}")
     mapped = [cmap.time, *cmap.columns]
-    missing = [c.column for c in mapped if c.column not in header]
+    missing = [c.column for c in mapped if c.column not in seen]
     if missing:
         raise DataError(
-            f"{path}: columns {missing} of channel map '{cmap.name}' are not in the file "
-            f"(header line {header_line} has {header})"
+            f"{path}: columns {_names(missing)} of channel map '{cmap.name}' are not in the file "
+            f"(header line {header_line} has {_names(header)})"
         )
     known = {c.column for c in mapped} | set(cmap.ignore)
     unknown = [h for h in header if h not in known]
     if unknown:
         raise DataError(
-            f"{path}: unknown columns {unknown} (neither mapped nor listed under 'ignore' in "
+            f"{path}: unknown columns {_names(unknown)} (neither mapped nor listed under 'ignore' in "
             f"channel map '{cmap.name}'); nothing is dropped silently"
         )
     idx = {h: i for i, h in enumerate(header)}
@@ -243,10 +273,10 @@ def iter_csv(
     write them somewhere temporary until the generator is exhausted.
     """
     path = Path(path)
-    if not path.is_file():
+    if not path.exists():
         raise DataError(f"{path}: CSV file not found")
-    size = path.stat().st_size
-    with path.open("rb") as fh:
+    with open_regular(path, origin=str(path), error=DataError) as fh:  # a FIFO or a device is refused, not read
+        size = os.fstat(fh.fileno()).st_size
         rows = _rows(path, fh)
         _hl, header, use = _header(path, rows, cmap)
         mapped = [cmap.time, *cmap.columns]
@@ -271,6 +301,11 @@ def iter_csv(
     if state["rows"] == 0:
         raise DataError(f"{path}: header only, no samples")
     _raise_findings(path, found, len(header), state, cmap)
+    if state["rows"] < MIN_ROWS:
+        raise DataError(
+            f"{path}: {state['rows']} sample rows; expected at least {MIN_ROWS} (the sample rate is measured "
+            f"from two steps, the validation's figures need three samples)"
+        )
 
 
 def _block(path, buf, header, use, mapped, cmap, found, state) -> MeasuredTable | None:
@@ -616,7 +651,7 @@ def import_csv(
 
 def _sha256(path: Path) -> str:
     digest = hashlib.sha256()
-    with path.open("rb") as fh:
+    with open_regular(path, origin=str(path), error=DataError) as fh:
         for piece in iter(lambda: fh.read(1 << 20), b""):
             digest.update(piece)
     return digest.hexdigest()

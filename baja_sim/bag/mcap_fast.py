@@ -47,7 +47,10 @@ def _metadata(bag: Path) -> tuple[Path, list[Connection]]:
     info = load_file(bag / "metadata.yaml", what="bag metadata", error=FileFormatError)["rosbag2_bagfile_information"]
     if info.get("storage_identifier") != "mcap" or info.get("compression_format") or info.get("compression_mode"):
         raise _Bad("not a plain MCAP bag")
-    files = info.get("relative_file_paths") or []
+    from baja_sim.bag.integrity import bag_files
+
+    found = bag_files(bag)  # the one resolver of a bag's files (the integrity check read the same file)
+    files = found[1] if found is not None else []
     if len(files) != 1:
         raise _Bad("not a single-file bag")
     conns = []
@@ -58,7 +61,7 @@ def _metadata(bag: Path) -> tuple[Path, list[Connection]]:
         conns.append(Connection(str(meta["name"]), str(meta["type"]), int(entry["message_count"])))
     if len({c.topic for c in conns}) != len(conns):
         raise _Bad("a topic with several types")
-    return bag / files[0], conns
+    return files[0], conns
 
 
 def open_fast(bag: str | Path) -> FastBag | None:
@@ -78,10 +81,12 @@ class FastBag:
     def __init__(self, bag: Path) -> None:
         from mcap.reader import make_reader
 
+        from baja_control.infile import open_regular
+
         self.bag = bag
         path, self.connections = _metadata(bag)
         types = {c.topic: c.msgtype for c in self.connections}
-        with open(path, "rb") as fh:
+        with open_regular(path, origin=f"{bag}: {path.name}") as fh:
             if fh.read(len(MAGIC)) != MAGIC:
                 raise _Bad("not MCAP")
             fh.seek(0)

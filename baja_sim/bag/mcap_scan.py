@@ -55,6 +55,7 @@ class Scan:
     stopped: str = ""
     data_crc_ok: bool | None = None  # None: no Data End record or CRC 0
     summary_ok: bool | None = None  # None: no summary
+    summary_why: str = ""  # why summary_ok is False
     claimed: int | None = None  # message count of the Statistics record
     summary_chunks: dict[int, set[int]] = field(default_factory=dict)  # chunk offset -> channel ids (index)
 
@@ -166,16 +167,49 @@ def _chunk_header(buf, pos: int, end: int) -> tuple[int, int, int, str, int, int
     return usize, crc, body + 40 + n, comp, csize, body + length
 
 
+#: Largest decompressed chunk this reader takes [bytes]. rosbag2 and the project's writers close
+#: a chunk near 1 MB (one larger message makes one larger chunk); a stated size beyond this is
+#: refused before anything is allocated for it.
+MAX_CHUNK_BYTES = 256 << 20
+#: Output of one decompression step [bytes]: memory grows with what a chunk really holds, never
+#: past its stated size plus one step, whatever its compressed data expands to.
+_PIECE = 1 << 20
+
+
+class SizeMismatch(Exception):
+    """A chunk decompresses to another size than its header states."""
+
+
 def _decompress(data: bytes, comp: str, usize: int) -> bytes:
+    """The chunk's records, decompressed in steps and stopped once past ``usize`` (a chunk of a
+    few kB whose data expands to gigabytes costs at most usize + one step)."""
     if comp == "":
         return data
+    if usize > MAX_CHUNK_BYTES:
+        raise SizeMismatch(f"its header states {usize} bytes decompressed, more than the {MAX_CHUNK_BYTES} this reader takes")
+    out = bytearray()
     if comp == "zstd":
         import zstandard
 
-        return zstandard.ZstdDecompressor().decompress(data, max_output_size=usize)
-    import lz4.frame
+        with zstandard.ZstdDecompressor().stream_reader(data, read_across_frames=True) as reader:
+            while len(out) <= usize:
+                piece = reader.read(_PIECE)
+                if not piece:
+                    break
+                out += piece
+    else:
+        import lz4.frame
 
-    return lz4.frame.decompress(data)
+        dec = lz4.frame.LZ4FrameDecompressor()
+        piece = dec.decompress(data, max_length=_PIECE)
+        out += piece
+        while not dec.eof and not dec.needs_input and len(out) <= usize:
+            out += dec.decompress(b"", max_length=_PIECE)
+        if not dec.eof and len(out) <= usize:
+            raise SizeMismatch(f"its lz4 data ends inside a frame after {len(out)} bytes; the header states {usize}")
+    if len(out) > usize:
+        raise SizeMismatch(f"decompresses to more than the {usize} bytes its header states (stopped there)")
+    return bytes(out)
 
 
 def _check_chunk(buf, pos: int, end: int, scan: Scan, keep: bool, parse: bool) -> tuple[str | None, int | None]:
@@ -187,6 +221,8 @@ def _check_chunk(buf, pos: int, end: int, scan: Scan, keep: bool, parse: bool) -
     try:
         raw = _decompress(bytes(buf[start : start + csize]), comp, usize)
         release(buf, pos, rec_end)
+    except SizeMismatch as exc:
+        return str(exc), rec_end
     except Exception as exc:
         return f"cannot decompress ({type(exc).__name__})", rec_end
     if len(raw) != usize:
@@ -244,28 +280,32 @@ def _summary(buf, scan: Scan) -> None:
     """Footer and summary section, read from the end of the file."""
     n = len(buf)
     if n < len(MAGIC) + _FOOTER_LEN or bytes(buf[n - 8 :]) != MAGIC:
-        return
+        return  # no closing magic: a writer stopped before its footer (truncated), not damage
     f = n - 8 - _FOOTER_LEN
     op, length = struct.unpack_from("<BQ", buf, f)
+
+    def bad(why: str) -> None:
+        scan.summary_ok, scan.summary_why = False, why
+
     if op != OP_FOOTER or length != 20:
-        return
+        return bad(f"the closing magic is not preceded by a footer record (opcode 0x{op:02x}, length {length})")
     scan.has_footer = True
     start, _offsets, crc = struct.unpack_from("<QQI", buf, f + 9)
     if start == 0:
         return
     if not len(MAGIC) <= start <= f:
-        scan.summary_ok = False
-        return
-    if crc and crc32_range(buf, start, f + 9 + 16) != crc:
-        scan.summary_ok = False
-        return
+        return bad(f"the footer's summary start {start} lies outside the file's records (8..{f})")
+    if crc:
+        got = crc32_range(buf, start, f + 9 + 16)
+        if got != crc:
+            return bad(f"summary section CRC mismatch (stored 0x{crc:08x}, computed 0x{got:08x})")
     pos, schemas, channels, chunks, claimed = start, {}, {}, {}, None
     try:
         while pos < f:
             op, length = struct.unpack_from("<BQ", buf, pos)
-            body = bytes(buf[pos + 9 : pos + 9 + length])
-            if pos + 9 + length > f:
+            if pos + 9 + length > f:  # before the copy: a length read from the file bounds it
                 raise _Malformed("summary record past the footer")
+            body = bytes(buf[pos + 9 : pos + 9 + length])
             if op == OP_SCHEMA:
                 sid, s = _schema(body)
                 schemas[sid] = s
@@ -274,14 +314,15 @@ def _summary(buf, scan: Scan) -> None:
                 channels[cid] = c
             elif op == OP_CHUNK_INDEX:
                 _t0, _t1, offset, _len, nbytes = struct.unpack_from("<QQQQI", body, 0)
+                if 36 + nbytes > len(body):
+                    raise _Malformed(f"chunk index of {nbytes} bytes of message index offsets past its record")
                 ids = {struct.unpack_from("<H", body, 36 + 10 * k)[0] for k in range(nbytes // 10)}
                 chunks[offset] = ids
             elif op == OP_STATISTICS:
                 (claimed,) = struct.unpack_from("<Q", body, 0)
             pos += 9 + length
-    except (struct.error, UnicodeDecodeError, _Malformed):
-        scan.summary_ok = False
-        return
+    except (struct.error, UnicodeDecodeError, _Malformed) as exc:
+        return bad(f"malformed summary record at offset {pos} ({exc})")
     scan.summary_ok = True
     for sid, s in schemas.items():
         scan.schemas.setdefault(sid, s)

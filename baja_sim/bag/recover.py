@@ -22,11 +22,14 @@ records; so a SIGKILL loses the open chunk and keeps every closed one.
 from __future__ import annotations
 
 import mmap
+import os
 import shutil
 from contextlib import contextmanager
 from pathlib import Path
 
 from baja_control.errors import FileFormatError
+from baja_control.infile import open_regular, require_regular
+from baja_sim.bag.integrity import bag_metadata, resolve_files
 from baja_sim.bag.mcap_scan import MAGIC, Scan, iter_messages, scan_mcap_buffer
 
 
@@ -38,19 +41,31 @@ def scan_mcap(path: str | Path, keep_messages: bool = True) -> Scan:
 
 @contextmanager
 def _mapped(path: Path):
-    if not path.is_file() or path.stat().st_size == 0:
-        raise FileFormatError(f"{path}: empty or missing file; not an MCAP file")
-    with open(path, "rb") as fh, mmap.mmap(fh.fileno(), 0, access=mmap.ACCESS_READ) as buf:
-        if buf[: len(MAGIC)] != MAGIC:
-            raise FileFormatError(f"{path}: not an MCAP file (no magic bytes at the start)")
-        yield buf
+    if not path.exists():
+        raise FileFormatError(f"{path}: missing file; not an MCAP file")
+    with open_regular(path, origin=str(path)) as fh:  # a FIFO or a device is refused, not read
+        if os.fstat(fh.fileno()).st_size == 0:
+            raise FileFormatError(f"{path}: empty file; not an MCAP file")
+        with mmap.mmap(fh.fileno(), 0, access=mmap.ACCESS_READ) as buf:
+            if buf[: len(MAGIC)] != MAGIC:
+                raise FileFormatError(f"{path}: not an MCAP file (no magic bytes at the start)")
+            yield buf
 
 
 def find_mcap(bag: str | Path) -> Path:
+    """The bag's one MCAP file: the one its metadata.yaml names (baja_sim.bag.integrity.bag_files,
+    the resolver every reader uses), else the one ``*.mcap`` of the folder (metadata.yaml lost)."""
     bag = Path(bag)
-    if bag.is_file():
-        return bag
-    files = sorted(bag.glob("*.mcap")) if bag.is_dir() else []
+    if bag.exists() and not bag.is_dir():
+        return require_regular(bag, what="bag")
+    try:
+        info = bag_metadata(bag)
+    except FileFormatError:
+        info = None  # an unreadable metadata.yaml: the folder's one .mcap file is recovered
+    if info is not None:
+        files = [f for f in resolve_files(bag, info.get("relative_file_paths") or []) if f.suffix == ".mcap"]
+    if info is None or not any(f.exists() for f in files):  # no metadata.yaml, or it names no file there
+        files = sorted(bag.glob("*.mcap")) if bag.is_dir() else []
     if len(files) != 1:
         raise FileFormatError(f"{bag}: expected one .mcap file in the bag directory, found {len(files)}")
     return files[0]
@@ -160,6 +175,8 @@ def _write(src: Path, bag_dir: Path, out: Path, buf, scan: Scan) -> dict:
         "messages_lost": lost,
         "topics": counts,
         "data_section_crc_ok": scan.data_crc_ok,
+        "summary_ok": scan.summary_ok,  # None: no summary section (a writer killed before its footer)
+        "summary_damage": scan.summary_why,
         "bytes_in_file": scan.bytes_total,
         "bytes_discarded": discarded,
         "stopped_at": scan.stopped,

@@ -36,8 +36,13 @@ def bag_counts(bag: Path) -> dict[str, int]:
     from mcap.reader import make_reader
 
     counts: dict[str, int] = {}
-    for mcap_file in sorted(Path(bag).glob("*.mcap")):
-        with open(mcap_file, "rb") as fh:
+    from baja_control.infile import open_regular
+    from baja_sim.bag.integrity import bag_files
+
+    found = bag_files(bag)  # the one resolver of a bag's files, as every reader
+    names = found[1] if found is not None else sorted(Path(bag).glob("*.mcap"))
+    for mcap_file in (f for f in names if f.suffix == ".mcap" and f.exists()):
+        with open_regular(mcap_file, what="bag file") as fh:
             summary = make_reader(fh).get_summary()
         if summary is None or summary.statistics is None:
             continue
