@@ -30,12 +30,15 @@ def read_csv(path: str | Path) -> dict[str, np.ndarray]:
     """Columns by name, plus ``line``: the 1-based file line of each row (for messages that
     name the line). FileFormatError for a missing file, a wrong header or unparsable rows
     (value checks such as NaN or non-increasing time are left to fitting.prepare)."""
+    from baja_control.infile import read_regular_text
+
     p = Path(path)
-    if not p.is_file():
+    if not p.exists():
         raise FileFormatError(f"{p}: no such file")
+    text = read_regular_text(p, origin=str(p), errors="replace")  # no FIFO, device, folder
     numbered = [
         (n, ln)
-        for n, ln in enumerate(p.read_text().splitlines(), start=1)
+        for n, ln in enumerate(text.splitlines(), start=1)
         if ln.strip() and not ln.lstrip().startswith("#")
     ]
     if not numbered:

@@ -34,6 +34,10 @@ def load_dbc(path: Path) -> Any:
     import cantools
     from cantools.database.errors import UnsupportedDatabaseFormatError
 
+    from baja_control.infile import require_regular
+
+    if Path(path).exists():  # cantools opens it by name: no FIFO, device, folder
+        require_regular(path, origin=f"'{path}': DBC file")
     try:
         return cantools.database.load_file(str(path), database_format="dbc")
     except FileNotFoundError:

@@ -21,6 +21,10 @@ def load_dbc(path: str | Path) -> Any:
     """The CAN database of ``path`` (cantools, strict: overlapping signals are an error)."""
     import cantools
 
+    from baja_control.infile import require_regular
+
+    if Path(path).exists():  # cantools opens it by name: no FIFO, device, folder
+        require_regular(path, origin=f"{path}: DBC file")
     try:
         db = cantools.database.load_file(str(path), database_format="dbc", strict=True)
     except FileNotFoundError:

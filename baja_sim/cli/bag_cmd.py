@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from contextlib import contextmanager
 from typing import Any
 
 from baja_sim.cli.output import add_json_flag, emit
@@ -50,22 +51,32 @@ def _progress_bar():
     return bar, update
 
 
-def import_cmd(args: argparse.Namespace) -> int:
+@contextmanager
+def _stop_signals_interrupt():
+    """SIGTERM and SIGHUP (a closed terminal) clean up like Ctrl-C: no partial bag is left."""
     import signal
 
+    def terminate(_sig, _frame):
+        raise KeyboardInterrupt
+
+    previous = {sig: signal.signal(sig, terminate) for sig in (signal.SIGTERM, signal.SIGHUP)}
+    try:
+        yield
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+
+
+def import_cmd(args: argparse.Namespace) -> int:
     from baja_control.params.paths import resolve_config
     from baja_sim.bag.importer import import_csv
 
-    def terminate(_sig, _frame):  # SIGTERM cleans up like Ctrl-C: no partial bag is left
-        raise KeyboardInterrupt
-
-    previous = signal.signal(signal.SIGTERM, terminate)
     bar, update = _progress_bar()
     channels = resolve_config(args.channels, key="--channels")
     try:
-        report = import_csv(args.csv, channels, args.out, road=args.road, progress=update)
+        with _stop_signals_interrupt():
+            report = import_csv(args.csv, channels, args.out, road=args.road, progress=update)
     finally:
-        signal.signal(signal.SIGTERM, previous)
         if bar is not None:
             bar.close()
     emit({**report, "config": [str(channels)]}, args.json)

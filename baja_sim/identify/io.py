@@ -27,6 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from baja_control.errors import DataError, FileFormatError, brief
+from baja_control.infile import read_regular_text
 from baja_control.numbers import is_number_text
 
 
@@ -95,12 +96,11 @@ def read_bench_csv(path: str | Path, required: Iterable[str] = ()) -> BenchTable
     """
     path = Path(path)
     try:
-        lines = path.read_text(encoding="utf-8").splitlines()
-    except OSError as exc:
-        raise FileFormatError(f"{path}: cannot read bench data: {exc.strerror or exc}") from None
+        lines = read_regular_text(path, origin=f"{path}: bench data").splitlines()  # no FIFO, device, folder
     except UnicodeDecodeError as exc:
         raise FileFormatError(f"{path}: byte {exc.start} is not UTF-8; expected a UTF-8 (or ASCII) CSV file") from None
     meta: dict[str, float | str] = {}
+    meta_line: dict[str, int] = {}
     body: list[tuple[int, str]] = []
     for number, line in enumerate(lines, start=1):
         stripped = line.strip()
@@ -111,6 +111,12 @@ def read_bench_csv(path: str | Path, required: Iterable[str] = ()) -> BenchTable
                 continue  # comments after the header are ignored
             key, sep, value = stripped[1:].partition(":")
             if sep and key.strip() and " " not in key.strip():
+                if key.strip() in meta_line:  # two values for one key: neither is silently the one used
+                    raise FileFormatError(
+                        f"{path}:{number}: metadata '{brief(key.strip(), 40)}' given again (first on line "
+                        f"{meta_line[key.strip()]}); expected each '# key: value' line once"
+                    )
+                meta_line[key.strip()] = number
                 meta[key.strip()] = _parse_value(value)
             continue
         body.append((number, stripped))

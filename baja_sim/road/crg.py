@@ -90,9 +90,12 @@ def read_crg_tracks(
     """
     import pycrg
 
+    from baja_control.infile import require_regular
+
     p = Path(path)
-    if not p.is_file():
+    if not p.exists():
         raise FileFormatError(f"{p}: no such OpenCRG file")
+    require_regular(p, origin=f"{p}: OpenCRG file")  # pycrg opens it by name: no FIFO, device, folder
     half = 0.5 * track_width_m
     try:
         with pycrg.DataSet.open(str(p)) as ds:

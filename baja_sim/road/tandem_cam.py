@@ -130,11 +130,10 @@ def contact_patch_from_tir(path) -> dict[str, float]:
     from baja_control.errors import ConfigError, FileFormatError
     from baja_sim.tyre.tir import parse_tir_text
 
+    from baja_control.infile import read_regular_text
+
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8", errors="replace")
-    except OSError as exc:
-        raise FileFormatError(f"{p}: cannot read tyre property file: {exc.strerror}") from None
+    text = read_regular_text(p, origin=f"{p}: tyre property file", errors="replace")  # no FIFO, device, folder
     sec = parse_tir_text(text, str(p)).get("CONTACT_PATCH")
     out: dict[str, float] = {}
     if sec is None:

@@ -419,9 +419,8 @@ def load_tir(path: str | os.PathLike[str] = DEFAULT_TIR_PATH) -> TirProperties:
     Raises FileFormatError (file, line, key) for a malformed file and for a
     file that cannot be read.
     """
+    from baja_control.infile import read_regular_text
+
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8", errors="replace")
-    except OSError as exc:
-        raise FileFormatError(f"{p}: cannot read tyre property file: {exc.strerror}") from None
+    text = read_regular_text(p, origin=f"{p}: tyre property file", errors="replace")  # no FIFO, device, folder
     return tir_properties_from_text(text, str(p))

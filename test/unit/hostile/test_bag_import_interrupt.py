@@ -8,10 +8,14 @@ import subprocess
 import sys
 import time
 
+import pytest
+
 from ._bag_hostile import REPO, SEED_MAP, csv_text
 
 
-def test_sigint_during_import_leaves_no_bag(tmp_path):
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM, signal.SIGHUP], ids=lambda s: s.name)
+def test_a_stop_signal_during_import_leaves_no_bag(tmp_path, sig):
+    """Ctrl-C, a kill and a closed terminal alike: the partial bag folder is removed."""
     csv = tmp_path / "long.csv"
     csv.write_text(csv_text(rows=300_000))  # several seconds of writing even on a quiet machine
     out = tmp_path / "bag"
@@ -46,7 +50,7 @@ def test_sigint_during_import_leaves_no_bag(tmp_path):
                 break
             time.sleep(0.05)
         assert proc.poll() is None, f"import finished before the interrupt: {proc.communicate()}"
-        proc.send_signal(signal.SIGINT)
+        proc.send_signal(sig)
         _out, err = proc.communicate(timeout=60)
     finally:
         if proc.poll() is None:
@@ -55,4 +59,5 @@ def test_sigint_during_import_leaves_no_bag(tmp_path):
     assert proc.returncode == 130, err
     assert not out.exists(), f"an interrupted import left {sorted(p.name for p in out.iterdir())}"
     assert not list(tmp_path.rglob("metadata.yaml"))  # nothing anywhere looks whole
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["long.csv"]  # no hidden partial folder either
     assert len(err.strip().splitlines()) == 1  # 'interrupted', no traceback
