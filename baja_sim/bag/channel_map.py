@@ -312,7 +312,7 @@ def _check_topics_complete(cmap: ChannelMap, where: str) -> None:
 
 def load_channel_map(path: str | Path) -> ChannelMap:
     path = Path(path)
-    if not path.is_file():
+    if not path.exists():  # a FIFO, a device or a folder: load_file says what it is
         raise ConfigError(f"channel map '{path}': file not found")
     data = load_file(path, what="channel map")
     return parse_channel_map(data, where=f"channel map '{path}'")

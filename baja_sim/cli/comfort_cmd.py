@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 from typing import Any
 
 from baja_sim.cli.output import add_json_flag, emit
@@ -36,7 +37,10 @@ def read_record(path: str):
     import numpy as np
 
     from baja_control.errors import FileFormatError
+    from baja_control.infile import require_regular
 
+    if os.path.exists(path):  # no FIFO, device or folder
+        require_regular(path, origin=path)
     try:
         handle = open(path, newline="", encoding="utf-8")
     except OSError as exc:
