@@ -113,7 +113,7 @@ def read_bench_csv(path: str | Path, required: Iterable[str] = ()) -> BenchTable
             if sep and key.strip() and " " not in key.strip():
                 if key.strip() in meta_line:  # two values for one key: neither is silently the one used
                     raise FileFormatError(
-                        f"{path}:{number}: metadata '{brief(key.strip(), 40)}' given again (first on line "
+                        f"{path}:{number}: metadata {brief(key.strip(), 40)} given again (first on line "
                         f"{meta_line[key.strip()]}); expected each '# key: value' line once"
                     )
                 meta_line[key.strip()] = number
