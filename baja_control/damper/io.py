@@ -37,9 +37,7 @@ def read_csv(path: str | Path) -> dict[str, np.ndarray]:
         raise FileFormatError(f"{p}: no such file")
     text = read_regular_text(p, origin=str(p), errors="replace")  # no FIFO, device, folder
     numbered = [
-        (n, ln)
-        for n, ln in enumerate(text.splitlines(), start=1)
-        if ln.strip() and not ln.lstrip().startswith("#")
+        (n, ln) for n, ln in enumerate(text.splitlines(), start=1) if ln.strip() and not ln.lstrip().startswith("#")
     ]
     if not numbered:
         raise FileFormatError(f"{p}: empty; expected header {','.join(COLUMNS)}")

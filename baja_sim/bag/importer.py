@@ -175,7 +175,7 @@ def _line_blocks(fh, path: Path, piece_bytes: int = 1 << 18) -> Iterator[tuple[i
             if bare is not None:  # classic Mac OS line ends: the file would be read as one line
                 raise DataError(
                     f"{path}: line {first_line + bare}: a carriage return without a line feed; "
-                    f"expected LF or CRLF line ends (convert the file, e.g. with 'tr \"\\r\" \"\\n\"')"
+                    f'expected LF or CRLF line ends (convert the file, e.g. with \'tr "\\r" "\\n"\')'
                 )
         long_line = (
             next((k for k, ln in enumerate(lines) if len(ln) > MAX_LINE_BYTES), None)
@@ -301,7 +301,7 @@ def iter_csv(
     if state["rows"] == 0:
         raise DataError(f"{path}: header only, no samples")
     _raise_findings(path, found, len(header), state, cmap)
-    if state["rows"] < MIN_ROWS:
+    if (state["rows"] or 0) < MIN_ROWS:
         raise DataError(
             f"{path}: {state['rows']} sample rows; expected at least {MIN_ROWS} (the sample rate is measured "
             f"from two steps, the validation's figures need three samples)"

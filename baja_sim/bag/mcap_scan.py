@@ -186,7 +186,9 @@ def _decompress(data: bytes, comp: str, usize: int) -> bytes:
     if comp == "":
         return data
     if usize > MAX_CHUNK_BYTES:
-        raise SizeMismatch(f"its header states {usize} bytes decompressed, more than the {MAX_CHUNK_BYTES} this reader takes")
+        raise SizeMismatch(
+            f"its header states {usize} bytes decompressed, more than the {MAX_CHUNK_BYTES} this reader takes"
+        )
     out = bytearray()
     if comp == "zstd":
         import zstandard

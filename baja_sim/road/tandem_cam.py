@@ -128,9 +128,8 @@ def contact_patch_from_tir(path) -> dict[str, float]:
     from pathlib import Path
 
     from baja_control.errors import ConfigError, FileFormatError
-    from baja_sim.tyre.tir import parse_tir_text
-
     from baja_control.infile import read_regular_text
+    from baja_sim.tyre.tir import parse_tir_text
 
     p = Path(path)
     text = read_regular_text(p, origin=f"{p}: tyre property file", errors="replace")  # no FIFO, device, folder

@@ -52,7 +52,9 @@ def test_a_flip_in_the_summary_is_refused(tmp_path, k):
 
 def test_a_summary_crc_mismatch_names_both_crcs(tmp_path):
     bag = _flipped(tmp_path, SUMMARY_START + 20)  # inside the first summary record
-    with pytest.raises(DataError, match=r"summary section CRC mismatch \(stored 0x[0-9a-f]{8}, computed 0x[0-9a-f]{8}\)"):
+    with pytest.raises(
+        DataError, match=r"summary section CRC mismatch \(stored 0x[0-9a-f]{8}, computed 0x[0-9a-f]{8}\)"
+    ):
         check_bag(bag)
 
 

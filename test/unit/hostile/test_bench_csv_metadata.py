@@ -8,7 +8,10 @@ import pytest
 from baja_control.errors import FileFormatError
 from baja_sim.identify.io import read_bench_csv
 
-TEXT = "# baja bench data: tilt test\n# mass_kg: 251.71\n# lift_arm_m: 1.60\n{extra}angle_deg,force_n\n0.0,943.2\n5.0,912.8\n"
+TEXT = (
+    "# baja bench data: tilt test\n# mass_kg: 251.71\n# lift_arm_m: 1.60\n{extra}"
+    "angle_deg,force_n\n0.0,943.2\n5.0,912.8\n"
+)
 
 
 def test_a_repeated_key_is_refused_with_both_lines(tmp_path):

@@ -73,7 +73,6 @@ def _readers() -> dict[str, Callable[[Path], object]]:
     from baja_sim.bag.channel_map import load_channel_map
     from baja_sim.bag.importer import read_csv
     from baja_sim.bag.integrity import check_bag
-    from baja_sim.bag.measured import load_measured
     from baja_sim.bag.reader import read_messages
     from baja_sim.bag.recover import recover
     from baja_sim.cli.comfort_cmd import read_record
@@ -159,8 +158,8 @@ def test_a_config_fifo_ends_a_command_with_one_line(tmp_path, capsys):
 @pytest.mark.parametrize("kind", ["directory", "character device"])
 def test_a_folder_or_a_device_is_refused(tmp_path, kind):
     from baja_control.safe_yaml import load_file
-    from baja_sim.bag.importer import read_csv
     from baja_sim.bag.channel_map import load_channel_map
+    from baja_sim.bag.importer import read_csv
 
     path = tmp_path if kind == "directory" else Path("/dev/zero")  # /dev/zero never ends
     for read in (load_file, lambda p: read_csv(p, load_channel_map(SEED_MAP))):
