@@ -72,7 +72,7 @@ MAX_LINE_BYTES = 1 << 20
 #: Most columns a header may have: a logger export has tens; the checks below are linear in it,
 #: and a header of 10^5 names is refused before it is compared with the channel map.
 MAX_COLUMNS = 4096
-#: Fewest samples an import accepts: the sample rate is measured from two steps, and the
+#: Fewest samples a bag import accepts (a table read for other uses may be shorter): the sample rate is measured from two steps, and the
 #: validation replay's figures (peaks, RMS, correlation, lag) need three samples.
 MIN_ROWS = 3
 #: builtin_interfaces/Time has an int32 ``sec``: stamps must stay below 2^31 s.
@@ -301,11 +301,6 @@ def iter_csv(
     if state["rows"] == 0:
         raise DataError(f"{path}: header only, no samples")
     _raise_findings(path, found, len(header), state, cmap)
-    if (state["rows"] or 0) < MIN_ROWS:
-        raise DataError(
-            f"{path}: {state['rows']} sample rows; expected at least {MIN_ROWS} (the sample rate is measured "
-            f"from two steps, the validation's figures need three samples)"
-        )
 
 
 def _block(path, buf, header, use, mapped, cmap, found, state) -> MeasuredTable | None:
@@ -621,6 +616,11 @@ def import_csv(
             rows += len(block)
             start = float(block.time_s[0]) if start is None else start
             end = float(block.time_s[-1])
+        if rows < MIN_ROWS:  # leaving the block removes the partial bag
+            raise DataError(
+                f"{csv_path}: {rows} sample rows; expected at least {MIN_ROWS} for a bag (the sample rate is "
+                f"measured from two steps, the validation's figures need three samples)"
+            )
         info_dir = bag.folder / "import"
         info_dir.mkdir()
         shutil.copyfile(map_path, info_dir / "channel_map.yaml")

@@ -76,16 +76,17 @@ def test_units_and_signs_by_hand(tmp_path):
     ]
     cmap = write_map(tmp_path / "m.yaml", cols)
     csv = tmp_path / "d.csv"
-    csv.write_text("# hand-made\nt,pot,v,n\n0.00,25.4,36,30\n0.01,0,-18,0\n")
+    csv.write_text("# hand-made\nt,pot,v,n\n0.00,25.4,36,30\n0.01,0,-18,0\n0.02,-50.8,3.6,15\n")  # MIN_ROWS rows
     bag = tmp_path / "bag"
     report = import_csv(csv, cmap, bag)
-    assert report["topics"] == {"sensors/extra": 2}  # no sensor topic is mapped
+    assert report["topics"] == {"sensors/extra": 3}  # no sensor topic is mapped
     from baja_sim.bag.reader import read_messages
 
     msgs = [m.msg for m in read_messages(bag, ["/sensors/extra"])]
     assert list(msgs[0].name) == ["body_height", "cvt_secondary_speed", "vbox_speed"]
     np.testing.assert_allclose(msgs[0].position, [0.1254, 2 * math.pi, -10.0])
     np.testing.assert_allclose(msgs[1].position, [0.1, 0.0, 5.0])
+    np.testing.assert_allclose(msgs[2].position, [0.0492, math.pi, -1.0])  # 100 - 50.8 mm; 2 x 15 rpm; -3.6 km/h
 
 
 def _cut(sample_csv: Path, tmp_path: Path, edit) -> Path:
