@@ -6,7 +6,8 @@ separated, numbers only). The channel map (:mod:`baja_sim.bag.channel_map`) says
 what each column is.
 
 Checks (each a one-line DataError naming the file lines; nothing is dropped silently):
-text that is not UTF-8, columns in the file that the map neither maps nor ignores,
+a path that is not a regular file (a FIFO, a device), line ends other than LF or CRLF (a bare
+CR), a header of more than :data:`MAX_COLUMNS` columns, text that is not UTF-8, columns in the file that the map neither maps nor ignores,
 mapped columns missing from the file, rows with a wrong field count (a truncated
 file), cells that are not plain ASCII decimal numbers (``1_0``, Arabic-Indic or
 full-width digits are refused, though Python's float() takes them), NaN/Inf/empty
@@ -15,7 +16,8 @@ stamp cannot hold (>= 2^31 s: int32 seconds), a measured sample rate more than
 ``RATE_TOLERANCE`` away from the map's ``sample_rate_hz`` (a wrong time unit), gaps
 (a step above ``max_gap_factor`` sample periods), and SI values beyond any sensor of
 the car (:data:`baja_sim.bag.channel_map.PLAUSIBLE_ABS`; this also catches
-values that overflow to Inf through the unit conversion).
+values that overflow to Inf through the unit conversion); a bag import needs at least
+:data:`MIN_ROWS` rows.
 
 The file is read and written in blocks (:data:`BLOCK_ROWS` rows): memory does not
 grow with its length; the bag is written by :class:`baja_sim.bag.bag_writer.BagWriter`
@@ -72,8 +74,9 @@ MAX_LINE_BYTES = 1 << 20
 #: Most columns a header may have: a logger export has tens; the checks below are linear in it,
 #: and a header of 10^5 names is refused before it is compared with the channel map.
 MAX_COLUMNS = 4096
-#: Fewest samples a bag import accepts (a table read for other uses may be shorter): the sample rate is measured from two steps, and the
-#: validation replay's figures (peaks, RMS, correlation, lag) need three samples.
+#: Fewest samples a bag import accepts (a table read for other uses may be shorter): the
+#: sample rate is measured from two steps, and the validation replay's figures (peaks, RMS,
+#: correlation, lag) need three samples.
 MIN_ROWS = 3
 #: builtin_interfaces/Time has an int32 ``sec``: stamps must stay below 2^31 s.
 STAMP_LIMIT_S = 2.0**31
