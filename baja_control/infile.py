@@ -50,10 +50,8 @@ def require_regular(
     origin = origin if origin is not None else f"{what} '{path}'"
     try:
         mode = os.stat(path).st_mode
-    except FileNotFoundError:
-        raise error(f"{origin}: cannot read: file not found") from None
-    except OSError as exc:
-        raise error(f"{origin}: cannot read: {exc.strerror or exc}") from None
+    except OSError as exc:  # missing, permission denied, ...
+        raise error(f"{origin}: cannot read {what}: {exc.strerror or exc}") from None
     if not stat.S_ISREG(mode):
         raise _refuse(origin, mode, error)
     return path
@@ -69,10 +67,8 @@ def open_regular(
     origin = origin if origin is not None else f"{what} '{path}'"
     try:
         fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_CLOEXEC", 0))
-    except FileNotFoundError:
-        raise error(f"{origin}: cannot read: file not found") from None
-    except OSError as exc:
-        raise error(f"{origin}: cannot read: {exc.strerror or exc}") from None
+    except OSError as exc:  # missing, permission denied, ...
+        raise error(f"{origin}: cannot read {what}: {exc.strerror or exc}") from None
     try:
         mode = os.fstat(fd).st_mode
         if not stat.S_ISREG(mode):
@@ -97,5 +93,5 @@ def read_regular_text(
         try:
             data = fh.read()
         except OSError as exc:
-            raise error(f"{origin}: cannot read: {exc.strerror or exc}") from None
+            raise error(f"{origin}: cannot read {what}: {exc.strerror or exc}") from None
     return data.decode("utf-8", errors=errors)

@@ -96,7 +96,7 @@ def read_bench_csv(path: str | Path, required: Iterable[str] = ()) -> BenchTable
     """
     path = Path(path)
     try:
-        lines = read_regular_text(path, origin=f"{path}: bench data").splitlines()  # no FIFO, device, folder
+        lines = read_regular_text(path, "bench data", origin=str(path)).splitlines()  # no FIFO, device, folder
     except UnicodeDecodeError as exc:
         raise FileFormatError(f"{path}: byte {exc.start} is not UTF-8; expected a UTF-8 (or ASCII) CSV file") from None
     meta: dict[str, float | str] = {}

@@ -95,7 +95,7 @@ def read_crg_tracks(
     p = Path(path)
     if not p.exists():
         raise FileFormatError(f"{p}: no such OpenCRG file")
-    require_regular(p, origin=f"{p}: OpenCRG file")  # pycrg opens it by name: no FIFO, device, folder
+    require_regular(p, "OpenCRG file", origin=str(p))  # pycrg opens it by name: no FIFO, device, folder
     half = 0.5 * track_width_m
     try:
         with pycrg.DataSet.open(str(p)) as ds:

@@ -132,7 +132,7 @@ def contact_patch_from_tir(path) -> dict[str, float]:
     from baja_sim.tyre.tir import parse_tir_text
 
     p = Path(path)
-    text = read_regular_text(p, origin=f"{p}: tyre property file", errors="replace")  # no FIFO, device, folder
+    text = read_regular_text(p, "tyre property file", origin=str(p), errors="replace")  # no FIFO, device, folder
     sec = parse_tir_text(text, str(p)).get("CONTACT_PATCH")
     out: dict[str, float] = {}
     if sec is None:

@@ -422,5 +422,5 @@ def load_tir(path: str | os.PathLike[str] = DEFAULT_TIR_PATH) -> TirProperties:
     from baja_control.infile import read_regular_text
 
     p = Path(path)
-    text = read_regular_text(p, origin=f"{p}: tyre property file", errors="replace")  # no FIFO, device, folder
+    text = read_regular_text(p, "tyre property file", origin=str(p), errors="replace")  # no FIFO, device, folder
     return tir_properties_from_text(text, str(p))

@@ -168,5 +168,5 @@ def test_oversized_and_endless_files_are_refused_before_reading_them_whole(tmp_p
     big = _file(tmp_path, "a: 1\n" + "#" * 2000 + "\n")
     with pytest.raises(ConfigError, match="larger than 1000 bytes"):
         load_file(big, limits=YamlLimits(max_bytes=1000))
-    with pytest.raises(ConfigError, match="larger than 1000 bytes"):
-        load_file("/dev/zero", limits=YamlLimits(max_bytes=1000))  # never ends: only the limit is read
+    with pytest.raises(ConfigError, match="is a character device; expected a regular file"):
+        load_file("/dev/zero", limits=YamlLimits(max_bytes=1000))  # never ends: refused before it is read
