@@ -9,8 +9,8 @@ Checks (each a one-line DataError naming the file lines; nothing is dropped sile
 a path that is not a regular file (a FIFO, a device), line ends other than LF or CRLF (a bare
 CR), a header of more than :data:`MAX_COLUMNS` columns, text that is not UTF-8, columns
 in the file that the map neither maps nor ignores, mapped columns missing from the file,
-rows with a wrong field count (a truncated file), cells that are not plain ASCII decimal numbers (``1_0``, Arabic-Indic or
-full-width digits are refused, though Python's float() takes them), NaN/Inf/empty
+rows with a wrong field count (a truncated file), cells that are not plain ASCII decimal
+numbers (``1_0``, Arabic-Indic or full-width digits are refused, though Python's float() takes them), NaN/Inf/empty
 cells, negative, duplicated or non-increasing time stamps, times a bag's header
 stamp cannot hold (>= 2^31 s: int32 seconds), a measured sample rate more than
 ``RATE_TOLERANCE`` away from the map's ``sample_rate_hz`` (a wrong time unit), gaps
