@@ -6,16 +6,18 @@ separated, numbers only). The channel map (:mod:`baja_sim.bag.channel_map`) says
 what each column is.
 
 Checks (each a one-line DataError naming the file lines; nothing is dropped silently):
-text that is not UTF-8, columns in the file that the map neither maps nor ignores,
-mapped columns missing from the file, rows with a wrong field count (a truncated
-file), cells that are not plain ASCII decimal numbers (``1_0``, Arabic-Indic or
-full-width digits are refused, though Python's float() takes them), NaN/Inf/empty
+a path that is not a regular file (a FIFO, a device), line ends other than LF or CRLF (a bare
+CR), a header of more than :data:`MAX_COLUMNS` columns, text that is not UTF-8, columns
+in the file that the map neither maps nor ignores, mapped columns missing from the file,
+rows with a wrong field count (a truncated file), cells that are not plain ASCII decimal
+numbers (``1_0``, Arabic-Indic or full-width digits are refused, though Python's float() takes them), NaN/Inf/empty
 cells, negative, duplicated or non-increasing time stamps, times a bag's header
 stamp cannot hold (>= 2^31 s: int32 seconds), a measured sample rate more than
 ``RATE_TOLERANCE`` away from the map's ``sample_rate_hz`` (a wrong time unit), gaps
 (a step above ``max_gap_factor`` sample periods), and SI values beyond any sensor of
 the car (:data:`baja_sim.bag.channel_map.PLAUSIBLE_ABS`; this also catches
-values that overflow to Inf through the unit conversion).
+values that overflow to Inf through the unit conversion); a bag import needs at least
+:data:`MIN_ROWS` rows.
 
 The file is read and written in blocks (:data:`BLOCK_ROWS` rows): memory does not
 grow with its length; the bag is written by :class:`baja_sim.bag.bag_writer.BagWriter`
@@ -40,6 +42,7 @@ from __future__ import annotations
 import csv
 import hashlib
 import math
+import os
 import re
 import shutil
 from collections.abc import Callable, Iterator
@@ -52,6 +55,7 @@ import yaml
 
 from baja_control.errors import ConfigError, DataError, FileFormatError
 from baja_control.graph.topics import EXTRA
+from baja_control.infile import open_regular
 from baja_sim.bag.channel_map import CHANNELS, EXTRA_CHANNELS, PLAUSIBLE_ABS, TOPIC_FIELDS, ChannelMap, load_channel_map
 
 EXTRA_TOPIC = EXTRA.name  # the sensor emulator's per-sensor output uses the same topic and type
@@ -67,6 +71,13 @@ _MAX_LISTED = 10
 BLOCK_ROWS = 5_000
 #: Longest accepted line [bytes]: a file without newlines is refused before it fills memory.
 MAX_LINE_BYTES = 1 << 20
+#: Most columns a header may have: a logger export has tens; the checks below are linear in it,
+#: and a header of 10^5 names is refused before it is compared with the channel map.
+MAX_COLUMNS = 4096
+#: Fewest samples a bag import accepts (a table read for other uses may be shorter): the
+#: sample rate is measured from two steps, and the validation replay's figures (peaks, RMS,
+#: correlation, lag) need three samples.
+MIN_ROWS = 3
 #: builtin_interfaces/Time has an int32 ``sec``: stamps must stay below 2^31 s.
 STAMP_LIMIT_S = 2.0**31
 #: Accepted relative difference between the measured and the declared sample rate [1]: a
@@ -89,6 +100,13 @@ class MeasuredTable:
 
     def __len__(self) -> int:
         return int(self.time_s.size)
+
+
+def _names(items: list[str], limit: int = 40) -> str:
+    """A list of column names for a message: all of a short list, the first ``limit`` of a long one."""
+    if len(items) <= limit:
+        return repr(items)
+    return f"{items[:limit]!r} ... ({len(items)} in all)"
 
 
 def _lines(items: list[int]) -> str:
@@ -156,6 +174,12 @@ def _line_blocks(fh, path: Path, piece_bytes: int = 1 << 18) -> Iterator[tuple[i
             lines.pop()
         if "\r" in text:
             lines = [ln[:-1] if ln.endswith("\r") else ln for ln in lines]
+            bare = next((k for k, ln in enumerate(lines) if "\r" in ln), None)
+            if bare is not None:  # classic Mac OS line ends: the file would be read as one line
+                raise DataError(
+                    f"{path}: line {first_line + bare}: a carriage return without a line feed; "
+                    f'expected LF or CRLF line ends (convert the file, e.g. with \'tr "\\r" "\\n"\')'
+                )
         long_line = (
             next((k for k, ln in enumerate(lines) if len(ln) > MAX_LINE_BYTES), None)
             if len(piece) > MAX_LINE_BYTES
@@ -190,22 +214,31 @@ def _header(path: Path, rows: Iterator[tuple[int, list[str]]], cmap: ChannelMap)
     first = next(rows, None)
     if first is None:
         raise DataError(f"{path}: no header line; expected the column names, then one line per sample")
-    header_line, header = first[0], [h.strip() for h in first[1]]
-    dup = sorted({h for h in header if header.count(h) > 1})
+    header_line, cells = first
+    if len(cells) > MAX_COLUMNS:
+        raise DataError(
+            f"{path}: line {header_line}: a header of {len(cells)} columns; expected at most {MAX_COLUMNS} "
+            f"(a logger export names tens of channels)"
+        )
+    header = [h.strip() for h in cells]
+    seen: dict[str, int] = {}
+    for h in header:  # one pass (a list.count per name is quadratic in the columns)
+        seen[h] = seen.get(h, 0) + 1
+    dup = sorted(h for h, n in seen.items() if n > 1)
     if dup:
-        raise DataError(f"{path}: line {header_line}: duplicated column names {dup}")
+        raise DataError(f"{path}: line {header_line}: duplicated column names {_names(dup)}")
     mapped = [cmap.time, *cmap.columns]
-    missing = [c.column for c in mapped if c.column not in header]
+    missing = [c.column for c in mapped if c.column not in seen]
     if missing:
         raise DataError(
-            f"{path}: columns {missing} of channel map '{cmap.name}' are not in the file "
-            f"(header line {header_line} has {header})"
+            f"{path}: columns {_names(missing)} of channel map '{cmap.name}' are not in the file "
+            f"(header line {header_line} has {_names(header)})"
         )
     known = {c.column for c in mapped} | set(cmap.ignore)
     unknown = [h for h in header if h not in known]
     if unknown:
         raise DataError(
-            f"{path}: unknown columns {unknown} (neither mapped nor listed under 'ignore' in "
+            f"{path}: unknown columns {_names(unknown)} (neither mapped nor listed under 'ignore' in "
             f"channel map '{cmap.name}'); nothing is dropped silently"
         )
     idx = {h: i for i, h in enumerate(header)}
@@ -243,10 +276,10 @@ def iter_csv(
     write them somewhere temporary until the generator is exhausted.
     """
     path = Path(path)
-    if not path.is_file():
+    if not path.exists():
         raise DataError(f"{path}: CSV file not found")
-    size = path.stat().st_size
-    with path.open("rb") as fh:
+    with open_regular(path, origin=str(path), error=DataError) as fh:  # a FIFO or a device is refused, not read
+        size = os.fstat(fh.fileno()).st_size
         rows = _rows(path, fh)
         _hl, header, use = _header(path, rows, cmap)
         mapped = [cmap.time, *cmap.columns]
@@ -586,6 +619,11 @@ def import_csv(
             rows += len(block)
             start = float(block.time_s[0]) if start is None else start
             end = float(block.time_s[-1])
+        if rows < MIN_ROWS:  # leaving the block removes the partial bag
+            raise DataError(
+                f"{csv_path}: {rows} sample rows; expected at least {MIN_ROWS} for a bag (the sample rate is "
+                f"measured from two steps, the validation's figures need three samples)"
+            )
         info_dir = bag.folder / "import"
         info_dir.mkdir()
         shutil.copyfile(map_path, info_dir / "channel_map.yaml")
@@ -616,7 +654,7 @@ def import_csv(
 
 def _sha256(path: Path) -> str:
     digest = hashlib.sha256()
-    with path.open("rb") as fh:
+    with open_regular(path, origin=str(path), error=DataError) as fh:
         for piece in iter(lambda: fh.read(1 << 20), b""):
             digest.update(piece)
     return digest.hexdigest()

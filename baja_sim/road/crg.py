@@ -113,9 +113,12 @@ def read_crg_surface(
     tracks (the joints between courses of setts, :mod:`baja_sim.road.cobbles`)."""
     import pycrg
 
+    from baja_control.infile import require_regular
+
     p = Path(path)
-    if not p.is_file():
+    if not p.exists():
         raise FileFormatError(f"{p}: no such OpenCRG file")
+    require_regular(p, "OpenCRG file", origin=str(p))  # pycrg opens it by name: no FIFO, device, folder
     half = 0.5 * track_width_m
     reach = max(half, band_half_width_m or 0.0)
     try:

@@ -135,13 +135,11 @@ def contact_patch_from_tir(path) -> dict[str, float]:
     from pathlib import Path
 
     from baja_control.errors import ConfigError, FileFormatError
+    from baja_control.infile import read_regular_text
     from baja_sim.tyre.tir import parse_tir_text
 
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8", errors="replace")
-    except OSError as exc:
-        raise FileFormatError(f"{p}: cannot read tyre property file: {exc.strerror}") from None
+    text = read_regular_text(p, "tyre property file", origin=str(p), errors="replace")  # no FIFO, device, folder
     sec = parse_tir_text(text, str(p)).get("CONTACT_PATCH")
     out: dict[str, float] = {}
     if sec is None:
