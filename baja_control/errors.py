@@ -7,6 +7,9 @@ the builtin a caller would expect (``ValueError`` / ``TypeError``).
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+from contextlib import contextmanager
+
 
 class BajaError(Exception):
     """Base of every error raised on purpose by the baja packages."""
@@ -55,6 +58,33 @@ def brief(value: object, limit: int = BRIEF_CHARS) -> str:
     r.maxstring, r.maxother, r.maxlong = limit, limit, 40
     text = r.repr(value)
     return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def os_error_line(exc: OSError) -> str:
+    """One line for an operating-system error: the path(s), the reason and the errno name,
+    e.g. ``'/media/usb/drive1.mcap': No space left on device (ENOSPC)``."""
+    import errno as errno_names
+
+    name = errno_names.errorcode.get(exc.errno or 0, "")
+    reason = exc.strerror or str(exc) or type(exc).__name__
+    code = f" ({name})" if name else ""
+    if exc.filename is None:
+        return f"{reason}{code}"
+    where = f"'{exc.filename}'" + ("" if exc.filename2 is None else f" -> '{exc.filename2}'")
+    return f"{where}: {reason}{code}"
+
+
+@contextmanager
+def naming_path(path: object) -> Iterator[None]:
+    """``with naming_path(path): ...``: an OSError raised inside without a file name (a
+    ``write`` on an open file, a ``flush`` or ``fsync`` on a full disk) leaves with ``path``
+    as its ``filename``, so the error the user sees names the file that failed."""
+    try:
+        yield
+    except OSError as exc:
+        if exc.filename is None:
+            exc.filename = str(path)
+        raise
 
 
 class CanFrameError(DataError):

@@ -16,6 +16,11 @@ benchmarks all run through these functions, so a run from Python and the same ru
   ``control=None`` is the passive car (no controller, MR dampers off);
   :func:`run_quarter_car`; :func:`run_sweep` -> one record per grid point.
 
+Memory: every run's arrays are allocated up front, so each run checks first that they fit the
+memory budget (:mod:`baja_sim.budget`): :func:`ride_memory` / :func:`quarter_car_memory` derive
+the bytes per second from the arrays the model allocates, and a duration beyond the budget is
+a ConfigError with the figures, before anything is allocated.
+
 Units: speeds [km/h] as the seed states them (quarter car [m/s]), durations [s], gains
 [N s/m], c_fac and bias dimensionless 0..1.
 """
@@ -207,6 +212,68 @@ class SweepSpec:
         }
 
 
+# ----------------------------------------------------------------------------- memory
+
+#: Trace samples per second of the 12-DOF runs (``Scenario.output_rate_hz``) [Hz].
+TRACE_RATE_HZ = 1000.0
+#: Bytes of one road sample (left and right track heights, float64) [B]; the roads are sampled
+#: every 0.01 m (the bump every 0.005 m: :data:`ROAD_DS_M` is the finer).
+ROAD_SAMPLE_BYTES = 16
+ROAD_DS_M = 0.005
+#: The run's working copies beyond the arrays counted (the summary's weighted signals and
+#: FFTs, the road synthesis): measured peak RSS growth per simulated second on this model
+#: (``/usr/bin/time -f %M baja ride --duration 200`` and ``400``: 1.24 MB/s against 0.99 MB/s
+#: counted; ``baja quarter-car --duration 600`` and ``2000``: 0.41 MB/s against 0.14 MB/s
+#: counted), rounded up.
+RIDE_WORKING_FACTOR = 1.5
+QUARTER_CAR_WORKING_FACTOR = 3.5
+#: float64 arrays of the quarter car per integration step: t, s, road height and velocity,
+#: the six outputs and the force command.
+QUARTER_CAR_ARRAYS_PER_STEP = 11
+#: Typical durations quoted beside a refusal [s].
+RIDE_REFERENCE_S = 20.0
+QUARTER_CAR_REFERENCE_S = 200.0
+
+
+def _duration(what: str, duration_s: float) -> None:
+    if not (isinstance(duration_s, (int, float)) and np.isfinite(duration_s) and duration_s > 0):
+        raise ConfigError(f"{what}: duration_s = {duration_s!r}; expected a finite duration > 0 s")
+
+
+def ride_bytes_per_s(speed_mps: float, step_s: float) -> float:
+    """Bytes a 12-DOF run allocates per simulated second [B/s]: the trace (time, the 23 states
+    and 96 auxiliary outputs, float64, at :data:`TRACE_RATE_HZ`), the steering and speed
+    programs (4 float64 per integration step of ``step_s``) and the road (``speed_mps`` x
+    :data:`ROAD_SAMPLE_BYTES` per :data:`ROAD_DS_M`), times :data:`RIDE_WORKING_FACTOR`."""
+    from baja_sim.vehicle import kernel as K
+
+    trace = TRACE_RATE_HZ * 8 * (1 + K.N_STATE + K.N_AUX)
+    programs = 4 * 8 / step_s
+    road = abs(speed_mps) / ROAD_DS_M * ROAD_SAMPLE_BYTES
+    return (trace + programs + road) * RIDE_WORKING_FACTOR
+
+
+def ride_memory(spec: RideSpec, vehicle: VehicleParams, runs: int = 1) -> float:
+    """Bytes ``runs`` rides of ``spec`` need at once; ConfigError beyond the memory budget."""
+    from baja_sim.budget import require_fits
+
+    _duration("ride", spec.duration_s)
+    per_s = runs * ride_bytes_per_s(spec.speed_kmh / 3.6, vehicle.integration.step_s)
+    return require_fits("ride", "duration_s", spec.duration_s, "s", per_s, reference=RIDE_REFERENCE_S)
+
+
+def quarter_car_memory(spec: QuarterCarSpec, params: QuarterCarParams) -> float:
+    """Bytes the quarter car run of ``spec`` needs (:data:`QUARTER_CAR_ARRAYS_PER_STEP` float64
+    per step and the road, times :data:`QUARTER_CAR_WORKING_FACTOR`); ConfigError beyond the budget."""
+    from baja_sim.budget import require_fits
+
+    _duration("quarter car", spec.duration_s)
+    per_s = QUARTER_CAR_WORKING_FACTOR * (
+        QUARTER_CAR_ARRAYS_PER_STEP * 8 / params.step_s + abs(spec.speed_mps) / ROAD_DS_M * ROAD_SAMPLE_BYTES
+    )
+    return require_fits("quarter car", "duration_s", spec.duration_s, "s", per_s, reference=QUARTER_CAR_REFERENCE_S)
+
+
 # ----------------------------------------------------------------------------- parameters
 
 
@@ -366,6 +433,7 @@ def run_ride(spec: RideSpec, vehicle: VehicleParams, control: ClosedLoopSettings
     """Drive ``spec`` with ``vehicle``; ``control`` None: the passive car (no controller)."""
     from baja_sim.vehicle import simulate
 
+    ride_memory(spec, vehicle)
     controller, plant = closed_loop_controller(control, vehicle)
     trace = simulate(spec.scenario(), vehicle, controller=controller, plant=plant)
     return RunResult({**ride_summary(spec, vehicle, trace), **control_summary(controller)}, trace)
@@ -400,6 +468,7 @@ def run_quarter_car(
     from baja_sim.quarter_car import simulate_quarter_car
     from baja_sim.road import road_from_spec
 
+    quarter_car_memory(spec, params)
     law = None if control is None else law_params(control)
     controller = None if law is None else QuarterCarController(law, passive_damping_nspm=params.damping_nspm)
     road = road_from_spec(spec.road, spec.speed_mps * spec.duration_s + 10.0, seed=spec.seed)
@@ -423,6 +492,8 @@ def run_sweep(spec: SweepSpec, out_dir: str | os.PathLike[str] | None = None, **
     else resumable into that directory (:func:`baja_sim.studies.runner.run_sweep`, which
     takes ``options``: executor, batch_size, workers, scheduler, progress, force).
     """
+    if not spec.handling:  # a batch of points runs at once (the runner's batch_size, 16 by default)
+        ride_memory(spec.ride_spec(), load_vehicle(spec.config), runs=int(options.get("batch_size") or 16))
     if out_dir is None:
         if options:
             raise ConfigError(f"run_sweep: options {sorted(options)} need out_dir; expected none without it")

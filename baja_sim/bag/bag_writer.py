@@ -320,6 +320,8 @@ class BagWriter:
             return
         try:
             self._fh.close()
+        except OSError:  # the buffered tail cannot be written (the disk that failed): the file goes anyway
+            pass
         finally:
             shutil.rmtree(self.folder, ignore_errors=True)
             self._done = True
@@ -328,6 +330,8 @@ class BagWriter:
         return self
 
     def __exit__(self, exc_type, exc, tb) -> None:
+        if isinstance(exc, OSError) and exc.filename is None:  # a write or fsync of the open file failed
+            exc.filename = str(self.out)
         if not self._done:
             self.abort()
 

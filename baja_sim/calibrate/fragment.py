@@ -16,7 +16,8 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
-from baja_control.errors import ConfigError
+from baja_control.atomic import chmod_as_open
+from baja_control.errors import ConfigError, naming_path
 from baja_control.params import load_params_files
 from baja_sim.identify.output import yaml_float
 from baja_sim.vehicle_params import VehicleParams
@@ -37,15 +38,18 @@ def atomic_write(path: Path, text: str, force: bool, check=None) -> None:
         raise ConfigError(f"{path}: is a directory; expected a file path")
     if not path.parent.exists():
         raise ConfigError(f"{path}: directory {path.parent} does not exist")
+    with naming_path(path):
+        _write_replace(path, text, force, check)
+
+
+def _write_replace(path: Path, text: str, force: bool, check) -> None:
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
         with os.fdopen(fd, "w") as f:
             f.write(text)
             f.flush()
             os.fsync(f.fileno())
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)  # as a plain open() would create it (mkstemp makes 0600)
+        chmod_as_open(tmp)
         if check is not None:
             check(Path(tmp))
         if path.exists() and not force:  # appeared meanwhile

@@ -14,7 +14,7 @@ import sys
 from collections.abc import Sequence
 
 from baja_control import __version__
-from baja_control.errors import BajaError
+from baja_control.errors import BajaError, os_error_line
 
 #: Modules providing sub-commands, in the order ``baja --help`` lists them.
 COMMAND_MODULES: tuple[str, ...] = (
@@ -62,6 +62,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         return int(func(args) or 0)
     except BajaError as exc:
         print(f"baja {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:
+        # the operating system refused: a full disk (ENOSPC, or EFBIG past a file size
+        # limit), no permission (EACCES), a read-only file system (EROFS), ... One line
+        # naming the path; the writers leave no partial output behind
+        print(f"baja {args.command}: error: {os_error_line(exc)}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print(f"baja {args.command}: interrupted", file=sys.stderr)
