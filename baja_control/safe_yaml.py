@@ -54,6 +54,9 @@ class YamlLimits:
 
 
 DEFAULT_LIMITS = YamlLimits()
+#: Most digits of an integer in a parameter file: no parameter is near 10^100 (an int64 has
+#: 19 digits), and Python refuses to convert more than 4300 digits at all.
+MAX_INT_DIGITS = 100
 
 
 class StrictLoader(_BASE_LOADER):  # type: ignore[misc]  # subclass of a base chosen at import time (Any)
@@ -69,6 +72,11 @@ class StrictLoader(_BASE_LOADER):  # type: ignore[misc]  # subclass of a base ch
         if INT_RE.match(text) is None:
             raise yaml.constructor.ConstructorError(
                 None, None, f"{brief(text)} is not a decimal integer (ASCII digits)", node.start_mark
+            )
+        digits = len(text.lstrip("+-").replace("_", ""))
+        if digits > MAX_INT_DIGITS:
+            raise yaml.constructor.ConstructorError(
+                None, None, f"an integer of {digits} digits; expected at most {MAX_INT_DIGITS}", node.start_mark
             )
         return int(text)
 

@@ -232,6 +232,9 @@ QUARTER_CAR_WORKING_FACTOR = 3.5
 QUARTER_CAR_ARRAYS_PER_STEP = 11
 #: Typical durations quoted beside a refusal [s].
 RIDE_REFERENCE_S = 20.0
+#: Bytes one sweep record (a grid point's settings and figures, a dict of ~60 floats and
+#: lists) takes in memory, rounded up; the grid's records are all held at once.
+SWEEP_RECORD_BYTES = 8000
 QUARTER_CAR_REFERENCE_S = 200.0
 
 
@@ -492,6 +495,9 @@ def run_sweep(spec: SweepSpec, out_dir: str | os.PathLike[str] | None = None, **
     else resumable into that directory (:func:`baja_sim.studies.runner.run_sweep`, which
     takes ``options``: executor, batch_size, workers, scheduler, progress, force).
     """
+    from baja_sim.budget import require_fits
+
+    require_fits("sweep", "grid", len(spec.gains) * len(spec.c_facs), "points", SWEEP_RECORD_BYTES, reference=25)
     if not spec.handling:  # a batch of points runs at once (the runner's batch_size, 16 by default)
         ride_memory(spec.ride_spec(), load_vehicle(spec.config), runs=int(options.get("batch_size") or 16))
     if out_dir is None:

@@ -30,7 +30,8 @@ def register(sub: Any) -> None:
 
 
 def read_record(path: str):
-    """(time_s, accel_ms2) arrays from a two-column CSV; FileFormatError naming file and line."""
+    """(time_s, accel_ms2, file line of each row) arrays from a two-column CSV; FileFormatError
+    naming file and line."""
     import csv
 
     import numpy as np
@@ -54,6 +55,7 @@ def read_record(path: str):
             raise FileFormatError(f"{path}:1: header {','.join(names)!r}; expected exactly {','.join(HEADER)!r}")
         t: list[float] = []
         a: list[float] = []
+        lines: list[int] = []
         try:
             for row in rows:
                 line = rows.line_num
@@ -64,13 +66,41 @@ def read_record(path: str):
                 try:
                     t.append(float(row[0]))
                     a.append(float(row[1]))
+                    lines.append(line)
                 except ValueError:
                     raise FileFormatError(f"{path}:{line}: {row!r} is not two numbers") from None
         except (csv.Error, UnicodeDecodeError) as exc:
             raise FileFormatError(f"{path}: not a CSV file ({exc})") from None
     if len(t) < 4:
         raise FileFormatError(f"{path}: {len(t)} data rows; expected at least 4")
-    return np.asarray(t), np.asarray(a)
+    return np.asarray(t), np.asarray(a), np.asarray(lines)
+
+
+#: Largest accepted deviation of a sample period from the record's median period, as a fraction
+#: of it: logger stamps jitter by a few per cent; the record is resampled onto the median rate
+#: by linear interpolation, which beyond this smears the signal (a period 1.25 T apart is
+#: already a quarter sample) and a lost sample (a period 2 T) would be interpolated over.
+PERIOD_JITTER = 0.25
+
+
+def check_sampling(path: str, t, lines) -> None:
+    """FileFormatError naming the line where a period leaves median(dt) x (1 +- PERIOD_JITTER)."""
+    import numpy as np
+
+    from baja_control.errors import FileFormatError
+
+    dt = np.diff(t)
+    if dt.size == 0 or np.any(dt <= 0):
+        return  # the weighting names time that does not increase
+    median = float(np.median(dt))
+    off = np.abs(dt - median) / median
+    k = int(np.argmax(off))
+    if off[k] > PERIOD_JITTER:
+        raise FileFormatError(
+            f"{path}:{int(lines[k + 1])}: sample period {dt[k]:.4g} s ({t[k]:.10g} -> {t[k + 1]:.10g} s) is "
+            f"{100 * off[k]:.3g} % off the record's median {median:.4g} s; expected within {100 * PERIOD_JITTER:g} % "
+            "(regular sampling with jitter; a gap, a lost sample or irregular sampling is not a comfort record)"
+        )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -79,7 +109,8 @@ def run(args: argparse.Namespace) -> int:
     from baja_control.errors import DataError, FileFormatError
     from baja_sim.metrics.comfort import comfort_summary
 
-    t, a = read_record(args.file)
+    t, a, lines = read_record(args.file)
+    check_sampling(args.file, t, lines)
     try:
         summary = comfort_summary(a, args.weighting, time_s=t, method=args.method)
     except DataError as exc:

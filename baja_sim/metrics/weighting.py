@@ -190,6 +190,10 @@ def resample_uniform(time_s, values, fs_hz: float | None = None):
         raise DataError(f"time stamps must increase strictly: t[{i}] = {t[i]!r}, t[{i + 1}] = {t[i + 1]!r}")
     if fs_hz is None:
         fs_hz = 1.0 / float(np.median(dt))
+    from baja_sim.budget import require_fits
+
+    # the uniform grid holds (span x rate) samples of every row: bounded before it is allocated
+    require_fits("resampling", "sample rate", fs_hz, "Hz", 8.0 * (t[-1] - t[0]) * (1 + v.size // t.size))
     n = int(math.floor((t[-1] - t[0]) * fs_hz + 1e-9)) + 1
     tu = t[0] + np.arange(n) / fs_hz
     flat = v.reshape(-1, t.size)
@@ -234,6 +238,21 @@ def _weight_fft(x: np.ndarray, name: str, fs_hz: float) -> np.ndarray:
     return irfft(rfft(x, m, axis=-1) * h, m, axis=-1)[..., :n]
 
 
+#: Bytes per sample of the FFT grid the weighting allocates: the padded record, its spectrum
+#: (complex, half length), the weighting response, their product and the inverse transform.
+FFT_BYTES_PER_SAMPLE = 48
+
+
+def require_weighting_memory(n: int, fs_hz: float, name: str, what: str = "weighting") -> float:
+    """Refuse (ConfigError, :func:`baja_sim.budget.require_fits`) a record of ``n`` samples at
+    ``fs_hz`` whose FFT grid (the record plus the weighting's settling time) exceeds the
+    memory budget; returns the bytes needed."""
+    from baja_sim.budget import require_fits
+
+    span_s = n / fs_hz + _settling_s(get_weighting(name))  # the grid is (span) x (rate) samples
+    return require_fits(what, "sample rate", fs_hz, "Hz", 2.0 * span_s * FFT_BYTES_PER_SAMPLE)
+
+
 def apply_weighting(accel, name: str, fs_hz: float | None = None, time_s=None, axis: int = -1, method: str = "fft"):
     """Weighted acceleration of ``accel`` [m/s^2]; returns (weighted, fs_hz).
 
@@ -260,6 +279,7 @@ def apply_weighting(accel, name: str, fs_hz: float | None = None, time_s=None, a
     if not np.all(np.isfinite(x)):
         raise DataError("acceleration contains NaN or inf")
     if method == "fft":
+        require_weighting_memory(x.shape[-1], fs_hz, name)
         y = _weight_fft(x, name, fs_hz)
     elif method == "iir":
         from scipy.signal import sosfilt

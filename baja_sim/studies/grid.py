@@ -9,6 +9,10 @@ from baja_control.errors import ConfigError
 from baja_control.numbers import is_number_text
 
 
+#: Most values of one grid axis.
+MAX_AXIS_VALUES = 100000
+
+
 def parse_range(text: str, name: str = "range") -> list[float]:
     """``"0:4000:200"`` -> [0, 200, ..., 4000] (STOP included when on the grid).
 
@@ -34,9 +38,10 @@ def parse_range(text: str, name: str = "range") -> list[float]:
         raise ConfigError(f"{name}: step {step!r} in {text!r}; expected STEP > 0")
     if stop < start:
         raise ConfigError(f"{name}: STOP {stop!r} < START {start!r} in {text!r}; expected START <= STOP")
-    n = int(math.floor((stop - start) / step + 1e-9)) + 1
-    if n > 100000:
-        raise ConfigError(f"{name}: {text!r} gives {n} values; expected at most 100000")
+    count = math.floor((stop - start) / step + 1e-9) + 1.0  # a float: 1e-300 steps give 1e300 values
+    if count > MAX_AXIS_VALUES:
+        raise ConfigError(f"{name}: {text!r} gives {count:.4g} values; expected at most {MAX_AXIS_VALUES}")
+    n = int(count)
     return [float(f"{start + i * step:.12g}") for i in range(n)]
 
 
