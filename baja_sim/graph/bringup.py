@@ -391,6 +391,20 @@ def node_command(run: GraphRun, node: str, files: list[Path]) -> list[str]:
     return cmd
 
 
+def manager_reason(stdout: str, stderr: str) -> str:
+    """The one-line reason of a failed ``lifecycle_manager``: its ``error:`` line, else the last
+    line it or the middleware printed (a Fast DDS error goes to stdout, coloured)."""
+    import re
+
+    def plain(text: str) -> list[str]:
+        return [ln.strip() for ln in re.sub(r"\x1b\[[0-9;]*m", "", text).splitlines() if ln.strip()]
+
+    err, out = plain(stderr), plain(stdout)
+    errors = [ln for ln in err if ln.startswith("error:")]
+    lines = errors or err or out
+    return lines[-1].removeprefix("error: ")[:300] if lines else ""
+
+
 def activate_managed(
     managed: tuple[str, ...], python: str = sys.executable, namespace: str = "", timeout_s: float = 60.0
 ) -> None:
@@ -421,8 +435,7 @@ def activate_managed(
             f"graph: the lifecycle transitions of {list(managed)} did not finish within {exc.timeout:.0f} s"
         ) from None
     if done.returncode != 0:
-        lines = [ln for ln in done.stderr.splitlines() if ln.startswith("error:")] or done.stderr.splitlines()
-        reason = lines[-1].removeprefix("error: ") if lines else f"lifecycle_manager exit code {done.returncode}"
+        reason = manager_reason(done.stdout, done.stderr) or f"lifecycle_manager exit code {done.returncode}"
         raise BajaError(f"graph: {reason}")
 
 

@@ -38,7 +38,7 @@ from typing import Any
 
 import numpy as np
 
-from baja_control.errors import ConfigError, DataError
+from baja_control.errors import ConfigError, DataError, brief
 from baja_sim.api import SweepSpec
 from baja_sim.studies.grid import SweepPoint
 from baja_sim.studies.sweep import evaluate_chunks, evaluate_points, uses_kernel
@@ -91,6 +91,11 @@ class PointStore:
                     except json.JSONDecodeError:  # a line cut by an interrupt: redo that point
                         print(f"sweep: {self.path}:{n}: incomplete record ignored", file=sys.stderr)
                         continue
+                    if not (isinstance(rec, dict) and isinstance(rec.get("key"), str)):
+                        raise ConfigError(
+                            f"sweep: {self.path}:{n}: {brief(rec)} is not a sweep's point record; expected "
+                            'an object with its "key" (this is not a sweep directory: use another --out)'
+                        )
                     self.records[rec["key"]] = rec
 
     def add(self, key: str, rec: dict) -> None:

@@ -19,10 +19,11 @@ from typing import IO
 
 def ros_env(extra: Mapping[str, str] | None = None) -> dict[str, str]:
     """The current environment with the local-only ROS settings enforced by default
-    (a variable set but blank counts as unset)."""
-    from baja_control.graph.discovery import DEFAULT_RANGE, KEY, env_default
+    (a variable set but blank counts as unset); ConfigError for a ROS_DOMAIN_ID outside 0..232."""
+    from baja_control.graph.discovery import DEFAULT_RANGE, KEY, check_domain_id, env_default
 
     env = dict(os.environ)
+    check_domain_id(env)
     env_default(env, KEY, DEFAULT_RANGE)
     env_default(env, "ROS_DOMAIN_ID", str(os.getpid() % 100 + 1))
     env_default(env, "ROS_LOG_DIR", str(Path.cwd() / ".state" / "ros_log"))
