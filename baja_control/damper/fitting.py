@@ -22,8 +22,18 @@ within ``PERIOD_TOLERANCE`` of the period and are accepted).
 
 Bad data raise :class:`DataError` naming the problem (and the file line when known): NaN/inf,
 non-increasing time, gaps or non-uniform sampling, too few samples, a single current where a
-current-dependent model needs several, a current step in a file for a per-level model, and
-steps the models cannot follow (a displacement jump implying |v| > 5 m/s, or a force jump > 1.5 kN between two samples).
+current-dependent model needs several, a current step in a file for a per-level model, data
+without excitation (a displacement range below :data:`MIN_STROKE_RANGE_M` or a velocity range
+below :data:`MIN_VELOCITY_RANGE_MPS`: every model would "fit" a standing damper with any
+parameters), and steps the models cannot follow: a displacement jump implying |v| > 5 m/s, or a
+force jump larger than the file's own damper can make (:func:`force_step_bound`).
+
+The force step bound is physics scaled to the file, not a fixed number: between two samples a
+damper of the family can change its force by at most what the Bingham model does at a velocity
+reversal, its 2 f_c jump, plus c_0 |dv| (f_c and c_0 from a least-squares Bingham fit to the
+file, each linear in the current when the file has several), times :data:`FORCE_STEP_MARGIN`,
+plus the file's sample-to-sample force noise (:data:`FORCE_NOISE_SIGMAS` robust deviations of
+the residual's steps). A file at another rate, or of a larger damper, gets its own bound.
 """
 
 from __future__ import annotations
@@ -55,8 +65,23 @@ from baja_control.damper.timebase import PERIOD_TOLERANCE, regular_grid, where
 from baja_control.errors import DataError
 
 MIN_SAMPLES = 50
+#: Shortest constant-current piece of a multi-level file the current-dependent models take: they
+#: are algebraic in (x, v, a, I) with v and a differentiated over the whole file, so a piece
+#: needs no history; 5 samples (10 ms at 500 Hz) leaves out only the samples of a current step.
+#: A random-current test switches every 10-120 ms (Dyke 1996): 5 to 60 samples at 500 Hz.
+MIN_PIECE_SAMPLES = 5
 MAX_VELOCITY_MPS = 5.0  # the RD-8041-1 rig reaches ~1 m/s; beyond 5 m/s a sample-to-sample jump is a step
-MAX_FORCE_STEP_N = 1500.0  # per sample at 500 Hz: no damper state the models know changes that fast
+#: Smallest displacement range [m] a fit accepts as excitation: ten times the 10 um resolution
+#: of a damper rig's LVDT (the seed's rig, Ch. 3.1); below it the stroke is sensor noise.
+MIN_STROKE_RANGE_M = 1.0e-4
+#: Smallest velocity range [m/s] a fit accepts: 1 mm/s, below the velocities at which the MR
+#: dampers' yield force develops (the pre-yield region of the Bingham and Bouc-Wen models).
+MIN_VELOCITY_RANGE_MPS = 1.0e-3
+#: Factor on the Bingham model's largest step (2 f_c + c_0 |dv|): the hysteretic models
+#: (Bouc-Wen, modified Bingham) reach the same force swing, never more than this much faster.
+FORCE_STEP_MARGIN = 1.5
+#: Force noise allowed per step, in robust standard deviations of the Bingham residual's steps.
+FORCE_NOISE_SIGMAS = 8.0
 CURRENT_STEP_A = 0.1  # a larger sample-to-sample change is a current step
 LEVEL_RESOLUTION_A = 0.05  # currents closer than this count as one level
 
@@ -149,15 +174,51 @@ def prepare(
             f"t={t[k]:.4g} s and t={t[k + 1]:.4g} s (|v| = {jump[k]:.3g} m/s > {MAX_VELOCITY_MPS} m/s): "
             "a step the damper models cannot follow"
         )
-    df = np.abs(np.diff(f))
-    if df.max() > MAX_FORCE_STEP_N:
-        k = int(np.argmax(df))
+    require_excitation(name, x, v)
+    bound = force_step_bound(v, i, f)
+    df = np.diff(f)
+    over = np.abs(df) - bound
+    if over.max() > 0.0:
+        k = int(np.argmax(over))
         raise DataError(
-            f"{where(name, lines, k + 1)}: force steps by {f[k + 1] - f[k]:.4g} N between t={t[k]:.4g} s "
-            f"and t={t[k + 1]:.4g} s (> {MAX_FORCE_STEP_N} N per sample): a step the damper models cannot follow"
+            f"{where(name, lines, k + 1)}: force steps by {df[k]:.4g} N between t={t[k]:.4g} s "
+            f"and t={t[k + 1]:.4g} s (> {bound[k]:.4g} N, the largest step of this file's damper at "
+            f"{1.0 / dt:.4g} Hz: {FORCE_STEP_MARGIN:g} x (2 f_c + c_0 |dv|) of a Bingham fit plus "
+            f"{FORCE_NOISE_SIGMAS:g} sigma of noise): a step the damper models cannot follow"
         )
     a = differentiate(t, v, "central")
     return Series(t, x, v, a, i, f, dt, name, tb.max_stamp_deviation_s)
+
+
+def require_excitation(name: str, x: np.ndarray, v: np.ndarray) -> None:
+    """DataError unless the stroke moves: a displacement range of at least
+    :data:`MIN_STROKE_RANGE_M` and a velocity range of at least :data:`MIN_VELOCITY_RANGE_MPS`."""
+    dx, dv = float(np.ptp(x)), float(np.ptp(v))
+    if dx < MIN_STROKE_RANGE_M or dv < MIN_VELOCITY_RANGE_MPS:
+        raise DataError(
+            f"{name}: no excitation: displacement range {dx:.3g} m, velocity range {dv:.3g} m/s; expected at "
+            f"least {MIN_STROKE_RANGE_M:g} m and {MIN_VELOCITY_RANGE_MPS:g} m/s (a damper that does not move "
+            "fits any parameters)"
+        )
+
+
+def force_step_bound(v: np.ndarray, current: np.ndarray, f: np.ndarray) -> np.ndarray:
+    """The largest force step [N] the file's damper can make between samples k and k+1
+    (module docstring): FORCE_STEP_MARGIN x (2 f_c + c_0 |dv|) at the current of the step, from
+    a least-squares Bingham fit F = c_0 v + f_c sgn(v) + f_0 (c_0, f_c linear in the current
+    when it varies), plus FORCE_NOISE_SIGMAS robust deviations of the residual's steps."""
+    sgn = np.sign(v)
+    varies = float(np.ptp(current)) > LEVEL_RESOLUTION_A
+    cols = [v, sgn, np.ones_like(v)] + ([current * v, current * sgn] if varies else [])
+    coef = np.linalg.lstsq(np.column_stack(cols), f, rcond=None)[0]
+    c0, fc = coef[0] + 0.0 * current, coef[1] + 0.0 * current
+    if varies:
+        c0, fc = c0 + coef[3] * current, fc + coef[4] * current
+    steps = np.diff(f - np.column_stack(cols) @ coef)
+    noise = 1.4826 * float(np.median(np.abs(steps - np.median(steps))))
+    peak = np.maximum(np.abs(fc[:-1]), np.abs(fc[1:]))
+    slope = np.maximum(np.abs(c0[:-1]), np.abs(c0[1:]))
+    return np.asarray(FORCE_STEP_MARGIN * (2.0 * peak + slope * np.abs(np.diff(v))) + FORCE_NOISE_SIGMAS * noise)
 
 
 def require_constant_current(series: Series, model: str) -> float:
@@ -704,12 +765,14 @@ def fit_model(name: str, series: Series | Sequence[Series], progress: bool = Fal
     raise DataError(f"model {name!r}; expected one of {', '.join(MODEL_NAMES)}")
 
 
-def split_by_current(s: Series) -> list[Series]:
-    """Cut one series with current steps into constant-current pieces (>= MIN_SAMPLES each)."""
+def split_by_current(s: Series, min_samples: int = MIN_SAMPLES) -> list[Series]:
+    """Cut one series with current steps into constant-current pieces (>= ``min_samples`` each;
+    :data:`MIN_PIECE_SAMPLES` for the algebraic current-dependent models, whose velocity and
+    acceleration come from the whole series)."""
     cuts = np.flatnonzero(np.abs(np.diff(s.current_a)) > CURRENT_STEP_A) + 1
     out = []
     for a, b in zip(np.r_[0, cuts], np.r_[cuts, s.time_s.size]):
-        if b - a >= MIN_SAMPLES:
+        if b - a >= min_samples:
             out.append(
                 Series(
                     s.time_s[a:b],

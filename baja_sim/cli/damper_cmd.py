@@ -138,7 +138,8 @@ def _fit(args: argparse.Namespace) -> int:
     if args.model == "bouc_wen":
         kw["seed"] = args.seed
     if args.model in fitting.CURRENT_DEPENDENT_MODELS:
-        series = fitting.split_by_current(series) if fitting.current_levels([series]).size > 1 else [series]
+        several = fitting.current_levels([series]).size > 1
+        series = fitting.split_by_current(series, fitting.MIN_PIECE_SAMPLES) if several else [series]
         if args.model == "polynomial":
             kw["order"] = args.order or 7
         if args.model == "polynomial_split":
@@ -157,7 +158,7 @@ def _fit(args: argparse.Namespace) -> int:
         test = _load(args.test, args)
         out["test_time_base"] = _time_base(test)
         if args.model in fitting.CURRENT_DEPENDENT_MODELS and fitting.current_levels([test]).size > 1:
-            test = fitting.split_by_current(test)
+            test = fitting.split_by_current(test, fitting.MIN_PIECE_SAMPLES)
         rms, nrms, _ = fitting.evaluate(res.model, test)
         out["test_rms_n"], out["test_nrms_pct"] = rms, nrms
     emit(out, args.json)
