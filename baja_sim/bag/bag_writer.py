@@ -236,6 +236,9 @@ class BagWriter:
         self.out = Path(out)
         if self.out.exists() or self.out.is_symlink():
             raise FileFormatError(f"'{self.out}' already exists; expected a new bag directory (nothing is overwritten)")
+        from baja_sim.bag.workdir import refuse_inside_bag
+
+        refuse_inside_bag(self.out.parent, "--out")  # a bag is never written into another bag
         self.out.parent.mkdir(parents=True, exist_ok=True)
         self.folder = self.out.parent / f".{self.out.name}.partial-{os.getpid()}"
         self.folder.mkdir()  # raises if a stale one of this pid exists: never reuse a folder we did not make now

@@ -181,11 +181,12 @@ def replay_controller(
     python: str = sys.executable,
     force: bool = False,
 ) -> dict[str, Any]:
-    """Replay ``bag`` through the controllers; ``work`` (default ``.<bag>.replay`` beside it)
+    """Replay ``bag`` through the controllers; ``work`` (default: in the state directory,
+    :func:`baja_sim.bag.workdir.default_work_dir`)
     holds the run files, logs and outputs. Only what an earlier replay wrote there is
     cleared (:mod:`baja_sim.bag.workdir`): an existing directory of the user's is
     refused unless ``force`` (then nothing in it is deleted), and never one overlapping the bag."""
-    from baja_sim.bag.workdir import prepare_work_dir
+    from baja_sim.bag.workdir import default_work_dir, prepare_work_dir
     from baja_sim.graph.bringup import NODE_MODULES, activate_managed
     from baja_sim.testing.processes import ProcessGroup, ros_env
 
@@ -193,11 +194,11 @@ def replay_controller(
     start = first_command_ns(bag, namespace)
     drive = load_measured(bag, namespace, start_ns=start, allow_incomplete=allow_incomplete)  # checks first
     work = prepare_work_dir(
-        work if work is not None else bag.parent / f".{bag.name}.replay",
+        work if work is not None else default_work_dir(bag, "replay"),
         WORK_ENTRIES,
+        "replay",
         protected=[bag],
         force=force,
-        own_default=work is None,
     )
     files = _param_files(bag, work, tuple(Path(p) for p in params_files))
     ns_args = ["-r", f"__ns:=/{namespace.strip('/')}"] if namespace.strip("/") else []

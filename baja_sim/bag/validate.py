@@ -252,8 +252,9 @@ def plot_overlays(result: ValidationResult, out_dir: str | Path, groups: tuple[s
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    from baja_sim.owned_files import claim
+
     out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
     files = []
     for group, names in GROUPS.items():
         if groups is not None and group not in groups:
@@ -261,6 +262,7 @@ def plot_overlays(result: ValidationResult, out_dir: str | Path, groups: tuple[s
         shown = [n for n in names if n in result.metrics]
         if not shown:
             continue
+        claim(out / f"validate_{group}.png", "replay")  # a user's file of that name is never replaced
         fig, axes = plt.subplots(len(shown), 1, figsize=(8, 1.8 * len(shown) + 0.6), sharex=True, squeeze=False)
         for ax, n in zip(axes[:, 0], shown):
             ax.plot(result.time_s, result.measured[n], lw=0.8, label="measured")

@@ -31,7 +31,8 @@ def register(sub: Any) -> None:
     p.add_argument(
         "--work",
         default=None,
-        help="work directory (default: .<BAG>.hil beside the bag); an existing "
+        help="work directory (default: work/<BAG>-<hash>.hil in $BAJA_STATE_DIR, else "
+        "~/.local/state/baja); an existing "
         "directory not made by a HIL run is refused",
     )
     p.add_argument(

@@ -58,8 +58,10 @@ def main_quarter_car(args: argparse.Namespace) -> int:
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
 
+        from baja_sim.owned_files import claim
+
         out = Path(args.plot)
-        out.mkdir(parents=True, exist_ok=True)
+        png = claim(out / "quarter_car.png", "quarter-car")
         fig, ax = plt.subplots(3, 1, figsize=(9, 7), sharex=True)
         ax[0].plot(res.time_s, res.body_accel_mps2)
         ax[0].set_ylabel("body a [m/s^2]")
@@ -69,8 +71,8 @@ def main_quarter_car(args: argparse.Namespace) -> int:
         ax[2].set_ylabel("dyn. tyre load [N]")
         ax[2].set_xlabel("t [s]")
         fig.tight_layout()
-        fig.savefig(out / "quarter_car.png", dpi=100)
+        fig.savefig(png, dpi=100)
         plt.close(fig)
-        summary["plots"] = [str(out / "quarter_car.png")]
+        summary["plots"] = [str(png)]
     emit(summary, args.json)
     return 0

@@ -37,7 +37,8 @@ def register(sub: Any) -> None:
     p.add_argument(
         "--work",
         default=None,
-        help="controller: work directory (default: .<BAG>.replay beside the bag); "
+        help="controller: work directory (default: work/<BAG>-<hash>.replay in $BAJA_STATE_DIR, else "
+        "~/.local/state/baja); "
         "an existing directory not made by a replay is refused",
     )
     p.add_argument(

@@ -67,12 +67,13 @@ def run_summary(result: Any, files: list[Any], args: argparse.Namespace, title: 
     """The printed summary: the run's figures, the parameter files read, the plots."""
     summary = {**result.summary, "config": [str(f) for f in files if f is not None]}
     if args.plot:
-        summary["plots"] = plot_trace(result.trace, args.plot, title)
+        summary["plots"] = plot_trace(result.trace, args.plot, title, tool=args.command)
     return summary
 
 
-def plot_trace(trace: Any, directory: str, title: str) -> list[str]:
-    """Write overview PNGs of a VehicleTrace; returns the file paths."""
+def plot_trace(trace: Any, directory: str, title: str, tool: str = "ride") -> list[str]:
+    """Write overview PNGs of a VehicleTrace; returns the file paths. A file of those names
+    that ``tool`` did not write there is refused first (:func:`baja_sim.owned_files.claim`)."""
     from pathlib import Path
 
     import matplotlib
@@ -81,8 +82,10 @@ def plot_trace(trace: Any, directory: str, title: str) -> list[str]:
     import matplotlib.pyplot as plt
     import numpy as np
 
+    from baja_sim.owned_files import claim
+
     out = Path(directory)
-    out.mkdir(parents=True, exist_ok=True)
+    p1, p2 = claim(out / "time_histories.png", tool), claim(out / "path_rates.png", tool)
     t = trace.time_s
     fig, ax = plt.subplots(4, 1, figsize=(9, 10), sharex=True)
     ax[0].plot(t, trace.accel_body_mps2[:, 2])
@@ -97,7 +100,6 @@ def plot_trace(trace: Any, directory: str, title: str) -> list[str]:
     ax[3].legend(["FL", "FR", "RL", "RR"], ncol=4)
     fig.suptitle(title)
     fig.tight_layout()
-    p1 = out / "time_histories.png"
     fig.savefig(p1, dpi=100)
     plt.close(fig)
     fig, ax = plt.subplots(1, 2, figsize=(11, 4))
@@ -110,7 +112,6 @@ def plot_trace(trace: Any, directory: str, title: str) -> list[str]:
     ax[1].set_ylabel("rates [deg/s]")
     ax[1].legend(["roll", "pitch", "yaw"])
     fig.tight_layout()
-    p2 = out / "path_rates.png"
     fig.savefig(p2, dpi=100)
     plt.close(fig)
     return [str(p1), str(p2)]

@@ -139,6 +139,9 @@ class GraphRun:
             raise ConfigError(f"sensor_input: value {self.sensor_input!r}; expected 'daq' or 'per_sensor'")
         if Path(self.bag).exists():
             raise ConfigError(f"bag: '{self.bag}' already exists; expected a new directory (nothing is overwritten)")
+        from baja_sim.bag.workdir import refuse_inside_bag
+
+        refuse_inside_bag(Path(self.bag).parent, "--bag")  # a bag is never written into another bag
 
 
 @dataclass(frozen=True)

@@ -213,14 +213,15 @@ def run_hil(
     python: str = sys.executable,
 ) -> dict[str, Any]:
     """Play ``bag`` through the car's CAN nodes and controllers; the figures (see the module
-    doc). ``work`` (default ``.<bag>.hil`` beside the bag) holds the run files, the logs and
+    doc). ``work`` (default: in the state directory, :func:`baja_sim.bag.workdir.default_work_dir`)
+    holds the run files, the logs and
     the rig's record; only what an earlier HIL run wrote there is cleared. ``params_files``
     go last to every process (and to the offline chain): e.g. other timeouts."""
     from baja_control.drivers.damper_frames import DamperDbc
     from baja_control.params.paths import resolve_config
     from baja_sim.bag.measured import load_measured
     from baja_sim.bag.replay import _param_files
-    from baja_sim.bag.workdir import prepare_work_dir
+    from baja_sim.bag.workdir import default_work_dir, prepare_work_dir
     from baja_sim.graph.bringup import NODE_MODULES, activate_managed, process_files
     from baja_sim.hardware.hil_rig import cpu_seconds
     from baja_sim.testing.processes import ProcessGroup, ros_env
@@ -230,11 +231,11 @@ def run_hil(
     if stop_after_s is not None and not (0.0 < stop_after_s):
         raise DataError(f"--stop-after: value {stop_after_s!r} s; expected > 0")
     work = prepare_work_dir(
-        work if work is not None else bag.parent / f".{bag.name}.hil",
+        work if work is not None else default_work_dir(bag, "hil"),
         WORK_ENTRIES,
+        "hil",
         protected=[bag],
         force=force,
-        own_default=work is None,
     )
     extra = tuple(Path(p).resolve() for p in params_files)
     for p in extra:

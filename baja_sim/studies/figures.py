@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
+from baja_control.errors import ConfigError
 from baja_sim.studies.runner import grid_table, load_trace
 
 RIDE_PANELS = (
@@ -25,8 +26,16 @@ def _plt():
     return plt
 
 
-def _save(fig, path: Path) -> str:
-    """Lay out, write (90 dpi) and close ``fig``; the path written."""
+def _save(fig, path: Path, tool: str = "sweep") -> str:
+    """Lay out, write (90 dpi) and close ``fig``; the path written. A file there that ``tool``
+    did not write is refused (:func:`baja_sim.owned_files.claim`)."""
+    from baja_sim.owned_files import claim
+
+    try:
+        claim(path, tool, option="--out")
+    except (ConfigError, OSError):
+        _plt().close(fig)
+        raise
     fig.tight_layout()
     fig.savefig(path, dpi=90)
     _plt().close(fig)

@@ -8,7 +8,6 @@ from dataclasses import asdict, dataclass
 from baja_control.errors import ConfigError
 from baja_control.numbers import is_number_text
 
-
 #: Most values of one grid axis.
 MAX_AXIS_VALUES = 100000
 

@@ -92,7 +92,20 @@ def test_a_sweep_grid_beyond_the_budget_is_refused(monkeypatch):
 
 def test_a_step_of_1e_300_is_quoted_with_significant_digits(capsys, tmp_path):
     line = one_line_error(
-        capsys, ["sweep", "--test", "ride", "--control", "skyhook", "--gains", "0:1:1e-300", "--c-fac", "0.2", "--out", str(tmp_path)]
+        capsys,
+        [
+            "sweep",
+            "--test",
+            "ride",
+            "--control",
+            "skyhook",
+            "--gains",
+            "0:1:1e-300",
+            "--c-fac",
+            "0.2",
+            "--out",
+            str(tmp_path),
+        ],
     )
     assert "gives 1e+300 values" in line and len(line) < 200
 

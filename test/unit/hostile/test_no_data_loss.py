@@ -152,17 +152,26 @@ def test_sweep_refuses_a_directory_that_is_not_a_sweep(tmp_path: Path) -> None:
     assert (tmp_path / "sweep.csv").read_text() == "my own table\n"
 
 
-def test_replay_default_work_dir_clears_only_replay_entries(tmp_path: Path, bag: Path, no_processes) -> None:
-    """``.<bag>.replay`` from an older version (no marker): its run/logs/outputs are the tool's."""
+def test_replay_default_work_dir_is_in_the_state_dir_not_beside_the_bag(
+    tmp_path: Path, bag: Path, no_processes, monkeypatch
+) -> None:
+    """Nothing is written beside the bag (a bag in the repository stays untouched); an old
+    ``.<bag>.replay`` beside it is left as it is (nothing in it is known to be the tool's)."""
     from baja_sim.bag.replay import replay_controller
+    from baja_sim.bag.workdir import default_work_dir
 
-    default = bag.parent / f".{bag.name}.replay"
-    (default / "outputs").mkdir(parents=True)
-    (default / "outputs" / "old.mcap").write_text("stale output")
-    (default / "notes.txt").write_text("keep")
+    state = tmp_path.parent / f"{tmp_path.name}-state"  # apart from the folder the bag is in
+    monkeypatch.setenv("BAJA_STATE_DIR", str(state))
+    old = bag.parent / f".{bag.name}.replay"
+    (old / "outputs").mkdir(parents=True)
+    (old / "outputs" / "old.mcap").write_text("a file of unknown origin")
+    before = sorted(p.name for p in bag.parent.iterdir())
     with pytest.raises(_Stop):
         replay_controller(bag)
-    assert not (default / "outputs" / "old.mcap").exists() and (default / "notes.txt").read_text() == "keep"
+    assert sorted(p.name for p in bag.parent.iterdir()) == before
+    assert (old / "outputs" / "old.mcap").read_text() == "a file of unknown origin"
+    work = default_work_dir(bag, "replay")
+    assert work.parent == state / "work" and (work / "run").is_dir()
 
 
 def test_sweep_without_a_spec_record_is_compared_by_its_points(tmp_path: Path) -> None:
