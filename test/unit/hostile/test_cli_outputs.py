@@ -114,7 +114,7 @@ def test_the_sweep_figures_do_not_replace_a_users_png(tmp_path: Path) -> None:
 
     (tmp_path / "ride_wb.png").write_bytes(b"the user's figure")
     fig = plt.figure()
-    with pytest.raises(ConfigError, match="ride_wb.png"):
+    with pytest.raises(ConfigError, match=r"ride_wb\.png"):
         _save(fig, tmp_path / "ride_wb.png")
     assert (tmp_path / "ride_wb.png").read_bytes() == b"the user's figure"
     assert not plt.get_fignums()  # the figure is closed either way
@@ -129,7 +129,7 @@ def test_replay_plots_do_not_replace_a_users_validate_png(tmp_path: Path) -> Non
     metrics = {n: {"nrms": 0.1, "correlation": 0.9} for n in names}
     result = ValidationResult(t, series, series, metrics, {}, 0.0)
     (tmp_path / "validate_damper_stroke.png").write_bytes(b"the user's")
-    with pytest.raises(ConfigError, match="validate_damper_stroke.png"):
+    with pytest.raises(ConfigError, match=r"validate_damper_stroke\.png"):
         plot_overlays(result, tmp_path)
     assert (tmp_path / "validate_damper_stroke.png").read_bytes() == b"the user's"
     other = tmp_path / "own"
