@@ -48,6 +48,39 @@ class LiveViewParams(Params):
         "(2.5 s of one 25 Hz channel): a slow pit link loses samples, never memory",
     )
 
+    max_clients: int = param(
+        4,
+        unit="1",
+        lo=1,
+        hi=64,
+        source="assumption: the pit's laptops (one engineer, one driver coach, spares); each served "
+        "client costs the car a copy of every forwarded message",
+    )
+    max_subscriptions_per_client: int = param(
+        32,
+        unit="1",
+        lo=1,
+        hi=1024,
+        source="assumption: every channel of the mapping (14 with the default topics) with room for "
+        "a namespaced second car; a client asking for more is refused",
+    )
+    control_rate_hz: float = param(
+        5.0,
+        unit="Hz",
+        lo=0.1,
+        hi=1000.0,
+        source="assumption: subscribes per client per second on average; a person clicking channels "
+        "in Foxglove makes a few a second, a loop thousands",
+    )
+    control_burst: int = param(
+        32,
+        unit="1",
+        lo=1,
+        hi=1024,
+        source="assumption: subscribes a client may send at once (opening a layout subscribes every "
+        "channel it shows in one go); beyond it control_rate_hz applies",
+    )
+
     def validate(self) -> None:
         is_loopback_host(self.host, "host")
         parse_topic_rates(self.topic_rates, live_topics(self.include_clock))

@@ -20,6 +20,7 @@ queued in Python.
 from __future__ import annotations
 
 import sys
+import threading
 import time
 from collections import deque
 from collections.abc import Callable
@@ -32,6 +33,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from rclpy.waitable import NumberOfEntities, Waitable
 
 from baja_control.errors import ConfigError
+from baja_control.live.admission import Admission
 from baja_control.live.channels import MESSAGE_ENCODING, SCHEMA_ENCODING, ChannelSpec, channel_specs, wake_interval_s
 from baja_control.live.host import is_loopback_host, network_warning
 from baja_control.live.params import LiveViewParams
@@ -72,19 +74,29 @@ class _Wakeup(Waitable):
 
 
 class _Listener(ServerListener):
-    """foxglove-sdk's server listener: (un)subscriptions, reported from the server's thread."""
+    """foxglove-sdk's server listener: (un)subscriptions, reported from the server's thread; the
+    admitted ones (:class:`~baja_control.live.admission.Admission`, the caps per client) are
+    queued for the executor, the others only counted."""
 
-    def __init__(self, requests: deque[tuple[int, int]], wake: Callable[[], None]) -> None:
+    def __init__(self, requests: deque[tuple[int, int]], wake: Callable[[], None], admission: Admission) -> None:
         self._requests = requests
         self._wake = wake
+        self._admission = admission
+        self._lock = threading.Lock()
 
     def on_subscribe(self, client: Any, channel: Any) -> None:
-        self._requests.append((int(channel.id), +1))
-        self._wake()
+        with self._lock:
+            admitted = self._admission.subscribe(int(client.id), int(channel.id), time.monotonic())
+        if admitted:
+            self._requests.append((int(channel.id), +1))
+            self._wake()
 
     def on_unsubscribe(self, client: Any, channel: Any) -> None:
-        self._requests.append((int(channel.id), -1))
-        self._wake()
+        with self._lock:
+            admitted = self._admission.unsubscribe(int(client.id), int(channel.id))
+        if admitted:
+            self._requests.append((int(channel.id), -1))
+            self._wake()
 
 
 def _qos(spec: ChannelSpec) -> QoSProfile:
@@ -122,6 +134,7 @@ class LiveView(ParamsNode[LiveViewParams]):
         self.forwarded = [0] * len(self.specs)
         self.dropped = [0] * len(self.specs)
         self._requests: deque[tuple[int, int]] = deque()
+        self.admission = Admission(p.max_clients, p.max_subscriptions_per_client, p.control_rate_hz, p.control_burst)
         self._wakeup = _Wakeup(self, self._apply_requests)
         self.add_waitable(self._wakeup)
         loopback = is_loopback_host(p.host, "host")
@@ -131,7 +144,7 @@ class LiveView(ParamsNode[LiveViewParams]):
                 host=p.host,
                 port=p.port,
                 context=self._ctx,
-                server_listener=_Listener(self._requests, self._wakeup.trigger),
+                server_listener=_Listener(self._requests, self._wakeup.trigger, self.admission),
                 message_backlog_size=p.message_backlog,
             )
         except RuntimeError as exc:
@@ -150,17 +163,19 @@ class LiveView(ParamsNode[LiveViewParams]):
 
     # -- executor thread ------------------------------------------------------------------------
     def _apply_requests(self) -> None:
-        """Subscribe a topic when its channel gains its first client, unsubscribe at its last."""
+        """Subscribe a topic when its channel gains its first client, unsubscribe at its last;
+        the requests queued since the last pass are netted first, so a subscribe and its
+        unsubscribe in one pass create and destroy nothing."""
+        before = list(self._client_counts)
         while self._requests:
             cid, delta = self._requests.popleft()
             i = self._index.get(cid)
-            if i is None:
-                continue
-            before = self._client_counts[i]
-            self._client_counts[i] = after = max(0, before + delta)
-            if before == 0 and after > 0:
+            if i is not None:
+                self._client_counts[i] = max(0, self._client_counts[i] + delta)
+        for i, (was, now) in enumerate(zip(before, self._client_counts)):
+            if was == 0 and now > 0:
                 self._subscribe(i)
-            elif before > 0 and after == 0:
+            elif was > 0 and now == 0:
                 self._unsubscribe(i)
 
     def _subscribe(self, i: int) -> None:
@@ -175,13 +190,13 @@ class LiveView(ParamsNode[LiveViewParams]):
             # each handler would cost the executor a Python call per wake-up
             event_callbacks=SubscriptionEventCallbacks(use_default_callbacks=False),
         )
-        self.get_logger().info(f"client subscribed: {spec.topic}")
+        self.get_logger().debug(f"client subscribed: {spec.topic}")  # client churn: DEBUG, no log flood
 
     def _unsubscribe(self, i: int) -> None:
         sub, self._subs[i] = self._subs[i], None
         if sub is not None:
             self.destroy_subscription(sub)
-            self.get_logger().info(f"no client left: {self.specs[i].topic} unsubscribed")
+            self.get_logger().debug(f"no client left: {self.specs[i].topic} unsubscribed")
 
     def _callback(self, i: int) -> Callable[[bytes, dict[str, Any]], None]:
         admit = Throttle(self.specs[i].max_rate_hz).admit
@@ -210,8 +225,12 @@ class LiveView(ParamsNode[LiveViewParams]):
                 self._subs[i] = None
         self.remove_waitable(self._wakeup)
         self._wakeup.destroy()
+        r = self.admission.refused
         self.get_logger().info(
-            f"live view closed: {sum(self.forwarded)} messages forwarded, {sum(self.dropped)} dropped by the rate caps"
+            f"live view closed: {sum(self.forwarded)} messages forwarded, "
+            f"{sum(self.dropped)} dropped by the rate caps; "
+            f"client requests refused: {r.clients} beyond max_clients, {r.subscriptions} beyond "
+            f"max_subscriptions_per_client, {r.rate} beyond control_rate_hz"
         )
 
     def destroy_node(self) -> None:
