@@ -236,6 +236,9 @@ class BagWriter:
         self.out = Path(out)
         if self.out.exists() or self.out.is_symlink():
             raise FileFormatError(f"'{self.out}' already exists; expected a new bag directory (nothing is overwritten)")
+        from baja_sim.bag.workdir import refuse_inside_bag
+
+        refuse_inside_bag(self.out.parent, "--out")  # a bag is never written into another bag
         self.out.parent.mkdir(parents=True, exist_ok=True)
         self.folder = self.out.parent / f".{self.out.name}.partial-{os.getpid()}"
         self.folder.mkdir()  # raises if a stale one of this pid exists: never reuse a folder we did not make now
@@ -320,6 +323,8 @@ class BagWriter:
             return
         try:
             self._fh.close()
+        except OSError:  # the buffered tail cannot be written (the disk that failed): the file goes anyway
+            pass
         finally:
             shutil.rmtree(self.folder, ignore_errors=True)
             self._done = True
@@ -328,6 +333,8 @@ class BagWriter:
         return self
 
     def __exit__(self, exc_type, exc, tb) -> None:
+        if isinstance(exc, OSError) and exc.filename is None:  # a write or fsync of the open file failed
+            exc.filename = str(self.out)
         if not self._done:
             self.abort()
 
