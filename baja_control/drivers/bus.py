@@ -15,6 +15,12 @@ def open_bus(params: CanBusParams, interface: str | None = None) -> Any:
 
     interface = interface or params.interface
     try:
+        if interface == "socketcand":  # CAN over loopback TCP (no receive_own_messages there)
+            import logging
+
+            # python-can logs a warning per TCP segment that splits a frame: not an event here
+            logging.getLogger("can.interfaces.socketcand.socketcand").setLevel(logging.ERROR)
+            return can.Bus(interface=interface, channel=params.channel, host=params.host, port=params.port)
         return can.Bus(interface=interface, channel=params.channel, receive_own_messages=False)
     except (can.CanError, OSError, ValueError, ImportError) as exc:
         first = (str(exc).strip().splitlines() or [type(exc).__name__])[0]

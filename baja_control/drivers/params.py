@@ -13,8 +13,11 @@ from baja_control.errors import ConfigError
 from baja_control.params import Params, group, param
 
 #: python-can interfaces the node accepts: SocketCAN on the car, the in-process virtual bus
-#: in tests and with the simulated board.
-CAN_INTERFACES: tuple[str, ...] = ("socketcan", "virtual")
+#: in tests and with the simulated board, socketcand (CAN over loopback TCP) to the desk
+#: side's simulated boards in another process (the car graph's rehearsal).
+CAN_INTERFACES: tuple[str, ...] = ("socketcan", "virtual", "socketcand")
+#: Where a socketcand server may be: this machine only (the rehearsal's simulated boards).
+SOCKETCAND_HOSTS: tuple[str, ...] = ("127.0.0.1", "::1")
 
 
 @dataclass(frozen=True)
@@ -32,6 +35,15 @@ class CanBusParams(Params):
         "can0",
         unit="",
         source="assumption: the board on the first CAN port (ip link set can0 up type can bitrate 500000)",
+    )
+    host: str = param(
+        "127.0.0.1",
+        unit="",
+        choices=SOCKETCAND_HOSTS,
+        source="socketcand only: the server's address, loopback (the rehearsal's simulated boards)",
+    )
+    port: int = param(
+        29536, unit="", lo=1, hi=65535, source="socketcand only: the server's TCP port (29536: socketcand's default)"
     )
 
 

@@ -11,11 +11,22 @@ manager at once with exit code 1 and one line on stderr naming the node and the 
 node logged (its last error on ``/rosout``, e.g. the parameter that failed validation); a
 node that never offers the service within ``--timeout``: exit code 1 too. The launch files
 and ``baja graph run`` run it after starting the nodes (the launch ends when it fails).
+
+``--supervise``: after the bring-up it stays, as the car graph's supervisor
+(:mod:`baja_control.graph.car_graph`): every ``--poll-period`` it asks each node for its
+state; a node found ``unconfigured`` (its process respawned, or it went through its error
+state) is configured and activated again, and each re-activation is reported (one line on
+stdout, the count on ``/diagnostics``, ``lifecycle_supervisor``). A node that cannot be
+brought up again, or is ``finalized``, ends the supervisor with exit code 1 (it is required:
+the graph ends, and the unit restarts it). A node left ``inactive`` on purpose (tuning:
+deactivate, set, activate) is left alone; a node whose process is down is reported and
+waited for. SIGINT/SIGTERM: exit 0.
 """
 
 from __future__ import annotations
 
 import argparse
+import signal
 import sys
 import time
 from typing import Any
@@ -39,7 +50,13 @@ def parse(argv: list[str]) -> argparse.Namespace:
         "--transitions", default="configure,activate", help="comma-separated, in order: " + ", ".join(TRANSITIONS)
     )
     ap.add_argument("--timeout", type=float, default=30.0, help="seconds to wait for each service [s]")
+    ap.add_argument("--supervise", action="store_true", help="stay: re-activate a node found unconfigured")
+    ap.add_argument("--poll-period", type=float, default=0.25, help="--supervise: state poll period [s]")
     args = ap.parse_args(argv)
+    if not 0.01 <= args.poll_period <= 10.0:
+        ap.error(f"--poll-period: {args.poll_period}; expected 0.01..10 s")
+    if not 0.1 <= args.timeout <= 3600.0:
+        ap.error(f"--timeout: {args.timeout}; expected 0.1..3600 s")
     for t in args.transitions.split(","):
         if t not in TRANSITIONS:
             ap.error(f"--transitions: {t!r}; expected some of {list(TRANSITIONS)}")
@@ -62,6 +79,7 @@ class Manager:
             depth=1000, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL
         )
         self.node.create_subscription(Log, "/rosout", self._on_log, qos)
+        self._get_clients: dict[str, Any] = {}
 
     def _on_log(self, msg: Any) -> None:
         if msg.level >= ERROR_LEVEL:
@@ -111,8 +129,98 @@ class Manager:
             print(f"lifecycle_manager: {fqn} {goal}", flush=True)
         return None
 
+    def state(self, name: str, timeout_s: float) -> str | None:
+        """The node's state label now; None if its service does not answer within ``timeout_s``."""
+        from lifecycle_msgs.srv import GetState
+
+        fqn = self.fqn(name)
+        client = self._get_clients.get(fqn)
+        if client is None:
+            client = self._get_clients[fqn] = self.node.create_client(GetState, f"{fqn}/get_state")
+        if not client.service_is_ready():
+            return None
+        future = client.call_async(GetState.Request())
+        self.rclpy.spin_until_future_complete(self.node, future, timeout_sec=timeout_s)
+        if not future.done() or future.result() is None:
+            client.remove_pending_request(future)
+            return None
+        return str(future.result().current_state.label)
+
     def close(self) -> None:
         self.node.destroy_node()
+
+
+class Supervisor:
+    """``--supervise``: re-activates managed nodes found unconfigured (see the module doc)."""
+
+    def __init__(self, manager: Manager, nodes: list[str], transitions: list[str], poll_period_s: float) -> None:
+        from diagnostic_msgs.msg import DiagnosticArray
+
+        self.manager = manager
+        self.nodes = nodes
+        self.transitions = transitions
+        self.poll_period_s = poll_period_s
+        self.reactivations = dict.fromkeys(nodes, 0)
+        self.states: dict[str, str | None] = dict.fromkeys(nodes, "active")
+        self.stop = False
+        self._pub = manager.node.create_publisher(DiagnosticArray, "/diagnostics", 10)
+
+    def poll(self) -> str | None:
+        """One pass over the nodes; None, or the reason the graph cannot go on."""
+        for name in self.nodes:
+            fqn = self.manager.fqn(name)
+            label = self.manager.state(name, max(self.poll_period_s, 1.0))
+            before = self.states[name]
+            self.states[name] = label
+            if label is None:
+                if before is not None:
+                    print(f"lifecycle_manager: {fqn} not answering (its process is down?)", flush=True)
+                continue
+            if label == "finalized":
+                return f"{fqn} is finalized (it cannot be activated again)"
+            if label == "unconfigured":
+                problem = self.manager.bring(name, self.transitions)
+                if problem is not None:
+                    return problem
+                self.reactivations[name] += 1
+                self.states[name] = "active"
+                print(
+                    f"lifecycle_manager: {fqn} re-activated (found unconfigured: respawned or back from its "
+                    f"error state); re-activations {self.reactivations[name]}",
+                    flush=True,
+                )
+        self._publish()
+        return None
+
+    def _publish(self) -> None:
+        from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+
+        arr = DiagnosticArray()
+        arr.header.stamp = self.manager.node.get_clock().now().to_msg()
+        for name in self.nodes:
+            st = DiagnosticStatus()
+            st.name = f"lifecycle_supervisor: {self.manager.fqn(name)}"
+            st.hardware_id = "lifecycle_supervisor"
+            label = self.states[name]
+            st.level = DiagnosticStatus.OK if label == "active" else DiagnosticStatus.WARN
+            if label is None:
+                st.level = DiagnosticStatus.ERROR
+            st.message = label or "not answering"
+            st.values = [KeyValue(key="reactivations", value=str(self.reactivations[name]))]
+            arr.status.append(st)
+        self._pub.publish(arr)
+
+    def run(self) -> int:
+        while not self.stop and self.manager.node.context.ok():
+            t0 = time.monotonic()
+            problem = self.poll()
+            if problem is not None:
+                print(f"error: {problem}", file=sys.stderr, flush=True)
+                return 1
+            rest = self.poll_period_s - (time.monotonic() - t0)
+            if rest > 0.0 and not self.stop:
+                self.manager.rclpy.spin_once(self.manager.node, timeout_sec=rest)
+        return 0
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -121,15 +229,31 @@ def main(argv: list[str] | None = None) -> int:
 
     raw = list(sys.argv if argv is None else argv)
     args = parse(remove_ros_args(raw)[1:])
-    rclpy.init(args=raw)
+    if not args.supervise:
+        rclpy.init(args=raw)
+    else:  # a stop request ends the supervisor cleanly (exit 0), between two polls
+        from rclpy.signals import SignalHandlerOptions
+
+        rclpy.init(args=raw, signal_handler_options=SignalHandlerOptions.NO)
     manager = Manager(args.timeout)
+    transitions = args.transitions.split(",")
+    supervisor = Supervisor(manager, args.nodes, transitions, args.poll_period) if args.supervise else None
+    if supervisor is not None:
+
+        def on_signal(signum: int, frame: object) -> None:
+            supervisor.stop = True
+
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            signal.signal(sig, on_signal)
     try:
         for name in args.nodes:
-            problem = manager.bring(name, args.transitions.split(","))
+            if supervisor is not None and supervisor.stop:
+                return 0
+            problem = manager.bring(name, transitions)
             if problem is not None:
                 print(f"error: {problem}", file=sys.stderr, flush=True)
                 return 1
-        return 0
+        return supervisor.run() if supervisor is not None else 0
     except KeyboardInterrupt:
         return 130
     finally:

@@ -215,6 +215,7 @@ def run_nodes(
     from rclpy.exceptions import NameValidationException, ParameterException
     from rclpy.signals import SignalHandlerOptions
 
+    from baja_control.nodes import realtime
     from baja_control.nodes.executor import LeanExecutor
 
     _INIT_ARGS = list(args if args is not None else sys.argv)
@@ -228,11 +229,15 @@ def run_nodes(
     stop = {"signals": 0}
 
     def on_signal(signum: int, frame: object) -> None:
+        # A second signal (systemd and launch both signal every node) waits for the first
+        # stop to finish: the nodes' close() (the recorder's report and metadata, the
+        # fail-safe frames) is never cut short; SIGKILL after the unit's stop timeout is the
+        # backstop for a close that hangs.
         stop["signals"] += 1
         if executor is not None:
             executor.shutdown()
-        if stop["signals"] > 1:  # a second signal: give up waiting for a clean stop
-            raise KeyboardInterrupt
+        if stop["signals"] == 2:
+            print(f"{signal.Signals(signum).name} again: still closing cleanly", file=sys.stderr, flush=True)
 
     previous = {sig: signal.signal(sig, on_signal) for sig in (signal.SIGINT, signal.SIGTERM)}
     try:
@@ -254,6 +259,11 @@ def run_nodes(
         # move it out of the collector's reach so a full collection cannot pause a cycle.
         gc.collect()
         gc.freeze()
+        try:  # mlockall (and the freeze again) when the car graph asks for it
+            realtime.apply(name=nodes[0].get_name() if nodes else "")
+        except realtime.MemoryLockError as exc:
+            print(f"error: {exc}", file=sys.stderr)
+            return 2
         executor = LeanExecutor(nodes[0].context)
         for node in nodes:
             executor.add_node(node)

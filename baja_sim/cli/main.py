@@ -30,6 +30,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "baja_sim.cli.bag_cmd",
     "baja_sim.cli.replay_cmd",
     "baja_sim.cli.hil_cmd",
+    "baja_sim.cli.car_cmd",
     "baja_sim.cli.sweep_cmd",
     "baja_sim.cli.report_cmd",
     "baja_sim.cli.calibrate_cmd",

@@ -1,0 +1,54 @@
+"""``baja car run --hardware-sim BAG``: the car graph (config/car_graph.yaml) without launch."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+
+def register(sub: Any) -> None:
+    p = sub.add_parser("car", help="the car-side graph as deployed (config/car_graph.yaml), rehearsed on the desk")
+    car = p.add_subparsers(dest="car_command", metavar="ACTION")
+    r = car.add_parser(
+        "run",
+        help="start every car-side process as its own process against the simulated board and logger "
+        "(virtual CAN over loopback), with the launch file's bring-up, respawn and shutdown policy",
+    )
+    r.add_argument("bag", metavar="BAG", help="the drive the simulated logger plays, looped (e.g. bags/samples/...)")
+    r.add_argument("--hardware-sim", action="store_true", required=True, help="the simulated board and logger")
+    r.add_argument("--out", required=True, help="run directory (new or empty): events, rig record, bags, logs")
+    r.add_argument("--duration", type=float, default=None, metavar="S", help="stop after S seconds (default: on SIGINT)")
+    r.add_argument("--no-record", action="store_true", help="no recorder")
+    r.add_argument(
+        "--restart", action="store_true", help="a required process's exit restarts the graph (systemd's Restart=always)"
+    )
+    r.add_argument("--restart-delay", type=float, default=2.0, metavar="S", help="delay of --restart [s]")
+    r.add_argument(
+        "--realtime",
+        choices=("auto", "off"),
+        default="auto",
+        help="auto: the car graph's SCHED_FIFO priorities where this machine allows them",
+    )
+    r.add_argument("--graph", default=None, help="the car graph description (default: config/car_graph.yaml)")
+    r.set_defaults(func=run)
+    p.set_defaults(func=lambda args: (p.print_help(), 2)[1])
+
+
+def run(args: argparse.Namespace) -> int:
+    from baja_sim.graph.car_run import CarRun, run_car
+
+    spec = CarRun(
+        bag=Path(args.bag),
+        out=Path(args.out),
+        duration_s=args.duration,
+        record=not args.no_record,
+        restart=args.restart,
+        restart_delay_s=args.restart_delay,
+        realtime=args.realtime,
+        graph_file=Path(args.graph) if args.graph else None,
+    )
+    result = run_car(spec, progress=lambda s: print(s, file=sys.stderr, flush=True))
+    print(f"car run: {result.reason}; exit code {result.exit_code}; {result.realtime}; bags {result.bags}")
+    return result.exit_code

@@ -1,0 +1,377 @@
+"""The car graph without launch: every car-side process of ``config/car_graph.yaml`` as its own
+OS process, against the desk side's simulated hardware (``baja car run --hardware-sim``).
+
+The processes are the car's executables (``python -m baja_control.nodes.<executable>``) with
+their parameter files from the description; only their bus parameters are overridden
+(``bus.interface: socketcand``, ``bus.host: 127.0.0.1``, ``bus.port``: the rig's), and the
+recorder's bag path. The rig (:mod:`baja_sim.hardware.car_rig`) serves virtual CAN on
+loopback with the simulated damper board and a recorded drive as the logger's frames.
+
+The policy is the launch file's: the lifecycle supervisor (``lifecycle_manager --supervise``)
+configures and activates the managed nodes and re-activates them after a respawn; a
+``respawn`` process is started again ``respawn_delay_s`` after it exits; a ``required``
+process's exit (or the supervisor's, or the rig's) ends the run with exit code 1 — or, with
+``restart`` (what systemd's ``Restart=always`` does with the launch), every car process is
+stopped and the graph started again after ``restart_delay_s``, with a new bag. A stop request
+(SIGINT/SIGTERM, or ``duration_s`` reached) stops every process by PID (SIGINT, then SIGTERM,
+then SIGKILL, bounded) and ends with exit code 0; a second request waits for the first.
+``realtime``: ``auto`` applies the description's SCHED_FIFO priorities when this machine lets
+a process have them (else it says so once and runs without); ``off`` never does.
+
+Everything goes into the run directory: ``events.jsonl`` (each start and exit: process, PID,
+exit code, monotonic time), ``rig.jsonl`` (the board's frames and the faults), ``bags/run_NNN``,
+``logs/``, ``summary.json``.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from baja_control.atomic import write_text_atomic
+from baja_control.errors import BajaError, ConfigError
+from baja_control.graph.car_graph import CarGraph, CarProcess, load_car_graph
+from baja_sim.testing.processes import ProcessGroup, ros_env
+
+#: What a run writes into its directory (an existing directory with anything else is refused).
+RUN_ENTRIES = ("events.jsonl", "rig.jsonl", "rig_ready.json", "bags", "logs", "summary.json")
+SUPERVISOR = "lifecycle_supervisor"
+RIG = "car_rig"
+#: How long a process has to stop after SIGINT before SIGTERM [s] (the recorder's close).
+STOP_TIMEOUT_S = 15.0
+POLL_S = 0.05
+
+
+@dataclass(frozen=True)
+class CarRun:
+    """One rehearsal of the car graph (see the module doc)."""
+
+    bag: Path
+    out: Path
+    duration_s: float | None = None
+    record: bool = True
+    restart: bool = False
+    restart_delay_s: float = 2.0
+    realtime: str = "off"
+    graph_file: Path | None = None
+    startup_timeout_s: float = 120.0
+    python: str = sys.executable
+
+    def __post_init__(self) -> None:
+        if self.duration_s is not None and not 0.0 < self.duration_s <= 7 * 86400.0:
+            raise ConfigError(f"car run: duration {self.duration_s} s; expected 0 < s <= 1 week")
+        if self.realtime not in ("auto", "off"):
+            raise ConfigError(f"car run: realtime {self.realtime!r}; expected 'auto' or 'off'")
+        if not 0.0 <= self.restart_delay_s <= 600.0:
+            raise ConfigError(f"car run: restart delay {self.restart_delay_s} s; expected 0..600 s")
+
+
+def module_of(executable: str) -> str:
+    """The module of a car-side executable (setup.py NODES: ``baja_control.nodes.<name>:main``)."""
+    return f"baja_control.nodes.{executable}"
+
+
+def realtime_allowed(python: str = sys.executable) -> str:
+    """"" if this machine lets a child run at SCHED_FIFO (``chrt -f 1`` works), else why not."""
+    try:
+        done = subprocess.run(["chrt", "-f", "1", python, "-c", "pass"], capture_output=True, text=True, timeout=30)
+    except (OSError, subprocess.TimeoutExpired) as exc:
+        return f"chrt not usable: {exc}"
+    if done.returncode != 0:
+        return f"chrt -f refused: {(done.stderr.strip().splitlines() or ['no reason'])[-1]}"
+    return ""
+
+
+def process_command(
+    p: CarProcess, graph_dir: Path, port: int, bag_path: Path | None, python: str, realtime: bool
+) -> list[str]:
+    """The command line of car process ``p`` in the rehearsal (see the module doc)."""
+    cmd = [*(p.realtime.prefix() if realtime else ()), python, "-m", module_of(p.executable), "--ros-args"]
+    for f in p.parameter_paths(graph_dir):
+        cmd += ["--params-file", str(f)]
+    if p.can_channel is not None:
+        cmd += ["-p", "bus.interface:=socketcand", "-p", "bus.host:=127.0.0.1", "-p", f"bus.port:={port}"]
+    if p.record and bag_path is not None:
+        cmd += ["-p", f"bag_path:={bag_path}", "-p", "include_clock:=false"]
+    return cmd
+
+
+def supervisor_command(graph: CarGraph, python: str) -> list[str]:
+    return [python, "-m", module_of(graph.supervisor.executable), *graph.supervisor.arguments(graph.managed)]
+
+
+@dataclass
+class _Running:
+    name: str
+    proc: subprocess.Popen[bytes] | None
+    required: bool
+    respawn_delay_s: float | None
+    command: list[str]
+    due_s: float | None = None  # respawn time [monotonic s]
+    starts: int = 0
+
+
+@dataclass
+class CarResult:
+    exit_code: int
+    reason: str
+    events: list[dict[str, Any]] = field(default_factory=list)
+    bags: list[str] = field(default_factory=list)
+    realtime: str = ""
+    out: str = ""
+
+
+class CarRunner:
+    """Starts, watches and stops the car graph of ``run`` (see the module doc)."""
+
+    def __init__(self, run: CarRun, progress: Callable[[str], None] = lambda s: None) -> None:
+        self.run = run
+        self.graph = load_car_graph(run.graph_file)
+        self.graph_dir = (
+            run.graph_file.parent if run.graph_file is not None else _config_dir()
+        )
+        self.progress = progress
+        self.out = run.out
+        self._prepare_out()
+        self.group = ProcessGroup(self.out / "logs")
+        self.events: list[dict[str, Any]] = []
+        self._events_fh = (self.out / "events.jsonl").open("a", encoding="utf-8")
+        self.stop_requests = 0
+        self.bags: list[str] = []
+        self.running: list[_Running] = []
+        self.rig: subprocess.Popen[bytes] | None = None
+        self.port = 0
+        self._up_noted = False
+        why = realtime_allowed(run.python) if run.realtime == "auto" else "off (--realtime off)"
+        self.use_realtime = run.realtime == "auto" and not why
+        self.realtime_note = "SCHED_FIFO per the car graph" if self.use_realtime else f"normal scheduling: {why}"
+        self.env = ros_env(self.graph.memory.env())
+
+    def _prepare_out(self) -> None:
+        out = self.out
+        if out.exists():
+            if not out.is_dir():
+                raise BajaError(f"car run: {out} exists and is not a directory")
+            foreign = sorted(p.name for p in out.iterdir() if p.name not in RUN_ENTRIES)
+            if foreign or (out / "events.jsonl").exists():
+                raise BajaError(
+                    f"car run: {out} is not empty ({(foreign or ['a previous run'])[0]}); expected a new directory"
+                )
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "bags").mkdir(exist_ok=True)
+
+    def event(self, **row: Any) -> None:
+        row = {"t": time.monotonic(), **row}
+        self.events.append(row)
+        self._events_fh.write(json.dumps(row) + "\n")
+        self._events_fh.flush()
+
+    # -- start -------------------------------------------------------------------------------
+    def start_rig(self) -> None:
+        ready = self.out / "rig_ready.json"
+        ready.unlink(missing_ok=True)
+        channels = {p.name: p.can_channel for p in self.graph.processes if p.can_channel}
+        board = channels.get("damper_driver", "can0")
+        logger = channels.get("daq_bridge", "can1")
+        self.rig = self.group.python(
+            RIG,
+            [
+                "-m",
+                "baja_sim.hardware.car_rig",
+                "--bag",
+                str(self.run.bag),
+                "--board-channel",
+                board,
+                "--logger-channel",
+                logger,
+                "--ready",
+                str(ready),
+                "--record",
+                str(self.out / "rig.jsonl"),
+            ],
+            env=self.env,
+        )
+        self.event(ev="start", process=RIG, pid=self.rig.pid)
+        end = time.monotonic() + self.run.startup_timeout_s
+        while not ready.exists():
+            if self.rig.poll() is not None:
+                raise BajaError(f"car run: the rig exited ({self.rig.returncode}): {self.group.log(RIG)[-400:]}")
+            if time.monotonic() > end:
+                raise BajaError(f"car run: the rig did not start within {self.run.startup_timeout_s} s")
+            time.sleep(0.1)
+        self.port = int(json.loads(ready.read_text())["port"])
+
+    def _start(self, r: _Running) -> None:
+        r.starts += 1
+        log = f"{r.name}.{r.starts}" if r.starts > 1 else r.name
+        r.proc = self.group.start(log, r.command, env=self.env)
+        r.due_s = None
+        self.event(ev="start", process=r.name, pid=r.proc.pid)
+
+    def start_graph(self) -> None:
+        bag = self.out / "bags" / f"run_{len(self.bags) + 1:03d}" if self.run.record else None
+        if bag is not None:
+            self.bags.append(str(bag))
+        self.running = []
+        ordered = sorted(self.graph.processes, key=lambda p: not p.record)  # the recorder first, as the launch
+        for p in ordered:
+            if p.record and not self.run.record:
+                continue
+            cmd = process_command(p, self.graph_dir, self.port, bag, self.run.python, self.use_realtime)
+            self.running.append(_Running(p.name, None, p.required, p.respawn_delay_s if p.respawn else None, cmd))
+        self.running.append(_Running(SUPERVISOR, None, True, None, supervisor_command(self.graph, self.run.python)))
+        for r in self.running:
+            self._start(r)
+        self.progress(f"car graph started: {', '.join(r.name for r in self.running)} ({self.realtime_note})")
+
+    # -- watch -------------------------------------------------------------------------------
+    def _exited(self) -> tuple[str, int] | None:
+        """Handle exits; a required exit -> (process, code)."""
+        now = time.monotonic()
+        for r in self.running:
+            if r.proc is None:
+                if r.due_s is not None and now >= r.due_s and not self.stop_requests:
+                    self._start(r)
+                continue
+            code = r.proc.poll()
+            if code is None:
+                continue
+            self.event(ev="exit", process=r.name, pid=r.proc.pid, code=code)
+            r.proc = None
+            if r.required:
+                return r.name, code
+            if r.respawn_delay_s is not None:
+                r.due_s = now + r.respawn_delay_s
+                self.progress(f"{r.name} exited ({code}): respawn in {r.respawn_delay_s:g} s")
+        if self.rig is not None and self.rig.poll() is not None:
+            return RIG, int(self.rig.returncode)
+        return None
+
+    def stop_graph(self) -> None:
+        """Every car process (not the rig): SIGINT to all at once, then bounded escalation."""
+        live = [r for r in self.running if r.proc is not None]
+        for r in live:
+            _signal_group(r.proc, signal.SIGINT)  # type: ignore[arg-type]
+        end = time.monotonic() + STOP_TIMEOUT_S
+        while any(r.proc.poll() is None for r in live) and time.monotonic() < end:  # type: ignore[union-attr]
+            time.sleep(POLL_S)
+        for r in live:
+            if r.proc is None:
+                continue
+            code = ProcessGroup.stop(r.proc, timeout_s=2.0)
+            self.event(ev="exit", process=r.name, pid=r.proc.pid, code=code, stopped=True)
+            r.proc = None
+        for r in self.running:
+            r.due_s = None
+
+    def execute(self) -> CarResult:
+        previous = {s: signal.signal(s, self._on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
+        code, reason = 0, "stopped"
+        try:
+            self.start_rig()
+            self.start_graph()
+            t_end: float | None = None
+            while True:
+                if t_end is None and self.run.duration_s is not None and self._graph_up():
+                    t_end = time.monotonic() + self.run.duration_s  # the duration counts from the bring-up
+                if self.stop_requests:
+                    reason = "stop requested"
+                    break
+                if t_end is not None and time.monotonic() >= t_end:
+                    reason = f"duration {self.run.duration_s:g} s reached"
+                    break
+                died = self._exited()
+                if died is not None:
+                    name, rc = died
+                    if name != RIG and self.run.restart:
+                        self.progress(f"{name} exited ({rc}): graph restart in {self.run.restart_delay_s:g} s")
+                        self.event(ev="graph_restart", process=name, code=rc)
+                        self.stop_graph()
+                        if _sleep_unless(self.run.restart_delay_s, lambda: self.stop_requests > 0):
+                            continue
+                        self.start_graph()
+                        continue
+                    code, reason = 1, f"required process {name} exited (code {rc})"
+                    self.progress(f"car run: {reason}: stopping the graph")
+                    break
+                time.sleep(POLL_S)
+        finally:
+            self.stop_graph()
+            if self.rig is not None:
+                rc = ProcessGroup.stop(self.rig)
+                self.event(ev="exit", process=RIG, pid=self.rig.pid, code=rc, stopped=True)
+            self.group.close()
+            for s, h in previous.items():
+                signal.signal(s, h)
+            self._events_fh.close()
+        result = CarResult(code, reason, self.events, self.bags, self.realtime_note, str(self.out))
+        write_text_atomic(
+            self.out / "summary.json",
+            json.dumps(
+                {"exit_code": code, "reason": reason, "bags": self.bags, "realtime": self.realtime_note}, indent=1
+            ),
+        )
+        return result
+
+    def _graph_up(self) -> bool:
+        """The supervisor has activated every managed node (its log says so); noted once as ``up``."""
+        if self._up_noted:
+            return True
+        sup = next((r for r in self.running if r.name == SUPERVISOR), None)
+        if sup is None:
+            return False
+        log = self.group.log(SUPERVISOR if sup.starts <= 1 else f"{SUPERVISOR}.{sup.starts}")
+        if all(f"/{n} active" in log for n in self.graph.managed):
+            self._up_noted = True
+            self.event(ev="up")
+            self.progress("car graph up: every managed node active")
+            return True
+        return False
+
+    def _on_signal(self, signum: int, frame: object) -> None:
+        self.stop_requests += 1
+        if self.stop_requests == 2:
+            print("car run: still stopping cleanly (a second stop request waits for the first)", file=sys.stderr)
+
+    def alive_pids(self) -> list[int]:
+        out = [r.proc.pid for r in self.running if r.proc is not None and r.proc.poll() is None]
+        if self.rig is not None and self.rig.poll() is None:
+            out.append(self.rig.pid)
+        return out
+
+
+def _config_dir() -> Path:
+    from baja_control.graph.car_graph import CAR_GRAPH_FILE
+    from baja_control.params.paths import resolve_config
+
+    return resolve_config(CAR_GRAPH_FILE, "car graph").parent
+
+
+def _signal_group(proc: subprocess.Popen[bytes], sig: int) -> None:
+    if proc.poll() is None:
+        try:
+            os.killpg(proc.pid, sig)
+        except ProcessLookupError:
+            pass
+
+
+def _sleep_unless(seconds: float, cancelled: Callable[[], bool]) -> bool:
+    end = time.monotonic() + seconds
+    while time.monotonic() < end:
+        if cancelled():
+            return True
+        time.sleep(POLL_S)
+    return cancelled()
+
+
+def run_car(run: CarRun, progress: Callable[[str], None] = lambda s: None) -> CarResult:
+    """Rehearse the car graph (see the module doc)."""
+    return CarRunner(run, progress).execute()
