@@ -10,8 +10,10 @@
   configures and activates them; if it fails (e.g. a parameter that fails validation), the
   launch ends with its one-line reason.
 
-A required node (the simulator in the simulated graph, the control stack on the car) is
-given ``on_exit=required_exit(...)``: its exit ends the launch.
+A required node of the simulated graph (the simulator) is given ``on_exit=required_exit(...)``:
+its exit ends the launch (exit 0: the scenario is done). A required car process
+(``config/car_graph.yaml``) is given ``on_exit=required_failure(...)``: its exit ends the
+launch with a non-zero exit code, so the unit restarts the car graph.
 """
 
 from __future__ import annotations
@@ -70,6 +72,26 @@ def ros_arguments() -> list[Any]:
 def required_exit(what: str) -> list[Any]:
     """``on_exit`` of a node the graph makes no sense without: its exit ends the launch."""
     return [Shutdown(reason=f"{what} exited")]
+
+
+class RequiredProcessExited(RuntimeError):
+    """A required car process exited: the launch ends with a non-zero exit (launch reports an
+    exception from an event handler and returns 1), so the unit's ``Restart=`` restarts it."""
+
+
+def required_failure(what: str) -> Any:
+    """``on_exit`` of a required car process: its exit ends the launch with a non-zero exit code
+    (a ``Shutdown`` action would end it with 0, and systemd would not restart the car).
+    An exit while the launch is already stopping (SIGINT/SIGTERM to the unit) is the clean stop."""
+
+    def on_exit(event: Any, context: Any) -> None:
+        if getattr(context, "is_shutdown", False):
+            return None
+        raise RequiredProcessExited(
+            f"required process {what} exited (code {getattr(event, 'returncode', '?')}): the car graph is stopped"
+        )
+
+    return on_exit
 
 
 def managed(process: Node, nodes: list[str]) -> RegisterEventHandler:

@@ -105,7 +105,15 @@ def process_command(
 
 
 def supervisor_command(graph: CarGraph, python: str) -> list[str]:
-    return [python, "-m", module_of(graph.supervisor.executable), *graph.supervisor.arguments(graph.managed)]
+    return [
+        python,
+        "-m",
+        module_of(graph.supervisor.executable),
+        *graph.supervisor.arguments(graph.managed),
+        "--ros-args",
+        "-r",
+        f"__node:={SUPERVISOR}",
+    ]
 
 
 @dataclass

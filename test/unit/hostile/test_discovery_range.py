@@ -166,8 +166,21 @@ def test_launch_files_run_the_composed_control_stack(monkeypatch) -> None:
     driver; the simulated graph's does so by default (``composed:=true``), the standalone
     pair only otherwise."""
     monkeypatch.setenv(KEY, "LOCALHOST")
-    car = [a for a in _flat(_load_launch(monkeypatch, "baja_vehicle.launch.py")) if type(a).__name__ == "Node"]
-    assert sorted(a.kwargs["executable"] for a in car) == ["control_stack", "damper_driver", "live_view", "recorder"]
+    vehicle = _load_launch(monkeypatch, "baja_vehicle.launch.py")
+    defaults = {
+        a.args[0] if a.args else a.kwargs.get("name"): a.kwargs.get("default_value")
+        for a in vehicle
+        if type(a).__name__ == "DeclareLaunchArgument"
+    }
+    car = [a for a in _flat(vehicle, defaults) if type(a).__name__ == "Node"]
+    assert sorted(a.kwargs["executable"] for a in car) == [
+        "control_stack",
+        "damper_driver",
+        "daq_bridge",
+        "lifecycle_manager",
+        "live_view",
+        "recorder",
+    ]
     view = next(a for a in car if a.kwargs["executable"] == "live_view")
     assert type(view.kwargs["condition"]).__name__ == "IfCondition"  # only with live_view:=true
     stack = next(a for a in car if a.kwargs["executable"] == "control_stack")
