@@ -288,7 +288,7 @@ class CarRunner:
             self.start_graph()
             t_end: float | None = None
             while True:
-                if t_end is None and self.run.duration_s is not None and self._graph_up():
+                if not self._up_noted and self._graph_up() and self.run.duration_s is not None:
                     t_end = time.monotonic() + self.run.duration_s  # the duration counts from the bring-up
                 if self.stop_requests:
                     reason = "stop requested"

@@ -1,0 +1,150 @@
+"""``baja car run --hardware-sim``: the car graph of config/car_graph.yaml, every car process its
+own OS process, against the simulated board and logger on loopback virtual CAN (socketcand).
+
+One run, in order:
+- samples flow end to end: the board accepts command frames with the controller's currents
+  (not the fail-safe) while the logger plays the drive;
+- the logger goes silent: the board is commanded the fail-safe (0 A, config/can.yaml), and no
+  controller current reaches it until the logger is back; then the currents come back;
+- control_stack is killed (SIGKILL): from then on the board is only commanded the fail-safe
+  (the driver's own, or its mode-SAFE frame at close) and never falls back on its own timeout
+  before the driver stops; the runner ends with exit code 1 (a required process);
+- every process the runner started is gone (by PID), and the bag was closed with its report.
+
+Bounded in time; loopback only; every process stopped by PID.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from baja_sim.testing.processes import ProcessGroup, ros_env
+
+REPO = Path(__file__).resolve().parents[2]
+BAG = REPO / "bags" / "samples" / "synthetic_bump"
+MODE_SAFE = 0
+
+
+def _rows(path: Path) -> list[dict]:
+    if not path.exists():
+        return []
+    out = []
+    for line in path.read_text().splitlines():
+        try:
+            out.append(json.loads(line))
+        except json.JSONDecodeError:  # the line being written
+            pass
+    return out
+
+
+def _wait(cond, timeout_s: float, what: str, proc) -> None:
+    end = time.monotonic() + timeout_s
+    while time.monotonic() < end:
+        if cond():
+            return
+        if proc.poll() is not None:
+            break
+        time.sleep(0.2)
+    raise AssertionError(f"{what} not within {timeout_s} s (runner exit {proc.poll()})")
+
+
+def _alive(pid: int) -> bool:
+    try:
+        with open(f"/proc/{pid}/stat", encoding="ascii") as fh:
+            return fh.read().rsplit(")", 1)[1].split()[0] != "Z"
+    except FileNotFoundError:
+        return False
+
+
+def _failsafe(row: dict) -> bool:
+    return row["mode"] == MODE_SAFE or all(a == 0.0 for a in row["a"])
+
+
+@pytest.mark.ros
+@pytest.mark.timeout(300)
+def test_the_car_graph_runs_end_to_end_survives_a_silent_logger_and_stops_on_a_dead_stack(tmp_path: Path) -> None:
+    from baja_sim.hardware.can_hub import send_fault
+
+    out = tmp_path / "run"
+    group = ProcessGroup(tmp_path / "logs")
+    proc = group.python(
+        "runner",
+        ["-m", "baja_sim.cli.main", "car", "run", str(BAG), "--hardware-sim", "--out", str(out), "--realtime", "off"],
+        env=ros_env(),
+    )
+    events = out / "events.jsonl"
+    rig = out / "rig.jsonl"
+    started: list[int] = []
+    try:
+        _wait(lambda: any(e["ev"] == "up" for e in _rows(events)), 180, "the bring-up", proc)
+        port = json.loads((out / "rig_ready.json").read_text())["port"]
+        t_up = next(e["t"] for e in _rows(events) if e["ev"] == "up")
+        _wait(
+            lambda: sum(1 for r in _rows(rig) if r["ev"] == "cmd" and r["t"] > t_up and not _failsafe(r)) >= 100,
+            60,
+            "100 controller currents at the board",
+            proc,
+        )
+        # -- the logger goes silent, then comes back
+        send_fault(port, ["logger_silent", "on"])
+        _wait(lambda: any(r["ev"] == "fault" for r in _rows(rig)), 10, "the fault applied", proc)
+        t_silent = next(r["t"] for r in _rows(rig) if r["ev"] == "fault")
+        _wait(
+            lambda: any(r["ev"] == "cmd" and r["t"] > t_silent and _failsafe(r) for r in _rows(rig)),
+            30,
+            "the fail-safe at the board",
+            proc,
+        )
+        time.sleep(1.0)
+        send_fault(port, ["logger_silent", "off"])
+        _wait(lambda: sum(r["ev"] == "fault" for r in _rows(rig)) >= 2, 10, "the logger back", proc)
+        t_back = [r["t"] for r in _rows(rig) if r["ev"] == "fault"][1]
+        _wait(
+            lambda: any(r["ev"] == "cmd" and r["t"] > t_back and not _failsafe(r) for r in _rows(rig)),
+            30,
+            "controller currents again",
+            proc,
+        )
+        rows = _rows(rig)
+        first_fs = min(r["t"] for r in rows if r["ev"] == "cmd" and r["t"] > t_silent and _failsafe(r))
+        # after the first fail-safe frame and before the logger came back: the fail-safe only
+        window = [r for r in rows if r["ev"] == "cmd" and first_fs <= r["t"] < t_back]
+        assert window and all(_failsafe(r) for r in window)
+        print(f"logger silent -> fail-safe at the board: {(first_fs - t_silent) * 1e3:.1f} ms")
+        # -- the control stack dies
+        starts = {e["process"]: e["pid"] for e in _rows(events) if e["ev"] == "start"}
+        started = list(starts.values())
+        os.kill(starts["control_stack"], signal.SIGKILL)
+        t_kill = time.monotonic()
+        code = proc.wait(timeout=120)
+        assert code == 1, group.log("runner")[-2000:]
+        ev = _rows(events)
+        stack_exit = next(e for e in ev if e["ev"] == "exit" and e["process"] == "control_stack")
+        assert stack_exit["code"] == -signal.SIGKILL
+        driver_stop = next(e["t"] for e in ev if e["ev"] == "exit" and e["process"] == "damper_driver")
+        rows = _rows(rig)
+        after = [r for r in rows if r["ev"] == "cmd" and t_kill + 0.1 < r["t"] <= driver_stop]
+        # no controller current once the stack is gone, and the board never had to time out
+        assert all(_failsafe(r) for r in after)
+        assert not any(r["ev"] == "board_timeout" and t_kill < r["t"] <= driver_stop for r in rows)
+        assert "required process control_stack exited" in group.log("runner")
+        # every process the runner started is gone, by PID
+        assert not [p for p in started if _alive(p)]
+        bag = out / "bags" / "run_001"
+        assert (bag / "metadata.yaml").exists() and (bag / "recorder_report.yaml").exists()
+    finally:
+        group.close()
+        for pid in started:
+            if _alive(pid):
+                os.kill(pid, signal.SIGKILL)
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(pytest.main([__file__, "-q", "-s"]))
