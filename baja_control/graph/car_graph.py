@@ -184,7 +184,9 @@ def _int(v: object, origin: str, key: str, lo: int, hi: int) -> int:
     return v
 
 
-def _names(v: object, origin: str, key: str, pattern: re.Pattern[str] = NAME_RE, what: str = "ROS names") -> tuple[str, ...]:
+def _names(
+    v: object, origin: str, key: str, pattern: re.Pattern[str] = NAME_RE, what: str = "ROS names"
+) -> tuple[str, ...]:
     if not isinstance(v, list):
         raise _fail(origin, key, v, f"a list of {what}")
     for i, item in enumerate(v):
@@ -288,9 +290,7 @@ def _process(v: object, origin: str, key: str, config_dir: Path) -> CarProcess:
 def parse_car_graph(document: object, origin: str, config_dir: Path) -> CarGraph:
     """The description in ``document`` (parsed YAML); parameter files are looked up in ``config_dir``."""
     top = _mapping(document, origin, "(top level)", {"memory", "supervisor", "processes"}, {"processes"})
-    mem = _mapping(
-        top.get("memory", {}), origin, "memory", {"mlockall", "mlockall_required", "gc_freeze"}, set()
-    )
+    mem = _mapping(top.get("memory", {}), origin, "memory", {"mlockall", "mlockall_required", "gc_freeze"}, set())
     memory = Memory(
         mlockall=_bool(mem.get("mlockall", True), origin, "memory.mlockall"),
         mlockall_required=_bool(mem.get("mlockall_required", False), origin, "memory.mlockall_required"),

@@ -19,7 +19,9 @@ def register(sub: Any) -> None:
     r.add_argument("bag", metavar="BAG", help="the drive the simulated logger plays, looped (e.g. bags/samples/...)")
     r.add_argument("--hardware-sim", action="store_true", required=True, help="the simulated board and logger")
     r.add_argument("--out", required=True, help="run directory (new or empty): events, rig record, bags, logs")
-    r.add_argument("--duration", type=float, default=None, metavar="S", help="stop after S seconds (default: on SIGINT)")
+    r.add_argument(
+        "--duration", type=float, default=None, metavar="S", help="stop after S seconds (default: on SIGINT)"
+    )
     r.add_argument("--no-record", action="store_true", help="no recorder")
     r.add_argument(
         "--restart", action="store_true", help="a required process's exit restarts the graph (systemd's Restart=always)"

@@ -80,7 +80,7 @@ def module_of(executable: str) -> str:
 
 
 def realtime_allowed(python: str = sys.executable) -> str:
-    """"" if this machine lets a child run at SCHED_FIFO (``chrt -f 1`` works), else why not."""
+    """ "" if this machine lets a child run at SCHED_FIFO (``chrt -f 1`` works), else why not."""
     try:
         done = subprocess.run(["chrt", "-f", "1", python, "-c", "pass"], capture_output=True, text=True, timeout=30)
     except (OSError, subprocess.TimeoutExpired) as exc:
@@ -143,9 +143,7 @@ class CarRunner:
     def __init__(self, run: CarRun, progress: Callable[[str], None] = lambda s: None) -> None:
         self.run = run
         self.graph = load_car_graph(run.graph_file)
-        self.graph_dir = (
-            run.graph_file.parent if run.graph_file is not None else _config_dir()
-        )
+        self.graph_dir = run.graph_file.parent if run.graph_file is not None else _config_dir()
         self.progress = progress
         self.out = run.out
         self._prepare_out()
@@ -267,7 +265,9 @@ class CarRunner:
         """Every car process (not the rig): SIGINT to all at once, then bounded escalation."""
         live = [r for r in self.running if r.proc is not None]
         for r in live:
-            _signal_group(r.proc, signal.SIGINT)  # type: ignore[arg-type]
+            if r.proc is not None:
+                _signal_group(r.proc, signal.SIGINT)
+                self.event(ev="stop", process=r.name, pid=r.proc.pid)
         end = time.monotonic() + STOP_TIMEOUT_S
         while any(r.proc.poll() is None for r in live) and time.monotonic() < end:  # type: ignore[union-attr]
             time.sleep(POLL_S)

@@ -148,8 +148,8 @@ def parse(argv: list[str]) -> argparse.Namespace:
 
 
 def main(argv: list[str] | None = None) -> int:
-    from baja_control.drivers.daq_frames import DaqDbc
     from baja_control.drivers.damper_frames import DamperDbc
+    from baja_control.drivers.daq_frames import DaqDbc
     from baja_control.errors import BajaError
     from baja_control.params.paths import resolve_config
     from baja_control.vehicle import load_vehicle_description

@@ -128,12 +128,16 @@ def test_the_car_graph_runs_end_to_end_survives_a_silent_logger_and_stops_on_a_d
         ev = _rows(events)
         stack_exit = next(e for e in ev if e["ev"] == "exit" and e["process"] == "control_stack")
         assert stack_exit["code"] == -signal.SIGKILL
-        driver_stop = next(e["t"] for e in ev if e["ev"] == "exit" and e["process"] == "damper_driver")
         rows = _rows(rig)
-        after = [r for r in rows if r["ev"] == "cmd" and t_kill + 0.1 < r["t"] <= driver_stop]
-        # no controller current once the stack is gone, and the board never had to time out
-        assert all(_failsafe(r) for r in after)
-        assert not any(r["ev"] == "board_timeout" and t_kill < r["t"] <= driver_stop for r in rows)
+        after = [r for r in rows if r["ev"] == "cmd" and r["t"] > t_kill]
+        # the board is put to the fail-safe by the driver (a frame), not by its own time-out
+        first_fs = min(r["t"] for r in after if _failsafe(r))
+        timeouts = [r["t"] for r in rows if r["ev"] == "board_timeout" and r["t"] > t_kill]
+        assert not timeouts or first_fs < min(timeouts)
+        # no controller current once the stack is gone (a frame already on its way may land
+        # within one command period, 10 ms, of the kill)
+        assert all(_failsafe(r) for r in after if r["t"] > t_kill + 0.01)
+        print(f"control_stack killed -> fail-safe at the board: {(first_fs - t_kill) * 1e3:.1f} ms")
         assert "required process control_stack exited" in group.log("runner")
         # every process the runner started is gone, by PID
         assert not [p for p in started if _alive(p)]

@@ -1,0 +1,184 @@
+"""Soak of the car graph with scheduled faults: ``baja car run --hardware-sim --restart`` (every
+car process its own OS process, the simulated board and logger on loopback virtual CAN) for
+``--minutes``, with the faults below spread evenly after the bring-up, each once.
+
+    python bench/bench_soak.py --minutes 30 [--out DIR] [--bag bags/samples/synthetic_bump] [--json]
+
+Faults: ``bus_off`` (a bus-off error frame on the board's bus, its frames dropped for 1 s,
+then "restarted"), ``board_unplugged`` (the board neither sends nor receives for 2 s),
+``logger_silent`` (no logger frames for 2 s), ``control_stack_killed`` and
+``recorder_killed`` (SIGKILL; required: the runner restarts the graph, as the unit's
+Restart=always does), ``clock_step`` (the logger's clock jumps +2 s). ``disk_full`` is
+listed as not run (it needs a size-limited bag directory, not built here).
+
+Per fault, from the rig's record (every command frame the board accepted, monotonic clock):
+time to the fail-safe (the first frame commanding it, 0 A or mode SAFE, or the board's own
+time-out, whichever first; target <= 50 ms), time to recover (the first controller current
+after the fault ended), what was lost (the span without controller currents), and the exit
+codes the runner saw in that span. A fault the graph did not recover from before the next
+one says "not recovered".
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import signal
+import sys
+import time
+from pathlib import Path
+
+from baja_sim.hardware.can_hub import send_fault
+from baja_sim.testing.processes import ProcessGroup, ros_env
+
+REPO = Path(__file__).resolve().parents[1]
+FAULTS = (
+    ("bus_off", [["busoff", "can0", "on"]], [["busoff", "can0", "off"]], 1.0),
+    ("board_unplugged", [["detach", "can0", "on"]], [["detach", "can0", "off"]], 2.0),
+    ("logger_silent", [["logger_silent", "on"]], [["logger_silent", "off"]], 2.0),
+    ("clock_step", [["clock_step", "2.0"]], [], 0.0),
+    ("control_stack_killed", "control_stack", [], 0.0),
+    ("recorder_killed", "recorder", [], 0.0),
+)
+TARGET_FAILSAFE_MS = 50.0
+#: Consecutive fail-safe frames that count as the fail-safe (not a drive's 0 A moment).
+RUN = 5
+
+
+def rows(path: Path) -> list[dict]:
+    out = []
+    if path.exists():
+        for line in path.read_text().splitlines():
+            try:
+                out.append(json.loads(line))
+            except json.JSONDecodeError:
+                pass
+    return out
+
+
+def failsafe(r: dict) -> bool:
+    return r["mode"] == 0 or all(a == 0.0 for a in r["a"])
+
+
+def analyse(name: str, t0: float, t_end: float, t_next: float, rig: list[dict], events: list[dict]) -> dict:
+    cmds = [r for r in rig if r["ev"] == "cmd"]
+    # a controller current of 0 A on every corner is possible in a drive: the fail-safe is the
+    # first run of RUN consecutive fail-safe frames (RUN command periods) after the fault
+    fs = None
+    window = [r for r in cmds if t0 <= r["t"] < t_next]
+    for i in range(len(window) - RUN + 1):
+        if all(failsafe(r) for r in window[i : i + RUN]):
+            fs = window[i]["t"]
+            break
+    to = [r["t"] for r in rig if r["ev"] == "board_timeout" and t0 <= r["t"] < t_next]
+    cands = ([fs] if fs is not None else []) + to[:1]
+    t_fs = min(cands) if cands else None
+    nominal_before = [r["t"] for r in cmds if r["t"] < t0 and not failsafe(r)]
+    back = [r["t"] for r in cmds if t_end <= r["t"] < t_next and not failsafe(r)]
+    # a clock step or a short fault may not interrupt the currents at all
+    t_back = min(back) if back else None
+    last_ok = max(nominal_before) if nominal_before else t0
+    exits = [f"{e['process']}:{e['code']}" for e in events if e["ev"] == "exit" and t0 - 0.1 <= e["t"] < t_next]
+    return {
+        "fault": name,
+        "failsafe_ms": None if t_fs is None else round((t_fs - t0) * 1e3, 1),
+        "failsafe_by": "none (currents not interrupted)"
+        if t_fs is None
+        else ("board timeout" if t_fs in to else "driver frame"),
+        "recover_s": None if t_back is None else round(t_back - t_end, 3),
+        "lost_s": None if t_back is None else round(t_back - last_ok, 3),
+        "fault_window_s": round(t_end - t0, 3),
+        "exits": exits,
+    }
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--minutes", type=float, default=30.0)
+    ap.add_argument("--out", default=None, help="run directory (new); default: a new one under /tmp")
+    ap.add_argument("--bag", default=str(REPO / "bags" / "samples" / "synthetic_bump"))
+    ap.add_argument("--realtime", choices=("auto", "off"), default="auto")
+    ap.add_argument("--json", action="store_true")
+    args = ap.parse_args(argv)
+    out = Path(args.out) if args.out else Path(f"/tmp/baja_soak_{os.getpid()}")
+    group = ProcessGroup(out.parent / f"{out.name}.logs")
+    cmd = ["-m", "baja_sim.cli.main", "car", "run", args.bag, "--hardware-sim", "--out", str(out), "--restart"]
+    proc = group.python("runner", [*cmd, "--realtime", args.realtime], env=ros_env())
+    ev_path, rig_path = out / "events.jsonl", out / "rig.jsonl"
+    results = []
+    try:
+        end = time.monotonic() + 300
+        while not any(e["ev"] == "up" for e in rows(ev_path)):
+            if proc.poll() is not None or time.monotonic() > end:
+                print(f"error: the car graph did not come up:\n{group.log('runner')[-2000:]}", file=sys.stderr)
+                return 1
+            time.sleep(0.5)
+        port = json.loads((out / "rig_ready.json").read_text())["port"]
+        t_up = time.monotonic()
+        span = args.minutes * 60.0
+        slot = span / (len(FAULTS) + 1)
+        marks = []
+        for i, (name, on, off, hold) in enumerate(FAULTS):
+            due = t_up + (i + 1) * slot
+            while time.monotonic() < due:
+                time.sleep(0.05)
+            if isinstance(on, str):
+                pid = [e["pid"] for e in rows(ev_path) if e["ev"] == "start" and e["process"] == on][-1]
+                t0 = time.monotonic()
+                os.kill(pid, signal.SIGKILL)
+                t_end = t0
+            else:
+                t0 = time.monotonic()
+                for w in on:
+                    send_fault(port, w)
+                time.sleep(hold)
+                for w in off:
+                    send_fault(port, w)
+                t_end = time.monotonic()
+            marks.append((name, t0, t_end))
+            print(f"{name} at {t0 - t_up:.0f} s", file=sys.stderr, flush=True)
+        while time.monotonic() < t_up + span:
+            time.sleep(0.5)
+    finally:
+        group.close()  # SIGINT to the runner: every car process stopped by PID
+    code = proc.returncode
+    rig, events = rows(rig_path), rows(ev_path)
+    for i, (name, t0, t_end) in enumerate(marks):
+        t_next = marks[i + 1][1] if i + 1 < len(marks) else float("inf")
+        results.append(analyse(name, t0, t_end, t_next, rig, events))
+    results.append(
+        {
+            "fault": "disk_full",
+            "failsafe_ms": None,
+            "recover_s": None,
+            "lost_s": None,
+            "exits": [],
+            "note": "not run (needs a size-limited bag directory)",
+        }
+    )
+    summary = {
+        "minutes": args.minutes,
+        "runner_exit": code,
+        "out": str(out),
+        "faults": results,
+        "target_failsafe_ms": TARGET_FAILSAFE_MS,
+    }
+    if args.json:
+        print(json.dumps(summary, indent=1))
+    else:
+        print(f"soak {args.minutes:g} min, runner exit {code}, run dir {out}")
+        print(f"{'fault':22} {'fail-safe ms':>12} {'by':14} {'recover s':>10} {'lost s':>8}  exits")
+        for r in results:
+            fs = "-" if r["failsafe_ms"] is None else f"{r['failsafe_ms']:.1f}"
+            rec = "not recovered" if r["recover_s"] is None else f"{r['recover_s']:.2f}"
+            lost = "-" if r["lost_s"] is None else f"{r['lost_s']:.2f}"
+            print(
+                f"{r['fault']:22} {fs:>12} {r.get('failsafe_by') or r.get('note', '')!s:14} {rec:>10} "
+                f"{lost:>8}  {' '.join(r['exits'])}"
+            )
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
