@@ -75,11 +75,15 @@ def analyse(name: str, t0: float, t_end: float, t_next: float, rig: list[dict], 
     cands = ([fs] if fs is not None else []) + to[:1]
     t_fs = min(cands) if cands else None
     nominal_before = [r["t"] for r in cmds if r["t"] < t0 and not failsafe(r)]
-    back = [r["t"] for r in cmds if t_end <= r["t"] < t_next and not failsafe(r)]
+    # recovered: the first controller current after the fault ended and the fail-safe began
+    # (a kill ends at once, but a frame already on its way is no recovery)
+    since = max(t_end, t_fs) if t_fs is not None else t_end
+    back = [r["t"] for r in cmds if since < r["t"] < t_next and not failsafe(r)]
     # a clock step or a short fault may not interrupt the currents at all
     t_back = min(back) if back else None
     last_ok = max(nominal_before) if nominal_before else t0
-    exits = [f"{e['process']}:{e['code']}" for e in events if e["ev"] == "exit" and t0 - 0.1 <= e["t"] < t_next]
+    until = t_back if t_back is not None else t_next
+    exits = [f"{e['process']}:{e['code']}" for e in events if e["ev"] == "exit" and t0 - 0.1 <= e["t"] <= until]
     return {
         "fault": name,
         "failsafe_ms": None if t_fs is None else round((t_fs - t0) * 1e3, 1),
@@ -100,13 +104,16 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--bag", default=str(REPO / "bags" / "samples" / "synthetic_bump"))
     ap.add_argument("--realtime", choices=("auto", "off"), default="auto")
     ap.add_argument("--json", action="store_true")
+    ap.add_argument("--analyse", default=None, metavar="DIR", help="only print the table of a finished soak's DIR")
     args = ap.parse_args(argv)
+    if args.analyse:
+        report(args, Path(args.analyse))
+        return 0
     out = Path(args.out) if args.out else Path(f"/tmp/baja_soak_{os.getpid()}")
     group = ProcessGroup(out.parent / f"{out.name}.logs")
     cmd = ["-m", "baja_sim.cli.main", "car", "run", args.bag, "--hardware-sim", "--out", str(out), "--restart"]
     proc = group.python("runner", [*cmd, "--realtime", args.realtime], env=ros_env())
-    ev_path, rig_path = out / "events.jsonl", out / "rig.jsonl"
-    results = []
+    ev_path = out / "events.jsonl"
     try:
         end = time.monotonic() + 300
         while not any(e["ev"] == "up" for e in rows(ev_path)):
@@ -143,7 +150,17 @@ def main(argv: list[str] | None = None) -> int:
     finally:
         group.close()  # SIGINT to the runner: every car process stopped by PID
     code = proc.returncode
-    rig, events = rows(rig_path), rows(ev_path)
+    (out / "faults.json").write_text(json.dumps({"marks": marks, "runner_exit": code, "minutes": args.minutes}))
+    report(args, out)
+    return 0
+
+
+def report(args: argparse.Namespace, out: Path) -> None:
+    """The table of a finished soak's run directory (its faults.json, rig and events records)."""
+    saved = json.loads((out / "faults.json").read_text())
+    marks, code = saved["marks"], saved["runner_exit"]
+    rig, events = rows(out / "rig.jsonl"), rows(out / "events.jsonl")
+    results = []
     for i, (name, t0, t_end) in enumerate(marks):
         t_next = marks[i + 1][1] if i + 1 < len(marks) else float("inf")
         results.append(analyse(name, t0, t_end, t_next, rig, events))
@@ -167,11 +184,11 @@ def main(argv: list[str] | None = None) -> int:
     if args.json:
         print(json.dumps(summary, indent=1))
     else:
-        print(f"soak {args.minutes:g} min, runner exit {code}, run dir {out}")
+        print(f"soak {summary['minutes']:g} min, runner exit {code}, run dir {out}")
         print(f"{'fault':22} {'fail-safe ms':>12} {'by':14} {'recover s':>10} {'lost s':>8}  exits")
         for r in results:
             fs = "-" if r["failsafe_ms"] is None else f"{r['failsafe_ms']:.1f}"
-            rec = "not recovered" if r["recover_s"] is None else f"{r['recover_s']:.2f}"
+            rec = "-" if "note" in r else "not recovered" if r["recover_s"] is None else f"{r['recover_s']:.2f}"
             lost = "-" if r["lost_s"] is None else f"{r['lost_s']:.2f}"
             print(
                 f"{r['fault']:22} {fs:>12} {r.get('failsafe_by') or r.get('note', '')!s:14} {rec:>10} "

@@ -314,8 +314,8 @@ class CarRunner:
         finally:
             self.stop_graph()
             if self.rig is not None:
-                rc = ProcessGroup.stop(self.rig)
-                self.event(ev="exit", process=RIG, pid=self.rig.pid, code=rc, stopped=True)
+                rig_code = ProcessGroup.stop(self.rig)
+                self.event(ev="exit", process=RIG, pid=self.rig.pid, code=rig_code, stopped=True)
             self.group.close()
             for s, h in previous.items():
                 signal.signal(s, h)

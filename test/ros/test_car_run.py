@@ -150,5 +150,54 @@ def test_the_car_graph_runs_end_to_end_survives_a_silent_logger_and_stops_on_a_d
                 os.kill(pid, signal.SIGKILL)
 
 
+@pytest.mark.ros
+@pytest.mark.timeout(300)
+def test_a_respawned_driver_is_reactivated_and_a_double_stop_still_closes_the_bag(tmp_path: Path) -> None:
+    """The damper driver killed: respawned after its delay, re-activated by the supervisor, the
+    controller's currents reach the board again. Then two SIGINTs 20 ms apart (systemd and
+    launch both signal): the runner, and through it every node, finishes its first close; the
+    recorder's report and metadata are written; exit 0; every PID gone."""
+    out = tmp_path / "run"
+    group = ProcessGroup(tmp_path / "logs")
+    proc = group.python(
+        "runner",
+        ["-m", "baja_sim.cli.main", "car", "run", str(BAG), "--hardware-sim", "--out", str(out), "--realtime", "off"],
+        env=ros_env(),
+    )
+    events, rig = out / "events.jsonl", out / "rig.jsonl"
+    started: list[int] = []
+    try:
+        _wait(lambda: any(e["ev"] == "up" for e in _rows(events)), 180, "the bring-up", proc)
+        starts = {e["process"]: e["pid"] for e in _rows(events) if e["ev"] == "start"}
+        started = list(starts.values())
+        os.kill(starts["damper_driver"], signal.SIGKILL)
+        t_kill = time.monotonic()
+        sup = out / "logs" / "lifecycle_supervisor.log"
+        _wait(lambda: sup.exists() and "/damper_driver re-activated" in sup.read_text(), 120, "re-activation", proc)
+        respawns = [e for e in _rows(events) if e["ev"] == "start" and e["process"] == "damper_driver"]
+        assert len(respawns) == 2 and respawns[1]["t"] - t_kill >= 2.0 - 0.1  # the car graph's respawn delay
+        started.append(respawns[1]["pid"])
+        t_re = time.monotonic()
+        _wait(
+            lambda: any(r["ev"] == "cmd" and r["t"] > t_re and not _failsafe(r) for r in _rows(rig)),
+            60,
+            "controller currents through the respawned driver",
+            proc,
+        )
+        assert proc.poll() is None  # a respawned process is not a required one
+        os.kill(proc.pid, signal.SIGINT)
+        time.sleep(0.02)
+        os.kill(proc.pid, signal.SIGINT)
+        assert proc.wait(timeout=120) == 0, group.log("runner")[-2000:]
+        bag = out / "bags" / "run_001"
+        assert (bag / "metadata.yaml").exists() and (bag / "recorder_report.yaml").exists()
+        assert not [p for p in started if _alive(p)]
+    finally:
+        group.close()
+        for pid in started:
+            if _alive(pid):
+                os.kill(pid, signal.SIGKILL)
+
+
 if __name__ == "__main__":  # pragma: no cover
     sys.exit(pytest.main([__file__, "-q", "-s"]))
