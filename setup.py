@@ -38,6 +38,7 @@ setup(
         (f"share/{PACKAGE}/config/calibration", glob("config/calibration/*")),
         (f"share/{PACKAGE}/config/dds", glob("config/dds/*")),
         (f"share/{PACKAGE}/config/can", glob("config/can/*")),
+        (f"share/{PACKAGE}/config/car", glob("config/car/*")),
         (f"share/{PACKAGE}/config/foxglove", glob("config/foxglove/*")),
         (f"share/{PACKAGE}/config/rosdep", glob("config/rosdep/*")),
         (f"share/{PACKAGE}/config/systemd", glob("config/systemd/*")),

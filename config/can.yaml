@@ -18,6 +18,8 @@
     bus:
       interface: socketcan            # socketcan on the car; virtual (in-process) in tests and with the simulated board
       channel: can0                   # assumption: the board on the first CAN port, 500 kbit/s
+      host: 127.0.0.1                 # socketcand only (the desk rehearsal's loopback server, baja car run); unused on socketcan
+      port: 29536                     # socketcand only: its TCP port (baja car run sets the rig's)
     graph:
       vehicle_file: vehicle.yaml      # the MR damper's ratings (mr_damper: 2 A, 5 -> 7 ohm, 12 V)
       poll_period_s: 0.005            # s, assumption: the bus is read every 5 ms (half the status period)
@@ -36,6 +38,8 @@
     bus:
       interface: socketcan            # socketcan on the car; virtual (in-process) in tests and in the HIL rehearsal
       channel: can1                   # assumption: the logger on its own CAN port at 1 Mbit/s (13 frames per 10 ms, ~16 % load)
+      host: 127.0.0.1                 # socketcand only (the desk rehearsal's loopback server, baja car run); unused on socketcan
+      port: 29536                     # socketcand only: its TCP port (baja car run sets the rig's)
     graph:
       output: daq                     # daq: one sensors/daq message per sample (the controllers' default input) | per_sensor
       status_rate_hz: 10.0            # Hz, assumption: /diagnostics rate

@@ -12,7 +12,7 @@
 
 A required node of the simulated graph (the simulator) is given ``on_exit=required_exit(...)``:
 its exit ends the launch (exit 0: the scenario is done). A required car process
-(``config/car_graph.yaml``) is given ``on_exit=required_failure(...)``: its exit ends the
+(``config/car/car_graph.yaml``) is given ``on_exit=required_failure(...)``: its exit ends the
 launch with a non-zero exit code, so the unit restarts the car graph.
 """
 

@@ -1,4 +1,4 @@
-"""ROS 2 launch file for the vehicle computer: the car graph of ``config/car_graph.yaml``.
+"""ROS 2 launch file for the vehicle computer: the car graph of ``config/car/car_graph.yaml``.
 
 Every process comes from that description (baja_control/graph/car_graph.py), which the
 launch-free rehearsal ``baja car run --hardware-sim`` reads as well: the composed
@@ -44,7 +44,7 @@ CAN_FILE = "can.yaml"
 def car_nodes(context, config: str) -> list:
     """The car graph's processes as launch_ros Nodes (evaluated with the launch arguments)."""
     arg = lambda name: LaunchConfiguration(name).perform(context)  # noqa: E731
-    graph = load_car_graph(os.path.join(config, CAR_GRAPH_FILE))
+    graph = load_car_graph(os.path.join(config, CAR_GRAPH_FILE), config_dir=config)
     record = arg("record").lower() == "true"
     realtime = arg("realtime").lower() == "true"
     env = graph.memory.env()

@@ -1,4 +1,4 @@
-"""The car graph: the car-side processes as one typed, frozen description (``config/car_graph.yaml``).
+"""The car graph: the car-side processes as one typed, frozen description (``config/car/car_graph.yaml``).
 
 The vehicle launch file (``launch/baja_vehicle.launch.py``) and the launch-free rehearsal
 (``baja car run``, :mod:`baja_sim.car.runner`) both build their processes from it, so the
@@ -26,8 +26,9 @@ from typing import Any
 from baja_control.errors import ConfigError, brief
 from baja_control.safe_yaml import load_file
 
-#: The description's file name in the configuration directory.
-CAR_GRAPH_FILE = "car_graph.yaml"
+#: The description's file in the configuration directory (a directory of its own: it is not a
+#: ROS parameter file, and the parameter files are the directory above's).
+CAR_GRAPH_FILE = "car/car_graph.yaml"
 #: A ROS node or executable name (REP-144 style: lower case, digits, underscores).
 NAME_RE = re.compile(r"^[a-z][a-z0-9_]{0,62}$")
 #: A parameter file name in the configuration directory (no path, no shell characters).
@@ -325,11 +326,14 @@ def parse_car_graph(document: object, origin: str, config_dir: Path) -> CarGraph
     return CarGraph(processes, memory, supervisor, origin)
 
 
-def load_car_graph(path: str | Path | None = None) -> CarGraph:
-    """The car graph of ``path`` (default: ``car_graph.yaml`` in the configuration directory);
-    its parameter files are looked up beside it."""
+def load_car_graph(path: str | Path | None = None, config_dir: str | Path | None = None) -> CarGraph:
+    """The car graph of ``path`` (default: ``car/car_graph.yaml`` in the configuration
+    directory); its parameter files are names in ``config_dir`` (default: the configuration
+    directory, :func:`baja_control.params.paths.config_dir`)."""
+    from baja_control.params.paths import config_dir as default_dir
     from baja_control.params.paths import resolve_config
 
     file = Path(path) if path is not None else resolve_config(CAR_GRAPH_FILE, "car graph")
     origin = f"car graph '{file}'"
-    return parse_car_graph(load_file(file, what="car graph", error=CarGraphError, origin=origin), origin, file.parent)
+    where = Path(config_dir) if config_dir is not None else default_dir()
+    return parse_car_graph(load_file(file, what="car graph", error=CarGraphError, origin=origin), origin, where)

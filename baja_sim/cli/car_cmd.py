@@ -1,4 +1,4 @@
-"""``baja car run --hardware-sim BAG``: the car graph (config/car_graph.yaml) without launch."""
+"""``baja car run --hardware-sim BAG``: the car graph (config/car/car_graph.yaml) without launch."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ from typing import Any
 
 
 def register(sub: Any) -> None:
-    p = sub.add_parser("car", help="the car-side graph as deployed (config/car_graph.yaml), rehearsed on the desk")
+    p = sub.add_parser("car", help="the car-side graph as deployed (config/car/car_graph.yaml), rehearsed on the desk")
     car = p.add_subparsers(dest="car_command", metavar="ACTION")
     r = car.add_parser(
         "run",
@@ -33,7 +33,7 @@ def register(sub: Any) -> None:
         default="auto",
         help="auto: the car graph's SCHED_FIFO priorities where this machine allows them",
     )
-    r.add_argument("--graph", default=None, help="the car graph description (default: config/car_graph.yaml)")
+    r.add_argument("--graph", default=None, help="the car graph description (default: config/car/car_graph.yaml)")
     r.set_defaults(func=run)
     p.set_defaults(func=lambda args: (p.print_help(), 2)[1])
 

@@ -1,4 +1,4 @@
-"""The car graph without launch: every car-side process of ``config/car_graph.yaml`` as its own
+"""The car graph without launch: every car-side process of ``config/car/car_graph.yaml`` as its own
 OS process, against the desk side's simulated hardware (``baja car run --hardware-sim``).
 
 The processes are the car's executables (``python -m baja_control.nodes.<executable>``) with
@@ -39,6 +39,7 @@ from typing import Any
 from baja_control.atomic import write_text_atomic
 from baja_control.errors import BajaError, ConfigError
 from baja_control.graph.car_graph import CarGraph, CarProcess, load_car_graph
+from baja_control.params.paths import config_dir
 from baja_sim.testing.processes import ProcessGroup, ros_env
 
 #: What a run writes into its directory (an existing directory with anything else is refused).
@@ -354,13 +355,6 @@ class CarRunner:
         if self.rig is not None and self.rig.poll() is None:
             out.append(self.rig.pid)
         return out
-
-
-def _config_dir() -> Path:
-    from baja_control.graph.car_graph import CAR_GRAPH_FILE
-    from baja_control.params.paths import resolve_config
-
-    return resolve_config(CAR_GRAPH_FILE, "car graph").parent
 
 
 def _signal_group(proc: subprocess.Popen[bytes], sig: int) -> None:

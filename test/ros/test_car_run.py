@@ -1,4 +1,4 @@
-"""``baja car run --hardware-sim``: the car graph of config/car_graph.yaml, every car process its
+"""``baja car run --hardware-sim``: the car graph of config/car/car_graph.yaml, every car process its
 own OS process, against the simulated board and logger on loopback virtual CAN (socketcand).
 
 One run, in order:

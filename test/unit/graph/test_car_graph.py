@@ -1,4 +1,4 @@
-"""The car graph description (config/car_graph.yaml): what it says, what it refuses, and that
+"""The car graph description (config/car/car_graph.yaml): what it says, what it refuses, and that
 the vehicle launch file and the launch-free runner (``baja car run``) start the same graph.
 
 The launch file is imported with stand-ins for launch / launch_ros that record what it builds
@@ -24,11 +24,11 @@ from test_discovery_range import _flat, _load_launch  # noqa: E402
 
 
 def _doc() -> dict:
-    return yaml.safe_load((CONFIG / "car_graph.yaml").read_text())
+    return yaml.safe_load((CONFIG / "car" / "car_graph.yaml").read_text())
 
 
 def test_the_car_graph_names_every_car_process_and_their_can_channels() -> None:
-    g = load_car_graph(CONFIG / "car_graph.yaml")
+    g = load_car_graph(CONFIG / "car" / "car_graph.yaml", CONFIG)
     assert [p.name for p in g.processes] == ["control_stack", "damper_driver", "daq_bridge", "recorder"]
     can = yaml.safe_load((CONFIG / "can.yaml").read_text())
     # the channels are read from the CAN nodes' parameter file, not written twice
@@ -48,7 +48,7 @@ def test_every_executable_is_one_setup_py_declares() -> None:
     declared = ast.literal_eval(nodes)
     from baja_sim.graph.car_run import module_of
 
-    g = load_car_graph(CONFIG / "car_graph.yaml")
+    g = load_car_graph(CONFIG / "car" / "car_graph.yaml", CONFIG)
     for exe in [p.executable for p in g.processes] + [g.supervisor.executable]:
         assert declared[exe] == f"{module_of(exe)}:main"
 
@@ -125,7 +125,7 @@ def _launch_view(node) -> tuple:
 def _runner_view(monkeypatch) -> list[tuple]:
     from baja_sim.graph import car_run
 
-    g = load_car_graph(CONFIG / "car_graph.yaml")
+    g = load_car_graph(CONFIG / "car" / "car_graph.yaml", CONFIG)
     out = []
     for p in g.processes:
         cmd = car_run.process_command(p, CONFIG, 29536, Path("/tmp/bag"), "python", realtime=True)
@@ -185,5 +185,5 @@ def test_a_required_exit_ends_the_launch_with_an_error_but_a_clean_stop_does_not
         on_exit(Event(), Running())
     assert on_exit(Event(), Stopping()) is None
     # every process gets the description's memory settings
-    g = load_car_graph(CONFIG / "car_graph.yaml")
+    g = load_car_graph(CONFIG / "car" / "car_graph.yaml", CONFIG)
     assert all(n.kwargs.get("additional_env", g.memory.env()) == g.memory.env() for n in nodes[:-1])
