@@ -8,8 +8,10 @@ Faults: ``bus_off`` (a bus-off error frame on the board's bus, its frames droppe
 then "restarted"), ``board_unplugged`` (the board neither sends nor receives for 2 s),
 ``logger_silent`` (no logger frames for 2 s), ``control_stack_killed`` and
 ``recorder_killed`` (SIGKILL; required: the runner restarts the graph, as the unit's
-Restart=always does), ``clock_step`` (the logger's clock jumps +2 s). ``disk_full`` is
-listed as not run (it needs a size-limited bag directory, not built here).
+Restart=always does), ``clock_step`` (the logger's clock jumps +2 s), ``disk_full`` (the
+bags are written to a tmpfs of their own, mounted for the soak when this process may mount
+(root) and unmounted after; a filler file takes its free space for 3 s; without the mount
+the row says "not run").
 
 Per fault, from the rig's record (every command frame the board accepted, monotonic clock):
 time to the fail-safe (the first frame commanding it, 0 A or mode SAFE, or the board's own
@@ -25,6 +27,7 @@ import argparse
 import json
 import os
 import signal
+import subprocess
 import sys
 import time
 from pathlib import Path
@@ -40,6 +43,7 @@ FAULTS = (
     ("clock_step", [["clock_step", "2.0"]], [], 0.0),
     ("control_stack_killed", "control_stack", [], 0.0),
     ("recorder_killed", "recorder", [], 0.0),
+    ("disk_full", "disk", [], 3.0),
 )
 TARGET_FAILSAFE_MS = 50.0
 #: Consecutive fail-safe frames that count as the fail-safe (not a drive's 0 A moment).
@@ -78,6 +82,12 @@ def analyse(name: str, t0: float, t_end: float, t_next: float, rig: list[dict], 
     # recovered: the first controller current after the fault ended and the fail-safe began
     # (a kill ends at once, but a frame already on its way is no recovery)
     since = max(t_end, t_fs) if t_fs is not None else t_end
+    # a required process's exit restarts the graph: the old graph's last frames before the
+    # runner stopped it are no recovery
+    restarts = [e["t"] for e in events if e["ev"] == "start" and t0 < e["t"] < t_next]
+    stops = [e["t"] for e in events if e["ev"] == "stop" and t0 <= e["t"] < min(restarts, default=t0)]
+    if stops:
+        since = max(since, max(stops))
     back = [r["t"] for r in cmds if since < r["t"] < t_next and not failsafe(r)]
     # a clock step or a short fault may not interrupt the currents at all
     t_back = min(back) if back else None
@@ -97,6 +107,37 @@ def analyse(name: str, t0: float, t_end: float, t_next: float, rig: list[dict], 
     }
 
 
+def mount_tmpfs(path: Path, minutes: float) -> Path | None:
+    """A tmpfs of its own for the bags (the recorder writes ~0.2 MB/s here, room for twice
+    that); None if this process may not mount (not root, or a container without the right)."""
+    if os.geteuid() != 0:
+        return None
+    path.mkdir(parents=True, exist_ok=False)
+    size_mb = int(64 + 2 * 0.2 * 60 * minutes)
+    done = subprocess.run(
+        ["mount", "-t", "tmpfs", "-o", f"size={size_mb}m,mode=0755", "tmpfs", str(path)],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    if done.returncode != 0:
+        path.rmdir()
+        return None
+    return path
+
+
+def fill(path: Path) -> None:
+    """Write ``path`` until the file system is full (ENOSPC)."""
+    chunk = b"\0" * (1 << 20)
+    with path.open("wb") as fh:
+        try:
+            while True:
+                fh.write(chunk)
+                fh.flush()
+        except OSError:
+            pass
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--minutes", type=float, default=30.0)
@@ -112,6 +153,10 @@ def main(argv: list[str] | None = None) -> int:
     out = Path(args.out) if args.out else Path(f"/tmp/baja_soak_{os.getpid()}")
     group = ProcessGroup(out.parent / f"{out.name}.logs")
     cmd = ["-m", "baja_sim.cli.main", "car", "run", args.bag, "--hardware-sim", "--out", str(out), "--restart"]
+    tmpfs = mount_tmpfs(out.parent / f"{out.name}.bags", args.minutes)
+    if tmpfs is not None:
+        cmd += ["--bag-dir", str(tmpfs)]
+    marks: list = []
     proc = group.python("runner", [*cmd, "--realtime", args.realtime], env=ros_env())
     ev_path = out / "events.jsonl"
     try:
@@ -130,7 +175,16 @@ def main(argv: list[str] | None = None) -> int:
             due = t_up + (i + 1) * slot
             while time.monotonic() < due:
                 time.sleep(0.05)
-            if isinstance(on, str):
+            if on == "disk":
+                if tmpfs is None:
+                    continue
+                t0 = time.monotonic()
+                filler = tmpfs / "filler"
+                fill(filler)
+                time.sleep(hold)
+                filler.unlink()
+                t_end = time.monotonic()
+            elif isinstance(on, str):
                 pid = [e["pid"] for e in rows(ev_path) if e["ev"] == "start" and e["process"] == on][-1]
                 t0 = time.monotonic()
                 os.kill(pid, signal.SIGKILL)
@@ -149,6 +203,10 @@ def main(argv: list[str] | None = None) -> int:
             time.sleep(0.5)
     finally:
         group.close()  # SIGINT to the runner: every car process stopped by PID
+        if tmpfs is not None:
+            bags = {p.name: sum(f.stat().st_size for f in p.rglob("*") if f.is_file()) for p in tmpfs.iterdir()}
+            (out / "tmpfs_bags.json").write_text(json.dumps(bags))
+            subprocess.run(["umount", str(tmpfs)], check=False, timeout=60)  # only the mount made here
     code = proc.returncode
     (out / "faults.json").write_text(json.dumps({"marks": marks, "runner_exit": code, "minutes": args.minutes}))
     report(args, out)
@@ -164,18 +222,26 @@ def report(args: argparse.Namespace, out: Path) -> None:
     for i, (name, t0, t_end) in enumerate(marks):
         t_next = marks[i + 1][1] if i + 1 < len(marks) else float("inf")
         results.append(analyse(name, t0, t_end, t_next, rig, events))
-    results.append(
-        {
-            "fault": "disk_full",
-            "failsafe_ms": None,
-            "recover_s": None,
-            "lost_s": None,
-            "exits": [],
-            "note": "not run (needs a size-limited bag directory)",
-        }
-    )
+    done = {r["fault"] for r in results}
+    for r in results:
+        if r["fault"] == "disk_full":
+            logs = " ".join(p.read_text(errors="replace") for p in (out / "logs").glob("recorder*.log"))
+            r["note"] = "recorder logged ENOSPC" if "No space left" in logs else "recorder logged no error"
+            if (out / "tmpfs_bags.json").exists():
+                r["bags_bytes"] = json.loads((out / "tmpfs_bags.json").read_text())
+    if "disk_full" not in done:
+        results.append(
+            {
+                "fault": "disk_full",
+                "failsafe_ms": None,
+                "recover_s": None,
+                "lost_s": None,
+                "exits": [],
+                "note": "not run (no tmpfs: mounting needs root)",
+            }
+        )
     summary = {
-        "minutes": args.minutes,
+        "minutes": saved.get("minutes", args.minutes),
         "runner_exit": code,
         "out": str(out),
         "faults": results,
@@ -188,13 +254,13 @@ def report(args: argparse.Namespace, out: Path) -> None:
         print(f"{'fault':22} {'fail-safe ms':>12} {'by':14} {'recover s':>10} {'lost s':>8}  exits")
         for r in results:
             fs = "-" if r["failsafe_ms"] is None else f"{r['failsafe_ms']:.1f}"
-            rec = "-" if "note" in r else "not recovered" if r["recover_s"] is None else f"{r['recover_s']:.2f}"
+            skipped = "not run" in r.get("note", "")
+            rec = "-" if skipped else "not recovered" if r["recover_s"] is None else f"{r['recover_s']:.2f}"
             lost = "-" if r["lost_s"] is None else f"{r['lost_s']:.2f}"
             print(
-                f"{r['fault']:22} {fs:>12} {r.get('failsafe_by') or r.get('note', '')!s:14} {rec:>10} "
-                f"{lost:>8}  {' '.join(r['exits'])}"
+                f"{r['fault']:22} {fs:>12} {r.get('failsafe_by') or '-'!s:14} {rec:>10} "
+                f"{lost:>8}  {' '.join(r['exits'])}  {r.get('note', '')}"
             )
-    return 0
 
 
 if __name__ == "__main__":

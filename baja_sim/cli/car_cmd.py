@@ -23,6 +23,7 @@ def register(sub: Any) -> None:
         "--duration", type=float, default=None, metavar="S", help="stop after S seconds (default: on SIGINT)"
     )
     r.add_argument("--no-record", action="store_true", help="no recorder")
+    r.add_argument("--bag-dir", default=None, help="where the bags go (default: OUT/bags; an existing directory)")
     r.add_argument(
         "--restart", action="store_true", help="a required process's exit restarts the graph (systemd's Restart=always)"
     )
@@ -50,6 +51,7 @@ def run(args: argparse.Namespace) -> int:
         restart_delay_s=args.restart_delay,
         realtime=args.realtime,
         graph_file=Path(args.graph) if args.graph else None,
+        bag_dir=Path(args.bag_dir) if args.bag_dir else None,
     )
     result = run_car(spec, progress=lambda s: print(s, file=sys.stderr, flush=True))
     print(f"car run: {result.reason}; exit code {result.exit_code}; {result.realtime}; bags {result.bags}")

@@ -63,6 +63,8 @@ class CarRun:
     restart_delay_s: float = 2.0
     realtime: str = "off"
     graph_file: Path | None = None
+    #: where the bags go (default: ``<out>/bags``), e.g. a size-limited file system
+    bag_dir: Path | None = None
     startup_timeout_s: float = 120.0
     python: str = sys.executable
 
@@ -148,6 +150,8 @@ class CarRunner:
         self.progress = progress
         self.out = run.out
         self._prepare_out()
+        if run.bag_dir is not None and not run.bag_dir.is_dir():
+            raise BajaError(f"car run: bag directory {run.bag_dir} is not a directory; expected an existing one")
         self.group = ProcessGroup(self.out / "logs")
         self.events: list[dict[str, Any]] = []
         self._events_fh = (self.out / "events.jsonl").open("a", encoding="utf-8")
@@ -157,6 +161,7 @@ class CarRunner:
         self.rig: subprocess.Popen[bytes] | None = None
         self.port = 0
         self._up_noted = False
+        self._launches: dict[str, int] = {}
         why = realtime_allowed(run.python) if run.realtime == "auto" else "off (--realtime off)"
         self.use_realtime = run.realtime == "auto" and not why
         self.realtime_note = "SCHED_FIFO per the car graph" if self.use_realtime else f"normal scheduling: {why}"
@@ -216,15 +221,21 @@ class CarRunner:
             time.sleep(0.1)
         self.port = int(json.loads(ready.read_text())["port"])
 
+    def _log_name(self, name: str) -> str:
+        n = self._launches.get(name, 0)
+        return f"{name}.{n}" if n > 1 else name
+
     def _start(self, r: _Running) -> None:
         r.starts += 1
-        log = f"{r.name}.{r.starts}" if r.starts > 1 else r.name
+        self._launches[r.name] = self._launches.get(r.name, 0) + 1  # every start its own log
+        log = self._log_name(r.name)
         r.proc = self.group.start(log, r.command, env=self.env)
         r.due_s = None
         self.event(ev="start", process=r.name, pid=r.proc.pid)
 
     def start_graph(self) -> None:
-        bag = self.out / "bags" / f"run_{len(self.bags) + 1:03d}" if self.run.record else None
+        bags = self.run.bag_dir if self.run.bag_dir is not None else self.out / "bags"
+        bag = bags / f"run_{len(self.bags) + 1:03d}" if self.run.record else None
         if bag is not None:
             self.bags.append(str(bag))
         self.running = []
@@ -337,7 +348,7 @@ class CarRunner:
         sup = next((r for r in self.running if r.name == SUPERVISOR), None)
         if sup is None:
             return False
-        log = self.group.log(SUPERVISOR if sup.starts <= 1 else f"{SUPERVISOR}.{sup.starts}")
+        log = self.group.log(self._log_name(SUPERVISOR))
         if all(f"/{n} active" in log for n in self.graph.managed):
             self._up_noted = True
             self.event(ev="up")
