@@ -204,9 +204,13 @@ def main(argv: list[str] | None = None) -> int:
     finally:
         group.close()  # SIGINT to the runner: every car process stopped by PID
         if tmpfs is not None:
-            bags = {p.name: sum(f.stat().st_size for f in p.rglob("*") if f.is_file()) for p in tmpfs.iterdir()}
-            (out / "tmpfs_bags.json").write_text(json.dumps(bags))
-            subprocess.run(["umount", str(tmpfs)], check=False, timeout=60)  # only the mount made here
+            try:
+                bags = {p.name: sum(f.stat().st_size for f in p.rglob("*") if f.is_file()) for p in tmpfs.iterdir()}
+                if out.is_dir():
+                    (out / "tmpfs_bags.json").write_text(json.dumps(bags))
+            finally:
+                subprocess.run(["umount", str(tmpfs)], check=False, timeout=60)  # only the mount made here
+                tmpfs.rmdir()
     code = proc.returncode
     (out / "faults.json").write_text(json.dumps({"marks": marks, "runner_exit": code, "minutes": args.minutes}))
     report(args, out)

@@ -146,7 +146,7 @@ class CarRunner:
     def __init__(self, run: CarRun, progress: Callable[[str], None] = lambda s: None) -> None:
         self.run = run
         self.graph = load_car_graph(run.graph_file)
-        self.graph_dir = run.graph_file.parent if run.graph_file is not None else _config_dir()
+        self.graph_dir = config_dir()
         self.progress = progress
         self.out = run.out
         self._prepare_out()

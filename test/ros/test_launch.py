@@ -196,7 +196,9 @@ def test_a_killed_damper_driver_is_respawned_and_brought_up_again(launches, tmp_
 def test_namespace_and_log_level_reach_every_node(launches, tmp_path: Path) -> None:
     can = tmp_path / "can.yaml"
     can.write_text((REPO / "config" / "can.yaml").read_text().replace("interface: socketcan", "interface: virtual"))
-    proc, log = launches(VEHICLE_LAUNCH, "record:=false", "realtime:=false", f"can_params:={can}", "namespace:=car7", "log_level:=warn")
+    proc, log = launches(
+        VEHICLE_LAUNCH, "record:=false", "realtime:=false", f"can_params:={can}", "namespace:=car7", "log_level:=warn"
+    )
     wait_for(log, "lifecycle_manager: /car7/damper_driver active", 120, proc)
     text = wait_for(log, "lifecycle_manager: /car7/damper_controller active", 120, proc)
     topics = ("control/damper_current", "control/force_demand", "damper/feedback", "control/damper_status")
@@ -235,7 +237,9 @@ def test_namespace_and_log_level_reach_every_node(launches, tmp_path: Path) -> N
 def test_live_view_starts_only_when_asked_on_loopback(launches, tmp_path: Path) -> None:
     can = tmp_path / "can.yaml"
     can.write_text((REPO / "config" / "can.yaml").read_text().replace("interface: socketcan", "interface: virtual"))
-    proc, log = launches(VEHICLE_LAUNCH, "record:=false", "realtime:=false", f"can_params:={can}", "live_view:=true", "live_view_port:=0")
+    proc, log = launches(
+        VEHICLE_LAUNCH, "record:=false", "realtime:=false", f"can_params:={can}", "live_view:=true", "live_view_port:=0"
+    )
     text = wait_for(log, re.compile(r"live view on ws://127\.0\.0\.1:\d+: \d+ channels"), 120, proc)
     started = pids(text)
     assert "live_view" in started, text[-3000:]
