@@ -24,6 +24,7 @@ one says "not recovered".
 from __future__ import annotations
 
 import argparse
+import itertools
 import json
 import os
 import signal
@@ -46,8 +47,6 @@ FAULTS = (
     ("disk_full", "disk", [], 3.0),
 )
 TARGET_FAILSAFE_MS = 50.0
-#: Consecutive fail-safe frames that count as the fail-safe (not a drive's 0 A moment).
-RUN = 5
 
 
 def rows(path: Path) -> list[dict]:
@@ -65,43 +64,53 @@ def failsafe(r: dict) -> bool:
     return r["mode"] == 0 or all(a == 0.0 for a in r["a"])
 
 
-def analyse(name: str, t0: float, t_end: float, t_next: float, rig: list[dict], events: list[dict]) -> dict:
-    cmds = [r for r in rig if r["ev"] == "cmd"]
-    # a controller current of 0 A on every corner is possible in a drive: the fail-safe is the
-    # first run of RUN consecutive fail-safe frames (RUN command periods) after the fault
-    fs = None
-    window = [r for r in cmds if t0 <= r["t"] < t_next]
-    for i in range(len(window) - RUN + 1):
-        if all(failsafe(r) for r in window[i : i + RUN]):
-            fs = window[i]["t"]
-            break
-    to = [r["t"] for r in rig if r["ev"] == "board_timeout" and t0 <= r["t"] < t_next]
-    cands = ([fs] if fs is not None else []) + to[:1]
+def analyse(
+    name: str, t0: float, t_end: float, t_next: float, rig: list[dict], events: list[dict], probe: list[dict]
+) -> dict:
+    """One fault's figures (see the module doc); every time on the machine's monotonic clock."""
+    board = [r for r in rig if r["ev"] == "cmd" and t0 <= r["t"] < t_next]
+    cmds = [r for r in probe if r["k"] == "cmd" and t0 - 1.0 <= r["t"] < t_next]
+    fbs = [r for r in probe if r["k"] == "fb" and t0 - 1.0 <= r["t"] < t_next]
+    # the decision: the controller's first fail-safe command, or the driver leaving OK
+    decided = [r["t"] for r in cmds if r["t"] >= t0 and r["fs"] != 0][:1]
+    decided += [r["t"] for r in fbs if r["t"] >= t0 and r["st"] != 0][:1]
+    t_dec = min(decided) if decided else None
+    # at the board: the first 0 A frame after the decision, a mode-SAFE frame (the driver's
+    # close), or the board's own time-out, whichever first
+    cands = [r["t"] for r in board if r["mode"] == 0][:1]
+    if t_dec is not None:
+        cands += [r["t"] for r in board if r["t"] >= t_dec and failsafe(r)][:1]
+    timeouts = [r["t"] for r in rig if r["ev"] == "board_timeout" and t0 <= r["t"] < t_next][:1]
+    cands += timeouts
     t_fs = min(cands) if cands else None
-    nominal_before = [r["t"] for r in cmds if r["t"] < t0 and not failsafe(r)]
-    # recovered: the first controller current after the fault ended and the fail-safe began
-    # (a kill ends at once, but a frame already on its way is no recovery)
-    since = max(t_end, t_fs) if t_fs is not None else t_end
-    # a required process's exit restarts the graph: the old graph's last frames before the
-    # runner stopped it are no recovery
+    # recovered: the first nominal command after the fault ended (and after the runner stopped
+    # the old graph, when a required exit restarted it) with the driver OK
+    since = t_end if t_dec is None else max(t_end, t_dec)
     restarts = [e["t"] for e in events if e["ev"] == "start" and t0 < e["t"] < t_next]
     stops = [e["t"] for e in events if e["ev"] == "stop" and t0 <= e["t"] < min(restarts, default=t0)]
     if stops:
         since = max(since, max(stops))
-    back = [r["t"] for r in cmds if since < r["t"] < t_next and not failsafe(r)]
-    # a clock step or a short fault may not interrupt the currents at all
-    t_back = min(back) if back else None
-    last_ok = max(nominal_before) if nominal_before else t0
+    t_back = None
+    for r in cmds:
+        if r["t"] > since and r["fs"] == 0:
+            before = [f["st"] for f in fbs if f["t"] <= r["t"]]
+            if not before or before[-1] == 0:
+                t_back = r["t"]
+                break
+    nominal = [r["t"] for r in cmds if r["fs"] == 0 and r["t"] <= (t_back if t_back is not None else t_next)]
+    nominal = [t for t in nominal if t >= max([x for x in nominal if x < t0], default=t0)]
+    lost = max((b - a for a, b in itertools.pairwise(nominal)), default=0.0) if t_back is not None else None
     until = t_back if t_back is not None else t_next
     exits = [f"{e['process']}:{e['code']}" for e in events if e["ev"] == "exit" and t0 - 0.1 <= e["t"] <= until]
+    interrupted = t_dec is not None or bool(timeouts)
     return {
         "fault": name,
-        "failsafe_ms": None if t_fs is None else round((t_fs - t0) * 1e3, 1),
-        "failsafe_by": "none (currents not interrupted)"
-        if t_fs is None
-        else ("board timeout" if t_fs in to else "driver frame"),
-        "recover_s": None if t_back is None else round(t_back - t_end, 3),
-        "lost_s": None if t_back is None else round(t_back - last_ok, 3),
+        "failsafe_ms": None if t_fs is None or not interrupted else round((t_fs - t0) * 1e3, 1),
+        "failsafe_by": "none (not interrupted)"
+        if not interrupted
+        else ("board timeout" if t_fs in timeouts else "driver frame"),
+        "recover_s": None if t_back is None else round(max(t_back - t_end, 0.0), 3),
+        "lost_s": None if lost is None else round(lost, 3),
         "fault_window_s": round(t_end - t0, 3),
         "exits": exits,
     }
@@ -158,6 +167,7 @@ def main(argv: list[str] | None = None) -> int:
         cmd += ["--bag-dir", str(tmpfs)]
     marks: list = []
     proc = group.python("runner", [*cmd, "--realtime", args.realtime], env=ros_env())
+    group.python("probe", ["-m", "baja_sim.testing.command_probe", "--out", str(out.parent / f"{out.name}.probe")])
     ev_path = out / "events.jsonl"
     try:
         end = time.monotonic() + 300
@@ -212,6 +222,9 @@ def main(argv: list[str] | None = None) -> int:
                 subprocess.run(["umount", str(tmpfs)], check=False, timeout=60)  # only the mount made here
                 tmpfs.rmdir()
     code = proc.returncode
+    probe_file = out.parent / f"{out.name}.probe"
+    if probe_file.exists():
+        probe_file.replace(out / "probe.jsonl")
     (out / "faults.json").write_text(json.dumps({"marks": marks, "runner_exit": code, "minutes": args.minutes}))
     report(args, out)
     return 0
@@ -221,16 +234,19 @@ def report(args: argparse.Namespace, out: Path) -> None:
     """The table of a finished soak's run directory (its faults.json, rig and events records)."""
     saved = json.loads((out / "faults.json").read_text())
     marks, code = saved["marks"], saved["runner_exit"]
-    rig, events = rows(out / "rig.jsonl"), rows(out / "events.jsonl")
+    rig, events, probe = rows(out / "rig.jsonl"), rows(out / "events.jsonl"), rows(out / "probe.jsonl")
     results = []
     for i, (name, t0, t_end) in enumerate(marks):
         t_next = marks[i + 1][1] if i + 1 < len(marks) else float("inf")
-        results.append(analyse(name, t0, t_end, t_next, rig, events))
+        results.append(analyse(name, t0, t_end, t_next, rig, events, probe))
     done = {r["fault"] for r in results}
     for r in results:
         if r["fault"] == "disk_full":
             logs = " ".join(p.read_text(errors="replace") for p in (out / "logs").glob("recorder*.log"))
-            r["note"] = "recorder logged ENOSPC" if "No space left" in logs else "recorder logged no error"
+            exited = any(x.startswith("recorder:") for x in r["exits"])
+            r["note"] = ("recorder: ENOSPC in its log" if "No space left" in logs else "recorder: no error logged") + (
+                ", it exited" if exited else ", it did not exit (recording stopped at the fault?)"
+            )
             if (out / "tmpfs_bags.json").exists():
                 r["bags_bytes"] = json.loads((out / "tmpfs_bags.json").read_text())
     if "disk_full" not in done:
