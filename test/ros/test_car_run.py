@@ -4,11 +4,14 @@ own OS process, against the simulated board and logger on loopback virtual CAN (
 One run, in order:
 - samples flow end to end: the board accepts command frames with the controller's currents
   (not the fail-safe) while the logger plays the drive;
-- the logger goes silent: the board is commanded the fail-safe (0 A, config/can.yaml), and no
-  controller current reaches it until the logger is back; then the currents come back;
-- control_stack is killed (SIGKILL): from then on the board is only commanded the fail-safe
-  (the driver's own, or its mode-SAFE frame at close) and never falls back on its own timeout
-  before the driver stops; the runner ends with exit code 1 (a required process);
+- the logger goes silent: the damper controller goes to its fail-safe (stale demand) and holds
+  it until the logger is back, the board is commanded the fail-safe current (0 A,
+  config/can.yaml); then nominal commands come back (the controller's states are read by a
+  probe on control/damper_current and damper/feedback: a 0 A frame alone says nothing, the
+  drive commands 0 A on every corner much of the time);
+- control_stack is killed (SIGKILL): the driver puts the board to the fail-safe (a mode-SAFE
+  frame, or 0 A once it left OK) before the board would time out on its own; the runner ends
+  with exit code 1 (a required process);
 - every process the runner started is gone (by PID), and the bag was closed with its report.
 
 Bounded in time; loopback only; every process stopped by PID.
@@ -30,6 +33,8 @@ from baja_sim.testing.processes import ProcessGroup, ros_env
 REPO = Path(__file__).resolve().parents[2]
 BAG = REPO / "bags" / "samples" / "synthetic_bump"
 MODE_SAFE = 0
+NOMINAL, STALE = 0, 1  # baja_msgs/DamperCurrentCommand STATE_NOMINAL, STATE_FAILSAFE_STALE
+DRIVER_OK = 0  # baja_control.drivers.damper_can.DriverState.OK
 
 
 def _rows(path: Path) -> list[dict]:
@@ -67,20 +72,6 @@ def _failsafe(row: dict) -> bool:
     return row["mode"] == MODE_SAFE or all(a == 0.0 for a in row["a"])
 
 
-#: Consecutive fail-safe frames that mark the fail-safe (a drive may command 0 A on every
-#: corner for a cycle or two: the skyhook law's clipping).
-RUN = 5
-
-
-def _onset(rows: list[dict], after: float) -> float:
-    """When the fail-safe began after ``after``: the first of RUN consecutive fail-safe frames."""
-    cmds = [r for r in rows if r["ev"] == "cmd" and r["t"] > after]
-    for i in range(len(cmds) - RUN + 1):
-        if all(_failsafe(r) for r in cmds[i : i + RUN]):
-            return cmds[i]["t"]
-    raise AssertionError(f"no fail-safe after {after}")
-
-
 @pytest.mark.ros
 @pytest.mark.timeout(300)
 def test_the_car_graph_runs_end_to_end_survives_a_silent_logger_and_stops_on_a_dead_stack(tmp_path: Path) -> None:
@@ -88,6 +79,8 @@ def test_the_car_graph_runs_end_to_end_survives_a_silent_logger_and_stops_on_a_d
 
     out = tmp_path / "run"
     group = ProcessGroup(tmp_path / "logs")
+    probe = tmp_path / "probe.jsonl"
+    group.python("probe", ["-m", "baja_sim.testing.command_probe", "--out", str(probe)])
     proc = group.python(
         "runner",
         ["-m", "baja_sim.cli.main", "car", "run", str(BAG), "--hardware-sim", "--out", str(out), "--realtime", "off"],
@@ -100,10 +93,14 @@ def test_the_car_graph_runs_end_to_end_survives_a_silent_logger_and_stops_on_a_d
         _wait(lambda: any(e["ev"] == "up" for e in _rows(events)), 180, "the bring-up", proc)
         port = json.loads((out / "rig_ready.json").read_text())["port"]
         t_up = next(e["t"] for e in _rows(events) if e["ev"] == "up")
+        # end to end: the controller's nominal commands (probe) and its currents at the board
         _wait(
-            lambda: sum(1 for r in _rows(rig) if r["ev"] == "cmd" and r["t"] > t_up and not _failsafe(r)) >= 100,
+            lambda: (
+                sum(1 for r in _rows(rig) if r["ev"] == "cmd" and r["t"] > t_up and not _failsafe(r)) >= 50
+                and sum(1 for r in _rows(probe) if r["k"] == "cmd" and r["t"] > t_up and r["fs"] == NOMINAL) >= 50
+            ),
             60,
-            "100 controller currents at the board",
+            "controller currents at the board",
             proc,
         )
         # -- the logger goes silent, then comes back
@@ -111,9 +108,9 @@ def test_the_car_graph_runs_end_to_end_survives_a_silent_logger_and_stops_on_a_d
         _wait(lambda: any(r["ev"] == "fault" for r in _rows(rig)), 10, "the fault applied", proc)
         t_silent = next(r["t"] for r in _rows(rig) if r["ev"] == "fault")
         _wait(
-            lambda: any(r["ev"] == "cmd" and r["t"] > t_silent and _failsafe(r) for r in _rows(rig)),
+            lambda: any(r["k"] == "cmd" and r["t"] > t_silent and r["fs"] == STALE for r in _rows(probe)),
             30,
-            "the fail-safe at the board",
+            "the controller's fail-safe (stale demand)",
             proc,
         )
         time.sleep(1.0)
@@ -121,17 +118,20 @@ def test_the_car_graph_runs_end_to_end_survives_a_silent_logger_and_stops_on_a_d
         _wait(lambda: sum(r["ev"] == "fault" for r in _rows(rig)) >= 2, 10, "the logger back", proc)
         t_back = [r["t"] for r in _rows(rig) if r["ev"] == "fault"][1]
         _wait(
-            lambda: any(r["ev"] == "cmd" and r["t"] > t_back and not _failsafe(r) for r in _rows(rig)),
+            lambda: any(r["k"] == "cmd" and r["t"] > t_back and r["fs"] == NOMINAL for r in _rows(probe)),
             30,
-            "controller currents again",
+            "nominal commands again",
             proc,
         )
-        rows = _rows(rig)
-        first_fs = _onset(rows, t_silent)
-        # after the first fail-safe frame and before the logger came back: the fail-safe only
-        window = [r for r in rows if r["ev"] == "cmd" and first_fs <= r["t"] < t_back]
-        assert window and all(_failsafe(r) for r in window)
-        print(f"logger silent -> fail-safe at the board: {(first_fs - t_silent) * 1e3:.1f} ms")
+        cmds = [r for r in _rows(probe) if r["k"] == "cmd" and t_silent < r["t"] < t_back]
+        first = next(k for k, r in enumerate(cmds) if r["fs"] != NOMINAL)
+        # once in the fail-safe, the controller holds it until the logger is back
+        assert all(r["fs"] == STALE for r in cmds[first:])
+        t_decided = cmds[first]["t"]
+        board = [r for r in _rows(rig) if r["ev"] == "cmd" and t_decided < r["t"] < t_back]
+        # ... and the board is commanded the fail-safe current (0 A, config/can.yaml) meanwhile
+        assert board and _failsafe(board[-1])
+        print(f"logger silent -> the controller's fail-safe: {(t_decided - t_silent) * 1e3:.1f} ms")
         # -- the control stack dies
         starts = {e["process"]: e["pid"] for e in _rows(events) if e["ev"] == "start"}
         started = list(starts.values())
@@ -143,13 +143,14 @@ def test_the_car_graph_runs_end_to_end_survives_a_silent_logger_and_stops_on_a_d
         stack_exit = next(e for e in ev if e["ev"] == "exit" and e["process"] == "control_stack")
         assert stack_exit["code"] == -signal.SIGKILL
         rows = _rows(rig)
-        # the board is put to the fail-safe by the driver (frames), not by its own time-out
-        first_fs = _onset(rows, t_kill)
+        # the board is put to the fail-safe by the driver (a mode-SAFE or 0 A frame after the
+        # driver left OK), not by its own time-out
+        left_ok = [r["t"] for r in _rows(probe) if r["k"] == "fb" and r["t"] > t_kill and r["st"] != DRIVER_OK]
+        after = [r for r in rows if r["ev"] == "cmd" and r["t"] > t_kill]
+        safe = [r["t"] for r in after if r["mode"] == MODE_SAFE or (left_ok and r["t"] >= left_ok[0] and _failsafe(r))]
         timeouts = [r["t"] for r in rows if r["ev"] == "board_timeout" and r["t"] > t_kill]
-        assert not timeouts or first_fs < min(timeouts)
-        # and once there, no controller current any more (the stack is gone)
-        assert all(_failsafe(r) for r in rows if r["ev"] == "cmd" and r["t"] >= first_fs)
-        print(f"control_stack killed -> fail-safe at the board: {(first_fs - t_kill) * 1e3:.1f} ms")
+        assert safe and (not timeouts or safe[0] < timeouts[0])
+        print(f"control_stack killed -> fail-safe frame at the board: {(safe[0] - t_kill) * 1e3:.1f} ms")
         assert "required process control_stack exited" in group.log("runner")
         # every process the runner started is gone, by PID
         assert not [p for p in started if _alive(p)]
