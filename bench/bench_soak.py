@@ -47,6 +47,8 @@ FAULTS = (
     ("disk_full", "disk", [], 3.0),
 )
 TARGET_FAILSAFE_MS = 50.0
+#: How long after a fault's end its fail-safe decision is still looked for [s].
+DECIDE_S = 2.0
 
 
 def rows(path: Path) -> list[dict]:
@@ -64,6 +66,32 @@ def failsafe(r: dict) -> bool:
     return r["mode"] == 0 or all(a == 0.0 for a in r["a"])
 
 
+def ok_commands(cmds: list[dict], fbs: list[dict]) -> list[tuple[float, bool]]:
+    """Each controller command's time and whether it was nominal with the driver OK (the driver's
+    newest state before it): what reaches the board as the controller's current."""
+    out, k, state = [], 0, 0
+    for r in cmds:
+        while k < len(fbs) and fbs[k]["t"] <= r["t"]:
+            state = fbs[k]["st"]
+            k += 1
+        out.append((r["t"], r["fs"] == 0 and state == 0))
+    return out
+
+
+def background(probe: list[dict], marks: list, minutes: float) -> dict:
+    """Fail-safe episodes of the controller (any state) outside the fault windows (from each
+    fault to 20 s after it: a restarted graph's bring-up): the rate of the graph's own trips."""
+    windows = [(a - 0.5, b + 20.0) for _n, a, b in marks]
+    n, prev = 0, 0
+    for r in probe:
+        if r["k"] != "cmd":
+            continue
+        if r["fs"] != 0 and prev == 0 and not any(a <= r["t"] <= b for a, b in windows):
+            n += 1
+        prev = r["fs"]
+    return {"fault": "(none: background)", "episodes": n, "per_minute": round(n / max(minutes, 1e-9), 1)}
+
+
 def analyse(
     name: str, t0: float, t_end: float, t_next: float, rig: list[dict], events: list[dict], probe: list[dict]
 ) -> dict:
@@ -71,9 +99,11 @@ def analyse(
     board = [r for r in rig if r["ev"] == "cmd" and t0 <= r["t"] < t_next]
     cmds = [r for r in probe if r["k"] == "cmd" and t0 - 1.0 <= r["t"] < t_next]
     fbs = [r for r in probe if r["k"] == "fb" and t0 - 1.0 <= r["t"] < t_next]
-    # the decision: the controller's first fail-safe command, or the driver leaving OK
-    decided = [r["t"] for r in cmds if r["t"] >= t0 and r["fs"] != 0][:1]
-    decided += [r["t"] for r in fbs if r["t"] >= t0 and r["st"] != 0][:1]
+    # the decision: the controller's first fail-safe command, or the driver leaving OK, while
+    # the fault lasts (and DECIDE_S after it: a clock step acts through the bridge's resync)
+    horizon = min(t_end + DECIDE_S, t_next)
+    decided = [r["t"] for r in cmds if t0 <= r["t"] < horizon and r["fs"] != 0][:1]
+    decided += [r["t"] for r in fbs if t0 <= r["t"] < horizon and r["st"] != 0][:1]
     t_dec = min(decided) if decided else None
     # at the board: the first 0 A frame after the decision, a mode-SAFE frame (the driver's
     # close), or the board's own time-out, whichever first
@@ -97,7 +127,7 @@ def analyse(
             if not before or before[-1] == 0:
                 t_back = r["t"]
                 break
-    nominal = [r["t"] for r in cmds if r["fs"] == 0 and r["t"] <= (t_back if t_back is not None else t_next)]
+    nominal = [t for t, ok in ok_commands(cmds, fbs) if ok and t <= (t_back if t_back is not None else t_next)]
     nominal = [t for t in nominal if t >= max([x for x in nominal if x < t0], default=t0)]
     lost = max((b - a for a, b in itertools.pairwise(nominal)), default=0.0) if t_back is not None else None
     until = t_back if t_back is not None else t_next
@@ -260,7 +290,9 @@ def report(args: argparse.Namespace, out: Path) -> None:
                 "note": "not run (no tmpfs: mounting needs root)",
             }
         )
+    bg = background(probe, marks, float(saved.get("minutes", args.minutes)))
     summary = {
+        "background_failsafe_episodes": bg,
         "minutes": saved.get("minutes", args.minutes),
         "runner_exit": code,
         "out": str(out),
@@ -271,6 +303,10 @@ def report(args: argparse.Namespace, out: Path) -> None:
         print(json.dumps(summary, indent=1))
     else:
         print(f"soak {summary['minutes']:g} min, runner exit {code}, run dir {out}")
+        print(
+            f"outside the faults: {bg['episodes']} fail-safe episodes of the controller "
+            f"({bg['per_minute']}/min of soak; stale demands on this machine)"
+        )
         print(f"{'fault':22} {'fail-safe ms':>12} {'by':14} {'recover s':>10} {'lost s':>8}  exits")
         for r in results:
             fs = "-" if r["failsafe_ms"] is None else f"{r['failsafe_ms']:.1f}"

@@ -206,9 +206,9 @@ class CanHub:
                 raise HubError(f"fault {words!r}: expected '{kind} CHANNEL on|off'")
             target = self.busoff if kind == "busoff" else self.detached
             if words[2] == "on":
+                target.add(words[1])  # no frame passes from here on; then the controller's error frame
                 if kind == "busoff":
                     self.error_frame(words[1], CAN_ERR_BUSOFF)
-                target.add(words[1])
             else:
                 target.discard(words[1])
                 if kind == "busoff":
