@@ -211,15 +211,19 @@ class Supervisor:
         self._pub.publish(arr)
 
     def run(self) -> int:
+        next_poll = time.monotonic()
         while not self.stop and self.manager.node.context.ok():
-            t0 = time.monotonic()
-            problem = self.poll()
-            if problem is not None:
-                print(f"error: {problem}", file=sys.stderr, flush=True)
-                return 1
-            rest = self.poll_period_s - (time.monotonic() - t0)
-            if rest > 0.0 and not self.stop:
-                self.manager.rclpy.spin_once(self.manager.node, timeout_sec=rest)
+            now = time.monotonic()
+            if now >= next_poll:
+                problem = self.poll()
+                if problem is not None:
+                    print(f"error: {problem}", file=sys.stderr, flush=True)
+                    return 1
+                next_poll = max(next_poll + self.poll_period_s, time.monotonic())
+                continue
+            # callbacks (the /rosout reasons) in between; spin_once returns at the first one,
+            # so wait out the rest of the period instead of polling at every message
+            self.manager.rclpy.spin_once(self.manager.node, timeout_sec=next_poll - now)
         return 0
 
 

@@ -10,7 +10,7 @@ import pytest
 
 pytest.importorskip("diagnostic_msgs")
 
-from baja_control.nodes.lifecycle_manager import Supervisor, parse  # noqa: E402
+from baja_control.nodes.lifecycle_manager import Supervisor, parse
 
 
 class _Publisher:
