@@ -13,12 +13,19 @@ bags are written to a tmpfs of their own, mounted for the soak when this process
 (root) and unmounted after; a filler file takes its free space for 3 s; without the mount
 the row says "not run").
 
-Per fault, from the rig's record (every command frame the board accepted, monotonic clock):
-time to the fail-safe (the first frame commanding it, 0 A or mode SAFE, or the board's own
-time-out, whichever first; target <= 50 ms), time to recover (the first controller current
-after the fault ended), what was lost (the span without controller currents), and the exit
-codes the runner saw in that span. A fault the graph did not recover from before the next
-one says "not recovered".
+Per fault, from the rig's record (every command frame the board accepted) and a probe on the
+command path (``baja_sim.testing.command_probe``: the damper controller's fail-safe state on
+``control/damper_current``, the driver's state on ``damper/feedback``), all on the machine's
+monotonic clock: time to the fail-safe (from the fault to the first board frame commanding the
+fail-safe after the controller or the driver decided it, a mode-SAFE frame, or the board's own
+time-out, whichever first; target <= 50 ms; a 0 A frame alone says nothing, the drive commands
+0 A on every corner much of the time), time to recover (the first nominal command with the
+driver OK after the fault ended), what was lost (the longest span without one), and the exit
+codes the runner saw. A fault the graph did not recover from before the next one says "not
+recovered". The controller's fail-safe episodes outside the fault windows are counted too (a
+trip the graph makes by itself, e.g. a stale demand on a loaded machine).
+
+Reuse a finished run: ``python bench/bench_soak.py --analyse DIR``.
 """
 
 from __future__ import annotations
