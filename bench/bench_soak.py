@@ -1,0 +1,330 @@
+"""Soak of the car graph with scheduled faults: ``baja car run --hardware-sim --restart`` (every
+car process its own OS process, the simulated board and logger on loopback virtual CAN) for
+``--minutes``, with the faults below spread evenly after the bring-up, each once.
+
+    python bench/bench_soak.py --minutes 30 [--out DIR] [--bag bags/samples/synthetic_bump] [--json]
+
+Faults: ``bus_off`` (a bus-off error frame on the board's bus, its frames dropped for 1 s,
+then "restarted"), ``board_unplugged`` (the board neither sends nor receives for 2 s),
+``logger_silent`` (no logger frames for 2 s), ``control_stack_killed`` and
+``recorder_killed`` (SIGKILL; required: the runner restarts the graph, as the unit's
+Restart=always does), ``clock_step`` (the logger's clock jumps +2 s), ``disk_full`` (the
+bags are written to a tmpfs of their own, mounted for the soak when this process may mount
+(root) and unmounted after; a filler file takes its free space for 3 s; without the mount
+the row says "not run").
+
+Per fault, from the rig's record (every command frame the board accepted) and a probe on the
+command path (``baja_sim.testing.command_probe``: the damper controller's fail-safe state on
+``control/damper_current``, the driver's state on ``damper/feedback``), all on the machine's
+monotonic clock: time to the fail-safe (from the fault to the first board frame commanding the
+fail-safe after the controller or the driver decided it, a mode-SAFE frame, or the board's own
+time-out, whichever first; target <= 50 ms; a 0 A frame alone says nothing, the drive commands
+0 A on every corner much of the time), time to recover (the first nominal command with the
+driver OK after the fault ended), what was lost (the longest span without one), and the exit
+codes the runner saw. A fault the graph did not recover from before the next one says "not
+recovered". The controller's fail-safe episodes outside the fault windows are counted too (a
+trip the graph makes by itself, e.g. a stale demand on a loaded machine).
+
+Reuse a finished run: ``python bench/bench_soak.py --analyse DIR``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import itertools
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+from baja_sim.hardware.can_hub import send_fault
+from baja_sim.testing.processes import ProcessGroup, ros_env
+
+REPO = Path(__file__).resolve().parents[1]
+FAULTS = (
+    ("bus_off", [["busoff", "can0", "on"]], [["busoff", "can0", "off"]], 1.0),
+    ("board_unplugged", [["detach", "can0", "on"]], [["detach", "can0", "off"]], 2.0),
+    ("logger_silent", [["logger_silent", "on"]], [["logger_silent", "off"]], 2.0),
+    ("clock_step", [["clock_step", "2.0"]], [], 0.0),
+    ("control_stack_killed", "control_stack", [], 0.0),
+    ("recorder_killed", "recorder", [], 0.0),
+    ("disk_full", "disk", [], 3.0),
+)
+TARGET_FAILSAFE_MS = 50.0
+#: How long after a fault's end its fail-safe decision is still looked for [s].
+DECIDE_S = 2.0
+
+
+def rows(path: Path) -> list[dict]:
+    out = []
+    if path.exists():
+        for line in path.read_text().splitlines():
+            try:
+                out.append(json.loads(line))
+            except json.JSONDecodeError:
+                pass
+    return out
+
+
+def failsafe(r: dict) -> bool:
+    return r["mode"] == 0 or all(a == 0.0 for a in r["a"])
+
+
+def ok_commands(cmds: list[dict], fbs: list[dict]) -> list[tuple[float, bool]]:
+    """Each controller command's time and whether it was nominal with the driver OK (the driver's
+    newest state before it): what reaches the board as the controller's current."""
+    out, k, state = [], 0, 0
+    for r in cmds:
+        while k < len(fbs) and fbs[k]["t"] <= r["t"]:
+            state = fbs[k]["st"]
+            k += 1
+        out.append((r["t"], r["fs"] == 0 and state == 0))
+    return out
+
+
+def background(probe: list[dict], marks: list, minutes: float) -> dict:
+    """Fail-safe episodes of the controller (any state) outside the fault windows (from each
+    fault to 20 s after it: a restarted graph's bring-up): the rate of the graph's own trips."""
+    windows = [(a - 0.5, b + 20.0) for _n, a, b in marks]
+    n, prev = 0, 0
+    for r in probe:
+        if r["k"] != "cmd":
+            continue
+        if r["fs"] != 0 and prev == 0 and not any(a <= r["t"] <= b for a, b in windows):
+            n += 1
+        prev = r["fs"]
+    return {"fault": "(none: background)", "episodes": n, "per_minute": round(n / max(minutes, 1e-9), 1)}
+
+
+def analyse(
+    name: str, t0: float, t_end: float, t_next: float, rig: list[dict], events: list[dict], probe: list[dict]
+) -> dict:
+    """One fault's figures (see the module doc); every time on the machine's monotonic clock."""
+    board = [r for r in rig if r["ev"] == "cmd" and t0 <= r["t"] < t_next]
+    cmds = [r for r in probe if r["k"] == "cmd" and t0 - 1.0 <= r["t"] < t_next]
+    fbs = [r for r in probe if r["k"] == "fb" and t0 - 1.0 <= r["t"] < t_next]
+    # the decision: the controller's first fail-safe command, or the driver leaving OK, while
+    # the fault lasts (and DECIDE_S after it: a clock step acts through the bridge's resync)
+    horizon = min(t_end + DECIDE_S, t_next)
+    decided = [r["t"] for r in cmds if t0 <= r["t"] < horizon and r["fs"] != 0][:1]
+    decided += [r["t"] for r in fbs if t0 <= r["t"] < horizon and r["st"] != 0][:1]
+    t_dec = min(decided) if decided else None
+    # at the board: the first 0 A frame after the decision, a mode-SAFE frame (the driver's
+    # close), or the board's own time-out, whichever first
+    cands = [r["t"] for r in board if r["mode"] == 0][:1]
+    if t_dec is not None:
+        cands += [r["t"] for r in board if r["t"] >= t_dec and failsafe(r)][:1]
+    timeouts = [r["t"] for r in rig if r["ev"] == "board_timeout" and t0 <= r["t"] < t_next][:1]
+    cands += timeouts
+    t_fs = min(cands) if cands else None
+    # recovered: the first nominal command after the fault ended (and after the runner stopped
+    # the old graph, when a required exit restarted it) with the driver OK
+    since = t_end if t_dec is None else max(t_end, t_dec)
+    restarts = [e["t"] for e in events if e["ev"] == "start" and t0 < e["t"] < t_next]
+    stops = [e["t"] for e in events if e["ev"] == "stop" and t0 <= e["t"] < min(restarts, default=t0)]
+    if stops:
+        since = max(since, max(stops))
+    t_back = None
+    for r in cmds:
+        if r["t"] > since and r["fs"] == 0:
+            before = [f["st"] for f in fbs if f["t"] <= r["t"]]
+            if not before or before[-1] == 0:
+                t_back = r["t"]
+                break
+    nominal = [t for t, ok in ok_commands(cmds, fbs) if ok and t <= (t_back if t_back is not None else t_next)]
+    nominal = [t for t in nominal if t >= max([x for x in nominal if x < t0], default=t0)]
+    lost = max((b - a for a, b in itertools.pairwise(nominal)), default=0.0) if t_back is not None else None
+    until = t_back if t_back is not None else t_next
+    exits = [f"{e['process']}:{e['code']}" for e in events if e["ev"] == "exit" and t0 - 0.1 <= e["t"] <= until]
+    interrupted = t_dec is not None or bool(timeouts)
+    return {
+        "fault": name,
+        "failsafe_ms": None if t_fs is None or not interrupted else round((t_fs - t0) * 1e3, 1),
+        "failsafe_by": "none (not interrupted)"
+        if not interrupted
+        else ("board timeout" if t_fs in timeouts else "driver frame"),
+        "recover_s": None if t_back is None else round(max(t_back - t_end, 0.0), 3),
+        "lost_s": None if lost is None else round(lost, 3),
+        "fault_window_s": round(t_end - t0, 3),
+        "exits": exits,
+    }
+
+
+def mount_tmpfs(path: Path, minutes: float) -> Path | None:
+    """A tmpfs of its own for the bags (the recorder writes ~0.2 MB/s here, room for twice
+    that); None if this process may not mount (not root, or a container without the right)."""
+    if os.geteuid() != 0:
+        return None
+    path.mkdir(parents=True, exist_ok=False)
+    size_mb = int(64 + 2 * 0.2 * 60 * minutes)
+    done = subprocess.run(
+        ["mount", "-t", "tmpfs", "-o", f"size={size_mb}m,mode=0755", "tmpfs", str(path)],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    if done.returncode != 0:
+        path.rmdir()
+        return None
+    return path
+
+
+def fill(path: Path) -> None:
+    """Write ``path`` until the file system is full (ENOSPC)."""
+    chunk = b"\0" * (1 << 20)
+    with path.open("wb") as fh:
+        try:
+            while True:
+                fh.write(chunk)
+                fh.flush()
+        except OSError:
+            pass
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--minutes", type=float, default=30.0)
+    ap.add_argument("--out", default=None, help="run directory (new); default: a new one under /tmp")
+    ap.add_argument("--bag", default=str(REPO / "bags" / "samples" / "synthetic_bump"))
+    ap.add_argument("--realtime", choices=("auto", "off"), default="auto")
+    ap.add_argument("--json", action="store_true")
+    ap.add_argument("--analyse", default=None, metavar="DIR", help="only print the table of a finished soak's DIR")
+    args = ap.parse_args(argv)
+    if args.analyse:
+        report(args, Path(args.analyse))
+        return 0
+    out = Path(args.out) if args.out else Path(f"/tmp/baja_soak_{os.getpid()}")
+    group = ProcessGroup(out.parent / f"{out.name}.logs")
+    cmd = ["-m", "baja_sim.cli.main", "car", "run", args.bag, "--hardware-sim", "--out", str(out), "--restart"]
+    tmpfs = mount_tmpfs(out.parent / f"{out.name}.bags", args.minutes)
+    if tmpfs is not None:
+        cmd += ["--bag-dir", str(tmpfs)]
+    marks: list = []
+    proc = group.python("runner", [*cmd, "--realtime", args.realtime], env=ros_env())
+    group.python("probe", ["-m", "baja_sim.testing.command_probe", "--out", str(out.parent / f"{out.name}.probe")])
+    ev_path = out / "events.jsonl"
+    try:
+        end = time.monotonic() + 300
+        while not any(e["ev"] == "up" for e in rows(ev_path)):
+            if proc.poll() is not None or time.monotonic() > end:
+                print(f"error: the car graph did not come up:\n{group.log('runner')[-2000:]}", file=sys.stderr)
+                return 1
+            time.sleep(0.5)
+        port = json.loads((out / "rig_ready.json").read_text())["port"]
+        t_up = time.monotonic()
+        span = args.minutes * 60.0
+        slot = span / (len(FAULTS) + 1)
+        marks = []
+        for i, (name, on, off, hold) in enumerate(FAULTS):
+            due = t_up + (i + 1) * slot
+            while time.monotonic() < due:
+                time.sleep(0.05)
+            if on == "disk":
+                if tmpfs is None:
+                    continue
+                t0 = time.monotonic()
+                filler = tmpfs / "filler"
+                fill(filler)
+                time.sleep(hold)
+                filler.unlink()
+                t_end = time.monotonic()
+            elif isinstance(on, str):
+                pid = [e["pid"] for e in rows(ev_path) if e["ev"] == "start" and e["process"] == on][-1]
+                t0 = time.monotonic()
+                os.kill(pid, signal.SIGKILL)
+                t_end = t0
+            else:
+                t0 = time.monotonic()
+                for w in on:
+                    send_fault(port, w)
+                time.sleep(hold)
+                for w in off:
+                    send_fault(port, w)
+                t_end = time.monotonic()
+            marks.append((name, t0, t_end))
+            print(f"{name} at {t0 - t_up:.0f} s", file=sys.stderr, flush=True)
+        while time.monotonic() < t_up + span:
+            time.sleep(0.5)
+    finally:
+        group.close()  # SIGINT to the runner: every car process stopped by PID
+        if tmpfs is not None:
+            try:
+                bags = {p.name: sum(f.stat().st_size for f in p.rglob("*") if f.is_file()) for p in tmpfs.iterdir()}
+                if out.is_dir():
+                    (out / "tmpfs_bags.json").write_text(json.dumps(bags))
+            finally:
+                subprocess.run(["umount", str(tmpfs)], check=False, timeout=60)  # only the mount made here
+                tmpfs.rmdir()
+    code = proc.returncode
+    probe_file = out.parent / f"{out.name}.probe"
+    if probe_file.exists():
+        probe_file.replace(out / "probe.jsonl")
+    (out / "faults.json").write_text(json.dumps({"marks": marks, "runner_exit": code, "minutes": args.minutes}))
+    report(args, out)
+    return 0
+
+
+def report(args: argparse.Namespace, out: Path) -> None:
+    """The table of a finished soak's run directory (its faults.json, rig and events records)."""
+    saved = json.loads((out / "faults.json").read_text())
+    marks, code = saved["marks"], saved["runner_exit"]
+    rig, events, probe = rows(out / "rig.jsonl"), rows(out / "events.jsonl"), rows(out / "probe.jsonl")
+    results = []
+    for i, (name, t0, t_end) in enumerate(marks):
+        t_next = marks[i + 1][1] if i + 1 < len(marks) else float("inf")
+        results.append(analyse(name, t0, t_end, t_next, rig, events, probe))
+    done = {r["fault"] for r in results}
+    for r in results:
+        if r["fault"] == "disk_full":
+            logs = " ".join(p.read_text(errors="replace") for p in (out / "logs").glob("recorder*.log"))
+            exited = any(x.startswith("recorder:") for x in r["exits"])
+            r["note"] = ("recorder: ENOSPC in its log" if "No space left" in logs else "recorder: no error logged") + (
+                ", it exited" if exited else ", it did not exit (recording stopped at the fault?)"
+            )
+            if (out / "tmpfs_bags.json").exists():
+                r["bags_bytes"] = json.loads((out / "tmpfs_bags.json").read_text())
+    if "disk_full" not in done:
+        results.append(
+            {
+                "fault": "disk_full",
+                "failsafe_ms": None,
+                "recover_s": None,
+                "lost_s": None,
+                "exits": [],
+                "note": "not run (no tmpfs: mounting needs root)",
+            }
+        )
+    bg = background(probe, marks, float(saved.get("minutes", args.minutes)))
+    summary = {
+        "background_failsafe_episodes": bg,
+        "minutes": saved.get("minutes", args.minutes),
+        "runner_exit": code,
+        "out": str(out),
+        "faults": results,
+        "target_failsafe_ms": TARGET_FAILSAFE_MS,
+    }
+    if args.json:
+        print(json.dumps(summary, indent=1))
+    else:
+        print(f"soak {summary['minutes']:g} min, runner exit {code}, run dir {out}")
+        print(
+            f"outside the faults: {bg['episodes']} fail-safe episodes of the controller "
+            f"({bg['per_minute']}/min of soak; stale demands on this machine)"
+        )
+        print(f"{'fault':22} {'fail-safe ms':>12} {'by':14} {'recover s':>10} {'lost s':>8}  exits")
+        for r in results:
+            fs = "-" if r["failsafe_ms"] is None else f"{r['failsafe_ms']:.1f}"
+            skipped = "not run" in r.get("note", "")
+            rec = "-" if skipped else "not recovered" if r["recover_s"] is None else f"{r['recover_s']:.2f}"
+            lost = "-" if r["lost_s"] is None else f"{r['lost_s']:.2f}"
+            print(
+                f"{r['fault']:22} {fs:>12} {r.get('failsafe_by') or '-'!s:14} {rec:>10} "
+                f"{lost:>8}  {' '.join(r['exits'])}  {r.get('note', '')}"
+            )
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,216 @@
+"""``baja car run --hardware-sim``: the car graph of config/car/car_graph.yaml, every car process its
+own OS process, against the simulated board and logger on loopback virtual CAN (socketcand).
+
+One run, in order:
+- samples flow end to end: the board accepts command frames with the controller's currents
+  (not the fail-safe) while the logger plays the drive;
+- the logger goes silent: the damper controller goes to its fail-safe (stale demand) and holds
+  it until the logger is back, the board is commanded the fail-safe current (0 A,
+  config/can.yaml); then nominal commands come back (the controller's states are read by a
+  probe on control/damper_current and damper/feedback: a 0 A frame alone says nothing, the
+  drive commands 0 A on every corner much of the time);
+- control_stack is killed (SIGKILL): the driver puts the board to the fail-safe (a mode-SAFE
+  frame, or 0 A once it left OK) before the board would time out on its own; the runner ends
+  with exit code 1 (a required process);
+- every process the runner started is gone (by PID), and the bag was closed with its report.
+
+Bounded in time; loopback only; every process stopped by PID.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from baja_sim.testing.processes import ProcessGroup, ros_env
+
+REPO = Path(__file__).resolve().parents[2]
+BAG = REPO / "bags" / "samples" / "synthetic_bump"
+MODE_SAFE = 0
+NOMINAL, STALE = 0, 1  # baja_msgs/DamperCurrentCommand STATE_NOMINAL, STATE_FAILSAFE_STALE
+DRIVER_OK = 0  # baja_control.drivers.damper_can.DriverState.OK
+
+
+def _rows(path: Path) -> list[dict]:
+    if not path.exists():
+        return []
+    out = []
+    for line in path.read_text().splitlines():
+        try:
+            out.append(json.loads(line))
+        except json.JSONDecodeError:  # the line being written
+            pass
+    return out
+
+
+def _wait(cond, timeout_s: float, what: str, proc) -> None:
+    end = time.monotonic() + timeout_s
+    while time.monotonic() < end:
+        if cond():
+            return
+        if proc.poll() is not None:
+            break
+        time.sleep(0.2)
+    raise AssertionError(f"{what} not within {timeout_s} s (runner exit {proc.poll()})")
+
+
+def _alive(pid: int) -> bool:
+    try:
+        with open(f"/proc/{pid}/stat", encoding="ascii") as fh:
+            return fh.read().rsplit(")", 1)[1].split()[0] != "Z"
+    except FileNotFoundError:
+        return False
+
+
+def _failsafe(row: dict) -> bool:
+    return row["mode"] == MODE_SAFE or all(a == 0.0 for a in row["a"])
+
+
+@pytest.mark.ros
+@pytest.mark.timeout(300)
+def test_the_car_graph_runs_end_to_end_survives_a_silent_logger_and_stops_on_a_dead_stack(tmp_path: Path) -> None:
+    from baja_sim.hardware.can_hub import send_fault
+
+    out = tmp_path / "run"
+    group = ProcessGroup(tmp_path / "logs")
+    probe = tmp_path / "probe.jsonl"
+    group.python("probe", ["-m", "baja_sim.testing.command_probe", "--out", str(probe)])
+    proc = group.python(
+        "runner",
+        ["-m", "baja_sim.cli.main", "car", "run", str(BAG), "--hardware-sim", "--out", str(out), "--realtime", "off"],
+        env=ros_env(),
+    )
+    events = out / "events.jsonl"
+    rig = out / "rig.jsonl"
+    started: list[int] = []
+    try:
+        _wait(lambda: any(e["ev"] == "up" for e in _rows(events)), 180, "the bring-up", proc)
+        port = json.loads((out / "rig_ready.json").read_text())["port"]
+        t_up = next(e["t"] for e in _rows(events) if e["ev"] == "up")
+        # end to end: the controller's nominal commands (probe) and its currents at the board
+        _wait(
+            lambda: (
+                sum(1 for r in _rows(rig) if r["ev"] == "cmd" and r["t"] > t_up and not _failsafe(r)) >= 50
+                and sum(1 for r in _rows(probe) if r["k"] == "cmd" and r["t"] > t_up and r["fs"] == NOMINAL) >= 50
+            ),
+            60,
+            "controller currents at the board",
+            proc,
+        )
+        # -- the logger goes silent, then comes back
+        send_fault(port, ["logger_silent", "on"])
+        _wait(lambda: any(r["ev"] == "fault" for r in _rows(rig)), 10, "the fault applied", proc)
+        t_silent = next(r["t"] for r in _rows(rig) if r["ev"] == "fault")
+        _wait(
+            lambda: any(r["k"] == "cmd" and r["t"] > t_silent and r["fs"] == STALE for r in _rows(probe)),
+            30,
+            "the controller's fail-safe (stale demand)",
+            proc,
+        )
+        time.sleep(1.0)
+        send_fault(port, ["logger_silent", "off"])
+        _wait(lambda: sum(r["ev"] == "fault" for r in _rows(rig)) >= 2, 10, "the logger back", proc)
+        t_back = [r["t"] for r in _rows(rig) if r["ev"] == "fault"][1]
+        _wait(
+            lambda: any(r["k"] == "cmd" and r["t"] > t_back and r["fs"] == NOMINAL for r in _rows(probe)),
+            30,
+            "nominal commands again",
+            proc,
+        )
+        cmds = [r for r in _rows(probe) if r["k"] == "cmd" and t_silent < r["t"] < t_back]
+        first = next(k for k, r in enumerate(cmds) if r["fs"] != NOMINAL)
+        # once in the fail-safe, the controller holds it until the logger is back
+        assert all(r["fs"] == STALE for r in cmds[first:])
+        t_decided = cmds[first]["t"]
+        board = [r for r in _rows(rig) if r["ev"] == "cmd" and t_decided < r["t"] < t_back]
+        # ... and the board is commanded the fail-safe current (0 A, config/can.yaml) meanwhile
+        assert board and _failsafe(board[-1])
+        print(f"logger silent -> the controller's fail-safe: {(t_decided - t_silent) * 1e3:.1f} ms")
+        # -- the control stack dies
+        starts = {e["process"]: e["pid"] for e in _rows(events) if e["ev"] == "start"}
+        started = list(starts.values())
+        os.kill(starts["control_stack"], signal.SIGKILL)
+        t_kill = time.monotonic()
+        code = proc.wait(timeout=120)
+        assert code == 1, group.log("runner")[-2000:]
+        ev = _rows(events)
+        stack_exit = next(e for e in ev if e["ev"] == "exit" and e["process"] == "control_stack")
+        assert stack_exit["code"] == -signal.SIGKILL
+        rows = _rows(rig)
+        # the board is put to the fail-safe by the driver (a mode-SAFE or 0 A frame after the
+        # driver left OK), not by its own time-out
+        left_ok = [r["t"] for r in _rows(probe) if r["k"] == "fb" and r["t"] > t_kill and r["st"] != DRIVER_OK]
+        after = [r for r in rows if r["ev"] == "cmd" and r["t"] > t_kill]
+        safe = [r["t"] for r in after if r["mode"] == MODE_SAFE or (left_ok and r["t"] >= left_ok[0] and _failsafe(r))]
+        timeouts = [r["t"] for r in rows if r["ev"] == "board_timeout" and r["t"] > t_kill]
+        assert safe and (not timeouts or safe[0] < timeouts[0])
+        print(f"control_stack killed -> fail-safe frame at the board: {(safe[0] - t_kill) * 1e3:.1f} ms")
+        assert "required process control_stack exited" in group.log("runner")
+        # every process the runner started is gone, by PID
+        assert not [p for p in started if _alive(p)]
+        bag = out / "bags" / "run_001"
+        assert (bag / "metadata.yaml").exists() and (bag / "recorder_report.yaml").exists()
+    finally:
+        group.close()
+        for pid in started:
+            if _alive(pid):
+                os.kill(pid, signal.SIGKILL)
+
+
+@pytest.mark.ros
+@pytest.mark.timeout(300)
+def test_a_respawned_driver_is_reactivated_and_a_double_stop_still_closes_the_bag(tmp_path: Path) -> None:
+    """The damper driver killed: respawned after its delay, re-activated by the supervisor, the
+    controller's currents reach the board again. Then two SIGINTs 20 ms apart (systemd and
+    launch both signal): the runner, and through it every node, finishes its first close; the
+    recorder's report and metadata are written; exit 0; every PID gone."""
+    out = tmp_path / "run"
+    group = ProcessGroup(tmp_path / "logs")
+    proc = group.python(
+        "runner",
+        ["-m", "baja_sim.cli.main", "car", "run", str(BAG), "--hardware-sim", "--out", str(out), "--realtime", "off"],
+        env=ros_env(),
+    )
+    events, rig = out / "events.jsonl", out / "rig.jsonl"
+    started: list[int] = []
+    try:
+        _wait(lambda: any(e["ev"] == "up" for e in _rows(events)), 180, "the bring-up", proc)
+        starts = {e["process"]: e["pid"] for e in _rows(events) if e["ev"] == "start"}
+        started = list(starts.values())
+        os.kill(starts["damper_driver"], signal.SIGKILL)
+        t_kill = time.monotonic()
+        sup = out / "logs" / "lifecycle_supervisor.log"
+        _wait(lambda: sup.exists() and "/damper_driver re-activated" in sup.read_text(), 120, "re-activation", proc)
+        respawns = [e for e in _rows(events) if e["ev"] == "start" and e["process"] == "damper_driver"]
+        assert len(respawns) == 2 and respawns[1]["t"] - t_kill >= 2.0 - 0.1  # the car graph's respawn delay
+        started.append(respawns[1]["pid"])
+        t_re = time.monotonic()
+        _wait(
+            lambda: any(r["ev"] == "cmd" and r["t"] > t_re and not _failsafe(r) for r in _rows(rig)),
+            60,
+            "controller currents through the respawned driver",
+            proc,
+        )
+        assert proc.poll() is None  # a respawned process is not a required one
+        os.kill(proc.pid, signal.SIGINT)
+        time.sleep(0.02)
+        os.kill(proc.pid, signal.SIGINT)
+        assert proc.wait(timeout=120) == 0, group.log("runner")[-2000:]
+        bag = out / "bags" / "run_001"
+        assert (bag / "metadata.yaml").exists() and (bag / "recorder_report.yaml").exists()
+        assert not [p for p in started if _alive(p)]
+    finally:
+        group.close()
+        for pid in started:
+            if _alive(pid):
+                os.kill(pid, signal.SIGKILL)
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(pytest.main([__file__, "-q", "-s"]))
