@@ -16,7 +16,9 @@ counted as unknown, error frames as error frames (a bus-off error frame sets BUS
 
 State, the first cause that holds (ranked):
 
-- ``BUS_OFF``: the last send failed, or a bus-off error frame came after the last good send;
+- ``BUS_OFF``: the link has a fault (:class:`~baja_control.drivers.bus_link.BusLink`: a bus-off
+  error frame not yet followed by the controller's restart or a frame, the interface down or
+  gone, the bus not open), or the last send or receive failed;
 - ``BOARD_MISSING``: no frame at all from the board for ``board_timeout_s`` (or none yet);
 - ``FEEDBACK_STALE``: frames arrive, but no valid frame of each status message for
   ``feedback_timeout_s`` (bad checksums, a frozen counter);
@@ -29,28 +31,32 @@ In every state but OK the frames carry ``fail_safe_current_a`` on all four chann
 SAFE before the first command: the board's own safe current). The board-side causes clear
 only after ``recovery_hold_s`` without any of them (an intermittent fault cannot toggle the
 dampers); a fresh command clears COMMAND_STALE at once.
+
+The bus: given open (``bus``), or made by ``opener`` and then reopened by :meth:`tick` after
+a bus-off, an interface that went down or a lost device, every ``retry_period_s`` (the
+events counted in ``link.counters``).
 """
 
 from __future__ import annotations
 
 import math
 from collections import deque
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from enum import IntEnum
 from typing import Any, Generic, TypeVar
 
 import numpy as np
 
+from baja_control.drivers.bus_link import CAN_ERR_BUSOFF as CAN_ERR_BUSOFF  # re-exported: the driver's tests
+from baja_control.drivers.bus_link import CAN_ERR_RESTARTED as CAN_ERR_RESTARTED
+from baja_control.drivers.bus_link import BusLink, first_line
 from baja_control.drivers.checksum import counter_step, next_counter
 from baja_control.drivers.damper_frames import CORNERS, MODE_CURRENT, MODE_SAFE, CoilStatus, CurrentStatus, DamperDbc
 from baja_control.drivers.params import DamperDriverParams
 from baja_control.errors import CanFrameError, ConfigError, ModelInputError, brief
 from baja_control.vehicle import MrDamperLimits
 
-#: Linux SocketCAN error-frame classes (linux/can/error.h), in the error frame's id.
-CAN_ERR_BUSOFF = 0x040
-CAN_ERR_RESTARTED = 0x100
 #: Longest a send may block when the controller's transmit queue is full [s].
 SEND_TIMEOUT_S = 0.002
 #: Most frames taken from the bus in one poll (a flooded bus cannot hold the caller).
@@ -86,6 +92,7 @@ class DriverCounters:
     send_errors: int = 0
     failsafe_entries: int = 0
     refused_commands: int = 0
+    stale_commands: int = 0  # commands that waited longer than command_timeout_s: not sent
 
 
 @dataclass(frozen=True)
@@ -149,7 +156,16 @@ def board_faults(current: CurrentStatus | None, coil: CoilStatus | None) -> list
 class DamperCanDriver:
     """Commands the 4-channel current-driver board and watches its status (see the module doc)."""
 
-    def __init__(self, params: DamperDriverParams, rating: MrDamperLimits, dbc: DamperDbc, bus: Any) -> None:
+    def __init__(
+        self,
+        params: DamperDriverParams,
+        rating: MrDamperLimits,
+        dbc: DamperDbc,
+        bus: Any,
+        opener: Callable[[], Any] | None = None,
+        retry_period_s: float = 1.0,
+        log: Callable[[str, str], None] | None = None,
+    ) -> None:
         if rating.max_current_a > dbc.max_command_current_a + 1e-12:
             raise ConfigError(
                 f"mr_damper.max_current_a: value {rating.max_current_a!r} exceeds the DBC's command "
@@ -163,7 +179,8 @@ class DamperCanDriver:
         self.params = params
         self.rating = rating
         self.dbc = dbc
-        self.bus = bus  # None: not open (see set_bus)
+        #: The bus and its recovery (``link.bus``: None while not open).
+        self.link = BusLink(opener, retry_period_s, log)
         self.max_current_a = float(rating.max_current_a)
         self.fail_safe_a = np.full(4, float(params.fail_safe_current_a))
         self.counters = DriverCounters()
@@ -179,12 +196,12 @@ class DamperCanDriver:
         self._t_board = -math.inf  # newest frame of any kind from the board
         self._current: _Stream[CurrentStatus] = _Stream()
         self._coil: _Stream[CoilStatus] = _Stream()
-        self._bus_off: str | None = None
+        self._io_error: str | None = None  # the last send or receive failed (not a link fault)
         self._board_bad = DriverState.BOARD_MISSING  # the board-side cause being recovered from
         self._clear_since: float | None = None
         self._ids: dict[int, _Stream[Any]] = {dbc.current_status_id: self._current, dbc.coil_status_id: self._coil}
-        if bus is None:
-            self.set_bus(None)
+        if bus is not None or opener is None:
+            self.set_bus(bus)
 
     # -- commands -----------------------------------------------------------------------
     def request(self, current_a: Sequence[float] | np.ndarray, now_s: float) -> np.ndarray:
@@ -208,9 +225,19 @@ class DamperCanDriver:
         self.update(now_s)
         return self._send(now_s)
 
+    def refuse_if_stale(self, age_s: float) -> bool:
+        """A command that waited ``age_s`` [s] since it was published: True (refused, counted:
+        nothing is sent) when older than ``command_timeout_s`` (a command queued behind a stall
+        is no command to send now; the state ages into COMMAND_STALE)."""
+        if age_s > self.params.command_timeout_s:
+            self.counters.stale_commands += 1
+            return True
+        return False
+
     def tick(self, now_s: float) -> int:
-        """Read the bus, update the state, send the heartbeat if due. Returns the number of
-        valid status frames taken."""
+        """(Re)open the bus if due, read it, update the state, send the heartbeat if due.
+        Returns the number of valid status frames taken."""
+        self.link.service(now_s)
         taken = self.poll(now_s)
         self.update(now_s)
         if now_s - self._t_sent >= self.params.heartbeat_period_s:
@@ -229,11 +256,20 @@ class DamperCanDriver:
             return self._emit(np.zeros(4), MODE_SAFE, now_s)
         return self._emit(self.fail_safe_a, MODE_CURRENT, now_s)
 
+    @property
+    def bus(self) -> Any:
+        """The open bus (None: not open)."""
+        return self.link.bus
+
+    @bus.setter
+    def bus(self, bus: Any) -> None:
+        self.set_bus(bus)
+
     def set_bus(self, bus: Any, reason: str = "") -> None:
         """Use ``bus`` from now on; ``None`` = no bus (it could not be opened: ``reason``), which
-        holds BUS_OFF until a bus is given."""
-        self.bus = bus
-        self._bus_off = None if bus is not None else (reason or "no CAN bus")
+        holds BUS_OFF until a bus is given or the opener opens one."""
+        self.link.set(bus, reason)
+        self._io_error = None
 
     def _emit(self, current_a: np.ndarray, mode: int, now_s: float) -> np.ndarray:
         import can
@@ -244,18 +280,20 @@ class DamperCanDriver:
         self._t_sent = now_s
         self.commanded_a = np.asarray(current_a, dtype=float).copy()
         self.commanded_mode = mode
-        if self.bus is None:
+        if self.link.bus is None:
             return self.commanded_a
+        msg = can.Message(arbitration_id=self.dbc.command_id, data=data, is_extended_id=False)
         try:
-            self.bus.send(
-                can.Message(arbitration_id=self.dbc.command_id, data=data, is_extended_id=False), timeout=SEND_TIMEOUT_S
-            )
+            sent = self.link.send(msg, SEND_TIMEOUT_S, now_s)
         except (can.CanError, OSError) as exc:
             self.counters.send_errors += 1
-            self._bus_off = f"send failed: {(str(exc).splitlines() or [type(exc).__name__])[0]}"
-        else:
+            self._io_error = f"send failed: {first_line(exc)}"
+            return self.commanded_a
+        if sent:
             self.counters.frames_sent += 1
-            self._bus_off = None
+            self._io_error = None
+        else:  # the link failed (down, gone): closed, the reopen scheduled
+            self.counters.send_errors += 1
         return self.commanded_a
 
     # -- status -------------------------------------------------------------------------
@@ -265,13 +303,13 @@ class DamperCanDriver:
         import can
 
         taken = 0
-        if self.bus is None:
-            return 0
         for _ in range(MAX_FRAMES_PER_POLL):
+            if self.link.bus is None:
+                break
             try:
-                msg = self.bus.recv(timeout=0.0)
+                msg = self.link.recv(0.0, now_s)
             except (can.CanError, OSError) as exc:
-                self._bus_off = f"receive failed: {(str(exc).splitlines() or [type(exc).__name__])[0]}"
+                self._io_error = f"receive failed: {first_line(exc)}"
                 break
             if msg is None:
                 break
@@ -283,10 +321,12 @@ class DamperCanDriver:
         if msg.is_error_frame:
             self.counters.error_frames += 1
             if msg.arbitration_id & CAN_ERR_BUSOFF:
-                self._bus_off = "bus-off error frame from the CAN controller"
+                self.link.bus_off(now_s)
             elif msg.arbitration_id & CAN_ERR_RESTARTED:
-                self._bus_off = None
+                self.link.restarted(now_s)
+                self._io_error = None
             return 0
+        self.link.frame_ok(now_s)  # a data frame: the bus works
         stream = self._ids.get(msg.arbitration_id) if not msg.is_extended_id else None
         if stream is None or msg.is_remote_frame:
             self.counters.unknown_frames += 1
@@ -320,8 +360,10 @@ class DamperCanDriver:
     # -- state --------------------------------------------------------------------------
     def _board_cause(self, now_s: float) -> tuple[DriverState, str] | None:
         p = self.params
-        if self._bus_off is not None:
-            return DriverState.BUS_OFF, f"bus-off: {self._bus_off}"
+        if self.link.error:
+            return DriverState.BUS_OFF, f"bus-off: {self.link.error}"
+        if self._io_error is not None:
+            return DriverState.BUS_OFF, f"bus-off: {self._io_error}"
         if now_s - self._t_board > p.board_timeout_s:
             if math.isinf(self._t_board):
                 return DriverState.BOARD_MISSING, "board missing: no frame from the board yet"

@@ -1,8 +1,10 @@
 """The sensor bridge's core: CAN logger frames -> checked, stamped logger samples.
 
 Pure (no rclpy, no clock reads): every call takes ``rx_ns``, the receiver's time of the
-frame [ns] (ROS time of the bridge node: the published stamps are on that clock). Frames are
-those of :class:`~baja_control.drivers.daq_frames.DaqDbc` (``config/can/daq_logger.dbc``).
+frame [ns] (ROS time of the bridge node: the published stamps are on that clock), and
+optionally ``steady_ns``, the same instant on a steady clock [ns]: when given, the stale
+watchdog runs on it, so a step of the receiver's clock can neither hide nor fake stale data.
+Frames are those of :class:`~baja_control.drivers.daq_frames.DaqDbc` (``config/can/daq_logger.dbc``).
 
 **Assembly.** One logger cycle is the DBC's 13 messages carrying one cycle-counter value.
 A frame with another counter while a cycle is open, or an open cycle older than
@@ -198,6 +200,7 @@ class DaqDecoder:
         self._last_ticks: int | None = None
         self._prev_sample: tuple[int, int] | None = None  # (counter, logger ns) of the newest sample
         self._last_sample_rx: int | None = None
+        self._last_sample_watch: int | None = None  # the newest sample on the stale watchdog's clock
         self.stale = False
         self._cycle_timeout_ns = int(params.cycle_timeout_s * 1e9)
         self._stale_ns = int(params.stale_timeout_s * 1e9)
@@ -214,8 +217,9 @@ class DaqDecoder:
         is_extended: bool = False,
         is_remote: bool = False,
         is_error: bool = False,
+        steady_ns: int | None = None,
     ) -> DaqSampleData | None:
-        """One received frame; the sample it completes, if any."""
+        """One received frame; the sample it completes, if any (``steady_ns``: see the module doc)."""
         c = self.counters
         c.frames += 1
         if is_error:
@@ -267,27 +271,40 @@ class DaqDecoder:
         if len(cycle.frames) < len(self._messages):
             return None
         self._cycle = None
-        return self._complete(cycle, rx_ns)
+        sample = self._complete(cycle, rx_ns)
+        if sample is not None:
+            self._last_sample_watch = rx_ns if steady_ns is None else steady_ns
+        return sample
 
-    def tick(self, now_ns: int) -> None:
-        """Nothing received: close a cycle that timed out, detect stale data."""
+    def tick(self, now_ns: int, steady_ns: int | None = None) -> None:
+        """Nothing received: close a cycle that timed out, detect stale data (on ``steady_ns``
+        when given, else on ``now_ns``: the clock the samples' ``steady_ns`` came on)."""
         self._expire(now_ns)
-        if self._last_sample_rx is not None and not self.stale and now_ns - self._last_sample_rx > self._stale_ns:
+        watch = now_ns if steady_ns is None else steady_ns
+        last = self._last_sample_watch
+        if last is not None and not self.stale and watch - last > self._stale_ns:
             self.stale = True
             self.counters.stale_events += 1
             self._report(
                 "stale",
-                f"no complete logger sample for {(now_ns - self._last_sample_rx) * 1e-6:.0f} ms "
+                f"no complete logger sample for {(watch - last) * 1e-6:.0f} ms "
                 f"(stale_timeout_s {self.params.stale_timeout_s} s)",
             )
 
+    def cycle_deadline_ns(self) -> int | None:
+        """When the open cycle times out [ns, the rx clock] (None: no open cycle)."""
+        return None if self._cycle is None else self._cycle.first_rx_ns + self._cycle_timeout_ns
+
+    def stale_deadline_ns(self) -> int | None:
+        """When the data turn stale [ns, the watchdog's clock: ``steady_ns`` if given, else rx]."""
+        if self._last_sample_watch is None or self.stale:
+            return None
+        return self._last_sample_watch + self._stale_ns + 1
+
     def next_deadline_ns(self) -> int | None:
-        """When :meth:`tick` next has something to do (an open cycle's timeout or staleness)."""
-        out = []
-        if self._cycle is not None:
-            out.append(self._cycle.first_rx_ns + self._cycle_timeout_ns)
-        if self._last_sample_rx is not None and not self.stale:
-            out.append(self._last_sample_rx + self._stale_ns + 1)
+        """When :meth:`tick` next has something to do (an open cycle's timeout or staleness),
+        for a caller that gives no ``steady_ns`` (one clock)."""
+        out = [t for t in (self.cycle_deadline_ns(), self.stale_deadline_ns()) if t is not None]
         return min(out) if out else None
 
     # -- assembly ---------------------------------------------------------------------

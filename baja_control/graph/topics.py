@@ -6,9 +6,11 @@ QoS kinds (see :mod:`baja_control.nodes.qos` for the profiles):
   sensor-data QoS (best effort, keep last 10: compatible with every standard driver, a
   late sample is never worth waiting for). Lockstep runs make the controllers' sensor
   subscriptions reliable through ``qos_overrides`` (no sample may be lost there).
-- ``command``: force demands and current commands — reliable, keep last 100; consumers
-  act on each in order (the recorder must see every one); a command carries the stamp
-  of the sample that caused it, so a late one is recognised.
+- ``command``: force demands and current commands — publishers offer reliable, keep last
+  100 (the recorder and a lockstep simulator see every one); the damper driver subscribes
+  keep last 1 (only the newest command is worth sending, never a queue of old ones) and
+  refuses a command published longer than its command timeout ago; a command carries the
+  stamp of the sample that caused it, so a late one is recognised.
 - ``state``: simulator ground truth (sim/state at 100 Hz, sim/truth_block with the
   1 kHz samples of each control period) and the damper driver's board feedback
   (damper/feedback) — reliable, keep last 100.

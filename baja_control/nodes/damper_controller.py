@@ -17,7 +17,10 @@ last, now stale, demand, which yields the configured fail-safe current; the even
 counted and published on ``/diagnostics``. While stale the same timer fires at the control
 period and keeps publishing the fail-safe current; a fresh demand returns the controller to
 nominal. While demands arrive on time the timer never fires, so the nominal path costs no
-timer wake-up. Before the first demand nothing is published (nothing is lost yet; the driver
+timer wake-up. In real time the deadline timer runs on the steady clock and a demand's age
+grows on it from its age at arrival (this node's clock minus the sample time), so a step of
+the system clock can neither stall the watchdog nor hold it off; on sim time both are on
+the simulator's clock. Before the first demand nothing is published (nothing is lost yet; the driver
 holds its power-on safe current). On SIGINT/SIGTERM the fail-safe current is published
 (state FAILSAFE_SHUTDOWN) before the node exits. A current outside [0, I_max] or a NaN can
 never be published.
@@ -46,10 +49,12 @@ advances on the limited current); without fresh feedback the model's limits alon
 
 from __future__ import annotations
 
+import time
 from typing import Any
 
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from rclpy.clock import Clock, ClockType
 from rclpy.duration import Duration
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 
@@ -152,9 +157,16 @@ class DamperControllerNode(ManagedParamsNode[DamperControllerNodeParams]):
         # Fires when the newest demand turns stale (re-armed in on_demand), then at the control
         # period while stale (the fail-safe current held). Idle until the first demand.
         self._hold_ns = int(p.period_s * 1e9)
-        self._deadline = self.create_timer(self._timeout_s, self._watch)
+        # real time: the steady clock (a system clock step cannot stall the watchdog); sim time:
+        # the simulator's clock, which the stamps are on
+        clock = None if self._sim_time else Clock(clock_type=ClockType.STEADY_TIME)
+        self._arrival_steady_s = 0.0  # when the newest demand arrived [s, steady clock]
+        self._age_at_arrival_s = 0.0  # its age then [s]: this node's clock minus its sample time
+        self._deadline = self.create_timer(self._timeout_s, self._watch, clock=clock)
         self._deadline.cancel()  # the first demand's reset() starts it
-        self._status_timer = self.create_timer(1.0 / self.params.graph.status_rate_hz, self._publish_status)
+        self._status_timer = self.create_timer(
+            1.0 / self.params.graph.status_rate_hz, self._publish_status, clock=clock
+        )
         self._entities += [self._deadline, self._status_timer]
         self._warm_up_messages(warm.damper_command)
 
@@ -229,6 +241,8 @@ class DamperControllerNode(ManagedParamsNode[DamperControllerNodeParams]):
             selector=np.array(msg.damper_accel_mps2, dtype=float),
         )
         self._last = demand
+        self._arrival_steady_s = time.monotonic()
+        self._age_at_arrival_s = now - sampled
         self._arm_deadline(sampled, now)
         self._step(demand, msg.header.stamp)
 
@@ -245,7 +259,11 @@ class DamperControllerNode(ManagedParamsNode[DamperControllerNodeParams]):
             # driver (or the simulated plant) holds its own power-on safe current. The
             # watchdog is armed by the first demand.
             return
-        now = self._now_s()
+        stamp_now = self._now_s()
+        if self._sim_time:
+            now = stamp_now
+        else:  # the demand's age grown on the steady clock since it arrived
+            now = self._last.stamp_s + self._age_at_arrival_s + (time.monotonic() - self._arrival_steady_s)
         if now - self._last.stamp_s <= self._timeout_s:
             self._arm_deadline(self._last.stamp_s, now)  # not stale yet (a timer may fire on the dot)
             return
@@ -253,7 +271,7 @@ class DamperControllerNode(ManagedParamsNode[DamperControllerNodeParams]):
             self._deadline.timer_period_ns = self._hold_ns
             self._deadline.reset()
         d = self._last
-        self._step(DamperDemand(now, d.stamp_s, d.force_n, d.velocity_mps, d.selector), now)
+        self._step(DamperDemand(now, d.stamp_s, d.force_n, d.velocity_mps, d.selector), stamp_now)
 
     def _step(self, demand: DamperDemand, stamp: Any, forced_state: int | None = None) -> None:
         if demand.time_s >= self._next_feedback_take:

@@ -12,9 +12,11 @@ cause (board missing, bus-off, stale feedback, a fault bit, commands stopped) wh
 driver commands the fail-safe current. The bus is ``bus.interface`` / ``bus.channel``
 (``socketcan`` / ``can0`` on the car; ``virtual`` in tests, in-process: the simulated board,
 ``damper_driver_sim``, shares this process). A bus that cannot be opened (the SocketCAN
-link not up yet at boot) is tried again every ``graph.bus_retry_period_s``; meanwhile the
-state is BUS_OFF with the reason. On SIGINT/SIGTERM a last frame in mode SAFE
-puts the board at its own safe current at once.
+link not up yet at boot), and a bus lost to a bus-off, an interface that went down
+(ENETDOWN) or a lost device (ENODEV/ENXIO), is (re)opened every ``graph.bus_retry_period_s``
+(:class:`~baja_control.drivers.bus_link.BusLink`); meanwhile the state is BUS_OFF with the
+reason, until frames flow again; each event is counted in the diagnostics. On SIGINT/SIGTERM
+a last frame in mode SAFE puts the board at its own safe current at once.
 
 A managed (lifecycle) node (:mod:`baja_control.nodes.managed`): unconfigured it has no bus
 and sends nothing (the board times out to its own safe current); configure validates the
@@ -23,19 +25,23 @@ configured fail-safe current (``fail_safe_current_a``, sent at once on deactivat
 active, the commands go to the board; cleanup and shutdown send a frame in mode SAFE and
 release the bus.
 
-The driver runs on the monotonic clock (CAN runs in real time, also under sim time).
+The driver runs on the monotonic clock (CAN runs in real time, also under sim time): its
+core's times and its poll (heartbeat, timeouts, reopen) and status timers are on the steady
+clock, so a step of the ROS or system clock cannot stall them.
 """
 
 from __future__ import annotations
 
 import time
+from functools import partial
 from typing import Any
 
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from rclpy.clock import Clock, ClockType
 from rclpy.duration import Duration
 
-from baja_control.drivers.bus import open_or_report
+from baja_control.drivers.bus import open_bus
 from baja_control.drivers.damper_can import DamperCanDriver, DriverState, coil_temperature_c
 from baja_control.drivers.damper_frames import DamperDbc
 from baja_control.drivers.params import DamperDriverNodeParams, DamperDriverParams
@@ -60,8 +66,19 @@ class DamperDriverNode(ManagedParamsNode[DamperDriverNodeParams]):
 
     def __init__(self) -> None:
         super().__init__("damper_driver", DamperDriverNodeParams)
-        self.bus: Any = None
         self._entities: list[Any] = []
+        #: The timers' clock: steady (a ROS or system clock step cannot stall them).
+        self._steady = Clock(clock_type=ClockType.STEADY_TIME)
+
+    @property
+    def bus(self) -> Any:
+        """The driver's open bus (None: not configured, or not open)."""
+        driver = getattr(self, "driver", None)
+        return None if driver is None else driver.bus
+
+    @bus.setter
+    def bus(self, bus: Any) -> None:
+        self.driver.set_bus(bus)
 
     # -- lifecycle ---------------------------------------------------------------------------
     def _configure(self) -> None:
@@ -72,29 +89,34 @@ class DamperDriverNode(ManagedParamsNode[DamperDriverNodeParams]):
         dbc = DamperDbc(resolve_config(p.dbc_file, "dbc_file"))
         self.interface = self.bus_interface or p.bus.interface
         self.bus_label = f"{self.interface}/{p.bus.channel}"
-        self.driver = DamperCanDriver(p.narrow(DamperDriverParams), vehicle.mr_damper, dbc, None)
+        # a bus that cannot be opened (SocketCAN link not up yet) or was lost is (re)opened by
+        # the core's tick every bus_retry_period_s: BUS_OFF meanwhile
+        self.driver = DamperCanDriver(
+            p.narrow(DamperDriverParams),
+            vehicle.mr_damper,
+            dbc,
+            None,
+            opener=partial(open_bus, p.bus, self.interface),
+            retry_period_s=p.graph.bus_retry_period_s,
+            log=self._log_bus,
+        )
         self._rating = vehicle.mr_damper
-        self._retry: Any = None
-        self._open_bus()
-        # a bus that cannot be opened (SocketCAN link not up yet) is retried: BUS_OFF meanwhile
-        self._retry = self.create_timer(p.graph.bus_retry_period_s, self._open_bus)
-        if self.bus is not None:
-            self._retry.cancel()
+        self.driver.link.service(self._now())
         self._feedback_pub = self.create_publisher(DamperFeedback, DAMPER_FEEDBACK.name, qos_for(DAMPER_FEEDBACK))
         self._diag_pub = self.create_publisher(DiagnosticArray, DIAGNOSTICS.name, qos_for(DIAGNOSTICS))
         sub = self.create_subscription(
             DamperCurrentCommand,
             DAMPER_CURRENT.name,
-            self.on_command,
-            subscription_qos(DAMPER_CURRENT),
+            self._on_command_message,  # type: ignore[arg-type]  # rclpy also calls (message, info) callbacks
+            subscription_qos(DAMPER_CURRENT),  # keep last 1: after a stall only the newest
             qos_overriding_options=overriding(),
         )
         self._state = self.driver.state
         self._feedback = DamperFeedback()
-        poll = self.create_timer(p.graph.poll_period_s, self._poll)
+        poll = self.create_timer(p.graph.poll_period_s, self._poll, clock=self._steady)
         self._fed = False
-        status = self.create_timer(1.0 / p.graph.status_rate_hz, self._on_status_timer)
-        self._entities = [self._retry, self._feedback_pub, self._diag_pub, sub, poll, status]
+        status = self.create_timer(1.0 / p.graph.status_rate_hz, self._on_status_timer, clock=self._steady)
+        self._entities = [self._feedback_pub, self._diag_pub, sub, poll, status]
         self._warm_up()
 
     def _deactivate(self, reason: str) -> None:
@@ -114,8 +136,7 @@ class DamperDriverNode(ManagedParamsNode[DamperDriverNodeParams]):
         self._destroy_entities(self._entities)
         self._entities = []
         if self.bus is not None:
-            self.bus.shutdown()
-            self.bus = None
+            self.driver.link.close()
             self.driver.set_bus(None, "released (unconfigured)")
 
     def _warm_up(self) -> None:
@@ -129,23 +150,32 @@ class DamperDriverNode(ManagedParamsNode[DamperDriverNodeParams]):
             f"coil limit {self.driver.max_current_a} A, fail-safe {self.params.fail_safe_current_a} A"
         )
 
-    def _open_bus(self) -> None:
-        if self.bus is not None:
-            return
-        self.bus, reason = open_or_report(
-            self.params.bus, self.interface, self.params.graph.bus_retry_period_s, self.get_logger()
-        )
-        if self.bus is None:
-            self.driver.set_bus(None, reason)
-            return
-        self.driver.set_bus(self.bus)
-        if self._retry is not None:
-            self._retry.cancel()
-            self.get_logger().info(f"CAN bus {self.bus_label} open")
+    def _log_bus(self, level: str, text: str) -> None:
+        """The bus link's events (a fault, a reopen, frames again), one line each."""
+        log = self.get_logger()
+        (log.info if level == "info" else log.warning)(f"{self.bus_label}: {text}")
 
     @staticmethod
     def _now() -> float:
         return time.monotonic()
+
+    def _on_command_message(self, msg: DamperCurrentCommand, info: dict[str, Any]) -> None:
+        """A command from the topic: refused when it waited longer than ``command_timeout_s``
+        since its publication (the middleware's source time, on this computer's system clock:
+        the damper controller runs on the same computer; judged so also beside a sim-time
+        run, whose header stamps are on another clock), else :meth:`on_command`."""
+        sent_ns = int(info.get("source_timestamp") or 0)
+        if sent_ns > 0:
+            age_s = (time.time_ns() - sent_ns) * 1e-9
+            if self.driver.refuse_if_stale(age_s):
+                self.get_logger().warning(
+                    f"refused a command published {age_s * 1e3:.0f} ms ago (command_timeout_s "
+                    f"{self.params.command_timeout_s * 1e3:.0f} ms; {self.driver.counters.stale_commands} so far)",
+                    throttle_duration_sec=1.0,
+                )
+                self._after(self._now())
+                return
+        self.on_command(msg)
 
     def on_command(self, msg: DamperCurrentCommand) -> None:
         now = self._now()
@@ -201,8 +231,7 @@ class DamperDriverNode(ManagedParamsNode[DamperDriverNodeParams]):
             except Exception:
                 pass
         if self.bus is not None:
-            self.bus.shutdown()
-            self.bus = None
+            self.driver.link.close()
 
     # -- messages ------------------------------------------------------------------------
     def _feedback_message(self, now: float | None = None) -> DamperFeedback:
@@ -263,6 +292,17 @@ class DamperDriverNode(ManagedParamsNode[DamperDriverNodeParams]):
             values["coil_resistance_ohm"] = list(d.coil_status.resistance_ohm)
             values["supply_voltage_v"] = d.coil_status.supply_voltage_v
         values.update(vars(d.counters))
+        b = d.link.counters
+        values.update(
+            {
+                "bus_error": d.link.error,
+                "bus_off_events": b.bus_off_events,
+                "bus_down_events": b.bus_down_events,
+                "device_lost_events": b.device_lost_events,
+                "reopen_attempts": b.reopen_attempts,
+                "reopens": b.reopens,
+            }
+        )
         return diagnostic_array(
             self.get_clock().now().to_msg(),
             f"{self.get_name()}: CAN board",

@@ -15,8 +15,12 @@ then at most one a second with the number since). ``/diagnostics`` at
 ``graph.status_rate_hz``: OK while samples arrive and nothing went wrong in the last
 period, WARN with what went wrong (or before the first sample), ERROR while stale (no
 complete sample for ``stale_timeout_s``: the damper controller's watchdog is then
-commanding its fail-safe). A bus that cannot be opened is tried again every
-``graph.bus_retry_period_s`` (ERROR meanwhile).
+commanding its fail-safe). A bus that cannot be opened, and a bus lost to a bus-off, an
+interface that went down (ENETDOWN) or a lost device (ENODEV/ENXIO), is (re)opened every
+``graph.bus_retry_period_s`` (:class:`~baja_control.drivers.bus_link.BusLink`: ERROR naming
+the fault meanwhile, cleared by the first frame received after it; each event counted).
+The stale watchdog, the reopen and the status timer run on the steady clock (a step of the
+ROS or system clock cannot stall them); the stamps are on the node's clock.
 
 Publishers offer reliable QoS (the recorder keeps everything); the controllers subscribe
 best effort.
@@ -27,16 +31,20 @@ from __future__ import annotations
 import threading
 import time
 from collections.abc import Callable
+from functools import partial
 from typing import Any
 
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from rclpy.clock import Clock, ClockType
 from sensor_msgs.msg import Imu, JointState
 
-from baja_control.drivers.bus import open_or_report
+from baja_control.drivers.bus import open_bus
+from baja_control.drivers.bus_link import BusLink
 from baja_control.drivers.daq_decoder import DaqDecoder, DaqSampleData
 from baja_control.drivers.daq_frames import DaqDbc
 from baja_control.drivers.daq_params import DaqBridgeNodeParams, DaqBridgeParams
+from baja_control.drivers.daq_reader import DaqReader
 from baja_control.graph.topics import ACCELEROMETERS, DAQ, DIAGNOSTICS, EXTRA, GYRO, IMU, SUSPENSION
 from baja_control.nodes.convert import frame_to_daq, frame_to_extra, frame_to_msgs
 from baja_control.nodes.diagnostics import diagnostic_array
@@ -46,8 +54,6 @@ from baja_control.params.paths import resolve_config
 from baja_control.sensing import SensorFrame
 from baja_msgs.msg import Accelerometers, DaqSample, SuspensionSensors
 
-#: Longest the reader blocks on the bus when nothing is due [s] (how soon it sees a stop).
-IDLE_WAIT_S = 0.1
 #: Least time between two log lines of one problem kind [s].
 LOG_INTERVAL_S = 1.0
 
@@ -121,16 +127,23 @@ class DaqBridgeNode(ParamsNode[DaqBridgeNodeParams]):
         self._diag_pub = self.create_publisher(DiagnosticArray, DIAGNOSTICS.name, qos_for(DIAGNOSTICS))
         self._logged: dict[str, tuple[float, int]] = {}  # kind -> (last log time, lines held back since)
         self._reported_bad = 0
-        self.bus: Any = None
-        self._bus_error = ""
+        #: The bus and its recovery; used by the reader thread only (and by close() after it).
+        self.link = BusLink(partial(open_bus, p.bus, self.interface), p.graph.bus_retry_period_s, self._log_bus)
+        self.reader = DaqReader(
+            self.decoder, self.link, self._now_ns, time.monotonic_ns, reception_ns=reception_ns, lock=self._lock
+        )
         self._stop = threading.Event()
-        self._thread: threading.Thread | None = None
-        self._open_bus()
-        self._retry = self.create_timer(p.graph.bus_retry_period_s, self._open_bus)
-        if self.bus is not None:
-            self._retry.cancel()
-        self.create_timer(1.0 / p.graph.status_rate_hz, self._publish_diagnostics)
+        self.link.service(time.monotonic())  # the first open now: its failure is logged at start
+        steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self.create_timer(1.0 / p.graph.status_rate_hz, self._publish_diagnostics, clock=steady)
         self._warm_up()
+        self._thread = threading.Thread(target=self._read, name="daq_bridge_reader", daemon=True)
+        self._thread.start()
+
+    @property
+    def bus(self) -> Any:
+        """The open bus (None: not open)."""
+        return self.link.bus
 
     def _warm_up(self) -> None:
         """First-use costs (message type support, serialisers, the first log record) paid now."""
@@ -143,19 +156,10 @@ class DaqBridgeNode(ParamsNode[DaqBridgeNodeParams]):
             f"logger period {self.decoder.dbc.period_s * 1e3:g} ms"
         )
 
-    def _open_bus(self) -> None:
-        if self.bus is not None:
-            return
-        self.bus, self._bus_error = open_or_report(
-            self.params.bus, self.interface, self.params.graph.bus_retry_period_s, self.get_logger()
-        )
-        if self.bus is None:
-            return
-        if hasattr(self, "_retry"):
-            self._retry.cancel()
-            self.get_logger().info(f"CAN bus {self.bus_label} open")
-        self._thread = threading.Thread(target=self._read, name="daq_bridge_reader", daemon=True)
-        self._thread.start()
+    def _log_bus(self, level: str, text: str) -> None:
+        """The bus link's events (a fault, a reopen, frames again), one line each."""
+        log = self.get_logger()
+        (log.info if level == "info" else log.warning)(f"{self.bus_label}: {text}")
 
     def subscriber_count(self) -> int:
         """Subscriptions matched to the sample topic (``sensors/daq``, or the fewest of the
@@ -169,36 +173,15 @@ class DaqBridgeNode(ParamsNode[DaqBridgeNodeParams]):
 
     # -- the reader thread -------------------------------------------------------------
     def _read(self) -> None:
-        import can
-
-        bus, dec = self.bus, self.decoder
+        reader = self.reader
         while not self._stop.is_set():
-            deadline = dec.next_deadline_ns()
-            wait = IDLE_WAIT_S if deadline is None else min(max((deadline - self._now_ns()) * 1e-9, 0.0), IDLE_WAIT_S)
-            try:
-                msg = bus.recv(timeout=wait)
-            except (can.CanError, OSError) as exc:
-                self._bus_error = f"receive failed: {(str(exc).splitlines() or [type(exc).__name__])[0]}"
-                time.sleep(IDLE_WAIT_S)
-                continue
-            now = self._now_ns()
-            with self._lock:
-                if msg is None:
-                    dec.tick(now)
-                    sample = None
-                else:
-                    sample = dec.receive(
-                        msg.arbitration_id,
-                        msg.data,
-                        reception_ns(msg, now),
-                        is_extended=msg.is_extended_id,
-                        is_remote=msg.is_remote_frame,
-                        is_error=msg.is_error_frame,
-                    )
+            sample, pause = reader.step()
             if sample is not None:
                 self._publish(sample)
-            if dec.problems:
+            if self.decoder.problems:
                 self._log_problems()
+            if pause > 0.0:
+                self._stop.wait(pause)
 
     def _publish(self, sample: DaqSampleData) -> None:
         frame = sample_frame(sample)
@@ -247,8 +230,9 @@ class DaqBridgeNode(ParamsNode[DaqBridgeNodeParams]):
             stale, started = self.decoder.stale, self.decoder.has_samples
             offset = self.decoder.mapper.offset_ns
         bad = c.bad()
-        if self._bus_error:
-            level, message = DiagnosticStatus.ERROR, f"CAN bus: {self._bus_error}"
+        bus_error = self.reader.error
+        if bus_error:
+            level, message = DiagnosticStatus.ERROR, f"CAN bus: {bus_error}"
         elif stale:
             level, message = (
                 DiagnosticStatus.ERROR,
@@ -263,6 +247,17 @@ class DaqBridgeNode(ParamsNode[DaqBridgeNodeParams]):
             level, message = DiagnosticStatus.OK, "OK: logger samples arriving"
         self._reported_bad = bad
         values["offset_s"] = None if offset is None else offset * 1e-9
+        b = self.link.counters
+        values.update(
+            {
+                "bus_error": bus_error,
+                "bus_off_events": b.bus_off_events,
+                "bus_down_events": b.bus_down_events,
+                "device_lost_events": b.device_lost_events,
+                "reopen_attempts": b.reopen_attempts,
+                "reopens": b.reopens,
+            }
+        )
         return diagnostic_array(
             self.get_clock().now().to_msg(),
             f"{self.get_name()}: CAN logger",
@@ -274,10 +269,8 @@ class DaqBridgeNode(ParamsNode[DaqBridgeNodeParams]):
 
     def close(self) -> None:
         self._stop.set()
-        if self._thread is not None:
-            self._thread.join(timeout=1.0)
-        if self.bus is not None:
-            self.bus.shutdown()
+        self._thread.join(timeout=1.0)
+        self.link.close()
 
 
 def main(args: list[str] | None = None) -> int:

@@ -1,8 +1,10 @@
 """QoS profiles per topic kind (the kinds are documented in baja_control.graph.topics).
 
-``qos_for`` is what a publisher offers (and what the recorder, which must see every
-message, asks for); ``subscription_qos`` what a controller asks for: sensor data best
-effort (``rclpy.qos.qos_profile_sensor_data``'s policies, matching every standard driver).
+``qos_for`` is what a publisher offers; ``subscription_qos`` what a controller asks for:
+sensor data best effort (``rclpy.qos.qos_profile_sensor_data``'s policies, matching every
+standard driver); commands reliable, keep last 1 (the damper driver: a command queued behind
+a newer one is never worth sending, so after a stall only the newest goes out). The recorder
+asks for what the publishers offer (:mod:`baja_control.recording.qos_match`).
 Every subscription and publisher of the car's nodes is created with
 ``QoSOverridingOptions``, so ``qos_overrides.<topic>.<publisher|subscription>.<policy>``
 parameters (e.g. in a parameter file) are honoured, as ROS 2 tools expect.
@@ -57,14 +59,25 @@ SENSOR_SUBSCRIPTION = QoSProfile(
 )
 
 
+#: What a command consumer on the car (the damper driver) asks for: the newest command only.
+LATEST_COMMAND_SUBSCRIPTION = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST,
+    depth=1,
+    reliability=ReliabilityPolicy.RELIABLE,
+    durability=DurabilityPolicy.VOLATILE,
+)
+
+
 def qos_for(topic: Topic) -> QoSProfile:
     """The profile a publisher of ``topic`` offers (and a reader that must see everything asks for)."""
     return PROFILES[topic.qos]
 
 
 def subscription_qos(topic: Topic) -> QoSProfile:
-    """The profile a controller subscribes to ``topic`` with."""
-    return SENSOR_SUBSCRIPTION if topic.qos == "sensor" else PROFILES[topic.qos]
+    """The profile a controller or the damper driver subscribes to ``topic`` with."""
+    if topic.qos == "sensor":
+        return SENSOR_SUBSCRIPTION
+    return LATEST_COMMAND_SUBSCRIPTION if topic.qos == "command" else PROFILES[topic.qos]
 
 
 def overriding() -> QoSOverridingOptions:
