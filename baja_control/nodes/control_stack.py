@@ -13,7 +13,8 @@ The damper controller is a managed (lifecycle) node: the process starts with it
 unconfigured (a demand handed over then is not answered); ``lifecycle_manager`` (the launch
 files, ``baja graph run``) configures and activates it over its ``~/change_state``
 service, which the lean executor serves in the same wait set as the messages (no timer, no
-extra wake-up per control period). The system controller is a plain node.
+extra wake-up per control period). The system controller is a plain node; its gains are
+tuned while the damper controller is inactive (deactivate, set, activate).
 """
 
 from __future__ import annotations
@@ -28,6 +29,8 @@ from baja_control.nodes.system_controller import SystemControllerNode
 def _wire(nodes: list[Node]) -> None:
     damper, system = nodes
     system.demand_sink = damper.on_demand  # type: ignore[attr-defined]
+    # the gains are tuned while the damper controller is not commanding
+    system.command_path_state = lambda: damper.lifecycle_state  # type: ignore[attr-defined]
 
 
 def main(args: list[str] | None = None) -> int:

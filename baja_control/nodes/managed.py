@@ -15,6 +15,13 @@ work, each in one hook of the subclass:
 - error (an exception in a transition): the fail-safe if possible, the release; ->
   unconfigured.
 
+Parameters at run time: the ones configure reads (every one but TUNABLE's, and
+``use_sim_time``: the clock the watchdog and the freshness rules are built on) are taken
+only while unconfigured, and the next configure applies them; while inactive or active a
+set is refused with the way to do it (deactivate, cleanup, set, configure, activate). The
+TUNABLE ones are taken while unconfigured or inactive (``_tuned`` applies them; activate
+then commands with them) and refused while active (deactivate, set, activate).
+
 The transitions are driven from outside: ``baja_control.nodes.lifecycle_manager`` (the
 launch files and ``baja graph run`` run it), ``ros2 lifecycle set``, or any client of
 ``~/change_state``. The lean executor serves the lifecycle services like the parameter
@@ -41,6 +48,8 @@ UNCONFIGURED, INACTIVE, ACTIVE, FINALIZED = "unconfigured", "inactive", "active"
 class ManagedParamsNode(LifecycleNodeMixin, ParamsNode[P]):
     """A lifecycle node whose parameters are validated at configure (see the module doc)."""
 
+    READ_ONLY_AT_RUN_TIME = False  # taken while unconfigured, applied by the next configure
+
     def __init__(self, node_name: str, params_cls: type[P], **kwargs: Any) -> None:
         ParamsNode.__init__(self, node_name, params_cls, defer_errors=True, **kwargs)
         LifecycleNodeMixin.__init__(self)
@@ -49,6 +58,30 @@ class ManagedParamsNode(LifecycleNodeMixin, ParamsNode[P]):
         self.configured = False
         if self.params_error is not None:
             self.get_logger().error(f"parameters invalid: {self.params_error}; configure fails until fixed")
+
+    # -- runtime parameters ----------------------------------------------------------------
+    def _sim_time_refusal(self, value: Any) -> str | None:
+        if value == self.get_parameter("use_sim_time").value or self.lifecycle_state == UNCONFIGURED:
+            return None
+        return (
+            f"'use_sim_time' of {self.get_name()} takes effect at configure only (its watchdog and "
+            f"freshness rules are built on the clock); refused while {self.lifecycle_state}: deactivate, "
+            "cleanup, set, configure and activate (or restart the node)"
+        )
+
+    def _update_refusal(self, names: list[str]) -> str | None:
+        state = self.lifecycle_state
+        fixed = [n for n in names if not self.is_tunable(n)]
+        if fixed and state != UNCONFIGURED:
+            return (
+                f"valid, but {fixed[0]!r} of {self.get_name()} takes effect at configure only; refused while "
+                f"{state}: deactivate, cleanup, set, configure and activate (or restart the node)"
+            )
+        if state == ACTIVE:
+            return (
+                f"valid, but {self.get_name()} is active: deactivate (fail-safe), set, activate to change {names[0]!r}"
+            )
+        return None
 
     # -- hooks of the subclass -------------------------------------------------------------
     def _configure(self) -> None:

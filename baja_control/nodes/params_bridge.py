@@ -5,6 +5,14 @@ overrides), checks them with the same rules as the offline loader (strict
 types, ranges, unknown keys rejected), declares every leaf with a descriptor
 (unit, range and source in the description) and rejects invalid runtime
 updates with the reason. A bad file ends the node with an error naming the key.
+
+Runtime updates: a valid value is taken only where it takes effect. A plain node builds its
+cores at start-up, so its parameters are declared read-only, except the ones it lists in
+``TUNABLE`` (dotted prefixes, e.g. the system controller's law gains), which it takes when
+``_tuning_refusal()`` has no objection (validated with the file's checks, logged, handed to
+``_tuned``). ``use_sim_time`` (the node's clock, which its timers and freshness rules were
+built on) is refused once the node runs. A managed node (:mod:`baja_control.nodes.managed`)
+refines both rules by its lifecycle state.
 """
 
 from __future__ import annotations
@@ -78,11 +86,14 @@ def _nest(flat: dict[str, Any]) -> dict[str, Any]:
 
 
 class ParamsNode(Node, Generic[P]):
-    """A node whose parameters are one validated ``Params`` object, ``self.params``.
+    """A node whose parameters are one validated ``Params`` object, ``self.params`` (runtime
+    updates: see the module doc)."""
 
-    ``on_params_changed`` (optional) is called with the new object after an
-    accepted runtime update.
-    """
+    #: Dotted prefixes of the parameters a running node takes (``_tuned`` applies them).
+    TUNABLE: tuple[str, ...] = ()
+    #: Whether the parameters outside TUNABLE are declared read-only (they never change once
+    #: the node runs); a managed node takes them while unconfigured.
+    READ_ONLY_AT_RUN_TIME = True
 
     def __init__(self, node_name: str, params_cls: type[P], defer_errors: bool = False, **kwargs: Any) -> None:
         super().__init__(
@@ -92,8 +103,8 @@ class ParamsNode(Node, Generic[P]):
             **kwargs,
         )
         self._params_cls = params_cls
-        self.on_params_changed: Callable[[P], None] | None = None
         self._validating = False
+        self._loading = False  # load_params declares and describes: not an update
         #: Why the parameters are not valid (``defer_errors``: kept for a lifecycle node's
         #: configure, which reports it); None when ``self.params`` is loaded.
         self.params_error: str | None = None
@@ -112,12 +123,18 @@ class ParamsNode(Node, Generic[P]):
         given = {name: p.value for name, p in self._parameters.items() if name.split(".")[0] not in ROS_BUILTIN_KEYS}
         origin = f"node '{self.get_fully_qualified_name()}' parameters"
         self.params: P = self._params_cls.from_mapping(_nest(given), origin=origin)
-        for leaf in self._params_cls.leaves():
-            value = _ros_value(_lookup(self.params, leaf.name))
-            if self.has_parameter(leaf.name):
-                self.set_descriptor(leaf.name, descriptor_for(leaf))
-            else:
-                self.declare_parameter(leaf.name, value, descriptor_for(leaf))
+        self._loading = True
+        try:
+            for leaf in self._params_cls.leaves():
+                value = _ros_value(_lookup(self.params, leaf.name))
+                desc = descriptor_for(leaf)
+                desc.read_only = self.READ_ONLY_AT_RUN_TIME and not self.is_tunable(leaf.name)
+                if not self.has_parameter(leaf.name):
+                    self.declare_parameter(leaf.name, value, desc)
+                elif not self.describe_parameter(leaf.name).read_only:
+                    self.set_descriptor(leaf.name, desc)
+        finally:
+            self._loading = False
         if not self._validating:
             self.add_on_set_parameters_callback(self._validate_update)
             self._validating = True
@@ -136,9 +153,46 @@ class ParamsNode(Node, Generic[P]):
         ):
             self.get_logger().warning(text)
 
+    # -- runtime updates -------------------------------------------------------------------
+    def is_tunable(self, name: str) -> bool:
+        """Whether a running node may take parameter ``name`` (one of TUNABLE's prefixes)."""
+        return any(name == t or name.startswith(t + ".") for t in self.TUNABLE)
+
+    def _sim_time_refusal(self, value: Any) -> str | None:
+        """Why ``use_sim_time := value`` is refused now (None: accepted)."""
+        if value == self.get_parameter("use_sim_time").value:
+            return None
+        return (
+            f"'use_sim_time' of {self.get_name()} is fixed at start-up (its clock, timers and freshness "
+            "rules were built on it); restart the node with the new value"
+        )
+
+    def _update_refusal(self, names: list[str]) -> str | None:
+        """Why a valid update of ``names`` is refused now (None: it is taken)."""
+        fixed = [n for n in names if not self.is_tunable(n)]
+        if fixed:
+            name = self.get_name()
+            return f"valid, but {name} applies {fixed[0]!r} at start-up only; restart the node with the new value"
+        return self._tuning_refusal()
+
+    def _tuning_refusal(self) -> str | None:
+        """Why the TUNABLE parameters cannot be taken now (None: they can)."""
+        return None
+
+    def _tuned(self, old: P, new: P, changes: str) -> None:
+        """Apply an accepted update (``self.params`` is already ``new``; ``changes`` in words)."""
+
     def _validate_update(self, updates: list[Parameter]) -> SetParametersResult:
+        if self._loading:
+            return SetParametersResult(successful=True)
+        for p in updates:
+            if p.name == "use_sim_time":
+                reason = self._sim_time_refusal(p.value)
+                if reason is not None:
+                    self.get_logger().warning(f"parameter update refused: {reason}")
+                    return SetParametersResult(successful=False, reason=reason)
         if all(p.name.split(".")[0] in ROS_BUILTIN_KEYS for p in updates):
-            return SetParametersResult(successful=True)  # rclpy's own (use_sim_time, qos_overrides, ...)
+            return SetParametersResult(successful=True)  # rclpy's own (qos_overrides are read-only)
         mapping = self.params.to_mapping()
         flat = {leaf.name for leaf in self._params_cls.leaves()}
         for p in updates:
@@ -156,17 +210,17 @@ class ParamsNode(Node, Generic[P]):
         except ConfigError as exc:
             self.get_logger().warning(f"rejected parameter update: {exc}")
             return SetParametersResult(successful=False, reason=str(exc))
-        if self.on_params_changed is None:
-            # The cores were built from the start-up parameters; silently accepting a
-            # value that changes nothing would mislead the operator.
-            reason = (
-                f"valid, but {self.get_name()} applies its parameters at start-up only; "
-                "restart the node with the new value"
-            )
-            self.get_logger().info(f"parameter update not applied: {reason}")
+        names = [p.name for p in updates if p.name.split(".")[0] not in ROS_BUILTIN_KEYS]
+        # A value that would change nothing now must not be taken silently: the operator
+        # would think it applied.
+        reason = self._update_refusal(names)
+        if reason is not None:
+            self.get_logger().info(f"parameter update refused: {reason}")
             return SetParametersResult(successful=False, reason=reason)
-        self.params = new
-        self.on_params_changed(new)
+        old, self.params = self.params, new
+        changes = ", ".join(f"{n} = {_lookup(new, n)!r} (was {_lookup(old, n)!r})" for n in names)
+        self.get_logger().info(f"parameters changed: {changes}")
+        self._tuned(old, new, changes)
         return SetParametersResult(successful=True)
 
 

@@ -16,6 +16,14 @@ value rejects it whole (counted, logged, status WARN, then ERROR while rejection
 Then the cores step once and ``control/force_demand`` is published with the sample's stamp;
 in the composed control stack the demand is also handed to the damper controller in the
 same process. Status on ``control/system_status`` at ``graph.status_rate_hz``.
+
+Tuning on the car: the law, MR-share and decision parameters (``law.*``, ``share.*``,
+``decision.*``: the gains and thresholds) are taken at run time while the command path is
+not commanding: in the control stack, while its damper controller is inactive (deactivate,
+set, activate; the dampers meanwhile at the fail-safe). Each accepted set is checked as the
+file is, logged, and published at once on ``control/system_status`` (recorded in the bag),
+and the next sample is controlled with it. Every other parameter is read-only (the
+estimator, the period and the inputs are built at start-up).
 """
 
 from __future__ import annotations
@@ -54,7 +62,13 @@ ERROR_AFTER_REJECTIONS = 10
 
 
 class SystemControllerNode(ParamsNode[SystemControllerNodeParams]):
+    #: The gains and thresholds a team tunes on the car (see the module doc).
+    TUNABLE = ("law", "share", "decision")
+
     def __init__(self, demand_sink: Callable[[DamperForceDemand], None] | None = None) -> None:
+        #: The lifecycle state of the damper controller this node feeds (the control stack
+        #: wires it); None: not known (a stand-alone node), no tuning.
+        self.command_path_state: Callable[[], str] | None = None
         super().__init__("system_controller", SystemControllerNodeParams)
         control = self.params.narrow(SystemControllerParams)
         links = self.params.graph
@@ -62,6 +76,7 @@ class SystemControllerNode(ParamsNode[SystemControllerNodeParams]):
         chain = build_chain(vehicle, control=control, estimator=links.estimator)
         warm = chain.warm_up()  # no compilation in the first control cycle
         self.estimator, self.system = chain.estimator, chain.system
+        self._chain = chain
         #: Called with every published demand (the composed stack's in-process hand-over).
         self.demand_sink = demand_sink
         self.truth = links.estimator == Estimator.TRUTH
@@ -124,6 +139,27 @@ class SystemControllerNode(ParamsNode[SystemControllerNodeParams]):
             f"ready: law {self.params.law.law}, input {self.params.graph.sensor_input}, "
             f"estimator {self.params.graph.estimator}"
         )
+
+    # --- tuning -----------------------------------------------------------------------------
+    def _tuning_refusal(self) -> str | None:
+        state = None if self.command_path_state is None else self.command_path_state()
+        if state is None:
+            return (
+                "valid, but this system_controller runs without its damper controller in the process, so "
+                "it cannot tell whether the dampers are commanded: tune in the control stack "
+                "(deactivate damper_controller, set, activate), or restart this node with the new value"
+            )
+        if state == "active":
+            return "valid, but the damper controller is active: deactivate damper_controller (fail-safe), set, activate"
+        return None
+
+    def _tuned(self, old: Any, new: Any, changes: str) -> None:
+        from baja_control.control.system import SystemController
+
+        chain = self._chain
+        self.system = SystemController(new.narrow(SystemControllerParams), chain.geometry.damper_ratio, chain.passive)
+        self.last_problem = f"tuned: {changes}"
+        self._publish_status()  # recorded: the bag shows when the gains changed
 
     # --- inputs -----------------------------------------------------------------------------
     def _on_daq(self, msg: DaqSample) -> None:
