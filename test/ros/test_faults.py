@@ -254,8 +254,9 @@ def test_parameters_carry_units_and_invalid_updates_are_rejected_with_a_reason(t
     low, mode, valid = result["results"]
     assert not low["successful"] and "out of range" in low["reason"].lower() and "-1.0" in low["reason"]
     assert not mode["successful"] and "sporty" in mode["reason"] and "fail_safe_mode" in mode["reason"]
-    # A valid value is not silently accepted by a node that applies parameters at start-up only.
-    assert not valid["successful"] and "restart" in valid["reason"]
+    # A valid value is taken by the unconfigured node: its configure applies it (refused once
+    # configured: test/ros/test_runtime_params.py).
+    assert valid["successful"], valid
 
 
 @pytest.mark.ros
