@@ -13,6 +13,15 @@ A topic's bag channel is registered when its first message arrives, with the
 QoS profiles its publishers offer (``get_publishers_info_by_topic``), as
 rosbag2 does, so ``ros2 bag play`` offers them again.
 
+Each topic is subscribed with the reliability and durability its publishers offer
+(:func:`baja_control.recording.qos_match.request_for`: best effort as soon as one
+publisher offers best effort, so a standard driver publishing with
+``qos_profile_sensor_data`` on ``imu/data`` is recorded). The publishers are looked at every
+``GRAPH_CHECK_PERIOD_S`` (steady clock); a topic whose request changes is subscribed again
+(what the old subscription had queued is taken first). The durability changes only before
+a topic's first message (a transient-local subscription afterwards would get the
+publishers' history again: recorded twice).
+
 Losses, per topic: what the middleware reports (``message_lost`` event
 callback) and the gaps in the publication sequence numbers (topics with one
 publisher); logged as an ERROR at close and written to ``recorder_report.yaml``
@@ -35,7 +44,9 @@ from functools import partial
 from pathlib import Path
 from typing import Any, cast
 
+from rclpy.clock import Clock, ClockType
 from rclpy.event_handler import EventHandler, SubscriptionEventCallbacks
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.subscription import Subscription
 
 from baja_control.graph.node_params import RecorderParams
@@ -44,12 +55,14 @@ from baja_control.nodes.msg_types import ros_class
 from baja_control.nodes.params_bridge import ParamsNode, run_node
 from baja_control.nodes.qos import qos_for
 from baja_control.recording.mcap_bag import BagWriter
+from baja_control.recording.qos_match import TRANSIENT_LOCAL, request_for
 from baja_control.recording.report import RecorderAccount, TopicAccount, write_report
 
 WRITER_PERIOD_S = 0.1  # the writer thread takes the queue this often
 EVENT_POLL_EVERY = 5  # ... and polls the QoS events every this many periods
 BAG_BUFFER_BYTES = 1 << 20  # a chunk is written when this much is buffered ...
 BAG_BUFFER_AGE_S = 0.5  # ... or when the oldest buffered message is this old (bounds a SIGKILL's loss)
+GRAPH_CHECK_PERIOD_S = 1.0  # the publishers' offered QoS are looked at this often [s]
 
 
 def _duration(d: Any) -> dict[str, int]:
@@ -93,38 +106,84 @@ class Recorder(ParamsNode[RecorderParams]):
         self._channels: list[int | None] = [None] * len(self._topics)  # bag channel id per topic index
         self._offered: dict[int, list[dict[str, Any]]] = {}  # topic index -> publishers' QoS at first message
         self._lost = [0] * len(self._topics)
+        self._lost_before = [0] * len(self._topics)  # lost on the topic's earlier subscriptions
         self._last_seq: list[int | None] = [None] * len(self._topics)
         self._seq_counting = [False] * len(self._topics)  # set at the first message: one publisher
         self._account = RecorderAccount(topics={name: TopicAccount(kind=t.qos) for t, name in self._topics})
         self._queue: deque[tuple[int, int, bytes, int | None]] = deque()
         self._stop = threading.Event()
         self._subs: list[Subscription] = []
+        self._requested: list[tuple[str, str]] = []  # (reliability, durability) asked for, per topic
         self._events: list[tuple[int, Any]] = []  # (topic index, rclpy EventHandler), polled by the writer
-        for i, (topic, name) in enumerate(self._topics):
-            events = SubscriptionEventCallbacks(message_lost=partial(self._on_lost, i))
-            # rclpy annotates the callback as message-only; it also calls a (message, MessageInfo)
-            # callback (Subscription.CallbackType.WithMessageInfo), which this one is.
-            callback = self._first_callback(i)
-            sub = self.create_subscription(
-                ros_class(topic.msgtype),
-                name,
-                callback,  # type: ignore[arg-type]
-                qos_for(topic),
-                raw=True,
-                event_callbacks=events,
-            )
-            self._subs.append(sub)
-            # The QoS event handlers (message lost, and rclpy's default incompatible-QoS/-type
-            # warnings) are polled by the writer thread instead of waited on by the executor:
-            # in the executor each costs Python calls on every wake-up, i.e. per message.
-            # rclpy annotates Subscription.event_handlers as one EventHandler; it is the list
-            # SubscriptionEventCallbacks.create_event_handlers returns.
-            for handler in cast("list[EventHandler]", sub.event_handlers):
-                self.remove_waitable(handler)
-                self._events.append((i, handler))
+        self._events_lock = threading.Lock()  # the writer polls them, the executor replaces them
+        for i, (_topic, name) in enumerate(self._topics):
+            want = request_for(offered_qos_dict(p.qos_profile) for p in self.get_publishers_info_by_topic(name))
+            self._requested.append(want)
+            self._subs.append(self._subscribe(i, want))
+        self.create_timer(GRAPH_CHECK_PERIOD_S, self._match_publishers, clock=Clock(clock_type=ClockType.STEADY_TIME))
         self._thread = threading.Thread(target=self._writer_loop, name="bag_writer", daemon=True)
         self._thread.start()
         self.get_logger().info(f"recording {len(self._topics)} topics to {path}")
+
+    # -- the subscriptions, matched to the publishers ---------------------------------------------
+    def _subscribe(self, i: int, want: tuple[str, str]) -> Subscription:
+        topic, name = self._topics[i]
+        qos = qos_for(topic)
+        reliability, durability = want
+        qos = QoSProfile(
+            history=qos.history,
+            depth=qos.depth,
+            reliability=ReliabilityPolicy.RELIABLE if reliability == "reliable" else ReliabilityPolicy.BEST_EFFORT,
+            durability=DurabilityPolicy.TRANSIENT_LOCAL if durability == TRANSIENT_LOCAL else DurabilityPolicy.VOLATILE,
+        )
+        events = SubscriptionEventCallbacks(message_lost=partial(self._on_lost, i))
+        # rclpy annotates the callback as message-only; it also calls a (message, MessageInfo)
+        # callback (Subscription.CallbackType.WithMessageInfo), which this one is.
+        callback = self._fast_callback(i) if i in self._offered else self._first_callback(i)
+        sub = self.create_subscription(
+            ros_class(topic.msgtype),
+            name,
+            callback,  # type: ignore[arg-type]
+            qos,
+            raw=True,
+            event_callbacks=events,
+        )
+        # The QoS event handlers (message lost, and rclpy's default incompatible-QoS/-type
+        # warnings) are polled by the writer thread instead of waited on by the executor:
+        # in the executor each costs Python calls on every wake-up, i.e. per message.
+        # rclpy annotates Subscription.event_handlers as one EventHandler; it is the list
+        # SubscriptionEventCallbacks.create_event_handlers returns.
+        with self._events_lock:
+            for handler in cast("list[EventHandler]", sub.event_handlers):
+                self.remove_waitable(handler)
+                self._events.append((i, handler))
+        return sub
+
+    def _match_publishers(self) -> None:
+        """Subscribe again where the publishers' offered QoS ask for another request."""
+        for i, (_topic, name) in enumerate(self._topics):
+            want = request_for(offered_qos_dict(p.qos_profile) for p in self.get_publishers_info_by_topic(name))
+            if i in self._offered:  # messages came: a transient-local request now would record them twice
+                want = (want[0], self._requested[i][1])
+            if want != self._requested[i]:
+                self.get_logger().info(f"{name}: publishers offer {want[0]}/{want[1]}; subscribing so")
+                self._resubscribe(i, want)
+
+    def _resubscribe(self, i: int, want: tuple[str, str]) -> None:
+        old = self._subs[i]
+        while (got := old.handle.take_message(old.msg_type, old.raw)) is not None:
+            old.callback(*got)  # what the old subscription holds is recorded, not dropped
+        with self._events_lock:
+            mine = [h for j, h in self._events if j == i]
+            self._events = [(j, h) for j, h in self._events if j != i]
+        for handler in mine:
+            handler.destroy()
+        old.event_handlers = []  # type: ignore[assignment]  # a list in rclpy (see _subscribe)
+        self._lost_before[i] += self._lost[i]
+        self._lost[i] = 0
+        self.destroy_subscription(old)
+        self._requested[i] = want
+        self._subs[i] = self._subscribe(i, want)
 
     # -- executor side: as little as possible ------------------------------------------------
     def _fast_callback(self, i: int) -> Callable[[bytes, dict[str, Any]], None]:
@@ -153,7 +212,9 @@ class Recorder(ParamsNode[RecorderParams]):
 
     def _poll_events(self) -> None:
         """Take each QoS event's status; run its callback when its count changed (writer thread)."""
-        for _i, handler in self._events:
+        with self._events_lock:
+            handlers = list(self._events)
+        for _i, handler in handlers:
             handler._ready_to_take_data = True  # take_data() takes only from a handler marked ready
             try:
                 status = handler.take_data()
@@ -165,11 +226,12 @@ class Recorder(ParamsNode[RecorderParams]):
     def _release_events(self) -> None:
         """Destroy the polled event handlers and detach them from their subscriptions, so that
         rclpy's destroy_subscription does not look for them among the node's waitables."""
-        for _i, handler in self._events:
+        with self._events_lock:
+            handlers, self._events = self._events, []
+        for _i, handler in handlers:
             handler.destroy()
         for sub in self._subs:
-            sub.event_handlers = []  # type: ignore[assignment]  # a list in rclpy (see __init__)
-        self._events = []
+            sub.event_handlers = []  # type: ignore[assignment]  # a list in rclpy (see _subscribe)
 
     def destroy_node(self) -> None:
         self.close()
@@ -234,9 +296,9 @@ class Recorder(ParamsNode[RecorderParams]):
         bag.close()
         acc = self._account
         counts = bag.message_counts()
-        for (_t, name), lost in zip(self._topics, self._lost):
+        for (_t, name), lost, before in zip(self._topics, self._lost, self._lost_before):
             acc.topics[name].messages = counts.get(name, 0)
-            acc.topics[name].lost_events = lost
+            acc.topics[name].lost_events = lost + before
         acc.flushes = bag.flush_count
         write_report(self._path, acc)
         log = self.get_logger()

@@ -205,3 +205,63 @@ def test_a_frozen_recorder_reports_what_it_lost(processes: ProcessGroup, tmp_pat
     assert report["lost_total"] == topic["lost"]
     assert "message(s) lost on the way" in processes.log("recorder")
     assert "[ERROR]" in processes.log("recorder")
+
+
+@pytest.mark.ros
+@pytest.mark.timeout(120)
+def test_a_best_effort_imu_driver_is_recorded(processes: ProcessGroup, tmp_path: Path) -> None:
+    """A standard driver publishing imu/data with qos_profile_sensor_data (best effort): the
+    recorder, subscribed before the driver came, asks again for what it offers, so the IMU is
+    recorded."""
+    import rclpy
+    from rclpy.qos import qos_profile_sensor_data
+    from rosbags.interfaces import QosReliability
+    from rosbags.rosbag2 import Reader
+    from sensor_msgs.msg import Imu
+
+    from baja_control.graph.topics import IMU, resolve
+    from baja_control.recording.report import read_report
+
+    bag = tmp_path / "bag"
+    rec = processes.python(
+        "recorder",
+        ["-m", "baja_control.nodes.recorder", "--ros-args", "-r", f"__ns:={NS}", "-p", f"bag_path:={bag}"],
+    )
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    n = 100
+    try:
+        # the driver comes after the recorder subscribed (reliable, as to the car's own publishers)
+        _wait(lambda: "recording" in processes.log("recorder"), 60.0, "the recorder to start")
+        node = rclpy.create_node("imu_driver", context=ctx)
+        pub = node.create_publisher(Imu, resolve(IMU, NS), qos_profile_sensor_data)
+        # a reliable request would never match: the count stays 0 until the recorder follows the offer
+        _wait(
+            lambda: pub.get_subscription_count() > 0,
+            60.0,
+            "the recorder to match the best-effort IMU"
+            + (f" (it exited: {processes.log('recorder')})" if rec.poll() else ""),
+        )
+        time.sleep(0.2)
+        t0 = time.monotonic()
+        for k in range(n):
+            msg = Imu()
+            msg.header.stamp.sec, msg.header.stamp.nanosec = 1, k * 1_000_000
+            msg.angular_velocity.z = 0.01 * k
+            pub.publish(msg)
+            time.sleep(max(0.0, t0 + (k + 1) / RATE_HZ - time.monotonic()))
+        time.sleep(0.5)
+        node.destroy_node()
+    finally:
+        rclpy.shutdown(context=ctx)
+    assert ProcessGroup.stop(rec) == 0, processes.log("recorder")
+    log = processes.log("recorder")
+    assert f"{resolve(IMU, NS)}: publishers offer best_effort/volatile" in log, log
+    with Reader(bag) as reader:
+        conns = [c for c in reader.connections if c.topic == resolve(IMU, NS)]
+        assert conns and conns[0].ext.offered_qos_profiles[0].reliability == QosReliability.BEST_EFFORT
+        count = sum(1 for _ in reader.messages(connections=conns))
+    # best effort on loopback: a sample may be lost on a loaded machine, and the report says so
+    report = read_report(bag)
+    assert count == report["topics"][resolve(IMU, NS)]["messages"]
+    assert count + report["topics"][resolve(IMU, NS)]["lost"] >= n * 0.9 and count > 0
