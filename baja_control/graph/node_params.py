@@ -45,6 +45,17 @@ class GraphLinks(Params):
         source="assumption: separate drivers stamp one 100 Hz sample within 2 ms of "
         "each other; below half the 10 ms period so samples never merge",
     )
+    sensor_clock_window_s: float = param(
+        0.0,
+        unit="s",
+        lo=0.0,
+        hi=1.0,
+        source="assumption: 0 = the per-sensor drivers stamp on this computer's clock (judged by "
+        "max_future_stamp_s); > 0 = a per-sensor driver may stamp from its own free-running clock, "
+        "off this node's by at most this much: each topic's stamps are mapped onto this node's clock "
+        "(the smallest delay seen, baja_control.graph.sensor_clock), a stamp further off is refused. "
+        "At most 1 s: a driver clock further off is a fault, not a clock to follow",
+    )
     max_future_stamp_s: float = param(
         0.05,
         unit="s",

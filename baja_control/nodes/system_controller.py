@@ -7,8 +7,12 @@ A thin adapter over the control chain (:func:`baja_control.graph.chain.build_cha
 Input (``graph.sensor_input``): ``daq`` — one ``sensors/daq`` message per sample, every
 channel (one callback per sample); or ``per_sensor`` — the four topics
 ``sensors/suspension``, ``sensors/accelerometers``, ``imu/data``, ``gyro/data``, grouped
-into one sample by stamp within ``graph.sync_tolerance_s`` (drops counted). Sensor
-subscriptions use sensor-data QoS (best effort), overridable by ``qos_overrides``.
+into one sample by stamp within ``graph.sync_tolerance_s`` (drops counted); with
+``graph.sensor_clock_window_s`` > 0 each of these topics may be stamped from its driver's own
+free-running clock, off this node's by at most the window: its stamps are mapped onto this
+node's clock first (:mod:`baja_control.graph.sensor_clock`), a stamp beyond the window is
+rejected and counted. Sensor subscriptions use sensor-data QoS (best effort), overridable by
+``qos_overrides``.
 
 Each sample is checked before it reaches the estimator: a stamp more than
 ``graph.max_future_stamp_s`` ahead of this node's clock, a non-finite or an implausible
@@ -39,6 +43,7 @@ from baja_control.control.params import SystemControllerParams
 from baja_control.estimation.estimator import TruthEstimator
 from baja_control.graph.chain import build_chain, load_vehicle
 from baja_control.graph.node_params import SystemControllerNodeParams
+from baja_control.graph.sensor_clock import SensorClocks
 from baja_control.graph.sync import StampSynchronizer
 from baja_control.graph.topics import ACCELEROMETERS, DAQ, FORCE_DEMAND, GYRO, IMU, SIM_STATE, SUSPENSION, SYSTEM_STATUS
 from baja_control.graph.validation import frame_problem
@@ -86,6 +91,7 @@ class SystemControllerNode(ParamsNode[SystemControllerNodeParams]):
         )
         self._status_pub = self.create_publisher(ControllerStatus, SYSTEM_STATUS.name, qos_for(SYSTEM_STATUS))
         self.sync: StampSynchronizer | None = None
+        self.clocks: SensorClocks | None = None  # per-sensor stamps on the drivers' own clocks
         if self.truth:
             self.create_subscription(VehicleState, SIM_STATE.name, self._on_state, qos_for(SIM_STATE))
         elif links.sensor_input == "daq":
@@ -93,9 +99,10 @@ class SystemControllerNode(ParamsNode[SystemControllerNodeParams]):
                 DaqSample, DAQ.name, self._on_daq, subscription_qos(DAQ), qos_overriding_options=overriding()
             )
         else:
-            self.sync = StampSynchronizer(
-                ("suspension", "accelerometers", "imu", "gyro"), tolerance_ns=int(links.sync_tolerance_s * 1e9)
-            )
+            slots = ("suspension", "accelerometers", "imu", "gyro")
+            self.sync = StampSynchronizer(slots, tolerance_ns=int(links.sync_tolerance_s * 1e9))
+            if links.sensor_clock_window_s > 0.0:
+                self.clocks = SensorClocks(slots, int(links.sensor_clock_window_s * 1e9))
             for slot, topic, cls in (
                 ("suspension", SUSPENSION, SuspensionSensors),
                 ("accelerometers", ACCELEROMETERS, Accelerometers),
@@ -168,7 +175,10 @@ class SystemControllerNode(ParamsNode[SystemControllerNodeParams]):
         self._sample(daq_to_frame(msg), msg.header.stamp)
 
     def _on_sensor(self, slot: str, msg: Any) -> None:
-        if self._stamp_in_future(msg.header.stamp):
+        if self.clocks is not None:
+            if not self._map_stamp(slot, msg):
+                return
+        elif self._stamp_in_future(msg.header.stamp):
             return
         if self.sync is None:  # per-sensor topics are subscribed only with a synchroniser
             return
@@ -182,6 +192,22 @@ class SystemControllerNode(ParamsNode[SystemControllerNodeParams]):
         # SIM_STATE is subscribed only with graph.estimator: truth, which builds the truth estimator
         assert isinstance(self.estimator, TruthEstimator)
         self._cycle(self.estimator.step(msg_to_state(msg)), msg.header.stamp)
+
+    def _map_stamp(self, slot: str, msg: Any) -> bool:
+        """A driver's own clock: its stamp mapped onto this node's clock (in the message); False
+        (rejected, counted) when it is further off than the window."""
+        assert self.clocks is not None  # only called with a window
+        now_ns = self.get_clock().now().nanoseconds
+        stamp_ns = to_nanoseconds(msg.header.stamp)
+        mapped = self.clocks.map(slot, stamp_ns, now_ns)
+        if mapped is None:
+            self._reject(
+                f"rejected {slot} sample stamped {(stamp_ns - now_ns) * 1e-9:+.3f} s from this node's clock "
+                f"(graph.sensor_clock_window_s {self.clocks.window_ns * 1e-9:g} s)"
+            )
+            return False
+        msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(max(mapped, 0), 1_000_000_000)
+        return True
 
     def _stamp_in_future(self, stamp: Any) -> bool:
         """Reject a sample stamped beyond the tolerance ahead of this node's clock: it would
