@@ -152,8 +152,11 @@ class DamperDriverNode(ManagedParamsNode[DamperDriverNodeParams]):
 
     def _log_bus(self, level: str, text: str) -> None:
         """The bus link's events (a fault, a reopen, frames again), one line each."""
-        log = self.get_logger()
-        (log.info if level == "info" else log.warning)(f"{self.bus_label}: {text}")
+        # one call site per severity (rclpy refuses two severities from one line)
+        if level == "info":
+            self.get_logger().info(f"{self.bus_label}: {text}")
+        else:
+            self.get_logger().warning(f"{self.bus_label}: {text}")
 
     @staticmethod
     def _now() -> float:

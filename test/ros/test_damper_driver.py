@@ -194,3 +194,39 @@ def test_a_missing_dbc_fails_the_configure_in_one_line(processes: ProcessGroup) 
     assert ProcessGroup.stop(proc) == 0, processes.log("driver")
     log = processes.log("driver")
     assert "configure failed: parameter 'dbc_file': value 'nosuch.dbc' not found" in log and "Traceback" not in log, log
+
+
+@pytest.mark.ros
+@pytest.mark.timeout(120)
+def test_an_unplugged_adapter_gives_the_failsafe_and_the_driver_reopens_and_recovers(
+    processes: ProcessGroup, tmp_path: Path
+) -> None:
+    fault_after_s, fault_s, retry_s = 1.5, 0.8, 0.2
+    channel = f"ros-{uuid.uuid4().hex[:8]}"
+    args = [str(HERE / "faulty_bus_driver.py"), str(fault_after_s), str(fault_s)]
+    args += _node_args("x", channel)[2:] + ["-p", f"graph.bus_retry_period_s:={retry_s}"]
+    node = processes.python("driver", args)
+    _bring_up(processes)
+    out = tmp_path / "probe.json"
+    probe = processes.python("probe", [PROBE, str(out), f"{'/'.join(map(str, COMMAND))}:4.5", "40"])
+    assert probe.wait(timeout=90) == 0, processes.log("probe") + processes.log("driver")
+    assert ProcessGroup.stop(node) == 0, processes.log("driver")
+    r = json.loads(out.read_text())
+    log = processes.log("driver")
+    rows = r["feedback"]
+    lost = [x for x in rows if x["state"] == DriverState.BUS_OFF]
+    assert lost and "device lost" in lost[0]["reason"], [(x["state"], x["reason"]) for x in rows[::20]]
+    # while the adapter is gone: the fail-safe (0 A) is what the driver commands (from the next
+    # frame on: the row of the transition itself still shows the last frame's currents)
+    assert len(lost) > 1 and all(np.allclose(x["commanded"], 0.0) for x in lost[1:]), lost[:3]
+    # the adapter back: reopened, frames again, the hold, commanding again
+    assert rows[-1]["state"] == DriverState.OK and np.allclose(rows[-1]["commanded"], COMMAND, atol=0.0005)
+    assert np.allclose(rows[-1]["measured"], COMMAND, atol=0.0021)
+    back = [x["t"] for x in rows if x["t"] > lost[-1]["t"] and x["state"] == DriverState.OK]
+    assert back
+    # out of BUS_OFF within the fault, a retry period and the board's timeout (loaded machine: + 0.5 s)
+    assert lost[-1]["t"] - lost[0]["t"] <= fault_s + retry_s + 0.5 + 0.5
+    errors = [d for d in r["diagnostics"] if d["level"] == ERROR and "BUS_OFF" in d["message"]]
+    assert errors and "device lost" in errors[0]["message"]
+    assert "closed, reopening every 0.2 s" in log and "CAN bus open after" in log
+    assert "frames flow again" in log
