@@ -230,3 +230,47 @@ def test_an_unplugged_adapter_gives_the_failsafe_and_the_driver_reopens_and_reco
     assert errors and "device lost" in errors[0]["message"]
     assert "closed, reopening every 0.2 s" in log and "CAN bus open after" in log
     assert "frames flow again" in log
+
+
+@pytest.mark.ros
+@pytest.mark.timeout(120)
+def test_after_a_stall_the_driver_sends_no_old_command(processes: ProcessGroup, tmp_path: Path) -> None:
+    """The driver stopped (SIGSTOP) while commands came, and the commands stopped before it
+    resumed: the command it finds queued is older than command_timeout_s, so it is refused
+    (the fail-safe goes on), never sent as if it were new; and it keeps only the newest one."""
+    import os
+    import signal
+    import time
+
+    channel = f"ros-{uuid.uuid4().hex[:8]}"
+    node = processes.python("driver", _node_args("baja_sim.nodes.damper_driver_sim", channel))
+    _bring_up(processes)
+    out = tmp_path / "probe.json"
+    probe = processes.python("probe", [PROBE, str(out), f"{'/'.join(map(str, COMMAND))}:1.5,none:4.0", "40"])
+    deadline = time.monotonic() + 60
+    while "-> OK" not in processes.log("driver"):
+        assert time.monotonic() < deadline and probe.poll() is None, processes.log("driver") + processes.log("probe")
+        time.sleep(0.02)
+    time.sleep(0.3)
+    os.kill(node.pid, signal.SIGSTOP)
+    try:
+        t_stop = time.monotonic()
+        time.sleep(2.0)  # the probe stops publishing meanwhile (1.5 s phase)
+    finally:
+        os.kill(node.pid, signal.SIGCONT)
+    t_cont = time.monotonic()
+    assert probe.wait(timeout=90) == 0, processes.log("probe") + processes.log("driver")
+    assert ProcessGroup.stop(node) == 0, processes.log("driver")
+    r = json.loads(out.read_text())
+    t_last_cmd = r["phases"][0]["published"][-1]
+    assert t_stop < t_last_cmd < t_cont - COMMAND_TIMEOUT_S, "the commands must stop during the stall"
+    after = [x for x in r["feedback"] if x["t"] > t_cont]
+    assert after, "no feedback after the stall"
+    # the queued command was refused: no row after the stall is OK or carries the command
+    assert all(x["state"] != DriverState.OK for x in after), [(x["state"], x["reason"]) for x in after[:5]]
+    assert all(np.allclose(x["commanded"], 0.0) for x in after[1:]), after[:3]
+    log = processes.log("driver")
+    refused = [ln for ln in log.splitlines() if "refused a command published" in ln]
+    assert len(refused) == 1, log[-2000:]  # keep last 1: one old command was queued, not 150
+    age_ms = float(refused[0].split("published ")[1].split(" ms")[0])
+    assert age_ms >= (t_cont - t_last_cmd) * 1e3 * 0.5  # about as old as the stall made it
