@@ -274,3 +274,28 @@ def test_after_a_stall_the_driver_sends_no_old_command(processes: ProcessGroup, 
     assert len(refused) == 1, log[-2000:]  # keep last 1: one old command was queued, not 150
     age_ms = float(refused[0].split("published ")[1].split(" ms")[0])
     assert age_ms >= (t_cont - t_last_cmd) * 1e3 * 0.5  # about as old as the stall made it
+
+
+@pytest.mark.ros
+@pytest.mark.timeout(120)
+def test_the_driver_runs_on_the_steady_clock_while_sim_time_stands_still(
+    processes: ProcessGroup, tmp_path: Path
+) -> None:
+    """use_sim_time with no /clock at all (sim time stands at 0): the driver's poll, heartbeat
+    and timeouts are on the steady clock, so it commands the board and follows the commands."""
+    channel = f"ros-{uuid.uuid4().hex[:8]}"
+    node = processes.python(
+        "driver", [*_node_args("baja_sim.nodes.damper_driver_sim", channel), "-p", "use_sim_time:=true"]
+    )
+    _bring_up(processes)
+    out = tmp_path / "probe.json"
+    probe = processes.python("probe", [PROBE, str(out), f"{'/'.join(map(str, COMMAND))}:1.0,none:0.6", "40"])
+    assert probe.wait(timeout=90) == 0, processes.log("probe") + processes.log("driver")
+    assert ProcessGroup.stop(node) == 0, processes.log("driver")
+    r = json.loads(out.read_text())
+    nominal = _phase_rows(r, 0)
+    assert nominal and nominal[-1]["state"] == DriverState.OK, [(x["state"], x["reason"]) for x in nominal[-3:]]
+    assert np.allclose(nominal[-1]["measured"], COMMAND, atol=0.0021)
+    stopped = _phase_rows(r, 1)  # the command timeout, on the steady clock, still fires
+    assert stopped and stopped[-1]["state"] == DriverState.COMMAND_STALE, stopped[-1:]
+    assert np.allclose(stopped[-1]["commanded"], 0.0)
