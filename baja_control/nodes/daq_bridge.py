@@ -128,7 +128,7 @@ class DaqBridgeNode(ParamsNode[DaqBridgeNodeParams]):
         self._logged: dict[str, tuple[float, int]] = {}  # kind -> (last log time, lines held back since)
         self._reported_bad = 0
         #: The bus and its recovery; used by the reader thread only (and by close() after it).
-        self.link = BusLink(partial(open_bus, p.bus, self.interface), p.graph.bus_retry_period_s, self._log_bus)
+        self.link = BusLink(self._opener(), p.graph.bus_retry_period_s, self._log_bus)
         self.reader = DaqReader(
             self.decoder, self.link, self._now_ns, time.monotonic_ns, reception_ns=reception_ns, lock=self._lock
         )
@@ -139,6 +139,10 @@ class DaqBridgeNode(ParamsNode[DaqBridgeNodeParams]):
         self._warm_up()
         self._thread = threading.Thread(target=self._read, name="daq_bridge_reader", daemon=True)
         self._thread.start()
+
+    def _opener(self) -> Callable[[], Any]:
+        """What opens the bus (``bus.interface`` / ``bus.channel``; a test rig may wrap it)."""
+        return partial(open_bus, self.params.bus, self.interface)
 
     @property
     def bus(self) -> Any:

@@ -205,3 +205,38 @@ def test_a_dbc_that_does_not_match_is_one_line_and_exit_2(processes: ProcessGrou
 if __name__ == "__main__":
     split = sys.argv.index("--ros-args") if "--ros-args" in sys.argv else len(sys.argv)
     raise SystemExit(probe(sys.argv[1], [sys.argv[0], *sys.argv[split:]]))
+
+
+@pytest.mark.ros
+@pytest.mark.timeout(120)
+def test_an_interface_that_goes_down_is_reported_reopened_and_cleared_once_frames_flow(
+    processes: ProcessGroup, tmp_path: Path
+) -> None:
+    out = tmp_path / "fault.json"
+    channel = f"ros-{uuid.uuid4().hex[:8]}"
+    retry_s = 0.2
+    args = [
+        str(HERE.parent / "faulty_bus_bridge.py"),
+        str(out),
+        "--ros-args",
+        "-p",
+        f"bus.channel:={channel}",
+        "-p",
+        "bus.interface:=virtual",
+    ]
+    p = processes.python("bridge", [*args, "-p", f"graph.bus_retry_period_s:={retry_s}"])
+    assert p.wait(timeout=90) == 0, processes.log("bridge")
+    r = json.loads(out.read_text())
+    start, end = r["fault"]
+    diags = r["diagnostics"]
+    down = [d for d in diags if start <= d[0] and "interface down" in d[2]]
+    assert down and all(d[1] == 2 for d in down), diags[-5:]  # ERROR naming the cause
+    # up again, and the logger still sending (it stops 2 s after the fault began: stale then)
+    after = [d for d in diags if end + retry_s + 0.3 < d[0] < start + 2.0]
+    assert after and after[-1][1] == 0 and after[-1][2] == "OK: logger samples arriving", after[-3:]
+    values = after[-1][3]
+    assert int(values["bus_down_events"]) == 1 and int(values["reopens"]) >= 1 and values["bus_error"] == ""
+    # samples again after the reopen (the cycles of the last ~0.8 s, on a loaded machine at least half)
+    later = [t for t in r["samples"] if t > end + retry_s]
+    assert len(later) >= 0.5 * (start + 2.0 - end - retry_s) / 0.01, (len(later), end)
+    assert "closed, reopening every 0.2 s" in processes.log("bridge")
