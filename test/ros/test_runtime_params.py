@@ -46,7 +46,40 @@ def _set(processes: ProcessGroup, name: str, node: str, *pairs: str) -> list[dic
 def test_use_sim_time_is_refused_while_active_and_gains_change_through_deactivate_set_activate(
     processes: ProcessGroup,
 ) -> None:
+    import threading
+
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+
+    from baja_control.graph.topics import SYSTEM_STATUS
+    from baja_control.nodes.qos import qos_for
+    from baja_msgs.msg import ControllerStatus
+
     processes.python("stack", ["-m", "baja_control.nodes.control_stack", "--ros-args", "--params-file", CONTROL_YAML])
+    # control/system_status, as the recorder takes it: the tuning must be on it (so in the bag)
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    status: list[str] = []
+    listener = rclpy.create_node("status_listener", context=ctx)
+    listener.create_subscription(
+        ControllerStatus, SYSTEM_STATUS.name, lambda m: status.append(m.message), qos_for(SYSTEM_STATUS)
+    )
+    ex = SingleThreadedExecutor(context=ctx)
+    ex.add_node(listener)
+    spinner = threading.Thread(target=ex.spin, daemon=True)
+    spinner.start()
+    try:
+        _walk(processes)
+    finally:
+        ex.shutdown()
+        listener.destroy_node()
+        rclpy.shutdown(context=ctx)
+        spinner.join(timeout=5.0)
+    tuned = [m for m in status if m.startswith("tuned: law.gain_nspm = 1500.0 (was ")]
+    assert tuned, status[-5:]
+
+
+def _walk(processes: ProcessGroup) -> None:
     _lifecycle(processes, "up", "configure,activate")
 
     sim, timeout = _set(
