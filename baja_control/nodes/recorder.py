@@ -17,7 +17,9 @@ Each topic is subscribed with the reliability and durability its publishers offe
 (:func:`baja_control.recording.qos_match.request_for`: best effort as soon as one
 publisher offers best effort, so a standard driver publishing with
 ``qos_profile_sensor_data`` on ``imu/data`` is recorded). The publishers are looked at every
-``GRAPH_CHECK_PERIOD_S`` (steady clock); a topic whose request changes is subscribed again
+``GRAPH_CHECK_PERIOD_S`` (steady clock: the publisher counts; the offered QoS only where a
+count changed, a bench run showed the QoS queries of every topic each second delaying the
+control path); a topic whose request changes is subscribed again
 (what the old subscription had queued is taken first). The durability changes only before
 a topic's first message (a transient-local subscription afterwards would get the
 publishers' history again: recorded twice).
@@ -114,10 +116,13 @@ class Recorder(ParamsNode[RecorderParams]):
         self._stop = threading.Event()
         self._subs: list[Subscription] = []
         self._requested: list[tuple[str, str]] = []  # (reliability, durability) asked for, per topic
+        self._publisher_counts: list[int] = []  # publishers per topic when last matched
         self._events: list[tuple[int, Any]] = []  # (topic index, rclpy EventHandler), polled by the writer
         self._events_lock = threading.Lock()  # the writer polls them, the executor replaces them
         for i, (_topic, name) in enumerate(self._topics):
-            want = request_for(offered_qos_dict(p.qos_profile) for p in self.get_publishers_info_by_topic(name))
+            offers = self.get_publishers_info_by_topic(name)
+            want = request_for(offered_qos_dict(p.qos_profile) for p in offers)
+            self._publisher_counts.append(len(offers))
             self._requested.append(want)
             self._subs.append(self._subscribe(i, want))
         self.create_timer(GRAPH_CHECK_PERIOD_S, self._match_publishers, clock=Clock(clock_type=ClockType.STEADY_TIME))
@@ -160,8 +165,13 @@ class Recorder(ParamsNode[RecorderParams]):
         return sub
 
     def _match_publishers(self) -> None:
-        """Subscribe again where the publishers' offered QoS ask for another request."""
+        """Subscribe again where the publishers' offered QoS ask for another request (looked
+        at only where the number of publishers changed: a count is cheap, the QoS are not)."""
         for i, (_topic, name) in enumerate(self._topics):
+            count = self.count_publishers(name)
+            if count == self._publisher_counts[i]:
+                continue
+            self._publisher_counts[i] = count
             want = request_for(offered_qos_dict(p.qos_profile) for p in self.get_publishers_info_by_topic(name))
             if i in self._offered:  # messages came: a transient-local request now would record them twice
                 want = (want[0], self._requested[i][1])
