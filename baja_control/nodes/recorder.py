@@ -17,9 +17,9 @@ Each topic is subscribed with the reliability and durability its publishers offe
 (:func:`baja_control.recording.qos_match.request_for`: best effort as soon as one
 publisher offers best effort, so a standard driver publishing with
 ``qos_profile_sensor_data`` on ``imu/data`` is recorded). The publishers are looked at every
-``GRAPH_CHECK_PERIOD_S`` (steady clock: the publisher counts; the offered QoS only where a
-count changed, a bench run showed the QoS queries of every topic each second delaying the
-control path); a topic whose request changes is subscribed again
+``GRAPH_CHECK_PERIOD_S`` (steady clock: the publisher counts, which are cheap; the offered
+QoS only where a count changed, since querying every topic's each second delays the other
+processes' control path); a topic whose request changes is subscribed again
 (what the old subscription had queued is taken first). The durability changes only before
 a topic's first message (a transient-local subscription afterwards would get the
 publishers' history again: recorded twice).
