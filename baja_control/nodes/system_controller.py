@@ -7,8 +7,12 @@ A thin adapter over the control chain (:func:`baja_control.graph.chain.build_cha
 Input (``graph.sensor_input``): ``daq`` — one ``sensors/daq`` message per sample, every
 channel (one callback per sample); or ``per_sensor`` — the four topics
 ``sensors/suspension``, ``sensors/accelerometers``, ``imu/data``, ``gyro/data``, grouped
-into one sample by stamp within ``graph.sync_tolerance_s`` (drops counted). Sensor
-subscriptions use sensor-data QoS (best effort), overridable by ``qos_overrides``.
+into one sample by stamp within ``graph.sync_tolerance_s`` (drops counted); with
+``graph.sensor_clock_window_s`` > 0 each of these topics may be stamped from its driver's own
+free-running clock, off this node's by at most the window: its stamps are mapped onto this
+node's clock first (:mod:`baja_control.graph.sensor_clock`), a stamp beyond the window is
+rejected and counted. Sensor subscriptions use sensor-data QoS (best effort), overridable by
+``qos_overrides``.
 
 Each sample is checked before it reaches the estimator: a stamp more than
 ``graph.max_future_stamp_s`` ahead of this node's clock, a non-finite or an implausible
@@ -16,6 +20,14 @@ value rejects it whole (counted, logged, status WARN, then ERROR while rejection
 Then the cores step once and ``control/force_demand`` is published with the sample's stamp;
 in the composed control stack the demand is also handed to the damper controller in the
 same process. Status on ``control/system_status`` at ``graph.status_rate_hz``.
+
+Tuning on the car: the law, MR-share and decision parameters (``law.*``, ``share.*``,
+``decision.*``: the gains and thresholds) are taken at run time while the command path is
+not commanding: in the control stack, while its damper controller is inactive (deactivate,
+set, activate; the dampers meanwhile at the fail-safe). Each accepted set is checked as the
+file is, logged, and published at once on ``control/system_status`` (recorded in the bag),
+and the next sample is controlled with it. Every other parameter is read-only (the
+estimator, the period and the inputs are built at start-up).
 """
 
 from __future__ import annotations
@@ -31,6 +43,7 @@ from baja_control.control.params import SystemControllerParams
 from baja_control.estimation.estimator import TruthEstimator
 from baja_control.graph.chain import build_chain, load_vehicle
 from baja_control.graph.node_params import SystemControllerNodeParams
+from baja_control.graph.sensor_clock import SensorClocks
 from baja_control.graph.sync import StampSynchronizer
 from baja_control.graph.topics import ACCELEROMETERS, DAQ, FORCE_DEMAND, GYRO, IMU, SIM_STATE, SUSPENSION, SYSTEM_STATUS
 from baja_control.graph.validation import frame_problem
@@ -54,7 +67,13 @@ ERROR_AFTER_REJECTIONS = 10
 
 
 class SystemControllerNode(ParamsNode[SystemControllerNodeParams]):
+    #: The gains and thresholds a team tunes on the car (see the module doc).
+    TUNABLE = ("law", "share", "decision")
+
     def __init__(self, demand_sink: Callable[[DamperForceDemand], None] | None = None) -> None:
+        #: The lifecycle state of the damper controller this node feeds (the control stack
+        #: wires it); None: not known (a stand-alone node), no tuning.
+        self.command_path_state: Callable[[], str] | None = None
         super().__init__("system_controller", SystemControllerNodeParams)
         control = self.params.narrow(SystemControllerParams)
         links = self.params.graph
@@ -62,6 +81,7 @@ class SystemControllerNode(ParamsNode[SystemControllerNodeParams]):
         chain = build_chain(vehicle, control=control, estimator=links.estimator)
         warm = chain.warm_up()  # no compilation in the first control cycle
         self.estimator, self.system = chain.estimator, chain.system
+        self._chain = chain
         #: Called with every published demand (the composed stack's in-process hand-over).
         self.demand_sink = demand_sink
         self.truth = links.estimator == Estimator.TRUTH
@@ -71,6 +91,7 @@ class SystemControllerNode(ParamsNode[SystemControllerNodeParams]):
         )
         self._status_pub = self.create_publisher(ControllerStatus, SYSTEM_STATUS.name, qos_for(SYSTEM_STATUS))
         self.sync: StampSynchronizer | None = None
+        self.clocks: SensorClocks | None = None  # per-sensor stamps on the drivers' own clocks
         if self.truth:
             self.create_subscription(VehicleState, SIM_STATE.name, self._on_state, qos_for(SIM_STATE))
         elif links.sensor_input == "daq":
@@ -78,9 +99,10 @@ class SystemControllerNode(ParamsNode[SystemControllerNodeParams]):
                 DaqSample, DAQ.name, self._on_daq, subscription_qos(DAQ), qos_overriding_options=overriding()
             )
         else:
-            self.sync = StampSynchronizer(
-                ("suspension", "accelerometers", "imu", "gyro"), tolerance_ns=int(links.sync_tolerance_s * 1e9)
-            )
+            slots = ("suspension", "accelerometers", "imu", "gyro")
+            self.sync = StampSynchronizer(slots, tolerance_ns=int(links.sync_tolerance_s * 1e9))
+            if links.sensor_clock_window_s > 0.0:
+                self.clocks = SensorClocks(slots, int(links.sensor_clock_window_s * 1e9))
             for slot, topic, cls in (
                 ("suspension", SUSPENSION, SuspensionSensors),
                 ("accelerometers", ACCELEROMETERS, Accelerometers),
@@ -125,6 +147,27 @@ class SystemControllerNode(ParamsNode[SystemControllerNodeParams]):
             f"estimator {self.params.graph.estimator}"
         )
 
+    # --- tuning -----------------------------------------------------------------------------
+    def _tuning_refusal(self) -> str | None:
+        state = None if self.command_path_state is None else self.command_path_state()
+        if state is None:
+            return (
+                "valid, but this system_controller runs without its damper controller in the process, so "
+                "it cannot tell whether the dampers are commanded: tune in the control stack "
+                "(deactivate damper_controller, set, activate), or restart this node with the new value"
+            )
+        if state == "active":
+            return "valid, but the damper controller is active: deactivate damper_controller (fail-safe), set, activate"
+        return None
+
+    def _tuned(self, old: Any, new: Any, changes: str) -> None:
+        from baja_control.control.system import SystemController
+
+        chain = self._chain
+        self.system = SystemController(new.narrow(SystemControllerParams), chain.geometry.damper_ratio, chain.passive)
+        self.last_problem = f"tuned: {changes}"
+        self._publish_status()  # recorded: the bag shows when the gains changed
+
     # --- inputs -----------------------------------------------------------------------------
     def _on_daq(self, msg: DaqSample) -> None:
         if self._stamp_in_future(msg.header.stamp):
@@ -132,7 +175,10 @@ class SystemControllerNode(ParamsNode[SystemControllerNodeParams]):
         self._sample(daq_to_frame(msg), msg.header.stamp)
 
     def _on_sensor(self, slot: str, msg: Any) -> None:
-        if self._stamp_in_future(msg.header.stamp):
+        if self.clocks is not None:
+            if not self._map_stamp(slot, msg):
+                return
+        elif self._stamp_in_future(msg.header.stamp):
             return
         if self.sync is None:  # per-sensor topics are subscribed only with a synchroniser
             return
@@ -146,6 +192,22 @@ class SystemControllerNode(ParamsNode[SystemControllerNodeParams]):
         # SIM_STATE is subscribed only with graph.estimator: truth, which builds the truth estimator
         assert isinstance(self.estimator, TruthEstimator)
         self._cycle(self.estimator.step(msg_to_state(msg)), msg.header.stamp)
+
+    def _map_stamp(self, slot: str, msg: Any) -> bool:
+        """A driver's own clock: its stamp mapped onto this node's clock (in the message); False
+        (rejected, counted) when it is further off than the window."""
+        assert self.clocks is not None  # only called with a window
+        now_ns = self.get_clock().now().nanoseconds
+        stamp_ns = to_nanoseconds(msg.header.stamp)
+        mapped = self.clocks.map(slot, stamp_ns, now_ns)
+        if mapped is None:
+            self._reject(
+                f"rejected {slot} sample stamped {(stamp_ns - now_ns) * 1e-9:+.3f} s from this node's clock "
+                f"(graph.sensor_clock_window_s {self.clocks.window_ns * 1e-9:g} s)"
+            )
+            return False
+        msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(max(mapped, 0), 1_000_000_000)
+        return True
 
     def _stamp_in_future(self, stamp: Any) -> bool:
         """Reject a sample stamped beyond the tolerance ahead of this node's clock: it would

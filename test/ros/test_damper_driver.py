@@ -194,3 +194,108 @@ def test_a_missing_dbc_fails_the_configure_in_one_line(processes: ProcessGroup) 
     assert ProcessGroup.stop(proc) == 0, processes.log("driver")
     log = processes.log("driver")
     assert "configure failed: parameter 'dbc_file': value 'nosuch.dbc' not found" in log and "Traceback" not in log, log
+
+
+@pytest.mark.ros
+@pytest.mark.timeout(120)
+def test_an_unplugged_adapter_gives_the_failsafe_and_the_driver_reopens_and_recovers(
+    processes: ProcessGroup, tmp_path: Path
+) -> None:
+    fault_after_s, fault_s, retry_s = 1.5, 0.8, 0.2
+    channel = f"ros-{uuid.uuid4().hex[:8]}"
+    args = [str(HERE / "faulty_bus_driver.py"), str(fault_after_s), str(fault_s)]
+    args += _node_args("x", channel)[2:] + ["-p", f"graph.bus_retry_period_s:={retry_s}"]
+    node = processes.python("driver", args)
+    _bring_up(processes)
+    out = tmp_path / "probe.json"
+    probe = processes.python("probe", [PROBE, str(out), f"{'/'.join(map(str, COMMAND))}:4.5", "40"])
+    assert probe.wait(timeout=90) == 0, processes.log("probe") + processes.log("driver")
+    assert ProcessGroup.stop(node) == 0, processes.log("driver")
+    r = json.loads(out.read_text())
+    log = processes.log("driver")
+    rows = r["feedback"]
+    lost = [x for x in rows if x["state"] == DriverState.BUS_OFF]
+    assert lost and "device lost" in lost[0]["reason"], [(x["state"], x["reason"]) for x in rows[::20]]
+    # while the adapter is gone: the fail-safe (0 A) is what the driver commands (from the next
+    # frame on: the row of the transition itself still shows the last frame's currents)
+    assert len(lost) > 1 and all(np.allclose(x["commanded"], 0.0) for x in lost[1:]), lost[:3]
+    # the adapter back: reopened, frames again, the hold, commanding again
+    assert rows[-1]["state"] == DriverState.OK and np.allclose(rows[-1]["commanded"], COMMAND, atol=0.0005)
+    assert np.allclose(rows[-1]["measured"], COMMAND, atol=0.0021)
+    back = [x["t"] for x in rows if x["t"] > lost[-1]["t"] and x["state"] == DriverState.OK]
+    assert back
+    # out of BUS_OFF within the fault, a retry period and the board's timeout (loaded machine: + 0.5 s)
+    assert lost[-1]["t"] - lost[0]["t"] <= fault_s + retry_s + 0.5 + 0.5
+    errors = [d for d in r["diagnostics"] if d["level"] == ERROR and "BUS_OFF" in d["message"]]
+    assert errors and "device lost" in errors[0]["message"]
+    assert "closed, reopening every 0.2 s" in log and "CAN bus open after" in log
+    assert "frames flow again" in log
+
+
+@pytest.mark.ros
+@pytest.mark.timeout(120)
+def test_after_a_stall_the_driver_sends_no_old_command(processes: ProcessGroup, tmp_path: Path) -> None:
+    """The driver stopped (SIGSTOP) while commands came, and the commands stopped before it
+    resumed: the command it finds queued is older than command_timeout_s, so it is refused
+    (the fail-safe goes on), never sent as if it were new; and it keeps only the newest one."""
+    import os
+    import signal
+    import time
+
+    channel = f"ros-{uuid.uuid4().hex[:8]}"
+    node = processes.python("driver", _node_args("baja_sim.nodes.damper_driver_sim", channel))
+    _bring_up(processes)
+    out = tmp_path / "probe.json"
+    probe = processes.python("probe", [PROBE, str(out), f"{'/'.join(map(str, COMMAND))}:1.5,none:4.0", "40"])
+    deadline = time.monotonic() + 60
+    while "-> OK" not in processes.log("driver"):
+        assert time.monotonic() < deadline and probe.poll() is None, processes.log("driver") + processes.log("probe")
+        time.sleep(0.02)
+    time.sleep(0.3)
+    os.kill(node.pid, signal.SIGSTOP)
+    try:
+        t_stop = time.monotonic()
+        time.sleep(2.0)  # the probe stops publishing meanwhile (1.5 s phase)
+    finally:
+        os.kill(node.pid, signal.SIGCONT)
+    t_cont = time.monotonic()
+    assert probe.wait(timeout=90) == 0, processes.log("probe") + processes.log("driver")
+    assert ProcessGroup.stop(node) == 0, processes.log("driver")
+    r = json.loads(out.read_text())
+    t_last_cmd = r["phases"][0]["published"][-1]
+    assert t_stop < t_last_cmd < t_cont - COMMAND_TIMEOUT_S, "the commands must stop during the stall"
+    after = [x for x in r["feedback"] if x["t"] > t_cont]
+    assert after, "no feedback after the stall"
+    # the queued command was refused: no row after the stall is OK or carries the command
+    assert all(x["state"] != DriverState.OK for x in after), [(x["state"], x["reason"]) for x in after[:5]]
+    assert all(np.allclose(x["commanded"], 0.0) for x in after[1:]), after[:3]
+    log = processes.log("driver")
+    refused = [ln for ln in log.splitlines() if "refused a command published" in ln]
+    assert len(refused) == 1, log[-2000:]  # keep last 1: one old command was queued, not 150
+    age_ms = float(refused[0].split("published ")[1].split(" ms")[0])
+    assert age_ms >= (t_cont - t_last_cmd) * 1e3 * 0.5  # about as old as the stall made it
+
+
+@pytest.mark.ros
+@pytest.mark.timeout(120)
+def test_the_driver_runs_on_the_steady_clock_while_sim_time_stands_still(
+    processes: ProcessGroup, tmp_path: Path
+) -> None:
+    """use_sim_time with no /clock at all (sim time stands at 0): the driver's poll, heartbeat
+    and timeouts are on the steady clock, so it commands the board and follows the commands."""
+    channel = f"ros-{uuid.uuid4().hex[:8]}"
+    node = processes.python(
+        "driver", [*_node_args("baja_sim.nodes.damper_driver_sim", channel), "-p", "use_sim_time:=true"]
+    )
+    _bring_up(processes)
+    out = tmp_path / "probe.json"
+    probe = processes.python("probe", [PROBE, str(out), f"{'/'.join(map(str, COMMAND))}:1.0,none:0.6", "40"])
+    assert probe.wait(timeout=90) == 0, processes.log("probe") + processes.log("driver")
+    assert ProcessGroup.stop(node) == 0, processes.log("driver")
+    r = json.loads(out.read_text())
+    nominal = _phase_rows(r, 0)
+    assert nominal and nominal[-1]["state"] == DriverState.OK, [(x["state"], x["reason"]) for x in nominal[-3:]]
+    assert np.allclose(nominal[-1]["measured"], COMMAND, atol=0.0021)
+    stopped = _phase_rows(r, 1)  # the command timeout, on the steady clock, still fires
+    assert stopped and stopped[-1]["state"] == DriverState.COMMAND_STALE, stopped[-1:]
+    assert np.allclose(stopped[-1]["commanded"], 0.0)
