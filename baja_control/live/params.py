@@ -54,7 +54,33 @@ class LiveViewParams(Params):
         lo=1,
         hi=64,
         source="assumption: the pit's laptops (one engineer, one driver coach, spares); each served "
-        "client costs the car a copy of every forwarded message",
+        "client costs the car a copy of every forwarded message; also the TCP connections taken at "
+        "once (further ones are closed at accept)",
+    )
+    handshake_timeout_s: float = param(
+        5.0,
+        unit="s",
+        lo=0.1,
+        hi=60.0,
+        source="assumption: a WebSocket handshake over an SSH tunnel takes well under a second; a "
+        "connection whose server has not answered by then is closed and frees its slot",
+    )
+    connection_buffer_bytes: int = param(
+        262144,
+        unit="B",
+        lo=4096,
+        hi=16777216,
+        source="assumption: bytes buffered per direction of a connection in the TCP front (about 1 s "
+        "of every channel at 25 Hz); a full buffer stops reading that side (backpressure), never "
+        "grows",
+    )
+    refusal_log_period_s: float = param(
+        10.0,
+        unit="s",
+        lo=0.1,
+        hi=3600.0,
+        source="assumption: at most one warning line per period about refused connections (each "
+        "refusal is logged at DEBUG): a connection flood does not flood the log",
     )
     max_subscriptions_per_client: int = param(
         32,

@@ -2,9 +2,11 @@
 
 A thin adapter over :mod:`baja_control.live`: one Foxglove channel per topic of
 :func:`~baja_control.live.channels.channel_specs` (schema: the ROS 2 ``.msg`` definition,
-messages: the CDR bytes as received), served by ``foxglove.start_server`` on ``host:port``
-(127.0.0.1:8765 by default; any other address logs a warning that the view is reachable from
-the network). Nothing is deserialised in Python.
+messages: the CDR bytes as received), served by ``foxglove.start_server`` on an ephemeral
+127.0.0.1 port behind a TCP front (:class:`~baja_control.live.relay.TcpFront`) on
+``host:port`` (127.0.0.1:8765 by default; any other address logs a warning that the view is
+reachable from the network), which takes at most ``max_clients`` connections at once and
+closes the others at accept. Nothing is deserialised in Python.
 
 Cost: a topic is subscribed (``raw=True``, best effort, the history depth of its kind) only
 while at least one Foxglove client subscribes to its channel, so with no client the node
@@ -35,11 +37,17 @@ from rclpy.waitable import NumberOfEntities, Waitable
 from baja_control.errors import ConfigError
 from baja_control.live.admission import Admission
 from baja_control.live.channels import MESSAGE_ENCODING, SCHEMA_ENCODING, ChannelSpec, channel_specs, wake_interval_s
+from baja_control.live.gate import GateCounters
 from baja_control.live.host import is_loopback_host, network_warning
 from baja_control.live.params import LiveViewParams
+from baja_control.live.relay import TcpFront
 from baja_control.live.throttle import Throttle
 from baja_control.nodes.msg_types import ros_class
 from baja_control.nodes.params_bridge import ParamsNode, run_node
+
+#: foxglove-sdk's server listens here, on an ephemeral port; clients reach it through the
+#: TCP front (:mod:`baja_control.live.relay`) on ``host:port``.
+UPSTREAM_HOST = "127.0.0.1"
 
 
 class _Wakeup(Waitable):
@@ -141,19 +149,34 @@ class LiveView(ParamsNode[LiveViewParams]):
         try:
             self._server: Any = foxglove.start_server(
                 name=f"baja {self.get_fully_qualified_name()}",
-                host=p.host,
-                port=p.port,
+                host=UPSTREAM_HOST,
+                port=0,
                 context=self._ctx,
                 server_listener=_Listener(self._requests, self._wakeup.trigger, self.admission),
                 message_backlog_size=p.message_backlog,
             )
         except RuntimeError as exc:
             raise ConfigError(
-                f"live view cannot listen on {p.host}:{p.port} (parameters 'host', 'port'): "
-                f"{str(exc).removeprefix('FoxgloveError: ')}"
+                f"live view cannot start its server on {UPSTREAM_HOST}: {str(exc).removeprefix('FoxgloveError: ')}"
             ) from None
-        self.port = int(self._server.port)
         log = self.get_logger()
+        try:
+            self._front: TcpFront | None = TcpFront(
+                p.host,
+                p.port,
+                int(self._server.port),
+                max_connections=p.max_clients,
+                buffer_bytes=p.connection_buffer_bytes,
+                handshake_timeout_s=p.handshake_timeout_s,
+                report_period_s=p.refusal_log_period_s,
+                debug=log.debug,
+                warn=log.warning,
+            )
+        except ConfigError as exc:
+            self._server.stop()
+            raise ConfigError(f"live view {exc} (parameters 'host', 'port')") from None
+        self._front.start()
+        self.port = self._front.port
         if not loopback:
             log.warning(network_warning(p.host, self.port))
         log.info(
@@ -218,6 +241,9 @@ class LiveView(ParamsNode[LiveViewParams]):
         server, self._server = getattr(self, "_server", None), None
         if server is None:
             return
+        front, self._front = self._front, None
+        if front is not None:
+            front.stop()  # first: no client reaches the server while it stops
         server.stop()
         for i, sub in enumerate(self._subs):
             if sub is not None:
@@ -226,9 +252,11 @@ class LiveView(ParamsNode[LiveViewParams]):
         self.remove_waitable(self._wakeup)
         self._wakeup.destroy()
         r = self.admission.refused
+        g = front.gate.counters if front is not None else GateCounters()
         self.get_logger().info(
             f"live view closed: {sum(self.forwarded)} messages forwarded, "
-            f"{sum(self.dropped)} dropped by the rate caps; "
+            f"{sum(self.dropped)} dropped by the rate caps; connections: {g.accepted} relayed, "
+            f"{g.refused} refused beyond max_clients, {g.timed_out} closed without a handshake; "
             f"client requests refused: {r.clients} beyond max_clients, {r.subscriptions} beyond "
             f"max_subscriptions_per_client, {r.rate} beyond control_rate_hz"
         )
