@@ -1,6 +1,7 @@
 """The live view's caps per client hold against a loopback flood: subscribes beyond the
-configured rate and clients beyond max_clients are refused (counted in the closing line), the
-client churn is not logged at INFO, and a refused client's topic is never subscribed."""
+configured rate are refused and a connection beyond max_clients is closed at once (both counted
+in the closing line), the client churn is not logged at INFO, and a flooded topic is not left
+subscribed."""
 
 from __future__ import annotations
 
@@ -80,10 +81,10 @@ def test_the_caps_hold_under_a_subscribe_flood(processes: ProcessGroup) -> None:
     ctx = rclpy.Context()
     rclpy.init(context=ctx)
     a = fx.FoxgloveClient("127.0.0.1", found[0], timeout_s=20.0)
-    b = fx.FoxgloveClient("127.0.0.1", found[0], timeout_s=20.0)
     try:
         ch_a = a.wait_channels({daq_name, susp_name}, 20.0)
-        ch_b = b.wait_channels({daq_name, susp_name}, 20.0)
+        with pytest.raises(ConnectionError):  # the second client: beyond max_clients = 1, closed at once
+            fx.FoxgloveClient("127.0.0.1", found[0], timeout_s=20.0)
         node = rclpy.create_node("live_view_caps_pub", context=ctx)
         daq_pub = node.create_publisher(DaqSample, daq_name, qos_for(DAQ))
         susp_pub = node.create_publisher(SuspensionSensors, susp_name, qos_for(SUSPENSION))
@@ -95,13 +96,11 @@ def test_the_caps_hold_under_a_subscribe_flood(processes: ProcessGroup) -> None:
         flood_s = time.monotonic() - t0
         time.sleep(2.0 / RATE_HZ)  # a token refills at RATE_HZ: client a may subscribe again
         a.subscribe(PAIRS + 1, ch_a[daq_name]["id"])  # and holds this subscription
-        b.subscribe(1, ch_b[susp_name]["id"])  # the second client: beyond max_clients = 1
         _wait(lambda: daq_pub.get_subscription_count() == 1, 30.0, "client a's subscription to be applied")
-        time.sleep(1.0)  # discovery: a subscription for client b would be matched by now
+        time.sleep(1.0)  # discovery: a subscription left from the flood would be matched by now
         assert susp_pub.get_subscription_count() == 0, processes.log("live_view")
     finally:
         a.close()
-        b.close()
         rclpy.shutdown(context=ctx)
     elapsed_s = time.monotonic() - t0
     processes.stop(proc)
@@ -114,5 +113,7 @@ def test_the_caps_hold_under_a_subscribe_flood(processes: ProcessGroup) -> None:
     # the token bucket admits at most BURST + RATE_HZ x (time since the flood began) subscribes of client a
     admitted_most = BURST + RATE_HZ * elapsed_s
     assert rate >= PAIRS - admitted_most, (rate, flood_s, elapsed_s)
-    assert clients >= 1  # client b
+    assert clients == 0  # the second client never reached the server: refused at its connection
+    m = re.search(r"connections: (\d+) relayed, (\d+) refused beyond max_clients", log)
+    assert m and (int(m.group(1)), int(m.group(2))) == (1, 1), log
     assert "client subscribed" not in log and len(log.splitlines()) < 20, log  # churn is DEBUG only

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import itertools
+
 import pytest
 
 from baja_control.errors import ConfigError
@@ -40,7 +42,7 @@ def test_refusals_are_summarised_at_most_once_per_period():
             lines.append((now, n))
     times = [t for t, _ in lines]
     assert times[0] == 0.0  # the first refusal is reported at once
-    assert all(b - a >= period for a, b in zip(times, times[1:]))
+    assert all(b - a >= period for a, b in itertools.pairwise(times))
     assert len(lines) == int(35.0 // period) + 1  # 0, 10, 20, 30 s
     assert sum(n for _, n in lines) + rep.due(35.0 + period) == 35_000  # every refusal reported once
     assert rep.due(100.0) == 0  # nothing pending: quiet
