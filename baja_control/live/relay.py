@@ -36,6 +36,12 @@ from baja_control.live.gate import ConnectionGate, RefusalReport
 READ_BYTES = 65536
 #: Pending connections the kernel queues before the front accepts them.
 LISTEN_BACKLOG = 64
+#: Shortest time between two passes over the sockets while connections are relayed [s]: the
+#: server writes each message on its own, so a pass per message would cost the car a Python
+#: loop per message; at most one pass per interval lets what arrived gather in the socket so
+#: one read and one write carry it. Half a period of a 25 Hz channel: the view lags by up to
+#: 20 ms more; the throughput stays bounded by the buffers (READ_BYTES per socket per pass).
+PASS_INTERVAL_S = 0.02
 
 Log = Callable[[str], None]
 
@@ -106,6 +112,7 @@ class TcpFront:
         self._sel.register(self._listener, selectors.EVENT_READ)
         self._sel.register(self._wake_r, selectors.EVENT_READ)
         self._stopping = False
+        self._last_pass_s = 0.0
         self._thread = threading.Thread(target=self._run, name="live_view_tcp_front", daemon=True)
 
     # -- control (any thread) -----------------------------------------------------------------
@@ -131,7 +138,11 @@ class TcpFront:
     def _run(self) -> None:
         try:
             while not self._stopping:
-                for key, events in self._sel.select(self._next_timeout()):
+                if self._pipes:
+                    time.sleep(max(0.0, self._last_pass_s + PASS_INTERVAL_S - time.monotonic()))
+                ready = self._sel.select(self._next_timeout())
+                self._last_pass_s = time.monotonic()
+                for key, events in ready:
                     sock = key.fileobj
                     if sock is self._listener:
                         self._accept()
