@@ -39,9 +39,10 @@ LISTEN_BACKLOG = 64
 #: Shortest time between two passes over the sockets while connections are relayed [s]: the
 #: server writes each message on its own, so a pass per message would cost the car a Python
 #: loop per message; at most one pass per interval lets what arrived gather in the socket so
-#: one read and one write carry it. Half a period of a 25 Hz channel: the view lags by up to
-#: 20 ms more; the throughput stays bounded by the buffers (READ_BYTES per socket per pass).
-PASS_INTERVAL_S = 0.02
+#: one read and one write carry it (each system call costs the car tens of microseconds). The
+#: node's own wake-up period at the default 25 Hz: the view lags by up to one sample more; the
+#: throughput per connection is at most READ_BYTES per pass (1.6 MB/s, far above a view's).
+PASS_INTERVAL_S = 0.04
 
 Log = Callable[[str], None]
 
@@ -138,8 +139,8 @@ class TcpFront:
     def _run(self) -> None:
         try:
             while not self._stopping:
-                if self._pipes:
-                    time.sleep(max(0.0, self._last_pass_s + PASS_INTERVAL_S - time.monotonic()))
+                if self._pipes and (delay := self._last_pass_s + PASS_INTERVAL_S - time.monotonic()) > 0:
+                    time.sleep(delay)
                 ready = self._sel.select(self._next_timeout())
                 self._last_pass_s = time.monotonic()
                 for key, events in ready:
