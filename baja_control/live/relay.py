@@ -170,8 +170,10 @@ class TcpFront:
                 conn, peer = self._listener.accept()
             except (BlockingIOError, InterruptedError):
                 return
-            except OSError as exc:  # e.g. EMFILE: the connection stays queued; report, retry later
-                self._warn(f"live view: accept failed: {exc.strerror or exc}")
+            except OSError as exc:  # e.g. EMFILE: the connection stays queued; retry a pass later
+                self._debug(f"accept failed: {exc.strerror or exc}")
+                self._summarise(self._report.refused(time.monotonic()))
+                time.sleep(PASS_INTERVAL_S)  # the listener stays readable: no busy loop meanwhile
                 return
             if not self.gate.open():
                 conn.close()  # refused at once: the server never sees it
