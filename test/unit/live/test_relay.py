@@ -106,7 +106,7 @@ def _connect(port: int) -> socket.socket:
 
 
 def test_bytes_pass_unchanged_both_ways_through_a_buffer_smaller_than_the_stream():
-    payload = os.urandom(2_000_000)  # 500 times the front's buffer
+    payload = os.urandom(200_000)  # 50 times the front's buffer (4 kB per 40 ms pass: 2 s)
     with _front(buffer_bytes=4096) as (front, _):
         c = _connect(front.port)
         got = bytearray()
