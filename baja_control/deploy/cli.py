@@ -3,6 +3,7 @@
     baja-deploy systemd --config /etc/baja/deploy.yaml --prefix ~/baja_ws/install --user baja [--dry-run]
     baja-deploy prewarm --cache-dir /var/lib/baja/numba
     baja-deploy rotate --config /etc/baja/deploy.yaml [--dry-run]
+    baja-deploy check --config /etc/baja/deploy.yaml     # what real time needs, on this machine
     baja-deploy can-table config/can/damper_driver.dbc      # or --update docs/hardware.md
 
 Thin: parsing and printing; the work is in the modules of :mod:`baja_control.deploy`.
@@ -16,24 +17,41 @@ import os
 import sys
 from dataclasses import asdict
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from baja_control.errors import BajaError, ConfigError
+
+if TYPE_CHECKING:
+    from baja_control.deploy.params import Deployment
 
 DEFAULT_UNIT_DIR = "/etc/systemd/system"
 
 
+def _can_problems(deployment: Deployment, can_config: str) -> list[str]:
+    """The socketcan channels of the nodes' CAN parameter file missing from deploy.yaml."""
+    from baja_control.deploy.can_buses import uncovered_channels
+    from baja_control.params.paths import resolve_config
+    from baja_control.safe_yaml import load_file
+
+    path = resolve_config(can_config or "can.yaml", "--can-config")
+    return uncovered_channels(load_file(path, "CAN parameters"), deployment.can_interfaces, str(path))
+
+
 def _systemd(args: argparse.Namespace) -> int:
     from baja_control.deploy import owned
-    from baja_control.deploy.params import load_deploy_params
+    from baja_control.deploy.params import load_deployment
     from baja_control.deploy.units import Install, check_install, render_units
 
     config = Path(args.config).absolute()
-    params = load_deploy_params(config)
+    deployment = load_deployment(config)
     install = Install(
         prefix=Path(args.prefix).expanduser().absolute(), user=args.user, group=args.group or args.user, config=config
     )
     check_install(install)
-    units = render_units(params, install)
+    problems = _can_problems(deployment, args.can_config)
+    if problems:
+        raise ConfigError(problems[0])
+    units = render_units(deployment, install)
     unit_dir = Path(args.unit_dir)
     plans = [(owned.plan(unit_dir / name, body, args.force), body) for name, body in units.items()]
     for planned, body in plans:
@@ -48,6 +66,17 @@ def _systemd(args: argparse.Namespace) -> int:
             "next: sudo systemctl daemon-reload && sudo systemctl enable --now baja-vehicle.service baja-rotate.timer"
         )
     return 0
+
+
+def _check(args: argparse.Namespace) -> int:
+    from baja_control.deploy.check import exit_code, gather
+    from baja_control.deploy.params import load_deployment
+
+    deployment = load_deployment(Path(args.config))
+    findings = gather(deployment.settings, deployment.can_interfaces, _can_problems(deployment, args.can_config))
+    for finding in findings:
+        print(finding.line())
+    return exit_code(findings)
 
 
 def _prewarm(args: argparse.Namespace) -> int:
@@ -99,16 +128,20 @@ def _rotate(args: argparse.Namespace) -> int:
     verb = "would remove" if args.dry_run else "removed"
     if args.json:
         print(json.dumps(asdict(out), indent=1))
-        return 0
+        return 1 if out.errors else 0
     for path in out.removed:
         print(f"{verb} {path}")
+    for line in out.kept_active:
+        print(f"kept (being written) {line}")
     for line in out.kept_foreign:
-        print(f"kept (not a recorder bag) {line}")
+        print(f"kept (not the recorder's or the stack's) {line}")
+    for line in out.errors:
+        print(f"error: {line}", file=sys.stderr)
     print(
         f"bags: {out.bag_count}, {out.bag_bytes} B (budget {params.bag_budget_count}, "
         f"{params.bag_budget_bytes} B); ROS logs: {out.log_bytes} B (budget {params.log_budget_bytes} B)"
     )
-    return 0
+    return 1 if out.errors else 0
 
 
 def _can_table(args: argparse.Namespace) -> int:
@@ -146,7 +179,12 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--unit-dir", default=DEFAULT_UNIT_DIR, help=f"where units go (default {DEFAULT_UNIT_DIR})")
     s.add_argument("--dry-run", action="store_true", help="print the units, write nothing")
     s.add_argument("--force", action="store_true", help="replace unit files baja-deploy did not write")
+    s.add_argument("--can-config", default="", help="the nodes' CAN parameters (default: the installed can.yaml)")
     s.set_defaults(func=_systemd)
+    k = sub.add_parser("check", help="what real time needs on this machine: one OK/WARN/FAIL line per finding")
+    k.add_argument("--config", required=True, help="deploy settings")
+    k.add_argument("--can-config", default="", help="the nodes' CAN parameters (default: the installed can.yaml)")
+    k.set_defaults(func=_check)
     p = sub.add_parser("prewarm", help="compile the control stack's numba kernels into the cache")
     p.add_argument("--cache-dir", default="", help="numba cache directory (default: $NUMBA_CACHE_DIR)")
     p.add_argument("--config-dir", default="", help="parameter files (default: the installed config)")

@@ -13,7 +13,8 @@ import shlex
 from dataclasses import dataclass
 from pathlib import Path
 
-from baja_control.deploy.params import DeployParams
+from baja_control.deploy.params import CanInterfaceParams, DeployParams, Deployment
+from baja_control.deploy.unit_values import check_name, check_path, environment, exec_word
 from baja_control.errors import ConfigError
 from baja_control.params.paths import resolve_config
 
@@ -24,7 +25,8 @@ TEMPLATES: dict[str, str] = {
     "baja-rotate.timer": "systemd/baja-rotate.timer.in",
 }
 _PLACEHOLDER = re.compile(r"@([a-z_]+)@")
-_USER = re.compile(r"^[a-z_][a-z0-9_-]{0,31}$")  # useradd's portable names
+_USER = re.compile(r"^[a-z_][a-z0-9_-]{0,31}\Z")  # useradd's portable names
+IP = "/sbin/ip"
 
 
 @dataclass(frozen=True)
@@ -50,23 +52,16 @@ class Install:
 
 
 def check_install(install: Install) -> None:
-    """ConfigError naming the option whose value cannot work."""
+    """ConfigError naming the option whose value cannot work (or could inject into a unit)."""
     for name, value in (("--user", install.user), ("--group", install.group)):
-        if not _USER.match(value):
-            raise ConfigError(f"{name}: '{value}' is not a user/group name; expected [a-z_][a-z0-9_-]*")
+        check_name(name, value, _USER, "a user/group name [a-z_][a-z0-9_-]* (at most 32 characters)")
     for option, path in (("--prefix", install.prefix), ("--config", install.config)):
-        if not path.is_absolute():
-            raise ConfigError(f"{option}: '{path}' is relative; expected an absolute path (systemd has no cwd)")
+        check_path(option, str(path))
     if not install.setup.is_file():
         raise ConfigError(
             f"--prefix: '{install.prefix}' has no setup.bash; expected a colcon install directory "
             "(e.g. ~/baja_ws/install)"
         )
-    for path in (install.prefix, install.config):
-        if re.search(r"[\s'\"\\$%]", str(path)):
-            raise ConfigError(
-                f"'{path}': spaces, quotes, '$', '%' or backslashes in a path the units run; expected a plain path"
-            )
 
 
 def control_prefix(params: DeployParams) -> str:
@@ -77,31 +72,51 @@ def control_prefix(params: DeployParams) -> str:
     return " ".join(words)
 
 
-def values(params: DeployParams, install: Install) -> dict[str, str]:
-    can = ""
-    if params.can_interface:
-        # The bit rate cannot change while the link is up ('-': a link already up keeps its rate).
-        can = (
-            f"ExecStartPre=+-/sbin/ip link set {params.can_interface} type can bitrate {params.can_bitrate}\n"
-            f"ExecStartPre=+/sbin/ip link set {params.can_interface} up"
-        )
+def can_lines(interfaces: tuple[CanInterfaceParams, ...]) -> str:
+    """The ExecStartPre lines (as root) that bring every interface down, configure it and bring it up.
+
+    Down first: the kernel refuses a new bit timing on a link that is up (EBUSY), so a link left
+    up by an earlier start would keep whatever rate it had.
+    """
+    lines = []
+    for can in interfaces:
+        name = exec_word(can.name)
+        berr = "on" if can.berr_reporting else "off"
+        lines += [
+            f"ExecStartPre=+{IP} link set {name} down",
+            f"ExecStartPre=+{IP} link set {name} type can bitrate {can.bitrate} restart-ms {can.restart_ms} "
+            f"berr-reporting {berr}",
+            f"ExecStartPre=+{IP} link set {name} up",
+        ]
+    return "\n".join(lines) or "# no CAN interface (can_interfaces empty)"
+
+
+def values(deployment: Deployment, install: Install) -> dict[str, str]:
+    """Placeholder -> text. Paths and names are checked (DeployParams, check_install) and quoted."""
+    params = deployment.settings
+    check_install(install)
     affinity = " ".join(str(c) for c in params.cpu_affinity)
+    word = exec_word
     return {
         "user": install.user,
         "group": install.group,
-        "setup": str(install.setup),
-        "lib": str(install.lib),
-        "config": str(install.config),
+        "setup": word(str(install.setup)),
+        "lib": word(str(install.lib)),
+        "config": word(str(install.config)),
         "rt_priority": str(params.rt_priority),
         "cpu_affinity_line": f"CPUAffinity={affinity}" if affinity else "# CPUAffinity: all CPUs (cpu_affinity empty)",
         "ros_domain_id": str(params.ros_domain_id),
         "discovery_range": params.discovery_range,
-        "dds_profile": str(install.share / params.dds_profile),
-        "numba_cache_dir": str(params.numba_cache_dir),
-        "ros_log_dir": str(params.ros_log_dir),
-        "bag_dir": str(params.bag_dir),
-        "can_lines": can or "# no CAN interface (can_interface empty)",
-        "control_prefix": control_prefix(params),
+        "env_dds_profile": environment("FASTRTPS_DEFAULT_PROFILES_FILE", str(install.share / params.dds_profile)),
+        "env_numba_cache_dir": environment("NUMBA_CACHE_DIR", str(params.numba_cache_dir)),
+        "env_ros_log_dir": environment("ROS_LOG_DIR", str(params.ros_log_dir)),
+        "state_dir": word(params.state_dir),
+        "log_dir": word(params.log_dir),
+        "numba_cache_dir": word(str(params.numba_cache_dir)),
+        "ros_log_dir": word(str(params.ros_log_dir)),
+        "bag_dir": word(str(params.bag_dir)),
+        "can_lines": can_lines(deployment.can_interfaces),
+        "control_prefix": word(control_prefix(params)),
     }
 
 
@@ -116,9 +131,9 @@ def render(template: str, table: dict[str, str], origin: str) -> str:
     return _PLACEHOLDER.sub(lambda m: table[m.group(1)], template)
 
 
-def render_units(params: DeployParams, install: Install) -> dict[str, str]:
+def render_units(deployment: Deployment, install: Install) -> dict[str, str]:
     """Unit file name -> text, for every template."""
-    table = values(params, install)
+    table = values(deployment, install)
     out: dict[str, str] = {}
     used: set[str] = set()
     for name, rel in TEMPLATES.items():

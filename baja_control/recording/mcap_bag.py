@@ -18,11 +18,16 @@ metadata.yaml version 9 with the offered QoS profiles as a list of mappings
 (lowercase policy names, durations as ``sec``/``nsec``), so ``ros2 bag play``
 offers the recorded publishers' QoS again.
 
+While a bag is open its writer holds an exclusive ``flock(2)`` on the .mcap file: the
+kernel drops it when the file is closed or the process dies (even by SIGKILL), so another
+process (log rotation) can tell a bag being written from a finished or abandoned one.
+
 Pure Python (no rclpy): the QoS profiles come in as plain mappings.
 """
 
 from __future__ import annotations
 
+import fcntl
 import os
 import time
 from collections.abc import Mapping, Sequence
@@ -46,6 +51,9 @@ QOS_KEYS = (
     "avoid_ros_namespace_conventions",
 )
 COMPRESSIONS = ("none", "zstd")
+#: The MCAP header's library field of every bag this writer starts (log rotation reads it).
+WRITER_LIBRARY = "baja_control.recording.mcap_bag"
+METADATA_NAME = "metadata.yaml"  # written beside <name>.mcap at close
 _RECORD_OVERHEAD_B = 31  # opcode, length, channel id, sequence, log and publish time of an MCAP Message record
 
 
@@ -108,6 +116,13 @@ class BagWriter:
         self._store = typestore
         self.mcap_path = self.path / f"{self.path.name}.mcap"
         self._fh = open(self.mcap_path, "xb")
+        # Held until the file is closed (or the process dies): the bag is being written. A file
+        # system without flock (ENOLCK) records all the same; rotation then goes by the age.
+        try:
+            fcntl.flock(self._fh.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
+            self.locked = True
+        except OSError:
+            self.locked = False
         self._mcap = Writer(
             self._fh,
             chunk_size=max_buffer_bytes,
@@ -115,7 +130,7 @@ class BagWriter:
             enable_crcs=True,
             enable_data_crcs=True,
         )
-        self._mcap.start(profile="ros2", library="baja_control.recording.mcap_bag")
+        self._mcap.start(profile="ros2", library=WRITER_LIBRARY)
         self._max_bytes = max_buffer_bytes
         self._max_age_s = max_buffer_age_s
         self._schemas: dict[str, int] = {}
@@ -220,9 +235,11 @@ class BagWriter:
         self._mcap.finish()
         self._fh.flush()
         os.fsync(self._fh.fileno())
-        self._fh.close()
         self.closed = True
-        atomic_write_text(self.path / "metadata.yaml", _dump_yaml(self._metadata()))
+        try:
+            atomic_write_text(self.path / METADATA_NAME, _dump_yaml(self._metadata()))
+        finally:
+            self._fh.close()  # releases the lock: the bag is complete
 
     def _metadata(self) -> dict[str, Any]:
         total = sum(self._counts.values())

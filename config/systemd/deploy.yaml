@@ -19,10 +19,16 @@ state_dir: /var/lib/baja
 log_dir: /var/log/baja
 # [-] DDS profile, relative to the installed share/baja
 dds_profile: config/dds/fastdds_shm.xml
-# [-] SocketCAN interface brought up before the stack; empty = none
-can_interface: can0
-# [bit/s] CAN bit rate (docs/hardware.md: 500 kbit/s)
-can_bitrate: 500000
+# The SocketCAN interfaces the unit configures and brings up before the stack ([] = none);
+# every socketcan bus.channel of config/can.yaml must be here (`baja-deploy systemd` and
+# `baja-deploy check` refuse otherwise). Each: name; [bit/s] bitrate; [ms] restart_ms, the
+# controller's automatic restart after a bus-off (0 would make a bus-off permanent);
+# berr_reporting, bus errors as error frames.
+can_interfaces:
+  # the damper current-driver board (damper_driver), 500 kbit/s (config/can/damper_driver.dbc)
+  - {name: can0, bitrate: 500000, restart_ms: 100, berr_reporting: true}
+  # the sensor logger (daq_bridge), 1 Mbit/s (config/can.yaml: 13 frames per 10 ms, ~16 % load)
+  - {name: can1, bitrate: 1000000, restart_ms: 100, berr_reporting: true}
 # [B] bags kept: the oldest recorder-made bags go first beyond this total
 bag_budget_bytes: 20000000000
 # [1] bags kept at most

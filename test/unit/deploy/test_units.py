@@ -14,7 +14,7 @@ import yaml
 
 from baja_control.deploy import owned
 from baja_control.deploy.cli import main
-from baja_control.deploy.params import DeployParams, load_deploy_params
+from baja_control.deploy.params import DeployParams, load_deployment
 from baja_control.deploy.units import Install, render_units
 from baja_control.errors import ConfigError
 
@@ -70,7 +70,7 @@ def settings(tmp_path: Path) -> Path:
 
 
 def rendered(settings: Path, prefix: Path) -> dict[str, str]:
-    return render_units(load_deploy_params(settings), Install(prefix, "pilot", "car", settings))
+    return render_units(load_deployment(settings), Install(prefix, "pilot", "car", settings))
 
 
 def test_the_vehicle_unit_has_every_directive(settings: Path, prefix: Path) -> None:
@@ -89,19 +89,39 @@ def test_the_vehicle_unit_has_every_directive(settings: Path, prefix: Path) -> N
     assert values_of(unit, "KillSignal") == ["SIGINT"]  # the controller's fail-safe on stop
     assert values_of(unit, "WantedBy") == ["multi-user.target"]
     pre = values_of(unit, "ExecStartPre")
-    assert pre[0].startswith("+/usr/bin/install -d -o pilot -g car ") and "/srv/baja/numba" in pre[0]
-    assert "+-/sbin/ip link set can0 type can bitrate 500000" in pre and "+/sbin/ip link set can0 up" in pre
-    assert any("baja-deploy prewarm --cache-dir /srv/baja/numba" in p for p in pre)
-    assert any(f"baja-deploy rotate --config {settings}" in p for p in pre)
+    # the parents as root (the service user cannot plant a symlink in them), then its own directories
+    assert pre[0].split() == ["+/usr/bin/install", "-d", "-o", "root", "-g", "root", "-m", "0755", "/srv/baja", "/var/log/baja"]
+    assert pre[1].startswith("+/usr/bin/install -d -o pilot -g car ")
+    assert pre[1].split()[-3:] == ["/srv/baja/numba", "/srv/baja/bags", "/var/log/baja/ros"]
+    # every CAN interface of deploy.yaml (config/can.yaml: the board on can0, the logger on can1)
+    for name, rate in (("can0", 500000), ("can1", 1000000)):
+        i = pre.index(f"+/sbin/ip link set {name} down")
+        assert pre[i + 1 : i + 3] == [
+            f"+/sbin/ip link set {name} type can bitrate {rate} restart-ms 100 berr-reporting on",
+            f"+/sbin/ip link set {name} up",
+        ]
+    scripts = [shlex.split(unescape(p.lstrip("-"))) for p in pre[8:]]
+    assert scripts[0][-1] == "/srv/baja/numba" and "prewarm --cache-dir" in scripts[0][2]
+    assert scripts[1][-1] == str(settings) and "rotate --config" in scripts[1][2]
+    assert pre[9].startswith("-/bin/bash")  # a failed rotation does not keep the car from starting
+
+
+def test_the_unit_restarts_the_stack_and_stops_it_with_one_sigint(settings: Path, prefix: Path) -> None:
+    unit = rendered(settings, prefix)["baja-vehicle.service"]
+    service = {k: v for s, k, v in directives(unit) if s == "Service"}
+    assert service["Restart"] == "always"  # launch may end with 0 after a required node died
+    assert service["KillMode"] == "mixed" and service["KillSignal"] == "SIGINT"
+    # systemd's SIGKILL comes after launch's own SIGINT -> SIGTERM -> SIGKILL (5 s + 5 s)
+    assert float(service["TimeoutStopSec"]) > 10.0
+    assert float(service["RestartSec"]) > 0.0
+    unit_section = {k: v for s, k, v in directives(unit) if s == "Unit"}
+    assert unit_section["StartLimitIntervalSec"] == "0"  # never gives up on the car
 
 
 def test_the_launch_prefix_puts_only_the_control_stack_at_sched_fifo(settings: Path, prefix: Path) -> None:
     (start,) = values_of(rendered(settings, prefix)["baja-vehicle.service"], "ExecStart")
-    argv = shlex.split(unescape(start))
-    assert argv[:2] == ["/bin/bash", "-c"]
-    script = argv[2]
-    assert script.startswith(f"source {prefix}/setup.bash && exec ros2 launch ")
-    launch = shlex.split(script.split("exec ", 1)[1])
+    launch = run_script(start, prefix)
+    assert launch[:3] == ["ros2", "launch", "--launch-prefix"]
     opts = dict(zip(launch[2:6:2], launch[3:6:2]))
     assert shlex.split(opts["--launch-prefix"]) == ["chrt", "-f", "47", "taskset", "-c", "3"]
     # launch applies the prefix to executables whose basename re.match-es the filter
@@ -109,32 +129,67 @@ def test_the_launch_prefix_puts_only_the_control_stack_at_sched_fifo(settings: P
     assert re.match(pattern, "control_stack") and not re.match(pattern, "recorder")
     assert not re.match(pattern, "control_stack_other")
     assert launch[6:8] == ["baja", "baja_vehicle.launch.py"]
-    assert launch[8].startswith("bag:=/srv/baja/bags/run_")
-    assert script.endswith(" bag:=/srv/baja/bags/run_$(date -u +%Y%m%dT%H%M%SZ)")  # a new bag per start
+    assert re.fullmatch(r"bag:=/srv/baja/bags/run_[0-9]{8}T[0-9]{6}Z", launch[8])  # a new bag per start
+    assert len(launch) == 9
+
+
+def run_script(line: str, prefix: Path) -> list[str]:
+    """Run an ``Exec*=`` line as systemd would (its unescaping, its word splitting), with a
+    setup.bash that puts a stand-in ``ros2`` and ``baja-deploy`` on PATH; the argv they got."""
+    bindir = prefix / "fakebin"
+    bindir.mkdir(exist_ok=True)
+    log = prefix / "argv.txt"
+    stand_in = f"#!/bin/bash\nprintf '%s\\0' \"$(basename \"$0\")\" \"$@\" > {log}\n"
+    for name in ("ros2", "baja-deploy"):
+        (bindir / name).write_text(stand_in)
+        (bindir / name).chmod(0o755)
+    lib = prefix / "baja" / "lib" / "baja"
+    lib.mkdir(parents=True, exist_ok=True)
+    (lib / "baja-deploy").write_text(stand_in)
+    (lib / "baja-deploy").chmod(0o755)
+    (prefix / "setup.bash").write_text(f"export PATH={bindir}:$PATH\n")
+    argv = shlex.split(unescape(line.lstrip("+-")))
+    assert argv[:2] == ["/bin/bash", "-c"]
+    subprocess.run(argv, check=True, timeout=30, env={"PATH": "/usr/bin:/bin"})
+    return log.read_text().split("\0")[:-1]
+
+
+def test_the_scripts_get_every_value_as_an_argument(settings: Path, prefix: Path) -> None:
+    unit = rendered(settings, prefix)["baja-vehicle.service"]
+    for line in values_of(unit, "ExecStartPre") + values_of(unit, "ExecStart"):
+        if line.lstrip("+-").startswith("/bin/bash"):
+            script = shlex.split(unescape(line.lstrip("+-")))[2]
+            # the script is constant text: no value of deploy.yaml or the install in it
+            for value in ("/srv/baja", str(prefix), str(settings), "chrt"):
+                assert value not in script, (value, script)
+    prewarm, rotate = (p for p in values_of(unit, "ExecStartPre") if "/bin/bash" in p)
+    assert run_script(prewarm, prefix) == ["baja-deploy", "prewarm", "--cache-dir", "/srv/baja/numba"]
+    assert run_script(rotate, prefix) == ["baja-deploy", "rotate", "--config", str(settings)]
 
 
 def test_the_rotation_timer_and_service(settings: Path, prefix: Path) -> None:
     units = rendered(settings, prefix)
     assert values_of(units["baja-rotate.service"], "Type") == ["oneshot"]
-    assert f"rotate --config {settings}" in values_of(units["baja-rotate.service"], "ExecStart")[0]
+    (start,) = values_of(units["baja-rotate.service"], "ExecStart")
+    assert run_script(start, prefix) == ["baja-deploy", "rotate", "--config", str(settings)]
     assert values_of(units["baja-rotate.timer"], "OnUnitActiveSec") == ["1h"]
     assert values_of(units["baja-rotate.timer"], "WantedBy") == ["timers.target"]
 
 
 def test_without_pinning_or_can_the_lines_are_left_out(tmp_path: Path, prefix: Path) -> None:
     path = tmp_path / "d.yaml"
-    path.write_text("cpu_affinity: []\ncontrol_cpus: []\ncan_interface: ''\n")
-    unit = render_units(load_deploy_params(path), Install(prefix, "pilot", "pilot", path))["baja-vehicle.service"]
+    path.write_text("cpu_affinity: []\ncontrol_cpus: []\ncan_interfaces: []\n")
+    unit = render_units(load_deployment(path), Install(prefix, "pilot", "pilot", path))["baja-vehicle.service"]
     assert values_of(unit, "CPUAffinity") == [] and not any("ip link" in p for p in values_of(unit, "ExecStartPre"))
-    assert '--launch-prefix "chrt -f 50"' in values_of(unit, "ExecStart")[0]
+    assert run_script(values_of(unit, "ExecStart")[0], prefix)[3] == "chrt -f 50"
 
 
 @pytest.mark.skipif(shutil.which("systemd-analyze") is None, reason="systemd-analyze not installed")
 def test_systemd_analyze_verify_accepts_the_units(tmp_path: Path, prefix: Path) -> None:
     path = tmp_path / "d.yaml"
     # verify checks that every ExecStartPre program exists: keep the CAN lines where ip is
-    path.write_text("{}\n" if Path("/sbin/ip").exists() else "can_interface: ''\n")
-    units = render_units(load_deploy_params(path), Install(prefix, "root", "root", path))
+    path.write_text("{}\n" if Path("/sbin/ip").exists() else "can_interfaces: []\n")
+    units = render_units(load_deployment(path), Install(prefix, "root", "root", path))
     for name, text in units.items():
         (tmp_path / name).write_text(owned.marked(text))
     names = [f"./{n}" for n in units]
@@ -154,14 +209,21 @@ def test_bad_settings_name_the_key(tmp_path: Path) -> None:
         ("rt_priority: 99\n", "rt_priority"),
         ("state_dir: var/lib\n", "state_dir"),
         ("discovery_range: WAN\n", "discovery_range"),
-        ("can_interface: 'can 0'\n", "can_interface"),
+        ("can_interfaces: [{name: 'can 0'}]\n", "can_interfaces[0].name"),
+        ("can_interfaces: [{name: can0, bitrate: 2000000}]\n", "can_interfaces[0].bitrate"),
+        ("can_interfaces: [{name: can0, restart_ms: 0}]\n", "can_interfaces[0].restart_ms"),
+        ("can_interfaces: [{name: can0, berr_reporting: 1}]\n", "can_interfaces[0].berr_reporting"),
+        ("can_interfaces: [{name: can0}, {name: can0}]\n", "can_interfaces"),
+        ("can_interfaces: [{bitrate: 500000}]\n", "can_interfaces"),
+        ("can_interfaces: can0\n", "can_interfaces"),
+        ("can_interface: can0\n", "can_interface"),
         ("ros_domain_id: 300\n", "ros_domain_id"),
         ("bag_budget: 3\n", "bag_budget"),
     ):
         path = tmp_path / "d.yaml"
         path.write_text(text)
-        with pytest.raises(ConfigError, match=key):
-            load_deploy_params(path)
+        with pytest.raises(ConfigError, match=re.escape(key)):
+            load_deployment(path)
     assert DeployParams().rt_priority == 50
 
 
