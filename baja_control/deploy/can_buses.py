@@ -26,7 +26,7 @@ class BusUse:
 
 def bus_uses(document: Any) -> list[BusUse]:
     """Every section of a ROS parameter file with a ``bus: {interface, channel}`` mapping."""
-    out = []
+    out: list[BusUse] = []
     if not isinstance(document, Mapping):
         return out
     for section, body in document.items():

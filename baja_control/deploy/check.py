@@ -38,11 +38,15 @@ def _limit(value: int) -> str:
     return "unlimited" if value == resource.RLIM_INFINITY else str(value)
 
 
-def check_rtprio(soft: int, hard: int, wanted: int) -> Finding:
+def check_rtprio(soft: int, hard: int, wanted: int, root: bool = False) -> Finding:
     """RLIMIT_RTPRIO of this process against the unit's SCHED_FIFO priority ``wanted``."""
     have = f"RLIMIT_RTPRIO {_limit(soft)} (hard {_limit(hard)})"
     if soft == resource.RLIM_INFINITY or soft >= wanted:
         return Finding(OK, "rtprio", f"{have} allows SCHED_FIFO {wanted}")
+    if root:
+        return Finding(
+            OK, "rtprio", f"{have}, but root (CAP_SYS_NICE) may use SCHED_FIFO {wanted}; the unit sets LimitRTPRIO"
+        )
     return Finding(
         WARN,
         "rtprio",
@@ -122,17 +126,20 @@ def check_isolation(params: DeployParams, cmdline: str) -> list[Finding]:
     if not control:
         return [Finding(WARN, "isolation", "control_cpus is empty: the control stack shares every CPU")]
     out = []
-    for key, what in (("isolcpus", "the scheduler keeps other tasks off"), ("nohz_full", "no timer tick")):
+    for key, good, bad in (
+        ("isolcpus", "the scheduler keeps other tasks off them", "other tasks may be scheduled there"),
+        ("nohz_full", "no periodic timer tick on them", "the timer tick interrupts them"),
+    ):
         cpus = cmdline_cpus(cmdline, key)
         if cpus is not None and control <= cpus:
-            out.append(Finding(OK, key, f"control CPUs {sorted(control)} in {key} ({what})"))
+            out.append(Finding(OK, key, f"control CPUs {sorted(control)} in {key}: {good}"))
         else:
             held = "absent" if cpus is None else f"= {sorted(cpus)}"
             out.append(
                 Finding(
                     WARN,
                     key,
-                    f"control CPUs {sorted(control)} not in {key} ({held}): other tasks may run there; "
+                    f"control CPUs {sorted(control)} not in {key} ({held}): {bad}; "
                     f"add {key}={','.join(str(c) for c in sorted(control))} to the kernel command line",
                 )
             )
@@ -259,7 +266,7 @@ def gather(
     governors = read_governors()
     cpus = set(params.control_cpus) or set(params.cpu_affinity) or set(governors)
     return [
-        check_rtprio(soft, hard, params.rt_priority),
+        check_rtprio(soft, hard, params.rt_priority, root=os.geteuid() == 0),
         check_memlock(mem_soft),
         check_rt_throttling(
             _read("/proc/sys/kernel/sched_rt_runtime_us"), _read("/proc/sys/kernel/sched_rt_period_us")

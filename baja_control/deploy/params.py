@@ -150,7 +150,9 @@ def _can_interfaces(value: Any, origin: str) -> tuple[CanInterfaceParams, ...]:
     out = []
     for i, item in enumerate(value):
         if not isinstance(item, Mapping):
-            raise ConfigTypeError(f"{where}[{i}]: value {brief(item)} is not a mapping; expected {{name, bitrate, ...}}")
+            raise ConfigTypeError(
+                f"{where}[{i}]: value {brief(item)} is not a mapping; expected {{name, bitrate, ...}}"
+            )
         if "name" not in item:
             raise ConfigError(f"{where}[{i}]: no 'name'; expected the interface name (e.g. can0)")
         check_name(f"{origin}: key 'can_interfaces[{i}].name'", item["name"], _IFACE, _IFACE_WHAT)

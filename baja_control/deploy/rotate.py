@@ -320,7 +320,7 @@ def rotate_logs(
     uid: int | None = None,
     alive: Callable[[int], bool] = _pid_alive,
 ) -> Rotation:
-    """Remove the stack's oldest logs of ``log_dir`` until within ``max_bytes`` [B], and any older than ``max_age_s``."""
+    """Remove the stack's oldest logs of ``log_dir`` down to ``max_bytes`` [B], and any older than ``max_age_s``."""
     out = out if out is not None else Rotation()
     uid = os.geteuid() if uid is None else uid
     root_fd = _open_root(log_dir, out)

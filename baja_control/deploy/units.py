@@ -13,7 +13,7 @@ import shlex
 from dataclasses import dataclass
 from pathlib import Path
 
-from baja_control.deploy.params import CanInterfaceParams, DeployParams, Deployment
+from baja_control.deploy.params import CanInterfaceParams, Deployment, DeployParams
 from baja_control.deploy.unit_values import check_name, check_path, environment, exec_word
 from baja_control.errors import ConfigError
 from baja_control.params.paths import resolve_config
@@ -82,10 +82,10 @@ def can_lines(interfaces: tuple[CanInterfaceParams, ...]) -> str:
     for can in interfaces:
         name = exec_word(can.name)
         berr = "on" if can.berr_reporting else "off"
+        timing = f"bitrate {can.bitrate} restart-ms {can.restart_ms} berr-reporting {berr}"
         lines += [
             f"ExecStartPre=+{IP} link set {name} down",
-            f"ExecStartPre=+{IP} link set {name} type can bitrate {can.bitrate} restart-ms {can.restart_ms} "
-            f"berr-reporting {berr}",
+            f"ExecStartPre=+{IP} link set {name} type can {timing}",
             f"ExecStartPre=+{IP} link set {name} up",
         ]
     return "\n".join(lines) or "# no CAN interface (can_interfaces empty)"

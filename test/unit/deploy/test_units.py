@@ -90,7 +90,7 @@ def test_the_vehicle_unit_has_every_directive(settings: Path, prefix: Path) -> N
     assert values_of(unit, "WantedBy") == ["multi-user.target"]
     pre = values_of(unit, "ExecStartPre")
     # the parents as root (the service user cannot plant a symlink in them), then its own directories
-    assert pre[0].split() == ["+/usr/bin/install", "-d", "-o", "root", "-g", "root", "-m", "0755", "/srv/baja", "/var/log/baja"]
+    assert pre[0] == "+/usr/bin/install -d -o root -g root -m 0755 /srv/baja /var/log/baja"
     assert pre[1].startswith("+/usr/bin/install -d -o pilot -g car ")
     assert pre[1].split()[-3:] == ["/srv/baja/numba", "/srv/baja/bags", "/var/log/baja/ros"]
     # every CAN interface of deploy.yaml (config/can.yaml: the board on can0, the logger on can1)
@@ -139,7 +139,7 @@ def run_script(line: str, prefix: Path) -> list[str]:
     bindir = prefix / "fakebin"
     bindir.mkdir(exist_ok=True)
     log = prefix / "argv.txt"
-    stand_in = f"#!/bin/bash\nprintf '%s\\0' \"$(basename \"$0\")\" \"$@\" > {log}\n"
+    stand_in = f'#!/bin/bash\nprintf \'%s\\0\' "$(basename "$0")" "$@" > {log}\n'
     for name in ("ros2", "baja-deploy"):
         (bindir / name).write_text(stand_in)
         (bindir / name).chmod(0o755)
