@@ -131,6 +131,7 @@ class BagWriter:
             enable_data_crcs=True,
         )
         self._mcap.start(profile="ros2", library=WRITER_LIBRARY)
+        self._fh.flush()  # the header (the writer's name) on disk now: a killed recording carries it
         self._max_bytes = max_buffer_bytes
         self._max_age_s = max_buffer_age_s
         self._schemas: dict[str, int] = {}
