@@ -210,9 +210,25 @@ class HilRigNode(Node):
         self.write_record()
         os.kill(os.getpid(), signal.SIGINT)  # the clean stop run_nodes gives every node
 
+    def _counts(self, timeout_s: float = 2.0) -> tuple[dict[str, int], dict[str, Any]]:
+        """The board's and the driver's counters at one moment when the board has taken every
+        frame the driver had sent, and the bridge has published a sample of every cycle played
+        (or ``timeout_s`` [s] has passed: then the last counts seen, which tell what was lost).
+        The board's thread and the bridge's reader take their frames from the bus on their own,
+        so a frame in flight (a loaded machine may delay those threads) is in no count yet."""
+        deadline = time.monotonic() + timeout_s
+        while True:
+            with self.board_thread.lock:
+                board = dict(self.board.stats)
+            driver = dict(vars(self.driver.driver.counters))  # read after the board's: never fewer sent
+            taken = sum(n for key, n in board.items() if key != "sent")
+            published = len(self.published) >= len(self.player.played.last_s)
+            if (taken >= driver["frames_sent"] and published) or time.monotonic() > deadline:
+                return board, driver
+            time.sleep(0.002)
+
     def write_record(self) -> None:
-        with self.board_thread.lock:
-            board = dict(self.board.stats)
+        board, driver = self._counts()
         rec = {
             "bag": str(self.args.bag),
             "ok": self.phase == "done",
@@ -230,7 +246,7 @@ class HilRigNode(Node):
             "published": self.published,
             "frames": self.driver.tap.frames,
             "bridge": dict(vars(self.bridge.decoder.counters)),
-            "driver": dict(vars(self.driver.driver.counters)),
+            "driver": driver,
             "driver_transitions": [
                 (t.time_s, t.old.name, t.new.name, t.reason) for t in self.driver.driver.transitions
             ],

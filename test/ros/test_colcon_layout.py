@@ -95,6 +95,12 @@ def checkout(tmp_path_factory: pytest.TempPathFactory) -> Path:
     return ws
 
 
+#: A hang guard for the cold colcon build [s], not a speed check: the build of baja_msgs
+#: (rosidl generation and C compiles) took about 7 min on the shared 2-core machine and more
+#: than 10 min with a CPU hog on both cores beside it, so twice the loaded figure and more.
+BUILD_TIMEOUT_S = 1800
+
+
 @pytest.fixture(scope="module")
 def workspace(checkout: Path) -> Path:
     if not COLCON.exists():
@@ -106,7 +112,7 @@ def workspace(checkout: Path) -> Path:
         env=colcon_env(),
         capture_output=True,
         text=True,
-        timeout=600,
+        timeout=BUILD_TIMEOUT_S,
     )
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
     return checkout
@@ -263,7 +269,7 @@ def sourced(ws: Path, command: str) -> list[str]:
 
 @pytest.mark.ros
 @pytest.mark.slow
-@pytest.mark.timeout(900)
+@pytest.mark.timeout(BUILD_TIMEOUT_S + 300)  # the module's build runs in the first test's setup
 def test_both_packages_install_where_ros2_run_looks(workspace: Path) -> None:
     install = workspace / "install"
     assert (install / "baja" / "share" / "ament_index" / "resource_index" / "packages" / "baja").exists()
@@ -288,7 +294,7 @@ def test_both_packages_install_where_ros2_run_looks(workspace: Path) -> None:
 
 @pytest.mark.ros
 @pytest.mark.slow
-@pytest.mark.timeout(300)
+@pytest.mark.timeout(BUILD_TIMEOUT_S + 300)  # run alone, the build is in its setup
 def test_every_declared_executable_starts_from_the_install(workspace: Path, tmp_path: Path) -> None:
     lib = workspace / "install" / "baja" / "lib" / "baja"
     out = subprocess.run(
@@ -329,7 +335,7 @@ def test_every_declared_executable_starts_from_the_install(workspace: Path, tmp_
 
 @pytest.mark.ros
 @pytest.mark.slow
-@pytest.mark.timeout(900)
+@pytest.mark.timeout(BUILD_TIMEOUT_S + 900)  # run alone, the build is in its setup
 def test_the_installed_command_reads_the_installed_config(workspace: Path, tmp_path: Path) -> None:
     """Outside a checkout, `baja ride` reads share/baja/config of the install (found through the
     ament index) and says so; it does not run on the parameters' code defaults."""

@@ -29,6 +29,8 @@ from baja_sim.graph.bringup import GraphRun, run_graph
 DURATION_S = 3.0
 #: The board's status period [s] (config/can/damper_driver.dbc: both status frames every 10 ms).
 STATUS_PERIOD_S = 0.01
+#: The control period [s] (config/can/damper_driver.dbc: a command frame every cycle, 100 Hz).
+CONTROL_PERIOD_S = 0.01
 #: The coil's first-order response time [s] (config/vehicle.yaml mr_damper.response_time_s,
 #: seed Ch. 3.1 "< 15 ms", the simulated board's time constant).
 TAU_S = 0.015
@@ -38,10 +40,15 @@ QUANTUM_A = 0.001
 #: How far apart the driver and the recorder may receive one command [s] (assumption: two
 #: local subscribers of one publisher; the driver sends the frame as it receives it).
 DELIVERY_S = 0.002
-#: Share of (feedback, coil) pairs that must lie in the closed form's band (assumption: a
-#: loaded 2-core machine may pause the board's thread or the driver beyond the bounds now
-#: and then).
+#: Share of (feedback, coil) pairs that must lie in the closed form's band (widened by the
+#: run's own pauses, :func:`_pause_widening`).
 INSIDE_SHARE = 0.97
+#: The board's rated current [A] (config/vehicle.yaml mr_damper: 2 A): the largest deviation a
+#: pause can leave in the coil's lag state.
+I_MAX_A = 2.0
+#: The time [s] a deviation of I_MAX_A takes to decay below one quantum in the first-order
+#: lag: tau ln(I_max / quantum) (about 114 ms).
+SETTLE_S = TAU_S * float(np.log(I_MAX_A / QUANTUM_A))
 #: The driver's fault timeouts are tested on a stepped clock (test/unit/drivers) and as a
 #: process (test/ros/test_damper_driver.py); here, on a loaded 2-core machine, the control
 #: stack or the driver's process can pause for tens of ms, which the shipped 50 ms would
@@ -103,6 +110,59 @@ def first_order_lag(
     return np.asarray(out, dtype=np.float64)
 
 
+def _poll_period_s(bag: Path) -> float:
+    """The driver's poll period [s] in this run (its own parameter record)."""
+    import yaml
+
+    from baja_control.drivers.params import DamperDriverNodeParams
+    from baja_control.params import load_params_files
+
+    run = bag / "run"
+    names = yaml.safe_load((run / "param_files.yaml").read_text())["nodes"]["damper_driver"]
+    return float(
+        load_params_files([run / n for n in names], DamperDriverNodeParams, "damper_driver").graph.poll_period_s
+    )
+
+
+def _pause_widening(bag: Path, stamps: npt.NDArray[np.float64]) -> tuple[npt.NDArray[np.float64], ...]:
+    """How far [s] the run's own pauses widen each feedback's band, back and forward.
+
+    A running driver polls every poll period and a running board sends every status period,
+    so consecutive feedback stamps lie at most one of each apart (plus DELIVERY_S); a longer
+    gap is a pause of the driver or the board, in which commands reached the board late by up
+    to the excess: the board's current then follows the closed form up to that much later.
+    Commands come every control period; a longer gap between the recorder's receive times is
+    a pause of the recorder (or the controller), whose command times may then be late by up
+    to the excess: the current may follow the closed form up to that much earlier. The lag
+    remembers a late command for SETTLE_S, so a pause widens the bands of the feedback up to
+    SETTLE_S after it. And each feedback names the command the driver had sent last
+    (commanded_current_a): when that is older than the newest the recorder had received by the
+    feedback's stamp, the driver got the newer ones late, by at least the time since the
+    recorder received the first of them; that delay widens the band back the same way."""
+    commands = list(read_messages(bag, ["/control/damper_current"]))
+    t_cmd = np.array([m.log_time_ns for m in commands], dtype=float) * 1e-9
+    cmd = np.array([m.msg.current_a for m in commands], dtype=float)
+    sent = np.array([m.msg.commanded_current_a for m in _feedback(bag)], dtype=float)
+    late = np.zeros(len(stamps))
+    for i, j in enumerate(np.searchsorted(t_cmd, stamps, side="right") - 1):
+        n = 0  # commands the driver had not sent yet at stamps[i]
+        while n < j and np.max(np.abs(cmd[j - n] - sent[i])) > QUANTUM_A:
+            n += 1
+        if n:
+            late[i] = stamps[i] - t_cmd[j - n + 1]
+    held = np.array([late[(stamps > t - SETTLE_S) & (stamps <= t)].max() for t in stamps])
+    widen = []
+    for t, bound in ((stamps, STATUS_PERIOD_S + _poll_period_s(bag) + DELIVERY_S), (t_cmd, CONTROL_PERIOD_S)):
+        excess = np.maximum(np.diff(t) - bound, 0.0)
+        ends = t[1:]
+        w = np.zeros(len(stamps))
+        for k in np.flatnonzero(excess > 0.0):
+            near = (stamps >= ends[k] - excess[k] - STATUS_PERIOD_S) & (stamps <= ends[k] + SETTLE_S)
+            w[near] = np.maximum(w[near], excess[k])
+        widen.append(w)
+    return np.maximum(widen[0], held), widen[1]
+
+
 def _band_share(bag: Path, tau_s: float) -> tuple[float, float]:
     """Share of (feedback, coil) pairs whose measured current lies in the closed form's band,
     and the RMS distance [A] of the others from it.
@@ -119,9 +179,12 @@ def _band_share(bag: Path, tau_s: float) -> tuple[float, float]:
     feedback = _feedback(bag)
     stamps = np.array([m.msg.header.stamp.sec + m.msg.header.stamp.nanosec * 1e-9 for m in feedback])
     measured = np.array([m.msg.measured_current_a for m in feedback], dtype=float)
-    offsets = np.arange(-STATUS_PERIOD_S - DELIVERY_S, DELIVERY_S + 1e-9, 2.5e-4)
-    grid = first_order_lag(t_cmd, cmd, (stamps[:, None] + offsets[None, :]).ravel(), tau_s)
-    grid = grid.reshape(len(stamps), len(offsets), 4)
+    back, ahead = _pause_widening(bag, stamps)
+    unit = np.linspace(0.0, 1.0, 81)  # the band's window sampled at 81 points (<= 0.25 ms apart unwidened)
+    start = stamps - STATUS_PERIOD_S - DELIVERY_S - back
+    width = STATUS_PERIOD_S + 2 * DELIVERY_S + back + ahead
+    times = start[:, None] + width[:, None] * unit[None, :]
+    grid = first_order_lag(t_cmd, cmd, times.ravel(), tau_s).reshape(len(stamps), len(unit), 4)
     lo = grid.min(axis=1) - 2 * QUANTUM_A
     hi = grid.max(axis=1) + 2 * QUANTUM_A
     outside = np.maximum(lo - measured, 0.0) + np.maximum(measured - hi, 0.0)

@@ -39,6 +39,10 @@ STOP_AFTER_S = 2.0
 #: Timeouts that a scheduling pause of the loaded test machine does not reach (see the module doc).
 RELAXED = {
     "/**/damper_controller": {"ros__parameters": {"watchdog": {"stale_timeout_s": 0.3}}},
+    # the rig plays the logger from a Python thread, which a loaded machine pauses between and
+    # within cycles (measured: up to 112 ms between two cycles beside a CPU hog); the bridge's
+    # cycle timeout at its upper bound and its stale timeout at the watchdog's relaxed one
+    "/**/daq_bridge": {"ros__parameters": {"cycle_timeout_s": 0.1, "stale_timeout_s": 0.3}},
     "/**/damper_driver": {
         "ros__parameters": {"command_timeout_s": 0.5, "board_timeout_s": 0.5, "feedback_timeout_s": 0.5}
     },
