@@ -20,6 +20,8 @@ from pathlib import Path
 from typing import Any
 
 from baja_control.deploy.params import CanInterfaceParams, DeployParams
+from baja_control.deploy.realtime import max_priority, rt_cpus
+from baja_control.graph.car_graph import CarGraph
 
 OK, WARN, FAIL = "OK", "WARN", "FAIL"
 
@@ -39,8 +41,10 @@ def _limit(value: int) -> str:
 
 
 def check_rtprio(soft: int, hard: int, wanted: int, root: bool = False) -> Finding:
-    """RLIMIT_RTPRIO of this process against the unit's SCHED_FIFO priority ``wanted``."""
+    """RLIMIT_RTPRIO of this process against ``wanted``, the highest SCHED_FIFO priority of the car graph."""
     have = f"RLIMIT_RTPRIO {_limit(soft)} (hard {_limit(hard)})"
+    if wanted == 0:
+        return Finding(OK, "rtprio", f"{have}; no process of the car graph runs at SCHED_FIFO")
     if soft == resource.RLIM_INFINITY or soft >= wanted:
         return Finding(OK, "rtprio", f"{have} allows SCHED_FIFO {wanted}")
     if root:
@@ -50,8 +54,9 @@ def check_rtprio(soft: int, hard: int, wanted: int, root: bool = False) -> Findi
     return Finding(
         WARN,
         "rtprio",
-        f"{have} < rt_priority {wanted}: this user cannot run `chrt -f {wanted}` from a shell; the unit "
-        f"sets LimitRTPRIO={wanted} itself (for a manual run: a line in /etc/security/limits.d/)",
+        f"{have} < the car graph's highest priority {wanted}: this user cannot run `chrt -f {wanted}` from a "
+        f"shell; the unit sets its LimitRTPRIO (rt_priority, at least {wanted}) itself (for a manual run: a "
+        "line in /etc/security/limits.d/)",
     )
 
 
@@ -106,41 +111,49 @@ def cmdline_cpus(cmdline: str, key: str) -> set[int] | None:
     return None
 
 
-def check_cpus(params: DeployParams, online: str) -> list[Finding]:
-    """The CPUs the unit pins to exist (/sys/devices/system/cpu/online)."""
+def check_cpus(params: DeployParams, graph: CarGraph, online: str) -> list[Finding]:
+    """The CPUs the unit (cpu_affinity) and each pinned car-graph process (realtime.cpus) run on exist."""
     present = parse_cpu_list(online)
+    pinned = [("cpu_affinity", tuple(params.cpu_affinity))]
+    pinned += [(f"{p.name} cpus", p.realtime.cpus) for p in graph.processes]
     out = []
-    for key in ("cpu_affinity", "control_cpus"):
-        cpus = set(getattr(params, key))
+    for topic, listed in pinned:
+        cpus = set(listed)
         missing = sorted(cpus - present)
         if missing:
-            out.append(Finding(FAIL, key, f"CPUs {missing} are not online (online: {online.strip()})"))
+            out.append(Finding(FAIL, topic, f"CPUs {missing} are not online (online: {online.strip()})"))
         elif cpus:
-            out.append(Finding(OK, key, f"CPUs {sorted(cpus)} online"))
+            out.append(Finding(OK, topic, f"CPUs {sorted(cpus)} online"))
     return out
 
 
-def check_isolation(params: DeployParams, cmdline: str) -> list[Finding]:
-    """isolcpus / nohz_full of /proc/cmdline against control_cpus."""
-    control = set(params.control_cpus)
-    if not control:
-        return [Finding(WARN, "isolation", "control_cpus is empty: the control stack shares every CPU")]
+def check_isolation(rt: set[int], cmdline: str) -> list[Finding]:
+    """isolcpus / nohz_full of /proc/cmdline against the CPUs of the real-time processes (:func:`rt_cpus`)."""
+    if not rt:
+        return [
+            Finding(
+                WARN,
+                "isolation",
+                "a real-time process of the car graph may run on every CPU (realtime.cpus and cpu_affinity empty): "
+                "it shares them with everything else",
+            )
+        ]
     out = []
     for key, good, bad in (
         ("isolcpus", "the scheduler keeps other tasks off them", "other tasks may be scheduled there"),
         ("nohz_full", "no periodic timer tick on them", "the timer tick interrupts them"),
     ):
         cpus = cmdline_cpus(cmdline, key)
-        if cpus is not None and control <= cpus:
-            out.append(Finding(OK, key, f"control CPUs {sorted(control)} in {key}: {good}"))
+        if cpus is not None and rt <= cpus:
+            out.append(Finding(OK, key, f"real-time CPUs {sorted(rt)} in {key}: {good}"))
         else:
             held = "absent" if cpus is None else f"= {sorted(cpus)}"
             out.append(
                 Finding(
                     WARN,
                     key,
-                    f"control CPUs {sorted(control)} not in {key} ({held}): {bad}; "
-                    f"add {key}={','.join(str(c) for c in sorted(control))} to the kernel command line",
+                    f"real-time CPUs {sorted(rt)} not in {key} ({held}): {bad}; "
+                    f"add {key}={','.join(str(c) for c in sorted(rt))} to the kernel command line",
                 )
             )
     return out
@@ -257,23 +270,26 @@ def ip_links() -> str | None:
 
 
 def gather(
-    params: DeployParams, interfaces: Sequence[CanInterfaceParams], channel_problems: Sequence[str]
+    params: DeployParams,
+    graph: CarGraph,
+    interfaces: Sequence[CanInterfaceParams],
+    channel_problems: Sequence[str],
 ) -> list[Finding]:
-    """Every finding for this machine."""
+    """Every finding for this machine; real-time priorities and CPUs are the car graph's."""
     soft, hard = resource.getrlimit(resource.RLIMIT_RTPRIO)
     mem_soft, _ = resource.getrlimit(resource.RLIMIT_MEMLOCK)
     online = _read("/sys/devices/system/cpu/online") or f"0-{(os.cpu_count() or 1) - 1}"
     governors = read_governors()
-    cpus = set(params.control_cpus) or set(params.cpu_affinity) or set(governors)
+    rt = rt_cpus(graph, params)
     return [
-        check_rtprio(soft, hard, params.rt_priority, root=os.geteuid() == 0),
+        check_rtprio(soft, hard, max_priority(graph), root=os.geteuid() == 0),
         check_memlock(mem_soft),
         check_rt_throttling(
             _read("/proc/sys/kernel/sched_rt_runtime_us"), _read("/proc/sys/kernel/sched_rt_period_us")
         ),
-        *check_cpus(params, online),
-        *check_isolation(params, _read("/proc/cmdline") or ""),
-        *check_governors(governors, cpus),
+        *check_cpus(params, graph, online),
+        *check_isolation(rt, _read("/proc/cmdline") or ""),
+        *check_governors(governors, rt or set(governors)),
         *check_channels(channel_problems),
         *check_can(interfaces, ip_links()),
     ]

@@ -23,6 +23,7 @@ from baja_control.errors import BajaError, ConfigError
 
 if TYPE_CHECKING:
     from baja_control.deploy.params import Deployment
+    from baja_control.graph.car_graph import CarGraph
 
 DEFAULT_UNIT_DIR = "/etc/systemd/system"
 
@@ -37,13 +38,22 @@ def _can_problems(deployment: Deployment, can_config: str) -> list[str]:
     return uncovered_channels(load_file(path, "CAN parameters"), deployment.can_interfaces, str(path))
 
 
+def _car_graph(path: str) -> CarGraph:
+    """The car graph of ``--car-graph`` (default: the installed config/car/car_graph.yaml)."""
+    from baja_control.graph.car_graph import load_car_graph
+
+    return load_car_graph(path or None)
+
+
 def _systemd(args: argparse.Namespace) -> int:
     from baja_control.deploy import owned
     from baja_control.deploy.params import load_deployment
+    from baja_control.deploy.realtime import check_graph_limits
     from baja_control.deploy.units import Install, check_install, render_units
 
     config = Path(args.config).absolute()
     deployment = load_deployment(config)
+    check_graph_limits(_car_graph(args.car_graph), deployment.settings, str(config))
     install = Install(
         prefix=Path(args.prefix).expanduser().absolute(), user=args.user, group=args.group or args.user, config=config
     )
@@ -73,7 +83,8 @@ def _check(args: argparse.Namespace) -> int:
     from baja_control.deploy.params import load_deployment
 
     deployment = load_deployment(Path(args.config))
-    findings = gather(deployment.settings, deployment.can_interfaces, _can_problems(deployment, args.can_config))
+    graph = _car_graph(args.car_graph)
+    findings = gather(deployment.settings, graph, deployment.can_interfaces, _can_problems(deployment, args.can_config))
     for finding in findings:
         print(finding.line())
     return exit_code(findings)
@@ -180,10 +191,12 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--dry-run", action="store_true", help="print the units, write nothing")
     s.add_argument("--force", action="store_true", help="replace unit files baja-deploy did not write")
     s.add_argument("--can-config", default="", help="the nodes' CAN parameters (default: the installed can.yaml)")
+    s.add_argument("--car-graph", default="", help="the car-side processes (default: the installed car/car_graph.yaml)")
     s.set_defaults(func=_systemd)
     k = sub.add_parser("check", help="what real time needs on this machine: one OK/WARN/FAIL line per finding")
     k.add_argument("--config", required=True, help="deploy settings")
     k.add_argument("--can-config", default="", help="the nodes' CAN parameters (default: the installed can.yaml)")
+    k.add_argument("--car-graph", default="", help="the car-side processes (default: the installed car/car_graph.yaml)")
     k.set_defaults(func=_check)
     p = sub.add_parser("prewarm", help="compile the control stack's numba kernels into the cache")
     p.add_argument("--cache-dir", default="", help="numba cache directory (default: $NUMBA_CACHE_DIR)")

@@ -83,13 +83,21 @@ class DeployParams(Params):
         source="every node on the vehicle computer; SUBNET for a second computer",
     )
     rt_priority: int = param(
-        50, unit="1", lo=1, hi=98, source="docs/hardware.md measured budget (control stack at SCHED_FIFO 50)"
+        50,
+        unit="1",
+        lo=1,
+        hi=98,
+        source="docs/hardware.md measured budget (control stack at SCHED_FIFO 50): the unit's LimitRTPRIO, the "
+        "cap of every car-graph process's realtime.priority (config/car/car_graph.yaml)",
     )
     cpu_affinity: tuple[int, ...] = param(
-        (), unit="", lo=0, hi=1023, source="user choice: CPUs of every process of the unit; empty = all"
-    )
-    control_cpus: tuple[int, ...] = param(
-        (), unit="", lo=0, hi=1023, source="user choice: CPUs of the control stack alone; empty = the unit's"
+        (),
+        unit="",
+        lo=0,
+        hi=1023,
+        source="user choice: the unit's CPUAffinity, the CPUs of its processes that do not pin themselves (launch, "
+        "supervisor, recorder); a SCHED_FIFO process's realtime.cpus (car_graph.yaml) may lie outside it and "
+        "must be online; empty = all",
     )
     state_dir: str = param("/var/lib/baja", unit="", source="FHS: variable state of the service")
     log_dir: str = param("/var/log/baja", unit="", source="FHS: the service's logs")
@@ -171,6 +179,11 @@ def deployment_from_mapping(document: Any, origin: str) -> Deployment:
         raise ConfigError(
             f"{origin}: keys 'can_interface'/'can_bitrate' are replaced by 'can_interfaces', a list of "
             "{name, bitrate, restart_ms, berr_reporting}; expected that list"
+        )
+    if "control_cpus" in rest:
+        raise ConfigError(
+            f"{origin}: key 'control_cpus' is not a deploy setting; the CPUs of each car-side process are its "
+            "realtime.cpus in config/car/car_graph.yaml (expected that key removed here)"
         )
     can = _can_interfaces(rest.pop("can_interfaces"), origin) if "can_interfaces" in rest else CAR_CAN_INTERFACES
     settings = DeployParams.from_mapping(rest, origin=origin)

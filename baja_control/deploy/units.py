@@ -13,7 +13,7 @@ import shlex
 from dataclasses import dataclass
 from pathlib import Path
 
-from baja_control.deploy.params import CanInterfaceParams, Deployment, DeployParams
+from baja_control.deploy.params import CanInterfaceParams, Deployment
 from baja_control.deploy.unit_values import check_name, check_path, environment, exec_word
 from baja_control.errors import ConfigError
 from baja_control.params.paths import resolve_config
@@ -64,14 +64,6 @@ def check_install(install: Install) -> None:
         )
 
 
-def control_prefix(params: DeployParams) -> str:
-    """The launch prefix of the control stack: SCHED_FIFO, pinned when control_cpus is set."""
-    words = ["chrt", "-f", str(params.rt_priority)]
-    if params.control_cpus:
-        words += ["taskset", "-c", ",".join(str(c) for c in params.control_cpus)]
-    return " ".join(words)
-
-
 def can_lines(interfaces: tuple[CanInterfaceParams, ...]) -> str:
     """The ExecStartPre lines (as root) that bring every interface down, configure it and bring it up.
 
@@ -116,7 +108,6 @@ def values(deployment: Deployment, install: Install) -> dict[str, str]:
         "ros_log_dir": word(str(params.ros_log_dir)),
         "bag_dir": word(str(params.bag_dir)),
         "can_lines": can_lines(deployment.can_interfaces),
-        "control_prefix": word(control_prefix(params)),
     }
 
 

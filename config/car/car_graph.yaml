@@ -12,7 +12,12 @@
 #   policy       required: its exit ends the graph (non-zero exit, the unit restarts it)
 #                respawn: started again respawn_delay_s after it exits
 #   managed      its lifecycle nodes: configured and activated by the supervisor at every start
-#   realtime     SCHED_FIFO priority (0: normal scheduling) [1..99], cpus: the CPUs it may run on ([] = any)
+#   realtime     priority: SCHED_FIFO priority [1..99] (0: normal scheduling), at most the unit's
+#                LimitRTPRIO (config/systemd/deploy.yaml rt_priority); cpus: the CPUs it pins itself
+#                to (taskset; [] = the unit's cpu_affinity). The one source of both: the unit only caps
+#                and places (`baja-deploy systemd` refuses a priority above rt_priority, or a
+#                normal-priority process pinned outside cpu_affinity; `baja-deploy check` fails a
+#                CPU that is not online).
 #   record       true: the recorder (gets the bag path; left out with record:=false)
 
 memory:
@@ -32,7 +37,9 @@ processes:
     parameters: [control.yaml, graph.yaml]
     policy: required
     managed: [damper_controller]
-    realtime: {priority: 50, cpus: []}   # assumption: the kernel's IRQ threads' default (50); within the unit's LimitRTPRIO (deploy.yaml rt_priority)
+    # priority, assumption: the kernel's IRQ threads' default (50), the priority of the measured
+    # budget in docs/hardware.md; cpus: CPU 1, kept for real time (cpu_affinity [0] holds the rest)
+    realtime: {priority: 50, cpus: [1]}
 
   - name: damper_driver
     executable: damper_driver
@@ -41,7 +48,10 @@ processes:
     policy: respawn
     respawn_delay_s: 2.0   # s, assumption: long enough for a SocketCAN link or a USB adapter to come back
     managed: [damper_driver]
-    realtime: {priority: 50, cpus: []}   # on the critical path, beside the control stack
+    # on the critical path, on the control stack's CPU: bridge -> controller -> driver run one
+    # after another in each period, so one CPU loses no parallelism, and at equal SCHED_FIFO
+    # priority none preempts another mid-step; CPU 0 keeps launch, supervisor and recorder away
+    realtime: {priority: 50, cpus: [1]}
 
   - name: daq_bridge
     executable: daq_bridge
@@ -50,7 +60,7 @@ processes:
     policy: respawn
     respawn_delay_s: 2.0   # s, assumption: as the damper driver
     managed: []
-    realtime: {priority: 50, cpus: []}   # on the critical path: the samples the controller waits for
+    realtime: {priority: 50, cpus: [1]}   # on the critical path (the samples the controller waits for): as the driver
 
   - name: recorder
     executable: recorder
@@ -58,5 +68,5 @@ processes:
     parameters: [control.yaml, graph.yaml]
     policy: required       # a bag is written once per start: a lost recorder restarts the graph (a new bag)
     managed: []
-    realtime: {priority: 0, cpus: []}
+    realtime: {priority: 0, cpus: []}   # normal priority on the unit's cpu_affinity: disk writes stay off CPU 1
     record: true

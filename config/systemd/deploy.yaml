@@ -6,13 +6,16 @@
 ros_domain_id: 0
 # [-] LOCALHOST: every node on the vehicle computer; SUBNET when a logger runs on a second computer
 discovery_range: LOCALHOST
-# [1] SCHED_FIFO priority of the control stack (chrt -f), the priority of the measured budget
-# in docs/hardware.md (bench/bench_graph.py --rt-priority 50)
+# Each car-side process's SCHED_FIFO priority and CPUs are its `realtime` in
+# config/car/car_graph.yaml (the launch file applies them); the two keys below cap and place.
+# [1] the unit's LimitRTPRIO: the highest SCHED_FIFO priority any car-graph process may use
+# (`baja-deploy systemd` refuses one above it); 50 is the priority of the measured budget in
+# docs/hardware.md (bench/bench_graph.py --rt-priority 50)
 rt_priority: 50
-# [-] CPUs of every process of the unit (CPUAffinity=); empty = all
+# [-] the unit's CPUAffinity=: the CPUs of its processes that do not pin themselves (launch,
+# supervisor, recorder); a SCHED_FIFO process's realtime.cpus may lie outside it (taskset
+# re-pins; they must be online: `baja-deploy check`), a normal-priority one's may not; empty = all
 cpu_affinity: [0]
-# [-] CPUs of the control stack alone (taskset in its launch prefix); empty = cpu_affinity
-control_cpus: [1]
 # [-] the state directory: numba cache, bags (must be writable by `user`)
 state_dir: /var/lib/baja
 # [-] the ROS log directory (rotated by baja-rotate.timer)

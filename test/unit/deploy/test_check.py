@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import resource
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -28,6 +29,8 @@ from baja_control.deploy.check import (
 )
 from baja_control.deploy.cli import main
 from baja_control.deploy.params import CAR_CAN_INTERFACES, CanInterfaceParams, DeployParams, load_deployment
+from baja_control.deploy.realtime import max_priority, rt_cpus
+from baja_control.graph.car_graph import CarGraph, load_car_graph
 
 REPO = Path(__file__).resolve().parents[3]
 INF = resource.RLIM_INFINITY
@@ -41,7 +44,7 @@ def test_rt_and_memory_limits() -> None:
     assert check_rtprio(INF, INF, 50).level == OK
     assert check_rtprio(50, 99, 50).level == OK
     low = check_rtprio(0, 0, 50)
-    assert low.level == WARN and "LimitRTPRIO=50" in low.text
+    assert low.level == WARN and "LimitRTPRIO" in low.text and "chrt -f 50" in low.text
     assert check_rtprio(0, 0, 50, root=True).level == OK
     assert check_memlock(INF).level == OK
     assert check_memlock(8 * 1024 * 1024).level == WARN
@@ -59,15 +62,41 @@ def test_cpu_lists_as_the_kernel_writes_them() -> None:
     assert cmdline_cpus("ro quiet", "isolcpus") is None
 
 
-def test_isolation_and_pinning_against_control_cpus() -> None:
-    params = DeployParams(cpu_affinity=(0,), control_cpus=(1,))
-    assert levels(check_isolation(params, "ro isolcpus=1 nohz_full=1")) == [OK, OK]
-    findings = check_isolation(params, "ro isolcpus=2-3")
-    assert levels(findings) == [WARN, WARN] and "isolcpus=1" in findings[0].text
-    assert levels(check_isolation(DeployParams(), "ro isolcpus=1")) == [WARN]  # nothing pinned
-    assert levels(check_cpus(params, "0-1\n")) == [OK, OK]
-    missing = check_cpus(DeployParams(control_cpus=(3,)), "0-1\n")
-    assert levels(missing) == [FAIL] and "[3]" in missing[0].text
+def graph_of(**cpus: tuple[int, ...]) -> CarGraph:
+    """The shipped car graph with the named processes' realtime.cpus replaced."""
+    g = load_car_graph(REPO / "config" / "car" / "car_graph.yaml", REPO / "config")
+    procs = tuple(
+        replace(p, realtime=replace(p.realtime, cpus=cpus[p.name])) if p.name in cpus else p for p in g.processes
+    )
+    return replace(g, processes=procs)
+
+
+def test_isolation_and_pinning_against_the_car_graph_cpus() -> None:
+    params = DeployParams(cpu_affinity=(0,))
+    g = graph_of(control_stack=(1,), damper_driver=(1,), daq_bridge=(2,))
+    rt = rt_cpus(g, params)
+    assert rt == {1, 2}  # the recorder (priority 0) is not real time
+    assert levels(check_isolation(rt, "ro isolcpus=1-2 nohz_full=1,2")) == [OK, OK]
+    findings = check_isolation(rt, "ro isolcpus=1 nohz_full=1-3")
+    assert levels(findings) == [WARN, OK] and "isolcpus=1,2" in findings[0].text
+    # a real-time process that pins to nothing runs on the unit's CPUs ...
+    assert rt_cpus(graph_of(daq_bridge=()), params) == {0, 1}
+    # ... or anywhere, when the unit does not pin either
+    anywhere = rt_cpus(graph_of(daq_bridge=()), DeployParams())
+    assert anywhere == set() and levels(check_isolation(anywhere, "ro isolcpus=1")) == [WARN]
+    found = check_cpus(params, g, "0-1\n")
+    by_topic = {f.topic: f for f in found}
+    assert by_topic["daq_bridge cpus"].level == FAIL and "[2]" in by_topic["daq_bridge cpus"].text
+    assert by_topic["cpu_affinity"].level == by_topic["control_stack cpus"].level == OK
+    assert "recorder cpus" not in by_topic  # pins to nothing
+
+
+def test_the_rtprio_check_wants_the_car_graph_highest_priority() -> None:
+    g = load_car_graph(REPO / "config" / "car" / "car_graph.yaml", REPO / "config")
+    top = max_priority(g)
+    assert top == max(p.realtime.priority for p in g.processes) > 0
+    assert check_rtprio(top, top, top).level == OK and check_rtprio(top - 1, top - 1, top).level == WARN
+    assert check_rtprio(0, 0, 0).level == OK  # nothing at SCHED_FIFO
 
 
 def test_governors() -> None:
@@ -133,4 +162,5 @@ def test_exit_code_is_non_zero_on_a_fail(tmp_path: Path, capsys: pytest.CaptureF
     assert all(line.split()[0] in (OK, WARN, FAIL) for line in lines)
     topics = {line.split(":")[0].split(maxsplit=1)[1] for line in lines}
     assert {"rtprio", "memlock", "isolcpus", "nohz_full", "can can0", "can can1", "can.yaml"} <= topics
+    assert "control_stack cpus" in topics  # the pinning is the car graph's
     assert code == (1 if any(line.startswith(FAIL) for line in lines) else 0)

@@ -58,9 +58,8 @@ def settings(tmp_path: Path) -> Path:
     doc = yaml.safe_load((REPO / "config" / "systemd" / "deploy.yaml").read_text())
     doc.update(
         ros_domain_id=17,
-        rt_priority=47,
+        rt_priority=60,
         cpu_affinity=[0, 2],
-        control_cpus=[3],
         state_dir="/srv/baja",
         discovery_range="SUBNET",
     )
@@ -78,7 +77,7 @@ def test_the_vehicle_unit_has_every_directive(settings: Path, prefix: Path) -> N
     assert not re.search(r"@[a-z_]+@", unit)
     assert values_of(unit, "User") == ["pilot"] and values_of(unit, "Group") == ["car"]
     assert values_of(unit, "LimitMEMLOCK") == ["infinity"]
-    assert values_of(unit, "LimitRTPRIO") == ["47"]
+    assert values_of(unit, "LimitRTPRIO") == ["60"]
     assert values_of(unit, "CPUAffinity") == ["0 2"]
     env = dict(v.split("=", 1) for v in values_of(unit, "Environment"))
     assert env["ROS_DOMAIN_ID"] == "17"
@@ -118,19 +117,14 @@ def test_the_unit_restarts_the_stack_and_stops_it_with_one_sigint(settings: Path
     assert unit_section["StartLimitIntervalSec"] == "0"  # never gives up on the car
 
 
-def test_the_launch_prefix_puts_only_the_control_stack_at_sched_fifo(settings: Path, prefix: Path) -> None:
+def test_the_unit_starts_the_launch_file_without_a_prefix_of_its_own(settings: Path, prefix: Path) -> None:
+    # each process's chrt/taskset is the car graph's (the launch file applies it): none here
     (start,) = values_of(rendered(settings, prefix)["baja-vehicle.service"], "ExecStart")
     launch = run_script(start, prefix)
-    assert launch[:3] == ["ros2", "launch", "--launch-prefix"]
-    opts = dict(zip(launch[2:6:2], launch[3:6:2]))
-    assert shlex.split(opts["--launch-prefix"]) == ["chrt", "-f", "47", "taskset", "-c", "3"]
-    # launch applies the prefix to executables whose basename re.match-es the filter
-    pattern = opts["--launch-prefix-filter"]
-    assert re.match(pattern, "control_stack") and not re.match(pattern, "recorder")
-    assert not re.match(pattern, "control_stack_other")
-    assert launch[6:8] == ["baja", "baja_vehicle.launch.py"]
-    assert re.fullmatch(r"bag:=/srv/baja/bags/run_[0-9]{8}T[0-9]{6}Z", launch[8])  # a new bag per start
-    assert len(launch) == 9
+    assert launch[:4] == ["ros2", "launch", "baja", "baja_vehicle.launch.py"]
+    assert re.fullmatch(r"bag:=/srv/baja/bags/run_[0-9]{8}T[0-9]{6}Z", launch[4])  # a new bag per start
+    assert len(launch) == 5
+    assert not any(w in start for w in ("--launch-prefix", "chrt", "taskset"))
 
 
 def run_script(line: str, prefix: Path) -> list[str]:
@@ -178,10 +172,9 @@ def test_the_rotation_timer_and_service(settings: Path, prefix: Path) -> None:
 
 def test_without_pinning_or_can_the_lines_are_left_out(tmp_path: Path, prefix: Path) -> None:
     path = tmp_path / "d.yaml"
-    path.write_text("cpu_affinity: []\ncontrol_cpus: []\ncan_interfaces: []\n")
+    path.write_text("cpu_affinity: []\ncan_interfaces: []\n")
     unit = render_units(load_deployment(path), Install(prefix, "pilot", "pilot", path))["baja-vehicle.service"]
     assert values_of(unit, "CPUAffinity") == [] and not any("ip link" in p for p in values_of(unit, "ExecStartPre"))
-    assert run_script(values_of(unit, "ExecStart")[0], prefix)[3] == "chrt -f 50"
 
 
 @pytest.mark.skipif(shutil.which("systemd-analyze") is None, reason="systemd-analyze not installed")
@@ -219,6 +212,7 @@ def test_bad_settings_name_the_key(tmp_path: Path) -> None:
         ("can_interface: can0\n", "can_interface"),
         ("ros_domain_id: 300\n", "ros_domain_id"),
         ("bag_budget: 3\n", "bag_budget"),
+        ("control_cpus: [1]\n", "car_graph.yaml"),  # the CPUs are the car graph's
     ):
         path = tmp_path / "d.yaml"
         path.write_text(text)
@@ -275,3 +269,57 @@ def test_install_refuses_a_prefix_without_setup_bash(
 ) -> None:
     assert main(install_args(settings, tmp_path, tmp_path / "u")) == 2
     assert "setup.bash" in capsys.readouterr().err
+
+
+def car_graph_with(tmp_path: Path, process: str, **realtime: object) -> Path:
+    """The shipped car graph with ``process``'s realtime changed (parameter files: the repository's)."""
+    doc = yaml.safe_load((REPO / "config" / "car" / "car_graph.yaml").read_text())
+    (entry,) = [p for p in doc["processes"] if p["name"] == process]
+    entry["realtime"].update(realtime)
+    path = tmp_path / "car_graph.yaml"
+    path.write_text(yaml.safe_dump(doc))
+    return path
+
+
+def test_the_shipped_car_graph_is_within_the_shipped_unit_limits() -> None:
+    from baja_control.deploy.realtime import check_graph_limits, max_priority, rt_cpus
+    from baja_control.graph.car_graph import load_car_graph
+
+    params = load_deployment(REPO / "config" / "systemd" / "deploy.yaml").settings
+    graph = load_car_graph(REPO / "config" / "car" / "car_graph.yaml", REPO / "config")
+    check_graph_limits(graph, params, "deploy.yaml")
+    assert max_priority(graph) <= params.rt_priority
+    # the real-time processes on their own CPU, off the unit's (launch, supervisor, recorder)
+    assert rt_cpus(graph, params) and not rt_cpus(graph, params) & set(params.cpu_affinity)
+
+
+@pytest.mark.parametrize(
+    "process,realtime,needle",
+    [
+        ("daq_bridge", {"priority": 70}, "'daq_bridge' realtime.priority 70 exceeds"),
+        ("recorder", {"cpus": [1]}, "'recorder' (normal priority) realtime.cpus [1] are outside"),
+    ],
+)
+def test_install_refuses_a_car_graph_beyond_the_unit_limits(
+    tmp_path: Path,
+    settings: Path,
+    prefix: Path,
+    capsys: pytest.CaptureFixture[str],
+    process: str,
+    realtime: dict,
+    needle: str,
+) -> None:
+    graph = car_graph_with(tmp_path, process, **realtime)
+    units = tmp_path / "units"
+    assert main([*install_args(settings, prefix, units), "--car-graph", str(graph)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and needle in err and str(graph) in err
+    # both values on the line: the graph's and the unit's
+    assert ("rt_priority 60" in err) if "priority" in realtime else ("cpu_affinity [0, 2]" in err)
+    assert not units.exists() or not any(units.iterdir())  # nothing written
+
+
+def test_a_real_time_process_may_pin_outside_the_unit_affinity(tmp_path: Path, settings: Path, prefix: Path) -> None:
+    # CPUAffinity= is a scheduler affinity: taskset in a child re-pins it (the check only needs them online)
+    graph = car_graph_with(tmp_path, "control_stack", cpus=[3], priority=60)
+    assert main([*install_args(settings, prefix, tmp_path / "u"), "--car-graph", str(graph), "--dry-run"]) == 0

@@ -164,7 +164,10 @@ def test_record_false_and_realtime_false(monkeypatch) -> None:
     assert "recorder" not in [n.kwargs["executable"] for n in nodes]
     assert all("prefix" not in n.kwargs for n in nodes)
     rt = {n.kwargs["executable"]: n.kwargs.get("prefix", "") for n in _launch_nodes(monkeypatch)}
-    assert rt["damper_driver"].startswith("chrt -f") and rt["daq_bridge"].startswith("chrt -f")
+    for name in ("control_stack", "damper_driver", "daq_bridge"):
+        p = load_car_graph(CONFIG / "car" / "car_graph.yaml", CONFIG).process(name).realtime
+        cpus = ",".join(str(c) for c in p.cpus)
+        assert rt[name] == f"taskset -c {cpus} chrt -f {p.priority}"
 
 
 def test_a_required_exit_ends_the_launch_with_an_error_but_a_clean_stop_does_not(monkeypatch) -> None:
