@@ -339,7 +339,6 @@ def run_nodes(
                 raise
         finally:
             waker.close()
-        return 0
     finally:
         try:
             for node in reversed(nodes):
@@ -355,6 +354,8 @@ def run_nodes(
         for sig, handler in previous.items():
             signal.signal(sig, handler)
         rclpy.try_shutdown()
+    # A node that failed at its job (the recorder's bag write) says so with a non-zero exit_code.
+    return max((int(getattr(node, "exit_code", 0)) for node in nodes), default=0)
 
 
 class SignalWaker:

@@ -30,7 +30,17 @@ publisher); logged as an ERROR at close and written to ``recorder_report.yaml``
 beside metadata.yaml (format and why two witnesses in
 :mod:`baja_control.recording.report`). On SIGINT/SIGTERM ``close()`` drains the
 queue, closes the bag (metadata.yaml last) and writes the report.
-Parameters: ``bag_path`` (must not exist yet), ``include_clock``, ``wake_interval_s``: in
+A write that fails (a full disk: ENOSPC; an I/O error) ends the recording, never silently:
+one ERROR line naming the ``.mcap`` file and the errno, the same on ``/diagnostics`` (ERROR)
+and in the report counters (``write_errors``, ``complete: false``, ``incomplete_reason``);
+what was written stays an incomplete bag (no metadata.yaml; the chunks before the error read
+back) and the process exits with code 1, so its supervisor (launch respawn, the runner)
+starts it again.
+
+Each start writes a bag of its own (:func:`baja_control.recording.parts.bag_for_this_start`):
+``bag_path`` if it does not exist, else its next part ``<bag_path>.N`` when ``bag_path`` is a
+recorder bag (a respawned recorder); anything else already there is refused.
+Parameters: ``bag_path``, ``include_clock``, ``wake_interval_s``: in
 real time the executor is woken at most this often and takes every message that arrived
 meanwhile (each topic's history holds 100 messages), so the recorder pays one wake-up per
 batch, not one per message (on sim time it takes each message as it comes).
@@ -46,17 +56,20 @@ from functools import partial
 from pathlib import Path
 from typing import Any, cast
 
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rclpy.clock import Clock, ClockType
 from rclpy.event_handler import EventHandler, SubscriptionEventCallbacks
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.subscription import Subscription
 
 from baja_control.graph.node_params import RecorderParams
-from baja_control.graph.topics import ALL_TOPICS, Topic, resolve
+from baja_control.graph.topics import ALL_TOPICS, DIAGNOSTICS, Topic, resolve
+from baja_control.nodes.diagnostics import diagnostic_array
 from baja_control.nodes.msg_types import ros_class
 from baja_control.nodes.params_bridge import ParamsNode, run_node
 from baja_control.nodes.qos import qos_for
-from baja_control.recording.mcap_bag import BagWriter
+from baja_control.recording.mcap_bag import BagWriteError, BagWriter
+from baja_control.recording.parts import bag_for_this_start
 from baja_control.recording.qos_match import TRANSIENT_LOCAL, request_for
 from baja_control.recording.report import RecorderAccount, TopicAccount, write_report
 
@@ -96,10 +109,13 @@ class Recorder(ParamsNode[RecorderParams]):
         self._sim_time = bool(self.get_parameter("use_sim_time").value)
         #: run_nodes wakes this node at most this often [s]: one wait per batch of messages.
         self.wake_interval_s = 0.0 if self._sim_time else self.params.wake_interval_s
-        path = Path(self.params.bag_path)
+        path = bag_for_this_start(Path(self.params.bag_path))
+        #: The process's exit code (run_nodes): 1 after a failed bag write.
+        self.exit_code = 0
+        self._diag_pub = self.create_publisher(DiagnosticArray, DIAGNOSTICS.name, qos_for(DIAGNOSTICS))
         self._bag: BagWriter | None = BagWriter(
             path, max_buffer_bytes=BAG_BUFFER_BYTES, max_buffer_age_s=BAG_BUFFER_AGE_S
-        )  # refuses an existing path
+        )  # refuses an existing path (bag_for_this_start chose a free one)
         self._path = path
         ns = self.get_namespace()
         self._topics: list[tuple[Topic, str]] = [
@@ -257,13 +273,45 @@ class Recorder(ParamsNode[RecorderParams]):
     # -- writer thread ----------------------------------------------------------------------------
     def _writer_loop(self) -> None:
         k = 0
-        while not self._stop.wait(WRITER_PERIOD_S):
+        try:
+            while not self._stop.wait(WRITER_PERIOD_S):
+                self._drain()
+                k += 1
+                if k % EVENT_POLL_EVERY == 0:
+                    self._poll_events()
             self._drain()
-            k += 1
-            if k % EVENT_POLL_EVERY == 0:
-                self._poll_events()
-        self._drain()
+        except BagWriteError as exc:
+            self._write_failed(exc)
         self._poll_events()
+
+    def _write_failed(self, exc: BagWriteError) -> None:
+        """The bag cannot be written: report it once (log, /diagnostics, counters), stop recording,
+        and stop the process with exit code 1 (its supervisor starts it again)."""
+        acc = self._account
+        acc.write_errors += 1
+        if acc.write_error:
+            return
+        acc.write_error = str(exc)
+        self.exit_code = 1
+        self._queue.clear()
+        # The subscriptions stay (the executor is stopping); what arrives now is not recorded.
+        self.get_logger().error(f"recording stopped: {exc}")
+        try:
+            self._diag_pub.publish(
+                diagnostic_array(
+                    self.get_clock().now().to_msg(),
+                    f"{self.get_name()}: bag",
+                    str(self._path),
+                    DiagnosticStatus.ERROR,
+                    f"recording stopped: {exc}",
+                    {"bag": str(self._path), "errno": exc.errno, "write_errors": acc.write_errors},
+                )
+            )
+        except Exception as pub_exc:  # the context may be going down with a signal meanwhile
+            self.get_logger().warning(f"could not publish the bag write error on /diagnostics: {pub_exc}")
+        executor = self.executor
+        if executor is not None:
+            executor.shutdown()
 
     def _drain(self) -> None:
         bag, q, chans, acc = self._bag, self._queue, self._channels, self._account
@@ -303,16 +351,26 @@ class Recorder(ParamsNode[RecorderParams]):
         self._thread.join()
         bag, self._bag = self._bag, None
         self._release_events()
-        bag.close()
+        try:
+            bag.close()  # after a write error only the file is closed (the bag stays incomplete)
+        except BagWriteError as exc:
+            if not self._account.write_error:  # the last flush at close failed
+                self._write_failed(exc)
         acc = self._account
         counts = bag.message_counts()
         for (_t, name), lost, before in zip(self._topics, self._lost, self._lost_before):
             acc.topics[name].messages = counts.get(name, 0)
             acc.topics[name].lost_events = lost + before
         acc.flushes = bag.flush_count
-        write_report(self._path, acc)
         log = self.get_logger()
-        log.info(f"bag closed with {acc.messages_total} messages")
+        try:
+            write_report(self._path, acc)
+        except OSError as exc:
+            log.error(f"recorder report of '{self._path}' not written: errno {exc.errno} ({exc.strerror})")
+        if acc.write_error:
+            log.error(f"bag '{self._path}' is incomplete ({acc.messages_total} messages): {acc.write_error}")
+        else:
+            log.info(f"bag closed with {acc.messages_total} messages")
         lost_text = ", ".join(f"{name} {t.lost}" for name, t in acc.topics.items() if t.lost)
         if acc.lost_total:
             log.error(f"the bag misses {acc.lost_total} message(s) lost on the way: {lost_text}")

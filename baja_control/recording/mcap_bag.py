@@ -9,6 +9,12 @@ it exceeds ``max_buffer_bytes`` or ``max_buffer_age_s``, or on ``flush()``.
 writes ``metadata.yaml`` (atomically): a bag folder without metadata.yaml is an
 incomplete recording by definition (``baja bag recover`` rebuilds one).
 
+A write that fails (``OSError``: a full disk, ENOSPC; an I/O error) raises
+:class:`BagWriteError`, one line naming the ``.mcap`` file and the errno, and fails the
+writer: nothing more is written, and ``close()`` then only closes the file (no summary, no
+metadata.yaml), so the bag is an incomplete recording whose chunks written before the error
+read back.
+
 Layout as ROS 2 Jazzy's rosbag2 writes it, so ``ros2 bag info/play`` and rosbags
 read it: MCAP profile ``ros2``; one schema per message type (encoding ``ros2msg``,
 the full definition with its dependencies); one channel per topic (encoding
@@ -23,13 +29,14 @@ Pure Python (no rclpy): the QoS profiles come in as plain mappings.
 
 from __future__ import annotations
 
+import errno as errno_names
 import os
 import time
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, NoReturn
 
-from baja_control.errors import ConfigError
+from baja_control.errors import BajaError, ConfigError
 from baja_control.recording.atomic import atomic_write_text
 
 ROS_DISTRO = "jazzy"
@@ -69,6 +76,22 @@ def _check_qos(topic: str, profiles: Sequence[Mapping[str, Any]]) -> list[dict[s
             )
         out.append({k: prof[k] for k in QOS_KEYS})
     return out
+
+
+class BagWriteError(BajaError):
+    """Writing the bag failed (a full disk, an I/O error); ``errno`` is the system's error number."""
+
+    def __init__(self, message: str, errno: int | None) -> None:
+        super().__init__(message)
+        self.errno = errno
+
+
+def write_error_text(path: Path, exc: OSError) -> str:
+    """``bag file '<path>': write failed: errno 28 ENOSPC (No space left on device)``."""
+    code = exc.errno
+    name = errno_names.errorcode.get(code, "?") if code is not None else "?"
+    reason = exc.strerror or (os.strerror(code) if code is not None else str(exc))
+    return f"bag file '{path}': write failed: errno {code} {name} ({reason})"
 
 
 class BagWriter:
@@ -129,10 +152,13 @@ class BagWriter:
         self._t_max = -1
         self.flush_count = 0  # chunks written by flush() (empty flushes are not counted)
         self.closed = False
+        self.failed: BagWriteError | None = None  # the write error that ended the bag, None while it writes
 
     # -- registration -------------------------------------------------------------------------
     def add_topic(self, name: str, msgtype: str, offered_qos: Sequence[Mapping[str, Any]]) -> int:
         """Register ``name`` (fully qualified) with its type and its publishers' offered QoS; its channel id."""
+        if self.failed is not None:
+            raise self.failed
         if self.closed:
             raise ConfigError(f"bag '{self.path}' is closed; cannot add topic '{name}'")
         if name in self._by_name:
@@ -143,15 +169,18 @@ class BagWriter:
             type_hash = self._store.hash_rihs01(msgtype)
         except Exception as exc:
             raise ConfigError(f"topic '{name}': message type '{msgtype}' is not in the type store ({exc})") from None
-        if msgtype not in self._schemas:
-            self._schemas[msgtype] = self._mcap.register_schema(msgtype, "ros2msg", msgdef.encode("utf-8"))
         qos_text = _dump_yaml(profiles).strip() if profiles else ""
-        cid = self._mcap.register_channel(
-            name,
-            "cdr",
-            self._schemas[msgtype],
-            {"offered_qos_profiles": qos_text, "topic_type_hash": type_hash},
-        )
+        try:
+            if msgtype not in self._schemas:
+                self._schemas[msgtype] = self._mcap.register_schema(msgtype, "ros2msg", msgdef.encode("utf-8"))
+            cid = self._mcap.register_channel(
+                name,
+                "cdr",
+                self._schemas[msgtype],
+                {"offered_qos_profiles": qos_text, "topic_type_hash": type_hash},
+            )
+        except OSError as exc:
+            self._fail(exc)
         self._by_name[name] = cid
         self._counts[cid] = 0
         self._topics[cid] = {
@@ -166,6 +195,8 @@ class BagWriter:
     # -- messages -----------------------------------------------------------------------------
     def write(self, channel_id: int, log_time_ns: int, data: bytes) -> None:
         """Buffer one serialized message; the buffer is flushed when it is too big or too old."""
+        if self.failed is not None:
+            raise self.failed
         if channel_id not in self._counts:
             raise ConfigError(f"bag '{self.path}': channel id {channel_id} was not returned by add_topic")
         if not 0 <= log_time_ns < 2**64:
@@ -179,9 +210,24 @@ class BagWriter:
 
     def flush(self) -> None:
         """Write the buffered messages as MCAP chunk(s) and flush the file (no fsync)."""
+        if self.failed is not None:
+            raise self.failed
         if not self._buf:
             return
         buf, self._buf, self._buf_bytes = self._buf, [], 0
+        counts, span = dict(self._counts), (self._t_min, self._t_max)
+        try:
+            self._write_chunk(buf)
+        except OSError as exc:  # the chunk is not (wholly) in the file: it is not counted
+            self._counts, (self._t_min, self._t_max) = counts, span
+            self._fail(exc)
+        self.flush_count += 1
+
+    def _fail(self, exc: OSError) -> NoReturn:
+        self.failed = BagWriteError(write_error_text(self.mcap_path, exc), exc.errno)
+        raise self.failed from None
+
+    def _write_chunk(self, buf: list[tuple[int, int, bytes]]) -> None:
         add = self._mcap.add_message
         counts = self._counts
         t_min, t_max = self._t_min, self._t_max
@@ -194,10 +240,12 @@ class BagWriter:
                 t_max = t
         self._t_min, self._t_max = t_min, t_max
         self._mcap.flush()
-        self.flush_count += 1
+        self._fh.flush()  # the chunk reaches the file now: a full disk is found at this chunk
 
     def flush_if_due(self) -> None:
         """Flush when the buffer is over its size or age limit (for a writer that goes quiet)."""
+        if self.failed is not None:
+            raise self.failed
         if self._buf and (self._buf_bytes >= self._max_bytes or time.monotonic() - self._buf_since >= self._max_age_s):
             self.flush()
 
@@ -212,17 +260,41 @@ class BagWriter:
 
     # -- the end ------------------------------------------------------------------------------
     def close(self) -> None:
-        """Flush, write the MCAP summary and footer, fsync, then metadata.yaml (atomically, last)."""
+        """Flush, write the MCAP summary and footer, fsync, then metadata.yaml (atomically, last).
+
+        After a write error (now or before) only the file is closed, nothing more written:
+        the bag stays incomplete (no metadata.yaml); the error is raised (BagWriteError).
+        """
         if self.closed:
             return
-        self.flush()
-        self._mcap.add_metadata("rosbag2", {"ROS_DISTRO": ROS_DISTRO})
-        self._mcap.finish()
-        self._fh.flush()
-        os.fsync(self._fh.fileno())
+        if self.failed is None:
+            try:
+                self.flush()
+                self._mcap.add_metadata("rosbag2", {"ROS_DISTRO": ROS_DISTRO})
+                self._mcap.finish()
+                self._fh.flush()
+                os.fsync(self._fh.fileno())
+            except BagWriteError:
+                pass
+            except OSError as exc:
+                try:
+                    self._fail(exc)
+                except BagWriteError:
+                    pass
+        if self.failed is not None:
+            self._close_file_after_error()
+            raise self.failed
         self._fh.close()
         self.closed = True
         atomic_write_text(self.path / "metadata.yaml", _dump_yaml(self._metadata()))
+
+    def _close_file_after_error(self) -> None:
+        """Close the file; what its buffer still holds cannot be written (the disk said so)."""
+        self.closed = True
+        try:
+            self._fh.close()
+        except OSError:  # the buffered rest fails again; the descriptor is closed all the same
+            pass
 
     def _metadata(self) -> dict[str, Any]:
         total = sum(self._counts.values())

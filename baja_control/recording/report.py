@@ -5,6 +5,9 @@ Format (YAML, one top-level key)::
     recorder_report:
       version: 1
       bag: /abs/path/to/bag          # the bag folder
+      complete: true                 # false: the bag ended early (no metadata.yaml; see incomplete_reason)
+      incomplete_reason: null        # why not complete: the write error, one line naming the file and errno
+      write_errors: 0                # bag writes that failed (the first ends the recording)
       messages_total: 6003           # messages written to the bag
       lost_total: 0                  # messages lost on every topic but the clock (see below)
       lost_clock: 0                  # /clock samples lost (best effort by design; not in lost_total)
@@ -26,7 +29,7 @@ publisher's KEEP_LAST history overflowed (measured: reported in some runs,
 nothing in others), and sequence numbers are per publisher while the recorder
 sees no publisher id, so gaps are counted only on a topic with one publisher (a
 step back in the sequence marks a second one and ends the counting there).
-Written atomically at close, after metadata.yaml.
+Written atomically at close, after metadata.yaml (or, when a write failed, instead of it).
 """
 
 from __future__ import annotations
@@ -64,6 +67,12 @@ class RecorderAccount:
     topics: dict[str, TopicAccount] = field(default_factory=dict)
     flushes: int = 0
     max_queue_length: int = 0
+    write_errors: int = 0
+    write_error: str = ""  # the first failed write, one line ('' while every write succeeded)
+
+    @property
+    def complete(self) -> bool:
+        return not self.write_error
 
     @property
     def lost_total(self) -> int:
@@ -82,6 +91,9 @@ class RecorderAccount:
             "recorder_report": {
                 "version": REPORT_VERSION,
                 "bag": str(Path(bag).resolve()),
+                "complete": self.complete,
+                "incomplete_reason": self.write_error or None,
+                "write_errors": self.write_errors,
                 "messages_total": self.messages_total,
                 "lost_total": self.lost_total,
                 "lost_clock": self.lost_clock,

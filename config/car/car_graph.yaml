@@ -56,7 +56,8 @@ processes:
     executable: recorder
     nodes: [recorder]
     parameters: [control.yaml, graph.yaml]
-    policy: required       # a bag is written once per start: a lost recorder restarts the graph (a new bag)
+    policy: respawn        # a lost recorder never stops control; each start writes its own bag (<bag>, <bag>.1, ...)
+    respawn_delay_s: 1.0   # s, assumption: the dead recorder's files are closed by the kernel; a full disk is not retried in a busy loop
     managed: []
     realtime: {priority: 0, cpus: []}
     record: true
