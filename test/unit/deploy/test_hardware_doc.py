@@ -102,7 +102,9 @@ def test_the_scan_finds_the_known_diagnostics() -> None:
 def test_every_status_name_and_value_is_explained() -> None:
     text = doc_text()
     for part in status_names():
-        assert any(f"`{node}{part}`" in text for node in ("damper_controller", "damper_driver", "daq_bridge", "recorder")), part
+        assert any(
+            f"`{node}{part}`" in text for node in ("damper_controller", "damper_driver", "daq_bridge", "recorder")
+        ), part
     missing = sorted(k for k in diagnostic_value_keys() if f"`{k}`" not in text)
     assert not missing, f"docs/hardware.md section 4 does not explain the diagnostic values {missing}"
 

@@ -44,7 +44,7 @@ class FullDisk:
     """A binary file whose writes raise OSError(ENOSPC) once ``full`` is set (nothing of them written)."""
 
     def __init__(self, path: Path, mode: str) -> None:
-        self._fh = open(path, mode)  # noqa: SIM115 - closed by close()
+        self._fh = open(path, mode)  # closed through close() (passed on)
         self.full = False
         self.refused = 0
 
