@@ -6,12 +6,12 @@ car process its own OS process, the simulated board and logger on loopback virtu
 
 Faults: ``bus_off`` (a bus-off error frame on the board's bus, its frames dropped for 1 s,
 then "restarted"), ``board_unplugged`` (the board neither sends nor receives for 2 s),
-``logger_silent`` (no logger frames for 2 s), ``control_stack_killed`` and
-``recorder_killed`` (SIGKILL; required: the runner restarts the graph, as the unit's
-Restart=always does), ``clock_step`` (the logger's clock jumps +2 s), ``disk_full`` (the
-bags are written to a tmpfs of their own, mounted for the soak when this process may mount
-(root) and unmounted after; a filler file takes its free space for 3 s; without the mount
-the row says "not run").
+``logger_silent`` (no logger frames for 2 s), ``control_stack_killed`` (SIGKILL; required:
+the runner restarts the graph, as the unit's Restart=always does), ``recorder_killed``
+(SIGKILL; respawned: control goes on, the new start writes the next bag part),
+``clock_step`` (the logger's clock jumps +2 s), ``disk_full`` (the bags are written to a
+tmpfs of their own, mounted for the soak when this process may mount (root) and unmounted
+after; a filler file takes its free space for 3 s; without the mount the row says "not run").
 
 Per fault, from the rig's record (every command frame the board accepted) and a probe on the
 command path (``baja_sim.testing.command_probe``: the damper controller's fail-safe state on
@@ -21,7 +21,8 @@ fail-safe after the controller or the driver decided it, a mode-SAFE frame, or t
 time-out, whichever first; target <= 50 ms; a 0 A frame alone says nothing, the drive commands
 0 A on every corner much of the time), time to recover (the first nominal command with the
 driver OK after the fault ended), what was lost (the longest span without one), and the exit
-codes the runner saw. A fault the graph did not recover from before the next one says "not
+codes the runner saw. The recorder's rows add its down window (from the fault to its next
+start) and the bag parts written. A fault the graph did not recover from before the next one says "not
 recovered". The controller's fail-safe episodes outside the fault windows are counted too (a
 trip the graph makes by itself, e.g. a stale demand on a loaded machine).
 
@@ -184,6 +185,15 @@ def fill(path: Path) -> None:
             pass
 
 
+def bag_parts(out: Path) -> list[str]:
+    """The bag folders the run wrote (``run_001``, ``run_001.1``, ...: one per recorder start)."""
+    listed = out / "tmpfs_bags.json"
+    if listed.exists():
+        return sorted(json.loads(listed.read_text()))
+    bags = out / "bags"
+    return sorted(p.name for p in bags.iterdir() if p.is_dir()) if bags.is_dir() else []
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--minutes", type=float, default=30.0)
@@ -277,12 +287,21 @@ def report(args: argparse.Namespace, out: Path) -> None:
         t_next = marks[i + 1][1] if i + 1 < len(marks) else float("inf")
         results.append(analyse(name, t0, t_end, t_next, rig, events, probe))
     done = {r["fault"] for r in results}
-    for r in results:
+    for i, r in enumerate(results):
+        if r["fault"] in ("recorder_killed", "disk_full"):
+            t0 = marks[i][1]
+            back = [e["t"] for e in events if e["ev"] == "start" and e["process"] == "recorder" and e["t"] > t0][:1]
+            r["recorder_down_s"] = round(back[0] - t0, 3) if back else None
+            r["bag_parts"] = bag_parts(out)
+            down = "not restarted" if not back else f"recorder down {back[0] - t0:.2f} s"
+            r["note"] = f"{down}; bags {' '.join(r['bag_parts'])}"
         if r["fault"] == "disk_full":
             logs = " ".join(p.read_text(errors="replace") for p in (out / "logs").glob("recorder*.log"))
             exited = any(x.startswith("recorder:") for x in r["exits"])
-            r["note"] = ("recorder: ENOSPC in its log" if "No space left" in logs else "recorder: no error logged") + (
-                ", it exited" if exited else ", it did not exit (recording stopped at the fault?)"
+            r["note"] = (
+                ("recorder: ENOSPC reported" if "ENOSPC" in logs else "recorder: no error logged")
+                + (", it exited" if exited else ", it did not exit (recording stopped at the fault?)")
+                + f"; {r['note']}"
             )
             if (out / "tmpfs_bags.json").exists():
                 r["bags_bytes"] = json.loads((out / "tmpfs_bags.json").read_text())

@@ -119,18 +119,24 @@ class BagWriter:
         self.path = Path(path)
         if self.path.exists():
             raise ConfigError(f"bag path '{self.path}' already exists; expected a new directory")
-        self.path.parent.mkdir(parents=True, exist_ok=True)
         try:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
             self.path.mkdir()
         except FileExistsError:  # created by someone else since the check
             raise ConfigError(f"bag path '{self.path}' already exists; expected a new directory") from None
+        except OSError as exc:
+            raise BagWriteError(write_error_text(self.path, exc), exc.errno) from None
         if typestore is None:
             from baja_control.recording.typestore import typestore as default_store
 
             typestore = default_store()
         self._store = typestore
         self.mcap_path = self.path / f"{self.path.name}.mcap"
-        self._fh = open(self.mcap_path, "xb")
+        try:
+            self._fh = open(self.mcap_path, "xb")
+        except OSError as exc:  # the folder made just now is removed again: nothing half-made stays
+            self.path.rmdir()
+            raise BagWriteError(write_error_text(self.mcap_path, exc), exc.errno) from None
         self._mcap = Writer(
             self._fh,
             chunk_size=max_buffer_bytes,

@@ -14,6 +14,11 @@ One run, in order:
   with exit code 1 (a required process);
 - every process the runner started is gone (by PID), and the bag was closed with its report.
 
+A second run: the recorder is killed (SIGKILL): it is respawned after its delay into a bag
+part of its own (``run_001.1``) while damper control goes on (no fail-safe frame, no board
+time-out, the control stack not restarted); the damper driver is killed: respawned and
+re-activated; a double SIGINT closes the new part with its report.
+
 Bounded in time; loopback only; every process stopped by PID.
 """
 
@@ -27,6 +32,7 @@ import time
 from pathlib import Path
 
 import pytest
+import yaml
 
 from baja_sim.testing.processes import ProcessGroup, ros_env
 
@@ -165,8 +171,10 @@ def test_the_car_graph_runs_end_to_end_survives_a_silent_logger_and_stops_on_a_d
 
 @pytest.mark.ros
 @pytest.mark.timeout(300)
-def test_a_respawned_driver_is_reactivated_and_a_double_stop_still_closes_the_bag(tmp_path: Path) -> None:
-    """The damper driver killed: respawned after its delay, re-activated by the supervisor, the
+def test_a_killed_recorder_and_driver_respawn_and_a_double_stop_still_closes_the_bag(tmp_path: Path) -> None:
+    """The recorder killed: respawned after its delay into the bag part run_001.1, control
+    uninterrupted (no mode-SAFE frame, no board time-out, control_stack started once). The
+    damper driver killed: respawned after its delay, re-activated by the supervisor, the
     controller's currents reach the board again. Then two SIGINTs 20 ms apart (systemd and
     launch both signal): the runner, and through it every node, finishes its first close; the
     recorder's report and metadata are written; exit 0; every PID gone."""
@@ -183,6 +191,28 @@ def test_a_respawned_driver_is_reactivated_and_a_double_stop_still_closes_the_ba
         _wait(lambda: any(e["ev"] == "up" for e in _rows(events)), 180, "the bring-up", proc)
         starts = {e["process"]: e["pid"] for e in _rows(events) if e["ev"] == "start"}
         started = list(starts.values())
+        bags = out / "bags"
+        # -- the recorder dies: it comes back into a bag of its own; control goes on
+        _wait(lambda: (bags / "run_001" / "run_001.mcap").exists(), 60, "the first bag", proc)
+        os.kill(starts["recorder"], signal.SIGKILL)
+        t_rec = time.monotonic()
+        part = bags / "run_001.1"
+        _wait(lambda: (part / "run_001.1.mcap").exists(), 120, "the recorder's second bag part", proc)
+        rec_starts = [e for e in _rows(events) if e["ev"] == "start" and e["process"] == "recorder"]
+        assert len(rec_starts) == 2 and rec_starts[1]["t"] - t_rec >= 1.0 - 0.1  # the car graph's respawn delay
+        started.append(rec_starts[1]["pid"])
+        t_part = time.monotonic()
+        time.sleep(1.0)
+        ev = _rows(events)
+        assert not [e for e in ev if e.get("process") == "control_stack" and e["ev"] != "start"]
+        assert sum(e["ev"] == "start" and e.get("process") == "control_stack" for e in ev) == 1
+        window = [r for r in _rows(rig) if t_rec <= r["t"] <= t_part + 1.0]
+        cmds = [r for r in window if r["ev"] == "cmd"]
+        assert cmds and not [r for r in cmds if r["mode"] == MODE_SAFE]
+        assert not [r for r in window if r["ev"] == "board_timeout"]
+        down = rec_starts[1]["t"] - t_rec
+        print(f"recorder killed -> restarted into a new part after {down:.2f} s; {len(cmds)} frames, none safe")
+        # -- the damper driver dies
         os.kill(starts["damper_driver"], signal.SIGKILL)
         t_kill = time.monotonic()
         sup = out / "logs" / "lifecycle_supervisor.log"
@@ -202,8 +232,11 @@ def test_a_respawned_driver_is_reactivated_and_a_double_stop_still_closes_the_ba
         time.sleep(0.02)
         os.kill(proc.pid, signal.SIGINT)
         assert proc.wait(timeout=120) == 0, group.log("runner")[-2000:]
-        bag = out / "bags" / "run_001"
-        assert (bag / "metadata.yaml").exists() and (bag / "recorder_report.yaml").exists()
+        # the killed recording keeps its chunks (no metadata: incomplete); the new part is closed
+        assert sorted(p.name for p in (bags / "run_001").iterdir()) == ["run_001.mcap"]
+        assert (part / "metadata.yaml").exists()
+        report = yaml.safe_load((part / "recorder_report.yaml").read_text())["recorder_report"]
+        assert report["complete"] is True and report["messages_total"] > 0
         assert not [p for p in started if _alive(p)]
     finally:
         group.close()

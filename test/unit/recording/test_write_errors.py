@@ -153,3 +153,14 @@ def test_the_report_of_a_failed_bag_says_incomplete_and_why(tmp_path) -> None:
     failed = yaml.safe_load(write_report(tmp_path, acc).read_text())["recorder_report"]
     assert failed["complete"] is False and failed["write_errors"] == 1
     assert failed["incomplete_reason"] == acc.write_error
+
+
+def test_a_full_disk_at_the_start_is_one_error_and_leaves_nothing_behind(tmp_path, monkeypatch) -> None:
+    def no_space(path, mode="r", *args, **kwargs):
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+
+    monkeypatch.setattr(mcap_bag, "open", no_space, raising=False)
+    with pytest.raises(BagWriteError, match="errno 28 ENOSPC") as err:
+        BagWriter(tmp_path / "bag")
+    assert "bag.mcap" in str(err.value) and err.value.errno == errno.ENOSPC
+    assert list(tmp_path.iterdir()) == []
