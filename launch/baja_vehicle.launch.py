@@ -9,9 +9,10 @@ to ``sensors/daq``), the recorder, and the lifecycle supervisor (``lifecycle_man
 damper_driver) and re-activates one that respawned or came back from its error state.
 Wall-clock time, no /clock.
 
-Policy per process (the description's): ``required`` (control_stack, recorder, the
-supervisor): its exit ends the launch with a non-zero exit code, so the unit restarts the
-graph; ``respawn`` (damper_driver, daq_bridge): started again after its delay. Real time:
+Policy per process (the description's): ``required`` (control_stack, the supervisor): its
+exit ends the launch with a non-zero exit code, so the unit restarts the graph; ``respawn``
+(damper_driver, daq_bridge, recorder): started again after its delay (the recorder into the
+next part of the bag, ``<bag>.1``, ``<bag>.2``, ...). Real time:
 with ``realtime:=true`` (the default) each process runs under its ``chrt -f``/``taskset``
 prefix (the unit allows it: LimitRTPRIO, LimitMEMLOCK); every process gets the
 description's memory settings (mlockall, gc.freeze) in its environment.

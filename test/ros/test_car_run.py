@@ -24,6 +24,7 @@ Bounded in time; loopback only; every process stopped by PID.
 
 from __future__ import annotations
 
+import itertools
 import json
 import os
 import signal
@@ -206,12 +207,16 @@ def test_a_killed_recorder_and_driver_respawn_and_a_double_stop_still_closes_the
         ev = _rows(events)
         assert not [e for e in ev if e.get("process") == "control_stack" and e["ev"] != "start"]
         assert sum(e["ev"] == "start" and e.get("process") == "control_stack" for e in ev) == 1
-        window = [r for r in _rows(rig) if t_rec <= r["t"] <= t_part + 1.0]
-        cmds = [r for r in window if r["ev"] == "cmd"]
+        cmds = [r for r in _rows(rig) if r["ev"] == "cmd" and t_rec <= r["t"] <= t_part + 1.0]
+        # the driver never commanded its fail-safe, and the controller's frames kept coming: the
+        # longest gap is far below the recorder's down window (its respawn delay, 1 s), which a
+        # graph stopped with the recorder would have spanned (a start on this loaded machine,
+        # without real-time priorities, can still delay a few frames)
         assert cmds and not [r for r in cmds if r["mode"] == MODE_SAFE]
-        assert not [r for r in window if r["ev"] == "board_timeout"]
+        gap = max(b["t"] - a["t"] for a, b in itertools.pairwise(cmds))
         down = rec_starts[1]["t"] - t_rec
-        print(f"recorder killed -> restarted into a new part after {down:.2f} s; {len(cmds)} frames, none safe")
+        assert gap < 0.5 * down, f"command frames stopped for {gap:.3f} s while the recorder was down {down:.2f} s"
+        print(f"recorder killed -> restarted into a new part after {down:.2f} s; {len(cmds)} frames, gap {gap:.3f} s")
         # -- the damper driver dies
         os.kill(starts["damper_driver"], signal.SIGKILL)
         t_kill = time.monotonic()

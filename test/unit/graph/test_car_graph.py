@@ -37,6 +37,9 @@ def test_the_car_graph_names_every_car_process_and_their_can_channels() -> None:
     assert g.process("control_stack").can_channel is None
     assert g.managed == ("damper_controller", "damper_driver")
     assert g.process("control_stack").required and g.process("damper_driver").respawn
+    # a lost recorder never stops control: it respawns (into a new bag part), after a delay
+    rec = g.process("recorder")
+    assert rec.record and rec.respawn and not rec.required and rec.respawn_delay_s > 0.0
     # the bridge and the driver beside the control stack at real-time priority
     prio = {p.name: p.realtime.priority for p in g.processes}
     assert prio["damper_driver"] == prio["daq_bridge"] == prio["control_stack"] > 0
