@@ -68,10 +68,16 @@ from baja_control.nodes.diagnostics import diagnostic_array
 from baja_control.nodes.msg_types import ros_class
 from baja_control.nodes.params_bridge import ParamsNode, run_node
 from baja_control.nodes.qos import qos_for
-from baja_control.recording.mcap_bag import BagWriteError, BagWriter
+from baja_control.recording.mcap_bag import BagWriteError, BagWriter, write_error_text
 from baja_control.recording.parts import bag_for_this_start
 from baja_control.recording.qos_match import TRANSIENT_LOCAL, request_for
-from baja_control.recording.report import RecorderAccount, TopicAccount, write_report
+from baja_control.recording.report import (
+    REPORT_NAME,
+    RecorderAccount,
+    TopicAccount,
+    reserve_report,
+    write_report,
+)
 
 WRITER_PERIOD_S = 0.1  # the writer thread takes the queue this often
 EVENT_POLL_EVERY = 5  # ... and polls the QoS events every this many periods
@@ -116,6 +122,10 @@ class Recorder(ParamsNode[RecorderParams]):
         self._bag: BagWriter | None = BagWriter(
             path, max_buffer_bytes=BAG_BUFFER_BYTES, max_buffer_age_s=BAG_BUFFER_AGE_S
         )  # refuses an existing path (bag_for_this_start chose a free one)
+        try:
+            reserve_report(path)  # a full disk later still gets the report that says so
+        except OSError as exc:
+            raise BagWriteError(write_error_text(path / REPORT_NAME, exc), exc.errno) from None
         self._path = path
         ns = self.get_namespace()
         self._topics: list[tuple[Topic, str]] = [

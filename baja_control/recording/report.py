@@ -30,10 +30,14 @@ nothing in others), and sequence numbers are per publisher while the recorder
 sees no publisher id, so gaps are counted only on a topic with one publisher (a
 step back in the sequence marks a second one and ends the counting there).
 Written atomically at close, after metadata.yaml (or, when a write failed, instead of it).
+Its room is reserved when the bag starts (:func:`reserve_report`: the temporary file,
+allocated ``REPORT_RESERVE_BYTES``), and the report is written into that room, so a full disk
+still gets the report that says so.
 """
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -42,6 +46,7 @@ from baja_control.errors import FileFormatError
 from baja_control.recording.atomic import atomic_write_text
 
 REPORT_NAME = "recorder_report.yaml"
+REPORT_RESERVE_BYTES = 64 * 1024  # room kept for the report from the start [B] (~0.3 kB per topic)
 REPORT_VERSION = 1
 UNCOUNTED_KINDS = ("clock",)  # best effort by design: a lost clock tick leaves no gap in the record
 
@@ -115,12 +120,43 @@ class RecorderAccount:
         }
 
 
+def _reserved(bag: Path) -> Path:
+    return Path(bag) / f".{REPORT_NAME}.tmp"  # the temporary name atomic_write_text uses
+
+
+def reserve_report(bag: Path) -> None:
+    """Allocate the report's room now (the temporary file), while the disk has it."""
+    fd = os.open(_reserved(bag), os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_CLOEXEC, 0o644)
+    try:
+        os.posix_fallocate(fd, 0, REPORT_RESERVE_BYTES)
+    finally:
+        os.close(fd)
+
+
 def write_report(bag: Path, account: RecorderAccount) -> Path:
-    """Write ``<bag>/recorder_report.yaml`` atomically; its path."""
+    """Write ``<bag>/recorder_report.yaml`` atomically (into the room reserve_report kept, if
+    any: no new space needed); its path."""
     import yaml
 
     path = Path(bag) / REPORT_NAME
-    atomic_write_text(path, yaml.safe_dump(account.to_mapping(bag), sort_keys=False))
+    text = yaml.safe_dump(account.to_mapping(bag), sort_keys=False).encode("utf-8")
+    tmp = _reserved(bag)
+    if not tmp.is_file() or tmp.is_symlink() or len(text) > tmp.stat().st_size:
+        atomic_write_text(path, text.decode("utf-8"))
+        return path
+    fd = os.open(tmp, os.O_WRONLY | os.O_NOFOLLOW | os.O_CLOEXEC)
+    try:
+        os.write(fd, text)  # over the allocated blocks: nothing new to allocate
+        os.ftruncate(fd, len(text))
+        os.fsync(fd)
+    finally:
+        os.close(fd)
+    os.replace(tmp, path)
+    dfd = os.open(path.parent, os.O_RDONLY)
+    try:
+        os.fsync(dfd)
+    finally:
+        os.close(dfd)
     return path
 
 

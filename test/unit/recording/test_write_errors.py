@@ -164,3 +164,21 @@ def test_a_full_disk_at_the_start_is_one_error_and_leaves_nothing_behind(tmp_pat
         BagWriter(tmp_path / "bag")
     assert "bag.mcap" in str(err.value) and err.value.errno == errno.ENOSPC
     assert list(tmp_path.iterdir()) == []
+
+
+def test_the_reports_room_is_kept_from_the_start_and_the_report_written_into_it(tmp_path) -> None:
+    import yaml
+
+    from baja_control.recording.report import REPORT_RESERVE_BYTES, reserve_report
+
+    reserve_report(tmp_path)
+    tmp = tmp_path / ".recorder_report.yaml.tmp"
+    assert tmp.stat().st_blocks * 512 >= REPORT_RESERVE_BYTES  # allocated, not a sparse file
+    acc = RecorderAccount(topics={f"/t{i}": TopicAccount(kind="sensor", messages=i) for i in range(20)})
+    acc.write_errors, acc.write_error = 1, "bag file 'x.mcap': write failed: errno 28 ENOSPC (No space left on device)"
+    path = write_report(tmp_path, acc)
+    assert not tmp.exists() and sorted(p.name for p in tmp_path.iterdir()) == ["recorder_report.yaml"]
+    body = yaml.safe_load(path.read_text())["recorder_report"]
+    assert body["complete"] is False and body["topics"]["/t19"]["messages"] == 19
+    assert path.stat().st_size < REPORT_RESERVE_BYTES and b"\0" not in path.read_bytes()  # no reserved tail
+    assert body == acc.to_mapping(tmp_path)["recorder_report"]
