@@ -265,3 +265,117 @@ def test_a_best_effort_imu_driver_is_recorded(processes: ProcessGroup, tmp_path:
     report = read_report(bag)
     assert count == report["topics"][resolve(IMU, NS)]["messages"]
     assert count + report["topics"][resolve(IMU, NS)]["lost"] >= n * 0.9 and count > 0
+
+
+@pytest.mark.ros
+@pytest.mark.timeout(180)
+def test_a_full_disk_is_reported_the_bag_kept_and_the_recorder_exits_1(processes: ProcessGroup, tmp_path: Path) -> None:
+    """The bag on a small tmpfs of its own (root only: mounted here, unmounted in the end); a
+    filler file takes the free space while messages flow: the recorder logs one ERROR line
+    naming the .mcap file and errno 28 ENOSPC, publishes it on /diagnostics, writes the report
+    (complete: false, the same line) into the room it kept, leaves the chunks it wrote readable
+    (no metadata.yaml) and exits with code 1."""
+    import os
+    import subprocess
+
+    import rclpy
+    import yaml
+    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+    from rclpy.executors import SingleThreadedExecutor
+
+    from baja_control.graph.topics import DIAGNOSTICS, SUSPENSION, resolve
+    from baja_control.nodes.qos import qos_for
+    from baja_msgs.msg import SuspensionSensors
+
+    if os.geteuid() != 0:
+        pytest.skip("mounting a tmpfs needs root")
+    disk = tmp_path / "disk"
+    disk.mkdir()
+    done = subprocess.run(
+        ["mount", "-t", "tmpfs", "-o", "size=2m,mode=0755", "tmpfs", str(disk)], capture_output=True, timeout=30
+    )
+    if done.returncode != 0:
+        pytest.skip(f"cannot mount a tmpfs here: {done.stderr.decode(errors='replace').strip()}")
+    try:
+        bag = disk / "bag"
+        rec = processes.python(
+            "recorder",
+            ["-m", "baja_control.nodes.recorder", "--ros-args", "-r", f"__ns:={NS}", "-p", f"bag_path:={bag}"]
+            + ["-p", "include_clock:=false"],
+        )
+        ctx = rclpy.Context()
+        rclpy.init(context=ctx)
+        statuses: list = []
+        try:
+            node = rclpy.create_node("disk_full_test", context=ctx)
+            pub = node.create_publisher(SuspensionSensors, resolve(SUSPENSION, NS), qos_for(SUSPENSION))
+            node.create_subscription(
+                DiagnosticArray, DIAGNOSTICS.name, lambda m: statuses.extend(m.status), qos_for(DIAGNOSTICS)
+            )
+
+            executor = SingleThreadedExecutor(context=ctx)
+            executor.add_node(node)
+
+            def spin() -> None:
+                executor.spin_once(timeout_sec=0.0)
+
+            _wait(lambda: pub.get_subscription_count() > 0, 60.0, "the recorder to subscribe")
+            mcap = bag / "bag.mcap"
+            k = 0
+
+            def publish_for(seconds: float, until=lambda: False) -> None:
+                nonlocal k
+                end = time.monotonic() + seconds
+                while time.monotonic() < end and not until():
+                    msg = SuspensionSensors()
+                    msg.header.stamp.sec, msg.header.stamp.nanosec = 1, (k % 1000) * 1_000_000
+                    pub.publish(msg)
+                    k += 1
+                    spin()
+                    time.sleep(1.0 / RATE_HZ)
+
+            publish_for(60.0, until=lambda: mcap.exists() and mcap.stat().st_size > 4096)  # a chunk written
+            assert rec.poll() is None, processes.log("recorder")
+            with (disk / "filler").open("wb") as fh:  # the disk is full from here on
+                try:
+                    while True:
+                        fh.write(b"\0" * 65536)
+                        fh.flush()
+                except OSError:
+                    pass
+            publish_for(60.0, until=lambda: rec.poll() is not None)
+            end = time.monotonic() + 5.0
+            while time.monotonic() < end and not any(s.name == "recorder: bag" for s in statuses):
+                spin()
+                time.sleep(0.02)
+            executor.shutdown()
+            node.destroy_node()
+        finally:
+            rclpy.shutdown(context=ctx)
+        assert rec.wait(timeout=60) == 1, processes.log("recorder")
+        log = processes.log("recorder")
+        errors = [line for line in log.splitlines() if "[ERROR]" in line and "write failed" in line]
+        assert errors and str(mcap) in errors[0] and "errno 28 ENOSPC" in errors[0], log
+        assert "Traceback" not in log, log
+        mine = [s for s in statuses if s.name == "recorder: bag"]
+        assert mine and mine[0].level == DiagnosticStatus.ERROR and "errno 28 ENOSPC" in mine[0].message
+        assert {kv.key: kv.value for kv in mine[0].values}["errno"] == "28"
+        report = yaml.safe_load((bag / "recorder_report.yaml").read_text())["recorder_report"]
+        assert report["complete"] is False and report["write_errors"] >= 1
+        assert str(mcap) in report["incomplete_reason"] and "ENOSPC" in report["incomplete_reason"]
+        assert not (bag / "metadata.yaml").exists()
+        # the chunks written before the disk filled read back: as many messages as the report counts
+        from mcap.exceptions import McapError
+        from mcap.records import Message
+        from mcap.stream_reader import StreamReader
+
+        n = 0
+        with mcap.open("rb") as fh:
+            try:
+                for r in StreamReader(fh, validate_crcs=True).records:
+                    n += isinstance(r, Message)
+            except (McapError, EOFError):  # the chunk the disk cut short, then the file's end
+                pass
+        assert 0 < n == report["messages_total"] < k
+    finally:
+        subprocess.run(["umount", str(disk)], check=False, timeout=60)
