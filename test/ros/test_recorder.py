@@ -296,6 +296,7 @@ def test_a_full_disk_is_reported_the_bag_kept_and_the_recorder_exits_1(processes
     )
     if done.returncode != 0:
         pytest.skip(f"cannot mount a tmpfs here: {done.stderr.decode(errors='replace').strip()}")
+    rec = None
     try:
         bag = disk / "bag"
         rec = processes.python(
@@ -378,4 +379,6 @@ def test_a_full_disk_is_reported_the_bag_kept_and_the_recorder_exits_1(processes
                 pass
         assert 0 < n == report["messages_total"] < k
     finally:
+        if rec is not None:
+            ProcessGroup.stop(rec)  # its files closed first: a busy mount would stay
         subprocess.run(["umount", str(disk)], check=False, timeout=60)
