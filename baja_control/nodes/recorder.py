@@ -124,7 +124,8 @@ class Recorder(ParamsNode[RecorderParams]):
         )  # refuses an existing path (bag_for_this_start chose a free one)
         try:
             reserve_report(path)  # a full disk later still gets the report that says so
-        except OSError as exc:
+        except OSError as exc:  # a disk already full: the empty bag just made goes again
+            self._bag.discard()
             raise BagWriteError(write_error_text(path / REPORT_NAME, exc), exc.errno) from None
         self._path = path
         ns = self.get_namespace()

@@ -294,6 +294,15 @@ class BagWriter:
         self.closed = True
         atomic_write_text(self.path / "metadata.yaml", _dump_yaml(self._metadata()))
 
+    def discard(self) -> None:
+        """Close and remove the bag before anything was written to it (its own two entries only:
+        the ``.mcap`` it made and the folder, which must be empty then)."""
+        if self.flush_count or self._buf:
+            raise ConfigError(f"bag '{self.path}' holds messages; it is closed, not discarded")
+        self._close_file_after_error()
+        self.mcap_path.unlink(missing_ok=True)
+        self.path.rmdir()
+
     def _close_file_after_error(self) -> None:
         """Close the file; what its buffer still holds cannot be written (the disk said so)."""
         self.closed = True

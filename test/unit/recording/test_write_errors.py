@@ -182,3 +182,18 @@ def test_the_reports_room_is_kept_from_the_start_and_the_report_written_into_it(
     assert body["complete"] is False and body["topics"]["/t19"]["messages"] == 19
     assert path.stat().st_size < REPORT_RESERVE_BYTES and b"\0" not in path.read_bytes()  # no reserved tail
     assert body == acc.to_mapping(tmp_path)["recorder_report"]
+
+
+def test_an_unused_bag_is_discarded_and_one_with_messages_is_not(tmp_path, rows) -> None:
+    from baja_control.errors import ConfigError
+
+    empty = BagWriter(tmp_path / "empty")
+    empty.discard()
+    assert list(tmp_path.iterdir()) == []
+    used = BagWriter(tmp_path / "used")
+    cid = used.add_topic(rows[0][0], rows[0][1], [_qos(100)])
+    used.write(cid, rows[0][2], rows[0][3])
+    with pytest.raises(ConfigError, match="holds messages"):
+        used.discard()
+    used.close()
+    assert (tmp_path / "used" / "used.mcap").exists() and (tmp_path / "used" / "metadata.yaml").exists()
