@@ -238,7 +238,8 @@ def test_a_killed_recorder_and_driver_respawn_and_a_double_stop_still_closes_the
         os.kill(proc.pid, signal.SIGINT)
         assert proc.wait(timeout=120) == 0, group.log("runner")[-2000:]
         # the killed recording keeps its chunks (no metadata: incomplete); the new part is closed
-        assert sorted(p.name for p in (bags / "run_001").iterdir()) == ["run_001.mcap"]
+        # (and the report's room, kept from its start)
+        assert sorted(p.name for p in (bags / "run_001").iterdir()) == [".recorder_report.yaml.tmp", "run_001.mcap"]
         assert (part / "metadata.yaml").exists()
         report = yaml.safe_load((part / "recorder_report.yaml").read_text())["recorder_report"]
         assert report["complete"] is True and report["messages_total"] > 0
