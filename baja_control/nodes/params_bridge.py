@@ -263,6 +263,8 @@ def run_nodes(
     on the way out. ``wire(nodes)`` connects composed nodes after they are built. A
     configuration or data error while building a node is printed on one line (naming the
     key) and gives exit code 2; so does an rclpy error at start (e.g. bad ``--ros-args``).
+    After a stop the exit code is the largest ``exit_code`` of the nodes (0 if none sets one):
+    a node that stopped the executor because it failed at its job (the recorder's bag write: 1).
     """
     global _INIT_ARGS
     from rclpy._rclpy_pybind11 import RCLError, UnknownROSArgsError
