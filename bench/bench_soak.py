@@ -283,8 +283,11 @@ def report(args: argparse.Namespace, out: Path) -> None:
     marks, code = saved["marks"], saved["runner_exit"]
     rig, events, probe = rows(out / "rig.jsonl"), rows(out / "events.jsonl"), rows(out / "probe.jsonl")
     results = []
+    # the last fault's window ends where the soak's final stop begins (the driver's mode-SAFE
+    # frames on the way out are not the fault's)
+    final_stop = max((e["t"] for e in events if e["ev"] == "stop"), default=float("inf"))
     for i, (name, t0, t_end) in enumerate(marks):
-        t_next = marks[i + 1][1] if i + 1 < len(marks) else float("inf")
+        t_next = marks[i + 1][1] if i + 1 < len(marks) else (final_stop if final_stop > t_end else float("inf"))
         results.append(analyse(name, t0, t_end, t_next, rig, events, probe))
     done = {r["fault"] for r in results}
     for i, r in enumerate(results):
