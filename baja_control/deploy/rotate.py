@@ -40,7 +40,6 @@ import fcntl
 import os
 import re
 import stat
-import struct
 import time
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
@@ -48,15 +47,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from baja_control.deploy.params import DeployParams
-from baja_control.recording.atomic import temp_name
-from baja_control.recording.mcap_bag import METADATA_NAME, WRITER_LIBRARY
-from baja_control.recording.report import REPORT_NAME
+from baja_control.recording.mcap_bag import WRITER_LIBRARY
+from baja_control.recording.parts import RECORDER_FILES, header_library
 
 RECORDER_LIBRARY = WRITER_LIBRARY
-MCAP_MAGIC = b"\x89MCAP0\r\n"
-_HEADER_OPCODE = 0x01
-#: What the recorder writes beside ``<name>.mcap`` (the temporary files only if it died mid-write).
-RECORDER_FILES = (METADATA_NAME, REPORT_NAME, temp_name(METADATA_NAME), temp_name(REPORT_NAME))
 MIN_AGE_S = 60.0
 RCL_LOG = re.compile(r"^(?P<exe>[A-Za-z0-9_.+-]+)_(?P<pid>[0-9]+)_[0-9]{10,}\.log\Z")
 LAUNCH_DIR = re.compile(r"^[0-9]{4}(-[0-9]{2}){5}-[0-9]{6}-[A-Za-z0-9._-]+-(?P<pid>[0-9]+)\Z")
@@ -102,32 +96,6 @@ def _lstat(name: str, dir_fd: int) -> os.stat_result:
     return os.stat(name, dir_fd=dir_fd, follow_symlinks=False)
 
 
-def mcap_library(path: Path) -> str | None:
-    """The library field of an MCAP file's Header record, None if not an MCAP file (or a symlink)."""
-    try:
-        fd = os.open(path, os.O_RDONLY | os.O_NOFOLLOW | os.O_CLOEXEC)
-    except OSError:
-        return None
-    with os.fdopen(fd, "rb") as fh:
-        return _library(fh.read(8 + 9 + 4096))
-
-
-def _library(head: bytes) -> str | None:
-    if not head.startswith(MCAP_MAGIC) or len(head) < 17 or head[8] != _HEADER_OPCODE:
-        return None
-    (length,) = struct.unpack_from("<Q", head, 9)
-    body = head[17 : 17 + min(length, 4096)]
-    try:
-        (n_profile,) = struct.unpack_from("<I", body, 0)
-        (n_library,) = struct.unpack_from("<I", body, 4 + n_profile)
-        raw = body[8 + n_profile : 8 + n_profile + n_library]
-    except struct.error:
-        return None
-    if len(raw) != n_library:
-        return None
-    return raw.decode("utf-8", errors="replace")
-
-
 def _read_mcap(name: str, dir_fd: int) -> tuple[str | None, bool]:
     """(library, locked by a writer) of the MCAP file ``name`` in ``dir_fd``."""
     fd = os.open(name, os.O_RDONLY | os.O_NOFOLLOW | os.O_CLOEXEC, dir_fd=dir_fd)
@@ -140,7 +108,7 @@ def _read_mcap(name: str, dir_fd: int) -> tuple[str | None, bool]:
             locked = True
         except OSError:  # no flock on this file system: the age and newest rules decide
             locked = False
-        return _library(os.read(fd, 8 + 9 + 4096)), locked
+        return header_library(os.read(fd, 8 + 9 + 4096)), locked
     finally:
         os.close(fd)
 

@@ -263,6 +263,8 @@ def run_nodes(
     on the way out. ``wire(nodes)`` connects composed nodes after they are built. A
     configuration or data error while building a node is printed on one line (naming the
     key) and gives exit code 2; so does an rclpy error at start (e.g. bad ``--ros-args``).
+    After a stop the exit code is the largest ``exit_code`` of the nodes (0 if none sets one):
+    a node that stopped the executor because it failed at its job (the recorder's bag write: 1).
     """
     global _INIT_ARGS
     from rclpy._rclpy_pybind11 import RCLError, UnknownROSArgsError
@@ -339,7 +341,6 @@ def run_nodes(
                 raise
         finally:
             waker.close()
-        return 0
     finally:
         try:
             for node in reversed(nodes):
@@ -355,6 +356,8 @@ def run_nodes(
         for sig, handler in previous.items():
             signal.signal(sig, handler)
         rclpy.try_shutdown()
+    # A node that failed at its job (the recorder's bag write) says so with a non-zero exit_code.
+    return max((int(getattr(node, "exit_code", 0)) for node in nodes), default=0)
 
 
 class SignalWaker:

@@ -13,15 +13,9 @@ import pytest
 from mcap.writer import Writer
 
 from baja_control.deploy.cli import main
-from baja_control.deploy.rotate import (
-    RECORDER_FILES,
-    RECORDER_LIBRARY,
-    classify_bag,
-    mcap_library,
-    rotate_bags,
-    rotate_logs,
-)
+from baja_control.deploy.rotate import RECORDER_LIBRARY, classify_bag, rotate_bags, rotate_logs
 from baja_control.recording.mcap_bag import BagWriter
+from baja_control.recording.parts import RECORDER_FILES, mcap_library
 from baja_control.recording.report import REPORT_NAME, RecorderAccount, TopicAccount, write_report
 
 NOW = 1_790_000_000.0  # [s] since the epoch (2026)
