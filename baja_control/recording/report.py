@@ -5,6 +5,9 @@ Format (YAML, one top-level key)::
     recorder_report:
       version: 1
       bag: /abs/path/to/bag          # the bag folder
+      complete: true                 # false: the bag ended early (no metadata.yaml; see incomplete_reason)
+      incomplete_reason: null        # why not complete: the write error, one line naming the file and errno
+      write_errors: 0                # bag writes that failed (the first ends the recording)
       messages_total: 6003           # messages written to the bag
       lost_total: 0                  # messages lost on every topic but the clock (see below)
       lost_clock: 0                  # /clock samples lost (best effort by design; not in lost_total)
@@ -26,11 +29,15 @@ publisher's KEEP_LAST history overflowed (measured: reported in some runs,
 nothing in others), and sequence numbers are per publisher while the recorder
 sees no publisher id, so gaps are counted only on a topic with one publisher (a
 step back in the sequence marks a second one and ends the counting there).
-Written atomically at close, after metadata.yaml.
+Written atomically at close, after metadata.yaml (or, when a write failed, instead of it).
+Its room is reserved when the bag starts (:func:`reserve_report`: the temporary file,
+allocated ``REPORT_RESERVE_BYTES``), and the report is written into that room, so a full disk
+still gets the report that says so.
 """
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -39,6 +46,7 @@ from baja_control.errors import FileFormatError
 from baja_control.recording.atomic import atomic_write_text
 
 REPORT_NAME = "recorder_report.yaml"
+REPORT_RESERVE_BYTES = 64 * 1024  # room kept for the report from the start [B] (~0.3 kB per topic)
 REPORT_VERSION = 1
 UNCOUNTED_KINDS = ("clock",)  # best effort by design: a lost clock tick leaves no gap in the record
 
@@ -64,6 +72,12 @@ class RecorderAccount:
     topics: dict[str, TopicAccount] = field(default_factory=dict)
     flushes: int = 0
     max_queue_length: int = 0
+    write_errors: int = 0
+    write_error: str = ""  # the first failed write, one line ('' while every write succeeded)
+
+    @property
+    def complete(self) -> bool:
+        return not self.write_error
 
     @property
     def lost_total(self) -> int:
@@ -82,6 +96,9 @@ class RecorderAccount:
             "recorder_report": {
                 "version": REPORT_VERSION,
                 "bag": str(Path(bag).resolve()),
+                "complete": self.complete,
+                "incomplete_reason": self.write_error or None,
+                "write_errors": self.write_errors,
                 "messages_total": self.messages_total,
                 "lost_total": self.lost_total,
                 "lost_clock": self.lost_clock,
@@ -103,12 +120,43 @@ class RecorderAccount:
         }
 
 
+def _reserved(bag: Path) -> Path:
+    return Path(bag) / f".{REPORT_NAME}.tmp"  # the temporary name atomic_write_text uses
+
+
+def reserve_report(bag: Path) -> None:
+    """Allocate the report's room now (the temporary file), while the disk has it."""
+    fd = os.open(_reserved(bag), os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_CLOEXEC, 0o644)
+    try:
+        os.posix_fallocate(fd, 0, REPORT_RESERVE_BYTES)
+    finally:
+        os.close(fd)
+
+
 def write_report(bag: Path, account: RecorderAccount) -> Path:
-    """Write ``<bag>/recorder_report.yaml`` atomically; its path."""
+    """Write ``<bag>/recorder_report.yaml`` atomically (into the room reserve_report kept, if
+    any: no new space needed); its path."""
     import yaml
 
     path = Path(bag) / REPORT_NAME
-    atomic_write_text(path, yaml.safe_dump(account.to_mapping(bag), sort_keys=False))
+    text = yaml.safe_dump(account.to_mapping(bag), sort_keys=False).encode("utf-8")
+    tmp = _reserved(bag)
+    if not tmp.is_file() or tmp.is_symlink() or len(text) > tmp.stat().st_size:
+        atomic_write_text(path, text.decode("utf-8"))
+        return path
+    fd = os.open(tmp, os.O_WRONLY | os.O_NOFOLLOW | os.O_CLOEXEC)
+    try:
+        os.write(fd, text)  # over the allocated blocks: nothing new to allocate
+        os.ftruncate(fd, len(text))
+        os.fsync(fd)
+    finally:
+        os.close(fd)
+    os.replace(tmp, path)
+    dfd = os.open(path.parent, os.O_RDONLY)
+    try:
+        os.fsync(dfd)
+    finally:
+        os.close(dfd)
     return path
 
 
