@@ -213,9 +213,14 @@ class DamperDriverNode(ManagedParamsNode[DamperDriverNodeParams]):
 
     def _on_status_timer(self) -> None:
         """/diagnostics; and the feedback too if no status frame made one since the last tick
-        (a missing board still has a state to report)."""
+        (a missing board still has a state to report). The state is brought to this instant
+        first: after a stall of this process the timer can run before the poll, and must not
+        report the state from before the stall."""
+        now = self._now()
+        self.driver.update(now)
+        self._after(now)
         if not self._fed:
-            self._publish_feedback(self._now())
+            self._publish_feedback(now)
         self._fed = False
         self._publish_diagnostics()
 

@@ -194,7 +194,15 @@ def test_a_killed_recorder_and_driver_respawn_and_a_double_stop_still_closes_the
         started = list(starts.values())
         bags = out / "bags"
         # -- the recorder dies: it comes back into a bag of its own; control goes on
-        _wait(lambda: (bags / "run_001" / "run_001.mcap").exists(), 60, "the first bag", proc)
+        # killed once control runs (the board takes the controller's frames, not the safe mode
+        # of the start) and the first bag has started, its report's room kept
+        _wait(lambda: (bags / "run_001" / ".recorder_report.yaml.tmp").exists(), 60, "the first bag", proc)
+        _wait(
+            lambda: any(r["ev"] == "cmd" and r["mode"] != MODE_SAFE for r in _rows(rig)),
+            60,
+            "the controller's frames",
+            proc,
+        )
         os.kill(starts["recorder"], signal.SIGKILL)
         t_rec = time.monotonic()
         part = bags / "run_001.1"

@@ -266,8 +266,9 @@ def test_after_a_stall_the_driver_sends_no_old_command(processes: ProcessGroup, 
     assert t_stop < t_last_cmd < t_cont - COMMAND_TIMEOUT_S, "the commands must stop during the stall"
     after = [x for x in r["feedback"] if x["t"] > t_cont]
     assert after, "no feedback after the stall"
-    # the queued command was refused: no row after the stall is OK or carries the command
-    assert all(x["state"] != DriverState.OK for x in after), [(x["state"], x["reason"]) for x in after[:5]]
+    # the queued command was refused: no row after the stall is OK or carries the command (the
+    # first row may be one published at the instant of the SIGSTOP and delivered after it)
+    assert all(x["state"] != DriverState.OK for x in after[1:]), [(x["state"], x["reason"]) for x in after[:5]]
     assert all(np.allclose(x["commanded"], 0.0) for x in after[1:]), after[:3]
     log = processes.log("driver")
     refused = [ln for ln in log.splitlines() if "refused a command published" in ln]
