@@ -5,11 +5,12 @@
 # baja_control/drivers/daq_params.py (daq_bridge); the comment beside each value repeats its
 # [unit] and source. Frame layouts, scaling, checksums and periods: config/can/damper_driver.dbc
 # (the board's own timeout) and config/can/daq_logger.dbc (the logger's 10 ms cycle).
+# "study" is the dissertation "Controllable suspension design using magnetorheological fluid", University of Pretoria.
 
 /**/damper_driver:
   ros__parameters:
     dbc_file: can/damper_driver.dbc   # the board's frames (the project's design)
-    fail_safe_current_a: 0.0          # A, seed Ch. 5.4 ride mode: 0 A = MR off (the damper controller's 'soft' fail-safe)
+    fail_safe_current_a: 0.0          # A, study Ch. 5.4 ride mode: 0 A = MR off (the damper controller's 'soft' fail-safe)
     heartbeat_period_s: 0.02          # s, assumption: re-send at least this often (the board times out at 100 ms)
     command_timeout_s: 0.05           # s, assumption: 5 control periods without control/damper_current
     board_timeout_s: 0.05             # s, assumption: 5 status periods (10 ms) without any board frame

@@ -1,20 +1,22 @@
 # The node graph: scenario and run mode of the simulator, and how each node finds the
 # rest of the graph. Given to every node with --params-file, after config/vehicle.yaml
 # (simulator) and config/control.yaml (controllers). Units SI; sources in the declaring
-# classes (baja_sim/nodes/vehicle_simulator.py, baja_control/nodes/chain.py).
+# classes (baja_sim/graph/node_params.py, baja_control/graph/node_params.py); "study" is the
+# dissertation "Controllable suspension design using magnetorheological fluid" (University
+# of Pretoria).
 /**/vehicle_simulator:
   ros__parameters:
     scenario:
       maneuver: ride               # ride | single_lane_change | slalom | double_lane_change | bump
       road: belgian_block          # measured Belgian block (shared/data/roads), iso8608:A..H, bump, flat
-      speed_kmh: 25.0              # km/h, seed Ch. 5.2.2: 23-26 km/h
+      speed_kmh: 25.0              # km/h, study Ch. 5.2.2: 23-26 km/h
       duration_s: 0.0              # s; 0 = the manoeuvre's own length (ride and bump: 15 s)
       seed: 0
     sim:
       mode: lockstep               # lockstep (sim time, repeatable) | realtime (wall clock)
       plant: ideal                 # ideal (forces delivered exactly) | bouc_wen (damper model)
       state_period_s: 0.001        # s, sim/state at every integration step (1 kHz)
-      control_period_s: 0.01       # s, 100 Hz sensors and control (seed Ch. 4.4.1)
+      control_period_s: 0.01       # s, 100 Hz sensors and control (study Ch. 4.4.1)
       command_latency_s: 0.01      # s, lockstep: one control period, as offline
       lockstep_timeout_s: 2.0      # s
       # wait until every consumer (and the recorder) of each topic is discovered

@@ -1,8 +1,10 @@
 # Parameters fitted by `baja calibrate`: one line each (key, plausible range [lo, hi] in the
 # key's unit, where the range comes from). A key is a float leaf of config/vehicle.yaml
 # (unit and hard limits from baja_sim/vehicle_params.py) or a derived key of
-# baja_sim/calibrate/space.py (DERIVED: passive curve shape, gas exponent). The seed gives
-# none of these values (reference sheet: "NOT given"); the ranges are Baja-class.
+# baja_sim/calibrate/space.py (DERIVED: passive curve shape, gas exponent). The study (the
+# dissertation "Controllable suspension design using magnetorheological fluid", University
+# of Pretoria; "seed" in a source below) gives none of these values (reference sheet: "NOT
+# given"); the ranges are Baja-class.
 parameters:
   - {key: geometry.wheelbase_m, lo: 1.40, hi: 1.75, source: "assumption: SAE Baja wheelbases 1.4-1.75 m (seed gives none)"}
   - {key: geometry.front_axle_from_front_pivot_m, lo: -0.40, hi: 0.15, source: "assumption: tilt-test pivot R (Fig. 4-3 missing) 0.15 m ahead to 0.40 m behind the front axle line; front static share about 35-70 %"}

@@ -1,6 +1,7 @@
-# Targets of `baja calibrate`: the MEASURED figures of the seed's car only (its simulated
-# ADAMS results are the validation, `baja report seed --vehicle`). sigma = the tolerance a
-# residual is divided by, with why. Not usable as targets: the bump test (seed Ch. 4.5.1)
+# Targets of `baja calibrate`: the MEASURED figures of the study's car only (the dissertation
+# "Controllable suspension design using magnetorheological fluid", University of Pretoria; its simulated ADAMS results are the validation,
+# `baja report seed --vehicle`); "seed" in a source below is that study. sigma = the tolerance a
+# residual is divided by, with why. Not usable as targets: the bump test (study Ch. 4.5.1)
 # states only how far the ADAMS model was from the measurement (pitch rate within 13-16 %,
 # damper deflection 0.3-19.7 %), not the measured peaks themselves (Fig. 4-32..4-35 missing).
 targets:
