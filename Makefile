@@ -30,6 +30,13 @@ STAMP_DEPS := $(VENV)/.stamp-deps
 STAMP_MSGS := $(VENV)/.stamp-msgs
 MSG_FILES  := $(wildcard baja_msgs/msg/*.msg) baja_msgs/CMakeLists.txt baja_msgs/package.xml
 
+# numba pre-warm (baja_sim.prewarm): every kernel of `make demo`'s nodes and `baja ride`
+# compiled into NUMBA_CACHE_DIR, the cache the demo's nodes read (they inherit this
+# environment). The stamp lives in the cache it describes (`make clean` removes both) and
+# is renewed when a module that defines kernels changes.
+STAMP_NUMBA := $(NUMBA_CACHE_DIR)/.stamp-prewarm
+KERNEL_SRC  := $(shell grep -rl --include='*.py' -e numba baja_control baja_sim 2>/dev/null)
+
 PYTEST_ARGS ?=
 
 .PHONY: help setup lint test test-unit test-ros demo bench colcon clean distclean
@@ -37,10 +44,10 @@ PYTEST_ARGS ?=
 help:
 	@echo "make demo   - set up if needed, run the default ride scenario, print the ride summary"
 	@echo "make test   - set up if needed, run the whole test suite"
-	@echo "make setup  - create .venv with ROS 2 Jazzy wheels, the project and baja_msgs (idempotent)"
+	@echo "make setup  - create .venv with ROS 2 Jazzy wheels, the project and baja_msgs; pre-warm the numba cache (idempotent)"
 	@echo "make bench  - run the benchmarks in bench/"
 
-setup: $(STAMP_MSGS)
+setup: $(STAMP_MSGS) $(STAMP_NUMBA)
 
 $(STAMP_VENV):
 	$(PYTHON_BOOT) -m venv $(VENV)
@@ -63,6 +70,10 @@ $(STAMP_MSGS): $(STAMP_DEPS) $(MSG_FILES) tools/fix_wheel_cmake.py
 	cmake --build build/baja_msgs -j2 >> build/baja_msgs.log 2>&1 || (tail -40 build/baja_msgs.log; exit 1)
 	cmake --install build/baja_msgs >> build/baja_msgs.log 2>&1 || (tail -40 build/baja_msgs.log; exit 1)
 	$(PY) -c "import baja_msgs.msg"
+	touch $@
+
+$(STAMP_NUMBA): $(STAMP_MSGS) $(KERNEL_SRC) config/vehicle.yaml config/control.yaml config/graph.yaml
+	$(PY) -m baja_sim.prewarm
 	touch $@
 
 $(STATE):

@@ -80,6 +80,7 @@ class ControlChain:
             self.system.step(StateEstimate(0.0, z, z, z, z, z, 0.0, 0.0, 0.0))
             force = np.full(4, 100.0)
         damper_cmd = self.damper.step(DamperDemand(0.0, 0.0, force, np.full(4, 0.1), np.zeros(4)))
+        self.damper.budget.limits()  # the coil figures of the damper controller's status: a kernel of their own
         self.reset()
         return WarmUp(estimate=est, command=cmd, damper_command=damper_cmd)
 

@@ -18,11 +18,13 @@ from pathlib import Path
 import pytest
 
 REPO = Path(__file__).resolve().parents[3]
-#: The stack's path: estimator, inverse (seed polynomial), damper controller kernels.
+#: The stack's path: estimator, inverse (seed polynomial), damper controller kernels, and
+#: the coil figures of the damper controller's status (called from the node, not the path).
 TOP_LEVEL = {
     "baja_control.estimation.kernel.estimator_step",
     "baja_control.damper.models.polynomial.poly_command_kernel",
     "baja_control.damper_controller.kernel.limit_currents",
+    "baja_control.damper_controller.kernel.coil_states",
 }
 
 
