@@ -11,7 +11,8 @@ Services (the parameter services, a lifecycle node's ``~/change_state``, ``~/get
 service costs one ``add_service`` call per wait, no wake-up. A subscription with the
 attribute ``polled = True`` is left out of the wait set: its node takes from it when it
 needs to (no wake-up per message). Measured
-on the development machine: 30-50 us per message (bench/bench_executor.py).
+on the development machine: 30-50 us per message; ``bench/bench_recorder.py --executor both``
+measures a node's CPU per message on this executor and on rclpy's in the same run.
 
 Scope: plain (non-async) callbacks of subscriptions, timers and services, and rclpy
 waitables (QoS event handlers); nodes with service *clients* or action servers are not

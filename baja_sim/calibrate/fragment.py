@@ -72,6 +72,32 @@ def _literal(v: Any) -> str:
     return str(v)
 
 
+#: The study whose measured figures are the targets (config/calibration/targets.yaml).
+STUDY = '"Controllable suspension design using magnetorheological fluid" (University of Pretoria)'
+
+
+def _header(result, command: str) -> list[str]:
+    """What the file is: the fit that wrote it, against what, with which search and result."""
+    glob = result.optimiser.get("global", {})
+    local = result.optimiser.get("local", {})
+    search = ""
+    if glob:
+        search = (
+            f"# Search: differential evolution, popsize {glob.get('popsize')} x {glob.get('nit')} generations "
+            f"(random seed {glob.get('seed')}), then least squares ({local.get('nfev')} evaluations); "
+            f"{result.n_evaluations} model evaluations in all."
+        )
+    names = ", ".join(t.name for t in result.targets)
+    return [
+        f"# Vehicle parameters identified by `{command}`: the leaves of config/vehicle.yaml the fit changes.",
+        f"# Fitted to {len(result.targets)} measured targets ({names}): chi^2 {result.best.chi2:.3f} "
+        f"(base {result.base.chi2:.3f}). The shipped config/calibration/targets.yaml holds the figures "
+        f"measured in the dissertation {STUDY}.",
+        *([search] if search else []),
+        "# The ensemble of good fits is written with it (`--ensemble-out`; default <this file's stem>.ensemble.json).",
+    ]
+
+
 def fragment_text(result, command: str) -> str:
     """YAML text of the identified set (see module doc)."""
     space = result.space
@@ -88,10 +114,7 @@ def fragment_text(result, command: str) -> str:
         by_leaf[key] = note
     derived = {p.key for p in space.parameters if p.derived}
     lines = [
-        (
-            f"# Identified by `{command}` against the seed's measured figures (chi^2 {result.best.chi2:.3f} over "
-            f"{len(result.targets)} targets; base {result.base.chi2:.3f})."
-        ),
+        *_header(result, command),
         "# Load after config/vehicle.yaml (later files win), or: baja report seed --vehicle THIS_FILE.",
         "# 'undetermined' = the measured figures do not fix the value (it stays a stated assumption).",
     ]
