@@ -90,9 +90,11 @@ def _header(result, command: str) -> list[str]:
     names = ", ".join(t.name for t in result.targets)
     return [
         f"# Vehicle parameters identified by `{command}`: the leaves of config/vehicle.yaml the fit changes.",
-        f"# Fitted to {len(result.targets)} measured targets ({names}): chi^2 {result.best.chi2:.3f} "
-        f"(base {result.base.chi2:.3f}). The shipped config/calibration/targets.yaml holds the figures "
-        f"measured in the dissertation {STUDY}.",
+        (
+            f"# Fitted to {len(result.targets)} measured targets ({names}): chi^2 {result.best.chi2:.3f} "
+            f"(base {result.base.chi2:.3f}). The shipped config/calibration/targets.yaml holds the figures "
+            f"measured in the dissertation {STUDY}."
+        ),
         *([search] if search else []),
         "# The ensemble of good fits is written with it (`--ensemble-out`; default <this file's stem>.ensemble.json).",
     ]
