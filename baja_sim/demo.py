@@ -13,7 +13,8 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
 
-#: The seed's figures for orientation (Ch. 5.2, Table 5-1).
+#: The study's figures for orientation (Ch. 5.2, Table 5-1 of the dissertation "Controllable
+#: suspension design using magnetorheological fluid", University of Pretoria).
 SEED = {
     "measured baseline (BS 6841 Wb at the CoM)": 2.1,
     "simulated baseline": 2.047,
@@ -91,7 +92,10 @@ def main() -> int:
         f"  fail-safe commands                 : {cmd['failsafe_commands']}   "
         f"non-finite currents: {cmd['non_finite_currents']}"
     )
-    print("\nThe seed's figures for orientation (m/s^2):")
+    print(
+        "\nThe study's figures for orientation (m/s^2; Ch. 5.2, Table 5-1 of \"Controllable suspension design\n"
+        'using magnetorheological fluid", University of Pretoria):'
+    )
     for k, v in SEED.items():
         print(f"  {k:<46} {v}")
     print(
