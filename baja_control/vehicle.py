@@ -362,15 +362,21 @@ class VehicleDescription(Params):
         return self.mass.cg_from_front_pivot_m - self.geometry.front_axle_from_front_pivot_m
 
 
-def load_vehicle_description(path: str | Path, namespace: str = "") -> VehicleDescription:
-    """The controllers' part of a vehicle parameter file (section ``/vehicle_simulator``).
+def load_vehicle_description(
+    path: str | Path, namespace: str = "", key: str = "graph.vehicle_file"
+) -> VehicleDescription:
+    """The controllers' part of a vehicle parameter file (section ``/vehicle_simulator``):
+    ``path`` as given or a name on the configuration search path (ConfigError naming ``key``
+    if absent; the plant's whole file is :func:`baja_sim.api.load_vehicle`'s).
 
     Groups of the plant alone (springs, tyres, ...) are skipped here; the simulator and
     ``baja config check`` read the whole file strictly. Every group read here is checked
     in full (unknown keys, types, ranges).
     """
     from baja_control.params.loader import node_section, read_yaml
+    from baja_control.params.paths import resolve_config
 
+    path = resolve_config(path, key=key)
     origin = str(path)
     section = node_section(read_yaml(path), VEHICLE_SECTION, origin, namespace)
     known = {f.name for f in dataclasses.fields(VehicleDescription)}

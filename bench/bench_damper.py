@@ -14,9 +14,10 @@ import time
 
 import numpy as np
 
-from baja_control.damper import excitation, fitting, kernels, presets
+from baja_control.damper import fitting, kernels, presets
 from baja_control.damper.inverse import CurrentCommand
-from baja_control.damper.reference_damper import ReferenceDamper
+from baja_sim.damper_lab import excitation
+from baja_sim.damper_lab.reference_damper import ReferenceDamper
 
 
 def per_call_us(fn, n=20000):

@@ -43,7 +43,7 @@ os.environ.setdefault("ROS_DOMAIN_ID", str(os.getpid() % 100 + 1))
 os.environ.setdefault("ROS_LOG_DIR", tempfile.mkdtemp(prefix="baja-bench-roslog-"))
 
 from baja_sim.graph.bringup import GraphProcesses, GraphRun  # noqa: E402
-from baja_sim.testing.processes import ProcessGroup  # noqa: E402
+from baja_sim.process_group import ProcessGroup  # noqa: E402
 
 RELAY = r"""
 import sys, time, json, rclpy

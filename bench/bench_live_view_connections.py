@@ -35,7 +35,7 @@ os.environ.setdefault("ROS_LOG_DIR", tempfile.mkdtemp(prefix="baja-bench-roslog-
 
 from bench_live_view_flood import TICK, _client_module, cpu_s  # noqa: E402
 
-from baja_sim.testing.processes import ProcessGroup, ros_env  # noqa: E402
+from baja_sim.process_group import ProcessGroup, ros_env  # noqa: E402
 
 FAST = ("sensors/daq", "sensors/suspension", "sensors/accelerometers", "control/damper_current")
 SLOW = ("control/system_status", "control/damper_status", "diagnostics")

@@ -27,7 +27,7 @@ os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
 os.environ.setdefault("ROS_DOMAIN_ID", str(os.getpid() % 100 + 1))
 os.environ.setdefault("ROS_LOG_DIR", tempfile.mkdtemp(prefix="baja-bench-roslog-"))
 
-from baja_sim.testing.processes import ProcessGroup, ros_env  # noqa: E402
+from baja_sim.process_group import ProcessGroup, ros_env  # noqa: E402
 
 IDLE_S = 3.0  # the recorders' idle CPU is measured over this long before publishing
 

@@ -42,7 +42,7 @@ import time
 from pathlib import Path
 
 from baja_sim.hardware.can_hub import send_fault
-from baja_sim.testing.processes import ProcessGroup, ros_env
+from baja_sim.process_group import ProcessGroup, ros_env
 
 REPO = Path(__file__).resolve().parents[1]
 FAULTS = (

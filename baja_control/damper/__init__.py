@@ -45,9 +45,9 @@ interpolated), ``KwokModel`` (eq. 14-15), ``TanhModel`` (eq. 16-17), ``Polynomia
 RLS eq. 31-33). Presets (Tables 3-2..3-16) in ``presets``; fitting in ``fitting`` (each model
 to its optimum: exact least squares / variable projection in ``solvers``; the time base of a
 file, a regular grid fitted to its stamps, in ``timebase``);
-metrics (eq. 34-35) in ``metrics``; the Table 3-1 program in ``excitation``; the synthetic
-laboratory reference damper in ``reference_damper``; numba kernels of the interpolated
-Bouc-Wen for jitted simulators in ``kernels``.
+metrics (eq. 34-35) in ``metrics``; numba kernels of the interpolated Bouc-Wen for jitted
+simulators in ``kernels``. The Table 3-1 test program, the synthetic laboratory reference
+damper and the model comparison are desk side (:mod:`baja_sim.damper_lab`).
 """
 
 from __future__ import annotations

@@ -43,6 +43,14 @@ class WatchdogParams(Params):
         "control period (checked with period_s): a demand is one period old when the next is due, "
         "plus the sensor-to-demand latency",
     )
+    feedback_max_age_s: float = param(
+        0.2,
+        unit="s",
+        lo=0.01,
+        hi=10.0,
+        source="assumption: the damper driver publishes damper/feedback at 10 Hz or faster; two of its "
+        "periods: older feedback no longer limits the coils (the model's limits alone then)",
+    )
     max_abs_force_n: float = param(
         1.0e5,
         unit="N",

@@ -55,10 +55,11 @@ def run_first_cycle(config_dir: Path | None = None) -> None:
     """Build the control stack's chain from the parameter files and run its warm-up cycle."""
     from baja_control.control.params import SystemControllerParams
     from baja_control.damper_controller import DamperControllerParams
-    from baja_control.graph.chain import build_chain, load_vehicle
+    from baja_control.graph.chain import build_chain
     from baja_control.graph.node_params import DamperControllerNodeParams, SystemControllerNodeParams
     from baja_control.params.loader import load_params_files
     from baja_control.params.paths import resolve_config
+    from baja_control.vehicle import load_vehicle_description
 
     def path(name: str) -> Path:
         return config_dir / name if config_dir is not None else resolve_config(name, "config")
@@ -70,7 +71,7 @@ def run_first_cycle(config_dir: Path | None = None) -> None:
     if config_dir is not None and not Path(vehicle_file).is_absolute():
         vehicle_file = str(config_dir / vehicle_file)
     chain = build_chain(
-        load_vehicle(vehicle_file),
+        load_vehicle_description(vehicle_file),
         control=system.narrow(SystemControllerParams),
         damper=damper.narrow(DamperControllerParams),
         estimator=system.graph.estimator,

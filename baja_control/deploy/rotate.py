@@ -48,7 +48,7 @@ from pathlib import Path
 
 from baja_control.deploy.params import DeployParams
 from baja_control.recording.mcap_bag import WRITER_LIBRARY
-from baja_control.recording.parts import RECORDER_FILES, header_library
+from baja_control.recording.parts import header_library, recorder_file
 
 RECORDER_LIBRARY = WRITER_LIBRARY
 MIN_AGE_S = 60.0
@@ -126,7 +126,7 @@ def classify_bag(name: str, root_fd: int, now: float, min_age_s: float = MIN_AGE
             names = sorted(os.listdir(fd))
             if mcap not in names:
                 return f"no MCAP file {mcap}"
-            extra = [n for n in names if n not in (mcap, *RECORDER_FILES)]
+            extra = [n for n in names if n != mcap and not recorder_file(n)]
             if extra:
                 return f"holds files the recorder does not write: {extra[:5]}"
             stats = {n: _lstat(n, fd) for n in names}

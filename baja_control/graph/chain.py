@@ -12,7 +12,6 @@ comes from :class:`baja_control.vehicle.VehicleDescription` (config/vehicle.yaml
 from __future__ import annotations
 
 from dataclasses import dataclass
-from pathlib import Path
 
 from baja_control.control.params import SystemControllerParams
 from baja_control.control.system import SystemCommand, SystemController
@@ -21,13 +20,11 @@ from baja_control.damper_controller.controller import DamperCommand, InverseMode
 from baja_control.errors import ConfigError
 from baja_control.estimation import StateEstimate, StateEstimator, TruthEstimator
 from baja_control.names import ESTIMATORS, Estimator
-from baja_control.params.paths import resolve_config
 from baja_control.vehicle import (
     ControlGeometry,
     PassiveDamperModel,
     VehicleDescription,
     control_geometry,
-    load_vehicle_description,
 )
 
 
@@ -126,8 +123,3 @@ def build_chain(
     system = SystemController(control, geo.damper_ratio, passive)
     dc = DamperController(damper, inverse_model, rating=vehicle.mr_damper)
     return ControlChain(geo, est, system, dc, passive)
-
-
-def load_vehicle(vehicle_file: str | Path, namespace: str = "") -> VehicleDescription:
-    """The car-side vehicle description from ``graph.vehicle_file`` (name or path)."""
-    return load_vehicle_description(resolve_config(vehicle_file, "graph.vehicle_file"), namespace)

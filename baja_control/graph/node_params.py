@@ -70,8 +70,25 @@ class GraphLinks(Params):
 
 
 @dataclass(frozen=True)
+class SensorInputLinks(GraphLinks):
+    """The system controller's ``graph.*``: the links, and when its sensor checks report ERROR."""
+
+    error_after_rejections: int = param(
+        10,
+        unit="1",
+        lo=1,
+        hi=1_000_000,
+        source="assumption: sensor samples rejected in a row (a future stamp, a stamp off its driver's clock, "
+        "a non-finite or implausible value) after which control/system_status is ERROR; fewer are WARN. "
+        "A lone rejected sample is a spike; 10 in a row (0.1 s at 100 Hz) is a sensor or its clock lost. "
+        "The damper controller's demands escalate at the demands its watchdog lets go missing instead "
+        "(watchdog.stale_timeout_s / period_s), since a rejected demand is a missed one",
+    )
+
+
+@dataclass(frozen=True)
 class SystemControllerNodeParams(SystemControllerParams):
-    graph: GraphLinks = group(GraphLinks)
+    graph: SensorInputLinks = group(SensorInputLinks)
 
 
 @dataclass(frozen=True)

@@ -6,11 +6,12 @@ ratings. Each demand on ``control/force_demand`` (or handed over in-process by t
 control stack) is stepped at once (lowest latency) and the current published on
 ``control/damper_current`` with the demand's stamp.
 
-Freshness is judged on this node's clock as well as on the stamp: in real time a demand
-counts as sampled at ``min(stamp, receive time)``, so a sensor host whose clock runs ahead
-cannot delay the fail-safe (on sim time the stamp alone: it is the simulator's clock), and a
-demand stamped more than ``graph.max_future_stamp_s`` ahead of now is rejected and counted
-(diagnostics WARN, then ERROR while they go on). One deadline timer, re-armed by every
+The safety policy is :mod:`baja_control.graph.freshness` (pure; this node only adapts the
+messages): a demand stamped more than ``graph.max_future_stamp_s`` ahead of this node's clock
+is rejected and counted (diagnostics WARN, then ERROR once as many in a row were rejected as
+the watchdog lets go missing, :func:`missed_demands_tolerated`); in real time a demand counts
+as sampled at ``min(stamp, receive time)``, so a sensor host whose clock runs ahead cannot
+delay the fail-safe (on sim time the stamp alone: it is the simulator's clock). One deadline timer, re-armed by every
 accepted demand, fires when the newest demand becomes ``watchdog.stale_timeout_s`` old (35
 ms in ``config/control.yaml``) — the age test the core applies: it is then stepped with the
 last, now stale, demand, which yields the configured fail-safe current; the event is logged,
@@ -39,7 +40,7 @@ command the fail-safe.
 The measured coils: the newest ``damper/feedback`` (DamperFeedback of the damper driver) is
 taken at most every ``FEEDBACK_TAKE_PERIOD_S`` from a subscription outside the executor's
 wait set (no wake-up of its own); while it is fresh (:func:`feedback_fresh`: younger than
-``FEEDBACK_MAX_AGE_S`` on this node's clock, and not stamped more than
+``watchdog.feedback_max_age_s`` on this node's clock, and not stamped more than
 ``graph.max_future_stamp_s`` ahead of it: a driver on another clock, such as the wall clock
 beside a lockstep run, never counts as fresh), the core limits each coil with a valid measured resistance R
 to the measured supply voltage (the rated one when the board reports none) over R as well
@@ -60,20 +61,36 @@ from rclpy.qos import QoSProfile, ReliabilityPolicy
 
 from baja_control.damper_controller import DamperControllerParams, DamperDemand
 from baja_control.damper_controller.controller import DamperCommand, DamperController
-from baja_control.graph.chain import build_chain, load_vehicle
+from baja_control.graph.chain import build_chain
+from baja_control.graph.freshness import (
+    CommandState,
+    Level,
+    command_state,
+    deadline_in_s,
+    feedback_fresh,
+    grown_age_s,
+    is_stale,
+    missed_demands_tolerated,
+    rejection_level,
+    rejects_stamp,
+    sampled_time,
+    seconds_to_ns,
+    stamp_ahead_ns,
+)
 from baja_control.graph.node_params import DamperControllerNodeParams
 from baja_control.graph.topics import DAMPER_CURRENT, DAMPER_FEEDBACK, DAMPER_STATUS, DIAGNOSTICS, FORCE_DEMAND
-from baja_control.nodes.convert import command_to_msg, to_seconds
+from baja_control.nodes.convert import command_to_msg, to_nanoseconds, to_seconds
 from baja_control.nodes.diagnostics import diagnostic_array
 from baja_control.nodes.managed import ACTIVE, INACTIVE, ManagedParamsNode
 from baja_control.nodes.params_bridge import run_node
 from baja_control.nodes.qos import overriding, qos_for
+from baja_control.vehicle import load_vehicle_description
 from baja_msgs.msg import ControllerStatus, DamperCurrentCommand, DamperFeedback, DamperForceDemand
 
-NOMINAL = DamperCurrentCommand.STATE_NOMINAL
-STALE = DamperCurrentCommand.STATE_FAILSAFE_STALE
-INVALID = DamperCurrentCommand.STATE_FAILSAFE_INVALID
-SHUTDOWN = DamperCurrentCommand.STATE_FAILSAFE_SHUTDOWN
+NOMINAL = CommandState.NOMINAL
+STALE = CommandState.FAILSAFE_STALE
+INVALID = CommandState.FAILSAFE_INVALID
+SHUTDOWN = CommandState.FAILSAFE_SHUTDOWN
 STATE_NAMES = {
     NOMINAL: "nominal",
     STALE: "fail-safe: stale demand",
@@ -82,13 +99,9 @@ STATE_NAMES = {
 }
 #: How long the exit waits for the fail-safe command to be acknowledged [s].
 EXIT_ACK_TIMEOUT_S = 0.5
-#: Future-stamped demands in a row after which the diagnostics turn from WARN to ERROR.
-ERROR_AFTER_REJECTIONS = 3
 #: How often the newest damper/feedback is taken [s] (the coils' resistance changes over
-#: seconds: 30 s thermal constant) and how old it may be to replace the coil model [s]
-#: (assumption: the driver publishes at least at 10 Hz; two periods).
+#: seconds: 30 s thermal constant; a quarter of watchdog.feedback_max_age_s).
 FEEDBACK_TAKE_PERIOD_S = 0.05
-FEEDBACK_MAX_AGE_S = 0.2
 
 
 class DamperControllerNode(ManagedParamsNode[DamperControllerNodeParams]):
@@ -99,7 +112,7 @@ class DamperControllerNode(ManagedParamsNode[DamperControllerNodeParams]):
         super().__init__("damper_controller", DamperControllerNodeParams)
         self._subscribe_demand = subscribe_demand
         self._pub: Any = None
-        self.state = STALE  # nothing received yet: fail-safe until the first demand
+        self.state: CommandState = STALE  # nothing received yet: fail-safe until the first demand
         self.failsafe_entries = 0
         self.future_stamps = 0
         self._future_in_a_row = 0
@@ -116,7 +129,7 @@ class DamperControllerNode(ManagedParamsNode[DamperControllerNodeParams]):
     # -- lifecycle ---------------------------------------------------------------------------
     def _configure(self) -> None:
         damper = self.params.narrow(DamperControllerParams)
-        vehicle = load_vehicle(self.params.graph.vehicle_file, self.get_namespace())
+        vehicle = load_vehicle_description(self.params.graph.vehicle_file, self.get_namespace())
         chain = build_chain(vehicle, damper=damper)
         warm = chain.warm_up()  # no compilation in the first control cycle
         self.core = chain.damper
@@ -124,6 +137,9 @@ class DamperControllerNode(ManagedParamsNode[DamperControllerNodeParams]):
         self.max_current_a = self.core.rating.max_current_a
         self._timeout_s = p.watchdog.stale_timeout_s
         self._future_s = self.params.graph.max_future_stamp_s
+        self._future_ns = seconds_to_ns(self._future_s)
+        self._feedback_max_age_s = p.watchdog.feedback_max_age_s
+        self._error_after = missed_demands_tolerated(self._timeout_s, p.period_s)
         self._sim_time = bool(self.get_parameter("use_sim_time").value)
         # A plain publisher, not a lifecycle one: the inactive node must still command the
         # fail-safe (a lifecycle publisher would drop it).
@@ -214,25 +230,20 @@ class DamperControllerNode(ManagedParamsNode[DamperControllerNodeParams]):
             if self.lifecycle_state == INACTIVE:
                 self._step_failsafe(msg.header.stamp)
             return
-        stamp = to_seconds(msg.header.stamp)
-        now = self._now_s()
-        if stamp - now > self._future_s:
+        stamp_ns = to_nanoseconds(msg.header.stamp)
+        now_ns = self.get_clock().now().nanoseconds
+        if rejects_stamp(stamp_ns, now_ns, self._future_ns):
             self.future_stamps += 1
             self._future_in_a_row += 1
             self.last_event = (
-                f"rejected a demand stamped {stamp - now:.3f} s ahead of this node's clock "
-                f"({self.future_stamps} so far)"
+                f"rejected a demand stamped {stamp_ahead_ns(stamp_ns, now_ns) * 1e-9:.3f} s ahead of this "
+                f"node's clock ({self.future_stamps} so far)"
             )
             self.get_logger().warning(self.last_event, throttle_duration_sec=1.0)
             self._publish_diagnostics()
             return
         self._future_in_a_row = 0
-        if self._sim_time:
-            # Sim time: stamps and this clock are the simulator's one clock, but /clock reaches
-            # this node best effort and may lag the stamps; the stamp is the truth.
-            sampled, now = stamp, max(now, stamp)
-        else:
-            sampled = min(stamp, now)  # freshness on the receiver's clock as well as on the stamp
+        sampled, now = sampled_time(stamp_ns * 1e-9, now_ns * 1e-9, self._sim_time)
         demand = DamperDemand(
             time_s=now,
             stamp_s=sampled,
@@ -248,7 +259,7 @@ class DamperControllerNode(ManagedParamsNode[DamperControllerNodeParams]):
 
     def _arm_deadline(self, sampled_s: float, now_s: float) -> None:
         """Let the deadline timer fire when a demand sampled at ``sampled_s`` turns stale."""
-        remaining = min(max(sampled_s + self._timeout_s - now_s, 1.0e-3), self._timeout_s)
+        remaining = deadline_in_s(sampled_s, now_s, self._timeout_s)
         self._deadline.timer_period_ns = int(remaining * 1e9)  # rcl: the period first, then
         self._deadline.reset()  # the reset sets the next call to now + period
 
@@ -263,8 +274,8 @@ class DamperControllerNode(ManagedParamsNode[DamperControllerNodeParams]):
         if self._sim_time:
             now = stamp_now
         else:  # the demand's age grown on the steady clock since it arrived
-            now = self._last.stamp_s + self._age_at_arrival_s + (time.monotonic() - self._arrival_steady_s)
-        if now - self._last.stamp_s <= self._timeout_s:
+            now = self._last.stamp_s + grown_age_s(self._age_at_arrival_s, self._arrival_steady_s, time.monotonic())
+        if not is_stale(now - self._last.stamp_s, self._timeout_s):
             self._arm_deadline(self._last.stamp_s, now)  # not stale yet (a timer may fire on the dot)
             return
         if self._deadline.timer_period_ns != self._hold_ns:  # while stale, fire at the control period
@@ -273,18 +284,17 @@ class DamperControllerNode(ManagedParamsNode[DamperControllerNodeParams]):
         d = self._last
         self._step(DamperDemand(now, d.stamp_s, d.force_n, d.velocity_mps, d.selector), stamp_now)
 
-    def _step(self, demand: DamperDemand, stamp: Any, forced_state: int | None = None) -> None:
+    def _step(self, demand: DamperDemand, stamp: Any, forced_state: CommandState | None = None) -> None:
         if demand.time_s >= self._next_feedback_take:
             self._take_feedback(demand.time_s)
-        if feedback_fresh(demand.time_s - self._coil_stamp_s, FEEDBACK_MAX_AGE_S, self._future_s):
+        if feedback_fresh(demand.time_s - self._coil_stamp_s, self._feedback_max_age_s, self._future_s):
             cmd = self.core.step(demand, self._coil_resistance_ohm, self._coil_supply_v)
         else:
             cmd = self.core.step(demand)
-        stale = not (demand.time_s - demand.stamp_s <= self._timeout_s)
         if forced_state is not None:
             state = forced_state
         else:
-            state = STALE if stale else (INVALID if bool(np.any(cmd.fail_safe)) else NOMINAL)
+            state = command_state(demand.time_s - demand.stamp_s, self._timeout_s, cmd.fail_safe)
         # The command first: logging (a /rosout publish) and diagnostics can wait, the current cannot.
         self._pub.publish(command_to_msg(cmd, stamp, self.max_current_a, state))
         if forced_state is None:  # a forced fail-safe is no watchdog finding
@@ -366,12 +376,10 @@ class DamperControllerNode(ManagedParamsNode[DamperControllerNodeParams]):
 
     def _diagnostics_message(self) -> DiagnosticArray:
         c = self.core
-        if self.state != NOMINAL or self._future_in_a_row >= ERROR_AFTER_REJECTIONS:
+        if self.state != NOMINAL:
             level = DiagnosticStatus.ERROR
-        elif self.future_stamps:
-            level = DiagnosticStatus.WARN
         else:
-            level = DiagnosticStatus.OK
+            level = _DIAGNOSTIC_LEVELS[rejection_level(self.future_stamps, self._future_in_a_row, self._error_after)]
         message = STATE_NAMES[self.state] + (
             f"; {self.future_stamps} future-stamped demands rejected" if self.future_stamps else ""
         )
@@ -392,15 +400,15 @@ class DamperControllerNode(ManagedParamsNode[DamperControllerNodeParams]):
         )
 
 
+_DIAGNOSTIC_LEVELS = {
+    Level.OK: DiagnosticStatus.OK,
+    Level.WARN: DiagnosticStatus.WARN,
+    Level.ERROR: DiagnosticStatus.ERROR,
+}
+
+
 def _ignore(msg: DamperFeedback) -> None:
     return None
-
-
-def feedback_fresh(age_s: float, max_age_s: float, max_future_s: float) -> bool:
-    """Whether a feedback message of age ``age_s`` [s] (this node's time minus its stamp) may
-    limit the coils: not older than ``max_age_s``, not stamped more than ``max_future_s``
-    ahead. NaN or -inf stamps (none taken yet) give inf or NaN ages: not fresh."""
-    return -max_future_s <= age_s <= max_age_s
 
 
 def main(args: list[str] | None = None) -> int:

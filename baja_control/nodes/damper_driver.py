@@ -83,9 +83,7 @@ class DamperDriverNode(ManagedParamsNode[DamperDriverNodeParams]):
     # -- lifecycle ---------------------------------------------------------------------------
     def _configure(self) -> None:
         p = self.params
-        vehicle = load_vehicle_description(
-            resolve_config(p.graph.vehicle_file, "graph.vehicle_file"), self.get_namespace()
-        )
+        vehicle = load_vehicle_description(p.graph.vehicle_file, self.get_namespace())
         dbc = DamperDbc(resolve_config(p.dbc_file, "dbc_file"))
         self.interface = self.bus_interface or p.bus.interface
         self.bus_label = f"{self.interface}/{p.bus.channel}"

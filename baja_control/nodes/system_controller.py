@@ -15,8 +15,9 @@ rejected and counted. Sensor subscriptions use sensor-data QoS (best effort), ov
 ``qos_overrides``.
 
 Each sample is checked before it reaches the estimator: a stamp more than
-``graph.max_future_stamp_s`` ahead of this node's clock, a non-finite or an implausible
-value rejects it whole (counted, logged, status WARN, then ERROR while rejections go on).
+``graph.max_future_stamp_s`` ahead of this node's clock (the stamp gate of
+:mod:`baja_control.graph.freshness`), a non-finite or an implausible value rejects it whole
+(counted, logged, status WARN, then ERROR from ``graph.error_after_rejections`` in a row).
 Then the cores step once and ``control/force_demand`` is published with the sample's stamp;
 in the composed control stack the demand is also handed to the damper controller in the
 same process. Status on ``control/system_status`` at ``graph.status_rate_hz``.
@@ -41,7 +42,8 @@ from sensor_msgs.msg import Imu
 
 from baja_control.control.params import SystemControllerParams
 from baja_control.estimation.estimator import TruthEstimator
-from baja_control.graph.chain import build_chain, load_vehicle
+from baja_control.graph.chain import build_chain
+from baja_control.graph.freshness import rejection_level, rejects_stamp, seconds_to_ns, stamp_ahead_ns
 from baja_control.graph.node_params import SystemControllerNodeParams
 from baja_control.graph.sensor_clock import SensorClocks
 from baja_control.graph.sync import StampSynchronizer
@@ -51,6 +53,7 @@ from baja_control.names import MODE_CODES, Estimator, Law
 from baja_control.nodes.convert import daq_to_frame, demand_to_msg, msg_to_state, msgs_to_frame, to_nanoseconds
 from baja_control.nodes.params_bridge import ParamsNode, run_node
 from baja_control.nodes.qos import overriding, qos_for, subscription_qos
+from baja_control.vehicle import load_vehicle_description
 from baja_msgs.msg import (
     Accelerometers,
     ControllerStatus,
@@ -62,8 +65,6 @@ from baja_msgs.msg import (
 
 #: DamperForceDemand.STRATEGY_* per decision mode.
 STRATEGY_CODES = {"ride": 1, "handling": 2}
-#: Rejections in a row after which the status turns from WARN to ERROR.
-ERROR_AFTER_REJECTIONS = 10
 
 
 class SystemControllerNode(ParamsNode[SystemControllerNodeParams]):
@@ -77,7 +78,7 @@ class SystemControllerNode(ParamsNode[SystemControllerNodeParams]):
         super().__init__("system_controller", SystemControllerNodeParams)
         control = self.params.narrow(SystemControllerParams)
         links = self.params.graph
-        vehicle = load_vehicle(links.vehicle_file, self.get_namespace())
+        vehicle = load_vehicle_description(links.vehicle_file, self.get_namespace())
         chain = build_chain(vehicle, control=control, estimator=links.estimator)
         warm = chain.warm_up()  # no compilation in the first control cycle
         self.estimator, self.system = chain.estimator, chain.system
@@ -85,7 +86,7 @@ class SystemControllerNode(ParamsNode[SystemControllerNodeParams]):
         #: Called with every published demand (the composed stack's in-process hand-over).
         self.demand_sink = demand_sink
         self.truth = links.estimator == Estimator.TRUTH
-        self._future_ns = int(links.max_future_stamp_s * 1e9)
+        self._future_ns = seconds_to_ns(links.max_future_stamp_s)
         self._pub = self.create_publisher(
             DamperForceDemand, FORCE_DEMAND.name, qos_for(FORCE_DEMAND), qos_overriding_options=overriding()
         )
@@ -213,13 +214,13 @@ class SystemControllerNode(ParamsNode[SystemControllerNodeParams]):
         """Reject a sample stamped beyond the tolerance ahead of this node's clock: it would
         look fresh to every watchdog downstream and make every later sample look late."""
         now_ns = self.get_clock().now().nanoseconds
-        ahead_ns = to_nanoseconds(stamp) - now_ns
-        if ahead_ns <= self._future_ns:
+        stamp_ns = to_nanoseconds(stamp)
+        if not rejects_stamp(stamp_ns, now_ns, self._future_ns):
             return False
         self.future_stamps += 1
         self._reject(
-            f"rejected sensor sample stamped {ahead_ns * 1e-9:.3f} s ahead of this node's clock "
-            f"(tolerance {self._future_ns * 1e-9:g} s)"
+            f"rejected sensor sample stamped {stamp_ahead_ns(stamp_ns, now_ns) * 1e-9:.3f} s ahead of this "
+            f"node's clock (tolerance {self._future_ns * 1e-9:g} s)"
         )
         return True
 
@@ -255,12 +256,10 @@ class SystemControllerNode(ParamsNode[SystemControllerNodeParams]):
         msg = ControllerStatus()
         msg.header.stamp = self.get_clock().now().to_msg()
         msg.node_name = self.get_name()
-        if self._rejected_in_a_row >= ERROR_AFTER_REJECTIONS:
-            msg.level = ControllerStatus.LEVEL_ERROR
-        elif self.rejected:
-            msg.level = ControllerStatus.LEVEL_WARN
-        else:
-            msg.level = ControllerStatus.LEVEL_OK
+        # freshness.Level has the numbers of ControllerStatus.LEVEL_*
+        msg.level = int(
+            rejection_level(self.rejected, self._rejected_in_a_row, self.params.graph.error_after_rejections)
+        )
         msg.control_mode = MODE_CODES.get(self.params.law.law, 0)
         msg.mode_switches = int(self.system.mode_switches)
         msg.cycles = self.cycles

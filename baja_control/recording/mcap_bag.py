@@ -41,8 +41,8 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any, NoReturn
 
+from baja_control.atomic import write_text_atomic
 from baja_control.errors import BajaError, ConfigError
-from baja_control.recording.atomic import atomic_write_text
 
 ROS_DISTRO = "jazzy"
 METADATA_VERSION = 9
@@ -308,7 +308,7 @@ class BagWriter:
             raise self.failed
         self.closed = True
         try:
-            atomic_write_text(self.path / METADATA_NAME, _dump_yaml(self._metadata()))
+            write_text_atomic(self.path / METADATA_NAME, _dump_yaml(self._metadata()), force=True)
         finally:
             self._fh.close()  # releases the lock: the bag is complete
 

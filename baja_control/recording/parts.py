@@ -20,17 +20,23 @@ import os
 import struct
 from pathlib import Path
 
+from baja_control.atomic import is_temp_of
 from baja_control.errors import ConfigError
-from baja_control.recording.atomic import temp_name
 from baja_control.recording.mcap_bag import METADATA_NAME, WRITER_LIBRARY
 from baja_control.recording.report import REPORT_NAME
 
-#: What the recorder writes beside ``<name>.mcap`` (the temporary files only if it died mid-write,
-#: or, for the report's, the room kept for it while the bag is written).
-RECORDER_FILES = (METADATA_NAME, REPORT_NAME, temp_name(METADATA_NAME), temp_name(REPORT_NAME))
+#: What the recorder writes beside ``<name>.mcap``; besides them only their temporary files
+#: (:func:`recorder_file`: left if it died mid-write, or, for the report's, the room kept for it
+#: while the bag is written).
+RECORDER_FILES = (METADATA_NAME, REPORT_NAME)
 MAX_PARTS = 999  # parts per configured bag path: a recorder respawning without end is stopped here
 MCAP_MAGIC = b"\x89MCAP0\r\n"
 _HEADER_OPCODE = 0x01
+
+
+def recorder_file(name: str) -> bool:
+    """Whether a file named ``name`` beside a bag's ``.mcap`` is one the recorder writes."""
+    return name in RECORDER_FILES or any(is_temp_of(name, own) for own in RECORDER_FILES)
 
 
 def mcap_library(path: Path) -> str | None:
@@ -74,7 +80,7 @@ def not_a_recorder_bag(path: Path) -> str | None:
         return f"holds no MCAP file {mcap.name}"
     if library != WRITER_LIBRARY:
         return f"holds {mcap.name} written by '{library}', not the recorder"
-    extra = sorted(p.name for p in path.iterdir() if p.name not in (mcap.name, *RECORDER_FILES))
+    extra = sorted(p.name for p in path.iterdir() if p.name != mcap.name and not recorder_file(p.name))
     if extra:
         return f"holds files the recorder does not write: {', '.join(extra[:5])}"
     return None

@@ -42,8 +42,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from baja_control.atomic import fsync_dir, write_text_atomic
 from baja_control.errors import FileFormatError
-from baja_control.recording.atomic import atomic_write_text
 
 REPORT_NAME = "recorder_report.yaml"
 REPORT_RESERVE_BYTES = 64 * 1024  # room kept for the report from the start [B] (~0.3 kB per topic)
@@ -121,7 +121,7 @@ class RecorderAccount:
 
 
 def _reserved(bag: Path) -> Path:
-    return Path(bag) / f".{REPORT_NAME}.tmp"  # the temporary name atomic_write_text uses
+    return Path(bag) / f".{REPORT_NAME}.tmp"  # a temporary name of the report (atomic.is_temp_of)
 
 
 def reserve_report(bag: Path) -> None:
@@ -142,7 +142,7 @@ def write_report(bag: Path, account: RecorderAccount) -> Path:
     text = yaml.safe_dump(account.to_mapping(bag), sort_keys=False).encode("utf-8")
     tmp = _reserved(bag)
     if not tmp.is_file() or tmp.is_symlink() or len(text) > tmp.stat().st_size:
-        atomic_write_text(path, text.decode("utf-8"))
+        write_text_atomic(path, text.decode("utf-8"), force=True)
         return path
     fd = os.open(tmp, os.O_WRONLY | os.O_NOFOLLOW | os.O_CLOEXEC)
     try:
@@ -152,11 +152,7 @@ def write_report(bag: Path, account: RecorderAccount) -> Path:
     finally:
         os.close(fd)
     os.replace(tmp, path)
-    dfd = os.open(path.parent, os.O_RDONLY)
-    try:
-        os.fsync(dfd)
-    finally:
-        os.close(dfd)
+    fsync_dir(path.parent)
     return path
 
 

@@ -62,19 +62,10 @@ def scenario(duration_s: float = DURATION_S):
     )
 
 
-def load_vehicle(path):
-    """``baja_control.params.load_params(path, VehicleParams, "vehicle_simulator")`` (the
-    parameter loader parses with libyaml when available, bounded by baja_control.safe_yaml)."""
-    from baja_control.params import load_params
-    from baja_sim.vehicle_params import VehicleParams
-
-    return load_params(path, VehicleParams, "vehicle_simulator")
-
-
 def nominal_vehicle():
-    from baja_control.params.paths import resolve_config
+    from baja_sim.api import load_vehicle
 
-    return load_vehicle(resolve_config("vehicle.yaml"))
+    return load_vehicle("vehicle.yaml")
 
 
 def perturbed_vehicle():

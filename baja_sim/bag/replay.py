@@ -188,7 +188,7 @@ def replay_controller(
     refused unless ``force`` (then nothing in it is deleted), and never one overlapping the bag."""
     from baja_sim.bag.workdir import default_work_dir, prepare_work_dir
     from baja_sim.graph.bringup import NODE_MODULES, activate_managed
-    from baja_sim.testing.processes import ProcessGroup, ros_env
+    from baja_sim.process_group import ProcessGroup, ros_env
 
     bag = Path(bag).resolve()
     start = first_command_ns(bag, namespace)

@@ -11,13 +11,11 @@ win) or to ``baja report seed --vehicle``. An existing file is never replaced un
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
-from baja_control.atomic import chmod_as_open
-from baja_control.errors import ConfigError, naming_path
+from baja_control.atomic import write_text_atomic
+from baja_control.errors import ConfigError
 from baja_control.params import load_params_files
 from baja_sim.identify.output import yaml_float
 from baja_sim.vehicle_params import VehicleParams
@@ -26,38 +24,14 @@ NODE = "vehicle_simulator"
 
 
 def atomic_write(path: Path, text: str, force: bool, check=None) -> None:
-    """Write ``text`` to ``path`` via a temporary file in the same directory and a rename.
-
-    Refuses (ConfigError) if ``path`` exists and not ``force``; ``check(tmp_path)`` may
-    validate the temporary file first (the target is untouched if it raises).
-    """
+    """:func:`baja_control.atomic.write_text_atomic` for ``--out`` (a fragment must land in a
+    directory the user made: a missing one is refused, not created)."""
     path = Path(path)
     if path.exists() and not force:
         raise ConfigError(f"{path}: exists; refusing to overwrite (use --force)")
-    if path.exists() and path.is_dir():
-        raise ConfigError(f"{path}: is a directory; expected a file path")
-    if not path.parent.exists():
+    if not path.parent.is_dir():
         raise ConfigError(f"{path}: directory {path.parent} does not exist")
-    with naming_path(path):
-        _write_replace(path, text, force, check)
-
-
-def _write_replace(path: Path, text: str, force: bool, check) -> None:
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w") as f:
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-        chmod_as_open(tmp)
-        if check is not None:
-            check(Path(tmp))
-        if path.exists() and not force:  # appeared meanwhile
-            raise ConfigError(f"{path}: exists; refusing to overwrite (use --force)")
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+    write_text_atomic(path, text, force=force, option="--out", check=check)
 
 
 def _literal(v: Any) -> str:

@@ -80,7 +80,7 @@ def register(subparsers: Any) -> None:
 def _table(args: argparse.Namespace) -> int:
     import sys
 
-    from baja_control.damper import study
+    from baja_sim.damper_lab import study
 
     cfg = study.StudyConfig.quick() if args.quick else study.StudyConfig()
     rows, _ = study.run_table(cfg, progress=not args.json, save_dir=args.save_data)
@@ -199,7 +199,7 @@ def _inverse(args: argparse.Namespace) -> int:
 
 
 def _plot(args: argparse.Namespace) -> int:
-    from baja_control.damper.plots import make_plots
+    from baja_sim.damper_lab.plots import make_plots
 
     files = make_plots(args.out, quick=args.quick)
     emit({"files": files}, args.json)

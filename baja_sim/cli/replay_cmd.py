@@ -79,10 +79,9 @@ def run(args: argparse.Namespace) -> int:
 
     params, vehicle = None, None
     if args.vehicle:
-        from baja_control.params.paths import resolve_config
-        from baja_sim.bag.make_samples import load_vehicle
+        from baja_sim.api import load_vehicle, vehicle_file
 
-        vehicle = resolve_config(args.vehicle, key="--vehicle")
+        vehicle = vehicle_file(args.vehicle, key="--vehicle")
         params = load_vehicle(vehicle)
     drive = validate_drive(
         args.bag,

@@ -18,7 +18,7 @@ how it was made; with ``hardware_sim`` the run report has the board's figures
 
 Pure Python (subprocess); the nodes themselves are the ROS part. The ROS
 environment (LOCALHOST discovery, domain, log dir) is inherited, with safe
-defaults (see :func:`baja_sim.testing.processes.ros_env`).
+defaults (see :func:`baja_sim.process_group.ros_env`).
 """
 
 from __future__ import annotations
@@ -38,7 +38,7 @@ from baja_control.errors import BajaError, ConfigError
 from baja_control.names import PLANT_OF_DAMPER, SCENARIOS, Estimator
 from baja_control.params import dump_params, load_params
 from baja_control.params.paths import resolve_config
-from baja_sim.testing.processes import ProcessGroup, ros_env
+from baja_sim.process_group import ProcessGroup, ros_env
 
 #: Process name -> module run with ``python -m`` (``ros2 run baja <name>`` on an install).
 NODE_MODULES: dict[str, str] = {

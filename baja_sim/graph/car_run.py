@@ -40,7 +40,7 @@ from baja_control.atomic import write_text_atomic
 from baja_control.errors import BajaError, ConfigError
 from baja_control.graph.car_graph import CarGraph, CarProcess, load_car_graph
 from baja_control.params.paths import config_dir
-from baja_sim.testing.processes import ProcessGroup, ros_env
+from baja_sim.process_group import ProcessGroup, ros_env
 
 #: What a run writes into its directory (an existing directory with anything else is refused).
 RUN_ENTRIES = ("events.jsonl", "rig.jsonl", "rig_ready.json", "bags", "logs", "summary.json")

@@ -165,7 +165,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         daq_dbc = DaqDbc(resolve_config("can/daq_logger.dbc", "logger DBC"))
         board_dbc = DamperDbc(resolve_config("can/damper_driver.dbc", "board DBC"))
-        rating = load_vehicle_description(resolve_config(args.vehicle, "--vehicle")).mr_damper
+        rating = load_vehicle_description(args.vehicle, key="--vehicle").mr_damper
         values = logger_values(load_measured(args.bag, args.namespace), daq_dbc)
         hub = CanHub(port=args.port)
     except (BajaError, HubError, OSError) as exc:

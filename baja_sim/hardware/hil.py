@@ -68,18 +68,21 @@ def offline_currents(published: list[dict[str, Any]], files: dict[str, list[Path
     from baja_control.control.params import SystemControllerParams
     from baja_control.damper_controller import DamperControllerParams, DamperDemand
     from baja_control.estimation import StateEstimator
-    from baja_control.graph.chain import build_chain, load_vehicle
+    from baja_control.graph.chain import build_chain
     from baja_control.graph.node_params import DamperControllerNodeParams, SystemControllerNodeParams
     from baja_control.graph.validation import frame_problem
     from baja_control.sensing import SensorFrame
+    from baja_control.vehicle import load_vehicle_description
 
     sp = _node_params(files["system_controller"], SystemControllerNodeParams, "system_controller")
     dp = _node_params(files["damper_controller"], DamperControllerNodeParams, "damper_controller")
     sp = sp.replace(graph=sp.graph.replace(estimator="sensors"))
     system_chain = build_chain(
-        load_vehicle(sp.graph.vehicle_file), control=sp.narrow(SystemControllerParams), estimator="sensors"
+        load_vehicle_description(sp.graph.vehicle_file), control=sp.narrow(SystemControllerParams), estimator="sensors"
     )
-    damper = build_chain(load_vehicle(dp.graph.vehicle_file), damper=dp.narrow(DamperControllerParams)).damper
+    damper = build_chain(
+        load_vehicle_description(dp.graph.vehicle_file), damper=dp.narrow(DamperControllerParams)
+    ).damper
     est_core, system = system_chain.estimator, system_chain.system
     if not isinstance(est_core, StateEstimator):  # build_chain(estimator="sensors") gives one
         raise BajaError("hil: the offline chain has no sensor estimator")
@@ -224,7 +227,7 @@ def run_hil(
     from baja_sim.bag.workdir import default_work_dir, prepare_work_dir
     from baja_sim.graph.bringup import NODE_MODULES, activate_managed, process_files
     from baja_sim.hardware.hil_rig import cpu_seconds
-    from baja_sim.testing.processes import ProcessGroup, ros_env
+    from baja_sim.process_group import ProcessGroup, ros_env
 
     bag = Path(bag).resolve()
     drive = load_measured(bag, namespace)  # a one-line error for a bag that cannot be played, before anything starts

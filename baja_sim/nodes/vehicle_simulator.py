@@ -43,6 +43,7 @@ from typing import Any
 import numpy as np
 from rosgraph_msgs.msg import Clock
 
+from baja_control.atomic import write_text_atomic
 from baja_control.graph.topics import CLOCK, DAMPER_CURRENT, FORCE_DEMAND, SIM_STATE, TRUTH_BLOCK
 from baja_control.names import Plant
 from baja_control.nodes.convert import block_to_msg, state_to_msg, to_nanoseconds, to_time
@@ -289,8 +290,6 @@ class VehicleSimulator(ParamsNode[VehicleSimulatorParams]):
         path = self.params.sim.report_file
         if not path:
             return
-        import os
-
         import yaml
 
         report = {
@@ -303,10 +302,7 @@ class VehicleSimulator(ParamsNode[VehicleSimulatorParams]):
             "plant_timeouts": self.plant_timeouts,
             "rejected_commands": self.rejected_commands,
         }
-        tmp = f"{path}.part"
-        with open(tmp, "w", encoding="utf-8") as fh:
-            yaml.safe_dump(report, fh, sort_keys=False)
-        os.replace(tmp, path)
+        write_text_atomic(path, yaml.safe_dump(report, sort_keys=False), force=True, option="sim.report_file")
 
     def close(self) -> None:
         self._stop.set()

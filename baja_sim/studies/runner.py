@@ -196,12 +196,9 @@ def _spec_dict(spec: SweepSpec) -> dict:
 
 
 def _write_atomic(path: Path, text: str) -> None:
-    tmp = path.with_name(f".{path.name}.tmp")
-    with open(tmp, "w", newline="", encoding="utf-8") as fh:
-        fh.write(text)
-        fh.flush()
-        os.fsync(fh.fileno())
-    os.replace(tmp, path)
+    from baja_control.atomic import write_text_atomic
+
+    write_text_atomic(path, text, force=True)  # the sweep's own files (checked before the run)
 
 
 def _chunks(items: list, n: int) -> list[list]:

@@ -35,7 +35,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from baja_sim.testing.processes import ProcessGroup, ros_env
+from baja_sim.process_group import ProcessGroup, ros_env
 
 REPO = Path(__file__).resolve().parents[2]
 BAG = REPO / "bags" / "samples" / "synthetic_bump"

@@ -32,7 +32,7 @@ from pathlib import Path
 
 import pytest
 
-from baja_sim.testing.processes import ProcessGroup, ros_env
+from baja_sim.process_group import ProcessGroup, ros_env
 
 REPO = Path(__file__).resolve().parents[2]
 VENV_BIN = Path(sys.executable).parent

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from baja_control.drivers.damper_can import DriverState
-from baja_sim.testing.processes import ProcessGroup
+from baja_sim.process_group import ProcessGroup
 
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parents[1]

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from baja_sim.testing.processes import ProcessGroup
+from baja_sim.process_group import ProcessGroup
 
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parents[1]

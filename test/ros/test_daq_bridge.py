@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from baja_sim.testing.processes import ProcessGroup
+from baja_sim.process_group import ProcessGroup
 
 HERE = Path(__file__).resolve()
 CYCLES = 30

@@ -17,7 +17,7 @@ import pytest
 import yaml
 
 from baja_sim.graph.bringup import GraphProcesses, GraphRun
-from baja_sim.testing.processes import ProcessGroup, ros_env
+from baja_sim.process_group import ProcessGroup, ros_env
 
 HERE = Path(__file__).resolve().parent
 MONITOR = ["-m", "baja_sim.nodes.monitor"]

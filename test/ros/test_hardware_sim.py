@@ -6,7 +6,7 @@ feedback at its status rate, the measured coil currents follow the commanded one
 board's first-order 15 ms response (closed form below), the driver ends the scenario OK with
 no fail-safe entry, and the printed summary carries the board's figures. A run without the
 flag has no feedback. Bounded in time; every process is started and stopped by PID
-(baja_sim.testing.processes, through the bringup); ROS traffic stays on the loopback
+(baja_sim.process_group, through the bringup); ROS traffic stays on the loopback
 (test/conftest.py).
 """
 

@@ -69,13 +69,14 @@ def bag(tmp_path_factory: pytest.TempPathFactory) -> Path:
 def _stale_current_a() -> np.ndarray:
     """The damper controller's fail-safe current, from its core with a stale demand."""
     from baja_control.damper_controller import DamperControllerParams, DamperDemand
-    from baja_control.graph.chain import build_chain, load_vehicle
+    from baja_control.graph.chain import build_chain
     from baja_control.graph.node_params import DamperControllerNodeParams
     from baja_control.params.loader import load_params_files
+    from baja_control.vehicle import load_vehicle_description
 
     files = [resolve_config("control.yaml")]
     p = load_params_files(files, DamperControllerNodeParams, "damper_controller")
-    core = build_chain(load_vehicle(p.graph.vehicle_file), damper=p.narrow(DamperControllerParams)).damper
+    core = build_chain(load_vehicle_description(p.graph.vehicle_file), damper=p.narrow(DamperControllerParams)).damper
     t_out = p.watchdog.stale_timeout_s * 2  # the demand is this old
     cmd = core.step(DamperDemand(t_out, 0.0, np.full(4, 500.0), np.full(4, 0.3), np.zeros(4)))
     return np.asarray(cmd.current_a)

@@ -27,7 +27,7 @@ from pathlib import Path
 
 import pytest
 
-from baja_sim.testing.processes import ProcessGroup, ros_env
+from baja_sim.process_group import ProcessGroup, ros_env
 
 pytest.importorskip("launch_ros", reason="the launch tests need launch and launch_ros (ROS 2 Jazzy)")
 

@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from baja_sim.testing.processes import ProcessGroup
+from baja_sim.process_group import ProcessGroup
 
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parents[1]
@@ -55,12 +55,15 @@ def _rows(r: dict[str, Any], k: int, settle_s: float = 0.15) -> list[dict[str, A
 def _offline_current() -> tuple[np.ndarray, np.ndarray]:
     """The controller core's current and limit for the probe's demand (the same parameter file)."""
     from baja_control.damper_controller import DamperControllerParams, DamperDemand
-    from baja_control.graph.chain import build_chain, load_vehicle
+    from baja_control.graph.chain import build_chain
     from baja_control.graph.node_params import DamperControllerNodeParams
     from baja_control.params import load_params
+    from baja_control.vehicle import load_vehicle_description
 
     params = load_params(CONTROL_YAML, DamperControllerNodeParams, "damper_controller")
-    chain = build_chain(load_vehicle(params.graph.vehicle_file, ""), damper=params.narrow(DamperControllerParams))
+    chain = build_chain(
+        load_vehicle_description(params.graph.vehicle_file, ""), damper=params.narrow(DamperControllerParams)
+    )
     cmd = chain.damper.step(
         DamperDemand(
             time_s=0.0,
@@ -224,7 +227,7 @@ def test_a_bad_parameter_fails_the_configure_and_the_node_stays_unconfigured(
 def test_baja_graph_run_ends_with_one_line_when_the_damper_controller_fails_to_configure(tmp_path: Path) -> None:
     import subprocess
 
-    from baja_sim.testing.processes import ros_env
+    from baja_sim.process_group import ros_env
 
     bad = tmp_path / "bad.yaml"
     bad.write_text("/**/damper_controller:\n  ros__parameters:\n    watchdog:\n      stale_timeout_s: 500.0\n")

@@ -16,7 +16,7 @@ from typing import Any
 
 import pytest
 
-from baja_sim.testing.processes import ProcessGroup
+from baja_sim.process_group import ProcessGroup
 
 HERE = Path(__file__).resolve().parent
 NS = "/lv_test"

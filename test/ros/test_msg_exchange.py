@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from baja_sim.testing.processes import ProcessGroup
+from baja_sim.process_group import ProcessGroup
 from baja_sim.testing.rosmsg import fill, interface_types, message_class, to_plain
 
 HERE = Path(__file__).resolve().parent

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from baja_sim.testing.processes import ProcessGroup, ros_env
+from baja_sim.process_group import ProcessGroup, ros_env
 
 HERE = Path(__file__).resolve().parent
 

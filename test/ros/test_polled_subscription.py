@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from baja_sim.testing.processes import ProcessGroup
+from baja_sim.process_group import ProcessGroup
 
 SCRIPT = str(Path(__file__).resolve().parent / "polled_wake_process.py")
 

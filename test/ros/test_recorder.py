@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from baja_sim.testing.processes import ProcessGroup
+from baja_sim.process_group import ProcessGroup
 
 NS = "/rec_test"
 RATE_HZ = 100.0

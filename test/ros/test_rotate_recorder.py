@@ -13,7 +13,7 @@ import pytest
 
 from baja_control.deploy.rotate import RCL_LOG, classify_bag, rotate_bags, rotate_logs
 from baja_control.recording.report import REPORT_NAME
-from baja_sim.testing.processes import ProcessGroup, ros_env
+from baja_sim.process_group import ProcessGroup, ros_env
 
 DAY = 86400.0
 

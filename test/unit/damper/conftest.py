@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from baja_control.damper import excitation
+from baja_sim.damper_lab import excitation
 
 
 @pytest.fixture(scope="session")

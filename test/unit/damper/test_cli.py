@@ -3,9 +3,10 @@ import json
 import numpy as np
 import pytest
 
-from baja_control.damper import excitation, io
-from baja_control.damper.reference_damper import SYNTHETIC_LABEL, ReferenceDamper
+from baja_control.damper import io
 from baja_sim.cli.main import main
+from baja_sim.damper_lab import excitation
+from baja_sim.damper_lab.reference_damper import SYNTHETIC_LABEL, ReferenceDamper
 
 KEYS = {"model", "development_signal", "test_signal", "rms_n", "nrms_pct", "seed_nrms_pct"}
 

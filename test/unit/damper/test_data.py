@@ -1,9 +1,10 @@
 import numpy as np
 import pytest
 
-from baja_control.damper import excitation, io
-from baja_control.damper.reference_damper import SYNTHETIC_LABEL, ReferenceDamper
+from baja_control.damper import io
 from baja_control.errors import FileFormatError
+from baja_sim.damper_lab import excitation
+from baja_sim.damper_lab.reference_damper import SYNTHETIC_LABEL, ReferenceDamper
 
 
 def test_table_3_1_program():

@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 
 from baja_control.damper import fitting as F
-from baja_control.damper.excitation import random_displacement, sinusoid
 from baja_control.errors import DataError
+from baja_sim.damper_lab.excitation import random_displacement, sinusoid
 
 FC_N, C0_NSPM, F0_N = 1450.0, 3000.0, -40.0
 

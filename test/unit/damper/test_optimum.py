@@ -6,10 +6,11 @@ import numpy as np
 import pytest
 from scipy.optimize import lsq_linear
 
-from baja_control.damper import excitation, solvers
 from baja_control.damper import fitting as F
+from baja_control.damper import solvers
 from baja_control.damper.models import KwokModel, ModifiedBinghamModel, TanhModel, bls_regressor
-from baja_control.damper.reference_damper import ReferenceDamper, ReferenceDamperParams
+from baja_sim.damper_lab import excitation
+from baja_sim.damper_lab.reference_damper import ReferenceDamper, ReferenceDamperParams
 
 NOISE_N = 5.0
 

@@ -124,7 +124,7 @@ def test_table_3_7_implies_consistent_random_peak_velocity():
 
 
 def test_off_state_constants_come_out_of_the_documented_fit():
-    from baja_control.damper.study import fit_off_state
+    from baja_sim.damper_lab.study import fit_off_state
 
     res = fit_off_state()
     for k, v in P.OFF_STATE_KWOK_FITTED.items():

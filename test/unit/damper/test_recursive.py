@@ -1,11 +1,12 @@
 import numpy as np
 import pytest
 
-from baja_control.damper import excitation, fitting
+from baja_control.damper import fitting
 from baja_control.damper.metrics import rms_error
 from baja_control.damper.models import recursive
-from baja_control.damper.reference_damper import ReferenceDamper
 from baja_control.errors import ModelInputError
+from baja_sim.damper_lab import excitation
+from baja_sim.damper_lab.reference_damper import ReferenceDamper
 
 
 @pytest.fixture(scope="module")

@@ -5,11 +5,12 @@ import json
 import numpy as np
 import pytest
 
-from baja_control.damper import excitation, fitting, io
-from baja_control.damper.reference_damper import SYNTHETIC_LABEL, ReferenceDamper
+from baja_control.damper import fitting, io
 from baja_control.damper.timebase import PERIOD_TOLERANCE, regular_grid
 from baja_control.errors import DataError
 from baja_sim.cli.main import main
+from baja_sim.damper_lab import excitation
+from baja_sim.damper_lab.reference_damper import SYNTHETIC_LABEL, ReferenceDamper
 
 RATE_HZ = 500.8
 

@@ -28,7 +28,7 @@ def rating() -> MrDamperLimits:
     where a test needs the coil's temperature to stay put."""
     from baja_control.vehicle import load_vehicle_description
 
-    return load_vehicle_description(resolve_config("vehicle.yaml")).mr_damper
+    return load_vehicle_description("vehicle.yaml").mr_damper
 
 
 class Buses:

@@ -22,7 +22,7 @@ KEY = "ROS_AUTOMATIC_DISCOVERY_RANGE"
     [(None, "LOCALHOST"), ("", "LOCALHOST"), ("  ", "LOCALHOST"), ("SUBNET", "SUBNET"), ("OFF", "OFF")],
 )
 def test_ros_env_treats_empty_as_unset(monkeypatch, value: str | None, expected: str) -> None:
-    from baja_sim.testing.processes import ros_env
+    from baja_sim.process_group import ros_env
 
     if value is None:
         monkeypatch.delenv(KEY, raising=False)

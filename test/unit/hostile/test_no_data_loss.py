@@ -23,7 +23,7 @@ class _Stop(Exception):
 
 @pytest.fixture
 def no_processes(monkeypatch):
-    import baja_sim.testing.processes as processes
+    import baja_sim.process_group as processes
 
     class Group:
         def __init__(self, *a, **k):

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-from baja_sim.testing.processes import ros_env
+from baja_sim.process_group import ros_env
 
 REPO = Path(__file__).resolve().parents[3]
 NODE = "baja_control.nodes.damper_controller"

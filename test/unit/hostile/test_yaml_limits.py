@@ -44,7 +44,7 @@ def test_alias_bomb_in_channel_map_is_refused(tmp_path: Path) -> None:
 
 
 def test_alias_bomb_in_vehicle_file_of_replay_is_refused(tmp_path: Path) -> None:
-    from baja_sim.bag.make_samples import load_vehicle
+    from baja_sim.api import load_vehicle
 
     path = _file(tmp_path, alias_bomb().replace("/ctrl", "/vehicle_simulator"), "vehicle.yaml")
     with pytest.raises(ConfigError) as info:

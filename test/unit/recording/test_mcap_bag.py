@@ -184,15 +184,15 @@ def test_metadata_has_rosbags_v9_layout(tmp_path, rows):
 
 def test_metadata_is_written_last_and_atomically(tmp_path, rows, monkeypatch):
     seen = {}
-    real = mcap_bag.atomic_write_text
+    real = mcap_bag.write_text_atomic
 
-    def spy(path, text):
+    def spy(path, text, force=False):
         mcap = path.parent / f"{path.parent.name}.mcap"
         seen["mcap_closed"] = mcap.read_bytes().endswith(b"\x89MCAP0\r\n")
         seen["metadata_before"] = path.exists()
-        real(path, text)
+        real(path, text, force=force)
 
-    monkeypatch.setattr(mcap_bag, "atomic_write_text", spy)
+    monkeypatch.setattr(mcap_bag, "write_text_atomic", spy)
     bag = BagWriter(tmp_path / "bag", max_buffer_bytes=5_000)
     cid = bag.add_topic(rows[0][0], rows[0][1], [_qos(10)])
     for _topic, _type, t, raw in rows[:200]:

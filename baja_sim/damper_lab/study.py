@@ -17,10 +17,11 @@ from typing import Any
 
 import numpy as np
 
-from baja_control.damper import excitation, fitting
+from baja_control.damper import fitting
 from baja_control.damper.metrics import nrms_error_pct, rms_error
 from baja_control.damper.models import recursive
-from baja_control.damper.reference_damper import ReferenceDamper
+from baja_sim.damper_lab import excitation
+from baja_sim.damper_lab.reference_damper import ReferenceDamper
 
 SIX_CURRENTS = (0.0, 0.25, 0.5, 0.75, 1.25, 1.75)  # seed Ch. 3.2.4-3.2.6
 RANDOM_CURRENTS = tuple(np.round(np.arange(0.0, 2.01, 0.25), 2))  # Tables 3-4, 3-7, 3-11
@@ -110,7 +111,7 @@ def _row(model: str, dev: str, test: str, rms: float, nrms: float) -> dict[str, 
 def save_data(data: dict[str, dict[float, fitting.Series]], out_dir: str | Path) -> list[str]:
     """Write each synthetic run as ``<signal>_<current>A.csv`` (labelled SYNTHETIC)."""
     from baja_control.damper import io
-    from baja_control.damper.reference_damper import SYNTHETIC_LABEL
+    from baja_sim.damper_lab.reference_damper import SYNTHETIC_LABEL
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)

@@ -7,9 +7,10 @@ from pathlib import Path
 
 import numpy as np
 
-from baja_control.damper import excitation, fitting
-from baja_control.damper.reference_damper import ReferenceDamper
-from baja_control.damper.study import SIX_CURRENTS
+from baja_control.damper import fitting
+from baja_sim.damper_lab import excitation
+from baja_sim.damper_lab.reference_damper import ReferenceDamper
+from baja_sim.damper_lab.study import SIX_CURRENTS
 
 
 def make_plots(out_dir: str | Path, quick: bool = False) -> list[str]:

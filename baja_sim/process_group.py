@@ -1,4 +1,5 @@
-"""Start ROS processes for tests and benchmarks, and always clean them up by PID.
+"""Start the ROS processes of a desk run (graph bring-up, the car graph, a replay, HIL; the
+tests and benchmarks too), and always clean them up by PID.
 
 Each process gets its own session (process group), so a stop also ends the
 children it started; :meth:`ProcessGroup.close` sends SIGINT, then SIGTERM,
