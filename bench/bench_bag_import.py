@@ -9,9 +9,11 @@ written, message counts = 5 x rows).
 
 Baseline measured in the same run: the time of a process that only parses and
 checks the same CSV (baja_sim.bag.importer.iter_csv, nothing written), so the
-ratio import / parse says what writing the bag costs on this machine.
+ratio import / parse says what writing the bag costs on this machine. With
+``--baseline-tree DIR`` (e.g. ``git archive HEAD~1 | tar -x -C /tmp/base``) the same import is
+run on that tree's code too, alternating with this tree's, and the ratio this/baseline is shown.
 
-    .venv/bin/python bench/bench_bag_import.py [--rows 1000000] [--keep DIR]
+    .venv/bin/python bench/bench_bag_import.py [--rows 1000000] [--keep DIR] [--baseline-tree DIR]
 """
 
 from __future__ import annotations
@@ -40,11 +42,11 @@ def write_csv(path: Path, rows: int) -> None:
             fh.write(f"{k / 100:.2f},{data[k % len(data)]}\n")
 
 
-def run(cmd: list[str]) -> tuple[float, int, int]:
-    """(wall time [s], peak RSS [bytes], exit code) of a subprocess."""
+def run(cmd: list[str], tree: Path = REPO) -> tuple[float, int, int]:
+    """(wall time [s], peak RSS [bytes], exit code) of a subprocess running ``tree``'s code."""
     import psutil
 
-    env = {**os.environ, "PYTHONPATH": str(REPO)}
+    env = {**os.environ, "PYTHONPATH": str(tree)}
     t0 = time.perf_counter()
     proc = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     ps = psutil.Process(proc.pid)
@@ -66,6 +68,7 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--rows", type=int, default=1_000_000)
     ap.add_argument("--keep", default=None, help="directory for the CSV and the bag (default: a temporary one)")
+    ap.add_argument("--baseline-tree", type=Path, default=None, help="a checkout whose import is the baseline")
     args = ap.parse_args(argv)
     tmp = Path(args.keep) if args.keep else Path(tempfile.mkdtemp(prefix="bench_bag_import_"))
     tmp.mkdir(parents=True, exist_ok=True)
@@ -94,7 +97,14 @@ def main(argv: list[str] | None = None) -> int:
         str(bag),
         "--json",
     ]
+    base = None
+    if args.baseline_tree is not None:  # baseline first, then this tree: both see the same page cache
+        base_bag = tmp / "baseline_bag"
+        t_base, rss_base, _ = run([*imp[:-2], str(base_bag), "--json"], tree=args.baseline_tree.resolve())
+        base = {"baseline_import_wall_s": round(t_base, 2), "baseline_import_peak_rss_mb": round(rss_base / 1e6, 1)}
     t_imp, rss_imp, code = run(imp)
+    if base is not None:
+        base["import_over_baseline"] = round(t_imp / base["baseline_import_wall_s"], 2)
     whole = (bag / "metadata.yaml").is_file()
     counts = None
     if whole:
@@ -117,6 +127,7 @@ def main(argv: list[str] | None = None) -> int:
                 "bag_mb": round(size / 1e6, 1),
                 "bag_whole": whole,
                 "counts_ok": counts is not None and all(c == args.rows for c in counts.values()) and len(counts) == 5,
+                **(base or {}),
             },
             indent=2,
         )

@@ -7,7 +7,8 @@
    psutil's user+system time of each recorder process over the publishing window
    (start-up and close excluded), divided by the messages in its bag.
 2. Writer: CPU (process time) per message of ``BagWriter`` alone on the shipped
-   sample bag's messages, with no chunk compression and with zstd.
+   sample bag's messages, with no chunk compression and with zstd, this tree's writer and
+   the baseline tree's (its ``baja_control/recording/mcap_bag.py``) interleaved.
 
 Prints both and the ratio new/old. Speed claims are ratios measured in the same run.
 """
@@ -189,34 +190,45 @@ def bench_nodes(baseline: Path, seconds: float, rate_hz: float, work: Path, exec
     return out
 
 
-def bench_writer(repeats: int, work: Path) -> dict[str, float]:
-    """Median CPU per message over ``repeats`` interleaved runs per compression, after one warm-up."""
+def bench_writer(repeats: int, work: Path, baseline: Path) -> dict[str, float]:
+    """Median CPU per message over ``repeats`` interleaved runs per writer and compression, after one warm-up."""
+    import importlib.util
+
     from rosbags.rosbag2 import Reader
 
     from baja_control.recording.mcap_bag import BagWriter
 
+    spec = importlib.util.spec_from_file_location(
+        "baseline_mcap_bag", baseline / "baja_control" / "recording" / "mcap_bag.py"
+    )
+    assert spec is not None and spec.loader is not None
+    old = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(old)
+    writers = {"new": BagWriter, "old": old.BagWriter}
     with Reader(REPO / "bags" / "samples" / "synthetic_bump") as reader:
         rows = [(c.topic, c.msgtype, t, bytes(raw)) for c, t, raw in reader.messages()]
 
-    def once(compression: str, tag: str) -> float:
+    def once(name: str, compression: str, tag: str) -> float:
         t0 = time.process_time()
         ids: dict[str, int] = {}
-        with BagWriter(work / f"w_{compression}_{tag}", compression=compression) as bag:
+        with writers[name](work / f"w_{name}_{compression}_{tag}", compression=compression) as bag:
             for topic, msgtype, t, raw in rows:
                 if topic not in ids:
                     ids[topic] = bag.add_topic(topic, msgtype, [])
                 bag.write(ids[topic], t, raw)
         return (time.process_time() - t0) / len(rows) * 1e6
 
-    once("none", "warm"), once("zstd", "warm")
-    times: dict[str, list[float]] = {"none": [], "zstd": []}
+    cases = [(name, comp) for name in writers for comp in ("none", "zstd")]
+    for name, comp in cases:
+        once(name, comp, "warm")
+    times: dict[tuple[str, str], list[float]] = {c: [] for c in cases}
     for r in range(repeats):
-        for compression in ("none", "zstd") if r % 2 else ("zstd", "none"):
-            times[compression].append(once(compression, str(r)))
+        for name, comp in cases if r % 2 else cases[::-1]:
+            times[(name, comp)].append(once(name, comp, str(r)))
     out = {}
-    for compression, ts in times.items():
-        out[f"writer_{compression}_us_per_msg"] = sorted(ts)[len(ts) // 2]
-        out[f"writer_{compression}_bytes"] = (work / f"w_{compression}_0" / f"w_{compression}_0.mcap").stat().st_size
+    for (name, comp), ts in times.items():
+        out[f"writer_{name}_{comp}_us_per_msg"] = sorted(ts)[len(ts) // 2]
+        out[f"writer_{name}_{comp}_bytes"] = (work / f"w_{name}_{comp}_0" / f"w_{name}_{comp}_0.mcap").stat().st_size
     return out
 
 
@@ -231,6 +243,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seconds", type=float, default=20.0)
     parser.add_argument("--rate-hz", type=float, default=100.0)
     parser.add_argument("--writer-repeats", type=int, default=15)
+    parser.add_argument("--writer-only", action="store_true", help="the writer measurement only (no nodes)")
     parser.add_argument(
         "--executor",
         choices=("rclpy", "lean", "both"),
@@ -248,13 +261,20 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     with tempfile.TemporaryDirectory(prefix="baja-bench-recorder-") as tmp:
         work = Path(tmp)
-        writer = bench_writer(args.writer_repeats, work)
+        writer = bench_writer(args.writer_repeats, work, args.baseline)
+        for name in ("old", "new"):
+            w = {k: writer[f"writer_{name}_{k}"] for k in ("none_us_per_msg", "zstd_us_per_msg", "none_bytes")}
+            print(
+                f"writer {name} alone, CPU per message: none {w['none_us_per_msg']:.2f} us "
+                f"({w['none_bytes']} B), zstd {w['zstd_us_per_msg']:.2f} us"
+            )
         print(
-            f"writer alone, CPU per message: none {writer['writer_none_us_per_msg']:.2f} us "
-            f"({writer['writer_none_bytes']} B), zstd {writer['writer_zstd_us_per_msg']:.2f} us "
-            f"({writer['writer_zstd_bytes']} B); zstd/none "
-            f"{writer['writer_zstd_us_per_msg'] / writer['writer_none_us_per_msg']:.2f}"
+            "writer ratio new/old CPU per message: none "
+            f"{writer['writer_new_none_us_per_msg'] / writer['writer_old_none_us_per_msg']:.2f}, zstd "
+            f"{writer['writer_new_zstd_us_per_msg'] / writer['writer_old_zstd_us_per_msg']:.2f}"
         )
+        if args.writer_only:
+            return 0
         executors = ("rclpy", "lean") if args.executor == "both" else (args.executor,)
         if "lean" in executors and not (args.baseline / "baja_control" / "nodes" / "executor.py").is_file():
             print(f"note: {args.baseline} has no LeanExecutor; rclpy's executor only")

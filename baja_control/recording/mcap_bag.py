@@ -117,7 +117,13 @@ class BagWriter:
         max_buffer_bytes: int = 1 << 20,
         max_buffer_age_s: float = 1.0,
         typestore: Any = None,
+        file_stem: str | None = None,
+        library: str = WRITER_LIBRARY,
     ) -> None:
+        """``file_stem``: the .mcap file's name without suffix (default the folder's name: a bag
+        written in a staging folder keeps its final name); ``library``: the MCAP header's
+        library field (only the recorder's bags carry :data:`WRITER_LIBRARY`, which log
+        rotation and the recorder's parts go by)."""
         from mcap.writer import CompressionType, Writer
 
         if compression not in COMPRESSIONS:
@@ -139,7 +145,7 @@ class BagWriter:
 
             typestore = default_store()
         self._store = typestore
-        self.mcap_path = self.path / f"{self.path.name}.mcap"
+        self.mcap_path = self.path / f"{file_stem or self.path.name}.mcap"
         try:
             self._fh = open(self.mcap_path, "xb")
         except OSError as exc:  # the folder made just now is removed again: nothing half-made stays
@@ -159,11 +165,11 @@ class BagWriter:
             enable_crcs=True,
             enable_data_crcs=True,
         )
-        self._mcap.start(profile="ros2", library=WRITER_LIBRARY)
+        self._mcap.start(profile="ros2", library=library)
         self._fh.flush()  # the header (the writer's name) on disk now: a killed recording carries it
         self._max_bytes = max_buffer_bytes
         self._max_age_s = max_buffer_age_s
-        self._schemas: dict[str, int] = {}
+        self._schemas: dict[tuple[str, str, bytes], int] = {}  # (name, encoding, data) -> schema id
         self._topics: dict[int, dict[str, Any]] = {}  # channel id -> topic metadata (metadata.yaml form)
         self._by_name: dict[str, int] = {}
         self._counts: dict[int, int] = {}
@@ -177,8 +183,21 @@ class BagWriter:
         self.failed: BagWriteError | None = None  # the write error that ended the bag, None while it writes
 
     # -- registration -------------------------------------------------------------------------
-    def add_topic(self, name: str, msgtype: str, offered_qos: Sequence[Mapping[str, Any]]) -> int:
-        """Register ``name`` (fully qualified) with its type and its publishers' offered QoS; its channel id."""
+    def add_topic(
+        self,
+        name: str,
+        msgtype: str,
+        offered_qos: Sequence[Mapping[str, Any]],
+        *,
+        schema: tuple[str, bytes] | None = None,
+        type_hash: str = "",
+    ) -> int:
+        """Register ``name`` (fully qualified) with its type and its publishers' offered QoS; its channel id.
+
+        The schema is today's definition of ``msgtype`` from the type store (with its RIHS01
+        hash), or ``schema`` = (encoding, data) copied byte for byte from another file with
+        the ``type_hash`` known for it ('' when none is: a recovered bag of an older layout).
+        """
         if self.failed is not None:
             raise self.failed
         if self.closed:
@@ -186,19 +205,24 @@ class BagWriter:
         if name in self._by_name:
             raise ConfigError(f"bag '{self.path}': topic '{name}' is already registered")
         profiles = _check_qos(name, offered_qos)
-        try:
-            msgdef, _md5 = self._store.generate_msgdef(msgtype, ros_version=2)
-            type_hash = self._store.hash_rihs01(msgtype)
-        except Exception as exc:
-            raise ConfigError(f"topic '{name}': message type '{msgtype}' is not in the type store ({exc})") from None
+        if schema is None:
+            try:
+                msgdef, _md5 = self._store.generate_msgdef(msgtype, ros_version=2)
+                type_hash = self._store.hash_rihs01(msgtype)
+            except Exception as exc:
+                raise ConfigError(
+                    f"topic '{name}': message type '{msgtype}' is not in the type store ({exc})"
+                ) from None
+            schema = ("ros2msg", msgdef.encode("utf-8"))
         qos_text = _dump_yaml(profiles).strip() if profiles else ""
+        key = (msgtype, schema[0], bytes(schema[1]))
         try:
-            if msgtype not in self._schemas:
-                self._schemas[msgtype] = self._mcap.register_schema(msgtype, "ros2msg", msgdef.encode("utf-8"))
+            if key not in self._schemas:
+                self._schemas[key] = self._mcap.register_schema(msgtype, schema[0], key[2])
             cid = self._mcap.register_channel(
                 name,
                 "cdr",
-                self._schemas[msgtype],
+                self._schemas[key],
                 {"offered_qos_profiles": qos_text, "topic_type_hash": type_hash},
             )
         except OSError as exc:
@@ -304,7 +328,7 @@ class BagWriter:
                 except BagWriteError:
                     pass
         if self.failed is not None:
-            self._close_file_after_error()
+            self.abandon()
             raise self.failed
         self.closed = True
         try:
@@ -317,12 +341,13 @@ class BagWriter:
         the ``.mcap`` it made and the folder, which must be empty then)."""
         if self.flush_count or self._buf:
             raise ConfigError(f"bag '{self.path}' holds messages; it is closed, not discarded")
-        self._close_file_after_error()
+        self.abandon()
         self.mcap_path.unlink(missing_ok=True)
         self.path.rmdir()
 
-    def _close_file_after_error(self) -> None:
-        """Close the file; what its buffer still holds cannot be written (the disk said so)."""
+    def abandon(self) -> None:
+        """Close the file and write nothing more: after a write error (what its buffer still
+        holds cannot be written: the disk said so), or a bag its maker removes."""
         self.closed = True
         try:
             self._fh.close()
@@ -333,20 +358,23 @@ class BagWriter:
         total = sum(self._counts.values())
         start = self._t_min if total else 0
         duration = self._t_max - self._t_min if total else 0
-        span = {"starting_time": {"nanoseconds_since_epoch": start}, "duration": {"nanoseconds": duration}}
+
+        def span() -> dict[str, dict[str, int]]:  # a new mapping each time: no YAML anchors in the file
+            return {"starting_time": {"nanoseconds_since_epoch": start}, "duration": {"nanoseconds": duration}}
+
         return {
             "rosbag2_bagfile_information": {
                 "version": METADATA_VERSION,
                 "storage_identifier": "mcap",
                 "relative_file_paths": [self.mcap_path.name],
-                **span,
+                **span(),
                 "message_count": total,
                 "topics_with_message_count": [
                     {"topic_metadata": meta, "message_count": self._counts[cid]} for cid, meta in self._topics.items()
                 ],
                 "compression_format": "",
                 "compression_mode": "",
-                "files": [{"path": self.mcap_path.name, **span, "message_count": total}],
+                "files": [{"path": self.mcap_path.name, **span(), "message_count": total}],
                 "custom_data": None,
                 "ros_distro": ROS_DISTRO,
             }

@@ -20,9 +20,10 @@ values that overflow to Inf through the unit conversion); a bag import needs at 
 :data:`MIN_ROWS` rows.
 
 The file is read and written in blocks (:data:`BLOCK_ROWS` rows): memory does not
-grow with its length; the bag is written by :class:`baja_sim.bag.bag_writer.BagWriter`
-(temp folder, CRCs, metadata.yaml last), so an import that fails or is interrupted
-leaves no bag.
+grow with its length; the bag is written by :class:`baja_sim.bag.new_bag.NewBag`
+(the recorder's writer in a temp folder: CRCs, metadata.yaml last, each topic with the QoS
+the sensor emulator's publishers offer), so an import that fails or is interrupted leaves
+no bag.
 
 Bag contents (header stamp = the row's time; log time = the same):
 
@@ -593,12 +594,11 @@ def import_csv(
     """``baja bag import``: CSV + channel map -> bag; returns a report.
 
     Streams: the CSV is read in blocks and each block written at once, so memory does
-    not grow with the file. The bag is whole or absent (baja_sim.bag.bag_writer):
+    not grow with the file. The bag is whole or absent (baja_sim.bag.new_bag):
     any problem found in the file, or an interrupt, leaves no bag. ``progress(bytes
     read, file size)`` is called after each block.
     """
-    from baja_control.recording.typestore import typestore
-    from baja_sim.bag.bag_writer import BagWriter
+    from baja_sim.bag.new_bag import NewBag
 
     cmap = load_channel_map(map_path)
     out = Path(out)
@@ -609,13 +609,16 @@ def import_csv(
         raise ConfigError(f"channel map '{cmap.name}': maps no complete sensor topic and no extra channel")
     extras = [n for n in EXTRA_CHANNELS if n in cmap.by_channel()]
     encoder = _Encoder(topics, extras)
-    store = typestore()
     rows, start, end = 0, None, None
-    with BagWriter(out) as bag:
-        conns = [bag.add_connection("/" + t, SENSOR_TYPES.get(t, EXTRA_TYPE), store) for t in topics]
+    with NewBag(out) as bag:
+        conns = [bag.writer.add_topic("/" + t, SENSOR_TYPES.get(t, EXTRA_TYPE), [_offered_qos(t)]) for t in topics]
+        write = bag.writer.write
         for block in iter_csv(csv_path, cmap, progress=progress):
             stamps, mats = encoder.encode(block)
-            bag.write_rows(conns, stamps, [mats[t] for t in topics])  # row by row: the file is in time order
+            blobs = [(cid, mats[t].tobytes(), mats[t].shape[1]) for cid, t in zip(conns, topics)]
+            for k, stamp in enumerate(stamps.tolist()):  # row by row: the file is in time order
+                for cid, blob, size in blobs:
+                    write(cid, stamp, blob[k * size : (k + 1) * size])
             rows += len(block)
             start = float(block.time_s[0]) if start is None else start
             end = float(block.time_s[-1])
@@ -639,8 +642,8 @@ def import_csv(
             "channels": sorted(c.channel for c in cmap.columns),
         }
         (info_dir / "info.yaml").write_text(yaml.safe_dump(info, sort_keys=False))
-        counts = {t: bag.counts()["/" + t] for t in topics}
         bag.commit()
+        counts = {t: bag.writer.message_counts()["/" + t] for t in topics}
     return {
         "bag": str(out),
         "rows": rows,
@@ -650,6 +653,16 @@ def import_csv(
         "end_s": end,
         "road": info["road"],
     }
+
+
+def _offered_qos(topic: str) -> dict[str, Any]:
+    """The QoS the sensor emulator's publishers of ``topic`` offer, as rosbag2 records it (so
+    ``ros2 bag play`` of an imported bag offers what a live run does)."""
+    from baja_control.graph.topics import ALL_TOPICS
+    from baja_control.nodes.qos import qos_for
+    from baja_control.nodes.recorder import offered_qos_dict
+
+    return offered_qos_dict(qos_for(next(t for t in ALL_TOPICS if t.name == topic)))
 
 
 def _sha256(path: Path) -> str:

@@ -19,7 +19,6 @@ import numpy as np
 
 from baja_control.errors import DataError, FileFormatError
 from baja_sim.bag.importer import EXTRA_TOPIC, EXTRA_TYPE, SENSOR_TYPES
-from baja_sim.bag.mcap_fast import open_fast
 from baja_sim.bag.reader import check_layouts, open_reader
 
 SENSOR_TOPICS = tuple(SENSOR_TYPES)
@@ -125,35 +124,24 @@ def load_measured(
     the recorder lost) instead of failing; they are listed in ``skipped_ns``.
     ``fast``: decode fixed-layout topics all at once (baja_sim.bag.fast_decode);
     the per-message path is the fallback and gives the same arrays.
-    A plain, consistent single-file MCAP bag is read by baja_sim.bag.mcap_fast
-    (the same messages as rosbags, without its per-message overhead); any other bag,
-    and any damaged one, by rosbags, whose errors are reported.
+    The bag is checked first (baja_sim.bag.integrity) and read by rosbags, whose errors are
+    reported.
     """
     from baja_control.recording.typestore import typestore
 
     bag = Path(bag)
     extra_name = topic_name(EXTRA_TOPIC, namespace)
-    fast_bag = open_fast(bag)  # checks the bag (baja_sim.bag.integrity); a plain MCAP bag, else None
-    reader = open_reader(bag, check=False) if fast_bag is None else None  # once: opening parses metadata.yaml (slow)
+    reader = open_reader(bag)  # once: opening parses metadata.yaml
     try:
-        if fast_bag is not None:
-            connections = fast_bag.connections
-        else:
-            assert reader is not None  # exactly one of the two is open
-            connections = reader.connections
+        connections = reader.connections
         full = sensor_topics(connections, namespace)
         _check_connections(bag, connections, full)
         has_extra = any(c.topic == extra_name and c.msgtype == EXTRA_TYPE for c in connections)
         names = list(full) + ([extra_name] if has_extra else [])
-        if fast_bag is not None:
-            rows = fast_bag.rows(names)
-        else:
-            assert reader is not None  # exactly one of the two is open
-            check_layouts(bag, [c for c in reader.connections if c.topic in names])
-            rows = _read_open(bag, reader, names)
+        check_layouts(bag, [c for c in connections if c.topic in names])
+        rows = _read_open(bag, reader, names)
     finally:
-        if reader is not None:
-            reader.close()
+        reader.close()
     store = typestore()
     try:
         decoded = _decode_all(rows, names, store) if fast else None

@@ -5,7 +5,7 @@ that is whole and intact (sizes, decompression, CRC when non-zero, inner records
 kept; every damaged chunk or record is reported with its offset and why; after
 damage the walk resynchronises at the next consistent chunk, so one damaged length
 field does not lose the rest of the file. The messages are written, in file order,
-into a NEW bag (baja_sim.bag.bag_writer: CRCs, metadata.yaml last), with the
+into a NEW bag (baja_sim.bag.new_bag: CRCs, metadata.yaml last), with the
 source's OWN schema records copied byte for byte (a bag written with an older
 message layout stays that layout, labelled as it was), which rosbags and the mcap
 library both open. The original is never touched.
@@ -115,7 +115,7 @@ def recover(bag: str | Path, out: str | Path | None = None) -> dict:
 
 def _write(src: Path, bag_dir: Path, out: Path, buf, scan: Scan) -> dict:
     from baja_control.recording.typestore import typestore
-    from baja_sim.bag.bag_writer import BagWriter
+    from baja_sim.bag.new_bag import NewBag
 
     bad = [
         {"offset": d.offset, "reason": d.reason, "topics": scan.topics(d.channel_ids)} for d in scan.damage if d.chunk
@@ -126,7 +126,8 @@ def _write(src: Path, bag_dir: Path, out: Path, buf, scan: Scan) -> dict:
     store = typestore()
     counts: dict[str, int] = {}
     kept = 0
-    with BagWriter(out) as writer:
+    with NewBag(out) as bag:
+        writer = bag.writer
         conns: dict[int, int] = {}
         for cid, ts, data in iter_messages(buf, scan):
             if cid not in conns:
@@ -134,11 +135,12 @@ def _write(src: Path, bag_dir: Path, out: Path, buf, scan: Scan) -> dict:
                     raise FileFormatError(f"{src}: messages on channel id {cid} whose Channel/Schema record was lost")
                 sid, topic, _enc = scan.channels[cid]
                 name, encoding, schema = scan.schemas[sid]
-                conns[cid] = writer.add_connection(
+                conns[cid] = writer.add_topic(
                     topic,
                     name,
+                    [],  # the publishers' QoS is not in the chunks
                     schema=(encoding, schema),
-                    rihs01=_rihs01(store, topic, name, encoding, schema, meta.get("hashes", {})),
+                    type_hash=_rihs01(store, topic, name, encoding, schema, meta.get("hashes", {})),
                 )
                 counts[topic] = 0
             writer.write(conns[cid], ts, data)
@@ -151,8 +153,8 @@ def _write(src: Path, bag_dir: Path, out: Path, buf, scan: Scan) -> dict:
                 f"offset {first['offset']}: {first['reason']}); nothing to recover"
             )
         if (bag_dir / "run").is_dir():
-            shutil.copytree(bag_dir / "run", writer.folder / "run", symlinks=True)
-        writer.commit()
+            shutil.copytree(bag_dir / "run", bag.folder / "run", symlinks=True)
+        bag.commit()
     lost = None if claimed is None else max(claimed - kept, 0)
     discarded = scan.bytes_total - scan.bytes_used
     complete = (

@@ -96,14 +96,12 @@ def test_round_trip_through_mcap_with_crc_validation(tmp_path, rows):
 
 
 def test_round_trip_through_the_project_readers(tmp_path, rows):
-    from baja_sim.bag.mcap_fast import open_fast
+    from baja_sim.bag.measured import read_raw
     from baja_sim.bag.reader import read_messages, topic_summary
 
     _write(tmp_path / "bag", rows)
-    fast = open_fast(tmp_path / "bag")
-    assert fast is not None, "the strict fast reader gave up on the bag"
     topics = sorted({r[0] for r in rows})
-    assert fast.rows(topics) == [(t, ts, raw, mt) for t, mt, ts, raw in rows]
+    assert read_raw(tmp_path / "bag", topics) == [(t, ts, raw, mt) for t, mt, ts, raw in rows]
     summary = topic_summary(tmp_path / "bag")
     assert {t: v["count"] for t, v in summary.items()} == {t: sum(r[0] == t for r in rows) for t in topics}
     first = next(read_messages(tmp_path / "bag", topics=["/sensors/suspension"]))
