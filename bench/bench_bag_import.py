@@ -33,6 +33,9 @@ SAMPLE_CSV = REPO / "bags" / "samples" / "synthetic_bump.csv"
 SEED_MAP = REPO / "config" / "channels" / "seed_edaq.yaml"
 
 
+LAST_CPU_S = [0.0]  # CPU time of the last run() [s]
+
+
 def write_csv(path: Path, rows: int) -> None:
     lines = [ln for ln in SAMPLE_CSV.read_text().splitlines() if ln and not ln.startswith("#")]
     header, data = lines[0], [ln.split(",", 1)[1] for ln in lines[1:]]
@@ -43,8 +46,13 @@ def write_csv(path: Path, rows: int) -> None:
 
 
 def run(cmd: list[str], tree: Path = REPO) -> tuple[float, int, int]:
-    """(wall time [s], peak RSS [bytes], exit code) of a subprocess running ``tree``'s code."""
+    """(wall time [s], peak RSS [bytes], exit code) of a subprocess running ``tree``'s code; its
+    CPU time (user + system) [s] goes to ``LAST_CPU_S`` (less disturbed by a busy machine)."""
+    import resource
+
     import psutil
+
+    r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
 
     env = {**os.environ, "PYTHONPATH": str(tree)}
     t0 = time.perf_counter()
@@ -58,6 +66,8 @@ def run(cmd: list[str], tree: Path = REPO) -> tuple[float, int, int]:
             pass
         time.sleep(0.05)
     wall = time.perf_counter() - t0
+    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    LAST_CPU_S[0] = r1.ru_utime + r1.ru_stime - r0.ru_utime - r0.ru_stime
     err = proc.stderr.read().decode()
     if proc.returncode != 0:
         print(err[-2000:], file=sys.stderr)
@@ -101,10 +111,16 @@ def main(argv: list[str] | None = None) -> int:
     if args.baseline_tree is not None:  # baseline first, then this tree: both see the same page cache
         base_bag = tmp / "baseline_bag"
         t_base, rss_base, _ = run([*imp[:-2], str(base_bag), "--json"], tree=args.baseline_tree.resolve())
-        base = {"baseline_import_wall_s": round(t_base, 2), "baseline_import_peak_rss_mb": round(rss_base / 1e6, 1)}
+        base = {
+            "baseline_import_wall_s": round(t_base, 2),
+            "baseline_import_cpu_s": round(LAST_CPU_S[0], 2),
+            "baseline_import_peak_rss_mb": round(rss_base / 1e6, 1),
+        }
     t_imp, rss_imp, code = run(imp)
+    cpu_imp = LAST_CPU_S[0]
     if base is not None:
-        base["import_over_baseline"] = round(t_imp / base["baseline_import_wall_s"], 2)
+        base["import_over_baseline_wall"] = round(t_imp / base["baseline_import_wall_s"], 2)
+        base["import_over_baseline_cpu"] = round(cpu_imp / base["baseline_import_cpu_s"], 2)
     whole = (bag / "metadata.yaml").is_file()
     counts = None
     if whole:
@@ -119,6 +135,7 @@ def main(argv: list[str] | None = None) -> int:
                 "csv_mb": csv.stat().st_size / 1e6,
                 "exit_code": code,
                 "import_wall_s": round(t_imp, 2),
+                "import_cpu_s": round(cpu_imp, 2),
                 "import_rows_per_s": round(args.rows / t_imp),
                 "import_peak_rss_mb": round(rss_imp / 1e6, 1),
                 "parse_only_wall_s": round(t_parse, 2),

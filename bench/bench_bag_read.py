@@ -1,14 +1,12 @@
-"""Benchmark: reading a bag's sensor samples (``load_measured``), each fast path against its plain twin.
+"""Benchmark: reading a bag's sensor samples (``load_measured``), the vectorised decoder against its plain twin.
 
-Two measurements on the shipped sample (6 s, 3005 messages) and on a longer drive made
-the same way (``--seconds``, written as CSV and imported in a temporary directory):
-
-1. Reader: the raw messages of the sensor topics, by the ``mcap`` library
-   (baja_sim.bag.mcap_fast) and by rosbags (baja_sim.bag.measured.read_raw); both after
-   the same integrity check.
-2. Decoder: ``load_measured`` with the vectorised decoding of fixed-layout messages
-   (``fast=True``, baja_sim.bag.fast_decode) and with one rosbags deserialisation per
-   message (``fast=False``).
+On the shipped sample (6 s, 3005 messages) and on a longer drive made the same way
+(``--seconds``, written as CSV and imported in a temporary directory): the raw messages
+of the sensor topics as the one reader gives them (rosbags, after the integrity check:
+baja_sim.bag.measured.read_raw), and ``load_measured`` with the vectorised decoding of
+fixed-layout messages (``fast=True``, baja_sim.bag.fast_decode) and with one rosbags
+deserialisation per message (``fast=False``). The vectorised decoder is kept because it
+is more than twice as fast; test/unit/bag/test_measured.py holds the two equal.
 
 Figures are medians of process CPU time over ``--repeats`` interleaved runs after one
 warm-up each; the ratio plain/fast is the speed-up (measured in the same run).
@@ -62,32 +60,22 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--repeats", type=int, default=7)
     parser.add_argument("--seconds", type=float, default=120.0, help="duration of the long drive [s]")
     args = parser.parse_args(argv)
-    from baja_sim.bag.mcap_fast import open_fast
     from baja_sim.bag.measured import load_measured, read_raw
 
     with tempfile.TemporaryDirectory(prefix="baja-bench-bag-read-") as tmp:
         for label, bag in (("sample 6 s", SAMPLE), (f"drive {args.seconds:g} s", long_bag(Path(tmp), args.seconds))):
-            fast = open_fast(bag)
-            assert fast is not None and fast.rows(TOPICS) == read_raw(bag, TOPICS)  # the same messages
-            reader = cpu_medians(
+            cpu = cpu_medians(
                 {
-                    "mcap": lambda bag=bag: open_fast(bag).rows(TOPICS),  # type: ignore[union-attr]
-                    "rosbags": lambda bag=bag: read_raw(bag, TOPICS),
-                },
-                args.repeats,
-            )
-            decode = cpu_medians(
-                {
+                    "read": lambda bag=bag: read_raw(bag, TOPICS),
                     "vectorised": lambda bag=bag: load_measured(bag, fast=True),
                     "per-message": lambda bag=bag: load_measured(bag, fast=False),
                 },
                 args.repeats,
             )
             print(
-                f"{label}: reader mcap {reader['mcap'] * 1e3:.1f} ms, rosbags {reader['rosbags'] * 1e3:.1f} ms "
-                f"(rosbags/mcap {reader['rosbags'] / reader['mcap']:.2f}); load_measured vectorised "
-                f"{decode['vectorised'] * 1e3:.1f} ms, per-message {decode['per-message'] * 1e3:.1f} ms "
-                f"(per-message/vectorised {decode['per-message'] / decode['vectorised']:.2f})"
+                f"{label}: read {cpu['read'] * 1e3:.1f} ms; load_measured vectorised "
+                f"{cpu['vectorised'] * 1e3:.1f} ms, per-message {cpu['per-message'] * 1e3:.1f} ms "
+                f"(per-message/vectorised {cpu['per-message'] / cpu['vectorised']:.2f})"
             )
     return 0
 

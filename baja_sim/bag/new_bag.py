@@ -6,8 +6,9 @@ offered QoS per topic) into a hidden sibling folder ``.<name>.partial-<pid>`` wh
 already has its final name ``<name>.mcap``. :meth:`NewBag.commit` closes the writer (the
 file synced, ``metadata.yaml`` written last) and renames the folder to ``out``. An error or
 an interrupt (KeyboardInterrupt, SIGTERM turned into one) before the commit removes the
-partial folder, which this module created; a SIGKILL leaves it under its hidden
-``.partial`` name without metadata.yaml, so nothing that looks whole.
+partial folder, which this module created (a failed write then names ``out`` and the
+errno); a SIGKILL leaves it under its hidden ``.partial`` name without metadata.yaml, so
+nothing that looks whole.
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ from pathlib import Path
 from typing import Any
 
 from baja_control.errors import FileFormatError
-from baja_control.recording.mcap_bag import BagWriter
+from baja_control.recording.mcap_bag import BagWriteError, BagWriter
 
 #: The MCAP header's library field of the bags the desk tools write (not the recorder's: log
 #: rotation and the recorder's parts never take them for a recording).
@@ -72,5 +73,8 @@ class NewBag:
     def __enter__(self) -> NewBag:
         return self
 
-    def __exit__(self, *exc: object) -> None:
+    def __exit__(self, exc_type: object, exc: BaseException | None, tb: object) -> None:
         self.abort()
+        if isinstance(exc, BagWriteError) and exc.errno is not None:
+            # the staging folder is gone: the error names the bag the user asked for
+            raise OSError(exc.errno, os.strerror(exc.errno), str(self.out)) from None
