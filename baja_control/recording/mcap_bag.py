@@ -71,7 +71,8 @@ def _dump_yaml(data: Any) -> str:
     return yaml.dump(data, Dumper=dumper, sort_keys=False, default_flow_style=False)
 
 
-def _check_qos(topic: str, profiles: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
+def check_qos(topic: str, profiles: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
+    """``profiles`` as rosbag2 version 9 offered QoS mappings (the keys of QOS_KEYS), else ConfigError."""
     out = []
     for i, prof in enumerate(profiles):
         if not isinstance(prof, Mapping):
@@ -204,7 +205,7 @@ class BagWriter:
             raise ConfigError(f"bag '{self.path}' is closed; cannot add topic '{name}'")
         if name in self._by_name:
             raise ConfigError(f"bag '{self.path}': topic '{name}' is already registered")
-        profiles = _check_qos(name, offered_qos)
+        profiles = check_qos(name, offered_qos)
         if schema is None:
             try:
                 msgdef, _md5 = self._store.generate_msgdef(msgtype, ros_version=2)

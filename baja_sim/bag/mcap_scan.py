@@ -44,7 +44,8 @@ class Damage:
 @dataclass
 class Scan:
     schemas: dict[int, tuple[str, str, bytes]] = field(default_factory=dict)  # id -> (name, encoding, data)
-    channels: dict[int, tuple[int, str, str]] = field(default_factory=dict)  # id -> (schema id, topic, encoding)
+    # id -> (schema id, topic, encoding, offered QoS text)
+    channels: dict[int, tuple[int, str, str, str]] = field(default_factory=dict)
     messages: list[tuple[int, int, bytes]] = field(default_factory=list)  # (channel id, log time ns, data)
     good_chunks: list[int] = field(default_factory=list)  # offsets
     order: list[tuple[str, int]] = field(default_factory=list)  # ("chunk", offset) / ("message", index), file order
@@ -107,11 +108,24 @@ def _schema(body) -> tuple[int, tuple[str, str, bytes]]:
     return sid, (name, enc, bytes(body[p + 4 : p + 4 + n]))
 
 
-def _channel(body) -> tuple[int, tuple[int, str, str]]:
+def _channel(body) -> tuple[int, tuple[int, str, str, str]]:
+    """(id, (schema id, topic, message encoding, offered QoS text: its metadata's
+    ``offered_qos_profiles``, '' without one or when the metadata does not parse: the QoS is
+    a courtesy to ``ros2 bag play``, never a reason to drop a chunk))."""
     cid, sid = struct.unpack_from("<HH", body, 0)
     topic, p = _str(body, 4)
     enc, p = _str(body, p)
-    return cid, (sid, topic, enc)
+    qos = ""
+    try:
+        (n,) = struct.unpack_from("<I", body, p)
+        end, p = min(p + 4 + n, len(body)), p + 4
+        while p < end:
+            key, p = _str(body, p)
+            value, p = _str(body, p)
+            qos = value if key == "offered_qos_profiles" else qos
+    except (struct.error, UnicodeDecodeError, _Malformed):
+        qos = ""
+    return cid, (sid, topic, enc, qos)
 
 
 def _inner(raw: bytes, scan: Scan, keep: bool) -> None:

@@ -100,6 +100,20 @@ def _rihs01(store, topic: str, name: str, encoding: str, data: bytes, hashes: di
     return ""
 
 
+def _offered_qos(text: str) -> list:
+    """The offered QoS profiles a source channel's metadata holds (rosbag2's YAML list), when
+    they read as rosbag2 version 9 profiles; else none (the recovered messages matter more)."""
+    from baja_control.errors import BajaError
+    from baja_control.recording.mcap_bag import check_qos
+    from baja_control.safe_yaml import load_text
+
+    try:
+        profiles = load_text(text, "offered_qos_profiles", error=FileFormatError) if text.strip() else []
+        return check_qos("", profiles) if isinstance(profiles, list) else []
+    except BajaError:
+        return []
+
+
 def recover(bag: str | Path, out: str | Path | None = None) -> dict:
     """Scan ``bag`` (a bag directory or its .mcap) and write the recovered bag to ``out``."""
     src = find_mcap(bag)
@@ -133,12 +147,12 @@ def _write(src: Path, bag_dir: Path, out: Path, buf, scan: Scan) -> dict:
             if cid not in conns:
                 if cid not in scan.channels or scan.channels[cid][0] not in scan.schemas:
                     raise FileFormatError(f"{src}: messages on channel id {cid} whose Channel/Schema record was lost")
-                sid, topic, _enc = scan.channels[cid]
+                sid, topic, _enc, qos = scan.channels[cid]
                 name, encoding, schema = scan.schemas[sid]
                 conns[cid] = writer.add_topic(
                     topic,
                     name,
-                    [],  # the publishers' QoS is not in the chunks
+                    _offered_qos(qos),
                     schema=(encoding, schema),
                     type_hash=_rihs01(store, topic, name, encoding, schema, meta.get("hashes", {})),
                 )

@@ -80,3 +80,37 @@ def test_nothing_to_recover_and_not_mcap(tmp_path, big_bag):
     (tmp_path / "b" / "b.mcap").write_bytes(b"not an mcap file")
     with pytest.raises(FileFormatError, match="not an MCAP"):
         recover(tmp_path / "b")
+
+
+def test_a_killed_recording_is_recovered_with_its_offered_qos(tmp_path):
+    """The recorder's writer stopped before its summary (no metadata.yaml): the recovered bag
+    offers each topic's QoS again, read from the Channel records in the chunks."""
+    import yaml
+
+    from baja_control.recording.mcap_bag import BagWriter
+
+    qos = {
+        "history": "keep_last",
+        "depth": 7,
+        "reliability": "best_effort",
+        "durability": "volatile",
+        "deadline": {"sec": 0, "nsec": 0},
+        "lifespan": {"sec": 0, "nsec": 0},
+        "liveliness": "automatic",
+        "liveliness_lease_duration": {"sec": 0, "nsec": 0},
+        "avoid_ros_namespace_conventions": False,
+    }
+    store = typestore()
+    empty = store.types["std_msgs/msg/Empty"]
+    bag = BagWriter(tmp_path / "rec", max_buffer_bytes=100)
+    cid = bag.add_topic("/t", "std_msgs/msg/Empty", [qos])
+    for k in range(50):
+        bag.write(cid, 1000 + k, bytes(store.serialize_cdr(empty(), "std_msgs/msg/Empty")))
+    bag.flush()
+    bag.abandon()  # as a SIGKILL leaves it: chunks, no summary, no metadata.yaml
+    assert not (tmp_path / "rec" / "metadata.yaml").exists()
+    report = recover(tmp_path / "rec", tmp_path / "out")
+    assert report["messages"] == 50 and report["summary_ok"] is None
+    info = yaml.safe_load((tmp_path / "out" / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    (topic,) = info["topics_with_message_count"]
+    assert topic["message_count"] == 50 and topic["topic_metadata"]["offered_qos_profiles"] == [qos]
