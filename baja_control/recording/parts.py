@@ -16,8 +16,8 @@ recorder_report.yaml and their temporary files).
 
 from __future__ import annotations
 
+import io
 import os
-import struct
 from pathlib import Path
 
 from baja_control.errors import ConfigError
@@ -29,8 +29,6 @@ from baja_control.recording.report import REPORT_NAME
 #: or, for the report's, the room kept for it while the bag is written).
 RECORDER_FILES = (METADATA_NAME, REPORT_NAME, temp_name(METADATA_NAME), temp_name(REPORT_NAME))
 MAX_PARTS = 999  # parts per configured bag path: a recorder respawning without end is stopped here
-MCAP_MAGIC = b"\x89MCAP0\r\n"
-_HEADER_OPCODE = 0x01
 
 
 def mcap_library(path: Path) -> str | None:
@@ -48,20 +46,16 @@ def mcap_library(path: Path) -> str | None:
 
 
 def header_library(head: bytes) -> str | None:
-    """The library field of the Header record at the start of an MCAP file's bytes ``head``."""
-    if not head.startswith(MCAP_MAGIC) or len(head) < 17 or head[8] != _HEADER_OPCODE:
-        return None
-    (length,) = struct.unpack_from("<Q", head, 9)
-    body = head[17 : 17 + min(length, 4096)]
+    """The library field of the Header record at the start of an MCAP file's bytes ``head`` (read
+    by the mcap library); None unless ``head`` starts with the magic and a whole Header record."""
+    from mcap.records import Header
+    from mcap.stream_reader import StreamReader
+
     try:
-        (n_profile,) = struct.unpack_from("<I", body, 0)
-        (n_library,) = struct.unpack_from("<I", body, 4 + n_profile)
-        raw = body[8 + n_profile : 8 + n_profile + n_library]
-    except struct.error:
+        record = next(iter(StreamReader(io.BytesIO(head)).records))
+    except Exception:  # not MCAP, a truncated or malformed record: whatever the library raises, no header
         return None
-    if len(raw) != n_library:
-        return None
-    return raw.decode("utf-8", errors="replace")
+    return record.library if isinstance(record, Header) else None
 
 
 def not_a_recorder_bag(path: Path) -> str | None:
