@@ -9,9 +9,11 @@ written, message counts = 5 x rows).
 
 Baseline measured in the same run: the time of a process that only parses and
 checks the same CSV (baja_sim.bag.importer.iter_csv, nothing written), so the
-ratio import / parse says what writing the bag costs on this machine.
+ratio import / parse says what writing the bag costs on this machine. With
+``--baseline-tree DIR`` (e.g. ``git archive HEAD~1 | tar -x -C /tmp/base``) the same import is
+run on that tree's code too, alternating with this tree's, and the ratio this/baseline is shown.
 
-    .venv/bin/python bench/bench_bag_import.py [--rows 1000000] [--keep DIR]
+    .venv/bin/python bench/bench_bag_import.py [--rows 1000000] [--keep DIR] [--baseline-tree DIR]
 """
 
 from __future__ import annotations
@@ -31,6 +33,9 @@ SAMPLE_CSV = REPO / "bags" / "samples" / "synthetic_bump.csv"
 SEED_MAP = REPO / "config" / "channels" / "seed_edaq.yaml"
 
 
+LAST_CPU_S = [0.0]  # CPU time of the last run() [s]
+
+
 def write_csv(path: Path, rows: int) -> None:
     lines = [ln for ln in SAMPLE_CSV.read_text().splitlines() if ln and not ln.startswith("#")]
     header, data = lines[0], [ln.split(",", 1)[1] for ln in lines[1:]]
@@ -40,11 +45,16 @@ def write_csv(path: Path, rows: int) -> None:
             fh.write(f"{k / 100:.2f},{data[k % len(data)]}\n")
 
 
-def run(cmd: list[str]) -> tuple[float, int, int]:
-    """(wall time [s], peak RSS [bytes], exit code) of a subprocess."""
+def run(cmd: list[str], tree: Path = REPO) -> tuple[float, int, int]:
+    """(wall time [s], peak RSS [bytes], exit code) of a subprocess running ``tree``'s code; its
+    CPU time (user + system) [s] goes to ``LAST_CPU_S`` (less disturbed by a busy machine)."""
+    import resource
+
     import psutil
 
-    env = {**os.environ, "PYTHONPATH": str(REPO)}
+    r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+
+    env = {**os.environ, "PYTHONPATH": str(tree)}
     t0 = time.perf_counter()
     proc = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     ps = psutil.Process(proc.pid)
@@ -56,6 +66,8 @@ def run(cmd: list[str]) -> tuple[float, int, int]:
             pass
         time.sleep(0.05)
     wall = time.perf_counter() - t0
+    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    LAST_CPU_S[0] = r1.ru_utime + r1.ru_stime - r0.ru_utime - r0.ru_stime
     err = proc.stderr.read().decode()
     if proc.returncode != 0:
         print(err[-2000:], file=sys.stderr)
@@ -66,6 +78,7 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--rows", type=int, default=1_000_000)
     ap.add_argument("--keep", default=None, help="directory for the CSV and the bag (default: a temporary one)")
+    ap.add_argument("--baseline-tree", type=Path, default=None, help="a checkout whose import is the baseline")
     args = ap.parse_args(argv)
     tmp = Path(args.keep) if args.keep else Path(tempfile.mkdtemp(prefix="bench_bag_import_"))
     tmp.mkdir(parents=True, exist_ok=True)
@@ -94,7 +107,20 @@ def main(argv: list[str] | None = None) -> int:
         str(bag),
         "--json",
     ]
+    base = None
+    if args.baseline_tree is not None:  # baseline first, then this tree: both see the same page cache
+        base_bag = tmp / "baseline_bag"
+        t_base, rss_base, _ = run([*imp[:-2], str(base_bag), "--json"], tree=args.baseline_tree.resolve())
+        base = {
+            "baseline_import_wall_s": round(t_base, 2),
+            "baseline_import_cpu_s": round(LAST_CPU_S[0], 2),
+            "baseline_import_peak_rss_mb": round(rss_base / 1e6, 1),
+        }
     t_imp, rss_imp, code = run(imp)
+    cpu_imp = LAST_CPU_S[0]
+    if base is not None:
+        base["import_over_baseline_wall"] = round(t_imp / base["baseline_import_wall_s"], 2)
+        base["import_over_baseline_cpu"] = round(cpu_imp / base["baseline_import_cpu_s"], 2)
     whole = (bag / "metadata.yaml").is_file()
     counts = None
     if whole:
@@ -109,6 +135,7 @@ def main(argv: list[str] | None = None) -> int:
                 "csv_mb": csv.stat().st_size / 1e6,
                 "exit_code": code,
                 "import_wall_s": round(t_imp, 2),
+                "import_cpu_s": round(cpu_imp, 2),
                 "import_rows_per_s": round(args.rows / t_imp),
                 "import_peak_rss_mb": round(rss_imp / 1e6, 1),
                 "parse_only_wall_s": round(t_parse, 2),
@@ -117,6 +144,7 @@ def main(argv: list[str] | None = None) -> int:
                 "bag_mb": round(size / 1e6, 1),
                 "bag_whole": whole,
                 "counts_ok": counts is not None and all(c == args.rows for c in counts.values()) and len(counts) == 5,
+                **(base or {}),
             },
             indent=2,
         )
