@@ -1,29 +1,42 @@
-"""``baja report seed``: reproduce the seed's Ch. 5 (Table 5-1, Fig. 5-6 to 5-9, 5-18 to 5-22)
-with the seed's numbers side by side, computed trend checks, and the answer to its open
-question (decision strategy on combined scenarios). Resumable: the sweeps and runs are
-kept under ``--out`` and a rerun only redoes what is missing.
+"""``baja report study``: the Ch. 5 study of the dissertation "Controllable suspension design using
+magnetorheological fluid" (University of Pretoria) on our model: Table 5-1 and Fig. 5-6 to 5-9,
+5-18 to 5-22 with the dissertation's numbers side by side, computed trend checks, the answer to
+its open question (decision strategy on combined scenarios) and, for an identified vehicle,
+which of its conclusions hold across the calibration ensemble and what measurement settles each
+one that does not. Resumable: the sweeps and runs are kept under ``--out`` and a rerun only redoes
+what is missing. ``baja report seed`` is the same command under its former name (deprecated).
 """
 
 from __future__ import annotations
 
 import argparse
+import sys
 from typing import Any
 
 from baja_sim.cli.output import add_json_flag, emit
 
+REPORT = "study"
+#: Former name of ``study``: accepted for one release with a notice, not listed in the help.
+DEPRECATED = {"seed": REPORT}
+
 
 def register(sub: Any) -> None:
-    p = sub.add_parser("report", help="generated study reports (seed: reproduce the seed's Ch. 5 and Table 5-1)")
-    p.add_argument("which", choices=("seed",), help="which report")
+    from baja_sim.studies.report.report import DEFAULT_MEMBERS, STUDIES
+
+    p = sub.add_parser(
+        "report",
+        help="generated study reports (study: the dissertation's Ch. 5 on our model, Table 5-1 side by side)",
+    )
+    p.add_argument("which", metavar=REPORT, help="which report: 'study' (the dissertation's Ch. 5 study)")
     p.add_argument("--out", required=True, metavar="DIR", help="output directory (report.md, figures/, sweeps/)")
     p.add_argument("--executor", default="local", choices=("local", "dask"), help="where the ride grids run")
-    p.add_argument("--duration", type=float, default=20.0, help="ride duration [s] (seed-like default 20 s)")
+    p.add_argument("--duration", type=float, default=20.0, help="ride duration [s] (default 20 s, as the dissertation)")
     p.add_argument(
         "--vehicle",
         default=None,
         metavar="FILE",
-        help="identified vehicle fragment (baja calibrate --out) over config/vehicle.yaml for every study; "
-        "adds the validation sections (seed / before / after / ensemble, sensitivities)",
+        help="identified vehicle fragment (baja calibrate --out) over config/vehicle.yaml for every study; adds the "
+        "validation sections and the conclusions across the ensemble",
     )
     p.add_argument(
         "--ensemble",
@@ -34,14 +47,23 @@ def register(sub: Any) -> None:
     p.add_argument(
         "--studies",
         default="full",
-        choices=("full", "quick"),
-        help="full: every study grid (minutes); quick: only the validation sections (needs --vehicle)",
+        choices=STUDIES,
+        help="full: every study grid (minutes); quick: the validation sections and the conclusions (needs "
+        "--vehicle); conclusions: only the conclusions across the ensemble (needs --vehicle)",
+    )
+    p.add_argument(
+        "--members",
+        type=int,
+        default=DEFAULT_MEMBERS,
+        metavar="N",
+        help=f"ensemble members the conclusions evaluate, the identified set included (default {DEFAULT_MEMBERS}; "
+        "42 runs each)",
     )
     p.add_argument(
         "--validation-duration",
         type=float,
         default=20.0,
-        help="ride duration of the validation grid [s] (default 20, as the full grids)",
+        help="ride duration of the validation and conclusion grids [s] (default 20, as the full grids)",
     )
     p.add_argument("--no-sensitivity", action="store_true", help="skip the finite-difference sensitivity table")
     p.add_argument("--quiet", action="store_true", help="no progress bars")
@@ -54,15 +76,25 @@ def main_report(args: argparse.Namespace) -> int:
 
     from baja_control.errors import ConfigError
     from baja_sim.api import control_file, vehicle_file
-    from baja_sim.studies.seed_report import run_report
+    from baja_sim.studies.report.report import run_report
 
+    if args.which in DEPRECATED:
+        print(
+            f"baja report {args.which}: deprecated name, use 'baja report {DEPRECATED[args.which]}' "
+            "(the old name goes in the next release)",
+            file=sys.stderr,
+        )
+    elif args.which != REPORT:
+        raise ConfigError(f"report: {args.which!r}; expected '{REPORT}'")
     if not args.validation_duration > 1.0:
         raise ConfigError(f"--validation-duration: value {args.validation_duration!r}; expected > 1 s")
+    if args.members < 1:
+        raise ConfigError(f"--members: value {args.members!r}; expected at least 1 (the identified set)")
     for name in ("vehicle", "ensemble"):
         f = getattr(args, name)
         if f is not None and not Path(f).is_file():
             raise ConfigError(f"--{name}: {f} does not exist; expected a file written by baja calibrate")
-    files = [str(f) for f in (vehicle_file(), args.vehicle, control_file()) if f is not None]
+    files = tuple(str(f) for f in (vehicle_file(), args.vehicle, control_file()) if f is not None)
     summary = run_report(
         Path(args.out),
         progress=not args.quiet,
@@ -73,9 +105,10 @@ def main_report(args: argparse.Namespace) -> int:
         studies=args.studies,
         validation_duration_s=args.validation_duration,
         sensitivity=not args.no_sensitivity,
+        members=args.members,
     )
-    summary["config"] = files
-    if not args.json:
-        summary = {k: v for k, v in summary.items() if k in ("report", "vehicle", "config", "checks_hold", "checks")}
-    emit(summary, args.json)
+    from dataclasses import replace
+
+    summary = replace(summary, config=files)
+    emit(summary.to_json() if args.json else summary.brief(), args.json)
     return 0

@@ -1,4 +1,4 @@
-"""Studies over the 12-DOF model (seed Ch. 5): passive factor x gain sweeps, the seed report,
+"""Studies over the 12-DOF model (Ch. 5 of the dissertation): passive factor x gain sweeps, the study report,
 the combined ride-and-handling decision-strategy study.
 
 - :mod:`.grid`: ``START:STOP:STEP`` axes (STOP inclusive), :class:`~.grid.SweepPoint`;
@@ -8,5 +8,6 @@ the combined ride-and-handling decision-strategy study.
 - :mod:`.runner`: resumable :func:`~.runner.run_sweep` (local or Dask), CSV/JSON output;
 - :mod:`.figures`: Fig. 5-6..5-9 style surfaces, Fig. 5-18..5-22 style time traces;
 - :mod:`.combined`: Belgian block + lane change scenarios, candidates, Pareto fronts;
-- :mod:`.seed_report`: ``baja report seed`` (Table 5-1 side by side, computed trend checks).
+- :mod:`.report`: ``baja report study`` (Table 5-1 side by side, computed trend checks, the conclusions
+  across an identified vehicle's ensemble); :mod:`.seed_report` re-exports its checks and figures.
 """

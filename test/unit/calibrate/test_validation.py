@@ -1,4 +1,4 @@
-"""``baja report seed --vehicle FRAGMENT --studies quick``: Table 5-1 seed / before / after /
+"""``baja report study --vehicle FRAGMENT --studies quick``: Table 5-1 seed / before / after /
 ensemble, the sensitivity table and the ensemble conclusions, on a reduced grid."""
 
 import json
@@ -54,7 +54,7 @@ def test_report_validation_quick(tmp_path, monkeypatch, capsys):
         main(
             [
                 "report",
-                "seed",
+                "study",
                 "--out",
                 str(out),
                 "--vehicle",
@@ -92,7 +92,7 @@ def test_report_refuses_a_missing_vehicle(tmp_path, capsys):
         main(
             [
                 "report",
-                "seed",
+                "study",
                 "--out",
                 str(tmp_path / "r"),
                 "--vehicle",
@@ -130,7 +130,7 @@ def test_report_bad_ensemble_file_gives_one_line_error(tmp_path, capsys, text, n
         main(
             [
                 "report",
-                "seed",
+                "study",
                 "--out",
                 str(tmp_path / "r"),
                 "--vehicle",

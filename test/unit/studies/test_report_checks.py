@@ -1,7 +1,10 @@
 """The report's trend checks are computed from the results: synthetic results with a trend
 reversed give the opposite verdict, and the Markdown says so."""
 
-from baja_sim.studies import seed_report as R
+from baja_sim.studies.report import checks as K
+from baja_sim.studies.report import render as M
+from baja_sim.studies.report import run as R
+from baja_sim.studies.report import table as T
 
 CF = (0.0, 0.05, 0.075, 0.1, 0.2, 0.5, 1.0)
 SKY_G = (0.0, 600.0, 1200.0, 2400.0, 4000.0)
@@ -86,7 +89,7 @@ def _results(reversed_=False, decision_good=True):
 
 
 def _verdicts(res):
-    return {c.name: c for c in R.trend_checks(res)}
+    return {c.name: c for c in K.trend_checks(res)}
 
 
 def test_seed_like_results_hold():
@@ -114,7 +117,7 @@ def test_reversed_trends_are_reported(tmp_path):
     assert not v[
         "ride_then_lane_change: 'decision 0/4000 @ 7.5 %' not dominated by a fixed setting (ride vs roll)"
     ].holds
-    md = R.render_markdown(res, list(v.values()), {}, tmp_path)
+    md = M.render_markdown(res, list(v.values()), {}, tmp_path)
     line = next(l for l in md.splitlines() if l.startswith("| less passive damping, more yaw rate"))
     assert line.endswith("| **NO** |")
     assert "do NOT hold" in md
@@ -122,17 +125,17 @@ def test_reversed_trends_are_reported(tmp_path):
 
 def test_table_shows_computed_values_beside_seed(tmp_path):
     res = _results()
-    rows = {q: (s, o) for q, s, o, _ in R.table_rows(res)}
+    rows = {q: (s, o) for q, s, o, _ in T.table_rows(res)}
     seed, ours = rows["optimal passive: c_fac / Wb"]
     assert seed == "7.5 % / 0.9533"
     best = min((r for r in res["ride_skyhook"] if r["gain"] == 0.0), key=lambda r: r["weighted_rms_wb"])
     assert ours == f"{best['c_fac'] * 100:g} % / {best['weighted_rms_wb']:.4g}"
     res["ride_skyhook"] = [dict(r, weighted_rms_wb=r["weighted_rms_wb"] + 1.0) for r in res["ride_skyhook"]]
-    assert {q: o for q, _, o, _ in R.table_rows(res)}["optimal passive: c_fac / Wb"] != ours
+    assert {q: o for q, _, o, _ in T.table_rows(res)}["optimal passive: c_fac / Wb"] != ours
 
 
 def test_answer_reflects_dominance():
-    good = R.answer(_combined(True))
-    bad = R.answer(_combined(False))
+    good = M.answer(_combined(True))
+    bad = M.answer(_combined(False))
     assert "in 1 of 1" in good and "no fixed setting is at least as good" in good
     assert "in 0 of 1" in bad and "dominated on ride vs roll by passive 7.5 %" in bad

@@ -1,4 +1,4 @@
-"""`baja report seed` end to end on reduced grids (the full report takes minutes): the report,
+"""`baja report study` end to end on reduced grids (the full report takes minutes): the report,
 its figures and the side-by-side table are written, and a rerun resumes without new runs."""
 
 import json
@@ -7,7 +7,7 @@ import pytest
 
 from baja_sim.cli.main import main
 from baja_sim.studies import combined as C
-from baja_sim.studies import seed_report as R
+from baja_sim.studies.report import run as R
 from baja_sim.studies.sweep import SweepSpec
 
 
@@ -42,7 +42,7 @@ def test_report_seed_small(tmp_path, monkeypatch, capsys):
         ],
     )
     out = tmp_path / "rep"
-    assert main(["report", "seed", "--out", str(out), "--duration", "1.5", "--quiet", "--json"]) == 0
+    assert main(["report", "study", "--out", str(out), "--duration", "1.5", "--quiet", "--json"]) == 0
     summary = json.loads(capsys.readouterr().out)
     md = (out / "report.md").read_text()
     assert "| optimal passive: c_fac / Wb | 7.5 % / 0.9533 |" in md
@@ -57,5 +57,9 @@ def test_report_seed_small(tmp_path, monkeypatch, capsys):
     import baja_sim.studies.runner as RN
 
     monkeypatch.setattr(RN, "evaluate_points", lambda spec, pts: calls.append(pts) or [])
+    capsys.readouterr()
     assert main(["report", "seed", "--out", str(out), "--duration", "1.5", "--quiet"]) == 0
     assert calls == []
+    # the former name still runs, with a one-line notice naming the new one
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "deprecated" in err and "baja report study" in err

@@ -1,0 +1,199 @@
+"""``baja report study``: run the studies, check them, write ``report.md``, return the summary.
+
+``studies``: ``full`` runs every study grid (minutes; with ``vehicle`` on the identified car),
+``quick`` only the validation of an identified vehicle (coarse Table 5-1 grid, sensitivities)
+and the conclusions, ``conclusions`` only the conclusions across the ensemble (the cheapest
+answer to "which of the dissertation's conclusions hold on this car").
+"""
+
+from __future__ import annotations
+
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:  # the command line reads STUDIES and DEFAULT_MEMBERS at start-up: no numpy for that
+    from baja_sim.studies.report.checks import Check
+    from baja_sim.studies.report.conclusions import ConclusionsReport
+    from baja_sim.studies.report.table import TableRow
+
+STUDIES = ("full", "quick", "conclusions")
+#: Ensemble members evaluated by default (identified set included): 8 x 42 runs, about a
+#: minute of the batch kernel on two cores.
+DEFAULT_MEMBERS = 8
+
+
+@dataclass(frozen=True)
+class StudySummary:
+    """What the command reports: the files, the trend checks' count and detail, the Table 5-1 rows,
+    the validation of an identified vehicle (as :mod:`baja_sim.calibrate.validation` gives it) and the
+    conclusions across its ensemble."""
+
+    report: str
+    vehicle: str | None
+    checks_hold: int | None = None
+    checks: int | None = None
+    table: tuple[TableRow, ...] = ()
+    checks_detail: tuple[Check, ...] = ()
+    validation: dict[str, Any] | None = None
+    conclusions: ConclusionsReport | None = None
+    config: tuple[str, ...] = field(default=())
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "report": self.report,
+            "vehicle": self.vehicle,
+            "config": list(self.config),
+            "checks_hold": self.checks_hold,
+            "checks": self.checks,
+            "table": [r.to_json() for r in self.table],
+            "checks_detail": [c.to_json() for c in self.checks_detail],
+            "validation": self.validation,
+            "conclusions": None if self.conclusions is None else self.conclusions.to_json(),
+        }
+
+    def brief(self) -> dict[str, Any]:
+        """The lines a person reads: files, trend count, each conclusion's status."""
+        out: dict[str, Any] = {"report": self.report, "vehicle": self.vehicle, "config": list(self.config)}
+        if self.checks is not None:
+            out.update(checks_hold=self.checks_hold, checks=self.checks)
+        if self.conclusions is not None:
+            for c in self.conclusions.conclusions:
+                out[c.name] = f"{c.status} ({c.n_holds} of {len(c.members)} members)"
+        return out
+
+
+def run_report(
+    out: Path,
+    progress: bool = True,
+    duration_s: float = 20.0,
+    executor: str = "local",
+    vehicle: Path | None = None,
+    ensemble: Path | None = None,
+    studies: str = "full",
+    validation_duration_s: float = 20.0,
+    sensitivity: bool = True,
+    members: int = DEFAULT_MEMBERS,
+) -> StudySummary:
+    """Run the studies, write figures and ``report.md``; returns the summary.
+
+    ``vehicle``: an identified fragment (``baja calibrate``) over config/vehicle.yaml for every
+    study; with it the report adds the validation sections (Table 5-1 dissertation / before /
+    after / ensemble, sensitivities) and the conclusions across ``ensemble`` (default: the
+    fragment's ``.ensemble.json`` beside it, if present), bounded to ``members`` parameter sets.
+    """
+    from baja_control.errors import ConfigError
+    from baja_sim.calibrate.fragment import atomic_write
+    from baja_sim.calibrate.run import ensemble_path_for
+    from baja_sim.studies.report.run import merged_vehicle_file
+
+    if studies not in STUDIES:
+        raise ConfigError(f"report: studies = {studies!r}; expected one of {', '.join(STUDIES)}")
+    if studies != "full" and vehicle is None:
+        raise ConfigError(f"report: --studies {studies} needs --vehicle FILE (it validates an identified vehicle)")
+    if members < 1:
+        raise ConfigError(f"report: --members {members}; expected at least 1 (the identified set)")
+    out.mkdir(parents=True, exist_ok=True)
+    config = None
+    if vehicle is not None:
+        vehicle = Path(vehicle)
+        config = str(merged_vehicle_file(vehicle, out))
+        if ensemble is None and ensemble_path_for(vehicle).exists():
+            ensemble = ensemble_path_for(vehicle)
+    md: list[str] = []
+    summary = StudySummary(str(out / "report.md"), config)
+    if studies == "full":
+        summary = _full_report(out, progress, duration_s, executor, config, md, summary)
+    else:
+        md.append("# Ch. 5 validation of an identified vehicle (quick grid)\n")
+    if vehicle is not None:
+        md.append(
+            f"\nVehicle: {vehicle} over config/vehicle.yaml (merged: {config}); ensemble: {ensemble or 'none'}.\n"
+        )
+        if studies != "conclusions":
+            summary = _validation(vehicle, ensemble, validation_duration_s, sensitivity, progress, md, summary)
+        summary = _conclusions(vehicle, ensemble, members, validation_duration_s, progress, md, summary)
+    atomic_write(out / "report.md", "\n".join(md), force=True)  # the report is this tool's own output
+    return summary
+
+
+def _say(progress: bool):
+    return (lambda m: print(m, file=sys.stderr, flush=True)) if progress else None
+
+
+def _validation(
+    vehicle: Path, ensemble: Path | None, duration_s: float, sensitivity: bool, progress: bool, md: list[str], s
+) -> StudySummary:
+    from dataclasses import replace
+
+    from baja_sim.calibrate.validation import markdown
+    from baja_sim.studies.report.ensemble import run_validation
+
+    v = run_validation(vehicle, ensemble, duration_s, sensitivity, progress)
+    md.append("\n".join(markdown(v, duration_s)) + "\n")
+    validation = {
+        "table": v.table_rows(),
+        "conclusions": v.conclusions(),
+        "sensitivity": v.sensitivity,
+        "labels": v.labels,
+    }
+    return replace(s, validation=validation)
+
+
+def _conclusions(
+    vehicle: Path, ensemble: Path | None, members: int, duration_s: float, progress: bool, md: list[str], s
+) -> StudySummary:
+    from dataclasses import replace
+
+    from baja_sim.studies.report.conclusions import run_conclusions
+    from baja_sim.studies.report.ensemble import identified_only, load_ensemble
+    from baja_sim.studies.report.render import conclusions_markdown
+
+    ens = load_ensemble(ensemble, members) if ensemble is not None else identified_only(vehicle)
+    rep = run_conclusions(ens, duration_s=duration_s, progress=_say(progress))
+    md.append("\n".join(conclusions_markdown(rep)))
+    return replace(s, conclusions=rep)
+
+
+def _full_report(
+    out: Path, progress: bool, duration_s: float, executor: str, config: str | None, md: list[str], s
+) -> StudySummary:
+    from dataclasses import replace
+
+    from baja_sim.studies.figures import handling_figures, ride_figures
+    from baja_sim.studies.report.checks import trend_checks
+    from baja_sim.studies.report.render import render_markdown
+    from baja_sim.studies.report.run import run_studies
+    from baja_sim.studies.report.table import table_rows
+
+    res = run_studies(out, progress=progress, duration_s=duration_s, executor=executor, config=config)
+    fig_dir = out / "figures" if config is None else out / f"figures-{Path(config).stem}"
+    sweeps = out / "sweeps"
+    figs = {
+        "ride skyhook (Fig. 5-6, 5-7)": ride_figures(
+            res["ride_skyhook"], fig_dir / "skyhook", "ride, skyhook, ideal forces"
+        ),
+        "ride groundhook (Fig. 5-8, 5-9)": ride_figures(
+            res["ride_groundhook"], fig_dir / "groundhook", "ride, groundhook, ideal forces"
+        ),
+        "lane change skyhook (Fig. 5-18..5-22)": handling_figures(
+            res["slc_skyhook"], sweeps / "slc_skyhook", fig_dir, "single lane change, skyhook", "slc_skyhook"
+        ),
+        "lane change groundhook (Fig. 5-23..5-27)": handling_figures(
+            res["slc_groundhook"],
+            sweeps / "slc_groundhook",
+            fig_dir,
+            "single lane change, groundhook",
+            "slc_groundhook",
+        ),
+    }
+    checks = trend_checks(res)
+    md.append(render_markdown(res, checks, figs, out))
+    return replace(
+        s,
+        checks_hold=sum(c.holds for c in checks),
+        checks=len(checks),
+        table=tuple(table_rows(res)),
+        checks_detail=tuple(checks),
+    )
