@@ -57,7 +57,7 @@ def register(sub: Any) -> None:
         default=DEFAULT_MEMBERS,
         metavar="N",
         help=f"ensemble members the conclusions evaluate, the identified set included (default {DEFAULT_MEMBERS}; "
-        "42 runs each)",
+        "44 runs each)",
     )
     p.add_argument(
         "--validation-duration",

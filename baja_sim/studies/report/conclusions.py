@@ -44,10 +44,10 @@ CORNERS = ("FL", "FR", "RL", "RR")
 MIN_MEMBERS_FOR_PARAMETER = 4
 
 _SLC = "single_lane_change"
-#: The grid the conclusions and the held-out table read, per member (42 runs: 33 rides, 9 lane changes).
+#: The grid the conclusions and the held-out table read, per member (44 runs: 35 rides, 9 lane changes).
 CONCLUSION_GRID: tuple[SubGrid, ...] = (
     SubGrid("ride_passive", "ride", "skyhook", (0.0,), (0.0, 0.025, 0.05, 0.075, 0.1, 0.15, 0.2, 0.3, 0.5, 1.0)),
-    SubGrid("ride_skyhook", "ride", "skyhook", (400.0, 800.0, 1200.0, 1600.0, 2400.0, 4000.0), (0.0, 0.075)),
+    SubGrid("ride_skyhook", "ride", "skyhook", (200.0, 400.0, 800.0, 1200.0, 1600.0, 2400.0, 4000.0), (0.0, 0.075)),
     SubGrid("ride_groundhook", "ride", "groundhook", (0.0, 400.0, 800.0, 2000.0, 4000.0), (0.0,)),
     SubGrid("ride_groundhook", "ride", "groundhook", (0.0, 4000.0), (0.2, 0.5, 1.0)),
     SubGrid("slc_skyhook", _SLC, "skyhook", (0.0, 4000.0, 8000.0), (0.2, 0.5, 1.0)),
@@ -85,7 +85,8 @@ class Spread:
 class DecidingParameter:
     """The fitted parameter whose member values go with the figure most (Spearman ``rank_correlation``
     over ``n_members``); ``flips_at``: where a straight line through (value, figure) crosses the
-    threshold, None if outside the plausible range; ``holds_when``: 'above' / 'below' that value."""
+    threshold, None if outside the plausible range; ``holds_when``: 'above' / 'below' that value;
+    ``line_holds_in_range``: with no crossing in the range, whether the line holds all over it."""
 
     key: str
     unit: str
@@ -95,6 +96,7 @@ class DecidingParameter:
     holds_when: str
     plausible_range: tuple[float, float]
     how_to_measure: str
+    line_holds_in_range: bool | None = None
 
 
 @dataclass(frozen=True)
@@ -298,15 +300,18 @@ def deciding_parameter(
     flips = (threshold - icpt) / slope if slope != 0 else math.nan
     # holds below the threshold: with a rising line the figure is below it for values under the crossing
     when = "below" if (slope > 0) == holds_below else "above"
+    inside = bool(lo <= flips <= hi)
+    mid = slope * 0.5 * (lo + hi) + icpt
     return DecidingParameter(
         key,
         units[key],
         float(rho),
         len(ok),
-        float(flips) if lo <= flips <= hi else None,
+        float(flips) if inside else None,
         when,
         (float(lo), float(hi)),
         how_to_measure(key),
+        None if inside else bool(mid < threshold if holds_below else mid > threshold),
     )
 
 

@@ -205,6 +205,10 @@ def _f(x: float | None) -> str:
     return "-" if x is None or not math.isfinite(x) else fmt(x, 4)
 
 
+def _unit(u: str) -> str:
+    return "" if u in ("", "1") else f" {u}"
+
+
 def _parameter_line(p: DecidingParameter) -> str:
     lo, hi = p.plausible_range
     head = (
@@ -212,9 +216,12 @@ def _parameter_line(p: DecidingParameter) -> str:
         f"(Spearman {p.rank_correlation:+.2f} over {p.n_members} members; plausible range {_f(lo)}..{_f(hi)})"
     )
     if p.flips_at is None:
-        where = f"no value in that range flips it on the members' trend (the conclusion needs the {p.holds_when} end)"
+        where = (
+            f"on the members' trend it {'holds' if p.line_holds_in_range else 'fails'} all over that range, so the "
+            "members that disagree differ in more than this parameter"
+        )
     else:
-        where = f"the conclusion holds {p.holds_when} {_f(p.flips_at)} {p.unit} on the members' trend"
+        where = f"on the members' trend it holds {p.holds_when} {_f(p.flips_at)}{_unit(p.unit)}"
     return f"{head}; {where}. Measure it: {p.how_to_measure}."
 
 

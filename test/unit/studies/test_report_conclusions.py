@@ -125,7 +125,8 @@ def test_deciding_parameter_is_the_one_the_figure_follows():
     assert C.deciding_parameter(list(figures), values, units, ranges, 1.0, holds_below=False).holds_when == "above"
     # a crossing outside the plausible range is not a value to measure against
     far = C.deciding_parameter(list(figures + 0.5), values, units, ranges, 1.0, holds_below=True)
-    assert far.flips_at is None
+    assert far.flips_at is None and far.line_holds_in_range is False
+    assert C.deciding_parameter(list(figures - 0.5), values, units, ranges, 1.0, True).line_holds_in_range is True
     # too few members with a figure: no parameter named
     assert C.deciding_parameter([1.0, 1.1, math.nan], values[:3], units, ranges, 1.0, True) is None
 
