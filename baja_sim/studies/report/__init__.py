@@ -10,7 +10,8 @@ module:
 - :mod:`.render`: the Markdown report and the answer to the open question;
 - :mod:`.ensemble`: the identified vehicle and its calibration ensemble as parameter sets;
 - :mod:`.member_runs`: one small grid for many vehicles in the batch kernel;
-- :mod:`.conclusions`: the conclusions a user acts on, verdict per ensemble member, the
-  spread, and the measurement on the car that would settle each one that does not hold;
+- :mod:`.conclusions`: the conclusions a user acts on, verdict per ensemble member, the spread;
+- :mod:`.settle`: the measurement on the car that would settle each one that does not hold;
+- :mod:`.held_out`: the controlled results beside the dissertation's, with the ensemble's spread;
 - :mod:`.report`: :func:`~.report.run_report`, the command's whole job, and its summary.
 """

@@ -7,7 +7,9 @@ study name (``ride_skyhook``, ``slc_passive``, ...) to its records.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -58,3 +60,20 @@ def spearman(x: Sequence[float], y: Sequence[float]) -> float:
 def fmt(v: float, nd: int = 3) -> str:
     """``nd`` significant digits, whole numbers from 1000 on."""
     return f"{v:.{nd}g}" if abs(v) < 1000 else f"{v:.0f}"
+
+
+@dataclass(frozen=True)
+class Spread:
+    """Of the members' finite figures: lowest, median, highest, how many."""
+
+    low: float
+    median: float
+    high: float
+    n: int
+
+    @staticmethod
+    def of(values: Sequence[float]) -> Spread:
+        v = [float(x) for x in values if math.isfinite(x)]
+        if not v:
+            return Spread(math.nan, math.nan, math.nan, 0)
+        return Spread(min(v), float(np.median(v)), max(v), len(v))

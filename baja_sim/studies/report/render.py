@@ -10,10 +10,11 @@ from pathlib import Path
 
 from baja_control.names import Law
 from baja_sim.studies.report.checks import Check, dominated_by, proposals
-from baja_sim.studies.report.conclusions import ConclusionsReport, DecidingParameter
+from baja_sim.studies.report.conclusions import ConclusionsReport
 from baja_sim.studies.report.dissertation import CITATION
 from baja_sim.studies.report.records import Record, Results, fmt
 from baja_sim.studies.report.run import RIDE_C_FACS
+from baja_sim.studies.report.settle import DecidingParameter
 from baja_sim.studies.report.table import table_rows
 
 

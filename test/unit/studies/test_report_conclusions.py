@@ -10,6 +10,8 @@ import pytest
 
 from baja_sim.studies.report import conclusions as C
 from baja_sim.studies.report import ensemble as E
+from baja_sim.studies.report import settle as S
+from baja_sim.studies.report.records import Spread
 from baja_sim.studies.report.render import conclusions_markdown
 
 PASSIVE_CF = (0.0, 0.075, 0.2, 1.0)
@@ -104,7 +106,7 @@ def test_status_and_spread_follow_the_members():
     assert C.status([yes, yes]) == "holds"
     assert C.status([no, no]) == "does not hold"
     assert C.status([yes, no]) == "undecided"
-    sp = C.Spread.of([1.2, math.nan, 0.8, 1.0])
+    sp = Spread.of([1.2, math.nan, 0.8, 1.0])
     assert (sp.low, sp.median, sp.high, sp.n) == (0.8, 1.0, 1.2, 3)
 
 
@@ -118,17 +120,17 @@ def test_deciding_parameter_is_the_one_the_figure_follows():
     ]
     units = {"mass.unsprung_mass_front_kg": "kg", "steering.steering_arm_m": "m"}
     ranges = {"mass.unsprung_mass_front_kg": (7.0, 18.0), "steering.steering_arm_m": (0.045, 0.1)}
-    p = C.deciding_parameter(list(figures), values, units, ranges, threshold=1.0, holds_below=True)
+    p = S.deciding_parameter(list(figures), values, units, ranges, threshold=1.0, holds_below=True)
     assert p.key == "mass.unsprung_mass_front_kg" and p.rank_correlation == pytest.approx(1.0)
     assert p.flips_at == pytest.approx(12.0) and p.holds_when == "below" and "scale" in p.how_to_measure
     # holds above the threshold (the yaw conclusion): the same line then holds for heavier corners
-    assert C.deciding_parameter(list(figures), values, units, ranges, 1.0, holds_below=False).holds_when == "above"
+    assert S.deciding_parameter(list(figures), values, units, ranges, 1.0, holds_below=False).holds_when == "above"
     # a crossing outside the plausible range is not a value to measure against
-    far = C.deciding_parameter(list(figures + 0.5), values, units, ranges, 1.0, holds_below=True)
+    far = S.deciding_parameter(list(figures + 0.5), values, units, ranges, 1.0, holds_below=True)
     assert far.flips_at is None and far.line_holds_in_range is False
-    assert C.deciding_parameter(list(figures - 0.5), values, units, ranges, 1.0, True).line_holds_in_range is True
+    assert S.deciding_parameter(list(figures - 0.5), values, units, ranges, 1.0, True).line_holds_in_range is True
     # too few members with a figure: no parameter named
-    assert C.deciding_parameter([1.0, 1.1, math.nan], values[:3], units, ranges, 1.0, True) is None
+    assert S.deciding_parameter([1.0, 1.1, math.nan], values[:3], units, ranges, 1.0, True) is None
 
 
 def test_evaluate_reports_members_spread_measurements_and_held_out_rows():
