@@ -139,3 +139,23 @@ def test_answer_reflects_dominance():
     bad = M.answer(_combined(False))
     assert "in 1 of 1" in good and "no fixed setting is at least as good" in good
     assert "in 0 of 1" in bad and "dominated on ride vs roll by passive 7.5 %" in bad
+
+
+def test_skyhook_check_flips_where_the_best_skyhook_crosses_the_best_passive():
+    res = _results()
+    wb_passive = min(r["weighted_rms_wb"] for r in res["ride_skyhook"] if r["gain"] == 0.0)
+
+    def with_best_skyhook(wb):
+        # every controlled point moved so that the best of them has Wb = wb
+        ctrl = [r for r in res["ride_skyhook"] if r["gain"] > 0.0]
+        shift = wb - min(r["weighted_rms_wb"] for r in ctrl)
+        sky = [
+            dict(r, weighted_rms_wb=r["weighted_rms_wb"] + shift) if r["gain"] > 0.0 else r for r in res["ride_skyhook"]
+        ]
+        return {c.name: c for c in K.trend_checks({**res, "ride_skyhook": sky})}[
+            "skyhook beats the best passive, by a small margin"
+        ]
+
+    assert with_best_skyhook(wb_passive * 0.999).holds
+    worse = with_best_skyhook(wb_passive * 1.01)
+    assert not worse.holds and "1.0 % worse" in worse.ours
