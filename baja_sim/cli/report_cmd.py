@@ -57,7 +57,7 @@ def register(sub: Any) -> None:
         default=DEFAULT_MEMBERS,
         metavar="N",
         help=f"ensemble members the conclusions evaluate, the identified set included (default {DEFAULT_MEMBERS}; "
-        "44 runs each)",
+        "46 runs each)",
     )
     p.add_argument(
         "--validation-duration",

@@ -44,10 +44,12 @@ SPIN_YAW_DEG = 90.0
 CORNERS = ("FL", "FR", "RL", "RR")
 
 _SLC = "single_lane_change"
-#: The grid the conclusions and the held-out table read, per member (44 runs: 35 rides, 9 lane changes).
+#: The grid the conclusions and the held-out table read, per member (46 runs: 37 rides, 9 lane changes).
 CONCLUSION_GRID: tuple[SubGrid, ...] = (
     SubGrid("ride_passive", "ride", "skyhook", (0.0,), (0.0, 0.025, 0.05, 0.075, 0.1, 0.15, 0.2, 0.3, 0.5, 1.0)),
-    SubGrid("ride_skyhook", "ride", "skyhook", (200.0, 400.0, 800.0, 1200.0, 1600.0, 2400.0, 4000.0), (0.0, 0.075)),
+    SubGrid(
+        "ride_skyhook", "ride", "skyhook", (100.0, 200.0, 400.0, 800.0, 1200.0, 1600.0, 2400.0, 4000.0), (0.0, 0.075)
+    ),
     SubGrid("ride_groundhook", "ride", "groundhook", (0.0, 400.0, 800.0, 2000.0, 4000.0), (0.0,)),
     SubGrid("ride_groundhook", "ride", "groundhook", (0.0, 4000.0), (0.2, 0.5, 1.0)),
     SubGrid("slc_skyhook", _SLC, "skyhook", (0.0, 4000.0, 8000.0), (0.2, 0.5, 1.0)),
@@ -105,12 +107,14 @@ def skyhook_verdict(res: Results, label: str) -> MemberVerdict:
     p = best(res["ride_passive"])
     s = best(res["ride_skyhook"], where=lambda r: r["gain"] > 0.0)
     ratio = s["weighted_rms_wb"] / p["weighted_rms_wb"]
+    edge = s["gain"] == min(r["gain"] for r in res["ride_skyhook"] if r["gain"] > 0.0)
     return MemberVerdict(
         label,
         bool(ratio < 1.0),
         float(ratio),
         f"skyhook G {s['gain']:g} N s/m @ {s['c_fac'] * 100:g} %: Wb {fmt(s['weighted_rms_wb'])} vs best passive "
-        f"{p['c_fac'] * 100:g} %: {fmt(p['weighted_rms_wb'])} m/s^2",
+        f"{p['c_fac'] * 100:g} %: {fmt(p['weighted_rms_wb'])} m/s^2"
+        + (" (the grid's lowest gain: the less skyhook the better)" if edge else ""),
     )
 
 

@@ -19,8 +19,8 @@ if TYPE_CHECKING:  # the command line reads STUDIES and DEFAULT_MEMBERS at start
     from baja_sim.studies.report.table import TableRow
 
 STUDIES = ("full", "quick", "conclusions")
-#: Ensemble members evaluated by default (identified set included): 8 x 44 runs, about 100 s
-#: of CPU time in the batch kernel (measured on the 2-core desk machine).
+#: Ensemble members evaluated by default (identified set included): 8 x 46 runs, 60-100 s
+#: of CPU time in the batch kernel (measured on the 2-core desk machine; the first run also compiles).
 DEFAULT_MEMBERS = 8
 
 

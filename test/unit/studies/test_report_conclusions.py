@@ -73,7 +73,11 @@ def _results(passive=0.9533, sky=0.8827, rise=None, y100=62.0, y20=88.0, yaw20=5
 def test_skyhook_verdict_flips_where_skyhook_crosses_the_best_passive():
     v = C.skyhook_verdict(_results(), "m")
     assert v.holds and v.figure == pytest.approx(0.8827 / 0.9533)
-    assert "1200" in v.detail and "7.5 %" in v.detail
+    assert "1200" in v.detail and "7.5 %" in v.detail and "lowest gain" not in v.detail
+    # the best at the grid's lowest gain says so (the optimum may lie below it)
+    res = _results()
+    res["ride_skyhook"] = [dict(r, weighted_rms_wb=0.9 + 1e-4 * r["gain"]) for r in res["ride_skyhook"]]
+    assert "the grid's lowest gain" in C.skyhook_verdict(res, "m").detail
     assert C.skyhook_verdict(_results(sky=0.9533 * 0.999), "m").holds
     worse = C.skyhook_verdict(_results(sky=0.9533 * 1.001), "m")
     assert not worse.holds and worse.figure == pytest.approx(1.001)
