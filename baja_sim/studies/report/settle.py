@@ -75,6 +75,14 @@ HOW_TO_MEASURE: tuple[tuple[str, str], ...] = (
         ),
     ),
     ("camber_gain", "inclinometer on the wheel while jacking it 50 mm up and down from ride height"),
+    (
+        "unit_arm",
+        (
+            "the spring unit's mount on its wishbone: distance from the wishbone's inner pivot axis (tape), "
+            "wheel at ride height"
+        ),
+    ),
+    ("mr_arm", "the MR damper's mount on its wishbone: distance from the wishbone's inner pivot axis (tape)"),
     ("hard_point", "the point's coordinates from the chassis datum (tape and plumb line or a measuring arm)"),
     (
         "passive_damper",
@@ -92,11 +100,20 @@ HOW_TO_MEASURE: tuple[tuple[str, str], ...] = (
 )
 
 
+_AXES = ("x, forward", "y, left", "z, up")
+
+
 def how_to_measure(key: str) -> str:
+    """How to measure the fitted ``key`` on the car; a point's coordinate ``key[i]`` names its axis (base_link)."""
+    axis = ""
+    if key.endswith("]") and "[" in key:
+        i = key[key.rindex("[") + 1 : -1]
+        if i.isdigit() and int(i) < len(_AXES):
+            axis = f" (its {_AXES[int(i)]} coordinate)"
     for fragment, text in HOW_TO_MEASURE:
         if fragment in key:
-            return text
-    return f"measure {key} on the car"
+            return text + axis
+    return f"measure {key} on the car{axis}"
 
 
 def deciding_parameter(

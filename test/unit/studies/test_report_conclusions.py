@@ -215,3 +215,13 @@ def test_load_ensemble_refuses_a_bad_file_in_one_line(tmp_path, text, needle):
     with pytest.raises(BajaError) as e:
         E.load_ensemble(path, 4)
     assert needle in str(e.value) and str(path) in str(e.value) and "\n" not in str(e.value)
+
+
+def test_how_to_measure_names_the_instrument_and_a_point_coordinates_axis():
+    assert "scale" in S.how_to_measure("mass.unsprung_mass_rear_kg")
+    assert "dynamometer" in S.how_to_measure("passive_damper.rebound_ratio")
+    text = S.how_to_measure("hard_points_front.upper_inner_m[2]")
+    assert "chassis datum" in text and "z, up" in text
+    assert "inner pivot" in S.how_to_measure("hard_points_rear.mr_arm_m[1]")
+    assert "drop test" in S.how_to_measure("tyre.vertical_damping_ratio")
+    assert S.how_to_measure("new.thing") == "measure new.thing on the car"
