@@ -8,13 +8,14 @@ their run functions so ``baja --help`` stays fast.
 
 from __future__ import annotations
 
-import argparse
 import importlib
+import os
 import sys
 from collections.abc import Sequence
 
 from baja_control import __version__
 from baja_control.errors import BajaError, os_error_line
+from baja_sim.cli.parser import BajaArgumentParser, leaf_parser
 
 #: Modules providing sub-commands, in the order ``baja --help`` lists them.
 COMMAND_MODULES: tuple[str, ...] = (
@@ -37,8 +38,12 @@ COMMAND_MODULES: tuple[str, ...] = (
 )
 
 
-def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+#: Exit code of a command whose reader closed the pipe (128 + SIGPIPE), as a shell reports it.
+EXIT_BROKEN_PIPE = 141
+
+
+def build_parser() -> BajaArgumentParser:
+    parser = BajaArgumentParser(
         prog="baja",
         description=(
             "Semi-active MR-damper suspension for a Baja car: simulate, fit damper models, "
@@ -52,26 +57,49 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _quiet_broken_pipe() -> int:
+    """End quietly when the reader of stdout went away (``baja config show | head``).
+
+    Python would report the pipe again when it flushes stdout at exit, so stdout is
+    pointed at /dev/null first; nothing more can reach the reader anyway.
+    """
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):
+        pass
+    return EXIT_BROKEN_PIPE
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args, extras = parser.parse_known_args(argv)
+    leaf = leaf_parser(parser, args)
+    if extras:
+        if isinstance(leaf, BajaArgumentParser):
+            leaf.unknown_arguments(extras)
+        leaf.error(f"unrecognized arguments: {' '.join(extras)}")
     func = getattr(args, "func", None)
     if func is None:
-        parser.print_help()
+        leaf.print_help()
         return 2
+    # the full sub-command in every error line: "baja damper fit: error: ..."
+    prefix = leaf.prog
     try:
         return int(func(args) or 0)
+    except BrokenPipeError:
+        return _quiet_broken_pipe()
     except BajaError as exc:
-        print(f"baja {args.command}: error: {exc}", file=sys.stderr)
+        print(f"{prefix}: error: {exc}", file=sys.stderr)
         return 2
     except OSError as exc:
         # the operating system refused: a full disk (ENOSPC, or EFBIG past a file size
         # limit), no permission (EACCES), a read-only file system (EROFS), ... One line
         # naming the path; the writers leave no partial output behind
-        print(f"baja {args.command}: error: {os_error_line(exc)}", file=sys.stderr)
+        print(f"{prefix}: error: {os_error_line(exc)}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        print(f"baja {args.command}: interrupted", file=sys.stderr)
+        print(f"{prefix}: interrupted", file=sys.stderr)
         return 130
 
 

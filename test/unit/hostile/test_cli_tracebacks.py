@@ -37,7 +37,7 @@ def test_graph_run_refuses_domain_237_before_starting_anything(tmp_path, capsys,
     rc = main(["graph", "run", "--scenario", "ride", "--duration", "1", "--bag", str(tmp_path / "b")])
     err = capsys.readouterr().err
     expected = (
-        "baja graph: error: ROS_DOMAIN_ID = '237'; expected an integer 0..232 "
+        "baja graph run: error: ROS_DOMAIN_ID = '237'; expected an integer 0..232 "
         "(above it the middleware's ports would pass 65535)"
     )
     assert rc == 2 and err.strip().splitlines() == [expected]
