@@ -61,6 +61,7 @@ setup(
         "python-can",
         "cantools",
         "foxglove-sdk",
+        "shtab",
     ],
     extras_require={
         "test": [

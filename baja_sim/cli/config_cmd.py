@@ -50,16 +50,34 @@ def run_show(args: argparse.Namespace) -> int:
             "value": flat[leaf.name],
             "unit": leaf.spec.unit,
             "range": [leaf.spec.lo, leaf.spec.hi],
+            "choices": list(leaf.spec.choices) if leaf.spec.choices is not None else None,
             "source": leaf.spec.source,
         }
         for leaf in cls.leaves()
     ]
     if args.json:
         emit(rows, True)
-    else:
-        for r in rows:
-            print(f"{r['name']:<40} {r['value']!s:<14} {r['unit']:<8} {r['source']}")
+        return 0
+    table = [("name", "value", "unit", "range", "source")]
+    table += [(r["name"], str(r["value"]), r["unit"], range_text(r), r["source"]) for r in rows]
+    widths = [max(len(row[i]) for row in table) for i in range(4)]
+    for row in table:
+        print("  ".join(cell.ljust(w) for cell, w in zip(row[:4], widths, strict=True)) + "  " + row[4])
     return 0
+
+
+def range_text(row: dict[str, Any]) -> str:
+    """What a parameter accepts, as a person reads it: ``0 .. 2``, ``>= 0``, ``soft | handling``, ``any``."""
+    if row["choices"]:
+        return " | ".join(str(c) for c in row["choices"])
+    lo, hi = row["range"]
+    if lo is not None and hi is not None:
+        return f"{lo:g} .. {hi:g}"
+    if lo is not None:
+        return f">= {lo:g}"
+    if hi is not None:
+        return f"<= {hi:g}"
+    return "any"
 
 
 def _flatten(mapping: dict[str, Any], prefix: str = "") -> dict[str, Any]:

@@ -5,9 +5,10 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
+from baja_sim.catalogue import DAMPER_MODELS
 from baja_sim.cli.output import add_json_flag, emit
 
-MODEL_CHOICES = ("bingham", "modified_bingham", "bouc_wen", "kwok", "tanh", "polynomial", "polynomial_split", "bls")
+MODEL_CHOICES = DAMPER_MODELS
 
 
 def register(subparsers: Any) -> None:
