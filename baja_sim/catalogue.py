@@ -31,7 +31,7 @@ LAW_TEXT: dict[str, str] = {
     Law.HYBRID: "hybrid: gain x (bias x skyhook + (1 - bias) x groundhook) (Ch. 2.4.1, eq. 7-8)",
     Law.SKYHOOK_2STATE: "on-off skyhook: the gain's force or none (Ch. 2.4.1)",
     Law.GROUNDHOOK_2STATE: "on-off groundhook: the gain's force or none (Ch. 2.4.1)",
-    Law.DECISION: "ride/handling decision on lateral acceleration, yaw and steering rates; skyhook with each mode's gain (Ch. 5.4)",
+    Law.DECISION: "ride/handling switch on lateral acceleration, yaw and steering rates; skyhook per mode (Ch. 5.4)",
 }
 
 SCENARIO_TEXT: dict[str, str] = {

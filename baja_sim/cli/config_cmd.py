@@ -23,6 +23,26 @@ def register(sub: Any) -> None:
     add_json_flag(show)
     show.set_defaults(func=run_show)
 
+    init = cmds.add_parser("init", help="copy the car's parameter files into DIR to edit for your own car")
+    init.add_argument("directory", metavar="DIR", help="a new or empty directory")
+    add_json_flag(init)
+    init.set_defaults(func=run_init)
+
+
+def run_init(args: argparse.Namespace) -> int:
+    from baja_sim.config_scaffold import init_config
+
+    made = init_config(args.directory)
+    if args.json:
+        emit({"directory": str(made.directory), "files": list(made.files), "source": str(made.source)}, True)
+        return 0
+    print(f"wrote {len(made.files)} files to {made.directory} (copied from {made.source}):")
+    for name in made.files:
+        print(f"  {name}")
+    print("point baja at them (add it to your shell profile to keep it):")
+    print(f"  {made.export_line}")
+    return 0
+
 
 def run_check(args: argparse.Namespace) -> int:
     from baja_control.params import load_params, read_yaml
