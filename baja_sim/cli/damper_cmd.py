@@ -193,10 +193,21 @@ def _inverse(args: argparse.Namespace) -> int:
             "unclamped_current_a": unclamped,
             "clamped": bool(abs(unclamped - float(current)) > 1e-12),
             "off_state": args.force == 0.0,
+            "coefficient_set": _coefficient_set(model.split, sel),
         },
         args.json,
     )
     return 0
+
+
+def _coefficient_set(split: str, selector: float) -> str:
+    """Which of the polynomial's coefficient sets answered, and the sign that chose it (a 0 counts
+    as positive, as in the model), so a user sees what an omitted --acceleration assumed."""
+    if split == "none":
+        return "the one set (no split)"
+    option = "--acceleration" if split == "acceleration" else "--displacement"
+    sign = "positive" if selector >= 0 else "negative"
+    return f"{split} {sign} set ({option} {selector:g}{'; 0 counts as positive' if selector == 0 else ''})"
 
 
 def _plot(args: argparse.Namespace) -> int:
