@@ -64,9 +64,29 @@ def choice_from_args(args: argparse.Namespace) -> ControlChoice | None:
 
     if getattr(args, "control", None) is None:
         return None
+    check_law_option("--gain", "gain_nspm", args.gain)
+    check_law_option("--bias", "bias", args.bias)
     return ControlChoice(
         args.control, args.gain, args.bias, getattr(args, "damper", "ideal"), getattr(args, "estimator", "sensors")
     )
+
+
+def check_law_option(option: str, key: str, value: float | None) -> None:
+    """ConfigError naming ``option`` (not the parameter class) if ``value`` is outside the range
+    the control law's parameter ``key`` declares (config/control.yaml's schema)."""
+    import math
+
+    from baja_control.control.params import LawParams
+    from baja_control.errors import ConfigError
+
+    if value is None:
+        return
+    spec = next(leaf.spec for leaf in LawParams.leaves() if leaf.name == key)
+    lo = -math.inf if spec.lo is None else spec.lo
+    hi = math.inf if spec.hi is None else spec.hi
+    if not (math.isfinite(value) and lo <= value <= hi):
+        unit = f" {spec.unit}" if spec.unit and spec.unit != "1" else ""
+        raise ConfigError(f"{option} {value:g}: expected {lo:g} .. {hi:g}{unit}")
 
 
 def control_path(args: argparse.Namespace):
