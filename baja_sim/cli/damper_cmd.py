@@ -5,9 +5,10 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
+from baja_sim.catalogue import DAMPER_MODELS
 from baja_sim.cli.output import add_json_flag, emit
 
-MODEL_CHOICES = ("bingham", "modified_bingham", "bouc_wen", "kwok", "tanh", "polynomial", "polynomial_split", "bls")
+MODEL_CHOICES = DAMPER_MODELS
 
 
 def register(subparsers: Any) -> None:
@@ -192,10 +193,21 @@ def _inverse(args: argparse.Namespace) -> int:
             "unclamped_current_a": unclamped,
             "clamped": bool(abs(unclamped - float(current)) > 1e-12),
             "off_state": args.force == 0.0,
+            "coefficient_set": _coefficient_set(model.split, sel),
         },
         args.json,
     )
     return 0
+
+
+def _coefficient_set(split: str, selector: float) -> str:
+    """Which of the polynomial's coefficient sets answered, and the sign that chose it (a 0 counts
+    as positive, as in the model), so a user sees what an omitted --acceleration assumed."""
+    if split == "none":
+        return "the one set (no split)"
+    option = "--acceleration" if split == "acceleration" else "--displacement"
+    sign = "positive" if selector >= 0 else "negative"
+    return f"{split} {sign} set ({option} {selector:g}{'; 0 counts as positive' if selector == 0 else ''})"
 
 
 def _plot(args: argparse.Namespace) -> int:
