@@ -76,7 +76,16 @@ IDX_CZ = 48  # vertical damping [N s/m]
 # the value at the reference load: u0(E) = U_REF + DUDE (E - E_REF).
 IDX_PEAK_X = 49  # T, U_REF, DUDE, E_REF for Fx
 IDX_PEAK_Y = 53  # the same for Fy
-N_COEFFS = 57
+# Derived: per direction a table of the peak solve's root u(E) over the curvature E that
+# loads 0..START_LOAD_MAX_N give (E0, dE, 1/dE, then N_START roots, then N_START slopes
+# du/dE), whose cubic Hermite interpolation starts the Newton solve within about 1e-10 of
+# the root, so one step ends it (the same stopping rule; the linear start took 2-4 steps).
+N_START = 65
+IDX_START_X = 57
+IDX_START_Y = IDX_START_X + 3 + 2 * N_START
+N_COEFFS = IDX_START_Y + 3 + 2 * N_START
+#: Largest load the start tables cover [N]; beyond it (and outside the tables) the linear start.
+START_LOAD_MAX_N = 10000.0
 
 #: Load at which the Newton start of the peak solve is linearised [N] (a Baja corner at rest).
 PEAK_START_LOAD_N = 750.0
@@ -135,10 +144,36 @@ def _peak_u_from(c: float, e: float, target: float, u0: float) -> float:
     return u
 
 
+@njit(cache=True, inline="always")
+def _start_from_table(coeffs: np.ndarray, tab: int, e: float) -> float:
+    """Newton start for the peak solve at curvature ``e``: the cubic Hermite interpolation of
+    the root table at ``coeffs[tab:]`` (see IDX_START_X); -1.0 outside the table (or NaN)."""
+    xk = (e - coeffs[tab]) * coeffs[tab + 2]
+    if not (0.0 <= xk < N_START - 1):
+        return -1.0
+    k = int(xk)
+    t = xk - k
+    h = coeffs[tab + 1]
+    u = tab + 3 + k
+    m = u + N_START
+    t1 = 1.0 - t
+    return (
+        (1.0 + 2.0 * t) * t1 * t1 * coeffs[u]
+        + t * t1 * t1 * h * coeffs[m]
+        + t * t * (3.0 - 2.0 * t) * coeffs[u + 1]
+        - t * t * t1 * h * coeffs[m + 1]
+    )
+
+
 @njit(cache=True)
-def _peak_u_fast(coeffs: np.ndarray, idx: int, c: float, e: float) -> float:
-    """:func:`_peak_u` with the derived target and Newton start stored at ``coeffs[idx:idx+4]``."""
-    u0 = coeffs[idx + 1] + coeffs[idx + 2] * (e - coeffs[idx + 3])
+def _peak_u_fast(coeffs: np.ndarray, idx: int, tab: int, c: float, e: float) -> float:
+    """:func:`_peak_u` with the derived target at ``coeffs[idx]`` and Newton started from the
+    root table at ``coeffs[tab:]`` (else from the linear start at ``coeffs[idx+1:idx+4]``).
+    The start only decides how many steps the solve takes; the root is the same to rounding
+    (test/unit/tyre/test_peak_start.py holds it to :func:`_peak_u`)."""
+    u0 = _start_from_table(coeffs, tab, e)
+    if u0 <= 0.0:
+        u0 = coeffs[idx + 1] + coeffs[idx + 2] * (e - coeffs[idx + 3])
     return _peak_u_from(c, e, coeffs[idx], u0)
 
 
@@ -152,6 +187,42 @@ def peak_start(c: float, e_ref: float) -> tuple[float, float, float, float]:
     dg_du = (1.0 - e_ref) + e_ref / (1.0 + u * u)
     dude = (u - math.atan(u)) / dg_du if dg_du > 0.0 else 0.0
     return target, u, dude, e_ref
+
+
+def start_table(c: float, e_lo: float, e_hi: float) -> np.ndarray:
+    """The root table of the peak solve over curvatures ``e_lo..e_hi`` (layout of IDX_START_X:
+    E0, dE, 1/dE, N_START roots of :func:`_peak_u`, N_START slopes du/dE). Where the curve has
+    no peak (C <= 1, or E > 1 beyond the fold) the slope is 0 (the start is then only a start)."""
+    out = np.zeros(3 + 2 * N_START)
+    if not (np.isfinite(e_lo) and np.isfinite(e_hi)) or c <= 1.0:
+        out[2] = math.nan  # the table never answers: the linear start
+        return out
+    pad = 1e-6 * max(1.0, abs(e_hi - e_lo))
+    e0, e1 = e_lo - pad, e_hi + pad
+    de = (e1 - e0) / (N_START - 1)
+    out[0], out[1], out[2] = e0, de, 1.0 / de
+    target = math.tan(0.5 * math.pi / c)
+    for k in range(N_START):
+        e = e0 + k * de
+        u = _peak_u(c, e)
+        dg_du = (1.0 - e) + e / (1.0 + u * u)
+        g = (1.0 - e) * u + e * math.atan(u) - target
+        on_root = abs(g) <= 1e-9 * max(1.0, target) and dg_du > 1e-6
+        out[3 + k] = u
+        out[3 + N_START + k] = (u - math.atan(u)) / dg_du if on_root else 0.0
+    return out
+
+
+def curvature_range(coeffs_e: tuple[float, float, float], load_max_n: float = START_LOAD_MAX_N) -> tuple[float, float]:
+    """(min, max) of E = e2 Fz^2 + e1 Fz + e0 (Fz in kN) over loads 0..``load_max_n`` [N]."""
+    e2, e1, e0 = coeffs_e
+    fz = np.linspace(0.0, load_max_n * 1e-3, 2001)
+    e = e2 * fz * fz + e1 * fz + e0
+    if e2 != 0.0:  # the vertex, if inside
+        fv = -e1 / (2.0 * e2)
+        if 0.0 < fv < load_max_n * 1e-3:
+            e = np.append(e, e2 * fv * fv + e1 * fv + e0)
+    return float(np.min(e)), float(np.max(e))
 
 
 @njit(cache=True)
@@ -190,7 +261,10 @@ def pac89_kernel_offsets(
 
     cy = coeffs[A + 0]
     dy = (coeffs[A + 1] * fz + coeffs[A + 2]) * fz
-    by = coeffs[A + 3] * math.sin(2.0 * math.atan(fz / coeffs[A + 4])) * (1.0 - coeffs[A + 5] * agam) / (cy * dy)
+    # sin(2 atan(q)) = 2 q / (1 + q^2) exactly (the numpy path keeps the formula as written:
+    # the two agree to rounding, test_pac89.test_kernel_equals_numpy_path); an atan and a sin fewer
+    q = fz / coeffs[A + 4]
+    by = coeffs[A + 3] * (2.0 * q / (1.0 + q * q)) * (1.0 - coeffs[A + 5] * agam) / (cy * dy)
     ey = coeffs[A + 6] * fz + coeffs[A + 7]
     shy = coeffs[A + 8] * gamma + coeffs[A + 9] * fz * w + coeffs[A + 10] * w
     svy = coeffs[A + 11] * fz * gamma + coeffs[A + 12] * fz * w + coeffs[A + 13] * w
@@ -217,8 +291,8 @@ def pac89_kernel_offsets(
     xy = alpha + shy
     guard = coeffs[IDX_GUARD] > 0.5
     if coeffs[IDX_COMBINED] > 0.5:
-        xm = _peak_u_fast(coeffs, IDX_PEAK_X, cx, ex) / abs(bx)
-        ym = _peak_u_fast(coeffs, IDX_PEAK_Y, cy, ey) / abs(by)
+        xm = _peak_u_fast(coeffs, IDX_PEAK_X, IDX_START_X, cx, ex) / abs(bx)
+        ym = _peak_u_fast(coeffs, IDX_PEAK_Y, IDX_START_Y, cy, ey) / abs(by)
         sx = xx / xm
         sy = xy / ym
         rho = math.hypot(sx, sy)

@@ -209,6 +209,13 @@ class TirProperties(Params):
         ey = a[6] * fz + a[7]
         out[pac89.IDX_PEAK_X : pac89.IDX_PEAK_X + 4] = pac89.peak_start(b[0], ex)
         out[pac89.IDX_PEAK_Y : pac89.IDX_PEAK_Y + 4] = pac89.peak_start(a[0], ey)
+        n = 3 + 2 * pac89.N_START
+        out[pac89.IDX_START_X : pac89.IDX_START_X + n] = pac89.start_table(
+            b[0], *pac89.curvature_range((b[6], b[7], b[8]))
+        )
+        out[pac89.IDX_START_Y : pac89.IDX_START_Y + n] = pac89.start_table(
+            a[0], *pac89.curvature_range((0.0, a[6], a[7]))
+        )
         return out
 
 

@@ -293,6 +293,35 @@ def installation(i, si, P):
 
 
 @njit(cache=True, inline="always")
+def corner_kinematics(i, si, P):
+    """Everything the derivatives read of corner ``i``'s kinematics at travel ``si`` [m], in one
+    call: (ry, rz, ey, ez, cy, cz, theta) of :func:`wheel_point`, the swing rate of
+    :func:`swing_rate`, the toe of :func:`bump_steer` and (ru, xu, rm, xm) of
+    :func:`installation`, with the same arithmetic (the same bits; test/unit/vehicle holds
+    them equal), the hard-point tables' knot and weight found once instead of four times."""
+    if P[P_KINTAB] > 0.5:
+        k, w = _knot(i, si, P)
+        return (
+            _tab(P, i, KT_Y, k, w),
+            P[P_HZ + i] + si,
+            _tab(P, i, KT_DY, k, w),
+            1.0,
+            _tab(P, i, KT_DDY, k, w),
+            0.0,
+            _tab(P, i, KT_TH, k, w),
+            _tab(P, i, KT_DTH, k, w),
+            _tab(P, i, KT_TOE, k, w),
+            _tab(P, i, KT_RU, k, w),
+            _tab(P, i, KT_XU, k, w),
+            _tab(P, i, KT_RM, k, w),
+            P[P_MCSTAT + i] - _tab(P, i, KT_XM, k, w),
+        )
+    ry, rz, ey, ez, cy, cz, th = wheel_point(i, si, P)
+    ru, xu, rm, xm = installation(i, si, P)
+    return ry, rz, ey, ez, cy, cz, th, P[P_KTH + i], 0.0, ru, xu, rm, xm
+
+
+@njit(cache=True, inline="always")
 def wheel_centre_velocity_body(uu, vv, ww, wrx, wry, wrz, sd, ey, ez):
     """Wheel-centre velocity in body axes [m/s]: the body's velocity at the centre (``w x rho``
     = (wrx, wry, wrz)) plus the travel rate ``sd`` along the path tangent (0, ey, ez)."""
@@ -551,13 +580,13 @@ def _wheel_mass_rows(j, mu, rx, ry, rz, ey, ez, cy, cz, sd, p, q, r, g, wvx, wvy
 
 
 @njit(cache=True, inline="always")
-def _suspension(i, si, sd, u, P, dv, dfc, mr, bw_levels, bw_table):
-    """Forces of corner ``i``'s spring-damper unit and MR damper at travel ``si`` and rate ``sd``.
+def _suspension(i, ru, xu, rm, xm, sd, u, P, dv, dfc, mr, bw_levels, bw_table):
+    """Forces of corner ``i``'s spring-damper unit and MR damper at travel rate ``sd``, with
+    the installation (ru, xu, rm, xm) of :func:`installation` at its travel.
 
     Returns (spring axial force [N], passive damper axial force [N], MR axial force [N],
     unit compression [m], MR extension rate [m/s], generalised force on s_i [N], MR
     stroke from static [m])."""
-    ru, xu, rm, xm = installation(i, si, P)
     fsp = gas_spring_force(xu, P[P_FPRE + i], P[P_L0 + i], P[P_NPOLY], P[P_KRB], P[P_KBS], P[P_XON], P[P_STROKE])
     vext_u = -ru * sd
     fpass = P[P_DSCALE] * curve_row(vext_u, dv, dfc, i)
@@ -889,13 +918,12 @@ def eval_derivatives(t, x, u, veh, road, mr, dx, aux, want_aux, work):
         rx = P[P_HX + i]
         si = x[12 + i]
         sd = x[16 + i]
-        ry, rz, ey, ez, cy, cz, theta = wheel_point(i, si, P)
-        kth = swing_rate(i, si, P)
+        ry, rz, ey, ez, cy, cz, theta, kth, toe, ru, xu, rm, xm = corner_kinematics(i, si, P)
         wrx, wry, wrz = _wheel_mass_rows(
             j, P[P_MU + i], rx, ry, rz, ey, ez, cy, cz, sd, p, q, r, g, wvx, wvy, wvz, gbx, gby, gbz, M, b
         )
         fsp, fpass, fmr, xu, vext_m, fgen, xm = _suspension(
-            i, si, sd, u, P, veh.dv, veh.dfc, mr, veh.bw_levels, veh.bw_table
+            i, ru, xu, rm, xm, sd, u, P, veh.dv, veh.dfc, mr, veh.bw_levels, veh.bw_table
         )
         b[j] += fgen
 
@@ -916,7 +944,7 @@ def eval_derivatives(t, x, u, veh, road, mr, dx, aux, want_aux, work):
             delta = d_right
         else:
             delta = 0.0
-        delta += bump_steer(i, si, P)
+        delta += toe
         hx, hy, lx, ly, cd, sdl = _wheel_heading(A[0, 0], A[0, 1], A[1, 0], A[1, 1], A[2, 0], A[2, 1], delta)
         rload = r0 - defl if defl > 0.0 else r0
         # contact point velocity = centre velocity + omega_world x (0, 0, -rload)
