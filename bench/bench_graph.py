@@ -15,6 +15,17 @@
    records every wake-up more than 5 ms late: a pause of the machine itself (the virtual
    CPU not run by the hypervisor), which no process of the graph could have ridden out;
    late samples are matched against those pauses. The witnesses cost about 1 % of a CPU.
+   With ``--rt-priority P`` the graph's processes get the car graph's memory settings
+   (mlockall, gc.freeze: config/car/car_graph.yaml), and the monitor (the measuring node,
+   which stamps each receipt with time.time() in its callback) runs at SCHED_FIFO P + 1, so
+   its own scheduling can neither make nor hide latency on a loaded machine.
+   The deployed graph's figures: ``--live-view`` (the car's live_view node and one Foxglove
+   client, ``test/ros/foxglove_ws_client.py`` in a process of its own, subscribed to every
+   channel it advertises for the whole run: the messages it received are reported),
+   ``--cpu-hog N`` (N busy loops at normal priority, started once the graph is up and
+   stopped by PID when the simulator ends: a desk-side load the car side must ride out; the
+   floor is measured without it, so the target compares the loaded graph with the machine's
+   unloaded middleware), ``--rt-only`` (no normal-priority graph run), ``--skip-lockstep``.
 3. Lockstep speed: simulated seconds per wall second of a lockstep ride (the
    simulator's own figure), as a multiple of real time, and CPU per period.
 
@@ -42,6 +53,7 @@ os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
 os.environ.setdefault("ROS_DOMAIN_ID", str(os.getpid() % 100 + 1))
 os.environ.setdefault("ROS_LOG_DIR", tempfile.mkdtemp(prefix="baja-bench-roslog-"))
 
+from baja_control.graph.car_graph import load_car_graph  # noqa: E402
 from baja_sim.graph.bringup import GraphProcesses, GraphRun  # noqa: E402
 from baja_sim.testing.processes import ProcessGroup  # noqa: E402
 
@@ -101,6 +113,59 @@ while prev < end:
         out.flush()
     prev = now
 """
+
+
+# One Foxglove client of the live view, in a process of its own: subscribes to every channel
+# the server advertises (as they appear) and counts the messages per topic until its deadline,
+# rewriting its JSON record every second (the bench stops it by PID).
+LIVE_CLIENT = r"""
+import importlib.util, json, os, sys, time
+path, port, out_path, seconds = sys.argv[1], int(sys.argv[2]), sys.argv[3], float(sys.argv[4])
+spec = importlib.util.spec_from_file_location("foxglove_ws_client", path)
+fx = importlib.util.module_from_spec(spec)
+sys.modules[spec.name] = fx
+spec.loader.exec_module(fx)
+client = fx.FoxgloveClient("127.0.0.1", port, timeout_s=20.0)
+topic_of, counts, nbytes = {}, {}, 0
+t_first = t_last = None
+end = time.monotonic() + seconds
+while time.monotonic() < end:
+    for cid, ch in list(client.channels.items()):
+        if cid not in {c for c, _t in topic_of.values()}:
+            sub = len(topic_of) + 1
+            topic_of[sub] = (cid, ch["topic"])
+            client.subscribe(sub, cid)
+    for m in client.collect(1.0):
+        topic = topic_of.get(m.subscription_id, (0, "?"))[1]
+        counts[topic] = counts.get(topic, 0) + 1
+        nbytes += len(m.payload)
+        t_last = time.monotonic()
+        t_first = t_first or t_last
+    tmp = out_path + ".tmp"
+    with open(tmp, "w") as fh:
+        json.dump({"channels": len(topic_of), "messages": sum(counts.values()), "payload_bytes": nbytes,
+                   "span_s": (t_last - t_first) if t_first else 0.0, "by_topic": counts}, fh)
+    os.replace(tmp, out_path)
+client.close()
+"""
+HOG = "while True: pass"
+
+
+def start_live_view(group, work: Path, seconds: float):
+    """The live_view node (127.0.0.1, an ephemeral port) and one client subscribed to all of it:
+    (the client's JSON record (see LIVE_CLIENT), the node's process)."""
+    proc = group.python("live_view", ["-m", "baja_control.nodes.live_view", "--ros-args", "-p", "port:=0"])
+    deadline = time.monotonic() + 120.0
+    while not (m := re.search(r"live view on ws://127\.0\.0\.1:(\d+)", group.log("live_view"))):
+        if proc.poll() is not None or time.monotonic() > deadline:
+            raise SystemExit(f"live_view did not start: {group.log('live_view')[-2000:]}")
+        time.sleep(0.1)
+    script = work / "live_client.py"
+    script.write_text(LIVE_CLIENT)
+    out = work / "live_client.json"
+    client = REPO / "test" / "ros" / "foxglove_ws_client.py"
+    group.python("live_client", [str(script), str(client), m.group(1), str(out), str(seconds)])
+    return out, proc
 
 
 def start_pause_witnesses(group, work: Path, seconds: float) -> list[Path]:
@@ -235,7 +300,13 @@ def late_breakdown(bag: Path, late_stamps_s: list[float], watchdog_s: float) -> 
 
 
 def graph_latency(
-    seconds: float, work: Path, watchdog_s: float = 0.035, rt_priority: int = 0, source_rt_priority: int = 0
+    seconds: float,
+    work: Path,
+    watchdog_s: float = 0.035,
+    rt_priority: int = 0,
+    source_rt_priority: int = 0,
+    live_view: bool = False,
+    cpu_hogs: int = 0,
 ) -> dict[str, float]:
     import psutil
 
@@ -260,11 +331,32 @@ def graph_latency(
     cpu: dict[str, float] = {}
     base: dict[str, float] | None = None
     steal = [0, 0]
-    with GraphProcesses(run, work / f"rt_run{rt_priority}") as graph:
-        graph.group.python("monitor", ["-m", "baja_sim.nodes.monitor", str(mon), str(seconds + 200)])
-        witness_files = start_pause_witnesses(graph.group, work / f"rt_run{rt_priority}", seconds + 120)
+    run_dir = work / f"rt_run{rt_priority}"
+    hogs: list = []
+    hog_cpu = 0.0
+    live_file = live_proc = None
+    # the real-time run as deployed: the car graph's memory settings (mlockall, gc.freeze) for
+    # its processes (config/car/car_graph.yaml), inherited through the environment
+    memory = load_car_graph().memory.env() if rt_priority else {}
+    saved = {k: os.environ.get(k) for k in memory}
+    os.environ.update(memory)
+    with GraphProcesses(run, run_dir) as graph:
+        monitor = ["-m", "baja_sim.nodes.monitor", str(mon), str(seconds + 200)]
+        if rt_priority:  # the instrument above the control stack (see the module doc)
+            graph.group.start("monitor", ["chrt", "-f", str(min(rt_priority + 1, 98)), sys.executable, *monitor])
+        else:
+            graph.group.python("monitor", monitor)
+        witness_files = start_pause_witnesses(graph.group, run_dir, seconds + 120)
+        if live_view:
+            live_file, live_proc = start_live_view(graph.group, run_dir, seconds + 120)
         graph.start()
         handles = {n: psutil.Process(p.pid) for n, p in graph.procs.items()}
+        if live_proc is not None:
+            handles["live_view"] = psutil.Process(live_proc.pid)
+        for i in range(cpu_hogs):  # normal priority, inherited from this process
+            hogs.append(graph.group.python(f"cpu_hog_{i}", ["-c", HOG]))
+        hog_handles = [psutil.Process(h.pid) for h in hogs]
+        t_hogs = time.monotonic()
         sim = graph.procs["vehicle_simulator"]
         t_run = None
         while sim.poll() is None:
@@ -272,11 +364,21 @@ def graph_latency(
             if base is None and "running ride" in graph.log("vehicle_simulator"):
                 base, t_run = dict(cpu), time.monotonic()  # start-up (imports, discovery) is not a cycle cost
                 steal[0] = _steal_jiffies()
+            if hog_handles:
+                hog_cpu = sum(_cpu_sampler(graph, {str(k): h for k, h in enumerate(hog_handles)}).values())
             time.sleep(0.2)
         t_end = time.monotonic()
         steal[1] = _steal_jiffies()
+        for h in hogs:
+            ProcessGroup.stop(h)  # by PID
+        hog_share = hog_cpu / max((t_end - t_hogs) * max(len(hogs), 1), 1e-9)
         time.sleep(0.5)
         graph.stop_all()
+    for k, v in saved.items():
+        if v is None:
+            os.environ.pop(k, None)
+        else:
+            os.environ[k] = v
     from baja_sim.nodes.monitor import read_log
 
     sample, cur, failsafe_stamps = {}, {}, []
@@ -321,6 +423,10 @@ def graph_latency(
         "duration_s": (max(sample) - min(sample)) if sample else 0.0,
         "cpu_ms_per_period": per_period,
         "car_side_cpu_ms_per_period": per_period.get("control_stack", 0.0) + per_period.get("recorder", 0.0),
+        "cpu_hogs": len(hogs),
+        "cpu_hog_share": hog_share if hogs else 0.0,
+        "live_view_client": json.loads(live_file.read_text()) if live_file is not None and live_file.exists() else None,
+        "load_average": os.getloadavg(),
     }
 
 
@@ -369,11 +475,39 @@ def print_late(g: dict) -> None:
     )
 
 
+def print_graph(label: str, g: dict, fl: dict) -> None:
+    print(
+        f"{label} sensor -> current ({g['samples']} samples over {g['duration_s']:.0f} s): p50 {g['p50_ms']:.2f} ms, "
+        f"p99 {g['p99_ms']:.2f} ms ({g['p99_ms'] / fl['p99_ms']:.2f}x the floor's p99, target <= 2x), max "
+        f"{g['max_ms']:.2f} ms, late (after the watchdog) {g['late']} (target 0), fail-safe commands "
+        f"{g['failsafe_commands']}"
+    )
+    print_late(g)
+    print(
+        "  CPU per 10 ms period: "
+        + ", ".join(f"{n} {ms:.2f} ms" for n, ms in g["cpu_ms_per_period"].items())
+        + f"; car side (control stack + recorder) {g['car_side_cpu_ms_per_period']:.2f} ms (target <= 2 ms)"
+    )
+    if g["cpu_hogs"]:
+        hog = f"{g['cpu_hogs']} busy loops at normal priority, {g['cpu_hog_share']:.0%} of a CPU each"
+        print(f"  desk-side CPU hog: {hog}")
+    live = g.get("live_view_client")
+    if live is not None:
+        rate = live["messages"] / live["span_s"] if live["span_s"] else 0.0
+        print(
+            f"  live view client: {live['channels']} channels subscribed, {live['messages']} messages "
+            f"({rate:.0f}/s), {live['payload_bytes'] / 1e6:.1f} MB"
+        )
+    la = g["load_average"]
+    print(f"  load average at the end: {la[0]:.2f} {la[1]:.2f} {la[2]:.2f}")
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seconds", type=float, default=60.0, help="real-time measurement length [s]")
     ap.add_argument("--lockstep-seconds", type=float, default=20.0)
     ap.add_argument("--lockstep-only", action="store_true", help="skip the floor and the real-time run")
+    ap.add_argument("--skip-lockstep", action="store_true", help="no lockstep run")
     ap.add_argument(
         "--rt-priority",
         type=int,
@@ -387,10 +521,22 @@ def main() -> int:
         help="... and, in that run, the simulator and sensor emulator (the sensors' stand-ins) at this "
         "one (a hardware-in-the-loop rig)",
     )
+    ap.add_argument("--rt-only", action="store_true", help="only the --rt-priority graph run (no normal-priority one)")
+    ap.add_argument("--live-view", action="store_true", help="live_view and one client subscribed to all of it")
+    ap.add_argument("--cpu-hog", type=int, default=0, metavar="N", help="N busy loops at normal priority (0..8)")
     args = ap.parse_args()
+    if not 0 <= args.cpu_hog <= 8:
+        ap.error(f"--cpu-hog {args.cpu_hog}: expected 0..8 busy loops")
+    if args.rt_only and not args.rt_priority:
+        ap.error("--rt-only needs --rt-priority P")
+    if args.skip_lockstep and args.lockstep_only:
+        ap.error("--skip-lockstep and --lockstep-only exclude each other")
+    extra = {"live_view": args.live_view, "cpu_hogs": args.cpu_hog}
+    speed, cpu, gr, grt = float("nan"), {}, None, None
     with tempfile.TemporaryDirectory(prefix="baja-bench-graph-") as tmp:
         work = Path(tmp)
-        speed, cpu = lockstep_speed(args.lockstep_seconds, work)
+        if not args.skip_lockstep:
+            speed, cpu = lockstep_speed(args.lockstep_seconds, work)
         if args.lockstep_only:
             print(
                 f"lockstep speed: {speed:.2f}x real time; CPU per period: "
@@ -398,46 +544,32 @@ def main() -> int:
             )
             return 0
         fl = floor(args.seconds, work)
-        gr = graph_latency(args.seconds, work)
-        grt = (
-            graph_latency(args.seconds, work, rt_priority=args.rt_priority, source_rt_priority=args.source_rt_priority)
-            if args.rt_priority
-            else None
-        )
+        if not args.rt_only:
+            gr = graph_latency(args.seconds, work, **extra)
+        if args.rt_priority:
+            grt = graph_latency(
+                args.seconds,
+                work,
+                rt_priority=args.rt_priority,
+                source_rt_priority=args.source_rt_priority,
+                **extra,
+            )
     print(
-        f"floor (bare 2-hop rclpy relay, 100 Hz, {fl['samples']} msgs): p50 {fl['p50_ms']:.2f} ms, "
+        f"floor (bare 2-hop rclpy relay, 100 Hz, {fl['samples']} msgs, no CPU hog): p50 {fl['p50_ms']:.2f} ms, "
         f"p99 {fl['p99_ms']:.2f} ms, max {fl['max_ms']:.2f} ms, lost {fl['lost']}"
     )
-    print(
-        f"graph sensor -> current ({gr['samples']} samples over {gr['duration_s']:.0f} s): p50 {gr['p50_ms']:.2f} ms, "
-        f"p99 {gr['p99_ms']:.2f} ms, max {gr['max_ms']:.2f} ms, late (after the watchdog) {gr['late']}, "
-        f"fail-safe commands {gr['failsafe_commands']}"
-    )
-    print_late(gr)
-    print(
-        f"ratio graph/floor: p50 {gr['p50_ms'] / fl['p50_ms']:.2f}x, p99 {gr['p99_ms'] / fl['p99_ms']:.2f}x "
-        "(target p99 <= 2x)"
-    )
-    print(
-        "real-time CPU per 10 ms period: "
-        + ", ".join(f"{n} {ms:.2f} ms" for n, ms in gr["cpu_ms_per_period"].items())
-        + f"; car side (control stack + recorder) {gr['car_side_cpu_ms_per_period']:.2f} ms (target <= 2 ms)"
-    )
+    if gr is not None:
+        print_graph("graph, normal priority:", gr, fl)
     if grt is not None:
         sources = f", simulator and emulator at {args.source_rt_priority}" if args.source_rt_priority else ""
+        print_graph(f"graph, control stack at SCHED_FIFO {args.rt_priority}{sources}:", grt, fl)
+    if not args.skip_lockstep:
+        print(f"lockstep speed: {speed:.2f}x real time (target >= 3x)")
         print(
-            f"graph, control stack at SCHED_FIFO {args.rt_priority}{sources}: p50 {grt['p50_ms']:.2f} ms, p99 "
-            f"{grt['p99_ms']:.2f} ms ({grt['p99_ms'] / fl['p99_ms']:.2f}x the floor), max {grt['max_ms']:.2f} ms, "
-            f"late {grt['late']} of {grt['samples']}, fail-safe commands {grt['failsafe_commands']}, car side "
-            f"{grt['car_side_cpu_ms_per_period']:.2f} ms CPU per period"
+            "lockstep CPU per 10 ms control period (start-up excluded): "
+            + ", ".join(f"{n} {ms:.2f} ms" for n, ms in cpu.items())
+            + f"; total {sum(cpu.values()):.2f} ms"
         )
-        print_late(grt)
-    print(f"lockstep speed: {speed:.2f}x real time (target >= 3x)")
-    print(
-        "lockstep CPU per 10 ms control period (start-up excluded): "
-        + ", ".join(f"{n} {ms:.2f} ms" for n, ms in cpu.items())
-        + f"; total {sum(cpu.values()):.2f} ms"
-    )
     print(
         json.dumps(
             {"floor": fl, "graph": gr, "graph_rt": grt, "lockstep_x_realtime": speed, "lockstep_cpu_ms_per_period": cpu}

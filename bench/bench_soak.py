@@ -9,9 +9,12 @@ then "restarted"), ``board_unplugged`` (the board neither sends nor receives for
 ``logger_silent`` (no logger frames for 2 s), ``control_stack_killed`` (SIGKILL; required:
 the runner restarts the graph, as the unit's Restart=always does), ``recorder_killed``
 (SIGKILL; respawned: control goes on, the new start writes the next bag part),
-``clock_step`` (the logger's clock jumps +2 s), ``disk_full`` (the bags are written to a
-tmpfs of their own, mounted for the soak when this process may mount (root) and unmounted
-after; a filler file takes its free space for 3 s; without the mount the row says "not run").
+``clock_step`` / ``clock_step_back`` (the logger's free-running clock, the source of the
+samples' time, jumps +2 s / -2 s; this machine's clock is never touched: a step of the car
+computer's own clock is the damper controller's test/ros/test_clock_step.py), ``disk_full``
+(the bags are written to a tmpfs of their own, mounted for the soak when this process may
+mount (root) and unmounted after; a filler file takes its free space for 3 s; without the
+mount the row says "not run").
 
 Per fault, from the rig's record (every command frame the board accepted) and a probe on the
 command path (``baja_sim.testing.command_probe``: the damper controller's fail-safe state on
@@ -50,11 +53,15 @@ FAULTS = (
     ("board_unplugged", [["detach", "can0", "on"]], [["detach", "can0", "off"]], 2.0),
     ("logger_silent", [["logger_silent", "on"]], [["logger_silent", "off"]], 2.0),
     ("clock_step", [["clock_step", "2.0"]], [], 0.0),
+    ("clock_step_back", [["clock_step", "-2.0"]], [], 0.0),
     ("control_stack_killed", "control_stack", [], 0.0),
     ("recorder_killed", "recorder", [], 0.0),
     ("disk_full", "disk", [], 3.0),
 )
 TARGET_FAILSAFE_MS = 50.0
+LEVELS = {0: "OK", 1: "WARN", 2: "ERROR", 3: "STALE"}
+#: Distinct /diagnostics lines kept per fault.
+MAX_DIAGNOSTICS = 8
 #: How long after a fault's end its fail-safe decision is still looked for [s].
 DECIDE_S = 2.0
 
@@ -141,6 +148,13 @@ def analyse(
     until = t_back if t_back is not None else t_next
     exits = [f"{e['process']}:{e['code']}" for e in events if e["ev"] == "exit" and t0 - 0.1 <= e["t"] <= until]
     interrupted = t_dec is not None or bool(timeouts)
+    diags, shown = [], set()
+    for r in probe:  # what /diagnostics said while the fault and its recovery lasted (WARN, ERROR)
+        if r["k"] == "diag" and t0 - 0.05 <= r["t"] <= until + 0.5 and r["l"] > 0:
+            key = (r["n"], r["l"], r["m"][:60])
+            if key not in shown:
+                shown.add(key)
+                diags.append(f"{r['n']}: {LEVELS.get(r['l'], r['l'])} {r['m'][:100]}")
     return {
         "fault": name,
         "failsafe_ms": None if t_fs is None or not interrupted else round((t_fs - t0) * 1e3, 1),
@@ -151,7 +165,30 @@ def analyse(
         "lost_s": None if lost is None else round(lost, 3),
         "fault_window_s": round(t_end - t0, 3),
         "exits": exits,
+        "diagnostics": diags[:MAX_DIAGNOSTICS],
     }
+
+
+def memory_status(probe: list[dict]) -> dict[str, dict[str, str]]:
+    """Each /diagnostics status's newest memory values (memory_locked, memory_lock_error, gc_frozen)."""
+    out: dict[str, dict[str, str]] = {}
+    for r in probe:
+        if r["k"] == "mem":
+            out[r["n"]] = r["v"]
+    return out
+
+
+class LoadSamples:
+    """The machine's 1-minute load average, noted once a minute while the soak runs."""
+
+    def __init__(self) -> None:
+        self.samples: list[float] = []
+        self._next = time.monotonic()
+
+    def note(self) -> None:
+        if time.monotonic() >= self._next:
+            self.samples.append(round(os.getloadavg()[0], 2))
+            self._next += 60.0
 
 
 def mount_tmpfs(path: Path, minutes: float) -> Path | None:
@@ -213,6 +250,7 @@ def main(argv: list[str] | None = None) -> int:
     if tmpfs is not None:
         cmd += ["--bag-dir", str(tmpfs)]
     marks: list = []
+    load = LoadSamples()
     proc = group.python("runner", [*cmd, "--realtime", args.realtime], env=ros_env())
     group.python("probe", ["-m", "baja_sim.testing.command_probe", "--out", str(out.parent / f"{out.name}.probe")])
     ev_path = out / "events.jsonl"
@@ -231,6 +269,7 @@ def main(argv: list[str] | None = None) -> int:
         for i, (name, on, off, hold) in enumerate(FAULTS):
             due = t_up + (i + 1) * slot
             while time.monotonic() < due:
+                load.note()
                 time.sleep(0.05)
             if on == "disk":
                 if tmpfs is None:
@@ -257,6 +296,7 @@ def main(argv: list[str] | None = None) -> int:
             marks.append((name, t0, t_end))
             print(f"{name} at {t0 - t_up:.0f} s", file=sys.stderr, flush=True)
         while time.monotonic() < t_up + span:
+            load.note()
             time.sleep(0.5)
     finally:
         group.close()  # SIGINT to the runner: every car process stopped by PID
@@ -272,7 +312,17 @@ def main(argv: list[str] | None = None) -> int:
     probe_file = out.parent / f"{out.name}.probe"
     if probe_file.exists():
         probe_file.replace(out / "probe.jsonl")
-    (out / "faults.json").write_text(json.dumps({"marks": marks, "runner_exit": code, "minutes": args.minutes}))
+    (out / "faults.json").write_text(
+        json.dumps(
+            {
+                "marks": marks,
+                "runner_exit": code,
+                "minutes": args.minutes,
+                "load_average_end": os.getloadavg(),
+                "load_1min_samples": load.samples,
+            }
+        )
+    )
     report(args, out)
     return 0
 
@@ -321,6 +371,8 @@ def report(args: argparse.Namespace, out: Path) -> None:
         )
     bg = background(probe, marks, float(saved.get("minutes", args.minutes)))
     summary = {
+        "memory": memory_status(probe),
+        "load_average_end": saved.get("load_average_end"),
         "background_failsafe_episodes": bg,
         "minutes": saved.get("minutes", args.minutes),
         "runner_exit": code,
@@ -346,6 +398,19 @@ def report(args: argparse.Namespace, out: Path) -> None:
                 f"{r['fault']:22} {fs:>12} {r.get('failsafe_by') or '-'!s:14} {rec:>10} "
                 f"{lost:>8}  {' '.join(r['exits'])}  {r.get('note', '')}"
             )
+            for d in r.get("diagnostics", []):
+                print(f"{'':24}diagnostics: {d}")
+        print("memory per /diagnostics status (newest):")
+        for name, v in sorted(summary["memory"].items()):
+            print(f"  {name}: " + ", ".join(f"{k}={x}" for k, x in v.items() if x != ""))
+        la = saved.get("load_1min_samples") or []
+        if la:
+            print(
+                f"load average (1 min, noted each minute): mean {sum(la) / len(la):.2f}, min {min(la):.2f}, "
+                f"max {max(la):.2f}"
+            )
+        if summary["load_average_end"]:
+            print("load average at the end: " + " ".join(f"{x:.2f}" for x in summary["load_average_end"]))
 
 
 if __name__ == "__main__":

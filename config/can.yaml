@@ -10,8 +10,8 @@
   ros__parameters:
     dbc_file: can/damper_driver.dbc   # the board's frames (the project's design)
     fail_safe_current_a: 0.0          # A, seed Ch. 5.4 ride mode: 0 A = MR off (the damper controller's 'soft' fail-safe)
-    heartbeat_period_s: 0.02          # s, assumption: re-send at least this often (the board times out at 100 ms)
-    command_timeout_s: 0.05           # s, assumption: 5 control periods without control/damper_current
+    heartbeat_period_s: 0.02          # s, assumption: re-send at least this often (below the board's own 40 ms timeout, DBC BoardCommandTimeout)
+    command_timeout_s: 0.035          # s, assumption: 3 control periods without control/damper_current plus margin (as the damper controller's 35 ms watchdog)
     board_timeout_s: 0.05             # s, assumption: 5 status periods (10 ms) without any board frame
     feedback_timeout_s: 0.05          # s, assumption: 5 status periods without a valid frame of each status message
     recovery_hold_s: 0.1              # s, assumption: every cause clear this long before leaving the fail-safe

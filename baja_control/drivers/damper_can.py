@@ -176,6 +176,12 @@ class DamperCanDriver:
                 f"key 'fail_safe_current_a': value {params.fail_safe_current_a!r} exceeds "
                 f"mr_damper.max_current_a = {rating.max_current_a!r}; expected <= the coil's maximum [A]"
             )
+        if not params.heartbeat_period_s < dbc.command_timeout_s:
+            raise ConfigError(
+                f"key 'heartbeat_period_s': value {params.heartbeat_period_s!r} is not below the board's own "
+                f"command timeout {dbc.command_timeout_s!r} s ({dbc.path}: BoardCommandTimeout); expected "
+                "heartbeat_period_s < the board's timeout [s]"
+            )
         self.params = params
         self.rating = rating
         self.dbc = dbc

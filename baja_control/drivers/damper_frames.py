@@ -95,6 +95,24 @@ class CoilStatus:
     over_temperature: tuple[bool, ...]
 
 
+#: The command message's attribute holding the board's own command timeout [ms].
+COMMAND_TIMEOUT_ATTRIBUTE = "BoardCommandTimeout"
+
+
+def _attribute_ms(msg: Any, name: str, path: str) -> float:
+    """A positive message attribute in ms, as s; FileFormatError naming the file if absent or not > 0."""
+    specifics = getattr(msg, "dbc", None)
+    attrs = getattr(specifics, "attributes", None) or {}
+    attr = attrs.get(name)
+    value = getattr(attr, "value", None)
+    if not isinstance(value, int | float) or isinstance(value, bool) or not value > 0:
+        raise FileFormatError(
+            f"{path}: message {msg.name} attribute {name} is {value!r}; expected a time > 0 [ms] (BA_ {name!r} BO_ "
+            f"{msg.frame_id} <ms>;)"
+        )
+    return float(value) * 1e-3
+
+
 class DamperDbc:
     """The board's frames from a DBC file; :class:`FileFormatError` if it does not match."""
 
@@ -125,6 +143,9 @@ class DamperDbc:
             )
         #: The board's status period (GenMsgCycleTime of the status messages) [s].
         self.status_period_s: float = periods.pop() * 1e-3
+        #: The board's own command timeout (the command message's BoardCommandTimeout) [s]: no
+        #: valid command for this long and the board drives every channel to its safe current.
+        self.command_timeout_s: float = _attribute_ms(self._messages[COMMAND], COMMAND_TIMEOUT_ATTRIBUTE, self.path)
         self._command_names = tuple(f"DC_Current_{c}" for c in CORNERS)
 
     def _check_layout(self, msg: Any, prefix: str) -> None:

@@ -69,17 +69,19 @@ class DamperDriverParams(Params):
         unit="s",
         lo=0.001,
         hi=0.05,
-        source="assumption: the command frame is re-sent at least this often (the board times out at 100 ms, "
-        "DBC), so 5 frames may be lost before the board drops to its safe current",
+        source="assumption: the command frame is re-sent at least this often; below the board's own command "
+        "timeout (40 ms, the DBC's BoardCommandTimeout; checked when the DBC is loaded), so a heartbeat may be "
+        "lost before the board drops to its safe current",
     )
     command_timeout_s: float = param(
-        0.05,
+        0.035,
         unit="s",
         lo=0.005,
         hi=1.0,
-        source="assumption: no control/damper_current for 5 control periods (100 Hz, seed Ch. 4.4.1): the "
-        "damper controller is gone (its own watchdog holds the fail-safe at 35 ms), so the driver "
-        "commands the fail-safe itself, before the board's 100 ms timeout",
+        source="assumption: no control/damper_current for 3 control periods (100 Hz, seed Ch. 4.4.1) plus "
+        "margin, as the damper controller's watchdog (35 ms): the damper controller is gone (while it runs "
+        "it commands every period, its fail-safe included), so the driver commands the fail-safe itself, "
+        "within 50 ms of the last command with its 5 ms poll",
     )
     board_timeout_s: float = param(
         0.05,

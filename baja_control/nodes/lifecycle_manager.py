@@ -195,6 +195,8 @@ class Supervisor:
     def _publish(self) -> None:
         from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 
+        from baja_control.nodes import realtime
+
         arr = DiagnosticArray()
         arr.header.stamp = self.manager.node.get_clock().now().to_msg()
         for name in self.nodes:
@@ -206,7 +208,8 @@ class Supervisor:
             if label is None:
                 st.level = DiagnosticStatus.ERROR
             st.message = label or "not answering"
-            st.values = [KeyValue(key="reactivations", value=str(self.reactivations[name]))]
+            values = {"reactivations": str(self.reactivations[name]), **realtime.diagnostic_values()}
+            st.values = [KeyValue(key=k, value=v) for k, v in values.items()]
             arr.status.append(st)
         self._pub.publish(arr)
 
@@ -243,6 +246,15 @@ def main(argv: list[str] | None = None) -> int:
     transitions = args.transitions.split(",")
     supervisor = Supervisor(manager, args.nodes, transitions, args.poll_period) if args.supervise else None
     if supervisor is not None:
+        from baja_control.nodes import realtime
+
+        try:  # a car-graph process like the others: mlockall and gc.freeze when the graph asks
+            realtime.apply(name="lifecycle_supervisor")
+        except realtime.MemoryLockError as exc:
+            print(f"error: {exc}", file=sys.stderr, flush=True)
+            manager.close()
+            rclpy.try_shutdown()
+            return 2
 
         def on_signal(signum: int, frame: object) -> None:
             supervisor.stop = True

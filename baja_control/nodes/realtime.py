@@ -36,8 +36,9 @@ class MemoryLockError(BajaError, OSError):
 
 @dataclass
 class RealtimeState:
-    """What this process got: memory locked, the lock's failures [1], the collector frozen."""
+    """What this process got: memory lock asked for, locked, the lock's failures [1], the collector frozen."""
 
+    lock_requested: bool = False
     locked: bool = False
     lock_failures: int = 0
     lock_error: str = ""
@@ -69,6 +70,7 @@ def apply(env: Mapping[str, str] | None = None, name: str = "") -> RealtimeState
     process has built everything it keeps. MemoryLockError if the lock fails and is required."""
     env = os.environ if env is None else env
     who = name or os.path.basename(sys.argv[0] or "process")
+    STATE.lock_requested = STATE.lock_requested or _wanted(env, ENV_MLOCKALL)
     if _wanted(env, ENV_MLOCKALL) and not STATE.locked:
         reason = mlockall()
         if reason:
@@ -84,3 +86,12 @@ def apply(env: Mapping[str, str] | None = None, name: str = "") -> RealtimeState
         gc.freeze()
         STATE.frozen = True
     return STATE
+
+
+def diagnostic_values(state: RealtimeState | None = None) -> dict[str, str]:
+    """This process's memory settings as ``/diagnostics`` key/values: ``memory_locked`` ("true",
+    "false", or "not requested"), ``memory_lock_error`` (the failed lock's reason, "" if none),
+    ``gc_frozen`` ("true"/"false")."""
+    s = STATE if state is None else state
+    locked = "true" if s.locked else ("false" if s.lock_requested else "not requested")
+    return {"memory_locked": locked, "memory_lock_error": s.lock_error, "gc_frozen": "true" if s.frozen else "false"}

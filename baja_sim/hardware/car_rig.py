@@ -80,7 +80,7 @@ class RecordingBoard(SimBoard):
 
     def _note_timeout(self, was: bool, now_s: float) -> None:
         if self.timed_out and not was:
-            t = self._t_valid + self.params.command_timeout_s  # when it timed out, not when seen
+            t = self._t_valid + self.command_timeout_s  # when it timed out, not when seen
             self.record.add({"t": min(t, now_s), "ev": "board_timeout"})
 
 

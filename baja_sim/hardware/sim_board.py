@@ -5,7 +5,8 @@ frames (checksum, counter and range checked as the real board must), regulates e
 current with a first-order response (time constant = the rating's 15 ms response time,
 seed Ch. 3.1: "< 15 ms" read as the time constant), limited by the supply (I <= V / R with
 the coil's resistance rising from 5 ohm cold to 7 ohm at 71 degC as it heats), falls back
-to its own safe current when no valid command arrives for its timeout (100 ms, DBC), and
+to its own safe current when no valid command arrives for its timeout (40 ms, the DBC's
+BoardCommandTimeout), and
 sends both status frames every status period (10 ms, the DBC's cycle time).
 
 Coil model per channel (pure, :func:`coil_step`; state x = (i [A], m [A^2])):
@@ -57,7 +58,12 @@ class SimBoardParams(Params):
     """The simulated board's own behaviour (what a real board's firmware would fix)."""
 
     command_timeout_s: float = param(
-        0.1, unit="s", lo=0.001, hi=10.0, source="config/can/damper_driver.dbc: the board's heartbeat timeout, 100 ms"
+        0.0,
+        unit="s",
+        lo=0.0,
+        hi=10.0,
+        source="0 = the DBC's BoardCommandTimeout of the command message (40 ms), the board's heartbeat "
+        "timeout; tests set a longer one to ride out a loaded machine's pauses",
     )
     safe_current_a: float = param(
         0.0, unit="A", lo=0.0, hi=2.0, source="config/can/damper_driver.dbc: the board's own safe current, 0 A (MR off)"
@@ -132,6 +138,8 @@ class SimBoard:
         self.bus = bus
         self.params = params or SimBoardParams()
         self.status_period_s = self.params.status_period_s or dbc.status_period_s
+        #: No valid command for this long and the board falls back to its safe current [s].
+        self.command_timeout_s = self.params.command_timeout_s or dbc.command_timeout_s
         self.supply_voltage_v = float(rating.supply_voltage_v)
         self.current_a = np.zeros(4)
         self.mean_square_a2 = np.zeros(4)
@@ -175,7 +183,7 @@ class SimBoard:
         return np.where(self.open_coil | self.short_circuit, 0.0, target)
 
     def _advance(self, now_s: float) -> None:
-        t_to = self._t_valid + self.params.command_timeout_s
+        t_to = self._t_valid + self.command_timeout_s
         if not self.timed_out and self._t < t_to <= now_s:
             self._integrate(t_to)
             self.timed_out = True
@@ -203,7 +211,7 @@ class SimBoard:
             self.stats[exc.kind] += 1
             self._t_checksum_error = now_s
             return
-        fresh_link = now_s - self._t_valid > self.params.command_timeout_s
+        fresh_link = now_s - self._t_valid > self.command_timeout_s
         if self._cmd_counter is not None and not fresh_link and counter_step(self._cmd_counter, cmd.counter) == 0:
             self.stats["counter"] += 1
             self._t_counter_error = now_s

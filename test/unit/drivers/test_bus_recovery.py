@@ -345,3 +345,80 @@ def test_the_bridges_watchdog_runs_on_the_steady_clock_through_a_clock_step(daq_
     steady.ns += stale_ns
     reader.step()
     assert dec.stale and dec.counters.stale_events == 1
+
+
+class QueuedBus:
+    """A socket's receive queue: frames the kernel took at their own timestamps, read later."""
+
+    def __init__(self) -> None:
+        self.queue: list[can.Message] = []
+
+    def recv(self, timeout=None):
+        return self.queue.pop(0) if self.queue else None
+
+    def shutdown(self) -> None:
+        pass
+
+
+def _queued_reader(daq_dbc):
+    from baja_control.nodes.daq_bridge import reception_ns
+
+    rx = Clock()
+    rx.ns = 1_700_000_000 * 1_000_000_000  # the system clock (the frames' timestamps are on it)
+    steady = Clock()
+    bus = QueuedBus()
+    link = BusLink(None, RETRY_S)
+    link.set(bus)
+    dec = DaqDecoder(DaqBridgeParams(), daq_dbc)
+    return DaqReader(dec, link, rx, steady, reception_ns=reception_ns), bus, rx, steady
+
+
+@pytest.mark.parametrize("pause_ms", [25.0, 60.0, 300.0])
+def test_a_pause_of_the_reader_within_a_cycle_neither_splits_it_nor_shifts_its_stamp(daq_dbc, pause_ms):
+    """The frames of a cycle reached the socket in time (their kernel timestamps 50 us apart);
+    the reader took the first, then its thread paused beyond the cycle timeout (20 ms) and the
+    stale timeout. It must still assemble the cycle from the queued frames, as one sample whose
+    stamp maps the logger's time with the offset measured before the pause."""
+    reader, bus, rx, steady = _queued_reader(daq_dbc)
+    period_ns = round(daq_dbc.period_s * 1e9)
+    tick_s = daq_dbc.timestamp_tick_s
+    samples = []
+
+    def queue_cycle(k: int) -> None:
+        frames = daq_dbc.encode_cycle(_values(daq_dbc), 1_000_000 + round(k * daq_dbc.period_s / tick_s), k % 16)
+        for j, (fid, data) in enumerate(frames):
+            t = (rx.ns + j * 50_000) * 1e-9  # the kernel's reception time of frame j
+            bus.queue.append(can.Message(arbitration_id=fid, data=data, is_extended_id=False, timestamp=t))
+
+    def read_all() -> None:
+        while bus.queue:
+            sample, _pause = reader.step()
+            if sample is not None:
+                samples.append(sample)
+
+    for k in range(3):  # the offset measured on three cycles read at once
+        queue_cycle(k)
+        rx.ns += 700_000
+        steady.ns += 700_000
+        read_all()
+        rx.ns += period_ns - 700_000
+        steady.ns += period_ns - 700_000
+    offset = reader.decoder.mapper.offset_ns
+    queue_cycle(3)
+    rx.ns += 700_000
+    steady.ns += 700_000
+    sample, _pause = reader.step()  # the first frame of cycle 3 taken ...
+    assert sample is None
+    pause_ns = int(pause_ms * 1e6)
+    rx.ns += pause_ns  # ... then the reader's thread paused (the frames wait in the socket)
+    steady.ns += pause_ns
+    read_all()
+    c = reader.decoder.counters
+    assert len(samples) == 4 and c.incomplete_cycles == 0, reader.decoder.problems
+    # the pause did not move the clock mapping; within the float timestamps' resolution at
+    # 1.7e9 s (2**-22 s = 0.24 us)
+    resolution_ns = 1e9 * 2.0**-22
+    assert abs(reader.decoder.mapper.offset_ns - offset) <= resolution_ns
+    assert abs(samples[3].stamp_ns - samples[3].logger_time_ns - offset) <= resolution_ns
+    # the logger's spacing, not the pause
+    assert abs(samples[3].stamp_ns - samples[2].stamp_ns - period_ns) <= resolution_ns

@@ -322,7 +322,7 @@ def test_command_stale_and_fresh_command_recovers_at_once(rig: Rig):
 
 def test_board_command_timeout_bit_is_a_fault(dbc, rating, buses):
     """The driver's frames stop reaching the board without a send error (a broken transmit
-    line): the board falls back to its safe current after its 100 ms and says so; the driver
+    line): the board falls back to its safe current after its own timeout (the DBC's) and says so; the driver
     reports the board fault and commands the fail-safe."""
     r = Rig(dbc, rating, buses)
     lossy = FailingBus(r.driver_bus)
@@ -334,7 +334,7 @@ def test_board_command_timeout_bit_is_a_fault(dbc, rating, buses):
         "board command timeout (board at its safe current)",
         _set(lossy, "dropping", True),
         _set(lossy, "dropping", False),
-        within_s=0.1 + 0.01 + 2 * DT,
+        within_s=dbc.command_timeout_s + 0.01 + 2 * DT,
         frames_reach=False,
     )
 
@@ -381,3 +381,19 @@ def test_parameters_from_the_config_file_and_their_checks(rating, dbc, buses):
         )
     with pytest.raises(ConfigError, match="exceeds the DBC's command range"):
         DamperCanDriver(DamperDriverParams(), rating.replace(max_current_a=3.0), dbc, buses.new())
+    # the heartbeat must come before the board's own timeout (the DBC's BoardCommandTimeout)
+    slow = DamperDriverParams(heartbeat_period_s=dbc.command_timeout_s, command_timeout_s=0.5)
+    with pytest.raises(ConfigError, match=r"heartbeat_period_s.*not below the board's own command timeout"):
+        DamperCanDriver(slow, rating, dbc, buses.new())
+
+
+def test_the_timeouts_end_a_dead_stack_or_bus_in_the_failsafe_within_50_ms(dbc):
+    """The configured timeouts against the 50 ms fail-safe target and the 100 Hz period: the
+    board's own timeout (a dead bus: nothing reaches it) and the driver's command timeout plus
+    its poll (a dead control stack) are each within 50 ms of the last command; both exceed
+    three control periods, and the heartbeat comes at least twice per board timeout."""
+    p = load_params(resolve_config("can.yaml"), DamperDriverNodeParams, "damper_driver")
+    period_s = 0.01  # config/control.yaml damper_controller period_s (seed Ch. 4.4.1: 100 Hz)
+    assert 3 * period_s < dbc.command_timeout_s <= 0.05
+    assert 3 * period_s < p.command_timeout_s and p.command_timeout_s + p.graph.poll_period_s <= 0.05
+    assert 2 * p.heartbeat_period_s <= dbc.command_timeout_s

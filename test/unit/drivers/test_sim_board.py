@@ -6,6 +6,8 @@ from the board's status frames on a virtual bus (what the car would see)."""
 from __future__ import annotations
 
 import math
+import re
+from pathlib import Path
 
 import can
 import numpy as np
@@ -136,12 +138,34 @@ def test_coil_heats_on_the_budgets_line(dbc, rating, buses):
     assert b.board.resistance_ohm[1] == pytest.approx(5.0)
 
 
-def test_board_times_out_to_its_safe_current_after_100_ms(dbc, rating, buses):
+def test_the_boards_command_timeout_is_the_dbcs_attribute(dbc):
+    """The board's own timeout comes from one place: the command message's BoardCommandTimeout
+    in the DBC, read here from the file's text without cantools."""
+    text = Path(dbc.path).read_text()
+    found = re.findall(rf'BA_ "BoardCommandTimeout" BO_ {dbc.command_id} (\d+);', text)
+    assert len(found) == 1
+    assert dbc.command_timeout_s == pytest.approx(int(found[0]) * 1e-3)
+    assert SimBoardParams().command_timeout_s == 0.0  # 0 = the DBC's
+
+
+def test_a_dbc_without_the_boards_timeout_is_refused_with_one_line(dbc, tmp_path):
+    from baja_control.drivers.damper_frames import DamperDbc
+    from baja_control.errors import FileFormatError
+
+    text = Path(dbc.path).read_text()
+    bad = tmp_path / "no_timeout.dbc"
+    bad.write_text(re.sub(r'BA_ "BoardCommandTimeout" BO_ \d+ \d+;\n', "", text))
+    with pytest.raises(FileFormatError, match=r"no_timeout\.dbc: message DamperCommand attribute BoardCommandTimeout"):
+        DamperDbc(bad)
+
+
+def test_board_times_out_to_its_safe_current_after_its_timeout(dbc, rating, buses):
     b = Bench(dbc, _slow_thermal(rating), buses, status_period_s=0.001)
     b.run(0.2, command=[1.0, 1.0, 1.0, 1.0])
     last_cmd = max(t for t in np.arange(0.0, 0.2, 0.01) if t < 0.2 - 1e-9)
     b.run(0.5)  # no more commands
-    timeout = SimBoardParams().command_timeout_s
+    timeout = b.board.command_timeout_s
+    assert timeout == dbc.command_timeout_s
     before = [s for t, s in b.current if last_cmd + 0.005 <= t < last_cmd + timeout - 0.001]
     after = [(t, s) for t, s in b.current if t >= last_cmd + timeout + 0.001]
     assert before and all(s.output_mode == MODE_CURRENT and not s.command_timeout for s in before)

@@ -52,3 +52,24 @@ def test_the_real_call_reports_the_kernels_refusal_within_a_tiny_memlock_limit()
     text = out.stdout.strip()
     assert text == "''" or ("mlockall failed" in text and "errno" in text)
     assert resource.getrlimit(resource.RLIMIT_MEMLOCK)  # this process untouched
+
+
+def test_diagnostics_say_whether_memory_is_locked(monkeypatch) -> None:
+    """Every car node's /diagnostics status carries its process's memory settings: not asked
+    for, locked, or the failed lock's reason."""
+    from baja_control.nodes.diagnostics import diagnostic_array
+
+    def values() -> dict[str, str]:
+        arr = diagnostic_array(None, "n", "h", b"\x00", "m", {"a": 1})
+        return {kv.key: kv.value for kv in arr.status[0].values}
+
+    assert values() == {"a": "1", "memory_locked": "not requested", "memory_lock_error": "", "gc_frozen": "false"}
+    reason = "mlockall failed: Cannot allocate memory (errno 12)"
+    monkeypatch.setattr(realtime, "mlockall", lambda flags=3: reason)
+    realtime.apply({"BAJA_MLOCKALL": "1"}, "x")
+    assert values()["memory_locked"] == "false" and values()["memory_lock_error"] == reason
+    monkeypatch.setattr(realtime, "STATE", realtime.RealtimeState())
+    monkeypatch.setattr(realtime, "mlockall", lambda flags=3: "")
+    realtime.apply({"BAJA_MLOCKALL": "1", "BAJA_GC_FREEZE": "1"}, "x")
+    assert values() == {"a": "1", "memory_locked": "true", "memory_lock_error": "", "gc_frozen": "true"}
+    gc.unfreeze()
