@@ -16,6 +16,12 @@ computer's own clock is the damper controller's test/ros/test_clock_step.py), ``
 mount (root) and unmounted after; a filler file takes its free space for 3 s; without the
 mount the row says "not run").
 
+With ``--realtime auto`` the simulated hardware and the probe run at SCHED_FIFO 60, above
+the car's processes and on the CPUs they are not pinned to (``--rig-rt-priority``): the
+board, the logger and the bus of a real car are not late because its computer is busy, nor
+do they take its CPU, and neither may the instrument. A fault made through the hub counts
+from the moment the rig applied it (its record).
+
 Per fault, from the rig's record (every command frame the board accepted) and a probe on the
 command path (``baja_sim.testing.command_probe``: the damper controller's fail-safe state on
 ``control/damper_current``, the driver's state on ``damper/feedback``), all on the machine's
@@ -44,6 +50,8 @@ import sys
 import time
 from pathlib import Path
 
+from baja_control.graph.car_graph import load_car_graph
+from baja_sim.graph.car_run import outside_cpus, realtime_allowed
 from baja_sim.hardware.can_hub import send_fault
 from baja_sim.testing.processes import ProcessGroup, ros_env
 
@@ -59,6 +67,11 @@ FAULTS = (
     ("disk_full", "disk", [], 3.0),
 )
 TARGET_FAILSAFE_MS = 50.0
+#: The simulated hardware (board, logger, bus) and the probe at SCHED_FIFO above the car's
+#: processes (50, config/car/car_graph.yaml): real hardware is not late because the vehicle
+#: computer is busy, and the instrument must not be late either (its receive times are the
+#: decisions' and recoveries' times).
+RIG_RT_PRIORITY = 60
 LEVELS = {0: "OK", 1: "WARN", 2: "ERROR", 3: "STALE"}
 #: Distinct /diagnostics lines kept per fault.
 MAX_DIAGNOSTICS = 8
@@ -169,6 +182,26 @@ def analyse(
     }
 
 
+HUB_FAULTS = {name: (on, off) for name, on, off, _hold in FAULTS if isinstance(on, list)}
+
+
+def align_to_rig(marks: list, rig: list[dict]) -> list:
+    """A fault made through the hub starts when the rig applied it (its record's ``fault`` row),
+    not when this process asked: the ask may wait for a CPU on a loaded machine."""
+    applied = [r for r in rig if r["ev"] == "fault"]
+    out = []
+    for name, t0, t_end in marks:
+        if name in HUB_FAULTS:
+            on, off = HUB_FAULTS[name]
+            t_on = [r["t"] for r in applied if r["words"] == on[0] and t0 - 0.01 <= r["t"] <= t0 + 5.0][:1]
+            t_off = [r["t"] for r in applied if off and r["words"] == off[0] and t0 <= r["t"] <= t_end + 5.0][:1]
+            if t_on:
+                t0 = t_on[0]
+                t_end = t_off[0] if t_off else max(t_end, t0)
+        out.append((name, t0, t_end))
+    return out
+
+
 def memory_status(probe: list[dict]) -> dict[str, dict[str, str]]:
     """Each /diagnostics status's newest memory values (memory_locked, memory_lock_error, gc_frozen)."""
     out: dict[str, dict[str, str]] = {}
@@ -237,6 +270,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", default=None, help="run directory (new); default: a new one under /tmp")
     ap.add_argument("--bag", default=str(REPO / "bags" / "samples" / "synthetic_bump"))
     ap.add_argument("--realtime", choices=("auto", "off"), default="auto")
+    ap.add_argument(
+        "--rig-rt-priority",
+        type=int,
+        default=RIG_RT_PRIORITY,
+        help="SCHED_FIFO priority of the simulated hardware and of the probe with --realtime auto (0: normal)",
+    )
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--analyse", default=None, metavar="DIR", help="only print the table of a finished soak's DIR")
     args = ap.parse_args(argv)
@@ -251,8 +290,14 @@ def main(argv: list[str] | None = None) -> int:
         cmd += ["--bag-dir", str(tmpfs)]
     marks: list = []
     load = LoadSamples()
-    proc = group.python("runner", [*cmd, "--realtime", args.realtime], env=ros_env())
-    group.python("probe", ["-m", "baja_sim.testing.command_probe", "--out", str(out.parent / f"{out.name}.probe")])
+    rig_rt = args.rig_rt_priority if args.realtime == "auto" else 0
+    cmd += ["--realtime", args.realtime, "--rig-rt-priority", str(rig_rt)]
+    proc = group.python("runner", cmd, env=ros_env())
+    probe = [sys.executable, "-m", "baja_sim.testing.command_probe", "--out", str(out.parent / f"{out.name}.probe")]
+    if rig_rt and not realtime_allowed():  # the instrument, as the hardware: above the car's processes, off its CPUs
+        cpus = outside_cpus(load_car_graph())
+        probe = [*(["taskset", "-c", ",".join(map(str, cpus))] if cpus else []), "chrt", "-f", str(rig_rt), *probe]
+    group.start("probe", probe)
     ev_path = out / "events.jsonl"
     try:
         end = time.monotonic() + 300
@@ -336,6 +381,7 @@ def report(args: argparse.Namespace, out: Path) -> None:
     # the last fault's window ends where the soak's final stop begins (the driver's mode-SAFE
     # frames on the way out are not the fault's)
     final_stop = max((e["t"] for e in events if e["ev"] == "stop"), default=float("inf"))
+    marks = align_to_rig(marks, rig)
     for i, (name, t0, t_end) in enumerate(marks):
         t_next = marks[i + 1][1] if i + 1 < len(marks) else (final_stop if final_stop > t_end else float("inf"))
         results.append(analyse(name, t0, t_end, t_next, rig, events, probe))

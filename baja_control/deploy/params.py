@@ -50,7 +50,7 @@ class CanInterfaceParams(Params):
         lo=1,
         hi=60000,
         source="assumption: a controller in bus-off rejoins after 100 ms (0, no automatic restart, would make a "
-        "bus-off permanent); the board's own 100 ms timeout holds its fail-safe meanwhile",
+        "bus-off permanent); the board's own 40 ms timeout (DBC) holds its fail-safe meanwhile",
     )
     berr_reporting: bool = param(
         True, unit="", source="assumption: bus errors reported as error frames, so the driver can count them"

@@ -84,7 +84,6 @@ EVENT_POLL_EVERY = 5  # ... and polls the QoS events every this many periods
 BAG_BUFFER_BYTES = 1 << 20  # a chunk is written when this much is buffered ...
 BAG_BUFFER_AGE_S = 0.5  # ... or when the oldest buffered message is this old (bounds a SIGKILL's loss)
 GRAPH_CHECK_PERIOD_S = 1.0  # the publishers' offered QoS are looked at this often [s]
-STATUS_PERIOD_S = 1.0  # the recorder's status (and its process's memory settings) on /diagnostics [s]
 
 
 def _duration(d: Any) -> dict[str, int]:
@@ -154,27 +153,9 @@ class Recorder(ParamsNode[RecorderParams]):
             self._requested.append(want)
             self._subs.append(self._subscribe(i, want))
         self.create_timer(GRAPH_CHECK_PERIOD_S, self._match_publishers, clock=Clock(clock_type=ClockType.STEADY_TIME))
-        self.create_timer(STATUS_PERIOD_S, self._publish_status, clock=Clock(clock_type=ClockType.STEADY_TIME))
         self._thread = threading.Thread(target=self._writer_loop, name="bag_writer", daemon=True)
         self._thread.start()
         self.get_logger().info(f"recording {len(self._topics)} topics to {path}")
-
-    def _publish_status(self) -> None:
-        """OK while every write succeeded (the bag, messages and losses so far); a failed write
-        publishes its own ERROR once and stops the node."""
-        acc = self._account
-        if acc.write_error:
-            return
-        self._diag_pub.publish(
-            diagnostic_array(
-                self.get_clock().now().to_msg(),
-                f"{self.get_name()}: bag",
-                str(self._path),
-                DiagnosticStatus.OK,
-                f"recording to {self._path}",
-                {"bag": str(self._path), "messages": acc.messages_total, "lost": acc.lost_total, "write_errors": 0},
-            )
-        )
 
     # -- the subscriptions, matched to the publishers ---------------------------------------------
     def _subscribe(self, i: int, want: tuple[str, str]) -> Subscription:

@@ -34,6 +34,13 @@ def register(sub: Any) -> None:
         default="auto",
         help="auto: the car graph's SCHED_FIFO priorities where this machine allows them",
     )
+    r.add_argument(
+        "--rig-rt-priority",
+        type=int,
+        default=0,
+        metavar="P",
+        help="the simulated hardware (board, logger, bus) at SCHED_FIFO P with --realtime auto (0: normal)",
+    )
     r.add_argument("--graph", default=None, help="the car graph description (default: config/car/car_graph.yaml)")
     r.set_defaults(func=run)
     p.set_defaults(func=lambda args: (p.print_help(), 2)[1])
@@ -52,6 +59,7 @@ def run(args: argparse.Namespace) -> int:
         realtime=args.realtime,
         graph_file=Path(args.graph) if args.graph else None,
         bag_dir=Path(args.bag_dir) if args.bag_dir else None,
+        rig_rt_priority=args.rig_rt_priority,
     )
     result = run_car(spec, progress=lambda s: print(s, file=sys.stderr, flush=True))
     print(f"car run: {result.reason}; exit code {result.exit_code}; {result.realtime}; bags {result.bags}")

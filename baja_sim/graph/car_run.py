@@ -65,6 +65,12 @@ class CarRun:
     graph_file: Path | None = None
     #: where the bags go (default: ``<out>/bags``), e.g. a size-limited file system
     bag_dir: Path | None = None
+    #: SCHED_FIFO priority of the rig (the car's hardware stand-in: board, logger, bus), applied
+    #: with the car graph's priorities (``realtime`` auto, where the machine allows), on the
+    #: CPUs the car's real-time processes are not pinned to (:func:`outside_cpus`): real
+    #: hardware is not late because the computer is busy, nor does it take the computer's
+    #: CPU; 0 = normal scheduling
+    rig_rt_priority: int = 0
     startup_timeout_s: float = 120.0
     python: str = sys.executable
 
@@ -73,6 +79,8 @@ class CarRun:
             raise ConfigError(f"car run: duration {self.duration_s} s; expected 0 < s <= 1 week")
         if self.realtime not in ("auto", "off"):
             raise ConfigError(f"car run: realtime {self.realtime!r}; expected 'auto' or 'off'")
+        if not (isinstance(self.rig_rt_priority, int) and 0 <= self.rig_rt_priority <= 98):
+            raise ConfigError(f"car run: rig priority {self.rig_rt_priority!r}; expected an integer 0 (normal) .. 98")
         if not 0.0 <= self.restart_delay_s <= 600.0:
             raise ConfigError(f"car run: restart delay {self.restart_delay_s} s; expected 0..600 s")
 
@@ -91,6 +99,15 @@ def realtime_allowed(python: str = sys.executable) -> str:
     if done.returncode != 0:
         return f"chrt -f refused: {(done.stderr.strip().splitlines() or ['no reason'])[-1]}"
     return ""
+
+
+def outside_cpus(graph: CarGraph) -> tuple[int, ...]:
+    """This machine's CPUs that no real-time process of ``graph`` is pinned to (empty: none
+    left, or no pinned one): where the rig's hardware stand-ins run, off the car's CPUs."""
+    pinned = {c for p in graph.processes if p.realtime.priority > 0 for c in p.realtime.cpus}
+    if not pinned:
+        return ()
+    return tuple(sorted(set(os.sched_getaffinity(0)) - pinned))
 
 
 def process_command(
@@ -193,9 +210,15 @@ class CarRunner:
         channels = {p.name: p.can_channel for p in self.graph.processes if p.can_channel}
         board = channels.get("damper_driver", "can0")
         logger = channels.get("daq_bridge", "can1")
-        self.rig = self.group.python(
+        rt = self.run.rig_rt_priority if self.use_realtime else 0
+        cpus = outside_cpus(self.graph) if rt else ()
+        prefix = ["taskset", "-c", ",".join(map(str, cpus))] if cpus else []
+        prefix += ["chrt", "-f", str(rt)] if rt else []
+        self.rig = self.group.start(
             RIG,
             [
+                *prefix,
+                self.run.python,
                 "-m",
                 "baja_sim.hardware.car_rig",
                 "--bag",
