@@ -122,6 +122,16 @@ def coil_step(
     return i, m
 
 
+def in_process_board_params(dbc: DamperDbc, driver_command_timeout_s: float) -> SimBoardParams:
+    """The board of a rig that runs it in the driver's own process (python-can's in-process
+    ``virtual`` bus: ``damper_driver_sim``, the HIL rig), at normal priority on the desk, where
+    a process pauses now and then for 40-100 ms: its timeout is the DBC's, or the driver's own
+    command timeout when that is longer, so a run that lengthens the driver's timeouts to ride
+    out such pauses lengthens the board's with them (with the car's driver values it is the
+    DBC's)."""
+    return SimBoardParams(command_timeout_s=max(dbc.command_timeout_s, float(driver_command_timeout_s)))
+
+
 class SimBoard:
     """The board on ``bus`` (a python-can bus). Call :meth:`step` with a monotonic time."""
 

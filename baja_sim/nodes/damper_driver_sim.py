@@ -17,7 +17,7 @@ import time
 
 from baja_control.nodes.damper_driver import DamperDriverNode
 from baja_control.nodes.params_bridge import run_node
-from baja_sim.hardware.sim_board import BoardThread, SimBoard
+from baja_sim.hardware.sim_board import BoardThread, SimBoard, in_process_board_params
 
 
 class SimulatedBoardDriverNode(DamperDriverNode):
@@ -35,7 +35,13 @@ class SimulatedBoardDriverNode(DamperDriverNode):
         import can
 
         self._board_bus = can.Bus(interface="virtual", channel=self.params.bus.channel, receive_own_messages=False)
-        self.board = SimBoard(self.driver.dbc, self.driver.rating, self._board_bus, start_s=time.monotonic())
+        self.board = SimBoard(
+            self.driver.dbc,
+            self.driver.rating,
+            self._board_bus,
+            in_process_board_params(self.driver.dbc, self.params.command_timeout_s),
+            start_s=time.monotonic(),
+        )
         self.board_thread = BoardThread(self.board).start()
         self.get_logger().info(f"simulated board on virtual/{self.params.bus.channel} (in-process)")
 

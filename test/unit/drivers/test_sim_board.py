@@ -222,3 +222,10 @@ def test_faults_injected_into_the_board(dbc, rating, buses):
     b.run(0.5, command=[1.0] * 4)
     frozen = [s.counter for t, s in b.current if t > 0.45]
     assert len(frozen) >= 4 and len(set(frozen)) == 1
+
+
+def test_an_in_process_board_takes_the_longer_of_the_dbcs_and_the_drivers_timeout(dbc):
+    from baja_sim.hardware.sim_board import in_process_board_params
+
+    assert in_process_board_params(dbc, 0.035).command_timeout_s == dbc.command_timeout_s
+    assert in_process_board_params(dbc, 0.5).command_timeout_s == 0.5
