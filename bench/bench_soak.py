@@ -106,18 +106,38 @@ def ok_commands(cmds: list[dict], fbs: list[dict]) -> list[tuple[float, bool]]:
     return out
 
 
-def background(probe: list[dict], marks: list, minutes: float) -> dict:
-    """Fail-safe episodes of the controller (any state) outside the fault windows (from each
-    fault to 20 s after it: a restarted graph's bring-up): the rate of the graph's own trips."""
+def background(probe: list[dict], marks: list, minutes: float, rig: list[dict] | None = None) -> dict:
+    """Fail-safe episodes outside the fault windows (from each fault to 20 s after it: a
+    restarted graph's bring-up): the controller's (any state), the driver's (leaving OK) and
+    the board's own time-outs: the rate of the graph's own trips."""
     windows = [(a - 0.5, b + 20.0) for _n, a, b in marks]
-    n, prev = 0, 0
+
+    def outside(t: float) -> bool:
+        return not any(a <= t <= b for a, b in windows)
+
+    n = drv = 0
+    prev = {"cmd": 0, "fb": 0}
     for r in probe:
-        if r["k"] != "cmd":
+        if r["k"] not in prev:
             continue
-        if r["fs"] != 0 and prev == 0 and not any(a <= r["t"] <= b for a, b in windows):
-            n += 1
-        prev = r["fs"]
-    return {"fault": "(none: background)", "episodes": n, "per_minute": round(n / max(minutes, 1e-9), 1)}
+        state = r["fs"] if r["k"] == "cmd" else r["st"]
+        if state != 0 and prev[r["k"]] == 0 and outside(r["t"]):
+            if r["k"] == "cmd":
+                n += 1
+            else:
+                drv += 1
+        prev[r["k"]] = state
+    board = sum(1 for r in rig or [] if r["ev"] == "board_timeout" and outside(r["t"]))
+    per = max(minutes, 1e-9)
+    return {
+        "fault": "(none: background)",
+        "episodes": n,
+        "per_minute": round(n / per, 1),
+        "driver_episodes": drv,
+        "board_timeouts": board,
+        "driver_per_minute": round(drv / per, 1),
+        "board_per_minute": round(board / per, 1),
+    }
 
 
 def analyse(
@@ -135,10 +155,10 @@ def analyse(
     t_dec = min(decided) if decided else None
     # at the board: the first 0 A frame after the decision, a mode-SAFE frame (the driver's
     # close), or the board's own time-out, whichever first
-    cands = [r["t"] for r in board if r["mode"] == 0][:1]
+    cands = [r["t"] for r in board if r["mode"] == 0 and r["t"] < horizon][:1]
     if t_dec is not None:
         cands += [r["t"] for r in board if r["t"] >= t_dec and failsafe(r)][:1]
-    timeouts = [r["t"] for r in rig if r["ev"] == "board_timeout" and t0 <= r["t"] < t_next][:1]
+    timeouts = [r["t"] for r in rig if r["ev"] == "board_timeout" and t0 <= r["t"] < horizon][:1]
     cands += timeouts
     t_fs = min(cands) if cands else None
     # recovered: the first nominal command after the fault ended (and after the runner stopped
@@ -415,7 +435,7 @@ def report(args: argparse.Namespace, out: Path) -> None:
                 "note": "not run (no tmpfs: mounting needs root)",
             }
         )
-    bg = background(probe, marks, float(saved.get("minutes", args.minutes)))
+    bg = background(probe, marks, float(saved.get("minutes", args.minutes)), rig)
     summary = {
         "memory": memory_status(probe),
         "load_average_end": saved.get("load_average_end"),
@@ -432,7 +452,8 @@ def report(args: argparse.Namespace, out: Path) -> None:
         print(f"soak {summary['minutes']:g} min, runner exit {code}, run dir {out}")
         print(
             f"outside the faults: {bg['episodes']} fail-safe episodes of the controller "
-            f"({bg['per_minute']}/min of soak; stale demands on this machine)"
+            f"({bg['per_minute']}/min of soak; stale demands on this machine), {bg['driver_episodes']} of the driver "
+            f"({bg['driver_per_minute']}/min), {bg['board_timeouts']} board time-outs ({bg['board_per_minute']}/min)"
         )
         print(f"{'fault':22} {'fail-safe ms':>12} {'by':14} {'recover s':>10} {'lost s':>8}  exits")
         for r in results:
