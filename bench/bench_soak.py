@@ -9,9 +9,18 @@ then "restarted"), ``board_unplugged`` (the board neither sends nor receives for
 ``logger_silent`` (no logger frames for 2 s), ``control_stack_killed`` (SIGKILL; required:
 the runner restarts the graph, as the unit's Restart=always does), ``recorder_killed``
 (SIGKILL; respawned: control goes on, the new start writes the next bag part),
-``clock_step`` (the logger's clock jumps +2 s), ``disk_full`` (the bags are written to a
-tmpfs of their own, mounted for the soak when this process may mount (root) and unmounted
-after; a filler file takes its free space for 3 s; without the mount the row says "not run").
+``clock_step`` / ``clock_step_back`` (the logger's free-running clock, the source of the
+samples' time, jumps +2 s / -2 s; this machine's clock is never touched: a step of the car
+computer's own clock is the damper controller's test/ros/test_clock_step.py), ``disk_full``
+(the bags are written to a tmpfs of their own, mounted for the soak when this process may
+mount (root) and unmounted after; a filler file takes its free space for 3 s; without the
+mount the row says "not run").
+
+With ``--realtime auto`` the simulated hardware and the probe run at SCHED_FIFO 60, above
+the car's processes and on the CPUs they are not pinned to (``--rig-rt-priority``): the
+board, the logger and the bus of a real car are not late because its computer is busy, nor
+do they take its CPU, and neither may the instrument. A fault made through the hub counts
+from the moment the rig applied it (its record).
 
 Per fault, from the rig's record (every command frame the board accepted) and a probe on the
 command path (``baja_sim.testing.command_probe``: the damper controller's fail-safe state on
@@ -41,6 +50,8 @@ import sys
 import time
 from pathlib import Path
 
+from baja_control.graph.car_graph import load_car_graph
+from baja_sim.graph.car_run import outside_cpus, realtime_allowed
 from baja_sim.hardware.can_hub import send_fault
 from baja_sim.process_group import ProcessGroup, ros_env
 
@@ -50,11 +61,20 @@ FAULTS = (
     ("board_unplugged", [["detach", "can0", "on"]], [["detach", "can0", "off"]], 2.0),
     ("logger_silent", [["logger_silent", "on"]], [["logger_silent", "off"]], 2.0),
     ("clock_step", [["clock_step", "2.0"]], [], 0.0),
+    ("clock_step_back", [["clock_step", "-2.0"]], [], 0.0),
     ("control_stack_killed", "control_stack", [], 0.0),
     ("recorder_killed", "recorder", [], 0.0),
     ("disk_full", "disk", [], 3.0),
 )
 TARGET_FAILSAFE_MS = 50.0
+#: The simulated hardware (board, logger, bus) and the probe at SCHED_FIFO above the car's
+#: processes (50, config/car/car_graph.yaml): real hardware is not late because the vehicle
+#: computer is busy, and the instrument must not be late either (its receive times are the
+#: decisions' and recoveries' times).
+RIG_RT_PRIORITY = 60
+LEVELS = {0: "OK", 1: "WARN", 2: "ERROR", 3: "STALE"}
+#: Distinct /diagnostics lines kept per fault.
+MAX_DIAGNOSTICS = 8
 #: How long after a fault's end its fail-safe decision is still looked for [s].
 DECIDE_S = 2.0
 
@@ -86,18 +106,38 @@ def ok_commands(cmds: list[dict], fbs: list[dict]) -> list[tuple[float, bool]]:
     return out
 
 
-def background(probe: list[dict], marks: list, minutes: float) -> dict:
-    """Fail-safe episodes of the controller (any state) outside the fault windows (from each
-    fault to 20 s after it: a restarted graph's bring-up): the rate of the graph's own trips."""
+def background(probe: list[dict], marks: list, minutes: float, rig: list[dict] | None = None) -> dict:
+    """Fail-safe episodes outside the fault windows (from each fault to 20 s after it: a
+    restarted graph's bring-up): the controller's (any state), the driver's (leaving OK) and
+    the board's own time-outs: the rate of the graph's own trips."""
     windows = [(a - 0.5, b + 20.0) for _n, a, b in marks]
-    n, prev = 0, 0
+
+    def outside(t: float) -> bool:
+        return not any(a <= t <= b for a, b in windows)
+
+    n = drv = 0
+    prev = {"cmd": 0, "fb": 0}
     for r in probe:
-        if r["k"] != "cmd":
+        if r["k"] not in prev:
             continue
-        if r["fs"] != 0 and prev == 0 and not any(a <= r["t"] <= b for a, b in windows):
-            n += 1
-        prev = r["fs"]
-    return {"fault": "(none: background)", "episodes": n, "per_minute": round(n / max(minutes, 1e-9), 1)}
+        state = r["fs"] if r["k"] == "cmd" else r["st"]
+        if state != 0 and prev[r["k"]] == 0 and outside(r["t"]):
+            if r["k"] == "cmd":
+                n += 1
+            else:
+                drv += 1
+        prev[r["k"]] = state
+    board = sum(1 for r in rig or [] if r["ev"] == "board_timeout" and outside(r["t"]))
+    per = max(minutes, 1e-9)
+    return {
+        "fault": "(none: background)",
+        "episodes": n,
+        "per_minute": round(n / per, 1),
+        "driver_episodes": drv,
+        "board_timeouts": board,
+        "driver_per_minute": round(drv / per, 1),
+        "board_per_minute": round(board / per, 1),
+    }
 
 
 def analyse(
@@ -115,10 +155,10 @@ def analyse(
     t_dec = min(decided) if decided else None
     # at the board: the first 0 A frame after the decision, a mode-SAFE frame (the driver's
     # close), or the board's own time-out, whichever first
-    cands = [r["t"] for r in board if r["mode"] == 0][:1]
+    cands = [r["t"] for r in board if r["mode"] == 0 and r["t"] < horizon][:1]
     if t_dec is not None:
         cands += [r["t"] for r in board if r["t"] >= t_dec and failsafe(r)][:1]
-    timeouts = [r["t"] for r in rig if r["ev"] == "board_timeout" and t0 <= r["t"] < t_next][:1]
+    timeouts = [r["t"] for r in rig if r["ev"] == "board_timeout" and t0 <= r["t"] < horizon][:1]
     cands += timeouts
     t_fs = min(cands) if cands else None
     # recovered: the first nominal command after the fault ended (and after the runner stopped
@@ -141,6 +181,13 @@ def analyse(
     until = t_back if t_back is not None else t_next
     exits = [f"{e['process']}:{e['code']}" for e in events if e["ev"] == "exit" and t0 - 0.1 <= e["t"] <= until]
     interrupted = t_dec is not None or bool(timeouts)
+    diags, shown = [], set()
+    for r in probe:  # what /diagnostics said while the fault and its recovery lasted (WARN, ERROR)
+        if r["k"] == "diag" and t0 - 0.05 <= r["t"] <= until + 0.5 and r["l"] > 0:
+            key = (r["n"], r["l"], r["m"][:60])
+            if key not in shown:
+                shown.add(key)
+                diags.append(f"{r['n']}: {LEVELS.get(r['l'], r['l'])} {r['m'][:100]}")
     return {
         "fault": name,
         "failsafe_ms": None if t_fs is None or not interrupted else round((t_fs - t0) * 1e3, 1),
@@ -151,7 +198,50 @@ def analyse(
         "lost_s": None if lost is None else round(lost, 3),
         "fault_window_s": round(t_end - t0, 3),
         "exits": exits,
+        "diagnostics": diags[:MAX_DIAGNOSTICS],
     }
+
+
+HUB_FAULTS = {name: (on, off) for name, on, off, _hold in FAULTS if isinstance(on, list)}
+
+
+def align_to_rig(marks: list, rig: list[dict]) -> list:
+    """A fault made through the hub starts when the rig applied it (its record's ``fault`` row),
+    not when this process asked: the ask may wait for a CPU on a loaded machine."""
+    applied = [r for r in rig if r["ev"] == "fault"]
+    out = []
+    for name, t0, t_end in marks:
+        if name in HUB_FAULTS:
+            on, off = HUB_FAULTS[name]
+            t_on = [r["t"] for r in applied if r["words"] == on[0] and t0 - 0.01 <= r["t"] <= t0 + 5.0][:1]
+            t_off = [r["t"] for r in applied if off and r["words"] == off[0] and t0 <= r["t"] <= t_end + 5.0][:1]
+            if t_on:
+                t0 = t_on[0]
+                t_end = t_off[0] if t_off else max(t_end, t0)
+        out.append((name, t0, t_end))
+    return out
+
+
+def memory_status(probe: list[dict]) -> dict[str, dict[str, str]]:
+    """Each /diagnostics status's newest memory values (memory_locked, memory_lock_error, gc_frozen)."""
+    out: dict[str, dict[str, str]] = {}
+    for r in probe:
+        if r["k"] == "mem":
+            out[r["n"]] = r["v"]
+    return out
+
+
+class LoadSamples:
+    """The machine's 1-minute load average, noted once a minute while the soak runs."""
+
+    def __init__(self) -> None:
+        self.samples: list[float] = []
+        self._next = time.monotonic()
+
+    def note(self) -> None:
+        if time.monotonic() >= self._next:
+            self.samples.append(round(os.getloadavg()[0], 2))
+            self._next += 60.0
 
 
 def mount_tmpfs(path: Path, minutes: float) -> Path | None:
@@ -200,6 +290,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", default=None, help="run directory (new); default: a new one under /tmp")
     ap.add_argument("--bag", default=str(REPO / "bags" / "samples" / "synthetic_bump"))
     ap.add_argument("--realtime", choices=("auto", "off"), default="auto")
+    ap.add_argument(
+        "--rig-rt-priority",
+        type=int,
+        default=RIG_RT_PRIORITY,
+        help="SCHED_FIFO priority of the simulated hardware and of the probe with --realtime auto (0: normal)",
+    )
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--analyse", default=None, metavar="DIR", help="only print the table of a finished soak's DIR")
     args = ap.parse_args(argv)
@@ -213,8 +309,15 @@ def main(argv: list[str] | None = None) -> int:
     if tmpfs is not None:
         cmd += ["--bag-dir", str(tmpfs)]
     marks: list = []
-    proc = group.python("runner", [*cmd, "--realtime", args.realtime], env=ros_env())
-    group.python("probe", ["-m", "baja_sim.testing.command_probe", "--out", str(out.parent / f"{out.name}.probe")])
+    load = LoadSamples()
+    rig_rt = args.rig_rt_priority if args.realtime == "auto" else 0
+    cmd += ["--realtime", args.realtime, "--rig-rt-priority", str(rig_rt)]
+    proc = group.python("runner", cmd, env=ros_env())
+    probe = [sys.executable, "-m", "baja_sim.testing.command_probe", "--out", str(out.parent / f"{out.name}.probe")]
+    if rig_rt and not realtime_allowed():  # the instrument, as the hardware: above the car's processes, off its CPUs
+        cpus = outside_cpus(load_car_graph())
+        probe = [*(["taskset", "-c", ",".join(map(str, cpus))] if cpus else []), "chrt", "-f", str(rig_rt), *probe]
+    group.start("probe", probe)
     ev_path = out / "events.jsonl"
     try:
         end = time.monotonic() + 300
@@ -231,6 +334,7 @@ def main(argv: list[str] | None = None) -> int:
         for i, (name, on, off, hold) in enumerate(FAULTS):
             due = t_up + (i + 1) * slot
             while time.monotonic() < due:
+                load.note()
                 time.sleep(0.05)
             if on == "disk":
                 if tmpfs is None:
@@ -257,6 +361,7 @@ def main(argv: list[str] | None = None) -> int:
             marks.append((name, t0, t_end))
             print(f"{name} at {t0 - t_up:.0f} s", file=sys.stderr, flush=True)
         while time.monotonic() < t_up + span:
+            load.note()
             time.sleep(0.5)
     finally:
         group.close()  # SIGINT to the runner: every car process stopped by PID
@@ -272,7 +377,17 @@ def main(argv: list[str] | None = None) -> int:
     probe_file = out.parent / f"{out.name}.probe"
     if probe_file.exists():
         probe_file.replace(out / "probe.jsonl")
-    (out / "faults.json").write_text(json.dumps({"marks": marks, "runner_exit": code, "minutes": args.minutes}))
+    (out / "faults.json").write_text(
+        json.dumps(
+            {
+                "marks": marks,
+                "runner_exit": code,
+                "minutes": args.minutes,
+                "load_average_end": os.getloadavg(),
+                "load_1min_samples": load.samples,
+            }
+        )
+    )
     report(args, out)
     return 0
 
@@ -286,6 +401,7 @@ def report(args: argparse.Namespace, out: Path) -> None:
     # the last fault's window ends where the soak's final stop begins (the driver's mode-SAFE
     # frames on the way out are not the fault's)
     final_stop = max((e["t"] for e in events if e["ev"] == "stop"), default=float("inf"))
+    marks = align_to_rig(marks, rig)
     for i, (name, t0, t_end) in enumerate(marks):
         t_next = marks[i + 1][1] if i + 1 < len(marks) else (final_stop if final_stop > t_end else float("inf"))
         results.append(analyse(name, t0, t_end, t_next, rig, events, probe))
@@ -319,8 +435,10 @@ def report(args: argparse.Namespace, out: Path) -> None:
                 "note": "not run (no tmpfs: mounting needs root)",
             }
         )
-    bg = background(probe, marks, float(saved.get("minutes", args.minutes)))
+    bg = background(probe, marks, float(saved.get("minutes", args.minutes)), rig)
     summary = {
+        "memory": memory_status(probe),
+        "load_average_end": saved.get("load_average_end"),
         "background_failsafe_episodes": bg,
         "minutes": saved.get("minutes", args.minutes),
         "runner_exit": code,
@@ -334,7 +452,8 @@ def report(args: argparse.Namespace, out: Path) -> None:
         print(f"soak {summary['minutes']:g} min, runner exit {code}, run dir {out}")
         print(
             f"outside the faults: {bg['episodes']} fail-safe episodes of the controller "
-            f"({bg['per_minute']}/min of soak; stale demands on this machine)"
+            f"({bg['per_minute']}/min of soak; stale demands on this machine), {bg['driver_episodes']} of the driver "
+            f"({bg['driver_per_minute']}/min), {bg['board_timeouts']} board time-outs ({bg['board_per_minute']}/min)"
         )
         print(f"{'fault':22} {'fail-safe ms':>12} {'by':14} {'recover s':>10} {'lost s':>8}  exits")
         for r in results:
@@ -346,6 +465,19 @@ def report(args: argparse.Namespace, out: Path) -> None:
                 f"{r['fault']:22} {fs:>12} {r.get('failsafe_by') or '-'!s:14} {rec:>10} "
                 f"{lost:>8}  {' '.join(r['exits'])}  {r.get('note', '')}"
             )
+            for d in r.get("diagnostics", []):
+                print(f"{'':24}diagnostics: {d}")
+        print("memory per /diagnostics status (newest):")
+        for name, v in sorted(summary["memory"].items()):
+            print(f"  {name}: " + ", ".join(f"{k}={x}" for k, x in v.items() if x != ""))
+        la = saved.get("load_1min_samples") or []
+        if la:
+            print(
+                f"load average (1 min, noted each minute): mean {sum(la) / len(la):.2f}, min {min(la):.2f}, "
+                f"max {max(la):.2f}"
+            )
+        if summary["load_average_end"]:
+            print("load average at the end: " + " ".join(f"{x:.2f}" for x in summary["load_average_end"]))
 
 
 if __name__ == "__main__":
