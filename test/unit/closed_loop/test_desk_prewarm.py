@@ -66,9 +66,11 @@ def test_after_the_prewarm_baja_ride_compiles_nothing(tmp_path: Path) -> None:
     kernels, compiled, _ = _prewarm(cache)
     assert kernels >= 3 and compiled >= kernels  # each kernel called compiled at least one signature
     assert any(cache.rglob("*.nbi"))
+    # A kernel called only from another kernel is compiled into its caller: the second process
+    # loads the callers (a subset of the first's kernels) and compiles nothing.
     again = _prewarm(cache)
-    assert again[0] == kernels and again[1] == 0 and again[2] >= kernels
-    for args in (("--duration", "0.3"), ("--duration", "0.25", "--control", "hybrid", "--damper", "model")):
+    assert 3 <= again[0] <= kernels and again[1] == 0 and again[2] >= again[0]
+    for args in (("--duration", "2.5"), ("--duration", "2", "--control", "hybrid", "--damper", "model")):
         out = _ride(cache, *args)
         tail = out.strip().splitlines()
         counters = next(line for line in tail if line.startswith("rc="))
