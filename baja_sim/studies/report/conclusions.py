@@ -42,6 +42,9 @@ from baja_sim.studies.report.settle import Measurement, measurement
 #: setting, 20 %, turns the car 50 deg).
 SPIN_YAW_DEG = 90.0
 CORNERS = ("FL", "FR", "RL", "RR")
+#: The ride Wb moves +-4 % over the ride test's 23-26 km/h (config/calibration/targets.yaml, ride_wb's
+#: sigma): a skyhook margin inside it is one a measurement on the car could not tell from none.
+RIDE_SPEED_SCATTER = 0.04
 
 _SLC = "single_lane_change"
 #: The grid the conclusions and the held-out table read, per member (46 runs: 37 rides, 9 lane changes).
@@ -114,7 +117,13 @@ def skyhook_verdict(res: Results, label: str) -> MemberVerdict:
         float(ratio),
         f"skyhook G {s['gain']:g} N s/m @ {s['c_fac'] * 100:g} %: Wb {fmt(s['weighted_rms_wb'])} vs best passive "
         f"{p['c_fac'] * 100:g} %: {fmt(p['weighted_rms_wb'])} m/s^2"
-        + (" (the grid's lowest gain: the less skyhook the better)" if edge else ""),
+        + (" (the grid's lowest gain: the less skyhook the better)" if edge else "")
+        + (
+            f"; margin {100 * abs(1 - ratio):.1f} %, inside the +-{100 * RIDE_SPEED_SCATTER:g} % the Wb moves over "
+            "23-26 km/h"
+            if abs(1 - ratio) < RIDE_SPEED_SCATTER
+            else ""
+        ),
     )
 
 

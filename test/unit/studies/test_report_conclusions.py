@@ -78,7 +78,9 @@ def test_skyhook_verdict_flips_where_skyhook_crosses_the_best_passive():
     res = _results()
     res["ride_skyhook"] = [dict(r, weighted_rms_wb=0.9 + 1e-4 * r["gain"]) for r in res["ride_skyhook"]]
     assert "the grid's lowest gain" in C.skyhook_verdict(res, "m").detail
-    assert C.skyhook_verdict(_results(sky=0.9533 * 0.999), "m").holds
+    close = C.skyhook_verdict(_results(sky=0.9533 * 0.999), "m")
+    assert close.holds and "margin 0.1 %, inside the +-4 %" in close.detail
+    assert "margin" not in v.detail  # 7.4 %: outside the speed scatter
     worse = C.skyhook_verdict(_results(sky=0.9533 * 1.001), "m")
     assert not worse.holds and worse.figure == pytest.approx(1.001)
 
