@@ -28,6 +28,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import asdict, dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -276,12 +277,57 @@ def evaluate(
     return ConclusionsReport(out, held_out_rows(results), tuple(labels), members_in_file, duration_s)
 
 
-def run_conclusions(ensemble: Any, duration_s: float = 20.0, progress: Any = None) -> ConclusionsReport:
-    """:data:`CONCLUSION_GRID` for every member of ``ensemble`` (an :class:`~.ensemble.Ensemble`),
-    then :func:`evaluate`."""
+def _member_cache(params: Any, duration_s: float, cache_dir: Path) -> Path:
+    """The cache file of one member's grid results: named by the hash of its parameters, the grid and
+    the ride duration, so a changed car, grid or duration is never served from the cache."""
+    import hashlib
+    import json
+
+    from baja_sim.json_data import to_jsonable
+
+    key = json.dumps(
+        to_jsonable(
+            {"vehicle": params.to_mapping(), "grid": [asdict(g) for g in CONCLUSION_GRID], "duration_s": duration_s}
+        ),
+        sort_keys=True,
+    )
+    return cache_dir / f"member-{hashlib.sha1(key.encode()).hexdigest()[:16]}.json"
+
+
+def member_results(
+    params: Sequence[Any], duration_s: float, progress: Any = None, cache_dir: Path | None = None
+) -> list[Results]:
+    """:data:`CONCLUSION_GRID` results of each parameter set; with ``cache_dir`` each member's results are
+    kept there (written atomically) and a rerun runs only the members not yet cached."""
+    import json
+
+    from baja_sim.calibrate.fragment import atomic_write
+    from baja_sim.json_data import to_jsonable
     from baja_sim.studies.report.member_runs import run_grid
 
-    results = run_grid(ensemble.params, CONCLUSION_GRID, duration_s=duration_s, progress=progress)
+    paths = [_member_cache(p, duration_s, cache_dir) if cache_dir is not None else None for p in params]
+    results: list[Results | None] = [
+        json.loads(p.read_text()) if p is not None and p.is_file() else None for p in paths
+    ]
+    todo = [i for i, r in enumerate(results) if r is None]
+    if todo:
+        fresh = run_grid([params[i] for i in todo], CONCLUSION_GRID, duration_s=duration_s, progress=progress)
+        if cache_dir is not None:
+            cache_dir.mkdir(parents=True, exist_ok=True)
+        for i, r in zip(todo, fresh):
+            results[i] = r
+            path = paths[i]
+            if path is not None:  # this tool's own cache file
+                atomic_write(path, json.dumps(to_jsonable(r)), force=True)
+    return [r for r in results if r is not None]
+
+
+def run_conclusions(
+    ensemble: Any, duration_s: float = 20.0, progress: Any = None, cache_dir: Path | None = None
+) -> ConclusionsReport:
+    """:data:`CONCLUSION_GRID` for every member of ``ensemble`` (an :class:`~.ensemble.Ensemble`; cached
+    in ``cache_dir`` if given), then :func:`evaluate`."""
+    results = member_results(ensemble.params, duration_s, progress, cache_dir)
     return evaluate(
         [m.label for m in ensemble.members],
         results,

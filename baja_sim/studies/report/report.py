@@ -113,7 +113,7 @@ def run_report(
         )
         if studies != "conclusions":
             summary = _validation(vehicle, ensemble, validation_duration_s, sensitivity, progress, md, summary)
-        summary = _conclusions(vehicle, ensemble, members, validation_duration_s, progress, md, summary)
+        summary = _conclusions(out, vehicle, ensemble, members, validation_duration_s, progress, md, summary)
     atomic_write(out / "report.md", "\n".join(md), force=True)  # the report is this tool's own output
     return summary
 
@@ -142,7 +142,14 @@ def _validation(
 
 
 def _conclusions(
-    vehicle: Path, ensemble: Path | None, members: int, duration_s: float, progress: bool, md: list[str], s
+    out: Path,
+    vehicle: Path,
+    ensemble: Path | None,
+    members: int,
+    duration_s: float,
+    progress: bool,
+    md: list[str],
+    s: StudySummary,
 ) -> StudySummary:
     from dataclasses import replace
 
@@ -151,7 +158,7 @@ def _conclusions(
     from baja_sim.studies.report.render import conclusions_markdown
 
     ens = load_ensemble(ensemble, members) if ensemble is not None else identified_only(vehicle)
-    rep = run_conclusions(ens, duration_s=duration_s, progress=_say(progress))
+    rep = run_conclusions(ens, duration_s=duration_s, progress=_say(progress), cache_dir=out / "conclusions")
     md.append("\n".join(conclusions_markdown(rep)))
     return replace(s, conclusions=rep)
 

@@ -34,7 +34,7 @@ def _args(out, frag, *extra):
 
 
 @pytest.mark.timeout(600)
-def test_conclusions_across_a_bounded_ensemble(tmp_path, capsys):
+def test_conclusions_across_a_bounded_ensemble(tmp_path, capsys, monkeypatch):
     frag = _files(tmp_path)
     out = tmp_path / "rep"
     assert main(_args(out, frag, "--members", "2", "--validation-duration", "1.5", "--quiet", "--json")) == 0
@@ -66,6 +66,12 @@ def test_conclusions_across_a_bounded_ensemble(tmp_path, capsys):
     )
     md = (out / "report.md").read_text()
     assert "## The conclusions a user acts on" in md and "### Held-out controlled results" in md
+    # a rerun takes every member from the cache: no kernel run, the same conclusions
+    from baja_sim.studies.report import member_runs
+
+    monkeypatch.setattr(member_runs, "run_grid", lambda *a, **k: pytest.fail("a cached member was run again"))
+    assert main(_args(out, frag, "--members", "2", "--validation-duration", "1.5", "--quiet", "--json")) == 0
+    assert json.loads(capsys.readouterr().out)["conclusions"] == s
     # the person-readable summary names each conclusion's status
     assert main(_args(out, frag, "--members", "1", "--validation-duration", "1.5", "--quiet")) == 0
     text = capsys.readouterr().out
