@@ -164,7 +164,7 @@ TESTS = {
         "ride test on the Belgian paving at 23-26 km/h, steering fixed (Ch. 4); BS 6841 Wb from the body's vertical "
         "accelerometer at the centre of mass, 20 Hz low-pass; one run at the best passive c_fac, one with skyhook on "
         "the MR dampers at the best gain; it holds if Wb(skyhook) / Wb(best passive) < 1 by more than the "
-        "run-to-run scatter (the model's Wb moves +-4 % over the test's 23-26 km/h)"
+        "run-to-run scatter, and the model's Wb moves +-4 % over the test's 23-26 km/h"
     ),
     "groundhook": (
         "the same ride test with the four wheels' vertical accelerometers (RMS, 20 Hz low-pass), groundhook at "
