@@ -11,7 +11,7 @@ from baja_sim.cli.output import add_json_flag, emit
 
 
 def register(sub: Any) -> None:
-    parser = sub.add_parser("bag", help="import measured data into a bag, recover a damaged bag")
+    parser = sub.add_parser("bag", help="import, recover, describe or plot a bag")
     cmds = parser.add_subparsers(dest="bag_command", metavar="ACTION", required=True)
     imp = cmds.add_parser("import", help="logger CSV export -> MCAP bag with the sensor topics")
     imp.add_argument("csv", metavar="FILE.csv")
@@ -34,6 +34,67 @@ def register(sub: Any) -> None:
     rec.add_argument("--out", default=None, help="new bag directory (default: BAG-recovered)")
     add_json_flag(rec)
     rec.set_defaults(func=recover_cmd)
+    info = cmds.add_parser("info", help="what a bag holds: files, span, topics with rates and QoS, recorder account")
+    info.add_argument("bag", metavar="BAG")
+    add_json_flag(info)
+    info.set_defaults(func=info_cmd)
+    plot = cmds.add_parser("plot", help="one PNG per topic, a panel per numeric field with its unit")
+    plot.add_argument("bag", metavar="BAG")
+    plot.add_argument("--out", required=True, metavar="DIR", help="directory for the figures")
+    plot.add_argument("--topic", action="append", default=None, help="a topic to plot (repeatable; default: all)")
+    add_json_flag(plot)
+    plot.set_defaults(func=plot_cmd)
+
+
+def _size(n: int) -> str:
+    for unit in ("B", "kB", "MB", "GB"):
+        if n < 1000 or unit == "GB":
+            return f"{n:.0f} {unit}" if unit == "B" else f"{n:.1f} {unit}"
+        n /= 1000
+    return f"{n} B"
+
+
+def info_cmd(args: argparse.Namespace) -> int:
+    """Exit 0 for a bag that passes the integrity check, 1 for one that does not (still described)."""
+    from baja_sim.bag.info import bag_info
+
+    info = bag_info(args.bag)
+    if args.json:
+        emit(info.to_dict(), True)
+        return 0 if info.integrity == "ok" else 1
+    print(f"bag        {info.path}")
+    print("files      " + ", ".join(f"{name} ({_size(size)})" for name, size in info.files))
+    print(f"span       {info.duration_s:.3f} s from {info.start_s:.3f} s (log time)")
+    print(f"messages   {info.messages}")
+    print(f"integrity  {info.integrity}")
+    if info.recorder is None:
+        print("recorder   no recorder_report.yaml: not written by the recorder (imported or converted)")
+    else:
+        r = info.recorder
+        state = "complete" if r.complete else f"INCOMPLETE: {r.incomplete_reason}"
+        print(f"recorder   {state}; {r.messages_total} messages written, {r.lost_total} lost")
+    rows = [("topic", "type", "messages", "rate", "reliability")]
+    rows += [
+        (t.name, t.msgtype, str(t.messages), "-" if t.rate_hz is None else f"{t.rate_hz:.1f} Hz", t.reliability)
+        for t in info.topics
+    ]
+    widths = [max(len(row[i]) for row in rows) for i in range(4)]
+    for row in rows:
+        print("  " + "  ".join(c.ljust(w) for c, w in zip(row[:4], widths, strict=True)) + "  " + row[4])
+    return 0 if info.integrity == "ok" else 1
+
+
+def plot_cmd(args: argparse.Namespace) -> int:
+    from baja_sim.bag.plot import plot_bag
+
+    files = plot_bag(args.bag, args.out, args.topic)
+    if args.json:
+        emit({"files": files}, True)
+    else:
+        print(f"wrote {len(files)} figures to {args.out}:")
+        for f in files:
+            print(f"  {f}")
+    return 0
 
 
 def _progress_bar():
