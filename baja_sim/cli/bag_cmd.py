@@ -47,11 +47,15 @@ def register(sub: Any) -> None:
 
 
 def _size(n: int) -> str:
-    for unit in ("B", "kB", "MB", "GB"):
-        if n < 1000 or unit == "GB":
-            return f"{n:.0f} {unit}" if unit == "B" else f"{n:.1f} {unit}"
-        n /= 1000
-    return f"{n} B"
+    """``n`` bytes as a person reads them: 512 B, 1.9 kB, 733.0 kB, 2.1 MB."""
+    if n < 1000:
+        return f"{n} B"
+    value = float(n)
+    for unit in ("kB", "MB", "GB"):
+        value /= 1000.0
+        if value < 1000.0 or unit == "GB":
+            break
+    return f"{value:.1f} {unit}"
 
 
 def info_cmd(args: argparse.Namespace) -> int:
