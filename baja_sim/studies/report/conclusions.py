@@ -28,6 +28,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import asdict, dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -42,6 +43,9 @@ from baja_sim.studies.report.settle import Measurement, measurement
 #: setting, 20 %, turns the car 50 deg).
 SPIN_YAW_DEG = 90.0
 CORNERS = ("FL", "FR", "RL", "RR")
+#: The ride Wb moves +-4 % over the ride test's 23-26 km/h (config/calibration/targets.yaml, ride_wb's
+#: sigma): a skyhook margin inside it is one a measurement on the car could not tell from none.
+RIDE_SPEED_SCATTER = 0.04
 
 _SLC = "single_lane_change"
 #: The grid the conclusions and the held-out table read, per member (46 runs: 37 rides, 9 lane changes).
@@ -114,7 +118,13 @@ def skyhook_verdict(res: Results, label: str) -> MemberVerdict:
         float(ratio),
         f"skyhook G {s['gain']:g} N s/m @ {s['c_fac'] * 100:g} %: Wb {fmt(s['weighted_rms_wb'])} vs best passive "
         f"{p['c_fac'] * 100:g} %: {fmt(p['weighted_rms_wb'])} m/s^2"
-        + (" (the grid's lowest gain: the less skyhook the better)" if edge else ""),
+        + (" (the grid's lowest gain: the less skyhook the better)" if edge else "")
+        + (
+            f"; margin {100 * abs(1 - ratio):.1f} %, inside the +-{100 * RIDE_SPEED_SCATTER:g} % the Wb moves over "
+            "23-26 km/h"
+            if abs(1 - ratio) < RIDE_SPEED_SCATTER
+            else ""
+        ),
     )
 
 
@@ -267,12 +277,57 @@ def evaluate(
     return ConclusionsReport(out, held_out_rows(results), tuple(labels), members_in_file, duration_s)
 
 
-def run_conclusions(ensemble: Any, duration_s: float = 20.0, progress: Any = None) -> ConclusionsReport:
-    """:data:`CONCLUSION_GRID` for every member of ``ensemble`` (an :class:`~.ensemble.Ensemble`),
-    then :func:`evaluate`."""
+def _member_cache(params: Any, duration_s: float, cache_dir: Path) -> Path:
+    """The cache file of one member's grid results: named by the hash of its parameters, the grid and
+    the ride duration, so a changed car, grid or duration is never served from the cache."""
+    import hashlib
+    import json
+
+    from baja_sim.json_data import to_jsonable
+
+    key = json.dumps(
+        to_jsonable(
+            {"vehicle": params.to_mapping(), "grid": [asdict(g) for g in CONCLUSION_GRID], "duration_s": duration_s}
+        ),
+        sort_keys=True,
+    )
+    return cache_dir / f"member-{hashlib.sha1(key.encode()).hexdigest()[:16]}.json"
+
+
+def member_results(
+    params: Sequence[Any], duration_s: float, progress: Any = None, cache_dir: Path | None = None
+) -> list[Results]:
+    """:data:`CONCLUSION_GRID` results of each parameter set; with ``cache_dir`` each member's results are
+    kept there (written atomically) and a rerun runs only the members not yet cached."""
+    import json
+
+    from baja_sim.calibrate.fragment import atomic_write
+    from baja_sim.json_data import to_jsonable
     from baja_sim.studies.report.member_runs import run_grid
 
-    results = run_grid(ensemble.params, CONCLUSION_GRID, duration_s=duration_s, progress=progress)
+    paths = [_member_cache(p, duration_s, cache_dir) if cache_dir is not None else None for p in params]
+    results: list[Results | None] = [
+        json.loads(p.read_text()) if p is not None and p.is_file() else None for p in paths
+    ]
+    todo = [i for i, r in enumerate(results) if r is None]
+    if todo:
+        fresh = run_grid([params[i] for i in todo], CONCLUSION_GRID, duration_s=duration_s, progress=progress)
+        if cache_dir is not None:
+            cache_dir.mkdir(parents=True, exist_ok=True)
+        for i, r in zip(todo, fresh):
+            results[i] = r
+            path = paths[i]
+            if path is not None:  # this tool's own cache file
+                atomic_write(path, json.dumps(to_jsonable(r)), force=True)
+    return [r for r in results if r is not None]
+
+
+def run_conclusions(
+    ensemble: Any, duration_s: float = 20.0, progress: Any = None, cache_dir: Path | None = None
+) -> ConclusionsReport:
+    """:data:`CONCLUSION_GRID` for every member of ``ensemble`` (an :class:`~.ensemble.Ensemble`; cached
+    in ``cache_dir`` if given), then :func:`evaluate`."""
+    results = member_results(ensemble.params, duration_s, progress, cache_dir)
     return evaluate(
         [m.label for m in ensemble.members],
         results,
