@@ -1,8 +1,8 @@
 """After ``python -m baja_sim.prewarm`` (``make setup``), the desk's runs compile nothing.
 
-Fresh processes share an empty numba cache directory. The pre-warm compiles the kernels of
-the demo's nodes and of ``baja ride`` and writes them to the cache (numba's own counters:
-misses). A second pre-warm compiles nothing. Then ``baja ride`` itself, through its command
+Fresh processes share a private numba cache directory (a copy of the session's, so only what
+changed since ``make setup`` is compiled again). The pre-warm compiles or loads the kernels of
+the demo's nodes and of ``baja ride`` and writes them to the cache (numba's own counters). A second pre-warm compiles nothing. Then ``baja ride`` itself, through its command
 line with other durations than the pre-warm's, passive and in closed loop with the
 Bouc-Wen plant, loads every kernel it calls (numba's counters: hits, no miss). No timing.
 """
@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import os
 import re
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -60,11 +61,21 @@ def _ride(cache: Path, *args: str) -> str:
     return out.stdout
 
 
+def _start_cache(tmp_path: Path) -> Path:
+    """A private copy of the session's cache (``make setup`` pre-warmed it), else an empty one:
+    the test then compiles only what changed since, not every kernel a second time."""
+    cache = tmp_path / "numba"
+    shared = os.environ.get("NUMBA_CACHE_DIR")
+    if shared and Path(shared).is_dir():
+        shutil.copytree(shared, cache, ignore=shutil.ignore_patterns("*.lock"))
+    return cache
+
+
 @pytest.mark.timeout(1800)
 def test_after_the_prewarm_baja_ride_compiles_nothing(tmp_path: Path) -> None:
-    cache = tmp_path / "numba"
-    kernels, compiled, _ = _prewarm(cache)
-    assert kernels >= 3 and compiled >= kernels  # each kernel called compiled at least one signature
+    cache = _start_cache(tmp_path)
+    kernels, compiled, loaded = _prewarm(cache)
+    assert kernels >= 3 and compiled + loaded >= kernels  # each kernel called compiled or loaded
     assert any(cache.rglob("*.nbi"))
     # A kernel called only from another kernel is compiled into its caller: the second process
     # loads the callers (a subset of the first's kernels) and compiles nothing.
