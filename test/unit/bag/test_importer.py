@@ -60,6 +60,41 @@ def test_sample_csv_round_trips_every_channel(tmp_path, sample_csv):
     assert import_info(bag)["road"] == "bump"
 
 
+def test_the_vectorised_encoding_is_what_rosbags_decodes_message_by_message(tmp_path, sample_csv):
+    """The importer writes fixed-layout messages as byte matrices (baja_sim.bag.fast_encode); rosbags'
+    per-message deserialisation of the bag gives the CSV's values as well."""
+    bag = tmp_path / "bag"
+    import_csv(sample_csv, SEED_MAP, bag)
+    t_exp, exp = _expected(sample_csv)
+    drive = load_measured(bag, fast=False)
+    got = {**frame_channels(drive.frames), **drive.extras}
+    np.testing.assert_allclose(drive.time_s, t_exp, atol=1e-9)
+    for name in exp:
+        np.testing.assert_allclose(got[name], exp[name], rtol=1e-9, atol=1e-12, err_msg=name)
+
+
+def test_an_imported_bag_offers_the_sensor_qos_and_is_no_recording(tmp_path, sample_csv):
+    """Each topic carries the QoS the sensor emulator's publishers offer (reliable, keep last 100,
+    volatile: config of baja_control.nodes.qos), so ``ros2 bag play`` offers it again; the MCAP
+    header does not name the recorder (log rotation removes only recordings)."""
+    from baja_control.recording.mcap_bag import WRITER_LIBRARY
+    from baja_control.recording.parts import mcap_library
+
+    bag = tmp_path / "bag"
+    import_csv(sample_csv, SEED_MAP, bag)
+    info = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    assert len(info["topics_with_message_count"]) == 5
+    for entry in info["topics_with_message_count"]:
+        (qos,) = entry["topic_metadata"]["offered_qos_profiles"]
+        assert (qos["reliability"], qos["history"], qos["depth"], qos["durability"]) == (
+            "reliable",
+            "keep_last",
+            100,
+            "volatile",
+        ), entry["topic_metadata"]["name"]
+    assert mcap_library(bag / "bag.mcap") not in (None, WRITER_LIBRARY)
+
+
 def test_shipped_sample_bag_is_the_import_of_the_sample_csv(sample_csv, sample_bag):
     t_exp, exp = _expected(sample_csv)
     t, got = _bag_channels(sample_bag)
