@@ -4,7 +4,7 @@ On the shipped sample (6 s, 3005 messages) and on a longer drive made the same w
 (``--seconds``, written as CSV and imported in a temporary directory): the raw messages
 of the sensor topics as the one reader gives them (rosbags, after the integrity check:
 baja_sim.bag.measured.read_raw), and ``load_measured`` with the vectorised decoding of
-fixed-layout messages (``fast=True``, baja_sim.bag.fast_decode) and with one rosbags
+fixed-layout messages (``fast=True``, baja_sim.bag.fixed_layout) and with one rosbags
 deserialisation per message (``fast=False``). The vectorised decoder is kept because it
 is more than twice as fast; test/unit/bag/test_measured.py holds the two equal.
 

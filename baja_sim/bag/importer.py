@@ -521,14 +521,14 @@ def _leaf_values(topic: str, f: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
 
 
 class _Encoder:
-    """The messages of a block, all topics, as (N, L) byte matrices (baja_sim.bag.fast_encode)."""
+    """The messages of a block, all topics, as (N, L) byte matrices (baja_sim.bag.fixed_layout)."""
 
     def __init__(self, topics: list[str], extras: list[str]) -> None:
         from rclpy.serialization import serialize_message
 
         from baja_control.nodes.convert import frame_to_msgs
         from baja_control.recording.typestore import typestore
-        from baja_sim.bag.fast_encode import FixedLayout
+        from baja_sim.bag.fixed_layout import FixedLayout
         from baja_sim.sensors.model import SensorFrame
 
         store = typestore()

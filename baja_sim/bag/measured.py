@@ -122,7 +122,7 @@ def load_measured(
 
     ``allow_incomplete``: leave out samples that lack a sensor topic (e.g. a message
     the recorder lost) instead of failing; they are listed in ``skipped_ns``.
-    ``fast``: decode fixed-layout topics all at once (baja_sim.bag.fast_decode);
+    ``fast``: decode fixed-layout topics all at once (baja_sim.bag.fixed_layout);
     the per-message path is the fallback and gives the same arrays.
     The bag is checked first (baja_sim.bag.integrity) and read by rosbags, whose errors are
     reported.
@@ -297,7 +297,7 @@ def _check_plausible(
 
 def _decode_all(rows, names: list[str], store) -> dict[str, dict] | None:
     """Every topic decoded at once, or None when one of them is not of a fixed layout."""
-    from baja_sim.bag.fast_decode import decode_fixed
+    from baja_sim.bag.fixed_layout import decode_fixed
 
     out = {}
     for topic in names:

@@ -61,7 +61,7 @@ def test_sample_csv_round_trips_every_channel(tmp_path, sample_csv):
 
 
 def test_the_vectorised_encoding_is_what_rosbags_decodes_message_by_message(tmp_path, sample_csv):
-    """The importer writes fixed-layout messages as byte matrices (baja_sim.bag.fast_encode); rosbags'
+    """The importer writes fixed-layout messages as byte matrices (baja_sim.bag.fixed_layout); rosbags'
     per-message deserialisation of the bag gives the CSV's values as well."""
     bag = tmp_path / "bag"
     import_csv(sample_csv, SEED_MAP, bag)
