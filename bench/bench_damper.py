@@ -5,7 +5,7 @@
 2. Each per-level fit on one current level (10 s of SYNTHETIC Random #1 at 500 Hz; Bouc-Wen
    target <= 30 s), as a ratio to one Bouc-Wen simulation of the same series (the unit of work
    of the nonlinear searches), with the optimiser's evaluations and status.
-3. The Bouc-Wen kernel: numba, ns per sample.
+3. The Bouc-Wen kernel: numba per sample vs the numpy twin.
 """
 
 from __future__ import annotations
@@ -96,8 +96,13 @@ def main() -> None:
     for _ in range(20):
         kernels.bw_simulate(xs, vs, cur, 0.002, lv, tb, 0.0)
     t_nb = (time.perf_counter() - t0) / 20 / t.size * 1e9
+    n = 1000
+    t0 = time.perf_counter()
+    kernels.bw_simulate_np(xs[:n, None].repeat(4, 1), vs[:n, None].repeat(4, 1), np.full((n, 4), 1.5), 0.002, lv, tb)
+    t_np = (time.perf_counter() - t0) / n / 4 * 1e9
     print("3) interpolated Bouc-Wen, 500 Hz, 1.5 A")
     print(f"   numba bw_simulate : {t_nb:8.0f} ns/sample")
+    print(f"   numpy twin (4 corners): {t_np:8.0f} ns/sample/corner -> numba is {t_np / t_nb:.0f}x faster")
 
 
 if __name__ == "__main__":

@@ -1,4 +1,4 @@
-"""Scalar numba kernels of the current-interpolated Bouc-Wen MR damper (SI).
+"""Scalar numba kernels of the current-interpolated Bouc-Wen MR damper (SI), plus numpy twins.
 
 For jitted simulators (the vehicle plant's 'model' damper) and for fitting. Equations (seed
 eq. 10-11, sign convention of :mod:`baja_control.damper`)::
@@ -32,6 +32,9 @@ Signatures (all ``@njit(cache=True)``, scalars are float64):
 - ``bw_simulate(x, v, current, dt, levels, table, z0) -> (force, z)``  1-D arrays of equal
   length N (samples dt apart); z[i] is the state at sample i; z advanced with bw_z_step using
   v[i], current[i] (zero-order hold).
+
+Numpy twins (vectorised over any broadcast shape, e.g. (4,) corners): ``bw_params_np``,
+``bw_zdot_np``, ``bw_force_np``, ``bw_z_step_np``, ``bw_simulate_np`` (time on axis 0).
 """
 
 from __future__ import annotations
@@ -165,4 +168,95 @@ def bw_simulate(
         zs[i] = z
         force[i] = k * x[i] + c * v[i] + alpha * z + f0
         z = _rk4(v[i], z, dt, A, beta, gamma, n)
+    return force, zs
+
+
+# ---------------------------------------------------------------- numpy twins (same equations)
+
+
+def bw_params_np(current: npt.ArrayLike, levels: npt.ArrayLike, table: npt.ArrayLike) -> tuple[FloatArray, ...]:
+    """Interpolated parameter columns, each broadcast to ``np.shape(current)``."""
+    cur = np.asarray(current, dtype=float)
+    levels = np.asarray(levels, dtype=float)
+    table = np.asarray(table, dtype=float)
+    if levels.shape[0] == 1:
+        return tuple(np.full(cur.shape, table[0, j]) for j in range(8))
+    return tuple(np.interp(cur, levels, table[:, j]) for j in range(8))
+
+
+def _zdot_np(
+    v: FloatArray, z: FloatArray, A: FloatArray, beta: FloatArray, gamma: FloatArray, n: FloatArray
+) -> FloatArray:
+    zn: FloatArray = np.abs(z) ** n
+    return A * v - beta * v * zn - gamma * np.abs(v) * np.sign(z) * zn
+
+
+def bw_zdot_np(
+    v: npt.ArrayLike, z: npt.ArrayLike, current: npt.ArrayLike, levels: npt.ArrayLike, table: npt.ArrayLike
+) -> FloatArray:
+    _c, _k, _al, A, beta, gamma, n, _f0 = bw_params_np(current, levels, table)
+    return _zdot_np(np.asarray(v, float), np.asarray(z, float), A, beta, gamma, n)
+
+
+def bw_force_np(
+    x: npt.ArrayLike,
+    v: npt.ArrayLike,
+    z: npt.ArrayLike,
+    current: npt.ArrayLike,
+    levels: npt.ArrayLike,
+    table: npt.ArrayLike,
+) -> FloatArray:
+    c, k, alpha, _A, _b, _g, _n, f0 = bw_params_np(current, levels, table)
+    return k * np.asarray(x, np.float64) + c * np.asarray(v, np.float64) + alpha * np.asarray(z, np.float64) + f0
+
+
+def bw_z_step_np(
+    v: npt.ArrayLike,
+    z: npt.ArrayLike,
+    current: npt.ArrayLike,
+    dt: float,
+    levels: npt.ArrayLike,
+    table: npt.ArrayLike,
+) -> FloatArray:
+    """RK4 step of z over ``dt`` for arrays, with the same per-element sub-step count as the
+    numba kernel (so both paths do the same arithmetic)."""
+    _c, _k, _al, A, beta, gamma, n, _f0 = bw_params_np(current, levels, table)
+    v = np.asarray(v, float)
+    z = np.asarray(z, float)
+    s = beta + gamma
+    with np.errstate(divide="ignore", invalid="ignore"):
+        zs = np.where((s > 0) & (A > 0), (A / np.where(s > 0, s, 1.0)) ** (1.0 / n), 0.0)
+    zb = np.maximum(np.maximum(np.abs(z), zs), 1.0)
+    lam = np.abs(v) * n * (np.abs(beta) + np.abs(gamma)) * zb ** (n - 1.0) + 1e-12
+    m = np.minimum((dt * lam / _RK4_LAMBDA_DT).astype(np.int64) + 1, _MAX_SUBSTEPS)
+    h = dt / m
+    for step in range(int(np.max(m))):
+        k1 = _zdot_np(v, z, A, beta, gamma, n)
+        k2 = _zdot_np(v, z + 0.5 * h * k1, A, beta, gamma, n)
+        k3 = _zdot_np(v, z + 0.5 * h * k2, A, beta, gamma, n)
+        k4 = _zdot_np(v, z + h * k3, A, beta, gamma, n)
+        z = np.where(step < m, z + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4), z)
+    return z
+
+
+def bw_simulate_np(
+    x: npt.ArrayLike,
+    v: npt.ArrayLike,
+    current: npt.ArrayLike,
+    dt: float,
+    levels: npt.ArrayLike,
+    table: npt.ArrayLike,
+    z0: npt.ArrayLike = 0.0,
+) -> tuple[FloatArray, FloatArray]:
+    """Numpy path of :func:`bw_simulate`; time on axis 0, trailing axes (corners) broadcast."""
+    x = np.asarray(x, float)
+    v = np.asarray(v, float)
+    cur = np.broadcast_to(np.asarray(current, float), x.shape)
+    force = np.empty_like(x)
+    zs = np.empty_like(x)
+    z = np.broadcast_to(np.asarray(z0, float), x.shape[1:]).copy()
+    for i in range(x.shape[0]):
+        zs[i] = z
+        force[i] = bw_force_np(x[i], v[i], z, cur[i], levels, table)
+        z = bw_z_step_np(v[i], z, cur[i], dt, levels, table)
     return force, zs
