@@ -243,7 +243,7 @@ class DamperControllerNode(ManagedParamsNode[DamperControllerNodeParams]):
             self._publish_diagnostics()
             return
         self._future_in_a_row = 0
-        sampled, now = sampled_time(stamp_ns * 1e-9, now_ns * 1e-9, self._sim_time)
+        sampled, now = sampled_time(to_seconds(msg.header.stamp), now_ns * 1e-9, self._sim_time)
         demand = DamperDemand(
             time_s=now,
             stamp_s=sampled,
