@@ -80,6 +80,8 @@
       max_abs_velocity_mps: 5.0
       # [N] seed Ch. 5.2.3: a zero demand switches the current off; demands below this are zero
       zero_demand_n: 1.0
+      # [s] assumption: the damper driver publishes damper/feedback at 10 Hz or faster; two of its periods: older feedback no longer limits the coils (the model's limits alone then)
+      feedback_max_age_s: 0.2
 
 /**/sensor_emulator:
   ros__parameters:

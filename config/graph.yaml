@@ -33,6 +33,7 @@
       vehicle_file: vehicle.yaml
       estimator: sensors           # sensors (Table 4-2 channels) | truth (sim/state)
       status_rate_hz: 10.0
+      error_after_rejections: 10   # [1] sensor samples rejected in a row before the status is ERROR (0.1 s at 100 Hz)
 /**/damper_controller:
   ros__parameters:
     graph:
