@@ -61,22 +61,9 @@ from rclpy.qos import QoSProfile, ReliabilityPolicy
 
 from baja_control.damper_controller import DamperControllerParams, DamperDemand
 from baja_control.damper_controller.controller import DamperCommand, DamperController
+from baja_control.graph import freshness
 from baja_control.graph.chain import build_chain
-from baja_control.graph.freshness import (
-    CommandState,
-    Level,
-    command_state,
-    deadline_in_s,
-    feedback_fresh,
-    grown_age_s,
-    is_stale,
-    missed_demands_tolerated,
-    rejection_level,
-    rejects_stamp,
-    sampled_time,
-    seconds_to_ns,
-    stamp_ahead_ns,
-)
+from baja_control.graph.freshness import CommandState, Level
 from baja_control.graph.node_params import DamperControllerNodeParams
 from baja_control.graph.topics import DAMPER_CURRENT, DAMPER_FEEDBACK, DAMPER_STATUS, DIAGNOSTICS, FORCE_DEMAND
 from baja_control.nodes.convert import command_to_msg, to_nanoseconds, to_seconds
@@ -137,9 +124,9 @@ class DamperControllerNode(ManagedParamsNode[DamperControllerNodeParams]):
         self.max_current_a = self.core.rating.max_current_a
         self._timeout_s = p.watchdog.stale_timeout_s
         self._future_s = self.params.graph.max_future_stamp_s
-        self._future_ns = seconds_to_ns(self._future_s)
+        self._future_ns = freshness.seconds_to_ns(self._future_s)
         self._feedback_max_age_s = p.watchdog.feedback_max_age_s
-        self._error_after = missed_demands_tolerated(self._timeout_s, p.period_s)
+        self._error_after = freshness.missed_demands_tolerated(self._timeout_s, p.period_s)
         self._sim_time = bool(self.get_parameter("use_sim_time").value)
         # A plain publisher, not a lifecycle one: the inactive node must still command the
         # fail-safe (a lifecycle publisher would drop it).
@@ -232,18 +219,18 @@ class DamperControllerNode(ManagedParamsNode[DamperControllerNodeParams]):
             return
         stamp_ns = to_nanoseconds(msg.header.stamp)
         now_ns = self.get_clock().now().nanoseconds
-        if rejects_stamp(stamp_ns, now_ns, self._future_ns):
+        if freshness.rejects_stamp(stamp_ns, now_ns, self._future_ns):
             self.future_stamps += 1
             self._future_in_a_row += 1
             self.last_event = (
-                f"rejected a demand stamped {stamp_ahead_ns(stamp_ns, now_ns) * 1e-9:.3f} s ahead of this "
+                f"rejected a demand stamped {freshness.stamp_ahead_ns(stamp_ns, now_ns) * 1e-9:.3f} s ahead of this "
                 f"node's clock ({self.future_stamps} so far)"
             )
             self.get_logger().warning(self.last_event, throttle_duration_sec=1.0)
             self._publish_diagnostics()
             return
         self._future_in_a_row = 0
-        sampled, now = sampled_time(to_seconds(msg.header.stamp), now_ns * 1e-9, self._sim_time)
+        sampled, now = freshness.sampled_time(to_seconds(msg.header.stamp), now_ns * 1e-9, self._sim_time)
         demand = DamperDemand(
             time_s=now,
             stamp_s=sampled,
@@ -259,7 +246,7 @@ class DamperControllerNode(ManagedParamsNode[DamperControllerNodeParams]):
 
     def _arm_deadline(self, sampled_s: float, now_s: float) -> None:
         """Let the deadline timer fire when a demand sampled at ``sampled_s`` turns stale."""
-        remaining = deadline_in_s(sampled_s, now_s, self._timeout_s)
+        remaining = freshness.deadline_in_s(sampled_s, now_s, self._timeout_s)
         self._deadline.timer_period_ns = int(remaining * 1e9)  # rcl: the period first, then
         self._deadline.reset()  # the reset sets the next call to now + period
 
@@ -274,8 +261,9 @@ class DamperControllerNode(ManagedParamsNode[DamperControllerNodeParams]):
         if self._sim_time:
             now = stamp_now
         else:  # the demand's age grown on the steady clock since it arrived
-            now = self._last.stamp_s + grown_age_s(self._age_at_arrival_s, self._arrival_steady_s, time.monotonic())
-        if not is_stale(now - self._last.stamp_s, self._timeout_s):
+            age = freshness.grown_age_s(self._age_at_arrival_s, self._arrival_steady_s, time.monotonic())
+            now = self._last.stamp_s + age
+        if not freshness.is_stale(now - self._last.stamp_s, self._timeout_s):
             self._arm_deadline(self._last.stamp_s, now)  # not stale yet (a timer may fire on the dot)
             return
         if self._deadline.timer_period_ns != self._hold_ns:  # while stale, fire at the control period
@@ -287,14 +275,14 @@ class DamperControllerNode(ManagedParamsNode[DamperControllerNodeParams]):
     def _step(self, demand: DamperDemand, stamp: Any, forced_state: CommandState | None = None) -> None:
         if demand.time_s >= self._next_feedback_take:
             self._take_feedback(demand.time_s)
-        if feedback_fresh(demand.time_s - self._coil_stamp_s, self._feedback_max_age_s, self._future_s):
+        if freshness.feedback_fresh(demand.time_s - self._coil_stamp_s, self._feedback_max_age_s, self._future_s):
             cmd = self.core.step(demand, self._coil_resistance_ohm, self._coil_supply_v)
         else:
             cmd = self.core.step(demand)
         if forced_state is not None:
             state = forced_state
         else:
-            state = command_state(demand.time_s - demand.stamp_s, self._timeout_s, cmd.fail_safe)
+            state = freshness.command_state(demand.time_s - demand.stamp_s, self._timeout_s, cmd.fail_safe)
         # The command first: logging (a /rosout publish) and diagnostics can wait, the current cannot.
         self._pub.publish(command_to_msg(cmd, stamp, self.max_current_a, state))
         if forced_state is None:  # a forced fail-safe is no watchdog finding
@@ -379,7 +367,8 @@ class DamperControllerNode(ManagedParamsNode[DamperControllerNodeParams]):
         if self.state != NOMINAL:
             level = DiagnosticStatus.ERROR
         else:
-            level = _DIAGNOSTIC_LEVELS[rejection_level(self.future_stamps, self._future_in_a_row, self._error_after)]
+            checks = freshness.rejection_level(self.future_stamps, self._future_in_a_row, self._error_after)
+            level = _DIAGNOSTIC_LEVELS[checks]
         message = STATE_NAMES[self.state] + (
             f"; {self.future_stamps} future-stamped demands rejected" if self.future_stamps else ""
         )
