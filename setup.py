@@ -12,14 +12,14 @@ PACKAGE = "baja"
 
 #: ROS node executables: name -> entry point. Each is `ros2 run baja <name>`.
 NODES: dict[str, str] = {
-    "vehicle_simulator": "baja_sim.nodes.vehicle_simulator:main",
-    "sensor_emulator": "baja_sim.nodes.sensor_emulator:main",
+    "vehicle_simulator": "baja_sim.sim_nodes.vehicle_simulator:main",
+    "sensor_emulator": "baja_sim.sim_nodes.sensor_emulator:main",
     "system_controller": "baja_control.nodes.system_controller:main",
     "damper_controller": "baja_control.nodes.damper_controller:main",
     "control_stack": "baja_control.nodes.control_stack:main",
     "recorder": "baja_control.nodes.recorder:main",
     "damper_driver": "baja_control.nodes.damper_driver:main",
-    "damper_driver_sim": "baja_sim.nodes.damper_driver_sim:main",
+    "damper_driver_sim": "baja_sim.sim_nodes.damper_driver_sim:main",
     "live_view": "baja_control.nodes.live_view:main",
     "daq_bridge": "baja_control.nodes.daq_bridge:main",
     "lifecycle_manager": "baja_control.nodes.lifecycle_manager:main",

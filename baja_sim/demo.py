@@ -64,7 +64,7 @@ def plot(bag: Path, out: Path) -> Path:
 def main() -> int:
     from baja_control.errors import BajaError
     from baja_sim.bag.summary import summarize
-    from baja_sim.graph.bringup import GraphRun, run_graph
+    from baja_sim.desk_graph.bringup import GraphRun, run_graph
 
     bag = REPO / "bags" / time.strftime("demo-%Y%m%d-%H%M%S")
     print(f"baja demo: running the graph (lockstep) on the default ride scenario -> {bag}", flush=True)

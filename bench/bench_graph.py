@@ -42,7 +42,7 @@ os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
 os.environ.setdefault("ROS_DOMAIN_ID", str(os.getpid() % 100 + 1))
 os.environ.setdefault("ROS_LOG_DIR", tempfile.mkdtemp(prefix="baja-bench-roslog-"))
 
-from baja_sim.graph.bringup import GraphProcesses, GraphRun  # noqa: E402
+from baja_sim.desk_graph.bringup import GraphProcesses, GraphRun  # noqa: E402
 from baja_sim.process_group import ProcessGroup  # noqa: E402
 
 RELAY = r"""
@@ -261,7 +261,7 @@ def graph_latency(
     base: dict[str, float] | None = None
     steal = [0, 0]
     with GraphProcesses(run, work / f"rt_run{rt_priority}") as graph:
-        graph.group.python("monitor", ["-m", "baja_sim.nodes.monitor", str(mon), str(seconds + 200)])
+        graph.group.python("monitor", ["-m", "baja_sim.sim_nodes.monitor", str(mon), str(seconds + 200)])
         witness_files = start_pause_witnesses(graph.group, work / f"rt_run{rt_priority}", seconds + 120)
         graph.start()
         handles = {n: psutil.Process(p.pid) for n, p in graph.procs.items()}
@@ -277,7 +277,7 @@ def graph_latency(
         steal[1] = _steal_jiffies()
         time.sleep(0.5)
         graph.stop_all()
-    from baja_sim.nodes.monitor import read_log
+    from baja_sim.sim_nodes.monitor import read_log
 
     sample, cur, failsafe_stamps = {}, {}, []
     for r in read_log(str(mon)):

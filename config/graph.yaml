@@ -1,7 +1,7 @@
 # The node graph: scenario and run mode of the simulator, and how each node finds the
 # rest of the graph. Given to every node with --params-file, after config/vehicle.yaml
 # (simulator) and config/control.yaml (controllers). Units SI; sources in the declaring
-# classes (baja_sim/nodes/vehicle_simulator.py, baja_control/nodes/chain.py).
+# classes (baja_sim/sim_nodes/vehicle_simulator.py, baja_control/nodes/chain.py).
 /**/vehicle_simulator:
   ros__parameters:
     scenario:

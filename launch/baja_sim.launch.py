@@ -1,6 +1,6 @@
 """ROS 2 launch file of the simulated graph, for real Jazzy installs.
 
-A mirror of ``baja graph run`` (baja_sim/graph/bringup.py): the same nodes with the same
+A mirror of ``baja graph run`` (baja_sim/desk_graph/bringup.py): the same nodes with the same
 parameter files, in the same order: recorder, controllers, sensor emulator; the damper
 controller (a managed node) is configured and activated by the lifecycle manager, and the
 simulator starts only then (so the run starts with the controller commanding, as
@@ -45,7 +45,7 @@ from baja_control.graph.discovery import discovery_range
 def _graph(context, config: str) -> list:
     from launch.actions import Shutdown
 
-    from baja_sim.graph.bringup import required_subscribers
+    from baja_sim.desk_graph.bringup import required_subscribers
 
     arg = lambda name: LaunchConfiguration(name).perform(context)  # noqa: E731
     mode, record, composed = arg("mode"), arg("record").lower() == "true", arg("composed").lower() == "true"

@@ -2,7 +2,7 @@
 
 Each node's class is the parameter class of the core it wraps, extended with
 the groups the node itself needs (``graph.*`` links). The simulator's and the
-sensor emulator's classes are desk side (:mod:`baja_sim.graph.node_params`).
+sensor emulator's classes are desk side (:mod:`baja_sim.desk_graph.node_params`).
 ``baja config check`` validates parameter files with these classes without ROS.
 """
 

@@ -17,8 +17,8 @@ from baja_control.params.schema import Params
 #: use (checked here, on the car too); the desk-side classes are resolved only by
 #: ``baja config check`` on a desk install.
 NODE_PARAMS: dict[str, str] = {
-    "vehicle_simulator": "baja_sim.graph.node_params:VehicleSimulatorParams",
-    "sensor_emulator": "baja_sim.graph.node_params:SensorEmulatorParams",
+    "vehicle_simulator": "baja_sim.desk_graph.node_params:VehicleSimulatorParams",
+    "sensor_emulator": "baja_sim.desk_graph.node_params:SensorEmulatorParams",
     "system_controller": "baja_control.graph.node_params:SystemControllerNodeParams",
     "damper_controller": "baja_control.graph.node_params:DamperControllerNodeParams",
     "recorder": "baja_control.graph.node_params:RecorderParams",

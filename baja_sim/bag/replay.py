@@ -1,7 +1,7 @@
 """Controller replay: a bag's sensor samples through the real controller processes, on sim time.
 
 :func:`replay_controller` starts ``damper_controller`` and ``system_controller`` (each
-a separate process, ``use_sim_time:=true``) and the :mod:`baja_sim.nodes.bag_player`
+a separate process, ``use_sim_time:=true``) and the :mod:`baja_sim.sim_nodes.bag_player`
 node, which plays the samples in lockstep (clock, four sensor messages, wait for the
 current command) and records the controllers' outputs to ``<work>/outputs``. Then
 :func:`compare_commands` compares them with the commands already in the bag, by stamp.
@@ -140,7 +140,7 @@ def commanded(replayed_bag: str | Path, stamps_ns: set[int], namespace: str = ""
 
 
 def _param_files(bag: Path, work: Path, extra: tuple[Path, ...]) -> dict[str, list[Path]]:
-    from baja_sim.graph.bringup import GraphRun, write_run_files
+    from baja_sim.desk_graph.bringup import GraphRun, write_run_files
 
     files = write_run_files(GraphRun(bag=work / "unused"), work / "run")
     over = bag / "run" / "overrides.yaml"
@@ -187,7 +187,7 @@ def replay_controller(
     cleared (:mod:`baja_sim.bag.workdir`): an existing directory of the user's is
     refused unless ``force`` (then nothing in it is deleted), and never one overlapping the bag."""
     from baja_sim.bag.workdir import default_work_dir, prepare_work_dir
-    from baja_sim.graph.bringup import NODE_MODULES, activate_managed
+    from baja_sim.desk_graph.bringup import NODE_MODULES, activate_managed
     from baja_sim.process_group import ProcessGroup, ros_env
 
     bag = Path(bag).resolve()
@@ -230,7 +230,7 @@ def replay_controller(
         player_cmd = [
             python,
             "-m",
-            "baja_sim.nodes.bag_player",
+            "baja_sim.sim_nodes.bag_player",
             "--bag",
             str(bag),
             "--out",

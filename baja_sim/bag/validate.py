@@ -149,7 +149,7 @@ def validate_drive(
 
     The road, the CVT ratio and (unless ``params`` is given) the car come from the bag's
     record: ``import/info.yaml`` of an imported bag, ``run/`` of a ``baja graph run`` bag
-    (baja_sim.graph.recorded; there also the sensor emulation's rate and low-pass). An
+    (baja_sim.desk_graph.recorded; there also the sensor emulation's rate and low-pass). An
     explicit ``road`` / ``cvt_ratio`` / ``params`` replaces the recorded one."""
     import time as _time
 
@@ -157,7 +157,7 @@ def validate_drive(
     from baja_sim.bag.make_samples import nominal_vehicle
     from baja_sim.bag.measured import load_measured
     from baja_sim.bag.model_channels import frame_channels, model_channels
-    from baja_sim.graph.recorded import recorded_run
+    from baja_sim.desk_graph.recorded import recorded_run
     from baja_sim.maneuvers import Scenario
     from baja_sim.road import road_from_spec
     from baja_sim.sensors import SensorParams

@@ -40,7 +40,7 @@ def register(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from baja_sim.graph.car_run import CarRun, run_car
+    from baja_sim.desk_graph.car_run import CarRun, run_car
 
     spec = CarRun(
         bag=Path(args.bag),

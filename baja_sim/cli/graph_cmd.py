@@ -73,7 +73,7 @@ def register(sub: Any) -> None:
 
 def run_cmd(args: argparse.Namespace) -> int:
     from baja_sim.bag.summary import summarize
-    from baja_sim.graph.bringup import GraphRun, run_graph
+    from baja_sim.desk_graph.bringup import GraphRun, run_graph
 
     spec = GraphRun(
         bag=Path(args.bag),

@@ -10,7 +10,7 @@ from baja_control.errors import ConfigError
 from baja_control.graph.node_params import DamperControllerNodeParams, SystemControllerNodeParams
 from baja_control.params.loader import load_params_files
 from baja_sim.closed_loop.loop import ClosedLoopSettings
-from baja_sim.graph.node_params import SensorEmulatorParams
+from baja_sim.desk_graph.node_params import SensorEmulatorParams
 from baja_sim.sensors import SensorParams
 
 

@@ -225,7 +225,7 @@ def run_hil(
     from baja_sim.bag.measured import load_measured
     from baja_sim.bag.replay import _param_files
     from baja_sim.bag.workdir import default_work_dir, prepare_work_dir
-    from baja_sim.graph.bringup import NODE_MODULES, activate_managed, process_files
+    from baja_sim.desk_graph.bringup import NODE_MODULES, activate_managed, process_files
     from baja_sim.hardware.hil_rig import cpu_seconds
     from baja_sim.process_group import ProcessGroup, ros_env
 

@@ -17,7 +17,7 @@ import can
 
 from baja_control.errors import ConfigError
 from baja_control.nodes.params_bridge import run_node
-from baja_sim.nodes.damper_driver_sim import SimulatedBoardDriverNode
+from baja_sim.sim_nodes.damper_driver_sim import SimulatedBoardDriverNode
 
 
 class Adapter:

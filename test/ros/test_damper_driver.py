@@ -63,7 +63,7 @@ def test_commands_reach_the_simulated_board_a_stop_gives_the_failsafe_and_comman
     processes: ProcessGroup, tmp_path: Path
 ) -> None:
     channel = f"ros-{uuid.uuid4().hex[:8]}"
-    node = processes.python("driver", _node_args("baja_sim.nodes.damper_driver_sim", channel))
+    node = processes.python("driver", _node_args("baja_sim.sim_nodes.damper_driver_sim", channel))
     _bring_up(processes)
     out = tmp_path / "probe.json"
     plan = f"{'/'.join(map(str, COMMAND))}:1.0,none:0.8,{'/'.join(map(str, AGAIN))}:0.8"
@@ -243,7 +243,7 @@ def test_after_a_stall_the_driver_sends_no_old_command(processes: ProcessGroup, 
     import time
 
     channel = f"ros-{uuid.uuid4().hex[:8]}"
-    node = processes.python("driver", _node_args("baja_sim.nodes.damper_driver_sim", channel))
+    node = processes.python("driver", _node_args("baja_sim.sim_nodes.damper_driver_sim", channel))
     _bring_up(processes)
     out = tmp_path / "probe.json"
     probe = processes.python("probe", [PROBE, str(out), f"{'/'.join(map(str, COMMAND))}:1.5,none:4.0", "40"])
@@ -286,7 +286,7 @@ def test_the_driver_runs_on_the_steady_clock_while_sim_time_stands_still(
     and timeouts are on the steady clock, so it commands the board and follows the commands."""
     channel = f"ros-{uuid.uuid4().hex[:8]}"
     node = processes.python(
-        "driver", [*_node_args("baja_sim.nodes.damper_driver_sim", channel), "-p", "use_sim_time:=true"]
+        "driver", [*_node_args("baja_sim.sim_nodes.damper_driver_sim", channel), "-p", "use_sim_time:=true"]
     )
     _bring_up(processes)
     out = tmp_path / "probe.json"

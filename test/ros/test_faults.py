@@ -16,15 +16,15 @@ import numpy as np
 import pytest
 import yaml
 
-from baja_sim.graph.bringup import GraphProcesses, GraphRun
+from baja_sim.desk_graph.bringup import GraphProcesses, GraphRun
 from baja_sim.process_group import ProcessGroup, ros_env
 
 HERE = Path(__file__).resolve().parent
-MONITOR = ["-m", "baja_sim.nodes.monitor"]
+MONITOR = ["-m", "baja_sim.sim_nodes.monitor"]
 INJECTOR = str(HERE / "sensor_injector.py")
 
 if TYPE_CHECKING:
-    from baja_sim.nodes.monitor import LogTail
+    from baja_sim.sim_nodes.monitor import LogTail
 
 
 _TAILS: dict[Path, LogTail] = {}
@@ -32,7 +32,7 @@ _TAILS: dict[Path, LogTail] = {}
 
 def rows(path: Path) -> list[dict]:
     """The monitor's rows so far, read incrementally (polling must not load the machine under test)."""
-    from baja_sim.nodes.monitor import LogTail
+    from baja_sim.sim_nodes.monitor import LogTail
 
     if path not in _TAILS:
         _TAILS[path] = LogTail(str(path))

@@ -15,7 +15,7 @@ import pytest
 from baja_control.graph.topics import ALL_TOPICS
 from baja_sim.bag.reader import read_messages, topic_summary
 from baja_sim.bag.trace import trace_from_bag
-from baja_sim.graph.bringup import GraphRun, run_graph
+from baja_sim.desk_graph.bringup import GraphRun, run_graph
 
 DURATION_S = 3.0
 SAMPLES = int(round(DURATION_S / 0.01)) + 1  # 100 Hz control instants, both ends included
@@ -108,9 +108,9 @@ def test_lockstep_graph_equals_the_offline_loop(ride) -> None:
     from baja_control.params import load_params, load_params_files
     from baja_sim.closed_loop import run_closed_loop
     from baja_sim.closed_loop.from_files import settings_from_files
+    from baja_sim.desk_graph.node_params import VehicleSimulatorParams
+    from baja_sim.desk_graph.scenario import build_scenario
     from baja_sim.evaluation import ride_summary
-    from baja_sim.graph.node_params import VehicleSimulatorParams
-    from baja_sim.graph.scenario import build_scenario
     from baja_sim.vehicle_params import VehicleParams
 
     sim_files = ride.files["vehicle_simulator"]

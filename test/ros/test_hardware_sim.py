@@ -24,7 +24,7 @@ import pytest
 
 from baja_control.drivers.damper_can import DriverState
 from baja_sim.bag.reader import read_messages, topic_summary
-from baja_sim.graph.bringup import GraphRun, run_graph
+from baja_sim.desk_graph.bringup import GraphRun, run_graph
 
 DURATION_S = 3.0
 #: The board's status period [s] (config/can/damper_driver.dbc: both status frames every 10 ms).
@@ -279,8 +279,8 @@ def test_each_run_has_its_own_board_channel_and_waits_for_the_driver(tmp_path: P
     from baja_control.drivers.params import DamperDriverNodeParams
     from baja_control.params import load_params_files
     from baja_control.params.registry import params_file_warnings
-    from baja_sim.graph.bringup import write_run_files
-    from baja_sim.graph.node_params import VehicleSimulatorParams
+    from baja_sim.desk_graph.bringup import write_run_files
+    from baja_sim.desk_graph.node_params import VehicleSimulatorParams
 
     def files(name: str, hardware_sim: bool) -> dict[str, list[Path]]:
         run = GraphRun(bag=tmp_path / name, hardware_sim=hardware_sim)

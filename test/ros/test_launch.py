@@ -143,7 +143,7 @@ def test_record_false_starts_the_simulated_graph_without_waiting_for_a_recorder(
     # the simulator found every subscriber it waits for: no start-up timeout, and it ran well
     # within its own start-up timeout (30 s, graph.yaml) of its start
     assert "starting before the whole graph was discovered" not in text
-    from baja_sim.graph.bringup import required_subscribers
+    from baja_sim.desk_graph.bringup import required_subscribers
 
     assert "sim/state:1" in ",".join(
         required_subscribers(

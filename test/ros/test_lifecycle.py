@@ -163,7 +163,7 @@ def test_damper_driver_walks_its_transitions_and_sends_what_each_state_asks(
         "node",
         [
             "-m",
-            "baja_sim.nodes.damper_driver_sim",
+            "baja_sim.sim_nodes.damper_driver_sim",
             "--ros-args",
             "--params-file",
             CAN_YAML,

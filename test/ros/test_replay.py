@@ -14,7 +14,7 @@ from mcap.reader import make_reader
 from baja_sim.bag.reader import topic_summary
 from baja_sim.bag.recover import recover
 from baja_sim.bag.replay import replay_controller
-from baja_sim.graph.bringup import GraphProcesses, GraphRun, run_graph
+from baja_sim.desk_graph.bringup import GraphProcesses, GraphRun, run_graph
 from baja_sim.testing.mcap_count import complete_record_messages
 
 REPO = Path(__file__).resolve().parents[2]

@@ -17,7 +17,7 @@ import pytest
 import yaml
 
 from baja_sim.bag.validate import validate_drive
-from baja_sim.graph.bringup import GraphRun, run_graph
+from baja_sim.desk_graph.bringup import GraphRun, run_graph
 from baja_sim.sensors.params import GROUPS
 
 DURATION_S = 5.0

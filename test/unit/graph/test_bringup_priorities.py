@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from baja_control.errors import ConfigError
-from baja_sim.graph.bringup import CONTROL_PROCESSES, SOURCE_PROCESSES, GraphRun, node_command
+from baja_sim.desk_graph.bringup import CONTROL_PROCESSES, SOURCE_PROCESSES, GraphRun, node_command
 
 
 def _prefix(run: GraphRun, node: str) -> list[str]:

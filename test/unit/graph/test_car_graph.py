@@ -3,7 +3,7 @@ the vehicle launch file and the launch-free runner (``baja car run``) start the 
 
 The launch file is imported with stand-ins for launch / launch_ros that record what it builds
 (``test/unit/hostile/test_discovery_range.py``); the runner's command lines come from
-:mod:`baja_sim.graph.car_run` without starting anything."""
+:mod:`baja_sim.desk_graph.car_run` without starting anything."""
 
 from __future__ import annotations
 
@@ -49,7 +49,7 @@ def test_every_executable_is_one_setup_py_declares() -> None:
     tree = ast.parse((REPO / "setup.py").read_text())
     (nodes,) = [n.value for n in tree.body if isinstance(n, ast.AnnAssign) and getattr(n.target, "id", "") == "NODES"]
     declared = ast.literal_eval(nodes)
-    from baja_sim.graph.car_run import module_of
+    from baja_sim.desk_graph.car_run import module_of
 
     g = load_car_graph(CONFIG / "car" / "car_graph.yaml", CONFIG)
     for exe in [p.executable for p in g.processes] + [g.supervisor.executable]:
@@ -126,7 +126,7 @@ def _launch_view(node) -> tuple:
 
 
 def _runner_view(monkeypatch) -> list[tuple]:
-    from baja_sim.graph import car_run
+    from baja_sim.desk_graph import car_run
 
     g = load_car_graph(CONFIG / "car" / "car_graph.yaml", CONFIG)
     out = []

@@ -10,8 +10,8 @@ import pytest
 import yaml
 
 from baja_control.errors import FileFormatError
-from baja_sim.graph.bringup import PARAM_FILES, GraphRun, write_run_files
-from baja_sim.graph.recorded import recorded_run
+from baja_sim.desk_graph.bringup import PARAM_FILES, GraphRun, write_run_files
+from baja_sim.desk_graph.recorded import recorded_run
 
 
 def _recorded_bag(tmp_path: Path, **run_args) -> Path:

@@ -1,4 +1,4 @@
-"""graph run's verdict on a run (baja_sim.graph.run_check): a run that is not what it claims
+"""graph run's verdict on a run (baja_sim.desk_graph.run_check): a run that is not what it claims
 (recorder losses, lockstep timeouts, missing or stale commands) is reported as a problem,
 and a clean one is not. Small bags written by the car-side writer, no ROS."""
 
@@ -13,7 +13,7 @@ from baja_control.nodes.convert import to_time
 from baja_control.recording.mcap_bag import BagWriter
 from baja_control.recording.report import RecorderAccount, TopicAccount, write_report
 from baja_msgs.msg import DamperCurrentCommand, DamperForceDemand, VehicleState
-from baja_sim.graph.run_check import check_run
+from baja_sim.desk_graph.run_check import check_run
 
 N = 20
 

@@ -8,7 +8,7 @@ import pytest
 from baja_control.errors import ConfigError
 from baja_control.graph.discovery import MAX_DOMAIN_ID, check_domain_id
 from baja_sim.cli.main import main
-from baja_sim.graph.bringup import manager_reason
+from baja_sim.desk_graph.bringup import manager_reason
 
 
 def test_a_foreign_points_jsonl_is_refused_naming_its_line(tmp_path, capsys):

@@ -86,7 +86,7 @@ def test_sections_naming_no_known_node_are_found() -> None:
 
 def test_node_warnings_for_a_misspelled_section_and_none_for_the_graphs_own_files(tmp_path: Path) -> None:
     from baja_control.params.registry import params_file_warnings
-    from baja_sim.graph.bringup import GraphRun, write_run_files
+    from baja_sim.desk_graph.bringup import GraphRun, write_run_files
 
     typo = _write(tmp_path, "/damper_controler:\n  ros__parameters: {}\n", "typo.yaml")
     alone = params_file_warnings([str(typo)], "damper_controller")
@@ -140,7 +140,7 @@ def test_stale_timeout_of_the_shipped_config_is_kept() -> None:
 
 @pytest.mark.parametrize(("key", "value"), [("lockstep_timeout_s", 0.001), ("startup_timeout_s", 0.0)])
 def test_graph_timeouts_that_always_fire_are_refused(key: str, value: float) -> None:
-    from baja_sim.graph.node_params import VehicleSimulatorParams
+    from baja_sim.desk_graph.node_params import VehicleSimulatorParams
 
     with pytest.raises(ConfigError, match=key):
         VehicleSimulatorParams.from_mapping({"sim": {key: value}})

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from baja_control.names import Scenario
-from baja_sim.graph.node_params import ScenarioParams
+from baja_sim.desk_graph.node_params import ScenarioParams
 
 DEFAULT_RIDE_DURATION_S = 15.0
 

@@ -1,6 +1,6 @@
 """bag_player node: play a bag's sensor samples on sim time into the controllers, in lockstep.
 
-    python -m baja_sim.nodes.bag_player --bag BAG --out OUT_BAG [--start-ns N]
+    python -m baja_sim.sim_nodes.bag_player --bag BAG --out OUT_BAG [--start-ns N]
         [--sample-timeout 2.0] [--startup-timeout 30] [--ros-args ...]
 
 For each sample (its sensor messages — one ``sensors/daq`` message, or the four

@@ -1,6 +1,6 @@
 """How a ``baja graph run`` bag was made, read back from its ``run/`` folder.
 
-The bringup (baja_sim.graph.bringup) copies every parameter file of the run into
+The bringup (baja_sim.desk_graph.bringup) copies every parameter file of the run into
 ``<bag>/run/`` and lists, in ``run/param_files.yaml``, which files each node read and in
 which order, with the run's namespace. From them a replay rebuilds what the nodes used:
 the simulator's scenario (manoeuvre, road spec and seed, hence the very road profile),
@@ -44,7 +44,7 @@ class RecordedRun:
 
     def road(self):
         """The road profile the simulator drove on (None: flat), rebuilt as the simulator did."""
-        from baja_sim.graph.scenario import build_scenario
+        from baja_sim.desk_graph.scenario import build_scenario
 
         return build_scenario(self.simulator.scenario, output_rate_hz=1000.0).road
 
@@ -71,8 +71,8 @@ def recorded_run(bag: str | Path) -> RecordedRun | None:
     """The run of a ``baja graph run`` bag, or None for a bag without ``run/param_files.yaml``."""
     from baja_control.params.loader import load_params_files
     from baja_control.safe_yaml import load_file
-    from baja_sim.graph.bringup import PARAM_FILES
-    from baja_sim.graph.node_params import SensorEmulatorParams, VehicleSimulatorParams
+    from baja_sim.desk_graph.bringup import PARAM_FILES
+    from baja_sim.desk_graph.node_params import SensorEmulatorParams, VehicleSimulatorParams
 
     run_dir = Path(bag) / RUN_DIR
     manifest = run_dir / PARAM_FILES

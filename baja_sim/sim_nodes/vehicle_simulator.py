@@ -50,8 +50,8 @@ from baja_control.nodes.convert import block_to_msg, state_to_msg, to_nanosecond
 from baja_control.nodes.params_bridge import ParamsNode, run_node
 from baja_control.nodes.qos import qos_for
 from baja_msgs.msg import DamperCurrentCommand, DamperForceDemand, TruthBlock, VehicleState
-from baja_sim.graph.node_params import VehicleSimulatorParams
-from baja_sim.graph.scenario import build_scenario
+from baja_sim.desk_graph.node_params import VehicleSimulatorParams
+from baja_sim.desk_graph.scenario import build_scenario
 from baja_sim.vehicle_params import VehicleParams
 
 

@@ -21,7 +21,7 @@ from baja_control.nodes.convert import frame_to_daq, frame_to_extra, frame_to_ms
 from baja_control.nodes.params_bridge import ParamsNode, run_node
 from baja_control.nodes.qos import qos_for
 from baja_msgs.msg import Accelerometers, DaqSample, SuspensionSensors, TruthBlock
-from baja_sim.graph.node_params import SensorEmulatorParams
+from baja_sim.desk_graph.node_params import SensorEmulatorParams
 from baja_sim.sensors import SensorParams
 from baja_sim.sensors.plant import sensor_model_for
 

@@ -1,7 +1,7 @@
 """Graph monitor: log sensor samples and what the controllers publish, with
 receive wall times, for fault tests and latency benchmarks.
 
-    python -m baja_sim.nodes.monitor OUT.jsonl DEADLINE_S
+    python -m baja_sim.sim_nodes.monitor OUT.jsonl DEADLINE_S
 
 One JSON object per line: {"topic", "recv", "stamp", ...fields}, flushed per
 line so a test can read it while the graph runs. ``recv`` is time.time() at

@@ -14,7 +14,7 @@ reason), waits for the simulator to finish its scenario, stops the others with S
 (then SIGTERM, SIGKILL, each bounded), and checks that the bag is closed and readable.
 The run's parameter files and node logs are copied into ``<bag>/run/`` so a bag documents
 how it was made; with ``hardware_sim`` the run report has the board's figures
-(:mod:`baja_sim.graph.board_figures`).
+(:mod:`baja_sim.desk_graph.board_figures`).
 
 Pure Python (subprocess); the nodes themselves are the ROS part. The ROS
 environment (LOCALHOST discovery, domain, log dir) is inherited, with safe
@@ -46,9 +46,9 @@ NODE_MODULES: dict[str, str] = {
     "control_stack": "baja_control.nodes.control_stack",
     "damper_controller": "baja_control.nodes.damper_controller",
     "system_controller": "baja_control.nodes.system_controller",
-    "sensor_emulator": "baja_sim.nodes.sensor_emulator",
-    "vehicle_simulator": "baja_sim.nodes.vehicle_simulator",
-    "damper_driver_sim": "baja_sim.nodes.damper_driver_sim",
+    "sensor_emulator": "baja_sim.sim_nodes.sensor_emulator",
+    "vehicle_simulator": "baja_sim.sim_nodes.vehicle_simulator",
+    "damper_driver_sim": "baja_sim.sim_nodes.damper_driver_sim",
 }
 #: The module that drives managed nodes through their transitions (``lifecycle_manager``).
 LIFECYCLE_MANAGER = "baja_control.nodes.lifecycle_manager"
@@ -151,7 +151,7 @@ class GraphResult:
     return_codes: dict[str, int | None]
     simulator_log: str
     files: dict[str, list[Path]]  # each node's parameter files (run files as copied into the bag)
-    report: dict[str, Any] = field(default_factory=dict)  # run_report.yaml (baja_sim.graph.run_check)
+    report: dict[str, Any] = field(default_factory=dict)  # run_report.yaml (baja_sim.desk_graph.run_check)
 
 
 def _config(run: GraphRun, name: str) -> Path | None:
@@ -320,7 +320,7 @@ def _write_overrides(path: Path, body: dict[str, dict[str, Any]], prefix: str) -
 
 
 #: Each node's parameter files, in the order it reads them (names in the run folder), and
-#: the namespace: what a replay of the bag needs to rebuild the run (baja_sim.graph.recorded).
+#: the namespace: what a replay of the bag needs to rebuild the run (baja_sim.desk_graph.recorded).
 PARAM_FILES = "param_files.yaml"
 
 
@@ -556,11 +556,11 @@ def run_graph(run: GraphRun, progress: Callable[[str], None] = lambda s: None) -
         shutil.rmtree(run_dir, ignore_errors=True)
     if not (bag / "metadata.yaml").exists():
         raise BajaError(f"graph: {bag} has no metadata.yaml; the recorder did not close the bag")
-    from baja_sim.graph.run_check import check_run, write_report
+    from baja_sim.desk_graph.run_check import check_run, write_report
 
     report = check_run(bag, bag / "run", run.mode, run.namespace)
     if run.hardware_sim:
-        from baja_sim.graph.board_figures import board_figures
+        from baja_sim.desk_graph.board_figures import board_figures
 
         report["board"] = board_figures(bag, run.namespace)
         if not report["board"]["feedback_messages"]:
@@ -601,7 +601,7 @@ def required_subscribers(sim_files: list[Path], record: bool, namespace: str = "
     subscriber that never comes (and then start anyway). Without it each count is one less,
     and a topic only the recorder takes is not waited for."""
     from baja_control.params.loader import load_params_files
-    from baja_sim.graph.node_params import VehicleSimulatorParams
+    from baja_sim.desk_graph.node_params import VehicleSimulatorParams
 
     files: list[str | Path] = list(sim_files)
     params = load_params_files(files, VehicleSimulatorParams, "vehicle_simulator", namespace.strip("/"))
@@ -615,9 +615,9 @@ def required_subscribers(sim_files: list[Path], record: bool, namespace: str = "
 
 def _scenario_duration(sim_files: list[Path], namespace: str = "") -> float:
     from baja_control.params.loader import load_params_files
-    from baja_sim.graph.node_params import VehicleSimulatorParams
+    from baja_sim.desk_graph.node_params import VehicleSimulatorParams
 
     params = load_params_files(sim_files, VehicleSimulatorParams, "vehicle_simulator", namespace.strip("/"))
-    from baja_sim.graph.scenario import build_scenario
+    from baja_sim.desk_graph.scenario import build_scenario
 
     return build_scenario(params.scenario, output_rate_hz=100.0).duration_s

@@ -8,7 +8,7 @@ nothing leaves it), on ``bus.channel``; ``bus.interface`` is not used. The board
 at configure (its channel is a parameter) and removed at cleanup. A managed node like the
 car's: configure and activate it (``baja_control.nodes.lifecycle_manager``)::
 
-    python -m baja_sim.nodes.damper_driver_sim --ros-args --params-file config/can.yaml
+    python -m baja_sim.sim_nodes.damper_driver_sim --ros-args --params-file config/can.yaml
 """
 
 from __future__ import annotations
