@@ -54,7 +54,7 @@ os.environ.setdefault("ROS_DOMAIN_ID", str(os.getpid() % 100 + 1))
 os.environ.setdefault("ROS_LOG_DIR", tempfile.mkdtemp(prefix="baja-bench-roslog-"))
 
 from baja_control.graph.car_graph import load_car_graph  # noqa: E402
-from baja_sim.graph.bringup import GraphProcesses, GraphRun  # noqa: E402
+from baja_sim.desk_graph.bringup import GraphProcesses, GraphRun  # noqa: E402
 from baja_sim.process_group import ProcessGroup  # noqa: E402
 
 RELAY = r"""
@@ -341,7 +341,7 @@ def graph_latency(
     saved = {k: os.environ.get(k) for k in memory}
     os.environ.update(memory)
     with GraphProcesses(run, run_dir) as graph:
-        monitor = ["-m", "baja_sim.nodes.monitor", str(mon), str(seconds + 200)]
+        monitor = ["-m", "baja_sim.sim_nodes.monitor", str(mon), str(seconds + 200)]
         if rt_priority:  # the instrument above the control stack (see the module doc)
             graph.group.start("monitor", ["chrt", "-f", str(min(rt_priority + 1, 98)), sys.executable, *monitor])
         else:
@@ -379,7 +379,7 @@ def graph_latency(
             os.environ.pop(k, None)
         else:
             os.environ[k] = v
-    from baja_sim.nodes.monitor import read_log
+    from baja_sim.sim_nodes.monitor import read_log
 
     sample, cur, failsafe_stamps = {}, {}, []
     for r in read_log(str(mon)):

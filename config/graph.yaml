@@ -1,7 +1,7 @@
 # The node graph: scenario and run mode of the simulator, and how each node finds the
 # rest of the graph. Given to every node with --params-file, after config/vehicle.yaml
 # (simulator) and config/control.yaml (controllers). Units SI; sources in the declaring
-# classes (baja_sim/graph/node_params.py, baja_control/graph/node_params.py); "study" is the
+# classes (baja_sim/desk_graph/node_params.py, baja_control/graph/node_params.py); "study" is the
 # dissertation "Controllable suspension design using magnetorheological fluid" (University
 # of Pretoria).
 /**/vehicle_simulator:
@@ -35,6 +35,7 @@
       vehicle_file: vehicle.yaml
       estimator: sensors           # sensors (Table 4-2 channels) | truth (sim/state)
       status_rate_hz: 10.0
+      error_after_rejections: 10   # [1] sensor samples rejected in a row before the status is ERROR (0.1 s at 100 Hz)
 /**/damper_controller:
   ros__parameters:
     graph:
