@@ -79,8 +79,8 @@ def warm_simulator() -> None:
     """The vehicle simulator node's integration, from its parameter files, for each plant."""
     from baja_control.params.loader import load_params_files
     from baja_control.params.paths import resolve_config
-    from baja_sim.graph.node_params import VehicleSimulatorParams
-    from baja_sim.graph.scenario import build_scenario
+    from baja_sim.desk_graph.node_params import VehicleSimulatorParams
+    from baja_sim.desk_graph.scenario import build_scenario
     from baja_sim.vehicle import simulate
     from baja_sim.vehicle_params import VehicleParams
 

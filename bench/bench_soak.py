@@ -51,7 +51,7 @@ import time
 from pathlib import Path
 
 from baja_control.graph.car_graph import load_car_graph
-from baja_sim.graph.car_run import outside_cpus, realtime_allowed
+from baja_sim.desk_graph.car_run import outside_cpus, realtime_allowed
 from baja_sim.hardware.can_hub import send_fault
 from baja_sim.process_group import ProcessGroup, ros_env
 
