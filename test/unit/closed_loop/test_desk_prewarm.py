@@ -4,7 +4,8 @@ Fresh processes share a private numba cache directory (a copy of the session's, 
 changed since ``make setup`` is compiled again). The pre-warm compiles or loads the kernels of
 the demo's nodes and of ``baja ride`` and writes them to the cache (numba's own counters).
 A second pre-warm compiles nothing. Then ``baja ride`` itself, through its command line
-with other durations than the pre-warm's, passive and in closed loop with the Bouc-Wen plant, loads every kernel it calls (numba's counters: hits, no miss). No timing.
+with other durations than the pre-warm's, passive and in closed loop with the Bouc-Wen plant,
+loads every kernel it calls (numba's counters: hits, no miss). No timing.
 """
 
 from __future__ import annotations
