@@ -32,13 +32,14 @@ MSG_FILES  := $(wildcard baja_msgs/msg/*.msg) baja_msgs/CMakeLists.txt baja_msgs
 
 PYTEST_ARGS ?=
 
-.PHONY: help setup lint test test-unit test-ros demo bench colcon clean distclean
+.PHONY: help setup lint test test-unit test-ros test-ros-loaded demo bench colcon clean distclean
 
 help:
 	@echo "make demo   - set up if needed, run the default ride scenario, print the ride summary"
 	@echo "make test   - set up if needed, run the whole test suite"
 	@echo "make setup  - create .venv with ROS 2 Jazzy wheels, the project and baja_msgs (idempotent)"
 	@echo "make bench  - run the benchmarks in bench/"
+	@echo "make test-ros-loaded - run test/ros with a busy loop on each of LOAD_CORES (2) cores"
 
 setup: $(STAMP_MSGS)
 
@@ -92,6 +93,12 @@ test-unit: setup $(STATE)
 
 test-ros: setup $(STATE)
 	$(PY) -m pytest test/ros $(PYTEST_ARGS)
+
+# test/ros with a busy loop on each of LOAD_CORES cores at normal priority (tools/under_load.py
+# kills them by PID when pytest ends): the tolerances must hold on a loaded machine too.
+LOAD_CORES ?= 2
+test-ros-loaded: setup $(STATE)
+	$(PY) tools/under_load.py --cores $(LOAD_CORES) -- $(PY) -m pytest test/ros $(PYTEST_ARGS)
 
 demo: setup $(STATE)
 	$(PY) -m baja_sim.demo
