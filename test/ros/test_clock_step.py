@@ -11,6 +11,12 @@ import time
 import numpy as np
 import pytest
 
+#: How long after the timeout the fail-safe may come [s]: the deadline timer's wake-up, the
+#: step and the delivery to the listener on a loaded 2-core machine (each process gets a small
+#: share of a core there), and still far below the hour the clock stepped back, the delay the
+#: watchdog would show on the node's clock alone.
+WAIT_S = 10.0
+
 
 @pytest.mark.ros
 @pytest.mark.timeout(120)
@@ -46,13 +52,17 @@ def test_a_clock_step_back_does_not_hold_off_the_failsafe() -> None:
         timeout_s = node._timeout_s
         real = node._now_s
         demand = DamperForceDemand()
-        demand.header.stamp = node.get_clock().now().to_msg()
         demand.mr_axial_force_n = np.full(4, 100.0)
         demand.damper_velocity_mps = np.full(4, 0.1)
+        # the watchdog counts the demand's age from its stamp, so the steady clock is read just
+        # before the stamp is taken (on_demand itself may take longer than the timeout on a
+        # loaded machine, so the time it returns is no reference)
+        t_stamp = time.monotonic()
+        demand.header.stamp = node.get_clock().now().to_msg()
         node.on_demand(demand)
-        t_demand = time.monotonic()
         node._now_s = lambda: real() - 3600.0  # the system clock stepped back an hour
-        while time.monotonic() < t_demand + timeout_s + 1.0:
+        end = time.monotonic() + timeout_s + WAIT_S
+        while time.monotonic() < end and not any(state == STALE for _, state in got):
             ex.spin_once(0.02)
         ex.destroy()
         listener.destroy_node()
@@ -62,6 +72,7 @@ def test_a_clock_step_back_does_not_hold_off_the_failsafe() -> None:
     stale = [t for t, state in got if state == STALE]
     assert got and got[0][1] != STALE  # the demand itself was answered nominally
     assert stale, got
-    # the fail-safe once the demand is stale_timeout_s old, on the steady clock (not an hour later);
-    # the bound after it: the loaded machine's scheduling, far below the hour the clock stepped
-    assert timeout_s <= stale[0] - t_demand + 0.005 and stale[0] - t_demand < timeout_s + 0.8
+    # the fail-safe once the demand is stale_timeout_s old on the steady clock, not before
+    # (5 ms: the system and steady clocks are read one after the other), and not an hour later:
+    # within WAIT_S of it, the loaded machine's scheduling
+    assert timeout_s <= stale[0] - t_stamp + 0.005 and stale[0] - t_stamp < timeout_s + WAIT_S
