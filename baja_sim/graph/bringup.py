@@ -527,11 +527,16 @@ def run_graph(run: GraphRun, progress: Callable[[str], None] = lambda s: None) -
     t0 = time.monotonic()
     graph = GraphProcesses(run, run_dir)
     duration = _scenario_duration(graph.files["vehicle_simulator"], run.namespace)
+    # Counted from the simulator's start: the bring-up before it has its own bound (each
+    # lifecycle activation within startup_timeout_s), which on a loaded machine can use most
+    # of it. Then the simulator's start-up and its wait for its subscribers, the scenario
+    # (slack 3x in real time, 10x in lockstep) and 30 s to write its report and exit.
     budget = run.startup_timeout_s + (3.0 if run.mode == "realtime" else 10.0) * duration + 30.0
     try:
         graph.start(progress=progress)
+        t_sim = time.monotonic()
         sim = graph.procs["vehicle_simulator"]
-        while sim.poll() is None and time.monotonic() - t0 < budget:
+        while sim.poll() is None and time.monotonic() - t_sim < budget:
             for node, proc in graph.procs.items():
                 if node != "vehicle_simulator" and proc.poll() is not None:
                     raise BajaError(
