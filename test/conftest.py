@@ -28,31 +28,18 @@ env_default(os.environ, "RMW_IMPLEMENTATION", "rmw_fastrtps_cpp")
 env_default(os.environ, "MPLBACKEND", "Agg")
 
 
-#: The largest factor a test's hang guard is stretched by (see pytest_runtest_protocol).
-MAX_TIMEOUT_SCALE = 10.0
-
-
-def timeout_scale(load1: float, cpus: int) -> float:
-    """How much longer than on an idle machine a test may take before its hang guard fires.
-
-    A ``@pytest.mark.timeout`` only guards against a hang: the figure is the test's bounded
-    waits plus its start-up (imports, rclpy, cached kernels), set on a machine with a core to
-    spare. Under fair scheduling a runnable process gets about ``cpus / load1`` of a core once
-    more tasks are runnable than there are cores, so the same CPU work takes ``load1 / cpus``
-    times as long in wall time (the clock step test spends about 1 s of CPU in start-up, 26-35 s
-    of wall time at a load of 18-20 on 2 cores). The guard is stretched by that factor, never
-    shortened, and at most MAX_TIMEOUT_SCALE times, so a real hang still fails the test. The
-    test's own assertions are untouched."""
-    return min(max(1.0, load1 / max(cpus, 1)), MAX_TIMEOUT_SCALE)
-
-
 @pytest.hookimpl(hookwrapper=True, tryfirst=True)
 def pytest_runtest_protocol(item: pytest.Item, nextitem: pytest.Item | None) -> Iterator[None]:
-    """Stretch the test's hang guard by the machine's load at its start (pytest-timeout reads
-    the closest ``timeout`` marker after this wrapper ran, so the stretched one goes first)."""
+    """A ``@pytest.mark.timeout`` is a hang guard (the test's bounded waits plus its start-up,
+    set with a core to spare): it is stretched by the machine's load at the test's start
+    (baja_sim.testing.load: load1 / cores, at most 10x), never shortened, so a real hang still
+    fails. pytest-timeout reads the closest ``timeout`` marker after this wrapper ran, so the
+    stretched one goes first. The test's own assertions are untouched."""
+    from baja_sim.testing.load import load_slack
+
     marker = item.get_closest_marker("timeout")
     if marker is not None and marker.args and isinstance(marker.args[0], int | float) and marker.args[0] > 0:
-        scale = timeout_scale(os.getloadavg()[0], os.cpu_count() or 1)
+        scale = load_slack()
         if scale > 1.0:
             stretched = pytest.mark.timeout(marker.args[0] * scale, *marker.args[1:], **marker.kwargs)
             item.add_marker(stretched, append=False)

@@ -40,12 +40,18 @@ def rows(path: Path) -> list[dict]:
 
 
 def wait_for(pred, timeout_s: float, what: str) -> None:
+    """Wait until ``pred()``; ``timeout_s`` is set for a machine with a core to spare and is
+    stretched by its load (baja_sim.testing.load): these waits bound start-up and delivery,
+    the figures the tests assert (delays, counts) are measured separately."""
+    from baja_sim.testing.load import load_slack
+
+    timeout_s *= load_slack()
     end = time.monotonic() + timeout_s
     while time.monotonic() < end:
         if pred():
             return
         time.sleep(0.05)
-    raise AssertionError(f"timed out after {timeout_s} s waiting for {what}")
+    raise AssertionError(f"timed out after {timeout_s:.0f} s waiting for {what}")
 
 
 def currents(log: list[dict]) -> list[dict]:
