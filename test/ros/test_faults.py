@@ -284,7 +284,11 @@ def test_a_sample_stamped_an_hour_ahead_is_rejected_and_control_goes_on(tmp_path
     demands = [r for r in log if r["topic"] == "demand"]
     cur = currents(log)
     assert len(future) == 1 and all(abs(r["stamp"] - future[0]) > 1.0 for r in demands + cur)
-    after = [r for r in cur if r["state"] == 0 and r["stamp"] > max(r0["stamp"] for r0 in demands[:150])]
+    # the good samples after the future one: stamped after it was sent (the injector stamps it
+    # an hour ahead of its wall clock); counted by stamp, not as the monitor's 151st demand on,
+    # since on a loaded machine the monitor may miss some of the first 150
+    sent_s = future[0] - 3600.0
+    after = [r for r in cur if r["state"] == 0 and r["stamp"] > sent_s]
     assert len(after) >= 120  # the 150 good samples after the future one are answered
     status = [r for r in log if r["topic"] == "system_status"]
     assert status[-1]["rejected"] == 1 and status[-1]["cycles"] == 300
