@@ -278,7 +278,13 @@ def test_a_sample_stamped_an_hour_ahead_is_rejected_and_control_goes_on(tmp_path
         injector = graph.group.python("injector", [INJECTOR, "good:150,future:1,good:150", "90"])
         assert injector.wait(timeout=120) == 0, graph.log("injector")
         future = json.loads(graph.log("injector").split("bad_stamps=")[1].splitlines()[0])
-        time.sleep(1.5)  # last status
+
+        def status_after_the_last_demand() -> bool:  # it counts every cycle the monitor heard
+            log = rows(mon_file)
+            last = max(r["recv"] for r in log if r["topic"] == "demand")
+            return any(r["topic"] == "system_status" and r["recv"] > last + 1.0 for r in log)
+
+        wait_for(status_after_the_last_demand, 10, "a status after the last demand")
         graph.stop_all()
     log = rows(mon_file)
     demands = [r for r in log if r["topic"] == "demand"]
@@ -291,7 +297,10 @@ def test_a_sample_stamped_an_hour_ahead_is_rejected_and_control_goes_on(tmp_path
     after = [r for r in cur if r["state"] == 0 and r["stamp"] > sent_s]
     assert len(after) >= 120  # the 150 good samples after the future one are answered
     status = [r for r in log if r["topic"] == "system_status"]
-    assert status[-1]["rejected"] == 1 and status[-1]["cycles"] == 300
+    # one sample rejected, and a cycle for every other one the controller took: each demand the
+    # monitor heard is one, at most the 300 good samples sent (its best-effort, depth-10 sensor
+    # subscription drops samples while a loaded machine holds it off longer than 10 periods)
+    assert status[-1]["rejected"] == 1 and len(demands) <= status[-1]["cycles"] <= 300, (len(demands), status[-1])
 
 
 @pytest.mark.ros
