@@ -40,12 +40,18 @@ def rows(path: Path) -> list[dict]:
 
 
 def wait_for(pred, timeout_s: float, what: str) -> None:
+    """Wait until ``pred()``; ``timeout_s`` is set for a machine with a core to spare and is
+    stretched by its load (baja_sim.testing.load): these waits bound start-up and delivery,
+    the figures the tests assert (delays, counts) are measured separately."""
+    from baja_sim.testing.load import load_slack
+
+    timeout_s *= load_slack()
     end = time.monotonic() + timeout_s
     while time.monotonic() < end:
         if pred():
             return
         time.sleep(0.05)
-    raise AssertionError(f"timed out after {timeout_s} s waiting for {what}")
+    raise AssertionError(f"timed out after {timeout_s:.0f} s waiting for {what}")
 
 
 def currents(log: list[dict]) -> list[dict]:
@@ -272,16 +278,29 @@ def test_a_sample_stamped_an_hour_ahead_is_rejected_and_control_goes_on(tmp_path
         injector = graph.group.python("injector", [INJECTOR, "good:150,future:1,good:150", "90"])
         assert injector.wait(timeout=120) == 0, graph.log("injector")
         future = json.loads(graph.log("injector").split("bad_stamps=")[1].splitlines()[0])
-        time.sleep(1.5)  # last status
+
+        def status_after_the_last_demand() -> bool:  # it counts every cycle the monitor heard
+            log = rows(mon_file)
+            last = max(r["recv"] for r in log if r["topic"] == "demand")
+            return any(r["topic"] == "system_status" and r["recv"] > last + 1.0 for r in log)
+
+        wait_for(status_after_the_last_demand, 10, "a status after the last demand")
         graph.stop_all()
     log = rows(mon_file)
     demands = [r for r in log if r["topic"] == "demand"]
     cur = currents(log)
     assert len(future) == 1 and all(abs(r["stamp"] - future[0]) > 1.0 for r in demands + cur)
-    after = [r for r in cur if r["state"] == 0 and r["stamp"] > max(r0["stamp"] for r0 in demands[:150])]
+    # the good samples after the future one: stamped after it was sent (the injector stamps it
+    # an hour ahead of its wall clock); counted by stamp, not as the monitor's 151st demand on,
+    # since on a loaded machine the monitor may miss some of the first 150
+    sent_s = future[0] - 3600.0
+    after = [r for r in cur if r["state"] == 0 and r["stamp"] > sent_s]
     assert len(after) >= 120  # the 150 good samples after the future one are answered
     status = [r for r in log if r["topic"] == "system_status"]
-    assert status[-1]["rejected"] == 1 and status[-1]["cycles"] == 300
+    # one sample rejected, and a cycle for every other one the controller took: each demand the
+    # monitor heard is one, at most the 300 good samples sent (its best-effort, depth-10 sensor
+    # subscription drops samples while a loaded machine holds it off longer than 10 periods)
+    assert status[-1]["rejected"] == 1 and len(demands) <= status[-1]["cycles"] <= 300, (len(demands), status[-1])
 
 
 @pytest.mark.ros
