@@ -193,3 +193,21 @@ def test_a_required_exit_ends_the_launch_with_an_error_but_a_clean_stop_does_not
     # every process gets the description's memory settings
     g = load_car_graph(CONFIG / "car" / "car_graph.yaml", CONFIG)
     assert all(n.kwargs.get("additional_env", g.memory.env()) == g.memory.env() for n in nodes[:-1])
+
+
+def test_the_rig_runs_on_the_cpus_no_real_time_process_is_pinned_to(monkeypatch) -> None:
+    """The rehearsal's hardware stand-ins (rig, probe) go where the car's SCHED_FIFO processes
+    are not pinned (the car graph's realtime.cpus); with none pinned, or none left, nowhere in
+    particular."""
+    from baja_control.errors import ConfigError
+    from baja_sim.graph import car_run
+
+    g = load_car_graph()
+    pinned = {c for p in g.processes if p.realtime.priority > 0 for c in p.realtime.cpus}
+    assert pinned == {1}  # config/car/car_graph.yaml: the real-time processes on CPU 1
+    monkeypatch.setattr(car_run.os, "sched_getaffinity", lambda pid: {0, 1, 2, 3})
+    assert car_run.outside_cpus(g) == (0, 2, 3)
+    monkeypatch.setattr(car_run.os, "sched_getaffinity", lambda pid: {1})
+    assert car_run.outside_cpus(g) == ()
+    with pytest.raises(ConfigError, match="rig priority 99"):
+        car_run.CarRun(bag=Path("b"), out=Path("o"), rig_rt_priority=99)
