@@ -390,10 +390,10 @@ def graph_latency(
                 cur.setdefault(r["stamp"], r["recv"])
             else:
                 failsafe_stamps.append(r["stamp"])
-    # fail-safe commands while samples came in (after the scenario the stream stops: the
-    # watchdog then rightly commands the fail-safe until the nodes are stopped)
-    last = max(sample) if sample else 0.0
-    failsafe = sum(1 for s_ in failsafe_stamps if s_ <= last)
+    # fail-safe commands while samples came in (before the first sample, from its activation,
+    # and after the last, the watchdog rightly commands the fail-safe)
+    first, last = (min(sample), max(sample)) if sample else (0.0, 0.0)
+    failsafe = sum(1 for s_ in failsafe_stamps if first <= s_ <= last)
     lat = np.array([cur[s] - sample[s] for s in sample if s in cur])
     late_stamps = [s for s in sample if s not in cur or cur[s] - sample[s] > watchdog_s]
     late = len(late_stamps)
