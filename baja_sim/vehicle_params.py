@@ -129,8 +129,8 @@ class TyreParams(Params):
         unit="",
         choices=("property_file", "damping_ratio"),
         source="modelling choice: 'property_file' the .tir's VERTICAL_DAMPING (3.1 N s/mm, seed "
-        "Appendix B: a damping ratio of 1.5-1.7 on the 12 kg wheel's hop, the calibrated "
-        "model); 'damping_ratio' c = 2 zeta sqrt(k_t m_u) from vertical_damping_ratio",
+        "Appendix B: a damping ratio of 1.5-1.7 on the 12 kg wheel's hop, which no pneumatic "
+        "tyre has); 'damping_ratio' c = 2 zeta sqrt(k_t m_u) from vertical_damping_ratio",
     )
     vertical_damping_ratio: float = param(
         0.07,
@@ -147,8 +147,8 @@ class TyreParams(Params):
         unit="",
         source="modelling choice: the PAC89 fit's Fx reverses sign beyond about 110 % slip "
         "(an extrapolation artefact, baja_sim.tyre.pac89); True holds the slip input at the "
-        "peak beyond it. False keeps the calibrated figures (with True the 20 s Belgian-block "
-        "ride moves by about 3e-4 relative, the lane change's yaw rate by -0.7 %)",
+        "peak beyond it; False the fit as printed (the 20 s Belgian-block ride then moves by "
+        "about 3e-4 relative, the lane change's yaw rate by +0.7 %)",
     )
     relaxation: bool = param(
         False,
@@ -251,7 +251,7 @@ class SuspensionKinematicsParams(Params):
         unit="",
         choices=("swing_arm", "hard_points"),
         source="modelling choice: 'swing_arm' the equivalent swing arms above with the constant "
-        "installation ratios of 'installation' (the calibrated model); 'hard_points' the "
+        "installation ratios of 'installation' (a checked special case); 'hard_points' the "
         "double wishbones of 'hard_points_front' / 'hard_points_rear' (roll centre, camber, "
         "track, bump steer and installation ratios follow from the points over the travel; "
         "the MR damper's 73 mm stroke ends in stops)",
@@ -281,16 +281,16 @@ class HardPointsFrontParams(Params):
 
     The default points were laid out for a 1.35 m track (seed Ch. 4.4.2) and a 21x7-10 tyre
     (267 mm unloaded radius, seed Appendix B): ball joints inside the 10-inch rim, arms
-    converging to a front-view instant centre about 2.5 m inboard and 0.37 m up at the
-    design position (roll centre about 0.1 m, camber gain about 20 deg/m: the middle of the
-    Baja ranges stated under ``suspension``); the unit on the upper wishbone (seed
+    converging to a front-view instant centre about 1.2 m inboard (inside the track) and
+    0.3 m up at the design position (roll centre about 0.17 m, camber gain about 45 deg/m);
+    the unit on the upper wishbone (seed
     Ch. 4.3) at an installation ratio of about 0.58 at the design position, the MR damper
     on the lower wishbone at about 0.23 (its 73 mm stroke spans the unit's 180 mm with a
     24 mm MR droop, seed Ch. 5.3.1)."""
 
     lower_inner_m: tuple[float, ...] = _point((0.0, 0.2, 0.203), _HP + ": lower wishbone inner pivot axis (along x)")
     lower_outer_m: tuple[float, ...] = _point((0.0, 0.6, 0.17), _HP + ": lower ball joint")
-    upper_inner_m: tuple[float, ...] = _point((0.0, 0.25, 0.3614), _HP + ": upper wishbone inner pivot axis (along x)")
+    upper_inner_m: tuple[float, ...] = _point((0.0, 0.25, 0.33), _HP + ": upper wishbone inner pivot axis (along x)")
     upper_outer_m: tuple[float, ...] = _point((0.0, 0.58, 0.36), _HP + ": upper ball joint")
     tie_inner_m: tuple[float, ...] = _point((-0.07, 0.24, 0.2678), _HP + ": tie rod inner joint (rack centred)")
     tie_outer_m: tuple[float, ...] = _point((-0.07, 0.6, 0.25), _HP + ": tie rod outer joint on the upright")
@@ -300,7 +300,7 @@ class HardPointsFrontParams(Params):
     unit_body_m: tuple[float, ...] = _point((0.0, 0.2862, 0.7547), _HP + ": spring-damper unit's frame mount")
     unit_arm_m: tuple[float, ...] = _point((0.0, 0.47, 0.3605), _HP + ": unit's wishbone mount (25 deg inclined)")
     unit_on_upper: bool = param(True, unit="", source="seed Ch. 4.3: front unit between upper wishbone and body")
-    mr_body_m: tuple[float, ...] = _point((0.0, 0.2287, 0.4066), _HP + ": MR damper's frame mount")
+    mr_body_m: tuple[float, ...] = _point((0.0, 0.2287, 0.4026), _HP + ": MR damper's frame mount")
     mr_arm_m: tuple[float, ...] = _point((0.0, 0.306, 0.1942), _HP + ": MR damper's wishbone mount (20 deg)")
     mr_on_upper: bool = param(False, unit="", source="assumption: MR damper on the lower wishbone")
     unit_extended_length_m: float = param(
@@ -324,7 +324,7 @@ class HardPointsRearParams(HardPointsFrontParams):
     unit_body_m: tuple[float, ...] = _point((0.0, 0.1995, 0.5618), _HP + ": spring-damper unit's frame mount")
     unit_arm_m: tuple[float, ...] = _point((0.0, 0.417, 0.1851), _HP + ": unit's wishbone mount (30 deg inclined)")
     unit_on_upper: bool = param(False, unit="", source="seed Ch. 4.3: rear unit between lower wishbone and body")
-    mr_body_m: tuple[float, ...] = _point((0.0, 0.2007, 0.4089), _HP + ": MR damper's frame mount")
+    mr_body_m: tuple[float, ...] = _point((0.0, 0.2007, 0.4054), _HP + ": MR damper's frame mount")
     mr_arm_m: tuple[float, ...] = _point((0.0, 0.278, 0.1966), _HP + ": MR damper's wishbone mount (20 deg)")
 
 
@@ -392,9 +392,10 @@ class SteeringParams(Params):
         unit="m",
         lo=0.01,
         hi=1.0,
-        source="calibrated (unknown in the seed): mean road-wheel angle = rack / arm; 52 mm "
-        "makes the seed's open-loop single lane change (20 mm rack sine, 1.80 s, 25 km/h) "
-        "reach its stated 4 m lateral offset (Ch. 5.3.2); Baja arms are 50-100 mm",
+        source="mean road-wheel angle = rack / arm; the declared default 52 mm makes the open-loop "
+        "single lane change (20 mm rack sine, 1.80 s, 25 km/h) reach the stated 4 m offset "
+        "(Ch. 5.3.2); config/vehicle.yaml sets the tie-rod arm of its hard points (70 mm), "
+        "which identification requires with 'hard_points'; Baja arms are 50-100 mm",
     )
     ackermann_fraction: float = param(
         0.5,

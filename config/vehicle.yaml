@@ -41,12 +41,14 @@
       damping_ramp_deflection_m: 0.004  # m, assumption: vertical damping ramped in (cubic step, Adams IMPACT-like)
       offset_fade_speed_mps: 1.0      # m/s, assumption: PAC89 zero-slip offsets fade out towards standstill
       normal_force_along_road_normal: false  # modelling choice (see the measurement below)
-      vertical_damping_from: property_file  # modelling choice: property_file (3.1 N s/mm, zeta 1.5-1.7 on wheel hop) | damping_ratio
-      vertical_damping_ratio: 0.07    # 1, assumption within the seed's drop test (Ch. 4.2.4: "several oscillations")
-      large_slip_guard: false         # modelling choice: true holds the PAC89 slip at the peak (Fx reverses beyond ~110 % slip); false: calibrated figures
-      relaxation: false               # modelling choice: first-order slip lag, sigma = cornering stiffness / LATERAL_STIFFNESS
+      vertical_damping_from: damping_ratio  # modelling choice: damping_ratio | property_file (the .tir's 3.1 N s/mm: zeta 1.5-1.7 on wheel hop)
+      vertical_damping_ratio: 0.07    # 1, assumption within the drop test (Ch. 4.2.4: "several oscillations"; pneumatic tyres 0.05-0.1)
+      large_slip_guard: true          # modelling choice: the PAC89 slip held at the peak (its Fx reverses beyond ~110 % slip)
+      relaxation: true                # modelling choice: first-order slip lag, sigma = cornering stiffness / LATERAL_STIFFNESS
     geometry:
-      wheelbase_m: 1.6                # m, assumption (Baja 1.4-1.7 m; reproduces 62 deg/s lane change)
+      wheelbase_m: 1.514              # m, measured rig: the pitch-inertia test's spring lever arm L_force = sqrt(I_O w^2 / k) = 1.514 m
+                                      # from every run of Appendix A Table A-2 (1.5140-1.5145 m), the car pivoted at the front axle
+                                      # (pivot R of the tilt test) and sprung at the rear axle (inference: Fig. 4-7 is missing)
       front_axle_from_front_pivot_m: 0.0  # m, assumption: pivot R on the front axle line
       track_front_m: 1.35             # m, seed Ch. 4.4.2
       track_rear_m: 1.35              # m, assumption: as the front
@@ -71,14 +73,15 @@
       mr_stroke_m: 0.073              # m, seed Ch. 3.1 (enforced by stops with hard_points)
       mr_stop_stiffness_n_per_m: 200000.0  # N/m, assumption: as the unit's bump stop
       mr_stop_range_m: 0.01           # m, assumption: 10 mm elastomer bumper
-      kinematics_model: swing_arm     # modelling choice: swing_arm (calibrated) | hard_points (below)
+      kinematics_model: hard_points   # modelling choice: hard_points (below) | swing_arm (the equivalent swing arms above)
     hard_points_front:                # [x, y, z] m, left corner: x forward of the axle line, y left of the
                                       # centre line, z above level ground at the design position;
                                       # assumption: Baja-class layout (seed Ch. 4.1 gives no points), see
-                                      # baja_sim/vehicle_params.py; roll centre ~0.12 m, ~21 deg/m camber gain
+                                      # baja_sim/vehicle_params.py; the upper pivot 31 mm below the ball joint:
+                                      # instant centre 1.24 m inboard (inside the track), roll centre ~0.17 m
       lower_inner_m: [0.0, 0.2, 0.203]      # wishbone pivot axes along x
       lower_outer_m: [0.0, 0.6, 0.17]
-      upper_inner_m: [0.0, 0.25, 0.3614]
+      upper_inner_m: [0.0, 0.25, 0.33]
       upper_outer_m: [0.0, 0.58, 0.36]
       tie_inner_m: [-0.07, 0.24, 0.2678]    # rack centred
       tie_outer_m: [-0.07, 0.6, 0.25]
@@ -86,7 +89,7 @@
       unit_body_m: [0.0, 0.2862, 0.7547]
       unit_arm_m: [0.0, 0.47, 0.3605]
       unit_on_upper: true             # seed Ch. 4.3: front unit on the upper wishbone
-      mr_body_m: [0.0, 0.2287, 0.4066]
+      mr_body_m: [0.0, 0.2287, 0.4026]      # the 73 mm MR stroke spans the unit's whole 180 mm
       mr_arm_m: [0.0, 0.306, 0.1942]
       mr_on_upper: false              # assumption
       unit_extended_length_m: 0.5     # m, assumption (180 mm stroke)
@@ -94,7 +97,7 @@
     hard_points_rear:                 # as the front; the unit on the lower wishbone (seed Ch. 4.3)
       lower_inner_m: [0.0, 0.2, 0.203]
       lower_outer_m: [0.0, 0.6, 0.17]
-      upper_inner_m: [0.0, 0.25, 0.3614]
+      upper_inner_m: [0.0, 0.25, 0.33]
       upper_outer_m: [0.0, 0.58, 0.36]
       tie_inner_m: [-0.07, 0.24, 0.2678]    # toe link
       tie_outer_m: [-0.07, 0.6, 0.25]
@@ -102,7 +105,7 @@
       unit_body_m: [0.0, 0.1995, 0.5618]
       unit_arm_m: [0.0, 0.417, 0.1851]
       unit_on_upper: false
-      mr_body_m: [0.0, 0.2007, 0.4089]
+      mr_body_m: [0.0, 0.2007, 0.4054]
       mr_arm_m: [0.0, 0.278, 0.1966]
       mr_on_upper: false
       unit_extended_length_m: 0.5
@@ -137,7 +140,7 @@
       curve_scale: 1.25               # 1, CALIBRATED (see above)
       c_fac: 1.0                      # 1, seed Ch. 5.1 passive damping factor
     steering:
-      steering_arm_m: 0.052           # m, CALIBRATED: seed's 20 mm / 1.8 s rack sine -> 4 m offset (Ch. 5.3.2)
+      steering_arm_m: 0.07            # m, the tie-rod arm of hard_points_front (tie_outer_m 70 mm behind the ball joints; Baja 50-100 mm)
       ackermann_fraction: 0.5         # 1, assumption
       rack_limit_m: 0.045             # m, assumption
     drive:                            # rear axle, no differential (seed Ch. 4.1)

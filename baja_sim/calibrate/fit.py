@@ -2,7 +2,9 @@
 
 Objective: chi^2 = sum_i ((model_i - value_i) / sigma_i)^2 over the targets, in the unit
 cube of the parameter table (0 = lo, 1 = hi of each row). A candidate the model cannot
-build or run (no static position, non-finite results) scores :data:`PENALTY`.
+build or run (no static position, non-finite results) or that breaks a constraint (not
+buildable, not drivable: :mod:`baja_sim.calibrate.experiments`) scores :data:`PENALTY`
+x (1 + its excess over the limits), so the unbuildable ones still rank by distance.
 
 1. Global: :func:`scipy.optimize.differential_evolution`, vectorised (a whole generation
    is one batch of kernel runs), started from a Sobol population that includes the base
@@ -78,6 +80,7 @@ class Evaluation:
     residuals: np.ndarray  # normalised, per target (PENALTY_RESIDUAL where infeasible)
     model: np.ndarray  # model value per target (nan where infeasible)
     feasible: bool
+    problems: tuple[str, ...] = ()  # why an infeasible candidate was rejected (one line each)
 
 
 class Problem:
@@ -92,7 +95,7 @@ class Problem:
     ) -> None:
         self.space = space
         self.targets = tuple(targets)
-        ride_keys = [t.metric_key for t in self.targets if t.experiment == "ride"]
+        ride_keys = [t.metric_key for t in self.targets if t.experiment.startswith("ride")]
         self.experiments = Experiments({t.experiment for t in self.targets}, settings, ride_keys, base=space.base)
         self.value = np.array([t.value for t in self.targets])
         self.sigma = np.array([t.sigma for t in self.targets])
@@ -107,9 +110,10 @@ class Problem:
                 params.append(self.space.params_unit(u))
             except BajaError:  # a derived key pushed a leaf out of its limits
                 params.append(None)
-        sums = self.experiments.evaluate(params)
+        outcomes = self.experiments.evaluate_checked(params)
         out = []
-        for u, s in zip(U, sums):
+        for u, o in zip(U, outcomes):
+            s = o.summaries
             model = np.full(len(self.targets), np.nan)
             if s is not None:
                 for k, t in enumerate(self.targets):
@@ -122,8 +126,11 @@ class Problem:
                         ) from None
             feasible = bool(np.all(np.isfinite(model)))
             r = (model - self.value) / self.sigma if feasible else np.full(len(self.targets), PENALTY_RESIDUAL)
-            chi2 = float(np.sum(r * r)) if feasible else PENALTY
-            out.append(Evaluation(u.copy(), chi2, r, model, feasible))
+            # a rejected candidate ranks by how far it is from acceptable (the optimiser's
+            # direction back into the feasible set); every feasible one ranks before it
+            chi2 = float(np.sum(r * r)) if feasible else PENALTY * (1.0 + o.excess)
+            problems = tuple(o.problems) if o.problems else (() if feasible else ("a figure is not finite",))
+            out.append(Evaluation(u.copy(), chi2, r, model, feasible, problems))
         self.history += out
         return out
 
@@ -180,7 +187,14 @@ class Problem:
         J = np.empty((len(self.targets), n))
         for j in range(n):
             if central:
-                J[:, j] = (ev[1 + 2 * j + 1].residuals - ev[1 + 2 * j].residuals) / steps[j]
+                a_, b_ = ev[1 + 2 * j], ev[1 + 2 * j + 1]
+                if a_.feasible and b_.feasible:
+                    J[:, j] = (b_.residuals - a_.residuals) / steps[j]
+                elif b_.feasible or a_.feasible:  # a constraint on one side: the other side's difference
+                    side, h = (b_, b_.u[j] - u[j]) if b_.feasible else (a_, a_.u[j] - u[j])
+                    J[:, j] = (side.residuals - ev[0].residuals) / h if h != 0 else 0.0
+                else:  # constrained on both sides within the step: no slope the data can show
+                    J[:, j] = 0.0
             else:
                 J[:, j] = (ev[1 + j].residuals - ev[0].residuals) / steps[j]
         return J, ev[0]
@@ -392,7 +406,13 @@ def calibrate(
     u_base = np.clip(np.array([p.unit_coordinate(v) for p, v in zip(space.parameters, space.base_values())]), 0, 1)
     base = prob.evaluate(u_base[None, :])[0]
     if not base.feasible:
-        raise ConfigError("calibrate: the base vehicle parameters cannot be simulated; check config/vehicle.yaml")
+        if base.chi2 >= PENALTY * 101.0:  # the model cannot build or run it at all
+            raise ConfigError(
+                "calibrate: the base vehicle parameters cannot be simulated: "
+                + (base.problems[0] if base.problems else "non-finite results")
+                + "; check config/vehicle.yaml"
+            )
+        prob.progress("calibrate: note: the base car breaks a constraint (" + "; ".join(base.problems) + "); searching")
     de = prob.global_search(opts, u_base)
     best = min(prob.history, key=lambda e: e.chi2)
     ls = prob.polish(best.u, opts)
@@ -404,6 +424,11 @@ def calibrate(
     # What the data cannot see stays the stated assumption (see module doc, 4.).
     probe = FitResult(space, tuple(targets), best, base, J, ensemble, [], delta)
     und = [j for j, r in enumerate(probe.parameter_table()) if r["verdict"] == "undetermined"]
+    if not best.feasible:
+        raise ConfigError(
+            f"calibrate: no candidate of {len(prob.history)} met the constraints; the nearest breaks: "
+            + "; ".join(best.problems)
+        )
     best_found = best
     best, kept = _keep_at_base(prob, best, u_base, und)
     if kept:

@@ -19,6 +19,7 @@ from typing import Any
 from baja_control.atomic import chmod_as_open
 from baja_control.errors import ConfigError, naming_path
 from baja_control.params import load_params_files
+from baja_sim.calibrate.space import split_component
 from baja_sim.identify.output import yaml_float
 from baja_sim.vehicle_params import VehicleParams
 
@@ -85,11 +86,17 @@ def fragment_text(result, command: str) -> str:
         note = (
             f"identified {r['identified']:.5g} {r['unit']} in [{r['lo']:g}, {r['hi']:g}] ({r['verdict']}{sd}; {spread})"
         )
-        by_leaf[key] = note
+        leaf, index = split_component(key)
+        if index is None:
+            by_leaf[key] = note
+        else:  # a coordinate of a point: the notes of its fitted coordinates on the point's line
+            by_leaf[leaf] = (by_leaf[leaf] + "; " if leaf in by_leaf else "") + f"[{index}] {note}"
     derived = {p.key for p in space.parameters if p.derived}
     lines = [
         (
-            f"# Identified by `{command}` against the seed's measured figures (chi^2 {result.best.chi2:.3f} over "
+            f"# Identified by `{command}` against the measured figures and the passive ride study of the "
+            "dissertation, among buildable and drivable cars"
+            f" (chi^2 {result.best.chi2:.3f} over "
             f"{len(result.targets)} targets; base {result.base.chi2:.3f})."
         ),
         "# Load after config/vehicle.yaml (later files win), or: baja report seed --vehicle THIS_FILE.",

@@ -35,6 +35,7 @@ def run_calibration(
     progress: bool = True,
     command: str = "baja calibrate",
     polish_nfev: int | None = None,
+    settings_overrides: dict[str, Any] | None = None,
 ) -> dict[str, Any]:
     from baja_control.params import load_params
     from baja_sim.vehicle_params import VehicleParams
@@ -61,6 +62,8 @@ def run_calibration(
     settings = ExperimentSettings.quick() if quick else ExperimentSettings()
     if ride_duration_s is not None:
         settings = replace(settings, ride_duration_s=float(ride_duration_s))
+    if settings_overrides:
+        settings = replace(settings, **settings_overrides)
     opts = FitOptions.quick() if quick else FitOptions()
     opts = replace(
         opts,

@@ -9,7 +9,9 @@ A key is either a leaf of :class:`baja_sim.vehicle_params.VehicleParams` (dotted
 ``config/vehicle.yaml``: its unit and hard limits come from the parameter class, so a new
 model parameter needs no code here, only a line in the table) or one of the derived keys
 of :data:`DERIVED`, which set several leaves consistently (the passive curve shape, the
-gas exponent with the measured static spring point kept).
+gas exponent with the measured static spring point kept), or one coordinate of a point leaf
+(``hard_points_front.upper_inner_m[2]``: the z of the front upper wishbone's inner pivot
+axis; x, y, z = 0, 1, 2 in the frame of :mod:`baja_sim.vehicle.hardpoints`).
 
 :meth:`ParameterSpace.apply` maps a vector in the unit cube (0 = ``lo``, 1 = ``hi``) to a
 validated ``VehicleParams``; the optimiser works in that cube so every parameter has the
@@ -20,6 +22,7 @@ from __future__ import annotations
 
 import copy
 import math
+import re
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -43,19 +46,36 @@ STATIC_POINT_COMPRESSION_M = 0.08
 STATIC_POINT_FORCE_N = 1330.0
 
 
+#: ``leaf[k]``: coordinate k of a point (tuple) leaf.
+_COMPONENT = re.compile(r"^(?P<leaf>[A-Za-z_][A-Za-z0-9_.]*)\[(?P<index>[0-9])\]$")
+
+
+def split_component(key: str) -> tuple[str, int | None]:
+    """(leaf, index) of ``leaf[index]``; (key, None) for a plain key."""
+    m = _COMPONENT.match(key)
+    return (m.group("leaf"), int(m.group("index"))) if m else (key, None)
+
+
 def _get(mapping: Mapping[str, Any], dotted: str) -> Any:
+    dotted, index = split_component(dotted)
     node: Any = mapping
     for part in dotted.split("."):
         node = node[part]
-    return node
+    return node if index is None else node[index]
 
 
 def _set(mapping: dict, dotted: str, value: Any) -> None:
+    dotted, index = split_component(dotted)
     parts = dotted.split(".")
     node = mapping
     for part in parts[:-1]:
         node = node[part]
-    node[parts[-1]] = value
+    if index is None:
+        node[parts[-1]] = value
+    else:
+        point = list(node[parts[-1]])
+        point[index] = value
+        node[parts[-1]] = point
 
 
 def _curve_force(v: Sequence[float], f: Sequence[float], speed: float) -> float:
@@ -209,9 +229,19 @@ def parse_parameters(data: Any, origin: str) -> tuple[FittedParameter, ...]:
         if key in seen:
             raise ConfigError(f"{where}: key given twice; expected each parameter once")
         seen.add(key)
+        leaf_name, index = split_component(key)
         if key in DERIVED:
             d = DERIVED[key]
             hard_lo, hard_hi, unit, derived = d.limits[0], d.limits[1], d.unit, True
+        elif index is not None:
+            leaf = leaves.get(leaf_name)
+            default = getattr(leaf, "default", None)
+            if leaf is None or not isinstance(default, tuple) or not index < len(default):
+                raise ConfigError(
+                    f"{where}: not a coordinate of a point parameter; expected e.g. "
+                    "'hard_points_front.upper_inner_m[2]' (a point leaf of config/vehicle.yaml, index 0..2)"
+                )
+            hard_lo, hard_hi, unit, derived = leaf.spec.lo, leaf.spec.hi, leaf.spec.unit, False
         elif key in leaves:
             leaf = leaves[key]
             if leaf.type is not float:
@@ -304,6 +334,6 @@ class ParameterSpace:
         out: dict[str, Any] = {}
         for leaf in VehicleParams.leaves():
             a, b = _get(self._base_map, leaf.name), _get(new, leaf.name)
-            if a != b or any(leaf.name == p.key for p in self.parameters):
+            if a != b or any(leaf.name == split_component(p.key)[0] for p in self.parameters):
                 out[leaf.name] = b
         return out

@@ -6,7 +6,8 @@ Read from YAML (default ``config/calibration/targets.yaml``)::
       - {name: ride_wb, experiment: ride, metric: weighted_rms_wb_lp20hz, value: 2.1,
          sigma: 0.1, unit: m/s^2, source: "seed Ch. 5.2.1, measured"}
 
-``experiment`` is one of :data:`baja_sim.calibrate.experiments.EXPERIMENTS`; ``metric`` a
+``experiment`` is one of :data:`baja_sim.calibrate.experiments.EXPERIMENTS`, a ride with
+its passive damping factor as ``ride@0.075`` (c_fac in 0..1); ``metric`` a
 key of that experiment's summary, with ``[i]`` for one entry of a per-corner list
 (``wheel_rms_lp20hz[0]`` = front left). ``sigma`` is the tolerance the residual is divided
 by (the normalised residual is (model - value) / sigma).
@@ -55,6 +56,19 @@ class Target:
         return float(v)
 
 
+def _known_experiment(name: Any, experiments: tuple[str, ...]) -> bool:
+    if not isinstance(name, str):
+        return False
+    kind, at, c = name.partition("@")
+    if not at:
+        return kind in experiments
+    try:
+        value = float(c)
+    except ValueError:
+        return False
+    return kind == "ride" and kind in experiments and 0.0 <= value <= 1.0 and c.strip() == c and c != ""
+
+
 def parse_targets(data: Any, origin: str, experiments: tuple[str, ...]) -> tuple[Target, ...]:
     out: list[Target] = []
     names: set[str] = set()
@@ -67,8 +81,11 @@ def parse_targets(data: Any, origin: str, experiments: tuple[str, ...]) -> tuple
         if name in names:
             raise ConfigError(f"{where}: name given twice; expected unique target names")
         names.add(name)
-        if row["experiment"] not in experiments:
-            raise ConfigError(f"{where}: experiment {row['experiment']!r}; expected one of {list(experiments)}")
+        if not _known_experiment(row["experiment"], experiments):
+            raise ConfigError(
+                f"{where}: experiment {row['experiment']!r}; expected one of {list(experiments)} "
+                "(a ride at a passive damping factor: 'ride@C', C in 0..1)"
+            )
         if not isinstance(row["metric"], str) or not _METRIC.match(row["metric"]):
             raise ConfigError(f"{where}: metric {row['metric']!r}; expected a summary key, optionally with [index]")
         nums = {k: finite_number(row[k], where, k) for k in ("value", "sigma")}

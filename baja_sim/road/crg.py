@@ -35,7 +35,8 @@ Extension to any run length (``extension``):
   cobble shapes, but makes the road periodic (period 2L, spectral lines at
   multiples of 1/(2L)) and puts a slope reversal at every joint.
 
-Default: ``"psd"``. A 20 s ride at 25 km/h covers 139 m; mirror-repeated,
+Default: ``"stones"`` (the measured block's own non-Gaussian character beyond
+the patch). A 20 s ride at 25 km/h covers 139 m; mirror-repeated,
 that is seven passes over the same 10 m, forwards and backwards: a line
 spectrum 0.35 Hz apart at that speed (body and wheel modes are hit or missed
 by whichever line lies nearest) and a slope reversal at every joint. The
@@ -72,7 +73,7 @@ from baja_sim.road.profile import DEFAULT_TRACK_WIDTH_M, RoadProfile
 
 #: Ways to extend the measured patch to a run's length (module doc).
 EXTENSIONS = ("mirror", "psd", "stones")
-DEFAULT_EXTENSION = "psd"
+DEFAULT_EXTENSION = "stones"
 
 
 def _default_crg_path() -> Path:

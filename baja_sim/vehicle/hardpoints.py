@@ -132,18 +132,27 @@ def _circle_intersection(c0, r0, c1, r1, near) -> tuple[float, float] | None:
     return p1 if d1 <= d2 else p2
 
 
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a x b of two 3-vectors (np.cross costs about 0.2 ms a call: the sweep makes thousands)."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
+def _norm(a: np.ndarray) -> float:
+    return math.sqrt(float(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]))
+
+
 def _trilaterate(p1, p2, p3, r1, r2, r3, near) -> np.ndarray | None:
     """The point at distances r1, r2, r3 from p1, p2, p3 (3-vectors) nearest ``near``."""
     ex = p2 - p1
-    d = float(np.linalg.norm(ex))
+    d = _norm(ex)
     ex = ex / d
     i = float(ex @ (p3 - p1))
     ey = p3 - p1 - i * ex
-    ny = float(np.linalg.norm(ey))
+    ny = _norm(ey)
     if ny < 1e-12:
         return None
     ey = ey / ny
-    ez = np.cross(ex, ey)
+    ez = _cross(ex, ey)
     j = float(ey @ (p3 - p1))
     x = (r1 * r1 - r2 * r2 + d * d) / (2.0 * d)
     y = (r1 * r1 - r3 * r3 + i * i + j * j) / (2.0 * j) - i / j * x
@@ -158,11 +167,13 @@ def _trilaterate(p1, p2, p3, r1, r2, r3, near) -> np.ndarray | None:
 
 def _frame(u: np.ndarray, lo: np.ndarray, t: np.ndarray) -> np.ndarray:
     e1 = u - lo
-    e1 /= np.linalg.norm(e1)
+    e1 = e1 / _norm(e1)
     e2 = t - lo
     e2 = e2 - (e2 @ e1) * e1
-    e2 /= np.linalg.norm(e2)
-    return np.column_stack([e1, e2, np.cross(e1, e2)])
+    e2 = e2 / _norm(e2)
+    out = np.empty((3, 3))
+    out[:, 0], out[:, 1], out[:, 2] = e1, e2, _cross(e1, e2)
+    return out
 
 
 def _line_intersection_yz(a0, a1, b0, b1) -> tuple[float, float]:
@@ -194,9 +205,9 @@ def _pose(pts: AxlePoints, phi: float, state: dict) -> dict | None:
         uo_new,
         lo_new,
         ti,
-        float(np.linalg.norm(to - uo)),
-        float(np.linalg.norm(to - lo)),
-        float(np.linalg.norm(to - ti)),
+        _norm(to - uo),
+        _norm(to - lo),
+        _norm(to - ti),
         state["tie"],
     )
     if t_new is None:
@@ -213,8 +224,8 @@ def _pose(pts: AxlePoints, phi: float, state: dict) -> dict | None:
             my, mz = _rot_yz(arm[1], arm[2], li[1], li[2], phi)
         return np.array([arm[0], my, mz])
 
-    unit_len = float(np.linalg.norm(mount(pts.unit_arm, pts.unit_on_upper) - np.array(pts.unit_body)))
-    mr_len = float(np.linalg.norm(mount(pts.mr_arm, pts.mr_on_upper) - np.array(pts.mr_body)))
+    unit_len = _norm(mount(pts.unit_arm, pts.unit_on_upper) - np.array(pts.unit_body))
+    mr_len = _norm(mount(pts.mr_arm, pts.mr_on_upper) - np.array(pts.mr_body))
     ic = _line_intersection_yz((li[1], li[2]), (lo_y, lo_z), (ui[1], ui[2]), up)
     state["up"], state["tie"] = up, t_new
     return {
@@ -283,7 +294,7 @@ def solve_axle(pts: AxlePoints, radius: float, n_table: int = 65, margin: float 
     check_points(pts)
     g = pts.name
     arm = pts.lower_outer[1] - pts.lower_inner[1]
-    phis = np.linspace(-0.9, 0.9, 361) * min(1.0, 0.6 / max(arm, 1e-3))
+    phis = np.linspace(-0.9, 0.9, 181) * min(1.0, 0.6 / max(arm, 1e-3))
     poses = _sweep(pts, phis)
     ok = np.array([p is not None for p in poses])
     i0 = int(np.argmin(np.abs(phis)))

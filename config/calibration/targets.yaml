@@ -1,5 +1,8 @@
-# Targets of `baja calibrate`: the MEASURED figures of the seed's car only (its simulated
-# ADAMS results are the validation, `baja report seed --vehicle`). sigma = the tolerance a
+# Targets of `baja calibrate`: the MEASURED figures of the car and the dissertation's passive
+# ride study (Ch. 5.2.2.1: Wb over c_fac and its optimum, without control). Every controlled
+# result (skyhook, groundhook, hybrid in ride; the lane change and the slalom with control;
+# the trend checks, the lane change's yaw rates among them) is held out: it is the
+# validation, `baja report seed --vehicle`. sigma = the tolerance a
 # residual is divided by, with why. Not usable as targets: the bump test (seed Ch. 4.5.1)
 # states only how far the ADAMS model was from the measurement (pitch rate within 13-16 %,
 # damper deflection 0.3-19.7 %), not the measured peaks themselves (Fig. 4-32..4-35 missing).
@@ -16,3 +19,6 @@ targets:
   - {name: slalom_rebound_FR, experiment: slalom, metric: "rebound_stop_pct[1]", value: 0.0, sigma: 5.0, unit: "%", source: "seed Ch. 4.5.2, as slalom_rebound_FL"}
   - {name: rear_mr_droop, experiment: static, metric: rear_mr_droop_m, value: 0.024, sigma: 0.002, unit: m, source: "seed Ch. 5.3.1 / Fig. 5-14: rear MR damper extension at the rebound stop 'approximately 0.024 m' from rest"}
   - {name: total_mass, experiment: static, metric: total_mass_kg, value: 300.0, sigma: 5.0, unit: kg, source: "seed Ch. 4.2.4: about 300 kg (0.7358 kN per tyre)"}
+  - {name: passive_20_wb, experiment: "ride@0.2", metric: weighted_rms_wb, value: 1.028, sigma: 0.05, unit: m/s^2, source: "Ch. 5.2.2.1 / Fig. 5-35: the passive ride study, Wb at the CoM with 20 % of the baseline damping (simulated, unfiltered); sigma 5 %: that model met the measured baseline within 2.5 % (2.047 vs 2.1) on the measured track, ours runs the ASAM block"}
+  - {name: passive_7_5_wb, experiment: "ride@0.075", metric: weighted_rms_wb, value: 0.9533, sigma: 0.05, unit: m/s^2, source: "Ch. 5.2.2.1: the passive optimum, Wb 0.9533 m/s^2 at 7.5 % damping (simulated); sigma as passive_20_wb"}
+  - {name: passive_optimum_c_fac, experiment: passive_optimum, metric: c_fac, value: 0.075, sigma: 0.025, unit: "1", source: "Ch. 5.2.2.1: 'an optimal point occurring at approximately 7.5 %' (below it wheel hop raises Wb again); sigma one step of the study's grid (2.5 %)"}

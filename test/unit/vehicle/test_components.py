@@ -58,8 +58,11 @@ def test_passive_force_scales_with_c_fac() -> None:
     from baja_sim.vehicle_params import PassiveDamperParams
 
     sc = M.ride("iso8608:C", 20.0, 0.5, seed=2, output_rate_hz=500.0)
+    # the swing-arm special case: constant installation ratios turn the MR stroke velocity
+    # into the unit's by one fixed factor (the hard points' ratios vary over the travel)
     p1 = VehicleParams()
-    p2 = VehicleParams(passive_damper=PassiveDamperParams(c_fac=0.5))
+    p1 = p1.replace(suspension=p1.suspension.replace(kinematics_model="swing_arm"))
+    p2 = p1.replace(passive_damper=PassiveDamperParams(c_fac=0.5))
     m1, m2 = build_model(p1), build_model(p2)
     assert m2.P[K.P_DSCALE] == pytest.approx(0.5 * m1.P[K.P_DSCALE])
     tr = simulate(sc, p2)

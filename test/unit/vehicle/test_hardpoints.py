@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -97,9 +98,10 @@ def test_instant_centre_roll_centre_and_camber_rate_follow_the_line_intersection
     assert tab.roll_centre_height(s0) == pytest.approx(rc_lines, abs=3e-3)
     # the upright turns about the IC: camber rate = 1 / (horizontal distance wheel centre - IC)
     assert tab.at("dcamber_ds", s0) == pytest.approx(1.0 / (0.675 - icy), rel=0.02)
-    # and its figures are in the Baja ranges the defaults were laid out for
-    assert 0.05 < rc_lines < 0.2
-    assert 8.0 < math.degrees(1.0 / (0.675 - icy)) < 40.0
+    # and its figures are in the limits the defaults were laid out for: the instant centre
+    # inside the track (at most 1.35 m inboard), a swing arm of at least 0.5 m
+    assert 0.05 < rc_lines < 0.25
+    assert 0.5 < 0.675 - icy < 1.35
 
 
 def test_installation_ratios_are_the_derivative_of_the_unit_lengths():
@@ -151,6 +153,8 @@ def test_the_swing_arm_model_is_the_special_case_at_the_static_position():
 def test_the_hard_point_base_car_stands_with_sensible_figures():
     p = VehicleParams()
     p = p.replace(suspension=p.suspension.replace(kinematics_model="hard_points"))
+    # the rack acts on the points' tie-rod arm (70 mm), as config/vehicle.yaml sets it
+    p = p.replace(steering=p.steering.replace(steering_arm_m=0.07))
     assert build_problems(p) == []
     fig = static_figures(p)
     assert np.all((fig.sag > 0.25) & (fig.sag < 0.40))
@@ -162,8 +166,10 @@ def test_the_hard_point_base_car_stands_with_sensible_figures():
     ratios = np.array(p.installation.ratios())
     assert m.P[K.P_RU] == pytest.approx(ratios[0], rel=0.03)
     assert m.P[K.P_RU + 2] == pytest.approx(ratios[1], rel=0.03)
-    assert m.P[K.P_RM] == pytest.approx(ratios[2], rel=0.03)
-    assert m.P[K.P_RM + 2] == pytest.approx(ratios[3], rel=0.03)
+    # the MR mounts sit 3-4 mm lower than the swing-arm car's layout (the 73 mm stroke spans
+    # the unit's whole travel), so its ratio at rest is within 6 %
+    assert m.P[K.P_RM] == pytest.approx(ratios[2], rel=0.06)
+    assert m.P[K.P_RM + 2] == pytest.approx(ratios[3], rel=0.06)
 
 
 def test_mr_stops_resist_beyond_either_end_of_the_stroke():
@@ -235,13 +241,19 @@ def test_a_point_of_the_wrong_length_is_a_config_error():
 
 
 def test_the_buildability_check_finds_what_the_review_of_the_identified_car_found():
-    """config/vehicle_identified.yaml (swing-arm fit): the front unit 59 % compressed at rest
-    and the rear instant centre about 3 m up (the review's figures); the base car passes."""
+    """data/swing_arm_fit.yaml (the earlier identification with free swing arms, over the
+    defaults it was fitted on: swing-arm kinematics, wheelbase 1.6 m): the front unit 59 %
+    compressed at rest and the rear instant centre about 3 m up (the review's figures); the
+    base car passes."""
     from baja_control.params import load_params_files
     from baja_control.params.paths import resolve_config
 
-    files = [resolve_config("vehicle.yaml", "vehicle"), resolve_config("vehicle_identified.yaml", "vehicle")]
+    files = [resolve_config("vehicle.yaml", "vehicle"), Path(__file__).with_name("data") / "swing_arm_fit.yaml"]
     ident = load_params_files(files, VehicleParams, "vehicle_simulator")
+    m = ident.to_mapping()
+    m["suspension"]["kinematics_model"] = "swing_arm"
+    m["geometry"]["wheelbase_m"] = 1.6
+    ident = VehicleParams.from_mapping(m)
     problems = build_problems(ident)
     assert any(s.startswith("front axle: static sag 59.") for s in problems)
     assert any(s.startswith("rear axle: front-view instant centre") for s in problems)

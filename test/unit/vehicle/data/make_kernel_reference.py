@@ -39,6 +39,7 @@ def runs(params=None):
     # the prismatic special case of the suspension kinematics, spelled out (the reference is
     # the prismatic kernel: whatever the defaults become, these runs must reproduce it)
     prismatic = SuspensionKinematicsParams(
+        kinematics_model="swing_arm",
         roll_centre_height_front_m=0.0,
         roll_centre_height_rear_m=0.0,
         camber_gain_front_deg_per_m=0.0,
@@ -48,7 +49,19 @@ def runs(params=None):
         mr_ratio_gradient_front_per_m=0.0,
         mr_ratio_gradient_rear_per_m=0.0,
     )
-    params = params or VehicleParams(suspension=prismatic)
+    # and the tyre as the reference was written: the .tir's vertical damping, steady-state
+    # slip, the PAC89 fit as printed (the defaults are now a damping ratio, relaxation and
+    # the large-slip guard; the wheelbase and steering arm as then)
+    from baja_control.vehicle import GeometryParams
+    from baja_sim.vehicle_params import SteeringParams, TyreParams
+
+    tyre = TyreParams(vertical_damping_from="property_file", relaxation=False, large_slip_guard=False)
+    params = params or VehicleParams(
+        suspension=prismatic,
+        tyre=tyre,
+        geometry=GeometryParams(wheelbase_m=1.6),
+        steering=SteeringParams(steering_arm_m=0.052),
+    )
     # the road pinned to the spec the reference was written with (the default road may change)
     ride = M.ride("belgian_block:mirror,rigid_disc", 25.0, 2.0, output_rate_hz=50.0)
     slc = M.single_lane_change(25.0, start_s=0.2, duration_s=2.0, output_rate_hz=50.0)
