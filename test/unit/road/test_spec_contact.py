@@ -33,8 +33,8 @@ def test_parse_options():
             parse_road_spec(bad)
 
 
-def test_defaults_are_the_enveloping_tyre_and_the_psd_continuation():
-    assert DEFAULT_CONTACT == "tandem_cam" and DEFAULT_EXTENSION == "psd"
+def test_defaults_are_the_enveloping_tyre_and_the_stones_continuation():
+    assert DEFAULT_CONTACT == "tandem_cam" and DEFAULT_EXTENSION == "stones"
 
 
 @pytest.mark.skipif(not DEFAULT_CRG_PATH.exists(), reason="measured road not available")

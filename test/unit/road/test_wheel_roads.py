@@ -12,7 +12,7 @@ from baja_sim.road.contact import effective_profile, wheel_roads
 from baja_sim.road.tandem_cam import TandemCamParams, static_contact_length, tandem_cam_track
 
 R0, KZ = 0.267, 80_000.0  # config/baja_razr.tir: unloaded radius [m], vertical stiffness [N/m]
-FRONT_N, REAR_N = 882.0, 588.0  # config/vehicle.yaml: static tyre loads per axle [N]
+FRONT_N, REAR_N = 882.0, 588.0  # static tyre loads per axle, base car at 1.6 m wheelbase [N]
 
 
 @pytest.fixture(scope="module")

@@ -162,10 +162,11 @@ def test_the_hard_point_base_car_stands_with_sensible_figures():
     # the MR damper sits inside its 73 mm stroke with a droop near the seed's ~24 mm (Ch. 5.3.1)
     mc = m.P[K.P_MCSTAT : K.P_MCSTAT + 4]
     assert np.all((mc > 0.012) & (mc < 0.036))
-    # the ratios at rest are the swing-arm car's calibrated ones within 3 %
+    # the ratios at rest are the swing-arm car's within 5 % (the upper pivots 31 mm lower than
+    # that layout's: the instant centre inside the track; the wheel path per stroke changes)
     ratios = np.array(p.installation.ratios())
-    assert m.P[K.P_RU] == pytest.approx(ratios[0], rel=0.03)
-    assert m.P[K.P_RU + 2] == pytest.approx(ratios[1], rel=0.03)
+    assert m.P[K.P_RU] == pytest.approx(ratios[0], rel=0.05)
+    assert m.P[K.P_RU + 2] == pytest.approx(ratios[1], rel=0.05)
     # the MR mounts sit 3-4 mm lower than the swing-arm car's layout (the 73 mm stroke spans
     # the unit's whole travel), so its ratio at rest is within 6 %
     assert m.P[K.P_RM] == pytest.approx(ratios[2], rel=0.06)
