@@ -356,7 +356,7 @@ class Experiments:
             for i in ok:
                 self._check_lane_change(out, i)
             ok = [i for i in ok if out[i].summaries is not None]
-        jobs = []
+        jobs: list[tuple[int, str, VehicleParams]] = []
         for name, c in self.rides.items():
             for i in ok:
                 p = params_list[i]

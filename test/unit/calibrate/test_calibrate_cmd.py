@@ -12,7 +12,7 @@ from baja_sim.vehicle_params import VehicleParams
 
 PARAMS = """parameters:
   - {key: mass.unsprung_mass_front_kg, lo: 8.0, hi: 16.0, source: "test range"}
-  - {key: installation.mr_lever_ratio_rear, lo: 0.12, hi: 0.30, source: "test range"}
+  - {key: "hard_points_rear.mr_arm_m[1]", lo: 0.24, hi: 0.32, source: "test range"}
 """
 TARGETS = """targets:
   - {name: mass, experiment: static, metric: total_mass_kg, value: 302.0, sigma: 1.0, unit: kg, source: "test"}
@@ -48,8 +48,8 @@ def test_writes_a_fragment_that_loads_over_the_base(files, capsys):
     vp = load_params_files([DEFAULT_VEHICLE, out], VehicleParams, "vehicle_simulator")
     ident = {r["key"]: r["identified"] for r in s["parameters"]}
     assert vp.mass.unsprung_mass_front_kg == pytest.approx(ident["mass.unsprung_mass_front_kg"], rel=1e-6)
-    assert vp.installation.mr_lever_ratio_rear == pytest.approx(ident["installation.mr_lever_ratio_rear"], rel=1e-6)
-    # the droop target is reached (it depends on the MR lever only): residual within its sigma
+    assert vp.hard_points_rear.mr_arm_m[1] == pytest.approx(ident["hard_points_rear.mr_arm_m[1]"], rel=1e-6)
+    # the droop target is reached (it depends on the MR mount only): residual within its sigma
     droop = next(r for r in s["targets"] if r["name"] == "droop")
     assert abs(droop["normalised"]) < 1.0
 

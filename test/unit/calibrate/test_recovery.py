@@ -58,7 +58,9 @@ def test_flat_direction_of_a_sum():
         _table([("mass.unsprung_mass_front_kg", 8.0, 16.0), ("mass.unsprung_mass_rear_kg", 8.0, 16.0)]), VehicleParams()
     )
     targets = [Target("mass", "static", "total_mass_kg", 300.0, 1.0, "kg", "synthetic")]
-    res = calibrate(space, targets, ExperimentSettings(), FitOptions(popsize=5, maxiter=5, polish_nfev=5))
+    res = calibrate(
+        space, targets, ExperimentSettings(constraints=False), FitOptions(popsize=5, maxiter=5, polish_nfev=5)
+    )
     flat = res.flat_directions()
     assert len(flat) == 1
     comb = flat[0]["combination"]
@@ -80,8 +82,11 @@ def test_lean_ride_summary_equals_ride_summary():
 
     tr = simulate_batch(ride("belgian_block", 25.0, 2.0), [VehicleParams()])[0]
     a, b = lean_ride_summary(tr, 0.5), ride_summary(tr, skip_s=0.5)
-    for k in LEAN_RIDE_KEYS:
+    drift = {"lateral_drift_m", "lateral_wander_m"}  # the drivability check's, not in ride_summary
+    for k in set(LEAN_RIDE_KEYS) - drift:
         assert np.allclose(a[k], b[k], rtol=1e-12, atol=0.0), k
+    y = tr.position_m[:, 1] - tr.position_m[0, 1]
+    assert a["lateral_drift_m"] == abs(y[-1]) and a["lateral_wander_m"] == np.max(np.abs(y))
 
 
 def test_a_parameter_the_data_cannot_see_keeps_its_base_value():
@@ -90,7 +95,9 @@ def test_a_parameter_the_data_cannot_see_keeps_its_base_value():
         _table([("mass.unsprung_mass_front_kg", 8.0, 16.0), ("steering.steering_arm_m", 0.045, 0.10)]), base
     )
     targets = [Target("mass", "static", "total_mass_kg", 303.0, 1.0, "kg", "synthetic")]
-    res = calibrate(space, targets, ExperimentSettings(), FitOptions(popsize=5, maxiter=4, polish_nfev=5))
+    res = calibrate(
+        space, targets, ExperimentSettings(constraints=False), FitOptions(popsize=5, maxiter=4, polish_nfev=5)
+    )
     rows = {r["key"]: r for r in res.parameter_table()}
     assert rows["steering.steering_arm_m"]["verdict"] == "undetermined"
     assert rows["steering.steering_arm_m"]["sd_over_prior"] == pytest.approx(1.0)
@@ -105,7 +112,7 @@ def test_a_candidate_scores_the_same_in_any_batch():
     """The effective road is fixed to the base car: a candidate's figures do not depend on
     which other candidates share its kernel batch."""
     space = ParameterSpace(_table([("mass.unsprung_mass_front_kg", 8.0, 16.0)]), VehicleParams())
-    settings = ExperimentSettings(ride_duration_s=1.5, ride_skip_s=0.5, chunk=2)
+    settings = ExperimentSettings(ride_duration_s=1.5, ride_skip_s=0.5, chunk=2, constraints=False)
     t = [Target("fl", "ride", "wheel_rms_lp20hz[0]", 20.0, 1.0, "m/s^2", "synthetic")]
     prob = Problem(space, t, settings)
     alone = prob.evaluate(np.array([[0.9]]))[0].model
