@@ -211,6 +211,8 @@ def belgian_block(
         raise ModelInputError(f"belgian_block: lead_in_m = {lead_in_m!r}, fade_in_m = {fade_in_m!r}; expected >= 0 [m]")
     if extension not in EXTENSIONS:
         raise ModelInputError(f"belgian_block: extension = {extension!r}; expected one of {list(EXTENSIONS)}")
+    if length_m is None:  # the measured patch alone, as measured: nothing to extend or cut at a joint
+        extension = "psd"
     band_half = max(JOINT_BAND_M, 0.5 * track_width_m) if extension == "stones" else None
     z_left, z_right, band, _u0, desc = read_crg_surface(path, track_width_m, ds_m, band_half)
     if detrend:
