@@ -17,6 +17,7 @@ from typing import Any
 from baja_control.atomic import write_text_atomic
 from baja_control.errors import ConfigError
 from baja_control.params import load_params_files
+from baja_sim.calibrate.space import split_component
 from baja_sim.identify.output import yaml_float
 from baja_sim.vehicle_params import VehicleParams
 
@@ -63,9 +64,10 @@ def _header(result, command: str) -> list[str]:
         )
     names = ", ".join(t.name for t in result.targets)
     return [
-        f"# Vehicle parameters identified by `{command}`: the leaves of config/vehicle.yaml the fit changes.",
+        f"# Vehicle parameters identified by `{command}`: the leaves of config/vehicle.yaml the fit changes,",
+        "# found among buildable and drivable cars (sag, instant centres, strokes, no lift, spin or drift).",
         (
-            f"# Fitted to {len(result.targets)} measured targets ({names}): chi^2 {result.best.chi2:.3f} "
+            f"# Fitted to {len(result.targets)} targets, measured and the passive ride study ({names}): chi^2 {result.best.chi2:.3f} "
             f"(base {result.base.chi2:.3f}). The shipped config/calibration/targets.yaml holds the figures "
             f"measured in the dissertation {STUDY}."
         ),
@@ -87,11 +89,15 @@ def fragment_text(result, command: str) -> str:
         note = (
             f"identified {r['identified']:.5g} {r['unit']} in [{r['lo']:g}, {r['hi']:g}] ({r['verdict']}{sd}; {spread})"
         )
-        by_leaf[key] = note
+        leaf, index = split_component(key)
+        if index is None:
+            by_leaf[key] = note
+        else:  # a coordinate of a point: the notes of its fitted coordinates on the point's line
+            by_leaf[leaf] = (by_leaf[leaf] + "; " if leaf in by_leaf else "") + f"[{index}] {note}"
     derived = {p.key for p in space.parameters if p.derived}
     lines = [
         *_header(result, command),
-        "# Load after config/vehicle.yaml (later files win), or: baja report seed --vehicle THIS_FILE.",
+        "# Load after config/vehicle.yaml (later files win), or: baja report study --vehicle THIS_FILE.",
         "# 'undetermined' = the measured figures do not fix the value (it stays a stated assumption).",
     ]
     if derived:

@@ -35,7 +35,8 @@ Extension to any run length (``extension``):
   cobble shapes, but makes the road periodic (period 2L, spectral lines at
   multiples of 1/(2L)) and puts a slope reversal at every joint.
 
-Default: ``"psd"``. A 20 s ride at 25 km/h covers 139 m; mirror-repeated,
+Default: ``"stones"`` (the measured block's own non-Gaussian character beyond
+the patch). A 20 s ride at 25 km/h covers 139 m; mirror-repeated,
 that is seven passes over the same 10 m, forwards and backwards: a line
 spectrum 0.35 Hz apart at that speed (body and wheel modes are hit or missed
 by whichever line lies nearest) and a slope reversal at every joint. The
@@ -72,7 +73,7 @@ from baja_sim.road.profile import DEFAULT_TRACK_WIDTH_M, RoadProfile
 
 #: Ways to extend the measured patch to a run's length (module doc).
 EXTENSIONS = ("mirror", "psd", "stones")
-DEFAULT_EXTENSION = "psd"
+DEFAULT_EXTENSION = "stones"
 
 
 def _default_crg_path() -> Path:
@@ -210,6 +211,8 @@ def belgian_block(
         raise ModelInputError(f"belgian_block: lead_in_m = {lead_in_m!r}, fade_in_m = {fade_in_m!r}; expected >= 0 [m]")
     if extension not in EXTENSIONS:
         raise ModelInputError(f"belgian_block: extension = {extension!r}; expected one of {list(EXTENSIONS)}")
+    if length_m is None:  # the measured patch alone, as measured: nothing to extend or cut at a joint
+        extension = "psd"
     band_half = max(JOINT_BAND_M, 0.5 * track_width_m) if extension == "stones" else None
     z_left, z_right, band, _u0, desc = read_crg_surface(path, track_width_m, ds_m, band_half)
     if detrend:
