@@ -24,6 +24,10 @@ controller), in one loop per run. ``fields`` keeps only some trace fields
 writes 35 of the 119 columns per 1 kHz sample.
 The decision strategy and the sensor/estimator chain are NOT in this kernel (use the
 Python closed loop for those).
+
+numba caches each jitted function by its own file only: a change to the plant kernel or the
+tyre model it calls must come with a change to this file (or a cleared NUMBA_CACHE_DIR),
+else a warm cache keeps running the batched loop compiled with the previous plant.
 """
 
 from __future__ import annotations
