@@ -40,6 +40,7 @@
        with rosdep first, see README.md). zstandard, lz4, dask and pycrg are desk-side options
        (compressed bags, parallel sweeps, OpenCRG roads), imported only when used. -->
   <exec_depend>python3-mcap-pip</exec_depend>
+  <exec_depend>python3-shtab-pip</exec_depend>
   <exec_depend>python3-foxglove-sdk-pip</exec_depend>
   <exec_depend>python3-zstandard-pip</exec_depend>
   <exec_depend>python3-lz4-pip</exec_depend>

@@ -21,6 +21,13 @@ python3-mcap-pip:
   ubuntu:
     pip:
       packages: [mcap]
+python3-shtab-pip:
+  debian:
+    pip:
+      packages: [shtab]
+  ubuntu:
+    pip:
+      packages: [shtab]
 python3-dask-distributed-pip:
   debian:
     pip:

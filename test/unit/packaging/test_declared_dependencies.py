@@ -35,6 +35,7 @@ PYPI: dict[str, tuple[str, str]] = {
     "cantools": ("python3-cantools-pip", "cantools"),
     "rosbags": ("python3-rosbags-pip", "rosbags"),
     "mcap": ("python3-mcap-pip", "mcap"),
+    "shtab": ("python3-shtab-pip", "shtab"),
     "setuptools": ("python3-setuptools", "setuptools"),
     "matplotlib": ("python3-matplotlib", "matplotlib"),
     "tqdm": ("python3-tqdm", "tqdm"),
