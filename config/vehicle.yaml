@@ -73,7 +73,9 @@
       mr_stroke_m: 0.073              # m, seed Ch. 3.1 (enforced by stops with hard_points)
       mr_stop_stiffness_n_per_m: 200000.0  # N/m, assumption: as the unit's bump stop
       mr_stop_range_m: 0.01           # m, assumption: 10 mm elastomer bumper
-      kinematics_model: hard_points   # modelling choice: hard_points (below) | swing_arm (the equivalent swing arms above)
+      kinematics_model: swing_arm     # modelling choice: swing_arm (the equivalent swing arms above) | hard_points (below; the MR
+                                      # ratio then comes from the points for the plant, from installation.* for the controller: see
+                                      # docs/calibrate.md, "Hard points and the controller's ratio")
     hard_points_front:                # [x, y, z] m, left corner: x forward of the axle line, y left of the
                                       # centre line, z above level ground at the design position;
                                       # assumption: Baja-class layout (seed Ch. 4.1 gives no points), see
