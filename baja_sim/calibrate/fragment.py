@@ -67,9 +67,9 @@ def _header(result, command: str) -> list[str]:
         f"# Vehicle parameters identified by `{command}`: the leaves of config/vehicle.yaml the fit changes,",
         "# found among buildable and drivable cars (sag, instant centres, strokes, no lift, spin or drift).",
         (
-            f"# Fitted to {len(result.targets)} targets, measured and the passive ride study ({names}): chi^2 {result.best.chi2:.3f} "
+            f"# Fitted to {len(result.targets)} targets ({names}): chi^2 {result.best.chi2:.3f} "
             f"(base {result.base.chi2:.3f}). The shipped config/calibration/targets.yaml holds the figures "
-            f"measured in the dissertation {STUDY}."
+            f"measured on the car and the passive ride study of the dissertation {STUDY}."
         ),
         *([search] if search else []),
         "# The ensemble of good fits is written with it (`--ensemble-out`; default <this file's stem>.ensemble.json).",

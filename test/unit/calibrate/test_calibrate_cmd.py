@@ -55,8 +55,9 @@ def test_writes_a_fragment_that_loads_over_the_base(files, capsys):
     # the header says what the file is: the tool, its targets and fit, the search that made it
     header = [line for line in out.read_text().splitlines() if line.startswith("#")]
     assert header[0].startswith("# Vehicle parameters identified by `baja calibrate`")
-    assert f"2 measured targets (mass, droop): chi^2 {s['chi2']:.3f} (base {s['chi2_base']:.3f})" in header[1]
-    assert header[2].startswith("# Search: differential evolution") and f"{s['n_evaluations']} model" in header[2]
+    assert "buildable and drivable" in header[1]
+    assert f"2 targets (mass, droop): chi^2 {s['chi2']:.3f} (base {s['chi2_base']:.3f})" in header[2]
+    assert header[3].startswith("# Search: differential evolution") and f"{s['n_evaluations']} model" in header[3]
 
 
 def test_refuses_to_overwrite(files, capsys):
