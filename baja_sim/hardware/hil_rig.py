@@ -135,7 +135,7 @@ class HilRigNode(Node):
         from baja_control.graph.topics import DAMPER_CURRENT, DAQ
         from baja_sim.bag.measured import load_measured
         from baja_sim.hardware.daq_logger_sim import LoggerPlayer, logger_values
-        from baja_sim.hardware.sim_board import BoardThread, SimBoard, in_process_board_params
+        from baja_sim.hardware.sim_board import start_in_process_board
 
         self.args = args
         self.bridge, self.driver = bridge, driver
@@ -147,15 +147,9 @@ class HilRigNode(Node):
         stop = None if args.stop_after_s is None else round(args.stop_after_s / period)
         self._logger_bus = can.Bus(interface="virtual", channel=bridge.params.bus.channel, receive_own_messages=False)
         self.player = LoggerPlayer(dbc, self._logger_bus, self.values, stop_after_cycles=stop)
-        self._board_bus = can.Bus(interface="virtual", channel=driver.params.bus.channel, receive_own_messages=False)
-        self.board = SimBoard(
-            driver.driver.dbc,
-            driver.driver.rating,
-            self._board_bus,
-            in_process_board_params(driver.driver.dbc, driver.params.command_timeout_s),
-            start_s=time.monotonic(),
+        self._board_bus, self.board, self.board_thread = start_in_process_board(
+            driver.driver.dbc, driver.driver.rating, driver.params.bus.channel, driver.params.command_timeout_s
         )
-        self.board_thread = BoardThread(self.board).start()
         self.published: list[dict[str, Any]] = []
         self.phase = "waiting"
         self._t_start = time.monotonic()

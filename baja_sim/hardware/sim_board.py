@@ -132,6 +132,19 @@ def in_process_board_params(dbc: DamperDbc, driver_command_timeout_s: float) -> 
     return SimBoardParams(command_timeout_s=max(dbc.command_timeout_s, float(driver_command_timeout_s)))
 
 
+def start_in_process_board(
+    dbc: DamperDbc, rating: Any, channel: str, driver_command_timeout_s: float
+) -> tuple[Any, SimBoard, BoardThread]:
+    """The board of an in-process rig (see :func:`in_process_board_params`) on python-can's
+    ``virtual`` bus ``channel``, started in its thread: (its bus, the board, the thread). The
+    caller closes the thread, then shuts the bus down."""
+    import can
+
+    bus = can.Bus(interface="virtual", channel=channel, receive_own_messages=False)
+    board = SimBoard(dbc, rating, bus, in_process_board_params(dbc, driver_command_timeout_s), start_s=time.monotonic())
+    return bus, board, BoardThread(board).start()
+
+
 class SimBoard:
     """The board on ``bus`` (a python-can bus). Call :meth:`step` with a monotonic time."""
 

@@ -17,7 +17,7 @@ import time
 
 from baja_control.nodes.damper_driver import DamperDriverNode
 from baja_control.nodes.params_bridge import run_node
-from baja_sim.hardware.sim_board import BoardThread, SimBoard, in_process_board_params
+from baja_sim.hardware.sim_board import SimBoard, start_in_process_board
 
 
 class SimulatedBoardDriverNode(DamperDriverNode):
@@ -32,17 +32,9 @@ class SimulatedBoardDriverNode(DamperDriverNode):
     def _configure(self) -> None:
         """The driver's configure, then the board on its channel (the bus it opens)."""
         super()._configure()
-        import can
-
-        self._board_bus = can.Bus(interface="virtual", channel=self.params.bus.channel, receive_own_messages=False)
-        self.board = SimBoard(
-            self.driver.dbc,
-            self.driver.rating,
-            self._board_bus,
-            in_process_board_params(self.driver.dbc, self.params.command_timeout_s),
-            start_s=time.monotonic(),
+        self._board_bus, self.board, self.board_thread = start_in_process_board(
+            self.driver.dbc, self.driver.rating, self.params.bus.channel, self.params.command_timeout_s
         )
-        self.board_thread = BoardThread(self.board).start()
         self.get_logger().info(f"simulated board on virtual/{self.params.bus.channel} (in-process)")
 
     def _cleanup(self) -> None:
