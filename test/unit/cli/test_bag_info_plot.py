@@ -62,7 +62,11 @@ def test_info_reads_the_recorders_account(bag):
 def test_a_damaged_index_is_described_with_the_integrity_line_and_exit_1(bag, capsys):
     mcap = next(bag.glob("*.mcap"))
     data = bytearray(mcap.read_bytes())
-    data[-1000] ^= 0x10  # inside the summary section: the summary CRC no longer matches
+    # the footer (before the 8-byte magic): opcode, length, summary_start u64, summary_offset_start
+    # u64, summary_crc u32; a bit flipped inside the summary section breaks its CRC
+    summary_start = int.from_bytes(data[-8 - 20 : -8 - 12], "little")
+    assert 0 < summary_start < len(data) - 40
+    data[summary_start + 10] ^= 0x10
     mcap.write_bytes(bytes(data))
     assert main(["bag", "info", str(bag)]) == 1
     out = capsys.readouterr().out

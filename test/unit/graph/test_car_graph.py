@@ -200,7 +200,7 @@ def test_the_rig_runs_on_the_cpus_no_real_time_process_is_pinned_to(monkeypatch)
     are not pinned (the car graph's realtime.cpus); with none pinned, or none left, nowhere in
     particular."""
     from baja_control.errors import ConfigError
-    from baja_sim.graph import car_run
+    from baja_sim.desk_graph import car_run
 
     g = load_car_graph()
     pinned = {c for p in g.processes if p.realtime.priority > 0 for c in p.realtime.cpus}

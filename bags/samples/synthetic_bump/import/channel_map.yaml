@@ -1,18 +1,18 @@
-# Channel map of the seed's baseline-test instrumentation (Ch. 4.4.1, Table 4-2): eDAQ at
-# 100 Hz (24 channels: 5 string pots, 7 accelerometers = 13 axes, roof gyro 3, laser body
+# Channel map of the baseline-test instrumentation of the study (the dissertation
+# "Controllable suspension design using magnetorheological fluid", University of Pretoria; Ch. 4.4.1, Table 4-2): eDAQ at 100 Hz (24 channels: 5 string pots, 7 accelerometers = 13 axes, roof gyro 3, laser body
 # height, CVT secondary speed, VBox speed) plus the IMU's 9 variables.
 #
-# The seed gives the channels and the rate, not the logger's column names, units or mounting
+# The study gives the channels and the rate, not the logger's column names, units or mounting
 # signs: the column names and units below are ASSUMPTIONS in the style of an eDAQ/IMU CSV
 # export (pots and laser in mm, accelerations in g, rates in deg/s, angles in deg, CVT in rpm,
 # VBox in km/h). Another logger only needs its own map with the same channel names.
 #
 # Conversion (baja_sim/bag/channel_map.py): si = sign * factor(unit) * (scale * raw + offset).
 # Signs map each sensor onto the project conventions (REP-103: x forward, y left, z up;
-# damper stroke positive in EXTENSION -- the seed plots compression negative, Ch. 4.5.1, so
+# damper stroke positive in EXTENSION -- the study plots compression negative, Ch. 4.5.1, so
 # the pots keep sign +1; rack positive left). Accelerometers read specific force (+1 g up at rest).
 #
-# cvt_reduction_ratio: CVT secondary speed / rear axle speed. The seed uses "the fixed
+# cvt_reduction_ratio: CVT secondary speed / rear axle speed. The study uses "the fixed
 # reduction ratio" (Ch. 4.5.1) without its value: 8.0 is an ASSUMPTION (Baja-class hub
 # reduction gearbox, 7-10:1). Only used when the validation speed comes from the CVT.
 channel_map:

@@ -1,5 +1,5 @@
-source: bags/samples/synthetic_bump.csv
-sha256: 10c6900f1861eb322e74525f0e73b2d2c7da0e98802a708edd963dd120ca354c
+source: /tmp/newsamples/synthetic_bump.csv
+sha256: 16ab1d2bde0849547045bee6a3502f06d4ce69731fcddc6236fc7b02aeca7014
 channel_map: seed_edaq
 rows: 601
 start_s: 0.0
