@@ -252,6 +252,6 @@ def test_baja_graph_run_ends_with_one_line_when_the_damper_controller_fails_to_c
     )
     errors = [ln for ln in out.stderr.splitlines() if "error" in ln]
     assert out.returncode != 0 and len(errors) == 1, out.stderr[-3000:]
-    assert errors[0].startswith("baja graph: error: graph: /damper_controller: configure failed: "), errors
+    assert errors[0].startswith("baja graph run: error: graph: /damper_controller: configure failed: "), errors
     assert "watchdog.stale_timeout_s" in errors[0] and "500.0" in errors[0] and "out of range" in errors[0], errors
     assert "Traceback" not in out.stderr
