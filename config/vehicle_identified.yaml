@@ -1,7 +1,7 @@
-# Identified on branch ident: 20 s rides on belgian_block:stones, seed 0, DE popsize 2 (32 per generation) x 12 generations, least-squares polish 4 evaluations; hard points, tyre zeta 0.07, relaxation, large-slip guard.
-# Its ensemble: config/vehicle_identified.ensemble.json. Validation: baja report seed --vehicle config/vehicle_identified.yaml
+# The model it was fitted on: 20 s rides on belgian_block:stones, seed 0; hard points, tyre zeta 0.07, slip relaxation, large-slip guard (set below, so the car loads as fitted whatever the base's modelling choices).
+# Search: DE popsize 2 (32 per generation) x 12 generations, least-squares polish 4 evaluations. Its ensemble: config/vehicle_identified.ensemble.json. Validation: baja report study --vehicle config/vehicle_identified.yaml
 # Identified by `baja calibrate --popsize 2 --maxiter 12 --polish-nfev 4` against the measured figures and the passive ride study of the dissertation, among buildable and drivable cars (chi^2 92.986 over 15 targets; base 172.677).
-# Load after config/vehicle.yaml (later files win), or: baja report seed --vehicle THIS_FILE.
+# Load after config/vehicle.yaml (later files win), or: baja report study --vehicle THIS_FILE.
 # 'undetermined' = the measured figures do not fix the value (it stays a stated assumption).
 # Derived fitted keys: passive_damper.rear_scale -> identified 1 1 in [0.5, 2] (weak, 1-sigma 0.315 = 0.73 x prior; good fits 1..1); passive_damper.rebound_ratio -> identified 2.0681 1 in [1, 4] (weak, 1-sigma 0.646 = 0.75 x prior; good fits 2.068..2.068); spring.front_gas_column_ratio -> identified 1.2419 1 in [0.8, 2.5] (weak, 1-sigma 0.358 = 0.73 x prior; good fits 1.242..1.327)
 /vehicle_simulator:
@@ -15,7 +15,10 @@
       curve_scale: 1.25  # identified 1.25 1 in [0.5, 3] (determined, 1-sigma 0.235 = 0.33 x prior; good fits 1.25..1.25)
     spring:
       gas_column_front_m: 0.24551513  # follows from: spring.front_gas_column_ratio
+    suspension:
+      kinematics_model: hard_points  # the model the fit ran on
     tyre:
+      relaxation: true  # the model the fit ran on
       vertical_damping_ratio: 0.07  # identified 0.07 1 in [0.05, 0.1] (undetermined, 1-sigma 0.0139 = 0.96 x prior; good fits 0.07..0.07505)
     hard_points_front:
       upper_inner_m: [0.0, 0.25, 0.31865909]  # [2] identified 0.31866 m in [0.3, 0.37] (undetermined, 1-sigma 0.0202 = 1.00 x prior; good fits 0.3187..0.3187)
