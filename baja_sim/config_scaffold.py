@@ -19,6 +19,7 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
+from baja_control.atomic import current_umask
 from baja_control.errors import ConfigError
 from baja_control.params.paths import config_dir
 
@@ -96,7 +97,7 @@ def init_config(directory: str | Path, source: Path | None = None) -> Scaffold:
             else:
                 text = (src / name).read_text(encoding="utf-8")
                 out.write_text(_header(name, src, target, marker) + text, encoding="utf-8")
-        os.chmod(staging, 0o777 & ~_umask())
+        os.chmod(staging, 0o777 & ~current_umask())
         # rename() replaces an empty directory and refuses a non-empty one (ENOTEMPTY), so
         # a directory filled meanwhile is never replaced
         try:
@@ -107,9 +108,3 @@ def init_config(directory: str | Path, source: Path | None = None) -> Scaffold:
         shutil.rmtree(staging, ignore_errors=True)
         raise
     return Scaffold(directory=target, files=CAR_FILES, source=src)
-
-
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
