@@ -12,6 +12,15 @@ node logged (its last error on ``/rosout``, e.g. the parameter that failed valid
 node that never offers the service within ``--timeout``: exit code 1 too. The launch files
 and ``baja graph run`` run it after starting the nodes (the launch ends when it fails).
 
+A service's first answer can be lost: ``wait_for_service`` sees the request topic matched,
+while the reply may go out before the node's reply writer has matched this process's reader
+(seen on a loaded machine: a ``get_state`` answer never came, and the bring-up sat out the
+whole 60 s timeout). So every request waits at most :data:`ATTEMPT_S` for its answer and is
+then sent again, up to ``--timeout`` in all; a ``change_state`` that got no answer is not
+resent blindly: the node's state decides (the goal reached: done; the transition's start
+state: sent again, a configure that failed fails again and answers; anything else: asked
+again).
+
 ``--supervise``: after the bring-up it stays, as the car graph's supervisor
 (:mod:`baja_control.graph.car_graph`): every ``--poll-period`` it asks each node for its
 state; a node found ``unconfigured`` (its process respawned, or it went through its error
@@ -39,8 +48,21 @@ TRANSITIONS: dict[str, tuple[str, str]] = {
     "cleanup": ("TRANSITION_CLEANUP", "unconfigured"),
     "shutdown": ("TRANSITION_ACTIVE_SHUTDOWN", "finalized"),
 }
+#: Transition name -> the state label it starts from (a change_state whose answer was lost
+#: is sent again only while the node is still there).
+START_STATE: dict[str, str] = {
+    "configure": "unconfigured",
+    "activate": "inactive",
+    "deactivate": "active",
+    "cleanup": "inactive",
+    "shutdown": "active",
+}
 #: Log levels (rcl_interfaces/Log) that can carry a failed transition's reason.
 ERROR_LEVEL = 40
+#: How long one request waits for its answer before it is sent again [s] (assumption: a
+#: lifecycle service answers within milliseconds on an idle machine; a node busy in a long
+#: configure answers later, and the repeated requests simply queue behind it).
+ATTEMPT_S = 1.0
 
 
 def parse(argv: list[str]) -> argparse.Namespace:
@@ -61,6 +83,13 @@ def parse(argv: list[str]) -> argparse.Namespace:
         if t not in TRANSITIONS:
             ap.error(f"--transitions: {t!r}; expected some of {list(TRANSITIONS)}")
     return args
+
+
+class _Answered:
+    """A change_state answer inferred from the node's state (its own answer was lost)."""
+
+    def __init__(self, success: bool) -> None:
+        self.success = success
 
 
 class Manager:
@@ -85,10 +114,47 @@ class Manager:
         if msg.level >= ERROR_LEVEL:
             self.errors[msg.name] = msg.msg.splitlines()[0] if msg.msg else ""
 
-    def _call(self, client: Any, request: Any) -> Any:
+    def _call_once(self, client: Any, request: Any, timeout_s: float) -> Any:
+        """The answer to one request within ``timeout_s``, or None (the request withdrawn)."""
         future = client.call_async(request)
-        self.rclpy.spin_until_future_complete(self.node, future, timeout_sec=self.timeout_s)
-        return future.result() if future.done() else None
+        self.rclpy.spin_until_future_complete(self.node, future, timeout_sec=max(timeout_s, 0.0))
+        if future.done():
+            return future.result()
+        client.remove_pending_request(future)
+        return None
+
+    def _call(self, client: Any, request: Any, deadline: float) -> Any:
+        """The answer to an idempotent request, sent again every ATTEMPT_S until ``deadline``
+        (time.monotonic()); None if none came."""
+        while True:
+            left = deadline - time.monotonic()
+            answer = self._call_once(client, request, min(ATTEMPT_S, left))
+            if answer is not None or left <= ATTEMPT_S:
+                return answer
+
+    def _change(self, change: Any, get: Any, request: Any, transition: str, deadline: float) -> Any:
+        """The answer to a change_state request; a lost answer is settled by the node's state
+        (see the module doc). None if nothing settled it before ``deadline``."""
+        from lifecycle_msgs.srv import GetState
+
+        goal = TRANSITIONS[transition][1]
+        while True:
+            answer = self._call_once(change, request, min(ATTEMPT_S, deadline - time.monotonic()))
+            if answer is not None:
+                return answer
+            while True:
+                state = self._call(get, GetState.Request(), deadline)
+                if state is None:
+                    return None
+                label = state.current_state.label
+                if label == goal:
+                    return _Answered(success=True)
+                if label == START_STATE.get(transition) or time.monotonic() >= deadline:
+                    break
+                # a transition state (the node busy in it) or another state: ask again shortly
+                self.rclpy.spin_once(self.node, timeout_sec=0.1)
+            if time.monotonic() >= deadline:
+                return None
 
     def fqn(self, name: str) -> str:
         if name.startswith("/"):
@@ -108,23 +174,26 @@ class Manager:
             return f"{fqn}: no lifecycle service {fqn}/change_state within {self.timeout_s:.0f} s (is it running?)"
         for t in transitions:
             attr, goal = TRANSITIONS[t]
-            state = self._call(get, GetState.Request())
+            deadline = time.monotonic() + self.timeout_s
+            state = self._call(get, GetState.Request(), deadline)
             if state is not None and state.current_state.label == goal:
                 continue
             req = ChangeState.Request()
             req.transition.id = getattr(Transition, attr)
             if t == "shutdown" and state is not None and state.current_state.label != "active":
                 req.transition.id = getattr(Transition, f"TRANSITION_{state.current_state.label.upper()}_SHUTDOWN")
-            resp = self._call(change, req)
+            resp = self._change(change, get, req, t, deadline)
             if resp is None:
                 return f"{fqn}: {t} got no answer within {self.timeout_s:.0f} s"
             if not resp.success:
                 # the node logs why before it answers; /rosout may still be on its way
-                deadline = time.monotonic() + 2.0
+                wait_until = time.monotonic() + 2.0
                 logger = fqn.strip("/").replace("/", ".")
-                while logger not in self.errors and time.monotonic() < deadline:
+                while logger not in self.errors and time.monotonic() < wait_until:
                     self.rclpy.spin_once(self.node, timeout_sec=0.1)
                 reason = self.errors.get(logger, "see the node's log")
+                # the node's own line may already say "<transition> failed: "
+                reason = reason.removeprefix(f"{t} failed: ")
                 return f"{fqn}: {t} failed: {reason}"
             print(f"lifecycle_manager: {fqn} {goal}", flush=True)
         return None
