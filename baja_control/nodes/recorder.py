@@ -64,6 +64,7 @@ from rclpy.subscription import Subscription
 
 from baja_control.graph.node_params import RecorderParams
 from baja_control.graph.topics import ALL_TOPICS, DIAGNOSTICS, Topic, resolve
+from baja_control.nodes import realtime
 from baja_control.nodes.diagnostics import diagnostic_array
 from baja_control.nodes.msg_types import ros_class
 from baja_control.nodes.params_bridge import ParamsNode, run_node
@@ -373,6 +374,7 @@ class Recorder(ParamsNode[RecorderParams]):
             acc.topics[name].messages = counts.get(name, 0)
             acc.topics[name].lost_events = lost + before
         acc.flushes = bag.flush_count
+        acc.realtime = realtime.diagnostic_values()
         log = self.get_logger()
         try:
             write_report(self._path, acc)

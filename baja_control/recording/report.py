@@ -13,6 +13,10 @@ Format (YAML, one top-level key)::
       lost_clock: 0                  # /clock samples lost (best effort by design; not in lost_total)
       flushes: 13                    # MCAP chunk writes
       max_queue_length: 41           # most messages waiting for the writer thread at once
+      realtime:                      # the recorder process's memory settings (as the other car
+        memory_locked: "true"        #   processes report them on /diagnostics, which the recorder
+        memory_lock_error: ""        #   does not: its own status would be recorded into its bag):
+        gc_frozen: "true"            #   "true"/"false"/"not requested", the lock's error, the freeze
       topics:                        # every topic subscribed, in subscription order
         /sensors/suspension:
           kind: sensor               # the topic's QoS kind (baja_control.graph.topics)
@@ -74,6 +78,8 @@ class RecorderAccount:
     max_queue_length: int = 0
     write_errors: int = 0
     write_error: str = ""  # the first failed write, one line ('' while every write succeeded)
+    #: the process's memory settings (baja_control.nodes.realtime.diagnostic_values), {} if unknown
+    realtime: dict[str, str] = field(default_factory=dict)
 
     @property
     def complete(self) -> bool:
@@ -104,6 +110,7 @@ class RecorderAccount:
                 "lost_clock": self.lost_clock,
                 "flushes": self.flushes,
                 "max_queue_length": self.max_queue_length,
+                "realtime": dict(self.realtime),
                 "topics": {
                     name: {
                         "kind": t.kind,

@@ -66,3 +66,20 @@ def test_a_bad_report_is_a_one_line_error_naming_the_file(tmp_path, text, match)
 def test_report_is_plain_yaml(tmp_path):
     path = write_report(tmp_path, _account())
     assert yaml.safe_load(path.read_text())["recorder_report"]["bag"] == str(tmp_path.resolve())
+
+
+def test_the_report_carries_the_processs_memory_settings(tmp_path):
+    from baja_control.nodes.realtime import RealtimeState, diagnostic_values
+
+    # what the recorder puts there at close: the same key/values the other car processes
+    # publish on /diagnostics (a failed lock keeps its reason)
+    state = RealtimeState()
+    state.lock_requested, state.lock_error, state.frozen = True, "mlockall: errno 12 (ENOMEM)", True
+    acc = _account()
+    acc.realtime = diagnostic_values(state)
+    report = read_report(write_report(tmp_path, acc).parent)
+    assert report["realtime"] == {
+        "memory_locked": "false",
+        "memory_lock_error": "mlockall: errno 12 (ENOMEM)",
+        "gc_frozen": "true",
+    }
