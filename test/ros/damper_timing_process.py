@@ -4,8 +4,9 @@
 
 Builds the damper controller node (demands handed over in-process, as in the control
 stack), spins it on the lean executor and feeds it 100 Hz demands for ``NOMINAL_S``, then
-none for ``STALE_S``. Writes, as JSON: the executor's timer callbacks in each phase, and
-every published command (monotonic time [s], failsafe_state, currents [A]).
+none for ``STALE_S``. Writes, as JSON: the executor's timer callbacks in each phase, every
+published command (monotonic time [s], failsafe_state, currents [A]), when the last demand
+was stamped, and how late the feeding loop woke at most (the machine's pauses in this run).
 """
 
 from __future__ import annotations
@@ -57,10 +58,14 @@ def main() -> int:
         spin_until(ex, time.monotonic() + 0.2)  # the start-up's own timer work is not counted
         t0 = time.monotonic()
         timers0 = ex.counts["timer"]
+        late = 0.0  # the most the spin loop returned after its end time [s]: this run's pauses
+        t_stamped = t0
         for k in range(int(NOMINAL_S / PERIOD_S)):
+            t_stamped = time.monotonic()  # the demand's age starts at its stamp, taken next
             msg.header.stamp = node.get_clock().now().to_msg()
             node.on_demand(msg)
             spin_until(ex, t0 + (k + 1) * PERIOD_S)
+            late = max(late, time.monotonic() - (t0 + (k + 1) * PERIOD_S))
         t_last = time.monotonic()
         timers1 = ex.counts["timer"]
         spin_until(ex, t_last + STALE_S)
@@ -68,6 +73,8 @@ def main() -> int:
             "nominal_s": NOMINAL_S,
             "stale_s": STALE_S,
             "t_last_demand": t_last,
+            "t_last_stamped": t_stamped,
+            "max_wake_late_s": late,
             "status_rate_hz": node.params.graph.status_rate_hz,
             "timeout_s": node.core.params.watchdog.stale_timeout_s,
             "period_s": node.core.params.period_s,

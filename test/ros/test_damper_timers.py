@@ -45,12 +45,17 @@ def test_on_time_demands_wake_only_the_status_timer_and_a_stale_demand_is_held_a
     sent = r["sent"]
     nominal = [s for s in sent if s[0] <= r["t_last_demand"]]
     assert len(nominal) == round(r["nominal_s"] / r["period_s"]) and all(s[1] == 0 for s in nominal)
-    # Stale: the first fail-safe at the watchdog timeout (+ scheduling delay), then one
-    # command per control period, every one the fail-safe (0 A, soft), none nominal.
+    # Stale: the first fail-safe once the last demand is stale_timeout_s old (its age runs
+    # from its stamp), never sooner; later only by the timer's wake-up on this machine: at
+    # most the pauses this run saw (how late the feeding loop woke, at most) plus three
+    # control periods. Then one command per control period, every one the fail-safe (0 A,
+    # soft), none nominal.
     stale = [s for s in sent if s[0] > r["t_last_demand"]]
     assert stale and all(s[1] == 1 for s in stale), stale[:3]
-    first_delay = stale[0][0] - r["t_last_demand"]
-    assert r["timeout_s"] - r["period_s"] <= first_delay <= r["timeout_s"] + 3 * r["period_s"], first_delay
+    since_stamp = stale[0][0] - r["t_last_stamped"]
+    slack = r["max_wake_late_s"] + 3 * r["period_s"]
+    assert r["timeout_s"] - 0.001 <= since_stamp <= r["timeout_s"] + slack, (since_stamp, slack)
+    first_delay = stale[0][0] - r["t_last_demand"]  # the stale phase's span starts with the silence
     # (the timer keeps its phase: a firing delayed by the machine is followed by one on time,
     # so single gaps vary; the median and the count are the rate)
     gaps = np.diff([s[0] for s in stale])
