@@ -88,9 +88,12 @@ class ClosedLoopResult:
 class ClosedLoopController:
     """The simulator's controller hook running the whole control chain.
 
-    ``period_s`` is the simulator's step (every state sample feeds the sensors);
-    ``latency_s`` = 0 for the hook: the control period and its latency are
-    handled here.
+    ``period_s`` is the simulator's step (every state sample feeds the sensors); the
+    control period and its latency are handled here. To the simulator the hook declares
+    one step of latency (none if the configured latency is 0): each call returns the
+    command for the next step, so the simulator knows the command of a step before it
+    samples it and every sample is the trace's row (accelerations and MR forces under
+    the command that acts from that instant).
     """
 
     def __init__(
@@ -105,9 +108,10 @@ class ClosedLoopController:
                 f"closed loop: control period {ctl_period} s is not a multiple of the integration step {h} s"
             )
         self.period_s = h
-        self.latency_s = 0.0
         latency = ctl_period if settings.latency_s is None else settings.latency_s
         self.latency_steps = int(round(latency / h))
+        self._ahead = 1 if self.latency_steps >= 1 else 0  # steps between a call and its command acting
+        self.latency_s = self._ahead * h
         # The sensors see the plant's true geometry; the controllers the car-side description.
         sens = settings.sensors.replace(sample_rate_hz=1.0 / ctl_period)
         self.sensors = SensorModel(sens, geometry_from_model(model, vehicle_params), input_rate_hz=1.0 / h)
@@ -134,9 +138,9 @@ class ClosedLoopController:
         frame = self.sensors.step(sample) if self.settings.estimator == Estimator.SENSORS else None
         if k % self.substeps == 0:
             self._pending.append((k + self.latency_steps, self._control(sample, frame)))
-        while self._pending and self._pending[0][0] <= k:
+        while self._pending and self._pending[0][0] <= k + self._ahead:
             self._output = self._pending.pop(0)[1]
-        return self._output
+        return self._output  # the command of step k + self._ahead
 
     def _control(self, sample: dict[str, np.ndarray], frame) -> np.ndarray:
         if frame is not None:

@@ -57,12 +57,15 @@ from baja_sim.vehicle_params import VehicleParams
 
 class _RosHook:
     """The core's controller hook, bridged to topics (runs in the simulation thread):
-    called at every state sample, with no latency of its own (the node applies it)."""
+    called at every state sample. The node applies the command latency; in lockstep the
+    hook declares one step of it to the core (each call returns the next step's command),
+    so every published sample is under the command that acts from it, as the offline
+    loop's (baja_sim.closed_loop). In real time the newest command acts at once."""
 
     def __init__(self, node: VehicleSimulator) -> None:
         self.node = node
         self.period_s = node.params.sim.state_period_s
-        self.latency_s = 0.0
+        self.latency_s = self.period_s * node.ahead_steps
 
     def reset(self) -> None:
         pass
@@ -90,6 +93,8 @@ class VehicleSimulator(ParamsNode[VehicleSimulatorParams]):
         sim = p.sim
         self._substeps = int(round(sim.control_period_s / sim.state_period_s))
         self._latency_steps = int(round(sim.command_latency_s / sim.state_period_s))
+        #: steps between an exchange and the command it returns acting (see _RosHook)
+        self.ahead_steps = 1 if self.lockstep and self._latency_steps >= 1 else 0
         self._calls = 0
         self._awaiting: deque[tuple[int, int]] = deque()  # (step it acts at, sample stamp ns)
         self._by_stamp: dict[int, np.ndarray] = {}  # lockstep: applied command per sample stamp
@@ -151,7 +156,7 @@ class VehicleSimulator(ParamsNode[VehicleSimulatorParams]):
             self._command_wall = self._wall0  # the plant's command timeout counts from the start
         self._block.append(sample)
         if k % self._substeps:  # between control instants: integrate on, publish nothing
-            return self._apply(k)
+            return self._apply(k + self.ahead_steps)
         t = float(sample["time_s"])
         if self.lockstep:
             stamp = to_time(t)
@@ -177,7 +182,7 @@ class VehicleSimulator(ParamsNode[VehicleSimulatorParams]):
         self.samples += 1
         if self.lockstep:
             self._awaiting.append((k + self._latency_steps, to_nanoseconds(stamp)))
-        return self._apply(k)
+        return self._apply(k + self.ahead_steps)
 
     def _apply(self, k: int) -> np.ndarray:
         """The command in force at step k: lockstep applies each one its latency after its

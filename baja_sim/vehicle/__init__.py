@@ -53,6 +53,11 @@ program, duration, output rate, seed); ``params`` a
 - optional ``latency_s: float`` -- delay from sampling to the command taking effect;
   default: one period (the command computed from the sample at t_k acts on
   [t_k + latency, t_{k+1} + latency)); 0 is allowed;
+- the sample handed to ``step`` at t_k is the trace's row at t_k: its accelerations and
+  forces are those under the command in force from t_k on (the one due at t_k). A
+  zero-latency command acts only after the sample it was computed from, so with
+  ``latency_s`` = 0 the sample shows the previous command; a controller that holds its
+  own latency should declare at least one step (see baja_sim.closed_loop);
 - ``step(sample: dict[str, np.ndarray]) -> array-like of shape (4,)`` -- called at
   t = 0, period, 2 period, ... with a snapshot of the TRUE state: the same keys and
   units as one sample of :class:`~baja_sim.state.VehicleTrace`

@@ -270,6 +270,11 @@ def _closed_loop(
     u = np.zeros(K.N_INPUT)
     while step < last:
         if step == next_sample:
+            # The commands due at this step act over it, so the sample shows them: its
+            # accelerations and MR forces are then the trace's row at this step (only a
+            # zero-latency command, computed from this very sample, acts after it is taken).
+            while pending and pending[0][0] <= step:
+                cmd = pending.popleft()[1]
             t = step * h
             u[0] = (
                 K.pure_pursuit_rack(x, model.P, path_y, path_x0, path_dx, lookahead)
