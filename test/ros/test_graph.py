@@ -104,7 +104,9 @@ def test_bag_reads_with_mcap_and_rclpy_deserialisation(ride) -> None:
 @pytest.mark.ros
 @pytest.mark.timeout(400)
 def test_lockstep_graph_equals_the_offline_loop(ride) -> None:
-    """Same configuration, same code: the weighted RMS agrees within 2 % (issue 6)."""
+    """Same configuration, same code: the ride figures agree to round-off (every sample the
+    simulator publishes is the offline trace's row at that instant, the commands bit for bit
+    the offline chain's)."""
     from baja_control.params import load_params, load_params_files
     from baja_sim.closed_loop import run_closed_loop
     from baja_sim.closed_loop.from_files import settings_from_files
@@ -130,8 +132,8 @@ def test_lockstep_graph_equals_the_offline_loop(ride) -> None:
     graph = ride_summary(trace_from_bag(ride.bag))
     ref = ride_summary(at_instants)
     assert len(at_instants) == SAMPLES
-    assert graph["weighted_rms_wb"] == pytest.approx(ref["weighted_rms_wb"], rel=0.02)
-    assert graph["wheel_rms"] == pytest.approx(ref["wheel_rms"], rel=0.02)
+    assert graph["weighted_rms_wb"] == pytest.approx(ref["weighted_rms_wb"], rel=1e-9)
+    assert graph["wheel_rms"] == pytest.approx(ref["wheel_rms"], rel=1e-9)
     # The recorded currents are the offline damper controller's, cycle by cycle.
     cur = np.array(
         [m.msg.current_a for m in read_messages(ride.bag, ["/control/damper_current"]) if m.msg.failsafe_state == 0]
