@@ -44,8 +44,9 @@
       vertical_damping_from: damping_ratio  # modelling choice: damping_ratio | property_file (the .tir's 3.1 N s/mm: zeta 1.5-1.7 on wheel hop)
       vertical_damping_ratio: 0.07    # 1, assumption within the drop test (Ch. 4.2.4: "several oscillations"; pneumatic tyres 0.05-0.1)
       large_slip_guard: true          # modelling choice: the PAC89 slip held at the peak (its Fx reverses beyond ~110 % slip)
-      relaxation: false               # modelling choice: first-order slip lag, sigma = cornering stiffness / LATERAL_STIFFNESS;
-                                      # off: with it on, the lockstep graph's wheel RMS differs from the offline loop's by ~2 %
+      relaxation: true                # modelling choice: first-order lag of slip angle and slip ratio, the .tir's lateral
+                                      # stiffness at work: sigma_y = cornering stiffness / LATERAL_STIFFNESS at the static load
+                                      # (sigma_x as sigma_y, assumption: the .tir gives no longitudinal stiffness)
     geometry:
       wheelbase_m: 1.514              # m, measured rig: the pitch-inertia test's spring lever arm L_force = sqrt(I_O w^2 / k) = 1.514 m
                                       # from every run of Appendix A Table A-2 (1.5140-1.5145 m), the car pivoted at the front axle

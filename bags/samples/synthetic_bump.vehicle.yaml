@@ -116,7 +116,7 @@
       vertical_damping_from: damping_ratio
       vertical_damping_ratio: 0.07
       large_slip_guard: true
-      relaxation: false
+      relaxation: true
       normal_force_along_road_normal: false
     suspension:
       roll_centre_height_front_m: 0.0

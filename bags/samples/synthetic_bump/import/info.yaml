@@ -1,5 +1,5 @@
-source: /tmp/newsamples/synthetic_bump.csv
-sha256: cd55dacd67ae9c0664cc005e556fcdf6aa77058abd6a132600a27f8ee6f90cbd
+source: bags/samples/synthetic_bump.csv
+sha256: 16ab1d2bde0849547045bee6a3502f06d4ce69731fcddc6236fc7b02aeca7014
 channel_map: seed_edaq
 rows: 601
 start_s: 0.0
