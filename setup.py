@@ -67,6 +67,7 @@ setup(
         "test": [
             "pytest",
             "pytest-timeout",
+            "libfaketime",  # the car computer's clock stepped in the rehearsal (baja_sim.desk_graph.computer_clock)
             "hypothesis",
             "import-linter",
             "grimp",

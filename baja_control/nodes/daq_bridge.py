@@ -20,7 +20,11 @@ interface that went down (ENETDOWN) or a lost device (ENODEV/ENXIO), is (re)open
 ``graph.bus_retry_period_s`` (:class:`~baja_control.drivers.bus_link.BusLink`: ERROR naming
 the fault meanwhile, cleared by the first frame received after it; each event counted).
 The stale watchdog, the reopen and the status timer run on the steady clock (a step of the
-ROS or system clock cannot stall them); the stamps are on the node's clock.
+ROS or system clock cannot stall them); the stamps are on the node's clock, measured on the
+steady clock and put on the node's clock as it is when published
+(:class:`~baja_control.drivers.daq_reader.DaqReader`): a step of the system clock moves them
+with it at once; each step is logged and counted (``clock_steps``, ``last_clock_step_s`` in
+``/diagnostics``).
 
 Publishers offer reliable QoS (the recorder keeps everything); the controllers subscribe
 best effort.
@@ -183,6 +187,12 @@ class DaqBridgeNode(ParamsNode[DaqBridgeNodeParams]):
         reader = self.reader
         while not self._stop.is_set():
             sample, pause = reader.step()
+            while reader.clock_steps:
+                step = reader.clock_steps.popleft()
+                self.get_logger().warning(
+                    f"system clock stepped {step.step_ns * 1e-9:+.6f} s; the stamps follow it at once "
+                    f"({reader.clock.steps} step(s) so far)"
+                )
             if sample is not None:
                 self._publish(sample)
             if self.decoder.problems:
@@ -253,7 +263,11 @@ class DaqBridgeNode(ParamsNode[DaqBridgeNodeParams]):
         else:
             level, message = DiagnosticStatus.OK, "OK: logger samples arriving"
         self._reported_bad = bad
-        values["offset_s"] = None if offset is None else offset * 1e-9
+        clock = self.reader.clock
+        system_off = clock.offset_ns or 0
+        values["offset_s"] = None if offset is None else (offset + system_off) * 1e-9  # logger -> this node's clock
+        values["clock_steps"] = clock.steps
+        values["last_clock_step_s"] = None if clock.last_step is None else clock.last_step.step_ns * 1e-9
         b = self.link.counters
         values.update(
             {

@@ -42,6 +42,14 @@ def register(sub: Any) -> None:
         help="the simulated hardware (board, logger, bus) at SCHED_FIFO P with --realtime auto (0: normal)",
     )
     r.add_argument("--graph", default=None, help="the car graph description (default: config/car/car_graph.yaml)")
+    r.add_argument(
+        "--computer-clock",
+        default=None,
+        metavar="FILE",
+        help="tests and benchmarks: the car processes' system clock runs FILE's offset ('+SECONDS') ahead of "
+        "this machine's, read at every clock read (libfaketime), so a test can step it "
+        "(baja_sim.desk_graph.computer_clock)",
+    )
     r.set_defaults(func=run)
     p.set_defaults(func=lambda args: (p.print_help(), 2)[1])
 
@@ -60,6 +68,7 @@ def run(args: argparse.Namespace) -> int:
         graph_file=Path(args.graph) if args.graph else None,
         bag_dir=Path(args.bag_dir) if args.bag_dir else None,
         rig_rt_priority=args.rig_rt_priority,
+        computer_clock=Path(args.computer_clock).absolute() if args.computer_clock else None,
     )
     result = run_car(spec, progress=lambda s: print(s, file=sys.stderr, flush=True))
     print(f"car run: {result.reason}; exit code {result.exit_code}; {result.realtime}; bags {result.bags}")

@@ -21,6 +21,12 @@ a process have them (else it says so once and runs without); ``off`` never does.
 Everything goes into the run directory: ``events.jsonl`` (each start and exit: process, PID,
 exit code, monotonic time), ``rig.jsonl`` (the board's frames and the faults), ``bags/run_NNN``,
 ``logs/``, ``summary.json``.
+
+Tests and benchmarks only: ``computer_clock`` (an offset file of
+:mod:`baja_sim.desk_graph.computer_clock`) starts the car processes, the supervisor and the rig
+(its CAN hub: the computer's SocketCAN timestamps) with their system clock that file's offset
+ahead of this machine's, so the caller can step the car computer's clock while the graph runs
+(:func:`~baja_sim.desk_graph.computer_clock.set_offset`).
 """
 
 from __future__ import annotations
@@ -40,6 +46,7 @@ from baja_control.atomic import write_text_atomic
 from baja_control.errors import BajaError, ConfigError
 from baja_control.graph.car_graph import CarGraph, CarProcess, load_car_graph
 from baja_control.params.paths import config_dir
+from baja_sim.desk_graph.computer_clock import faketime_env
 from baja_sim.process_group import ProcessGroup, ros_env
 
 #: What a run writes into its directory (an existing directory with anything else is refused).
@@ -73,6 +80,8 @@ class CarRun:
     rig_rt_priority: int = 0
     startup_timeout_s: float = 120.0
     python: str = sys.executable
+    #: tests and benchmarks: the car computer's system clock follows this offset file (module doc)
+    computer_clock: Path | None = None
 
     def __post_init__(self) -> None:
         if self.duration_s is not None and not 0.0 < self.duration_s <= 7 * 86400.0:
@@ -183,6 +192,8 @@ class CarRunner:
         self.use_realtime = run.realtime == "auto" and not why
         self.realtime_note = "SCHED_FIFO per the car graph" if self.use_realtime else f"normal scheduling: {why}"
         self.env = ros_env(self.graph.memory.env())
+        if run.computer_clock is not None:
+            self.env.update(faketime_env(run.computer_clock))
 
     def _prepare_out(self) -> None:
         out = self.out

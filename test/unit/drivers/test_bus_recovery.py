@@ -419,6 +419,70 @@ def test_a_pause_of_the_reader_within_a_cycle_neither_splits_it_nor_shifts_its_s
     # 1.7e9 s (2**-22 s = 0.24 us)
     resolution_ns = 1e9 * 2.0**-22
     assert abs(reader.decoder.mapper.offset_ns - offset) <= resolution_ns
-    assert abs(samples[3].stamp_ns - samples[3].logger_time_ns - offset) <= resolution_ns
+    # (the mapping is onto the steady clock; the stamp is on the system clock: plus their offset)
+    system_off = rx.ns - steady.ns
+    assert abs(samples[3].stamp_ns - samples[3].logger_time_ns - offset - system_off) <= resolution_ns
     # the logger's spacing, not the pause
     assert abs(samples[3].stamp_ns - samples[2].stamp_ns - period_ns) <= resolution_ns
+
+
+def test_a_step_of_the_system_clock_moves_the_stamps_with_it_and_keeps_the_logger_mapping(daq_dbc):
+    """The computer's system clock steps (+2 s, back -2 s, +60 ms: just over max_stamp_lag_s,
+    beyond the controller's 35 ms stale timeout) while the logger's clock runs on, one step
+    between two frames of a cycle. Every sample must look as fresh as it is on the stepped clock
+    (age at publication 0 .. the reading delay, never ahead), no cycle split, the logger mapping
+    kept (no resync: the logger did not step), each step counted once with its size. Frames
+    that really come late still look late: a 60 ms delay is not hidden."""
+    reader, bus, rx, steady = _queued_reader(daq_dbc)
+    period_ns = round(daq_dbc.period_s * 1e9)
+    tick_s = daq_dbc.timestamp_tick_s
+    read_delay_ns = 700_000  # each cycle is read 0.7 ms after its frames reached the socket
+    ages: list[tuple[int, int]] = []  # (cycle, now - stamp [ns]) at publication
+
+    def advance(ns: int) -> None:
+        rx.ns += ns
+        steady.ns += ns
+
+    def queue_cycle(k: int, late_ns: int = 0) -> None:
+        frames = daq_dbc.encode_cycle(_values(daq_dbc), 1_000_000 + round(k * daq_dbc.period_s / tick_s), k % 16)
+        for j, (fid, data) in enumerate(frames):
+            t = (rx.ns + late_ns + j * 50_000) * 1e-9  # the kernel's reception time (system clock)
+            bus.queue.append(can.Message(arbitration_id=fid, data=data, is_extended_id=False, timestamp=t))
+
+    def read(k: int, frames: int | None = None) -> None:
+        n = 0
+        while bus.queue and (frames is None or n < frames):
+            sample, _pause = reader.step()
+            n += 1
+            if sample is not None:
+                ages.append((k, rx.ns - sample.stamp_ns))
+
+    steps_ns = {20: 2_000_000_000, 40: -2_000_000_000, 60: 60_000_000}
+    for k in range(80):
+        queue_cycle(k)
+        advance(read_delay_ns)
+        if k in steps_ns:  # the step lands between the cycle's first and second frame being read
+            read(k, frames=1)
+            rx.ns += steps_ns[k]
+        read(k)
+        advance(period_ns - read_delay_ns)
+    c = reader.decoder.counters
+    assert len(ages) == 80 and c.incomplete_cycles == 0 and c.lost_cycles == 0, list(reader.decoder.problems)
+    assert reader.decoder.mapper.resets == 0
+    assert [s.step_ns for s in reader.clock_steps] == list(steps_ns.values())
+    assert reader.clock.steps == 3
+    # fresh on the stepped clock: never ahead, never older than the reading delay plus the
+    # cycle's 13 frames (50 us apart) and the float timestamps' resolution
+    worst = read_delay_ns + 13 * 50_000 + 1_000
+    assert all(0 <= age <= worst for _k, age in ages), [a for a in ages if not 0 <= a[1] <= worst]
+    # a real delay still shows: three cycles reaching the socket 60 ms late
+    late_ns = 60_000_000
+    late_ages = []
+    for k in range(80, 83):
+        queue_cycle(k, late_ns=late_ns)
+        advance(late_ns + read_delay_ns)
+        before = len(ages)
+        read(k)
+        late_ages += [a for _k, a in ages[before:]]
+        advance(period_ns - read_delay_ns - late_ns)
+    assert len(late_ages) == 3 and all(a >= late_ns for a in late_ages)
