@@ -3,6 +3,7 @@ car process its own OS process, the simulated board and logger on loopback virtu
 ``--minutes``, with the faults below spread evenly after the bring-up, each once.
 
     python bench/bench_soak.py --minutes 30 [--out DIR] [--bag bags/samples/synthetic_bump] [--json]
+        [--faults NAME,...]
 
 Faults: ``bus_off`` (a bus-off error frame on the board's bus, its frames dropped for 1 s,
 then "restarted"), ``board_unplugged`` (the board neither sends nor receives for 2 s),
@@ -10,8 +11,13 @@ then "restarted"), ``board_unplugged`` (the board neither sends nor receives for
 the runner restarts the graph, as the unit's Restart=always does), ``recorder_killed``
 (SIGKILL; respawned: control goes on, the new start writes the next bag part),
 ``clock_step`` / ``clock_step_back`` (the logger's free-running clock, the source of the
-samples' time, jumps +2 s / -2 s; this machine's clock is never touched: a step of the car
-computer's own clock is the damper controller's test/ros/test_clock_step.py), ``disk_full``
+samples' time, jumps +2 s / -2 s), ``computer_clock_step`` / ``computer_clock_step_back``
+(the car computer's own system clock jumps +2 s / -2 s, as chrony/NTP or a GPS fix steps it:
+the car processes and the rig's CAN hub run with their system clock an offset ahead of this
+machine's, read from a file the soak rewrites (libfaketime,
+:mod:`baja_sim.desk_graph.computer_clock`); their monotonic clocks, and the simulated logger
+and board, are untouched; only when one of these faults is selected; this machine's clock is
+never touched; the row notes the bridge's report of the step), ``disk_full``
 (the bags are written to a tmpfs of their own, mounted for the soak when this process may
 mount (root) and unmounted after; a filler file takes its free space for 3 s; without the
 mount the row says "not run").
@@ -35,6 +41,7 @@ start) and the bag parts written. A fault the graph did not recover from before 
 recovered". The controller's fail-safe episodes outside the fault windows are counted too (a
 trip the graph makes by itself, e.g. a stale demand on a loaded machine).
 
+``--faults`` runs only the named faults (in the order above), spread over the soak the same way.
 Reuse a finished run: ``python bench/bench_soak.py --analyse DIR``.
 """
 
@@ -52,6 +59,7 @@ from pathlib import Path
 
 from baja_control.graph.car_graph import load_car_graph
 from baja_sim.desk_graph.car_run import outside_cpus, realtime_allowed
+from baja_sim.desk_graph.computer_clock import set_offset
 from baja_sim.hardware.can_hub import send_fault
 from baja_sim.process_group import ProcessGroup, ros_env
 
@@ -62,11 +70,15 @@ FAULTS = (
     ("logger_silent", [["logger_silent", "on"]], [["logger_silent", "off"]], 2.0),
     ("clock_step", [["clock_step", "2.0"]], [], 0.0),
     ("clock_step_back", [["clock_step", "-2.0"]], [], 0.0),
+    ("computer_clock_step", "computer_clock", [], 0.0),
+    ("computer_clock_step_back", "computer_clock", [], 0.0),
     ("control_stack_killed", "control_stack", [], 0.0),
     ("recorder_killed", "recorder", [], 0.0),
     ("disk_full", "disk", [], 3.0),
 )
 TARGET_FAILSAFE_MS = 50.0
+#: The car computer's clock steps [s] (see the module doc).
+COMPUTER_CLOCK_STEPS = {"computer_clock_step": 2.0, "computer_clock_step_back": -2.0}
 #: The simulated hardware (board, logger, bus) and the probe at SCHED_FIFO above the car's
 #: processes (50, config/car/car_graph.yaml): real hardware is not late because the vehicle
 #: computer is busy, and the instrument must not be late either (its receive times are the
@@ -77,6 +89,29 @@ LEVELS = {0: "OK", 1: "WARN", 2: "ERROR", 3: "STALE"}
 MAX_DIAGNOSTICS = 8
 #: How long after a fault's end its fail-safe decision is still looked for [s].
 DECIDE_S = 2.0
+
+
+def select_faults(names: str | None) -> list[tuple]:
+    """The faults named in ``names`` (comma-separated; None: all), in FAULTS order; SystemExit
+    with one line for an unknown name."""
+    if names is None:
+        return list(FAULTS)
+    wanted = [n.strip() for n in names.split(",") if n.strip()]
+    known = [f[0] for f in FAULTS]
+    unknown = [n for n in wanted if n not in known]
+    if unknown or not wanted:
+        raise SystemExit(f"error: --faults: {','.join(unknown) or repr(names)}; expected names from {', '.join(known)}")
+    return [f for f in FAULTS if f[0] in wanted]
+
+
+def initial_clock_offset(faults: list[tuple]) -> float:
+    """The car computer's starting clock offset [s]: the smallest that keeps every offset of the
+    selected steps >= 0 (computer_clock's offsets are never negative)."""
+    offset = low = 0.0
+    for name, *_rest in faults:
+        offset += COMPUTER_CLOCK_STEPS.get(name, 0.0)
+        low = min(low, offset)
+    return -low
 
 
 def rows(path: Path) -> list[dict]:
@@ -222,6 +257,17 @@ def align_to_rig(marks: list, rig: list[dict]) -> list:
     return out
 
 
+def bridge_clock_note(out: Path, step_s: float) -> str:
+    """What the sensor bridge's logs say of a computer clock step of ``step_s`` [s]: its report
+    of the step, and whether it measured the logger's offset again."""
+    text = " ".join(p.read_text(errors="replace") for p in sorted((out / "logs").glob("daq_bridge*.log")))
+    seen = [x.split()[0] for x in text.split("system clock stepped ")[1:]]
+    match = [x for x in seen if abs(float(x) - step_s) < 0.01]
+    resync = text.count("offset measured again")
+    said = f"daq_bridge: 'system clock stepped {match[0]} s'" if match else "daq_bridge: step not reported"
+    return f"{said}; logger offset measured again {resync} time(s) in the soak"
+
+
 def memory_status(probe: list[dict]) -> dict[str, dict[str, str]]:
     """Each /diagnostics status's newest memory values (memory_locked, memory_lock_error, gc_frozen)."""
     out: dict[str, dict[str, str]] = {}
@@ -297,14 +343,22 @@ def main(argv: list[str] | None = None) -> int:
         help="SCHED_FIFO priority of the simulated hardware and of the probe with --realtime auto (0: normal)",
     )
     ap.add_argument("--json", action="store_true")
+    ap.add_argument("--faults", default=None, metavar="NAME,...", help="only these faults (default: all)")
     ap.add_argument("--analyse", default=None, metavar="DIR", help="only print the table of a finished soak's DIR")
     args = ap.parse_args(argv)
     if args.analyse:
         report(args, Path(args.analyse))
         return 0
+    faults = select_faults(args.faults)
     out = Path(args.out) if args.out else Path(f"/tmp/baja_soak_{os.getpid()}")
     group = ProcessGroup(out.parent / f"{out.name}.logs")
     cmd = ["-m", "baja_sim.cli.main", "car", "run", args.bag, "--hardware-sim", "--out", str(out), "--restart"]
+    clock: Path | None = None
+    clock_offset = initial_clock_offset(faults)
+    if any(f[0] in COMPUTER_CLOCK_STEPS for f in faults):
+        clock = (out.parent / f"{out.name}.clock").absolute()
+        set_offset(clock, clock_offset)
+        cmd += ["--computer-clock", str(clock)]
     tmpfs = mount_tmpfs(out.parent / f"{out.name}.bags", args.minutes)
     if tmpfs is not None:
         cmd += ["--bag-dir", str(tmpfs)]
@@ -329,14 +383,19 @@ def main(argv: list[str] | None = None) -> int:
         port = json.loads((out / "rig_ready.json").read_text())["port"]
         t_up = time.monotonic()
         span = args.minutes * 60.0
-        slot = span / (len(FAULTS) + 1)
+        slot = span / (len(faults) + 1)
         marks = []
-        for i, (name, on, off, hold) in enumerate(FAULTS):
+        for i, (name, on, off, hold) in enumerate(faults):
             due = t_up + (i + 1) * slot
             while time.monotonic() < due:
                 load.note()
                 time.sleep(0.05)
-            if on == "disk":
+            if on == "computer_clock" and clock is not None:
+                clock_offset += COMPUTER_CLOCK_STEPS[name]
+                t0 = time.monotonic()
+                set_offset(clock, clock_offset)
+                t_end = t0
+            elif on == "disk":
                 if tmpfs is None:
                     continue
                 t0 = time.monotonic()
@@ -383,6 +442,7 @@ def main(argv: list[str] | None = None) -> int:
                 "marks": marks,
                 "runner_exit": code,
                 "minutes": args.minutes,
+                "faults": [f[0] for f in faults],
                 "load_average_end": os.getloadavg(),
                 "load_1min_samples": load.samples,
             }
@@ -424,7 +484,9 @@ def report(args: argparse.Namespace, out: Path) -> None:
             )
             if (out / "tmpfs_bags.json").exists():
                 r["bags_bytes"] = json.loads((out / "tmpfs_bags.json").read_text())
-    if "disk_full" not in done:
+        if r["fault"] in COMPUTER_CLOCK_STEPS:
+            r["note"] = bridge_clock_note(out, COMPUTER_CLOCK_STEPS[r["fault"]])
+    if "disk_full" not in done and "disk_full" in saved.get("faults", [f[0] for f in FAULTS]):
         results.append(
             {
                 "fault": "disk_full",
