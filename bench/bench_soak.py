@@ -111,7 +111,7 @@ def initial_clock_offset(faults: list[tuple]) -> float:
     for name, *_rest in faults:
         offset += COMPUTER_CLOCK_STEPS.get(name, 0.0)
         low = min(low, offset)
-    return -low
+    return max(0.0, -low)
 
 
 def rows(path: Path) -> list[dict]:

@@ -115,7 +115,7 @@ def offset_text(seconds: float) -> str:
     """The offset file's line for ``seconds`` [s] (0 <= s <= MAX_OFFSET_S); ConfigError otherwise."""
     if not (isinstance(seconds, (int, float)) and math.isfinite(seconds) and 0.0 <= seconds <= MAX_OFFSET_S):
         raise ConfigError(f"computer clock: offset {seconds!r} s; expected 0 <= s <= {MAX_OFFSET_S:g} (see the doc)")
-    return f"+{seconds:.6f}"
+    return f"+{float(seconds) + 0.0:.6f}"  # + 0.0: -0.0 is +0
 
 
 def read_offset(clock_file: Path) -> float:

@@ -23,6 +23,8 @@ def test_offsets_are_written_atomically_and_read_back(tmp_path: Path) -> None:
     f = tmp_path / "clock"
     cc.set_offset(f, 0.0)
     assert cc.read_offset(f) == 0.0
+    cc.set_offset(f, -0.0)  # the zero a sum of steps may give: +0
+    assert f.read_text() == "+0.000000\n"
     cc.set_offset(f, 2.06)
     assert f.read_text() == "+2.060000\n" and cc.read_offset(f) == pytest.approx(2.06)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["clock"]  # no temporary left
