@@ -10,18 +10,18 @@ rule in :mod:`baja_control.drivers.daq_decoder`). ``graph.output``: ``daq`` — 
 ``sensors/suspension``, ``sensors/accelerometers``, ``imu/data``, ``gyro/data`` and
 ``sensors/extra`` (the speeds), one stamp.
 
-Every bad frame or cycle is counted by kind; each kind logs one line (the first at once,
-then at most one a second with the number since). ``/diagnostics`` at
-``graph.status_rate_hz``: OK while samples arrive and nothing went wrong in the last
-period, WARN with what went wrong (or before the first sample), ERROR while stale (no
-complete sample for ``stale_timeout_s``: the damper controller's watchdog is then
-commanding its fail-safe). A bus that cannot be opened, and a bus lost to a bus-off, an
-interface that went down (ENETDOWN) or a lost device (ENODEV/ENXIO), is (re)opened every
+Every bad frame or cycle is counted by kind; each kind logs one line (the first at once, then
+at most one a second with the number since). ``/diagnostics`` at ``graph.status_rate_hz``: OK
+while samples arrive and nothing went wrong in the last period, WARN with what went wrong (or
+before the first sample), ERROR while stale (no complete sample for ``stale_timeout_s``: the
+damper controller's watchdog is then commanding its fail-safe); a step of the system clock is
+WARN for one period. A bus that cannot be opened, and a bus lost to a bus-off, an interface
+that went down (ENETDOWN) or a lost device (ENODEV/ENXIO), is (re)opened every
 ``graph.bus_retry_period_s`` (:class:`~baja_control.drivers.bus_link.BusLink`: ERROR naming
-the fault meanwhile, cleared by the first frame received after it; each event counted).
-The stale watchdog, the reopen and the status timer run on the steady clock (a step of the
-ROS or system clock cannot stall them); the stamps are on the node's clock, measured on the
-steady clock and put on the node's clock as it is when published
+the fault meanwhile, cleared by the first frame received after it; each event counted). The
+stale watchdog, the reopen and the status timer run on the steady clock (a step of the ROS or
+system clock cannot stall them); the stamps are on the node's clock, measured on the steady
+clock and put on the node's clock as it is when published
 (:class:`~baja_control.drivers.daq_reader.DaqReader`): a step of the system clock moves them
 with it at once; each step is logged and counted (``clock_steps``, ``last_clock_step_s`` in
 ``/diagnostics``).
@@ -131,6 +131,7 @@ class DaqBridgeNode(ParamsNode[DaqBridgeNodeParams]):
         self._diag_pub = self.create_publisher(DiagnosticArray, DIAGNOSTICS.name, qos_for(DIAGNOSTICS))
         self._logged: dict[str, tuple[float, int]] = {}  # kind -> (last log time, lines held back since)
         self._reported_bad = 0
+        self._reported_steps = 0  # system clock steps shown as WARN (one status period each)
         #: The bus and its recovery; used by the reader thread only (and by close() after it).
         self.link = BusLink(self._opener(), p.graph.bus_retry_period_s, self._log_bus)
         self.reader = DaqReader(
@@ -248,6 +249,8 @@ class DaqBridgeNode(ParamsNode[DaqBridgeNodeParams]):
             offset = self.decoder.mapper.offset_ns
         bad = c.bad()
         bus_error = self.reader.error
+        clock = self.reader.clock
+        steps, last_step = clock.steps, clock.last_step
         if bus_error:
             level, message = DiagnosticStatus.ERROR, f"CAN bus: {bus_error}"
         elif stale:
@@ -260,14 +263,17 @@ class DaqBridgeNode(ParamsNode[DaqBridgeNodeParams]):
         elif bad > self._reported_bad:
             new = {k: v for k, v in values.items() if k not in ("frames", "samples") and v}
             level, message = DiagnosticStatus.WARN, f"bad frames or cycles since start: {new}"
+        elif steps > self._reported_steps and last_step is not None:
+            level = DiagnosticStatus.WARN
+            message = f"system clock stepped {last_step.step_ns * 1e-9:+.6f} s (the stamps follow it; {steps} so far)"
+            self._reported_steps = steps
         else:
             level, message = DiagnosticStatus.OK, "OK: logger samples arriving"
         self._reported_bad = bad
-        clock = self.reader.clock
         system_off = clock.offset_ns or 0
         values["offset_s"] = None if offset is None else (offset + system_off) * 1e-9  # logger -> this node's clock
-        values["clock_steps"] = clock.steps
-        values["last_clock_step_s"] = None if clock.last_step is None else clock.last_step.step_ns * 1e-9
+        values["clock_steps"] = steps
+        values["last_clock_step_s"] = None if last_step is None else last_step.step_ns * 1e-9
         b = self.link.counters
         values.update(
             {

@@ -11,7 +11,7 @@ The clock steps +2 s, back -2 s, then +60 ms (just over the bridge's 50 ms ``max
 beyond the controller's 35 ms ``stale_timeout_s``). What the configured timeouts say:
 - the logger's clock did not step, so the bridge keeps its logger-to-computer mapping (no
   "offset measured again"): its stamps follow the computer's clock at once, and it reports each
-  step (a log line; ``clock_steps`` in /diagnostics);
+  step (a log line; a WARN and ``clock_steps`` in /diagnostics);
 - so the damper controller judges every sample as fresh as it is: a step costs at most the
   samples in flight across it (stamped on one side, judged on the other: a stale or a
   future-rejected one): a fail-safe, if entered at all, ends with the next fresh sample, within
@@ -194,14 +194,18 @@ def test_a_step_of_the_car_computers_clock_neither_trips_nor_blinds_the_control(
     levels = [0.0]
     for _t, step in steps:
         levels.append(levels[-1] + step)
-    offsets, counted = [], 0
+    offsets, counted, warned = [], 0, set()
     for m in read_messages(out / "bags" / "run_001", [DIAGNOSTICS]):
         for st in m.msg.status:
             kv = {v.key: v.value for v in st.values}
             if st.name.startswith("daq_bridge") and kv.get("offset_s") not in (None, "None"):
                 offsets.append(float(kv["offset_s"]))
                 counted = max(counted, int(kv["clock_steps"]))
+                if st.message.startswith("system clock stepped"):
+                    warned.add((st.level, st.message))
     assert counted == len(steps) and offsets
+    # each step a WARN of its own (one status period)
+    assert len(warned) == len(steps) and {lv for lv, _m in warned} == {1}, warned
     off0 = offsets[0]
     assert all(min(abs(o - off0 - lv) for lv in levels) < MAPPING_JITTER_S for o in offsets)
     assert all(any(abs(o - off0 - lv) < MAPPING_JITTER_S for o in offsets) for lv in levels)  # each one seen
