@@ -16,8 +16,10 @@ samples' time, jumps +2 s / -2 s), ``computer_clock_step`` / ``computer_clock_st
 the car processes and the rig's CAN hub run with their system clock an offset ahead of this
 machine's, read from a file the soak rewrites (libfaketime,
 :mod:`baja_sim.desk_graph.computer_clock`); their monotonic clocks, and the simulated logger
-and board, are untouched; only when one of these faults is selected; this machine's clock is
-never touched; the row notes the bridge's report of the step), ``disk_full``
+and board, are untouched; only when one of these faults is selected, since libfaketime reads
+the file at every read of the system clock: measured here +30..40 ms of CPU per second in each
+car process, about +50 %; this machine's clock is never touched; the row notes the bridge's
+report of the step), ``disk_full``
 (the bags are written to a tmpfs of their own, mounted for the soak when this process may
 mount (root) and unmounted after; a filler file takes its free space for 3 s; without the
 mount the row says "not run").
@@ -512,6 +514,8 @@ def report(args: argparse.Namespace, out: Path) -> None:
         print(json.dumps(summary, indent=1))
     else:
         print(f"soak {summary['minutes']:g} min, runner exit {code}, run dir {out}")
+        if any(f in COMPUTER_CLOCK_STEPS for f in saved.get("faults", [])):
+            print("the car processes ran with libfaketime (the computer clock steps): more CPU per process")
         print(
             f"outside the faults: {bg['episodes']} fail-safe episodes of the controller "
             f"({bg['per_minute']}/min of soak; stale demands on this machine), {bg['driver_episodes']} of the driver "
