@@ -8,7 +8,9 @@ computer's SocketCAN) run with libfaketime (:mod:`baja_sim.desk_graph.computer_c
 simulated logger and board read only the monotonic clock. This machine's clock is not touched.
 
 The clock steps +2 s, back -2 s, then +60 ms (just over the bridge's 50 ms ``max_stamp_lag_s``,
-beyond the controller's 35 ms ``stale_timeout_s``). What the configured timeouts say:
+beyond the controller's 35 ms ``stale_timeout_s``) and +45 ms (between the two: a step the
+bridge's resync never caught, its stamps late until its drift term caught up, ~13 s). What the
+configured timeouts say:
 - the logger's clock did not step, so the bridge keeps its logger-to-computer mapping (no
   "offset measured again"): its stamps follow the computer's clock at once, and it reports each
   step (a log line; a WARN and ``clock_steps`` in /diagnostics);
@@ -44,7 +46,7 @@ CONFIG = REPO / "config"
 BAG = REPO / "bags" / "samples" / "synthetic_bump"
 NOMINAL = 0  # baja_msgs/DamperCurrentCommand STATE_NOMINAL
 #: The clock's offsets in turn [s] (>= 0: see computer_clock) and how long each is held [s].
-OFFSETS_S = (2.0, 0.0, 0.06)
+OFFSETS_S = (2.0, 0.0, 0.06, 0.105)
 HOLD_S = 4.0
 DIAGNOSTICS = "/diagnostics"
 #: How long after a step its effect may start [s]: every process reads the stepped clock at

@@ -428,11 +428,12 @@ def test_a_pause_of_the_reader_within_a_cycle_neither_splits_it_nor_shifts_its_s
 
 def test_a_step_of_the_system_clock_moves_the_stamps_with_it_and_keeps_the_logger_mapping(daq_dbc):
     """The computer's system clock steps (+2 s, back -2 s, +60 ms: just over max_stamp_lag_s,
-    beyond the controller's 35 ms stale timeout) while the logger's clock runs on, one step
-    between two frames of a cycle. Every sample must look as fresh as it is on the stepped clock
-    (age at publication 0 .. the reading delay, never ahead), no cycle split, the logger mapping
-    kept (no resync: the logger did not step), each step counted once with its size. Frames
-    that really come late still look late: a 60 ms delay is not hidden."""
+    beyond the controller's 35 ms stale timeout, +45 ms: below max_stamp_lag_s) while the
+    logger's clock runs on, one step between two frames of a cycle. Every sample must look as
+    fresh as it is on the stepped clock (age at publication 0 .. the reading delay, never
+    ahead), no cycle split, the logger mapping kept (no resync: the logger did not step), each
+    step counted once with its size. Frames that really come late still look late: a 60 ms
+    delay is not hidden."""
     reader, bus, rx, steady = _queued_reader(daq_dbc)
     period_ns = round(daq_dbc.period_s * 1e9)
     tick_s = daq_dbc.timestamp_tick_s
@@ -457,7 +458,9 @@ def test_a_step_of_the_system_clock_moves_the_stamps_with_it_and_keeps_the_logge
             if sample is not None:
                 ages.append((k, rx.ns - sample.stamp_ns))
 
-    steps_ns = {20: 2_000_000_000, 40: -2_000_000_000, 60: 60_000_000}
+    # +45 ms: between the controller's stale timeout and max_stamp_lag_s, a step no resync
+    # would catch (on the system clock the stamps stayed late until the drift term caught up)
+    steps_ns = {20: 2_000_000_000, 40: -2_000_000_000, 60: 60_000_000, 70: 45_000_000}
     for k in range(80):
         queue_cycle(k)
         advance(read_delay_ns)
@@ -470,7 +473,7 @@ def test_a_step_of_the_system_clock_moves_the_stamps_with_it_and_keeps_the_logge
     assert len(ages) == 80 and c.incomplete_cycles == 0 and c.lost_cycles == 0, list(reader.decoder.problems)
     assert reader.decoder.mapper.resets == 0
     assert [s.step_ns for s in reader.clock_steps] == list(steps_ns.values())
-    assert reader.clock.steps == 3
+    assert reader.clock.steps == len(steps_ns)
     # fresh on the stepped clock: never ahead, never older than the reading delay plus the
     # cycle's 13 frames (50 us apart) and the float timestamps' resolution
     worst = read_delay_ns + 13 * 50_000 + 1_000
