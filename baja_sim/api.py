@@ -27,6 +27,7 @@ Units: speeds [km/h] as the seed states them (quarter car [m/s]), durations [s],
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -133,7 +134,8 @@ class SweepSpec:
     ``duration_s``, ``seed``) or a handling manoeuvre (:class:`HandlingSpec` at
     ``speed_kmh``); ``control``: one of :data:`SWEEP_CONTROLS`; ``gains`` [N s/m] and
     ``c_facs`` (0..1) the axes; ``bias`` None: the control file's; ``config`` /
-    ``control_config``: the vehicle and control files as named (None: the defaults).
+    ``control_config``: the vehicle and control files as named (None: the defaults);
+    ``vehicle_overlays``: vehicle files laid over ``config`` in order (later wins).
     """
 
     test: str
@@ -149,6 +151,7 @@ class SweepSpec:
     seed: int = 0
     config: str | None = None
     control_config: str | None = None
+    vehicle_overlays: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         if self.test not in TESTS:
@@ -202,7 +205,7 @@ class SweepSpec:
         from baja_sim.road.spec import canonical_road_spec
 
         # the road with its defaults spelled out: a changed default is a different scenario
-        return {
+        key: dict[str, Any] = {
             "road": canonical_road_spec(self.road),
             "speed_kmh": self.speed_kmh,
             "duration_s": self.duration_s,
@@ -210,6 +213,13 @@ class SweepSpec:
             "config": self.config,
             "control_config": self.control_config,
         }
+        if self.vehicle_overlays:  # absent without overlays: a sweep written before they existed resumes
+            key["vehicle_overlays"] = list(self.vehicle_overlays)
+        return key
+
+    def vehicle(self, c_fac: float | None = None) -> VehicleParams:
+        """The car of every point (:func:`load_vehicle` of ``config`` and ``vehicle_overlays``)."""
+        return load_vehicle(self.config, c_fac=c_fac, overlays=self.vehicle_overlays)
 
 
 # ----------------------------------------------------------------------------- memory
@@ -302,13 +312,48 @@ def with_c_fac(params: VehicleParams, c_fac: float, key: str = "c_fac") -> Vehic
     return replace(params, passive_damper=replace(params.passive_damper, c_fac=float(c_fac)))
 
 
-def load_vehicle(path: str | os.PathLike[str] | None = None, c_fac: float | None = None) -> VehicleParams:
-    """The plant's parameters from the vehicle file (:func:`vehicle_file` of ``path``),
-    with ``c_fac`` applied when given."""
-    from baja_control.params import load_params
+def vehicle_files(
+    path: str | os.PathLike[str] | None = None,
+    overlays: Sequence[str | os.PathLike[str]] = (),
+    key: str = "--vehicle",
+) -> list[Path]:
+    """The vehicle files a run reads, in merge order: the base (:func:`vehicle_file` of
+    ``path``), then each overlay (a full vehicle file or a fragment such as ``baja identify``
+    / ``baja calibrate`` write); ConfigError naming ``key`` for an overlay that cannot be
+    found or has no ``vehicle_simulator`` section (it would otherwise change nothing)."""
+    from baja_control.params import node_section, read_yaml
+
+    files = [vehicle_file(path)]
+    for name in overlays:
+        f = vehicle_file(name, key=key)
+        try:
+            node_section(read_yaml(f) or {}, VEHICLE_NODE, str(f))
+        except ConfigError as exc:
+            raise ConfigError(f"{key}: {exc}; expected a vehicle parameter file or fragment") from None
+        files.append(f)
+    return files
+
+
+#: The node whose section of a parameter file holds the vehicle.
+VEHICLE_NODE = "vehicle_simulator"
+
+
+def load_vehicle(
+    path: str | os.PathLike[str] | None = None,
+    c_fac: float | None = None,
+    overlays: Sequence[str | os.PathLike[str]] = (),
+) -> VehicleParams:
+    """The plant's parameters from the vehicle file (:func:`vehicle_file` of ``path``) with
+    ``overlays`` laid over it in order (later files win, as ROS's repeated ``--params-file``),
+    and ``c_fac`` applied when given."""
+    from baja_control.params import load_params, load_params_files
     from baja_sim.vehicle_params import VehicleParams
 
-    params = load_params(vehicle_file(path), VehicleParams, "vehicle_simulator")
+    files = vehicle_files(path, overlays)
+    if len(files) == 1:
+        params = load_params(files[0], VehicleParams, VEHICLE_NODE)
+    else:
+        params = load_params_files(files, VehicleParams, VEHICLE_NODE)
     return params if c_fac is None else with_c_fac(params, c_fac)
 
 
@@ -481,7 +526,7 @@ def run_quarter_car(
     res = simulate_quarter_car(params, road.z_left_m, road.ds_m, spec.speed_mps, spec.duration_s, controller)
     summary = {
         "road": spec.road,
-        "speed_ms": spec.speed_mps,
+        "speed_kmh": spec.speed_mps * 3.6,
         **quarter_car_summary(res),
         **({} if law is None else law_summary(law)),
     }
@@ -502,7 +547,7 @@ def run_sweep(spec: SweepSpec, out_dir: str | os.PathLike[str] | None = None, **
 
     require_fits("sweep", "grid", len(spec.gains) * len(spec.c_facs), "points", SWEEP_RECORD_BYTES, reference=25)
     if not spec.handling:  # a batch of points runs at once (the runner's batch_size, 16 by default)
-        ride_memory(spec.ride_spec(), load_vehicle(spec.config), runs=int(options.get("batch_size") or 16))
+        ride_memory(spec.ride_spec(), spec.vehicle(), runs=int(options.get("batch_size") or 16))
     if out_dir is None:
         if options:
             raise ConfigError(f"run_sweep: options {sorted(options)} need out_dir; expected none without it")

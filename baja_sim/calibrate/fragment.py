@@ -121,21 +121,23 @@ def fragment_text(result, command: str) -> str:
     return "\n".join(lines) + "\n"
 
 
-def write_fragment(result, path: Path, base_config: Path, command: str, force: bool = False) -> None:
+def write_fragment(result, path: Path, base_config: Path | list[Path], command: str, force: bool = False) -> None:
+    """Write the fragment atomically, checked laid over ``base_config`` (a file, or the merged files)."""
     text = fragment_text(result, command)
+    bases = list(base_config) if isinstance(base_config, list) else [base_config]
 
     def check(tmp: Path) -> None:
-        load_params_files([base_config, tmp], VehicleParams, NODE)
+        load_params_files([*bases, tmp], VehicleParams, NODE)
 
     atomic_write(Path(path), text, force, check)
 
 
-def ensemble_document(result, settings_desc: dict, base_config: Path | None) -> dict[str, Any]:
-    """Everything ``baja report seed --ensemble`` needs: table, best and members' values
-    (``base_config`` None: the default config/vehicle.yaml)."""
+def ensemble_document(result, settings_desc: dict, base_config: list[Path] | None) -> dict[str, Any]:
+    """Everything ``baja report study --ensemble`` needs: table, best and members' values
+    (``base_config``: the ``--vehicle`` files laid over the default config/vehicle.yaml; None: that file alone)."""
     sp = result.space
     return {
-        "base_config": None if base_config is None else str(base_config),
+        "base_config": None if not base_config else [str(f) for f in base_config],
         "parameters": [
             {"key": p.key, "lo": p.lo, "hi": p.hi, "unit": p.unit, "source": p.source} for p in sp.parameters
         ],

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import sys
+from collections.abc import Sequence
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
@@ -24,7 +25,7 @@ def run_calibration(
     out: str | Path,
     parameters: str | Path | None = None,
     targets: str | Path | None = None,
-    vehicle: str | Path | None = None,
+    vehicle: str | Path | Sequence[str | Path] | None = None,
     ensemble_out: str | Path | None = None,
     force: bool = False,
     quick: bool = False,
@@ -37,7 +38,7 @@ def run_calibration(
     polish_nfev: int | None = None,
     settings_overrides: dict[str, Any] | None = None,
 ) -> dict[str, Any]:
-    from baja_control.params import load_params
+    from baja_control.params import load_params_files
     from baja_sim.vehicle_params import VehicleParams
 
     out = Path(out)
@@ -47,8 +48,11 @@ def run_calibration(
             raise ConfigError(f"{p}: exists; refusing to overwrite (use --force)")
         if not p.parent.exists():
             raise ConfigError(f"{p}: directory {p.parent} does not exist")
-    base_path = Path(vehicle) if vehicle else config_file("vehicle.yaml")
-    base = load_params(base_path, VehicleParams, "vehicle_simulator")
+    from baja_sim.api import vehicle_files
+
+    overlays = [] if vehicle is None else [vehicle] if isinstance(vehicle, (str, Path)) else list(vehicle)
+    base_paths = vehicle_files(config_file("vehicle.yaml"), overlays)
+    base = load_params_files(base_paths, VehicleParams, "vehicle_simulator")
     table = load_parameters(parameters or config_file("calibration/parameters.yaml"))
     tgts = load_targets(targets or config_file("calibration/targets.yaml"), EXPERIMENTS)
     space = ParameterSpace(table, base)
@@ -74,11 +78,9 @@ def run_calibration(
     )
     say = (lambda s: print(s, file=sys.stderr, flush=True)) if progress else None
     result = calibrate(space, tgts, settings, opts, progress=say)
-    write_fragment(result, out, base_path, command, force=force)
-    # the base file is recorded only when given: the default resolves anywhere (installed share)
-    write_ensemble(
-        ensemble_document(result, settings.describe(), Path(vehicle) if vehicle else None), ens_out, force=force
-    )
+    write_fragment(result, out, base_paths, command, force=force)
+    # the overlays are recorded only when given: the default resolves anywhere (installed share)
+    write_ensemble(ensemble_document(result, settings.describe(), base_paths[1:]), ens_out, force=force)
     summary = {"fragment": str(out), "ensemble": str(ens_out), "experiments": settings.describe(), **result.summary()}
     return summary
 

@@ -47,13 +47,13 @@ def _fig_defs() -> dict[str, tuple[float, Callable[[dict], float]]]:
     W = {k: v[0] for k, v in SEED_PER_WHEEL.items()}
 
     def passive(r):
-        return [x for x in r["ride_skyhook"] if x["gain"] == 0.0]
+        return [x for x in r["ride_skyhook"] if x["gain_nspm"] == 0.0]
 
     def sky(r):
-        return _best(r["ride_skyhook"], where=lambda x: x["gain"] > 0.0)
+        return _best(r["ride_skyhook"], where=lambda x: x["gain_nspm"] > 0.0)
 
     def gnd0(r):
-        return _best(r["ride_groundhook"], where=lambda x: x["gain"] > 0.0 and x["c_fac"] == 0.0)
+        return _best(r["ride_groundhook"], where=lambda x: x["gain_nspm"] > 0.0 and x["c_fac"] == 0.0)
 
     def slc(r, c, g):
         return _at(r["slc_skyhook"], c, g)
@@ -70,14 +70,14 @@ def _fig_defs() -> dict[str, tuple[float, Callable[[dict], float]]]:
             lambda r: _at(r["ride_skyhook"], 0.075, 0.0)["weighted_rms_wb"],
         ),
         "passive 20 % Wb [m/s^2]": (S["passive_20_wb"], lambda r: _at(r["ride_skyhook"], 0.2, 0.0)["weighted_rms_wb"]),
-        "skyhook optimum G [N s/m]": (S["skyhook_opt_gain"], lambda r: sky(r)["gain"]),
+        "skyhook optimum G [N s/m]": (S["skyhook_opt_gain"], lambda r: sky(r)["gain_nspm"]),
         "skyhook optimum c_fac [%]": (100 * S["skyhook_opt_c_fac"], lambda r: 100 * sky(r)["c_fac"]),
         "skyhook optimum Wb [m/s^2]": (S["skyhook_opt_wb"], lambda r: sky(r)["weighted_rms_wb"]),
         "skyhook 1200 @ 0 % Wb [m/s^2]": (
             S["skyhook_opt_wb"],
             lambda r: _at(r["ride_skyhook"], 0.0, 1200.0)["weighted_rms_wb"],
         ),
-        "groundhook optimum @ 0 % G [N s/m]": (S["groundhook_opt_gain"], lambda r: gnd0(r)["gain"]),
+        "groundhook optimum @ 0 % G [N s/m]": (S["groundhook_opt_gain"], lambda r: gnd0(r)["gain_nspm"]),
         "groundhook optimum @ 0 % Wb [m/s^2]": (S["groundhook_opt_wb"], lambda r: gnd0(r)["weighted_rms_wb"]),
         "full passive + groundhook 4000 Wb [m/s^2]": (
             S["groundhook_full_4000_wb"],

@@ -10,6 +10,8 @@ import argparse
 from typing import Any
 
 from baja_sim.cli.output import add_json_flag, emit
+from baja_sim.cli.parser import deprecated_aliases
+from baja_sim.cli.vehicle_options import add_vehicle_option
 
 
 def register(sub: Any) -> None:
@@ -30,7 +32,11 @@ def register(sub: Any) -> None:
     p.add_argument(
         "--targets", default=None, metavar="FILE", help="measured targets (default config/calibration/targets.yaml)"
     )
-    p.add_argument("--config", default=None, metavar="FILE", help="base vehicle file (default config/vehicle.yaml)")
+    add_vehicle_option(
+        p,
+        help="vehicle file laid over config/vehicle.yaml as the base car the fit starts from; repeatable, "
+        "later files win",
+    )
     p.add_argument("--popsize", type=int, default=None, help="differential-evolution population multiplier (default 4)")
     p.add_argument("--maxiter", type=int, default=None, help="differential-evolution generations (default 12)")
     p.add_argument(
@@ -40,11 +46,12 @@ def register(sub: Any) -> None:
         help="local least-squares evaluations after the global search (default 8)",
     )
     p.add_argument("--seed", type=int, default=0, help="optimiser seed (results are repeatable)")
-    p.add_argument("--ride-duration", type=float, default=None, help="ride run length [s] (default 20; --quick 3)")
+    p.add_argument("--ride-duration-s", type=float, default=None, help="ride run length [s] (default 20; --quick 3)")
     p.add_argument("--quick", action="store_true", help="few evaluations, short runs (tests)")
     p.add_argument("--force", action="store_true", help="overwrite existing output files")
     p.add_argument("--quiet", action="store_true", help="no progress lines")
     add_json_flag(p)
+    deprecated_aliases(p, {"--config": "--vehicle", "--ride-duration": "--ride-duration-s"})
     p.set_defaults(func=main_calibrate)
 
 
@@ -62,25 +69,23 @@ def main_calibrate(args: argparse.Namespace) -> int:
         args.out,
         args.parameters,
         args.targets,
-        args.config,
+        args.vehicle,
         args.ensemble_out,
         args.force,
         args.quick,
         args.popsize,
         args.maxiter,
         args.seed,
-        args.ride_duration,
+        args.ride_duration_s,
         progress=not args.quiet,
         polish_nfev=args.polish_nfev,
     )
+    from baja_sim.cli.vehicle_options import vehicle_paths
+
     files = [
         str(config_file(name))
-        for name in (
-            args.parameters or "calibration/parameters.yaml",
-            args.targets or "calibration/targets.yaml",
-            args.config or "vehicle.yaml",
-        )
-    ]  # the files it read
+        for name in (args.parameters or "calibration/parameters.yaml", args.targets or "calibration/targets.yaml")
+    ] + [str(f) for f in vehicle_paths(args)]  # the files it read
     if args.json:
         emit({**summary, "config": files}, True)
     else:

@@ -7,6 +7,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from baja_sim.cli.parser import deprecated_aliases
+
 
 def register(sub: Any) -> None:
     p = sub.add_parser("car", help="the car-side graph as deployed (config/car/car_graph.yaml), rehearsed on the desk")
@@ -20,14 +22,14 @@ def register(sub: Any) -> None:
     r.add_argument("--hardware-sim", action="store_true", required=True, help="the simulated board and logger")
     r.add_argument("--out", required=True, help="run directory (new or empty): events, rig record, bags, logs")
     r.add_argument(
-        "--duration", type=float, default=None, metavar="S", help="stop after S seconds (default: on SIGINT)"
+        "--duration-s", type=float, default=None, metavar="S", help="stop after S seconds (default: on SIGINT)"
     )
     r.add_argument("--no-record", action="store_true", help="no recorder")
     r.add_argument("--bag-dir", default=None, help="where the bags go (default: OUT/bags; an existing directory)")
     r.add_argument(
         "--restart", action="store_true", help="a required process's exit restarts the graph (systemd's Restart=always)"
     )
-    r.add_argument("--restart-delay", type=float, default=2.0, metavar="S", help="delay of --restart [s]")
+    r.add_argument("--restart-delay-s", type=float, default=2.0, metavar="S", help="delay of --restart [s]")
     r.add_argument(
         "--realtime",
         choices=("auto", "off"),
@@ -42,6 +44,7 @@ def register(sub: Any) -> None:
         help="the simulated hardware (board, logger, bus) at SCHED_FIFO P with --realtime auto (0: normal)",
     )
     r.add_argument("--graph", default=None, help="the car graph description (default: config/car/car_graph.yaml)")
+    deprecated_aliases(r, {"--duration": "--duration-s", "--restart-delay": "--restart-delay-s"})
     r.set_defaults(func=run)
     p.set_defaults(func=lambda args: (p.print_help(), 2)[1])
 
@@ -52,10 +55,10 @@ def run(args: argparse.Namespace) -> int:
     spec = CarRun(
         bag=Path(args.bag),
         out=Path(args.out),
-        duration_s=args.duration,
+        duration_s=args.duration_s,
         record=not args.no_record,
         restart=args.restart,
-        restart_delay_s=args.restart_delay,
+        restart_delay_s=args.restart_delay_s,
         realtime=args.realtime,
         graph_file=Path(args.graph) if args.graph else None,
         bag_dir=Path(args.bag_dir) if args.bag_dir else None,

@@ -6,6 +6,8 @@ import argparse
 from typing import Any
 
 from baja_sim.cli.output import add_json_flag, emit
+from baja_sim.cli.parser import deprecated_aliases
+from baja_sim.cli.vehicle_options import add_vehicle_option
 
 
 def register(sub: Any) -> None:
@@ -19,8 +21,21 @@ def register(sub: Any) -> None:
 
     show = cmds.add_parser("show", help="list a node's parameters: value, unit, range, source")
     show.add_argument("node", help="node name, e.g. vehicle_simulator")
-    show.add_argument("--file", help="parameter file to read values from (default: the defaults)")
+    show.add_argument(
+        "--params-file",
+        action="append",
+        default=[],
+        metavar="FILE",
+        help="parameter file to read the node's values from (repeatable, later files win; default: the "
+        "declared defaults)",
+    )
+    add_vehicle_option(
+        show,
+        help="vehicle_simulator: the car of vehicle.yaml of the configuration directory with this file laid "
+        "over it (repeatable, later files win), as the run commands read it",
+    )
     add_json_flag(show)
+    deprecated_aliases(show, {"--file": "--params-file"})
     show.set_defaults(func=run_show)
 
     init = cmds.add_parser("init", help="copy the car's parameter files into DIR to edit for your own car")
@@ -58,11 +73,25 @@ def run_check(args: argparse.Namespace) -> int:
 
 
 def run_show(args: argparse.Namespace) -> int:
-    from baja_control.params import load_params
+    from baja_control.errors import ConfigError
+    from baja_control.params import load_params_files
     from baja_control.params.registry import params_class
 
     cls = params_class(args.node)
-    values = load_params(args.file, cls, args.node) if args.file else cls()
+    files = list(args.params_file)
+    if args.vehicle:
+        from baja_sim.api import VEHICLE_NODE
+        from baja_sim.cli.vehicle_options import vehicle_paths
+
+        if args.node != VEHICLE_NODE:
+            raise ConfigError(f"--vehicle: a vehicle file; {args.node!r} is not read from one (use --params-file)")
+        files = [*vehicle_paths(args), *files]
+    if len(files) == 1:  # the file's own one-line errors
+        from baja_control.params import load_params
+
+        values = load_params(files[0], cls, args.node)
+    else:
+        values = load_params_files(files, cls, args.node) if files else cls()
     flat = _flatten(values.to_mapping())
     rows = [
         {

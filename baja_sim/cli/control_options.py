@@ -1,8 +1,8 @@
 """Control options shared by ``baja ride``, ``baja handling`` and ``baja quarter-car``.
 
-``add_control_arguments(parser)`` adds ``--control``, ``--gain``, ``--bias``, ``--damper``,
+``add_control_arguments(parser)`` adds ``--law``, ``--gain-nspm``, ``--bias``, ``--damper``,
 ``--estimator`` (and ``--control-config``); ``choice_from_args(args)`` turns them into a
-:class:`baja_sim.api.ControlChoice` (None without ``--control``: the passive car) and
+:class:`baja_sim.api.ControlChoice` (None without ``--law``: the passive car) and
 ``settings_from_args(args, handling)`` into the closed loop's settings
 (:func:`baja_sim.api.control_settings`).
 """
@@ -22,21 +22,25 @@ CONTROLS = LAWS
 
 
 def add_control_arguments(parser: argparse.ArgumentParser, quarter_car: bool = False) -> None:
+    from baja_sim.cli.parser import deprecated_aliases
+
     g = parser.add_argument_group("semi-active control")
     choices = FIXED_LAWS if quarter_car else CONTROLS
     g.add_argument(
-        "--control",
+        "--law",
         default=None,
         choices=choices,
         help="control law; default: no controller (the passive car, MR dampers off)",
     )
     g.add_argument(
-        "--gain",
+        "--gain-nspm",
         type=float,
         default=None,
+        metavar="G",
         help="control gain G [N s/m] (default from config/control.yaml; seed: 1200 ride, 4000/8000 handling)",
     )
     g.add_argument("--bias", type=float, default=None, help="hybrid bias a, 0..1 (eq. 8; 1 = skyhook)")
+    deprecated_aliases(parser, {"--control": "--law", "--gain": "--gain-nspm"})
     if quarter_car:
         return
     g.add_argument(
@@ -59,15 +63,15 @@ def add_control_arguments(parser: argparse.ArgumentParser, quarter_car: bool = F
 
 
 def choice_from_args(args: argparse.Namespace) -> ControlChoice | None:
-    """The control the options name; None without ``--control``."""
+    """The control the options name; None without ``--law``."""
     from baja_sim.api import ControlChoice
 
-    if getattr(args, "control", None) is None:
+    if getattr(args, "law", None) is None:
         return None
-    check_law_option("--gain", "gain_nspm", args.gain)
+    check_law_option("--gain-nspm", "gain_nspm", args.gain_nspm)
     check_law_option("--bias", "bias", args.bias)
     return ControlChoice(
-        args.control, args.gain, args.bias, getattr(args, "damper", "ideal"), getattr(args, "estimator", "sensors")
+        args.law, args.gain_nspm, args.bias, getattr(args, "damper", "ideal"), getattr(args, "estimator", "sensors")
     )
 
 
@@ -97,7 +101,7 @@ def control_path(args: argparse.Namespace):
 
 
 def settings_from_args(args: argparse.Namespace, handling: bool = False) -> ClosedLoopSettings | None:
-    """The closed loop's settings of the options; None without ``--control``."""
+    """The closed loop's settings of the options; None without ``--law``."""
     from baja_sim.api import control_settings
 
     choice = choice_from_args(args)

@@ -7,6 +7,7 @@ from typing import Any
 
 from baja_sim.catalogue import DAMPER_MODELS
 from baja_sim.cli.output import add_json_flag, emit
+from baja_sim.cli.parser import deprecated_aliases
 
 MODEL_CHOICES = DAMPER_MODELS
 
@@ -17,8 +18,9 @@ def register(subparsers: Any) -> None:
 
     t = sub.add_parser("table", help="fit every model on SYNTHETIC reference-damper data; seed figures beside ours")
     t.add_argument("--quick", action="store_true", help="short signals and 3 random levels (for tests)")
-    t.add_argument("--save-data", metavar="DIR", help="also write the SYNTHETIC test runs as CSV files (for `fit`)")
+    t.add_argument("--out", metavar="DIR", help="also write the SYNTHETIC test runs as CSV files (for `fit`)")
     add_json_flag(t)
+    deprecated_aliases(t, {"--save-data": "--out"})
     t.set_defaults(func=_table)
 
     f = sub.add_parser("fit", help="fit one model to a CSV (time_s,displacement_m,current_a,force_n)")
@@ -61,13 +63,22 @@ def register(subparsers: Any) -> None:
         choices=("polynomial", "polynomial_plain"),
         help="polynomial = Table 3-14 (split by acceleration sign), polynomial_plain = Table 3-12",
     )
-    i.add_argument("--velocity", type=float, required=True, help="damper velocity [m/s], extension positive")
-    i.add_argument("--force", type=float, required=True, help="desired force [N], tension positive")
-    i.add_argument("--displacement", type=float, default=0.0, help="stroke [m] for the 0 A Kwok off state")
+    i.add_argument("--velocity-mps", type=float, required=True, help="damper velocity [m/s], extension positive")
+    i.add_argument("--force-n", type=float, required=True, help="desired force [N], tension positive")
+    i.add_argument("--displacement-m", type=float, default=0.0, help="stroke [m] for the 0 A Kwok off state")
     i.add_argument(
-        "--acceleration", type=float, default=0.0, help="piston acceleration [m/s^2] (its sign picks the set)"
+        "--acceleration-mps2", type=float, default=0.0, help="piston acceleration [m/s^2] (its sign picks the set)"
     )
     add_json_flag(i)
+    deprecated_aliases(
+        i,
+        {
+            "--velocity": "--velocity-mps",
+            "--force": "--force-n",
+            "--displacement": "--displacement-m",
+            "--acceleration": "--acceleration-mps2",
+        },
+    )
     i.set_defaults(func=_inverse)
 
     pl = sub.add_parser("plot", help="force-displacement/velocity loops and model overlays as PNG (SYNTHETIC data)")
@@ -84,7 +95,7 @@ def _table(args: argparse.Namespace) -> int:
     from baja_sim.damper_lab import study
 
     cfg = study.StudyConfig.quick() if args.quick else study.StudyConfig()
-    rows, _ = study.run_table(cfg, progress=not args.json, save_dir=args.save_data)
+    rows, _ = study.run_table(cfg, progress=not args.json, save_dir=args.out)
     if args.json:
         emit(rows, True)
         return 0
@@ -124,7 +135,7 @@ def _load(path: str, args: argparse.Namespace):
 def _time_base(s) -> dict[str, Any]:
     return {
         "period_s": s.dt_s,
-        "rate_hz": 1.0 / s.dt_s,
+        "sample_rate_hz": 1.0 / s.dt_s,
         "max_stamp_deviation_s": s.max_stamp_deviation_s,
         "time": "least-squares regular grid through the file's time stamps",
     }
@@ -178,21 +189,21 @@ def _inverse(args: argparse.Namespace) -> int:
         assert isinstance(table, PolynomialModel)  # Table 3-12 is one polynomial for all currents
         model, src = table, "seed Table 3-12"
     cmd = CurrentCommand(model, presets.seed_off_state_model())
-    sel = args.acceleration if model.split == "acceleration" else args.displacement
-    current, force = cmd(args.force, args.velocity, sel, args.displacement)
-    raw = model._sums(args.velocity, sel)
-    unclamped = (args.force - float(raw[0])) / float(raw[1]) if float(raw[1]) != 0 else float("nan")
+    sel = args.acceleration_mps2 if model.split == "acceleration" else args.displacement_m
+    current, force = cmd(args.force_n, args.velocity_mps, sel, args.displacement_m)
+    raw = model._sums(args.velocity_mps, sel)
+    unclamped = (args.force_n - float(raw[0])) / float(raw[1]) if float(raw[1]) != 0 else float("nan")
     emit(
         {
             "model": args.model,
             "source": src,
-            "velocity_mps": args.velocity,
-            "force_demand_n": args.force,
+            "velocity_mps": args.velocity_mps,
+            "force_demand_n": args.force_n,
             "current_a": float(current),
             "deliverable_force_n": float(force),
             "unclamped_current_a": unclamped,
             "clamped": bool(abs(unclamped - float(current)) > 1e-12),
-            "off_state": args.force == 0.0,
+            "off_state": args.force_n == 0.0,
             "coefficient_set": _coefficient_set(model.split, sel),
         },
         args.json,
@@ -202,10 +213,10 @@ def _inverse(args: argparse.Namespace) -> int:
 
 def _coefficient_set(split: str, selector: float) -> str:
     """Which of the polynomial's coefficient sets answered, and the sign that chose it (a 0 counts
-    as positive, as in the model), so a user sees what an omitted --acceleration assumed."""
+    as positive, as in the model), so a user sees what an omitted --acceleration-mps2 assumed."""
     if split == "none":
         return "the one set (no split)"
-    option = "--acceleration" if split == "acceleration" else "--displacement"
+    option = "--acceleration-mps2" if split == "acceleration" else "--displacement-m"
     sign = "positive" if selector >= 0 else "negative"
     return f"{split} {sign} set ({option} {selector:g}{'; 0 counts as positive' if selector == 0 else ''})"
 

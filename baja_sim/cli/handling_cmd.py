@@ -12,12 +12,13 @@ from typing import Any
 from baja_control.names import HANDLING_MANEUVERS
 from baja_sim.cli.control_options import add_control_arguments
 from baja_sim.cli.output import add_json_flag, emit
+from baja_sim.cli.parser import deprecated_aliases
 from baja_sim.cli.ride_cmd import add_vehicle_arguments, control_from_args, run_summary, vehicle_from_args
 
 
 def register(sub: Any) -> None:
     p = sub.add_parser("handling", help="handling manoeuvre of the 12-DOF model")
-    p.add_argument("--maneuver", default="single_lane_change", choices=HANDLING_MANEUVERS)
+    p.add_argument("--scenario", default="single_lane_change", choices=HANDLING_MANEUVERS, help="the manoeuvre")
     p.add_argument(
         "--speed-kmh",
         type=float,
@@ -27,14 +28,15 @@ def register(sub: Any) -> None:
     add_vehicle_arguments(p)
     add_control_arguments(p)
     add_json_flag(p)
+    deprecated_aliases(p, {"--maneuver": "--scenario", "--config": "--vehicle"})
     p.set_defaults(func=main_handling)
 
 
 def main_handling(args: argparse.Namespace) -> int:
     from baja_sim.api import HandlingSpec, run_handling
 
-    spec = HandlingSpec(args.maneuver, args.speed_kmh)
+    spec = HandlingSpec(args.scenario, args.speed_kmh)
     (vehicle, vehicle_path), (control, control_path) = vehicle_from_args(args), control_from_args(args, True)
     result = run_handling(spec, vehicle, control)
-    emit(run_summary(result, [vehicle_path, control_path], args, f"handling {args.maneuver}"), args.json)
+    emit(run_summary(result, [vehicle_path, control_path], args, f"handling {args.scenario}"), args.json)
     return 0

@@ -6,6 +6,7 @@ import argparse
 from typing import Any
 
 from baja_sim.cli.output import add_json_flag, emit
+from baja_sim.cli.parser import deprecated_aliases
 
 #: The figures printed first (the rest follows).
 HEADLINE = ("samples", "max_current_diff_a", "latency_p50_ms", "latency_p99_ms", "failsafe_commands")
@@ -19,14 +20,14 @@ def register(sub: Any) -> None:
     )
     p.add_argument("bag", metavar="BAG", help="a bag with sensor samples (baja graph run, baja bag import)")
     p.add_argument(
-        "--stop-after",
+        "--stop-after-s",
         type=float,
         default=None,
         metavar="S",
         help="stop the logger frames after S seconds of the drive (the fail-safe must reach the board)",
     )
     p.add_argument(
-        "--tail", type=float, default=0.5, metavar="S", help="keep the rig running S seconds after the last frame [s]"
+        "--tail-s", type=float, default=0.5, metavar="S", help="keep the rig running S seconds after the last frame [s]"
     )
     p.add_argument(
         "--work",
@@ -39,7 +40,7 @@ def register(sub: Any) -> None:
         "--force", action="store_true", help="use an existing --work directory anyway (nothing in it is deleted)"
     )
     p.add_argument(
-        "--startup-timeout",
+        "--startup-timeout-s",
         type=float,
         default=120.0,
         metavar="S",
@@ -53,6 +54,9 @@ def register(sub: Any) -> None:
     )
     p.add_argument("--namespace", default="")
     add_json_flag(p)
+    deprecated_aliases(
+        p, {"--stop-after": "--stop-after-s", "--tail": "--tail-s", "--startup-timeout": "--startup-timeout-s"}
+    )
     p.set_defaults(func=run)
 
 
@@ -62,9 +66,9 @@ def run(args: argparse.Namespace) -> int:
     result = run_hil(
         args.bag,
         work=args.work,
-        stop_after_s=args.stop_after,
-        tail_s=args.tail,
-        startup_timeout_s=args.startup_timeout,
+        stop_after_s=args.stop_after_s,
+        tail_s=args.tail_s,
+        startup_timeout_s=args.startup_timeout_s,
         namespace=args.namespace,
         force=args.force,
         params_files=tuple(args.params_file),
@@ -72,7 +76,7 @@ def run(args: argparse.Namespace) -> int:
     ordered = {k: result[k] for k in HEADLINE}
     ordered.update({k: v for k, v in result.items() if k not in ordered})
     emit(ordered, args.json)
-    clean = args.stop_after is None
+    clean = args.stop_after_s is None
     ok = (
         result["samples"] > 0
         and result["max_current_diff_a"] is not None

@@ -16,6 +16,8 @@ import argparse
 from typing import Any
 
 from baja_sim.cli.output import add_json_flag, emit
+from baja_sim.cli.parser import deprecated_aliases
+from baja_sim.cli.vehicle_options import add_vehicle_option
 
 
 def register(subparsers: Any) -> None:
@@ -48,11 +50,10 @@ def register(subparsers: Any) -> None:
         type=float,
         help="unit: gas piston diameter (default: 'piston_diameter_m' metadata, else 0.0449)",
     )
-    p.add_argument(
-        "--config",
-        metavar="FILE",
-        help="unit: vehicle parameter file whose spring and passive_damper breakpoints "
-        "to use (default: the schema defaults, as config/vehicle.yaml)",
+    add_vehicle_option(
+        p,
+        help="unit: vehicle file laid over config/vehicle.yaml whose spring and passive_damper breakpoints to use "
+        "(repeatable, later files win)",
     )
     p.add_argument(
         "--extrapolate-to-mps",
@@ -61,6 +62,7 @@ def register(subparsers: Any) -> None:
         help="unit: extend the damper curve linearly to this speed, flagged (default 2.0; 0 = off)",
     )
     add_json_flag(p)
+    deprecated_aliases(p, {"--config": "--vehicle"})
     p.set_defaults(func=run)
 
 
@@ -92,7 +94,9 @@ def run(args: argparse.Namespace) -> int:
                 traces.append((tab.path, t[w], y[w]))
             plot_path = output.plot_inertia(res, traces, args.plot)
     else:
-        vehicle = _vehicle_params(args.config)
+        from baja_sim.cli.vehicle_options import vehicle_from_args
+
+        vehicle, _ = vehicle_from_args(args)
         res = _run_unit(args, tables, vehicle)
         breakpoints = getattr(getattr(vehicle, "passive_damper", None), "velocities_mps", None)
         text = output.unit_yaml(res, breakpoints)
@@ -100,23 +104,19 @@ def run(args: argparse.Namespace) -> int:
             plot_path = output.plot_unit(res, args.plot)
 
     result: dict[str, Any] = dict(res.summary())
+    written = []  # the files this run wrote
     if args.out:
-        result["out"] = str(output.write_text(args.out, text, force=args.force))
+        written.append(str(output.write_text(args.out, text, force=args.force)))
     if plot_path is not None:
-        result["plot"] = str(plot_path)
+        written.append(str(plot_path))
+    if written:
+        result["files"] = written
     if not args.out and args.json:
         result["yaml"] = text
     emit(result, args.json)
     if not args.out and not args.json:
         print(text, end="")
     return 0
-
-
-def _vehicle_params(path: str | None) -> Any:
-    from baja_control.params import load_params
-    from baja_sim.vehicle_params import VehicleParams
-
-    return load_params(path, VehicleParams, "vehicle_simulator") if path else VehicleParams()
 
 
 def _run_unit(args: argparse.Namespace, tables: list[Any], vehicle: Any) -> Any:

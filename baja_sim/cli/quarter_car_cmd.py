@@ -11,6 +11,8 @@ from typing import Any
 
 from baja_sim.cli.control_options import add_control_arguments
 from baja_sim.cli.output import add_json_flag, emit
+from baja_sim.cli.parser import deprecated_aliases
+from baja_sim.cli.vehicle_options import add_vehicle_option
 
 
 def register(sub: Any) -> None:
@@ -20,36 +22,94 @@ def register(sub: Any) -> None:
         default="iso8608:C",
         help="iso8608:A..H | belgian_block[:psd|stones|mirror] | bump | flat (contact options ignored: point follower)",
     )
-    p.add_argument("--speed-ms", type=float, default=20.0, help="speed [m/s]")
-    p.add_argument("--ms", type=float, default=250.0, help="sprung mass [kg]")
-    p.add_argument("--mu", type=float, default=35.0, help="unsprung mass [kg]")
-    p.add_argument("--ks", type=float, default=16000.0, help="suspension stiffness [N/m]")
-    p.add_argument("--kt", type=float, default=160000.0, help="tyre stiffness [N/m]")
-    p.add_argument("--cs", type=float, default=1000.0, help="suspension damping [N s/m]")
-    p.add_argument("--duration", type=float, default=200.0, help="simulated time [s]")
+    p.add_argument("--speed-kmh", type=float, default=72.0, help="speed [km/h] (default 72 = 20 m/s)")
+    add_vehicle_option(
+        p,
+        help="vehicle file(s) laid over config/vehicle.yaml; the corner of --axle linearised at its static "
+        "design point (baja_sim.quarter_car.baja_corner) gives every parameter not named below; repeatable, "
+        "later files win (default without it: a generic passenger-car corner)",
+    )
+    p.add_argument("--axle", default="rear", choices=("front", "rear"), help="the --vehicle corner (default rear)")
+    p.add_argument("--sprung-mass-kg", type=float, default=None, help="sprung mass [kg] (generic corner: 250)")
+    p.add_argument("--unsprung-mass-kg", type=float, default=None, help="unsprung mass [kg] (generic corner: 35)")
+    p.add_argument(
+        "--spring-stiffness-npm", type=float, default=None, help="suspension stiffness [N/m] (generic corner: 16000)"
+    )
+    p.add_argument(
+        "--tyre-stiffness-npm", type=float, default=None, help="tyre stiffness [N/m] (generic corner: 160000)"
+    )
+    p.add_argument("--damping-nspm", type=float, default=None, help="suspension damping [N s/m] (generic corner: 1000)")
+    p.add_argument("--duration-s", type=float, default=200.0, help="simulated time [s]")
     p.add_argument("--seed", type=int, default=0, help="random road seed")
     p.add_argument("--plot", default=None, metavar="DIR", help="write PNG plots into DIR")
     add_control_arguments(p, quarter_car=True)
     add_json_flag(p)
+    deprecated_aliases(
+        p,
+        {
+            "--speed-ms": "--speed-kmh",
+            "--ms": "--sprung-mass-kg",
+            "--mu": "--unsprung-mass-kg",
+            "--ks": "--spring-stiffness-npm",
+            "--kt": "--tyre-stiffness-npm",
+            "--cs": "--damping-nspm",
+            "--duration": "--duration-s",
+        },
+        convert={"--speed-ms": lambda v: v * 3.6},
+        notes={"--speed-ms": "[km/h]: the value given in m/s is converted"},
+    )
     p.set_defaults(func=main_quarter_car)
+
+
+#: Quarter-car options -> the parameter each sets.
+PARAMETER_OPTIONS = {
+    "sprung_mass_kg": "sprung_mass_kg",
+    "unsprung_mass_kg": "unsprung_mass_kg",
+    "spring_stiffness_npm": "spring_stiffness_npm",
+    "tyre_stiffness_npm": "tyre_stiffness_npm",
+    "damping_nspm": "damping_nspm",
+}
+
+
+def params_from_args(args: argparse.Namespace):
+    """(quarter-car parameters, the vehicle files read): the ``--vehicle`` corner (else the generic
+    corner) with every parameter option given applied (validated against the schema)."""
+    from baja_sim.quarter_car import QuarterCarParams, baja_corner
+
+    files: list[Any] = []
+    if args.vehicle:
+        from baja_sim.cli.vehicle_options import vehicle_from_args
+
+        vehicle, files = vehicle_from_args(args)
+        base = baja_corner(vehicle, args.axle)
+    else:
+        base = QuarterCarParams()
+    from baja_control.errors import ConfigError
+
+    values = base.to_mapping()
+    for dest, field in PARAMETER_OPTIONS.items():
+        value = getattr(args, dest)
+        if value is None:
+            continue
+        try:
+            QuarterCarParams.from_mapping({**values, field: float(value)}, origin="")
+        except ConfigError as exc:  # the option's name, not the parameter class's key
+            raise ConfigError(f"--{dest.replace('_', '-')} {value:g}: {str(exc).rpartition('; ')[2]}") from None
+        values[field] = float(value)
+    return QuarterCarParams.from_mapping(values, origin="baja quarter-car options"), files
 
 
 def main_quarter_car(args: argparse.Namespace) -> int:
     from baja_sim.api import QuarterCarSpec, run_quarter_car
     from baja_sim.cli.control_options import choice_from_args
-    from baja_sim.quarter_car import QuarterCarParams
 
-    params = QuarterCarParams(
-        sprung_mass_kg=float(args.ms),
-        unsprung_mass_kg=float(args.mu),
-        spring_stiffness_npm=float(args.ks),
-        tyre_stiffness_npm=float(args.kt),
-        damping_nspm=float(args.cs),
-    )
+    params, files = params_from_args(args)
     run = run_quarter_car(
-        QuarterCarSpec(args.road, args.speed_ms, args.duration, args.seed), params, choice_from_args(args)
+        QuarterCarSpec(args.road, args.speed_kmh / 3.6, args.duration_s, args.seed), params, choice_from_args(args)
     )
-    summary, res = dict(run.summary), run.result
+    summary, res = {"control": "none (the passive corner)", **run.summary}, run.result
+    if files:
+        summary["config"] = [str(f) for f in files]
     if args.plot:
         from pathlib import Path
 
@@ -73,6 +133,6 @@ def main_quarter_car(args: argparse.Namespace) -> int:
         fig.tight_layout()
         fig.savefig(png, dpi=100)
         plt.close(fig)
-        summary["plots"] = [str(png)]
+        summary["files"] = [str(png)]
     emit(summary, args.json)
     return 0

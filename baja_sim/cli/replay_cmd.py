@@ -8,6 +8,8 @@ from pathlib import Path
 from typing import Any
 
 from baja_sim.cli.output import add_json_flag, emit
+from baja_sim.cli.parser import deprecated_aliases
+from baja_sim.cli.vehicle_options import add_vehicle_option
 
 
 def register(sub: Any) -> None:
@@ -15,10 +17,10 @@ def register(sub: Any) -> None:
     p.add_argument("bag", metavar="BAG")
     p.add_argument("--mode", required=True, choices=("controller", "validate"))
     p.add_argument("--plot", default=None, metavar="DIR", help="validate: write overlay plots (PNG) to DIR")
-    p.add_argument(
-        "--vehicle",
-        default=None,
-        help="validate: vehicle parameter file (default: a graph run's own car, else the nominal car)",
+    add_vehicle_option(
+        p,
+        help="validate: vehicle file laid over config/vehicle.yaml, repeatable, later files win (default: a graph "
+        "run's own car, else the nominal car)",
     )
     p.add_argument(
         "--road",
@@ -26,7 +28,7 @@ def register(sub: Any) -> None:
         help="validate: road of the drive (default: the bag's record: import info or graph run; else flat)",
     )
     p.add_argument(
-        "--speed",
+        "--speed-source",
         default="auto",
         choices=("auto", "vbox", "cvt"),
         help="validate: speed input source (auto: VBox if recorded, else CVT; the CVT speed is the "
@@ -55,6 +57,7 @@ def register(sub: Any) -> None:
     )
     p.add_argument("--namespace", default="")
     add_json_flag(p)
+    deprecated_aliases(p, {"--speed": "--speed-source"})
     p.set_defaults(func=run)
 
 
@@ -79,23 +82,22 @@ def run(args: argparse.Namespace) -> int:
 
     params, vehicle = None, None
     if args.vehicle:
-        from baja_sim.api import load_vehicle, vehicle_file
+        from baja_sim.cli.vehicle_options import vehicle_from_args
 
-        vehicle = vehicle_file(args.vehicle, key="--vehicle")
-        params = load_vehicle(vehicle)
+        params, vehicle = vehicle_from_args(args)
     drive = validate_drive(
         args.bag,
         params=params,
         road=args.road,
-        speed_source=args.speed,
+        speed_source=args.speed_source,
         cvt_ratio=args.cvt_ratio,
         namespace=args.namespace,
     )
     report = drive.report()
     if vehicle is not None:
-        report["config"] = [str(vehicle)]
+        report["config"] = [str(f) for f in vehicle]
     if args.plot:
-        report["plots"] = [str(p) for p in plot_overlays(drive, args.plot)]
+        report["files"] = [str(p) for p in plot_overlays(drive, args.plot)]
     if args.json:
         emit(report, True)
     else:
@@ -103,6 +105,6 @@ def run(args: argparse.Namespace) -> int:
             if key in report:
                 print(f"{key}: {report[key]}")
         print("\n".join(report_rows(drive.metrics)))
-        for p in report.get("plots", []):
+        for p in report.get("files", []):
             print(f"plot: {p}", file=sys.stderr)
     return 0

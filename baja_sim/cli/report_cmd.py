@@ -14,6 +14,7 @@ import sys
 from typing import Any
 
 from baja_sim.cli.output import add_json_flag, emit
+from baja_sim.cli.parser import deprecated_aliases
 
 REPORT = "study"
 #: Former name of ``study``: accepted for one release with a notice, not listed in the help.
@@ -30,13 +31,15 @@ def register(sub: Any) -> None:
     p.add_argument("which", metavar=REPORT, help="which report: 'study' (the dissertation's Ch. 5 study)")
     p.add_argument("--out", required=True, metavar="DIR", help="output directory (report.md, figures/, sweeps/)")
     p.add_argument("--executor", default="local", choices=("local", "dask"), help="where the ride grids run")
-    p.add_argument("--duration", type=float, default=20.0, help="ride duration [s] (default 20 s, as the dissertation)")
+    p.add_argument(
+        "--duration-s", type=float, default=20.0, help="ride duration [s] (default 20 s, as the dissertation)"
+    )
     p.add_argument(
         "--vehicle",
         default=None,
         metavar="FILE",
         help="identified vehicle fragment (baja calibrate --out) over config/vehicle.yaml for every study; adds the "
-        "validation sections and the conclusions across the ensemble",
+        "validation sections and the conclusions across the ensemble (one file: the ensemble belongs to it)",
     )
     p.add_argument(
         "--ensemble",
@@ -60,7 +63,7 @@ def register(sub: Any) -> None:
         "46 runs each)",
     )
     p.add_argument(
-        "--validation-duration",
+        "--validation-duration-s",
         type=float,
         default=20.0,
         help="ride duration of the validation and conclusion grids [s] (default 20, as the full grids)",
@@ -68,6 +71,7 @@ def register(sub: Any) -> None:
     p.add_argument("--no-sensitivity", action="store_true", help="skip the finite-difference sensitivity table")
     p.add_argument("--quiet", action="store_true", help="no progress bars")
     add_json_flag(p)
+    deprecated_aliases(p, {"--duration": "--duration-s", "--validation-duration": "--validation-duration-s"})
     p.set_defaults(func=main_report)
 
 
@@ -86,8 +90,8 @@ def main_report(args: argparse.Namespace) -> int:
         )
     elif args.which != REPORT:
         raise ConfigError(f"report: {args.which!r}; expected '{REPORT}'")
-    if not args.validation_duration > 1.0:
-        raise ConfigError(f"--validation-duration: value {args.validation_duration!r}; expected > 1 s")
+    if not args.validation_duration_s > 1.0:
+        raise ConfigError(f"--validation-duration-s: value {args.validation_duration_s!r}; expected > 1 s")
     if args.members < 1:
         raise ConfigError(f"--members: value {args.members!r}; expected at least 1 (the identified set)")
     for name in ("vehicle", "ensemble"):
@@ -98,12 +102,12 @@ def main_report(args: argparse.Namespace) -> int:
     summary = run_report(
         Path(args.out),
         progress=not args.quiet,
-        duration_s=args.duration,
+        duration_s=args.duration_s,
         executor=args.executor,
         vehicle=Path(args.vehicle) if args.vehicle else None,
         ensemble=Path(args.ensemble) if args.ensemble else None,
         studies=args.studies,
-        validation_duration_s=args.validation_duration,
+        validation_duration_s=args.validation_duration_s,
         sensitivity=not args.no_sensitivity,
         members=args.members,
     )

@@ -15,16 +15,18 @@ from baja_sim.cli.output import add_json_flag, emit
 
 
 def add_vehicle_arguments(parser: argparse.ArgumentParser) -> None:
+    from baja_sim.cli.vehicle_options import add_vehicle_option
+
     parser.add_argument(
         "--c-fac", type=float, default=None, help="passive damping factor 0..1 (seed Ch. 5.1; default from config: 1.0)"
     )
-    parser.add_argument(
-        "--config", default=None, help="vehicle parameter file (default: vehicle.yaml of the configuration directory)"
-    )
+    add_vehicle_option(parser)
     parser.add_argument("--plot", default=None, metavar="DIR", help="write PNG plots into DIR")
 
 
 def register(sub: Any) -> None:
+    from baja_sim.cli.parser import deprecated_aliases
+
     p = sub.add_parser("ride", help="ride comfort run of the 12-DOF model (Belgian block by default)")
     p.add_argument(
         "--road",
@@ -35,40 +37,45 @@ def register(sub: Any) -> None:
         ),
     )
     p.add_argument("--speed-kmh", type=float, default=25.0, help="prescribed speed [km/h] (seed 23-26)")
-    p.add_argument("--duration", type=float, default=20.0, help="simulated time [s]")
+    p.add_argument("--duration-s", type=float, default=20.0, help="simulated time [s]")
     p.add_argument(
         "--seed", type=int, default=0, help="random road seed (iso8608 synthesis, Belgian block continuation)"
     )
     add_vehicle_arguments(p)
     add_control_arguments(p)
     add_json_flag(p)
+    deprecated_aliases(p, {"--config": "--vehicle", "--duration": "--duration-s"})
     p.set_defaults(func=main_ride)
 
 
 def vehicle_from_args(args: argparse.Namespace):
-    """(vehicle parameters, the file read): ``--config`` with ``--c-fac`` applied."""
-    from baja_sim.api import load_vehicle, vehicle_file, with_c_fac
+    """(vehicle parameters, the files read): the ``--vehicle`` overlays with ``--c-fac`` applied."""
+    from baja_sim.cli.vehicle_options import vehicle_from_args as merged
 
-    path = vehicle_file(args.config, key="--config")
-    params = load_vehicle(path)
-    return (params if args.c_fac is None else with_c_fac(params, args.c_fac, key="--c-fac")), path
+    return merged(args, c_fac=args.c_fac)
 
 
 def control_from_args(args: argparse.Namespace, handling: bool):
-    """(closed-loop settings, the file read); (None, None) without ``--control``."""
+    """(closed-loop settings, the file read); (None, None) without ``--law``."""
     from baja_sim.cli.control_options import control_path, settings_from_args
 
-    if args.control is None:
+    if args.law is None:
         return None, None
     return settings_from_args(args, handling=handling), control_path(args)
 
 
 def run_summary(result: Any, files: list[Any], args: argparse.Namespace, title: str) -> dict[str, Any]:
     """The printed summary: the run's figures, the parameter files read, the plots."""
-    summary = {**result.summary, "config": [str(f) for f in files if f is not None]}
+    summary = {"control": "none (the passive car, MR dampers off)", **result.summary}
+    summary["config"] = [str(f) for f in _flat(files) if f is not None]
     if args.plot:
-        summary["plots"] = plot_trace(result.trace, args.plot, title, tool=args.command)
+        summary["files"] = plot_trace(result.trace, args.plot, title, tool=args.command)
     return summary
+
+
+def _flat(files: list[Any]) -> list[Any]:
+    """``files`` with the list of merged vehicle files spliced in."""
+    return [g for f in files for g in (f if isinstance(f, list) else [f])]
 
 
 def plot_trace(trace: Any, directory: str, title: str, tool: str = "ride") -> list[str]:
@@ -120,7 +127,7 @@ def plot_trace(trace: Any, directory: str, title: str, tool: str = "ride") -> li
 def main_ride(args: argparse.Namespace) -> int:
     from baja_sim.api import RideSpec, run_ride
 
-    spec = RideSpec(args.road, args.speed_kmh, args.duration, args.seed)
+    spec = RideSpec(args.road, args.speed_kmh, args.duration_s, args.seed)
     (vehicle, vehicle_path), (control, control_path) = vehicle_from_args(args), control_from_args(args, False)
     result = run_ride(spec, vehicle, control)
     emit(

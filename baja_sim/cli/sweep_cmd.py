@@ -4,7 +4,7 @@
 Writes into ``--out``: ``points.jsonl`` (one record per finished point; a restarted sweep
 skips those), ``sweep.csv`` (columns control, gain, c_fac, bias, damper, then every metric
 key of ``baja ride --json`` / ``baja handling --json``, 4-corner lists as ``_FL.._RR``),
-``sweep.json`` and PNG figures. Ideal damper + true states run batched in one numba
+``sweep.json``; ``--plot DIR`` writes the PNG figures. Ideal damper + true states run batched in one numba
 kernel; ``--damper model`` / ``--estimator sensors`` run the single-run closed loop per point.
 The batched path has no damper controller, so its records lack the damper-controller
 statistics of ``baja ride --control ... --json`` (mean_current_a, saturation_pct,
@@ -18,13 +18,17 @@ from typing import Any
 
 from baja_control.names import DAMPER_MODES, ESTIMATORS, SWEEP_LAWS, SWEEP_TESTS, Scenario
 from baja_sim.cli.output import add_json_flag, emit
+from baja_sim.cli.parser import deprecated_aliases, refuse_ignored, retired_flag
+from baja_sim.cli.vehicle_options import add_vehicle_option
 
 
 def register(sub: Any) -> None:
     p = sub.add_parser("sweep", help="passive factor x control gain sweep (ride or handling), resumable")
-    p.add_argument("--test", required=True, choices=SWEEP_TESTS)
-    p.add_argument("--control", required=True, choices=SWEEP_LAWS)
-    p.add_argument("--gains", required=True, metavar="START:STOP:STEP", help="control gains G [N s/m], STOP inclusive")
+    p.add_argument("--scenario", required=True, choices=SWEEP_TESTS, help="the ride, or a handling manoeuvre")
+    p.add_argument("--law", required=True, choices=SWEEP_LAWS, help="control law")
+    p.add_argument(
+        "--gains-nspm", required=True, metavar="START:STOP:STEP", help="control gains G [N s/m], STOP inclusive"
+    )
     p.add_argument(
         "--c-fac", required=True, metavar="START:STOP:STEP", help="passive damping factors 0..1, STOP inclusive"
     )
@@ -58,38 +62,53 @@ def register(sub: Any) -> None:
     p.add_argument(
         "--batch-size", type=int, default=None, help="points per batch/task (default 16 batched, 1 otherwise)"
     )
-    p.add_argument("--road", default="belgian_block", help="ride road (as baja ride)")
+    p.add_argument("--road", default=None, help="ride road (as baja ride; default belgian_block)")
     p.add_argument("--speed-kmh", type=float, default=None, help="speed [km/h] (defaults of baja ride / baja handling)")
-    p.add_argument("--duration", type=float, default=20.0, help="ride duration [s] (as baja ride)")
+    p.add_argument("--duration-s", type=float, default=None, help="ride duration [s] (as baja ride; default 20)")
     p.add_argument(
-        "--seed", type=int, default=0, help="random road seed (iso8608 synthesis, Belgian block continuation)"
+        "--seed",
+        type=int,
+        default=None,
+        help="random road seed of the ride (iso8608 synthesis, Belgian block continuation; default 0)",
     )
-    p.add_argument("--config", default=None, help="vehicle parameter file")
+    add_vehicle_option(p)
     p.add_argument("--control-config", default=None, help="control parameter file")
-    p.add_argument("--no-plots", action="store_true", help="skip the PNG figures")
+    p.add_argument("--plot", default=None, metavar="DIR", help="write the PNG figures into DIR")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     add_json_flag(p)
+    deprecated_aliases(
+        p,
+        {"--test": "--scenario", "--control": "--law", "--gains": "--gains-nspm", "--duration": "--duration-s"},
+    )
+    deprecated_aliases(p, {"--config": "--vehicle"})
+    retired_flag(p, "--no-plots", "the figures are written only with --plot DIR")
     p.set_defaults(func=main_sweep)
+
+
+#: Options only the ride reads: a handling manoeuvre drives its own course, speed aside.
+RIDE_ONLY = {"road": "--road", "duration_s": "--duration-s", "seed": "--seed"}
 
 
 def spec_from_args(args: argparse.Namespace):
     from baja_sim.api import SweepSpec
     from baja_sim.studies.grid import parse_range
 
+    if args.scenario != Scenario.RIDE:
+        refuse_ignored(args, RIDE_ONLY, f"only the ride reads it; the {args.scenario} drives its own course")
     return SweepSpec(
-        test=args.test,
-        control=args.control,
-        gains=tuple(parse_range(args.gains, "--gains")),
+        test=args.scenario,
+        control=args.law,
+        gains=tuple(parse_range(args.gains_nspm, "--gains-nspm")),
         c_facs=tuple(parse_range(args.c_fac, "--c-fac")),
         bias=args.bias,
         damper=args.damper,
         estimator=args.estimator,
-        road=args.road,
+        road=args.road or "belgian_block",
         speed_kmh=args.speed_kmh,
-        duration_s=args.duration,
-        seed=args.seed,
-        config=args.config,
+        duration_s=20.0 if args.duration_s is None else args.duration_s,
+        seed=args.seed or 0,
         control_config=args.control_config,
+        vehicle_overlays=tuple(args.vehicle),
     )
 
 
@@ -97,11 +116,14 @@ def main_sweep(args: argparse.Namespace) -> int:
     import time
     from pathlib import Path
 
-    from baja_sim.api import control_file, run_sweep, vehicle_file
+    from baja_sim.api import control_file, run_sweep, vehicle_files
     from baja_sim.studies.runner import grid_table
 
     spec = spec_from_args(args)
-    files = [vehicle_file(spec.config, key="--config"), control_file(spec.control_config, key="--control-config")]
+    files = [
+        *vehicle_files(spec.config, spec.vehicle_overlays),
+        control_file(spec.control_config, key="--control-config"),
+    ]
     t0 = time.perf_counter()
     records = run_sweep(
         spec,
@@ -118,8 +140,7 @@ def main_sweep(args: argparse.Namespace) -> int:
     summary: dict[str, Any] = {
         "points": len(records),
         "wall_s": wall,
-        "csv": str(out / "sweep.csv"),
-        "json": str(out / "sweep.json"),
+        "files": [str(out / "sweep.csv"), str(out / "sweep.json")],
         "config": [str(f) for f in files],
     }
     if spec.test == Scenario.RIDE:
@@ -127,15 +148,15 @@ def main_sweep(args: argparse.Namespace) -> int:
         import numpy as np
 
         i, j = np.unravel_index(int(np.nanargmin(Z)), Z.shape)
-        summary["best"] = {"c_fac": float(cf[i]), "gain": float(gs[j]), "weighted_rms_wb": float(Z[i, j])}
-    if not args.no_plots:
+        summary["best"] = {"c_fac": float(cf[i]), "gain_nspm": float(gs[j]), "weighted_rms_wb": float(Z[i, j])}
+    if args.plot:
         from baja_sim.studies.figures import handling_figures, ride_figures
 
         title = f"{spec.test} {spec.control} ({spec.damper} damper)"
-        summary["plots"] = (
-            ride_figures(records, out, title)
+        summary["files"] += (
+            ride_figures(records, Path(args.plot), title)
             if spec.test == Scenario.RIDE
-            else handling_figures(records, out, out, title)
+            else handling_figures(records, out, Path(args.plot), title)
         )
     emit(summary, args.json)
     return 0

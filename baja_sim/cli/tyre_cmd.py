@@ -6,6 +6,7 @@ import argparse
 from typing import Any
 
 from baja_sim.cli.output import add_json_flag, emit
+from baja_sim.cli.parser import deprecated_aliases
 
 CONVENTION = (
     "ISO wheel axes x forward, y left, z up: slip ratio (spin*R - vx)/|vx| > 0 driving -> fx > 0; "
@@ -16,7 +17,7 @@ CONVENTION = (
 
 def register(sub: Any) -> None:
     parser = sub.add_parser("tyre", help="Pacejka '89 tyre forces Fx, Fy, Mz at one operating point")
-    parser.add_argument("--fz", type=float, required=True, metavar="N", help="vertical load [N]")
+    parser.add_argument("--fz-n", type=float, required=True, metavar="N", help="vertical load [N]")
     parser.add_argument("--slip-angle-deg", type=float, required=True, metavar="A", help="slip angle [deg]")
     parser.add_argument(
         "--slip-ratio", type=float, default=0.0, metavar="K", help="longitudinal slip as a fraction (0.1 = 10 %%) [1]"
@@ -33,6 +34,7 @@ def register(sub: Any) -> None:
     mode.add_argument("--combined", action="store_true", help="force combined slip")
     parser.add_argument("--guard", action="store_true", help="hold Fx, Fy at their peak beyond the peak slip")
     add_json_flag(parser)
+    deprecated_aliases(parser, {"--fz": "--fz-n"})
     parser.set_defaults(func=run)
 
 
@@ -43,7 +45,7 @@ def run(args: argparse.Namespace) -> int:
     from baja_sim.tyre import DEFAULT_TIR_PATH, load_tir
     from baja_sim.tyre.pac89 import pac89_forces
 
-    for name in ("fz", "slip_angle_deg", "slip_ratio", "camber_deg"):
+    for name in ("fz_n", "slip_angle_deg", "slip_ratio", "camber_deg"):
         value = getattr(args, name)
         if not math.isfinite(value):
             raise ModelInputError(f"--{name.replace('_', '-')}: value {value!r}; expected a finite number")
@@ -53,20 +55,20 @@ def run(args: argparse.Namespace) -> int:
     combined = False if args.pure else (True if args.combined else None)
     coeffs = props.coefficient_array(combined=combined, large_slip_guard=args.guard)
     fx, fy, mz = pac89_forces(
-        coeffs, args.fz, args.slip_ratio, math.radians(args.slip_angle_deg), math.radians(args.camber_deg)
+        coeffs, args.fz_n, args.slip_ratio, math.radians(args.slip_angle_deg), math.radians(args.camber_deg)
     )
     emit(
         {
             "fx_n": float(fx),
             "fy_n": float(fy),
             "mz_nm": float(mz),
-            "fz_n": args.fz,
+            "fz_n": args.fz_n,
             "slip_ratio": args.slip_ratio,
             "slip_angle_deg": args.slip_angle_deg,
             "camber_deg": args.camber_deg,
             "combined_slip": bool(coeffs[43] > 0.5),
             "large_slip_guard": args.guard,
-            "rolling_resistance_n": -props.rolling_resistance * max(args.fz, 0.0),
+            "rolling_resistance_n": -props.rolling_resistance * max(args.fz_n, 0.0),
             "tir_file": props.source_file,
             "convention": CONVENTION,
         },

@@ -95,6 +95,8 @@ class GraphRun:
     namespace: str = ""
     config_dir: Path | None = None
     extra_params: tuple[Path, ...] = ()
+    #: vehicle files laid over the configuration's vehicle.yaml, in order (later wins)
+    vehicle_files: tuple[Path, ...] = ()
     startup_timeout_s: float = 60.0
     composed: bool = True  # system + damper controller in one process (control_stack)
     sensor_input: str = "daq"  # sensors/daq, or the four per-sensor topics ("per_sensor")
@@ -141,7 +143,7 @@ class GraphRun:
             raise ConfigError(f"bag: '{self.bag}' already exists; expected a new directory (nothing is overwritten)")
         from baja_sim.bag.workdir import refuse_inside_bag
 
-        refuse_inside_bag(Path(self.bag).parent, "--bag")  # a bag is never written into another bag
+        refuse_inside_bag(Path(self.bag).parent, "--out")  # a bag is never written into another bag
 
 
 @dataclass(frozen=True)
@@ -268,7 +270,12 @@ def write_run_files(run: GraphRun, run_dir: Path) -> dict[str, list[Path]]:
     base_vehicle = _config(run, "vehicle.yaml")
     if base_vehicle is None:
         raise ConfigError("config: vehicle.yaml not found; expected it in the config directory")
-    vehicle = load_params(base_vehicle, VehicleParams, "vehicle_simulator")
+    if run.vehicle_files:
+        from baja_control.params.loader import load_params_files
+
+        vehicle = load_params_files([base_vehicle, *run.vehicle_files], VehicleParams, "vehicle_simulator")
+    else:
+        vehicle = load_params(base_vehicle, VehicleParams, "vehicle_simulator")
     if run.c_fac is not None:
         vehicle = vehicle.replace(passive_damper=vehicle.passive_damper.replace(c_fac=run.c_fac))
     # Simulator and controllers read one vehicle file, so the controller's passive model

@@ -4,7 +4,8 @@ The fragment is a ROS 2 parameter file (``/vehicle_simulator:
 ros__parameters: ...``) holding only keys that exist in
 :class:`baja_sim.vehicle_params.VehicleParams`, each with a comment naming the
 measurement file(s) it came from, so it can be merged into
-``config/vehicle.yaml`` or passed as an extra ``--params-file``. The damper
+``config/vehicle.yaml`` or passed as an extra ``--vehicle`` (``baja ride``, ``baja
+graph run``, ...: laid over the car, later files win). The damper
 curve is resampled onto the simulator's ``passive_damper.velocities_mps``
 breakpoints; the full-resolution spring and damper tables, which have no
 schema key, go into a separate section ``/identified_spring_damper`` in the
@@ -47,7 +48,7 @@ def _header(tool: str, sources: Sequence[str], method: str) -> list[str]:
     return [
         f"# Identified by `baja identify {tool}` ({method})",
         "# from: " + ", ".join(sources),
-        "# Merge into config/vehicle.yaml or pass as an extra --params-file (later files win).",
+        "# Merge into config/vehicle.yaml, or pass as an extra --vehicle (later files win).",
     ]
 
 

@@ -80,7 +80,7 @@ def handling_figures(
     for r in records:
         tr = load_trace(sweep_dir, r)
         if tr is not None:
-            runs.append((f"{r['c_fac'] * 100:g} % + G={r['gain']:g}", tr))
+            runs.append((f"{r['c_fac'] * 100:g} % + G={r['gain_nspm']:g}", tr))
     if not runs:
         return []
     files = []

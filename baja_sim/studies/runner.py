@@ -44,7 +44,7 @@ from baja_sim.studies.grid import SweepPoint
 from baja_sim.studies.sweep import evaluate_chunks, evaluate_points, uses_kernel
 
 CORNERS = ("FL", "FR", "RL", "RR")
-LEADING = ("control", "gain", "c_fac", "bias", "damper")
+LEADING = ("control", "gain_nspm", "c_fac", "bias", "damper")
 
 Evaluator = Callable[[SweepSpec, Sequence[SweepPoint]], list[dict]]
 
@@ -96,6 +96,8 @@ class PointStore:
                             f"sweep: {self.path}:{n}: {brief(rec)} is not a sweep's point record; expected "
                             'an object with its "key" (this is not a sweep directory: use another --out)'
                         )
+                    if "gain" in rec and "gain_nspm" not in rec:  # a record of an earlier release
+                        rec["gain_nspm"] = rec.pop("gain")
                     self.records[rec["key"]] = rec
 
     def add(self, key: str, rec: dict) -> None:
@@ -344,11 +346,11 @@ def grid_table(records: Iterable[dict], metric: str, corner: int | None = None):
     """(c_facs, gains, Z[c_fac, gain]) of a metric (a corner of a 4-list with ``corner``)."""
     recs = list(records)
     cf = sorted({r["c_fac"] for r in recs})
-    gs = sorted({r["gain"] for r in recs})
+    gs = sorted({r["gain_nspm"] for r in recs})
     Z = np.full((len(cf), len(gs)), np.nan)
     for r in recs:
         v = r[metric]
         if corner is not None:
             v = v[corner]
-        Z[cf.index(r["c_fac"]), gs.index(r["gain"])] = float(v)
+        Z[cf.index(r["c_fac"]), gs.index(r["gain_nspm"])] = float(v)
     return np.array(cf), np.array(gs), Z

@@ -34,7 +34,6 @@ from baja_sim.api import (
     SweepSpec,
     control_settings,
     handling_summary,
-    load_vehicle,
     ride_summary,
     run_handling,
     run_ride,
@@ -52,7 +51,7 @@ def _control_columns(point: SweepPoint) -> dict[str, Any]:
     return {
         "test": point.test,
         "control": point.control,
-        "gain": point.gain,
+        "gain_nspm": point.gain,
         "c_fac": point.c_fac,
         "bias": point.bias,
         "damper": point.damper,
@@ -78,7 +77,7 @@ def compact_trace(trace) -> dict[str, np.ndarray]:
 
 def run_point(spec: SweepSpec, point: SweepPoint) -> RunResult:
     """The single run of ``point``: :func:`baja_sim.api.run_ride` / :func:`~baja_sim.api.run_handling`."""
-    vehicle = load_vehicle(spec.config, c_fac=point.c_fac)
+    vehicle = spec.vehicle(c_fac=point.c_fac)
     settings = control_settings(spec.choice(point), spec.handling, spec.control_config)
     if spec.handling:
         return run_handling(spec.handling_spec(), vehicle, settings)
@@ -141,7 +140,7 @@ class KernelContext:
         self.spec = spec
         self.scenario = spec.scenario()
         self.base = control_settings(spec.choice(spec.points()[0]), spec.handling, spec.control_config)
-        self._vehicle = load_vehicle(spec.config)
+        self._vehicle = spec.vehicle()
         self._vp: dict[float, Any] = {}
 
     def vehicle_params(self, point: SweepPoint):

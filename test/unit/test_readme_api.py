@@ -43,5 +43,5 @@ def test_the_controlled_run_differs_from_the_passive_one_and_the_sweep_repeats_i
     assert ride.summary["control"] == "skyhook" and ride.summary["gain_nspm"] == 1200.0
     assert "control" not in passive.summary and passive.summary["c_fac"] == 0.2
     # the last sweep record (G = 1200 at 20 %) is the single skyhook run above (batched kernel vs closed loop)
-    assert recs["gain"] == 1200.0 and recs["c_fac"] == 0.2
+    assert recs["gain_nspm"] == 1200.0 and recs["c_fac"] == 0.2
     assert recs["weighted_rms_wb"] == pytest.approx(ride.summary["weighted_rms_wb"], rel=1e-7)

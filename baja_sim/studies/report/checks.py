@@ -107,10 +107,10 @@ def passive_ride_checks(sky: Sequence[Record]) -> list[Check]:
 
 def skyhook_ride_checks(sky: Sequence[Record]) -> list[Check]:
     wb_passive = best(passive_line(sky))["weighted_rms_wb"]
-    best_sky = best(sky, where=lambda r: r["gain"] > 0.0)
+    best_sky = best(sky, where=lambda r: r["gain_nspm"] > 0.0)
     gain_pct = 100.0 * (1.0 - best_sky["weighted_rms_wb"] / wb_passive)
-    line = sorted([r for r in sky if r["c_fac"] == best_sky["c_fac"]], key=lambda r: r["gain"])
-    g_arr = np.array([r["gain"] for r in line])
+    line = sorted([r for r in sky if r["c_fac"] == best_sky["c_fac"]], key=lambda r: r["gain_nspm"])
+    g_arr = np.array([r["gain_nspm"] for r in line])
     w_arr = np.array([r["weighted_rms_wb"] for r in line])
     j = int(np.argmin(w_arr))
     rr0, rr_opt = _wheel_rr(at(sky, best_sky["c_fac"], 0.0)), _wheel_rr(best_sky)
@@ -119,7 +119,7 @@ def skyhook_ride_checks(sky: Sequence[Record]) -> list[Check]:
         Check(
             "skyhook beats the best passive, by a small margin",
             "best skyhook (G 1200, c_fac 0) 0.8827 vs best passive 0.9533: 7.4 % better",
-            f"best skyhook G = {best_sky['gain']:g} N s/m at c_fac = {best_sky['c_fac'] * 100:g} %: "
+            f"best skyhook G = {best_sky['gain_nspm']:g} N s/m at c_fac = {best_sky['c_fac'] * 100:g} %: "
             f"Wb = {fmt(best_sky['weighted_rms_wb'])}, {abs(gain_pct):.1f} % "
             f"{'better' if gain_pct >= 0 else 'worse'} than the best passive",
             bool(best_sky["weighted_rms_wb"] < wb_passive),
@@ -149,28 +149,31 @@ def skyhook_ride_checks(sky: Sequence[Record]) -> list[Check]:
 def groundhook_ride_checks(sky: Sequence[Record], gnd: Sequence[Record]) -> list[Check]:
     wb_passive = best(passive_line(sky))["weighted_rms_wb"]
     c_min = min(x["c_fac"] for x in gnd)
-    best_gnd = best(gnd, where=lambda r: r["gain"] > 0.0 and r["c_fac"] == c_min)
-    g0 = sorted([r for r in gnd if r["c_fac"] == c_min], key=lambda r: r["gain"])
+    best_gnd = best(gnd, where=lambda r: r["gain_nspm"] > 0.0 and r["c_fac"] == c_min)
+    g0 = sorted([r for r in gnd if r["c_fac"] == c_min], key=lambda r: r["gain_nspm"])
     gw = [r["weighted_rms_wb"] for r in g0]
     k = int(np.argmin(gw))
     beyond = g0[k:]
-    rho_g = spearman([r["gain"] for r in beyond], [r["weighted_rms_wb"] for r in beyond]) if len(beyond) > 2 else 0.0
+    rho_g = (
+        spearman([r["gain_nspm"] for r in beyond], [r["weighted_rms_wb"] for r in beyond]) if len(beyond) > 2 else 0.0
+    )
     cfs = sorted({r["c_fac"] for r in gnd})
-    gmax = max(r["gain"] for r in gnd)
+    gmax = max(r["gain_nspm"] for r in gnd)
     fewer = [_wheel_rr(at(gnd, c, gmax)) < _wheel_rr(at(gnd, c, 0.0)) for c in cfs]
     full = at(gnd, 1.0, gmax)
     return [
         Check(
             "groundhook does not beat the passive optimum on ride",
             "best pure groundhook 1.094 (G 400, c_fac 0) > best passive 0.9533",
-            f"best groundhook at c_fac = 0: G = {best_gnd['gain']:g}, Wb = {fmt(best_gnd['weighted_rms_wb'])} "
+            f"best groundhook at c_fac = 0: G = {best_gnd['gain_nspm']:g}, Wb = {fmt(best_gnd['weighted_rms_wb'])} "
             f"vs passive {fmt(wb_passive)}",
             bool(best_gnd["weighted_rms_wb"] > wb_passive),
         ),
         Check(
             "pure groundhook: more gain, worse ride (beyond its optimum)",
             "pure groundhook deteriorates ride with increased gains",
-            f"c_fac = 0: Wb {fmt(gw[k])} at G = {g0[k]['gain']:g} -> {fmt(gw[-1])} at G = {g0[-1]['gain']:g}; "
+            f"c_fac = 0: Wb {fmt(gw[k])} at G = {g0[k]['gain_nspm']:g} -> {fmt(gw[-1])} "
+            f"at G = {g0[-1]['gain_nspm']:g}; "
             f"rank correlation of Wb with G from there: {rho_g:+.2f}",
             bool(gw[-1] > gw[k] and rho_g > MONOTONE_RHO),
         ),

@@ -109,14 +109,14 @@ class ConclusionsReport:
 def skyhook_verdict(res: Results, label: str) -> MemberVerdict:
     """Best skyhook (G > 0) against the best passive setting on ride Wb."""
     p = best(res["ride_passive"])
-    s = best(res["ride_skyhook"], where=lambda r: r["gain"] > 0.0)
+    s = best(res["ride_skyhook"], where=lambda r: r["gain_nspm"] > 0.0)
     ratio = s["weighted_rms_wb"] / p["weighted_rms_wb"]
-    edge = s["gain"] == min(r["gain"] for r in res["ride_skyhook"] if r["gain"] > 0.0)
+    edge = s["gain_nspm"] == min(r["gain_nspm"] for r in res["ride_skyhook"] if r["gain_nspm"] > 0.0)
     return MemberVerdict(
         label,
         bool(ratio < 1.0),
         float(ratio),
-        f"skyhook G {s['gain']:g} N s/m @ {s['c_fac'] * 100:g} %: Wb {fmt(s['weighted_rms_wb'])} vs best passive "
+        f"skyhook G {s['gain_nspm']:g} N s/m @ {s['c_fac'] * 100:g} %: Wb {fmt(s['weighted_rms_wb'])} vs best passive "
         f"{p['c_fac'] * 100:g} %: {fmt(p['weighted_rms_wb'])} m/s^2"
         + (" (the grid's lowest gain: the less skyhook the better)" if edge else "")
         + (
@@ -130,7 +130,7 @@ def skyhook_verdict(res: Results, label: str) -> MemberVerdict:
 
 def groundhook_ratios(gnd: Sequence[Record]) -> list[tuple[float, int, float, float]]:
     """(c_fac, wheel, RMS at G = 0, RMS at the highest gain) for every passive level and wheel [m/s^2]."""
-    gmax = max(r["gain"] for r in gnd)
+    gmax = max(r["gain_nspm"] for r in gnd)
     out = []
     for c in sorted({r["c_fac"] for r in gnd}):
         if not (has(gnd, c, 0.0) and has(gnd, c, gmax)):
@@ -154,7 +154,8 @@ def groundhook_verdict(res: Results, label: str) -> MemberVerdict:
         label,
         bool(max(ratios) < 1.0),
         float(max(ratios)),
-        f"falls for {falls} of {len(rows)} (wheel, passive level) pairs at G {max(r['gain'] for r in gnd):g} N s/m; "
+        f"falls for {falls} of {len(rows)} (wheel, passive level) pairs at G "
+        f"{max(r['gain_nspm'] for r in gnd):g} N s/m; "
         f"least: {CORNERS[i]} at {c * 100:g} %: {fmt(w0)} -> {fmt(wg)} m/s^2",
     )
 

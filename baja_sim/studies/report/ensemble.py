@@ -59,20 +59,25 @@ def read_ensemble(path: Path) -> dict[str, Any]:
 
 
 def _space(doc: dict[str, Any], path: Path):
-    from baja_control.params import load_params, load_params_files
+    from baja_control.params import load_params_files
     from baja_sim.calibrate import DEFAULT_VEHICLE
     from baja_sim.calibrate.space import ParameterSpace, parse_parameters
     from baja_sim.vehicle_params import VehicleParams
 
-    base_file = Path(doc.get("base_config") or DEFAULT_VEHICLE)
+    recorded = doc.get("base_config")
+    # a list: the --vehicle overlays over the default car; one name (an earlier release): the base itself
+    if isinstance(recorded, list):
+        base_files = [Path(DEFAULT_VEHICLE), *(Path(str(f)) for f in recorded)]
+    else:
+        base_files = [Path(recorded or DEFAULT_VEHICLE)]
     # The members differ from the identified set in the fitted keys only; every other value,
     # the modelling choices the fit ran on among them (kinematics, tyre lag), is the identified
     # fragment's, beside the ensemble file (``<stem>.ensemble.json`` -> ``<stem>.yaml``).
     fragment = path.with_name(path.name.removesuffix(".ensemble.json") + ".yaml")
     if path.name.endswith(".ensemble.json") and fragment.is_file():
-        base = load_params_files([base_file, fragment], VehicleParams, "vehicle_simulator")
+        base = load_params_files([*base_files, fragment], VehicleParams, "vehicle_simulator")
     else:
-        base = load_params(base_file, VehicleParams, "vehicle_simulator")
+        base = load_params_files(base_files, VehicleParams, "vehicle_simulator")
     rows = [
         {k: r[k] for k in ("key", "lo", "hi", "source") if k in r} for r in doc["parameters"] if isinstance(r, dict)
     ]

@@ -23,14 +23,14 @@ class HeldOutRow:
 
 def _held_out_defs() -> list[tuple[str, bool, float, Callable[[Results], float]]]:
     def sky(r: Results) -> Record:
-        return best(r["ride_skyhook"], where=lambda x: x["gain"] > 0.0)
+        return best(r["ride_skyhook"], where=lambda x: x["gain_nspm"] > 0.0)
 
     def gnd0(r: Results) -> Record:
-        return best(r["ride_groundhook"], where=lambda x: x["gain"] > 0.0 and x["c_fac"] == 0.0)
+        return best(r["ride_groundhook"], where=lambda x: x["gain_nspm"] > 0.0 and x["c_fac"] == 0.0)
 
     return [
         ("best skyhook Wb [m/s^2]", True, value("skyhook_opt_wb"), lambda r: sky(r)["weighted_rms_wb"]),
-        ("best skyhook gain [N s/m]", True, value("skyhook_opt_gain"), lambda r: sky(r)["gain"]),
+        ("best skyhook gain [N s/m]", True, value("skyhook_opt_gain"), lambda r: sky(r)["gain_nspm"]),
         ("best skyhook c_fac [%]", True, 100 * value("skyhook_opt_c_fac"), lambda r: 100 * sky(r)["c_fac"]),
         (
             "skyhook 1200 @ 0 % Wb [m/s^2]",
@@ -45,7 +45,7 @@ def _held_out_defs() -> list[tuple[str, bool, float, Callable[[Results], float]]
             lambda r: sky(r)["wheel_rms_lp20hz"][3],
         ),
         ("groundhook optimum @ 0 % Wb [m/s^2]", True, value("groundhook_opt_wb"), lambda r: gnd0(r)["weighted_rms_wb"]),
-        ("groundhook optimum @ 0 % G [N s/m]", True, value("groundhook_opt_gain"), lambda r: gnd0(r)["gain"]),
+        ("groundhook optimum @ 0 % G [N s/m]", True, value("groundhook_opt_gain"), lambda r: gnd0(r)["gain_nspm"]),
         (
             "full passive + groundhook 4000: body Wb [m/s^2]",
             True,

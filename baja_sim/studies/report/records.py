@@ -34,18 +34,18 @@ def best(
 def at(recs: Sequence[Record], c_fac: float, gain: float) -> Record:
     """The record at (``c_fac`` [1], ``gain`` [N s/m]) (KeyError if the grid has no such point)."""
     for r in recs:
-        if abs(r["c_fac"] - c_fac) < _MATCH_TOL and abs(r["gain"] - gain) < _MATCH_TOL:
+        if abs(r["c_fac"] - c_fac) < _MATCH_TOL and abs(r["gain_nspm"] - gain) < _MATCH_TOL:
             return r
     raise KeyError(f"no record at c_fac={c_fac}, gain={gain}")
 
 
 def has(recs: Sequence[Record], c_fac: float, gain: float) -> bool:
-    return any(abs(r["c_fac"] - c_fac) < _MATCH_TOL and abs(r["gain"] - gain) < _MATCH_TOL for r in recs)
+    return any(abs(r["c_fac"] - c_fac) < _MATCH_TOL and abs(r["gain_nspm"] - gain) < _MATCH_TOL for r in recs)
 
 
 def passive_line(recs: Sequence[Record]) -> list[Record]:
     """The G = 0 records, by rising c_fac."""
-    return sorted((r for r in recs if r["gain"] == 0.0), key=lambda r: r["c_fac"])
+    return sorted((r for r in recs if r["gain_nspm"] == 0.0), key=lambda r: r["c_fac"])
 
 
 def spearman(x: Sequence[float], y: Sequence[float]) -> float:

@@ -83,7 +83,7 @@ def _ride_studies(sw: Path, progress: bool, duration_s: float, executor: str, co
             progress=progress,
         )
     best_sky = best(res["ride_skyhook"])
-    model_pts = sorted({(0.0, 1200.0), (0.0, 0.0), (best_sky["c_fac"], best_sky["gain"])})
+    model_pts = sorted({(0.0, 1200.0), (0.0, 0.0), (best_sky["c_fac"], best_sky["gain_nspm"])})
     res["ride_model"] = []
     for cf, g in model_pts:  # one directory per point: a sweep directory holds one grid
         res["ride_model"] += run_sweep(
@@ -113,7 +113,7 @@ def _combined_studies(out: Path, ride_skyhook: Sequence[Record], config: str | N
 
     best_sky = best(ride_skyhook)
     best_passive = best(passive_line(ride_skyhook))["c_fac"]
-    cands = C.default_candidates(best_passive, (best_sky["c_fac"], best_sky["gain"]))
+    cands = C.default_candidates(best_passive, (best_sky["c_fac"], best_sky["gain_nspm"]))
     cache = out / ("combined.json" if config is None else f"combined-{Path(config).stem}.json")
     done = json.loads(cache.read_text()) if cache.exists() else {}
     vp = load_vehicle(config)

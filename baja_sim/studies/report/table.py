@@ -63,8 +63,8 @@ def table_rows(res: Results) -> list[TableRow]:
 
 def ride_rows(sky: Sequence[Record], gnd: Sequence[Record], model: Sequence[Record]) -> list[TableRow]:
     p_opt = best(passive_line(sky))
-    s_opt = best(sky, where=lambda r: r["gain"] > 0.0)
-    g_opt = best(gnd, where=lambda r: r["gain"] > 0.0 and r["c_fac"] == 0.0)
+    s_opt = best(sky, where=lambda r: r["gain_nspm"] > 0.0)
+    g_opt = best(gnd, where=lambda r: r["gain_nspm"] > 0.0 and r["c_fac"] == 0.0)
     base, r75 = at(sky, 1.0, 0.0), at(sky, 0.075, 0.0)
     rows = [
         TableRow(
@@ -88,7 +88,7 @@ def ride_rows(sky: Sequence[Record], gnd: Sequence[Record], model: Sequence[Reco
         TableRow(
             "optimal skyhook (ideal forces): c_fac / G / Wb",
             f"0 % / 1200 / {_s('skyhook_opt_wb')}",
-            f"{s_opt['c_fac'] * 100:g} % / {s_opt['gain']:g} / {fmt(s_opt['weighted_rms_wb'], 4)}",
+            f"{s_opt['c_fac'] * 100:g} % / {s_opt['gain_nspm']:g} / {fmt(s_opt['weighted_rms_wb'], 4)}",
             "same causes: with less residual damping our optimum needs less gain; skyhook on true states at 100 Hz "
             f"with one period latency (the dissertation's co-simulation step is not given); {GEOM}",
         ),
@@ -108,7 +108,7 @@ def ride_rows(sky: Sequence[Record], gnd: Sequence[Record], model: Sequence[Reco
         TableRow(
             "optimal groundhook @ 0 %: G / Wb",
             f"400 / {_s('groundhook_opt_wb')}",
-            f"{g_opt['gain']:g} / {fmt(g_opt['weighted_rms_wb'], 4)}",
+            f"{g_opt['gain_nspm']:g} / {fmt(g_opt['weighted_rms_wb'], 4)}",
             f"{CURVE}; {GEOM}",
         )
     )

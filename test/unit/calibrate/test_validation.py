@@ -61,7 +61,7 @@ def test_report_validation_quick(tmp_path, monkeypatch, capsys):
                 str(frag),
                 "--studies",
                 "quick",
-                "--validation-duration",
+                "--validation-duration-s",
                 "1.5",
                 "--quiet",
                 "--json",

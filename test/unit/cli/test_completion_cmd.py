@@ -36,7 +36,7 @@ def test_bash_completion_offers_commands_actions_options_and_choices(tmp_path, c
     assert len(_complete(path, ["baja", ""])) == len(COMMAND_MODULES)
     assert _complete(path, ["baja", "bag", "re"]) == {"recover"}
     assert "--speed-kmh" in _complete(path, ["baja", "ride", "--spe"])
-    assert _complete(path, ["baja", "ride", "--control", "sky"]) == {"skyhook", "skyhook_2state"}
+    assert _complete(path, ["baja", "ride", "--law", "sky"]) == {"skyhook", "skyhook_2state"}
 
 
 def test_zsh_completion_names_every_command(capsys):

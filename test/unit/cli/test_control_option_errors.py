@@ -15,13 +15,13 @@ def _spec(key):
 @pytest.mark.parametrize(
     ("argv", "option", "key"),
     [
-        (["--control", "skyhook", "--gain", "-5"], "--gain", "gain_nspm"),
-        (["--control", "skyhook", "--gain", "nan"], "--gain", "gain_nspm"),
-        (["--control", "hybrid", "--bias", "2"], "--bias", "bias"),
+        (["--law", "skyhook", "--gain-nspm", "-5"], "--gain-nspm", "gain_nspm"),
+        (["--law", "skyhook", "--gain-nspm", "nan"], "--gain-nspm", "gain_nspm"),
+        (["--law", "hybrid", "--bias", "2"], "--bias", "bias"),
     ],
 )
 def test_out_of_range_law_options_name_the_option_and_the_declared_range(capsys, argv, option, key):
-    assert main(["ride", "--duration", "1", *argv]) == 2
+    assert main(["ride", "--duration-s", "1", *argv]) == 2
     lines = capsys.readouterr().err.strip().splitlines()
     spec = _spec(key)
     assert len(lines) == 1 and lines[0].startswith(f"baja ride: error: {option} ")
@@ -33,5 +33,5 @@ def test_the_range_edges_are_accepted_by_the_option_check():
     from baja_sim.cli.control_options import check_law_option
 
     spec = _spec("gain_nspm")
-    check_law_option("--gain", "gain_nspm", spec.lo)
-    check_law_option("--gain", "gain_nspm", spec.hi)
+    check_law_option("--gain-nspm", "gain_nspm", spec.lo)
+    check_law_option("--gain-nspm", "gain_nspm", spec.hi)

@@ -11,13 +11,13 @@ from baja_sim.cli.main import main
 
 
 def _inverse(capsys, *extra):
-    assert main(["damper", "inverse", "--velocity", "0.3", "--force", "600", "--json", *extra]) == 0
+    assert main(["damper", "inverse", "--velocity-mps", "0.3", "--force-n", "600", "--json", *extra]) == 0
     return json.loads(capsys.readouterr().out)
 
 
 @pytest.mark.parametrize(("acceleration", "sign"), [(None, "positive"), ("2.5", "positive"), ("-2.5", "negative")])
 def test_the_named_set_is_the_one_whose_current_was_returned(capsys, acceleration, sign):
-    out = _inverse(capsys, *(["--acceleration", acceleration] if acceleration else []))
+    out = _inverse(capsys, *(["--acceleration-mps2", acceleration] if acceleration else []))
     assert out["coefficient_set"].startswith(f"acceleration {sign} set")
     assert ("0 counts as positive" in out["coefficient_set"]) == (acceleration is None)
     model = presets.seed_polynomial_model()
@@ -30,7 +30,7 @@ def test_the_named_set_is_the_one_whose_current_was_returned(capsys, acceleratio
 
 
 def test_the_two_signs_give_different_sets_and_the_plain_table_has_one(capsys):
-    pos = _inverse(capsys, "--acceleration", "1")
-    neg = _inverse(capsys, "--acceleration", "-1")
+    pos = _inverse(capsys, "--acceleration-mps2", "1")
+    neg = _inverse(capsys, "--acceleration-mps2", "-1")
     assert pos["unclamped_current_a"] != neg["unclamped_current_a"]
     assert _inverse(capsys, "--model", "polynomial_plain")["coefficient_set"] == "the one set (no split)"

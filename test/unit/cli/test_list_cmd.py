@@ -32,7 +32,7 @@ def _choices_of(argv_prefix, option):
 
 def test_the_listed_laws_and_models_are_what_the_commands_accept():
     listed_laws = tuple(e.name for e in CATALOGUE["laws"])
-    assert _choices_of(["ride"], "--control") == listed_laws
+    assert _choices_of(["ride"], "--law") == listed_laws
     listed_models = tuple(e.name for e in CATALOGUE["models"])
     assert _choices_of(["damper", "fit", "--model", "bingham", "--data", "x"], "--model") == listed_models
 

@@ -13,18 +13,18 @@ def _run(capsys, argv):
 
 
 def test_ride_skyhook_json_has_the_control_fields_and_beats_the_baseline(capsys):
-    base = _run(capsys, ["ride", "--duration", "4", "--json"])
+    base = _run(capsys, ["ride", "--duration-s", "4", "--json"])
     sky = _run(
         capsys,
         [
             "ride",
-            "--duration",
+            "--duration-s",
             "4",
             "--c-fac",
             "0",
-            "--control",
+            "--law",
             "skyhook",
-            "--gain",
+            "--gain-nspm",
             "1200",
             "--estimator",
             "truth",
@@ -38,21 +38,31 @@ def test_ride_skyhook_json_has_the_control_fields_and_beats_the_baseline(capsys)
 
 
 def test_ride_model_damper_reports_currents(capsys):
-    out = _run(
-        capsys, ["ride", "--duration", "3", "--c-fac", "0", "--control", "skyhook", "--damper", "model", "--json"]
-    )
+    out = _run(capsys, ["ride", "--duration-s", "3", "--c-fac", "0", "--law", "skyhook", "--damper", "model", "--json"])
     assert out["damper"] == "model" and all(i > 0.0 for i in out["mean_current_a"])
 
 
 def test_handling_decision_switches_mode(capsys):
-    out = _run(capsys, ["handling", "--c-fac", "0.2", "--control", "decision", "--json"])
+    out = _run(capsys, ["handling", "--c-fac", "0.2", "--law", "decision", "--json"])
     assert out["mode_switches"] >= 1 and out["control"] == "decision"
 
 
 def test_quarter_car_control(capsys):
-    base = _run(capsys, ["quarter-car", "--duration", "20", "--cs", "300", "--json"])
+    base = _run(capsys, ["quarter-car", "--duration-s", "20", "--damping-nspm", "300", "--json"])
     sky = _run(
-        capsys, ["quarter-car", "--duration", "20", "--cs", "300", "--control", "skyhook", "--gain", "3000", "--json"]
+        capsys,
+        [
+            "quarter-car",
+            "--duration-s",
+            "20",
+            "--damping-nspm",
+            "300",
+            "--law",
+            "skyhook",
+            "--gain-nspm",
+            "3000",
+            "--json",
+        ],
     )
     assert sky["control"] == "skyhook"
     assert sky["body_accel_rms"] < base["body_accel_rms"]
@@ -60,6 +70,6 @@ def test_quarter_car_control(capsys):
 
 def test_bad_control_option_is_rejected(capsys):
     with pytest.raises(SystemExit):
-        main(["ride", "--control", "lqr"])
-    assert main(["ride", "--duration", "1", "--control", "hybrid", "--bias", "2.0"]) == 2
+        main(["ride", "--law", "lqr"])
+    assert main(["ride", "--duration-s", "1", "--law", "hybrid", "--bias", "2.0"]) == 2
     assert "bias" in capsys.readouterr().err

@@ -18,7 +18,7 @@ def _parse(argv, quarter_car=False):
     p = argparse.ArgumentParser()
     add_control_arguments(p, quarter_car=quarter_car)
     if quarter_car:
-        p.add_argument("--cs", type=float, default=1000.0)
+        p.add_argument("--damping-nspm", type=float, default=1000.0)
     return p.parse_args(argv)
 
 
@@ -29,24 +29,24 @@ def test_no_control_means_no_controller():
 
 
 def test_options_reach_the_settings():
-    a = _parse(["--control", "hybrid", "--gain", "900", "--bias", "0.3", "--damper", "model", "--estimator", "truth"])
+    a = _parse(["--law", "hybrid", "--gain-nspm", "900", "--bias", "0.3", "--damper", "model", "--estimator", "truth"])
     s = settings_from_args(a)
     assert (s.control.law.law, s.control.law.gain_nspm, s.control.law.bias) == ("hybrid", 900.0, 0.3)
     assert (s.damper_mode, s.estimator) == ("model", "truth")
     assert not s.control.law.use_damper_velocity
-    h = settings_from_args(_parse(["--control", "skyhook"]), handling=True)
+    h = settings_from_args(_parse(["--law", "skyhook"]), handling=True)
     assert h.control.law.use_damper_velocity  # eq. 60 in handling
     assert h.control.law.gain_nspm == h.control.decision.handling_gain_nspm
 
 
 def test_bad_bias_is_a_config_error():
     with pytest.raises(ConfigError):
-        settings_from_args(_parse(["--control", "hybrid", "--bias", "1.5"]))
+        settings_from_args(_parse(["--law", "hybrid", "--bias", "1.5"]))
 
 
 def test_controller_and_summary_fields():
     ctl, plant = closed_loop_controller(
-        settings_from_args(_parse(["--control", "skyhook", "--damper", "model"])), VehicleParams()
+        settings_from_args(_parse(["--law", "skyhook", "--damper", "model"])), VehicleParams()
     )
     assert plant == "bouc_wen" and ctl.period_s > 0
     s = control_summary(ctl)
@@ -59,7 +59,7 @@ def test_quarter_car_controller_eq59_with_its_viscous_damper():
     assert f == pytest.approx(1200 * 0.5 - 500 * 0.4)
     assert ctl.step({"sprung_velocity_mps": 0.1, "unsprung_velocity_mps": 0.0, "stroke_velocity_mps": 0.4}) == 0.0
     assert choice_from_args(_parse([], quarter_car=True)) is None
-    law = law_params(choice_from_args(_parse(["--control", "groundhook", "--gain", "400"], quarter_car=True)))
+    law = law_params(choice_from_args(_parse(["--law", "groundhook", "--gain-nspm", "400"], quarter_car=True)))
     assert (law.law, law.gain_nspm) == ("groundhook", 400.0)
 
 
@@ -101,7 +101,7 @@ def test_control_config_file_is_read(tmp_path):
     doc["/**/system_controller"]["ros__parameters"]["law"]["gain_nspm"] = 777.0
     f = tmp_path / "c.yaml"
     f.write_text(yaml.safe_dump(doc))
-    s = settings_from_args(_parse(["--control", "skyhook", "--control-config", str(f)]))
+    s = settings_from_args(_parse(["--law", "skyhook", "--control-config", str(f)]))
     assert s.damper.watchdog.fail_safe_mode == "handling" and s.control.law.gain_nspm == 777.0
     with pytest.raises(ConfigError):
-        settings_from_args(_parse(["--control", "skyhook", "--control-config", str(tmp_path / "missing.yaml")]))
+        settings_from_args(_parse(["--law", "skyhook", "--control-config", str(tmp_path / "missing.yaml")]))

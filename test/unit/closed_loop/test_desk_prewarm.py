@@ -82,7 +82,7 @@ def test_after_the_prewarm_baja_ride_compiles_nothing(tmp_path: Path) -> None:
     # loads the callers (a subset of the first's kernels) and compiles nothing.
     again = _prewarm(cache)
     assert 3 <= again[0] <= kernels and again[1] == 0 and again[2] >= again[0]
-    for args in (("--duration", "2.5"), ("--duration", "2", "--control", "hybrid", "--damper", "model")):
+    for args in (("--duration-s", "2.5"), ("--duration-s", "2", "--law", "hybrid", "--damper", "model")):
         out = _ride(cache, *args)
         tail = out.strip().splitlines()
         counters = next(line for line in tail if line.startswith("rc="))

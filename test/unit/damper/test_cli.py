@@ -43,7 +43,7 @@ def csv_files(tmp_path_factory):
 
 
 def test_table_quick_json(capsys, tmp_path):
-    rc, out = _run(capsys, "damper", "table", "--quick", "--json", "--save-data", str(tmp_path))
+    rc, out = _run(capsys, "damper", "table", "--quick", "--json", "--out", str(tmp_path))
     saved = sorted(tmp_path.glob("*.csv"))
     assert any(p.name == "random1_1.75A.csv" for p in saved)
     assert saved[0].read_text().startswith("# SYNTHETIC")
@@ -105,7 +105,7 @@ def test_fit_per_level_model_with_test_file(capsys, csv_files, model):
     }
     assert opt["converged"] and opt["best_nrms_pct"] == pytest.approx(d["nrms_pct"], rel=1e-6)
     assert opt["worst_nrms_pct"] >= opt["best_nrms_pct"]
-    assert d["time_base"]["rate_hz"] == pytest.approx(500.0, rel=1e-9)
+    assert d["time_base"]["sample_rate_hz"] == pytest.approx(500.0, rel=1e-9)
 
 
 def test_fit_bouc_wen_reports_its_starts_and_seed(capsys, csv_files):
@@ -142,7 +142,9 @@ def test_fit_rejects_single_current_for_current_dependent(capsys, csv_files):
 
 
 def test_inverse_json(capsys):
-    rc, out = _run(capsys, "damper", "inverse", "--velocity", "0.12", "--force", "600", "--acceleration", "1", "--json")
+    rc, out = _run(
+        capsys, "damper", "inverse", "--velocity-mps", "0.12", "--force-n", "600", "--acceleration-mps2", "1", "--json"
+    )
     d = json.loads(out)
     from baja_control.damper.presets import seed_polynomial_model
 
@@ -151,7 +153,7 @@ def test_inverse_json(capsys):
     assert d["deliverable_force_n"] == pytest.approx(600.0)
     assert float(m.force(0.12, d["current_a"], 1.0)) == pytest.approx(600.0)
     rc, out = _run(
-        capsys, "damper", "inverse", "--velocity", "0.12", "--force", "5000", "--acceleration", "1", "--json"
+        capsys, "damper", "inverse", "--velocity-mps", "0.12", "--force-n", "5000", "--acceleration-mps2", "1", "--json"
     )
     d = json.loads(out)
     assert d["current_a"] == 2.0 and d["clamped"] and d["deliverable_force_n"] < 5000

@@ -54,7 +54,7 @@ def test_rounded_file_fits_like_the_exact_one(tmp_path, logger_run, capsys):
         rc = main(["damper", "fit", "--model", "bingham", "--data", str(p), "--json"])
         assert rc == 0
         out[name] = json.loads(capsys.readouterr().out)
-    assert out["rounded"]["time_base"]["rate_hz"] == pytest.approx(RATE_HZ, rel=1e-5)
+    assert out["rounded"]["time_base"]["sample_rate_hz"] == pytest.approx(RATE_HZ, rel=1e-5)
     assert out["rounded"]["time_base"]["max_stamp_deviation_s"] > 1e-5  # the stamps were rounded
     assert out["exact"]["time_base"]["max_stamp_deviation_s"] < 1e-9
     assert out["rounded"]["nrms_pct"] == pytest.approx(out["exact"]["nrms_pct"], rel=1e-4)

@@ -40,9 +40,9 @@ def one_line_error(capsys, argv: list[str]) -> str:
 @pytest.mark.parametrize(
     ("argv", "unit"),
     [
-        (["ride", "--duration", "1e9"], "PB"),
-        (["quarter-car", "--duration", "1e9"], "PB"),
-        (["ride", "--duration", "3e4"], "GB"),
+        (["ride", "--duration-s", "1e9"], "PB"),
+        (["quarter-car", "--duration-s", "1e9"], "PB"),
+        (["ride", "--duration-s", "3e4"], "GB"),
     ],
 )
 def test_a_duration_beyond_the_memory_budget_is_refused_before_allocating(capsys, monkeypatch, argv, unit):
@@ -95,11 +95,11 @@ def test_a_step_of_1e_300_is_quoted_with_significant_digits(capsys, tmp_path):
         capsys,
         [
             "sweep",
-            "--test",
+            "--scenario",
             "ride",
-            "--control",
+            "--law",
             "skyhook",
-            "--gains",
+            "--gains-nspm",
             "0:1:1e-300",
             "--c-fac",
             "0.2",

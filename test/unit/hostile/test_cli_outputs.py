@@ -84,9 +84,9 @@ def test_import_into_a_bag_is_refused(bag: Path, capsys) -> None:
 
 
 def test_graph_run_into_a_bag_is_refused_before_starting(bag: Path, capsys) -> None:
-    rc = main(["graph", "run", "--scenario", "ride", "--duration", "1", "--bag", str(bag / "run1")])
+    rc = main(["graph", "run", "--scenario", "ride", "--duration-s", "1", "--out", str(bag / "run1")])
     err = capsys.readouterr().err
-    assert rc == 2 and "--bag" in err and "lies inside the bag" in err, err
+    assert rc == 2 and "--out" in err and "lies inside the bag" in err, err
     assert not (bag / "run1").exists()
 
 

@@ -13,8 +13,8 @@ from baja_sim.desk_graph.bringup import manager_reason
 
 def test_a_foreign_points_jsonl_is_refused_naming_its_line(tmp_path, capsys):
     (tmp_path / "points.jsonl").write_text('{"foo": 1}\n')
-    argv = ["sweep", "--test", "ride", "--control", "skyhook", "--gains", "0", "--c-fac", "0.2"]
-    rc = main([*argv, "--duration", "0.5", "--out", str(tmp_path), "--no-plots", "--quiet"])
+    argv = ["sweep", "--scenario", "ride", "--law", "skyhook", "--gains-nspm", "0", "--c-fac", "0.2"]
+    rc = main([*argv, "--duration-s", "0.5", "--out", str(tmp_path), "--quiet"])
     err = capsys.readouterr().err
     assert rc == 2 and "Traceback" not in err and len(err.strip().splitlines()) == 1, err
     assert f"{tmp_path / 'points.jsonl'}:1" in err and "not a sweep's point record" in err
@@ -34,7 +34,7 @@ def test_a_usable_or_unset_domain_id_passes(value):
 
 def test_graph_run_refuses_domain_237_before_starting_anything(tmp_path, capsys, monkeypatch):
     monkeypatch.setenv("ROS_DOMAIN_ID", "237")
-    rc = main(["graph", "run", "--scenario", "ride", "--duration", "1", "--bag", str(tmp_path / "b")])
+    rc = main(["graph", "run", "--scenario", "ride", "--duration-s", "1", "--out", str(tmp_path / "b")])
     err = capsys.readouterr().err
     expected = (
         "baja graph run: error: ROS_DOMAIN_ID = '237'; expected an integer 0..232 "

@@ -114,7 +114,7 @@ class _Ev:
             {
                 "weighted_rms_wb": p.gain + 10 * p.c_fac,
                 "control": p.control,
-                "gain": p.gain,
+                "gain_nspm": p.gain,
                 "c_fac": p.c_fac,
                 "bias": p.bias,
                 "damper": p.damper,
@@ -185,4 +185,4 @@ def test_sweep_without_a_spec_record_is_compared_by_its_points(tmp_path: Path) -
     recs = run_sweep(
         SweepSpec("ride", "skyhook", (0.0, 1000.0, 2000.0), (0.0,), bias=1.0), tmp_path, evaluator=_Ev(), progress=False
     )  # contains the sweep there: extended
-    assert [r["gain"] for r in recs] == [0.0, 1000.0, 2000.0]
+    assert [r["gain_nspm"] for r in recs] == [0.0, 1000.0, 2000.0]

@@ -150,7 +150,7 @@ def test_a_config_fifo_ends_a_command_with_one_line(tmp_path, capsys):
     fifo = tmp_path / "vehicle.yaml"
     os.mkfifo(fifo)
     with _released(fifo):
-        rc = main(["ride", "--config", str(fifo), "--duration", "0.1"])
+        rc = main(["ride", "--vehicle", str(fifo), "--duration-s", "0.1"])
     err = capsys.readouterr().err.strip()
     assert rc == 2 and len(err.splitlines()) == 1 and "FIFO" in err and str(fifo) in err, err
 

@@ -26,7 +26,7 @@ def test_cg_command(tmp_path, capsys, rng, bench):
     data = run_json(capsys, ["identify", "cg", str(src), "--json", "--out", str(out), "--plot", str(tmp_path)])
     assert data["cg_from_front_pivot_m"] == pytest.approx(bench.B_TRUE, abs=0.003)
     assert data["cg_height_m"] == pytest.approx(bench.H_TRUE, abs=0.012)
-    assert data["out"] == str(out) and (tmp_path / "identify_cg.png").is_file()
+    assert data["files"] == [str(out), str(tmp_path / "identify_cg.png")] and (tmp_path / "identify_cg.png").is_file()
     assert load_params(out, VehicleParams, "vehicle_simulator").mass.cg_height_m == pytest.approx(
         data["cg_height_m"], abs=1e-5
     )

@@ -72,7 +72,7 @@ def test_no_config_directory_is_a_one_line_error(installed, monkeypatch, capsys)
     msg = str(exc.value)
     assert "\n" not in msg and "no configuration directory" in msg and "BAJA_CONFIG_DIR" in msg
     # the command stops with that line instead of running the code defaults
-    assert main(["ride", "--road", "flat", "--duration", "1.5", "--json"]) == 2
+    assert main(["ride", "--road", "flat", "--duration-s", "1.5", "--json"]) == 2
     out, err = capsys.readouterr()
     assert out == "" and err.count("\n") == 1 and "no configuration directory" in err
 
@@ -91,14 +91,12 @@ def test_ride_names_the_files_it_read(capsys, tmp_path):
     vehicle = tmp_path / "car.yaml"
     vehicle.write_text((REPO / "config" / "vehicle.yaml").read_text())
     assert (
-        main(
-            ["ride", "--road", "flat", "--duration", "1.5", "--config", str(vehicle), "--control", "skyhook", "--json"]
-        )
+        main(["ride", "--road", "flat", "--duration-s", "1.5", "--vehicle", str(vehicle), "--law", "skyhook", "--json"])
         == 0
     )
     out = json.loads(capsys.readouterr().out)
     assert out["config"] == [str(vehicle), str(REPO / "config" / "control.yaml")]
-    assert main(["ride", "--road", "flat", "--duration", "1.5", "--json"]) == 0
+    assert main(["ride", "--road", "flat", "--duration-s", "1.5", "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["config"] == [str(REPO / "config" / "vehicle.yaml")]
 
 

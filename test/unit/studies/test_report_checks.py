@@ -27,7 +27,7 @@ def _ride(control, gains, reversed_=False):
             if control == "groundhook" and g > 0:
                 wb += 0.15 + 0.0004 * g
             wheel = 40.0 - 9.0 * c - (0.002 * g if control == "groundhook" else 0.0)
-            out.append({"c_fac": c, "gain": g, "weighted_rms_wb": wb, "wheel_rms_lp20hz": [wheel] * 4})
+            out.append({"c_fac": c, "gain_nspm": g, "weighted_rms_wb": wb, "wheel_rms_lp20hz": [wheel] * 4})
     return out
 
 
@@ -41,7 +41,7 @@ def _slc(control, reversed_=False, c_facs=R.SLC_C_FACS, gains=R.SLC_GAINS):
             out.append(
                 {
                     "c_fac": c,
-                    "gain": g,
+                    "gain_nspm": g,
                     "yaw_rate_max_deg_s": yaw,
                     "roll_max_deg": roll,
                     "yaw_max_deg": yaw / 2,
@@ -128,7 +128,7 @@ def test_table_shows_computed_values_beside_seed(tmp_path):
     rows = {q: (s, o) for q, s, o, _ in T.table_rows(res)}
     seed, ours = rows["optimal passive: c_fac / Wb"]
     assert seed == "7.5 % / 0.9533"
-    best = min((r for r in res["ride_skyhook"] if r["gain"] == 0.0), key=lambda r: r["weighted_rms_wb"])
+    best = min((r for r in res["ride_skyhook"] if r["gain_nspm"] == 0.0), key=lambda r: r["weighted_rms_wb"])
     assert ours == f"{best['c_fac'] * 100:g} % / {best['weighted_rms_wb']:.4g}"
     res["ride_skyhook"] = [dict(r, weighted_rms_wb=r["weighted_rms_wb"] + 1.0) for r in res["ride_skyhook"]]
     assert {q: o for q, _, o, _ in T.table_rows(res)}["optimal passive: c_fac / Wb"] != ours
@@ -143,14 +143,15 @@ def test_answer_reflects_dominance():
 
 def test_skyhook_check_flips_where_the_best_skyhook_crosses_the_best_passive():
     res = _results()
-    wb_passive = min(r["weighted_rms_wb"] for r in res["ride_skyhook"] if r["gain"] == 0.0)
+    wb_passive = min(r["weighted_rms_wb"] for r in res["ride_skyhook"] if r["gain_nspm"] == 0.0)
 
     def with_best_skyhook(wb):
         # every controlled point moved so that the best of them has Wb = wb
-        ctrl = [r for r in res["ride_skyhook"] if r["gain"] > 0.0]
+        ctrl = [r for r in res["ride_skyhook"] if r["gain_nspm"] > 0.0]
         shift = wb - min(r["weighted_rms_wb"] for r in ctrl)
         sky = [
-            dict(r, weighted_rms_wb=r["weighted_rms_wb"] + shift) if r["gain"] > 0.0 else r for r in res["ride_skyhook"]
+            dict(r, weighted_rms_wb=r["weighted_rms_wb"] + shift) if r["gain_nspm"] > 0.0 else r
+            for r in res["ride_skyhook"]
         ]
         return {c.name: c for c in K.trend_checks({**res, "ride_skyhook": sky})}[
             "skyhook beats the best passive, by a small margin"

@@ -42,7 +42,7 @@ def test_report_seed_small(tmp_path, monkeypatch, capsys):
         ],
     )
     out = tmp_path / "rep"
-    assert main(["report", "study", "--out", str(out), "--duration", "1.5", "--quiet", "--json"]) == 0
+    assert main(["report", "study", "--out", str(out), "--duration-s", "1.5", "--quiet", "--json"]) == 0
     summary = json.loads(capsys.readouterr().out)
     md = (out / "report.md").read_text()
     assert "| optimal passive: c_fac / Wb | 7.5 % / 0.9533 |" in md
@@ -58,7 +58,7 @@ def test_report_seed_small(tmp_path, monkeypatch, capsys):
 
     monkeypatch.setattr(RN, "evaluate_points", lambda spec, pts: calls.append(pts) or [])
     capsys.readouterr()
-    assert main(["report", "seed", "--out", str(out), "--duration", "1.5", "--quiet"]) == 0
+    assert main(["report", "seed", "--out", str(out), "--duration-s", "1.5", "--quiet"]) == 0
     assert calls == []
     # the former name still runs, with a one-line notice naming the new one
     err = capsys.readouterr().err

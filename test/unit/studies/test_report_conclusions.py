@@ -19,14 +19,14 @@ PASSIVE_CF = (0.0, 0.075, 0.2, 1.0)
 
 def _ride_passive(opt_wb=0.9533):
     # the optimum at 7.5 %, worse on both sides
-    return [{"c_fac": c, "gain": 0.0, "weighted_rms_wb": opt_wb + abs(c - 0.075)} for c in PASSIVE_CF]
+    return [{"c_fac": c, "gain_nspm": 0.0, "weighted_rms_wb": opt_wb + abs(c - 0.075)} for c in PASSIVE_CF]
 
 
 def _ride_skyhook(best_wb=0.8827):
     return [
         {
             "c_fac": c,
-            "gain": g,
+            "gain_nspm": g,
             "weighted_rms_wb": best_wb + 0.1 * c + 1e-4 * abs(g - 1200.0),
             "wheel_rms_lp20hz": [39.0] * 4,
         }
@@ -40,12 +40,12 @@ def _ride_groundhook(rise=None):
     out = []
     for c in (0.0, 0.2, 1.0):
         base = [30.0 + i for i in range(4)]
-        out.append({"c_fac": c, "gain": 0.0, "weighted_rms_wb": 1.0, "wheel_rms_lp20hz": base})
+        out.append({"c_fac": c, "gain_nspm": 0.0, "weighted_rms_wb": 1.0, "wheel_rms_lp20hz": base})
         w = [b * 0.93 for b in base]
         if rise and rise[0] == c:
             w[rise[1]] = base[rise[1]] * rise[2]
-        out.append({"c_fac": c, "gain": 4000.0, "weighted_rms_wb": 1.2, "wheel_rms_lp20hz": w})
-        out.append({"c_fac": c, "gain": 400.0, "weighted_rms_wb": 1.1, "wheel_rms_lp20hz": base})
+        out.append({"c_fac": c, "gain_nspm": 4000.0, "weighted_rms_wb": 1.2, "wheel_rms_lp20hz": w})
+        out.append({"c_fac": c, "gain_nspm": 400.0, "weighted_rms_wb": 1.1, "wheel_rms_lp20hz": base})
     return out
 
 
@@ -56,7 +56,13 @@ def _slc(y100=62.0, y20=88.0, yaw20=50.0):
             y = {1.0: y100, 0.2: y20}.get(c, 70.0) if g == 0.0 else 60.0
             yaw = yaw20 if (c == 0.2 and g == 0.0) else 35.0
             recs.append(
-                {"c_fac": c, "gain": g, "yaw_rate_max_deg_s": y, "yaw_max_deg": yaw, "contact_loss_pct": [0, 0, 6, 0]}
+                {
+                    "c_fac": c,
+                    "gain_nspm": g,
+                    "yaw_rate_max_deg_s": y,
+                    "yaw_max_deg": yaw,
+                    "contact_loss_pct": [0, 0, 6, 0],
+                }
             )
     return recs
 
@@ -76,7 +82,7 @@ def test_skyhook_verdict_flips_where_skyhook_crosses_the_best_passive():
     assert "1200" in v.detail and "7.5 %" in v.detail and "lowest gain" not in v.detail
     # the best at the grid's lowest gain says so (the optimum may lie below it)
     res = _results()
-    res["ride_skyhook"] = [dict(r, weighted_rms_wb=0.9 + 1e-4 * r["gain"]) for r in res["ride_skyhook"]]
+    res["ride_skyhook"] = [dict(r, weighted_rms_wb=0.9 + 1e-4 * r["gain_nspm"]) for r in res["ride_skyhook"]]
     assert "the grid's lowest gain" in C.skyhook_verdict(res, "m").detail
     close = C.skyhook_verdict(_results(sky=0.9533 * 0.999), "m")
     assert close.holds and "margin 0.1 %, inside the +-4 %" in close.detail

@@ -37,7 +37,7 @@ def _args(out, frag, *extra):
 def test_conclusions_across_a_bounded_ensemble(tmp_path, capsys, monkeypatch):
     frag = _files(tmp_path)
     out = tmp_path / "rep"
-    assert main(_args(out, frag, "--members", "2", "--validation-duration", "1.5", "--quiet", "--json")) == 0
+    assert main(_args(out, frag, "--members", "2", "--validation-duration-s", "1.5", "--quiet", "--json")) == 0
     s = json.loads(capsys.readouterr().out)["conclusions"]
     # the identified set and one of the three others, spread over the file: the first
     assert s["members"] == ["identified", "member 1"] and s["members_in_file"] == 4
@@ -70,10 +70,10 @@ def test_conclusions_across_a_bounded_ensemble(tmp_path, capsys, monkeypatch):
     from baja_sim.studies.report import member_runs
 
     monkeypatch.setattr(member_runs, "run_grid", lambda *a, **k: pytest.fail("a cached member was run again"))
-    assert main(_args(out, frag, "--members", "2", "--validation-duration", "1.5", "--quiet", "--json")) == 0
+    assert main(_args(out, frag, "--members", "2", "--validation-duration-s", "1.5", "--quiet", "--json")) == 0
     assert json.loads(capsys.readouterr().out)["conclusions"] == s
     # the person-readable summary names each conclusion's status
-    assert main(_args(out, frag, "--members", "1", "--validation-duration", "1.5", "--quiet")) == 0
+    assert main(_args(out, frag, "--members", "1", "--validation-duration-s", "1.5", "--quiet")) == 0
     text = capsys.readouterr().out
     assert "skyhook beats the best passive setting" in text and "of 1 members" in text
 
@@ -82,7 +82,7 @@ def test_conclusions_across_a_bounded_ensemble(tmp_path, capsys, monkeypatch):
     "argv, needle",
     [
         (["--members", "0"], "--members: value 0"),
-        (["--validation-duration", "0.5"], "--validation-duration"),
+        (["--validation-duration-s", "0.5"], "--validation-duration-s"),
     ],
 )
 def test_refusals_are_one_line(tmp_path, capsys, argv, needle):

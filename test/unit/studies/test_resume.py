@@ -17,7 +17,7 @@ class Counting:
             {
                 "weighted_rms_wb": p.gain + 10 * p.c_fac,
                 "control": p.control,
-                "gain": p.gain,
+                "gain_nspm": p.gain,
                 "c_fac": p.c_fac,
                 "bias": p.bias,
                 "damper": p.damper,
@@ -42,7 +42,7 @@ def test_resume_skips_finished_points(tmp_path):
     run_sweep(full, tmp_path, evaluator=ev3, progress=False)
     assert ev3.points == []
     header = (tmp_path / "sweep.csv").read_text().splitlines()[0].split(",")
-    assert header[:5] == ["control", "gain", "c_fac", "bias", "damper"] and "wheel_rms_RR" in header
+    assert header[:5] == ["control", "gain_nspm", "c_fac", "bias", "damper"] and "wheel_rms_RR" in header
 
 
 def test_cut_record_line_is_redone(tmp_path):

@@ -28,20 +28,19 @@ def test_cli_sweep_points_equal_single_ride_runs(tmp_path, capsys):
     rc = main(
         [
             "sweep",
-            "--test",
+            "--scenario",
             "ride",
-            "--control",
+            "--law",
             "skyhook",
-            "--gains",
+            "--gains-nspm",
             "0:1500:1500",
             "--c-fac",
             "0.1",
-            "--duration",
+            "--duration-s",
             "1.5",
             "--out",
             str(out),
             "--quiet",
-            "--no-plots",
             "--json",
         ]
     )
@@ -50,10 +49,10 @@ def test_cli_sweep_points_equal_single_ride_runs(tmp_path, capsys):
     assert summary["points"] == 2
     assert [Path(f).name for f in summary["config"]] == ["vehicle.yaml", "control.yaml"]  # the files it read
     rows = list(csv.DictReader(open(out / "sweep.csv")))
-    assert list(rows[0])[:5] == ["control", "gain", "c_fac", "bias", "damper"]
+    assert list(rows[0])[:5] == ["control", "gain_nspm", "c_fac", "bias", "damper"]
     recs = json.loads((out / "sweep.json").read_text())
     for row, rec in zip(rows, recs):
-        single = _single_ride("skyhook", float(row["gain"]), 0.1, "ideal", 1.5)
+        single = _single_ride("skyhook", float(row["gain_nspm"]), 0.1, "ideal", 1.5)
         for k, v in single.items():
             if k in ("mean_current_a", "saturation_pct", "mode_switches", "watchdog_events"):
                 continue  # damper-controller statistics: not produced by the batched kernel
@@ -102,10 +101,10 @@ def test_spec_validation():
 def test_cli_grid_error_is_reported(capsys, tmp_path):
     out = tmp_path / "x"
     rc = main(
-        ["sweep", "--test", "ride", "--control", "skyhook", "--gains", "0:100", "--c-fac", "0", "--out", str(out)]
+        ["sweep", "--scenario", "ride", "--law", "skyhook", "--gains-nspm", "0:100", "--c-fac", "0", "--out", str(out)]
     )
     assert rc == 2
-    assert "--gains" in capsys.readouterr().err
+    assert "--gains-nspm" in capsys.readouterr().err
     assert not out.exists()  # nothing written for a bad grid
 
 

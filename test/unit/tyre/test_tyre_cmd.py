@@ -19,7 +19,7 @@ def _run(capsys, *argv):
 
 
 def test_json_keys_and_values(capsys):
-    rc, out = _run(capsys, "--fz", "735.8", "--slip-angle-deg", "4", "--slip-ratio", "0.05", "--camber-deg", "1")
+    rc, out = _run(capsys, "--fz-n", "735.8", "--slip-angle-deg", "4", "--slip-ratio", "0.05", "--camber-deg", "1")
     assert rc == 0
     data = json.loads(out.out)
     co = load_tir().coefficient_array()
@@ -31,10 +31,10 @@ def test_json_keys_and_values(capsys):
 
 
 def test_pure_flag_and_lift_off(capsys):
-    rc, out = _run(capsys, "--fz", "1000", "--slip-angle-deg", "0", "--slip-ratio", "0.1", "--pure")
+    rc, out = _run(capsys, "--fz-n", "1000", "--slip-angle-deg", "0", "--slip-ratio", "0.1", "--pure")
     co = load_tir().coefficient_array(combined=False)
     assert json.loads(out.out)["fx_n"] == pytest.approx(float(pac89_forces(co, 1000.0, 0.1, 0.0)[0]))
-    rc, out = _run(capsys, "--fz", "-5", "--slip-angle-deg", "5")
+    rc, out = _run(capsys, "--fz-n", "-5", "--slip-angle-deg", "5")
     data = json.loads(out.out)
     assert rc == 0 and data["fx_n"] == data["fy_n"] == data["mz_nm"] == 0.0
 
@@ -42,6 +42,6 @@ def test_pure_flag_and_lift_off(capsys):
 def test_bad_tir_file_is_a_clear_error(capsys, tmp_path):
     bad = tmp_path / "x.tir"
     bad.write_text("[MDI_HEADER]\nFILE_TYPE = 'tir'\n")
-    rc, out = _run(capsys, "--fz", "700", "--slip-angle-deg", "2", "--tir", str(bad))
+    rc, out = _run(capsys, "--fz-n", "700", "--slip-angle-deg", "2", "--tir", str(bad))
     assert rc == 2
     assert "x.tir" in out.err and "missing section" in out.err
