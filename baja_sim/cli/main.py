@@ -36,6 +36,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "baja_sim.cli.report_cmd",
     "baja_sim.cli.calibrate_cmd",
     "baja_sim.cli.list_cmd",
+    "baja_sim.cli.examples_cmd",
     "baja_sim.cli.completion_cmd",
 )
 

@@ -95,7 +95,8 @@ def test_ride_names_the_files_it_read(capsys, tmp_path):
         == 0
     )
     out = json.loads(capsys.readouterr().out)
-    assert out["config"] == [str(vehicle), str(REPO / "config" / "control.yaml")]
+    # the default car, the file laid over it, the control file
+    assert out["config"] == [str(REPO / "config" / "vehicle.yaml"), str(vehicle), str(REPO / "config" / "control.yaml")]
     assert main(["ride", "--road", "flat", "--duration-s", "1.5", "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["config"] == [str(REPO / "config" / "vehicle.yaml")]
 
