@@ -345,7 +345,7 @@ def test_the_installed_command_reads_the_installed_config(workspace: Path, tmp_p
     # an edited installed file must be what the command runs on
     vehicle.write_text(vehicle.read_text().replace("      c_fac: 1.0 ", "      c_fac: 0.5 ", 1))
     out = subprocess.run(
-        sourced(workspace, f"{lib}/baja ride --road flat --duration 1.5 --json"),
+        sourced(workspace, f"{lib}/baja ride --road flat --duration-s 1.5 --json"),
         capture_output=True,
         text=True,
         timeout=600,

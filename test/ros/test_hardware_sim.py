@@ -73,8 +73,8 @@ def hw(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Any]:
     out, err = io.StringIO(), io.StringIO()
     with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
         code = main(
-            ["graph", "run", "--hardware-sim", "--mode", "realtime", "--duration", str(DURATION_S)]
-            + ["--params-file", str(relaxed), "--bag", str(bag), "--json"]
+            ["graph", "run", "--hardware-sim", "--mode", "realtime", "--duration-s", str(DURATION_S)]
+            + ["--params-file", str(relaxed), "--out", str(bag), "--json"]
         )
     assert code == 0, err.getvalue()[-3000:]
     return {"bag": bag, "summary": json.loads(out.getvalue())}
