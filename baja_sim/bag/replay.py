@@ -12,7 +12,8 @@ on top of the bag's own copies of control.yaml / sensors.yaml / graph.yaml
 (``run/NN-*.yaml``, written by ``baja graph run``) or, for bags without them, those of
 the config search path (then a changed config changes the replay). Other bags (imports) use
 the configuration files as ``baja graph run`` would.
-Extra ``params_files`` go last (e.g. another control law: "what would it command").
+Extra ``params_files`` go last (e.g. another control law: "what would it command"); with
+``vehicle_files`` the controllers run on the recorded car with those files laid over it.
 
 The controllers are deterministic functions of their inputs and parameters, so a
 replay of a recorded lockstep run reproduces its commands; the stated tolerance
@@ -41,7 +42,10 @@ from baja_sim.bag.reader import open_reader, read_messages
 
 CONTROLLERS = ("damper_controller", "system_controller")
 #: What a controller replay writes into its work directory (and only this is ever cleared).
-WORK_ENTRIES = ("run", "logs", "outputs", "bag_overrides.yaml")
+WORK_ENTRIES = ("run", "logs", "outputs", "bag_overrides.yaml", "vehicle.yaml", "vehicle_link.yaml")
+
+#: The nodes that read the car's description from ``graph.vehicle_file``.
+VEHICLE_READERS = ("system_controller", "damper_controller", "damper_driver")
 
 
 def commands_by_stamp(bag: str | Path, topic: str) -> dict[int, Any]:
@@ -139,7 +143,38 @@ def commanded(replayed_bag: str | Path, stamps_ns: set[int], namespace: str = ""
     }
 
 
-def _param_files(bag: Path, work: Path, extra: tuple[Path, ...]) -> dict[str, list[Path]]:
+def vehicle_link(files: list[Path], work: Path, overlays: tuple[Path, ...]) -> Path:
+    """``work/vehicle_link.yaml``: every node of :data:`VEHICLE_READERS` pointed at
+    ``work/vehicle.yaml``, the car the run's files name (``graph.vehicle_file`` of the system
+    controller's ``files``, later files winning) with ``overlays`` laid over it in order."""
+    from baja_control.params import dump_params, load_params_files, node_section, read_yaml
+    from baja_sim.vehicle_params import VehicleParams
+
+    named = None
+    for f in files:
+        try:
+            graph = node_section(read_yaml(f) or {}, "system_controller", str(f)).get("graph")
+        except BajaError:  # no section for the node in this file
+            continue
+        if isinstance(graph, dict) and graph.get("vehicle_file"):
+            named = Path(str(graph["vehicle_file"]))
+    if named is None:
+        raise DataError(f"{work}: the run's parameter files name no graph.vehicle_file for the --vehicle overlays")
+    merged = load_params_files([named, *overlays], VehicleParams, "vehicle_simulator")
+    car = work / "vehicle.yaml"
+    car.write_text(dump_params(merged, "vehicle_simulator"))
+    link = work / "vehicle_link.yaml"
+    body = {f"/**/{n}": {"ros__parameters": {"graph": {"vehicle_file": str(car.resolve())}}} for n in VEHICLE_READERS}
+    link.write_text(yaml.safe_dump(body, sort_keys=False))
+    return link
+
+
+def _param_files(
+    bag: Path, work: Path, extra: tuple[Path, ...], overlays: tuple[Path, ...] = ()
+) -> dict[str, list[Path]]:
+    """Each node's parameter files of a replay of ``bag`` (see the module doc), ``extra`` last;
+    with vehicle ``overlays`` the controllers' car is the run's with them laid over it
+    (:func:`vehicle_link`, after ``extra``)."""
     from baja_sim.desk_graph.bringup import GraphRun, write_run_files
 
     files = write_run_files(GraphRun(bag=work / "unused"), work / "run")
@@ -165,7 +200,11 @@ def _param_files(bag: Path, work: Path, extra: tuple[Path, ...]) -> dict[str, li
             files = {n: [*copies, rewritten] for n in files}
         else:
             files = {n: [rewritten if f == default_over else f for f in fs] for n, fs in files.items()}
-    return {n: [*fs, *extra] for n, fs in files.items()}
+    files = {n: [*fs, *extra] for n, fs in files.items()}
+    if overlays:
+        link = vehicle_link(files["system_controller"], work, overlays)
+        files = {n: [*fs, link] for n, fs in files.items()}
+    return files
 
 
 def replay_controller(
@@ -173,6 +212,7 @@ def replay_controller(
     work: str | Path | None = None,
     params_files: tuple[Path, ...] = (),
     namespace: str = "",
+    vehicle_files: tuple[Path, ...] = (),
     tolerance_a: float = 1e-6,
     tolerance_n: float = 1e-6,
     sample_timeout_s: float = 5.0,
@@ -200,7 +240,7 @@ def replay_controller(
         protected=[bag],
         force=force,
     )
-    files = _param_files(bag, work, tuple(Path(p) for p in params_files))
+    files = _param_files(bag, work, tuple(Path(p) for p in params_files), tuple(Path(p) for p in vehicle_files))
     ns_args = ["-r", f"__ns:=/{namespace.strip('/')}"] if namespace.strip("/") else []
     from baja_sim.bag.measured import DAQ_TOPIC, sensor_topics
     from baja_sim.bag.measured import topic_name as _full

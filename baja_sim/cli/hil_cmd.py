@@ -7,6 +7,7 @@ from typing import Any
 
 from baja_sim.cli.output import add_json_flag, emit
 from baja_sim.cli.parser import deprecated_aliases
+from baja_sim.cli.vehicle_options import add_vehicle_option
 
 #: The figures printed first (the rest follows).
 HEADLINE = ("samples", "max_current_diff_a", "latency_p50_ms", "latency_p99_ms", "failsafe_commands")
@@ -52,12 +53,24 @@ def register(sub: Any) -> None:
         default=[],
         help="extra ROS parameter file for every process and the offline chain (e.g. other timeouts)",
     )
+    add_vehicle_option(
+        p,
+        help="vehicle file laid over the recorded car (the bag's, else vehicle.yaml of the configuration "
+        "directory) for the controllers, the driver and the offline check; repeatable, later files win",
+    )
     p.add_argument("--namespace", default="")
     add_json_flag(p)
     deprecated_aliases(
         p, {"--stop-after": "--stop-after-s", "--tail": "--tail-s", "--startup-timeout": "--startup-timeout-s"}
     )
     p.set_defaults(func=run)
+
+
+def _overlays(args: argparse.Namespace) -> list[Any]:
+    """The ``--vehicle`` files, found and checked (a one-line error before anything starts)."""
+    from baja_sim.cli.vehicle_options import vehicle_paths
+
+    return vehicle_paths(args)[1:]
 
 
 def run(args: argparse.Namespace) -> int:
@@ -72,6 +85,7 @@ def run(args: argparse.Namespace) -> int:
         namespace=args.namespace,
         force=args.force,
         params_files=tuple(args.params_file),
+        vehicle_files=tuple(_overlays(args)),
     )
     ordered = {k: result[k] for k in HEADLINE}
     ordered.update({k: v for k, v in result.items() if k not in ordered})

@@ -19,8 +19,8 @@ def register(sub: Any) -> None:
     p.add_argument("--plot", default=None, metavar="DIR", help="validate: write overlay plots (PNG) to DIR")
     add_vehicle_option(
         p,
-        help="validate: vehicle file laid over config/vehicle.yaml, repeatable, later files win (default: a graph "
-        "run's own car, else the nominal car)",
+        help="vehicle file, repeatable, later files win: validate: laid over config/vehicle.yaml (default: a "
+        "graph run's own car, else the nominal car); controller: laid over the recorded car the controllers run on",
     )
     p.add_argument(
         "--road",
@@ -64,12 +64,14 @@ def register(sub: Any) -> None:
 def run(args: argparse.Namespace) -> int:
     if args.mode == "controller":
         from baja_sim.bag.replay import replay_controller
+        from baja_sim.cli.vehicle_options import vehicle_paths
 
         result = replay_controller(
             args.bag,
             work=args.work,
             params_files=tuple(Path(f) for f in args.params_file),
             namespace=args.namespace,
+            vehicle_files=tuple(vehicle_paths(args)[1:]),
             tolerance_a=args.tolerance_a,
             tolerance_n=args.tolerance_n,
             allow_incomplete=args.allow_incomplete,

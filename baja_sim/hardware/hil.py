@@ -41,7 +41,15 @@ import yaml
 from baja_control.errors import BajaError, DataError
 
 #: What a HIL run writes into its work directory (and only this is ever cleared).
-WORK_ENTRIES = ("run", "logs", "record.json", "bag_overrides.yaml", "hil_params.yaml")
+WORK_ENTRIES = (
+    "run",
+    "logs",
+    "record.json",
+    "bag_overrides.yaml",
+    "hil_params.yaml",
+    "vehicle.yaml",
+    "vehicle_link.yaml",
+)
 NOMINAL = 0  # baja_msgs/DamperCurrentCommand STATE_NOMINAL
 DRIVER_OK = 0  # baja_control.drivers.damper_can.DriverState.OK
 
@@ -214,12 +222,14 @@ def run_hil(
     force: bool = False,
     params_files: tuple[str | Path, ...] = (),
     python: str = sys.executable,
+    vehicle_files: tuple[str | Path, ...] = (),
 ) -> dict[str, Any]:
     """Play ``bag`` through the car's CAN nodes and controllers; the figures (see the module
     doc). ``work`` (default: in the state directory, :func:`baja_sim.bag.workdir.default_work_dir`)
     holds the run files, the logs and
     the rig's record; only what an earlier HIL run wrote there is cleared. ``params_files``
-    go last to every process (and to the offline chain): e.g. other timeouts."""
+    go last to every process (and to the offline chain): e.g. other timeouts; ``vehicle_files``
+    are laid over the recorded car for the controllers, the driver and the offline chain."""
     from baja_control.drivers.damper_frames import DamperDbc
     from baja_control.params.paths import resolve_config
     from baja_sim.bag.measured import load_measured
@@ -244,7 +254,7 @@ def run_hil(
     for p in extra:
         if not p.is_file():
             raise DataError(f"--params-file: '{p}' not found; expected a ROS parameter file")
-    files = _param_files(bag, work, extra)
+    files = _param_files(bag, work, extra, tuple(Path(p).resolve() for p in vehicle_files))
     tag = uuid.uuid4().hex[:8]
     hil_params = work / "hil_params.yaml"
     hil_params.write_text(
@@ -310,6 +320,8 @@ def run_hil(
         ]
         for p in extra:
             rig_cmd += ["--params-file", str(p)]
+        if vehicle_files:  # the driver's car as the controllers'
+            rig_cmd += ["--params-file", str(work / "vehicle_link.yaml")]
         rig = group.start("hil_rig", rig_cmd, env=ros_env())
         budget = startup_timeout_s + float(drive.time_s[-1] - drive.time_s[0]) + tail_s + 30.0
         while rig.poll() is None and time.monotonic() - t0 < budget:

@@ -81,6 +81,7 @@ def test_replay_validate_with_the_true_vehicle_file(capsys, sample_bag):
     assert main(["replay", str(sample_bag), "--mode", "validate", "--vehicle", str(truth), "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     fitted = out["channels"]
-    assert out["config"] == [str(truth)]  # the vehicle file it read
+    # the vehicle files it read: the truth (a whole car) laid over the default car
+    assert out["config"] == [str(sample_bag.parents[2] / "config" / "vehicle.yaml"), str(truth)]
     for ch in ("damper_stroke_rl", "damper_stroke_rr"):
         assert fitted[ch]["rms_error"] < nominal[ch]["rms_error"]
