@@ -72,6 +72,7 @@ def run(args: argparse.Namespace) -> int:
 
     tables = [read_bench_csv(path) for path in args.data]
     plot_path = None
+    read: list[Any] = []  # the vehicle files read (unit)
     if args.kind == "cg":
         from baja_control.errors import DataError
         from baja_sim.identify.cg import identify_cg_table
@@ -96,7 +97,7 @@ def run(args: argparse.Namespace) -> int:
     else:
         from baja_sim.cli.vehicle_options import vehicle_from_args
 
-        vehicle, _ = vehicle_from_args(args)
+        vehicle, read = vehicle_from_args(args)
         res = _run_unit(args, tables, vehicle)
         breakpoints = getattr(getattr(vehicle, "passive_damper", None), "velocities_mps", None)
         text = output.unit_yaml(res, breakpoints)
@@ -104,6 +105,8 @@ def run(args: argparse.Namespace) -> int:
             plot_path = output.plot_unit(res, args.plot)
 
     result: dict[str, Any] = dict(res.summary())
+    if read:  # the car whose breakpoints the curves were resampled on
+        result["config"] = [str(f) for f in read]
     written = []  # the files this run wrote
     if args.out:
         written.append(str(output.write_text(args.out, text, force=args.force)))

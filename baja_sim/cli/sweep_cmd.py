@@ -154,9 +154,9 @@ def main_sweep(args: argparse.Namespace) -> int:
 
         title = f"{spec.test} {spec.control} ({spec.damper} damper)"
         summary["files"] += (
-            ride_figures(records, Path(args.plot), title)
+            ride_figures(records, Path(args.plot), title, option="--plot")
             if spec.test == Scenario.RIDE
-            else handling_figures(records, out, Path(args.plot), title)
+            else handling_figures(records, out, Path(args.plot), title, option="--plot")
         )
     emit(summary, args.json)
     return 0

@@ -26,13 +26,13 @@ def _plt():
     return plt
 
 
-def _save(fig, path: Path, tool: str = "sweep") -> str:
+def _save(fig, path: Path, tool: str = "sweep", option: str = "--out") -> str:
     """Lay out, write (90 dpi) and close ``fig``; the path written. A file there that ``tool``
     did not write is refused (:func:`baja_sim.owned_files.claim`)."""
     from baja_sim.owned_files import claim
 
     try:
-        claim(path, tool, option="--out")
+        claim(path, tool, option=option)
     except (ConfigError, OSError):
         _plt().close(fig)
         raise
@@ -42,7 +42,7 @@ def _save(fig, path: Path, tool: str = "sweep") -> str:
     return str(path)
 
 
-def ride_figures(records: Sequence[dict], out_dir: Path, title: str) -> list[str]:
+def ride_figures(records: Sequence[dict], out_dir: Path, title: str, option: str = "--out") -> list[str]:
     """Heatmap and 3-D surface per metric (body Wb as Fig. 5-6/5-8, RR wheel as Fig. 5-7/5-9)."""
     plt = _plt()
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -66,12 +66,17 @@ def ride_figures(records: Sequence[dict], out_dir: Path, title: str) -> list[str
             ax3.set_ylabel("c_fac [%]")
             ax3.set_zlabel(label.split("[")[0].strip()[:18])
         fig.suptitle(title)
-        files.append(_save(fig, out_dir / f"ride_{tag}.png"))
+        files.append(_save(fig, out_dir / f"ride_{tag}.png", option=option))
     return files
 
 
 def handling_figures(
-    records: Sequence[dict], sweep_dir: Path, out_dir: Path, title: str, prefix: str = "handling"
+    records: Sequence[dict],
+    sweep_dir: Path,
+    out_dir: Path,
+    title: str,
+    prefix: str = "handling",
+    option: str = "--out",
 ) -> list[str]:
     """Angles, rates, tyre forces, path, accelerations vs time, one line per setting."""
     plt = _plt()
@@ -132,7 +137,7 @@ def handling_figures(
         axs[0].legend(fontsize=7, ncol=3)
         axs[-1].set_xlabel("t [s]")
         fig.suptitle(f"{title} - {head}")
-        files.append(_save(fig, out_dir / f"{prefix}_{tag}.png"))
+        files.append(_save(fig, out_dir / f"{prefix}_{tag}.png", option=option))
     fig, ax = plt.subplots(figsize=(9, 4))
     for label, tr in runs:
         ax.plot(tr["position_m"][:, 0], tr["position_m"][:, 1] - tr["position_m"][0, 1], label=label, lw=1)
@@ -141,5 +146,5 @@ def handling_figures(
     ax.set_title(f"{title} - Fig. 5-21: path")
     ax.legend(fontsize=7, ncol=3)
     ax.grid(alpha=0.3)
-    files.append(_save(fig, out_dir / f"{prefix}_path.png"))
+    files.append(_save(fig, out_dir / f"{prefix}_path.png", option=option))
     return files

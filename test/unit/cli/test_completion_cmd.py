@@ -37,6 +37,9 @@ def test_bash_completion_offers_commands_actions_options_and_choices(tmp_path, c
     assert _complete(path, ["baja", "bag", "re"]) == {"recover"}
     assert "--speed-kmh" in _complete(path, ["baja", "ride", "--spe"])
     assert _complete(path, ["baja", "ride", "--law", "sky"]) == {"skyhook", "skyhook_2state"}
+    # a former spelling (a hidden deprecated alias) is not offered
+    offered = _complete(path, ["baja", "ride", "--"])
+    assert "--vehicle" in offered and "--config" not in offered and "--duration" not in offered
 
 
 def test_zsh_completion_names_every_command(capsys):
