@@ -121,6 +121,7 @@ def run(args: argparse.Namespace) -> int:
         raise FileFormatError(f"{args.file}: {exc}") from None
     dt = np.diff(t)
     result = summary.as_dict()
+    result["sample_rate_hz"] = result.pop("fs_hz")  # the key every command uses for a sample rate
     result.update(
         {
             "samples": int(t.size),

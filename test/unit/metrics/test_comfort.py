@@ -94,6 +94,7 @@ def test_cli_json_matches_library(tmp_path, capsys):
     assert data["vdv"] == pytest.approx(ref.vdv)
     assert data["crest_factor"] == pytest.approx(ref.crest_factor)
     assert data["uniform_time_stamps"] is False
+    assert data["sample_rate_hz"] == pytest.approx(ref.fs_hz) and "fs_hz" not in data
     assert 0.5 < data["weighted_rms"] < 1.0
 
 
