@@ -72,3 +72,19 @@ def test_deterministic_and_chunking_independent(tmp_path):
     assert [r["weighted_rms_wb"] for r in r1] == [r["weighted_rms_wb"] for r in r2]
     assert len(PointStore(tmp_path / "a").records) == 4
     assert json.loads((tmp_path / "a" / "sweep.json").read_text())[3]["bias"] == 0.5
+
+
+def test_records_of_an_earlier_release_with_the_gain_key_are_resumed(tmp_path):
+    # earlier sweeps wrote the gain as "gain"; it is read back as "gain_nspm", nothing recomputed
+    spec = SweepSpec("ride", "skyhook", (0.0, 1.0), (0.0,))
+    run_sweep(spec, tmp_path, evaluator=Counting(), progress=False)
+    old = []
+    for line in (tmp_path / "points.jsonl").read_text().splitlines():
+        rec = json.loads(line)
+        rec["gain"] = rec.pop("gain_nspm")
+        old.append(json.dumps(rec))
+    (tmp_path / "points.jsonl").write_text("\n".join(old) + "\n")
+    ev = Counting()
+    recs = run_sweep(spec, tmp_path, evaluator=ev, progress=False)
+    assert ev.points == []
+    assert [r["gain_nspm"] for r in recs] == [0.0, 1.0] and all("gain" not in r for r in recs)
