@@ -114,3 +114,38 @@ def test_a_readme_line_runs(line, root, capsys):
         data = json.loads(out)
         for f in data.get("files", []) if isinstance(data, dict) else []:
             assert (root / f).exists(), f"{line}: lists {f}, which is not there"
+
+
+def documented_lines() -> list[tuple[str, str]]:
+    """(file, command) of every ``baja`` line in a code block of the README and docs/*.md
+    (synopsis lines with ``[``, ``|`` or ``…`` placeholders left out)."""
+    out = []
+    for path in [README, *sorted((REPO / "docs").glob("*.md"))]:
+        for block in re.findall(r"```[a-z]*\n(.*?)```", path.read_text(encoding="utf-8"), flags=re.DOTALL):
+            for raw in block.splitlines():
+                line = re.split(r"\s+#\s", raw.strip(), maxsplit=1)[0]
+                for prefix in (PREFIX, "baja "):
+                    if line.startswith(prefix) and not any(c in line for c in "[|…"):
+                        out.append((path.name, line[len(prefix) :]))
+                        break
+    return out
+
+
+DOCUMENTED = documented_lines()
+
+
+@pytest.mark.parametrize(("where", "line"), DOCUMENTED)
+def test_every_documented_command_line_parses_in_the_current_spelling(where, line, capsys):
+    # the lines not run above (the graph, the reports, the docs' own data) at least parse
+    # with today's options, and none uses a former spelling
+    from baja_sim.cli.main import build_parser
+
+    parser = build_parser()
+    args, extras = parser.parse_known_args(shlex.split(line))
+    assert extras == [], f"{where}: {line}: unknown {extras}"
+    assert getattr(args, "func", None) is not None, f"{where}: {line}: no command"
+    assert "is deprecated" not in capsys.readouterr().err, f"{where}: {line}"
+
+
+def test_the_docs_have_command_lines():
+    assert sum(where != README.name for where, _ in DOCUMENTED) >= 8
