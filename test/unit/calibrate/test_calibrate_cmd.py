@@ -155,3 +155,30 @@ def test_polish_budget_option(files, capsys):
     )
     assert code == 0
     assert json.loads(stdout)["optimiser"]["local"]["nfev"] == 1
+
+
+def test_the_base_car_takes_vehicle_overlays(files, capsys):
+    d, p, t = files
+    base = load_params_files([DEFAULT_VEHICLE], VehicleParams, "vehicle_simulator")
+    frag = d / "heavier_car.yaml"
+    frag.write_text(
+        f"/vehicle_simulator:\n  ros__parameters:\n    mass:\n      sprung_mass_kg: {base.mass.sprung_mass_kg + 10.0}\n"
+    )
+    runs = {}
+    for name, extra in (("plain", []), ("heavier", ["--vehicle", str(frag)])):
+        out = d / f"{name}.yaml"
+        argv = ["--out", str(out), "--parameters", str(p), "--targets", str(t), "--quick", "--quiet", "--json"]
+        code, stdout, err = _run([*argv, *extra], capsys)
+        assert code == 0, err
+        runs[name] = json.loads(stdout)
+    heavier = runs["heavier"]
+    assert heavier["config"] == [str(p), str(t), str(DEFAULT_VEHICLE), str(frag)]
+    ensemble = json.loads((d / "heavier.ensemble.json").read_text())
+    assert ensemble["base_config"] == [str(frag)]
+    assert json.loads((d / "plain.ensemble.json").read_text())["base_config"] is None
+
+    def base_mass(s):
+        return next(r for r in s["targets"] if r["name"] == "mass")["base_model"]
+
+    # the total mass of the base car the fit starts from is 10 kg more with the overlay
+    assert base_mass(heavier) - base_mass(runs["plain"]) == pytest.approx(10.0, abs=1e-6)
