@@ -93,7 +93,7 @@ def test_plant_of_each_damper_mode():
 
 
 #: Options whose choices are names of the names module, by their destination.
-NAMED_OPTIONS = {"control", "damper", "estimator", "scenario", "maneuver", "test"}
+NAMED_OPTIONS = {"law", "damper", "estimator", "scenario"}
 
 
 def _choice_actions(parser, path=()):
@@ -110,6 +110,6 @@ def test_every_cli_choice_list_of_a_named_kind_is_a_names_tuple():
 
     tuples = [v for k, v in vars(names).items() if k.isupper() and isinstance(v, tuple)]
     found = list(_choice_actions(build_parser()))
-    assert {a.dest for _, a in found} >= {"control", "damper", "estimator", "scenario", "maneuver", "test"}
+    assert {a.dest for _, a in found} >= NAMED_OPTIONS
     for path, action in found:
         assert any(action.choices is t for t in tuples), (path, action.dest, action.choices)
