@@ -21,7 +21,7 @@ memory budget (:mod:`baja_sim.budget`): :func:`ride_memory` / :func:`quarter_car
 the bytes per second from the arrays the model allocates, and a duration beyond the budget is
 a ConfigError with the figures, before anything is allocated.
 
-Units: speeds [km/h] as the seed states them (quarter car [m/s]), durations [s], gains
+Units: speeds [km/h] as the seed states them (the quarter car's spec [m/s], its summary [km/h]), durations [s], gains
 [N s/m], c_fac and bias dimensionless 0..1.
 """
 
@@ -232,8 +232,8 @@ ROAD_SAMPLE_BYTES = 16
 ROAD_DS_M = 0.005
 #: The run's working copies beyond the arrays counted (the summary's weighted signals and
 #: FFTs, the road synthesis): measured peak RSS growth per simulated second on this model
-#: (``/usr/bin/time -f %M baja ride --duration 200`` and ``400``: 1.24 MB/s against 0.99 MB/s
-#: counted; ``baja quarter-car --duration 600`` and ``2000``: 0.41 MB/s against 0.14 MB/s
+#: (``/usr/bin/time -f %M baja ride --duration-s 200`` and ``400``: 1.24 MB/s against 0.99 MB/s
+#: counted; ``baja quarter-car --duration-s 600`` and ``2000``: 0.41 MB/s against 0.14 MB/s
 #: counted), rounded up.
 RIDE_WORKING_FACTOR = 1.5
 QUARTER_CAR_WORKING_FACTOR = 3.5

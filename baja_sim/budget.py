@@ -1,6 +1,6 @@
 """The memory a run may take, and the refusal of one that would take more.
 
-Every duration, rate and grid a user gives (``--duration``, a record's sample rate, a sweep's
+Every duration, rate and grid a user gives (``--duration-s``, a record's sample rate, a sweep's
 batch) sets the size of arrays allocated up front. A run whose arrays would not fit is refused
 before anything is allocated, with the figure: what the request needs, what a default run
 needs, and the longest that fits, e.g.

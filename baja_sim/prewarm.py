@@ -37,7 +37,7 @@ import numpy as np
 WARM_DURATION_S = 0.1
 #: The plants of the simulator node (config/graph.yaml ``sim.plant``).
 PLANTS = ("ideal", "bouc_wen")
-#: The damper modes of ``baja ride --control`` (ideal forces; Bouc-Wen plant + inverse).
+#: The damper modes of ``baja ride --law`` (ideal forces; Bouc-Wen plant + inverse).
 DAMPER_MODES = ("ideal", "model")
 #: The law of the closed-loop warm-up: every law is one kernel (an integer code selects it).
 WARM_LAW = "skyhook"

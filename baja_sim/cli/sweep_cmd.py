@@ -7,7 +7,7 @@ key of ``baja ride --json`` / ``baja handling --json``, 4-corner lists as ``_FL.
 ``sweep.json``; ``--plot DIR`` writes the PNG figures. Ideal damper + true states run batched in one numba
 kernel; ``--damper model`` / ``--estimator sensors`` run the single-run closed loop per point.
 The batched path has no damper controller, so its records lack the damper-controller
-statistics of ``baja ride --control ... --json`` (mean_current_a, saturation_pct,
+statistics of ``baja ride --law ... --json`` (mean_current_a, saturation_pct,
 mode_switches, watchdog_events); every other key is there and equal to the single run.
 """
 

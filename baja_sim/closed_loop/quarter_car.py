@@ -20,7 +20,7 @@ class QuarterCarController:
 
     def __init__(self, law: LawParams, passive_damping_nspm: float, period_s: float = 0.01) -> None:
         if law.law == Law.DECISION:
-            raise ConfigError(f"quarter car: --control decision needs lateral signals; expected {'|'.join(FIXED_LAWS)}")
+            raise ConfigError(f"quarter car: --law decision needs lateral signals; expected {'|'.join(FIXED_LAWS)}")
         self.law = law
         self._row = law_row(
             LAW_CODES[law.law], law.gain_nspm, law.bias, law.on_damping_nspm, law.off_damping_nspm, False, False

@@ -242,7 +242,7 @@ def run_hil(
     bag = Path(bag).resolve()
     drive = load_measured(bag, namespace)  # a one-line error for a bag that cannot be played, before anything starts
     if stop_after_s is not None and not (0.0 < stop_after_s):
-        raise DataError(f"--stop-after: value {stop_after_s!r} s; expected > 0")
+        raise DataError(f"--stop-after-s: value {stop_after_s!r} s; expected > 0")
     work = prepare_work_dir(
         work if work is not None else default_work_dir(bag, "hil"),
         WORK_ENTRIES,

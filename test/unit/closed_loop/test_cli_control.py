@@ -34,7 +34,7 @@ def test_ride_skyhook_json_has_the_control_fields_and_beats_the_baseline(capsys)
     assert len(sky["mean_current_a"]) == 4 and len(sky["saturation_pct"]) == 4
     assert sky["mode_switches"] == 0 and sky["control"] == "skyhook" and sky["gain_nspm"] == 1200.0
     assert sky["weighted_rms_wb"] < base["weighted_rms_wb"]
-    assert "mean_current_a" not in base  # without --control the command is unchanged
+    assert "mean_current_a" not in base  # without --law the command is unchanged
 
 
 def test_ride_model_damper_reports_currents(capsys):

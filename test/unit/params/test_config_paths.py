@@ -81,8 +81,8 @@ def test_a_missing_file_in_the_directory_is_named(installed, monkeypatch):
     prefix = _fake_install(installed / "install", {"baja": {"config/control.yaml": "{}\n"}})
     monkeypatch.setenv("AMENT_PREFIX_PATH", str(prefix))
     with pytest.raises(ConfigError, match=re.escape("'vehicle.yaml' not found; looked in")) as exc:
-        paths.resolve_config("vehicle.yaml", key="--config")
-    assert "--config" in str(exc.value) and str(prefix / "share" / "baja" / "config") in str(exc.value)
+        paths.resolve_config("vehicle.yaml", key="--vehicle")
+    assert "--vehicle" in str(exc.value) and str(prefix / "share" / "baja" / "config") in str(exc.value)
 
 
 def test_ride_names_the_files_it_read(capsys, tmp_path):
