@@ -38,6 +38,7 @@ def test_a_fragment_is_laid_over_the_default_car(tmp_path):
     assert car.mass.sprung_mass_kg == pytest.approx(base.mass.sprung_mass_kg + 12.5, abs=1e-12)
     # everything the fragment does not name is the default car's, not the schema's
     assert car.replace(mass=base.mass) == base
+    assert car.geometry.wheelbase_m != VehicleParams().geometry.wheelbase_m
 
 
 def test_later_files_win(tmp_path):
@@ -63,3 +64,15 @@ def test_the_identify_fragment_runs_as_an_extra_vehicle(tmp_path, capsys):
     assert main(["quarter-car", "--vehicle", str(frag), "--duration-s", "2", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["config"] == [str(DEFAULT), str(frag)]
+
+
+def test_config_show_lists_the_merged_car(tmp_path, capsys):
+    base = load_params(DEFAULT, VehicleParams, "vehicle_simulator")
+    frag = _fragment(tmp_path / "frag.yaml", 222.0)
+    assert main(["config", "show", "vehicle_simulator", "--vehicle", str(frag), "--json"]) == 0
+    rows = {r["name"]: r["value"] for r in json.loads(capsys.readouterr().out)}
+    assert rows["mass.sprung_mass_kg"] == 222.0
+    # the rest is the default car's (config/vehicle.yaml), not the schema's defaults
+    assert rows["geometry.wheelbase_m"] == base.geometry.wheelbase_m != VehicleParams().geometry.wheelbase_m
+    assert main(["config", "show", "damper_controller", "--vehicle", str(frag)]) == 2
+    assert "--vehicle" in capsys.readouterr().err
