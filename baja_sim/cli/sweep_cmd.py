@@ -138,6 +138,8 @@ def main_sweep(args: argparse.Namespace) -> int:
     wall = time.perf_counter() - t0
     out = Path(args.out)
     summary: dict[str, Any] = {
+        "scenario": spec.test,
+        "control": spec.control,
         "points": len(records),
         "wall_s": wall,
         "files": [str(out / "sweep.csv"), str(out / "sweep.json")],

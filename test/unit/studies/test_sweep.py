@@ -46,7 +46,8 @@ def test_cli_sweep_points_equal_single_ride_runs(tmp_path, capsys):
     )
     assert rc == 0
     summary = json.loads(capsys.readouterr().out)
-    assert summary["points"] == 2
+    assert summary["points"] == 2 and summary["control"] == "skyhook" and summary["scenario"] == "ride"
+    assert summary["files"] == [str(out / "sweep.csv"), str(out / "sweep.json")]  # no --plot: no figures
     assert [Path(f).name for f in summary["config"]] == ["vehicle.yaml", "control.yaml"]  # the files it read
     rows = list(csv.DictReader(open(out / "sweep.csv")))
     assert list(rows[0])[:5] == ["control", "gain_nspm", "c_fac", "bias", "damper"]
