@@ -25,11 +25,17 @@ def register(sub: Any) -> None:
     p.add_argument("--speed-kmh", type=float, default=72.0, help="speed [km/h] (default 72 = 20 m/s)")
     add_vehicle_option(
         p,
-        help="vehicle file(s) laid over config/vehicle.yaml; the corner of --axle linearised at its static "
-        "design point (baja_sim.quarter_car.baja_corner) gives every parameter not named below; repeatable, "
-        "later files win (default without it: a generic passenger-car corner)",
+        help="vehicle file laid over config/vehicle.yaml (repeatable, later files win): the corner of --axle of "
+        "that car, linearised at its static design point (baja_sim.quarter_car.baja_corner), gives every "
+        "parameter not named below",
     )
-    p.add_argument("--axle", default="rear", choices=("front", "rear"), help="the --vehicle corner (default rear)")
+    p.add_argument(
+        "--axle",
+        default=None,
+        choices=("front", "rear"),
+        help="the car's corner (default rear with --vehicle); without --axle and --vehicle: a generic "
+        "passenger-car corner",
+    )
     p.add_argument("--sprung-mass-kg", type=float, default=None, help="sprung mass [kg] (generic corner: 250)")
     p.add_argument("--unsprung-mass-kg", type=float, default=None, help="unsprung mass [kg] (generic corner: 35)")
     p.add_argument(
@@ -72,16 +78,16 @@ PARAMETER_OPTIONS = {
 
 
 def params_from_args(args: argparse.Namespace):
-    """(quarter-car parameters, the vehicle files read): the ``--vehicle`` corner (else the generic
+    """(quarter-car parameters, the vehicle files read): the car's corner (``--vehicle`` / ``--axle``; else the generic
     corner) with every parameter option given applied (validated against the schema)."""
     from baja_sim.quarter_car import QuarterCarParams, baja_corner
 
     files: list[Any] = []
-    if args.vehicle:
+    if args.vehicle or args.axle:
         from baja_sim.cli.vehicle_options import vehicle_from_args
 
         vehicle, files = vehicle_from_args(args)
-        base = baja_corner(vehicle, args.axle)
+        base = baja_corner(vehicle, args.axle or "rear")
     else:
         base = QuarterCarParams()
     from baja_control.errors import ConfigError

@@ -76,3 +76,20 @@ def test_config_show_lists_the_merged_car(tmp_path, capsys):
     assert rows["geometry.wheelbase_m"] == base.geometry.wheelbase_m != VehicleParams().geometry.wheelbase_m
     assert main(["config", "show", "damper_controller", "--vehicle", str(frag)]) == 2
     assert "--vehicle" in capsys.readouterr().err
+
+
+def test_quarter_car_takes_the_cars_corner(tmp_path):
+    from baja_sim.cli.quarter_car_cmd import params_from_args
+    from baja_sim.quarter_car import QuarterCarParams, baja_corner
+
+    def params(argv):
+        return params_from_args(build_parser().parse_known_args(["quarter-car", *argv])[0])
+
+    base = load_params(DEFAULT, VehicleParams, "vehicle_simulator")
+    assert params([]) == (QuarterCarParams(), [])  # the generic corner, no file read
+    assert params(["--axle", "front"]) == (baja_corner(base, "front"), [DEFAULT])
+    frag = _fragment(tmp_path / "frag.yaml", base.mass.sprung_mass_kg + 40.0)
+    heavier, files = params(["--vehicle", str(frag), "--damping-nspm", "321"])
+    rear = baja_corner(base, "rear")
+    assert files == [DEFAULT, frag] and heavier.damping_nspm == 321.0
+    assert heavier.sprung_mass_kg > rear.sprung_mass_kg  # the rear corner of the heavier car
