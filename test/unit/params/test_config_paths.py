@@ -72,7 +72,7 @@ def test_no_config_directory_is_a_one_line_error(installed, monkeypatch, capsys)
     msg = str(exc.value)
     assert "\n" not in msg and "no configuration directory" in msg and "BAJA_CONFIG_DIR" in msg
     # the command stops with that line instead of running the code defaults
-    assert main(["ride", "--road", "flat", "--duration", "1.5", "--json"]) == 2
+    assert main(["ride", "--road", "flat", "--duration-s", "1.5", "--json"]) == 2
     out, err = capsys.readouterr()
     assert out == "" and err.count("\n") == 1 and "no configuration directory" in err
 
@@ -81,8 +81,8 @@ def test_a_missing_file_in_the_directory_is_named(installed, monkeypatch):
     prefix = _fake_install(installed / "install", {"baja": {"config/control.yaml": "{}\n"}})
     monkeypatch.setenv("AMENT_PREFIX_PATH", str(prefix))
     with pytest.raises(ConfigError, match=re.escape("'vehicle.yaml' not found; looked in")) as exc:
-        paths.resolve_config("vehicle.yaml", key="--config")
-    assert "--config" in str(exc.value) and str(prefix / "share" / "baja" / "config") in str(exc.value)
+        paths.resolve_config("vehicle.yaml", key="--vehicle")
+    assert "--vehicle" in str(exc.value) and str(prefix / "share" / "baja" / "config") in str(exc.value)
 
 
 def test_ride_names_the_files_it_read(capsys, tmp_path):
@@ -91,14 +91,13 @@ def test_ride_names_the_files_it_read(capsys, tmp_path):
     vehicle = tmp_path / "car.yaml"
     vehicle.write_text((REPO / "config" / "vehicle.yaml").read_text())
     assert (
-        main(
-            ["ride", "--road", "flat", "--duration", "1.5", "--config", str(vehicle), "--control", "skyhook", "--json"]
-        )
+        main(["ride", "--road", "flat", "--duration-s", "1.5", "--vehicle", str(vehicle), "--law", "skyhook", "--json"])
         == 0
     )
     out = json.loads(capsys.readouterr().out)
-    assert out["config"] == [str(vehicle), str(REPO / "config" / "control.yaml")]
-    assert main(["ride", "--road", "flat", "--duration", "1.5", "--json"]) == 0
+    # the default car, the file laid over it, the control file
+    assert out["config"] == [str(REPO / "config" / "vehicle.yaml"), str(vehicle), str(REPO / "config" / "control.yaml")]
+    assert main(["ride", "--road", "flat", "--duration-s", "1.5", "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["config"] == [str(REPO / "config" / "vehicle.yaml")]
 
 
