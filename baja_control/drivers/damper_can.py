@@ -115,6 +115,8 @@ class _Stream(Generic[_Status]):
     status: _Status | None = None
     time_s: float = -math.inf
     counter: int | None = None
+    #: the interface's reception timestamp of that frame [s, system clock]; 0 when it gave none
+    bus_time_s: float = 0.0
 
 
 def coil_temperature_c(resistance_ohm: np.ndarray | float, rating: MrDamperLimits) -> np.ndarray:
@@ -361,6 +363,7 @@ class DamperCanDriver:
         stream.counter = status.counter
         stream.status = status
         stream.time_s = now_s
+        stream.bus_time_s = float(getattr(msg, "timestamp", 0.0) or 0.0)
         return 1
 
     # -- state --------------------------------------------------------------------------
@@ -442,5 +445,29 @@ class DamperCanDriver:
         return max(self._current.time_s, self._coil.time_s)
 
     @property
+    def status_bus_time_s(self) -> float:
+        """The interface's reception timestamp of that frame [s, system clock]; 0 if none."""
+        newest = self._current if self._current.time_s >= self._coil.time_s else self._coil
+        return newest.bus_time_s
+
+    @property
     def has_commanded(self) -> bool:
         return self._requested is not None
+
+
+#: How far after the driver took a frame its interface timestamp may lie [ns] (the two clock
+#: reads' jitter): a timestamp later than that is not the frame's reception.
+STAMP_AHEAD_NS = 1_000_000
+
+
+def reception_stamp_ns(taken_ns: int, bus_time_s: float, window_s: float) -> int:
+    """The stamp of a status frame [ns, the node's clock]: the interface's reception timestamp
+    ``bus_time_s`` [s] (SocketCAN's kernel time, on the system clock) when it lies at most
+    ``window_s`` before the moment the driver took the frame, ``taken_ns``, and not after it;
+    else ``taken_ns`` (no timestamp, the node on another clock such as sim time, or a step of
+    the system clock between reception and take). The reception is when the board's frame
+    was on the bus; the take is up to a poll period (or a pause of this process) later."""
+    bus_ns = int(round(bus_time_s * 1e9))
+    if bus_time_s > 0.0 and taken_ns - int(window_s * 1e9) <= bus_ns <= taken_ns + STAMP_AHEAD_NS:
+        return min(bus_ns, taken_ns)
+    return taken_ns

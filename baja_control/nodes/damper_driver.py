@@ -42,7 +42,7 @@ from rclpy.clock import Clock, ClockType
 from rclpy.duration import Duration
 
 from baja_control.drivers.bus import open_bus
-from baja_control.drivers.damper_can import DamperCanDriver, DriverState, coil_temperature_c
+from baja_control.drivers.damper_can import DamperCanDriver, DriverState, coil_temperature_c, reception_stamp_ns
 from baja_control.drivers.damper_frames import DamperDbc
 from baja_control.drivers.params import DamperDriverNodeParams, DamperDriverParams
 from baja_control.drivers.topics import DAMPER_FEEDBACK
@@ -245,7 +245,8 @@ class DamperDriverNode(ManagedParamsNode[DamperDriverNodeParams]):
         msg = self._feedback
         clock_ns = self.get_clock().now().nanoseconds
         if now is not None and d.status_time_s > -1e300:
-            clock_ns -= int((now - d.status_time_s) * 1e9)  # the frame's reception on this node's clock
+            clock_ns -= int((now - d.status_time_s) * 1e9)  # when the frame was taken, on this node's clock
+            clock_ns = reception_stamp_ns(clock_ns, d.status_bus_time_s, self.params.board_timeout_s)
         msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(max(clock_ns, 0), 1_000_000_000)
         cur, coil = d.current_status, d.coil_status
         if cur is not None:

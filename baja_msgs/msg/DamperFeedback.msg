@@ -24,7 +24,9 @@ uint8 STATE_COMMAND_STALE=5
 uint8 OUTPUT_SAFE=0
 uint8 OUTPUT_CURRENT=1
 
-# header.stamp: when the newest valid status frame was received (this node's clock).
+# header.stamp: when the newest valid status frame was received (this node's clock): the
+# interface's reception timestamp (SocketCAN's kernel time) when it lies within the board
+# timeout before the driver took the frame, else the time the driver took it.
 std_msgs/Header header
 
 # Coil current measured by the board [A], >= 0, 1 mA resolution.

@@ -33,6 +33,14 @@ Fault injection (what the car side must survive): an open coil or a short per ch
 a coil temperature, the supply voltage, a silent board, status frames with a wrong
 checksum, a frozen status counter. No model reads a clock: :meth:`SimBoard.step` takes the
 time; :class:`BoardThread` drives it from ``time.monotonic`` for a live process.
+
+A frame acts from when it was on the bus, not from when the board's thread got to it: a real
+board's controller takes a frame as it arrives, while this board's thread waits for its share
+of the process (the GIL, a loaded machine). :class:`BoardThread` dates each received frame by
+the bus's own timestamp (python-can's: the sender's ``time.time()`` on the in-process bus,
+the server's on socketcand), as its age on the bus clock taken off the board's time, within
+:data:`MAX_BUS_AGE_S` (an older or future timestamp is not believed: the frame is dated when
+it was taken), and never before the board's last event.
 """
 
 from __future__ import annotations
@@ -120,6 +128,18 @@ def coil_step(
     alpha = 1.0 - math.exp(-dt_s / rating.thermal_time_constant_s)
     m = mean_square_a2 + alpha * (current_a * current_a - mean_square_a2)
     return i, m
+
+
+#: The oldest a frame's bus timestamp may be and still date its arrival [s]: longer than any
+#: pause of a live board's thread that still leaves the board within its command timeout.
+MAX_BUS_AGE_S = 0.1
+
+
+def frame_age_s(bus_timestamp_s: float, bus_now_s: float) -> float:
+    """How long ago [s] a frame stamped ``bus_timestamp_s`` was on the bus, on the bus's clock
+    read ``bus_now_s``; 0 when the stamp is missing, in the future or older than MAX_BUS_AGE_S."""
+    age = bus_now_s - bus_timestamp_s
+    return age if bus_timestamp_s > 0.0 and 0.0 <= age <= MAX_BUS_AGE_S else 0.0
 
 
 def in_process_board_params(dbc: DamperDbc, driver_command_timeout_s: float) -> SimBoardParams:
@@ -223,7 +243,8 @@ class SimBoard:
 
     # -- bus ---------------------------------------------------------------------------
     def receive(self, msg: Any, now_s: float) -> None:
-        """One frame from the bus at ``now_s``."""
+        """One frame from the bus at ``now_s`` (not before the board's last event)."""
+        now_s = max(now_s, self._t)
         self._advance(now_s)
         if msg.is_error_frame or msg.is_extended_id or msg.arbitration_id != self.dbc.command_id:
             self.stats["unknown"] += 1
@@ -246,13 +267,14 @@ class SimBoard:
         self.mode = cmd.mode
         self.command_a = np.asarray(cmd.current_a, dtype=float)
 
-    def step(self, now_s: float) -> None:
-        """Take every waiting frame, advance the coils to ``now_s``, send the status frames due."""
+    def step(self, now_s: float, arrival_s: Callable[[Any], float] | None = None) -> None:
+        """Take every waiting frame (at ``arrival_s(frame)``, else at ``now_s``), advance the
+        coils to ``now_s``, send the status frames due."""
         for _ in range(256):
             msg = self.bus.recv(timeout=0.0)
             if msg is None:
                 break
-            self.receive(msg, now_s)
+            self.receive(msg, now_s if arrival_s is None else min(arrival_s(msg), now_s))
         self._advance(now_s)
         if now_s >= self._next_status:
             self._send_status(now_s)
@@ -309,9 +331,16 @@ class BoardThread:
     """Runs a :class:`SimBoard` in a thread on ``clock`` (monotonic seconds): it wakes when a
     frame arrives or a status frame is due, so a live process pays ~200 wake-ups per second."""
 
-    def __init__(self, board: SimBoard, clock: Callable[[], float] = time.monotonic) -> None:
+    def __init__(
+        self,
+        board: SimBoard,
+        clock: Callable[[], float] = time.monotonic,
+        bus_clock: Callable[[], float] | None = time.time,
+    ) -> None:
         self.board = board
         self._clock = clock
+        #: the clock the bus stamps its frames on (None: frames are dated when taken)
+        self._bus_clock = bus_clock
         self._stop = threading.Event()
         self._lock = threading.Lock()
         self._thread = threading.Thread(target=self._run, name="sim_board", daemon=True)
@@ -334,11 +363,19 @@ class BoardThread:
                 msg = board.bus.recv(timeout=wait)
                 with self._lock:
                     now = self._clock()
+                    arrival = self._arrival(now)
                     if msg is not None:
-                        board.receive(msg, now)
-                    board.step(now)
+                        board.receive(msg, arrival(msg))
+                    board.step(now, arrival)
         except BaseException as exc:
             self.error = exc
+
+    def _arrival(self, now_s: float) -> Callable[[Any], float]:
+        """When each frame taken at ``now_s`` was on the bus, on the board's clock."""
+        if self._bus_clock is None:
+            return lambda msg: now_s
+        bus_now = self._bus_clock()
+        return lambda msg: now_s - frame_age_s(float(getattr(msg, "timestamp", 0.0) or 0.0), bus_now)
 
     def close(self, timeout_s: float = 1.0) -> None:
         self._stop.set()

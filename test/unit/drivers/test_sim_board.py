@@ -229,3 +229,41 @@ def test_an_in_process_board_takes_the_longer_of_the_dbcs_and_the_drivers_timeou
 
     assert in_process_board_params(dbc, 0.035).command_timeout_s == dbc.command_timeout_s
     assert in_process_board_params(dbc, 0.5).command_timeout_s == 0.5
+
+
+def test_a_frame_acts_from_when_it_was_on_the_bus_not_when_the_board_took_it(dbc, rating, buses):
+    """The board's thread took the command 8 ms after the bus had it: the coil has been
+    following it since the bus's time (the closed form from there), as a real board's would."""
+    from baja_sim.hardware.sim_board import BoardThread
+
+    bench = Bench(dbc, rating, buses)
+    bench.command([1.0, 0.0, 0.0, 0.0])
+    thread = BoardThread(bench.board, clock=lambda: 0.010, bus_clock=lambda: 1000.008)
+    arrival = thread._arrival(0.010)
+    taken = bench.board.bus.recv(timeout=1.0)
+    taken.timestamp = 1000.0  # the bus had it 8 ms before the board's thread read it
+    assert arrival(taken) == pytest.approx(0.002)
+    bench.board.receive(taken, arrival(taken))
+    bench.board.step(0.010)
+    tau = rating.response_time_s
+    assert bench.board.current_a[0] == pytest.approx(1.0 - math.exp(-0.008 / tau), rel=1e-9)
+
+
+@pytest.mark.parametrize(
+    "stamp, now, age",
+    [(99.99, 100.0, 0.01), (100.0, 100.0, 0.0), (100.5, 100.0, 0.0), (99.0, 100.0, 0.0), (0.0, 100.0, 0.0)],
+)
+def test_a_bus_timestamp_dates_a_frame_only_when_it_is_plausible(stamp, now, age):
+    from baja_sim.hardware.sim_board import frame_age_s
+
+    # in the future, older than MAX_BUS_AGE_S, or missing: the frame is dated when it was taken
+    assert frame_age_s(stamp, now) == pytest.approx(age, abs=1e-12)
+
+
+def test_a_frame_is_never_dated_before_the_boards_last_event(dbc, rating, buses):
+    bench = Bench(dbc, rating, buses)
+    bench.board.step(0.020)
+    bench.command([1.0, 0.0, 0.0, 0.0])
+    bench.board.step(0.030, arrival_s=lambda msg: 0.010)  # before the board's last step at 0.020
+    tau = rating.response_time_s
+    assert bench.board.current_a[0] == pytest.approx(1.0 - math.exp(-0.010 / tau), rel=1e-9)
