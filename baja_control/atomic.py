@@ -58,8 +58,7 @@ def write_text_atomic(
     if path.exists() and (not force or path.is_dir()):
         kind = "a directory" if path.is_dir() else "a file"
         raise ConfigError(
-            f"{option}: '{path}' already exists ({kind} this command did not write); "
-            "expected a new file name, or --force to replace the file"
+            f"{option}: '{path}' already exists ({kind}); expected a new file name, or --force to replace the file"
         )
     with naming_path(path):
         return _write(path, text, force, option, check)

@@ -60,6 +60,14 @@ def brief(value: object, limit: int = BRIEF_CHARS) -> str:
     return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
+def missing_file(what: object, path: object, expected: str | None = None, kind: str = "file") -> str:
+    """The one wording of an input that is not there, for every command and loader:
+    ``<what>: '<path>': no such file[; <expected>]``. ``what``: the option or field that named
+    it (``--vehicle``, ``graph.vehicle_file``) or, where none did, the kind of file (``bag``);
+    ``kind``: ``directory`` for a missing directory."""
+    return f"{what}: '{path}': no such {kind}" + (f"; {expected}" if expected else "")
+
+
 def os_error_line(exc: OSError) -> str:
     """One line for an operating-system error: the path(s), the reason and the errno name,
     e.g. ``'/media/usb/drive1.mcap': No space left on device (ENOSPC)``."""

@@ -20,7 +20,7 @@ import stat
 from pathlib import Path
 from typing import BinaryIO
 
-from baja_control.errors import BajaError, FileFormatError
+from baja_control.errors import BajaError, FileFormatError, missing_file
 
 
 def _kind(mode: int) -> str:
@@ -50,7 +50,9 @@ def require_regular(
     origin = origin if origin is not None else f"{what} '{path}'"
     try:
         mode = os.stat(path).st_mode
-    except OSError as exc:  # missing, permission denied, ...
+    except FileNotFoundError:
+        raise error(missing_file(what, path)) from None
+    except OSError as exc:  # permission denied, ...
         raise error(f"{origin}: cannot read {what}: {exc.strerror or exc}") from None
     if not stat.S_ISREG(mode):
         raise _refuse(origin, mode, error)
@@ -67,7 +69,9 @@ def open_regular(
     origin = origin if origin is not None else f"{what} '{path}'"
     try:
         fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_CLOEXEC", 0))
-    except OSError as exc:  # missing, permission denied, ...
+    except FileNotFoundError:
+        raise error(missing_file(what, path)) from None
+    except OSError as exc:  # permission denied, ...
         raise error(f"{origin}: cannot read {what}: {exc.strerror or exc}") from None
     try:
         mode = os.fstat(fd).st_mode

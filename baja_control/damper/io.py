@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import numpy.typing as npt
 
-from baja_control.errors import FileFormatError
+from baja_control.errors import FileFormatError, missing_file
 
 COLUMNS = ("time_s", "displacement_m", "current_a", "force_n")
 
@@ -34,7 +34,7 @@ def read_csv(path: str | Path) -> dict[str, np.ndarray]:
 
     p = Path(path)
     if not p.exists():
-        raise FileFormatError(f"{p}: no such file")
+        raise FileFormatError(missing_file("CSV file", p))
     text = read_regular_text(p, origin=str(p), errors="replace")  # no FIFO, device, folder
     numbered = [
         (n, ln) for n, ln in enumerate(text.splitlines(), start=1) if ln.strip() and not ln.lstrip().startswith("#")

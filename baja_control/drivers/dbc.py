@@ -11,7 +11,7 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from baja_control.errors import ConfigError, FileFormatError
+from baja_control.errors import ConfigError, FileFormatError, missing_file
 
 #: Every frame of the project's DBC files: classic CAN, 8 data bytes, 11-bit id.
 FRAME_LENGTH = 8
@@ -28,7 +28,7 @@ def load_dbc(path: str | Path) -> Any:
     try:
         db = cantools.database.load_file(str(path), database_format="dbc", strict=True)
     except FileNotFoundError:
-        raise ConfigError(f"{path}: DBC file not found") from None
+        raise ConfigError(missing_file("DBC file", path)) from None
     except Exception as exc:
         first = (str(exc).strip().splitlines() or [type(exc).__name__])[0]
         raise FileFormatError(f"{path}: not a readable DBC file: {first}") from None

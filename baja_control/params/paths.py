@@ -19,7 +19,7 @@ import os
 import sys
 from pathlib import Path
 
-from baja_control.errors import ConfigError
+from baja_control.errors import ConfigError, missing_file
 
 #: The package this code is installed as (``share/baja``) and its source tree, if a checkout.
 PACKAGE = "baja"
@@ -87,9 +87,16 @@ def resolve_config(name: str | os.PathLike[str], key: str = "file") -> Path:
     if path.is_absolute() or path.exists():
         if path.exists():
             return path
-        raise ConfigError(f"parameter '{key}': value '{name}' does not exist; expected a readable file")
+        raise ConfigError(missing_file(_what(key), name, "expected a readable file"))
     dirs = config_dirs() or [config_dir()]  # config_dir() raises: no directory to look in
     for d in dirs:
         if (d / path).exists():
             return d / path
-    raise ConfigError(f"parameter '{key}': value '{name}' not found; looked in {[str(d) for d in dirs]}")
+    raise ConfigError(missing_file(_what(key), name, f"looked in {', '.join(str(d) for d in dirs)}"))
+
+
+def _what(key: str) -> str:
+    """How a missing file's message names who asked for it: an option (``--vehicle``) or a
+    description (``vehicle file``, ``road``) as given, a node parameter (a name with ``_`` or
+    ``.``) as ``parameter 'dbc_file'``."""
+    return f"parameter '{key}'" if not key.startswith("-") and ("_" in key or "." in key) else key

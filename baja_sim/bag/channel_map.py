@@ -34,7 +34,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from baja_control.errors import ConfigError, brief
+from baja_control.errors import ConfigError, brief, missing_file
 from baja_control.safe_yaml import load_file
 
 G0 = 9.80665  # standard gravity [m/s^2] (ISO 80000-3), the unit "g"
@@ -313,6 +313,6 @@ def _check_topics_complete(cmap: ChannelMap, where: str) -> None:
 def load_channel_map(path: str | Path) -> ChannelMap:
     path = Path(path)
     if not path.exists():  # a FIFO, a device or a folder: load_file says what it is
-        raise ConfigError(f"channel map '{path}': file not found")
+        raise ConfigError(missing_file("channel map", path))
     data = load_file(path, what="channel map")
     return parse_channel_map(data, where=f"channel map '{path}'")

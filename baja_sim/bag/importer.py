@@ -54,7 +54,7 @@ from typing import Any
 import numpy as np
 import yaml
 
-from baja_control.errors import ConfigError, DataError, FileFormatError
+from baja_control.errors import ConfigError, DataError, FileFormatError, missing_file
 from baja_control.graph.topics import EXTRA
 from baja_control.infile import open_regular
 from baja_sim.bag.channel_map import CHANNELS, EXTRA_CHANNELS, PLAUSIBLE_ABS, TOPIC_FIELDS, ChannelMap, load_channel_map
@@ -278,7 +278,7 @@ def iter_csv(
     """
     path = Path(path)
     if not path.exists():
-        raise DataError(f"{path}: CSV file not found")
+        raise DataError(missing_file("CSV file", path))
     with open_regular(path, origin=str(path), error=DataError) as fh:  # a FIFO or a device is refused, not read
         size = os.fstat(fh.fileno()).st_size
         rows = _rows(path, fh)

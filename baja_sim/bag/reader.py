@@ -13,7 +13,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from baja_control.errors import FileFormatError
+from baja_control.errors import FileFormatError, missing_file
 from baja_control.recording.typestore import typestore
 from baja_sim.bag.integrity import check_bag
 
@@ -32,7 +32,7 @@ def open_reader(path: str | Path, check: bool = True):  # -> rosbags.rosbag2.Rea
 
     path = Path(path)
     if not path.exists():
-        raise FileFormatError(f"{path}: bag does not exist")
+        raise FileFormatError(missing_file("bag", path, kind="file or directory"))
     if check:
         check_bag(path)
     try:

@@ -28,6 +28,7 @@ from __future__ import annotations
 import json
 import sys
 import time
+from collections.abc import Callable
 from itertools import pairwise
 from pathlib import Path
 from typing import Any
@@ -42,6 +43,8 @@ from baja_sim.bag.reader import open_reader, read_messages
 CONTROLLERS = ("damper_controller", "system_controller")
 #: What a controller replay writes into its work directory (and only this is ever cleared).
 WORK_ENTRIES = ("run", "logs", "outputs", "bag_overrides.yaml")
+#: Time between two "playing" lines while the bag plays [s].
+PROGRESS_INTERVAL_S = 5.0
 
 
 def commands_by_stamp(bag: str | Path, topic: str) -> dict[int, Any]:
@@ -180,12 +183,15 @@ def replay_controller(
     allow_incomplete: bool = False,
     python: str = sys.executable,
     force: bool = False,
+    progress: Callable[[str], None] | None = None,
 ) -> dict[str, Any]:
     """Replay ``bag`` through the controllers; ``work`` (default: in the state directory,
     :func:`baja_sim.bag.workdir.default_work_dir`)
     holds the run files, logs and outputs. Only what an earlier replay wrote there is
     cleared (:mod:`baja_sim.bag.workdir`): an existing directory of the user's is
-    refused unless ``force`` (then nothing in it is deleted), and never one overlapping the bag."""
+    refused unless ``force`` (then nothing in it is deleted), and never one overlapping the bag.
+    ``progress`` receives a line per stage and, while the bag plays, one per
+    :data:`PROGRESS_INTERVAL_S`."""
     from baja_sim.bag.workdir import default_work_dir, prepare_work_dir
     from baja_sim.desk_graph.bringup import NODE_MODULES, activate_managed
     from baja_sim.process_group import ProcessGroup, ros_env
@@ -214,8 +220,10 @@ def replay_controller(
         reader.close()
     out_bag = work / "outputs"
     t0 = time.monotonic()
+    say = progress or (lambda text: None)
     group = ProcessGroup(work / "logs")
     try:
+        say(f"starting {', '.join(CONTROLLERS)} (work directory {work})")
         for node in CONTROLLERS:
             cmd = [python, "-m", NODE_MODULES[node], "--ros-args", *ns_args]
             for f in files[node]:
@@ -246,9 +254,14 @@ def replay_controller(
             player_cmd += ["--start-ns", str(start)]
         if allow_incomplete:
             player_cmd += ["--allow-incomplete"]
+        say(f"controllers active; playing {len(drive)} samples in lockstep")
         player = group.start("bag_player", [*player_cmd, "--ros-args", *ns_args], env=ros_env())
         budget = startup_timeout_s + 30.0 + len(drive) * (sample_timeout_s + 0.05)
+        t_play = t_said = time.monotonic()
         while player.poll() is None and time.monotonic() - t0 < budget:
+            if time.monotonic() - t_said >= PROGRESS_INTERVAL_S:
+                t_said = time.monotonic()
+                say(f"playing: {t_said - t_play:.0f} s elapsed")
             for node, proc in zip(CONTROLLERS, group._procs):
                 if proc[1].poll() is not None:
                     raise BajaError(
@@ -278,6 +291,7 @@ def replay_controller(
         "wall_s": time.monotonic() - t0,
         "parameter_files": {n: [str(f) for f in fs] for n, fs in files.items() if n in CONTROLLERS},
     }
+    say("the player finished; comparing the commands")
     stamps = {int(s) for s in drive.stamps_ns}
     result["commanded"] = commanded(out_bag, stamps, namespace)
     if start is not None:

@@ -225,9 +225,20 @@ def validate_drive(
     return ValidationResult(t, {n: measured[n] for n in names}, simulated, metrics, inputs, wall)
 
 
+def channel_unit(name: str) -> str:
+    """The SI unit of a validation channel (its measured and simulated values, its RMS error)."""
+    from baja_sim.bag.channel_map import CHANNELS
+
+    channel = CHANNELS.get(name)
+    return channel.si_unit if channel is not None else "1"
+
+
 def report_rows(metrics: dict[str, dict[str, Any]]) -> list[str]:
-    """A Ch. 4.5-style table, one line per channel."""
-    head = f"{'channel':<28} {'peak %':>8} {'valley %':>9} {'RMS err':>10} {'NRMS':>6} {'corr':>6} {'lag s':>6}"
+    """A Ch. 4.5-style table, one line per channel; the RMS error in the channel's SI unit."""
+    head = (
+        f"{'channel':<28} {'unit':<6} {'peak %':>8} {'valley %':>9} {'RMS err':>10} {'NRMS':>6} {'corr':>6} "
+        f"{'lag s':>6}"
+    )
     rows = [head, "-" * len(head)]
 
     def f(v, fmt):
@@ -238,15 +249,19 @@ def report_rows(metrics: dict[str, dict[str, Any]]) -> list[str]:
             if n in metrics:
                 m = metrics[n]
                 rows.append(
-                    f"{n:<28} {f(m['peak_diff_pct'], '8.1f'):>8} {f(m['valley_diff_pct'], '9.1f'):>9} "
+                    f"{n:<28} {channel_unit(n):<6} {f(m['peak_diff_pct'], '8.1f'):>8} "
+                    f"{f(m['valley_diff_pct'], '9.1f'):>9} "
                     f"{m['rms_error']:10.3g} {f(m['nrms'], '6.3f'):>6} {f(m['correlation'], '6.3f'):>6} "
                     f"{f(m['lag_s'], '6.2f'):>6}"
                 )
     return rows
 
 
-def plot_overlays(result: ValidationResult, out_dir: str | Path, groups: tuple[str, ...] | None = None) -> list[Path]:
-    """One PNG per channel group (all of GROUPS by default): measured vs simulated (matplotlib Agg)."""
+def plot_overlays(
+    result: ValidationResult, out_dir: str | Path, groups: tuple[str, ...] | None = None, car: str | None = None
+) -> list[Path]:
+    """One PNG per channel group (all of GROUPS by default): measured vs simulated (matplotlib
+    Agg), each panel in its channel's SI unit; the title names the bag, its road and ``car``."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -268,11 +283,19 @@ def plot_overlays(result: ValidationResult, out_dir: str | Path, groups: tuple[s
             ax.plot(result.time_s, result.measured[n], lw=0.8, label="measured")
             ax.plot(result.time_s, result.simulated[n], lw=0.8, label="simulated")
             m = result.metrics[n]
-            corr = "-" if m["correlation"] is None else f"{m['correlation']:.2f}"
-            ax.set_ylabel(n, fontsize=7)
-            ax.set_title(f"NRMS {m['nrms'] or 0:.3f}, r {corr}", fontsize=7, loc="right")
-        axes[0, 0].legend(fontsize=7, loc="upper left")
+            corr = "-" if m.get("correlation") is None else f"{m['correlation']:.2f}"
+            unit = channel_unit(n)
+            ax.set_ylabel(f"{n} [{unit}]", fontsize=7)
+            rms = "-" if m.get("rms_error") is None else f"{m['rms_error']:.3g}"
+            ax.set_title(f"RMS err {rms} {unit}, NRMS {m.get('nrms') or 0:.3f}, r {corr}", fontsize=7, loc="right")
+            ax.legend(fontsize=7, loc="upper left")
         axes[-1, 0].set_xlabel("time [s]")
+        inputs = result.inputs
+        fig.suptitle(
+            f"{group}: measured vs simulated, {Path(str(inputs.get('bag', ''))).name} on road "
+            f"{inputs.get('road', 'flat')}, car {car or 'of the bag (else nominal)'}",
+            fontsize=8,
+        )
         fig.tight_layout()
         path = out / f"validate_{group}.png"
         fig.savefig(path, dpi=90)

@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from baja_control.atomic import write_text_atomic
-from baja_control.errors import ConfigError
+from baja_control.errors import ConfigError, missing_file
 from baja_control.params import load_params_files
 from baja_sim.calibrate.space import split_component
 from baja_sim.identify.output import yaml_float
@@ -31,7 +31,7 @@ def atomic_write(path: Path, text: str, force: bool, check=None) -> None:
     if path.exists() and not force:
         raise ConfigError(f"{path}: exists; refusing to overwrite (use --force)")
     if not path.parent.is_dir():
-        raise ConfigError(f"{path}: directory {path.parent} does not exist")
+        raise ConfigError(missing_file(path, path.parent, kind="directory"))
     write_text_atomic(path, text, force=force, option="--out", check=check)
 
 

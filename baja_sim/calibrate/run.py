@@ -7,7 +7,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from baja_control.errors import ConfigError
+from baja_control.errors import ConfigError, missing_file
 from baja_sim.calibrate import config_file
 from baja_sim.calibrate.experiments import EXPERIMENTS, ExperimentSettings
 from baja_sim.calibrate.fit import FitOptions, calibrate
@@ -46,7 +46,7 @@ def run_calibration(
         if p.exists() and not force:
             raise ConfigError(f"{p}: exists; refusing to overwrite (use --force)")
         if not p.parent.exists():
-            raise ConfigError(f"{p}: directory {p.parent} does not exist")
+            raise ConfigError(missing_file(p, p.parent, kind="directory"))
     base_path = Path(vehicle) if vehicle else config_file("vehicle.yaml")
     base = load_params(base_path, VehicleParams, "vehicle_simulator")
     table = load_parameters(parameters or config_file("calibration/parameters.yaml"))

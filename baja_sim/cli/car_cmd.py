@@ -7,6 +7,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from baja_sim.cli.output import add_quiet_flag
+
 
 def register(sub: Any) -> None:
     p = sub.add_parser("car", help="the car-side graph as deployed (config/car/car_graph.yaml), rehearsed on the desk")
@@ -42,6 +44,7 @@ def register(sub: Any) -> None:
         help="the simulated hardware (board, logger, bus) at SCHED_FIFO P with --realtime auto (0: normal)",
     )
     r.add_argument("--graph", default=None, help="the car graph description (default: config/car/car_graph.yaml)")
+    add_quiet_flag(r)
     r.set_defaults(func=run)
     p.set_defaults(func=lambda args: (p.print_help(), 2)[1])
 
@@ -61,6 +64,7 @@ def run(args: argparse.Namespace) -> int:
         bag_dir=Path(args.bag_dir) if args.bag_dir else None,
         rig_rt_priority=args.rig_rt_priority,
     )
-    result = run_car(spec, progress=lambda s: print(s, file=sys.stderr, flush=True))
+    say = (lambda s: None) if args.quiet else (lambda s: print(s, file=sys.stderr, flush=True))
+    result = run_car(spec, progress=say)
     print(f"car run: {result.reason}; exit code {result.exit_code}; {result.realtime}; bags {result.bags}")
     return result.exit_code

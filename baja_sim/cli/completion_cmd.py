@@ -10,12 +10,15 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
+from baja_sim.cli.output import add_quiet_flag
+
 SHELLS = ("bash", "zsh")
 
 
 def register(sub: Any) -> None:
     p = sub.add_parser("completion", help="print a bash or zsh completion script for baja")
     p.add_argument("shell", choices=SHELLS, help="the shell to complete in")
+    add_quiet_flag(p)  # nothing to silence: the script is the result; accepted as on every command
     p.set_defaults(func=run)
 
 

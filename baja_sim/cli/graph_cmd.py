@@ -105,5 +105,26 @@ def run_cmd(args: argparse.Namespace) -> int:
     }
     if "board" in result.report:
         summary["board"] = result.report["board"]
-    emit(summary, args.json)
+    law = graph_law(result.files)
+    title = f"graph run {args.scenario} ({args.mode})"
+    emit(summary, args.json, title=f"{title}: {law}" if law else title)
     return 0
+
+
+def graph_law(files: dict[str, Any]) -> str | None:
+    """The law the graph's system controller ran, from its parameter files as the run copied
+    them (``skyhook law, G 1200 N s/m``); None when they cannot be read."""
+    from baja_control.control.params import SystemControllerParams
+    from baja_control.errors import BajaError
+    from baja_control.params.loader import load_params_files
+    from baja_sim.api import law_summary
+    from baja_sim.cli.summary_text import law_text
+
+    for node in ("system_controller", "control_stack"):
+        if node in files:
+            try:
+                params = load_params_files(files[node], SystemControllerParams, "system_controller")
+            except (BajaError, OSError):
+                return None
+            return law_text(law_summary(params.law))
+    return None

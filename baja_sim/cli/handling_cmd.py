@@ -12,7 +12,13 @@ from typing import Any
 from baja_control.names import HANDLING_MANEUVERS
 from baja_sim.cli.control_options import add_control_arguments
 from baja_sim.cli.output import add_json_flag, emit
-from baja_sim.cli.ride_cmd import add_vehicle_arguments, control_from_args, run_summary, vehicle_from_args
+from baja_sim.cli.ride_cmd import (
+    add_vehicle_arguments,
+    control_from_args,
+    run_summary,
+    run_title,
+    vehicle_from_args,
+)
 
 
 def register(sub: Any) -> None:
@@ -36,5 +42,7 @@ def main_handling(args: argparse.Namespace) -> int:
     spec = HandlingSpec(args.maneuver, args.speed_kmh)
     (vehicle, vehicle_path), (control, control_path) = vehicle_from_args(args), control_from_args(args, True)
     result = run_handling(spec, vehicle, control)
-    emit(run_summary(result, [vehicle_path, control_path], args, f"handling {args.maneuver}"), args.json)
+    speed = "" if args.speed_kmh is None else f" at {args.speed_kmh:g} km/h"
+    title = run_title(f"handling {args.maneuver}{speed}", result.summary, vehicle_path)
+    emit(run_summary(result, [vehicle_path, control_path], args, title), args.json, title=title)
     return 0

@@ -57,6 +57,8 @@ def register(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from baja_sim.cli.feedback import stage_printer
+    from baja_sim.cli.verdicts import hil_verdict, print_verdict
     from baja_sim.hardware.hil import run_hil
 
     result = run_hil(
@@ -68,15 +70,9 @@ def run(args: argparse.Namespace) -> int:
         namespace=args.namespace,
         force=args.force,
         params_files=tuple(args.params_file),
+        progress=stage_printer(args, "hil"),
     )
     ordered = {k: result[k] for k in HEADLINE}
     ordered.update({k: v for k, v in result.items() if k not in ordered})
-    emit(ordered, args.json)
-    clean = args.stop_after is None
-    ok = (
-        result["samples"] > 0
-        and result["max_current_diff_a"] is not None
-        and result["max_current_diff_a"] <= result["current_tolerance_a"]
-        and (not clean or result["failsafe_commands"] == 0)
-    )
-    return 0 if ok else 1
+    emit(ordered, args.json, title=f"hil {args.bag}: the drive through the car's CAN nodes and controllers")
+    return print_verdict(*hil_verdict(result, clean=args.stop_after is None), as_json=args.json)

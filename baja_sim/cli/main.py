@@ -15,6 +15,7 @@ from collections.abc import Sequence
 
 from baja_control import __version__
 from baja_control.errors import BajaError, os_error_line
+from baja_sim.cli.feedback import compile_notice, wants_notice
 from baja_sim.cli.parser import BajaArgumentParser, leaf_parser
 
 #: Modules providing sub-commands, in the order ``baja --help`` lists them.
@@ -88,7 +89,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     # the full sub-command in every error line: "baja damper fit: error: ..."
     prefix = leaf.prog
     try:
-        return int(func(args) or 0)
+        with compile_notice(wants_notice(args)):
+            return int(func(args) or 0)
     except BrokenPipeError:
         return _quiet_broken_pipe()
     except BajaError as exc:

@@ -74,5 +74,9 @@ def main_quarter_car(args: argparse.Namespace) -> int:
         fig.savefig(png, dpi=100)
         plt.close(fig)
         summary["plots"] = [str(png)]
-    emit(summary, args.json)
+    from baja_sim.cli.ride_cmd import settle_note
+    from baja_sim.cli.summary_text import law_text
+
+    title = f"quarter car {args.road} at {args.speed_ms:g} m/s: {law_text(summary)}"
+    emit(summary, args.json, title=title, notes={"duration_s": settle_note(args.duration)})
     return 0

@@ -59,6 +59,9 @@ def register(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from baja_sim.cli.feedback import stage_printer
+    from baja_sim.cli.verdicts import print_verdict, replay_verdict
+
     if args.mode == "controller":
         from baja_sim.bag.replay import replay_controller
 
@@ -71,10 +74,10 @@ def run(args: argparse.Namespace) -> int:
             tolerance_n=args.tolerance_n,
             allow_incomplete=args.allow_incomplete,
             force=args.force,
+            progress=stage_printer(args, "replay"),
         )
-        emit(result, args.json)
-        reg = result.get("regression")
-        return 0 if reg is None or reg["reproduced"] or args.allow_incomplete else 1
+        emit(result, args.json, title=f"replay {args.bag} through the controllers")
+        return print_verdict(*replay_verdict(result, args.allow_incomplete), as_json=args.json)
     from baja_sim.bag.validate import plot_overlays, report_rows, validate_drive
 
     params, vehicle = None, None
@@ -95,14 +98,22 @@ def run(args: argparse.Namespace) -> int:
     if vehicle is not None:
         report["config"] = [str(vehicle)]
     if args.plot:
-        report["plots"] = [str(p) for p in plot_overlays(drive, args.plot)]
+        car = None if vehicle is None else Path(vehicle).name
+        report["plots"] = [str(p) for p in plot_overlays(drive, args.plot, car=car)]
     if args.json:
         emit(report, True)
-    else:
-        for key in ("inputs", "duration_s", "sim_wall_s", "realtime_factor", "config"):
-            if key in report:
-                print(f"{key}: {report[key]}")
-        print("\n".join(report_rows(drive.metrics)))
-        for p in report.get("plots", []):
-            print(f"plot: {p}", file=sys.stderr)
+        return 0
+    from baja_sim.cli.summary_text import file_lines, format_summary
+
+    head: dict[str, Any] = {
+        k: report[k] for k in ("inputs", "duration_s", "sim_wall_s", "realtime_factor") if k in report
+    }
+    sys.stdout.write(format_summary(head, title=f"replay {args.bag}: the model driven by the drive's inputs"))
+    print("\n".join(report_rows(drive.metrics)))
+    for line in file_lines(report.get("config", []), report.get("plots", [])):
+        print(line)
+    print(
+        f"compared {len(drive.metrics)} channels over {report['duration_s']:.1f} s; the validation has no "
+        "pass/fail threshold: the table is the result"
+    )
     return 0

@@ -74,7 +74,7 @@ def register(sub: Any) -> None:
 def main_report(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from baja_control.errors import ConfigError
+    from baja_control.errors import ConfigError, missing_file
     from baja_sim.api import control_file, vehicle_file
     from baja_sim.studies.report.report import run_report
 
@@ -93,7 +93,7 @@ def main_report(args: argparse.Namespace) -> int:
     for name in ("vehicle", "ensemble"):
         f = getattr(args, name)
         if f is not None and not Path(f).is_file():
-            raise ConfigError(f"--{name}: {f} does not exist; expected a file written by baja calibrate")
+            raise ConfigError(missing_file(f"--{name}", f, "expected a file written by baja calibrate"))
     files = tuple(str(f) for f in (vehicle_file(), args.vehicle, control_file()) if f is not None)
     summary = run_report(
         Path(args.out),

@@ -123,7 +123,24 @@ def main_ride(args: argparse.Namespace) -> int:
     spec = RideSpec(args.road, args.speed_kmh, args.duration, args.seed)
     (vehicle, vehicle_path), (control, control_path) = vehicle_from_args(args), control_from_args(args, False)
     result = run_ride(spec, vehicle, control)
-    emit(
-        run_summary(result, [vehicle_path, control_path], args, f"ride {args.road} {args.speed_kmh:g} km/h"), args.json
-    )
+    title = run_title(f"ride {args.road} at {args.speed_kmh:g} km/h", result.summary, vehicle_path)
+    summary = run_summary(result, [vehicle_path, control_path], args, title)
+    emit(summary, args.json, title=title, notes={"duration_s": settle_note(args.duration)})
     return 0
+
+
+def run_title(what: str, summary: dict[str, Any], vehicle_path: Any) -> str:
+    """``ride belgian_block at 25 km/h, car vehicle.yaml: skyhook law, G 1200 N s/m, ...``: the
+    run, the car (its file) and the law, for the text summary and the plots' titles."""
+    from pathlib import Path
+
+    from baja_sim.cli.summary_text import law_text
+
+    return f"{what}, car {Path(vehicle_path).name}: {law_text(summary)}"
+
+
+def settle_note(duration_s: float) -> str:
+    """Why a ride's ``duration_s`` figure is shorter than ``--duration``: the settling left out."""
+    from baja_sim.evaluation.summaries import RIDE_SETTLE_S
+
+    return f"of the {duration_s:g} s run, the first {RIDE_SETTLE_S:g} s left out: the car settling"

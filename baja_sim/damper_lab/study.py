@@ -9,7 +9,6 @@ the same model/signal pair (None where the seed gives none).
 
 from __future__ import annotations
 
-import sys
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -131,11 +130,22 @@ def save_data(data: dict[str, dict[float, fitting.Series]], out_dir: str | Path)
     return files
 
 
+#: The current-dependent models fitted on the six concatenated current levels: (model, fit
+#: options, development signals).
+CURRENT_DEPENDENT_FITS: tuple[tuple[str, dict[str, Any], list[str]], ...] = (
+    ("tanh", {}, ["sinusoid", "random1"]),
+    ("polynomial", {"order": 7}, ["sinusoid", "random1"]),
+    ("polynomial_split", {"order": 8, "split": "displacement"}, ["sinusoid"]),
+    ("polynomial_split", {"order": 8, "split": "acceleration"}, ["random1"]),
+    ("bls", {}, ["sinusoid", "random1"]),
+)
+
+
 def run_table(
     cfg: StudyConfig | None = None, progress: bool = True, save_dir: str | Path | None = None
 ) -> tuple[list[dict[str, Any]], dict[tuple[Any, ...], Any]]:
     """Rows of the comparison table and a dict of fitted models (for plots / the off state)."""
-    from tqdm import tqdm
+    from baja_sim.progress import progress_bar
 
     cfg = cfg or StudyConfig()
     data = measure(cfg)
@@ -150,7 +160,8 @@ def run_table(
         ("bouc_wen", ["sinusoid", "random1"]),
     ]
     jobs = sum(len(SIN_LEVEL_CURRENTS if d == "sinusoid" else cfg.random_currents) for _, ds in per_level for d in ds)
-    bar = tqdm(total=jobs + 8, desc="damper table", file=sys.stderr, disable=not progress)
+    # one step per fitted level, per current-dependent model, and one for the recursive models
+    bar = progress_bar(jobs + len(CURRENT_DEPENDENT_FITS) + 1, "damper table", "fit", enabled=progress)
     for model, devs in per_level:
         for dev in devs:
             levels = SIN_LEVEL_CURRENTS if dev == "sinusoid" else cfg.random_currents
@@ -171,14 +182,7 @@ def run_table(
                 rows.append(_row(model, dev, t, e[:, 0].max(), e[:, 1].max()))
     # current-dependent models on the six concatenated levels
     six = {s: [data[s][i] for i in SIX_CURRENTS] for s in data}
-    cd: list[tuple[str, dict[str, Any], list[str]]] = [
-        ("tanh", {}, ["sinusoid", "random1"]),
-        ("polynomial", {"order": 7}, ["sinusoid", "random1"]),
-        ("polynomial_split", {"order": 8, "split": "displacement"}, ["sinusoid"]),
-        ("polynomial_split", {"order": 8, "split": "acceleration"}, ["random1"]),
-        ("bls", {}, ["sinusoid", "random1"]),
-    ]
-    for model, kw, devs in cd:
+    for model, kw, devs in CURRENT_DEPENDENT_FITS:
         for dev in devs:
             res = fitting.fit_model(model, six[dev], **kw)
             fitted[(model, dev)] = res.model

@@ -34,7 +34,7 @@ from typing import Any
 
 import yaml
 
-from baja_control.errors import BajaError, ConfigError
+from baja_control.errors import BajaError, ConfigError, missing_file
 from baja_control.names import PLANT_OF_DAMPER, SCENARIOS, Estimator
 from baja_control.params import dump_params, load_params
 from baja_control.params.paths import resolve_config
@@ -267,7 +267,7 @@ def write_run_files(run: GraphRun, run_dir: Path) -> dict[str, list[Path]]:
     run_dir.mkdir(parents=True, exist_ok=True)
     base_vehicle = _config(run, "vehicle.yaml")
     if base_vehicle is None:
-        raise ConfigError("config: vehicle.yaml not found; expected it in the config directory")
+        raise ConfigError(missing_file("config", "vehicle.yaml", "expected it in the configuration directory"))
     vehicle = load_params(base_vehicle, VehicleParams, "vehicle_simulator")
     if run.c_fac is not None:
         vehicle = vehicle.replace(passive_damper=vehicle.passive_damper.replace(c_fac=run.c_fac))
@@ -289,7 +289,9 @@ def write_run_files(run: GraphRun, run_dir: Path) -> dict[str, list[Path]]:
     if run.hardware_sim:
         can_file = _config(run, "can.yaml")
         if can_file is None:
-            raise ConfigError("config: can.yaml not found; expected it in the config directory (--hardware-sim)")
+            raise ConfigError(
+                missing_file("config", "can.yaml", "expected it in the configuration directory (--hardware-sim)")
+            )
         can = _copy(can_file, run_dir, len(extra))
     if prefix:  # rcl matches '/node' sections only outside a namespace: re-key copies
         extra = [_namespaced_copy(f, prefix, run_dir) for f in extra]

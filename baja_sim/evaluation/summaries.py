@@ -15,6 +15,10 @@ from baja_sim.vehicle_params import GRAVITY_MPS2
 
 G = GRAVITY_MPS2
 
+#: The first seconds of a ride left out of its statistics [s]: the car settles from its
+#: initial state onto the road (the run's ``duration_s`` figure is the time after them).
+RIDE_SETTLE_S = 1.0
+
 #: Seed Ch. 4.5: all measured data were low-pass filtered at 20 Hz (engine/CVT vibration).
 SEED_LOWPASS_HZ = 20.0
 
@@ -127,7 +131,7 @@ def _rows(x: np.ndarray, sel) -> np.ndarray:
 
 def ride_summary(
     trace: VehicleTrace,
-    skip_s: float = 1.0,
+    skip_s: float = RIDE_SETTLE_S,
     bump_stop_onset_m: float = 0.16,
     unit_ratio: tuple[float, float, float, float] | None = None,
 ) -> dict[str, Any]:
@@ -200,7 +204,7 @@ def handling_summary(trace: VehicleTrace, static_travel_m=None) -> dict[str, Any
     }
 
 
-def quarter_car_summary(result, skip_s: float = 1.0) -> dict[str, Any]:
+def quarter_car_summary(result, skip_s: float = RIDE_SETTLE_S) -> dict[str, Any]:
     """Quarter-car metrics: accelerations, travel, tyre deflection, dynamic tyre load."""
     t = result.time_s
     sel = t >= t[0] + skip_s

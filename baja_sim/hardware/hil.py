@@ -32,16 +32,19 @@ import json
 import sys
 import time
 import uuid
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import yaml
 
-from baja_control.errors import BajaError, DataError
+from baja_control.errors import BajaError, DataError, missing_file
 
 #: What a HIL run writes into its work directory (and only this is ever cleared).
 WORK_ENTRIES = ("run", "logs", "record.json", "bag_overrides.yaml", "hil_params.yaml")
+#: Time between two "playing" lines while the rig plays the drive [s].
+PROGRESS_INTERVAL_S = 5.0
 NOMINAL = 0  # baja_msgs/DamperCurrentCommand STATE_NOMINAL
 DRIVER_OK = 0  # baja_control.drivers.damper_can.DriverState.OK
 
@@ -214,12 +217,14 @@ def run_hil(
     force: bool = False,
     params_files: tuple[str | Path, ...] = (),
     python: str = sys.executable,
+    progress: Callable[[str], None] | None = None,
 ) -> dict[str, Any]:
     """Play ``bag`` through the car's CAN nodes and controllers; the figures (see the module
     doc). ``work`` (default: in the state directory, :func:`baja_sim.bag.workdir.default_work_dir`)
     holds the run files, the logs and
     the rig's record; only what an earlier HIL run wrote there is cleared. ``params_files``
-    go last to every process (and to the offline chain): e.g. other timeouts."""
+    go last to every process (and to the offline chain): e.g. other timeouts. ``progress``
+    receives a line per stage and, while the drive plays, one per :data:`PROGRESS_INTERVAL_S`."""
     from baja_control.drivers.damper_frames import DamperDbc
     from baja_control.params.paths import resolve_config
     from baja_sim.bag.measured import load_measured
@@ -243,7 +248,7 @@ def run_hil(
     extra = tuple(Path(p).resolve() for p in params_files)
     for p in extra:
         if not p.is_file():
-            raise DataError(f"--params-file: '{p}' not found; expected a ROS parameter file")
+            raise DataError(missing_file("--params-file", p, "expected a ROS parameter file"))
     files = _param_files(bag, work, extra)
     tag = uuid.uuid4().hex[:8]
     hil_params = work / "hil_params.yaml"
@@ -275,9 +280,11 @@ def run_hil(
         f"qos_overrides.{daq}.subscription.reliability:=reliable",
     ]
     record_path = work / "record.json"
+    say = progress or (lambda text: None)
     group = ProcessGroup(work / "logs")
     t0 = time.monotonic()
     try:
+        say(f"starting the control stack (work directory {work})")
         stack = group.start("control_stack", stack_cmd, env=ros_env())
         # the managed damper controller: configured and activated as on the car, before any frame
         activate_managed(("damper_controller",), python=python, namespace=namespace, timeout_s=startup_timeout_s)
@@ -310,9 +317,19 @@ def run_hil(
         ]
         for p in extra:
             rig_cmd += ["--params-file", str(p)]
+        span = (
+            float(drive.time_s[-1] - drive.time_s[0])
+            if stop_after_s is None
+            else min(stop_after_s, float(drive.time_s[-1] - drive.time_s[0]))
+        )
+        say(f"damper controller active; the rig plays {span:.1f} s of the drive as logger frames")
         rig = group.start("hil_rig", rig_cmd, env=ros_env())
         budget = startup_timeout_s + float(drive.time_s[-1] - drive.time_s[0]) + tail_s + 30.0
+        t_play, t_said = time.monotonic(), time.monotonic()
         while rig.poll() is None and time.monotonic() - t0 < budget:
+            if time.monotonic() - t_said >= PROGRESS_INTERVAL_S:
+                t_said = time.monotonic()
+                say(f"playing: {t_said - t_play:.0f} s elapsed of about {span + tail_s:.0f} s")
             if stack.poll() is not None:
                 raise BajaError(
                     f"hil: control_stack exited early (code {stack.returncode}): "
@@ -329,6 +346,7 @@ def run_hil(
             f"hil: the rig failed (code {rig.returncode}): {_last_line(group.log('hil_rig'))} "
             f"(log: {work / 'logs' / 'hil_rig.log'})"
         )
+    say("the rig finished; checking the board's currents against the offline chain")
     record = json.loads(record_path.read_text())
     if not record.get("ok"):
         raise BajaError(f"hil: {_last_line(group.log('hil_rig'))} (log: {work / 'logs' / 'hil_rig.log'})")

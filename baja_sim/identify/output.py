@@ -160,12 +160,35 @@ def unit_yaml(res: UnitResult, damper_breakpoints_mps: Sequence[float] | None = 
     return "\n".join(lines) + "\n"
 
 
+#: First words of every fragment ``baja identify`` writes (:func:`_header`).
+FRAGMENT_MARK = "# Identified by `baja identify"
+
+
+def written_by_identify(path: Path) -> bool:
+    """Whether the regular file ``path`` starts as a fragment of ``baja identify`` (its first line)."""
+    if not path.is_file():
+        return False
+    try:
+        with path.open("r", encoding="utf-8", errors="replace") as fh:
+            return fh.read(len(FRAGMENT_MARK)) == FRAGMENT_MARK
+    except OSError:
+        return False
+
+
 def write_text(path: str | Path, text: str, force: bool = False) -> Path:
     """Write a config fragment atomically; an existing file only with ``force`` (a fragment
-    is a few lines: written over a whole vehicle file it would lose the rest)."""
+    is a few lines: written over a whole vehicle file it would lose the rest). The refusal
+    says whether the file is an earlier fragment of this command (possibly edited since)."""
     from baja_control.atomic import write_text_atomic
+    from baja_control.errors import ConfigError
 
-    return write_text_atomic(path, text, force=force, option="--out")
+    target = Path(path)
+    if not force and written_by_identify(target):
+        raise ConfigError(
+            f"--out: '{target}' already exists (a fragment an earlier baja identify wrote, perhaps edited "
+            "since); expected a new file name, or --force to replace it"
+        )
+    return write_text_atomic(target, text, force=force, option="--out")
 
 
 def _figure(nrows: int = 1, ncols: int = 1, size: tuple[float, float] = (8.0, 5.0)) -> tuple[Any, Any, Any]:

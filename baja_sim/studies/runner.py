@@ -206,12 +206,10 @@ def _chunks(items: list, n: int) -> list[list]:
 
 
 def _progress(total: int, initial: int, enabled: bool):
-    try:
-        from tqdm import tqdm
+    """The sweep's progress over its grid points (:func:`baja_sim.progress.progress_bar`)."""
+    from baja_sim.progress import progress_bar
 
-        return tqdm(total=total, initial=initial, desc="sweep", unit="pt", file=sys.stderr, disable=not enabled)
-    except ImportError:  # pragma: no cover
-        return None
+    return progress_bar(total, "sweep", "pt", enabled=enabled, initial=initial)
 
 
 def run_sweep(

@@ -189,11 +189,11 @@ def test_a_missing_dbc_fails_the_configure_in_one_line(processes: ProcessGroup) 
     assert manager.wait(timeout=60) == 1, processes.log("lifecycle")
     lines = processes.log("lifecycle").strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("error: /damper_driver: configure failed: "), lines
-    assert "parameter 'dbc_file': value 'nosuch.dbc' not found" in lines[0], lines
+    assert "parameter 'dbc_file': 'nosuch.dbc': no such file" in lines[0], lines
     assert proc.poll() is None, processes.log("driver")  # still up, unconfigured
     assert ProcessGroup.stop(proc) == 0, processes.log("driver")
     log = processes.log("driver")
-    assert "configure failed: parameter 'dbc_file': value 'nosuch.dbc' not found" in log and "Traceback" not in log, log
+    assert "configure failed: parameter 'dbc_file': 'nosuch.dbc': no such file" in log and "Traceback" not in log, log
 
 
 @pytest.mark.ros

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import re
 
 import pytest
 
@@ -79,5 +80,5 @@ def test_duplicates_and_structure(tmp_path):
     (tmp_path / "bad.yaml").write_text("channel_map: [unclosed")
     with pytest.raises(ConfigError, match="YAML"):
         load_channel_map(tmp_path / "bad.yaml")
-    with pytest.raises(ConfigError, match="not found"):
+    with pytest.raises(ConfigError, match=re.escape("none.yaml': no such file")):
         load_channel_map(tmp_path / "none.yaml")

@@ -3,6 +3,8 @@ the sample bags use it: what baja_control.params.load_params builds, and its err
 
 from __future__ import annotations
 
+import re
+
 import pytest
 
 from baja_control.errors import ConfigError
@@ -38,5 +40,5 @@ def test_errors_are_load_params_errors(tmp_path):
     unknown.write_text("/vehicle_simulator:\n  ros__parameters:\n    no_such_group: 1\n")
     with pytest.raises(ConfigError):
         load_vehicle(unknown)
-    with pytest.raises(ConfigError, match="does not exist"):
+    with pytest.raises(ConfigError, match=re.escape("absent.yaml': no such file")):
         load_vehicle(tmp_path / "absent.yaml")

@@ -104,7 +104,7 @@ def test_report_refuses_a_missing_vehicle(tmp_path, capsys):
         == 2
     )
     err = capsys.readouterr().err
-    assert "nope.yaml does not exist" in err and err.count("\n") == 1
+    assert "--vehicle: '" in err and "nope.yaml': no such file" in err and err.count("\n") == 1
 
 
 @pytest.mark.parametrize(

@@ -182,7 +182,7 @@ def test_a_dbc_that_does_not_match_is_refused_naming_file_and_what(tmp_path):
     garbage.write_text("BO_ this is not a DBC\n SG_ \x00\n")
     with pytest.raises(FileFormatError, match=re.escape("garbage.dbc: not a readable DBC file")):
         DamperDbc(garbage)
-    with pytest.raises(ConfigError, match="not found"):
+    with pytest.raises(ConfigError, match=re.escape("absent.dbc': no such file")):
         DamperDbc(tmp_path / "absent.dbc")
 
 

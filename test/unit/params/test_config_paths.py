@@ -80,7 +80,7 @@ def test_no_config_directory_is_a_one_line_error(installed, monkeypatch, capsys)
 def test_a_missing_file_in_the_directory_is_named(installed, monkeypatch):
     prefix = _fake_install(installed / "install", {"baja": {"config/control.yaml": "{}\n"}})
     monkeypatch.setenv("AMENT_PREFIX_PATH", str(prefix))
-    with pytest.raises(ConfigError, match=re.escape("'vehicle.yaml' not found; looked in")) as exc:
+    with pytest.raises(ConfigError, match=re.escape("--config: 'vehicle.yaml': no such file; looked in")) as exc:
         paths.resolve_config("vehicle.yaml", key="--config")
     assert "--config" in str(exc.value) and str(prefix / "share" / "baja" / "config") in str(exc.value)
 

@@ -129,8 +129,9 @@ def test_malformed_files_are_rejected(tmp_path: Path, text: str, fragment: str) 
 
 
 def test_missing_file_names_the_path(tmp_path: Path) -> None:
-    with pytest.raises(ConfigError, match="cannot read parameter file"):
-        load_params(tmp_path / "nope.yaml", Outer, "ctrl")
+    missing = tmp_path / "nope.yaml"
+    with pytest.raises(ConfigError, match=re.escape(f"parameter file: '{missing}': no such file")):
+        load_params(missing, Outer, "ctrl")
 
 
 def test_direct_construction_is_validated_too() -> None:
