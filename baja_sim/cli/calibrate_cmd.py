@@ -84,6 +84,8 @@ def main_calibrate(args: argparse.Namespace) -> int:
     if args.json:
         emit({**summary, "config": files}, True)
     else:
+        from baja_sim.cli.summary_text import file_lines
+
         print(text_report(summary))
-        print("config: " + ", ".join(files))
+        print("\n".join(file_lines(files, [])))
     return 0

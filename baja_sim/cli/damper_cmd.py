@@ -84,7 +84,7 @@ def _table(args: argparse.Namespace) -> int:
     from baja_sim.damper_lab import study
 
     cfg = study.StudyConfig.quick() if args.quick else study.StudyConfig()
-    rows, _ = study.run_table(cfg, progress=not args.json, save_dir=args.save_data)
+    rows, _ = study.run_table(cfg, progress=not args.quiet, save_dir=args.save_data)
     if args.json:
         emit(rows, True)
         return 0
@@ -100,6 +100,8 @@ def _table(args: argparse.Namespace) -> int:
             f"{r['model']:<30}{r['development_signal']:<12}{r['test_signal']:<10}"
             f"{r['rms_n']:>10.2f}{r['nrms_pct']:>10.2f}{seed:>15}\n"
         )
+    if args.save_data:
+        out.write(f"wrote  the SYNTHETIC test runs as CSV files (for `baja damper fit`) into {args.save_data}\n")
     return 0
 
 
@@ -131,6 +133,8 @@ def _time_base(s) -> dict[str, Any]:
 
 
 def _fit(args: argparse.Namespace) -> int:
+    import sys
+
     from baja_control.damper import fitting
 
     series = _load(args.data, args)
@@ -146,7 +150,7 @@ def _fit(args: argparse.Namespace) -> int:
         if args.model == "polynomial_split":
             kw["order"] = args.order or 8
             kw["split"] = args.split
-    res = fitting.fit_model(args.model, series, progress=not args.json, **kw)
+    res = fitting.fit_model(args.model, series, progress=not args.quiet and sys.stderr.isatty(), **kw)
     out: dict[str, Any] = {
         "model": args.model,
         "parameters": res.parameters,

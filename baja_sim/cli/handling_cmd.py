@@ -44,5 +44,6 @@ def main_handling(args: argparse.Namespace) -> int:
     result = run_handling(spec, vehicle, control)
     speed = "" if args.speed_kmh is None else f" at {args.speed_kmh:g} km/h"
     title = run_title(f"handling {args.maneuver}{speed}", result.summary, vehicle_path)
-    emit(run_summary(result, [vehicle_path, control_path], args, title), args.json, title=title)
+    summary = run_summary(result, [vehicle_path, control_path], args, title, course=spec.scenario().course)
+    emit(summary, args.json, title=title)
     return 0

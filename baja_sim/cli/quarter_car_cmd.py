@@ -49,7 +49,11 @@ def main_quarter_car(args: argparse.Namespace) -> int:
     run = run_quarter_car(
         QuarterCarSpec(args.road, args.speed_ms, args.duration, args.seed), params, choice_from_args(args)
     )
+    from baja_sim.cli.ride_cmd import settle_note
+    from baja_sim.cli.summary_text import law_text
+
     summary, res = dict(run.summary), run.result
+    title = f"quarter car {args.road} at {args.speed_ms:g} m/s: {law_text(summary)}"
     if args.plot:
         from pathlib import Path
 
@@ -70,13 +74,10 @@ def main_quarter_car(args: argparse.Namespace) -> int:
         ax[2].plot(res.time_s, res.dynamic_tyre_load_n)
         ax[2].set_ylabel("dyn. tyre load [N]")
         ax[2].set_xlabel("t [s]")
+        fig.suptitle(title, fontsize=9)
         fig.tight_layout()
         fig.savefig(png, dpi=100)
         plt.close(fig)
         summary["plots"] = [str(png)]
-    from baja_sim.cli.ride_cmd import settle_note
-    from baja_sim.cli.summary_text import law_text
-
-    title = f"quarter car {args.road} at {args.speed_ms:g} m/s: {law_text(summary)}"
     emit(summary, args.json, title=title, notes={"duration_s": settle_note(args.duration)})
     return 0

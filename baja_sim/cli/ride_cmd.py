@@ -63,58 +63,96 @@ def control_from_args(args: argparse.Namespace, handling: bool):
     return settings_from_args(args, handling=handling), control_path(args)
 
 
-def run_summary(result: Any, files: list[Any], args: argparse.Namespace, title: str) -> dict[str, Any]:
-    """The printed summary: the run's figures, the parameter files read, the plots."""
+def run_summary(
+    result: Any, files: list[Any], args: argparse.Namespace, title: str, course: Any = None
+) -> dict[str, Any]:
+    """The printed summary: the run's figures, the parameter files read, the plots (the path
+    plot with the manoeuvre's ``course``: :class:`baja_sim.maneuvers.Course`)."""
     summary = {**result.summary, "config": [str(f) for f in files if f is not None]}
     if args.plot:
-        summary["plots"] = plot_trace(result.trace, args.plot, title, tool=args.command)
+        summary["plots"] = plot_trace(result.trace, args.plot, title, tool=args.command, course=course)
     return summary
 
 
-def plot_trace(trace: Any, directory: str, title: str, tool: str = "ride") -> list[str]:
-    """Write overview PNGs of a VehicleTrace; returns the file paths. A file of those names
-    that ``tool`` did not write there is refused first (:func:`baja_sim.owned_files.claim`)."""
-    from pathlib import Path
+#: Corner labels of every per-wheel channel (REP-103 order of the trace's columns).
+CORNERS = ("FL", "FR", "RL", "RR")
 
+
+def trace_figures(trace: Any, title: str, course: Any = None) -> list[tuple[str, Any]]:
+    """The overview figures of a VehicleTrace as (file name, matplotlib figure): the time
+    histories (body acceleration, roll and pitch, wheel travel, one tyre-load panel per corner)
+    and the path with the manoeuvre's cones and reference line, and the body rates. ``title``
+    names the run, the car and the law."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     import numpy as np
 
+    t = trace.time_s
+    fig, ax = plt.subplots(7, 1, figsize=(9, 15), sharex=True)
+    ax[0].plot(t, trace.accel_body_mps2[:, 2], lw=0.7)
+    ax[0].set_ylabel("body a_z [m/s^2]")
+    euler = np.degrees(trace.euler_rad)
+    ax[1].plot(t, euler[:, 0], lw=0.7, label="roll")
+    ax[1].plot(t, euler[:, 1], lw=0.7, label="pitch")
+    ax[1].set_ylabel("angle [deg]")
+    for i, c in enumerate(CORNERS):
+        ax[2].plot(t, trace.wheel_travel_m[:, i] * 1e3, lw=0.7, label=c)
+        ax[3 + i].plot(t, trace.tyre_vertical_force_n[:, i], lw=0.7, color=f"C{i}")
+        ax[3 + i].set_ylabel(f"{c} Fz [N]")
+        ax[3 + i].set_ylim(bottom=0.0)
+    ax[2].set_ylabel("wheel travel [mm]")
+    ax[6].set_xlabel("t [s]")
+    for a in ax[1:3]:
+        a.legend(loc="upper right", ncol=4, fontsize=8)
+    for a in ax:
+        a.grid(alpha=0.3)
+    fig.suptitle(title, fontsize=9)
+    figures = [("time_histories.png", fig)]
+    fig, ax = plt.subplots(1, 2, figsize=(12, 4.5))
+    ax[0].plot(trace.position_m[:, 0], trace.position_m[:, 1], lw=1.0, label="car (CoM)")
+    if course is not None:
+        ax[0].plot(course.reference_x_m, course.reference_y_m, "k--", lw=0.8, label="reference")
+        if course.cones_m:
+            cones = np.asarray(course.cones_m, dtype=float)
+            ax[0].plot(cones[:, 0], cones[:, 1], "^", color="orange", ms=6, ls="none", label="cones", gid="cones")
+        ax[0].set_title(f"path: {course.description}", fontsize=9)
+    else:
+        ax[0].set_title("path", fontsize=9)
+    ax[0].set_xlabel("X [m]")
+    ax[0].set_ylabel("Y [m]")
+    ax[0].legend(fontsize=8)
+    ax[0].grid(alpha=0.3)
+    rates = np.degrees(trace.angular_velocity_body_radps)
+    for k, name in enumerate(("roll", "pitch", "yaw")):
+        ax[1].plot(t, rates[:, k], lw=0.7, label=name)
+    ax[1].set_xlabel("t [s]")
+    ax[1].set_ylabel("body rate [deg/s]")
+    ax[1].legend(fontsize=8)
+    ax[1].grid(alpha=0.3)
+    fig.suptitle(title, fontsize=9)
+    figures.append(("path_rates.png", fig))
+    return figures
+
+
+def plot_trace(trace: Any, directory: str, title: str, tool: str = "ride", course: Any = None) -> list[str]:
+    """Write the overview PNGs of a VehicleTrace (:func:`trace_figures`); returns the file
+    paths. A file of those names that ``tool`` did not write there is refused first
+    (:func:`baja_sim.owned_files.claim`)."""
+    from pathlib import Path
+
+    import matplotlib.pyplot as plt
+
     from baja_sim.owned_files import claim
 
     out = Path(directory)
-    p1, p2 = claim(out / "time_histories.png", tool), claim(out / "path_rates.png", tool)
-    t = trace.time_s
-    fig, ax = plt.subplots(4, 1, figsize=(9, 10), sharex=True)
-    ax[0].plot(t, trace.accel_body_mps2[:, 2])
-    ax[0].set_ylabel("body a_z [m/s^2]")
-    ax[1].plot(t, np.degrees(trace.euler_rad[:, :2]))
-    ax[1].set_ylabel("roll, pitch [deg]")
-    ax[2].plot(t, trace.wheel_travel_m)
-    ax[2].set_ylabel("wheel travel [m]")
-    ax[3].plot(t, trace.tyre_vertical_force_n)
-    ax[3].set_ylabel("Fz [N]")
-    ax[3].set_xlabel("t [s]")
-    ax[3].legend(["FL", "FR", "RL", "RR"], ncol=4)
-    fig.suptitle(title)
-    fig.tight_layout()
-    fig.savefig(p1, dpi=100)
-    plt.close(fig)
-    fig, ax = plt.subplots(1, 2, figsize=(11, 4))
-    ax[0].plot(trace.position_m[:, 0], trace.position_m[:, 1])
-    ax[0].set_xlabel("X [m]")
-    ax[0].set_ylabel("Y [m]")
-    ax[0].set_title("path")
-    ax[1].plot(t, np.degrees(trace.angular_velocity_body_radps))
-    ax[1].set_xlabel("t [s]")
-    ax[1].set_ylabel("rates [deg/s]")
-    ax[1].legend(["roll", "pitch", "yaw"])
-    fig.tight_layout()
-    fig.savefig(p2, dpi=100)
-    plt.close(fig)
-    return [str(p1), str(p2)]
+    paths = [claim(out / "time_histories.png", tool), claim(out / "path_rates.png", tool)]
+    for path, (_name, fig) in zip(paths, trace_figures(trace, title, course), strict=True):
+        fig.tight_layout()
+        fig.savefig(path, dpi=100)
+        plt.close(fig)
+    return [str(p) for p in paths]
 
 
 def main_ride(args: argparse.Namespace) -> int:

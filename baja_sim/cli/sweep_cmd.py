@@ -131,11 +131,15 @@ def main_sweep(args: argparse.Namespace) -> int:
     if not args.no_plots:
         from baja_sim.studies.figures import handling_figures, ride_figures
 
-        title = f"{spec.test} {spec.control} ({spec.damper} damper)"
+        title = f"{spec.test} {spec.control} ({spec.damper} damper), car {files[0].name}"
         summary["plots"] = (
             ride_figures(records, out, title)
             if spec.test == Scenario.RIDE
-            else handling_figures(records, out, out, title)
+            else handling_figures(records, out, out, title, course=spec.scenario().course)
         )
-    emit(summary, args.json)
+    title = (
+        f"sweep {spec.test}: {spec.control} law over {len(spec.c_facs)} c_fac x {len(spec.gains)} gains "
+        f"({spec.damper} damper, {spec.estimator} estimator)"
+    )
+    emit(summary, args.json, title=title)
     return 0

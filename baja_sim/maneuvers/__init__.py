@@ -21,9 +21,10 @@ import numpy as np
 
 from baja_control.errors import ModelInputError
 from baja_control.names import Scenario as ScenarioName
-from baja_sim.maneuvers.scenario import Path, Scenario, constant
+from baja_sim.maneuvers.scenario import Course, Path, Scenario, constant
 
 __all__ = [
+    "Course",
     "Path",
     "Scenario",
     "constant",
@@ -39,6 +40,31 @@ __all__ = [
 
 #: Seed Ch. 5.3.2: vehicle width used for the ISO 3888-1 lanes.
 VEHICLE_WIDTH_M = 1.51
+#: Seed Ch. 5.3.2: lateral offset of the single lane change, from ISO 3888-1 [m].
+LANE_OFFSET_M = 4.0
+#: Lane length drawn before and after the single lane change (ISO 3888-1 section length) [m].
+LANE_LENGTH_M = 15.0
+
+
+def _gate(x_m: float, y_centre_m: float, width_m: float) -> list[tuple[float, float]]:
+    """The two cones of a lane gate at ``x_m``: the lane's edges either side of its centre."""
+    return [(x_m, y_centre_m - 0.5 * width_m), (x_m, y_centre_m + 0.5 * width_m)]
+
+
+def _lanes(sections: list[tuple[float, float, float, float]]) -> tuple[tuple[float, float], ...]:
+    """Cones at the start and end of each lane section (x start, x end, y centre, width) [m]."""
+    cones: list[tuple[float, float]] = []
+    for x0, x1, y, w in sections:
+        cones += _gate(x0, y, w) + _gate(x1, y, w)
+    return tuple(cones)
+
+
+def path_course(path: Path, cones: tuple[tuple[float, float], ...], description: str) -> Course:
+    """The course of a path-following manoeuvre: its cones and the path as the reference line."""
+    x = path.x0_m + path.dx_m * np.arange(path.y_m.size)
+    return Course(cones, x, path.y_m.copy(), description)
+
+
 MANEUVERS = ("single_lane_change", "slalom", "double_lane_change")
 
 
@@ -98,8 +124,26 @@ def single_lane_change(
     duration_s: float = 6.0,
     output_rate_hz: float = 1000.0,
 ) -> Scenario:
-    """One full rack sine (left first), seed Ch. 5.3.2, flat road, open loop."""
+    """One full rack sine (left first), seed Ch. 5.3.2, flat road, open loop.
+
+    Its course (drawn, not followed: the steering is open loop) is the seed's 4 m lane offset
+    (ISO 3888-1, vehicle width 1.51 m): an entry lane ending where the steer begins and a
+    target lane 4 m to the left starting where it ends, each :data:`LANE_LENGTH_M` long, with
+    the ISO 3888-1 widths of sections 1 (1.1 b + 0.25) and 3 (b + 1); the reference line
+    runs from the entry lane's centre to the target lane's. The lanes' positions along x are
+    this drawing's (the seed states the offset only).
+    """
     v = _kmh(speed_kmh)
+    b = VEHICLE_WIDTH_M
+    x_in, x_out = v * start_s, v * (start_s + period_s)
+    course = Course(
+        _lanes(
+            [(x_in - LANE_LENGTH_M, x_in, 0.0, 1.1 * b + 0.25), (x_out, x_out + LANE_LENGTH_M, LANE_OFFSET_M, b + 1)]
+        ),
+        np.array([x_in - LANE_LENGTH_M, x_in, x_out, x_out + LANE_LENGTH_M]),
+        np.array([0.0, 0.0, LANE_OFFSET_M, LANE_OFFSET_M]),
+        f"ISO 3888-1 lanes, {LANE_OFFSET_M:g} m offset",
+    )
 
     def rack(t: np.ndarray) -> np.ndarray:
         tau = (np.asarray(t) - start_s) / period_s
@@ -113,6 +157,7 @@ def single_lane_change(
         rack_m=rack,
         output_rate_hz=output_rate_hz,
         description=f"rack sine {amplitude_m * 1e3:g} mm, {period_s:g} s, {speed_kmh:g} km/h",
+        course=course,
     )
 
 
@@ -121,10 +166,23 @@ def _smoothstep(u: np.ndarray) -> np.ndarray:
     return 0.5 - 0.5 * np.cos(np.pi * u)
 
 
+#: The slalom's cones (seed Ch. 4.5.2): count, spacing [m], x of the first [m], on y = 0.
+SLALOM_CONES = 5
+SLALOM_SPACING_M = 7.5
+SLALOM_FIRST_CONE_M = 15.0
+
+
+def slalom_cones(
+    n_cones: int = SLALOM_CONES, spacing_m: float = SLALOM_SPACING_M, first_cone_m: float = SLALOM_FIRST_CONE_M
+) -> tuple[tuple[float, float], ...]:
+    """The cone line of the slalom in odom (x, y) [m]."""
+    return tuple((first_cone_m + k * spacing_m, 0.0) for k in range(n_cones))
+
+
 def slalom_path(
-    n_cones: int = 5,
-    spacing_m: float = 7.5,
-    first_cone_m: float = 15.0,
+    n_cones: int = SLALOM_CONES,
+    spacing_m: float = SLALOM_SPACING_M,
+    first_cone_m: float = SLALOM_FIRST_CONE_M,
     amplitude_m: float = 1.0,
     lookahead_m: float = 2.5,
 ) -> Path:
@@ -154,6 +212,27 @@ def slalom(speed_kmh: float | None = None, output_rate_hz: float = 1000.0, looka
         path=path,
         output_rate_hz=output_rate_hz,
         description=f"slalom 5 cones x 7.5 m at {v * 3.6:.1f} km/h",
+        course=path_course(path, slalom_cones(), "5 cones, 7.5 m apart"),
+    )
+
+
+#: Where the double lane change's track begins on the path's x [m] (a lead-in before it).
+DLC_LEAD_M = 10.0
+
+
+def double_lane_change_cones(vehicle_width_m: float = VEHICLE_WIDTH_M) -> tuple[tuple[float, float], ...]:
+    """ISO 3888-1 cone gates in odom (x, y) [m]: entry lane (15 m, width 1.1 b + 0.25), side lane
+    (25 m from 45 m, width b + 1, at the lane offset of :func:`double_lane_change_path`), exit
+    lane (15 m from 95 m, width 1.3 b + 0.25)."""
+    b = vehicle_width_m
+    offset = (1.1 * b + 0.25) / 2.0 + 1.0 + (b + 1.0) / 2.0
+    lead = DLC_LEAD_M
+    return _lanes(
+        [
+            (lead, lead + 15.0, 0.0, 1.1 * b + 0.25),
+            (lead + 45.0, lead + 70.0, offset, b + 1.0),
+            (lead + 95.0, lead + 110.0, 0.0, 1.3 * b + 0.25),
+        ]
     )
 
 
@@ -164,7 +243,7 @@ def double_lane_change_path(vehicle_width_m: float = VEHICLE_WIDTH_M, lookahead_
     b = vehicle_width_m
     offset = (1.1 * b + 0.25) / 2.0 + 1.0 + (b + 1.0) / 2.0
     ds = 0.05
-    lead = 10.0
+    lead = DLC_LEAD_M
     x = np.arange(0.0, lead + 15 + 30 + 25 + 25 + 15 + 30.0, ds)
     xs = x - lead
     up = _smoothstep((xs - 15.0) / 30.0)
@@ -183,6 +262,7 @@ def double_lane_change(speed_kmh: float = 25.0, output_rate_hz: float = 1000.0, 
         path=path,
         output_rate_hz=output_rate_hz,
         description=f"ISO 3888-1 double lane change at {speed_kmh:g} km/h",
+        course=path_course(path, double_lane_change_cones(), "ISO 3888-1 double lane change"),
     )
 
 

@@ -51,6 +51,17 @@ class Path:
 
 
 @dataclass(frozen=True)
+class Course:
+    """What a manoeuvre's track looks like, for its path plot: the cones and the reference
+    line the car should follow, in odom [m] (x forward, y left, REP-103)."""
+
+    cones_m: tuple[tuple[float, float], ...]
+    reference_x_m: np.ndarray
+    reference_y_m: np.ndarray
+    description: str = ""
+
+
+@dataclass(frozen=True)
 class Scenario:
     """One run's inputs.
 
@@ -61,6 +72,7 @@ class Scenario:
     ``speed_mps``: prescribed forward speed program [m/s] -> rear axle spin = v / R_eff.
     ``rack_m``: open-loop steering rack program [m], positive left (ignored with ``path``).
     ``path``: reference path for the driver model (slalom, double lane change).
+    ``course``: the track as drawn in the path plot (cones, reference line); no input of the run.
     """
 
     name: str
@@ -73,6 +85,7 @@ class Scenario:
     seed: int = 0
     envelope_road: bool = True
     description: str = ""
+    course: Course | None = None
 
     def __post_init__(self) -> None:
         if not (np.isfinite(self.duration_s) and self.duration_s > 0):

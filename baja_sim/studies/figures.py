@@ -5,11 +5,15 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from baja_control.errors import ConfigError
 from baja_sim.studies.runner import grid_table, load_trace
+
+#: The passive factor's axis label: the value --c-fac takes (0..1), not a percentage.
+C_FAC_LABEL = "passive damping factor c_fac [1] (--c-fac, 0..1)"
 
 RIDE_PANELS = (
     ("weighted_rms_wb", None, "weighted RMS body a_z (Wb) [m/s^2]", "wb"),
@@ -51,36 +55,44 @@ def ride_figures(records: Sequence[dict], out_dir: Path, title: str) -> list[str
         cf, gs, Z = grid_table(records, metric, corner)
         fig = plt.figure(figsize=(12, 4.8))
         ax = fig.add_subplot(1, 2, 1)
-        im = ax.pcolormesh(gs, cf * 100, Z, shading="nearest", cmap="viridis")
+        # c_fac as the --c-fac option takes it: a fraction 0..1 of the baseline passive damping
+        im = ax.pcolormesh(gs, cf, Z, shading="nearest", cmap="viridis")
         fig.colorbar(im, ax=ax, label=label)
         i, j = np.unravel_index(np.nanargmin(Z), Z.shape)
-        ax.plot(gs[j], cf[i] * 100, "r*", ms=12, label=f"min {Z[i, j]:.3f} (G={gs[j]:g}, {cf[i] * 100:g} %)")
-        ax.set_xlabel("control gain G [N s/m]")
-        ax.set_ylabel("passive damping factor c_fac [%]")
+        ax.plot(gs[j], cf[i], "r*", ms=12, label=f"min {Z[i, j]:.3f} (G={gs[j]:g} N s/m, c_fac {cf[i]:g})")
+        ax.set_xlabel("control gain G [N s/m] (--gains)")
+        ax.set_ylabel(C_FAC_LABEL)
         ax.legend(loc="upper right", fontsize=8)
         if len(cf) > 1 and len(gs) > 1:
             ax3 = fig.add_subplot(1, 2, 2, projection="3d")
-            GG, CC = np.meshgrid(gs, cf * 100)
+            GG, CC = np.meshgrid(gs, cf)
             ax3.plot_surface(GG, CC, Z, cmap="viridis", linewidth=0, antialiased=True)
             ax3.set_xlabel("G [N s/m]")
-            ax3.set_ylabel("c_fac [%]")
-            ax3.set_zlabel(label.split("[")[0].strip()[:18])
+            ax3.set_ylabel("c_fac [1]")
+            ax3.set_zlabel(label[:18] if "[" not in label else label[label.index("[") :])
         fig.suptitle(title)
         files.append(_save(fig, out_dir / f"ride_{tag}.png"))
     return files
 
 
 def handling_figures(
-    records: Sequence[dict], sweep_dir: Path, out_dir: Path, title: str, prefix: str = "handling"
+    records: Sequence[dict],
+    sweep_dir: Path,
+    out_dir: Path,
+    title: str,
+    prefix: str = "handling",
+    course: Any = None,
 ) -> list[str]:
-    """Angles, rates, tyre forces, path, accelerations vs time, one line per setting."""
+    """Angles, rates, tyre forces, path, accelerations vs time, one line per setting (a legend
+    on every panel); the path with the manoeuvre's ``course`` (:class:`baja_sim.maneuvers.Course`:
+    cones and reference line)."""
     plt = _plt()
     out_dir.mkdir(parents=True, exist_ok=True)
     runs = []
     for r in records:
         tr = load_trace(sweep_dir, r)
         if tr is not None:
-            runs.append((f"{r['c_fac'] * 100:g} % + G={r['gain']:g}", tr))
+            runs.append((f"c_fac {r['c_fac']:g} + G {r['gain']:g} N s/m", tr))
     if not runs:
         return []
     files = []
@@ -90,25 +102,25 @@ def handling_figures(
             "angles",
             "Fig. 5-18: pitch, roll, yaw [deg]",
             [
-                ("pitch", lambda t: deg(t["euler_rad"][:, 1])),
-                ("roll", lambda t: deg(t["euler_rad"][:, 0])),
-                ("yaw", lambda t: deg(t["euler_rad"][:, 2] - t["euler_rad"][0, 2])),
+                ("pitch [deg]", lambda t: deg(t["euler_rad"][:, 1])),
+                ("roll [deg]", lambda t: deg(t["euler_rad"][:, 0])),
+                ("yaw [deg]", lambda t: deg(t["euler_rad"][:, 2] - t["euler_rad"][0, 2])),
             ],
         ),
         (
             "rates",
             "Fig. 5-19: pitch, roll, yaw rates [deg/s]",
             [
-                ("pitch rate", lambda t: deg(t["angular_velocity_body_radps"][:, 1])),
-                ("roll rate", lambda t: deg(t["angular_velocity_body_radps"][:, 0])),
-                ("yaw rate", lambda t: deg(t["angular_velocity_body_radps"][:, 2])),
+                ("pitch rate [deg/s]", lambda t: deg(t["angular_velocity_body_radps"][:, 1])),
+                ("roll rate [deg/s]", lambda t: deg(t["angular_velocity_body_radps"][:, 0])),
+                ("yaw rate [deg/s]", lambda t: deg(t["angular_velocity_body_radps"][:, 2])),
             ],
         ),
         (
             "tyre_forces",
             "Fig. 5-20: vertical tyre forces [N]",
             [
-                (c, (lambda k: lambda t: t["tyre_vertical_force_n"][:, k])(i))
+                (f"{c} Fz [N]", (lambda k: lambda t: t["tyre_vertical_force_n"][:, k])(i))
                 for i, c in enumerate(("FL", "FR", "RL", "RR"))
             ],
         ),
@@ -116,8 +128,8 @@ def handling_figures(
             "accel",
             "Fig. 5-22: accelerations at the CoM [g]",
             [
-                ("a_x", lambda t: t["accel_body_mps2"][:, 0] / 9.80665),
-                ("a_y", lambda t: t["accel_body_mps2"][:, 1] / 9.80665),
+                ("a_x [g]", lambda t: t["accel_body_mps2"][:, 0] / 9.80665),
+                ("a_y [g]", lambda t: t["accel_body_mps2"][:, 1] / 9.80665),
             ],
         ),
     ]
@@ -129,16 +141,22 @@ def handling_figures(
                 ax.plot(tr["time_s"], fn(tr), label=label, lw=1)
             ax.set_ylabel(name)
             ax.grid(alpha=0.3)
-        axs[0].legend(fontsize=7, ncol=3)
+            if len(runs) > 1:
+                ax.legend(fontsize=6, ncol=3)
         axs[-1].set_xlabel("t [s]")
         fig.suptitle(f"{title} - {head}")
         files.append(_save(fig, out_dir / f"{prefix}_{tag}.png"))
     fig, ax = plt.subplots(figsize=(9, 4))
     for label, tr in runs:
         ax.plot(tr["position_m"][:, 0], tr["position_m"][:, 1] - tr["position_m"][0, 1], label=label, lw=1)
+    if course is not None:
+        ax.plot(course.reference_x_m, course.reference_y_m, "k--", lw=0.8, label="reference")
+        if course.cones_m:
+            cones = np.asarray(course.cones_m, dtype=float)
+            ax.plot(cones[:, 0], cones[:, 1], "^", color="orange", ms=6, ls="none", label="cones", gid="cones")
     ax.set_xlabel("X [m]")
     ax.set_ylabel("lateral Y [m]")
-    ax.set_title(f"{title} - Fig. 5-21: path")
+    ax.set_title(f"{title} - Fig. 5-21: path" + (f" ({course.description})" if course is not None else ""))
     ax.legend(fontsize=7, ncol=3)
     ax.grid(alpha=0.3)
     files.append(_save(fig, out_dir / f"{prefix}_path.png"))

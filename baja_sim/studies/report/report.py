@@ -168,6 +168,7 @@ def _full_report(
 ) -> StudySummary:
     from dataclasses import replace
 
+    from baja_sim.maneuvers import handling
     from baja_sim.studies.figures import handling_figures, ride_figures
     from baja_sim.studies.report.checks import trend_checks
     from baja_sim.studies.report.render import render_markdown
@@ -175,24 +176,32 @@ def _full_report(
     from baja_sim.studies.report.table import table_rows
 
     res = run_studies(out, progress=progress, duration_s=duration_s, executor=executor, config=config)
+    car = f"car {Path(config).name}" if config is not None else "car vehicle.yaml"
+    lane = handling("single_lane_change").course
     fig_dir = out / "figures" if config is None else out / f"figures-{Path(config).stem}"
     sweeps = out / "sweeps"
     figs = {
         "ride skyhook (Fig. 5-6, 5-7)": ride_figures(
-            res["ride_skyhook"], fig_dir / "skyhook", "ride, skyhook, ideal forces"
+            res["ride_skyhook"], fig_dir / "skyhook", f"ride, skyhook law, ideal forces, {car}"
         ),
         "ride groundhook (Fig. 5-8, 5-9)": ride_figures(
-            res["ride_groundhook"], fig_dir / "groundhook", "ride, groundhook, ideal forces"
+            res["ride_groundhook"], fig_dir / "groundhook", f"ride, groundhook law, ideal forces, {car}"
         ),
         "lane change skyhook (Fig. 5-18..5-22)": handling_figures(
-            res["slc_skyhook"], sweeps / "slc_skyhook", fig_dir, "single lane change, skyhook", "slc_skyhook"
+            res["slc_skyhook"],
+            sweeps / "slc_skyhook",
+            fig_dir,
+            f"single lane change, skyhook law, {car}",
+            "slc_skyhook",
+            course=lane,
         ),
         "lane change groundhook (Fig. 5-23..5-27)": handling_figures(
             res["slc_groundhook"],
             sweeps / "slc_groundhook",
             fig_dir,
-            "single lane change, groundhook",
+            f"single lane change, groundhook law, {car}",
             "slc_groundhook",
+            course=lane,
         ),
     }
     checks = trend_checks(res)
