@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 from typing import Any
 
@@ -97,7 +96,9 @@ def run_cmd(args: argparse.Namespace) -> int:
         source_rt_priority=args.source_rt_priority,
         hardware_sim=args.hardware_sim,
     )
-    result = run_graph(spec, progress=lambda s: print(f"[graph] {s}", file=sys.stderr))
+    from baja_sim.cli.feedback import stage_printer
+
+    result = run_graph(spec, progress=stage_printer(args, "graph"))
     summary = summarize(result.bag, args.scenario, args.namespace)
     summary["wall_s"] = result.wall_s
     summary["run_report"] = {

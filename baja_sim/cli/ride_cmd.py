@@ -24,6 +24,11 @@ def add_vehicle_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--plot", default=None, metavar="DIR", help="write PNG plots into DIR")
 
 
+#: Simulated time beyond which ``baja ride`` says on stderr that it is working [s]: a 20 s
+#: ride takes a few seconds of wall time, a 200 s one tens of seconds.
+LONG_RIDE_S = 60.0
+
+
 def register(sub: Any) -> None:
     p = sub.add_parser("ride", help="ride comfort run of the 12-DOF model (Belgian block by default)")
     p.add_argument(
@@ -160,6 +165,10 @@ def main_ride(args: argparse.Namespace) -> int:
 
     spec = RideSpec(args.road, args.speed_kmh, args.duration, args.seed)
     (vehicle, vehicle_path), (control, control_path) = vehicle_from_args(args), control_from_args(args, False)
+    if args.duration > LONG_RIDE_S:
+        from baja_sim.cli.feedback import stage_printer
+
+        stage_printer(args, "ride")(f"simulating {args.duration:g} s of driving; the figures follow when it is done")
     result = run_ride(spec, vehicle, control)
     title = run_title(f"ride {args.road} at {args.speed_kmh:g} km/h", result.summary, vehicle_path)
     summary = run_summary(result, [vehicle_path, control_path], args, title)
