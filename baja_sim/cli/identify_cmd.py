@@ -86,11 +86,11 @@ def run(args: argparse.Namespace) -> int:
         res = identify_inertia(tables)
         text = output.inertia_yaml(res)
         if args.plot:
-            traces = []
+            traces, signal = [], None
             for tab in tables:
-                _, t, y, w = run_trace(tab)
+                signal, t, y, w = run_trace(tab)
                 traces.append((tab.path, t[w], y[w]))
-            plot_path = output.plot_inertia(res, traces, args.plot)
+            plot_path = output.plot_inertia(res, traces, args.plot, signal=signal)
     else:
         vehicle = _vehicle_params(args.config)
         res = _run_unit(args, tables, vehicle)

@@ -110,8 +110,8 @@ CORNERS: tuple[str, ...] = ("FL", "FR", "RL", "RR")
 AXLES: tuple[str, ...] = ("front", "rear")
 
 #: Keys naming files the command read, and files it wrote.
-READ_KEYS: tuple[str, ...] = ("config",)
-WRITTEN_KEYS: tuple[str, ...] = ("plots", "plot", "files", "out", "csv", "json")
+READ_KEYS: tuple[str, ...] = ("config", "tir_file", "parameter_files")
+WRITTEN_KEYS: tuple[str, ...] = ("plots", "plot", "files", "out", "csv", "json", "outputs")
 
 #: ``mode M/strategy S`` as ``DamperForceDemand`` carries it (``baja replay --mode controller``).
 _MODE_CODE = re.compile(r"^mode (?P<mode>\d+)/strategy (?P<strategy>\d+)$")
@@ -298,13 +298,16 @@ def block(
 
 
 def _files(value: Any) -> list[str]:
+    """The file names in ``value`` (a name, a list of them, a mapping of either), each once."""
     if value is None:
         return []
     if isinstance(value, (list, tuple)):
-        return [str(v) for v in value]
-    if isinstance(value, Mapping):
-        return [str(v) for v in value.values()]
-    return [str(value)]
+        names = [f for v in value for f in _files(v)]
+    elif isinstance(value, Mapping):
+        names = [f for v in value.values() for f in _files(v)]
+    else:
+        names = [str(value)]
+    return list(dict.fromkeys(names))
 
 
 def file_lines(read: Sequence[str], written: Sequence[str]) -> list[str]:

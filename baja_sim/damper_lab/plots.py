@@ -35,7 +35,8 @@ def make_plots(out_dir: str | Path, quick: bool = False) -> list[str]:
         a2.plot(runs[i].velocity_mps[last], rec.force_n[last], label=f"{i:.2f} A")
     a1.set(xlabel="displacement [mm] (extension +)", ylabel="force [N] (tension +)")
     a2.set(xlabel="velocity [m/s]", ylabel="force [N]")
-    a1.legend(fontsize=8)
+    a1.legend(fontsize=8, title="coil current")
+    a2.legend(fontsize=8, title="coil current")
     fig.suptitle("SYNTHETIC reference damper, 30 mm / 2 Hz sinusoid (cf. seed Fig. 3-3/3-4)")
     fig.tight_layout()
     p = out / "damper_loops_sinusoid.png"

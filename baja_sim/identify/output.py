@@ -221,10 +221,18 @@ def plot_cg(res: CgResult, out_dir: str | Path) -> Path:
     return _save(plt, fig, path)
 
 
+#: Unit of each oscillation column an inertia run may carry (:data:`baja_sim.identify.inertia.SIGNAL_COLUMNS`).
+SIGNAL_UNITS = {"deflection_m": "m", "angle_rad": "rad", "angular_rate_radps": "rad/s"}
+
+
 def plot_inertia(
-    res: InertiaResult, tables_t_y: Sequence[tuple[str, np.ndarray, np.ndarray]], out_dir: str | Path
+    res: InertiaResult,
+    tables_t_y: Sequence[tuple[str, np.ndarray, np.ndarray]],
+    out_dir: str | Path,
+    signal: str | None = None,
 ) -> Path:
-    """Each run's trace with its fitted decay envelope, and the per-run inertia."""
+    """Each run's trace with its fitted decay envelope, and the per-run inertia; ``signal``:
+    the runs' oscillation column (its unit on the y axis)."""
     plt, fig, ax = _figure(1, 2, (12.0, 5.0))
     for (src, t, y), _run in zip(tables_t_y, res.runs):
         osc = fit_oscillation(t, y, src)
@@ -233,7 +241,7 @@ def plot_inertia(
         (line,) = ax[0][0].plot(tt, y, lw=0.6, label=Path(src).name)
         ax[0][0].plot(tt, osc.offset + env, "--", color=line.get_color(), lw=0.8)
     ax[0][0].set_xlabel("time [s]")
-    ax[0][0].set_ylabel("trace")
+    ax[0][0].set_ylabel(f"{signal} [{SIGNAL_UNITS[signal]}]" if signal in SIGNAL_UNITS else "trace [as recorded]")
     ax[0][0].set_title("free decay and fitted envelope")
     ax[0][0].grid(True)
     if len(res.runs) <= 10:

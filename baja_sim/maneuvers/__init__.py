@@ -128,7 +128,8 @@ def single_lane_change(
 
     Its course (drawn, not followed: the steering is open loop) is the seed's 4 m lane offset
     (ISO 3888-1, vehicle width 1.51 m): an entry lane ending where the steer begins and a
-    target lane 4 m to the left starting where it ends, each :data:`LANE_LENGTH_M` long, with
+    target lane 4 m to the left starting where it ends, each :data:`LANE_LENGTH_M` long (the
+    entry lane no further back than the car's start), with
     the ISO 3888-1 widths of sections 1 (1.1 b + 0.25) and 3 (b + 1); the reference line
     runs from the entry lane's centre to the target lane's. The lanes' positions along x are
     this drawing's (the seed states the offset only).
@@ -136,11 +137,10 @@ def single_lane_change(
     v = _kmh(speed_kmh)
     b = VEHICLE_WIDTH_M
     x_in, x_out = v * start_s, v * (start_s + period_s)
+    x_entry = max(0.0, x_in - LANE_LENGTH_M)  # the car starts at x = 0
     course = Course(
-        _lanes(
-            [(x_in - LANE_LENGTH_M, x_in, 0.0, 1.1 * b + 0.25), (x_out, x_out + LANE_LENGTH_M, LANE_OFFSET_M, b + 1)]
-        ),
-        np.array([x_in - LANE_LENGTH_M, x_in, x_out, x_out + LANE_LENGTH_M]),
+        _lanes([(x_entry, x_in, 0.0, 1.1 * b + 0.25), (x_out, x_out + LANE_LENGTH_M, LANE_OFFSET_M, b + 1)]),
+        np.array([x_entry, x_in, x_out, x_out + LANE_LENGTH_M]),
         np.array([0.0, 0.0, LANE_OFFSET_M, LANE_OFFSET_M]),
         f"ISO 3888-1 lanes, {LANE_OFFSET_M:g} m offset",
     )

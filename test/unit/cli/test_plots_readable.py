@@ -210,3 +210,34 @@ def test_the_validation_table_names_the_unit_of_each_rms_error():
     assert rows[0].split()[:2] == ["channel", "unit"]
     units = {r.split()[0]: r.split()[1] for r in rows[2:]}
     assert units == {"damper_stroke_fl": "m", "gyro_yaw_rate": "rad/s"}
+
+
+@pytest.fixture
+def saved_figures(monkeypatch):
+    """Every figure a command saves, kept open instead of written."""
+    saved = []
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", lambda fig, path, **kw: saved.append((str(path), fig)))
+    monkeypatch.setattr(plt, "close", lambda fig=None: None)
+    yield saved
+    monkeypatch.undo()
+    plt.close("all")
+
+
+def test_the_quarter_car_plot_names_the_law(tmp_path, capsys, saved_figures):
+    from baja_sim.cli.main import main
+
+    argv = ["quarter-car", "--duration", "3", "--control", "skyhook", "--gain", "900", "--plot", str(tmp_path)]
+    assert main(argv) == 0
+    assert len(saved_figures) == 1
+    fig = saved_figures[0][1]
+    assert_readable(fig)
+    assert "skyhook law, G 900 N s/m" in fig._suptitle.get_text()
+
+
+def test_the_damper_plots_are_readable(tmp_path, saved_figures):
+    from baja_sim.damper_lab.plots import make_plots
+
+    make_plots(tmp_path, quick=True)
+    assert saved_figures
+    for path, fig in saved_figures:
+        assert_readable(fig, path)

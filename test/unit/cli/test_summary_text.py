@@ -170,3 +170,13 @@ def test_json_is_the_summary_unchanged(capsys):
 
 def test_corner_labels_are_in_the_message_order():
     assert CORNERS == ("FL", "FR", "RL", "RR")
+
+
+def test_files_read_in_a_mapping_of_lists_are_listed_once_each():
+    data = {
+        "samples": 3,
+        "parameter_files": {"damper_controller": ["/r/a.yaml", "/r/b.yaml"], "system_controller": ["/r/a.yaml"]},
+        "outputs": "/w/outputs",
+    }
+    lines = format_summary(data).splitlines()
+    assert lines == ["samples  3", "read   /r/a.yaml", "       /r/b.yaml", "wrote  /w/outputs"]
