@@ -108,6 +108,7 @@ def run(args: argparse.Namespace) -> int:
         result["yaml"] = text
     emit(result, args.json)
     if not args.out and not args.json:
+        print()
         print(text, end="")
     return 0
 

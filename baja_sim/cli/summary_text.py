@@ -82,6 +82,9 @@ KEY_UNITS: dict[str, str] = {
     "wheel_rms_lp20hz_axle": "m/s^2",
     # the quarter car's speed: metres per second, not milliseconds
     "speed_ms": "m/s",
+    # exponents and ratios whose names end like a unit
+    "polytropic_n": "",
+    "preload_relative_error": "",
     # validation figures of one channel (the channel's own SI unit is not known here)
     "nrms": "",
     "correlation": "",
@@ -112,6 +115,9 @@ AXLES: tuple[str, ...] = ("front", "rear")
 #: Keys naming files the command read, and files it wrote.
 READ_KEYS: tuple[str, ...] = ("config", "tir_file", "parameter_files")
 WRITTEN_KEYS: tuple[str, ...] = ("plots", "plot", "files", "out", "csv", "json", "outputs")
+
+#: Numbers on one line of a long list (a measured curve); the rest on the next lines.
+LIST_WRAP = 8
 
 #: ``mode M/strategy S`` as ``DamperForceDemand`` carries it (``baja replay --mode controller``).
 _MODE_CODE = re.compile(r"^mode (?P<mode>\d+)/strategy (?P<strategy>\d+)$")
@@ -289,6 +295,16 @@ def block(
                     lines += block(item, indent + "    ")
                 else:
                     lines.append(f"{indent}  {value_text(key, item)}")
+        elif (
+            isinstance(value, (list, tuple))
+            and len(value) > LIST_WRAP + 2
+            and all(_is_number(v) for v in value)
+            and key not in VALUE_TEXT
+        ):
+            unit = unit_of(key, parent)
+            lines.append(f"{indent}{key}{f' [{unit}]' if unit else ''} ({len(value)} values):{note}")
+            for i in range(0, len(value), LIST_WRAP):
+                lines.append(f"{indent}  " + ", ".join(plain(v) for v in value[i : i + LIST_WRAP]))
         elif isinstance(value, str) and "\n" in value:
             lines.append(f"{indent}{key}:{note}")
             lines += [f"{indent}  {v}" for v in value.splitlines()]

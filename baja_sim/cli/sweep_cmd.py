@@ -131,7 +131,7 @@ def main_sweep(args: argparse.Namespace) -> int:
     if not args.no_plots:
         from baja_sim.studies.figures import handling_figures, ride_figures
 
-        title = f"{spec.test} {spec.control} ({spec.damper} damper), car {files[0].name}"
+        title = f"{spec.test}, {spec.control} law ({spec.damper} damper), car {files[0].name}"
         summary["plots"] = (
             ride_figures(records, out, title)
             if spec.test == Scenario.RIDE

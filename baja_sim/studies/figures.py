@@ -69,7 +69,7 @@ def ride_figures(records: Sequence[dict], out_dir: Path, title: str) -> list[str
             ax3.plot_surface(GG, CC, Z, cmap="viridis", linewidth=0, antialiased=True)
             ax3.set_xlabel("G [N s/m]")
             ax3.set_ylabel("c_fac [1]")
-            ax3.set_zlabel(label[:18] if "[" not in label else label[label.index("[") :])
+            ax3.set_zlabel(f"{metric} {label[label.index('[') :]}" if "[" in label else metric)
         fig.suptitle(title)
         files.append(_save(fig, out_dir / f"ride_{tag}.png"))
     return files
