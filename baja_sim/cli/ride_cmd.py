@@ -166,8 +166,10 @@ def main_ride(args: argparse.Namespace) -> int:
     spec = RideSpec(args.road, args.speed_kmh, args.duration, args.seed)
     (vehicle, vehicle_path), (control, control_path) = vehicle_from_args(args), control_from_args(args, False)
     if args.duration > LONG_RIDE_S:
+        from baja_sim.api import ride_memory
         from baja_sim.cli.feedback import stage_printer
 
+        ride_memory(spec, vehicle)  # a run beyond the memory budget is refused before any notice
         stage_printer(args, "ride")(f"simulating {args.duration:g} s of driving; the figures follow when it is done")
     result = run_ride(spec, vehicle, control)
     title = run_title(f"ride {args.road} at {args.speed_kmh:g} km/h", result.summary, vehicle_path)
