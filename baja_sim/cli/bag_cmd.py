@@ -101,9 +101,10 @@ def plot_cmd(args: argparse.Namespace) -> int:
     return 0
 
 
-def _progress_bar():
-    """A tqdm bar over the CSV's bytes on an interactive terminal, else None (no noise in logs and pipes)."""
-    if not sys.stderr.isatty():
+def _progress_bar(quiet: bool = False):
+    """A tqdm bar over the CSV's bytes on an interactive terminal, else None (no noise in logs
+    and pipes, nothing with ``--quiet``)."""
+    if quiet or not sys.stderr.isatty():
         return None, None
     from tqdm import tqdm
 
@@ -136,7 +137,7 @@ def import_cmd(args: argparse.Namespace) -> int:
     from baja_control.params.paths import resolve_config
     from baja_sim.bag.importer import import_csv
 
-    bar, update = _progress_bar()
+    bar, update = _progress_bar(args.quiet)
     channels = resolve_config(args.channels, key="--channels")
     try:
         with _stop_signals_interrupt():

@@ -110,5 +110,8 @@ def main_report(args: argparse.Namespace) -> int:
     from dataclasses import replace
 
     summary = replace(summary, config=files)
-    emit(summary.to_json() if args.json else summary.brief(), args.json)
+    title = f"report study ({args.studies}): the dissertation's Ch. 5 on our model" + (
+        f", car {Path(args.vehicle).name} over vehicle.yaml" if args.vehicle else ", car vehicle.yaml"
+    )
+    emit(summary.to_json() if args.json else summary.brief(), args.json, title=title)
     return 0

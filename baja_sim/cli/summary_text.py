@@ -114,7 +114,7 @@ AXLES: tuple[str, ...] = ("front", "rear")
 
 #: Keys naming files the command read, and files it wrote.
 READ_KEYS: tuple[str, ...] = ("config", "tir_file", "parameter_files")
-WRITTEN_KEYS: tuple[str, ...] = ("plots", "plot", "files", "out", "csv", "json", "outputs")
+WRITTEN_KEYS: tuple[str, ...] = ("plots", "plot", "files", "out", "csv", "json", "outputs", "report")
 
 #: Numbers on one line of a long list (a measured curve); the rest on the next lines.
 LIST_WRAP = 8
