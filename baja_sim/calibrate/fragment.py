@@ -31,7 +31,7 @@ def atomic_write(path: Path, text: str, force: bool, check=None) -> None:
     if path.exists() and not force:
         raise ConfigError(f"{path}: exists; refusing to overwrite (use --force)")
     if not path.parent.is_dir():
-        raise ConfigError(missing_file(path, path.parent, kind="directory"))
+        raise ConfigError(missing_file("--out", path.parent, f"expected the directory of {path} to exist", "directory"))
     write_text_atomic(path, text, force=force, option="--out", check=check)
 
 

@@ -42,11 +42,11 @@ def run_calibration(
 
     out = Path(out)
     ens_out = Path(ensemble_out) if ensemble_out else ensemble_path_for(out)
-    for p in (out, ens_out):  # refuse before a long run, not after it
+    for option, p in (("--out", out), ("--ensemble-out", ens_out)):  # refuse before a long run, not after it
         if p.exists() and not force:
             raise ConfigError(f"{p}: exists; refusing to overwrite (use --force)")
         if not p.parent.exists():
-            raise ConfigError(missing_file(p, p.parent, kind="directory"))
+            raise ConfigError(missing_file(option, p.parent, f"expected the directory of {p} to exist", "directory"))
     base_path = Path(vehicle) if vehicle else config_file("vehicle.yaml")
     base = load_params(base_path, VehicleParams, "vehicle_simulator")
     table = load_parameters(parameters or config_file("calibration/parameters.yaml"))
