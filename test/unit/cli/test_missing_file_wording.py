@@ -11,7 +11,7 @@ from baja_sim.cli.main import main
 
 #: The one form, as a command prints it: ``baja <command>: error: <who>: '<path>': no such file``.
 FORM = re.compile(
-    r"^baja [a-z -]+: error: (?P<who>[^:]+): '(?P<path>[^']*nope[^']*)': no such (file|file or directory)"
+    r"^baja [a-z -]+: error: (?P<who>[^:]+): '(?P<path>[^']*nope[^']*)': no such (file|file or directory|directory)"
 )
 
 
@@ -27,6 +27,7 @@ FORM = re.compile(
         (["bag", "import", "{d}/x.csv", "--channels", "{d}/nope.yaml", "--out", "{d}/b"], "--channels"),
         (["replay", "{d}/nope", "--mode", "validate"], "bag"),
         (["report", "study", "--out", "{d}/r", "--vehicle", "{d}/nope.yaml", "--studies", "quick"], "--vehicle"),
+        (["calibrate", "--out", "{d}/nope/fit.yaml", "--quick"], "--out"),
     ],
 )
 def test_a_missing_input_is_worded_one_way(capsys, tmp_path, argv, who):
