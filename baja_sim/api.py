@@ -40,6 +40,7 @@ from baja_sim.studies.grid import SweepPoint
 
 if TYPE_CHECKING:
     import os
+    from collections.abc import Callable
 
     from baja_control.control.params import LawParams
     from baja_sim.closed_loop import ClosedLoopController, ClosedLoopSettings
@@ -432,13 +433,19 @@ def handling_summary(
     return out
 
 
-def run_ride(spec: RideSpec, vehicle: VehicleParams, control: ClosedLoopSettings | None = None) -> RunResult:
-    """Drive ``spec`` with ``vehicle``; ``control`` None: the passive car (no controller)."""
+def run_ride(
+    spec: RideSpec,
+    vehicle: VehicleParams,
+    control: ClosedLoopSettings | None = None,
+    progress: Callable[[float], None] | None = None,
+) -> RunResult:
+    """Drive ``spec`` with ``vehicle``; ``control`` None: the passive car (no controller).
+    ``progress(t_s)``: the simulated time reached [s], a few dozen times over the run."""
     from baja_sim.vehicle.runner import drive_figures, simulate_detailed
 
     ride_memory(spec, vehicle)
     controller, plant = closed_loop_controller(control, vehicle)
-    trace, aux = simulate_detailed(spec.scenario(), vehicle, controller=controller, plant=plant)
+    trace, aux = simulate_detailed(spec.scenario(), vehicle, controller=controller, plant=plant, progress=progress)
     drive = drive_figures(vehicle.drive.mode, aux)
     return RunResult({**ride_summary(spec, vehicle, trace), **drive, **control_summary(controller)}, trace)
 

@@ -22,15 +22,15 @@ class PlainProgress:
 
     def __init__(
         self,
-        total: int,
+        total: float,
         desc: str,
         unit: str = "",
-        initial: int = 0,
+        initial: float = 0,
         stream: TextIO | None = None,
         interval_s: float = PLAIN_INTERVAL_S,
         clock: Any = time.monotonic,
     ) -> None:
-        self.total, self.desc, self.unit, self.n = int(total), desc, unit, int(initial)
+        self.total, self.desc, self.unit, self.n = total, desc, unit, initial
         self.stream = stream or sys.stderr
         self.interval_s, self.clock = interval_s, clock
         self._last = clock()
@@ -40,14 +40,14 @@ class PlainProgress:
         """``desc: n/total unit (pct %)``."""
         unit = f" {self.unit}" if self.unit else ""
         pct = f" ({100.0 * self.n / self.total:.0f} %)" if self.total > 0 else ""
-        return f"{self.desc}: {self.n}/{self.total}{unit}{pct}"
+        return f"{self.desc}: {self.n:g}/{self.total:g}{unit}{pct}"
 
     def _print(self) -> None:
         print(self.line(), file=self.stream, flush=True)
         self._last = self.clock()
 
-    def update(self, k: int = 1) -> None:
-        self.n += int(k)
+    def update(self, k: float = 1) -> None:
+        self.n += k
         if self.clock() - self._last >= self.interval_s:
             self._print()
 
@@ -60,18 +60,18 @@ class PlainProgress:
 class NoProgress:
     """Progress that prints nothing (``--quiet``); counts, so callers may still read ``n``."""
 
-    def __init__(self, total: int = 0, initial: int = 0) -> None:
-        self.total, self.n = int(total), int(initial)
+    def __init__(self, total: float = 0, initial: float = 0) -> None:
+        self.total, self.n = total, initial
 
-    def update(self, k: int = 1) -> None:
-        self.n += int(k)
+    def update(self, k: float = 1) -> None:
+        self.n += k
 
     def close(self) -> None:
         pass
 
 
 def progress_bar(
-    total: int, desc: str, unit: str = "", enabled: bool = True, initial: int = 0, stream: TextIO | None = None
+    total: float, desc: str, unit: str = "", enabled: bool = True, initial: float = 0, stream: TextIO | None = None
 ) -> Any:
     """A tqdm bar on a terminal, :class:`PlainProgress` elsewhere, :class:`NoProgress` when not
     ``enabled``; each has ``update(k)``, ``close()``, ``n`` and ``total``."""
@@ -83,3 +83,12 @@ def progress_bar(
 
         return tqdm(total=total, initial=initial, desc=desc, unit=unit or "it", file=stream)
     return PlainProgress(total, desc, unit, initial, stream)
+
+
+def time_reporter(bar: Any) -> Any:
+    """``report(t)`` that moves ``bar`` to ``t`` (a run's simulated time reached [s])."""
+
+    def report(t: float) -> None:
+        bar.update(min(float(t), float(bar.total)) - bar.n)
+
+    return report

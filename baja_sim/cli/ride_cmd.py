@@ -24,8 +24,8 @@ def add_vehicle_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--plot", default=None, metavar="DIR", help="write PNG plots into DIR")
 
 
-#: Simulated time beyond which ``baja ride`` says on stderr that it is working [s]: a 20 s
-#: ride takes a few seconds of wall time, a 200 s one tens of seconds.
+#: Simulated time beyond which ``baja ride`` shows its progress on stderr [s]: a 20 s ride
+#: takes a few seconds of wall time, a 200 s one tens of seconds.
 LONG_RIDE_S = 60.0
 
 
@@ -165,13 +165,18 @@ def main_ride(args: argparse.Namespace) -> int:
 
     spec = RideSpec(args.road, args.speed_kmh, args.duration, args.seed)
     (vehicle, vehicle_path), (control, control_path) = vehicle_from_args(args), control_from_args(args, False)
+    bar = None
     if args.duration > LONG_RIDE_S:
         from baja_sim.api import ride_memory
-        from baja_sim.cli.feedback import stage_printer
+        from baja_sim.progress import progress_bar, time_reporter
 
-        ride_memory(spec, vehicle)  # a run beyond the memory budget is refused before any notice
-        stage_printer(args, "ride")(f"simulating {args.duration:g} s of driving; the figures follow when it is done")
-    result = run_ride(spec, vehicle, control)
+        ride_memory(spec, vehicle)  # a run beyond the memory budget is refused before any progress
+        bar = progress_bar(args.duration, "ride", "s simulated", enabled=not args.quiet)
+    try:
+        result = run_ride(spec, vehicle, control, progress=None if bar is None else time_reporter(bar))
+    finally:
+        if bar is not None:
+            bar.close()
     title = run_title(f"ride {args.road} at {args.speed_kmh:g} km/h", result.summary, vehicle_path)
     summary = run_summary(result, [vehicle_path, control_path], args, title)
     emit(summary, args.json, title=title, notes={"duration_s": settle_note(args.duration)})

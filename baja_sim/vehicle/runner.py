@@ -6,8 +6,9 @@ See the package docstring (:mod:`baja_sim.vehicle`) for the controller hook cont
 from __future__ import annotations
 
 from collections import deque
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from itertools import pairwise
 from typing import Any, Protocol
 
 import numpy as np
@@ -149,9 +150,15 @@ def simulate_detailed(
     controller: Any = None,
     plant: str = "ideal",
     model: ModelArrays | None = None,
+    progress: Callable[[float], None] | None = None,
 ) -> tuple[VehicleTrace, np.ndarray]:
     """:func:`simulate`, and the kernel's auxiliary outputs at the trace's samples
-    ((N, kernel.N_AUX): the drive torque and power among them, kernel.A_DRIVE_*)."""
+    ((N, kernel.N_AUX): the drive torque and power among them, kernel.A_DRIVE_*).
+
+    ``progress(t_s)``: called with the simulated time reached [s], :data:`PROGRESS_CALLS`
+    times over the run. The passive run then integrates in as many pieces; the kernel
+    advances the state in place and indexes its programs by absolute step, so the pieces give
+    the same trace as one call (the closed loop calls it per control period anyway)."""
     params = params or VehicleParams()
     model = model or build_model(params, plant=plant)
     if (model.P[K.P_MRMODE] > 0.5) != (plant == Plant.BOUC_WEN):
@@ -184,7 +191,11 @@ def simulate_detailed(
 
     written = 0
     if controller is None:
-        written = K.integrate(x, mr, 0.0, n_steps + 1, h, out_every, *args, np.zeros(4), *tail, 0)
+        edges = [0, n_steps + 1] if progress is None else _progress_edges(n_steps + 1)
+        for k0, k1 in pairwise(edges):
+            written += K.integrate(x, mr, k0 * h, k1 - k0, h, out_every, *args, np.zeros(4), *tail, written)
+            if progress is not None:
+                progress(k1 * h)
     else:
         written = _closed_loop(
             controller,
@@ -205,6 +216,7 @@ def simulate_detailed(
             path_dx,
             lookahead,
             plant,
+            progress,
         )
     fields = trace_fields(out_t[:written], out_x[:written], out_aux[:written])
     return VehicleTrace(**fields), out_aux[:written]
@@ -248,6 +260,7 @@ def _closed_loop(
     path_dx,
     lookahead,
     plant,
+    progress: Callable[[float], None] | None = None,
 ) -> int:
     period = float(controller.period_s)
     latency = float(getattr(controller, "latency_s", period))
@@ -268,7 +281,12 @@ def _closed_loop(
     dxd = np.empty(K.N_STATE)
     aux = np.zeros(K.N_AUX)
     u = np.zeros(K.N_INPUT)
+    marks = iter(_progress_edges(last)[1:] if progress is not None else [])
+    mark = next(marks, None)
     while step < last:
+        while mark is not None and step >= mark and progress is not None:
+            progress(mark * h)
+            mark = next(marks, None)
         if step == next_sample:
             t = step * h
             u[0] = (
@@ -308,7 +326,18 @@ def _closed_loop(
         nxt = min(next_sample, pending[0][0] if pending else last, last)
         written += K.integrate(x, mr, step * h, nxt - step, h, out_every, *args, cmd, *tail, written)
         step = nxt
+    if mark is not None and progress is not None:
+        progress(last * h)
     return written
+
+
+#: How often a run with a ``progress`` callback reports the simulated time reached.
+PROGRESS_CALLS = 50
+
+
+def _progress_edges(total_steps: int) -> list[int]:
+    """Step indices 0 .. ``total_steps`` cut into :data:`PROGRESS_CALLS` pieces (fewer for a short run)."""
+    return sorted({int(round(total_steps * i / PROGRESS_CALLS)) for i in range(PROGRESS_CALLS + 1)})
 
 
 @dataclass
