@@ -185,3 +185,34 @@ def test_hil_ends_with_the_verdict_of_its_exit_code(monkeypatch, capsys, tmp_pat
     else:
         assert re.search(r"^max_current_diff_a\s+\S+ A$", cap.out, re.M)
     assert callable(seen["progress"])
+
+
+def test_a_long_ride_shows_its_progress_on_stderr_unless_quiet(capsys):
+    from baja_sim.cli.ride_cmd import LONG_RIDE_S
+
+    duration = f"{LONG_RIDE_S + 1:g}"
+    assert main(["ride", "--road", "flat", "--duration", duration, "--json"]) == 0
+    cap = capsys.readouterr()
+    assert json.loads(cap.out)["road"] == "flat"  # the JSON untouched
+    assert cap.err.splitlines()[-1] == f"ride: {duration}/{duration} s simulated (100 %)"
+    assert main(["ride", "--road", "flat", "--duration", duration, "--json", "--quiet"]) == 0
+    cap = capsys.readouterr()
+    assert cap.err == "" and json.loads(cap.out)["road"] == "flat"
+
+
+@pytest.mark.parametrize("reproduced", [True, False])
+def test_replay_ends_with_the_verdict_of_its_exit_code(monkeypatch, capsys, tmp_path, reproduced):
+    from baja_sim.bag import replay
+
+    result = {
+        "bag": str(tmp_path),
+        "samples": 10,
+        "commanded": {"commands": 10, "modes_seen": ["mode 1/strategy 0"]},
+        "regression": _regression(reproduced),
+    }
+    monkeypatch.setattr(replay, "replay_controller", lambda bag, progress=None, **kw: result)
+    rc = main(["replay", str(tmp_path), "--mode", "controller"])
+    out = capsys.readouterr().out
+    assert rc == (0 if reproduced else 1)
+    assert out.splitlines()[-1].startswith("PASS: " if reproduced else "FAIL: ")
+    assert re.search(r"^\s+modes_seen\s+skyhook \(fixed law\)$", out, re.M)
