@@ -106,13 +106,13 @@ def run_cmd(args: argparse.Namespace) -> int:
     }
     if "board" in result.report:
         summary["board"] = result.report["board"]
-    law = graph_law(result.files)
+    law = graph_law(result.files, args.namespace)
     title = f"graph run {args.scenario} ({args.mode})"
     emit(summary, args.json, title=f"{title}: {law}" if law else title)
     return 0
 
 
-def graph_law(files: dict[str, Any]) -> str | None:
+def graph_law(files: dict[str, Any], namespace: str = "") -> str | None:
     """The law the graph's system controller ran, from its parameter files as the run copied
     them (``skyhook law, G 1200 N s/m``); None when they cannot be read."""
     from baja_control.control.params import SystemControllerParams
@@ -124,7 +124,7 @@ def graph_law(files: dict[str, Any]) -> str | None:
     for node in ("system_controller", "control_stack"):
         if node in files:
             try:
-                params = load_params_files(files[node], SystemControllerParams, "system_controller")
+                params = load_params_files(files[node], SystemControllerParams, "system_controller", namespace)
             except (BajaError, OSError):
                 return None
             return law_text(law_summary(params.law))

@@ -69,3 +69,21 @@ def test_damper_inverse_text_has_units_and_the_sign_it_assumed(capsys):
     assert re.search(r"^velocity_mps\s+0\.3 m/s$", text, re.M)
     assert re.search(r"^current_a\s+\S+ A$", text, re.M) and re.search(r"^force_demand_n\s+1500 N$", text, re.M)
     assert "0 counts as positive" in text and not too_many_digits(text)
+
+
+def test_graph_run_names_the_law_its_controller_ran(tmp_path):
+    from baja_control.control.params import SystemControllerParams
+    from baja_control.params import load_params
+    from baja_control.params.paths import resolve_config
+    from baja_sim.cli.graph_cmd import graph_law
+
+    control = resolve_config("control.yaml")
+    law = load_params(control, SystemControllerParams, "system_controller").law
+    over = tmp_path / "over.yaml"
+    over.write_text(
+        "/system_controller:\n  ros__parameters:\n    law:\n      law: groundhook\n      gain_nspm: 777.0\n"
+    )
+    assert graph_law({"system_controller": [control]}).startswith(f"{law.law} law")
+    assert graph_law({"control_stack": [control, over]}) == "groundhook law, G 777 N s/m"
+    assert graph_law({"recorder": [control]}) is None
+    assert graph_law({"system_controller": [tmp_path / "missing.yaml"]}) is None
