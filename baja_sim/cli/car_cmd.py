@@ -66,5 +66,8 @@ def run(args: argparse.Namespace) -> int:
     )
     say = (lambda s: None) if args.quiet else (lambda s: print(s, file=sys.stderr, flush=True))
     result = run_car(spec, progress=say)
-    print(f"car run: {result.reason}; exit code {result.exit_code}; {result.realtime}; bags {result.bags}")
+    from baja_sim.cli.summary_text import file_lines
+
+    print(f"car run: {result.reason}; exit code {result.exit_code}; {result.realtime}")
+    print("\n".join(file_lines([], result.bags)) if result.bags else "wrote  no bag")
     return result.exit_code

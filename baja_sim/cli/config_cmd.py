@@ -79,11 +79,19 @@ def run_show(args: argparse.Namespace) -> int:
         emit(rows, True)
         return 0
     table = [("name", "value", "unit", "range", "source")]
-    table += [(r["name"], str(r["value"]), r["unit"], range_text(r), r["source"]) for r in rows]
+    table += [(r["name"], value_text(r["value"]), r["unit"], range_text(r), r["source"]) for r in rows]
     widths = [max(len(row[i]) for row in table) for i in range(4)]
     for row in table:
         print("  ".join(cell.ljust(w) for cell, w in zip(row[:4], widths, strict=True)) + "  " + row[4])
     return 0
+
+
+def value_text(value: Any) -> str:
+    """A parameter's value exactly as it loads (no rounding: it is a setting, not a result),
+    a list as its items: ``-1.0, -0.5, 0.0``."""
+    if isinstance(value, (list, tuple)):
+        return ", ".join(str(v) for v in value) if value else "(none)"
+    return str(value)
 
 
 def range_text(row: dict[str, Any]) -> str:

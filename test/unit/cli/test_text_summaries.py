@@ -87,3 +87,12 @@ def test_graph_run_names_the_law_its_controller_ran(tmp_path):
     assert graph_law({"control_stack": [control, over]}) == "groundhook law, G 777 N s/m"
     assert graph_law({"recorder": [control]}) is None
     assert graph_law({"system_controller": [tmp_path / "missing.yaml"]}) is None
+
+
+def test_config_show_lists_a_list_value_exactly_without_brackets(capsys):
+    from baja_sim.vehicle_params import VehicleParams
+
+    text = _run(capsys, "config", "show", "vehicle_simulator")
+    velocities = VehicleParams().passive_damper.velocities_mps
+    row = next(line for line in text.splitlines() if line.startswith("passive_damper.velocities_mps "))
+    assert ", ".join(str(v) for v in velocities) in row and "[" not in row.split("m/s")[0]
