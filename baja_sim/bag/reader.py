@@ -33,6 +33,13 @@ def open_reader(path: str | Path, check: bool = True):  # -> rosbags.rosbag2.Rea
     path = Path(path)
     if not path.exists():
         raise FileFormatError(missing_file("bag", path, kind="file or directory"))
+    if path.is_dir() and not (path / "metadata.yaml").exists():
+        # rosbags would say "Expected metadata file ... does not exist": the one wording instead
+        raise FileFormatError(
+            missing_file(
+                "bag", path / "metadata.yaml", "expected a bag directory as the recorder or baja bag import writes it"
+            )
+        )
     if check:
         check_bag(path)
     try:

@@ -69,7 +69,7 @@ def test_replay_of_a_truncated_bag_fails_clearly(tmp_path, capsys, sample_bag):
     data = next(sample_bag.glob("*.mcap")).read_bytes()
     (cut / "cut.mcap").write_bytes(data[: len(data) // 2])
     assert main(["replay", str(cut), "--mode", "validate"]) == 2
-    assert "cannot open bag" in capsys.readouterr().err
+    assert f"bag: '{cut / 'metadata.yaml'}': no such file" in capsys.readouterr().err
 
 
 def test_replay_validate_with_the_true_vehicle_file(capsys, sample_bag):

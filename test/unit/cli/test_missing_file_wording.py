@@ -52,3 +52,11 @@ def test_a_node_parameter_is_named_as_a_parameter(tmp_path):
     with pytest.raises(ConfigError) as exc:
         resolve_config(tmp_path / "nosuch.dbc", "dbc_file")
     assert str(exc.value).startswith(f"parameter 'dbc_file': '{tmp_path / 'nosuch.dbc'}': no such file")
+
+
+def test_a_directory_that_is_not_a_bag_names_the_missing_metadata(capsys, tmp_path):
+    (tmp_path / "notes.txt").write_text("not a bag\n")
+    assert main(["replay", str(tmp_path), "--mode", "validate"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"baja replay: error: bag: '{tmp_path / 'metadata.yaml'}': no such file;")
+    assert "Expected metadata" not in err and err.count("\n") == 1
