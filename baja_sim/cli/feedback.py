@@ -26,8 +26,9 @@ KERNEL_COMMANDS: frozenset[str] = frozenset(
 #: How long a compilation runs before the notice is printed [s]: a single small kernel
 #: compiles in less, and a notice for it would be noise.
 NOTICE_DELAY_S = 1.0
-#: What a cold cache costs, quoted in the notice [s]: the first ``baja ride`` took 24 s (idle)
-#: to 36 s (2 busy cores) against 3 s once the cache was filled.
+#: What a cold cache costs, quoted in the notice [s]: the first ``baja ride`` took 24 s on an
+#: idle machine and 22 s of CPU (36 to 72 s of wall time on 2 cores shared with other runs),
+#: against 3 to 4 s once the cache was filled.
 COMPILE_ESTIMATE_S = 30
 
 
