@@ -291,9 +291,10 @@ def plot_overlays(
             ax.legend(fontsize=7, loc="upper left")
         axes[-1, 0].set_xlabel("time [s]")
         inputs = result.inputs
+        own = "the graph run's own car" if inputs.get("made_by") == "baja graph run" else "the nominal car"
         fig.suptitle(
             f"{group}: measured vs simulated, {Path(str(inputs.get('bag', ''))).name} on road "
-            f"{inputs.get('road', 'flat')}, car {car or 'of the bag (else nominal)'}",
+            f"{inputs.get('road', 'flat')}, {f'car {car}' if car else own}",
             fontsize=8,
         )
         fig.tight_layout()
