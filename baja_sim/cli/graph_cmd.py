@@ -108,7 +108,14 @@ def run_cmd(args: argparse.Namespace) -> int:
         summary["board"] = result.report["board"]
     law = graph_law(result.files, args.namespace)
     title = f"graph run {args.scenario} ({args.mode})"
-    emit(summary, args.json, title=f"{title}: {law}" if law else title)
+    from baja_control.names import Scenario
+    from baja_sim.cli.ride_cmd import settle_note
+
+    # the ride figures of a graph run leave out the settling too (baja_sim.bag.summary)
+    notes = (
+        {"figures.duration_s": settle_note(args.duration)} if args.scenario in (Scenario.RIDE, Scenario.BUMP) else {}
+    )
+    emit(summary, args.json, title=f"{title}: {law}" if law else title, notes=notes)
     return 0
 
 

@@ -193,8 +193,9 @@ def run_title(what: str, summary: dict[str, Any], vehicle_path: Any) -> str:
     return f"{what}, car {Path(vehicle_path).name}: {law_text(summary)}"
 
 
-def settle_note(duration_s: float) -> str:
+def settle_note(duration_s: float | None = None) -> str:
     """Why a ride's ``duration_s`` figure is shorter than ``--duration``: the settling left out."""
     from baja_sim.evaluation.summaries import RIDE_SETTLE_S
 
-    return f"of the {duration_s:g} s run, the first {RIDE_SETTLE_S:g} s left out: the car settling"
+    run = "" if duration_s is None else f"of the {duration_s:g} s run, "
+    return f"{run}the first {RIDE_SETTLE_S:g} s left out: the car settling"

@@ -127,8 +127,9 @@ def unit_of(key: str, parent: str | None = None) -> str:
     """The unit of the figure ``key`` names (inside the sub-table ``parent``): :data:`PATH_UNITS`,
     :data:`KEY_UNITS`, else its suffix in :data:`SUFFIX_UNITS`; ``""`` for a count or a
     dimensionless figure."""
-    if parent is not None and f"{parent}.{key}" in PATH_UNITS:
-        return PATH_UNITS[f"{parent}.{key}"]
+    table = None if parent is None else f"{parent.rsplit('.', 1)[-1]}.{key}"  # the innermost sub-table
+    if table is not None and table in PATH_UNITS:
+        return PATH_UNITS[table]
     if key in KEY_UNITS:
         return KEY_UNITS[key]
     for suffix, unit in SUFFIX_UNITS:
@@ -271,13 +272,15 @@ def block(
     data: Mapping[str, Any], indent: str = "", notes: Mapping[str, str] | None = None, parent: str | None = None
 ) -> list[str]:
     """The lines of one mapping (the sub-table ``parent``): ``key  value unit`` aligned,
-    sub-tables indented below their key."""
+    sub-tables indented below their key. ``notes`` by key path (``duration_s``,
+    ``figures.duration_s``)."""
     notes = notes or {}
     width = max((len(str(k)) for k in data), default=0)
     lines: list[str] = []
     for key, value in data.items():
         key = str(key)
-        note = f"  ({notes[key]})" if key in notes else ""
+        path = f"{parent}.{key}" if parent else key
+        note = f"  ({notes[path]})" if path in notes else ""
         if _flat_rows(value):
             lines.append(f"{indent}{key}:{note}")
             lines += [f"{indent}  {row}" for row in _table(value)]
@@ -286,7 +289,7 @@ def block(
             lines += [f"{indent}  {row}" for row in _table(list(value.values()), "name", list(value))]
         elif isinstance(value, Mapping):
             lines.append(f"{indent}{key}:{note}")
-            lines += block(value, indent + "  ", parent=key) if value else [f"{indent}  none"]
+            lines += block(value, indent + "  ", notes, parent=path) if value else [f"{indent}  none"]
         elif isinstance(value, (list, tuple)) and any(isinstance(v, (Mapping, list, tuple)) for v in value):
             lines.append(f"{indent}{key}:{note}")
             for i, item in enumerate(value, 1):
@@ -342,8 +345,8 @@ def format_summary(
 ) -> str:
     """The text form of a summary (the dict ``--json`` prints, after
     :func:`baja_sim.json_data.to_jsonable`): ``title`` first, the figures, then the files read
-    and written. ``notes``: a short remark printed beside a key (``duration_s``: why it is
-    shorter than the run)."""
+    and written. ``notes``: a short remark printed beside a key, by its path (``duration_s``,
+    ``figures.duration_s``: why it is shorter than the run)."""
     lines = [title] if title else []
     if isinstance(data, Mapping):
         figures = {k: v for k, v in data.items() if k not in READ_KEYS + WRITTEN_KEYS}

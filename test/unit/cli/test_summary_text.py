@@ -180,3 +180,10 @@ def test_files_read_in_a_mapping_of_lists_are_listed_once_each():
     }
     lines = format_summary(data).splitlines()
     assert lines == ["samples  3", "read   /r/a.yaml", "       /r/b.yaml", "wrote  /w/outputs"]
+
+
+def test_a_note_by_path_reaches_a_nested_figure_and_units_keep_their_table():
+    data = {"figures": {"duration_s": 19.0}, "regression": {"current": {"max_abs_diff": 0.1}}}
+    text = format_summary(data, notes={"figures.duration_s": "settling left out"})
+    assert re.search(r"^  duration_s\s+19 s  \(settling left out\)$", text, re.M)
+    assert "max_abs_diff  0.1 A" in text
