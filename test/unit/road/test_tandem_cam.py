@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -183,7 +184,7 @@ def test_bad_contact_patch_values_name_file_line_and_key(tmp_path):
     g = _tir_with_contact_patch(tmp_path, "ELLIPS_SHIFT = 'wide'\n")
     with pytest.raises(FileFormatError, match="expected a number"):
         contact_patch_from_tir(g)
-    with pytest.raises(FileFormatError, match="cannot read"):
+    with pytest.raises(FileFormatError, match=re.escape(f"'{tmp_path / 'none.tir'}': no such file")):
         contact_patch_from_tir(tmp_path / "none.tir")
 
 

@@ -170,5 +170,7 @@ def test_malformed_variants(tmp_path, old, new, pattern):
 
 
 def test_unreadable_file(tmp_path):
-    with pytest.raises(FileFormatError, match="cannot read"):
+    with pytest.raises(
+        FileFormatError, match=re.escape(f"tyre property file: '{tmp_path / 'none.tir'}': no such file")
+    ):
         load_tir(tmp_path / "none.tir")
