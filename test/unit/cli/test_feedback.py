@@ -44,7 +44,9 @@ def test_the_compile_notice_prints_while_a_kernel_compiles():
     out = io.StringIO()
     with feedback.compile_notice(True, stream=out, delay_s=0.0):
         numba.njit(lambda x: x + 1)(1)  # a new function: compiled now (no cache)
-        time.sleep(0.5)  # the notice's timer thread: 0 s after the compilation began
+        deadline = time.monotonic() + 30.0  # the notice's timer thread, 0 s after the compilation began
+        while not out.getvalue() and time.monotonic() < deadline:
+            time.sleep(0.01)
     assert out.getvalue() == feedback.notice_text() + "\n"
 
 
