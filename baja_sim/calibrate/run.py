@@ -8,7 +8,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from baja_control.errors import ConfigError
+from baja_control.errors import ConfigError, missing_file
 from baja_sim.calibrate import config_file
 from baja_sim.calibrate.experiments import EXPERIMENTS, ExperimentSettings
 from baja_sim.calibrate.fit import FitOptions, calibrate
@@ -43,11 +43,11 @@ def run_calibration(
 
     out = Path(out)
     ens_out = Path(ensemble_out) if ensemble_out else ensemble_path_for(out)
-    for p in (out, ens_out):  # refuse before a long run, not after it
+    for option, p in (("--out", out), ("--ensemble-out", ens_out)):  # refuse before a long run, not after it
         if p.exists() and not force:
             raise ConfigError(f"{p}: exists; refusing to overwrite (use --force)")
         if not p.parent.exists():
-            raise ConfigError(f"{p}: directory {p.parent} does not exist")
+            raise ConfigError(missing_file(option, p.parent, f"expected the directory of {p} to exist", "directory"))
     from baja_sim.api import vehicle_files
 
     overlays = [] if vehicle is None else [vehicle] if isinstance(vehicle, (str, Path)) else list(vehicle)

@@ -8,6 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from baja_sim.cli.parser import deprecated_aliases
+from baja_sim.cli.output import add_quiet_flag
 
 
 def register(sub: Any) -> None:
@@ -53,6 +54,7 @@ def register(sub: Any) -> None:
         "(baja_sim.desk_graph.computer_clock)",
     )
     deprecated_aliases(r, {"--duration": "--duration-s", "--restart-delay": "--restart-delay-s"})
+    add_quiet_flag(r)
     r.set_defaults(func=run)
     p.set_defaults(func=lambda args: (p.print_help(), 2)[1])
 
@@ -73,6 +75,10 @@ def run(args: argparse.Namespace) -> int:
         rig_rt_priority=args.rig_rt_priority,
         computer_clock=Path(args.computer_clock).absolute() if args.computer_clock else None,
     )
-    result = run_car(spec, progress=lambda s: print(s, file=sys.stderr, flush=True))
-    print(f"car run: {result.reason}; exit code {result.exit_code}; {result.realtime}; bags {result.bags}")
+    say = (lambda s: None) if args.quiet else (lambda s: print(s, file=sys.stderr, flush=True))
+    result = run_car(spec, progress=say)
+    from baja_sim.cli.summary_text import file_lines
+
+    print(f"car run: {result.reason}; exit code {result.exit_code}; {result.realtime}")
+    print("\n".join(file_lines([], result.bags)) if result.bags else "wrote  no bag")
     return result.exit_code

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 from typing import Any
 
@@ -136,7 +135,9 @@ def run_cmd(args: argparse.Namespace) -> int:
         source_rt_priority=args.source_rt_priority,
         hardware_sim=args.hardware_sim,
     )
-    result = run_graph(spec, progress=lambda s: print(f"[graph] {s}", file=sys.stderr))
+    from baja_sim.cli.feedback import stage_printer
+
+    result = run_graph(spec, progress=stage_printer(args, "graph"))
     summary = {**_law(Path(result.bag), args.namespace), **summarize(result.bag, args.scenario, args.namespace)}
     summary["config"] = [str(f) for f in [*files, *args.params_file]]
     summary["wall_s"] = result.wall_s
@@ -145,5 +146,33 @@ def run_cmd(args: argparse.Namespace) -> int:
     }
     if "board" in result.report:
         summary["board"] = result.report["board"]
-    emit(summary, args.json)
+    law = graph_law(result.files, args.namespace)
+    title = f"graph run {args.scenario} ({args.mode})"
+    from baja_control.names import Scenario
+    from baja_sim.cli.ride_cmd import settle_note
+
+    # the ride figures of a graph run leave out the settling too (baja_sim.bag.summary)
+    notes = (
+        {"figures.duration_s": settle_note(args.duration_s)} if args.scenario in (Scenario.RIDE, Scenario.BUMP) else {}
+    )
+    emit(summary, args.json, title=f"{title}: {law}" if law else title, notes=notes)
     return 0
+
+
+def graph_law(files: dict[str, Any], namespace: str = "") -> str | None:
+    """The law the graph's system controller ran, from its parameter files as the run copied
+    them (``skyhook law, G 1200 N s/m``); None when they cannot be read."""
+    from baja_control.control.params import SystemControllerParams
+    from baja_control.errors import BajaError
+    from baja_control.params.loader import load_params_files
+    from baja_sim.api import law_summary
+    from baja_sim.cli.summary_text import law_text
+
+    for node in ("system_controller", "control_stack"):
+        if node in files:
+            try:
+                params = load_params_files(files[node], SystemControllerParams, "system_controller", namespace)
+            except (BajaError, OSError):
+                return None
+            return law_text(law_summary(params.law))
+    return None

@@ -89,11 +89,11 @@ def run(args: argparse.Namespace) -> int:
         res = identify_inertia(tables)
         text = output.inertia_yaml(res)
         if args.plot:
-            traces = []
+            traces, signal = [], None
             for tab in tables:
-                _, t, y, w = run_trace(tab)
+                signal, t, y, w = run_trace(tab)
                 traces.append((tab.path, t[w], y[w]))
-            plot_path = output.plot_inertia(res, traces, args.plot)
+            plot_path = output.plot_inertia(res, traces, args.plot, signal=signal)
     else:
         from baja_sim.cli.vehicle_options import vehicle_from_args
 
@@ -118,6 +118,7 @@ def run(args: argparse.Namespace) -> int:
         result["yaml"] = text
     emit(result, args.json)
     if not args.out and not args.json:
+        print()
         print(text, end="")
     return 0
 

@@ -113,9 +113,13 @@ def main_quarter_car(args: argparse.Namespace) -> int:
     run = run_quarter_car(
         QuarterCarSpec(args.road, args.speed_kmh / 3.6, args.duration_s, args.seed), params, choice_from_args(args)
     )
+    from baja_sim.cli.ride_cmd import settle_note
+    from baja_sim.cli.summary_text import law_text
+
     summary, res = {"control": "none (the passive corner)", **run.summary}, run.result
     if files:
         summary["config"] = [str(f) for f in files]
+    title = f"quarter car {args.road} at {args.speed_kmh:g} km/h: {law_text(summary)}"
     if args.plot:
         from pathlib import Path
 
@@ -136,9 +140,10 @@ def main_quarter_car(args: argparse.Namespace) -> int:
         ax[2].plot(res.time_s, res.dynamic_tyre_load_n)
         ax[2].set_ylabel("dyn. tyre load [N]")
         ax[2].set_xlabel("t [s]")
+        fig.suptitle(title, fontsize=9)
         fig.tight_layout()
         fig.savefig(png, dpi=100)
         plt.close(fig)
         summary["files"] = [str(png)]
-    emit(summary, args.json)
+    emit(summary, args.json, title=title, notes={"duration_s": settle_note(args.duration_s)})
     return 0

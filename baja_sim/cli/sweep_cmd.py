@@ -154,11 +154,18 @@ def main_sweep(args: argparse.Namespace) -> int:
     if args.plot:
         from baja_sim.studies.figures import handling_figures, ride_figures
 
-        title = f"{spec.test} {spec.control} ({spec.damper} damper)"
+        car = " + ".join(Path(f).name for f in files[:-1])
+        title = f"{spec.test}, {spec.control} law ({spec.damper} damper), car {car}"
         summary["files"] += (
             ride_figures(records, Path(args.plot), title, option="--plot")
             if spec.test == Scenario.RIDE
-            else handling_figures(records, out, Path(args.plot), title, option="--plot")
+            else handling_figures(
+                records, out, Path(args.plot), title, option="--plot", course=spec.scenario().course
+            )
         )
-    emit(summary, args.json)
+    title = (
+        f"sweep {spec.test}: {spec.control} law over {len(spec.c_facs)} c_fac x {len(spec.gains)} gains "
+        f"({spec.damper} damper, {spec.estimator} estimator)"
+    )
+    emit(summary, args.json, title=title)
     return 0

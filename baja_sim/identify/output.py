@@ -161,12 +161,35 @@ def unit_yaml(res: UnitResult, damper_breakpoints_mps: Sequence[float] | None = 
     return "\n".join(lines) + "\n"
 
 
+#: First words of every fragment ``baja identify`` writes (:func:`_header`).
+FRAGMENT_MARK = "# Identified by `baja identify"
+
+
+def written_by_identify(path: Path) -> bool:
+    """Whether the regular file ``path`` starts as a fragment of ``baja identify`` (its first line)."""
+    if not path.is_file():
+        return False
+    try:
+        with path.open("r", encoding="utf-8", errors="replace") as fh:
+            return fh.read(len(FRAGMENT_MARK)) == FRAGMENT_MARK
+    except OSError:
+        return False
+
+
 def write_text(path: str | Path, text: str, force: bool = False) -> Path:
     """Write a config fragment atomically; an existing file only with ``force`` (a fragment
-    is a few lines: written over a whole vehicle file it would lose the rest)."""
+    is a few lines: written over a whole vehicle file it would lose the rest). The refusal
+    says whether the file is an earlier fragment of this command (possibly edited since)."""
     from baja_control.atomic import write_text_atomic
+    from baja_control.errors import ConfigError
 
-    return write_text_atomic(path, text, force=force, option="--out")
+    target = Path(path)
+    if not force and written_by_identify(target):
+        raise ConfigError(
+            f"--out: '{target}' already exists (a fragment an earlier baja identify wrote, perhaps edited "
+            "since); expected a new file name, or --force to replace it"
+        )
+    return write_text_atomic(target, text, force=force, option="--out")
 
 
 def _figure(nrows: int = 1, ncols: int = 1, size: tuple[float, float] = (8.0, 5.0)) -> tuple[Any, Any, Any]:
@@ -199,10 +222,18 @@ def plot_cg(res: CgResult, out_dir: str | Path) -> Path:
     return _save(plt, fig, path)
 
 
+#: Unit of each oscillation column an inertia run may carry (:data:`baja_sim.identify.inertia.SIGNAL_COLUMNS`).
+SIGNAL_UNITS = {"deflection_m": "m", "angle_rad": "rad", "angular_rate_radps": "rad/s"}
+
+
 def plot_inertia(
-    res: InertiaResult, tables_t_y: Sequence[tuple[str, np.ndarray, np.ndarray]], out_dir: str | Path
+    res: InertiaResult,
+    tables_t_y: Sequence[tuple[str, np.ndarray, np.ndarray]],
+    out_dir: str | Path,
+    signal: str | None = None,
 ) -> Path:
-    """Each run's trace with its fitted decay envelope, and the per-run inertia."""
+    """Each run's trace with its fitted decay envelope, and the per-run inertia; ``signal``:
+    the runs' oscillation column (its unit on the y axis)."""
     plt, fig, ax = _figure(1, 2, (12.0, 5.0))
     for (src, t, y), _run in zip(tables_t_y, res.runs):
         osc = fit_oscillation(t, y, src)
@@ -211,7 +242,7 @@ def plot_inertia(
         (line,) = ax[0][0].plot(tt, y, lw=0.6, label=Path(src).name)
         ax[0][0].plot(tt, osc.offset + env, "--", color=line.get_color(), lw=0.8)
     ax[0][0].set_xlabel("time [s]")
-    ax[0][0].set_ylabel("trace")
+    ax[0][0].set_ylabel(f"{signal} [{SIGNAL_UNITS[signal]}]" if signal in SIGNAL_UNITS else "trace [as recorded]")
     ax[0][0].set_title("free decay and fitted envelope")
     ax[0][0].grid(True)
     if len(res.runs) <= 10:
