@@ -7,8 +7,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from baja_sim.cli.parser import deprecated_aliases
 from baja_sim.cli.output import add_quiet_flag
+from baja_sim.cli.parser import deprecated_aliases
 
 
 def register(sub: Any) -> None:

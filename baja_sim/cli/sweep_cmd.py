@@ -159,9 +159,7 @@ def main_sweep(args: argparse.Namespace) -> int:
         summary["files"] += (
             ride_figures(records, Path(args.plot), title, option="--plot")
             if spec.test == Scenario.RIDE
-            else handling_figures(
-                records, out, Path(args.plot), title, option="--plot", course=spec.scenario().course
-            )
+            else handling_figures(records, out, Path(args.plot), title, option="--plot", course=spec.scenario().course)
         )
     title = (
         f"sweep {spec.test}: {spec.control} law over {len(spec.c_facs)} c_fac x {len(spec.gains)} gains "

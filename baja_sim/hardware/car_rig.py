@@ -24,6 +24,7 @@ import signal
 import sys
 import threading
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import IO, Any
 
@@ -73,9 +74,9 @@ class RecordingBoard(SimBoard):
                 {"t": now_s, "ev": "cmd", "mode": int(self.mode), "a": [round(float(x), 4) for x in self.command_a]}
             )
 
-    def step(self, now_s: float) -> None:
+    def step(self, now_s: float, arrival_s: Callable[[Any], float] | None = None) -> None:
         was = self.timed_out
-        super().step(now_s)
+        super().step(now_s, arrival_s)
         self._note_timeout(was, now_s)
 
     def _note_timeout(self, was: bool, now_s: float) -> None:
