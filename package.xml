@@ -37,8 +37,9 @@
   <exec_depend>python3-rosbags-pip</exec_depend>
   <exec_depend>python3-cantools-pip</exec_depend>
   <!-- No key in the ROS database: pip keys defined in config/rosdep/baja.yaml (register it
-       with rosdep first, see README.md). zstandard, lz4, dask and pycrg are desk-side options
-       (compressed bags, parallel sweeps, OpenCRG roads), imported only when used. -->
+       with rosdep first, see README.md). zstandard, lz4, dask, pycrg and libfaketime are
+       desk-side options (compressed bags, parallel sweeps, OpenCRG roads, the rehearsal's
+       stepped computer clock for tests and benchmarks), imported only when used. -->
   <exec_depend>python3-mcap-pip</exec_depend>
   <exec_depend>python3-shtab-pip</exec_depend>
   <exec_depend>python3-foxglove-sdk-pip</exec_depend>
@@ -46,6 +47,7 @@
   <exec_depend>python3-lz4-pip</exec_depend>
   <exec_depend>python3-dask-distributed-pip</exec_depend>
   <exec_depend>python3-pycrg-pip</exec_depend>
+  <exec_depend>python3-libfaketime-pip</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

@@ -192,12 +192,15 @@ def main_ride(args: argparse.Namespace) -> int:
 
 def run_title(what: str, summary: dict[str, Any], vehicle_path: Any) -> str:
     """``ride belgian_block at 25 km/h, car vehicle.yaml: skyhook law, G 1200 N s/m, ...``: the
-    run, the car (its file) and the law, for the text summary and the plots' titles."""
+    run, the car (its file, or the merged files: ``vehicle.yaml + fragment.yaml``) and the law,
+    for the text summary and the plots' titles."""
     from pathlib import Path
 
     from baja_sim.cli.summary_text import law_text
 
-    return f"{what}, car {Path(vehicle_path).name}: {law_text(summary)}"
+    paths = vehicle_path if isinstance(vehicle_path, (list, tuple)) else [vehicle_path]
+    car = " + ".join(Path(p).name for p in paths if p is not None)
+    return f"{what}, car {car}: {law_text(summary)}"
 
 
 def settle_note(duration_s: float | None = None) -> str:

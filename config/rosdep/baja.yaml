@@ -56,3 +56,10 @@ python3-pycrg-pip:
   ubuntu:
     pip:
       packages: [pycrg]
+python3-libfaketime-pip:
+  debian:
+    pip:
+      packages: [libfaketime]
+  ubuntu:
+    pip:
+      packages: [libfaketime]

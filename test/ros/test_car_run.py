@@ -36,43 +36,15 @@ import pytest
 import yaml
 
 from baja_sim.process_group import ProcessGroup, ros_env
+from baja_sim.testing.runner_watch import jsonl_rows as _rows
+from baja_sim.testing.runner_watch import pid_alive as _alive
+from baja_sim.testing.runner_watch import wait_for as _wait
 
 REPO = Path(__file__).resolve().parents[2]
 BAG = REPO / "bags" / "samples" / "synthetic_bump"
 MODE_SAFE = 0
 NOMINAL, STALE = 0, 1  # baja_msgs/DamperCurrentCommand STATE_NOMINAL, STATE_FAILSAFE_STALE
 DRIVER_OK = 0  # baja_control.drivers.damper_can.DriverState.OK
-
-
-def _rows(path: Path) -> list[dict]:
-    if not path.exists():
-        return []
-    out = []
-    for line in path.read_text().splitlines():
-        try:
-            out.append(json.loads(line))
-        except json.JSONDecodeError:  # the line being written
-            pass
-    return out
-
-
-def _wait(cond, timeout_s: float, what: str, proc) -> None:
-    end = time.monotonic() + timeout_s
-    while time.monotonic() < end:
-        if cond():
-            return
-        if proc.poll() is not None:
-            break
-        time.sleep(0.2)
-    raise AssertionError(f"{what} not within {timeout_s} s (runner exit {proc.poll()})")
-
-
-def _alive(pid: int) -> bool:
-    try:
-        with open(f"/proc/{pid}/stat", encoding="ascii") as fh:
-            return fh.read().rsplit(")", 1)[1].split()[0] != "Z"
-    except FileNotFoundError:
-        return False
 
 
 def _failsafe(row: dict) -> bool:

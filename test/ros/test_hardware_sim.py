@@ -163,6 +163,18 @@ def _pause_widening(bag: Path, stamps: npt.NDArray[np.float64]) -> tuple[npt.NDA
     return np.maximum(widen[0], held), widen[1]
 
 
+def _pairs(bag: Path) -> tuple[npt.NDArray[np.float64], ...]:
+    """The commands (the recorder's receive times [s], currents [A]) and the feedback of the
+    span (stamps [s], measured currents [A])."""
+    commands = list(read_messages(bag, ["/control/damper_current"]))
+    t_cmd = np.array([m.log_time_ns for m in commands], dtype=float) * 1e-9
+    cmd = np.array([m.msg.current_a for m in commands], dtype=float)
+    feedback = _feedback(bag)
+    stamps = np.array([m.msg.header.stamp.sec + m.msg.header.stamp.nanosec * 1e-9 for m in feedback])
+    measured = np.array([m.msg.measured_current_a for m in feedback], dtype=float)
+    return t_cmd, cmd, stamps, measured
+
+
 def _band_share(bag: Path, tau_s: float) -> tuple[float, float]:
     """Share of (feedback, coil) pairs whose measured current lies in the closed form's band,
     and the RMS distance [A] of the others from it.
@@ -177,12 +189,7 @@ def _band_share(bag: Path, tau_s: float) -> tuple[float, float]:
     later before the widening takes over. So the band is the closed form over
     [s - STATUS_PERIOD_S - DELIVERY_S, s + DELIVERY_S], widened by the run's own pauses and
     by two quanta (command and report are each rounded to 1 mA)."""
-    commands = list(read_messages(bag, ["/control/damper_current"]))
-    t_cmd = np.array([m.log_time_ns for m in commands], dtype=float) * 1e-9
-    cmd = np.array([m.msg.current_a for m in commands], dtype=float)
-    feedback = _feedback(bag)
-    stamps = np.array([m.msg.header.stamp.sec + m.msg.header.stamp.nanosec * 1e-9 for m in feedback])
-    measured = np.array([m.msg.measured_current_a for m in feedback], dtype=float)
+    t_cmd, cmd, stamps, measured = _pairs(bag)
     back, ahead = _pause_widening(bag, stamps)
     unit = np.linspace(0.0, 1.0, 81)  # the band's window sampled at 81 points (<= 0.25 ms apart unwidened)
     start = stamps - DELIVERY_S - back
@@ -199,12 +206,7 @@ def _band_share(bag: Path, tau_s: float) -> tuple[float, float]:
 
 def _median_distance_a(bag: Path, tau_s: float) -> float:
     """Median over the (feedback, coil) pairs of |measured - closed form at the stamp| [A]."""
-    commands = list(read_messages(bag, ["/control/damper_current"]))
-    t_cmd = np.array([m.log_time_ns for m in commands], dtype=float) * 1e-9
-    cmd = np.array([m.msg.current_a for m in commands], dtype=float)
-    feedback = _feedback(bag)
-    stamps = np.array([m.msg.header.stamp.sec + m.msg.header.stamp.nanosec * 1e-9 for m in feedback])
-    measured = np.array([m.msg.measured_current_a for m in feedback], dtype=float)
+    t_cmd, cmd, stamps, measured = _pairs(bag)
     return float(np.median(np.abs(measured - first_order_lag(t_cmd, cmd, stamps, tau_s))))
 
 

@@ -28,6 +28,7 @@ from pathlib import Path
 import pytest
 
 from baja_sim.process_group import ProcessGroup, ros_env
+from baja_sim.testing.runner_watch import pid_alive as _alive
 
 pytest.importorskip("launch_ros", reason="the launch tests need launch and launch_ros (ROS 2 Jazzy)")
 
@@ -91,14 +92,6 @@ def pids(log: str) -> dict[str, list[int]]:
     for exe, _n, pid in STARTED.findall(log):
         out.setdefault(exe, []).append(int(pid))
     return out
-
-
-def _alive(pid: int) -> bool:
-    try:
-        with open(f"/proc/{pid}/stat", encoding="ascii") as fh:
-            return fh.read().rsplit(")", 1)[1].split()[0] != "Z"
-    except FileNotFoundError:
-        return False
 
 
 def _kill(pid: int) -> None:

@@ -193,11 +193,11 @@ def test_a_long_ride_shows_its_progress_on_stderr_unless_quiet(capsys):
     from baja_sim.cli.ride_cmd import LONG_RIDE_S
 
     duration = f"{LONG_RIDE_S + 1:g}"
-    assert main(["ride", "--road", "flat", "--duration", duration, "--json"]) == 0
+    assert main(["ride", "--road", "flat", "--duration-s", duration, "--json"]) == 0
     cap = capsys.readouterr()
     assert json.loads(cap.out)["road"] == "flat"  # the JSON untouched
     assert cap.err.splitlines()[-1] == f"ride: {duration}/{duration} s simulated (100 %)"
-    assert main(["ride", "--road", "flat", "--duration", duration, "--json", "--quiet"]) == 0
+    assert main(["ride", "--road", "flat", "--duration-s", duration, "--json", "--quiet"]) == 0
     cap = capsys.readouterr()
     assert cap.err == "" and json.loads(cap.out)["road"] == "flat"
 

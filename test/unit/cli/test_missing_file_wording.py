@@ -18,9 +18,9 @@ FORM = re.compile(
 @pytest.mark.parametrize(
     ("argv", "who"),
     [
-        (["ride", "--config", "{d}/nope.yaml"], "--config"),
+        (["ride", "--vehicle", "{d}/nope.yaml"], "--vehicle"),
         (["config", "check", "{d}/nope.yaml"], "parameter file"),
-        (["config", "show", "vehicle_simulator", "--file", "{d}/nope.yaml"], "parameter file"),
+        (["config", "show", "vehicle_simulator", "--params-file", "{d}/nope.yaml"], "parameter file"),
         (["damper", "fit", "--model", "bingham", "--data", "{d}/nope.csv"], "CSV file"),
         (["bag", "info", "{d}/nope"], "bag"),
         (["bag", "import", "{d}/nope.csv", "--channels", "channels/seed_edaq.yaml", "--out", "{d}/b"], "CSV file"),

@@ -120,7 +120,7 @@ def _handling_records(tmp_path, n: int = 2):
     for k in range(n):
         f = f"trace_{k}.npz"
         np.savez(tmp_path / f, **{key: getattr(tr, key) for key in vars(tr)})
-        records.append({"c_fac": 0.2 + 0.3 * k, "gain": 4000.0, "trace_file": f})
+        records.append({"c_fac": 0.2 + 0.3 * k, "gain_nspm": 4000.0, "trace_file": f})
     return records
 
 
@@ -130,7 +130,7 @@ def captured(monkeypatch):
 
     figs = []
 
-    def keep(fig, path, tool="sweep"):
+    def keep(fig, path, tool="sweep", option="--out"):
         figs.append((path.name, fig))
         return str(path)
 
@@ -155,7 +155,12 @@ def test_the_sweep_heatmap_axis_is_c_fac_as_the_option_takes_it(tmp_path, captur
     from baja_sim.studies.figures import ride_figures
 
     records = [
-        {"c_fac": c, "gain": g, "weighted_rms_wb": 1.0 + c + g / 1e4, "wheel_rms_lp20hz": [20.0, 21.0, 22.0, 23.0 + c]}
+        {
+            "c_fac": c,
+            "gain_nspm": g,
+            "weighted_rms_wb": 1.0 + c + g / 1e4,
+            "wheel_rms_lp20hz": [20.0, 21.0, 22.0, 23.0 + c],
+        }
         for c in (0.0, 0.075, 0.5, 1.0)
         for g in (0.0, 1200.0)
     ]
@@ -226,7 +231,7 @@ def saved_figures(monkeypatch):
 def test_the_quarter_car_plot_names_the_law(tmp_path, capsys, saved_figures):
     from baja_sim.cli.main import main
 
-    argv = ["quarter-car", "--duration", "3", "--control", "skyhook", "--gain", "900", "--plot", str(tmp_path)]
+    argv = ["quarter-car", "--duration-s", "3", "--law", "skyhook", "--gain-nspm", "900", "--plot", str(tmp_path)]
     assert main(argv) == 0
     assert len(saved_figures) == 1
     fig = saved_figures[0][1]

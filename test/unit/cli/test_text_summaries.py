@@ -28,8 +28,8 @@ def _run(capsys, *argv):
 
 
 def test_ride_text_names_the_law_the_car_the_settling_and_every_figure(capsys, tmp_path):
-    text = _run(capsys, "ride", "--duration", "3", "--road", "flat")
-    data = json.loads(_run(capsys, "ride", "--duration", "3", "--road", "flat", "--json"))
+    text = _run(capsys, "ride", "--duration-s", "3", "--road", "flat")
+    data = json.loads(_run(capsys, "ride", "--duration-s", "3", "--road", "flat", "--json"))
     lines = text.splitlines()
     assert lines[0] == "ride flat at 25 km/h, car vehicle.yaml: passive car (no controller, MR dampers off)"
     assert re.search(r"^duration_s\s+2 s  \(of the 3 s run, the first 1 s left out: the car settling\)$", text, re.M)
@@ -44,7 +44,7 @@ def test_ride_text_names_the_law_the_car_the_settling_and_every_figure(capsys, t
 
 
 def test_ride_with_a_law_names_it_with_its_gain(capsys):
-    text = _run(capsys, "ride", "--duration", "2", "--road", "flat", "--control", "skyhook", "--gain", "1200")
+    text = _run(capsys, "ride", "--duration-s", "2", "--road", "flat", "--law", "skyhook", "--gain-nspm", "1200")
     assert text.splitlines()[0].endswith(": skyhook law, G 1200 N s/m, ideal damper, sensors estimator")
     assert re.search(r"^mean_current_a\s+FL \S+  FR \S+  RL \S+  RR \S+ A$", text, re.M)
 

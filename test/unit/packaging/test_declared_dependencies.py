@@ -45,6 +45,7 @@ PYPI: dict[str, tuple[str, str]] = {
     "lz4": ("python3-lz4-pip", "lz4"),
     "pycrg": ("python3-pycrg-pip", "pycrg"),
     "foxglove": ("python3-foxglove-sdk-pip", "foxglove-sdk"),
+    "libfaketime": ("python3-libfaketime-pip", "libfaketime"),
 }
 
 #: ROS packages (import name = package name): package.xml only, see the comment in setup.py.
