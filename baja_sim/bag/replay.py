@@ -45,8 +45,6 @@ CONTROLLERS = ("damper_controller", "system_controller")
 #: What a controller replay writes into its work directory (and only this is ever cleared).
 WORK_ENTRIES = ("run", "logs", "outputs", "bag_overrides.yaml", "vehicle.yaml", "vehicle_link.yaml")
 
-#: The nodes that read the car's description from ``graph.vehicle_file``.
-VEHICLE_READERS = ("system_controller", "damper_controller", "damper_driver")
 #: Time between two "playing" lines while the bag plays [s].
 PROGRESS_INTERVAL_S = 5.0
 
@@ -147,11 +145,12 @@ def commanded(replayed_bag: str | Path, stamps_ns: set[int], namespace: str = ""
 
 
 def vehicle_link(files: list[Path], work: Path, overlays: tuple[Path, ...]) -> Path:
-    """``work/vehicle_link.yaml``: every node of :data:`VEHICLE_READERS` pointed at
+    """``work/vehicle_link.yaml``: every node that reads ``graph.vehicle_file`` pointed at
     ``work/vehicle.yaml``, the car the run's files name (``graph.vehicle_file`` of the system
-    controller's ``files``, later files winning) with ``overlays`` laid over it in order."""
-    from baja_control.params import dump_params, load_params_files, node_section, read_yaml
-    from baja_sim.vehicle_params import VehicleParams
+    controller's ``files``, later files winning) with ``overlays`` laid over it in order
+    (:mod:`baja_sim.desk_graph.vehicle_link`)."""
+    from baja_control.params import node_section, read_yaml
+    from baja_sim.desk_graph.vehicle_link import merged_car, write_vehicle_link
 
     named = None
     for f in files:
@@ -163,13 +162,7 @@ def vehicle_link(files: list[Path], work: Path, overlays: tuple[Path, ...]) -> P
             named = Path(str(graph["vehicle_file"]))
     if named is None:
         raise DataError(f"{work}: the run's parameter files name no graph.vehicle_file for the --vehicle overlays")
-    merged = load_params_files([named, *overlays], VehicleParams, "vehicle_simulator")
-    car = work / "vehicle.yaml"
-    car.write_text(dump_params(merged, "vehicle_simulator"))
-    link = work / "vehicle_link.yaml"
-    body = {f"/**/{n}": {"ros__parameters": {"graph": {"vehicle_file": str(car.resolve())}}} for n in VEHICLE_READERS}
-    link.write_text(yaml.safe_dump(body, sort_keys=False))
-    return link
+    return write_vehicle_link(merged_car([named, *overlays]), work, force=True)  # work: this tool's own directory
 
 
 def _param_files(

@@ -9,6 +9,7 @@ from typing import Any
 
 from baja_sim.cli.output import add_quiet_flag
 from baja_sim.cli.parser import deprecated_aliases
+from baja_sim.cli.vehicle_options import add_vehicle_option
 
 
 def register(sub: Any) -> None:
@@ -53,6 +54,12 @@ def register(sub: Any) -> None:
         "this machine's, read at every clock read (libfaketime), so a test can step it "
         "(baja_sim.desk_graph.computer_clock)",
     )
+    add_vehicle_option(
+        r,
+        help="vehicle file laid over vehicle.yaml of the configuration directory for the car-side nodes "
+        "(system controller, damper controller, damper driver); repeatable, later files win; the merged car "
+        "is written into --out (vehicle.yaml)",
+    )
     deprecated_aliases(r, {"--duration": "--duration-s", "--restart-delay": "--restart-delay-s"})
     add_quiet_flag(r)
     r.set_defaults(func=run)
@@ -74,11 +81,14 @@ def run(args: argparse.Namespace) -> int:
         bag_dir=Path(args.bag_dir) if args.bag_dir else None,
         rig_rt_priority=args.rig_rt_priority,
         computer_clock=Path(args.computer_clock).absolute() if args.computer_clock else None,
+        vehicle_files=tuple(Path(f) for f in args.vehicle),
     )
     say = (lambda s: None) if args.quiet else (lambda s: print(s, file=sys.stderr, flush=True))
     result = run_car(spec, progress=say)
     from baja_sim.cli.summary_text import file_lines
 
     print(f"car run: {result.reason}; exit code {result.exit_code}; {result.realtime}")
+    if result.vehicle:
+        print("\n".join(file_lines(result.vehicle, [str(Path(result.out) / "vehicle.yaml")])))
     print("\n".join(file_lines([], result.bags)) if result.bags else "wrote  no bag")
     return result.exit_code

@@ -22,6 +22,13 @@ Everything goes into the run directory: ``events.jsonl`` (each start and exit: p
 exit code, monotonic time), ``rig.jsonl`` (the board's frames and the faults), ``bags/run_NNN``,
 ``logs/``, ``summary.json``.
 
+``vehicle_files``: overlays laid over ``vehicle.yaml`` of the configuration directory (later
+files win). The merged car is written into the run directory (``vehicle.yaml``, with
+``vehicle_link.yaml`` pointing ``graph.vehicle_file`` of the system controller, the damper
+controller and the damper driver at it, the last parameter file of their processes;
+:mod:`baja_sim.desk_graph.vehicle_link`); the first event (``vehicle``) and ``summary.json``
+name the files merged. Without overlays every process runs on its parameter files alone.
+
 Tests and benchmarks only: ``computer_clock`` (an offset file of
 :mod:`baja_sim.desk_graph.computer_clock`) starts the car processes, the supervisor and the rig
 (its CAN hub: the computer's SocketCAN timestamps) with their system clock that file's offset
@@ -47,6 +54,7 @@ from baja_control.errors import BajaError, ConfigError
 from baja_control.graph.car_graph import CarGraph, CarProcess, load_car_graph
 from baja_control.params.paths import config_dir
 from baja_sim.desk_graph.computer_clock import faketime_env
+from baja_sim.desk_graph.vehicle_link import CAR_FILE, reads_vehicle, write_vehicle_link
 from baja_sim.process_group import ProcessGroup, ros_env
 
 #: What a run writes into its directory (an existing directory with anything else is refused).
@@ -82,6 +90,8 @@ class CarRun:
     python: str = sys.executable
     #: tests and benchmarks: the car computer's system clock follows this offset file (module doc)
     computer_clock: Path | None = None
+    #: vehicle files laid over the configuration's vehicle.yaml for the car-side nodes (module doc)
+    vehicle_files: tuple[Path, ...] = ()
 
     def __post_init__(self) -> None:
         if self.duration_s is not None and not 0.0 < self.duration_s <= 7 * 86400.0:
@@ -120,12 +130,21 @@ def outside_cpus(graph: CarGraph) -> tuple[int, ...]:
 
 
 def process_command(
-    p: CarProcess, graph_dir: Path, port: int, bag_path: Path | None, python: str, realtime: bool
+    p: CarProcess,
+    graph_dir: Path,
+    port: int,
+    bag_path: Path | None,
+    python: str,
+    realtime: bool,
+    vehicle_link: Path | None = None,
 ) -> list[str]:
-    """The command line of car process ``p`` in the rehearsal (see the module doc)."""
+    """The command line of car process ``p`` in the rehearsal (see the module doc);
+    ``vehicle_link`` goes last to a process that reads ``graph.vehicle_file``."""
     cmd = [*(p.realtime.prefix() if realtime else ()), python, "-m", module_of(p.executable), "--ros-args"]
     for f in p.parameter_paths(graph_dir):
         cmd += ["--params-file", str(f)]
+    if vehicle_link is not None and reads_vehicle(p.nodes):
+        cmd += ["--params-file", str(vehicle_link)]
     if p.can_channel is not None:
         cmd += ["-p", "bus.interface:=socketcand", "-p", "bus.host:=127.0.0.1", "-p", f"bus.port:={port}"]
     if p.record and bag_path is not None:
@@ -164,6 +183,8 @@ class CarResult:
     bags: list[str] = field(default_factory=list)
     realtime: str = ""
     out: str = ""
+    #: the vehicle files merged for the car-side nodes, base first (empty: their parameter files alone)
+    vehicle: list[str] = field(default_factory=list)
 
 
 class CarRunner:
@@ -175,7 +196,11 @@ class CarRunner:
         self.graph_dir = config_dir()
         self.progress = progress
         self.out = run.out
+        car, self.vehicle_files = _vehicle(run.vehicle_files)  # refused before anything is written
         self._prepare_out()
+        self.vehicle_link: Path | None = None
+        if car is not None:
+            self.vehicle_link = write_vehicle_link(car, self.out)
         if run.bag_dir is not None and not run.bag_dir.is_dir():
             raise BajaError(f"car run: bag directory {run.bag_dir} is not a directory; expected an existing one")
         self.group = ProcessGroup(self.out / "logs")
@@ -194,6 +219,8 @@ class CarRunner:
         self.env = ros_env(self.graph.memory.env())
         if run.computer_clock is not None:
             self.env.update(faketime_env(run.computer_clock))
+        if self.vehicle_link is not None:
+            self.event(ev="vehicle", files=self.vehicle_files, merged=str(self.vehicle_link.with_name(CAR_FILE)))
 
     def _prepare_out(self) -> None:
         out = self.out
@@ -273,16 +300,27 @@ class CarRunner:
         if bag is not None:
             self.bags.append(str(bag))
         self.running = []
-        ordered = sorted(self.graph.processes, key=lambda p: not p.record)  # the recorder first, as the launch
-        for p in ordered:
-            if p.record and not self.run.record:
-                continue
-            cmd = process_command(p, self.graph_dir, self.port, bag, self.run.python, self.use_realtime)
+        for p, cmd in self.process_commands(bag):
             self.running.append(_Running(p.name, None, p.required, p.respawn_delay_s if p.respawn else None, cmd))
         self.running.append(_Running(SUPERVISOR, None, True, None, supervisor_command(self.graph, self.run.python)))
         for r in self.running:
             self._start(r)
         self.progress(f"car graph started: {', '.join(r.name for r in self.running)} ({self.realtime_note})")
+
+    def process_commands(self, bag: Path | None) -> list[tuple[CarProcess, list[str]]]:
+        """Each car process of this run and its command line, in start order (the recorder first,
+        as the launch; left out without recording); ``bag``: the recorder's bag path."""
+        ordered = sorted(self.graph.processes, key=lambda p: not p.record)
+        return [
+            (
+                p,
+                process_command(
+                    p, self.graph_dir, self.port, bag, self.run.python, self.use_realtime, self.vehicle_link
+                ),
+            )
+            for p in ordered
+            if self.run.record or not p.record
+        ]
 
     # -- watch -------------------------------------------------------------------------------
     def _exited(self) -> tuple[str, int] | None:
@@ -366,13 +404,17 @@ class CarRunner:
             for s, h in previous.items():
                 signal.signal(s, h)
             self._events_fh.close()
-        result = CarResult(code, reason, self.events, self.bags, self.realtime_note, str(self.out))
-        write_text_atomic(
-            self.out / "summary.json",
-            json.dumps(
-                {"exit_code": code, "reason": reason, "bags": self.bags, "realtime": self.realtime_note}, indent=1
-            ),
-        )
+        result = CarResult(code, reason, self.events, self.bags, self.realtime_note, str(self.out), self.vehicle_files)
+        summary: dict[str, Any] = {
+            "exit_code": code,
+            "reason": reason,
+            "bags": self.bags,
+            "realtime": self.realtime_note,
+        }
+        if self.vehicle_link is not None:
+            summary["config"] = self.vehicle_files
+            summary["vehicle_file"] = str(self.vehicle_link.with_name(CAR_FILE))
+        write_text_atomic(self.out / "summary.json", json.dumps(summary, indent=1))
         return result
 
     def _graph_up(self) -> bool:
@@ -400,6 +442,18 @@ class CarRunner:
         if self.rig is not None and self.rig.poll() is None:
             out.append(self.rig.pid)
         return out
+
+
+def _vehicle(overlays: tuple[Path, ...]) -> tuple[Any, list[str]]:
+    """(the merged car, the files merged, base first) for ``overlays``; (None, []) without any.
+    ConfigError naming --vehicle for an overlay not found or without a vehicle_simulator section."""
+    if not overlays:
+        return None, []
+    from baja_sim.api import vehicle_files
+    from baja_sim.desk_graph.vehicle_link import merged_car
+
+    files = vehicle_files(None, overlays)
+    return merged_car(files), [str(f) for f in files]
 
 
 def _signal_group(proc: subprocess.Popen[bytes], sig: int) -> None:

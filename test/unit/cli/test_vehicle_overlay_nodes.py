@@ -9,8 +9,9 @@ import yaml
 
 from baja_control.control.params import SystemControllerParams
 from baja_control.params import load_params, load_params_files, node_section, read_yaml
-from baja_sim.bag.replay import VEHICLE_READERS, _param_files
+from baja_sim.bag.replay import _param_files
 from baja_sim.cli.graph_cmd import _law
+from baja_sim.desk_graph.vehicle_link import VEHICLE_READERS
 from baja_sim.vehicle_params import VehicleParams
 
 REPO = Path(__file__).resolve().parents[3]
