@@ -15,6 +15,7 @@ from typing import Any
 
 from baja_sim.cli.output import add_json_flag, emit
 from baja_sim.cli.parser import deprecated_aliases
+from baja_sim.cli.vehicle_options import add_vehicle_option, vehicle_paths
 
 REPORT = "study"
 #: Former name of ``study``: accepted for one release with a notice, not listed in the help.
@@ -34,18 +35,18 @@ def register(sub: Any) -> None:
     p.add_argument(
         "--duration-s", type=float, default=20.0, help="ride duration [s] (default 20 s, as the dissertation)"
     )
-    p.add_argument(
-        "--vehicle",
-        default=None,
-        metavar="FILE",
-        help="identified vehicle fragment (baja calibrate --out) over config/vehicle.yaml for every study; adds the "
-        "validation sections and the conclusions across the ensemble (one file: the ensemble belongs to it)",
+    add_vehicle_option(
+        p,
+        help="vehicle file laid over vehicle.yaml of the configuration directory for every study (an identified "
+        "fragment of baja calibrate --out, a whole car); repeatable, later files win; adds the validation sections "
+        "and the conclusions across the ensemble",
     )
     p.add_argument(
         "--ensemble",
         default=None,
         metavar="FILE",
-        help="ensemble file of the calibration (default: <vehicle stem>.ensemble.json beside --vehicle)",
+        help="ensemble file of the calibration (default: <stem>.ensemble.json beside the one --vehicle file that "
+        "has one; two such files need --ensemble)",
     )
     p.add_argument(
         "--studies",
@@ -79,7 +80,7 @@ def main_report(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     from baja_control.errors import ConfigError, missing_file
-    from baja_sim.api import control_file, vehicle_file
+    from baja_sim.api import control_file
     from baja_sim.studies.report.report import run_report
 
     if args.which in DEPRECATED:
@@ -94,17 +95,16 @@ def main_report(args: argparse.Namespace) -> int:
         raise ConfigError(f"--validation-duration-s: value {args.validation_duration_s!r}; expected > 1 s")
     if args.members < 1:
         raise ConfigError(f"--members: value {args.members!r}; expected at least 1 (the identified set)")
-    for name in ("vehicle", "ensemble"):
-        f = getattr(args, name)
-        if f is not None and not Path(f).is_file():
-            raise ConfigError(missing_file(f"--{name}", f, "expected a file written by baja calibrate"))
-    files = tuple(str(f) for f in (vehicle_file(), args.vehicle, control_file()) if f is not None)
+    if args.ensemble is not None and not Path(args.ensemble).is_file():
+        raise ConfigError(missing_file("--ensemble", args.ensemble, "expected a file written by baja calibrate"))
+    vehicles = vehicle_paths(args)  # the base first; one line naming --vehicle for a file that is no vehicle file
+    files = (*(str(f) for f in vehicles), str(control_file()))
     summary = run_report(
         Path(args.out),
         progress=not args.quiet,
         duration_s=args.duration_s,
         executor=args.executor,
-        vehicle=Path(args.vehicle) if args.vehicle else None,
+        vehicle=vehicles[1:],
         ensemble=Path(args.ensemble) if args.ensemble else None,
         studies=args.studies,
         validation_duration_s=args.validation_duration_s,
@@ -115,7 +115,7 @@ def main_report(args: argparse.Namespace) -> int:
 
     summary = replace(summary, config=files)
     title = f"report study ({args.studies}): the dissertation's Ch. 5 on our model" + (
-        f", car {Path(args.vehicle).name} over vehicle.yaml" if args.vehicle else ", car vehicle.yaml"
+        f", car {' + '.join(f.name for f in vehicles[1:])} over vehicle.yaml" if args.vehicle else ", car vehicle.yaml"
     )
     emit(summary.to_json() if args.json else summary.brief(), args.json, title=title)
     return 0

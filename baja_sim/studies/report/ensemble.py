@@ -10,7 +10,7 @@ order so a bound keeps the ensemble's spread rather than its first few).
 from __future__ import annotations
 
 import json
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -58,7 +58,7 @@ def read_ensemble(path: Path) -> dict[str, Any]:
     return doc
 
 
-def _space(doc: dict[str, Any], path: Path):
+def _space(doc: dict[str, Any], path: Path, overlays: Sequence[Path] = ()):
     from baja_control.params import load_params_files
     from baja_sim.calibrate import DEFAULT_VEHICLE
     from baja_sim.calibrate.space import ParameterSpace, parse_parameters
@@ -72,12 +72,14 @@ def _space(doc: dict[str, Any], path: Path):
         base_files = [Path(recorded or DEFAULT_VEHICLE)]
     # The members differ from the identified set in the fitted keys only; every other value,
     # the modelling choices the fit ran on among them (kinematics, tyre lag), is the identified
-    # fragment's, beside the ensemble file (``<stem>.ensemble.json`` -> ``<stem>.yaml``).
+    # fragment's, beside the ensemble file (``<stem>.ensemble.json`` -> ``<stem>.yaml``), with
+    # the report's own ``overlays`` (the fragment among them, in their order) laid over it.
+    extra = [Path(f) for f in overlays]
     fragment = path.with_name(path.name.removesuffix(".ensemble.json") + ".yaml")
     if path.name.endswith(".ensemble.json") and fragment.is_file():
-        base = load_params_files([*base_files, fragment], VehicleParams, "vehicle_simulator")
-    else:
-        base = load_params_files(base_files, VehicleParams, "vehicle_simulator")
+        if not any(f.resolve() == fragment.resolve() for f in extra):
+            extra.insert(0, fragment)
+    base = load_params_files([*base_files, *extra], VehicleParams, "vehicle_simulator")
     rows = [
         {k: r[k] for k in ("key", "lo", "hi", "source") if k in r} for r in doc["parameters"] if isinstance(r, dict)
     ]
@@ -93,12 +95,13 @@ def chosen_indices(n_others: int, max_others: int) -> list[int]:
     return sorted({int(round(x)) for x in np.linspace(0, n_others - 1, max_others)})
 
 
-def load_ensemble(path: Path, max_members: int) -> Ensemble:
-    """The identified set and up to ``max_members - 1`` others of the ensemble file ``path``."""
+def load_ensemble(path: Path, max_members: int, overlays: Sequence[Path] = ()) -> Ensemble:
+    """The identified set and up to ``max_members - 1`` others of the ensemble file ``path``,
+    each on the calibration's car with ``overlays`` laid over it (the fitted keys the ensemble's)."""
     if max_members < 1:
         raise ConfigError(f"members: {max_members}; expected at least 1 (the identified set)")
     doc = read_ensemble(path)
-    space = _space(doc, path)
+    space = _space(doc, path, overlays)
     try:
         keys = [p.key for p in space.parameters]
         best = EnsembleMember("identified", None, {k: float(doc["best"][k]) for k in keys})
@@ -127,25 +130,31 @@ def load_ensemble(path: Path, max_members: int) -> Ensemble:
     )
 
 
-def identified_only(fragment: Path) -> Ensemble:
-    """The identified fragment over config/vehicle.yaml as a one-member ensemble (no ensemble file)."""
+def identified_only(files: Sequence[Path]) -> Ensemble:
+    """The car of ``files`` (config/vehicle.yaml, then the overlays, later files winning) as a
+    one-member ensemble (no ensemble file)."""
     from baja_control.params import load_params_files
-    from baja_sim.calibrate import DEFAULT_VEHICLE
     from baja_sim.vehicle_params import VehicleParams
 
-    vp = load_params_files([DEFAULT_VEHICLE, fragment], VehicleParams, "vehicle_simulator")
+    vp = load_params_files(list(files), VehicleParams, "vehicle_simulator")
     return Ensemble((EnsembleMember("identified", None, {}),), {}, {}, 1, (vp,))
 
 
 def run_validation(
-    vehicle: Path, ensemble: Path | None, duration_s: float = 20.0, sensitivity: bool = True, progress: bool = True
+    files: Sequence[Path],
+    ensemble: Path | None,
+    duration_s: float = 20.0,
+    sensitivity: bool = True,
+    progress: bool = True,
 ):
-    """Quick-grid validation of the identified ``vehicle`` fragment (and its ensemble file):
-    :func:`baja_sim.calibrate.validation.validate` on before / after / members."""
+    """Quick-grid validation of the car of ``files`` (config/vehicle.yaml, then the overlays, an
+    identified fragment among them) and of the ensemble file:
+    :func:`baja_sim.calibrate.validation.validate` on before / after / members. Without an
+    ensemble "before" is the first file's car, "after" the merged car; with one, the
+    ensemble's own base (the car its calibration ran on) and its members."""
     import sys
 
     from baja_control.params import load_params, load_params_files
-    from baja_sim.calibrate import DEFAULT_VEHICLE
     from baja_sim.calibrate.fit import PRIOR_PRECISION
     from baja_sim.calibrate.validation import Validation, quick_studies, table51_figures, validate
     from baja_sim.studies.report.checks import trend_checks
@@ -153,14 +162,14 @@ def run_validation(
 
     say: Callable[[str], None] | None = (lambda m: print(m, file=sys.stderr, flush=True)) if progress else None
     if ensemble is None:
-        base = load_params(DEFAULT_VEHICLE, VehicleParams, "vehicle_simulator")
-        after = load_params_files([DEFAULT_VEHICLE, vehicle], VehicleParams, "vehicle_simulator")
+        base = load_params(files[0], VehicleParams, "vehicle_simulator")
+        after = load_params_files(list(files), VehicleParams, "vehicle_simulator")
         res = quick_studies([base, after], duration_s=duration_s, progress=say)
         return Validation(
             ["before", "after"], [table51_figures(r) for r in res], [trend_checks(r) for r in res], [], 0.1
         )
     doc = read_ensemble(ensemble)
-    space = _space(doc, ensemble)
+    space = _space(doc, ensemble, files[1:])
     try:
         table = space.parameters
         best = np.array([p.unit_coordinate(float(doc["best"][p.key])) for p in table])

@@ -1,6 +1,6 @@
 """``baja report study``: run the studies, check them, write ``report.md``, return the summary.
 
-``studies``: ``full`` runs every study grid (minutes; with ``vehicle`` on the identified car),
+``studies``: ``full`` runs every study grid (minutes; with ``vehicle`` files on the car they make),
 ``quick`` only the validation of an identified vehicle (coarse Table 5-1 grid, sensitivities)
 and the conclusions, ``conclusions`` only the conclusions across the ensemble (the cheapest
 answer to "which of the dissertation's conclusions hold on this car").
@@ -9,6 +9,7 @@ answer to "which of the dissertation's conclusions hold on this car").
 from __future__ import annotations
 
 import sys
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -69,7 +70,7 @@ def run_report(
     progress: bool = True,
     duration_s: float = 20.0,
     executor: str = "local",
-    vehicle: Path | None = None,
+    vehicle: Path | Sequence[Path] | None = None,
     ensemble: Path | None = None,
     studies: str = "full",
     validation_duration_s: float = 20.0,
@@ -78,44 +79,61 @@ def run_report(
 ) -> StudySummary:
     """Run the studies, write figures and ``report.md``; returns the summary.
 
-    ``vehicle``: an identified fragment (``baja calibrate``) over config/vehicle.yaml for every
-    study; with it the report adds the validation sections (Table 5-1 dissertation / before /
-    after / ensemble, sensitivities) and the conclusions across ``ensemble`` (default: the
-    fragment's ``.ensemble.json`` beside it, if present), bounded to ``members`` parameter sets.
+    ``vehicle``: vehicle files (an identified fragment of ``baja calibrate`` among them) laid
+    over config/vehicle.yaml in order, later files winning, for every study; with them the
+    report adds the validation sections (Table 5-1 dissertation / before / after / ensemble,
+    sensitivities) and the conclusions across ``ensemble`` (default: :func:`ensemble_beside`
+    the files), bounded to ``members`` parameter sets.
     """
     from baja_control.errors import ConfigError
+    from baja_sim.api import vehicle_files
     from baja_sim.calibrate.fragment import atomic_write
-    from baja_sim.calibrate.run import ensemble_path_for
     from baja_sim.studies.report.run import merged_vehicle_file
 
+    overlays = (vehicle,) if isinstance(vehicle, (str, Path)) else tuple(vehicle or ())
     if studies not in STUDIES:
         raise ConfigError(f"report: studies = {studies!r}; expected one of {', '.join(STUDIES)}")
-    if studies != "full" and vehicle is None:
+    if studies != "full" and not overlays:
         raise ConfigError(f"report: --studies {studies} needs --vehicle FILE (it validates an identified vehicle)")
     if members < 1:
         raise ConfigError(f"report: --members {members}; expected at least 1 (the identified set)")
+    files = vehicle_files(None, overlays)  # one line naming --vehicle for a file that is no vehicle file
+    if overlays and ensemble is None:
+        ensemble = ensemble_beside(files[1:])
     out.mkdir(parents=True, exist_ok=True)
-    config = None
-    if vehicle is not None:
-        vehicle = Path(vehicle)
-        config = str(merged_vehicle_file(vehicle, out))
-        if ensemble is None and ensemble_path_for(vehicle).exists():
-            ensemble = ensemble_path_for(vehicle)
+    config = str(merged_vehicle_file(files, out)) if overlays else None
     md: list[str] = []
     summary = StudySummary(str(out / "report.md"), config)
     if studies == "full":
         summary = _full_report(out, progress, duration_s, executor, config, md, summary)
     else:
         md.append("# Ch. 5 validation of an identified vehicle (quick grid)\n")
-    if vehicle is not None:
+    if overlays:
+        named = ", then ".join(str(f) for f in files[1:])
         md.append(
-            f"\nVehicle: {vehicle} over config/vehicle.yaml (merged: {config}); ensemble: {ensemble or 'none'}.\n"
+            f"\nVehicle: {named} over {files[0]} (later files win; merged: {config}); ensemble: {ensemble or 'none'}.\n"
         )
         if studies != "conclusions":
-            summary = _validation(vehicle, ensemble, validation_duration_s, sensitivity, progress, md, summary)
-        summary = _conclusions(out, vehicle, ensemble, members, validation_duration_s, progress, md, summary)
+            summary = _validation(files, ensemble, validation_duration_s, sensitivity, progress, md, summary)
+        summary = _conclusions(out, files, ensemble, members, validation_duration_s, progress, md, summary)
     atomic_write(out / "report.md", "\n".join(md), force=True)  # the report is this tool's own output
     return summary
+
+
+def ensemble_beside(overlays: Sequence[Path]) -> Path | None:
+    """The calibration ensemble of the vehicle overlays: ``<stem>.ensemble.json`` beside the one
+    overlay that has one (``baja calibrate --out`` writes both); None if none has. Two overlays
+    with an ensemble each are refused (one line): the conclusions need one, named by ``--ensemble``."""
+    from baja_control.errors import ConfigError
+    from baja_sim.calibrate.run import ensemble_path_for
+
+    owners = list(dict.fromkeys(Path(f).resolve() for f in overlays if ensemble_path_for(Path(f)).is_file()))
+    if len(owners) > 1:
+        raise ConfigError(
+            f"--vehicle: {owners[0]} and {owners[1]} each have an ensemble beside them; expected one, "
+            "or name the ensemble of the conclusions with --ensemble FILE"
+        )
+    return ensemble_path_for(owners[0]) if owners else None
 
 
 def _say(progress: bool):
@@ -123,7 +141,13 @@ def _say(progress: bool):
 
 
 def _validation(
-    vehicle: Path, ensemble: Path | None, duration_s: float, sensitivity: bool, progress: bool, md: list[str], s
+    vehicle: Sequence[Path],
+    ensemble: Path | None,
+    duration_s: float,
+    sensitivity: bool,
+    progress: bool,
+    md: list[str],
+    s,
 ) -> StudySummary:
     from dataclasses import replace
 
@@ -143,7 +167,7 @@ def _validation(
 
 def _conclusions(
     out: Path,
-    vehicle: Path,
+    vehicle: Sequence[Path],
     ensemble: Path | None,
     members: int,
     duration_s: float,
@@ -157,7 +181,7 @@ def _conclusions(
     from baja_sim.studies.report.ensemble import identified_only, load_ensemble
     from baja_sim.studies.report.render import conclusions_markdown
 
-    ens = load_ensemble(ensemble, members) if ensemble is not None else identified_only(vehicle)
+    ens = load_ensemble(ensemble, members, vehicle[1:]) if ensemble is not None else identified_only(vehicle)
     rep = run_conclusions(ens, duration_s=duration_s, progress=_say(progress), cache_dir=out / "conclusions")
     md.append("\n".join(conclusions_markdown(rep)))
     return replace(s, conclusions=rep)

@@ -138,20 +138,25 @@ def _combined_studies(out: Path, ride_skyhook: Sequence[Record], config: str | N
     }
 
 
-def merged_vehicle_file(fragment: Path, out: Path, base: Path | None = None) -> Path:
-    """``base`` (config/vehicle.yaml) with ``fragment`` over it, as one complete vehicle file in
-    ``out`` named by its content hash (so the resumable sweeps are keyed by the vehicle)."""
+def merged_vehicle_file(files: Sequence[Path], out: Path) -> Path:
+    """The car of ``files`` (config/vehicle.yaml, then the overlays in order, later files
+    winning) as one complete vehicle file in ``out`` named by its content hash (so the
+    resumable sweeps are keyed by the car); ConfigError for a file name with a newline or
+    control character (it would end the header comment)."""
     import hashlib
 
+    from baja_control.errors import ConfigError, brief
     from baja_control.params import dump_params, load_params_files
-    from baja_sim.calibrate import DEFAULT_VEHICLE
     from baja_sim.calibrate.fragment import atomic_write
     from baja_sim.vehicle_params import VehicleParams
 
-    vp = load_params_files([base or DEFAULT_VEHICLE, fragment], VehicleParams, "vehicle_simulator")
-    text = (
-        f"# {base or DEFAULT_VEHICLE} with {fragment} over it (written by baja report study --vehicle)\n"
-        + dump_params(vp, "vehicle_simulator")
+    for f in files:
+        if any(ord(c) < 0x20 or ord(c) == 0x7F for c in str(f)):
+            raise ConfigError(f"--vehicle: {brief(str(f))} holds a newline or control character; expected a file name")
+    vp = load_params_files(list(files), VehicleParams, "vehicle_simulator")
+    over = ", then ".join(str(f) for f in files[1:]) + (", later files winning" if len(files) > 2 else "")
+    text = f"# {files[0]} with {over} over it (written by baja report study --vehicle)\n" + dump_params(
+        vp, "vehicle_simulator"
     )
     path = out / f"vehicle-{hashlib.sha1(text.encode()).hexdigest()[:12]}.yaml"
     if not path.exists():
