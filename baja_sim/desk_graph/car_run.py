@@ -54,7 +54,7 @@ from baja_control.errors import BajaError, ConfigError
 from baja_control.graph.car_graph import CarGraph, CarProcess, load_car_graph
 from baja_control.params.paths import config_dir
 from baja_sim.desk_graph.computer_clock import faketime_env
-from baja_sim.desk_graph.vehicle_link import CAR_FILE, reads_vehicle, write_vehicle_link
+from baja_sim.desk_graph.vehicle_link import CAR_FILE, node_path_value, reads_vehicle, write_vehicle_link
 from baja_sim.process_group import ProcessGroup, ros_env
 
 #: What a run writes into its directory (an existing directory with anything else is refused).
@@ -197,6 +197,8 @@ class CarRunner:
         self.progress = progress
         self.out = run.out
         car, self.vehicle_files = _vehicle(run.vehicle_files)  # refused before anything is written
+        if car is not None:
+            node_path_value(self.out / CAR_FILE)
         self._prepare_out()
         self.vehicle_link: Path | None = None
         if car is not None:

@@ -130,4 +130,30 @@ def test_a_bad_overlay_is_refused_in_one_line_before_the_run_directory(tmp_path,
 def test_a_run_directory_path_with_a_control_character_is_refused(tmp_path):
     with pytest.raises(ConfigError, match=r"graph\.vehicle_file: .*control character"):
         node_path_value(tmp_path / "run\nx" / "vehicle.yaml")
+    frag = _fragment(tmp_path / "frag.yaml", 250.0)
+    run = CarRun(bag=tmp_path / "drive", out=tmp_path / "run\nx", realtime="off", vehicle_files=(frag,))
+    with pytest.raises(ConfigError, match="control character"):
+        CarRunner(run)
+    assert not (tmp_path / "run\nx").exists()  # refused before the run directory is made
     assert node_path_value(tmp_path / "run" / "vehicle.yaml") == str((tmp_path / "run" / "vehicle.yaml").resolve())
+
+
+def test_the_summary_names_the_merged_files(tmp_path, capsys, monkeypatch):
+    # the run's bookkeeping without its processes: no rig, no graph, a stop request at once
+    monkeypatch.setattr(CarRunner, "start_rig", lambda self: None)
+    monkeypatch.setattr(CarRunner, "start_graph", lambda self: setattr(self, "stop_requests", 1))
+    a = _fragment(tmp_path / "a.yaml", 231.0)
+    b = _fragment(tmp_path / "b.yaml", 242.0)
+    out = tmp_path / "run"
+    argv = ["car", "run", str(tmp_path / "drive"), "--hardware-sim", "--realtime", "off", "--quiet"]
+    assert main([*argv, "--out", str(out), "--vehicle", str(a), "--vehicle", str(b)]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["config"] == [str(BASE), str(a), str(b)]
+    assert summary["vehicle_file"] == str(out / "vehicle.yaml")
+    text = capsys.readouterr().out
+    for f in (BASE, a, b, out / "vehicle.yaml"):
+        assert str(f) in text
+    # without --vehicle the summary is what it was: no car files
+    assert main([*argv, "--out", str(tmp_path / "plain")]) == 0
+    plain = json.loads((tmp_path / "plain" / "summary.json").read_text())
+    assert set(plain) == {"exit_code", "reason", "bags", "realtime"}
