@@ -127,7 +127,11 @@ def ensemble_beside(overlays: Sequence[Path]) -> Path | None:
     from baja_control.errors import ConfigError
     from baja_sim.calibrate.run import ensemble_path_for
 
-    owners = list(dict.fromkeys(Path(f).resolve() for f in overlays if ensemble_path_for(Path(f)).is_file()))
+    by_file: dict[Path, Path] = {}  # the same file named twice is one owner, kept as first named
+    for f in map(Path, overlays):
+        if ensemble_path_for(f).is_file():
+            by_file.setdefault(f.resolve(), f)
+    owners = list(by_file.values())
     if len(owners) > 1:
         raise ConfigError(
             f"--vehicle: {owners[0]} and {owners[1]} each have an ensemble beside them; expected one, "

@@ -117,6 +117,9 @@ def test_two_ensembles_are_ambiguous_unless_one_is_named(tmp_path, capsys, seen)
     named = tmp_path / "fit2.ensemble.json"
     assert main(_study(out, *files, extra=("--members", "1", "--ensemble", str(named)))) == 0
     assert len(seen) == 1
+    # one file named twice has one ensemble
+    assert main(_study(tmp_path / "rep2", files[0], files[0], extra=("--members", "1"))) == 0
+    assert len(seen) == 2
 
 
 @pytest.mark.parametrize(
