@@ -91,23 +91,10 @@ def drive(directory: Path) -> Path:
 
 def pitch_runs(directory: Path, seed: int = 1) -> list[Path]:
     from baja_sim.identify.io import write_bench_csv
-    from baja_sim.identify.synthetic import PivotGeometry, pivot_run
+    from baja_sim.identify.synthetic import study_pitch_runs
 
-    rng = np.random.default_rng(seed)
-    geometry = PivotGeometry(lever_arm_m=1.5143, axis_distance_m=0.72105, fixture_inertia_kgm2=2.01, mass_kg=251.71)
     out = []
-    for i in range(PITCH_RUNS):
-        cols, meta = pivot_run(
-            90.58,
-            geometry,
-            "pitch",
-            14986.0 + rng.normal(0.0, 80.0),
-            0.0006,
-            0.005 + 0.002 * i,
-            rng,
-            deflection_noise_m=2e-5,
-            force_noise_n=2.0,
-        )
+    for i, (cols, meta) in enumerate(study_pitch_runs(np.random.default_rng(seed), PITCH_RUNS)):
 
         def write(p: Path, c: Any = cols, m: Any = meta) -> None:
             write_bench_csv(p, c, m, PITCH_TITLE)

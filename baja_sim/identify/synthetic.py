@@ -182,6 +182,28 @@ def rig_sinusoid(
 SEED_FREQUENCIES_HZ = (0.01, 0.02, 0.03, 0.04, 0.05, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 2.0)
 
 
+def study_pitch_runs(rng: np.random.Generator, runs: int = 9) -> list[tuple[Columns, Meta]]:
+    """``runs`` pitch oscillations of the study's rig (Appendix A geometry: lever arm 1.5143 m,
+    axis 0.72105 m, fixture 2.01 kg m^2, car 251.71 kg; 90.58 kg m^2 about the pivot; spring
+    14986 N/m with an 80 N/m spread between runs; 20 um / 2 N noise), amplitudes 5, 7, ... mm:
+    (columns, metadata) per run, as :func:`pivot_run` gives them."""
+    geometry = PivotGeometry(lever_arm_m=1.5143, axis_distance_m=0.72105, fixture_inertia_kgm2=2.01, mass_kg=251.71)
+    return [
+        pivot_run(
+            90.58,
+            geometry,
+            "pitch",
+            14986.0 + rng.normal(0.0, 80.0),
+            0.0006,
+            0.005 + 0.002 * i,
+            rng,
+            deflection_noise_m=2e-5,
+            force_noise_n=2.0,
+        )
+        for i in range(runs)
+    ]
+
+
 def write_examples(out_dir: str, seed: int = 1) -> list[str]:
     """Write a seed-like example data set for all three tools into ``out_dir``.
 
@@ -201,19 +223,7 @@ def write_examples(out_dir: str, seed: int = 1) -> list[str]:
     angles = np.array([0.0, 0.0, 3.0, 6.0, 9.0, 12.0, 15.0, 18.0, 21.0, 24.0])
     cols, meta = tilt_test(0.6096, 0.3851, tilt_geom, angles, 2.0, rng)
     paths.append(write_bench_csv(out / "tilt.csv", cols, meta, "tilt test (synthetic)"))
-    pitch_geom = PivotGeometry(lever_arm_m=1.5143, axis_distance_m=0.72105, fixture_inertia_kgm2=2.01, mass_kg=251.71)
-    for i in range(9):
-        cols, meta = pivot_run(
-            90.58,
-            pitch_geom,
-            "pitch",
-            14986.0 + rng.normal(0.0, 80.0),
-            0.0006,
-            0.005 + 0.002 * i,
-            rng,
-            deflection_noise_m=2e-5,
-            force_noise_n=2.0,
-        )
+    for i, (cols, meta) in enumerate(study_pitch_runs(rng)):
         paths.append(write_bench_csv(out / f"pitch_run{i + 1}.csv", cols, meta, "pitch oscillation (synthetic)"))
     unit = SyntheticUnit()
     for f in SEED_FREQUENCIES_HZ:
