@@ -10,9 +10,12 @@ as late (forward) or early (back) until it measured again.
 
 Pure (no clock reads of its own): :meth:`SystemClockOffset.update` takes one paired reading,
 the system clock read before the steady clock, so a pair split by preemption can only come
-out lower than the true offset. The offset kept is the largest reading since the last step; the
-first reading, and one off the offset by more than ``tolerance_ns``, is read again (``confirm``
-more pairs, the best kept) before it counts, so a preempted pair is not taken for a step.
+out lower than the true offset. The first reading, and one off the offset by more than
+``tolerance_ns``, is read again (``confirm`` more pairs, the best kept) before it counts, so a
+preempted pair is not taken for a step; the offset so found is then held until the next step
+(the two clocks share their rate corrections, so only a step moves it; a reading within the
+tolerance is jitter, and following it would move every stamp by it: the samples' stamps keep
+the logger's own spacing).
 """
 
 from __future__ import annotations
@@ -63,8 +66,7 @@ class SystemClockOffset:
             self.offset_ns = off
             return None
         if abs(off - self.offset_ns) <= self.tolerance_ns:
-            self.offset_ns = max(self.offset_ns, off)
-            return None
+            return None  # held: a stamp moved by a reading's jitter would break the logger's spacing
         step = ClockStep(off - self.offset_ns, steady_ns)
         self.offset_ns = off
         self.steps += 1

@@ -216,9 +216,13 @@ def test_an_unplugged_adapter_gives_the_failsafe_and_the_driver_reopens_and_reco
     rows = r["feedback"]
     lost = [x for x in rows if x["state"] == DriverState.BUS_OFF]
     assert lost and "device lost" in lost[0]["reason"], [(x["state"], x["reason"]) for x in rows[::20]]
-    # while the adapter is gone: the fail-safe (0 A) is what the driver commands (from the next
-    # frame on: the row of the transition itself still shows the last frame's currents)
-    assert len(lost) > 1 and all(np.allclose(x["commanded"], 0.0) for x in lost[1:]), lost[:3]
+    # while the adapter is gone: the fail-safe (0 A) is what the driver commands, from its next
+    # command frame on (a heartbeat or the next command); the rows published before that frame,
+    # the transition's among them (a loaded machine can publish more than one), still show the
+    # last frame's currents, and nothing else
+    first = next((k for k, x in enumerate(lost) if np.allclose(x["commanded"], 0.0)), None)
+    assert first is not None and all(np.allclose(x["commanded"], 0.0) for x in lost[first:]), lost[:3]
+    assert all(np.allclose(x["commanded"], COMMAND, atol=0.0005) for x in lost[:first]), lost[:first]
     # the adapter back: reopened, frames again, the hold, commanding again
     assert rows[-1]["state"] == DriverState.OK and np.allclose(rows[-1]["commanded"], COMMAND, atol=0.0005)
     assert np.allclose(rows[-1]["measured"], COMMAND, atol=0.0021)

@@ -53,11 +53,12 @@ def test_a_step_is_seen_once_with_its_size(step_ns: int) -> None:
     assert clock.steps == 1 and clock.offset_ns == TRUE_NS + step_ns
 
 
-def test_a_change_within_the_tolerance_is_no_step() -> None:
+def test_a_change_within_the_tolerance_is_no_step_and_the_offset_is_held() -> None:
     clock, pairs = SystemClockOffset(), Pairs(TRUE_NS)
     _update(clock, pairs)
-    pairs.offset_ns += STEP_TOLERANCE_NS // 2
-    assert _update(clock, pairs) is None and clock.steps == 0 and clock.offset_ns == pairs.offset_ns
+    for change in (STEP_TOLERANCE_NS // 2, 59, -41):  # a reading's jitter: the stamps must not follow it
+        pairs.offset_ns = TRUE_NS + change
+        assert _update(clock, pairs) is None and clock.steps == 0 and clock.offset_ns == TRUE_NS
 
 
 def test_bad_settings_are_refused() -> None:
