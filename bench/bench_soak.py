@@ -117,14 +117,10 @@ def initial_clock_offset(faults: list[tuple]) -> float:
 
 
 def rows(path: Path) -> list[dict]:
-    out = []
-    if path.exists():
-        for line in path.read_text().splitlines():
-            try:
-                out.append(json.loads(line))
-            except json.JSONDecodeError:
-                pass
-    return out
+    """The complete records of a JSON-lines file being written."""
+    from baja_sim.testing.runner_watch import jsonl_rows
+
+    return jsonl_rows(path)
 
 
 def failsafe(r: dict) -> bool:

@@ -11,18 +11,14 @@ from baja_control.errors import ConfigError
 from baja_control.params import load_params
 from baja_sim.cli.main import build_parser, main
 from baja_sim.cli.vehicle_options import vehicle_from_args
+from baja_sim.testing.fragments import mass_fragment
 from baja_sim.vehicle_params import VehicleParams
 
 REPO = Path(__file__).resolve().parents[3]
 DEFAULT = REPO / "config" / "vehicle.yaml"
 
 
-def _fragment(path: Path, mass_kg: float, inertia: float | None = None) -> Path:
-    lines = ["/vehicle_simulator:", "  ros__parameters:", "    mass:", f"      sprung_mass_kg: {mass_kg}"]
-    if inertia is not None:
-        lines.append(f"      roll_inertia_kgm2: {inertia}")
-    path.write_text("\n".join(lines) + "\n")
-    return path
+_fragment = mass_fragment  # a vehicle overlay: the sprung mass [kg] (and the roll inertia [kg m^2])
 
 
 def _car(argv):

@@ -15,6 +15,7 @@ import pytest
 from baja_control.params import load_params, load_params_files
 from baja_sim.cli.main import main
 from baja_sim.studies.report import conclusions as C
+from baja_sim.testing.fragments import mass_fragment
 from baja_sim.vehicle_params import VehicleParams
 
 REPO = Path(__file__).resolve().parents[3]
@@ -23,12 +24,7 @@ CONTROL = REPO / "config" / "control.yaml"
 IDENTIFIED = REPO / "config" / "vehicle_identified.yaml"
 
 
-def _fragment(path: Path, mass_kg: float, inertia: float | None = None) -> Path:
-    lines = ["/vehicle_simulator:", "  ros__parameters:", "    mass:", f"      sprung_mass_kg: {mass_kg}"]
-    if inertia is not None:
-        lines.append(f"      roll_inertia_kgm2: {inertia}")
-    path.write_text("\n".join(lines) + "\n")
-    return path
+_fragment = mass_fragment  # a vehicle overlay: the sprung mass [kg] (and the roll inertia [kg m^2])
 
 
 @pytest.fixture
