@@ -28,7 +28,9 @@ State, the first cause that holds (ranked):
 - ``OK``: none of them.
 
 In every state but OK the frames carry ``fail_safe_current_a`` on all four channels (mode
-SAFE before the first command: the board's own safe current). The board-side causes clear
+SAFE before the first command: the board's own safe current); the first of them goes out in
+the call that finds the fault (a tick, a command, the status update), not at the next
+heartbeat or command. The board-side causes clear
 only after ``recovery_hold_s`` without any of them (an intermittent fault cannot toggle the
 dampers); a fresh command clears COMMAND_STALE at once.
 
@@ -230,7 +232,10 @@ class DamperCanDriver:
             )
         self._requested = np.clip(arr, 0.0, self.max_current_a)
         self._t_request = now_s
+        sent = self.counters.frames_sent + self.counters.send_errors
         self.update(now_s)
+        if self.state != DriverState.OK and self.counters.frames_sent + self.counters.send_errors != sent:
+            return self.commanded_a  # update() has just sent the fail-safe frame of the fault it found
         return self._send(now_s)
 
     def refuse_if_stale(self, age_s: float) -> bool:
@@ -421,10 +426,15 @@ class DamperCanDriver:
                 else:
                     state, reason = DriverState.OK, ""
         if state != self.state:
-            if self.state == DriverState.OK:
+            entering = self.state == DriverState.OK
+            if entering:
                 self.counters.failsafe_entries += 1
             self.transitions.append(Transition(now_s, self.state, state, reason))
             self.state = state
+            if entering and self._requested is not None:
+                # the fail-safe frame at the moment the fault is seen, not at the next command
+                # or heartbeat (so what the driver reports commanding is what it sent)
+                self._send(now_s)
         self.reason = reason
         return state
 

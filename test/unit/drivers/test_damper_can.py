@@ -397,3 +397,23 @@ def test_the_timeouts_end_a_dead_stack_or_bus_in_the_failsafe_within_50_ms(dbc):
     assert 3 * period_s < dbc.command_timeout_s <= 0.05
     assert 3 * period_s < p.command_timeout_s and p.command_timeout_s + p.graph.poll_period_s <= 0.05
     assert 2 * p.heartbeat_period_s <= dbc.command_timeout_s
+
+
+@pytest.mark.parametrize("fault", ["command_stale", "board_fault"])
+def test_the_failsafe_frame_goes_out_when_the_fault_is_seen(rig: Rig, fault: str):
+    """Not at the next heartbeat or command: the frame of the tick that saw the fault carries the
+    fail-safe, so the commanded current the driver reports from then on is what it sent."""
+    t0 = rig.t
+    if fault == "command_stale":
+        rig.commanding = False
+        state = DriverState.COMMAND_STALE
+    else:
+        rig.board.open_coil[1] = True
+        state = DriverState.BOARD_FAULT
+    rig.run(t0 + 0.2)
+    t_enter = rig.entered(state, t0)
+    # the sniffer reads each frame in the step it was sent: the last frame of the entry's step
+    # (a command may have gone out earlier in it, before the status frames were read)
+    at_entry = [f for t, f in rig.sent if t == pytest.approx(t_enter, abs=1e-9)]
+    assert at_entry and np.allclose(at_entry[-1].current_a, FAIL_SAFE_A, atol=0.0005), at_entry
+    assert np.allclose(rig.driver.commanded_a, FAIL_SAFE_A)
