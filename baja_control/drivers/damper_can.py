@@ -232,10 +232,8 @@ class DamperCanDriver:
             )
         self._requested = np.clip(arr, 0.0, self.max_current_a)
         self._t_request = now_s
-        sent = self.counters.frames_sent + self.counters.send_errors
-        self.update(now_s)
-        if self.state != DriverState.OK and self.counters.frames_sent + self.counters.send_errors != sent:
-            return self.commanded_a  # update() has just sent the fail-safe frame of the fault it found
+        if self._update(now_s):
+            return self.commanded_a  # the fail-safe frame of the fault just found has gone out
         return self._send(now_s)
 
     def refuse_if_stale(self, age_s: float) -> bool:
@@ -399,6 +397,12 @@ class DamperCanDriver:
 
     def update(self, now_s: float) -> DriverState:
         """The state at ``now_s`` (see the module doc); records each change."""
+        self._update(now_s)
+        return self.state
+
+    def _update(self, now_s: float) -> bool:
+        """:meth:`update`; True when it entered a fault and sent the fail-safe frame."""
+        sent = False
         cause = self._board_cause(now_s)
         if cause is not None:
             state, reason = cause
@@ -435,8 +439,9 @@ class DamperCanDriver:
                 # the fail-safe frame at the moment the fault is seen, not at the next command
                 # or heartbeat (so what the driver reports commanding is what it sent)
                 self._send(now_s)
+                sent = True
         self.reason = reason
-        return state
+        return sent
 
     # -- feedback -----------------------------------------------------------------------
     @property
